@@ -1,0 +1,12 @@
+//! Simulation kernel: integrator, contact, friction, drive, wear statistics.
+
+pub mod drive;
+pub mod kernel;
+pub mod params;
+pub mod stats;
+
+pub use kernel::{
+    EnergyBalance, HistoryRow, HistorySink, NoHistory, Options, Run, SimError, VecHistory, simulate,
+};
+pub use params::Params;
+pub use stats::{Outputs, Regime};

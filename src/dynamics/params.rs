@@ -1,0 +1,123 @@
+//! Fully resolved inputs of one simulation, SI units (β in radians here).
+
+use crate::rig::ModalBasis;
+use crate::study::schema::{FrictionModel, Regimes};
+use serde::Serialize;
+
+/// Annular support (MODEL.md §2 "Support and impact").
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ContactParams {
+    /// Impact stiffness K_c (N/m).
+    pub kc: f64,
+    /// Contact damping C_c (N·s/m).
+    pub cc: f64,
+    /// Diametral gap g (m).
+    pub gap: f64,
+    /// Support centre offset (m).
+    pub x0: f64,
+    pub y0: f64,
+}
+
+impl ContactParams {
+    /// Radial clearance c = g / 2 (m).
+    pub fn clearance(&self) -> f64 {
+        0.5 * self.gap
+    }
+}
+
+/// Friction law and its parameters, defaults already applied.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FrictionParams {
+    pub model: FrictionModel,
+    /// Sliding coefficient μ_d.
+    pub mu_d: f64,
+    /// Static coefficient μ_s.
+    pub mu_s: f64,
+    /// Stick stiffness K_t (N/m).
+    pub k_t: f64,
+    /// Stick damping C_t (N·s/m).
+    pub c_t: f64,
+    /// Stick speed threshold (m/s).
+    pub v_stick: f64,
+    /// Regularisation speed (m/s).
+    pub v_reg: f64,
+}
+
+/// Eccentric-mass generator, paper eqs. (5)–(6).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DriveParams {
+    pub m1: f64,
+    pub m2: f64,
+    /// Gyration radius r (m).
+    pub r: f64,
+    /// Correction factor α.
+    pub alpha: f64,
+    /// Generator angle β (rad).
+    pub beta_rad: f64,
+    /// Excitation frequency f (Hz).
+    pub f_hz: f64,
+}
+
+impl DriveParams {
+    /// Force amplitudes along u and v (N): α (2π f)² r (m1 ± m2).
+    pub fn amplitudes(&self) -> (f64, f64) {
+        let w = 2.0 * std::f64::consts::PI * self.f_hz;
+        let base = self.alpha * w * w * self.r;
+        (base * (self.m1 + self.m2), base * (self.m1 - self.m2))
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TimeParams {
+    pub dt: f64,
+    pub t_end: f64,
+    pub t_avg: f64,
+}
+
+impl TimeParams {
+    /// Number of steps, and index of the first step whose end lies in the averaging window.
+    pub fn steps(&self) -> (usize, usize) {
+        let n = (self.t_end / self.dt).round() as usize;
+        let i0 = ((self.t_avg / self.dt).round() as usize).min(n);
+        (n, i0)
+    }
+}
+
+/// Everything one sample needs.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Params {
+    pub basis: ModalBasis,
+    pub contact: ContactParams,
+    pub friction: FrictionParams,
+    pub drive: DriveParams,
+    pub time: TimeParams,
+    pub regimes: Regimes,
+}
+
+impl Params {
+    /// Stability limit of the explicit scheme (s), see [`crate::dynamics::kernel`]:
+    /// dt_c = (2/ω_max)(sqrt(1+ζ²) − ζ) (central difference with explicit damping,
+    /// Belytschko, Liu & Moran, Nonlinear Finite Elements, §6.2), where ω_max is the highest
+    /// frequency of the modal basis stiffened at the contact point by max(K_c, K_t)
+    /// (normal and tangential springs act in orthogonal directions, so one direction sees at
+    /// most the larger) and ζ the largest damping ratio among the modes, the contact damper
+    /// and the stick damper on the contact effective mass. The regularised friction law
+    /// adds a state-dependent damping μ F_n / v_reg that this static limit cannot include.
+    pub fn stability_limit(&self) -> f64 {
+        let k_t = match self.friction.model {
+            FrictionModel::StickSlip => self.friction.k_t,
+            FrictionModel::Regularized => 0.0,
+        };
+        let c_t = match self.friction.model {
+            FrictionModel::StickSlip => self.friction.c_t,
+            FrictionModel::Regularized => 0.0,
+        };
+        let k = self.contact.kc.max(k_t);
+        let w = self.basis.omega_max_with_contact_spring(k);
+        let mc = self.basis.contact_effective_mass();
+        let mut zeta = self.basis.modes.iter().map(|m| m.xi).fold(0.0, f64::max);
+        // damping ratio of a damper c on the contact point seen at the highest frequency
+        zeta = zeta.max(self.contact.cc.max(c_t) / (2.0 * mc * w));
+        2.0 / w * ((1.0 + zeta * zeta).sqrt() - zeta)
+    }
+}

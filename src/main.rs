@@ -1,0 +1,143 @@
+//! `wearwork` command line: a thin pipeline over the library.
+
+use anyhow::{Context, Result};
+use clap::{Parser, Subcommand};
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use wearwork::cli;
+use wearwork::study::{self, LoadedStudy, StudyError};
+
+#[derive(Parser)]
+#[command(
+    name = "wearwork",
+    version,
+    about = "Probabilistic dynamics of impact-sliding wear tests (Delaune, de Langre & Phalippou 2000)"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Validate a study and print one line per case.
+    Check {
+        /// Study file (default: the embedded paper study).
+        study: Option<PathBuf>,
+    },
+    /// Print the modal basis of a study (or of one case).
+    Modes {
+        study: Option<PathBuf>,
+        #[arg(long)]
+        case: Option<String>,
+        /// JSON array of {f_hz, m_kg, k_n_per_m, xi, phi_contact, phi_drive}.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Simulate one deterministic sample of a case.
+    Simulate {
+        study: Option<PathBuf>,
+        #[arg(long)]
+        case: String,
+        /// NAME=VALUE: a random variable (f Hz, beta °, mu, x m, y m, g m, m1 kg, m2 kg)
+        /// or a dotted study path (friction.model=regularized). Repeatable.
+        #[arg(long = "set", value_name = "NAME=VALUE")]
+        sets: Vec<String>,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+        /// Write t, u_x, u_y, F_n, F_t, v_t (decimated) to this CSV file.
+        #[arg(long, value_name = "FILE.csv")]
+        history: Option<PathBuf>,
+        /// History start (s); default: the start of the averaging window.
+        #[arg(long)]
+        history_from: Option<f64>,
+        /// History end (s); default: t_end.
+        #[arg(long)]
+        history_to: Option<f64>,
+        /// Most rows in the history file.
+        #[arg(long, default_value_t = 20_000)]
+        history_rows: usize,
+    },
+}
+
+fn load(path: &Option<PathBuf>) -> Result<LoadedStudy, StudyError> {
+    match path {
+        Some(p) => study::load_file(p),
+        None => study::load_str(study::DELAUNE2000, "<embedded studies/delaune2000.yaml>"),
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            let code = if let Some(se) = e.downcast_ref::<StudyError>() {
+                eprintln!("error: {se}");
+                se.exit_code()
+            } else {
+                eprintln!("error: {e:#}");
+                1
+            };
+            ExitCode::from(code as u8)
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<()> {
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    match cli.command {
+        None => {
+            // The study runner (`run`) is not built yet: validate the embedded paper study.
+            let s = load(&None)?;
+            let cases = s.validate()?;
+            out.write_all(cli::check_report(&s, &cases).as_bytes())?;
+        }
+        Some(Command::Check { study }) => {
+            let s = load(&study)?;
+            let cases = s.validate()?;
+            out.write_all(cli::check_report(&s, &cases).as_bytes())?;
+        }
+        Some(Command::Modes { study, case, json }) => {
+            let s = load(&study)?;
+            s.validate()?;
+            let text = cli::modes_report(&s, case.as_deref(), json)?;
+            out.write_all(text.as_bytes())?;
+        }
+        Some(Command::Simulate {
+            study,
+            case,
+            sets,
+            json,
+            history,
+            history_from,
+            history_to,
+            history_rows,
+        }) => {
+            let s = load(&study)?;
+            s.validate()?;
+            let sets = cli::parse_sets(&sets)?;
+            let rc = s.case(&case, &sets)?;
+            let want = history.as_ref().map(|_| cli::HistoryWindow {
+                from: history_from,
+                to: history_to,
+                rows: history_rows,
+            });
+            let sim = cli::simulate_case(&rc, want)?;
+            if let (Some(path), Some(rows)) = (&history, &sim.history) {
+                std::fs::write(path, cli::history_csv(rows))
+                    .with_context(|| format!("cannot write history file {}", path.display()))?;
+            }
+            let text = if json {
+                cli::simulate_json(&rc, &sim)
+            } else {
+                cli::simulate_text(&rc, &sim)
+            };
+            out.write_all(text.as_bytes())?;
+        }
+    }
+    Ok(())
+}

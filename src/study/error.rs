@@ -1,0 +1,98 @@
+//! User-facing errors about a study file: what is wrong, where (key path, line, column),
+//! and what was expected.
+
+use super::yaml::Loc;
+use std::fmt;
+
+/// One problem in a study, located where possible.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Diagnostic {
+    /// Key path, e.g. `cases[1].random.g.uniform.min` (empty for the whole file).
+    pub path: String,
+    pub loc: Option<Loc>,
+    pub message: String,
+    pub expected: Option<String>,
+}
+
+impl Diagnostic {
+    pub fn new(path: &str, message: &str) -> Self {
+        Diagnostic {
+            path: path.to_string(),
+            loc: None,
+            message: message.to_string(),
+            expected: None,
+        }
+    }
+    pub fn expected(mut self, e: &str) -> Self {
+        self.expected = Some(e.to_string());
+        self
+    }
+    pub fn at(mut self, loc: Loc) -> Self {
+        self.loc = Some(loc);
+        self
+    }
+}
+
+impl fmt::Display for Diagnostic {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if let Some(l) = self.loc {
+            write!(f, "line {}, column {}: ", l.line, l.col)?;
+        }
+        if !self.path.is_empty() {
+            write!(f, "`{}`: ", self.path)?;
+        }
+        write!(f, "{}", self.message)?;
+        if let Some(e) = &self.expected {
+            write!(f, " (expected {e})")?;
+        }
+        Ok(())
+    }
+}
+
+/// Why a study could not be used.
+#[derive(Debug, thiserror::Error)]
+pub enum StudyError {
+    #[error("cannot read study file {file}: {source}")]
+    Read {
+        file: String,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("{file}: not a text file: {detail}")]
+    NotText { file: String, detail: String },
+    #[error("{}", render(.file, .diagnostics))]
+    Invalid {
+        file: String,
+        diagnostics: Vec<Diagnostic>,
+    },
+    #[error("{0}")]
+    Usage(String),
+}
+
+fn render(file: &str, diags: &[Diagnostic]) -> String {
+    let mut s = String::new();
+    for (i, d) in diags.iter().enumerate() {
+        if i > 0 {
+            s.push('\n');
+        }
+        s.push_str(file);
+        if let Some(l) = d.loc {
+            s.push_str(&format!(":{}:{}", l.line, l.col));
+        }
+        s.push_str(": ");
+        let mut d2 = d.clone();
+        d2.loc = None;
+        s.push_str(&d2.to_string());
+    }
+    if diags.len() > 1 {
+        s.push_str(&format!("\n{} problems in {file}", diags.len()));
+    }
+    s
+}
+
+impl StudyError {
+    /// Exit code for the CLI: every study problem is bad input (2).
+    pub fn exit_code(&self) -> i32 {
+        2
+    }
+}

@@ -1,0 +1,454 @@
+//! Study files: schema, loading, validation, and resolution of a case (+ sample) into the
+//! parameters of one simulation.
+
+pub mod error;
+pub mod schema;
+mod tree;
+mod validate;
+pub mod yaml;
+
+pub use error::{Diagnostic, StudyError};
+pub use schema::Study;
+
+use crate::dynamics::params::{ContactParams, DriveParams, FrictionParams, Params, TimeParams};
+use crate::rig::{ModalBasis, Mode};
+use schema::{Basis, Distribution, FrictionModel, Scalar};
+use std::path::Path;
+use yaml::Locations;
+
+/// The paper study, embedded in the binary.
+pub const DELAUNE2000: &str = include_str!("../../studies/delaune2000.yaml");
+
+/// Random-variable short names and the study value each one sets (unit as in the study).
+pub const VARIABLES: &[(&str, &str, &str)] = &[
+    ("f", "drive.f_hz", "Hz"),
+    ("beta", "drive.beta_deg", "°"),
+    ("mu", "friction.mu", "-"),
+    ("x", "support.x", "m"),
+    ("y", "support.y", "m"),
+    ("g", "support.gap", "m"),
+    ("m1", "drive.m1", "kg"),
+    ("m2", "drive.m2", "kg"),
+];
+
+/// The study path a random-variable name stands for (short name or dotted path).
+pub fn variable_path(name: &str) -> String {
+    VARIABLES
+        .iter()
+        .find(|(n, _, _)| *n == name)
+        .map(|(_, p, _)| p.to_string())
+        .unwrap_or_else(|| tree::normalise_path(name))
+}
+
+/// A parsed study with its source text and location index.
+#[derive(Debug, Clone)]
+pub struct LoadedStudy {
+    /// File name as given (for messages).
+    pub file: String,
+    /// The exact bytes of the study, as text.
+    pub text: String,
+    pub study: Study,
+    pub locations: Locations,
+}
+
+/// Read and parse a study file (not yet validated physically).
+pub fn load_file(path: &Path) -> Result<LoadedStudy, StudyError> {
+    let file = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|source| StudyError::Read {
+        file: file.clone(),
+        source,
+    })?;
+    let text = String::from_utf8(bytes).map_err(|e| StudyError::NotText {
+        file: file.clone(),
+        detail: format!(
+            "invalid UTF-8 at byte {} (a study is a YAML text file)",
+            e.utf8_error().valid_up_to()
+        ),
+    })?;
+    load_str(&text, &file)
+}
+
+/// Parse a study from text (not yet validated physically).
+pub fn load_str(text: &str, file: &str) -> Result<LoadedStudy, StudyError> {
+    if text.contains('\0') {
+        return Err(StudyError::NotText {
+            file: file.to_string(),
+            detail: "contains NUL bytes (a study is a YAML text file)".into(),
+        });
+    }
+    let (study, locations) = yaml::parse::<Study>(text).map_err(|d| StudyError::Invalid {
+        file: file.to_string(),
+        diagnostics: vec![d],
+    })?;
+    Ok(LoadedStudy {
+        file: file.to_string(),
+        text: text.to_string(),
+        study,
+        locations,
+    })
+}
+
+/// A random variable of a case, resolved to the study value it sets.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RandomVar {
+    pub name: String,
+    /// Dotted study path, e.g. `drive.f_hz`.
+    pub path: String,
+    pub dist: Distribution,
+}
+
+/// One case of a study, overrides applied and validated.
+#[derive(Debug, Clone)]
+pub struct ResolvedCase {
+    pub name: String,
+    pub description: String,
+    /// The study with the case's (and the command line's) overrides applied.
+    pub study: Study,
+    pub vars: Vec<RandomVar>,
+    tree: serde_json::Value,
+    /// Modal basis of the nominal configuration (reused unless a variable touches `rig`).
+    pub basis: ModalBasis,
+}
+
+/// What `check` prints for one case.
+#[derive(Debug, Clone)]
+pub struct CaseSummary {
+    pub name: String,
+    pub n_modes: usize,
+    pub dt: f64,
+    pub dt_limit: f64,
+    pub steps: usize,
+    pub vars: Vec<String>,
+    pub friction: FrictionModel,
+}
+
+impl LoadedStudy {
+    fn invalid(&self, diagnostics: Vec<Diagnostic>) -> StudyError {
+        StudyError::Invalid {
+            file: self.file.clone(),
+            diagnostics,
+        }
+    }
+
+    /// Attach file positions to diagnostics that lack one.
+    fn locate(&self, mut d: Diagnostic) -> Diagnostic {
+        if d.loc.is_none()
+            && let Some(l) = self.locations.find(&d.path)
+        {
+            d.loc = Some(l);
+        }
+        d
+    }
+
+    /// Validate the whole study: the base values, then every case. Returns one summary per
+    /// case, or every problem found.
+    pub fn validate(&self) -> Result<Vec<CaseSummary>, StudyError> {
+        let mut diags: Vec<Diagnostic> = validate::study(&self.study)
+            .into_iter()
+            .map(|d| self.locate(d))
+            .collect();
+        if !diags.is_empty() {
+            return Err(self.invalid(diags));
+        }
+        diags.extend(
+            validate::cases(&self.study)
+                .into_iter()
+                .map(|d| self.locate(d)),
+        );
+        if !diags.is_empty() {
+            return Err(self.invalid(diags));
+        }
+        let mut out = Vec::new();
+        for (i, case) in self.study.cases.iter().enumerate() {
+            match self.case(&case.name, &[]) {
+                Ok(rc) => {
+                    let p = rc.nominal_params();
+                    out.push(CaseSummary {
+                        name: rc.name.clone(),
+                        n_modes: p.basis.modes.len(),
+                        dt: p.time.dt,
+                        dt_limit: p.stability_limit(),
+                        steps: p.time.steps().0,
+                        vars: rc.vars.iter().map(|v| v.name.clone()).collect(),
+                        friction: p.friction.model,
+                    });
+                }
+                Err(StudyError::Invalid { diagnostics, .. }) => diags.extend(diagnostics),
+                Err(e) => return Err(e),
+            }
+            let _ = i;
+        }
+        if diags.is_empty() {
+            Ok(out)
+        } else {
+            Err(self.invalid(diags))
+        }
+    }
+
+    /// Resolve a case by name, with extra overrides from the command line
+    /// (`NAME=VALUE`, NAME a random-variable name or a dotted path).
+    pub fn case(&self, name: &str, sets: &[(String, Scalar)]) -> Result<ResolvedCase, StudyError> {
+        let base = validate::study(&self.study);
+        if !base.is_empty() {
+            return Err(self.invalid(base.into_iter().map(|d| self.locate(d)).collect()));
+        }
+        let Some((ci, case)) = self
+            .study
+            .cases
+            .iter()
+            .enumerate()
+            .find(|(_, c)| c.name == name)
+        else {
+            let names: Vec<&str> = self.study.cases.iter().map(|c| c.name.as_str()).collect();
+            return Err(StudyError::Usage(format!(
+                "{}: no case named `{name}`; the cases are: {}",
+                self.file,
+                names.join(", ")
+            )));
+        };
+        let case_diags = validate::case_structure(&self.study, ci);
+        if !case_diags.is_empty() {
+            return Err(self.invalid(case_diags.into_iter().map(|d| self.locate(d)).collect()));
+        }
+        let prefix = format!("cases[{ci}]");
+        let mut tree = tree::to_tree(&self.study);
+        // the case's overrides, then the command line's
+        for (k, v) in case.set.iter() {
+            tree::set(&mut tree, &tree::normalise_path(k), v).map_err(|m| {
+                self.invalid(vec![
+                    self.locate(Diagnostic::new(&format!("{prefix}.set.{k}"), &m)),
+                ])
+            })?;
+        }
+        let vars: Vec<RandomVar> = case
+            .random
+            .iter()
+            .map(|(n, d)| RandomVar {
+                name: n.clone(),
+                path: variable_path(n),
+                dist: d.clone(),
+            })
+            .collect();
+        for (k, v) in sets {
+            let path = variable_path(k);
+            tree::set(&mut tree, &path, v)
+                .map_err(|m| StudyError::Usage(format!("--set {k}={v}: {m}")))?;
+        }
+        // command-line values of random variables fix them
+        let vars: Vec<RandomVar> = vars
+            .into_iter()
+            .filter(|rv| !sets.iter().any(|(k, _)| variable_path(k) == rv.path))
+            .collect();
+        let at = |path: &str| -> String {
+            // report an overridden value at its override, other values where they stand
+            if let Some((k, _)) = case
+                .set
+                .iter()
+                .find(|(k, _)| tree::normalise_path(k) == path)
+            {
+                format!("{prefix}.set.{k}")
+            } else {
+                path.to_string()
+            }
+        };
+        // nominal configuration: every random variable at its nominal value
+        let mut nominal = tree.clone();
+        for rv in &vars {
+            tree::set(&mut nominal, &rv.path, &Scalar::Number(rv.dist.nominal())).map_err(|m| {
+                self.invalid(vec![self.locate(Diagnostic::new(
+                    &format!("{prefix}.random.{}", rv.name),
+                    &m,
+                ))])
+            })?;
+        }
+        let study = tree::from_tree(&nominal)
+            .map_err(|(p, m)| self.invalid(vec![self.locate(Diagnostic::new(&at(&p), &m))]))?;
+        let mut diags: Vec<Diagnostic> = validate::study(&study)
+            .into_iter()
+            .map(|mut d| {
+                d.path = at(&d.path);
+                d.message = format!("case `{name}`: {}", d.message);
+                self.locate(d)
+            })
+            .collect();
+        if !diags.is_empty() {
+            return Err(self.invalid(diags));
+        }
+        // every random variable at each end of its range, the others nominal
+        for rv in &vars {
+            for (end, value) in validate::range_ends(&rv.dist) {
+                let mut t = nominal.clone();
+                tree::set(&mut t, &rv.path, &Scalar::Number(value)).ok();
+                let problems = match tree::from_tree(&t) {
+                    Ok(s) => validate::study(&s),
+                    Err((p, m)) => vec![Diagnostic::new(&p, &m)],
+                };
+                for d in problems {
+                    let path = format!("{prefix}.random.{}.{end}", rv.name);
+                    diags.push(self.locate(Diagnostic {
+                        path,
+                        loc: None,
+                        message: format!(
+                            "case `{name}`: with {} = {value} ({end} of its range): `{}` {}",
+                            rv.name, d.path, d.message
+                        ),
+                        expected: d.expected,
+                    }));
+                }
+            }
+        }
+        if !diags.is_empty() {
+            return Err(self.invalid(diags));
+        }
+        let basis = build_basis(&study)
+            .map_err(|(p, m)| self.invalid(vec![self.locate(Diagnostic::new(&p, &m))]))?;
+        Ok(ResolvedCase {
+            name: case.name.clone(),
+            description: case.description.clone(),
+            study,
+            vars,
+            tree,
+            basis,
+        })
+    }
+}
+
+impl ResolvedCase {
+    /// Parameters with every random variable at its nominal value.
+    pub fn nominal_params(&self) -> Params {
+        params_from(&self.study, self.basis.clone())
+    }
+
+    /// Parameters for one sample: `values[i]` is the value of `vars[i]` (its own unit).
+    pub fn params(&self, values: &[f64]) -> Result<Params, String> {
+        if values.len() != self.vars.len() {
+            return Err(format!(
+                "{} values for {} random variables",
+                values.len(),
+                self.vars.len()
+            ));
+        }
+        let mut t = self.tree.clone();
+        let mut touches_rig = false;
+        for (rv, &x) in self.vars.iter().zip(values) {
+            tree::set(&mut t, &rv.path, &Scalar::Number(x))?;
+            touches_rig |= rv.path.starts_with("rig.");
+        }
+        let study = tree::from_tree(&t).map_err(|(p, m)| format!("`{p}`: {m}"))?;
+        let problems = validate::study(&study);
+        if let Some(d) = problems.first() {
+            return Err(format!("`{}`: {}", d.path, d.message));
+        }
+        let basis = if touches_rig {
+            build_basis(&study).map_err(|(p, m)| format!("`{p}`: {m}"))?
+        } else {
+            self.basis.clone()
+        };
+        Ok(params_from(&study, basis))
+    }
+}
+
+/// Build the modal basis of a (valid) study. Errors: (path, message).
+pub fn build_basis(study: &Study) -> Result<ModalBasis, (String, String)> {
+    let norm = study.rig.normalisation;
+    match &study.rig.basis {
+        Basis::Tabulated(t) => Ok(ModalBasis {
+            modes: t
+                .modes
+                .iter()
+                .map(|m| {
+                    let w = 2.0 * std::f64::consts::PI * m.f_hz;
+                    Mode {
+                        f_hz: m.f_hz,
+                        m_kg: m.m_kg,
+                        k_n_per_m: m.k_n_per_m.unwrap_or(m.m_kg * w * w),
+                        xi: m.xi,
+                        phi_contact: m.phi_contact,
+                        phi_drive: m.phi_drive,
+                    }
+                })
+                .collect(),
+        }),
+        Basis::Beam(b) => {
+            let modes = crate::rig::beam::solve(&b.model, b.n_modes, norm.for_beam())
+                .map_err(|e| ("rig.basis.beam.model".to_string(), e.to_string()))?;
+            Ok(ModalBasis {
+                modes: modes
+                    .iter()
+                    .enumerate()
+                    .map(|(i, m)| Mode {
+                        f_hz: m.f_hz,
+                        m_kg: m.m_kg,
+                        k_n_per_m: m.k_n_per_m,
+                        xi: b.xi[i.min(b.xi.len() - 1)],
+                        phi_contact: m.phi_contact,
+                        phi_drive: m.phi_drive,
+                    })
+                    .collect(),
+            })
+        }
+        Basis::Hybrid(h) => {
+            let modes = crate::rig::beam::solve(&h.model, h.measured.len(), norm.for_beam())
+                .map_err(|e| ("rig.basis.hybrid.model".to_string(), e.to_string()))?;
+            Ok(ModalBasis {
+                modes: modes
+                    .iter()
+                    .zip(&h.measured)
+                    .map(|(m, meas)| {
+                        let w = 2.0 * std::f64::consts::PI * meas.f_hz;
+                        let mass = meas.m_kg.unwrap_or(m.m_kg);
+                        Mode {
+                            f_hz: meas.f_hz,
+                            m_kg: mass,
+                            k_n_per_m: mass * w * w,
+                            xi: meas.xi.unwrap_or(0.0),
+                            phi_contact: m.phi_contact,
+                            phi_drive: m.phi_drive,
+                        }
+                    })
+                    .collect(),
+            })
+        }
+    }
+}
+
+/// Kernel parameters of a (valid) study and its modal basis; study defaults applied.
+pub fn params_from(study: &Study, basis: ModalBasis) -> Params {
+    let fr = &study.friction;
+    let mc = basis.contact_effective_mass();
+    let k_t = fr.k_t.unwrap_or(schema::DEFAULT_K_T);
+    Params {
+        contact: ContactParams {
+            kc: study.support.kc,
+            cc: study.support.cc,
+            gap: study.support.gap,
+            x0: study.support.x,
+            y0: study.support.y,
+        },
+        friction: FrictionParams {
+            model: fr.model,
+            mu_d: fr.mu,
+            mu_s: fr.mu_static.unwrap_or(fr.mu),
+            k_t,
+            // default: critical damping of the contact effective mass on the stick spring
+            c_t: fr.c_t.unwrap_or(2.0 * (k_t * mc).sqrt()),
+            v_stick: fr.v_stick,
+            v_reg: fr.v_reg,
+        },
+        drive: DriveParams {
+            m1: study.drive.m1,
+            m2: study.drive.m2,
+            r: study.drive.r,
+            alpha: study.drive.alpha,
+            beta_rad: study.drive.beta_deg.to_radians(),
+            f_hz: study.drive.f_hz,
+        },
+        time: TimeParams {
+            dt: study.time.dt,
+            t_end: study.time.t_end,
+            t_avg: study.time.t_avg,
+        },
+        regimes: study.regimes.clone(),
+        basis,
+    }
+}

@@ -1,0 +1,406 @@
+//! The study file schema (YAML). Every struct denies unknown fields; enums are
+//! externally tagged (`{tabulated: {...}}`), which keeps serde_yaml's line numbers.
+//!
+//! Units: SI everywhere (m, kg, s, N, Pa) except where the key says otherwise
+//! (`f_hz` in hertz, `beta_deg` in degrees). Damping ratios `xi` are fractions (0.0037, not 0.37 %).
+
+use crate::rig::beam::{BeamSpec, Normalisation};
+use serde::de::{self, Deserializer, MapAccess, Visitor};
+use serde::ser::{SerializeMap, Serializer};
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// A whole study: the rig, the fixed parameters, and the cases to run.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Study {
+    /// Short name; used as the output folder name (`reports/<name>/`).
+    pub name: String,
+    /// Free text (Markdown) describing the purpose of the study.
+    #[serde(default)]
+    pub description: String,
+    pub rig: Rig,
+    pub support: Support,
+    pub friction: Friction,
+    pub drive: Drive,
+    pub time: Time,
+    #[serde(default)]
+    pub regimes: Regimes,
+    /// Assumptions the source does not settle, shown in the report.
+    #[serde(default)]
+    pub assumptions: Vec<Assumption>,
+    /// Named cases; each may override any value (`set`) and declares its random variables.
+    pub cases: Vec<Case>,
+}
+
+/// One stated assumption: what was chosen and why.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Assumption {
+    /// What the assumption is about (e.g. "gyration radius r").
+    pub what: String,
+    /// The value chosen, as text (e.g. "15 mm").
+    pub value: String,
+    /// Why.
+    pub why: String,
+}
+
+/// The rig: where its modal basis comes from and how the shapes are normalised.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Rig {
+    pub basis: Basis,
+    /// How mode shapes (and so modal masses) are normalised. For a tabulated basis this is
+    /// a declaration that is checked (`contact` requires every `phi_contact` = 1).
+    pub normalisation: NormalisationSpec,
+}
+
+/// Shape normalisation as written in the study.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NormalisationSpec {
+    /// phi_contact = 1 for every mode: modal masses are referred to the contact point.
+    Contact,
+    /// Mass-normalised shapes: every modal mass is 1 kg.
+    UnitMass,
+    /// Largest transverse displacement along the beam = 1.
+    MaxAbs,
+    /// Tabulated data taken as given, no check.
+    AsGiven,
+}
+
+impl NormalisationSpec {
+    /// The beam solver's normalisation (as_given falls back to contact for beam shapes).
+    pub fn for_beam(self) -> Normalisation {
+        match self {
+            NormalisationSpec::Contact | NormalisationSpec::AsGiven => Normalisation::Contact,
+            NormalisationSpec::UnitMass => Normalisation::UnitMass,
+            NormalisationSpec::MaxAbs => Normalisation::MaxAbs,
+        }
+    }
+}
+
+/// Source of the modal basis.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Basis {
+    /// Modes given in a table (e.g. the paper's Table 1).
+    Tabulated(Tabulated),
+    /// Euler–Bernoulli beam finite elements.
+    Beam(BeamBasis),
+    /// Shapes from the beam model, frequencies / masses / damping from measured values
+    /// (what the paper did, section 3.2).
+    Hybrid(HybridBasis),
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Tabulated {
+    pub modes: Vec<TabulatedMode>,
+}
+
+/// One tabulated mode. `k_n_per_m` is derived as m (2π f)² when absent, and checked
+/// against it (1 %) when given.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TabulatedMode {
+    pub f_hz: f64,
+    pub m_kg: f64,
+    #[serde(default)]
+    pub k_n_per_m: Option<f64>,
+    pub xi: f64,
+    pub phi_contact: f64,
+    pub phi_drive: f64,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BeamBasis {
+    pub model: BeamSpec,
+    /// Number of bending modes kept per direction.
+    pub n_modes: usize,
+    /// Modal damping ratios; modes past the end of the list take its last value
+    /// (the paper: "damping ratios of the three highest modes were assumed equal to the third").
+    pub xi: Vec<f64>,
+    /// Measured modes to compare with (`wearwork modes`); not used in the simulation.
+    #[serde(default)]
+    pub measured: Vec<MeasuredMode>,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HybridBasis {
+    /// Beam model giving the shapes (phi_contact, phi_drive).
+    pub model: BeamSpec,
+    /// Measured frequency, modal mass and damping per mode; one entry per kept mode.
+    pub measured: Vec<MeasuredMode>,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MeasuredMode {
+    pub f_hz: f64,
+    #[serde(default)]
+    pub m_kg: Option<f64>,
+    #[serde(default)]
+    pub xi: Option<f64>,
+}
+
+/// The annular support.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Support {
+    /// Impact stiffness K_c (N/m), including ovalisation (paper: 2.4e6).
+    pub kc: f64,
+    /// Contact damping C_c (N·s/m); 0 = purely elastic impacts.
+    #[serde(default)]
+    pub cc: f64,
+    /// Diametral gap g (m); radial clearance is g/2.
+    pub gap: f64,
+    /// Support centre offset from the tube rest position, x (m).
+    #[serde(default)]
+    pub x: f64,
+    /// Support centre offset from the tube rest position, y (m).
+    #[serde(default)]
+    pub y: f64,
+}
+
+/// Friction law.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FrictionModel {
+    /// Coulomb with stick and slip (Antunes et al. 1990; Code_Aster / Cast3M style).
+    StickSlip,
+    /// Regularised Coulomb: F_t = −μ F_n v_t / max(|v_t|, v_reg).
+    Regularized,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Friction {
+    pub model: FrictionModel,
+    /// Sliding (dynamic) friction coefficient μ_d. The paper takes μ_s = μ_d = μ.
+    pub mu: f64,
+    /// Static coefficient μ_s; defaults to `mu`.
+    #[serde(default)]
+    pub mu_static: Option<f64>,
+    /// Stick tangential stiffness K_t (N/m). Default: see `DEFAULT_K_T`.
+    #[serde(default)]
+    pub k_t: Option<f64>,
+    /// Stick tangential damping C_t (N·s/m). Default: critical damping of the contact
+    /// point's effective mass on K_t, 2 sqrt(K_t m_c), m_c = 1 / Σ φc²/m_n.
+    #[serde(default)]
+    pub c_t: Option<f64>,
+    /// Sliding speed below which a sliding contact sticks (m/s).
+    #[serde(default = "default_v_stick")]
+    pub v_stick: f64,
+    /// Regularisation speed of the regularised law (m/s).
+    #[serde(default = "default_v_reg")]
+    pub v_reg: f64,
+}
+
+/// Default stick stiffness K_t (N/m). Code_Aster's SDND104 notes 9e5 N/m as stable at
+/// dt = 3e-5 s; 5e5 N/m keeps the stuck oscillator well resolved on the paper's basis.
+pub const DEFAULT_K_T: f64 = 5.0e5;
+
+fn default_v_stick() -> f64 {
+    1.0e-4
+}
+fn default_v_reg() -> f64 {
+    1.0e-3
+}
+
+/// The eccentric-mass generator, paper eqs. (5)–(6).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Drive {
+    /// Eccentric masses (kg).
+    pub m1: f64,
+    pub m2: f64,
+    /// Gyration radius r of the masses (m). Not given in the paper.
+    pub r: f64,
+    /// Correction factor α on the forces (paper: 0.7).
+    pub alpha: f64,
+    /// Generator angle β (degrees) between its (u, v) frame and (x, y).
+    pub beta_deg: f64,
+    /// Excitation frequency f (Hz).
+    pub f_hz: f64,
+}
+
+/// Time integration.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Time {
+    /// Time step (s). Paper: 3e-5.
+    pub dt: f64,
+    /// Simulated duration (s). Paper: 16.
+    pub t_end: f64,
+    /// Start of the averaging window (s). Paper: 7 (the last 9 s are averaged).
+    pub t_avg: f64,
+}
+
+/// Thresholds that name the motion regime of one sample.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Regimes {
+    /// Contact time fraction below which the motion is "no contact".
+    #[serde(default = "default_no_contact")]
+    pub no_contact_below: f64,
+    /// Fraction of contact time spent sticking at or above which the motion is "sticking".
+    #[serde(default = "default_sticking")]
+    pub sticking_above: f64,
+    /// Contact time fraction at or above which the motion is "rubbing" (continuous contact).
+    #[serde(default = "default_rubbing")]
+    pub rubbing_above: f64,
+    /// Ratio (mean sliding speed in contact) / (mean normal impact speed) below which
+    /// intermittent contact is "impacting" rather than "impact-sliding".
+    #[serde(default = "default_impacting")]
+    pub impacting_below: f64,
+}
+
+fn default_no_contact() -> f64 {
+    1.0e-3
+}
+fn default_sticking() -> f64 {
+    0.5
+}
+fn default_rubbing() -> f64 {
+    0.9
+}
+fn default_impacting() -> f64 {
+    0.1
+}
+
+impl Default for Regimes {
+    fn default() -> Self {
+        Regimes {
+            no_contact_below: default_no_contact(),
+            sticking_above: default_sticking(),
+            rubbing_above: default_rubbing(),
+            impacting_below: default_impacting(),
+        }
+    }
+}
+
+/// A named case: overrides and random variables.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Case {
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    /// Overrides of study values by dotted path, e.g. `drive.m1: 8.0e-3`.
+    #[serde(default)]
+    pub set: OrderedMap<Scalar>,
+    /// Random variables by name (`f`, `beta`, `mu`, `x`, `y`, `g`, `m1`, `m2`) or dotted path.
+    #[serde(default)]
+    pub random: OrderedMap<Distribution>,
+}
+
+/// A probability distribution of one random variable, in the variable's own unit.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Distribution {
+    /// Uniform on [min, max] (the paper's choice).
+    Uniform(Bounds),
+    /// A fixed value.
+    Fixed(f64),
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Bounds {
+    pub min: f64,
+    pub max: f64,
+}
+
+impl Distribution {
+    /// The value a variable takes when not sampled: the mid-range for uniform.
+    pub fn nominal(&self) -> f64 {
+        match self {
+            Distribution::Uniform(b) => 0.5 * (b.min + b.max),
+            Distribution::Fixed(v) => *v,
+        }
+    }
+}
+
+/// A scalar override value (number, text or boolean).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Scalar {
+    Bool(bool),
+    Number(f64),
+    Text(String),
+}
+
+impl fmt::Display for Scalar {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Scalar::Bool(b) => write!(f, "{b}"),
+            Scalar::Number(x) => write!(f, "{x}"),
+            Scalar::Text(s) => write!(f, "{s}"),
+        }
+    }
+}
+
+/// A mapping that keeps the file's order and refuses duplicate keys.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OrderedMap<V>(pub Vec<(String, V)>);
+
+impl<V> Default for OrderedMap<V> {
+    fn default() -> Self {
+        OrderedMap(Vec::new())
+    }
+}
+
+impl<V> OrderedMap<V> {
+    pub fn get(&self, key: &str) -> Option<&V> {
+        self.0.iter().find(|(k, _)| k == key).map(|(_, v)| v)
+    }
+    pub fn iter(&self) -> impl Iterator<Item = &(String, V)> {
+        self.0.iter()
+    }
+    pub fn len(&self) -> usize {
+        self.0.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+}
+
+impl<V: Serialize> Serialize for OrderedMap<V> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut m = s.serialize_map(Some(self.0.len()))?;
+        for (k, v) in &self.0 {
+            m.serialize_entry(k, v)?;
+        }
+        m.end()
+    }
+}
+
+impl<'de, V: Deserialize<'de>> Deserialize<'de> for OrderedMap<V> {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V2<V>(std::marker::PhantomData<V>);
+        impl<'de, V: Deserialize<'de>> Visitor<'de> for V2<V> {
+            type Value = OrderedMap<V>;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a mapping of names to values")
+            }
+            fn visit_unit<E: de::Error>(self) -> Result<Self::Value, E> {
+                Ok(OrderedMap(Vec::new()))
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
+                let mut out: Vec<(String, V)> = Vec::new();
+                while let Some(key) = map.next_key::<String>()? {
+                    if out.iter().any(|(k, _)| *k == key) {
+                        return Err(de::Error::custom(format!("duplicate key `{key}`")));
+                    }
+                    let value = map.next_value::<V>()?;
+                    out.push((key, value));
+                }
+                Ok(OrderedMap(out))
+            }
+        }
+        d.deserialize_map(V2(std::marker::PhantomData))
+    }
+}

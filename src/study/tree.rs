@@ -1,0 +1,182 @@
+//! Overrides by dotted path (`drive.m1`, `rig.basis.tabulated.modes[0].f_hz`) applied to a
+//! generic tree of the study (serde_json::Value, so that serde_yaml stays in `yaml.rs`).
+
+use super::schema::{Scalar, Study};
+use serde_json::Value;
+
+/// `a.b[2].c` and `a.b.2.c` both become `a.b[2].c`.
+pub fn normalise_path(p: &str) -> String {
+    let mut out = String::new();
+    for seg in p.split('.') {
+        if !seg.is_empty() && seg.bytes().all(|b| b.is_ascii_digit()) {
+            out.push_str(&format!("[{seg}]"));
+        } else {
+            if !out.is_empty() {
+                out.push('.');
+            }
+            out.push_str(seg);
+        }
+    }
+    out
+}
+
+enum Seg<'a> {
+    Key(&'a str),
+    Index(usize),
+}
+
+fn segments(path: &str) -> Result<Vec<Seg<'_>>, String> {
+    let mut out = Vec::new();
+    for part in path.split('.') {
+        let (key, rest) = match part.find('[') {
+            Some(i) => (&part[..i], &part[i..]),
+            None => (part, ""),
+        };
+        if !key.is_empty() {
+            out.push(Seg::Key(key));
+        } else if rest.is_empty() {
+            return Err(format!("`{path}` has an empty segment"));
+        }
+        let mut r = rest;
+        while let Some(stripped) = r.strip_prefix('[') {
+            let end = stripped
+                .find(']')
+                .ok_or_else(|| format!("`{path}`: unclosed `[`"))?;
+            let idx: usize = stripped[..end]
+                .parse()
+                .map_err(|_| format!("`{path}`: `{}` is not an index", &stripped[..end]))?;
+            out.push(Seg::Index(idx));
+            r = &stripped[end + 1..];
+        }
+        if !r.is_empty() {
+            return Err(format!("`{path}`: unexpected `{r}`"));
+        }
+    }
+    Ok(out)
+}
+
+/// The study as a generic tree with every field present (absent options are null).
+pub fn to_tree(study: &Study) -> Value {
+    serde_json::to_value(study).unwrap_or(Value::Null)
+}
+
+/// Back from the tree. Err: (path, message).
+pub fn from_tree(t: &Value) -> Result<Study, (String, String)> {
+    serde_path_to_error::deserialize::<_, Study>(t).map_err(|e| {
+        let p = e.path().to_string();
+        (
+            if p == "." { String::new() } else { p },
+            e.into_inner().to_string(),
+        )
+    })
+}
+
+/// Set an existing value at `path` (which must exist and hold a value, not a section).
+pub fn set(t: &mut Value, path: &str, v: &Scalar) -> Result<(), String> {
+    let segs = segments(path)?;
+    let mut cur = t;
+    let mut walked = String::new();
+    for s in &segs {
+        cur = match s {
+            Seg::Key(k) => {
+                let here = if walked.is_empty() {
+                    "the study".to_string()
+                } else {
+                    format!("`{walked}`")
+                };
+                let obj = cur
+                    .as_object_mut()
+                    .ok_or_else(|| format!("{here} is a value, it has no key `{k}`"))?;
+                if !obj.contains_key(*k) {
+                    let mut keys: Vec<&String> = obj.keys().collect();
+                    keys.sort();
+                    let keys: Vec<&str> = keys.iter().map(|s| s.as_str()).collect();
+                    return Err(format!(
+                        "{here} has no key `{k}` (it has: {})",
+                        keys.join(", ")
+                    ));
+                }
+                walked = if walked.is_empty() {
+                    k.to_string()
+                } else {
+                    format!("{walked}.{k}")
+                };
+                obj.get_mut(*k).ok_or("unreachable")?
+            }
+            Seg::Index(i) => {
+                let arr = cur
+                    .as_array_mut()
+                    .ok_or_else(|| format!("`{walked}` is not a list, it has no index {i}"))?;
+                let len = arr.len();
+                walked = format!("{walked}[{i}]");
+                arr.get_mut(*i).ok_or_else(|| {
+                    format!("`{walked}`: index {i} is out of range (the list has {len} entries)")
+                })?
+            }
+        };
+    }
+    match (&*cur, v) {
+        (Value::Object(_), _) | (Value::Array(_), _) => {
+            return Err(format!("`{path}` is a section, not a single value"));
+        }
+        (Value::Number(_), Scalar::Number(_)) | (Value::Null, _) => {}
+        (Value::Number(_), _) => return Err(format!("`{path}` takes a number, not `{v}`")),
+        (Value::Bool(_), Scalar::Bool(_)) => {}
+        (Value::Bool(_), _) => return Err(format!("`{path}` takes true or false, not `{v}`")),
+        (Value::String(_), Scalar::Text(_)) => {}
+        (Value::String(_), _) => return Err(format!("`{path}` takes a word, not `{v}`")),
+    }
+    *cur = match v {
+        Scalar::Bool(b) => Value::Bool(*b),
+        Scalar::Text(s) => Value::String(s.clone()),
+        // integral values stay integers so that counts (usize) accept them
+        Scalar::Number(x) if x.fract() == 0.0 && x.abs() < 9.0e15 => {
+            Value::Number(serde_json::Number::from(*x as i64))
+        }
+        Scalar::Number(x) => serde_json::Number::from_f64(*x)
+            .map(Value::Number)
+            .ok_or_else(|| format!("`{path}`: {x} is not a finite number"))?,
+    };
+    Ok(())
+}
+
+/// Whether `path` exists and holds a number (or an unset optional value).
+pub fn is_number_slot(t: &Value, path: &str) -> Result<(), String> {
+    let mut probe = t.clone();
+    set(&mut probe, path, &Scalar::Number(0.0))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paths() {
+        assert_eq!(normalise_path("a.b.2.c"), "a.b[2].c");
+        assert_eq!(normalise_path("a.b[2].c"), "a.b[2].c");
+        let mut t = serde_json::json!({"a": {"b": [{"c": 1.0}, {"c": 2.0}], "s": "x", "n": null}});
+        set(&mut t, "a.b[1].c", &Scalar::Number(5.0)).unwrap();
+        assert_eq!(t["a"]["b"][1]["c"], 5.0);
+        set(&mut t, "a.n", &Scalar::Number(1.0)).unwrap();
+        assert!(
+            set(&mut t, "a.zz", &Scalar::Number(1.0))
+                .unwrap_err()
+                .contains("no key `zz`")
+        );
+        assert!(
+            set(&mut t, "a.b[5].c", &Scalar::Number(1.0))
+                .unwrap_err()
+                .contains("out of range")
+        );
+        assert!(
+            set(&mut t, "a.s", &Scalar::Number(1.0))
+                .unwrap_err()
+                .contains("takes a word")
+        );
+        assert!(
+            set(&mut t, "a.b", &Scalar::Number(1.0))
+                .unwrap_err()
+                .contains("section")
+        );
+    }
+}

@@ -1,0 +1,419 @@
+//! Physical validation of a study: every value that makes no sense is reported with its
+//! key path and what was expected.
+
+use super::error::Diagnostic;
+use super::schema::{Basis, Distribution, NormalisationSpec, Study};
+use super::{VARIABLES, build_basis, params_from, tree, variable_path};
+
+/// Largest number of time steps a sample may take (a 16-s paper sample is 5.3e5).
+pub const MAX_STEPS: f64 = 1.0e9;
+
+struct Check {
+    out: Vec<Diagnostic>,
+}
+
+impl Check {
+    fn err(&mut self, path: &str, msg: String, expected: &str) {
+        self.out
+            .push(Diagnostic::new(path, &msg).expected(expected));
+    }
+    /// finite and > 0
+    fn positive(&mut self, path: &str, x: f64) {
+        if !(x.is_finite() && x > 0.0) {
+            self.err(
+                path,
+                format!("must be a positive number, got {x}"),
+                "a finite number > 0",
+            );
+        }
+    }
+    /// finite and ≥ 0
+    fn non_negative(&mut self, path: &str, x: f64) {
+        if !(x.is_finite() && x >= 0.0) {
+            self.err(
+                path,
+                format!("must be zero or positive, got {x}"),
+                "a finite number ≥ 0",
+            );
+        }
+    }
+    fn finite(&mut self, path: &str, x: f64) {
+        if !x.is_finite() {
+            self.err(
+                path,
+                format!("must be a finite number, got {x}"),
+                "a finite number",
+            );
+        }
+    }
+    /// damping ratio in [0, 1)
+    fn ratio(&mut self, path: &str, x: f64) {
+        if !(x.is_finite() && (0.0..1.0).contains(&x)) {
+            self.err(
+                path,
+                format!("damping ratio must be in [0, 1), got {x}"),
+                "a fraction such as 0.015 (1.5 %), at least 0 and below 1",
+            );
+        }
+    }
+    fn fraction(&mut self, path: &str, x: f64) {
+        if !(x.is_finite() && (0.0..=1.0).contains(&x)) {
+            self.err(
+                path,
+                format!("must be a fraction in [0, 1], got {x}"),
+                "a number from 0 to 1",
+            );
+        }
+    }
+}
+
+/// A folder-safe name: letters, digits, `-`, `_`, `.`, not starting with `.`.
+pub fn valid_name(s: &str) -> bool {
+    !s.is_empty()
+        && s.len() <= 100
+        && !s.starts_with('.')
+        && s.bytes()
+            .all(|b| b.is_ascii_alphanumeric() || b == b'-' || b == b'_' || b == b'.')
+}
+
+/// Physical validation of a study's values (cases not included).
+pub fn study(s: &Study) -> Vec<Diagnostic> {
+    let mut c = Check { out: Vec::new() };
+    if !valid_name(&s.name) {
+        c.err(
+            "name",
+            format!("`{}` cannot be used as a folder name", s.name),
+            "letters, digits, `-`, `_` or `.` (not first), at most 100 characters",
+        );
+    }
+    // --- rig
+    let norm = s.rig.normalisation;
+    match &s.rig.basis {
+        Basis::Tabulated(t) => {
+            if t.modes.is_empty() {
+                c.err(
+                    "rig.basis.tabulated.modes",
+                    "no modes given".into(),
+                    "at least one mode",
+                );
+            }
+            for (i, m) in t.modes.iter().enumerate() {
+                let p = format!("rig.basis.tabulated.modes[{i}]");
+                c.positive(&format!("{p}.f_hz"), m.f_hz);
+                c.positive(&format!("{p}.m_kg"), m.m_kg);
+                c.ratio(&format!("{p}.xi"), m.xi);
+                c.finite(&format!("{p}.phi_contact"), m.phi_contact);
+                c.finite(&format!("{p}.phi_drive"), m.phi_drive);
+                if let Some(k) = m.k_n_per_m {
+                    c.positive(&format!("{p}.k_n_per_m"), k);
+                    let w = 2.0 * std::f64::consts::PI * m.f_hz;
+                    let kd = m.m_kg * w * w;
+                    if k.is_finite() && kd.is_finite() && kd > 0.0 && ((k - kd) / kd).abs() > 0.01 {
+                        c.err(
+                            &format!("{p}.k_n_per_m"),
+                            format!(
+                                "k = {k:.4e} N/m disagrees with m (2π f)² = {kd:.4e} N/m by {:.1} %",
+                                100.0 * (k - kd) / kd
+                            ),
+                            "k_n_per_m within 1 % of m_kg·(2π·f_hz)², or leave it out to derive it",
+                        );
+                    }
+                }
+                match norm {
+                    NormalisationSpec::Contact if (m.phi_contact - 1.0).abs() > 1e-9 => c.err(
+                        &format!("{p}.phi_contact"),
+                        format!("is {} but the normalisation is `contact`", m.phi_contact),
+                        "phi_contact: 1 for every mode (or another rig.normalisation)",
+                    ),
+                    NormalisationSpec::UnitMass if (m.m_kg - 1.0).abs() > 1e-9 => c.err(
+                        &format!("{p}.m_kg"),
+                        format!("is {} but the normalisation is `unit_mass`", m.m_kg),
+                        "m_kg: 1 for every mode (or another rig.normalisation)",
+                    ),
+                    _ => {}
+                }
+            }
+            if !t.modes.is_empty() && t.modes.iter().all(|m| m.phi_contact == 0.0) {
+                c.err(
+                    "rig.basis.tabulated.modes",
+                    "no mode moves the contact point (every phi_contact is 0)".into(),
+                    "at least one non-zero phi_contact",
+                );
+            }
+        }
+        Basis::Beam(b) => {
+            let p = "rig.basis.beam";
+            if let Err(e) = b.model.validate() {
+                c.err(&format!("{p}.model"), e.to_string(), "a valid beam model");
+            }
+            if b.n_modes == 0 || b.n_modes > 64 {
+                c.err(
+                    &format!("{p}.n_modes"),
+                    format!("must be 1 to 64, got {}", b.n_modes),
+                    "1 to 64 modes",
+                );
+            }
+            if b.xi.is_empty() {
+                c.err(
+                    &format!("{p}.xi"),
+                    "no damping ratio given".into(),
+                    "a list of at least one damping ratio",
+                );
+            }
+            for (i, x) in b.xi.iter().enumerate() {
+                c.ratio(&format!("{p}.xi[{i}]"), *x);
+            }
+            measured(&mut c, &format!("{p}.measured"), &b.measured, false);
+        }
+        Basis::Hybrid(h) => {
+            let p = "rig.basis.hybrid";
+            if let Err(e) = h.model.validate() {
+                c.err(&format!("{p}.model"), e.to_string(), "a valid beam model");
+            }
+            if h.measured.is_empty() || h.measured.len() > 64 {
+                c.err(
+                    &format!("{p}.measured"),
+                    format!("{} measured modes given", h.measured.len()),
+                    "1 to 64 measured modes",
+                );
+            }
+            measured(&mut c, &format!("{p}.measured"), &h.measured, true);
+        }
+    }
+    // --- support
+    c.positive("support.kc", s.support.kc);
+    c.non_negative("support.cc", s.support.cc);
+    c.positive("support.gap", s.support.gap);
+    c.finite("support.x", s.support.x);
+    c.finite("support.y", s.support.y);
+    let e = s.support.x.hypot(s.support.y);
+    if s.support.gap > 0.0 && e.is_finite() && e >= 0.5 * s.support.gap {
+        c.err(
+            "support.x",
+            format!(
+                "the support offset sqrt(x² + y²) = {e:.3e} m is not inside the radial clearance g/2 = {:.3e} m: the tube would rest pressed on the support",
+                0.5 * s.support.gap
+            ),
+            "an offset smaller than half the diametral gap",
+        );
+    }
+    // --- friction
+    let f = &s.friction;
+    c.non_negative("friction.mu", f.mu);
+    if let Some(ms) = f.mu_static {
+        c.non_negative("friction.mu_static", ms);
+    }
+    if let Some(k) = f.k_t {
+        c.positive("friction.k_t", k);
+    }
+    if let Some(ct) = f.c_t {
+        c.non_negative("friction.c_t", ct);
+    }
+    c.positive("friction.v_stick", f.v_stick);
+    c.positive("friction.v_reg", f.v_reg);
+    // --- drive
+    c.positive("drive.m1", s.drive.m1);
+    c.positive("drive.m2", s.drive.m2);
+    c.positive("drive.r", s.drive.r);
+    c.positive("drive.alpha", s.drive.alpha);
+    c.finite("drive.beta_deg", s.drive.beta_deg);
+    c.positive("drive.f_hz", s.drive.f_hz);
+    // --- time
+    let t = &s.time;
+    c.positive("time.dt", t.dt);
+    c.positive("time.t_end", t.t_end);
+    c.non_negative("time.t_avg", t.t_avg);
+    if t.t_avg.is_finite() && t.t_end.is_finite() && t.t_avg >= t.t_end {
+        c.err(
+            "time.t_avg",
+            format!(
+                "the averaging window starts at {} s, not before the end t_end = {} s",
+                t.t_avg, t.t_end
+            ),
+            "t_avg < t_end",
+        );
+    }
+    if t.dt > 0.0 && t.t_end > 0.0 && t.t_end / t.dt > MAX_STEPS {
+        c.err(
+            "time.t_end",
+            format!(
+                "t_end / dt = {:.3e} steps per sample is beyond the limit of {MAX_STEPS:.0e}",
+                t.t_end / t.dt
+            ),
+            "a duration of seconds to minutes (the paper: 16 s at dt = 3e-5 s)",
+        );
+    }
+    // --- regimes
+    c.fraction("regimes.no_contact_below", s.regimes.no_contact_below);
+    c.fraction("regimes.sticking_above", s.regimes.sticking_above);
+    c.fraction("regimes.rubbing_above", s.regimes.rubbing_above);
+    c.non_negative("regimes.impacting_below", s.regimes.impacting_below);
+
+    // --- stability of the time step (needs a valid basis and contact)
+    if c.out.is_empty() {
+        match build_basis(s) {
+            Err((p, m)) => c.err(&p, m, "a modal basis that can be built"),
+            Ok(basis) => {
+                let p = params_from(s, basis);
+                let limit = p.stability_limit();
+                let stable = p.time.dt <= limit;
+                if !stable {
+                    c.err(
+                        "time.dt",
+                        format!(
+                            "dt = {:.3e} s is above the stability limit {limit:.3e} s of the explicit scheme for this modal basis with K_c = {:.3e} N/m and K_t = {:.3e} N/m",
+                            p.time.dt, p.contact.kc, p.friction.k_t
+                        ),
+                        &format!("dt ≤ {limit:.3e} s"),
+                    );
+                }
+            }
+        }
+    }
+    c.out
+}
+
+fn measured(c: &mut Check, p: &str, list: &[super::schema::MeasuredMode], need_all: bool) {
+    for (i, m) in list.iter().enumerate() {
+        c.positive(&format!("{p}[{i}].f_hz"), m.f_hz);
+        match m.m_kg {
+            Some(x) => c.positive(&format!("{p}[{i}].m_kg"), x),
+            None if need_all => c.err(
+                &format!("{p}[{i}]"),
+                "no m_kg given".into(),
+                "m_kg: the measured modal mass (kg)",
+            ),
+            None => {}
+        }
+        match m.xi {
+            Some(x) => c.ratio(&format!("{p}[{i}].xi"), x),
+            None if need_all => c.err(
+                &format!("{p}[{i}]"),
+                "no xi given".into(),
+                "xi: the measured damping ratio",
+            ),
+            None => {}
+        }
+    }
+}
+
+/// The two ends of a distribution's range, with the key they come from.
+pub fn range_ends(d: &Distribution) -> Vec<(&'static str, f64)> {
+    match d {
+        Distribution::Uniform(b) => vec![("uniform.min", b.min), ("uniform.max", b.max)],
+        Distribution::Fixed(_) => vec![],
+    }
+}
+
+/// The cases' structure: names, overrides, random variables.
+pub fn cases(s: &Study) -> Vec<Diagnostic> {
+    let mut out = Vec::new();
+    if s.cases.is_empty() {
+        out.push(
+            Diagnostic::new("cases", "the study has no case")
+                .expected("at least one case with a name"),
+        );
+    }
+    for i in 0..s.cases.len() {
+        out.extend(case_structure(s, i));
+    }
+    out
+}
+
+/// One case's structure (not its physics, which needs the overrides applied).
+pub fn case_structure(s: &Study, ci: usize) -> Vec<Diagnostic> {
+    let mut c = Check { out: Vec::new() };
+    let case = &s.cases[ci];
+    let p = format!("cases[{ci}]");
+    if !valid_name(&case.name) {
+        c.err(
+            &format!("{p}.name"),
+            format!("`{}` cannot be used as a folder name", case.name),
+            "letters, digits, `-`, `_` or `.` (not first)",
+        );
+    }
+    if let Some(j) = s.cases[..ci].iter().position(|o| o.name == case.name) {
+        c.err(
+            &format!("{p}.name"),
+            format!("case name `{}` is already used by cases[{j}]", case.name),
+            "a unique name per case",
+        );
+    }
+    let t = tree::to_tree(s);
+    for (k, v) in case.set.iter() {
+        let path = tree::normalise_path(k);
+        if path.starts_with("cases") {
+            c.err(
+                &format!("{p}.set.{k}"),
+                "a case cannot override the cases".into(),
+                "a path into rig, support, friction, drive, time or regimes",
+            );
+            continue;
+        }
+        let mut probe = t.clone();
+        if let Err(m) = tree::set(&mut probe, &path, v) {
+            c.err(
+                &format!("{p}.set.{k}"),
+                format!("cannot override: {m}"),
+                "an existing value's dotted path, e.g. drive.m1",
+            );
+        }
+    }
+    let mut seen: Vec<(String, String)> = Vec::new();
+    for (name, d) in case.random.iter() {
+        let vp = format!("{p}.random.{name}");
+        let path = variable_path(name);
+        let known = VARIABLES.iter().any(|(n, _, _)| *n == name);
+        if path.starts_with("cases") || path.starts_with("name") || path.starts_with("description")
+        {
+            c.err(
+                &vp,
+                format!("`{name}` cannot be a random variable"),
+                "a numeric study value",
+            );
+            continue;
+        }
+        if let Err(m) = tree::is_number_slot(&t, &path) {
+            let names: Vec<&str> = VARIABLES.iter().map(|(n, _, _)| *n).collect();
+            c.err(
+                &vp,
+                if known {
+                    m
+                } else {
+                    format!("unknown random variable `{name}`: {m}")
+                },
+                &format!(
+                    "one of {} or the dotted path of a numeric study value",
+                    names.join(", ")
+                ),
+            );
+            continue;
+        }
+        if let Some((other, _)) = seen.iter().find(|(_, q)| *q == path) {
+            c.err(
+                &vp,
+                format!("`{name}` sets `{path}`, already set by random variable `{other}`"),
+                "each study value drawn by one variable",
+            );
+        }
+        seen.push((name.clone(), path));
+        match d {
+            super::schema::Distribution::Uniform(b) => {
+                c.finite(&format!("{vp}.uniform.min"), b.min);
+                c.finite(&format!("{vp}.uniform.max"), b.max);
+                if b.min.is_finite() && b.max.is_finite() && b.min >= b.max {
+                    c.err(
+                        &format!("{vp}.uniform.max"),
+                        format!(
+                            "the bounds are inverted or empty: min = {} ≥ max = {}",
+                            b.min, b.max
+                        ),
+                        "min < max (use `fixed: VALUE` for a constant)",
+                    );
+                }
+            }
+            super::schema::Distribution::Fixed(x) => c.finite(&format!("{vp}.fixed"), *x),
+        }
+    }
+    c.out
+}
