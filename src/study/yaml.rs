@@ -193,8 +193,8 @@ mod tests {
         let text = "a: 1\nb:\n  c: [10, 20]\n  d:\n    - e: x\n      f: {g: 2}\n";
         let l = index(text);
         assert_eq!(l.find("a"), Some(Loc { line: 1, col: 4 }));
-        assert_eq!(l.find("b.c[1]"), Some(Loc { line: 3, col: 10 }));
-        assert_eq!(l.find("b.d[0].f.g"), Some(Loc { line: 6, col: 13 }));
+        assert_eq!(l.find("b.c[1]"), Some(Loc { line: 3, col: 11 }));
+        assert_eq!(l.find("b.d[0].f.g"), Some(Loc { line: 6, col: 14 }));
         // nearest ancestor
         assert_eq!(l.find("b.d[0].zzz"), l.find("b.d[0]"));
     }

@@ -1,0 +1,1 @@
+//! CLI and study-file tests.
