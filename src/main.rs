@@ -57,8 +57,8 @@ enum Command {
         #[arg(long)]
         history_to: Option<f64>,
         /// Most rows in the history file.
-        #[arg(long, default_value_t = 20_000)]
-        history_rows: usize,
+        #[arg(long, default_value_t = 20_000, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
+        history_rows: u64,
     },
 }
 
@@ -124,7 +124,7 @@ fn run(cli: Cli) -> Result<()> {
             let want = history.as_ref().map(|_| cli::HistoryWindow {
                 from: history_from,
                 to: history_to,
-                rows: history_rows,
+                rows: history_rows as usize,
             });
             let sim = cli::simulate_case(&rc, want)?;
             if let (Some(path), Some(rows)) = (&history, &sim.history) {

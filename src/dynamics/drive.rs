@@ -41,9 +41,91 @@ impl Drive {
     }
 }
 
+/// The drive sampled on the time grid t_k = k dt, with the phase advanced by a rotation
+/// recurrence (cos, sin)_{k+1} = R(ω dt) (cos, sin)_k instead of a trig call per step.
+/// Every 1024 steps the phase is recomputed exactly from t_k, so rounding drift stays at
+/// the 1e-13 level; the result depends only on k, never on timing.
+#[derive(Debug, Clone, Copy)]
+pub struct Oscillator {
+    drive: Drive,
+    dt: f64,
+    k: u64,
+    cos: f64,
+    sin: f64,
+    cos_step: f64,
+    sin_step: f64,
+}
+
+impl Drive {
+    /// An oscillator starting at t = 0 on the grid of step `dt`.
+    pub fn oscillator(self, dt: f64) -> Oscillator {
+        let (sin_step, cos_step) = (self.omega * dt).sin_cos();
+        Oscillator {
+            drive: self,
+            dt,
+            k: 0,
+            cos: 1.0,
+            sin: 0.0,
+            cos_step,
+            sin_step,
+        }
+    }
+}
+
+impl Oscillator {
+    /// Move to the next grid time.
+    #[inline]
+    pub fn advance(&mut self) {
+        self.k += 1;
+        if self.k.is_multiple_of(1024) {
+            let (s, c) = (self.drive.omega * (self.k as f64 * self.dt)).sin_cos();
+            self.cos = c;
+            self.sin = s;
+        } else {
+            let c = self.cos * self.cos_step - self.sin * self.sin_step;
+            let s = self.sin * self.cos_step + self.cos * self.sin_step;
+            self.cos = c;
+            self.sin = s;
+        }
+    }
+
+    /// Drive force (F_x, F_y) at the current grid time (N).
+    #[inline]
+    pub fn force(&self) -> (f64, f64) {
+        let d = &self.drive;
+        let fu = d.au * self.cos;
+        let fv = d.av * self.sin;
+        (fu * d.cb - fv * d.sb, fu * d.sb + fv * d.cb)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn oscillator_matches_direct_evaluation() {
+        let p = DriveParams {
+            m1: 5e-3,
+            m2: 10e-3,
+            r: 0.02,
+            alpha: 0.7,
+            beta_rad: -0.1,
+            f_hz: 14.9,
+        };
+        let d = Drive::new(&p);
+        let dt = 3e-5;
+        let mut o = d.oscillator(dt);
+        let (au, _) = p.amplitudes();
+        let mut worst: f64 = 0.0;
+        for k in 0..600_000u64 {
+            let (fx, fy) = o.force();
+            let (ex, ey) = d.force(k as f64 * dt);
+            worst = worst.max((fx - ex).abs()).max((fy - ey).abs());
+            o.advance();
+        }
+        assert!(worst < 1e-10 * au.abs(), "worst deviation {worst:e} N");
+    }
 
     #[test]
     fn ellipse_axes_follow_beta() {

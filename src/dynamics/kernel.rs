@@ -17,7 +17,7 @@
 //! ```
 //! Forces that depend on velocity are evaluated with the predictor v*, which keeps the
 //! scheme explicit and second order (the error of v* enters multiplied by ½ dt).
-//! Stability: ω_max dt ≤ 2 (sqrt(1+ζ²) − ζ), see [`Params::stability_limit`].
+//! Stability: ω_max dt ≤ 2 (sqrt(1+4ζ²) − 2ζ), see [`super::Params::stability_limit`].
 //!
 //! # Contact (MODEL.md §2)
 //! r = u − (x₀, y₀), ρ = |r|; contact when ρ > c = g/2; δ = ρ − c, n = r/ρ,
@@ -212,7 +212,7 @@ pub fn simulate<H: HistorySink>(p: &Params, opts: &Options, hist: &mut H) -> Res
         })
         .collect();
     let n = modes.len();
-    // state: [x modes | y modes]
+    // state: [x modes | y modes]; everything is allocated here, before the time loop
     let mut q = vec![0.0f64; 2 * n];
     let mut v = vec![0.0f64; 2 * n];
     let mut a = vec![0.0f64; 2 * n];
@@ -226,8 +226,9 @@ pub fn simulate<H: HistorySink>(p: &Params, opts: &Options, hist: &mut H) -> Res
     }
 
     let dt = p.time.dt;
+    let h2 = 0.5 * dt;
     let (n_steps, i_avg) = p.time.steps();
-    let drive = Drive::new(&p.drive);
+    let mut drive = Drive::new(&p.drive).oscillator(dt);
     let c = p.contact.clearance();
     // a penetration beyond the whole diametral gap means the integration has failed
     let delta_max = p.contact.gap.max(1e-6);
@@ -240,8 +241,8 @@ pub fn simulate<H: HistorySink>(p: &Params, opts: &Options, hist: &mut H) -> Res
     let mut energy = EnergyBalance::default();
     let mut prev_power = [0.0f64; 4];
 
-    // Forces at t = 0 (tube at rest at the origin; the support may be offset).
-    let (fdx, fdy) = drive.force(0.0);
+    // Forces at t = 0.
+    let (fdx, fdy) = drive.force();
     let (mut u0x, mut u0y, mut w0x, mut w0y) = (0.0, 0.0, 0.0, 0.0);
     for (j, m) in modes.iter().enumerate() {
         u0x += m.phi_c * q[j];
@@ -255,23 +256,26 @@ pub fn simulate<H: HistorySink>(p: &Params, opts: &Options, hist: &mut H) -> Res
         energy.stored_initial = stored_energy(&modes, &q, &v, p.contact.kc, cf0.delta);
     }
 
+    let (qx, qy) = q.split_at_mut(n);
+    let (vx, vy) = v.split_at_mut(n);
+    let (ax, ay) = a.split_at_mut(n);
     for step in 0..n_steps {
         let t1 = (step + 1) as f64 * dt;
-        // v½ and q_{k+1}
-        for i in 0..2 * n {
-            v[i] += 0.5 * dt * a[i];
-            q[i] += dt * v[i];
-        }
-        // contact point displacement and predicted velocity v* = v½ + ½ dt a_k
-        let (mut ux, mut uy, mut vx, mut vy) = (0.0, 0.0, 0.0, 0.0);
-        for (j, m) in modes.iter().enumerate() {
-            ux += m.phi_c * q[j];
-            uy += m.phi_c * q[n + j];
-            vx += m.phi_c * (v[j] + 0.5 * dt * a[j]);
-            vy += m.phi_c * (v[n + j] + 0.5 * dt * a[n + j]);
+        // v½, q_{k+1}; contact point displacement and predicted velocity v* = v½ + ½ dt a_k
+        let (mut ux, mut uy, mut wx, mut wy) = (0.0, 0.0, 0.0, 0.0);
+        for j in 0..n {
+            let pc = modes[j].phi_c;
+            vx[j] += h2 * ax[j];
+            vy[j] += h2 * ay[j];
+            qx[j] += dt * vx[j];
+            qy[j] += dt * vy[j];
+            ux += pc * qx[j];
+            uy += pc * qy[j];
+            wx += pc * (vx[j] + h2 * ax[j]);
+            wy += pc * (vy[j] + h2 * ay[j]);
         }
         let was_free = matches!(state, Contact::Free);
-        let cf = contact_force(p, c, &mut state, [ux, uy], [vx, vy]);
+        let cf = contact_force(p, c, &mut state, [ux, uy], [wx, wy]);
         // (NaN fails every comparison, so `delta <= delta_max` is false for it)
         let sane = cf.delta <= delta_max && ux.is_finite() && uy.is_finite();
         if !sane {
@@ -284,32 +288,28 @@ pub fn simulate<H: HistorySink>(p: &Params, opts: &Options, hist: &mut H) -> Res
                 ),
             });
         }
-        let (fdx, fdy) = drive.force(t1);
-        // a_{k+1} with the predicted velocity for damping
-        for (j, m) in modes.iter().enumerate() {
-            for (d, (fd, fc)) in [(fdx, cf.fx), (fdy, cf.fy)].into_iter().enumerate() {
-                let i = d * n + j;
-                let vp = v[i] + 0.5 * dt * a[i];
-                a[i] = (m.phi_d * fd + m.phi_c * fc - m.c * vp - m.k * q[i]) * m.inv_m;
-            }
-        }
-        // v_{k+1}
-        for i in 0..2 * n {
-            v[i] += 0.5 * dt * a[i];
-        }
-        // final contact velocity for the statistics
-        let (mut wx, mut wy) = (0.0, 0.0);
-        for (j, m) in modes.iter().enumerate() {
-            wx += m.phi_c * v[j];
-            wy += m.phi_c * v[n + j];
+        drive.advance();
+        let (fdx, fdy) = drive.force();
+        // a_{k+1} (damping with the predicted velocity), then v_{k+1}
+        let (mut vfx, mut vfy) = (0.0, 0.0);
+        for j in 0..n {
+            let m = &modes[j];
+            let px = vx[j] + h2 * ax[j];
+            let py = vy[j] + h2 * ay[j];
+            ax[j] = (m.phi_d * fdx + m.phi_c * cf.fx - m.c * px - m.k * qx[j]) * m.inv_m;
+            ay[j] = (m.phi_d * fdy + m.phi_c * cf.fy - m.c * py - m.k * qy[j]) * m.inv_m;
+            vx[j] += h2 * ax[j];
+            vy[j] += h2 * ay[j];
+            vfx += m.phi_c * vx[j];
+            vfy += m.phi_c * vy[j];
         }
         let in_contact = cf.delta > 0.0;
         let (tx, ty) = (-cf.ny, cf.nx);
-        let v_t = wx * tx + wy * ty;
-        let v_n = wx * cf.nx + wy * cf.ny;
-        let sticking = matches!(state, Contact::Stick { .. });
+        let v_t = vfx * tx + vfy * ty;
+        let v_n = vfx * cf.nx + vfy * cf.ny;
 
         if step + 1 > i_avg {
+            let sticking = matches!(state, Contact::Stick { .. });
             acc.add(in_contact, was_free, sticking, cf.f_n, v_t, v_n);
         }
         if let Some(from) = hist_from
@@ -333,10 +333,11 @@ pub fn simulate<H: HistorySink>(p: &Params, opts: &Options, hist: &mut H) -> Res
         if opts.energy {
             // powers at t_{k+1}: drive input, modal damping, friction, contact damping
             let (mut dx, mut dy, mut pd) = (0.0, 0.0, 0.0);
-            for (j, m) in modes.iter().enumerate() {
-                dx += m.phi_d * v[j];
-                dy += m.phi_d * v[n + j];
-                pd += m.c * (v[j] * v[j] + v[n + j] * v[n + j]);
+            for j in 0..n {
+                let m = &modes[j];
+                dx += m.phi_d * vx[j];
+                dy += m.phi_d * vy[j];
+                pd += m.c * (vx[j] * vx[j] + vy[j] * vy[j]);
             }
             let power = [
                 fdx * dx + fdy * dy,
@@ -344,13 +345,19 @@ pub fn simulate<H: HistorySink>(p: &Params, opts: &Options, hist: &mut H) -> Res
                 -cf.f_t * v_t,
                 (cf.f_n - p.contact.kc * cf.delta) * v_n,
             ];
-            energy.drive_work += 0.5 * dt * (prev_power[0] + power[0]);
-            energy.modal_damping += 0.5 * dt * (prev_power[1] + power[1]);
-            energy.friction += 0.5 * dt * (prev_power[2] + power[2]);
-            energy.contact_damping += 0.5 * dt * (prev_power[3] + power[3]);
+            energy.drive_work += h2 * (prev_power[0] + power[0]);
+            energy.modal_damping += h2 * (prev_power[1] + power[1]);
+            energy.friction += h2 * (prev_power[2] + power[2]);
+            energy.contact_damping += h2 * (prev_power[3] + power[3]);
             prev_power = power;
             if step + 1 == n_steps {
-                energy.stored_final = stored_energy(&modes, &q, &v, p.contact.kc, cf.delta);
+                let mut e = 0.5 * p.contact.kc * cf.delta * cf.delta;
+                for j in 0..n {
+                    let m = &modes[j];
+                    e += 0.5 * m.m * (vx[j] * vx[j] + vy[j] * vy[j]);
+                    e += 0.5 * m.k * (qx[j] * qx[j] + qy[j] * qy[j]);
+                }
+                energy.stored_final = e;
             }
         }
     }
@@ -420,7 +427,14 @@ fn contact_force(
     let f_n = (p.contact.kc * delta + p.contact.cc * d_dot).max(0.0);
     let fr = &p.friction;
     let f_t = match fr.model {
-        FrictionModel::Regularized => -fr.mu_d * f_n * v_t / v_t.abs().max(fr.v_reg),
+        FrictionModel::Regularized => {
+            // no stick state; the contact is marked sliding so impacts are counted once
+            *state = Contact::Slide {
+                dir: sign(v_t),
+                established: true,
+            };
+            -fr.mu_d * f_n * v_t / v_t.abs().max(fr.v_reg)
+        }
         FrictionModel::StickSlip => {
             if matches!(*state, Contact::Free) {
                 // every new impact starts sliding

@@ -96,13 +96,19 @@ pub struct Params {
 
 impl Params {
     /// Stability limit of the explicit scheme (s), see [`crate::dynamics::kernel`]:
-    /// dt_c = (2/ω_max)(sqrt(1+ζ²) − ζ) (central difference with explicit damping,
-    /// Belytschko, Liu & Moran, Nonlinear Finite Elements, §6.2), where ω_max is the highest
-    /// frequency of the modal basis stiffened at the contact point by max(K_c, K_t)
-    /// (normal and tangential springs act in orthogonal directions, so one direction sees at
-    /// most the larger) and ζ the largest damping ratio among the modes, the contact damper
-    /// and the stick damper on the contact effective mass. The regularised friction law
-    /// adds a state-dependent damping μ F_n / v_reg that this static limit cannot include.
+    /// dt_c = (2/ω_max)(sqrt(1 + 4ζ²) − 2ζ). For ζ = 0 this is the central-difference
+    /// limit ω dt ≤ 2; damping forces evaluated with the predicted velocity v* = v + dt a
+    /// act like ζ doubled in the textbook formula (2/ω)(sqrt(1+ζ²) − ζ) of central
+    /// differences with explicit damping (Belytschko, Liu & Moran, Nonlinear Finite
+    /// Elements, §6.2). The amplification matrix of the kernel's scheme for
+    /// ẍ = −ω² x − 2ζω ẋ was checked to have spectral radius 1 exactly there
+    /// (ζ = 0.05 … 2), and the test `stability_limit_is_sharp` runs ±5 % around it.
+    /// ω_max is the highest frequency of the modal basis stiffened at the contact point by
+    /// max(K_c, K_t) (normal and tangential springs act in orthogonal directions, so one
+    /// direction sees at most the larger), ζ the damping ratio of that highest mode with
+    /// the modal dampers and the larger of the contact and stick dampers. The
+    /// regularised friction law adds a state-dependent damping μ F_n / v_reg that this
+    /// static limit cannot include.
     pub fn stability_limit(&self) -> f64 {
         let k_t = match self.friction.model {
             FrictionModel::StickSlip => self.friction.k_t,
@@ -112,12 +118,10 @@ impl Params {
             FrictionModel::StickSlip => self.friction.c_t,
             FrictionModel::Regularized => 0.0,
         };
+        // One direction sees the larger spring; take the larger damper with it.
         let k = self.contact.kc.max(k_t);
-        let w = self.basis.omega_max_with_contact_spring(k);
-        let mc = self.basis.contact_effective_mass();
-        let mut zeta = self.basis.modes.iter().map(|m| m.xi).fold(0.0, f64::max);
-        // damping ratio of a damper c on the contact point seen at the highest frequency
-        zeta = zeta.max(self.contact.cc.max(c_t) / (2.0 * mc * w));
-        2.0 / w * ((1.0 + zeta * zeta).sqrt() - zeta)
+        let c = self.contact.cc.max(c_t);
+        let (w, zeta) = self.basis.omega_zeta_max(k, c);
+        2.0 / w * ((1.0 + 4.0 * zeta * zeta).sqrt() - 2.0 * zeta)
     }
 }

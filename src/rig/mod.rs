@@ -59,24 +59,48 @@ impl ModalBasis {
         self.modes.iter().max_by(|a, b| a.m_kg.total_cmp(&b.m_kg))
     }
 
-    /// Highest angular frequency (rad/s) of one direction with an extra spring `k_extra`
-    /// (N/m) at the contact point: sqrt(λ_max) of M⁻¹ (K + k_extra φc φcᵀ), computed as the
-    /// symmetric matrix M^-1/2 (K + k φφᵀ) M^-1/2.
-    pub fn omega_max_with_contact_spring(&self, k_extra: f64) -> f64 {
+    /// Highest angular frequency ω (rad/s) of one direction with an extra spring `k_extra`
+    /// (N/m) and damper `c_extra` (N·s/m) at the contact point, and the damping ratio ζ of
+    /// that mode. ω² is the largest eigenvalue λ of the symmetric matrix
+    /// A = M^-1/2 (K + k φc φcᵀ) M^-1/2 with unit eigenvector y; the damping ratio is
+    /// ζ = yᵀ M^-1/2 (C + c φc φcᵀ) M^-1/2 y / (2ω), C = diag(a_n) (exact when the damping
+    /// does not couple that mode to the others, a Rayleigh-quotient estimate otherwise).
+    pub fn omega_zeta_max(&self, k_extra: f64, c_extra: f64) -> (f64, f64) {
         let n = self.modes.len();
         let mut a = DMatrix::<f64>::zeros(n, n);
+        let mut c = DMatrix::<f64>::zeros(n, n);
         for i in 0..n {
             for j in 0..n {
                 let mi = &self.modes[i];
                 let mj = &self.modes[j];
-                let mut v = k_extra * mi.phi_contact * mj.phi_contact;
+                let s = (mi.m_kg * mj.m_kg).sqrt();
+                let phi2 = mi.phi_contact * mj.phi_contact;
+                let mut kv = k_extra * phi2;
+                let mut cv = c_extra * phi2;
                 if i == j {
-                    v += mi.k_n_per_m;
+                    kv += mi.k_n_per_m;
+                    cv += mi.damping();
                 }
-                a[(i, j)] = v / (mi.m_kg * mj.m_kg).sqrt();
+                a[(i, j)] = kv / s;
+                c[(i, j)] = cv / s;
             }
         }
         let eig = SymmetricEigen::new(a);
-        eig.eigenvalues.iter().cloned().fold(0.0, f64::max).sqrt()
+        let Some((imax, lmax)) = eig
+            .eigenvalues
+            .iter()
+            .enumerate()
+            .max_by(|x, y| x.1.total_cmp(y.1))
+        else {
+            return (0.0, 0.0);
+        };
+        let w = lmax.max(0.0).sqrt();
+        let y = eig.eigenvectors.column(imax);
+        let zeta = if w > 0.0 {
+            (y.transpose() * &c * y)[(0, 0)] / (2.0 * w)
+        } else {
+            0.0
+        };
+        (w, zeta)
     }
 }

@@ -261,9 +261,30 @@ impl LoadedStudy {
                 ))])
             })?;
         }
-        let study = tree::from_tree(&nominal)
-            .map_err(|(p, m)| self.invalid(vec![self.locate(Diagnostic::new(&at(&p), &m))]))?;
-        let mut diags: Vec<Diagnostic> = validate::study(&study)
+        // a problem with a value given on the command line is blamed on `--set`, not the file
+        let from_cli = |path: &str| -> Option<String> {
+            sets.iter()
+                .find(|(k, _)| variable_path(k) == path)
+                .map(|(k, v)| format!("--set {k}={v}"))
+        };
+        let study = tree::from_tree(&nominal).map_err(|(p, m)| match from_cli(&p) {
+            Some(arg) => StudyError::Usage(format!("{arg}: `{p}`: {m}")),
+            None => self.invalid(vec![self.locate(Diagnostic::new(&at(&p), &m))]),
+        })?;
+        let problems = validate::study(&study);
+        if let Some(d) = problems.iter().find(|d| from_cli(&d.path).is_some()) {
+            let arg = from_cli(&d.path).unwrap_or_default();
+            let exp = d
+                .expected
+                .as_ref()
+                .map(|e| format!(" (expected {e})"))
+                .unwrap_or_default();
+            return Err(StudyError::Usage(format!(
+                "{arg}: `{}` {}{exp}",
+                d.path, d.message
+            )));
+        }
+        let mut diags: Vec<Diagnostic> = problems
             .into_iter()
             .map(|mut d| {
                 d.path = at(&d.path);

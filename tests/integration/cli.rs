@@ -1,1 +1,807 @@
-//! CLI and study-file tests.
+//! CLI and study-file tests: the `wearwork` binary run as a user runs it.
+//!
+//! Fixtures: `tests/fixtures/small.yaml` (a small valid study, 2 tabulated modes, 2 s per
+//! sample) and `tests/fixtures/bad_studies/*.yaml` (copies of it with one defect each).
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures");
+const STUDIES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/studies");
+
+/// What one run of the binary gave.
+struct Out {
+    code: Option<i32>,
+    stdout: String,
+    stderr: String,
+}
+
+impl Out {
+    fn describe(&self) -> String {
+        format!(
+            "exit code {:?}\n--- stdout\n{}\n--- stderr\n{}",
+            self.code, self.stdout, self.stderr
+        )
+    }
+}
+
+fn wearwork(args: &[&str]) -> Out {
+    let o = Command::new(env!("CARGO_BIN_EXE_wearwork"))
+        .args(args)
+        .output()
+        .expect("cannot run the wearwork binary");
+    Out {
+        code: o.status.code(),
+        stdout: String::from_utf8(o.stdout).expect("stdout is not UTF-8"),
+        stderr: String::from_utf8(o.stderr).expect("stderr is not UTF-8"),
+    }
+}
+
+/// Run and require success (exit 0, nothing alarming on stderr).
+fn ok(args: &[&str]) -> Out {
+    let o = wearwork(args);
+    assert_eq!(o.code, Some(0), "wearwork {args:?}: {}", o.describe());
+    assert!(!o.stderr.contains("panicked"), "{}", o.describe());
+    o
+}
+
+/// Run and require the bad-input exit code 2, without a panic.
+fn bad_input(args: &[&str]) -> Out {
+    let o = wearwork(args);
+    assert_eq!(o.code, Some(2), "wearwork {args:?}: {}", o.describe());
+    assert!(
+        !o.stderr.contains("panicked"),
+        "wearwork {args:?} panicked: {}",
+        o.describe()
+    );
+    assert!(
+        o.stderr.starts_with("error: "),
+        "wearwork {args:?}: {}",
+        o.describe()
+    );
+    o
+}
+
+fn small() -> String {
+    format!("{FIXTURES}/small.yaml")
+}
+
+fn bad(name: &str) -> String {
+    format!("{FIXTURES}/bad_studies/{name}")
+}
+
+fn study(name: &str) -> String {
+    format!("{STUDIES}/{name}")
+}
+
+fn json(o: &Out) -> Value {
+    serde_json::from_str(&o.stdout)
+        .unwrap_or_else(|e| panic!("stdout is not JSON ({e}): {}", o.describe()))
+}
+
+fn num(v: &Value, path: &str) -> f64 {
+    let mut cur = v;
+    for k in path.split('.') {
+        cur = &cur[k];
+    }
+    cur.as_f64()
+        .unwrap_or_else(|| panic!("`{path}` is not a number in {v:#}"))
+}
+
+fn close(a: f64, b: f64, tol: f64) -> bool {
+    (a - b).abs() <= tol
+}
+
+/// The number printed after `marker` (e.g. "stability limit "), up to a space or `)`.
+fn number_after(text: &str, marker: &str) -> Option<f64> {
+    let i = text.find(marker)? + marker.len();
+    let rest = &text[i..];
+    let end = rest
+        .find(|c: char| c.is_whitespace() || c == ')' || c == ',')
+        .unwrap_or(rest.len());
+    rest[..end].parse().ok()
+}
+
+/// A fresh directory under the system temp dir, removed on drop.
+struct TempDir(PathBuf);
+
+impl TempDir {
+    fn new(test: &str) -> Self {
+        let p = std::env::temp_dir().join(format!("wearwork-cli-{}-{test}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&p);
+        std::fs::create_dir_all(&p).expect("cannot create a temporary directory");
+        TempDir(p)
+    }
+    fn path(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// check on valid studies
+
+/// `check` output: a header line, then exactly one line per case, each with its stability limit.
+fn assert_check_report(o: &Out, study_name: &str, cases: &[&str]) {
+    let lines: Vec<&str> = o.stdout.lines().collect();
+    assert_eq!(lines.len(), 1 + cases.len(), "{}", o.describe());
+    assert!(
+        lines[0].contains(&format!("study `{study_name}` is valid"))
+            && lines[0].contains(&format!("{} case(s)", cases.len())),
+        "{}",
+        o.describe()
+    );
+    for (line, case) in lines[1..].iter().zip(cases) {
+        assert!(
+            line.trim_start().starts_with(&format!("{case}:")),
+            "expected a line for `{case}`: {}",
+            o.describe()
+        );
+        let limit = number_after(line, "stability limit ")
+            .unwrap_or_else(|| panic!("no stability limit in `{line}`"));
+        let dt = number_after(line, "dt ").unwrap_or_else(|| panic!("no dt in `{line}`"));
+        assert!(
+            limit.is_finite() && limit > 0.0 && dt <= limit,
+            "dt {dt} and limit {limit} in `{line}`"
+        );
+    }
+}
+
+#[test]
+fn check_embedded_paper_study() {
+    let o = ok(&["check"]);
+    assert_check_report(&o, "delaune2000", &["case1", "case2"]);
+    assert!(o.stdout.contains("6 modes"), "{}", o.describe());
+}
+
+#[test]
+fn check_paper_study_file() {
+    let file = study("delaune2000.yaml");
+    let o = ok(&["check", &file]);
+    assert!(
+        o.stdout.starts_with(&format!("{file}: ")),
+        "{}",
+        o.describe()
+    );
+    assert_check_report(&o, "delaune2000", &["case1", "case2"]);
+    // the embedded study is the same file
+    let embedded = ok(&["check"]);
+    assert_eq!(
+        o.stdout.lines().skip(1).collect::<Vec<_>>(),
+        embedded.stdout.lines().skip(1).collect::<Vec<_>>()
+    );
+}
+
+#[test]
+fn check_rig_beam_study_file() {
+    let o = ok(&["check", &study("rig_beam.yaml")]);
+    assert_check_report(&o, "rig_beam", &["case1", "case2"]);
+    assert!(o.stdout.contains("6 modes"), "{}", o.describe());
+}
+
+#[test]
+fn check_small_fixture() {
+    let o = ok(&["check", &small()]);
+    assert_check_report(&o, "small", &["c1"]);
+    assert!(
+        o.stdout.contains("2 modes") && o.stdout.contains("random: f, g"),
+        "{}",
+        o.describe()
+    );
+}
+
+// ---------------------------------------------------------------------------------------
+// bad studies: exit code 2, key path, line, message
+
+struct BadStudy {
+    file: &'static str,
+    /// Fragment of the key path as printed, with its backticks.
+    key: &'static str,
+    /// 1-based line of the offending text (None: the file has no line to point at).
+    line: Option<usize>,
+    /// Fragment of the message.
+    message: &'static str,
+}
+
+const fn b(
+    file: &'static str,
+    key: &'static str,
+    line: Option<usize>,
+    message: &'static str,
+) -> BadStudy {
+    BadStudy {
+        file,
+        key,
+        line,
+        message,
+    }
+}
+
+/// Every file in tests/fixtures/bad_studies, with where and what its defect is.
+/// Line numbers are those of the fixture files (1-based).
+const BAD_STUDIES: &[BadStudy] = &[
+    b(
+        "unknown_top_key.yaml",
+        "`colour`",
+        Some(3),
+        "unknown field `colour`",
+    ),
+    b(
+        "unknown_nested_key.yaml",
+        "`support.kcc`",
+        Some(11),
+        "unknown field `kcc`",
+    ),
+    b(
+        "wrong_type_gap.yaml",
+        "`support.gap`",
+        Some(12),
+        "invalid type: string \"wide\"",
+    ),
+    // the missing key is reported at the `drive:` key of its section, line 16
+    b(
+        "missing_drive_r.yaml",
+        "`drive`",
+        Some(16),
+        "missing field `r`",
+    ),
+    b("empty.yaml", "", None, "empty"),
+    // the tab is at the start of line 12 (`gap:`); the path is the section it is in
+    b("tab_indent.yaml", "`support", Some(12), "tab"),
+    // the second `gap:` is line 13
+    b(
+        "duplicate_key.yaml",
+        "`support.gap`",
+        Some(13),
+        "duplicate key `gap` (first given on line 12)",
+    ),
+    b(
+        "negative_gap.yaml",
+        "`support.gap`",
+        Some(12),
+        "must be a positive number",
+    ),
+    b(
+        "zero_modal_mass.yaml",
+        "`rig.basis.tabulated.modes[1].m_kg`",
+        Some(9),
+        "must be a positive number, got 0",
+    ),
+    b(
+        "xi_too_large.yaml",
+        "`rig.basis.tabulated.modes[0].xi`",
+        Some(8),
+        "damping ratio must be in [0, 1), got 1.2",
+    ),
+    b(
+        "t_avg_after_end.yaml",
+        "`time.t_avg`",
+        Some(26),
+        "t_avg < t_end",
+    ),
+    b("dt_unstable.yaml", "`time.dt`", Some(24), "stability limit"),
+    b(
+        "unknown_random_var.yaml",
+        "`cases[0].random.zeta`",
+        Some(32),
+        "unknown random variable `zeta`",
+    ),
+    b(
+        "inverted_bounds.yaml",
+        "`cases[0].random.f.uniform.max`",
+        Some(30),
+        "inverted",
+    ),
+    b(
+        "bad_set_path.yaml",
+        "`cases[0].set.drive.mass1`",
+        Some(30),
+        "no key `mass1`",
+    ),
+    b(
+        "duplicate_case_names.yaml",
+        "`cases[1].name`",
+        Some(32),
+        "already used by cases[0]",
+    ),
+    b(
+        "k_inconsistent.yaml",
+        "`rig.basis.tabulated.modes[0].k_n_per_m`",
+        Some(8),
+        "disagrees with m (2π f)²",
+    ),
+    b(
+        "gap_min_negative.yaml",
+        "`cases[0].random.g.uniform.min`",
+        Some(31),
+        "`support.gap` must be a positive number",
+    ),
+    b(
+        "unknown_friction_model.yaml",
+        "`friction.model`",
+        Some(14),
+        "unknown variant `viscous`",
+    ),
+    b(
+        "phi_contact_half.yaml",
+        "`rig.basis.tabulated.modes[1].phi_contact`",
+        Some(9),
+        "is 0.5 but the normalisation is `contact`",
+    ),
+];
+
+/// Problems with one bad study's diagnostics (empty: as expected).
+fn bad_study_problems(case: &BadStudy, o: &Out, command: &str) -> Vec<String> {
+    let file = bad(case.file);
+    let mut p = Vec::new();
+    let who = format!("{command} {}", case.file);
+    if o.code != Some(2) {
+        p.push(format!("{who}: exit code {:?}, expected 2", o.code));
+    }
+    if o.stderr.contains("panicked") {
+        p.push(format!("{who}: panicked"));
+    }
+    if !o.stdout.is_empty() {
+        p.push(format!("{who}: printed on stdout: {}", o.stdout));
+    }
+    let located = match case.line {
+        Some(l) => format!("error: {file}:{l}:"),
+        None => format!("error: {file}: "),
+    };
+    if !o.stderr.contains(&located) {
+        p.push(format!("{who}: stderr lacks `{located}`"));
+    }
+    if !o.stderr.contains(case.key) {
+        p.push(format!("{who}: stderr lacks the key path {}", case.key));
+    }
+    if !o.stderr.contains(case.message) {
+        p.push(format!("{who}: stderr lacks `{}`", case.message));
+    }
+    if !p.is_empty() {
+        p.push(format!("  stderr was: {}", o.stderr.trim_end()));
+    }
+    p
+}
+
+#[test]
+fn bad_studies_table_covers_the_folder() {
+    let mut on_disk: Vec<String> = std::fs::read_dir(format!("{FIXTURES}/bad_studies"))
+        .expect("tests/fixtures/bad_studies")
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    on_disk.sort();
+    let mut in_table: Vec<String> = BAD_STUDIES.iter().map(|c| c.file.to_string()).collect();
+    in_table.sort();
+    assert_eq!(on_disk, in_table);
+    assert!(in_table.len() >= 15);
+}
+
+#[test]
+fn bad_studies_fail_check_with_location() {
+    let mut problems = Vec::new();
+    for case in BAD_STUDIES {
+        let o = wearwork(&["check", &bad(case.file)]);
+        problems.extend(bad_study_problems(case, &o, "check"));
+    }
+    assert!(problems.is_empty(), "\n{}", problems.join("\n"));
+}
+
+#[test]
+fn unstable_dt_message_gives_the_limit() {
+    let o = bad_input(&["check", &bad("dt_unstable.yaml")]);
+    let limit = number_after(&o.stderr, "stability limit ")
+        .unwrap_or_else(|| panic!("no number after `stability limit`: {}", o.describe()));
+    assert!(o.stderr.contains("dt = 1.000e-3 s"), "{}", o.describe());
+    // the same limit as `check` prints for the valid study (dt does not enter it)
+    let valid = ok(&["check", &small()]);
+    let printed = number_after(&valid.stdout, "stability limit ").unwrap();
+    assert!(
+        limit < 1.0e-3 && close(limit, printed, 0.01 * printed),
+        "limit {limit} in the error, {printed} from check"
+    );
+}
+
+#[test]
+fn bad_studies_fail_simulate_too() {
+    let names = [
+        "unknown_nested_key.yaml",
+        "empty.yaml",
+        "negative_gap.yaml",
+        "dt_unstable.yaml",
+        "bad_set_path.yaml",
+        "gap_min_negative.yaml",
+        "phi_contact_half.yaml",
+    ];
+    let mut problems = Vec::new();
+    for name in names {
+        let case = BAD_STUDIES.iter().find(|c| c.file == name).unwrap();
+        let o = wearwork(&["simulate", &bad(name), "--case", "c1"]);
+        problems.extend(bad_study_problems(case, &o, "simulate"));
+        let o = wearwork(&["modes", &bad(name)]);
+        problems.extend(bad_study_problems(case, &o, "modes"));
+    }
+    assert!(problems.is_empty(), "\n{}", problems.join("\n"));
+}
+
+#[test]
+fn missing_study_file_is_bad_input() {
+    let o = bad_input(&["check", &format!("{FIXTURES}/no_such_study.yaml")]);
+    assert!(
+        o.stderr.contains("cannot read study file") && o.stderr.contains("no_such_study.yaml"),
+        "{}",
+        o.describe()
+    );
+}
+
+// ---------------------------------------------------------------------------------------
+// modes
+
+#[test]
+fn modes_json_paper_table1() {
+    let o = ok(&["modes", &study("delaune2000.yaml"), "--json"]);
+    let v = json(&o);
+    let modes = v.as_array().expect("a JSON array");
+    assert_eq!(modes.len(), 6);
+    let f = [11.1, 96.0, 239.0, 500.0, 1010.0, 1780.0];
+    let m = [0.83, 0.45, 0.25, 0.22, 0.17, 0.16];
+    let k = [4.04e3, 1.64e5, 5.64e5, 2.16e6, 6.85e6, 2.00e7];
+    let xi = [0.0037, 0.0142, 0.015, 0.015, 0.015, 0.015];
+    let phi_drive = [1.738, -0.0273, -0.0895, -0.0372, -0.0454, 0.0787];
+    let mut keys = vec![
+        "f_hz",
+        "k_n_per_m",
+        "m_kg",
+        "phi_contact",
+        "phi_drive",
+        "xi",
+    ];
+    keys.sort();
+    for (i, mode) in modes.iter().enumerate() {
+        let obj = mode.as_object().expect("each mode is an object");
+        let mut got: Vec<&str> = obj.keys().map(|s| s.as_str()).collect();
+        got.sort();
+        assert_eq!(got, keys, "keys of mode {i}");
+        assert_eq!(num(mode, "f_hz"), f[i], "f of mode {i}");
+        assert_eq!(num(mode, "m_kg"), m[i], "m of mode {i}");
+        assert_eq!(num(mode, "k_n_per_m"), k[i], "k of mode {i}");
+        assert_eq!(num(mode, "xi"), xi[i], "xi of mode {i}");
+        assert_eq!(num(mode, "phi_contact"), 1.0, "phi_contact of mode {i}");
+        assert_eq!(
+            num(mode, "phi_drive"),
+            phi_drive[i],
+            "phi_drive of mode {i}"
+        );
+    }
+}
+
+#[test]
+fn modes_rig_beam_text_compares_with_measured() {
+    let o = ok(&["modes", &study("rig_beam.yaml")]);
+    let lines: Vec<&str> = o.stdout.lines().collect();
+    let header = lines
+        .iter()
+        .position(|l| l.trim_start().starts_with("mode"))
+        .unwrap_or_else(|| panic!("no table header: {}", o.describe()));
+    assert!(lines[header].contains("measured f"), "{}", o.describe());
+    let rows: Vec<Vec<&str>> = lines[header + 1..]
+        .iter()
+        .map(|l| l.split_whitespace().collect())
+        .filter(|r: &Vec<&str>| !r.is_empty())
+        .collect();
+    assert_eq!(rows.len(), 6, "{}", o.describe());
+    let measured = [11.1, 96.0, 239.0, 500.0, 1010.0, 1780.0];
+    for (i, r) in rows.iter().enumerate() {
+        assert_eq!(r[0], (i + 1).to_string(), "row {i}: {r:?}");
+        // mode, f, m, k, xi, phi contact, phi drive, measured f, Δf, measured m
+        assert_eq!(r.len(), 10, "row {i}: {r:?}");
+        let f: f64 = r[1].parse().unwrap();
+        let fm: f64 = r[7].parse().unwrap();
+        let df: f64 = r[8].parse().unwrap();
+        assert_eq!(fm, measured[i], "row {i}: {r:?}");
+        assert!(
+            close(df, 100.0 * (f - fm) / fm, 0.1),
+            "row {i}: Δf {df} % for f {f} and measured {fm}"
+        );
+        assert_eq!(r[5].parse::<f64>().unwrap(), 1.0, "contact normalisation");
+    }
+}
+
+#[test]
+fn modes_unknown_case_lists_cases() {
+    let o = bad_input(&["modes", &study("delaune2000.yaml"), "--case", "nosuch"]);
+    assert!(
+        o.stderr.contains("`nosuch`") && o.stderr.contains("case1, case2"),
+        "{}",
+        o.describe()
+    );
+}
+
+// ---------------------------------------------------------------------------------------
+// simulate
+
+fn simulate_json(extra: &[&str]) -> Value {
+    let file = small();
+    let mut args = vec!["simulate", file.as_str(), "--case", "c1", "--json"];
+    args.extend_from_slice(extra);
+    json(&ok(&args))
+}
+
+#[test]
+fn simulate_json_small_nominal() {
+    let v = simulate_json(&[]);
+    let obj = v.as_object().expect("one JSON object");
+    for k in [
+        "wbar_w",
+        "contact_fraction",
+        "impacts_per_second",
+        "fn_max_n",
+        "regime",
+        "inputs",
+    ] {
+        assert!(obj.contains_key(k), "no `{k}` in {v:#}");
+    }
+    let w = num(&v, "wbar_w");
+    let cf = num(&v, "contact_fraction");
+    assert!(w.is_finite() && w >= 0.0, "wbar_w {w}");
+    assert!((0.0..=1.0).contains(&cf), "contact_fraction {cf}");
+    assert!(num(&v, "impacts_per_second") >= 0.0);
+    assert!(num(&v, "fn_max_n") >= 0.0);
+    let regime = v["regime"].as_str().expect("regime is a word");
+    assert!(
+        [
+            "no_contact",
+            "impacting",
+            "impact_sliding",
+            "rubbing",
+            "sticking"
+        ]
+        .contains(&regime),
+        "regime {regime}"
+    );
+    let inputs = &v["inputs"];
+    let modes = inputs["basis"]["modes"]
+        .as_array()
+        .expect("inputs.basis.modes");
+    assert_eq!(modes.len(), 2);
+    assert_eq!(num(&modes[0], "f_hz"), 11.1);
+    assert_eq!(num(&modes[1], "m_kg"), 0.45);
+    // random variables at mid-range: g in [0.85, 1.0] mm, f in [15.65, 16.15] Hz
+    assert!(
+        close(num(inputs, "contact.gap"), 0.925e-3, 1e-12),
+        "{inputs:#}"
+    );
+    assert!(close(num(inputs, "drive.f_hz"), 15.9, 1e-9), "{inputs:#}");
+    assert_eq!(num(inputs, "friction.mu_d"), 0.2);
+    assert_eq!(inputs["friction"]["model"], "stick_slip");
+    assert_eq!(num(inputs, "time.t_end"), 2.0);
+}
+
+#[test]
+fn simulate_set_random_variables() {
+    let v = simulate_json(&["--set", "g=0.9e-3", "--set", "mu=0.25"]);
+    let inputs = &v["inputs"];
+    assert!(
+        close(num(inputs, "contact.gap"), 0.9e-3, 1e-12),
+        "{inputs:#}"
+    );
+    assert_eq!(num(inputs, "friction.mu_d"), 0.25, "{inputs:#}");
+    assert_eq!(num(inputs, "friction.mu_s"), 0.25, "{inputs:#}");
+    // a dotted path works as well as a variable name
+    let v = simulate_json(&["--set", "support.gap=0.95e-3"]);
+    assert!(close(num(&v["inputs"], "contact.gap"), 0.95e-3, 1e-12));
+}
+
+#[test]
+fn simulate_set_friction_model() {
+    // v_reg: 2e-3 (not the default 1e-3, so that the override shows)
+    let v = simulate_json(&[
+        "--set",
+        "friction.model=regularized",
+        "--set",
+        "friction.v_reg=2e-3",
+    ]);
+    let fr = &v["inputs"]["friction"];
+    assert_eq!(fr["model"], "regularized", "{fr:#}");
+    assert_eq!(num(fr, "v_reg"), 2e-3, "{fr:#}");
+}
+
+#[test]
+fn simulate_bad_set_arguments() {
+    let file = small();
+    let run = |set: &str| bad_input(&["simulate", &file, "--case", "c1", "--set", set]);
+    let o = run("nosuch=1");
+    assert!(
+        o.stderr.contains("--set nosuch=1") && o.stderr.contains("no key `nosuch`"),
+        "{}",
+        o.describe()
+    );
+    let o = run("mu");
+    assert!(
+        o.stderr.contains("--set mu") && o.stderr.contains("NAME=VALUE"),
+        "{}",
+        o.describe()
+    );
+    let o = run("friction.model=5");
+    assert!(
+        o.stderr.contains("`friction.model`") && o.stderr.contains("takes a word"),
+        "{}",
+        o.describe()
+    );
+    let o = run("g=abc");
+    assert!(
+        o.stderr.contains("`support.gap` takes a number"),
+        "{}",
+        o.describe()
+    );
+    let o = run("friction=1");
+    assert!(o.stderr.contains("is a section"), "{}", o.describe());
+    assert!(o.stdout.is_empty(), "{}", o.describe());
+}
+
+#[test]
+fn simulate_set_value_errors_name_the_command_line() {
+    // The value is wrong on the command line, not in the file: the message must say so
+    // (and not point at small.yaml line 14, where `model: stick_slip` is fine).
+    let file = small();
+    let o = bad_input(&[
+        "simulate",
+        &file,
+        "--case",
+        "c1",
+        "--set",
+        "friction.model=viscous",
+    ]);
+    assert!(
+        o.stderr.contains("friction.model") && o.stderr.contains("viscous"),
+        "{}",
+        o.describe()
+    );
+    assert!(
+        o.stderr.contains("--set"),
+        "the error does not mention --set: {}",
+        o.describe()
+    );
+    let o = bad_input(&["simulate", &file, "--case", "c1", "--set", "drive.f_hz=-1"]);
+    assert!(
+        o.stderr.contains("drive.f_hz") && o.stderr.contains("--set"),
+        "the error does not mention --set: {}",
+        o.describe()
+    );
+}
+
+#[test]
+fn simulate_is_deterministic() {
+    let file = small();
+    let args = [
+        "simulate",
+        file.as_str(),
+        "--case",
+        "c1",
+        "--json",
+        "--set",
+        "mu=0.25",
+    ];
+    let a = ok(&args);
+    let b = ok(&args);
+    assert!(!a.stdout.is_empty());
+    assert_eq!(a.stdout, b.stdout);
+    // and the text output too
+    let a = ok(&args[..4]);
+    let b = ok(&args[..4]);
+    assert_eq!(a.stdout, b.stdout);
+    assert!(a.stdout.contains("case `c1`"), "{}", a.describe());
+}
+
+/// Parse a history CSV: header and rows of 7 fields.
+fn read_history(path: &Path) -> (String, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).expect("history file written");
+    let mut lines = text.lines();
+    let header = lines.next().expect("a header line").to_string();
+    let rows = lines
+        .map(|l| {
+            let r: Vec<f64> = l
+                .split(',')
+                .map(|x| x.parse().unwrap_or_else(|_| panic!("bad field in `{l}`")))
+                .collect();
+            assert_eq!(r.len(), 7, "`{l}`");
+            r
+        })
+        .collect();
+    (header, rows)
+}
+
+/// Times increase and lie in the averaging window [t_avg, t_end] = [1, 2] s of small.yaml
+/// (to half a step: times are multiples of dt = 3e-5 s, t_avg / dt is rounded).
+fn assert_history_rows(rows: &[Vec<f64>], most: usize) {
+    let (t_avg, t_end, dt) = (1.0, 2.0, 3.0e-5);
+    assert!(
+        !rows.is_empty() && rows.len() <= most,
+        "{} rows",
+        rows.len()
+    );
+    for w in rows.windows(2) {
+        assert!(
+            w[1][0] > w[0][0],
+            "times not increasing: {} then {}",
+            w[0][0],
+            w[1][0]
+        );
+    }
+    let (first, last) = (rows[0][0], rows[rows.len() - 1][0]);
+    assert!(first >= t_avg - 0.5 * dt, "first time {first}");
+    assert!(last <= t_end + 1e-9, "last time {last}");
+    // the rows span the window, not a part of it
+    let step = (last - first) / (rows.len() - 1).max(1) as f64;
+    assert!(
+        first < t_avg + step + dt && last > t_end - step - dt,
+        "window {first} to {last}, step {step}"
+    );
+    for r in rows {
+        assert!(r.iter().all(|x| x.is_finite()), "{r:?}");
+        assert!([0.0, 1.0, 2.0].contains(&r[6]), "state {}", r[6]);
+        assert!(r[3] >= 0.0, "F_n {}", r[3]);
+    }
+    assert!(
+        rows.iter().any(|r| r[3] > 0.0),
+        "the nominal sample of small.yaml impacts"
+    );
+}
+
+#[test]
+fn simulate_history_csv() {
+    let dir = TempDir::new("simulate_history_csv");
+    let csv = dir.path().join("history.csv");
+    let csv_s = csv.to_str().unwrap();
+    let file = small();
+    let o = ok(&[
+        "simulate",
+        &file,
+        "--case",
+        "c1",
+        "--json",
+        "--history",
+        csv_s,
+    ]);
+    // the history does not change what is printed
+    let plain = ok(&["simulate", &file, "--case", "c1", "--json"]);
+    assert_eq!(o.stdout, plain.stdout);
+    let (header, rows) = read_history(&csv);
+    assert_eq!(header, "t_s,u_x_m,u_y_m,f_n_n,f_t_n,v_t_m_s,state");
+    // 1 s at dt = 3e-5 s is 33 334 steps: decimated to at most 20 000 rows, by 2
+    assert_history_rows(&rows, 20_000);
+    assert!(rows.len() > 10_000, "{} rows", rows.len());
+
+    let o = ok(&[
+        "simulate",
+        &file,
+        "--case",
+        "c1",
+        "--history",
+        csv_s,
+        "--history-rows",
+        "500",
+    ]);
+    assert!(o.stdout.contains("case `c1`"));
+    let (_, rows) = read_history(&csv);
+    assert_history_rows(&rows, 500);
+    assert!(rows.len() >= 400, "{} rows", rows.len());
+}
+
+#[test]
+fn simulate_unknown_case_lists_cases() {
+    let o = bad_input(&["simulate", &small(), "--case", "nosuch"]);
+    assert!(
+        o.stderr.contains("no case named `nosuch`") && o.stderr.contains("the cases are: c1"),
+        "{}",
+        o.describe()
+    );
+    let o = bad_input(&["simulate", &study("delaune2000.yaml"), "--case", "nosuch"]);
+    assert!(o.stderr.contains("case1, case2"), "{}", o.describe());
+    assert!(o.stdout.is_empty());
+}
