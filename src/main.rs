@@ -74,6 +74,12 @@ fn main() -> ExitCode {
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
+            // a closed pipe (`wearwork ... | head`) is not an error
+            if e.downcast_ref::<std::io::Error>()
+                .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+            {
+                return ExitCode::SUCCESS;
+            }
             let code = if let Some(se) = e.downcast_ref::<StudyError>() {
                 eprintln!("error: {se}");
                 se.exit_code()
@@ -91,10 +97,16 @@ fn run(cli: Cli) -> Result<()> {
     let mut out = stdout.lock();
     match cli.command {
         None => {
-            // The study runner (`run`) is not built yet: validate the embedded paper study.
+            // The study runner (`run`) is not built yet: validate the embedded paper study
+            // and simulate the nominal sample of each case.
             let s = load(&None)?;
             let cases = s.validate()?;
             out.write_all(cli::check_report(&s, &cases).as_bytes())?;
+            for c in &cases {
+                let rc = s.case(&c.name, &[])?;
+                let sim = cli::simulate_case(&rc, None)?;
+                out.write_all(cli::simulate_text(&rc, &sim).as_bytes())?;
+            }
         }
         Some(Command::Check { study }) => {
             let s = load(&study)?;

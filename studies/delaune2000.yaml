@@ -18,18 +18,20 @@ rig:
   # sees in that mode.
   # ASSUMPTION (phi_drive): the shape at the generator relative to the contact point,
   # from the beam reading in studies/rig_beam.yaml (support at 404 mm from the clamped end,
-  # the generator body on the K2 link at the tip, 551 mm), `wearwork modes
-  # studies/rig_beam.yaml`. Figure 4 (the rig layout) is missing from the paper's text.
+  # the generator body on the K2 link at the tip, 551 mm), rounded to 4 digits: the hybrid
+  # basis of studies/rig_hybrid.yaml (`wearwork modes studies/rig_hybrid.yaml`) gives
+  # them, and a test keeps the two in step. Figure 4 (the rig layout) is missing from the
+  # paper's text.
   normalisation: contact
   basis:
     tabulated:
       modes:
         - {f_hz: 11.1, m_kg: 0.83, k_n_per_m: 4.04e3, xi: 0.0037, phi_contact: 1.0, phi_drive: 1.738}
-        - {f_hz: 96.0, m_kg: 0.45, k_n_per_m: 1.64e5, xi: 0.0142, phi_contact: 1.0, phi_drive: -0.0273}
-        - {f_hz: 239.0, m_kg: 0.25, k_n_per_m: 5.64e5, xi: 0.015, phi_contact: 1.0, phi_drive: -0.0895}
-        - {f_hz: 500.0, m_kg: 0.22, k_n_per_m: 2.16e6, xi: 0.015, phi_contact: 1.0, phi_drive: -0.0372}
-        - {f_hz: 1010.0, m_kg: 0.17, k_n_per_m: 6.85e6, xi: 0.015, phi_contact: 1.0, phi_drive: -0.0454}
-        - {f_hz: 1780.0, m_kg: 0.16, k_n_per_m: 2.00e7, xi: 0.015, phi_contact: 1.0, phi_drive: 0.0787}
+        - {f_hz: 96.0, m_kg: 0.45, k_n_per_m: 1.64e5, xi: 0.0142, phi_contact: 1.0, phi_drive: -0.02727}
+        - {f_hz: 239.0, m_kg: 0.25, k_n_per_m: 5.64e5, xi: 0.015, phi_contact: 1.0, phi_drive: -0.08946}
+        - {f_hz: 500.0, m_kg: 0.22, k_n_per_m: 2.16e6, xi: 0.015, phi_contact: 1.0, phi_drive: -0.03715}
+        - {f_hz: 1010.0, m_kg: 0.17, k_n_per_m: 6.85e6, xi: 0.015, phi_contact: 1.0, phi_drive: -0.04541}
+        - {f_hz: 1780.0, m_kg: 0.16, k_n_per_m: 2.00e7, xi: 0.015, phi_contact: 1.0, phi_drive: 0.07868}
 
 support:
   kc: 2.4e6        # impact stiffness K_c (N/m), "including ovalisation" (paper §3.2)
