@@ -294,3 +294,40 @@ pub fn simulate_text(rc: &ResolvedCase, sim: &Simulated) -> String {
     }
     s
 }
+
+/// What `run` and `merge` print: one block per case.
+pub fn run_text(s: &crate::runner::Summary, out: &std::path::Path) -> String {
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "study `{}` (SHA-256 {}…) → {}",
+        s.study,
+        &s.study_sha256[..12.min(s.study_sha256.len())],
+        out.display()
+    );
+    for c in &s.cases {
+        let _ = write!(
+            o,
+            "  {}: {} of {} samples ({} design, seed {}), {} failed",
+            c.name, c.done, c.samples, c.design, c.seed, c.failed
+        );
+        if let Some(w) = &c.wbar_mw {
+            let _ = write!(
+                o,
+                "; W̄ min {:.2} / median {:.2} / mean {:.2} / max {:.2} mW",
+                w.min, w.median, w.mean, w.max
+            );
+        }
+        o.push('\n');
+        let regimes: Vec<String> = c
+            .regimes
+            .iter()
+            .filter(|(_, f)| **f > 0.0)
+            .map(|(r, f)| format!("{r} {:.0} %", 100.0 * f))
+            .collect();
+        if !regimes.is_empty() {
+            let _ = writeln!(o, "    regimes: {}", regimes.join(", "));
+        }
+    }
+    o
+}

@@ -5,7 +5,10 @@
 //! Pipeline: YAML study → modal basis ([`rig`]) → one sample's impact–friction dynamics
 //! ([`dynamics`]) → statistics. The binary (`src/main.rs`) is a thin layer over [`cli`].
 
+pub mod analysis;
 pub mod cli;
 pub mod dynamics;
 pub mod rig;
+pub mod runner;
+pub mod sampling;
 pub mod study;

@@ -5,8 +5,8 @@ use clap::{Parser, Subcommand};
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use wearwork::cli;
 use wearwork::study::{self, LoadedStudy, StudyError};
+use wearwork::{cli, runner};
 
 #[derive(Parser)]
 #[command(
@@ -21,6 +21,16 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Run every sample of every case (or one) and save them (the default command).
+    Run(RunArgs),
+    /// Merge shard folders of one run into the folder an unsharded run would write.
+    Merge {
+        /// Shard folders (each written by `run --shard I/N`).
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Validate a study and print one line per case.
     Check {
         /// Study file (default: the embedded paper study).
@@ -62,6 +72,33 @@ enum Command {
     },
 }
 
+#[derive(clap::Args, Default)]
+struct RunArgs {
+    /// Study file (default: the embedded paper study).
+    study: Option<PathBuf>,
+    /// Run only this case.
+    #[arg(long)]
+    case: Option<String>,
+    /// Samples per case (default: the study's `sampling.samples`).
+    #[arg(long)]
+    samples: Option<u64>,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Output folder (default: reports/<study name>/, a shard: …/shard-I-of-N/).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// NAME=VALUE override for every case (a random variable given here is fixed).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    sets: Vec<String>,
+    /// Complete an interrupted run: only the missing samples are computed.
+    #[arg(long)]
+    resume: bool,
+    /// Run only shard I of N (indices i with i mod N = I), into its own folder.
+    #[arg(long, value_name = "I/N")]
+    shard: Option<String>,
+}
+
 fn load(path: &Option<PathBuf>) -> Result<LoadedStudy, StudyError> {
     match path {
         Some(p) => study::load_file(p),
@@ -83,6 +120,9 @@ fn main() -> ExitCode {
             let code = if let Some(se) = e.downcast_ref::<StudyError>() {
                 eprintln!("error: {se}");
                 se.exit_code()
+            } else if let Some(re) = e.downcast_ref::<runner::RunError>() {
+                eprintln!("error: {re}");
+                re.exit_code()
             } else {
                 eprintln!("error: {e:#}");
                 1
@@ -92,21 +132,45 @@ fn main() -> ExitCode {
     }
 }
 
+fn run_study(args: RunArgs, out: &mut impl Write) -> Result<()> {
+    let s = load(&args.study)?;
+    let sets = cli::parse_sets(&args.sets)?;
+    let shard = args
+        .shard
+        .as_deref()
+        .map(runner::Shard::parse)
+        .transpose()
+        .map_err(runner::RunError::Input)?;
+    let opts = runner::RunOptions {
+        case: args.case,
+        samples: args.samples,
+        threads: args.threads,
+        out: args.out,
+        sets,
+        set_args: args.sets,
+        resume: args.resume,
+        shard,
+        progress: true,
+    };
+    let report = runner::run(&s, &opts)?;
+    out.write_all(cli::run_text(&report.summary, &report.out).as_bytes())?;
+    writeln!(
+        out,
+        "{} samples computed in {:.1} s on {} threads",
+        report.computed, report.wall_s, report.threads
+    )?;
+    Ok(())
+}
+
 fn run(cli: Cli) -> Result<()> {
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     match cli.command {
-        None => {
-            // The study runner (`run`) is not built yet: validate the embedded paper study
-            // and simulate the nominal sample of each case.
-            let s = load(&None)?;
-            let cases = s.validate()?;
-            out.write_all(cli::check_report(&s, &cases).as_bytes())?;
-            for c in &cases {
-                let rc = s.case(&c.name, &[])?;
-                let sim = cli::simulate_case(&rc, None)?;
-                out.write_all(cli::simulate_text(&rc, &sim).as_bytes())?;
-            }
+        None => run_study(RunArgs::default(), &mut out)?,
+        Some(Command::Run(args)) => run_study(args, &mut out)?,
+        Some(Command::Merge { dirs, out: dest }) => {
+            let summary = runner::merge::merge(&dirs, &dest)?;
+            out.write_all(cli::run_text(&summary, &dest).as_bytes())?;
         }
         Some(Command::Check { study }) => {
             let s = load(&study)?;

@@ -67,6 +67,11 @@ time:
   t_end: 16.0      # simulated time (s)
   t_avg: 7.0       # the mean is taken over the last 9 s
 
+sampling:
+  design: mc       # Monte Carlo, as the paper (§2.2); also: sobol, lhs
+  samples: 400     # "400 samples were sufficient" (§3.4)
+  seed: 1
+
 regimes:
   no_contact_below: 1.0e-3
   sticking_above: 0.5

@@ -9,6 +9,7 @@ pub mod yaml;
 
 pub use error::{Diagnostic, StudyError};
 pub use schema::Study;
+pub use validate::{MAX_SAMPLES, MAX_STEPS};
 
 use crate::dynamics::params::{ContactParams, DriveParams, FrictionParams, Params, TimeParams};
 use crate::rig::{ModalBasis, Mode};
@@ -251,9 +252,11 @@ impl LoadedStudy {
                 path.to_string()
             }
         };
-        // nominal configuration: every random variable at its nominal value
+        // nominal configuration: every random variable at its nominal value (the inputs of
+        // an analytic model are not study values)
+        let analytic = self.study.model.inputs().is_some();
         let mut nominal = tree.clone();
-        for rv in &vars {
+        for rv in vars.iter().filter(|_| !analytic) {
             tree::set(&mut nominal, &rv.path, &Scalar::Number(rv.dist.nominal())).map_err(|m| {
                 self.invalid(vec![self.locate(Diagnostic::new(
                     &format!("{prefix}.random.{}", rv.name),
@@ -296,7 +299,7 @@ impl LoadedStudy {
             return Err(self.invalid(diags));
         }
         // every random variable at each end of its range, the others nominal
-        for rv in &vars {
+        for rv in vars.iter().filter(|_| !analytic) {
             for (end, value) in validate::range_ends(&rv.dist) {
                 let mut t = nominal.clone();
                 tree::set(&mut t, &rv.path, &Scalar::Number(value)).ok();

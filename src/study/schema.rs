@@ -26,6 +26,16 @@ pub struct Study {
     pub time: Time,
     #[serde(default)]
     pub regimes: Regimes,
+    /// Design, sample count and seed.
+    #[serde(default)]
+    pub sampling: Sampling,
+    /// Statistics settings: KDE, modes, bootstrap, verdict rules.
+    #[serde(default)]
+    pub analysis: crate::analysis::AnalysisSettings,
+    /// What a sample computes: the rig (default), or an analytic test function that
+    /// validates designs, indices and report end to end against known Sobol indices.
+    #[serde(default)]
+    pub model: Model,
     /// Assumptions the source does not settle, shown in the report.
     #[serde(default)]
     pub assumptions: Vec<Assumption>,
@@ -303,6 +313,16 @@ pub struct Case {
 pub enum Distribution {
     /// Uniform on [min, max] (the paper's choice).
     Uniform(Bounds),
+    /// Normal with mean and standard deviation.
+    Normal(NormalSpec),
+    /// Normal restricted to [min, max].
+    TruncatedNormal(TruncatedNormalSpec),
+    /// exp(N(mu, sigma²)): mu and sigma are those of the logarithm.
+    Lognormal(LognormalSpec),
+    /// Triangular on [min, max] with its peak at mode.
+    Triangular(TriangularSpec),
+    /// Equally likely values.
+    Discrete(DiscreteSpec),
     /// A fixed value.
     Fixed(f64),
 }
@@ -314,12 +334,174 @@ pub struct Bounds {
     pub max: f64,
 }
 
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NormalSpec {
+    pub mean: f64,
+    pub sd: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TruncatedNormalSpec {
+    pub mean: f64,
+    pub sd: f64,
+    pub min: f64,
+    pub max: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LognormalSpec {
+    pub mu: f64,
+    pub sigma: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TriangularSpec {
+    pub min: f64,
+    pub mode: f64,
+    pub max: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DiscreteSpec {
+    pub values: Vec<f64>,
+}
+
 impl Distribution {
-    /// The value a variable takes when not sampled: the mid-range for uniform.
+    /// The value a variable takes when not sampled: its median (the mid-range for uniform).
     pub fn nominal(&self) -> f64 {
+        self.quantile(0.5)
+    }
+
+    /// Short description, e.g. `uniform [0.15, 0.3]`.
+    pub fn describe(&self) -> String {
         match self {
-            Distribution::Uniform(b) => 0.5 * (b.min + b.max),
-            Distribution::Fixed(v) => *v,
+            Distribution::Uniform(b) => format!("uniform [{}, {}]", b.min, b.max),
+            Distribution::Normal(n) => format!("normal (mean {}, sd {})", n.mean, n.sd),
+            Distribution::TruncatedNormal(t) => {
+                format!(
+                    "truncated normal (mean {}, sd {}) on [{}, {}]",
+                    t.mean, t.sd, t.min, t.max
+                )
+            }
+            Distribution::Lognormal(l) => {
+                format!("lognormal (mu {}, sigma {} of the log)", l.mu, l.sigma)
+            }
+            Distribution::Triangular(t) => {
+                format!("triangular [{}, {}] peak {}", t.min, t.max, t.mode)
+            }
+            Distribution::Discrete(d) => format!("one of {:?}", d.values),
+            Distribution::Fixed(v) => format!("fixed {v}"),
+        }
+    }
+}
+
+/// The model evaluated for each sample.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Model {
+    /// The tube–support dynamics of the study's rig.
+    #[default]
+    Rig,
+    /// Ishigami function sin x1 + a sin² x2 + b x3⁴ sin x1 of three variables (their
+    /// values are used as given: declare them uniform on [−π, π]). The rig sections of the
+    /// study are then not used.
+    Ishigami(IshigamiSpec),
+    /// Sobol' G function Π (|4 x_i − 2| + a_i) / (1 + a_i) of len(a) variables in (0, 1).
+    SobolG(SobolGSpec),
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct IshigamiSpec {
+    pub a: f64,
+    pub b: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SobolGSpec {
+    pub a: Vec<f64>,
+}
+
+impl Model {
+    /// Number of inputs an analytic model takes (None for the rig).
+    pub fn inputs(&self) -> Option<usize> {
+        match self {
+            Model::Rig => None,
+            Model::Ishigami(_) => Some(3),
+            Model::SobolG(g) => Some(g.a.len()),
+        }
+    }
+
+    /// Evaluate an analytic model (None for the rig).
+    pub fn evaluate(&self, x: &[f64]) -> Option<f64> {
+        use crate::analysis::sensitivity::{ishigami, sobol_g};
+        match self {
+            Model::Rig => None,
+            Model::Ishigami(m) => Some(ishigami(&[x[0], x[1], x[2]], m.a, m.b)),
+            Model::SobolG(g) => Some(sobol_g(x, &g.a)),
+        }
+    }
+}
+
+/// How the random variables are sampled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Design {
+    /// Monte Carlo: ChaCha20, one stream per sample index.
+    Mc,
+    /// Owen-scrambled Sobol points (sobol_burley), at most 2^16 per seed.
+    Sobol,
+    /// Latin hypercube: one point per stratum in every dimension.
+    Lhs,
+    /// Saltelli's design for Sobol indices: matrices A and B (Sobol points from disjoint
+    /// dimension blocks) and, per variable i, AB_i (A with column i from B). `samples` is
+    /// the base count N; the run has N·(d + 2) rows.
+    Saltelli,
+}
+
+impl Design {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Design::Mc => "mc",
+            Design::Sobol => "sobol",
+            Design::Lhs => "lhs",
+            Design::Saltelli => "saltelli",
+        }
+    }
+}
+
+/// Sampling of a study (a case may override any key with `set: {sampling.samples: …}`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Sampling {
+    #[serde(default = "default_design")]
+    pub design: Design,
+    /// Number of samples M per case (the paper: 400).
+    #[serde(default = "default_samples")]
+    pub samples: u64,
+    #[serde(default)]
+    pub seed: u64,
+}
+
+fn default_design() -> Design {
+    Design::Mc
+}
+fn default_samples() -> u64 {
+    400
+}
+
+impl Default for Sampling {
+    fn default() -> Self {
+        Sampling {
+            design: default_design(),
+            samples: default_samples(),
+            seed: 0,
         }
     }
 }

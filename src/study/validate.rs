@@ -7,6 +7,22 @@ use super::{VARIABLES, build_basis, params_from, tree, variable_path};
 
 /// Largest number of time steps a sample may take (a 16-s paper sample is 5.3e5).
 pub const MAX_STEPS: f64 = 1.0e9;
+/// Largest number of samples per case.
+pub const MAX_SAMPLES: u64 = 10_000_000;
+
+/// The sampling of case `ci`, with its `set: {sampling.…}` overrides.
+pub fn case_sampling(s: &Study, ci: usize) -> crate::study::schema::Sampling {
+    let mut t = tree::to_tree(s);
+    for (k, v) in s.cases[ci].set.iter() {
+        let path = tree::normalise_path(k);
+        if path.starts_with("sampling.") {
+            let _ = tree::set(&mut t, &path, v);
+        }
+    }
+    tree::from_tree(&t)
+        .map(|st| st.sampling)
+        .unwrap_or_else(|_| s.sampling.clone())
+}
 
 struct Check {
     out: Vec<Diagnostic>,
@@ -243,6 +259,103 @@ pub fn study(s: &Study) -> Vec<Diagnostic> {
             "a duration of seconds to minutes (the paper: 16 s at dt = 3e-5 s)",
         );
     }
+    // --- sampling
+    if s.sampling.samples == 0 || s.sampling.samples > MAX_SAMPLES {
+        c.err(
+            "sampling.samples",
+            format!(
+                "{} samples per case is outside 1 to {MAX_SAMPLES}",
+                s.sampling.samples
+            ),
+            "the paper used 400; 1 to 10 000 000",
+        );
+    } else if matches!(
+        s.sampling.design,
+        crate::study::schema::Design::Sobol | crate::study::schema::Design::Saltelli
+    ) && s.sampling.samples > crate::sampling::SOBOL_MAX_POINTS
+    {
+        c.err(
+            "sampling.samples",
+            format!(
+                "{} Sobol points; sobol_burley gives at most 2^16 = 65536 per seed",
+                s.sampling.samples
+            ),
+            "at most 65536 samples with design sobol or saltelli (or design mc / lhs)",
+        );
+    }
+    // --- analysis
+    let a = &s.analysis;
+    if !(16..=65536).contains(&a.grid_points) {
+        c.err(
+            "analysis.grid_points",
+            format!("{} grid points", a.grid_points),
+            "16 to 65536",
+        );
+    }
+    if let Some(b) = a.histogram_bins
+        && !(1..=10_000).contains(&b)
+    {
+        c.err(
+            "analysis.histogram_bins",
+            format!("{b} bins"),
+            "1 to 10000 (or leave it out for Freedman–Diaconis)",
+        );
+    }
+    if !(a.prominence.is_finite() && (0.0..1.0).contains(&a.prominence)) {
+        c.err(
+            "analysis.prominence",
+            format!("must be in [0, 1), got {}", a.prominence),
+            "a fraction of the highest density, e.g. 0.05",
+        );
+    }
+    if a.dip_simulations > 100_000 {
+        c.err(
+            "analysis.dip_simulations",
+            format!("{} simulations", a.dip_simulations),
+            "at most 100000",
+        );
+    }
+    if a.bootstrap > 100_000 {
+        c.err(
+            "analysis.bootstrap",
+            format!("{} resamples", a.bootstrap),
+            "at most 100000",
+        );
+    }
+    if let crate::analysis::pdf::Bandwidth::Fixed(h) = a.bandwidth {
+        c.positive("analysis.bandwidth.fixed", h);
+    }
+    c.fraction(
+        "analysis.verdict.min_dominant_regime",
+        a.verdict.min_dominant_regime,
+    );
+    c.positive(
+        "analysis.verdict.max_extremes_ratio",
+        a.verdict.max_extremes_ratio,
+    );
+    if a.verdict.max_modes == 0 {
+        c.err(
+            "analysis.verdict.max_modes",
+            "must be at least 1".into(),
+            "1 (one peak) or more",
+        );
+    }
+    if let crate::study::schema::Model::SobolG(g) = &s.model {
+        if g.a.is_empty() {
+            c.err(
+                "model.sobol_g.a",
+                "no coefficients".into(),
+                "a list of coefficients a_i ≥ 0",
+            );
+        }
+        for (i, x) in g.a.iter().enumerate() {
+            c.non_negative(&format!("model.sobol_g.a[{i}]"), *x);
+        }
+    }
+    if let crate::study::schema::Model::Ishigami(m) = &s.model {
+        c.finite("model.ishigami.a", m.a);
+        c.finite("model.ishigami.b", m.b);
+    }
     // --- regimes
     c.fraction("regimes.no_contact_below", s.regimes.no_contact_below);
     c.fraction("regimes.sticking_above", s.regimes.sticking_above);
@@ -297,11 +410,98 @@ fn measured(c: &mut Check, p: &str, list: &[super::schema::MeasuredMode], need_a
     }
 }
 
-/// The two ends of a distribution's range, with the key they come from.
+/// The two ends of a distribution's range, with the key they come from (for unbounded
+/// distributions, the 1e-9 and 1 − 1e-9 quantiles).
 pub fn range_ends(d: &Distribution) -> Vec<(&'static str, f64)> {
     match d {
         Distribution::Uniform(b) => vec![("uniform.min", b.min), ("uniform.max", b.max)],
+        Distribution::TruncatedNormal(t) => vec![
+            ("truncated_normal.min", t.min),
+            ("truncated_normal.max", t.max),
+        ],
+        Distribution::Triangular(t) => vec![("triangular.min", t.min), ("triangular.max", t.max)],
+        Distribution::Normal(_) => vec![
+            ("normal", d.quantile(1e-9)),
+            ("normal", d.quantile(1.0 - 1e-9)),
+        ],
+        Distribution::Lognormal(_) => vec![
+            ("lognormal", d.quantile(1e-9)),
+            ("lognormal", d.quantile(1.0 - 1e-9)),
+        ],
+        Distribution::Discrete(v) => vec![
+            (
+                "discrete.values",
+                v.values.iter().cloned().fold(f64::INFINITY, f64::min),
+            ),
+            (
+                "discrete.values",
+                v.values.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
+            ),
+        ],
         Distribution::Fixed(_) => vec![],
+    }
+}
+
+/// A distribution's own parameters.
+fn distribution(c: &mut Check, vp: &str, d: &Distribution) {
+    let inverted = |c: &mut Check, path: &str, lo: f64, hi: f64| {
+        if lo.is_finite() && hi.is_finite() && lo >= hi {
+            c.err(
+                path,
+                format!("the bounds are inverted or empty: min = {lo} ≥ max = {hi}"),
+                "min < max (use `fixed: VALUE` for a constant)",
+            );
+        }
+    };
+    match d {
+        Distribution::Uniform(b) => {
+            c.finite(&format!("{vp}.uniform.min"), b.min);
+            c.finite(&format!("{vp}.uniform.max"), b.max);
+            inverted(c, &format!("{vp}.uniform.max"), b.min, b.max);
+        }
+        Distribution::Normal(n) => {
+            c.finite(&format!("{vp}.normal.mean"), n.mean);
+            c.positive(&format!("{vp}.normal.sd"), n.sd);
+        }
+        Distribution::TruncatedNormal(t) => {
+            let p = format!("{vp}.truncated_normal");
+            c.finite(&format!("{p}.mean"), t.mean);
+            c.positive(&format!("{p}.sd"), t.sd);
+            c.finite(&format!("{p}.min"), t.min);
+            c.finite(&format!("{p}.max"), t.max);
+            inverted(c, &format!("{p}.max"), t.min, t.max);
+        }
+        Distribution::Lognormal(l) => {
+            c.finite(&format!("{vp}.lognormal.mu"), l.mu);
+            c.positive(&format!("{vp}.lognormal.sigma"), l.sigma);
+        }
+        Distribution::Triangular(t) => {
+            let p = format!("{vp}.triangular");
+            c.finite(&format!("{p}.min"), t.min);
+            c.finite(&format!("{p}.mode"), t.mode);
+            c.finite(&format!("{p}.max"), t.max);
+            inverted(c, &format!("{p}.max"), t.min, t.max);
+            if t.min.is_finite() && t.max.is_finite() && !(t.min..=t.max).contains(&t.mode) {
+                c.err(
+                    &format!("{p}.mode"),
+                    format!("mode {} is outside [{}, {}]", t.mode, t.min, t.max),
+                    "min ≤ mode ≤ max",
+                );
+            }
+        }
+        Distribution::Discrete(v) => {
+            if v.values.is_empty() {
+                c.err(
+                    &format!("{vp}.discrete.values"),
+                    "no values given".into(),
+                    "a list of at least one value",
+                );
+            }
+            for (i, x) in v.values.iter().enumerate() {
+                c.finite(&format!("{vp}.discrete.values[{i}]"), *x);
+            }
+        }
+        Distribution::Fixed(x) => c.finite(&format!("{vp}.fixed"), *x),
     }
 }
 
@@ -360,6 +560,29 @@ pub fn case_structure(s: &Study, ci: usize) -> Vec<Diagnostic> {
         }
     }
     let mut seen: Vec<(String, String)> = Vec::new();
+    if let Some(k) = s.model.inputs() {
+        // an analytic model: the variables are its inputs, in order, with any names
+        if case.random.len() != k {
+            c.err(
+                &format!("{p}.random"),
+                format!(
+                    "the analytic model takes {k} inputs, {} random variables are declared",
+                    case.random.len()
+                ),
+                &format!("{k} random variables, in the order of the model's inputs"),
+            );
+        }
+        for (name, d) in case.random.iter() {
+            distribution(&mut c, &format!("{p}.random.{name}"), d);
+        }
+        let sampling = case_sampling(s, ci);
+        if let Err(m) =
+            crate::sampling::Plan::check(sampling.design, case.random.len(), sampling.samples)
+        {
+            c.err(&format!("{p}.random"), m, "a design the sampler can make");
+        }
+        return c.out;
+    }
     for (name, d) in case.random.iter() {
         let vp = format!("{p}.random.{name}");
         let path = variable_path(name);
@@ -397,23 +620,13 @@ pub fn case_structure(s: &Study, ci: usize) -> Vec<Diagnostic> {
             );
         }
         seen.push((name.clone(), path));
-        match d {
-            super::schema::Distribution::Uniform(b) => {
-                c.finite(&format!("{vp}.uniform.min"), b.min);
-                c.finite(&format!("{vp}.uniform.max"), b.max);
-                if b.min.is_finite() && b.max.is_finite() && b.min >= b.max {
-                    c.err(
-                        &format!("{vp}.uniform.max"),
-                        format!(
-                            "the bounds are inverted or empty: min = {} ≥ max = {}",
-                            b.min, b.max
-                        ),
-                        "min < max (use `fixed: VALUE` for a constant)",
-                    );
-                }
-            }
-            super::schema::Distribution::Fixed(x) => c.finite(&format!("{vp}.fixed"), *x),
-        }
+        distribution(&mut c, &vp, d);
+    }
+    let sampling = case_sampling(s, ci);
+    if let Err(m) =
+        crate::sampling::Plan::check(sampling.design, case.random.len(), sampling.samples)
+    {
+        c.err(&format!("{p}.random"), m, "a design the sampler can make");
     }
     c.out
 }

@@ -1,0 +1,139 @@
+//! Convergence of the statistics of W̄ with the number of samples: mean, 5/50/95 %
+//! quantiles and extremes ratio of the first n samples (index order, so the curve is
+//! reproducible), n = 8, 16, 32, … and M, each with a 90 % percentile-bootstrap band.
+
+use super::pdf::quantile;
+use crate::sampling::stream;
+use rand_chacha::rand_core::Rng;
+use serde::Serialize;
+
+/// A statistic and its bootstrap band (5 % and 95 % quantiles of the bootstrap values).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Banded {
+    pub value: f64,
+    pub lo: f64,
+    pub hi: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ConvergencePoint {
+    pub n: usize,
+    pub mean: Banded,
+    pub q05: Banded,
+    pub q50: Banded,
+    pub q95: Banded,
+    pub extremes_ratio: Banded,
+}
+
+fn stats(v: &mut [f64]) -> [f64; 5] {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    let mean = v.iter().sum::<f64>() / n as f64;
+    let ratio = if v[0] > 0.0 {
+        v[n - 1] / v[0]
+    } else {
+        f64::INFINITY
+    };
+    [
+        mean,
+        quantile(v, 0.05),
+        quantile(v, 0.5),
+        quantile(v, 0.95),
+        ratio,
+    ]
+}
+
+/// The prefix sizes used: powers of two from 8 up to `m`, then `m`.
+pub fn sizes(m: usize) -> Vec<usize> {
+    let mut out = Vec::new();
+    let mut n = 8;
+    while n < m {
+        out.push(n);
+        n *= 2;
+    }
+    if m > 0 {
+        out.push(m);
+    }
+    out
+}
+
+/// Convergence table of `data` (finite values, in sample-index order).
+pub fn convergence(data: &[f64], n_boot: usize, seed: u64) -> Vec<ConvergencePoint> {
+    let data: Vec<f64> = data.iter().copied().filter(|x| x.is_finite()).collect();
+    let mut out = Vec::new();
+    let mut buf = Vec::new();
+    for (k, n) in sizes(data.len()).into_iter().enumerate() {
+        let mut prefix = data[..n].to_vec();
+        let value = stats(&mut prefix);
+        let mut boot: [Vec<f64>; 5] = Default::default();
+        let mut rng = stream(seed, "convergence-bootstrap", k as u64);
+        for _ in 0..n_boot {
+            buf.clear();
+            for _ in 0..n {
+                buf.push(data[(rng.next_u64() % n as u64) as usize]);
+            }
+            let s = stats(&mut buf);
+            for j in 0..5 {
+                boot[j].push(s[j]);
+            }
+        }
+        let band = |j: usize| {
+            let mut b = boot[j].clone();
+            b.sort_by(f64::total_cmp);
+            if b.is_empty() {
+                Banded {
+                    value: value[j],
+                    lo: value[j],
+                    hi: value[j],
+                }
+            } else {
+                Banded {
+                    value: value[j],
+                    lo: quantile(&b, 0.05),
+                    hi: quantile(&b, 0.95),
+                }
+            }
+        };
+        out.push(ConvergencePoint {
+            n,
+            mean: band(0),
+            q05: band(1),
+            q50: band(2),
+            q95: band(3),
+            extremes_ratio: band(4),
+        });
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sizes_are_powers_of_two_then_m() {
+        assert_eq!(sizes(400), vec![8, 16, 32, 64, 128, 256, 400]);
+        assert_eq!(sizes(64), vec![8, 16, 32, 64]);
+        assert_eq!(sizes(3), vec![3]);
+    }
+
+    /// The band of the mean narrows like 1/sqrt(n) and covers the true mean.
+    #[test]
+    fn bands_narrow_and_cover() {
+        let mut rng = stream(3, "test", 0);
+        let data: Vec<f64> = (0..1024)
+            .map(|_| crate::sampling::open01(&mut rng))
+            .collect();
+        let c = convergence(&data, 400, 9);
+        let w = |p: &ConvergencePoint| p.mean.hi - p.mean.lo;
+        let first = &c[0];
+        let last = c.last().unwrap();
+        assert_eq!(last.n, 1024);
+        // 8 → 1024 samples: width ratio ≈ sqrt(128) ≈ 11.3; allow a factor 2 either way
+        let r = w(first) / w(last);
+        assert!((5.6..22.6).contains(&r), "width ratio {r}");
+        assert!(last.mean.lo < 0.5 && 0.5 < last.mean.hi);
+        // the 90 % band of the mean at n = 1024: 2·1.645·sqrt(1/12/1024) ≈ 0.0297
+        assert!((w(last) - 0.0297).abs() < 0.006, "width {}", w(last));
+    }
+}

@@ -1,0 +1,144 @@
+//! The whole pipeline — design, samples, indices — against analytic Sobol indices, run
+//! through the binary on the shipped validation studies. Tolerances from the issue.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn run_study(study: &str, tag: &str) -> serde_json::Value {
+    let out = std::env::temp_dir().join(format!("wearwork-analysis-{}-{tag}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(study);
+    let o = Command::new(env!("CARGO_BIN_EXE_wearwork"))
+        .args([
+            "run",
+            path.to_str().unwrap(),
+            "--threads",
+            "2",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    let _ = std::fs::remove_dir_all(&out);
+    serde_json::from_str(&text).unwrap()
+}
+
+fn case<'a>(s: &'a serde_json::Value, name: &str) -> &'a serde_json::Value {
+    s["cases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["name"] == name)
+        .unwrap()
+}
+
+fn index(c: &serde_json::Value, var: usize, key: &str) -> f64 {
+    c["sensitivity"][var][key].as_f64().unwrap_or(f64::NAN)
+}
+
+/// Ishigami (a = 7, b = 0.1): Saltelli S1 and ST within 0.03 at N = 8192; given-data S1
+/// from 4096 Sobol points within 0.05.
+#[test]
+fn ishigami_indices_end_to_end() {
+    let s = run_study("studies/ishigami.yaml", "ishigami");
+    let (s1, st) = wearwork::analysis::sensitivity::ishigami_indices(7.0, 0.1);
+    let salt = case(&s, "saltelli");
+    assert_eq!(salt["done"], 8192 * 5);
+    for i in 0..3 {
+        let (a, t) = (index(salt, i, "s1_saltelli"), index(salt, i, "st"));
+        assert!((a - s1[i]).abs() < 0.03, "S1[{i}] {a} vs {}", s1[i]);
+        assert!((t - st[i]).abs() < 0.03, "ST[{i}] {t} vs {}", st[i]);
+        let (lo, hi) = (
+            salt["sensitivity"][i]["st_ci"][0].as_f64().unwrap(),
+            salt["sensitivity"][i]["st_ci"][1].as_f64().unwrap(),
+        );
+        assert!(
+            lo <= t && t <= hi,
+            "ST[{i}] interval ({lo}, {hi}) around {t}"
+        );
+    }
+    let given = case(&s, "given_data");
+    assert_eq!(given["done"], 4096);
+    for i in 0..3 {
+        let a = index(given, i, "s1");
+        assert!(
+            (a - s1[i]).abs() < 0.05,
+            "given-data S1[{i}] {a} vs {}",
+            s1[i]
+        );
+    }
+}
+
+/// Sobol' G function: Saltelli S1 and ST within 0.02 of the analytic values.
+#[test]
+fn sobol_g_indices_end_to_end() {
+    let s = run_study("studies/sobol_g.yaml", "sobol_g");
+    let a = [0.0, 1.0, 4.5, 9.0, 99.0, 99.0];
+    let (s1, st) = wearwork::analysis::sensitivity::sobol_g_indices(&a);
+    let c = case(&s, "saltelli");
+    for i in 0..a.len() {
+        let (x, t) = (index(c, i, "s1_saltelli"), index(c, i, "st"));
+        assert!((x - s1[i]).abs() < 0.02, "S1[{i}] {x} vs {}", s1[i]);
+        assert!((t - st[i]).abs() < 0.02, "ST[{i}] {t} vs {}", st[i]);
+    }
+}
+
+/// The paper study's summary carries the statistics issue's keys for every case.
+#[test]
+fn summary_has_the_analysis_keys() {
+    let out = std::env::temp_dir().join(format!("wearwork-analysis-{}-keys", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let o = Command::new(env!("CARGO_BIN_EXE_wearwork"))
+        .args([
+            "run",
+            "--samples",
+            "24",
+            "--set",
+            "time.t_end=3",
+            "--set",
+            "time.t_avg=1.5",
+            "--threads",
+            "2",
+        ])
+        .args(["--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let _ = std::fs::remove_dir_all(&out);
+    for c in s["cases"].as_array().unwrap() {
+        for key in [
+            "verdict",
+            "reasons",
+            "modes",
+            "bimodality_coefficient",
+            "dip_p_value",
+            "extremes_ratio",
+            "regimes",
+            "representatives",
+            "sensitivity",
+            "convergence",
+        ] {
+            assert!(c.get(key).is_some(), "case {} lacks `{key}`", c["name"]);
+        }
+        let v = c["verdict"].as_str().unwrap();
+        assert!(v == "suitable" || v == "unsuitable");
+        let reasons = c["reasons"].as_array().unwrap();
+        assert_eq!(reasons.len(), 3);
+        let all_pass = reasons.iter().all(|r| r["pass"].as_bool().unwrap());
+        assert_eq!(all_pass, v == "suitable");
+        // one entry per random variable, plus e (x and y vary)
+        let names: Vec<&str> = c["sensitivity"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x["variable"].as_str().unwrap())
+            .collect();
+        assert_eq!(names, ["f", "beta", "mu", "x", "y", "g", "e"]);
+        let reps = c["representatives"].as_array().unwrap();
+        assert!(!reps.is_empty() && reps[0]["label"] == "A");
+    }
+}

@@ -1,0 +1,859 @@
+//! `wearwork run` and `wearwork merge`: determinism across threads and shards, resume
+//! after a crash (test hook and a real SIGKILL), damaged journals, refused resumes, input
+//! errors, failed samples and silent progress output.
+//!
+//! Fixtures: `tests/fixtures/small.yaml` (2 s per sample, a few ms of CPU) and
+//! `tests/fixtures/failing.yaml` (a copy where about half of the samples diverge).
+//! Every test writes into its own folder under the system temporary folder, named by the
+//! process id and the test name, removed when the test ends.
+
+use serde_json::Value;
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitStatus, Stdio};
+use std::time::{Duration, Instant};
+
+const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures");
+
+/// The hook that makes `run` abort after the K-th appended row.
+const ABORT: &str = "WEARWORK_TEST_ABORT_AFTER";
+
+fn small() -> String {
+    format!("{FIXTURES}/small.yaml")
+}
+
+/// A temporary folder for one test, removed on drop (also when the test fails).
+struct Scratch(PathBuf);
+
+impl Scratch {
+    fn new(test: &str) -> Scratch {
+        let p = std::env::temp_dir().join(format!("wearwork-runner-{}-{test}", std::process::id()));
+        let _ = fs::remove_dir_all(&p);
+        fs::create_dir_all(&p).expect("cannot create the scratch folder");
+        Scratch(p)
+    }
+
+    /// A path inside the folder, as a string for the command line.
+    fn at(&self, name: &str) -> String {
+        self.0.join(name).display().to_string()
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = fs::remove_dir_all(&self.0);
+    }
+}
+
+/// What one run of the binary gave.
+struct Out {
+    status: ExitStatus,
+    stdout: String,
+    stderr: String,
+}
+
+impl Out {
+    fn describe(&self) -> String {
+        format!(
+            "{}\n--- stdout\n{}\n--- stderr\n{}",
+            self.status, self.stdout, self.stderr
+        )
+    }
+}
+
+/// Run the binary; `abort_after` sets the crash hook (it is removed otherwise).
+fn wearwork_env(args: &[&str], abort_after: Option<u64>) -> Out {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_wearwork"));
+    cmd.args(args).env_remove(ABORT);
+    if let Some(k) = abort_after {
+        cmd.env(ABORT, k.to_string());
+    }
+    let o = cmd.output().expect("cannot run the wearwork binary");
+    Out {
+        status: o.status,
+        stdout: String::from_utf8(o.stdout).expect("stdout is not UTF-8"),
+        stderr: String::from_utf8(o.stderr).expect("stderr is not UTF-8"),
+    }
+}
+
+fn wearwork(args: &[&str]) -> Out {
+    wearwork_env(args, None)
+}
+
+/// Run and require success: exit 0 and an empty stderr (no progress bar without a terminal).
+fn ok(args: &[&str]) -> Out {
+    let o = wearwork(args);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "wearwork {args:?}: {}",
+        o.describe()
+    );
+    assert_eq!(
+        o.stderr,
+        "",
+        "wearwork {args:?}: stderr not empty: {}",
+        o.describe()
+    );
+    o
+}
+
+/// Run the binary, killed after `limit` (a regression that starts a huge run instead of
+/// refusing it should fail the test, not hang it).
+fn wearwork_limited(args: &[&str], limit: Duration) -> Out {
+    use std::io::Read;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_wearwork"))
+        .args(args)
+        .env_remove(ABORT)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("cannot run the wearwork binary");
+    let t0 = Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().expect("try_wait") {
+            break status;
+        }
+        if t0.elapsed() > limit {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("wearwork {args:?} still running after {limit:?}");
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    };
+    let (mut stdout, mut stderr) = (String::new(), String::new());
+    child
+        .stdout
+        .take()
+        .unwrap()
+        .read_to_string(&mut stdout)
+        .expect("stdout");
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut stderr)
+        .expect("stderr");
+    Out {
+        status,
+        stdout,
+        stderr,
+    }
+}
+
+/// Run and require the bad-input exit code 2 with an `error: ` message and no panic.
+fn bad_input(args: &[&str]) -> Out {
+    let o = wearwork_limited(args, Duration::from_secs(20));
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "wearwork {args:?}: {}",
+        o.describe()
+    );
+    assert!(
+        !o.stderr.contains("panicked"),
+        "wearwork {args:?}: {}",
+        o.describe()
+    );
+    assert!(
+        o.stderr.starts_with("error: "),
+        "wearwork {args:?}: {}",
+        o.describe()
+    );
+    o
+}
+
+/// Run with the crash hook and require that the process died (abort, not a clean exit).
+fn crashed(args: &[&str], k: u64) {
+    let o = wearwork_env(args, Some(k));
+    assert!(
+        !o.status.success() && o.status.code() != Some(2),
+        "wearwork {args:?} with {ABORT}={k} should abort: {}",
+        o.describe()
+    );
+    #[cfg(unix)]
+    {
+        use std::os::unix::process::ExitStatusExt;
+        assert_eq!(o.status.signal(), Some(6), "not SIGABRT: {}", o.describe());
+    }
+}
+
+fn read(p: &Path) -> String {
+    fs::read_to_string(p).unwrap_or_else(|e| panic!("cannot read {}: {e}", p.display()))
+}
+
+fn csv_path(dir: &str) -> PathBuf {
+    Path::new(dir).join("c1").join("samples.csv")
+}
+
+/// Complete data lines of a samples.csv (header and an unterminated last line excluded).
+fn data_rows(p: &Path) -> Vec<String> {
+    let text = read(p);
+    let mut lines: Vec<&str> = text.split('\n').collect();
+    lines.pop(); // "" after the final newline, or a line cut short
+    lines.iter().skip(1).map(|s| s.to_string()).collect()
+}
+
+/// The index column of the data rows.
+fn indices(p: &Path) -> Vec<u64> {
+    data_rows(p)
+        .iter()
+        .map(|l| l.split(',').next().unwrap().parse().expect("index"))
+        .collect()
+}
+
+/// N in the "N samples computed in …" line of `run`.
+fn computed(o: &Out) -> u64 {
+    let line = o
+        .stdout
+        .lines()
+        .find(|l| l.contains("samples computed"))
+        .unwrap_or_else(|| panic!("no `samples computed` line: {}", o.describe()));
+    line.split_whitespace()
+        .next()
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("cannot parse `{line}`"))
+}
+
+fn json(p: &Path) -> Value {
+    serde_json::from_str(&read(p)).unwrap_or_else(|e| panic!("{} is not JSON: {e}", p.display()))
+}
+
+/// samples.csv, run.json (case c1) and summary.json of two output folders, byte for byte.
+fn assert_same_run(a: &str, b: &str) {
+    for rel in ["c1/samples.csv", "c1/run.json", "summary.json"] {
+        let (pa, pb) = (Path::new(a).join(rel), Path::new(b).join(rel));
+        let (ta, tb) = (read(&pa), read(&pb));
+        if ta != tb {
+            let first = ta
+                .lines()
+                .zip(tb.lines())
+                .enumerate()
+                .find(|(_, (x, y))| x != y)
+                .map(|(k, (x, y))| format!("line {}:\n  {x}\n  {y}", k + 1))
+                .unwrap_or_else(|| {
+                    format!("{} vs {} lines", ta.lines().count(), tb.lines().count())
+                });
+            panic!("{rel} differs between {a} and {b}: {first}");
+        }
+    }
+}
+
+/// (1) The thread count changes nothing, for each design; `--set sampling.design=…` is
+/// accepted and really selects the design.
+#[test]
+fn threads_do_not_change_results() {
+    let t = Scratch::new("threads");
+    let s = small();
+    let mut csvs = Vec::new();
+    for design in ["mc", "sobol", "lhs"] {
+        let set = format!("sampling.design={design}");
+        let one = t.at(&format!("{design}-1"));
+        let two = t.at(&format!("{design}-2"));
+        for (dir, threads) in [(&one, "1"), (&two, "2")] {
+            let o = ok(&[
+                "run",
+                &s,
+                "--samples",
+                "48",
+                "--threads",
+                threads,
+                "--set",
+                &set,
+                "--out",
+                dir,
+            ]);
+            assert_eq!(computed(&o), 48, "{}", o.describe());
+        }
+        assert_same_run(&one, &two);
+        let id = json(&Path::new(&one).join("c1/run.json"));
+        assert_eq!(id["design"], design, "run.json: {id}");
+        assert_eq!(id["overrides"], serde_json::json!([set]), "run.json: {id}");
+        let summary = json(&Path::new(&one).join("summary.json"));
+        assert_eq!(summary["cases"][0]["design"], design);
+        assert_eq!(summary["cases"][0]["done"], 48);
+        assert_eq!(indices(&csv_path(&one)), (0..48).collect::<Vec<u64>>());
+        csvs.push(read(&csv_path(&one)));
+    }
+    // the three designs give three different sets of inputs
+    assert_ne!(csvs[0], csvs[1], "sobol gave the MC samples");
+    assert_ne!(csvs[0], csvs[2], "lhs gave the MC samples");
+    assert_ne!(csvs[1], csvs[2], "lhs gave the Sobol samples");
+}
+
+/// (2) Three shards, merged (in any order), give the unsharded run's files; each shard holds
+/// exactly its own indices. LHS too (its design depends on the total sample count).
+#[test]
+fn shards_merge_into_the_unsharded_run() {
+    let t = Scratch::new("shards");
+    let s = small();
+    for design in ["mc", "lhs"] {
+        let set = format!("sampling.design={design}");
+        let whole = t.at(&format!("{design}-whole"));
+        ok(&[
+            "run",
+            &s,
+            "--samples",
+            "30",
+            "--threads",
+            "2",
+            "--set",
+            &set,
+            "--out",
+            &whole,
+        ]);
+        let shards: Vec<String> = (0..3)
+            .map(|i| t.at(&format!("{design}-shard{i}")))
+            .collect();
+        for (i, dir) in shards.iter().enumerate() {
+            let shard = format!("{i}/3");
+            let threads = if i == 1 { "1" } else { "2" };
+            let o = ok(&[
+                "run",
+                &s,
+                "--samples",
+                "30",
+                "--threads",
+                threads,
+                "--set",
+                &set,
+                "--shard",
+                &shard,
+                "--out",
+                dir,
+            ]);
+            assert_eq!(computed(&o), 10, "{}", o.describe());
+            let want: Vec<u64> = (0..30).filter(|k| k % 3 == i as u64).collect();
+            assert_eq!(indices(&csv_path(dir)), want, "shard {shard}");
+            let id = json(&Path::new(dir).join("c1/run.json"));
+            assert_eq!(
+                id["shard"],
+                serde_json::json!({"index": i, "count": 3}),
+                "{id}"
+            );
+            let summary = json(&Path::new(dir).join("summary.json"));
+            assert_eq!(summary["cases"][0]["done"], 10, "{summary}");
+            assert_eq!(summary["cases"][0]["samples"], 30, "{summary}");
+        }
+        let merged = t.at(&format!("{design}-merged"));
+        ok(&[
+            "merge", &shards[0], &shards[1], &shards[2], "--out", &merged,
+        ]);
+        assert_same_run(&whole, &merged);
+        let reordered = t.at(&format!("{design}-merged-201"));
+        ok(&[
+            "merge", &shards[2], &shards[0], &shards[1], "--out", &reordered,
+        ]);
+        assert_same_run(&whole, &reordered);
+        // a shard missing: refused
+        let o = bad_input(&[
+            "merge",
+            &shards[0],
+            &shards[2],
+            "--out",
+            &t.at(&format!("{design}-partial")),
+        ]);
+        assert!(o.stderr.contains("missing"), "{}", o.describe());
+    }
+}
+
+/// (3) Crash after the 7th row (test hook): the rows are kept, a plain rerun is refused, the
+/// resume computes only the missing samples and ends with the uninterrupted run's files.
+#[test]
+fn resume_after_abort_hook() {
+    let t = Scratch::new("abort");
+    let s = small();
+    let (dir, reference) = (t.at("crashed"), t.at("reference"));
+    let args = [
+        "run",
+        &s,
+        "--samples",
+        "40",
+        "--threads",
+        "2",
+        "--out",
+        &dir,
+    ];
+    crashed(&args, 7);
+    let saved = data_rows(&csv_path(&dir)).len() as u64;
+    assert!((7..40).contains(&saved), "{saved} rows saved");
+    assert!(!Path::new(&dir).join("summary.json").exists());
+
+    let before = read(&csv_path(&dir));
+    let o = bad_input(&args);
+    assert!(o.stderr.contains("--resume"), "{}", o.describe());
+    assert_eq!(
+        read(&csv_path(&dir)),
+        before,
+        "the refused run changed samples.csv"
+    );
+
+    let mut resume = args.to_vec();
+    resume.push("--resume");
+    let o = ok(&resume);
+    assert_eq!(computed(&o), 40 - saved, "{}", o.describe());
+    ok(&[
+        "run",
+        &s,
+        "--samples",
+        "40",
+        "--threads",
+        "1",
+        "--out",
+        &reference,
+    ]);
+    assert_same_run(&dir, &reference);
+
+    // resuming a finished run computes nothing and changes nothing
+    let o = ok(&resume);
+    assert_eq!(computed(&o), 0, "{}", o.describe());
+    assert_same_run(&dir, &reference);
+}
+
+/// (4) A real SIGKILL while the samples are being written, then `--resume`.
+#[test]
+fn resume_after_sigkill() {
+    let t = Scratch::new("sigkill");
+    let s = small();
+    let dir = t.at("killed");
+    let csv = csv_path(&dir);
+    let mut samples = 200u64;
+    let saved = loop {
+        let _ = fs::remove_dir_all(&dir);
+        let n = samples.to_string();
+        let mut child = Command::new(env!("CARGO_BIN_EXE_wearwork"))
+            .args(["run", &s, "--samples", &n, "--threads", "1", "--out", &dir])
+            .env_remove(ABORT)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("cannot start wearwork");
+        let t0 = Instant::now();
+        let mut exited = false;
+        loop {
+            if child.try_wait().expect("try_wait").is_some() {
+                exited = true;
+                break;
+            }
+            if fs::read(&csv).is_ok_and(|b| b.iter().filter(|&&c| c == b'\n').count() > 5) {
+                break;
+            }
+            if t0.elapsed() > Duration::from_secs(20) {
+                let _ = child.kill();
+                let _ = child.wait();
+                panic!("no 5 rows in {} after 20 s", csv.display());
+            }
+            std::thread::sleep(Duration::from_millis(2));
+        }
+        if !exited {
+            child.kill().expect("cannot kill wearwork");
+            let status = child.wait().expect("wait");
+            assert!(!status.success(), "{status}");
+        }
+        let saved = data_rows(&csv).len() as u64;
+        // really interrupted: some samples missing and no summary written
+        if !exited && saved < samples && !Path::new(&dir).join("summary.json").exists() {
+            break saved;
+        }
+        samples *= 2;
+        assert!(
+            samples <= 6400,
+            "the run always finished before it could be killed"
+        );
+    };
+    assert!(saved >= 5, "{saved} rows");
+    let n = samples.to_string();
+    let o = ok(&[
+        "run",
+        &s,
+        "--samples",
+        &n,
+        "--threads",
+        "2",
+        "--out",
+        &dir,
+        "--resume",
+    ]);
+    assert_eq!(computed(&o), samples - saved, "{}", o.describe());
+    let reference = t.at("reference");
+    ok(&[
+        "run",
+        &s,
+        "--samples",
+        &n,
+        "--threads",
+        "2",
+        "--out",
+        &reference,
+    ]);
+    assert_same_run(&dir, &reference);
+}
+
+/// (5a) A last line cut short (an interrupted write) is dropped and its sample runs again.
+#[test]
+fn resume_drops_a_cut_last_line() {
+    let t = Scratch::new("cut");
+    let s = small();
+    let dir = t.at("cut");
+    let args = [
+        "run",
+        &s,
+        "--samples",
+        "30",
+        "--threads",
+        "1",
+        "--out",
+        &dir,
+    ];
+    crashed(&args, 7);
+    let csv = csv_path(&dir);
+    let bytes = fs::read(&csv).unwrap();
+    assert_eq!(bytes.last(), Some(&b'\n'));
+    let body = &bytes[..bytes.len() - 1];
+    let last_start = body.iter().rposition(|&c| c == b'\n').unwrap() + 1;
+    let cut = last_start + (bytes.len() - last_start) / 2;
+    fs::write(&csv, &bytes[..cut]).unwrap();
+    let saved = data_rows(&csv).len() as u64;
+    assert_eq!(saved, 6, "7 rows, the last one cut");
+
+    let o = ok(&[
+        "run",
+        &s,
+        "--samples",
+        "30",
+        "--threads",
+        "2",
+        "--out",
+        &dir,
+        "--resume",
+    ]);
+    assert_eq!(computed(&o), 30 - saved, "{}", o.describe());
+    let reference = t.at("reference");
+    ok(&[
+        "run",
+        &s,
+        "--samples",
+        "30",
+        "--threads",
+        "2",
+        "--out",
+        &reference,
+    ]);
+    assert_same_run(&dir, &reference);
+}
+
+/// (5b) A damaged line that is not the last one is refused with its line number, and the
+/// file is left as it is.
+#[test]
+fn resume_refuses_a_corrupt_middle_line() {
+    let t = Scratch::new("corrupt");
+    let s = small();
+    let dir = t.at("corrupt");
+    let args = [
+        "run",
+        &s,
+        "--samples",
+        "30",
+        "--threads",
+        "1",
+        "--out",
+        &dir,
+    ];
+    crashed(&args, 7);
+    let csv = csv_path(&dir);
+    let text = read(&csv);
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let mut fields: Vec<&str> = lines[2].split(',').collect();
+    fields[1] = "abc"; // the input `f` of the second data row (line 3)
+    lines[2] = fields.join(",");
+    let damaged = lines.join("\n") + "\n";
+    fs::write(&csv, &damaged).unwrap();
+
+    let mut resume = args.to_vec();
+    resume.push("--resume");
+    let o = bad_input(&resume);
+    assert!(o.stderr.contains("samples.csv:3:"), "{}", o.describe());
+    assert!(o.stderr.contains("abc"), "{}", o.describe());
+    assert_eq!(
+        read(&csv),
+        damaged,
+        "the refused resume changed samples.csv"
+    );
+}
+
+/// (6) A resume is refused when the saved samples belong to another run: the study file
+/// changed, another sample count, another design. The saved work stays usable.
+#[test]
+fn resume_refuses_another_run() {
+    let t = Scratch::new("other-run");
+    let study = t.at("study.yaml");
+    fs::copy(small(), &study).unwrap();
+    let dir = t.at("out");
+    let args = [
+        "run",
+        &study,
+        "--samples",
+        "30",
+        "--threads",
+        "1",
+        "--out",
+        &dir,
+        "--resume",
+    ];
+    crashed(&args[..8], 5);
+    let csv_before = read(&csv_path(&dir));
+
+    // another sample count
+    let o = bad_input(&[
+        "run",
+        &study,
+        "--samples",
+        "31",
+        "--threads",
+        "1",
+        "--out",
+        &dir,
+        "--resume",
+    ]);
+    assert!(o.stderr.contains("sample count"), "{}", o.describe());
+    assert!(o.stderr.contains("31"), "{}", o.describe());
+    // another design
+    let o = bad_input(&[
+        "run",
+        &study,
+        "--samples",
+        "30",
+        "--threads",
+        "1",
+        "--set",
+        "sampling.design=lhs",
+        "--out",
+        &dir,
+        "--resume",
+    ]);
+    assert!(o.stderr.contains("design"), "{}", o.describe());
+    assert_eq!(read(&csv_path(&dir)), csv_before);
+
+    // the study file edited (its description): refused, then accepted once restored
+    let original = read(Path::new(&study));
+    let edited = original.replacen(
+        "name: small\n",
+        "name: small\ndescription: edited copy\n",
+        1,
+    );
+    assert_ne!(edited, original);
+    fs::write(&study, &edited).unwrap();
+    ok(&["check", &study]);
+    let o = bad_input(&args);
+    assert!(
+        o.stderr.contains("SHA-256") || o.stderr.contains("another run"),
+        "{}",
+        o.describe()
+    );
+    assert_eq!(read(&csv_path(&dir)), csv_before);
+
+    fs::write(&study, &original).unwrap();
+    let saved = data_rows(&csv_path(&dir)).len() as u64;
+    let o = ok(&args);
+    assert_eq!(computed(&o), 30 - saved, "{}", o.describe());
+    let reference = t.at("reference");
+    ok(&[
+        "run",
+        &study,
+        "--samples",
+        "30",
+        "--threads",
+        "2",
+        "--out",
+        &reference,
+    ]);
+    assert_same_run(&dir, &reference);
+}
+
+/// (7a) Bad command-line values: exit 2, a message naming the value, nothing written.
+#[test]
+fn bad_run_arguments_exit_2() {
+    let t = Scratch::new("bad-args");
+    let s = small();
+    let cases: [(&[&str], &str); 7] = [
+        (&["--samples", "0"], "--samples 0"),
+        (&["--samples", "100000000000"], "--samples 100000000000"),
+        (
+            &["--set", "sampling.design=sobol", "--samples", "70000"],
+            "2^16",
+        ),
+        (&["--shard", "3/2"], "--shard 3/2"),
+        (&["--shard", "0/0"], "--shard 0/0"),
+        (&["--shard", "x"], "--shard x"),
+        (&["--threads", "0"], "--threads 0"),
+    ];
+    for (k, (extra, needle)) in cases.iter().enumerate() {
+        let dir = t.at(&format!("out{k}"));
+        let mut args = vec!["run", s.as_str(), "--out", dir.as_str()];
+        if !extra.contains(&"--threads") {
+            args.extend(["--threads", "1"]);
+        }
+        args.extend(extra.iter());
+        let o = bad_input(&args);
+        assert!(
+            o.stderr.contains(needle),
+            "wearwork {args:?}: {}",
+            o.describe()
+        );
+        assert!(!Path::new(&dir).exists(), "wearwork {args:?} created {dir}");
+    }
+}
+
+/// (7b) Shards of two different studies (another name, or the same name with another text)
+/// are not merged.
+#[test]
+fn merge_refuses_shards_of_different_studies() {
+    let t = Scratch::new("merge-studies");
+    let s = small();
+    let text = read(Path::new(&s));
+    let renamed = t.at("renamed.yaml");
+    fs::write(
+        &renamed,
+        text.replacen("name: small\n", "name: small_b\n", 1),
+    )
+    .unwrap();
+    let described = t.at("described.yaml");
+    fs::write(
+        &described,
+        text.replacen("name: small\n", "name: small\ndescription: another\n", 1),
+    )
+    .unwrap();
+
+    let a0 = t.at("a0");
+    ok(&[
+        "run",
+        &s,
+        "--samples",
+        "6",
+        "--threads",
+        "1",
+        "--shard",
+        "0/2",
+        "--out",
+        &a0,
+    ]);
+    for (study, name, needle) in [
+        (&renamed, "renamed", "the study differs"),
+        (&described, "described", "SHA-256 differs"),
+    ] {
+        let b1 = t.at(&format!("{name}1"));
+        ok(&[
+            "run",
+            study,
+            "--samples",
+            "6",
+            "--threads",
+            "1",
+            "--shard",
+            "1/2",
+            "--out",
+            &b1,
+        ]);
+        let merged = t.at(&format!("merged-{name}"));
+        let o = bad_input(&["merge", &a0, &b1, "--out", &merged]);
+        assert!(o.stderr.contains(needle), "{}", o.describe());
+        assert!(!Path::new(&merged).join("summary.json").exists());
+    }
+}
+
+/// (8) Failed samples are recorded (empty outputs, quoted error), the run goes on and the
+/// summary counts them; W̄ statistics come from the successful samples only. A resume
+/// reads the failed rows back unchanged.
+#[test]
+fn failed_samples_are_recorded() {
+    let t = Scratch::new("failing");
+    let f = format!("{FIXTURES}/failing.yaml");
+    ok(&["check", &f]);
+    let dir = t.at("out");
+    let o = ok(&[
+        "run",
+        &f,
+        "--samples",
+        "40",
+        "--threads",
+        "2",
+        "--out",
+        &dir,
+    ]);
+    assert_eq!(computed(&o), 40);
+
+    let summary = json(&Path::new(&dir).join("summary.json"));
+    let case = &summary["cases"][0];
+    let failed = case["failed"].as_u64().expect("failed");
+    assert!(
+        failed > 0 && failed < 40,
+        "failed = {failed}: tune tests/fixtures/failing.yaml"
+    );
+    assert_eq!(case["done"], 40);
+
+    let text = read(&csv_path(&dir));
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (w, err) = (col("wbar_w"), col("error"));
+    assert_eq!(err, header.len() - 1);
+    let mut n_failed = 0;
+    let mut wbar = Vec::new();
+    for line in text.lines().skip(1) {
+        let fields: Vec<&str> = line.splitn(header.len(), ',').collect();
+        assert_eq!(fields.len(), header.len(), "{line}");
+        if fields[err].is_empty() {
+            wbar.push(fields[w].parse::<f64>().expect("wbar_w") * 1e3);
+        } else {
+            n_failed += 1;
+            assert_eq!(fields[w], "", "{line}");
+            assert!(
+                fields[err].starts_with('"') && fields[err].ends_with('"'),
+                "{line}"
+            );
+            assert!(fields[err].contains("diverged"), "{line}");
+        }
+    }
+    assert_eq!(n_failed, failed, "summary.json and samples.csv disagree");
+    let min = wbar.iter().copied().fold(f64::INFINITY, f64::min);
+    let max = wbar.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    assert_eq!(case["wbar_mw"]["min"].as_f64(), Some(min), "{case}");
+    assert_eq!(case["wbar_mw"]["max"].as_f64(), Some(max), "{case}");
+
+    // crash, resume: the failed rows survive the journal
+    let again = t.at("resumed");
+    let args = [
+        "run",
+        &f,
+        "--samples",
+        "40",
+        "--threads",
+        "2",
+        "--out",
+        &again,
+    ];
+    crashed(&args, 12);
+    let mut resume = args.to_vec();
+    resume.push("--resume");
+    ok(&resume);
+    assert_same_run(&dir, &again);
+}
+
+/// (9) No progress output when stderr is not a terminal.
+#[test]
+fn progress_is_silent_without_a_terminal() {
+    let t = Scratch::new("progress");
+    let dir = t.at("out");
+    let o = wearwork(&[
+        "run",
+        &small(),
+        "--samples",
+        "24",
+        "--threads",
+        "2",
+        "--out",
+        &dir,
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", o.describe());
+    assert_eq!(o.stderr, "", "stderr of a successful run: {}", o.describe());
+    assert!(o.stdout.contains("24 samples computed"), "{}", o.describe());
+}
