@@ -61,12 +61,11 @@ fn ishigami_indices_end_to_end() {
     }
     let given = case(&s, "given_data");
     assert_eq!(given["done"], 4096);
-    for i in 0..3 {
+    for (i, exact) in s1.iter().enumerate() {
         let a = index(given, i, "s1");
         assert!(
-            (a - s1[i]).abs() < 0.05,
-            "given-data S1[{i}] {a} vs {}",
-            s1[i]
+            (a - exact).abs() < 0.05,
+            "given-data S1[{i}] {a} vs {exact}"
         );
     }
 }
