@@ -8,6 +8,7 @@
 pub mod analysis;
 pub mod cli;
 pub mod dynamics;
+pub mod report;
 pub mod rig;
 pub mod runner;
 pub mod sampling;

@@ -31,6 +31,12 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Render DIR/index.html again from a run folder's saved samples (no simulation of
+    /// the samples; the motions of A, B, C are simulated again from their saved inputs).
+    Report {
+        /// A run folder (written by `run` or `merge`).
+        dir: PathBuf,
+    },
     /// Validate a study and print one line per case.
     Check {
         /// Study file (default: the embedded paper study).
@@ -154,6 +160,10 @@ fn run_study(args: RunArgs, out: &mut impl Write) -> Result<()> {
     };
     let report = runner::run(&s, &opts)?;
     out.write_all(cli::run_text(&report.summary, &report.out).as_bytes())?;
+    if report.summary.shard.is_none() {
+        let html = wearwork::report::write_report(&report.out)?;
+        writeln!(out, "report: {}", html.display())?;
+    }
     writeln!(
         out,
         "{} samples computed in {:.1} s on {} threads",
@@ -171,6 +181,12 @@ fn run(cli: Cli) -> Result<()> {
         Some(Command::Merge { dirs, out: dest }) => {
             let summary = runner::merge::merge(&dirs, &dest)?;
             out.write_all(cli::run_text(&summary, &dest).as_bytes())?;
+            let html = wearwork::report::write_report(&dest)?;
+            writeln!(out, "report: {}", html.display())?;
+        }
+        Some(Command::Report { dir }) => {
+            let html = wearwork::report::write_report(&dir)?;
+            writeln!(out, "report: {}", html.display())?;
         }
         Some(Command::Check { study }) => {
             let s = load(&study)?;

@@ -58,6 +58,11 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Summary, RunError> {
         }
     }
     fs::create_dir_all(out).map_err(io("cannot create output folder", out))?;
+    let study_text = dirs[0].join("study.yaml");
+    if study_text.exists() {
+        let bytes = fs::read(&study_text).map_err(io("cannot read", &study_text))?;
+        write_atomic(&out.join("study.yaml"), &bytes)?;
+    }
     let mut cases = Vec::new();
     for case in &first.cases {
         let mut id0: Option<CaseIdentity> = None;

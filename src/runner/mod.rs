@@ -517,6 +517,17 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunReport, RunError
         .build()
         .map_err(|e| RunError::Input(format!("cannot start {threads} threads: {e}")))?;
     fs::create_dir_all(&out).map_err(io("cannot create output folder", &out))?;
+    // the study as run, verbatim: the report re-renders from it without the original file
+    write_atomic(&out.join("study.yaml"), study.text.as_bytes())?;
+    // a study's own report template, copied so that `report DIR` finds it
+    if let Some(t) = &study.study.report.templates {
+        let base = Path::new(&study.file).parent().unwrap_or(Path::new("."));
+        let src = base.join(t).join("report.html");
+        let text = fs::read(&src).map_err(io("cannot read the study's report template", &src))?;
+        let dst = out.join("templates");
+        fs::create_dir_all(&dst).map_err(io("cannot create", &dst))?;
+        write_atomic(&dst.join("report.html"), &text)?;
+    }
 
     // refuse to mix with saved work unless resuming
     for pc in &cases {
@@ -632,6 +643,7 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunReport, RunError
     let prov = serde_json::json!({
         "program": "wearwork",
         "version": env!("CARGO_PKG_VERSION"),
+        "date_utc": crate::report::provenance::utc_now(),
         "threads": threads,
         "wall_time_s": wall_s,
         "samples_computed": computed,

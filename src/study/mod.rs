@@ -338,6 +338,12 @@ impl LoadedStudy {
 }
 
 impl ResolvedCase {
+    /// The value of a study path (or random-variable name) in this case, as resolved
+    /// (random variables at their nominal value).
+    pub fn value(&self, name_or_path: &str) -> Option<f64> {
+        tree::get_number(&tree::to_tree(&self.study), &variable_path(name_or_path))
+    }
+
     /// Parameters with every random variable at its nominal value.
     pub fn nominal_params(&self) -> Params {
         params_from(&self.study, self.basis.clone())

@@ -32,6 +32,9 @@ pub struct Study {
     /// Statistics settings: KDE, modes, bootstrap, verdict rules.
     #[serde(default)]
     pub analysis: crate::analysis::AnalysisSettings,
+    /// Report settings.
+    #[serde(default)]
+    pub report: ReportSettings,
     /// What a sample computes: the rig (default), or an analytic test function that
     /// validates designs, indices and report end to end against known Sobol indices.
     #[serde(default)]
@@ -398,6 +401,16 @@ impl Distribution {
             Distribution::Fixed(v) => format!("fixed {v}"),
         }
     }
+}
+
+/// Report settings (`report:` in a study file).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReportSettings {
+    /// A folder with a `report.html` minijinja template replacing the embedded one,
+    /// relative to the study file and inside its folder (no absolute path, no `..`).
+    #[serde(default)]
+    pub templates: Option<String>,
 }
 
 /// The model evaluated for each sample.

@@ -140,6 +140,18 @@ pub fn set(t: &mut Value, path: &str, v: &Scalar) -> Result<(), String> {
     Ok(())
 }
 
+/// The number at `path`, if there is one.
+pub fn get_number(t: &Value, path: &str) -> Option<f64> {
+    let mut cur = t;
+    for s in segments(path).ok()? {
+        cur = match s {
+            Seg::Key(k) => cur.get(k)?,
+            Seg::Index(i) => cur.get(i)?,
+        };
+    }
+    cur.as_f64()
+}
+
 /// Whether `path` exists and holds a number (or an unset optional value).
 pub fn is_number_slot(t: &Value, path: &str) -> Result<(), String> {
     let mut probe = t.clone();

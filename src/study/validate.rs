@@ -283,6 +283,24 @@ pub fn study(s: &Study) -> Vec<Diagnostic> {
             "at most 65536 samples with design sobol or saltelli (or design mc / lhs)",
         );
     }
+    // --- report
+    if let Some(t) = &s.report.templates {
+        let p = std::path::Path::new(t);
+        let escapes = p.is_absolute()
+            || p.components().any(|c| {
+                !matches!(
+                    c,
+                    std::path::Component::Normal(_) | std::path::Component::CurDir
+                )
+            });
+        if t.is_empty() || escapes {
+            c.err(
+                "report.templates",
+                format!("`{t}` is not a folder inside the study's own folder"),
+                "a relative path without `..`, e.g. `my_templates`",
+            );
+        }
+    }
     // --- analysis
     let a = &s.analysis;
     if !(16..=65536).contains(&a.grid_points) {

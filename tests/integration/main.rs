@@ -3,5 +3,6 @@
 mod analysis;
 mod cli;
 mod physics;
+mod report;
 mod runner;
 mod studies;

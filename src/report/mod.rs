@@ -1,0 +1,739 @@
+//! The HTML report: one self-contained file (inline SVG figures, no JavaScript, no
+//! network), rendered from a run folder — the saved study, samples and summary — so that
+//! it can be re-rendered without simulating (`wearwork report DIR`).
+//!
+//! Pieces: [`figures`] (plotters SVG → String), [`markdown`] (narrative text, no raw HTML),
+//! [`provenance`], and minijinja templates (`templates/`, embedded in the binary; a study
+//! may name its own folder with `report.templates`, copied into the run folder at run time).
+
+pub mod figures;
+pub mod markdown;
+pub mod provenance;
+
+use crate::analysis::{self, CaseAnalysis};
+use crate::dynamics::{self, Options, VecHistory};
+use crate::runner::csv::{CaseFile, parse_rows};
+use crate::runner::{CaseIdentity, RunError, Summary, analysis_input, io, write_atomic};
+use crate::study::schema::{Basis, Model};
+use crate::study::{self, LoadedStudy, ResolvedCase, build_basis};
+use serde::Serialize;
+use std::fs;
+use std::path::{Path, PathBuf};
+
+/// The embedded template.
+pub const REPORT_TEMPLATE: &str = include_str!("../../templates/report.html");
+
+/// The paper's Table 1 (modal data in water): f (Hz), m (kg), k (N/m), ξ.
+pub const PAPER_TABLE_1: [(f64, f64, f64, f64); 6] = [
+    (11.1, 0.83, 4.04e3, 0.0037),
+    (96.0, 0.45, 1.64e5, 0.0142),
+    (239.0, 0.25, 5.64e5, 0.015),
+    (500.0, 0.22, 2.16e6, 0.015),
+    (1010.0, 0.17, 6.85e6, 0.015),
+    (1780.0, 0.16, 2.00e7, 0.015),
+];
+
+#[derive(Serialize)]
+struct ModeRow {
+    n: usize,
+    f: String,
+    m: String,
+    k: String,
+    xi: String,
+    phi_c: String,
+    phi_d: String,
+    paper_f: String,
+    paper_m: String,
+    paper_k: String,
+    paper_xi: String,
+}
+
+#[derive(Serialize)]
+struct Param {
+    group: String,
+    name: String,
+    value: String,
+}
+
+#[derive(Serialize)]
+struct VarRow {
+    variable: String,
+    unit: String,
+    values: Vec<String>,
+}
+
+#[derive(Serialize)]
+struct Motion {
+    label: String,
+    role: String,
+    index: u64,
+    wbar: String,
+    regime: String,
+    inputs: String,
+    orbit_svg: String,
+    force_svg: String,
+    note: String,
+}
+
+#[derive(Serialize)]
+struct SensRow {
+    variable: String,
+    spearman: String,
+    spearman_ci: String,
+    prcc: String,
+    s1: String,
+    st: String,
+}
+
+#[derive(Serialize)]
+struct Figure {
+    title: String,
+    svg: String,
+}
+
+#[derive(Serialize)]
+struct CaseView {
+    name: String,
+    description_html: String,
+    verdict: String,
+    suitable: bool,
+    reasons: Vec<(String, bool)>,
+    summary_line: String,
+    samples: u64,
+    failed: u64,
+    design: String,
+    seed: u64,
+    stats: Vec<(String, String)>,
+    regimes: Vec<(String, String)>,
+    pdf_svg: String,
+    scatter: Vec<Figure>,
+    motions: Vec<Motion>,
+    sensitivity: Vec<SensRow>,
+    sensitivity_svg: String,
+    convergence_svg: String,
+    convergence: Vec<Vec<String>>,
+    samples_link: String,
+    unit: String,
+}
+
+#[derive(Serialize)]
+struct Prov {
+    study_text: String,
+    study_file: String,
+    sha256: String,
+    build: provenance::Build,
+    threads: String,
+    wall_time: String,
+    date: String,
+    overrides: String,
+}
+
+#[derive(Serialize)]
+struct Context {
+    title: String,
+    name: String,
+    description_html: String,
+    date: String,
+    rig: bool,
+    basis_source: String,
+    normalisation: String,
+    modal_table: Vec<ModeRow>,
+    fixed: Vec<Param>,
+    case_names: Vec<String>,
+    random_table: Vec<VarRow>,
+    assumptions: Vec<(String, String, String)>,
+    cases: Vec<CaseView>,
+    provenance: Prov,
+}
+
+fn g(x: f64) -> String {
+    if !x.is_finite() {
+        return "–".into();
+    }
+    let a = x.abs();
+    if a != 0.0 && !(1e-3..1e5).contains(&a) {
+        format!("{x:.3e}")
+    } else if a >= 100.0 {
+        format!("{x:.1}")
+    } else {
+        format!("{x:.4}")
+            .trim_end_matches('0')
+            .trim_end_matches('.')
+            .to_string()
+    }
+}
+
+fn read_json<T: serde::de::DeserializeOwned>(p: &Path) -> Result<T, RunError> {
+    let text = fs::read_to_string(p).map_err(io("cannot read", p))?;
+    serde_json::from_str(&text).map_err(|e| RunError::Input(format!("{}: {e}", p.display())))
+}
+
+/// Render `DIR/index.html` from a run folder and return its path.
+pub fn write_report(dir: &Path) -> Result<PathBuf, RunError> {
+    let html = render(dir)?;
+    let out = dir.join("index.html");
+    write_atomic(&out, html.as_bytes())?;
+    Ok(out)
+}
+
+/// The report of a run folder, as HTML.
+pub fn render(dir: &Path) -> Result<String, RunError> {
+    let study_path = dir.join("study.yaml");
+    let text = fs::read_to_string(&study_path).map_err(io(
+        "cannot read (is this a wearwork run folder?)",
+        &study_path,
+    ))?;
+    let loaded = study::load_str(&text, &study_path.display().to_string())?;
+    let summary: Summary = read_json(&dir.join("summary.json"))?;
+    if summary.shard.is_some() {
+        return Err(RunError::Input(format!(
+            "{} holds one shard of a run; merge the shards (`wearwork merge`) and report the merged folder",
+            dir.display()
+        )));
+    }
+    let prov_json: serde_json::Value =
+        read_json(&dir.join("provenance.json")).unwrap_or(serde_json::Value::Null);
+    let template = {
+        let custom = dir.join("templates").join("report.html");
+        if custom.exists() {
+            fs::read_to_string(&custom).map_err(io("cannot read", &custom))?
+        } else {
+            REPORT_TEMPLATE.to_string()
+        }
+    };
+    let ctx = context(dir, &loaded, &summary, &prov_json)?;
+    let mut env = minijinja::Environment::new();
+    env.set_undefined_behavior(minijinja::UndefinedBehavior::Strict);
+    env.set_auto_escape_callback(|_| minijinja::AutoEscape::Html);
+    env.add_template_owned("report.html", template)
+        .map_err(|e| RunError::Input(format!("report template: {e}")))?;
+    let tpl = env
+        .get_template("report.html")
+        .map_err(|e| RunError::Input(format!("report template: {e}")))?;
+    tpl.render(minijinja::Value::from(minijinja::value::Serde(&ctx)))
+        .map_err(|e| RunError::Input(format!("report template: {e:#}")))
+}
+
+fn context(
+    dir: &Path,
+    loaded: &LoadedStudy,
+    summary: &Summary,
+    prov: &serde_json::Value,
+) -> Result<Context, RunError> {
+    let st = &loaded.study;
+    let rig = matches!(st.model, Model::Rig);
+    let mut cases = Vec::new();
+    let mut resolved: Vec<ResolvedCase> = Vec::new();
+    for cs in &summary.cases {
+        let cdir = dir.join(&cs.name);
+        let id: CaseIdentity = read_json(&cdir.join("run.json"))?;
+        let file = CaseFile::new(&cdir);
+        let csv_text = fs::read_to_string(file.csv()).map_err(io("cannot read", &file.csv()))?;
+        let mut rows = parse_rows(&csv_text, &id, &file.csv())?;
+        rows.sort_by_key(|r| r.index);
+        let sets = crate::cli::parse_sets(&id.overrides)?;
+        let rc = loaded.case(&cs.name, &sets)?;
+        let (samples, saltelli) = analysis_input(&id, &rows);
+        let a = analysis::analyse(&id.analysis, &samples, saltelli.as_ref());
+        cases.push(case_view(&rc, &id, cs, &samples, &a, rig));
+        resolved.push(rc);
+    }
+    // the study tables (from the first case's resolved study, per-case values beside)
+    let (basis_source, modal_table, normalisation) = if rig {
+        let basis = build_basis(st).map_err(|(p, m)| RunError::Input(format!("`{p}`: {m}")))?;
+        let src = match &st.rig.basis {
+            Basis::Tabulated(_) => "tabulated modes",
+            Basis::Beam(_) => "beam finite elements",
+            Basis::Hybrid(_) => "hybrid: beam shapes with measured frequencies, masses and damping",
+        };
+        let rows = basis
+            .modes
+            .iter()
+            .enumerate()
+            .map(|(i, m)| {
+                let p = PAPER_TABLE_1.get(i);
+                ModeRow {
+                    n: i + 1,
+                    f: g(m.f_hz),
+                    m: g(m.m_kg),
+                    k: format!("{:.3e}", m.k_n_per_m),
+                    xi: format!("{:.2}", 100.0 * m.xi),
+                    phi_c: g(m.phi_contact),
+                    phi_d: g(m.phi_drive),
+                    paper_f: p.map(|p| g(p.0)).unwrap_or_default(),
+                    paper_m: p.map(|p| g(p.1)).unwrap_or_default(),
+                    paper_k: p.map(|p| format!("{:.3e}", p.2)).unwrap_or_default(),
+                    paper_xi: p.map(|p| format!("{:.2}", 100.0 * p.3)).unwrap_or_default(),
+                }
+            })
+            .collect();
+        (
+            src.to_string(),
+            rows,
+            format!("{:?}", st.rig.normalisation).to_lowercase(),
+        )
+    } else {
+        (String::new(), Vec::new(), String::new())
+    };
+    let fixed = if rig {
+        let f = &st.friction;
+        let p = |group: &str, name: &str, value: String| Param {
+            group: group.into(),
+            name: name.into(),
+            value,
+        };
+        let params = resolved.first().map(|rc| rc.nominal_params());
+        let mut v = vec![
+            p(
+                "support",
+                "impact stiffness K_c",
+                format!("{} N/m", g(st.support.kc)),
+            ),
+            p(
+                "support",
+                "contact damping C_c",
+                format!("{} N·s/m", g(st.support.cc)),
+            ),
+            p("friction", "law", format!("{:?}", f.model)),
+            p(
+                "friction",
+                "μ_s / μ_d",
+                if f.mu_static.is_some() {
+                    "set separately".into()
+                } else {
+                    "equal (μ_s = μ_d = μ)".into()
+                },
+            ),
+        ];
+        if let Some(pp) = &params {
+            v.push(p(
+                "friction",
+                "stick stiffness K_t",
+                format!("{} N/m", g(pp.friction.k_t)),
+            ));
+            v.push(p(
+                "friction",
+                "stick damping C_t",
+                format!("{} N·s/m", g(pp.friction.c_t)),
+            ));
+        }
+        v.extend([
+            p(
+                "friction",
+                "stick speed threshold",
+                format!("{} m/s", g(f.v_stick)),
+            ),
+            p(
+                "drive",
+                "gyration radius r",
+                format!("{} mm", g(st.drive.r * 1e3)),
+            ),
+            p("drive", "correction factor α", g(st.drive.alpha)),
+            p("time", "time step dt", format!("{} s", g(st.time.dt))),
+            p("time", "simulated time", format!("{} s", g(st.time.t_end))),
+            p(
+                "time",
+                "averaging window",
+                format!("last {} s", g(st.time.t_end - st.time.t_avg)),
+            ),
+        ]);
+        v
+    } else {
+        Vec::new()
+    };
+    // Table 2 layout: rows = variables (m1, m2 first for the rig), columns = cases
+    let mut names: Vec<String> = if rig {
+        vec!["m1".into(), "m2".into()]
+    } else {
+        Vec::new()
+    };
+    for rc in &resolved {
+        for v in &rc.vars {
+            if !names.contains(&v.name) {
+                names.push(v.name.clone());
+            }
+        }
+    }
+    let random_table = names
+        .iter()
+        .map(|n| {
+            let unit = study::VARIABLES
+                .iter()
+                .find(|(v, _, _)| v == n)
+                .map(|(_, _, u)| u.to_string())
+                .unwrap_or_default();
+            VarRow {
+                variable: n.clone(),
+                unit,
+                values: resolved
+                    .iter()
+                    .map(|rc| match rc.vars.iter().find(|v| &v.name == n) {
+                        Some(v) => v.dist.describe(),
+                        None => rc
+                            .value(n)
+                            .map(|x| format!("{} (fixed)", g(x)))
+                            .unwrap_or_else(|| "–".into()),
+                    })
+                    .collect(),
+            }
+        })
+        .collect();
+    let sget = |k: &str| {
+        prov.get(k)
+            .map(|v| v.to_string().trim_matches('"').to_string())
+    };
+    Ok(Context {
+        title: format!("Wear-test dynamics: {}", st.name),
+        name: st.name.clone(),
+        description_html: markdown::to_html(&st.description),
+        date: sget("date_utc").unwrap_or_else(provenance::utc_now),
+        rig,
+        basis_source,
+        normalisation,
+        modal_table,
+        fixed,
+        case_names: resolved.iter().map(|r| r.name.clone()).collect(),
+        random_table,
+        assumptions: st
+            .assumptions
+            .iter()
+            .map(|a| (a.what.clone(), a.value.clone(), a.why.clone()))
+            .collect(),
+        cases,
+        provenance: Prov {
+            study_text: loaded.text.clone(),
+            study_file: "study.yaml".into(),
+            sha256: summary.study_sha256.clone(),
+            build: provenance::build(),
+            threads: sget("threads").unwrap_or_else(|| "–".into()),
+            wall_time: prov
+                .get("wall_time_s")
+                .and_then(|v| v.as_f64())
+                .map(|s| format!("{s:.1} s"))
+                .unwrap_or_else(|| "–".into()),
+            date: sget("date_utc").unwrap_or_else(|| "–".into()),
+            overrides: if summary.overrides.is_empty() {
+                "none".into()
+            } else {
+                summary.overrides.join(" ")
+            },
+        },
+    })
+}
+
+fn case_view(
+    rc: &ResolvedCase,
+    id: &CaseIdentity,
+    cs: &crate::runner::CaseSummary,
+    s: &analysis::Samples,
+    a: &CaseAnalysis,
+    rig: bool,
+) -> CaseView {
+    let unit = if rig { "mW" } else { "" };
+    let ylab = if rig {
+        "W̄ (mW)".to_string()
+    } else {
+        "y".to_string()
+    };
+    let marks: Vec<figures::Mark> = a
+        .representatives
+        .iter()
+        .map(|r| figures::Mark {
+            label: r.label.clone(),
+            x: r.wbar,
+        })
+        .collect();
+    let pdf_svg = figures::pdf_figure(
+        &a.histogram.edges,
+        &a.histogram.density,
+        &a.kde.grid,
+        &a.kde.density,
+        &s.response,
+        &marks,
+        &ylab,
+    );
+    let regimes_of = s
+        .regimes
+        .clone()
+        .unwrap_or_else(|| vec!["none".into(); s.response.len()]);
+    let mut scatter: Vec<Figure> = s
+        .names
+        .iter()
+        .zip(&s.inputs)
+        .map(|(n, x)| {
+            let unit = study::VARIABLES
+                .iter()
+                .find(|(v, _, _)| v == n)
+                .map(|(_, _, u)| *u)
+                .unwrap_or("");
+            let label = if unit.is_empty() || unit == "-" {
+                n.clone()
+            } else {
+                format!("{n} ({unit})")
+            };
+            Figure {
+                title: format!("W̄ against {n}"),
+                svg: figures::scatter_figure(x, &s.response, &regimes_of, &label, &ylab),
+            }
+        })
+        .collect();
+    if let Some(e) = &s.e
+        && a.sensitivity.iter().any(|v| v.variable == "e")
+    {
+        let e_mm: Vec<f64> = e.iter().map(|x| x * 1e3).collect();
+        scatter.push(Figure {
+            title: "W̄ against the eccentricity e".into(),
+            svg: figures::scatter_figure(
+                &e_mm,
+                &s.response,
+                &regimes_of,
+                "e = sqrt(x² + y²) (mm)",
+                &ylab,
+            ),
+        });
+    }
+    let motions = if rig {
+        a.representatives.iter().map(|r| motion(rc, r)).collect()
+    } else {
+        Vec::new()
+    };
+    let sens_groups: Vec<String> = a.sensitivity.iter().map(|v| v.variable.clone()).collect();
+    let mut series = vec![
+        (
+            "|Spearman|".to_string(),
+            a.sensitivity
+                .iter()
+                .map(|v| v.spearman.abs())
+                .collect::<Vec<_>>(),
+        ),
+        (
+            "|PRCC|".to_string(),
+            a.sensitivity.iter().map(|v| v.prcc.abs()).collect(),
+        ),
+        (
+            "S1 (given data)".to_string(),
+            a.sensitivity.iter().map(|v| v.s1).collect(),
+        ),
+    ];
+    if a.sensitivity.iter().any(|v| v.st.is_some()) {
+        series.push((
+            "S1 (Saltelli)".to_string(),
+            a.sensitivity
+                .iter()
+                .map(|v| v.s1_saltelli.unwrap_or(f64::NAN))
+                .collect(),
+        ));
+        series.push((
+            "ST (Jansen)".to_string(),
+            a.sensitivity
+                .iter()
+                .map(|v| v.st.unwrap_or(f64::NAN))
+                .collect(),
+        ));
+    }
+    let sensitivity_svg = figures::bars_figure(&sens_groups, &series, "index");
+    let sensitivity = a
+        .sensitivity
+        .iter()
+        .map(|v| SensRow {
+            variable: v.variable.clone(),
+            spearman: g(v.spearman),
+            spearman_ci: format!("[{}, {}]", g(v.spearman_ci.0), g(v.spearman_ci.1)),
+            prcc: g(v.prcc),
+            s1: g(v.s1),
+            st: v.st.map(g).unwrap_or_else(|| "–".into()),
+        })
+        .collect();
+    let c = &a.convergence;
+    let band = |label: &str,
+                f: &dyn Fn(
+        &analysis::convergence::ConvergencePoint,
+    ) -> analysis::convergence::Banded| figures::Band {
+        label: label.into(),
+        n: c.iter().map(|p| p.n as f64).collect(),
+        value: c.iter().map(|p| f(p).value).collect(),
+        lo: c.iter().map(|p| f(p).lo).collect(),
+        hi: c.iter().map(|p| f(p).hi).collect(),
+    };
+    let convergence_svg = figures::convergence_figure(
+        &[
+            band("5 % quantile", &|p| p.q05),
+            band("mean", &|p| p.mean),
+            band("median", &|p| p.q50),
+            band("95 % quantile", &|p| p.q95),
+        ],
+        &ylab,
+    );
+    let convergence = c
+        .iter()
+        .map(|p| {
+            vec![
+                p.n.to_string(),
+                format!("{} [{}, {}]", g(p.mean.value), g(p.mean.lo), g(p.mean.hi)),
+                format!("{} [{}, {}]", g(p.q05.value), g(p.q05.lo), g(p.q05.hi)),
+                format!("{} [{}, {}]", g(p.q95.value), g(p.q95.lo), g(p.q95.hi)),
+                format!(
+                    "{} [{}, {}]",
+                    g(p.extremes_ratio.value),
+                    g(p.extremes_ratio.lo),
+                    g(p.extremes_ratio.hi)
+                ),
+            ]
+        })
+        .collect();
+    let d = &a.dispersion;
+    let stats = vec![
+        ("samples used".into(), d.n.to_string()),
+        (
+            "min / median / max".into(),
+            format!("{} / {} / {} {unit}", g(d.min), g(d.q50), g(d.max)),
+        ),
+        (
+            "mean ± sd".into(),
+            format!("{} ± {} {unit}", g(d.mean), g(d.sd)),
+        ),
+        ("extremes ratio max/min".into(), g(d.extremes_ratio)),
+        (
+            "5 %–95 % range (ratio)".into(),
+            format!("{} – {} {unit} ({})", g(d.q05), g(d.q95), g(d.q95_q05)),
+        ),
+        ("modes of the pdf".into(), a.modes.to_string()),
+        (
+            "deepest valley / lower peak".into(),
+            a.valley_ratio
+                .map(g)
+                .unwrap_or_else(|| "– (one peak)".into()),
+        ),
+        (
+            "bimodality coefficient (> 0.555: bimodal)".into(),
+            g(a.bimodality_coefficient),
+        ),
+        (
+            "Hartigan's dip (p-value)".into(),
+            format!("{} (p = {})", g(a.dip), g(a.dip_p_value)),
+        ),
+        (
+            "KDE bandwidth".into(),
+            format!("{} {unit} ({})", g(a.kde.bandwidth), a.kde.method),
+        ),
+    ];
+    let regimes = analysis::REGIMES
+        .iter()
+        .filter_map(|r| {
+            a.regimes
+                .get(*r)
+                .map(|f| (r.replace('_', "-"), format!("{:.1} %", 100.0 * f)))
+        })
+        .collect();
+    let reasons: Vec<(String, bool)> = a.reasons.iter().map(|r| (r.text.clone(), r.pass)).collect();
+    let summary_line = {
+        let failing: Vec<&str> = a
+            .reasons
+            .iter()
+            .filter(|r| !r.pass)
+            .map(|r| r.text.as_str())
+            .collect();
+        if failing.is_empty() {
+            format!(
+                "{}: one regime, one peak — {}",
+                a.verdict,
+                reasons
+                    .iter()
+                    .map(|r| r.0.as_str())
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            )
+        } else {
+            format!("{}: {}", a.verdict, failing.join("; "))
+        }
+    };
+    CaseView {
+        name: rc.name.clone(),
+        description_html: markdown::to_html(&rc.description),
+        suitable: a.verdict == "suitable",
+        verdict: a.verdict.clone(),
+        reasons,
+        summary_line,
+        samples: cs.done,
+        failed: cs.failed,
+        design: id.design.clone(),
+        seed: id.seed,
+        stats,
+        regimes,
+        pdf_svg,
+        scatter,
+        motions,
+        sensitivity,
+        sensitivity_svg,
+        convergence_svg,
+        convergence,
+        samples_link: format!("{}/samples.csv", rc.name),
+        unit: unit.into(),
+    }
+}
+
+/// One representative's motion, simulated again from its saved inputs with a history of
+/// the last four drive cycles.
+fn motion(rc: &ResolvedCase, r: &analysis::verdict::Representative) -> Motion {
+    let values: Vec<f64> = rc
+        .vars
+        .iter()
+        .map(|v| {
+            r.inputs
+                .iter()
+                .find(|(n, _)| *n == v.name)
+                .map(|(_, x)| *x)
+                .unwrap_or(f64::NAN)
+        })
+        .collect();
+    let inputs = r
+        .inputs
+        .iter()
+        .map(|(n, x)| format!("{n} = {}", g(*x)))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let mut m = Motion {
+        label: r.label.clone(),
+        role: r.role.clone(),
+        index: r.index,
+        wbar: g(r.wbar),
+        regime: r.regime.replace('_', "-"),
+        inputs,
+        orbit_svg: String::new(),
+        force_svg: String::new(),
+        note: String::new(),
+    };
+    let p = match rc.params(&values) {
+        Ok(p) => p,
+        Err(e) => {
+            m.note = format!("could not be simulated again: {e}");
+            return m;
+        }
+    };
+    let from = (p.time.t_end - 4.0 / p.drive.f_hz).max(0.0);
+    let mut h = VecHistory::new(&p, from, p.time.t_end, 2000);
+    if let Err(e) = dynamics::simulate(&p, &Options::default(), &mut h) {
+        m.note = format!("could not be simulated again: {e}");
+        return m;
+    }
+    let ux: Vec<f64> = h.rows.iter().map(|r| r.ux * 1e3).collect();
+    let uy: Vec<f64> = h.rows.iter().map(|r| r.uy * 1e3).collect();
+    let t: Vec<f64> = h.rows.iter().map(|r| r.t).collect();
+    let f_n: Vec<f64> = h.rows.iter().map(|r| r.f_n).collect();
+    m.orbit_svg = figures::orbit_figure(
+        &ux,
+        &uy,
+        p.contact.x0 * 1e3,
+        p.contact.y0 * 1e3,
+        p.contact.clearance() * 1e3,
+        &format!("{}: tube orbit in the clearance", r.label),
+    );
+    m.force_svg = figures::series_figure(
+        &t,
+        &f_n,
+        "t (s)",
+        "F_n (N)",
+        &format!("{}: normal force, last 4 drive cycles", r.label),
+    );
+    m
+}
