@@ -26,6 +26,14 @@ pub fn parse_sets(args: &[String]) -> Result<Vec<(String, Scalar)>, StudyError> 
         .collect()
 }
 
+/// A friction law as written in studies.
+pub fn friction_name(m: crate::study::schema::FrictionModel) -> &'static str {
+    match m {
+        crate::study::schema::FrictionModel::StickSlip => "stick_slip",
+        crate::study::schema::FrictionModel::Regularized => "regularized",
+    }
+}
+
 /// `check`: one line per case.
 pub fn check_report(s: &LoadedStudy, cases: &[CaseSummary]) -> String {
     let mut o = String::new();
@@ -39,11 +47,11 @@ pub fn check_report(s: &LoadedStudy, cases: &[CaseSummary]) -> String {
     for c in cases {
         let _ = writeln!(
             o,
-            "  {}: {} modes ({} coordinates), {:?} friction, dt {:.2e} s (stability limit {:.2e} s), {} steps per sample, random: {}",
+            "  {}: {} modes ({} coordinates), {} friction, dt {:.2e} s (stability limit {:.2e} s), {} steps per sample, random: {}",
             c.name,
             c.n_modes,
             2 * c.n_modes,
-            c.friction,
+            friction_name(c.friction),
             c.dt,
             c.dt_limit,
             c.steps,

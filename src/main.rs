@@ -166,8 +166,11 @@ fn run_study(args: RunArgs, out: &mut impl Write) -> Result<()> {
     }
     writeln!(
         out,
-        "{} samples computed in {:.1} s on {} threads",
-        report.computed, report.wall_s, report.threads
+        "{} samples computed in {:.1} s on {} thread{}",
+        report.computed,
+        report.wall_s,
+        report.threads,
+        if report.threads == 1 { "" } else { "s" }
     )?;
     Ok(())
 }

@@ -1040,4 +1040,22 @@ mod tests {
             }
         }
     }
+
+    /// The dip test does not call a uniform sample multimodal (p > 0.05), and does call a
+    /// clearly bimodal one (p < 0.01); fixed seeds, n = 400, 500 simulations.
+    #[test]
+    fn dip_p_value_uniform_vs_bimodal() {
+        let mut rng = crate::sampling::stream(77, "dip-uniform-test", 0);
+        let u: Vec<f64> = (0..400)
+            .map(|_| crate::sampling::open01(&mut rng))
+            .collect();
+        let p_u = dip_p_value(&u, 500, 5);
+        assert!(p_u > 0.05, "uniform sample: p = {p_u}");
+        let b: Vec<f64> = u
+            .iter()
+            .map(|x| if *x < 0.5 { x * 0.4 } else { 0.8 + x * 0.4 })
+            .collect();
+        let p_b = dip_p_value(&b, 500, 5);
+        assert!(p_b < 0.01, "bimodal sample: p = {p_b}");
+    }
 }

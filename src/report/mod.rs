@@ -179,6 +179,12 @@ pub fn write_report(dir: &Path) -> Result<PathBuf, RunError> {
 /// The report of a run folder, as HTML.
 pub fn render(dir: &Path) -> Result<String, RunError> {
     let study_path = dir.join("study.yaml");
+    if !study_path.exists() || !dir.join("summary.json").exists() {
+        return Err(RunError::Input(format!(
+            "{} is not a wearwork run folder (it needs the study.yaml and summary.json that `wearwork run` writes)",
+            dir.display()
+        )));
+    }
     let text = fs::read_to_string(&study_path).map_err(io(
         "cannot read (is this a wearwork run folder?)",
         &study_path,
@@ -294,7 +300,11 @@ fn context(
                 "contact damping C_c",
                 format!("{} N·s/m", g(st.support.cc)),
             ),
-            p("friction", "law", format!("{:?}", f.model)),
+            p(
+                "friction",
+                "law",
+                crate::cli::friction_name(f.model).to_string(),
+            ),
             p(
                 "friction",
                 "μ_s / μ_d",

@@ -522,7 +522,25 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunReport, RunError
     // a study's own report template, copied so that `report DIR` finds it
     if let Some(t) = &study.study.report.templates {
         let base = Path::new(&study.file).parent().unwrap_or(Path::new("."));
-        let src = base.join(t).join("report.html");
+        let base = if base.as_os_str().is_empty() {
+            Path::new(".")
+        } else {
+            base
+        };
+        let folder = base.join(t);
+        // resolved through any symbolic link, the folder must stay inside the study's folder
+        let inside = match (folder.canonicalize(), base.canonicalize()) {
+            (Ok(f), Ok(b)) => f.starts_with(&b),
+            _ => false,
+        };
+        if !inside {
+            return Err(RunError::Input(format!(
+                "{}: report.templates `{t}` is not a folder inside the study's folder {}",
+                study.file,
+                base.display()
+            )));
+        }
+        let src = folder.join("report.html");
         let text = fs::read(&src).map_err(io("cannot read the study's report template", &src))?;
         let dst = out.join("templates");
         fs::create_dir_all(&dst).map_err(io("cannot create", &dst))?;

@@ -377,7 +377,10 @@ pub struct DiscreteSpec {
 impl Distribution {
     /// The value a variable takes when not sampled: its median (the mid-range for uniform).
     pub fn nominal(&self) -> f64 {
-        self.quantile(0.5)
+        match self {
+            Distribution::Uniform(b) => 0.5 * (b.min + b.max),
+            _ => self.quantile(0.5),
+        }
     }
 
     /// Short description, e.g. `uniform [0.15, 0.3]`.

@@ -276,7 +276,8 @@ pub fn parse<T: DeserializeOwned>(text: &str) -> Result<(T, Locations), Diagnost
             } else if message.starts_with("missing field") {
                 // point at the section's own key, not its first entry
                 loc = sc.locations.find_key(&path).or(loc);
-            } else if let Some(l) = loc
+            } else if message.starts_with("unknown field")
+                && let Some(l) = loc
                 && let Some(p) = sc.locations.path_on_line(l.line)
                 && (path.is_empty()
                     || p.starts_with(&format!("{path}."))

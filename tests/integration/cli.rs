@@ -322,6 +322,13 @@ const BAD_STUDIES: &[BadStudy] = &[
         Some(31),
         "`support.gap` must be a positive number",
     ),
+    // an unknown distribution is named at the variable's own key
+    b(
+        "unknown_distribution.yaml",
+        "`cases[0].random.g.weibull`",
+        Some(31),
+        "unknown variant `weibull`",
+    ),
     b(
         "unknown_friction_model.yaml",
         "`friction.model`",

@@ -167,3 +167,145 @@ fn custom_template_and_escaping_paths() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A template folder that is a symbolic link to a folder outside the study's own folder
+/// is refused when the study runs (exit 2), not followed.
+#[cfg(unix)]
+#[test]
+fn template_symlink_outside_is_refused() {
+    let root = tmp("symlink");
+    let outside = root.join("outside");
+    let study_dir = root.join("study");
+    std::fs::create_dir_all(&outside).unwrap();
+    std::fs::create_dir_all(&study_dir).unwrap();
+    std::fs::copy(
+        fixture("report/custom_templates/report.html"),
+        outside.join("report.html"),
+    )
+    .unwrap();
+    std::os::unix::fs::symlink(&outside, study_dir.join("custom_templates")).unwrap();
+    let study = study_dir.join("s.yaml");
+    std::fs::copy(fixture("report/custom.yaml"), &study).unwrap();
+    let out = root.join("out");
+    let o = wearwork(&[
+        "run",
+        study.to_str().unwrap(),
+        "--samples",
+        "4",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(String::from_utf8_lossy(&o.stderr).contains("report.templates"));
+    std::fs::remove_dir_all(&root).unwrap();
+}
+
+/// The chromium binary for the browser test: `WEARWORK_CHROMIUM`, else `chromium` on PATH.
+fn chromium() -> Option<PathBuf> {
+    if let Ok(p) = std::env::var("WEARWORK_CHROMIUM") {
+        return Some(PathBuf::from(p));
+    }
+    std::env::var_os("PATH").and_then(|paths| {
+        std::env::split_paths(&paths)
+            .map(|d| d.join("chromium"))
+            .find(|p| p.is_file())
+    })
+}
+
+/// Width and height of a PNG, from its IHDR chunk.
+fn png_size(bytes: &[u8]) -> Option<(u32, u32)> {
+    if bytes.len() < 24 || &bytes[..8] != b"\x89PNG\r\n\x1a\n" || &bytes[12..16] != b"IHDR" {
+        return None;
+    }
+    let be = |b: &[u8]| u32::from_be_bytes([b[0], b[1], b[2], b[3]]);
+    Some((be(&bytes[16..20]), be(&bytes[20..24])))
+}
+
+/// The page in headless Chromium (Debian's package; `.ci/run` installs it): loaded from
+/// file://, no console messages (there is no script, so any would be an error such as a
+/// resource that failed to load), a screenshot PNG of the whole page (the window is made
+/// taller than the page; kept under target/tmp as a build artefact), and each verdict in
+/// the page as the browser parsed it.
+#[test]
+fn browser_renders_the_report() {
+    let Some(browser) = chromium() else {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "chromium is missing in CI: .ci/run should have installed it"
+        );
+        eprintln!("browser test skipped: no chromium on PATH (install Debian's `chromium`)");
+        return;
+    };
+    let out = tmp("browser");
+    let html = run(&fixture("report/study.yaml"), &out);
+    let page = format!("file://{}", out.join("index.html").display());
+    let profile = out.join("chromium-profile");
+    let shot = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("report-screenshot.png");
+    let _ = std::fs::remove_file(&shot);
+    let common = |extra: &[&str]| {
+        let mut c = Command::new(&browser);
+        c.args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--hide-scrollbars",
+            "--enable-logging=stderr",
+            "--v=0",
+        ]);
+        c.arg(format!("--user-data-dir={}", profile.display()));
+        c.args(extra);
+        c.arg(&page);
+        c.output().unwrap()
+    };
+    let window = "--window-size=1280,16000";
+    let o = common(&[window, &format!("--screenshot={}", shot.display())]);
+    assert!(
+        o.status.success(),
+        "chromium failed: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let log = String::from_utf8_lossy(&o.stderr);
+    let console: Vec<&str> = log
+        .lines()
+        .filter(|l| {
+            l.contains(":CONSOLE")
+                || l.contains("Failed to load resource")
+                || l.contains("Uncaught")
+        })
+        .collect();
+    assert!(console.is_empty(), "console messages: {console:#?}");
+    let png = std::fs::read(&shot).expect("no screenshot was written");
+    assert_eq!(png_size(&png), Some((1280, 16000)), "screenshot size");
+    // the DOM as Chromium parsed it holds every verdict and every section
+    let o = common(&[window, "--dump-dom"]);
+    assert!(o.status.success());
+    let dom = String::from_utf8_lossy(&o.stdout);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    for c in summary["cases"].as_array().unwrap() {
+        let line = format!(
+            "{}: <span class=\"word\">{}</span>",
+            c["name"].as_str().unwrap(),
+            c["verdict"].as_str().unwrap()
+        );
+        assert!(dom.contains(&line), "the page does not show `{line}`");
+    }
+    for id in ["study", "case-c1", "published", "provenance"] {
+        assert!(
+            dom.contains(&format!("id=\"{id}\"")),
+            "section {id} missing in the DOM"
+        );
+    }
+    assert!(dom.matches("<svg").count() == html.matches("<svg").count());
+    std::fs::remove_dir_all(&out).unwrap();
+}

@@ -287,8 +287,10 @@ fn threads_do_not_change_results() {
 fn shards_merge_into_the_unsharded_run() {
     let t = Scratch::new("shards");
     let s = small();
-    for design in ["mc", "lhs"] {
+    for design in ["mc", "sobol", "lhs", "saltelli"] {
         let set = format!("sampling.design={design}");
+        // a Saltelli run of 30 base points has 30·(d + 2) = 120 rows (d = 2 variables)
+        let rows: u64 = if design == "saltelli" { 120 } else { 30 };
         let whole = t.at(&format!("{design}-whole"));
         ok(&[
             "run",
@@ -322,8 +324,8 @@ fn shards_merge_into_the_unsharded_run() {
                 "--out",
                 dir,
             ]);
-            assert_eq!(computed(&o), 10, "{}", o.describe());
-            let want: Vec<u64> = (0..30).filter(|k| k % 3 == i as u64).collect();
+            assert_eq!(computed(&o), rows / 3, "{}", o.describe());
+            let want: Vec<u64> = (0..rows).filter(|k| k % 3 == i as u64).collect();
             assert_eq!(indices(&csv_path(dir)), want, "shard {shard}");
             let id = json(&Path::new(dir).join("c1/run.json"));
             assert_eq!(
@@ -332,8 +334,8 @@ fn shards_merge_into_the_unsharded_run() {
                 "{id}"
             );
             let summary = json(&Path::new(dir).join("summary.json"));
-            assert_eq!(summary["cases"][0]["done"], 10, "{summary}");
-            assert_eq!(summary["cases"][0]["samples"], 30, "{summary}");
+            assert_eq!(summary["cases"][0]["done"], rows / 3, "{summary}");
+            assert_eq!(summary["cases"][0]["samples"], rows, "{summary}");
         }
         let merged = t.at(&format!("{design}-merged"));
         ok(&[
