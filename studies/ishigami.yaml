@@ -32,3 +32,10 @@ cases:
       x1: {uniform: {min: -3.141592653589793, max: 3.141592653589793}}
       x2: {uniform: {min: -3.141592653589793, max: 3.141592653589793}}
       x3: {uniform: {min: -3.141592653589793, max: 3.141592653589793}}
+  - name: given_data_mc
+    description: The same with 4096 Monte Carlo points, to compare the designs' convergence.
+    set: {sampling.design: mc, sampling.samples: 4096}
+    random:
+      x1: {uniform: {min: -3.141592653589793, max: 3.141592653589793}}
+      x2: {uniform: {min: -3.141592653589793, max: 3.141592653589793}}
+      x3: {uniform: {min: -3.141592653589793, max: 3.141592653589793}}

@@ -129,6 +129,13 @@ struct Prov {
 }
 
 #[derive(Serialize)]
+struct DesignComparison {
+    title: String,
+    cases: String,
+    svg: String,
+}
+
+#[derive(Serialize)]
 struct Context {
     title: String,
     name: String,
@@ -143,6 +150,8 @@ struct Context {
     random_table: Vec<VarRow>,
     assumptions: Vec<(String, String, String)>,
     cases: Vec<CaseView>,
+    /// Cases that differ only in their sampling design, their convergence side by side.
+    designs: Vec<DesignComparison>,
     provenance: Prov,
 }
 
@@ -230,6 +239,8 @@ fn context(
     let rig = matches!(st.model, Model::Rig);
     let mut cases = Vec::new();
     let mut resolved: Vec<ResolvedCase> = Vec::new();
+    // (signature, case, design, convergence)
+    let mut by_signature: Vec<Signed> = Vec::new();
     for cs in &summary.cases {
         let cdir = dir.join(&cs.name);
         let id: CaseIdentity = read_json(&cdir.join("run.json"))?;
@@ -242,6 +253,12 @@ fn context(
         let (samples, saltelli) = analysis_input(&id, &rows);
         let a = analysis::analyse(&id.analysis, &samples, saltelli.as_ref());
         cases.push(case_view(&rc, &id, cs, &samples, &a, rig));
+        by_signature.push((
+            design_signature(loaded, &rc),
+            rc.name.clone(),
+            id.design.clone(),
+            a.convergence.clone(),
+        ));
         resolved.push(rc);
     }
     // the study tables (from the first case's resolved study, per-case values beside)
@@ -388,6 +405,7 @@ fn context(
             }
         })
         .collect();
+    let designs = design_comparisons(&by_signature, rig);
     let sget = |k: &str| {
         prov.get(k)
             .map(|v| v.to_string().trim_matches('"').to_string())
@@ -410,6 +428,7 @@ fn context(
             .map(|a| (a.what.clone(), a.value.clone(), a.why.clone()))
             .collect(),
         cases,
+        designs,
         provenance: Prov {
             study_text: loaded.text.clone(),
             study_file: "study.yaml".into(),
@@ -429,6 +448,77 @@ fn context(
             },
         },
     })
+}
+
+type Signed = (
+    String,
+    String,
+    String,
+    Vec<analysis::convergence::ConvergencePoint>,
+);
+
+/// What a case samples, apart from its design: the random variables and the overrides
+/// that are not `sampling.*`. Cases with the same signature differ only in their design.
+fn design_signature(loaded: &LoadedStudy, rc: &ResolvedCase) -> String {
+    let sets: Vec<String> = loaded
+        .study
+        .cases
+        .iter()
+        .find(|c| c.name == rc.name)
+        .map(|c| {
+            c.set
+                .iter()
+                .filter(|(k, _)| !k.starts_with("sampling."))
+                .map(|(k, v)| format!("{k}={v}"))
+                .collect()
+        })
+        .unwrap_or_default();
+    let vars: Vec<String> = rc
+        .vars
+        .iter()
+        .map(|v| format!("{}:{}", v.name, v.dist.describe()))
+        .collect();
+    format!("{}|{}", vars.join(";"), sets.join(";"))
+}
+
+/// Cases that differ only in their design (e.g. MC and Sobol): the convergence of their
+/// mean in one figure.
+fn design_comparisons(by_signature: &[Signed], rig: bool) -> Vec<DesignComparison> {
+    let mut out = Vec::new();
+    let mut seen: Vec<&str> = Vec::new();
+    for (sig, ..) in by_signature {
+        if seen.contains(&sig.as_str()) {
+            continue;
+        }
+        seen.push(sig);
+        let group: Vec<&Signed> = by_signature.iter().filter(|x| &x.0 == sig).collect();
+        let mut kinds: Vec<&str> = group.iter().map(|x| x.2.as_str()).collect();
+        kinds.sort();
+        kinds.dedup();
+        if kinds.len() < 2 {
+            continue;
+        }
+        let bands: Vec<figures::Band> = group
+            .iter()
+            .map(|(_, name, design, c)| figures::Band {
+                label: format!("{name} ({design})"),
+                n: c.iter().map(|p| p.n as f64).collect(),
+                value: c.iter().map(|p| p.mean.value).collect(),
+                lo: c.iter().map(|p| p.mean.lo).collect(),
+                hi: c.iter().map(|p| p.mean.hi).collect(),
+            })
+            .collect();
+        out.push(DesignComparison {
+            title: format!("Mean against sample count: {}", kinds.join(" vs ")),
+            cases: group
+                .iter()
+                .map(|x| format!("{} ({})", x.1, x.2))
+                .collect::<Vec<_>>()
+                .join(", "),
+            svg: figures::convergence_figure(&bands, if rig { "mean W̄ (mW)" } else { "mean of y" }),
+        });
+    }
+    out
 }
 
 fn case_view(

@@ -5,6 +5,10 @@ use std::path::PathBuf;
 use std::process::Command;
 
 fn run_study(study: &str, tag: &str) -> serde_json::Value {
+    run_study_with_report(study, tag).0
+}
+
+fn run_study_with_report(study: &str, tag: &str) -> (serde_json::Value, String) {
     let out = std::env::temp_dir().join(format!("wearwork-analysis-{}-{tag}", std::process::id()));
     let _ = std::fs::remove_dir_all(&out);
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(study);
@@ -21,8 +25,9 @@ fn run_study(study: &str, tag: &str) -> serde_json::Value {
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let text = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    let html = std::fs::read_to_string(out.join("index.html")).unwrap();
     let _ = std::fs::remove_dir_all(&out);
-    serde_json::from_str(&text).unwrap()
+    (serde_json::from_str(&text).unwrap(), html)
 }
 
 fn case<'a>(s: &'a serde_json::Value, name: &str) -> &'a serde_json::Value {
@@ -42,7 +47,19 @@ fn index(c: &serde_json::Value, var: usize, key: &str) -> f64 {
 /// from 4096 Sobol points within 0.05.
 #[test]
 fn ishigami_indices_end_to_end() {
-    let s = run_study("studies/ishigami.yaml", "ishigami");
+    let (s, html) = run_study_with_report("studies/ishigami.yaml", "ishigami");
+    // the cases that differ only in their design are compared in the report
+    assert!(html.contains("id=\"designs\""));
+    for label in [
+        "saltelli (saltelli)",
+        "given_data (sobol)",
+        "given_data_mc (mc)",
+    ] {
+        assert!(
+            html.contains(label),
+            "no `{label}` in the design comparison"
+        );
+    }
     let (s1, st) = wearwork::analysis::sensitivity::ishigami_indices(7.0, 0.1);
     let salt = case(&s, "saltelli");
     assert_eq!(salt["done"], 8192 * 5);
