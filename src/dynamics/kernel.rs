@@ -26,7 +26,8 @@
 //! # Friction
 //! * stick/slip (Antunes et al. 1990, paper ref. [11]; as Code_Aster's `CHOC` and Cast3M):
 //!   sliding, F_t = −μ_d F_n sign(v_t); the contact sticks when v_t reverses within a step
-//!   or, once sliding is established, |v_t| < v_stick; sticking,
+//!   or |v_t| < v_stick (after a breakaway only once |v_t| has reached v_stick, so that the
+//!   slide can start); sticking,
 //!   F_t = −K_t (s − s₀) − C_t v_t with s − s₀ = (u − u₀)·t, u₀ the contact point position
 //!   where sticking began; slip resumes when |F_t| > μ_s F_n, in the direction of the
 //!   load. Every new impact starts sliding (anchor and state reset between contacts).
@@ -143,7 +144,8 @@ impl EnergyBalance {
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Contact {
     Free,
-    /// Sliding in direction `dir` (±1, 0 = not yet known); `established` once |v_t| ≥ v_stick.
+    /// Sliding in direction `dir` (±1, 0 = not yet known). `established` is false after a
+    /// breakaway until |v_t| ≥ v_stick (the slide is starting from rest).
     Slide {
         dir: f64,
         established: bool,
@@ -437,10 +439,13 @@ fn contact_force(
         }
         FrictionModel::StickSlip => {
             if matches!(*state, Contact::Free) {
-                // every new impact starts sliding
+                // every new impact starts sliding — unless it arrives with |v_t| below the
+                // stick threshold, when it adheres at once (as Code_Aster's CHOC: sliding
+                // needs |v_t| above the threshold); a full μ F_n against a near-zero v_t
+                // would kick the tube backwards for one step
                 *state = Contact::Slide {
                     dir: sign(v_t),
-                    established: v_t.abs() >= fr.v_stick,
+                    established: true,
                 };
             }
             if let Contact::Slide { dir, established } = *state {

@@ -400,3 +400,47 @@ fn paper_sample_is_deterministic() {
     assert!(a.outputs.wbar_w > 0.0 && a.outputs.contact_fraction > 0.0);
     assert_ne!(a.outputs.regime, Regime::NoContact);
 }
+
+/// The stability limit accounts for the stick spring: a tube stuck on the support
+/// (μ large, K_t ≫ K_c) with a small tangential perturbation stays bounded 5 % below the
+/// limit and grows 5 % above it.
+#[test]
+fn stability_limit_includes_the_stick_spring() {
+    let m = mode(300.0, 0.1, 0.05, 1.0, 1.0);
+    let mut p = free_params(vec![m], 1e-5, 0.05);
+    p.contact.gap = 1e-3;
+    p.contact.x0 = -0.6e-3; // pressed: penetration 0.1 mm at u = 0
+    p.friction.model = FrictionModel::StickSlip;
+    p.friction.mu_d = 100.0;
+    p.friction.mu_s = 100.0;
+    p.friction.k_t = 5e7;
+    p.friction.c_t = 0.0;
+    p.drive.alpha = 0.0;
+    let kc = p.contact.kc;
+    let u_eq = -kc * 0.1e-3 / (m.k_n_per_m + kc);
+    let limit = p.stability_limit();
+    // the limit is set by K_t here: without it, it would be much longer
+    let mut soft = p.clone();
+    soft.friction.k_t = 1.0;
+    assert!(soft.stability_limit() > 2.0 * limit);
+    let growth = |factor: f64| {
+        let mut q = p.clone();
+        q.time.dt = factor * limit;
+        q.time.t_end = 3000.0 * q.time.dt;
+        let opts = Options {
+            initial: Some((vec![u_eq, 1e-8], vec![0.0, 0.0])),
+            ..Default::default()
+        };
+        let mut h = VecHistory::new(&q, 0.9 * q.time.t_end, q.time.t_end, 1_000_000);
+        match dynamics::simulate(&q, &opts, &mut h) {
+            Err(_) => f64::INFINITY,
+            Ok(_) => h.rows.iter().map(|r| r.uy.abs()).fold(0.0, f64::max) / 1e-8,
+        }
+    };
+    let (lo, hi) = (growth(0.95), growth(1.05));
+    assert!(
+        lo < 2.0,
+        "below the limit the tangential motion must stay bounded: ×{lo:.3e}"
+    );
+    assert!(hi > 1e3, "above the limit it must grow: ×{hi:.3e}");
+}
