@@ -81,44 +81,33 @@ impl Row {
             o.sliding_speed_m_s,
             o.impact_speed_m_s,
         ];
-        let mut f: Vec<String> = vec![index.to_string()];
-        f.extend(inputs.iter().map(|x| num(*x)));
-        f.push(num(e));
-        f.extend(outputs.iter().map(|x| num(*x)));
-        f.push(o.regime.as_str().to_string());
-        f.push(String::new());
-        Row {
-            index,
-            inputs,
-            e,
-            wbar_w: o.wbar_w,
-            outputs,
-            regime: o.regime.as_str().to_string(),
-            error: String::new(),
-            line: f.join(","),
-        }
+        Row::succeeded(index, inputs, e, outputs, o.regime.as_str())
     }
 
     /// A sample of an analytic test model: its value y goes in the `wbar_w` column (the
     /// response the analysis reads), the rig's other outputs are 0, e is 0 and the regime
     /// is `none`.
     pub fn analytic(index: u64, inputs: Vec<f64>, y: f64) -> Row {
-        let mut f: Vec<String> = vec![index.to_string()];
-        f.extend(inputs.iter().map(|x| num(*x)));
-        f.push(num(0.0));
-        f.push(num(y));
-        f.extend(OUTPUTS[1..].iter().map(|_| num(0.0)));
-        f.push("none".into());
-        f.push(String::new());
         let mut outputs = vec![0.0; OUTPUTS.len()];
         outputs[0] = y;
+        Row::succeeded(index, inputs, 0.0, outputs, "none")
+    }
+
+    /// A successful sample: outputs in [`OUTPUTS`] order, an empty error column.
+    fn succeeded(index: u64, inputs: Vec<f64>, e: f64, outputs: Vec<f64>, regime: &str) -> Row {
+        let mut f: Vec<String> = vec![index.to_string()];
+        f.extend(inputs.iter().map(|x| num(*x)));
+        f.push(num(e));
+        f.extend(outputs.iter().map(|x| num(*x)));
+        f.push(regime.to_string());
+        f.push(String::new());
         Row {
             index,
             inputs,
-            e: 0.0,
-            wbar_w: y,
+            e,
+            wbar_w: outputs[0],
             outputs,
-            regime: "none".into(),
+            regime: regime.to_string(),
             error: String::new(),
             line: f.join(","),
         }
@@ -184,18 +173,12 @@ impl Row {
                 .iter()
                 .map(|s| number(s, "output"))
                 .collect::<Result<Vec<_>, _>>()?;
-            const REGIMES: [&str; 6] = [
-                "no_contact",
-                "impacting",
-                "impact_sliding",
-                "rubbing",
-                "sticking",
-                "none",
-            ];
-            if !REGIMES.contains(&regime.as_str()) {
+            // the rig's regimes, or `none` for an analytic model
+            let known = crate::analysis::REGIMES.contains(&regime.as_str()) || regime == "none";
+            if !known {
                 return Err(format!(
-                    "regime `{regime}` is not one of {}",
-                    REGIMES.join(", ")
+                    "regime `{regime}` is not one of {}, none",
+                    crate::analysis::REGIMES.join(", ")
                 ));
             }
             Row {

@@ -277,26 +277,20 @@ pub fn case_summary(id: &CaseIdentity, rows: &[Row]) -> CaseSummary {
             max: w[n - 1],
         })
     };
-    let regimes = [
-        "no_contact",
-        "impacting",
-        "impact_sliding",
-        "rubbing",
-        "sticking",
-    ]
-    .iter()
-    .map(|name| {
-        let k = ok.iter().filter(|r| r.regime == *name).count();
-        (
-            name.to_string(),
-            if ok.is_empty() {
-                0.0
-            } else {
-                k as f64 / ok.len() as f64
-            },
-        )
-    })
-    .collect();
+    let regimes = crate::analysis::REGIMES
+        .iter()
+        .map(|name| {
+            let k = ok.iter().filter(|r| r.regime == *name).count();
+            (
+                name.to_string(),
+                if ok.is_empty() {
+                    0.0
+                } else {
+                    k as f64 / ok.len() as f64
+                },
+            )
+        })
+        .collect();
     let mut analysis = serde_json::Map::new();
     if id.shard.is_none() && !ok.is_empty() {
         let (samples, saltelli) = analysis_input(id, rows);
