@@ -37,6 +37,29 @@ enum Command {
         /// A run folder (written by `run` or `merge`).
         dir: PathBuf,
     },
+    /// Check a run (DIR) or run a study (STUDY, default: the embedded paper study) against
+    /// the study's published expectations; print the scorecard. Exit 0 when every
+    /// expectation is reproduced or a declared known failure, 1 otherwise.
+    Regress {
+        /// A run folder, or a study file (default: the embedded paper study).
+        target: Option<PathBuf>,
+        /// Samples per case for a study (default: the study's, or more if an expectation
+        /// needs more).
+        #[arg(long)]
+        samples: Option<u64>,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Output folder for a study (default: reports/<study name>-regress/).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Complete an interrupted regression run instead of starting again.
+        #[arg(long)]
+        resume: bool,
+        /// Print the scorecard as JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Validate a study and print one line per case.
     Check {
         /// Study file (default: the embedded paper study).
@@ -190,6 +213,69 @@ fn run(cli: Cli) -> Result<()> {
         Some(Command::Report { dir }) => {
             let html = wearwork::report::write_report(&dir)?;
             writeln!(out, "report: {}", html.display())?;
+        }
+        Some(Command::Regress {
+            target,
+            samples,
+            threads,
+            out: dest,
+            resume,
+            json,
+        }) => {
+            let is_dir = target.as_ref().is_some_and(|t| t.is_dir());
+            let dir = if is_dir {
+                target.clone().unwrap_or_default()
+            } else {
+                let s = load(&target)?;
+                s.validate()?;
+                if s.study.expect.is_empty() {
+                    return Err(runner::RunError::Input(format!(
+                        "study `{}` has no `expect:` block: nothing to regress",
+                        s.study.name
+                    ))
+                    .into());
+                }
+                let needed = study::expect::samples_needed(&s.study) as u64;
+                let n = samples.unwrap_or(s.study.sampling.samples.max(needed));
+                let opts = runner::RunOptions {
+                    case: None,
+                    samples: Some(n),
+                    threads,
+                    out: Some(dest.unwrap_or_else(|| {
+                        PathBuf::from("reports").join(format!("{}-regress", s.study.name))
+                    })),
+                    sets: Vec::new(),
+                    set_args: Vec::new(),
+                    resume,
+                    shard: None,
+                    progress: true,
+                };
+                let report = runner::run(&s, &opts)?;
+                wearwork::report::write_report(&report.out)?;
+                report.out
+            };
+            let sc = wearwork::report::scorecard(&dir)?.ok_or_else(|| {
+                runner::RunError::Input(format!(
+                    "the study of {} has no `expect:` block: nothing to regress",
+                    dir.display()
+                ))
+            })?;
+            if json {
+                let mut j = serde_json::to_string_pretty(&sc)?;
+                j.push('\n');
+                out.write_all(j.as_bytes())?;
+            } else {
+                writeln!(out, "scorecard of {}", dir.display())?;
+                out.write_all(wearwork::analysis::expect::text_table(&sc).as_bytes())?;
+            }
+            out.flush()?;
+            if !sc.gate {
+                anyhow::bail!(
+                    "regression: {} (report: {})",
+                    sc.summary_line(),
+                    dir.join("index.html").display()
+                );
+            }
         }
         Some(Command::Check { study }) => {
             let s = load(&study)?;

@@ -120,3 +120,169 @@ cases:
       x:    {uniform: {min: -0.045e-3, max: 0.045e-3}}
       y:    {uniform: {min: -0.045e-3, max: 0.045e-3}}
       g:    {uniform: {min: 0.85e-3, max: 1.0e-3}}
+
+# The paper's published results (§3.5–3.7, Figs. 6, 7, 10), each as a measure of a case and
+# an acceptance band written from the paper's words BEFORE the rig's unknowns were
+# calibrated (git history: this block landed before any calibration commit). Bands are not
+# moved to make a row pass; a result not reached with plausible parameters says so in
+# `known_failure`. `wearwork regress` prints the scorecard and gates CI.
+expect:
+  # 1. Case 1: "this distribution is centred, and the ratio between the extreme values is
+  #    about 3.5" (Fig. 6).
+  - id: case1_one_peak
+    case: case1
+    published: "the pdf of W̄ is centred: one peak"
+    source: "§3.5, Fig. 6"
+    measure: modes
+    band: {min: 1, max: 1}
+  - id: case1_extremes_ratio
+    case: case1
+    published: "ratio between the extreme values about 3.5"
+    source: "§3.5, Fig. 6"
+    measure: extremes_ratio
+    band: {min: 2.5, max: 5.0}
+  # 2. Case 1: "the vibratory motions relating to the points A, B and C are similar".
+  - id: case1_one_regime
+    case: case1
+    published: "the type of motion remains the same for each random configuration"
+    source: "§3.5"
+    measure: dominant_regime
+    band: {min: 0.95}
+  - id: case1_abc_same_motion
+    case: case1
+    published: "motions at A, B and C are similar"
+    source: "§3.5, Fig. 6"
+    measure: representative_regimes
+    band: {max: 1}
+  # 3. Case 1 is suitable.
+  - id: case1_suitable
+    case: case1
+    published: "this set of parameters may be considered as suitable"
+    source: "§3.5"
+    measure: verdict
+    band: {equals: suitable}
+  # 4. Case 2: "two peaks separated by a region where the probability density is roughly
+  #    zero" (Fig. 7). Near-empty: the valley at most a tenth of the lower peak.
+  - id: case2_two_peaks
+    case: case2
+    published: "the pdf is much more scattered and consists of two peaks"
+    source: "§3.5, Fig. 7"
+    measure: modes
+    band: {min: 2}
+  - id: case2_empty_valley
+    case: case2
+    published: "peaks separated by a region where the probability density is roughly zero"
+    source: "§3.5, Fig. 7"
+    measure: valley_ratio
+    band: {max: 0.1}
+  # 5. Case 2: "the motion changes from impact-sliding for the random sample of point A to
+  #    rubbing at point C, and the ratio of mean wear work rate between these two points is
+  #    about 11". Both regimes present (each at least 5 % of the samples), and W̄ of the
+  #    rubbing samples 7 to 16 times that of the impact-sliding ones.
+  - id: case2_two_regimes
+    case: case2
+    published: "several types of motion: impact-sliding (A) and rubbing (C)"
+    source: "§3.5, Fig. 7"
+    measure: {regimes_present: [impact_sliding, rubbing]}
+    band: {min: 0.05}
+  - id: case2_rubbing_to_impact_ratio
+    case: case2
+    published: "ratio of W̄ between rubbing (C) and impact-sliding (A) about 11"
+    source: "§3.5"
+    measure: {regime_wbar_ratio: {high: rubbing, low: impact_sliding}}
+    band: {min: 7.0, max: 16.0}
+  - id: case2_abc_several_motions
+    case: case2
+    published: "the motions at A, B and C show that several types of motion may exist"
+    source: "§3.5"
+    measure: representative_regimes
+    band: {min: 2}
+  # 6. Case 2 is unsuitable.
+  - id: case2_unsuitable
+    case: case2
+    published: "this set of parameters may be considered as unsuitable"
+    source: "§3.5"
+    measure: verdict
+    band: {equals: unsuitable}
+  # 7. "the wear work rate decreases when μ increases" in both cases (Fig. 10).
+  - id: case1_mu_decreasing
+    case: case1
+    published: "W̄ decreases when μ increases, almost linearly"
+    source: "§3.7, Fig. 10"
+    measure: {spearman: mu}
+    band: {max: -0.5}
+  - id: case2_mu_decreasing
+    case: case2
+    published: "W̄ decreases when μ increases, erratic for μ in 0.18–0.2"
+    source: "§3.7, Fig. 10"
+    measure: {spearman: mu}
+    band: {max: -0.5}
+  # 8. "The frequency of the driving force has here a negligible influence".
+  - id: case1_f_negligible
+    case: case1
+    published: "f has a negligible influence"
+    source: "§3.7, Fig. 10"
+    measure: {abs_spearman: f}
+    band: {max: 0.2}
+  - id: case2_f_negligible
+    case: case2
+    published: "f has a negligible influence"
+    source: "§3.7, Fig. 10"
+    measure: {abs_spearman: f}
+    band: {max: 0.2}
+  # 9. "the tube to support position has no significant influence".
+  - id: case1_e_negligible
+    case: case1
+    published: "the eccentricity e has no significant influence"
+    source: "§3.7, Fig. 10"
+    measure: {abs_spearman: e}
+    band: {max: 0.2}
+  - id: case2_e_negligible
+    case: case2
+    published: "the eccentricity e has no significant influence"
+    source: "§3.7, Fig. 10"
+    measure: {abs_spearman: e}
+    band: {max: 0.2}
+  # 10. "In both cases, the clearance g greatly affects the mean wear work rate."
+  - id: case1_g_strong
+    case: case1
+    published: "the gap g greatly affects W̄"
+    source: "§3.7, Fig. 10"
+    measure: {influence: g}
+    band: {min: 0.3}
+  - id: case2_g_strong
+    case: case2
+    published: "the gap g greatly affects W̄"
+    source: "§3.7, Fig. 10"
+    measure: {influence: g}
+    band: {min: 0.3}
+  # 11. "β has here no effect on the mean wear work rate in the range of variability".
+  - id: case1_beta_none
+    case: case1
+    published: "β has no effect in its range"
+    source: "§3.7, Fig. 10"
+    measure: {abs_spearman: beta}
+    band: {max: 0.2}
+  - id: case2_beta_none
+    case: case2
+    published: "β has no effect in its range"
+    source: "§3.7, Fig. 10"
+    measure: {abs_spearman: beta}
+    band: {max: 0.2}
+  # 12. "some preliminary computations have shown that 400 samples were sufficient": the
+  #     5/50/95 % quantiles of the first 400 samples inside the 95 % bootstrap band of a
+  #     1000-sample run (1000: the count of refs. [8] and [17]).
+  - id: case1_400_enough
+    case: case1
+    published: "400 samples were sufficient"
+    source: "§3.4"
+    measure: {converged: {at: 400, reference: 1000}}
+    band: {max: 1.0}
+  - id: case2_400_enough
+    case: case2
+    published: "400 samples were sufficient"
+    source: "§3.4"
+    measure: {converged: {at: 400, reference: 1000}}
+    band: {max: 1.0}
+  # 13. (the single measured test of each case inside the pdf range, Fig. 8) is not here:
+  #     the measured values are in Fig. 8, which is not in the paper's text.

@@ -2,6 +2,7 @@
 //! sensitivity, convergence. Pure functions: arrays in, results out.
 
 pub mod convergence;
+pub mod expect;
 pub mod modes;
 pub mod pdf;
 pub mod sensitivity;

@@ -152,7 +152,64 @@ struct Context {
     cases: Vec<CaseView>,
     /// Cases that differ only in their sampling design, their convergence side by side.
     designs: Vec<DesignComparison>,
+    /// The study's expectations against this run (None: the study has none).
+    scorecard: Option<ScoreView>,
     provenance: Prov,
+}
+
+#[derive(Serialize)]
+struct ScoreView {
+    summary: String,
+    gate: bool,
+    rows: Vec<ScoreRow>,
+}
+
+#[derive(Serialize)]
+struct ScoreRow {
+    id: String,
+    case: String,
+    published: String,
+    source: String,
+    measure: String,
+    reproduced: String,
+    detail: String,
+    band: String,
+    /// css class: pass, fail, known, unexpected, none
+    class: String,
+    label: String,
+    known_failure: String,
+}
+
+fn score_view(sc: &crate::analysis::expect::Scorecard) -> ScoreView {
+    use crate::analysis::expect::Status;
+    ScoreView {
+        summary: sc.summary_line(),
+        gate: sc.gate,
+        rows: sc
+            .outcomes
+            .iter()
+            .map(|o| ScoreRow {
+                id: o.id.clone(),
+                case: o.case.clone(),
+                published: o.published.clone(),
+                source: o.source.clone(),
+                measure: o.measure.clone(),
+                reproduced: o.reproduced.clone(),
+                detail: o.detail.clone(),
+                band: o.band.clone(),
+                class: match o.status {
+                    Status::Pass => "pass",
+                    Status::Fail => "fail",
+                    Status::KnownFailure => "known",
+                    Status::UnexpectedPass => "unexpected",
+                    Status::NotEvaluated => "none",
+                }
+                .into(),
+                label: o.status.label().into(),
+                known_failure: o.known_failure.clone().unwrap_or_default(),
+            })
+            .collect(),
+    }
 }
 
 fn g(x: f64) -> String {
@@ -183,6 +240,48 @@ pub fn write_report(dir: &Path) -> Result<PathBuf, RunError> {
     let out = dir.join("index.html");
     write_atomic(&out, html.as_bytes())?;
     Ok(out)
+}
+
+/// The scorecard of a run folder: its study's expectations measured on its saved samples
+/// (recomputed, so it reflects this program's analysis). None when the study has none.
+pub fn scorecard(dir: &Path) -> Result<Option<crate::analysis::expect::Scorecard>, RunError> {
+    let study_path = dir.join("study.yaml");
+    if !study_path.exists() || !dir.join("summary.json").exists() {
+        return Err(RunError::Input(format!(
+            "{} is not a wearwork run folder (it needs the study.yaml and summary.json that `wearwork run` writes)",
+            dir.display()
+        )));
+    }
+    let text = fs::read_to_string(&study_path).map_err(io("cannot read", &study_path))?;
+    let loaded = study::load_str(&text, &study_path.display().to_string())?;
+    let summary: Summary = read_json(&dir.join("summary.json"))?;
+    if summary.shard.is_some() {
+        return Err(RunError::Input(format!(
+            "{} holds one shard of a run; merge the shards (`wearwork merge`) first",
+            dir.display()
+        )));
+    }
+    let mut analysed = Vec::new();
+    for cs in &summary.cases {
+        let cdir = dir.join(&cs.name);
+        let id: CaseIdentity = read_json(&cdir.join("run.json"))?;
+        let file = CaseFile::new(&cdir);
+        let csv_text = fs::read_to_string(file.csv()).map_err(io("cannot read", &file.csv()))?;
+        let mut rows = parse_rows(&csv_text, &id, &file.csv())?;
+        rows.sort_by_key(|r| r.index);
+        if !rows.iter().any(|r| r.error.is_empty()) {
+            continue;
+        }
+        let (samples, saltelli) = analysis_input(&id, &rows);
+        let a = analysis::analyse(&id.analysis, &samples, saltelli.as_ref());
+        analysed.push(crate::runner::Analysed {
+            name: cs.name.clone(),
+            settings: id.analysis.clone(),
+            samples,
+            analysis: a,
+        });
+    }
+    Ok(crate::runner::scorecard(&loaded.study.expect, &analysed))
 }
 
 /// The report of a run folder, as HTML.
@@ -239,6 +338,7 @@ fn context(
     let rig = matches!(st.model, Model::Rig);
     let mut cases = Vec::new();
     let mut resolved: Vec<ResolvedCase> = Vec::new();
+    let mut analysed: Vec<crate::runner::Analysed> = Vec::new();
     // (signature, case, design, convergence)
     let mut by_signature: Vec<Signed> = Vec::new();
     for cs in &summary.cases {
@@ -260,6 +360,12 @@ fn context(
             a.convergence.clone(),
         ));
         resolved.push(rc);
+        analysed.push(crate::runner::Analysed {
+            name: cs.name.clone(),
+            settings: id.analysis.clone(),
+            samples,
+            analysis: a,
+        });
     }
     // the study tables (from the first case's resolved study, per-case values beside)
     let (basis_source, modal_table, normalisation) = if rig {
@@ -429,6 +535,7 @@ fn context(
             .collect(),
         cases,
         designs,
+        scorecard: crate::runner::scorecard(&st.expect, &analysed).map(|sc| score_view(&sc)),
         provenance: Prov {
             study_text: loaded.text.clone(),
             study_file: "study.yaml".into(),

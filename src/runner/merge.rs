@@ -1,7 +1,10 @@
 //! `wearwork merge`: shards of one run into the folder an unsharded run would have written.
 
 use super::csv::{CaseFile, csv_bytes, parse_rows};
-use super::{CaseIdentity, RunError, Summary, case_summary, io, summary_json, write_atomic};
+use super::{
+    Analysed, CaseIdentity, RunError, Summary, case_summary_analysed, io, scorecard, summary_json,
+    write_atomic,
+};
 use std::fs;
 use std::path::{Path, PathBuf};
 
@@ -64,6 +67,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Summary, RunError> {
         write_atomic(&out.join("study.yaml"), &bytes)?;
     }
     let mut cases = Vec::new();
+    let mut analysed: Vec<Analysed> = Vec::new();
     for case in &first.cases {
         let mut id0: Option<CaseIdentity> = None;
         let mut rows = Vec::new();
@@ -117,8 +121,17 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Summary, RunError> {
         write_atomic(&cdir.join("run.json"), j.as_bytes())?;
         write_atomic(&cdir.join("samples.csv"), &csv_bytes(&id, &rows))?;
         rows.sort_by_key(|r| r.index);
-        cases.push(case_summary(&id, &rows));
+        let (cs, an) = case_summary_analysed(&id, &rows);
+        cases.push(cs);
+        analysed.extend(an);
     }
+    // the expectations of the study the shards ran (its copy in the merged folder)
+    let expect = match fs::read_to_string(out.join("study.yaml")) {
+        Ok(text) => crate::study::load_str(&text, "study.yaml")
+            .map(|l| l.study.expect)
+            .unwrap_or_default(),
+        Err(_) => Vec::new(),
+    };
     let summary = Summary {
         study: first.study.clone(),
         study_sha256: first.study_sha256.clone(),
@@ -127,6 +140,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Summary, RunError> {
         overrides: first.overrides.clone(),
         shard: None,
         cases,
+        expectations: scorecard(&expect, &analysed),
     };
     write_atomic(&out.join("summary.json"), &summary_json(&summary))?;
     let prov = serde_json::json!({

@@ -237,6 +237,37 @@ pub struct Summary {
     pub overrides: Vec<String>,
     pub shard: Option<Shard>,
     pub cases: Vec<CaseSummary>,
+    /// The study's expectations measured on this run (studies with an `expect:` block).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub expectations: Option<crate::analysis::expect::Scorecard>,
+}
+
+/// One case's analysed data, kept for the scorecard.
+pub struct Analysed {
+    pub name: String,
+    pub settings: crate::analysis::AnalysisSettings,
+    pub samples: crate::analysis::Samples,
+    pub analysis: crate::analysis::CaseAnalysis,
+}
+
+/// The scorecard of a study's expectations on analysed cases (None without expectations).
+pub fn scorecard(
+    expect: &[crate::study::expect::Expectation],
+    analysed: &[Analysed],
+) -> Option<crate::analysis::expect::Scorecard> {
+    if expect.is_empty() {
+        return None;
+    }
+    let data: Vec<crate::analysis::expect::CaseData> = analysed
+        .iter()
+        .map(|a| crate::analysis::expect::CaseData {
+            name: &a.name,
+            samples: &a.samples,
+            analysis: &a.analysis,
+            settings: &a.settings,
+        })
+        .collect();
+    Some(crate::analysis::expect::evaluate(expect, &data))
 }
 
 /// SHA-256 of the study's exact bytes, hex.
@@ -256,6 +287,11 @@ pub fn default_out(study: &LoadedStudy, shard: Option<Shard>) -> PathBuf {
 
 /// Summary statistics of the rows of one case (index order).
 pub fn case_summary(id: &CaseIdentity, rows: &[Row]) -> CaseSummary {
+    case_summary_analysed(id, rows).0
+}
+
+/// [`case_summary`], and the analysed data of a whole (not shard) run for the scorecard.
+pub fn case_summary_analysed(id: &CaseIdentity, rows: &[Row]) -> (CaseSummary, Option<Analysed>) {
     let ok: Vec<&Row> = rows.iter().filter(|r| r.error.is_empty()).collect();
     // W̄ statistics in mW (none for an analytic test model, whose response is not a W̄)
     let mut w: Vec<f64> = ok.iter().map(|r| r.wbar_w * 1e3).collect();
@@ -292,6 +328,7 @@ pub fn case_summary(id: &CaseIdentity, rows: &[Row]) -> CaseSummary {
         })
         .collect();
     let mut analysis = serde_json::Map::new();
+    let mut analysed = None;
     if id.shard.is_none() && !ok.is_empty() {
         let (samples, saltelli) = analysis_input(id, rows);
         let a = crate::analysis::analyse(&id.analysis, &samples, saltelli.as_ref());
@@ -299,8 +336,14 @@ pub fn case_summary(id: &CaseIdentity, rows: &[Row]) -> CaseSummary {
             // `regimes` is already a field of the summary
             analysis = m.into_iter().filter(|(k, _)| k != "regimes").collect();
         }
+        analysed = Some(Analysed {
+            name: id.case.clone(),
+            settings: id.analysis.clone(),
+            samples,
+            analysis: a,
+        });
     }
-    CaseSummary {
+    let summary = CaseSummary {
         name: id.case.clone(),
         design: id.design.clone(),
         seed: id.seed,
@@ -310,7 +353,8 @@ pub fn case_summary(id: &CaseIdentity, rows: &[Row]) -> CaseSummary {
         wbar_mw,
         regimes,
         analysis,
-    }
+    };
+    (summary, analysed)
 }
 
 /// What the analysis reads from a case's rows (index order): the successful samples, and
@@ -567,6 +611,7 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunReport, RunError
     let mut appended = 0u64;
     let mut computed = 0u64;
     let mut summaries = Vec::new();
+    let mut analysed: Vec<Analysed> = Vec::new();
     for pc in &cases {
         let dir = out.join(&pc.id.case);
         fs::create_dir_all(&dir).map_err(io("cannot create output folder", &dir))?;
@@ -637,7 +682,9 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunReport, RunError
         drop(journal);
         let done: Vec<Row> = rows.into_iter().flatten().collect();
         file.finish(&pc.id, &done)?;
-        summaries.push(case_summary(&pc.id, &done));
+        let (cs, an) = case_summary_analysed(&pc.id, &done);
+        summaries.push(cs);
+        analysed.extend(an);
     }
     bar.finish_and_clear();
     let first = cases.first().map(|c| &c.id);
@@ -649,6 +696,11 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunReport, RunError
         overrides: opts.set_args.clone(),
         shard: opts.shard,
         cases: summaries,
+        expectations: if opts.shard.is_none() {
+            scorecard(&study.study.expect, &analysed)
+        } else {
+            None
+        },
     };
     write_atomic(&out.join("summary.json"), &summary_json(&summary))?;
     let wall_s = t0.elapsed().as_secs_f64();

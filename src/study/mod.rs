@@ -2,6 +2,7 @@
 //! parameters of one simulation.
 
 pub mod error;
+pub mod expect;
 pub mod schema;
 mod tree;
 mod validate;
@@ -151,6 +152,11 @@ impl LoadedStudy {
         if !diags.is_empty() {
             return Err(self.invalid(diags));
         }
+        diags.extend(
+            expect::validate(&self.study)
+                .into_iter()
+                .map(|d| self.locate(d)),
+        );
         diags.extend(
             validate::cases(&self.study)
                 .into_iter()

@@ -44,6 +44,10 @@ pub struct Study {
     pub assumptions: Vec<Assumption>,
     /// Named cases; each may override any value (`set`) and declares its random variables.
     pub cases: Vec<Case>,
+    /// Published results to reproduce, each a measure of a case and an acceptance band
+    /// ([`super::expect`]); `wearwork regress` prints the scorecard.
+    #[serde(default)]
+    pub expect: Vec<super::expect::Expectation>,
 }
 
 /// One stated assumption: what was chosen and why.
