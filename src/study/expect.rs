@@ -268,16 +268,16 @@ pub fn validate(s: &Study) -> Vec<Diagnostic> {
             Measure::Spearman(v) | Measure::AbsSpearman(v) | Measure::Influence(v) => {
                 variable(&mut out, v)
             }
-            Measure::Converged { at, reference, .. } => {
-                if *at < 8 || reference <= at {
-                    out.push(
-                        Diagnostic::new(
-                            &format!("{p}.measure"),
-                            &format!("converged needs 8 ≤ at < reference, got at = {at}, reference = {reference}"),
-                        )
-                        .expected("e.g. {converged: {at: 400, reference: 1000}}"),
-                    );
-                }
+            Measure::Converged { at, reference, .. } if *at < 8 || reference <= at => {
+                out.push(
+                    Diagnostic::new(
+                        &format!("{p}.measure"),
+                        &format!(
+                            "converged needs 8 ≤ at < reference, got at = {at}, reference = {reference}"
+                        ),
+                    )
+                    .expected("e.g. {converged: {at: 400, reference: 1000}}"),
+                );
             }
             _ => {}
         }
