@@ -60,6 +60,21 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Show how each expectation of a study moves with each of its unknowns (its
+    /// `calibration:` block): the study as written, then one unknown changed at a time.
+    Calibrate {
+        /// Study file (default: the embedded paper study).
+        study: Option<PathBuf>,
+        /// Samples per case and variant (default: `calibration.samples`).
+        #[arg(long)]
+        samples: Option<u64>,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Output folder (default: reports/<study name>-calibration/).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Validate a study and print one line per case.
     Check {
         /// Study file (default: the embedded paper study).
@@ -276,6 +291,41 @@ fn run(cli: Cli) -> Result<()> {
                     dir.join("index.html").display()
                 );
             }
+        }
+        Some(Command::Calibrate {
+            study,
+            samples,
+            threads,
+            out: dest,
+        }) => {
+            let s = load(&study)?;
+            let opts = wearwork::calibrate::CalibrateOptions {
+                out: dest.unwrap_or_else(|| wearwork::calibrate::default_out(&s)),
+                threads,
+                samples,
+                progress: true,
+            };
+            let r = wearwork::calibrate::calibrate(&s, &opts)?;
+            for u in &r.unknowns {
+                writeln!(
+                    out,
+                    "{} ({}): study value {} {}",
+                    u.what, u.path, u.baseline, u.unit
+                )?;
+                for (v, var) in u.values.iter().zip(&u.variants) {
+                    writeln!(
+                        out,
+                        "  {v:>10} {}: {}",
+                        u.unit,
+                        var.scorecard.summary_line()
+                    )?;
+                }
+            }
+            writeln!(
+                out,
+                "calibration: {}",
+                opts.out.join("index.html").display()
+            )?;
         }
         Some(Command::Check { study }) => {
             let s = load(&study)?;

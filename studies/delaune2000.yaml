@@ -11,27 +11,41 @@ description: |
   (published as suitable) and case 2 (published as unsuitable).
 
 rig:
-  # Paper Table 1, modal characteristics in water. k_n is checked against m_n (2π f_n)².
+  # Paper Table 1, modal characteristics in water: the frequencies, modal masses and damping
+  # below are the table's (k_n = m_n (2π f_n)², within 1 % of the table's k_n; a test checks
+  # it). The mode SHAPES are not in the paper: they come from a beam model of the rig with
+  # the paper's K1, K2 and segment 1's geometry (the "hybrid" basis), which is what places
+  # the generator relative to the support.
   # ASSUMPTION (normalisation): the table's modal masses are taken as referred to the
   # contact point, i.e. every shape is scaled so that phi_contact = 1. The paper does not
   # say; this is the normalisation that makes a modal mass directly the mass the support
   # sees in that mode.
-  # ASSUMPTION (phi_drive): the shape at the generator relative to the contact point,
-  # from the beam reading in studies/rig_beam.yaml (support at 404 mm from the clamped end,
-  # the generator body on the K2 link at the tip, 551 mm), rounded to 4 digits: the hybrid
-  # basis of studies/rig_hybrid.yaml (`wearwork modes studies/rig_hybrid.yaml`) gives
-  # them, and a test keeps the two in step. Figure 4 (the rig layout) is missing from the
-  # paper's text.
+  # ASSUMPTION (rig layout, Figure 4 missing from the paper's text): segment 1 (551 mm,
+  # 13.8/9.5 mm, E1, rho1) is the cantilever excitation tube on the root spring K1; the
+  # generator body (aluminium, 110 mm × 59 mm: 1.51 kg, centre 29.5 mm above the tip) sits at
+  # its free end on the link spring K2; the support ring is at `contact_at` from the clamped
+  # end (calibrated: see `calibration:` below and `wearwork calibrate`).
+  # `wearwork modes` prints the resulting basis.
   normalisation: contact
   basis:
-    tabulated:
-      modes:
-        - {f_hz: 11.1, m_kg: 0.83, k_n_per_m: 4.04e3, xi: 0.0037, phi_contact: 1.0, phi_drive: 1.738}
-        - {f_hz: 96.0, m_kg: 0.45, k_n_per_m: 1.64e5, xi: 0.0142, phi_contact: 1.0, phi_drive: -0.02727}
-        - {f_hz: 239.0, m_kg: 0.25, k_n_per_m: 5.64e5, xi: 0.015, phi_contact: 1.0, phi_drive: -0.08946}
-        - {f_hz: 500.0, m_kg: 0.22, k_n_per_m: 2.16e6, xi: 0.015, phi_contact: 1.0, phi_drive: -0.03715}
-        - {f_hz: 1010.0, m_kg: 0.17, k_n_per_m: 6.85e6, xi: 0.015, phi_contact: 1.0, phi_drive: -0.04541}
-        - {f_hz: 1780.0, m_kg: 0.16, k_n_per_m: 2.00e7, xi: 0.015, phi_contact: 1.0, phi_drive: 0.07868}
+    hybrid:
+      model:
+        root_k_rot: 1.0e4          # K1 (N·m/rad), paper §3.2
+        segments:
+          - {length: 0.551, d_outer: 13.8e-3, d_inner: 9.5e-3, e: 2.14e11, rho: 8440.0, elements: 24}
+        bodies:
+          # the generator: mass and inertia of a 110 × 59 mm aluminium cylinder (rho5 = 2700),
+          # on the link spring K2 = 1e3 N·m/rad (paper §3.2)
+          - {at: 0.551, mass: 1.51, inertia: 1.58e-3, offset: 0.0295, k_rot: 1.0e3}
+        contact_at: 0.404          # ASSUMPTION: support position (m from the clamped end)
+        drive_at: {body: 0}
+      measured:
+        - {f_hz: 11.1, m_kg: 0.83, xi: 0.0037}
+        - {f_hz: 96.0, m_kg: 0.45, xi: 0.0142}
+        - {f_hz: 239.0, m_kg: 0.25, xi: 0.015}
+        - {f_hz: 500.0, m_kg: 0.22, xi: 0.015}
+        - {f_hz: 1010.0, m_kg: 0.17, xi: 0.015}
+        - {f_hz: 1780.0, m_kg: 0.16, xi: 0.015}
 
 support:
   kc: 2.4e6        # impact stiffness K_c (N/m), "including ovalisation" (paper §3.2)
@@ -126,6 +140,41 @@ cases:
 # calibrated (git history: this block landed before any calibration commit). Bands are not
 # moved to make a row pass; a result not reached with plausible parameters says so in
 # `known_failure`. `wearwork regress` prints the scorecard and gates CI.
+calibration:
+  samples: 100
+  unknowns:
+    - path: drive.r
+      what: gyration radius r of the eccentric masses
+      unit: mm
+      scale: 1000
+      values: [0.010, 0.015, 0.025, 0.030, 0.040]
+      bounds: 10 to 40 mm
+      why: the masses turn inside the generator body, 110 mm across (d5o), so their radius is at most about 45 mm; below 10 mm the masses would sit on the motor shafts.
+    - path: rig.basis.hybrid.model.contact_at
+      what: support position along the tube (from the clamped end)
+      unit: mm
+      scale: 1000
+      values: [0.20, 0.25, 0.30, 0.35, 0.45, 0.50]
+      bounds: 200 to 500 mm
+      why: the support ring holds the tube wear specimen somewhere on the 551 mm excitation tube, clear of the clamp and of the generator at the tip; Figure 4 (the layout) is missing.
+    - path: support.cc
+      what: contact damping C_c
+      unit: N·s/m
+      values: [100.0, 300.0, 1000.0]
+      bounds: 0 to 1000 N·s/m
+      why: 0 is the paper's elastic impact; 1000 N·s/m gives a coefficient of restitution of about 0.3 on the first mode's contact mass, the low end of what metal-on-metal impacts in water show.
+    - path: friction.k_t
+      what: stick stiffness K_t
+      unit: N/m
+      values: [1.0e5, 2.0e5, 9.0e5]
+      bounds: 1e5 to 9e5 N/m
+      why: stiff against the contact forces (a few N over less than 0.1 mm of elastic slip) and stable at dt = 3e-5 s; Code_Aster's SDND104 reports 9e5 N/m stable at that step.
+    - path: friction.model
+      what: friction law
+      values: [regularized]
+      bounds: stick/slip (the paper's ref. [11]) or regularised Coulomb
+      why: the paper uses Coulomb friction with sticking; the regularised law is the usual alternative and shows how much the sticking phases matter.
+
 expect:
   # 1. Case 1: "this distribution is centred, and the ratio between the extreme values is
   #    about 3.5" (Fig. 6).

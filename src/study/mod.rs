@@ -1,6 +1,7 @@
 //! Study files: schema, loading, validation, and resolution of a case (+ sample) into the
 //! parameters of one simulation.
 
+pub mod calibration;
 pub mod error;
 pub mod expect;
 pub mod schema;
@@ -152,6 +153,11 @@ impl LoadedStudy {
         if !diags.is_empty() {
             return Err(self.invalid(diags));
         }
+        diags.extend(
+            calibration::validate(&self.study)
+                .into_iter()
+                .map(|d| self.locate(d)),
+        );
         diags.extend(
             expect::validate(&self.study)
                 .into_iter()
@@ -487,4 +493,14 @@ pub fn params_from(study: &Study, basis: ModalBasis) -> Params {
         regimes: study.regimes.clone(),
         basis,
     }
+}
+
+/// A dotted path as the study tree spells it (`a.b.2.c` → `a.b[2].c`).
+pub fn tree_path(p: &str) -> String {
+    tree::normalise_path(p)
+}
+
+/// The value at a dotted path of a study tree (`serde_json::to_value(&study)`).
+pub fn tree_get(t: &serde_json::Value, path: &str) -> Option<serde_json::Value> {
+    tree::get(t, path)
 }

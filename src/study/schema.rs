@@ -48,6 +48,9 @@ pub struct Study {
     /// ([`super::expect`]); `wearwork regress` prints the scorecard.
     #[serde(default)]
     pub expect: Vec<super::expect::Expectation>,
+    /// The study's unknowns and their plausible ranges, for `wearwork calibrate`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub calibration: Option<super::calibration::Calibration>,
 }
 
 /// One stated assumption: what was chosen and why.

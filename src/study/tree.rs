@@ -192,3 +192,15 @@ mod tests {
         );
     }
 }
+
+/// The value at `path`, if there is one (a copy).
+pub fn get(t: &Value, path: &str) -> Option<Value> {
+    let mut cur = t;
+    for s in segments(path).ok()? {
+        cur = match s {
+            Seg::Key(k) => cur.get(k)?,
+            Seg::Index(i) => cur.get(i)?,
+        };
+    }
+    Some(cur.clone())
+}

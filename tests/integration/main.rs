@@ -2,6 +2,7 @@
 
 mod analysis;
 mod cli;
+mod expect;
 mod physics;
 mod report;
 mod runner;

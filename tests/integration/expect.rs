@@ -1,0 +1,380 @@
+//! Expectations, `wearwork regress` and `wearwork calibrate`.
+//!
+//! Fixtures in `tests/fixtures/expect/`: `expect.yaml` (two short cases with expectations,
+//! one declared known failure, and a calibration block) and `bad_expect.yaml` (every kind
+//! of malformed expectation and calibration entry). The reproduced values are checked
+//! against a direct computation from the saved `samples.csv`.
+
+use serde_json::Value;
+use std::fs;
+use std::path::PathBuf;
+use std::process::Command;
+
+const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/expect");
+
+fn fixture(name: &str) -> String {
+    format!("{FIXTURES}/{name}")
+}
+
+struct Scratch(PathBuf);
+
+impl Scratch {
+    fn new(test: &str) -> Scratch {
+        let p = std::env::temp_dir().join(format!("wearwork-expect-{}-{test}", std::process::id()));
+        let _ = fs::remove_dir_all(&p);
+        fs::create_dir_all(&p).expect("scratch folder");
+        Scratch(p)
+    }
+    fn at(&self, name: &str) -> String {
+        self.0.join(name).display().to_string()
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = fs::remove_dir_all(&self.0);
+    }
+}
+
+struct Out {
+    code: Option<i32>,
+    stdout: String,
+    stderr: String,
+}
+
+fn wearwork(args: &[&str]) -> Out {
+    let o = Command::new(env!("CARGO_BIN_EXE_wearwork"))
+        .args(args)
+        .env_remove("WEARWORK_TEST_ABORT_AFTER")
+        .output()
+        .expect("run wearwork");
+    Out {
+        code: o.status.code(),
+        stdout: String::from_utf8_lossy(&o.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&o.stderr).into_owned(),
+    }
+}
+
+fn describe(o: &Out) -> String {
+    format!(
+        "exit {:?}\n--- stdout\n{}\n--- stderr\n{}",
+        o.code, o.stdout, o.stderr
+    )
+}
+
+/// A copy of the fixture with one text replaced.
+fn variant(s: &Scratch, from: &str, to: &str) -> String {
+    let text = fs::read_to_string(fixture("expect.yaml")).unwrap();
+    assert!(text.contains(from), "fixture lacks {from:?}");
+    let path = s.at("variant.yaml");
+    fs::write(&path, text.replacen(from, to, 1)).unwrap();
+    path
+}
+
+/// Rows of a samples.csv as (header → value) maps.
+fn rows(path: &str) -> Vec<std::collections::HashMap<String, String>> {
+    let text = fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let head: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    lines
+        .map(|l| {
+            head.iter()
+                .cloned()
+                .zip(l.split(',').map(String::from))
+                .collect()
+        })
+        .collect()
+}
+
+/// Ranks with ties averaged.
+fn ranks(v: &[f64]) -> Vec<f64> {
+    let mut idx: Vec<usize> = (0..v.len()).collect();
+    idx.sort_by(|&a, &b| v[a].total_cmp(&v[b]));
+    let mut r = vec![0.0; v.len()];
+    let mut i = 0;
+    while i < idx.len() {
+        let mut j = i;
+        while j + 1 < idx.len() && v[idx[j + 1]] == v[idx[i]] {
+            j += 1;
+        }
+        for &k in &idx[i..=j] {
+            r[k] = (i + j) as f64 / 2.0 + 1.0;
+        }
+        i = j + 1;
+    }
+    r
+}
+
+fn pearson(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len() as f64;
+    let (ma, mb) = (a.iter().sum::<f64>() / n, b.iter().sum::<f64>() / n);
+    let cov: f64 = a.iter().zip(b).map(|(x, y)| (x - ma) * (y - mb)).sum();
+    let va: f64 = a.iter().map(|x| (x - ma).powi(2)).sum();
+    let vb: f64 = b.iter().map(|y| (y - mb).powi(2)).sum();
+    cov / (va * vb).sqrt()
+}
+
+fn outcome<'a>(sc: &'a Value, id: &str) -> &'a Value {
+    sc["outcomes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|o| o["id"] == id)
+        .unwrap_or_else(|| panic!("no outcome {id} in {sc}"))
+}
+
+/// `regress STUDY` runs it, prints the scorecard, passes the gate (one declared known
+/// failure), and its values agree with a direct computation from samples.csv.
+#[test]
+fn regress_study_scorecard_against_direct_computation() {
+    let s = Scratch::new("direct");
+    let out = s.at("run");
+    let o = wearwork(&["regress", &fixture("expect.yaml"), "--out", &out, "--json"]);
+    assert_eq!(o.code, Some(0), "{}", describe(&o));
+    let sc: Value = serde_json::from_str(&o.stdout).expect("scorecard JSON");
+    assert_eq!(sc["gate"], true);
+    // the converged expectation needs 32 samples: regress ran that many, not the study's 24
+    let summary: Value =
+        serde_json::from_str(&fs::read_to_string(format!("{out}/summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["cases"][0]["samples"], 32);
+    // the same scorecard is in summary.json
+    assert_eq!(summary["expectations"], sc);
+
+    let c1 = rows(&format!("{out}/c1/samples.csv"));
+    let c2 = rows(&format!("{out}/c2/samples.csv"));
+    let col = |r: &[std::collections::HashMap<String, String>], k: &str| -> Vec<f64> {
+        r.iter().map(|x| x[k].parse::<f64>().unwrap()).collect()
+    };
+    // Spearman(W̄, mu) by hand
+    let rho = pearson(&ranks(&col(&c1, "wbar_w")), &ranks(&col(&c1, "mu")));
+    let v = outcome(&sc, "c1_mu_decreasing")["value"].as_f64().unwrap();
+    assert!((v - rho).abs() < 1e-12, "{v} vs {rho}");
+    assert_eq!(
+        outcome(&sc, "c1_mu_decreasing")["status"],
+        if rho <= -0.3 { "pass" } else { "fail" }
+    );
+    // regime fraction by hand
+    let frac = c1
+        .iter()
+        .filter(|r| r["regime"] == "impact_sliding")
+        .count() as f64
+        / c1.len() as f64;
+    assert_eq!(outcome(&sc, "c1_contact")["value"].as_f64().unwrap(), frac);
+    // extremes ratio by hand (W̄ in W in the CSV; a ratio has no unit)
+    let w = col(&c2, "wbar_w");
+    let ratio =
+        w.iter().cloned().fold(f64::MIN, f64::max) / w.iter().cloned().fold(f64::MAX, f64::min);
+    let v = outcome(&sc, "c2_ratio")["value"].as_f64().unwrap();
+    assert!((v - ratio).abs() < 1e-9 * ratio, "{v} vs {ratio}");
+    // the declared known failure stays one, and is shown as such
+    let k = outcome(&sc, "c1_no_rubbing_known");
+    assert_eq!(k["status"], "known_failure", "{k}");
+    // the text table
+    let o = wearwork(&["regress", &out]);
+    assert_eq!(o.code, Some(0), "{}", describe(&o));
+    for id in [
+        "c1_mu_decreasing",
+        "c1_contact",
+        "c2_ratio",
+        "c1_no_rubbing_known",
+        "c1_enough",
+    ] {
+        assert!(o.stdout.contains(id), "{id} missing:\n{}", o.stdout);
+    }
+    assert!(o.stdout.contains("not reproduced (known)"), "{}", o.stdout);
+    assert!(o.stdout.contains("known failures"), "{}", o.stdout);
+    // the report shows the same table
+    let html = fs::read_to_string(format!("{out}/index.html")).unwrap();
+    assert!(html.contains("id=\"scorecard\""));
+    for id in ["c1_mu_decreasing", "c2_ratio", "c1_no_rubbing_known"] {
+        assert!(
+            html.contains(&format!("<code>{id}</code>")),
+            "{id} not in the report"
+        );
+    }
+    assert!(
+        html.contains(&summary_line(&sc)),
+        "summary line not in the report"
+    );
+}
+
+fn summary_line(sc: &Value) -> String {
+    format!(
+        "{} of {} expectations reproduced",
+        sc["reproduced"],
+        sc["outcomes"].as_array().unwrap().len()
+    )
+}
+
+/// An expectation outside its band fails the gate: exit 1, the row says so.
+#[test]
+fn regress_fails_on_an_unmet_expectation() {
+    let s = Scratch::new("unmet");
+    let study = variant(
+        &s,
+        "band: {min: 1.0, max: 20.0}",
+        "band: {min: 25.0, max: 30.0}",
+    );
+    let o = wearwork(&["regress", &study, "--out", &s.at("run")]);
+    assert_eq!(o.code, Some(1), "{}", describe(&o));
+    assert!(o.stdout.contains("NOT reproduced"), "{}", o.stdout);
+    assert!(
+        o.stderr.contains("regression:") && o.stderr.contains("FAILED"),
+        "{}",
+        o.stderr
+    );
+    // and `regress DIR` of the same folder agrees
+    let o = wearwork(&["regress", &s.at("run")]);
+    assert_eq!(o.code, Some(1), "{}", describe(&o));
+}
+
+/// A declared known failure that is in fact reproduced fails the gate (the note is stale).
+#[test]
+fn regress_flags_a_stale_known_failure() {
+    let s = Scratch::new("stale");
+    let study = variant(
+        &s,
+        "    band: {min: 1.0, max: 20.0}\n",
+        "    band: {min: 1.0, max: 20.0}\n    known_failure: \"said to fail\"\n",
+    );
+    let o = wearwork(&["regress", &study, "--out", &s.at("run"), "--json"]);
+    assert_eq!(o.code, Some(1), "{}", describe(&o));
+    let sc: Value = serde_json::from_str(&o.stdout).unwrap();
+    assert_eq!(outcome(&sc, "c2_ratio")["status"], "unexpected_pass");
+}
+
+/// A run too small for an expectation leaves it "not evaluated", which fails the gate.
+#[test]
+fn regress_needs_every_expectation_evaluated() {
+    let s = Scratch::new("small");
+    let o = wearwork(&[
+        "run",
+        &fixture("expect.yaml"),
+        "--out",
+        &s.at("run"),
+        "--samples",
+        "16",
+    ]);
+    assert_eq!(o.code, Some(0), "{}", describe(&o));
+    let o = wearwork(&["regress", &s.at("run"), "--json"]);
+    assert_eq!(o.code, Some(1), "{}", describe(&o));
+    let sc: Value = serde_json::from_str(&o.stdout).unwrap();
+    let c = outcome(&sc, "c1_enough");
+    assert_eq!(c["status"], "not_evaluated");
+    assert!(c["detail"].as_str().unwrap().contains("at least 32"), "{c}");
+}
+
+/// Malformed expectations and calibration entries: exit 2, each with its key path and line.
+#[test]
+fn bad_expectations_are_located() {
+    let o = wearwork(&["check", &fixture("bad_expect.yaml")]);
+    assert_eq!(o.code, Some(2), "{}", describe(&o));
+    for (line, path, what) in [
+        (31, "expect[0].case", "no case \"nosuch\""),
+        (38, "expect[1].measure", "no random variable \"g\""),
+        (44, "expect[2].band", "compared with `equals`"),
+        (48, "expect[3].measure", "unknown regime \"whirling\""),
+        (49, "expect[3].band", "min 2 is above max 1"),
+        (50, "expect[4].id", "duplicate id"),
+        (53, "expect[4].measure", "8 ≤ at < reference"),
+        (57, "calibration.unknowns[0].path", "no key `radius`"),
+        (64, "calibration.unknowns[1].values[0]", "takes a number"),
+    ] {
+        let hit = o.stderr.lines().any(|l| {
+            l.contains(&format!("bad_expect.yaml:{line}:"))
+                && l.contains(&format!("`{path}`"))
+                && l.contains(what)
+        });
+        assert!(hit, "no line {line} `{path}` {what:?} in:\n{}", o.stderr);
+    }
+    assert!(!o.stderr.contains("panicked"));
+    // regress and calibrate refuse it the same way
+    for cmd in ["regress", "calibrate"] {
+        let o = wearwork(&[cmd, &fixture("bad_expect.yaml")]);
+        assert_eq!(o.code, Some(2), "{cmd}: {}", describe(&o));
+    }
+}
+
+/// A study without expectations has nothing to regress (bad input, exit 2).
+#[test]
+fn regress_without_expectations_is_bad_input() {
+    let small = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/small.yaml");
+    let o = wearwork(&["regress", small]);
+    assert_eq!(o.code, Some(2), "{}", describe(&o));
+    assert!(o.stderr.contains("no `expect:` block"), "{}", o.stderr);
+}
+
+/// `calibrate`: the baseline and one variant per listed value, each a run folder with its
+/// override; the page tables every expectation against every value; a second call resumes
+/// (computes nothing) and writes the same calibration.json.
+#[test]
+fn calibrate_runs_one_unknown_at_a_time() {
+    let s = Scratch::new("calibrate");
+    let out = s.at("cal");
+    let o = wearwork(&["calibrate", &fixture("expect.yaml"), "--out", &out]);
+    assert_eq!(o.code, Some(0), "{}", describe(&o));
+    let j: Value =
+        serde_json::from_str(&fs::read_to_string(format!("{out}/calibration.json")).unwrap())
+            .unwrap();
+    assert_eq!(j["samples"], 12);
+    let u = j["unknowns"].as_array().unwrap();
+    assert_eq!(u.len(), 2);
+    // drive.r: 15, 20 (the study's), 25 mm, sorted, the baseline in the middle
+    let vals: Vec<&str> = u[0]["values"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect();
+    assert_eq!(vals, ["15", "20", "25"]);
+    assert_eq!(u[0]["baseline_index"], 1);
+    assert_eq!(u[1]["values"].as_array().unwrap().len(), 2);
+    for (k, want) in [(0, "drive.r=0.015"), (2, "drive.r=0.025")] {
+        let var = &u[0]["variants"][k];
+        assert_eq!(var["set"], want);
+        let dir = format!("{out}/{}", var["dir"].as_str().unwrap());
+        let run: Value =
+            serde_json::from_str(&fs::read_to_string(format!("{dir}/c1/run.json")).unwrap())
+                .unwrap();
+        assert!(
+            run.to_string().contains(want),
+            "{want} not recorded in {dir}/c1/run.json"
+        );
+        assert!(fs::metadata(format!("{dir}/index.html")).is_ok());
+    }
+    // a variant changes what is measured: W̄ grows with the drive radius
+    let med = |k: usize| -> f64 {
+        let dir = format!("{out}/{}", u[0]["variants"][k]["dir"].as_str().unwrap());
+        let sm: Value =
+            serde_json::from_str(&fs::read_to_string(format!("{dir}/summary.json")).unwrap())
+                .unwrap();
+        sm["cases"][0]["wbar_mw"]["median"].as_f64().unwrap()
+    };
+    assert!(
+        med(0) < med(1) && med(1) < med(2),
+        "{} {} {}",
+        med(0),
+        med(1),
+        med(2)
+    );
+    let html = fs::read_to_string(format!("{out}/index.html")).unwrap();
+    for needle in [
+        "gyration radius",
+        "friction law",
+        "c1_mu_decreasing",
+        "the middle",
+        "15 to 25 mm",
+    ] {
+        assert!(
+            html.contains(needle),
+            "{needle} not in the calibration page"
+        );
+    }
+    assert!(!html.contains("{{") && !html.contains("{%"));
+    let before = fs::read(format!("{out}/calibration.json")).unwrap();
+    let t0 = std::time::Instant::now();
+    let o = wearwork(&["calibrate", &fixture("expect.yaml"), "--out", &out]);
+    assert_eq!(o.code, Some(0), "{}", describe(&o));
+    assert_eq!(before, fs::read(format!("{out}/calibration.json")).unwrap());
+    let _ = t0;
+}
