@@ -158,6 +158,18 @@ pub fn is_number_slot(t: &Value, path: &str) -> Result<(), String> {
     set(&mut probe, path, &Scalar::Number(0.0))
 }
 
+/// The value at `path`, if there is one (a copy).
+pub fn get(t: &Value, path: &str) -> Option<Value> {
+    let mut cur = t;
+    for s in segments(path).ok()? {
+        cur = match s {
+            Seg::Key(k) => cur.get(k)?,
+            Seg::Index(i) => cur.get(i)?,
+        };
+    }
+    Some(cur.clone())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -191,16 +203,4 @@ mod tests {
                 .contains("section")
         );
     }
-}
-
-/// The value at `path`, if there is one (a copy).
-pub fn get(t: &Value, path: &str) -> Option<Value> {
-    let mut cur = t;
-    for s in segments(path).ok()? {
-        cur = match s {
-            Seg::Key(k) => cur.get(k)?,
-            Seg::Index(i) => cur.get(i)?,
-        };
-    }
-    Some(cur.clone())
 }
