@@ -288,6 +288,11 @@ pub fn simulate_text(rc: &ResolvedCase, sim: &Simulated) -> String {
         "  mean sliding speed       {:.4} m/s (impact speed {:.4} m/s)",
         o.sliding_speed_m_s, o.impact_speed_m_s
     );
+    let _ = writeln!(
+        s,
+        "  orbit                    {:.3} turns round the support per drive cycle",
+        o.orbit_turns_per_cycle
+    );
     if let Some(e) = &sim.run.energy {
         let _ = writeln!(
             s,

@@ -71,7 +71,7 @@ drive:
   m2: 16.0e-3
   # ASSUMPTION (gyration radius r): 20 mm. Not in the paper; the generator body is 110 mm
   # in diameter (d5o), so the eccentric masses turn on a radius of a few centimetres at most.
-  r: 0.020
+  r: 0.030
   alpha: 0.7       # correction factor on eqs. (5)-(6) (paper §3.2)
   beta_deg: 45.0   # nominal; cases draw it
   f_hz: 15.9       # nominal; cases draw it
@@ -91,6 +91,16 @@ regimes:
   sticking_above: 0.5
   rubbing_above: 0.9
   impacting_below: 0.1
+  # ASSUMPTION (what "rubbing" is): the paper's rubbing is the tube whirling on the
+  # support. In this model the whirl keeps losing contact briefly (in contact 40-75 % of
+  # the time, never 90 %, at any setting tried), so contact time alone cannot tell it from
+  # impact-sliding; what does is the orbit: a whirling tube goes round the support once per
+  # drive cycle, locked to the drive (|turns per cycle| = 1.00), an impact-sliding one
+  # goes to and fro and falls behind (0.8-0.95). Rubbing: at least 0.98 turns per cycle
+  # with at least 25 % contact. Added after the first calibration runs showed it; the
+  # expectation bands were not changed.
+  whirl_above: 0.98
+  whirl_contact_above: 0.25
 
 assumptions:
   - what: modal mass normalisation
@@ -105,6 +115,9 @@ assumptions:
   - what: stick parameters
     value: K_t = 5e5 N/m, C_t = critical on the contact effective mass, v_stick = 1e-4 m/s
     why: not given in the paper; stable and resolved at dt = 3e-5 s.
+  - what: rubbing (whirling) criterion
+    value: "|orbit turns per drive cycle| ≥ 0.98 with ≥ 25 % contact, or ≥ 90 % contact"
+    why: the model's whirl keeps losing contact briefly (40-75 % contact), so a contact-time threshold alone never finds the paper's rubbing; the orbit locked to the drive does. Added after the first calibration runs; the expectation bands were not changed.
   - what: contact damping
     value: C_c = 0
     why: the paper uses an elastic impact force.
@@ -141,20 +154,20 @@ cases:
 # moved to make a row pass; a result not reached with plausible parameters says so in
 # `known_failure`. `wearwork regress` prints the scorecard and gates CI.
 calibration:
-  samples: 100
+  samples: 200
   unknowns:
     - path: drive.r
       what: gyration radius r of the eccentric masses
       unit: mm
       scale: 1000
-      values: [0.010, 0.015, 0.025, 0.030, 0.040]
+      values: [0.010, 0.015, 0.020, 0.025, 0.035, 0.040]
       bounds: 10 to 40 mm
       why: the masses turn inside the generator body, 110 mm across (d5o), so their radius is at most about 45 mm; below 10 mm the masses would sit on the motor shafts.
     - path: rig.basis.hybrid.model.contact_at
       what: support position along the tube (from the clamped end)
       unit: mm
       scale: 1000
-      values: [0.20, 0.25, 0.30, 0.35, 0.45, 0.50]
+      values: [0.25, 0.30, 0.35, 0.45, 0.50]
       bounds: 200 to 500 mm
       why: the support ring holds the tube wear specimen somewhere on the 551 mm excitation tube, clear of the clamp and of the generator at the tip; Figure 4 (the layout) is missing.
     - path: support.cc

@@ -313,6 +313,7 @@ pub fn simulate<H: HistorySink>(p: &Params, opts: &Options, hist: &mut H) -> Res
         if step + 1 > i_avg {
             let sticking = matches!(state, Contact::Stick { .. });
             acc.add(in_contact, was_free, sticking, cf.f_n, v_t, v_n);
+            acc.orbit(ux - p.contact.x0, uy - p.contact.y0);
         }
         if let Some(from) = hist_from
             && step + 1 >= from

@@ -56,6 +56,11 @@ pub struct Outputs {
     pub sliding_speed_m_s: f64,
     /// Mean normal approach speed at the start of contacts (m/s).
     pub impact_speed_m_s: f64,
+    /// Net turns of the tube around the support centre per drive cycle, signed
+    /// (counter-clockwise in x, y positive): the angle swept by r = u − (x₀, y₀) over the
+    /// window / (2π f T). ±1: the tube goes once round the support every cycle (whirling);
+    /// near 0: it moves to and fro.
+    pub orbit_turns_per_cycle: f64,
     pub regime: Regime,
 }
 
@@ -72,6 +77,9 @@ pub struct Accumulator {
     fn_max: f64,
     slide_speed: f64,
     impact_speed: f64,
+    /// angle swept by r around the support centre (rad), and the previous r
+    angle: f64,
+    prev: Option<(f64, f64)>,
 }
 
 impl Accumulator {
@@ -88,7 +96,28 @@ impl Accumulator {
             fn_max: 0.0,
             slide_speed: 0.0,
             impact_speed: 0.0,
+            angle: 0.0,
+            prev: None,
         }
+    }
+
+    /// The tube's position relative to the support centre at this step (m): adds the angle
+    /// swept since the previous step, atan2(r₀ × r₁, r₀ · r₁), by its series
+    /// z − z³/3 (z = cross/dot; |z| < 0.1 is a step of less than 0.1 rad, error < z⁵/5,
+    /// ≈ 1e-13 rad at the paper's 3e-3 rad per step) and atan2 itself otherwise.
+    #[inline]
+    pub fn orbit(&mut self, rx: f64, ry: f64) {
+        if let Some((px, py)) = self.prev {
+            let cross = px * ry - py * rx;
+            let dot = px * rx + py * ry;
+            if dot > 0.0 && cross.abs() < 0.1 * dot {
+                let z = cross / dot;
+                self.angle += z - z * z * z / 3.0;
+            } else if cross != 0.0 || dot != 0.0 {
+                self.angle += cross.atan2(dot);
+            }
+        }
+        self.prev = Some((rx, ry));
     }
 
     /// One step: contact flag, whether the previous step was free (a new impact),
@@ -137,12 +166,21 @@ impl Accumulator {
         let stick_fraction = per(self.stick_steps as f64, self.contact_steps);
         let sliding_speed = per(self.slide_speed, self.slide_steps);
         let impact_speed = per(self.impact_speed, self.impacts);
+        let cycles = p.drive.f_hz * t;
+        let orbit_turns_per_cycle = if cycles > 0.0 {
+            self.angle / (2.0 * std::f64::consts::PI * cycles)
+        } else {
+            0.0
+        };
         let regime = classify(
             &p.regimes,
-            contact_fraction,
-            stick_fraction,
-            sliding_speed,
-            impact_speed,
+            &Motion {
+                contact: contact_fraction,
+                stick: stick_fraction,
+                slide_speed: sliding_speed,
+                impact_speed,
+                turns_per_cycle: orbit_turns_per_cycle,
+            },
         );
         Outputs {
             wbar_w: if t > 0.0 { self.wear * dt / t } else { 0.0 },
@@ -157,29 +195,44 @@ impl Accumulator {
             stick_fraction,
             sliding_speed_m_s: sliding_speed,
             impact_speed_m_s: impact_speed,
+            orbit_turns_per_cycle,
             regime,
         }
     }
 }
 
+/// What the regime is decided on (fractions, m/s, turns per drive cycle).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Motion {
+    /// Fraction of the window in contact.
+    pub contact: f64,
+    /// Fraction of contact time sticking.
+    pub stick: f64,
+    /// Mean sliding speed in contact.
+    pub slide_speed: f64,
+    /// Mean normal speed at impact.
+    pub impact_speed: f64,
+    /// Net turns around the support per drive cycle (signed).
+    pub turns_per_cycle: f64,
+}
+
 /// Motion regime from the study's thresholds, in this order: no contact; sticking
 /// (stick fraction of contact time ≥ `sticking_above`); rubbing (contact fraction ≥
-/// `rubbing_above`: continuous sliding contact, the tube whirling on the support);
+/// `rubbing_above`: continuous sliding contact; or, when the study sets `whirl_above`, the
+/// tube going round the support at least that many turns per drive cycle while in
+/// contact at least `whirl_contact_above` of the time: whirling on the support);
 /// impacting (sliding speed / impact speed < `impacting_below`); else impact-sliding.
-pub fn classify(
-    r: &Regimes,
-    contact: f64,
-    stick: f64,
-    slide_speed: f64,
-    impact_speed: f64,
-) -> Regime {
-    if contact < r.no_contact_below {
+pub fn classify(r: &Regimes, m: &Motion) -> Regime {
+    let whirl = r
+        .whirl_above
+        .is_some_and(|w| m.turns_per_cycle.abs() >= w && m.contact >= r.whirl_contact_above);
+    if m.contact < r.no_contact_below {
         Regime::NoContact
-    } else if stick >= r.sticking_above {
+    } else if m.stick >= r.sticking_above {
         Regime::Sticking
-    } else if contact >= r.rubbing_above {
+    } else if m.contact >= r.rubbing_above || whirl {
         Regime::Rubbing
-    } else if impact_speed > 0.0 && slide_speed / impact_speed < r.impacting_below {
+    } else if m.impact_speed > 0.0 && m.slide_speed / m.impact_speed < r.impacting_below {
         Regime::Impacting
     } else {
         Regime::ImpactSliding
@@ -190,13 +243,91 @@ pub fn classify(
 mod tests {
     use super::*;
 
+    fn m(contact: f64, stick: f64, slide: f64, impact: f64, turns: f64) -> Motion {
+        Motion {
+            contact,
+            stick,
+            slide_speed: slide,
+            impact_speed: impact,
+            turns_per_cycle: turns,
+        }
+    }
+
     #[test]
     fn regimes_by_threshold() {
         let r = Regimes::default();
-        assert_eq!(classify(&r, 0.0, 0.0, 0.0, 0.0), Regime::NoContact);
-        assert_eq!(classify(&r, 0.3, 0.8, 0.0, 0.1), Regime::Sticking);
-        assert_eq!(classify(&r, 0.95, 0.1, 0.05, 0.0), Regime::Rubbing);
-        assert_eq!(classify(&r, 0.2, 0.1, 0.001, 0.1), Regime::Impacting);
-        assert_eq!(classify(&r, 0.2, 0.1, 0.05, 0.1), Regime::ImpactSliding);
+        assert_eq!(classify(&r, &m(0.0, 0.0, 0.0, 0.0, 0.0)), Regime::NoContact);
+        assert_eq!(classify(&r, &m(0.3, 0.8, 0.0, 0.1, 0.0)), Regime::Sticking);
+        assert_eq!(classify(&r, &m(0.95, 0.1, 0.05, 0.0, 0.0)), Regime::Rubbing);
+        assert_eq!(
+            classify(&r, &m(0.2, 0.1, 0.001, 0.1, 0.0)),
+            Regime::Impacting
+        );
+        assert_eq!(
+            classify(&r, &m(0.2, 0.1, 0.05, 0.1, 0.0)),
+            Regime::ImpactSliding
+        );
+        // without `whirl_above` the turns do not matter
+        assert_eq!(
+            classify(&r, &m(0.5, 0.1, 0.05, 0.1, 1.0)),
+            Regime::ImpactSliding
+        );
+    }
+
+    #[test]
+    fn whirling_counts_as_rubbing_when_the_study_says_so() {
+        let r = Regimes {
+            whirl_above: Some(0.95),
+            whirl_contact_above: 0.25,
+            ..Regimes::default()
+        };
+        assert_eq!(
+            classify(&r, &m(0.5, 0.1, 0.05, 0.1, -0.99)),
+            Regime::Rubbing
+        );
+        assert_eq!(classify(&r, &m(0.5, 0.1, 0.05, 0.1, 0.97)), Regime::Rubbing);
+        assert_eq!(
+            classify(&r, &m(0.5, 0.1, 0.05, 0.1, 0.9)),
+            Regime::ImpactSliding
+        );
+        assert_eq!(
+            classify(&r, &m(0.2, 0.1, 0.05, 0.1, 1.0)),
+            Regime::ImpactSliding
+        );
+        assert_eq!(classify(&r, &m(0.5, 0.7, 0.05, 0.1, 1.0)), Regime::Sticking);
+    }
+
+    /// The swept angle of a sampled circle, against 2π per turn, both senses, and a
+    /// to-and-fro motion through one side that sweeps nothing net.
+    #[test]
+    fn orbit_angle_of_known_paths() {
+        let p = crate::study::load_str(crate::study::DELAUNE2000, "paper")
+            .unwrap()
+            .case("case1", &[])
+            .unwrap()
+            .nominal_params();
+        for (turns, sense) in [(3.0, 1.0), (2.0, -1.0)] {
+            let mut acc = Accumulator::new(&p);
+            let n = 10_000;
+            for k in 0..=n {
+                let th = sense * 2.0 * std::f64::consts::PI * turns * k as f64 / n as f64;
+                acc.orbit(1e-3 * th.cos(), 1e-3 * th.sin());
+            }
+            let want = sense * 2.0 * std::f64::consts::PI * turns;
+            assert!((acc.angle - want).abs() < 1e-9, "{} vs {want}", acc.angle);
+        }
+        let mut acc = Accumulator::new(&p);
+        for k in 0..=4000 {
+            let th = 1.2 * (k as f64 * 0.01).sin();
+            acc.orbit(th.cos(), th.sin());
+        }
+        assert!(acc.angle.abs() < 1.3, "{}", acc.angle);
+        // big steps (atan2 branch) still add up
+        let mut acc = Accumulator::new(&p);
+        for k in 0..=8 {
+            let th = std::f64::consts::PI * k as f64 / 4.0;
+            acc.orbit(th.cos(), th.sin());
+        }
+        assert!((acc.angle - 2.0 * std::f64::consts::PI).abs() < 1e-12);
     }
 }

@@ -11,7 +11,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// Kernel output columns, in order.
-pub const OUTPUTS: [&str; 12] = [
+pub const OUTPUTS: [&str; 13] = [
     "wbar_w",
     "contact_fraction",
     "impacts_per_second",
@@ -24,6 +24,7 @@ pub const OUTPUTS: [&str; 12] = [
     "stick_fraction",
     "sliding_speed_m_s",
     "impact_speed_m_s",
+    "orbit_turns_per_cycle",
 ];
 
 /// The header of a case's CSV.
@@ -80,6 +81,7 @@ impl Row {
             o.stick_fraction,
             o.sliding_speed_m_s,
             o.impact_speed_m_s,
+            o.orbit_turns_per_cycle,
         ];
         Row::succeeded(index, inputs, e, outputs, o.regime.as_str())
     }

@@ -276,6 +276,19 @@ pub struct Regimes {
     /// intermittent contact is "impacting" rather than "impact-sliding".
     #[serde(default = "default_impacting")]
     pub impacting_below: f64,
+    /// When set: a tube going round the support at least this many turns per drive cycle
+    /// (|orbit_turns_per_cycle|, e.g. 0.95) while in contact at least
+    /// `whirl_contact_above` of the time is also "rubbing" (whirling on the support with
+    /// short losses of contact). Off by default.
+    #[serde(default)]
+    pub whirl_above: Option<f64>,
+    /// Contact time fraction the whirling rule needs (default 0.25).
+    #[serde(default = "default_whirl_contact")]
+    pub whirl_contact_above: f64,
+}
+
+fn default_whirl_contact() -> f64 {
+    0.25
 }
 
 fn default_no_contact() -> f64 {
@@ -298,6 +311,8 @@ impl Default for Regimes {
             sticking_above: default_sticking(),
             rubbing_above: default_rubbing(),
             impacting_below: default_impacting(),
+            whirl_above: None,
+            whirl_contact_above: default_whirl_contact(),
         }
     }
 }

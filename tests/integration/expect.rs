@@ -378,3 +378,38 @@ fn calibrate_runs_one_unknown_at_a_time() {
     assert_eq!(before, fs::read(format!("{out}/calibration.json")).unwrap());
     let _ = t0;
 }
+
+/// The CI gate: the paper study as shipped passes `wearwork regress` — run at the 1000
+/// samples per case its "400 samples were enough" expectations need, every expectation is
+/// reproduced or a declared known failure (whose band is unchanged and whose note gives
+/// the closest value reached). A change that loses a reproduced result, or reproduces a
+/// declared failure, fails here.
+#[test]
+fn paper_study_passes_its_regression_gate() {
+    let s = Scratch::new("paper");
+    let out = s.at("run");
+    let o = wearwork(&["regress", "--out", &out, "--json"]);
+    let sc: Value = serde_json::from_str(&o.stdout).unwrap_or(Value::Null);
+    let failing: Vec<String> = sc["outcomes"]
+        .as_array()
+        .map(|v| {
+            v.iter()
+                .filter(|x| x["status"] != "pass" && x["status"] != "known_failure")
+                .map(|x| {
+                    format!(
+                        "{} = {} ({}): {}",
+                        x["id"], x["reproduced"], x["status"], x["detail"]
+                    )
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    assert_eq!(o.code, Some(0), "{}\nfailing: {failing:#?}", describe(&o));
+    assert_eq!(sc["gate"], true);
+    assert!(failing.is_empty(), "{failing:#?}");
+    let html = fs::read_to_string(format!("{out}/index.html")).unwrap();
+    assert!(html.contains("id=\"scorecard\""));
+    let summary: Value =
+        serde_json::from_str(&fs::read_to_string(format!("{out}/summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["cases"][0]["samples"], 1000);
+}

@@ -9,12 +9,14 @@ fn load(path: &str) -> study::LoadedStudy {
     study::load_file(std::path::Path::new(&full)).unwrap()
 }
 
-/// Table 1 (modal data in water) as published.
+/// Table 1 (modal data in water) as published: the paper study's basis has the table's
+/// frequencies, masses and damping, and its stiffnesses k = m (2π f)² agree with the
+/// table's k within 1 %.
 #[test]
 fn paper_table_1() {
     let s = study::load_str(DELAUNE2000, "delaune2000.yaml").unwrap();
-    let Basis::Tabulated(t) = &s.study.rig.basis else {
-        panic!("the paper study uses Table 1 directly")
+    let Basis::Hybrid(h) = &s.study.rig.basis else {
+        panic!("the paper study uses Table 1 with beam shapes (hybrid basis)")
     };
     let table = [
         (11.1, 0.83, 4.04e3, 0.0037),
@@ -24,10 +26,17 @@ fn paper_table_1() {
         (1010.0, 0.17, 6.85e6, 0.015),
         (1780.0, 0.16, 2.00e7, 0.015),
     ];
-    assert_eq!(t.modes.len(), 6);
-    for (m, (f, mass, k, xi)) in t.modes.iter().zip(table) {
-        assert_eq!((m.f_hz, m.m_kg, m.k_n_per_m, m.xi), (f, mass, Some(k), xi));
-        assert_eq!(m.phi_contact, 1.0);
+    assert_eq!(h.measured.len(), 6);
+    let basis = build_basis(&s.study).unwrap();
+    for ((m, b), (f, mass, k, xi)) in h.measured.iter().zip(&basis.modes).zip(table) {
+        assert_eq!((m.f_hz, m.m_kg, m.xi), (f, Some(mass), Some(xi)));
+        assert_eq!((b.f_hz, b.m_kg, b.xi), (f, mass, xi));
+        assert!(
+            (b.k_n_per_m - k).abs() <= 0.01 * k,
+            "{} vs {k}",
+            b.k_n_per_m
+        );
+        assert_eq!(b.phi_contact, 1.0);
     }
     assert_eq!(s.study.support.kc, 2.4e6);
     assert_eq!(s.study.drive.alpha, 0.7);
@@ -62,24 +71,27 @@ fn paper_table_2() {
     }
 }
 
-/// The paper study's phi_drive values are the hybrid basis's, rounded to 4 digits; the
-/// hybrid basis's frequencies, masses and damping are Table 1's.
+/// The paper study's rig is the one of studies/rig_hybrid.yaml (same beam, bodies and
+/// measured modes) except where its calibration moved it (support position): at the same
+/// support position the two bases are identical.
 #[test]
-fn paper_phi_drive_comes_from_the_hybrid_basis() {
+fn paper_rig_is_the_hybrid_reading() {
     let paper = study::load_str(DELAUNE2000, "delaune2000.yaml").unwrap();
     let hybrid = load("studies/rig_hybrid.yaml");
+    let (Basis::Hybrid(p), Basis::Hybrid(h)) = (&paper.study.rig.basis, &hybrid.study.rig.basis)
+    else {
+        panic!("both are hybrid bases")
+    };
+    let mut moved = h.clone();
+    moved.model.contact_at = p.model.contact_at;
+    assert_eq!(format!("{p:?}"), format!("{moved:?}"));
+    let mut same = hybrid.study.clone();
+    same.rig.basis = Basis::Hybrid(moved);
     let a = build_basis(&paper.study).unwrap();
-    let b = build_basis(&hybrid.study).unwrap();
-    for (i, (p, h)) in a.modes.iter().zip(&b.modes).enumerate() {
-        assert!(
-            (p.phi_drive - h.phi_drive).abs() <= 5e-4 * h.phi_drive.abs(),
-            "mode {}: {} vs {}",
-            i + 1,
-            p.phi_drive,
-            h.phi_drive
-        );
-        assert_eq!((p.f_hz, p.m_kg, p.xi), (h.f_hz, h.m_kg, h.xi));
-        assert_eq!(h.phi_contact, 1.0);
+    let b = build_basis(&same).unwrap();
+    for (x, y) in a.modes.iter().zip(&b.modes) {
+        assert_eq!(x.phi_drive, y.phi_drive);
+        assert_eq!((x.f_hz, x.m_kg, x.xi), (y.f_hz, y.m_kg, y.xi));
     }
 }
 
