@@ -69,8 +69,9 @@ friction:
 drive:
   m1: 8.0e-3       # overridden per case (Table 2)
   m2: 16.0e-3
-  # ASSUMPTION (gyration radius r): 20 mm. Not in the paper; the generator body is 110 mm
-  # in diameter (d5o), so the eccentric masses turn on a radius of a few centimetres at most.
+  # ASSUMPTION (gyration radius r): 30 mm, CALIBRATED (`wearwork calibrate`; see
+  # `calibration:` below). Not in the paper; the generator body is 110 mm in diameter (d5o),
+  # so the eccentric masses turn on a radius of a few centimetres at most.
   r: 0.030
   alpha: 0.7       # correction factor on eqs. (5)-(6) (paper §3.2)
   beta_deg: 45.0   # nominal; cases draw it
@@ -106,12 +107,12 @@ assumptions:
   - what: modal mass normalisation
     value: phi_contact = 1 (masses referred to the contact point)
     why: the paper's Table 1 gives modal masses without a normalisation; referring them to the contact point is the usual choice for a single-support vibro-impact model.
-  - what: shape at the drive point (phi_drive)
-    value: from the beam reading studies/rig_beam.yaml
-    why: Figure 4 (the rig layout) is not in the paper's text; the beam model with the paper's K1, K2 and geometry gives the ratio of generator to support displacement per mode.
+  - what: mode shapes and support position
+    value: beam model of segment 1 on K1 with the generator on K2 at the tip (hybrid basis); support at 404 mm from the clamped end
+    why: Figure 4 (the rig layout) is not in the paper's text; the beam model with the paper's K1, K2 and geometry gives the shapes, and Table 1 the frequencies, masses and damping. 404 mm is the paper's l2; calibration over 250-500 mm found no position that reproduces more results (350 mm ties within sampling noise).
   - what: gyration radius r of the eccentric masses
-    value: 20 mm
-    why: not given in the paper; of the order of the generator's size (110 mm body).
+    value: 30 mm (calibrated)
+    why: not given in the paper; plausible from 10 to 40 mm inside the 110 mm generator body. `wearwork calibrate` tried 10-40 mm; 30 mm is the smallest radius at which case 1 runs in one regime (one peak, suitable) while case 2 keeps its two regimes, and it reproduces the most published results (16 of 23 at 1000 samples).
   - what: stick parameters
     value: K_t = 5e5 N/m, C_t = critical on the contact effective mass, v_stick = 1e-4 m/s
     why: not given in the paper; stable and resolved at dt = 3e-5 s.
@@ -163,6 +164,8 @@ calibration:
       values: [0.010, 0.015, 0.020, 0.025, 0.035, 0.040]
       bounds: 10 to 40 mm
       why: the masses turn inside the generator body, 110 mm across (d5o), so their radius is at most about 45 mm; below 10 mm the masses would sit on the motor shafts.
+      choice: "30 mm: below 30 mm case 1 splits into two regimes (two peaks, unsuitable — the paper finds it suitable); at 30 mm case 1 is one regime and case 2 still has two; above, case 2 loses its second regime (A, B, C alike at 35 mm) and W̄ grows. 30 mm reproduces the most results."
+
     - path: rig.basis.hybrid.model.contact_at
       what: support position along the tube (from the clamped end)
       unit: mm
@@ -170,23 +173,31 @@ calibration:
       values: [0.25, 0.30, 0.35, 0.45, 0.50]
       bounds: 200 to 500 mm
       why: the support ring holds the tube wear specimen somewhere on the 551 mm excitation tube, clear of the clamp and of the generator at the tip; Figure 4 (the layout) is missing.
+      choice: "404 mm (the paper's l2): moving the support mostly rescales the drive at the support (φ_drive of mode 1 from 3.8 at 250 mm to 1.25 at 500 mm), the same lever as r; 350 mm reproduces one result more at 200 samples (case 2's |Spearman(f)| 0.18 against 0.24, near the 0.2 band: sampling noise), so the position tied to the paper's geometry is kept."
+
     - path: support.cc
       what: contact damping C_c
       unit: N·s/m
       values: [100.0, 300.0, 1000.0]
       bounds: 0 to 1000 N·s/m
       why: 0 is the paper's elastic impact; 1000 N·s/m gives a coefficient of restitution of about 0.3 on the first mode's contact mass, the low end of what metal-on-metal impacts in water show.
+      choice: "0, the paper's elastic impact: damping raises the gap's influence (case 1 |ρ(g)| 0.36 → 0.54, case 2 0.23 → 0.27) but reproduces no further result, so nothing justifies adding it."
+
     - path: friction.k_t
       what: stick stiffness K_t
       unit: N/m
       values: [1.0e5, 2.0e5, 9.0e5]
       bounds: 1e5 to 9e5 N/m
       why: stiff against the contact forces (a few N over less than 0.1 mm of elastic slip) and stable at dt = 3e-5 s; Code_Aster's SDND104 reports 9e5 N/m stable at that step.
+      choice: "5e5 N/m: every value from 1e5 to 9e5 reproduces the same results; the middle of the range is kept."
+
     - path: friction.model
       what: friction law
       values: [regularized]
       bounds: stick/slip (the paper's ref. [11]) or regularised Coulomb
       why: the paper uses Coulomb friction with sticking; the regularised law is the usual alternative and shows how much the sticking phases matter.
+      choice: "stick/slip, the paper's law: the regularised law reproduces one result fewer (case 1's |ρ(g)| falls to 0.30)."
+
 
 expect:
   # 1. Case 1: "this distribution is centred, and the ratio between the extreme values is
@@ -203,6 +214,7 @@ expect:
     source: "§3.5, Fig. 6"
     measure: extremes_ratio
     band: {min: 2.5, max: 5.0}
+    known_failure: "2.25 at 1000 samples. With case 1 in one regime the ratio stays at 1.7-2.3 for every unknown tried; 2.6-3.1 comes only with r ≤ 25 mm or the support at 450-500 mm, where case 1 splits into two regimes (two peaks, unsuitable). Likely reason: within one regime this model's W̄ varies with μ and g by about a factor 2; the paper's 3.5 needs a stronger μ effect than its contact and friction laws give here."
   # 2. Case 1: "the vibratory motions relating to the points A, B and C are similar".
   - id: case1_one_regime
     case: case1
@@ -237,6 +249,7 @@ expect:
     source: "§3.5, Fig. 7"
     measure: valley_ratio
     band: {max: 0.1}
+    known_failure: "0.50 at 1000 samples; below 0.1 only at r = 10 mm (0.008), where case 1 becomes unsuitable; 0.2 with contact damping. Likely reason: the two regimes' W̄ overlap (median 136 mW rubbing vs 84 mW impact-sliding) because μ spreads each regime more than the jump between them."
   # 5. Case 2: "the motion changes from impact-sliding for the random sample of point A to
   #    rubbing at point C, and the ratio of mean wear work rate between these two points is
   #    about 11". Both regimes present (each at least 5 % of the samples), and W̄ of the
@@ -253,6 +266,7 @@ expect:
     source: "§3.5"
     measure: {regime_wbar_ratio: {high: rubbing, low: impact_sliding}}
     band: {min: 7.0, max: 16.0}
+    known_failure: "1.62 at 1000 samples; at most 3.8 (r = 10 mm, case 1 then unsuitable) over every unknown tried. Likely reason: this model's whirl keeps losing contact, so at a given μ it gives about twice the W̄ of impact-sliding — what the paper itself reports at fixed μ (§3.7, 'a factor of two') — and the paper's 11 between A and C needs a continuous-contact whirl that this contact law does not produce."
   - id: case2_abc_several_motions
     case: case2
     published: "the motions at A, B and C show that several types of motion may exist"
@@ -286,12 +300,14 @@ expect:
     source: "§3.7, Fig. 10"
     measure: {abs_spearman: f}
     band: {max: 0.2}
+    known_failure: "0.32 at 1000 samples; 0.11-0.17 only with r ≤ 15 mm or the support at 250-300 mm, where case 1 is unsuitable. Likely reason: in the whirling regime W̄ ≈ F_n ω c with F_n ≈ (m ω² − k) c, so f's ±1.6 % range moves W̄ by about ±8 %, as much as the gap does."
   - id: case2_f_negligible
     case: case2
     published: "f has a negligible influence"
     source: "§3.7, Fig. 10"
     measure: {abs_spearman: f}
     band: {max: 0.2}
+    known_failure: "0.23 at 1000 samples; below 0.2 (0.04-0.19) only with r ≤ 25 mm or the support at 350 or 500 mm. Same likely reason as case 1: W̄ of the whirl grows steeply with the drive frequency above the first mode (11.1 Hz)."
   # 9. "the tube to support position has no significant influence".
   - id: case1_e_negligible
     case: case1
@@ -318,6 +334,7 @@ expect:
     source: "§3.7, Fig. 10"
     measure: {influence: g}
     band: {min: 0.3}
+    known_failure: "0.26 (S1 0.06) at 1000 samples; at most 0.27 (contact damping 1000 N·s/m) over every unknown tried. Likely reason: in case 2 the regime switch driven by μ dominates W̄'s variance, so the gap's smooth effect ranks second."
   # 11. "β has here no effect on the mean wear work rate in the range of variability".
   - id: case1_beta_none
     case: case1
@@ -340,6 +357,7 @@ expect:
     source: "§3.4"
     measure: {converged: {at: 400, reference: 1000}}
     band: {max: 1.0}
+    known_failure: "the 5 % quantile of the first 400 samples, 184.9 mW, lies above the 95 % band [171.7, 181.2] mW of the 1000-sample run (value 1.66 half-widths); the median and the 95 % quantile are inside. The low tail of case 1 (large μ with small g) needs more than 400 samples in this model."
   - id: case2_400_enough
     case: case2
     published: "400 samples were sufficient"

@@ -266,7 +266,15 @@ fn measure(e: &Expectation, c: &CaseData) -> Measured {
             r.dedup();
             num(r.len() as f64, detail)
         }
-        Measure::Verdict => Ok((None, a.verdict.clone(), String::new())),
+        Measure::Verdict => Ok((
+            None,
+            a.verdict.clone(),
+            a.reasons
+                .iter()
+                .map(|r| r.text.clone())
+                .collect::<Vec<_>>()
+                .join("; "),
+        )),
         Measure::Spearman(v) => {
             let x = sens(v)?;
             num(
