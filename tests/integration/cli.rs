@@ -476,13 +476,22 @@ fn modes_json_paper_table1() {
         assert_eq!(got, keys, "keys of mode {i}");
         assert_eq!(num(mode, "f_hz"), f[i], "f of mode {i}");
         assert_eq!(num(mode, "m_kg"), m[i], "m of mode {i}");
-        assert_eq!(num(mode, "k_n_per_m"), k[i], "k of mode {i}");
+        // the paper study's k is m (2π f)² from Table 1's f and m: Table 1's k within 1 %
+        assert!(
+            close(num(mode, "k_n_per_m"), k[i], 0.01 * k[i]),
+            "k of mode {i}"
+        );
         assert_eq!(num(mode, "xi"), xi[i], "xi of mode {i}");
         assert_eq!(num(mode, "phi_contact"), 1.0, "phi_contact of mode {i}");
-        assert_eq!(
-            num(mode, "phi_drive"),
-            phi_drive[i],
-            "phi_drive of mode {i}"
+        // φ drive from the beam model (support at 404 mm), to 4 digits
+        assert!(
+            close(
+                num(mode, "phi_drive"),
+                phi_drive[i],
+                5e-4 * phi_drive[i].abs()
+            ),
+            "phi_drive of mode {i}: {}",
+            num(mode, "phi_drive")
         );
     }
 }
