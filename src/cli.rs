@@ -341,6 +341,17 @@ pub fn run_text(s: &crate::runner::Summary, out: &std::path::Path) -> String {
         if !regimes.is_empty() {
             let _ = writeln!(o, "    regimes: {}", regimes.join(", "));
         }
+        if let Some(v) = c.analysis.get("verdict").and_then(|v| v.as_str()) {
+            let _ = writeln!(o, "    verdict: {v}");
+        }
+    }
+    if let Some(sc) = &s.expectations {
+        let _ = writeln!(
+            o,
+            "published results: {} (`wearwork regress {}` for the table)",
+            sc.summary_line(),
+            out.display()
+        );
     }
     o
 }
