@@ -1642,6 +1642,30 @@ pub fn map_figure(
     z_label: &str,
     title: &str,
 ) -> String {
+    map_figure_marked(x, y, z, x_label, y_label, z_label, title, &[])
+}
+
+/// A labelled point on a map (e.g. where a named case falls).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MapMark {
+    pub label: String,
+    pub x: f64,
+    pub y: f64,
+}
+
+/// [`map_figure`] with labelled points drawn on top (a ring and a bold label; points
+/// outside the map's cells are drawn at its edge).
+#[allow(clippy::too_many_arguments)]
+pub fn map_figure_marked(
+    x: &[f64],
+    y: &[f64],
+    z: &[Vec<f64>],
+    x_label: &str,
+    y_label: &str,
+    z_label: &str,
+    title: &str,
+    marks: &[MapMark],
+) -> String {
     let aria = if title.trim().is_empty() {
         format!(
             "Map of {} over {} and {}",
@@ -1688,6 +1712,19 @@ pub fn map_figure(
             let (l, r) = (ax.min(bx), ax.max(bx) + 1);
             let (t0, b0) = (ay.min(by) - 1, ay.max(by));
             root.draw(&Rectangle::new([(l, t0), (r, b0)], fill(viridis(t), 1.0)))?;
+        }
+        let (lo_x, hi_x) = (xe[0], xe[xe.len() - 1]);
+        let (lo_y, hi_y) = (ye[0], ye[ye.len() - 1]);
+        for mk in marks.iter().filter(|m| ok(m.x) && ok(m.y)) {
+            let p = (mk.x.clamp(lo_x, hi_x), mk.y.clamp(lo_y, hi_y));
+            let (cx, cy) = chart.backend_coord(&p);
+            root.draw(&Circle::new((cx, cy), 7 * KI, stroke(PAPER, 1.0, 4)))?;
+            root.draw(&Circle::new((cx, cy), 7 * KI, stroke(INK, 1.0, 2)))?;
+            let label = clean_label(mk.label.trim());
+            if !label.is_empty() {
+                let st = bold(text_style(MARK_PX, INK, HPos::Left, VPos::Center));
+                root.draw(&Text::new(label, (cx + 10 * KI, cy), st))?;
+            }
         }
         // colour bar
         let (_, py0, px1, py1) = plot_rect(&chart);

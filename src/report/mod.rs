@@ -114,6 +114,17 @@ struct CaseView {
     convergence: Vec<Vec<String>>,
     samples_link: String,
     unit: String,
+    /// The measured test against the prediction, in words (empty: none given).
+    measured_text: String,
+    /// The wear forecast (None: the study gives no wear coefficient).
+    wear: Option<WearView>,
+}
+
+#[derive(Serialize)]
+struct WearView {
+    text: String,
+    rows: Vec<(String, String)>,
+    svg: String,
 }
 
 #[derive(Serialize)]
@@ -154,7 +165,175 @@ struct Context {
     designs: Vec<DesignComparison>,
     /// The study's expectations against this run (None: the study has none).
     scorecard: Option<ScoreView>,
+    /// Suitability maps, one per sweep.
+    sweeps: Vec<SweepView>,
     provenance: Prov,
+}
+
+#[derive(Serialize)]
+struct SweepView {
+    name: String,
+    case: String,
+    text: String,
+    maps: Vec<Figure>,
+    head: Vec<String>,
+    rows: Vec<SweepRow>,
+}
+
+#[derive(Serialize)]
+struct SweepRow {
+    case: String,
+    link: String,
+    cells: Vec<String>,
+    suitable: bool,
+    verdict: String,
+}
+
+/// The suitability map of one sweep, from the summaries of its grid points.
+fn sweep_view(
+    loaded: &LoadedStudy,
+    sw: &crate::study::planning::Sweep,
+    points: &[(crate::study::planning::Point, crate::runner::CaseSummary)],
+) -> SweepView {
+    let st = &loaded.study;
+    let vars: Vec<String> = sw.grid.iter().map(|(k, _)| k.clone()).collect();
+    let num = |cs: &crate::runner::CaseSummary, k: &str| {
+        cs.analysis
+            .get(k)
+            .and_then(|v| v.as_f64())
+            .unwrap_or(f64::NAN)
+    };
+    let verdict = |cs: &crate::runner::CaseSummary| {
+        cs.analysis
+            .get("verdict")
+            .and_then(|v| v.as_str())
+            .unwrap_or("not run")
+            .to_string()
+    };
+    let median =
+        |cs: &crate::runner::CaseSummary| cs.wbar_mw.as_ref().map(|w| w.median).unwrap_or(f64::NAN);
+    let mut rows: Vec<SweepRow> = points
+        .iter()
+        .map(|(p, cs)| {
+            let mut cells: Vec<String> = p.at.iter().map(|(_, v)| g(*v)).collect();
+            cells.push(verdict(cs));
+            cells.push(g(num(cs, "modes")));
+            cells.push(g(num(cs, "extremes_ratio")));
+            cells.push(g(median(cs)));
+            cells.push(format!("{}", cs.done));
+            SweepRow {
+                case: p.case.clone(),
+                link: format!("{}/samples.csv", p.case),
+                cells,
+                suitable: verdict(cs) == "suitable",
+                verdict: verdict(cs),
+            }
+        })
+        .collect();
+    rows.sort_by(|a, b| a.case.cmp(&b.case));
+    let mut head = vars.clone();
+    head.extend(
+        ["verdict", "modes", "max/min", "median W̄ (mW)", "samples"]
+            .iter()
+            .map(|s| s.to_string()),
+    );
+    let total: u64 = points.iter().map(|(_, c)| c.samples).sum();
+    let per = points.first().map(|(_, c)| c.samples).unwrap_or(0);
+    let text = format!(
+        "Case `{}` run at every point of a grid over {} ({} points × {} samples = {} simulations, each {} s simulated). At each point the uncertain ranges are kept around the point's values; the verdict, number of peaks, extremes ratio and median W̄ of each point are below.",
+        sw.case,
+        vars.join(" × "),
+        points.len(),
+        per,
+        total,
+        g(st.time.t_end)
+    );
+    let mut maps = Vec::new();
+    if vars.len() == 2 {
+        let xs: Vec<f64> = sw.grid.0[0].1.clone();
+        let ys: Vec<f64> = sw.grid.0[1].1.clone();
+        let mut xs_sorted = xs.clone();
+        xs_sorted.sort_by(f64::total_cmp);
+        let mut ys_sorted = ys.clone();
+        ys_sorted.sort_by(f64::total_cmp);
+        let at = |xi: f64, yi: f64| {
+            points
+                .iter()
+                .find(|(p, _)| p.at[0].1 == xi && p.at[1].1 == yi)
+                .map(|(_, c)| c)
+        };
+        let grid_of = |f: &dyn Fn(&crate::runner::CaseSummary) -> f64| -> Vec<Vec<f64>> {
+            ys_sorted
+                .iter()
+                .map(|y| {
+                    xs_sorted
+                        .iter()
+                        .map(|x| at(*x, *y).map(f).unwrap_or(f64::NAN))
+                        .collect()
+                })
+                .collect()
+        };
+        // where the study's own cases fall (their nominal values of the swept variables)
+        let marks: Vec<figures::MapMark> = st.cases[..loaded.file_cases]
+            .iter()
+            .filter_map(|c| {
+                let rc = loaded.case(&c.name, &[]).ok()?;
+                Some(figures::MapMark {
+                    label: c.name.clone(),
+                    x: rc.value(&vars[0])?,
+                    y: rc.value(&vars[1])?,
+                })
+            })
+            .collect();
+        let increasing = |v: &[f64]| v.windows(2).all(|w| w[0] < w[1]);
+        if increasing(&xs_sorted) && increasing(&ys_sorted) {
+            maps.push(Figure {
+                title: format!(
+                    "Verdict over {} and {}: 1 = suitable, 0 = unsuitable",
+                    vars[0], vars[1]
+                ),
+                svg: figures::map_figure_marked(
+                    &xs_sorted,
+                    &ys_sorted,
+                    &grid_of(&|c| {
+                        if verdict(c) == "suitable" {
+                            1.0
+                        } else if verdict(c) == "unsuitable" {
+                            0.0
+                        } else {
+                            f64::NAN
+                        }
+                    }),
+                    &vars[0],
+                    &vars[1],
+                    "suitable (1) / unsuitable (0)",
+                    "",
+                    &marks,
+                ),
+            });
+            maps.push(Figure {
+                title: format!("Median W̄ over {} and {}", vars[0], vars[1]),
+                svg: figures::map_figure_marked(
+                    &xs_sorted,
+                    &ys_sorted,
+                    &grid_of(&median),
+                    &vars[0],
+                    &vars[1],
+                    "median W̄ (mW)",
+                    "",
+                    &marks,
+                ),
+            });
+        }
+    }
+    SweepView {
+        name: sw.name.clone(),
+        case: sw.case.clone(),
+        text,
+        maps,
+        head,
+        rows,
+    }
 }
 
 #[derive(Serialize)]
@@ -341,7 +520,13 @@ fn context(
     let mut analysed: Vec<crate::runner::Analysed> = Vec::new();
     // (signature, case, design, convergence)
     let mut by_signature: Vec<Signed> = Vec::new();
+    let mut sweep_points: Vec<(crate::study::planning::Point, crate::runner::CaseSummary)> =
+        Vec::new();
     for cs in &summary.cases {
+        if let Some(p) = crate::study::planning::point_of(st, &cs.name) {
+            sweep_points.push((p, cs.clone()));
+            continue;
+        }
         let cdir = dir.join(&cs.name);
         let id: CaseIdentity = read_json(&cdir.join("run.json"))?;
         let file = CaseFile::new(&cdir);
@@ -536,6 +721,19 @@ fn context(
         cases,
         designs,
         scorecard: crate::runner::scorecard(&st.expect, &analysed).map(|sc| score_view(&sc)),
+        sweeps: st
+            .sweeps
+            .iter()
+            .map(|sw| {
+                let pts: Vec<_> = sweep_points
+                    .iter()
+                    .filter(|(p, _)| p.sweep == sw.name)
+                    .cloned()
+                    .collect();
+                sweep_view(loaded, sw, &pts)
+            })
+            .filter(|v| !v.rows.is_empty())
+            .collect(),
         provenance: Prov {
             study_text: loaded.text.clone(),
             study_file: "study.yaml".into(),
@@ -650,6 +848,102 @@ fn case_view(
             x: r.wbar,
         })
         .collect();
+    let mut marks = marks;
+    let measured = rc
+        .study
+        .cases
+        .iter()
+        .find(|c| c.name == rc.name)
+        .and_then(|c| c.measured.as_ref())
+        .filter(|_| rig);
+    let position = measured.and_then(|m| crate::study::planning::measured_position(m, &s.response));
+    let measured_text = match &position {
+        Some(p) => {
+            marks.push(figures::Mark {
+                label: "test".into(),
+                x: p.wbar_mw,
+            });
+            let unc = p
+                .uncertainty_mw
+                .map(|u| format!(" ± {}", g(u)))
+                .unwrap_or_default();
+            let range = p
+                .percentile_range
+                .map(|(a, b)| format!(" (percentiles {:.1}–{:.1} % within its uncertainty)", a, b))
+                .unwrap_or_default();
+            format!(
+                "The measured test, W̄ = {}{unc} mW{}, is at the {:.1} % percentile of the predicted distribution{range}; it is {} the predicted range [{}, {}] mW{}.",
+                g(p.wbar_mw),
+                if p.note.is_empty() {
+                    String::new()
+                } else {
+                    format!(" ({})", p.note)
+                },
+                p.percentile,
+                if p.inside_range { "inside" } else { "outside" },
+                g(p.predicted_min_mw),
+                g(p.predicted_max_mw),
+                if p.inside_90 {
+                    " and inside its central 90 %"
+                } else {
+                    ", outside its central 90 %"
+                }
+            )
+        }
+        None => String::new(),
+    };
+    let wear = rc.study.wear.as_ref().filter(|_| rig).map(|w| {
+        let wbar_w: Vec<f64> = s.response.iter().map(|x| x * 1e-3).collect();
+        let f = crate::study::planning::wear_forecast(w, &wbar_w, &s.index, id.analysis.seed);
+        let h = analysis::pdf::histogram(&f.volumes_mm3, None);
+        let k = analysis::pdf::kde(&f.volumes_mm3, analysis::pdf::Bandwidth::Silverman, 256);
+        let marks = vec![
+            figures::Mark {
+                label: "5 %".into(),
+                x: f.v05_mm3,
+            },
+            figures::Mark {
+                label: "50 %".into(),
+                x: f.v50_mm3,
+            },
+            figures::Mark {
+                label: "95 %".into(),
+                x: f.v95_mm3,
+            },
+        ];
+        WearView {
+            text: format!(
+                "Predicted volume loss V = k · W̄ · t of a {} h test with k = {} Pa⁻¹ (m³/J): 5 % {} mm³, median {} mm³, 95 % {} mm³ (mean {} mm³). Each sample's W̄ is multiplied by the test duration and by a wear coefficient{}.",
+                g(f.duration_h),
+                f.k,
+                g(f.v05_mm3),
+                g(f.v50_mm3),
+                g(f.v95_mm3),
+                g(f.mean_mm3),
+                if matches!(w.k, crate::study::schema::Distribution::Fixed(_)) {
+                    ""
+                } else {
+                    " drawn independently from its distribution"
+                }
+            ),
+            rows: vec![
+                ("test duration".into(), format!("{} h", g(f.duration_h))),
+                ("wear coefficient k".into(), format!("{} Pa⁻¹", f.k)),
+                ("V, 5 % quantile".into(), format!("{} mm³", g(f.v05_mm3))),
+                ("V, median".into(), format!("{} mm³", g(f.v50_mm3))),
+                ("V, 95 % quantile".into(), format!("{} mm³", g(f.v95_mm3))),
+            ],
+            svg: figures::pdf_figure(
+                &h.edges,
+                &h.density,
+                &k.grid,
+                &k.density,
+                &f.volumes_mm3,
+                &marks,
+                "volume loss V (mm³)",
+            ),
+        }
+    });
     let pdf_svg = figures::pdf_figure(
         &a.histogram.edges,
         &a.histogram.density,
@@ -870,6 +1164,8 @@ fn case_view(
         pdf_svg,
         scatter,
         motions,
+        measured_text,
+        wear,
         sensitivity,
         sensitivity_svg,
         convergence_svg,

@@ -126,12 +126,18 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Summary, RunError> {
         analysed.extend(an);
     }
     // the expectations of the study the shards ran (its copy in the merged folder)
-    let expect = match fs::read_to_string(out.join("study.yaml")) {
-        Ok(text) => crate::study::load_str(&text, "study.yaml")
-            .map(|l| l.study.expect)
-            .unwrap_or_default(),
-        Err(_) => Vec::new(),
-    };
+    let loaded = fs::read_to_string(out.join("study.yaml"))
+        .ok()
+        .and_then(|text| crate::study::load_str(&text, "study.yaml").ok());
+    let expect = loaded
+        .as_ref()
+        .map(|l| l.study.expect.clone())
+        .unwrap_or_default();
+    if let Some(l) = &loaded
+        && l.study.model == crate::study::schema::Model::Rig
+    {
+        super::add_planning(&l.study, &analysed, &mut cases);
+    }
     let summary = Summary {
         study: first.study.clone(),
         study_sha256: first.study_sha256.clone(),

@@ -250,6 +250,39 @@ pub struct Analysed {
     pub analysis: crate::analysis::CaseAnalysis,
 }
 
+/// The test-planning figures of each analysed case, added to its summary: the measured
+/// result against the predicted W̄ (`measured`) and the wear forecast (`wear_forecast`,
+/// without the per-sample volumes).
+pub fn add_planning(
+    study: &crate::study::schema::Study,
+    analysed: &[Analysed],
+    cases: &mut [CaseSummary],
+) {
+    use crate::study::planning;
+    for a in analysed {
+        let Some(cs) = cases.iter_mut().find(|c| c.name == a.name) else {
+            continue;
+        };
+        let Some(case) = study.cases.iter().find(|c| c.name == a.name) else {
+            continue;
+        };
+        if let Some(m) = &case.measured
+            && let Some(pos) = planning::measured_position(m, &a.samples.response)
+            && let Ok(v) = serde_json::to_value(pos)
+        {
+            cs.analysis.insert("measured".into(), v);
+        }
+        if let Some(w) = &study.wear {
+            let wbar_w: Vec<f64> = a.samples.response.iter().map(|x| x * 1e-3).collect();
+            let mut f = planning::wear_forecast(w, &wbar_w, &a.samples.index, a.settings.seed);
+            f.volumes_mm3.clear();
+            if let Ok(v) = serde_json::to_value(f) {
+                cs.analysis.insert("wear_forecast".into(), v);
+            }
+        }
+    }
+}
+
 /// The scorecard of a study's expectations on analysed cases (None without expectations).
 pub fn scorecard(
     expect: &[crate::study::expect::Expectation],
@@ -687,6 +720,9 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunReport, RunError
         analysed.extend(an);
     }
     bar.finish_and_clear();
+    if study.study.model == crate::study::schema::Model::Rig {
+        add_planning(&study.study, &analysed, &mut summaries);
+    }
     let first = cases.first().map(|c| &c.id);
     let summary = Summary {
         study: study.study.name.clone(),

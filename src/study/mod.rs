@@ -4,6 +4,7 @@
 pub mod calibration;
 pub mod error;
 pub mod expect;
+pub mod planning;
 pub mod schema;
 mod tree;
 mod validate;
@@ -50,8 +51,12 @@ pub struct LoadedStudy {
     pub file: String,
     /// The exact bytes of the study, as text.
     pub text: String,
+    /// The study; its `cases` end with the grid points of its sweeps
+    /// ([`planning::sweep_cases`]).
     pub study: Study,
     pub locations: Locations,
+    /// How many of `study.cases` are written in the file (the rest are sweep points).
+    pub file_cases: usize,
 }
 
 /// Read and parse a study file (not yet validated physically).
@@ -79,15 +84,19 @@ pub fn load_str(text: &str, file: &str) -> Result<LoadedStudy, StudyError> {
             detail: "contains NUL bytes (a study is a YAML text file)".into(),
         });
     }
-    let (study, locations) = yaml::parse::<Study>(text).map_err(|d| StudyError::Invalid {
+    let (mut study, locations) = yaml::parse::<Study>(text).map_err(|d| StudyError::Invalid {
         file: file.to_string(),
         diagnostics: vec![d],
     })?;
+    let file_cases = study.cases.len();
+    let generated = planning::sweep_cases(&study);
+    study.cases.extend(generated);
     Ok(LoadedStudy {
         file: file.to_string(),
         text: text.to_string(),
         study,
         locations,
+        file_cases,
     })
 }
 
@@ -155,6 +164,11 @@ impl LoadedStudy {
         }
         diags.extend(
             calibration::validate(&self.study)
+                .into_iter()
+                .map(|d| self.locate(d)),
+        );
+        diags.extend(
+            planning::validate(&self.study, self.file_cases)
                 .into_iter()
                 .map(|d| self.locate(d)),
         );

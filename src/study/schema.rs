@@ -48,6 +48,12 @@ pub struct Study {
     /// ([`super::expect`]); `wearwork regress` prints the scorecard.
     #[serde(default)]
     pub expect: Vec<super::expect::Expectation>,
+    /// Wear forecast: wear coefficient k and planned test duration ([`super::planning`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wear: Option<super::planning::Wear>,
+    /// Sweeps over excitation settings: one Monte-Carlo study per grid point.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub sweeps: Vec<super::planning::Sweep>,
     /// The study's unknowns and their plausible ranges, for `wearwork calibrate`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub calibration: Option<super::calibration::Calibration>,
@@ -330,6 +336,9 @@ pub struct Case {
     /// Random variables by name (`f`, `beta`, `mu`, `x`, `y`, `g`, `m1`, `m2`) or dotted path.
     #[serde(default)]
     pub random: OrderedMap<Distribution>,
+    /// The measured result of a test run with these settings (drawn on the pdf).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub measured: Option<super::planning::Measured>,
 }
 
 /// A probability distribution of one random variable, in the variable's own unit.
@@ -405,25 +414,43 @@ impl Distribution {
         }
     }
 
-    /// Short description, e.g. `uniform [0.15, 0.3]`.
+    /// Short description, e.g. `uniform [0.15, 0.3]` (very small or large numbers in
+    /// exponent form: `fixed 2e-15`).
     pub fn describe(&self) -> String {
+        let n = |x: f64| {
+            if x != 0.0 && !(1e-3..1e6).contains(&x.abs()) {
+                format!("{x:e}")
+            } else {
+                format!("{x}")
+            }
+        };
         match self {
-            Distribution::Uniform(b) => format!("uniform [{}, {}]", b.min, b.max),
-            Distribution::Normal(n) => format!("normal (mean {}, sd {})", n.mean, n.sd),
+            Distribution::Uniform(b) => format!("uniform [{}, {}]", n(b.min), n(b.max)),
+            Distribution::Normal(d) => format!("normal (mean {}, sd {})", n(d.mean), n(d.sd)),
             Distribution::TruncatedNormal(t) => {
                 format!(
                     "truncated normal (mean {}, sd {}) on [{}, {}]",
-                    t.mean, t.sd, t.min, t.max
+                    n(t.mean),
+                    n(t.sd),
+                    n(t.min),
+                    n(t.max)
                 )
             }
             Distribution::Lognormal(l) => {
                 format!("lognormal (mu {}, sigma {} of the log)", l.mu, l.sigma)
             }
             Distribution::Triangular(t) => {
-                format!("triangular [{}, {}] peak {}", t.min, t.max, t.mode)
+                format!("triangular [{}, {}] peak {}", n(t.min), n(t.max), n(t.mode))
             }
-            Distribution::Discrete(d) => format!("one of {:?}", d.values),
-            Distribution::Fixed(v) => format!("fixed {v}"),
+            Distribution::Discrete(d) => format!(
+                "one of [{}]",
+                d.values
+                    .iter()
+                    .map(|x| n(*x))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+            Distribution::Fixed(v) => format!("fixed {}", n(*v)),
         }
     }
 }

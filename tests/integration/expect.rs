@@ -413,3 +413,182 @@ fn paper_study_passes_its_regression_gate() {
         serde_json::from_str(&fs::read_to_string(format!("{out}/summary.json")).unwrap()).unwrap();
     assert_eq!(summary["cases"][0]["samples"], 1000);
 }
+
+// ---------------------------------------------------------------------------
+// test planning: measured test, wear forecast, sweeps (tests/fixtures/expect/sweep.yaml)
+// ---------------------------------------------------------------------------
+
+fn summary_of(dir: &str) -> Value {
+    serde_json::from_str(&fs::read_to_string(format!("{dir}/summary.json")).unwrap()).unwrap()
+}
+
+/// The measured test and the wear forecast in summary.json agree with a direct
+/// computation from the saved samples; the report states them; a tiny 2 × 2 sweep runs end
+/// to end, each grid point its own case with its range moved, and its map is in the report.
+#[test]
+fn planning_tools_end_to_end() {
+    let s = Scratch::new("planning");
+    let out = s.at("run");
+    let o = wearwork(&["run", &fixture("sweep.yaml"), "--out", &out]);
+    assert_eq!(o.code, Some(0), "{}", describe(&o));
+    let sm = summary_of(&out);
+    let names: Vec<&str> = sm["cases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["base", "fm-0", "fm-1", "fm-2", "fm-3"]);
+    // grid point fm-1 = (f 15.0, m1 8e-3): f drawn in [14.75, 15.25], m1 set, 6 samples
+    let rows1 = rows(&format!("{out}/fm-1/samples.csv"));
+    assert_eq!(rows1.len(), 6);
+    for r in &rows1 {
+        let f: f64 = r["f"].parse().unwrap();
+        assert!((14.75..=15.25).contains(&f), "f = {f}");
+    }
+    // the grid point's fixed value is set, the base case is untouched
+    let st = wearwork::study::load_file(std::path::Path::new(&fixture("sweep.yaml"))).unwrap();
+    assert_eq!(st.case("fm-0", &[]).unwrap().study.drive.m1, 5e-3);
+    assert_eq!(st.case("fm-3", &[]).unwrap().study.drive.m1, 8e-3);
+    assert_eq!(st.case("base", &[]).unwrap().study.drive.m1, 8e-3);
+
+    // the measured test: percentile (mid-rank) of 150 mW among the base case's W̄
+    let base = rows(&format!("{out}/base/samples.csv"));
+    let mut w: Vec<f64> = base
+        .iter()
+        .map(|r| r["wbar_w"].parse::<f64>().unwrap() * 1e3)
+        .collect();
+    w.sort_by(f64::total_cmp);
+    let below = w.iter().filter(|x| **x < 150.0).count() as f64;
+    let m = &sm["cases"][0]["measured"];
+    assert!(
+        (m["percentile"].as_f64().unwrap() - 100.0 * below / w.len() as f64).abs() < 1e-9,
+        "{m}"
+    );
+    assert_eq!(m["inside_range"], (w[0]..=w[w.len() - 1]).contains(&150.0));
+    // the forecast: V = k W̄ t, k drawn per sample; its median between k_min and k_max times
+    // the W̄ median, and in mm³
+    let f = &sm["cases"][0]["wear_forecast"];
+    let t = 300.0 * 3600.0;
+    let wmed = w[w.len() / 2] * 1e-3;
+    let v50 = f["v50_mm3"].as_f64().unwrap();
+    assert!(
+        v50 > 0.5 * 1e-15 * wmed * t * 1e9 && v50 < 2.0 * 3e-15 * wmed * t * 1e9,
+        "{f}"
+    );
+    assert!(f["v05_mm3"].as_f64().unwrap() < v50 && v50 < f["v95_mm3"].as_f64().unwrap());
+
+    let html = fs::read_to_string(format!("{out}/index.html"))
+        .unwrap()
+        .replace("&#x2f;", "/");
+    for needle in [
+        "id=\"measured-base\"",
+        "id=\"wear-base\"",
+        "id=\"sweep-fm\"",
+        "id=\"sweep-table-fm\"",
+        "Suitability map: fm",
+        "4 points × 6 samples = 24 simulations",
+        "fm-3/samples.csv",
+    ] {
+        assert!(html.contains(needle), "{needle} not in the report");
+    }
+    // two maps (verdict, median W̄) in the sweep section, the base case ringed on them
+    let sec = &html[html.find("id=\"sweep-fm\"").unwrap()..html.find("id=\"published\"").unwrap()];
+    assert_eq!(sec.matches("<svg").count(), 2, "maps in the sweep section");
+    assert!(
+        sec.contains(">\nbase\n</text>"),
+        "the base case is not marked on the map"
+    );
+    // grid points get no full case section of their own
+    assert!(!html.contains("id=\"case-fm-0\""));
+}
+
+/// A sweep interrupted mid-way and resumed equals one run without interruption, byte for
+/// byte; `--case` runs one grid point alone (a unit of work for a cluster job).
+#[test]
+fn sweep_resumed_equals_uninterrupted() {
+    let s = Scratch::new("sweep-resume");
+    let (a, b) = (s.at("a"), s.at("b"));
+    let o = wearwork(&["run", &fixture("sweep.yaml"), "--out", &a, "--threads", "2"]);
+    assert_eq!(o.code, Some(0), "{}", describe(&o));
+    // abort after 13 appended rows (inside the sweep's second grid point), then resume
+    let k = Command::new(env!("CARGO_BIN_EXE_wearwork"))
+        .args(["run", &fixture("sweep.yaml"), "--out", &b, "--threads", "1"])
+        .env("WEARWORK_TEST_ABORT_AFTER", "13")
+        .output()
+        .unwrap();
+    assert!(!k.status.success(), "the abort hook did not fire");
+    let o = wearwork(&["run", &fixture("sweep.yaml"), "--out", &b, "--resume"]);
+    assert_eq!(o.code, Some(0), "{}", describe(&o));
+    for f in [
+        "summary.json",
+        "base/samples.csv",
+        "fm-0/samples.csv",
+        "fm-1/samples.csv",
+        "fm-2/samples.csv",
+        "fm-3/samples.csv",
+    ] {
+        assert_eq!(
+            fs::read(format!("{a}/{f}")).unwrap(),
+            fs::read(format!("{b}/{f}")).unwrap(),
+            "{f} differs after resume"
+        );
+    }
+    // one grid point alone gives that point's samples, identical
+    let c = s.at("c");
+    let o = wearwork(&["run", &fixture("sweep.yaml"), "--out", &c, "--case", "fm-2"]);
+    assert_eq!(o.code, Some(0), "{}", describe(&o));
+    assert_eq!(
+        fs::read(format!("{a}/fm-2/samples.csv")).unwrap(),
+        fs::read(format!("{c}/fm-2/samples.csv")).unwrap()
+    );
+}
+
+/// Bad planning inputs: located errors, exit 2.
+#[test]
+fn bad_planning_inputs_are_located() {
+    let s = Scratch::new("bad-planning");
+    let text = fs::read_to_string(fixture("sweep.yaml")).unwrap();
+    for (from, to, path, what) in [
+        (
+            "duration_h: 300",
+            "duration_h: -3",
+            "wear.duration_h",
+            "planned test duration",
+        ),
+        (
+            "{uniform: {min: 1.0e-15, max: 3.0e-15}}",
+            "{fixed: -1.0}",
+            "wear.k",
+            "wear coefficient",
+        ),
+        (
+            "wbar_mw: 150.0",
+            "wbar_mw: .nan",
+            "cases[0].measured.wbar_mw",
+            "measured W̄",
+        ),
+        ("case: base", "case: nosuch", "sweeps[0].case", "no case"),
+        (
+            "m1: [5.0e-3, 8.0e-3]",
+            "drive.nosuch: [1.0]",
+            "sweeps[0].grid.drive.nosuch",
+            "no key",
+        ),
+        ("f: [15.0, 15.9]", "f: []", "sweeps[0].grid.f", "no value"),
+    ] {
+        assert!(text.contains(from), "{from}");
+        let p = s.at("bad.yaml");
+        fs::write(&p, text.replacen(from, to, 1)).unwrap();
+        let o = wearwork(&["check", &p]);
+        assert_eq!(o.code, Some(2), "{to}: {}", describe(&o));
+        assert!(
+            o.stderr.lines().any(|l| l.contains(&format!("`{path}`"))
+                && l.contains(what)
+                && l.contains("bad.yaml:")),
+            "{to}: no `{path}` {what:?} in\n{}",
+            o.stderr
+        );
+        assert!(!o.stderr.contains("panicked"));
+    }
+}
