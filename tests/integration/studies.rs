@@ -121,6 +121,7 @@ fn shipped_studies_validate() {
         "studies/delaune2000.yaml",
         "studies/rig_beam.yaml",
         "studies/rig_hybrid.yaml",
+        "studies/sweep_beta_f.yaml",
     ] {
         let s = load(f);
         let cases = s.validate().unwrap_or_else(|e| panic!("{f}: {e}"));
@@ -129,4 +130,57 @@ fn shipped_studies_validate() {
             assert!(c.dt <= c.dt_limit, "{f} {}", c.name);
         }
     }
+}
+
+/// The sweep study around the paper's settings uses the paper study's rig, support,
+/// friction, drive, time step and regimes, and its cases' ranges (a copy kept in step).
+#[test]
+fn sweep_study_is_the_paper_rig() {
+    let paper = study::load_str(DELAUNE2000, "delaune2000.yaml").unwrap();
+    let sweep = load("studies/sweep_beta_f.yaml");
+    let (p, s) = (&paper.study, &sweep.study);
+    for (what, a, b) in [
+        (
+            "rig",
+            serde_json::to_string(&p.rig).unwrap(),
+            serde_json::to_string(&s.rig).unwrap(),
+        ),
+        (
+            "support",
+            serde_json::to_string(&p.support).unwrap(),
+            serde_json::to_string(&s.support).unwrap(),
+        ),
+        (
+            "friction",
+            serde_json::to_string(&p.friction).unwrap(),
+            serde_json::to_string(&s.friction).unwrap(),
+        ),
+        (
+            "drive",
+            serde_json::to_string(&p.drive).unwrap(),
+            serde_json::to_string(&s.drive).unwrap(),
+        ),
+        (
+            "time",
+            serde_json::to_string(&p.time).unwrap(),
+            serde_json::to_string(&s.time).unwrap(),
+        ),
+        (
+            "regimes",
+            serde_json::to_string(&p.regimes).unwrap(),
+            serde_json::to_string(&s.regimes).unwrap(),
+        ),
+    ] {
+        assert_eq!(a, b, "{what} differs from the paper study");
+    }
+    for name in ["case1", "case2"] {
+        let a = paper.study.cases.iter().find(|c| c.name == name).unwrap();
+        let b = sweep.study.cases.iter().find(|c| c.name == name).unwrap();
+        assert_eq!(
+            format!("{:?}", a.random),
+            format!("{:?}", b.random),
+            "{name}"
+        );
+    }
+    assert_eq!(sweep.study.sweeps[0].points().len(), 12);
 }
