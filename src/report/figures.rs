@@ -1642,7 +1642,7 @@ pub fn map_figure(
     z_label: &str,
     title: &str,
 ) -> String {
-    map_figure_marked(x, y, z, x_label, y_label, z_label, title, &[])
+    map_figure_marked(x, y, z, x_label, y_label, z_label, title, &[], None)
 }
 
 /// A labelled point on a map (e.g. where a named case falls).
@@ -1665,6 +1665,7 @@ pub fn map_figure_marked(
     z_label: &str,
     title: &str,
     marks: &[MapMark],
+    z_range: Option<(f64, f64)>,
 ) -> String {
     let aria = if title.trim().is_empty() {
         format!(
@@ -1689,7 +1690,11 @@ pub fn map_figure_marked(
     let Some(zr) = data_range(cells.iter().map(|c| c.2)) else {
         return no_data(FIG_W, FIG_H, title);
     };
-    let (z0, z1) = if zr.1 > zr.0 { zr } else { pad_range(zr, 0.0) };
+    let (z0, z1) = match z_range {
+        Some((a, b)) if a.is_finite() && b.is_finite() && b > a => (a.min(zr.0), b.max(zr.1)),
+        _ if zr.1 > zr.0 => zr,
+        _ => pad_range(zr, 0.0),
+    };
     let za = Axis::linear(z0, z1, 5, z_label);
     let xa = Axis::linear(xe[0], xe[xe.len() - 1], 6, x_label);
     let ya = Axis::linear(ye[0], ye[ye.len() - 1], 5, y_label);
@@ -1722,8 +1727,16 @@ pub fn map_figure_marked(
             root.draw(&Circle::new((cx, cy), 7 * KI, stroke(INK, 1.0, 2)))?;
             let label = clean_label(mk.label.trim());
             if !label.is_empty() {
+                // a white plate behind the label, readable on any cell colour
+                let tw = text_w(&label, MARK_PX).ceil() as i32;
+                let th = (MARK_PX * 1.3 * KF) as i32;
+                let x0 = cx + 10 * KI;
+                root.draw(&Rectangle::new(
+                    [(x0 - 2 * KI, cy - th / 2), (x0 + tw + 2 * KI, cy + th / 2)],
+                    fill(PAPER, 0.85),
+                ))?;
                 let st = bold(text_style(MARK_PX, INK, HPos::Left, VPos::Center));
-                root.draw(&Text::new(label, (cx + 10 * KI, cy), st))?;
+                root.draw(&Text::new(label, (x0, cy), st))?;
             }
         }
         // colour bar

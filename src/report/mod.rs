@@ -212,7 +212,7 @@ fn sweep_view(
     };
     let median =
         |cs: &crate::runner::CaseSummary| cs.wbar_mw.as_ref().map(|w| w.median).unwrap_or(f64::NAN);
-    let mut rows: Vec<SweepRow> = points
+    let rows: Vec<SweepRow> = points
         .iter()
         .map(|(p, cs)| {
             let mut cells: Vec<String> = p.at.iter().map(|(_, v)| g(*v)).collect();
@@ -230,7 +230,7 @@ fn sweep_view(
             }
         })
         .collect();
-    rows.sort_by(|a, b| a.case.cmp(&b.case));
+    // grid order (points carry it): beta_f-2 before beta_f-10
     let mut head = vars.clone();
     head.extend(
         ["verdict", "modes", "max/min", "median W̄ (mW)", "samples"]
@@ -248,6 +248,15 @@ fn sweep_view(
         total,
         g(st.time.t_end)
     );
+    let axis = |v: &str| match v {
+        "beta" => "β, centre (°)".to_string(),
+        "f" => "f, centre (Hz)".to_string(),
+        "mu" => "μ, centre".to_string(),
+        "g" => "g, centre (m)".to_string(),
+        "x" | "y" => format!("{v}, centre (m)"),
+        "m1" | "m2" => format!("{v} (kg)"),
+        other => other.to_string(),
+    };
     let mut maps = Vec::new();
     if vars.len() == 2 {
         let xs: Vec<f64> = sw.grid.0[0].1.clone();
@@ -304,11 +313,12 @@ fn sweep_view(
                             f64::NAN
                         }
                     }),
-                    &vars[0],
-                    &vars[1],
+                    &axis(&vars[0]),
+                    &axis(&vars[1]),
                     "suitable (1) / unsuitable (0)",
                     "",
                     &marks,
+                    Some((0.0, 1.0)),
                 ),
             });
             maps.push(Figure {
@@ -317,11 +327,12 @@ fn sweep_view(
                     &xs_sorted,
                     &ys_sorted,
                     &grid_of(&median),
-                    &vars[0],
-                    &vars[1],
+                    &axis(&vars[0]),
+                    &axis(&vars[1]),
                     "median W̄ (mW)",
                     "",
                     &marks,
+                    None,
                 ),
             });
         }
