@@ -1,7 +1,7 @@
 //! CLI and study-file tests: the `wearwork` binary run as a user runs it.
 //!
 //! Fixtures: `tests/fixtures/small.yaml` (a small valid study, 2 tabulated modes, 2 s per
-//! sample) and `tests/fixtures/bad_studies/*.yaml` (copies of it with one defect each).
+//! sample) and `tests/bad_studies/*.yaml` (copies of it with one defect each).
 
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -9,6 +9,7 @@ use std::process::Command;
 
 const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures");
 const STUDIES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/studies");
+const BAD_STUDIES_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/bad_studies");
 
 /// What one run of the binary gave.
 struct Out {
@@ -68,7 +69,7 @@ fn small() -> String {
 }
 
 fn bad(name: &str) -> String {
-    format!("{FIXTURES}/bad_studies/{name}")
+    format!("{BAD_STUDIES_DIR}/{name}")
 }
 
 fn study(name: &str) -> String {
@@ -223,7 +224,7 @@ const fn b(
     }
 }
 
-/// Every file in tests/fixtures/bad_studies, with where and what its defect is.
+/// Every file in tests/bad_studies, with where and what its defect is.
 /// Line numbers are those of the fixture files (1-based).
 const BAD_STUDIES: &[BadStudy] = &[
     b(
@@ -378,8 +379,8 @@ fn bad_study_problems(case: &BadStudy, o: &Out, command: &str) -> Vec<String> {
 
 #[test]
 fn bad_studies_table_covers_the_folder() {
-    let mut on_disk: Vec<String> = std::fs::read_dir(format!("{FIXTURES}/bad_studies"))
-        .expect("tests/fixtures/bad_studies")
+    let mut on_disk: Vec<String> = std::fs::read_dir(BAD_STUDIES_DIR)
+        .expect("tests/bad_studies")
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .collect();
     on_disk.sort();
