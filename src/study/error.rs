@@ -58,8 +58,15 @@ pub enum StudyError {
         #[source]
         source: std::io::Error,
     },
-    #[error("{file}: not a text file: {detail}")]
-    NotText { file: String, detail: String },
+    /// Not UTF-8 text (binary, UTF-16, NUL bytes); where the text stops being text.
+    #[error("{file}{}: not a text file: {detail}", .loc.map(|l| format!(":{}:{}", l.line, l.col)).unwrap_or_default())]
+    NotText {
+        file: String,
+        loc: Option<Loc>,
+        detail: String,
+    },
+    #[error("{file}: the study file is larger than {} MiB; a study is a short text (is this the right file?)", .limit >> 20)]
+    TooLarge { file: String, limit: u64 },
     #[error("{}", render(.file, .diagnostics))]
     Invalid {
         file: String,

@@ -52,29 +52,87 @@ pub struct LoadedStudy {
     pub locations: Locations,
 }
 
+/// Largest study file read (16 MiB; the paper study is 8 KiB).
+pub const MAX_STUDY_BYTES: u64 = 16 << 20;
+
 /// Read and parse a study file (not yet validated physically).
 pub fn load_file(path: &Path) -> Result<LoadedStudy, StudyError> {
     let file = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|source| StudyError::Read {
+    let read = |source| StudyError::Read {
         file: file.clone(),
         source,
-    })?;
-    let text = String::from_utf8(bytes).map_err(|e| StudyError::NotText {
+    };
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .and_then(|f| {
+            use std::io::Read;
+            f.take(MAX_STUDY_BYTES + 1).read_to_end(&mut bytes)
+        })
+        .map_err(read)?;
+    if bytes.len() as u64 > MAX_STUDY_BYTES {
+        return Err(StudyError::TooLarge {
+            file,
+            limit: MAX_STUDY_BYTES,
+        });
+    }
+    let text = text_of(&bytes).map_err(|(loc, detail)| StudyError::NotText {
         file: file.clone(),
-        detail: format!(
-            "invalid UTF-8 at byte {} (a study is a YAML text file)",
-            e.utf8_error().valid_up_to()
-        ),
+        loc,
+        detail,
     })?;
-    load_str(&text, &file)
+    load_str(text, &file)
+}
+
+/// Line and column (1-based, in characters) of byte `at` of `bytes`, whose first `at`
+/// bytes are UTF-8.
+fn position(bytes: &[u8], at: usize) -> yaml::Loc {
+    let head = &bytes[..at];
+    let line_start = head.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+    let col =
+        std::str::from_utf8(&head[line_start..]).map_or(at - line_start, |s| s.chars().count());
+    yaml::Loc {
+        line: head.iter().filter(|&&b| b == b'\n').count() + 1,
+        col: col + 1,
+    }
+}
+
+/// The bytes of a study as text, or where and why they are not UTF-8 text.
+fn text_of(bytes: &[u8]) -> Result<&str, (Option<yaml::Loc>, String)> {
+    if bytes.starts_with(&[0xFF, 0xFE]) || bytes.starts_with(&[0xFE, 0xFF]) {
+        return Err((
+            Some(yaml::Loc { line: 1, col: 1 }),
+            "it starts with a UTF-16 byte-order mark (save the study as UTF-8)".into(),
+        ));
+    }
+    match std::str::from_utf8(bytes) {
+        Ok(t) => Ok(t),
+        Err(e) => {
+            let at = e.valid_up_to();
+            Err((
+                Some(position(bytes, at)),
+                format!(
+                    "byte 0x{:02X} is not UTF-8 (a study is a YAML text file in UTF-8)",
+                    bytes[at]
+                ),
+            ))
+        }
+    }
 }
 
 /// Parse a study from text (not yet validated physically).
 pub fn load_str(text: &str, file: &str) -> Result<LoadedStudy, StudyError> {
-    if text.contains('\0') {
+    if let Some(at) = text.find('\0') {
+        // UTF-16 text of ASCII characters has every other byte 0
+        let head = &text.as_bytes()[..text.len().min(128)];
+        let utf16 = head.len() >= 8 && 3 * head.iter().filter(|&&b| b == 0).count() > head.len();
         return Err(StudyError::NotText {
             file: file.to_string(),
-            detail: "contains NUL bytes (a study is a YAML text file)".into(),
+            loc: Some(position(text.as_bytes(), at)),
+            detail: if utf16 {
+                "NUL bytes between the characters: UTF-16 text? (save the study as UTF-8)".into()
+            } else {
+                "a NUL byte (a study is a YAML text file)".into()
+            },
         });
     }
     let (study, locations) = yaml::parse::<Study>(text).map_err(|d| StudyError::Invalid {
@@ -480,5 +538,33 @@ pub fn params_from(study: &Study, basis: ModalBasis) -> Params {
         },
         regimes: study.regimes.clone(),
         basis,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn not_text_is_located() {
+        let (loc, detail) = text_of(b"a: 1\nb: \xc3\xa9\xff\n").unwrap_err();
+        assert_eq!(loc, Some(yaml::Loc { line: 2, col: 5 }));
+        assert!(detail.contains("0xFF"), "{detail}");
+        let (loc, detail) = text_of(b"\xff\xfea\x00:\x00").unwrap_err();
+        assert_eq!(loc, Some(yaml::Loc { line: 1, col: 1 }));
+        assert!(detail.contains("UTF-16"), "{detail}");
+        assert_eq!(text_of("é".as_bytes()), Ok("é"));
+    }
+
+    #[test]
+    fn nul_bytes_are_located() {
+        let e = load_str("name: x\nrig: \u{0}\n", "f.yaml").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "f.yaml:2:6: not a text file: a NUL byte (a study is a YAML text file)"
+        );
+        let utf16: String = "name: x\n".chars().flat_map(|c| [c, '\u{0}']).collect();
+        let e = load_str(&utf16, "f.yaml").unwrap_err();
+        assert!(e.to_string().contains("UTF-16"), "{e}");
     }
 }

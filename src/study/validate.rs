@@ -249,7 +249,7 @@ pub fn study(s: &Study) -> Vec<Diagnostic> {
             "t_avg < t_end",
         );
     }
-    if t.dt > 0.0 && t.t_end > 0.0 && t.t_end / t.dt > MAX_STEPS {
+    if t.dt.is_finite() && t.dt > 0.0 && t.t_end.is_finite() && t.t_end / t.dt > MAX_STEPS {
         c.err(
             "time.t_end",
             format!(
@@ -633,12 +633,29 @@ pub fn case_structure(s: &Study, ci: usize) -> Vec<Diagnostic> {
         if let Some((other, _)) = seen.iter().find(|(_, q)| *q == path) {
             c.err(
                 &vp,
-                format!("`{name}` sets `{path}`, already set by random variable `{other}`"),
+                if *name == path {
+                    format!("`{path}` is already drawn by random variable `{other}`")
+                } else {
+                    format!("`{name}` sets `{path}`, already set by random variable `{other}`")
+                },
                 "each study value drawn by one variable",
             );
         }
         seen.push((name.clone(), path));
         distribution(&mut c, &vp, d);
+    }
+    // a value both set and drawn: the draw would silently replace the set value
+    for (k, _) in case.set.iter() {
+        let path = tree::normalise_path(k);
+        if let Some((name, _)) = seen.iter().find(|(_, q)| *q == path) {
+            c.err(
+                &format!("{p}.set.{k}"),
+                format!(
+                    "`{path}` is set here and also drawn by random variable `{name}`, which would replace the set value"
+                ),
+                "a value either set or drawn, not both",
+            );
+        }
     }
     let sampling = case_sampling(s, ci);
     if let Err(m) =

@@ -59,6 +59,21 @@ impl Locations {
             .map(|(p, _)| p.clone())
     }
 
+    /// The key written last before `at` (a syntax error on a line without a key is shown
+    /// after it).
+    fn last_key_before(&self, at: Loc) -> Option<String> {
+        self.keys
+            .iter()
+            .filter(|(_, l)| (l.line, l.col) <= (at.line, at.col))
+            .max_by(|a, b| (a.1.line, a.1.col, a.0.len()).cmp(&(b.1.line, b.1.col, b.0.len())))
+            .map(|(p, _)| p.clone())
+    }
+
+    /// Position of the first key of the file (top-level problems are shown there).
+    fn first_key(&self) -> Option<Loc> {
+        self.keys.values().min_by_key(|l| (l.line, l.col)).copied()
+    }
+
     /// Whether the exact path appears in the file.
     pub fn contains(&self, path: &str) -> bool {
         self.values.contains_key(path)
@@ -94,7 +109,14 @@ struct Scan {
     syntax: Option<(Loc, String)>,
     /// Whether the text holds any node at all (not only comments).
     has_content: bool,
+    /// Where a second YAML document starts (`---` after a first document), if any.
+    second_document: Option<Loc>,
+    /// Where the nesting first goes deeper than [`MAX_DEPTH`], and the key path there.
+    too_deep: Option<(Loc, String)>,
 }
+
+/// Deepest nesting of mappings and lists read (a study needs 7).
+pub const MAX_DEPTH: usize = 32;
 
 /// Build the location index and find duplicate keys.
 fn scan(text: &str) -> Scan {
@@ -102,6 +124,9 @@ fn scan(text: &str) -> Scan {
     let mut duplicates = Vec::new();
     let mut has_content = false;
     let mut syntax = None;
+    let mut documents = 0usize;
+    let mut too_deep = None;
+    let mut second_document = None;
     let mut stack: Vec<Frame> = Vec::new();
     let mut parser = Parser::new_from_str(text);
     // Where the next value goes: computed from the top frame.
@@ -127,13 +152,16 @@ fn scan(text: &str) -> Scan {
                     Some(Frame::Map { path, .. }) | Some(Frame::Seq { path, .. }) => path.clone(),
                     None => String::new(),
                 };
-                syntax = Some((
-                    Loc {
-                        line: m.line(),
-                        col: m.col() + 1,
-                    },
-                    section,
-                ));
+                let at = Loc {
+                    line: m.line(),
+                    col: m.col() + 1,
+                };
+                if e.info().contains("recursion limit") {
+                    // flow collections nested 255 deep
+                    too_deep = Some((at, section));
+                } else {
+                    syntax = Some((at, section));
+                }
                 break;
             }
         };
@@ -143,6 +171,12 @@ fn scan(text: &str) -> Scan {
         };
         match ev {
             Event::StreamEnd => break,
+            Event::DocumentStart => {
+                documents += 1;
+                if documents == 2 {
+                    second_document = Some(here);
+                }
+            }
             Event::Scalar(value, ..) => {
                 has_content = true;
                 // A scalar is a key when the top frame is a map waiting for one.
@@ -184,6 +218,11 @@ fn scan(text: &str) -> Scan {
                     _ => next_path(&mut stack),
                 };
                 let p = p.unwrap_or_else(|| "?".into());
+                if stack.len() >= MAX_DEPTH {
+                    // the key paths of a deeper nesting would take memory quadratic in it
+                    too_deep = Some((here, p));
+                    break;
+                }
                 loc.values.entry(p.clone()).or_insert(here);
                 stack.push(if is_map {
                     Frame::Map {
@@ -206,6 +245,75 @@ fn scan(text: &str) -> Scan {
         duplicates,
         syntax,
         has_content,
+        second_document,
+        too_deep,
+    }
+}
+
+/// The first character YAML does not allow in a file (YAML 1.2 `c-printable`): C0 controls
+/// other than tab, line feed and carriage return, DEL, C1 controls other than NEL, U+FFFE
+/// and U+FFFF. NUL is refused before, as a sign of a binary file. Returns its position.
+fn forbidden_char(text: &str) -> Option<(char, Loc)> {
+    let mut line = 1;
+    let mut col = 1;
+    for c in text.chars() {
+        let bad = match c {
+            '\t' | '\n' | '\r' | '\u{85}' => false,
+            '\u{0}'..='\u{1f}' | '\u{7f}'..='\u{9f}' | '\u{fffe}' | '\u{ffff}' => true,
+            _ => false,
+        };
+        if bad {
+            return Some((c, Loc { line, col }));
+        }
+        if c == '\n' {
+            line += 1;
+            col = 1;
+        } else {
+            col += 1;
+        }
+    }
+    None
+}
+
+/// serde_yaml's message, split into what was found, where, and the construct it was in:
+/// "did not find expected ',' or '}' at line 9 column 11, while parsing a flow mapping at
+/// line 8 column 11" → ("did not find expected ',' or '}'", 9:11, Some("while parsing a
+/// flow mapping that starts at line 8, column 11")).
+fn split_message(message: &str) -> (String, Option<Loc>, Option<String>) {
+    let Some(i) = message.find(" at line ") else {
+        return (message.to_string(), None, None);
+    };
+    let head = message[..i].to_string();
+    let rest = &message[i + " at line ".len()..];
+    let numbers = |s: &str| -> Option<Loc> {
+        let (l, c) = s.split_once(" column ")?;
+        let c: String = c.chars().take_while(|c| c.is_ascii_digit()).collect();
+        Some(Loc {
+            line: l.trim().parse().ok()?,
+            col: c.parse().ok()?,
+        })
+    };
+    let at = numbers(rest);
+    let context = rest.split_once(", while ").map(|(_, ctx)| {
+        match ctx
+            .split_once(" at line ")
+            .and_then(|(what, w)| Some((what, numbers(w)?)))
+        {
+            Some((what, l)) => format!(
+                "while {what} that starts at line {}, column {}",
+                l.line, l.col
+            ),
+            None => format!("while {ctx}"),
+        }
+    });
+    (head, at, context)
+}
+
+/// "found a tab …" and "while scanning a plain scalar that starts at …" as one message.
+fn with_context(message: String, context: Option<String>) -> String {
+    match context {
+        Some(c) => format!("{message}, {c}"),
+        None => message,
     }
 }
 
@@ -213,6 +321,29 @@ fn scan(text: &str) -> Scan {
 pub fn parse<T: DeserializeOwned>(text: &str) -> Result<(T, Locations), Diagnostic> {
     let expected = "a YAML mapping with keys name, rig, support, friction, drive, time, cases";
     let sc = scan(text);
+    if let Some((c, at)) = forbidden_char(text) {
+        let path = sc.locations.path_on_line(at.line).unwrap_or_default();
+        return Err(Diagnostic::new(
+            &path,
+            &format!(
+                "control character U+{:04X} is not allowed in a YAML file",
+                c as u32
+            ),
+        )
+        .expected("printable text (tabs, line feeds and carriage returns are allowed)")
+        .at(at));
+    }
+    if let Some((at, path)) = &sc.too_deep {
+        // the path ends in a run of "[0]" for nested lists: name where it starts
+        let path = path.split("[0][0]").next().unwrap_or(path);
+        return Err(
+            Diagnostic::new(path, "mappings and lists nested too deeply")
+                .expected(&format!(
+                    "a study's few levels of sections (at most {MAX_DEPTH} are read)"
+                ))
+                .at(*at),
+        );
+    }
     if sc.syntax.is_none() && !sc.has_content {
         return Err(Diagnostic::new(
             "",
@@ -238,6 +369,37 @@ pub fn parse<T: DeserializeOwned>(text: &str) -> Result<(T, Locations), Diagnost
         d = d.at(*at);
         return Err(d);
     }
+    if sc.syntax.is_none()
+        && let Some(at) = sc.second_document
+    {
+        return Err(Diagnostic::new("", "a second YAML document starts here")
+            .expected(
+                "one study per file (remove the `---` line and what follows, or split the file)",
+            )
+            .at(at));
+    }
+    if let Some((scan_at, section)) = &sc.syntax {
+        // Not YAML. A typed parse would stop at the first value of the wrong type before
+        // the syntax error (a flow mapping left open reads the next lines as its values),
+        // so the text is parsed without a schema first, and its syntax error reported.
+        if let Err(e) = serde_yaml::from_str::<serde_yaml::Value>(text) {
+            let (message, at, context) = split_message(&e.to_string());
+            let at = e
+                .location()
+                .map(|l| Loc {
+                    line: l.line(),
+                    col: l.column(),
+                })
+                .or(at)
+                .unwrap_or(*scan_at);
+            let path = sc
+                .locations
+                .path_on_line(at.line)
+                .or_else(|| sc.locations.last_key_before(at))
+                .unwrap_or_else(|| section.clone());
+            return Err(Diagnostic::new(&path, &with_context(message, context)).at(at));
+        }
+    }
     // Externally tagged enums are written as one-key mappings (`basis: {tabulated: ...}`),
     // which serde_yaml 0.9 reads through its singleton-map adapter; the path tracker sits
     // underneath it so that every key on the way is recorded.
@@ -251,12 +413,9 @@ pub fn parse<T: DeserializeOwned>(text: &str) -> Result<(T, Locations), Diagnost
             if path == "." {
                 path.clear();
             }
-            let mut message = inner.to_string();
             // serde_yaml appends " at line L column C" and prefixes "path: ", both printed
             // separately here.
-            if let Some(i) = message.find(" at line ") {
-                message.truncate(i);
-            }
+            let (mut message, _, context) = split_message(&inner.to_string());
             if let Some((head, rest)) = message.split_once(": ")
                 && !head.contains(' ')
                 && path.starts_with(head)
@@ -267,15 +426,26 @@ pub fn parse<T: DeserializeOwned>(text: &str) -> Result<(T, Locations), Diagnost
                 line: l.line(),
                 col: l.column(),
             });
+            let missing = message
+                .strip_prefix("missing field `")
+                .and_then(|r| r.split('`').next())
+                .map(str::to_string);
             if let Some((l, section)) = sc.syntax {
-                // not YAML: the tracked path means nothing; name the key on that line, or
-                // else the section the error is in
+                // not YAML (but libyaml took it): the tracked path means nothing; name the
+                // key on that line, or else the section the error is in
                 let l = loc.unwrap_or(l);
                 path = sc.locations.path_on_line(l.line).unwrap_or(section);
                 loc = Some(l);
-            } else if message.starts_with("missing field") {
-                // point at the section's own key, not its first entry
-                loc = sc.locations.find_key(&path).or(loc);
+            } else if let Some(field) = missing {
+                // point at the section's own key (the top level: its first key), and name
+                // the key that is missing
+                loc = if path.is_empty() {
+                    sc.locations.first_key()
+                } else {
+                    sc.locations.find_key(&path)
+                }
+                .or(loc);
+                path = join_key(&path, &field);
             } else if message.starts_with("unknown field")
                 && let Some(l) = loc
                 && let Some(p) = sc.locations.path_on_line(l.line)
@@ -286,7 +456,7 @@ pub fn parse<T: DeserializeOwned>(text: &str) -> Result<(T, Locations), Diagnost
                 // e.g. an unknown key: name the key itself
                 path = p;
             }
-            let mut d = Diagnostic::new(&path, &message);
+            let mut d = Diagnostic::new(&path, &with_context(message, context));
             if let Some(l) = loc.or_else(|| sc.locations.find(&path)) {
                 d = d.at(l);
             }
@@ -314,6 +484,79 @@ mod tests {
         assert_eq!(l.find("b.d[0].f.g"), Some(Loc { line: 6, col: 14 }));
         // nearest ancestor
         assert_eq!(l.find("b.d[0].zzz"), l.find("b.d[0]"));
+    }
+
+    #[test]
+    fn syntax_messages_keep_their_context() {
+        let (m, at, ctx) = split_message(
+            "did not find expected ',' or '}' at line 9 column 11, while parsing a flow mapping at line 8 column 11",
+        );
+        assert_eq!(m, "did not find expected ',' or '}'");
+        assert_eq!(at, Some(Loc { line: 9, col: 11 }));
+        assert_eq!(
+            ctx.as_deref(),
+            Some("while parsing a flow mapping that starts at line 8, column 11")
+        );
+        let (m, at, ctx) = split_message("recursion limit exceeded");
+        assert_eq!(
+            (m.as_str(), at, ctx),
+            ("recursion limit exceeded", None, None)
+        );
+    }
+
+    #[test]
+    fn control_characters_are_located() {
+        assert_eq!(forbidden_char("a: 1\n\tb: 2\r\n"), None);
+        assert_eq!(
+            forbidden_char("a: 1\nbé: \u{7}"),
+            Some(('\u{7}', Loc { line: 2, col: 5 }))
+        );
+        assert_eq!(forbidden_char("\u{9b}").map(|c| c.0), Some('\u{9b}'));
+        // NEL and the byte-order mark are YAML
+        assert_eq!(forbidden_char("\u{feff}a: 1\u{85}"), None);
+    }
+
+    #[test]
+    fn nesting_is_bounded() {
+        let deep = |n: usize| format!("a: {}{}\n", "[".repeat(n), "]".repeat(n));
+        assert!(scan(&deep(MAX_DEPTH - 1)).too_deep.is_none());
+        let (at, path) = scan(&deep(MAX_DEPTH)).too_deep.expect("too deep");
+        assert_eq!(at.line, 1);
+        assert!(path.starts_with("a[0]"), "{path}");
+        // beyond yaml-rust2's own flow limit (255)
+        assert!(scan(&deep(100_000)).too_deep.is_some());
+        let d = parse::<serde_json::Value>(&deep(100_000)).unwrap_err();
+        assert_eq!(d.path, "a");
+        assert!(d.message.contains("nested too deeply"), "{d}");
+    }
+
+    #[test]
+    fn a_second_document_is_refused_where_it_starts() {
+        let d = parse::<serde_json::Value>("a: 1\n---\nb: 2\n").unwrap_err();
+        assert_eq!(d.loc, Some(Loc { line: 2, col: 1 }));
+        assert!(d.message.contains("second YAML document"), "{d}");
+    }
+
+    #[test]
+    fn a_missing_key_is_named_with_its_section() {
+        #[derive(Debug, serde::Deserialize)]
+        #[allow(dead_code)]
+        struct Inner {
+            x: f64,
+            y: f64,
+        }
+        #[derive(Debug, serde::Deserialize)]
+        #[allow(dead_code)]
+        struct Outer {
+            a: f64,
+            inner: Inner,
+        }
+        let d = parse::<Outer>("# comment\na: 1\ninner:\n  x: 2\n").unwrap_err();
+        assert_eq!(d.path, "inner.y");
+        assert_eq!(d.loc, Some(Loc { line: 3, col: 1 }));
+        let d = parse::<Outer>("# comment\n\n  a: 1\n").unwrap_err();
+        assert_eq!(d.path, "inner");
+        assert_eq!(d.loc, Some(Loc { line: 3, col: 3 }));
     }
 
     #[test]

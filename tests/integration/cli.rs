@@ -245,10 +245,10 @@ const BAD_STUDIES: &[BadStudy] = &[
         Some(12),
         "invalid type: string \"wide\"",
     ),
-    // the missing key is reported at the `drive:` key of its section, line 16
+    // the missing key is named with its section and reported at the `drive:` key, line 16
     b(
         "missing_drive_r.yaml",
-        "`drive`",
+        "`drive.r`",
         Some(16),
         "missing field `r`",
     ),
