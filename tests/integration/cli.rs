@@ -1,7 +1,7 @@
 //! CLI and study-file tests: the `wearwork` binary run as a user runs it.
 //!
-//! Fixtures: `tests/fixtures/small.yaml` (a small valid study, 2 tabulated modes, 2 s per
-//! sample) and `tests/bad_studies/*.yaml` (copies of it with one defect each).
+//! Fixture: `tests/fixtures/small.yaml` (a small valid study, 2 tabulated modes, 2 s per
+//! sample). The bad studies have their own module, `bad_studies.rs`.
 
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -9,17 +9,16 @@ use std::process::Command;
 
 const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures");
 const STUDIES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/studies");
-const BAD_STUDIES_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/bad_studies");
 
 /// What one run of the binary gave.
-struct Out {
-    code: Option<i32>,
-    stdout: String,
-    stderr: String,
+pub(crate) struct Out {
+    pub(crate) code: Option<i32>,
+    pub(crate) stdout: String,
+    pub(crate) stderr: String,
 }
 
 impl Out {
-    fn describe(&self) -> String {
+    pub(crate) fn describe(&self) -> String {
         format!(
             "exit code {:?}\n--- stdout\n{}\n--- stderr\n{}",
             self.code, self.stdout, self.stderr
@@ -27,7 +26,7 @@ impl Out {
     }
 }
 
-fn wearwork(args: &[&str]) -> Out {
+pub(crate) fn wearwork(args: &[&str]) -> Out {
     let o = Command::new(env!("CARGO_BIN_EXE_wearwork"))
         .args(args)
         .output()
@@ -40,7 +39,7 @@ fn wearwork(args: &[&str]) -> Out {
 }
 
 /// Run and require success (exit 0, nothing alarming on stderr).
-fn ok(args: &[&str]) -> Out {
+pub(crate) fn ok(args: &[&str]) -> Out {
     let o = wearwork(args);
     assert_eq!(o.code, Some(0), "wearwork {args:?}: {}", o.describe());
     assert!(!o.stderr.contains("panicked"), "{}", o.describe());
@@ -48,7 +47,7 @@ fn ok(args: &[&str]) -> Out {
 }
 
 /// Run and require the bad-input exit code 2, without a panic.
-fn bad_input(args: &[&str]) -> Out {
+pub(crate) fn bad_input(args: &[&str]) -> Out {
     let o = wearwork(args);
     assert_eq!(o.code, Some(2), "wearwork {args:?}: {}", o.describe());
     assert!(
@@ -64,12 +63,8 @@ fn bad_input(args: &[&str]) -> Out {
     o
 }
 
-fn small() -> String {
+pub(crate) fn small() -> String {
     format!("{FIXTURES}/small.yaml")
-}
-
-fn bad(name: &str) -> String {
-    format!("{BAD_STUDIES_DIR}/{name}")
 }
 
 fn study(name: &str) -> String {
@@ -90,12 +85,12 @@ fn num(v: &Value, path: &str) -> f64 {
         .unwrap_or_else(|| panic!("`{path}` is not a number in {v:#}"))
 }
 
-fn close(a: f64, b: f64, tol: f64) -> bool {
+pub(crate) fn close(a: f64, b: f64, tol: f64) -> bool {
     (a - b).abs() <= tol
 }
 
 /// The number printed after `marker` (e.g. "stability limit "), up to a space or `)`.
-fn number_after(text: &str, marker: &str) -> Option<f64> {
+pub(crate) fn number_after(text: &str, marker: &str) -> Option<f64> {
     let i = text.find(marker)? + marker.len();
     let rest = &text[i..];
     let end = rest
@@ -105,16 +100,16 @@ fn number_after(text: &str, marker: &str) -> Option<f64> {
 }
 
 /// A fresh directory under the system temp dir, removed on drop.
-struct TempDir(PathBuf);
+pub(crate) struct TempDir(PathBuf);
 
 impl TempDir {
-    fn new(test: &str) -> Self {
+    pub(crate) fn new(test: &str) -> Self {
         let p = std::env::temp_dir().join(format!("wearwork-cli-{}-{test}", std::process::id()));
         let _ = std::fs::remove_dir_all(&p);
         std::fs::create_dir_all(&p).expect("cannot create a temporary directory");
         TempDir(p)
     }
-    fn path(&self) -> &Path {
+    pub(crate) fn path(&self) -> &Path {
         &self.0
     }
 }
@@ -198,244 +193,7 @@ fn check_small_fixture() {
 }
 
 // ---------------------------------------------------------------------------------------
-// bad studies: exit code 2, key path, line, message
-
-struct BadStudy {
-    file: &'static str,
-    /// Fragment of the key path as printed, with its backticks.
-    key: &'static str,
-    /// 1-based line of the offending text (None: the file has no line to point at).
-    line: Option<usize>,
-    /// Fragment of the message.
-    message: &'static str,
-}
-
-const fn b(
-    file: &'static str,
-    key: &'static str,
-    line: Option<usize>,
-    message: &'static str,
-) -> BadStudy {
-    BadStudy {
-        file,
-        key,
-        line,
-        message,
-    }
-}
-
-/// Every file in tests/bad_studies, with where and what its defect is.
-/// Line numbers are those of the fixture files (1-based).
-const BAD_STUDIES: &[BadStudy] = &[
-    b(
-        "unknown_top_key.yaml",
-        "`colour`",
-        Some(3),
-        "unknown field `colour`",
-    ),
-    b(
-        "unknown_nested_key.yaml",
-        "`support.kcc`",
-        Some(11),
-        "unknown field `kcc`",
-    ),
-    b(
-        "wrong_type_gap.yaml",
-        "`support.gap`",
-        Some(12),
-        "invalid type: string \"wide\"",
-    ),
-    // the missing key is named with its section and reported at the `drive:` key, line 16
-    b(
-        "missing_drive_r.yaml",
-        "`drive.r`",
-        Some(16),
-        "missing field `r`",
-    ),
-    b("empty.yaml", "", None, "empty"),
-    // the tab is at the start of line 12 (`gap:`); the path is the section it is in
-    b("tab_indent.yaml", "`support", Some(12), "tab"),
-    // the second `gap:` is line 13
-    b(
-        "duplicate_key.yaml",
-        "`support.gap`",
-        Some(13),
-        "duplicate key `gap` (first given on line 12)",
-    ),
-    b(
-        "negative_gap.yaml",
-        "`support.gap`",
-        Some(12),
-        "must be a positive number",
-    ),
-    b(
-        "zero_modal_mass.yaml",
-        "`rig.basis.tabulated.modes[1].m_kg`",
-        Some(9),
-        "must be a positive number, got 0",
-    ),
-    b(
-        "xi_too_large.yaml",
-        "`rig.basis.tabulated.modes[0].xi`",
-        Some(8),
-        "damping ratio must be in [0, 1), got 1.2",
-    ),
-    b(
-        "t_avg_after_end.yaml",
-        "`time.t_avg`",
-        Some(26),
-        "t_avg < t_end",
-    ),
-    b("dt_unstable.yaml", "`time.dt`", Some(24), "stability limit"),
-    b(
-        "unknown_random_var.yaml",
-        "`cases[0].random.zeta`",
-        Some(32),
-        "unknown random variable `zeta`",
-    ),
-    b(
-        "inverted_bounds.yaml",
-        "`cases[0].random.f.uniform.max`",
-        Some(30),
-        "inverted",
-    ),
-    b(
-        "bad_set_path.yaml",
-        "`cases[0].set.drive.mass1`",
-        Some(30),
-        "no key `mass1`",
-    ),
-    b(
-        "duplicate_case_names.yaml",
-        "`cases[1].name`",
-        Some(32),
-        "already used by cases[0]",
-    ),
-    b(
-        "k_inconsistent.yaml",
-        "`rig.basis.tabulated.modes[0].k_n_per_m`",
-        Some(8),
-        "disagrees with m (2π f)²",
-    ),
-    b(
-        "gap_min_negative.yaml",
-        "`cases[0].random.g.uniform.min`",
-        Some(31),
-        "`support.gap` must be a positive number",
-    ),
-    // an unknown distribution is named at the variable's own key
-    b(
-        "unknown_distribution.yaml",
-        "`cases[0].random.g.weibull`",
-        Some(31),
-        "unknown variant `weibull`",
-    ),
-    b(
-        "unknown_friction_model.yaml",
-        "`friction.model`",
-        Some(14),
-        "unknown variant `viscous`",
-    ),
-    b(
-        "phi_contact_half.yaml",
-        "`rig.basis.tabulated.modes[1].phi_contact`",
-        Some(9),
-        "is 0.5 but the normalisation is `contact`",
-    ),
-];
-
-/// Problems with one bad study's diagnostics (empty: as expected).
-fn bad_study_problems(case: &BadStudy, o: &Out, command: &str) -> Vec<String> {
-    let file = bad(case.file);
-    let mut p = Vec::new();
-    let who = format!("{command} {}", case.file);
-    if o.code != Some(2) {
-        p.push(format!("{who}: exit code {:?}, expected 2", o.code));
-    }
-    if o.stderr.contains("panicked") {
-        p.push(format!("{who}: panicked"));
-    }
-    if !o.stdout.is_empty() {
-        p.push(format!("{who}: printed on stdout: {}", o.stdout));
-    }
-    let located = match case.line {
-        Some(l) => format!("error: {file}:{l}:"),
-        None => format!("error: {file}: "),
-    };
-    if !o.stderr.contains(&located) {
-        p.push(format!("{who}: stderr lacks `{located}`"));
-    }
-    if !o.stderr.contains(case.key) {
-        p.push(format!("{who}: stderr lacks the key path {}", case.key));
-    }
-    if !o.stderr.contains(case.message) {
-        p.push(format!("{who}: stderr lacks `{}`", case.message));
-    }
-    if !p.is_empty() {
-        p.push(format!("  stderr was: {}", o.stderr.trim_end()));
-    }
-    p
-}
-
-#[test]
-fn bad_studies_table_covers_the_folder() {
-    let mut on_disk: Vec<String> = std::fs::read_dir(BAD_STUDIES_DIR)
-        .expect("tests/bad_studies")
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    on_disk.sort();
-    let mut in_table: Vec<String> = BAD_STUDIES.iter().map(|c| c.file.to_string()).collect();
-    in_table.sort();
-    assert_eq!(on_disk, in_table);
-    assert!(in_table.len() >= 15);
-}
-
-#[test]
-fn bad_studies_fail_check_with_location() {
-    let mut problems = Vec::new();
-    for case in BAD_STUDIES {
-        let o = wearwork(&["check", &bad(case.file)]);
-        problems.extend(bad_study_problems(case, &o, "check"));
-    }
-    assert!(problems.is_empty(), "\n{}", problems.join("\n"));
-}
-
-#[test]
-fn unstable_dt_message_gives_the_limit() {
-    let o = bad_input(&["check", &bad("dt_unstable.yaml")]);
-    let limit = number_after(&o.stderr, "stability limit ")
-        .unwrap_or_else(|| panic!("no number after `stability limit`: {}", o.describe()));
-    assert!(o.stderr.contains("dt = 1.000e-3 s"), "{}", o.describe());
-    // the same limit as `check` prints for the valid study (dt does not enter it)
-    let valid = ok(&["check", &small()]);
-    let printed = number_after(&valid.stdout, "stability limit ").unwrap();
-    assert!(
-        limit < 1.0e-3 && close(limit, printed, 0.01 * printed),
-        "limit {limit} in the error, {printed} from check"
-    );
-}
-
-#[test]
-fn bad_studies_fail_simulate_too() {
-    let names = [
-        "unknown_nested_key.yaml",
-        "empty.yaml",
-        "negative_gap.yaml",
-        "dt_unstable.yaml",
-        "bad_set_path.yaml",
-        "gap_min_negative.yaml",
-        "phi_contact_half.yaml",
-    ];
-    let mut problems = Vec::new();
-    for name in names {
-        let case = BAD_STUDIES.iter().find(|c| c.file == name).unwrap();
-        let o = wearwork(&["simulate", &bad(name), "--case", "c1"]);
-        problems.extend(bad_study_problems(case, &o, "simulate"));
-        let o = wearwork(&["modes", &bad(name)]);
-        problems.extend(bad_study_problems(case, &o, "modes"));
-    }
-    assert!(problems.is_empty(), "\n{}", problems.join("\n"));
-}
+// a missing study file (the corpus of bad studies: bad_studies.rs)
 
 #[test]
 fn missing_study_file_is_bad_input() {

@@ -1,0 +1,5 @@
+# Bad study: nothing but comments.
+# name: small
+
+   
+# cases: []
