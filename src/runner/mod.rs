@@ -510,30 +510,13 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunReport, RunError
         .num_threads(threads)
         .build()
         .map_err(|e| RunError::Input(format!("cannot start {threads} threads: {e}")))?;
+    // checked again: the folder may have changed since `prepare` validated the study
+    let templates = study.templates_folder()?;
     fs::create_dir_all(&out).map_err(io("cannot create output folder", &out))?;
     // the study as run, verbatim: the report re-renders from it without the original file
     write_atomic(&out.join("study.yaml"), study.text.as_bytes())?;
     // a study's own report template, copied so that `report DIR` finds it
-    if let Some(t) = &study.study.report.templates {
-        let base = Path::new(&study.file).parent().unwrap_or(Path::new("."));
-        let base = if base.as_os_str().is_empty() {
-            Path::new(".")
-        } else {
-            base
-        };
-        let folder = base.join(t);
-        // resolved through any symbolic link, the folder must stay inside the study's folder
-        let inside = match (folder.canonicalize(), base.canonicalize()) {
-            (Ok(f), Ok(b)) => f.starts_with(&b),
-            _ => false,
-        };
-        if !inside {
-            return Err(RunError::Input(format!(
-                "{}: report.templates `{t}` is not a folder inside the study's folder {}",
-                study.file,
-                base.display()
-            )));
-        }
+    if let Some(folder) = &templates {
         let src = folder.join("report.html");
         let text = fs::read(&src).map_err(io("cannot read the study's report template", &src))?;
         let dst = out.join("templates");

@@ -209,6 +209,7 @@ impl LoadedStudy {
         if !diags.is_empty() {
             return Err(self.invalid(diags));
         }
+        self.templates_folder()?;
         diags.extend(
             validate::cases(&self.study)
                 .into_iter()
@@ -242,6 +243,49 @@ impl LoadedStudy {
         } else {
             Err(self.invalid(diags))
         }
+    }
+
+    /// The study's own report template folder (`report.templates`, checked by
+    /// [`validate`](Self::validate)): resolved against the study file's folder, inside it
+    /// even through symbolic links, and holding a `report.html`. None when not given.
+    pub fn templates_folder(&self) -> Result<Option<std::path::PathBuf>, StudyError> {
+        let Some(t) = &self.study.report.templates else {
+            return Ok(None);
+        };
+        let base = Path::new(&self.file).parent().unwrap_or(Path::new("."));
+        let base = if base.as_os_str().is_empty() {
+            Path::new(".")
+        } else {
+            base
+        };
+        let folder = base.join(t);
+        let fail = |message: String, expected: &str| {
+            self.invalid(vec![self.locate(
+                Diagnostic::new("report.templates", &message).expected(expected),
+            )])
+        };
+        let expected = "a folder holding report.html, next to the study file";
+        let resolved = folder.canonicalize().map_err(|e| {
+            fail(
+                format!("`{t}`: cannot open {}: {e}", folder.display()),
+                expected,
+            )
+        })?;
+        let inside = base.canonicalize().is_ok_and(|b| resolved.starts_with(&b));
+        if !inside {
+            return Err(fail(
+                format!(
+                    "`{t}` leads to {}, outside the study's folder {}",
+                    resolved.display(),
+                    base.display()
+                ),
+                "a folder inside the study's own folder (not a link out of it)",
+            ));
+        }
+        if !resolved.join("report.html").is_file() {
+            return Err(fail(format!("`{t}` holds no report.html"), expected));
+        }
+        Ok(Some(folder))
     }
 
     /// Resolve a case by name, with extra overrides from the command line

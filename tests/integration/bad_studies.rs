@@ -611,6 +611,18 @@ const BAD_STUDIES: &[BadStudy] = &[
         "`../templates` is not a folder inside the study's own folder",
     ),
     b(
+        "templates_missing.yaml",
+        "`report.templates`",
+        Some(28),
+        "`no_such_templates`: cannot open",
+    ),
+    b(
+        "templates_without_report.yaml",
+        "`report.templates`",
+        Some(28),
+        "`.` holds no report.html",
+    ),
+    b(
         "templates_absolute.yaml",
         "`report.templates`",
         Some(28),

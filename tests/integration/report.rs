@@ -202,6 +202,11 @@ fn template_symlink_outside_is_refused() {
         String::from_utf8_lossy(&o.stderr)
     );
     assert!(String::from_utf8_lossy(&o.stderr).contains("report.templates"));
+    assert!(!out.exists(), "the refused run wrote {}", out.display());
+    // and `check` finds it too
+    let o = wearwork(&["check", study.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("outside the study's folder"));
     std::fs::remove_dir_all(&root).unwrap();
 }
 
