@@ -217,19 +217,27 @@ pub struct CaseFile {
 
 /// An open `samples.csv` that rows are appended to.
 pub struct Journal {
-    file: fs::File,
+    out: Box<dyn Write + Send>,
     path: PathBuf,
 }
 
 impl Journal {
+    /// A journal that appends to `out` (the file, or in tests a writer that fails like a
+    /// full disk); `path` names it in messages.
+    pub fn new(out: Box<dyn Write + Send>, path: &Path) -> Journal {
+        Journal {
+            out,
+            path: path.to_path_buf(),
+        }
+    }
+
     /// Append one row and flush it to the operating system (one write call per row).
     pub fn append(&mut self, row: &Row) -> Result<(), RunError> {
         let mut line = row.line.clone();
         line.push('\n');
-        self.file
-            .write_all(line.as_bytes())
+        super::hooks::write_all(&mut self.out, line.as_bytes())
             .map_err(io("cannot append to", &self.path))?;
-        self.file.flush().map_err(io("cannot flush", &self.path))
+        self.out.flush().map_err(io("cannot flush", &self.path))
     }
 }
 
@@ -269,7 +277,9 @@ impl CaseFile {
         if !p.exists() {
             return Ok(true);
         }
-        let text = fs::read_to_string(&p).map_err(io("cannot read", &p))?;
+        // (damaged text is reported by the resume that reads it line by line)
+        let bytes = fs::read(&p).map_err(io("cannot read", &p))?;
+        let text = String::from_utf8_lossy(&bytes);
         let expected = (0..id.samples)
             .filter(|i| id.shard.is_none_or(|s| s.contains(*i)))
             .count();
@@ -297,7 +307,12 @@ impl CaseFile {
     /// A last line cut short by an interruption is dropped (its sample runs again); any
     /// other bad line is refused with its line number. The file is rewritten without the
     /// cut line so that appending can go on.
-    pub fn load(&self, id: &CaseIdentity) -> Result<Vec<Row>, RunError> {
+    /// `check` is asked about every row; its Err is reported with the row's line.
+    pub fn load(
+        &self,
+        id: &CaseIdentity,
+        check: impl FnMut(&Row) -> Result<(), String>,
+    ) -> Result<Vec<Row>, RunError> {
         let Some(saved) = self.read_identity()? else {
             self.start(id)?;
             return Ok(Vec::new());
@@ -323,13 +338,14 @@ impl CaseFile {
         }
         let bytes = fs::read(&p).map_err(io("cannot read", &p))?;
         let text = String::from_utf8(bytes).map_err(|e| {
+            let at = e.utf8_error().valid_up_to();
+            let line = e.as_bytes()[..at].iter().filter(|&&b| b == b'\n').count() + 1;
             RunError::Input(format!(
-                "{}: not UTF-8 text at byte {}",
+                "{}:{line}: not UTF-8 text (byte {at}); the saved samples are not usable (delete the folder to start again)",
                 p.display(),
-                e.utf8_error().valid_up_to()
             ))
         })?;
-        let rows = parse_rows(&text, id, &p)?;
+        let rows = parse_rows_checked(&text, id, &p, check)?;
         let mut out = id.columns.join(",") + "\n";
         for r in &rows {
             out.push_str(&r.line);
@@ -348,7 +364,7 @@ impl CaseFile {
             .append(true)
             .open(&p)
             .map_err(io("cannot open", &p))?;
-        Ok(Journal { file, path: p })
+        Ok(Journal::new(Box::new(file), &p))
     }
 
     /// The case is done: rewrite the CSV sorted by index.
@@ -372,6 +388,16 @@ pub fn csv_bytes(id: &CaseIdentity, rows: &[Row]) -> Vec<u8> {
 /// Parse a saved CSV (header + rows in any order). A last line without its newline is an
 /// interrupted write and is dropped; every other problem is an error naming the line.
 pub fn parse_rows(text: &str, id: &CaseIdentity, path: &Path) -> Result<Vec<Row>, RunError> {
+    parse_rows_checked(text, id, path, |_| Ok(()))
+}
+
+/// [`parse_rows`], with `check` asked about every row (its Err names the row's line).
+pub fn parse_rows_checked(
+    text: &str,
+    id: &CaseIdentity,
+    path: &Path,
+    mut check: impl FnMut(&Row) -> Result<(), String>,
+) -> Result<Vec<Row>, RunError> {
     let n_inputs = id.columns.len() - 3 - OUTPUTS.len() - 1;
     let mut lines: Vec<&str> = text.split('\n').collect();
     // split leaves "" after a final newline, or the cut-short last line
@@ -409,6 +435,7 @@ pub fn parse_rows(text: &str, id: &CaseIdentity, path: &Path) -> Result<Vec<Row>
                 format!("sample {} appears twice (first on line {first})", r.index),
             ));
         }
+        check(&r).map_err(|m| bad(k + 1, m))?;
         rows.push(r);
     }
     Ok(rows)

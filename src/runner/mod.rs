@@ -13,8 +13,16 @@
 //! case the file is rewritten sorted by index (temporary file, then rename). A row is a
 //! pure function of (study, overrides, design, seed, index), so the sorted file does not
 //! depend on threads, shards or interruptions.
+//!
+//! Faults: every case's saved rows are read and checked (line by line, against the design)
+//! before the first sample is computed. A write that fails (disk full, no permission)
+//! stops the run at once with exit code 1, naming the file and the OS error; files are
+//! replaced atomically, so the ones written before keep their content, and the journal
+//! keeps every row appended before the failure (a row cut short is dropped and computed
+//! again by `--resume`). The fault tests reach these points through [`hooks`].
 
 pub mod csv;
+pub mod hooks;
 pub mod merge;
 
 use crate::dynamics::{self, NoHistory, Options};
@@ -25,7 +33,6 @@ use csv::{CaseFile, Row};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 use std::fs;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::mpsc;
 
@@ -62,16 +69,38 @@ pub(crate) fn io(what: &'static str, path: &Path) -> impl FnOnce(std::io::Error)
 }
 
 /// Write a file atomically: a temporary file in the same folder, flushed, then renamed.
+/// On failure (disk full, no permission) the temporary file is removed and `path` keeps
+/// its previous content, if it had any.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), RunError> {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    write_atomic_with(path, bytes, |f, b| hooks::write_file(&name, f, b))
+}
+
+/// [`write_atomic`] with the function that writes the bytes into the temporary file (the
+/// seam of the fault tests: a writer that fails like a full disk).
+pub fn write_atomic_with(
+    path: &Path,
+    bytes: &[u8],
+    write: impl FnOnce(&mut fs::File, &[u8]) -> std::io::Result<()>,
+) -> Result<(), RunError> {
     let tmp = path.with_extension(format!(
         "{}.tmp",
         path.extension().and_then(|e| e.to_str()).unwrap_or("")
     ));
     let mut f = fs::File::create(&tmp).map_err(io("cannot create", &tmp))?;
-    f.write_all(bytes).map_err(io("cannot write", &tmp))?;
-    f.sync_all().map_err(io("cannot flush", &tmp))?;
+    let written = write(&mut f, bytes).and_then(|()| f.sync_all());
     drop(f);
-    fs::rename(&tmp, path).map_err(io("cannot rename into place", path))
+    if let Err(e) = written {
+        let _ = fs::remove_file(&tmp);
+        return Err(io("cannot write", path)(e));
+    }
+    fs::rename(&tmp, path).map_err(|e| {
+        let _ = fs::remove_file(&tmp);
+        io("cannot rename into place", path)(e)
+    })
 }
 
 /// A shard: this run does the indices i with i % count == index.
@@ -481,11 +510,117 @@ pub fn sample_row(pc: &PreparedCase, index: u64) -> Row {
     }
 }
 
-/// Test hook: abort the process after this many rows were appended (simulates a crash).
-fn abort_after() -> Option<u64> {
-    std::env::var("WEARWORK_TEST_ABORT_AFTER")
-        .ok()
-        .and_then(|s| s.parse().ok())
+/// A case ready to compute: its files, its rows so far (by index), and what is missing.
+struct CaseState {
+    file: CaseFile,
+    rows: Vec<Option<Row>>,
+    /// Indices of this run (a shard's share) without a saved row.
+    missing: Vec<u64>,
+    /// Rows already saved (resume).
+    saved: u64,
+}
+
+/// The saved rows of a case for `--resume`, checked line by line: each must belong to
+/// this run (shard) and hold the inputs the design gives its index (a damaged number or
+/// a row from elsewhere is refused with its line, not mixed in).
+fn load_saved(pc: &PreparedCase, file: &CaseFile, opts: &RunOptions) -> Result<Vec<Row>, RunError> {
+    let mut u = vec![0.0; pc.rc.vars.len()];
+    file.load(&pc.id, |r: &Row| {
+        if !opts.shard.is_none_or(|s| s.contains(r.index)) {
+            let s = opts.shard.unwrap_or(Shard { index: 0, count: 1 });
+            return Err(format!(
+                "sample {} is not part of this run (shard {}/{})",
+                r.index, s.index, s.count
+            ));
+        }
+        pc.plan.point(r.index, &mut u);
+        for ((v, &x), (&got, name)) in pc
+            .rc
+            .vars
+            .iter()
+            .zip(&u)
+            .zip(r.inputs.iter().zip(&pc.id.columns[1..]))
+        {
+            let want = v.dist.quantile(x);
+            if got != want {
+                return Err(format!(
+                    "sample {}: input `{name}` is {got}, the design gives {want}",
+                    r.index
+                ));
+            }
+        }
+        Ok(())
+    })
+}
+
+/// Seconds one sample of a case takes on one thread: a short stretch of its nominal
+/// simulation (at most [`PROBE_STEPS`] steps) is timed and scaled to the full length.
+fn sample_seconds(pc: &PreparedCase) -> f64 {
+    if let Some(s) = hooks::sample_seconds() {
+        return s;
+    }
+    let t0 = std::time::Instant::now();
+    if pc.rc.study.model.inputs().is_some() {
+        let x = vec![0.5; pc.rc.vars.len()];
+        for _ in 0..100 {
+            std::hint::black_box(pc.rc.study.model.evaluate(std::hint::black_box(&x)));
+        }
+        return t0.elapsed().as_secs_f64() / 100.0;
+    }
+    let mut p = pc.rc.nominal_params();
+    let (steps, _) = p.time.steps();
+    let probe = steps.clamp(1, PROBE_STEPS);
+    p.time.t_end = p.time.dt * probe as f64;
+    p.time.t_avg = 0.5 * p.time.t_end;
+    let _ = dynamics::simulate(&p, &Options::default(), &mut NoHistory);
+    t0.elapsed().as_secs_f64() * steps as f64 / probe as f64
+}
+
+/// Time steps of the probe that estimates a sample's duration.
+pub const PROBE_STEPS: usize = 20_000;
+
+/// A run estimated to take longer than this prints its estimated duration first (s).
+pub const ANNOUNCE_ABOVE_S: f64 = 60.0;
+
+/// `1 h 05 min`, `3 min 20 s`, `45 s`, `2.5 days`.
+pub fn human_duration(s: f64) -> String {
+    let s = s.max(0.0);
+    if s >= 2.0 * 86400.0 {
+        format!("{:.1} days", s / 86400.0)
+    } else if s >= 3600.0 {
+        let m = (s / 60.0).round() as u64;
+        format!("{} h {:02} min", m / 60, m % 60)
+    } else if s >= 60.0 {
+        let r = s.round() as u64;
+        format!("{} min {:02} s", r / 60, r % 60)
+    } else {
+        format!("{s:.0} s")
+    }
+}
+
+/// The line printed before a long run, or None for a run of at most a minute.
+pub fn duration_notice(per_sample_s: &[(f64, u64)], threads: usize) -> Option<String> {
+    let samples: u64 = per_sample_s.iter().map(|(_, n)| n).sum();
+    let work: f64 = per_sample_s.iter().map(|(s, n)| s * *n as f64).sum();
+    // samples are spread over the threads, but a thread cannot share one sample
+    let longest = per_sample_s
+        .iter()
+        .filter(|(_, n)| *n > 0)
+        .map(|(s, _)| *s)
+        .fold(0.0, f64::max);
+    let total = (work / threads.max(1) as f64).max(longest);
+    (total > ANNOUNCE_ABOVE_S).then(|| {
+        format!(
+            "estimated duration: {} for {samples} samples on {threads} thread{} (about {} per sample); an interrupted run keeps its finished samples (--resume)",
+            human_duration(total),
+            if threads == 1 { "" } else { "s" },
+            match work / samples.max(1) as f64 {
+                per if per < 1.0 => format!("{:.1} ms", 1e3 * per),
+                per if per < 60.0 => format!("{per:.2} s"),
+                per => human_duration(per),
+            }
+        )
+    })
 }
 
 /// Run (or resume) the cases into `out`.
@@ -512,19 +647,8 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunReport, RunError
         .map_err(|e| RunError::Input(format!("cannot start {threads} threads: {e}")))?;
     // checked again: the folder may have changed since `prepare` validated the study
     let templates = study.templates_folder()?;
-    fs::create_dir_all(&out).map_err(io("cannot create output folder", &out))?;
-    // the study as run, verbatim: the report re-renders from it without the original file
-    write_atomic(&out.join("study.yaml"), study.text.as_bytes())?;
-    // a study's own report template, copied so that `report DIR` finds it
-    if let Some(folder) = &templates {
-        let src = folder.join("report.html");
-        let text = fs::read(&src).map_err(io("cannot read the study's report template", &src))?;
-        let dst = out.join("templates");
-        fs::create_dir_all(&dst).map_err(io("cannot create", &dst))?;
-        write_atomic(&dst.join("report.html"), &text)?;
-    }
 
-    // refuse to mix with saved work unless resuming
+    // refuse to mix with saved work unless resuming (before anything is written)
     for pc in &cases {
         let dir = out.join(&pc.id.case);
         let file = CaseFile::new(&dir);
@@ -537,84 +661,121 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunReport, RunError
         }
     }
 
-    let total: u64 = cases
-        .iter()
-        .map(|pc| {
-            (0..pc.id.samples)
-                .filter(|i| opts.shard.is_none_or(|s| s.contains(*i)))
-                .count() as u64
-        })
-        .sum();
-    let bar = progress_bar(opts.progress, total);
-    let abort = abort_after();
-    let mut appended = 0u64;
-    let mut computed = 0u64;
-    let mut summaries = Vec::new();
+    fs::create_dir_all(&out).map_err(io("cannot create output folder", &out))?;
+    // every case's saved rows (resume) or fresh journal, before any sample is computed:
+    // damaged or foreign saved work is refused before the run spends time
+    let mut states = Vec::new();
     for pc in &cases {
         let dir = out.join(&pc.id.case);
         fs::create_dir_all(&dir).map_err(io("cannot create output folder", &dir))?;
         let file = CaseFile::new(&dir);
-        let wanted: Vec<u64> = (0..pc.id.samples)
-            .filter(|i| opts.shard.is_none_or(|s| s.contains(*i)))
-            .collect();
-        // saved rows (resume), checked against this run's identity
         let mut rows: Vec<Option<Row>> = vec![None; pc.id.samples as usize];
         if opts.resume {
-            for r in file.load(&pc.id)? {
+            // (index < samples is checked by the parser)
+            for r in load_saved(pc, &file, opts)? {
                 let i = r.index as usize;
-                // (index < samples is checked by the parser; a lookup in `wanted` would
-                // make a resume quadratic in the sample count)
-                if !opts.shard.is_none_or(|s| s.contains(r.index)) {
-                    return Err(RunError::Input(format!(
-                        "{}: sample {} is not part of this run (shard {:?})",
-                        file.csv().display(),
-                        r.index,
-                        opts.shard
-                    )));
-                }
                 rows[i] = Some(r);
             }
         } else {
             file.start(&pc.id)?;
         }
-        let missing: Vec<u64> = wanted
+        let wanted = (0..pc.id.samples).filter(|i| opts.shard.is_none_or(|s| s.contains(*i)));
+        let mut saved = 0;
+        let mut missing = Vec::new();
+        for i in wanted {
+            if rows[i as usize].is_none() {
+                missing.push(i);
+            } else {
+                saved += 1;
+            }
+        }
+        states.push(CaseState {
+            file,
+            rows,
+            missing,
+            saved,
+        });
+    }
+
+    // the study as run, verbatim: the report re-renders from it without the original file
+    // (written once the saved work is known to be this study's)
+    write_atomic(&out.join("study.yaml"), study.text.as_bytes())?;
+    // a study's own report template, copied so that `report DIR` finds it
+    if let Some(folder) = &templates {
+        let src = folder.join("report.html");
+        let text = fs::read(&src).map_err(io("cannot read the study's report template", &src))?;
+        let dst = out.join("templates");
+        fs::create_dir_all(&dst).map_err(io("cannot create", &dst))?;
+        write_atomic(&dst.join("report.html"), &text)?;
+    }
+
+    // a long run says how long before it starts
+    if opts.progress {
+        let per_case: Vec<(f64, u64)> = cases
             .iter()
-            .copied()
-            .filter(|&i| rows[i as usize].is_none())
+            .zip(&states)
+            .filter(|(_, st)| !st.missing.is_empty())
+            .map(|(pc, st)| (sample_seconds(pc), st.missing.len() as u64))
             .collect();
-        bar.inc(wanted.len() as u64 - missing.len() as u64);
+        if let Some(line) = duration_notice(&per_case, threads) {
+            eprintln!("{line}");
+        }
+    }
+
+    let total: u64 = states
+        .iter()
+        .map(|st| st.saved + st.missing.len() as u64)
+        .sum();
+    let bar = progress_bar(opts.progress, total);
+    let mut appended = 0u64;
+    let mut summaries = Vec::new();
+    hooks::after_append(0);
+    for (pc, st) in cases.iter().zip(states) {
+        let CaseState {
+            file,
+            mut rows,
+            missing,
+            saved,
+        } = st;
+        bar.inc(saved);
         bar.set_message(pc.id.case.clone());
         let mut journal = file.append()?;
         let (tx, rx) = mpsc::channel::<Row>();
         let mut write_err: Option<RunError> = None;
+        // set on a write error: the workers stop taking samples
+        let stop = std::sync::atomic::AtomicBool::new(false);
         std::thread::scope(|scope| {
             let missing = &missing;
             let pool = &pool;
+            let stop = &stop;
             scope.spawn(move || {
                 pool.install(|| {
                     use rayon::prelude::*;
                     missing.par_iter().for_each_with(tx, |tx, &i| {
-                        let _ = tx.send(sample_row(pc, i));
+                        if !stop.load(std::sync::atomic::Ordering::Relaxed) {
+                            let _ = tx.send(sample_row(pc, i));
+                        }
                     });
                 });
             });
             for row in rx.iter() {
-                if write_err.is_none()
-                    && let Err(e) = journal.append(&row)
-                {
+                if write_err.is_some() {
+                    continue;
+                }
+                if let Err(e) = journal.append(&row) {
                     write_err = Some(e);
+                    stop.store(true, std::sync::atomic::Ordering::Relaxed);
+                    continue;
                 }
                 appended += 1;
-                computed += 1;
                 bar.inc(1);
-                if abort.is_some_and(|n| appended >= n) {
-                    std::process::abort();
-                }
+                hooks::after_append(appended);
                 let i = row.index as usize;
                 rows[i] = Some(row);
             }
         });
         if let Some(e) = write_err {
+            bar.abandon();
             return Err(e);
         }
         drop(journal);
@@ -622,6 +783,7 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunReport, RunError
         file.finish(&pc.id, &done)?;
         summaries.push(case_summary(&pc.id, &done));
     }
+    let computed = appended;
     bar.finish_and_clear();
     let first = cases.first().map(|c| &c.id);
     let summary = Summary {
@@ -672,4 +834,174 @@ fn progress_bar(enabled: bool, total: u64) -> indicatif::ProgressBar {
         bar.set_style(style.progress_chars("=> "));
     }
     bar
+}
+
+#[cfg(test)]
+mod tests {
+    use super::csv::{Journal, OUTPUTS, Row, parse_rows};
+    use super::*;
+    use std::io::Write;
+    use std::sync::{Arc, Mutex};
+
+    /// A disk with room for `room` bytes: writes store what fits, then fail with ENOSPC.
+    struct FullDisk {
+        stored: Arc<Mutex<Vec<u8>>>,
+        room: usize,
+    }
+
+    impl Write for FullDisk {
+        fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+            let mut s = self.stored.lock().unwrap();
+            let n = buf.len().min(self.room - s.len());
+            if n == 0 && !buf.is_empty() {
+                return Err(std::io::Error::from_raw_os_error(28));
+            }
+            s.extend_from_slice(&buf[..n]);
+            Ok(n)
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+
+    fn scratch(name: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!("wearwork-unit-{}-{name}", std::process::id()));
+        let _ = fs::remove_dir_all(&d);
+        fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    #[test]
+    fn a_failed_atomic_write_keeps_the_previous_file() {
+        let d = scratch("atomic");
+        let path = d.join("summary.json");
+        fs::write(&path, b"{\"old\": true}\n").unwrap();
+        let stored = Arc::new(Mutex::new(Vec::new()));
+        let e = write_atomic_with(&path, &[b'x'; 1000], |f, b| {
+            let mut disk = FullDisk {
+                stored: stored.clone(),
+                room: 100,
+            };
+            disk.write_all(b)?;
+            f.write_all(&stored.lock().unwrap())
+        })
+        .unwrap_err();
+        let msg = e.to_string();
+        assert!(
+            msg.contains(&path.display().to_string())
+                && msg.contains("No space left on device (os error 28)"),
+            "{msg}"
+        );
+        assert_eq!(e.exit_code(), 1, "an I/O failure, not bad input");
+        assert_eq!(fs::read(&path).unwrap(), b"{\"old\": true}\n");
+        let left: Vec<_> = fs::read_dir(&d).unwrap().collect();
+        assert_eq!(
+            left.len(),
+            1,
+            "the temporary file was not removed: {left:?}"
+        );
+        // and the same write with room succeeds
+        write_atomic(&path, b"new\n").unwrap();
+        assert_eq!(fs::read(&path).unwrap(), b"new\n");
+        let _ = fs::remove_dir_all(&d);
+    }
+
+    #[test]
+    fn an_atomic_write_into_a_missing_folder_names_the_file() {
+        let d = scratch("missing-folder");
+        let path = d.join("no").join("such").join("run.json");
+        let e = write_atomic(&path, b"{}").unwrap_err();
+        let msg = e.to_string();
+        assert!(
+            msg.starts_with("cannot create ")
+                && msg.contains("run.json")
+                && msg.contains("No such file or directory"),
+            "{msg}"
+        );
+        assert_eq!(e.exit_code(), 1);
+        let _ = fs::remove_dir_all(&d);
+    }
+
+    fn identity(samples: u64) -> CaseIdentity {
+        let mut columns = vec!["index".to_string(), "x".into(), "e".into()];
+        columns.extend(OUTPUTS.iter().map(|s| s.to_string()));
+        columns.push("regime".into());
+        columns.push("error".into());
+        CaseIdentity {
+            study: "s".into(),
+            study_sha256: "0".into(),
+            case: "c".into(),
+            design: "mc".into(),
+            seed: 0,
+            samples,
+            overrides: vec![],
+            columns,
+            shard: None,
+            analysis: Default::default(),
+            model: "ishigami".into(),
+        }
+    }
+
+    /// A journal on a disk that fills up: the append that overflows fails with the file's
+    /// name and the OS error, the rows before it stay parseable, and the cut row is the
+    /// one a resume drops and computes again.
+    #[test]
+    fn a_full_disk_while_appending_keeps_the_rows_before() {
+        let id = identity(10);
+        let header = id.columns.join(",") + "\n";
+        let rows: Vec<Row> = (0..10)
+            .map(|i| Row::analytic(i, vec![0.1 * i as f64], i as f64 * 1.5))
+            .collect();
+        let room = header.len() + rows[..4].iter().map(|r| r.line.len() + 1).sum::<usize>() + 7;
+        let stored = Arc::new(Mutex::new(header.clone().into_bytes()));
+        let path = Path::new("out/c/samples.csv");
+        let mut j = Journal::new(
+            Box::new(FullDisk {
+                stored: stored.clone(),
+                room,
+            }),
+            path,
+        );
+        for r in &rows[..4] {
+            j.append(r).unwrap();
+        }
+        let e = j.append(&rows[4]).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "cannot append to out/c/samples.csv: No space left on device (os error 28)"
+        );
+        assert_eq!(e.exit_code(), 1);
+        let text = String::from_utf8(stored.lock().unwrap().clone()).unwrap();
+        assert!(!text.ends_with('\n'), "the overflowing row is cut: {text}");
+        let back = parse_rows(&text, &id, path).unwrap();
+        assert_eq!(back, rows[..4].to_vec());
+    }
+
+    #[test]
+    fn durations_for_people() {
+        assert_eq!(human_duration(45.2), "45 s");
+        assert_eq!(human_duration(80.0), "1 min 20 s");
+        assert_eq!(human_duration(3600.0 + 5.0 * 60.0 + 10.0), "1 h 05 min");
+        assert_eq!(human_duration(3.0 * 86400.0), "3.0 days");
+    }
+
+    #[test]
+    fn the_duration_is_announced_above_a_minute() {
+        // 40 samples of 2 s: 80 s on one thread, 40 s on two
+        let line = duration_notice(&[(2.0, 40)], 1).expect("80 s is announced");
+        assert!(
+            line.starts_with("estimated duration: 1 min 20 s for 40 samples on 1 thread "),
+            "{line}"
+        );
+        assert_eq!(duration_notice(&[(2.0, 40)], 2), None);
+        // two cases add up; more threads than samples do not make one sample shorter
+        let line = duration_notice(&[(2.0, 20), (1.0, 30)], 1).unwrap();
+        assert!(line.contains("1 min 10 s for 50 samples"), "{line}");
+        let line = duration_notice(&[(100.0, 2)], 8).unwrap();
+        assert!(
+            line.contains("1 min 40 s for 2 samples on 8 threads"),
+            "{line}"
+        );
+        assert_eq!(duration_notice(&[], 4), None);
+    }
 }

@@ -1,0 +1,130 @@
+//! Test hooks: environment variables that make `run` crash, pause, run out of disk space
+//! or misjudge its duration at a chosen point, so that the fault tests can drive the real
+//! binary. Each is read once; when none is set the cost is one relaxed atomic load per
+//! write.
+//!
+//! | variable | effect |
+//! |---|---|
+//! | `WEARWORK_TEST_ABORT_AFTER=K` | abort (SIGABRT) right after the K-th row was appended |
+//! | `WEARWORK_TEST_PAUSE_AT=append:K` | after the K-th appended row (0: before the first), print `wearwork test hook: paused at append:K` on stderr and sleep until killed |
+//! | `WEARWORK_TEST_PAUSE_AT=write:NAME[:K]` | the same, inside the first (K-th) atomic write of a file named NAME (`summary.json`, `samples.csv`, `index.html`, …): half of its bytes are in the temporary file, not yet flushed nor renamed. A fresh run writes each case's `samples.csv` twice: its header when it starts (all cases start before the first sample) and the sorted rows when the case is done |
+//! | `WEARWORK_TEST_DISK_BYTES=N` | a disk that is full after N bytes: the runner's writes (rows, atomic files) together get N bytes, then fail with `No space left on device` (the write that overflows stores what fits) |
+//! | `WEARWORK_TEST_SAMPLE_SECONDS=S` | the estimate of one sample's duration (s) used for the estimated duration, instead of a timed probe |
+//!
+//! K counts the rows appended by this process, over all cases.
+
+use std::io::{self, Write};
+use std::sync::OnceLock;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// The message printed when a pause point is reached (tests wait for it on stderr).
+pub const PAUSED: &str = "wearwork test hook: paused at ";
+
+struct Hooks {
+    abort_after: Option<u64>,
+    pause_at: Option<String>,
+    disk_bytes: Option<u64>,
+    sample_seconds: Option<f64>,
+}
+
+fn hooks() -> &'static Hooks {
+    static H: OnceLock<Hooks> = OnceLock::new();
+    H.get_or_init(|| {
+        let var = |k: &str| std::env::var(k).ok();
+        Hooks {
+            abort_after: var("WEARWORK_TEST_ABORT_AFTER").and_then(|s| s.parse().ok()),
+            pause_at: var("WEARWORK_TEST_PAUSE_AT"),
+            disk_bytes: var("WEARWORK_TEST_DISK_BYTES").and_then(|s| s.parse().ok()),
+            sample_seconds: var("WEARWORK_TEST_SAMPLE_SECONDS").and_then(|s| s.parse().ok()),
+        }
+    })
+}
+
+/// Bytes the simulated disk still takes (`u64::MAX`: no simulated limit).
+static DISK_LEFT: AtomicU64 = AtomicU64::new(u64::MAX);
+static DISK_INIT: OnceLock<()> = OnceLock::new();
+
+fn pause(point: &str) -> ! {
+    eprintln!("{PAUSED}{point}");
+    let _ = io::stderr().flush();
+    loop {
+        std::thread::sleep(std::time::Duration::from_secs(3600));
+    }
+}
+
+/// Called after each appended row, with the count of rows appended so far by this process
+/// (and with 0 when a case's journal is opened).
+pub fn after_append(appended: u64) {
+    let h = hooks();
+    if appended > 0 && h.abort_after.is_some_and(|n| appended >= n) {
+        std::process::abort();
+    }
+    if let Some(p) = &h.pause_at
+        && p.strip_prefix("append:")
+            .and_then(|k| k.parse::<u64>().ok())
+            .is_some_and(|k| k == appended)
+    {
+        pause(p);
+    }
+}
+
+/// The pause point inside the atomic write of `name`, if this write is the one: `write:NAME`
+/// is its first write, `write:NAME:K` its K-th.
+fn pause_in_write(name: &str) -> Option<&'static str> {
+    static WRITES: AtomicU64 = AtomicU64::new(0);
+    let p = hooks().pause_at.as_deref()?;
+    let spec = p.strip_prefix("write:")?;
+    let (n, k) = match spec.rsplit_once(':') {
+        Some((n, k)) => (n, k.parse::<u64>().ok()?),
+        None => (spec, 1),
+    };
+    if n != name {
+        return None;
+    }
+    (WRITES.fetch_add(1, Ordering::Relaxed) + 1 == k).then_some(p)
+}
+
+/// The estimate of one sample's duration forced by the environment, if any.
+pub fn sample_seconds() -> Option<f64> {
+    hooks()
+        .sample_seconds
+        .filter(|s| s.is_finite() && *s >= 0.0)
+}
+
+/// Write `bytes` to `w` through the simulated disk: all of them, or what still fits and
+/// then `No space left on device`.
+pub fn write_all(w: &mut impl Write, bytes: &[u8]) -> io::Result<()> {
+    DISK_INIT.get_or_init(|| {
+        if let Some(n) = hooks().disk_bytes {
+            DISK_LEFT.store(n, Ordering::Relaxed);
+        }
+    });
+    if DISK_LEFT.load(Ordering::Relaxed) == u64::MAX {
+        return w.write_all(bytes);
+    }
+    let len = bytes.len() as u64;
+    let granted = DISK_LEFT
+        .fetch_update(Ordering::Relaxed, Ordering::Relaxed, |left| {
+            Some(left.saturating_sub(len))
+        })
+        .unwrap_or(0)
+        .min(len);
+    w.write_all(&bytes[..granted as usize])?;
+    if granted < len {
+        w.flush()?;
+        return Err(io::Error::from_raw_os_error(28)); // ENOSPC
+    }
+    Ok(())
+}
+
+/// The content of an atomically written file: through the simulated disk, with the pause
+/// point `write:NAME` half-way.
+pub fn write_file(name: &str, w: &mut impl Write, bytes: &[u8]) -> io::Result<()> {
+    if let Some(point) = pause_in_write(name) {
+        let half = bytes.len() / 2;
+        write_all(w, &bytes[..half])?;
+        w.flush()?;
+        pause(point);
+    }
+    write_all(w, bytes)
+}
