@@ -3,6 +3,7 @@
 mod analysis;
 mod bad_studies;
 mod cli;
+mod faults;
 mod physics;
 mod report;
 mod runner;

@@ -13,20 +13,29 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, ExitStatus, Stdio};
 use std::time::{Duration, Instant};
 
-const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures");
+pub(crate) const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures");
 
 /// The hook that makes `run` abort after the K-th appended row.
-const ABORT: &str = "WEARWORK_TEST_ABORT_AFTER";
+pub(crate) const ABORT: &str = "WEARWORK_TEST_ABORT_AFTER";
 
-fn small() -> String {
+/// Every test hook of the runner (`src/runner/hooks.rs`): removed from the environment of
+/// each child unless a test sets it.
+pub(crate) const HOOKS: [&str; 4] = [
+    ABORT,
+    "WEARWORK_TEST_PAUSE_AT",
+    "WEARWORK_TEST_DISK_BYTES",
+    "WEARWORK_TEST_SAMPLE_SECONDS",
+];
+
+pub(crate) fn small() -> String {
     format!("{FIXTURES}/small.yaml")
 }
 
 /// A temporary folder for one test, removed on drop (also when the test fails).
-struct Scratch(PathBuf);
+pub(crate) struct Scratch(pub(crate) PathBuf);
 
 impl Scratch {
-    fn new(test: &str) -> Scratch {
+    pub(crate) fn new(test: &str) -> Scratch {
         let p = std::env::temp_dir().join(format!("wearwork-runner-{}-{test}", std::process::id()));
         let _ = fs::remove_dir_all(&p);
         fs::create_dir_all(&p).expect("cannot create the scratch folder");
@@ -34,7 +43,7 @@ impl Scratch {
     }
 
     /// A path inside the folder, as a string for the command line.
-    fn at(&self, name: &str) -> String {
+    pub(crate) fn at(&self, name: &str) -> String {
         self.0.join(name).display().to_string()
     }
 }
@@ -46,14 +55,14 @@ impl Drop for Scratch {
 }
 
 /// What one run of the binary gave.
-struct Out {
-    status: ExitStatus,
-    stdout: String,
-    stderr: String,
+pub(crate) struct Out {
+    pub(crate) status: ExitStatus,
+    pub(crate) stdout: String,
+    pub(crate) stderr: String,
 }
 
 impl Out {
-    fn describe(&self) -> String {
+    pub(crate) fn describe(&self) -> String {
         format!(
             "{}\n--- stdout\n{}\n--- stderr\n{}",
             self.status, self.stdout, self.stderr
@@ -62,9 +71,12 @@ impl Out {
 }
 
 /// Run the binary; `abort_after` sets the crash hook (it is removed otherwise).
-fn wearwork_env(args: &[&str], abort_after: Option<u64>) -> Out {
+pub(crate) fn wearwork_env(args: &[&str], abort_after: Option<u64>) -> Out {
     let mut cmd = Command::new(env!("CARGO_BIN_EXE_wearwork"));
-    cmd.args(args).env_remove(ABORT);
+    cmd.args(args);
+    for h in HOOKS {
+        cmd.env_remove(h);
+    }
     if let Some(k) = abort_after {
         cmd.env(ABORT, k.to_string());
     }
@@ -76,12 +88,12 @@ fn wearwork_env(args: &[&str], abort_after: Option<u64>) -> Out {
     }
 }
 
-fn wearwork(args: &[&str]) -> Out {
+pub(crate) fn wearwork(args: &[&str]) -> Out {
     wearwork_env(args, None)
 }
 
 /// Run and require success: exit 0 and an empty stderr (no progress bar without a terminal).
-fn ok(args: &[&str]) -> Out {
+pub(crate) fn ok(args: &[&str]) -> Out {
     let o = wearwork(args);
     assert_eq!(
         o.status.code(),
@@ -102,9 +114,12 @@ fn ok(args: &[&str]) -> Out {
 /// refusing it should fail the test, not hang it).
 fn wearwork_limited(args: &[&str], limit: Duration) -> Out {
     use std::io::Read;
-    let mut child = Command::new(env!("CARGO_BIN_EXE_wearwork"))
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_wearwork"));
+    for h in HOOKS {
+        cmd.env_remove(h);
+    }
+    let mut child = cmd
         .args(args)
-        .env_remove(ABORT)
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
@@ -142,7 +157,7 @@ fn wearwork_limited(args: &[&str], limit: Duration) -> Out {
 }
 
 /// Run and require the bad-input exit code 2 with an `error: ` message and no panic.
-fn bad_input(args: &[&str]) -> Out {
+pub(crate) fn bad_input(args: &[&str]) -> Out {
     let o = wearwork_limited(args, Duration::from_secs(20));
     assert_eq!(
         o.status.code(),
@@ -164,7 +179,7 @@ fn bad_input(args: &[&str]) -> Out {
 }
 
 /// Run with the crash hook and require that the process died (abort, not a clean exit).
-fn crashed(args: &[&str], k: u64) {
+pub(crate) fn crashed(args: &[&str], k: u64) {
     let o = wearwork_env(args, Some(k));
     assert!(
         !o.status.success() && o.status.code() != Some(2),
@@ -178,16 +193,16 @@ fn crashed(args: &[&str], k: u64) {
     }
 }
 
-fn read(p: &Path) -> String {
+pub(crate) fn read(p: &Path) -> String {
     fs::read_to_string(p).unwrap_or_else(|e| panic!("cannot read {}: {e}", p.display()))
 }
 
-fn csv_path(dir: &str) -> PathBuf {
+pub(crate) fn csv_path(dir: &str) -> PathBuf {
     Path::new(dir).join("c1").join("samples.csv")
 }
 
 /// Complete data lines of a samples.csv (header and an unterminated last line excluded).
-fn data_rows(p: &Path) -> Vec<String> {
+pub(crate) fn data_rows(p: &Path) -> Vec<String> {
     let text = read(p);
     let mut lines: Vec<&str> = text.split('\n').collect();
     lines.pop(); // "" after the final newline, or a line cut short
@@ -195,7 +210,7 @@ fn data_rows(p: &Path) -> Vec<String> {
 }
 
 /// The index column of the data rows.
-fn indices(p: &Path) -> Vec<u64> {
+pub(crate) fn indices(p: &Path) -> Vec<u64> {
     data_rows(p)
         .iter()
         .map(|l| l.split(',').next().unwrap().parse().expect("index"))
@@ -203,7 +218,7 @@ fn indices(p: &Path) -> Vec<u64> {
 }
 
 /// N in the "N samples computed in …" line of `run`.
-fn computed(o: &Out) -> u64 {
+pub(crate) fn computed(o: &Out) -> u64 {
     let line = o
         .stdout
         .lines()
@@ -215,12 +230,12 @@ fn computed(o: &Out) -> u64 {
         .unwrap_or_else(|| panic!("cannot parse `{line}`"))
 }
 
-fn json(p: &Path) -> Value {
+pub(crate) fn json(p: &Path) -> Value {
     serde_json::from_str(&read(p)).unwrap_or_else(|e| panic!("{} is not JSON: {e}", p.display()))
 }
 
 /// samples.csv, run.json (case c1) and summary.json of two output folders, byte for byte.
-fn assert_same_run(a: &str, b: &str) {
+pub(crate) fn assert_same_run(a: &str, b: &str) {
     for rel in ["c1/samples.csv", "c1/run.json", "summary.json"] {
         let (pa, pb) = (Path::new(a).join(rel), Path::new(b).join(rel));
         let (ta, tb) = (read(&pa), read(&pb));
