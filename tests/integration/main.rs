@@ -1,8 +1,10 @@
 //! The one integration-test binary (mdBook style): modules per area, fixtures in tests/fixtures.
 
 mod analysis;
+mod bad_studies;
 mod cli;
 mod expect;
+mod faults;
 mod physics;
 mod report;
 mod runner;
