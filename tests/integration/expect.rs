@@ -592,3 +592,42 @@ fn bad_planning_inputs_are_located() {
         assert!(!o.stderr.contains("panicked"));
     }
 }
+
+/// A sweep split in two shards and merged equals the unsharded run (every grid point).
+#[test]
+fn sweep_shards_merge_to_the_unsharded_run() {
+    let s = Scratch::new("sweep-shards");
+    let (a, m) = (s.at("a"), s.at("merged"));
+    assert_eq!(
+        wearwork(&["run", &fixture("sweep.yaml"), "--out", &a]).code,
+        Some(0)
+    );
+    let (s0, s1) = (s.at("s0"), s.at("s1"));
+    for (i, d) in [(0, &s0), (1, &s1)] {
+        let o = wearwork(&[
+            "run",
+            &fixture("sweep.yaml"),
+            "--shard",
+            &format!("{i}/2"),
+            "--out",
+            d,
+        ]);
+        assert_eq!(o.code, Some(0), "{}", describe(&o));
+    }
+    let o = wearwork(&["merge", &s0, &s1, "--out", &m]);
+    assert_eq!(o.code, Some(0), "{}", describe(&o));
+    for f in [
+        "summary.json",
+        "fm-0/samples.csv",
+        "fm-3/samples.csv",
+        "base/samples.csv",
+    ] {
+        assert_eq!(
+            fs::read(format!("{a}/{f}")).unwrap(),
+            fs::read(format!("{m}/{f}")).unwrap(),
+            "{f}"
+        );
+    }
+    let html = fs::read_to_string(format!("{m}/index.html")).unwrap();
+    assert!(html.contains("id=\"sweep-table-fm\""));
+}
