@@ -513,7 +513,9 @@ pub fn sample_row(pc: &PreparedCase, index: u64) -> Row {
 /// A case ready to compute: its files, its rows so far (by index), and what is missing.
 struct CaseState {
     file: CaseFile,
-    rows: Vec<Option<Row>>,
+    /// By index; only the rows that exist (a slot per planned sample would cost a shard of
+    /// a 10^7-sample run over a gigabyte before its first sample).
+    rows: std::collections::BTreeMap<u64, Row>,
     /// Indices of this run (a shard's share) without a saved row.
     missing: Vec<u64>,
     /// Rows already saved (resume).
@@ -669,12 +671,10 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunReport, RunError
         let dir = out.join(&pc.id.case);
         fs::create_dir_all(&dir).map_err(io("cannot create output folder", &dir))?;
         let file = CaseFile::new(&dir);
-        let mut rows: Vec<Option<Row>> = vec![None; pc.id.samples as usize];
+        let mut rows = std::collections::BTreeMap::new();
         if opts.resume {
-            // (index < samples is checked by the parser)
             for r in load_saved(pc, &file, opts)? {
-                let i = r.index as usize;
-                rows[i] = Some(r);
+                rows.insert(r.index, r);
             }
         } else {
             file.start(&pc.id)?;
@@ -683,7 +683,7 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunReport, RunError
         let mut saved = 0;
         let mut missing = Vec::new();
         for i in wanted {
-            if rows[i as usize].is_none() {
+            if !rows.contains_key(&i) {
                 missing.push(i);
             } else {
                 saved += 1;
@@ -770,8 +770,7 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunReport, RunError
                 appended += 1;
                 bar.inc(1);
                 hooks::after_append(appended);
-                let i = row.index as usize;
-                rows[i] = Some(row);
+                rows.insert(row.index, row);
             }
         });
         if let Some(e) = write_err {
@@ -779,7 +778,7 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunReport, RunError
             return Err(e);
         }
         drop(journal);
-        let done: Vec<Row> = rows.into_iter().flatten().collect();
+        let done: Vec<Row> = rows.into_values().collect();
         file.finish(&pc.id, &done)?;
         summaries.push(case_summary(&pc.id, &done));
     }
