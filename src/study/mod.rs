@@ -75,12 +75,17 @@ pub fn load_file(path: &Path) -> Result<LoadedStudy, StudyError> {
             limit: MAX_STUDY_BYTES,
         });
     }
-    let text = text_of(&bytes).map_err(|(loc, detail)| StudyError::NotText {
-        file: file.clone(),
+    load_bytes(&bytes, &file)
+}
+
+/// Parse a study from the bytes of a file named `file` (not yet validated physically).
+pub fn load_bytes(bytes: &[u8], file: &str) -> Result<LoadedStudy, StudyError> {
+    let text = text_of(bytes).map_err(|(loc, detail)| StudyError::NotText {
+        file: file.to_string(),
         loc,
         detail,
     })?;
-    load_str(text, &file)
+    load_str(text, file)
 }
 
 /// Line and column (1-based, in characters) of byte `at` of `bytes`, whose first `at`

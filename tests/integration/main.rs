@@ -4,6 +4,7 @@ mod analysis;
 mod bad_studies;
 mod cli;
 mod faults;
+mod fuzz;
 mod physics;
 mod report;
 mod runner;
