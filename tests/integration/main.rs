@@ -5,6 +5,7 @@ mod bad_studies;
 mod cli;
 mod expect;
 mod faults;
+mod fuzz;
 mod physics;
 mod report;
 mod runner;
