@@ -6,6 +6,7 @@
 //! ([`dynamics`]) → statistics. The binary (`src/main.rs`) is a thin layer over [`cli`].
 
 pub mod analysis;
+pub mod bench;
 pub mod calibrate;
 pub mod cli;
 pub mod dynamics;

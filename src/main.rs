@@ -75,6 +75,28 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Measure the speed: kernel ns per time step per sample (one thread), samples per
+    /// second, the study end to end (simulation, statistics, report) with 1 and 2 threads,
+    /// parallel efficiency and peak memory. Take the numbers on a quiet machine.
+    Bench {
+        /// Study file (default: the embedded paper study).
+        study: Option<PathBuf>,
+        /// Short version: 2-s kernel samples, one repeat, 20 samples per case.
+        #[arg(long)]
+        quick: bool,
+        /// Samples per case of the end-to-end runs (default: the study's; --quick: 20).
+        #[arg(long)]
+        samples: Option<u64>,
+        /// Best of N runs of each measurement (default 3; --quick: 1).
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=100))]
+        repeat: Option<u64>,
+        /// The kernel only (no end-to-end study runs).
+        #[arg(long)]
+        kernel_only: bool,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
     /// Validate a study and print one line per case.
     Check {
         /// Study file (default: the embedded paper study).
@@ -326,6 +348,29 @@ fn run(cli: Cli) -> Result<()> {
                 "calibration: {}",
                 opts.out.join("index.html").display()
             )?;
+        }
+        Some(Command::Bench {
+            study,
+            quick,
+            samples,
+            repeat,
+            kernel_only,
+            json,
+        }) => {
+            let s = load(&study)?;
+            let opts = wearwork::bench::BenchOptions {
+                quick,
+                samples,
+                repeat: repeat.map(|r| r as usize),
+                kernel_only,
+            };
+            let b = wearwork::bench::bench(&s, &opts)?;
+            let text = if json {
+                wearwork::bench::json(&b)
+            } else {
+                wearwork::bench::text(&b)
+            };
+            out.write_all(text.as_bytes())?;
         }
         Some(Command::Check { study }) => {
             let s = load(&study)?;

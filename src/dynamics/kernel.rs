@@ -39,7 +39,7 @@
 //! # Outputs (averaging window t > t_avg)
 //! W̄ = (1/T) ∫ F_n |v_t| dt (paper eq. 4, W), contact statistics, motion regime.
 
-use super::drive::Drive;
+use super::drive::{Drive, Oscillator};
 use super::params::Params;
 use super::stats::{Accumulator, Outputs};
 use crate::study::schema::FrictionModel;
@@ -171,15 +171,42 @@ struct ContactForce {
     ny: f64,
 }
 
-/// Per-mode constants, precomputed outside the loop.
+/// The support and friction constants of one sample, copied out of [`Params`] so that the
+/// loop reads them from one small block.
 #[derive(Debug, Clone, Copy)]
-struct ModeK {
-    inv_m: f64,
+struct ContactK {
+    x0: f64,
+    y0: f64,
+    /// Radial clearance c = g/2 (m).
     c: f64,
-    k: f64,
-    phi_c: f64,
-    phi_d: f64,
-    m: f64,
+    kc: f64,
+    cc: f64,
+    model: FrictionModel,
+    mu_d: f64,
+    mu_s: f64,
+    k_t: f64,
+    c_t: f64,
+    v_stick: f64,
+    v_reg: f64,
+}
+
+impl ContactK {
+    fn new(p: &Params) -> Self {
+        ContactK {
+            x0: p.contact.x0,
+            y0: p.contact.y0,
+            c: p.contact.clearance(),
+            kc: p.contact.kc,
+            cc: p.contact.cc,
+            model: p.friction.model,
+            mu_d: p.friction.mu_d,
+            mu_s: p.friction.mu_s,
+            k_t: p.friction.k_t,
+            c_t: p.friction.c_t,
+            v_stick: p.friction.v_stick,
+            v_reg: p.friction.v_reg,
+        }
+    }
 }
 
 /// Kernel options.
@@ -200,202 +227,411 @@ pub struct Run {
 
 /// Simulate one sample.
 pub fn simulate<H: HistorySink>(p: &Params, opts: &Options, hist: &mut H) -> Result<Run, SimError> {
-    let modes: Vec<ModeK> = p
-        .basis
-        .modes
-        .iter()
-        .map(|m| ModeK {
-            inv_m: 1.0 / m.m_kg,
-            c: m.damping(),
-            k: m.k_n_per_m,
-            phi_c: m.phi_contact,
-            phi_d: m.phi_drive,
-            m: m.m_kg,
+    let mut out = if opts.energy {
+        lanes::<2, H, true>(&[p], opts, hist)
+    } else {
+        lanes::<2, H, false>(&[p], opts, hist)
+    };
+    out.pop()
+        .unwrap_or_else(|| unreachable!("one sample in, one result out"))
+}
+
+/// Samples simulated together in one call of the lane kernel by [`simulate_batch`].
+pub const BATCH: usize = 4;
+
+/// Simulate several samples (no history, no energy balance, initial rest), in groups of
+/// up to [`BATCH`] that run side by side in one time loop. Each result is bit-for-bit the
+/// one [`simulate`] gives for that sample alone: the samples share nothing but the loop,
+/// and each sample's floating-point operations are the same, in the same order.
+/// Samples of a group must have the same number of modes and the same time grid; a
+/// sample that does not fit the group before it starts a new group.
+pub fn simulate_batch(ps: &[&Params]) -> Vec<Result<Run, SimError>> {
+    let opts = Options::default();
+    let mut out = Vec::with_capacity(ps.len());
+    let mut rest = ps;
+    while !rest.is_empty() {
+        let first = rest[0];
+        let fits = |q: &&Params| {
+            q.basis.modes.len() == first.basis.modes.len()
+                && q.time.dt.to_bits() == first.time.dt.to_bits()
+                && q.time.steps() == first.time.steps()
+        };
+        let n = rest.iter().take(BATCH).take_while(|q| fits(q)).count();
+        let (group, tail) = rest.split_at(n);
+        let mut run = |g: &[&Params]| match g.len() {
+            4 => out.extend(lanes::<8, NoHistory, false>(g, &opts, &mut NoHistory)),
+            2 => out.extend(lanes::<4, NoHistory, false>(g, &opts, &mut NoHistory)),
+            _ => out.extend(lanes::<2, NoHistory, false>(g, &opts, &mut NoHistory)),
+        };
+        match n {
+            3 => {
+                run(&group[..2]);
+                run(&group[2..]);
+            }
+            _ => run(group),
+        }
+        rest = tail;
+    }
+    out
+}
+
+/// `N` lanes: lane 2s is the x direction of sample s, lane 2s + 1 its y direction. The
+/// operators act lane by lane (the compiler turns them into packed SIMD instructions);
+/// no operation mixes lanes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(transparent)]
+struct L<const N: usize>([f64; N]);
+
+impl<const N: usize> L<N> {
+    const ZERO: Self = L([0.0; N]);
+}
+
+impl<const N: usize> std::ops::Add for L<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        L(std::array::from_fn(|i| self.0[i] + o.0[i]))
+    }
+}
+
+impl<const N: usize> std::ops::Sub for L<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        L(std::array::from_fn(|i| self.0[i] - o.0[i]))
+    }
+}
+
+impl<const N: usize> std::ops::Mul for L<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn mul(self, o: Self) -> Self {
+        L(std::array::from_fn(|i| self.0[i] * o.0[i]))
+    }
+}
+
+impl<const N: usize> std::ops::Mul<L<N>> for f64 {
+    type Output = L<N>;
+    #[inline(always)]
+    fn mul(self, o: L<N>) -> L<N> {
+        L(std::array::from_fn(|i| self * o.0[i]))
+    }
+}
+
+/// Per-mode constants, lane by lane, precomputed outside the loop.
+#[derive(Debug, Clone, Copy)]
+struct ModeLanes<const N: usize> {
+    inv_m: L<N>,
+    c: L<N>,
+    k: L<N>,
+    phi_c: L<N>,
+    phi_d: L<N>,
+    m: L<N>,
+}
+
+/// Per-mode state: q, v, and the predicted velocity v* = v½ + ½ dt a that the next
+/// acceleration's modal damping uses.
+#[derive(Debug, Clone, Copy)]
+struct ModeState<const N: usize> {
+    q: L<N>,
+    v: L<N>,
+    p: L<N>,
+}
+
+/// Scalar state of one sample in the lane kernel.
+struct Sample<'a> {
+    p: &'a Params,
+    ck: ContactK,
+    /// A penetration beyond the whole diametral gap means the integration has failed.
+    delta_max: f64,
+    state: Contact,
+    acc: Accumulator,
+    drive: Oscillator,
+    energy: EnergyBalance,
+    prev_power: [f64; 4],
+    error: Option<SimError>,
+    cf: ContactForce,
+    was_free: bool,
+}
+
+/// The time loop for `N / 2` samples side by side (`ps.len() == N / 2`). The modal
+/// coordinates are stored structure-of-arrays: per mode, one `[x, y]` lane pair per
+/// sample, so the linear part of a step is the same operation on N independent lanes;
+/// lane results do not depend on N. The contact, friction, drive and statistics are
+/// scalar per sample. History and `opts.initial` apply to sample 0 only (they are used
+/// with N = 2).
+///
+/// The loop is the integrator of the module documentation with its two passes over the
+/// modes fused: pass 2 of step k (a_{k+1}, v_{k+1}) and pass 1 of step k+1 (v½, q, the
+/// contact point's u and v*) are done in one sweep; every quantity is computed with the
+/// same operations in the same order as in two separate passes.
+fn lanes<const N: usize, H: HistorySink, const ENERGY: bool>(
+    ps: &[&Params],
+    opts: &Options,
+    hist: &mut H,
+) -> Vec<Result<Run, SimError>> {
+    assert_eq!(2 * ps.len(), N, "one Params per lane pair");
+    let p0 = ps[0];
+    let n = p0.basis.modes.len();
+    let dt = p0.time.dt;
+    let h2 = 0.5 * dt;
+    let (n_steps, i_avg) = p0.time.steps();
+
+    // everything is allocated here, before the time loop
+    let modes: Vec<ModeLanes<N>> = (0..n)
+        .map(|j| {
+            let lane = |f: &dyn Fn(&crate::rig::Mode) -> f64| {
+                L(std::array::from_fn(|i| f(&ps[i / 2].basis.modes[j])))
+            };
+            ModeLanes {
+                inv_m: lane(&|m| 1.0 / m.m_kg),
+                c: lane(&|m| m.damping()),
+                k: lane(&|m| m.k_n_per_m),
+                phi_c: lane(&|m| m.phi_contact),
+                phi_d: lane(&|m| m.phi_drive),
+                m: lane(&|m| m.m_kg),
+            }
         })
         .collect();
-    let n = modes.len();
-    // state: [x modes | y modes]; everything is allocated here, before the time loop
-    let mut q = vec![0.0f64; 2 * n];
-    let mut v = vec![0.0f64; 2 * n];
-    let mut a = vec![0.0f64; 2 * n];
+    let mut st: Vec<ModeState<N>> = vec![
+        ModeState {
+            q: L::ZERO,
+            v: L::ZERO,
+            p: L::ZERO,
+        };
+        n
+    ];
     if let Some((q0, v0)) = &opts.initial {
-        for (dst, src) in q.iter_mut().zip(q0) {
-            *dst = *src;
-        }
-        for (dst, src) in v.iter_mut().zip(v0) {
-            *dst = *src;
+        for (j, m) in st.iter_mut().enumerate() {
+            m.q.0[0] = q0.get(j).copied().unwrap_or(0.0);
+            m.q.0[1] = q0.get(n + j).copied().unwrap_or(0.0);
+            m.v.0[0] = v0.get(j).copied().unwrap_or(0.0);
+            m.v.0[1] = v0.get(n + j).copied().unwrap_or(0.0);
         }
     }
-
-    let dt = p.time.dt;
-    let h2 = 0.5 * dt;
-    let (n_steps, i_avg) = p.time.steps();
-    let mut drive = Drive::new(&p.drive).oscillator(dt);
-    let c = p.contact.clearance();
-    // a penetration beyond the whole diametral gap means the integration has failed
-    let delta_max = p.contact.gap.max(1e-6);
-    let mut state = Contact::Free;
-    let mut acc = Accumulator::new(p);
+    let mut smp: Vec<Sample> = ps
+        .iter()
+        .map(|&p| Sample {
+            p,
+            ck: ContactK::new(p),
+            delta_max: p.contact.gap.max(1e-6),
+            state: Contact::Free,
+            acc: Accumulator::new(p),
+            drive: Drive::new(&p.drive).oscillator(dt),
+            energy: EnergyBalance::default(),
+            prev_power: [0.0; 4],
+            error: None,
+            cf: ContactForce::default(),
+            was_free: false,
+        })
+        .collect();
     let hist_plan = hist.plan();
     let hist_from = hist_plan.map(|(f, _)| (f / dt).round() as usize);
     let hist_every = hist_plan.map(|(_, e)| e).unwrap_or(usize::MAX);
 
-    let mut energy = EnergyBalance::default();
-    let mut prev_power = [0.0f64; 4];
-
-    // Forces at t = 0.
-    let (fdx, fdy) = drive.force();
-    let (mut u0x, mut u0y, mut w0x, mut w0y) = (0.0, 0.0, 0.0, 0.0);
-    for (j, m) in modes.iter().enumerate() {
-        u0x += m.phi_c * q[j];
-        u0y += m.phi_c * q[n + j];
-        w0x += m.phi_c * v[j];
-        w0y += m.phi_c * v[n + j];
+    // Forces and accelerations at t = 0 (modal damping with v₀ itself), then pass 1 of
+    // step 0: v½ = v₀ + ½ dt a₀, q₁ = q₀ + dt v½, u₁ = Σ φc q₁, v*₁ = v½ + ½ dt a₀.
+    let mut fd = L::<N>::ZERO;
+    let mut fc = L::<N>::ZERO;
+    let (mut u, mut w) = (L::<N>::ZERO, L::<N>::ZERO);
+    for (m, s) in modes.iter().zip(&st) {
+        u = u + m.phi_c * s.q;
+        w = w + m.phi_c * s.v;
     }
-    let cf0 = contact_force(p, c, &mut state, [u0x, u0y], [w0x, w0y]);
-    accel(&modes, &q, &v, fdx, fdy, cf0.fx, cf0.fy, &mut a);
-    if opts.energy {
-        energy.stored_initial = stored_energy(&modes, &q, &v, p.contact.kc, cf0.delta);
+    for (s, sm) in smp.iter_mut().enumerate() {
+        let (fdx, fdy) = sm.drive.force();
+        (fd.0[2 * s], fd.0[2 * s + 1]) = (fdx, fdy);
+        let cf0 = contact_force(
+            &sm.ck,
+            &mut sm.state,
+            [u.0[2 * s], u.0[2 * s + 1]],
+            [w.0[2 * s], w.0[2 * s + 1]],
+        );
+        (fc.0[2 * s], fc.0[2 * s + 1]) = (cf0.fx, cf0.fy);
+        if ENERGY {
+            sm.energy.stored_initial = stored_energy(&modes, &st, s, sm.ck.kc, cf0.delta);
+        }
     }
+    let (mut u1, mut w1) = (L::<N>::ZERO, L::<N>::ZERO);
+    for (m, s) in modes.iter().zip(st.iter_mut()) {
+        let a = (m.phi_d * fd + m.phi_c * fc - m.c * s.v - m.k * s.q) * m.inv_m;
+        let ha = h2 * a;
+        s.v = s.v + ha;
+        s.q = s.q + dt * s.v;
+        u1 = u1 + m.phi_c * s.q;
+        s.p = s.v + ha;
+        w1 = w1 + m.phi_c * s.p;
+    }
+    let (mut u, mut w) = (u1, w1);
 
-    let (qx, qy) = q.split_at_mut(n);
-    let (vx, vy) = v.split_at_mut(n);
-    let (ax, ay) = a.split_at_mut(n);
+    let mut alive = N / 2;
     for step in 0..n_steps {
         let t1 = (step + 1) as f64 * dt;
-        // v½, q_{k+1}; contact point displacement and predicted velocity v* = v½ + ½ dt a_k
-        let (mut ux, mut uy, mut wx, mut wy) = (0.0, 0.0, 0.0, 0.0);
-        for j in 0..n {
-            let pc = modes[j].phi_c;
-            vx[j] += h2 * ax[j];
-            vy[j] += h2 * ay[j];
-            qx[j] += dt * vx[j];
-            qy[j] += dt * vy[j];
-            ux += pc * qx[j];
-            uy += pc * qy[j];
-            wx += pc * (vx[j] + h2 * ax[j]);
-            wy += pc * (vy[j] + h2 * ay[j]);
-        }
-        let was_free = matches!(state, Contact::Free);
-        let cf = contact_force(p, c, &mut state, [ux, uy], [wx, wy]);
-        // (NaN fails every comparison, so `delta <= delta_max` is false for it)
-        let sane = cf.delta <= delta_max && ux.is_finite() && uy.is_finite();
-        if !sane {
-            return Err(SimError::Diverged {
-                t: t1,
-                what: format!(
-                    "penetration {:.3e} m exceeds the diametral gap {:.3e} m (or is not finite); \
-                     the time step is probably too large for this contact stiffness",
-                    cf.delta, p.contact.gap
-                ),
-            });
-        }
-        drive.advance();
-        let (fdx, fdy) = drive.force();
-        // a_{k+1} (damping with the predicted velocity), then v_{k+1}
-        let (mut vfx, mut vfy) = (0.0, 0.0);
-        for j in 0..n {
-            let m = &modes[j];
-            let px = vx[j] + h2 * ax[j];
-            let py = vy[j] + h2 * ay[j];
-            ax[j] = (m.phi_d * fdx + m.phi_c * cf.fx - m.c * px - m.k * qx[j]) * m.inv_m;
-            ay[j] = (m.phi_d * fdy + m.phi_c * cf.fy - m.c * py - m.k * qy[j]) * m.inv_m;
-            vx[j] += h2 * ax[j];
-            vy[j] += h2 * ay[j];
-            vfx += m.phi_c * vx[j];
-            vfy += m.phi_c * vy[j];
-        }
-        let in_contact = cf.delta > 0.0;
-        let (tx, ty) = (-cf.ny, cf.nx);
-        let v_t = vfx * tx + vfy * ty;
-        let v_n = vfx * cf.nx + vfy * cf.ny;
-
-        if step + 1 > i_avg {
-            let sticking = matches!(state, Contact::Stick { .. });
-            acc.add(in_contact, was_free, sticking, cf.f_n, v_t, v_n);
-            acc.orbit(ux - p.contact.x0, uy - p.contact.y0);
-        }
-        if let Some(from) = hist_from
-            && step + 1 >= from
-            && (step + 1 - from) % hist_every == 0
-        {
-            hist.record(HistoryRow {
-                t: t1,
-                ux,
-                uy,
-                f_n: cf.f_n,
-                f_t: cf.f_t,
-                v_t,
-                state: match state {
-                    Contact::Free => 0,
-                    Contact::Slide { .. } => 1,
-                    Contact::Stick { .. } => 2,
-                },
-            });
-        }
-        if opts.energy {
-            // powers at t_{k+1}: drive input, modal damping, friction, contact damping
-            let (mut dx, mut dy, mut pd) = (0.0, 0.0, 0.0);
-            for j in 0..n {
-                let m = &modes[j];
-                dx += m.phi_d * vx[j];
-                dy += m.phi_d * vy[j];
-                pd += m.c * (vx[j] * vx[j] + vy[j] * vy[j]);
+        let last = step + 1 == n_steps;
+        // contact at q_{k+1} with the predicted contact-point velocity v*; drive at t_{k+1}
+        for (s, sm) in smp.iter_mut().enumerate() {
+            sm.was_free = matches!(sm.state, Contact::Free);
+            let us = [u.0[2 * s], u.0[2 * s + 1]];
+            let c = contact_force(&sm.ck, &mut sm.state, us, [w.0[2 * s], w.0[2 * s + 1]]);
+            // (NaN fails every comparison, so `delta <= delta_max` is false for it)
+            let sane = c.delta <= sm.delta_max && us[0].is_finite() && us[1].is_finite();
+            if !sane && sm.error.is_none() {
+                sm.error = Some(SimError::Diverged {
+                    t: t1,
+                    what: format!(
+                        "penetration {:.3e} m exceeds the diametral gap {:.3e} m (or is not finite); \
+                         the time step is probably too large for this contact stiffness",
+                        c.delta, sm.p.contact.gap
+                    ),
+                });
+                alive -= 1;
             }
-            let power = [
-                fdx * dx + fdy * dy,
-                pd,
-                -cf.f_t * v_t,
-                (cf.f_n - p.contact.kc * cf.delta) * v_n,
-            ];
-            energy.drive_work += h2 * (prev_power[0] + power[0]);
-            energy.modal_damping += h2 * (prev_power[1] + power[1]);
-            energy.friction += h2 * (prev_power[2] + power[2]);
-            energy.contact_damping += h2 * (prev_power[3] + power[3]);
-            prev_power = power;
-            if step + 1 == n_steps {
-                let mut e = 0.5 * p.contact.kc * cf.delta * cf.delta;
-                for j in 0..n {
-                    let m = &modes[j];
-                    e += 0.5 * m.m * (vx[j] * vx[j] + vy[j] * vy[j]);
-                    e += 0.5 * m.k * (qx[j] * qx[j] + qy[j] * qy[j]);
+            sm.cf = c;
+            (fc.0[2 * s], fc.0[2 * s + 1]) = (c.fx, c.fy);
+            sm.drive.advance();
+            let (fdx, fdy) = sm.drive.force();
+            (fd.0[2 * s], fd.0[2 * s + 1]) = (fdx, fdy);
+        }
+        if alive < N / 2 {
+            if alive == 0 {
+                break;
+            }
+            // a failed sample is parked at rest; its results are not used
+            for (s, sm) in smp.iter_mut().enumerate() {
+                if sm.error.is_some() {
+                    for m in st.iter_mut() {
+                        for x in [&mut m.q, &mut m.v, &mut m.p] {
+                            x.0[2 * s] = 0.0;
+                            x.0[2 * s + 1] = 0.0;
+                        }
+                    }
+                    sm.state = Contact::Free;
+                    sm.cf = ContactForce::default();
+                    for x in [&mut fc, &mut u, &mut w] {
+                        x.0[2 * s] = 0.0;
+                        x.0[2 * s + 1] = 0.0;
+                    }
                 }
-                energy.stored_final = e;
             }
         }
+        // pass 2 of step k: a_{k+1} (modal damping with v*), v_{k+1} = v½ + ½ dt a_{k+1},
+        // the contact point's velocity Σ φc v_{k+1}; pass 1 of step k+1:
+        // v½ = v_{k+1} + ½ dt a_{k+1}, q_{k+2} = q_{k+1} + dt v½, u, v* = v½ + ½ dt a_{k+1}
+        let (mut vf, mut u1, mut w1) = (L::<N>::ZERO, L::<N>::ZERO, L::<N>::ZERO);
+        // energy: drive power Σ φd v (x, y lanes), modal damping power Σ c |v|², and the
+        // stored energy at the last step
+        let mut pw = L::<N>::ZERO;
+        let mut pdamp = [0.0f64; N];
+        let mut e_fin = [0.0f64; N];
+        for (j, (m, s)) in modes.iter().zip(st.iter_mut()).enumerate() {
+            let a = (m.phi_d * fd + m.phi_c * fc - m.c * s.p - m.k * s.q) * m.inv_m;
+            let ha = h2 * a;
+            let v1 = s.v + ha;
+            vf = vf + m.phi_c * v1;
+            if ENERGY {
+                pw = pw + m.phi_d * v1;
+                for i in 0..N / 2 {
+                    let (vx, vy) = (v1.0[2 * i], v1.0[2 * i + 1]);
+                    pdamp[i] += m.c.0[2 * i] * (vx * vx + vy * vy);
+                    if last {
+                        let (qx, qy) = (s.q.0[2 * i], s.q.0[2 * i + 1]);
+                        if j == 0 {
+                            let c = &smp[i].cf;
+                            e_fin[i] = 0.5 * smp[i].ck.kc * c.delta * c.delta;
+                        }
+                        e_fin[i] += 0.5 * m.m.0[2 * i] * (vx * vx + vy * vy);
+                        e_fin[i] += 0.5 * m.k.0[2 * i] * (qx * qx + qy * qy);
+                    }
+                }
+            }
+            s.v = v1 + ha;
+            s.q = s.q + dt * s.v;
+            u1 = u1 + m.phi_c * s.q;
+            s.p = s.v + ha;
+            w1 = w1 + m.phi_c * s.p;
+        }
+        for (s, sm) in smp.iter_mut().enumerate() {
+            if sm.error.is_some() {
+                continue;
+            }
+            let c = &sm.cf;
+            let (ux, uy) = (u.0[2 * s], u.0[2 * s + 1]);
+            let (vfx, vfy) = (vf.0[2 * s], vf.0[2 * s + 1]);
+            let in_contact = c.delta > 0.0;
+            let (tx, ty) = (-c.ny, c.nx);
+            let v_t = vfx * tx + vfy * ty;
+            let v_n = vfx * c.nx + vfy * c.ny;
+            if step + 1 > i_avg {
+                let sticking = matches!(sm.state, Contact::Stick { .. });
+                sm.acc
+                    .add(in_contact, sm.was_free, sticking, c.f_n, v_t, v_n);
+                sm.acc.orbit(ux - sm.ck.x0, uy - sm.ck.y0);
+            }
+            if s == 0
+                && let Some(from) = hist_from
+                && step + 1 >= from
+                && (step + 1 - from) % hist_every == 0
+            {
+                hist.record(HistoryRow {
+                    t: t1,
+                    ux,
+                    uy,
+                    f_n: c.f_n,
+                    f_t: c.f_t,
+                    v_t,
+                    state: match sm.state {
+                        Contact::Free => 0,
+                        Contact::Slide { .. } => 1,
+                        Contact::Stick { .. } => 2,
+                    },
+                });
+            }
+            if ENERGY {
+                // powers at t_{k+1}: drive input, modal damping, friction, contact damping
+                let power = [
+                    fd.0[2 * s] * pw.0[2 * s] + fd.0[2 * s + 1] * pw.0[2 * s + 1],
+                    pdamp[s],
+                    -c.f_t * v_t,
+                    (c.f_n - sm.ck.kc * c.delta) * v_n,
+                ];
+                let pp = sm.prev_power;
+                let e = &mut sm.energy;
+                e.drive_work += h2 * (pp[0] + power[0]);
+                e.modal_damping += h2 * (pp[1] + power[1]);
+                e.friction += h2 * (pp[2] + power[2]);
+                e.contact_damping += h2 * (pp[3] + power[3]);
+                sm.prev_power = power;
+                if last {
+                    e.stored_final = e_fin[s];
+                }
+            }
+        }
+        u = u1;
+        w = w1;
     }
-    Ok(Run {
-        outputs: acc.finish(p),
-        energy: opts.energy.then_some(energy),
-    })
+    smp.into_iter()
+        .map(|sm| match sm.error {
+            Some(e) => Err(e),
+            None => Ok(Run {
+                outputs: sm.acc.finish(sm.p),
+                energy: ENERGY.then_some(sm.energy),
+            }),
+        })
+        .collect()
 }
 
-/// Accelerations from scratch (used once, at t = 0).
-#[allow(clippy::too_many_arguments)]
-fn accel(
-    modes: &[ModeK],
-    q: &[f64],
-    v: &[f64],
-    fdx: f64,
-    fdy: f64,
-    fcx: f64,
-    fcy: f64,
-    a: &mut [f64],
-) {
-    let n = modes.len();
-    for (j, m) in modes.iter().enumerate() {
-        a[j] = (m.phi_d * fdx + m.phi_c * fcx - m.c * v[j] - m.k * q[j]) * m.inv_m;
-        a[n + j] = (m.phi_d * fdy + m.phi_c * fcy - m.c * v[n + j] - m.k * q[n + j]) * m.inv_m;
-    }
-}
-
-/// Kinetic + modal strain + contact spring energy (J).
-fn stored_energy(modes: &[ModeK], q: &[f64], v: &[f64], kc: f64, delta: f64) -> f64 {
-    let n = modes.len();
+/// Kinetic + modal strain + contact spring energy of sample `s` (J).
+fn stored_energy<const N: usize>(
+    modes: &[ModeLanes<N>],
+    st: &[ModeState<N>],
+    s: usize,
+    kc: f64,
+    delta: f64,
+) -> f64 {
     let mut e = 0.5 * kc * delta * delta;
-    for (j, m) in modes.iter().enumerate() {
-        for i in [j, n + j] {
-            e += 0.5 * m.m * v[i] * v[i] + 0.5 * m.k * q[i] * q[i];
+    for (m, x) in modes.iter().zip(st) {
+        for i in [2 * s, 2 * s + 1] {
+            e += 0.5 * m.m.0[i] * x.v.0[i] * x.v.0[i] + 0.5 * m.k.0[i] * x.q.0[i] * x.q.0[i];
         }
     }
     e
@@ -403,18 +639,12 @@ fn stored_energy(modes: &[ModeK], q: &[f64], v: &[f64], kc: f64, delta: f64) -> 
 
 /// Contact and friction force at contact-point position `u` and velocity `w`; updates
 /// the stick/slip state.
-#[inline]
-fn contact_force(
-    p: &Params,
-    c: f64,
-    state: &mut Contact,
-    u: [f64; 2],
-    w: [f64; 2],
-) -> ContactForce {
-    let rx = u[0] - p.contact.x0;
-    let ry = u[1] - p.contact.y0;
+#[inline(always)]
+fn contact_force(k: &ContactK, state: &mut Contact, u: [f64; 2], w: [f64; 2]) -> ContactForce {
+    let rx = u[0] - k.x0;
+    let ry = u[1] - k.y0;
     let rho = (rx * rx + ry * ry).sqrt();
-    let touching = rho > c;
+    let touching = rho > k.c;
     if !touching {
         *state = Contact::Free;
         return ContactForce {
@@ -422,21 +652,20 @@ fn contact_force(
             ..Default::default()
         };
     }
-    let delta = rho - c;
+    let delta = rho - k.c;
     let (nx, ny) = (rx / rho, ry / rho);
     let (tx, ty) = (-ny, nx);
     let d_dot = w[0] * nx + w[1] * ny;
     let v_t = w[0] * tx + w[1] * ty;
-    let f_n = (p.contact.kc * delta + p.contact.cc * d_dot).max(0.0);
-    let fr = &p.friction;
-    let f_t = match fr.model {
+    let f_n = (k.kc * delta + k.cc * d_dot).max(0.0);
+    let f_t = match k.model {
         FrictionModel::Regularized => {
             // no stick state; the contact is marked sliding so impacts are counted once
             *state = Contact::Slide {
                 dir: sign(v_t),
                 established: true,
             };
-            -fr.mu_d * f_n * v_t / v_t.abs().max(fr.v_reg)
+            -k.mu_d * f_n * v_t / v_t.abs().max(k.v_reg)
         }
         FrictionModel::StickSlip => {
             if matches!(*state, Contact::Free) {
@@ -451,32 +680,32 @@ fn contact_force(
             }
             if let Contact::Slide { dir, established } = *state {
                 let dir = if dir == 0.0 { sign(v_t) } else { dir };
-                if v_t * dir < 0.0 || (established && v_t.abs() < fr.v_stick) {
+                if v_t * dir < 0.0 || (established && v_t.abs() < k.v_stick) {
                     *state = Contact::Stick { ax: u[0], ay: u[1] };
                 } else {
                     *state = Contact::Slide {
                         dir,
-                        established: established || v_t.abs() >= fr.v_stick,
+                        established: established || v_t.abs() >= k.v_stick,
                     };
                 }
             }
             match *state {
                 Contact::Stick { ax, ay } => {
                     let s = (u[0] - ax) * tx + (u[1] - ay) * ty;
-                    let ft = -fr.k_t * s - fr.c_t * v_t;
-                    if ft.abs() > fr.mu_s * f_n {
+                    let ft = -k.k_t * s - k.c_t * v_t;
+                    if ft.abs() > k.mu_s * f_n {
                         // breakaway: slide in the direction the load pushes
                         let dir = -sign(ft);
                         *state = Contact::Slide {
                             dir,
                             established: false,
                         };
-                        -fr.mu_d * f_n * dir
+                        -k.mu_d * f_n * dir
                     } else {
                         ft
                     }
                 }
-                Contact::Slide { dir, .. } => -fr.mu_d * f_n * dir,
+                Contact::Slide { dir, .. } => -k.mu_d * f_n * dir,
                 Contact::Free => 0.0,
             }
         }

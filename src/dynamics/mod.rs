@@ -6,7 +6,8 @@ pub mod params;
 pub mod stats;
 
 pub use kernel::{
-    EnergyBalance, HistoryRow, HistorySink, NoHistory, Options, Run, SimError, VecHistory, simulate,
+    BATCH, EnergyBalance, HistoryRow, HistorySink, NoHistory, Options, Run, SimError, VecHistory,
+    simulate, simulate_batch,
 };
 pub use params::Params;
 pub use stats::{Outputs, Regime};

@@ -17,7 +17,7 @@
 pub mod csv;
 pub mod merge;
 
-use crate::dynamics::{self, NoHistory, Options};
+use crate::dynamics;
 use crate::sampling::Plan;
 use crate::study::schema::Scalar;
 use crate::study::{LoadedStudy, ResolvedCase, StudyError};
@@ -499,30 +499,64 @@ pub fn prepare(study: &LoadedStudy, opts: &RunOptions) -> Result<Vec<PreparedCas
     Ok(out)
 }
 
-/// Simulate one sample: its row of the CSV (a pure function of the case and the index).
-pub fn sample_row(pc: &PreparedCase, index: u64) -> Row {
+/// The values of the random variables of sample `index` (each in its own unit).
+pub fn sample_values(pc: &PreparedCase, index: u64) -> Vec<f64> {
     let mut u = vec![0.0; pc.rc.vars.len()];
     pc.plan.point(index, &mut u);
-    let values: Vec<f64> = pc
-        .rc
+    pc.rc
         .vars
         .iter()
         .zip(&u)
         .map(|(v, &x)| v.dist.quantile(x))
+        .collect()
+}
+
+/// Simulate one sample: its row of the CSV (a pure function of the case and the index).
+pub fn sample_row(pc: &PreparedCase, index: u64) -> Row {
+    sample_rows(pc, &[index])
+        .pop()
+        .unwrap_or_else(|| unreachable!("one index in, one row out"))
+}
+
+/// The rows of several samples, in the order of `indices`; the rig's samples are
+/// simulated side by side ([`dynamics::simulate_batch`]), each row identical to the one
+/// [`sample_row`] gives alone.
+pub fn sample_rows(pc: &PreparedCase, indices: &[u64]) -> Vec<Row> {
+    enum Todo {
+        Done(Row),
+        Sim(u64, Vec<f64>, dynamics::Params),
+    }
+    let todo: Vec<Todo> = indices
+        .iter()
+        .map(|&index| {
+            let values = sample_values(pc, index);
+            if let Some(y) = pc.rc.study.model.evaluate(&values) {
+                return Todo::Done(Row::analytic(index, values, y));
+            }
+            match pc.rc.params(&values) {
+                Ok(p) => Todo::Sim(index, values, p),
+                Err(msg) => Todo::Done(Row::failed(index, values, msg)),
+            }
+        })
         .collect();
-    if let Some(y) = pc.rc.study.model.evaluate(&values) {
-        return Row::analytic(index, values, y);
-    }
-    let result = pc.rc.params(&values).and_then(|p| {
-        let e = p.contact.x0.hypot(p.contact.y0);
-        dynamics::simulate(&p, &Options::default(), &mut NoHistory)
-            .map(|r| (e, r.outputs))
-            .map_err(|err| err.to_string())
-    });
-    match result {
-        Ok((e, o)) => Row::ok(index, values, e, &o),
-        Err(msg) => Row::failed(index, values, msg),
-    }
+    let params: Vec<&dynamics::Params> = todo
+        .iter()
+        .filter_map(|t| match t {
+            Todo::Sim(_, _, p) => Some(p),
+            Todo::Done(_) => None,
+        })
+        .collect();
+    let mut runs = dynamics::simulate_batch(&params).into_iter();
+    todo.into_iter()
+        .map(|t| match t {
+            Todo::Done(row) => row,
+            Todo::Sim(index, values, p) => match runs.next() {
+                Some(Ok(r)) => Row::ok(index, values, p.contact.x0.hypot(p.contact.y0), &r.outputs),
+                Some(Err(err)) => Row::failed(index, values, err.to_string()),
+                None => unreachable!("one run per simulated sample"),
+            },
+        })
+        .collect()
 }
 
 /// Test hook: abort the process after this many rows were appended (simulates a crash).
@@ -655,9 +689,14 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunReport, RunError
             scope.spawn(move || {
                 pool.install(|| {
                     use rayon::prelude::*;
-                    missing.par_iter().for_each_with(tx, |tx, &i| {
-                        let _ = tx.send(sample_row(pc, i));
-                    });
+                    // BATCH consecutive samples per task: simulated side by side
+                    missing
+                        .par_chunks(dynamics::BATCH)
+                        .for_each_with(tx, |tx, chunk| {
+                            for row in sample_rows(pc, chunk) {
+                                let _ = tx.send(row);
+                            }
+                        });
                 });
             });
             for row in rx.iter() {

@@ -1,0 +1,391 @@
+//! `wearwork bench`: the speed of the kernel and of a whole study, measured here.
+//!
+//! * Kernel, one thread: ns per time step per sample on the first case's nominal sample
+//!   and a few of each case's design points, alone ([`dynamics::simulate`]) and side by
+//!   side as the runner runs them ([`dynamics::simulate_batch`]); samples per second.
+//! * The study end to end (simulation, statistics, report), through the real pipeline
+//!   into a temporary folder, with 1 and 2 threads; parallel efficiency T1 / (2 T2).
+//! * Peak resident memory of the process (VmHWM).
+//!
+//! Every time is the best of `repeat` runs (wall clock); the CPU time of the measuring
+//! thread is kept beside the kernel numbers, and the load average at the start, so that a
+//! number taken on a busy machine can be recognised as such. The text and the JSON are
+//! pure functions of the [`Bench`] result.
+
+use crate::dynamics::{self, Params};
+use crate::runner::{self, RunError, RunOptions};
+use crate::study::LoadedStudy;
+use serde::Serialize;
+use std::fmt::Write;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Options of `wearwork bench`.
+#[derive(Debug, Clone)]
+pub struct BenchOptions {
+    /// Short version: kernel samples of 2 s simulated time, 1 repeat, the study with
+    /// `samples` (default 20) samples per case.
+    pub quick: bool,
+    /// Samples per case of the study runs (default: the study's; quick: 20).
+    pub samples: Option<u64>,
+    /// Best of this many runs (default 3; quick: 1).
+    pub repeat: Option<usize>,
+    /// Skip the end-to-end study runs (kernel only).
+    pub kernel_only: bool,
+}
+
+/// One kernel measurement.
+#[derive(Debug, Clone, Serialize)]
+pub struct KernelTime {
+    /// What was simulated, e.g. `case1 nominal` or `case2 batch of 4`.
+    pub what: String,
+    /// Samples simulated together (1: alone).
+    pub samples: usize,
+    pub steps: usize,
+    /// Best wall time per time step per sample (ns).
+    pub ns_per_step: f64,
+    /// CPU time of the measuring thread per step per sample, same run (ns).
+    pub cpu_ns_per_step: f64,
+    /// Wall time of one sample (ms) at this rate.
+    pub ms_per_sample: f64,
+    /// W̄ of the (first) sample (W), to show the same work was done.
+    pub wbar_w: f64,
+}
+
+/// One end-to-end study run.
+#[derive(Debug, Clone, Serialize)]
+pub struct StudyTime {
+    pub threads: usize,
+    /// Best wall time: run (simulation + statistics) and report (s).
+    pub wall_s: f64,
+    /// Of which the HTML report (s).
+    pub report_s: f64,
+    pub samples: u64,
+    pub samples_per_s: f64,
+}
+
+/// Everything `bench` measured.
+#[derive(Debug, Clone, Serialize)]
+pub struct Bench {
+    pub study: String,
+    pub cases: usize,
+    pub samples_per_case: u64,
+    pub t_end_s: f64,
+    pub dt_s: f64,
+    pub coordinates: usize,
+    pub quick: bool,
+    pub repeat: usize,
+    pub machine: Machine,
+    pub kernel: Vec<KernelTime>,
+    /// Samples per second on one thread, batched (as the runner runs them), kernel only.
+    pub kernel_samples_per_s: f64,
+    pub study_runs: Vec<StudyTime>,
+    /// T1 / (2 T2) for the study runs with 1 and 2 threads.
+    pub parallel_efficiency: Option<f64>,
+    /// Peak resident set size of this process (MB, VmHWM).
+    pub peak_rss_mb: Option<f64>,
+}
+
+/// Where the numbers came from.
+#[derive(Debug, Clone, Serialize)]
+pub struct Machine {
+    pub cpu: String,
+    pub cores: usize,
+    /// 1-minute load average at the start and at the end.
+    pub load_start: Option<f64>,
+    pub load_end: Option<f64>,
+}
+
+fn machine() -> Machine {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split_once(':'))
+                .map(|(_, v)| v.trim().to_string())
+        })
+        .unwrap_or_else(|| std::env::consts::ARCH.to_string());
+    Machine {
+        cpu,
+        cores: std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1),
+        load_start: load(),
+        load_end: None,
+    }
+}
+
+/// 1-minute load average (Linux).
+pub fn load() -> Option<f64> {
+    std::fs::read_to_string("/proc/loadavg")
+        .ok()?
+        .split_whitespace()
+        .next()?
+        .parse()
+        .ok()
+}
+
+/// Peak resident set size (MB) from /proc/self/status (Linux).
+pub fn peak_rss_mb() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb / 1024.0)
+}
+
+/// CPU time of the calling thread (ns), from /proc/thread-self/schedstat (Linux).
+fn thread_cpu_ns() -> Option<u64> {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()?
+        .split_whitespace()
+        .next()?
+        .parse()
+        .ok()
+}
+
+/// Best of `repeat` runs of `f`: (wall s, thread CPU s of that run, its result).
+fn best<T>(repeat: usize, mut f: impl FnMut() -> T) -> (f64, f64, T) {
+    let mut out = None;
+    for _ in 0..repeat.max(1) {
+        let c0 = thread_cpu_ns();
+        let t0 = Instant::now();
+        let r = f();
+        let wall = t0.elapsed().as_secs_f64();
+        let cpu = match (c0, thread_cpu_ns()) {
+            (Some(a), Some(b)) => (b.saturating_sub(a)) as f64 * 1e-9,
+            _ => f64::NAN,
+        };
+        if out.as_ref().is_none_or(|(w, _, _)| wall < *w) {
+            out = Some((wall, cpu, r));
+        }
+    }
+    out.unwrap_or_else(|| unreachable!("at least one run"))
+}
+
+/// Run the benchmark on `study` (the paper study for the documented numbers).
+pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, RunError> {
+    let mut machine = machine();
+    let repeat = opts.repeat.unwrap_or(if opts.quick { 1 } else { 3 });
+    let samples = opts.samples.unwrap_or(if opts.quick {
+        20
+    } else {
+        study.study.sampling.samples
+    });
+    let run_opts = |threads: usize, out: Option<PathBuf>| RunOptions {
+        case: None,
+        samples: Some(samples),
+        threads: Some(threads),
+        out,
+        sets: Vec::new(),
+        set_args: Vec::new(),
+        resume: false,
+        shard: None,
+        progress: false,
+    };
+    let cases = runner::prepare(study, &run_opts(1, None))?;
+    let first = cases
+        .first()
+        .ok_or_else(|| RunError::Input("the study has no case".into()))?;
+    let nominal = first.rc.nominal_params();
+    let steps = |p: &Params| p.time.steps().0;
+
+    // kernel: per case its nominal sample and the first design points
+    let shorten = |mut p: Params| {
+        if opts.quick && p.time.t_end > 2.0 {
+            let r = 2.0 / p.time.t_end;
+            p.time.t_end = 2.0;
+            p.time.t_avg *= r;
+        }
+        p
+    };
+    let mut kernel = Vec::new();
+    let mut batch_rate = Vec::new();
+    for pc in &cases {
+        if pc.rc.study.model != crate::study::schema::Model::Rig {
+            continue;
+        }
+        let mut group = vec![(format!("{} nominal", pc.id.case), pc.rc.nominal_params())];
+        for i in 0..(dynamics::BATCH as u64 - 1).min(pc.id.samples) {
+            let values = runner::sample_values(pc, i);
+            if let Ok(p) = pc.rc.params(&values) {
+                group.push((format!("{} sample {i}", pc.id.case), p));
+            }
+        }
+        let group: Vec<(String, Params)> =
+            group.into_iter().map(|(w, p)| (w, shorten(p))).collect();
+        for (what, p) in &group {
+            let n = steps(p);
+            let (wall, cpu, r) = best(repeat, || {
+                dynamics::simulate(p, &dynamics::Options::default(), &mut dynamics::NoHistory)
+            });
+            kernel.push(KernelTime {
+                what: what.clone(),
+                samples: 1,
+                steps: n,
+                ns_per_step: wall * 1e9 / n as f64,
+                cpu_ns_per_step: cpu * 1e9 / n as f64,
+                ms_per_sample: wall * 1e3,
+                wbar_w: r.map(|r| r.outputs.wbar_w).unwrap_or(f64::NAN),
+            });
+        }
+        let refs: Vec<&Params> = group.iter().map(|(_, p)| p).collect();
+        let n = steps(refs[0]);
+        let k = refs.len();
+        let (wall, cpu, r) = best(repeat, || dynamics::simulate_batch(&refs));
+        let per = wall / k as f64;
+        batch_rate.push(1.0 / per);
+        kernel.push(KernelTime {
+            what: format!("{} batch of {k}", pc.id.case),
+            samples: k,
+            steps: n,
+            ns_per_step: per * 1e9 / n as f64,
+            cpu_ns_per_step: cpu / k as f64 * 1e9 / n as f64,
+            ms_per_sample: per * 1e3,
+            wbar_w: r
+                .first()
+                .and_then(|r| r.as_ref().ok())
+                .map(|r| r.outputs.wbar_w)
+                .unwrap_or(f64::NAN),
+        });
+    }
+    // full-length samples per second (the kernel lines of --quick are 2-s samples)
+    let full = steps(&nominal) as f64;
+    let kernel_samples_per_s = if batch_rate.is_empty() {
+        0.0
+    } else {
+        let ns: f64 = kernel
+            .iter()
+            .filter(|k| k.samples > 1)
+            .map(|k| k.ns_per_step)
+            .sum::<f64>()
+            / batch_rate.len() as f64;
+        1e9 / (ns * full)
+    };
+
+    // the study end to end, with 1 and 2 threads
+    let mut study_runs = Vec::new();
+    if !opts.kernel_only {
+        let tmp = std::env::temp_dir().join(format!("wearwork-bench-{}", std::process::id()));
+        for threads in [1usize, 2] {
+            let mut best_run: Option<StudyTime> = None;
+            for _ in 0..repeat.max(1) {
+                let _ = std::fs::remove_dir_all(&tmp);
+                let t0 = Instant::now();
+                let report = runner::run(study, &run_opts(threads, Some(tmp.clone())))?;
+                let t1 = Instant::now();
+                crate::report::write_report(&report.out)?;
+                let wall = t0.elapsed().as_secs_f64();
+                let report_s = t1.elapsed().as_secs_f64();
+                let n = report.computed;
+                if best_run.as_ref().is_none_or(|b| wall < b.wall_s) {
+                    best_run = Some(StudyTime {
+                        threads,
+                        wall_s: wall,
+                        report_s,
+                        samples: n,
+                        samples_per_s: n as f64 / wall,
+                    });
+                }
+            }
+            study_runs.extend(best_run);
+        }
+        let _ = std::fs::remove_dir_all(&tmp);
+    }
+    let parallel_efficiency = match study_runs.as_slice() {
+        [a, b] => Some(a.wall_s / (2.0 * b.wall_s)),
+        _ => None,
+    };
+    machine.load_end = load();
+    Ok(Bench {
+        study: study.study.name.clone(),
+        cases: cases.len(),
+        samples_per_case: samples,
+        t_end_s: nominal.time.t_end,
+        dt_s: nominal.time.dt,
+        coordinates: 2 * nominal.basis.modes.len(),
+        quick: opts.quick,
+        repeat,
+        machine,
+        kernel,
+        kernel_samples_per_s,
+        study_runs,
+        parallel_efficiency,
+        peak_rss_mb: peak_rss_mb(),
+    })
+}
+
+/// The benchmark as text.
+pub fn text(b: &Bench) -> String {
+    let mut o = String::new();
+    let f = |x: Option<f64>| x.map(|v| format!("{v:.2}")).unwrap_or_else(|| "?".into());
+    let _ = writeln!(
+        o,
+        "wearwork bench{}: study `{}`, {} case(s) × {} samples of {} s, dt {:.2e} s, {} modal coordinates",
+        if b.quick { " --quick" } else { "" },
+        b.study,
+        b.cases,
+        b.samples_per_case,
+        b.t_end_s,
+        b.dt_s,
+        b.coordinates
+    );
+    let _ = writeln!(
+        o,
+        "machine: {}, {} cores; load average {} at the start, {} at the end; best of {}",
+        b.machine.cpu,
+        b.machine.cores,
+        f(b.machine.load_start),
+        f(b.machine.load_end),
+        b.repeat
+    );
+    let _ = writeln!(o, "kernel, one thread:");
+    for k in &b.kernel {
+        let _ = writeln!(
+            o,
+            "  {:<24} {:>7.1} ns per step per sample (cpu {:>6.1}), {:>7.2} ms per {}-step sample, W̄ {:.4} mW",
+            k.what,
+            k.ns_per_step,
+            k.cpu_ns_per_step,
+            k.ms_per_sample,
+            k.steps,
+            k.wbar_w * 1e3
+        );
+    }
+    let _ = writeln!(
+        o,
+        "  samples per second, one thread, batched: {:.1} ({} s samples)",
+        b.kernel_samples_per_s, b.t_end_s
+    );
+    if !b.study_runs.is_empty() {
+        let _ = writeln!(o, "study end to end (simulation, statistics, report):");
+        for r in &b.study_runs {
+            let _ = writeln!(
+                o,
+                "  {} thread{}: {:>7.2} s wall (report {:.2} s), {} samples, {:.1} samples/s",
+                r.threads,
+                if r.threads == 1 { " " } else { "s" },
+                r.wall_s,
+                r.report_s,
+                r.samples,
+                r.samples_per_s
+            );
+        }
+        if let Some(e) = b.parallel_efficiency {
+            let _ = writeln!(o, "  parallel efficiency T1/(2·T2): {:.1} %", 100.0 * e);
+        }
+    }
+    let _ = writeln!(
+        o,
+        "peak RSS (VmHWM): {} MB",
+        b.peak_rss_mb
+            .map(|m| format!("{m:.1}"))
+            .unwrap_or_else(|| "?".into())
+    );
+    o
+}
+
+/// The benchmark as JSON (pretty, trailing newline).
+pub fn json(b: &Bench) -> String {
+    serde_json::to_string_pretty(b).unwrap_or_default() + "\n"
+}
