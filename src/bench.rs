@@ -32,6 +32,8 @@ pub struct BenchOptions {
     pub repeat: Option<usize>,
     /// Skip the end-to-end study runs (kernel only).
     pub kernel_only: bool,
+    /// Simulated time of the kernel samples (s; default: the study's t_end, quick: 2 s).
+    pub kernel_seconds: Option<f64>,
 }
 
 /// One kernel measurement.
@@ -191,11 +193,14 @@ pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, RunError
     let steps = |p: &Params| p.time.steps().0;
 
     // kernel: per case its nominal sample and the first design points
+    let kernel_t = opts.kernel_seconds.or(opts.quick.then_some(2.0));
     let shorten = |mut p: Params| {
-        if opts.quick && p.time.t_end > 2.0 {
-            let r = 2.0 / p.time.t_end;
-            p.time.t_end = 2.0;
-            p.time.t_avg *= r;
+        if let Some(t) = kernel_t
+            && t < p.time.t_end
+        {
+            // the same fraction of the run outside the averaging window
+            p.time.t_avg *= t / p.time.t_end;
+            p.time.t_end = t;
         }
         p
     };
@@ -232,6 +237,28 @@ pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, RunError
         let refs: Vec<&Params> = group.iter().map(|(_, p)| p).collect();
         let n = steps(refs[0]);
         let k = refs.len();
+        // the same samples one after the other (as long a measurement as the batch)
+        let (wall, cpu, r) = best(repeat, || {
+            refs.iter()
+                .map(|p| {
+                    dynamics::simulate(p, &dynamics::Options::default(), &mut dynamics::NoHistory)
+                })
+                .collect::<Vec<_>>()
+        });
+        let per = wall / k as f64;
+        kernel.push(KernelTime {
+            what: format!("{} {k} alone in a row", pc.id.case),
+            samples: 1,
+            steps: n,
+            ns_per_step: per * 1e9 / n as f64,
+            cpu_ns_per_step: cpu / k as f64 * 1e9 / n as f64,
+            ms_per_sample: per * 1e3,
+            wbar_w: r
+                .first()
+                .and_then(|r| r.as_ref().ok())
+                .map(|r| r.outputs.wbar_w)
+                .unwrap_or(f64::NAN),
+        });
         let (wall, cpu, r) = best(repeat, || dynamics::simulate_batch(&refs));
         let per = wall / k as f64;
         batch_rate.push(1.0 / per);

@@ -93,6 +93,9 @@ enum Command {
         /// The kernel only (no end-to-end study runs).
         #[arg(long)]
         kernel_only: bool,
+        /// Simulated time of the kernel samples (s; default: the study's; --quick: 2).
+        #[arg(long, value_name = "S")]
+        kernel_seconds: Option<f64>,
         /// Print one JSON object.
         #[arg(long)]
         json: bool,
@@ -355,6 +358,7 @@ fn run(cli: Cli) -> Result<()> {
             samples,
             repeat,
             kernel_only,
+            kernel_seconds,
             json,
         }) => {
             let s = load(&study)?;
@@ -363,6 +367,7 @@ fn run(cli: Cli) -> Result<()> {
                 samples,
                 repeat: repeat.map(|r| r as usize),
                 kernel_only,
+                kernel_seconds,
             };
             let b = wearwork::bench::bench(&s, &opts)?;
             let text = if json {

@@ -227,10 +227,10 @@ pub struct Run {
 
 /// Simulate one sample.
 pub fn simulate<H: HistorySink>(p: &Params, opts: &Options, hist: &mut H) -> Result<Run, SimError> {
-    let mut out = if opts.energy {
-        lanes::<2, H, true>(&[p], opts, hist)
-    } else {
-        lanes::<2, H, false>(&[p], opts, hist)
+    let mut out = match (opts.energy, unit_phi_c(&[p])) {
+        (true, _) => dispatch::<2, H, true, false>(&[p], opts, hist),
+        (false, true) => dispatch::<2, H, false, true>(&[p], opts, hist),
+        (false, false) => dispatch::<2, H, false, false>(&[p], opts, hist),
     };
     out.pop()
         .unwrap_or_else(|| unreachable!("one sample in, one result out"))
@@ -246,7 +246,6 @@ pub const BATCH: usize = 4;
 /// Samples of a group must have the same number of modes and the same time grid; a
 /// sample that does not fit the group before it starts a new group.
 pub fn simulate_batch(ps: &[&Params]) -> Vec<Result<Run, SimError>> {
-    let opts = Options::default();
     let mut out = Vec::with_capacity(ps.len());
     let mut rest = ps;
     while !rest.is_empty() {
@@ -257,22 +256,59 @@ pub fn simulate_batch(ps: &[&Params]) -> Vec<Result<Run, SimError>> {
                 && q.time.steps() == first.time.steps()
         };
         let n = rest.iter().take(BATCH).take_while(|q| fits(q)).count();
-        let (group, tail) = rest.split_at(n);
-        let mut run = |g: &[&Params]| match g.len() {
-            4 => out.extend(lanes::<8, NoHistory, false>(g, &opts, &mut NoHistory)),
-            2 => out.extend(lanes::<4, NoHistory, false>(g, &opts, &mut NoHistory)),
-            _ => out.extend(lanes::<2, NoHistory, false>(g, &opts, &mut NoHistory)),
-        };
+        let (this, tail) = rest.split_at(n);
+        let mut run = |g: &[&Params]| out.extend(group(g));
         match n {
             3 => {
-                run(&group[..2]);
-                run(&group[2..]);
+                run(&this[..2]);
+                run(&this[2..]);
             }
-            _ => run(group),
+            _ => run(this),
         }
         rest = tail;
     }
     out
+}
+
+/// One group of 1, 2 or 4 samples through the lane kernel.
+fn group(g: &[&Params]) -> Vec<Result<Run, SimError>> {
+    let (opts, h) = (&Options::default(), &mut NoHistory);
+    match (g.len(), unit_phi_c(g)) {
+        (4, true) => dispatch::<8, _, false, true>(g, opts, h),
+        (4, false) => dispatch::<8, _, false, false>(g, opts, h),
+        (2, true) => dispatch::<4, _, false, true>(g, opts, h),
+        (2, false) => dispatch::<4, _, false, false>(g, opts, h),
+        (_, true) => dispatch::<2, _, false, true>(g, opts, h),
+        (_, false) => dispatch::<2, _, false, false>(g, opts, h),
+    }
+}
+
+/// The lane kernel, on x86-64 processors with AVX2 (detected at run time; the default
+/// build stays portable, SSE2) compiled for AVX2: the same IEEE operations on each lane,
+/// in three-operand VEX form (fewer register copies) and, for 4 lanes and more, 256-bit
+/// vectors. Without FMA there is no contraction of a·b + c, so the results are
+/// bit-identical to the portable path.
+fn dispatch<const N: usize, H: HistorySink, const ENERGY: bool, const PC1: bool>(
+    ps: &[&Params],
+    opts: &Options,
+    hist: &mut H,
+) -> Vec<Result<Run, SimError>> {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the processor has AVX2 (checked just above)
+        return unsafe { lanes_avx2::<N, H, ENERGY, PC1>(ps, opts, hist) };
+    }
+    lanes::<N, H, ENERGY, PC1>(ps, opts, hist)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn lanes_avx2<const N: usize, H: HistorySink, const ENERGY: bool, const PC1: bool>(
+    ps: &[&Params],
+    opts: &Options,
+    hist: &mut H,
+) -> Vec<Result<Run, SimError>> {
+    lanes::<N, H, ENERGY, PC1>(ps, opts, hist)
 }
 
 /// `N` lanes: lane 2s is the x direction of sample s, lane 2s + 1 its y direction. The
@@ -329,6 +365,22 @@ struct ModeLanes<const N: usize> {
     m: L<N>,
 }
 
+impl<const N: usize> ModeLanes<N> {
+    /// φc x; with `PC1` (every φc is exactly 1, the `contact` normalisation) x itself,
+    /// which is the same number (1·x = x exactly in IEEE arithmetic), one multiplication
+    /// fewer.
+    #[inline(always)]
+    fn pc<const PC1: bool>(&self, x: L<N>) -> L<N> {
+        if PC1 { x } else { self.phi_c * x }
+    }
+}
+
+/// Whether every mode of every sample has φc = 1 exactly.
+fn unit_phi_c(ps: &[&Params]) -> bool {
+    ps.iter()
+        .all(|p| p.basis.modes.iter().all(|m| m.phi_contact == 1.0))
+}
+
 /// Per-mode state: q, v, and the predicted velocity v* = v½ + ½ dt a that the next
 /// acceleration's modal damping uses.
 #[derive(Debug, Clone, Copy)]
@@ -365,7 +417,8 @@ struct Sample<'a> {
 /// modes fused: pass 2 of step k (a_{k+1}, v_{k+1}) and pass 1 of step k+1 (v½, q, the
 /// contact point's u and v*) are done in one sweep; every quantity is computed with the
 /// same operations in the same order as in two separate passes.
-fn lanes<const N: usize, H: HistorySink, const ENERGY: bool>(
+#[inline(always)]
+fn lanes<const N: usize, H: HistorySink, const ENERGY: bool, const PC1: bool>(
     ps: &[&Params],
     opts: &Options,
     hist: &mut H,
@@ -435,18 +488,15 @@ fn lanes<const N: usize, H: HistorySink, const ENERGY: bool>(
     let mut fc = L::<N>::ZERO;
     let (mut u, mut w) = (L::<N>::ZERO, L::<N>::ZERO);
     for (m, s) in modes.iter().zip(&st) {
-        u = u + m.phi_c * s.q;
-        w = w + m.phi_c * s.v;
+        u = u + m.pc::<PC1>(s.q);
+        w = w + m.pc::<PC1>(s.v);
     }
     for (s, sm) in smp.iter_mut().enumerate() {
         let (fdx, fdy) = sm.drive.force();
         (fd.0[2 * s], fd.0[2 * s + 1]) = (fdx, fdy);
-        let cf0 = contact_force(
-            &sm.ck,
-            &mut sm.state,
-            [u.0[2 * s], u.0[2 * s + 1]],
-            [w.0[2 * s], w.0[2 * s + 1]],
-        );
+        let mut cf0 = ContactForce::default();
+        let (us, ws) = ([u.0[2 * s], u.0[2 * s + 1]], [w.0[2 * s], w.0[2 * s + 1]]);
+        contact_force(&sm.ck, &mut sm.state, us, ws, &mut cf0);
         (fc.0[2 * s], fc.0[2 * s + 1]) = (cf0.fx, cf0.fy);
         if ENERGY {
             sm.energy.stored_initial = stored_energy(&modes, &st, s, sm.ck.kc, cf0.delta);
@@ -454,13 +504,13 @@ fn lanes<const N: usize, H: HistorySink, const ENERGY: bool>(
     }
     let (mut u1, mut w1) = (L::<N>::ZERO, L::<N>::ZERO);
     for (m, s) in modes.iter().zip(st.iter_mut()) {
-        let a = (m.phi_d * fd + m.phi_c * fc - m.c * s.v - m.k * s.q) * m.inv_m;
+        let a = (m.phi_d * fd + m.pc::<PC1>(fc) - m.c * s.v - m.k * s.q) * m.inv_m;
         let ha = h2 * a;
         s.v = s.v + ha;
         s.q = s.q + dt * s.v;
-        u1 = u1 + m.phi_c * s.q;
+        u1 = u1 + m.pc::<PC1>(s.q);
         s.p = s.v + ha;
-        w1 = w1 + m.phi_c * s.p;
+        w1 = w1 + m.pc::<PC1>(s.p);
     }
     let (mut u, mut w) = (u1, w1);
 
@@ -472,7 +522,9 @@ fn lanes<const N: usize, H: HistorySink, const ENERGY: bool>(
         for (s, sm) in smp.iter_mut().enumerate() {
             sm.was_free = matches!(sm.state, Contact::Free);
             let us = [u.0[2 * s], u.0[2 * s + 1]];
-            let c = contact_force(&sm.ck, &mut sm.state, us, [w.0[2 * s], w.0[2 * s + 1]]);
+            let ws = [w.0[2 * s], w.0[2 * s + 1]];
+            contact_force(&sm.ck, &mut sm.state, us, ws, &mut sm.cf);
+            let c = &sm.cf;
             // (NaN fails every comparison, so `delta <= delta_max` is false for it)
             let sane = c.delta <= sm.delta_max && us[0].is_finite() && us[1].is_finite();
             if !sane && sm.error.is_none() {
@@ -486,7 +538,6 @@ fn lanes<const N: usize, H: HistorySink, const ENERGY: bool>(
                 });
                 alive -= 1;
             }
-            sm.cf = c;
             (fc.0[2 * s], fc.0[2 * s + 1]) = (c.fx, c.fy);
             sm.drive.advance();
             let (fdx, fdy) = sm.drive.force();
@@ -524,10 +575,10 @@ fn lanes<const N: usize, H: HistorySink, const ENERGY: bool>(
         let mut pdamp = [0.0f64; N];
         let mut e_fin = [0.0f64; N];
         for (j, (m, s)) in modes.iter().zip(st.iter_mut()).enumerate() {
-            let a = (m.phi_d * fd + m.phi_c * fc - m.c * s.p - m.k * s.q) * m.inv_m;
+            let a = (m.phi_d * fd + m.pc::<PC1>(fc) - m.c * s.p - m.k * s.q) * m.inv_m;
             let ha = h2 * a;
             let v1 = s.v + ha;
-            vf = vf + m.phi_c * v1;
+            vf = vf + m.pc::<PC1>(v1);
             if ENERGY {
                 pw = pw + m.phi_d * v1;
                 for i in 0..N / 2 {
@@ -546,9 +597,9 @@ fn lanes<const N: usize, H: HistorySink, const ENERGY: bool>(
             }
             s.v = v1 + ha;
             s.q = s.q + dt * s.v;
-            u1 = u1 + m.phi_c * s.q;
+            u1 = u1 + m.pc::<PC1>(s.q);
             s.p = s.v + ha;
-            w1 = w1 + m.phi_c * s.p;
+            w1 = w1 + m.pc::<PC1>(s.p);
         }
         for (s, sm) in smp.iter_mut().enumerate() {
             if sm.error.is_some() {
@@ -640,17 +691,27 @@ fn stored_energy<const N: usize>(
 /// Contact and friction force at contact-point position `u` and velocity `w`; updates
 /// the stick/slip state.
 #[inline(always)]
-fn contact_force(k: &ContactK, state: &mut Contact, u: [f64; 2], w: [f64; 2]) -> ContactForce {
+fn contact_force(
+    k: &ContactK,
+    state: &mut Contact,
+    u: [f64; 2],
+    w: [f64; 2],
+    out: &mut ContactForce,
+) {
     let rx = u[0] - k.x0;
     let ry = u[1] - k.y0;
     let rho = (rx * rx + ry * ry).sqrt();
     let touching = rho > k.c;
     if !touching {
         *state = Contact::Free;
-        return ContactForce {
-            delta: if rho.is_finite() { 0.0 } else { f64::NAN },
-            ..Default::default()
-        };
+        out.fx = 0.0;
+        out.fy = 0.0;
+        out.f_n = 0.0;
+        out.f_t = 0.0;
+        out.delta = if rho.is_finite() { 0.0 } else { f64::NAN };
+        out.nx = 0.0;
+        out.ny = 0.0;
+        return;
     }
     let delta = rho - k.c;
     let (nx, ny) = (rx / rho, ry / rho);
@@ -710,15 +771,13 @@ fn contact_force(k: &ContactK, state: &mut Contact, u: [f64; 2], w: [f64; 2]) ->
             }
         }
     };
-    ContactForce {
-        fx: -f_n * nx + f_t * tx,
-        fy: -f_n * ny + f_t * ty,
-        f_n,
-        f_t,
-        delta,
-        nx,
-        ny,
-    }
+    out.fx = -f_n * nx + f_t * tx;
+    out.fy = -f_n * ny + f_t * ty;
+    out.f_n = f_n;
+    out.f_t = f_t;
+    out.delta = delta;
+    out.nx = nx;
+    out.ny = ny;
 }
 
 #[inline]
@@ -729,5 +788,62 @@ fn sign(x: f64) -> f64 {
         -1.0
     } else {
         0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn paper(case: &str, mu: f64, t_end: f64) -> Params {
+        let s = crate::study::load_str(crate::study::DELAUNE2000, "paper").unwrap();
+        let mut p = s.case(case, &[]).unwrap().nominal_params();
+        p.friction.mu_d = mu;
+        p.friction.mu_s = mu;
+        p.time.t_end = t_end;
+        p.time.t_avg = 0.5 * t_end;
+        p
+    }
+
+    /// Samples side by side give, bit for bit, what each gives alone, whatever the group
+    /// size; a sample that fails in a group fails as it does alone and leaves the others
+    /// unchanged; a sample with another basis (here φc ≠ 1) or time grid starts a group.
+    #[test]
+    fn batch_is_bit_identical_to_single_samples() {
+        let mut ps: Vec<Params> = (0..7)
+            .map(|i| {
+                paper(
+                    if i % 2 == 0 { "case1" } else { "case2" },
+                    0.16 + 0.02 * i as f64,
+                    1.0,
+                )
+            })
+            .collect();
+        // a sample that diverges: a contact stiffness far beyond the stability limit
+        ps[2].contact.kc = 1e12;
+        // another normalisation of the basis (same physics, φc = 2)
+        for m in &mut ps[5].basis.modes {
+            m.phi_contact *= 2.0;
+            m.phi_drive *= 2.0;
+            m.m_kg *= 4.0;
+            m.k_n_per_m *= 4.0;
+        }
+        let mut other_grid = paper("case1", 0.2, 1.0);
+        other_grid.time.dt = 2e-5;
+        ps.push(other_grid);
+        let single: Vec<Result<Run, SimError>> = ps
+            .iter()
+            .map(|p| simulate(p, &Options::default(), &mut NoHistory))
+            .collect();
+        assert!(single[2].is_err(), "{:?}", single[2]);
+        assert!(single.iter().enumerate().all(|(i, r)| i == 2 || r.is_ok()));
+        for take in [1, 2, 3, 4, ps.len()] {
+            let refs: Vec<&Params> = ps.iter().take(take).collect();
+            let batch = simulate_batch(&refs);
+            assert_eq!(batch.len(), take);
+            for (i, (b, s)) in batch.iter().zip(&single).enumerate() {
+                assert_eq!(b, s, "sample {i} in groups of up to {take}");
+            }
+        }
     }
 }

@@ -77,9 +77,11 @@ pub struct Accumulator {
     fn_max: f64,
     slide_speed: f64,
     impact_speed: f64,
-    /// angle swept by r around the support centre (rad), and the previous r
-    angle: f64,
-    prev: Option<(f64, f64)>,
+    /// the angle swept by r around the support centre: the first and the latest r, and
+    /// the net number of times r crossed the negative x axis counter-clockwise
+    first: Option<(f64, f64)>,
+    prev: (f64, f64),
+    windings: i64,
 }
 
 impl Accumulator {
@@ -96,28 +98,49 @@ impl Accumulator {
             fn_max: 0.0,
             slide_speed: 0.0,
             impact_speed: 0.0,
-            angle: 0.0,
-            prev: None,
+            first: None,
+            prev: (0.0, 0.0),
+            windings: 0,
         }
     }
 
-    /// The tube's position relative to the support centre at this step (m): adds the angle
-    /// swept since the previous step, atan2(r₀ × r₁, r₀ · r₁), by its series
-    /// z − z³/3 (z = cross/dot; |z| < 0.1 is a step of less than 0.1 rad, error < z⁵/5,
-    /// ≈ 1e-13 rad at the paper's 3e-3 rad per step) and atan2 itself otherwise.
+    /// The tube's position relative to the support centre at this step (m). The angle
+    /// swept from the first position r₀ to the latest r is
+    /// atan2(r) − atan2(r₀) + 2π n, n the net number of counter-clockwise crossings of the
+    /// negative x axis (where atan2 jumps by 2π), each step taken as the chord between
+    /// two positions less than π apart (at the paper's step the tube turns 3e-3 rad).
+    /// The chord from p (p_y ≥ 0) to r (r_y < 0) crosses the negative x axis when
+    /// p × r > 0, and from p_y < 0 to r_y ≥ 0 when p × r < 0: two comparisons per step,
+    /// no division and no atan2 in the loop. Exact up to the rounding of the two atan2
+    /// (previously the sum of the per-step angles atan2(p × r, p · r) by the series
+    /// z − z³/3, whose truncation error z⁵/5 near the support centre, z up to 0.1, added
+    /// up to 4e-5 rad over a 16-s paper sample: 4e-8 in turns per cycle).
     #[inline]
     pub fn orbit(&mut self, rx: f64, ry: f64) {
-        if let Some((px, py)) = self.prev {
-            let cross = px * ry - py * rx;
-            let dot = px * rx + py * ry;
-            if dot > 0.0 && cross.abs() < 0.1 * dot {
-                let z = cross / dot;
-                self.angle += z - z * z * z / 3.0;
-            } else if cross != 0.0 || dot != 0.0 {
-                self.angle += cross.atan2(dot);
+        if self.first.is_none() {
+            self.first = Some((rx, ry));
+        } else {
+            let (px, py) = self.prev;
+            if (py >= 0.0) != (ry >= 0.0) {
+                let cross = px * ry - py * rx;
+                if py >= 0.0 && cross > 0.0 {
+                    self.windings += 1;
+                } else if py < 0.0 && cross < 0.0 {
+                    self.windings -= 1;
+                }
             }
         }
-        self.prev = Some((rx, ry));
+        self.prev = (rx, ry);
+    }
+
+    /// The angle swept by r around the support centre so far (rad).
+    pub fn angle(&self) -> f64 {
+        // atan2 of (x, y ≥ 0) is in [0, π], of (x, y < 0) in (−π, 0): −0 counts as +0
+        let at = |(x, y): (f64, f64)| (y + 0.0).atan2(x);
+        match self.first {
+            Some(r0) => at(self.prev) - at(r0) + 2.0 * std::f64::consts::PI * self.windings as f64,
+            None => 0.0,
+        }
     }
 
     /// One step: contact flag, whether the previous step was free (a new impact),
@@ -168,7 +191,7 @@ impl Accumulator {
         let impact_speed = per(self.impact_speed, self.impacts);
         let cycles = p.drive.f_hz * t;
         let orbit_turns_per_cycle = if cycles > 0.0 {
-            self.angle / (2.0 * std::f64::consts::PI * cycles)
+            self.angle() / (2.0 * std::f64::consts::PI * cycles)
         } else {
             0.0
         };
@@ -314,20 +337,24 @@ mod tests {
                 acc.orbit(1e-3 * th.cos(), 1e-3 * th.sin());
             }
             let want = sense * 2.0 * std::f64::consts::PI * turns;
-            assert!((acc.angle - want).abs() < 1e-9, "{} vs {want}", acc.angle);
+            assert!(
+                (acc.angle() - want).abs() < 1e-9,
+                "{} vs {want}",
+                acc.angle()
+            );
         }
         let mut acc = Accumulator::new(&p);
         for k in 0..=4000 {
             let th = 1.2 * (k as f64 * 0.01).sin();
             acc.orbit(th.cos(), th.sin());
         }
-        assert!(acc.angle.abs() < 1.3, "{}", acc.angle);
+        assert!(acc.angle().abs() < 1.3, "{}", acc.angle());
         // big steps (atan2 branch) still add up
         let mut acc = Accumulator::new(&p);
         for k in 0..=8 {
             let th = std::f64::consts::PI * k as f64 / 4.0;
             acc.orbit(th.cos(), th.sin());
         }
-        assert!((acc.angle - 2.0 * std::f64::consts::PI).abs() < 1e-12);
+        assert!((acc.angle() - 2.0 * std::f64::consts::PI).abs() < 1e-12);
     }
 }

@@ -812,3 +812,48 @@ fn simulate_unknown_case_lists_cases() {
     assert!(o.stderr.contains("case1, case2"), "{}", o.describe());
     assert!(o.stdout.is_empty());
 }
+
+/// `bench --quick` on a tiny study: every number it promises is there and positive (no
+/// timing is asserted: the machine may be busy).
+#[test]
+fn bench_quick_reports_every_number() {
+    let study = format!("{FIXTURES}/small.yaml");
+    let o = ok(&["bench", &study, "--quick", "--samples", "4", "--json"]);
+    let b: Value = serde_json::from_str(&o.stdout).expect("bench --json is JSON");
+    let positive = |v: &Value, what: &str| {
+        let x = v.as_f64().unwrap_or(f64::NAN);
+        assert!(x > 0.0, "{what} = {v} in {}", o.stdout);
+    };
+    let kernel = b["kernel"].as_array().expect("kernel lines");
+    assert!(kernel.len() >= 2, "{}", o.stdout);
+    for k in kernel {
+        positive(&k["ns_per_step"], "ns_per_step");
+        positive(&k["ms_per_sample"], "ms_per_sample");
+        positive(&k["steps"], "steps");
+    }
+    assert!(kernel.iter().any(|k| k["samples"].as_u64() > Some(1)));
+    positive(&b["kernel_samples_per_s"], "kernel_samples_per_s");
+    let runs = b["study_runs"].as_array().expect("study runs");
+    assert_eq!(runs.len(), 2, "{}", o.stdout);
+    for (r, threads) in runs.iter().zip([1, 2]) {
+        assert_eq!(r["threads"], threads);
+        positive(&r["wall_s"], "wall_s");
+        positive(&r["samples_per_s"], "samples_per_s");
+        assert_eq!(r["samples"], 4);
+    }
+    positive(&b["parallel_efficiency"], "parallel_efficiency");
+    positive(&b["peak_rss_mb"], "peak_rss_mb");
+    positive(&b["machine"]["cores"], "cores");
+    // the text form names the same numbers
+    let t = ok(&[
+        "bench",
+        &study,
+        "--quick",
+        "--samples",
+        "2",
+        "--kernel-only",
+    ]);
+    for what in ["ns per step per sample", "samples per second", "peak RSS"] {
+        assert!(t.stdout.contains(what), "{what}: {}", t.stdout);
+    }
+}
