@@ -489,9 +489,22 @@ mod tests {
         let n = 20000;
         let fu = wear_forecast(&wu, &vec![0.1; n], &(0..n as u64).collect::<Vec<_>>(), 7);
         let unit = 0.1 * 100.0 * 3600.0 * 1e9;
+        // direct computation with the same draws: exact
+        let mut direct: Vec<f64> = (0..n as u64)
+            .map(|i| {
+                let mut r = crate::sampling::stream(7, "wear-k", i);
+                wu.k.quantile(crate::sampling::open01(&mut r)) * unit
+            })
+            .collect();
+        direct.sort_by(f64::total_cmp);
         for (got, p) in [(fu.v05_mm3, 0.05), (fu.v50_mm3, 0.5), (fu.v95_mm3, 0.95)] {
+            let d = crate::analysis::pdf::quantile(&direct, p);
+            assert!((got - d).abs() <= 1e-12 * d, "{p}: {got} vs {d}");
+            // and the analytic quantile of k, within 4 standard errors of an empirical
+            // quantile (sd of the u-quantile: sqrt(p (1 − p) / n))
             let want = (1e-15 + p * 2e-15) * unit;
-            assert!((got - want).abs() < 0.01 * want, "{p}: {got} vs {want}");
+            let tol = 4.0 * (p * (1.0 - p) / n as f64).sqrt() * 2e-15 * unit;
+            assert!((got - want).abs() < tol, "{p}: {got} vs {want} ± {tol}");
         }
         // reproducible
         assert_eq!(
