@@ -784,7 +784,7 @@ fn long_runs_print_their_estimated_duration() {
     );
 }
 
-/// Without the forced estimate, the timed probe sees that 100 000 samples of small.yaml
+/// Without the forced estimate, the timed probe sees that a million samples of small.yaml
 /// take more than a minute and says so before the samples start (the run is then killed).
 #[test]
 fn the_timed_probe_announces_a_long_run() {
@@ -800,7 +800,7 @@ fn the_timed_probe_announces_a_long_run() {
             "run",
             &s,
             "--samples",
-            "100000",
+            "1000000",
             "--threads",
             "1",
             "--out",
@@ -810,14 +810,20 @@ fn the_timed_probe_announces_a_long_run() {
         .stderr(Stdio::piped())
         .spawn()
         .expect("cannot start wearwork");
-    let mut line = String::new();
-    let mut reader = BufReader::new(child.stderr.take().unwrap());
-    let read_line = reader.read_line(&mut line);
+    let stderr = child.stderr.take().unwrap();
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let mut line = String::new();
+        let _ = BufReader::new(stderr).read_line(&mut line);
+        let _ = tx.send(line);
+    });
+    let line = rx.recv_timeout(Duration::from_secs(60));
     child.kill().expect("cannot kill wearwork");
     let _ = child.wait();
-    read_line.expect("stderr");
+    let line = line.expect("no estimated duration within 60 s");
     assert!(
-        line.starts_with("estimated duration: ") && line.contains("for 100000 samples on 1 thread"),
+        line.starts_with("estimated duration: ")
+            && line.contains("for 1000000 samples on 1 thread"),
         "{line}"
     );
     // the per-sample figure is plausible: 66 667 steps of 4 coordinates

@@ -103,6 +103,16 @@ const VALUES: &[&str] = &[
     "65537",
     "10000001",
     "1000000000000",
+    "1e-30",
+    "1e30",
+    "1e15",
+    "0.5",
+    "0.9999999",
+    "2",
+    "7",
+    "64",
+    "65",
+    "100000",
     "0x10",
     "0o17",
     "1_000",
@@ -292,6 +302,15 @@ fn join(lines: &[Vec<u8>]) -> Vec<u8> {
     lines.join(&b'\n')
 }
 
+/// Replace one number of the text by an edge value.
+fn replace_number(rng: &mut ChaCha20Rng, text: &mut Vec<u8>) {
+    let nums = numbers(text);
+    if !nums.is_empty() {
+        let (s, e) = *pick(rng, &nums);
+        text.splice(s..e, pick(rng, VALUES).bytes());
+    }
+}
+
 /// Apply one random mutation.
 fn mutate(rng: &mut ChaCha20Rng, text: &mut Vec<u8>, donors: &[(String, Vec<u8>)]) {
     match below(rng, 12) {
@@ -343,14 +362,7 @@ fn mutate(rng: &mut ChaCha20Rng, text: &mut Vec<u8>, donors: &[(String, Vec<u8>)
             }
             *text = join(&l);
         }
-        4 | 5 => {
-            // replace a number
-            let nums = numbers(text);
-            if !nums.is_empty() {
-                let (s, e) = *pick(rng, &nums);
-                text.splice(s..e, pick(rng, VALUES).bytes());
-            }
-        }
+        4 | 5 => replace_number(rng, text),
         6 => {
             // truncate at a random byte
             let at = below(rng, text.len() + 1);
@@ -511,8 +523,16 @@ fn mutated_studies_never_panic() {
         let (name, original) = &corpus[base];
         let mut text = original.clone();
         let n = 1 + below(&mut rng, 4);
-        for _ in 0..n {
-            mutate(&mut rng, &mut text, &corpus);
+        if below(&mut rng, 10) < 3 {
+            // values only: the text stays YAML of the right shape, so the physical
+            // validation, the modal bases, the stability limit and the designs are reached
+            for _ in 0..n {
+                replace_number(&mut rng, &mut text);
+            }
+        } else {
+            for _ in 0..n {
+                mutate(&mut rng, &mut text, &corpus);
+            }
         }
         let t = Instant::now();
         let verdict = exercise(&text);
@@ -561,19 +581,28 @@ fn mutated_studies_never_panic() {
     assert!(failures.is_empty(), "\n{}", failures.join("\n"));
 }
 
-/// Inputs that once made the library panic (kept from fuzzing) load and validate, or are
-/// refused, without a panic.
+/// Inputs that once made the library panic (kept from fuzzing in
+/// `tests/fuzz_regressions/`; none so far) and the bad studies go through the same path
+/// without a panic, each refusal with a message.
 #[test]
-fn fuzz_regressions_stay_fixed() {
-    let dir = Path::new(ROOT).join("tests/fuzz_regressions");
-    let Ok(entries) = std::fs::read_dir(&dir) else {
-        return;
-    };
-    for e in entries {
-        let p = e.unwrap().path();
+fn fuzz_regressions_and_bad_studies_never_panic() {
+    let mut files = Vec::new();
+    // (folder, whether each of its files must be refused)
+    for (dir, bad) in [
+        ("tests/fuzz_regressions", false),
+        ("tests/bad_studies", true),
+    ] {
+        if let Ok(entries) = std::fs::read_dir(Path::new(ROOT).join(dir)) {
+            files.extend(entries.map(|e| (e.unwrap().path(), bad)));
+        }
+    }
+    assert!(files.len() >= 45, "{} files", files.len());
+    for (p, bad) in files {
         let bytes = std::fs::read(&p).unwrap();
         match exercise(&bytes) {
-            Verdict::Valid | Verdict::Refused => {}
+            Verdict::Refused => {}
+            Verdict::Valid if !bad => {}
+            Verdict::Valid => panic!("{}: accepted", p.display()),
             Verdict::Panicked(m) => panic!("{}: panicked: {m}", p.display()),
             Verdict::EmptyMessage(m) => panic!("{}: refused with `{m}`", p.display()),
         }
