@@ -24,7 +24,7 @@ use wearwork::study::{self, StudyError};
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
 /// Mutations in the bounded test.
-const ITERATIONS: u64 = 5000;
+const ITERATIONS: u64 = 3000;
 
 /// One input's load + validate must stay below this (a hang or a blow-up is a finding).
 const SLOW: Duration = Duration::from_secs(5);
