@@ -371,26 +371,9 @@ impl CaseFile {
 
     /// The case is done: rewrite the CSV sorted by index.
     pub fn finish(&self, id: &CaseIdentity, rows: &[Row]) -> Result<(), RunError> {
-        // streamed (the same bytes as `csv_bytes`): no second copy of every row in memory
-        let path = self.csv();
-        let tmp = path.with_extension("csv.tmp");
-        let f = fs::File::create(&tmp).map_err(io("cannot create", &tmp))?;
-        let mut w = std::io::BufWriter::new(f);
-        let mut sorted: Vec<&Row> = rows.iter().collect();
-        sorted.sort_by_key(|r| r.index);
-        let mut put = |s: &str| w.write_all(s.as_bytes()).map_err(io("cannot write", &tmp));
-        put(&id.columns.join(","))?;
-        put("\n")?;
-        for r in sorted {
-            put(&r.line)?;
-            put("\n")?;
-        }
-        let f = w
-            .into_inner()
-            .map_err(|e| io("cannot write", &tmp)(e.into_error()))?;
-        f.sync_all().map_err(io("cannot flush", &tmp))?;
-        drop(f);
-        fs::rename(&tmp, &path).map_err(io("cannot rename into place", &path))
+        // through the one atomic-write path (its fault seam included); the CSV's bytes are
+        // one copy of the rows' text, a few hundred bytes per sample
+        write_atomic(&self.csv(), &csv_bytes(id, rows))
     }
 }
 
