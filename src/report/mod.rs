@@ -347,10 +347,13 @@ fn context(
         let file = CaseFile::new(&cdir);
         let csv_text = fs::read_to_string(file.csv()).map_err(io("cannot read", &file.csv()))?;
         let mut rows = parse_rows(&csv_text, &id, &file.csv())?;
+        drop(csv_text);
         rows.sort_by_key(|r| r.index);
         let sets = crate::cli::parse_sets(&id.overrides)?;
         let rc = loaded.case(&cs.name, &sets)?;
         let (samples, saltelli) = analysis_input(&id, &rows);
+        // the analysis reads `samples` only: the rows (and their text) go before it runs
+        drop(rows);
         let a = analysis::analyse(&id.analysis, &samples, saltelli.as_ref());
         cases.push(case_view(&rc, &id, cs, &samples, &a, rig));
         by_signature.push((

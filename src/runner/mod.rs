@@ -719,8 +719,12 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunReport, RunError
             return Err(e);
         }
         drop(journal);
-        let done: Vec<Row> = rows.into_iter().flatten().collect();
+        let mut done: Vec<Row> = rows.into_iter().flatten().collect();
         file.finish(&pc.id, &done)?;
+        // the text of the rows is on disk now; the statistics do not read it
+        for r in &mut done {
+            r.line = String::new();
+        }
         let (cs, an) = case_summary_analysed(&pc.id, &done);
         summaries.push(cs);
         analysed.extend(an);
