@@ -283,26 +283,37 @@ fn group(g: &[&Params]) -> Vec<Result<Run, SimError>> {
     }
 }
 
-/// The lane kernel, on x86-64 processors with AVX2 (detected at run time; the default
-/// build stays portable, SSE2) compiled for AVX2: the same IEEE operations on each lane,
-/// in three-operand VEX form (fewer register copies) and, for 4 lanes and more, 256-bit
-/// vectors. Without FMA there is no contraction of a·b + c, so the results are
-/// bit-identical to the portable path.
+/// The lane kernel. For 4 samples side by side (8 lanes) on x86-64 processors with AVX2
+/// (detected at run time; the default build stays portable, SSE2) it is compiled for
+/// AVX2: the same IEEE operations on each lane in 256-bit vectors, without FMA (no
+/// contraction of a·b + c), so the results are bit-identical to the portable path. With
+/// SSE2 alone 8 lanes spill registers; for 2 and 4 lanes the AVX2 build measured slower
+/// than SSE2 (README, Speed), so they stay portable.
 fn dispatch<const N: usize, H: HistorySink, const ENERGY: bool, const PC1: bool>(
     ps: &[&Params],
     opts: &Options,
     hist: &mut H,
 ) -> Vec<Result<Run, SimError>> {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
+    if N >= 8 && std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the processor has AVX2 (checked just above)
         return unsafe { lanes_avx2::<N, H, ENERGY, PC1>(ps, opts, hist) };
     }
+    lanes_portable::<N, H, ENERGY, PC1>(ps, opts, hist)
+}
+
+#[inline(never)]
+fn lanes_portable<const N: usize, H: HistorySink, const ENERGY: bool, const PC1: bool>(
+    ps: &[&Params],
+    opts: &Options,
+    hist: &mut H,
+) -> Vec<Result<Run, SimError>> {
     lanes::<N, H, ENERGY, PC1>(ps, opts, hist)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
+#[inline(never)]
 fn lanes_avx2<const N: usize, H: HistorySink, const ENERGY: bool, const PC1: bool>(
     ps: &[&Params],
     opts: &Options,
