@@ -1008,7 +1008,12 @@ fn case_view(
         });
     }
     let motions = if rig {
-        a.representatives.iter().map(|r| motion(rc, r)).collect()
+        // each is one simulation with its history: in parallel (on the current rayon pool)
+        use rayon::prelude::*;
+        a.representatives
+            .par_iter()
+            .map(|r| motion(rc, r))
+            .collect()
     } else {
         Vec::new()
     };
