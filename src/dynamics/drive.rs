@@ -9,6 +9,7 @@
 //! Units: kg, m, Hz, rad → N.
 
 use super::params::DriveParams;
+use super::simd::Simd;
 
 #[derive(Debug, Clone, Copy)]
 pub struct Drive {
@@ -99,9 +100,101 @@ impl Oscillator {
     }
 }
 
+/// [`Oscillator`]s of [`Simd::W`] samples on one time grid, side by side (lane i: sample
+/// i), for the lane kernel: the same operations lane by lane, so each lane is bit for bit
+/// the oscillator of its sample alone.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct OscLanes<V: Simd> {
+    omega: V,
+    au: V,
+    av: V,
+    cb: V,
+    sb: V,
+    dt: f64,
+    k: u64,
+    cos: V,
+    sin: V,
+    cos_step: V,
+    sin_step: V,
+}
+
+impl<V: Simd> OscLanes<V> {
+    /// The oscillators of `drive(i)` (lane i) on the grid of step `dt`.
+    pub fn new(drive: impl Fn(usize) -> Drive, dt: f64) -> Self {
+        let o: Vec<Oscillator> = (0..V::W).map(|i| drive(i).oscillator(dt)).collect();
+        let f = |g: &dyn Fn(&Oscillator) -> f64| V::from_fn(|i| g(&o[i]));
+        OscLanes {
+            omega: f(&|o| o.drive.omega),
+            au: f(&|o| o.drive.au),
+            av: f(&|o| o.drive.av),
+            cb: f(&|o| o.drive.cb),
+            sb: f(&|o| o.drive.sb),
+            dt,
+            k: 0,
+            cos: f(&|o| o.cos),
+            sin: f(&|o| o.sin),
+            cos_step: f(&|o| o.cos_step),
+            sin_step: f(&|o| o.sin_step),
+        }
+    }
+
+    /// [`Oscillator::advance`] for every lane.
+    #[inline(always)]
+    pub fn advance(&mut self) {
+        self.k += 1;
+        if self.k.is_multiple_of(1024) {
+            for i in 0..V::W {
+                let (s, c) = (self.omega.lane(i) * (self.k as f64 * self.dt)).sin_cos();
+                self.cos.set_lane(i, c);
+                self.sin.set_lane(i, s);
+            }
+        } else {
+            let c = self.cos * self.cos_step - self.sin * self.sin_step;
+            let s = self.sin * self.cos_step + self.cos * self.sin_step;
+            self.cos = c;
+            self.sin = s;
+        }
+    }
+
+    /// [`Oscillator::force`] for every lane: (F_x, F_y) (N).
+    #[inline(always)]
+    pub fn force(&self) -> (V, V) {
+        let fu = self.au * self.cos;
+        let fv = self.av * self.sin;
+        (fu * self.cb - fv * self.sb, fu * self.sb + fv * self.cb)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Lanes side by side are, bit for bit, the oscillators alone (across a resync).
+    #[test]
+    fn lanes_are_the_oscillators_alone() {
+        let mk = |f_hz: f64, beta: f64| {
+            Drive::new(&DriveParams {
+                f_hz,
+                beta_rad: beta,
+                m1: 5e-3,
+                m2: 10e-3,
+                r: 0.02,
+                alpha: 0.7,
+            })
+        };
+        let ds = [mk(15.4, 0.1), mk(16.2, -0.7), mk(14.9, 1.3)];
+        for d in ds {
+            let mut lane = OscLanes::<f64>::new(|_| d, 3e-5);
+            let mut alone = d.oscillator(3e-5);
+            for _ in 0..3000 {
+                let (fx, fy) = lane.force();
+                let (x, y) = alone.force();
+                assert_eq!((x.to_bits(), y.to_bits()), (fx.to_bits(), fy.to_bits()));
+                alone.advance();
+                lane.advance();
+            }
+        }
+    }
 
     #[test]
     fn oscillator_matches_direct_evaluation() {

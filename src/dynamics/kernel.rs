@@ -39,9 +39,12 @@
 //! # Outputs (averaging window t > t_avg)
 //! W̄ = (1/T) ∫ F_n |v_t| dt (paper eq. 4, W), contact statistics, motion regime.
 
-use super::drive::{Drive, Oscillator};
+use super::drive::{Drive, OscLanes};
 use super::params::Params;
-use super::stats::{Accumulator, Outputs};
+#[cfg(target_arch = "x86_64")]
+use super::simd::F64x4;
+use super::simd::{Mask, Simd};
+use super::stats::{AccLanes, Outputs};
 use crate::study::schema::FrictionModel;
 use serde::Serialize;
 
@@ -140,75 +143,6 @@ impl EnergyBalance {
     }
 }
 
-/// Contact/friction state carried between steps.
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum Contact {
-    Free,
-    /// Sliding in direction `dir` (±1, 0 = not yet known). `established` is false after a
-    /// breakaway until |v_t| ≥ v_stick (the slide is starting from rest).
-    Slide {
-        dir: f64,
-        established: bool,
-    },
-    /// Sticking, anchored at contact-point position (ax, ay).
-    Stick {
-        ax: f64,
-        ay: f64,
-    },
-}
-
-/// Result of one force evaluation at the contact.
-#[derive(Debug, Clone, Copy, Default)]
-struct ContactForce {
-    fx: f64,
-    fy: f64,
-    f_n: f64,
-    f_t: f64,
-    /// Penetration δ (m), 0 when free.
-    delta: f64,
-    /// Unit normal and tangent.
-    nx: f64,
-    ny: f64,
-}
-
-/// The support and friction constants of one sample, copied out of [`Params`] so that the
-/// loop reads them from one small block.
-#[derive(Debug, Clone, Copy)]
-struct ContactK {
-    x0: f64,
-    y0: f64,
-    /// Radial clearance c = g/2 (m).
-    c: f64,
-    kc: f64,
-    cc: f64,
-    model: FrictionModel,
-    mu_d: f64,
-    mu_s: f64,
-    k_t: f64,
-    c_t: f64,
-    v_stick: f64,
-    v_reg: f64,
-}
-
-impl ContactK {
-    fn new(p: &Params) -> Self {
-        ContactK {
-            x0: p.contact.x0,
-            y0: p.contact.y0,
-            c: p.contact.clearance(),
-            kc: p.contact.kc,
-            cc: p.contact.cc,
-            model: p.friction.model,
-            mu_d: p.friction.mu_d,
-            mu_s: p.friction.mu_s,
-            k_t: p.friction.k_t,
-            c_t: p.friction.c_t,
-            v_stick: p.friction.v_stick,
-            v_reg: p.friction.v_reg,
-        }
-    }
-}
-
 /// Kernel options.
 #[derive(Debug, Clone, Default)]
 pub struct Options {
@@ -227,10 +161,11 @@ pub struct Run {
 
 /// Simulate one sample.
 pub fn simulate<H: HistorySink>(p: &Params, opts: &Options, hist: &mut H) -> Result<Run, SimError> {
-    let mut out = match (opts.energy, unit_phi_c(&[p])) {
-        (true, _) => dispatch::<2, H, true, false>(&[p], opts, hist),
-        (false, true) => dispatch::<2, H, false, true>(&[p], opts, hist),
-        (false, false) => dispatch::<2, H, false, false>(&[p], opts, hist),
+    let ps = [p];
+    let mut out = match (opts.energy, unit_phi_c(&ps)) {
+        (true, _) => lanes::<f64, H, true, false>(&ps, opts, hist),
+        (false, true) => lanes::<f64, H, false, true>(&ps, opts, hist),
+        (false, false) => lanes::<f64, H, false, false>(&ps, opts, hist),
     };
     out.pop()
         .unwrap_or_else(|| unreachable!("one sample in, one result out"))
@@ -239,149 +174,81 @@ pub fn simulate<H: HistorySink>(p: &Params, opts: &Options, hist: &mut H) -> Res
 /// Samples simulated together in one call of the lane kernel by [`simulate_batch`].
 pub const BATCH: usize = 4;
 
-/// Simulate several samples (no history, no energy balance, initial rest), in groups of
-/// up to [`BATCH`] that run side by side in one time loop. Each result is bit-for-bit the
-/// one [`simulate`] gives for that sample alone: the samples share nothing but the loop,
-/// and each sample's floating-point operations are the same, in the same order.
-/// Samples of a group must have the same number of modes and the same time grid; a
-/// sample that does not fit the group before it starts a new group.
+/// Simulate several samples (no history, no energy balance, initial rest). On x86-64
+/// processors with AVX2 (detected at run time; the default build stays portable) groups
+/// of [`BATCH`] run side by side in one time loop, one sample per lane of 256-bit
+/// vectors; elsewhere one at a time. Each result is bit-for-bit the one [`simulate`]
+/// gives for that sample alone: the samples share nothing but the loop, and each
+/// sample's floating-point operations are the same IEEE operations, in the same order
+/// (see [`super::simd`]). Samples of a group must have the same number of modes, time
+/// grid and friction law; a sample that does not fit the group before it starts a new
+/// group, and a group short of [`BATCH`] is filled with copies of its last sample whose
+/// results are dropped.
 pub fn simulate_batch(ps: &[&Params]) -> Vec<Result<Run, SimError>> {
-    let mut out = Vec::with_capacity(ps.len());
-    let mut rest = ps;
-    while !rest.is_empty() {
-        let first = rest[0];
-        let fits = |q: &&Params| {
-            q.basis.modes.len() == first.basis.modes.len()
-                && q.time.dt.to_bits() == first.time.dt.to_bits()
-                && q.time.steps() == first.time.steps()
-        };
-        let n = rest.iter().take(BATCH).take_while(|q| fits(q)).count();
-        let (this, tail) = rest.split_at(n);
-        let mut run = |g: &[&Params]| out.extend(group(g));
-        match n {
-            3 => {
-                run(&this[..2]);
-                run(&this[2..]);
-            }
-            _ => run(this),
-        }
-        rest = tail;
-    }
-    out
-}
-
-/// One group of 1, 2 or 4 samples through the lane kernel.
-fn group(g: &[&Params]) -> Vec<Result<Run, SimError>> {
-    let (opts, h) = (&Options::default(), &mut NoHistory);
-    match (g.len(), unit_phi_c(g)) {
-        (4, true) => dispatch::<8, _, false, true>(g, opts, h),
-        (4, false) => dispatch::<8, _, false, false>(g, opts, h),
-        (2, true) => dispatch::<4, _, false, true>(g, opts, h),
-        (2, false) => dispatch::<4, _, false, false>(g, opts, h),
-        (_, true) => dispatch::<2, _, false, true>(g, opts, h),
-        (_, false) => dispatch::<2, _, false, false>(g, opts, h),
-    }
-}
-
-/// The lane kernel. For 4 samples side by side (8 lanes) on x86-64 processors with AVX2
-/// (detected at run time; the default build stays portable, SSE2) it is compiled for
-/// AVX2: the same IEEE operations on each lane in 256-bit vectors, without FMA (no
-/// contraction of a·b + c), so the results are bit-identical to the portable path. With
-/// SSE2 alone 8 lanes spill registers; for 2 and 4 lanes the AVX2 build measured slower
-/// than SSE2 (README, Speed), so they stay portable.
-fn dispatch<const N: usize, H: HistorySink, const ENERGY: bool, const PC1: bool>(
-    ps: &[&Params],
-    opts: &Options,
-    hist: &mut H,
-) -> Vec<Result<Run, SimError>> {
     #[cfg(target_arch = "x86_64")]
-    if N >= 8 && std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the processor has AVX2 (checked just above)
-        return unsafe { lanes_avx2::<N, H, ENERGY, PC1>(ps, opts, hist) };
+    if std::arch::is_x86_feature_detected!("avx2") {
+        let mut out = Vec::with_capacity(ps.len());
+        let mut rest = ps;
+        while !rest.is_empty() {
+            let first = rest[0];
+            let fits = |q: &&Params| {
+                q.basis.modes.len() == first.basis.modes.len()
+                    && q.time.dt.to_bits() == first.time.dt.to_bits()
+                    && q.time.steps() == first.time.steps()
+                    && q.friction.model == first.friction.model
+            };
+            let n = rest.iter().take(BATCH).take_while(|q| fits(q)).count();
+            let (this, tail) = rest.split_at(n);
+            let g: [&Params; BATCH] = std::array::from_fn(|i| this[i.min(n - 1)]);
+            let (opts, h) = (&Options::default(), &mut NoHistory);
+            // SAFETY: the processor has AVX2 (checked just above)
+            let runs = unsafe {
+                if unit_phi_c(&g) {
+                    lanes_avx2::<false, true>(&g, opts, h)
+                } else {
+                    lanes_avx2::<false, false>(&g, opts, h)
+                }
+            };
+            out.extend(runs.into_iter().take(n));
+            rest = tail;
+        }
+        return out;
     }
-    lanes_portable::<N, H, ENERGY, PC1>(ps, opts, hist)
+    ps.iter()
+        .map(|p| simulate(p, &Options::default(), &mut NoHistory))
+        .collect()
 }
 
-#[inline(never)]
-fn lanes_portable<const N: usize, H: HistorySink, const ENERGY: bool, const PC1: bool>(
-    ps: &[&Params],
-    opts: &Options,
-    hist: &mut H,
-) -> Vec<Result<Run, SimError>> {
-    lanes::<N, H, ENERGY, PC1>(ps, opts, hist)
-}
-
+/// The lane kernel with four samples in the lanes of 256-bit AVX vectors.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 #[inline(never)]
-fn lanes_avx2<const N: usize, H: HistorySink, const ENERGY: bool, const PC1: bool>(
+fn lanes_avx2<const ENERGY: bool, const PC1: bool>(
     ps: &[&Params],
     opts: &Options,
-    hist: &mut H,
+    hist: &mut NoHistory,
 ) -> Vec<Result<Run, SimError>> {
-    lanes::<N, H, ENERGY, PC1>(ps, opts, hist)
+    lanes::<F64x4, NoHistory, ENERGY, PC1>(ps, opts, hist)
 }
 
-/// `N` lanes: lane 2s is the x direction of sample s, lane 2s + 1 its y direction. The
-/// operators act lane by lane (the compiler turns them into packed SIMD instructions);
-/// no operation mixes lanes.
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[repr(transparent)]
-struct L<const N: usize>([f64; N]);
-
-impl<const N: usize> L<N> {
-    const ZERO: Self = L([0.0; N]);
-}
-
-impl<const N: usize> std::ops::Add for L<N> {
-    type Output = Self;
-    #[inline(always)]
-    fn add(self, o: Self) -> Self {
-        L(std::array::from_fn(|i| self.0[i] + o.0[i]))
-    }
-}
-
-impl<const N: usize> std::ops::Sub for L<N> {
-    type Output = Self;
-    #[inline(always)]
-    fn sub(self, o: Self) -> Self {
-        L(std::array::from_fn(|i| self.0[i] - o.0[i]))
-    }
-}
-
-impl<const N: usize> std::ops::Mul for L<N> {
-    type Output = Self;
-    #[inline(always)]
-    fn mul(self, o: Self) -> Self {
-        L(std::array::from_fn(|i| self.0[i] * o.0[i]))
-    }
-}
-
-impl<const N: usize> std::ops::Mul<L<N>> for f64 {
-    type Output = L<N>;
-    #[inline(always)]
-    fn mul(self, o: L<N>) -> L<N> {
-        L(std::array::from_fn(|i| self * o.0[i]))
-    }
-}
-
-/// Per-mode constants, lane by lane, precomputed outside the loop.
+/// Per-mode constants, lane by lane (the same for the x and y directions), precomputed
+/// outside the loop.
 #[derive(Debug, Clone, Copy)]
-struct ModeLanes<const N: usize> {
-    inv_m: L<N>,
-    c: L<N>,
-    k: L<N>,
-    phi_c: L<N>,
-    phi_d: L<N>,
-    m: L<N>,
+struct ModeLanes<V: Simd> {
+    inv_m: V,
+    c: V,
+    k: V,
+    phi_c: V,
+    phi_d: V,
+    m: V,
 }
 
-impl<const N: usize> ModeLanes<N> {
+impl<V: Simd> ModeLanes<V> {
     /// φc x; with `PC1` (every φc is exactly 1, the `contact` normalisation) x itself,
     /// which is the same number (1·x = x exactly in IEEE arithmetic), one multiplication
     /// fewer.
     #[inline(always)]
-    fn pc<const PC1: bool>(&self, x: L<N>) -> L<N> {
+    fn pc<const PC1: bool>(&self, x: V) -> V {
         if PC1 { x } else { self.phi_c * x }
     }
 }
@@ -392,61 +259,125 @@ fn unit_phi_c(ps: &[&Params]) -> bool {
         .all(|p| p.basis.modes.iter().all(|m| m.phi_contact == 1.0))
 }
 
-/// Per-mode state: q, v, and the predicted velocity v* = v½ + ½ dt a that the next
-/// acceleration's modal damping uses.
+/// Per-mode state in the x and y directions: q, v, and the predicted velocity
+/// v* = v½ + ½ dt a that the next acceleration's modal damping uses.
 #[derive(Debug, Clone, Copy)]
-struct ModeState<const N: usize> {
-    q: L<N>,
-    v: L<N>,
-    p: L<N>,
+struct ModeState<V: Simd> {
+    qx: V,
+    qy: V,
+    vx: V,
+    vy: V,
+    px: V,
+    py: V,
 }
 
-/// Scalar state of one sample in the lane kernel.
-struct Sample<'a> {
-    p: &'a Params,
-    ck: ContactK,
+/// Contact states, lane by lane (see the module documentation, Friction).
+const FREE: f64 = 0.0;
+const SLIDE: f64 = 1.0;
+const STICK: f64 = 2.0;
+
+/// Contact/friction state carried between steps, lane by lane: the state (FREE, SLIDE,
+/// STICK); while sliding its direction `dir` (±1, 0 = not yet known) and whether the
+/// slide is `established` (0 after a breakaway until |v_t| ≥ v_stick, while the slide is
+/// starting from rest; else 1); while sticking the anchor, the contact-point position
+/// (ax, ay) where sticking began. Fields that the state does not use keep stale values
+/// that no later step reads.
+#[derive(Debug, Clone, Copy)]
+struct StateLanes<V: Simd> {
+    code: V,
+    dir: V,
+    established: V,
+    ax: V,
+    ay: V,
+}
+
+/// Result of one force evaluation at the contact, lane by lane.
+#[derive(Debug, Clone, Copy)]
+struct ForceLanes<V: Simd> {
+    fx: V,
+    fy: V,
+    f_n: V,
+    f_t: V,
+    /// Penetration δ (m), 0 when free (NaN when the position is not finite).
+    delta: V,
+    /// Unit normal (0 when free); the tangent is t = (−n_y, n_x).
+    nx: V,
+    ny: V,
+}
+
+/// The support and friction constants of each lane's sample, copied out of [`Params`]
+/// so that the loop reads them from one small block. −μ_d and −K_t are stored negated
+/// (negation is exact), as the formulas use them.
+#[derive(Debug, Clone, Copy)]
+struct ContactLanes<V: Simd> {
+    x0: V,
+    y0: V,
+    /// Radial clearance c = g/2 (m).
+    c: V,
+    kc: V,
+    cc: V,
+    neg_mu_d: V,
+    mu_s: V,
+    neg_k_t: V,
+    c_t: V,
+    v_stick: V,
+    v_reg: V,
     /// A penetration beyond the whole diametral gap means the integration has failed.
-    delta_max: f64,
-    state: Contact,
-    acc: Accumulator,
-    drive: Oscillator,
-    energy: EnergyBalance,
-    prev_power: [f64; 4],
-    error: Option<SimError>,
-    cf: ContactForce,
-    was_free: bool,
+    delta_max: V,
 }
 
-/// The time loop for `N / 2` samples side by side (`ps.len() == N / 2`). The modal
-/// coordinates are stored structure-of-arrays: per mode, one `[x, y]` lane pair per
-/// sample, so the linear part of a step is the same operation on N independent lanes;
-/// lane results do not depend on N. The contact, friction, drive and statistics are
-/// scalar per sample. History and `opts.initial` apply to sample 0 only (they are used
-/// with N = 2).
+impl<V: Simd> ContactLanes<V> {
+    fn new(ps: &[&Params]) -> Self {
+        let f = |g: &dyn Fn(&Params) -> f64| V::from_fn(|i| g(ps[i]));
+        ContactLanes {
+            x0: f(&|p| p.contact.x0),
+            y0: f(&|p| p.contact.y0),
+            c: f(&|p| p.contact.clearance()),
+            kc: f(&|p| p.contact.kc),
+            cc: f(&|p| p.contact.cc),
+            neg_mu_d: f(&|p| -p.friction.mu_d),
+            mu_s: f(&|p| p.friction.mu_s),
+            neg_k_t: f(&|p| -p.friction.k_t),
+            c_t: f(&|p| p.friction.c_t),
+            v_stick: f(&|p| p.friction.v_stick),
+            v_reg: f(&|p| p.friction.v_reg),
+            delta_max: f(&|p| p.contact.gap.max(1e-6)),
+        }
+    }
+}
+
+/// The time loop for `V::W` samples side by side (`ps.len() == V::W`), all with the
+/// friction law of the first. The modal coordinates are stored structure-of-arrays: per
+/// mode and direction one lane per sample, so the linear part of a step is the same
+/// operation on every lane, and so are the contact, friction, drive and statistics
+/// (written branch-free: every branch of the module documentation's formulation is a
+/// select); lane results do not depend on the lane count. History and `opts.initial`
+/// apply to sample 0 only (they are used with one lane).
 ///
 /// The loop is the integrator of the module documentation with its two passes over the
 /// modes fused: pass 2 of step k (a_{k+1}, v_{k+1}) and pass 1 of step k+1 (v½, q, the
 /// contact point's u and v*) are done in one sweep; every quantity is computed with the
 /// same operations in the same order as in two separate passes.
 #[inline(always)]
-fn lanes<const N: usize, H: HistorySink, const ENERGY: bool, const PC1: bool>(
+fn lanes<V: Simd, H: HistorySink, const ENERGY: bool, const PC1: bool>(
     ps: &[&Params],
     opts: &Options,
     hist: &mut H,
 ) -> Vec<Result<Run, SimError>> {
-    assert_eq!(2 * ps.len(), N, "one Params per lane pair");
+    assert_eq!(ps.len(), V::W, "one Params per lane");
     let p0 = ps[0];
     let n = p0.basis.modes.len();
     let dt = p0.time.dt;
     let h2 = 0.5 * dt;
     let (n_steps, i_avg) = p0.time.steps();
+    let model = p0.friction.model;
+    let zero = V::splat(0.0);
 
     // everything is allocated here, before the time loop
-    let modes: Vec<ModeLanes<N>> = (0..n)
+    let modes: Vec<ModeLanes<V>> = (0..n)
         .map(|j| {
-            let lane = |f: &dyn Fn(&crate::rig::Mode) -> f64| {
-                L(std::array::from_fn(|i| f(&ps[i / 2].basis.modes[j])))
-            };
+            let lane =
+                |f: &dyn Fn(&crate::rig::Mode) -> f64| V::from_fn(|i| f(&ps[i].basis.modes[j]));
             ModeLanes {
                 inv_m: lane(&|m| 1.0 / m.m_kg),
                 c: lane(&|m| m.damping()),
@@ -457,348 +388,365 @@ fn lanes<const N: usize, H: HistorySink, const ENERGY: bool, const PC1: bool>(
             }
         })
         .collect();
-    let mut st: Vec<ModeState<N>> = vec![
+    let mut st: Vec<ModeState<V>> = vec![
         ModeState {
-            q: L::ZERO,
-            v: L::ZERO,
-            p: L::ZERO,
+            qx: zero,
+            qy: zero,
+            vx: zero,
+            vy: zero,
+            px: zero,
+            py: zero,
         };
         n
     ];
     if let Some((q0, v0)) = &opts.initial {
         for (j, m) in st.iter_mut().enumerate() {
-            m.q.0[0] = q0.get(j).copied().unwrap_or(0.0);
-            m.q.0[1] = q0.get(n + j).copied().unwrap_or(0.0);
-            m.v.0[0] = v0.get(j).copied().unwrap_or(0.0);
-            m.v.0[1] = v0.get(n + j).copied().unwrap_or(0.0);
+            m.qx.set_lane(0, q0.get(j).copied().unwrap_or(0.0));
+            m.qy.set_lane(0, q0.get(n + j).copied().unwrap_or(0.0));
+            m.vx.set_lane(0, v0.get(j).copied().unwrap_or(0.0));
+            m.vy.set_lane(0, v0.get(n + j).copied().unwrap_or(0.0));
         }
     }
-    let mut smp: Vec<Sample> = ps
-        .iter()
-        .map(|&p| Sample {
-            p,
-            ck: ContactK::new(p),
-            delta_max: p.contact.gap.max(1e-6),
-            state: Contact::Free,
-            acc: Accumulator::new(p),
-            drive: Drive::new(&p.drive).oscillator(dt),
-            energy: EnergyBalance::default(),
-            prev_power: [0.0; 4],
-            error: None,
-            cf: ContactForce::default(),
-            was_free: false,
-        })
-        .collect();
+    let ck = ContactLanes::<V>::new(ps);
+    let mut cs = StateLanes::<V> {
+        code: V::splat(FREE),
+        dir: zero,
+        established: zero,
+        ax: zero,
+        ay: zero,
+    };
+    let mut acc = AccLanes::<V>::default();
+    let mut drive = OscLanes::<V>::new(|i| Drive::new(&ps[i].drive), dt);
+    let mut energy = vec![EnergyBalance::default(); V::W];
+    let mut prev_power = vec![[0.0f64; 4]; V::W];
+    let mut error: Vec<Option<SimError>> = vec![None; V::W];
+    let mut dead = V::splat(0.0).ne(zero);
     let hist_plan = hist.plan();
     let hist_from = hist_plan.map(|(f, _)| (f / dt).round() as usize);
     let hist_every = hist_plan.map(|(_, e)| e).unwrap_or(usize::MAX);
 
     // Forces and accelerations at t = 0 (modal damping with v₀ itself), then pass 1 of
     // step 0: v½ = v₀ + ½ dt a₀, q₁ = q₀ + dt v½, u₁ = Σ φc q₁, v*₁ = v½ + ½ dt a₀.
-    let mut fd = L::<N>::ZERO;
-    let mut fc = L::<N>::ZERO;
-    let (mut u, mut w) = (L::<N>::ZERO, L::<N>::ZERO);
+    let (mut ux, mut uy, mut wx, mut wy) = (zero, zero, zero, zero);
     for (m, s) in modes.iter().zip(&st) {
-        u = u + m.pc::<PC1>(s.q);
-        w = w + m.pc::<PC1>(s.v);
+        ux = ux + m.pc::<PC1>(s.qx);
+        uy = uy + m.pc::<PC1>(s.qy);
+        wx = wx + m.pc::<PC1>(s.vx);
+        wy = wy + m.pc::<PC1>(s.vy);
     }
-    for (s, sm) in smp.iter_mut().enumerate() {
-        let (fdx, fdy) = sm.drive.force();
-        (fd.0[2 * s], fd.0[2 * s + 1]) = (fdx, fdy);
-        let mut cf0 = ContactForce::default();
-        let (us, ws) = ([u.0[2 * s], u.0[2 * s + 1]], [w.0[2 * s], w.0[2 * s + 1]]);
-        contact_force(&sm.ck, &mut sm.state, us, ws, &mut cf0);
-        (fc.0[2 * s], fc.0[2 * s + 1]) = (cf0.fx, cf0.fy);
-        if ENERGY {
-            sm.energy.stored_initial = stored_energy(&modes, &st, s, sm.ck.kc, cf0.delta);
+    let (mut fdx, mut fdy) = drive.force();
+    let mut cf = contact_lanes(&ck, model, &mut cs, ux, uy, wx, wy);
+    let (mut fcx, mut fcy) = (cf.fx, cf.fy);
+    if ENERGY {
+        for (i, e) in energy.iter_mut().enumerate() {
+            e.stored_initial = stored_energy(&modes, &st, i, ck.kc.lane(i), cf.delta.lane(i));
         }
     }
-    let (mut u1, mut w1) = (L::<N>::ZERO, L::<N>::ZERO);
+    let (mut u1x, mut u1y, mut w1x, mut w1y) = (zero, zero, zero, zero);
     for (m, s) in modes.iter().zip(st.iter_mut()) {
-        let a = (m.phi_d * fd + m.pc::<PC1>(fc) - m.c * s.v - m.k * s.q) * m.inv_m;
-        let ha = h2 * a;
-        s.v = s.v + ha;
-        s.q = s.q + dt * s.v;
-        u1 = u1 + m.pc::<PC1>(s.q);
-        s.p = s.v + ha;
-        w1 = w1 + m.pc::<PC1>(s.p);
+        let ax = (m.phi_d * fdx + m.pc::<PC1>(fcx) - m.c * s.vx - m.k * s.qx) * m.inv_m;
+        let ay = (m.phi_d * fdy + m.pc::<PC1>(fcy) - m.c * s.vy - m.k * s.qy) * m.inv_m;
+        let (hax, hay) = (V::splat(h2) * ax, V::splat(h2) * ay);
+        s.vx = s.vx + hax;
+        s.vy = s.vy + hay;
+        s.qx = s.qx + V::splat(dt) * s.vx;
+        s.qy = s.qy + V::splat(dt) * s.vy;
+        u1x = u1x + m.pc::<PC1>(s.qx);
+        u1y = u1y + m.pc::<PC1>(s.qy);
+        s.px = s.vx + hax;
+        s.py = s.vy + hay;
+        w1x = w1x + m.pc::<PC1>(s.px);
+        w1y = w1y + m.pc::<PC1>(s.py);
     }
-    let (mut u, mut w) = (u1, w1);
+    (ux, uy, wx, wy) = (u1x, u1y, w1x, w1y);
 
-    let mut alive = N / 2;
+    let (vh2, vdt) = (V::splat(h2), V::splat(dt));
+    let mut alive = V::W;
     for step in 0..n_steps {
         let t1 = (step + 1) as f64 * dt;
         let last = step + 1 == n_steps;
         // contact at q_{k+1} with the predicted contact-point velocity v*; drive at t_{k+1}
-        for (s, sm) in smp.iter_mut().enumerate() {
-            sm.was_free = matches!(sm.state, Contact::Free);
-            let us = [u.0[2 * s], u.0[2 * s + 1]];
-            let ws = [w.0[2 * s], w.0[2 * s + 1]];
-            contact_force(&sm.ck, &mut sm.state, us, ws, &mut sm.cf);
-            let c = &sm.cf;
-            // (NaN fails every comparison, so `delta <= delta_max` is false for it)
-            let sane = c.delta <= sm.delta_max && us[0].is_finite() && us[1].is_finite();
-            if !sane && sm.error.is_none() {
-                sm.error = Some(SimError::Diverged {
+        let was_free = cs.code.eq(V::splat(FREE));
+        cf = contact_lanes(&ck, model, &mut cs, ux, uy, wx, wy);
+        // (NaN fails every comparison, so `delta <= delta_max` is false for it)
+        let sane =
+            !cf.delta.gt(ck.delta_max) & !cf.delta.ne(cf.delta) & ux.is_finite() & uy.is_finite();
+        let failed = !sane & !dead;
+        if failed.any() {
+            for i in (0..V::W).filter(|&i| failed.lane(i)) {
+                error[i] = Some(SimError::Diverged {
                     t: t1,
                     what: format!(
                         "penetration {:.3e} m exceeds the diametral gap {:.3e} m (or is not finite); \
                          the time step is probably too large for this contact stiffness",
-                        c.delta, sm.p.contact.gap
+                        cf.delta.lane(i),
+                        ps[i].contact.gap
                     ),
                 });
                 alive -= 1;
             }
-            (fc.0[2 * s], fc.0[2 * s + 1]) = (c.fx, c.fy);
-            sm.drive.advance();
-            let (fdx, fdy) = sm.drive.force();
-            (fd.0[2 * s], fd.0[2 * s + 1]) = (fdx, fdy);
-        }
-        if alive < N / 2 {
+            dead = dead | failed;
             if alive == 0 {
                 break;
             }
+        }
+        (fcx, fcy) = (cf.fx, cf.fy);
+        drive.advance();
+        (fdx, fdy) = drive.force();
+        if alive < V::W {
             // a failed sample is parked at rest; its results are not used
-            for (s, sm) in smp.iter_mut().enumerate() {
-                if sm.error.is_some() {
-                    for m in st.iter_mut() {
-                        for x in [&mut m.q, &mut m.v, &mut m.p] {
-                            x.0[2 * s] = 0.0;
-                            x.0[2 * s + 1] = 0.0;
-                        }
-                    }
-                    sm.state = Contact::Free;
-                    sm.cf = ContactForce::default();
-                    for x in [&mut fc, &mut u, &mut w] {
-                        x.0[2 * s] = 0.0;
-                        x.0[2 * s + 1] = 0.0;
-                    }
+            let park = |x: &mut V| *x = V::select(dead, zero, *x);
+            for m in st.iter_mut() {
+                for x in [
+                    &mut m.qx, &mut m.qy, &mut m.vx, &mut m.vy, &mut m.px, &mut m.py,
+                ] {
+                    park(x);
                 }
+            }
+            cs.code = V::select(dead, V::splat(FREE), cs.code);
+            for x in [
+                &mut cf.fx,
+                &mut cf.fy,
+                &mut cf.f_n,
+                &mut cf.f_t,
+                &mut cf.delta,
+                &mut cf.nx,
+                &mut cf.ny,
+                &mut fcx,
+                &mut fcy,
+                &mut ux,
+                &mut uy,
+                &mut wx,
+                &mut wy,
+            ] {
+                park(x);
             }
         }
         // pass 2 of step k: a_{k+1} (modal damping with v*), v_{k+1} = v½ + ½ dt a_{k+1},
         // the contact point's velocity Σ φc v_{k+1}; pass 1 of step k+1:
         // v½ = v_{k+1} + ½ dt a_{k+1}, q_{k+2} = q_{k+1} + dt v½, u, v* = v½ + ½ dt a_{k+1}
-        let (mut vf, mut u1, mut w1) = (L::<N>::ZERO, L::<N>::ZERO, L::<N>::ZERO);
-        // energy: drive power Σ φd v (x, y lanes), modal damping power Σ c |v|², and the
-        // stored energy at the last step
-        let mut pw = L::<N>::ZERO;
-        let mut pdamp = [0.0f64; N];
-        let mut e_fin = [0.0f64; N];
+        let (mut vfx, mut vfy) = (zero, zero);
+        let (mut u1x, mut u1y, mut w1x, mut w1y) = (zero, zero, zero, zero);
+        // energy: drive power Σ φd v (x, y), modal damping power Σ c |v|², and the stored
+        // energy at the last step
+        let (mut pwx, mut pwy) = (zero, zero);
+        let mut pdamp = [0.0f64; 4];
+        let mut e_fin = [0.0f64; 4];
         for (j, (m, s)) in modes.iter().zip(st.iter_mut()).enumerate() {
-            let a = (m.phi_d * fd + m.pc::<PC1>(fc) - m.c * s.p - m.k * s.q) * m.inv_m;
-            let ha = h2 * a;
-            let v1 = s.v + ha;
-            vf = vf + m.pc::<PC1>(v1);
+            let ax = (m.phi_d * fdx + m.pc::<PC1>(fcx) - m.c * s.px - m.k * s.qx) * m.inv_m;
+            let ay = (m.phi_d * fdy + m.pc::<PC1>(fcy) - m.c * s.py - m.k * s.qy) * m.inv_m;
+            let (hax, hay) = (vh2 * ax, vh2 * ay);
+            let v1x = s.vx + hax;
+            let v1y = s.vy + hay;
+            vfx = vfx + m.pc::<PC1>(v1x);
+            vfy = vfy + m.pc::<PC1>(v1y);
             if ENERGY {
-                pw = pw + m.phi_d * v1;
-                for i in 0..N / 2 {
-                    let (vx, vy) = (v1.0[2 * i], v1.0[2 * i + 1]);
-                    pdamp[i] += m.c.0[2 * i] * (vx * vx + vy * vy);
+                pwx = pwx + m.phi_d * v1x;
+                pwy = pwy + m.phi_d * v1y;
+                for i in 0..V::W {
+                    let (vx, vy) = (v1x.lane(i), v1y.lane(i));
+                    pdamp[i] += m.c.lane(i) * (vx * vx + vy * vy);
                     if last {
-                        let (qx, qy) = (s.q.0[2 * i], s.q.0[2 * i + 1]);
+                        let (qx, qy) = (s.qx.lane(i), s.qy.lane(i));
                         if j == 0 {
-                            let c = &smp[i].cf;
-                            e_fin[i] = 0.5 * smp[i].ck.kc * c.delta * c.delta;
+                            let d = cf.delta.lane(i);
+                            e_fin[i] = 0.5 * ck.kc.lane(i) * d * d;
                         }
-                        e_fin[i] += 0.5 * m.m.0[2 * i] * (vx * vx + vy * vy);
-                        e_fin[i] += 0.5 * m.k.0[2 * i] * (qx * qx + qy * qy);
+                        e_fin[i] += 0.5 * m.m.lane(i) * (vx * vx + vy * vy);
+                        e_fin[i] += 0.5 * m.k.lane(i) * (qx * qx + qy * qy);
                     }
                 }
             }
-            s.v = v1 + ha;
-            s.q = s.q + dt * s.v;
-            u1 = u1 + m.pc::<PC1>(s.q);
-            s.p = s.v + ha;
-            w1 = w1 + m.pc::<PC1>(s.p);
+            s.vx = v1x + hax;
+            s.vy = v1y + hay;
+            s.qx = s.qx + vdt * s.vx;
+            s.qy = s.qy + vdt * s.vy;
+            u1x = u1x + m.pc::<PC1>(s.qx);
+            u1y = u1y + m.pc::<PC1>(s.qy);
+            s.px = s.vx + hax;
+            s.py = s.vy + hay;
+            w1x = w1x + m.pc::<PC1>(s.px);
+            w1y = w1y + m.pc::<PC1>(s.py);
         }
-        for (s, sm) in smp.iter_mut().enumerate() {
-            if sm.error.is_some() {
-                continue;
-            }
-            let c = &sm.cf;
-            let (ux, uy) = (u.0[2 * s], u.0[2 * s + 1]);
-            let (vfx, vfy) = (vf.0[2 * s], vf.0[2 * s + 1]);
-            let in_contact = c.delta > 0.0;
-            let (tx, ty) = (-c.ny, c.nx);
-            let v_t = vfx * tx + vfy * ty;
-            let v_n = vfx * c.nx + vfy * c.ny;
-            if step + 1 > i_avg {
-                let sticking = matches!(sm.state, Contact::Stick { .. });
-                sm.acc
-                    .add(in_contact, sm.was_free, sticking, c.f_n, v_t, v_n);
-                sm.acc.orbit(ux - sm.ck.x0, uy - sm.ck.y0);
-            }
-            if s == 0
-                && let Some(from) = hist_from
-                && step + 1 >= from
-                && (step + 1 - from) % hist_every == 0
-            {
-                hist.record(HistoryRow {
-                    t: t1,
-                    ux,
-                    uy,
-                    f_n: c.f_n,
-                    f_t: c.f_t,
-                    v_t,
-                    state: match sm.state {
-                        Contact::Free => 0,
-                        Contact::Slide { .. } => 1,
-                        Contact::Stick { .. } => 2,
-                    },
-                });
-            }
-            if ENERGY {
+        // the tangential and normal velocity of the contact point at t_{k+1} in the
+        // contact frame of this step
+        let (tx, ty) = (-cf.ny, cf.nx);
+        let v_t = vfx * tx + vfy * ty;
+        if step + 1 > i_avg {
+            let v_n = vfx * cf.nx + vfy * cf.ny;
+            acc.add(
+                cf.delta.gt(zero),
+                was_free,
+                cs.code.eq(V::splat(STICK)),
+                cf.f_n,
+                v_t,
+                v_n,
+                ux - ck.x0,
+                uy - ck.y0,
+            );
+        }
+        if let Some(from) = hist_from
+            && step + 1 >= from
+            && (step + 1 - from) % hist_every == 0
+            && !dead.lane(0)
+        {
+            hist.record(HistoryRow {
+                t: t1,
+                ux: ux.lane(0),
+                uy: uy.lane(0),
+                f_n: cf.f_n.lane(0),
+                f_t: cf.f_t.lane(0),
+                v_t: v_t.lane(0),
+                state: cs.code.lane(0) as u8,
+            });
+        }
+        if ENERGY {
+            let v_n = vfx * cf.nx + vfy * cf.ny;
+            for i in (0..V::W).filter(|&i| !dead.lane(i)) {
+                let (vt, vn, delta) = (v_t.lane(i), v_n.lane(i), cf.delta.lane(i));
                 // powers at t_{k+1}: drive input, modal damping, friction, contact damping
                 let power = [
-                    fd.0[2 * s] * pw.0[2 * s] + fd.0[2 * s + 1] * pw.0[2 * s + 1],
-                    pdamp[s],
-                    -c.f_t * v_t,
-                    (c.f_n - sm.ck.kc * c.delta) * v_n,
+                    fdx.lane(i) * pwx.lane(i) + fdy.lane(i) * pwy.lane(i),
+                    pdamp[i],
+                    -cf.f_t.lane(i) * vt,
+                    (cf.f_n.lane(i) - ck.kc.lane(i) * delta) * vn,
                 ];
-                let pp = sm.prev_power;
-                let e = &mut sm.energy;
+                let pp = prev_power[i];
+                let e = &mut energy[i];
                 e.drive_work += h2 * (pp[0] + power[0]);
                 e.modal_damping += h2 * (pp[1] + power[1]);
                 e.friction += h2 * (pp[2] + power[2]);
                 e.contact_damping += h2 * (pp[3] + power[3]);
-                sm.prev_power = power;
+                prev_power[i] = power;
                 if last {
-                    e.stored_final = e_fin[s];
+                    e.stored_final = e_fin[i];
                 }
             }
         }
-        u = u1;
-        w = w1;
+        (ux, uy, wx, wy) = (u1x, u1y, w1x, w1y);
     }
-    smp.into_iter()
-        .map(|sm| match sm.error {
+    error
+        .into_iter()
+        .enumerate()
+        .map(|(i, e)| match e {
             Some(e) => Err(e),
             None => Ok(Run {
-                outputs: sm.acc.finish(sm.p),
-                energy: ENERGY.then_some(sm.energy),
+                outputs: acc.lane(i).finish(ps[i]),
+                energy: ENERGY.then_some(energy[i]),
             }),
         })
         .collect()
 }
 
-/// Kinetic + modal strain + contact spring energy of sample `s` (J).
-fn stored_energy<const N: usize>(
-    modes: &[ModeLanes<N>],
-    st: &[ModeState<N>],
-    s: usize,
+/// Kinetic + modal strain + contact spring energy of lane `i` (J).
+fn stored_energy<V: Simd>(
+    modes: &[ModeLanes<V>],
+    st: &[ModeState<V>],
+    i: usize,
     kc: f64,
     delta: f64,
 ) -> f64 {
     let mut e = 0.5 * kc * delta * delta;
     for (m, x) in modes.iter().zip(st) {
-        for i in [2 * s, 2 * s + 1] {
-            e += 0.5 * m.m.0[i] * x.v.0[i] * x.v.0[i] + 0.5 * m.k.0[i] * x.q.0[i] * x.q.0[i];
+        for (q, v) in [(x.qx.lane(i), x.vx.lane(i)), (x.qy.lane(i), x.vy.lane(i))] {
+            e += 0.5 * m.m.lane(i) * v * v + 0.5 * m.k.lane(i) * q * q;
         }
     }
     e
 }
 
-/// Contact and friction force at contact-point position `u` and velocity `w`; updates
-/// the stick/slip state.
+/// sign(x): 1, −1, or 0 (also for NaN), lane by lane.
 #[inline(always)]
-fn contact_force(
-    k: &ContactK,
-    state: &mut Contact,
-    u: [f64; 2],
-    w: [f64; 2],
-    out: &mut ContactForce,
-) {
-    let rx = u[0] - k.x0;
-    let ry = u[1] - k.y0;
+fn sign<V: Simd>(x: V) -> V {
+    let zero = V::splat(0.0);
+    V::select(
+        x.gt(zero),
+        V::splat(1.0),
+        V::select(x.lt(zero), V::splat(-1.0), zero),
+    )
+}
+
+/// Contact and friction force at contact-point position u and velocity w, lane by lane;
+/// updates the stick/slip state (module documentation, Contact and Friction).
+/// Branch-free: every quantity a branch of the formulation needs is computed and the one
+/// the state asks for is selected, which gives each lane exactly the operations of the
+/// branching formulation, in the same order.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn contact_lanes<V: Simd>(
+    k: &ContactLanes<V>,
+    model: FrictionModel,
+    st: &mut StateLanes<V>,
+    ux: V,
+    uy: V,
+    wx: V,
+    wy: V,
+) -> ForceLanes<V> {
+    let pick = V::select;
+    let zero = V::splat(0.0);
+    let rx = ux - k.x0;
+    let ry = uy - k.y0;
     let rho = (rx * rx + ry * ry).sqrt();
-    let touching = rho > k.c;
-    if !touching {
-        *state = Contact::Free;
-        out.fx = 0.0;
-        out.fy = 0.0;
-        out.f_n = 0.0;
-        out.f_t = 0.0;
-        out.delta = if rho.is_finite() { 0.0 } else { f64::NAN };
-        out.nx = 0.0;
-        out.ny = 0.0;
-        return;
-    }
+    let touching = rho.gt(k.c);
     let delta = rho - k.c;
     let (nx, ny) = (rx / rho, ry / rho);
     let (tx, ty) = (-ny, nx);
-    let d_dot = w[0] * nx + w[1] * ny;
-    let v_t = w[0] * tx + w[1] * ty;
-    let f_n = (k.kc * delta + k.cc * d_dot).max(0.0);
-    let f_t = match k.model {
-        FrictionModel::Regularized => {
-            // no stick state; the contact is marked sliding so impacts are counted once
-            *state = Contact::Slide {
-                dir: sign(v_t),
-                established: true,
-            };
-            -k.mu_d * f_n * v_t / v_t.abs().max(k.v_reg)
-        }
+    let d_dot = wx * nx + wy * ny;
+    let v_t = wx * tx + wy * ty;
+    let f_n = (k.kc * delta + k.cc * d_dot).max(zero);
+    let f_t = match model {
         FrictionModel::StickSlip => {
-            if matches!(*state, Contact::Free) {
-                // every new impact starts sliding — unless it arrives with |v_t| below the
-                // stick threshold, when it adheres at once (as Code_Aster's CHOC: sliding
-                // needs |v_t| above the threshold); a full μ F_n against a near-zero v_t
-                // would kick the tube backwards for one step
-                *state = Contact::Slide {
-                    dir: sign(v_t),
-                    established: true,
-                };
-            }
-            if let Contact::Slide { dir, established } = *state {
-                let dir = if dir == 0.0 { sign(v_t) } else { dir };
-                if v_t * dir < 0.0 || (established && v_t.abs() < k.v_stick) {
-                    *state = Contact::Stick { ax: u[0], ay: u[1] };
-                } else {
-                    *state = Contact::Slide {
-                        dir,
-                        established: established || v_t.abs() >= k.v_stick,
-                    };
-                }
-            }
-            match *state {
-                Contact::Stick { ax, ay } => {
-                    let s = (u[0] - ax) * tx + (u[1] - ay) * ty;
-                    let ft = -k.k_t * s - k.c_t * v_t;
-                    if ft.abs() > k.mu_s * f_n {
-                        // breakaway: slide in the direction the load pushes
-                        let dir = -sign(ft);
-                        *state = Contact::Slide {
-                            dir,
-                            established: false,
-                        };
-                        -k.mu_d * f_n * dir
-                    } else {
-                        ft
-                    }
-                }
-                Contact::Slide { dir, .. } => -k.mu_d * f_n * dir,
-                Contact::Free => 0.0,
-            }
+            let avt = v_t.abs();
+            // every new impact starts sliding in the direction of v_t, established —
+            // unless it arrives with |v_t| below the stick threshold, when it adheres at
+            // once (as Code_Aster's CHOC: sliding needs |v_t| above the threshold); a
+            // full μ F_n against a near-zero v_t would kick the tube backwards
+            let free = st.code.eq(V::splat(FREE));
+            let sliding = st.code.ne(V::splat(STICK));
+            let dir0 = pick(free, sign(v_t), st.dir);
+            let est0 = free | st.established.ne(zero);
+            // a slide sticks when v_t reverses within the step or, once established,
+            // |v_t| < v_stick; it is anchored at the current contact-point position
+            let dir1 = pick(dir0.eq(zero), sign(v_t), dir0);
+            let to_stick = (v_t * dir1).lt(zero) | (est0 & avt.lt(k.v_stick));
+            let stick_now = sliding & to_stick;
+            let ax = pick(stick_now, ux, st.ax);
+            let ay = pick(stick_now, uy, st.ay);
+            let sticking = !sliding | to_stick;
+            // sticking: F_t = −K_t (s − s₀) − C_t v_t; breakaway when |F_t| > μ_s F_n,
+            // sliding in the direction the load pushes; sliding: F_t = −μ_d F_n dir
+            let s = (ux - ax) * tx + (uy - ay) * ty;
+            let ft_stick = k.neg_k_t * s - k.c_t * v_t;
+            let holds = sticking & !ft_stick.abs().gt(k.mu_s * f_n);
+            let dir = pick(sticking, -sign(ft_stick), dir1);
+            let established = !sticking & (est0 | avt.ge(k.v_stick));
+            st.code = pick(
+                touching,
+                pick(holds, V::splat(STICK), V::splat(SLIDE)),
+                V::splat(FREE),
+            );
+            st.dir = dir;
+            st.established = pick(established, V::splat(1.0), zero);
+            st.ax = ax;
+            st.ay = ay;
+            pick(holds, ft_stick, k.neg_mu_d * f_n * dir)
+        }
+        FrictionModel::Regularized => {
+            // F_t = −μ_d F_n v_t / max(|v_t|, v_reg); no stick state, the contact is
+            // marked sliding so that impacts are counted once
+            st.code = pick(touching, V::splat(SLIDE), V::splat(FREE));
+            k.neg_mu_d * f_n * v_t / v_t.abs().max(k.v_reg)
         }
     };
-    out.fx = -f_n * nx + f_t * tx;
-    out.fy = -f_n * ny + f_t * ty;
-    out.f_n = f_n;
-    out.f_t = f_t;
-    out.delta = delta;
-    out.nx = nx;
-    out.ny = ny;
-}
-
-#[inline]
-fn sign(x: f64) -> f64 {
-    if x > 0.0 {
-        1.0
-    } else if x < 0.0 {
-        -1.0
-    } else {
-        0.0
+    let not_finite = pick(rho.is_finite(), zero, V::splat(f64::NAN));
+    ForceLanes {
+        fx: pick(touching, -f_n * nx + f_t * tx, zero),
+        fy: pick(touching, -f_n * ny + f_t * ty, zero),
+        f_n: pick(touching, f_n, zero),
+        f_t: pick(touching, f_t, zero),
+        delta: pick(touching, delta, not_finite),
+        nx: pick(touching, nx, zero),
+        ny: pick(touching, ny, zero),
     }
 }
 
@@ -817,8 +765,9 @@ mod tests {
     }
 
     /// Samples side by side give, bit for bit, what each gives alone, whatever the group
-    /// size; a sample that fails in a group fails as it does alone and leaves the others
-    /// unchanged; a sample with another basis (here φc ≠ 1) or time grid starts a group.
+    /// size (short groups are padded); a sample that fails in a group fails as it does
+    /// alone and leaves the others unchanged; a sample with another basis (here φc ≠ 1),
+    /// time grid or friction law starts a group.
     #[test]
     fn batch_is_bit_identical_to_single_samples() {
         let mut ps: Vec<Params> = (0..7)
@@ -842,13 +791,21 @@ mod tests {
         let mut other_grid = paper("case1", 0.2, 1.0);
         other_grid.time.dt = 2e-5;
         ps.push(other_grid);
+        // the other friction law, between samples of the stick/slip law
+        for (i, mu) in [0.25, 0.3, 0.35].into_iter().enumerate() {
+            let mut p = paper(if i == 1 { "case2" } else { "case1" }, mu, 1.0);
+            if i == 1 {
+                p.friction.model = FrictionModel::Regularized;
+            }
+            ps.push(p);
+        }
         let single: Vec<Result<Run, SimError>> = ps
             .iter()
             .map(|p| simulate(p, &Options::default(), &mut NoHistory))
             .collect();
         assert!(single[2].is_err(), "{:?}", single[2]);
         assert!(single.iter().enumerate().all(|(i, r)| i == 2 || r.is_ok()));
-        for take in [1, 2, 3, 4, ps.len()] {
+        for take in [1, 2, 3, 4, 5, 8, ps.len()] {
             let refs: Vec<&Params> = ps.iter().take(take).collect();
             let batch = simulate_batch(&refs);
             assert_eq!(batch.len(), take);

@@ -3,6 +3,7 @@
 pub mod drive;
 pub mod kernel;
 pub mod params;
+pub(crate) mod simd;
 pub mod stats;
 
 pub use kernel::{

@@ -6,6 +6,7 @@
 //! impacts per second, % of time in contact, mean/RMS/max F_n over contact time.
 
 use super::params::Params;
+use super::simd::Simd;
 use crate::study::schema::Regimes;
 use serde::{Deserialize, Serialize};
 
@@ -224,6 +225,138 @@ impl Accumulator {
     }
 }
 
+/// The running sums of [`Accumulator`] for [`Simd::W`] samples side by side (lane i:
+/// sample i), for the lane kernel. Every lane does the same floating-point operations in
+/// the same order as [`Accumulator::add`] and [`Accumulator::orbit`] do for that sample
+/// alone; a step that does not count for a lane keeps its value by a select, never by an
+/// arithmetic identity, so [`AccLanes::lane`] gives that accumulator bit for bit. Counts
+/// are kept as f64 (exact below 2⁵³ steps).
+pub(crate) struct AccLanes<V: Simd> {
+    steps: u64,
+    contact_steps: V,
+    stick_steps: V,
+    slide_steps: V,
+    impacts: V,
+    wear: V,
+    fn_sum: V,
+    fn_sq: V,
+    fn_max: V,
+    slide_speed: V,
+    impact_speed: V,
+    started: bool,
+    first_x: V,
+    first_y: V,
+    prev_x: V,
+    prev_y: V,
+    windings: V,
+}
+
+impl<V: Simd> Default for AccLanes<V> {
+    fn default() -> Self {
+        let z = V::splat(0.0);
+        AccLanes {
+            steps: 0,
+            contact_steps: z,
+            stick_steps: z,
+            slide_steps: z,
+            impacts: z,
+            wear: z,
+            fn_sum: z,
+            fn_sq: z,
+            fn_max: z,
+            slide_speed: z,
+            impact_speed: z,
+            started: false,
+            first_x: z,
+            first_y: z,
+            prev_x: z,
+            prev_y: z,
+            windings: z,
+        }
+    }
+}
+
+impl<V: Simd> AccLanes<V> {
+    /// One step of the window, every lane: [`Accumulator::add`] followed by
+    /// [`Accumulator::orbit`]`(rx, ry)`.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    pub fn add(
+        &mut self,
+        in_contact: V::M,
+        was_free: V::M,
+        sticking: V::M,
+        f_n: V,
+        v_t: V,
+        v_n: V,
+        rx: V,
+        ry: V,
+    ) {
+        let one = V::splat(1.0);
+        let zero = V::splat(0.0);
+        let pick = V::select;
+        self.steps += 1;
+        let impact = in_contact & was_free;
+        let stick = in_contact & sticking;
+        let slide = in_contact & !sticking;
+        let avt = v_t.abs();
+        self.contact_steps = pick(in_contact, self.contact_steps + one, self.contact_steps);
+        self.impacts = pick(impact, self.impacts + one, self.impacts);
+        self.impact_speed = pick(impact, self.impact_speed + v_n.abs(), self.impact_speed);
+        self.wear = pick(in_contact, self.wear + f_n * avt, self.wear);
+        self.fn_sum = pick(in_contact, self.fn_sum + f_n, self.fn_sum);
+        self.fn_sq = pick(in_contact, self.fn_sq + f_n * f_n, self.fn_sq);
+        self.fn_max = pick(in_contact, self.fn_max.max(f_n), self.fn_max);
+        self.stick_steps = pick(stick, self.stick_steps + one, self.stick_steps);
+        self.slide_steps = pick(slide, self.slide_steps + one, self.slide_steps);
+        self.slide_speed = pick(slide, self.slide_speed + avt, self.slide_speed);
+        // orbit: the first position of the window, then the crossings of the negative
+        // x axis (see Accumulator::orbit)
+        if self.started {
+            let (px, py) = (self.prev_x, self.prev_y);
+            let cross = px * ry - py * rx;
+            let (up, r_up) = (py.ge(zero), ry.ge(zero));
+            let ccw = up & !r_up & cross.gt(zero);
+            let cw = !up & r_up & cross.lt(zero);
+            let turn = pick(ccw, one, pick(cw, -one, zero));
+            self.windings = self.windings + turn;
+        } else {
+            self.first_x = rx;
+            self.first_y = ry;
+            self.started = true;
+        }
+        self.prev_x = rx;
+        self.prev_y = ry;
+    }
+
+    /// The accumulator of lane i alone.
+    pub fn lane(&self, i: usize) -> Accumulator {
+        let n = |x: V| x.lane(i) as u64;
+        Accumulator {
+            steps: self.steps,
+            contact_steps: n(self.contact_steps),
+            stick_steps: n(self.stick_steps),
+            slide_steps: n(self.slide_steps),
+            impacts: n(self.impacts),
+            wear: self.wear.lane(i),
+            fn_sum: self.fn_sum.lane(i),
+            fn_sq: self.fn_sq.lane(i),
+            fn_max: self.fn_max.lane(i),
+            slide_speed: self.slide_speed.lane(i),
+            impact_speed: self.impact_speed.lane(i),
+            first: self
+                .started
+                .then(|| (self.first_x.lane(i), self.first_y.lane(i))),
+            prev: if self.started {
+                (self.prev_x.lane(i), self.prev_y.lane(i))
+            } else {
+                (0.0, 0.0)
+            },
+            windings: self.windings.lane(i) as i64,
+        }
+    }
+}
+
 /// What the regime is decided on (fractions, m/s, turns per drive cycle).
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Motion {
@@ -318,6 +451,41 @@ mod tests {
             Regime::ImpactSliding
         );
         assert_eq!(classify(&r, &m(0.5, 0.7, 0.05, 0.1, 1.0)), Regime::Sticking);
+    }
+
+    /// The lane accumulator gives, bit for bit, the scalar accumulator fed the same steps
+    /// (contacts, impacts, sticking, crossings of the negative x axis both ways).
+    #[test]
+    fn lanes_accumulate_as_the_scalar_accumulator() {
+        let p = crate::study::load_str(crate::study::DELAUNE2000, "paper")
+            .unwrap()
+            .case("case1", &[])
+            .unwrap()
+            .nominal_params();
+        let mut acc = Accumulator::new(&p);
+        let mut lanes = AccLanes::<f64>::default();
+        let mut x: u64 = 12345;
+        let mut rnd = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for k in 0..20_000 {
+            let contact = rnd() < 0.6;
+            let free = rnd() < 0.2;
+            let stick = rnd() < 0.3;
+            let (f_n, v_t, v_n) = (rnd() * 50.0, rnd() - 0.5, rnd() - 0.5);
+            let th = 0.002 * k as f64 + 0.3 * (rnd() - 0.5);
+            let (rx, ry) = (1e-3 * th.cos(), 1e-3 * th.sin());
+            acc.add(contact, free, stick, f_n, v_t, v_n);
+            acc.orbit(rx, ry);
+            lanes.add(contact, free, stick, f_n, v_t, v_n, rx, ry);
+        }
+        let (a, b) = (acc.finish(&p), lanes.lane(0).finish(&p));
+        assert_eq!(format!("{a:?}"), format!("{b:?}"));
+        assert!(a.orbit_turns_per_cycle != 0.0 && a.contact_fraction > 0.5);
+        assert_eq!(a.wbar_w.to_bits(), b.wbar_w.to_bits());
     }
 
     /// The swept angle of a sampled circle, against 2π per turn, both senses, and a
