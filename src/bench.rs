@@ -205,6 +205,7 @@ pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, RunError
         p
     };
     let mut kernel = Vec::new();
+    // ns per step per sample side by side on the runner's kernel, per case
     let mut batch_rate = Vec::new();
     for pc in &cases {
         if pc.rc.study.model != crate::study::schema::Model::Rig {
@@ -259,34 +260,39 @@ pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, RunError
                 .map(|r| r.outputs.wbar_w)
                 .unwrap_or(f64::NAN),
         });
-        let (wall, cpu, r) = best(repeat, || dynamics::simulate_batch(&refs));
-        let per = wall / k as f64;
-        batch_rate.push(1.0 / per);
-        kernel.push(KernelTime {
-            what: format!("{} batch of {k}", pc.id.case),
-            samples: k,
-            steps: n,
-            ns_per_step: per * 1e9 / n as f64,
-            cpu_ns_per_step: cpu / k as f64 * 1e9 / n as f64,
-            ms_per_sample: per * 1e3,
-            wbar_w: r
-                .first()
-                .and_then(|r| r.as_ref().ok())
-                .map(|r| r.outputs.wbar_w)
-                .unwrap_or(f64::NAN),
-        });
+        // side by side on every lane kernel this processor runs, the runner's last
+        // (the widest, what the runner uses)
+        let best_kernel = dynamics::LaneKernel::best();
+        for lk in [dynamics::LaneKernel::Sse2, dynamics::LaneKernel::Avx2] {
+            if !lk.available() {
+                continue;
+            }
+            let (wall, cpu, r) = best(repeat, || dynamics::simulate_batch_on(lk, &refs));
+            let per = wall / k as f64;
+            if lk == best_kernel {
+                batch_rate.push(per * 1e9 / n as f64);
+            }
+            kernel.push(KernelTime {
+                what: format!("{} batch of {k}, {}", pc.id.case, lk.name()),
+                samples: k,
+                steps: n,
+                ns_per_step: per * 1e9 / n as f64,
+                cpu_ns_per_step: cpu / k as f64 * 1e9 / n as f64,
+                ms_per_sample: per * 1e3,
+                wbar_w: r
+                    .first()
+                    .and_then(|r| r.as_ref().ok())
+                    .map(|r| r.outputs.wbar_w)
+                    .unwrap_or(f64::NAN),
+            });
+        }
     }
     // full-length samples per second (the kernel lines of --quick are 2-s samples)
     let full = steps(&nominal) as f64;
     let kernel_samples_per_s = if batch_rate.is_empty() {
         0.0
     } else {
-        let ns: f64 = kernel
-            .iter()
-            .filter(|k| k.samples > 1)
-            .map(|k| k.ns_per_step)
-            .sum::<f64>()
-            / batch_rate.len() as f64;
+        let ns: f64 = batch_rate.iter().sum::<f64>() / batch_rate.len() as f64;
         1e9 / (ns * full)
     };
 
@@ -375,7 +381,7 @@ pub fn text(b: &Bench) -> String {
     for k in &b.kernel {
         let _ = writeln!(
             o,
-            "  {:<24} {:>7.1} ns per step per sample (cpu {:>6.1}), {:>7.2} ms per {}-step sample, W̄ {:.4} mW",
+            "  {:<36} {:>7.1} ns per step per sample (cpu {:>6.1}), {:>7.2} ms per {}-step sample, W̄ {:.4} mW",
             k.what,
             k.ns_per_step,
             k.cpu_ns_per_step,

@@ -42,7 +42,7 @@
 use super::drive::{Drive, OscLanes};
 use super::params::Params;
 #[cfg(target_arch = "x86_64")]
-use super::simd::F64x4;
+use super::simd::{F64x2, F64x4};
 use super::simd::{Mask, Simd};
 use super::stats::{AccLanes, Outputs};
 use crate::study::schema::FrictionModel;
@@ -171,64 +171,127 @@ pub fn simulate<H: HistorySink>(p: &Params, opts: &Options, hist: &mut H) -> Res
         .unwrap_or_else(|| unreachable!("one sample in, one result out"))
 }
 
-/// Samples simulated together in one call of the lane kernel by [`simulate_batch`].
+/// Samples simulated together in one call of the lane kernel by [`simulate_batch`] (a
+/// multiple of every [`LaneKernel`] width).
 pub const BATCH: usize = 4;
 
-/// Simulate several samples (no history, no energy balance, initial rest). On x86-64
-/// processors with AVX2 (detected at run time; the default build stays portable) groups
-/// of [`BATCH`] run side by side in one time loop, one sample per lane of 256-bit
-/// vectors; elsewhere one at a time. Each result is bit-for-bit the one [`simulate`]
-/// gives for that sample alone: the samples share nothing but the loop, and each
-/// sample's floating-point operations are the same IEEE operations, in the same order
-/// (see [`super::simd`]). Samples of a group must have the same number of modes, time
-/// grid and friction law; a sample that does not fit the group before it starts a new
-/// group, and a group short of [`BATCH`] is filled with copies of its last sample whose
-/// results are dropped.
-pub fn simulate_batch(ps: &[&Params]) -> Vec<Result<Run, SimError>> {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        let mut out = Vec::with_capacity(ps.len());
-        let mut rest = ps;
-        while !rest.is_empty() {
-            let first = rest[0];
-            let fits = |q: &&Params| {
-                q.basis.modes.len() == first.basis.modes.len()
-                    && q.time.dt.to_bits() == first.time.dt.to_bits()
-                    && q.time.steps() == first.time.steps()
-                    && q.friction.model == first.friction.model
-            };
-            let n = rest.iter().take(BATCH).take_while(|q| fits(q)).count();
-            let (this, tail) = rest.split_at(n);
-            let g: [&Params; BATCH] = std::array::from_fn(|i| this[i.min(n - 1)]);
-            let (opts, h) = (&Options::default(), &mut NoHistory);
-            // SAFETY: the processor has AVX2 (checked just above)
-            let runs = unsafe {
-                if unit_phi_c(&g) {
-                    lanes_avx2::<false, true>(&g, opts, h)
-                } else {
-                    lanes_avx2::<false, false>(&g, opts, h)
-                }
-            };
-            out.extend(runs.into_iter().take(n));
-            rest = tail;
-        }
-        return out;
+/// The lane kernels a batch can run on. Every one gives the same results bit for bit;
+/// they differ in speed only.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LaneKernel {
+    /// One sample at a time ([`simulate`]).
+    Scalar,
+    /// Two samples side by side in SSE2 registers (every x86-64 processor).
+    Sse2,
+    /// Four samples side by side in AVX registers (x86-64 with AVX2, detected at run time).
+    Avx2,
+}
+
+impl LaneKernel {
+    /// The widest kernel this processor runs.
+    pub fn best() -> Self {
+        [LaneKernel::Avx2, LaneKernel::Sse2]
+            .into_iter()
+            .find(|k| k.available())
+            .unwrap_or(LaneKernel::Scalar)
     }
-    ps.iter()
-        .map(|p| simulate(p, &Options::default(), &mut NoHistory))
-        .collect()
+
+    /// Whether this processor runs it.
+    pub fn available(self) -> bool {
+        match self {
+            LaneKernel::Scalar => true,
+            LaneKernel::Sse2 => cfg!(target_arch = "x86_64"),
+            #[cfg(target_arch = "x86_64")]
+            LaneKernel::Avx2 => std::arch::is_x86_feature_detected!("avx2"),
+            #[cfg(not(target_arch = "x86_64"))]
+            LaneKernel::Avx2 => false,
+        }
+    }
+
+    /// Samples per group.
+    pub fn width(self) -> usize {
+        match self {
+            LaneKernel::Scalar => 1,
+            LaneKernel::Sse2 => 2,
+            LaneKernel::Avx2 => 4,
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            LaneKernel::Scalar => "scalar",
+            LaneKernel::Sse2 => "SSE2 (2 lanes)",
+            LaneKernel::Avx2 => "AVX2 (4 lanes)",
+        }
+    }
+}
+
+/// Simulate several samples (no history, no energy balance, initial rest) on the widest
+/// lane kernel of this processor ([`LaneKernel::best`]).
+pub fn simulate_batch(ps: &[&Params]) -> Vec<Result<Run, SimError>> {
+    simulate_batch_on(LaneKernel::best(), ps)
+}
+
+/// Simulate several samples on lane kernel `kernel` (or one at a time when this
+/// processor does not run it): groups of its width run side by side in one time loop,
+/// one sample per vector lane. Each result is bit-for-bit the one [`simulate`] gives for
+/// that sample alone: the samples share nothing but the loop, and each sample's
+/// floating-point operations are the same IEEE operations, in the same order (see
+/// [`super::simd`]). Samples of a group must have the same number of modes, time grid
+/// and friction law; a sample that does not fit the group before it starts a new group,
+/// and a group short of the width is filled with copies of its last sample whose results
+/// are dropped.
+pub fn simulate_batch_on(kernel: LaneKernel, ps: &[&Params]) -> Vec<Result<Run, SimError>> {
+    let kernel = if kernel.available() {
+        kernel
+    } else {
+        LaneKernel::Scalar
+    };
+    let w = kernel.width();
+    let (opts, h) = (&Options::default(), &mut NoHistory);
+    let mut out = Vec::with_capacity(ps.len());
+    let mut rest = ps;
+    while !rest.is_empty() {
+        let first = rest[0];
+        let fits = |q: &&Params| {
+            q.basis.modes.len() == first.basis.modes.len()
+                && q.time.dt.to_bits() == first.time.dt.to_bits()
+                && q.time.steps() == first.time.steps()
+                && q.friction.model == first.friction.model
+        };
+        let n = rest.iter().take(w).take_while(|q| fits(q)).count();
+        let (this, tail) = rest.split_at(n);
+        let g: Vec<&Params> = (0..w).map(|i| this[i.min(n - 1)]).collect();
+        let pc1 = unit_phi_c(&g);
+        let runs = match kernel {
+            LaneKernel::Scalar => vec![simulate(first, opts, h)],
+            #[cfg(target_arch = "x86_64")]
+            LaneKernel::Sse2 if pc1 => lanes::<F64x2, _, false, true>(&g, opts, h),
+            #[cfg(target_arch = "x86_64")]
+            LaneKernel::Sse2 => lanes::<F64x2, _, false, false>(&g, opts, h),
+            // SAFETY: `available` checked that the processor has AVX2
+            #[cfg(target_arch = "x86_64")]
+            LaneKernel::Avx2 => unsafe { lanes_avx2(&g, pc1) },
+            #[cfg(not(target_arch = "x86_64"))]
+            _ => unreachable!("only the scalar kernel is available here"),
+        };
+        out.extend(runs.into_iter().take(n));
+        rest = tail;
+    }
+    out
 }
 
 /// The lane kernel with four samples in the lanes of 256-bit AVX vectors.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 #[inline(never)]
-fn lanes_avx2<const ENERGY: bool, const PC1: bool>(
-    ps: &[&Params],
-    opts: &Options,
-    hist: &mut NoHistory,
-) -> Vec<Result<Run, SimError>> {
-    lanes::<F64x4, NoHistory, ENERGY, PC1>(ps, opts, hist)
+fn lanes_avx2(ps: &[&Params], pc1: bool) -> Vec<Result<Run, SimError>> {
+    let (opts, h) = (&Options::default(), &mut NoHistory);
+    if pc1 {
+        lanes::<F64x4, NoHistory, false, true>(ps, opts, h)
+    } else {
+        lanes::<F64x4, NoHistory, false, false>(ps, opts, h)
+    }
 }
 
 /// Per-mode constants, lane by lane (the same for the x and y directions), precomputed
@@ -359,7 +422,7 @@ impl<V: Simd> ContactLanes<V> {
 /// contact point's u and v*) are done in one sweep; every quantity is computed with the
 /// same operations in the same order as in two separate passes.
 #[inline(always)]
-fn lanes<V: Simd, H: HistorySink, const ENERGY: bool, const PC1: bool>(
+fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
     ps: &[&Params],
     opts: &Options,
     hist: &mut H,
@@ -435,7 +498,7 @@ fn lanes<V: Simd, H: HistorySink, const ENERGY: bool, const PC1: bool>(
         wy = wy + m.pc::<PC1>(s.vy);
     }
     let (mut fdx, mut fdy) = drive.force();
-    let mut cf = contact_lanes(&ck, model, &mut cs, ux, uy, wx, wy);
+    let mut cf = V::contact(&ck, model, &mut cs, ux, uy, wx, wy);
     let (mut fcx, mut fcy) = (cf.fx, cf.fy);
     if ENERGY {
         for (i, e) in energy.iter_mut().enumerate() {
@@ -467,7 +530,7 @@ fn lanes<V: Simd, H: HistorySink, const ENERGY: bool, const PC1: bool>(
         let last = step + 1 == n_steps;
         // contact at q_{k+1} with the predicted contact-point velocity v*; drive at t_{k+1}
         let was_free = cs.code.eq(V::splat(FREE));
-        cf = contact_lanes(&ck, model, &mut cs, ux, uy, wx, wy);
+        cf = V::contact(&ck, model, &mut cs, ux, uy, wx, wy);
         // (NaN fails every comparison, so `delta <= delta_max` is false for it)
         let sane =
             !cf.delta.gt(ck.delta_max) & !cf.delta.ne(cf.delta) & ux.is_finite() & uy.is_finite();
@@ -655,6 +718,159 @@ fn stored_energy<V: Simd>(
     e
 }
 
+/// The contact law for a lane type: for one lane ([`f64`]) the reference formulation of
+/// the module documentation, with its branches; for vector lanes the branch-free form,
+/// which the tests hold to the reference bit for bit (a batch against each sample alone).
+trait ContactLaw: Simd {
+    #[allow(clippy::too_many_arguments)]
+    fn contact(
+        k: &ContactLanes<Self>,
+        model: FrictionModel,
+        st: &mut StateLanes<Self>,
+        ux: Self,
+        uy: Self,
+        wx: Self,
+        wy: Self,
+    ) -> ForceLanes<Self>;
+}
+
+impl ContactLaw for f64 {
+    #[inline(always)]
+    fn contact(
+        k: &ContactLanes<f64>,
+        model: FrictionModel,
+        st: &mut StateLanes<f64>,
+        ux: f64,
+        uy: f64,
+        wx: f64,
+        wy: f64,
+    ) -> ForceLanes<f64> {
+        contact_force(k, model, st, ux, uy, wx, wy)
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+macro_rules! vector_contact {
+    ($($v:ty),*) => {
+        $(
+            impl ContactLaw for $v {
+                #[inline(always)]
+                fn contact(
+                    k: &ContactLanes<$v>,
+                    model: FrictionModel,
+                    st: &mut StateLanes<$v>,
+                    ux: $v,
+                    uy: $v,
+                    wx: $v,
+                    wy: $v,
+                ) -> ForceLanes<$v> {
+                    contact_lanes(k, model, st, ux, uy, wx, wy)
+                }
+            }
+        )*
+    };
+}
+#[cfg(target_arch = "x86_64")]
+vector_contact!(F64x2, F64x4);
+
+/// Contact and friction force of one sample at contact-point position u and velocity w;
+/// updates the stick/slip state. The reference formulation (module documentation,
+/// Contact and Friction).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn contact_force(
+    k: &ContactLanes<f64>,
+    model: FrictionModel,
+    st: &mut StateLanes<f64>,
+    ux: f64,
+    uy: f64,
+    wx: f64,
+    wy: f64,
+) -> ForceLanes<f64> {
+    let rx = ux - k.x0;
+    let ry = uy - k.y0;
+    let rho = (rx * rx + ry * ry).sqrt();
+    if !(rho > k.c) {
+        st.code = FREE;
+        return ForceLanes {
+            fx: 0.0,
+            fy: 0.0,
+            f_n: 0.0,
+            f_t: 0.0,
+            delta: if rho.is_finite() { 0.0 } else { f64::NAN },
+            nx: 0.0,
+            ny: 0.0,
+        };
+    }
+    let delta = rho - k.c;
+    let (nx, ny) = (rx / rho, ry / rho);
+    let (tx, ty) = (-ny, nx);
+    let d_dot = wx * nx + wy * ny;
+    let v_t = wx * tx + wy * ty;
+    let f = k.kc * delta + k.cc * d_dot;
+    let f_n = if f > 0.0 { f } else { 0.0 };
+    let f_t = match model {
+        FrictionModel::Regularized => {
+            // no stick state; the contact is marked sliding so impacts are counted once
+            st.code = SLIDE;
+            k.neg_mu_d * f_n * v_t / v_t.abs().max(k.v_reg)
+        }
+        FrictionModel::StickSlip => {
+            if st.code == FREE {
+                // every new impact starts sliding in the direction of v_t, established —
+                // unless it arrives with |v_t| below the stick threshold, when it adheres
+                // at once (as Code_Aster's CHOC: sliding needs |v_t| above the threshold);
+                // a full μ F_n against a near-zero v_t would kick the tube backwards
+                st.code = SLIDE;
+                st.dir = sign(v_t);
+                st.established = 1.0;
+            }
+            if st.code == SLIDE {
+                let dir = if st.dir == 0.0 { sign(v_t) } else { st.dir };
+                let established = st.established != 0.0;
+                if v_t * dir < 0.0 || (established && v_t.abs() < k.v_stick) {
+                    // v_t reversed within the step, or slowed below v_stick: stick here
+                    st.code = STICK;
+                    st.ax = ux;
+                    st.ay = uy;
+                } else {
+                    st.dir = dir;
+                    st.established = if established || v_t.abs() >= k.v_stick {
+                        1.0
+                    } else {
+                        0.0
+                    };
+                }
+            }
+            if st.code == STICK {
+                let s = (ux - st.ax) * tx + (uy - st.ay) * ty;
+                let ft = k.neg_k_t * s - k.c_t * v_t;
+                if ft.abs() > k.mu_s * f_n {
+                    // breakaway: slide in the direction the load pushes
+                    let dir = -sign(ft);
+                    st.code = SLIDE;
+                    st.dir = dir;
+                    st.established = 0.0;
+                    k.neg_mu_d * f_n * dir
+                } else {
+                    ft
+                }
+            } else {
+                k.neg_mu_d * f_n * st.dir
+            }
+        }
+    };
+    ForceLanes {
+        fx: -f_n * nx + f_t * tx,
+        fy: -f_n * ny + f_t * ty,
+        f_n,
+        f_t,
+        delta,
+        nx,
+        ny,
+    }
+}
+
 /// sign(x): 1, −1, or 0 (also for NaN), lane by lane.
 #[inline(always)]
 fn sign<V: Simd>(x: V) -> V {
@@ -667,10 +883,11 @@ fn sign<V: Simd>(x: V) -> V {
 }
 
 /// Contact and friction force at contact-point position u and velocity w, lane by lane;
-/// updates the stick/slip state (module documentation, Contact and Friction).
+/// updates the stick/slip state: [`contact_force`] for vector lanes.
 /// Branch-free: every quantity a branch of the formulation needs is computed and the one
 /// the state asks for is selected, which gives each lane exactly the operations of the
 /// branching formulation, in the same order.
+#[cfg(target_arch = "x86_64")]
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn contact_lanes<V: Simd>(
@@ -693,7 +910,8 @@ fn contact_lanes<V: Simd>(
     let (tx, ty) = (-ny, nx);
     let d_dot = wx * nx + wy * ny;
     let v_t = wx * tx + wy * ty;
-    let f_n = (k.kc * delta + k.cc * d_dot).max(zero);
+    let f = k.kc * delta + k.cc * d_dot;
+    let f_n = pick(f.gt(zero), f, zero);
     let f_t = match model {
         FrictionModel::StickSlip => {
             let avt = v_t.abs();
@@ -805,12 +1023,18 @@ mod tests {
             .collect();
         assert!(single[2].is_err(), "{:?}", single[2]);
         assert!(single.iter().enumerate().all(|(i, r)| i == 2 || r.is_ok()));
-        for take in [1, 2, 3, 4, 5, 8, ps.len()] {
-            let refs: Vec<&Params> = ps.iter().take(take).collect();
-            let batch = simulate_batch(&refs);
-            assert_eq!(batch.len(), take);
-            for (i, (b, s)) in batch.iter().zip(&single).enumerate() {
-                assert_eq!(b, s, "sample {i} in groups of up to {take}");
+        for kernel in [LaneKernel::Scalar, LaneKernel::Sse2, LaneKernel::Avx2] {
+            if !kernel.available() {
+                eprintln!("{} not available on this processor", kernel.name());
+                continue;
+            }
+            for take in [1, 2, 3, 4, 5, 8, ps.len()] {
+                let refs: Vec<&Params> = ps.iter().take(take).collect();
+                let batch = simulate_batch_on(kernel, &refs);
+                assert_eq!(batch.len(), take);
+                for (i, (b, s)) in batch.iter().zip(&single).enumerate() {
+                    assert_eq!(b, s, "sample {i} of {take} on {}", kernel.name());
+                }
             }
         }
     }

@@ -7,8 +7,8 @@ pub(crate) mod simd;
 pub mod stats;
 
 pub use kernel::{
-    BATCH, EnergyBalance, HistoryRow, HistorySink, NoHistory, Options, Run, SimError, VecHistory,
-    simulate, simulate_batch,
+    BATCH, EnergyBalance, HistoryRow, HistorySink, LaneKernel, NoHistory, Options, Run, SimError,
+    VecHistory, simulate, simulate_batch, simulate_batch_on,
 };
 pub use params::Params;
 pub use stats::{Outputs, Regime};

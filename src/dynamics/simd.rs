@@ -1,7 +1,8 @@
 //! Lanes of f64 for the kernel: the same IEEE operation on every lane, one sample per
 //! lane. [`Simd`] is implemented by `f64` itself (one lane, any processor) and, on x86-64,
-//! by [`F64x4`] (four lanes in one AVX register, used only inside functions compiled for
-//! AVX2 after run-time detection).
+//! by [`F64x2`] (two lanes in one SSE2 register, every x86-64 processor) and [`F64x4`]
+//! (four lanes in one AVX register, used only inside functions compiled for AVX2 after
+//! run-time detection).
 //!
 //! Every operation is the IEEE operation the scalar code does (+, −, ×, ÷, √ are correctly
 //! rounded in both; negation and |x| touch the sign bit only; comparisons are the ordered
@@ -124,157 +125,209 @@ impl Simd for f64 {
 }
 
 #[cfg(target_arch = "x86_64")]
-pub use avx::F64x4;
+pub use x86::{F64x2, F64x4};
 
 #[cfg(target_arch = "x86_64")]
-mod avx {
-    //! SAFETY of every `unsafe` block here: the AVX intrinsics are only reached from
-    //! functions compiled with `#[target_feature(enable = "avx2")]` that are called after
-    //! `is_x86_feature_detected!("avx2")` (the kernel's dispatch); the types are not
-    //! exported beyond the kernel module tree.
+mod x86 {
+    //! SAFETY of every `unsafe` block here: SSE2 is part of every x86-64 processor (the
+    //! baseline the default build targets), so the SSE2 intrinsics of [`F64x2`] are always
+    //! available; the AVX intrinsics of [`F64x4`] are only reached from functions compiled
+    //! with `#[target_feature(enable = "avx2")]` that are called after
+    //! `is_x86_feature_detected!("avx2")` (the kernel's dispatch). The types are not
+    //! exported beyond the crate.
     use super::{Mask, Simd};
     use std::arch::x86_64::*;
     use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
 
-    /// Four f64 lanes in one AVX register.
-    #[derive(Clone, Copy, Debug)]
-    #[repr(transparent)]
-    pub struct F64x4(__m256d);
+    /// One vector type: its name, mask name, register type, width and intrinsics.
+    macro_rules! vector {
+        (
+            $(#[$doc:meta])* $ty:ident, $mask:ident, $reg:ty, $w:literal,
+            set1: $set1:ident, add: $add:ident, sub: $sub:ident, mul: $mul:ident,
+            div: $div:ident, and: $and:ident, or: $or:ident, xor: $xor:ident,
+            andnot: $andnot:ident, sqrt: $sqrt:ident, max: $max:ident,
+            movemask: $movemask:ident, gt: $gt:expr, lt: $lt:expr, ge: $ge:expr,
+            eq: $eq:expr, ne: $ne:expr, unord: $unord:expr,
+            select: |$m:ident, $a:ident, $b:ident| $select:expr
+        ) => {
+            $(#[$doc])*
+            #[derive(Clone, Copy, Debug)]
+            #[repr(transparent)]
+            pub struct $ty($reg);
 
-    /// A four-lane mask (all ones / all zeros per lane).
-    #[derive(Clone, Copy, Debug)]
-    #[repr(transparent)]
-    pub struct M4(__m256d);
+            /// A lane mask of the same width (all ones / all zeros per lane).
+            #[derive(Clone, Copy, Debug)]
+            #[repr(transparent)]
+            pub struct $mask($reg);
 
-    macro_rules! binop {
-        ($tr:ident, $f:ident, $ty:ident, $intr:ident) => {
-            impl $tr for $ty {
+            impl Add for $ty {
                 type Output = $ty;
                 #[inline(always)]
-                fn $f(self, o: $ty) -> $ty {
-                    unsafe { $ty($intr(self.0, o.0)) }
+                fn add(self, o: $ty) -> $ty {
+                    unsafe { $ty($add(self.0, o.0)) }
+                }
+            }
+            impl Sub for $ty {
+                type Output = $ty;
+                #[inline(always)]
+                fn sub(self, o: $ty) -> $ty {
+                    unsafe { $ty($sub(self.0, o.0)) }
+                }
+            }
+            impl Mul for $ty {
+                type Output = $ty;
+                #[inline(always)]
+                fn mul(self, o: $ty) -> $ty {
+                    unsafe { $ty($mul(self.0, o.0)) }
+                }
+            }
+            impl Div for $ty {
+                type Output = $ty;
+                #[inline(always)]
+                fn div(self, o: $ty) -> $ty {
+                    unsafe { $ty($div(self.0, o.0)) }
+                }
+            }
+            impl Neg for $ty {
+                type Output = $ty;
+                #[inline(always)]
+                fn neg(self) -> $ty {
+                    unsafe { $ty($xor(self.0, $set1(-0.0))) }
+                }
+            }
+            impl BitAnd for $mask {
+                type Output = $mask;
+                #[inline(always)]
+                fn bitand(self, o: $mask) -> $mask {
+                    unsafe { $mask($and(self.0, o.0)) }
+                }
+            }
+            impl BitOr for $mask {
+                type Output = $mask;
+                #[inline(always)]
+                fn bitor(self, o: $mask) -> $mask {
+                    unsafe { $mask($or(self.0, o.0)) }
+                }
+            }
+            impl Not for $mask {
+                type Output = $mask;
+                #[inline(always)]
+                fn not(self) -> $mask {
+                    let ones = f64::from_bits(u64::MAX);
+                    unsafe { $mask($xor(self.0, $set1(ones))) }
+                }
+            }
+            impl Mask for $mask {
+                #[inline(always)]
+                fn any(self) -> bool {
+                    unsafe { $movemask(self.0) != 0 }
+                }
+                #[inline(always)]
+                fn lane(self, i: usize) -> bool {
+                    unsafe { ($movemask(self.0) >> i) & 1 == 1 }
+                }
+            }
+            impl $ty {
+                #[inline(always)]
+                fn to_array(self) -> [f64; $w] {
+                    unsafe { std::mem::transmute::<$reg, [f64; $w]>(self.0) }
+                }
+            }
+            impl Simd for $ty {
+                const W: usize = $w;
+                type M = $mask;
+                #[inline(always)]
+                fn splat(x: f64) -> Self {
+                    unsafe { $ty($set1(x)) }
+                }
+                #[inline(always)]
+                fn from_fn(f: impl FnMut(usize) -> f64) -> Self {
+                    let a: [f64; $w] = std::array::from_fn(f);
+                    unsafe { $ty(std::mem::transmute::<[f64; $w], $reg>(a)) }
+                }
+                #[inline(always)]
+                fn lane(self, i: usize) -> f64 {
+                    self.to_array()[i]
+                }
+                #[inline(always)]
+                fn set_lane(&mut self, i: usize, x: f64) {
+                    let mut a = self.to_array();
+                    a[i] = x;
+                    *self = $ty::from_fn(|j| a[j]);
+                }
+                #[inline(always)]
+                fn sqrt(self) -> Self {
+                    unsafe { $ty($sqrt(self.0)) }
+                }
+                #[inline(always)]
+                fn abs(self) -> Self {
+                    unsafe { $ty($andnot($set1(-0.0), self.0)) }
+                }
+                #[inline(always)]
+                fn max(self, o: Self) -> Self {
+                    // f64::max(a, b) as lowered for x86-64: a NaN → b, else MAXSD(b, a),
+                    // which is b when b > a and a otherwise (on ties and when b is NaN)
+                    unsafe {
+                        let m = $ty($max(o.0, self.0));
+                        $ty::select($mask($unord(self.0, self.0)), o, m)
+                    }
+                }
+                #[inline(always)]
+                fn gt(self, o: Self) -> $mask {
+                    unsafe { $mask($gt(self.0, o.0)) }
+                }
+                #[inline(always)]
+                fn lt(self, o: Self) -> $mask {
+                    unsafe { $mask($lt(self.0, o.0)) }
+                }
+                #[inline(always)]
+                fn ge(self, o: Self) -> $mask {
+                    unsafe { $mask($ge(self.0, o.0)) }
+                }
+                #[inline(always)]
+                fn eq(self, o: Self) -> $mask {
+                    unsafe { $mask($eq(self.0, o.0)) }
+                }
+                #[inline(always)]
+                fn ne(self, o: Self) -> $mask {
+                    unsafe { $mask($ne(self.0, o.0)) }
+                }
+                #[inline(always)]
+                fn is_finite(self) -> $mask {
+                    self.abs().lt($ty::splat(f64::INFINITY))
+                }
+                #[inline(always)]
+                fn select($m: $mask, $a: Self, $b: Self) -> Self {
+                    unsafe { $ty($select) }
                 }
             }
         };
     }
-    binop!(Add, add, F64x4, _mm256_add_pd);
-    binop!(Sub, sub, F64x4, _mm256_sub_pd);
-    binop!(Mul, mul, F64x4, _mm256_mul_pd);
-    binop!(Div, div, F64x4, _mm256_div_pd);
-    binop!(BitAnd, bitand, M4, _mm256_and_pd);
-    binop!(BitOr, bitor, M4, _mm256_or_pd);
 
-    impl Neg for F64x4 {
-        type Output = F64x4;
-        #[inline(always)]
-        fn neg(self) -> F64x4 {
-            unsafe { F64x4(_mm256_xor_pd(self.0, _mm256_set1_pd(-0.0))) }
-        }
-    }
+    vector!(
+        /// Four f64 lanes in one AVX register (only inside AVX2-compiled functions).
+        F64x4, M4, __m256d, 4,
+        set1: _mm256_set1_pd, add: _mm256_add_pd, sub: _mm256_sub_pd, mul: _mm256_mul_pd,
+        div: _mm256_div_pd, and: _mm256_and_pd, or: _mm256_or_pd, xor: _mm256_xor_pd,
+        andnot: _mm256_andnot_pd, sqrt: _mm256_sqrt_pd, max: _mm256_max_pd,
+        movemask: _mm256_movemask_pd, gt: _mm256_cmp_pd::<_CMP_GT_OQ>,
+        lt: _mm256_cmp_pd::<_CMP_LT_OQ>, ge: _mm256_cmp_pd::<_CMP_GE_OQ>,
+        eq: _mm256_cmp_pd::<_CMP_EQ_OQ>, ne: _mm256_cmp_pd::<_CMP_NEQ_UQ>,
+        unord: _mm256_cmp_pd::<_CMP_UNORD_Q>,
+        select: |m, a, b| _mm256_blendv_pd(b.0, a.0, m.0)
+    );
 
-    impl Not for M4 {
-        type Output = M4;
-        #[inline(always)]
-        fn not(self) -> M4 {
-            unsafe {
-                M4(_mm256_xor_pd(
-                    self.0,
-                    _mm256_castsi256_pd(_mm256_set1_epi64x(-1)),
-                ))
-            }
-        }
-    }
-
-    impl Mask for M4 {
-        #[inline(always)]
-        fn any(self) -> bool {
-            unsafe { _mm256_movemask_pd(self.0) != 0 }
-        }
-        #[inline(always)]
-        fn lane(self, i: usize) -> bool {
-            unsafe { (_mm256_movemask_pd(self.0) >> i) & 1 == 1 }
-        }
-    }
-
-    impl F64x4 {
-        #[inline(always)]
-        fn to_array(self) -> [f64; 4] {
-            unsafe { std::mem::transmute::<__m256d, [f64; 4]>(self.0) }
-        }
-        #[inline(always)]
-        fn cmp<const P: i32>(self, o: F64x4) -> M4 {
-            unsafe { M4(_mm256_cmp_pd::<P>(self.0, o.0)) }
-        }
-    }
-
-    impl Simd for F64x4 {
-        const W: usize = 4;
-        type M = M4;
-        #[inline(always)]
-        fn splat(x: f64) -> Self {
-            unsafe { F64x4(_mm256_set1_pd(x)) }
-        }
-        #[inline(always)]
-        fn from_fn(f: impl FnMut(usize) -> f64) -> Self {
-            let a: [f64; 4] = std::array::from_fn(f);
-            unsafe { F64x4(std::mem::transmute::<[f64; 4], __m256d>(a)) }
-        }
-        #[inline(always)]
-        fn lane(self, i: usize) -> f64 {
-            self.to_array()[i]
-        }
-        #[inline(always)]
-        fn set_lane(&mut self, i: usize, x: f64) {
-            let mut a = self.to_array();
-            a[i] = x;
-            *self = F64x4::from_fn(|j| a[j]);
-        }
-        #[inline(always)]
-        fn sqrt(self) -> Self {
-            unsafe { F64x4(_mm256_sqrt_pd(self.0)) }
-        }
-        #[inline(always)]
-        fn abs(self) -> Self {
-            unsafe { F64x4(_mm256_andnot_pd(_mm256_set1_pd(-0.0), self.0)) }
-        }
-        #[inline(always)]
-        fn max(self, o: Self) -> Self {
-            // f64::max(a, b) as lowered for x86-64: a NaN → b, else MAXSD(b, a), which
-            // is b when b > a and a otherwise (a on ties and when b is NaN)
-            unsafe {
-                let m = F64x4(_mm256_max_pd(o.0, self.0));
-                F64x4::select(self.cmp::<_CMP_UNORD_Q>(self), o, m)
-            }
-        }
-        #[inline(always)]
-        fn gt(self, o: Self) -> M4 {
-            self.cmp::<_CMP_GT_OQ>(o)
-        }
-        #[inline(always)]
-        fn lt(self, o: Self) -> M4 {
-            self.cmp::<_CMP_LT_OQ>(o)
-        }
-        #[inline(always)]
-        fn ge(self, o: Self) -> M4 {
-            self.cmp::<_CMP_GE_OQ>(o)
-        }
-        #[inline(always)]
-        fn eq(self, o: Self) -> M4 {
-            self.cmp::<_CMP_EQ_OQ>(o)
-        }
-        #[inline(always)]
-        fn ne(self, o: Self) -> M4 {
-            self.cmp::<_CMP_NEQ_UQ>(o)
-        }
-        #[inline(always)]
-        fn is_finite(self) -> M4 {
-            self.abs().lt(F64x4::splat(f64::INFINITY))
-        }
-        #[inline(always)]
-        fn select(m: M4, a: Self, b: Self) -> Self {
-            unsafe { F64x4(_mm256_blendv_pd(b.0, a.0, m.0)) }
-        }
-    }
+    vector!(
+        /// Two f64 lanes in one SSE2 register (every x86-64 processor). SSE2 has no
+        /// blend instruction: a select is (m ∧ a) ∨ (¬m ∧ b), which moves bits only.
+        F64x2, M2, __m128d, 2,
+        set1: _mm_set1_pd, add: _mm_add_pd, sub: _mm_sub_pd, mul: _mm_mul_pd,
+        div: _mm_div_pd, and: _mm_and_pd, or: _mm_or_pd, xor: _mm_xor_pd,
+        andnot: _mm_andnot_pd, sqrt: _mm_sqrt_pd, max: _mm_max_pd,
+        movemask: _mm_movemask_pd, gt: _mm_cmpgt_pd, lt: _mm_cmplt_pd, ge: _mm_cmpge_pd,
+        eq: _mm_cmpeq_pd, ne: _mm_cmpneq_pd, unord: _mm_cmpunord_pd,
+        select: |m, a, b| _mm_or_pd(_mm_and_pd(m.0, a.0), _mm_andnot_pd(m.0, b.0))
+    );
 }
 
 #[cfg(test)]
@@ -297,8 +350,65 @@ mod tests {
         0.1,
     ];
 
-    /// Every lane operation of the AVX type against the f64 one, bit for bit, on all
-    /// pairs of edge values.
+    /// Every lane operation of a vector type against the f64 one, bit for bit (NaN for
+    /// NaN), on all pairs of edge values, four or two pairs at once.
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    fn check_lanes<V: Simd>() {
+        let n = EDGE.len();
+        for a0 in 0..n {
+            let a = V::from_fn(|i| EDGE[(a0 + i) % n]);
+            for b0 in 0..n {
+                let b = V::from_fn(|i| EDGE[(b0 + 3 * i) % n]);
+                let bits = |x: f64| x.to_bits();
+                for i in 0..V::W {
+                    let (x, y) = (a.lane(i), b.lane(i));
+                    // (NaN payloads may differ where the compiler commutes operands)
+                    let same = |v: V, s: f64, what: &str| {
+                        let v = v.lane(i);
+                        assert!(
+                            bits(v) == bits(s) || (v.is_nan() && s.is_nan()),
+                            "{what}({x}, {y}): {v} vs {s}"
+                        )
+                    };
+                    same(a + b, x + y, "add");
+                    same(a - b, x - y, "sub");
+                    same(a * b, x * y, "mul");
+                    same(a / b, x / y, "div");
+                    same(-a, -x, "neg");
+                    same(a.sqrt(), x.sqrt(), "sqrt");
+                    same(a.abs(), x.abs(), "abs");
+                    same(Simd::max(a, b), Simd::max(x, y), "max");
+                    same(V::select(a.gt(b), a, b), if x > y { x } else { y }, "sel");
+                    assert_eq!(a.gt(b).lane(i), x > y);
+                    assert_eq!(a.lt(b).lane(i), x < y);
+                    assert_eq!(a.ge(b).lane(i), x >= y);
+                    assert_eq!(a.eq(b).lane(i), x == y);
+                    assert_eq!(a.ne(b).lane(i), x != y);
+                    assert_eq!((!a.ne(b)).lane(i), x == y);
+                    assert_eq!(a.is_finite().lane(i), x.is_finite());
+                    assert!(!(a.gt(b) & a.lt(b)).lane(i));
+                    // (`x != y` would be wrong: it is true for NaN)
+                    let ordered_ne = x.partial_cmp(&y).is_some_and(|o| o.is_ne());
+                    assert_eq!((a.gt(b) | a.lt(b)).lane(i), ordered_ne);
+                    assert_eq!(
+                        (a.gt(b) | a.lt(b)).any(),
+                        (0..V::W).any(|j| {
+                            let (x, y) = (a.lane(j), b.lane(j));
+                            x > y || x < y
+                        })
+                    );
+                }
+            }
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn sse2_lanes_are_the_scalar_operations() {
+        check_lanes::<F64x2>();
+    }
+
     #[cfg(target_arch = "x86_64")]
     #[test]
     fn avx_lanes_are_the_scalar_operations() {
@@ -308,50 +418,7 @@ mod tests {
         }
         #[target_feature(enable = "avx2")]
         fn check() {
-            let n = EDGE.len();
-            for a0 in 0..n {
-                // lanes: four different pairs (a, b) at once
-                let a = F64x4::from_fn(|i| EDGE[(a0 + i) % n]);
-                for b0 in 0..n {
-                    let b = F64x4::from_fn(|i| EDGE[(b0 + 3 * i) % n]);
-                    let bits = |x: f64| x.to_bits();
-                    for i in 0..4 {
-                        let (x, y) = (a.lane(i), b.lane(i));
-                        // (NaN payloads may differ where the compiler commutes operands)
-                        let same = |v: F64x4, s: f64, what: &str| {
-                            let v = v.lane(i);
-                            assert!(
-                                bits(v) == bits(s) || (v.is_nan() && s.is_nan()),
-                                "{what}({x}, {y}): {v} vs {s}"
-                            )
-                        };
-                        same(a + b, x + y, "add");
-                        same(a - b, x - y, "sub");
-                        same(a * b, x * y, "mul");
-                        same(a / b, x / y, "div");
-                        same(-a, -x, "neg");
-                        same(a.sqrt(), x.sqrt(), "sqrt");
-                        same(a.abs(), x.abs(), "abs");
-                        same(Simd::max(a, b), Simd::max(x, y), "max");
-                        same(
-                            F64x4::select(a.gt(b), a, b),
-                            if x > y { x } else { y },
-                            "sel",
-                        );
-                        assert_eq!(a.gt(b).lane(i), x > y);
-                        assert_eq!(a.lt(b).lane(i), x < y);
-                        assert_eq!(a.ge(b).lane(i), x >= y);
-                        assert_eq!(a.eq(b).lane(i), x == y);
-                        assert_eq!(a.ne(b).lane(i), x != y);
-                        assert_eq!((!a.ne(b)).lane(i), x == y);
-                        assert_eq!(a.is_finite().lane(i), x.is_finite());
-                        assert!(!(a.gt(b) & a.lt(b)).lane(i));
-                        // (`x != y` would be wrong: it is true for NaN)
-                        let ordered_ne = x.partial_cmp(&y).is_some_and(|o| o.is_ne());
-                        assert_eq!((a.gt(b) | a.lt(b)).lane(i), ordered_ne);
-                    }
-                }
-            }
+            check_lanes::<F64x4>();
         }
         // SAFETY: AVX2 detected above
         unsafe { check() }
