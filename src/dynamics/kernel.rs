@@ -790,7 +790,9 @@ fn contact_force(
     let rx = ux - k.x0;
     let ry = uy - k.y0;
     let rho = (rx * rx + ry * ry).sqrt();
-    if !(rho > k.c) {
+    // (NaN: not touching; the NaN penetration below reports the divergence)
+    let touching = rho > k.c;
+    if !touching {
         st.code = FREE;
         return ForceLanes {
             fx: 0.0,

@@ -395,7 +395,7 @@ mod tests {
                         (a.gt(b) | a.lt(b)).any(),
                         (0..V::W).any(|j| {
                             let (x, y) = (a.lane(j), b.lane(j));
-                            x > y || x < y
+                            x.partial_cmp(&y).is_some_and(|o| o.is_ne())
                         })
                     );
                 }
