@@ -595,7 +595,53 @@ fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
         let (mut pwx, mut pwy) = (zero, zero);
         let mut pdamp = [0.0f64; 4];
         let mut e_fin = [0.0f64; 4];
-        for (j, (m, s)) in modes.iter().zip(st.iter_mut()).enumerate() {
+        // K modes at a time, their operations interleaved (each mode's own operations
+        // and the order of the sums over modes unchanged): K times the independent work
+        // in the processor's scheduling window
+        const K: usize = 2;
+        let paired = if ENERGY { 0 } else { n / K * K };
+        for (mm, ss) in modes[..paired]
+            .chunks_exact(K)
+            .zip(st[..paired].chunks_exact_mut(K))
+        {
+            let fx: [V; K] = std::array::from_fn(|t| mm[t].phi_d * fdx + mm[t].pc::<PC1>(fcx));
+            let fy: [V; K] = std::array::from_fn(|t| mm[t].phi_d * fdy + mm[t].pc::<PC1>(fcy));
+            let ax: [V; K] = std::array::from_fn(|t| {
+                (fx[t] - mm[t].c * ss[t].px - mm[t].k * ss[t].qx) * mm[t].inv_m
+            });
+            let ay: [V; K] = std::array::from_fn(|t| {
+                (fy[t] - mm[t].c * ss[t].py - mm[t].k * ss[t].qy) * mm[t].inv_m
+            });
+            let hx: [V; K] = std::array::from_fn(|t| vh2 * ax[t]);
+            let hy: [V; K] = std::array::from_fn(|t| vh2 * ay[t]);
+            let v1x: [V; K] = std::array::from_fn(|t| ss[t].vx + hx[t]);
+            let v1y: [V; K] = std::array::from_fn(|t| ss[t].vy + hy[t]);
+            for t in 0..K {
+                vfx = vfx + mm[t].pc::<PC1>(v1x[t]);
+                vfy = vfy + mm[t].pc::<PC1>(v1y[t]);
+            }
+            for t in 0..K {
+                ss[t].vx = v1x[t] + hx[t];
+                ss[t].vy = v1y[t] + hy[t];
+            }
+            for t in 0..K {
+                ss[t].qx = ss[t].qx + vdt * ss[t].vx;
+                ss[t].qy = ss[t].qy + vdt * ss[t].vy;
+            }
+            for t in 0..K {
+                u1x = u1x + mm[t].pc::<PC1>(ss[t].qx);
+                u1y = u1y + mm[t].pc::<PC1>(ss[t].qy);
+            }
+            for t in 0..K {
+                ss[t].px = ss[t].vx + hx[t];
+                ss[t].py = ss[t].vy + hy[t];
+            }
+            for t in 0..K {
+                w1x = w1x + mm[t].pc::<PC1>(ss[t].px);
+                w1y = w1y + mm[t].pc::<PC1>(ss[t].py);
+            }
+        }
+        for (j, (m, s)) in modes.iter().zip(st.iter_mut()).enumerate().skip(paired) {
             let ax = (m.phi_d * fdx + m.pc::<PC1>(fcx) - m.c * s.px - m.k * s.qx) * m.inv_m;
             let ay = (m.phi_d * fdy + m.pc::<PC1>(fcy) - m.c * s.py - m.k * s.qy) * m.inv_m;
             let (hax, hay) = (vh2 * ax, vh2 * ay);
