@@ -525,12 +525,16 @@ fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
 
     let (vh2, vdt) = (V::splat(h2), V::splat(dt));
     let mut alive = V::W;
+    let mut pending: Option<StepStats<V>> = None;
     for step in 0..n_steps {
         let t1 = (step + 1) as f64 * dt;
         let last = step + 1 == n_steps;
         // contact at q_{k+1} with the predicted contact-point velocity v*; drive at t_{k+1}
         let was_free = cs.code.eq(V::splat(FREE));
         cf = V::contact(&ck, model, &mut cs, ux, uy, wx, wy);
+        if let Some(p) = pending.take() {
+            p.add_to(&mut acc);
+        }
         // (NaN fails every comparison, so `delta <= delta_max` is false for it)
         let sane =
             !cf.delta.gt(ck.delta_max) & !cf.delta.ne(cf.delta) & ux.is_finite() & uy.is_finite();
@@ -682,17 +686,18 @@ fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
         let (tx, ty) = (-cf.ny, cf.nx);
         let v_t = vfx * tx + vfy * ty;
         if step + 1 > i_avg {
-            let v_n = vfx * cf.nx + vfy * cf.ny;
-            acc.add(
-                cf.delta.gt(zero),
+            // added to the statistics after the next step's contact force: independent
+            // work for the processor while that force's long dependency chain runs
+            pending = Some(StepStats {
+                in_contact: cf.delta.gt(zero),
                 was_free,
-                cs.code.eq(V::splat(STICK)),
-                cf.f_n,
+                sticking: cs.code.eq(V::splat(STICK)),
+                f_n: cf.f_n,
                 v_t,
-                v_n,
-                ux - ck.x0,
-                uy - ck.y0,
-            );
+                v_n: vfx * cf.nx + vfy * cf.ny,
+                rx: ux - ck.x0,
+                ry: uy - ck.y0,
+            });
         }
         if let Some(from) = hist_from
             && step + 1 >= from
@@ -734,6 +739,9 @@ fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
         }
         (ux, uy, wx, wy) = (u1x, u1y, w1x, w1y);
     }
+    if let Some(p) = pending.take() {
+        p.add_to(&mut acc);
+    }
     error
         .into_iter()
         .enumerate()
@@ -745,6 +753,35 @@ fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
             }),
         })
         .collect()
+}
+
+/// One step's contribution to the statistics of the window, kept until it is added.
+#[derive(Clone, Copy)]
+struct StepStats<V: Simd> {
+    in_contact: V::M,
+    was_free: V::M,
+    sticking: V::M,
+    f_n: V,
+    v_t: V,
+    v_n: V,
+    rx: V,
+    ry: V,
+}
+
+impl<V: Simd> StepStats<V> {
+    #[inline(always)]
+    fn add_to(self, acc: &mut AccLanes<V>) {
+        acc.add(
+            self.in_contact,
+            self.was_free,
+            self.sticking,
+            self.f_n,
+            self.v_t,
+            self.v_n,
+            self.rx,
+            self.ry,
+        );
+    }
 }
 
 /// Kinetic + modal strain + contact spring energy of lane `i` (J).
