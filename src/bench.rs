@@ -307,12 +307,7 @@ pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, RunError
                 let t0 = Instant::now();
                 let report = runner::run(study, &run_opts(threads, Some(tmp.clone())))?;
                 let t1 = Instant::now();
-                // the report on as many threads as the run
-                let pool = rayon::ThreadPoolBuilder::new()
-                    .num_threads(threads)
-                    .build()
-                    .map_err(|e| RunError::Input(format!("cannot start {threads} threads: {e}")))?;
-                pool.install(|| crate::report::write_report(&report.out))?;
+                crate::report::write_report(&report.out)?;
                 let wall = t0.elapsed().as_secs_f64();
                 let report_s = t1.elapsed().as_secs_f64();
                 let n = report.computed;

@@ -224,11 +224,7 @@ fn run_study(args: RunArgs, out: &mut impl Write) -> Result<()> {
     let report = runner::run(&s, &opts)?;
     out.write_all(cli::run_text(&report.summary, &report.out).as_bytes())?;
     if report.summary.shard.is_none() {
-        // the report on as many threads as the run
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(report.threads)
-            .build()?;
-        let html = pool.install(|| wearwork::report::write_report(&report.out))?;
+        let html = wearwork::report::write_report(&report.out)?;
         writeln!(out, "report: {}", html.display())?;
     }
     writeln!(

@@ -1008,12 +1008,7 @@ fn case_view(
         });
     }
     let motions = if rig {
-        // each is one simulation with its history: in parallel (on the current rayon pool)
-        use rayon::prelude::*;
-        a.representatives
-            .par_iter()
-            .map(|r| motion(rc, r))
-            .collect()
+        a.representatives.iter().map(|r| motion(rc, r)).collect()
     } else {
         Vec::new()
     };
