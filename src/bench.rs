@@ -246,35 +246,12 @@ pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, RunError
                 })
                 .collect::<Vec<_>>()
         });
-        let per = wall / k as f64;
-        kernel.push(KernelTime {
-            what: format!("{} {k} alone in a row", pc.id.case),
-            samples: 1,
-            steps: n,
-            ns_per_step: per * 1e9 / n as f64,
-            cpu_ns_per_step: cpu / k as f64 * 1e9 / n as f64,
-            ms_per_sample: per * 1e3,
-            wbar_w: r
-                .first()
-                .and_then(|r| r.as_ref().ok())
-                .map(|r| r.outputs.wbar_w)
-                .unwrap_or(f64::NAN),
-        });
-        // side by side on every lane kernel this processor runs, the runner's last
-        // (the widest, what the runner uses)
-        let best_kernel = dynamics::LaneKernel::best();
-        for lk in [dynamics::LaneKernel::Sse2, dynamics::LaneKernel::Avx2] {
-            if !lk.available() {
-                continue;
-            }
-            let (wall, cpu, r) = best(repeat, || dynamics::simulate_batch_on(lk, &refs));
+        // one line: k samples in `wall` (`cpu`) seconds, the first one's W̄
+        let line = |what: String, samples, wall: f64, cpu: f64, r: &[Result<dynamics::Run, _>]| {
             let per = wall / k as f64;
-            if lk == best_kernel {
-                batch_rate.push(per * 1e9 / n as f64);
-            }
-            kernel.push(KernelTime {
-                what: format!("{} batch of {k}, {}", pc.id.case, lk.name()),
-                samples: k,
+            KernelTime {
+                what,
+                samples,
                 steps: n,
                 ns_per_step: per * 1e9 / n as f64,
                 cpu_ns_per_step: cpu / k as f64 * 1e9 / n as f64,
@@ -284,7 +261,29 @@ pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, RunError
                     .and_then(|r| r.as_ref().ok())
                     .map(|r| r.outputs.wbar_w)
                     .unwrap_or(f64::NAN),
-            });
+            }
+        };
+        let what = format!("{} {k} alone in a row", pc.id.case);
+        kernel.push(line(what, 1, wall, cpu, &r));
+        // side by side on every lane kernel this processor runs, the runner's last
+        // (the widest, what the runner uses)
+        let best_kernel = dynamics::LaneKernel::best();
+        for lk in [dynamics::LaneKernel::Sse2, dynamics::LaneKernel::Avx2] {
+            if !lk.available() {
+                continue;
+            }
+            let (wall, cpu, r) = best(repeat, || dynamics::simulate_batch_on(lk, &refs));
+            let row = line(
+                format!("{} batch of {k}, {}", pc.id.case, lk.name()),
+                k,
+                wall,
+                cpu,
+                &r,
+            );
+            if lk == best_kernel {
+                batch_rate.push(row.ns_per_step);
+            }
+            kernel.push(row);
         }
     }
     // full-length samples per second (the kernel lines of --quick are 2-s samples)

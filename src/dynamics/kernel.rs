@@ -44,7 +44,7 @@ use super::params::Params;
 #[cfg(target_arch = "x86_64")]
 use super::simd::{F64x2, F64x4};
 use super::simd::{Mask, Simd};
-use super::stats::{AccLanes, Outputs};
+use super::stats::{AccLanes, Outputs, StepStats};
 use crate::study::schema::FrictionModel;
 use serde::Serialize;
 
@@ -498,7 +498,7 @@ fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
         wy = wy + m.pc::<PC1>(s.vy);
     }
     let (mut fdx, mut fdy) = drive.force();
-    let mut cf = V::contact(&ck, model, &mut cs, ux, uy, wx, wy);
+    let mut cf = V::contact(&ck, model, &mut cs, At { ux, uy, wx, wy });
     let (mut fcx, mut fcy) = (cf.fx, cf.fy);
     if ENERGY {
         for (i, e) in energy.iter_mut().enumerate() {
@@ -531,9 +531,9 @@ fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
         let last = step + 1 == n_steps;
         // contact at q_{k+1} with the predicted contact-point velocity v*; drive at t_{k+1}
         let was_free = cs.code.eq(V::splat(FREE));
-        cf = V::contact(&ck, model, &mut cs, ux, uy, wx, wy);
+        cf = V::contact(&ck, model, &mut cs, At { ux, uy, wx, wy });
         if let Some(p) = pending.take() {
-            p.add_to(&mut acc);
+            acc.add(p);
         }
         // (NaN fails every comparison, so `delta <= delta_max` is false for it)
         let sane =
@@ -628,9 +628,9 @@ fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
                 ss[t].vx = v1x[t] + hx[t];
                 ss[t].vy = v1y[t] + hy[t];
             }
-            for t in 0..K {
-                ss[t].qx = ss[t].qx + vdt * ss[t].vx;
-                ss[t].qy = ss[t].qy + vdt * ss[t].vy;
+            for s in ss.iter_mut() {
+                s.qx = s.qx + vdt * s.vx;
+                s.qy = s.qy + vdt * s.vy;
             }
             for t in 0..K {
                 u1x = u1x + mm[t].pc::<PC1>(ss[t].qx);
@@ -740,7 +740,7 @@ fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
         (ux, uy, wx, wy) = (u1x, u1y, w1x, w1y);
     }
     if let Some(p) = pending.take() {
-        p.add_to(&mut acc);
+        acc.add(p);
     }
     error
         .into_iter()
@@ -753,35 +753,6 @@ fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
             }),
         })
         .collect()
-}
-
-/// One step's contribution to the statistics of the window, kept until it is added.
-#[derive(Clone, Copy)]
-struct StepStats<V: Simd> {
-    in_contact: V::M,
-    was_free: V::M,
-    sticking: V::M,
-    f_n: V,
-    v_t: V,
-    v_n: V,
-    rx: V,
-    ry: V,
-}
-
-impl<V: Simd> StepStats<V> {
-    #[inline(always)]
-    fn add_to(self, acc: &mut AccLanes<V>) {
-        acc.add(
-            self.in_contact,
-            self.was_free,
-            self.sticking,
-            self.f_n,
-            self.v_t,
-            self.v_n,
-            self.rx,
-            self.ry,
-        );
-    }
 }
 
 /// Kinetic + modal strain + contact spring energy of lane `i` (J).
@@ -801,20 +772,20 @@ fn stored_energy<V: Simd>(
     e
 }
 
-/// The contact law for a lane type: for one lane ([`f64`]) the reference formulation of
-/// the module documentation, with its branches; for vector lanes the branch-free form,
-/// which the tests hold to the reference bit for bit (a batch against each sample alone).
+/// The contact law for a lane type: for vector lanes the branch-free [`contact_lanes`];
+/// for one lane ([`f64`]) the reference formulation of the module documentation, with its
+/// branches ([`contact_force`]). The tests hold the first to the second bit for bit (a
+/// batch against each sample alone).
 trait ContactLaw: Simd {
-    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
     fn contact(
         k: &ContactLanes<Self>,
         model: FrictionModel,
         st: &mut StateLanes<Self>,
-        ux: Self,
-        uy: Self,
-        wx: Self,
-        wy: Self,
-    ) -> ForceLanes<Self>;
+        at: At<Self>,
+    ) -> ForceLanes<Self> {
+        contact_lanes(k, model, st, at)
+    }
 }
 
 impl ContactLaw for f64 {
@@ -823,53 +794,37 @@ impl ContactLaw for f64 {
         k: &ContactLanes<f64>,
         model: FrictionModel,
         st: &mut StateLanes<f64>,
-        ux: f64,
-        uy: f64,
-        wx: f64,
-        wy: f64,
+        at: At<f64>,
     ) -> ForceLanes<f64> {
-        contact_force(k, model, st, ux, uy, wx, wy)
+        contact_force(k, model, st, at)
     }
 }
 
 #[cfg(target_arch = "x86_64")]
-macro_rules! vector_contact {
-    ($($v:ty),*) => {
-        $(
-            impl ContactLaw for $v {
-                #[inline(always)]
-                fn contact(
-                    k: &ContactLanes<$v>,
-                    model: FrictionModel,
-                    st: &mut StateLanes<$v>,
-                    ux: $v,
-                    uy: $v,
-                    wx: $v,
-                    wy: $v,
-                ) -> ForceLanes<$v> {
-                    contact_lanes(k, model, st, ux, uy, wx, wy)
-                }
-            }
-        )*
-    };
-}
+impl ContactLaw for F64x2 {}
 #[cfg(target_arch = "x86_64")]
-vector_contact!(F64x2, F64x4);
+impl ContactLaw for F64x4 {}
+
+/// Contact-point position u and velocity w (m, m/s), lane by lane.
+#[derive(Debug, Clone, Copy)]
+struct At<V> {
+    ux: V,
+    uy: V,
+    wx: V,
+    wy: V,
+}
 
 /// Contact and friction force of one sample at contact-point position u and velocity w;
 /// updates the stick/slip state. The reference formulation (module documentation,
 /// Contact and Friction).
-#[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn contact_force(
     k: &ContactLanes<f64>,
     model: FrictionModel,
     st: &mut StateLanes<f64>,
-    ux: f64,
-    uy: f64,
-    wx: f64,
-    wy: f64,
+    at: At<f64>,
 ) -> ForceLanes<f64> {
+    let At { ux, uy, wx, wy } = at;
     let rx = ux - k.x0;
     let ry = uy - k.y0;
     let rho = (rx * rx + ry * ry).sqrt();
@@ -972,18 +927,14 @@ fn sign<V: Simd>(x: V) -> V {
 /// Branch-free: every quantity a branch of the formulation needs is computed and the one
 /// the state asks for is selected, which gives each lane exactly the operations of the
 /// branching formulation, in the same order.
-#[cfg(target_arch = "x86_64")]
-#[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn contact_lanes<V: Simd>(
     k: &ContactLanes<V>,
     model: FrictionModel,
     st: &mut StateLanes<V>,
-    ux: V,
-    uy: V,
-    wx: V,
-    wy: V,
+    at: At<V>,
 ) -> ForceLanes<V> {
+    let At { ux, uy, wx, wy } = at;
     let pick = V::select;
     let zero = V::splat(0.0);
     let rx = ux - k.x0;

@@ -225,6 +225,22 @@ impl Accumulator {
     }
 }
 
+/// One step's contribution to the statistics, lane by lane: the arguments of
+/// [`Accumulator::add`] and [`Accumulator::orbit`].
+#[derive(Clone, Copy)]
+pub(crate) struct StepStats<V: Simd> {
+    pub in_contact: V::M,
+    pub was_free: V::M,
+    pub sticking: V::M,
+    /// Normal force (N), tangential and normal velocity (m/s).
+    pub f_n: V,
+    pub v_t: V,
+    pub v_n: V,
+    /// Position relative to the support centre (m).
+    pub rx: V,
+    pub ry: V,
+}
+
 /// The running sums of [`Accumulator`] for [`Simd::W`] samples side by side (lane i:
 /// sample i), for the lane kernel. Every lane does the same floating-point operations in
 /// the same order as [`Accumulator::add`] and [`Accumulator::orbit`] do for that sample
@@ -279,19 +295,18 @@ impl<V: Simd> Default for AccLanes<V> {
 impl<V: Simd> AccLanes<V> {
     /// One step of the window, every lane: [`Accumulator::add`] followed by
     /// [`Accumulator::orbit`]`(rx, ry)`.
-    #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    pub fn add(
-        &mut self,
-        in_contact: V::M,
-        was_free: V::M,
-        sticking: V::M,
-        f_n: V,
-        v_t: V,
-        v_n: V,
-        rx: V,
-        ry: V,
-    ) {
+    pub fn add(&mut self, s: StepStats<V>) {
+        let StepStats {
+            in_contact,
+            was_free,
+            sticking,
+            f_n,
+            v_t,
+            v_n,
+            rx,
+            ry,
+        } = s;
         let one = V::splat(1.0);
         let zero = V::splat(0.0);
         let pick = V::select;
@@ -480,7 +495,16 @@ mod tests {
             let (rx, ry) = (1e-3 * th.cos(), 1e-3 * th.sin());
             acc.add(contact, free, stick, f_n, v_t, v_n);
             acc.orbit(rx, ry);
-            lanes.add(contact, free, stick, f_n, v_t, v_n, rx, ry);
+            lanes.add(StepStats {
+                in_contact: contact,
+                was_free: free,
+                sticking: stick,
+                f_n,
+                v_t,
+                v_n,
+                rx,
+                ry,
+            });
         }
         let (a, b) = (acc.finish(&p), lanes.lane(0).finish(&p));
         assert_eq!(format!("{a:?}"), format!("{b:?}"));
