@@ -12,7 +12,7 @@ pub mod provenance;
 
 use crate::analysis::{self, CaseAnalysis};
 use crate::dynamics::{self, Options, VecHistory};
-use crate::runner::csv::{CaseFile, parse_rows};
+use crate::runner::csv::{CaseFile, Row, parse_rows};
 use crate::runner::{CaseIdentity, RunError, Summary, analysis_input, io, write_atomic};
 use crate::study::schema::{Basis, Model};
 use crate::study::{self, LoadedStudy, ResolvedCase, build_basis};
@@ -435,30 +435,10 @@ pub fn write_report(dir: &Path) -> Result<PathBuf, RunError> {
 /// The scorecard of a run folder: its study's expectations measured on its saved samples
 /// (recomputed, so it reflects this program's analysis). None when the study has none.
 pub fn scorecard(dir: &Path) -> Result<Option<crate::analysis::expect::Scorecard>, RunError> {
-    let study_path = dir.join("study.yaml");
-    if !study_path.exists() || !dir.join("summary.json").exists() {
-        return Err(RunError::Input(format!(
-            "{} is not a wearwork run folder (it needs the study.yaml and summary.json that `wearwork run` writes)",
-            dir.display()
-        )));
-    }
-    let text = fs::read_to_string(&study_path).map_err(io("cannot read", &study_path))?;
-    let loaded = study::load_str(&text, &study_path.display().to_string())?;
-    let summary: Summary = read_json(&dir.join("summary.json"))?;
-    if summary.shard.is_some() {
-        return Err(RunError::Input(format!(
-            "{} holds one shard of a run; merge the shards (`wearwork merge`) first",
-            dir.display()
-        )));
-    }
+    let (loaded, summary) = open_run(dir)?;
     let mut analysed = Vec::new();
     for cs in &summary.cases {
-        let cdir = dir.join(&cs.name);
-        let id: CaseIdentity = read_json(&cdir.join("run.json"))?;
-        let file = CaseFile::new(&cdir);
-        let csv_text = fs::read_to_string(file.csv()).map_err(io("cannot read", &file.csv()))?;
-        let mut rows = parse_rows(&csv_text, &id, &file.csv())?;
-        rows.sort_by_key(|r| r.index);
+        let (id, rows) = case_rows(dir, &cs.name)?;
         if !rows.iter().any(|r| r.error.is_empty()) {
             continue;
         }
@@ -474,8 +454,8 @@ pub fn scorecard(dir: &Path) -> Result<Option<crate::analysis::expect::Scorecard
     Ok(crate::runner::scorecard(&loaded.study.expect, &analysed))
 }
 
-/// The report of a run folder, as HTML.
-pub fn render(dir: &Path) -> Result<String, RunError> {
+/// The study and summary of a complete (unsharded) run folder.
+fn open_run(dir: &Path) -> Result<(LoadedStudy, Summary), RunError> {
     let study_path = dir.join("study.yaml");
     if !study_path.exists() || !dir.join("summary.json").exists() {
         return Err(RunError::Input(format!(
@@ -491,10 +471,27 @@ pub fn render(dir: &Path) -> Result<String, RunError> {
     let summary: Summary = read_json(&dir.join("summary.json"))?;
     if summary.shard.is_some() {
         return Err(RunError::Input(format!(
-            "{} holds one shard of a run; merge the shards (`wearwork merge`) and report the merged folder",
+            "{} holds one shard of a run; merge the shards (`wearwork merge`) and use the merged folder",
             dir.display()
         )));
     }
+    Ok((loaded, summary))
+}
+
+/// A case's identity and its rows in sample order (the CSV text is dropped here).
+fn case_rows(dir: &Path, case: &str) -> Result<(CaseIdentity, Vec<Row>), RunError> {
+    let cdir = dir.join(case);
+    let id: CaseIdentity = read_json(&cdir.join("run.json"))?;
+    let file = CaseFile::new(&cdir);
+    let csv_text = fs::read_to_string(file.csv()).map_err(io("cannot read", &file.csv()))?;
+    let mut rows = parse_rows(&csv_text, &id, &file.csv())?;
+    rows.sort_by_key(|r| r.index);
+    Ok((id, rows))
+}
+
+/// The report of a run folder, as HTML.
+pub fn render(dir: &Path) -> Result<String, RunError> {
+    let (loaded, summary) = open_run(dir)?;
     let prov_json: serde_json::Value =
         read_json(&dir.join("provenance.json")).unwrap_or(serde_json::Value::Null);
     let template = {
@@ -538,13 +535,7 @@ fn context(
             sweep_points.push((p, cs.clone()));
             continue;
         }
-        let cdir = dir.join(&cs.name);
-        let id: CaseIdentity = read_json(&cdir.join("run.json"))?;
-        let file = CaseFile::new(&cdir);
-        let csv_text = fs::read_to_string(file.csv()).map_err(io("cannot read", &file.csv()))?;
-        let mut rows = parse_rows(&csv_text, &id, &file.csv())?;
-        drop(csv_text);
-        rows.sort_by_key(|r| r.index);
+        let (id, rows) = case_rows(dir, &cs.name)?;
         let sets = crate::cli::parse_sets(&id.overrides)?;
         let rc = loaded.case(&cs.name, &sets)?;
         let (samples, saltelli) = analysis_input(&id, &rows);
