@@ -536,8 +536,7 @@ fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
             acc.add(p);
         }
         // (NaN fails every comparison, so `delta <= delta_max` is false for it)
-        let sane =
-            !cf.delta.gt(ck.delta_max) & !cf.delta.ne(cf.delta) & ux.is_finite() & uy.is_finite();
+        let sane = cf.delta.le(ck.delta_max) & ux.is_finite() & uy.is_finite();
         let failed = !sane & !dead;
         if failed.any() {
             for i in (0..V::W).filter(|&i| failed.lane(i)) {

@@ -56,6 +56,7 @@ pub trait Simd:
     fn gt(self, o: Self) -> Self::M;
     fn lt(self, o: Self) -> Self::M;
     fn ge(self, o: Self) -> Self::M;
+    fn le(self, o: Self) -> Self::M;
     fn eq(self, o: Self) -> Self::M;
     fn ne(self, o: Self) -> Self::M;
     fn is_finite(self) -> Self::M;
@@ -107,6 +108,10 @@ impl Simd for f64 {
         self >= o
     }
     #[inline(always)]
+    fn le(self, o: Self) -> bool {
+        self <= o
+    }
+    #[inline(always)]
     fn eq(self, o: Self) -> bool {
         self == o
     }
@@ -146,7 +151,7 @@ mod x86 {
             set1: $set1:ident, add: $add:ident, sub: $sub:ident, mul: $mul:ident,
             div: $div:ident, and: $and:ident, or: $or:ident, xor: $xor:ident,
             andnot: $andnot:ident, sqrt: $sqrt:ident, max: $max:ident,
-            movemask: $movemask:ident, gt: $gt:expr, lt: $lt:expr, ge: $ge:expr,
+            movemask: $movemask:ident, gt: $gt:expr, lt: $lt:expr, ge: $ge:expr, le: $le:expr,
             eq: $eq:expr, ne: $ne:expr, unord: $unord:expr,
             select: |$m:ident, $a:ident, $b:ident| $select:expr
         ) => {
@@ -285,6 +290,10 @@ mod x86 {
                     unsafe { $mask($ge(self.0, o.0)) }
                 }
                 #[inline(always)]
+                fn le(self, o: Self) -> $mask {
+                    unsafe { $mask($le(self.0, o.0)) }
+                }
+                #[inline(always)]
                 fn eq(self, o: Self) -> $mask {
                     unsafe { $mask($eq(self.0, o.0)) }
                 }
@@ -312,6 +321,7 @@ mod x86 {
         andnot: _mm256_andnot_pd, sqrt: _mm256_sqrt_pd, max: _mm256_max_pd,
         movemask: _mm256_movemask_pd, gt: _mm256_cmp_pd::<_CMP_GT_OQ>,
         lt: _mm256_cmp_pd::<_CMP_LT_OQ>, ge: _mm256_cmp_pd::<_CMP_GE_OQ>,
+        le: _mm256_cmp_pd::<_CMP_LE_OQ>,
         eq: _mm256_cmp_pd::<_CMP_EQ_OQ>, ne: _mm256_cmp_pd::<_CMP_NEQ_UQ>,
         unord: _mm256_cmp_pd::<_CMP_UNORD_Q>,
         select: |m, a, b| _mm256_blendv_pd(b.0, a.0, m.0)
@@ -325,6 +335,7 @@ mod x86 {
         div: _mm_div_pd, and: _mm_and_pd, or: _mm_or_pd, xor: _mm_xor_pd,
         andnot: _mm_andnot_pd, sqrt: _mm_sqrt_pd, max: _mm_max_pd,
         movemask: _mm_movemask_pd, gt: _mm_cmpgt_pd, lt: _mm_cmplt_pd, ge: _mm_cmpge_pd,
+        le: _mm_cmple_pd,
         eq: _mm_cmpeq_pd, ne: _mm_cmpneq_pd, unord: _mm_cmpunord_pd,
         select: |m, a, b| _mm_or_pd(_mm_and_pd(m.0, a.0), _mm_andnot_pd(m.0, b.0))
     );
@@ -383,6 +394,7 @@ mod tests {
                     assert_eq!(a.gt(b).lane(i), x > y);
                     assert_eq!(a.lt(b).lane(i), x < y);
                     assert_eq!(a.ge(b).lane(i), x >= y);
+                    assert_eq!(a.le(b).lane(i), x <= y);
                     assert_eq!(a.eq(b).lane(i), x == y);
                     assert_eq!(a.ne(b).lane(i), x != y);
                     assert_eq!((!a.ne(b)).lane(i), x == y);
