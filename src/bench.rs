@@ -188,7 +188,7 @@ pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, RunError
     let cases = runner::prepare(study, &run_opts(1, None))?;
     let first = cases
         .first()
-        .ok_or_else(|| RunError::Input("the study has no case".into()))?;
+        .ok_or_else(|| RunError::Options("the study has no case".into()))?;
     let nominal = first.rc.nominal_params();
     let steps = |p: &Params| p.time.steps().0;
 
@@ -306,7 +306,7 @@ pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, RunError
                 let t0 = Instant::now();
                 let report = runner::run(study, &run_opts(threads, Some(tmp.clone())))?;
                 let t1 = Instant::now();
-                crate::report::write_report(&report.out)?;
+                crate::calibrate::save_report(&report)?;
                 let wall = t0.elapsed().as_secs_f64();
                 let report_s = t1.elapsed().as_secs_f64();
                 let n = report.computed;

@@ -10,7 +10,8 @@
 //! every expectation against every value, with the study's value marked.
 
 use crate::analysis::expect::{Scorecard, Status, show};
-use crate::runner::{self, RunError, RunOptions, write_atomic};
+use crate::runner::store::write_atomic;
+use crate::runner::{self, RunError, RunOptions};
 use crate::study::LoadedStudy;
 use crate::study::schema::Scalar;
 use serde::Serialize;
@@ -118,7 +119,7 @@ fn run_variant(
         progress: opts.progress,
     };
     let report = runner::run(study, &ro).map_err(|e| match e {
-        RunError::Input(m) => RunError::Input(format!(
+        RunError::Options(m) => RunError::Options(format!(
             "calibration variant `{dir}` ({}): {m}",
             if set_args.is_empty() {
                 "the study as written".to_string()
@@ -128,7 +129,7 @@ fn run_variant(
         )),
         other => other,
     })?;
-    crate::report::write_report(&report.out)?;
+    save_report(&report)?;
     let scorecard = report.summary.expectations.clone().unwrap_or_default();
     Ok(Variant {
         dir: dir.to_string(),
@@ -145,13 +146,13 @@ pub fn calibrate(
     study.validate()?;
     let st = &study.study;
     let Some(cal) = &st.calibration else {
-        return Err(RunError::Input(format!(
+        return Err(RunError::Options(format!(
             "study `{}` has no `calibration:` block (its unknowns and their ranges)",
             st.name
         )));
     };
     if st.expect.is_empty() {
-        return Err(RunError::Input(format!(
+        return Err(RunError::Options(format!(
             "study `{}` has no `expect:` block: there is nothing to calibrate against",
             st.name
         )));
@@ -166,7 +167,7 @@ pub fn calibrate(
         }
     }
     std::fs::create_dir_all(&opts.out)
-        .map_err(crate::runner::io("cannot create output folder", &opts.out))?;
+        .map_err(crate::runner::store::io("cannot create output folder", &opts.out))?;
     let tree = serde_json::to_value(st).unwrap_or(serde_json::Value::Null);
     let total = 1 + cal.unknowns.iter().map(|u| u.values.len()).sum::<usize>();
     let mut k = 1;
@@ -371,15 +372,23 @@ pub fn render(study: &LoadedStudy, r: &CalibrationResult) -> Result<String, RunE
     env.set_undefined_behavior(minijinja::UndefinedBehavior::Strict);
     env.set_auto_escape_callback(|_| minijinja::AutoEscape::Html);
     env.add_template("calibration.html", CALIBRATION_TEMPLATE)
-        .map_err(|e| RunError::Input(format!("calibration template: {e}")))?;
+        .map_err(|e| RunError::Options(format!("calibration template: {e}")))?;
     let tpl = env
         .get_template("calibration.html")
-        .map_err(|e| RunError::Input(format!("calibration template: {e}")))?;
+        .map_err(|e| RunError::Options(format!("calibration template: {e}")))?;
     tpl.render(minijinja::Value::from(minijinja::value::Serde(&ctx)))
-        .map_err(|e| RunError::Input(format!("calibration template: {e:#}")))
+        .map_err(|e| RunError::Options(format!("calibration template: {e:#}")))
 }
 
 /// The calibration folder's default: `reports/<study>-calibration/`.
 pub fn default_out(study: &LoadedStudy) -> PathBuf {
     Path::new("reports").join(format!("{}-calibration", study.study.name))
+}
+
+/// Render a run's report and save it as `index.html` in its folder.
+pub fn save_report(r: &runner::RunResult) -> Result<PathBuf, RunError> {
+    let html = crate::report::render(r).map_err(|e| RunError::Options(e.to_string()))?;
+    let out = r.out.join("index.html");
+    write_atomic(&out, html.as_bytes())?;
+    Ok(out)
 }

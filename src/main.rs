@@ -209,7 +209,7 @@ fn run_study(args: RunArgs, out: &mut impl Write) -> Result<()> {
         .as_deref()
         .map(runner::Shard::parse)
         .transpose()
-        .map_err(runner::RunError::Input)?;
+        .map_err(runner::RunError::Options)?;
     let opts = runner::RunOptions {
         case: args.case,
         samples: args.samples,
@@ -224,7 +224,7 @@ fn run_study(args: RunArgs, out: &mut impl Write) -> Result<()> {
     let report = runner::run(&s, &opts)?;
     out.write_all(cli::run_text(&report.summary, &report.out).as_bytes())?;
     if report.summary.shard.is_none() {
-        let html = wearwork::report::write_report(&report.out)?;
+        let html = wearwork::calibrate::save_report(&report)?;
         writeln!(out, "report: {}", html.display())?;
     }
     writeln!(
@@ -245,13 +245,13 @@ fn run(cli: Cli) -> Result<()> {
         None => run_study(RunArgs::default(), &mut out)?,
         Some(Command::Run(args)) => run_study(args, &mut out)?,
         Some(Command::Merge { dirs, out: dest }) => {
-            let summary = runner::merge::merge(&dirs, &dest)?;
-            out.write_all(cli::run_text(&summary, &dest).as_bytes())?;
-            let html = wearwork::report::write_report(&dest)?;
+            let merged = runner::merge::merge(&dirs, &dest)?;
+            out.write_all(cli::run_text(&merged.summary, &dest).as_bytes())?;
+            let html = wearwork::calibrate::save_report(&merged)?;
             writeln!(out, "report: {}", html.display())?;
         }
         Some(Command::Report { dir }) => {
-            let html = wearwork::report::write_report(&dir)?;
+            let html = wearwork::calibrate::save_report(&runner::open(&dir)?)?;
             writeln!(out, "report: {}", html.display())?;
         }
         Some(Command::Regress {
@@ -269,7 +269,7 @@ fn run(cli: Cli) -> Result<()> {
                 let s = load(&target)?;
                 s.validate()?;
                 if s.study.expect.is_empty() {
-                    return Err(runner::RunError::Input(format!(
+                    return Err(runner::RunError::Options(format!(
                         "study `{}` has no `expect:` block: nothing to regress",
                         s.study.name
                     ))
@@ -291,11 +291,11 @@ fn run(cli: Cli) -> Result<()> {
                     progress: true,
                 };
                 let report = runner::run(&s, &opts)?;
-                wearwork::report::write_report(&report.out)?;
+                wearwork::calibrate::save_report(&report)?;
                 report.out
             };
-            let sc = wearwork::report::scorecard(&dir)?.ok_or_else(|| {
-                runner::RunError::Input(format!(
+            let sc = runner::open(&dir)?.summary.expectations.ok_or_else(|| {
+                runner::RunError::Options(format!(
                     "the study of {} has no `expect:` block: nothing to regress",
                     dir.display()
                 ))

@@ -1,24 +1,48 @@
 //! The HTML report: one self-contained file (inline SVG figures, no JavaScript, no
-//! network), rendered from a run folder — the saved study, samples and summary — so that
-//! it can be re-rendered without simulating (`wearwork report DIR`).
+//! network), rendered from what a run found ([`RunResult`]): [`render`] is a pure
+//! function of that result — it reads no file, runs no analysis and simulates nothing.
+//! `wearwork report DIR` loads the result of a saved folder
+//! ([`crate::runner::open`]) and calls the same function.
 //!
 //! Pieces: [`figures`] (plotters SVG → String), [`markdown`] (narrative text, no raw HTML),
 //! [`provenance`], and minijinja templates (`templates/`, embedded in the binary; a study
-//! may name its own folder with `report.templates`, copied into the run folder at run time).
+//! may name its own folder with `report.templates`, copied into the run folder at run time
+//! and carried in the result).
 
 pub mod figures;
 pub mod markdown;
 pub mod provenance;
 
 use crate::analysis::{self, CaseAnalysis};
-use crate::dynamics::{self, Options, VecHistory};
-use crate::runner::csv::{CaseFile, Row, parse_rows};
-use crate::runner::{CaseIdentity, RunError, Summary, analysis_input, io, write_atomic};
-use crate::study::schema::{Basis, Model};
-use crate::study::{self, LoadedStudy, ResolvedCase, build_basis};
+use crate::runner::store::CaseSummary;
+use crate::runner::{CaseResult, RunResult, Trace};
+use crate::study::schema::{Basis, FrictionModel, Model};
+use crate::study::{self, LoadedStudy, ResolvedCase};
 use serde::Serialize;
-use std::fs;
-use std::path::{Path, PathBuf};
+
+/// Why a report could not be rendered.
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    /// The report template (the embedded one, or the study's own) does not compile or
+    /// render.
+    #[error("report template: {0}")]
+    Template(String),
+}
+
+impl ReportError {
+    /// The process exit code: 2 (a study's own template is input).
+    pub fn exit_code(&self) -> i32 {
+        2
+    }
+}
+
+/// A friction law as written in studies.
+fn friction_name(m: FrictionModel) -> &'static str {
+    match m {
+        FrictionModel::StickSlip => "stick_slip",
+        FrictionModel::Regularized => "regularized",
+    }
+}
 
 /// The embedded template.
 pub const REPORT_TEMPLATE: &str = include_str!("../../templates/report.html");
@@ -419,147 +443,52 @@ fn g(x: f64) -> String {
     }
 }
 
-fn read_json<T: serde::de::DeserializeOwned>(p: &Path) -> Result<T, RunError> {
-    let text = fs::read_to_string(p).map_err(io("cannot read", p))?;
-    serde_json::from_str(&text).map_err(|e| RunError::Input(format!("{}: {e}", p.display())))
-}
-
-/// Render `DIR/index.html` from a run folder and return its path.
-pub fn write_report(dir: &Path) -> Result<PathBuf, RunError> {
-    let html = render(dir)?;
-    let out = dir.join("index.html");
-    write_atomic(&out, html.as_bytes())?;
-    Ok(out)
-}
-
-/// The scorecard of a run folder: its study's expectations measured on its saved samples
-/// (recomputed, so it reflects this program's analysis). None when the study has none.
-pub fn scorecard(dir: &Path) -> Result<Option<crate::analysis::expect::Scorecard>, RunError> {
-    let (loaded, summary) = open_run(dir)?;
-    let mut analysed = Vec::new();
-    for cs in &summary.cases {
-        let (id, rows) = case_rows(dir, &cs.name)?;
-        if !rows.iter().any(|r| r.error.is_empty()) {
-            continue;
-        }
-        let (samples, saltelli) = analysis_input(&id, &rows);
-        let a = analysis::analyse(&id.analysis, &samples, saltelli.as_ref());
-        analysed.push(crate::runner::Analysed {
-            name: cs.name.clone(),
-            settings: id.analysis.clone(),
-            samples,
-            analysis: a,
-        });
-    }
-    Ok(crate::runner::scorecard(&loaded.study.expect, &analysed))
-}
-
-/// The study and summary of a complete (unsharded) run folder.
-fn open_run(dir: &Path) -> Result<(LoadedStudy, Summary), RunError> {
-    let study_path = dir.join("study.yaml");
-    if !study_path.exists() || !dir.join("summary.json").exists() {
-        return Err(RunError::Input(format!(
-            "{} is not a wearwork run folder (it needs the study.yaml and summary.json that `wearwork run` writes)",
-            dir.display()
-        )));
-    }
-    let text = fs::read_to_string(&study_path).map_err(io(
-        "cannot read (is this a wearwork run folder?)",
-        &study_path,
-    ))?;
-    let loaded = study::load_str(&text, &study_path.display().to_string())?;
-    let summary: Summary = read_json(&dir.join("summary.json"))?;
-    if summary.shard.is_some() {
-        return Err(RunError::Input(format!(
-            "{} holds one shard of a run; merge the shards (`wearwork merge`) and use the merged folder",
-            dir.display()
-        )));
-    }
-    Ok((loaded, summary))
-}
-
-/// A case's identity and its rows in sample order (the CSV text is dropped here).
-fn case_rows(dir: &Path, case: &str) -> Result<(CaseIdentity, Vec<Row>), RunError> {
-    let cdir = dir.join(case);
-    let id: CaseIdentity = read_json(&cdir.join("run.json"))?;
-    let file = CaseFile::new(&cdir);
-    let csv_text = fs::read_to_string(file.csv()).map_err(io("cannot read", &file.csv()))?;
-    let mut rows = parse_rows(&csv_text, &id, &file.csv())?;
-    rows.sort_by_key(|r| r.index);
-    Ok((id, rows))
-}
-
-/// The report of a run folder, as HTML.
-pub fn render(dir: &Path) -> Result<String, RunError> {
-    let (loaded, summary) = open_run(dir)?;
-    let prov_json: serde_json::Value =
-        read_json(&dir.join("provenance.json")).unwrap_or(serde_json::Value::Null);
-    let template = {
-        let custom = dir.join("templates").join("report.html");
-        if custom.exists() {
-            fs::read_to_string(&custom).map_err(io("cannot read", &custom))?
-        } else {
-            REPORT_TEMPLATE.to_string()
-        }
-    };
-    let ctx = context(dir, &loaded, &summary, &prov_json)?;
+/// The report of a run, as HTML: a pure function of the result.
+pub fn render(r: &RunResult) -> Result<String, ReportError> {
+    let template = r.template.as_deref().unwrap_or(REPORT_TEMPLATE);
+    let ctx = context(r);
     let mut env = minijinja::Environment::new();
     env.set_undefined_behavior(minijinja::UndefinedBehavior::Strict);
     env.set_auto_escape_callback(|_| minijinja::AutoEscape::Html);
-    env.add_template_owned("report.html", template)
-        .map_err(|e| RunError::Input(format!("report template: {e}")))?;
+    env.add_template_owned("report.html", template.to_string())
+        .map_err(|e| ReportError::Template(e.to_string()))?;
     let tpl = env
         .get_template("report.html")
-        .map_err(|e| RunError::Input(format!("report template: {e}")))?;
+        .map_err(|e| ReportError::Template(e.to_string()))?;
     tpl.render(minijinja::Value::from(minijinja::value::Serde(&ctx)))
-        .map_err(|e| RunError::Input(format!("report template: {e:#}")))
+        .map_err(|e| ReportError::Template(format!("{e:#}")))
 }
 
-fn context(
-    dir: &Path,
-    loaded: &LoadedStudy,
-    summary: &Summary,
-    prov: &serde_json::Value,
-) -> Result<Context, RunError> {
+fn context(r: &RunResult) -> Context {
+    let loaded = &r.study;
+    let summary = &r.summary;
     let st = &loaded.study;
     let rig = matches!(st.model, Model::Rig);
     let mut cases = Vec::new();
-    let mut resolved: Vec<ResolvedCase> = Vec::new();
-    let mut analysed: Vec<crate::runner::Analysed> = Vec::new();
+    let mut resolved: Vec<&ResolvedCase> = Vec::new();
     // (signature, case, design, convergence)
     let mut by_signature: Vec<Signed> = Vec::new();
-    let mut sweep_points: Vec<(crate::study::planning::Point, crate::runner::CaseSummary)> =
-        Vec::new();
+    let mut sweep_points: Vec<(crate::study::planning::Point, CaseSummary)> = Vec::new();
     for cs in &summary.cases {
         if let Some(p) = crate::study::planning::point_of(st, &cs.name) {
             sweep_points.push((p, cs.clone()));
             continue;
         }
-        let (id, rows) = case_rows(dir, &cs.name)?;
-        let sets = crate::cli::parse_sets(&id.overrides)?;
-        let rc = loaded.case(&cs.name, &sets)?;
-        let (samples, saltelli) = analysis_input(&id, &rows);
-        // the analysis reads `samples` only: the rows (and their text) go before it runs
-        drop(rows);
-        let a = analysis::analyse(&id.analysis, &samples, saltelli.as_ref());
-        cases.push(case_view(&rc, &id, cs, &samples, &a, rig));
+        let Some(cr) = r.cases.iter().find(|c| c.id.case == cs.name) else {
+            continue;
+        };
+        let a = &cr.analysed.analysis;
+        cases.push(case_view(cr, cs, rig));
         by_signature.push((
-            design_signature(loaded, &rc),
-            rc.name.clone(),
-            id.design.clone(),
+            design_signature(loaded, &cr.rc),
+            cr.rc.name.clone(),
+            cr.id.design.as_str().to_string(),
             a.convergence.clone(),
         ));
-        resolved.push(rc);
-        analysed.push(crate::runner::Analysed {
-            name: cs.name.clone(),
-            settings: id.analysis.clone(),
-            samples,
-            analysis: a,
-        });
+        resolved.push(&cr.rc);
     }
     // the study tables (from the first case's resolved study, per-case values beside)
-    let (basis_source, modal_table, normalisation) = if rig {
-        let basis = build_basis(st).map_err(|(p, m)| RunError::Input(format!("`{p}`: {m}")))?;
+    let (basis_source, modal_table, normalisation) = if let Some(basis) = r.basis.as_ref() {
         let src = match &st.rig.basis {
             Basis::Tabulated(_) => "tabulated modes",
             Basis::Beam(_) => "beam finite elements",
@@ -616,7 +545,7 @@ fn context(
             p(
                 "friction",
                 "law",
-                crate::cli::friction_name(f.model).to_string(),
+                friction_name(f.model).to_string(),
             ),
             p(
                 "friction",
@@ -702,15 +631,12 @@ fn context(
         })
         .collect();
     let designs = design_comparisons(&by_signature, rig);
-    let sget = |k: &str| {
-        prov.get(k)
-            .map(|v| v.to_string().trim_matches('"').to_string())
-    };
-    Ok(Context {
+    let prov = r.provenance.as_ref();
+    Context {
         title: format!("Wear-test dynamics: {}", st.name),
         name: st.name.clone(),
         description_html: markdown::to_html(&st.description),
-        date: sget("date_utc").unwrap_or_else(provenance::utc_now),
+        date: r.report_date.clone(),
         rig,
         basis_source,
         normalisation,
@@ -725,7 +651,7 @@ fn context(
             .collect(),
         cases,
         designs,
-        scorecard: crate::runner::scorecard(&st.expect, &analysed).map(|sc| score_view(&sc)),
+        scorecard: summary.expectations.as_ref().map(score_view),
         sweeps: st
             .sweeps
             .iter()
@@ -744,20 +670,24 @@ fn context(
             study_file: "study.yaml".into(),
             sha256: summary.study_sha256.clone(),
             build: provenance::build(),
-            threads: sget("threads").unwrap_or_else(|| "–".into()),
+            threads: prov
+                .and_then(|p| p.threads)
+                .map(|t| t.to_string())
+                .unwrap_or_else(|| "–".into()),
             wall_time: prov
-                .get("wall_time_s")
-                .and_then(|v| v.as_f64())
+                .and_then(|p| p.wall_time_s)
                 .map(|s| format!("{s:.1} s"))
                 .unwrap_or_else(|| "–".into()),
-            date: sget("date_utc").unwrap_or_else(|| "–".into()),
+            date: prov
+                .and_then(|p| p.date_utc.clone())
+                .unwrap_or_else(|| "–".into()),
             overrides: if summary.overrides.is_empty() {
                 "none".into()
             } else {
                 summary.overrides.join(" ")
             },
         },
-    })
+    }
 }
 
 type Signed = (
@@ -831,14 +761,10 @@ fn design_comparisons(by_signature: &[Signed], rig: bool) -> Vec<DesignCompariso
     out
 }
 
-fn case_view(
-    rc: &ResolvedCase,
-    id: &CaseIdentity,
-    cs: &crate::runner::CaseSummary,
-    s: &analysis::Samples,
-    a: &CaseAnalysis,
-    rig: bool,
-) -> CaseView {
+fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseView {
+    let (rc, id) = (&cr.rc, &cr.id);
+    let s: &analysis::Samples = &cr.analysed.samples;
+    let a: &CaseAnalysis = &cr.analysed.analysis;
     let unit = if rig { "mW" } else { "" };
     let ylab = if rig {
         "W̄ (mW)".to_string()
@@ -999,7 +925,7 @@ fn case_view(
         });
     }
     let motions = if rig {
-        a.representatives.iter().map(|r| motion(rc, r)).collect()
+        cr.traces.iter().map(motion).collect()
     } else {
         Vec::new()
     };
@@ -1162,7 +1088,7 @@ fn case_view(
         summary_line,
         samples: cs.done,
         failed: cs.failed,
-        design: id.design.clone(),
+        design: id.design.as_str().to_string(),
         seed: id.seed,
         stats,
         regimes,
@@ -1180,20 +1106,9 @@ fn case_view(
     }
 }
 
-/// One representative's motion, simulated again from its saved inputs with a history of
-/// the last four drive cycles.
-fn motion(rc: &ResolvedCase, r: &analysis::verdict::Representative) -> Motion {
-    let values: Vec<f64> = rc
-        .vars
-        .iter()
-        .map(|v| {
-            r.inputs
-                .iter()
-                .find(|(n, _)| *n == v.name)
-                .map(|(_, x)| *x)
-                .unwrap_or(f64::NAN)
-        })
-        .collect();
+/// One representative's motion: its trace (simulated by the runner) as figures.
+fn motion(tr: &Trace) -> Motion {
+    let r = &tr.representative;
     let inputs = r
         .inputs
         .iter()
@@ -1211,34 +1126,27 @@ fn motion(rc: &ResolvedCase, r: &analysis::verdict::Representative) -> Motion {
         force_svg: String::new(),
         note: String::new(),
     };
-    let p = match rc.params(&values) {
-        Ok(p) => p,
+    let h = match &tr.motion {
+        Ok(h) => h,
         Err(e) => {
             m.note = format!("could not be simulated again: {e}");
             return m;
         }
     };
-    let from = (p.time.t_end - 4.0 / p.drive.f_hz).max(0.0);
-    let mut h = VecHistory::new(&p, from, p.time.t_end, 2000);
-    if let Err(e) = dynamics::simulate(&p, &Options::default(), &mut h) {
-        m.note = format!("could not be simulated again: {e}");
-        return m;
-    }
-    let ux: Vec<f64> = h.rows.iter().map(|r| r.ux * 1e3).collect();
-    let uy: Vec<f64> = h.rows.iter().map(|r| r.uy * 1e3).collect();
-    let t: Vec<f64> = h.rows.iter().map(|r| r.t).collect();
-    let f_n: Vec<f64> = h.rows.iter().map(|r| r.f_n).collect();
+    // mm at the edge (the trace is SI)
+    let ux: Vec<f64> = h.ux.iter().map(|x| x * 1e3).collect();
+    let uy: Vec<f64> = h.uy.iter().map(|y| y * 1e3).collect();
     m.orbit_svg = figures::orbit_figure(
         &ux,
         &uy,
-        p.contact.x0 * 1e3,
-        p.contact.y0 * 1e3,
-        p.contact.clearance() * 1e3,
+        h.support_x * 1e3,
+        h.support_y * 1e3,
+        h.clearance * 1e3,
         &format!("{}: tube orbit in the clearance", r.label),
     );
     m.force_svg = figures::series_figure(
-        &t,
-        &f_n,
+        &h.t,
+        &h.f_n,
         "t (s)",
         "F_n (N)",
         &format!("{}: normal force, last 4 drive cycles", r.label),

@@ -1,28 +1,25 @@
 //! `wearwork merge`: shards of one run into the folder an unsharded run would have written.
 
-use super::csv::{CaseFile, csv_bytes, parse_rows};
-use super::{
-    Analysed, CaseIdentity, RunError, Summary, case_summary_analysed, io, scorecard, summary_json,
-    write_atomic,
+use super::RunError;
+use super::result::{RunResult, case_result, has_section, study_basis};
+use super::store::csv::{CaseFile, csv_bytes, parse_rows};
+use super::store::{
+    self, CaseIdentity, ModelKind, Provenance, RunLock, Summary, io, read_json, write_atomic,
 };
+use super::summary::{Analysed, add_planning, analyse_case, scorecard};
 use std::fs;
 use std::path::{Path, PathBuf};
 
-fn read_json<T: serde::de::DeserializeOwned>(p: &Path, what: &str) -> Result<T, RunError> {
-    let text = fs::read_to_string(p).map_err(io("cannot read", p))?;
-    serde_json::from_str(&text)
-        .map_err(|e| RunError::Input(format!("{}: not a wearwork {what}: {e}", p.display())))
-}
-
 /// Merge shard folders into `out`. Checks that the shards come from the same study, design
-/// and overrides, and that every sample index appears exactly once.
-pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Summary, RunError> {
+/// and overrides, and that every sample index appears exactly once. The merged cases are
+/// analysed once and returned for the report, as [`super::run`] does.
+pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunResult, RunError> {
     if dirs.is_empty() {
-        return Err(RunError::Input("merge: no shard folders given".into()));
+        return Err(RunError::Merge("merge: no shard folders given".into()));
     }
     let summaries: Vec<Summary> = dirs
         .iter()
-        .map(|d| read_json::<Summary>(&d.join("summary.json"), "run summary"))
+        .map(|d| read_json::<Summary>(&d.join("summary.json"), "not a wearwork run summary"))
         .collect::<Result<_, _>>()?;
     let first = &summaries[0];
     for (d, s) in dirs.iter().zip(&summaries).skip(1) {
@@ -33,7 +30,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Summary, RunError> {
         ];
         for (what, a, b) in same {
             if a != b {
-                return Err(RunError::Input(format!(
+                return Err(RunError::Merge(format!(
                     "cannot merge {} with {}: the {what} differs (`{a}` vs `{b}`)",
                     d.display(),
                     dirs[0].display()
@@ -41,7 +38,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Summary, RunError> {
             }
         }
         if s.overrides != first.overrides {
-            return Err(RunError::Input(format!(
+            return Err(RunError::Merge(format!(
                 "cannot merge {} with {}: the --set overrides differ ({:?} vs {:?})",
                 d.display(),
                 dirs[0].display(),
@@ -51,7 +48,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Summary, RunError> {
         }
         let names = |x: &Summary| x.cases.iter().map(|c| c.name.clone()).collect::<Vec<_>>();
         if names(s) != names(first) {
-            return Err(RunError::Input(format!(
+            return Err(RunError::Merge(format!(
                 "cannot merge {} with {}: they hold different cases ({:?} vs {:?})",
                 d.display(),
                 dirs[0].display(),
@@ -61,6 +58,8 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Summary, RunError> {
         }
     }
     fs::create_dir_all(out).map_err(io("cannot create output folder", out))?;
+    let _lock = RunLock::acquire(out)?;
+    store::remove_stale_temporaries(out)?;
     let study_text = dirs[0].join("study.yaml");
     if study_text.exists() {
         let bytes = fs::read(&study_text).map_err(io("cannot read", &study_text))?;
@@ -68,17 +67,18 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Summary, RunError> {
     }
     let mut cases = Vec::new();
     let mut analysed: Vec<Analysed> = Vec::new();
+    let mut ids: Vec<CaseIdentity> = Vec::new();
     for case in &first.cases {
         let mut id0: Option<CaseIdentity> = None;
         let mut rows = Vec::new();
         let mut owner: std::collections::HashMap<u64, &Path> = std::collections::HashMap::new();
         for d in dirs {
             let cdir = d.join(&case.name);
-            let id: CaseIdentity = read_json(&cdir.join("run.json"), "run description")?;
+            let id: CaseIdentity = read_json(&cdir.join("run.json"), "not a wearwork run description")?;
             if let Some(i0) = &id0
                 && let Some(m) = id.mismatch(i0)
             {
-                return Err(RunError::Input(format!(
+                return Err(RunError::Merge(format!(
                     "cannot merge case `{}` of {} with {}: {m}",
                     case.name,
                     d.display(),
@@ -89,7 +89,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Summary, RunError> {
             let text = fs::read_to_string(file.csv()).map_err(io("cannot read", &file.csv()))?;
             for r in parse_rows(&text, &id, &file.csv())? {
                 if let Some(other) = owner.insert(r.index, d) {
-                    return Err(RunError::Input(format!(
+                    return Err(RunError::Merge(format!(
                         "case `{}`: sample {} is in both {} and {}",
                         case.name,
                         r.index,
@@ -105,7 +105,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Summary, RunError> {
         let missing: Vec<u64> = (0..id.samples).filter(|i| !owner.contains_key(i)).collect();
         if !missing.is_empty() {
             let shown: Vec<String> = missing.iter().take(10).map(|i| i.to_string()).collect();
-            return Err(RunError::Input(format!(
+            return Err(RunError::Merge(format!(
                 "case `{}`: {} of {} samples are missing (e.g. {}); is a shard absent or unfinished?",
                 case.name,
                 missing.len(),
@@ -116,14 +116,17 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Summary, RunError> {
         id.shard = None;
         let cdir = out.join(&case.name);
         fs::create_dir_all(&cdir).map_err(io("cannot create output folder", &cdir))?;
-        let mut j = serde_json::to_string_pretty(&id).unwrap_or_default();
-        j.push('\n');
-        write_atomic(&cdir.join("run.json"), j.as_bytes())?;
+        store::remove_stale_temporaries(&cdir)?;
+        write_atomic(&cdir.join("run.json"), &id.json()?)?;
         write_atomic(&cdir.join("samples.csv"), &csv_bytes(&id, &rows))?;
         rows.sort_by_key(|r| r.index);
-        let (cs, an) = case_summary_analysed(&id, &rows);
+        for r in &mut rows {
+            r.line = String::new();
+        }
+        let (cs, an) = analyse_case(&id, &rows);
         cases.push(cs);
         analysed.extend(an);
+        ids.push(id);
     }
     // the expectations of the study the shards ran (its copy in the merged folder)
     let loaded = fs::read_to_string(out.join("study.yaml"))
@@ -134,9 +137,9 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Summary, RunError> {
         .map(|l| l.study.expect.clone())
         .unwrap_or_default();
     if let Some(l) = &loaded
-        && l.study.model == crate::study::schema::Model::Rig
+        && ModelKind::of(&l.study.model).is_wear_rate()
     {
-        super::add_planning(&l.study, &analysed, &mut cases);
+        add_planning(&l.study, &analysed, &mut cases);
     }
     let summary = Summary {
         study: first.study.clone(),
@@ -148,15 +151,54 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Summary, RunError> {
         cases,
         expectations: scorecard(&expect, &analysed),
     };
-    write_atomic(&out.join("summary.json"), &summary_json(&summary))?;
-    let prov = serde_json::json!({
-        "program": "wearwork",
-        "version": env!("CARGO_PKG_VERSION"),
-        "merged_from": dirs.iter().map(|d| d.display().to_string()).collect::<Vec<_>>(),
-    });
-    write_atomic(
-        &out.join("provenance.json"),
-        (serde_json::to_string_pretty(&prov).unwrap_or_default() + "\n").as_bytes(),
-    )?;
-    Ok(summary)
+    write_atomic(&out.join("summary.json"), &summary.json()?)?;
+    let provenance = Provenance {
+        merged_from: Some(dirs.iter().map(|d| d.display().to_string()).collect()),
+        program: "wearwork".into(),
+        version: env!("CARGO_PKG_VERSION").into(),
+        ..Default::default()
+    };
+    write_atomic(&out.join("provenance.json"), &provenance.json()?)?;
+    // the report's parts: the cases resolved with the run's overrides, their
+    // representatives' motions, the study's modal basis
+    let Some(loaded) = loaded else {
+        return Err(RunError::Merge(format!(
+            "{} has no readable study.yaml (the shards' study as run): nothing to report",
+            dirs[0].display()
+        )));
+    };
+    let sets = crate::study::parse_sets(&summary.overrides)?;
+    let mut results = Vec::new();
+    for (id, a) in ids.into_iter().zip(analysed) {
+        if has_section(&loaded, &id.case) {
+            let rc = loaded.case(&id.case, &sets)?;
+            results.push(case_result(rc, id, a));
+        }
+    }
+    let basis = study_basis(&loaded)?;
+    let template = {
+        let t = dirs[0].join("templates").join("report.html");
+        match fs::read(&t) {
+            Ok(bytes) => {
+                let dst = out.join("templates");
+                fs::create_dir_all(&dst).map_err(io("cannot create", &dst))?;
+                write_atomic(&dst.join("report.html"), &bytes)?;
+                Some(String::from_utf8_lossy(&bytes).into_owned())
+            }
+            Err(_) => None,
+        }
+    };
+    Ok(RunResult {
+        out: out.to_path_buf(),
+        study: loaded,
+        basis,
+        summary,
+        cases: results,
+        provenance: Some(provenance),
+        template,
+        report_date: store::utc_now(),
+        computed: 0,
+        threads: 0,
+        wall_s: f64::NAN,
+    })
 }

@@ -4,6 +4,7 @@
 pub mod calibration;
 pub mod error;
 pub mod expect;
+pub mod overrides;
 pub mod planning;
 pub mod schema;
 mod tree;
@@ -11,6 +12,7 @@ mod validate;
 pub mod yaml;
 
 pub use error::{Diagnostic, StudyError};
+pub use overrides::parse_sets;
 pub use schema::Study;
 pub use validate::{MAX_SAMPLES, MAX_STEPS};
 

@@ -1,7 +1,10 @@
 //! Test hooks: environment variables that make `run` crash, pause, run out of disk space
 //! or misjudge its duration at a chosen point, so that the fault tests can drive the real
-//! binary. Each is read once; when none is set the cost is one relaxed atomic load per
-//! write.
+//! binary. They exist only in a build with the `fault-hooks` feature, which the test suite
+//! turns on (the crate is its own dev-dependency with that feature, see Cargo.toml): a
+//! `cargo build`/`cargo install` binary ignores these variables, and its hooks compile to
+//! nothing. In a test build each variable is read once; when none is set the cost is one
+//! relaxed atomic load per write.
 //!
 //! | variable | effect |
 //! |---|---|
@@ -13,12 +16,49 @@
 //!
 //! K counts the rows appended by this process, over all cases.
 
+/// The message printed when a pause point is reached (tests wait for it on stderr).
+pub const PAUSED: &str = "wearwork test hook: paused at ";
+
+#[cfg(feature = "fault-hooks")]
+pub use imp::{after_append, sample_seconds, write_all, write_file};
+
+/// Without the `fault-hooks` feature: no crash, no pause, no simulated disk.
+#[cfg(not(feature = "fault-hooks"))]
+mod off {
+    use std::io::{self, Write};
+
+    /// Called after each appended row (nothing happens in this build).
+    #[inline(always)]
+    pub fn after_append(_appended: u64) {}
+
+    /// No forced estimate in this build.
+    #[inline(always)]
+    pub fn sample_seconds() -> Option<f64> {
+        None
+    }
+
+    /// `w.write_all(bytes)`.
+    #[inline(always)]
+    pub fn write_all(w: &mut impl Write, bytes: &[u8]) -> io::Result<()> {
+        w.write_all(bytes)
+    }
+
+    /// `w.write_all(bytes)`.
+    #[inline(always)]
+    pub fn write_file(_name: &str, w: &mut impl Write, bytes: &[u8]) -> io::Result<()> {
+        w.write_all(bytes)
+    }
+}
+#[cfg(not(feature = "fault-hooks"))]
+pub use off::{after_append, sample_seconds, write_all, write_file};
+
+#[cfg(feature = "fault-hooks")]
+mod imp {
+use super::PAUSED;
 use std::io::{self, Write};
 use std::sync::OnceLock;
 use std::sync::atomic::{AtomicU64, Ordering};
 
-/// The message printed when a pause point is reached (tests wait for it on stderr).
-pub const PAUSED: &str = "wearwork test hook: paused at ";
 
 struct Hooks {
     abort_after: Option<u64>,
@@ -127,4 +167,5 @@ pub fn write_file(name: &str, w: &mut impl Write, bytes: &[u8]) -> io::Result<()
         pause(point);
     }
     write_all(w, bytes)
+}
 }

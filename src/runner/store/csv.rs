@@ -3,7 +3,7 @@
 //! column for a failed sample. Numbers are written in Rust's shortest round-trip form, so
 //! the text of a row is a pure function of its values.
 
-use super::{CaseIdentity, RunError, io, write_atomic};
+use super::{CaseIdentity, StoreError, io, write_atomic};
 use crate::dynamics::Outputs;
 use crate::study::ResolvedCase;
 use std::fs;
@@ -234,7 +234,7 @@ impl Journal {
     }
 
     /// Append one row and flush it to the operating system (one write call per row).
-    pub fn append(&mut self, row: &Row) -> Result<(), RunError> {
+    pub fn append(&mut self, row: &Row) -> Result<(), StoreError> {
         let mut line = row.line.clone();
         line.push('\n');
         super::hooks::write_all(&mut self.out, line.as_bytes())
@@ -256,22 +256,23 @@ impl CaseFile {
         self.dir.join("run.json")
     }
 
-    fn read_identity(&self) -> Result<Option<CaseIdentity>, RunError> {
+    fn read_identity(&self) -> Result<Option<CaseIdentity>, StoreError> {
         let p = self.run_json();
         if !p.exists() {
             return Ok(None);
         }
         let text = fs::read_to_string(&p).map_err(io("cannot read", &p))?;
-        serde_json::from_str(&text).map(Some).map_err(|e| {
-            RunError::Input(format!(
-                "{}: not a wearwork run description: {e}",
-                p.display()
-            ))
-        })
+        serde_json::from_str(&text)
+            .map(Some)
+            .map_err(|e| StoreError::NotOurs {
+                path: p.display().to_string(),
+                what: "not a wearwork run description".into(),
+                detail: e.to_string(),
+            })
     }
 
     /// Whether the folder holds an interrupted run (rows fewer than planned, or unsorted).
-    pub fn has_unfinished(&self) -> Result<bool, RunError> {
+    pub fn has_unfinished(&self) -> Result<bool, StoreError> {
         let Some(id) = self.read_identity()? else {
             return Ok(false);
         };
@@ -298,11 +299,9 @@ impl CaseFile {
     /// Start afresh: an empty CSV with its header, then the identity. In this order, a crash
     /// between the two writes cannot leave old rows under a new identity (they would be
     /// taken as samples of the new run on resume): it leaves an empty CSV instead.
-    pub fn start(&self, id: &CaseIdentity) -> Result<(), RunError> {
+    pub fn start(&self, id: &CaseIdentity) -> Result<(), StoreError> {
         write_atomic(&self.csv(), (id.columns.join(",") + "\n").as_bytes())?;
-        let mut j = serde_json::to_string_pretty(id).unwrap_or_default();
-        j.push('\n');
-        write_atomic(&self.run_json(), j.as_bytes())
+        write_atomic(&self.run_json(), &id.json()?)
     }
 
     /// Saved rows for a resume, after checking they come from the same study and design.
@@ -314,19 +313,19 @@ impl CaseFile {
         &self,
         id: &CaseIdentity,
         check: impl FnMut(&Row) -> Result<(), String>,
-    ) -> Result<Vec<Row>, RunError> {
+    ) -> Result<Vec<Row>, StoreError> {
         let Some(saved) = self.read_identity()? else {
             self.start(id)?;
             return Ok(Vec::new());
         };
         if let Some(m) = id.mismatch_labelled(&saved, "in this run", "in the saved samples") {
-            return Err(RunError::Input(format!(
+            return Err(StoreError::Mismatch(format!(
                 "cannot resume {}: the saved samples come from another run: {m}",
                 self.dir.display()
             )));
         }
         if saved.shard != id.shard {
-            return Err(RunError::Input(format!(
+            return Err(StoreError::Mismatch(format!(
                 "cannot resume {}: saved for shard {:?}, this run is shard {:?}",
                 self.dir.display(),
                 saved.shard,
@@ -342,10 +341,11 @@ impl CaseFile {
         let text = String::from_utf8(bytes).map_err(|e| {
             let at = e.utf8_error().valid_up_to();
             let line = e.as_bytes()[..at].iter().filter(|&&b| b == b'\n').count() + 1;
-            RunError::Input(format!(
-                "{}:{line}: not UTF-8 text (byte {at}); the saved samples are not usable (delete the folder to start again)",
-                p.display(),
-            ))
+            StoreError::Corrupt {
+                path: p.display().to_string(),
+                line,
+                what: format!("not UTF-8 text (byte {at})"),
+            }
         })?;
         let rows = parse_rows_checked(&text, id, &p, check)?;
         let mut out = id.columns.join(",") + "\n";
@@ -360,7 +360,7 @@ impl CaseFile {
     }
 
     /// Open the CSV for appending.
-    pub fn append(&self) -> Result<Journal, RunError> {
+    pub fn append(&self) -> Result<Journal, StoreError> {
         let p = self.csv();
         let file = fs::OpenOptions::new()
             .append(true)
@@ -370,7 +370,7 @@ impl CaseFile {
     }
 
     /// The case is done: rewrite the CSV sorted by index.
-    pub fn finish(&self, id: &CaseIdentity, rows: &[Row]) -> Result<(), RunError> {
+    pub fn finish(&self, id: &CaseIdentity, rows: &[Row]) -> Result<(), StoreError> {
         // through the one atomic-write path (its fault seam included); the CSV's bytes are
         // one copy of the rows' text, a few hundred bytes per sample
         write_atomic(&self.csv(), &csv_bytes(id, rows))
@@ -391,7 +391,7 @@ pub fn csv_bytes(id: &CaseIdentity, rows: &[Row]) -> Vec<u8> {
 
 /// Parse a saved CSV (header + rows in any order). A last line without its newline is an
 /// interrupted write and is dropped; every other problem is an error naming the line.
-pub fn parse_rows(text: &str, id: &CaseIdentity, path: &Path) -> Result<Vec<Row>, RunError> {
+pub fn parse_rows(text: &str, id: &CaseIdentity, path: &Path) -> Result<Vec<Row>, StoreError> {
     parse_rows_checked(text, id, path, |_| Ok(()))
 }
 
@@ -401,16 +401,15 @@ pub fn parse_rows_checked(
     id: &CaseIdentity,
     path: &Path,
     mut check: impl FnMut(&Row) -> Result<(), String>,
-) -> Result<Vec<Row>, RunError> {
+) -> Result<Vec<Row>, StoreError> {
     let n_inputs = id.columns.len() - 3 - OUTPUTS.len() - 1;
     let mut lines: Vec<&str> = text.split('\n').collect();
     // split leaves "" after a final newline, or the cut-short last line
     lines.pop();
-    let bad = |line: usize, what: String| {
-        RunError::Input(format!(
-            "{}:{line}: {what}; the saved samples are not usable (delete the folder to start again)",
-            path.display()
-        ))
+    let bad = |line: usize, what: String| StoreError::Corrupt {
+        path: path.display().to_string(),
+        line,
+        what,
     };
     let header = id.columns.join(",");
     match lines.first() {

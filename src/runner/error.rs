@@ -1,0 +1,46 @@
+//! Why a run, a merge or the loading of a run folder could not go on.
+
+use super::store::StoreError;
+use crate::study::StudyError;
+
+/// Why a run could not go on.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// The study does not load or validate.
+    #[error(transparent)]
+    Study(#[from] StudyError),
+    /// The run folder could not be read or written.
+    #[error(transparent)]
+    Store(#[from] StoreError),
+    /// A command-line value the run cannot take (`--samples 0`, `--threads 0`, a case
+    /// the study does not have, a design that cannot give that many points, …).
+    #[error("{0}")]
+    Options(String),
+    /// Saved work in the output folder that this run would overwrite.
+    #[error("{0}")]
+    Unfinished(String),
+    /// Shard folders that do not make one run.
+    #[error("{0}")]
+    Merge(String),
+    /// The operating system refused the worker threads.
+    #[error("cannot start {threads} threads: {message}")]
+    Threads {
+        /// Threads asked for.
+        threads: usize,
+        /// rayon's message.
+        message: String,
+    },
+}
+
+impl RunError {
+    /// The process exit code (README "exit codes"): 2 for input that cannot be used as
+    /// given, 1 for a failure of the machine.
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            RunError::Study(e) => e.exit_code(),
+            RunError::Store(e) => e.exit_code(),
+            RunError::Options(_) | RunError::Unfinished(_) | RunError::Merge(_) => 2,
+            RunError::Threads { .. } => 1,
+        }
+    }
+}

@@ -1,0 +1,388 @@
+//! Computing the samples: each sample's row (the rig's samples side by side in SIMD
+//! lanes), and the run itself — the saved work checked, the worker threads, the journal
+//! that keeps every finished sample, the sorted files at the end of each case, and the
+//! result handed to the caller.
+
+use super::plan::{
+    PreparedCase, RunOptions, default_out, duration_notice, prepare, sample_seconds, sample_values,
+};
+use super::result::{RunResult, case_result, has_section, study_basis};
+use super::store::csv::{CaseFile, Row};
+use super::store::{
+    self, ModelKind, Provenance, RunLock, Shard, Summary, hooks, io, write_atomic,
+};
+use super::summary::{add_planning, analyse_case, scorecard};
+use super::RunError;
+use crate::dynamics;
+use crate::study::LoadedStudy;
+use std::fs;
+use std::sync::mpsc;
+
+/// Simulate one sample: its row of the CSV (a pure function of the case and the index).
+pub fn sample_row(pc: &PreparedCase, index: u64) -> Row {
+    sample_rows(pc, &[index])
+        .pop()
+        .unwrap_or_else(|| unreachable!("one index in, one row out"))
+}
+
+/// The rows of several samples, in the order of `indices`; the rig's samples are
+/// simulated side by side ([`dynamics::simulate_batch`]), each row identical to the one
+/// [`sample_row`] gives alone.
+pub fn sample_rows(pc: &PreparedCase, indices: &[u64]) -> Vec<Row> {
+    enum Todo {
+        Done(Row),
+        Sim(u64, Vec<f64>, dynamics::Params),
+    }
+    let todo: Vec<Todo> = indices
+        .iter()
+        .map(|&index| {
+            let values = sample_values(pc, index);
+            if let Some(y) = pc.rc.study.model.evaluate(&values) {
+                return Todo::Done(Row::analytic(index, values, y));
+            }
+            match pc.rc.params(&values) {
+                Ok(p) => Todo::Sim(index, values, p),
+                Err(msg) => Todo::Done(Row::failed(index, values, msg)),
+            }
+        })
+        .collect();
+    let params: Vec<&dynamics::Params> = todo
+        .iter()
+        .filter_map(|t| match t {
+            Todo::Sim(_, _, p) => Some(p),
+            Todo::Done(_) => None,
+        })
+        .collect();
+    let mut runs = dynamics::simulate_batch(&params).into_iter();
+    todo.into_iter()
+        .map(|t| match t {
+            Todo::Done(row) => row,
+            Todo::Sim(index, values, p) => match runs.next() {
+                Some(Ok(r)) => Row::ok(index, values, p.contact.x0.hypot(p.contact.y0), &r.outputs),
+                Some(Err(err)) => Row::failed(index, values, err.to_string()),
+                None => unreachable!("one run per simulated sample"),
+            },
+        })
+        .collect()
+}
+
+/// A case ready to compute: its files, its rows so far (by index), and what is missing.
+struct CaseState {
+    file: CaseFile,
+    /// By index; only the rows that exist (a slot per planned sample would cost a shard of
+    /// a 10^7-sample run over a gigabyte before its first sample).
+    rows: std::collections::BTreeMap<u64, Row>,
+    /// Indices of this run (a shard's share) without a saved row.
+    missing: Vec<u64>,
+    /// Rows already saved (resume).
+    saved: u64,
+}
+
+/// The saved rows of a case for `--resume`, checked line by line: each must belong to
+/// this run (shard) and hold the inputs the design gives its index (a damaged number or
+/// a row from elsewhere is refused with its line, not mixed in).
+fn load_saved(pc: &PreparedCase, file: &CaseFile, opts: &RunOptions) -> Result<Vec<Row>, RunError> {
+    let mut u = vec![0.0; pc.rc.vars.len()];
+    Ok(file.load(&pc.id, |r: &Row| {
+        if !opts.shard.is_none_or(|s| s.contains(r.index)) {
+            let s = opts.shard.unwrap_or(Shard { index: 0, count: 1 });
+            return Err(format!(
+                "sample {} is not part of this run (shard {}/{})",
+                r.index, s.index, s.count
+            ));
+        }
+        pc.plan.point(r.index, &mut u);
+        for ((v, &x), (&got, name)) in pc
+            .rc
+            .vars
+            .iter()
+            .zip(&u)
+            .zip(r.inputs.iter().zip(&pc.id.columns[1..]))
+        {
+            let want = v.dist.quantile(x);
+            if got != want {
+                return Err(format!(
+                    "sample {}: input `{name}` is {got}, the design gives {want}",
+                    r.index
+                ));
+            }
+        }
+        Ok(())
+    })?)
+}
+
+
+/// Run (or resume) the cases into `out`: every sample computed and saved, each case
+/// analysed once, the representatives of each case simulated again for their traces,
+/// summary.json and provenance.json written. The report is not written here: the caller
+/// renders the result ([`crate::report::render`]) and saves it.
+pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunResult, RunError> {
+    let t0 = std::time::Instant::now();
+    let cases = prepare(study, opts)?;
+    let out = opts
+        .out
+        .clone()
+        .unwrap_or_else(|| default_out(study, opts.shard));
+    let threads = opts.threads.unwrap_or_else(|| {
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    });
+    if threads == 0 {
+        return Err(RunError::Options(
+            "--threads 0: at least one thread is needed".into(),
+        ));
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| RunError::Threads {
+            threads,
+            message: e.to_string(),
+        })?;
+    // checked again: the folder may have changed since `prepare` validated the study
+    let templates = study.templates_folder()?;
+
+    // one run at a time in a folder: an existing folder is locked before its saved work
+    // is looked at, a new one as soon as it exists
+    let lock = if out.is_dir() {
+        Some(RunLock::acquire(&out)?)
+    } else {
+        None
+    };
+    // refuse to mix with saved work unless resuming (before anything is written)
+    for pc in &cases {
+        let dir = out.join(&pc.id.case);
+        let file = CaseFile::new(&dir);
+        if !opts.resume && file.has_unfinished()? {
+            return Err(RunError::Unfinished(format!(
+                "{} holds an interrupted run of case `{}`; add --resume to complete it, or delete that folder to start again",
+                dir.display(),
+                pc.id.case
+            )));
+        }
+    }
+
+    fs::create_dir_all(&out).map_err(io("cannot create output folder", &out))?;
+    let _lock = match lock {
+        Some(l) => l,
+        None => RunLock::acquire(&out)?,
+    };
+    // what a process killed inside an atomic write left (no other run writes here now)
+    store::remove_stale_temporaries(&out)?;
+    store::remove_stale_temporaries(&out.join("templates"))?;
+    // every case's saved rows (resume) or fresh journal, before any sample is computed:
+    // damaged or foreign saved work is refused before the run spends time
+    let mut states = Vec::new();
+    for pc in &cases {
+        let dir = out.join(&pc.id.case);
+        fs::create_dir_all(&dir).map_err(io("cannot create output folder", &dir))?;
+        store::remove_stale_temporaries(&dir)?;
+        let file = CaseFile::new(&dir);
+        let mut rows = std::collections::BTreeMap::new();
+        if opts.resume {
+            for r in load_saved(pc, &file, opts)? {
+                rows.insert(r.index, r);
+            }
+        } else {
+            file.start(&pc.id)?;
+        }
+        let wanted = (0..pc.id.samples).filter(|i| opts.shard.is_none_or(|s| s.contains(*i)));
+        let mut saved = 0;
+        let mut missing = Vec::new();
+        for i in wanted {
+            if !rows.contains_key(&i) {
+                missing.push(i);
+            } else {
+                saved += 1;
+            }
+        }
+        states.push(CaseState {
+            file,
+            rows,
+            missing,
+            saved,
+        });
+    }
+
+    // the study as run, verbatim: the report re-renders from it without the original file
+    // (written once the saved work is known to be this study's)
+    write_atomic(&out.join("study.yaml"), study.text.as_bytes())?;
+    // a study's own report template, copied so that `report DIR` finds it
+    let mut template = None;
+    if let Some(folder) = &templates {
+        let src = folder.join("report.html");
+        let text = fs::read(&src).map_err(io("cannot read the study's report template", &src))?;
+        let dst = out.join("templates");
+        fs::create_dir_all(&dst).map_err(io("cannot create", &dst))?;
+        write_atomic(&dst.join("report.html"), &text)?;
+        template = Some(String::from_utf8_lossy(&text).into_owned());
+    }
+
+    // a long run says how long before it starts
+    if opts.progress {
+        let per_case: Vec<(f64, u64)> = cases
+            .iter()
+            .zip(&states)
+            .filter(|(_, st)| !st.missing.is_empty())
+            .map(|(pc, st)| (sample_seconds(pc), st.missing.len() as u64))
+            .collect();
+        if let Some(line) = duration_notice(&per_case, threads) {
+            eprintln!("{line}");
+        }
+    }
+
+    let total: u64 = states
+        .iter()
+        .map(|st| st.saved + st.missing.len() as u64)
+        .sum();
+    let bar = progress_bar(opts.progress, total);
+    let mut appended = 0u64;
+    let mut summaries = Vec::new();
+    let mut analysed = Vec::new();
+    hooks::after_append(0);
+    for (pc, st) in cases.iter().zip(states) {
+        let CaseState {
+            file,
+            mut rows,
+            missing,
+            saved,
+        } = st;
+        bar.inc(saved);
+        bar.set_message(pc.id.case.clone());
+        let mut journal = file.append()?;
+        let (tx, rx) = mpsc::channel::<Row>();
+        let mut write_err: Option<RunError> = None;
+        // set on a write error: the workers stop taking samples
+        let stop = std::sync::atomic::AtomicBool::new(false);
+        std::thread::scope(|scope| {
+            let missing = &missing;
+            let pool = &pool;
+            let stop = &stop;
+            scope.spawn(move || {
+                pool.install(|| {
+                    use rayon::prelude::*;
+                    // BATCH consecutive samples per task: simulated side by side
+                    missing
+                        .par_chunks(dynamics::BATCH)
+                        .for_each_with(tx, |tx, chunk| {
+                            if stop.load(std::sync::atomic::Ordering::Relaxed) {
+                                return;
+                            }
+                            for row in sample_rows(pc, chunk) {
+                                let _ = tx.send(row);
+                            }
+                        });
+                });
+            });
+            for row in rx.iter() {
+                if write_err.is_some() {
+                    continue;
+                }
+                if let Err(e) = journal.append(&row) {
+                    write_err = Some(e.into());
+                    stop.store(true, std::sync::atomic::Ordering::Relaxed);
+                    continue;
+                }
+                appended += 1;
+                bar.inc(1);
+                hooks::after_append(appended);
+                rows.insert(row.index, row);
+            }
+        });
+        if let Some(e) = write_err {
+            bar.abandon();
+            return Err(e);
+        }
+        drop(journal);
+        let mut done: Vec<Row> = rows.into_values().collect();
+        file.finish(&pc.id, &done)?;
+        // the text of the rows is on disk now; the statistics do not read it
+        for r in &mut done {
+            r.line = String::new();
+        }
+        let (cs, an) = analyse_case(&pc.id, &done);
+        summaries.push(cs);
+        analysed.extend(an);
+    }
+    let computed = appended;
+    bar.finish_and_clear();
+    if ModelKind::of(&study.study.model).is_wear_rate() {
+        add_planning(&study.study, &analysed, &mut summaries);
+    }
+    let first = cases.first().map(|c| &c.id);
+    let summary = Summary {
+        study: study.study.name.clone(),
+        study_sha256: store::sha256_hex(study.text.as_bytes()),
+        design: first
+            .map(|i| i.design.as_str().to_string())
+            .unwrap_or_default(),
+        seed: first.map(|i| i.seed).unwrap_or_default(),
+        overrides: opts.set_args.clone(),
+        shard: opts.shard,
+        cases: summaries,
+        expectations: if opts.shard.is_none() {
+            scorecard(&study.study.expect, &analysed)
+        } else {
+            None
+        },
+    };
+    write_atomic(&out.join("summary.json"), &summary.json()?)?;
+    // the report's parts that need more than the saved samples: the resolved cases, the
+    // study's modal basis and the representatives' motions (a shard has no report)
+    let mut results = Vec::new();
+    let basis = if opts.shard.is_none() {
+        for (pc, a) in cases.into_iter().zip(analysed) {
+            if has_section(study, &pc.id.case) {
+                results.push(case_result(pc.rc, pc.id, a));
+            }
+        }
+        study_basis(study)?
+    } else {
+        None
+    };
+    let wall_s = t0.elapsed().as_secs_f64();
+    let date = store::utc_now();
+    let provenance = Provenance {
+        date_utc: Some(date.clone()),
+        merged_from: None,
+        program: "wearwork".into(),
+        resumed: Some(opts.resume),
+        samples_computed: Some(computed),
+        threads: Some(threads),
+        version: env!("CARGO_PKG_VERSION").into(),
+        wall_time_s: Some(wall_s),
+    };
+    write_atomic(&out.join("provenance.json"), &provenance.json()?)?;
+    Ok(RunResult {
+        out,
+        study: study.clone(),
+        basis,
+        summary,
+        cases: results,
+        provenance: Some(provenance),
+        template,
+        report_date: date,
+        computed,
+        threads,
+        wall_s,
+    })
+}
+
+fn progress_bar(enabled: bool, total: u64) -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    if !enabled || !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::with_draw_target(
+        Some(total),
+        indicatif::ProgressDrawTarget::stderr(),
+    );
+    if let Ok(style) = indicatif::ProgressStyle::with_template(
+        "{msg:>8} [{bar:40}] {pos}/{len} samples, {per_sec}, ETA {eta}",
+    ) {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar
+}
+

@@ -1,0 +1,208 @@
+//! What a run will do before it does it: the options, each case resolved and planned
+//! (design, identity), the values of a sample's random variables, the output folder, and
+//! the estimated duration.
+
+use super::RunError;
+use super::store::{CaseIdentity, ModelKind, Shard, csv, sha256_hex};
+use crate::dynamics;
+use crate::sampling::Plan;
+use crate::study::schema::Scalar;
+use crate::study::{LoadedStudy, ResolvedCase};
+use std::path::PathBuf;
+
+/// Most samples per case from `--samples`: the limit on `sampling.samples` in a study.
+pub use crate::study::MAX_SAMPLES;
+
+/// Options of `wearwork run`.
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    pub case: Option<String>,
+    pub samples: Option<u64>,
+    pub threads: Option<usize>,
+    pub out: Option<PathBuf>,
+    pub sets: Vec<(String, Scalar)>,
+    /// The `--set` arguments as typed (recorded in run.json).
+    pub set_args: Vec<String>,
+    pub resume: bool,
+    pub shard: Option<Shard>,
+    pub progress: bool,
+}
+
+/// The default output folder: `reports/<study name>/` (a shard: `…/shard-I-of-N/`).
+pub fn default_out(study: &LoadedStudy, shard: Option<Shard>) -> PathBuf {
+    let base = PathBuf::from("reports").join(&study.study.name);
+    match shard {
+        Some(s) => base.join(format!("shard-{}-of-{}", s.index, s.count)),
+        None => base,
+    }
+}
+
+/// A case prepared for running: resolved parameters, design and identity.
+pub struct PreparedCase {
+    pub rc: ResolvedCase,
+    pub plan: Plan,
+    pub id: CaseIdentity,
+}
+
+/// Resolve, validate and plan every case to run (nothing is simulated or written).
+pub fn prepare(study: &LoadedStudy, opts: &RunOptions) -> Result<Vec<PreparedCase>, RunError> {
+    study.validate()?;
+    // checked before planning (a plan of 0 or 10^11 samples fails or exhausts memory)
+    match opts.samples {
+        Some(0) => {
+            return Err(RunError::Options(
+                "--samples 0: at least one sample is needed".into(),
+            ));
+        }
+        Some(n) if n > MAX_SAMPLES => {
+            return Err(RunError::Options(format!(
+                "--samples {n}: at most {MAX_SAMPLES} samples per case"
+            )));
+        }
+        _ => {}
+    }
+    let names: Vec<String> = match &opts.case {
+        Some(c) => vec![c.clone()],
+        None => study.study.cases.iter().map(|c| c.name.clone()).collect(),
+    };
+    let sha = sha256_hex(study.text.as_bytes());
+    let mut out = Vec::new();
+    for name in names {
+        let rc = study.case(&name, &opts.sets)?;
+        let sampling = &rc.study.sampling;
+        let n = opts.samples.unwrap_or(sampling.samples);
+        let plan = Plan::new(sampling.design, sampling.seed, rc.vars.len(), n)
+            .map_err(|m| RunError::Options(format!("case `{name}`: {m}")))?;
+        let id = CaseIdentity {
+            study: study.study.name.clone(),
+            study_sha256: sha.clone(),
+            case: name.clone(),
+            design: sampling.design,
+            seed: sampling.seed,
+            samples: plan.samples(),
+            overrides: opts.set_args.clone(),
+            columns: csv::columns(&rc),
+            shard: opts.shard,
+            analysis: rc.study.analysis.clone(),
+            model: ModelKind::of(&rc.study.model),
+        };
+        out.push(PreparedCase { rc, plan, id });
+    }
+    Ok(out)
+}
+
+/// The values of the random variables of sample `index` (each in its own unit).
+pub fn sample_values(pc: &PreparedCase, index: u64) -> Vec<f64> {
+    let mut u = vec![0.0; pc.rc.vars.len()];
+    pc.plan.point(index, &mut u);
+    pc.rc
+        .vars
+        .iter()
+        .zip(&u)
+        .map(|(v, &x)| v.dist.quantile(x))
+        .collect()
+}
+
+
+/// Seconds one sample of a case takes on one thread: a short stretch of its nominal
+/// simulation (at most [`PROBE_STEPS`] steps) is timed and scaled to the full length.
+pub(super) fn sample_seconds(pc: &PreparedCase) -> f64 {
+    if let Some(s) = super::store::hooks::sample_seconds() {
+        return s;
+    }
+    let t0 = std::time::Instant::now();
+    if pc.rc.study.model.inputs().is_some() {
+        let x = vec![0.5; pc.rc.vars.len()];
+        for _ in 0..100 {
+            std::hint::black_box(pc.rc.study.model.evaluate(std::hint::black_box(&x)));
+        }
+        return t0.elapsed().as_secs_f64() / 100.0;
+    }
+    let mut p = pc.rc.nominal_params();
+    let (steps, _) = p.time.steps();
+    let probe = steps.clamp(1, PROBE_STEPS);
+    p.time.t_end = p.time.dt * probe as f64;
+    p.time.t_avg = 0.5 * p.time.t_end;
+    let _ = dynamics::simulate(&p, &dynamics::Options::default(), &mut dynamics::NoHistory);
+    t0.elapsed().as_secs_f64() * steps as f64 / probe as f64
+}
+
+/// Time steps of the probe that estimates a sample's duration.
+pub const PROBE_STEPS: usize = 20_000;
+
+/// A run estimated to take longer than this prints its estimated duration first (s).
+pub const ANNOUNCE_ABOVE_S: f64 = 60.0;
+
+/// `1 h 05 min`, `3 min 20 s`, `45 s`, `2.5 days`.
+pub fn human_duration(s: f64) -> String {
+    let s = s.max(0.0);
+    if s >= 2.0 * 86400.0 {
+        format!("{:.1} days", s / 86400.0)
+    } else if s >= 3600.0 {
+        let m = (s / 60.0).round() as u64;
+        format!("{} h {:02} min", m / 60, m % 60)
+    } else if s >= 60.0 {
+        let r = s.round() as u64;
+        format!("{} min {:02} s", r / 60, r % 60)
+    } else {
+        format!("{s:.0} s")
+    }
+}
+
+/// The line printed before a long run, or None for a run of at most a minute.
+pub fn duration_notice(per_sample_s: &[(f64, u64)], threads: usize) -> Option<String> {
+    let samples: u64 = per_sample_s.iter().map(|(_, n)| n).sum();
+    let work: f64 = per_sample_s.iter().map(|(s, n)| s * *n as f64).sum();
+    // samples are spread over the threads, but a thread cannot share one sample
+    let longest = per_sample_s
+        .iter()
+        .filter(|(_, n)| *n > 0)
+        .map(|(s, _)| *s)
+        .fold(0.0, f64::max);
+    let total = (work / threads.max(1) as f64).max(longest);
+    (total > ANNOUNCE_ABOVE_S).then(|| {
+        format!(
+            "estimated duration: {} for {samples} samples on {threads} thread{} (about {} per sample); an interrupted run keeps its finished samples (--resume)",
+            human_duration(total),
+            if threads == 1 { "" } else { "s" },
+            match work / samples.max(1) as f64 {
+                per if per < 1.0 => format!("{:.1} ms", 1e3 * per),
+                per if per < 60.0 => format!("{per:.2} s"),
+                per => human_duration(per),
+            }
+        )
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn durations_for_people() {
+        assert_eq!(human_duration(45.2), "45 s");
+        assert_eq!(human_duration(80.0), "1 min 20 s");
+        assert_eq!(human_duration(3600.0 + 5.0 * 60.0 + 10.0), "1 h 05 min");
+        assert_eq!(human_duration(3.0 * 86400.0), "3.0 days");
+    }
+
+    #[test]
+    fn the_duration_is_announced_above_a_minute() {
+        // 40 samples of 2 s: 80 s on one thread, 40 s on two
+        let line = duration_notice(&[(2.0, 40)], 1).expect("80 s is announced");
+        assert!(
+            line.starts_with("estimated duration: 1 min 20 s for 40 samples on 1 thread "),
+            "{line}"
+        );
+        assert_eq!(duration_notice(&[(2.0, 40)], 2), None);
+        // two cases add up; more threads than samples do not make one sample shorter
+        let line = duration_notice(&[(2.0, 20), (1.0, 30)], 1).unwrap();
+        assert!(line.contains("1 min 10 s for 50 samples"), "{line}");
+        let line = duration_notice(&[(100.0, 2)], 8).unwrap();
+        assert!(
+            line.contains("1 min 40 s for 2 samples on 8 threads"),
+            "{line}"
+        );
+        assert_eq!(duration_notice(&[], 4), None);
+    }
+}

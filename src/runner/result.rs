@@ -1,0 +1,227 @@
+//! What a run (or a merge, or a saved run folder) gives its caller: the study as run,
+//! each case's identity, analysed samples and the motions of its representative samples,
+//! the summary and the provenance. The report renders this without reading a file or
+//! computing anything ([`crate::report::render`]).
+
+use super::RunError;
+use super::store::{CaseIdentity, Provenance, SavedRun, Summary};
+use super::summary::{Analysed, analyse_case, scorecard_of};
+use crate::analysis::verdict::Representative;
+use crate::dynamics::{self, Options, VecHistory};
+use crate::rig::ModalBasis;
+use crate::study::{LoadedStudy, ResolvedCase, build_basis, parse_sets, planning};
+use std::path::PathBuf;
+
+/// Everything a run did and found.
+pub struct RunResult {
+    /// The run folder.
+    pub out: PathBuf,
+    /// The study as run.
+    pub study: LoadedStudy,
+    /// The modal basis of the study as written (the rig; None for an analytic model).
+    pub basis: Option<ModalBasis>,
+    /// summary.json.
+    pub summary: Summary,
+    /// The cases that get a full section in the report (every case but sweep grid
+    /// points), in the summary's order; empty for a shard.
+    pub cases: Vec<CaseResult>,
+    /// provenance.json (None for a saved folder without one).
+    pub provenance: Option<Provenance>,
+    /// The study's own report template, if it has one.
+    pub template: Option<String>,
+    /// The date the report gives for itself: the run's (last invocation's) date, or, for
+    /// a folder without one (a merge), when the result was made.
+    pub report_date: String,
+    /// Samples computed in this invocation (resume: only the missing ones).
+    pub computed: u64,
+    /// Worker threads of this invocation.
+    pub threads: usize,
+    /// Wall time of this invocation (s).
+    pub wall_s: f64,
+}
+
+/// One case of a run, analysed.
+pub struct CaseResult {
+    /// The case resolved with the run's overrides.
+    pub rc: ResolvedCase,
+    /// What its saved samples are.
+    pub id: CaseIdentity,
+    /// Its samples and their analysis.
+    pub analysed: Analysed,
+    /// The motion of each representative sample (A, B, C, …), in the analysis' order; for
+    /// the rig only.
+    pub traces: Vec<Trace>,
+}
+
+/// The last drive cycles of one representative sample, simulated again from its inputs.
+pub struct Trace {
+    /// The representative (label, role, index, W̄, regime, inputs).
+    pub representative: Representative,
+    /// The simulated history (empty with a note when it could not be simulated).
+    pub motion: Result<Motion, String>,
+}
+
+/// A simulated history of the contact point: what the orbit and force figures draw.
+pub struct Motion {
+    /// Time (s).
+    pub t: Vec<f64>,
+    /// Contact-point displacement in x (m).
+    pub ux: Vec<f64>,
+    /// Contact-point displacement in y (m).
+    pub uy: Vec<f64>,
+    /// Normal contact force (N).
+    pub f_n: Vec<f64>,
+    /// Support centre offset (m).
+    pub support_x: f64,
+    /// Support centre offset (m).
+    pub support_y: f64,
+    /// Radial clearance c = g/2 (m).
+    pub clearance: f64,
+}
+
+/// Drive cycles of a representative's trace (the end of the simulated time).
+pub const TRACE_CYCLES: f64 = 4.0;
+
+/// History rows of a trace.
+pub const TRACE_ROWS: usize = 2000;
+
+/// One representative's motion, simulated again from its saved inputs with a history of
+/// the last [`TRACE_CYCLES`] drive cycles.
+pub fn trace(rc: &ResolvedCase, r: &Representative) -> Trace {
+    let values: Vec<f64> = rc
+        .vars
+        .iter()
+        .map(|v| {
+            r.inputs
+                .iter()
+                .find(|(n, _)| *n == v.name)
+                .map(|(_, x)| *x)
+                .unwrap_or(f64::NAN)
+        })
+        .collect();
+    let motion = rc.params(&values).and_then(|p| {
+        let from = (p.time.t_end - TRACE_CYCLES / p.drive.f_hz).max(0.0);
+        let mut h = VecHistory::new(&p, from, p.time.t_end, TRACE_ROWS);
+        dynamics::simulate(&p, &Options::default(), &mut h).map_err(|e| e.to_string())?;
+        Ok(Motion {
+            t: h.rows.iter().map(|r| r.t).collect(),
+            ux: h.rows.iter().map(|r| r.ux).collect(),
+            uy: h.rows.iter().map(|r| r.uy).collect(),
+            f_n: h.rows.iter().map(|r| r.f_n).collect(),
+            support_x: p.contact.x0,
+            support_y: p.contact.y0,
+            clearance: p.contact.clearance(),
+        })
+    });
+    Trace {
+        representative: r.clone(),
+        motion,
+    }
+}
+
+/// A case's result from its resolved case and analysed samples: the representatives'
+/// motions are simulated here (the rig only).
+pub fn case_result(rc: ResolvedCase, id: CaseIdentity, analysed: Analysed) -> CaseResult {
+    let traces = if id.model.is_wear_rate() {
+        analysed
+            .analysis
+            .representatives
+            .iter()
+            .map(|r| trace(&rc, r))
+            .collect()
+    } else {
+        Vec::new()
+    };
+    CaseResult {
+        rc,
+        id,
+        analysed,
+        traces,
+    }
+}
+
+/// Whether a case of the study gets a full section (a sweep's grid point does not: it is
+/// a row of its sweep's table).
+pub fn has_section(study: &LoadedStudy, case: &str) -> bool {
+    planning::point_of(&study.study, case).is_none()
+}
+
+/// The modal basis of the study as written (None for an analytic model).
+pub fn study_basis(study: &LoadedStudy) -> Result<Option<ModalBasis>, RunError> {
+    if study.study.model.inputs().is_some() {
+        return Ok(None);
+    }
+    build_basis(&study.study)
+        .map(Some)
+        .map_err(|(p, m)| RunError::Options(format!("`{p}`: {m}")))
+}
+
+/// The result of a saved run folder: its cases analysed (once) and their representatives
+/// simulated again, for `report`, `regress` and `calibrate`.
+pub fn open(dir: &std::path::Path) -> Result<RunResult, RunError> {
+    from_saved(super::store::load_run(dir)?)
+}
+
+/// [`open`] on a folder already read.
+pub fn from_saved(saved: SavedRun) -> Result<RunResult, RunError> {
+    let SavedRun {
+        dir,
+        study,
+        mut summary,
+        provenance,
+        template,
+        cases: saved_cases,
+    } = saved;
+    let expect = &study.study.expect;
+    let mut cases = Vec::new();
+    // the cases that only the scorecard reads (sweep grid points)
+    let mut others = Vec::new();
+    for sc in saved_cases {
+        let section = has_section(&study, &sc.id.case);
+        if !section && expect.is_empty() {
+            continue;
+        }
+        let (_, analysed) = analyse_case(&sc.id, &sc.rows);
+        drop(sc.rows);
+        let Some(analysed) = analysed else { continue };
+        if section {
+            let sets = parse_sets(&sc.id.overrides)?;
+            let rc = study.case(&sc.id.case, &sets)?;
+            cases.push(case_result(rc, sc.id, analysed));
+        } else {
+            others.push(analysed);
+        }
+    }
+    // the scorecard measured again on the saved samples, so that it reflects this
+    // program's analysis (`regress DIR` after a change of the analysis)
+    if !expect.is_empty() {
+        let mut all: Vec<&Analysed> = cases.iter().map(|c| &c.analysed).collect();
+        all.extend(&others);
+        let order = |a: &&Analysed| summary.cases.iter().position(|c| c.name == a.name);
+        all.sort_by_key(order);
+        summary.expectations = scorecard_of(expect, &all);
+    }
+    let basis = study_basis(&study)?;
+    let threads = provenance.as_ref().and_then(|p| p.threads).unwrap_or(0);
+    let report_date = provenance
+        .as_ref()
+        .and_then(|p| p.date_utc.clone())
+        .unwrap_or_else(super::store::utc_now);
+    let wall_s = provenance
+        .as_ref()
+        .and_then(|p| p.wall_time_s)
+        .unwrap_or(f64::NAN);
+    Ok(RunResult {
+        out: dir,
+        study,
+        basis,
+        summary,
+        cases,
+        provenance,
+        template,
+        report_date,
+        computed: 0,
+        threads,
+        wall_s,
+    })
+}

@@ -1,0 +1,151 @@
+//! The JSON files of a run folder besides the samples: `summary.json` (deterministic: a
+//! pure function of the study, the overrides and the samples) and `provenance.json`
+//! (where and how the run was made: not deterministic).
+
+use super::Shard;
+use serde::{Deserialize, Serialize};
+
+/// Per-case result of a run (one entry of `summary.json`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CaseSummary {
+    /// The case's name.
+    pub name: String,
+    /// The sampling design.
+    pub design: String,
+    /// The sampling seed.
+    pub seed: u64,
+    /// Samples of the whole run.
+    pub samples: u64,
+    /// Samples in this folder (all of them, or a shard's share).
+    pub done: u64,
+    /// Samples whose simulation failed.
+    pub failed: u64,
+    /// W̄ statistics in mW (the rig; none for an analytic model).
+    pub wbar_mw: Option<WbarStats>,
+    /// Fraction of (successful) samples per motion regime.
+    pub regimes: std::collections::BTreeMap<String, f64>,
+    /// The statistics of the case ([`crate::analysis::CaseAnalysis`]: verdict, reasons,
+    /// modes, sensitivity, convergence, …), for a whole run (not a single shard).
+    #[serde(flatten)]
+    pub analysis: serde_json::Map<String, serde_json::Value>,
+}
+
+/// Minimum, median, mean and maximum of W̄ (mW).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WbarStats {
+    /// Smallest W̄.
+    pub min: f64,
+    /// Median W̄.
+    pub median: f64,
+    /// Mean W̄.
+    pub mean: f64,
+    /// Largest W̄.
+    pub max: f64,
+}
+
+/// DIR/summary.json.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    /// The study's name.
+    pub study: String,
+    /// SHA-256 of the study's text.
+    pub study_sha256: String,
+    /// The first case's design.
+    pub design: String,
+    /// The first case's seed.
+    pub seed: u64,
+    /// The `--set` overrides as typed.
+    pub overrides: Vec<String>,
+    /// The shard this folder holds, if any.
+    pub shard: Option<Shard>,
+    /// Every case of the run.
+    pub cases: Vec<CaseSummary>,
+    /// The study's expectations measured on this run (studies with an `expect:` block).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub expectations: Option<crate::analysis::expect::Scorecard>,
+}
+
+impl Summary {
+    /// The summary.json bytes (pretty JSON, trailing newline).
+    pub fn json(&self) -> Result<Vec<u8>, super::StoreError> {
+        super::json_bytes("summary.json", self)
+    }
+}
+
+/// DIR/provenance.json: how this folder was made (fields in alphabetical order, as the
+/// file has always had them).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Provenance {
+    /// When the run started its last invocation (`YYYY-MM-DD HH:MM:SS UTC`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub date_utc: Option<String>,
+    /// The shard folders a merged folder was made from.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub merged_from: Option<Vec<String>>,
+    /// Always `wearwork`.
+    pub program: String,
+    /// Whether the last invocation resumed saved work.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub resumed: Option<bool>,
+    /// Samples computed by the last invocation.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub samples_computed: Option<u64>,
+    /// Worker threads.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub threads: Option<usize>,
+    /// The program's version.
+    pub version: String,
+    /// Wall time of the last invocation (s).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wall_time_s: Option<f64>,
+}
+
+impl Provenance {
+    /// The provenance.json bytes.
+    pub fn json(&self) -> Result<Vec<u8>, super::StoreError> {
+        super::json_bytes("provenance.json", self)
+    }
+}
+
+/// The current UTC time as `YYYY-MM-DD HH:MM:SS UTC` (civil-from-days, H. Hinnant's
+/// algorithm; no time-zone database needed).
+pub fn utc_now() -> String {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_secs() as i64)
+        .unwrap_or(0);
+    utc_string(secs)
+}
+
+/// Seconds since 1970-01-01 UTC as `YYYY-MM-DD HH:MM:SS UTC`.
+pub fn utc_string(secs: i64) -> String {
+    let days = secs.div_euclid(86_400);
+    let rem = secs.rem_euclid(86_400);
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + if m <= 2 { 1 } else { 0 };
+    format!(
+        "{y:04}-{m:02}-{d:02} {:02}:{:02}:{:02} UTC",
+        rem / 3600,
+        rem % 3600 / 60,
+        rem % 60
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn known_dates() {
+        assert_eq!(utc_string(0), "1970-01-01 00:00:00 UTC");
+        assert_eq!(utc_string(951_782_400), "2000-02-29 00:00:00 UTC");
+        assert_eq!(utc_string(1_796_979_600), "2026-12-11 09:00:00 UTC");
+    }
+}

@@ -1,0 +1,91 @@
+//! The one loader of a run folder: the study as run, the summary, the provenance, the
+//! study's own report template and every case's rows, for `report`, `regress` and
+//! `calibrate`.
+
+use super::csv::{CaseFile, Row, parse_rows};
+use super::files::{Provenance, Summary};
+use super::{CaseIdentity, StoreError, io, read_json};
+use crate::study::{self, LoadedStudy};
+use std::fs;
+use std::path::{Path, PathBuf};
+
+/// A complete run folder as saved.
+pub struct SavedRun {
+    /// The folder.
+    pub dir: PathBuf,
+    /// The study as run (DIR/study.yaml).
+    pub study: LoadedStudy,
+    /// DIR/summary.json.
+    pub summary: Summary,
+    /// DIR/provenance.json (None when the file is missing or unreadable).
+    pub provenance: Option<Provenance>,
+    /// The study's own report template (DIR/templates/report.html), if it has one.
+    pub template: Option<String>,
+    /// Every case of the summary, in its order.
+    pub cases: Vec<SavedCase>,
+}
+
+/// One case's saved samples.
+pub struct SavedCase {
+    /// DIR/<case>/run.json.
+    pub id: CaseIdentity,
+    /// Its rows in sample order (their CSV text dropped).
+    pub rows: Vec<Row>,
+}
+
+/// Read a complete (unsharded) run folder.
+pub fn load_run(dir: &Path) -> Result<SavedRun, StoreError> {
+    let study_path = dir.join("study.yaml");
+    if !study_path.exists() || !dir.join("summary.json").exists() {
+        return Err(StoreError::NotARun(format!(
+            "{} is not a wearwork run folder (it needs the study.yaml and summary.json that `wearwork run` writes)",
+            dir.display()
+        )));
+    }
+    let text = fs::read_to_string(&study_path).map_err(io(
+        "cannot read (is this a wearwork run folder?)",
+        &study_path,
+    ))?;
+    let loaded = study::load_str(&text, &study_path.display().to_string())?;
+    let summary: Summary = read_json(&dir.join("summary.json"), "not a wearwork run summary")?;
+    if summary.shard.is_some() {
+        return Err(StoreError::NotARun(format!(
+            "{} holds one shard of a run; merge the shards (`wearwork merge`) and use the merged folder",
+            dir.display()
+        )));
+    }
+    let provenance = read_json(&dir.join("provenance.json"), "provenance").ok();
+    let custom = dir.join("templates").join("report.html");
+    let template = if custom.exists() {
+        Some(fs::read_to_string(&custom).map_err(io("cannot read", &custom))?)
+    } else {
+        None
+    };
+    let cases = summary
+        .cases
+        .iter()
+        .map(|cs| load_case(&dir.join(&cs.name)))
+        .collect::<Result<_, _>>()?;
+    Ok(SavedRun {
+        dir: dir.to_path_buf(),
+        study: loaded,
+        summary,
+        provenance,
+        template,
+        cases,
+    })
+}
+
+/// A case folder's identity and rows in sample order (the CSV text is dropped).
+pub fn load_case(cdir: &Path) -> Result<SavedCase, StoreError> {
+    let id: CaseIdentity = read_json(&cdir.join("run.json"), "not a wearwork run description")?;
+    let file = CaseFile::new(cdir);
+    let csv_text = fs::read_to_string(file.csv()).map_err(io("cannot read", &file.csv()))?;
+    let mut rows = parse_rows(&csv_text, &id, &file.csv())?;
+    drop(csv_text);
+    rows.sort_by_key(|r| r.index);
+    for r in &mut rows {
+        r.line = String::new();
+    }
+    Ok(SavedCase { id, rows })
+}

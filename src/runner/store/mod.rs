@@ -1,0 +1,589 @@
+//! The run folder on disk: what a run writes and how, and the one loader that reads a
+//! run folder back.
+//!
+//! * [`write_atomic`]: every file that is replaced (summary, sorted samples, report, …)
+//!   goes through a uniquely named temporary file in the same folder, is flushed and
+//!   fsynced, renamed into place, and the folder is fsynced; a failed write leaves the
+//!   previous file as it was.
+//! * [`csv`]: `samples.csv` (rows, the append-only journal, the case folder's files).
+//! * [`RunLock`]: one run at a time writes into a folder (an advisory lock on
+//!   `DIR/.wearwork.lock`, released by the operating system when the process ends).
+//! * [`CaseIdentity`] and [`Shard`]: what a case's saved samples are (`run.json`).
+//! * [`files`]: `summary.json` and `provenance.json`.
+//! * [`folder`]: the loader of a complete run folder ([`load_run`]).
+//! * [`hooks`]: the fault-test seam (crash, pause, full disk), compiled only with the
+//!   `fault-hooks` feature that the test suite turns on; a release build has none.
+
+pub mod csv;
+pub mod files;
+pub mod folder;
+pub mod hooks;
+
+pub use files::{CaseSummary, Provenance, Summary, WbarStats, utc_now, utc_string};
+pub use folder::{SavedCase, SavedRun, load_run};
+
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Why the run folder could not be read or written.
+#[derive(Debug, thiserror::Error)]
+pub enum StoreError {
+    /// The study saved in the folder does not load (its own exit code).
+    #[error(transparent)]
+    Study(#[from] crate::study::StudyError),
+    /// The operating system refused a read or a write (exit code 1).
+    #[error("{what} {path}: {source}")]
+    Io {
+        /// What was being done, e.g. "cannot write".
+        what: &'static str,
+        /// The file or folder.
+        path: String,
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A saved file is damaged: the line at fault and what is wrong (exit code 2).
+    #[error("{path}:{line}: {what}; the saved samples are not usable (delete the folder to start again)")]
+    Corrupt {
+        /// The file.
+        path: String,
+        /// Its line (1-based).
+        line: usize,
+        /// What is wrong with it.
+        what: String,
+    },
+    /// A saved JSON file is not what wearwork writes (exit code 2).
+    #[error("{path}: {what}: {detail}")]
+    NotOurs {
+        /// The file.
+        path: String,
+        /// What it should have been, e.g. "not a wearwork run description".
+        what: String,
+        /// The parser's message.
+        detail: String,
+    },
+    /// Saved work that belongs to another run (exit code 2).
+    #[error("{0}")]
+    Mismatch(String),
+    /// The folder is not a complete run folder (exit code 2).
+    #[error("{0}")]
+    NotARun(String),
+    /// Another run is writing into the folder (exit code 2).
+    #[error(
+        "{dir} is in use by another wearwork run (its lock {dir}/.wearwork.lock is held); wait for that run to finish, or choose another --out"
+    )]
+    Locked {
+        /// The folder.
+        dir: String,
+    },
+    /// A result could not be turned into JSON (a program error; exit code 1).
+    #[error("cannot write {what} as JSON: {source}")]
+    Json {
+        /// What was being written.
+        what: String,
+        /// serde_json's error.
+        #[source]
+        source: serde_json::Error,
+    },
+}
+
+impl StoreError {
+    /// The process exit code (README "exit codes"): 1 for a failure of the machine or the
+    /// program, 2 for saved work or a folder that cannot be used as it is.
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            StoreError::Study(e) => e.exit_code(),
+            StoreError::Io { .. } | StoreError::Json { .. } => 1,
+            StoreError::Corrupt { .. }
+            | StoreError::NotOurs { .. }
+            | StoreError::Mismatch(_)
+            | StoreError::NotARun(_)
+            | StoreError::Locked { .. } => 2,
+        }
+    }
+}
+
+/// A function that turns an [`std::io::Error`] into a [`StoreError::Io`] naming `path`.
+pub fn io(what: &'static str, path: &Path) -> impl FnOnce(std::io::Error) -> StoreError {
+    let path = path.display().to_string();
+    move |source| StoreError::Io { what, path, source }
+}
+
+/// Pretty JSON with a trailing newline; a value that cannot be serialised is an error,
+/// never an empty file.
+pub fn json_bytes<T: Serialize + ?Sized>(what: &str, value: &T) -> Result<Vec<u8>, StoreError> {
+    let mut v = serde_json::to_vec_pretty(value).map_err(|source| StoreError::Json {
+        what: what.to_string(),
+        source,
+    })?;
+    v.push(b'\n');
+    Ok(v)
+}
+
+/// Read a JSON file that wearwork wrote; `what` names it in the message when it is not.
+pub fn read_json<T: serde::de::DeserializeOwned>(p: &Path, what: &str) -> Result<T, StoreError> {
+    let text = fs::read_to_string(p).map_err(io("cannot read", p))?;
+    serde_json::from_str(&text).map_err(|e| StoreError::NotOurs {
+        path: p.display().to_string(),
+        what: what.to_string(),
+        detail: e.to_string(),
+    })
+}
+
+/// The prefix and suffix of the temporary files of [`write_atomic`]: `.NAME.XXXXXX.tmp`.
+const TMP_SUFFIX: &str = ".tmp";
+
+/// Write a file atomically: a uniquely named temporary file in the same folder, written,
+/// fsynced, renamed over `path`, then the folder fsynced (so the rename survives a power
+/// cut). On failure (disk full, no permission) the temporary file is removed and `path`
+/// keeps its previous content, if it had any.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), StoreError> {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    write_atomic_with(path, bytes, |f, b| hooks::write_file(&name, f, b))
+}
+
+/// [`write_atomic`] with the function that writes the bytes into the temporary file (the
+/// seam of the fault tests: a writer that fails like a full disk).
+pub fn write_atomic_with(
+    path: &Path,
+    bytes: &[u8],
+    write: impl FnOnce(&mut fs::File, &[u8]) -> std::io::Result<()>,
+) -> Result<(), StoreError> {
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let mut tmp = tempfile::Builder::new()
+        .prefix(&format!(".{name}."))
+        .suffix(TMP_SUFFIX)
+        .tempfile_in(dir)
+        .map_err(io("cannot create a temporary file for", path))?;
+    let written = write(tmp.as_file_mut(), bytes).and_then(|()| tmp.as_file().sync_all());
+    if let Err(e) = written {
+        // dropping `tmp` removes the temporary file
+        return Err(io("cannot write", path)(e));
+    }
+    tmp.persist(path)
+        .map_err(|e| io("cannot rename into place", path)(e.error))?;
+    sync_folder(dir).map_err(io("cannot sync the folder of", path))
+}
+
+/// fsync a folder, so that a rename or a new file in it is on disk.
+fn sync_folder(dir: &Path) -> std::io::Result<()> {
+    #[cfg(unix)]
+    {
+        fs::File::open(dir)?.sync_all()
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = dir;
+        Ok(())
+    }
+}
+
+/// Remove the temporary files that a process killed inside [`write_atomic`] left in
+/// `dir` (only while holding the folder's [`RunLock`]: no other run is writing there).
+pub fn remove_stale_temporaries(dir: &Path) -> Result<(), StoreError> {
+    let Ok(entries) = fs::read_dir(dir) else {
+        return Ok(());
+    };
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        if name.starts_with('.') && name.ends_with(TMP_SUFFIX) && e.path().is_file() {
+            fs::remove_file(e.path()).map_err(io("cannot remove", &e.path()))?;
+        }
+    }
+    Ok(())
+}
+
+/// The lock of a run folder: held while a run or a merge writes into it.
+#[derive(Debug)]
+pub struct RunLock {
+    file: Option<fs::File>,
+    path: PathBuf,
+}
+
+impl RunLock {
+    /// Take the lock of `dir` (which must exist), or refuse at once when another process
+    /// holds it ([`StoreError::Locked`]).
+    pub fn acquire(dir: &Path) -> Result<RunLock, StoreError> {
+        let path = dir.join(".wearwork.lock");
+        let file = fs::OpenOptions::new()
+            .create(true)
+            .truncate(false)
+            .write(true)
+            .open(&path)
+            .map_err(io("cannot create", &path))?;
+        match file.try_lock() {
+            Ok(()) => {}
+            Err(fs::TryLockError::WouldBlock) => {
+                return Err(StoreError::Locked {
+                    dir: dir.display().to_string(),
+                });
+            }
+            Err(fs::TryLockError::Error(e)) => return Err(io("cannot lock", &path)(e)),
+        }
+        let mut lock = RunLock {
+            file: Some(file),
+            path,
+        };
+        if let Some(f) = lock.file.as_mut() {
+            // who holds it, for a person looking at the folder
+            let _ = writeln!(f, "pid {}", std::process::id());
+        }
+        Ok(lock)
+    }
+}
+
+impl Drop for RunLock {
+    fn drop(&mut self) {
+        // the file goes first, so the folder holds only the run's own files afterwards; a
+        // crash leaves it behind unlocked, and the next run takes it
+        let _ = fs::remove_file(&self.path);
+        drop(self.file.take());
+    }
+}
+
+/// A shard: this run does the indices i with i % count == index.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    /// Which shard, from 0.
+    pub index: u64,
+    /// How many shards.
+    pub count: u64,
+}
+
+impl Shard {
+    /// `I/N` with 0 ≤ I < N.
+    pub fn parse(s: &str) -> Result<Shard, String> {
+        let (i, n) = s.split_once('/').ok_or_else(|| {
+            format!("--shard {s}: expected I/N, e.g. 0/4 (shard I of N, counted from 0)")
+        })?;
+        let index: u64 = i
+            .trim()
+            .parse()
+            .map_err(|_| format!("--shard {s}: `{i}` is not a number"))?;
+        let count: u64 = n
+            .trim()
+            .parse()
+            .map_err(|_| format!("--shard {s}: `{n}` is not a number"))?;
+        if count == 0 {
+            return Err(format!("--shard {s}: the shard count N must be at least 1"));
+        }
+        if index >= count {
+            return Err(format!(
+                "--shard {s}: the shard index must be from 0 to N-1 (here 0 to {})",
+                count - 1
+            ));
+        }
+        Ok(Shard { index, count })
+    }
+
+    /// Whether sample `i` belongs to this shard.
+    pub fn contains(&self, i: u64) -> bool {
+        i % self.count == self.index
+    }
+}
+
+/// What a case's saved samples are (DIR/<case>/run.json).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CaseIdentity {
+    /// The study's name.
+    pub study: String,
+    /// SHA-256 of the study's text.
+    pub study_sha256: String,
+    /// The case's name.
+    pub case: String,
+    /// The sampling design.
+    pub design: crate::study::schema::Design,
+    /// The sampling seed.
+    pub seed: u64,
+    /// Samples of the whole run (all shards).
+    pub samples: u64,
+    /// Command-line overrides, `NAME=VALUE`, in the order given.
+    pub overrides: Vec<String>,
+    /// The CSV header.
+    pub columns: Vec<String>,
+    /// The shard these samples are, if any.
+    pub shard: Option<Shard>,
+    /// The study's analysis settings (so that `merge` analyses as the run would).
+    pub analysis: crate::analysis::AnalysisSettings,
+    /// What computes a sample: the rig, or an analytic test model.
+    pub model: ModelKind,
+}
+
+impl CaseIdentity {
+    /// The first field that differs from `other` (shard excluded), for messages.
+    pub fn mismatch(&self, other: &CaseIdentity) -> Option<String> {
+        self.mismatch_labelled(other, "here", "there")
+    }
+
+    /// [`mismatch`](Self::mismatch) with the words that name `self` and `other` in the
+    /// message, e.g. "in this run" and "in the saved samples".
+    pub fn mismatch_labelled(
+        &self,
+        other: &CaseIdentity,
+        this: &str,
+        that: &str,
+    ) -> Option<String> {
+        let pairs = [
+            ("study", self.study.clone(), other.study.clone()),
+            (
+                "study SHA-256",
+                self.study_sha256.clone(),
+                other.study_sha256.clone(),
+            ),
+            ("case", self.case.clone(), other.case.clone()),
+            (
+                "design",
+                self.design.as_str().to_string(),
+                other.design.as_str().to_string(),
+            ),
+            ("seed", self.seed.to_string(), other.seed.to_string()),
+            (
+                "sample count",
+                self.samples.to_string(),
+                other.samples.to_string(),
+            ),
+            (
+                "--set overrides",
+                self.overrides.join(" "),
+                other.overrides.join(" "),
+            ),
+            ("columns", self.columns.join(","), other.columns.join(",")),
+            (
+                "model",
+                self.model.as_str().to_string(),
+                other.model.as_str().to_string(),
+            ),
+            (
+                "analysis settings",
+                settings_json(&self.analysis),
+                settings_json(&other.analysis),
+            ),
+        ];
+        pairs
+            .into_iter()
+            .find(|(_, a, b)| a != b)
+            .map(|(what, a, b)| format!("{what} differs (`{a}` {this}, `{b}` {that})"))
+    }
+
+    /// The run.json bytes.
+    pub fn json(&self) -> Result<Vec<u8>, StoreError> {
+        json_bytes("run.json", self)
+    }
+}
+
+/// Analysis settings as JSON, for a message.
+fn settings_json(a: &crate::analysis::AnalysisSettings) -> String {
+    serde_json::to_string(a).unwrap_or_else(|e| format!("<{e}>"))
+}
+
+/// What computes a case's samples (`model` in run.json).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ModelKind {
+    /// The tube–support dynamics of the study's rig: the response is W̄ (W), each sample
+    /// has a regime.
+    Rig,
+    /// The Ishigami function (a test of the sensitivity code).
+    Ishigami,
+    /// Sobol's G function (a test of the sensitivity code).
+    SobolG,
+}
+
+impl ModelKind {
+    /// The kind of a study's model.
+    pub fn of(m: &crate::study::schema::Model) -> ModelKind {
+        use crate::study::schema::Model;
+        match m {
+            Model::Rig => ModelKind::Rig,
+            Model::Ishigami(_) => ModelKind::Ishigami,
+            Model::SobolG(_) => ModelKind::SobolG,
+        }
+    }
+
+    /// The name in run.json.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ModelKind::Rig => "rig",
+            ModelKind::Ishigami => "ishigami",
+            ModelKind::SobolG => "sobol_g",
+        }
+    }
+
+    /// The factor from the saved response to the analysed one: W̄ from W to mW for the
+    /// rig, an analytic model's value as it is.
+    pub fn response_scale(self) -> f64 {
+        match self {
+            ModelKind::Rig => 1e3,
+            ModelKind::Ishigami | ModelKind::SobolG => 1.0,
+        }
+    }
+
+    /// Whether the response is a wear work rate W̄ with a motion regime per sample (the
+    /// rig), or a dimensionless test value.
+    pub fn is_wear_rate(self) -> bool {
+        matches!(self, ModelKind::Rig)
+    }
+}
+
+/// SHA-256 of some bytes (the study's exact text), hex.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    let d = Sha256::digest(bytes);
+    d.iter().map(|b| format!("{b:02x}")).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::csv::{Journal, OUTPUTS, Row, parse_rows};
+    use super::*;
+    use std::path::PathBuf;
+    use std::io::Write;
+    use std::sync::{Arc, Mutex};
+
+    /// A disk with room for `room` bytes: writes store what fits, then fail with ENOSPC.
+    struct FullDisk {
+        stored: Arc<Mutex<Vec<u8>>>,
+        room: usize,
+    }
+
+    impl Write for FullDisk {
+        fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+            let mut s = self.stored.lock().unwrap();
+            let n = buf.len().min(self.room - s.len());
+            if n == 0 && !buf.is_empty() {
+                return Err(std::io::Error::from_raw_os_error(28));
+            }
+            s.extend_from_slice(&buf[..n]);
+            Ok(n)
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+
+    fn scratch(name: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!("wearwork-unit-{}-{name}", std::process::id()));
+        let _ = fs::remove_dir_all(&d);
+        fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    #[test]
+    fn a_failed_atomic_write_keeps_the_previous_file() {
+        let d = scratch("atomic");
+        let path = d.join("summary.json");
+        fs::write(&path, b"{\"old\": true}\n").unwrap();
+        let stored = Arc::new(Mutex::new(Vec::new()));
+        let e = write_atomic_with(&path, &[b'x'; 1000], |f, b| {
+            let mut disk = FullDisk {
+                stored: stored.clone(),
+                room: 100,
+            };
+            disk.write_all(b)?;
+            f.write_all(&stored.lock().unwrap())
+        })
+        .unwrap_err();
+        let msg = e.to_string();
+        assert!(
+            msg.contains(&path.display().to_string())
+                && msg.contains("No space left on device (os error 28)"),
+            "{msg}"
+        );
+        assert_eq!(e.exit_code(), 1, "an I/O failure, not bad input");
+        assert_eq!(fs::read(&path).unwrap(), b"{\"old\": true}\n");
+        let left: Vec<_> = fs::read_dir(&d).unwrap().collect();
+        assert_eq!(
+            left.len(),
+            1,
+            "the temporary file was not removed: {left:?}"
+        );
+        // and the same write with room succeeds
+        write_atomic(&path, b"new\n").unwrap();
+        assert_eq!(fs::read(&path).unwrap(), b"new\n");
+        let _ = fs::remove_dir_all(&d);
+    }
+
+    #[test]
+    fn an_atomic_write_into_a_missing_folder_names_the_file() {
+        let d = scratch("missing-folder");
+        let path = d.join("no").join("such").join("run.json");
+        let e = write_atomic(&path, b"{}").unwrap_err();
+        let msg = e.to_string();
+        assert!(
+            msg.starts_with("cannot create ")
+                && msg.contains("run.json")
+                && msg.contains("No such file or directory"),
+            "{msg}"
+        );
+        assert_eq!(e.exit_code(), 1);
+        let _ = fs::remove_dir_all(&d);
+    }
+
+    fn identity(samples: u64) -> CaseIdentity {
+        let mut columns = vec!["index".to_string(), "x".into(), "e".into()];
+        columns.extend(OUTPUTS.iter().map(|s| s.to_string()));
+        columns.push("regime".into());
+        columns.push("error".into());
+        CaseIdentity {
+            study: "s".into(),
+            study_sha256: "0".into(),
+            case: "c".into(),
+            design: crate::study::schema::Design::Mc,
+            seed: 0,
+            samples,
+            overrides: vec![],
+            columns,
+            shard: None,
+            analysis: Default::default(),
+            model: ModelKind::Ishigami,
+        }
+    }
+
+    /// A journal on a disk that fills up: the append that overflows fails with the file's
+    /// name and the OS error, the rows before it stay parseable, and the cut row is the
+    /// one a resume drops and computes again.
+    #[test]
+    fn a_full_disk_while_appending_keeps_the_rows_before() {
+        let id = identity(10);
+        let header = id.columns.join(",") + "\n";
+        let rows: Vec<Row> = (0..10)
+            .map(|i| Row::analytic(i, vec![0.1 * i as f64], i as f64 * 1.5))
+            .collect();
+        let room = header.len() + rows[..4].iter().map(|r| r.line.len() + 1).sum::<usize>() + 7;
+        let stored = Arc::new(Mutex::new(header.clone().into_bytes()));
+        let path = Path::new("out/c/samples.csv");
+        let mut j = Journal::new(
+            Box::new(FullDisk {
+                stored: stored.clone(),
+                room,
+            }),
+            path,
+        );
+        for r in &rows[..4] {
+            j.append(r).unwrap();
+        }
+        let e = j.append(&rows[4]).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "cannot append to out/c/samples.csv: No space left on device (os error 28)"
+        );
+        assert_eq!(e.exit_code(), 1);
+        let text = String::from_utf8(stored.lock().unwrap().clone()).unwrap();
+        assert!(!text.ends_with('\n'), "the overflowing row is cut: {text}");
+        let back = parse_rows(&text, &id, path).unwrap();
+        assert_eq!(back, rows[..4].to_vec());
+    }
+}
