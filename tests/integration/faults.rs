@@ -156,7 +156,7 @@ fn sigkill_at_several_points_then_resume() {
     }
 
     // (point, rows on disk after the kill, whether a plain rerun must be refused, the
-    // temporary file left half written)
+    // temporary file left half written: FOLDER/.NAME. is the start of its unique name)
     let points: [(&str, u64, bool, Option<&str>); 10] = [
         ("append:0", 0, true, None),
         ("append:1", 1, true, None),
@@ -164,12 +164,12 @@ fn sigkill_at_several_points_then_resume() {
         ("append:12", 12, true, None),
         ("append:19", 19, true, None),
         // c1's journal being created: nothing saved yet
-        ("write:samples.csv:1", 0, false, Some("c1/samples.csv.tmp")),
+        ("write:samples.csv:1", 0, false, Some("c1/.samples.csv.")),
         // c1 done, its sorted rewrite half written
-        ("write:samples.csv:3", 12, true, Some("c1/samples.csv.tmp")),
-        ("write:samples.csv:4", 24, false, Some("c2/samples.csv.tmp")),
-        ("write:summary.json", 24, false, Some("summary.json.tmp")),
-        ("write:index.html", 24, false, Some("index.html.tmp")),
+        ("write:samples.csv:3", 12, true, Some("c1/.samples.csv.")),
+        ("write:samples.csv:4", 24, false, Some("c2/.samples.csv.")),
+        ("write:summary.json", 24, false, Some(".summary.json.")),
+        ("write:index.html", 24, false, Some(".index.html.")),
     ];
     for (k, (point, rows_saved, refused, tmp)) in points.into_iter().enumerate() {
         let dir = t.at(&format!("killed-{k}"));
@@ -197,7 +197,7 @@ fn sigkill_at_several_points_then_resume() {
             "summary.json after a kill at {point}"
         );
         if let Some(tmp) = tmp {
-            assert!(d.join(tmp).exists(), "no {tmp} after a kill at {point}");
+            assert!(temporary_of(d, tmp), "no {tmp}*.tmp after a kill at {point}");
         }
         // a plain rerun would start again: refused while saved samples are unfinished
         if refused {
@@ -214,7 +214,7 @@ fn sigkill_at_several_points_then_resume() {
             o.describe()
         );
         if let Some(tmp) = tmp {
-            assert!(!d.join(tmp).exists(), "{tmp} left after the resume");
+            assert!(!temporary_of(d, tmp), "{tmp}*.tmp left after the resume");
         }
         assert_same_two_case_run(&dir, &reference);
         for case in ["c1", "c2"] {
@@ -838,4 +838,18 @@ fn the_timed_probe_announces_a_long_run() {
         })
         .unwrap_or_else(|| panic!("no per-sample time in `{line}`"));
     assert!((1e-4..2.0).contains(&per), "{per} s per sample: `{line}`");
+}
+
+/// Whether `dir` holds a temporary file of an atomic write whose path starts with
+/// `prefix` (`c1/.samples.csv.`: the folder, then the start of the unique name
+/// `.NAME.XXXXXX.tmp`).
+fn temporary_of(dir: &Path, prefix: &str) -> bool {
+    let (sub, start) = prefix.rsplit_once('/').unwrap_or(("", prefix));
+    let Ok(entries) = std::fs::read_dir(dir.join(sub)) else {
+        return false;
+    };
+    entries.flatten().any(|e| {
+        let n = e.file_name().to_string_lossy().into_owned();
+        n.starts_with(start) && n.ends_with(".tmp")
+    })
 }
