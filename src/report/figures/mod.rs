@@ -1,0 +1,182 @@
+//! Report figures: pure functions that turn plain data into inline SVG strings.
+//!
+//! Every public `*_figure` function takes slices and returns one complete,
+//! self-contained `<svg>…</svg>` document as a `String`, ready to be pasted
+//! into the HTML report.
+//!
+//! * **Pure and deterministic**: no I/O, no clock, no hashing order; the same
+//!   input gives the same bytes.
+//! * **Never panics**: an input without any usable value gives a figure with a
+//!   centred "no data" note; NaN, ±inf and magnitudes above 1e300 are skipped
+//!   (lines are broken at such points, bars are left out). Mismatched slice
+//!   lengths are cut to the shortest. As a last resort the drawing runs under
+//!   `catch_unwind` and a failure gives a "figure could not be drawn" note.
+//! * **Text without font files**: plotters is built without its `ttf`
+//!   feature, so it uses its "naive" font module: text extents are only
+//!   estimated and every label becomes an SVG `<text>` element that the
+//!   browser renders with its own `sans-serif` font. No font is read. Layout
+//!   that depends on text width (legends, label areas) is computed here with
+//!   a conservative estimate of 0.6 em per character. Font sizes are ≥ 13 px
+//!   in the 640 px wide coordinate system.
+//! * **Scales on a phone**: after rendering, the root tag written by plotters
+//!   (`<svg width="W" height="H" viewBox="0 0 W H" …>`) is replaced by
+//!   `<svg xmlns=… viewBox="0 0 W H" width="100%" preserveAspectRatio="xMidYMid meet"
+//!   style="max-width:Wpx;height:auto" font-family="sans-serif" role="img" aria-label="…">`
+//!   followed by a `<title>`: no fixed height, the browser derives it from the
+//!   viewBox, and the figure shrinks with the column but never grows beyond its
+//!   design width.
+//! * **Colours**: the Okabe–Ito colour-blind-safe palette. Motion regimes have
+//!   fixed colours (see [`regime_colour`]): no contact grey, impacting blue,
+//!   impact–sliding vermillion, rubbing bluish green, sticking reddish purple,
+//!   none black.
+//! * **Sizes**: 640×400 (orbit 400×400; the bar chart grows in height with the
+//!   number of variables).
+//!
+//! One module per concern, one per figure kind:
+//!
+//! * `style`: drawing resolution, sizes, font sizes, palette, regime colours, styles;
+//! * `axis`: data ranges, ticks and labels, the chart frame;
+//! * `legend`: title and legend above the plot;
+//! * `svg`: rendering, the root tag, note figures, escaping, path thinning;
+//! * `pdf`, `scatter`, `orbit`, `series`, `bars`, `convergence`, `map`: the figures;
+//! * `xmlcheck`: the well-formedness checker `is_well_formed` (test support).
+
+mod axis;
+mod bars;
+mod convergence;
+mod legend;
+mod map;
+mod orbit;
+mod pdf;
+mod scatter;
+mod series;
+mod style;
+mod svg;
+#[cfg(test)]
+mod testutil;
+mod xmlcheck;
+
+pub use bars::bars_figure;
+pub use convergence::convergence_figure;
+pub use map::{map_figure, map_figure_marked};
+pub use orbit::orbit_figure;
+pub use pdf::pdf_figure;
+pub use scatter::scatter_figure;
+pub use series::series_figure;
+pub use style::{regime_colour, regime_label};
+#[doc(hidden)]
+pub use xmlcheck::is_well_formed;
+
+/// A labelled vertical mark on the pdf figure (e.g. cases A, B, C).
+#[derive(Debug, Clone)]
+pub struct Mark {
+    pub label: String,
+    pub x: f64,
+}
+
+/// One statistic of a convergence study: its value and a (lo, hi) band at
+/// each sample count `n`.
+#[derive(Debug, Clone)]
+pub struct Band {
+    pub label: String,
+    pub n: Vec<f64>,
+    pub value: Vec<f64>,
+    pub lo: Vec<f64>,
+    pub hi: Vec<f64>,
+}
+
+/// A labelled point on a map (e.g. where a named case falls).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MapMark {
+    pub label: String,
+    pub x: f64,
+    pub y: f64,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use axis::ok;
+    use testutil::{lcg, texts};
+
+    /// Awkward values: NaN, infinities, huge, subnormal, repeated.
+    fn awkward(seed: &mut u64, n: usize) -> Vec<f64> {
+        const POOL: [f64; 12] = [
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            1e308,
+            -1e300,
+            1e-310,
+            0.0,
+            -0.0,
+            5.0,
+            5.0,
+            1e-15,
+            -3.5,
+        ];
+        (0..n)
+            .map(|_| {
+                let u = lcg(seed);
+                if u < 0.5 {
+                    POOL[(lcg(seed) * POOL.len() as f64) as usize % POOL.len()]
+                } else {
+                    (lcg(seed) - 0.5) * 10f64.powi((lcg(seed) * 40.0) as i32 - 20)
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn fuzz_never_panics_and_stays_well_formed() {
+        let mut seed = 11;
+        for round in 0..60 {
+            let n = (lcg(&mut seed) * 30.0) as usize;
+            let a = awkward(&mut seed, n);
+            let b = awkward(&mut seed, n + round % 3);
+            let c = awkward(&mut seed, n);
+            let regimes: Vec<String> = (0..n)
+                .map(|i| ["impacting", "", "x", "rubbing"][i % 4].to_string())
+                .collect();
+            let marks = vec![Mark {
+                label: "A".into(),
+                x: a.first().copied().unwrap_or(f64::NAN),
+            }];
+            let band = Band {
+                label: "b".into(),
+                n: a.iter().map(|v| v.abs()).collect(),
+                value: b.clone(),
+                lo: c.clone(),
+                hi: b.clone(),
+            };
+            let z: Vec<Vec<f64>> = (0..b.len()).map(|_| awkward(&mut seed, a.len())).collect();
+            let mut sorted_a = a.clone();
+            sorted_a.retain(|v| ok(*v));
+            sorted_a.sort_by(f64::total_cmp);
+            sorted_a.dedup();
+            let figures = [
+                pdf_figure(&a, &b, &c, &b, &a, &marks, "x [m]"),
+                scatter_figure(&a, &b, &regimes, "x [m]", "y [m]"),
+                orbit_figure(&a, &b, c.first().copied().unwrap_or(0.0), 0.0, 1.0, "o"),
+                series_figure(&a, &b, "t [s]", "y [m]", "s"),
+                bars_figure(
+                    &regimes,
+                    &[("a".into(), a.clone()), ("b".into(), b.clone())],
+                    "v",
+                ),
+                convergence_figure(&[band], "v [-]"),
+                map_figure(&sorted_a, &sorted_a, &z, "x", "y", "z", "m"),
+            ];
+            for (k, svg) in figures.iter().enumerate() {
+                if let Err(e) = is_well_formed(svg) {
+                    panic!("round {round}, figure {k}: {e}");
+                }
+                assert!(!svg.contains("NaN") && !svg.contains("inf\""));
+                assert!(
+                    !texts(svg).iter().any(|t| t.contains("could not be drawn")),
+                    "round {round}, figure {k}"
+                );
+            }
+        }
+    }
+}
