@@ -3,12 +3,11 @@
 //! ASME J. Tribology 122.
 //!
 //! Pipeline: YAML study → modal basis ([`rig`]) → one sample's impact–friction dynamics
-//! ([`dynamics`]) → statistics. The binary (`src/main.rs`) is a thin layer over [`cli`].
+//! ([`dynamics`]) → statistics. The commands are the application layer [`app`]; the
+//! binary (`src/main.rs`) parses the command line and calls it.
 
 pub mod analysis;
-pub mod bench;
-pub mod calibrate;
-pub mod cli;
+pub mod app;
 pub mod dynamics;
 pub mod report;
 pub mod rig;

@@ -536,7 +536,7 @@ fn context(
             continue;
         }
         let (id, rows) = case_rows(dir, &cs.name)?;
-        let sets = crate::cli::parse_sets(&id.overrides)?;
+        let sets = crate::study::text::parse_sets(&id.overrides)?;
         let rc = loaded.case(&cs.name, &sets)?;
         let (samples, saltelli) = analysis_input(&id, &rows);
         // the analysis reads `samples` only: the rows (and their text) go before it runs
@@ -616,7 +616,7 @@ fn context(
             p(
                 "friction",
                 "law",
-                crate::cli::friction_name(f.model).to_string(),
+                crate::study::text::friction_name(f.model).to_string(),
             ),
             p(
                 "friction",

@@ -6,6 +6,7 @@ pub mod error;
 pub mod expect;
 pub mod planning;
 pub mod schema;
+pub mod text;
 mod tree;
 mod validate;
 pub mod yaml;

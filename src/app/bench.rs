@@ -12,13 +12,34 @@
 //! number taken on a busy machine can be recognised as such. The text and the JSON are
 //! pure functions of the [`Bench`] result.
 
+use super::AppError;
+use super::args::BenchArgs;
+use super::error::json_text;
 use crate::dynamics::{self, Params};
 use crate::runner::{self, RunError, RunOptions};
 use crate::study::LoadedStudy;
 use serde::Serialize;
-use std::fmt::Write;
+use std::fmt::Write as _;
+use std::io::Write;
 use std::path::PathBuf;
+use std::process::ExitCode;
 use std::time::Instant;
+
+pub fn execute(args: &BenchArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
+    args.shared.only("bench", &["--samples"])?;
+    let s = super::load(&args.study)?;
+    let opts = BenchOptions {
+        quick: args.quick,
+        samples: args.shared.samples,
+        repeat: args.repeat.map(|r| r as usize),
+        kernel_only: args.kernel_only,
+        kernel_seconds: args.kernel_seconds,
+    };
+    let b = bench(&s, &opts)?;
+    let text = if args.json { json(&b)? } else { text(&b) };
+    out.write_all(text.as_bytes())?;
+    Ok(ExitCode::SUCCESS)
+}
 
 /// Options of `wearwork bench`.
 #[derive(Debug, Clone)]
@@ -418,6 +439,6 @@ pub fn text(b: &Bench) -> String {
 }
 
 /// The benchmark as JSON (pretty, trailing newline).
-pub fn json(b: &Bench) -> String {
-    serde_json::to_string_pretty(b).unwrap_or_default() + "\n"
+pub fn json(b: &Bench) -> Result<String, AppError> {
+    json_text("the benchmark", b)
 }

@@ -9,15 +9,54 @@
 //! `OUT/calibration.json` holds every scorecard; `OUT/index.html` shows, per unknown,
 //! every expectation against every value, with the study's value marked.
 
+use super::AppError;
+use super::args::CalibrateArgs;
+use super::error::{json_text, json_value};
 use crate::analysis::expect::{Scorecard, Status, show};
 use crate::runner::{self, RunError, RunOptions, write_atomic};
 use crate::study::LoadedStudy;
 use crate::study::schema::Scalar;
 use serde::Serialize;
+use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::process::ExitCode;
 
 /// Template of the calibration page (embedded).
-pub const CALIBRATION_TEMPLATE: &str = include_str!("../templates/calibration.html");
+pub const CALIBRATION_TEMPLATE: &str = include_str!("../../templates/calibration.html");
+
+pub fn execute(args: &CalibrateArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
+    let sh = &args.shared;
+    sh.only("calibrate", &["--samples", "--threads", "--out"])?;
+    let s = super::load(&args.study)?;
+    let opts = CalibrateOptions {
+        out: sh.out.clone().unwrap_or_else(|| default_out(&s)),
+        threads: sh.threads,
+        samples: sh.samples,
+        progress: true,
+    };
+    let r = calibrate(&s, &opts)?;
+    for u in &r.unknowns {
+        writeln!(
+            out,
+            "{} ({}): study value {} {}",
+            u.what, u.path, u.baseline, u.unit
+        )?;
+        for (v, var) in u.values.iter().zip(&u.variants) {
+            writeln!(
+                out,
+                "  {v:>10} {}: {}",
+                u.unit,
+                var.scorecard.summary_line()
+            )?;
+        }
+    }
+    writeln!(
+        out,
+        "calibration: {}",
+        opts.out.join("index.html").display()
+    )?;
+    Ok(ExitCode::SUCCESS)
+}
 
 #[derive(Debug, Clone, Serialize)]
 pub struct Variant {
@@ -67,8 +106,8 @@ fn slug(s: &str) -> String {
         .collect()
 }
 
-fn scalar_json(v: &Scalar) -> serde_json::Value {
-    serde_json::to_value(v).unwrap_or(serde_json::Value::Null)
+fn scalar_json(v: &Scalar) -> Result<serde_json::Value, AppError> {
+    json_value("a calibration value", v)
 }
 
 fn shown(v: &serde_json::Value, scale: f64) -> String {
@@ -141,20 +180,22 @@ fn run_variant(
 pub fn calibrate(
     study: &LoadedStudy,
     opts: &CalibrateOptions,
-) -> Result<CalibrationResult, RunError> {
+) -> Result<CalibrationResult, AppError> {
     study.validate()?;
     let st = &study.study;
     let Some(cal) = &st.calibration else {
         return Err(RunError::Input(format!(
             "study `{}` has no `calibration:` block (its unknowns and their ranges)",
             st.name
-        )));
+        ))
+        .into());
     };
     if st.expect.is_empty() {
         return Err(RunError::Input(format!(
             "study `{}` has no `expect:` block: there is nothing to calibrate against",
             st.name
-        )));
+        ))
+        .into());
     }
     let samples = opts.samples.unwrap_or(cal.samples);
     // every variant is checked before anything runs
@@ -167,7 +208,7 @@ pub fn calibrate(
     }
     std::fs::create_dir_all(&opts.out)
         .map_err(crate::runner::io("cannot create output folder", &opts.out))?;
-    let tree = serde_json::to_value(st).unwrap_or(serde_json::Value::Null);
+    let tree = json_value("the study", st)?;
     let total = 1 + cal.unknowns.iter().map(|u| u.values.len()).sum::<usize>();
     let mut k = 1;
     let say = |k: usize, what: &str, sc: &Scorecard| {
@@ -185,7 +226,7 @@ pub fn calibrate(
             vec![(base_v.clone(), baseline.clone())];
         for v in &u.values {
             k += 1;
-            let vj = scalar_json(v);
+            let vj = scalar_json(v)?;
             let same = match (&vj, &base_v) {
                 (serde_json::Value::Number(a), serde_json::Value::Number(b)) => {
                     a.as_f64() == b.as_f64()
@@ -239,8 +280,7 @@ pub fn calibrate(
         baseline,
         unknowns,
     };
-    let mut j = serde_json::to_string_pretty(&result).unwrap_or_default();
-    j.push('\n');
+    let j = json_text("the calibration", &result)?;
     write_atomic(&opts.out.join("calibration.json"), j.as_bytes())?;
     let html = render(study, &result)?;
     write_atomic(&opts.out.join("index.html"), html.as_bytes())?;

@@ -1,0 +1,48 @@
+//! `wearwork check`: validate a study and print one line per case.
+
+use super::AppError;
+use super::args::CheckArgs;
+use crate::study::text::friction_name;
+use crate::study::{CaseSummary, LoadedStudy};
+use std::fmt::Write as _;
+use std::io::Write;
+use std::process::ExitCode;
+
+pub fn execute(args: &CheckArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
+    args.shared.only("check", &[])?;
+    let s = super::load(&args.study)?;
+    let cases = s.validate()?;
+    out.write_all(text(&s, &cases).as_bytes())?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// One line for the study, one per case.
+pub fn text(s: &LoadedStudy, cases: &[CaseSummary]) -> String {
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "{}: study `{}` is valid, {} case(s)",
+        s.file,
+        s.study.name,
+        cases.len()
+    );
+    for c in cases {
+        let _ = writeln!(
+            o,
+            "  {}: {} modes ({} coordinates), {} friction, dt {:.2e} s (stability limit {:.2e} s), {} steps per sample, random: {}",
+            c.name,
+            c.n_modes,
+            2 * c.n_modes,
+            friction_name(c.friction),
+            c.dt,
+            c.dt_limit,
+            c.steps,
+            if c.vars.is_empty() {
+                "none".to_string()
+            } else {
+                c.vars.join(", ")
+            }
+        );
+    }
+    o
+}

@@ -1,0 +1,21 @@
+//! `wearwork merge`: shard folders of one run into the folder an unsharded run would
+//! write, and its report.
+
+use super::AppError;
+use super::args::MergeArgs;
+use std::io::Write;
+use std::process::ExitCode;
+
+pub fn execute(args: &MergeArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
+    args.shared.only("merge", &["--out"])?;
+    let Some(dest) = &args.shared.out else {
+        return Err(AppError::Usage(
+            "`wearwork merge` needs --out DIR (the merged run folder)".into(),
+        ));
+    };
+    let summary = crate::runner::merge::merge(&args.dirs, dest)?;
+    out.write_all(super::run::summary_text(&summary, dest).as_bytes())?;
+    let html = crate::report::write_report(dest)?;
+    writeln!(out, "report: {}", html.display())?;
+    Ok(ExitCode::SUCCESS)
+}

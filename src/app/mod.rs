@@ -1,0 +1,92 @@
+//! The application layer: one module per command of the `wearwork` binary. Each
+//! command's `execute(args, out)` loads what it needs, calls the library (runner, report,
+//! kernel, beam solver), writes what it prints to `out` (standard output for the binary,
+//! a `Vec<u8>` in a test) and returns the exit code or an [`AppError`]; progress and
+//! messages go to standard error. The pure formatters of each command's text live beside
+//! it. `src/main.rs` keeps only the clap parser and the dispatch.
+
+pub mod args;
+pub mod bench;
+pub mod calibrate;
+pub mod check;
+pub mod error;
+pub mod merge;
+pub mod modes;
+pub mod regress;
+pub mod report;
+pub mod run;
+pub mod simulate;
+
+pub use error::AppError;
+
+use crate::study::{self, LoadedStudy, StudyError};
+use std::path::PathBuf;
+
+/// The study of a command: the file given, or the embedded paper study.
+pub fn load(path: &Option<PathBuf>) -> Result<LoadedStudy, StudyError> {
+    match path {
+        Some(p) => study::load_file(p),
+        None => study::load_str(study::DELAUNE2000, "<embedded studies/delaune2000.yaml>"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::args::{CheckArgs, ReportArgs, Shared};
+    use super::*;
+    use crate::runner::RunError;
+
+    #[test]
+    fn a_command_writes_to_any_writer() {
+        let mut out = Vec::new();
+        let code = check::execute(&CheckArgs::default(), &mut out).unwrap();
+        assert_eq!(code, std::process::ExitCode::SUCCESS);
+        let text = String::from_utf8(out).unwrap();
+        assert!(text.starts_with("<embedded studies/delaune2000.yaml>: study `"));
+    }
+
+    #[test]
+    fn a_shared_flag_the_command_does_not_take_is_bad_input() {
+        let args = ReportArgs {
+            dir: "nowhere".into(),
+            shared: Shared {
+                threads: Some(2),
+                ..Default::default()
+            },
+        };
+        let e = report::execute(&args, &mut Vec::new()).unwrap_err();
+        assert_eq!(e.to_string(), "`wearwork report` does not take --threads");
+        assert_eq!(e.exit_code(), 2);
+    }
+
+    #[test]
+    fn exit_codes() {
+        let io = || std::io::Error::other("x");
+        let cases: [(AppError, u8); 5] = [
+            (RunError::Input("x".into()).into(), 2),
+            (
+                RunError::Io {
+                    what: "w",
+                    path: "p".into(),
+                    source: io(),
+                }
+                .into(),
+                1,
+            ),
+            (AppError::Usage("x".into()), 2),
+            (AppError::Output(io()), 1),
+            (
+                AppError::Regression {
+                    summary: "s".into(),
+                    report: "r".into(),
+                },
+                1,
+            ),
+        ];
+        for (e, code) in cases {
+            assert_eq!(e.exit_code(), code, "{e}");
+        }
+        let pipe = AppError::Output(std::io::Error::from(std::io::ErrorKind::BrokenPipe));
+        assert!(pipe.is_broken_pipe());
+    }
+}

@@ -1,0 +1,108 @@
+//! `wearwork modes`: the modal basis of a study (or of one case), computed here (a beam
+//! source runs the finite-element solver), printed as a table or JSON.
+
+use super::AppError;
+use super::args::ModesArgs;
+use super::error::json_text;
+use crate::rig::ModalBasis;
+use crate::study::schema::{Basis, MeasuredMode};
+use crate::study::{Diagnostic, StudyError, build_basis};
+use serde_json::json;
+use std::fmt::Write as _;
+use std::io::Write;
+use std::process::ExitCode;
+
+pub fn execute(args: &ModesArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
+    args.shared.only("modes", &[])?;
+    let s = super::load(&args.study)?;
+    s.validate()?;
+    let study = match &args.case {
+        Some(name) => s.case(name, &[])?.study,
+        None => s.study.clone(),
+    };
+    let basis = build_basis(&study).map_err(|(p, m)| StudyError::Invalid {
+        file: s.file.clone(),
+        diagnostics: vec![Diagnostic::new(&p, &m)],
+    })?;
+    let text = if args.json {
+        json(&basis)?
+    } else {
+        table(&study, args.case.as_deref(), &basis)
+    };
+    out.write_all(text.as_bytes())?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `modes --json`: one object per mode.
+pub fn json(basis: &ModalBasis) -> Result<String, AppError> {
+    let arr: Vec<_> = basis
+        .modes
+        .iter()
+        .map(|m| {
+            json!({"f_hz": m.f_hz, "m_kg": m.m_kg, "k_n_per_m": m.k_n_per_m, "xi": m.xi,
+                   "phi_contact": m.phi_contact, "phi_drive": m.phi_drive})
+        })
+        .collect();
+    json_text("the modal basis", &arr)
+}
+
+/// `modes`: the basis as a table, with the measured values of a beam source.
+pub fn table(
+    study: &crate::study::schema::Study,
+    case: Option<&str>,
+    basis: &ModalBasis,
+) -> String {
+    let (source, measured): (&str, &[MeasuredMode]) = match &study.rig.basis {
+        Basis::Tabulated(_) => ("tabulated", &[]),
+        Basis::Beam(b) => ("beam finite elements", &b.measured),
+        Basis::Hybrid(h) => ("hybrid (beam shapes, measured f, m, ξ)", &h.measured),
+    };
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "modal basis of `{}`{}: {source}, normalisation {:?}",
+        study.name,
+        case.map(|c| format!(" case `{c}`")).unwrap_or_default(),
+        study.rig.normalisation
+    );
+    let beam = matches!(study.rig.basis, Basis::Beam(_));
+    let _ = write!(
+        o,
+        "{:>4} {:>10} {:>10} {:>12} {:>8} {:>12} {:>12}",
+        "mode", "f (Hz)", "m (kg)", "k (N/m)", "ξ (%)", "φ contact", "φ drive"
+    );
+    if beam && !measured.is_empty() {
+        let _ = write!(
+            o,
+            " {:>14} {:>8} {:>14}",
+            "measured f", "Δf (%)", "measured m"
+        );
+    }
+    o.push('\n');
+    for (i, m) in basis.modes.iter().enumerate() {
+        let _ = write!(
+            o,
+            "{:>4} {:>10.2} {:>10.4} {:>12.4e} {:>8.3} {:>12.5} {:>12.5}",
+            i + 1,
+            m.f_hz,
+            m.m_kg,
+            m.k_n_per_m,
+            100.0 * m.xi,
+            m.phi_contact,
+            m.phi_drive
+        );
+        if beam && let Some(me) = measured.get(i) {
+            let _ = write!(
+                o,
+                " {:>14.2} {:>+8.1} {:>14}",
+                me.f_hz,
+                100.0 * (m.f_hz - me.f_hz) / me.f_hz,
+                me.m_kg
+                    .map(|x| format!("{x:.4}"))
+                    .unwrap_or_else(|| "-".into())
+            );
+        }
+        o.push('\n');
+    }
+    o
+}

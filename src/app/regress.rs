@@ -1,0 +1,68 @@
+//! `wearwork regress`: a run folder (or a study, run first) against the study's published
+//! expectations; the scorecard; a regression is an error (exit 1).
+
+use super::AppError;
+use super::args::RegressArgs;
+use super::error::json_text;
+use crate::runner::{self, RunError};
+use crate::study;
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+pub fn execute(args: &RegressArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
+    let sh = &args.shared;
+    sh.only("regress", &["--samples", "--threads", "--out", "--resume"])?;
+    let dir = match &args.target {
+        Some(t) if t.is_dir() => t.clone(),
+        target => {
+            let s = super::load(target)?;
+            s.validate()?;
+            if s.study.expect.is_empty() {
+                return Err(RunError::Input(format!(
+                    "study `{}` has no `expect:` block: nothing to regress",
+                    s.study.name
+                ))
+                .into());
+            }
+            let needed = study::expect::samples_needed(&s.study) as u64;
+            let n = sh.samples.unwrap_or(s.study.sampling.samples.max(needed));
+            let opts = runner::RunOptions {
+                case: None,
+                samples: Some(n),
+                threads: sh.threads,
+                out: Some(sh.out.clone().unwrap_or_else(|| {
+                    PathBuf::from("reports").join(format!("{}-regress", s.study.name))
+                })),
+                sets: Vec::new(),
+                set_args: Vec::new(),
+                resume: sh.resume,
+                shard: None,
+                progress: true,
+            };
+            let report = runner::run(&s, &opts)?;
+            crate::report::write_report(&report.out)?;
+            report.out
+        }
+    };
+    let sc = crate::report::scorecard(&dir)?.ok_or_else(|| {
+        RunError::Input(format!(
+            "the study of {} has no `expect:` block: nothing to regress",
+            dir.display()
+        ))
+    })?;
+    if args.json {
+        out.write_all(json_text("the scorecard", &sc)?.as_bytes())?;
+    } else {
+        writeln!(out, "scorecard of {}", dir.display())?;
+        out.write_all(crate::analysis::expect::text_table(&sc).as_bytes())?;
+    }
+    out.flush()?;
+    if !sc.gate {
+        return Err(AppError::Regression {
+            summary: sc.summary_line(),
+            report: dir.join("index.html"),
+        });
+    }
+    Ok(ExitCode::SUCCESS)
+}

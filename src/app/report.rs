@@ -1,0 +1,13 @@
+//! `wearwork report`: DIR/index.html again from a run folder's saved samples.
+
+use super::AppError;
+use super::args::ReportArgs;
+use std::io::Write;
+use std::process::ExitCode;
+
+pub fn execute(args: &ReportArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
+    args.shared.only("report", &[])?;
+    let html = crate::report::write_report(&args.dir)?;
+    writeln!(out, "report: {}", html.display())?;
+    Ok(ExitCode::SUCCESS)
+}

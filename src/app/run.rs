@@ -1,0 +1,101 @@
+//! `wearwork run` (the default command): every sample of every case (or one), saved, and
+//! the report.
+
+use super::AppError;
+use super::args::RunArgs;
+use crate::runner::{self, Summary};
+use crate::study::text::parse_sets;
+use std::fmt::Write as _;
+use std::io::Write;
+use std::path::Path;
+use std::process::ExitCode;
+
+pub fn execute(args: &RunArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
+    let sh = &args.shared;
+    sh.only(
+        "run",
+        &["--samples", "--threads", "--out", "--set", "--resume"],
+    )?;
+    let s = super::load(&args.study)?;
+    let sets = parse_sets(&sh.sets)?;
+    let shard = args
+        .shard
+        .as_deref()
+        .map(runner::Shard::parse)
+        .transpose()
+        .map_err(runner::RunError::Input)?;
+    let opts = runner::RunOptions {
+        case: args.case.clone(),
+        samples: sh.samples,
+        threads: sh.threads,
+        out: sh.out.clone(),
+        sets,
+        set_args: sh.sets.clone(),
+        resume: sh.resume,
+        shard,
+        progress: true,
+    };
+    let report = runner::run(&s, &opts)?;
+    out.write_all(summary_text(&report.summary, &report.out).as_bytes())?;
+    if report.summary.shard.is_none() {
+        let html = crate::report::write_report(&report.out)?;
+        writeln!(out, "report: {}", html.display())?;
+    }
+    writeln!(
+        out,
+        "{} samples computed in {:.1} s on {} thread{}",
+        report.computed,
+        report.wall_s,
+        report.threads,
+        if report.threads == 1 { "" } else { "s" }
+    )?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// What `run` and `merge` print: one block per case.
+pub fn summary_text(s: &Summary, out: &Path) -> String {
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "study `{}` (SHA-256 {}…) → {}",
+        s.study,
+        &s.study_sha256[..12.min(s.study_sha256.len())],
+        out.display()
+    );
+    for c in &s.cases {
+        let _ = write!(
+            o,
+            "  {}: {} of {} samples ({} design, seed {}), {} failed",
+            c.name, c.done, c.samples, c.design, c.seed, c.failed
+        );
+        if let Some(w) = &c.wbar_mw {
+            let _ = write!(
+                o,
+                "; W̄ min {:.2} / median {:.2} / mean {:.2} / max {:.2} mW",
+                w.min, w.median, w.mean, w.max
+            );
+        }
+        o.push('\n');
+        let regimes: Vec<String> = c
+            .regimes
+            .iter()
+            .filter(|(_, f)| **f > 0.0)
+            .map(|(r, f)| format!("{r} {:.0} %", 100.0 * f))
+            .collect();
+        if !regimes.is_empty() {
+            let _ = writeln!(o, "    regimes: {}", regimes.join(", "));
+        }
+        if let Some(v) = c.analysis.get("verdict").and_then(|v| v.as_str()) {
+            let _ = writeln!(o, "    verdict: {v}");
+        }
+    }
+    if let Some(sc) = &s.expectations {
+        let _ = writeln!(
+            o,
+            "published results: {} (`wearwork regress {}` for the table)",
+            sc.summary_line(),
+            out.display()
+        );
+    }
+    o
+}

@@ -1,0 +1,208 @@
+//! `wearwork simulate`: one deterministic sample of a case (nominal values after
+//! `--set`), with its energy balance and, if asked, its decimated history.
+//!
+//! [`simulate_case`] runs the kernel. It is library logic (a case's nominal sample and
+//! its history), kept here because its obvious homes (`dynamics`, `study`) are being
+//! reorganised; the text, JSON and CSV below are pure functions of its result.
+
+use super::AppError;
+use super::args::SimulateArgs;
+use super::error::{json_text, json_value};
+use crate::dynamics::{self, HistoryRow, NoHistory, Options, Params, Run, VecHistory};
+use crate::study::ResolvedCase;
+use crate::study::text::parse_sets;
+use serde_json::json;
+use std::fmt::Write as _;
+use std::io::Write;
+use std::process::ExitCode;
+
+pub fn execute(args: &SimulateArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
+    args.shared.only("simulate", &["--set"])?;
+    let s = super::load(&args.study)?;
+    s.validate()?;
+    let sets = parse_sets(&args.shared.sets)?;
+    let rc = s.case(&args.case, &sets)?;
+    let want = args.history.as_ref().map(|_| HistoryWindow {
+        from: args.history_from,
+        to: args.history_to,
+        rows: args.history_rows as usize,
+    });
+    let sim = simulate_case(&rc, want)?;
+    if let (Some(path), Some(rows)) = (&args.history, &sim.history) {
+        std::fs::write(path, history_csv(rows)).map_err(|source| AppError::WriteFile {
+            what: "history file",
+            path: path.clone(),
+            source,
+        })?;
+    }
+    let text = if args.json {
+        json_text("the sample", &sim_json(&rc, &sim)?)?
+    } else {
+        text(&rc, &sim)
+    };
+    out.write_all(text.as_bytes())?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Which part of the run to keep as history.
+#[derive(Debug, Clone, Copy)]
+pub struct HistoryWindow {
+    pub from: Option<f64>,
+    pub to: Option<f64>,
+    pub rows: usize,
+}
+
+/// One simulated sample with what was asked for.
+pub struct Simulated {
+    pub params: Params,
+    pub run: Run,
+    pub history: Option<Vec<HistoryRow>>,
+}
+
+/// Simulate a case at its nominal values (after `--set`), with the energy balance.
+pub fn simulate_case(
+    rc: &ResolvedCase,
+    history: Option<HistoryWindow>,
+) -> Result<Simulated, AppError> {
+    let params = rc.nominal_params();
+    let opts = Options {
+        energy: true,
+        ..Default::default()
+    };
+    let (run, rows) = match history {
+        None => (dynamics::simulate(&params, &opts, &mut NoHistory)?, None),
+        Some(w) => {
+            let from = w.from.unwrap_or(params.time.t_avg).max(0.0);
+            let to = w.to.unwrap_or(params.time.t_end).min(params.time.t_end);
+            if to <= from {
+                return Err(AppError::Usage(format!(
+                    "history window from {from} s to {to} s is empty"
+                )));
+            }
+            let mut h = VecHistory::new(&params, from, to, w.rows);
+            let run = dynamics::simulate(&params, &opts, &mut h)?;
+            (run, Some(h.rows))
+        }
+    };
+    Ok(Simulated {
+        params,
+        run,
+        history: rows,
+    })
+}
+
+/// History as CSV (SI units).
+pub fn history_csv(rows: &[HistoryRow]) -> String {
+    let mut o = String::from("t_s,u_x_m,u_y_m,f_n_n,f_t_n,v_t_m_s,state\n");
+    for r in rows {
+        let _ = writeln!(
+            o,
+            "{:.6},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{}",
+            r.t, r.ux, r.uy, r.f_n, r.f_t, r.v_t, r.state
+        );
+    }
+    o
+}
+
+/// `simulate --json`: the outputs, with W̄ in mW, the case, the inputs, the stability
+/// limit and the energy balance.
+pub fn sim_json(rc: &ResolvedCase, sim: &Simulated) -> Result<serde_json::Value, AppError> {
+    let o = &sim.run.outputs;
+    let mut v = json_value("the outputs", o)?;
+    if let Some(map) = v.as_object_mut() {
+        map.insert("wbar_mw".into(), json!(o.wbar_w * 1e3));
+        map.insert("case".into(), json!(rc.name));
+        map.insert("inputs".into(), json_value("the inputs", &sim.params)?);
+        map.insert(
+            "stability_limit_s".into(),
+            json!(sim.params.stability_limit()),
+        );
+        if let Some(e) = &sim.run.energy {
+            let mut ev = json_value("the energy balance", e)?;
+            if let Some(m) = ev.as_object_mut() {
+                m.insert("relative_residual".into(), json!(e.relative_residual()));
+            }
+            map.insert("energy_j".into(), ev);
+        }
+    }
+    Ok(v)
+}
+
+/// `simulate` for people.
+pub fn text(rc: &ResolvedCase, sim: &Simulated) -> String {
+    let o = &sim.run.outputs;
+    let p = &sim.params;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "case `{}`: one sample, {} s at dt = {:.2e} s, averaged over the last {} s",
+        rc.name,
+        p.time.t_end,
+        p.time.dt,
+        p.time.t_end - p.time.t_avg
+    );
+    let _ = writeln!(
+        s,
+        "  inputs: f = {:.4} Hz, beta = {:.2}°, mu = {:.4}, x = {:.4} mm, y = {:.4} mm, g = {:.4} mm, m1 = {} g, m2 = {} g, r = {} mm",
+        p.drive.f_hz,
+        p.drive.beta_rad.to_degrees(),
+        p.friction.mu_d,
+        p.contact.x0 * 1e3,
+        p.contact.y0 * 1e3,
+        p.contact.gap * 1e3,
+        p.drive.m1 * 1e3,
+        p.drive.m2 * 1e3,
+        p.drive.r * 1e3
+    );
+    let _ = writeln!(s, "  mean wear work rate W̄   {:.4} mW", o.wbar_w * 1e3);
+    let _ = writeln!(s, "  motion regime            {}", o.regime.as_str());
+    let _ = writeln!(s, "  contact time fraction    {:.4}", o.contact_fraction);
+    let _ = writeln!(
+        s,
+        "  impacts                  {:.2} /s, {:.3} per drive cycle",
+        o.impacts_per_second, o.impacts_per_cycle
+    );
+    let _ = writeln!(
+        s,
+        "  mean impact duration     {:.3} ms",
+        o.impact_duration_s * 1e3
+    );
+    let _ = writeln!(
+        s,
+        "  F_n in contact           mean {:.3} N, RMS {:.3} N, max {:.3} N",
+        o.fn_mean_n, o.fn_rms_n, o.fn_max_n
+    );
+    let _ = writeln!(
+        s,
+        "  F_n over all time        mean {:.3} N",
+        o.fn_mean_all_n
+    );
+    let _ = writeln!(
+        s,
+        "  sticking                 {:.2} % of contact time",
+        100.0 * o.stick_fraction
+    );
+    let _ = writeln!(
+        s,
+        "  mean sliding speed       {:.4} m/s (impact speed {:.4} m/s)",
+        o.sliding_speed_m_s, o.impact_speed_m_s
+    );
+    let _ = writeln!(
+        s,
+        "  orbit                    {:.3} turns round the support per drive cycle",
+        o.orbit_turns_per_cycle
+    );
+    if let Some(e) = &sim.run.energy {
+        let _ = writeln!(
+            s,
+            "  energy over the run      drive {:.4} J = damping {:.4} + friction {:.4} + contact damping {:.4} + Δstored {:.2e} (residual {:.2e})",
+            e.drive_work,
+            e.modal_damping,
+            e.friction,
+            e.contact_damping,
+            e.stored_final - e.stored_initial,
+            e.relative_residual()
+        );
+    }
+    s
+}
