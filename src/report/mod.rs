@@ -23,21 +23,14 @@ use serde::Serialize;
 /// Why a report could not be rendered.
 #[derive(Debug, thiserror::Error)]
 pub enum ReportError {
-    /// The report template (the embedded one, or the study's own) does not compile or
-    /// render.
-    #[error("report template: {0}")]
+    /// A template (the report's, the study's own, or the calibration page's) does not
+    /// compile or render; the message names which.
+    #[error("{0}")]
     Template(String),
 }
 
-impl ReportError {
-    /// The process exit code: 2 (a study's own template is input).
-    pub fn exit_code(&self) -> i32 {
-        2
-    }
-}
-
 /// A friction law as written in studies.
-fn friction_name(m: FrictionModel) -> &'static str {
+pub fn friction_name(m: FrictionModel) -> &'static str {
     match m {
         FrictionModel::StickSlip => "stick_slip",
         FrictionModel::Regularized => "regularized",
@@ -446,17 +439,28 @@ fn g(x: f64) -> String {
 /// The report of a run, as HTML: a pure function of the result.
 pub fn render(r: &RunResult) -> Result<String, ReportError> {
     let template = r.template.as_deref().unwrap_or(REPORT_TEMPLATE);
-    let ctx = context(r);
+    render_template("report template", "report.html", template, &context(r))
+}
+
+/// Render a minijinja template with the setup every page of wearwork uses: undefined
+/// values are errors (a misspelt field never renders as empty text), and every value is
+/// HTML-escaped. `what` names the template in an error ("report template: …"), `name` is
+/// its file name (in minijinja's messages).
+pub fn render_template(
+    what: &str,
+    name: &str,
+    template: &str,
+    ctx: &impl Serialize,
+) -> Result<String, ReportError> {
     let mut env = minijinja::Environment::new();
     env.set_undefined_behavior(minijinja::UndefinedBehavior::Strict);
     env.set_auto_escape_callback(|_| minijinja::AutoEscape::Html);
-    env.add_template_owned("report.html", template.to_string())
-        .map_err(|e| ReportError::Template(e.to_string()))?;
-    let tpl = env
-        .get_template("report.html")
-        .map_err(|e| ReportError::Template(e.to_string()))?;
-    tpl.render(minijinja::Value::from(minijinja::value::Serde(&ctx)))
-        .map_err(|e| ReportError::Template(format!("{e:#}")))
+    let fail = |e: minijinja::Error| ReportError::Template(format!("{what}: {e}"));
+    env.add_template_owned(name.to_string(), template.to_string())
+        .map_err(fail)?;
+    let tpl = env.get_template(name).map_err(fail)?;
+    tpl.render(minijinja::Value::from(minijinja::value::Serde(ctx)))
+        .map_err(|e| ReportError::Template(format!("{what}: {e:#}")))
 }
 
 fn context(r: &RunResult) -> Context {
@@ -542,11 +546,7 @@ fn context(r: &RunResult) -> Context {
                 "contact damping C_c",
                 format!("{} N·s/m", g(st.support.cc)),
             ),
-            p(
-                "friction",
-                "law",
-                friction_name(f.model).to_string(),
-            ),
+            p("friction", "law", friction_name(f.model).to_string()),
             p(
                 "friction",
                 "μ_s / μ_d",

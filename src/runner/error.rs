@@ -1,4 +1,5 @@
-//! Why a run, a merge or the loading of a run folder could not go on.
+//! Why a run, a merge or the loading of a run folder could not go on. The exit code of
+//! each variant is in the application's one table (`app::error`).
 
 use super::store::StoreError;
 use crate::study::StudyError;
@@ -30,17 +31,4 @@ pub enum RunError {
         /// rayon's message.
         message: String,
     },
-}
-
-impl RunError {
-    /// The process exit code (README "exit codes"): 2 for input that cannot be used as
-    /// given, 1 for a failure of the machine.
-    pub fn exit_code(&self) -> i32 {
-        match self {
-            RunError::Study(e) => e.exit_code(),
-            RunError::Store(e) => e.exit_code(),
-            RunError::Options(_) | RunError::Unfinished(_) | RunError::Merge(_) => 2,
-            RunError::Threads { .. } => 1,
-        }
-    }
 }

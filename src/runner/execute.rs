@@ -3,16 +3,14 @@
 //! that keeps every finished sample, the sorted files at the end of each case, and the
 //! result handed to the caller.
 
+use super::RunError;
 use super::plan::{
     PreparedCase, RunOptions, default_out, duration_notice, prepare, sample_seconds, sample_values,
 };
 use super::result::{RunResult, case_result, has_section, study_basis};
 use super::store::csv::{CaseFile, Row};
-use super::store::{
-    self, ModelKind, Provenance, RunLock, Shard, Summary, hooks, io, write_atomic,
-};
+use super::store::{self, ModelKind, Provenance, RunLock, Shard, Summary, hooks, io, write_atomic};
 use super::summary::{add_planning, analyse_case, scorecard};
-use super::RunError;
 use crate::dynamics;
 use crate::study::LoadedStudy;
 use std::fs;
@@ -110,7 +108,6 @@ fn load_saved(pc: &PreparedCase, file: &CaseFile, opts: &RunOptions) -> Result<V
         Ok(())
     })?)
 }
-
 
 /// Run (or resume) the cases into `out`: every sample computed and saved, each case
 /// analysed once, the representatives of each case simulated again for their traces,
@@ -385,4 +382,3 @@ fn progress_bar(enabled: bool, total: u64) -> indicatif::ProgressBar {
     }
     bar
 }
-

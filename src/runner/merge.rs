@@ -74,7 +74,8 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunResult, RunError> {
         let mut owner: std::collections::HashMap<u64, &Path> = std::collections::HashMap::new();
         for d in dirs {
             let cdir = d.join(&case.name);
-            let id: CaseIdentity = read_json(&cdir.join("run.json"), "not a wearwork run description")?;
+            let id: CaseIdentity =
+                read_json(&cdir.join("run.json"), "not a wearwork run description")?;
             if let Some(i0) = &id0
                 && let Some(m) = id.mismatch(i0)
             {

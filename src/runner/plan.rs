@@ -103,7 +103,6 @@ pub fn sample_values(pc: &PreparedCase, index: u64) -> Vec<f64> {
         .collect()
 }
 
-
 /// Seconds one sample of a case takes on one thread: a short stretch of its nominal
 /// simulation (at most [`PROBE_STEPS`] steps) is timed and scaled to the full length.
 pub(super) fn sample_seconds(pc: &PreparedCase) -> f64 {

@@ -84,7 +84,6 @@ pub fn scorecard_of(
     Some(analysis::expect::evaluate(expect, &data))
 }
 
-
 /// The summary of one case's rows (index order), and for a whole (not shard) run its
 /// analysed data. The analysis runs here, once per case.
 pub fn analyse_case(id: &CaseIdentity, rows: &[Row]) -> (CaseSummary, Option<Analysed>) {
@@ -162,10 +161,7 @@ pub fn analyse_case(id: &CaseIdentity, rows: &[Row]) -> (CaseSummary, Option<Ana
 pub fn analysis_input(
     id: &CaseIdentity,
     rows: &[Row],
-) -> (
-    analysis::Samples,
-    Option<analysis::SaltelliRuns>,
-) {
+) -> (analysis::Samples, Option<analysis::SaltelliRuns>) {
     let n_inputs = id.columns.len() - 3 - OUTPUTS.len() - 1;
     let names: Vec<String> = id.columns[1..=n_inputs].to_vec();
     let width = n_inputs as u64 + 2;
@@ -218,4 +214,3 @@ pub fn analysis_input(
     });
     (s, runs)
 }
-

@@ -96,10 +96,3 @@ fn render(file: &str, diags: &[Diagnostic]) -> String {
     }
     s
 }
-
-impl StudyError {
-    /// Exit code for the CLI: every study problem is bad input (2).
-    pub fn exit_code(&self) -> i32 {
-        2
-    }
-}

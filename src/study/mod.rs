@@ -7,6 +7,7 @@ pub mod expect;
 pub mod overrides;
 pub mod planning;
 pub mod schema;
+
 mod tree;
 mod validate;
 pub mod yaml;

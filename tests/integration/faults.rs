@@ -197,7 +197,10 @@ fn sigkill_at_several_points_then_resume() {
             "summary.json after a kill at {point}"
         );
         if let Some(tmp) = tmp {
-            assert!(temporary_of(d, tmp), "no {tmp}*.tmp after a kill at {point}");
+            assert!(
+                temporary_of(d, tmp),
+                "no {tmp}*.tmp after a kill at {point}"
+            );
         }
         // a plain rerun would start again: refused while saved samples are unfinished
         if refused {

@@ -34,7 +34,7 @@ pub enum StoreError {
     /// The study saved in the folder does not load (its own exit code).
     #[error(transparent)]
     Study(#[from] crate::study::StudyError),
-    /// The operating system refused a read or a write (exit code 1).
+    /// The operating system refused a read or a write (exit code 1 in `app::error`).
     #[error("{what} {path}: {source}")]
     Io {
         /// What was being done, e.g. "cannot write".
@@ -46,7 +46,9 @@ pub enum StoreError {
         source: std::io::Error,
     },
     /// A saved file is damaged: the line at fault and what is wrong (exit code 2).
-    #[error("{path}:{line}: {what}; the saved samples are not usable (delete the folder to start again)")]
+    #[error(
+        "{path}:{line}: {what}; the saved samples are not usable (delete the folder to start again)"
+    )]
     Corrupt {
         /// The file.
         path: String,
@@ -79,7 +81,7 @@ pub enum StoreError {
         /// The folder.
         dir: String,
     },
-    /// A result could not be turned into JSON (a program error; exit code 1).
+    /// A result could not be turned into JSON (a program error; exit code 1 in `app::error`).
     #[error("cannot write {what} as JSON: {source}")]
     Json {
         /// What was being written.
@@ -88,22 +90,6 @@ pub enum StoreError {
         #[source]
         source: serde_json::Error,
     },
-}
-
-impl StoreError {
-    /// The process exit code (README "exit codes"): 1 for a failure of the machine or the
-    /// program, 2 for saved work or a folder that cannot be used as it is.
-    pub fn exit_code(&self) -> i32 {
-        match self {
-            StoreError::Study(e) => e.exit_code(),
-            StoreError::Io { .. } | StoreError::Json { .. } => 1,
-            StoreError::Corrupt { .. }
-            | StoreError::NotOurs { .. }
-            | StoreError::Mismatch(_)
-            | StoreError::NotARun(_)
-            | StoreError::Locked { .. } => 2,
-        }
-    }
 }
 
 /// A function that turns an [`std::io::Error`] into a [`StoreError::Io`] naming `path`.
@@ -449,8 +435,8 @@ pub fn sha256_hex(bytes: &[u8]) -> String {
 mod tests {
     use super::csv::{Journal, OUTPUTS, Row, parse_rows};
     use super::*;
-    use std::path::PathBuf;
     use std::io::Write;
+    use std::path::PathBuf;
     use std::sync::{Arc, Mutex};
 
     /// A disk with room for `room` bytes: writes store what fits, then fail with ENOSPC.
@@ -502,7 +488,10 @@ mod tests {
                 && msg.contains("No space left on device (os error 28)"),
             "{msg}"
         );
-        assert_eq!(e.exit_code(), 1, "an I/O failure, not bad input");
+        assert!(
+            matches!(e, StoreError::Io { .. }),
+            "an I/O failure, not bad input"
+        );
         assert_eq!(fs::read(&path).unwrap(), b"{\"old\": true}\n");
         let left: Vec<_> = fs::read_dir(&d).unwrap().collect();
         assert_eq!(
@@ -528,7 +517,7 @@ mod tests {
                 && msg.contains("No such file or directory"),
             "{msg}"
         );
-        assert_eq!(e.exit_code(), 1);
+        assert!(matches!(e, StoreError::Io { .. }));
         let _ = fs::remove_dir_all(&d);
     }
 
@@ -580,7 +569,7 @@ mod tests {
             e.to_string(),
             "cannot append to out/c/samples.csv: No space left on device (os error 28)"
         );
-        assert_eq!(e.exit_code(), 1);
+        assert!(matches!(e, StoreError::Io { .. }));
         let text = String::from_utf8(stored.lock().unwrap().clone()).unwrap();
         assert!(!text.ends_with('\n'), "the overflowing row is cut: {text}");
         let back = parse_rows(&text, &id, path).unwrap();

@@ -12,13 +12,34 @@
 //! number taken on a busy machine can be recognised as such. The text and the JSON are
 //! pure functions of the [`Bench`] result.
 
+use super::AppError;
+use super::args::BenchArgs;
+use super::error::json_text;
 use crate::dynamics::{self, Params};
-use crate::runner::{self, RunError, RunOptions};
+use crate::runner::{self, RunOptions};
 use crate::study::LoadedStudy;
 use serde::Serialize;
-use std::fmt::Write;
+use std::fmt::Write as _;
+use std::io::Write;
 use std::path::PathBuf;
+use std::process::ExitCode;
 use std::time::Instant;
+
+pub fn execute(args: &BenchArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
+    args.shared.only("bench", &["--samples"])?;
+    let s = super::load(&args.study)?;
+    let opts = BenchOptions {
+        quick: args.quick,
+        samples: args.shared.samples,
+        repeat: args.repeat.map(|r| r as usize),
+        kernel_only: args.kernel_only,
+        kernel_seconds: args.kernel_seconds,
+    };
+    let b = bench(&s, &opts)?;
+    let text = if args.json { json(&b)? } else { text(&b) };
+    out.write_all(text.as_bytes())?;
+    Ok(ExitCode::SUCCESS)
+}
 
 /// Options of `wearwork bench`.
 #[derive(Debug, Clone)]
@@ -166,7 +187,7 @@ fn best<T>(repeat: usize, mut f: impl FnMut() -> T) -> (f64, f64, T) {
 }
 
 /// Run the benchmark on `study` (the paper study for the documented numbers).
-pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, RunError> {
+pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, AppError> {
     let mut machine = machine();
     let repeat = opts.repeat.unwrap_or(if opts.quick { 1 } else { 3 });
     let samples = opts.samples.unwrap_or(if opts.quick {
@@ -188,7 +209,7 @@ pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, RunError
     let cases = runner::prepare(study, &run_opts(1, None))?;
     let first = cases
         .first()
-        .ok_or_else(|| RunError::Options("the study has no case".into()))?;
+        .ok_or_else(|| AppError::Unusable("the study has no case".into()))?;
     let nominal = first.rc.nominal_params();
     let steps = |p: &Params| p.time.steps().0;
 
@@ -306,7 +327,7 @@ pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, RunError
                 let t0 = Instant::now();
                 let report = runner::run(study, &run_opts(threads, Some(tmp.clone())))?;
                 let t1 = Instant::now();
-                crate::calibrate::save_report(&report)?;
+                super::save_report(&report)?;
                 let wall = t0.elapsed().as_secs_f64();
                 let report_s = t1.elapsed().as_secs_f64();
                 let n = report.computed;
@@ -418,6 +439,6 @@ pub fn text(b: &Bench) -> String {
 }
 
 /// The benchmark as JSON (pretty, trailing newline).
-pub fn json(b: &Bench) -> String {
-    serde_json::to_string_pretty(b).unwrap_or_default() + "\n"
+pub fn json(b: &Bench) -> Result<String, AppError> {
+    json_text("the benchmark", b)
 }

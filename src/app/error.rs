@@ -1,0 +1,144 @@
+//! Why a command failed, and the one table from a failure to the process's exit code.
+
+use crate::dynamics::SimError;
+use crate::report::ReportError;
+use crate::runner::{RunError, StoreError};
+use crate::study::StudyError;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// A command's failure. Its `Display` is what `main` prints after `error: `.
+#[derive(Debug, thiserror::Error)]
+pub enum AppError {
+    /// A study that cannot be read or used, or a bad `--set` (the study's own message).
+    #[error(transparent)]
+    Study(#[from] StudyError),
+    /// A run, merge, report or calibration that could not go on.
+    #[error(transparent)]
+    Run(#[from] RunError),
+    /// A run folder that cannot be read or written.
+    #[error(transparent)]
+    Store(#[from] StoreError),
+    /// The report (or the calibration page) could not be rendered.
+    #[error(transparent)]
+    Report(#[from] ReportError),
+    /// The study or folder given has nothing this command can work on (no `expect:` block
+    /// for `regress`, no `calibration:` block for `calibrate`).
+    #[error("{0}")]
+    Unusable(String),
+    /// One sample's simulation failed (it diverged).
+    #[error(transparent)]
+    Simulation(#[from] SimError),
+    /// A bad command line that clap cannot see: a flag the command does not take, an
+    /// empty history window.
+    #[error("{0}")]
+    Usage(String),
+    /// A file the command writes besides a run folder (the `--history` CSV).
+    #[error("cannot write {what} {}: {source}", path.display())]
+    WriteFile {
+        what: &'static str,
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    /// Writing to standard output failed (a closed pipe is not reported: see
+    /// [`AppError::is_broken_pipe`]).
+    #[error(transparent)]
+    Output(#[from] std::io::Error),
+    /// A result that cannot be written as JSON.
+    #[error("cannot write {what} as JSON: {source}")]
+    Json {
+        what: &'static str,
+        #[source]
+        source: serde_json::Error,
+    },
+    /// `regress`: an expectation is lost (or a known failure passes, or one could not be
+    /// evaluated).
+    #[error("regression: {summary} (report: {})", report.display())]
+    Regression { summary: String, report: PathBuf },
+}
+
+impl AppError {
+    /// The exit code (README "Commands"): 0 ok, 1 a failure of the machine (a write
+    /// refused, disk full) or a regression, 2 bad input (the study, the command line,
+    /// saved work that cannot be resumed). Clap's own parse errors exit 2 before this.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            // a study file that cannot be read, or is not a valid study; a bad --set
+            AppError::Study(_) => 2,
+            // the same, met while running
+            AppError::Run(RunError::Study(_)) => 2,
+            // bad command-line values (`--samples 0`, an unknown case, a design that cannot
+            // give that many points)
+            AppError::Run(RunError::Options(_)) => 2,
+            // the output folder holds an interrupted run (add --resume)
+            AppError::Run(RunError::Unfinished(_)) => 2,
+            // shard folders that do not make one run
+            AppError::Run(RunError::Merge(_)) => 2,
+            // the operating system refused the worker threads: the machine
+            AppError::Run(RunError::Threads { .. }) => 1,
+            AppError::Run(RunError::Store(e)) | AppError::Store(e) => match e {
+                // the study saved in a run folder does not load
+                StoreError::Study(_) => 2,
+                // a write refused or a read failing in a run folder: the machine
+                StoreError::Io { .. } => 1,
+                // a result that cannot be serialised: the program
+                StoreError::Json { .. } => 1,
+                // a damaged samples.csv (with its line), a run.json or summary.json that
+                // wearwork did not write, saved work of another run, a folder that is not
+                // a (complete) run folder, a folder another run is writing into
+                StoreError::Corrupt { .. }
+                | StoreError::NotOurs { .. }
+                | StoreError::Mismatch(_)
+                | StoreError::NotARun(_)
+                | StoreError::Locked { .. } => 2,
+            },
+            // a report template (the study's own) that does not compile or render
+            AppError::Report(ReportError::Template(_)) => 2,
+            // nothing to regress or calibrate against
+            AppError::Unusable(_) => 2,
+            // a sample that diverged in `simulate`
+            AppError::Simulation(_) => 1,
+            // a command line clap accepts but the command does not
+            AppError::Usage(_) => 2,
+            // the history CSV could not be written: the machine
+            AppError::WriteFile { .. } => 1,
+            // standard output failed (other than a closed pipe): the machine
+            AppError::Output(_) => 1,
+            // a result that cannot be serialised
+            AppError::Json { .. } => 1,
+            // `regress` found a regression
+            AppError::Regression { .. } => 1,
+        }
+    }
+
+    /// The process exit code.
+    pub fn exit(&self) -> ExitCode {
+        ExitCode::from(self.exit_code())
+    }
+
+    /// Standard output was closed (`wearwork … | head`): not an error.
+    pub fn is_broken_pipe(&self) -> bool {
+        matches!(self, AppError::Output(e) if e.kind() == std::io::ErrorKind::BrokenPipe)
+    }
+}
+
+/// `v` as pretty JSON with a trailing newline; a value that cannot be serialised is an
+/// error, never an empty text.
+pub fn json_text<T: serde::Serialize + ?Sized>(
+    what: &'static str,
+    v: &T,
+) -> Result<String, AppError> {
+    let mut j =
+        serde_json::to_string_pretty(v).map_err(|source| AppError::Json { what, source })?;
+    j.push('\n');
+    Ok(j)
+}
+
+/// `v` as a JSON value (to add keys to it).
+pub fn json_value<T: serde::Serialize + ?Sized>(
+    what: &'static str,
+    v: &T,
+) -> Result<serde_json::Value, AppError> {
+    serde_json::to_value(v).map_err(|source| AppError::Json { what, source })
+}
