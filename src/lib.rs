@@ -12,6 +12,7 @@ pub mod cli;
 pub mod dynamics;
 pub mod report;
 pub mod rig;
+pub mod rng;
 pub mod runner;
 pub mod sampling;
 pub mod study;

@@ -3,7 +3,7 @@
 //! reproducible), n = 8, 16, 32, … and M, each with a 90 % percentile-bootstrap band.
 
 use super::pdf::quantile;
-use crate::sampling::stream;
+use crate::rng::stream;
 use rand_chacha::rand_core::Rng;
 use serde::Serialize;
 
@@ -121,9 +121,7 @@ mod tests {
     #[test]
     fn bands_narrow_and_cover() {
         let mut rng = stream(3, "test", 0);
-        let data: Vec<f64> = (0..1024)
-            .map(|_| crate::sampling::open01(&mut rng))
-            .collect();
+        let data: Vec<f64> = (0..1024).map(|_| crate::rng::open01(&mut rng)).collect();
         let c = convergence(&data, 400, 9);
         let w = |p: &ConvergencePoint| p.mean.hi - p.mean.lo;
         let first = &c[0];

@@ -1,10 +1,13 @@
-//! The scorecard: each expectation of a study ([`crate::study::expect`]) measured on the
-//! analysed cases of a run, with its band and outcome.
+//! The scorecard: each expectation of a study ([`Expectation`], the `expect:` block)
+//! measured on the analysed cases of a run, with its band and outcome.
+
+mod spec;
+
+pub use spec::{Band, Expectation, Measure, Statistic};
 
 use super::pdf::quantile;
 use super::{AnalysisSettings, CaseAnalysis, Samples};
-use crate::sampling::stream;
-use crate::study::expect::{Expectation, Measure, Statistic};
+use crate::rng::stream;
 use rand_chacha::rand_core::Rng;
 use serde::{Deserialize, Serialize};
 
@@ -498,7 +501,6 @@ pub fn text_table(sc: &Scorecard) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::study::expect::Band;
 
     fn analysed(y: Vec<f64>, regimes: Vec<&str>, x: Vec<f64>) -> (Samples, CaseAnalysis) {
         let n = y.len();

@@ -8,6 +8,7 @@ pub mod pdf;
 pub mod sensitivity;
 pub mod verdict;
 
+use crate::dynamics::Regime;
 use pdf::Bandwidth;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -135,14 +136,8 @@ pub struct CaseAnalysis {
     pub kde: pdf::Kde,
 }
 
-/// The regime names, in the order the report lists them.
-pub const REGIMES: [&str; 5] = [
-    "no_contact",
-    "impacting",
-    "impact_sliding",
-    "rubbing",
-    "sticking",
-];
+/// The regime names, in the order the report lists them ([`Regime::NAMES`]).
+pub const REGIMES: [&str; 5] = Regime::NAMES;
 
 /// Saltelli runs of a case: f(A), f(B) and f(AB_i) per variable.
 pub struct SaltelliRuns {

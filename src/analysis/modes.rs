@@ -9,7 +9,7 @@
 //! ±∞) of a data slice are removed first; n is the number of finite values.
 
 use crate::analysis::pdf::Kde;
-use crate::sampling::{open01, stream};
+use crate::rng::{open01, stream};
 use serde::Serialize;
 
 /// One mode of a density.
@@ -1045,10 +1045,8 @@ mod tests {
     /// clearly bimodal one (p < 0.01); fixed seeds, n = 400, 500 simulations.
     #[test]
     fn dip_p_value_uniform_vs_bimodal() {
-        let mut rng = crate::sampling::stream(77, "dip-uniform-test", 0);
-        let u: Vec<f64> = (0..400)
-            .map(|_| crate::sampling::open01(&mut rng))
-            .collect();
+        let mut rng = crate::rng::stream(77, "dip-uniform-test", 0);
+        let u: Vec<f64> = (0..400).map(|_| crate::rng::open01(&mut rng)).collect();
         let p_u = dip_p_value(&u, 500, 5);
         assert!(p_u > 0.05, "uniform sample: p = {p_u}");
         let b: Vec<f64> = u

@@ -594,8 +594,8 @@ fn fft(re: &mut [f64], im: &mut [f64]) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::rng::{open01, stream};
     use crate::sampling::distributions::{norm_pdf, norm_quantile};
-    use crate::sampling::{open01, stream};
 
     fn normal_sample(n: usize, seed: u64) -> Vec<f64> {
         let mut rng = stream(seed, "test-normal", 0);

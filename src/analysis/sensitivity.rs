@@ -5,7 +5,7 @@
 //! Conventions shared by every function here:
 //!
 //! * Pure and deterministic: the result depends only on the arguments. Bootstrap resamples
-//!   come from `crate::sampling::stream(seed, purpose, replicate)`, one ChaCha20 stream per
+//!   come from `crate::rng::stream(seed, purpose, replicate)`, one ChaCha20 stream per
 //!   replicate, and every sum is taken in index order.
 //! * Non-finite data: observations (pairs, rows) containing a NaN or ±∞ anywhere in the
 //!   quantities a function uses are dropped before anything else is computed. Slices that
@@ -147,7 +147,7 @@ pub fn spearman_ci(x: &[f64], y: &[f64], n_boot: usize, level: f64, seed: u64) -
     let (mut xb, mut yb) = (vec![0.0; n], vec![0.0; n]);
     let reps: Vec<f64> = (0..n_boot)
         .map(|b| {
-            let mut rng = crate::sampling::stream(seed, "spearman-bootstrap", b as u64);
+            let mut rng = crate::rng::stream(seed, "spearman-bootstrap", b as u64);
             for k in 0..n {
                 let i = draw_index(&mut rng, n);
                 xb[k] = x[i];
@@ -489,7 +489,7 @@ pub fn saltelli_indices(
     if level_ok(level) {
         let mut sample = vec![0usize; n];
         for b in 0..n_boot {
-            let mut rng = crate::sampling::stream(seed, "saltelli-bootstrap", b as u64);
+            let mut rng = crate::rng::stream(seed, "saltelli-bootstrap", b as u64);
             for s in sample.iter_mut() {
                 *s = rows[draw_index(&mut rng, n)];
             }
@@ -574,8 +574,8 @@ pub fn sobol_g_indices(a: &[f64]) -> (Vec<f64>, Vec<f64>) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sampling::{Plan, open01, stream};
-    use crate::study::schema::Design;
+    use crate::rng::{open01, stream};
+    use crate::sampling::{Design, Plan};
     use std::f64::consts::PI;
 
     fn points(design: Design, seed: u64, dims: usize, n: u64) -> Vec<Vec<f64>> {

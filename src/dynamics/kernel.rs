@@ -40,12 +40,12 @@
 //! W̄ = (1/T) ∫ F_n |v_t| dt (paper eq. 4, W), contact statistics, motion regime.
 
 use super::drive::{Drive, OscLanes};
+use super::params::FrictionModel;
 use super::params::Params;
 #[cfg(target_arch = "x86_64")]
 use super::simd::{F64x2, F64x4};
 use super::simd::{Mask, Simd};
 use super::stats::{AccLanes, Outputs, StepStats};
-use crate::study::schema::FrictionModel;
 use serde::Serialize;
 
 /// A sample that cannot be completed.
@@ -1000,77 +1000,5 @@ fn contact_lanes<V: Simd>(
         delta: pick(touching, delta, not_finite),
         nx: pick(touching, nx, zero),
         ny: pick(touching, ny, zero),
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn paper(case: &str, mu: f64, t_end: f64) -> Params {
-        let s = crate::study::load_str(crate::study::DELAUNE2000, "paper").unwrap();
-        let mut p = s.case(case, &[]).unwrap().nominal_params();
-        p.friction.mu_d = mu;
-        p.friction.mu_s = mu;
-        p.time.t_end = t_end;
-        p.time.t_avg = 0.5 * t_end;
-        p
-    }
-
-    /// Samples side by side give, bit for bit, what each gives alone, whatever the group
-    /// size (short groups are padded); a sample that fails in a group fails as it does
-    /// alone and leaves the others unchanged; a sample with another basis (here φc ≠ 1),
-    /// time grid or friction law starts a group.
-    #[test]
-    fn batch_is_bit_identical_to_single_samples() {
-        let mut ps: Vec<Params> = (0..7)
-            .map(|i| {
-                paper(
-                    if i % 2 == 0 { "case1" } else { "case2" },
-                    0.16 + 0.02 * i as f64,
-                    1.0,
-                )
-            })
-            .collect();
-        // a sample that diverges: a contact stiffness far beyond the stability limit
-        ps[2].contact.kc = 1e12;
-        // another normalisation of the basis (same physics, φc = 2)
-        for m in &mut ps[5].basis.modes {
-            m.phi_contact *= 2.0;
-            m.phi_drive *= 2.0;
-            m.m_kg *= 4.0;
-            m.k_n_per_m *= 4.0;
-        }
-        let mut other_grid = paper("case1", 0.2, 1.0);
-        other_grid.time.dt = 2e-5;
-        ps.push(other_grid);
-        // the other friction law, between samples of the stick/slip law
-        for (i, mu) in [0.25, 0.3, 0.35].into_iter().enumerate() {
-            let mut p = paper(if i == 1 { "case2" } else { "case1" }, mu, 1.0);
-            if i == 1 {
-                p.friction.model = FrictionModel::Regularized;
-            }
-            ps.push(p);
-        }
-        let single: Vec<Result<Run, SimError>> = ps
-            .iter()
-            .map(|p| simulate(p, &Options::default(), &mut NoHistory))
-            .collect();
-        assert!(single[2].is_err(), "{:?}", single[2]);
-        assert!(single.iter().enumerate().all(|(i, r)| i == 2 || r.is_ok()));
-        for kernel in [LaneKernel::Scalar, LaneKernel::Sse2, LaneKernel::Avx2] {
-            if !kernel.available() {
-                eprintln!("{} not available on this processor", kernel.name());
-                continue;
-            }
-            for take in [1, 2, 3, 4, 5, 8, ps.len()] {
-                let refs: Vec<&Params> = ps.iter().take(take).collect();
-                let batch = simulate_batch_on(kernel, &refs);
-                assert_eq!(batch.len(), take);
-                for (i, (b, s)) in batch.iter().zip(&single).enumerate() {
-                    assert_eq!(b, s, "sample {i} of {take} on {}", kernel.name());
-                }
-            }
-        }
     }
 }

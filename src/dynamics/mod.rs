@@ -3,6 +3,7 @@
 pub mod drive;
 pub mod kernel;
 pub mod params;
+pub mod regime;
 pub(crate) mod simd;
 pub mod stats;
 
@@ -10,5 +11,6 @@ pub use kernel::{
     BATCH, EnergyBalance, HistoryRow, HistorySink, LaneKernel, NoHistory, Options, Run, SimError,
     VecHistory, simulate, simulate_batch, simulate_batch_on,
 };
-pub use params::Params;
-pub use stats::{Outputs, Regime};
+pub use params::{FrictionModel, Params};
+pub use regime::{Regime, Regimes};
+pub use stats::Outputs;

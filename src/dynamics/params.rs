@@ -1,8 +1,28 @@
 //! Fully resolved inputs of one simulation, SI units (β in radians here).
 
+pub use super::regime::Regimes;
 use crate::rig::ModalBasis;
-use crate::study::schema::{FrictionModel, Regimes};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
+
+/// Friction law.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FrictionModel {
+    /// Coulomb with stick and slip (Antunes et al. 1990; Code_Aster / Cast3M style).
+    StickSlip,
+    /// Regularised Coulomb: F_t = −μ F_n v_t / max(|v_t|, v_reg).
+    Regularized,
+}
+
+impl FrictionModel {
+    /// The law's name as written in studies (its serde name).
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            FrictionModel::StickSlip => "stick_slip",
+            FrictionModel::Regularized => "regularized",
+        }
+    }
+}
 
 /// Annular support (MODEL.md §2 "Support and impact").
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -123,5 +143,18 @@ impl Params {
         let c = self.contact.cc.max(c_t);
         let (w, zeta) = self.basis.omega_zeta_max(k, c);
         2.0 / w * ((1.0 + 4.0 * zeta * zeta).sqrt() - 2.0 * zeta)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::FrictionModel;
+
+    #[test]
+    fn friction_names_are_the_serde_names() {
+        for m in [FrictionModel::StickSlip, FrictionModel::Regularized] {
+            let yaml = serde_yaml::to_string(&m).unwrap();
+            assert_eq!(yaml.trim(), m.as_str());
+        }
     }
 }

@@ -6,32 +6,10 @@
 //! impacts per second, % of time in contact, mean/RMS/max F_n over contact time.
 
 use super::params::Params;
+pub use super::regime::Regime;
+use super::regime::Regimes;
 use super::simd::Simd;
-use crate::study::schema::Regimes;
-use serde::{Deserialize, Serialize};
-
-/// The type of motion (the paper's "type of motion", §3.5).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Regime {
-    NoContact,
-    Impacting,
-    ImpactSliding,
-    Rubbing,
-    Sticking,
-}
-
-impl Regime {
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Regime::NoContact => "no_contact",
-            Regime::Impacting => "impacting",
-            Regime::ImpactSliding => "impact_sliding",
-            Regime::Rubbing => "rubbing",
-            Regime::Sticking => "sticking",
-        }
-    }
-}
+use serde::Serialize;
 
 /// Kernel outputs for one sample (SI).
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -414,6 +392,62 @@ pub fn classify(r: &Regimes, m: &Motion) -> Regime {
 mod tests {
     use super::*;
 
+    /// Parameters like the paper's case 1 at its nominal point (time grid, drive and
+    /// regime thresholds of `studies/delaune2000.yaml`; its first mode only): what the
+    /// accumulators read of a sample, built here so that the kernel's tests need no study.
+    fn paper_like() -> Params {
+        use super::super::params::{ContactParams, DriveParams, FrictionParams, TimeParams};
+        use crate::dynamics::FrictionModel;
+        use crate::rig::{ModalBasis, Mode};
+        let w = 2.0 * std::f64::consts::PI * 11.1;
+        Params {
+            basis: ModalBasis {
+                modes: vec![Mode {
+                    f_hz: 11.1,
+                    m_kg: 0.83,
+                    k_n_per_m: 0.83 * w * w,
+                    xi: 0.0037,
+                    phi_contact: 1.0,
+                    phi_drive: 1.3,
+                }],
+            },
+            contact: ContactParams {
+                kc: 2.4e6,
+                cc: 0.0,
+                gap: 0.925e-3,
+                x0: 0.0,
+                y0: 0.0,
+            },
+            friction: FrictionParams {
+                model: FrictionModel::StickSlip,
+                mu_d: 0.225,
+                mu_s: 0.225,
+                k_t: 5.0e5,
+                c_t: 2.0 * (5.0e5f64 * 0.83).sqrt(),
+                v_stick: 1.0e-4,
+                v_reg: 1.0e-3,
+            },
+            drive: DriveParams {
+                m1: 8.0e-3,
+                m2: 16.0e-3,
+                r: 0.030,
+                alpha: 0.7,
+                beta_rad: 45f64.to_radians(),
+                f_hz: 15.9,
+            },
+            time: TimeParams {
+                dt: 3.0e-5,
+                t_end: 16.0,
+                t_avg: 7.0,
+            },
+            regimes: Regimes {
+                whirl_above: Some(0.98),
+                whirl_contact_above: 0.25,
+                ..Regimes::default()
+            },
+        }
+    }
+
     fn m(contact: f64, stick: f64, slide: f64, impact: f64, turns: f64) -> Motion {
         Motion {
             contact,
@@ -472,11 +506,7 @@ mod tests {
     /// (contacts, impacts, sticking, crossings of the negative x axis both ways).
     #[test]
     fn lanes_accumulate_as_the_scalar_accumulator() {
-        let p = crate::study::load_str(crate::study::DELAUNE2000, "paper")
-            .unwrap()
-            .case("case1", &[])
-            .unwrap()
-            .nominal_params();
+        let p = paper_like();
         let mut acc = Accumulator::new(&p);
         let mut lanes = AccLanes::<f64>::default();
         let mut x: u64 = 12345;
@@ -516,11 +546,7 @@ mod tests {
     /// to-and-fro motion through one side that sweeps nothing net.
     #[test]
     fn orbit_angle_of_known_paths() {
-        let p = crate::study::load_str(crate::study::DELAUNE2000, "paper")
-            .unwrap()
-            .case("case1", &[])
-            .unwrap()
-            .nominal_params();
+        let p = paper_like();
         for (turns, sense) in [(3.0, 1.0), (2.0, -1.0)] {
             let mut acc = Accumulator::new(&p);
             let n = 10_000;

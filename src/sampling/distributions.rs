@@ -1,12 +1,127 @@
-//! Inverse cumulative distribution functions: a design point u ∈ (0, 1) becomes a value.
+//! The distributions of random variables (`random:` of a study case) and their inverse
+//! cumulative distribution functions: a design point u ∈ (0, 1) becomes a value.
 //!
 //! Normal quantile: Acklam's rational approximation (relative error 1.15e-9) refined by one
 //! Halley step on Φ(x) − p with Φ from `libm::erfc` (musl's, < 1 ulp), which brings it to
 //! double precision. Truncated normal by inversion between Φ(a) and Φ(b); lognormal as
 //! exp of a normal; triangular and discrete in closed form.
 
-use crate::study::schema::Distribution;
+use serde::{Deserialize, Serialize};
 use std::f64::consts::{PI, SQRT_2};
+
+/// A probability distribution of one random variable, in the variable's own unit.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Distribution {
+    /// Uniform on [min, max] (the paper's choice).
+    Uniform(Bounds),
+    /// Normal with mean and standard deviation.
+    Normal(NormalSpec),
+    /// Normal restricted to [min, max].
+    TruncatedNormal(TruncatedNormalSpec),
+    /// exp(N(mu, sigma²)): mu and sigma are those of the logarithm.
+    Lognormal(LognormalSpec),
+    /// Triangular on [min, max] with its peak at mode.
+    Triangular(TriangularSpec),
+    /// Equally likely values.
+    Discrete(DiscreteSpec),
+    /// A fixed value.
+    Fixed(f64),
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Bounds {
+    pub min: f64,
+    pub max: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NormalSpec {
+    pub mean: f64,
+    pub sd: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TruncatedNormalSpec {
+    pub mean: f64,
+    pub sd: f64,
+    pub min: f64,
+    pub max: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LognormalSpec {
+    pub mu: f64,
+    pub sigma: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TriangularSpec {
+    pub min: f64,
+    pub mode: f64,
+    pub max: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DiscreteSpec {
+    pub values: Vec<f64>,
+}
+
+impl Distribution {
+    /// The value a variable takes when not sampled: its median (the mid-range for uniform).
+    pub fn nominal(&self) -> f64 {
+        match self {
+            Distribution::Uniform(b) => 0.5 * (b.min + b.max),
+            _ => self.quantile(0.5),
+        }
+    }
+
+    /// Short description, e.g. `uniform [0.15, 0.3]` (very small or large numbers in
+    /// exponent form: `fixed 2e-15`).
+    pub fn describe(&self) -> String {
+        let n = |x: f64| {
+            if x != 0.0 && !(1e-3..1e6).contains(&x.abs()) {
+                format!("{x:e}")
+            } else {
+                format!("{x}")
+            }
+        };
+        match self {
+            Distribution::Uniform(b) => format!("uniform [{}, {}]", n(b.min), n(b.max)),
+            Distribution::Normal(d) => format!("normal (mean {}, sd {})", n(d.mean), n(d.sd)),
+            Distribution::TruncatedNormal(t) => {
+                format!(
+                    "truncated normal (mean {}, sd {}) on [{}, {}]",
+                    n(t.mean),
+                    n(t.sd),
+                    n(t.min),
+                    n(t.max)
+                )
+            }
+            Distribution::Lognormal(l) => {
+                format!("lognormal (mu {}, sigma {} of the log)", l.mu, l.sigma)
+            }
+            Distribution::Triangular(t) => {
+                format!("triangular [{}, {}] peak {}", n(t.min), n(t.max), n(t.mode))
+            }
+            Distribution::Discrete(d) => format!(
+                "one of [{}]",
+                d.values
+                    .iter()
+                    .map(|x| n(*x))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+            Distribution::Fixed(v) => format!("fixed {}", n(*v)),
+        }
+    }
+}
 
 /// Standard normal CDF Φ(x) = ½ erfc(−x/√2).
 pub fn norm_cdf(x: f64) -> f64 {

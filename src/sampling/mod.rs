@@ -4,49 +4,22 @@
 //! Every design is a pure function of (seed, sample index[, sample count]): a sample's
 //! inputs never depend on which thread, shard or run computed it.
 
+pub mod design;
 pub mod distributions;
 
-use crate::study::schema::Design;
-use rand_chacha::ChaCha20Rng;
-use rand_chacha::rand_core::{Rng, SeedableRng};
+// The seeded streams live in `crate::rng`; re-exported at their old paths.
+pub use crate::rng::{open01, stream};
+pub use design::Design;
+pub use distributions::{
+    Bounds, DiscreteSpec, Distribution, LognormalSpec, NormalSpec, TriangularSpec,
+    TruncatedNormalSpec,
+};
+use rand_chacha::rand_core::Rng;
 
 /// Largest Sobol point count per seed (sobol_burley's limit).
 pub const SOBOL_MAX_POINTS: u64 = 1 << 16;
 /// Largest Sobol dimension count (sobol_burley's limit).
 pub const SOBOL_MAX_DIMS: usize = sobol_burley::NUM_DIMENSIONS as usize;
-
-/// SplitMix64 step (Steele, Lea & Flood 2014): expands a seed into key material.
-fn splitmix(state: &mut u64) -> u64 {
-    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    let mut z = *state;
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
-
-/// FNV-1a of a purpose string, so that each use of randomness has its own key.
-fn purpose_hash(purpose: &str) -> u64 {
-    purpose.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
-        (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01B3)
-    })
-}
-
-/// A ChaCha20 generator keyed by (seed, purpose) on stream `stream`.
-pub fn stream(seed: u64, purpose: &str, stream: u64) -> ChaCha20Rng {
-    let mut st = seed ^ purpose_hash(purpose);
-    let mut key = [0u8; 32];
-    for chunk in key.chunks_mut(8) {
-        chunk.copy_from_slice(&splitmix(&mut st).to_le_bytes());
-    }
-    let mut rng = ChaCha20Rng::from_seed(key);
-    rng.set_stream(stream);
-    rng
-}
-
-/// A uniform draw in the open interval (0, 1): 53 random bits, offset by half a step.
-pub fn open01(rng: &mut ChaCha20Rng) -> f64 {
-    ((rng.next_u64() >> 11) as f64 + 0.5) * (1.0 / (1u64 << 53) as f64)
-}
 
 /// sobol_burley's f32 in [0, 1) (which can be exactly 0) moved into the open interval.
 /// Its values are multiples of 2^-23 (23 mantissa bits of a float in [1, 2), minus 1), so
@@ -266,7 +239,7 @@ mod tests {
     /// limits are set before running, for every distribution alike).
     #[test]
     fn distributions_moments() {
-        use crate::study::schema::*;
+        use super::distributions::*;
         let dists = [
             Distribution::Uniform(Bounds {
                 min: 0.15,

@@ -395,8 +395,8 @@ pub fn wear_forecast(w: &Wear, wbar_w: &[f64], index: &[u64], seed: u64) -> Wear
             let k = if fixed {
                 w.k.nominal()
             } else {
-                let mut r = crate::sampling::stream(seed, "wear-k", *i);
-                w.k.quantile(crate::sampling::open01(&mut r))
+                let mut r = crate::rng::stream(seed, "wear-k", *i);
+                w.k.quantile(crate::rng::open01(&mut r))
             };
             k * wb * t * 1e9
         })
@@ -492,8 +492,8 @@ mod tests {
         // direct computation with the same draws: exact
         let mut direct: Vec<f64> = (0..n as u64)
             .map(|i| {
-                let mut r = crate::sampling::stream(7, "wear-k", i);
-                wu.k.quantile(crate::sampling::open01(&mut r)) * unit
+                let mut r = crate::rng::stream(7, "wear-k", i);
+                wu.k.quantile(crate::rng::open01(&mut r)) * unit
             })
             .collect();
         direct.sort_by(f64::total_cmp);

@@ -4,7 +4,15 @@
 //! Units: SI everywhere (m, kg, s, N, Pa) except where the key says otherwise
 //! (`f_hz` in hertz, `beta_deg` in degrees). Damping ratios `xi` are fractions (0.0037, not 0.37 %).
 
+// The schema composes lower-layer types; they are re-exported at their old paths.
+pub use crate::dynamics::params::FrictionModel;
+pub use crate::dynamics::regime::Regimes;
 use crate::rig::beam::{BeamSpec, Normalisation};
+pub use crate::sampling::Design;
+pub use crate::sampling::distributions::{
+    Bounds, DiscreteSpec, Distribution, LognormalSpec, NormalSpec, TriangularSpec,
+    TruncatedNormalSpec,
+};
 use serde::de::{self, Deserializer, MapAccess, Visitor};
 use serde::ser::{SerializeMap, Serializer};
 use serde::{Deserialize, Serialize};
@@ -191,16 +199,6 @@ pub struct Support {
     pub y: f64,
 }
 
-/// Friction law.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum FrictionModel {
-    /// Coulomb with stick and slip (Antunes et al. 1990; Code_Aster / Cast3M style).
-    StickSlip,
-    /// Regularised Coulomb: F_t = −μ F_n v_t / max(|v_t|, v_reg).
-    Regularized,
-}
-
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Friction {
@@ -265,64 +263,6 @@ pub struct Time {
     pub t_avg: f64,
 }
 
-/// Thresholds that name the motion regime of one sample.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Regimes {
-    /// Contact time fraction below which the motion is "no contact".
-    #[serde(default = "default_no_contact")]
-    pub no_contact_below: f64,
-    /// Fraction of contact time spent sticking at or above which the motion is "sticking".
-    #[serde(default = "default_sticking")]
-    pub sticking_above: f64,
-    /// Contact time fraction at or above which the motion is "rubbing" (continuous contact).
-    #[serde(default = "default_rubbing")]
-    pub rubbing_above: f64,
-    /// Ratio (mean sliding speed in contact) / (mean normal impact speed) below which
-    /// intermittent contact is "impacting" rather than "impact-sliding".
-    #[serde(default = "default_impacting")]
-    pub impacting_below: f64,
-    /// When set: a tube going round the support at least this many turns per drive cycle
-    /// (|orbit_turns_per_cycle|, e.g. 0.95) while in contact at least
-    /// `whirl_contact_above` of the time is also "rubbing" (whirling on the support with
-    /// short losses of contact). Off by default.
-    #[serde(default)]
-    pub whirl_above: Option<f64>,
-    /// Contact time fraction the whirling rule needs (default 0.25).
-    #[serde(default = "default_whirl_contact")]
-    pub whirl_contact_above: f64,
-}
-
-fn default_whirl_contact() -> f64 {
-    0.25
-}
-
-fn default_no_contact() -> f64 {
-    1.0e-3
-}
-fn default_sticking() -> f64 {
-    0.5
-}
-fn default_rubbing() -> f64 {
-    0.9
-}
-fn default_impacting() -> f64 {
-    0.1
-}
-
-impl Default for Regimes {
-    fn default() -> Self {
-        Regimes {
-            no_contact_below: default_no_contact(),
-            sticking_above: default_sticking(),
-            rubbing_above: default_rubbing(),
-            impacting_below: default_impacting(),
-            whirl_above: None,
-            whirl_contact_above: default_whirl_contact(),
-        }
-    }
-}
-
 /// A named case: overrides and random variables.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -339,120 +279,6 @@ pub struct Case {
     /// The measured result of a test run with these settings (drawn on the pdf).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub measured: Option<super::planning::Measured>,
-}
-
-/// A probability distribution of one random variable, in the variable's own unit.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Distribution {
-    /// Uniform on [min, max] (the paper's choice).
-    Uniform(Bounds),
-    /// Normal with mean and standard deviation.
-    Normal(NormalSpec),
-    /// Normal restricted to [min, max].
-    TruncatedNormal(TruncatedNormalSpec),
-    /// exp(N(mu, sigma²)): mu and sigma are those of the logarithm.
-    Lognormal(LognormalSpec),
-    /// Triangular on [min, max] with its peak at mode.
-    Triangular(TriangularSpec),
-    /// Equally likely values.
-    Discrete(DiscreteSpec),
-    /// A fixed value.
-    Fixed(f64),
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Bounds {
-    pub min: f64,
-    pub max: f64,
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct NormalSpec {
-    pub mean: f64,
-    pub sd: f64,
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TruncatedNormalSpec {
-    pub mean: f64,
-    pub sd: f64,
-    pub min: f64,
-    pub max: f64,
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct LognormalSpec {
-    pub mu: f64,
-    pub sigma: f64,
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TriangularSpec {
-    pub min: f64,
-    pub mode: f64,
-    pub max: f64,
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct DiscreteSpec {
-    pub values: Vec<f64>,
-}
-
-impl Distribution {
-    /// The value a variable takes when not sampled: its median (the mid-range for uniform).
-    pub fn nominal(&self) -> f64 {
-        match self {
-            Distribution::Uniform(b) => 0.5 * (b.min + b.max),
-            _ => self.quantile(0.5),
-        }
-    }
-
-    /// Short description, e.g. `uniform [0.15, 0.3]` (very small or large numbers in
-    /// exponent form: `fixed 2e-15`).
-    pub fn describe(&self) -> String {
-        let n = |x: f64| {
-            if x != 0.0 && !(1e-3..1e6).contains(&x.abs()) {
-                format!("{x:e}")
-            } else {
-                format!("{x}")
-            }
-        };
-        match self {
-            Distribution::Uniform(b) => format!("uniform [{}, {}]", n(b.min), n(b.max)),
-            Distribution::Normal(d) => format!("normal (mean {}, sd {})", n(d.mean), n(d.sd)),
-            Distribution::TruncatedNormal(t) => {
-                format!(
-                    "truncated normal (mean {}, sd {}) on [{}, {}]",
-                    n(t.mean),
-                    n(t.sd),
-                    n(t.min),
-                    n(t.max)
-                )
-            }
-            Distribution::Lognormal(l) => {
-                format!("lognormal (mu {}, sigma {} of the log)", l.mu, l.sigma)
-            }
-            Distribution::Triangular(t) => {
-                format!("triangular [{}, {}] peak {}", n(t.min), n(t.max), n(t.mode))
-            }
-            Distribution::Discrete(d) => format!(
-                "one of [{}]",
-                d.values
-                    .iter()
-                    .map(|x| n(*x))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ),
-            Distribution::Fixed(v) => format!("fixed {}", n(*v)),
-        }
-    }
 }
 
 /// Report settings (`report:` in a study file).
@@ -510,33 +336,6 @@ impl Model {
             Model::Rig => None,
             Model::Ishigami(m) => Some(ishigami(&[x[0], x[1], x[2]], m.a, m.b)),
             Model::SobolG(g) => Some(sobol_g(x, &g.a)),
-        }
-    }
-}
-
-/// How the random variables are sampled.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Design {
-    /// Monte Carlo: ChaCha20, one stream per sample index.
-    Mc,
-    /// Owen-scrambled Sobol points (sobol_burley), at most 2^16 per seed.
-    Sobol,
-    /// Latin hypercube: one point per stratum in every dimension.
-    Lhs,
-    /// Saltelli's design for Sobol indices: matrices A and B (Sobol points from disjoint
-    /// dimension blocks) and, per variable i, AB_i (A with column i from B). `samples` is
-    /// the base count N; the run has N·(d + 2) rows.
-    Saltelli,
-}
-
-impl Design {
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Design::Mc => "mc",
-            Design::Sobol => "sobol",
-            Design::Lhs => "lhs",
-            Design::Saltelli => "saltelli",
         }
     }
 }

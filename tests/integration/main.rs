@@ -6,6 +6,7 @@ mod cli;
 mod expect;
 mod faults;
 mod fuzz;
+mod layers;
 mod physics;
 mod report;
 mod runner;

@@ -444,3 +444,75 @@ fn stability_limit_includes_the_stick_spring() {
     );
     assert!(hi > 1e3, "above the limit it must grow: ×{hi:.3e}");
 }
+
+/// Case `case` of the paper study at its nominal point with μ and a shorter time grid
+/// (moved from the kernel's unit tests, which no longer load a study).
+fn paper_at(case: &str, mu: f64, t_end: f64) -> Params {
+    let mut p = paper_case(case);
+    p.friction.mu_d = mu;
+    p.friction.mu_s = mu;
+    p.time.t_end = t_end;
+    p.time.t_avg = 0.5 * t_end;
+    p
+}
+
+/// Samples side by side give, bit for bit, what each gives alone, whatever the group
+/// size (short groups are padded); a sample that fails in a group fails as it does
+/// alone and leaves the others unchanged; a sample with another basis (here φc ≠ 1),
+/// time grid or friction law starts a group.
+#[test]
+fn batch_is_bit_identical_to_single_samples() {
+    let mut ps: Vec<Params> = (0..7)
+        .map(|i| {
+            paper_at(
+                if i % 2 == 0 { "case1" } else { "case2" },
+                0.16 + 0.02 * i as f64,
+                1.0,
+            )
+        })
+        .collect();
+    // a sample that diverges: a contact stiffness far beyond the stability limit
+    ps[2].contact.kc = 1e12;
+    // another normalisation of the basis (same physics, φc = 2)
+    for m in &mut ps[5].basis.modes {
+        m.phi_contact *= 2.0;
+        m.phi_drive *= 2.0;
+        m.m_kg *= 4.0;
+        m.k_n_per_m *= 4.0;
+    }
+    let mut other_grid = paper_at("case1", 0.2, 1.0);
+    other_grid.time.dt = 2e-5;
+    ps.push(other_grid);
+    // the other friction law, between samples of the stick/slip law
+    for (i, mu) in [0.25, 0.3, 0.35].into_iter().enumerate() {
+        let mut p = paper_at(if i == 1 { "case2" } else { "case1" }, mu, 1.0);
+        if i == 1 {
+            p.friction.model = FrictionModel::Regularized;
+        }
+        ps.push(p);
+    }
+    let single: Vec<Result<dynamics::Run, dynamics::SimError>> = ps
+        .iter()
+        .map(|p| dynamics::simulate(p, &Options::default(), &mut NoHistory))
+        .collect();
+    assert!(single[2].is_err(), "{:?}", single[2]);
+    assert!(single.iter().enumerate().all(|(i, r)| i == 2 || r.is_ok()));
+    for kernel in [
+        dynamics::LaneKernel::Scalar,
+        dynamics::LaneKernel::Sse2,
+        dynamics::LaneKernel::Avx2,
+    ] {
+        if !kernel.available() {
+            eprintln!("{} not available on this processor", kernel.name());
+            continue;
+        }
+        for take in [1, 2, 3, 4, 5, 8, ps.len()] {
+            let refs: Vec<&Params> = ps.iter().take(take).collect();
+            let batch = dynamics::simulate_batch_on(kernel, &refs);
+            assert_eq!(batch.len(), take);
+            for (i, (b, s)) in batch.iter().zip(&single).enumerate() {
+                assert_eq!(b, s, "sample {i} of {take} on {}", kernel.name());
+            }
+        }
+    }
+}
