@@ -11,6 +11,7 @@ pub mod app;
 pub mod dynamics;
 pub mod report;
 pub mod rig;
+pub mod rng;
 pub mod runner;
 pub mod sampling;
 pub mod study;
