@@ -112,7 +112,7 @@ fn load_saved(pc: &PreparedCase, file: &CaseFile, opts: &RunOptions) -> Result<V
 /// Run (or resume) the cases into `out`: every sample computed and saved, each case
 /// analysed once, the representatives of each case simulated again for their traces,
 /// summary.json and provenance.json written. The report is not written here: the caller
-/// renders the result ([`crate::report::render`]) and saves it.
+/// renders the result (the report layer's `render`) and saves it.
 pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunResult, RunError> {
     let t0 = std::time::Instant::now();
     let cases = prepare(study, opts)?;

@@ -1,7 +1,7 @@
 //! What a run (or a merge, or a saved run folder) gives its caller: the study as run,
 //! each case's identity, analysed samples and the motions of its representative samples,
 //! the summary and the provenance. The report renders this without reading a file or
-//! computing anything ([`crate::report::render`]).
+//! computing anything (the report layer's `render`).
 
 use super::RunError;
 use super::store::{CaseIdentity, Provenance, SavedRun, Summary};

@@ -1,8 +1,10 @@
 //! One-way layers (issue 14): a module of `src/` may only name modules below it.
 //!
 //! The order, lowest first, is [`LAYERS`]; a file's layer is its top-level module
-//! (`src/<m>.rs` or `src/<m>/…`); modules not in the list (`cli`, `bench`, `calibrate`,
-//! `main`, `lib`) count as `app`, the top, until they are moved into `src/app/`.
+//! (`src/<m>.rs` or `src/<m>/…`); `lib.rs` and `main.rs` are the crate roots, above every
+//! layer. A top-level module that is in no layer fails the test: a new module has to be
+//! given its place in the order first. The store (`runner/store/`) is part of the runner's
+//! layer, the lowest part of it (it names nothing else of the runner's; checked below).
 //!
 //! What counts as a reference: a path starting at `crate::` (including every item of a
 //! `use crate::{a, b::c}` group) or climbing with `super::` out of the file's top-level
@@ -12,33 +14,12 @@
 //! the documentation does not point up either. `$crate::` (macros) and `pub(crate)` are
 //! not paths to a module.
 
-use std::collections::BTreeSet;
 use std::path::Path;
 
-/// The layers, lowest first: a module may import only modules to its left.
+/// The layers, lowest first: a module may import only modules to its left. (`store` is
+/// listed for a top-level store module; this crate keeps it inside `runner`.)
 const LAYERS: [&str; 10] = [
     "rng", "sampling", "rig", "dynamics", "analysis", "study", "runner", "store", "report", "app",
-];
-
-/// TEMPORARY allow-list: upward references left in files outside the scope of the
-/// one-way-layers branch (`src/runner`, `src/report`, and the commands being moved into
-/// `src/app/`). Each entry is (file, module it names, why); it covers every line of that
-/// file naming that module. The test fails on a violation not listed here AND on an entry
-/// that no longer occurs, so the list can only shrink: empty it as those files are reworked.
-const ALLOWED: &[(&str, &str, &str)] = &[
-    (
-        "src/report/mod.rs",
-        "cli",
-        "crate::cli::parse_sets (the `--set NAME=VALUE` overrides of a run, a study \
-         function: study::yaml::parse_scalar, StudyError) and crate::cli::friction_name \
-         (now FrictionModel::as_str in dynamics)",
-    ),
-    (
-        "src/runner/mod.rs",
-        "report",
-        "crate::report::provenance::utc_now for the run's date: a clock helper that \
-         belongs below the runner (the runner or the store)",
-    ),
 ];
 
 /// The layer of a top-level module name.
@@ -344,7 +325,6 @@ fn layers_are_one_way() {
         src.display()
     );
     let mut failures = Vec::new();
-    let mut seen: BTreeSet<(String, String)> = BTreeSet::new();
     for f in &files {
         let rel = f
             .strip_prefix(&src)
@@ -354,18 +334,29 @@ fn layers_are_one_way() {
         let text = std::fs::read_to_string(f).unwrap();
         for (line, lower, upper) in violations(&rel, &text) {
             let file = format!("src/{rel}");
-            if ALLOWED.iter().any(|a| a.0 == file && a.1 == upper) {
-                seen.insert((file, upper));
-            } else {
-                failures.push(format!("{file}:{line}: {lower} imports {upper}"));
-            }
+            failures.push(format!("{file}:{line}: {lower} imports {upper}"));
         }
-    }
-    for (file, upper, _why) in ALLOWED {
-        if !seen.contains(&(file.to_string(), upper.to_string())) {
+        let top = rel.split(['/', '.']).next().unwrap_or("");
+        if !matches!(rel.as_str(), "lib.rs" | "main.rs") && !LAYERS.contains(&top) {
             failures.push(format!(
-                "allow-list entry ({file}, {upper}) no longer occurs: remove it"
+                "src/{rel}: module `{top}` is in no layer (add it to LAYERS in its place)"
             ));
+        }
+        // the store is the runner's lowest part: it names no other part of the runner
+        if rel.starts_with("runner/store/") {
+            for (k, l) in text.lines().enumerate() {
+                let code = l.split("//").next().unwrap_or("");
+                for part in ["plan", "execute", "summary", "result", "merge", "error"] {
+                    if code.contains(&format!("crate::runner::{part}"))
+                        || code.contains(&format!("super::super::{part}"))
+                    {
+                        failures.push(format!(
+                            "src/{rel}:{}: the store names runner::{part}",
+                            k + 1
+                        ));
+                    }
+                }
+            }
         }
     }
     assert!(
@@ -442,9 +433,9 @@ use super::study;
         ),
         vec![(1, "sampling".to_string(), "study".to_string())]
     );
-    assert!(violations("cli.rs", "use crate::report::x; use crate::bench::y;").is_empty());
+    assert!(violations("app/run.rs", "use crate::report::x; use crate::runner::y;").is_empty());
     assert_eq!(
-        violations("report/mod.rs", "use crate::cli::x;"),
-        vec![(1, "report".to_string(), "cli".to_string())]
+        violations("report/mod.rs", "use crate::app::x;"),
+        vec![(1, "report".to_string(), "app".to_string())]
     );
 }
