@@ -1,7 +1,7 @@
 //! Times the analysis pieces on 400 synthetic W̄ values: `cargo run --release --example time_analysis`.
 use std::time::Instant;
 use wearwork::analysis::{convergence, modes, pdf, sensitivity};
-use wearwork::sampling::{open01, stream};
+use wearwork::rng::{open01, stream};
 
 fn main() {
     let mut rng = stream(1, "t", 0);

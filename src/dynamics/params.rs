@@ -1,6 +1,6 @@
 //! Fully resolved inputs of one simulation, SI units (β in radians here).
 
-pub use super::regime::Regimes;
+use super::regime::Regimes;
 use crate::rig::ModalBasis;
 use serde::{Deserialize, Serialize};
 

@@ -6,7 +6,7 @@
 //! impacts per second, % of time in contact, mean/RMS/max F_n over contact time.
 
 use super::params::Params;
-pub use super::regime::Regime;
+use super::regime::Regime;
 use super::regime::Regimes;
 use super::simd::Simd;
 use serde::Serialize;

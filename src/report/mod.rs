@@ -14,9 +14,11 @@ pub mod markdown;
 pub mod provenance;
 
 use crate::analysis::{self, CaseAnalysis};
+use crate::dynamics::FrictionModel;
 use crate::runner::store::CaseSummary;
 use crate::runner::{CaseResult, RunResult, Trace};
-use crate::study::schema::{Basis, FrictionModel, Model};
+use crate::sampling::Distribution;
+use crate::study::schema::{Basis, Model};
 use crate::study::{self, LoadedStudy, ResolvedCase};
 use serde::Serialize;
 
@@ -851,7 +853,7 @@ fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseView {
                 g(f.v50_mm3),
                 g(f.v95_mm3),
                 g(f.mean_mm3),
-                if matches!(w.k, crate::study::schema::Distribution::Fixed(_)) {
+                if matches!(w.k, Distribution::Fixed(_)) {
                     ""
                 } else {
                     " drawn independently from its distribution"

@@ -2,10 +2,12 @@
 //! and analysis (verdict, modes, sensitivity, convergence), the test-planning figures
 //! (measured test, wear forecast) and the scorecard of the study's expectations.
 
-use super::store::csv::{OUTPUTS, Row};
+use super::store::csv::{NO_REGIME, OUTPUTS, Row};
 use super::store::{CaseIdentity, CaseSummary, WbarStats};
 use crate::analysis;
-use crate::study::schema::Design;
+use crate::analysis::expect::Expectation;
+use crate::dynamics::Regime;
+use crate::sampling::Design;
 
 /// One case's analysed data: what the analysis read and what it said.
 pub struct Analysed {
@@ -57,7 +59,7 @@ pub fn add_planning(
 
 /// The scorecard of a study's expectations on analysed cases (None without expectations).
 pub fn scorecard(
-    expect: &[crate::study::expect::Expectation],
+    expect: &[Expectation],
     analysed: &[Analysed],
 ) -> Option<analysis::expect::Scorecard> {
     scorecard_of(expect, &analysed.iter().collect::<Vec<_>>())
@@ -65,7 +67,7 @@ pub fn scorecard(
 
 /// [`scorecard`] of cases held elsewhere.
 pub fn scorecard_of(
-    expect: &[crate::study::expect::Expectation],
+    expect: &[Expectation],
     analysed: &[&Analysed],
 ) -> Option<analysis::expect::Scorecard> {
     if expect.is_empty() {
@@ -111,7 +113,10 @@ pub fn analyse_case(id: &CaseIdentity, rows: &[Row]) -> (CaseSummary, Option<Ana
     let regimes = analysis::REGIMES
         .iter()
         .map(|name| {
-            let k = ok.iter().filter(|r| r.regime == *name).count();
+            let k = ok
+                .iter()
+                .filter(|r| r.regime.is_some_and(|g| g.as_str() == *name))
+                .count();
             (
                 name.to_string(),
                 if ok.is_empty() {
@@ -192,7 +197,7 @@ pub fn analysis_input(
             e.push(r.e);
         }
         if let Some(g) = s.regimes.as_mut() {
-            g.push(r.regime.clone());
+            g.push(r.regime.map_or(NO_REGIME, Regime::as_str).to_string());
         }
         s.response.push(r.wbar_w * scale);
     }

@@ -8,7 +8,7 @@ pub mod design;
 pub mod distributions;
 
 // The seeded streams live in `crate::rng`; re-exported at their old paths.
-pub use crate::rng::{open01, stream};
+use crate::rng::{open01, stream};
 pub use design::Design;
 pub use distributions::{
     Bounds, DiscreteSpec, Distribution, LognormalSpec, NormalSpec, TriangularSpec,

@@ -27,7 +27,7 @@
 
 use super::error::Diagnostic;
 use super::schema::Study;
-pub use crate::analysis::expect::{Band, Expectation, Measure, Statistic};
+use crate::analysis::expect::Measure;
 
 /// The most samples any expectation needs (what `wearwork regress` runs at least).
 pub fn samples_needed(s: &Study) -> usize {

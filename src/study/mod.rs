@@ -17,9 +17,11 @@ pub use overrides::parse_sets;
 pub use schema::Study;
 pub use validate::{MAX_SAMPLES, MAX_STEPS};
 
+use crate::dynamics::FrictionModel;
 use crate::dynamics::params::{ContactParams, DriveParams, FrictionParams, Params, TimeParams};
 use crate::rig::{ModalBasis, Mode};
-use schema::{Basis, Distribution, FrictionModel, Scalar};
+use crate::sampling::Distribution;
+use schema::{Basis, Scalar};
 use std::path::Path;
 use yaml::Locations;
 

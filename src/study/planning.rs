@@ -25,7 +25,8 @@
 //! grid point is a unit of work a cluster job can take (`--case beta_f-7`).
 
 use super::error::Diagnostic;
-use super::schema::{Case, Distribution, OrderedMap, Scalar, Study};
+use super::schema::{Case, OrderedMap, Scalar, Study};
+use crate::sampling::Distribution;
 use serde::{Deserialize, Serialize};
 
 /// The measured result of a test run of a case (the paper's Fig. 8).
@@ -107,7 +108,7 @@ impl Sweep {
 
 /// A distribution moved by `delta` (in the variable's unit), its shape kept.
 pub fn shifted(d: &Distribution, delta: f64) -> Distribution {
-    use super::schema::{Bounds, DiscreteSpec, NormalSpec, TriangularSpec, TruncatedNormalSpec};
+    use crate::sampling::{Bounds, DiscreteSpec, NormalSpec, TriangularSpec, TruncatedNormalSpec};
     match d {
         Distribution::Uniform(b) => Distribution::Uniform(Bounds {
             min: b.min + delta,
@@ -480,7 +481,7 @@ mod tests {
         assert!((f1.v50_mm3 - 0.036).abs() < 1e-12);
         // uniform k on [1e-15, 3e-15], constant W̄: V quantiles are k's, scaled
         let wu = Wear {
-            k: Distribution::Uniform(super::super::schema::Bounds {
+            k: Distribution::Uniform(crate::sampling::Bounds {
                 min: 1e-15,
                 max: 3e-15,
             }),
@@ -539,7 +540,7 @@ mod tests {
 
     #[test]
     fn shifted_keeps_the_shape() {
-        use super::super::schema::Bounds;
+        use crate::sampling::Bounds;
         let d = Distribution::Uniform(Bounds {
             min: 35.0,
             max: 55.0,

@@ -4,15 +4,13 @@
 //! Units: SI everywhere (m, kg, s, N, Pa) except where the key says otherwise
 //! (`f_hz` in hertz, `beta_deg` in degrees). Damping ratios `xi` are fractions (0.0037, not 0.37 %).
 
-// The schema composes lower-layer types; they are re-exported at their old paths.
-pub use crate::dynamics::params::FrictionModel;
-pub use crate::dynamics::regime::Regimes;
+// The schema composes the lower layers' types (each owned where it is used).
+use crate::analysis::expect::Expectation;
+use crate::dynamics::FrictionModel;
+use crate::dynamics::Regimes;
 use crate::rig::beam::{BeamSpec, Normalisation};
-pub use crate::sampling::Design;
-pub use crate::sampling::distributions::{
-    Bounds, DiscreteSpec, Distribution, LognormalSpec, NormalSpec, TriangularSpec,
-    TruncatedNormalSpec,
-};
+use crate::sampling::Design;
+use crate::sampling::distributions::Distribution;
 use serde::de::{self, Deserializer, MapAccess, Visitor};
 use serde::ser::{SerializeMap, Serializer};
 use serde::{Deserialize, Serialize};
@@ -55,7 +53,7 @@ pub struct Study {
     /// Published results to reproduce, each a measure of a case and an acceptance band
     /// ([`super::expect`]); `wearwork regress` prints the scorecard.
     #[serde(default)]
-    pub expect: Vec<super::expect::Expectation>,
+    pub expect: Vec<Expectation>,
     /// Wear forecast: wear coefficient k and planned test duration ([`super::planning`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wear: Option<super::planning::Wear>,

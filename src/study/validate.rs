@@ -2,8 +2,9 @@
 //! key path and what was expected.
 
 use super::error::Diagnostic;
-use super::schema::{Basis, Distribution, NormalisationSpec, Study};
+use super::schema::{Basis, NormalisationSpec, Study};
 use super::{VARIABLES, build_basis, params_from, tree, variable_path};
+use crate::sampling::{Design, Distribution};
 
 /// Largest number of time steps a sample may take (a 16-s paper sample is 5.3e5).
 pub const MAX_STEPS: f64 = 1.0e9;
@@ -269,10 +270,8 @@ pub fn study(s: &Study) -> Vec<Diagnostic> {
             ),
             "the paper used 400; 1 to 10 000 000",
         );
-    } else if matches!(
-        s.sampling.design,
-        crate::study::schema::Design::Sobol | crate::study::schema::Design::Saltelli
-    ) && s.sampling.samples > crate::sampling::SOBOL_MAX_POINTS
+    } else if matches!(s.sampling.design, Design::Sobol | Design::Saltelli)
+        && s.sampling.samples > crate::sampling::SOBOL_MAX_POINTS
     {
         c.err(
             "sampling.samples",

@@ -4,8 +4,8 @@
 use std::f64::consts::PI;
 use wearwork::dynamics::params::{ContactParams, DriveParams, FrictionParams, Params, TimeParams};
 use wearwork::dynamics::{self, NoHistory, Options, Regime, VecHistory};
+use wearwork::dynamics::{FrictionModel, Regimes};
 use wearwork::rig::{ModalBasis, Mode};
-use wearwork::study::schema::{FrictionModel, Regimes};
 use wearwork::study::{self, DELAUNE2000};
 
 fn mode(f_hz: f64, m_kg: f64, xi: f64, phi_contact: f64, phi_drive: f64) -> Mode {

@@ -1,7 +1,8 @@
 //! The shipped studies: the paper's data are entered as published, and the hand-written
 //! assumptions agree with where they come from.
 
-use wearwork::study::schema::{Basis, Distribution};
+use wearwork::sampling::Distribution;
+use wearwork::study::schema::Basis;
 use wearwork::study::{self, DELAUNE2000, build_basis};
 
 fn load(path: &str) -> study::LoadedStudy {

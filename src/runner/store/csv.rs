@@ -4,7 +4,7 @@
 //! the text of a row is a pure function of its values.
 
 use super::{CaseIdentity, StoreError, io, write_atomic};
-use crate::dynamics::Outputs;
+use crate::dynamics::{Outputs, Regime};
 use crate::study::ResolvedCase;
 use std::fs;
 use std::io::Write;
@@ -27,6 +27,9 @@ pub const OUTPUTS: [&str; 13] = [
     "orbit_turns_per_cycle",
 ];
 
+/// The regime column of an analytic model's sample (it has no motion).
+pub const NO_REGIME: &str = "none";
+
 /// The header of a case's CSV.
 pub fn columns(rc: &ResolvedCase) -> Vec<String> {
     let mut c = vec!["index".to_string()];
@@ -48,7 +51,9 @@ pub struct Row {
     /// The kernel outputs in [`OUTPUTS`] order (empty for a failed sample).
     pub outputs: Vec<f64>,
     pub wbar_w: f64,
-    pub regime: String,
+    /// The rig's motion regime; None for an analytic model's sample (written `none`) and
+    /// for a failed sample (written empty).
+    pub regime: Option<Regime>,
     pub error: String,
     /// The CSV line, without its newline.
     pub line: String,
@@ -83,7 +88,7 @@ impl Row {
             o.impact_speed_m_s,
             o.orbit_turns_per_cycle,
         ];
-        Row::succeeded(index, inputs, e, outputs, o.regime.as_str())
+        Row::succeeded(index, inputs, e, outputs, Some(o.regime))
     }
 
     /// A sample of an analytic test model: its value y goes in the `wbar_w` column (the
@@ -92,16 +97,22 @@ impl Row {
     pub fn analytic(index: u64, inputs: Vec<f64>, y: f64) -> Row {
         let mut outputs = vec![0.0; OUTPUTS.len()];
         outputs[0] = y;
-        Row::succeeded(index, inputs, 0.0, outputs, "none")
+        Row::succeeded(index, inputs, 0.0, outputs, None)
     }
 
     /// A successful sample: outputs in [`OUTPUTS`] order, an empty error column.
-    fn succeeded(index: u64, inputs: Vec<f64>, e: f64, outputs: Vec<f64>, regime: &str) -> Row {
+    fn succeeded(
+        index: u64,
+        inputs: Vec<f64>,
+        e: f64,
+        outputs: Vec<f64>,
+        regime: Option<Regime>,
+    ) -> Row {
         let mut f: Vec<String> = vec![index.to_string()];
         f.extend(inputs.iter().map(|x| num(*x)));
         f.push(num(e));
         f.extend(outputs.iter().map(|x| num(*x)));
-        f.push(regime.to_string());
+        f.push(regime.map_or(NO_REGIME, Regime::as_str).to_string());
         f.push(String::new());
         Row {
             index,
@@ -109,7 +120,7 @@ impl Row {
             e,
             wbar_w: outputs[0],
             outputs,
-            regime: regime.to_string(),
+            regime,
             error: String::new(),
             line: f.join(","),
         }
@@ -133,7 +144,7 @@ impl Row {
             e: f64::NAN,
             outputs: Vec::new(),
             wbar_w: f64::NAN,
-            regime: String::new(),
+            regime: None,
             error,
             line: f.join(","),
         }
@@ -168,7 +179,7 @@ impl Row {
             inner.replace("\"\"", "\"")
         };
         let out_fields = &parts[n_inputs + 2..n_inputs + 2 + OUTPUTS.len()];
-        let regime = parts[n - 1].to_string();
+        let regime_field = parts[n - 1];
         let row = if error.is_empty() {
             let e = number(parts[n_inputs + 1], "e")?;
             let outputs = out_fields
@@ -176,13 +187,15 @@ impl Row {
                 .map(|s| number(s, "output"))
                 .collect::<Result<Vec<_>, _>>()?;
             // the rig's regimes, or `none` for an analytic model
-            let known = crate::analysis::REGIMES.contains(&regime.as_str()) || regime == "none";
-            if !known {
-                return Err(format!(
-                    "regime `{regime}` is not one of {}, none",
-                    crate::analysis::REGIMES.join(", ")
-                ));
-            }
+            let regime = match regime_field {
+                NO_REGIME => None,
+                name => Some(Regime::parse(name).ok_or_else(|| {
+                    format!(
+                        "regime `{name}` is not one of {}, {NO_REGIME}",
+                        Regime::NAMES.join(", ")
+                    )
+                })?),
+            };
             Row {
                 index,
                 inputs,
@@ -194,7 +207,7 @@ impl Row {
                 line: line.to_string(),
             }
         } else {
-            if out_fields.iter().any(|s| !s.is_empty()) || !regime.is_empty() {
+            if out_fields.iter().any(|s| !s.is_empty()) || !regime_field.is_empty() {
                 return Err("a failed sample has outputs".into());
             }
             Row {
@@ -203,7 +216,7 @@ impl Row {
                 e: f64::NAN,
                 outputs: Vec::new(),
                 wbar_w: f64::NAN,
-                regime,
+                regime: None,
                 error,
                 line: line.to_string(),
             }

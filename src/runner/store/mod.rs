@@ -292,7 +292,7 @@ pub struct CaseIdentity {
     /// The case's name.
     pub case: String,
     /// The sampling design.
-    pub design: crate::study::schema::Design,
+    pub design: crate::sampling::Design,
     /// The sampling seed.
     pub seed: u64,
     /// Samples of the whole run (all shards).
@@ -530,7 +530,7 @@ mod tests {
             study: "s".into(),
             study_sha256: "0".into(),
             case: "c".into(),
-            design: crate::study::schema::Design::Mc,
+            design: crate::sampling::Design::Mc,
             seed: 0,
             samples,
             overrides: vec![],
