@@ -1,3 +1,4 @@
+#![warn(missing_docs)]
 //! wearwork: probabilistic dynamics of impact-sliding wear tests, after Delaune, de Langre
 //! & Phalippou (2000), "A Probabilistic Approach to the Dynamics of Wear Tests",
 //! ASME J. Tribology 122.
