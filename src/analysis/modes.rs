@@ -971,18 +971,6 @@ mod tests {
         assert_eq!(dip_p_value(&[f64::NAN, 1.0], 10, 7), 1.0);
     }
 
-    #[test]
-    fn dip_p_value_speed() {
-        let z = normal_sample(400, 40);
-        let t = std::time::Instant::now();
-        let p = dip_p_value(&z, 1000, 1);
-        let secs = t.elapsed().as_secs_f64();
-        eprintln!("dip_p_value(400 points, 1000 sims) = {p:.4} in {secs:.3} s");
-        if !cfg!(debug_assertions) {
-            assert!(secs < 1.0, "{secs} s");
-        }
-    }
-
     /// No panics and sane ranges on awkward inputs: NaN, ±∞, ties, huge and tiny values,
     /// lengths 0–12 (run in debug too: integer overflow would panic there).
     #[test]

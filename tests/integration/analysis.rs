@@ -1,33 +1,29 @@
 //! The whole pipeline — design, samples, indices — against analytic Sobol indices, run
 //! through the binary on the shipped validation studies. Tolerances from the issue.
 
+use crate::support::{ROOT, Scratch, read, read_json, wearwork};
 use std::path::PathBuf;
-use std::process::Command;
 
 fn run_study(study: &str, tag: &str) -> serde_json::Value {
     run_study_with_report(study, tag).0
 }
 
 fn run_study_with_report(study: &str, tag: &str) -> (serde_json::Value, String) {
-    let out = std::env::temp_dir().join(format!("wearwork-analysis-{}-{tag}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&out);
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(study);
-    let o = Command::new(env!("CARGO_BIN_EXE_wearwork"))
-        .args([
-            "run",
-            path.to_str().unwrap(),
-            "--threads",
-            "2",
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let text = std::fs::read_to_string(out.join("summary.json")).unwrap();
-    let html = std::fs::read_to_string(out.join("index.html")).unwrap();
-    let _ = std::fs::remove_dir_all(&out);
-    (serde_json::from_str(&text).unwrap(), html)
+    let scratch = Scratch::new(&format!("analysis-{tag}"));
+    let out = scratch.join("out");
+    let path = PathBuf::from(ROOT).join(study);
+    let o = wearwork(&[
+        "run",
+        path.to_str().unwrap(),
+        "--threads",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", o.stderr);
+    let summary = read_json(out.join("summary.json"));
+    let html = read(out.join("index.html"));
+    (summary, html)
 }
 
 fn case<'a>(s: &'a serde_json::Value, name: &str) -> &'a serde_json::Value {
@@ -104,27 +100,24 @@ fn sobol_g_indices_end_to_end() {
 /// The paper study's summary carries the statistics issue's keys for every case.
 #[test]
 fn summary_has_the_analysis_keys() {
-    let out = std::env::temp_dir().join(format!("wearwork-analysis-{}-keys", std::process::id()));
-    let _ = std::fs::remove_dir_all(&out);
-    let o = Command::new(env!("CARGO_BIN_EXE_wearwork"))
-        .args([
-            "run",
-            "--samples",
-            "24",
-            "--set",
-            "time.t_end=3",
-            "--set",
-            "time.t_avg=1.5",
-            "--threads",
-            "2",
-        ])
-        .args(["--out", out.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let s: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
-    let _ = std::fs::remove_dir_all(&out);
+    // the embedded (paper) study: no study file on the command line
+    let scratch = Scratch::new("analysis-keys");
+    let out = scratch.join("out");
+    let o = wearwork(&[
+        "run",
+        "--samples",
+        "24",
+        "--set",
+        "time.t_end=3",
+        "--set",
+        "time.t_avg=1.5",
+        "--threads",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", o.stderr);
+    let s = read_json(out.join("summary.json"));
     for c in s["cases"].as_array().unwrap() {
         for key in [
             "verdict",

@@ -6,7 +6,7 @@
 //! write nothing, and answer within a second (asserted at 5 s against a loaded machine;
 //! the largest time is printed).
 
-use crate::cli::{Out, TempDir, bad_input, close, number_after, ok, small, wearwork};
+use crate::support::{Out, Scratch, bad_input, close, number_after, ok, small, wearwork};
 use std::time::{Duration, Instant};
 
 const BAD_STUDIES_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/bad_studies");
@@ -724,7 +724,7 @@ fn bad_studies_fail_check_with_location() {
 /// `run` gives the same error as `check`, before it creates the output folder.
 #[test]
 fn bad_studies_fail_run_and_write_nothing() {
-    let t = TempDir::new("bad_studies_run");
+    let t = Scratch::new("bad_studies_run");
     let mut problems = Vec::new();
     let mut slowest = (Duration::ZERO, String::new());
     for case in BAD_STUDIES {
@@ -837,7 +837,7 @@ fn bad_studies_are_small_yaml_with_one_defect() {
 /// A study file larger than the limit is refused before it is read whole.
 #[test]
 fn huge_study_file_is_refused() {
-    let t = TempDir::new("huge_study_file");
+    let t = Scratch::new("huge_study_file");
     let path = t.path().join("huge.yaml");
     let mut text = std::fs::read_to_string(small()).unwrap();
     let comment = format!("# {}\n", "x".repeat(1000));

@@ -3,78 +3,11 @@
 //! Fixture: `tests/fixtures/small.yaml` (a small valid study, 2 tabulated modes, 2 s per
 //! sample). The bad studies have their own module, `bad_studies.rs`.
 
+use crate::support::{
+    FIXTURES, Out, Scratch, bad_input, close, number_after, ok, small, stdout_json, study,
+};
 use serde_json::Value;
-use std::path::{Path, PathBuf};
-use std::process::Command;
-
-const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures");
-const STUDIES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/studies");
-
-/// What one run of the binary gave.
-pub(crate) struct Out {
-    pub(crate) code: Option<i32>,
-    pub(crate) stdout: String,
-    pub(crate) stderr: String,
-}
-
-impl Out {
-    pub(crate) fn describe(&self) -> String {
-        format!(
-            "exit code {:?}\n--- stdout\n{}\n--- stderr\n{}",
-            self.code, self.stdout, self.stderr
-        )
-    }
-}
-
-pub(crate) fn wearwork(args: &[&str]) -> Out {
-    let o = Command::new(env!("CARGO_BIN_EXE_wearwork"))
-        .args(args)
-        .output()
-        .expect("cannot run the wearwork binary");
-    Out {
-        code: o.status.code(),
-        stdout: String::from_utf8(o.stdout).expect("stdout is not UTF-8"),
-        stderr: String::from_utf8(o.stderr).expect("stderr is not UTF-8"),
-    }
-}
-
-/// Run and require success (exit 0, nothing alarming on stderr).
-pub(crate) fn ok(args: &[&str]) -> Out {
-    let o = wearwork(args);
-    assert_eq!(o.code, Some(0), "wearwork {args:?}: {}", o.describe());
-    assert!(!o.stderr.contains("panicked"), "{}", o.describe());
-    o
-}
-
-/// Run and require the bad-input exit code 2, without a panic.
-pub(crate) fn bad_input(args: &[&str]) -> Out {
-    let o = wearwork(args);
-    assert_eq!(o.code, Some(2), "wearwork {args:?}: {}", o.describe());
-    assert!(
-        !o.stderr.contains("panicked"),
-        "wearwork {args:?} panicked: {}",
-        o.describe()
-    );
-    assert!(
-        o.stderr.starts_with("error: "),
-        "wearwork {args:?}: {}",
-        o.describe()
-    );
-    o
-}
-
-pub(crate) fn small() -> String {
-    format!("{FIXTURES}/small.yaml")
-}
-
-fn study(name: &str) -> String {
-    format!("{STUDIES}/{name}")
-}
-
-fn json(o: &Out) -> Value {
-    serde_json::from_str(&o.stdout)
-        .unwrap_or_else(|e| panic!("stdout is not JSON ({e}): {}", o.describe()))
-}
+use std::path::Path;
 
 fn num(v: &Value, path: &str) -> f64 {
     let mut cur = v;
@@ -83,41 +16,6 @@ fn num(v: &Value, path: &str) -> f64 {
     }
     cur.as_f64()
         .unwrap_or_else(|| panic!("`{path}` is not a number in {v:#}"))
-}
-
-pub(crate) fn close(a: f64, b: f64, tol: f64) -> bool {
-    (a - b).abs() <= tol
-}
-
-/// The number printed after `marker` (e.g. "stability limit "), up to a space or `)`.
-pub(crate) fn number_after(text: &str, marker: &str) -> Option<f64> {
-    let i = text.find(marker)? + marker.len();
-    let rest = &text[i..];
-    let end = rest
-        .find(|c: char| c.is_whitespace() || c == ')' || c == ',')
-        .unwrap_or(rest.len());
-    rest[..end].parse().ok()
-}
-
-/// A fresh directory under the system temp dir, removed on drop.
-pub(crate) struct TempDir(PathBuf);
-
-impl TempDir {
-    pub(crate) fn new(test: &str) -> Self {
-        let p = std::env::temp_dir().join(format!("wearwork-cli-{}-{test}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&p);
-        std::fs::create_dir_all(&p).expect("cannot create a temporary directory");
-        TempDir(p)
-    }
-    pub(crate) fn path(&self) -> &Path {
-        &self.0
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
 }
 
 // ---------------------------------------------------------------------------------------
@@ -211,7 +109,7 @@ fn missing_study_file_is_bad_input() {
 #[test]
 fn modes_json_paper_table1() {
     let o = ok(&["modes", &study("delaune2000.yaml"), "--json"]);
-    let v = json(&o);
+    let v = stdout_json(&o);
     let modes = v.as_array().expect("a JSON array");
     assert_eq!(modes.len(), 6);
     let f = [11.1, 96.0, 239.0, 500.0, 1010.0, 1780.0];
@@ -304,7 +202,7 @@ fn simulate_json(extra: &[&str]) -> Value {
     let file = small();
     let mut args = vec!["simulate", file.as_str(), "--case", "c1", "--json"];
     args.extend_from_slice(extra);
-    json(&ok(&args))
+    stdout_json(&ok(&args))
 }
 
 #[test]
@@ -530,7 +428,7 @@ fn assert_history_rows(rows: &[Vec<f64>], most: usize) {
 
 #[test]
 fn simulate_history_csv() {
-    let dir = TempDir::new("simulate_history_csv");
+    let dir = Scratch::new("simulate_history_csv");
     let csv = dir.path().join("history.csv");
     let csv_s = csv.to_str().unwrap();
     let file = small();

@@ -5,66 +5,13 @@
 //! of malformed expectation and calibration entry). The reproduced values are checked
 //! against a direct computation from the saved `samples.csv`.
 
+use crate::support::{ABORT, Scratch, fixture, read, read_json, small, wearwork, wearwork_env};
 use serde_json::Value;
 use std::fs;
-use std::path::PathBuf;
-use std::process::Command;
-
-const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/expect");
-
-fn fixture(name: &str) -> String {
-    format!("{FIXTURES}/{name}")
-}
-
-struct Scratch(PathBuf);
-
-impl Scratch {
-    fn new(test: &str) -> Scratch {
-        let p = std::env::temp_dir().join(format!("wearwork-expect-{}-{test}", std::process::id()));
-        let _ = fs::remove_dir_all(&p);
-        fs::create_dir_all(&p).expect("scratch folder");
-        Scratch(p)
-    }
-    fn at(&self, name: &str) -> String {
-        self.0.join(name).display().to_string()
-    }
-}
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = fs::remove_dir_all(&self.0);
-    }
-}
-
-struct Out {
-    code: Option<i32>,
-    stdout: String,
-    stderr: String,
-}
-
-fn wearwork(args: &[&str]) -> Out {
-    let o = Command::new(env!("CARGO_BIN_EXE_wearwork"))
-        .args(args)
-        .env_remove("WEARWORK_TEST_ABORT_AFTER")
-        .output()
-        .expect("run wearwork");
-    Out {
-        code: o.status.code(),
-        stdout: String::from_utf8_lossy(&o.stdout).into_owned(),
-        stderr: String::from_utf8_lossy(&o.stderr).into_owned(),
-    }
-}
-
-fn describe(o: &Out) -> String {
-    format!(
-        "exit {:?}\n--- stdout\n{}\n--- stderr\n{}",
-        o.code, o.stdout, o.stderr
-    )
-}
 
 /// A copy of the fixture with one text replaced.
 fn variant(s: &Scratch, from: &str, to: &str) -> String {
-    let text = fs::read_to_string(fixture("expect.yaml")).unwrap();
+    let text = read(fixture("expect/expect.yaml"));
     assert!(text.contains(from), "fixture lacks {from:?}");
     let path = s.at("variant.yaml");
     fs::write(&path, text.replacen(from, to, 1)).unwrap();
@@ -73,7 +20,7 @@ fn variant(s: &Scratch, from: &str, to: &str) -> String {
 
 /// Rows of a samples.csv as (header → value) maps.
 fn rows(path: &str) -> Vec<std::collections::HashMap<String, String>> {
-    let text = fs::read_to_string(path).unwrap();
+    let text = read(path);
     let mut lines = text.lines();
     let head: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
     lines
@@ -129,13 +76,18 @@ fn outcome<'a>(sc: &'a Value, id: &str) -> &'a Value {
 fn regress_study_scorecard_against_direct_computation() {
     let s = Scratch::new("direct");
     let out = s.at("run");
-    let o = wearwork(&["regress", &fixture("expect.yaml"), "--out", &out, "--json"]);
-    assert_eq!(o.code, Some(0), "{}", describe(&o));
+    let o = wearwork(&[
+        "regress",
+        &fixture("expect/expect.yaml"),
+        "--out",
+        &out,
+        "--json",
+    ]);
+    assert_eq!(o.code, Some(0), "{}", o.describe());
     let sc: Value = serde_json::from_str(&o.stdout).expect("scorecard JSON");
     assert_eq!(sc["gate"], true);
     // the converged expectation needs 32 samples: regress ran that many, not the study's 24
-    let summary: Value =
-        serde_json::from_str(&fs::read_to_string(format!("{out}/summary.json")).unwrap()).unwrap();
+    let summary: Value = read_json(format!("{out}/summary.json"));
     assert_eq!(summary["cases"][0]["samples"], 32);
     // the same scorecard is in summary.json
     assert_eq!(summary["expectations"], sc);
@@ -171,7 +123,7 @@ fn regress_study_scorecard_against_direct_computation() {
     assert_eq!(k["status"], "known_failure", "{k}");
     // the text table
     let o = wearwork(&["regress", &out]);
-    assert_eq!(o.code, Some(0), "{}", describe(&o));
+    assert_eq!(o.code, Some(0), "{}", o.describe());
     for id in [
         "c1_mu_decreasing",
         "c1_contact",
@@ -184,7 +136,7 @@ fn regress_study_scorecard_against_direct_computation() {
     assert!(o.stdout.contains("not reproduced (known)"), "{}", o.stdout);
     assert!(o.stdout.contains("known failures"), "{}", o.stdout);
     // the report shows the same table
-    let html = fs::read_to_string(format!("{out}/index.html")).unwrap();
+    let html = read(format!("{out}/index.html"));
     assert!(html.contains("id=\"scorecard\""));
     for id in ["c1_mu_decreasing", "c2_ratio", "c1_no_rubbing_known"] {
         assert!(
@@ -216,7 +168,7 @@ fn regress_fails_on_an_unmet_expectation() {
         "band: {min: 25.0, max: 30.0}",
     );
     let o = wearwork(&["regress", &study, "--out", &s.at("run")]);
-    assert_eq!(o.code, Some(1), "{}", describe(&o));
+    assert_eq!(o.code, Some(1), "{}", o.describe());
     assert!(o.stdout.contains("NOT reproduced"), "{}", o.stdout);
     assert!(
         o.stderr.contains("regression:") && o.stderr.contains("FAILED"),
@@ -225,7 +177,7 @@ fn regress_fails_on_an_unmet_expectation() {
     );
     // and `regress DIR` of the same folder agrees
     let o = wearwork(&["regress", &s.at("run")]);
-    assert_eq!(o.code, Some(1), "{}", describe(&o));
+    assert_eq!(o.code, Some(1), "{}", o.describe());
 }
 
 /// A declared known failure that is in fact reproduced fails the gate (the note is stale).
@@ -238,7 +190,7 @@ fn regress_flags_a_stale_known_failure() {
         "    band: {min: 1.0, max: 20.0}\n    known_failure: \"said to fail\"\n",
     );
     let o = wearwork(&["regress", &study, "--out", &s.at("run"), "--json"]);
-    assert_eq!(o.code, Some(1), "{}", describe(&o));
+    assert_eq!(o.code, Some(1), "{}", o.describe());
     let sc: Value = serde_json::from_str(&o.stdout).unwrap();
     assert_eq!(outcome(&sc, "c2_ratio")["status"], "unexpected_pass");
 }
@@ -249,15 +201,15 @@ fn regress_needs_every_expectation_evaluated() {
     let s = Scratch::new("small");
     let o = wearwork(&[
         "run",
-        &fixture("expect.yaml"),
+        &fixture("expect/expect.yaml"),
         "--out",
         &s.at("run"),
         "--samples",
         "16",
     ]);
-    assert_eq!(o.code, Some(0), "{}", describe(&o));
+    assert_eq!(o.code, Some(0), "{}", o.describe());
     let o = wearwork(&["regress", &s.at("run"), "--json"]);
-    assert_eq!(o.code, Some(1), "{}", describe(&o));
+    assert_eq!(o.code, Some(1), "{}", o.describe());
     let sc: Value = serde_json::from_str(&o.stdout).unwrap();
     let c = outcome(&sc, "c1_enough");
     assert_eq!(c["status"], "not_evaluated");
@@ -267,8 +219,8 @@ fn regress_needs_every_expectation_evaluated() {
 /// Malformed expectations and calibration entries: exit 2, each with its key path and line.
 #[test]
 fn bad_expectations_are_located() {
-    let o = wearwork(&["check", &fixture("bad_expect.yaml")]);
-    assert_eq!(o.code, Some(2), "{}", describe(&o));
+    let o = wearwork(&["check", &fixture("expect/bad_expect.yaml")]);
+    assert_eq!(o.code, Some(2), "{}", o.describe());
     for (line, path, what) in [
         (31, "expect[0].case", "no case \"nosuch\""),
         (38, "expect[1].measure", "no random variable \"g\""),
@@ -290,17 +242,17 @@ fn bad_expectations_are_located() {
     assert!(!o.stderr.contains("panicked"));
     // regress and calibrate refuse it the same way
     for cmd in ["regress", "calibrate"] {
-        let o = wearwork(&[cmd, &fixture("bad_expect.yaml")]);
-        assert_eq!(o.code, Some(2), "{cmd}: {}", describe(&o));
+        let o = wearwork(&[cmd, &fixture("expect/bad_expect.yaml")]);
+        assert_eq!(o.code, Some(2), "{cmd}: {}", o.describe());
     }
 }
 
 /// A study without expectations has nothing to regress (bad input, exit 2).
 #[test]
 fn regress_without_expectations_is_bad_input() {
-    let small = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/small.yaml");
-    let o = wearwork(&["regress", small]);
-    assert_eq!(o.code, Some(2), "{}", describe(&o));
+    let small = small();
+    let o = wearwork(&["regress", &small]);
+    assert_eq!(o.code, Some(2), "{}", o.describe());
     assert!(o.stderr.contains("no `expect:` block"), "{}", o.stderr);
 }
 
@@ -311,11 +263,9 @@ fn regress_without_expectations_is_bad_input() {
 fn calibrate_runs_one_unknown_at_a_time() {
     let s = Scratch::new("calibrate");
     let out = s.at("cal");
-    let o = wearwork(&["calibrate", &fixture("expect.yaml"), "--out", &out]);
-    assert_eq!(o.code, Some(0), "{}", describe(&o));
-    let j: Value =
-        serde_json::from_str(&fs::read_to_string(format!("{out}/calibration.json")).unwrap())
-            .unwrap();
+    let o = wearwork(&["calibrate", &fixture("expect/expect.yaml"), "--out", &out]);
+    assert_eq!(o.code, Some(0), "{}", o.describe());
+    let j: Value = read_json(format!("{out}/calibration.json"));
     assert_eq!(j["samples"], 12);
     let u = j["unknowns"].as_array().unwrap();
     assert_eq!(u.len(), 2);
@@ -333,9 +283,7 @@ fn calibrate_runs_one_unknown_at_a_time() {
         let var = &u[0]["variants"][k];
         assert_eq!(var["set"], want);
         let dir = format!("{out}/{}", var["dir"].as_str().unwrap());
-        let run: Value =
-            serde_json::from_str(&fs::read_to_string(format!("{dir}/c1/run.json")).unwrap())
-                .unwrap();
+        let run: Value = read_json(format!("{dir}/c1/run.json"));
         assert!(
             run.to_string().contains(want),
             "{want} not recorded in {dir}/c1/run.json"
@@ -345,9 +293,7 @@ fn calibrate_runs_one_unknown_at_a_time() {
     // a variant changes what is measured: W̄ grows with the drive radius
     let med = |k: usize| -> f64 {
         let dir = format!("{out}/{}", u[0]["variants"][k]["dir"].as_str().unwrap());
-        let sm: Value =
-            serde_json::from_str(&fs::read_to_string(format!("{dir}/summary.json")).unwrap())
-                .unwrap();
+        let sm: Value = read_json(format!("{dir}/summary.json"));
         sm["cases"][0]["wbar_mw"]["median"].as_f64().unwrap()
     };
     assert!(
@@ -357,7 +303,7 @@ fn calibrate_runs_one_unknown_at_a_time() {
         med(1),
         med(2)
     );
-    let html = fs::read_to_string(format!("{out}/index.html")).unwrap();
+    let html = read(format!("{out}/index.html"));
     for needle in [
         "gyration radius",
         "friction law",
@@ -373,8 +319,8 @@ fn calibrate_runs_one_unknown_at_a_time() {
     assert!(!html.contains("{{") && !html.contains("{%"));
     let before = fs::read(format!("{out}/calibration.json")).unwrap();
     let t0 = std::time::Instant::now();
-    let o = wearwork(&["calibrate", &fixture("expect.yaml"), "--out", &out]);
-    assert_eq!(o.code, Some(0), "{}", describe(&o));
+    let o = wearwork(&["calibrate", &fixture("expect/expect.yaml"), "--out", &out]);
+    assert_eq!(o.code, Some(0), "{}", o.describe());
     assert_eq!(before, fs::read(format!("{out}/calibration.json")).unwrap());
     let _ = t0;
 }
@@ -404,13 +350,12 @@ fn paper_study_passes_its_regression_gate() {
                 .collect()
         })
         .unwrap_or_default();
-    assert_eq!(o.code, Some(0), "{}\nfailing: {failing:#?}", describe(&o));
+    assert_eq!(o.code, Some(0), "{}\nfailing: {failing:#?}", o.describe());
     assert_eq!(sc["gate"], true);
     assert!(failing.is_empty(), "{failing:#?}");
-    let html = fs::read_to_string(format!("{out}/index.html")).unwrap();
+    let html = read(format!("{out}/index.html"));
     assert!(html.contains("id=\"scorecard\""));
-    let summary: Value =
-        serde_json::from_str(&fs::read_to_string(format!("{out}/summary.json")).unwrap()).unwrap();
+    let summary: Value = read_json(format!("{out}/summary.json"));
     assert_eq!(summary["cases"][0]["samples"], 1000);
 }
 
@@ -419,7 +364,7 @@ fn paper_study_passes_its_regression_gate() {
 // ---------------------------------------------------------------------------
 
 fn summary_of(dir: &str) -> Value {
-    serde_json::from_str(&fs::read_to_string(format!("{dir}/summary.json")).unwrap()).unwrap()
+    read_json(format!("{dir}/summary.json"))
 }
 
 /// The measured test and the wear forecast in summary.json agree with a direct
@@ -429,8 +374,8 @@ fn summary_of(dir: &str) -> Value {
 fn planning_tools_end_to_end() {
     let s = Scratch::new("planning");
     let out = s.at("run");
-    let o = wearwork(&["run", &fixture("sweep.yaml"), "--out", &out]);
-    assert_eq!(o.code, Some(0), "{}", describe(&o));
+    let o = wearwork(&["run", &fixture("expect/sweep.yaml"), "--out", &out]);
+    assert_eq!(o.code, Some(0), "{}", o.describe());
     let sm = summary_of(&out);
     let names: Vec<&str> = sm["cases"]
         .as_array()
@@ -447,7 +392,8 @@ fn planning_tools_end_to_end() {
         assert!((14.75..=15.25).contains(&f), "f = {f}");
     }
     // the grid point's fixed value is set, the base case is untouched
-    let st = wearwork::study::load_file(std::path::Path::new(&fixture("sweep.yaml"))).unwrap();
+    let st =
+        wearwork::study::load_file(std::path::Path::new(&fixture("expect/sweep.yaml"))).unwrap();
     assert_eq!(st.case("fm-0", &[]).unwrap().study.drive.m1, 5e-3);
     assert_eq!(st.case("fm-3", &[]).unwrap().study.drive.m1, 8e-3);
     assert_eq!(st.case("base", &[]).unwrap().study.drive.m1, 8e-3);
@@ -478,9 +424,7 @@ fn planning_tools_end_to_end() {
     );
     assert!(f["v05_mm3"].as_f64().unwrap() < v50 && v50 < f["v95_mm3"].as_f64().unwrap());
 
-    let html = fs::read_to_string(format!("{out}/index.html"))
-        .unwrap()
-        .replace("&#x2f;", "/");
+    let html = read(format!("{out}/index.html")).replace("&#x2f;", "/");
     for needle in [
         "id=\"measured-base\"",
         "id=\"wear-base\"",
@@ -509,17 +453,36 @@ fn planning_tools_end_to_end() {
 fn sweep_resumed_equals_uninterrupted() {
     let s = Scratch::new("sweep-resume");
     let (a, b) = (s.at("a"), s.at("b"));
-    let o = wearwork(&["run", &fixture("sweep.yaml"), "--out", &a, "--threads", "2"]);
-    assert_eq!(o.code, Some(0), "{}", describe(&o));
+    let o = wearwork(&[
+        "run",
+        &fixture("expect/sweep.yaml"),
+        "--out",
+        &a,
+        "--threads",
+        "2",
+    ]);
+    assert_eq!(o.code, Some(0), "{}", o.describe());
     // abort after 13 appended rows (inside the sweep's second grid point), then resume
-    let k = Command::new(env!("CARGO_BIN_EXE_wearwork"))
-        .args(["run", &fixture("sweep.yaml"), "--out", &b, "--threads", "1"])
-        .env("WEARWORK_TEST_ABORT_AFTER", "13")
-        .output()
-        .unwrap();
+    let k = wearwork_env(
+        &[
+            "run",
+            &fixture("expect/sweep.yaml"),
+            "--out",
+            &b,
+            "--threads",
+            "1",
+        ],
+        &[(ABORT, "13")],
+    );
     assert!(!k.status.success(), "the abort hook did not fire");
-    let o = wearwork(&["run", &fixture("sweep.yaml"), "--out", &b, "--resume"]);
-    assert_eq!(o.code, Some(0), "{}", describe(&o));
+    let o = wearwork(&[
+        "run",
+        &fixture("expect/sweep.yaml"),
+        "--out",
+        &b,
+        "--resume",
+    ]);
+    assert_eq!(o.code, Some(0), "{}", o.describe());
     for f in [
         "summary.json",
         "base/samples.csv",
@@ -536,8 +499,15 @@ fn sweep_resumed_equals_uninterrupted() {
     }
     // one grid point alone gives that point's samples, identical
     let c = s.at("c");
-    let o = wearwork(&["run", &fixture("sweep.yaml"), "--out", &c, "--case", "fm-2"]);
-    assert_eq!(o.code, Some(0), "{}", describe(&o));
+    let o = wearwork(&[
+        "run",
+        &fixture("expect/sweep.yaml"),
+        "--out",
+        &c,
+        "--case",
+        "fm-2",
+    ]);
+    assert_eq!(o.code, Some(0), "{}", o.describe());
     assert_eq!(
         fs::read(format!("{a}/fm-2/samples.csv")).unwrap(),
         fs::read(format!("{c}/fm-2/samples.csv")).unwrap()
@@ -548,7 +518,7 @@ fn sweep_resumed_equals_uninterrupted() {
 #[test]
 fn bad_planning_inputs_are_located() {
     let s = Scratch::new("bad-planning");
-    let text = fs::read_to_string(fixture("sweep.yaml")).unwrap();
+    let text = read(fixture("expect/sweep.yaml"));
     for (from, to, path, what) in [
         (
             "duration_h: 300",
@@ -581,7 +551,7 @@ fn bad_planning_inputs_are_located() {
         let p = s.at("bad.yaml");
         fs::write(&p, text.replacen(from, to, 1)).unwrap();
         let o = wearwork(&["check", &p]);
-        assert_eq!(o.code, Some(2), "{to}: {}", describe(&o));
+        assert_eq!(o.code, Some(2), "{to}: {}", o.describe());
         assert!(
             o.stderr.lines().any(|l| l.contains(&format!("`{path}`"))
                 && l.contains(what)
@@ -599,23 +569,23 @@ fn sweep_shards_merge_to_the_unsharded_run() {
     let s = Scratch::new("sweep-shards");
     let (a, m) = (s.at("a"), s.at("merged"));
     assert_eq!(
-        wearwork(&["run", &fixture("sweep.yaml"), "--out", &a]).code,
+        wearwork(&["run", &fixture("expect/sweep.yaml"), "--out", &a]).code,
         Some(0)
     );
     let (s0, s1) = (s.at("s0"), s.at("s1"));
     for (i, d) in [(0, &s0), (1, &s1)] {
         let o = wearwork(&[
             "run",
-            &fixture("sweep.yaml"),
+            &fixture("expect/sweep.yaml"),
             "--shard",
             &format!("{i}/2"),
             "--out",
             d,
         ]);
-        assert_eq!(o.code, Some(0), "{}", describe(&o));
+        assert_eq!(o.code, Some(0), "{}", o.describe());
     }
     let o = wearwork(&["merge", &s0, &s1, "--out", &m]);
-    assert_eq!(o.code, Some(0), "{}", describe(&o));
+    assert_eq!(o.code, Some(0), "{}", o.describe());
     for f in [
         "summary.json",
         "fm-0/samples.csv",
@@ -628,6 +598,6 @@ fn sweep_shards_merge_to_the_unsharded_run() {
             "{f}"
         );
     }
-    let html = fs::read_to_string(format!("{m}/index.html")).unwrap();
+    let html = read(format!("{m}/index.html"));
     assert!(html.contains("id=\"sweep-table-fm\""));
 }

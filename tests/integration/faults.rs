@@ -7,45 +7,22 @@
 //! After each fault the folder must hold intact earlier results, and `--resume` must end
 //! with the files of an uninterrupted run, byte for byte: no sample lost or duplicated.
 
-use crate::runner::{
-    HOOKS, Out, Scratch, assert_same_run, bad_input, computed, crashed, csv_path, data_rows,
-    indices, json, ok, read, small, wearwork,
+use crate::runner::{assert_same_run, computed, csv_path, data_rows, indices};
+use crate::support::{
+    ABORT, BIN, DISK, NOBODY, PAUSE, SAMPLE_SECONDS, Scratch, assert_crashed, assert_ok_silent,
+    bad_input_limited, command, command_as, crashed, ok_silent, output, read, read_json, skipped,
+    small, wearwork, wearwork_env,
 };
 use std::fs;
 use std::io::{BufRead, BufReader};
-use std::path::Path;
-use std::process::{Command, Stdio};
+use std::path::{Path, PathBuf};
+use std::process::Stdio;
 use std::time::{Duration, Instant};
-
-const PAUSE: &str = "WEARWORK_TEST_PAUSE_AT";
-const DISK: &str = "WEARWORK_TEST_DISK_BYTES";
-const SAMPLE_SECONDS: &str = "WEARWORK_TEST_SAMPLE_SECONDS";
-
-/// Run the binary with some hooks set (the others removed).
-fn with_env(args: &[&str], env: &[(&str, &str)]) -> Out {
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_wearwork"));
-    cmd.args(args);
-    for h in HOOKS {
-        cmd.env_remove(h);
-    }
-    cmd.envs(env.iter().copied());
-    let o = cmd.output().expect("cannot run the wearwork binary");
-    Out {
-        status: o.status,
-        stdout: String::from_utf8(o.stdout).expect("stdout is not UTF-8"),
-        stderr: String::from_utf8(o.stderr).expect("stderr is not UTF-8"),
-    }
-}
 
 /// Start the binary with `WEARWORK_TEST_PAUSE_AT=point`, wait until it reports that it
 /// paused there, SIGKILL it, and return what it printed on stderr.
 fn kill_at(args: &[&str], point: &str) -> String {
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_wearwork"));
-    cmd.args(args);
-    for h in HOOKS {
-        cmd.env_remove(h);
-    }
-    let mut child = cmd
+    let mut child = command(args)
         .env(PAUSE, point)
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
@@ -150,7 +127,7 @@ fn sigkill_at_several_points_then_resume() {
     };
     let reference_args = args(&reference);
     let refs: Vec<&str> = reference_args.iter().map(|s| s.as_str()).collect();
-    ok(&refs);
+    ok_silent(&refs);
     for case in ["c1", "c2"] {
         assert_all_samples_once(&Path::new(&reference).join(case).join("samples.csv"), n);
     }
@@ -201,12 +178,12 @@ fn sigkill_at_several_points_then_resume() {
         }
         // a plain rerun would start again: refused while saved samples are unfinished
         if refused {
-            let o = bad_input(&a);
+            let o = bad_input_limited(&a);
             assert!(o.stderr.contains("--resume"), "{point}: {}", o.describe());
         }
         let mut resume = a.clone();
         resume.push("--resume");
-        let o = ok(&resume);
+        let o = ok_silent(&resume);
         assert_eq!(
             computed(&o),
             2 * n - rows_saved,
@@ -241,7 +218,7 @@ fn sigkill_during_a_summary_rewrite_keeps_the_previous_summary() {
         "--out",
         &dir,
     ];
-    ok(&args);
+    ok_silent(&args);
     let summary = Path::new(&dir).join("summary.json");
     let before = read(&summary);
     let csv_before = read(&csv_path(&dir));
@@ -249,9 +226,9 @@ fn sigkill_during_a_summary_rewrite_keeps_the_previous_summary() {
     resume.push("--resume");
     kill_at(&resume, "write:summary.json");
     assert_eq!(read(&summary), before, "summary.json changed by the kill");
-    json(&summary);
+    read_json(&summary);
     assert_eq!(read(&csv_path(&dir)), csv_before);
-    let o = ok(&resume);
+    let o = ok_silent(&resume);
     assert_eq!(computed(&o), 0);
     assert_eq!(read(&summary), before);
 }
@@ -270,18 +247,61 @@ fn read_only_is_enforced(dir: &Path) -> bool {
 
 /// An output folder that cannot be written: a clear error naming the file and the OS
 /// error, exit code 1, the saved samples unchanged and resumable once it can be written.
+///
+/// Root may write into a read-only folder, so when this process is root (CI) every run of
+/// the binary in this test is made as `nobody` (uid and gid 65534, no supplementary
+/// groups): the scratch folder is given to that user and holds copies of the binary and
+/// of the study (mode 0755 / 0644), so that nothing outside it needs to be reachable.
 #[cfg(unix)]
 #[test]
 fn read_only_output_folder() {
     use std::os::unix::fs::PermissionsExt;
+    const TEST: &str = "read_only_output_folder";
     let t = Scratch::new("read-only");
-    if !read_only_is_enforced(&t.0.join("probe-dir")) {
+    let user = if read_only_is_enforced(&t.join("probe-dir")) {
+        None
+    } else {
+        Some(NOBODY)
+    };
+    let (bin, s) = match user {
+        None => (PathBuf::from(BIN), small()),
+        Some(id) => {
+            if let Err(e) = std::os::unix::fs::chown(t.path(), Some(id), Some(id)) {
+                skipped(
+                    TEST,
+                    &format!(
+                        "this process can write into a read-only folder and cannot give a folder to uid {id}: {e}"
+                    ),
+                );
+                return;
+            }
+            let bin = t.join("wearwork");
+            fs::copy(BIN, &bin).expect("cannot copy the binary");
+            fs::set_permissions(&bin, fs::Permissions::from_mode(0o755)).unwrap();
+            let s = t.at("small.yaml");
+            fs::copy(small(), &s).expect("cannot copy the study");
+            fs::set_permissions(&s, fs::Permissions::from_mode(0o644)).unwrap();
+            (bin, s)
+        }
+    };
+    let run = |args: &[&str]| output(&mut command_as(&bin, args, user));
+    if let Some(id) = user {
+        // the binary runs as that user and reads the study, or the test cannot run here
+        let o = run(&["check", &s]);
+        if o.code != Some(0) {
+            skipped(
+                TEST,
+                &format!(
+                    "this process is root-like and the binary cannot run as uid {id}: {}",
+                    o.describe()
+                ),
+            );
+            return;
+        }
         eprintln!(
-            "note: read_only_output_folder skipped: this process can write into a read-only folder (running as root?)"
+            "{TEST}: this process can write into a read-only folder (root): the binary runs as uid {id}"
         );
-        return;
     }
-    let s = small();
     let dir = t.at("out");
     let args = [
         "run",
@@ -293,7 +313,8 @@ fn read_only_output_folder() {
         "--out",
         &dir,
     ];
-    crashed(&args, 6);
+    let o = output(command_as(&bin, &args, user).env(ABORT, "6"));
+    assert_crashed(&o, &args, 6);
     let csv = csv_path(&dir);
     let before = read(&csv);
     let set = |mode: u32| {
@@ -306,7 +327,7 @@ fn read_only_output_folder() {
     set(0o555);
     let mut resume = args.to_vec();
     resume.push("--resume");
-    let o = wearwork(&resume);
+    let o = run(&resume);
     set(0o755);
     assert_eq!(o.status.code(), Some(1), "{}", o.describe());
     assert!(
@@ -321,16 +342,20 @@ fn read_only_output_folder() {
     // a fresh run into a read-only folder fails the same way
     let fresh = t.at("fresh");
     fs::create_dir_all(&fresh).unwrap();
+    if let Some(id) = user {
+        std::os::unix::fs::chown(&fresh, Some(id), Some(id)).unwrap();
+    }
     fs::set_permissions(&fresh, fs::Permissions::from_mode(0o555)).unwrap();
-    let o = wearwork(&["run", &s, "--samples", "4", "--out", &fresh]);
+    let o = run(&["run", &s, "--samples", "4", "--out", &fresh]);
     fs::set_permissions(&fresh, fs::Permissions::from_mode(0o755)).unwrap();
     assert_eq!(o.status.code(), Some(1), "{}", o.describe());
     assert!(o.stderr.contains("Permission denied"), "{}", o.describe());
 
-    let o = ok(&resume);
+    let o = run(&resume);
+    assert_ok_silent(&o, &resume);
     assert_eq!(computed(&o), 20 - 6, "{}", o.describe());
     let reference = t.at("reference");
-    ok(&[
+    let reference_args = [
         "run",
         &s,
         "--samples",
@@ -339,7 +364,8 @@ fn read_only_output_folder() {
         "2",
         "--out",
         &reference,
-    ]);
+    ];
+    assert_ok_silent(&run(&reference_args), &reference_args);
     assert_same_run(&dir, &reference);
 }
 
@@ -350,7 +376,7 @@ fn output_paths_that_cannot_be_folders() {
     let t = Scratch::new("out-paths");
     let s = small();
     let deep = t.at("a/b/c");
-    ok(&[
+    ok_silent(&[
         "run",
         &s,
         "--samples",
@@ -422,7 +448,7 @@ fn disk_full_at_several_points() {
     let s = small();
     let n = "16";
     let reference = t.at("reference");
-    ok(&[
+    ok_silent(&[
         "run",
         &s,
         "--samples",
@@ -451,7 +477,7 @@ fn disk_full_at_several_points() {
         let dir = t.at(&format!("full-{k}"));
         let args = ["run", &s, "--samples", n, "--threads", "1", "--out", &dir];
         let room_s = room.to_string();
-        let o = with_env(&args, &[(DISK, &room_s)]);
+        let o = wearwork_env(&args, &[(DISK, &room_s)]);
         assert_eq!(o.status.code(), Some(1), "room {room}: {}", o.describe());
         assert!(
             o.stderr.starts_with("error: ")
@@ -480,7 +506,7 @@ fn disk_full_at_several_points() {
                 }
             }
         }
-        let o = ok(&[
+        let o = ok_silent(&[
             "run",
             &s,
             "--samples",
@@ -505,7 +531,7 @@ fn disk_full_at_several_points() {
     .iter()
     .map(|f| read(&Path::new(&reference).join(f)))
     .collect();
-    let o = with_env(
+    let o = wearwork_env(
         &["run", &s, "--samples", n, "--out", &reference, "--resume"],
         &[(DISK, "0")],
     );
@@ -640,7 +666,7 @@ fn damaged_samples_csv_is_refused_with_its_line() {
         let damaged = lines.join("\n") + "\n";
         assert_ne!(damaged, original, "{}: no damage done", d.what);
         fs::write(&csv, &damaged).unwrap();
-        let o = bad_input(&resume);
+        let o = bad_input_limited(&resume);
         let at = format!("samples.csv:{}:", d.line);
         assert!(
             o.stderr.contains(&at) && o.stderr.contains(d.message),
@@ -661,7 +687,7 @@ fn damaged_samples_csv_is_refused_with_its_line() {
     let third = original.match_indices('\n').nth(1).unwrap().0 + 3;
     bytes[third] = 0xFF;
     fs::write(&csv, &bytes).unwrap();
-    let o = bad_input(&resume);
+    let o = bad_input_limited(&resume);
     assert!(
         o.stderr.contains("samples.csv:3:") && o.stderr.contains("not UTF-8"),
         "{}",
@@ -692,7 +718,7 @@ fn damaged_samples_csv_is_refused_with_its_line() {
     fs::write(&scsv, lines.join("\n") + "\n").unwrap();
     let mut sresume = sargs.to_vec();
     sresume.push("--resume");
-    let o = bad_input(&sresume);
+    let o = bad_input_limited(&sresume);
     assert!(
         o.stderr.contains("samples.csv:3:")
             && o.stderr.contains("not part of this run (shard 1/3)"),
@@ -702,10 +728,10 @@ fn damaged_samples_csv_is_refused_with_its_line() {
 
     // undamaged, the same journal resumes into the uninterrupted run
     fs::write(&csv, &original).unwrap();
-    let o = ok(&resume);
+    let o = ok_silent(&resume);
     assert_eq!(computed(&o), 30 - 8);
     let reference = t.at("reference");
-    ok(&[
+    ok_silent(&[
         "run",
         &s,
         "--samples",
@@ -739,7 +765,7 @@ fn long_runs_print_their_estimated_duration() {
         if resume {
             a.push("--resume");
         }
-        with_env(&a, &[(SAMPLE_SECONDS, seconds)])
+        wearwork_env(&a, &[(SAMPLE_SECONDS, seconds)])
     };
     // 40 samples of 2 s on one thread: 80 s
     let o = run(&t.at("one"), "1", "2", false);
@@ -791,25 +817,20 @@ fn the_timed_probe_announces_a_long_run() {
     let t = Scratch::new("eta-probe");
     let s = small();
     let dir = t.at("out");
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_wearwork"));
-    for h in HOOKS {
-        cmd.env_remove(h);
-    }
-    let mut child = cmd
-        .args([
-            "run",
-            &s,
-            "--samples",
-            "1000000",
-            "--threads",
-            "1",
-            "--out",
-            &dir,
-        ])
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("cannot start wearwork");
+    let mut child = command(&[
+        "run",
+        &s,
+        "--samples",
+        "1000000",
+        "--threads",
+        "1",
+        "--out",
+        &dir,
+    ])
+    .stdout(Stdio::null())
+    .stderr(Stdio::piped())
+    .spawn()
+    .expect("cannot start wearwork");
     let stderr = child.stderr.take().unwrap();
     let (tx, rx) = std::sync::mpsc::channel();
     std::thread::spawn(move || {

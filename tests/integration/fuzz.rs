@@ -21,7 +21,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 use wearwork::study::{self, StudyError};
 
-const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+use crate::support::ROOT;
 
 /// Mutations in the bounded test.
 const ITERATIONS: u64 = 3000;

@@ -10,3 +10,4 @@ mod physics;
 mod report;
 mod runner;
 mod studies;
+mod support;

@@ -1,27 +1,9 @@
 //! The HTML report: structure, figures, escaping, re-rendering, custom templates.
 
+use crate::support::{Scratch, fixture_path as fixture, read, skipped, wearwork};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
 use wearwork::report::figures::is_well_formed;
-
-fn fixture(p: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/fixtures")
-        .join(p)
-}
-
-fn tmp(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("wearwork-report-{}-{tag}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
-
-fn wearwork(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wearwork"))
-        .args(args)
-        .output()
-        .unwrap()
-}
 
 fn run(study: &Path, out: &Path) -> String {
     let o = wearwork(&[
@@ -34,8 +16,8 @@ fn run(study: &Path, out: &Path) -> String {
         "--out",
         out.to_str().unwrap(),
     ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    std::fs::read_to_string(out.join("index.html")).unwrap()
+    assert!(o.status.success(), "{}", o.stderr);
+    read(out.join("index.html"))
 }
 
 /// Every `<svg …>…</svg>` element of the page.
@@ -53,7 +35,8 @@ fn svgs(html: &str) -> Vec<&str> {
 
 #[test]
 fn report_structure_figures_and_escaping() {
-    let out = tmp("structure");
+    let scratch_structure = Scratch::new("report-structure");
+    let out = scratch_structure.join("out");
     let html = run(&fixture("report/study.yaml"), &out);
     // sections, in notebook order
     let ids = [
@@ -102,7 +85,7 @@ fn report_structure_figures_and_escaping() {
     assert!(html.contains("&lt;i&gt;not italic") && !html.contains("<i>not italic"));
     // the study verbatim (escaped) and its hash
     assert!(html.contains("name: report_demo"));
-    let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    let summary = read(out.join("summary.json"));
     let s: serde_json::Value = serde_json::from_str(&summary).unwrap();
     assert!(html.contains(s["study_sha256"].as_str().unwrap()));
     // links to the files beside it, which exist
@@ -123,31 +106,34 @@ fn report_structure_figures_and_escaping() {
 /// `wearwork report DIR` gives the same page again from the saved files.
 #[test]
 fn report_rerenders_identically() {
-    let out = tmp("rerender");
+    let scratch_rerender = Scratch::new("report-rerender");
+    let out = scratch_rerender.join("out");
     let first = run(&fixture("report/study.yaml"), &out);
     std::fs::remove_file(out.join("index.html")).unwrap();
     let o = wearwork(&["report", out.to_str().unwrap()]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let again = std::fs::read_to_string(out.join("index.html")).unwrap();
+    assert!(o.status.success(), "{}", o.stderr);
+    let again = read(out.join("index.html"));
     assert_eq!(first, again);
     // not a run folder: exit 2 or 1 with a message, never a panic
     let o = wearwork(&["report", fixture("report").to_str().unwrap()]);
     assert!(!o.status.success());
-    assert!(!String::from_utf8_lossy(&o.stderr).contains("panicked"));
+    assert!(!o.stderr.contains("panicked"));
     std::fs::remove_dir_all(&out).unwrap();
 }
 
 /// A study's own template folder is used; one outside the study's folder is refused.
 #[test]
 fn custom_template_and_escaping_paths() {
-    let out = tmp("custom");
+    let scratch_custom = Scratch::new("report-custom");
+    let out = scratch_custom.join("out");
     let html = run(&fixture("report/custom.yaml"), &out);
     assert!(html.contains("CUSTOM TEMPLATE for report_custom"));
     assert!(html.contains("id=\"case-c1\""));
     std::fs::remove_dir_all(&out).unwrap();
-    let dir = tmp("escape");
+    let scratch_escape = Scratch::new("report-escape");
+    let dir = scratch_escape.join("out");
     std::fs::create_dir_all(&dir).unwrap();
-    let text = std::fs::read_to_string(fixture("report/custom.yaml")).unwrap();
+    let text = read(fixture("report/custom.yaml"));
     for bad in ["../custom_templates", "/etc", "a/../../b"] {
         let f = dir.join("s.yaml");
         std::fs::write(
@@ -160,10 +146,7 @@ fn custom_template_and_escaping_paths() {
         .unwrap();
         let o = wearwork(&["check", f.to_str().unwrap()]);
         assert_eq!(o.status.code(), Some(2), "{bad}");
-        assert!(
-            String::from_utf8_lossy(&o.stderr).contains("report.templates"),
-            "{bad}"
-        );
+        assert!(o.stderr.contains("report.templates"), "{bad}");
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -173,7 +156,8 @@ fn custom_template_and_escaping_paths() {
 #[cfg(unix)]
 #[test]
 fn template_symlink_outside_is_refused() {
-    let root = tmp("symlink");
+    let scratch_symlink = Scratch::new("report-symlink");
+    let root = scratch_symlink.join("out");
     let outside = root.join("outside");
     let study_dir = root.join("study");
     std::fs::create_dir_all(&outside).unwrap();
@@ -195,18 +179,13 @@ fn template_symlink_outside_is_refused() {
         "--out",
         out.to_str().unwrap(),
     ]);
-    assert_eq!(
-        o.status.code(),
-        Some(2),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    assert!(String::from_utf8_lossy(&o.stderr).contains("report.templates"));
+    assert_eq!(o.status.code(), Some(2), "{}", o.stderr);
+    assert!(o.stderr.contains("report.templates"));
     assert!(!out.exists(), "the refused run wrote {}", out.display());
     // and `check` finds it too
     let o = wearwork(&["check", study.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("outside the study's folder"));
+    assert!(o.stderr.contains("outside the study's folder"));
     std::fs::remove_dir_all(&root).unwrap();
 }
 
@@ -243,10 +222,14 @@ fn browser_renders_the_report() {
             std::env::var_os("CI").is_none(),
             "chromium is missing in CI: .ci/run should have installed it"
         );
-        eprintln!("browser test skipped: no chromium on PATH (install Debian's `chromium`)");
+        skipped(
+            "browser_renders_the_report",
+            "no chromium on PATH and WEARWORK_CHROMIUM unset (install Debian's `chromium`)",
+        );
         return;
     };
-    let out = tmp("browser");
+    let scratch_browser = Scratch::new("report-browser");
+    let out = scratch_browser.join("out");
     let html = run(&fixture("report/study.yaml"), &out);
     let page = format!("file://{}", out.join("index.html").display());
     let profile = out.join("chromium-profile");
@@ -295,8 +278,7 @@ fn browser_renders_the_report() {
     let o = common(&[window, "--dump-dom"]);
     assert!(o.status.success());
     let dom = String::from_utf8_lossy(&o.stdout);
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let summary: serde_json::Value = serde_json::from_str(&read(out.join("summary.json"))).unwrap();
     for c in summary["cases"].as_array().unwrap() {
         let line = format!(
             "{}: <span class=\"word\">{}</span>",

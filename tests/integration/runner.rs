@@ -7,195 +7,14 @@
 //! Every test writes into its own folder under the system temporary folder, named by the
 //! process id and the test name, removed when the test ends.
 
-use serde_json::Value;
+use crate::support::{
+    FIXTURES, Out, Scratch, bad_input_limited, command, crashed, ok_silent, read, read_json, small,
+    wearwork,
+};
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::process::{Command, ExitStatus, Stdio};
+use std::process::Stdio;
 use std::time::{Duration, Instant};
-
-pub(crate) const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures");
-
-/// The hook that makes `run` abort after the K-th appended row.
-pub(crate) const ABORT: &str = "WEARWORK_TEST_ABORT_AFTER";
-
-/// Every test hook of the runner (`src/runner/hooks.rs`): removed from the environment of
-/// each child unless a test sets it.
-pub(crate) const HOOKS: [&str; 4] = [
-    ABORT,
-    "WEARWORK_TEST_PAUSE_AT",
-    "WEARWORK_TEST_DISK_BYTES",
-    "WEARWORK_TEST_SAMPLE_SECONDS",
-];
-
-pub(crate) fn small() -> String {
-    format!("{FIXTURES}/small.yaml")
-}
-
-/// A temporary folder for one test, removed on drop (also when the test fails).
-pub(crate) struct Scratch(pub(crate) PathBuf);
-
-impl Scratch {
-    pub(crate) fn new(test: &str) -> Scratch {
-        let p = std::env::temp_dir().join(format!("wearwork-runner-{}-{test}", std::process::id()));
-        let _ = fs::remove_dir_all(&p);
-        fs::create_dir_all(&p).expect("cannot create the scratch folder");
-        Scratch(p)
-    }
-
-    /// A path inside the folder, as a string for the command line.
-    pub(crate) fn at(&self, name: &str) -> String {
-        self.0.join(name).display().to_string()
-    }
-}
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = fs::remove_dir_all(&self.0);
-    }
-}
-
-/// What one run of the binary gave.
-pub(crate) struct Out {
-    pub(crate) status: ExitStatus,
-    pub(crate) stdout: String,
-    pub(crate) stderr: String,
-}
-
-impl Out {
-    pub(crate) fn describe(&self) -> String {
-        format!(
-            "{}\n--- stdout\n{}\n--- stderr\n{}",
-            self.status, self.stdout, self.stderr
-        )
-    }
-}
-
-/// Run the binary; `abort_after` sets the crash hook (it is removed otherwise).
-pub(crate) fn wearwork_env(args: &[&str], abort_after: Option<u64>) -> Out {
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_wearwork"));
-    cmd.args(args);
-    for h in HOOKS {
-        cmd.env_remove(h);
-    }
-    if let Some(k) = abort_after {
-        cmd.env(ABORT, k.to_string());
-    }
-    let o = cmd.output().expect("cannot run the wearwork binary");
-    Out {
-        status: o.status,
-        stdout: String::from_utf8(o.stdout).expect("stdout is not UTF-8"),
-        stderr: String::from_utf8(o.stderr).expect("stderr is not UTF-8"),
-    }
-}
-
-pub(crate) fn wearwork(args: &[&str]) -> Out {
-    wearwork_env(args, None)
-}
-
-/// Run and require success: exit 0 and an empty stderr (no progress bar without a terminal).
-pub(crate) fn ok(args: &[&str]) -> Out {
-    let o = wearwork(args);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "wearwork {args:?}: {}",
-        o.describe()
-    );
-    assert_eq!(
-        o.stderr,
-        "",
-        "wearwork {args:?}: stderr not empty: {}",
-        o.describe()
-    );
-    o
-}
-
-/// Run the binary, killed after `limit` (a regression that starts a huge run instead of
-/// refusing it should fail the test, not hang it).
-fn wearwork_limited(args: &[&str], limit: Duration) -> Out {
-    use std::io::Read;
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_wearwork"));
-    for h in HOOKS {
-        cmd.env_remove(h);
-    }
-    let mut child = cmd
-        .args(args)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("cannot run the wearwork binary");
-    let t0 = Instant::now();
-    let status = loop {
-        if let Some(status) = child.try_wait().expect("try_wait") {
-            break status;
-        }
-        if t0.elapsed() > limit {
-            let _ = child.kill();
-            let _ = child.wait();
-            panic!("wearwork {args:?} still running after {limit:?}");
-        }
-        std::thread::sleep(Duration::from_millis(5));
-    };
-    let (mut stdout, mut stderr) = (String::new(), String::new());
-    child
-        .stdout
-        .take()
-        .unwrap()
-        .read_to_string(&mut stdout)
-        .expect("stdout");
-    child
-        .stderr
-        .take()
-        .unwrap()
-        .read_to_string(&mut stderr)
-        .expect("stderr");
-    Out {
-        status,
-        stdout,
-        stderr,
-    }
-}
-
-/// Run and require the bad-input exit code 2 with an `error: ` message and no panic.
-pub(crate) fn bad_input(args: &[&str]) -> Out {
-    let o = wearwork_limited(args, Duration::from_secs(20));
-    assert_eq!(
-        o.status.code(),
-        Some(2),
-        "wearwork {args:?}: {}",
-        o.describe()
-    );
-    assert!(
-        !o.stderr.contains("panicked"),
-        "wearwork {args:?}: {}",
-        o.describe()
-    );
-    assert!(
-        o.stderr.starts_with("error: "),
-        "wearwork {args:?}: {}",
-        o.describe()
-    );
-    o
-}
-
-/// Run with the crash hook and require that the process died (abort, not a clean exit).
-pub(crate) fn crashed(args: &[&str], k: u64) {
-    let o = wearwork_env(args, Some(k));
-    assert!(
-        !o.status.success() && o.status.code() != Some(2),
-        "wearwork {args:?} with {ABORT}={k} should abort: {}",
-        o.describe()
-    );
-    #[cfg(unix)]
-    {
-        use std::os::unix::process::ExitStatusExt;
-        assert_eq!(o.status.signal(), Some(6), "not SIGABRT: {}", o.describe());
-    }
-}
-
-pub(crate) fn read(p: &Path) -> String {
-    fs::read_to_string(p).unwrap_or_else(|e| panic!("cannot read {}: {e}", p.display()))
-}
 
 pub(crate) fn csv_path(dir: &str) -> PathBuf {
     Path::new(dir).join("c1").join("samples.csv")
@@ -230,10 +49,6 @@ pub(crate) fn computed(o: &Out) -> u64 {
         .unwrap_or_else(|| panic!("cannot parse `{line}`"))
 }
 
-pub(crate) fn json(p: &Path) -> Value {
-    serde_json::from_str(&read(p)).unwrap_or_else(|e| panic!("{} is not JSON: {e}", p.display()))
-}
-
 /// samples.csv, run.json (case c1) and summary.json of two output folders, byte for byte.
 pub(crate) fn assert_same_run(a: &str, b: &str) {
     for rel in ["c1/samples.csv", "c1/run.json", "summary.json"] {
@@ -266,7 +81,7 @@ fn threads_do_not_change_results() {
         let one = t.at(&format!("{design}-1"));
         let two = t.at(&format!("{design}-2"));
         for (dir, threads) in [(&one, "1"), (&two, "2")] {
-            let o = ok(&[
+            let o = ok_silent(&[
                 "run",
                 &s,
                 "--samples",
@@ -281,10 +96,10 @@ fn threads_do_not_change_results() {
             assert_eq!(computed(&o), 48, "{}", o.describe());
         }
         assert_same_run(&one, &two);
-        let id = json(&Path::new(&one).join("c1/run.json"));
+        let id = read_json(&Path::new(&one).join("c1/run.json"));
         assert_eq!(id["design"], design, "run.json: {id}");
         assert_eq!(id["overrides"], serde_json::json!([set]), "run.json: {id}");
-        let summary = json(&Path::new(&one).join("summary.json"));
+        let summary = read_json(&Path::new(&one).join("summary.json"));
         assert_eq!(summary["cases"][0]["design"], design);
         assert_eq!(summary["cases"][0]["done"], 48);
         assert_eq!(indices(&csv_path(&one)), (0..48).collect::<Vec<u64>>());
@@ -307,7 +122,7 @@ fn shards_merge_into_the_unsharded_run() {
         // a Saltelli run of 30 base points has 30·(d + 2) = 120 rows (d = 2 variables)
         let rows: u64 = if design == "saltelli" { 120 } else { 30 };
         let whole = t.at(&format!("{design}-whole"));
-        ok(&[
+        ok_silent(&[
             "run",
             &s,
             "--samples",
@@ -325,7 +140,7 @@ fn shards_merge_into_the_unsharded_run() {
         for (i, dir) in shards.iter().enumerate() {
             let shard = format!("{i}/3");
             let threads = if i == 1 { "1" } else { "2" };
-            let o = ok(&[
+            let o = ok_silent(&[
                 "run",
                 &s,
                 "--samples",
@@ -342,28 +157,28 @@ fn shards_merge_into_the_unsharded_run() {
             assert_eq!(computed(&o), rows / 3, "{}", o.describe());
             let want: Vec<u64> = (0..rows).filter(|k| k % 3 == i as u64).collect();
             assert_eq!(indices(&csv_path(dir)), want, "shard {shard}");
-            let id = json(&Path::new(dir).join("c1/run.json"));
+            let id = read_json(&Path::new(dir).join("c1/run.json"));
             assert_eq!(
                 id["shard"],
                 serde_json::json!({"index": i, "count": 3}),
                 "{id}"
             );
-            let summary = json(&Path::new(dir).join("summary.json"));
+            let summary = read_json(&Path::new(dir).join("summary.json"));
             assert_eq!(summary["cases"][0]["done"], rows / 3, "{summary}");
             assert_eq!(summary["cases"][0]["samples"], rows, "{summary}");
         }
         let merged = t.at(&format!("{design}-merged"));
-        ok(&[
+        ok_silent(&[
             "merge", &shards[0], &shards[1], &shards[2], "--out", &merged,
         ]);
         assert_same_run(&whole, &merged);
         let reordered = t.at(&format!("{design}-merged-201"));
-        ok(&[
+        ok_silent(&[
             "merge", &shards[2], &shards[0], &shards[1], "--out", &reordered,
         ]);
         assert_same_run(&whole, &reordered);
         // a shard missing: refused
-        let o = bad_input(&[
+        let o = bad_input_limited(&[
             "merge",
             &shards[0],
             &shards[2],
@@ -397,7 +212,7 @@ fn resume_after_abort_hook() {
     assert!(!Path::new(&dir).join("summary.json").exists());
 
     let before = read(&csv_path(&dir));
-    let o = bad_input(&args);
+    let o = bad_input_limited(&args);
     assert!(o.stderr.contains("--resume"), "{}", o.describe());
     assert_eq!(
         read(&csv_path(&dir)),
@@ -407,9 +222,9 @@ fn resume_after_abort_hook() {
 
     let mut resume = args.to_vec();
     resume.push("--resume");
-    let o = ok(&resume);
+    let o = ok_silent(&resume);
     assert_eq!(computed(&o), 40 - saved, "{}", o.describe());
-    ok(&[
+    ok_silent(&[
         "run",
         &s,
         "--samples",
@@ -422,7 +237,7 @@ fn resume_after_abort_hook() {
     assert_same_run(&dir, &reference);
 
     // resuming a finished run computes nothing and changes nothing
-    let o = ok(&resume);
+    let o = ok_silent(&resume);
     assert_eq!(computed(&o), 0, "{}", o.describe());
     assert_same_run(&dir, &reference);
 }
@@ -438,9 +253,7 @@ fn resume_after_sigkill() {
     let saved = loop {
         let _ = fs::remove_dir_all(&dir);
         let n = samples.to_string();
-        let mut child = Command::new(env!("CARGO_BIN_EXE_wearwork"))
-            .args(["run", &s, "--samples", &n, "--threads", "1", "--out", &dir])
-            .env_remove(ABORT)
+        let mut child = command(&["run", &s, "--samples", &n, "--threads", "1", "--out", &dir])
             .stdout(Stdio::null())
             .stderr(Stdio::null())
             .spawn()
@@ -480,7 +293,7 @@ fn resume_after_sigkill() {
     };
     assert!(saved >= 5, "{saved} rows");
     let n = samples.to_string();
-    let o = ok(&[
+    let o = ok_silent(&[
         "run",
         &s,
         "--samples",
@@ -493,7 +306,7 @@ fn resume_after_sigkill() {
     ]);
     assert_eq!(computed(&o), samples - saved, "{}", o.describe());
     let reference = t.at("reference");
-    ok(&[
+    ok_silent(&[
         "run",
         &s,
         "--samples",
@@ -533,7 +346,7 @@ fn resume_drops_a_cut_last_line() {
     let saved = data_rows(&csv).len() as u64;
     assert_eq!(saved, 6, "7 rows, the last one cut");
 
-    let o = ok(&[
+    let o = ok_silent(&[
         "run",
         &s,
         "--samples",
@@ -546,7 +359,7 @@ fn resume_drops_a_cut_last_line() {
     ]);
     assert_eq!(computed(&o), 30 - saved, "{}", o.describe());
     let reference = t.at("reference");
-    ok(&[
+    ok_silent(&[
         "run",
         &s,
         "--samples",
@@ -588,7 +401,7 @@ fn resume_refuses_a_corrupt_middle_line() {
 
     let mut resume = args.to_vec();
     resume.push("--resume");
-    let o = bad_input(&resume);
+    let o = bad_input_limited(&resume);
     assert!(o.stderr.contains("samples.csv:3:"), "{}", o.describe());
     assert!(o.stderr.contains("abc"), "{}", o.describe());
     assert_eq!(
@@ -621,7 +434,7 @@ fn resume_refuses_another_run() {
     let csv_before = read(&csv_path(&dir));
 
     // another sample count
-    let o = bad_input(&[
+    let o = bad_input_limited(&[
         "run",
         &study,
         "--samples",
@@ -635,7 +448,7 @@ fn resume_refuses_another_run() {
     assert!(o.stderr.contains("sample count"), "{}", o.describe());
     assert!(o.stderr.contains("31"), "{}", o.describe());
     // another design
-    let o = bad_input(&[
+    let o = bad_input_limited(&[
         "run",
         &study,
         "--samples",
@@ -660,8 +473,8 @@ fn resume_refuses_another_run() {
     );
     assert_ne!(edited, original);
     fs::write(&study, &edited).unwrap();
-    ok(&["check", &study]);
-    let o = bad_input(&args);
+    ok_silent(&["check", &study]);
+    let o = bad_input_limited(&args);
     assert!(
         o.stderr.contains("SHA-256") || o.stderr.contains("another run"),
         "{}",
@@ -671,10 +484,10 @@ fn resume_refuses_another_run() {
 
     fs::write(&study, &original).unwrap();
     let saved = data_rows(&csv_path(&dir)).len() as u64;
-    let o = ok(&args);
+    let o = ok_silent(&args);
     assert_eq!(computed(&o), 30 - saved, "{}", o.describe());
     let reference = t.at("reference");
-    ok(&[
+    ok_silent(&[
         "run",
         &study,
         "--samples",
@@ -711,7 +524,7 @@ fn bad_run_arguments_exit_2() {
             args.extend(["--threads", "1"]);
         }
         args.extend(extra.iter());
-        let o = bad_input(&args);
+        let o = bad_input_limited(&args);
         assert!(
             o.stderr.contains(needle),
             "wearwork {args:?}: {}",
@@ -742,7 +555,7 @@ fn merge_refuses_shards_of_different_studies() {
     .unwrap();
 
     let a0 = t.at("a0");
-    ok(&[
+    ok_silent(&[
         "run",
         &s,
         "--samples",
@@ -759,7 +572,7 @@ fn merge_refuses_shards_of_different_studies() {
         (&described, "described", "SHA-256 differs"),
     ] {
         let b1 = t.at(&format!("{name}1"));
-        ok(&[
+        ok_silent(&[
             "run",
             study,
             "--samples",
@@ -772,7 +585,7 @@ fn merge_refuses_shards_of_different_studies() {
             &b1,
         ]);
         let merged = t.at(&format!("merged-{name}"));
-        let o = bad_input(&["merge", &a0, &b1, "--out", &merged]);
+        let o = bad_input_limited(&["merge", &a0, &b1, "--out", &merged]);
         assert!(o.stderr.contains(needle), "{}", o.describe());
         assert!(!Path::new(&merged).join("summary.json").exists());
     }
@@ -785,9 +598,9 @@ fn merge_refuses_shards_of_different_studies() {
 fn failed_samples_are_recorded() {
     let t = Scratch::new("failing");
     let f = format!("{FIXTURES}/failing.yaml");
-    ok(&["check", &f]);
+    ok_silent(&["check", &f]);
     let dir = t.at("out");
-    let o = ok(&[
+    let o = ok_silent(&[
         "run",
         &f,
         "--samples",
@@ -799,7 +612,7 @@ fn failed_samples_are_recorded() {
     ]);
     assert_eq!(computed(&o), 40);
 
-    let summary = json(&Path::new(&dir).join("summary.json"));
+    let summary = read_json(&Path::new(&dir).join("summary.json"));
     let case = &summary["cases"][0];
     let failed = case["failed"].as_u64().expect("failed");
     assert!(
@@ -851,7 +664,7 @@ fn failed_samples_are_recorded() {
     crashed(&args, 12);
     let mut resume = args.to_vec();
     resume.push("--resume");
-    ok(&resume);
+    ok_silent(&resume);
     assert_same_run(&dir, &again);
 }
 

@@ -1,11 +1,12 @@
 //! The shipped studies: the paper's data are entered as published, and the hand-written
 //! assumptions agree with where they come from.
 
+use crate::support::ROOT;
 use wearwork::study::schema::{Basis, Distribution};
 use wearwork::study::{self, DELAUNE2000, build_basis};
 
 fn load(path: &str) -> study::LoadedStudy {
-    let full = format!("{}/{path}", env!("CARGO_MANIFEST_DIR"));
+    let full = format!("{ROOT}/{path}");
     study::load_file(std::path::Path::new(&full)).unwrap()
 }
 
