@@ -86,7 +86,7 @@ fn two_case_study(t: &Scratch) -> String {
 fn assert_same_two_case_run(a: &str, b: &str) {
     assert_same_run(a, b); // c1 and summary.json
     for rel in ["c2/samples.csv", "c2/run.json", "study.yaml"] {
-        let (x, y) = (read(&Path::new(a).join(rel)), read(&Path::new(b).join(rel)));
+        let (x, y) = (read(Path::new(a).join(rel)), read(Path::new(b).join(rel)));
         assert!(x == y, "{rel} differs between {a} and {b}");
     }
 }
@@ -221,13 +221,13 @@ fn sigkill_during_a_summary_rewrite_keeps_the_previous_summary() {
     ok_silent(&args);
     let summary = Path::new(&dir).join("summary.json");
     let before = read(&summary);
-    let csv_before = read(&csv_path(&dir));
+    let csv_before = read(csv_path(&dir));
     let mut resume = args.to_vec();
     resume.push("--resume");
     kill_at(&resume, "write:summary.json");
     assert_eq!(read(&summary), before, "summary.json changed by the kill");
     read_json(&summary);
-    assert_eq!(read(&csv_path(&dir)), csv_before);
+    assert_eq!(read(csv_path(&dir)), csv_before);
     let o = ok_silent(&resume);
     assert_eq!(computed(&o), 0);
     assert_eq!(read(&summary), before);
@@ -427,7 +427,7 @@ struct Sizes {
 fn sizes(dir: &str, study: &str) -> Sizes {
     let d = Path::new(dir);
     let len = |p: &Path| fs::metadata(p).unwrap().len();
-    let csv = read(&d.join("c1/samples.csv"));
+    let csv = read(d.join("c1/samples.csv"));
     let header = csv.lines().next().unwrap().len() as u64 + 1;
     Sizes {
         header,
@@ -529,7 +529,7 @@ fn disk_full_at_several_points() {
         "study.yaml",
     ]
     .iter()
-    .map(|f| read(&Path::new(&reference).join(f)))
+    .map(|f| read(Path::new(&reference).join(f)))
     .collect();
     let o = wearwork_env(
         &["run", &s, "--samples", n, "--out", &reference, "--resume"],
@@ -543,7 +543,7 @@ fn disk_full_at_several_points() {
         "study.yaml",
     ]
     .iter()
-    .map(|f| read(&Path::new(&reference).join(f)))
+    .map(|f| read(Path::new(&reference).join(f)))
     .collect();
     assert!(before == after, "a failed write changed earlier results");
 }

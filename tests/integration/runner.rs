@@ -96,14 +96,14 @@ fn threads_do_not_change_results() {
             assert_eq!(computed(&o), 48, "{}", o.describe());
         }
         assert_same_run(&one, &two);
-        let id = read_json(&Path::new(&one).join("c1/run.json"));
+        let id = read_json(Path::new(&one).join("c1/run.json"));
         assert_eq!(id["design"], design, "run.json: {id}");
         assert_eq!(id["overrides"], serde_json::json!([set]), "run.json: {id}");
-        let summary = read_json(&Path::new(&one).join("summary.json"));
+        let summary = read_json(Path::new(&one).join("summary.json"));
         assert_eq!(summary["cases"][0]["design"], design);
         assert_eq!(summary["cases"][0]["done"], 48);
         assert_eq!(indices(&csv_path(&one)), (0..48).collect::<Vec<u64>>());
-        csvs.push(read(&csv_path(&one)));
+        csvs.push(read(csv_path(&one)));
     }
     // the three designs give three different sets of inputs
     assert_ne!(csvs[0], csvs[1], "sobol gave the MC samples");
@@ -157,13 +157,13 @@ fn shards_merge_into_the_unsharded_run() {
             assert_eq!(computed(&o), rows / 3, "{}", o.describe());
             let want: Vec<u64> = (0..rows).filter(|k| k % 3 == i as u64).collect();
             assert_eq!(indices(&csv_path(dir)), want, "shard {shard}");
-            let id = read_json(&Path::new(dir).join("c1/run.json"));
+            let id = read_json(Path::new(dir).join("c1/run.json"));
             assert_eq!(
                 id["shard"],
                 serde_json::json!({"index": i, "count": 3}),
                 "{id}"
             );
-            let summary = read_json(&Path::new(dir).join("summary.json"));
+            let summary = read_json(Path::new(dir).join("summary.json"));
             assert_eq!(summary["cases"][0]["done"], rows / 3, "{summary}");
             assert_eq!(summary["cases"][0]["samples"], rows, "{summary}");
         }
@@ -211,11 +211,11 @@ fn resume_after_abort_hook() {
     assert!((7..40).contains(&saved), "{saved} rows saved");
     assert!(!Path::new(&dir).join("summary.json").exists());
 
-    let before = read(&csv_path(&dir));
+    let before = read(csv_path(&dir));
     let o = bad_input_limited(&args);
     assert!(o.stderr.contains("--resume"), "{}", o.describe());
     assert_eq!(
-        read(&csv_path(&dir)),
+        read(csv_path(&dir)),
         before,
         "the refused run changed samples.csv"
     );
@@ -431,7 +431,7 @@ fn resume_refuses_another_run() {
         "--resume",
     ];
     crashed(&args[..8], 5);
-    let csv_before = read(&csv_path(&dir));
+    let csv_before = read(csv_path(&dir));
 
     // another sample count
     let o = bad_input_limited(&[
@@ -462,7 +462,7 @@ fn resume_refuses_another_run() {
         "--resume",
     ]);
     assert!(o.stderr.contains("design"), "{}", o.describe());
-    assert_eq!(read(&csv_path(&dir)), csv_before);
+    assert_eq!(read(csv_path(&dir)), csv_before);
 
     // the study file edited (its description): refused, then accepted once restored
     let original = read(Path::new(&study));
@@ -480,7 +480,7 @@ fn resume_refuses_another_run() {
         "{}",
         o.describe()
     );
-    assert_eq!(read(&csv_path(&dir)), csv_before);
+    assert_eq!(read(csv_path(&dir)), csv_before);
 
     fs::write(&study, &original).unwrap();
     let saved = data_rows(&csv_path(&dir)).len() as u64;
@@ -612,7 +612,7 @@ fn failed_samples_are_recorded() {
     ]);
     assert_eq!(computed(&o), 40);
 
-    let summary = read_json(&Path::new(&dir).join("summary.json"));
+    let summary = read_json(Path::new(&dir).join("summary.json"));
     let case = &summary["cases"][0];
     let failed = case["failed"].as_u64().expect("failed");
     assert!(
@@ -621,7 +621,7 @@ fn failed_samples_are_recorded() {
     );
     assert_eq!(case["done"], 40);
 
-    let text = read(&csv_path(&dir));
+    let text = read(csv_path(&dir));
     let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
     let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
     let (w, err) = (col("wbar_w"), col("error"));
