@@ -11,3 +11,4 @@ mod physics;
 mod report;
 mod runner;
 mod studies;
+mod support;
