@@ -3,7 +3,7 @@
 use crate::support::{Scratch, fixture_path as fixture, read, skipped, wearwork};
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use wearwork::report::figures::is_well_formed;
+use crate::support::is_well_formed;
 
 fn run(study: &Path, out: &Path) -> String {
     let o = wearwork(&[

@@ -317,3 +317,9 @@ pub(crate) fn number_after(text: &str, marker: &str) -> Option<f64> {
         .unwrap_or(rest.len());
     rest[..end].parse().ok()
 }
+
+/// The SVG well-formedness checker of the figure tests (one file, compiled into both test
+/// binaries; not part of the shipped library).
+#[path = "../../src/report/figures/xmlcheck.rs"]
+mod xmlcheck;
+pub use xmlcheck::is_well_formed;

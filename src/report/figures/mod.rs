@@ -39,7 +39,8 @@
 //! * `legend`: title and legend above the plot;
 //! * `svg`: rendering, the root tag, note figures, escaping, path thinning;
 //! * `pdf`, `scatter`, `orbit`, `series`, `bars`, `convergence`, `map`: the figures;
-//! * `xmlcheck`: the well-formedness checker `is_well_formed` (test support).
+//! * `xmlcheck`: the well-formedness checker `is_well_formed` (test support: compiled only
+//!   into the tests, the library's and the integration tests').
 
 mod axis;
 mod bars;
@@ -54,7 +55,9 @@ mod style;
 mod svg;
 #[cfg(test)]
 mod testutil;
-mod xmlcheck;
+// test support, not shipped: also compiled into the integration tests (tests/integration/support.rs)
+#[cfg(test)]
+pub(crate) mod xmlcheck;
 
 pub use bars::bars_figure;
 pub use convergence::convergence_figure;
@@ -64,8 +67,6 @@ pub use pdf::pdf_figure;
 pub use scatter::scatter_figure;
 pub use series::series_figure;
 pub use style::{regime_colour, regime_label};
-#[doc(hidden)]
-pub use xmlcheck::is_well_formed;
 
 /// A labelled vertical mark on the pdf figure (e.g. cases A, B, C).
 #[derive(Debug, Clone)]
@@ -97,6 +98,7 @@ pub struct MapMark {
 mod tests {
     use super::*;
     use axis::ok;
+    use xmlcheck::is_well_formed;
     use testutil::{lcg, texts};
 
     /// Awkward values: NaN, infinities, huge, subnormal, repeated.
