@@ -105,8 +105,42 @@ pub struct Bench {
     pub study_runs: Vec<StudyTime>,
     /// T1 / (2 T2) for the study runs with 1 and 2 threads.
     pub parallel_efficiency: Option<f64>,
+    /// The slowest steps of the statistics, timed alone on one thread.
+    pub analysis: Vec<AnalysisTime>,
     /// Peak resident set size of this process (MB, VmHWM).
     pub peak_rss_mb: Option<f64>,
+}
+
+/// One statistic timed alone (best of the repeats).
+#[derive(Debug, Clone, Serialize)]
+pub struct AnalysisTime {
+    /// What was timed.
+    pub what: String,
+    /// Wall time (ms).
+    pub ms: f64,
+    /// CPU time of the thread (ms).
+    pub cpu_ms: f64,
+    /// Its result (so that the work cannot be optimised away, and a change shows).
+    pub value: f64,
+}
+
+/// Hartigan's dip-test p-value of 400 standard-normal points with 1000 simulated uniform
+/// samples (the dip test's share of a case's statistics; it was a timed unit test, and a
+/// time belongs here, not in a test).
+fn dip_time(repeat: usize) -> AnalysisTime {
+    let mut r = crate::rng::stream(40, "test-normal", 0);
+    let z: Vec<f64> = (0..400)
+        .map(|_| crate::sampling::distributions::norm_quantile(crate::rng::open01(&mut r)))
+        .collect();
+    let (wall, cpu, p) = best(repeat, || {
+        crate::analysis::modes::dip_p_value(std::hint::black_box(&z), 1000, 1)
+    });
+    AnalysisTime {
+        what: "dip test p-value, 400 points, 1000 simulations".into(),
+        ms: wall * 1e3,
+        cpu_ms: cpu * 1e3,
+        value: p,
+    }
 }
 
 /// Where the numbers came from.
@@ -364,6 +398,7 @@ pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, AppError
         kernel_samples_per_s,
         study_runs,
         parallel_efficiency,
+        analysis: vec![dip_time(repeat)],
         peak_rss_mb: peak_rss_mb(),
     })
 }
@@ -426,6 +461,16 @@ pub fn text(b: &Bench) -> String {
         }
         if let Some(e) = b.parallel_efficiency {
             let _ = writeln!(o, "  parallel efficiency T1/(2·T2): {:.1} %", 100.0 * e);
+        }
+    }
+    if !b.analysis.is_empty() {
+        let _ = writeln!(o, "statistics, one thread:");
+        for a in &b.analysis {
+            let _ = writeln!(
+                o,
+                "  {}: {:.1} ms (cpu {:.1} ms), result {:.4}",
+                a.what, a.ms, a.cpu_ms, a.value
+            );
         }
     }
     let _ = writeln!(

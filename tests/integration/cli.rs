@@ -510,6 +510,12 @@ fn bench_quick_reports_every_number() {
     positive(&b["parallel_efficiency"], "parallel_efficiency");
     positive(&b["peak_rss_mb"], "peak_rss_mb");
     positive(&b["machine"]["cores"], "cores");
+    // the dip test's time (a bench row since it left the unit tests), with its p-value
+    let dip = &b["analysis"][0];
+    assert!(dip["what"].as_str().is_some_and(|w| w.contains("dip")), "{dip}");
+    positive(&dip["ms"], "dip ms");
+    let p = dip["value"].as_f64().expect("dip p-value");
+    assert!((0.0..=1.0).contains(&p), "dip p-value {p}");
     // the text form names the same numbers
     let t = ok(&[
         "bench",
@@ -519,7 +525,12 @@ fn bench_quick_reports_every_number() {
         "2",
         "--kernel-only",
     ]);
-    for what in ["ns per step per sample", "samples per second", "peak RSS"] {
+    for what in [
+        "ns per step per sample",
+        "samples per second",
+        "dip test p-value",
+        "peak RSS",
+    ] {
         assert!(t.stdout.contains(what), "{what}: {}", t.stdout);
     }
 }
