@@ -512,7 +512,10 @@ fn bench_quick_reports_every_number() {
     positive(&b["machine"]["cores"], "cores");
     // the dip test's time (a bench row since it left the unit tests), with its p-value
     let dip = &b["analysis"][0];
-    assert!(dip["what"].as_str().is_some_and(|w| w.contains("dip")), "{dip}");
+    assert!(
+        dip["what"].as_str().is_some_and(|w| w.contains("dip")),
+        "{dip}"
+    );
     positive(&dip["ms"], "dip ms");
     let p = dip["value"].as_f64().expect("dip p-value");
     assert!((0.0..=1.0).contains(&p), "dip p-value {p}");

@@ -22,6 +22,25 @@ use std::time::{Duration, Instant};
 /// Start the binary with `WEARWORK_TEST_PAUSE_AT=point`, wait until it reports that it
 /// paused there, SIGKILL it, and return what it printed on stderr.
 fn kill_at(args: &[&str], point: &str) -> String {
+    let (child, seen) = paused_at(args, point);
+    kill(child);
+    seen
+}
+
+/// SIGKILL a child and check that the signal is what ended it.
+fn kill(mut child: std::process::Child) {
+    child.kill().expect("cannot kill wearwork"); // SIGKILL
+    let status = child.wait().expect("wait");
+    #[cfg(unix)]
+    {
+        use std::os::unix::process::ExitStatusExt;
+        assert_eq!(status.signal(), Some(9), "not killed by SIGKILL: {status}");
+    }
+}
+
+/// Start the binary with `WEARWORK_TEST_PAUSE_AT=point` and wait until it reports that it
+/// paused there: the running child (still paused) and what it printed on stderr.
+fn paused_at(args: &[&str], point: &str) -> (std::process::Child, String) {
     let mut child = command(args)
         .env(PAUSE, point)
         .stdout(Stdio::null())
@@ -62,14 +81,64 @@ fn kill_at(args: &[&str], point: &str) -> String {
             panic!("wearwork {args:?} did not reach {point} in 60 s: {seen}");
         }
     }
-    child.kill().expect("cannot kill wearwork"); // SIGKILL
-    let status = child.wait().expect("wait");
-    #[cfg(unix)]
-    {
-        use std::os::unix::process::ExitStatusExt;
-        assert_eq!(status.signal(), Some(9), "not killed by SIGKILL: {status}");
+    (child, seen)
+}
+
+/// Two runs into one folder at the same time: the second is refused at once by the
+/// folder's lock (exit 2, naming the folder), even with --resume, and writes nothing;
+/// after the first is killed (its lock file left behind, unlocked), a resume takes the
+/// folder over and ends with the files of an uninterrupted run.
+#[test]
+fn a_second_run_into_a_locked_folder_is_refused() {
+    let t = Scratch::new("locked");
+    let study = small();
+    let dir = t.at("run");
+    let reference = t.at("reference");
+    let args = |d: &str| {
+        [
+            "run",
+            &study,
+            "--samples",
+            "12",
+            "--threads",
+            "1",
+            "--out",
+            d,
+        ]
+        .map(String::from)
+        .to_vec()
+    };
+    let first = args(&dir);
+    let first: Vec<&str> = first.iter().map(|s| s.as_str()).collect();
+    let (child, _) = paused_at(&first, "append:3");
+    let lock = Path::new(&dir).join(".wearwork.lock");
+    assert!(lock.exists(), "no lock file while the first run works");
+    let before = read(&csv_path(&dir));
+    for extra in [&[][..], &["--resume"][..]] {
+        let mut second = first.clone();
+        second.extend(extra);
+        let o = bad_input_limited(&second);
+        assert!(
+            o.stderr.contains("is in use by another wearwork run") && o.stderr.contains(&dir),
+            "{}",
+            o.describe()
+        );
     }
-    seen
+    assert_eq!(read(&csv_path(&dir)), before, "the refused run wrote");
+    kill(child);
+    assert!(
+        lock.exists(),
+        "a killed run leaves its (unlocked) lock file"
+    );
+    let mut resume = first.clone();
+    resume.push("--resume");
+    let o = ok_silent(&resume);
+    assert_eq!(computed(&o), 12 - 3, "{}", o.describe());
+    assert!(!lock.exists(), "the lock file outlives the run");
+    let r = args(&reference);
+    let r: Vec<&str> = r.iter().map(|s| s.as_str()).collect();
+    ok_silent(&r);
+    assert_same_run(&dir, &reference);
 }
 
 /// small.yaml with a second case (another variable, another seed): two journals.

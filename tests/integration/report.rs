@@ -1,9 +1,9 @@
 //! The HTML report: structure, figures, escaping, re-rendering, custom templates.
 
+use crate::support::is_well_formed;
 use crate::support::{Scratch, fixture_path as fixture, read, skipped, wearwork};
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use crate::support::is_well_formed;
 
 fn run(study: &Path, out: &Path) -> String {
     let o = wearwork(&[

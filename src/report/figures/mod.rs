@@ -98,8 +98,8 @@ pub struct MapMark {
 mod tests {
     use super::*;
     use axis::ok;
-    use xmlcheck::is_well_formed;
     use testutil::{lcg, texts};
+    use xmlcheck::is_well_formed;
 
     /// Awkward values: NaN, infinities, huge, subnormal, repeated.
     fn awkward(seed: &mut u64, n: usize) -> Vec<f64> {
