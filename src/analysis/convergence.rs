@@ -10,18 +10,28 @@ use serde::Serialize;
 /// A statistic and its bootstrap band (5 % and 95 % quantiles of the bootstrap values).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Banded {
+    /// The statistic over the first n samples.
     pub value: f64,
+    /// Lower end of the band (5 % quantile of the bootstrap values).
     pub lo: f64,
+    /// Upper end of the band (95 % quantile of the bootstrap values).
     pub hi: f64,
 }
 
+/// The statistics of W̄ over the first `n` samples (index order), each with its band.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ConvergencePoint {
+    /// Number of samples the statistics are computed on.
     pub n: usize,
+    /// Mean of W̄.
     pub mean: Banded,
+    /// 5 % quantile of W̄.
     pub q05: Banded,
+    /// Median of W̄.
     pub q50: Banded,
+    /// 95 % quantile of W̄.
     pub q95: Banded,
+    /// max / min of W̄.
     pub extremes_ratio: Banded,
 }
 

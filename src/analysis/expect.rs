@@ -13,12 +13,17 @@ use serde::{Deserialize, Serialize};
 
 /// One analysed case of a run, as the scorecard reads it.
 pub struct CaseData<'a> {
+    /// Case name.
     pub name: &'a str,
+    /// The case's successful samples.
     pub samples: &'a Samples,
+    /// The case's analysis.
     pub analysis: &'a CaseAnalysis,
+    /// The analysis settings the case was analysed with.
     pub settings: &'a AnalysisSettings,
 }
 
+/// Outcome of one expectation on a run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Status {
@@ -35,6 +40,7 @@ pub enum Status {
 }
 
 impl Status {
+    /// The outcome in words, as the scorecard prints it ("reproduced", "NOT reproduced", …).
     pub fn label(self) -> &'static str {
         match self {
             Status::Pass => "reproduced",
@@ -53,9 +59,13 @@ impl Status {
 /// One row of the scorecard.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Outcome {
+    /// The expectation's `id`.
     pub id: String,
+    /// The case it is measured on.
     pub case: String,
+    /// The published result, in the source's words.
     pub published: String,
+    /// Where in the source (section, figure).
     pub source: String,
     /// What was measured, in words.
     pub measure: String,
@@ -65,26 +75,35 @@ pub struct Outcome {
     pub value: Option<f64>,
     /// The reproduced value as shown.
     pub reproduced: String,
+    /// The outcome.
     pub status: Status,
     /// How the value was obtained, or why it could not be.
     pub detail: String,
+    /// The declared reason the result is not reproduced (`known_failure`), if any.
     pub known_failure: Option<String>,
 }
 
 /// Every expectation's outcome, and whether the whole passes the regression gate.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct Scorecard {
+    /// One outcome per expectation, in the study's order.
     pub outcomes: Vec<Outcome>,
+    /// How many outcomes are [`Status::Pass`].
     pub reproduced: usize,
+    /// How many outcomes are [`Status::Fail`].
     pub failed: usize,
+    /// How many outcomes are [`Status::KnownFailure`].
     pub known_failures: usize,
+    /// How many outcomes are [`Status::UnexpectedPass`].
     pub unexpected_passes: usize,
+    /// How many outcomes are [`Status::NotEvaluated`].
     pub not_evaluated: usize,
     /// True when every outcome is reproduced or a declared known failure.
     pub gate: bool,
 }
 
 impl Scorecard {
+    /// One line: how many expectations were reproduced, and the counts of the other outcomes.
     pub fn summary_line(&self) -> String {
         let mut s = format!(
             "{} of {} expectations reproduced",

@@ -41,6 +41,7 @@ pub struct AnalysisSettings {
     /// Seed of the analysis' own randomness (bootstrap, dip p-value).
     #[serde(default)]
     pub seed: u64,
+    /// Rules of the suitable / unsuitable verdict (`analysis.verdict`).
     #[serde(default)]
     pub verdict: VerdictRules,
 }
@@ -79,9 +80,11 @@ impl Default for AnalysisSettings {
 /// The samples of one case, as the analysis sees them (successful samples, index order).
 #[derive(Debug, Clone, Default)]
 pub struct Samples {
+    /// Sample index in the run of each row.
     pub index: Vec<u64>,
     /// Random-variable names and their columns (own units).
     pub names: Vec<String>,
+    /// One column per variable (`inputs[j][i]`: variable j of row i), in `names` order.
     pub inputs: Vec<Vec<f64>>,
     /// Eccentricity e (m), when the model has one.
     pub e: Option<Vec<f64>>,
@@ -94,7 +97,9 @@ pub struct Samples {
 /// Sensitivity of the response to one variable.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct VariableSensitivity {
+    /// Variable name (`e` for the derived eccentricity).
     pub variable: String,
+    /// Spearman's rank correlation ρ of the response with the variable.
     pub spearman: f64,
     /// 95 % percentile-bootstrap interval.
     pub spearman_ci: (f64, f64),
@@ -105,10 +110,13 @@ pub struct VariableSensitivity {
     /// From a Saltelli design, when the run has one.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub s1_saltelli: Option<f64>,
+    /// 95 % percentile-bootstrap interval of the Saltelli S1.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub s1_ci: Option<(f64, f64)>,
+    /// Jansen total-effect index ST, from a Saltelli design.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub st: Option<f64>,
+    /// 95 % percentile-bootstrap interval of ST.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub st_ci: Option<(f64, f64)>,
 }
@@ -118,21 +126,35 @@ pub struct VariableSensitivity {
 pub struct CaseAnalysis {
     /// "suitable" / "unsuitable".
     pub verdict: String,
+    /// Each verdict rule's value, threshold and outcome.
     pub reasons: Vec<verdict::RuleOutcome>,
     /// Number of modes of the KDE.
     pub modes: usize,
+    /// The retained modes of the KDE, ascending W̄.
     pub peaks: Vec<modes::Peak>,
+    /// Deepest valley between consecutive modes / lower peak density (None with < 2 modes).
     pub valley_ratio: Option<f64>,
+    /// Sarle's bimodality coefficient (> 5/9 suggests bimodality); reported, not used by the verdict.
     pub bimodality_coefficient: f64,
+    /// Hartigan's dip statistic D.
     pub dip: f64,
+    /// Simulated p-value of the dip against the uniform null.
     pub dip_p_value: f64,
+    /// max / min of the response (∞ if min ≤ 0).
     pub extremes_ratio: f64,
+    /// Spread of the response: moments and quantiles.
     pub dispersion: verdict::Dispersion,
+    /// Fraction of samples in each motion regime, by regime name.
     pub regimes: BTreeMap<String, f64>,
+    /// The samples whose motion the report shows (A, B, C, …).
     pub representatives: Vec<verdict::Representative>,
+    /// Sensitivity to each random variable (and to e when it varies).
     pub sensitivity: Vec<VariableSensitivity>,
+    /// Statistics of the first n samples with bootstrap bands, n = 8, 16, 32, … and M.
     pub convergence: Vec<convergence::ConvergencePoint>,
+    /// Histogram of the response.
     pub histogram: pdf::Histogram,
+    /// Gaussian kernel density estimate of the response.
     pub kde: pdf::Kde,
 }
 
@@ -141,8 +163,11 @@ pub const REGIMES: [&str; 5] = Regime::NAMES;
 
 /// Saltelli runs of a case: f(A), f(B) and f(AB_i) per variable.
 pub struct SaltelliRuns {
+    /// f(A): response of the A rows, one per base point.
     pub ya: Vec<f64>,
+    /// f(B): response of the B rows, one per base point.
     pub yb: Vec<f64>,
+    /// f(AB_i): one vector per variable i, one value per base point.
     pub yab: Vec<Vec<f64>>,
 }
 

@@ -17,11 +17,13 @@ use serde::Serialize;
 pub struct Peak {
     /// Position (the middle of the peak's plateau when several grid points share the top).
     pub x: f64,
+    /// Density at the peak (1/data unit).
     pub density: f64,
     /// Topographic prominence (density units), see [`kde_modes`].
     pub prominence: f64,
 }
 
+/// The modes of a density and the deepest valley between them ([`kde_modes`]).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ModeAnalysis {
     /// peaks whose prominence ≥ threshold × highest density

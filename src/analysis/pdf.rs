@@ -64,7 +64,9 @@ pub struct Kde {
 /// A histogram: `counts[i]` values in [edges[i], edges[i+1]) (the last bin is closed).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Histogram {
+    /// Bin edges, one more than the bins (data units).
     pub edges: Vec<f64>,
+    /// Number of values per bin.
     pub counts: Vec<u64>,
     /// count / (n · bin width): integrates to 1 over the bins.
     pub density: Vec<f64>,

@@ -382,9 +382,13 @@ pub fn s1_given_data_detail(x: &[f64], y: &[f64], bins: Option<usize>) -> GivenD
 /// First-order and total Sobol indices of one input with percentile bootstrap intervals.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SobolIndex {
+    /// First-order index S_i (Saltelli 2010, centred).
     pub s1: f64,
+    /// 95 % percentile-bootstrap interval of `s1`.
     pub s1_ci: (f64, f64),
+    /// Total-effect index ST_i (Jansen 1999).
     pub st: f64,
+    /// 95 % percentile-bootstrap interval of `st`.
     pub st_ci: (f64, f64),
 }
 

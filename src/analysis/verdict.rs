@@ -11,19 +11,29 @@ use serde::{Deserialize, Serialize};
 /// Spread of W̄ (same unit as the data).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Dispersion {
+    /// Number of finite values.
     pub n: usize,
+    /// Smallest value.
     pub min: f64,
+    /// Largest value.
     pub max: f64,
+    /// Mean.
     pub mean: f64,
+    /// Standard deviation (divisor n − 1).
     pub sd: f64,
     /// Coefficient of variation sd / mean.
     pub cv: f64,
     /// max / min (the paper: "the ratio between the extreme values is about 3.5").
     pub extremes_ratio: f64,
+    /// 5 % quantile (type 7).
     pub q05: f64,
+    /// 25 % quantile (type 7).
     pub q25: f64,
+    /// Median (type 7).
     pub q50: f64,
+    /// 75 % quantile (type 7).
     pub q75: f64,
+    /// 95 % quantile (type 7).
     pub q95: f64,
     /// q95 / q05: a spread measure that ignores the single extremes.
     pub q95_q05: f64,
@@ -80,12 +90,15 @@ pub fn dispersion(data: &[f64]) -> Dispersion {
 /// A sample whose motion the report shows (the paper's points A, B, C).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Representative {
+    /// Label in ascending W̄ order: "A", "B", "C", …
     pub label: String,
     /// Why this sample: "low W̄ (5 % quantile)", "mode 2 (peak at 140 mW)", …
     pub role: String,
     /// Sample index in the run.
     pub index: u64,
+    /// Its W̄ (the response unit: mW for the rig).
     pub wbar: f64,
+    /// Its motion regime name.
     pub regime: String,
     /// Inputs (name, value in the variable's unit).
     pub inputs: Vec<(String, f64)>,
@@ -179,18 +192,24 @@ impl Default for VerdictRules {
 /// One rule's outcome, kept so that the report can say why in words.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RuleOutcome {
+    /// Rule name: `modes`, `dominant_regime` or `extremes_ratio`.
     pub rule: String,
+    /// The case's value of the measure.
     pub value: f64,
+    /// The rule's threshold.
     pub threshold: f64,
+    /// Whether the rule holds.
     pub pass: bool,
     /// The outcome in words.
     pub text: String,
 }
 
+/// The verdict on a case and the rules behind it.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Verdict {
     /// "suitable" or "unsuitable".
     pub verdict: String,
+    /// Each rule's outcome.
     pub reasons: Vec<RuleOutcome>,
 }
 

@@ -62,6 +62,7 @@ pub struct RunArgs {
     /// Run only shard I of N (indices i with i mod N = I), into its own folder.
     #[arg(long, value_name = "I/N")]
     pub shard: Option<String>,
+    /// The shared flags, copied in by the dispatch.
     #[arg(skip)]
     pub shared: Shared,
 }
@@ -72,6 +73,7 @@ pub struct MergeArgs {
     /// Shard folders (each written by `run --shard I/N`).
     #[arg(required = true)]
     pub dirs: Vec<PathBuf>,
+    /// The shared flags, copied in by the dispatch.
     #[arg(skip)]
     pub shared: Shared,
 }
@@ -81,6 +83,7 @@ pub struct MergeArgs {
 pub struct ReportArgs {
     /// A run folder (written by `run` or `merge`).
     pub dir: PathBuf,
+    /// The shared flags, copied in by the dispatch.
     #[arg(skip)]
     pub shared: Shared,
 }
@@ -93,6 +96,7 @@ pub struct RegressArgs {
     /// Print the scorecard as JSON.
     #[arg(long)]
     pub json: bool,
+    /// The shared flags, copied in by the dispatch.
     #[arg(skip)]
     pub shared: Shared,
 }
@@ -102,6 +106,7 @@ pub struct RegressArgs {
 pub struct CalibrateArgs {
     /// Study file (default: the embedded paper study).
     pub study: Option<PathBuf>,
+    /// The shared flags, copied in by the dispatch.
     #[arg(skip)]
     pub shared: Shared,
 }
@@ -126,6 +131,7 @@ pub struct BenchArgs {
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
+    /// The shared flags, copied in by the dispatch.
     #[arg(skip)]
     pub shared: Shared,
 }
@@ -135,6 +141,7 @@ pub struct BenchArgs {
 pub struct CheckArgs {
     /// Study file (default: the embedded paper study).
     pub study: Option<PathBuf>,
+    /// The shared flags, copied in by the dispatch.
     #[arg(skip)]
     pub shared: Shared,
 }
@@ -144,11 +151,13 @@ pub struct CheckArgs {
 pub struct ModesArgs {
     /// Study file (default: the embedded paper study).
     pub study: Option<PathBuf>,
+    /// Show this case's basis, its overrides applied (default: the study as written).
     #[arg(long)]
     pub case: Option<String>,
     /// JSON array of {f_hz, m_kg, k_n_per_m, xi, phi_contact, phi_drive}.
     #[arg(long)]
     pub json: bool,
+    /// The shared flags, copied in by the dispatch.
     #[arg(skip)]
     pub shared: Shared,
 }
@@ -158,6 +167,7 @@ pub struct ModesArgs {
 pub struct SimulateArgs {
     /// Study file (default: the embedded paper study).
     pub study: Option<PathBuf>,
+    /// The case to simulate.
     #[arg(long)]
     pub case: String,
     /// Print one JSON object.
@@ -175,6 +185,7 @@ pub struct SimulateArgs {
     /// Most rows in the history file.
     #[arg(long, default_value_t = 20_000, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
     pub history_rows: u64,
+    /// The shared flags, copied in by the dispatch.
     #[arg(skip)]
     pub shared: Shared,
 }

@@ -25,6 +25,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
+/// `wearwork bench`: measure, then print the text or the JSON to `out`.
 pub fn execute(args: &BenchArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
     args.shared.only("bench", &["--samples"])?;
     let s = super::load(&args.study)?;
@@ -64,6 +65,7 @@ pub struct KernelTime {
     pub what: String,
     /// Samples simulated together (1: alone).
     pub samples: usize,
+    /// Time steps of one sample.
     pub steps: usize,
     /// Best wall time per time step per sample (ns).
     pub ns_per_step: f64,
@@ -78,30 +80,44 @@ pub struct KernelTime {
 /// One end-to-end study run.
 #[derive(Debug, Clone, Serialize)]
 pub struct StudyTime {
+    /// Worker threads of the run.
     pub threads: usize,
     /// Best wall time: run (simulation + statistics) and report (s).
     pub wall_s: f64,
     /// Of which the HTML report (s).
     pub report_s: f64,
+    /// Samples computed.
     pub samples: u64,
+    /// Samples computed per second of wall time.
     pub samples_per_s: f64,
 }
 
 /// Everything `bench` measured.
 #[derive(Debug, Clone, Serialize)]
 pub struct Bench {
+    /// Study name.
     pub study: String,
+    /// Number of cases run.
     pub cases: usize,
+    /// Samples per case of the study runs.
     pub samples_per_case: u64,
+    /// Simulated duration of a sample (s), the nominal one's.
     pub t_end_s: f64,
+    /// Time step (s), the nominal sample's.
     pub dt_s: f64,
+    /// Modal coordinates of the nominal sample (2 per mode: x and y).
     pub coordinates: usize,
+    /// Whether this was `--quick`.
     pub quick: bool,
+    /// Best of this many runs of each measurement.
     pub repeat: usize,
+    /// The machine the numbers were taken on.
     pub machine: Machine,
+    /// Kernel measurements, one per case and way of running.
     pub kernel: Vec<KernelTime>,
     /// Samples per second on one thread, batched (as the runner runs them), kernel only.
     pub kernel_samples_per_s: f64,
+    /// End-to-end study runs (1 and 2 threads; empty with `--kernel-only`).
     pub study_runs: Vec<StudyTime>,
     /// T1 / (2 T2) for the study runs with 1 and 2 threads.
     pub parallel_efficiency: Option<f64>,
@@ -112,10 +128,13 @@ pub struct Bench {
 /// Where the numbers came from.
 #[derive(Debug, Clone, Serialize)]
 pub struct Machine {
+    /// CPU model name (`/proc/cpuinfo`), or the architecture when unknown.
     pub cpu: String,
+    /// Threads the machine offers (available parallelism).
     pub cores: usize,
     /// 1-minute load average at the start and at the end.
     pub load_start: Option<f64>,
+    /// 1-minute load average at the end.
     pub load_end: Option<f64>,
 }
 

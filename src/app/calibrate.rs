@@ -25,6 +25,8 @@ use std::process::ExitCode;
 /// Template of the calibration page (embedded).
 pub const CALIBRATION_TEMPLATE: &str = include_str!("../../templates/calibration.html");
 
+/// `wearwork calibrate`: run every variant, print each one's scorecard line to `out`,
+/// write `OUT/calibration.json` and `OUT/index.html`.
 pub fn execute(args: &CalibrateArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
     let sh = &args.shared;
     sh.only("calibrate", &["--samples", "--threads", "--out"])?;
@@ -59,22 +61,31 @@ pub fn execute(args: &CalibrateArgs, out: &mut impl Write) -> Result<ExitCode, A
     Ok(ExitCode::SUCCESS)
 }
 
+/// One run of a calibration (the baseline, or one unknown at one value) and its scorecard.
 #[derive(Debug, Clone, Serialize)]
 pub struct Variant {
     /// Folder name under the calibration folder.
     pub dir: String,
     /// `path=value`, or empty for the baseline.
     pub set: String,
+    /// Every expectation measured on this variant's run.
     pub scorecard: Scorecard,
 }
 
+/// One unknown of the calibration and the variants run for it.
 #[derive(Debug, Clone, Serialize)]
 pub struct UnknownResult {
+    /// Dotted path of the study value.
     pub path: String,
+    /// What it is, in words.
     pub what: String,
+    /// Unit of the shown values.
     pub unit: String,
+    /// The plausible range, in words.
     pub bounds: String,
+    /// Why that range.
     pub why: String,
+    /// Why the study's own value was chosen.
     pub choice: String,
     /// The study's value, shown.
     pub baseline: String,
@@ -86,12 +97,18 @@ pub struct UnknownResult {
     pub variants: Vec<Variant>,
 }
 
+/// Everything a calibration ran (`OUT/calibration.json`).
 #[derive(Debug, Clone, Serialize)]
 pub struct CalibrationResult {
+    /// Study name.
     pub study: String,
+    /// Samples per case and variant.
     pub samples: u64,
+    /// Sampling seed, the same for every variant (common random numbers).
     pub seed: u64,
+    /// The study as written.
     pub baseline: Variant,
+    /// One entry per unknown of the `calibration:` block.
     pub unknowns: Vec<UnknownResult>,
 }
 
@@ -124,7 +141,9 @@ fn shown(v: &serde_json::Value, scale: f64) -> String {
 
 /// Options of a calibration.
 pub struct CalibrateOptions {
+    /// Calibration folder; each variant is a run folder `OUT/<variant>/`.
     pub out: PathBuf,
+    /// Worker threads (default: all cores).
     pub threads: Option<usize>,
     /// Samples per case and variant (default: `calibration.samples`).
     pub samples: Option<u64>,

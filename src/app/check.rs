@@ -7,6 +7,7 @@ use std::fmt::Write as _;
 use std::io::Write;
 use std::process::ExitCode;
 
+/// `wearwork check`: validate the study and print one line per case to `out`.
 pub fn execute(args: &CheckArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
     args.shared.only("check", &[])?;
     let s = super::load(&args.study)?;

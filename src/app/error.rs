@@ -36,8 +36,11 @@ pub enum AppError {
     /// A file the command writes besides a run folder (the `--history` CSV).
     #[error("cannot write {what} {}: {source}", path.display())]
     WriteFile {
+        /// What the file is (e.g. "history file").
         what: &'static str,
+        /// Its path.
         path: PathBuf,
+        /// The I/O error.
         #[source]
         source: std::io::Error,
     },
@@ -48,14 +51,21 @@ pub enum AppError {
     /// A result that cannot be written as JSON.
     #[error("cannot write {what} as JSON: {source}")]
     Json {
+        /// What the result is (e.g. "the scorecard").
         what: &'static str,
+        /// The serialisation error.
         #[source]
         source: serde_json::Error,
     },
     /// `regress`: an expectation is lost (or a known failure passes, or one could not be
     /// evaluated).
     #[error("regression: {summary} (report: {})", report.display())]
-    Regression { summary: String, report: PathBuf },
+    Regression {
+        /// The scorecard's summary line.
+        summary: String,
+        /// The run's report (`DIR/index.html`).
+        report: PathBuf,
+    },
 }
 
 impl AppError {

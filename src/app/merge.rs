@@ -6,6 +6,8 @@ use super::args::MergeArgs;
 use std::io::Write;
 use std::process::ExitCode;
 
+/// `wearwork merge`: merge the shard folders into `--out`, print the summary and write the
+/// report.
 pub fn execute(args: &MergeArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
     args.shared.only("merge", &["--out"])?;
     let Some(dest) = &args.shared.out else {

@@ -12,6 +12,7 @@ use std::fmt::Write as _;
 use std::io::Write;
 use std::process::ExitCode;
 
+/// `wearwork modes`: print the modal basis (a table, or JSON with `--json`) to `out`.
 pub fn execute(args: &ModesArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
     args.shared.only("modes", &[])?;
     let s = super::load(&args.study)?;

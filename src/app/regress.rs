@@ -10,6 +10,8 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+/// `wearwork regress`: run the study if given one, print the scorecard to `out`; a lost
+/// expectation is [`AppError::Regression`].
 pub fn execute(args: &RegressArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
     let sh = &args.shared;
     sh.only("regress", &["--samples", "--threads", "--out", "--resume"])?;

@@ -10,6 +10,8 @@ use std::io::Write;
 use std::path::Path;
 use std::process::ExitCode;
 
+/// `wearwork run`: run the study (or one case, or one shard), print the summary to `out`
+/// and write the report (not for a shard).
 pub fn execute(args: &RunArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
     let sh = &args.shared;
     sh.only(

@@ -16,6 +16,8 @@ use std::fmt::Write as _;
 use std::io::Write;
 use std::process::ExitCode;
 
+/// `wearwork simulate`: simulate one case's nominal sample, print it (text or JSON) to
+/// `out`, and write the history CSV if asked.
 pub fn execute(args: &SimulateArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
     args.shared.only("simulate", &["--set"])?;
     let s = super::load(&args.study)?;
@@ -47,15 +49,21 @@ pub fn execute(args: &SimulateArgs, out: &mut impl Write) -> Result<ExitCode, Ap
 /// Which part of the run to keep as history.
 #[derive(Debug, Clone, Copy)]
 pub struct HistoryWindow {
+    /// History start (s); None: the start of the averaging window.
     pub from: Option<f64>,
+    /// History end (s); None: t_end.
     pub to: Option<f64>,
+    /// Most rows kept.
     pub rows: usize,
 }
 
 /// One simulated sample with what was asked for.
 pub struct Simulated {
+    /// The sample's parameters (overrides applied, nominal values).
     pub params: Params,
+    /// The kernel's result, with its energy balance.
     pub run: Run,
+    /// The decimated history, when a window was asked for.
     pub history: Option<Vec<HistoryRow>>,
 }
 

@@ -11,6 +11,7 @@
 use super::params::DriveParams;
 use super::simd::Simd;
 
+/// The eccentric-mass generator of one sample, ready to give its force at any time.
 #[derive(Debug, Clone, Copy)]
 pub struct Drive {
     omega: f64,
@@ -21,6 +22,7 @@ pub struct Drive {
 }
 
 impl Drive {
+    /// The generator of the drive parameters `p` (amplitudes, ω = 2π f, cos β, sin β).
     pub fn new(p: &DriveParams) -> Self {
         let (au, av) = p.amplitudes();
         Drive {

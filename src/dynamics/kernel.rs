@@ -51,16 +51,25 @@ use serde::Serialize;
 /// A sample that cannot be completed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error, Serialize)]
 pub enum SimError {
+    /// The contact penetration exceeded max(g, 1e-6 m) or a displacement is not finite
+    /// (the time step is probably too large for the contact stiffness).
     #[error("simulation diverged at t = {t:.6} s: {what}")]
-    Diverged { t: f64, what: String },
+    Diverged {
+        /// Time at which the divergence was detected (s).
+        t: f64,
+        /// What was found, in words.
+        what: String,
+    },
 }
 
 /// One decimated history row (SI units).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct HistoryRow {
+    /// Time (s).
     pub t: f64,
     /// Contact point displacement (m).
     pub ux: f64,
+    /// Contact point displacement along y (m).
     pub uy: f64,
     /// Normal force (N).
     pub f_n: f64,
@@ -76,9 +85,11 @@ pub struct HistoryRow {
 pub trait HistorySink {
     /// Record every `every` steps from `from` seconds (None: record nothing).
     fn plan(&self) -> Option<(f64, usize)>;
+    /// Store one row.
     fn record(&mut self, row: HistoryRow);
 }
 
+/// A [`HistorySink`] that records nothing.
 pub struct NoHistory;
 impl HistorySink for NoHistory {
     fn plan(&self) -> Option<(f64, usize)> {
@@ -89,9 +100,13 @@ impl HistorySink for NoHistory {
 
 /// History kept in memory, preallocated so that the loop does not allocate.
 pub struct VecHistory {
+    /// Start of the recorded span (s).
     pub from: f64,
+    /// End of the recorded span (s).
     pub to: f64,
+    /// A row is recorded every `every` steps.
     pub every: usize,
+    /// The recorded rows, in time order.
     pub rows: Vec<HistoryRow>,
 }
 
@@ -123,11 +138,17 @@ impl HistorySink for VecHistory {
 /// Energy bookkeeping over the whole run (J), for the energy-balance check.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
 pub struct EnergyBalance {
+    /// Work done by the drive on the tube (J).
     pub drive_work: f64,
+    /// Energy dissipated by the modal dampers (J).
     pub modal_damping: f64,
+    /// Energy dissipated by friction, including the stick spring's (J).
     pub friction: f64,
+    /// Energy dissipated by the contact damper C_c (J).
     pub contact_damping: f64,
+    /// Stored energy Σ (½ m_n |v_n|² + ½ k_n |q_n|²) + ½ K_c δ² at the start (J).
     pub stored_initial: f64,
+    /// Stored energy at the end (J).
     pub stored_final: f64,
 }
 
@@ -155,7 +176,9 @@ pub struct Options {
 /// Everything a run returns.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Run {
+    /// The sample's outputs over the averaging window.
     pub outputs: Outputs,
+    /// The energy balance, when [`Options::energy`] was set.
     pub energy: Option<EnergyBalance>,
 }
 
@@ -217,6 +240,7 @@ impl LaneKernel {
         }
     }
 
+    /// Name for messages and the benchmark ("scalar", "SSE2 (2 lanes)", "AVX2 (4 lanes)").
     pub fn name(self) -> &'static str {
         match self {
             LaneKernel::Scalar => "scalar",

@@ -35,6 +35,7 @@ pub struct ContactParams {
     pub gap: f64,
     /// Support centre offset (m).
     pub x0: f64,
+    /// Support centre offset along y (m).
     pub y0: f64,
 }
 
@@ -48,6 +49,7 @@ impl ContactParams {
 /// Friction law and its parameters, defaults already applied.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FrictionParams {
+    /// Which friction law.
     pub model: FrictionModel,
     /// Sliding coefficient μ_d.
     pub mu_d: f64,
@@ -66,7 +68,9 @@ pub struct FrictionParams {
 /// Eccentric-mass generator, paper eqs. (5)–(6).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DriveParams {
+    /// First eccentric mass (kg).
     pub m1: f64,
+    /// Second eccentric mass (kg).
     pub m2: f64,
     /// Gyration radius r (m).
     pub r: f64,
@@ -87,10 +91,14 @@ impl DriveParams {
     }
 }
 
+/// Time integration of one sample.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TimeParams {
+    /// Time step (s).
     pub dt: f64,
+    /// Simulated duration (s).
     pub t_end: f64,
+    /// Start of the averaging window (s).
     pub t_avg: f64,
 }
 
@@ -106,11 +114,17 @@ impl TimeParams {
 /// Everything one sample needs.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Params {
+    /// Modal basis of the tube.
     pub basis: ModalBasis,
+    /// The annular support.
     pub contact: ContactParams,
+    /// Friction law and coefficients.
     pub friction: FrictionParams,
+    /// The eccentric-mass generator.
     pub drive: DriveParams,
+    /// Time step, duration and averaging window.
     pub time: TimeParams,
+    /// Regime classification thresholds.
     pub regimes: Regimes,
 }
 

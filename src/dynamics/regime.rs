@@ -10,10 +10,15 @@ use std::str::FromStr;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Regime {
+    /// Contact fraction below `no_contact_below`: the tube does not touch the support.
     NoContact,
+    /// Impacts with little sliding (sliding / impact speed below `impacting_below`).
     Impacting,
+    /// Impacts with sliding (none of the other rules holds).
     ImpactSliding,
+    /// Lasting contact: contact fraction at least `rubbing_above`, or whirling in contact.
     Rubbing,
+    /// Contact spent mostly sticking (stick fraction at least `sticking_above`).
     Sticking,
 }
 

@@ -18,12 +18,15 @@ pub struct Outputs {
     pub wbar_w: f64,
     /// Fraction of the window in contact.
     pub contact_fraction: f64,
+    /// Impacts (starts of contact) per second of the window.
     pub impacts_per_second: f64,
+    /// Impacts per drive cycle (impacts per second / f).
     pub impacts_per_cycle: f64,
     /// Mean normal force over contact time (N).
     pub fn_mean_n: f64,
     /// RMS normal force over contact time (N).
     pub fn_rms_n: f64,
+    /// Largest normal force in the window (N).
     pub fn_max_n: f64,
     /// Mean normal force over all time (N).
     pub fn_mean_all_n: f64,
@@ -40,6 +43,7 @@ pub struct Outputs {
     /// window / (2π f T). ±1: the tube goes once round the support every cycle (whirling);
     /// near 0: it moves to and fro.
     pub orbit_turns_per_cycle: f64,
+    /// The motion regime ([`Regimes`] rules).
     pub regime: Regime,
 }
 
@@ -64,6 +68,7 @@ pub struct Accumulator {
 }
 
 impl Accumulator {
+    /// Empty sums, before the first step of the window.
     pub fn new(_p: &Params) -> Self {
         Accumulator {
             steps: 0,
@@ -155,6 +160,7 @@ impl Accumulator {
         }
     }
 
+    /// The sample's outputs from the sums: averages over the window and the regime.
     pub fn finish(&self, p: &Params) -> Outputs {
         let dt = p.time.dt;
         let t = self.steps as f64 * dt;

@@ -17,11 +17,17 @@ use serde::Serialize;
 /// One bending mode (per direction).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Mode {
+    /// Natural frequency f_n (Hz).
     pub f_hz: f64,
+    /// Modal mass m_n (kg).
     pub m_kg: f64,
+    /// Modal stiffness k_n (N/m).
     pub k_n_per_m: f64,
+    /// Modal damping ratio ξ_n (fraction).
     pub xi: f64,
+    /// Shape at the contact point, φc_n (dimensionless).
     pub phi_contact: f64,
+    /// Shape at the drive point, φd_n (dimensionless).
     pub phi_drive: f64,
 }
 
@@ -39,6 +45,7 @@ impl Mode {
 /// The modal basis used by the kernel.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ModalBasis {
+    /// The modes, one per bending mode (the same in x and in y).
     pub modes: Vec<Mode>,
 }
 

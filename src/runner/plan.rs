@@ -16,15 +16,23 @@ pub use crate::study::MAX_SAMPLES;
 /// Options of `wearwork run`.
 #[derive(Debug, Clone)]
 pub struct RunOptions {
+    /// Run only this case (default: every case).
     pub case: Option<String>,
+    /// Samples per case (default: the study's `sampling.samples`).
     pub samples: Option<u64>,
+    /// Worker threads (default: all cores).
     pub threads: Option<usize>,
+    /// Output folder (default: [`default_out`]).
     pub out: Option<PathBuf>,
+    /// Parsed `--set` overrides (name, value), applied to every case.
     pub sets: Vec<(String, Scalar)>,
     /// The `--set` arguments as typed (recorded in run.json).
     pub set_args: Vec<String>,
+    /// Complete an interrupted run: compute only the missing samples.
     pub resume: bool,
+    /// Run only this shard of the sample indices.
     pub shard: Option<Shard>,
+    /// Show progress (and the estimated duration) on stderr.
     pub progress: bool,
 }
 
@@ -39,8 +47,11 @@ pub fn default_out(study: &LoadedStudy, shard: Option<Shard>) -> PathBuf {
 
 /// A case prepared for running: resolved parameters, design and identity.
 pub struct PreparedCase {
+    /// The case, overrides applied and validated.
     pub rc: ResolvedCase,
+    /// Its sampling plan (design points).
     pub plan: Plan,
+    /// Its identity, recorded in run.json (checked on resume and merge).
     pub id: CaseIdentity,
 }
 

@@ -19,6 +19,7 @@ pub enum Design {
 }
 
 impl Design {
+    /// The design's name as written in a study (`mc`, `sobol`, `lhs`, `saltelli`).
     pub fn as_str(self) -> &'static str {
         match self {
             Design::Mc => "mc",

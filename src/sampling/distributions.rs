@@ -29,47 +29,67 @@ pub enum Distribution {
     Fixed(f64),
 }
 
+/// Bounds of a uniform distribution (variable's unit).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Bounds {
+    /// Lower bound.
     pub min: f64,
+    /// Upper bound.
     pub max: f64,
 }
 
+/// Parameters of a normal distribution (variable's unit).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct NormalSpec {
+    /// Mean μ.
     pub mean: f64,
+    /// Standard deviation σ.
     pub sd: f64,
 }
 
+/// Parameters of a normal distribution truncated to [min, max] (variable's unit).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TruncatedNormalSpec {
+    /// Mean μ of the untruncated normal.
     pub mean: f64,
+    /// Standard deviation σ of the untruncated normal.
     pub sd: f64,
+    /// Lower bound.
     pub min: f64,
+    /// Upper bound.
     pub max: f64,
 }
 
+/// Parameters of a lognormal distribution: those of the logarithm.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LognormalSpec {
+    /// Mean μ of the logarithm.
     pub mu: f64,
+    /// Standard deviation σ of the logarithm.
     pub sigma: f64,
 }
 
+/// Parameters of a triangular distribution (variable's unit).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TriangularSpec {
+    /// Lower bound.
     pub min: f64,
+    /// Most likely value (the peak).
     pub mode: f64,
+    /// Upper bound.
     pub max: f64,
 }
 
+/// Values of a discrete distribution, each equally likely.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DiscreteSpec {
+    /// The values (variable's unit).
     pub values: Vec<f64>,
 }
 

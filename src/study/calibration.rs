@@ -22,12 +22,14 @@ use super::error::Diagnostic;
 use super::schema::{Scalar, Study};
 use serde::{Deserialize, Serialize};
 
+/// The `calibration:` block: samples per variant and the unknowns to vary.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Calibration {
     /// Samples per case for each variant.
     #[serde(default = "default_samples")]
     pub samples: u64,
+    /// The unknowns, each varied alone over its listed values.
     pub unknowns: Vec<Unknown>,
 }
 
@@ -35,6 +37,7 @@ fn default_samples() -> u64 {
     100
 }
 
+/// One unknown of the rig: the study value it is, the values to try and why.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Unknown {
@@ -66,6 +69,8 @@ fn one() -> f64 {
 /// Most variants a calibration may run (each is a full study run).
 pub const MAX_VARIANTS: usize = 200;
 
+/// Check the `calibration:` block (sample count, variant count, paths, values, scale);
+/// empty when there is no block or nothing is wrong.
 pub fn validate(s: &Study) -> Vec<Diagnostic> {
     let mut out = Vec::new();
     let Some(c) = &s.calibration else {

@@ -9,12 +9,16 @@ use std::fmt;
 pub struct Diagnostic {
     /// Key path, e.g. `cases[1].random.g.uniform.min` (empty for the whole file).
     pub path: String,
+    /// Line and column in the study file, when known.
     pub loc: Option<Loc>,
+    /// What is wrong.
     pub message: String,
+    /// What was expected instead, if it can be said.
     pub expected: Option<String>,
 }
 
 impl Diagnostic {
+    /// A diagnostic at key path `path`, without location or expectation.
     pub fn new(path: &str, message: &str) -> Self {
         Diagnostic {
             path: path.to_string(),
@@ -23,10 +27,12 @@ impl Diagnostic {
             expected: None,
         }
     }
+    /// The same diagnostic, saying what was expected.
     pub fn expected(mut self, e: &str) -> Self {
         self.expected = Some(e.to_string());
         self
     }
+    /// The same diagnostic, located at `loc`.
     pub fn at(mut self, loc: Loc) -> Self {
         self.loc = Some(loc);
         self
@@ -52,26 +58,42 @@ impl fmt::Display for Diagnostic {
 /// Why a study could not be used.
 #[derive(Debug, thiserror::Error)]
 pub enum StudyError {
+    /// The study file could not be read.
     #[error("cannot read study file {file}: {source}")]
     Read {
+        /// File name as given.
         file: String,
+        /// The I/O error.
         #[source]
         source: std::io::Error,
     },
     /// Not UTF-8 text (binary, UTF-16, NUL bytes); where the text stops being text.
     #[error("{file}{}: not a text file: {detail}", .loc.map(|l| format!(":{}:{}", l.line, l.col)).unwrap_or_default())]
     NotText {
+        /// File name as given.
         file: String,
+        /// Where the text stops being text, when known.
         loc: Option<Loc>,
+        /// What was found (e.g. invalid UTF-8, a NUL byte).
         detail: String,
     },
+    /// The file is larger than [`super::MAX_STUDY_BYTES`].
     #[error("{file}: the study file is larger than {} MiB; a study is a short text (is this the right file?)", .limit >> 20)]
-    TooLarge { file: String, limit: u64 },
+    TooLarge {
+        /// File name as given.
+        file: String,
+        /// The size limit (bytes).
+        limit: u64,
+    },
+    /// The study parses but has problems (YAML type errors or failed validation).
     #[error("{}", render(.file, .diagnostics))]
     Invalid {
+        /// File name as given.
         file: String,
+        /// Every problem found, located where possible.
         diagnostics: Vec<Diagnostic>,
     },
+    /// A bad command-line argument or override (e.g. `--set`, an unknown case).
     #[error("{0}")]
     Usage(String),
 }

@@ -59,6 +59,7 @@ pub struct LoadedStudy {
     /// The study; its `cases` end with the grid points of its sweeps
     /// ([`planning::sweep_cases`]).
     pub study: Study,
+    /// Key path → line and column in `text`, for locating diagnostics.
     pub locations: Locations,
     /// How many of `study.cases` are written in the file (the rest are sweep points).
     pub file_cases: usize,
@@ -171,19 +172,24 @@ pub fn load_str(text: &str, file: &str) -> Result<LoadedStudy, StudyError> {
 /// A random variable of a case, resolved to the study value it sets.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RandomVar {
+    /// Name of the variable as written in the case (`f`, `mu`, … or a dotted path).
     pub name: String,
     /// Dotted study path, e.g. `drive.f_hz`.
     pub path: String,
+    /// Its distribution.
     pub dist: Distribution,
 }
 
 /// One case of a study, overrides applied and validated.
 #[derive(Debug, Clone)]
 pub struct ResolvedCase {
+    /// Case name.
     pub name: String,
+    /// Free text describing the case.
     pub description: String,
     /// The study with the case's (and the command line's) overrides applied.
     pub study: Study,
+    /// The case's random variables, in the file's order.
     pub vars: Vec<RandomVar>,
     tree: serde_json::Value,
     /// Modal basis of the nominal configuration (reused unless a variable touches `rig`).
@@ -193,12 +199,19 @@ pub struct ResolvedCase {
 /// What `check` prints for one case.
 #[derive(Debug, Clone)]
 pub struct CaseSummary {
+    /// Case name.
     pub name: String,
+    /// Number of modes in the case's modal basis.
     pub n_modes: usize,
+    /// Time step (s).
     pub dt: f64,
+    /// Stability limit of the time step (s) for this case's basis and contact.
     pub dt_limit: f64,
+    /// Number of time steps to the end of the simulation.
     pub steps: usize,
+    /// Names of the case's random variables.
     pub vars: Vec<String>,
+    /// Friction law used by the case.
     pub friction: FrictionModel,
 }
 

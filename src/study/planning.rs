@@ -38,6 +38,7 @@ pub struct Measured {
     /// Its uncertainty (± mW), if known.
     #[serde(default)]
     pub uncertainty_mw: Option<f64>,
+    /// Free text about the measurement (e.g. the source figure).
     #[serde(default)]
     pub note: String,
 }
@@ -73,6 +74,7 @@ pub const MAX_POINTS: usize = 10_000;
 /// One grid point of a sweep.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Point {
+    /// Name of the sweep the point belongs to.
     pub sweep: String,
     /// The generated case's name.
     pub case: String,
@@ -318,8 +320,11 @@ pub fn validate(s: &Study, written_cases: usize) -> Vec<Diagnostic> {
 /// Where a measured W̄ falls in the predicted samples.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MeasuredPosition {
+    /// Measured mean wear work rate W̄ (mW).
     pub wbar_mw: f64,
+    /// Its uncertainty (± mW), if given.
     pub uncertainty_mw: Option<f64>,
+    /// Free text of the measurement.
     pub note: String,
     /// Percentile of the measured value in the predicted W̄ (mid-rank: % of samples
     /// below, plus half of those equal).
@@ -330,7 +335,9 @@ pub struct MeasuredPosition {
     pub inside_range: bool,
     /// Inside the central 90 % (5–95 % quantiles).
     pub inside_90: bool,
+    /// Smallest predicted W̄ (mW).
     pub predicted_min_mw: f64,
+    /// Largest predicted W̄ (mW).
     pub predicted_max_mw: f64,
 }
 
@@ -370,13 +377,17 @@ pub fn measured_position(m: &Measured, wbar_mw: &[f64]) -> Option<MeasuredPositi
 /// The predicted volume loss of a planned test.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct WearForecast {
+    /// Planned test duration (hours).
     pub duration_h: f64,
     /// The wear coefficient as given (text).
     pub k: String,
     /// Volume loss V = k W̄ t (mm³): 5, 50, 95 % quantiles and mean over the samples.
     pub v05_mm3: f64,
+    /// Median volume loss (mm³).
     pub v50_mm3: f64,
+    /// 95 % quantile of the volume loss (mm³).
     pub v95_mm3: f64,
+    /// Mean volume loss (mm³).
     pub mean_mm3: f64,
     /// One V per sample (mm³), in sample order, for the figure (not in summary.json).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]

@@ -25,11 +25,17 @@ pub struct Study {
     /// Free text (Markdown) describing the purpose of the study.
     #[serde(default)]
     pub description: String,
+    /// The rig: its modal basis and shape normalisation (`rig:`).
     pub rig: Rig,
+    /// The annular support: impact stiffness, damping, gap and offset (`support:`).
     pub support: Support,
+    /// The friction law and its coefficients (`friction:`).
     pub friction: Friction,
+    /// The eccentric-mass generator (`drive:`).
     pub drive: Drive,
+    /// Time step, duration and averaging window (`time:`).
     pub time: Time,
+    /// Regime classification thresholds (`regimes:`); defaults as in [`Regimes`].
     #[serde(default)]
     pub regimes: Regimes,
     /// Design, sample count and seed.
@@ -81,6 +87,7 @@ pub struct Assumption {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Rig {
+    /// Where the modal basis comes from: `tabulated`, `beam` or `hybrid`.
     pub basis: Basis,
     /// How mode shapes (and so modal masses) are normalised. For a tabulated basis this is
     /// a declaration that is checked (`contact` requires every `phi_contact` = 1).
@@ -125,9 +132,11 @@ pub enum Basis {
     Hybrid(HybridBasis),
 }
 
+/// A tabulated modal basis (`rig.basis.tabulated`), e.g. the paper's Table 1.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Tabulated {
+    /// The modes, one entry per kept mode (`modes:`).
     pub modes: Vec<TabulatedMode>,
 }
 
@@ -136,18 +145,26 @@ pub struct Tabulated {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TabulatedMode {
+    /// Natural frequency f_n (Hz).
     pub f_hz: f64,
+    /// Modal mass m_n (kg), in the declared normalisation.
     pub m_kg: f64,
+    /// Modal stiffness k_n (N/m); derived as m (2π f)² when absent.
     #[serde(default)]
     pub k_n_per_m: Option<f64>,
+    /// Modal damping ratio ξ_n (fraction, e.g. 0.0037).
     pub xi: f64,
+    /// Mode shape at the contact point, φc_n (dimensionless).
     pub phi_contact: f64,
+    /// Mode shape at the drive point, φd_n (dimensionless).
     pub phi_drive: f64,
 }
 
+/// A beam finite-element modal basis (`rig.basis.beam`).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BeamBasis {
+    /// The beam model (geometry, material, supports) the modes are solved from.
     pub model: BeamSpec,
     /// Number of bending modes kept per direction.
     pub n_modes: usize,
@@ -159,6 +176,8 @@ pub struct BeamBasis {
     pub measured: Vec<MeasuredMode>,
 }
 
+/// A hybrid basis (`rig.basis.hybrid`): beam shapes with measured frequencies, masses
+/// and damping (paper §3.2).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct HybridBasis {
@@ -168,12 +187,16 @@ pub struct HybridBasis {
     pub measured: Vec<MeasuredMode>,
 }
 
+/// One measured mode (`measured:` entry of a beam or hybrid basis).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MeasuredMode {
+    /// Measured natural frequency (Hz).
     pub f_hz: f64,
+    /// Measured modal mass (kg), in the declared normalisation; required by a hybrid basis.
     #[serde(default)]
     pub m_kg: Option<f64>,
+    /// Measured damping ratio (fraction); a hybrid basis takes 0 when absent.
     #[serde(default)]
     pub xi: Option<f64>,
 }
@@ -197,9 +220,12 @@ pub struct Support {
     pub y: f64,
 }
 
+/// The friction law at the support (`friction:`).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Friction {
+    /// Which law: Coulomb with stick and slip (`stick_slip`) or regularised Coulomb
+    /// (`regularized`).
     pub model: FrictionModel,
     /// Sliding (dynamic) friction coefficient μ_d. The paper takes μ_s = μ_d = μ.
     pub mu: f64,
@@ -238,6 +264,7 @@ fn default_v_reg() -> f64 {
 pub struct Drive {
     /// Eccentric masses (kg).
     pub m1: f64,
+    /// Second eccentric mass (kg).
     pub m2: f64,
     /// Gyration radius r of the masses (m). Not given in the paper.
     pub r: f64,
@@ -265,7 +292,9 @@ pub struct Time {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Case {
+    /// Case name; unique in the study, used in output paths and on the command line.
     pub name: String,
+    /// Free text (Markdown) describing the case; empty by default.
     #[serde(default)]
     pub description: String,
     /// Overrides of study values by dotted path, e.g. `drive.m1: 8.0e-3`.
@@ -304,16 +333,21 @@ pub enum Model {
     SobolG(SobolGSpec),
 }
 
+/// Parameters of the Ishigami test function (`model.ishigami`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct IshigamiSpec {
+    /// Coefficient a of the sin² x2 term.
     pub a: f64,
+    /// Coefficient b of the x3⁴ sin x1 term.
     pub b: f64,
 }
 
+/// Parameters of the Sobol' G test function (`model.sobol_g`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SobolGSpec {
+    /// One coefficient a_i per variable; larger a_i makes variable i less important.
     pub a: Vec<f64>,
 }
 
@@ -342,11 +376,13 @@ impl Model {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Sampling {
+    /// Sampling design (`mc`, `sobol`, `lhs`, `saltelli`); default `mc`, the paper's.
     #[serde(default = "default_design")]
     pub design: Design,
     /// Number of samples M per case (the paper: 400).
     #[serde(default = "default_samples")]
     pub samples: u64,
+    /// Seed of the design points and random streams; default 0.
     #[serde(default)]
     pub seed: u64,
 }
@@ -372,8 +408,11 @@ impl Default for Sampling {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
 pub enum Scalar {
+    /// A boolean value.
     Bool(bool),
+    /// A numeric value.
     Number(f64),
+    /// A text value.
     Text(String),
 }
 
@@ -398,15 +437,19 @@ impl<V> Default for OrderedMap<V> {
 }
 
 impl<V> OrderedMap<V> {
+    /// The value under `key`, if present.
     pub fn get(&self, key: &str) -> Option<&V> {
         self.0.iter().find(|(k, _)| k == key).map(|(_, v)| v)
     }
+    /// The (key, value) entries in the file's order.
     pub fn iter(&self) -> impl Iterator<Item = &(String, V)> {
         self.0.iter()
     }
+    /// Number of entries.
     pub fn len(&self) -> usize {
         self.0.len()
     }
+    /// True when there is no entry.
     pub fn is_empty(&self) -> bool {
         self.0.is_empty()
     }

@@ -15,7 +15,9 @@ use yaml_rust2::parser::{Event, Parser};
 /// A position in the study text (1-based line and column).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Loc {
+    /// Line, 1-based.
     pub line: usize,
+    /// Column, 1-based.
     pub col: usize,
 }
 

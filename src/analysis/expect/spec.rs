@@ -17,7 +17,9 @@ pub struct Expectation {
     /// Where in the source (section, figure).
     #[serde(default)]
     pub source: String,
+    /// What is measured on the case's run.
     pub measure: Measure,
+    /// The acceptance band of the measured value.
     pub band: Band,
     /// Set when the expectation is known not to be reproduced: the closest value reached
     /// and the likely reason. Shown in the report; the band is not changed.
@@ -43,7 +45,12 @@ pub enum Measure {
     /// The smallest of the fractions of the listed regimes ("all of them present").
     RegimesPresent(Vec<String>),
     /// Median W̄ of the samples in regime `high` / median W̄ of those in regime `low`.
-    RegimeWbarRatio { high: String, low: String },
+    RegimeWbarRatio {
+        /// Regime whose median W̄ is the numerator.
+        high: String,
+        /// Regime whose median W̄ is the denominator.
+        low: String,
+    },
     /// Number of distinct motion regimes among the representative samples (A, B, C).
     RepresentativeRegimes,
     /// The verdict, `suitable` or `unsuitable` (band: `equals`).
@@ -60,8 +67,11 @@ pub enum Measure {
     /// width of the band on that side): ≤ 1 means inside every band. Needs a run of at
     /// least `reference` samples (`wearwork regress` runs that many).
     Converged {
+        /// Samples whose statistics are tested.
         at: usize,
+        /// Samples of the reference run the bands come from.
         reference: usize,
+        /// Statistics compared; default 5 %, 50 % and 95 % quantiles.
         #[serde(default = "default_statistics")]
         statistics: Vec<Statistic>,
     },
@@ -75,13 +85,18 @@ fn default_statistics() -> Vec<Statistic> {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Statistic {
+    /// The mean.
     Mean,
+    /// The 5 % quantile.
     Q05,
+    /// The median.
     Q50,
+    /// The 95 % quantile.
     Q95,
 }
 
 impl Statistic {
+    /// The statistic in words ("mean", "median", …).
     pub fn name(self) -> &'static str {
         match self {
             Statistic::Mean => "mean",
@@ -96,10 +111,13 @@ impl Statistic {
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Band {
+    /// Smallest accepted value (inclusive), if any.
     #[serde(default)]
     pub min: Option<f64>,
+    /// Largest accepted value (inclusive), if any.
     #[serde(default)]
     pub max: Option<f64>,
+    /// Required verdict text (`suitable` or `unsuitable`), for the `verdict` measure.
     #[serde(default)]
     pub equals: Option<String>,
 }
@@ -123,6 +141,7 @@ impl Band {
         }
     }
 
+    /// Whether `x` is finite and inside [`min`, `max`] (an absent bound does not limit).
     pub fn contains(&self, x: f64) -> bool {
         x.is_finite() && self.min.is_none_or(|a| x >= a) && self.max.is_none_or(|b| x <= b)
     }

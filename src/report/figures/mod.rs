@@ -70,7 +70,9 @@ pub use xmlcheck::is_well_formed;
 /// A labelled vertical mark on the pdf figure (e.g. cases A, B, C).
 #[derive(Debug, Clone)]
 pub struct Mark {
+    /// Text shown at the mark.
     pub label: String,
+    /// Position on the W̄ axis (the figure's data units).
     pub x: f64,
 }
 
@@ -78,18 +80,26 @@ pub struct Mark {
 /// each sample count `n`.
 #[derive(Debug, Clone)]
 pub struct Band {
+    /// Name of the statistic.
     pub label: String,
+    /// Sample counts n.
     pub n: Vec<f64>,
+    /// The statistic at each n.
     pub value: Vec<f64>,
+    /// Lower end of the band at each n.
     pub lo: Vec<f64>,
+    /// Upper end of the band at each n.
     pub hi: Vec<f64>,
 }
 
 /// A labelled point on a map (e.g. where a named case falls).
 #[derive(Debug, Clone, PartialEq)]
 pub struct MapMark {
+    /// Text shown at the point.
     pub label: String,
+    /// Position along the map's first variable (its unit).
     pub x: f64,
+    /// Position along the map's second variable (its unit).
     pub y: f64,
 }
 

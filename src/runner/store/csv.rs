@@ -44,16 +44,20 @@ pub fn columns(rc: &ResolvedCase) -> Vec<String> {
 /// One sample's row, parsed, with its exact text.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Row {
+    /// Sample index.
     pub index: u64,
+    /// Values of the case's random variables, in column order (their units).
     pub inputs: Vec<f64>,
     /// Eccentricity sqrt(x² + y²) of the support offset (m); NaN for a failed sample.
     pub e: f64,
     /// The kernel outputs in [`OUTPUTS`] order (empty for a failed sample).
     pub outputs: Vec<f64>,
+    /// W̄ (W), the first output; NaN for a failed sample.
     pub wbar_w: f64,
     /// The rig's motion regime; None for an analytic model's sample (written `none`) and
     /// for a failed sample (written empty).
     pub regime: Option<Regime>,
+    /// Why the sample failed; empty for a successful one.
     pub error: String,
     /// The CSV line, without its newline.
     pub line: String,
@@ -72,6 +76,7 @@ fn quote(s: &str) -> String {
 }
 
 impl Row {
+    /// A successful rig sample: its inputs, eccentricity e (m) and kernel outputs.
     pub fn ok(index: u64, inputs: Vec<f64>, e: f64, o: &Outputs) -> Row {
         let outputs = vec![
             o.wbar_w,
@@ -126,6 +131,7 @@ impl Row {
         }
     }
 
+    /// A failed sample: its inputs and the error (written `failed` when empty).
     pub fn failed(index: u64, inputs: Vec<f64>, error: String) -> Row {
         let mut f: Vec<String> = vec![index.to_string()];
         f.extend(inputs.iter().map(|x| num(*x)));
@@ -257,14 +263,17 @@ impl Journal {
 }
 
 impl CaseFile {
+    /// The files of the case folder `dir`.
     pub fn new(dir: &Path) -> CaseFile {
         CaseFile {
             dir: dir.to_path_buf(),
         }
     }
+    /// Path of the samples file, `samples.csv`.
     pub fn csv(&self) -> PathBuf {
         self.dir.join("samples.csv")
     }
+    /// Path of the case's identity file, `run.json`.
     pub fn run_json(&self) -> PathBuf {
         self.dir.join("run.json")
     }
