@@ -207,15 +207,13 @@ pub fn calibrate(
         return Err(AppError::Unusable(format!(
             "study `{}` has no `calibration:` block (its unknowns and their ranges)",
             st.name
-        ))
-        .into());
+        )));
     };
     if st.expect.is_empty() {
         return Err(AppError::Unusable(format!(
             "study `{}` has no `expect:` block: there is nothing to calibrate against",
             st.name
-        ))
-        .into());
+        )));
     }
     let samples = opts.samples.unwrap_or(cal.samples);
     // every variant is checked before anything runs

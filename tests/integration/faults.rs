@@ -113,7 +113,7 @@ fn a_second_run_into_a_locked_folder_is_refused() {
     let (child, _) = paused_at(&first, "append:3");
     let lock = Path::new(&dir).join(".wearwork.lock");
     assert!(lock.exists(), "no lock file while the first run works");
-    let before = read(&csv_path(&dir));
+    let before = read(csv_path(&dir));
     for extra in [&[][..], &["--resume"][..]] {
         let mut second = first.clone();
         second.extend(extra);
@@ -124,7 +124,7 @@ fn a_second_run_into_a_locked_folder_is_refused() {
             o.describe()
         );
     }
-    assert_eq!(read(&csv_path(&dir)), before, "the refused run wrote");
+    assert_eq!(read(csv_path(&dir)), before, "the refused run wrote");
     kill(child);
     assert!(
         lock.exists(),
