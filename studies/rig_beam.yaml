@@ -13,7 +13,7 @@ description: |
   (published as suitable) and case 2 (published as unsuitable).
 
 rig:
-  # One reading of the paper's rig (MODEL.md §3; Figure 4 is missing from the text):
+  # One reading of the paper's rig (docs/MODEL.md §6; Figure 4 is missing from the text):
   # segment 1 is the cantilever excitation tube (l1 = 551 mm, d1o/d1i = 13.8/9.5 mm,
   # E1 = 2.14e11 Pa, rho1 = 8440 kg/m3) on the root spring K1 = 1e4 N·m/rad; the
   # generator (segment 5: aluminium, d5o = 110 mm, h5 = 59 mm, so 1.51 kg and

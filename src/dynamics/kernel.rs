@@ -1,6 +1,6 @@
 //! The time-domain kernel: one sample of the tube–support impact–friction dynamics.
 //!
-//! # Equations (MODEL.md §2, paper eq. 3)
+//! # Equations (docs/MODEL.md §2.1–2.2 and, for the integrator, §3.1; paper eq. 3)
 //! For each mode n and direction d ∈ {x, y}:
 //! `m_n q̈ + a_n q̇ + k_n q = φd_n F_drive,d(t) + φc_n F_contact,d(t)`.
 //! The contact point moves as `u = Σ φc_n q_n`, the drive point as `Σ φd_n q_n`.
@@ -19,7 +19,7 @@
 //! scheme explicit and second order (the error of v* enters multiplied by ½ dt).
 //! Stability: ω_max dt ≤ 2 (sqrt(1+4ζ²) − 2ζ), see [`super::Params::stability_limit`].
 //!
-//! # Contact (MODEL.md §2)
+//! # Contact (docs/MODEL.md §2.3; friction §2.4–2.5)
 //! r = u − (x₀, y₀), ρ = |r|; contact when ρ > c = g/2; δ = ρ − c, n = r/ρ,
 //! t = (−n_y, n_x); F_n = max(0, K_c δ + C_c δ̇). Force on the tube: −F_n n + F_t t.
 //!

@@ -24,7 +24,7 @@ impl FrictionModel {
     }
 }
 
-/// Annular support (MODEL.md §2 "Support and impact").
+/// Annular support (docs/MODEL.md §2.3 "Support and impact").
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ContactParams {
     /// Impact stiffness K_c (N/m).

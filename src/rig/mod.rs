@@ -1,7 +1,7 @@
 //! Modal basis of the rig: tabulated modes, beam finite elements, or the hybrid of both.
 //!
 //! The same N bending modes exist in x and in y (axisymmetric tube), so a basis of N modes
-//! gives 2N modal coordinates. Each mode n obeys (paper eq. 3, MODEL.md §2)
+//! gives 2N modal coordinates. Each mode n obeys (paper eq. 3, docs/MODEL.md §2.1; the basis itself: §5)
 //!
 //! ```text
 //!   m_n q̈ + a_n q̇ + k_n q = φd_n F_drive + φc_n F_contact,   a_n = 2 ξ_n sqrt(k_n m_n)

@@ -97,7 +97,7 @@ fn paper_rig_is_the_hybrid_reading() {
     }
 }
 
-/// The beam reading of the rig gives the order of Table 1 (MODEL.md §3: near 8, 97, 198,
+/// The beam reading of the rig gives the order of Table 1 (docs/MODEL.md §6: near 8, 97, 198,
 /// 540, 1100, 1880 Hz), and its shapes are those the hybrid basis uses.
 #[test]
 fn beam_reading_of_the_rig() {
