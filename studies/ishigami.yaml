@@ -7,8 +7,8 @@ description: Ishigami test function (a = 7, b = 0.1) with a Saltelli design.
 model: {ishigami: {a: 7.0, b: 0.1}}
 sampling: {design: saltelli, samples: 8192, seed: 1}
 analysis: {dip_simulations: 100, bootstrap: 200}
-# The rig sections below are required by the study schema but not used by an analytic
-# model (they are the 2-mode fixture of the tests).
+# An analytic model does not read the rig sections below (its study may leave them out:
+# tests/fixtures/ishigami_bare.yaml); they are the 1-mode fixture of the tests.
 rig:
   normalisation: contact
   basis:

@@ -5,8 +5,8 @@ description: Sobol G function, a = [0, 1, 4.5, 9, 99, 99], Saltelli design.
 model: {sobol_g: {a: [0.0, 1.0, 4.5, 9.0, 99.0, 99.0]}}
 sampling: {design: saltelli, samples: 8192, seed: 2}
 analysis: {dip_simulations: 100, bootstrap: 200}
-# The rig sections below are required by the study schema but not used by an analytic
-# model (they are the 2-mode fixture of the tests).
+# An analytic model does not read the rig sections below (its study may leave them out:
+# tests/fixtures/ishigami_bare.yaml); they are the 1-mode fixture of the tests.
 rig:
   normalisation: contact
   basis:

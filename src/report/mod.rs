@@ -14,7 +14,6 @@ pub mod markdown;
 pub mod provenance;
 
 use crate::analysis::{self, CaseAnalysis};
-use crate::dynamics::FrictionModel;
 use crate::runner::store::CaseSummary;
 use crate::runner::{CaseResult, RunResult, Trace};
 use crate::sampling::Distribution;
@@ -29,14 +28,6 @@ pub enum ReportError {
     /// compile or render; the message names which.
     #[error("{0}")]
     Template(String),
-}
-
-/// A friction law as written in studies.
-pub fn friction_name(m: FrictionModel) -> &'static str {
-    match m {
-        FrictionModel::StickSlip => "stick_slip",
-        FrictionModel::Regularized => "regularized",
-    }
 }
 
 /// The embedded template.
@@ -548,7 +539,7 @@ fn context(r: &RunResult) -> Context {
                 "contact damping C_c",
                 format!("{} N·s/m", g(st.support.cc)),
             ),
-            p("friction", "law", friction_name(f.model).to_string()),
+            p("friction", "law", f.model.as_str().to_string()),
             p(
                 "friction",
                 "μ_s / μ_d",

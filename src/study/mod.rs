@@ -157,6 +157,15 @@ pub fn load_str(text: &str, file: &str) -> Result<LoadedStudy, StudyError> {
         file: file.to_string(),
         diagnostics: vec![d],
     })?;
+    // the rig's sections are required unless the model is an analytic function
+    if study.model.inputs().is_none()
+        && let Some(d) = yaml::missing_rig_section(&locations)
+    {
+        return Err(StudyError::Invalid {
+            file: file.to_string(),
+            diagnostics: vec![d],
+        });
+    }
     let file_cases = study.cases.len();
     let generated = planning::sweep_cases(&study);
     study.cases.extend(generated);

@@ -25,15 +25,22 @@ pub struct Study {
     /// Free text (Markdown) describing the purpose of the study.
     #[serde(default)]
     pub description: String,
-    /// The rig: its modal basis and shape normalisation (`rig:`).
+    /// The rig: its modal basis and shape normalisation (`rig:`). This and the four
+    /// sections below are required for the rig (the loader says which is missing); a study
+    /// of an analytic `model` may leave them out (they are not read).
+    #[serde(default = "unused::rig")]
     pub rig: Rig,
     /// The annular support: impact stiffness, damping, gap and offset (`support:`).
+    #[serde(default = "unused::support")]
     pub support: Support,
     /// The friction law and its coefficients (`friction:`).
+    #[serde(default = "unused::friction")]
     pub friction: Friction,
     /// The eccentric-mass generator (`drive:`).
+    #[serde(default = "unused::drive")]
     pub drive: Drive,
     /// Time step, duration and averaging window (`time:`).
+    #[serde(default = "unused::time")]
     pub time: Time,
     /// Regime classification thresholds (`regimes:`); defaults as in [`Regimes`].
     #[serde(default)]
@@ -69,6 +76,43 @@ pub struct Study {
     /// The study's unknowns and their plausible ranges, for `wearwork calibrate`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub calibration: Option<super::calibration::Calibration>,
+}
+
+/// The sections of a study that describe the rig (what an analytic model does not read).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RigSections {
+    /// `rig:`.
+    pub rig: Rig,
+    /// `support:`.
+    pub support: Support,
+    /// `friction:`.
+    pub friction: Friction,
+    /// `drive:`.
+    pub drive: Drive,
+    /// `time:`.
+    pub time: Time,
+}
+
+/// The stand-ins of the rig sections that a study of an analytic model leaves out
+/// ([`super::yaml`] holds them).
+mod unused {
+    use super::*;
+    pub(super) fn rig() -> Rig {
+        super::super::yaml::unused_rig_sections().rig.clone()
+    }
+    pub(super) fn support() -> Support {
+        super::super::yaml::unused_rig_sections().support.clone()
+    }
+    pub(super) fn friction() -> Friction {
+        super::super::yaml::unused_rig_sections().friction.clone()
+    }
+    pub(super) fn drive() -> Drive {
+        super::super::yaml::unused_rig_sections().drive.clone()
+    }
+    pub(super) fn time() -> Time {
+        super::super::yaml::unused_rig_sections().time.clone()
+    }
 }
 
 /// One stated assumption: what was chosen and why.

@@ -72,7 +72,7 @@ impl Locations {
     }
 
     /// Position of the first key of the file (top-level problems are shown there).
-    fn first_key(&self) -> Option<Loc> {
+    pub(crate) fn first_key(&self) -> Option<Loc> {
         self.keys.values().min_by_key(|l| (l.line, l.col)).copied()
     }
 
@@ -317,6 +317,50 @@ fn with_context(message: String, context: Option<String>) -> String {
         Some(c) => format!("{message}, {c}"),
         None => message,
     }
+}
+
+/// The rig sections of a study whose model is an analytic test function, which does not
+/// read them: a study of such a model may leave them out, and these stand in (valid values,
+/// so that validation passes; none of them changes an analytic sample). A study of the rig
+/// must write every one of them: [`missing_rig_section`] says which it lacks.
+const UNUSED_RIG_SECTIONS: &str = "
+rig:
+  normalisation: contact
+  basis:
+    tabulated:
+      modes:
+        - {f_hz: 11.1, m_kg: 0.83, xi: 0.0037, phi_contact: 1.0, phi_drive: 1.7}
+support: {kc: 2.4e6, gap: 0.925e-3}
+friction: {model: stick_slip, mu: 0.2}
+drive: {m1: 8.0e-3, m2: 16.0e-3, r: 0.02, alpha: 0.7, beta_deg: 45.0, f_hz: 15.9}
+time: {dt: 3.0e-5, t_end: 2.0, t_avg: 1.0}
+";
+
+/// The rig sections' keys, in the schema's order.
+pub(crate) const RIG_SECTIONS: [&str; 5] = ["rig", "support", "friction", "drive", "time"];
+
+/// [`UNUSED_RIG_SECTIONS`], parsed once.
+pub(crate) fn unused_rig_sections() -> &'static super::schema::RigSections {
+    static S: std::sync::OnceLock<super::schema::RigSections> = std::sync::OnceLock::new();
+    S.get_or_init(|| {
+        serde_yaml::with::singleton_map_recursive::deserialize(serde_yaml::Deserializer::from_str(
+            UNUSED_RIG_SECTIONS,
+        ))
+        .unwrap_or_else(|e| unreachable!("the placeholder rig sections are a valid study: {e}"))
+    })
+}
+
+/// The first rig section a study of the rig leaves out, as the diagnostic serde gives a
+/// missing field (the section's name, at the file's first key); None when it has them all.
+pub(crate) fn missing_rig_section(locations: &Locations) -> Option<Diagnostic> {
+    let key = RIG_SECTIONS
+        .iter()
+        .find(|k| !locations.keys.contains_key(**k))?;
+    let d = Diagnostic::new(key, &format!("missing field `{key}`"));
+    Some(match locations.first_key() {
+        Some(l) => d.at(l),
+        None => d,
+    })
 }
 
 /// Parse `text` into `T`. `Err` carries one diagnostic with path, line and column.

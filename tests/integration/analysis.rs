@@ -151,3 +151,56 @@ fn summary_has_the_analysis_keys() {
         assert!(!reps.is_empty() && reps[0]["label"] == "A");
     }
 }
+
+/// An analytic model's study may leave out the rig sections (it does not read them): it
+/// checks, runs, and gives the samples of the same study written with them; a study of
+/// the rig without one of them is refused with the section's name at the file's first key.
+#[test]
+fn an_analytic_study_needs_no_rig_sections() {
+    let scratch = Scratch::new("analysis-bare");
+    let bare = format!("{ROOT}/tests/fixtures/ishigami_bare.yaml");
+    let full = format!("{ROOT}/studies/ishigami.yaml");
+    let o = wearwork(&["check", &bare]);
+    assert!(o.status.success(), "{}", o.stderr);
+    let mut csv = Vec::new();
+    for (study, tag) in [(&bare, "bare"), (&full, "full")] {
+        let out = scratch.join(tag);
+        let o = wearwork(&[
+            "run",
+            study,
+            "--case",
+            "saltelli",
+            "--samples",
+            "16",
+            "--threads",
+            "1",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{tag}: {}", o.stderr);
+        csv.push(read(out.join("saltelli").join("samples.csv")));
+        let html = read(out.join("index.html"));
+        assert!(
+            !html.contains("gyration radius"),
+            "{tag}: rig parameters in the report"
+        );
+    }
+    assert_eq!(
+        csv[0], csv[1],
+        "the rig sections changed an analytic sample"
+    );
+    // the rig needs them: the first missing one is named, at the file's first key
+    let text = read(std::path::Path::new(&full))
+        .replace("model: {ishigami: {a: 7.0, b: 0.1}}\n", "")
+        .replace("support: {kc: 2.4e6, gap: 0.925e-3}\n", "");
+    let rig = scratch.join("rig.yaml");
+    std::fs::write(&rig, text).unwrap();
+    let o = wearwork(&["check", rig.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", o.stderr);
+    assert!(
+        o.stderr
+            .contains(":5:1: `support`: missing field `support`"),
+        "{}",
+        o.stderr
+    );
+}
