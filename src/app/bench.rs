@@ -282,7 +282,7 @@ pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, AppError
     // ns per step per sample side by side on the runner's kernel, per case
     let mut batch_rate = Vec::new();
     for pc in &cases {
-        if pc.rc.study.model != crate::study::schema::Model::Rig {
+        if !crate::runner::store::ModelKind::of(&pc.rc.study.model).is_wear_rate() {
             continue;
         }
         let mut group = vec![(format!("{} nominal", pc.id.case), pc.rc.nominal_params())];

@@ -14,10 +14,10 @@ pub mod markdown;
 pub mod provenance;
 
 use crate::analysis::{self, CaseAnalysis};
-use crate::runner::store::CaseSummary;
+use crate::runner::store::{CaseSummary, ModelKind};
 use crate::runner::{CaseResult, RunResult, Trace};
 use crate::sampling::Distribution;
-use crate::study::schema::{Basis, Model};
+use crate::study::schema::Basis;
 use crate::study::{self, LoadedStudy, ResolvedCase};
 use serde::Serialize;
 
@@ -460,7 +460,7 @@ fn context(r: &RunResult) -> Context {
     let loaded = &r.study;
     let summary = &r.summary;
     let st = &loaded.study;
-    let rig = matches!(st.model, Model::Rig);
+    let rig = ModelKind::of(&st.model).is_wear_rate();
     let mut cases = Vec::new();
     let mut resolved: Vec<&ResolvedCase> = Vec::new();
     // (signature, case, design, convergence)

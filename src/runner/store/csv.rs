@@ -144,6 +144,11 @@ impl Row {
             error
         };
         f.push(quote(&error));
+        Row::failure(index, inputs, error, f.join(","))
+    }
+
+    /// A failed sample's row from its parts (no outputs, no regime).
+    fn failure(index: u64, inputs: Vec<f64>, error: String, line: String) -> Row {
         Row {
             index,
             inputs,
@@ -152,7 +157,7 @@ impl Row {
             wbar_w: f64::NAN,
             regime: None,
             error,
-            line: f.join(","),
+            line,
         }
     }
 
@@ -216,16 +221,7 @@ impl Row {
             if out_fields.iter().any(|s| !s.is_empty()) || !regime_field.is_empty() {
                 return Err("a failed sample has outputs".into());
             }
-            Row {
-                index,
-                inputs,
-                e: f64::NAN,
-                outputs: Vec::new(),
-                wbar_w: f64::NAN,
-                regime: None,
-                error,
-                line: line.to_string(),
-            }
+            Row::failure(index, inputs, error, line.to_string())
         };
         Ok(row)
     }
