@@ -204,30 +204,57 @@ impl RunLock {
     /// holds it ([`StoreError::Locked`]).
     pub fn acquire(dir: &Path) -> Result<RunLock, StoreError> {
         let path = dir.join(".wearwork.lock");
-        let file = fs::OpenOptions::new()
-            .create(true)
-            .truncate(false)
-            .write(true)
-            .open(&path)
-            .map_err(io("cannot create", &path))?;
-        match file.try_lock() {
-            Ok(()) => {}
-            Err(fs::TryLockError::WouldBlock) => {
-                return Err(StoreError::Locked {
-                    dir: dir.display().to_string(),
-                });
+        // a run that ends removes the file before the operating system drops its lock: a
+        // lock taken on a file that is no longer the one at `path` is taken again
+        for _ in 0..8 {
+            let file = fs::OpenOptions::new()
+                .create(true)
+                .truncate(false)
+                .write(true)
+                .open(&path)
+                .map_err(io("cannot create", &path))?;
+            match file.try_lock() {
+                Ok(()) => {}
+                Err(fs::TryLockError::WouldBlock) => {
+                    return Err(StoreError::Locked {
+                        dir: dir.display().to_string(),
+                    });
+                }
+                Err(fs::TryLockError::Error(e)) => return Err(io("cannot lock", &path)(e)),
             }
-            Err(fs::TryLockError::Error(e)) => return Err(io("cannot lock", &path)(e)),
+            if !same_file(&file, &path) {
+                continue;
+            }
+            let mut lock = RunLock {
+                file: Some(file),
+                path,
+            };
+            if let Some(f) = lock.file.as_mut() {
+                // who holds it, for a person looking at the folder
+                let _ = writeln!(f, "pid {}", std::process::id());
+            }
+            return Ok(lock);
         }
-        let mut lock = RunLock {
-            file: Some(file),
-            path,
-        };
-        if let Some(f) = lock.file.as_mut() {
-            // who holds it, for a person looking at the folder
-            let _ = writeln!(f, "pid {}", std::process::id());
+        Err(StoreError::Locked {
+            dir: dir.display().to_string(),
+        })
+    }
+}
+
+/// Whether the open `file` is the file at `path` now (not one removed since it was opened).
+fn same_file(file: &fs::File, path: &Path) -> bool {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        match (file.metadata(), fs::metadata(path)) {
+            (Ok(a), Ok(b)) => a.dev() == b.dev() && a.ino() == b.ino(),
+            _ => false,
         }
-        Ok(lock)
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = (file, path);
+        true
     }
 }
 
@@ -518,6 +545,30 @@ mod tests {
             "{msg}"
         );
         assert!(matches!(e, StoreError::Io { .. }));
+        let _ = fs::remove_dir_all(&d);
+    }
+
+    /// One lock per folder: a second taker is refused while the first holds it (another
+    /// open of the file, as another process would have), the file goes with the holder,
+    /// and the folder can be locked again afterwards.
+    #[test]
+    fn a_folder_is_locked_once() {
+        let d = scratch("lock");
+        let a = RunLock::acquire(&d).unwrap();
+        let e = RunLock::acquire(&d).unwrap_err();
+        assert!(matches!(e, StoreError::Locked { .. }), "{e}");
+        assert!(
+            e.to_string().contains("in use by another wearwork run"),
+            "{e}"
+        );
+        assert!(d.join(".wearwork.lock").exists());
+        drop(a);
+        assert!(
+            !d.join(".wearwork.lock").exists(),
+            "the lock file outlives its run"
+        );
+        let b = RunLock::acquire(&d).unwrap();
+        drop(b);
         let _ = fs::remove_dir_all(&d);
     }
 
