@@ -1,6 +1,8 @@
 //! Simulation kernel: integrator, contact, friction, drive, wear statistics.
 
+pub(crate) mod contact;
 pub mod drive;
+pub mod history;
 pub mod kernel;
 pub mod params;
 pub mod regime;

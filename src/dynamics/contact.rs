@@ -1,0 +1,318 @@
+//! The contact law at the annular support, lane by lane: penetration, normal force and
+//! the stick/slip (or regularised) friction force with its state (docs/MODEL.md §2.3–2.5;
+//! the formulation is the kernel's module documentation, Contact and Friction). The
+//! reference form with branches ([`contact_force`], one lane) and the branch-free form
+//! ([`contact_lanes`], vector lanes) give the same bits; [`ContactLaw`] picks one per lane
+//! type.
+
+use super::params::{FrictionModel, Params};
+use super::simd::Simd;
+#[cfg(target_arch = "x86_64")]
+use super::simd::{F64x2, F64x4};
+
+/// Contact states, lane by lane (see the module documentation, Friction).
+pub(super) const FREE: f64 = 0.0;
+pub(super) const SLIDE: f64 = 1.0;
+pub(super) const STICK: f64 = 2.0;
+
+/// Contact/friction state carried between steps, lane by lane: the state (FREE, SLIDE,
+/// STICK); while sliding its direction `dir` (±1, 0 = not yet known) and whether the
+/// slide is `established` (0 after a breakaway until |v_t| ≥ v_stick, while the slide is
+/// starting from rest; else 1); while sticking the anchor, the contact-point position
+/// (ax, ay) where sticking began. Fields that the state does not use keep stale values
+/// that no later step reads.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct StateLanes<V: Simd> {
+    pub(super) code: V,
+    pub(super) dir: V,
+    pub(super) established: V,
+    pub(super) ax: V,
+    pub(super) ay: V,
+}
+
+/// Result of one force evaluation at the contact, lane by lane.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct ForceLanes<V: Simd> {
+    pub(super) fx: V,
+    pub(super) fy: V,
+    pub(super) f_n: V,
+    pub(super) f_t: V,
+    /// Penetration δ (m), 0 when free (NaN when the position is not finite).
+    pub(super) delta: V,
+    /// Unit normal (0 when free); the tangent is t = (−n_y, n_x).
+    pub(super) nx: V,
+    pub(super) ny: V,
+}
+
+/// The support and friction constants of each lane's sample, copied out of [`Params`]
+/// so that the loop reads them from one small block. −μ_d and −K_t are stored negated
+/// (negation is exact), as the formulas use them.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct ContactLanes<V: Simd> {
+    pub(super) x0: V,
+    pub(super) y0: V,
+    /// Radial clearance c = g/2 (m).
+    pub(super) c: V,
+    pub(super) kc: V,
+    pub(super) cc: V,
+    pub(super) neg_mu_d: V,
+    pub(super) mu_s: V,
+    pub(super) neg_k_t: V,
+    pub(super) c_t: V,
+    pub(super) v_stick: V,
+    pub(super) v_reg: V,
+    /// A penetration beyond the whole diametral gap means the integration has failed.
+    pub(super) delta_max: V,
+}
+
+impl<V: Simd> ContactLanes<V> {
+    pub(super) fn new(ps: &[&Params]) -> Self {
+        let f = |g: &dyn Fn(&Params) -> f64| V::from_fn(|i| g(ps[i]));
+        ContactLanes {
+            x0: f(&|p| p.contact.x0),
+            y0: f(&|p| p.contact.y0),
+            c: f(&|p| p.contact.clearance()),
+            kc: f(&|p| p.contact.kc),
+            cc: f(&|p| p.contact.cc),
+            neg_mu_d: f(&|p| -p.friction.mu_d),
+            mu_s: f(&|p| p.friction.mu_s),
+            neg_k_t: f(&|p| -p.friction.k_t),
+            c_t: f(&|p| p.friction.c_t),
+            v_stick: f(&|p| p.friction.v_stick),
+            v_reg: f(&|p| p.friction.v_reg),
+            delta_max: f(&|p| p.contact.gap.max(1e-6)),
+        }
+    }
+}
+
+/// The contact law for a lane type: for vector lanes the branch-free [`contact_lanes`];
+/// for one lane ([`f64`]) the reference formulation of the module documentation, with its
+/// branches ([`contact_force`]). The tests hold the first to the second bit for bit (a
+/// batch against each sample alone).
+pub(super) trait ContactLaw: Simd {
+    #[inline(always)]
+    fn contact(
+        k: &ContactLanes<Self>,
+        model: FrictionModel,
+        st: &mut StateLanes<Self>,
+        at: At<Self>,
+    ) -> ForceLanes<Self> {
+        contact_lanes(k, model, st, at)
+    }
+}
+
+impl ContactLaw for f64 {
+    #[inline(always)]
+    fn contact(
+        k: &ContactLanes<f64>,
+        model: FrictionModel,
+        st: &mut StateLanes<f64>,
+        at: At<f64>,
+    ) -> ForceLanes<f64> {
+        contact_force(k, model, st, at)
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+impl ContactLaw for F64x2 {}
+#[cfg(target_arch = "x86_64")]
+impl ContactLaw for F64x4 {}
+
+/// Contact-point position u and velocity w (m, m/s), lane by lane.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct At<V> {
+    pub(super) ux: V,
+    pub(super) uy: V,
+    pub(super) wx: V,
+    pub(super) wy: V,
+}
+
+/// Contact and friction force of one sample at contact-point position u and velocity w;
+/// updates the stick/slip state. The reference formulation (module documentation,
+/// Contact and Friction).
+#[inline(always)]
+pub(super) fn contact_force(
+    k: &ContactLanes<f64>,
+    model: FrictionModel,
+    st: &mut StateLanes<f64>,
+    at: At<f64>,
+) -> ForceLanes<f64> {
+    let At { ux, uy, wx, wy } = at;
+    let rx = ux - k.x0;
+    let ry = uy - k.y0;
+    let rho = (rx * rx + ry * ry).sqrt();
+    // (NaN: not touching; the NaN penetration below reports the divergence)
+    let touching = rho > k.c;
+    if !touching {
+        st.code = FREE;
+        return ForceLanes {
+            fx: 0.0,
+            fy: 0.0,
+            f_n: 0.0,
+            f_t: 0.0,
+            delta: if rho.is_finite() { 0.0 } else { f64::NAN },
+            nx: 0.0,
+            ny: 0.0,
+        };
+    }
+    let delta = rho - k.c;
+    let (nx, ny) = (rx / rho, ry / rho);
+    let (tx, ty) = (-ny, nx);
+    let d_dot = wx * nx + wy * ny;
+    let v_t = wx * tx + wy * ty;
+    let f = k.kc * delta + k.cc * d_dot;
+    let f_n = if f > 0.0 { f } else { 0.0 };
+    let f_t = match model {
+        FrictionModel::Regularized => {
+            // no stick state; the contact is marked sliding so impacts are counted once
+            st.code = SLIDE;
+            k.neg_mu_d * f_n * v_t / v_t.abs().max(k.v_reg)
+        }
+        FrictionModel::StickSlip => {
+            if st.code == FREE {
+                // every new impact starts sliding in the direction of v_t, established —
+                // unless it arrives with |v_t| below the stick threshold, when it adheres
+                // at once (as Code_Aster's CHOC: sliding needs |v_t| above the threshold);
+                // a full μ F_n against a near-zero v_t would kick the tube backwards
+                st.code = SLIDE;
+                st.dir = sign(v_t);
+                st.established = 1.0;
+            }
+            if st.code == SLIDE {
+                let dir = if st.dir == 0.0 { sign(v_t) } else { st.dir };
+                let established = st.established != 0.0;
+                if v_t * dir < 0.0 || (established && v_t.abs() < k.v_stick) {
+                    // v_t reversed within the step, or slowed below v_stick: stick here
+                    st.code = STICK;
+                    st.ax = ux;
+                    st.ay = uy;
+                } else {
+                    st.dir = dir;
+                    st.established = if established || v_t.abs() >= k.v_stick {
+                        1.0
+                    } else {
+                        0.0
+                    };
+                }
+            }
+            if st.code == STICK {
+                let s = (ux - st.ax) * tx + (uy - st.ay) * ty;
+                let ft = k.neg_k_t * s - k.c_t * v_t;
+                if ft.abs() > k.mu_s * f_n {
+                    // breakaway: slide in the direction the load pushes
+                    let dir = -sign(ft);
+                    st.code = SLIDE;
+                    st.dir = dir;
+                    st.established = 0.0;
+                    k.neg_mu_d * f_n * dir
+                } else {
+                    ft
+                }
+            } else {
+                k.neg_mu_d * f_n * st.dir
+            }
+        }
+    };
+    ForceLanes {
+        fx: -f_n * nx + f_t * tx,
+        fy: -f_n * ny + f_t * ty,
+        f_n,
+        f_t,
+        delta,
+        nx,
+        ny,
+    }
+}
+
+/// sign(x): 1, −1, or 0 (also for NaN), lane by lane.
+#[inline(always)]
+pub(super) fn sign<V: Simd>(x: V) -> V {
+    let zero = V::splat(0.0);
+    V::select(
+        x.gt(zero),
+        V::splat(1.0),
+        V::select(x.lt(zero), V::splat(-1.0), zero),
+    )
+}
+
+/// Contact and friction force at contact-point position u and velocity w, lane by lane;
+/// updates the stick/slip state: [`contact_force`] for vector lanes.
+/// Branch-free: every quantity a branch of the formulation needs is computed and the one
+/// the state asks for is selected, which gives each lane exactly the operations of the
+/// branching formulation, in the same order.
+#[inline(always)]
+pub(super) fn contact_lanes<V: Simd>(
+    k: &ContactLanes<V>,
+    model: FrictionModel,
+    st: &mut StateLanes<V>,
+    at: At<V>,
+) -> ForceLanes<V> {
+    let At { ux, uy, wx, wy } = at;
+    let pick = V::select;
+    let zero = V::splat(0.0);
+    let rx = ux - k.x0;
+    let ry = uy - k.y0;
+    let rho = (rx * rx + ry * ry).sqrt();
+    let touching = rho.gt(k.c);
+    let delta = rho - k.c;
+    let (nx, ny) = (rx / rho, ry / rho);
+    let (tx, ty) = (-ny, nx);
+    let d_dot = wx * nx + wy * ny;
+    let v_t = wx * tx + wy * ty;
+    let f = k.kc * delta + k.cc * d_dot;
+    let f_n = pick(f.gt(zero), f, zero);
+    let f_t = match model {
+        FrictionModel::StickSlip => {
+            let avt = v_t.abs();
+            // every new impact starts sliding in the direction of v_t, established —
+            // unless it arrives with |v_t| below the stick threshold, when it adheres at
+            // once (as Code_Aster's CHOC: sliding needs |v_t| above the threshold); a
+            // full μ F_n against a near-zero v_t would kick the tube backwards
+            let free = st.code.eq(V::splat(FREE));
+            let sliding = st.code.ne(V::splat(STICK));
+            let dir0 = pick(free, sign(v_t), st.dir);
+            let est0 = free | st.established.ne(zero);
+            // a slide sticks when v_t reverses within the step or, once established,
+            // |v_t| < v_stick; it is anchored at the current contact-point position
+            let dir1 = pick(dir0.eq(zero), sign(v_t), dir0);
+            let to_stick = (v_t * dir1).lt(zero) | (est0 & avt.lt(k.v_stick));
+            let stick_now = sliding & to_stick;
+            let ax = pick(stick_now, ux, st.ax);
+            let ay = pick(stick_now, uy, st.ay);
+            let sticking = !sliding | to_stick;
+            // sticking: F_t = −K_t (s − s₀) − C_t v_t; breakaway when |F_t| > μ_s F_n,
+            // sliding in the direction the load pushes; sliding: F_t = −μ_d F_n dir
+            let s = (ux - ax) * tx + (uy - ay) * ty;
+            let ft_stick = k.neg_k_t * s - k.c_t * v_t;
+            let holds = sticking & !ft_stick.abs().gt(k.mu_s * f_n);
+            let dir = pick(sticking, -sign(ft_stick), dir1);
+            let established = !sticking & (est0 | avt.ge(k.v_stick));
+            st.code = pick(
+                touching,
+                pick(holds, V::splat(STICK), V::splat(SLIDE)),
+                V::splat(FREE),
+            );
+            st.dir = dir;
+            st.established = pick(established, V::splat(1.0), zero);
+            st.ax = ax;
+            st.ay = ay;
+            pick(holds, ft_stick, k.neg_mu_d * f_n * dir)
+        }
+        FrictionModel::Regularized => {
+            // F_t = −μ_d F_n v_t / max(|v_t|, v_reg); no stick state, the contact is
+            // marked sliding so that impacts are counted once
+            st.code = pick(touching, V::splat(SLIDE), V::splat(FREE));
+            k.neg_mu_d * f_n * v_t / v_t.abs().max(k.v_reg)
+        }
+    };
+    let not_finite = pick(rho.is_finite(), zero, V::splat(f64::NAN));
+    ForceLanes {
+        fx: pick(touching, -f_n * nx + f_t * tx, zero),
+        fy: pick(touching, -f_n * ny + f_t * ty, zero),
+        f_n: pick(touching, f_n, zero),
+        f_t: pick(touching, f_t, zero),
+        delta: pick(touching, delta, not_finite),
+        nx: pick(touching, nx, zero),
+        ny: pick(touching, ny, zero),
+    }
+}

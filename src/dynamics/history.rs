@@ -1,0 +1,79 @@
+//! The history of one sample: decimated rows of the contact point's motion and forces,
+//! and where they go ([`HistorySink`]: nothing, or memory preallocated so that the time
+//! loop does not allocate).
+
+use super::params::Params;
+use serde::Serialize;
+
+/// One decimated history row (SI units).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct HistoryRow {
+    /// Time (s).
+    pub t: f64,
+    /// Contact point displacement (m).
+    pub ux: f64,
+    /// Contact point displacement along y (m).
+    pub uy: f64,
+    /// Normal force (N).
+    pub f_n: f64,
+    /// Tangential force along t (N, signed).
+    pub f_t: f64,
+    /// Tangential velocity (m/s, signed).
+    pub v_t: f64,
+    /// 0 free, 1 sliding, 2 sticking.
+    pub state: u8,
+}
+
+/// Where history rows go. [`NoHistory`] costs nothing.
+pub trait HistorySink {
+    /// Record every `every` steps from `from` seconds (None: record nothing).
+    fn plan(&self) -> Option<(f64, usize)>;
+    /// Store one row.
+    fn record(&mut self, row: HistoryRow);
+}
+
+/// A [`HistorySink`] that records nothing.
+pub struct NoHistory;
+impl HistorySink for NoHistory {
+    fn plan(&self) -> Option<(f64, usize)> {
+        None
+    }
+    fn record(&mut self, _row: HistoryRow) {}
+}
+
+/// History kept in memory, preallocated so that the loop does not allocate.
+pub struct VecHistory {
+    /// Start of the recorded span (s).
+    pub from: f64,
+    /// End of the recorded span (s).
+    pub to: f64,
+    /// A row is recorded every `every` steps.
+    pub every: usize,
+    /// The recorded rows, in time order.
+    pub rows: Vec<HistoryRow>,
+}
+
+impl VecHistory {
+    /// Record between `from` and `to` seconds, at most `max_rows` rows.
+    pub fn new(p: &Params, from: f64, to: f64, max_rows: usize) -> Self {
+        let span_steps = ((to - from).max(0.0) / p.time.dt).ceil() as usize + 1;
+        let every = span_steps.div_ceil(max_rows.max(1)).max(1);
+        VecHistory {
+            from,
+            to,
+            every,
+            rows: Vec::with_capacity(span_steps / every + 2),
+        }
+    }
+}
+
+impl HistorySink for VecHistory {
+    fn plan(&self) -> Option<(f64, usize)> {
+        Some((self.from, self.every))
+    }
+    fn record(&mut self, row: HistoryRow) {
+        if row.t <= self.to + 1e-12 && self.rows.len() < self.rows.capacity() {
+            self.rows.push(row);
+        }
+    }
+}
