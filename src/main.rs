@@ -30,7 +30,8 @@ enum Command {
     Report(ReportArgs),
     /// Check a run (DIR) or run a study (STUDY, default: the embedded paper study) against
     /// the study's published expectations; print the scorecard. Exit 0 when every
-    /// expectation is reproduced or a declared known failure, 1 otherwise.
+    /// expectation is reproduced or a declared known failure, 1 on a regression, 3 when
+    /// nothing regressed but some could not be evaluated.
     Regress(RegressArgs),
     /// Show how each expectation of a study moves with each of its unknowns (its
     /// `calibration:` block): the study as written, then one unknown changed at a time.

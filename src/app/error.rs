@@ -57,13 +57,25 @@ pub enum AppError {
         #[source]
         source: serde_json::Error,
     },
-    /// `regress`: an expectation is lost (or a known failure passes, or one could not be
-    /// evaluated).
+    /// `regress`: an expectation is lost, or a declared known failure now passes (the
+    /// declaration is stale); rows not evaluated may come with it.
     #[error("regression: {summary} (report: {})", report.display())]
     Regression {
         /// The scorecard's summary line.
         summary: String,
         /// The run's report (`DIR/index.html`).
+        report: PathBuf,
+    },
+    /// `regress`: nothing regressed, but some expectations could not be evaluated on this
+    /// run (too few samples, a case not run).
+    #[error(
+        "incomplete: {summary}; no expectation regressed, but not every one could be evaluated (run with more samples: `wearwork regress STUDY`) (report: {})",
+        report.display()
+    )]
+    Incomplete {
+        /// The scorecard's summary line.
+        summary: String,
+        /// The report of the run.
         report: PathBuf,
     },
 }
@@ -119,6 +131,8 @@ impl AppError {
             AppError::Json { .. } => 1,
             // `regress` found a regression
             AppError::Regression { .. } => 1,
+            // `regress`: no regression, but some expectations not evaluated
+            AppError::Incomplete { .. } => 3,
         }
     }
 

@@ -61,6 +61,14 @@ pub fn execute(args: &RegressArgs, out: &mut impl Write) -> Result<ExitCode, App
     }
     out.flush()?;
     if !sc.gate {
+        // nothing regressed, but not everything could be measured (a run too small for
+        // some rows): not a pass, and not a regression either
+        if sc.failed == 0 && sc.unexpected_passes == 0 && sc.not_evaluated > 0 {
+            return Err(AppError::Incomplete {
+                summary: sc.summary_line(),
+                report: dir.join("index.html"),
+            });
+        }
         return Err(AppError::Regression {
             summary: sc.summary_line(),
             report: dir.join("index.html"),

@@ -195,7 +195,8 @@ fn regress_flags_a_stale_known_failure() {
     assert_eq!(outcome(&sc, "c2_ratio")["status"], "unexpected_pass");
 }
 
-/// A run too small for an expectation leaves it "not evaluated", which fails the gate.
+/// A run too small for an expectation leaves it "not evaluated": with nothing regressed,
+/// `regress` exits 3 (incomplete), neither 0 (a pass) nor 1 (a regression).
 #[test]
 fn regress_needs_every_expectation_evaluated() {
     let s = Scratch::new("small");
@@ -209,7 +210,8 @@ fn regress_needs_every_expectation_evaluated() {
     ]);
     assert_eq!(o.code, Some(0), "{}", o.describe());
     let o = wearwork(&["regress", &s.at("run"), "--json"]);
-    assert_eq!(o.code, Some(1), "{}", o.describe());
+    assert_eq!(o.code, Some(3), "{}", o.describe());
+    assert!(o.stderr.contains("incomplete: "), "{}", o.describe());
     let sc: Value = serde_json::from_str(&o.stdout).unwrap();
     let c = outcome(&sc, "c1_enough");
     assert_eq!(c["status"], "not_evaluated");
