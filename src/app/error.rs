@@ -95,6 +95,8 @@ impl AppError {
             AppError::Run(RunError::Options(_)) => 2,
             // the output folder holds an interrupted run (add --resume)
             AppError::Run(RunError::Unfinished(_)) => 2,
+            // the output folder holds another study's or another shard's samples
+            AppError::Run(RunError::Occupied(_)) => 2,
             // shard folders that do not make one run
             AppError::Run(RunError::Merge(_)) => 2,
             // the operating system refused the worker threads: the machine

@@ -20,6 +20,9 @@ pub enum RunError {
     /// Saved work in the output folder that this run would overwrite.
     #[error("{0}")]
     Unfinished(String),
+    /// The output folder holds the samples of another study or another shard.
+    #[error("{0}")]
+    Occupied(String),
     /// Shard folders that do not make one run.
     #[error("{0}")]
     Merge(String),

@@ -147,10 +147,58 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunResult, RunError
     } else {
         None
     };
-    // refuse to mix with saved work unless resuming (before anything is written)
+    // refuse to mix with saved work unless resuming (before anything is written), and
+    // never write over the samples of another study or another shard (a typo in --out
+    // must not destroy finished work)
+    // (a resume checks its saved work line by line itself)
+    let summary_path = out.join("summary.json");
+    if !opts.resume
+        && summary_path.exists()
+        && let Some(pc) = cases.first()
+    {
+        let saved: Summary = store::read_json(&summary_path, "not a wearwork run summary")?;
+        if saved.study != pc.id.study || saved.study_sha256 != pc.id.study_sha256 {
+            return Err(RunError::Occupied(format!(
+                "{} holds a run of another study (`{}`, SHA-256 {}…; this run: `{}`, {}…); choose another --out, or delete that folder to replace it",
+                out.display(),
+                saved.study,
+                &saved.study_sha256[..saved.study_sha256.len().min(12)],
+                pc.id.study,
+                &pc.id.study_sha256[..pc.id.study_sha256.len().min(12)]
+            )));
+        }
+    }
     for pc in &cases {
         let dir = out.join(&pc.id.case);
         let file = CaseFile::new(&dir);
+        if !opts.resume
+            && let Some(saved) = file.read_identity()?
+        {
+            let other = if saved.study != pc.id.study || saved.study_sha256 != pc.id.study_sha256 {
+                Some(format!(
+                    "of another study (`{}`, SHA-256 {}…; this run: `{}`, {}…)",
+                    saved.study,
+                    &saved.study_sha256[..saved.study_sha256.len().min(12)],
+                    pc.id.study,
+                    &pc.id.study_sha256[..pc.id.study_sha256.len().min(12)]
+                ))
+            } else if saved.shard != pc.id.shard {
+                Some(format!(
+                    "of {} (this run: {})",
+                    shard_words(saved.shard),
+                    shard_words(pc.id.shard)
+                ))
+            } else {
+                None
+            };
+            if let Some(what) = other {
+                return Err(RunError::Occupied(format!(
+                    "{} holds the samples {what} of case `{}`; choose another --out, or delete that folder to replace them",
+                    dir.display(),
+                    pc.id.case
+                )));
+            }
+        }
         if !opts.resume && file.has_unfinished()? {
             return Err(RunError::Unfinished(format!(
                 "{} holds an interrupted run of case `{}`; add --resume to complete it, or delete that folder to start again",
@@ -364,6 +412,14 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunResult, RunError
         threads,
         wall_s,
     })
+}
+
+/// "shard 1 of 4" or "the whole run", for messages.
+fn shard_words(s: Option<Shard>) -> String {
+    match s {
+        Some(s) => format!("shard {} of {}", s.index, s.count),
+        None => "the whole run".into(),
+    }
 }
 
 fn progress_bar(enabled: bool, total: u64) -> indicatif::ProgressBar {

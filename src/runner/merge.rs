@@ -57,6 +57,19 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunResult, RunError> {
             )));
         }
     }
+    // never over another study's run (a typo in --out)
+    let existing = out.join("summary.json");
+    if existing.exists() {
+        let saved: Summary = read_json(&existing, "not a wearwork run summary")?;
+        if saved.study != first.study || saved.study_sha256 != first.study_sha256 {
+            return Err(RunError::Occupied(format!(
+                "{} holds a run of another study (`{}`; the shards are of `{}`); choose another --out, or delete that folder to replace it",
+                out.display(),
+                saved.study,
+                first.study
+            )));
+        }
+    }
     fs::create_dir_all(out).map_err(io("cannot create output folder", out))?;
     let _lock = RunLock::acquire(out)?;
     store::remove_stale_temporaries(out)?;

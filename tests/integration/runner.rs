@@ -687,3 +687,57 @@ fn progress_is_silent_without_a_terminal() {
     assert_eq!(o.stderr, "", "stderr of a successful run: {}", o.describe());
     assert!(o.stdout.contains("24 samples computed"), "{}", o.describe());
 }
+
+/// A run never writes over the finished samples of another study or another shard (a
+/// typo in `--out`): refused with exit 2 before anything is written, naming the folder and
+/// what it holds; the same study run again into its own folder still replaces it.
+#[test]
+fn a_run_never_overwrites_another_studys_or_shards_samples() {
+    let t = Scratch::new("occupied");
+    let dir = t.at("out");
+    let base = ["--samples", "8", "--threads", "1", "--out", &dir];
+    let run = |study: &str, extra: &[&str]| {
+        let mut a = vec!["run", study];
+        a.extend(base);
+        a.extend(extra);
+        a.into_iter().map(String::from).collect::<Vec<_>>()
+    };
+    let small = small();
+    let a = run(&small, &[]);
+    ok_silent(&a.iter().map(|s| s.as_str()).collect::<Vec<_>>());
+    let before = read(csv_path(&dir));
+    let summary_before = read(Path::new(&dir).join("summary.json"));
+
+    // another study (same case name): refused, nothing written
+    let other = t.at("other.yaml");
+    fs::write(
+        &other,
+        read(&small).replacen("name: small", "name: other_study", 1),
+    )
+    .unwrap();
+    let b = run(&other, &[]);
+    let o = bad_input_limited(&b.iter().map(|s| s.as_str()).collect::<Vec<_>>());
+    assert!(
+        o.stderr.contains("holds a run of another study") && o.stderr.contains("other_study"),
+        "{}",
+        o.describe()
+    );
+    // a shard into the unsharded run's folder: refused
+    let c = run(&small, &["--shard", "1/2"]);
+    let o = bad_input_limited(&c.iter().map(|s| s.as_str()).collect::<Vec<_>>());
+    assert!(
+        o.stderr
+            .contains("holds the samples of the whole run (this run: shard 1 of 2)"),
+        "{}",
+        o.describe()
+    );
+    assert_eq!(
+        read(csv_path(&dir)),
+        before,
+        "a refused run wrote samples.csv"
+    );
+    assert_eq!(read(Path::new(&dir).join("summary.json")), summary_before);
+    // the same study again: replaced, byte-identical
+    ok_silent(&a.iter().map(|s| s.as_str()).collect::<Vec<_>>());
+    assert_eq!(read(csv_path(&dir)), before);
+}

@@ -274,7 +274,8 @@ impl CaseFile {
         self.dir.join("run.json")
     }
 
-    fn read_identity(&self) -> Result<Option<CaseIdentity>, StoreError> {
+    /// What the folder's saved samples are (its run.json), if it has any.
+    pub fn read_identity(&self) -> Result<Option<CaseIdentity>, StoreError> {
         let p = self.run_json();
         if !p.exists() {
             return Ok(None);
