@@ -9,12 +9,17 @@ use wearwork::app::{self, AppError, args::*};
 #[command(
     name = "wearwork",
     version,
-    about = "Probabilistic dynamics of impact-sliding wear tests (Delaune, de Langre & Phalippou 2000)"
+    about = "Probabilistic dynamics of impact-sliding wear tests (Delaune, de Langre & Phalippou 2000)",
+    args_conflicts_with_subcommands = true
 )]
 struct Cli {
     /// --samples, --threads, --out, --set, --resume: once, for every command that takes them.
     #[command(flatten)]
     shared: Shared,
+    /// Without a command: `wearwork [STUDY] [--case NAME] [--shard I/N] [options]` is
+    /// `wearwork run …` (the default command).
+    #[command(flatten)]
+    run: RunArgs,
     #[command(subcommand)]
     command: Option<Command>,
 }
@@ -52,13 +57,7 @@ enum Command {
 fn dispatch(cli: Cli, out: &mut impl std::io::Write) -> Result<ExitCode, AppError> {
     let shared = cli.shared;
     match cli.command {
-        None => app::run::execute(
-            &RunArgs {
-                shared,
-                ..Default::default()
-            },
-            out,
-        ),
+        None => app::run::execute(&RunArgs { shared, ..cli.run }, out),
         Some(Command::Run(a)) => app::run::execute(&RunArgs { shared, ..a }, out),
         Some(Command::Merge(a)) => app::merge::execute(&MergeArgs { shared, ..a }, out),
         Some(Command::Report(a)) => app::report::execute(&ReportArgs { shared, ..a }, out),

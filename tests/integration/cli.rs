@@ -4,7 +4,8 @@
 //! sample). The bad studies have their own module, `bad_studies.rs`.
 
 use crate::support::{
-    FIXTURES, Out, Scratch, bad_input, close, number_after, ok, small, stdout_json, study,
+    FIXTURES, Out, Scratch, bad_input, close, number_after, ok, read, small, stdout_json, study,
+    wearwork,
 };
 use serde_json::Value;
 use std::path::Path;
@@ -536,4 +537,24 @@ fn bench_quick_reports_every_number() {
     ] {
         assert!(t.stdout.contains(what), "{what}: {}", t.stdout);
     }
+}
+
+/// `wearwork STUDY [options]` (no command) is `wearwork run STUDY [options]`, as the
+/// synopsis `wearwork [run] [STUDY]` says: the same samples, the same report sections.
+#[test]
+fn a_study_without_a_command_is_run() {
+    let t = Scratch::new("default-command");
+    let study = small();
+    let (a, b) = (t.at("plain"), t.at("run"));
+    let plain = wearwork(&[&study, "--samples", "3", "--case", "c1", "--out", &a]);
+    assert_eq!(plain.code, Some(0), "{}", plain.describe());
+    let run = wearwork(&["run", &study, "--samples", "3", "--case", "c1", "--out", &b]);
+    assert_eq!(run.code, Some(0), "{}", run.describe());
+    let csv = |d: &str| read(std::path::Path::new(d).join("c1").join("samples.csv"));
+    assert_eq!(csv(&a), csv(&b));
+    // options before the study work too
+    let c = t.at("options-first");
+    let o = wearwork(&["--samples", "3", "--out", &c, &study]);
+    assert_eq!(o.code, Some(0), "{}", o.describe());
+    assert_eq!(csv(&c), csv(&b));
 }
