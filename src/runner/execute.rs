@@ -115,6 +115,7 @@ fn load_saved(pc: &PreparedCase, file: &CaseFile, opts: &RunOptions) -> Result<V
 /// renders the result (the report layer's `render`) and saves it.
 pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunResult, RunError> {
     let t0 = std::time::Instant::now();
+    let started = store::utc_now();
     let cases = prepare(study, opts)?;
     let out = opts
         .out
@@ -388,6 +389,21 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunResult, RunError
     };
     let wall_s = t0.elapsed().as_secs_f64();
     let date = store::utc_now();
+    // a resumed run keeps the record of the invocations before it
+    let mut invocations = if opts.resume {
+        store::read_json::<Provenance>(&out.join("provenance.json"), "provenance")
+            .map(|p| p.all_invocations())
+            .unwrap_or_default()
+    } else {
+        Vec::new()
+    };
+    invocations.push(store::Invocation {
+        date_utc: started.clone(),
+        threads,
+        wall_time_s: wall_s,
+        samples_computed: computed,
+        resumed: opts.resume,
+    });
     let provenance = Provenance {
         date_utc: Some(date.clone()),
         merged_from: None,
@@ -397,6 +413,8 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunResult, RunError
         threads: Some(threads),
         version: env!("CARGO_PKG_VERSION").into(),
         wall_time_s: Some(wall_s),
+        invocations,
+        shards: Vec::new(),
     };
     write_atomic(&out.join("provenance.json"), &provenance.json()?)?;
     Ok(RunResult {

@@ -166,8 +166,18 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunResult, RunError> {
         expectations: scorecard(&expect, &analysed),
     };
     write_atomic(&out.join("summary.json"), &summary.json()?)?;
+    let shards = dirs
+        .iter()
+        .map(|d| store::ShardProvenance {
+            dir: d.display().to_string(),
+            invocations: read_json::<Provenance>(&d.join("provenance.json"), "provenance")
+                .map(|p| p.all_invocations())
+                .unwrap_or_default(),
+        })
+        .collect();
     let provenance = Provenance {
         merged_from: Some(dirs.iter().map(|d| d.display().to_string()).collect()),
+        shards,
         program: "wearwork".into(),
         version: env!("CARGO_PKG_VERSION").into(),
         ..Default::default()

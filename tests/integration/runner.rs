@@ -741,3 +741,75 @@ fn a_run_never_overwrites_another_studys_or_shards_samples() {
     ok_silent(&a.iter().map(|s| s.as_str()).collect::<Vec<_>>());
     assert_eq!(read(csv_path(&dir)), before);
 }
+
+/// A resumed run says so: provenance.json lists both invocations (the crashed one and the
+/// resume) and the report's provenance has a run-history line with their total wall
+/// time; a merged folder lists its shards and their invocations.
+#[test]
+fn resumed_and_merged_runs_say_how_they_were_made() {
+    let t = Scratch::new("history");
+    let study = small();
+    let dir = t.at("out");
+    let args = [
+        "run",
+        &study,
+        "--samples",
+        "12",
+        "--threads",
+        "1",
+        "--out",
+        &dir,
+        "--resume",
+    ];
+    crashed(&args[..8], 5);
+    let o = ok_silent(&args);
+    assert_eq!(computed(&o), 12 - 5, "{}", o.describe());
+    let p = read_json(Path::new(&dir).join("provenance.json"));
+    let inv = p["invocations"].as_array().expect("invocations");
+    assert_eq!(inv.len(), 1, "the crashed run wrote no provenance: {p}");
+    let html = read(Path::new(&dir).join("index.html"));
+    assert!(
+        html.contains("resumed: ") && html.contains("7 samples computed"),
+        "the report does not say the run was resumed"
+    );
+    // a second resume of the finished run: two recorded invocations
+    ok_silent(&args);
+    let p = read_json(Path::new(&dir).join("provenance.json"));
+    let inv = p["invocations"].as_array().expect("invocations");
+    assert_eq!(inv.len(), 2, "{p}");
+    assert_eq!(inv[0]["samples_computed"], 7);
+    assert_eq!(inv[1]["samples_computed"], 0);
+    assert_eq!(inv[1]["resumed"], true);
+    let html = read(Path::new(&dir).join("index.html"));
+    assert!(
+        html.contains("2 invocations (interrupted and resumed)"),
+        "no run history in the report"
+    );
+    // merged: the shards and their invocations
+    let shards: Vec<String> = (0..2).map(|i| t.at(&format!("s{i}"))).collect();
+    for (i, s) in shards.iter().enumerate() {
+        let shard = format!("{i}/2");
+        ok_silent(&[
+            "run",
+            &study,
+            "--samples",
+            "12",
+            "--threads",
+            "1",
+            "--shard",
+            &shard,
+            "--out",
+            s,
+        ]);
+    }
+    let merged = t.at("merged");
+    let o = wearwork(&["merge", &shards[0], &shards[1], "--out", &merged]);
+    assert!(o.status.success(), "{}", o.describe());
+    let p = read_json(Path::new(&merged).join("provenance.json"));
+    assert_eq!(p["shards"].as_array().map(|a| a.len()), Some(2), "{p}");
+    let html = read(Path::new(&merged).join("index.html"));
+    assert!(
+        html.contains("merged from 2 shards"),
+        "no shard list in the report"
+    );
+}

@@ -98,6 +98,58 @@ pub struct Provenance {
     /// Wall time of the last invocation (s).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wall_time_s: Option<f64>,
+    /// Every invocation that wrote this folder's samples, oldest first (a run interrupted
+    /// and resumed has several); absent in files written before it existed.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub invocations: Vec<Invocation>,
+    /// A merged folder: each shard's own provenance, in the order merged.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub shards: Vec<ShardProvenance>,
+}
+
+/// One invocation of `run` on a folder.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Invocation {
+    /// When it started (`YYYY-MM-DD HH:MM:SS UTC`).
+    pub date_utc: String,
+    /// Worker threads.
+    pub threads: usize,
+    /// Its wall time (s).
+    pub wall_time_s: f64,
+    /// Samples it computed.
+    pub samples_computed: u64,
+    /// Whether it resumed saved work.
+    pub resumed: bool,
+}
+
+/// A shard folder merged into this one.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct ShardProvenance {
+    /// The shard's folder, as given to `merge`.
+    pub dir: String,
+    /// Its invocations (none when its provenance.json was missing or unreadable).
+    #[serde(default)]
+    pub invocations: Vec<Invocation>,
+}
+
+impl Provenance {
+    /// The invocations of this folder: the recorded list, or (a file from before the list
+    /// existed) the one its fields describe.
+    pub fn all_invocations(&self) -> Vec<Invocation> {
+        if !self.invocations.is_empty() {
+            return self.invocations.clone();
+        }
+        match (&self.date_utc, self.threads, self.wall_time_s) {
+            (Some(d), Some(t), Some(w)) => vec![Invocation {
+                date_utc: d.clone(),
+                threads: t,
+                wall_time_s: w,
+                samples_computed: self.samples_computed.unwrap_or(0),
+                resumed: self.resumed.unwrap_or(false),
+            }],
+            _ => Vec::new(),
+        }
+    }
 }
 
 impl Provenance {

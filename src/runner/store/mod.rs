@@ -19,7 +19,9 @@ pub mod files;
 pub mod folder;
 pub mod hooks;
 
-pub use files::{CaseSummary, Provenance, Summary, WbarStats, utc_now, utc_string};
+pub use files::{
+    CaseSummary, Invocation, Provenance, ShardProvenance, Summary, WbarStats, utc_now, utc_string,
+};
 pub use folder::{SavedCase, SavedRun, load_run};
 
 use serde::{Deserialize, Serialize};
