@@ -530,6 +530,8 @@ mod tests {
             e: None,
             response: y,
             regimes: Some(regimes.into_iter().map(String::from).collect()),
+            failed: 0,
+            first_error: None,
         };
         let a = super::super::analyse(&AnalysisSettings::default(), &s, None);
         (s, a)

@@ -92,6 +92,10 @@ pub struct Samples {
     pub response: Vec<f64>,
     /// Motion regime per sample, when the model has one.
     pub regimes: Option<Vec<String>>,
+    /// Samples of the case that failed to simulate (not in the columns above).
+    pub failed: usize,
+    /// The first failed sample's error message, if any.
+    pub first_error: Option<String>,
 }
 
 /// Sensitivity of the response to one variable.
@@ -124,7 +128,7 @@ pub struct VariableSensitivity {
 /// Everything the analysis says about a case.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CaseAnalysis {
-    /// "suitable" / "unsuitable".
+    /// "suitable", "unsuitable", "inconclusive" or "no_verdict" ([`verdict::decide`]).
     pub verdict: String,
     /// Each verdict rule's value, threshold and outcome.
     pub reasons: Vec<verdict::RuleOutcome>,
@@ -171,6 +175,44 @@ pub struct SaltelliRuns {
     pub yab: Vec<Vec<f64>>,
 }
 
+/// A KDE of a non-negative response (W̄ ≥ 0) whose grid starts below 0: reflected at 0
+/// (f̂(x) + f̂(−x) on a grid from 0 to the old end, same number of points), so that the
+/// curve neither extends below 0 nor loses the mass the kernel puts there. A KDE whose
+/// grid starts at or above 0 (every usual case) is left as it is, bit for bit.
+fn reflect_at_zero(kde: &mut pdf::Kde, data: &[f64]) {
+    let h = kde.bandwidth;
+    let (Some(&lo), Some(&hi)) = (kde.grid.first(), kde.grid.last()) else {
+        return;
+    };
+    if lo >= 0.0 || hi <= 0.0 || !(h.is_finite() && h > 0.0) {
+        return;
+    }
+    if data.iter().any(|x| x.is_finite() && *x < 0.0) {
+        return;
+    }
+    let xs: Vec<f64> = data.iter().copied().filter(|x| x.is_finite()).collect();
+    let m = kde.grid.len().max(2);
+    let step = hi / (m - 1) as f64;
+    let norm = 1.0 / (xs.len() as f64 * h * (2.0 * std::f64::consts::PI).sqrt());
+    kde.grid = (0..m)
+        .map(|i| if i == m - 1 { hi } else { step * i as f64 })
+        .collect();
+    kde.density = kde
+        .grid
+        .iter()
+        .map(|&g| {
+            xs.iter()
+                .map(|&x| {
+                    let (a, b) = ((g - x) / h, (g + x) / h);
+                    (-0.5 * a * a).exp() + (-0.5 * b * b).exp()
+                })
+                .sum::<f64>()
+                * norm
+        })
+        .collect();
+    kde.method = format!("{}, reflected at 0", kde.method);
+}
+
 /// Analyse one case.
 pub fn analyse(
     st: &AnalysisSettings,
@@ -178,7 +220,10 @@ pub fn analyse(
     saltelli: Option<&SaltelliRuns>,
 ) -> CaseAnalysis {
     let y = &s.response;
-    let kde = pdf::kde(y, st.bandwidth, st.grid_points);
+    let mut kde = pdf::kde(y, st.bandwidth, st.grid_points);
+    if s.regimes.is_some() {
+        reflect_at_zero(&mut kde, y);
+    }
     let histogram = pdf::histogram(y, st.histogram_bins);
     let m = modes::kde_modes(&kde, st.prominence);
     let disp = verdict::dispersion(y);
@@ -200,7 +245,41 @@ pub fn analyse(
         .iter()
         .filter_map(|n| regimes.get(*n).map(|f| (n.to_string(), *f)))
         .collect();
-    let v = verdict::verdict(&st.verdict, m.count, &regime_list, disp.extremes_ratio);
+    // a resample's mode count: the KDE with the full sample's bandwidth (no new selection)
+    let h = kde.bandwidth;
+    let reflect = s.regimes.is_some();
+    let count_modes = |r: &[f64]| {
+        if !(h.is_finite() && h > 0.0) {
+            return m.count;
+        }
+        let mut k = pdf::kde(r, pdf::Bandwidth::Fixed(h), st.grid_points);
+        if reflect {
+            reflect_at_zero(&mut k, r);
+        }
+        modes::kde_modes(&k, st.prominence).count
+    };
+    let gap_range = s.names.iter().position(|n| n == "g").map(|j| {
+        let c = &s.inputs[j];
+        let lo = c.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = c.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        (lo, hi)
+    });
+    let v = verdict::decide(
+        &st.verdict,
+        m.count,
+        &regime_list,
+        disp.extremes_ratio,
+        &verdict::DecideInput {
+            response: y,
+            regimes: s.regimes.as_deref(),
+            failed: s.failed,
+            first_error: s.first_error.as_deref(),
+            gap_range,
+            bootstrap: st.bootstrap,
+            seed: st.seed,
+        },
+        &count_modes,
+    );
     let reps = verdict::representatives(y, &m)
         .into_iter()
         .map(|(label, role, i)| verdict::Representative {

@@ -167,6 +167,13 @@ pub struct VerdictRules {
     /// max/min of W̄ at most this.
     #[serde(default = "default_extremes")]
     pub max_extremes_ratio: f64,
+    /// Fewer successful samples than this: the verdict is `inconclusive` (default 30).
+    #[serde(default = "default_min_samples")]
+    pub min_samples: usize,
+    /// The verdict is `inconclusive` when the cheap rules, recomputed on bootstrap
+    /// resamples, give another verdict in more than this share of them (default 0.1).
+    #[serde(default = "default_max_flip_share")]
+    pub max_flip_share: f64,
 }
 
 fn default_max_modes() -> usize {
@@ -178,6 +185,33 @@ fn default_dominant() -> f64 {
 fn default_extremes() -> f64 {
     5.0
 }
+fn default_min_samples() -> usize {
+    MIN_SAMPLES
+}
+fn default_max_flip_share() -> f64 {
+    MAX_FLIP_SHARE
+}
+
+/// Serialised verdict words (`verdict` in summary.json): the test is suitable.
+pub const SUITABLE: &str = "suitable";
+/// The test is unsuitable (several regimes or a wide spread of W̄).
+pub const UNSUITABLE: &str = "unsuitable";
+/// The verdict is not stable under resampling, or rests on too few samples.
+pub const INCONCLUSIVE: &str = "inconclusive";
+/// Nothing to judge: every sample failed, no sample touches the support, or W̄ = 0 for all.
+pub const NO_VERDICT: &str = "no_verdict";
+/// Default of `analysis.verdict.min_samples`.
+pub const MIN_SAMPLES: usize = 30;
+/// Default of `analysis.verdict.max_flip_share`.
+pub const MAX_FLIP_SHARE: f64 = 0.1;
+/// An unstable verdict suggests this many times the current sample count (the bootstrap
+/// spread of a statistic shrinks as 1/√n: four times the samples halve it).
+pub const SETTLE_FACTOR: usize = 4;
+
+/// The verdict word as people read it (`no_verdict` → "no verdict").
+pub fn verdict_words(v: &str) -> String {
+    v.replace('_', " ")
+}
 
 impl Default for VerdictRules {
     fn default() -> Self {
@@ -185,6 +219,8 @@ impl Default for VerdictRules {
             max_modes: default_max_modes(),
             min_dominant_regime: default_dominant(),
             max_extremes_ratio: default_extremes(),
+            min_samples: default_min_samples(),
+            max_flip_share: default_max_flip_share(),
         }
     }
 }
@@ -192,7 +228,10 @@ impl Default for VerdictRules {
 /// One rule's outcome, kept so that the report can say why in words.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RuleOutcome {
-    /// Rule name: `modes`, `dominant_regime` or `extremes_ratio`.
+    /// Rule name: `modes`, `dominant_regime` or `extremes_ratio`; for the outcomes that
+    /// say no, `samples` (none succeeded), `contact` (none touches the support),
+    /// `wbar_zero` (W̄ = 0 for all), `min_samples` (too few) or `stability` (the share of
+    /// bootstrap resamples giving another verdict).
     pub rule: String,
     /// The case's value of the measure.
     pub value: f64,
@@ -207,7 +246,7 @@ pub struct RuleOutcome {
 /// The verdict on a case and the rules behind it.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Verdict {
-    /// "suitable" or "unsuitable".
+    /// [`SUITABLE`], [`UNSUITABLE`], [`INCONCLUSIVE`] or [`NO_VERDICT`].
     pub verdict: String,
     /// Each rule's outcome.
     pub reasons: Vec<RuleOutcome>,
@@ -262,16 +301,23 @@ pub fn verdict(
         value: extremes_ratio,
         threshold: rules.max_extremes_ratio,
         pass: extremes_ratio <= rules.max_extremes_ratio,
-        text: format!(
-            "the largest W̄ is {:.1} times the smallest ({} {})",
-            extremes_ratio,
-            if extremes_ratio <= rules.max_extremes_ratio {
-                "at most"
-            } else {
-                "more than"
-            },
-            rules.max_extremes_ratio
-        ),
+        text: if extremes_ratio.is_finite() {
+            format!(
+                "the largest W̄ is {:.1} times the smallest ({} {})",
+                extremes_ratio,
+                if extremes_ratio <= rules.max_extremes_ratio {
+                    "at most"
+                } else {
+                    "more than"
+                },
+                rules.max_extremes_ratio
+            )
+        } else {
+            format!(
+                "the smallest W̄ is 0 (or not positive), so the spread max/min is unbounded (more than {})",
+                rules.max_extremes_ratio
+            )
+        },
     };
     let reasons = vec![r_modes, r_regime, r_ratio];
     Verdict {
@@ -283,6 +329,224 @@ pub fn verdict(
         .into(),
         reasons,
     }
+}
+
+/// What [`decide`] reads besides the full-sample rule values.
+pub struct DecideInput<'a> {
+    /// The successful samples' response (W̄, mW), index order.
+    pub response: &'a [f64],
+    /// Their motion regimes (None: a model without regimes).
+    pub regimes: Option<&'a [String]>,
+    /// Samples of the case that failed to simulate.
+    pub failed: usize,
+    /// The first failure's message, if any.
+    pub first_error: Option<&'a str>,
+    /// The range of the gap g (m) over the samples, when it is a random variable.
+    pub gap_range: Option<(f64, f64)>,
+    /// Bootstrap resamples for the stability check (0: none).
+    pub bootstrap: usize,
+    /// The analysis seed.
+    pub seed: u64,
+}
+
+/// The mode count of a resample: the KDE with the full sample's bandwidth `h` (no new
+/// bandwidth selection, which is the costly and noisy part) and its peaks.
+pub type ModeCounter<'a> = dyn Fn(&[f64]) -> usize + Sync + 'a;
+
+fn rule(rule: &str, value: f64, threshold: f64, pass: bool, text: String) -> RuleOutcome {
+    RuleOutcome {
+        rule: rule.into(),
+        value,
+        threshold,
+        pass,
+        text,
+    }
+}
+
+/// The verdict with its outcomes that say no.
+///
+/// * **no verdict** ([`NO_VERDICT`]): no successful sample; or every sample's regime is
+///   `no_contact`; or W̄ = 0 for every sample. One reason, in words.
+/// * **inconclusive** ([`INCONCLUSIVE`]): fewer than `rules.min_samples` successful
+///   samples; or the verdict, recomputed on `input.bootstrap` resamples (with replacement,
+///   stream `verdict-bootstrap`/b of the analysis seed, collected in order then counted),
+///   differs from the full-sample one in more than `rules.max_flip_share` of them; the
+///   reason states the share and suggests [`SETTLE_FACTOR`] × the current count.
+///   Only the cheap deciding rules are recomputed on a resample: the mode count of a KDE
+///   with the full sample's bandwidth (`count_modes`), the dominant regime's share and
+///   max/min. Nothing else of the analysis (dip test, ISJ bandwidth, sensitivity) reruns.
+/// * otherwise suitable / unsuitable by [`verdict`], unchanged; a `stability` reason
+///   (passing) is added.
+pub fn decide(
+    rules: &VerdictRules,
+    modes: usize,
+    regimes: &[(String, f64)],
+    extremes_ratio: f64,
+    input: &DecideInput,
+    count_modes: &ModeCounter,
+) -> Verdict {
+    let n = input.response.len();
+    let no = |r: RuleOutcome| Verdict {
+        verdict: NO_VERDICT.into(),
+        reasons: vec![r],
+    };
+    if n == 0 {
+        let total = input.failed;
+        let err = input
+            .first_error
+            .filter(|e| {
+                !e.contains("NaN")
+                    && !e
+                        .split_whitespace()
+                        .any(|w| w.contains("inf") && !w.contains("infinite"))
+            })
+            .map(|e| format!(" (the first: {e})"))
+            .unwrap_or_default();
+        return no(rule(
+            "samples",
+            0.0,
+            1.0,
+            false,
+            if total == 0 {
+                "no sample was run, so there is nothing to judge".into()
+            } else {
+                format!(
+                    "every one of the {total} samples failed to simulate, so there is nothing to judge; the failed samples and their errors are in samples.csv{err}"
+                )
+            },
+        ));
+    }
+    if let Some(r) = input.regimes
+        && !r.is_empty()
+        && r.iter().all(|g| g == "no_contact")
+    {
+        let gap = match input.gap_range {
+            Some((lo, hi)) if lo.is_finite() && hi.is_finite() => {
+                if lo == hi {
+                    format!(" (g = {lo:.4} m)")
+                } else {
+                    format!(" ({lo:.4}–{hi:.4} m)")
+                }
+            }
+            _ => String::new(),
+        };
+        return no(rule(
+            "contact",
+            0.0,
+            0.0,
+            false,
+            format!(
+                "the tube never touches the support in any of the {n} samples: the gap{gap} is larger than any displacement of the tube (is the gap in metres?)"
+            ),
+        ));
+    }
+    if input.response.iter().all(|w| *w == 0.0) {
+        return no(rule(
+            "wbar_zero",
+            0.0,
+            0.0,
+            false,
+            format!("W̄ is 0 in every one of the {n} samples: there is no wear work to judge"),
+        ));
+    }
+    let mut v = verdict(rules, modes, regimes, extremes_ratio);
+    if n < rules.min_samples {
+        v.reasons.insert(
+            0,
+            rule(
+                "min_samples",
+                n as f64,
+                rules.min_samples as f64,
+                false,
+                format!(
+                    "only {n} successful samples, fewer than the {} the verdict needs (analysis.verdict.min_samples): run at least {} samples to settle it",
+                    rules.min_samples,
+                    rules.min_samples + input.failed
+                ),
+            ),
+        );
+        v.verdict = INCONCLUSIVE.into();
+        return v;
+    }
+    if input.bootstrap == 0 {
+        return v;
+    }
+    let full_suitable = v.verdict == SUITABLE;
+    let words: Vec<bool> = (0..input.bootstrap as u64)
+        .map(|b| {
+            let mut rng = crate::rng::stream(input.seed, "verdict-bootstrap", b);
+            let pick: Vec<usize> = (0..n)
+                .map(|_| ((crate::rng::open01(&mut rng) * n as f64) as usize).min(n - 1))
+                .collect();
+            resample_suitable(rules, input, &pick, count_modes)
+        })
+        .collect();
+    let flips = words.iter().filter(|s| **s != full_suitable).count();
+    let share = flips as f64 / words.len() as f64;
+    let other = if full_suitable { UNSUITABLE } else { SUITABLE };
+    if share > rules.max_flip_share {
+        v.reasons.insert(
+            0,
+            rule(
+                "stability",
+                share,
+                rules.max_flip_share,
+                false,
+                format!(
+                    "the verdict is not stable: {} would come out {other} in {:.0} % of {} bootstrap resamples of the {n} samples (more than {:.0} %); at least {} samples ({SETTLE_FACTOR} × {n}, which halves the sampling noise) should settle it",
+                    v.verdict,
+                    100.0 * share,
+                    words.len(),
+                    100.0 * rules.max_flip_share,
+                    SETTLE_FACTOR * n
+                ),
+            ),
+        );
+        v.verdict = INCONCLUSIVE.into();
+    } else {
+        v.reasons.push(rule(
+            "stability",
+            share,
+            rules.max_flip_share,
+            true,
+            format!(
+                "the verdict holds in {:.0} % of {} bootstrap resamples",
+                100.0 * (1.0 - share),
+                words.len()
+            ),
+        ));
+    }
+    v
+}
+
+/// Whether the cheap rules call the resample `pick` (positions in the sample) suitable.
+fn resample_suitable(
+    rules: &VerdictRules,
+    input: &DecideInput,
+    pick: &[usize],
+    count_modes: &ModeCounter,
+) -> bool {
+    let y: Vec<f64> = pick.iter().map(|&i| input.response[i]).collect();
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for w in y.iter().filter(|w| w.is_finite()) {
+        lo = lo.min(*w);
+        hi = hi.max(*w);
+    }
+    let ratio = if lo > 0.0 { hi / lo } else { f64::INFINITY };
+    if ratio.is_nan() || ratio > rules.max_extremes_ratio {
+        return false;
+    }
+    if let Some(r) = input.regimes {
+        let mut counts: std::collections::BTreeMap<&str, usize> = Default::default();
+        for &i in pick {
+            *counts.entry(r[i].as_str()).or_default() += 1;
+        }
+        let dom = counts.values().copied().max().unwrap_or(0) as f64 / pick.len() as f64;
+        if dom < rules.min_dominant_regime {
+            return false;
+        }
+    }
+    count_modes(&y) <= rules.max_modes
 }
 
 #[cfg(test)]
@@ -334,5 +598,171 @@ mod tests {
         assert_eq!(d.mean, 2.5);
         assert!((d.sd - (5.0f64 / 3.0).sqrt()).abs() < 1e-15);
         assert_eq!(d.q50, 2.5);
+    }
+}
+
+#[cfg(test)]
+mod decide_tests {
+    use super::super::{modes, pdf};
+    use super::*;
+
+    /// n points of a two-group sample (deterministic normal quantiles): a share `w` of
+    /// them around 100 + `d`, the rest around 100, each with sd 5.
+    fn two_groups(n: usize, d: f64, w: f64) -> Vec<f64> {
+        let k = (w * n as f64).round() as usize;
+        let q = |i: usize, m: usize| {
+            // a crude normal quantile: the logistic approximation, enough for a test
+            let p = (i as f64 + 0.5) / m as f64;
+            (p / (1.0 - p)).ln() / 1.702
+        };
+        let mut y: Vec<f64> = (0..n - k).map(|i| 100.0 + 5.0 * q(i, n - k)).collect();
+        y.extend((0..k).map(|i| 100.0 + d + 5.0 * q(i, k)));
+        y
+    }
+
+    fn run(y: &[f64], bootstrap: usize) -> Verdict {
+        let h = 4.0;
+        let count =
+            |r: &[f64]| modes::kde_modes(&pdf::kde(r, pdf::Bandwidth::Fixed(h), 512), 0.05).count;
+        let regimes = vec!["impact_sliding".to_string(); y.len()];
+        let d = dispersion(y);
+        decide(
+            &VerdictRules::default(),
+            count(y),
+            &[("impact_sliding".into(), 1.0)],
+            d.extremes_ratio,
+            &DecideInput {
+                response: y,
+                regimes: Some(&regimes),
+                failed: 0,
+                first_error: None,
+                gap_range: None,
+                bootstrap,
+                seed: 7,
+            },
+            &count,
+        )
+    }
+
+    fn no_nan_inf(v: &Verdict) {
+        for r in &v.reasons {
+            assert!(
+                !r.text.contains("NaN") && !r.text.contains("inf"),
+                "{}",
+                r.text
+            );
+        }
+    }
+
+    #[test]
+    fn a_clear_unimodal_sample_is_stable_and_suitable() {
+        let y = two_groups(200, 0.0, 0.5);
+        let v = run(&y, 200);
+        assert_eq!(v.verdict, SUITABLE, "{v:?}");
+        let s = v.reasons.iter().find(|r| r.rule == "stability").unwrap();
+        assert!(s.pass && s.value <= 0.1, "{s:?}");
+        no_nan_inf(&v);
+    }
+
+    #[test]
+    fn a_borderline_bimodal_sample_is_inconclusive_with_its_flip_share() {
+        let y = two_groups(60, BORDER, 0.3);
+        let v = run(&y, 200);
+        let s = v.reasons.iter().find(|r| r.rule == "stability").unwrap();
+        eprintln!("{v:?}");
+        assert_eq!(v.verdict, INCONCLUSIVE, "{v:?}");
+        assert!(!s.pass && s.value > 0.1 && s.value < 0.9, "{s:?}");
+        assert!(
+            s.text.contains("bootstrap resamples") && s.text.contains("at least 240 samples"),
+            "{}",
+            s.text
+        );
+        // deterministic
+        assert_eq!(v, run(&y, 200));
+        no_nan_inf(&v);
+    }
+
+    const BORDER: f64 = 16.0;
+
+    #[test]
+    fn too_few_samples_is_inconclusive() {
+        let y = two_groups(4, 0.0, 0.5);
+        let v = run(&y, 100);
+        assert_eq!(v.verdict, INCONCLUSIVE);
+        assert_eq!(v.reasons[0].rule, "min_samples");
+        assert!(
+            v.reasons[0]
+                .text
+                .contains("only 4 successful samples, fewer than the 30"),
+            "{}",
+            v.reasons[0].text
+        );
+    }
+
+    #[test]
+    fn nothing_to_judge_is_no_verdict_in_words() {
+        let rules = VerdictRules::default();
+        let count = |_: &[f64]| 1;
+        let base = DecideInput {
+            response: &[],
+            regimes: None,
+            failed: 8,
+            first_error: Some("sample 0: simulation diverged at t = 0.0006 s"),
+            gap_range: None,
+            bootstrap: 10,
+            seed: 0,
+        };
+        let v = decide(&rules, 0, &[], f64::NAN, &base, &count);
+        assert_eq!(v.verdict, NO_VERDICT);
+        assert!(
+            v.reasons[0]
+                .text
+                .contains("every one of the 8 samples failed"),
+            "{}",
+            v.reasons[0].text
+        );
+        let zeros = [0.0; 5];
+        let nc = vec!["no_contact".to_string(); 5];
+        let v = decide(
+            &rules,
+            1,
+            &[("no_contact".into(), 1.0)],
+            f64::INFINITY,
+            &DecideInput {
+                response: &zeros,
+                regimes: Some(&nc),
+                gap_range: Some((1.1, 1.3)),
+                failed: 0,
+                ..base
+            },
+            &count,
+        );
+        assert_eq!(v.verdict, NO_VERDICT);
+        assert!(
+            v.reasons[0].text.contains("never touches the support"),
+            "{}",
+            v.reasons[0].text
+        );
+        let v = decide(
+            &rules,
+            1,
+            &[],
+            f64::INFINITY,
+            &DecideInput {
+                response: &zeros,
+                regimes: None,
+                failed: 0,
+                ..base
+            },
+            &count,
+        );
+        assert_eq!(v.verdict, NO_VERDICT);
+        assert_eq!(v.reasons[0].rule, "wbar_zero");
+        for v in [
+            verdict(&rules, 1, &[], f64::INFINITY),
+            verdict(&rules, 1, &[], f64::NAN),
+        ] {
+            no_nan_inf(&v);
+        }
     }
 }

@@ -66,12 +66,22 @@ pub enum AppError {
         /// The run's report (`DIR/index.html`).
         report: PathBuf,
     },
+    /// `run` / `merge`: every sample of a case failed to simulate (the run folder, with
+    /// each sample's error in its samples.csv, is written).
+    #[error("every sample of case{} {} failed to simulate: their errors are in {}", if cases.len() == 1 { "" } else { "s" }, cases.join(", "), cases.iter().map(|c| dir.join(c).join("samples.csv").display().to_string()).collect::<Vec<_>>().join(", "))]
+    AllFailed {
+        /// The cases with no successful sample.
+        cases: Vec<String>,
+        /// The run folder.
+        dir: PathBuf,
+    },
 }
 
 impl AppError {
     /// The exit code (README "Commands"): 0 ok, 1 a failure of the machine (a write
     /// refused, disk full) or a regression, 2 bad input (the study, the command line,
-    /// saved work that cannot be resumed). Clap's own parse errors exit 2 before this.
+    /// saved work that cannot be resumed), 3 a run whose every sample of some case failed
+    /// (the folder is written). Clap's own parse errors exit 2 before this.
     pub fn exit_code(&self) -> u8 {
         match self {
             // a study file that cannot be read, or is not a valid study; a bad --set
@@ -119,6 +129,8 @@ impl AppError {
             AppError::Json { .. } => 1,
             // `regress` found a regression
             AppError::Regression { .. } => 1,
+            // `run` / `merge`: no sample of some case simulated (folder written)
+            AppError::AllFailed { .. } => 3,
         }
     }
 

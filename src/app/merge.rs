@@ -19,5 +19,6 @@ pub fn execute(args: &MergeArgs, out: &mut impl Write) -> Result<ExitCode, AppEr
     out.write_all(super::run::summary_text(&merged.summary, dest).as_bytes())?;
     let html = super::save_report(&merged)?;
     writeln!(out, "report: {}", html.display())?;
+    super::run::all_failed(&merged.summary, dest)?;
     Ok(ExitCode::SUCCESS)
 }

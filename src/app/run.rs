@@ -51,7 +51,26 @@ pub fn execute(args: &RunArgs, out: &mut impl Write) -> Result<ExitCode, AppErro
         report.threads,
         if report.threads == 1 { "" } else { "s" }
     )?;
+    all_failed(&report.summary, &report.out)?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// A case whose every sample failed (after the run folder is written): exit code 3.
+pub fn all_failed(s: &Summary, out: &Path) -> Result<(), AppError> {
+    let cases: Vec<String> = s
+        .cases
+        .iter()
+        .filter(|c| c.done > 0 && c.failed == c.done)
+        .map(|c| c.name.clone())
+        .collect();
+    if cases.is_empty() {
+        Ok(())
+    } else {
+        Err(AppError::AllFailed {
+            cases,
+            dir: out.to_path_buf(),
+        })
+    }
 }
 
 /// What `run` and `merge` print: one block per case.
@@ -88,7 +107,37 @@ pub fn summary_text(s: &Summary, out: &Path) -> String {
             let _ = writeln!(o, "    regimes: {}", regimes.join(", "));
         }
         if let Some(v) = c.analysis.get("verdict").and_then(|v| v.as_str()) {
-            let _ = writeln!(o, "    verdict: {v}");
+            // the report's summary line: the first failing reason (the first reason when
+            // every rule passes)
+            let reasons: Vec<(&str, bool)> = c
+                .analysis
+                .get("reasons")
+                .and_then(|r| r.as_array())
+                .map(|a| {
+                    a.iter()
+                        .filter_map(|r| {
+                            Some((
+                                r.get("text")?.as_str()?,
+                                r.get("pass")?.as_bool().unwrap_or(false),
+                            ))
+                        })
+                        .collect()
+                })
+                .unwrap_or_default();
+            let first = reasons
+                .iter()
+                .find(|r| !r.1)
+                .or(reasons.first())
+                .map(|r| r.0);
+            let word = crate::analysis::verdict::verdict_words(v);
+            match first {
+                Some(r) => {
+                    let _ = writeln!(o, "    verdict: {word}: {r}");
+                }
+                None => {
+                    let _ = writeln!(o, "    verdict: {word}");
+                }
+            }
         }
     }
     if let Some(sc) = &s.expectations {

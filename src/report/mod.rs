@@ -106,6 +106,8 @@ struct CaseView {
     name: String,
     description_html: String,
     verdict: String,
+    /// The serialised verdict (CSS class of the badge).
+    verdict_class: String,
     suitable: bool,
     reasons: Vec<(String, bool)>,
     summary_line: String,
@@ -1051,7 +1053,15 @@ fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseView {
         })
         .collect();
     let reasons: Vec<(String, bool)> = a.reasons.iter().map(|r| (r.text.clone(), r.pass)).collect();
-    let summary_line = {
+    let word = analysis::verdict::verdict_words(&a.verdict);
+    let conclusive =
+        a.verdict == analysis::verdict::SUITABLE || a.verdict == analysis::verdict::UNSUITABLE;
+    let summary_line = if !conclusive {
+        format!(
+            "{word}: {}",
+            a.reasons.first().map(|r| r.text.as_str()).unwrap_or("")
+        )
+    } else {
         let failing: Vec<&str> = a
             .reasons
             .iter()
@@ -1076,7 +1086,8 @@ fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseView {
         name: rc.name.clone(),
         description_html: markdown::to_html(&rc.description),
         suitable: a.verdict == "suitable",
-        verdict: a.verdict.clone(),
+        verdict_class: a.verdict.clone(),
+        verdict: word,
         reasons,
         summary_line,
         samples: cs.done,

@@ -137,6 +137,12 @@ pub fn analyse_case(id: &CaseIdentity, rows: &[Row]) -> (CaseSummary, Option<Ana
         {
             // `regimes` is already a field of the summary
             analysis = m.into_iter().filter(|(k, _)| k != "regimes").collect();
+        } else if ok.is_empty() {
+            // no statistics, but the verdict (no_verdict) and its reason
+            analysis.insert("verdict".into(), a.verdict.clone().into());
+            if let Ok(r) = serde_json::to_value(&a.reasons) {
+                analysis.insert("reasons".into(), r);
+            }
         }
         analysed = Some(Analysed {
             name: id.case.clone(),
@@ -186,6 +192,11 @@ pub fn analysis_input(
         inputs: vec![Vec::new(); n_inputs],
         e: regimes.as_ref().map(|_| Vec::new()),
         regimes,
+        failed: rows.iter().filter(|r| !r.error.is_empty()).count(),
+        first_error: rows
+            .iter()
+            .find(|r| !r.error.is_empty())
+            .map(|r| format!("sample {}: {}", r.index, r.error)),
         ..Default::default()
     };
     for r in rows.iter().filter(|r| r.error.is_empty() && role(r) <= 1) {

@@ -12,3 +12,4 @@ mod report;
 mod runner;
 mod studies;
 mod support;
+mod verdict;

@@ -1,0 +1,157 @@
+//! Verdicts that can say no (issue 15 point 2): small throw-away studies made from
+//! `tests/fixtures/small.yaml`, run through the binary — every sample failed, a gap typed
+//! in millimetres, too few samples.
+
+use crate::support::{Scratch, read, read_json, small, wearwork};
+use serde_json::Value;
+
+/// `small.yaml` with `from` replaced by `to` (each must occur), written into `scratch`.
+fn variant(scratch: &Scratch, name: &str, edits: &[(&str, &str)]) -> String {
+    let mut s = read(small());
+    for (from, to) in edits {
+        assert!(s.contains(from), "{from} not in small.yaml");
+        s = s.replace(from, to);
+    }
+    let p = scratch.join(name);
+    std::fs::write(&p, s).unwrap();
+    p.display().to_string()
+}
+
+/// The words of the report's text (tags, style and the study listing removed).
+fn words_of_report(html: &str) -> Vec<String> {
+    let mut text = String::new();
+    let mut in_tag = false;
+    let body = html.split("</style>").last().unwrap_or(html);
+    for ch in body.chars() {
+        match ch {
+            '<' => in_tag = true,
+            '>' => {
+                in_tag = false;
+                text.push(' ');
+            }
+            c if !in_tag => text.push(c),
+            _ => {}
+        }
+    }
+    text.split(|c: char| !c.is_alphanumeric())
+        .filter(|w| !w.is_empty())
+        .map(String::from)
+        .collect()
+}
+
+fn assert_no_nan_inf(html: &str) {
+    let w = words_of_report(html);
+    for bad in ["NaN", "nan", "inf", "Inf", "infinity"] {
+        assert!(!w.iter().any(|x| x == bad), "the report says {bad}");
+    }
+    assert!(!html.contains('∞'), "the report says ∞");
+}
+
+/// Run a study; (exit code, stdout, summary.json case 0, index.html).
+fn run(study: &str, scratch: &Scratch, samples: &str) -> (Option<i32>, String, Value, String) {
+    let out = scratch.at("out");
+    let o = wearwork(&[
+        "run",
+        study,
+        "--samples",
+        samples,
+        "--threads",
+        "2",
+        "--out",
+        &out,
+    ]);
+    assert!(!o.stderr.contains("panicked"), "{}", o.describe());
+    let summary = read_json(scratch.join("out/summary.json"));
+    let html = read(scratch.join("out/index.html"));
+    (
+        o.code,
+        o.stdout.clone() + &o.stderr,
+        summary["cases"][0].clone(),
+        html,
+    )
+}
+
+fn first_reason(c: &Value) -> String {
+    c["reasons"][0]["text"]
+        .as_str()
+        .unwrap_or_default()
+        .to_string()
+}
+
+#[test]
+fn every_sample_failed_exits_3_with_no_verdict() {
+    let scratch = Scratch::new("verdict-all-failed");
+    // the gyration radius in millimetres: every sample diverges
+    let study = variant(&scratch, "failed.yaml", &[("  r: 0.02", "  r: 25")]);
+    let (code, text, c, html) = run(&study, &scratch, "6");
+    assert_eq!(code, Some(3), "{text}");
+    assert_eq!(c["verdict"], "no_verdict", "{c}");
+    let r = first_reason(&c);
+    assert!(
+        r.contains("every one of the 6 samples failed to simulate"),
+        "{r}"
+    );
+    assert!(
+        text.contains(&format!("verdict: no verdict: {r}")),
+        "{text}"
+    );
+    assert!(
+        text.contains("error: every sample of case c1 failed"),
+        "{text}"
+    );
+    assert!(html.contains(&r), "the verdict box lacks the reason");
+    assert_no_nan_inf(&html);
+}
+
+#[test]
+fn a_gap_in_millimetres_never_touches_and_has_no_verdict() {
+    let scratch = Scratch::new("verdict-gap-mm");
+    let study = variant(
+        &scratch,
+        "gap.yaml",
+        &[
+            ("  gap: 0.925e-3", "  gap: 1.2"),
+            (
+                "g: {uniform: {min: 0.85e-3, max: 1.0e-3}}",
+                "g: {uniform: {min: 1.1, max: 1.3}}",
+            ),
+        ],
+    );
+    let (code, text, c, html) = run(&study, &scratch, "8");
+    assert_eq!(code, Some(0), "{text}");
+    assert_eq!(c["verdict"], "no_verdict", "{c}");
+    let r = first_reason(&c);
+    assert!(r.contains("never touches"), "{r}");
+    assert!(
+        text.contains(&format!("verdict: no verdict: {r}")),
+        "{text}"
+    );
+    assert!(html.contains(&r));
+    assert_no_nan_inf(&html);
+    // the density of W̄ ≥ 0 does not extend below 0
+    let grid = c["kde"]["grid"].as_array().unwrap();
+    assert!(
+        grid.iter().all(|g| g.as_f64().unwrap() >= 0.0),
+        "{:?}",
+        &grid[..3]
+    );
+}
+
+#[test]
+fn four_samples_are_inconclusive() {
+    let scratch = Scratch::new("verdict-four");
+    let (code, text, c, html) = run(&small(), &scratch, "4");
+    assert_eq!(code, Some(0), "{text}");
+    assert_eq!(c["verdict"], "inconclusive", "{c}");
+    let r = first_reason(&c);
+    assert!(
+        r.contains("only 4 successful samples, fewer than the 30"),
+        "{r}"
+    );
+    assert!(
+        text.contains(&format!("verdict: inconclusive: {r}")),
+        "{text}"
+    );
+    assert!(html.contains(&r));
+    assert_no_nan_inf(&html);
+}
