@@ -134,11 +134,18 @@ fn summary_has_the_analysis_keys() {
             assert!(c.get(key).is_some(), "case {} lacks `{key}`", c["name"]);
         }
         let v = c["verdict"].as_str().unwrap();
-        assert!(v == "suitable" || v == "unsuitable");
+        // 24 samples: fewer than the 30 a verdict needs (analysis.verdict.min_samples)
+        assert_eq!(v, "inconclusive");
         let reasons = c["reasons"].as_array().unwrap();
-        assert_eq!(reasons.len(), 3);
-        let all_pass = reasons.iter().all(|r| r["pass"].as_bool().unwrap());
-        assert_eq!(all_pass, v == "suitable");
+        let rules: Vec<&str> = reasons
+            .iter()
+            .map(|r| r["rule"].as_str().unwrap())
+            .collect();
+        assert_eq!(
+            rules,
+            ["min_samples", "modes", "dominant_regime", "extremes_ratio"]
+        );
+        assert!(!reasons[0]["pass"].as_bool().unwrap());
         // one entry per random variable, plus e (x and y vary)
         let names: Vec<&str> = c["sensitivity"]
             .as_array()
