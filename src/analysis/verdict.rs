@@ -493,7 +493,7 @@ pub fn decide(
                 rules.max_flip_share,
                 false,
                 format!(
-                    "the verdict is not stable: {} would come out {other} in {:.0} % of {} bootstrap resamples of the {n} samples (more than {:.0} %); at least {} samples ({SETTLE_FACTOR} × {n}, which halves the sampling noise) should settle it",
+                    "the verdict is not stable: the {n} samples say {}, but {:.0} % of {} bootstrap resamples of them say {other} (more than {:.0} %); at least {} samples ({SETTLE_FACTOR} × {n}, which halves the sampling noise) should settle it",
                     v.verdict,
                     100.0 * share,
                     words.len(),
@@ -669,7 +669,6 @@ mod decide_tests {
         let y = two_groups(60, BORDER, 0.3);
         let v = run(&y, 200);
         let s = v.reasons.iter().find(|r| r.rule == "stability").unwrap();
-        eprintln!("{v:?}");
         assert_eq!(v.verdict, INCONCLUSIVE, "{v:?}");
         assert!(!s.pass && s.value > 0.1 && s.value < 0.9, "{s:?}");
         assert!(
