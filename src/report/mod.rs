@@ -33,16 +33,6 @@ pub enum ReportError {
 /// The embedded template.
 pub const REPORT_TEMPLATE: &str = include_str!("../../templates/report.html");
 
-/// The paper's Table 1 (modal data in water): f (Hz), m (kg), k (N/m), ξ.
-pub const PAPER_TABLE_1: [(f64, f64, f64, f64); 6] = [
-    (11.1, 0.83, 4.04e3, 0.0037),
-    (96.0, 0.45, 1.64e5, 0.0142),
-    (239.0, 0.25, 5.64e5, 0.015),
-    (500.0, 0.22, 2.16e6, 0.015),
-    (1010.0, 0.17, 6.85e6, 0.015),
-    (1780.0, 0.16, 2.00e7, 0.015),
-];
-
 #[derive(Serialize)]
 struct ModeRow {
     n: usize,
@@ -52,10 +42,11 @@ struct ModeRow {
     xi: String,
     phi_c: String,
     phi_d: String,
-    paper_f: String,
-    paper_m: String,
-    paper_k: String,
-    paper_xi: String,
+    /// The study's reference table, same row (empty: none, or the table is shorter).
+    ref_f: String,
+    ref_m: String,
+    ref_k: String,
+    ref_xi: String,
 }
 
 #[derive(Serialize)]
@@ -166,6 +157,12 @@ struct Context {
     basis_source: String,
     normalisation: String,
     modal_table: Vec<ModeRow>,
+    /// The name of the reference's modal table beside the basis (empty: none).
+    ref_table: String,
+    /// The sentence introducing the reference table (empty: none).
+    ref_table_text: String,
+    /// Section titles and figure captions: the study's reference cited, or neutral.
+    captions: Captions,
     fixed: Vec<Param>,
     case_names: Vec<String>,
     random_table: Vec<VarRow>,
@@ -178,6 +175,73 @@ struct Context {
     /// Suitability maps, one per sweep.
     sweeps: Vec<SweepView>,
     provenance: Prov,
+}
+
+/// The titles and captions of the report that may cite the study's reference: each the
+/// neutral text, with "(as in Fig. N of SOURCE)" only when the study declares that figure.
+#[derive(Serialize)]
+struct Captions {
+    random_title: String,
+    assumptions_title: String,
+    pdf: String,
+    measured: String,
+    scatter: String,
+    orbits: String,
+    forces: String,
+    convergence: String,
+}
+
+impl Captions {
+    fn of(reference: Option<&crate::study::schema::Reference>, rig: bool) -> Captions {
+        let cite = |label: Option<&String>| match (reference, label) {
+            (Some(r), Some(l)) => format!(" (as in {l} of {})", r.source),
+            _ => String::new(),
+        };
+        let figs = reference.map(|r| &r.figures);
+        let fig = |f: fn(&crate::study::schema::ReferenceFigures) -> &Option<String>| {
+            cite(figs.and_then(|x| f(x).as_ref()))
+        };
+        Captions {
+            random_title: match reference.and_then(|r| r.variables_table.as_ref().map(|t| (r, t))) {
+                Some((r, t)) => format!("Random variables (in the layout of {t} of {})", r.source),
+                None => "Random variables".into(),
+            },
+            assumptions_title: match reference {
+                Some(r) => format!("Assumptions not settled by {}", r.source),
+                None => "Assumptions".into(),
+            },
+            pdf: format!(
+                "Histogram and kernel density estimate of {}{}, each sample as a tick on the axis",
+                if rig { "W̄" } else { "the response y" },
+                fig(|f| &f.pdf)
+            ),
+            measured: format!("; “test” is the measured result{}", fig(|f| &f.measured)),
+            scatter: if rig {
+                format!(
+                    ", one point per sample, coloured by type of motion{}",
+                    fig(|f| &f.scatter)
+                )
+            } else {
+                format!(", one point per sample{}", fig(|f| &f.scatter))
+            },
+            orbits: format!(
+                "Tube orbit at the support, inside the clearance circle{}",
+                fig(|f| &f.orbits)
+            ),
+            forces: format!(
+                "Normal contact force over the last four drive cycles{}",
+                fig(|f| &f.forces)
+            ),
+            convergence: format!(
+                "Statistics of the first n samples with 90 % bootstrap bands{}{}",
+                fig(|f| &f.convergence),
+                match reference.and_then(|r| r.sample_count.as_ref().map(|t| (r, t))) {
+                    Some((r, t)) => format!(" ({}: {t})", r.source),
+                    None => String::new(),
+                }
+            ),
+        }
+    }
 }
 
 #[derive(Serialize)]
@@ -485,30 +549,43 @@ fn context(r: &RunResult) -> Context {
         resolved.push(&cr.rc);
     }
     // the study tables (from the first case's resolved study, per-case values beside)
+    let reference = st.reference.as_ref();
+    let ref_table = reference.and_then(|r| r.modal_table.as_ref().map(|t| (r, t)));
     let (basis_source, modal_table, normalisation) = if let Some(basis) = r.basis.as_ref() {
         let src = match &st.rig.basis {
             Basis::Tabulated(_) => "tabulated modes",
             Basis::Beam(_) => "beam finite elements",
             Basis::Hybrid(_) => "hybrid: beam shapes with measured frequencies, masses and damping",
         };
-        let rows = basis
-            .modes
-            .iter()
-            .enumerate()
-            .map(|(i, m)| {
-                let p = PAPER_TABLE_1.get(i);
+        let published: &[crate::study::schema::ReferenceMode] =
+            ref_table.map(|(_, t)| t.modes.as_slice()).unwrap_or(&[]);
+        let rows = (0..basis.modes.len().max(published.len()))
+            .map(|i| {
+                let m = basis.modes.get(i);
+                let p = published.get(i);
+                let own = |f: &dyn Fn(&crate::rig::Mode) -> String| {
+                    m.map(f).unwrap_or_else(|| "–".into())
+                };
                 ModeRow {
                     n: i + 1,
-                    f: g(m.f_hz),
-                    m: g(m.m_kg),
-                    k: format!("{:.3e}", m.k_n_per_m),
-                    xi: format!("{:.2}", 100.0 * m.xi),
-                    phi_c: g(m.phi_contact),
-                    phi_d: g(m.phi_drive),
-                    paper_f: p.map(|p| g(p.0)).unwrap_or_default(),
-                    paper_m: p.map(|p| g(p.1)).unwrap_or_default(),
-                    paper_k: p.map(|p| format!("{:.3e}", p.2)).unwrap_or_default(),
-                    paper_xi: p.map(|p| format!("{:.2}", 100.0 * p.3)).unwrap_or_default(),
+                    f: own(&|m| g(m.f_hz)),
+                    m: own(&|m| g(m.m_kg)),
+                    k: own(&|m| format!("{:.3e}", m.k_n_per_m)),
+                    xi: own(&|m| format!("{:.2}", 100.0 * m.xi)),
+                    phi_c: own(&|m| g(m.phi_contact)),
+                    phi_d: own(&|m| g(m.phi_drive)),
+                    ref_f: p.map(|p| g(p.f_hz)).unwrap_or_default(),
+                    ref_m: p.map(|p| g(p.m_kg)).unwrap_or_default(),
+                    ref_k: p
+                        .map(|p| {
+                            p.k_n_per_m
+                                .map(|k| format!("{k:.3e}"))
+                                .unwrap_or_else(|| "–".into())
+                        })
+                        .unwrap_or_default(),
+                    ref_xi: p
+                        .map(|p| format!("{:.2}", 100.0 * p.xi))
+                        .unwrap_or_default(),
                 }
             })
             .collect();
@@ -519,6 +596,22 @@ fn context(r: &RunResult) -> Context {
         )
     } else {
         (String::new(), Vec::new(), String::new())
+    };
+    let (ref_table_name, ref_table_text) = match ref_table {
+        Some((r, t)) if !modal_table.is_empty() => (
+            t.name.clone(),
+            format!(
+                "Beside it, {} of {}{}.",
+                t.name,
+                r.source,
+                if t.caption.is_empty() {
+                    String::new()
+                } else {
+                    format!(" ({})", t.caption)
+                }
+            ),
+        ),
+        _ => (String::new(), String::new()),
     };
     let fixed = if rig {
         let f = &st.friction;
@@ -586,7 +679,7 @@ fn context(r: &RunResult) -> Context {
     } else {
         Vec::new()
     };
-    // Table 2 layout: rows = variables (m1, m2 first for the rig), columns = cases
+    // rows = variables (m1, m2 first for the rig), columns = cases
     let mut names: Vec<String> = if rig {
         vec!["m1".into(), "m2".into()]
     } else {
@@ -634,6 +727,9 @@ fn context(r: &RunResult) -> Context {
         basis_source,
         normalisation,
         modal_table,
+        ref_table: ref_table_name,
+        ref_table_text,
+        captions: Captions::of(reference, rig),
         fixed,
         case_names: resolved.iter().map(|r| r.name.clone()).collect(),
         random_table,

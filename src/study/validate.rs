@@ -300,6 +300,10 @@ pub fn study(s: &Study) -> Vec<Diagnostic> {
             );
         }
     }
+    // --- reference
+    if let Some(r) = &s.reference {
+        reference(&mut c, r);
+    }
     // --- analysis
     let a = &s.analysis;
     if !(16..=65536).contains(&a.grid_points) {
@@ -401,6 +405,92 @@ pub fn study(s: &Study) -> Vec<Diagnostic> {
         }
     }
     c.out
+}
+
+/// A label the report prints (a source, a table or figure name): some text, on one line.
+fn label(c: &mut Check, path: &str, text: &str, example: &str) {
+    if text.trim().is_empty() {
+        c.err(path, "is empty".into(), example);
+    } else if text.chars().any(char::is_control) {
+        c.err(
+            path,
+            "contains a line break or another control character".into(),
+            example,
+        );
+    } else if text.chars().count() > 200 {
+        c.err(
+            path,
+            format!("is {} characters long", text.chars().count()),
+            "at most 200 characters",
+        );
+    }
+}
+
+/// The `reference:` block: labels that can be printed, published modes that are numbers.
+fn reference(c: &mut Check, r: &super::schema::Reference) {
+    label(
+        c,
+        "reference.source",
+        &r.source,
+        "the source as cited, e.g. \"Delaune, de Langre & Phalippou (2000)\"",
+    );
+    if let Some(t) = &r.modal_table {
+        let p = "reference.modal_table";
+        label(
+            c,
+            &format!("{p}.name"),
+            &t.name,
+            "the table's name, e.g. \"Table 1\"",
+        );
+        if !t.caption.is_empty() {
+            label(
+                c,
+                &format!("{p}.caption"),
+                &t.caption,
+                "what the table gives, on one line",
+            );
+        }
+        if t.modes.is_empty() || t.modes.len() > 64 {
+            c.err(
+                &format!("{p}.modes"),
+                format!("{} modes given", t.modes.len()),
+                "1 to 64 published modes",
+            );
+        }
+        for (i, m) in t.modes.iter().enumerate() {
+            let q = format!("{p}.modes[{i}]");
+            c.positive(&format!("{q}.f_hz"), m.f_hz);
+            c.positive(&format!("{q}.m_kg"), m.m_kg);
+            if let Some(k) = m.k_n_per_m {
+                c.positive(&format!("{q}.k_n_per_m"), k);
+            }
+            c.ratio(&format!("{q}.xi"), m.xi);
+        }
+    }
+    if let Some(t) = &r.variables_table {
+        label(
+            c,
+            "reference.variables_table",
+            t,
+            "the table's name, e.g. \"Table 2\"",
+        );
+    }
+    for (k, v) in r.figures.labels() {
+        label(
+            c,
+            &format!("reference.figures.{k}"),
+            v,
+            "the figure's name, e.g. \"Fig. 10\"",
+        );
+    }
+    if let Some(t) = &r.sample_count {
+        label(
+            c,
+            "reference.sample_count",
+            t,
+            "what the source says of the sample count, on one line",
+        );
+    }
 }
 
 fn measured(c: &mut Check, p: &str, list: &[super::schema::MeasuredMode], need_all: bool) {

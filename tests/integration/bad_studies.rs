@@ -248,6 +248,12 @@ const BAD_STUDIES: &[BadStudy] = &[
         Some(3),
         "unknown field `anchors`",
     ),
+    b(
+        "unknown_key_reference.yaml",
+        "`reference.figures.histogram`",
+        Some(27),
+        "unknown field `histogram`",
+    ),
     // --- wrong types
     b(
         "wrong_type_gap.yaml",
@@ -314,6 +320,12 @@ const BAD_STUDIES: &[BadStudy] = &[
         "`description.k.k.k",
         Some(35),
         "nested too deeply",
+    ),
+    b(
+        "wrong_type_reference_modes.yaml",
+        "`reference.modal_table.modes`",
+        Some(29),
+        "invalid type: integer `3`",
     ),
     // --- missing required keys
     b(
@@ -454,6 +466,18 @@ const BAD_STUDIES: &[BadStudy] = &[
         "`rig.basis.tabulated.modes[1].phi_contact`",
         Some(9),
         "is 0.5 but the normalisation is `contact`",
+    ),
+    b(
+        "reference_mode_negative.yaml",
+        "`reference.modal_table.modes[0].f_hz`",
+        Some(28),
+        "must be a positive number, got -5",
+    ),
+    b(
+        "reference_source_empty.yaml",
+        "`reference.source`",
+        Some(27),
+        "is empty",
     ),
     // --- inverted bounds, distributions
     b(

@@ -296,3 +296,115 @@ fn browser_renders_the_report() {
     assert!(dom.matches("<svg").count() == html.matches("<svg").count());
     std::fs::remove_dir_all(&out).unwrap();
 }
+
+/// A study of another rig (a lab's own three-mode tube, no `reference:`) gets a report about
+/// that rig only: neutral titles and captions, no published columns, no paper's values.
+#[test]
+fn report_of_another_rig_cites_no_paper() {
+    let scratch = Scratch::new("report-other-rig");
+    let out = scratch.join("out");
+    let o = wearwork(&[
+        "run",
+        &fixture("report/other_rig.yaml").display().to_string(),
+        "--samples",
+        "8",
+        "--threads",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", o.stderr);
+    let html = read(out.join("index.html"));
+    for bad in ["paper", "Paper", "Table 1", "Table 2", "Fig.", "Figs."] {
+        assert!(
+            !html.contains(bad),
+            "the report of another rig says `{bad}`"
+        );
+    }
+    // none of the paper's Table 1 values, as the report prints a table cell (f, m, k)
+    for bad in [
+        "11.1", "96", "239.0", "500.0", "1010.0", "1780.0", "0.83", "0.45", "4.040e3", "1.640e5",
+        "5.640e5", "2.160e6", "6.850e6", "2.000e7",
+    ] {
+        let cell = format!("<td>{bad}</td>");
+        assert!(
+            !html.contains(&cell),
+            "the report of another rig prints `{cell}`"
+        );
+    }
+    assert!(!html.contains("11.1 Hz") && !html.contains("96 Hz") && !html.contains("239 Hz"));
+    // the study's own modes, and only its own columns
+    for own in ["<td>14.2</td>", "<td>87.5</td>", "<td>305.0</td>"] {
+        assert!(html.contains(own), "the modal table lacks `{own}`");
+    }
+    assert!(
+        html.contains("<th>φ drive</th></tr>"),
+        "extra columns beside the basis"
+    );
+    // neutral titles and captions
+    for neutral in [
+        "<h3>Random variables</h3>",
+        "<h3>Assumptions</h3>",
+        "W̄ against f, one point per sample, coloured by type of motion.",
+        "Tube orbit at the support, inside the clearance circle.",
+        "Statistics of the first n samples with 90 % bootstrap bands.",
+    ] {
+        assert!(html.contains(neutral), "the report lacks `{neutral}`");
+    }
+}
+
+/// The paper study declares its `reference:`: Table 1 beside the basis, the layout of
+/// Table 2, and the paper's figure numbers in the captions (a short run: 4 samples of 1 s).
+#[test]
+fn report_of_the_paper_study_cites_its_reference() {
+    let scratch = Scratch::new("report-paper-reference");
+    let out = scratch.join("out");
+    let o = wearwork(&[
+        "run",
+        &crate::support::study("delaune2000.yaml"),
+        "--samples",
+        "4",
+        "--threads",
+        "2",
+        "--set",
+        "time.t_end=1.0",
+        "--set",
+        "time.t_avg=0.5",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", o.stderr);
+    let html = read(out.join("index.html"));
+    for cited in [
+        "Beside it, Table 1 of Delaune, de Langre &amp; Phalippou (2000) (modal characteristics in water).",
+        "<th>Table 1 f (Hz)</th><th>Table 1 m (kg)</th><th>Table 1 k (N/m)</th><th>Table 1 ξ (%)</th>",
+        "<h3>Random variables (in the layout of Table 2 of Delaune, de Langre &amp; Phalippou (2000))</h3>",
+        "<h3>Assumptions not settled by Delaune, de Langre &amp; Phalippou (2000)</h3>",
+        "(as in Figs. 6–7 of Delaune, de Langre &amp; Phalippou (2000))",
+        "coloured by type of motion (as in Fig. 10 of Delaune, de Langre &amp; Phalippou (2000)).",
+        "inside the clearance circle (as in Fig. 9 of Delaune, de Langre &amp; Phalippou (2000)).",
+        "(Delaune, de Langre &amp; Phalippou (2000): 400 samples were sufficient (§3.4)).",
+    ] {
+        assert!(
+            html.contains(cited),
+            "the paper study's report lacks `{cited}`"
+        );
+    }
+    // Table 1 as published, row by row beside the basis (the basis' own f, m, ξ are
+    // Table 1's too: a hybrid basis; its k is m (2π f)²)
+    for (f, k, xi) in [
+        ("11.1", "4.040e3", "0.37"),
+        ("96", "1.640e5", "1.42"),
+        ("239.0", "5.640e5", "1.50"),
+        ("500.0", "2.160e6", "1.50"),
+        ("1010.0", "6.850e6", "1.50"),
+        ("1780.0", "2.000e7", "1.50"),
+    ] {
+        let cells = format!("<td>{f}</td><td>");
+        assert!(html.contains(&cells), "no Table 1 row with f = {f}");
+        assert!(
+            html.contains(&format!("<td>{k}</td><td>{xi}</td></tr>")),
+            "no Table 1 row ending k = {k}, ξ = {xi} %"
+        );
+    }
+}

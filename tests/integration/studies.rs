@@ -40,6 +40,21 @@ fn paper_table_1() {
         );
         assert_eq!(b.phi_contact, 1.0);
     }
+    // the study's `reference:` holds Table 1 as printed (the report shows it beside the basis)
+    let r = s
+        .study
+        .reference
+        .as_ref()
+        .expect("the paper study declares its reference");
+    let t = r.modal_table.as_ref().expect("Table 1 in the reference");
+    assert_eq!(t.name, "Table 1");
+    let printed: Vec<(f64, f64, f64, f64)> = t
+        .modes
+        .iter()
+        .map(|m| (m.f_hz, m.m_kg, m.k_n_per_m.unwrap(), m.xi))
+        .collect();
+    assert_eq!(printed, table);
+    assert_eq!(r.variables_table.as_deref(), Some("Table 2"));
     assert_eq!(s.study.support.kc, 2.4e6);
     assert_eq!(s.study.drive.alpha, 0.7);
     assert_eq!(
