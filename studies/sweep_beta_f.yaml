@@ -123,6 +123,21 @@ assumptions:
     value: C_c = 0
     why: the paper uses an elastic impact force.
 
+# What this study's report cites: the source of the rig and its Table 1 (beside the basis).
+reference:
+  source: Delaune, de Langre & Phalippou (2000)
+  modal_table:
+    name: Table 1
+    caption: modal characteristics in water
+    modes:
+      - {f_hz: 11.1,   m_kg: 0.83, k_n_per_m: 4.04e3, xi: 0.0037}
+      - {f_hz: 96.0,   m_kg: 0.45, k_n_per_m: 1.64e5, xi: 0.0142}
+      - {f_hz: 239.0,  m_kg: 0.25, k_n_per_m: 5.64e5, xi: 0.015}
+      - {f_hz: 500.0,  m_kg: 0.22, k_n_per_m: 2.16e6, xi: 0.015}
+      - {f_hz: 1010.0, m_kg: 0.17, k_n_per_m: 6.85e6, xi: 0.015}
+      - {f_hz: 1780.0, m_kg: 0.16, k_n_per_m: 2.00e7, xi: 0.015}
+  variables_table: Table 2
+
 cases:
   - name: case1
     description: Paper case 1 (Table 2), published as suitable.
