@@ -1,9 +1,12 @@
-//! `wearwork check`: validate a study and print one line per case.
+//! `wearwork check`: validate a study and print one line per case, each followed by a
+//! preview of its nominal sample; the plausibility warnings ([`crate::study::plausible`])
+//! go to standard error and never change the exit code.
 
 use super::AppError;
 use super::args::CheckArgs;
+use crate::dynamics::{self, NoHistory, Options, VecHistory};
 use crate::runner::store::ModelKind;
-use crate::study::{CaseSummary, LoadedStudy};
+use crate::study::{CaseSummary, LoadedStudy, ResolvedCase};
 use std::fmt::Write as _;
 use std::io::Write;
 use std::process::ExitCode;
@@ -13,8 +16,102 @@ pub fn execute(args: &CheckArgs, out: &mut impl Write) -> Result<ExitCode, AppEr
     args.shared.only("check", &[])?;
     let s = super::load(&args.study)?;
     let cases = s.validate()?;
-    out.write_all(text(&s, &cases).as_bytes())?;
+    print_warnings(&s, None, &[]);
+    let mut o = text(&s, &cases);
+    if s.study.model.inputs().is_none() {
+        // one preview line after each case's line
+        let lines: Vec<String> = o.lines().map(str::to_string).collect();
+        o.clear();
+        o.push_str(&lines[0]);
+        o.push('\n');
+        for (line, c) in lines[1..].iter().zip(&cases) {
+            o.push_str(line);
+            o.push('\n');
+            o.push_str(&preview(&s, &c.name));
+        }
+    }
+    out.write_all(o.as_bytes())?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// Print the plausibility warnings of a valid study on standard error (`check`, and `run`
+/// before it starts).
+pub fn print_warnings(
+    s: &LoadedStudy,
+    case: Option<&str>,
+    sets: &[(String, crate::study::schema::Scalar)],
+) {
+    for w in s.plausibility_warnings(case, sets) {
+        eprintln!("{}", w.line(&s.file));
+    }
+}
+
+/// Most time steps the preview simulates (about 0.1 s of one core); a longer study is
+/// previewed over its first `PREVIEW_MAX_STEPS` steps, and the line says so.
+pub const PREVIEW_MAX_STEPS: usize = 2_000_000;
+
+/// The preview of one case: its nominal sample (every random variable at its nominal
+/// value) simulated, as one indented line (two when it never touches the support).
+pub fn preview(s: &LoadedStudy, case: &str) -> String {
+    match s.case(case, &[]) {
+        Ok(rc) => preview_of(&rc),
+        Err(e) => format!("    nominal sample: not simulated: {e}\n"),
+    }
+}
+
+fn preview_of(rc: &ResolvedCase) -> String {
+    let mut p = rc.nominal_params();
+    let (steps, _) = p.time.steps();
+    let mut head = String::from("    nominal sample");
+    if steps > PREVIEW_MAX_STEPS {
+        let t_end = PREVIEW_MAX_STEPS as f64 * p.time.dt;
+        let t_avg = p.time.t_avg * t_end / p.time.t_end;
+        let _ = write!(
+            head,
+            " (first {t_end:.3} s of {} s, averaged from {t_avg:.3} s, to keep check fast)",
+            p.time.t_end
+        );
+        p.time.t_end = t_end;
+        p.time.t_avg = t_avg;
+    }
+    let o = match dynamics::simulate(&p, &Options::default(), &mut NoHistory) {
+        Ok(r) => r.outputs,
+        Err(e) => return format!("{head}: could not be simulated: {e}\n"),
+    };
+    let mut line = format!(
+        "{head}: contact {:.1} % of the time, {}, W̄ {:.2} mW\n",
+        100.0 * o.contact_fraction,
+        o.regime.as_str(),
+        o.wbar_w * 1e3
+    );
+    if o.contact_fraction == 0.0 {
+        // how far the tube goes in the averaging window, from the support's centre
+        let mut h = VecHistory::new(&p, p.time.t_avg, p.time.t_end, 20_000);
+        let reach = dynamics::simulate(&p, &Options::default(), &mut h)
+            .ok()
+            .map(|_| {
+                h.rows
+                    .iter()
+                    .map(|r| (r.ux - p.contact.x0).hypot(r.uy - p.contact.y0))
+                    .fold(0.0, f64::max)
+            });
+        let _ = write!(
+            line,
+            "    the nominal sample never touches the support: the gap (radial clearance g/2 = {:.4} mm) is larger than its displacement",
+            0.5 * p.contact.gap * 1e3
+        );
+        match reach {
+            Some(d) => {
+                let _ = writeln!(
+                    line,
+                    " (at most {:.4} mm from the support's centre in the averaging window)",
+                    d * 1e3
+                );
+            }
+            None => line.push('\n'),
+        }
+    }
+    line
 }
 
 /// One line for the study, one per case.

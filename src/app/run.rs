@@ -20,6 +20,11 @@ pub fn execute(args: &RunArgs, out: &mut impl Write) -> Result<ExitCode, AppErro
     )?;
     let s = super::load(&args.study)?;
     let sets = parse_sets(&sh.sets)?;
+    // the plausibility warnings of a valid study, before anything runs (an invalid one
+    // is refused by the runner with its errors, as before)
+    if s.validate().is_ok() {
+        super::check::print_warnings(&s, args.case.as_deref(), &sets);
+    }
     let shard = args
         .shard
         .as_deref()

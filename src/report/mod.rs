@@ -641,6 +641,14 @@ fn context(r: &RunResult) -> Context {
             .assumptions
             .iter()
             .map(|a| (a.what.clone(), a.value.clone(), a.why.clone()))
+            // the plausibility warnings the study silences (`plausibility.silence`)
+            .chain(crate::study::plausible::silenced(st).into_iter().map(|r| {
+                (
+                    format!("plausibility warning `{}`", r.name),
+                    "silenced by the study".to_string(),
+                    format!("{} outside {}: {}", r.what, r.plausible, r.why),
+                )
+            }))
             .collect(),
         cases,
         designs,

@@ -6,6 +6,7 @@ pub mod error;
 pub mod expect;
 pub mod overrides;
 pub mod planning;
+pub mod plausible;
 pub mod schema;
 
 mod tree;
@@ -260,6 +261,11 @@ impl LoadedStudy {
         );
         diags.extend(
             planning::validate(&self.study, self.file_cases)
+                .into_iter()
+                .map(|d| self.locate(d)),
+        );
+        diags.extend(
+            plausible::validate(&self.study)
                 .into_iter()
                 .map(|d| self.locate(d)),
         );

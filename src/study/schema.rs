@@ -73,6 +73,12 @@ pub struct Study {
     /// Sweeps over excitation settings: one Monte-Carlo study per grid point.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub sweeps: Vec<super::planning::Sweep>,
+    /// Plausibility warnings the study silences by name ([`super::plausible`]).
+    #[serde(
+        default,
+        skip_serializing_if = "super::plausible::Plausibility::is_empty"
+    )]
+    pub plausibility: super::plausible::Plausibility,
     /// The study's unknowns and their plausible ranges, for `wearwork calibrate`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub calibration: Option<super::calibration::Calibration>,

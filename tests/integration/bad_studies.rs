@@ -623,6 +623,12 @@ const BAD_STUDIES: &[BadStudy] = &[
         "`.` holds no report.html",
     ),
     b(
+        "plausibility_unknown_name.yaml",
+        "`plausibility.silence[0]`",
+        Some(33),
+        "no plausibility warning is named `gap_above_1mm` (expected one of gap_above_10mm, radius_above_0.2m,",
+    ),
+    b(
         "templates_absolute.yaml",
         "`report.templates`",
         Some(28),

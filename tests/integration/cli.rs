@@ -21,9 +21,38 @@ fn num(v: &Value, path: &str) -> f64 {
 // ---------------------------------------------------------------------------------------
 // check on valid studies
 
-/// `check` output: a header line, then exactly one line per case, each with its stability limit.
+/// `check` output: a header line, then exactly one line per case, each with its stability
+/// limit and followed by the preview of its nominal sample (contact, regime, W̄; one line
+/// more, saying so, when it never touches the support), and no plausibility warning.
 fn assert_check_report(o: &Out, study_name: &str, cases: &[&str]) {
-    let lines: Vec<&str> = o.stdout.lines().collect();
+    assert!(!o.stderr.contains("warning: "), "{}", o.describe());
+    let all: Vec<&str> = o.stdout.lines().collect();
+    let mut lines = vec![all[0]];
+    let mut rest = all[1..].iter().copied();
+    while let Some(case_line) = rest.next() {
+        lines.push(case_line);
+        let preview = rest
+            .next()
+            .unwrap_or_else(|| panic!("no preview: {}", o.describe()));
+        let contact = number_after(preview, "    nominal sample: contact ")
+            .unwrap_or_else(|| panic!("no nominal-sample preview: `{preview}`"));
+        let wbar = number_after(preview, " W̄ ")
+            .unwrap_or_else(|| panic!("no W̄ in the preview `{preview}`"));
+        assert!(
+            (0.0..=100.0).contains(&contact)
+                && preview.contains(" % of the time, ")
+                && wbar >= 0.0
+                && preview.ends_with(" mW"),
+            "`{preview}`"
+        );
+        if contact == 0.0 {
+            let never = rest.next().unwrap_or_default();
+            assert!(
+                never.starts_with("    the nominal sample never touches the support: the gap (radial clearance g/2 = "),
+                "`{never}` after `{preview}`"
+            );
+        }
+    }
     assert_eq!(lines.len(), 1 + cases.len(), "{}", o.describe());
     assert!(
         lines[0].contains(&format!("study `{study_name}` is valid"))

@@ -251,6 +251,8 @@ const KEYS: &[&str] = &[
     "k_n_per_m",
     "ishigami",
     "sobol_g",
+    "plausibility",
+    "silence",
     "a",
     "b",
 ];
@@ -420,6 +422,10 @@ fn exercise(bytes: &[u8]) -> Verdict {
     let r = catch_unwind(AssertUnwindSafe(|| -> Result<(), StudyError> {
         let s = study::load_bytes(bytes, "fuzz.yaml")?;
         s.validate()?;
+        // the plausibility warnings of a valid study (what `check` and `run` print)
+        for w in s.plausibility_warnings(None, &[]) {
+            assert!(!w.message.is_empty() && !w.path.is_empty(), "{w:?}");
+        }
         // beam bases take tens of ms to build: the deeper path is for the quick rigs
         if !matches!(s.study.rig.basis, study::schema::Basis::Tabulated(_))
             && s.study.model.inputs().is_none()

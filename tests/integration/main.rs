@@ -8,6 +8,7 @@ mod faults;
 mod fuzz;
 mod layers;
 mod physics;
+mod plausible;
 mod report;
 mod runner;
 mod studies;

@@ -1,0 +1,478 @@
+//! Plausibility checks: values that are valid (the kernel runs them) but unlikely for an
+//! impact–sliding wear rig, most often a unit slip (a gap of `1.2` meant in mm, a radius
+//! of `25` meant in mm, a damping ratio of `0.37` meant in %). Each rule has a stable name;
+//! `check` and `run` print one located warning per value outside its rule's plausible
+//! range, never an error (the exit code does not change), and a study silences a rule by
+//! name:
+//!
+//! ```yaml
+//! plausibility:
+//!   silence: [gap_above_10mm]   # and why, in a comment or in `assumptions:`
+//! ```
+//!
+//! A random variable counts with every value its distribution can take (the ends of its
+//! range, as validation reads them): the warning is then at the variable's key. Only the
+//! cases written in the file are checked (not the points of a sweep), and only a rig
+//! study (an analytic model does not read the rig's values).
+
+use super::error::Diagnostic;
+use super::schema::{Basis, Scalar};
+use super::yaml::Loc;
+use super::{LoadedStudy, ResolvedCase, tree, validate, variable_path};
+use serde::{Deserialize, Serialize};
+
+/// The `plausibility:` block of a study.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Plausibility {
+    /// Names of the rules ([`RULES`]) whose warnings the study silences.
+    #[serde(default)]
+    pub silence: Vec<String>,
+}
+
+impl Plausibility {
+    /// True when nothing is silenced (the block is then not written out).
+    pub fn is_empty(&self) -> bool {
+        self.silence.is_empty()
+    }
+}
+
+/// One plausibility rule.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Rule {
+    /// Stable name, used to silence it.
+    pub name: &'static str,
+    /// The study keys it reads.
+    pub keys: &'static str,
+    /// What the value is, in words.
+    pub what: &'static str,
+    /// The plausible range, in words (SI, as the study writes it).
+    pub plausible: &'static str,
+    /// Why that range.
+    pub why: &'static str,
+}
+
+/// Every rule, in the order the warnings are given.
+pub const RULES: &[Rule] = &[
+    Rule {
+        name: "gap_above_10mm",
+        keys: "support.gap",
+        what: "the diametral gap g",
+        plausible: "at most 0.01 m = 10 mm",
+        why: "tube–support clearances of wear rigs and steam generators are tenths of a millimetre to a few millimetres (the paper: 0.85–1 mm); a gap written in mm instead of m is 1000 times too large",
+    },
+    Rule {
+        name: "radius_above_0.2m",
+        keys: "drive.r",
+        what: "the gyration radius r of the eccentric masses",
+        plausible: "at most 0.2 m",
+        why: "the masses turn inside the generator body (110 mm across in the paper's rig); a radius written in mm instead of m is 1000 times too large",
+    },
+    Rule {
+        name: "mass_above_1kg",
+        keys: "drive.m1, drive.m2",
+        what: "an eccentric mass",
+        plausible: "at most 1 kg",
+        why: "the eccentric masses of a wear-rig generator are grams (the paper: 5–16 g); a mass written in g instead of kg is 1000 times too large",
+    },
+    Rule {
+        name: "damping_above_0.2",
+        keys: "the modes' xi",
+        what: "a modal damping ratio ξ",
+        plausible: "at most 0.2 (20 %)",
+        why: "structural damping of a tube in water is a few per cent at most (the paper: 0.37–1.5 %); ξ is a fraction, so a ratio written in per cent is 100 times too large",
+    },
+    Rule {
+        name: "kc_outside_1e4_1e9",
+        keys: "support.kc",
+        what: "the impact stiffness K_c",
+        plausible: "1e4 to 1e9 N/m",
+        why: "a support ring with its ovalisation is 1e5–1e8 N/m (the paper: 2.4e6 N/m); outside the range the impacts are either far too soft or need a time step far below the usual",
+    },
+    Rule {
+        name: "mu_above_1",
+        keys: "friction.mu, friction.mu_static",
+        what: "a friction coefficient",
+        plausible: "at most 1",
+        why: "metal-on-metal friction in water is 0.1–0.8 (the paper: 0.15–0.3)",
+    },
+    Rule {
+        name: "t_end_below_20_periods",
+        keys: "time.t_end",
+        what: "the simulated time t_end",
+        plausible: "at least 20 drive periods (20 / f)",
+        why: "the transient from rest lasts several periods: a shorter run averages the start-up, not the established motion (the paper: 16 s, 250 periods)",
+    },
+    Rule {
+        name: "window_below_10_periods",
+        keys: "time.t_avg",
+        what: "the averaging window t_end − t_avg",
+        plausible: "at least 10 drive periods (10 / f)",
+        why: "a mean over fewer periods depends on where the window starts in the cycle and in slow beats (the paper: the last 9 s, about 140 periods)",
+    },
+];
+
+/// The rule of that name.
+pub fn rule(name: &str) -> Option<&'static Rule> {
+    RULES.iter().find(|r| r.name == name)
+}
+
+/// The rules a study silences (known names only; validation refuses the others).
+pub fn silenced(study: &super::Study) -> Vec<&'static Rule> {
+    study
+        .plausibility
+        .silence
+        .iter()
+        .filter_map(|n| rule(n))
+        .collect()
+}
+
+/// An unknown name in `plausibility.silence` is an error, with the known names.
+pub(crate) fn validate(study: &super::Study) -> Vec<Diagnostic> {
+    let known: Vec<&str> = RULES.iter().map(|r| r.name).collect();
+    study
+        .plausibility
+        .silence
+        .iter()
+        .enumerate()
+        .filter(|(_, n)| rule(n).is_none())
+        .map(|(i, n)| {
+            Diagnostic::new(
+                &format!("plausibility.silence[{i}]"),
+                &format!("no plausibility warning is named `{n}`"),
+            )
+            .expected(&format!("one of {}", known.join(", ")))
+        })
+        .collect()
+}
+
+/// One plausibility warning, located.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Warning {
+    /// The rule's name.
+    pub rule: &'static str,
+    /// Key path of the value (as validation errors name it).
+    pub path: String,
+    /// Where it is written in the study file (None for a value from `--set`).
+    pub loc: Option<Loc>,
+    /// The `--set NAME=VALUE` argument that gave the value, if the command line did.
+    pub cli: Option<String>,
+    /// What is implausible, and the plausible range.
+    pub message: String,
+}
+
+impl Warning {
+    /// The line printed on standard error:
+    /// `warning: FILE:LINE:COLUMN: `key.path`: value … is outside the plausible range …`.
+    pub fn line(&self, file: &str) -> String {
+        let at = match (&self.cli, self.loc) {
+            (Some(arg), _) => arg.clone(),
+            (None, Some(l)) => format!("{file}:{}:{}", l.line, l.col),
+            (None, None) => file.to_string(),
+        };
+        format!("warning: {at}: `{}`: {}", self.path, self.message)
+    }
+}
+
+/// A number as a study writes it (`0.0012`, `2400000`, `1e-9`).
+fn num(x: f64) -> String {
+    if x != 0.0 && !(1e-4..1e7).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{}", (x * 1e9).round() / 1e9)
+    }
+}
+
+/// The rest of a warning after the value: the range and the rule.
+fn tail(r: &Rule) -> String {
+    format!(
+        "outside the plausible range of {} (plausible: {}; {}) [rule `{}`: silence it with `plausibility: {{silence: [{}]}}`]",
+        r.what, r.plausible, r.why, r.name, r.name
+    )
+}
+
+/// The checks of one case.
+struct CaseCheck<'a> {
+    s: &'a LoadedStudy,
+    rc: &'a ResolvedCase,
+    ci: usize,
+    sets: &'a [(String, Scalar)],
+    out: &'a mut Vec<Warning>,
+}
+
+impl<'a> CaseCheck<'a> {
+    /// Where a value at study path `path` comes from: a `--set` argument, the case's
+    /// `set:` override, or the study's own key.
+    fn at(&self, path: &str) -> (String, Option<String>) {
+        if let Some((k, v)) = self.sets.iter().find(|(k, _)| variable_path(k) == path) {
+            return (path.to_string(), Some(format!("--set {k}={v}")));
+        }
+        let case = &self.s.study.cases[self.ci];
+        if let Some((k, _)) = case
+            .set
+            .iter()
+            .find(|(k, _)| tree::normalise_path(k) == path)
+        {
+            return (format!("cases[{}].set.{k}", self.ci), None);
+        }
+        (path.to_string(), None)
+    }
+
+    fn push(&mut self, r: &'static Rule, path: String, cli: Option<String>, message: String) {
+        let loc = if cli.is_some() {
+            None
+        } else {
+            self.s.locations.find_key(&path)
+        };
+        self.out.push(Warning {
+            rule: r.name,
+            path,
+            loc,
+            cli,
+            message,
+        });
+    }
+
+    /// The random variable of this case that sets `path`, if any.
+    fn var(&self, path: &str) -> Option<&'a super::RandomVar> {
+        self.rc.vars.iter().find(|v| v.path == path)
+    }
+
+    /// Every value a study path takes in this case: its range's ends when it is random.
+    fn values(&self, path: &str, nominal: f64) -> Vec<f64> {
+        match self.var(path) {
+            Some(v) => {
+                let mut xs: Vec<f64> = validate::range_ends(&v.dist)
+                    .into_iter()
+                    .map(|(_, x)| x)
+                    .collect();
+                xs.push(v.dist.nominal());
+                xs
+            }
+            None => vec![nominal],
+        }
+    }
+
+    /// One value at `path` (unit `unit`) against `bad`.
+    fn scalar(&mut self, r: &'static Rule, path: &str, unit: &str, bad: impl Fn(f64) -> bool) {
+        let Some(nominal) = self.rc.value(path) else {
+            return;
+        };
+        self.scalar_value(r, path, nominal, unit, bad);
+    }
+
+    fn scalar_value(
+        &mut self,
+        r: &'static Rule,
+        path: &str,
+        nominal: f64,
+        unit: &str,
+        bad: impl Fn(f64) -> bool,
+    ) {
+        if let Some(v) = self.var(path) {
+            let xs = self.values(path, nominal);
+            if let Some(x) = xs.iter().copied().find(|x| bad(*x)) {
+                let message = format!(
+                    "case `{}`: the range of `{}`, {}, reaches {} {unit}, {}",
+                    self.rc.name,
+                    v.name,
+                    v.dist.describe(),
+                    num(x),
+                    tail(r)
+                );
+                let path = format!("cases[{}].random.{}", self.ci, v.name);
+                self.push(r, path, None, message);
+            }
+        } else if bad(nominal) {
+            let (path, cli) = self.at(path);
+            let message = format!("value {} {unit} is {}", num(nominal), tail(r));
+            self.push(r, path, cli, message);
+        }
+    }
+
+    /// The lowest drive frequency of the case (its longest period), with the name of the
+    /// random variable that gives it, if any.
+    fn lowest_f(&self) -> (f64, Option<String>) {
+        let f = self.rc.study.drive.f_hz;
+        match self.var("drive.f_hz") {
+            Some(v) => (
+                self.values("drive.f_hz", f)
+                    .into_iter()
+                    .fold(f64::INFINITY, f64::min),
+                Some(v.name.clone()),
+            ),
+            None => (f, None),
+        }
+    }
+
+    /// A duration `t` (s) at `path` against `periods` periods of the lowest drive frequency.
+    fn periods(&mut self, r: &'static Rule, path: &str, t: f64, periods: f64, what: &str) {
+        let (f, var) = self.lowest_f();
+        if !(f.is_finite() && f > 0.0 && t.is_finite()) || t * f >= periods {
+            return;
+        }
+        let at_f = match var {
+            Some(name) => format!("f = {} Hz, the low end of `{name}`", num(f)),
+            None => format!("f = {} Hz", num(f)),
+        };
+        let (path, cli) = self.at(path);
+        let message = format!(
+            "case `{}`: {what} {} s is {:.1} drive periods at {at_f}, {}",
+            self.rc.name,
+            num(t),
+            t * f,
+            tail(r)
+        );
+        self.push(r, path, cli, message);
+    }
+
+    fn run(&mut self) {
+        let rc = self.rc;
+        let st = &rc.study;
+        let rule = |n: &str| rule(n).unwrap_or_else(|| unreachable!("rule {n}"));
+        self.scalar(rule("gap_above_10mm"), "support.gap", "m", |x| x > 0.01);
+        self.scalar(rule("radius_above_0.2m"), "drive.r", "m", |x| x > 0.2);
+        for p in ["drive.m1", "drive.m2"] {
+            self.scalar(rule("mass_above_1kg"), p, "kg", |x| x > 1.0);
+        }
+        let xis: Vec<(String, f64)> = match &st.rig.basis {
+            Basis::Tabulated(t) => t
+                .modes
+                .iter()
+                .enumerate()
+                .map(|(i, m)| (format!("rig.basis.tabulated.modes[{i}].xi"), m.xi))
+                .collect(),
+            Basis::Beam(b) => {
+                b.xi.iter()
+                    .enumerate()
+                    .map(|(i, x)| (format!("rig.basis.beam.xi[{i}]"), *x))
+                    .collect()
+            }
+            Basis::Hybrid(h) => h
+                .measured
+                .iter()
+                .enumerate()
+                .filter_map(|(i, m)| Some((format!("rig.basis.hybrid.measured[{i}].xi"), m.xi?)))
+                .collect(),
+        };
+        for (p, x) in xis {
+            self.scalar_value(rule("damping_above_0.2"), &p, x, "", |x| x > 0.2);
+        }
+        self.scalar(rule("kc_outside_1e4_1e9"), "support.kc", "N/m", |x| {
+            !(1e4..=1e9).contains(&x)
+        });
+        self.scalar(rule("mu_above_1"), "friction.mu", "", |x| x > 1.0);
+        if st.friction.mu_static.is_some() {
+            self.scalar(rule("mu_above_1"), "friction.mu_static", "", |x| x > 1.0);
+        }
+        let t = &st.time;
+        self.periods(
+            rule("t_end_below_20_periods"),
+            "time.t_end",
+            t.t_end,
+            20.0,
+            "t_end",
+        );
+        self.periods(
+            rule("window_below_10_periods"),
+            "time.t_avg",
+            t.t_end - t.t_avg,
+            10.0,
+            "the averaging window t_end − t_avg",
+        );
+    }
+}
+
+impl LoadedStudy {
+    /// The plausibility warnings of a valid study (call after [`validate`](Self::validate)):
+    /// every case written in the file (or only `case`), with the command line's `--set`
+    /// values; the rules the study silences left out; one warning per rule and key.
+    pub fn plausibility_warnings(
+        &self,
+        case: Option<&str>,
+        sets: &[(String, Scalar)],
+    ) -> Vec<Warning> {
+        if self.study.model.inputs().is_some() {
+            return Vec::new();
+        }
+        let mut out = Vec::new();
+        for (ci, c) in self.study.cases.iter().enumerate().take(self.file_cases) {
+            if case.is_some_and(|n| n != c.name) {
+                continue;
+            }
+            // a case that does not resolve is an error, reported by validation
+            let Ok(rc) = self.case(&c.name, sets) else {
+                continue;
+            };
+            CaseCheck {
+                s: self,
+                rc: &rc,
+                ci,
+                sets,
+                out: &mut out,
+            }
+            .run();
+        }
+        let silenced = &self.study.plausibility.silence;
+        let mut seen: Vec<(&'static str, String)> = Vec::new();
+        out.retain(|w| {
+            let key = (w.rule, w.path.clone());
+            let keep = !silenced.iter().any(|n| n == w.rule) && !seen.contains(&key);
+            seen.push(key);
+            keep
+        });
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rule_names_are_unique_and_plain() {
+        for (i, r) in RULES.iter().enumerate() {
+            assert!(
+                r.name
+                    .bytes()
+                    .all(|b| b.is_ascii_lowercase() || b.is_ascii_digit() || b"_.".contains(&b)),
+                "{}",
+                r.name
+            );
+            assert!(RULES[..i].iter().all(|o| o.name != r.name), "{}", r.name);
+        }
+    }
+
+    #[test]
+    fn the_paper_study_is_plausible() {
+        let s = super::super::load_str(super::super::DELAUNE2000, "paper.yaml").unwrap();
+        s.validate().unwrap();
+        assert_eq!(s.plausibility_warnings(None, &[]), vec![]);
+    }
+
+    #[test]
+    fn a_gap_in_mm_warns_where_it_is_written() {
+        let text = super::super::DELAUNE2000.replace("gap: 0.925e-3", "gap: 1.2");
+        let s = super::super::load_str(&text, "p.yaml").unwrap();
+        s.validate().unwrap();
+        let w = s.plausibility_warnings(None, &[]);
+        // every case draws g: the base value is not read, the cases' ranges are plausible
+        assert_eq!(w, vec![]);
+        let s = super::super::load_str(
+            &super::super::DELAUNE2000.replace("max: 1.0e-3}}", "max: 1.2}}"),
+            "p.yaml",
+        )
+        .unwrap();
+        let w = s.plausibility_warnings(None, &[]);
+        assert_eq!(w.len(), 2, "{w:?}");
+        assert_eq!(w[0].path, "cases[0].random.g");
+        assert!(w[0].line("p.yaml").contains("reaches 1.2 m"), "{w:?}");
+        // from the command line
+        let w = s.plausibility_warnings(Some("case1"), &[("drive.r".into(), Scalar::Number(25.0))]);
+        assert!(
+            w.iter()
+                .any(|w| w.cli.as_deref() == Some("--set drive.r=25") && w.path == "drive.r"),
+            "{w:?}"
+        );
+    }
+}

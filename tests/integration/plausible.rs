@@ -1,0 +1,210 @@
+//! Plausibility warnings (`src/study/plausible.rs`): located on stderr by `check` and at
+//! the start of `run`, never an error; silenced by name; the nominal-sample preview of
+//! `check`. The studies are `tests/fixtures/small.yaml` with one value changed.
+
+use crate::support::{Scratch, bad_input, ok, read, small, study};
+use std::path::Path;
+
+/// small.yaml with `from` replaced by `to` (each must be there), written to `dir/name`.
+fn variant(t: &Scratch, name: &str, edits: &[(&str, &str)]) -> String {
+    let mut text = read(small());
+    for (from, to) in edits {
+        assert!(text.contains(from), "small.yaml has no `{from}`");
+        text = text.replacen(from, to, 1);
+    }
+    let p = t.at(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+/// The case draws g in small.yaml: without it, the study's own gap is the case's.
+const NO_RANDOM_G: (&str, &str) = ("      g: {uniform: {min: 0.85e-3, max: 1.0e-3}}\n", "");
+
+fn warnings(stderr: &str) -> Vec<&str> {
+    stderr
+        .lines()
+        .filter(|l| l.starts_with("warning: "))
+        .collect()
+}
+
+#[test]
+fn a_gap_in_millimetres_warns_at_its_line_and_never_touches() {
+    let t = Scratch::new("plausible_gap");
+    let f = variant(
+        &t,
+        "gap.yaml",
+        &[("gap: 0.925e-3", "gap: 1.2"), NO_RANDOM_G],
+    );
+    let o = ok(&["check", &f]);
+    let w = warnings(&o.stderr);
+    assert_eq!(w.len(), 1, "{}", o.describe());
+    assert!(
+        w[0].starts_with(&format!(
+            "warning: {f}:12:3: `support.gap`: value 1.2 m is outside the plausible range of the diametral gap g (plausible: at most 0.01 m = 10 mm;"
+        )) && w[0].contains("[rule `gap_above_10mm`"),
+        "{}",
+        o.describe()
+    );
+    assert_eq!(o.stderr.lines().count(), 1, "{}", o.describe());
+    // the preview: the case's line, then its nominal sample, which never touches
+    let lines: Vec<&str> = o.stdout.lines().collect();
+    assert!(lines[1].starts_with("  c1: "), "{}", o.describe());
+    assert!(
+        lines[2]
+            .starts_with("    nominal sample: contact 0.0 % of the time, no_contact, W̄ 0.00 mW"),
+        "{}",
+        o.describe()
+    );
+    assert!(
+        lines[3].starts_with(
+            "    the nominal sample never touches the support: the gap (radial clearance g/2 = 600.0000 mm) is larger than its displacement (at most "
+        ),
+        "{}",
+        o.describe()
+    );
+}
+
+#[test]
+fn a_random_gap_in_millimetres_warns_at_the_variable() {
+    let t = Scratch::new("plausible_random_gap");
+    let f = variant(
+        &t,
+        "g.yaml",
+        &[(
+            "g: {uniform: {min: 0.85e-3, max: 1.0e-3}}",
+            "g: {uniform: {min: 1.0, max: 1.2}}",
+        )],
+    );
+    let o = ok(&["check", &f]);
+    let w = warnings(&o.stderr);
+    assert_eq!(w.len(), 1, "{}", o.describe());
+    assert!(
+        w[0].starts_with(&format!(
+            "warning: {f}:31:7: `cases[0].random.g`: case `c1`: the range of `g`, uniform [1, 1.2], reaches 1 m, outside the plausible range of the diametral gap g (plausible: at most 0.01 m = 10 mm;"
+        )),
+        "{}",
+        o.describe()
+    );
+}
+
+#[test]
+fn a_radius_in_millimetres_warns_at_drive_r() {
+    let t = Scratch::new("plausible_r");
+    let f = variant(&t, "r.yaml", &[("r: 0.02", "r: 25")]);
+    let o = ok(&["check", &f]);
+    let w = warnings(&o.stderr);
+    assert_eq!(w.len(), 1, "{}", o.describe());
+    assert!(
+        w[0].starts_with(&format!(
+            "warning: {f}:19:3: `drive.r`: value 25 m is outside the plausible range of the gyration radius r of the eccentric masses (plausible: at most 0.2 m;"
+        )) && w[0].contains("[rule `radius_above_0.2m`"),
+        "{}",
+        o.describe()
+    );
+}
+
+#[test]
+fn a_silenced_warning_is_not_printed_and_the_report_lists_it() {
+    let t = Scratch::new("plausible_silence");
+    let silence = "plausibility:\n  silence: [gap_above_10mm]\ncases:";
+    let f = variant(
+        &t,
+        "silenced.yaml",
+        &[
+            ("gap: 0.925e-3", "gap: 1.2"),
+            NO_RANDOM_G,
+            ("cases:", silence),
+        ],
+    );
+    let o = ok(&["check", &f]);
+    assert_eq!(o.stderr, "", "{}", o.describe());
+    // the report of a run of a plausible study that silences the rule lists it
+    let f = variant(&t, "run.yaml", &[("cases:", silence)]);
+    let dir = t.at("out");
+    let o = ok(&["run", &f, "--samples", "8", "--threads", "1", "--out", &dir]);
+    assert_eq!(o.stderr, "", "{}", o.describe());
+    let html = read(Path::new(&dir).join("index.html"));
+    assert!(
+        html.contains("plausibility warning `gap_above_10mm`")
+            && html.contains("silenced by the study"),
+        "the report's assumptions do not list the silenced warning"
+    );
+}
+
+#[test]
+fn an_unknown_silenced_name_is_an_error_with_its_line() {
+    let t = Scratch::new("plausible_unknown");
+    let f = variant(
+        &t,
+        "unknown.yaml",
+        &[(
+            "cases:",
+            "plausibility: {silence: [gap_above_10mm, gap_in_mm]}\ncases:",
+        )],
+    );
+    let never = t.at("never");
+    for args in [vec!["check", &f], vec!["run", &f, "--out", &never]] {
+        let o = bad_input(&args);
+        assert!(
+            o.stderr.starts_with(&format!(
+                "error: {f}:27:42: `plausibility.silence[1]`: no plausibility warning is named `gap_in_mm` (expected one of gap_above_10mm, radius_above_0.2m, "
+            )),
+            "{}",
+            o.describe()
+        );
+    }
+    assert!(!Path::new(&t.at("never")).exists());
+}
+
+#[test]
+fn run_prints_the_warnings_of_check_before_it_starts() {
+    let t = Scratch::new("plausible_run");
+    // 1 s is 15.65 periods of the lowest f (15.65 Hz), the last 0.5 s 7.8
+    let f = variant(
+        &t,
+        "short.yaml",
+        &[("t_end: 2.0", "t_end: 1.0"), ("t_avg: 1.0", "t_avg: 0.5")],
+    );
+    let checked = ok(&["check", &f]);
+    let w = warnings(&checked.stderr);
+    assert_eq!(w.len(), 2, "{}", checked.describe());
+    assert!(
+        w[0].starts_with(&format!("warning: {f}:25:3: `time.t_end`: case `c1`: t_end 1 s is 15.7 drive periods at f = 15.65 Hz, the low end of `f`, outside the plausible range of the simulated time t_end (plausible: at least 20 drive periods (20 / f);"))
+            && w[1].starts_with(&format!("warning: {f}:26:3: `time.t_avg`: case `c1`: the averaging window t_end − t_avg 0.5 s is 7.8 drive periods"))
+            && w[1].contains("[rule `window_below_10_periods`"),
+        "{}",
+        checked.describe()
+    );
+    let o = ok(&[
+        "run",
+        &f,
+        "--samples",
+        "4",
+        "--threads",
+        "1",
+        "--out",
+        &t.at("out"),
+    ]);
+    assert!(
+        o.stderr.starts_with(&checked.stderr),
+        "run's stderr should start with check's warnings: {}",
+        o.describe()
+    );
+}
+
+#[test]
+fn shipped_studies_print_no_plausibility_warning() {
+    let mut names: Vec<String> = std::fs::read_dir(study(""))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".yaml"))
+        .collect();
+    names.sort();
+    assert!(names.len() >= 6, "{names:?}");
+    for n in &names {
+        let o = ok(&["check", &study(n)]);
+        assert_eq!(o.stderr, "", "{n}: {}", o.describe());
+    }
+    let o = ok(&["check"]);
+    assert_eq!(o.stderr, "", "{}", o.describe());
+}
