@@ -26,6 +26,7 @@ mask() { # files in a run folder whose lines carry the date, wall time or thread
     sed -i -E \
       -e 's/[0-9]{4}-[0-9]{2}-[0-9]{2} [0-9]{2}:[0-9]{2}:[0-9]{2} UTC/DATE/g' \
       -e 's#(threads / wall time</th><td class="l">)[^<]*#\1MASKED#' \
+      -e 's#(run history</th><td class="l">)[^<]*#\1MASKED#' \
       -e 's#git [0-9a-f]{7,40} \((clean|dirty|unknown)\)#git MASKED#' "$f"
   done
 }

@@ -32,3 +32,60 @@ pub fn build() -> Build {
 }
 
 pub use crate::runner::store::{utc_now, utc_string};
+
+/// The run history line of the provenance table (empty for one uninterrupted run).
+pub(super) fn history(p: Option<&crate::runner::store::Provenance>) -> String {
+    let Some(p) = p else {
+        return String::new();
+    };
+    let one = |i: &crate::runner::store::Invocation| {
+        format!(
+            "{} ({} thread{}, {:.1} s, {} samples computed)",
+            i.date_utc,
+            i.threads,
+            if i.threads == 1 { "" } else { "s" },
+            i.wall_time_s,
+            i.samples_computed
+        )
+    };
+    if !p.shards.is_empty() {
+        let parts: Vec<String> = p
+            .shards
+            .iter()
+            .map(|s| {
+                let runs: Vec<String> = s.invocations.iter().map(one).collect();
+                if runs.is_empty() {
+                    format!("{}: no provenance", s.dir)
+                } else {
+                    format!("{}: {}", s.dir, runs.join(", then "))
+                }
+            })
+            .collect();
+        return format!(
+            "merged from {} shards — {}",
+            p.shards.len(),
+            parts.join("; ")
+        );
+    }
+    let all = p.all_invocations();
+    if let [only] = all.as_slice() {
+        return if only.resumed {
+            format!(
+                "resumed: {}; the other samples were saved by an earlier invocation that was interrupted (its wall time is not known)",
+                one(only)
+            )
+        } else {
+            String::new()
+        };
+    }
+    if all.is_empty() {
+        return String::new();
+    }
+    let total: f64 = all.iter().map(|i| i.wall_time_s).sum();
+    format!(
+        "{} invocations (interrupted and resumed), {:.1} s of wall time in all — {}",
+        all.len(),
+        total,
+        all.iter().map(one).collect::<Vec<_>>().join("; ")
+    )
+}

@@ -1,0 +1,407 @@
+//! One case's section of the report: its verdict and reasons, statistics, the pdf with
+//! its representatives, W̄ against every variable, the motions of A, B, C, sensitivity,
+//! convergence, the measured test and the wear forecast.
+
+use super::*;
+
+pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseView {
+    let (rc, id) = (&cr.rc, &cr.id);
+    let s: &analysis::Samples = &cr.analysed.samples;
+    let a: &CaseAnalysis = &cr.analysed.analysis;
+    let unit = if rig { "mW" } else { "" };
+    let ylab = if rig {
+        "W̄ (mW)".to_string()
+    } else {
+        "y".to_string()
+    };
+    let marks: Vec<figures::Mark> = a
+        .representatives
+        .iter()
+        .map(|r| figures::Mark {
+            label: r.label.clone(),
+            x: r.wbar,
+        })
+        .collect();
+    let mut marks = marks;
+    let measured = rc
+        .study
+        .cases
+        .iter()
+        .find(|c| c.name == rc.name)
+        .and_then(|c| c.measured.as_ref())
+        .filter(|_| rig);
+    let position = measured.and_then(|m| crate::study::planning::measured_position(m, &s.response));
+    let measured_text = match &position {
+        Some(p) => {
+            marks.push(figures::Mark {
+                label: "test".into(),
+                x: p.wbar_mw,
+            });
+            let unc = p
+                .uncertainty_mw
+                .map(|u| format!(" ± {}", g(u)))
+                .unwrap_or_default();
+            let range = p
+                .percentile_range
+                .map(|(a, b)| format!(" (percentiles {:.1}–{:.1} % within its uncertainty)", a, b))
+                .unwrap_or_default();
+            format!(
+                "The measured test, W̄ = {}{unc} mW{}, is at the {:.1} % percentile of the predicted distribution{range}; it is {} the predicted range [{}, {}] mW{}.",
+                g(p.wbar_mw),
+                if p.note.is_empty() {
+                    String::new()
+                } else {
+                    format!(" ({})", p.note)
+                },
+                p.percentile,
+                if p.inside_range { "inside" } else { "outside" },
+                g(p.predicted_min_mw),
+                g(p.predicted_max_mw),
+                if p.inside_90 {
+                    " and inside its central 90 %"
+                } else {
+                    ", outside its central 90 %"
+                }
+            )
+        }
+        None => String::new(),
+    };
+    let wear = rc.study.wear.as_ref().filter(|_| rig).map(|w| {
+        let wbar_w: Vec<f64> = s.response.iter().map(|x| x * 1e-3).collect();
+        let f = crate::study::planning::wear_forecast(w, &wbar_w, &s.index, id.analysis.seed);
+        let h = analysis::pdf::histogram(&f.volumes_mm3, None);
+        let k = analysis::pdf::kde(&f.volumes_mm3, analysis::pdf::Bandwidth::Silverman, 256);
+        let marks = vec![
+            figures::Mark {
+                label: "5 %".into(),
+                x: f.v05_mm3,
+            },
+            figures::Mark {
+                label: "50 %".into(),
+                x: f.v50_mm3,
+            },
+            figures::Mark {
+                label: "95 %".into(),
+                x: f.v95_mm3,
+            },
+        ];
+        WearView {
+            text: format!(
+                "Predicted volume loss V = k · W̄ · t of a {} h test with k = {} Pa⁻¹ (m³/J): 5 % {} mm³, median {} mm³, 95 % {} mm³ (mean {} mm³). Each sample's W̄ is multiplied by the test duration and by a wear coefficient{}.",
+                g(f.duration_h),
+                f.k,
+                g(f.v05_mm3),
+                g(f.v50_mm3),
+                g(f.v95_mm3),
+                g(f.mean_mm3),
+                if matches!(w.k, Distribution::Fixed(_)) {
+                    ""
+                } else {
+                    " drawn independently from its distribution"
+                }
+            ),
+            rows: vec![
+                ("test duration".into(), format!("{} h", g(f.duration_h))),
+                ("wear coefficient k".into(), format!("{} Pa⁻¹", f.k)),
+                ("V, 5 % quantile".into(), format!("{} mm³", g(f.v05_mm3))),
+                ("V, median".into(), format!("{} mm³", g(f.v50_mm3))),
+                ("V, 95 % quantile".into(), format!("{} mm³", g(f.v95_mm3))),
+            ],
+            svg: figures::pdf_figure(
+                &h.edges,
+                &h.density,
+                &k.grid,
+                &k.density,
+                &f.volumes_mm3,
+                &marks,
+                "volume loss V (mm³)",
+            ),
+        }
+    });
+    let pdf_svg = figures::pdf_figure(
+        &a.histogram.edges,
+        &a.histogram.density,
+        &a.kde.grid,
+        &a.kde.density,
+        &s.response,
+        &marks,
+        &ylab,
+    );
+    let regimes_of = s
+        .regimes
+        .clone()
+        .unwrap_or_else(|| vec!["none".into(); s.response.len()]);
+    let mut scatter: Vec<Figure> = s
+        .names
+        .iter()
+        .zip(&s.inputs)
+        .map(|(n, x)| {
+            let unit = study::VARIABLES
+                .iter()
+                .find(|(v, _, _)| v == n)
+                .map(|(_, _, u)| *u)
+                .unwrap_or("");
+            let label = if unit.is_empty() || unit == "-" {
+                n.clone()
+            } else {
+                format!("{n} ({unit})")
+            };
+            Figure {
+                title: format!("W̄ against {n}"),
+                svg: figures::scatter_figure(x, &s.response, &regimes_of, &label, &ylab),
+            }
+        })
+        .collect();
+    if let Some(e) = &s.e
+        && a.sensitivity.iter().any(|v| v.variable == "e")
+    {
+        let e_mm: Vec<f64> = e.iter().map(|x| x * 1e3).collect();
+        scatter.push(Figure {
+            title: "W̄ against the eccentricity e".into(),
+            svg: figures::scatter_figure(
+                &e_mm,
+                &s.response,
+                &regimes_of,
+                "e = sqrt(x² + y²) (mm)",
+                &ylab,
+            ),
+        });
+    }
+    let motions = if rig {
+        cr.traces.iter().map(motion).collect()
+    } else {
+        Vec::new()
+    };
+    let sens_groups: Vec<String> = a.sensitivity.iter().map(|v| v.variable.clone()).collect();
+    let mut series = vec![
+        (
+            "|Spearman|".to_string(),
+            a.sensitivity
+                .iter()
+                .map(|v| v.spearman.abs())
+                .collect::<Vec<_>>(),
+        ),
+        (
+            "|PRCC|".to_string(),
+            a.sensitivity.iter().map(|v| v.prcc.abs()).collect(),
+        ),
+        (
+            "S1 (given data)".to_string(),
+            a.sensitivity.iter().map(|v| v.s1).collect(),
+        ),
+    ];
+    if a.sensitivity.iter().any(|v| v.st.is_some()) {
+        series.push((
+            "S1 (Saltelli)".to_string(),
+            a.sensitivity
+                .iter()
+                .map(|v| v.s1_saltelli.unwrap_or(f64::NAN))
+                .collect(),
+        ));
+        series.push((
+            "ST (Jansen)".to_string(),
+            a.sensitivity
+                .iter()
+                .map(|v| v.st.unwrap_or(f64::NAN))
+                .collect(),
+        ));
+    }
+    let sensitivity_svg = figures::bars_figure(&sens_groups, &series, "index");
+    let sensitivity = a
+        .sensitivity
+        .iter()
+        .map(|v| SensRow {
+            variable: v.variable.clone(),
+            spearman: g(v.spearman),
+            spearman_ci: format!("[{}, {}]", g(v.spearman_ci.0), g(v.spearman_ci.1)),
+            prcc: g(v.prcc),
+            s1: g(v.s1),
+            st: v.st.map(g).unwrap_or_else(|| "–".into()),
+        })
+        .collect();
+    let c = &a.convergence;
+    let band = |label: &str,
+                f: &dyn Fn(
+        &analysis::convergence::ConvergencePoint,
+    ) -> analysis::convergence::Banded| figures::Band {
+        label: label.into(),
+        n: c.iter().map(|p| p.n as f64).collect(),
+        value: c.iter().map(|p| f(p).value).collect(),
+        lo: c.iter().map(|p| f(p).lo).collect(),
+        hi: c.iter().map(|p| f(p).hi).collect(),
+    };
+    let convergence_svg = figures::convergence_figure(
+        &[
+            band("5 % quantile", &|p| p.q05),
+            band("mean", &|p| p.mean),
+            band("median", &|p| p.q50),
+            band("95 % quantile", &|p| p.q95),
+        ],
+        &ylab,
+    );
+    let convergence = c
+        .iter()
+        .map(|p| {
+            vec![
+                p.n.to_string(),
+                format!("{} [{}, {}]", g(p.mean.value), g(p.mean.lo), g(p.mean.hi)),
+                format!("{} [{}, {}]", g(p.q05.value), g(p.q05.lo), g(p.q05.hi)),
+                format!("{} [{}, {}]", g(p.q95.value), g(p.q95.lo), g(p.q95.hi)),
+                format!(
+                    "{} [{}, {}]",
+                    g(p.extremes_ratio.value),
+                    g(p.extremes_ratio.lo),
+                    g(p.extremes_ratio.hi)
+                ),
+            ]
+        })
+        .collect();
+    let d = &a.dispersion;
+    let stats = vec![
+        ("samples used".into(), d.n.to_string()),
+        (
+            "min / median / max".into(),
+            format!("{} / {} / {} {unit}", g(d.min), g(d.q50), g(d.max)),
+        ),
+        (
+            "mean ± sd".into(),
+            format!("{} ± {} {unit}", g(d.mean), g(d.sd)),
+        ),
+        ("extremes ratio max/min".into(), g(d.extremes_ratio)),
+        (
+            "5 %–95 % range (ratio)".into(),
+            format!("{} – {} {unit} ({})", g(d.q05), g(d.q95), g(d.q95_q05)),
+        ),
+        ("modes of the pdf".into(), a.modes.to_string()),
+        (
+            "deepest valley / lower peak".into(),
+            a.valley_ratio
+                .map(g)
+                .unwrap_or_else(|| "– (one peak)".into()),
+        ),
+        (
+            "bimodality coefficient (> 0.555: bimodal)".into(),
+            g(a.bimodality_coefficient),
+        ),
+        (
+            "Hartigan's dip (p-value)".into(),
+            format!("{} (p = {})", g(a.dip), g(a.dip_p_value)),
+        ),
+        (
+            "KDE bandwidth".into(),
+            format!("{} {unit} ({})", g(a.kde.bandwidth), a.kde.method),
+        ),
+    ];
+    let regimes = analysis::REGIMES
+        .iter()
+        .filter_map(|r| {
+            a.regimes
+                .get(*r)
+                .map(|f| (r.replace('_', "-"), format!("{:.1} %", 100.0 * f)))
+        })
+        .collect();
+    let reasons: Vec<(String, bool)> = a.reasons.iter().map(|r| (r.text.clone(), r.pass)).collect();
+    let word = analysis::verdict::verdict_words(&a.verdict);
+    let conclusive =
+        a.verdict == analysis::verdict::SUITABLE || a.verdict == analysis::verdict::UNSUITABLE;
+    let summary_line = if !conclusive {
+        format!(
+            "{word}: {}",
+            a.reasons.first().map(|r| r.text.as_str()).unwrap_or("")
+        )
+    } else {
+        let failing: Vec<&str> = a
+            .reasons
+            .iter()
+            .filter(|r| !r.pass)
+            .map(|r| r.text.as_str())
+            .collect();
+        if failing.is_empty() {
+            format!(
+                "{}: one regime, one peak — {}",
+                a.verdict,
+                reasons
+                    .iter()
+                    .map(|r| r.0.as_str())
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            )
+        } else {
+            format!("{}: {}", a.verdict, failing.join("; "))
+        }
+    };
+    CaseView {
+        name: rc.name.clone(),
+        description_html: markdown::to_html(&rc.description),
+        suitable: a.verdict == "suitable",
+        verdict_class: a.verdict.clone(),
+        verdict: word,
+        reasons,
+        summary_line,
+        samples: cs.done,
+        failed: cs.failed,
+        design: id.design.as_str().to_string(),
+        seed: id.seed,
+        stats,
+        regimes,
+        pdf_svg,
+        scatter,
+        motions,
+        measured_text,
+        wear,
+        sensitivity,
+        sensitivity_svg,
+        convergence_svg,
+        convergence,
+        samples_link: format!("{}/samples.csv", rc.name),
+        unit: unit.into(),
+    }
+}
+
+/// One representative's motion: its trace (simulated by the runner) as figures.
+pub(super) fn motion(tr: &Trace) -> Motion {
+    let r = &tr.representative;
+    let inputs = r
+        .inputs
+        .iter()
+        .map(|(n, x)| format!("{n} = {}", g(*x)))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let mut m = Motion {
+        label: r.label.clone(),
+        role: r.role.clone(),
+        index: r.index,
+        wbar: g(r.wbar),
+        regime: r.regime.replace('_', "-"),
+        inputs,
+        orbit_svg: String::new(),
+        force_svg: String::new(),
+        note: String::new(),
+    };
+    let h = match &tr.motion {
+        Ok(h) => h,
+        Err(e) => {
+            m.note = format!("could not be simulated again: {e}");
+            return m;
+        }
+    };
+    // mm at the edge (the trace is SI)
+    let ux: Vec<f64> = h.ux.iter().map(|x| x * 1e3).collect();
+    let uy: Vec<f64> = h.uy.iter().map(|y| y * 1e3).collect();
+    m.orbit_svg = figures::orbit_figure(
+        &ux,
+        &uy,
+        h.support_x * 1e3,
+        h.support_y * 1e3,
+        h.clearance * 1e3,
+        &format!("{}: tube orbit in the clearance", r.label),
+    );
+    m.force_svg = figures::series_figure(
+        &h.t,
+        &h.f_n,
+        "t (s)",
+        "F_n (N)",
+        &format!("{}: normal force, last 4 drive cycles", r.label),
+    );
+    m
+}

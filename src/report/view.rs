@@ -1,0 +1,262 @@
+//! What the template sees: the serialisable view of a report (tables, figures and words,
+//! all already formatted), built by the other report modules from a run's result.
+
+use super::*;
+
+#[derive(Serialize)]
+pub(super) struct ModeRow {
+    pub(super) n: usize,
+    pub(super) f: String,
+    pub(super) m: String,
+    pub(super) k: String,
+    pub(super) xi: String,
+    pub(super) phi_c: String,
+    pub(super) phi_d: String,
+    /// The study's reference table, same row (empty: none, or the table is shorter).
+    pub(super) ref_f: String,
+    pub(super) ref_m: String,
+    pub(super) ref_k: String,
+    pub(super) ref_xi: String,
+}
+
+#[derive(Serialize)]
+pub(super) struct Param {
+    pub(super) group: String,
+    pub(super) name: String,
+    pub(super) value: String,
+}
+
+#[derive(Serialize)]
+pub(super) struct VarRow {
+    pub(super) variable: String,
+    pub(super) unit: String,
+    pub(super) values: Vec<String>,
+}
+
+#[derive(Serialize)]
+pub(super) struct Motion {
+    pub(super) label: String,
+    pub(super) role: String,
+    pub(super) index: u64,
+    pub(super) wbar: String,
+    pub(super) regime: String,
+    pub(super) inputs: String,
+    pub(super) orbit_svg: String,
+    pub(super) force_svg: String,
+    pub(super) note: String,
+}
+
+#[derive(Serialize)]
+pub(super) struct SensRow {
+    pub(super) variable: String,
+    pub(super) spearman: String,
+    pub(super) spearman_ci: String,
+    pub(super) prcc: String,
+    pub(super) s1: String,
+    pub(super) st: String,
+}
+
+#[derive(Serialize)]
+pub(super) struct Figure {
+    pub(super) title: String,
+    pub(super) svg: String,
+}
+
+#[derive(Serialize)]
+pub(super) struct CaseView {
+    pub(super) name: String,
+    pub(super) description_html: String,
+    pub(super) verdict: String,
+    /// The serialised verdict (CSS class of the badge).
+    pub(super) verdict_class: String,
+    pub(super) suitable: bool,
+    pub(super) reasons: Vec<(String, bool)>,
+    pub(super) summary_line: String,
+    pub(super) samples: u64,
+    pub(super) failed: u64,
+    pub(super) design: String,
+    pub(super) seed: u64,
+    pub(super) stats: Vec<(String, String)>,
+    pub(super) regimes: Vec<(String, String)>,
+    pub(super) pdf_svg: String,
+    pub(super) scatter: Vec<Figure>,
+    pub(super) motions: Vec<Motion>,
+    pub(super) sensitivity: Vec<SensRow>,
+    pub(super) sensitivity_svg: String,
+    pub(super) convergence_svg: String,
+    pub(super) convergence: Vec<Vec<String>>,
+    pub(super) samples_link: String,
+    pub(super) unit: String,
+    /// The measured test against the prediction, in words (empty: none given).
+    pub(super) measured_text: String,
+    /// The wear forecast (None: the study gives no wear coefficient).
+    pub(super) wear: Option<WearView>,
+}
+
+#[derive(Serialize)]
+pub(super) struct WearView {
+    pub(super) text: String,
+    pub(super) rows: Vec<(String, String)>,
+    pub(super) svg: String,
+}
+
+#[derive(Serialize)]
+pub(super) struct Prov {
+    pub(super) study_text: String,
+    pub(super) study_file: String,
+    pub(super) sha256: String,
+    pub(super) build: provenance::Build,
+    pub(super) threads: String,
+    pub(super) wall_time: String,
+    pub(super) date: String,
+    pub(super) overrides: String,
+    /// How the samples were made when that is more than one invocation: the invocations
+    /// of a resumed run, or the shards of a merged one (empty otherwise).
+    pub(super) history: String,
+}
+
+#[derive(Serialize)]
+pub(super) struct DesignComparison {
+    pub(super) title: String,
+    pub(super) cases: String,
+    pub(super) svg: String,
+}
+
+#[derive(Serialize)]
+pub(super) struct Context {
+    pub(super) title: String,
+    pub(super) name: String,
+    pub(super) description_html: String,
+    pub(super) date: String,
+    pub(super) rig: bool,
+    pub(super) basis_source: String,
+    pub(super) normalisation: String,
+    pub(super) modal_table: Vec<ModeRow>,
+    /// The name of the reference's modal table beside the basis (empty: none).
+    pub(super) ref_table: String,
+    /// The sentence introducing the reference table (empty: none).
+    pub(super) ref_table_text: String,
+    /// Section titles and figure captions: the study's reference cited, or neutral.
+    pub(super) captions: Captions,
+    pub(super) fixed: Vec<Param>,
+    pub(super) case_names: Vec<String>,
+    pub(super) random_table: Vec<VarRow>,
+    pub(super) assumptions: Vec<(String, String, String)>,
+    pub(super) cases: Vec<CaseView>,
+    /// Cases that differ only in their sampling design, their convergence side by side.
+    pub(super) designs: Vec<DesignComparison>,
+    /// The study's expectations against this run (None: the study has none).
+    pub(super) scorecard: Option<ScoreView>,
+    /// Suitability maps, one per sweep.
+    pub(super) sweeps: Vec<SweepView>,
+    pub(super) provenance: Prov,
+}
+
+/// The titles and captions of the report that may cite the study's reference: each the
+/// neutral text, with "(as in Fig. N of SOURCE)" only when the study declares that figure.
+#[derive(Serialize)]
+pub(super) struct Captions {
+    pub(super) random_title: String,
+    pub(super) assumptions_title: String,
+    pub(super) pdf: String,
+    pub(super) measured: String,
+    pub(super) scatter: String,
+    pub(super) orbits: String,
+    pub(super) forces: String,
+    pub(super) convergence: String,
+}
+
+impl Captions {
+    pub(super) fn of(reference: Option<&crate::study::schema::Reference>, rig: bool) -> Captions {
+        let cite = |label: Option<&String>| match (reference, label) {
+            (Some(r), Some(l)) => format!(" (as in {l} of {})", r.source),
+            _ => String::new(),
+        };
+        let figs = reference.map(|r| &r.figures);
+        let fig = |f: fn(&crate::study::schema::ReferenceFigures) -> &Option<String>| {
+            cite(figs.and_then(|x| f(x).as_ref()))
+        };
+        Captions {
+            random_title: match reference.and_then(|r| r.variables_table.as_ref().map(|t| (r, t))) {
+                Some((r, t)) => format!("Random variables (in the layout of {t} of {})", r.source),
+                None => "Random variables".into(),
+            },
+            assumptions_title: match reference {
+                Some(r) => format!("Assumptions not settled by {}", r.source),
+                None => "Assumptions".into(),
+            },
+            pdf: format!(
+                "Histogram and kernel density estimate of {}{}, each sample as a tick on the axis",
+                if rig { "W̄" } else { "the response y" },
+                fig(|f| &f.pdf)
+            ),
+            measured: format!("; “test” is the measured result{}", fig(|f| &f.measured)),
+            scatter: if rig {
+                format!(
+                    ", one point per sample, coloured by type of motion{}",
+                    fig(|f| &f.scatter)
+                )
+            } else {
+                format!(", one point per sample{}", fig(|f| &f.scatter))
+            },
+            orbits: format!(
+                "Tube orbit at the support, inside the clearance circle{}",
+                fig(|f| &f.orbits)
+            ),
+            forces: format!(
+                "Normal contact force over the last four drive cycles{}",
+                fig(|f| &f.forces)
+            ),
+            convergence: format!(
+                "Statistics of the first n samples with 90 % bootstrap bands{}{}",
+                fig(|f| &f.convergence),
+                match reference.and_then(|r| r.sample_count.as_ref().map(|t| (r, t))) {
+                    Some((r, t)) => format!(" ({}: {t})", r.source),
+                    None => String::new(),
+                }
+            ),
+        }
+    }
+}
+
+#[derive(Serialize)]
+pub(super) struct SweepView {
+    pub(super) name: String,
+    pub(super) case: String,
+    pub(super) text: String,
+    pub(super) maps: Vec<Figure>,
+    pub(super) head: Vec<String>,
+    pub(super) rows: Vec<SweepRow>,
+}
+
+#[derive(Serialize)]
+pub(super) struct SweepRow {
+    pub(super) case: String,
+    pub(super) link: String,
+    pub(super) cells: Vec<String>,
+    pub(super) suitable: bool,
+    pub(super) verdict: String,
+}
+
+#[derive(Serialize)]
+pub(super) struct ScoreView {
+    pub(super) summary: String,
+    pub(super) gate: bool,
+    pub(super) rows: Vec<ScoreRow>,
+}
+
+#[derive(Serialize)]
+pub(super) struct ScoreRow {
+    pub(super) id: String,
+    pub(super) case: String,
+    pub(super) published: String,
+    pub(super) source: String,
+    pub(super) measure: String,
+    pub(super) reproduced: String,
+    pub(super) detail: String,
+    pub(super) band: String,
+    /// css class: pass, fail, known, unexpected, none
+    pub(super) class: String,
+    pub(super) label: String,
+    pub(super) known_failure: String,
+}
