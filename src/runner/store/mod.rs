@@ -151,9 +151,17 @@ pub fn write_atomic_with(
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let mut tmp = tempfile::Builder::new()
-        .prefix(&format!(".{name}."))
-        .suffix(TMP_SUFFIX)
+    let prefix = format!(".{name}.");
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(&prefix).suffix(TMP_SUFFIX);
+    // the mode a plain `File::create` gives (0666 less the umask: readable by the lab),
+    // not tempfile's owner-only 0600
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        builder.permissions(fs::Permissions::from_mode(0o666));
+    }
+    let mut tmp = builder
         .tempfile_in(dir)
         .map_err(io("cannot create a temporary file for", path))?;
     let written = write(tmp.as_file_mut(), bytes).and_then(|()| tmp.as_file().sync_all());
@@ -547,6 +555,27 @@ mod tests {
             "{msg}"
         );
         assert!(matches!(e, StoreError::Io { .. }));
+        let _ = fs::remove_dir_all(&d);
+    }
+
+    /// A file written atomically is readable as a plain `File::create` would make it
+    /// (0666 less the umask), not owner-only like a temporary file: a report is shared.
+    #[cfg(unix)]
+    #[test]
+    fn an_atomic_write_has_the_usual_permissions() {
+        use std::os::unix::fs::PermissionsExt;
+        let d = scratch("mode");
+        let plain = d.join("plain.txt");
+        fs::write(&plain, b"x").unwrap();
+        let atomic = d.join("atomic.txt");
+        write_atomic(&atomic, b"x").unwrap();
+        let mode = |p: &Path| fs::metadata(p).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode(&atomic), mode(&plain), "{:o}", mode(&atomic));
+        assert_ne!(
+            mode(&atomic) & 0o044,
+            0,
+            "not readable by the group or others"
+        );
         let _ = fs::remove_dir_all(&d);
     }
 
