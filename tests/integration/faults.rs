@@ -935,7 +935,7 @@ fn the_timed_probe_announces_a_long_run() {
 
 /// Whether `dir` holds a temporary file of an atomic write whose path starts with
 /// `prefix` (`c1/.samples.csv.`: the folder, then the start of the unique name
-/// `.NAME.XXXXXX.tmp`).
+/// `.NAME.<random>.tmp`).
 fn temporary_of(dir: &Path, prefix: &str) -> bool {
     let (sub, start) = prefix.rsplit_once('/').unwrap_or(("", prefix));
     let Ok(entries) = std::fs::read_dir(dir.join(sub)) else {

@@ -121,7 +121,7 @@ pub fn read_json<T: serde::de::DeserializeOwned>(p: &Path, what: &str) -> Result
     })
 }
 
-/// The prefix and suffix of the temporary files of [`write_atomic`]: `.NAME.XXXXXX.tmp`.
+/// The prefix and suffix of the temporary files of [`write_atomic`]: `.NAME.<random>.tmp`.
 const TMP_SUFFIX: &str = ".tmp";
 
 /// Write a file atomically: a uniquely named temporary file in the same folder, written,
