@@ -165,69 +165,18 @@ fn context(r: &RunResult) -> Context {
         ),
         _ => (String::new(), String::new()),
     };
+    // the values each case ran with (the study's, its `set:` and the command line's
+    // overrides applied); one value when every case ran with the same
     let fixed = if rig {
-        let f = &st.friction;
-        let p = |group: &str, name: &str, value: String| Param {
-            group: group.into(),
-            name: name.into(),
-            value,
+        let per_case: Vec<Vec<Param>> = if resolved.is_empty() {
+            vec![fixed_params(st, None)]
+        } else {
+            resolved
+                .iter()
+                .map(|rc| fixed_params(&rc.study, Some(&rc.nominal_params())))
+                .collect()
         };
-        let params = resolved.first().map(|rc| rc.nominal_params());
-        let mut v = vec![
-            p(
-                "support",
-                "impact stiffness K_c",
-                format!("{} N/m", g(st.support.kc)),
-            ),
-            p(
-                "support",
-                "contact damping C_c",
-                format!("{} N·s/m", g(st.support.cc)),
-            ),
-            p("friction", "law", f.model.as_str().to_string()),
-            p(
-                "friction",
-                "μ_s / μ_d",
-                if f.mu_static.is_some() {
-                    "set separately".into()
-                } else {
-                    "equal (μ_s = μ_d = μ)".into()
-                },
-            ),
-        ];
-        if let Some(pp) = &params {
-            v.push(p(
-                "friction",
-                "stick stiffness K_t",
-                format!("{} N/m", g(pp.friction.k_t)),
-            ));
-            v.push(p(
-                "friction",
-                "stick damping C_t",
-                format!("{} N·s/m", g(pp.friction.c_t)),
-            ));
-        }
-        v.extend([
-            p(
-                "friction",
-                "stick speed threshold",
-                format!("{} m/s", g(f.v_stick)),
-            ),
-            p(
-                "drive",
-                "gyration radius r",
-                format!("{} mm", g(st.drive.r * 1e3)),
-            ),
-            p("drive", "correction factor α", g(st.drive.alpha)),
-            p("time", "time step dt", format!("{} s", g(st.time.dt))),
-            p("time", "simulated time", format!("{} s", g(st.time.t_end))),
-            p(
-                "time",
-                "averaging window",
-                format!("last {} s", g(st.time.t_end - st.time.t_avg)),
-            ),
-        ]);
-        v
+        merge_per_case(&per_case, &resolved)
     } else {
         Vec::new()
     };
@@ -238,9 +187,15 @@ fn context(r: &RunResult) -> Context {
         Vec::new()
     };
     for rc in &resolved {
-        for v in &rc.vars {
-            if !names.contains(&v.name) {
-                names.push(v.name.clone());
+        let declared = st
+            .cases
+            .iter()
+            .find(|c| c.name == rc.name)
+            .map(|c| c.random.iter().map(|(k, _)| k.clone()).collect::<Vec<_>>())
+            .unwrap_or_default();
+        for n in rc.vars.iter().map(|v| v.name.clone()).chain(declared) {
+            if !names.contains(&n) {
+                names.push(n);
             }
         }
     }
@@ -338,6 +293,105 @@ fn context(r: &RunResult) -> Context {
             },
         },
     }
+}
+
+/// The fixed parameters of the rig as one case ran them (`pp`: its nominal parameters,
+/// for the derived stick stiffness and damping).
+fn fixed_params(st: &crate::study::Study, pp: Option<&crate::dynamics::Params>) -> Vec<Param> {
+    let f = &st.friction;
+    let p = |group: &str, name: &str, value: String| Param {
+        group: group.into(),
+        name: name.into(),
+        value,
+    };
+    let mut v = vec![
+        p(
+            "support",
+            "impact stiffness K_c",
+            format!("{} N/m", g(st.support.kc)),
+        ),
+        p(
+            "support",
+            "contact damping C_c",
+            format!("{} N·s/m", g(st.support.cc)),
+        ),
+        p("friction", "law", f.model.as_str().to_string()),
+        p(
+            "friction",
+            "μ_s / μ_d",
+            if f.mu_static.is_some() {
+                "set separately".into()
+            } else {
+                "equal (μ_s = μ_d = μ)".into()
+            },
+        ),
+    ];
+    if let Some(pp) = pp {
+        v.push(p(
+            "friction",
+            "stick stiffness K_t",
+            format!("{} N/m", g(pp.friction.k_t)),
+        ));
+        v.push(p(
+            "friction",
+            "stick damping C_t",
+            format!("{} N·s/m", g(pp.friction.c_t)),
+        ));
+    }
+    v.extend([
+        p(
+            "friction",
+            "stick speed threshold",
+            format!("{} m/s", g(f.v_stick)),
+        ),
+        p(
+            "drive",
+            "gyration radius r",
+            format!("{} mm", g(st.drive.r * 1e3)),
+        ),
+        p("drive", "correction factor α", g(st.drive.alpha)),
+        p("time", "time step dt", format!("{} s", g(st.time.dt))),
+        p("time", "simulated time", format!("{} s", g(st.time.t_end))),
+        p(
+            "time",
+            "averaging window",
+            format!("last {} s", g(st.time.t_end - st.time.t_avg)),
+        ),
+    ]);
+    v
+}
+
+/// One row per parameter: its value when every case ran with the same, else each case's
+/// (`case1: 30 mm; case2: 20 mm`).
+fn merge_per_case(per_case: &[Vec<Param>], resolved: &[&ResolvedCase]) -> Vec<Param> {
+    let Some(first) = per_case.first() else {
+        return Vec::new();
+    };
+    first
+        .iter()
+        .enumerate()
+        .map(|(k, row)| {
+            let values: Vec<&str> = per_case
+                .iter()
+                .filter_map(|c| c.get(k).map(|p| p.value.as_str()))
+                .collect();
+            let value = if values.iter().all(|v| *v == row.value) {
+                row.value.clone()
+            } else {
+                resolved
+                    .iter()
+                    .zip(&values)
+                    .map(|(rc, v)| format!("{}: {v}", rc.name))
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            };
+            Param {
+                group: row.group.clone(),
+                name: row.name.clone(),
+                value,
+            }
+        })
+        .collect()
 }
 
 type Signed = (

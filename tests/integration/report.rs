@@ -408,3 +408,55 @@ fn report_of_the_paper_study_cites_its_reference() {
         );
     }
 }
+
+/// The report's tables show the values the run used: command-line overrides
+/// (`--set drive.r=…`, `--set friction.model=…`), a random variable fixed with `--set`
+/// (its row says "(fixed)"), and a case's own `set:` (each case's value when they differ).
+#[test]
+fn the_tables_show_the_values_as_run() {
+    let t = Scratch::new("report-as-run");
+    let small = read(Path::new(&crate::support::small()));
+    let study = t.0.join("two.yaml");
+    std::fs::write(
+        &study,
+        small + "  - name: c2\n    set:\n      drive.r: 0.03\n    random:\n      f: {uniform: {min: 15.65, max: 16.15}}\n",
+    )
+    .unwrap();
+    let out = t.0.join("out");
+    let o = wearwork(&[
+        "run",
+        study.to_str().unwrap(),
+        "--samples",
+        "4",
+        "--set",
+        "friction.model=regularized",
+        "--set",
+        "time.t_end=1.5",
+        "--set",
+        "g=0.9e-3",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", o.stderr);
+    let html = read(out.join("index.html"));
+    let row = |name: &str| {
+        let i = html
+            .find(&format!(">{name}</td>"))
+            .unwrap_or_else(|| panic!("no row {name}"));
+        let rest = &html[i..];
+        rest[..rest.find("</tr>").unwrap()].to_string()
+    };
+    assert!(row("law").contains("regularized"), "{}", row("law"));
+    assert!(
+        row("simulated time").contains("1.5 s"),
+        "{}",
+        row("simulated time")
+    );
+    // c1 runs the study's r, c2 its own
+    let r = row("gyration radius r");
+    assert!(r.contains("c1: 20 mm") && r.contains("c2: 30 mm"), "{r}");
+    // g: random in the file, fixed on the command line, in both cases
+    let g = row("g");
+    assert_eq!(g.matches("(fixed)").count(), 2, "{g}");
+    assert!(g.contains("9.000e-4"), "{g}");
+}
