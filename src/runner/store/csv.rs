@@ -119,6 +119,18 @@ impl Row {
         f.extend(outputs.iter().map(|x| num(*x)));
         f.push(regime.map_or(NO_REGIME, Regime::as_str).to_string());
         f.push(String::new());
+        Row::success(index, inputs, e, outputs, regime, f.join(","))
+    }
+
+    /// A successful sample's row from its parts (W̄ is the first output).
+    fn success(
+        index: u64,
+        inputs: Vec<f64>,
+        e: f64,
+        outputs: Vec<f64>,
+        regime: Option<Regime>,
+        line: String,
+    ) -> Row {
         Row {
             index,
             inputs,
@@ -127,7 +139,7 @@ impl Row {
             outputs,
             regime,
             error: String::new(),
-            line: f.join(","),
+            line,
         }
     }
 
@@ -207,16 +219,7 @@ impl Row {
                     )
                 })?),
             };
-            Row {
-                index,
-                inputs,
-                e,
-                wbar_w: outputs[0],
-                outputs,
-                regime,
-                error,
-                line: line.to_string(),
-            }
+            Row::success(index, inputs, e, outputs, regime, line.to_string())
         } else {
             if out_fields.iter().any(|s| !s.is_empty()) || !regime_field.is_empty() {
                 return Err("a failed sample has outputs".into());
