@@ -186,8 +186,12 @@ fn context(r: &RunResult) -> Context {
     } else {
         Vec::new()
     };
+    // the variables each case declares random in the file as given: one fixed on the
+    // command line keeps its row, marked fixed (the study as run no longer draws it)
+    let original = study::load_str(&r.original, "study-original.yaml").ok();
+    let declared_in = original.as_ref().map_or(st, |o| &o.study);
     for rc in &resolved {
-        let declared = st
+        let declared = declared_in
             .cases
             .iter()
             .find(|c| c.name == rc.name)
@@ -270,9 +274,11 @@ fn context(r: &RunResult) -> Context {
             .filter(|v| !v.rows.is_empty())
             .collect(),
         provenance: Prov {
-            study_text: loaded.text.clone(),
-            study_file: "study.yaml".into(),
+            study_text: r.original.clone(),
+            study_file: crate::runner::store::STUDY_AS_RUN.into(),
+            original_file: crate::runner::store::STUDY_ORIGINAL.into(),
             sha256: summary.study_sha256.clone(),
+            as_run_sha256: summary.study_as_run_sha256.clone(),
             build: provenance::build(),
             threads: prov
                 .and_then(|p| p.threads)

@@ -102,9 +102,16 @@ pub(super) struct WearView {
 
 #[derive(Serialize)]
 pub(super) struct Prov {
+    /// The study file as given, verbatim (its comments included).
     pub(super) study_text: String,
+    /// The study as run, beside the report.
     pub(super) study_file: String,
+    /// The file as given, beside the report.
+    pub(super) original_file: String,
+    /// SHA-256 of the file as given.
     pub(super) sha256: String,
+    /// SHA-256 of the study as run.
+    pub(super) as_run_sha256: String,
     pub(super) build: provenance::Build,
     pub(super) threads: String,
     pub(super) wall_time: String,

@@ -117,6 +117,8 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunResult, RunError
     let t0 = std::time::Instant::now();
     let started = store::utc_now();
     let cases = prepare(study, opts)?;
+    // the study as run, checked to resolve to these cases (before anything is written)
+    let as_run = study.as_run(&opts.sets, &opts.set_args)?;
     let out = opts
         .out
         .clone()
@@ -251,9 +253,11 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunResult, RunError
         });
     }
 
-    // the study as run, verbatim: the report re-renders from it without the original file
-    // (written once the saved work is known to be this study's)
-    write_atomic(&out.join("study.yaml"), study.text.as_bytes())?;
+    // the study as run (every override applied; the report re-renders from it without
+    // the original file) and the file as given beside it, written once the saved work is
+    // known to be this study's
+    write_atomic(&out.join(store::STUDY_AS_RUN), as_run.text.as_bytes())?;
+    write_atomic(&out.join(store::STUDY_ORIGINAL), study.text.as_bytes())?;
     // a study's own report template, copied so that `report DIR` finds it
     let mut template = None;
     if let Some(folder) = &templates {
@@ -360,6 +364,7 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunResult, RunError
     let summary = Summary {
         study: study.study.name.clone(),
         study_sha256: store::sha256_hex(study.text.as_bytes()),
+        study_as_run_sha256: store::sha256_hex(as_run.text.as_bytes()),
         design: first
             .map(|i| i.design.as_str().to_string())
             .unwrap_or_default(),
@@ -383,7 +388,7 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunResult, RunError
                 results.push(case_result(pc.rc, pc.id, a));
             }
         }
-        study_basis(study)?
+        study_basis(&as_run.study)?
     } else {
         None
     };
@@ -419,7 +424,8 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunResult, RunError
     write_atomic(&out.join("provenance.json"), &provenance.json()?)?;
     Ok(RunResult {
         out,
-        study: study.clone(),
+        study: as_run.study,
+        original: study.text.clone(),
         basis,
         summary,
         cases: results,

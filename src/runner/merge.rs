@@ -26,6 +26,11 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunResult, RunError> {
         let same = [
             ("study", &s.study, &first.study),
             ("study SHA-256", &s.study_sha256, &first.study_sha256),
+            (
+                "SHA-256 of the study as run",
+                &s.study_as_run_sha256,
+                &first.study_as_run_sha256,
+            ),
             ("design", &s.design, &first.design),
         ];
         for (what, a, b) in same {
@@ -73,10 +78,12 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunResult, RunError> {
     fs::create_dir_all(out).map_err(io("cannot create output folder", out))?;
     let _lock = RunLock::acquire(out)?;
     store::remove_stale_temporaries(out)?;
-    let study_text = dirs[0].join("study.yaml");
-    if study_text.exists() {
-        let bytes = fs::read(&study_text).map_err(io("cannot read", &study_text))?;
-        write_atomic(&out.join("study.yaml"), &bytes)?;
+    for name in [store::STUDY_AS_RUN, store::STUDY_ORIGINAL] {
+        let study_text = dirs[0].join(name);
+        if study_text.exists() {
+            let bytes = fs::read(&study_text).map_err(io("cannot read", &study_text))?;
+            write_atomic(&out.join(name), &bytes)?;
+        }
     }
     let mut cases = Vec::new();
     let mut analysed: Vec<Analysed> = Vec::new();
@@ -158,6 +165,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunResult, RunError> {
     let summary = Summary {
         study: first.study.clone(),
         study_sha256: first.study_sha256.clone(),
+        study_as_run_sha256: first.study_as_run_sha256.clone(),
         design: first.design.clone(),
         seed: first.seed,
         overrides: first.overrides.clone(),
@@ -191,11 +199,11 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunResult, RunError> {
             dirs[0].display()
         )));
     };
-    let sets = crate::study::parse_sets(&summary.overrides)?;
     let mut results = Vec::new();
     for (id, a) in ids.into_iter().zip(analysed) {
         if has_section(&loaded, &id.case) {
-            let rc = loaded.case(&id.case, &sets)?;
+            // the study as run has the overrides applied already
+            let rc = loaded.case(&id.case, &[])?;
             results.push(case_result(rc, id, a));
         }
     }
@@ -212,9 +220,12 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunResult, RunError> {
             Err(_) => None,
         }
     };
+    let original =
+        fs::read_to_string(out.join(store::STUDY_ORIGINAL)).unwrap_or_else(|_| loaded.text.clone());
     Ok(RunResult {
         out: out.to_path_buf(),
         study: loaded,
+        original,
         basis,
         summary,
         cases: results,

@@ -9,15 +9,17 @@ use super::summary::{Analysed, analyse_case, scorecard_of};
 use crate::analysis::verdict::Representative;
 use crate::dynamics::{self, Options, VecHistory};
 use crate::rig::ModalBasis;
-use crate::study::{LoadedStudy, ResolvedCase, build_basis, parse_sets, planning};
+use crate::study::{LoadedStudy, ResolvedCase, build_basis, planning};
 use std::path::PathBuf;
 
 /// Everything a run did and found.
 pub struct RunResult {
     /// The run folder.
     pub out: PathBuf,
-    /// The study as run.
+    /// The study as run (a run folder's `study.yaml`: every override applied).
     pub study: LoadedStudy,
+    /// The study file as given (a run folder's `study-original.yaml`), with its comments.
+    pub original: String,
     /// The modal basis of the study as written (the rig; None for an analytic model).
     pub basis: Option<ModalBasis>,
     /// summary.json.
@@ -167,6 +169,7 @@ pub fn from_saved(saved: SavedRun) -> Result<RunResult, RunError> {
     let SavedRun {
         dir,
         study,
+        original,
         mut summary,
         provenance,
         template,
@@ -185,8 +188,8 @@ pub fn from_saved(saved: SavedRun) -> Result<RunResult, RunError> {
         drop(sc.rows);
         let Some(analysed) = analysed else { continue };
         if section {
-            let sets = parse_sets(&sc.id.overrides)?;
-            let rc = study.case(&sc.id.case, &sets)?;
+            // the study as run has the overrides applied already
+            let rc = study.case(&sc.id.case, &[])?;
             cases.push(case_result(rc, sc.id, analysed));
         } else {
             others.push(analysed);
@@ -214,6 +217,7 @@ pub fn from_saved(saved: SavedRun) -> Result<RunResult, RunError> {
     Ok(RunResult {
         out: dir,
         study,
+        original,
         basis,
         summary,
         cases,

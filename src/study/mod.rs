@@ -649,6 +649,157 @@ pub fn params_from(study: &Study, basis: ModalBasis) -> Params {
     }
 }
 
+/// What [`LoadedStudy::as_run`] returns: the text of the study as run and how it was made.
+#[derive(Debug, Clone)]
+pub struct AsRun {
+    /// The YAML text: the study with every command-line override applied, every key written
+    /// out (defaults included), preceded by a comment saying what it is.
+    pub text: String,
+    /// Whether any override was applied (when none, the text says the same as the file).
+    pub overridden: bool,
+    /// The text loaded again: what a run folder's `study.yaml` gives its reader.
+    pub study: LoadedStudy,
+}
+
+impl LoadedStudy {
+    /// The study as run: the file with the command line's `--set` overrides applied, as a
+    /// study file that resolves, with no overrides, to exactly the cases that this study
+    /// resolves to with them (checked here, case by case, sweep grid points included).
+    ///
+    /// A study value set on the command line is written where the study keeps it; a case's
+    /// own `set:` of the same value is dropped (the command line wins over a case, as in
+    /// [`LoadedStudy::case`]); a random variable fixed on the command line leaves every
+    /// case's `random:`. A sweep axis cannot be fixed on the command line (every grid
+    /// point would be the same point): that is refused. Comments of the file are not kept;
+    /// the original file is saved beside the study as run.
+    pub fn as_run(&self, sets: &[(String, Scalar)], args: &[String]) -> Result<AsRun, StudyError> {
+        let paths: Vec<String> = sets.iter().map(|(k, _)| variable_path(k)).collect();
+        for sw in &self.study.sweeps {
+            for (axis, _) in &sw.grid.0 {
+                if let Some((k, v)) = sets
+                    .iter()
+                    .zip(&paths)
+                    .find(|(_, p)| **p == variable_path(axis))
+                    .map(|(s, _)| s)
+                {
+                    return Err(StudyError::Usage(format!(
+                        "--set {k}={v}: `{axis}` is an axis of sweep `{}`; fixing it would make every grid point the same (drop the --set, or the axis from the sweep)",
+                        sw.name
+                    )));
+                }
+            }
+        }
+        let mut base = self.study.clone();
+        let mut cases = std::mem::take(&mut base.cases);
+        cases.truncate(self.file_cases);
+        let sweeps = std::mem::take(&mut base.sweeps);
+        let mut t = tree::to_tree(&base);
+        for ((k, v), path) in sets.iter().zip(&paths) {
+            tree::set(&mut t, path, v)
+                .map_err(|m| StudyError::Usage(format!("--set {k}={v}: {m}")))?;
+        }
+        let mut study = tree::from_tree(&t).map_err(|(p, m)| {
+            StudyError::Usage(format!("the command line's overrides: `{p}`: {m}"))
+        })?;
+        for c in &mut cases {
+            c.set
+                .0
+                .retain(|(k, _)| !paths.contains(&tree::normalise_path(k)));
+            c.random
+                .0
+                .retain(|(n, _)| !paths.contains(&variable_path(n)));
+        }
+        study.cases = cases;
+        study.sweeps = sweeps;
+        // an analytic model's stand-in rig sections are not the study's
+        let absent: Vec<&str> = yaml::RIG_SECTIONS
+            .iter()
+            .copied()
+            .filter(|k| !self.locations.has_key(k))
+            .collect();
+        let body = yaml::to_text(&study, &absent)
+            .map_err(|m| StudyError::Usage(format!("cannot write the study as run: {m}")))?;
+        let file = Path::new(&self.file)
+            .file_name()
+            .map(|f| f.to_string_lossy().into_owned())
+            .unwrap_or_else(|| self.file.clone());
+        let how = if args.is_empty() {
+            "with no command-line override".to_string()
+        } else {
+            let list: Vec<String> = args.iter().map(|a| format!("--set {a}")).collect();
+            format!("with {}", list.join(" "))
+        };
+        let text = format!(
+            "# The study as run: {file} {how}, every key written out (defaults included).\n\
+             # Written by wearwork {}; the file as given is study-original.yaml, beside this one.\n{body}",
+            env!("CARGO_PKG_VERSION")
+        );
+        // the study as run must resolve, with no override, to the cases that were run
+        let again = load_str(&text, "study.yaml")?;
+        for c in &self.study.cases {
+            let ran = self.case(&c.name, sets)?;
+            let saved = again.case(&c.name, &[])?;
+            // the values the case runs with (its `set:` is in them; the case list is not)
+            let values = |s: &Study| {
+                let mut t = tree::to_tree(s);
+                if let Some(m) = t.as_object_mut() {
+                    m.remove("cases");
+                    m.remove("sweeps");
+                }
+                t
+            };
+            let differs = first_difference(&values(&ran.study), &values(&saved.study), "")
+                .or_else(|| (ran.vars != saved.vars).then(|| format!("cases.{}.random", c.name)));
+            if let Some(at) = differs {
+                return Err(StudyError::Usage(format!(
+                    "cannot write the study as run: case `{}` resolves differently at `{at}` from the file with its overrides (please report this)",
+                    c.name
+                )));
+            }
+        }
+        if again.study.cases.len() != self.study.cases.len() {
+            return Err(StudyError::Usage(
+                "cannot write the study as run: it has a different number of cases (please report this)"
+                    .into(),
+            ));
+        }
+        Ok(AsRun {
+            text,
+            overridden: !sets.is_empty(),
+            study: again,
+        })
+    }
+}
+
+/// The first path at which two study trees differ (None when equal).
+fn first_difference(a: &serde_json::Value, b: &serde_json::Value, at: &str) -> Option<String> {
+    use serde_json::Value;
+    let join = |k: &str| {
+        if at.is_empty() {
+            k.to_string()
+        } else {
+            format!("{at}.{k}")
+        }
+    };
+    match (a, b) {
+        (Value::Object(x), Value::Object(y)) => {
+            let mut keys: Vec<&String> = x.keys().chain(y.keys()).collect();
+            keys.sort();
+            keys.dedup();
+            keys.into_iter().find_map(|k| match (x.get(k), y.get(k)) {
+                (Some(p), Some(q)) => first_difference(p, q, &join(k)),
+                _ => Some(join(k)),
+            })
+        }
+        (Value::Array(x), Value::Array(y)) if x.len() == y.len() => x
+            .iter()
+            .zip(y)
+            .enumerate()
+            .find_map(|(i, (p, q))| first_difference(p, q, &format!("{at}[{i}]"))),
+        _ => (a != b).then(|| at.to_string()),
+    }
+}
+
 /// A dotted path as the study tree spells it (`a.b.2.c` → `a.b[2].c`).
 pub fn tree_path(p: &str) -> String {
     tree::normalise_path(p)
@@ -662,6 +813,64 @@ pub fn tree_get(t: &serde_json::Value, path: &str) -> Option<serde_json::Value> 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Every shipped study, as run with no override and with a random variable of its
+    /// first case fixed, passes the self-check of [`LoadedStudy::as_run`] (each case of the
+    /// study as run resolves to the case run), and the analytic models get no rig sections.
+    #[test]
+    fn every_shipped_study_has_a_study_as_run() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies");
+        let mut n = 0;
+        for e in std::fs::read_dir(&dir).unwrap() {
+            let p = e.unwrap().path();
+            if p.extension().is_none_or(|x| x != "yaml") {
+                continue;
+            }
+            let l = load_file(&p).unwrap();
+            let plain = l.as_run(&[], &[]).unwrap();
+            assert!(!plain.overridden);
+            assert_eq!(plain.study.study.cases.len(), l.study.cases.len());
+            if l.study.model.inputs().is_some() {
+                // an analytic model's inputs are not study values: nothing to fix
+                assert_eq!(
+                    plain.text.contains("\nrig:"),
+                    l.locations.has_key("rig"),
+                    "{}",
+                    p.display()
+                );
+                n += 1;
+                continue;
+            }
+            let swept: Vec<String> = l
+                .study
+                .sweeps
+                .iter()
+                .flat_map(|s| s.grid.0.iter().map(|(k, _)| variable_path(k)))
+                .collect();
+            if let Some((name, d)) = l.study.cases[0]
+                .random
+                .0
+                .iter()
+                .find(|(k, _)| !swept.contains(&variable_path(k)))
+            {
+                let sets = vec![(name.clone(), Scalar::Number(d.nominal()))];
+                let fixed = l
+                    .as_run(&sets, &[format!("{name}={}", d.nominal())])
+                    .unwrap();
+                assert!(fixed.overridden);
+                let c = fixed.study.case(&l.study.cases[0].name, &[]).unwrap();
+                assert!(c.vars.iter().all(|v| &v.name != name), "{}", p.display());
+            }
+            n += 1;
+        }
+        assert!(n >= 6, "only {n} studies found");
+        // a study without rig sections gets none in its study as run
+        let bare = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/ishigami_bare.yaml");
+        let l = load_file(&bare).unwrap();
+        assert!(!l.locations.has_key("rig"));
+        let plain = l.as_run(&[], &[]).unwrap();
+        assert!(!plain.text.contains("\nrig:") && !plain.text.contains("\ndrive:"));
+    }
 
     #[test]
     fn not_text_is_located() {

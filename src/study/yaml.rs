@@ -30,6 +30,11 @@ pub struct Locations {
 }
 
 impl Locations {
+    /// Whether the file writes the key at `path` (e.g. `drive`).
+    pub fn has_key(&self, path: &str) -> bool {
+        self.keys.contains_key(path)
+    }
+
     /// Position of the value at `path`, or of the nearest ancestor that has one.
     pub fn find(&self, path: &str) -> Option<Loc> {
         let mut p = path.to_string();
@@ -615,4 +620,22 @@ mod tests {
         );
         assert_eq!(parse_scalar("true").unwrap(), Scalar::Bool(true));
     }
+}
+
+/// The YAML text of `value` (a study or part of one): enums as single-key mappings, as
+/// [`parse`] reads them, and the top-level keys in `drop_keys` left out.
+pub fn to_text<T: serde::Serialize>(value: &T, drop_keys: &[&str]) -> Result<String, String> {
+    let v =
+        serde_yaml::with::singleton_map_recursive::serialize(value, serde_yaml::value::Serializer)
+            .map_err(|e| e.to_string())?;
+    let v = match v {
+        serde_yaml::Value::Mapping(mut m) => {
+            for k in drop_keys {
+                m.remove(*k);
+            }
+            serde_yaml::Value::Mapping(m)
+        }
+        other => other,
+    };
+    serde_yaml::to_string(&v).map_err(|e| e.to_string())
 }

@@ -1,6 +1,7 @@
 //! The one integration-test binary (mdBook style): modules per area, fixtures in tests/fixtures.
 
 mod analysis;
+mod as_run;
 mod bad_studies;
 mod cli;
 mod expect;

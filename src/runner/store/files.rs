@@ -48,8 +48,11 @@ pub struct WbarStats {
 pub struct Summary {
     /// The study's name.
     pub study: String,
-    /// SHA-256 of the study's text.
+    /// SHA-256 of the study file as given (saved as `study-original.yaml`).
     pub study_sha256: String,
+    /// SHA-256 of the study as run (`study.yaml`: the file with every override applied).
+    #[serde(default)]
+    pub study_as_run_sha256: String,
     /// The first case's design.
     pub design: String,
     /// The first case's seed.

@@ -15,6 +15,8 @@ pub struct SavedRun {
     pub dir: PathBuf,
     /// The study as run (DIR/study.yaml).
     pub study: LoadedStudy,
+    /// The study file as given (DIR/study-original.yaml; the study as run when absent).
+    pub original: String,
     /// DIR/summary.json.
     pub summary: Summary,
     /// DIR/provenance.json (None when the file is missing or unreadable).
@@ -48,6 +50,12 @@ pub fn load_run(dir: &Path) -> Result<SavedRun, StoreError> {
     ))?;
     let loaded = study::load_str(&text, &study_path.display().to_string())?;
     let summary: Summary = read_json(&dir.join("summary.json"), "not a wearwork run summary")?;
+    let original_path = dir.join(super::STUDY_ORIGINAL);
+    let original = if original_path.exists() {
+        fs::read_to_string(&original_path).map_err(io("cannot read", &original_path))?
+    } else {
+        text.clone()
+    };
     if summary.shard.is_some() {
         return Err(StoreError::NotARun(format!(
             "{} holds one shard of a run; merge the shards (`wearwork merge`) and use the merged folder",
@@ -69,6 +77,7 @@ pub fn load_run(dir: &Path) -> Result<SavedRun, StoreError> {
     Ok(SavedRun {
         dir: dir.to_path_buf(),
         study: loaded,
+        original,
         summary,
         provenance,
         template,

@@ -462,6 +462,12 @@ impl ModelKind {
     }
 }
 
+/// The study as run in a run folder: the file with every command-line override applied.
+pub const STUDY_AS_RUN: &str = "study.yaml";
+
+/// The study file as given, kept beside the study as run.
+pub const STUDY_ORIGINAL: &str = "study-original.yaml";
+
 /// SHA-256 of some bytes (the study's exact text), hex.
 pub fn sha256_hex(bytes: &[u8]) -> String {
     let d = Sha256::digest(bytes);
