@@ -258,6 +258,7 @@ pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, AppError
         resume: false,
         shard: None,
         progress: false,
+        interrupt: None,
     };
     let cases = runner::prepare(study, &run_opts(1, None))?;
     let first = cases

@@ -175,6 +175,7 @@ fn run_variant(
         resume,
         shard: None,
         progress: opts.progress,
+        interrupt: None,
     };
     let report = runner::run(study, &ro).map_err(|e| match e {
         RunError::Options(m) => RunError::Options(format!(

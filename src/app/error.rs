@@ -111,6 +111,8 @@ impl AppError {
             AppError::Run(RunError::Merge(_)) => 2,
             // the operating system refused the worker threads: the machine
             AppError::Run(RunError::Threads { .. }) => 1,
+            // stopped with Ctrl-C (the shell's code for SIGINT; the finished samples saved)
+            AppError::Run(RunError::Interrupted { .. }) => 130,
             AppError::Run(RunError::Store(e)) | AppError::Store(e) => match e {
                 // the study saved in a run folder does not load
                 StoreError::Study(_) => 2,

@@ -40,6 +40,7 @@ pub fn execute(args: &RegressArgs, out: &mut impl Write) -> Result<ExitCode, App
                 resume: sh.resume,
                 shard: None,
                 progress: true,
+                interrupt: Some(super::interrupt::on_ctrl_c()),
             };
             let report = runner::run(&s, &opts)?;
             super::save_report(&report)?;

@@ -41,6 +41,7 @@ pub fn execute(args: &RunArgs, out: &mut impl Write) -> Result<ExitCode, AppErro
         resume: sh.resume,
         shard,
         progress: true,
+        interrupt: Some(super::interrupt::on_ctrl_c()),
     };
     let report = runner::run(&s, &opts)?;
     out.write_all(summary_text(&report.summary, &report.out).as_bytes())?;

@@ -26,6 +26,21 @@ pub enum RunError {
     /// Shard folders that do not make one run.
     #[error("{0}")]
     Merge(String),
+    /// Stopped on request (Ctrl-C): every finished sample is saved, the folder is not
+    /// complete.
+    #[error(
+        "interrupted: {saved} of {total} samples are saved in {}; run the same command with --resume to compute the other {}",
+        .out.display(),
+        .total - .saved
+    )]
+    Interrupted {
+        /// Samples saved in the folder (this invocation's and earlier ones').
+        saved: u64,
+        /// Samples the run (or the shard) has in all.
+        total: u64,
+        /// The run folder.
+        out: std::path::PathBuf,
+    },
     /// The operating system refused the worker threads.
     #[error("cannot start {threads} threads: {message}")]
     Threads {

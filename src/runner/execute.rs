@@ -286,6 +286,7 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunResult, RunError
         .iter()
         .map(|st| st.saved + st.missing.len() as u64)
         .sum();
+    let saved_before: u64 = states.iter().map(|st| st.saved).sum();
     let bar = progress_bar(opts.progress, total);
     let mut appended = 0u64;
     let mut summaries = Vec::new();
@@ -316,7 +317,8 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunResult, RunError
                     missing
                         .par_chunks(dynamics::BATCH)
                         .for_each_with(tx, |tx, chunk| {
-                            if stop.load(std::sync::atomic::Ordering::Relaxed) {
+                            if stop.load(std::sync::atomic::Ordering::Relaxed) || interrupted(opts)
+                            {
                                 return;
                             }
                             for row in sample_rows(pc, chunk) {
@@ -345,6 +347,15 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunResult, RunError
             return Err(e);
         }
         drop(journal);
+        if interrupted(opts) {
+            // every finished sample is in the journal; the case file stays unfinished
+            bar.abandon();
+            return Err(RunError::Interrupted {
+                saved: saved_before + appended,
+                total,
+                out,
+            });
+        }
         let mut done: Vec<Row> = rows.into_values().collect();
         file.finish(&pc.id, &done)?;
         // the text of the rows is on disk now; the statistics do not read it
@@ -436,6 +447,12 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunResult, RunError
         threads,
         wall_s,
     })
+}
+
+/// Whether the run was asked to stop (Ctrl-C).
+fn interrupted(opts: &RunOptions) -> bool {
+    opts.interrupt
+        .is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed))
 }
 
 /// "shard 1 of 4" or "the whole run", for messages.

@@ -34,6 +34,10 @@ pub struct RunOptions {
     pub shard: Option<Shard>,
     /// Show progress (and the estimated duration) on stderr.
     pub progress: bool,
+    /// Set (by the application's Ctrl-C handler) to stop the run: the samples in progress
+    /// are finished and saved, no new ones are started, and the run returns
+    /// [`super::RunError::Interrupted`].
+    pub interrupt: Option<&'static std::sync::atomic::AtomicBool>,
 }
 
 /// The default output folder: `reports/<study name>/` (a shard: `…/shard-I-of-N/`).

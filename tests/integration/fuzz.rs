@@ -442,6 +442,7 @@ fn exercise(bytes: &[u8]) -> Verdict {
             resume: false,
             shard: None,
             progress: false,
+            interrupt: None,
         };
         let cases = wearwork::runner::prepare(&s, &opts).map_err(|e| match e {
             wearwork::runner::RunError::Study(se) => se,

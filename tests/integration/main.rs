@@ -7,6 +7,7 @@ mod cli;
 mod expect;
 mod faults;
 mod fuzz;
+mod interrupt;
 mod layers;
 mod physics;
 mod plausible;

@@ -1,0 +1,84 @@
+//! Ctrl-C during `run`: the samples in progress are finished and saved, the run stops
+//! with exit code 130 and says how many samples are saved and how to resume; `--resume`
+//! then completes the run.
+
+use crate::support::{Scratch, command, output, read, small};
+use std::process::Stdio;
+use std::time::{Duration, Instant};
+
+#[cfg(unix)]
+#[test]
+fn ctrl_c_saves_the_finished_samples_and_says_how_to_resume() {
+    let t = Scratch::new("interrupt");
+    let out = t.join("out");
+    let study = small();
+    let args = [
+        "run",
+        study.as_str(),
+        "--samples",
+        "400",
+        "--threads",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let mut child = command(&args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // wait for a few saved rows (the journal is the case's samples.csv)
+    let csv = out.join("c1").join("samples.csv");
+    let t0 = Instant::now();
+    loop {
+        let rows = std::fs::read_to_string(&csv)
+            .map(|s| s.lines().count())
+            .unwrap_or(0);
+        if rows >= 4 {
+            break;
+        }
+        assert!(
+            t0.elapsed() < Duration::from_secs(120),
+            "no rows were saved in 120 s"
+        );
+        assert!(child.try_wait().unwrap().is_none(), "the run ended early");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    // SAFETY: kill(2) on our own child's pid
+    let sent = unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGINT) };
+    assert_eq!(sent, 0);
+    let o = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(130), "{stderr}");
+    // "interrupted: N of 400 samples are saved in DIR; … --resume …"
+    let line = stderr
+        .lines()
+        .find(|l| l.starts_with("error: interrupted: "))
+        .unwrap_or_else(|| panic!("no interruption message: {stderr}"));
+    let saved: usize = line["error: interrupted: ".len()..]
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(line.contains("of 400 samples are saved in") && line.contains("--resume"));
+    let rows = read(&csv).lines().count() - 1;
+    assert_eq!(rows, saved, "the message and the journal disagree");
+    assert!(saved < 400, "{line}");
+    assert!(
+        !out.join("summary.json").exists(),
+        "an interrupted run has no summary"
+    );
+    // the saved work is kept: --resume computes the rest
+    let mut resume = args.to_vec();
+    resume.push("--resume");
+    let o = output(&mut command(&resume));
+    assert!(o.status.success(), "{}", o.describe());
+    assert_eq!(read(&csv).lines().count(), 401);
+    assert!(
+        o.stdout
+            .contains(&format!("{} samples computed", 400 - saved)),
+        "{}",
+        o.stdout
+    );
+}
