@@ -51,6 +51,13 @@ enum Command {
     Modes(ModesArgs),
     /// Simulate one deterministic sample of a case.
     Simulate(SimulateArgs),
+    /// Write a commented starting study (study.yaml, or --out FILE).
+    ///
+    /// Every key is commented with its unit and what to measure or choose, ASSUMPTION
+    /// marks what the laboratory must decide; the study passes `check` and runs as
+    /// written (its numbers are an example rig's). A file that exists is not replaced
+    /// without --force.
+    Init(InitArgs),
 }
 
 /// The command, with the shared flags handed to it.
@@ -67,6 +74,7 @@ fn dispatch(cli: Cli, out: &mut impl std::io::Write) -> Result<ExitCode, AppErro
         Some(Command::Check(a)) => app::check::execute(&CheckArgs { shared, ..a }, out),
         Some(Command::Modes(a)) => app::modes::execute(&ModesArgs { shared, ..a }, out),
         Some(Command::Simulate(a)) => app::simulate::execute(&SimulateArgs { shared, ..a }, out),
+        Some(Command::Init(a)) => app::init::execute(&InitArgs { shared, ..a }, out),
     }
 }
 

@@ -12,15 +12,15 @@ use std::path::PathBuf;
 pub struct Shared {
     /// Samples per case (default: the study's `sampling.samples`; regress: more if an
     /// expectation needs more; calibrate: `calibration.samples`; bench --quick: 20).
-    #[arg(long, global = true)]
+    #[arg(long, global = true, value_name = "N")]
     pub samples: Option<u64>,
     /// Worker threads (default: all cores).
-    #[arg(long, global = true)]
+    #[arg(long, global = true, value_name = "N")]
     pub threads: Option<usize>,
     /// Output folder (run: reports/<study name>/, a shard: …/shard-I-of-N/; regress:
     /// reports/<study name>-regress/; calibrate: reports/<study name>-calibration/;
-    /// merge: required).
-    #[arg(long, global = true)]
+    /// merge: required); init: the study file to write (default study.yaml).
+    #[arg(long, global = true, value_name = "PATH")]
     pub out: Option<PathBuf>,
     /// NAME=VALUE (run, simulate): a random variable (f Hz, beta °, mu, x m, y m, g m,
     /// m1 kg, m2 kg) or a dotted study path (friction.model=regularized); in `run` a
@@ -51,13 +51,32 @@ impl Shared {
     }
 }
 
+/// A time on the command line (s): a finite number, 0 or more.
+fn seconds(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(t) if t.is_finite() && t >= 0.0 => Ok(t),
+        Ok(_) => Err(format!(
+            "a time in seconds is finite and 0 or more, not {text}"
+        )),
+        Err(_) => Err(format!("`{text}` is not a number (a time in seconds)")),
+    }
+}
+
+/// A duration on the command line (s): a finite number above 0.
+fn positive_seconds(text: &str) -> Result<f64, String> {
+    match seconds(text)? {
+        0.0 => Err("a duration in seconds is above 0".to_string()),
+        t => Ok(t),
+    }
+}
+
 /// `run`: every sample of every case (or one), saved.
 #[derive(clap::Args, Debug, Clone, Default)]
 pub struct RunArgs {
     /// Study file (default: the embedded paper study).
     pub study: Option<PathBuf>,
     /// Run only this case.
-    #[arg(long)]
+    #[arg(long, value_name = "NAME")]
     pub case: Option<String>,
     /// Run only shard I of N (indices i with i mod N = I), into its own folder.
     #[arg(long, value_name = "I/N")]
@@ -120,13 +139,13 @@ pub struct BenchArgs {
     #[arg(long)]
     pub quick: bool,
     /// Best of N runs of each measurement (default 3; --quick: 1).
-    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=100))]
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=100))]
     pub repeat: Option<u64>,
     /// The kernel only (no end-to-end study runs).
     #[arg(long)]
     pub kernel_only: bool,
     /// Simulated time of the kernel samples (s; default: the study's; --quick: 2).
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", value_parser = positive_seconds)]
     pub kernel_seconds: Option<f64>,
     /// Print one JSON object.
     #[arg(long)]
@@ -152,7 +171,7 @@ pub struct ModesArgs {
     /// Study file (default: the embedded paper study).
     pub study: Option<PathBuf>,
     /// Show this case's basis, its overrides applied (default: the study as written).
-    #[arg(long)]
+    #[arg(long, value_name = "NAME")]
     pub case: Option<String>,
     /// JSON array of {f_hz, m_kg, k_n_per_m, xi, phi_contact, phi_drive}.
     #[arg(long)]
@@ -168,7 +187,7 @@ pub struct SimulateArgs {
     /// Study file (default: the embedded paper study).
     pub study: Option<PathBuf>,
     /// The case to simulate.
-    #[arg(long)]
+    #[arg(long, value_name = "NAME")]
     pub case: String,
     /// Print one JSON object.
     #[arg(long)]
@@ -177,14 +196,52 @@ pub struct SimulateArgs {
     #[arg(long, value_name = "FILE.csv")]
     pub history: Option<PathBuf>,
     /// History start (s); default: the start of the averaging window.
-    #[arg(long)]
+    #[arg(long, value_name = "S", value_parser = seconds)]
     pub history_from: Option<f64>,
     /// History end (s); default: t_end.
-    #[arg(long)]
+    #[arg(long, value_name = "S", value_parser = seconds)]
     pub history_to: Option<f64>,
     /// Most rows in the history file.
-    #[arg(long, default_value_t = 20_000, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
+    #[arg(long, value_name = "N", default_value_t = 20_000, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
     pub history_rows: u64,
+    /// The shared flags, copied in by the dispatch.
+    #[arg(skip)]
+    pub shared: Shared,
+}
+
+/// The kind of modal basis of the study `init` writes.
+#[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum InitBasis {
+    /// Measured modes: frequency, modal mass, damping and the shapes at the support and
+    /// drive points, mode by mode.
+    #[default]
+    Tabulated,
+    /// Euler–Bernoulli beam finite elements of the tube and its exciter, with damping ratios.
+    Beam,
+    /// Shapes from a beam model, frequencies, masses and damping measured (the paper's way).
+    Hybrid,
+}
+
+impl InitBasis {
+    /// The basis as written in a study (`tabulated`, `beam`, `hybrid`).
+    pub fn name(self) -> &'static str {
+        match self {
+            InitBasis::Tabulated => "tabulated",
+            InitBasis::Beam => "beam",
+            InitBasis::Hybrid => "hybrid",
+        }
+    }
+}
+
+/// `init`: a commented starting study.
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct InitArgs {
+    /// The kind of modal basis of the study.
+    #[arg(long, value_enum, default_value_t = InitBasis::Tabulated)]
+    pub basis: InitBasis,
+    /// Replace the file if it exists.
+    #[arg(long)]
+    pub force: bool,
     /// The shared flags, copied in by the dispatch.
     #[arg(skip)]
     pub shared: Shared,

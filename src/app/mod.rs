@@ -10,6 +10,7 @@ pub mod bench;
 pub mod calibrate;
 pub mod check;
 pub mod error;
+pub mod init;
 pub mod merge;
 pub mod modes;
 pub mod regress;

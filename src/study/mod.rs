@@ -8,6 +8,7 @@ pub mod overrides;
 pub mod planning;
 pub mod plausible;
 pub mod schema;
+pub mod shape;
 
 mod tree;
 mod validate;

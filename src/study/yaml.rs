@@ -364,7 +364,7 @@ pub(crate) fn missing_rig_section(locations: &Locations) -> Option<Diagnostic> {
 }
 
 /// Parse `text` into `T`. `Err` carries one diagnostic with path, line and column.
-pub fn parse<T: DeserializeOwned>(text: &str) -> Result<(T, Locations), Diagnostic> {
+pub fn parse<T: DeserializeOwned + 'static>(text: &str) -> Result<(T, Locations), Diagnostic> {
     let expected = "a YAML mapping with keys name, rig, support, friction, drive, time, cases";
     let sc = scan(text);
     if let Some((c, at)) = forbidden_char(text) {
@@ -502,13 +502,79 @@ pub fn parse<T: DeserializeOwned>(text: &str) -> Result<(T, Locations), Diagnost
                 // e.g. an unknown key: name the key itself
                 path = p;
             }
+            let loc = loc.or_else(|| sc.locations.find(&path));
+            let (message, expected) = in_words(&message, &path, super::shape::of::<T>(), text, loc);
             let mut d = Diagnostic::new(&path, &with_context(message, context));
-            if let Some(l) = loc.or_else(|| sc.locations.find(&path)) {
+            if let Some(e) = expected {
+                d = d.expected(&e);
+            }
+            if let Some(l) = loc {
                 d = d.at(l);
             }
             Err(d)
         }
     }
+}
+
+/// serde's type errors with what was expected in words, from the schema's shape: "invalid
+/// type: sequence, expected struct Tabulated" becomes ("invalid type: sequence", "a mapping
+/// with the keys `modes` (required)"); an enum's variant written alone where it needs its
+/// settings, or two variants where one is chosen, are said so. Any other message is kept.
+fn in_words(
+    message: &str,
+    path: &str,
+    shape: &super::shape::Shape,
+    text: &str,
+    loc: Option<Loc>,
+) -> (String, Option<String>) {
+    let keep = || (message.to_string(), None);
+    let Some(expected) = shape.describe(path) else {
+        return keep();
+    };
+    if let Some(kind) = message
+        .strip_prefix("invalid type: unit variant, expected ")
+        .and_then(|k| k.strip_suffix(" variant"))
+    {
+        let word = loc.and_then(|l| word_at(text, l));
+        let what = match word {
+            Some(w) => format!("`{w}` is written alone"),
+            None => "a variant is written alone".to_string(),
+        };
+        let needs = match kind {
+            "newtype" | "struct" | "tuple" => "its settings",
+            _ => "what it needs",
+        };
+        return (format!("{what}, without {needs}"), Some(expected));
+    }
+    if message.starts_with("invalid value: map, expected map with a single key") {
+        return (
+            "a mapping with several keys where one variant is chosen".to_string(),
+            Some(format!("{expected}: exactly one of them")),
+        );
+    }
+    if (message.starts_with("invalid type: ") || message.starts_with("invalid value: "))
+        && let Some((head, _)) = message.rsplit_once(", expected ")
+    {
+        // serde's names of what was found, in the words the rest of the messages use
+        let head = match head.split_once(": ") {
+            Some((what, "sequence")) => format!("{what}: a list (sequence)"),
+            Some((what, "map")) => format!("{what}: a mapping"),
+            _ => head.to_string(),
+        };
+        return (head, Some(expected));
+    }
+    keep()
+}
+
+/// The word (letters, digits, `_`) that starts at `at` in `text`.
+fn word_at(text: &str, at: Loc) -> Option<String> {
+    let line = text.lines().nth(at.line.checked_sub(1)?)?;
+    let word: String = line
+        .chars()
+        .skip(at.col.checked_sub(1)?)
+        .take_while(|c| c.is_alphanumeric() || *c == '_')
+        .collect();
+    (!word.is_empty()).then_some(word)
 }
 
 /// Parse one scalar given on the command line (`--set NAME=VALUE`), with YAML's rules

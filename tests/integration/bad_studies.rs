@@ -180,7 +180,7 @@ const BAD_STUDIES: &[BadStudy] = &[
         "unknown_nested_key.yaml",
         "`support.kcc`",
         Some(11),
-        "unknown field `kcc`",
+        "unknown field `kcc`, expected one of `kc`, `cc`, `gap`, `x`, `y`",
     ),
     b(
         "unknown_key_time.yaml",
@@ -271,7 +271,7 @@ const BAD_STUDIES: &[BadStudy] = &[
         "wrong_type_name_list.yaml",
         "`name`",
         Some(2),
-        "invalid type: sequence",
+        "invalid type: a list (sequence) (expected text)",
     ),
     b(
         "wrong_type_modes.yaml",
@@ -289,7 +289,7 @@ const BAD_STUDIES: &[BadStudy] = &[
         "wrong_type_samples.yaml",
         "`sampling.samples`",
         Some(28),
-        "invalid type: string \"many\"",
+        "invalid type: string \"many\" (expected a whole number (0 or more))",
     ),
     b(
         "wrong_type_samples_float.yaml",
@@ -326,6 +326,55 @@ const BAD_STUDIES: &[BadStudy] = &[
         "`reference.modal_table.modes`",
         Some(29),
         "invalid type: integer `3`",
+    ),
+    // --- wrong types of sections and enums: what was expected, with its keys or variants
+    b(
+        "struct_got_sequence.yaml",
+        "`rig.basis.tabulated`",
+        Some(7),
+        "invalid type: a list (sequence) (expected a mapping with the keys `modes` (required))",
+    ),
+    b(
+        "struct_got_scalar.yaml",
+        "`support`",
+        Some(10),
+        "invalid type: integer `5` (expected a mapping with the keys `kc` (required), `cc`, `gap` (required), `x`, `y`)",
+    ),
+    b(
+        "enum_got_sequence.yaml",
+        "`friction.model`",
+        Some(14),
+        "invalid type: a list (sequence) (expected one of `stick_slip`, `regularized`)",
+    ),
+    b(
+        "distribution_got_number.yaml",
+        "`cases[0].random.f`",
+        Some(30),
+        "invalid type: floating point `15.9` (expected a mapping with one key, one of `uniform: {min, max}`, `normal: {mean, sd}`, `truncated_normal: {mean, sd, min, max}`, `lognormal: {mu, sigma}`, `triangular: {min, mode, max}`, `discrete: {values}`, `fixed: a number`)",
+    ),
+    b(
+        "variant_without_settings.yaml",
+        "`rig.basis`",
+        Some(5),
+        "`tabulated` is written alone, without its settings (expected a mapping with one key, one of `tabulated: {modes}`, `beam: {model, n_modes, xi; optional measured}`, `hybrid: {model, measured}`)",
+    ),
+    b(
+        "two_variants.yaml",
+        "`rig.basis`",
+        Some(6),
+        "a mapping with several keys where one variant is chosen (expected a mapping with one key, one of `tabulated: {modes}`, `beam: {model, n_modes, xi; optional measured}`, `hybrid: {model, measured}`: exactly one of them)",
+    ),
+    b(
+        "list_got_mapping.yaml",
+        "`cases`",
+        Some(28),
+        "invalid type: a mapping (expected a list (one `- ` entry per item), each a mapping with the keys `name` (required), `description`, `set`, `random`, `measured`)",
+    ),
+    b(
+        "unknown_normalisation.yaml",
+        "`rig.normalisation`",
+        Some(4),
+        "unknown variant `contacts`, expected one of `contact`, `unit_mass`, `max_abs`, `as_given`",
     ),
     // --- missing required keys
     b(

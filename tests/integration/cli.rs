@@ -587,3 +587,388 @@ fn a_study_without_a_command_is_run() {
     assert_eq!(o.code, Some(0), "{}", o.describe());
     assert_eq!(csv(&c), csv(&b));
 }
+
+// ---------------------------------------------------------------------------------------
+// init: a commented starting study
+
+/// `init --basis B` writes a commented study (ASSUMPTION markers, units) that `check`
+/// accepts without a warning, whose nominal sample touches the support, and that runs.
+#[test]
+fn init_writes_a_study_that_checks_and_runs_for_every_basis() {
+    let t = Scratch::new("init-every-basis");
+    for basis in ["tabulated", "beam", "hybrid"] {
+        let file = t.at(&format!("{basis}.yaml"));
+        let o = ok(&["init", "--basis", basis, "--out", &file]);
+        assert!(o.stdout.contains(&file), "{}", o.describe());
+        let text = read(&file);
+        assert!(text.contains(&format!("    {basis}:\n")), "{basis}: {text}");
+        assert!(text.matches("ASSUMPTION").count() >= 3, "{basis}: {text}");
+        assert!(text.contains("(N/m)") && text.contains("(Hz)"), "{basis}");
+        let check = ok(&["check", &file]);
+        assert_check_report(&check, "my_study", &["setting1"]);
+        let contact = number_after(&check.stdout, "nominal sample: contact ").unwrap();
+        assert!(contact > 5.0, "{basis}: {}", check.describe());
+        let run_dir = t.at(&format!("run-{basis}"));
+        let run = ok(&[
+            "run",
+            &file,
+            "--samples",
+            "2",
+            "--threads",
+            "1",
+            "--out",
+            &run_dir,
+        ]);
+        assert!(!run.stderr.contains("warning: "), "{}", run.describe());
+        let csv = read(Path::new(&run_dir).join("setting1").join("samples.csv"));
+        assert_eq!(csv.lines().count(), 3, "{basis}: header + 2 rows\n{csv}");
+        assert!(Path::new(&run_dir).join("index.html").is_file(), "{basis}");
+    }
+    // without --basis: tabulated; without --out: study.yaml in the working folder
+    let mut cmd = crate::support::command(&["init"]);
+    cmd.current_dir(t.path());
+    let o = crate::support::output(&mut cmd);
+    assert_eq!(o.code, Some(0), "{}", o.describe());
+    assert_eq!(read(t.join("study.yaml")), read(t.join("tabulated.yaml")));
+}
+
+/// An existing file is never replaced without --force (exit 2, the file untouched); with
+/// --force it is; a folder is refused.
+#[test]
+fn init_refuses_to_overwrite_without_force() {
+    let t = Scratch::new("init-overwrite");
+    let file = t.at("mine.yaml");
+    std::fs::write(&file, "my own study\n").unwrap();
+    let o = bad_input(&["init", "--out", &file]);
+    assert!(
+        o.stderr.contains(&file) && o.stderr.contains("exists") && o.stderr.contains("--force"),
+        "{}",
+        o.describe()
+    );
+    assert_eq!(read(&file), "my own study\n");
+    let o = bad_input(&["init", "--basis", "beam", "--out", &t.at("")]);
+    assert!(o.stderr.contains("is a folder"), "{}", o.describe());
+    ok(&["init", "--basis", "beam", "--out", &file, "--force"]);
+    assert!(read(&file).contains("    beam:\n"));
+}
+
+#[test]
+fn init_bad_basis_is_bad_input() {
+    let o = bad_input(&["init", "--basis", "table"]);
+    assert!(
+        o.stderr.contains("'table'") && o.stderr.contains("tabulated, beam, hybrid"),
+        "{}",
+        o.describe()
+    );
+}
+
+// ---------------------------------------------------------------------------------------
+// help text and bad command-line values in every command
+
+/// The subcommands `wearwork help` lists (without `help` itself).
+fn subcommands() -> Vec<String> {
+    let o = ok(&["help"]);
+    let mut names = Vec::new();
+    let mut inside = false;
+    for line in o.stdout.lines() {
+        if line == "Commands:" {
+            inside = true;
+        } else if inside && !line.starts_with("  ") {
+            break;
+        } else if inside {
+            let (name, about) = line.trim().split_once(' ').unwrap_or((line.trim(), ""));
+            assert!(
+                !about.trim().is_empty(),
+                "command `{name}` has no help: {line}"
+            );
+            if name != "help" {
+                names.push(name.to_string());
+            }
+        }
+    }
+    names
+}
+
+/// The arguments and options of a help text without a description.
+fn undescribed(help: &str) -> Vec<String> {
+    let lines: Vec<&str> = help.lines().collect();
+    let mut bad = Vec::new();
+    let mut inside = false;
+    for (i, line) in lines.iter().enumerate() {
+        if *line == "Options:" || *line == "Arguments:" {
+            inside = true;
+            continue;
+        }
+        if !line.starts_with(' ') {
+            inside = false;
+        }
+        let entry = line.trim_start();
+        let indent = line.len() - entry.len();
+        if !inside || indent > 6 || !(entry.starts_with('-') || entry.starts_with(['[', '<'])) {
+            continue;
+        }
+        // "  --name <V>   description" (short help) or the description on the next line,
+        // indented deeper (long help)
+        let same_line = entry
+            .split_once("  ")
+            .is_some_and(|(_, d)| !d.trim().is_empty());
+        let next_line = lines
+            .get(i + 1)
+            .is_some_and(|n| n.len() - n.trim_start().len() > indent + 2 && !n.trim().is_empty());
+        if !same_line && !next_line {
+            bad.push(entry.to_string());
+        }
+    }
+    bad
+}
+
+#[test]
+fn every_argument_and_option_of_every_command_has_help() {
+    let commands = subcommands();
+    for c in [
+        "run",
+        "merge",
+        "report",
+        "regress",
+        "calibrate",
+        "bench",
+        "check",
+        "modes",
+    ] {
+        assert!(commands.iter().any(|n| n == c), "`{c}` not in {commands:?}");
+    }
+    assert!(commands.iter().any(|n| n == "init"), "{commands:?}");
+    assert!(commands.iter().any(|n| n == "simulate"), "{commands:?}");
+    let mut problems = Vec::new();
+    let top = ok(&["--help"]);
+    problems.extend(
+        undescribed(&top.stdout)
+            .into_iter()
+            .map(|e| format!("wearwork: {e}")),
+    );
+    for c in &commands {
+        let o = ok(&["help", c]);
+        let entries = o.stdout.matches("\n  ").count();
+        assert!(
+            o.stdout.contains("Options:") && entries > 2,
+            "{}",
+            o.describe()
+        );
+        problems.extend(
+            undescribed(&o.stdout)
+                .into_iter()
+                .map(|e| format!("{c}: {e}")),
+        );
+    }
+    // the parser itself: an option without a description is found
+    assert_eq!(
+        undescribed("Options:\n      --bare <X>\n  -h, --help  Print help\n"),
+        vec!["--bare <X>".to_string()]
+    );
+    assert!(
+        problems.is_empty(),
+        "without help:\n{}",
+        problems.join("\n")
+    );
+}
+
+/// One bad command-line value per command: exit 2, no panic, nothing on stdout, and the
+/// message names the value or the option.
+#[test]
+fn a_bad_command_line_value_is_exit_2_in_every_command() {
+    let s = small();
+    let t = Scratch::new("bad-cli-values");
+    let out = t.at("out");
+    let cases: Vec<(&str, Vec<&str>, &str)> = vec![
+        (
+            "run",
+            vec!["run", &s, "--shard", "5/2", "--out", &out],
+            "--shard 5/2",
+        ),
+        (
+            "merge",
+            vec!["merge", &out, "--out", &out, "--threads", "0"],
+            "--threads",
+        ),
+        ("report", vec!["report", &out, "--threads", "two"], "'two'"),
+        ("regress", vec!["regress", "--samples", "many"], "'many'"),
+        ("calibrate", vec!["calibrate", "--samples", "-1"], "-1"),
+        (
+            "bench",
+            vec!["bench", "--kernel-seconds", "0"],
+            "--kernel-seconds",
+        ),
+        ("check", vec!["check", &s, "--set", "mu=0.2"], "--set"),
+        ("modes", vec!["modes", &s, "--case", "nosuch"], "nosuch"),
+        (
+            "simulate",
+            vec!["simulate", &s, "--case", "c1", "--history-from", "nan"],
+            "--history-from",
+        ),
+        ("init", vec!["init", "--basis", "table"], "'table'"),
+    ];
+    let covered: Vec<&str> = cases.iter().map(|c| c.0).collect();
+    for c in subcommands() {
+        assert!(
+            covered.contains(&c.as_str()),
+            "no bad value tried for `{c}`"
+        );
+    }
+    for (_, args, fragment) in &cases {
+        let o = bad_input(args);
+        assert!(o.stderr.contains(fragment), "{args:?}: {}", o.describe());
+    }
+    assert!(!Path::new(&out).exists(), "a bad command line wrote {out}");
+}
+
+// ---------------------------------------------------------------------------------------
+// docs/STUDY.md, the schema reference
+
+const STUDY_DOC: &str = include_str!("../../docs/STUDY.md");
+
+/// The schema path a key's documentation is under: a type used at several paths (a
+/// distribution, a beam model, a measured mode) is documented once, at its first path in
+/// sorted order; elsewhere only the key that holds it has a row.
+fn documented_at(shape: &wearwork::study::shape::Shape, path: &str) -> String {
+    use wearwork::study::shape::Kind;
+    let name_of = |k: &Kind| match k {
+        Kind::Struct { name, .. } | Kind::Enum { name, .. } => Some(*name),
+        _ => None,
+    };
+    let canonical = |name: &str| {
+        shape
+            .nodes()
+            .iter()
+            .filter(|n| name_of(&n.kind) == Some(name))
+            .map(|n| n.path.clone())
+            .min()
+    };
+    let mut p = path.to_string();
+    loop {
+        let holder = shape.nodes().iter().find(|n| {
+            p.len() > n.path.len()
+                && p.starts_with(&n.path)
+                && p[n.path.len()..].starts_with(['.', '['])
+                && name_of(&n.kind)
+                    .and_then(canonical)
+                    .is_some_and(|c| c != n.path)
+        });
+        match holder {
+            Some(n) => {
+                let c = canonical(name_of(&n.kind).unwrap()).unwrap();
+                p = format!("{c}{}", &p[n.path.len()..]);
+            }
+            None => return p,
+        }
+    }
+}
+
+/// Every key the program reads (walked from the schema's own serde derive, so no list to
+/// keep in step) has its row in docs/STUDY.md, `required` in its default column exactly
+/// when the program requires it, and every word of a choice is listed in its row.
+#[test]
+fn the_study_reference_documents_every_key() {
+    use wearwork::study::shape::{self, Kind};
+    let shape = shape::of::<wearwork::study::Study>();
+    assert!(shape.nodes().len() > 150, "{} keys", shape.nodes().len());
+    let row = |path: &str| {
+        STUDY_DOC
+            .lines()
+            .find(|l| l.starts_with(&format!("| `{path}` |")))
+            .map(|l| l.split('|').map(str::trim).collect::<Vec<_>>())
+    };
+    let mut problems = Vec::new();
+    for n in shape.nodes() {
+        if n.path.is_empty() || n.path.ends_with("[]") || n.path.ends_with(".NAME") {
+            continue; // the study itself, an entry of a list or of a free mapping
+        }
+        let at = documented_at(shape, &n.path);
+        if at != n.path && shape.get(&at).is_none() {
+            problems.push(format!("`{}` maps to no key ({at})", n.path));
+            continue;
+        }
+        let Some(cells) = row(&at) else {
+            problems.push(format!("`{at}`: no row `| `{at}` | …`"));
+            continue;
+        };
+        // | key | type | unit | default | meaning |
+        if cells.len() != 7 || cells[5].is_empty() {
+            problems.push(format!(
+                "`{at}`: a row is | key | type | unit | default | meaning |"
+            ));
+            continue;
+        }
+        let (parent, key) = match at.rfind('.') {
+            Some(i) => (&at[..i], &at[i + 1..]),
+            None => ("", at.as_str()),
+        };
+        if let Some(Kind::Struct { fields, .. }) = shape.get(parent).map(|p| &p.kind)
+            && let Some((_, required)) = fields.iter().find(|(f, _)| *f == key)
+        {
+            let says = cells[4].starts_with("required");
+            if says != *required {
+                problems.push(format!(
+                    "`{at}`: the program has it {}, the reference says `{}`",
+                    if *required { "required" } else { "optional" },
+                    cells[4]
+                ));
+            }
+        }
+        if let Kind::Enum { variants, .. } = &n.kind {
+            for (v, unit) in variants {
+                // where the enum's type is documented (a distribution: under cases)
+                let vp = documented_at(shape, &format!("{}.{v}", n.path));
+                let base = vp.strip_suffix(&format!(".{v}")).unwrap_or(&at);
+                let words = row(base).unwrap_or_default().join("|");
+                let listed = words.contains(&format!("`{v}`")) || (!*unit && row(&vp).is_some());
+                if !listed {
+                    problems.push(format!("`{at}`: the choice `{v}` is not in its row"));
+                }
+            }
+        }
+    }
+    // and no row of a key the program does not read
+    for line in STUDY_DOC.lines().filter(|l| l.starts_with("| `")) {
+        let key = line[3..].split('`').next().unwrap_or_default();
+        if shape.get(key).is_none() {
+            problems.push(format!("row `{key}`: the program reads no such key"));
+        }
+    }
+    assert!(
+        problems.is_empty(),
+        "docs/STUDY.md:\n{}",
+        problems.join("\n")
+    );
+}
+
+/// The complete example of docs/STUDY.md is a study `check` accepts, with a tabulated basis,
+/// every top-level section of the schema, and a nominal sample that touches the support.
+#[test]
+fn the_study_reference_example_passes_check() {
+    use wearwork::study::shape::{self, Kind};
+    let start = STUDY_DOC
+        .find("```yaml\n# wearwork study: a complete example")
+        .expect("the complete example in docs/STUDY.md");
+    let body = &STUDY_DOC[start + "```yaml\n".len()..];
+    let example = &body[..body.find("```").expect("the end of the example")];
+    let t = Scratch::new("study-doc-example");
+    let file = t.at("example.yaml");
+    std::fs::write(&file, example).unwrap();
+    let o = ok(&["check", &file]);
+    assert!(!o.stderr.contains("warning: "), "{}", o.describe());
+    let contact = number_after(&o.stdout, "nominal sample: contact ").unwrap();
+    assert!(contact > 0.0, "{}", o.describe());
+    assert!(example.contains("    tabulated:\n"));
+    let Some(Kind::Struct { fields, .. }) = shape::of::<wearwork::study::Study>()
+        .get("")
+        .map(|n| &n.kind)
+    else {
+        panic!("the study is a mapping");
+    };
+    for (key, _) in fields {
+        assert!(
+            example.lines().any(|l| l.starts_with(&format!("{key}:"))),
+            "the example has no `{key}:` section"
+        );
+    }
+}

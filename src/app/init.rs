@@ -1,0 +1,98 @@
+//! `wearwork init`: write a commented starting study for one kind of modal basis. The
+//! study is assembled from the text files under `src/app/init/` (a header, the `rig:`
+//! section of the basis, the rest of the study), so that each comment is written once.
+//! Its numbers are an example rig's; the comments say what each key is, its unit, what to
+//! measure, and mark with ASSUMPTION what the laboratory must decide. The study written
+//! passes `wearwork check`, runs, and its nominal sample touches the support (tested for
+//! every basis).
+
+use super::AppError;
+use super::args::{InitArgs, InitBasis};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+const HEAD: &str = include_str!("init/head.yaml");
+const BODY: &str = include_str!("init/body.yaml");
+const BEAM_MODEL: &str = include_str!("init/beam_model.yaml");
+const RIG_TABULATED: &str = include_str!("init/rig_tabulated.yaml");
+const RIG_BEAM: &str = include_str!("init/rig_beam.yaml");
+const RIG_HYBRID: &str = include_str!("init/rig_hybrid.yaml");
+
+/// The file `init` writes without `--out`.
+pub const DEFAULT_FILE: &str = "study.yaml";
+
+/// The starting study for a basis, as text.
+pub fn template(basis: InitBasis) -> String {
+    let (name, rig, f) = match basis {
+        InitBasis::Tabulated => ("tabulated", RIG_TABULATED, ("15.9", "15.65", "16.15")),
+        // the example beam's first mode is at 7.9 Hz, not 11.1 Hz: its drive frequency is
+        // set at the same ratio to the first mode as the tabulated example's
+        InitBasis::Beam => ("beam", RIG_BEAM, ("11.29", "11.11", "11.47")),
+        InitBasis::Hybrid => ("hybrid", RIG_HYBRID, ("15.9", "15.65", "16.15")),
+    };
+    let text = format!(
+        "{HEAD}{}{BODY}",
+        rig.replace("{{BEAM_MODEL}}\n", BEAM_MODEL)
+    );
+    text.replace("{{BASIS}}", name)
+        .replace("{{F_HZ}}", f.0)
+        .replace("{{F_MIN}}", f.1)
+        .replace("{{F_MAX}}", f.2)
+}
+
+/// `wearwork init`: write the starting study to `--out` (default `study.yaml`), refusing
+/// to replace a file that exists unless `--force`; prints what it wrote and what to do next.
+pub fn execute(args: &InitArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
+    args.shared.only("init", &["--out"])?;
+    let path: PathBuf = args
+        .shared
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(DEFAULT_FILE));
+    refuse_existing(&path, args.force)?;
+    crate::runner::store::write_atomic(&path, template(args.basis).as_bytes())?;
+    let p = path.display();
+    writeln!(
+        out,
+        "wrote {p}: a starting study with a {} basis; replace its example values with your rig's \
+         (ASSUMPTION marks the choices to state), then `wearwork check {p}` and \
+         `wearwork run {p} --samples 20`",
+        args.basis.name()
+    )?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// A usage error when `path` exists (a file, a folder or a link) and `force` is not given.
+fn refuse_existing(path: &Path, force: bool) -> Result<(), AppError> {
+    match std::fs::symlink_metadata(path) {
+        Ok(m) if m.is_dir() => Err(AppError::Usage(format!(
+            "{} is a folder; `wearwork init --out` takes the study file to write",
+            path.display()
+        ))),
+        Ok(_) if !force => Err(AppError::Usage(format!(
+            "{} exists; `wearwork init` does not replace it (give another --out FILE, or \
+             --force to replace it)",
+            path.display()
+        ))),
+        _ => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::study;
+
+    #[test]
+    fn every_template_is_a_valid_study_without_placeholders() {
+        for basis in [InitBasis::Tabulated, InitBasis::Beam, InitBasis::Hybrid] {
+            let text = template(basis);
+            assert!(!text.contains("{{"), "{basis:?}: a placeholder is left");
+            assert!(text.contains(&format!("{}:", basis.name())), "{basis:?}");
+            assert!(text.contains("ASSUMPTION"), "{basis:?}");
+            let s = study::load_str(&text, "init").unwrap_or_else(|e| panic!("{basis:?}: {e}"));
+            s.validate().unwrap_or_else(|e| panic!("{basis:?}: {e}"));
+        }
+    }
+}
