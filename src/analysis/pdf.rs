@@ -593,6 +593,45 @@ fn fft(re: &mut [f64], im: &mut [f64]) {
     }
 }
 
+/// A local maximum of a density that is not counted as a peak (a mode) because its
+/// topographic prominence is below the threshold: a shoulder or a small bump on the curve.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Shoulder {
+    /// Position (data units).
+    pub x: f64,
+    /// Density at the bump (1/data unit).
+    pub density: f64,
+    /// Its topographic prominence as a fraction of the highest density (below the threshold).
+    pub prominence: f64,
+}
+
+/// Visible bumps of the density that the peak finder does not count: the local maxima of
+/// `kde` whose topographic prominence (as [`crate::analysis::modes::kde_modes`] defines it)
+/// is below `threshold` × the highest density, so they are not modes. A bump counts only
+/// when it is visible on the plotted curve: its height is at least 1 % of the highest
+/// density (tails' wiggles are not named) and its prominence at least 10⁻⁶ of it (rounding
+/// ripple is not named). Ascending x. With a threshold of 0 (every maximum a peak) or a
+/// density without a positive value, none.
+pub fn shoulders(kde: &Kde, threshold: f64) -> Vec<Shoulder> {
+    let all = crate::analysis::modes::kde_modes(kde, 0.0);
+    let top = all.peaks.iter().map(|p| p.density).fold(0.0, f64::max);
+    if !(top > 0.0 && threshold.is_finite() && threshold > 0.0) {
+        return Vec::new();
+    }
+    all.peaks
+        .iter()
+        .filter(|p| {
+            let rel = p.prominence / top;
+            rel < threshold && rel >= 1e-6 && p.density >= 0.01 * top
+        })
+        .map(|p| Shoulder {
+            x: p.x,
+            density: p.density,
+            prominence: p.prominence / top,
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -943,5 +982,59 @@ mod tests {
         // scipy's brentq stops at xtol = 2e-12, hence the looser comparison
         let t = isj_root(|t| isj_fixed_point(t, 50.0, &i50, &a50), 50).unwrap();
         assert!((t - 9.237610787616029e-05).abs() < 1e-11, "{t}");
+    }
+
+    /// A constructed density: a main peak at 0 (height 1), a shoulder near 2.1 (a bump of
+    /// prominence ≈ 0.007 on the main peak's flank), a clear second peak at 6 (height 0.5),
+    /// and a tail wiggle at 9 lower than 1 % of the top.
+    #[test]
+    fn shoulders_are_the_maxima_below_the_prominence_threshold() {
+        let grid: Vec<f64> = (0..=1500).map(|i| -3.0 + i as f64 * 0.01).collect();
+        let g = |x: f64, c: f64, s: f64| (-0.5 * ((x - c) / s).powi(2)).exp();
+        let density: Vec<f64> = grid
+            .iter()
+            .map(|&x| {
+                g(x, 0.0, 1.0)
+                    + 0.08 * g(x, 2.2, 0.15)
+                    + 0.5 * g(x, 6.0, 0.5)
+                    + 0.004 * g(x, 9.0, 0.1)
+            })
+            .collect();
+        let k = Kde {
+            grid,
+            density,
+            bandwidth: 0.1,
+            method: "test".into(),
+        };
+        // the peak finder at 5 %: two modes (0 and 6), the bump is not one of them
+        let m = crate::analysis::modes::kde_modes(&k, 0.05);
+        assert_eq!(m.count, 2, "{m:?}");
+        let s = shoulders(&k, 0.05);
+        assert_eq!(s.len(), 1, "{s:?}");
+        assert!((s[0].x - 2.13).abs() < 0.05, "{s:?}");
+        assert!(s[0].prominence > 0.005 && s[0].prominence < 0.01, "{s:?}");
+        assert!((s[0].density - 0.175).abs() < 0.01, "{s:?}");
+        // a lower threshold (above the wiggle's 0.4 %) counts the bump as a peak: no
+        // shoulder left, the wiggle too low to name
+        let lower = s[0].prominence * 0.9;
+        assert_eq!(crate::analysis::modes::kde_modes(&k, lower).count, 3);
+        assert!(shoulders(&k, lower).is_empty());
+        // a threshold above the second peak's prominence names it too (never the top)
+        let s2 = shoulders(&k, 0.6);
+        assert_eq!(s2.len(), 2, "{s2:?}");
+        assert!((s2[1].x - 6.0).abs() < 0.05);
+        // nothing to name: a plain Gaussian, an empty or zero density, a zero threshold
+        let plain = Kde {
+            density: k.grid.iter().map(|&x| g(x, 0.0, 1.0)).collect(),
+            ..k.clone()
+        };
+        assert!(shoulders(&plain, 0.05).is_empty());
+        assert!(shoulders(&k, 0.0).is_empty());
+        assert!(shoulders(&k, f64::NAN).is_empty());
+        let zero = Kde {
+            density: vec![0.0; k.grid.len()],
+            ..k.clone()
+        };
+        assert!(shoulders(&zero, 0.05).is_empty());
     }
 }
