@@ -167,11 +167,38 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
             ),
         });
     }
-    let motions = if rig {
+    let motions: Vec<Motion> = if rig {
         cr.traces.iter().map(motion).collect()
     } else {
         Vec::new()
     };
+    // the pdf's caption names the marks it draws, the motions' title the motions shown
+    let shown: Vec<String> = motions.iter().map(|m| m.label.clone()).collect();
+    let marks_caption = match (shown.len(), a.representatives.len()) {
+        (0, 0) => String::new(),
+        (0, _) => format!(
+            "; the dashed lines mark the representative samples: {}",
+            a.representatives
+                .iter()
+                .map(|r| format!("{} ({})", r.label, r.role))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        (1, _) => format!("; {} is the sample whose motion is shown below", shown[0]),
+        _ => format!(
+            "; {} are the samples whose motions are shown below",
+            and_list(&shown)
+        ),
+    };
+    let motions_title = match shown.len() {
+        1 => format!("Motion of the sample {}", shown[0]),
+        _ => format!("Motions of the samples {}", and_list(&shown)),
+    };
+    let shoulders_text = shoulder_text(
+        &analysis::pdf::shoulders(&a.kde, id.analysis.prominence),
+        id.analysis.prominence,
+        rig,
+    );
     let sens_groups: Vec<String> = a.sensitivity.iter().map(|v| v.variable.clone()).collect();
     let mut series = vec![
         (
@@ -187,7 +214,7 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
         ),
         (
             "S1 (given data)".to_string(),
-            a.sensitivity.iter().map(|v| v.s1).collect(),
+            a.sensitivity.iter().map(|v| at_least_0(v.s1)).collect(),
         ),
     ];
     if a.sensitivity.iter().any(|v| v.st.is_some()) {
@@ -195,14 +222,14 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
             "S1 (Saltelli)".to_string(),
             a.sensitivity
                 .iter()
-                .map(|v| v.s1_saltelli.unwrap_or(f64::NAN))
+                .map(|v| at_least_0(v.s1_saltelli.unwrap_or(f64::NAN)))
                 .collect(),
         ));
         series.push((
             "ST (Jansen)".to_string(),
             a.sensitivity
                 .iter()
-                .map(|v| v.st.unwrap_or(f64::NAN))
+                .map(|v| at_least_0(v.st.unwrap_or(f64::NAN)))
                 .collect(),
         ));
     }
@@ -215,10 +242,31 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
             spearman: g(v.spearman),
             spearman_ci: format!("[{}, {}]", g(v.spearman_ci.0), g(v.spearman_ci.1)),
             prcc: g(v.prcc),
-            s1: g(v.s1),
-            st: v.st.map(g).unwrap_or_else(|| "–".into()),
+            s1: index(v.s1),
+            st: v.st.map(index).unwrap_or_else(|| "–".into()),
         })
         .collect();
+    let saltelli = a.sensitivity.iter().any(|v| v.st.is_some());
+    let response = if rig { "W̄" } else { "y" };
+    let sensitivity_notes = negative_indices(&a.sensitivity, response);
+    let sensitivity_terms = sensitivity_terms(response, saltelli);
+    let sensitivity_caption = if a.sensitivity.is_empty() {
+        "No sensitivity indices: the case has no sampled variable to rank".to_string()
+    } else {
+        format!(
+            "Sensitivity indices of each variable: |Spearman| and |PRCC| are the rank and partial rank correlations with the sign dropped; S1 (given data) is the first-order Sobol index estimated from the samples themselves{}{}",
+            if saltelli {
+                "; S1 (Saltelli) and ST (Jansen) are the first-order and total-effect indices from the Saltelli design"
+            } else {
+                ""
+            },
+            if sensitivity_notes.is_empty() {
+                ""
+            } else {
+                "; a negative estimate of an index is drawn as 0 (see below)"
+            }
+        )
+    };
     let c = &a.convergence;
     let band = |label: &str,
                 f: &dyn Fn(
@@ -347,14 +395,139 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
         pdf_svg,
         scatter,
         motions,
+        marks_caption,
+        motions_title,
+        shoulders_text,
         measured_text,
         wear,
         sensitivity,
         sensitivity_svg,
+        sensitivity_caption,
+        sensitivity_terms,
+        sensitivity_notes,
         convergence_svg,
         convergence,
         samples_link: format!("{}/samples.csv", rc.name),
         unit: unit.into(),
+    }
+}
+
+/// An index for the figure: a negative estimate drawn as 0 (see [`negative_indices`]).
+fn at_least_0(x: f64) -> f64 {
+    if x < 0.0 { 0.0 } else { x }
+}
+
+/// A variance-based index (S1, ST) for a table: a negative estimate is "≈ 0".
+fn index(x: f64) -> String {
+    if x < 0.0 { "≈ 0".into() } else { g(x) }
+}
+
+/// One line on the negative estimates of the variance-based indices, which cannot be
+/// below 0 in truth (empty when there are none).
+fn negative_indices(sens: &[analysis::VariableSensitivity], response: &str) -> Vec<String> {
+    let mut found: Vec<String> = Vec::new();
+    for v in sens {
+        if v.s1 < 0.0 {
+            found.push(format!("S1 of {} = {}", v.variable, g(v.s1)));
+        }
+        if let Some(x) = v.s1_saltelli.filter(|x| *x < 0.0) {
+            found.push(format!("S1 (Saltelli) of {} = {}", v.variable, g(x)));
+        }
+        if let Some(x) = v.st.filter(|x| *x < 0.0) {
+            found.push(format!("ST of {} = {}", v.variable, g(x)));
+        }
+    }
+    if found.is_empty() {
+        return Vec::new();
+    }
+    vec![format!(
+        "Negative estimates ({}) are shown as ≈ 0 and drawn as 0: a Sobol index is a share of the variance of {response} and cannot be below 0, so a small negative value is estimation noise around zero: the variable explains little or none of that variance.",
+        and_list(&found)
+    )]
+}
+
+/// What each sensitivity measure of the table means, one line each.
+fn sensitivity_terms(response: &str, saltelli: bool) -> Vec<(String, String)> {
+    let mut t = vec![
+        (
+            "Spearman ρ".to_string(),
+            format!(
+                "how steadily {response} rises (ρ > 0) or falls (ρ < 0) as this variable grows, while the other variables vary as sampled; from −1 to 1, 0 for no steady trend; the 95 % interval is its bootstrap uncertainty."
+            ),
+        ),
+        (
+            "PRCC (partial rank correlation)".to_string(),
+            format!(
+                "how strongly {response} rises or falls with this variable once the others are held fixed (their effect removed); from −1 to 1."
+            ),
+        ),
+        (
+            "S1 (first-order Sobol index)".to_string(),
+            format!(
+                "the share of the variance of {response} that this variable explains on its own; from 0 to 1, estimated here from the samples themselves."
+            ),
+        ),
+    ];
+    t.push((
+        "ST (total-effect Sobol index)".to_string(),
+        if saltelli {
+            format!(
+                "the share of the variance of {response} in which this variable takes part, alone or together with others; from 0 to 1, from the Saltelli design."
+            )
+        } else {
+            "needs a Saltelli design, which this case does not use (hence “–”).".to_string()
+        },
+    ));
+    t
+}
+
+/// The sentence naming the bumps of the pdf that are not counted as peaks (empty: none):
+/// the most prominent four, their position and prominence, and the threshold.
+fn shoulder_text(shoulders: &[analysis::pdf::Shoulder], threshold: f64, rig: bool) -> String {
+    if shoulders.is_empty() {
+        return String::new();
+    }
+    let at = |x: f64| {
+        if rig {
+            format!("{} mW", g(x))
+        } else {
+            format!("y = {}", g(x))
+        }
+    };
+    let pct = |f: f64| format!("{} %", g(100.0 * f));
+    let prom = |f: f64| {
+        if 100.0 * f >= 0.1 {
+            format!("{:.1} %", 100.0 * f)
+        } else {
+            "< 0.1 %".to_string()
+        }
+    };
+    let mut named: Vec<&analysis::pdf::Shoulder> = shoulders.iter().collect();
+    named.sort_by(|a, b| {
+        b.prominence
+            .total_cmp(&a.prominence)
+            .then(a.x.total_cmp(&b.x))
+    });
+    named.truncate(4);
+    named.sort_by(|a, b| a.x.total_cmp(&b.x));
+    let more = shoulders.len() - named.len();
+    let places = and_list(&named.iter().map(|s| at(s.x)).collect::<Vec<_>>());
+    let proms = and_list(&named.iter().map(|s| prom(s.prominence)).collect::<Vec<_>>());
+    if shoulders.len() == 1 {
+        format!(
+            "A shoulder at {places}, below the {} prominence threshold, is not counted as a peak (its prominence is {proms} of the highest density).",
+            pct(threshold)
+        )
+    } else {
+        format!(
+            "Shoulders at {places}{}, below the {} prominence threshold, are not counted as peaks (prominences {proms} of the highest density).",
+            if more > 0 {
+                format!(" (and {more} smaller)")
+            } else {
+                String::new()
+            },
+            pct(threshold)
+        )
     }
 }
 

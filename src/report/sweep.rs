@@ -110,33 +110,69 @@ pub(super) fn sweep_view(
             .collect();
         let increasing = |v: &[f64]| v.windows(2).all(|w| w[0] < w[1]);
         if increasing(&xs_sorted) && increasing(&ys_sorted) {
+            // the caption names the cases ringed on the maps, when there are any
+            let ringed = match marks.len() {
+                0 => String::new(),
+                1 => format!(
+                    "; the study’s case {} is ringed where its nominal settings fall",
+                    marks[0].label
+                ),
+                _ => format!(
+                    "; the study’s cases {} are ringed where their nominal settings fall",
+                    and_list(&marks.iter().map(|m| m.label.clone()).collect::<Vec<_>>())
+                ),
+            };
+            let verdicts: Vec<Vec<String>> = ys_sorted
+                .iter()
+                .map(|y| {
+                    xs_sorted
+                        .iter()
+                        .map(|x| at(*x, *y).map(verdict).unwrap_or_default())
+                        .collect()
+                })
+                .collect();
+            let shown: Vec<String> = [
+                analysis::verdict::SUITABLE,
+                analysis::verdict::UNSUITABLE,
+                analysis::verdict::INCONCLUSIVE,
+                analysis::verdict::NO_VERDICT,
+            ]
+            .iter()
+            .filter(|v| verdicts.iter().flatten().any(|x| x == *v))
+            .map(|v| analysis::verdict::verdict_words(v))
+            .collect();
+            let blank = verdicts.iter().flatten().any(|v| {
+                ![
+                    analysis::verdict::SUITABLE,
+                    analysis::verdict::UNSUITABLE,
+                    analysis::verdict::INCONCLUSIVE,
+                    analysis::verdict::NO_VERDICT,
+                ]
+                .contains(&v.as_str())
+            });
             maps.push(Figure {
                 title: format!(
-                    "Verdict over {} and {}: 1 = suitable, 0 = unsuitable",
-                    vars[0], vars[1]
+                    "Verdict of each grid point over {} and {}, one colour per verdict ({}{}){ringed}",
+                    vars[0],
+                    vars[1],
+                    and_list(&shown),
+                    if blank { "; blank: not run" } else { "" }
                 ),
-                svg: figures::map_figure_marked(
+                svg: figures::verdict_map_figure(
                     &xs_sorted,
                     &ys_sorted,
-                    &grid_of(&|c| {
-                        if verdict(c) == "suitable" {
-                            1.0
-                        } else if verdict(c) == "unsuitable" {
-                            0.0
-                        } else {
-                            f64::NAN
-                        }
-                    }),
+                    &verdicts,
                     &axis(&vars[0]),
                     &axis(&vars[1]),
-                    "suitable (1) / unsuitable (0)",
                     "",
                     &marks,
-                    Some((0.0, 1.0)),
                 ),
             });
             maps.push(Figure {
-                title: format!("Median W̄ over {} and {}", vars[0], vars[1]),
+                title: format!(
+                    "Median W̄ of each grid point over {} and {}{ringed}",
+                    vars[0], vars[1]
+                ),
                 svg: figures::map_figure_marked(
                     &xs_sorted,
                     &ys_sorted,

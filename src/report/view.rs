@@ -81,8 +81,20 @@ pub(super) struct CaseView {
     pub(super) pdf_svg: String,
     pub(super) scatter: Vec<Figure>,
     pub(super) motions: Vec<Motion>,
+    /// The pdf caption's words on its marks ("; A and B are the samples whose motions…").
+    pub(super) marks_caption: String,
+    /// The title of the motions' part, naming the samples shown.
+    pub(super) motions_title: String,
+    /// The bumps of the pdf not counted as peaks, in words (empty: none).
+    pub(super) shoulders_text: String,
     pub(super) sensitivity: Vec<SensRow>,
     pub(super) sensitivity_svg: String,
+    /// What the sensitivity figure draws.
+    pub(super) sensitivity_caption: String,
+    /// Each sensitivity measure in plain words: (name, meaning).
+    pub(super) sensitivity_terms: Vec<(String, String)>,
+    /// Negative index estimates explained (empty: none).
+    pub(super) sensitivity_notes: Vec<String>,
     pub(super) convergence_svg: String,
     pub(super) convergence: Vec<Vec<String>>,
     pub(super) samples_link: String,
@@ -259,4 +271,27 @@ pub(super) struct ScoreRow {
     pub(super) class: String,
     pub(super) label: String,
     pub(super) known_failure: String,
+}
+
+/// Names in a sentence: "A", "A and B", "A, B and C" (empty: "").
+pub(super) fn and_list(items: &[String]) -> String {
+    match items {
+        [] => String::new(),
+        [one] => one.clone(),
+        [rest @ .., last] => format!("{} and {last}", rest.join(", ")),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::and_list;
+
+    #[test]
+    fn names_in_a_sentence() {
+        let s = |v: &[&str]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>();
+        assert_eq!(and_list(&[]), "");
+        assert_eq!(and_list(&s(&["A"])), "A");
+        assert_eq!(and_list(&s(&["A", "B"])), "A and B");
+        assert_eq!(and_list(&s(&["A", "B", "C"])), "A, B and C");
+    }
 }

@@ -460,3 +460,403 @@ fn the_tables_show_the_values_as_run() {
     assert_eq!(g.matches("(fixed)").count(), 2, "{g}");
     assert!(g.contains("9.000e-4"), "{g}");
 }
+
+/// The texts of the `<text>` elements of an SVG (trimmed, tags inside removed).
+fn svg_texts(svg: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut rest = svg;
+    while let Some(p) = rest.find("<text") {
+        let after = &rest[p..];
+        let (Some(open), Some(close)) = (after.find('>'), after.find("</text>")) else {
+            break;
+        };
+        out.push(after[open + 1..close].trim().to_string());
+        rest = &after[close..];
+    }
+    out
+}
+
+/// The figure (`<figure>…</figure>`) of the page whose caption contains `caption`.
+fn figure_with<'a>(html: &'a str, caption: &str) -> &'a str {
+    let at = html
+        .find(caption)
+        .unwrap_or_else(|| panic!("no caption `{caption}`"));
+    let start = html[..at]
+        .rfind("<figure>")
+        .expect("a caption outside a figure");
+    let end = at + html[at..].find("</figure>").unwrap();
+    &html[start..end]
+}
+
+/// What the injected script found in one window width: (inner width of the window the
+/// report was laid out in, texts measured, texts in the page, min, median, the smallest).
+struct TextSizes {
+    width: f64,
+    count: usize,
+    total: usize,
+    min: f64,
+    median: f64,
+    smallest: String,
+}
+
+/// Lays the report out in a window `width` CSS px wide in headless Chromium and measures
+/// each SVG `<text>`'s rendered font size: its computed font size (user units) × the scale
+/// of its `getScreenCTM()` (√|det|, so that rotated axis labels count alike) — the em size
+/// in CSS px as drawn, independent of which glyphs the label has (a bounding box would make
+/// "0.00" look smaller than "W̄ (mW)" at the same size). The page itself has no script: a
+/// separate measuring page holds the report in an `<iframe srcdoc>` exactly `width` px wide
+/// (Chromium's window is never narrower than 500 px, so a phone is an iframe; the script
+/// reports the iframe's own `innerWidth`, checked by the caller) and a script that writes
+/// the result into its DOM, read back with `--dump-dom`.
+fn text_sizes(browser: &Path, html: &str, dir: &Path, width: u32) -> TextSizes {
+    const SCRIPT: &str = r#"<script>
+addEventListener('load', function () {
+  var f = document.getElementById('report'), d = f.contentDocument, w = f.contentWindow;
+  var all = d.querySelectorAll('svg text'), rows = [], total = 0;
+  all.forEach(function (t) {
+    if (!t.textContent.trim()) return;
+    total += 1;
+    var m = t.getScreenCTM();
+    if (!m) return;
+    var px = parseFloat(w.getComputedStyle(t).fontSize) * Math.sqrt(Math.abs(m.a * m.d - m.b * m.c));
+    rows.push([px, t.textContent.trim() + ' (in: ' + t.ownerSVGElement.getAttribute('aria-label') + ')']);
+  });
+  rows.sort(function (a, b) { return a[0] - b[0]; });
+  var o = document.createElement('pre');
+  o.id = 'sizes';
+  o.textContent = 'width=' + w.innerWidth + ';count=' + rows.length + ';total=' + total +
+    ';min=' + (rows.length ? rows[0][0] : -1) + ';median=' + (rows.length ? rows[rows.length >> 1][0] : -1) +
+    ';smallest=' + rows.slice(0, 5).map(function (r) { return r[0].toFixed(2) + ' px ' + r[1]; }).join(' | ');
+  document.body.appendChild(o);
+});
+</script>"#;
+    let srcdoc = html.replace('&', "&amp;").replace('"', "&quot;");
+    let page = format!(
+        "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><style>body{{margin:0}} iframe{{border:0;display:block}}</style></head>\
+         <body><iframe id=\"report\" style=\"width:{width}px;height:20000px\" srcdoc=\"{srcdoc}\"></iframe>{SCRIPT}</body></html>"
+    );
+    let file = dir.join(format!("measure-{width}.html"));
+    std::fs::write(&file, page).unwrap();
+    let o = Command::new(browser)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--hide-scrollbars",
+            "--virtual-time-budget=5000",
+            "--dump-dom",
+        ])
+        .arg(format!("--window-size={},20000", width.max(1000) + 40))
+        .arg(format!(
+            "--user-data-dir={}",
+            dir.join("chromium-profile").display()
+        ))
+        .arg(format!("file://{}", file.display()))
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "chromium failed: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let dom = String::from_utf8_lossy(&o.stdout);
+    let start = dom
+        .find("<pre id=\"sizes\">")
+        .unwrap_or_else(|| panic!("the measuring script wrote nothing at {width} px"))
+        + "<pre id=\"sizes\">".len();
+    let line = &dom[start..start + dom[start..].find("</pre>").unwrap()];
+    let field = |k: &str| {
+        line.split(';')
+            .find_map(|kv| kv.strip_prefix(&format!("{k}=")))
+            .unwrap_or_else(|| panic!("no {k} in {line}"))
+            .to_string()
+    };
+    let num = |k: &str| field(k).parse::<f64>().unwrap();
+    TextSizes {
+        width: num("width"),
+        count: num("count") as usize,
+        total: num("total") as usize,
+        min: num("min"),
+        median: num("median"),
+        smallest: field("smallest"),
+    }
+}
+
+/// Figure text is readable as rendered: every SVG text of a report (the case figures of
+/// the report fixture, and a sweep's maps) is at least 11 px tall in a 1280 px wide window
+/// and at least 10 px in a 420 px phone window, measured in headless Chromium (skipped
+/// without it, as `browser_renders_the_report`, but never in CI).
+#[test]
+fn figure_text_is_readable_in_a_browser() {
+    let Some(browser) = chromium() else {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "chromium is missing in CI: .ci/run should have installed it"
+        );
+        skipped(
+            "figure_text_is_readable_in_a_browser",
+            "no chromium on PATH and WEARWORK_CHROMIUM unset (install Debian's `chromium`)",
+        );
+        return;
+    };
+    let scratch = Scratch::new("report-text-size");
+    let case_report = run(&fixture("report/study.yaml"), &scratch.join("case"));
+    let sweep_out = scratch.join("sweep");
+    let o = wearwork(&[
+        "run",
+        &fixture("expect/sweep.yaml").display().to_string(),
+        "--threads",
+        "2",
+        "--out",
+        sweep_out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", o.stderr);
+    let sweep_report = read(sweep_out.join("index.html"));
+    for (name, html) in [("case", &case_report), ("sweep", &sweep_report)] {
+        assert!(!html.contains("<script"), "the {name} report has a script");
+        let texts: usize = svgs(html)
+            .iter()
+            .map(|s| svg_texts(s).iter().filter(|t| !t.is_empty()).count())
+            .sum();
+        for (width, bound) in [(1280, 11.0), (420, 10.0)] {
+            let m = text_sizes(&browser, html, &scratch.0, width);
+            assert_eq!(
+                m.width, width as f64,
+                "the {name} report was laid out at {} px",
+                m.width
+            );
+            assert!(m.count > 0, "no figure text measured in the {name} report");
+            assert_eq!(
+                m.count, m.total,
+                "some texts of the {name} report were not rendered"
+            );
+            assert_eq!(
+                m.total, texts,
+                "texts the browser found in the {name} report"
+            );
+            eprintln!(
+                "{name} report at {width} px: {} texts, min {:.2} px, median {:.2} px",
+                m.count, m.min, m.median
+            );
+            assert!(
+                m.min >= bound,
+                "{name} report at {width} px: figure text down to {:.2} px (< {bound} px; median {:.2}): {}",
+                m.min,
+                m.median,
+                m.smallest
+            );
+        }
+    }
+}
+
+/// A sweep's verdict map draws each grid point in one of the verdicts' discrete colours
+/// with a legend naming exactly the verdicts present (from summary.json), and no
+/// continuous colour scale; the median map keeps its colour bar. The captions name the
+/// ringed case.
+#[test]
+fn sweep_verdict_map_is_categorical() {
+    let scratch = Scratch::new("report-verdict-map");
+    // the tiny sweep with verdict rules loose enough for a verdict from 6 samples, and an
+    // extremes ratio that splits the grid (the base case and f = 15 Hz, m1 = 5 g unsuitable)
+    let study = scratch.join("sweep.yaml");
+    std::fs::write(
+        &study,
+        read(fixture("expect/sweep.yaml")).replace(
+            "\ncases:",
+            "\nanalysis:\n  verdict: {min_samples: 4, max_flip_share: 1.0, max_extremes_ratio: 2.0}\ncases:",
+        ),
+    )
+    .unwrap();
+    let out = scratch.join("out");
+    let o = wearwork(&[
+        "run",
+        study.to_str().unwrap(),
+        "--threads",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", o.stderr);
+    let html = read(out.join("index.html"));
+    let summary: serde_json::Value = serde_json::from_str(&read(out.join("summary.json"))).unwrap();
+    let verdicts: Vec<String> = summary["cases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|c| c["name"].as_str().unwrap().starts_with("fm-"))
+        .map(|c| c["verdict"].as_str().unwrap().replace('_', " "))
+        .collect();
+    assert_eq!(verdicts.len(), 4);
+    let kinds: std::collections::BTreeSet<&String> = verdicts.iter().collect();
+    assert!(
+        kinds.len() >= 2,
+        "the premise: several verdicts on the grid, {verdicts:?}"
+    );
+    let map = figure_with(&html, "Verdict of each grid point over f and m1");
+    let texts = svg_texts(map);
+    let all = ["suitable", "unsuitable", "inconclusive", "no verdict"];
+    for v in all {
+        let present = verdicts.iter().any(|x| x == v);
+        assert_eq!(
+            texts.iter().filter(|t| t.as_str() == v).count(),
+            usize::from(present),
+            "legend entry `{v}` (grid verdicts {verdicts:?}; texts {texts:?})"
+        );
+    }
+    // each verdict's colour: one swatch in the legend plus one cell per grid point
+    for (v, colour) in [
+        ("suitable", "#009E73"),
+        ("unsuitable", "#D55E00"),
+        ("inconclusive", "#F0E442"),
+        ("no verdict", "#999999"),
+    ] {
+        let cells = verdicts.iter().filter(|x| x.as_str() == v).count();
+        let expected = if cells > 0 { cells + 1 } else { 0 };
+        assert_eq!(
+            map.matches(&format!("fill=\"{colour}\"")).count(),
+            expected,
+            "fills of `{v}`"
+        );
+    }
+    // no continuous scale: no 0–1 colour-bar label, no numeric tick on a bar
+    assert!(!map.contains("suitable (1)") && !map.contains("unsuitable (0)"));
+    assert!(!html.contains("1 = suitable, 0 = unsuitable"));
+    let distinct: std::collections::BTreeSet<&str> = map
+        .match_indices("fill=\"#")
+        .map(|(i, _)| &map[i + 6..i + 13])
+        .collect();
+    assert!(
+        distinct.len() <= 4 + 3,
+        "too many colours for categories: {distinct:?}"
+    );
+    // the median map is still a continuous map with its colour bar
+    let median = figure_with(&html, "Median W̄ of each grid point over f and m1");
+    assert!(svg_texts(median).iter().any(|t| t == "median W̄ (mW)"));
+    // the ringed case is named in the captions, as it is drawn
+    assert_eq!(
+        html.matches("; the study’s case base is ringed where its nominal settings fall.")
+            .count(),
+        2
+    );
+    assert!(svg_texts(map).iter().any(|t| t == "base"));
+}
+
+/// A case whose pdf has two peaks (a fixed narrow bandwidth): the pdf shows the marks A and
+/// B only, and its caption and the motions' title name A and B, not C; the bump of the KDE
+/// below the 5 % prominence threshold is named, at a local maximum of the saved KDE that is
+/// not one of its peaks; a negative S1 is shown as ≈ 0 with its explanation; the
+/// sensitivity measures are explained in one line each.
+#[test]
+fn captions_shoulders_and_sensitivity_words_match_the_case() {
+    let t = Scratch::new("report-captions");
+    let study = t.0.join("two_peaks.yaml");
+    let text = read(fixture("report/study.yaml"));
+    std::fs::write(
+        &study,
+        text.replace(
+            "\ncases:",
+            "\nanalysis:\n  bandwidth: {fixed: 4.0}\n  prominence: 0.05\ncases:",
+        ),
+    )
+    .unwrap();
+    let out = t.0.join("out");
+    let html = run(&study, &out);
+    let summary: serde_json::Value = serde_json::from_str(&read(out.join("summary.json"))).unwrap();
+    let c = &summary["cases"][0];
+    assert_eq!(c["modes"], 2, "the premise: two peaks");
+    // marks drawn, caption and motions' title agree: A and B
+    let pdf = figure_with(&html, "Histogram and kernel density estimate of W̄");
+    let marks: Vec<String> = svg_texts(pdf)
+        .into_iter()
+        .filter(|t| t.len() == 1 && t.chars().all(|c| c.is_ascii_uppercase()))
+        .collect();
+    assert_eq!(marks, ["A", "B"], "marks on the pdf");
+    assert!(
+        pdf.contains("; A and B are the samples whose motions are shown below."),
+        "{pdf}"
+    );
+    assert!(html.contains("<h3>Motions of the samples A and B</h3>"));
+    assert!(!html.contains("A, B, C") && !html.contains("A, B and C"));
+    assert_eq!(html.matches("<h4>").count(), 2);
+    // the shoulder: its sentence, at a local maximum of the KDE that is not a counted peak
+    let key = "id=\"shoulders-c1\">A shoulder at ";
+    let at = html.find(key).expect("no shoulder sentence") + key.len();
+    let sentence = &html[at..at + html[at..].find("</p>").unwrap()];
+    assert!(
+        sentence.contains(" mW, below the 5 % prominence threshold, is not counted as a peak"),
+        "{sentence}"
+    );
+    let x: f64 = sentence[..sentence.find(" mW").unwrap()].parse().unwrap();
+    let grid: Vec<f64> = c["kde"]["grid"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let dens: Vec<f64> = c["kde"]["density"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let i = (0..grid.len())
+        .min_by(|&a, &b| (grid[a] - x).abs().total_cmp(&(grid[b] - x).abs()))
+        .unwrap();
+    assert!(
+        i > 0 && i + 1 < grid.len() && dens[i] > dens[i - 1] && dens[i] > dens[i + 1],
+        "{x} mW is not a local maximum of the KDE"
+    );
+    for p in c["peaks"].as_array().unwrap() {
+        assert!(
+            (p["x"].as_f64().unwrap() - x).abs() > 1e-6,
+            "the shoulder is a peak"
+        );
+    }
+    // negative S1 estimates: ≈ 0 in the table, explained once; none printed as a number
+    let sens = c["sensitivity"].as_array().unwrap();
+    let negative: Vec<&str> = sens
+        .iter()
+        .filter(|v| v["s1"].as_f64().is_some_and(|s| s < 0.0))
+        .map(|v| v["variable"].as_str().unwrap())
+        .collect();
+    assert!(!negative.is_empty(), "the premise: a negative S1 estimate");
+    for v in sens {
+        let name = v["variable"].as_str().unwrap();
+        let s1 = v["s1"].as_f64().unwrap();
+        let i = html
+            .find(&format!("<tr><td class=\"l\">{name}</td><td>"))
+            .unwrap_or_else(|| panic!("no sensitivity row {name}"));
+        let row = &html[i..i + html[i..].find("</tr>").unwrap()];
+        let cells: Vec<&str> = row
+            .split("<td>")
+            .skip(1)
+            .map(|c| c.trim_end_matches("</td>"))
+            .collect();
+        assert_eq!(cells[3] == "≈ 0", s1 < 0.0, "S1 of {name} = {s1}: {row}");
+        assert!(!cells[3].starts_with('-'), "{row}");
+    }
+    let note = &html[html
+        .find("id=\"negative-indices-c1\"")
+        .expect("no explanation")..];
+    let note = &note[..note.find("</p>").unwrap()];
+    for v in &negative {
+        assert!(note.contains(&format!("S1 of {v} = -")), "{note}");
+    }
+    assert!(note.contains("estimation noise around zero"), "{note}");
+    // the sensitivity figure draws no negative bar: the caption says so
+    assert!(html.contains("a negative estimate of an index is drawn as 0"));
+    // one line per measure
+    for term in [
+        "<li><b>Spearman ρ</b>: how steadily W̄ rises",
+        "<li><b>PRCC (partial rank correlation)</b>: how strongly W̄ rises or falls with this variable once the others are held fixed",
+        "<li><b>S1 (first-order Sobol index)</b>: the share of the variance of W̄ that this variable explains on its own",
+        "<li><b>ST (total-effect Sobol index)</b>: needs a Saltelli design",
+    ] {
+        assert!(html.contains(term), "missing `{term}`");
+    }
+}

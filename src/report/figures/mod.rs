@@ -16,8 +16,8 @@
 //!   estimated and every label becomes an SVG `<text>` element that the
 //!   browser renders with its own `sans-serif` font. No font is read. Layout
 //!   that depends on text width (legends, label areas) is computed here with
-//!   a conservative estimate of 0.6 em per character. Font sizes are ≥ 13 px
-//!   in the 640 px wide coordinate system.
+//!   a conservative estimate of 0.6 em per character. Font sizes are ≥ 17 px
+//!   in the 640 px wide coordinate system (readable where the report shows it shrunk).
 //! * **Scales on a phone**: after rendering, the root tag written by plotters
 //!   (`<svg width="W" height="H" viewBox="0 0 W H" …>`) is replaced by
 //!   `<svg xmlns=… viewBox="0 0 W H" width="100%" preserveAspectRatio="xMidYMid meet"
@@ -38,7 +38,8 @@
 //! * `axis`: data ranges, ticks and labels, the chart frame;
 //! * `legend`: title and legend above the plot;
 //! * `svg`: rendering, the root tag, note figures, escaping, path thinning;
-//! * `pdf`, `scatter`, `orbit`, `series`, `bars`, `convergence`, `map`: the figures;
+//! * `pdf`, `scatter`, `orbit`, `series`, `bars`, `convergence`, `map` (value and verdict
+//!   maps): the figures;
 //! * `xmlcheck`: the well-formedness checker `is_well_formed` (test support: compiled only
 //!   into the tests, the library's and the integration tests').
 
@@ -61,7 +62,7 @@ pub(crate) mod xmlcheck;
 
 pub use bars::bars_figure;
 pub use convergence::convergence_figure;
-pub use map::{map_figure, map_figure_marked};
+pub use map::{map_figure, map_figure_marked, verdict_map_figure};
 pub use orbit::orbit_figure;
 pub use pdf::pdf_figure;
 pub use scatter::scatter_figure;
@@ -178,6 +179,22 @@ mod tests {
                 ),
                 convergence_figure(&[band], "v [-]"),
                 map_figure(&sorted_a, &sorted_a, &z, "x", "y", "z", "m"),
+                verdict_map_figure(
+                    &sorted_a,
+                    &sorted_a,
+                    &z.iter()
+                        .map(|r| {
+                            r.iter()
+                                .map(|v| ["suitable", "no_verdict", "?"][v.to_bits() as usize % 3])
+                                .map(String::from)
+                                .collect()
+                        })
+                        .collect::<Vec<_>>(),
+                    "x",
+                    "y",
+                    "v",
+                    &[],
+                ),
             ];
             for (k, svg) in figures.iter().enumerate() {
                 if let Err(e) = is_well_formed(svg) {

@@ -18,13 +18,17 @@ pub(super) const FIG_W: u32 = 640 * K;
 pub(super) const FIG_H: u32 = 400 * K;
 pub(super) const ORBIT_SIZE: u32 = 400 * K;
 
-/// Rendered font sizes in nominal CSS px (at the figure's design width).
-pub(super) const TICK_PX: f64 = 13.0;
-pub(super) const DESC_PX: f64 = 15.0;
-pub(super) const TITLE_PX: f64 = 16.0;
-pub(super) const LEGEND_PX: f64 = 13.0;
-pub(super) const MARK_PX: f64 = 14.0;
-pub(super) const NOTE_PX: f64 = 17.0;
+/// Font sizes in nominal CSS px (at the figure's design width). The report's layout
+/// (templates/report.html) never shows a 640 px figure narrower than 400 px on a 420 px
+/// phone, nor narrower than 440 px in a 1280 px window, so the smallest text here, 17 px,
+/// is rendered at ≥ 10.6 px and ≥ 11.7 px there (tests/integration/report.rs measures it in
+/// a browser).
+pub(super) const TICK_PX: f64 = 17.0;
+pub(super) const DESC_PX: f64 = 18.0;
+pub(super) const TITLE_PX: f64 = 19.0;
+pub(super) const LEGEND_PX: f64 = 17.0;
+pub(super) const MARK_PX: f64 = 17.0;
+pub(super) const NOTE_PX: f64 = 19.0;
 
 const OI_BLACK: RGBColor = RGBColor(0x00, 0x00, 0x00);
 const OI_ORANGE: RGBColor = RGBColor(0xE6, 0x9F, 0x00);
@@ -60,6 +64,16 @@ pub(super) const REGIMES: [(&str, &str, RGBColor); 6] = [
     ("rubbing", "rubbing", OI_GREEN),
     ("sticking", "sticking", OI_PURPLE),
     ("none", "none", OI_BLACK),
+];
+
+/// The verdicts of a case in legend order: (key, legend text, colour); Okabe–Ito colours
+/// that stay apart in the common colour-vision deficiencies and in grey print
+/// (bluish green and vermillion differ in lightness too).
+pub(super) const VERDICTS: [(&str, &str, RGBColor); 4] = [
+    ("suitable", "suitable", OI_GREEN),
+    ("unsuitable", "unsuitable", OI_VERMILLION),
+    ("inconclusive", "inconclusive", OI_YELLOW),
+    ("no_verdict", "no verdict", OI_GREY),
 ];
 
 /// Colours for regime names outside [`REGIMES`], in sorted-name order.

@@ -249,7 +249,7 @@ mod tests {
             "<text font-size=\"26\">a</text><text font-size=\"x\">"
         );
         let svg = series_figure(&[0.0, 1.0], &[0.0, 1.0], "t [s]", "y [m]", "T");
-        assert!(svg.contains("font-size=\"26\""), "{svg}");
+        assert!(svg.contains("font-size=\"34\""), "{svg}");
         assert!(!svg.contains("0000000"));
     }
 
