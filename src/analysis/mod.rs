@@ -82,11 +82,12 @@ impl Default for AnalysisSettings {
 pub struct Samples {
     /// Sample index in the run of each row.
     pub index: Vec<u64>,
-    /// Random-variable names and their columns (own units).
+    /// Random-variable names (as the study writes them) and their columns (each in its
+    /// display unit: lengths in mm, angles in °, …).
     pub names: Vec<String>,
     /// One column per variable (`inputs[j][i]`: variable j of row i), in `names` order.
     pub inputs: Vec<Vec<f64>>,
-    /// Eccentricity e (m), when the model has one.
+    /// Eccentricity e (mm), when the model has one.
     pub e: Option<Vec<f64>>,
     /// The response: W̄ in mW (or an analytic model's output).
     pub response: Vec<f64>,

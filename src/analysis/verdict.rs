@@ -100,7 +100,7 @@ pub struct Representative {
     pub wbar: f64,
     /// Its motion regime name.
     pub regime: String,
-    /// Inputs (name, value in the variable's unit).
+    /// Inputs (name, value in the variable's display unit: lengths in mm, …).
     pub inputs: Vec<(String, f64)>,
 }
 
@@ -341,7 +341,8 @@ pub struct DecideInput<'a> {
     pub failed: usize,
     /// The first failure's message, if any.
     pub first_error: Option<&'a str>,
-    /// The range of the gap g (m) over the samples, when it is a random variable.
+    /// The range of the gap g (mm, its display unit) over the samples, when it is a random
+    /// variable.
     pub gap_range: Option<(f64, f64)>,
     /// Bootstrap resamples for the stability check (0: none).
     pub bootstrap: usize,
@@ -423,9 +424,9 @@ pub fn decide(
         let gap = match input.gap_range {
             Some((lo, hi)) if lo.is_finite() && hi.is_finite() => {
                 if lo == hi {
-                    format!(" (g = {lo:.4} m)")
+                    format!(" (g = {lo:.4} mm)")
                 } else {
-                    format!(" ({lo:.4}–{hi:.4} m)")
+                    format!(" ({lo:.4}–{hi:.4} mm)")
                 }
             }
             _ => String::new(),

@@ -131,17 +131,20 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
         .regimes
         .clone()
         .unwrap_or_else(|| vec!["none".into(); s.response.len()]);
+    // each input in its column's (display) unit, as saved: lengths in mm
+    let columns = crate::runner::store::units::input_columns(rc);
     let mut scatter: Vec<Figure> = s
         .names
         .iter()
         .zip(&s.inputs)
         .map(|(n, x)| {
-            let unit = study::VARIABLES
+            let unit = columns
                 .iter()
-                .find(|(v, _, _)| v == n)
-                .map(|(_, _, u)| *u)
+                .find(|c| c.variable == *n)
+                .map(|c| c.unit)
+                .filter(|u| *u != crate::runner::store::units::AS_DECLARED)
                 .unwrap_or("");
-            let label = if unit.is_empty() || unit == "-" {
+            let label = if unit.is_empty() || unit == "1" {
                 n.clone()
             } else {
                 format!("{n} ({unit})")
@@ -155,11 +158,11 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
     if let Some(e) = &s.e
         && a.sensitivity.iter().any(|v| v.variable == "e")
     {
-        let e_mm: Vec<f64> = e.iter().map(|x| x * 1e3).collect();
+        // e is saved in mm
         scatter.push(Figure {
             title: "W̄ against the eccentricity e".into(),
             svg: figures::scatter_figure(
-                &e_mm,
+                e,
                 &s.response,
                 &regimes_of,
                 "e = sqrt(x² + y²) (mm)",
@@ -168,7 +171,7 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
         });
     }
     let motions = if rig {
-        cr.traces.iter().map(motion).collect()
+        cr.traces.iter().map(|t| motion(t, &columns)).collect()
     } else {
         Vec::new()
     };
@@ -359,12 +362,28 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
 }
 
 /// One representative's motion: its trace (simulated by the runner) as figures.
-pub(super) fn motion(tr: &Trace) -> Motion {
+pub(super) fn motion(tr: &Trace, columns: &[crate::runner::store::units::InputColumn]) -> Motion {
     let r = &tr.representative;
+    // each input in its saved (display) unit
+    let unit = |n: &str| {
+        columns
+            .iter()
+            .find(|c| c.variable == n)
+            .map(|c| c.unit)
+            .filter(|u| *u != "1" && *u != crate::runner::store::units::AS_DECLARED)
+            .map(|u| {
+                if u == "°" {
+                    u.to_string()
+                } else {
+                    format!(" {u}")
+                }
+            })
+            .unwrap_or_default()
+    };
     let inputs = r
         .inputs
         .iter()
-        .map(|(n, x)| format!("{n} = {}", g(*x)))
+        .map(|(n, x)| format!("{n} = {}{}", g(*x), unit(n)))
         .collect::<Vec<_>>()
         .join(", ");
     let mut m = Motion {

@@ -31,6 +31,8 @@ pub fn sample_rows(pc: &PreparedCase, indices: &[u64]) -> Vec<Row> {
         Done(Row),
         Sim(u64, Vec<f64>, dynamics::Params),
     }
+    // each input in its column's unit (converted once, here)
+    let columns = store::units::input_columns(&pc.rc);
     let todo: Vec<Todo> = indices
         .iter()
         .map(|&index| {
@@ -40,7 +42,7 @@ pub fn sample_rows(pc: &PreparedCase, indices: &[u64]) -> Vec<Row> {
             }
             match pc.rc.params(&values) {
                 Ok(p) => Todo::Sim(index, values, p),
-                Err(msg) => Todo::Done(Row::failed(index, values, msg)),
+                Err(msg) => Todo::Done(Row::failed(index, &columns, &values, true, msg)),
             }
         })
         .collect();
@@ -56,8 +58,14 @@ pub fn sample_rows(pc: &PreparedCase, indices: &[u64]) -> Vec<Row> {
         .map(|t| match t {
             Todo::Done(row) => row,
             Todo::Sim(index, values, p) => match runs.next() {
-                Some(Ok(r)) => Row::ok(index, values, p.contact.x0.hypot(p.contact.y0), &r.outputs),
-                Some(Err(err)) => Row::failed(index, values, err.to_string()),
+                Some(Ok(r)) => Row::ok(
+                    index,
+                    &columns,
+                    &values,
+                    p.contact.x0.hypot(p.contact.y0),
+                    &r.outputs,
+                ),
+                Some(Err(err)) => Row::failed(index, &columns, &values, true, err.to_string()),
                 None => unreachable!("one run per simulated sample"),
             },
         })
@@ -81,6 +89,7 @@ struct CaseState {
 /// a row from elsewhere is refused with its line, not mixed in).
 fn load_saved(pc: &PreparedCase, file: &CaseFile, opts: &RunOptions) -> Result<Vec<Row>, RunError> {
     let mut u = vec![0.0; pc.rc.vars.len()];
+    let columns = store::units::input_columns(&pc.rc);
     Ok(file.load(&pc.id, |r: &Row| {
         if !opts.shard.is_none_or(|s| s.contains(r.index)) {
             let s = opts.shard.unwrap_or(Shard { index: 0, count: 1 });
@@ -90,14 +99,15 @@ fn load_saved(pc: &PreparedCase, file: &CaseFile, opts: &RunOptions) -> Result<V
             ));
         }
         pc.plan.point(r.index, &mut u);
-        for ((v, &x), (&got, name)) in pc
+        for (((v, c), &x), (&got, name)) in pc
             .rc
             .vars
             .iter()
+            .zip(&columns)
             .zip(&u)
             .zip(r.inputs.iter().zip(&pc.id.columns[1..]))
         {
-            let want = v.dist.quantile(x);
+            let want = c.display(v.dist.quantile(x));
             if got != want {
                 return Err(format!(
                     "sample {}: input `{name}` is {got}, the design gives {want}",
@@ -357,7 +367,13 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunResult, RunError
         add_planning(&study.study, &analysed, &mut summaries);
     }
     let first = cases.first().map(|c| &c.id);
+    let sweeps = if opts.shard.is_none() {
+        super::summary::sweeps(&study.study, &summaries)
+    } else {
+        Vec::new()
+    };
     let summary = Summary {
+        format: store::FORMAT,
         study: study.study.name.clone(),
         study_sha256: store::sha256_hex(study.text.as_bytes()),
         design: first
@@ -372,8 +388,10 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunResult, RunError
         } else {
             None
         },
+        sweeps,
     };
-    write_atomic(&out.join("summary.json"), &summary.json()?)?;
+    let ids: Vec<&store::CaseIdentity> = cases.iter().map(|c| &c.id).collect();
+    store::dictionary::write(&out, &summary, &ids)?;
     // the report's parts that need more than the saved samples: the resolved cases, the
     // study's modal basis and the representatives' motions (a shard has no report)
     let mut results = Vec::new();

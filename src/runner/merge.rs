@@ -21,6 +21,9 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunResult, RunError> {
         .iter()
         .map(|d| read_json::<Summary>(&d.join("summary.json"), "not a wearwork run summary"))
         .collect::<Result<_, _>>()?;
+    for (d, s) in dirs.iter().zip(&summaries) {
+        store::check_format(s.format, &d.join("summary.json"))?;
+    }
     let first = &summaries[0];
     for (d, s) in dirs.iter().zip(&summaries).skip(1) {
         let same = [
@@ -89,6 +92,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunResult, RunError> {
             let cdir = d.join(&case.name);
             let id: CaseIdentity =
                 read_json(&cdir.join("run.json"), "not a wearwork run description")?;
+            store::check_format(id.format, &cdir.join("run.json"))?;
             if let Some(i0) = &id0
                 && let Some(m) = id.mismatch(i0)
             {
@@ -155,7 +159,12 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunResult, RunError> {
     {
         add_planning(&l.study, &analysed, &mut cases);
     }
+    let sweeps = loaded
+        .as_ref()
+        .map(|l| super::summary::sweeps(&l.study, &cases))
+        .unwrap_or_default();
     let summary = Summary {
+        format: store::FORMAT,
         study: first.study.clone(),
         study_sha256: first.study_sha256.clone(),
         design: first.design.clone(),
@@ -164,8 +173,9 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunResult, RunError> {
         shard: None,
         cases,
         expectations: scorecard(&expect, &analysed),
+        sweeps,
     };
-    write_atomic(&out.join("summary.json"), &summary.json()?)?;
+    store::dictionary::write(out, &summary, &ids.iter().collect::<Vec<_>>())?;
     let shards = dirs
         .iter()
         .map(|d| store::ShardProvenance {

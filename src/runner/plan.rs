@@ -85,6 +85,7 @@ pub fn prepare(study: &LoadedStudy, opts: &RunOptions) -> Result<Vec<PreparedCas
         let plan = Plan::new(sampling.design, sampling.seed, rc.vars.len(), n)
             .map_err(|m| RunError::Options(format!("case `{name}`: {m}")))?;
         let id = CaseIdentity {
+            format: super::store::FORMAT,
             study: study.study.name.clone(),
             study_sha256: sha.clone(),
             case: name.clone(),
@@ -93,6 +94,7 @@ pub fn prepare(study: &LoadedStudy, opts: &RunOptions) -> Result<Vec<PreparedCas
             samples: plan.samples(),
             overrides: opts.set_args.clone(),
             columns: csv::columns(&rc),
+            variables: rc.vars.iter().map(|v| v.name.clone()).collect(),
             shard: opts.shard,
             analysis: rc.study.analysis.clone(),
             model: ModelKind::of(&rc.study.model),

@@ -85,19 +85,18 @@ pub const TRACE_CYCLES: f64 = 4.0;
 /// History rows of a trace.
 pub const TRACE_ROWS: usize = 2000;
 
-/// One representative's motion, simulated again from its saved inputs with a history of
-/// the last [`TRACE_CYCLES`] drive cycles.
-pub fn trace(rc: &ResolvedCase, r: &Representative) -> Trace {
+/// One representative's motion, simulated again with a history of the last
+/// [`TRACE_CYCLES`] drive cycles. Its inputs are the design's exact (SI) values for its
+/// index (`plan`: the case's sampling plan), not the saved ones converted back from their
+/// display units, so the motion is the sample's own.
+pub fn trace(rc: &ResolvedCase, plan: &crate::sampling::Plan, r: &Representative) -> Trace {
+    let mut u = vec![0.0; rc.vars.len()];
+    plan.point(r.index, &mut u);
     let values: Vec<f64> = rc
         .vars
         .iter()
-        .map(|v| {
-            r.inputs
-                .iter()
-                .find(|(n, _)| *n == v.name)
-                .map(|(_, x)| *x)
-                .unwrap_or(f64::NAN)
-        })
+        .zip(&u)
+        .map(|(v, &x)| v.dist.quantile(x))
         .collect();
     let motion = rc.params(&values).and_then(|p| {
         let from = (p.time.t_end - TRACE_CYCLES / p.drive.f_hz).max(0.0);
@@ -123,12 +122,29 @@ pub fn trace(rc: &ResolvedCase, r: &Representative) -> Trace {
 /// motions are simulated here (the rig only).
 pub fn case_result(rc: ResolvedCase, id: CaseIdentity, analysed: Analysed) -> CaseResult {
     let traces = if id.model.is_wear_rate() {
-        analysed
-            .analysis
-            .representatives
-            .iter()
-            .map(|r| trace(&rc, r))
-            .collect()
+        // the case's sampling plan (a Saltelli design counts its base points)
+        let dims = rc.vars.len();
+        let base = match id.design {
+            crate::sampling::Design::Saltelli => id.samples / (dims as u64 + 2),
+            _ => id.samples,
+        };
+        match crate::sampling::Plan::new(id.design, id.seed, dims, base) {
+            Ok(plan) => analysed
+                .analysis
+                .representatives
+                .iter()
+                .map(|r| trace(&rc, &plan, r))
+                .collect(),
+            Err(m) => analysed
+                .analysis
+                .representatives
+                .iter()
+                .map(|r| Trace {
+                    representative: r.clone(),
+                    motion: Err(m.clone()),
+                })
+                .collect(),
+        }
     } else {
         Vec::new()
     };

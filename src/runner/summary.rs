@@ -2,8 +2,8 @@
 //! and analysis (verdict, modes, sensitivity, convergence), the test-planning figures
 //! (measured test, wear forecast) and the scorecard of the study's expectations.
 
-use super::store::csv::{NO_REGIME, OUTPUTS, Row};
-use super::store::{CaseIdentity, CaseSummary, WbarStats};
+use super::store::csv::{Layout, NO_REGIME, Row};
+use super::store::{CaseIdentity, CaseSummary, SweepAxis, SweepPoint, SweepSummary, WbarStats};
 use crate::analysis;
 use crate::analysis::expect::Expectation;
 use crate::dynamics::Regime;
@@ -47,6 +47,7 @@ pub fn add_planning(
             cs.analysis.insert("measured".into(), v);
         }
         if let Some(w) = &study.wear {
+            // the forecast works in SI: W̄ from mW to W
             let wbar_w: Vec<f64> = a.samples.response.iter().map(|x| x * 1e-3).collect();
             let mut f = planning::wear_forecast(w, &wbar_w, &a.samples.index, a.settings.seed);
             f.volumes_mm3.clear();
@@ -90,8 +91,9 @@ pub fn scorecard_of(
 /// analysed data. The analysis runs here, once per case.
 pub fn analyse_case(id: &CaseIdentity, rows: &[Row]) -> (CaseSummary, Option<Analysed>) {
     let ok: Vec<&Row> = rows.iter().filter(|r| r.error.is_empty()).collect();
-    // W̄ statistics in mW (none for an analytic test model, whose response is not a W̄)
-    let mut w: Vec<f64> = ok.iter().map(|r| r.wbar_w * 1e3).collect();
+    // W̄ statistics in mW, the rows' unit (none for an analytic test model, whose response
+    // is not a W̄)
+    let mut w: Vec<f64> = ok.iter().map(|r| r.response).collect();
     let wbar_mw = if w.is_empty() || !id.model.is_wear_rate() {
         None
     } else {
@@ -137,6 +139,7 @@ pub fn analyse_case(id: &CaseIdentity, rows: &[Row]) -> (CaseSummary, Option<Ana
         {
             // `regimes` is already a field of the summary
             analysis = m.into_iter().filter(|(k, _)| k != "regimes").collect();
+            name_representatives(id, &mut analysis);
         } else if ok.is_empty() {
             // no statistics, but the verdict (no_verdict) and its reason
             analysis.insert("verdict".into(), a.verdict.clone().into());
@@ -173,12 +176,12 @@ pub fn analysis_input(
     id: &CaseIdentity,
     rows: &[Row],
 ) -> (analysis::Samples, Option<analysis::SaltelliRuns>) {
-    let n_inputs = id.columns.len() - 3 - OUTPUTS.len() - 1;
-    let names: Vec<String> = id.columns[1..=n_inputs].to_vec();
+    // (a header too short for its model is refused when the rows are read)
+    let n_inputs = Layout::of(id).map_or(0, |l| l.n_inputs);
+    let names: Vec<String> = id.variables.iter().take(n_inputs).cloned().collect();
     let width = n_inputs as u64 + 2;
     let saltelli = id.design == Design::Saltelli;
-    // W̄ in mW for the rig; an analytic model's value as it is
-    let scale = id.model.response_scale();
+    // the rows' numbers as they are: W̄ in mW for the rig, an analytic model's value
     let regimes = id.model.is_wear_rate().then(Vec::new);
     let role = |r: &Row| {
         if saltelli {
@@ -205,12 +208,12 @@ pub fn analysis_input(
             c.push(*x);
         }
         if let Some(e) = s.e.as_mut() {
-            e.push(r.e);
+            e.push(r.e.unwrap_or(f64::NAN));
         }
         if let Some(g) = s.regimes.as_mut() {
             g.push(r.regime.map_or(NO_REGIME, Regime::as_str).to_string());
         }
-        s.response.push(r.wbar_w * scale);
+        s.response.push(r.response);
     }
     let runs = saltelli.then(|| {
         let base = (id.samples / width) as usize;
@@ -219,7 +222,7 @@ pub fn analysis_input(
         let mut yab = vec![vec![f64::NAN; base]; n_inputs];
         for r in rows.iter().filter(|r| r.error.is_empty()) {
             let (k, j) = ((r.index / width) as usize, (r.index % width) as usize);
-            let y = r.wbar_w * scale;
+            let y = r.response;
             match j {
                 0 => ya[k] = y,
                 1 => yb[k] = y,
@@ -229,4 +232,109 @@ pub fn analysis_input(
         analysis::SaltelliRuns { ya, yb, yab }
     });
     (s, runs)
+}
+
+/// The representatives of a case's summary as summary.json gives them: each one's inputs
+/// an object by column name (`{"f_hz": 15.9, "g_mm": 0.93}`), its response named for what
+/// it is (`wbar_mw` for the rig, `y` for an analytic model).
+fn name_representatives(
+    id: &CaseIdentity,
+    analysis: &mut serde_json::Map<String, serde_json::Value>,
+) {
+    use serde_json::Value;
+    let Some(Value::Array(reps)) = analysis.get_mut("representatives") else {
+        return;
+    };
+    let response = if id.model.is_wear_rate() {
+        "wbar_mw"
+    } else {
+        super::store::csv::Y_COLUMN
+    };
+    for r in reps.iter_mut() {
+        let Value::Object(m) = r else { continue };
+        if let Some(w) = m.remove("wbar") {
+            m.insert(response.into(), w);
+        }
+        if let Some(Value::Array(pairs)) = m.remove("inputs") {
+            let mut obj = serde_json::Map::new();
+            for p in pairs {
+                if let Value::Array(nv) = p
+                    && let [Value::String(name), value] = nv.as_slice()
+                {
+                    let column = id
+                        .variables
+                        .iter()
+                        .position(|v| v == name)
+                        .and_then(|j| id.columns.get(1 + j))
+                        .cloned()
+                        .unwrap_or_else(|| name.clone());
+                    obj.insert(column, value.clone());
+                }
+            }
+            m.insert("inputs".into(), Value::Object(obj));
+        }
+    }
+}
+
+/// The sweeps of a whole run's summary: per sweep of the study its axes (column names and
+/// display units, the grid's values converted) and per grid point the verdict and the
+/// statistics the report's sweep section shows, from the points' case summaries. Empty
+/// for a study without sweeps.
+pub fn sweeps(study: &crate::study::schema::Study, cases: &[CaseSummary]) -> Vec<SweepSummary> {
+    use super::store::units::variable_column;
+    let analytic = study.model.inputs().is_some();
+    study
+        .sweeps
+        .iter()
+        .map(|sw| {
+            let columns: Vec<_> = sw
+                .grid
+                .iter()
+                .map(|(k, _)| variable_column(k, analytic))
+                .collect();
+            let axes = sw
+                .grid
+                .iter()
+                .zip(&columns)
+                .map(|((k, values), c)| SweepAxis {
+                    name: c.column.clone(),
+                    variable: k.clone(),
+                    unit: c.unit.to_string(),
+                    values: values.iter().map(|v| c.display(*v)).collect(),
+                })
+                .collect();
+            let points = sw
+                .points()
+                .into_iter()
+                .map(|p| {
+                    let cs = cases.iter().find(|c| c.name == p.case);
+                    let get = |k: &str| cs.and_then(|c| c.analysis.get(k));
+                    let at =
+                        p.at.iter()
+                            .zip(&columns)
+                            .map(|((_, v), c)| (c.column.clone(), serde_json::json!(c.display(*v))))
+                            .collect();
+                    SweepPoint {
+                        case: p.case.clone(),
+                        at,
+                        verdict: get("verdict")
+                            .and_then(|v| v.as_str())
+                            .unwrap_or("not run")
+                            .to_string(),
+                        modes: get("modes").and_then(|v| v.as_u64()),
+                        extremes_ratio: get("extremes_ratio").and_then(|v| v.as_f64()),
+                        median_wbar_mw: cs.and_then(|c| c.wbar_mw.as_ref()).map(|w| w.median),
+                        done: cs.map_or(0, |c| c.done),
+                        failed: cs.map_or(0, |c| c.failed),
+                    }
+                })
+                .collect();
+            SweepSummary {
+                name: sw.name.clone(),
+                case: sw.case.clone(),
+                axes,
+                points,
+            }
+        })
+        .collect()
 }

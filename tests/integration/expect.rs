@@ -98,7 +98,7 @@ fn regress_study_scorecard_against_direct_computation() {
         r.iter().map(|x| x[k].parse::<f64>().unwrap()).collect()
     };
     // Spearman(W̄, mu) by hand
-    let rho = pearson(&ranks(&col(&c1, "wbar_w")), &ranks(&col(&c1, "mu")));
+    let rho = pearson(&ranks(&col(&c1, "wbar_mw")), &ranks(&col(&c1, "mu")));
     let v = outcome(&sc, "c1_mu_decreasing")["value"].as_f64().unwrap();
     assert!((v - rho).abs() < 1e-12, "{v} vs {rho}");
     assert_eq!(
@@ -112,8 +112,8 @@ fn regress_study_scorecard_against_direct_computation() {
         .count() as f64
         / c1.len() as f64;
     assert_eq!(outcome(&sc, "c1_contact")["value"].as_f64().unwrap(), frac);
-    // extremes ratio by hand (W̄ in W in the CSV; a ratio has no unit)
-    let w = col(&c2, "wbar_w");
+    // extremes ratio by hand (a ratio has no unit)
+    let w = col(&c2, "wbar_mw");
     let ratio =
         w.iter().cloned().fold(f64::MIN, f64::max) / w.iter().cloned().fold(f64::MAX, f64::min);
     let v = outcome(&sc, "c2_ratio")["value"].as_f64().unwrap();
@@ -390,7 +390,7 @@ fn planning_tools_end_to_end() {
     let rows1 = rows(&format!("{out}/fm-1/samples.csv"));
     assert_eq!(rows1.len(), 6);
     for r in &rows1 {
-        let f: f64 = r["f"].parse().unwrap();
+        let f: f64 = r["f_hz"].parse().unwrap();
         assert!((14.75..=15.25).contains(&f), "f = {f}");
     }
     // the grid point's fixed value is set, the base case is untouched
@@ -404,7 +404,7 @@ fn planning_tools_end_to_end() {
     let base = rows(&format!("{out}/base/samples.csv"));
     let mut w: Vec<f64> = base
         .iter()
-        .map(|r| r["wbar_w"].parse::<f64>().unwrap() * 1e3)
+        .map(|r| r["wbar_mw"].parse::<f64>().unwrap())
         .collect();
     w.sort_by(f64::total_cmp);
     let below = w.iter().filter(|x| **x < 150.0).count() as f64;

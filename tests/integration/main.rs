@@ -3,6 +3,7 @@
 mod analysis;
 mod bad_studies;
 mod cli;
+mod data;
 mod expect;
 mod faults;
 mod fuzz;

@@ -49,9 +49,16 @@ pub(crate) fn computed(o: &Out) -> u64 {
         .unwrap_or_else(|| panic!("cannot parse `{line}`"))
 }
 
-/// samples.csv, run.json (case c1) and summary.json of two output folders, byte for byte.
+/// samples.csv, run.json, columns.json (case c1), summary.json and columns.json of two
+/// output folders, byte for byte.
 pub(crate) fn assert_same_run(a: &str, b: &str) {
-    for rel in ["c1/samples.csv", "c1/run.json", "summary.json"] {
+    for rel in [
+        "c1/samples.csv",
+        "c1/run.json",
+        "c1/columns.json",
+        "summary.json",
+        "columns.json",
+    ] {
         let (pa, pb) = (Path::new(a).join(rel), Path::new(b).join(rel));
         let (ta, tb) = (read(&pa), read(&pb));
         if ta != tb {
@@ -624,7 +631,7 @@ fn failed_samples_are_recorded() {
     let text = read(csv_path(&dir));
     let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
     let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
-    let (w, err) = (col("wbar_w"), col("error"));
+    let (w, err) = (col("wbar_mw"), col("error"));
     assert_eq!(err, header.len() - 1);
     let mut n_failed = 0;
     let mut wbar = Vec::new();
@@ -632,7 +639,7 @@ fn failed_samples_are_recorded() {
         let fields: Vec<&str> = line.splitn(header.len(), ',').collect();
         assert_eq!(fields.len(), header.len(), "{line}");
         if fields[err].is_empty() {
-            wbar.push(fields[w].parse::<f64>().expect("wbar_w") * 1e3);
+            wbar.push(fields[w].parse::<f64>().expect("wbar_mw"));
         } else {
             n_failed += 1;
             assert_eq!(fields[w], "", "{line}");

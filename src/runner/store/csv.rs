@@ -1,8 +1,12 @@
-//! `samples.csv`: one row per sample — index, inputs (each random variable in its own
-//! unit, and the eccentricity e in m), every kernel output (SI), the regime, and an error
-//! column for a failed sample. Numbers are written in Rust's shortest round-trip form, so
-//! the text of a row is a pure function of its values.
+//! `samples.csv`: one row per sample — index, inputs (each random variable in its display
+//! unit: lengths in mm, angles in °, …, see [`super::units`]), the eccentricity `e_mm`,
+//! every kernel output (W̄ in mW, the others in SI), the regime, and an error column for a
+//! failed sample. An analytic test model's file has only the index, its inputs, its value
+//! `y` and the error column. Values are converted from SI once, when the row is built, and
+//! written in Rust's shortest round-trip form, so the text of a row is a pure function of
+//! its values and a row parsed back holds the same numbers.
 
+use super::units::InputColumn;
 use super::{CaseIdentity, StoreError, io, write_atomic};
 use crate::dynamics::{Outputs, Regime};
 use crate::study::ResolvedCase;
@@ -10,52 +14,161 @@ use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-/// Kernel output columns, in order.
-pub const OUTPUTS: [&str; 13] = [
-    "wbar_w",
-    "contact_fraction",
-    "impacts_per_second",
-    "impacts_per_cycle",
-    "fn_mean_n",
-    "fn_rms_n",
-    "fn_max_n",
-    "fn_mean_all_n",
-    "impact_duration_s",
-    "stick_fraction",
-    "sliding_speed_m_s",
-    "impact_speed_m_s",
-    "orbit_turns_per_cycle",
+/// Kernel output columns of the rig, in order: (name, unit, meaning). Every one is SI but
+/// W̄, which is in mW.
+pub const OUTPUT_COLUMNS: [(&str, &str, &str); 13] = [
+    (
+        "wbar_mw",
+        "mW",
+        "mean wear work rate W̄ over the averaging window: the time average of the normal force times the sliding speed",
+    ),
+    (
+        "contact_fraction",
+        "1",
+        "fraction of the averaging window in contact",
+    ),
+    (
+        "impacts_per_second",
+        "1/s",
+        "impacts (starts of contact) per second of the window",
+    ),
+    (
+        "impacts_per_cycle",
+        "1",
+        "impacts per drive cycle (impacts per second / f)",
+    ),
+    ("fn_mean_n", "N", "mean normal force over the contact time"),
+    ("fn_rms_n", "N", "RMS normal force over the contact time"),
+    ("fn_max_n", "N", "largest normal force in the window"),
+    (
+        "fn_mean_all_n",
+        "N",
+        "mean normal force over all the window",
+    ),
+    ("impact_duration_s", "s", "mean duration of one contact"),
+    (
+        "stick_fraction",
+        "1",
+        "fraction of the contact time spent sticking",
+    ),
+    (
+        "sliding_speed_m_s",
+        "m/s",
+        "mean tangential speed |v_t| over the sliding contact time",
+    ),
+    (
+        "impact_speed_m_s",
+        "m/s",
+        "mean normal approach speed at the start of contacts",
+    ),
+    (
+        "orbit_turns_per_cycle",
+        "1",
+        "net turns of the tube around the support centre per drive cycle, signed (counter-clockwise in x, y positive); ±1 whirling, near 0 to and fro",
+    ),
 ];
 
-/// The regime column of an analytic model's sample (it has no motion).
+/// Kernel output columns, in order.
+pub const OUTPUTS: [&str; 13] = {
+    let mut n = [""; 13];
+    let mut i = 0;
+    while i < 13 {
+        n[i] = OUTPUT_COLUMNS[i].0;
+        i += 1;
+    }
+    n
+};
+
+/// The eccentricity column of the rig: sqrt(x² + y²) of the support offset (mm).
+pub const E_COLUMN: &str = "e_mm";
+
+/// The response column of an analytic test model (its dimensionless value).
+pub const Y_COLUMN: &str = "y";
+
+/// The regime name of a sample without a motion (an analytic model's, whose file has no
+/// regime column).
 pub const NO_REGIME: &str = "none";
 
 /// The header of a case's CSV.
 pub fn columns(rc: &ResolvedCase) -> Vec<String> {
+    let inputs = super::units::input_columns(rc);
     let mut c = vec!["index".to_string()];
-    c.extend(rc.vars.iter().map(|v| v.name.clone()));
-    c.push("e".into());
-    c.extend(OUTPUTS.iter().map(|s| s.to_string()));
-    c.push("regime".into());
+    c.extend(inputs.iter().map(|v| v.column.clone()));
+    if rc.study.model.inputs().is_some() {
+        c.push(Y_COLUMN.into());
+    } else {
+        c.push(E_COLUMN.into());
+        c.extend(OUTPUTS.iter().map(|s| s.to_string()));
+        c.push("regime".into());
+    }
     c.push("error".into());
     c
 }
 
-/// One sample's row, parsed, with its exact text.
+/// Where a case's fields are in its CSV lines: how many inputs, and whether the rig's
+/// columns (e, outputs, regime) follow them or an analytic model's `y`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Layout {
+    /// Input columns after the index.
+    pub n_inputs: usize,
+    /// The rig's layout (e, 13 outputs, regime); false: an analytic model's (`y`).
+    pub rig: bool,
+}
+
+impl Layout {
+    /// The layout of a case's saved samples, from its identity (its header and model).
+    /// Err: the header is too short for the model.
+    pub fn of(id: &CaseIdentity) -> Result<Layout, String> {
+        let rig = id.model.is_wear_rate();
+        let fixed = Layout { n_inputs: 0, rig }.fields();
+        id.columns
+            .len()
+            .checked_sub(fixed)
+            .map(|n_inputs| Layout { n_inputs, rig })
+            .ok_or_else(|| {
+                format!(
+                    "{} columns, fewer than the {fixed} of every {} sample",
+                    id.columns.len(),
+                    id.model.as_str()
+                )
+            })
+    }
+
+    /// Output fields (W̄ and the rest for the rig, `y` for an analytic model).
+    pub fn n_outputs(&self) -> usize {
+        if self.rig { OUTPUTS.len() } else { 1 }
+    }
+
+    /// Fields of a line.
+    pub fn fields(&self) -> usize {
+        if self.rig {
+            1 + self.n_inputs + 1 + OUTPUTS.len() + 1 + 1
+        } else {
+            1 + self.n_inputs + 1 + 1
+        }
+    }
+}
+
+/// One sample's row, parsed, with its exact text. Its numbers are the file's (display
+/// units), whether the row was just computed or read back.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Row {
     /// Sample index.
     pub index: u64,
-    /// Values of the case's random variables, in column order (their units).
+    /// Values of the case's random variables, in column order, each in its column's unit
+    /// (lengths in mm, …).
     pub inputs: Vec<f64>,
-    /// Eccentricity sqrt(x² + y²) of the support offset (m); NaN for a failed sample.
-    pub e: f64,
-    /// The kernel outputs in [`OUTPUTS`] order (empty for a failed sample).
+    /// Eccentricity sqrt(x² + y²) of the support offset (mm); None for a failed sample
+    /// and for an analytic model's.
+    pub e: Option<f64>,
+    /// The outputs in their columns' order and units: the rig's [`OUTPUTS`] (W̄ in mW), or
+    /// an analytic model's `y`; empty for a failed sample.
     pub outputs: Vec<f64>,
-    /// W̄ (W), the first output; NaN for a failed sample.
-    pub wbar_w: f64,
-    /// The rig's motion regime; None for an analytic model's sample (written `none`) and
-    /// for a failed sample (written empty).
+    /// The response, the first output: W̄ (mW) for the rig, `y` for an analytic model; NaN
+    /// for a failed sample.
+    pub response: f64,
+    /// The rig's motion regime; None for an analytic model's sample and for a failed
+    /// sample (written empty).
     pub regime: Option<Regime>,
     /// Why the sample failed; empty for a successful one.
     pub error: String,
@@ -75,11 +188,18 @@ fn quote(s: &str) -> String {
     format!("\"{}\"", flat.replace('"', "\"\""))
 }
 
+/// The study's (SI) values of a sample's inputs in their columns' units.
+pub fn display_inputs(columns: &[InputColumn], si: &[f64]) -> Vec<f64> {
+    columns.iter().zip(si).map(|(c, &x)| c.display(x)).collect()
+}
+
 impl Row {
-    /// A successful rig sample: its inputs, eccentricity e (m) and kernel outputs.
-    pub fn ok(index: u64, inputs: Vec<f64>, e: f64, o: &Outputs) -> Row {
+    /// A successful rig sample from the study's (SI) values of its inputs, the
+    /// eccentricity e (m) and the kernel outputs (SI); converted here, once, to the
+    /// columns' units.
+    pub fn ok(index: u64, columns: &[InputColumn], si: &[f64], e_m: f64, o: &Outputs) -> Row {
         let outputs = vec![
-            o.wbar_w,
+            o.wbar_w * super::units::MW.factor,
             o.contact_fraction,
             o.impacts_per_second,
             o.impacts_per_cycle,
@@ -93,40 +213,31 @@ impl Row {
             o.impact_speed_m_s,
             o.orbit_turns_per_cycle,
         ];
-        Row::succeeded(index, inputs, e, outputs, Some(o.regime))
-    }
-
-    /// A sample of an analytic test model: its value y goes in the `wbar_w` column (the
-    /// response the analysis reads), the rig's other outputs are 0, e is 0 and the regime
-    /// is `none`.
-    pub fn analytic(index: u64, inputs: Vec<f64>, y: f64) -> Row {
-        let mut outputs = vec![0.0; OUTPUTS.len()];
-        outputs[0] = y;
-        Row::succeeded(index, inputs, 0.0, outputs, None)
-    }
-
-    /// A successful sample: outputs in [`OUTPUTS`] order, an empty error column.
-    fn succeeded(
-        index: u64,
-        inputs: Vec<f64>,
-        e: f64,
-        outputs: Vec<f64>,
-        regime: Option<Regime>,
-    ) -> Row {
+        let inputs = display_inputs(columns, si);
+        let e = e_m * super::units::MM.factor;
         let mut f: Vec<String> = vec![index.to_string()];
         f.extend(inputs.iter().map(|x| num(*x)));
         f.push(num(e));
         f.extend(outputs.iter().map(|x| num(*x)));
-        f.push(regime.map_or(NO_REGIME, Regime::as_str).to_string());
+        f.push(o.regime.as_str().to_string());
         f.push(String::new());
-        Row::success(index, inputs, e, outputs, regime, f.join(","))
+        Row::success(index, inputs, Some(e), outputs, Some(o.regime), f.join(","))
     }
 
-    /// A successful sample's row from its parts (W̄ is the first output).
+    /// A sample of an analytic test model: its (dimensionless) inputs and value y.
+    pub fn analytic(index: u64, inputs: Vec<f64>, y: f64) -> Row {
+        let mut f: Vec<String> = vec![index.to_string()];
+        f.extend(inputs.iter().map(|x| num(*x)));
+        f.push(num(y));
+        f.push(String::new());
+        Row::success(index, inputs, None, vec![y], None, f.join(","))
+    }
+
+    /// A successful sample's row from its parts (the response is the first output).
     fn success(
         index: u64,
         inputs: Vec<f64>,
-        e: f64,
+        e: Option<f64>,
         outputs: Vec<f64>,
         regime: Option<Regime>,
         line: String,
@@ -135,7 +246,7 @@ impl Row {
             index,
             inputs,
             e,
-            wbar_w: outputs[0],
+            response: outputs[0],
             outputs,
             regime,
             error: String::new(),
@@ -143,13 +254,25 @@ impl Row {
         }
     }
 
-    /// A failed sample: its inputs and the error (written `failed` when empty).
-    pub fn failed(index: u64, inputs: Vec<f64>, error: String) -> Row {
+    /// A failed sample: the study's (SI) values of its inputs (converted here to the
+    /// columns' units) and the error (written `failed` when empty); `rig`: the rig's
+    /// layout (empty e, outputs and regime), else an analytic model's (empty y).
+    pub fn failed(
+        index: u64,
+        columns: &[InputColumn],
+        si: &[f64],
+        rig: bool,
+        error: String,
+    ) -> Row {
+        let inputs = display_inputs(columns, si);
+        let layout = Layout {
+            n_inputs: inputs.len(),
+            rig,
+        };
         let mut f: Vec<String> = vec![index.to_string()];
         f.extend(inputs.iter().map(|x| num(*x)));
-        f.push(String::new()); // e
-        f.extend(OUTPUTS.iter().map(|_| String::new()));
-        f.push(String::new()); // regime
+        // e, the outputs and the regime (rig), or y: empty
+        f.extend((0..layout.fields() - 2 - inputs.len()).map(|_| String::new()));
         let error = if error.is_empty() {
             "failed".to_string()
         } else {
@@ -164,18 +287,19 @@ impl Row {
         Row {
             index,
             inputs,
-            e: f64::NAN,
+            e: None,
             outputs: Vec::new(),
-            wbar_w: f64::NAN,
+            response: f64::NAN,
             regime: None,
             error,
             line,
         }
     }
 
-    /// Parse a line with `n_inputs` input columns. Err: what is wrong with it.
-    pub fn parse(line: &str, n_inputs: usize) -> Result<Row, String> {
-        let n = 1 + n_inputs + 1 + OUTPUTS.len() + 1; // fields before `error`
+    /// Parse a line of a case laid out as `layout`. Err: what is wrong with it.
+    pub fn parse(line: &str, layout: Layout) -> Result<Row, String> {
+        let n = layout.fields() - 1; // fields before `error`
+        let n_inputs = layout.n_inputs;
         let parts: Vec<&str> = line.splitn(n + 1, ',').collect();
         if parts.len() != n + 1 {
             return Err(format!("{} fields instead of {}", parts.len(), n + 1));
@@ -201,27 +325,39 @@ impl Row {
                 .ok_or_else(|| format!("error field `{err_field}` is not quoted"))?;
             inner.replace("\"\"", "\"")
         };
-        let out_fields = &parts[n_inputs + 2..n_inputs + 2 + OUTPUTS.len()];
-        let regime_field = parts[n - 1];
+        // after the inputs: e, the outputs, the regime (rig); y (an analytic model)
+        let first_out = if layout.rig {
+            n_inputs + 2
+        } else {
+            n_inputs + 1
+        };
+        let out_fields = &parts[first_out..first_out + layout.n_outputs()];
+        let regime_field = if layout.rig { parts[n - 1] } else { "" };
         let row = if error.is_empty() {
-            let e = number(parts[n_inputs + 1], "e")?;
+            let e = if layout.rig {
+                Some(number(parts[n_inputs + 1], "e")?)
+            } else {
+                None
+            };
             let outputs = out_fields
                 .iter()
                 .map(|s| number(s, "output"))
                 .collect::<Result<Vec<_>, _>>()?;
-            // the rig's regimes, or `none` for an analytic model
-            let regime = match regime_field {
-                NO_REGIME => None,
-                name => Some(Regime::parse(name).ok_or_else(|| {
-                    format!(
-                        "regime `{name}` is not one of {}, {NO_REGIME}",
-                        Regime::NAMES.join(", ")
-                    )
-                })?),
+            let regime = if layout.rig {
+                let name = regime_field;
+                Some(Regime::parse(name).ok_or_else(|| {
+                    format!("regime `{name}` is not one of {}", Regime::NAMES.join(", "))
+                })?)
+            } else {
+                None
             };
             Row::success(index, inputs, e, outputs, regime, line.to_string())
         } else {
-            if out_fields.iter().any(|s| !s.is_empty()) || !regime_field.is_empty() {
+            let e_field = if layout.rig { parts[n_inputs + 1] } else { "" };
+            if out_fields.iter().any(|s| !s.is_empty())
+                || !regime_field.is_empty()
+                || !e_field.is_empty()
+            {
                 return Err("a failed sample has outputs".into());
             }
             Row::failure(index, inputs, error, line.to_string())
@@ -340,6 +476,8 @@ impl CaseFile {
             self.start(id)?;
             return Ok(Vec::new());
         };
+        // a folder of another format holds its numbers in other units: never mixed in
+        super::check_format(saved.format, &self.run_json())?;
         if let Some(m) = id.mismatch_labelled(&saved, "in this run", "in the saved samples") {
             return Err(StoreError::Mismatch(format!(
                 "cannot resume {}: the saved samples come from another run: {m}",
@@ -424,7 +562,11 @@ pub fn parse_rows_checked(
     path: &Path,
     mut check: impl FnMut(&Row) -> Result<(), String>,
 ) -> Result<Vec<Row>, StoreError> {
-    let n_inputs = id.columns.len() - 3 - OUTPUTS.len() - 1;
+    let layout = Layout::of(id).map_err(|what| StoreError::Corrupt {
+        path: path.display().to_string(),
+        line: 1,
+        what: format!("its run.json lists {what}"),
+    })?;
     let mut lines: Vec<&str> = text.split('\n').collect();
     // split leaves "" after a final newline, or the cut-short last line
     lines.pop();
@@ -444,7 +586,7 @@ pub fn parse_rows_checked(
     let mut seen = std::collections::HashMap::new();
     let mut rows = Vec::new();
     for (k, line) in lines.iter().enumerate().skip(1) {
-        let r = Row::parse(line, n_inputs).map_err(|m| bad(k + 1, m))?;
+        let r = Row::parse(line, layout).map_err(|m| bad(k + 1, m))?;
         if r.index >= id.samples {
             return Err(bad(
                 k + 1,
@@ -464,4 +606,119 @@ pub fn parse_rows_checked(
         rows.push(r);
     }
     Ok(rows)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::units::variable_column;
+    use super::*;
+
+    fn outputs() -> Outputs {
+        Outputs {
+            wbar_w: 0.123_456_789_012_345_67,
+            contact_fraction: 0.3,
+            impacts_per_second: 120.5,
+            impacts_per_cycle: 7.6,
+            fn_mean_n: 32.1,
+            fn_rms_n: 39.3,
+            fn_max_n: 95.5,
+            fn_mean_all_n: 5.6,
+            impact_duration_s: 1.2e-3,
+            stick_fraction: 0.25,
+            sliding_speed_m_s: 0.028,
+            impact_speed_m_s: 0.053,
+            orbit_turns_per_cycle: -1.004,
+            regime: Regime::ImpactSliding,
+        }
+    }
+
+    /// A rig row is built in display units (W̄ in mW, lengths and e in mm, the others as
+    /// given) and its line parses back to the same numbers, bit for bit: a resumed or
+    /// merged run analyses what a fresh one does.
+    #[test]
+    fn a_row_is_written_in_display_units_and_reads_back_exactly() {
+        let cols: Vec<_> = ["f", "beta", "mu", "x", "g", "drive.r"]
+            .iter()
+            .map(|n| variable_column(n, false))
+            .collect();
+        let si = [15.9, 45.0, 0.2, -3.1e-5, 0.925e-3, 0.0197];
+        let o = outputs();
+        let r = Row::ok(7, &cols, &si, 3.3e-5, &o);
+        assert_eq!(
+            r.inputs,
+            vec![15.9, 45.0, 0.2, -3.1e-5 * 1e3, 0.925e-3 * 1e3, 19.7]
+        );
+        assert_eq!(r.e, Some(3.3e-5 * 1e3));
+        assert_eq!(r.response, o.wbar_w * 1e3);
+        assert_eq!(r.outputs[0], r.response);
+        assert_eq!(r.outputs[8], o.impact_duration_s);
+        let back = Row::parse(
+            &r.line,
+            Layout {
+                n_inputs: 6,
+                rig: true,
+            },
+        )
+        .unwrap();
+        assert_eq!(back, r);
+        for (a, b) in back
+            .inputs
+            .iter()
+            .chain(&back.outputs)
+            .zip(r.inputs.iter().chain(&r.outputs))
+        {
+            assert_eq!(a.to_bits(), b.to_bits());
+        }
+        // a failed sample: its inputs converted too, every other field empty
+        let f = Row::failed(8, &cols, &si, true, "diverged".into());
+        assert_eq!(f.inputs, r.inputs);
+        let back = Row::parse(
+            &f.line,
+            Layout {
+                n_inputs: 6,
+                rig: true,
+            },
+        )
+        .unwrap();
+        assert_eq!(
+            (back.inputs, back.error),
+            (r.inputs.clone(), "diverged".to_string())
+        );
+        assert_eq!(
+            f.line.split(',').count(),
+            Layout {
+                n_inputs: 6,
+                rig: true
+            }
+            .fields()
+        );
+    }
+
+    /// An analytic model's row is the index, its inputs, y and the error: no rig columns.
+    #[test]
+    fn an_analytic_row_has_no_rig_columns() {
+        let r = Row::analytic(3, vec![0.5, -1.25], 2.5);
+        assert_eq!(r.line, "3,0.5,-1.25,2.5,");
+        let layout = Layout {
+            n_inputs: 2,
+            rig: false,
+        };
+        assert_eq!(Row::parse(&r.line, layout).unwrap(), r);
+        let f = Row::failed(
+            4,
+            &[variable_column("x1", true), variable_column("x2", true)],
+            &[0.5, 1.0],
+            false,
+            String::new(),
+        );
+        assert_eq!(f.line, "4,0.5,1,,\"failed\"");
+        assert!(
+            Row::parse("4,0.5,1,2,\"failed\"", layout).is_err(),
+            "a failed row with y"
+        );
+        assert!(
+            Row::parse("4,0.5,1,2,x,", layout).is_err(),
+            "too many fields"
+        );
+    }
 }

@@ -43,9 +43,12 @@ pub struct WbarStats {
     pub max: f64,
 }
 
-/// DIR/summary.json.
+/// DIR/summary.json (every name and unit in DIR/columns.json).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
+    /// The run-folder format ([`super::FORMAT`]; 1 in a file without it).
+    #[serde(default = "super::format_1")]
+    pub format: u32,
     /// The study's name.
     pub study: String,
     /// SHA-256 of the study's text.
@@ -63,6 +66,57 @@ pub struct Summary {
     /// The study's expectations measured on this run (studies with an `expect:` block).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub expectations: Option<crate::analysis::expect::Scorecard>,
+    /// The study's sweeps (studies with a `sweeps:` block, a whole run): per sweep its
+    /// axes and each grid point's verdict and statistics, as the report's sweep section.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub sweeps: Vec<SweepSummary>,
+}
+
+/// One sweep of a run (an entry of `sweeps` in summary.json).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepSummary {
+    /// The sweep's name (its grid points are the cases `<name>-<k>`).
+    pub name: String,
+    /// The case that runs at every grid point.
+    pub case: String,
+    /// The swept variables, in the grid's order.
+    pub axes: Vec<SweepAxis>,
+    /// Every grid point, in the grid's order.
+    pub points: Vec<SweepPoint>,
+}
+
+/// One swept variable.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepAxis {
+    /// Its column name, with its unit (`beta_deg`), as in samples.csv.
+    pub name: String,
+    /// The variable as the study writes it (`beta`).
+    pub variable: String,
+    /// Its unit (`°`).
+    pub unit: String,
+    /// The grid's values, in that unit.
+    pub values: Vec<f64>,
+}
+
+/// One grid point of a sweep: where it is and what its case found.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepPoint {
+    /// The grid point's case (its folder, its entry of `cases`).
+    pub case: String,
+    /// The point's value of each axis, by the axis' name (its unit).
+    pub at: serde_json::Map<String, serde_json::Value>,
+    /// The case's verdict (`suitable`, `unsuitable`, `inconclusive`, `no_verdict`).
+    pub verdict: String,
+    /// Peaks of its pdf.
+    pub modes: Option<u64>,
+    /// Its extremes ratio max/min of the response.
+    pub extremes_ratio: Option<f64>,
+    /// Its median W̄ (mW); null for an analytic model, or when no sample succeeded.
+    pub median_wbar_mw: Option<f64>,
+    /// Its samples in the folder.
+    pub done: u64,
+    /// Its failed samples.
+    pub failed: u64,
 }
 
 impl Summary {

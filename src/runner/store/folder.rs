@@ -48,6 +48,7 @@ pub fn load_run(dir: &Path) -> Result<SavedRun, StoreError> {
     ))?;
     let loaded = study::load_str(&text, &study_path.display().to_string())?;
     let summary: Summary = read_json(&dir.join("summary.json"), "not a wearwork run summary")?;
+    super::check_format(summary.format, &dir.join("summary.json"))?;
     if summary.shard.is_some() {
         return Err(StoreError::NotARun(format!(
             "{} holds one shard of a run; merge the shards (`wearwork merge`) and use the merged folder",
@@ -79,6 +80,7 @@ pub fn load_run(dir: &Path) -> Result<SavedRun, StoreError> {
 /// A case folder's identity and rows in sample order (the CSV text is dropped).
 pub fn load_case(cdir: &Path) -> Result<SavedCase, StoreError> {
     let id: CaseIdentity = read_json(&cdir.join("run.json"), "not a wearwork run description")?;
+    super::check_format(id.format, &cdir.join("run.json"))?;
     let file = CaseFile::new(cdir);
     let csv_text = fs::read_to_string(file.csv()).map_err(io("cannot read", &file.csv()))?;
     let mut rows = parse_rows(&csv_text, &id, &file.csv())?;

@@ -10,17 +10,25 @@
 //!   `DIR/.wearwork.lock`, released by the operating system when the process ends).
 //! * [`CaseIdentity`] and [`Shard`]: what a case's saved samples are (`run.json`).
 //! * [`files`]: `summary.json` and `provenance.json`.
+//! * [`units`]: the one table of display units of the outputs (mW, mm, °, …) and the
+//!   unit-suffixed names of the columns.
+//! * [`dictionary`]: `columns.json`, the name, unit and meaning of every CSV column and
+//!   every summary.json key, generated from one table.
+//! * [`FORMAT`]: the run folder's format; a folder of another format is refused.
 //! * [`folder`]: the loader of a complete run folder ([`load_run`]).
 //! * [`hooks`]: the fault-test seam (crash, pause, full disk), compiled only with the
 //!   `fault-hooks` feature that the test suite turns on; a release build has none.
 
 pub mod csv;
+pub mod dictionary;
 pub mod files;
 pub mod folder;
 pub mod hooks;
+pub mod units;
 
 pub use files::{
-    CaseSummary, Invocation, Provenance, ShardProvenance, Summary, WbarStats, utc_now, utc_string,
+    CaseSummary, Invocation, Provenance, ShardProvenance, Summary, SweepAxis, SweepPoint,
+    SweepSummary, WbarStats, utc_now, utc_string,
 };
 pub use folder::{SavedCase, SavedRun, load_run};
 
@@ -318,10 +326,42 @@ impl Shard {
     }
 }
 
+/// The format of the run folders this version writes and reads (`format` in run.json,
+/// summary.json and columns.json). 2: one table of display units (W̄ in mW, lengths in
+/// mm, …) and unit-suffixed names; a folder without the key is of format 1 (W̄ in W,
+/// lengths in m, bare names) and is refused rather than read in the wrong units.
+pub const FORMAT: u32 = 2;
+
+/// Refuse a file of another run-folder format than [`FORMAT`] (`found`; 1 when the file
+/// has no `format` key), naming it and saying what to do.
+pub fn check_format(found: u32, path: &Path) -> Result<(), StoreError> {
+    if found == FORMAT {
+        return Ok(());
+    }
+    let found = found.max(1);
+    let what = if found < FORMAT {
+        "an older"
+    } else {
+        "a newer"
+    };
+    Err(StoreError::Mismatch(format!(
+        "{}: written by {what} wearwork (run-folder format {found}; this version reads format {FORMAT}: W̄ in mW, lengths in mm, column names with their units); run the study again into a new --out folder, or delete this one",
+        path.display()
+    )))
+}
+
+/// The run-folder format of a file without a `format` key: 1.
+fn format_1() -> u32 {
+    1
+}
+
 /// What a case's saved samples are (DIR/<case>/run.json).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CaseIdentity {
+    /// The run-folder format ([`FORMAT`]; 1 in a file without it).
+    #[serde(default = "format_1")]
+    pub format: u32,
     /// The study's name.
     pub study: String,
     /// SHA-256 of the study's text.
@@ -336,8 +376,11 @@ pub struct CaseIdentity {
     pub samples: u64,
     /// Command-line overrides, `NAME=VALUE`, in the order given.
     pub overrides: Vec<String>,
-    /// The CSV header.
+    /// The CSV header (names with their units: `g_mm`).
     pub columns: Vec<String>,
+    /// The random variables as the study names them (`g`), in the order of their columns
+    /// (the analysis and the expectations name them so).
+    pub variables: Vec<String>,
     /// The shard these samples are, if any.
     pub shard: Option<Shard>,
     /// The study's analysis settings (so that `merge` analyses as the run would).
@@ -417,7 +460,7 @@ fn settings_json(a: &crate::analysis::AnalysisSettings) -> String {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ModelKind {
-    /// The tube–support dynamics of the study's rig: the response is W̄ (W), each sample
+    /// The tube–support dynamics of the study's rig: the response is W̄ (mW), each sample
     /// has a regime.
     Rig,
     /// The Ishigami function (a test of the sensitivity code).
@@ -446,15 +489,6 @@ impl ModelKind {
         }
     }
 
-    /// The factor from the saved response to the analysed one: W̄ from W to mW for the
-    /// rig, an analytic model's value as it is.
-    pub fn response_scale(self) -> f64 {
-        match self {
-            ModelKind::Rig => 1e3,
-            ModelKind::Ishigami | ModelKind::SobolG => 1.0,
-        }
-    }
-
     /// Whether the response is a wear work rate W̄ with a motion regime per sample (the
     /// rig), or a dimensionless test value.
     pub fn is_wear_rate(self) -> bool {
@@ -470,7 +504,7 @@ pub fn sha256_hex(bytes: &[u8]) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::csv::{Journal, OUTPUTS, Row, parse_rows};
+    use super::csv::{Journal, Row, parse_rows};
     use super::*;
     use std::io::Write;
     use std::path::PathBuf;
@@ -604,11 +638,9 @@ mod tests {
     }
 
     fn identity(samples: u64) -> CaseIdentity {
-        let mut columns = vec!["index".to_string(), "x".into(), "e".into()];
-        columns.extend(OUTPUTS.iter().map(|s| s.to_string()));
-        columns.push("regime".into());
-        columns.push("error".into());
+        let columns = vec!["index".to_string(), "x".into(), "y".into(), "error".into()];
         CaseIdentity {
+            format: FORMAT,
             study: "s".into(),
             study_sha256: "0".into(),
             case: "c".into(),
@@ -617,6 +649,7 @@ mod tests {
             samples,
             overrides: vec![],
             columns,
+            variables: vec!["x".into()],
             shard: None,
             analysis: Default::default(),
             model: ModelKind::Ishigami,

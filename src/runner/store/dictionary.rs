@@ -1,0 +1,625 @@
+//! `columns.json`: the data dictionary beside the data. DIR/columns.json gives the name,
+//! unit and meaning of every column of every case's samples.csv and of every key of
+//! summary.json (nested keys as dotted paths, `[]` after an array: each of its
+//! elements); DIR/<case>/columns.json gives the case's samples.csv columns. Both are
+//! generated here, from one table, for the run that was made (its variables, its model,
+//! its sweeps): nothing is written by hand per run. An array's key ends with `[]`
+//! (`cases[]`, `cases[].histogram.edges[]`); an object's own key is listed as well as
+//! its members' (`cases[].wbar_mw`, `cases[].wbar_mw.median`).
+//!
+//! The analytic test models (Ishigami, Sobol's G) have no rig: their samples.csv holds
+//! the index, the (dimensionless) inputs, the value `y` and the error column only, and
+//! their summary's response statistics are in the unit of `y` (dimensionless).
+
+use super::csv::{E_COLUMN, OUTPUT_COLUMNS, Y_COLUMN};
+use super::units::{AS_DECLARED, variable_column};
+use super::{CaseIdentity, FORMAT, StoreError, Summary, json_bytes, write_atomic};
+use serde::Serialize;
+use std::path::Path;
+
+/// The units convention in words (columns.json's `units`).
+pub const CONVENTION: &str = "every output (samples.csv, summary.json, the report) uses one table of units: W̄ in mW, lengths in mm, angles in ° (names ending _deg), frequencies in Hz, forces in N, times in s, speeds in m/s, masses in kg, stiffnesses in N/m; a dimensionless value as it is (unit 1); a name ends with its unit (g_mm, f_hz, wbar_mw). The study file (study.yaml) stays in SI, as its schema says";
+
+/// One column of a CSV, or one key of a JSON file.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Entry {
+    /// The column's name, or the key's dotted path (`cases[].wbar_mw.median`).
+    pub name: String,
+    /// Its unit (`mm`, `1` for a dimensionless number, empty for text or a group).
+    pub unit: String,
+    /// What it is, in words.
+    pub meaning: String,
+}
+
+fn entry(name: impl Into<String>, unit: impl Into<String>, meaning: impl Into<String>) -> Entry {
+    Entry {
+        name: name.into(),
+        unit: unit.into(),
+        meaning: meaning.into(),
+    }
+}
+
+/// The columns of one case's samples.csv, in order.
+pub fn csv_columns(id: &CaseIdentity) -> Vec<Entry> {
+    let rig = id.model.is_wear_rate();
+    let mut out = vec![entry(
+        "index",
+        "",
+        "sample index in the run (0-based); the design's point and so the inputs are a function of it and the seed",
+    )];
+    for (j, v) in id.variables.iter().enumerate() {
+        let c = variable_column(v, !rig);
+        let name = id.columns.get(1 + j).cloned().unwrap_or(c.column.clone());
+        let (unit, how) = if name != c.column || c.unit == AS_DECLARED {
+            (
+                AS_DECLARED.to_string(),
+                " (a study path without a known unit: its value as the study declares it)"
+                    .to_string(),
+            )
+        } else if c.factor != 1.0 {
+            (
+                c.unit.to_string(),
+                format!(
+                    " (the study gives it in SI; here × {} to {})",
+                    c.factor, c.unit
+                ),
+            )
+        } else {
+            (c.unit.to_string(), String::new())
+        };
+        let what = if rig {
+            format!("random variable `{v}` (study path {}){how}", c.path)
+        } else {
+            format!("input `{v}` of the analytic test model (dimensionless)")
+        };
+        out.push(entry(name, unit, format!("{what}: this sample's value")));
+    }
+    if rig {
+        out.push(entry(
+            E_COLUMN,
+            "mm",
+            "eccentricity e = sqrt(x² + y²) of the support centre's offset (x, y); empty for a failed sample",
+        ));
+        for (name, unit, meaning) in OUTPUT_COLUMNS {
+            out.push(entry(
+                name,
+                unit,
+                format!("{meaning}; empty for a failed sample"),
+            ));
+        }
+        out.push(entry(
+            "regime",
+            "",
+            format!(
+                "the motion regime of the sample (one of {}); empty for a failed sample",
+                crate::dynamics::Regime::NAMES.join(", ")
+            ),
+        ));
+    } else {
+        out.push(entry(
+            Y_COLUMN,
+            "1",
+            "the analytic test model's value at the inputs (the response the analysis reads; the rig's columns e, outputs and regime do not exist for it); empty for a failed sample",
+        ));
+    }
+    out.push(entry(
+        "error",
+        "",
+        "why the sample failed, quoted; empty for a successful sample",
+    ));
+    out
+}
+
+/// The keys of summary.json (all that it can hold for this run: the rig's or an analytic
+/// model's, its variables, its sweeps).
+pub fn summary_keys(summary: &Summary, ids: &[&CaseIdentity]) -> Vec<Entry> {
+    let rig = ids.first().is_none_or(|id| id.model.is_wear_rate());
+    // the response and its unit
+    let (r, inv, resp, resp_key) = if rig {
+        ("mW", "1/mW", "W̄", "wbar_mw")
+    } else {
+        ("1", "1", "the model's value y", Y_COLUMN)
+    };
+    let mut e = vec![
+        entry("format", "1", format!("run-folder format ({FORMAT})")),
+        entry("study", "", "the study's name"),
+        entry(
+            "study_sha256",
+            "",
+            "SHA-256 of the study file as written (hex)",
+        ),
+        entry("design", "", "the first case's sampling design"),
+        entry("seed", "1", "the first case's sampling seed"),
+        entry(
+            "overrides[]",
+            "",
+            "the command line's --set overrides, each NAME=VALUE as typed",
+        ),
+        entry(
+            "shard",
+            "",
+            "the shard this folder holds (null: the whole run)",
+        ),
+        entry("shard.index", "1", "which shard, from 0"),
+        entry("shard.count", "1", "how many shards"),
+        entry("cases[]", "", "every case of the run, one object each"),
+        entry("cases[].name", "", "the case's name (its folder)"),
+        entry("cases[].design", "", "its sampling design"),
+        entry("cases[].seed", "1", "its sampling seed"),
+        entry(
+            "cases[].samples",
+            "1",
+            "samples of the whole run (all shards)",
+        ),
+        entry("cases[].done", "1", "samples in this folder"),
+        entry("cases[].failed", "1", "samples whose simulation failed"),
+        entry(
+            "cases[].wbar_mw",
+            "",
+            "W̄ statistics of the successful samples (null for an analytic model or when none succeeded)",
+        ),
+        entry("cases[].wbar_mw.min", "mW", "smallest W̄"),
+        entry("cases[].wbar_mw.median", "mW", "median W̄"),
+        entry("cases[].wbar_mw.mean", "mW", "mean W̄"),
+        entry("cases[].wbar_mw.max", "mW", "largest W̄"),
+        entry(
+            "cases[].regimes",
+            "",
+            "fraction of the successful samples in each motion regime",
+        ),
+    ];
+    for g in crate::dynamics::Regime::NAMES {
+        e.push(entry(
+            format!("cases[].regimes.{g}"),
+            "1",
+            format!("fraction of the successful samples whose regime is {g}"),
+        ));
+    }
+    let v = |k: &str, u: &str, m: &str| entry(format!("cases[].{k}"), u, m);
+    e.extend([
+        v(
+            "verdict",
+            "",
+            "the case's verdict: suitable, unsuitable, inconclusive or no_verdict",
+        ),
+        v("reasons[]", "", "the verdict's rules' outcomes, in order"),
+        v("reasons[].rule", "", "the rule's name"),
+        v(
+            "reasons[].value",
+            "as the rule's measure",
+            "the measured value the rule compares (null when not finite)",
+        ),
+        v(
+            "reasons[].threshold",
+            "as the rule's measure",
+            "the rule's threshold",
+        ),
+        v("reasons[].pass", "", "whether the rule passes"),
+        v("reasons[].text", "", "the rule's outcome in words"),
+        v("modes", "1", &format!("number of peaks of the pdf of {resp}")),
+        v("peaks[]", "", "the pdf's peaks, in ascending order"),
+        v("peaks[].x", r, &format!("where the peak is ({resp})")),
+        v("peaks[].density", inv, "the pdf at the peak"),
+        v(
+            "peaks[].prominence",
+            inv,
+            "the peak's prominence (its height above the higher of its valleys)",
+        ),
+        v(
+            "valley_ratio",
+            "1",
+            "deepest valley between consecutive peaks / lower peak density (null with fewer than 2 peaks)",
+        ),
+        v(
+            "bimodality_coefficient",
+            "1",
+            "Sarle's bimodality coefficient (above 5/9 suggests bimodality)",
+        ),
+        v("dip", "1", "Hartigan's dip statistic D"),
+        v(
+            "dip_p_value",
+            "1",
+            "simulated p-value of the dip against the uniform null",
+        ),
+        v(
+            "extremes_ratio",
+            "1",
+            &format!("max / min of {resp} over the samples"),
+        ),
+        v(
+            "dispersion",
+            "",
+            &format!("dispersion statistics of {resp}"),
+        ),
+        v("dispersion.n", "1", "successful samples"),
+        v("dispersion.min", r, "smallest value"),
+        v("dispersion.max", r, "largest value"),
+        v("dispersion.mean", r, "mean"),
+        v("dispersion.sd", r, "standard deviation"),
+        v("dispersion.cv", "1", "coefficient of variation sd / mean"),
+        v("dispersion.extremes_ratio", "1", "max / min"),
+        v("dispersion.q05", r, "5 % quantile"),
+        v("dispersion.q25", r, "25 % quantile"),
+        v("dispersion.q50", r, "median"),
+        v("dispersion.q75", r, "75 % quantile"),
+        v("dispersion.q95", r, "95 % quantile"),
+        v("dispersion.q95_q05", "1", "q95 / q05"),
+        v(
+            "representatives[]",
+            "",
+            "the representative samples A, B, C, … (ascending response)",
+        ),
+        v("representatives[].label", "", "its label (A, B, C, …)"),
+        v("representatives[].role", "", "why this sample, in words"),
+        v("representatives[].index", "", "its sample index"),
+        v(
+            &format!("representatives[].{resp_key}"),
+            r,
+            &format!("its {resp}"),
+        ),
+        v(
+            "representatives[].regime",
+            "",
+            "its motion regime (empty for an analytic model)",
+        ),
+        v(
+            "representatives[].inputs",
+            "",
+            "its inputs, by samples.csv column name",
+        ),
+    ]);
+    // each input column of any case, with its unit
+    let mut seen = std::collections::BTreeSet::new();
+    for id in ids {
+        for c in csv_columns(id).into_iter().skip(1).take(id.variables.len()) {
+            if seen.insert(c.name.clone()) {
+                e.push(entry(
+                    format!("cases[].representatives[].inputs.{}", c.name),
+                    c.unit,
+                    format!("the representative's value of column {}", c.name),
+                ));
+            }
+        }
+    }
+    e.extend([
+        v(
+            "sensitivity[]",
+            "",
+            &format!(
+                "sensitivity of {resp} to each random variable (by the study's name), then to e (rig)"
+            ),
+        ),
+        v(
+            "sensitivity[].variable",
+            "",
+            "the variable as the study names it (e: the eccentricity)",
+        ),
+        v(
+            "sensitivity[].spearman",
+            "1",
+            "Spearman's rank correlation with the response",
+        ),
+        v(
+            "sensitivity[].spearman_ci[]",
+            "1",
+            "its 95 % bootstrap interval [lo, hi]",
+        ),
+        v(
+            "sensitivity[].prcc",
+            "1",
+            "partial rank correlation coefficient (null for e)",
+        ),
+        v(
+            "sensitivity[].s1",
+            "1",
+            "first-order Sobol index from the given sample",
+        ),
+        v(
+            "sensitivity[].s1_saltelli",
+            "1",
+            "first-order Sobol index from a Saltelli design",
+        ),
+        v(
+            "sensitivity[].s1_ci[]",
+            "1",
+            "its 95 % bootstrap interval [lo, hi]",
+        ),
+        v(
+            "sensitivity[].st",
+            "1",
+            "Jansen total-effect index (Saltelli design)",
+        ),
+        v(
+            "sensitivity[].st_ci[]",
+            "1",
+            "its 95 % bootstrap interval [lo, hi]",
+        ),
+        v(
+            "convergence[]",
+            "",
+            "statistics over the first n samples, with bootstrap bands, per n",
+        ),
+        v("convergence[].n", "1", "samples"),
+    ]);
+    for (k, u, m) in [
+        ("mean", r, "mean"),
+        ("q05", r, "5 % quantile"),
+        ("q50", r, "median"),
+        ("q95", r, "95 % quantile"),
+        ("extremes_ratio", "1", "max / min"),
+    ] {
+        e.push(v(
+            &format!("convergence[].{k}"),
+            "",
+            &format!("{m} of {resp} over the first n samples"),
+        ));
+        e.push(v(&format!("convergence[].{k}.value"), u, "the statistic"));
+        e.push(v(
+            &format!("convergence[].{k}.lo"),
+            u,
+            "lower end of its band (5 % bootstrap quantile)",
+        ));
+        e.push(v(
+            &format!("convergence[].{k}.hi"),
+            u,
+            "upper end of its band (95 % bootstrap quantile)",
+        ));
+    }
+    e.extend([
+        v("histogram", "", &format!("histogram of {resp}")),
+        v("histogram.edges[]", r, "bin edges"),
+        v("histogram.counts[]", "1", "samples per bin"),
+        v("histogram.density[]", inv, "density per bin"),
+        v(
+            "kde",
+            "",
+            &format!("kernel density estimate of the pdf of {resp}"),
+        ),
+        v("kde.grid[]", r, "evaluation points"),
+        v("kde.density[]", inv, "the pdf at each point"),
+        v("kde.bandwidth", r, "the kernel's bandwidth"),
+        v("kde.method", "", "how the bandwidth was chosen"),
+        v(
+            "measured",
+            "",
+            "the case's measured test against the predicted W̄ (a case with `measured:`)",
+        ),
+        v("measured.wbar_mw", "mW", "measured W̄"),
+        v(
+            "measured.uncertainty_mw",
+            "mW",
+            "its uncertainty ± (null if not given)",
+        ),
+        v("measured.note", "", "the measurement's note"),
+        v(
+            "measured.percentile",
+            "%",
+            "its percentile in the predicted distribution",
+        ),
+        v(
+            "measured.percentile_range[]",
+            "%",
+            "percentiles of measured ∓ uncertainty [lo, hi]",
+        ),
+        v(
+            "measured.inside_range",
+            "",
+            "inside [min, max] of the predicted samples",
+        ),
+        v(
+            "measured.inside_90",
+            "",
+            "inside the central 90 % (5–95 % quantiles)",
+        ),
+        v("measured.predicted_min_mw", "mW", "smallest predicted W̄"),
+        v("measured.predicted_max_mw", "mW", "largest predicted W̄"),
+        v(
+            "wear_forecast",
+            "",
+            "predicted volume loss V = k · W̄ · t (a study with `wear:`)",
+        ),
+        v("wear_forecast.duration_h", "h", "planned test duration"),
+        v(
+            "wear_forecast.k",
+            "Pa⁻¹",
+            "the wear coefficient as given (text)",
+        ),
+        v("wear_forecast.v05_mm3", "mm³", "5 % quantile of V"),
+        v("wear_forecast.v50_mm3", "mm³", "median of V"),
+        v("wear_forecast.v95_mm3", "mm³", "95 % quantile of V"),
+        v("wear_forecast.mean_mm3", "mm³", "mean of V"),
+    ]);
+    let x = |k: &str, u: &str, m: &str| {
+        let key = if k.is_empty() {
+            "expectations".to_string()
+        } else {
+            format!("expectations.{k}")
+        };
+        entry(key, u, m)
+    };
+    e.extend([
+        x(
+            "",
+            "",
+            "the study's expectations measured on this run (a study with `expect:`)",
+        ),
+        x(
+            "outcomes[]",
+            "",
+            "one outcome per expectation, in the study's order",
+        ),
+        x("outcomes[].id", "", "its id"),
+        x("outcomes[].case", "", "the case it is measured on"),
+        x(
+            "outcomes[].published",
+            "",
+            "the published result, in the source's words",
+        ),
+        x("outcomes[].source", "", "where in the source"),
+        x("outcomes[].measure", "", "what was measured, in words"),
+        x("outcomes[].band", "", "the accepted band, as text"),
+        x(
+            "outcomes[].value",
+            "that of the measure",
+            "the reproduced value (null: a verdict, or not measurable)",
+        ),
+        x("outcomes[].reproduced", "", "the reproduced value as shown"),
+        x("outcomes[].status", "", "the outcome"),
+        x(
+            "outcomes[].detail",
+            "",
+            "how the value was obtained, or why it could not be",
+        ),
+        x(
+            "outcomes[].known_failure",
+            "",
+            "the declared reason the result is not reproduced, if any",
+        ),
+        x("reproduced", "1", "outcomes that pass"),
+        x("failed", "1", "outcomes that fail"),
+        x("known_failures", "1", "declared known failures"),
+        x("unexpected_passes", "1", "known failures that pass"),
+        x("not_evaluated", "1", "outcomes not evaluated"),
+        x(
+            "gate",
+            "",
+            "true when every outcome is reproduced or a declared known failure",
+        ),
+    ]);
+    let s = |k: &str, u: &str, m: &str| entry(format!("sweeps{k}"), u, m);
+    e.extend([
+        s("[]", "", "the study's sweeps (a study with `sweeps:`)"),
+        s(
+            "[].name",
+            "",
+            "the sweep's name (its grid points are the cases <name>-<k>)",
+        ),
+        s("[].case", "", "the case run at every grid point"),
+        s("[].axes[]", "", "the swept variables, in the grid's order"),
+        s(
+            "[].axes[].name",
+            "",
+            "its column name with its unit, as in samples.csv",
+        ),
+        s(
+            "[].axes[].variable",
+            "",
+            "the variable as the study names it",
+        ),
+        s("[].axes[].unit", "", "its unit"),
+        s("[].axes[].values[]", "the axis' unit", "the grid's values"),
+        s("[].points[]", "", "every grid point, in the grid's order"),
+        s(
+            "[].points[].case",
+            "",
+            "the point's case (its folder and its entry of cases)",
+        ),
+        s(
+            "[].points[].at",
+            "",
+            "the point's value of each axis, by axis name",
+        ),
+    ]);
+    let mut seen = std::collections::BTreeSet::new();
+    for sw in &summary.sweeps {
+        for a in &sw.axes {
+            if seen.insert(a.name.clone()) {
+                e.push(s(
+                    &format!("[].points[].at.{}", a.name),
+                    &a.unit,
+                    &format!("the point's value of {}", a.variable),
+                ));
+            }
+        }
+    }
+    e.extend([
+        s("[].points[].verdict", "", "the point's verdict"),
+        s("[].points[].modes", "1", "peaks of its pdf"),
+        s(
+            "[].points[].extremes_ratio",
+            "1",
+            &format!("max / min of {resp}"),
+        ),
+        s(
+            "[].points[].median_wbar_mw",
+            "mW",
+            "its median W̄ (null for an analytic model)",
+        ),
+        s("[].points[].done", "1", "its samples in the folder"),
+        s("[].points[].failed", "1", "its failed samples"),
+    ]);
+    e
+}
+
+#[derive(Serialize)]
+struct CaseGroup {
+    cases: Vec<String>,
+    columns: Vec<Entry>,
+}
+
+#[derive(Serialize)]
+struct RunDictionary<'a> {
+    format: u32,
+    units: &'a str,
+    #[serde(rename = "samples.csv")]
+    samples_csv: Vec<CaseGroup>,
+    #[serde(rename = "summary.json")]
+    summary_json: Vec<Entry>,
+}
+
+#[derive(Serialize)]
+struct CaseDictionary<'a> {
+    format: u32,
+    units: &'a str,
+    case: &'a str,
+    #[serde(rename = "samples.csv")]
+    samples_csv: Vec<Entry>,
+}
+
+/// DIR/columns.json: the columns of the cases' samples.csv (cases with the same columns
+/// grouped) and the keys of summary.json.
+pub fn run_json(summary: &Summary, ids: &[&CaseIdentity]) -> Result<Vec<u8>, StoreError> {
+    let mut groups: Vec<CaseGroup> = Vec::new();
+    for id in ids {
+        let cols = csv_columns(id);
+        match groups.iter_mut().find(|g| g.columns == cols) {
+            Some(g) => g.cases.push(id.case.clone()),
+            None => groups.push(CaseGroup {
+                cases: vec![id.case.clone()],
+                columns: cols,
+            }),
+        }
+    }
+    json_bytes(
+        "columns.json",
+        &RunDictionary {
+            format: FORMAT,
+            units: CONVENTION,
+            samples_csv: groups,
+            summary_json: summary_keys(summary, ids),
+        },
+    )
+}
+
+/// DIR/<case>/columns.json: the case's samples.csv columns.
+pub fn case_json(id: &CaseIdentity) -> Result<Vec<u8>, StoreError> {
+    json_bytes(
+        "columns.json",
+        &CaseDictionary {
+            format: FORMAT,
+            units: CONVENTION,
+            case: &id.case,
+            samples_csv: csv_columns(id),
+        },
+    )
+}
+
+/// Write summary.json and the dictionaries beside the data: DIR/columns.json and each
+/// case's DIR/<case>/columns.json.
+pub fn write(out: &Path, summary: &Summary, ids: &[&CaseIdentity]) -> Result<(), StoreError> {
+    write_atomic(&out.join("summary.json"), &summary.json()?)?;
+    for id in ids {
+        write_atomic(&out.join(&id.case).join("columns.json"), &case_json(id)?)?;
+    }
+    write_atomic(&out.join("columns.json"), &run_json(summary, ids)?)
+}

@@ -1,0 +1,227 @@
+//! The one table of display units of a run folder's outputs (samples.csv, summary.json,
+//! columns.json and the report): W̄ in mW, lengths in mm, angles in degrees, frequencies
+//! in Hz, forces in N, times in s, speeds in m/s, masses in kg, stiffnesses in N/m; a
+//! dimensionless quantity as it is. The study file stays SI (its schema's units); a value
+//! is converted from SI to its display unit once, when its row is built, so the numbers
+//! of a row are the file's numbers.
+//!
+//! A column or key name carries its unit's suffix (`g_mm`, `f_hz`, `wbar_mw`); a
+//! dimensionless one has none (`mu`).
+
+use crate::study::ResolvedCase;
+
+/// A display unit: its symbol, the suffix of a name in it, and the factor from SI.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Unit {
+    /// The symbol written in columns.json and the report, e.g. `mm`; `1` for a
+    /// dimensionless quantity.
+    pub symbol: &'static str,
+    /// The suffix of a column or key name in this unit, e.g. `mm` (`g_mm`); empty for a
+    /// dimensionless quantity.
+    pub suffix: &'static str,
+    /// Display value = factor × SI value.
+    pub factor: f64,
+}
+
+/// mW (W̄).
+pub const MW: Unit = Unit {
+    symbol: "mW",
+    suffix: "mw",
+    factor: 1e3,
+};
+/// mm (every length).
+pub const MM: Unit = Unit {
+    symbol: "mm",
+    suffix: "mm",
+    factor: 1e3,
+};
+/// Degrees (angles).
+pub const DEG: Unit = Unit {
+    symbol: "°",
+    suffix: "deg",
+    factor: 1.0,
+};
+/// Hz (frequencies).
+pub const HZ: Unit = Unit {
+    symbol: "Hz",
+    suffix: "hz",
+    factor: 1.0,
+};
+/// N (forces).
+pub const N: Unit = Unit {
+    symbol: "N",
+    suffix: "n",
+    factor: 1.0,
+};
+/// s (times).
+pub const S: Unit = Unit {
+    symbol: "s",
+    suffix: "s",
+    factor: 1.0,
+};
+/// m/s (speeds).
+pub const M_S: Unit = Unit {
+    symbol: "m/s",
+    suffix: "m_s",
+    factor: 1.0,
+};
+/// kg (masses).
+pub const KG: Unit = Unit {
+    symbol: "kg",
+    suffix: "kg",
+    factor: 1.0,
+};
+/// N/m (stiffnesses).
+pub const N_M: Unit = Unit {
+    symbol: "N/m",
+    suffix: "n_per_m",
+    factor: 1.0,
+};
+/// N·s/m (viscous damping coefficients).
+pub const N_S_M: Unit = Unit {
+    symbol: "N·s/m",
+    suffix: "n_s_per_m",
+    factor: 1.0,
+};
+/// Dimensionless.
+pub const ONE: Unit = Unit {
+    symbol: "1",
+    suffix: "",
+    factor: 1.0,
+};
+
+/// The unit written in columns.json for a study path the table below does not know: its
+/// value is as the study declares it (SI, the schema's unit), unconverted.
+pub const AS_DECLARED: &str = "as declared in the study (SI, unconverted)";
+
+/// The numeric study paths a random variable (or a sweep axis) can set, with the display
+/// unit of their value (the study holds them in SI: a length in m is shown in mm).
+pub const PATH_UNITS: &[(&str, Unit)] = &[
+    ("drive.f_hz", HZ),
+    ("drive.beta_deg", DEG),
+    ("drive.m1", KG),
+    ("drive.m2", KG),
+    ("drive.r", MM),
+    ("drive.alpha", ONE),
+    ("support.x", MM),
+    ("support.y", MM),
+    ("support.gap", MM),
+    ("support.kc", N_M),
+    ("support.cc", N_S_M),
+    ("friction.mu", ONE),
+    ("friction.mu_static", ONE),
+    ("friction.k_t", N_M),
+    ("friction.c_t", N_S_M),
+    ("friction.v_stick", M_S),
+    ("friction.v_reg", M_S),
+    ("time.dt", S),
+    ("time.t_end", S),
+    ("time.t_avg", S),
+];
+
+/// The display unit of a study path (None: not in [`PATH_UNITS`], shown as declared).
+pub fn of_path(path: &str) -> Option<Unit> {
+    PATH_UNITS.iter().find(|(p, _)| *p == path).map(|(_, u)| *u)
+}
+
+/// `name` with the unit's suffix (`g` → `g_mm`), unless it is dimensionless or the name
+/// already ends with it (`drive.f_hz` stays).
+pub fn suffixed(name: &str, unit: &Unit) -> String {
+    if unit.suffix.is_empty() || name.ends_with(&format!("_{}", unit.suffix)) {
+        name.to_string()
+    } else {
+        format!("{name}_{}", unit.suffix)
+    }
+}
+
+/// One input column of a case's samples.csv: a random variable in its display unit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InputColumn {
+    /// The variable's name as the study writes it (`g`, `drive.r`, `x1`).
+    pub variable: String,
+    /// The study path it sets (`support.gap`).
+    pub path: String,
+    /// The column's name (`g_mm`).
+    pub column: String,
+    /// Its unit's symbol (`mm`), or [`AS_DECLARED`].
+    pub unit: &'static str,
+    /// Display value = factor × the study's (SI) value.
+    pub factor: f64,
+}
+
+impl InputColumn {
+    /// The value shown (and saved) for the study's value `si`.
+    pub fn display(&self, si: f64) -> f64 {
+        if self.factor == 1.0 {
+            si
+        } else {
+            si * self.factor
+        }
+    }
+}
+
+/// The input column of a random variable `name` setting `path`; `analytic`: an analytic
+/// test model, whose inputs are dimensionless (named as written, unconverted).
+pub fn input_column(name: &str, path: &str, analytic: bool) -> InputColumn {
+    let unit = if analytic { Some(ONE) } else { of_path(path) };
+    match unit {
+        Some(u) => InputColumn {
+            variable: name.to_string(),
+            path: path.to_string(),
+            column: suffixed(name, &u),
+            unit: u.symbol,
+            factor: u.factor,
+        },
+        None => InputColumn {
+            variable: name.to_string(),
+            path: path.to_string(),
+            column: name.to_string(),
+            unit: AS_DECLARED,
+            factor: 1.0,
+        },
+    }
+}
+
+/// The input columns of a case, in the order of its random variables.
+pub fn input_columns(rc: &ResolvedCase) -> Vec<InputColumn> {
+    let analytic = rc.study.model.inputs().is_some();
+    rc.vars
+        .iter()
+        .map(|v| input_column(&v.name, &v.path, analytic))
+        .collect()
+}
+
+/// The column of a random variable (or sweep axis) named `name` in a study of the rig
+/// (`analytic` false) or of an analytic model.
+pub fn variable_column(name: &str, analytic: bool) -> InputColumn {
+    input_column(name, &crate::study::variable_path(name), analytic)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_carry_their_unit() {
+        let c = |n| variable_column(n, false).column;
+        assert_eq!(c("f"), "f_hz");
+        assert_eq!(c("beta"), "beta_deg");
+        assert_eq!(c("mu"), "mu");
+        assert_eq!(c("x"), "x_mm");
+        assert_eq!(c("g"), "g_mm");
+        assert_eq!(c("m1"), "m1_kg");
+        assert_eq!(c("drive.r"), "drive.r_mm");
+        assert_eq!(c("drive.f_hz"), "drive.f_hz");
+        let g = variable_column("g", false);
+        assert_eq!((g.unit, g.display(1e-3)), ("mm", 1.0));
+        // an analytic model's x is not the support's offset
+        let x = variable_column("x", true);
+        assert_eq!((x.column.as_str(), x.unit, x.factor), ("x", "1", 1.0));
+        // a path without a known unit: as declared
+        let k = input_column("rig.foo", "rig.foo", false);
+        assert_eq!(
+            (k.column.as_str(), k.unit, k.factor),
+            ("rig.foo", AS_DECLARED, 1.0)
+        );
+    }
+}

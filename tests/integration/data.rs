@@ -1,0 +1,392 @@
+//! The run folder's data loads cleanly: one unit convention (W̄ in mW, lengths in mm,
+//! angles in °, …) with the unit in every column name of samples.csv, the data dictionary
+//! columns.json describing every column and every summary.json key, the representatives'
+//! inputs as an object, the sweeps in summary.json, and a folder of the old format
+//! (W̄ in W, lengths in m) refused rather than read in the wrong units.
+//!
+//! Fixture: `tests/fixtures/units.yaml` (every kind of input column and a two-axis sweep,
+//! 1 s simulated per sample).
+
+use crate::support::{Scratch, bad_input, fixture, ok, ok_silent, read, read_json};
+use serde_json::Value;
+use std::collections::{BTreeSet, HashMap};
+use std::fs;
+use std::path::Path;
+
+/// Header and rows of a samples.csv (the error column is last and may hold commas).
+fn table(p: &Path) -> (Vec<String>, Vec<HashMap<String, String>>) {
+    let text = read(p);
+    let mut lines = text.lines();
+    let header: Vec<String> = lines
+        .next()
+        .unwrap_or_default()
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let rows = lines
+        .map(|l| {
+            let f: Vec<&str> = l.splitn(header.len(), ',').collect();
+            assert_eq!(f.len(), header.len(), "{}: {l}", p.display());
+            header
+                .iter()
+                .cloned()
+                .zip(f.iter().map(|s| s.to_string()))
+                .collect()
+        })
+        .collect();
+    (header, rows)
+}
+
+fn num(r: &HashMap<String, String>, k: &str) -> f64 {
+    r[k].parse()
+        .unwrap_or_else(|_| panic!("{k} = `{}` is not a number", r[k]))
+}
+
+/// Every key path of a JSON value: members joined with `.`, `[]` after an array (its
+/// elements' keys follow it).
+fn key_paths(v: &Value, at: &str, out: &mut BTreeSet<String>) {
+    match v {
+        Value::Object(m) => {
+            if !at.is_empty() {
+                out.insert(at.to_string());
+            }
+            for (k, x) in m {
+                let p = if at.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{at}.{k}")
+                };
+                key_paths(x, &p, out);
+            }
+        }
+        Value::Array(a) => {
+            let p = format!("{at}[]");
+            out.insert(p.clone());
+            for x in a {
+                if x.is_object() || x.is_array() {
+                    key_paths(x, &p, out);
+                }
+            }
+        }
+        _ => {
+            out.insert(at.to_string());
+        }
+    }
+}
+
+fn run_units(t: &Scratch) -> String {
+    let dir = t.at("units");
+    ok_silent(&["run", &fixture("units.yaml"), "--out", &dir]);
+    dir
+}
+
+fn run_analytic(t: &Scratch) -> String {
+    let dir = t.at("analytic");
+    ok_silent(&[
+        "run",
+        &fixture("ishigami_bare.yaml"),
+        "--samples",
+        "8",
+        "--out",
+        &dir,
+    ]);
+    dir
+}
+
+/// samples.csv names every column with its unit and holds every value in that unit: the
+/// inputs (lengths in mm whether named short or by path), e_mm = hypot(x_mm, y_mm), W̄ in
+/// mW; summary.json's W̄ statistics are the CSV's numbers, unconverted. An analytic model's
+/// file has its inputs and `y` only.
+#[test]
+fn samples_csv_names_carry_their_units() {
+    let t = Scratch::new("data-header");
+    let dir = run_units(&t);
+    let (header, rows) = table(&Path::new(&dir).join("c1/samples.csv"));
+    let want = "index,f_hz,beta_deg,mu,x_mm,y_mm,g_mm,m1_kg,drive.r_mm,e_mm,wbar_mw,contact_fraction,impacts_per_second,impacts_per_cycle,fn_mean_n,fn_rms_n,fn_max_n,fn_mean_all_n,impact_duration_s,stick_fraction,sliding_speed_m_s,impact_speed_m_s,orbit_turns_per_cycle,regime,error";
+    assert_eq!(header.join(","), want);
+    assert_eq!(rows.len(), 6);
+    let inside = |r: &HashMap<String, String>, k: &str, lo: f64, hi: f64| {
+        let x = num(r, k);
+        assert!((lo..=hi).contains(&x), "{k} = {x} outside [{lo}, {hi}]");
+    };
+    let mut w = Vec::new();
+    for r in &rows {
+        inside(r, "f_hz", 15.65, 16.15);
+        inside(r, "beta_deg", 35.0, 55.0);
+        inside(r, "x_mm", -0.045, 0.045);
+        inside(r, "y_mm", -0.045, 0.045);
+        inside(r, "g_mm", 0.85, 1.0);
+        inside(r, "m1_kg", 7e-3, 9e-3);
+        inside(r, "drive.r_mm", 18.0, 22.0);
+        let e = num(r, "e_mm");
+        let h = num(r, "x_mm").hypot(num(r, "y_mm"));
+        assert!((e - h).abs() <= 1e-12 * h.max(1e-3), "e_mm {e} vs {h}");
+        // mW: the rig's W̄ is tens to hundreds of mW (in W it would be below 1)
+        inside(r, "wbar_mw", 1.0, 1e4);
+        inside(r, "impact_duration_s", 0.0, 0.1);
+        w.push(num(r, "wbar_mw"));
+    }
+    let summary = read_json(Path::new(&dir).join("summary.json"));
+    let c1 = &summary["cases"][0];
+    assert_eq!(c1["name"], "c1");
+    w.sort_by(f64::total_cmp);
+    assert_eq!(c1["wbar_mw"]["min"].as_f64(), Some(w[0]));
+    assert_eq!(c1["wbar_mw"]["max"].as_f64(), Some(w[5]));
+    assert_eq!(c1["wbar_mw"]["median"].as_f64(), Some(0.5 * (w[2] + w[3])));
+    assert_eq!(summary["format"], 2);
+    // the report speaks the same units: x in mm on its scatter plot
+    let html = read(Path::new(&dir).join("index.html"));
+    assert!(
+        html.contains("x (mm)") && html.contains("g (mm)"),
+        "scatter labels"
+    );
+    assert!(!html.contains("x (m)"), "a length in m in the report");
+
+    let dir = run_analytic(&t);
+    let (header, rows) = table(&Path::new(&dir).join("saltelli/samples.csv"));
+    assert_eq!(header.join(","), "index,x1,x2,x3,y,error");
+    assert_eq!(rows.len(), 40, "8 Saltelli base points × (3 + 2)");
+    let pi = std::f64::consts::PI;
+    for r in &rows {
+        inside(r, "x1", -pi, pi);
+        let (x1, x2, x3) = (num(r, "x1"), num(r, "x2"), num(r, "x3"));
+        let y = x1.sin() + 7.0 * x2.sin().powi(2) + 0.1 * x3.powi(4) * x1.sin();
+        assert!((num(r, "y") - y).abs() < 1e-9, "y is Ishigami's value");
+    }
+}
+
+/// columns.json describes every column of every real samples.csv (in the folder and in
+/// the case's own folder, in the header's order) and every key of the real summary.json,
+/// for a rig study with a sweep, an analytic study and a study with a measured test and a
+/// wear forecast: a column or key added without its description fails here.
+#[test]
+fn columns_json_describes_every_column_and_key() {
+    let t = Scratch::new("data-dictionary");
+    let sweep = t.at("sweep");
+    // (its short simulated time warns)
+    ok(&["run", &fixture("expect/sweep.yaml"), "--out", &sweep]);
+    for dir in [run_units(&t), run_analytic(&t), sweep] {
+        let d = Path::new(&dir);
+        let dict = read_json(d.join("columns.json"));
+        assert_eq!(dict["format"], 2, "{dir}");
+        assert!(dict["units"].as_str().unwrap().contains("lengths in mm"));
+        let described: BTreeSet<String> = dict["summary.json"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|e| {
+                assert!(
+                    !e["meaning"].as_str().unwrap().is_empty() && e["unit"].is_string(),
+                    "{e}"
+                );
+                e["name"].as_str().unwrap().to_string()
+            })
+            .collect();
+        let summary = read_json(d.join("summary.json"));
+        let mut keys = BTreeSet::new();
+        key_paths(&summary, "", &mut keys);
+        let missing: Vec<_> = keys.difference(&described).collect();
+        assert!(
+            missing.is_empty(),
+            "{dir}: summary.json keys not in columns.json: {missing:?}"
+        );
+        // every case's CSV: its header is the dictionary's list, here and in its folder
+        let groups = dict["samples.csv"].as_array().unwrap();
+        for c in summary["cases"].as_array().unwrap() {
+            let name = c["name"].as_str().unwrap();
+            let (header, _) = table(&d.join(name).join("samples.csv"));
+            let names = |cols: &Value| -> Vec<String> {
+                cols.as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|e| {
+                        assert!(!e["meaning"].as_str().unwrap().is_empty(), "{e}");
+                        e["name"].as_str().unwrap().to_string()
+                    })
+                    .collect()
+            };
+            let mine: Vec<&Value> = groups
+                .iter()
+                .filter(|g| g["cases"].as_array().unwrap().iter().any(|x| x == name))
+                .collect();
+            assert_eq!(mine.len(), 1, "{dir}: case {name} in {} groups", mine.len());
+            assert_eq!(
+                names(&mine[0]["columns"]),
+                header,
+                "{dir}/columns.json, {name}"
+            );
+            let own = read_json(d.join(name).join("columns.json"));
+            assert_eq!(own["case"], name);
+            assert_eq!(
+                names(&own["samples.csv"]),
+                header,
+                "{dir}/{name}/columns.json"
+            );
+            let unit = |col: &str| {
+                own["samples.csv"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .find(|e| e["name"] == col)
+                    .map(|e| e["unit"].as_str().unwrap().to_string())
+            };
+            for (col, u) in [
+                ("f_hz", "Hz"),
+                ("beta_deg", "°"),
+                ("g_mm", "mm"),
+                ("drive.r_mm", "mm"),
+                ("e_mm", "mm"),
+                ("wbar_mw", "mW"),
+                ("mu", "1"),
+                ("y", "1"),
+            ] {
+                if header.iter().any(|h| h == col) {
+                    assert_eq!(unit(col).as_deref(), Some(u), "{dir}/{name}: {col}");
+                }
+            }
+        }
+    }
+}
+
+/// The representatives' inputs are an object by samples.csv column name, each value that
+/// sample's number in the CSV (bit for bit), and the response is named for what it is:
+/// `wbar_mw` for the rig, `y` for an analytic model.
+#[test]
+fn representatives_inputs_are_an_object() {
+    let t = Scratch::new("data-representatives");
+    for (dir, case, response) in [
+        (run_units(&t), "c1", "wbar_mw"),
+        (run_analytic(&t), "saltelli", "y"),
+    ] {
+        let d = Path::new(&dir);
+        let (header, rows) = table(&d.join(case).join("samples.csv"));
+        let summary = read_json(d.join("summary.json"));
+        let c = summary["cases"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|c| c["name"] == case)
+            .unwrap();
+        let reps = c["representatives"].as_array().unwrap();
+        assert!(!reps.is_empty(), "{dir}: no representatives");
+        let n_inputs = if response == "y" { 3 } else { 8 };
+        let input_cols: BTreeSet<String> = header[1..=n_inputs].iter().cloned().collect();
+        for r in reps {
+            let inputs = r["inputs"].as_object().unwrap_or_else(|| panic!("{r}"));
+            assert_eq!(inputs.keys().cloned().collect::<BTreeSet<_>>(), input_cols);
+            let index = r["index"].as_u64().unwrap().to_string();
+            let row = rows.iter().find(|x| x["index"] == index).unwrap();
+            for (k, v) in inputs {
+                assert_eq!(v.as_f64().unwrap().to_bits(), num(row, k).to_bits(), "{k}");
+            }
+            assert_eq!(r[response].as_f64(), Some(num(row, response)), "{r}");
+            assert!(r.get("wbar").is_none(), "{r}");
+        }
+    }
+}
+
+/// summary.json has the sweep: its axes (column name with unit, the study's name, the
+/// unit, the grid's values in that unit) and per grid point its case, where it is and the
+/// verdict and statistics of that case's own summary.
+#[test]
+fn sweeps_are_in_the_summary() {
+    let t = Scratch::new("data-sweeps");
+    let dir = run_units(&t);
+    let summary = read_json(Path::new(&dir).join("summary.json"));
+    let sweeps = summary["sweeps"].as_array().expect("sweeps");
+    assert_eq!(sweeps.len(), 1);
+    let sw = &sweeps[0];
+    assert_eq!(
+        (sw["name"].as_str(), sw["case"].as_str()),
+        (Some("bg"), Some("c1"))
+    );
+    let mm = |m: f64| m * 1e3;
+    assert_eq!(
+        sw["axes"],
+        serde_json::json!([
+            {"name": "beta_deg", "variable": "beta", "unit": "°", "values": [30.0, 45.0]},
+            {"name": "g_mm", "variable": "g", "unit": "mm", "values": [mm(0.9e-3), mm(0.95e-3)]},
+        ])
+    );
+    let points = sw["points"].as_array().unwrap();
+    assert_eq!(points.len(), 4);
+    let mut at = BTreeSet::new();
+    for (k, p) in points.iter().enumerate() {
+        let name = format!("bg-{k}");
+        assert_eq!(p["case"], name.as_str());
+        let c = summary["cases"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|c| c["name"] == name.as_str())
+            .unwrap_or_else(|| panic!("no case {name}"));
+        assert_eq!(p["verdict"], c["verdict"], "{name}");
+        assert_eq!(p["modes"], c["modes"], "{name}");
+        assert_eq!(p["extremes_ratio"], c["extremes_ratio"], "{name}");
+        assert_eq!(p["median_wbar_mw"], c["wbar_mw"]["median"], "{name}");
+        assert_eq!((&p["done"], &p["failed"]), (&c["done"], &c["failed"]));
+        assert_eq!(p["done"], 4);
+        at.insert(format!("{}/{}", p["at"]["beta_deg"], p["at"]["g_mm"]));
+    }
+    let want: BTreeSet<String> = [30.0, 45.0]
+        .iter()
+        .flat_map(|b| {
+            [mm(0.9e-3), mm(0.95e-3)].map(|g| format!("{}/{}", Value::from(*b), Value::from(g)))
+        })
+        .collect();
+    assert_eq!(at, want, "every grid point once");
+    // a study without sweeps has no `sweeps` key
+    let dir = run_analytic(&t);
+    assert!(
+        read_json(Path::new(&dir).join("summary.json"))
+            .get("sweeps")
+            .is_none()
+    );
+}
+
+/// A folder of the previous format (no `format` key: W̄ in W, lengths in m) is refused by
+/// `run --resume`, `report` and `merge` with a message naming the file, its format and
+/// what to do, exit code 2; a plain run into it replaces it.
+#[test]
+fn an_old_format_folder_is_refused() {
+    let t = Scratch::new("data-old-format");
+    let small = fixture("small.yaml");
+    let dir = t.at("run");
+    ok_silent(&["run", &small, "--samples", "4", "--out", &dir]);
+    let d = Path::new(&dir);
+    let strip = |p: &Path| {
+        let mut v = read_json(p);
+        assert_eq!(v["format"], 2, "{}", p.display());
+        v.as_object_mut().unwrap().remove("format");
+        fs::write(p, serde_json::to_string_pretty(&v).unwrap()).unwrap();
+    };
+    strip(&d.join("c1/run.json"));
+    let args = ["run", &small, "--samples", "4", "--resume", "--out", &dir];
+    let o = bad_input(&args);
+    for part in [
+        "c1/run.json",
+        "run-folder format 1",
+        "format 2",
+        "run the study again",
+    ] {
+        assert!(
+            o.stderr.contains(part),
+            "missing `{part}`: {}",
+            o.describe()
+        );
+    }
+    let o = bad_input(&["report", &dir]);
+    assert!(o.stderr.contains("run-folder format 1"), "{}", o.describe());
+    strip(&d.join("summary.json"));
+    let o = bad_input(&["report", &dir]);
+    assert!(
+        o.stderr.contains("summary.json") && o.stderr.contains("format 1"),
+        "{}",
+        o.describe()
+    );
+    let o = bad_input(&["merge", &dir, "--out", &t.at("merged")]);
+    assert!(o.stderr.contains("run-folder format 1"), "{}", o.describe());
+    // a fresh run (not --resume) replaces the old samples
+    ok_silent(&["run", &small, "--samples", "4", "--out", &dir]);
+    assert_eq!(read_json(d.join("c1/run.json"))["format"], 2);
+}
