@@ -4,10 +4,14 @@
 //! Layout of an output folder:
 //! ```text
 //! DIR/summary.json            per case: counts and W̄ statistics (deterministic)
+//! DIR/columns.json            name, unit and meaning of every CSV column and summary key
 //! DIR/provenance.json         threads, wall time, versions, date (not deterministic)
 //! DIR/<case>/run.json         what these samples are: study hash, design, seed, count, shard
 //! DIR/<case>/samples.csv      one row per sample, sorted by index once the case is done
+//! DIR/<case>/columns.json     name, unit and meaning of each of its columns
 //! ```
+//! Every output is in one table of display units ([`store::units`]: W̄ in mW, lengths in
+//! mm, …); the study stays SI.
 //! While a case runs, `samples.csv` is its journal: rows are appended and flushed in
 //! completion order, so an interrupted run keeps every finished sample. At the end of the
 //! case the file is rewritten sorted by index (temporary file, then rename). A row is a

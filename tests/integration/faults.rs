@@ -706,7 +706,7 @@ fn damaged_samples_csv_is_refused_with_its_line() {
             what: "a changed header",
             line: 1,
             message: "the header is",
-            edit: |l| l[0] = l[0].replace(",g,", ",gap,"),
+            edit: |l| l[0] = l[0].replace(",g_mm,", ",gap_mm,"),
         },
         Damage {
             what: "an input edited",
