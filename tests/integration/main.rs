@@ -4,6 +4,7 @@ mod analysis;
 mod as_run;
 mod bad_studies;
 mod cli;
+mod data;
 mod expect;
 mod faults;
 mod fuzz;
