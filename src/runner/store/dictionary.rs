@@ -126,7 +126,12 @@ pub fn summary_keys(summary: &Summary, ids: &[&CaseIdentity]) -> Vec<Entry> {
         entry(
             "study_sha256",
             "",
-            "SHA-256 of the study file as written (hex)",
+            "SHA-256 of the study file as given (study-original.yaml; hex)",
+        ),
+        entry(
+            "study_as_run_sha256",
+            "",
+            "SHA-256 of the study as run (study.yaml: the file with every --set override applied; hex)",
         ),
         entry("design", "", "the first case's sampling design"),
         entry("seed", "1", "the first case's sampling seed"),
