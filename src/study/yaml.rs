@@ -588,6 +588,24 @@ pub fn parse_scalar(text: &str) -> Result<Scalar, String> {
     serde_yaml::from_str::<Scalar>(text).map_err(|e| format!("`{text}` is not a scalar value: {e}"))
 }
 
+/// The YAML text of `value` (a study or part of one): enums as single-key mappings, as
+/// [`parse`] reads them, and the top-level keys in `drop_keys` left out.
+pub fn to_text<T: serde::Serialize>(value: &T, drop_keys: &[&str]) -> Result<String, String> {
+    let v =
+        serde_yaml::with::singleton_map_recursive::serialize(value, serde_yaml::value::Serializer)
+            .map_err(|e| e.to_string())?;
+    let v = match v {
+        serde_yaml::Value::Mapping(mut m) => {
+            for k in drop_keys {
+                m.remove(*k);
+            }
+            serde_yaml::Value::Mapping(m)
+        }
+        other => other,
+    };
+    serde_yaml::to_string(&v).map_err(|e| e.to_string())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -686,22 +704,4 @@ mod tests {
         );
         assert_eq!(parse_scalar("true").unwrap(), Scalar::Bool(true));
     }
-}
-
-/// The YAML text of `value` (a study or part of one): enums as single-key mappings, as
-/// [`parse`] reads them, and the top-level keys in `drop_keys` left out.
-pub fn to_text<T: serde::Serialize>(value: &T, drop_keys: &[&str]) -> Result<String, String> {
-    let v =
-        serde_yaml::with::singleton_map_recursive::serialize(value, serde_yaml::value::Serializer)
-            .map_err(|e| e.to_string())?;
-    let v = match v {
-        serde_yaml::Value::Mapping(mut m) => {
-            for k in drop_keys {
-                m.remove(*k);
-            }
-            serde_yaml::Value::Mapping(m)
-        }
-        other => other,
-    };
-    serde_yaml::to_string(&v).map_err(|e| e.to_string())
 }
