@@ -417,6 +417,16 @@ pub fn decide(
             },
         ));
     }
+    if input.regimes.is_none() {
+        // an analytic test function: no motion, no wear test to judge
+        return no(rule(
+            "model",
+            0.0,
+            1.0,
+            false,
+            "the model is an analytic test function, not a wear test: its samples have no type of motion, so no verdict on a test is given; its results are the distribution of y and the sensitivity indices".into(),
+        ));
+    }
     if let Some(r) = input.regimes
         && !r.is_empty()
         && r.iter().all(|g| g == "no_contact")

@@ -150,7 +150,7 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
                 format!("{n} ({unit})")
             };
             Figure {
-                title: format!("W̄ against {n}"),
+                title: format!("{} against {n}", if rig { "W̄" } else { "y" }),
                 svg: figures::scatter_figure(x, &s.response, &regimes_of, &label, &ylab),
             }
         })
@@ -183,7 +183,14 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
             "; the dashed lines mark the representative samples: {}",
             a.representatives
                 .iter()
-                .map(|r| format!("{} ({})", r.label, r.role))
+                .map(|r| {
+                    let role = if rig {
+                        r.role.clone()
+                    } else {
+                        r.role.replace("W̄", "y")
+                    };
+                    format!("{} ({role})", r.label)
+                })
                 .collect::<Vec<_>>()
                 .join(", ")
         ),
@@ -412,6 +419,12 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
         convergence,
         samples_link: format!("{}/samples.csv", rc.name),
         unit: unit.into(),
+        response: response.into(),
+        pdf_title: if rig {
+            "Distribution of the mean wear work rate W̄".into()
+        } else {
+            "Distribution of the response y".into()
+        },
     }
 }
 

@@ -230,7 +230,11 @@ fn context(r: &RunResult) -> Context {
     let designs = design_comparisons(&by_signature, rig);
     let prov = r.provenance.as_ref();
     Context {
-        title: format!("Wear-test dynamics: {}", st.name),
+        title: if rig {
+            format!("Wear-test dynamics: {}", st.name)
+        } else {
+            format!("Sensitivity study: {}", st.name)
+        },
         name: st.name.clone(),
         description_html: markdown::to_html(&st.description),
         date: r.report_date.clone(),

@@ -65,6 +65,10 @@ pub(super) struct Figure {
 #[derive(Serialize)]
 pub(super) struct CaseView {
     pub(super) name: String,
+    /// The response's symbol: W̄ for the rig, y for an analytic model.
+    pub(super) response: String,
+    /// The heading of the distribution's section.
+    pub(super) pdf_title: String,
     pub(super) description_html: String,
     pub(super) verdict: String,
     /// The serialised verdict (CSS class of the badge).
