@@ -61,10 +61,10 @@ pub fn table(
     let mut o = String::new();
     let _ = writeln!(
         o,
-        "modal basis of `{}`{}: {source}, normalisation {:?}",
+        "modal basis of `{}`{}: {source}, normalisation {}",
         study.name,
         case.map(|c| format!(" case `{c}`")).unwrap_or_default(),
-        study.rig.normalisation
+        study.rig.normalisation.as_str()
     );
     let beam = matches!(study.rig.basis, Basis::Beam(_));
     let _ = write!(

@@ -144,7 +144,7 @@ fn context(r: &RunResult) -> Context {
         (
             src.to_string(),
             rows,
-            format!("{:?}", st.rig.normalisation).to_lowercase(),
+            st.rig.normalisation.as_str().to_string(),
         )
     } else {
         (String::new(), Vec::new(), String::new())
@@ -248,6 +248,15 @@ fn context(r: &RunResult) -> Context {
         fixed,
         case_names: resolved.iter().map(|r| r.name.clone()).collect(),
         random_table,
+        plausibility: if rig {
+            loaded
+                .plausibility_warnings(None, &[])
+                .iter()
+                .map(|w| format!("`{}`: {}", w.path, w.message))
+                .collect()
+        } else {
+            Vec::new()
+        },
         assumptions: st
             .assumptions
             .iter()

@@ -148,6 +148,8 @@ pub(super) struct DesignComparison {
 #[derive(Serialize)]
 pub(super) struct Context {
     pub(super) title: String,
+    /// The plausibility warnings of the study as run (`study::plausible`), one line each.
+    pub(super) plausibility: Vec<String>,
     pub(super) name: String,
     pub(super) description_html: String,
     pub(super) date: String,

@@ -274,6 +274,16 @@ pub enum NormalisationSpec {
 }
 
 impl NormalisationSpec {
+    /// The name a study writes (`contact`, `unit_mass`, `max_abs`, `as_given`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            NormalisationSpec::Contact => "contact",
+            NormalisationSpec::UnitMass => "unit_mass",
+            NormalisationSpec::MaxAbs => "max_abs",
+            NormalisationSpec::AsGiven => "as_given",
+        }
+    }
+
     /// The beam solver's normalisation (as_given falls back to contact for beam shapes).
     pub fn for_beam(self) -> Normalisation {
         match self {

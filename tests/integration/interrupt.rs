@@ -44,6 +44,14 @@ fn ctrl_c_saves_the_finished_samples_and_says_how_to_resume() {
         assert!(child.try_wait().unwrap().is_none(), "the run ended early");
         std::thread::sleep(Duration::from_millis(20));
     }
+    // `report` on the folder while the run writes it: it says so
+    let o = output(&mut command(&["report", out.to_str().unwrap()]));
+    assert_eq!(o.code, Some(2), "{}", o.describe());
+    assert!(
+        o.stderr.contains("is being written by a run in progress"),
+        "{}",
+        o.stderr
+    );
     // SAFETY: kill(2) on our own child's pid
     let sent = unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGINT) };
     assert_eq!(sent, 0);
@@ -68,6 +76,16 @@ fn ctrl_c_saves_the_finished_samples_and_says_how_to_resume() {
     assert!(
         !out.join("summary.json").exists(),
         "an interrupted run has no summary"
+    );
+    // `report` on the interrupted folder: unfinished, how many saved, how to complete it
+    let o = output(&mut command(&["report", out.to_str().unwrap()]));
+    assert_eq!(o.code, Some(2), "{}", o.describe());
+    assert!(
+        o.stderr.contains(&format!(
+            "holds an unfinished run ({saved} of 400 samples saved, no summary yet)"
+        )) && o.stderr.contains("--resume"),
+        "{}",
+        o.stderr
     );
     // the saved work is kept: --resume computes the rest
     let mut resume = args.to_vec();

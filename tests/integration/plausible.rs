@@ -208,3 +208,45 @@ fn shipped_studies_print_no_plausibility_warning() {
     let o = ok(&["check"]);
     assert_eq!(o.stderr, "", "{}", o.describe());
 }
+
+/// The report states the plausibility warnings of the study as run (a value set on the
+/// command line included), and says so when there are none.
+#[test]
+fn the_report_states_the_plausibility_warnings() {
+    let t = Scratch::new("plausible_report");
+    let dir = t.at("out");
+    let s = small();
+    let o = crate::support::wearwork(&[
+        "run",
+        &s,
+        "--samples",
+        "4",
+        "--threads",
+        "1",
+        "--set",
+        "drive.r=25",
+        "--out",
+        &dir,
+    ]);
+    assert!(
+        o.stderr.contains("`drive.r`: value 25 m"),
+        "{}",
+        o.describe()
+    );
+    let html = read(Path::new(&dir).join("index.html"));
+    let i = html
+        .find("<ul class=\"plausibility\"")
+        .expect("no plausibility list in the report");
+    let list = &html[i..i + html[i..].find("</ul>").unwrap()];
+    assert!(
+        list.contains("drive.r") && list.contains("value 25 m is outside the plausible range"),
+        "{list}"
+    );
+    let dir = t.at("plain");
+    ok(&["run", &s, "--samples", "4", "--threads", "1", "--out", &dir]);
+    let html = read(Path::new(&dir).join("index.html"));
+    assert!(
+        html.contains("<p id=\"plausibility\">Every value the plausibility rules check is within its usual range"),
+        "the report of a plausible study does not say so"
+    );
+}

@@ -35,9 +35,52 @@ pub struct SavedCase {
     pub rows: Vec<Row>,
 }
 
+/// Why a folder with a study but no summary cannot be read: a run is writing into it
+/// (its lock is held), or it holds an unfinished run (interrupted, or stopped by a crash);
+/// with the samples saved so far.
+fn unfinished(dir: &Path) -> StoreError {
+    // the lock is only tried, and released at once
+    if matches!(super::RunLock::acquire(dir), Err(StoreError::Locked { .. })) {
+        return StoreError::NotARun(format!(
+            "{} is being written by a run in progress (its lock {}/.wearwork.lock is held): that run writes the report when it finishes",
+            dir.display(),
+            dir.display()
+        ));
+    }
+    let (mut saved, mut total) = (0u64, 0u64);
+    if let Ok(entries) = fs::read_dir(dir) {
+        let mut cases: Vec<PathBuf> = entries
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.join("run.json").is_file())
+            .collect();
+        cases.sort();
+        for c in cases {
+            if let Ok(id) = read_json::<CaseIdentity>(&c.join("run.json"), "run.json") {
+                total += match id.shard {
+                    Some(s) => (0..id.samples).filter(|i| s.contains(*i)).count() as u64,
+                    None => id.samples,
+                };
+                let csv = CaseFile::new(&c).csv();
+                if let Ok(text) = fs::read_to_string(&csv) {
+                    saved += text.lines().skip(1).filter(|l| !l.is_empty()).count() as u64;
+                }
+            }
+        }
+    }
+    StoreError::NotARun(format!(
+        "{} holds an unfinished run ({saved} of {total} samples saved, no summary yet): complete it with the command that started it plus --resume, e.g. `wearwork run {}/study-original.yaml --resume --out {}` with the same --set and --samples",
+        dir.display(),
+        dir.display(),
+        dir.display()
+    ))
+}
+
 /// Read a complete (unsharded) run folder.
 pub fn load_run(dir: &Path) -> Result<SavedRun, StoreError> {
     let study_path = dir.join("study.yaml");
+    if study_path.exists() && !dir.join("summary.json").exists() {
+        return Err(unfinished(dir));
+    }
     if !study_path.exists() || !dir.join("summary.json").exists() {
         return Err(StoreError::NotARun(format!(
             "{} is not a wearwork run folder (it needs the study.yaml and summary.json that `wearwork run` writes)",
