@@ -753,6 +753,23 @@ mod decide_tests {
             "{}",
             v.reasons[0].text
         );
+        let stuck = vec!["sticking".to_string(); 5];
+        let v = decide(
+            &rules,
+            1,
+            &[("sticking".into(), 1.0)],
+            f64::INFINITY,
+            &DecideInput {
+                response: &zeros,
+                regimes: Some(&stuck),
+                failed: 0,
+                ..base
+            },
+            &count,
+        );
+        assert_eq!(v.verdict, NO_VERDICT);
+        assert_eq!(v.reasons[0].rule, "wbar_zero");
+        // an analytic model (no regimes): no verdict on a wear test, whatever its values
         let v = decide(
             &rules,
             1,
@@ -767,7 +784,8 @@ mod decide_tests {
             &count,
         );
         assert_eq!(v.verdict, NO_VERDICT);
-        assert_eq!(v.reasons[0].rule, "wbar_zero");
+        assert_eq!(v.reasons[0].rule, "model");
+        assert!(v.reasons[0].text.contains("analytic test function"));
         for v in [
             verdict(&rules, 1, &[], f64::INFINITY),
             verdict(&rules, 1, &[], f64::NAN),

@@ -217,6 +217,10 @@ fn context(r: &RunResult) -> Context {
                 values: resolved
                     .iter()
                     .map(|rc| match rc.vars.iter().find(|v| &v.name == n) {
+                        Some(crate::study::RandomVar {
+                            dist: crate::sampling::Distribution::Fixed(x),
+                            ..
+                        }) => format!("{} (fixed)", g(*x)),
                         Some(v) => v.dist.describe(),
                         None => rc
                             .value(n)

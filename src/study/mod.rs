@@ -402,10 +402,19 @@ impl LoadedStudy {
             tree::set(&mut tree, &path, v)
                 .map_err(|m| StudyError::Usage(format!("--set {k}={v}: {m}")))?;
         }
-        // command-line values of random variables fix them
+        // command-line values of random variables fix them: each keeps its place (its
+        // design dimension), so the other variables draw the same values as without the
+        // override and the two runs compare sample by sample
         let vars: Vec<RandomVar> = vars
             .into_iter()
-            .filter(|rv| !sets.iter().any(|(k, _)| variable_path(k) == rv.path))
+            .map(|mut rv| {
+                if let Some((_, Scalar::Number(x))) =
+                    sets.iter().rev().find(|(k, _)| variable_path(k) == rv.path)
+                {
+                    rv.dist = Distribution::Fixed(*x);
+                }
+                rv
+            })
             .collect();
         let at = |path: &str| -> String {
             // report an overridden value at its override, other values where they stand
@@ -669,8 +678,8 @@ impl LoadedStudy {
     ///
     /// A study value set on the command line is written where the study keeps it; a case's
     /// own `set:` of the same value is dropped (the command line wins over a case, as in
-    /// [`LoadedStudy::case`]); a random variable fixed on the command line leaves every
-    /// case's `random:`. A sweep axis cannot be fixed on the command line (every grid
+    /// [`LoadedStudy::case`]); a random variable fixed on the command line is written
+    /// `fixed: VALUE` in every case's `random:` (it keeps its design dimension). A sweep axis cannot be fixed on the command line (every grid
     /// point would be the same point): that is refused. Comments of the file are not kept;
     /// the original file is saved beside the study as run.
     pub fn as_run(&self, sets: &[(String, Scalar)], args: &[String]) -> Result<AsRun, StudyError> {
@@ -706,9 +715,18 @@ impl LoadedStudy {
             c.set
                 .0
                 .retain(|(k, _)| !paths.contains(&tree::normalise_path(k)));
-            c.random
-                .0
-                .retain(|(n, _)| !paths.contains(&variable_path(n)));
+            // a random variable fixed on the command line keeps its place, fixed
+            for (n, d) in c.random.0.iter_mut() {
+                if let Some((_, Scalar::Number(x))) = sets
+                    .iter()
+                    .zip(&paths)
+                    .rev()
+                    .find(|(_, p)| **p == variable_path(n))
+                    .map(|(s, _)| s)
+                {
+                    *d = Distribution::Fixed(*x);
+                }
+            }
         }
         study.cases = cases;
         study.sweeps = sweeps;
@@ -860,7 +878,10 @@ mod tests {
                     .unwrap();
                 assert!(fixed.overridden);
                 let c = fixed.study.case(&l.study.cases[0].name, &[]).unwrap();
-                assert!(c.vars.iter().all(|v| &v.name != name), "{}", p.display());
+                // fixed in its place: the same variables, in the same order
+                assert_eq!(c.vars.len(), l.study.cases[0].random.0.len());
+                let v = c.vars.iter().find(|v| &v.name == name).unwrap();
+                assert_eq!(v.dist, Distribution::Fixed(d.nominal()), "{}", p.display());
             }
             n += 1;
         }

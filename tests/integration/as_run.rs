@@ -45,10 +45,11 @@ fn the_saved_study_is_the_study_as_run() {
     assert_eq!(doc["drive"]["r"].as_f64(), Some(0.025));
     assert_eq!(doc["friction"]["model"].as_str(), Some("regularized"));
     assert_eq!(doc["support"]["gap"].as_f64(), Some(0.9e-3));
-    // g is fixed: no case draws it any more; f still is drawn
+    // g is fixed in its place (so f draws the same values as without the override); f
+    // still is drawn
     for c in doc["cases"].as_sequence().unwrap() {
-        assert!(c["random"].get("g").is_none(), "{c:?}");
-        assert!(c["random"].get("f").is_some(), "{c:?}");
+        assert_eq!(c["random"]["g"]["fixed"].as_f64(), Some(0.9e-3), "{c:?}");
+        assert!(c["random"]["f"].get("uniform").is_some(), "{c:?}");
     }
 
     // both hashed, each of its own file
@@ -192,4 +193,47 @@ fn fixing_a_sweep_axis_is_refused() {
         o.stderr
     );
     assert!(!out.join("study.yaml").exists());
+}
+
+/// A random variable fixed on the command line keeps its design dimension: the other
+/// variables draw the same values, sample by sample, as in the run without the override
+/// (the two runs compare pairwise), and the fixed column holds the value.
+#[test]
+fn fixing_a_variable_leaves_the_other_draws_alone() {
+    let t = Scratch::new("as-run-paired");
+    let study_file = small();
+    let column = |dir: &Path, name: &str| -> Vec<String> {
+        let text = read(dir.join("c1/samples.csv"));
+        let mut lines = text.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let j = header.iter().position(|h| *h == name).unwrap();
+        lines
+            .map(|l| l.split(',').nth(j).unwrap().to_string())
+            .collect()
+    };
+    let plain = t.join("plain");
+    let fixed = t.join("fixed");
+    for (dir, extra) in [(&plain, None), (&fixed, Some("g=0.9e-3"))] {
+        let mut args = vec![
+            "run",
+            study_file.as_str(),
+            "--samples",
+            "4",
+            "--out",
+            dir.to_str().unwrap(),
+        ];
+        if let Some(s) = extra {
+            args.extend(["--set", s]);
+        }
+        let o = wearwork(&args);
+        assert!(o.status.success(), "{}", o.describe());
+    }
+    assert_eq!(column(&plain, "f_hz"), column(&fixed, "f_hz"));
+    let g = column(&fixed, "g_mm");
+    assert_eq!(g.len(), 4);
+    assert!(
+        g.iter().all(|x| x.parse::<f64>().unwrap() == 0.9e-3 * 1e3),
+        "{g:?}"
+    );
+    assert_ne!(column(&plain, "g_mm"), g);
 }
