@@ -107,24 +107,31 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
                 ("V, median".into(), format!("{} mm³", g(f.v50_mm3))),
                 ("V, 95 % quantile".into(), format!("{} mm³", g(f.v95_mm3))),
             ],
-            svg: figures::pdf_figure(
+            svg: figures::pdf_figure_with(
                 &h.edges,
                 &h.density,
                 &k.grid,
                 &k.density,
                 &f.volumes_mm3,
                 &marks,
+                "quantiles of V",
                 "volume loss V (mm³)",
             ),
         }
     });
-    let pdf_svg = figures::pdf_figure(
+    let marks_legend = if position.is_some() {
+        "representative samples; test: the measured result"
+    } else {
+        "representative samples"
+    };
+    let pdf_svg = figures::pdf_figure_with(
         &a.histogram.edges,
         &a.histogram.density,
         &a.kde.grid,
         &a.kde.density,
         &s.response,
         &marks,
+        marks_legend,
         &ylab,
     );
     let regimes_of = s
@@ -171,7 +178,10 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
         });
     }
     let motions: Vec<Motion> = if rig {
-        cr.traces.iter().map(|t| motion(t, &columns)).collect()
+        cr.traces
+            .iter()
+            .map(|t| motion(t, &columns, &a.peaks))
+            .collect()
     } else {
         Vec::new()
     };
@@ -183,14 +193,7 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
             "; the dashed lines mark the representative samples: {}",
             a.representatives
                 .iter()
-                .map(|r| {
-                    let role = if rig {
-                        r.role.clone()
-                    } else {
-                        r.role.replace("W̄", "y")
-                    };
-                    format!("{} ({role})", r.label)
-                })
+                .map(|r| format!("{} ({})", r.label, role_words(&r.role, &a.peaks, rig)))
                 .collect::<Vec<_>>()
                 .join(", ")
         ),
@@ -315,6 +318,17 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
         })
         .collect();
     let d = &a.dispersion;
+    // a statistic that needs more successful samples than the case has: a dash and why
+    let needs = |k: usize, value: String| {
+        if d.n < k {
+            format!(
+                "– (needs at least {k} successful samples; this case has {})",
+                d.n
+            )
+        } else {
+            value
+        }
+    };
     let stats = vec![
         ("samples used".into(), d.n.to_string()),
         (
@@ -330,7 +344,7 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
             "5 %–95 % range (ratio)".into(),
             format!("{} – {} {unit} ({})", g(d.q05), g(d.q95), g(d.q95_q05)),
         ),
-        ("modes of the pdf".into(), a.modes.to_string()),
+        ("peaks of the pdf".into(), a.modes.to_string()),
         (
             "deepest valley / lower peak".into(),
             a.valley_ratio
@@ -339,11 +353,11 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
         ),
         (
             "bimodality coefficient (> 0.555: bimodal)".into(),
-            g(a.bimodality_coefficient),
+            needs(4, g(a.bimodality_coefficient)),
         ),
         (
             "Hartigan's dip (p-value)".into(),
-            format!("{} (p = {})", g(a.dip), g(a.dip_p_value)),
+            needs(3, format!("{} (p = {})", g(a.dip), g(a.dip_p_value))),
         ),
         (
             "KDE bandwidth".into(),
@@ -388,7 +402,25 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
             format!("{}: {}", a.verdict, failing.join("; "))
         }
     };
+    // no successful sample: one sentence instead of statistics, figures and tables drawn
+    // from no data
+    let no_statistics = if d.n == 0 {
+        format!(
+            "No sample of this case simulated ({} of {} failed): there are no statistics; the errors are in",
+            cs.failed, cs.done
+        )
+    } else {
+        String::new()
+    };
+    let empty = d.n == 0;
+    let keep = |x: String| if empty { String::new() } else { x };
+    let (stats, scatter, sensitivity, convergence) = if empty {
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new())
+    } else {
+        (stats, scatter, sensitivity, convergence)
+    };
     CaseView {
+        no_statistics,
         name: rc.name.clone(),
         description_html: markdown::to_html(&rc.description),
         suitable: a.verdict == "suitable",
@@ -402,20 +434,20 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
         seed: id.seed,
         stats,
         regimes,
-        pdf_svg,
+        pdf_svg: keep(pdf_svg),
         scatter,
         motions,
         marks_caption,
         motions_title,
         shoulders_text,
-        measured_text,
-        wear,
+        measured_text: keep(measured_text),
+        wear: wear.filter(|_| !empty),
         sensitivity,
-        sensitivity_svg,
+        sensitivity_svg: keep(sensitivity_svg),
         sensitivity_caption,
         sensitivity_terms,
         sensitivity_notes,
-        convergence_svg,
+        convergence_svg: keep(convergence_svg),
         convergence,
         samples_link: format!("{}/samples.csv", rc.name),
         unit: unit.into(),
@@ -425,6 +457,31 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
         } else {
             "Distribution of the response y".into()
         },
+    }
+}
+
+/// A representative's role in the report's words. The analysis calls a representative at
+/// a peak of the pdf "mode k (peak at x)"; the report calls it "peak k (at x mW)", with
+/// the peak's position in the response's unit, so that "mode" is only ever the rig's
+/// vibration mode (the modal table). Other roles as they are (y for W̄ in an analytic
+/// study).
+pub(super) fn role_words(role: &str, peaks: &[analysis::modes::Peak], rig: bool) -> String {
+    let k = role
+        .strip_prefix("mode ")
+        .and_then(|rest| rest.split_whitespace().next())
+        .and_then(|n| n.parse::<usize>().ok())
+        .filter(|k| *k >= 1);
+    if let Some(k) = k {
+        return match peaks.get(k - 1).map(|p| p.x).filter(|x| x.is_finite()) {
+            Some(x) if rig => format!("peak {k} (at {} mW)", g(x)),
+            Some(x) => format!("peak {k} (at y = {})", g(x)),
+            None => format!("peak {k}"),
+        };
+    }
+    if rig {
+        role.to_string()
+    } else {
+        role.replace("W̄", "y")
     }
 }
 
@@ -548,7 +605,11 @@ fn shoulder_text(shoulders: &[analysis::pdf::Shoulder], threshold: f64, rig: boo
 }
 
 /// One representative's motion: its trace (simulated by the runner) as figures.
-pub(super) fn motion(tr: &Trace, columns: &[crate::runner::store::units::InputColumn]) -> Motion {
+pub(super) fn motion(
+    tr: &Trace,
+    columns: &[crate::runner::store::units::InputColumn],
+    peaks: &[analysis::modes::Peak],
+) -> Motion {
     let r = &tr.representative;
     // each input in its saved (display) unit
     let unit = |n: &str| {
@@ -574,7 +635,7 @@ pub(super) fn motion(tr: &Trace, columns: &[crate::runner::store::units::InputCo
         .join(", ");
     let mut m = Motion {
         label: r.label.clone(),
-        role: r.role.clone(),
+        role: role_words(&r.role, peaks, true),
         index: r.index,
         wbar: g(r.wbar),
         regime: r.regime.replace('_', "-"),

@@ -26,7 +26,7 @@ use sweep::sweep_view;
 use view::*;
 
 use crate::analysis::{self, CaseAnalysis};
-use crate::runner::store::{CaseSummary, ModelKind};
+use crate::runner::store::{CaseSummary, ModelKind, units};
 use crate::runner::{CaseResult, RunResult, Trace};
 use crate::sampling::Distribution;
 use crate::study::schema::Basis;
@@ -169,11 +169,14 @@ fn context(r: &RunResult) -> Context {
     // overrides applied); one value when every case ran with the same
     let fixed = if rig {
         let per_case: Vec<Vec<Param>> = if resolved.is_empty() {
-            vec![fixed_params(st, None)]
+            vec![fixed_params(st, None, &[])]
         } else {
             resolved
                 .iter()
-                .map(|rc| fixed_params(&rc.study, Some(&rc.nominal_params())))
+                .map(|rc| {
+                    let drawn: Vec<String> = rc.vars.iter().map(|v| v.path.clone()).collect();
+                    fixed_params(&rc.study, Some(&rc.nominal_params()), &drawn)
+                })
                 .collect()
         };
         merge_per_case(&per_case, &resolved)
@@ -203,24 +206,21 @@ fn context(r: &RunResult) -> Context {
             }
         }
     }
+    // each value in its display unit (store::units): a length in mm, a stiffness in N/m
     let random_table = names
         .iter()
         .map(|n| {
-            let unit = study::VARIABLES
-                .iter()
-                .find(|(v, _, _)| v == n)
-                .map(|(_, _, u)| u.to_string())
-                .unwrap_or_default();
+            let (unit, factor) = unit_words(n, !rig);
             VarRow {
                 variable: n.clone(),
                 unit,
                 values: resolved
                     .iter()
                     .map(|rc| match rc.vars.iter().find(|v| &v.name == n) {
-                        Some(v) => v.dist.describe(),
+                        Some(v) => describe_in(&v.dist, factor),
                         None => rc
                             .value(n)
-                            .map(|x| format!("{} (fixed)", g(x)))
+                            .map(|x| format!("{} (fixed)", g(x * factor)))
                             .unwrap_or_else(|| "–".into()),
                     })
                     .collect(),
@@ -305,63 +305,162 @@ fn context(r: &RunResult) -> Context {
     }
 }
 
-/// The fixed parameters of the rig as one case ran them (`pp`: its nominal parameters,
-/// for the derived stick stiffness and damping).
-fn fixed_params(st: &crate::study::Study, pp: Option<&crate::dynamics::Params>) -> Vec<Param> {
+/// What the fixed-parameter table says of a value a case draws at random.
+const RANDOM_VALUE: &str = "random (see Random variables)";
+
+/// A value of a study path for a table, in its display unit (store::units): a length in
+/// mm, an angle in °, …; a path without a known unit as declared.
+fn value_of_path(path: &str, si: f64) -> String {
+    match units::of_path(path) {
+        Some(u) => match u.symbol {
+            "1" => g(si * u.factor),
+            "°" => format!("{}°", g(si * u.factor)),
+            s => format!("{} {s}", g(si * u.factor)),
+        },
+        None => g(si),
+    }
+}
+
+/// The unit column of the random-variable table: the display unit of the path a variable
+/// (or sweep axis) sets, or the words of a path the table does not know.
+fn unit_words(name: &str, analytic: bool) -> (String, f64) {
+    let c = units::variable_column(name, analytic);
+    (c.unit.to_string(), c.factor)
+}
+
+/// A number as written after a conversion (`5.5e-4 m × 1e3` → `0.55`, not
+/// `0.5500000000000001`): rounded to 13 significant digits.
+fn clean(x: f64) -> f64 {
+    format!("{x:.12e}").parse().unwrap_or(x)
+}
+
+/// A distribution described in the display unit of its variable (`factor` from SI):
+/// `uniform [0.55, 0.65]` for a gap drawn from [5.5e-4, 6.5e-4] m.
+fn describe_in(d: &Distribution, factor: f64) -> String {
+    if factor == 1.0 {
+        return d.describe();
+    }
+    let s = |x: &mut f64| *x = clean(*x * factor);
+    let mut d = d.clone();
+    match &mut d {
+        Distribution::Uniform(b) => {
+            s(&mut b.min);
+            s(&mut b.max);
+        }
+        Distribution::Normal(n) => {
+            s(&mut n.mean);
+            s(&mut n.sd);
+        }
+        Distribution::TruncatedNormal(t) => {
+            s(&mut t.mean);
+            s(&mut t.sd);
+            s(&mut t.min);
+            s(&mut t.max);
+        }
+        Distribution::Lognormal(l) => {
+            // the scale moves the log's mean: ln(k·X) = ln k + ln X
+            return format!(
+                "lognormal (median {}, sigma {} of the log)",
+                clean(l.mu.exp() * factor),
+                l.sigma
+            );
+        }
+        Distribution::Triangular(t) => {
+            s(&mut t.min);
+            s(&mut t.mode);
+            s(&mut t.max);
+        }
+        Distribution::Discrete(v) => v.values.iter_mut().for_each(s),
+        Distribution::Fixed(v) => s(v),
+    }
+    d.describe()
+}
+
+/// The parameters of the rig as one case ran them, every value the simulation uses (`pp`:
+/// its nominal parameters, for the derived stick stiffness and damping; `random`: the
+/// study paths the case draws, which say so instead of a nominal value).
+fn fixed_params(
+    st: &crate::study::Study,
+    pp: Option<&crate::dynamics::Params>,
+    random: &[String],
+) -> Vec<Param> {
     let f = &st.friction;
     let p = |group: &str, name: &str, value: String| Param {
         group: group.into(),
         name: name.into(),
         value,
     };
+    let drawn = |path: &str| random.iter().any(|r| r == path);
+    // a numeric value of the study at `path`, or the word for one drawn at random
+    let q = |group: &str, name: &str, path: &str, si: f64| {
+        p(
+            group,
+            name,
+            if drawn(path) {
+                RANDOM_VALUE.to_string()
+            } else {
+                value_of_path(path, si)
+            },
+        )
+    };
+    let s = &st.support;
+    let d = &st.drive;
     let mut v = vec![
-        p(
-            "support",
-            "impact stiffness K_c",
-            format!("{} N/m", g(st.support.kc)),
-        ),
-        p(
-            "support",
-            "contact damping C_c",
-            format!("{} N·s/m", g(st.support.cc)),
-        ),
+        q("support", "impact stiffness K_c", "support.kc", s.kc),
+        q("support", "contact damping C_c", "support.cc", s.cc),
+        q("support", "diametral gap g", "support.gap", s.gap),
+        q("support", "support offset x", "support.x", s.x),
+        q("support", "support offset y", "support.y", s.y),
         p("friction", "law", f.model.as_str().to_string()),
+        q("friction", "friction coefficient μ", "friction.mu", f.mu),
         p(
             "friction",
-            "μ_s / μ_d",
-            if f.mu_static.is_some() {
-                "set separately".into()
+            "static coefficient μ_s",
+            if drawn("friction.mu_static") {
+                RANDOM_VALUE.to_string()
             } else {
-                "equal (μ_s = μ_d = μ)".into()
+                match f.mu_static {
+                    Some(m) => g(m),
+                    None => "equal to μ (μ_s = μ_d)".into(),
+                }
             },
         ),
     ];
     if let Some(pp) = pp {
-        v.push(p(
+        v.push(q(
             "friction",
             "stick stiffness K_t",
-            format!("{} N/m", g(pp.friction.k_t)),
+            "friction.k_t",
+            pp.friction.k_t,
         ));
-        v.push(p(
+        v.push(q(
             "friction",
             "stick damping C_t",
-            format!("{} N·s/m", g(pp.friction.c_t)),
+            "friction.c_t",
+            pp.friction.c_t,
         ));
     }
     v.extend([
-        p(
+        q(
             "friction",
             "stick speed threshold",
-            format!("{} m/s", g(f.v_stick)),
+            "friction.v_stick",
+            f.v_stick,
         ),
-        p(
-            "drive",
-            "gyration radius r",
-            format!("{} mm", g(st.drive.r * 1e3)),
+        q(
+            "friction",
+            "regularisation speed",
+            "friction.v_reg",
+            f.v_reg,
         ),
-        p("drive", "correction factor α", g(st.drive.alpha)),
-        p("time", "time step dt", format!("{} s", g(st.time.dt))),
-        p("time", "simulated time", format!("{} s", g(st.time.t_end))),
+        q("drive", "eccentric mass m1", "drive.m1", d.m1),
+        q("drive", "eccentric mass m2", "drive.m2", d.m2),
+        q("drive", "gyration radius r", "drive.r", d.r),
+        q("drive", "correction factor α", "drive.alpha", d.alpha),
+        q("drive", "generator angle β", "drive.beta_deg", d.beta_deg),
+        q("drive", "drive frequency f", "drive.f_hz", d.f_hz),
+        q("time", "time step dt", "time.dt", st.time.dt),
+        q("time", "simulated time", "time.t_end", st.time.t_end),
         p(
             "time",
             "averaging window",

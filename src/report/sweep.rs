@@ -11,6 +11,21 @@ pub(super) fn sweep_view(
 ) -> SweepView {
     let st = &loaded.study;
     let vars: Vec<String> = sw.grid.iter().map(|(k, _)| k.clone()).collect();
+    let analytic = !ModelKind::of(&st.model).is_wear_rate();
+    // each swept variable in its display unit (store::units): a length in mm
+    let columns: Vec<units::InputColumn> = vars
+        .iter()
+        .map(|v| units::variable_column(v, analytic))
+        .collect();
+    let shown_unit =
+        |k: usize| Some(columns[k].unit).filter(|u| *u != "1" && *u != units::AS_DECLARED);
+    let display = |k: usize, si: f64| columns[k].display(si);
+    // a value with its unit, in words (`f = 18.3 Hz`)
+    let with_unit = |k: usize, si: f64| match shown_unit(k) {
+        Some("°") => format!("{} = {}°", vars[k], g(display(k, si))),
+        Some(u) => format!("{} = {} {u}", vars[k], g(display(k, si))),
+        None => format!("{} = {}", vars[k], g(display(k, si))),
+    };
     let num = |cs: &crate::runner::CaseSummary, k: &str| {
         cs.analysis
             .get(k)
@@ -29,7 +44,11 @@ pub(super) fn sweep_view(
     let rows: Vec<SweepRow> = points
         .iter()
         .map(|(p, cs)| {
-            let mut cells: Vec<String> = p.at.iter().map(|(_, v)| g(*v)).collect();
+            let mut cells: Vec<String> =
+                p.at.iter()
+                    .enumerate()
+                    .map(|(k, (_, v))| g(display(k, *v)))
+                    .collect();
             cells.push(verdict(cs));
             cells.push(g(num(cs, "modes")));
             cells.push(g(num(cs, "extremes_ratio")));
@@ -45,16 +64,24 @@ pub(super) fn sweep_view(
         })
         .collect();
     // grid order (points carry it): beta_f-2 before beta_f-10
-    let mut head = vars.clone();
+    let mut head: Vec<String> = (0..vars.len())
+        .map(|k| match shown_unit(k) {
+            Some(u) => format!("{} ({u})", vars[k]),
+            None if columns[k].unit == units::AS_DECLARED => {
+                format!("{} (as declared)", vars[k])
+            }
+            None => vars[k].clone(),
+        })
+        .collect();
     head.extend(
-        ["verdict", "modes", "max/min", "median W̄ (mW)", "samples"]
+        ["verdict", "peaks", "max/min", "median W̄ (mW)", "samples"]
             .iter()
             .map(|s| s.to_string()),
     );
     let total: u64 = points.iter().map(|(_, c)| c.samples).sum();
     let per = points.first().map(|(_, c)| c.samples).unwrap_or(0);
     let text = format!(
-        "Case `{}` run at every point of a grid over {} ({} points × {} samples = {} simulations, each {} s simulated). At each point the uncertain ranges are kept around the point's values; the verdict, number of peaks, extremes ratio and median W̄ of each point are below.",
+        "Case `{}` run at every point of a grid over {} ({} points × {} samples = {} simulations, each {} s simulated). At each point the uncertain ranges are kept around the point's values; the verdict, number of peaks of the pdf, extremes ratio and median W̄ of each point are below.",
         sw.case,
         vars.join(" × "),
         points.len(),
@@ -62,14 +89,30 @@ pub(super) fn sweep_view(
         total,
         g(st.time.t_end)
     );
-    let axis = |v: &str| match v {
-        "beta" => "β, centre (°)".to_string(),
-        "f" => "f, centre (Hz)".to_string(),
-        "mu" => "μ, centre".to_string(),
-        "g" => "g, centre (m)".to_string(),
-        "x" | "y" => format!("{v}, centre (m)"),
-        "m1" | "m2" => format!("{v} (kg)"),
-        other => other.to_string(),
+    // a variable the sweep's case draws is swept by the centre of its range
+    let drawn: Vec<String> = loaded
+        .case(&sw.case, &[])
+        .map(|rc| rc.vars.iter().map(|v| v.name.clone()).collect())
+        .unwrap_or_default();
+    let axis = |k: usize| {
+        let v = vars[k].as_str();
+        let symbol = match v {
+            "beta" => "β",
+            "mu" => "μ",
+            other => other,
+        };
+        let centre = if drawn.iter().any(|d| d == v) {
+            ", centre"
+        } else {
+            ""
+        };
+        match shown_unit(k) {
+            Some(u) => format!("{symbol}{centre} ({u})"),
+            None if columns[k].unit == units::AS_DECLARED => {
+                format!("{symbol}{centre} (as declared)")
+            }
+            None => format!("{symbol}{centre}"),
+        }
     };
     let mut maps = Vec::new();
     if vars.len() == 2 {
@@ -96,18 +139,43 @@ pub(super) fn sweep_view(
                 })
                 .collect()
         };
-        // where the study's own cases fall (their nominal values of the swept variables)
-        let marks: Vec<figures::MapMark> = st.cases[..loaded.file_cases]
-            .iter()
-            .filter_map(|c| {
-                let rc = loaded.case(&c.name, &[]).ok()?;
-                Some(figures::MapMark {
+        // where the study's own cases fall (their nominal values of the swept variables):
+        // ringed when inside the grid's span; one outside it is named in the caption
+        let span = |v: &[f64], x: f64| {
+            if v.is_empty() {
+                return false;
+            }
+            let (lo, hi) = (v[0], v[v.len() - 1]);
+            let tol = 1e-9 * (hi - lo).abs().max(lo.abs()).max(hi.abs());
+            x >= lo - tol && x <= hi + tol
+        };
+        let mut marks: Vec<figures::MapMark> = Vec::new();
+        let mut outside: Vec<(String, String)> = Vec::new();
+        for c in &st.cases[..loaded.file_cases] {
+            let Some(rc) = loaded.case(&c.name, &[]).ok() else {
+                continue;
+            };
+            let (Some(x), Some(y)) = (rc.value(&vars[0]), rc.value(&vars[1])) else {
+                continue;
+            };
+            let (in_x, in_y) = (span(&xs_sorted, x), span(&ys_sorted, y));
+            if in_x && in_y {
+                marks.push(figures::MapMark {
                     label: c.name.clone(),
-                    x: rc.value(&vars[0])?,
-                    y: rc.value(&vars[1])?,
-                })
-            })
-            .collect();
+                    x: display(0, x),
+                    y: display(1, y),
+                });
+            } else {
+                let mut off = Vec::new();
+                if !in_x {
+                    off.push(with_unit(0, x));
+                }
+                if !in_y {
+                    off.push(with_unit(1, y));
+                }
+                outside.push((c.name.clone(), off.join(", ")));
+            }
+        }
         let increasing = |v: &[f64]| v.windows(2).all(|w| w[0] < w[1]);
         if increasing(&xs_sorted) && increasing(&ys_sorted) {
             // the caption names the cases ringed on the maps, when there are any
@@ -121,7 +189,22 @@ pub(super) fn sweep_view(
                     "; the study’s cases {} are ringed where their nominal settings fall",
                     and_list(&marks.iter().map(|m| m.label.clone()).collect::<Vec<_>>())
                 ),
+            } + &match outside.as_slice() {
+                [] => String::new(),
+                [(name, at)] => format!("; {name} lies outside the grid ({at}) and is not ringed"),
+                many => format!(
+                    "; {} lie outside the grid and are not ringed",
+                    and_list(
+                        &many
+                            .iter()
+                            .map(|(name, at)| format!("{name} ({at})"))
+                            .collect::<Vec<_>>()
+                    )
+                ),
             };
+            // the figures in display units (the grid's values are the study's, SI)
+            let xs_shown: Vec<f64> = xs_sorted.iter().map(|x| display(0, *x)).collect();
+            let ys_shown: Vec<f64> = ys_sorted.iter().map(|y| display(1, *y)).collect();
             let verdicts: Vec<Vec<String>> = ys_sorted
                 .iter()
                 .map(|y| {
@@ -159,11 +242,11 @@ pub(super) fn sweep_view(
                     if blank { "; blank: not run" } else { "" }
                 ),
                 svg: figures::verdict_map_figure(
-                    &xs_sorted,
-                    &ys_sorted,
+                    &xs_shown,
+                    &ys_shown,
                     &verdicts,
-                    &axis(&vars[0]),
-                    &axis(&vars[1]),
+                    &axis(0),
+                    &axis(1),
                     "",
                     &marks,
                 ),
@@ -174,11 +257,11 @@ pub(super) fn sweep_view(
                     vars[0], vars[1]
                 ),
                 svg: figures::map_figure_marked(
-                    &xs_sorted,
-                    &ys_sorted,
+                    &xs_shown,
+                    &ys_shown,
                     &grid_of(&median),
-                    &axis(&vars[0]),
-                    &axis(&vars[1]),
+                    &axis(0),
+                    &axis(1),
                     "median W̄ (mW)",
                     "",
                     &marks,

@@ -65,6 +65,9 @@ pub(super) struct Figure {
 #[derive(Serialize)]
 pub(super) struct CaseView {
     pub(super) name: String,
+    /// The sentence shown instead of statistics, figures and tables when no sample of the
+    /// case simulated (empty: there are statistics); the template links samples.csv.
+    pub(super) no_statistics: String,
     /// The response's symbol: W̄ for the rig, y for an analytic model.
     pub(super) response: String,
     /// The heading of the distribution's section.

@@ -16,4 +16,5 @@ mod report;
 mod runner;
 mod studies;
 mod support;
+mod tables;
 mod verdict;

@@ -458,11 +458,12 @@ fn the_tables_show_the_values_as_run() {
     // g: random in the file, fixed on the command line, in both cases
     let g = row("g");
     assert_eq!(g.matches("(fixed)").count(), 2, "{g}");
-    assert!(g.contains("9.000e-4"), "{g}");
+    // in mm, the unit of the run folder
+    assert!(g.contains("0.9 (fixed)"), "{g}");
 }
 
 /// The texts of the `<text>` elements of an SVG (trimmed, tags inside removed).
-fn svg_texts(svg: &str) -> Vec<String> {
+pub(crate) fn svg_texts(svg: &str) -> Vec<String> {
     let mut out = Vec::new();
     let mut rest = svg;
     while let Some(p) = rest.find("<text") {
@@ -477,7 +478,7 @@ fn svg_texts(svg: &str) -> Vec<String> {
 }
 
 /// The figure (`<figure>…</figure>`) of the page whose caption contains `caption`.
-fn figure_with<'a>(html: &'a str, caption: &str) -> &'a str {
+pub(crate) fn figure_with<'a>(html: &'a str, caption: &str) -> &'a str {
     let at = html
         .find(caption)
         .unwrap_or_else(|| panic!("no caption `{caption}`"));

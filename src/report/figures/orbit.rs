@@ -69,8 +69,8 @@ pub fn orbit_figure(
     }
     let header = Header::new(title, entries, w);
     let body_h = h - header.height.min(h - 100 * K);
-    let x_desc = "horizontal displacement u_x [mm]";
-    let y_desc = "vertical displacement u_y [mm]";
+    let x_desc = "horizontal displacement u_x (mm)";
+    let y_desc = "vertical displacement u_y (mm)";
 
     // Equal scales: widen the shorter range so that mm per pixel is the same on
     // both axes. The y label area depends on the tick labels, which depend on
@@ -177,8 +177,8 @@ mod tests {
         check(&svg);
         assert!(svg.contains("viewBox=\"0 0 800 800\""));
         assert!(svg.contains("max-width:400px;"));
-        assert!(has_text(&svg, "horizontal displacement u_x [mm]"));
-        assert!(has_text(&svg, "vertical displacement u_y [mm]"));
+        assert!(has_text(&svg, "horizontal displacement u_x (mm)"));
+        assert!(has_text(&svg, "vertical displacement u_y (mm)"));
         assert!(has_text(&svg, "Orbit, case A"));
         assert!(has_text(&svg, "tube orbit") && has_text(&svg, "clearance circle"));
         // the circle (361 points, longest polyline after pixel dedup of the

@@ -76,6 +76,30 @@ pub fn pdf_figure(
     marks: &[Mark],
     x_label: &str,
 ) -> String {
+    pdf_figure_with(
+        edges,
+        density,
+        kde_x,
+        kde_y,
+        samples,
+        marks,
+        "marked values",
+        x_label,
+    )
+}
+
+/// [`pdf_figure`] with the legend's words for the marks (`representative samples`, …).
+#[allow(clippy::too_many_arguments)]
+pub fn pdf_figure_with(
+    edges: &[f64],
+    density: &[f64],
+    kde_x: &[f64],
+    kde_y: &[f64],
+    samples: &[f64],
+    marks: &[Mark],
+    marks_legend: &str,
+    x_label: &str,
+) -> String {
     let aria = format!("Probability density of {}", x_label.trim());
     let nb = edges.len().saturating_sub(1).min(density.len());
     let bars: Vec<(f64, f64, f64)> = (0..nb)
@@ -140,7 +164,7 @@ pub fn pdf_figure(
         entries.push(Entry::new(Sym::Rug, "samples (one tick each)"));
     }
     if !marks.is_empty() {
-        entries.push(Entry::new(Sym::Dash, "marked cases"));
+        entries.push(Entry::new(Sym::Dash, marks_legend));
     }
     let header = Header::new("", entries, FIG_W);
 
