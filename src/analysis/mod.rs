@@ -139,7 +139,8 @@ pub struct CaseAnalysis {
     pub peaks: Vec<modes::Peak>,
     /// Deepest valley between consecutive modes / lower peak density (None with < 2 modes).
     pub valley_ratio: Option<f64>,
-    /// Sarle's bimodality coefficient (> 5/9 suggests bimodality); reported, not used by the verdict.
+    /// Sarle's bimodality coefficient (> 5/9 suggests bimodality); the verdict's rule
+    /// `peaks_unconfirmed` reads it with the dip test.
     pub bimodality_coefficient: f64,
     /// Hartigan's dip statistic D.
     pub dip: f64,
@@ -265,6 +266,20 @@ pub fn analyse(
         let hi = c.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         (lo, hi)
     });
+    // the dip test's null, simulated once for the sample and every resample (same size)
+    let n_finite = y.iter().filter(|v| v.is_finite()).count();
+    let dip_null = modes::DipNull::new(n_finite, st.dip_simulations, st.seed);
+    let dip = modes::dip(y);
+    let dip_p_value = dip_null.p_value(dip);
+    let bimodality_coefficient = modes::bimodality_coefficient(y);
+    // a resample's dip against resamples of uniform samples (their repeated values raise
+    // the dip); simulated only when there are resamples
+    let resample_null = if st.bootstrap > 0 && n_finite > 0 {
+        modes::DipNull::resampled(n_finite, st.dip_simulations, st.seed)
+    } else {
+        modes::DipNull::new(0, 0, st.seed)
+    };
+    let resample_dip_p = |r: &[f64]| resample_null.p_value(modes::dip(r));
     let v = verdict::decide(
         &st.verdict,
         m.count,
@@ -278,6 +293,10 @@ pub fn analyse(
             gap_range,
             bootstrap: st.bootstrap,
             seed: st.seed,
+            dip_p_value,
+            bimodality_coefficient,
+            bandwidth_method: &kde.method,
+            resample_dip_p: &resample_dip_p,
         },
         &count_modes,
     );
@@ -354,9 +373,9 @@ pub fn analyse(
         modes: m.count,
         peaks: m.peaks.clone(),
         valley_ratio: m.valley_ratio,
-        bimodality_coefficient: modes::bimodality_coefficient(y),
-        dip: modes::dip(y),
-        dip_p_value: modes::dip_p_value(y, st.dip_simulations, st.seed),
+        bimodality_coefficient,
+        dip,
+        dip_p_value,
         extremes_ratio: disp.extremes_ratio,
         dispersion: disp,
         regimes,

@@ -445,23 +445,69 @@ fn dip_sorted(sorted: &[f64]) -> f64 {
 /// the number of the `n_sim` samples of n uniform values whose dip ≥ the data's dip.
 /// Sample k (k = 0, 1, …) is drawn from `stream(seed, "dip", k)`, so the result depends
 /// only on (data, n_sim, seed). Non-finite values are removed first (n counts the finite
-/// ones). n_sim = 0 gives 1.
+/// ones). n_sim = 0 gives 1. The same as [`DipNull::new`] then [`DipNull::p_value`].
 pub fn dip_p_value(data: &[f64], n_sim: usize, seed: u64) -> f64 {
-    let d0 = dip(data);
     let n = data.iter().filter(|v| v.is_finite()).count();
-    let mut u = vec![0.0; n];
-    let mut count = 0usize;
-    for k in 0..n_sim {
-        let mut rng = stream(seed, "dip", k as u64);
-        for v in u.iter_mut() {
-            *v = open01(&mut rng);
-        }
-        u.sort_unstable_by(f64::total_cmp);
-        if dip_sorted(&u) >= d0 {
-            count += 1;
-        }
+    DipNull::new(n, n_sim, seed).p_value(dip(data))
+}
+
+/// The null distribution of the dip for samples of n values: the dips of `n_sim` samples
+/// of n uniform values (sample k from `stream(seed, "dip", k)`), sorted. Simulated once, it
+/// gives the p-value of any number of samples of the same size (the verdict's bootstrap
+/// resamples) for the price of their dips alone.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DipNull {
+    dips: Vec<f64>,
+}
+
+impl DipNull {
+    /// Simulate the null for samples of `n` values.
+    pub fn new(n: usize, n_sim: usize, seed: u64) -> Self {
+        let mut u = vec![0.0; n];
+        let mut dips: Vec<f64> = (0..n_sim)
+            .map(|k| {
+                let mut rng = stream(seed, "dip", k as u64);
+                for v in u.iter_mut() {
+                    *v = open01(&mut rng);
+                }
+                u.sort_unstable_by(f64::total_cmp);
+                dip_sorted(&u)
+            })
+            .collect();
+        dips.sort_unstable_by(f64::total_cmp);
+        DipNull { dips }
     }
-    (count as f64 + 1.0) / (n_sim as f64 + 1.0)
+
+    /// The null for bootstrap resamples of n values: each simulated sample is n values
+    /// drawn with replacement from n uniform values (`stream(seed, "dip-resample", k)`), so
+    /// that it has the repeated values a resample has. Those repeats raise the dip (AS 217
+    /// counts tied values as distinct), and a resample's dip compared with the plain null
+    /// would reject one peak far too often.
+    pub fn resampled(n: usize, n_sim: usize, seed: u64) -> Self {
+        let (mut u, mut x) = (vec![0.0; n], vec![0.0; n]);
+        let mut dips: Vec<f64> = (0..n_sim)
+            .map(|k| {
+                let mut rng = stream(seed, "dip-resample", k as u64);
+                for v in u.iter_mut() {
+                    *v = open01(&mut rng);
+                }
+                for v in x.iter_mut() {
+                    *v = u[((open01(&mut rng) * n as f64) as usize).min(n - 1)];
+                }
+                x.sort_unstable_by(f64::total_cmp);
+                dip_sorted(&x)
+            })
+            .collect();
+        dips.sort_unstable_by(f64::total_cmp);
+        DipNull { dips }
+    }
+
+    /// (count + 1)/(n_sim + 1), count being the simulated dips ≥ `d0` (1 with no
+    /// simulation).
+    pub fn p_value(&self, d0: f64) -> f64 {
+        let count = self.dips.len() - self.dips.partition_point(|d| *d < d0);
+        (count as f64 + 1.0) / (self.dips.len() as f64 + 1.0)
+    }
 }
 
 #[cfg(test)]

@@ -207,6 +207,13 @@ pub const MAX_FLIP_SHARE: f64 = 0.1;
 /// An unstable verdict suggests this many times the current sample count (the bootstrap
 /// spread of a statistic shrinks as 1/√n: four times the samples halve it).
 pub const SETTLE_FACTOR: usize = 4;
+/// Rule `peaks_unconfirmed`: Hartigan's dip test confirms several peaks when its p-value is
+/// below this level (5 %).
+pub const PEAKS_DIP_ALPHA: f64 = 0.05;
+/// Rule `peaks_unconfirmed`: Sarle's bimodality coefficient confirms several peaks when it
+/// is at least this (5/9 ≈ 0.555, its value for a uniform distribution, as Pfister et al.
+/// 2013 write it; a normal distribution gives 1/3).
+pub const PEAKS_BC_BIMODAL: f64 = 0.555;
 
 /// The verdict word as people read it (`no_verdict` → "no verdict").
 pub fn verdict_words(v: &str) -> String {
@@ -228,7 +235,10 @@ impl Default for VerdictRules {
 /// One rule's outcome, kept so that the report can say why in words.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RuleOutcome {
-    /// Rule name: `modes`, `dominant_regime` or `extremes_ratio`; for the outcomes that
+    /// Rule name: `modes`, `dominant_regime` or `extremes_ratio`; `peaks_unconfirmed`
+    /// (with more peaks than `max_modes`: whether Hartigan's dip test or the bimodality
+    /// coefficient confirms them; value the dip test's p-value, threshold
+    /// [`PEAKS_DIP_ALPHA`], the coefficient in the text); for the outcomes that
     /// say no, `samples` (none succeeded), `contact` (none touches the support),
     /// `wbar_zero` (W̄ = 0 for all), `min_samples` (too few) or `stability` (the share of
     /// bootstrap resamples giving another verdict).
@@ -348,11 +358,74 @@ pub struct DecideInput<'a> {
     pub bootstrap: usize,
     /// The analysis seed.
     pub seed: u64,
+    /// Simulated p-value of Hartigan's dip test on the response.
+    pub dip_p_value: f64,
+    /// Sarle's bimodality coefficient of the response.
+    pub bimodality_coefficient: f64,
+    /// The KDE's bandwidth rule as [`super::pdf::Kde::method`] names it (a fallback such
+    /// as "silverman (isj found no root)" is said in the `peaks_unconfirmed` reason).
+    pub bandwidth_method: &'a str,
+    /// The dip test's p-value of a resample (same size as the sample; against the null of
+    /// resampled uniform samples, simulated once, [`super::modes::DipNull::resampled`]).
+    pub resample_dip_p: &'a DipTest<'a>,
 }
 
 /// The mode count of a resample: the KDE with the full sample's bandwidth `h` (no new
 /// bandwidth selection, which is the costly and noisy part) and its peaks.
 pub type ModeCounter<'a> = dyn Fn(&[f64]) -> usize + Sync + 'a;
+
+/// The dip test's p-value of a resample.
+pub type DipTest<'a> = dyn Fn(&[f64]) -> f64 + Sync + 'a;
+
+/// Whether Hartigan's dip test (p below [`PEAKS_DIP_ALPHA`]) or the bimodality coefficient
+/// (at least [`PEAKS_BC_BIMODAL`]) finds more than one peak.
+pub fn peaks_confirmed(dip_p: f64, bc: f64) -> bool {
+    dip_p < PEAKS_DIP_ALPHA || bc >= PEAKS_BC_BIMODAL
+}
+
+/// "silverman (isj found no root)" → Some("isj found no root"): the bandwidth rule fell
+/// back to Silverman's; None for a rule used as asked.
+fn bandwidth_fallback(method: &str) -> Option<&str> {
+    let rest = method.strip_prefix("silverman (")?;
+    rest.find(')').map(|e| &rest[..e])
+}
+
+/// The `peaks_unconfirmed` outcome of a case with `modes` > `max_modes` peaks. `decisive`:
+/// the peak count is the only rule that makes the case unsuitable.
+fn peaks_outcome(modes: usize, n: usize, input: &DecideInput, decisive: bool) -> RuleOutcome {
+    let (p, bc) = (input.dip_p_value, input.bimodality_coefficient);
+    let confirmed = peaks_confirmed(p, bc);
+    let fallback = bandwidth_fallback(input.bandwidth_method)
+        .map(|why| format!(" (its bandwidth from Silverman's rule, a fallback: {why})"))
+        .unwrap_or_default();
+    let text = if confirmed {
+        let mut by = Vec::new();
+        if p < PEAKS_DIP_ALPHA {
+            by.push(format!(
+                "Hartigan's dip test rejects a single peak (p = {p:.3}, below {PEAKS_DIP_ALPHA})"
+            ));
+        }
+        if bc >= PEAKS_BC_BIMODAL {
+            by.push(format!(
+                "the bimodality coefficient is {bc:.2} (at least {PEAKS_BC_BIMODAL})"
+            ));
+        }
+        format!("the peaks are confirmed: {}", by.join(" and "))
+    } else {
+        let head = format!(
+            "the pdf estimate{fallback} has {modes} peaks, but neither Hartigan's dip test (p = {p:.2}) nor the bimodality coefficient ({bc:.2}, below {PEAKS_BC_BIMODAL}) finds more than one"
+        );
+        if decisive {
+            format!(
+                "{head}: about {} samples ({SETTLE_FACTOR} × {n}) would settle it",
+                SETTLE_FACTOR * n
+            )
+        } else {
+            format!("{head}; the verdict rests on the other rules")
+        }
+    };
+    rule("peaks_unconfirmed", p, PEAKS_DIP_ALPHA, confirmed, text)
+}
 
 fn rule(rule: &str, value: f64, threshold: f64, pass: bool, text: String) -> RuleOutcome {
     RuleOutcome {
@@ -374,8 +447,25 @@ fn rule(rule: &str, value: f64, threshold: f64, pass: bool, text: String) -> Rul
 ///   differs from the full-sample one in more than `rules.max_flip_share` of them; the
 ///   reason states the share and suggests [`SETTLE_FACTOR`] × the current count.
 ///   Only the cheap deciding rules are recomputed on a resample: the mode count of a KDE
-///   with the full sample's bandwidth (`count_modes`), the dominant regime's share and
-///   max/min. Nothing else of the analysis (dip test, ISJ bandwidth, sensitivity) reruns.
+///   with the full sample's bandwidth (`count_modes`), the dominant regime's share,
+///   max/min, and — when the peak count alone would make the resample unsuitable — the
+///   `peaks_unconfirmed` rule with the resample's bimodality coefficient and dip p-value
+///   (`input.resample_dip_p`, against a null of resampled uniform samples, simulated once:
+///   the repeated values of a resample raise its dip). A resample is counted as
+///   unsuitable when these rules make it so (peaks that neither test confirms do not), as
+///   suitable otherwise. The bandwidth is not selected again per resample: ISJ is the
+///   costly part, and on a resample (with its repeated values, which look like fine
+///   structure) it selects smaller bandwidths and so more spurious peaks, not fewer; the
+///   confirmation by the two tests is what keeps over-fitted peaks from deciding.
+/// * **inconclusive** by the rule `peaks_unconfirmed`: the pdf estimate has more than
+///   `rules.max_modes` peaks, the peak count is the only rule that makes the case
+///   unsuitable (the dominant regime and max/min pass), and neither Hartigan's dip test
+///   (p < [`PEAKS_DIP_ALPHA`]) nor the bimodality coefficient (≥ [`PEAKS_BC_BIMODAL`])
+///   finds more than one peak: a KDE over-fitted to few samples (or a too-small bandwidth)
+///   is not evidence of several ranges of W̄. The reason says both tests' values, a
+///   fallback of the bandwidth rule, and suggests [`SETTLE_FACTOR`] × the current count;
+///   no bootstrap is run. With more peaks than allowed, a `peaks_unconfirmed` outcome is
+///   listed in every case (passing when a test confirms them).
 /// * otherwise suitable / unsuitable by [`verdict`], unchanged; a `stability` reason
 ///   (passing) is added.
 pub fn decide(
@@ -461,6 +551,13 @@ pub fn decide(
         ));
     }
     let mut v = verdict(rules, modes, regimes, extremes_ratio);
+    let mut unconfirmed = false;
+    if modes > rules.max_modes {
+        let decisive = v.reasons.iter().all(|r| r.pass || r.rule == "modes");
+        let r = peaks_outcome(modes, n, input, decisive);
+        unconfirmed = decisive && !r.pass;
+        v.reasons.push(r);
+    }
     if n < rules.min_samples {
         v.reasons.insert(
             0,
@@ -479,6 +576,15 @@ pub fn decide(
         v.verdict = INCONCLUSIVE.into();
         return v;
     }
+    if unconfirmed {
+        let r = v
+            .reasons
+            .pop()
+            .unwrap_or_else(|| unreachable!("pushed above"));
+        v.reasons.insert(0, r);
+        v.verdict = INCONCLUSIVE.into();
+        return v;
+    }
     if input.bootstrap == 0 {
         return v;
     }
@@ -489,12 +595,16 @@ pub fn decide(
             let pick: Vec<usize> = (0..n)
                 .map(|_| ((crate::rng::open01(&mut rng) * n as f64) as usize).min(n - 1))
                 .collect();
-            resample_suitable(rules, input, &pick, count_modes)
+            !resample_unsuitable(rules, input, &pick, count_modes)
         })
         .collect();
     let flips = words.iter().filter(|s| **s != full_suitable).count();
     let share = flips as f64 / words.len() as f64;
-    let other = if full_suitable { UNSUITABLE } else { SUITABLE };
+    let other = if full_suitable {
+        "say unsuitable"
+    } else {
+        "are not unsuitable by the same rules"
+    };
     if share > rules.max_flip_share {
         v.reasons.insert(
             0,
@@ -504,7 +614,7 @@ pub fn decide(
                 rules.max_flip_share,
                 false,
                 format!(
-                    "the verdict is not stable: the {n} samples say {}, but {:.0} % of {} bootstrap resamples of them say {other} (more than {:.0} %); at least {} samples ({SETTLE_FACTOR} × {n}, which halves the sampling noise) should settle it",
+                    "the verdict is not stable: the {n} samples say {}, but {:.0} % of {} bootstrap resamples of them {other} (more than {:.0} %); at least {} samples ({SETTLE_FACTOR} × {n}, which halves the sampling noise) should settle it",
                     v.verdict,
                     100.0 * share,
                     words.len(),
@@ -530,8 +640,10 @@ pub fn decide(
     v
 }
 
-/// Whether the cheap rules call the resample `pick` (positions in the sample) suitable.
-fn resample_suitable(
+/// Whether the cheap rules call the resample `pick` (positions in the sample) unsuitable
+/// (more peaks than allowed count only when the dip test or the bimodality coefficient
+/// of the resample confirms them).
+fn resample_unsuitable(
     rules: &VerdictRules,
     input: &DecideInput,
     pick: &[usize],
@@ -545,7 +657,7 @@ fn resample_suitable(
     }
     let ratio = if lo > 0.0 { hi / lo } else { f64::INFINITY };
     if ratio.is_nan() || ratio > rules.max_extremes_ratio {
-        return false;
+        return true;
     }
     if let Some(r) = input.regimes {
         let mut counts: std::collections::BTreeMap<&str, usize> = Default::default();
@@ -554,10 +666,14 @@ fn resample_suitable(
         }
         let dom = counts.values().copied().max().unwrap_or(0) as f64 / pick.len() as f64;
         if dom < rules.min_dominant_regime {
-            return false;
+            return true;
         }
     }
-    count_modes(&y) <= rules.max_modes
+    count_modes(&y) > rules.max_modes
+        && peaks_confirmed(
+            (input.resample_dip_p)(&y),
+            super::modes::bimodality_coefficient(&y),
+        )
 }
 
 #[cfg(test)]
@@ -632,24 +748,60 @@ mod decide_tests {
     }
 
     fn run(y: &[f64], bootstrap: usize) -> Verdict {
-        let h = 4.0;
+        run_with(
+            y,
+            bootstrap,
+            4.0,
+            &vec!["impact_sliding".to_string(); y.len()],
+        )
+    }
+
+    /// `decide` as `analyse` calls it: a KDE of fixed bandwidth `h`, the dip test's null
+    /// simulated once (200 simulations), the regimes' shares from `regimes`.
+    fn run_with(y: &[f64], bootstrap: usize, h: f64, regimes: &[String]) -> Verdict {
+        let method = format!("fixed {h}");
+        run_method(y, bootstrap, h, regimes, &method)
+    }
+
+    fn run_method(
+        y: &[f64],
+        bootstrap: usize,
+        h: f64,
+        regimes: &[String],
+        method: &str,
+    ) -> Verdict {
         let count =
             |r: &[f64]| modes::kde_modes(&pdf::kde(r, pdf::Bandwidth::Fixed(h), 512), 0.05).count;
-        let regimes = vec!["impact_sliding".to_string(); y.len()];
+        let mut shares: std::collections::BTreeMap<String, f64> = Default::default();
+        for r in regimes {
+            *shares.entry(r.clone()).or_default() += 1.0;
+        }
+        let shares: Vec<(String, f64)> = shares
+            .into_iter()
+            .map(|(k, c)| (k, c / regimes.len() as f64))
+            .collect();
         let d = dispersion(y);
+        let null = modes::DipNull::new(y.len(), 200, 7);
+        let rnull = modes::DipNull::resampled(y.len(), 200, 7);
+        let rdip_p = |r: &[f64]| rnull.p_value(modes::dip(r));
+        let dip_p = |r: &[f64]| null.p_value(modes::dip(r));
         decide(
             &VerdictRules::default(),
             count(y),
-            &[("impact_sliding".into(), 1.0)],
+            &shares,
             d.extremes_ratio,
             &DecideInput {
                 response: y,
-                regimes: Some(&regimes),
+                regimes: Some(regimes),
                 failed: 0,
                 first_error: None,
                 gap_range: None,
                 bootstrap,
                 seed: 7,
+                dip_p_value: dip_p(y),
+                bimodality_coefficient: modes::bimodality_coefficient(y),
+                bandwidth_method: method,
+                resample_dip_p: &rdip_p,
             },
             &count,
         )
@@ -692,7 +844,159 @@ mod decide_tests {
         no_nan_inf(&v);
     }
 
-    const BORDER: f64 = 16.0;
+    /// A shift of 3.6 sd with 30 % in the second group: at 60 samples one KDE peak, but 20 %
+    /// of the resamples show a second one that the dip test or the bimodality coefficient of
+    /// the resample confirms (at 3.2 sd, 16.0, only 8 % did once the `peaks_unconfirmed`
+    /// rule applied to the resamples too).
+    const BORDER: f64 = 18.0;
+
+    /// n values of N(100, 5²) from a seeded stream.
+    fn normal(n: usize, seed: u64) -> Vec<f64> {
+        let mut rng = crate::rng::stream(seed, "test-normal", 0);
+        (0..n)
+            .map(|_| {
+                100.0
+                    + 5.0
+                        * crate::sampling::distributions::norm_quantile(crate::rng::open01(
+                            &mut rng,
+                        ))
+            })
+            .collect()
+    }
+
+    fn sliding(n: usize) -> Vec<String> {
+        vec!["impact_sliding".to_string(); n]
+    }
+
+    fn reason<'v>(v: &'v Verdict, rule: &str) -> &'v RuleOutcome {
+        v.reasons
+            .iter()
+            .find(|r| r.rule == rule)
+            .unwrap_or_else(|| panic!("no `{rule}` in {v:?}"))
+    }
+
+    #[test]
+    fn unconfirmed_peaks_of_an_overfitted_kde_are_inconclusive_in_words() {
+        // one normal, a bandwidth far too small for 40 values: a KDE with many peaks
+        let y = normal(40, 3);
+        let v = run_with(&y, 200, 0.3, &sliding(40));
+        let m = reason(&v, "modes");
+        assert!(!m.pass && m.value >= 3.0, "{m:?}");
+        assert_eq!(v.verdict, INCONCLUSIVE, "{v:?}");
+        let r = &v.reasons[0];
+        assert_eq!(r.rule, "peaks_unconfirmed");
+        assert!(!r.pass && r.value >= PEAKS_DIP_ALPHA, "{r:?}");
+        let k = m.value as usize;
+        let bc = modes::bimodality_coefficient(&y);
+        assert!(bc < PEAKS_BC_BIMODAL, "{bc}");
+        assert!(
+            r.text.starts_with(&format!(
+                "the pdf estimate has {k} peaks, but neither Hartigan's dip test (p = {:.2}) nor the bimodality coefficient ({bc:.2}, below 0.555) finds more than one: about 160 samples (4 × 40) would settle it",
+                r.value
+            )),
+            "{}",
+            r.text
+        );
+        // no bootstrap: the verdict is not a definite one to test
+        assert!(v.reasons.iter().all(|r| r.rule != "stability"), "{v:?}");
+        // the same sample with a sensible bandwidth: one peak, suitable
+        assert_eq!(run_with(&y, 200, 3.0, &sliding(40)).verdict, SUITABLE);
+        // deterministic
+        assert_eq!(v, run_with(&y, 200, 0.3, &sliding(40)));
+        no_nan_inf(&v);
+    }
+
+    #[test]
+    fn a_bandwidth_fallback_is_said_in_the_reason() {
+        let y = normal(40, 3);
+        let v = run_method(
+            &y,
+            0,
+            0.3,
+            &sliding(40),
+            "silverman (isj found no root), reflected at 0",
+        );
+        assert_eq!(v.verdict, INCONCLUSIVE);
+        assert!(
+            v.reasons[0].text.starts_with(
+                "the pdf estimate (its bandwidth from Silverman's rule, a fallback: isj found no root) has "
+            ),
+            "{}",
+            v.reasons[0].text
+        );
+        assert_eq!(bandwidth_fallback("isj, reflected at 0"), None);
+        assert_eq!(bandwidth_fallback("silverman"), None);
+    }
+
+    #[test]
+    fn clearly_bimodal_peaks_are_confirmed_and_unsuitable() {
+        let y = two_groups(200, 40.0, 0.5);
+        let v = run(&y, 200);
+        assert_eq!(v.verdict, UNSUITABLE, "{v:?}");
+        let r = reason(&v, "peaks_unconfirmed");
+        assert!(r.pass && r.value < PEAKS_DIP_ALPHA, "{r:?}");
+        assert!(
+            r.text
+                .starts_with("the peaks are confirmed: Hartigan's dip test rejects"),
+            "{}",
+            r.text
+        );
+        let s = reason(&v, "stability");
+        assert!(s.pass, "{s:?}");
+        no_nan_inf(&v);
+    }
+
+    #[test]
+    fn mixed_regimes_stay_unsuitable_whatever_the_peaks() {
+        // the over-fitted KDE of the first test, but 30 % of the samples rub
+        let y = normal(40, 3);
+        let mut regimes = sliding(40);
+        for r in regimes.iter_mut().take(12) {
+            *r = "rubbing".into();
+        }
+        let v = run_with(&y, 200, 0.3, &regimes);
+        assert_eq!(v.verdict, UNSUITABLE, "{v:?}");
+        assert!(!reason(&v, "dominant_regime").pass);
+        let r = reason(&v, "peaks_unconfirmed");
+        assert!(!r.pass, "{r:?}");
+        assert!(
+            r.text.ends_with("; the verdict rests on the other rules"),
+            "{}",
+            r.text
+        );
+        no_nan_inf(&v);
+    }
+
+    #[test]
+    fn a_resample_with_unconfirmed_peaks_is_not_unsuitable() {
+        let rules = VerdictRules::default();
+        let many = |_: &[f64]| 5;
+        let y = normal(100, 4);
+        let b = two_groups(100, 40.0, 0.5);
+        let regimes = sliding(100);
+        let null = modes::DipNull::new(100, 200, 1);
+        let dip_p = |r: &[f64]| null.p_value(modes::dip(r));
+        let pick: Vec<usize> = (0..100).collect();
+        for (data, unsuitable) in [(&y, false), (&b, true)] {
+            let input = DecideInput {
+                response: data,
+                regimes: Some(&regimes),
+                failed: 0,
+                first_error: None,
+                gap_range: None,
+                bootstrap: 0,
+                seed: 0,
+                dip_p_value: 1.0,
+                bimodality_coefficient: 0.0,
+                bandwidth_method: "isj",
+                resample_dip_p: &dip_p,
+            };
+            assert_eq!(
+                resample_unsuitable(&rules, &input, &pick, &many),
+                unsuitable
+            );
+        }
+    }
 
     #[test]
     fn too_few_samples_is_inconclusive() {
@@ -713,6 +1017,7 @@ mod decide_tests {
     fn nothing_to_judge_is_no_verdict_in_words() {
         let rules = VerdictRules::default();
         let count = |_: &[f64]| 1;
+        let dip_p = |_: &[f64]| 1.0;
         let base = DecideInput {
             response: &[],
             regimes: None,
@@ -721,6 +1026,10 @@ mod decide_tests {
             gap_range: None,
             bootstrap: 10,
             seed: 0,
+            dip_p_value: 1.0,
+            bimodality_coefficient: 0.0,
+            bandwidth_method: "isj",
+            resample_dip_p: &dip_p,
         };
         let v = decide(&rules, 0, &[], f64::NAN, &base, &count);
         assert_eq!(v.verdict, NO_VERDICT);
@@ -733,6 +1042,7 @@ mod decide_tests {
         );
         let zeros = [0.0; 5];
         let nc = vec!["no_contact".to_string(); 5];
+        let sliding = vec!["impact_sliding".to_string(); 5];
         let v = decide(
             &rules,
             1,
@@ -760,7 +1070,7 @@ mod decide_tests {
             f64::INFINITY,
             &DecideInput {
                 response: &zeros,
-                regimes: None,
+                regimes: Some(&sliding),
                 failed: 0,
                 ..base
             },

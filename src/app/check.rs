@@ -1,6 +1,8 @@
 //! `wearwork check`: validate a study and print one line per case, each followed by a
 //! preview of its nominal sample; the plausibility warnings ([`crate::study::plausible`])
-//! go to standard error and never change the exit code.
+//! go to standard error and never change the exit code. A study none of whose cases'
+//! nominal samples can be simulated is not usable: `check` prints its lines, then fails
+//! with exit code 2 ([`AppError::Unusable`]) and the first case's cause.
 
 use super::AppError;
 use super::args::CheckArgs;
@@ -18,6 +20,7 @@ pub fn execute(args: &CheckArgs, out: &mut impl Write) -> Result<ExitCode, AppEr
     let cases = s.validate()?;
     print_warnings(&s, None, &[]);
     let mut o = text(&s, &cases);
+    let mut failures: Vec<(String, String)> = Vec::new();
     if s.study.model.inputs().is_none() {
         // one preview line after each case's line
         let lines: Vec<String> = o.lines().map(str::to_string).collect();
@@ -27,10 +30,28 @@ pub fn execute(args: &CheckArgs, out: &mut impl Write) -> Result<ExitCode, AppEr
         for (line, c) in lines[1..].iter().zip(&cases) {
             o.push_str(line);
             o.push('\n');
-            o.push_str(&preview(&s, &c.name));
+            let (p, failed) = preview_checked(&s, &c.name);
+            o.push_str(&p);
+            if let Some(why) = failed {
+                failures.push((c.name.clone(), why));
+            }
         }
     }
     out.write_all(o.as_bytes())?;
+    if !cases.is_empty() && failures.len() == cases.len() {
+        let (case, why) = &failures[0];
+        let which = if cases.len() == 1 {
+            format!("the nominal sample of case `{case}`")
+        } else {
+            format!(
+                "the nominal sample of every one of the {} cases (the first, `{case}`)",
+                cases.len()
+            )
+        };
+        return Err(AppError::Unusable(format!(
+            "{which} cannot be simulated, so the study is not usable as it is: {why}"
+        )));
+    }
     Ok(ExitCode::SUCCESS)
 }
 
@@ -53,13 +74,21 @@ pub const PREVIEW_MAX_STEPS: usize = 2_000_000;
 /// The preview of one case: its nominal sample (every random variable at its nominal
 /// value) simulated, as one indented line (two when it never touches the support).
 pub fn preview(s: &LoadedStudy, case: &str) -> String {
+    preview_checked(s, case).0
+}
+
+/// [`preview`], and why the nominal sample could not be simulated (None when it was).
+fn preview_checked(s: &LoadedStudy, case: &str) -> (String, Option<String>) {
     match s.case(case, &[]) {
         Ok(rc) => preview_of(&rc),
-        Err(e) => format!("    nominal sample: not simulated: {e}\n"),
+        Err(e) => (
+            format!("    nominal sample: not simulated: {e}\n"),
+            Some(e.to_string()),
+        ),
     }
 }
 
-fn preview_of(rc: &ResolvedCase) -> String {
+fn preview_of(rc: &ResolvedCase) -> (String, Option<String>) {
     let mut p = rc.nominal_params();
     let (steps, _) = p.time.steps();
     let mut head = String::from("    nominal sample");
@@ -76,7 +105,12 @@ fn preview_of(rc: &ResolvedCase) -> String {
     }
     let o = match dynamics::simulate(&p, &Options::default(), &mut NoHistory) {
         Ok(r) => r.outputs,
-        Err(e) => return format!("{head}: could not be simulated: {e}\n"),
+        Err(e) => {
+            return (
+                format!("{head}: could not be simulated: {e}\n"),
+                Some(e.to_string()),
+            );
+        }
     };
     let mut line = format!(
         "{head}: contact {:.1} % of the time, {}, W̄ {:.2} mW\n",
@@ -111,7 +145,7 @@ fn preview_of(rc: &ResolvedCase) -> String {
             None => line.push('\n'),
         }
     }
-    line
+    (line, None)
 }
 
 /// One line for the study, one per case.

@@ -52,8 +52,8 @@ use serde::Serialize;
 /// A sample that cannot be completed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error, Serialize)]
 pub enum SimError {
-    /// The contact penetration exceeded max(g, 1e-6 m) or a displacement is not finite
-    /// (the time step is probably too large for the contact stiffness).
+    /// The contact penetration exceeded max(g, 1e-6 m) or a displacement is not finite;
+    /// `what` names the likely cause from the evidence ([`divergence_cause`]).
     #[error("simulation diverged at t = {t:.6} s: {what}")]
     Diverged {
         /// Time at which the divergence was detected (s).
@@ -108,6 +108,65 @@ pub struct Run {
     pub outputs: Outputs,
     /// The energy balance, when [`Options::energy`] was set.
     pub energy: Option<EnergyBalance>,
+}
+
+/// dt at or above this share of the stability limit is blamed for a divergence.
+pub const DT_BLAME_SHARE: f64 = 0.8;
+/// A drive force amplitude above this share of K_c·g (what the support pushes back with at
+/// a penetration of one diametral gap) is named as the likely cause of a divergence with a
+/// stable time step. The paper's rig drives with about 0.2 % of it.
+pub const DRIVE_SUSPECT_SHARE: f64 = 0.05;
+
+/// Why a sample diverged, in words, from the evidence: the penetration `delta` (m) reached
+/// against the gap; then, if dt ≥ [`DT_BLAME_SHARE`] × the stability limit, the time step;
+/// otherwise the time step is cleared, and the drive force amplitude
+/// α (2π f)² r (m1 + m2) is compared with K_c·g: above [`DRIVE_SUSPECT_SHARE`] of it, the
+/// drive's values are named (a radius in mm, a mass in g); below, the support and the
+/// modal basis are.
+pub fn divergence_cause(p: &Params, delta: f64) -> String {
+    let gap = p.contact.gap;
+    let reached = if delta.is_finite() {
+        format!("penetration {delta:.3e} m exceeds the diametral gap {gap:.3e} m")
+    } else {
+        format!("the displacement is no longer a finite number (diametral gap {gap:.3e} m)")
+    };
+    let (dt, limit) = (p.time.dt, p.stability_limit());
+    if !(limit.is_finite() && limit > 0.0) || dt >= DT_BLAME_SHARE * limit {
+        let cmp = if limit.is_finite() && limit > 0.0 {
+            format!(
+                "dt = {dt:.2e} s is {} the stability limit {limit:.2e} s",
+                if dt > limit { "above" } else { "close to" }
+            )
+        } else {
+            format!("dt = {dt:.2e} s")
+        };
+        return format!(
+            "{reached}; {cmp}: the time step is probably too large for this contact stiffness (K_c = {:.3e} N/m)",
+            p.contact.kc
+        );
+    }
+    let d = &p.drive;
+    let w = 2.0 * std::f64::consts::PI * d.f_hz;
+    let drive = (d.alpha * w * w * d.r * (d.m1.abs() + d.m2.abs())).abs();
+    let support = p.contact.kc * gap;
+    let head = format!(
+        "{reached}: the motion grew without bound although dt = {dt:.2e} s is below the stability limit {limit:.2e} s, so the time step is not the cause"
+    );
+    if drive.is_finite() && support > 0.0 && drive > DRIVE_SUSPECT_SHARE * support {
+        let far = if drive > support {
+            "far above"
+        } else {
+            "a large share of"
+        };
+        format!(
+            "{head}: the drive force amplitude α·(2πf)²·r·(m1 + m2) = {drive:.2e} N is {far} what this support takes (K_c·g = {support:.2e} N); is `drive.r` ({} m) or a mass (`drive.m1` {} kg, `drive.m2` {} kg) in the wrong unit (mm for m, g for kg), or `support.kc` too small?",
+            d.r, d.m1, d.m2
+        )
+    } else {
+        format!(
+            "{head}, nor is the drive (force amplitude {drive:.2e} N against K_c·g = {support:.2e} N); check the support (`support.kc`, `support.cc`, the gap) and the modal basis for a value in the wrong unit"
+        )
+    }
 }
 
 /// Simulate one sample.
@@ -419,12 +478,7 @@ fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
             for i in (0..V::W).filter(|&i| failed.lane(i)) {
                 error[i] = Some(SimError::Diverged {
                     t: t1,
-                    what: format!(
-                        "penetration {:.3e} m exceeds the diametral gap {:.3e} m (or is not finite); \
-                         the time step is probably too large for this contact stiffness",
-                        cf.delta.lane(i),
-                        ps[i].contact.gap
-                    ),
+                    what: divergence_cause(ps[i], cf.delta.lane(i)),
                 });
                 alive -= 1;
             }

@@ -155,3 +155,83 @@ fn four_samples_are_inconclusive() {
     assert!(html.contains(&r));
     assert_no_nan_inf(&html);
 }
+
+/// A KDE over-fitted to 30 samples (a bandwidth far too small) has many peaks; one regime,
+/// a small spread, and neither the dip test nor the bimodality coefficient finds more than
+/// one peak: inconclusive by `peaks_unconfirmed`, with both tests' values in the reason.
+#[test]
+fn unconfirmed_peaks_are_inconclusive_with_their_reason() {
+    let scratch = Scratch::new("verdict-peaks-unconfirmed");
+    let study = variant(
+        &scratch,
+        "peaks.yaml",
+        &[("cases:", "analysis:\n  bandwidth: {fixed: 0.5}\ncases:")],
+    );
+    let (code, text, c, html) = run(&study, &scratch, "30");
+    assert_eq!(code, Some(0), "{text}");
+    assert_eq!(c["verdict"], "inconclusive", "{c}");
+    assert!(c["modes"].as_u64().unwrap() > 2, "{c}");
+    let r0 = &c["reasons"][0];
+    assert_eq!(r0["rule"], "peaks_unconfirmed", "{c}");
+    assert_eq!(r0["pass"], false);
+    let (p, bc) = (
+        c["dip_p_value"].as_f64().unwrap(),
+        c["bimodality_coefficient"].as_f64().unwrap(),
+    );
+    assert!(p >= 0.05 && bc < 0.555, "p = {p}, BC = {bc}");
+    assert_eq!(r0["value"].as_f64(), Some(p));
+    let r = first_reason(&c);
+    assert!(
+        r.contains(&format!(
+            "peaks, but neither Hartigan's dip test (p = {p:.2}) nor the bimodality coefficient ({bc:.2}, below 0.555) finds more than one: about 120 samples (4 × 30) would settle it"
+        )),
+        "{r}"
+    );
+    assert!(
+        text.contains(&format!("verdict: inconclusive: {r}")),
+        "{text}"
+    );
+    // (the apostrophe of "Hartigan's" is escaped in HTML)
+    assert!(
+        html.contains(&r.replace('\'', "&#x27;")),
+        "the verdict box lacks the reason"
+    );
+    assert_no_nan_inf(&html);
+}
+
+/// `drive.r` typed in millimetres (25 m): the time step is well below the stability limit,
+/// so `check` does not blame it, names the drive instead, and fails (exit 2) because no
+/// case's nominal sample can be simulated.
+#[test]
+fn check_of_a_radius_in_millimetres_names_the_drive_and_exits_2() {
+    let scratch = Scratch::new("verdict-check-r25");
+    let study = variant(&scratch, "r25.yaml", &[("  r: 0.02", "  r: 25")]);
+    let o = wearwork(&["check", &study]);
+    assert_eq!(o.code, Some(2), "{}", o.describe());
+    assert!(!o.stderr.contains("panicked"), "{}", o.describe());
+    let all = o.stdout.clone() + &o.stderr;
+    assert!(!all.contains("time step is probably"), "{all}");
+    assert!(all.contains("so the time step is not the cause"), "{all}");
+    assert!(all.contains("`drive.r` (25 m)"), "{all}");
+    assert!(
+        o.stderr.contains(
+            "error: the nominal sample of case `c1` cannot be simulated, so the study is not usable"
+        ),
+        "{}",
+        o.describe()
+    );
+    // the per-case line still comes first, on standard output
+    assert!(
+        o.stdout.contains("nominal sample: could not be simulated"),
+        "{}",
+        o.describe()
+    );
+    // the same cause in the run's failed samples
+    let (code, _, c, _) = run(&study, &scratch, "4");
+    assert_eq!(code, Some(3));
+    let r = first_reason(&c);
+    assert!(
+        r.contains("the time step is not the cause") && !r.contains("probably too large"),
+        "{r}"
+    );
+}
