@@ -141,10 +141,13 @@ fn summary_has_the_analysis_keys() {
             .iter()
             .map(|r| r["rule"].as_str().unwrap())
             .collect();
-        assert_eq!(
-            rules,
-            ["min_samples", "modes", "dominant_regime", "extremes_ratio"]
-        );
+        // with more peaks than allowed, `peaks_unconfirmed` says whether the dip test or
+        // the bimodality coefficient confirms them
+        let mut expected = vec!["min_samples", "modes", "dominant_regime", "extremes_ratio"];
+        if c["modes"].as_u64().unwrap() > 1 {
+            expected.push("peaks_unconfirmed");
+        }
+        assert_eq!(rules, expected);
         assert!(!reasons[0]["pass"].as_bool().unwrap());
         // one entry per random variable, plus e (x and y vary)
         let names: Vec<&str> = c["sensitivity"]

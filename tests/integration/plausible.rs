@@ -2,7 +2,7 @@
 //! the start of `run`, never an error; silenced by name; the nominal-sample preview of
 //! `check`. The studies are `tests/fixtures/small.yaml` with one value changed.
 
-use crate::support::{Scratch, bad_input, ok, read, small, study};
+use crate::support::{Scratch, bad_input, ok, read, small, study, wearwork};
 use std::path::Path;
 
 /// small.yaml with `from` replaced by `to` (each must be there), written to `dir/name`.
@@ -91,7 +91,16 @@ fn a_random_gap_in_millimetres_warns_at_the_variable() {
 fn a_radius_in_millimetres_warns_at_drive_r() {
     let t = Scratch::new("plausible_r");
     let f = variant(&t, "r.yaml", &[("r: 0.02", "r: 25")]);
-    let o = ok(&["check", &f]);
+    // the warning does not change the exit code; the nominal sample, which diverges with
+    // r = 25 m, does: a study no case of which can be simulated fails `check` (exit 2)
+    let o = wearwork(&["check", &f]);
+    assert_eq!(o.code, Some(2), "{}", o.describe());
+    assert!(
+        o.stderr
+            .contains("error: the nominal sample of case `c1` cannot be simulated"),
+        "{}",
+        o.describe()
+    );
     let w = warnings(&o.stderr);
     assert_eq!(w.len(), 1, "{}", o.describe());
     assert!(
