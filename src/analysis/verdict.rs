@@ -1042,7 +1042,6 @@ mod decide_tests {
         );
         let zeros = [0.0; 5];
         let nc = vec!["no_contact".to_string(); 5];
-        let sliding = vec!["impact_sliding".to_string(); 5];
         let v = decide(
             &rules,
             1,
@@ -1087,7 +1086,7 @@ mod decide_tests {
             f64::INFINITY,
             &DecideInput {
                 response: &zeros,
-                regimes: Some(&sliding),
+                regimes: None,
                 failed: 0,
                 ..base
             },
