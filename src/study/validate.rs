@@ -354,6 +354,14 @@ pub fn study(s: &Study) -> Vec<Diagnostic> {
         "analysis.verdict.max_extremes_ratio",
         a.verdict.max_extremes_ratio,
     );
+    c.fraction("analysis.verdict.max_flip_share", a.verdict.max_flip_share);
+    if a.verdict.min_samples == 0 {
+        c.err(
+            "analysis.verdict.min_samples",
+            "must be at least 1".into(),
+            "the fewest successful samples a verdict rests on, e.g. 30",
+        );
+    }
     if a.verdict.max_modes == 0 {
         c.err(
             "analysis.verdict.max_modes",

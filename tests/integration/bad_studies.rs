@@ -327,6 +327,19 @@ const BAD_STUDIES: &[BadStudy] = &[
         Some(29),
         "invalid type: integer `3`",
     ),
+    // --- the verdict's own settings
+    b(
+        "verdict_flip.yaml",
+        "`analysis.verdict.max_flip_share`",
+        Some(34),
+        "must be a fraction in [0, 1], got 1.5",
+    ),
+    b(
+        "verdict_min.yaml",
+        "`analysis.verdict.min_samples`",
+        Some(34),
+        "must be at least 1",
+    ),
     // --- wrong types of sections and enums: what was expected, with its keys or variants
     b(
         "struct_got_sequence.yaml",
