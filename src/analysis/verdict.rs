@@ -567,7 +567,8 @@ pub fn decide(
                 rules.min_samples as f64,
                 false,
                 format!(
-                    "only {n} successful samples, fewer than the {} the verdict needs (analysis.verdict.min_samples): run at least {} samples to settle it",
+                    "only {n} successful sample{}, fewer than the {} the verdict needs (analysis.verdict.min_samples): run at least {} samples to settle it",
+                    if n == 1 { "" } else { "s" },
                     rules.min_samples,
                     rules.min_samples + input.failed
                 ),

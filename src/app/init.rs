@@ -57,7 +57,7 @@ pub fn execute(args: &InitArgs, out: &mut impl Write) -> Result<ExitCode, AppErr
         out,
         "wrote {p}: a starting study with a {} basis; replace its example values with your rig's \
          (ASSUMPTION marks the choices to state), then `wearwork check {p}` and \
-         `wearwork run {p} --samples 20`",
+         `wearwork run {p} --samples 40`",
         args.basis.name()
     )?;
     Ok(ExitCode::SUCCESS)

@@ -205,8 +205,14 @@ pub fn study(s: &Study) -> Vec<Diagnostic> {
     c.finite("support.y", s.support.y);
     let e = s.support.x.hypot(s.support.y);
     if s.support.gap > 0.0 && e.is_finite() && e >= 0.5 * s.support.gap {
+        // blamed on the larger of the two offsets
+        let key = if s.support.y.abs() > s.support.x.abs() {
+            "support.y"
+        } else {
+            "support.x"
+        };
         c.err(
-            "support.x",
+            key,
             format!(
                 "the support offset sqrt(x² + y²) = {e:.3e} m is not inside the radial clearance g/2 = {:.3e} m: the tube would rest pressed on the support",
                 0.5 * s.support.gap

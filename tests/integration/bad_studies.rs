@@ -327,6 +327,13 @@ const BAD_STUDIES: &[BadStudy] = &[
         Some(29),
         "invalid type: integer `3`",
     ),
+    // --- an offset outside the clearance is blamed on the larger of x and y
+    b(
+        "offset_y_outside.yaml",
+        "`support.y`",
+        Some(13),
+        "is not inside the radial clearance g/2",
+    ),
     // --- the verdict's own settings
     b(
         "verdict_flip.yaml",

@@ -8,7 +8,7 @@
 # Units: SI (m, kg, s, N, Pa) except keys ending in _hz (hertz) and _deg (degrees);
 # damping ratios xi are fractions (0.0037 = 0.37 %). Every key is described in
 # docs/STUDY.md. Next: `wearwork check FILE` (validation and a preview of the nominal
-# sample), then `wearwork run FILE --samples 20` for a first look, then the full run.
+# sample), then `wearwork run FILE --samples 40` for a first look, then the full run.
 
 # Short name: the output folder is reports/<name>/ (letters, digits, _ and -).
 name: my_study
