@@ -14,7 +14,8 @@ pub struct Shared {
     /// expectation needs more; calibrate: `calibration.samples`; bench --quick: 20).
     #[arg(long, global = true, value_name = "N")]
     pub samples: Option<u64>,
-    /// Worker threads (default: all cores).
+    /// Worker threads (default: SLURM_CPUS_PER_TASK when set, else every CPU this process
+    /// may run on).
     #[arg(long, global = true, value_name = "N")]
     pub threads: Option<usize>,
     /// Output folder (run: reports/<study name>/, a shard: …/shard-I-of-N/; regress:
@@ -78,8 +79,10 @@ pub struct RunArgs {
     /// Run only this case.
     #[arg(long, value_name = "NAME")]
     pub case: Option<String>,
-    /// Run only shard I of N (indices i with i mod N = I), into its own folder.
-    #[arg(long, value_name = "I/N")]
+    /// Run only shard I of N (indices i with i mod N = I), into its own folder; `auto`:
+    /// the task of a SLURM job array (SLURM_ARRAY_TASK_ID − SLURM_ARRAY_TASK_MIN of
+    /// SLURM_ARRAY_TASK_COUNT).
+    #[arg(long, value_name = "I/N|auto")]
     pub shard: Option<String>,
     /// The shared flags, copied in by the dispatch.
     #[arg(skip)]

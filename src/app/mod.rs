@@ -18,6 +18,7 @@ pub mod regress;
 pub mod report;
 pub mod run;
 pub mod simulate;
+pub mod slurm;
 
 pub use error::AppError;
 

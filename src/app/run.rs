@@ -28,13 +28,17 @@ pub fn execute(args: &RunArgs, out: &mut impl Write) -> Result<ExitCode, AppErro
     let shard = args
         .shard
         .as_deref()
-        .map(runner::Shard::parse)
-        .transpose()
-        .map_err(runner::RunError::Options)?;
+        .map(|v| super::slurm::shard(v, &super::slurm::env))
+        .transpose()?;
+    // a SLURM task runs on the CPUs it was given
+    let threads = match sh.threads {
+        Some(t) => Some(t),
+        None => super::slurm::threads(&super::slurm::env)?,
+    };
     let opts = runner::RunOptions {
         case: args.case.clone(),
         samples: sh.samples,
-        threads: sh.threads,
+        threads,
         out: sh.out.clone(),
         sets,
         set_args: sh.sets.clone(),

@@ -14,6 +14,7 @@ mod physics;
 mod plausible;
 mod report;
 mod runner;
+mod slurm;
 mod studies;
 mod support;
 mod tables;

@@ -30,6 +30,16 @@ pub(crate) const SAMPLE_SECONDS: &str = "WEARWORK_TEST_SAMPLE_SECONDS";
 /// each child unless a test sets it.
 pub(crate) const HOOKS: [&str; 4] = [ABORT, PAUSE, DISK, SAMPLE_SECONDS];
 
+/// The variables of a SLURM job that change a run's defaults (`--shard auto`, the thread
+/// count): removed from every child's environment, so that the suite means the same
+/// inside a SLURM job.
+pub(crate) const SLURM_VARS: [&str; 4] = [
+    "SLURM_ARRAY_TASK_ID",
+    "SLURM_ARRAY_TASK_MIN",
+    "SLURM_ARRAY_TASK_COUNT",
+    "SLURM_CPUS_PER_TASK",
+];
+
 /// A file under `tests/fixtures`, as a string for the command line.
 pub(crate) fn fixture(p: &str) -> String {
     format!("{FIXTURES}/{p}")
@@ -90,7 +100,7 @@ fn out(status: ExitStatus, stdout: Vec<u8>, stderr: Vec<u8>) -> Out {
 pub(crate) fn command(args: &[&str]) -> Command {
     let mut cmd = Command::new(BIN);
     cmd.args(args);
-    for h in HOOKS {
+    for h in HOOKS.iter().chain(&SLURM_VARS) {
         cmd.env_remove(h);
     }
     cmd
@@ -107,7 +117,7 @@ pub(crate) const NOBODY: u32 = 65534;
 pub(crate) fn command_as(bin: &Path, args: &[&str], user: Option<u32>) -> Command {
     let mut cmd = Command::new(bin);
     cmd.args(args);
-    for h in HOOKS {
+    for h in HOOKS.iter().chain(&SLURM_VARS) {
         cmd.env_remove(h);
     }
     #[cfg(unix)]

@@ -1,0 +1,138 @@
+//! What a SLURM job array tells a task through its environment: which shard it is
+//! (`--shard auto`: `SLURM_ARRAY_TASK_ID` − `SLURM_ARRAY_TASK_MIN` of
+//! `SLURM_ARRAY_TASK_COUNT`) and how many CPUs it was given (`SLURM_CPUS_PER_TASK`, the
+//! default of `--threads`). Read here, in the application layer; the runner takes plain
+//! values.
+
+use super::AppError;
+use crate::runner::Shard;
+
+/// One variable of the environment, through `get` (the process environment in use, a map
+/// in tests).
+fn number(get: &dyn Fn(&str) -> Option<String>, name: &str) -> Result<Option<u64>, AppError> {
+    match get(name) {
+        None => Ok(None),
+        Some(v) => v.trim().parse::<u64>().map(Some).map_err(|_| {
+            AppError::Usage(format!(
+                "{name}={v}: expected a whole number (SLURM sets it; is the environment edited?)"
+            ))
+        }),
+    }
+}
+
+/// The shard of `--shard VALUE`: `I/N`, or `auto` for the SLURM array task.
+pub fn shard(value: &str, get: &dyn Fn(&str) -> Option<String>) -> Result<Shard, AppError> {
+    if value.trim() != "auto" {
+        return Shard::parse(value).map_err(AppError::Usage);
+    }
+    let (Some(id), Some(count)) = (
+        number(get, "SLURM_ARRAY_TASK_ID")?,
+        number(get, "SLURM_ARRAY_TASK_COUNT")?,
+    ) else {
+        return Err(AppError::Usage(
+            "--shard auto: SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT are not set: this is not a task of a SLURM job array (sbatch --array=0-N); outside an array give --shard I/N".into(),
+        ));
+    };
+    let min = number(get, "SLURM_ARRAY_TASK_MIN")?.unwrap_or(0);
+    if id < min || id - min >= count {
+        return Err(AppError::Usage(format!(
+            "--shard auto: task {id} is not one of the {count} tasks of the array starting at {min}; an array for wearwork runs consecutive tasks (sbatch --array=0-{}), without a step",
+            count.saturating_sub(1)
+        )));
+    }
+    Shard::parse(&format!("{}/{count}", id - min)).map_err(AppError::Usage)
+}
+
+/// The default worker count: `SLURM_CPUS_PER_TASK` when SLURM set it (None otherwise: the
+/// runner then uses the CPUs this process may run on).
+pub fn threads(get: &dyn Fn(&str) -> Option<String>) -> Result<Option<usize>, AppError> {
+    match number(get, "SLURM_CPUS_PER_TASK")? {
+        Some(0) => Err(AppError::Usage(
+            "SLURM_CPUS_PER_TASK=0: at least one CPU is needed".into(),
+        )),
+        Some(n) => Ok(Some(n as usize)),
+        None => Ok(None),
+    }
+}
+
+/// The process environment, for [`shard`] and [`threads`].
+pub fn env(name: &str) -> Option<String> {
+    std::env::var(name).ok()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn vars(list: &[(&str, &str)]) -> impl Fn(&str) -> Option<String> {
+        let list: Vec<(String, String)> = list
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect();
+        move |name| list.iter().find(|(k, _)| k == name).map(|(_, v)| v.clone())
+    }
+
+    #[test]
+    fn auto_is_the_array_task() {
+        let s = shard(
+            "auto",
+            &vars(&[
+                ("SLURM_ARRAY_TASK_ID", "3"),
+                ("SLURM_ARRAY_TASK_COUNT", "4"),
+            ]),
+        )
+        .unwrap();
+        assert_eq!((s.index, s.count), (3, 4));
+        // an array that starts at 1
+        let s = shard(
+            "auto",
+            &vars(&[
+                ("SLURM_ARRAY_TASK_ID", "1"),
+                ("SLURM_ARRAY_TASK_MIN", "1"),
+                ("SLURM_ARRAY_TASK_COUNT", "4"),
+            ]),
+        )
+        .unwrap();
+        assert_eq!((s.index, s.count), (0, 4));
+        // I/N as before, whatever the environment
+        let s = shard("2/5", &vars(&[])).unwrap();
+        assert_eq!((s.index, s.count), (2, 5));
+    }
+
+    #[test]
+    fn auto_outside_an_array_or_with_a_bad_task_is_an_error() {
+        let e = shard("auto", &vars(&[])).unwrap_err().to_string();
+        assert!(e.contains("not a task of a SLURM job array"), "{e}");
+        let e = shard(
+            "auto",
+            &vars(&[
+                ("SLURM_ARRAY_TASK_ID", "7"),
+                ("SLURM_ARRAY_TASK_COUNT", "4"),
+            ]),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("task 7 is not one of the 4 tasks"), "{e}");
+        let e = shard(
+            "auto",
+            &vars(&[
+                ("SLURM_ARRAY_TASK_ID", "x"),
+                ("SLURM_ARRAY_TASK_COUNT", "4"),
+            ]),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("SLURM_ARRAY_TASK_ID=x"), "{e}");
+    }
+
+    #[test]
+    fn threads_follow_slurm_cpus_per_task() {
+        assert_eq!(
+            threads(&vars(&[("SLURM_CPUS_PER_TASK", "1")])).unwrap(),
+            Some(1)
+        );
+        assert_eq!(threads(&vars(&[])).unwrap(), None);
+        assert!(threads(&vars(&[("SLURM_CPUS_PER_TASK", "0")])).is_err());
+        assert!(threads(&vars(&[("SLURM_CPUS_PER_TASK", "two")])).is_err());
+    }
+}
