@@ -1,9 +1,20 @@
 //! The scorecard: each expectation of a study ([`Expectation`], the `expect:` block)
 //! measured on the analysed cases of a run, with its band and outcome.
 
+mod resample;
 mod spec;
 
 pub use spec::{Band, Expectation, Measure, Statistic};
+
+/// Bootstrap resamples of a case's samples behind each row's pass probability. With 200,
+/// a probability near the 0.9 threshold has a standard error of √(0.9 · 0.1 / 200) ≈ 0.021
+/// from the resampling alone, and the probabilities are multiples of 0.005.
+pub const RESAMPLES: usize = 200;
+/// A row is reproduced only when it passes in at least this share of the resamples.
+pub const CONFIDENT_PASS: f64 = 0.9;
+/// A row is confidently not reproduced when it passes in fewer than this share of the
+/// resamples; between the two it is fragile.
+pub const CONFIDENT_FAIL: f64 = 0.1;
 
 use super::pdf::quantile;
 use super::{AnalysisSettings, CaseAnalysis, Samples};
@@ -27,13 +38,19 @@ pub struct CaseData<'a> {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Status {
-    /// Inside the band.
+    /// Inside the band, and in at least [`CONFIDENT_PASS`] of the resamples.
     Pass,
-    /// Outside the band: a regression (or a result never reproduced and not declared so).
+    /// Outside the band, and in fewer than [`CONFIDENT_FAIL`] of the resamples inside it: a
+    /// regression (or a result never reproduced and not declared so).
     Fail,
+    /// Neither confidently reproduced nor confidently not: the row passes in between
+    /// [`CONFIDENT_FAIL`] and [`CONFIDENT_PASS`] of the resamples (or its value and its
+    /// resamples disagree). Counted apart; it does not fail `wearwork regress`.
+    Fragile,
     /// Outside the band, and declared not reproduced (`known_failure`).
     KnownFailure,
-    /// Declared not reproduced, but inside the band: the declaration is out of date.
+    /// Declared not reproduced, but inside the band in at least [`CONFIDENT_PASS`] of the
+    /// resamples: the declaration is out of date.
     UnexpectedPass,
     /// Could not be measured on this run (case not run, too few samples).
     NotEvaluated,
@@ -45,14 +62,63 @@ impl Status {
         match self {
             Status::Pass => "reproduced",
             Status::Fail => "NOT reproduced",
+            Status::Fragile => "fragile",
             Status::KnownFailure => "not reproduced (known)",
             Status::UnexpectedPass => "reproduced, but marked known failure",
             Status::NotEvaluated => "not evaluated",
         }
     }
-    /// Does this outcome let `wearwork regress` pass?
+    /// Does this outcome let `wearwork regress` pass? (A fragile row does: only a
+    /// confident outcome fails the gate.)
     pub fn gate_ok(self) -> bool {
-        matches!(self, Status::Pass | Status::KnownFailure)
+        matches!(self, Status::Pass | Status::KnownFailure | Status::Fragile)
+    }
+}
+
+/// The outcome of a row from its measured value (`inside` the band or not), its pass
+/// probability under resampling (None: the row is not resampled, and its value decides
+/// alone) and whether it is a declared known failure: reproduced only when inside with
+/// p ≥ [`CONFIDENT_PASS`]; not reproduced only when outside with p < [`CONFIDENT_FAIL`];
+/// fragile otherwise (including a value and resamples that disagree). A known failure is
+/// an unexpected pass when it would be reproduced, a known failure otherwise.
+pub fn status_of(inside: bool, p: Option<f64>, known: bool) -> Status {
+    status_of_runs(inside, !inside, p, known)
+}
+
+/// [`status_of`] over several runs: `all_inside` / `all_outside` say whether every run's
+/// value is inside / outside the band (neither: the runs disagree).
+fn status_of_runs(all_inside: bool, all_outside: bool, p: Option<f64>, known: bool) -> Status {
+    let pass = all_inside && p.is_none_or(|p| p >= CONFIDENT_PASS);
+    let fail = all_outside && p.is_none_or(|p| p < CONFIDENT_FAIL);
+    match (known, pass, fail) {
+        (true, true, _) => Status::UnexpectedPass,
+        (true, false, _) => Status::KnownFailure,
+        (false, true, _) => Status::Pass,
+        (false, false, true) => Status::Fail,
+        (false, false, false) => Status::Fragile,
+    }
+}
+
+/// A pass probability in words: "passes in 87 % of 200 resamples", "in all 200", "in none
+/// of 200".
+pub fn confidence_words(p: f64, resamples: usize) -> String {
+    if p >= 1.0 {
+        format!("passes in all {resamples} resamples")
+    } else if p <= 0.0 {
+        format!("passes in none of {resamples} resamples")
+    } else {
+        format!("passes in {} % of {resamples} resamples", percent(p))
+    }
+}
+
+/// 100 p with one decimal only where it has one (87, 89.5), never rounded across a
+/// threshold.
+fn percent(p: f64) -> String {
+    let t = (1000.0 * p).round() / 10.0;
+    if t.fract() == 0.0 {
+        format!("{t:.0}")
+    } else {
+        format!("{t:.1}")
     }
 }
 
@@ -81,6 +147,22 @@ pub struct Outcome {
     pub detail: String,
     /// The declared reason the result is not reproduced (`known_failure`), if any.
     pub known_failure: Option<String>,
+    /// Whether the measured value is inside the band (of every run, for a combined card).
+    #[serde(default)]
+    pub inside: bool,
+    /// Share of the bootstrap resamples of the case's samples in which the row passes
+    /// (None: not resampled, [`Outcome::confidence`] says why); for a combined card the
+    /// mean over the runs.
+    #[serde(default)]
+    pub pass_probability: Option<f64>,
+    /// The pass probability in words ("passes in 87 % of 200 resamples"), or why the row has
+    /// none.
+    #[serde(default)]
+    pub confidence: String,
+    /// A combined card's ([`combine_seeds`]) pass probability of each run, in the runs'
+    /// order; empty for one run.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub per_seed: Vec<Option<f64>>,
 }
 
 /// Every expectation's outcome, and whether the whole passes the regression gate.
@@ -92,14 +174,21 @@ pub struct Scorecard {
     pub reproduced: usize,
     /// How many outcomes are [`Status::Fail`].
     pub failed: usize,
+    /// How many outcomes are [`Status::Fragile`].
+    #[serde(default)]
+    pub fragile: usize,
     /// How many outcomes are [`Status::KnownFailure`].
     pub known_failures: usize,
     /// How many outcomes are [`Status::UnexpectedPass`].
     pub unexpected_passes: usize,
     /// How many outcomes are [`Status::NotEvaluated`].
     pub not_evaluated: usize,
-    /// True when every outcome is reproduced or a declared known failure.
+    /// True when no outcome is confidently lost: every one is reproduced, fragile or a
+    /// declared known failure.
     pub gate: bool,
+    /// Bootstrap resamples per case behind the pass probabilities ([`RESAMPLES`]).
+    #[serde(default)]
+    pub resamples: usize,
 }
 
 impl Scorecard {
@@ -111,6 +200,7 @@ impl Scorecard {
             self.outcomes.len()
         );
         for (n, what) in [
+            (self.fragile, "fragile"),
             (self.known_failures, "known failures"),
             (self.failed, "FAILED"),
             (
@@ -153,6 +243,79 @@ fn median_of(mut v: Vec<f64>) -> Option<f64> {
     }
     v.sort_by(f64::total_cmp);
     Some(quantile(&v, 0.5))
+}
+
+/// Median W̄ of the samples in regime `r` (None: no sample is).
+fn regime_median(response: &[f64], regimes: &[&str], r: &str) -> Option<f64> {
+    median_of(
+        response
+            .iter()
+            .zip(regimes)
+            .filter(|(_, g)| **g == r)
+            .map(|(w, _)| *w)
+            .collect(),
+    )
+}
+
+/// W̄ of the highest representative / W̄ of the lowest (labels in ascending W̄: the last
+/// over A; None with fewer than two).
+fn representative_ratio(wbar: &[f64]) -> Option<f64> {
+    match wbar {
+        [lo, .., hi] => Some(hi / lo),
+        _ => None,
+    }
+}
+
+/// The 95 % bootstrap band of each statistic over the whole response `y`: (statistic,
+/// lower end, upper end), from `stream(seed, "expect-converged", 0)`.
+fn converged_bands(y: &[f64], statistics: &[Statistic], st: &AnalysisSettings) -> Vec<[f64; 3]> {
+    let mut all = y.to_vec();
+    all.sort_by(f64::total_cmp);
+    let n = all.len();
+    let nb = st.bootstrap.max(200);
+    let mut boot: Vec<Vec<f64>> = vec![Vec::with_capacity(nb); statistics.len()];
+    let mut rng = stream(st.seed, "expect-converged", 0);
+    let mut buf = Vec::with_capacity(n);
+    for _ in 0..nb {
+        buf.clear();
+        for _ in 0..n {
+            buf.push(y[(rng.next_u64() % n as u64) as usize]);
+        }
+        buf.sort_by(f64::total_cmp);
+        for (k, s) in statistics.iter().enumerate() {
+            boot[k].push(statistic(&buf, *s));
+        }
+    }
+    statistics
+        .iter()
+        .zip(boot)
+        .map(|(s, mut b)| {
+            b.sort_by(f64::total_cmp);
+            [
+                statistic(&all, *s),
+                quantile(&b, 0.025),
+                quantile(&b, 0.975),
+            ]
+        })
+        .collect()
+}
+
+/// Distance of `v` from the reference `r` in half-widths of the band [lo, hi] on its
+/// side (≤ 1 inside; ∞ on a side of zero width).
+fn band_distance(v: f64, r: f64, lo: f64, hi: f64) -> f64 {
+    if v >= r {
+        if hi > r {
+            (v - r) / (hi - r)
+        } else if v > r {
+            f64::INFINITY
+        } else {
+            0.0
+        }
+    } else if r > lo {
+        (r - v) / (r - lo)
+    } else {
+        f64::INFINITY
+    }
 }
 
 fn statistic(sorted: &[f64], s: Statistic) -> f64 {
@@ -237,16 +400,8 @@ fn measure(e: &Expectation, c: &CaseData) -> Measured {
             let Some(regimes) = &s.regimes else {
                 return Err((Status::NotEvaluated, "no motion regimes in this run".into()));
             };
-            let of = |r: &str| {
-                median_of(
-                    s.response
-                        .iter()
-                        .zip(regimes)
-                        .filter(|(_, g)| *g == r)
-                        .map(|(w, _)| *w)
-                        .collect(),
-                )
-            };
+            let regimes: Vec<&str> = regimes.iter().map(String::as_str).collect();
+            let of = |r: &str| regime_median(&s.response, &regimes, r);
             match (of(high), of(low)) {
                 (Some(h), Some(l)) => num(
                     h / l,
@@ -270,6 +425,31 @@ fn measure(e: &Expectation, c: &CaseData) -> Measured {
                         format!("no sample is {}", missing.join(" or ")),
                     ))
                 }
+            }
+        }
+        Measure::RepresentativeRatio => {
+            let reps = &a.representatives;
+            let w: Vec<f64> = reps.iter().map(|r| r.wbar).collect();
+            match (representative_ratio(&w), reps.first(), reps.last()) {
+                (Some(x), Some(lo), Some(hi)) => num(
+                    x,
+                    format!(
+                        "{} ({}, {}) {} mW / {} ({}, {}) {} mW",
+                        hi.label,
+                        hi.role,
+                        hi.regime.replace('_', "-"),
+                        show(hi.wbar),
+                        lo.label,
+                        lo.role,
+                        lo.regime.replace('_', "-"),
+                        show(lo.wbar)
+                    ),
+                ),
+                _ => Ok((
+                    None,
+                    "—".into(),
+                    format!("{} representative(s): no ratio", reps.len()),
+                )),
             }
         }
         Measure::RepresentativeRegimes => {
@@ -335,46 +515,17 @@ fn measure(e: &Expectation, c: &CaseData) -> Measured {
                     ),
                 ));
             }
-            let mut all = y.clone();
-            all.sort_by(f64::total_cmp);
+            let n = y.len();
             let mut pre = y[..*at].to_vec();
             pre.sort_by(f64::total_cmp);
-            let n = all.len();
-            let nb = c.settings.bootstrap.max(200);
-            let mut boot: Vec<Vec<f64>> = vec![Vec::with_capacity(nb); statistics.len()];
-            let mut rng = stream(c.settings.seed, "expect-converged", 0);
-            let mut buf = Vec::with_capacity(n);
-            for _ in 0..nb {
-                buf.clear();
-                for _ in 0..n {
-                    buf.push(y[(rng.next_u64() % n as u64) as usize]);
-                }
-                buf.sort_by(f64::total_cmp);
-                for (k, st) in statistics.iter().enumerate() {
-                    boot[k].push(statistic(&buf, *st));
-                }
-            }
             let mut worst: f64 = 0.0;
             let mut parts = Vec::new();
-            for (k, st) in statistics.iter().enumerate() {
-                boot[k].sort_by(f64::total_cmp);
-                let (lo, hi) = (quantile(&boot[k], 0.025), quantile(&boot[k], 0.975));
-                let r = statistic(&all, *st);
+            for (st, [r, lo, hi]) in statistics
+                .iter()
+                .zip(converged_bands(y, statistics, c.settings))
+            {
                 let v = statistic(&pre, *st);
-                let d = if v >= r {
-                    if hi > r {
-                        (v - r) / (hi - r)
-                    } else if v > r {
-                        f64::INFINITY
-                    } else {
-                        0.0
-                    }
-                } else if r > lo {
-                    (r - v) / (r - lo)
-                } else {
-                    f64::INFINITY
-                };
-                worst = worst.max(d);
+                worst = worst.max(band_distance(v, r, lo, hi));
                 parts.push(format!(
                     "{} {} mW vs {} mW [{}, {}]",
                     st.name(),
@@ -392,40 +543,67 @@ fn measure(e: &Expectation, c: &CaseData) -> Measured {
     }
 }
 
-/// Measure every expectation on the cases of a run.
+/// Measure every expectation on the cases of a run, each with its pass probability over
+/// [`RESAMPLES`] bootstrap resamples of its case's samples ([`resample`]).
 pub fn evaluate(expect: &[Expectation], cases: &[CaseData]) -> Scorecard {
-    let mut sc = Scorecard::default();
-    for e in expect {
-        let m = match cases.iter().find(|c| c.name == e.case) {
+    evaluate_with(expect, cases, RESAMPLES)
+}
+
+/// [`evaluate`] with `resamples` bootstrap resamples per case (0: no pass probability).
+pub fn evaluate_with(expect: &[Expectation], cases: &[CaseData], resamples: usize) -> Scorecard {
+    let measured: Vec<Measured> = expect
+        .iter()
+        .map(|e| match cases.iter().find(|c| c.name == e.case) {
             Some(c) => measure(e, c),
             None => Err((
                 Status::NotEvaluated,
                 format!("case {:?} is not in this run", e.case),
             )),
-        };
-        let (value, reproduced, detail, status) = match m {
+        })
+        .collect();
+    // the pass probabilities, one case at a time (its resamples shared by its rows)
+    let mut probability: Vec<Option<Result<f64, String>>> = vec![None; expect.len()];
+    for c in cases {
+        let rows: Vec<usize> = (0..expect.len())
+            .filter(|&i| expect[i].case == c.name && measured[i].is_ok())
+            .collect();
+        if rows.is_empty() || resamples == 0 {
+            continue;
+        }
+        let es: Vec<&Expectation> = rows.iter().map(|&i| &expect[i]).collect();
+        for (i, p) in rows.iter().zip(resample::probabilities(&es, c, resamples)) {
+            probability[*i] = Some(p);
+        }
+    }
+    let mut sc = Scorecard {
+        resamples,
+        ..Default::default()
+    };
+    for ((e, m), p) in expect.iter().zip(measured).zip(probability) {
+        let (value, reproduced, detail, inside, status, p, confidence) = match m {
             Ok((value, shown, detail)) => {
                 let inside = match (&e.measure, &e.band.equals) {
                     (Measure::Verdict, Some(want)) => &shown == want,
                     _ => value.is_some_and(|v| e.band.contains(v)),
                 };
-                let status = match (inside, e.known_failure.is_some()) {
-                    (true, false) => Status::Pass,
-                    (true, true) => Status::UnexpectedPass,
-                    (false, false) => Status::Fail,
-                    (false, true) => Status::KnownFailure,
+                let (p, confidence) = match p {
+                    Some(Ok(p)) => (Some(p), confidence_words(p, resamples)),
+                    Some(Err(why)) => (None, format!("no pass probability: {why}")),
+                    None => (None, "no pass probability: no resamples".into()),
                 };
-                (value, shown, detail, status)
+                let status = status_of(inside, p, e.known_failure.is_some());
+                (value, shown, detail, inside, status, p, confidence)
             }
-            Err((status, detail)) => (None, "—".into(), detail, status),
+            Err((status, detail)) => (
+                None,
+                "—".into(),
+                detail,
+                false,
+                status,
+                None,
+                "not measured, so not resampled".into(),
+            ),
         };
-        match status {
-            Status::Pass => sc.reproduced += 1,
-            Status::Fail => sc.failed += 1,
-            Status::KnownFailure => sc.known_failures += 1,
-            Status::UnexpectedPass => sc.unexpected_passes += 1,
-            Status::NotEvaluated => sc.not_evaluated += 1,
-        }
         sc.outcomes.push(Outcome {
             id: e.id.clone(),
             case: e.case.clone(),
@@ -438,15 +616,120 @@ pub fn evaluate(expect: &[Expectation], cases: &[CaseData]) -> Scorecard {
             status,
             detail,
             known_failure: e.known_failure.clone(),
+            inside,
+            pass_probability: p,
+            confidence,
+            per_seed: Vec::new(),
         });
     }
-    sc.gate = sc.outcomes.iter().all(|o| o.status.gate_ok());
+    tally(&mut sc);
     sc
 }
 
-/// The scorecard as a text table (what `wearwork regress` prints).
+/// The counts and the gate of a scorecard from its outcomes.
+fn tally(sc: &mut Scorecard) {
+    let count = |s: Status| sc.outcomes.iter().filter(|o| o.status == s).count();
+    sc.reproduced = count(Status::Pass);
+    sc.failed = count(Status::Fail);
+    sc.fragile = count(Status::Fragile);
+    sc.known_failures = count(Status::KnownFailure);
+    sc.unexpected_passes = count(Status::UnexpectedPass);
+    sc.not_evaluated = count(Status::NotEvaluated);
+    sc.gate = sc.outcomes.iter().all(|o| o.status.gate_ok());
+}
+
+/// One calibration point over several seeds: the scorecards of the same study run with
+/// different seeds (same expectations, in the same order) combined into one. Each row's
+/// pass probability is the mean of the runs' probabilities (every run resampled the same
+/// number of times, so it is the share of all their resamples that pass), the runs' own
+/// values kept in [`Outcome::per_seed`]; its value is the mean of the runs' values, its
+/// shown value and detail those of each run ("run 1: …; run 2: …"). The status follows
+/// [`status_of`] over the runs: reproduced only when every run's value is inside the band
+/// and the mean probability is at least [`CONFIDENT_PASS`], not reproduced only when every
+/// run's value is outside and the mean is below [`CONFIDENT_FAIL`], fragile otherwise; a
+/// row not evaluated in some run is not evaluated, and a row without a probability in
+/// some run has none (its values decide). Rows are those of the first card; one missing
+/// from another card is not evaluated. No card: an empty scorecard.
+pub fn combine_seeds(cards: &[Scorecard]) -> Scorecard {
+    let Some(first) = cards.first() else {
+        return Scorecard::default();
+    };
+    let mut sc = Scorecard {
+        resamples: first.resamples,
+        ..Default::default()
+    };
+    let runs = cards.len();
+    for o in &first.outcomes {
+        let rows: Vec<Option<&Outcome>> = cards
+            .iter()
+            .map(|c| c.outcomes.iter().find(|x| x.id == o.id))
+            .collect();
+        let per_seed: Vec<Option<f64>> = rows
+            .iter()
+            .map(|r| r.and_then(|r| r.pass_probability))
+            .collect();
+        let evaluated = rows
+            .iter()
+            .all(|r| r.is_some_and(|r| r.status != Status::NotEvaluated));
+        let p = per_seed
+            .iter()
+            .copied()
+            .collect::<Option<Vec<f64>>>()
+            .map(|v| v.iter().sum::<f64>() / v.len() as f64);
+        let values: Option<Vec<f64>> = rows.iter().map(|r| r.and_then(|r| r.value)).collect();
+        let each = |f: &dyn Fn(&Outcome) -> String| {
+            rows.iter()
+                .map(|r| r.map_or_else(|| "—".to_string(), f))
+                .collect::<Vec<_>>()
+        };
+        let all_inside = rows.iter().all(|r| r.is_some_and(|r| r.inside));
+        let all_outside = rows.iter().all(|r| r.is_some_and(|r| !r.inside));
+        let status = if evaluated {
+            status_of_runs(all_inside, all_outside, p, o.known_failure.is_some())
+        } else {
+            Status::NotEvaluated
+        };
+        let confidence = match p {
+            Some(p) => format!(
+                "{} on average over {runs} runs ({})",
+                confidence_words(p, sc.resamples),
+                per_seed
+                    .iter()
+                    .map(|q| q.map_or("—".into(), |q| format!("{} %", percent(q))))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+            None => format!(
+                "no pass probability in every run: {}",
+                each(&|r: &Outcome| r.confidence.clone()).join("; ")
+            ),
+        };
+        sc.outcomes.push(Outcome {
+            value: values.map(|v| v.iter().sum::<f64>() / v.len() as f64),
+            reproduced: each(&|r: &Outcome| r.reproduced.clone()).join(" / "),
+            status,
+            detail: each(&|r: &Outcome| r.detail.clone())
+                .iter()
+                .enumerate()
+                .map(|(k, d)| format!("run {}: {d}", k + 1))
+                .collect::<Vec<_>>()
+                .join("; "),
+            inside: all_inside,
+            pass_probability: p,
+            confidence,
+            per_seed,
+            ..o.clone()
+        });
+    }
+    tally(&mut sc);
+    sc
+}
+
+/// The scorecard as a text table (what `wearwork regress` prints): each row with its
+/// outcome and the share of resamples in which it passes; below it, the rows that are not
+/// plainly reproduced (fragile, not reproduced, known failures …) with their detail.
 pub fn text_table(sc: &Scorecard) -> String {
-    let rows: Vec<[String; 6]> = sc
+    let rows: Vec<[String; 7]> = sc
         .outcomes
         .iter()
         .map(|o| {
@@ -456,6 +739,8 @@ pub fn text_table(sc: &Scorecard) -> String {
                 o.published.clone(),
                 o.reproduced.clone(),
                 o.band.clone(),
+                o.pass_probability
+                    .map_or_else(|| "—".to_string(), |p| format!("{} %", percent(p))),
                 o.status.label().to_string(),
             ]
         })
@@ -466,6 +751,7 @@ pub fn text_table(sc: &Scorecard) -> String {
         "published",
         "reproduced",
         "band",
+        "passes",
         "outcome",
     ];
     let width = |k: usize| {
@@ -476,7 +762,7 @@ pub fn text_table(sc: &Scorecard) -> String {
             .unwrap_or(0)
             .min(if k == 2 { 48 } else { 40 })
     };
-    let w: Vec<usize> = (0..6).map(width).collect();
+    let w: Vec<usize> = (0..head.len()).map(width).collect();
     let cell = |s: &str, k: usize| {
         let n = s.chars().count();
         if n > w[k] {
@@ -503,9 +789,21 @@ pub fn text_table(sc: &Scorecard) -> String {
         out.push_str(&line(&v));
         out.push('\n');
     }
+    out.push_str(&format!(
+        "passes: the share of {} bootstrap resamples of the case's samples in which the row is inside its band (— : not resampled); reproduced needs ≥ {} %, not reproduced < {} %, fragile in between\n",
+        sc.resamples,
+        percent(CONFIDENT_PASS),
+        percent(CONFIDENT_FAIL)
+    ));
     for o in &sc.outcomes {
-        if !o.status.gate_ok() || o.status == Status::KnownFailure {
-            out.push_str(&format!("  {} ({}): {}", o.id, o.status.label(), o.detail));
+        if o.status != Status::Pass {
+            out.push_str(&format!(
+                "  {} ({}, {}): {}",
+                o.id,
+                o.status.label(),
+                o.confidence,
+                o.detail
+            ));
             if let Some(k) = &o.known_failure {
                 out.push_str(&format!("; known: {k}"));
             }

@@ -215,6 +215,29 @@ fn reflect_at_zero(kde: &mut pdf::Kde, data: &[f64]) {
     kde.method = format!("{}, reflected at 0", kde.method);
 }
 
+/// The modes of a resample `r` of a case's response: the KDE with the full sample's
+/// bandwidth `h` (no new bandwidth selection: ISJ is the costly part, and on a resample,
+/// whose repeated values look like fine structure, it selects smaller bandwidths and so
+/// spurious peaks), reflected at 0 as the case's own KDE when `reflect` (a wear-rate
+/// model), and its peaks by the study's prominence. None when `h` is not a usable
+/// bandwidth. The verdict's stability check and the scorecard's resamples both count a
+/// resample's peaks so.
+pub fn resample_modes(
+    st: &AnalysisSettings,
+    h: f64,
+    reflect: bool,
+    r: &[f64],
+) -> Option<modes::ModeAnalysis> {
+    if !(h.is_finite() && h > 0.0) {
+        return None;
+    }
+    let mut k = pdf::kde(r, pdf::Bandwidth::Fixed(h), st.grid_points);
+    if reflect {
+        reflect_at_zero(&mut k, r);
+    }
+    Some(modes::kde_modes(&k, st.prominence))
+}
+
 /// Analyse one case.
 pub fn analyse(
     st: &AnalysisSettings,
@@ -250,16 +273,7 @@ pub fn analyse(
     // a resample's mode count: the KDE with the full sample's bandwidth (no new selection)
     let h = kde.bandwidth;
     let reflect = s.regimes.is_some();
-    let count_modes = |r: &[f64]| {
-        if !(h.is_finite() && h > 0.0) {
-            return m.count;
-        }
-        let mut k = pdf::kde(r, pdf::Bandwidth::Fixed(h), st.grid_points);
-        if reflect {
-            reflect_at_zero(&mut k, r);
-        }
-        modes::kde_modes(&k, st.prominence).count
-    };
+    let count_modes = |r: &[f64]| resample_modes(st, h, reflect, r).map_or(m.count, |x| x.count);
     let gap_range = s.names.iter().position(|n| n == "g").map(|j| {
         let c = &s.inputs[j];
         let lo = c.iter().copied().fold(f64::INFINITY, f64::min);

@@ -641,6 +641,63 @@ pub fn decide(
     v
 }
 
+/// The verdict of a bootstrap resample by the rules [`decide`] applies, without the
+/// stability check of its own (a bootstrap inside the bootstrap): [`NO_VERDICT`] when every
+/// resampled regime is `no_contact` or every W̄ is 0; [`INCONCLUSIVE`] with fewer than
+/// `rules.min_samples` values, or when more peaks than allowed are the only rule that
+/// fails and neither the resample's dip test (`dip_p`, against the null of resampled
+/// uniform samples) nor its bimodality coefficient confirms them; otherwise
+/// [`UNSUITABLE`] when max/min, the dominant regime's share or the (confirmed) peaks fail,
+/// [`SUITABLE`] when they pass. `y`: the resampled W̄; `regimes`: their regimes (None: a
+/// model without regimes, which has no verdict); `modes`: the resample's peak count (a
+/// KDE with the full sample's bandwidth, [`super::resample_modes`]); `dip_p` is called only
+/// when the peaks decide.
+pub fn resample_verdict(
+    rules: &VerdictRules,
+    y: &[f64],
+    regimes: Option<&[&str]>,
+    modes: usize,
+    dip_p: &dyn Fn(&[f64]) -> f64,
+) -> &'static str {
+    let Some(r) = regimes else {
+        return NO_VERDICT;
+    };
+    if y.is_empty()
+        || (!r.is_empty() && r.iter().all(|g| *g == "no_contact"))
+        || y.iter().all(|w| *w == 0.0)
+    {
+        return NO_VERDICT;
+    }
+    if y.len() < rules.min_samples {
+        return INCONCLUSIVE;
+    }
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for w in y.iter().filter(|w| w.is_finite()) {
+        lo = lo.min(*w);
+        hi = hi.max(*w);
+    }
+    let ratio = if lo > 0.0 { hi / lo } else { f64::INFINITY };
+    if ratio.is_nan() || ratio > rules.max_extremes_ratio {
+        return UNSUITABLE;
+    }
+    let mut counts: std::collections::BTreeMap<&str, usize> = Default::default();
+    for g in r {
+        *counts.entry(g).or_default() += 1;
+    }
+    let dom = counts.values().copied().max().unwrap_or(0) as f64 / r.len().max(1) as f64;
+    if dom < rules.min_dominant_regime {
+        return UNSUITABLE;
+    }
+    if modes > rules.max_modes {
+        return if peaks_confirmed(dip_p(y), super::modes::bimodality_coefficient(y)) {
+            UNSUITABLE
+        } else {
+            INCONCLUSIVE
+        };
+    }
+    SUITABLE
+}
+
 /// Whether the cheap rules call the resample `pick` (positions in the sample) unsuitable
 /// (more peaks than allowed count only when the dip test or the bimodality coefficient
 /// of the resample confirms them).

@@ -340,6 +340,7 @@ fn class(s: Status) -> &'static str {
     match s {
         Status::Pass => "pass",
         Status::Fail => "fail",
+        Status::Fragile => "none",
         Status::KnownFailure => "fail",
         Status::UnexpectedPass => "pass",
         Status::NotEvaluated => "none",

@@ -7,6 +7,8 @@ pub(super) fn score_view(sc: &crate::analysis::expect::Scorecard) -> ScoreView {
     ScoreView {
         summary: sc.summary_line(),
         gate: sc.gate,
+        resamples: sc.resamples,
+        fragile: sc.fragile,
         rows: sc
             .outcomes
             .iter()
@@ -22,6 +24,7 @@ pub(super) fn score_view(sc: &crate::analysis::expect::Scorecard) -> ScoreView {
                 class: match o.status {
                     Status::Pass => "pass",
                     Status::Fail => "fail",
+                    Status::Fragile => "fragile",
                     Status::KnownFailure => "known",
                     Status::UnexpectedPass => "unexpected",
                     Status::NotEvaluated => "none",
@@ -29,6 +32,7 @@ pub(super) fn score_view(sc: &crate::analysis::expect::Scorecard) -> ScoreView {
                 .into(),
                 label: o.status.label().into(),
                 known_failure: o.known_failure.clone().unwrap_or_default(),
+                confidence: o.confidence.clone(),
             })
             .collect(),
     }

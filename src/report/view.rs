@@ -271,6 +271,10 @@ pub(super) struct ScoreView {
     pub(super) summary: String,
     pub(super) gate: bool,
     pub(super) rows: Vec<ScoreRow>,
+    /// Bootstrap resamples per case behind each row's pass probability.
+    pub(super) resamples: usize,
+    /// Rows neither confidently reproduced nor confidently not.
+    pub(super) fragile: usize,
 }
 
 #[derive(Serialize)]
@@ -283,10 +287,12 @@ pub(super) struct ScoreRow {
     pub(super) reproduced: String,
     pub(super) detail: String,
     pub(super) band: String,
-    /// css class: pass, fail, known, unexpected, none
+    /// css class: pass, fail, fragile, known, unexpected, none
     pub(super) class: String,
     pub(super) label: String,
     pub(super) known_failure: String,
+    /// The pass probability in words ("passes in 87 % of 200 resamples"), or why none.
+    pub(super) confidence: String,
 }
 
 /// Names in a sentence: "A", "A and B", "A, B and C" (empty: "").

@@ -53,6 +53,11 @@ pub enum Measure {
     },
     /// Number of distinct motion regimes among the representative samples (A, B, C).
     RepresentativeRegimes,
+    /// W̄ of the highest representative sample / W̄ of the lowest (the paper's C / A): the
+    /// representatives as the report shows them ([`crate::analysis::verdict::representatives`]:
+    /// the samples nearest to the 5 %, 50 % and 95 % quantiles, or to each peak of a
+    /// multimodal pdf, so B / A with two peaks).
+    RepresentativeRatio,
     /// The verdict, `suitable` or `unsuitable` (band: `equals`).
     Verdict,
     /// Spearman rank correlation of W̄ with a variable (`e` for the eccentricity).
@@ -169,6 +174,9 @@ impl Measure {
                 low.replace('_', "-")
             ),
             Measure::RepresentativeRegimes => "distinct regimes among A, B, C".into(),
+            Measure::RepresentativeRatio => {
+                "W̄ of the highest representative / W̄ of the lowest (C / A)".into()
+            }
             Measure::Verdict => "verdict".into(),
             Measure::Spearman(v) => format!("Spearman(W̄, {v})"),
             Measure::AbsSpearman(v) => format!("|Spearman(W̄, {v})|"),

@@ -1,0 +1,284 @@
+//! The pass probability of each scorecard row: the share of bootstrap resamples of its
+//! case's successful samples in which the row's measure, recomputed on the resample, is
+//! inside its band.
+//!
+//! Resample b of a case draws n rows with replacement from the case's n successful samples
+//! (`stream(seed, "expect-resample", b)` of the case's seed, so the same study and seed give
+//! the same resamples); one resample serves every row of the case. The resamples run in
+//! parallel and are collected in order; a probability is a count of passing resamples, so
+//! it is the same for any thread count.
+//!
+//! What is recomputed on a resample, and how (the cheapest honest way for each measure):
+//!
+//! * `modes`, `valley_ratio`: the peaks of a KDE of the resample with the full sample's
+//!   bandwidth ([`crate::analysis::resample_modes`], as the verdict's stability check
+//!   counts them): the bandwidth is not selected again, since ISJ on a resample's repeated
+//!   values selects smaller bandwidths and so spurious peaks.
+//! * `dominant_regime`, `regime_fraction`, `regimes_present`, `regime_wbar_ratio`: the
+//!   regimes and medians of the resampled rows.
+//! * `representative_regimes`, `representative_ratio`: the resample's own A, B, C
+//!   ([`crate::analysis::verdict::representatives`] on the resample and its peaks).
+//! * `verdict`: [`crate::analysis::verdict::resample_verdict`]: the verdict's rules on the
+//!   resample (peaks as above, confirmed or not by the resample's dip test against the
+//!   null of resampled uniform samples, simulated once per case and only if needed, and by
+//!   its bimodality coefficient), without the verdict's own stability bootstrap (a
+//!   bootstrap inside each resample would cost B × that bootstrap).
+//! * `spearman`, `abs_spearman`, `influence`: the rank correlation (and S1 given data) of
+//!   the resampled pairs.
+//! * `converged`: each resample is a hypothetical run of the same size; its first `at`
+//!   rows (themselves a resample of `at` rows) against the resample's own statistics, with
+//!   the half-widths of the full run's 95 % bands (the band's width is an estimate of the
+//!   sampling spread, not re-estimated per resample: that would need a bootstrap inside
+//!   each resample).
+//! * `extremes_ratio`: no probability. A resample cannot hold a value outside the sample's
+//!   range, so its max/min is never above the sample's and equals it in about 40 % of the
+//!   resamples (the naive bootstrap of an extreme is inconsistent): the share would say
+//!   nothing about another run's extremes.
+
+use super::super::verdict::{representatives, resample_verdict};
+use super::super::{modes, resample_modes, sensitivity};
+use super::{
+    CaseData, Expectation, Measure, band_distance, converged_bands, regime_median,
+    representative_ratio, statistic,
+};
+use crate::rng::{open01, stream};
+use rayon::prelude::*;
+use std::sync::OnceLock;
+
+/// Why `extremes_ratio` has no pass probability.
+const EXTREMES_WHY: &str = "a bootstrap resample cannot hold a value outside the sample's range, so its max/min is never above the sample's (and equals it in about 40 % of resamples): the resamples say nothing about another run's extremes";
+
+/// How a row is recomputed on a resample.
+enum Plan<'a> {
+    /// Not resampled: why.
+    Not(String),
+    /// A number from the resample, compared with the band.
+    Number(&'a Expectation, Option<usize>),
+    /// The verdict word, compared with `equals`.
+    Verdict(&'a str),
+}
+
+/// One pass probability per row (`rows` all measured on case `c`), or why a row has none.
+pub(super) fn probabilities(
+    rows: &[&Expectation],
+    c: &CaseData,
+    resamples: usize,
+) -> Vec<Result<f64, String>> {
+    let s = c.samples;
+    let n = s.response.len();
+    let h = c.analysis.kde.bandwidth;
+    let usable_h = h.is_finite() && h > 0.0;
+    let column = |v: &str| -> Option<usize> {
+        if v == "e" {
+            s.e.as_ref().map(|_| usize::MAX)
+        } else {
+            s.names.iter().position(|x| x == v)
+        }
+    };
+    let plans: Vec<Plan> = rows
+        .iter()
+        .map(|e| {
+            let peaks = matches!(
+                e.measure,
+                Measure::Modes
+                    | Measure::ValleyRatio
+                    | Measure::RepresentativeRegimes
+                    | Measure::RepresentativeRatio
+                    | Measure::Verdict
+            );
+            if n < 2 {
+                return Plan::Not(format!("{n} sample(s): nothing to resample"));
+            }
+            if peaks && !usable_h {
+                return Plan::Not(
+                    "the pdf has no usable bandwidth to count a resample's peaks".into(),
+                );
+            }
+            match &e.measure {
+                Measure::ExtremesRatio => Plan::Not(EXTREMES_WHY.into()),
+                Measure::Verdict => match &e.band.equals {
+                    Some(w) => Plan::Verdict(w),
+                    None => Plan::Not("no verdict to compare with".into()),
+                },
+                Measure::Spearman(v) | Measure::AbsSpearman(v) | Measure::Influence(v) => {
+                    match column(v) {
+                        Some(j) => Plan::Number(e, Some(j)),
+                        None => Plan::Not(format!("no column {v:?}")),
+                    }
+                }
+                _ => Plan::Number(e, None),
+            }
+        })
+        .collect();
+    if plans.iter().all(|p| matches!(p, Plan::Not(_))) {
+        return plans
+            .into_iter()
+            .map(|p| match p {
+                Plan::Not(why) => Err(why),
+                _ => unreachable!("all are Not"),
+            })
+            .collect();
+    }
+    let needs_peaks = rows.iter().zip(&plans).any(|(e, p)| {
+        !matches!(p, Plan::Not(_))
+            && matches!(
+                e.measure,
+                Measure::Modes
+                    | Measure::ValleyRatio
+                    | Measure::RepresentativeRegimes
+                    | Measure::RepresentativeRatio
+                    | Measure::Verdict
+            )
+    });
+    let st = c.settings;
+    let reflect = s.regimes.is_some();
+    let dip_null: OnceLock<modes::DipNull> = OnceLock::new();
+    let dip_p = |y: &[f64]| {
+        dip_null
+            .get_or_init(|| modes::DipNull::resampled(n, st.dip_simulations, st.seed))
+            .p_value(modes::dip(y))
+    };
+    // the full run's converged bands, once per row that needs them
+    let bands: Vec<Option<Vec<[f64; 3]>>> = rows
+        .iter()
+        .map(|e| match &e.measure {
+            Measure::Converged { statistics, .. } => {
+                Some(converged_bands(&s.response, statistics, st))
+            }
+            _ => None,
+        })
+        .collect();
+    let passes: Vec<Vec<bool>> = (0..resamples as u64)
+        .into_par_iter()
+        .map(|b| {
+            let mut rng = stream(st.seed, "expect-resample", b);
+            let pick: Vec<usize> = (0..n)
+                .map(|_| ((open01(&mut rng) * n as f64) as usize).min(n - 1))
+                .collect();
+            let y: Vec<f64> = pick.iter().map(|&i| s.response[i]).collect();
+            let regimes: Option<Vec<&str>> = s
+                .regimes
+                .as_ref()
+                .map(|r| pick.iter().map(|&i| r[i].as_str()).collect());
+            let peaks = if needs_peaks {
+                resample_modes(st, h, reflect, &y)
+            } else {
+                None
+            };
+            let fraction = |r: &str| {
+                regimes.as_ref().map_or(0.0, |g| {
+                    g.iter().filter(|x| **x == r).count() as f64 / n as f64
+                })
+            };
+            let reps = || {
+                peaks
+                    .as_ref()
+                    .map(|m| representatives(&y, m))
+                    .unwrap_or_default()
+            };
+            let col = |j: usize| -> Vec<f64> {
+                let x = if j == usize::MAX {
+                    s.e.as_ref().map_or(&s.response, |e| e)
+                } else {
+                    &s.inputs[j]
+                };
+                pick.iter().map(|&i| x[i]).collect()
+            };
+            plans
+                .iter()
+                .zip(&bands)
+                .map(|(plan, band)| match plan {
+                    Plan::Not(_) => false,
+                    Plan::Verdict(want) => {
+                        let count = peaks.as_ref().map_or(0, |m| m.count);
+                        resample_verdict(&st.verdict, &y, regimes.as_deref(), count, &dip_p)
+                            == *want
+                    }
+                    Plan::Number(e, j) => {
+                        let value: Option<f64> = match &e.measure {
+                            Measure::Modes => peaks.as_ref().map(|m| m.count as f64),
+                            Measure::ValleyRatio => {
+                                peaks.as_ref().map(|m| m.valley_ratio.unwrap_or(1.0))
+                            }
+                            Measure::DominantRegime => Some(
+                                super::super::REGIMES
+                                    .iter()
+                                    .map(|r| fraction(r))
+                                    .fold(0.0, f64::max),
+                            ),
+                            Measure::RegimeFraction(r) => Some(fraction(r)),
+                            Measure::RegimesPresent(v) => {
+                                Some(v.iter().map(|r| fraction(r)).fold(f64::INFINITY, f64::min))
+                            }
+                            Measure::RegimeWbarRatio { high, low } => {
+                                regimes.as_ref().and_then(|g| {
+                                    Some(regime_median(&y, g, high)? / regime_median(&y, g, low)?)
+                                })
+                            }
+                            Measure::RepresentativeRegimes => {
+                                let mut r: Vec<&str> = reps()
+                                    .iter()
+                                    .map(|(_, _, i)| regimes.as_ref().map_or("", |g| g[*i]))
+                                    .collect();
+                                r.sort_unstable();
+                                r.dedup();
+                                Some(r.len() as f64)
+                            }
+                            Measure::RepresentativeRatio => {
+                                let w: Vec<f64> = reps().iter().map(|(_, _, i)| y[*i]).collect();
+                                representative_ratio(&w)
+                            }
+                            Measure::Spearman(_)
+                            | Measure::AbsSpearman(_)
+                            | Measure::Influence(_) => {
+                                let x = col(j.unwrap_or(0));
+                                let rho = sensitivity::spearman(&x, &y);
+                                Some(match &e.measure {
+                                    Measure::Spearman(_) => rho,
+                                    Measure::AbsSpearman(_) => rho.abs(),
+                                    _ => {
+                                        let s1 = sensitivity::s1_given_data(&x, &y, None);
+                                        rho.abs().max(if s1.is_finite() { s1 } else { 0.0 })
+                                    }
+                                })
+                            }
+                            Measure::Converged { at, statistics, .. } => {
+                                let mut all = y.clone();
+                                all.sort_by(f64::total_cmp);
+                                let mut pre = y[..(*at).min(n)].to_vec();
+                                pre.sort_by(f64::total_cmp);
+                                let full = band.as_deref().unwrap_or(&[]);
+                                Some(statistics.iter().zip(full).fold(
+                                    0.0f64,
+                                    |worst, (k, [r, lo, hi])| {
+                                        let rb = statistic(&all, *k);
+                                        let v = statistic(&pre, *k);
+                                        worst.max(band_distance(
+                                            v,
+                                            rb,
+                                            rb - (r - lo),
+                                            rb + (hi - r),
+                                        ))
+                                    },
+                                ))
+                            }
+                            Measure::ExtremesRatio | Measure::Verdict => None,
+                        };
+                        value.is_some_and(|v| e.band.contains(v))
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    plans
+        .into_iter()
+        .enumerate()
+        .map(|(k, p)| match p {
+            Plan::Not(why) => Err(why),
+            _ => {
+                let count = passes.iter().filter(|v| v[k]).count();
+                Ok(count as f64 / resamples as f64)
+            }
+        })
+        .collect()
+}
