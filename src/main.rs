@@ -34,9 +34,14 @@ enum Command {
     /// the samples; the motions of A, B, C are simulated again from their saved inputs).
     Report(ReportArgs),
     /// Check a run (DIR) or run a study (STUDY, default: the embedded paper study) against
-    /// the study's published expectations; print the scorecard. Exit 0 when every
-    /// expectation is reproduced or a declared known failure, 1 on a regression, 3 when
-    /// nothing regressed but some could not be evaluated.
+    /// the study's published expectations; print the scorecard, each row with the share of
+    /// 200 bootstrap resamples of its case's samples in which it passes. The gate reads
+    /// only confident outcomes: exit 1 when a row not declared a known failure is outside
+    /// its band and passes in fewer than 10 % of the resamples, or a known failure is
+    /// inside in at least 90 % (its note is out of date); a fragile row (passing in 10 % to
+    /// 90 %, or a value and resamples that disagree) is printed as fragile and does not
+    /// fail. Exit 0 otherwise, 3 when nothing regressed but some rows could not be
+    /// evaluated.
     Regress(RegressArgs),
     /// Show how each expectation of a study moves with each of its unknowns (its
     /// `calibration:` block): the study as written, then one unknown changed at a time.

@@ -290,6 +290,15 @@ expect:
     measure: {regime_wbar_ratio: {high: rubbing, low: impact_sliding}}
     band: {min: 7.0, max: 16.0}
     known_failure: "1.62 at 1000 samples; at most 3.8 (r = 10 mm, case 1 then unsuitable) over every unknown tried. Likely reason: this model's whirl keeps losing contact, so at a given μ it gives about twice the W̄ of impact-sliding — what the paper itself reports at fixed μ (§3.7, 'a factor of two') — and the paper's 11 between A and C needs a continuous-contact whirl that this contact law does not produce."
+  # The other reading of "ratio about 11": between the samples A and C themselves, the
+  # lowest and highest representative as the report picks them.
+  - id: case2_ac_ratio
+    case: case2
+    published: "ratio of mean wear work rate between these two points (A and C) is about 11"
+    source: "§3.5"
+    measure: representative_ratio
+    band: {min: 7.0, max: 16.0}
+    known_failure: "1.74 at 1000 samples: the pdf has two peaks, so the representatives are A (83.6 mW, impact-sliding, at the lower peak) and B (145.2 mW, rubbing, at the upper peak), and B / A is the ratio of the peaks' W̄, passing in none of 200 resamples. Same likely reason as case2_rubbing_to_impact_ratio: at a given μ this model's whirl gives about twice the W̄ of impact-sliding, not 11 times."
   - id: case2_abc_several_motions
     case: case2
     published: "the motions at A, B and C show that several types of motion may exist"

@@ -949,7 +949,9 @@ mod tests {
         let (s, a) = two_groups();
         let mut fail = exp(Measure::Modes, band(Some(1.0), Some(1.0)));
         fail.known_failure = Some("two peaks at best".into());
-        let mut pass = exp(Measure::Modes, band(Some(2.0), Some(2.0)));
+        // 60 % impact-sliding: a resample's share K/100 is at most 0.8 unless K > 80, which
+        // Binomial(100, 0.6) all but never gives: confidently reproduced
+        let mut pass = exp(Measure::DominantRegime, band(None, Some(0.8)));
         pass.known_failure = Some("stale".into());
         let sc = run(std::slice::from_ref(&fail), &s, &a);
         assert_eq!(sc.outcomes[0].status, Status::KnownFailure);
@@ -1024,6 +1026,280 @@ mod tests {
         );
         let sc3 = run(&e, &s3, &a3);
         assert_eq!(sc3.outcomes[0].status, Status::NotEvaluated);
+    }
+
+    fn run_with(e: &[Expectation], s: &Samples, a: &CaseAnalysis, b: usize) -> Scorecard {
+        let st = AnalysisSettings::default();
+        evaluate_with(
+            e,
+            &[CaseData {
+                name: "c",
+                samples: s,
+                analysis: a,
+                settings: &st,
+            }],
+            b,
+        )
+    }
+
+    /// Regimes: `k` rubbing samples then impact-sliding ones, n in all; W̄ increasing.
+    fn regime_mix(n: usize, k: usize) -> (Samples, CaseAnalysis) {
+        let y: Vec<f64> = (0..n).map(|i| 100.0 + i as f64 / n as f64).collect();
+        let r: Vec<&str> = (0..n)
+            .map(|i| if i < k { "rubbing" } else { "impact_sliding" })
+            .collect();
+        analysed(y, r, (0..n).map(|i| i as f64).collect())
+    }
+
+    /// P(K ≥ k) for K ~ Binomial(n, q), summed exactly in logs.
+    fn binomial_tail(n: u64, q: f64, k: u64) -> f64 {
+        let ln_fact = |m: u64| (1..=m).map(|i| (i as f64).ln()).sum::<f64>();
+        (k..=n)
+            .map(|j| {
+                (ln_fact(n) - ln_fact(j) - ln_fact(n - j)
+                    + j as f64 * q.ln()
+                    + (n - j) as f64 * (1.0 - q).ln())
+                .exp()
+            })
+            .sum()
+    }
+
+    /// The dominant regime's share of a resample is K/n with K ~ Binomial(n, 0.95) (each of
+    /// the n draws is impact-sliding with probability 95/100), so "share ≥ 0.95" passes with
+    /// probability P(K ≥ 95), computed exactly; the bootstrap estimate over B = 4000
+    /// resamples must lie within 4 standard errors √(p(1 − p)/B) ≈ 0.031 of it.
+    #[test]
+    fn pass_probability_of_a_share_is_the_binomial_tail() {
+        let (s, a) = regime_mix(100, 5);
+        let e = [exp(Measure::DominantRegime, band(Some(0.95), None))];
+        let b = 4000;
+        let sc = run_with(&e, &s, &a, b);
+        let o = &sc.outcomes[0];
+        assert!(o.inside);
+        let p = o.pass_probability.unwrap();
+        let exact = binomial_tail(100, 0.95, 95);
+        let se = (exact * (1.0 - exact) / b as f64).sqrt();
+        assert!(
+            (p - exact).abs() < 4.0 * se,
+            "bootstrap {p} vs exact {exact} (se {se})"
+        );
+        assert!((0.55..0.7).contains(&exact), "{exact}");
+        // inside the band, but passing in about 62 % of resamples: fragile, not reproduced
+        assert_eq!(o.status, Status::Fragile);
+        assert_eq!((sc.fragile, sc.reproduced), (1, 0));
+        assert!(sc.gate, "a fragile row does not fail the gate");
+        assert!(
+            sc.summary_line().contains("1 fragile"),
+            "{}",
+            sc.summary_line()
+        );
+        assert_eq!(sc.resamples, b);
+    }
+
+    /// Exactly computable: every sample impact-sliding gives share 1 in every resample
+    /// (p = 1); no sample rubbing gives a rubbing share of 0 in every resample (p = 0); one
+    /// sample of 10 rubbing appears in a resample with probability 1 − 0.9¹⁰.
+    #[test]
+    fn pass_probabilities_that_are_exact() {
+        let (s, a) = regime_mix(50, 0);
+        let e = [
+            exp(Measure::DominantRegime, band(Some(0.95), None)),
+            exp(
+                Measure::RegimeFraction("rubbing".into()),
+                band(Some(0.05), None),
+            ),
+            exp(Measure::ExtremesRatio, band(None, Some(5.0))),
+        ];
+        let sc = run(&e, &s, &a);
+        let o = &sc.outcomes;
+        assert_eq!(o[0].pass_probability, Some(1.0));
+        assert_eq!(o[0].status, Status::Pass);
+        assert_eq!(o[0].confidence, "passes in all 200 resamples");
+        assert_eq!(o[1].pass_probability, Some(0.0));
+        assert_eq!(o[1].status, Status::Fail);
+        assert_eq!(o[1].confidence, "passes in none of 200 resamples");
+        // extremes: no probability, judged on the value
+        assert_eq!(o[2].pass_probability, None);
+        assert!(
+            o[2].confidence.contains("never above"),
+            "{}",
+            o[2].confidence
+        );
+        assert_eq!(o[2].status, Status::Pass);
+        let (s, a) = regime_mix(10, 1);
+        let e = [exp(
+            Measure::RegimeFraction("rubbing".into()),
+            band(Some(0.1), None),
+        )];
+        let b = 4000;
+        let p = run_with(&e, &s, &a, b).outcomes[0]
+            .pass_probability
+            .unwrap();
+        let exact = 1.0 - 0.9f64.powi(10);
+        let se = (exact * (1.0 - exact) / b as f64).sqrt();
+        assert!((p - exact).abs() < 4.0 * se, "{p} vs {exact}");
+    }
+
+    #[test]
+    fn status_thresholds() {
+        use Status::*;
+        let s = |inside, p, known| status_of(inside, p, known);
+        assert_eq!(s(true, Some(0.9), false), Pass);
+        assert_eq!(s(true, Some(0.895), false), Fragile);
+        assert_eq!(s(false, Some(0.1), false), Fragile);
+        assert_eq!(s(false, Some(0.095), false), Fail);
+        assert_eq!(s(false, Some(0.0), false), Fail);
+        // value and resamples disagree: fragile either way
+        assert_eq!(s(true, Some(0.05), false), Fragile);
+        assert_eq!(s(false, Some(0.95), false), Fragile);
+        // no probability: the value decides
+        assert_eq!(s(true, None, false), Pass);
+        assert_eq!(s(false, None, false), Fail);
+        // known failures: an unexpected pass only when confidently reproduced
+        assert_eq!(s(true, Some(0.9), true), UnexpectedPass);
+        assert_eq!(s(true, Some(0.5), true), KnownFailure);
+        assert_eq!(s(false, Some(0.95), true), KnownFailure);
+        assert_eq!(s(false, Some(0.0), true), KnownFailure);
+        assert_eq!(s(true, None, true), UnexpectedPass);
+        assert!(Fragile.gate_ok() && !Fail.gate_ok() && !UnexpectedPass.gate_ok());
+        assert_eq!(
+            confidence_words(0.875, 200),
+            "passes in 87.5 % of 200 resamples"
+        );
+        assert_eq!(
+            confidence_words(0.87, 200),
+            "passes in 87 % of 200 resamples"
+        );
+    }
+
+    /// The same scorecard, to the byte, with 1 and 3 threads (the resamples of every kind
+    /// of row: peaks, verdict, representatives, ranks, converged).
+    #[test]
+    fn probabilities_are_identical_across_thread_counts() {
+        let (s, a) = two_groups();
+        let e = [
+            exp(Measure::Modes, band(Some(2.0), None)),
+            exp(Measure::ValleyRatio, band(None, Some(0.1))),
+            exp(Measure::RepresentativeRegimes, band(Some(2.0), None)),
+            exp(Measure::RepresentativeRatio, band(Some(7.0), Some(16.0))),
+            exp(
+                Measure::Verdict,
+                Band {
+                    equals: Some("unsuitable".into()),
+                    ..Default::default()
+                },
+            ),
+            exp(Measure::Spearman("mu".into()), band(None, Some(-0.5))),
+            exp(Measure::Influence("mu".into()), band(Some(0.3), None)),
+            exp(
+                Measure::RegimeWbarRatio {
+                    high: "rubbing".into(),
+                    low: "impact_sliding".into(),
+                },
+                band(Some(7.0), Some(16.0)),
+            ),
+        ];
+        let card = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| serde_json::to_string(&run(&e, &s, &a)).unwrap())
+        };
+        let one = card(1);
+        assert_eq!(one, card(3));
+        let sc: Scorecard = serde_json::from_str(&one).unwrap();
+        assert!(
+            sc.outcomes.iter().all(|o| o.pass_probability.is_some()),
+            "{one}"
+        );
+        // two well separated groups: two peaks, both regimes among A, B, unsuitable, in
+        // every resample
+        for k in [0, 2, 4, 5] {
+            assert_eq!(
+                sc.outcomes[k].pass_probability,
+                Some(1.0),
+                "{:?}",
+                sc.outcomes[k]
+            );
+        }
+    }
+
+    /// W̄(C) / W̄(A) on a unimodal sample: A and C are the samples nearest to the 5 % and
+    /// 95 % quantiles, found here directly from the sorted values.
+    #[test]
+    fn representative_ratio_against_direct_quantiles() {
+        use crate::sampling::distributions::norm_quantile;
+        let n = 201;
+        // a normal sample written by its quantiles, in a scrambled index order
+        let mut y: Vec<f64> = (0..n)
+            .map(|i| 150.0 + 12.0 * norm_quantile((i as f64 + 0.5) / n as f64))
+            .collect();
+        let perm: Vec<usize> = (0..n).map(|i| (i * 37) % n).collect();
+        y = perm.iter().map(|&i| y[i]).collect();
+        let (s, a) = analysed(
+            y.clone(),
+            vec!["impact_sliding"; n],
+            (0..n).map(|i| i as f64).collect(),
+        );
+        assert_eq!(a.modes, 1);
+        let mut sorted = y.clone();
+        sorted.sort_by(f64::total_cmp);
+        // type-7 quantiles: h = (n − 1) p = 10 and 190 exactly, so the order statistics
+        let (qa, qc) = (sorted[10], sorted[190]);
+        let e = [exp(
+            Measure::RepresentativeRatio,
+            band(Some(1.2), Some(2.0)),
+        )];
+        let o = &run(&e, &s, &a).outcomes[0];
+        assert!((o.value.unwrap() - qc / qa).abs() < 1e-12, "{:?}", o);
+        assert!(o.detail.starts_with("C (high W̄"), "{}", o.detail);
+        // two peaks: one representative per peak, the ratio is B / A
+        let (s, a) = two_groups();
+        assert_eq!(a.representatives.len(), 2);
+        let o = &run(&e, &s, &a).outcomes[0];
+        let want = a.representatives[1].wbar / a.representatives[0].wbar;
+        assert!((o.value.unwrap() - want).abs() < 1e-12);
+        assert!(o.detail.starts_with("B (mode 2"), "{}", o.detail);
+    }
+
+    /// Combining seeds: the mean of the per-seed probabilities, each kept; statuses over
+    /// the runs.
+    #[test]
+    fn combined_seeds() {
+        let (s, a) = regime_mix(100, 5);
+        let (s2, a2) = regime_mix(100, 0);
+        let mut e = [
+            exp(Measure::DominantRegime, band(Some(0.95), None)),
+            exp(Measure::ExtremesRatio, band(None, Some(5.0))),
+        ];
+        e[1].id = "t2".into();
+        let c1 = run(&e, &s, &a);
+        let c2 = run(&e, &s2, &a2);
+        let c = combine_seeds(&[c1.clone(), c2.clone()]);
+        let (p1, p2) = (
+            c1.outcomes[0].pass_probability.unwrap(),
+            c2.outcomes[0].pass_probability.unwrap(),
+        );
+        assert_eq!(c.outcomes[0].per_seed, vec![Some(p1), Some(p2)]);
+        assert_eq!(c.outcomes[0].pass_probability, Some((p1 + p2) / 2.0));
+        assert_eq!(
+            c.outcomes[0].status,
+            status_of(true, Some((p1 + p2) / 2.0), false)
+        );
+        assert!(
+            c.outcomes[0].confidence.contains("2 runs"),
+            "{}",
+            c.outcomes[0].confidence
+        );
+        assert_eq!(c.outcomes[1].pass_probability, None);
+        assert_eq!(c.outcomes[1].status, Status::Pass);
+        assert_eq!(c.outcomes.len(), 2);
+        assert_eq!(
+            combine_seeds(std::slice::from_ref(&c2)).outcomes[0].status,
+            Status::Pass
+        );
+        assert_eq!(combine_seeds(&[]), Scorecard::default());
     }
 
     #[test]

@@ -1,5 +1,15 @@
 //! `wearwork regress`: a run folder (or a study, run first) against the study's published
 //! expectations; the scorecard; a regression is an error (exit 1).
+//!
+//! The gate reads confident outcomes only ([`crate::analysis::expect::status_of`]): each
+//! row carries the share p of bootstrap resamples of its case's samples in which it passes
+//! ([`crate::analysis::expect::RESAMPLES`] per case). A regression is a row not declared
+//! a known failure whose value is outside its band with p < 0.1 (confidently not
+//! reproduced), or a declared known failure inside its band with p ≥ 0.9 (the
+//! declaration is out of date). A fragile row — 0.1 ≤ p < 0.9, or a value and resamples
+//! that disagree — is printed as fragile, with p, and does not fail the gate: the run
+//! cannot tell whether it holds. A row without a probability (the extremes ratio, which a
+//! bootstrap cannot resample) is judged on its value.
 
 use super::AppError;
 use super::args::RegressArgs;

@@ -25,11 +25,14 @@
 //!   bootstrap inside each resample would cost B × that bootstrap).
 //! * `spearman`, `abs_spearman`, `influence`: the rank correlation (and S1 given data) of
 //!   the resampled pairs.
-//! * `converged`: each resample is a hypothetical run of the same size; its first `at`
-//!   rows (themselves a resample of `at` rows) against the resample's own statistics, with
-//!   the half-widths of the full run's 95 % bands (the band's width is an estimate of the
-//!   sampling spread, not re-estimated per resample: that would need a bootstrap inside
-//!   each resample).
+//! * `converged`: the value compares the first `at` samples with the whole run, so the
+//!   resample keeps that split (a stratified bootstrap, `stream(seed,
+//!   "expect-resample-strata", b)`): its first `at` rows are drawn from the first `at`
+//!   samples, the others from the others; the resampled prefix's statistics against the
+//!   resample's own, with the half-widths of the full run's 95 % bands (the band's width is
+//!   an estimate of the sampling spread, not re-estimated per resample: that would need a
+//!   bootstrap inside each resample). A plain resample of all n rows would mix the prefix
+//!   with the rest and so could not see a prefix that differs from it.
 //! * `extremes_ratio`: no probability. A resample cannot hold a value outside the sample's
 //!   range, so its max/min is never above the sample's and equals it in about 40 % of the
 //!   resamples (the naive bootstrap of an extreme is inconsistent): the share would say
@@ -243,10 +246,19 @@ pub(super) fn probabilities(
                                 })
                             }
                             Measure::Converged { at, statistics, .. } => {
-                                let mut all = y.clone();
-                                all.sort_by(f64::total_cmp);
-                                let mut pre = y[..(*at).min(n)].to_vec();
+                                let at = (*at).min(n);
+                                let mut rng = stream(st.seed, "expect-resample-strata", b);
+                                let mut draw = |lo: usize, hi: usize| {
+                                    let m = hi - lo;
+                                    s.response
+                                        [lo + ((open01(&mut rng) * m as f64) as usize).min(m - 1)]
+                                };
+                                let mut all: Vec<f64> = (0..n)
+                                    .map(|i| if i < at { draw(0, at) } else { draw(at, n) })
+                                    .collect();
+                                let mut pre = all[..at].to_vec();
                                 pre.sort_by(f64::total_cmp);
+                                all.sort_by(f64::total_cmp);
                                 let full = band.as_deref().unwrap_or(&[]);
                                 Some(statistics.iter().zip(full).fold(
                                     0.0f64,

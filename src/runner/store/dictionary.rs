@@ -480,15 +480,40 @@ pub fn summary_keys(summary: &Summary, ids: &[&CaseIdentity]) -> Vec<Entry> {
             "",
             "the declared reason the result is not reproduced, if any",
         ),
-        x("reproduced", "1", "outcomes that pass"),
-        x("failed", "1", "outcomes that fail"),
+        x(
+            "outcomes[].inside",
+            "",
+            "whether the measured value is inside the band",
+        ),
+        x(
+            "outcomes[].pass_probability",
+            "1",
+            "share of the bootstrap resamples of the case's samples in which the row passes (null: not resampled, see confidence)",
+        ),
+        x(
+            "outcomes[].confidence",
+            "",
+            "the pass probability in words, or why the row has none",
+        ),
+        x("reproduced", "1", "outcomes that pass (inside, p ≥ 0.9)"),
+        x("failed", "1", "outcomes that fail (outside, p < 0.1)"),
+        x(
+            "fragile",
+            "1",
+            "outcomes neither confidently reproduced nor confidently not (0.1 ≤ p < 0.9, or value and resamples disagree)",
+        ),
+        x(
+            "resamples",
+            "1",
+            "bootstrap resamples per case behind each pass probability",
+        ),
         x("known_failures", "1", "declared known failures"),
         x("unexpected_passes", "1", "known failures that pass"),
         x("not_evaluated", "1", "outcomes not evaluated"),
         x(
             "gate",
             "",
-            "true when every outcome is reproduced or a declared known failure",
+            "true when no outcome is confidently lost: each is reproduced, fragile or a declared known failure",
         ),
     ]);
     let s = |k: &str, u: &str, m: &str| entry(format!("sweeps{k}"), u, m);
