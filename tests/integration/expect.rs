@@ -180,6 +180,65 @@ fn regress_fails_on_an_unmet_expectation() {
     assert_eq!(o.code, Some(1), "{}", o.describe());
 }
 
+/// The gate reads confident outcomes: a row whose band ends at its own measured value
+/// passes in about half of the resamples — fragile, printed so, exit 0 — while a band no
+/// resample can reach is a confident failure, exit 1. The value is read from a first run
+/// (not written in the test).
+#[test]
+fn regress_gates_on_confident_outcomes_only() {
+    let s = Scratch::new("fragile");
+    let o = wearwork(&[
+        "regress",
+        &fixture("expect/expect.yaml"),
+        "--out",
+        &s.at("run"),
+        "--json",
+    ]);
+    assert_eq!(o.code, Some(0), "{}", o.describe());
+    let sc: Value = serde_json::from_str(&o.stdout).unwrap();
+    let row = outcome(&sc, "c1_mu_decreasing");
+    let v = row["value"].as_f64().unwrap();
+    let p = row["pass_probability"].as_f64().unwrap();
+    assert!((0.0..=1.0).contains(&p), "{row}");
+    assert_eq!(sc["resamples"], 200);
+    // the band's upper end at the value itself (Rust writes the shortest text that reads
+    // back as the same number, so the value is inside, inclusive)
+    let at_value = variant(&s, "band: {max: -0.3}", &format!("band: {{max: {v}}}"));
+    let o = wearwork(&["regress", &at_value, "--out", &s.at("edge")]);
+    assert_eq!(
+        o.code,
+        Some(0),
+        "a fragile row must not fail: {}",
+        o.describe()
+    );
+    assert!(o.stdout.contains("fragile"), "{}", o.stdout);
+    let line = o
+        .stdout
+        .lines()
+        .find(|l| {
+            l.trim_start()
+                .starts_with("c1_mu_decreasing (fragile, passes in ")
+        })
+        .unwrap_or_else(|| panic!("no fragile detail line: {}", o.stdout));
+    assert!(line.contains("% of 200 resamples"), "{line}");
+    assert!(o.stdout.contains("1 fragile"), "{}", o.stdout);
+    let o = wearwork(&["regress", &s.at("edge"), "--json"]);
+    let sc: Value = serde_json::from_str(&o.stdout).unwrap();
+    let p = outcome(&sc, "c1_mu_decreasing")["pass_probability"]
+        .as_f64()
+        .unwrap();
+    assert!((0.1..0.9).contains(&p), "{p}");
+    assert_eq!(sc["fragile"], 1);
+    // a band beyond any Spearman correlation: confidently not reproduced
+    let beyond = variant(&s, "band: {max: -0.3}", "band: {max: -1.5}");
+    let o = wearwork(&["regress", &beyond, "--out", &s.at("beyond"), "--json"]);
+    assert_eq!(o.code, Some(1), "{}", o.describe());
+    let sc: Value = serde_json::from_str(&o.stdout).unwrap();
+    let row = outcome(&sc, "c1_mu_decreasing");
+    assert_eq!(row["status"], "fail", "{row}");
+    assert_eq!(row["pass_probability"], 0.0, "{row}");
+}
+
 /// A declared known failure that is in fact reproduced fails the gate (the note is stale).
 #[test]
 fn regress_flags_a_stale_known_failure() {
@@ -342,7 +401,11 @@ fn paper_study_passes_its_regression_gate() {
         .as_array()
         .map(|v| {
             v.iter()
-                .filter(|x| x["status"] != "pass" && x["status"] != "known_failure")
+                // a fragile row (passing in 10–90 % of the resamples) does not fail the gate
+                .filter(|x| {
+                    !["pass", "known_failure", "fragile"]
+                        .contains(&x["status"].as_str().unwrap_or(""))
+                })
                 .map(|x| {
                     format!(
                         "{} = {} ({}): {}",
