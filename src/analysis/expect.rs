@@ -434,15 +434,15 @@ fn measure(e: &Expectation, c: &CaseData) -> Measured {
                 (Some(x), Some(lo), Some(hi)) => num(
                     x,
                     format!(
-                        "{} ({}, {}) {} mW / {} ({}, {}) {} mW",
+                        "{} {} mW ({}; {}) / {} {} mW ({}; {})",
                         hi.label,
-                        hi.role,
-                        hi.regime.replace('_', "-"),
                         show(hi.wbar),
+                        hi.regime.replace('_', "-"),
+                        hi.role,
                         lo.label,
-                        lo.role,
+                        show(lo.wbar),
                         lo.regime.replace('_', "-"),
-                        show(lo.wbar)
+                        lo.role
                     ),
                 ),
                 _ => Ok((
@@ -1253,14 +1253,22 @@ mod tests {
         )];
         let o = &run(&e, &s, &a).outcomes[0];
         assert!((o.value.unwrap() - qc / qa).abs() < 1e-12, "{:?}", o);
-        assert!(o.detail.starts_with("C (high W̄"), "{}", o.detail);
+        assert!(
+            o.detail.starts_with("C ") && o.detail.contains("high W̄ (95 % quantile)"),
+            "{}",
+            o.detail
+        );
         // two peaks: one representative per peak, the ratio is B / A
         let (s, a) = two_groups();
         assert_eq!(a.representatives.len(), 2);
         let o = &run(&e, &s, &a).outcomes[0];
         let want = a.representatives[1].wbar / a.representatives[0].wbar;
         assert!((o.value.unwrap() - want).abs() < 1e-12);
-        assert!(o.detail.starts_with("B (mode 2"), "{}", o.detail);
+        assert!(
+            o.detail.starts_with("B ") && o.detail.contains("/ A "),
+            "{}",
+            o.detail
+        );
     }
 
     /// Combining seeds: the mean of the per-seed probabilities, each kept; statuses over

@@ -420,7 +420,19 @@ fn paper_study_passes_its_regression_gate() {
     assert!(failing.is_empty(), "{failing:#?}");
     let html = read(format!("{out}/index.html"));
     assert!(html.contains("id=\"scorecard\""));
+    // each row's confidence in words, and the scorecard's resample count
+    assert!(
+        html.contains(" of 200 resamples"),
+        "no confidence in the report"
+    );
+    assert_eq!(sc["resamples"], 200);
     let summary: Value = read_json(format!("{out}/summary.json"));
+    assert!(
+        summary["expectations"]["outcomes"]
+            .as_array()
+            .is_some_and(|v| v.iter().all(|o| o.get("pass_probability").is_some())),
+        "summary.json lacks pass_probability"
+    );
     assert_eq!(summary["cases"][0]["samples"], 1000);
 }
 
