@@ -20,6 +20,9 @@
 //! so in `known_failure` (the closest value reached and the likely reason): `wearwork
 //! regress` then reports it as a known failure instead of failing the gate, and fails the
 //! gate if it ever passes (so the note cannot outlive the fact). The band is never moved.
+//! Every row is also measured on bootstrap resamples of its case's samples: its pass
+//! probability decides between reproduced (≥ 0.9), fragile and not reproduced (< 0.1), and
+//! the gate reads only the confident outcomes ([`crate::analysis::expect::status_of`]).
 //!
 //! The types of the block ([`Expectation`], [`Measure`], [`Statistic`], [`Band`]) and its
 //! evaluation are in [`crate::analysis::expect`]; this module checks a study's block
