@@ -160,66 +160,10 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunResult, RunError
     } else {
         None
     };
-    // refuse to mix with saved work unless resuming (before anything is written), and
-    // never write over the samples of another study or another shard (a typo in --out
-    // must not destroy finished work)
-    // (a resume checks its saved work line by line itself)
-    let summary_path = out.join("summary.json");
-    if !opts.resume
-        && summary_path.exists()
-        && let Some(pc) = cases.first()
-    {
-        let saved: Summary = store::read_json(&summary_path, "not a wearwork run summary")?;
-        if saved.study != pc.id.study || saved.study_sha256 != pc.id.study_sha256 {
-            return Err(RunError::Occupied(format!(
-                "{} holds a run of another study (`{}`, SHA-256 {}…; this run: `{}`, {}…); choose another --out, or delete that folder to replace it",
-                out.display(),
-                saved.study,
-                &saved.study_sha256[..saved.study_sha256.len().min(12)],
-                pc.id.study,
-                &pc.id.study_sha256[..pc.id.study_sha256.len().min(12)]
-            )));
-        }
-    }
-    for pc in &cases {
-        let dir = out.join(&pc.id.case);
-        let file = CaseFile::new(&dir);
-        if !opts.resume
-            && let Some(saved) = file.read_identity()?
-        {
-            let other = if saved.study != pc.id.study || saved.study_sha256 != pc.id.study_sha256 {
-                Some(format!(
-                    "of another study (`{}`, SHA-256 {}…; this run: `{}`, {}…)",
-                    saved.study,
-                    &saved.study_sha256[..saved.study_sha256.len().min(12)],
-                    pc.id.study,
-                    &pc.id.study_sha256[..pc.id.study_sha256.len().min(12)]
-                ))
-            } else if saved.shard != pc.id.shard {
-                Some(format!(
-                    "of {} (this run: {})",
-                    shard_words(saved.shard),
-                    shard_words(pc.id.shard)
-                ))
-            } else {
-                None
-            };
-            if let Some(what) = other {
-                return Err(RunError::Occupied(format!(
-                    "{} holds the samples {what} of case `{}`; choose another --out, or delete that folder to replace them",
-                    dir.display(),
-                    pc.id.case
-                )));
-            }
-        }
-        if !opts.resume && file.has_unfinished()? {
-            return Err(RunError::Unfinished(format!(
-                "{} holds an interrupted run of case `{}`; add --resume to complete it, or delete that folder to start again",
-                dir.display(),
-                pc.id.case
-            )));
-        }
-    }
+    // never write over the work of another study, another shard or another shard count
+    // (a typo in --out must not destroy finished work), nor mix with saved work unless
+    // resuming: every case is checked before anything is written
+    refuse_foreign(&out, &cases, opts)?;
 
     fs::create_dir_all(&out).map_err(io("cannot create output folder", &out))?;
     let _lock = match lock {
@@ -473,12 +417,131 @@ fn interrupted(opts: &RunOptions) -> bool {
         .is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed))
 }
 
-/// "shard 1 of 4" or "the whole run", for messages.
-fn shard_words(s: Option<Shard>) -> String {
-    match s {
-        Some(s) => format!("shard {} of {}", s.index, s.count),
-        None => "the whole run".into(),
+/// The first 12 hex digits of a SHA-256, for messages.
+fn short(sha: &str) -> &str {
+    &sha[..sha.len().min(12)]
+}
+
+/// Refuse (exit 2), before anything is written, an output folder whose saved work is not
+/// this run's: a run of another study (summary.json, study-original.yaml or a case's
+/// run.json of another study), of another shard or shard count (with or without
+/// `--resume`), an interrupted run without `--resume`, saved samples of another design,
+/// seed, count or `--set` with `--resume`, and a `samples.csv` without the run.json that
+/// wearwork writes beside it (data from elsewhere). The folder is left as it was.
+fn refuse_foreign(
+    out: &std::path::Path,
+    cases: &[PreparedCase],
+    opts: &RunOptions,
+) -> Result<(), RunError> {
+    let Some(first) = cases.first() else {
+        return Ok(());
+    };
+    let this = Shard::words(opts.shard);
+    let replace = "choose another --out, or delete that folder to replace it";
+    let summary_path = out.join("summary.json");
+    let original = out.join(store::STUDY_ORIGINAL);
+    if summary_path.exists() {
+        let saved: Summary = store::read_json(&summary_path, "not a wearwork run summary")?;
+        if saved.study != first.id.study || saved.study_sha256 != first.id.study_sha256 {
+            return Err(RunError::Occupied(format!(
+                "{} holds a run of another study (`{}`, SHA-256 {}…; this run: `{}`, {}…); {replace}",
+                out.display(),
+                saved.study,
+                short(&saved.study_sha256),
+                first.id.study,
+                short(&first.id.study_sha256)
+            )));
+        }
+        if saved.shard != opts.shard {
+            return Err(RunError::Occupied(format!(
+                "{} holds a finished run of study `{}`, {} (this run: {}); {replace}",
+                out.display(),
+                saved.study,
+                Shard::words(saved.shard),
+                this
+            )));
+        }
+    } else if original.is_file() {
+        let bytes = fs::read(&original).map_err(io("cannot read", &original))?;
+        let sha = store::sha256_hex(&bytes);
+        if sha != first.id.study_sha256 {
+            return Err(RunError::Occupied(format!(
+                "{} holds an unfinished run of another study (its {} has SHA-256 {}…; this run's study `{}`: {}…); {replace}",
+                out.display(),
+                store::STUDY_ORIGINAL,
+                short(&sha),
+                first.id.study,
+                short(&first.id.study_sha256)
+            )));
+        }
     }
+    for pc in cases {
+        let dir = out.join(&pc.id.case);
+        let file = CaseFile::new(&dir);
+        let Some(saved) = file.read_identity()? else {
+            // a journal with rows but no identity is not ours (a crash between the two
+            // writes of a start leaves at most the header)
+            let csv = file.csv();
+            if csv.is_file() {
+                let bytes = fs::read(&csv).map_err(io("cannot read", &csv))?;
+                let rows = String::from_utf8_lossy(&bytes)
+                    .lines()
+                    .skip(1)
+                    .filter(|l| !l.trim().is_empty())
+                    .count();
+                if rows > 0 {
+                    return Err(RunError::Occupied(format!(
+                        "{} holds {rows} row(s) of data but no run.json (wearwork writes one beside every samples.csv): these are not samples of this run (case `{}` of `{}`, {this}); move that file away, or choose another --out",
+                        csv.display(),
+                        pc.id.case,
+                        pc.id.study
+                    )));
+                }
+            }
+            continue;
+        };
+        if saved.study != pc.id.study || saved.study_sha256 != pc.id.study_sha256 {
+            return Err(RunError::Occupied(format!(
+                "{} holds the samples of case `{}` of another study (`{}`, SHA-256 {}…; this run: `{}`, {}…); {replace}",
+                dir.display(),
+                saved.case,
+                saved.study,
+                short(&saved.study_sha256),
+                pc.id.study,
+                short(&pc.id.study_sha256)
+            )));
+        }
+        if saved.shard != pc.id.shard {
+            return Err(RunError::Occupied(format!(
+                "{} holds the samples of case `{}`, {} (this run: {}); {replace}",
+                dir.display(),
+                pc.id.case,
+                Shard::words(saved.shard),
+                this
+            )));
+        }
+        if opts.resume {
+            store::check_format(saved.format, &file.run_json())?;
+            if let Some(m) = pc
+                .id
+                .mismatch_labelled(&saved, "in this run", "in the saved samples")
+            {
+                return Err(store::StoreError::Mismatch(format!(
+                    "cannot resume {}: the saved samples come from another run: {m}",
+                    dir.display()
+                ))
+                .into());
+            }
+        } else if file.has_unfinished()? {
+            return Err(RunError::Unfinished(format!(
+                "{} holds an interrupted run of case `{}` ({}); add --resume to complete it, or delete that folder to start again",
+                dir.display(),
+                pc.id.case,
+                Shard::words(saved.shard)
+            )));
+        }
+    }
+    Ok(())
 }
 
 fn progress_bar(enabled: bool, total: u64) -> indicatif::ProgressBar {

@@ -734,7 +734,7 @@ fn a_run_never_overwrites_another_studys_or_shards_samples() {
     let o = bad_input_limited(&c.iter().map(|s| s.as_str()).collect::<Vec<_>>());
     assert!(
         o.stderr
-            .contains("holds the samples of the whole run (this run: shard 1 of 2)"),
+            .contains("holds a finished run of study `small`, unsharded (this run: shard 1/2)"),
         "{}",
         o.describe()
     );

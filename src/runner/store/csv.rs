@@ -486,10 +486,10 @@ impl CaseFile {
         }
         if saved.shard != id.shard {
             return Err(StoreError::Mismatch(format!(
-                "cannot resume {}: saved for shard {:?}, this run is shard {:?}",
+                "cannot resume {}: it holds the samples of {}, this run is {}",
                 self.dir.display(),
-                saved.shard,
-                id.shard
+                super::Shard::words(saved.shard),
+                super::Shard::words(id.shard)
             )));
         }
         let p = self.csv();

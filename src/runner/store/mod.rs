@@ -324,6 +324,21 @@ impl Shard {
     pub fn contains(&self, i: u64) -> bool {
         i % self.count == self.index
     }
+
+    /// "shard 1/4", or "unsharded" for `None`, for messages.
+    pub fn words(s: Option<Shard>) -> String {
+        match s {
+            Some(s) => format!("shard {s}"),
+            None => "unsharded".into(),
+        }
+    }
+}
+
+/// `I/N`, as `--shard` takes it.
+impl std::fmt::Display for Shard {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}/{}", self.index, self.count)
+    }
 }
 
 /// The format of the run folders this version writes and reads (`format` in run.json,
