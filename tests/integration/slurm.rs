@@ -410,8 +410,13 @@ fn the_readme_recipe_runs_as_is() {
         bin_dir.display(),
         std::env::var("PATH").unwrap_or_default()
     );
+    // bash from this process's PATH (the child's PATH may lack it)
+    let bash = std::env::split_paths(&std::env::var_os("PATH").unwrap_or_default())
+        .map(|d| d.join("bash"))
+        .find(|p| p.is_file())
+        .expect("no bash on PATH");
     let task = |id: &str, path: &str| {
-        let mut c = std::process::Command::new("bash");
+        let mut c = std::process::Command::new(&bash);
         c.arg(&script)
             .current_dir(t.path())
             .env("PATH", path)
