@@ -255,9 +255,9 @@ fn check_same(inputs: &[(&Path, &Summary)], problems: &mut Vec<String>) {
 fn check_split(inputs: &[Input], problems: &mut Vec<String>) {
     let known: Vec<(&Path, Shard)> = inputs
         .iter()
-        .filter_map(|i| match i.shard {
-            Some(s) => Some((i.dir.as_path(), s.unwrap_or(Shard { index: 0, count: 1 }))),
-            None => None,
+        .filter_map(|i| {
+            i.shard
+                .map(|s| (i.dir.as_path(), s.unwrap_or(Shard { index: 0, count: 1 })))
         })
         .collect();
     let Some(&(d0, s0)) = known.first() else {
