@@ -7,6 +7,7 @@ pub mod modes;
 pub mod pdf;
 pub mod sensitivity;
 pub mod verdict;
+pub mod whirl;
 
 use crate::dynamics::Regime;
 use pdf::Bandwidth;
