@@ -1,5 +1,15 @@
-//! Motion regimes of one sample: the names ([`Regime`], the one list of them) and the
-//! thresholds that pick one ([`Regimes`], `regimes:` in a study file).
+//! Motion regimes of one sample: the names ([`Regime`], the one list of them), the
+//! thresholds that pick one ([`Regimes`], `regimes:` in a study file) and the rule that
+//! does ([`classify`], docs/MODEL.md §4.5).
+//!
+//! The rule first asks what kind of contact the sample has, then how it moves in it:
+//! no contact; lasting contact (contact fraction ≥ `rubbing_above`), which is sticking when
+//! mostly stuck and rubbing otherwise; a whirl (the study's `whirl_above`), rubbing;
+//! intermittent contact, impacting when its contacts mostly stick or slide slowly against
+//! the impact speed, impact-sliding otherwise. Sticking is a lasting contact that does not
+//! slide: a tube that strikes the support and rebounds without sliding (a one-directional
+//! drive, m1 = m2 and β = 0, hits the ring square on) sticks through each short contact,
+//! and is impacting, not sticking.
 
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -12,13 +22,15 @@ use std::str::FromStr;
 pub enum Regime {
     /// Contact fraction below `no_contact_below`: the tube does not touch the support.
     NoContact,
-    /// Impacts with little sliding (sliding / impact speed below `impacting_below`).
+    /// Intermittent contact with little sliding: contact mostly sticking (stick fraction
+    /// at least `sticking_above`) or sliding / impact speed below `impacting_below`.
     Impacting,
     /// Impacts with sliding (none of the other rules holds).
     ImpactSliding,
     /// Lasting contact: contact fraction at least `rubbing_above`, or whirling in contact.
     Rubbing,
-    /// Contact spent mostly sticking (stick fraction at least `sticking_above`).
+    /// Lasting contact (contact fraction at least `rubbing_above`) spent mostly sticking
+    /// (stick fraction at least `sticking_above`).
     Sticking,
 }
 
@@ -97,7 +109,9 @@ pub struct Regimes {
     /// Contact time fraction below which the motion is "no contact".
     #[serde(default = "default_no_contact")]
     pub no_contact_below: f64,
-    /// Fraction of contact time spent sticking at or above which the motion is "sticking".
+    /// Fraction of contact time spent sticking at or above which a lasting contact
+    /// (contact fraction ≥ `rubbing_above`) is "sticking" and intermittent contact is
+    /// "impacting" (impacts that do not slide).
     #[serde(default = "default_sticking")]
     pub sticking_above: f64,
     /// Contact time fraction at or above which the motion is "rubbing" (continuous contact).
@@ -148,9 +162,125 @@ impl Default for Regimes {
     }
 }
 
+/// What the regime is decided on (fractions, m/s, turns per drive cycle).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Motion {
+    /// Fraction of the window in contact.
+    pub contact: f64,
+    /// Fraction of contact time sticking.
+    pub stick: f64,
+    /// Mean sliding speed in contact.
+    pub slide_speed: f64,
+    /// Mean normal speed at impact.
+    pub impact_speed: f64,
+    /// Net turns around the support per drive cycle (signed).
+    pub turns_per_cycle: f64,
+}
+
+/// Motion regime from the study's thresholds. First rule that holds, in this order:
+///
+/// 1. no contact: contact fraction < `no_contact_below`;
+/// 2. lasting contact, contact fraction ≥ `rubbing_above`: sticking when the stick
+///    fraction of contact time is ≥ `sticking_above`, else rubbing (continuous sliding
+///    contact);
+/// 3. rubbing when the study sets `whirl_above` and the tube goes round the support at
+///    least that many turns per drive cycle while in contact at least
+///    `whirl_contact_above` of the time (whirling on the support: it slides all the way
+///    round, so it cannot be mostly stuck);
+/// 4. intermittent contact: impacting when the contacts mostly stick (stick fraction ≥
+///    `sticking_above`: the impacts do not slide) or slide slowly (sliding speed / impact
+///    speed < `impacting_below`);
+/// 5. impact-sliding otherwise.
+///
+/// Sticking is asked only of a lasting contact: before, it was asked first, and a tube
+/// impacting without sliding (stuck through each short contact) was called sticking.
+pub fn classify(r: &Regimes, m: &Motion) -> Regime {
+    let whirl = r
+        .whirl_above
+        .is_some_and(|w| m.turns_per_cycle.abs() >= w && m.contact >= r.whirl_contact_above);
+    let mostly_stuck = m.stick >= r.sticking_above;
+    if m.contact < r.no_contact_below {
+        Regime::NoContact
+    } else if m.contact >= r.rubbing_above {
+        if mostly_stuck {
+            Regime::Sticking
+        } else {
+            Regime::Rubbing
+        }
+    } else if whirl {
+        Regime::Rubbing
+    } else if mostly_stuck
+        || (m.impact_speed > 0.0 && m.slide_speed / m.impact_speed < r.impacting_below)
+    {
+        Regime::Impacting
+    } else {
+        Regime::ImpactSliding
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn m(contact: f64, stick: f64, slide: f64, impact: f64, turns: f64) -> Motion {
+        Motion {
+            contact,
+            stick,
+            slide_speed: slide,
+            impact_speed: impact,
+            turns_per_cycle: turns,
+        }
+    }
+
+    /// The boundary between sticking and impacting: a mostly stuck contact is sticking
+    /// only when it lasts (contact fraction ≥ `rubbing_above`); the same stick fraction
+    /// in short contacts is impacting, whatever the sliding speed of its few sliding
+    /// steps; below `sticking_above` the sliding decides as before.
+    #[test]
+    fn sticking_needs_lasting_contact() {
+        let r = Regimes::default();
+        let (stuck, slides) = (r.sticking_above, r.sticking_above - 1e-9);
+        // lasting contact: the stick fraction splits sticking from rubbing at its threshold
+        assert_eq!(
+            classify(&r, &m(r.rubbing_above, stuck, 0.05, 0.1, 0.0)),
+            Regime::Sticking
+        );
+        assert_eq!(
+            classify(&r, &m(r.rubbing_above, slides, 0.05, 0.1, 0.0)),
+            Regime::Rubbing
+        );
+        // just short of lasting contact, the same stick fraction is impacting
+        let short = r.rubbing_above - 1e-9;
+        assert_eq!(
+            classify(&r, &m(short, stuck, 0.05, 0.1, 0.0)),
+            Regime::Impacting
+        );
+        // impacts that never slide (stick 1, sliding speed 0): impacting, not sticking
+        assert_eq!(
+            classify(&r, &m(0.27, 1.0, 0.0, 0.024, 0.0)),
+            Regime::Impacting
+        );
+        // short contacts mostly sliding, fast: impact-sliding; slow: impacting
+        assert_eq!(
+            classify(&r, &m(0.3, slides, 0.05, 0.1, 0.0)),
+            Regime::ImpactSliding
+        );
+        assert_eq!(
+            classify(&r, &m(0.3, slides, 0.005, 0.1, 0.0)),
+            Regime::Impacting
+        );
+        // a whirl is rubbing, however the study's stick threshold is met
+        let w = Regimes {
+            whirl_above: Some(0.98),
+            ..Regimes::default()
+        };
+        assert_eq!(classify(&w, &m(0.5, stuck, 0.05, 0.1, -0.99)), Regime::Rubbing);
+        // no contact first
+        assert_eq!(
+            classify(&r, &m(r.no_contact_below - 1e-12, 1.0, 0.0, 0.1, 0.0)),
+            Regime::NoContact
+        );
+    }
 
     #[test]
     fn names_round_trip() {

@@ -6,7 +6,9 @@
 //! impacts per second, % of time in contact, mean/RMS/max F_n over contact time.
 
 use super::params::Params;
+pub use super::regime::{Motion, classify};
 use super::regime::Regime;
+#[cfg(test)]
 use super::regime::Regimes;
 use super::simd::Simd;
 use serde::Serialize;
@@ -43,7 +45,7 @@ pub struct Outputs {
     /// window / (2π f T). ±1: the tube goes once round the support every cycle (whirling);
     /// near 0: it moves to and fro.
     pub orbit_turns_per_cycle: f64,
-    /// The motion regime ([`Regimes`] rules).
+    /// The motion regime ([`classify`] with the study's `regimes:` thresholds).
     pub regime: Regime,
 }
 
@@ -356,44 +358,6 @@ impl<V: Simd> AccLanes<V> {
     }
 }
 
-/// What the regime is decided on (fractions, m/s, turns per drive cycle).
-#[derive(Debug, Clone, Copy, Default)]
-pub struct Motion {
-    /// Fraction of the window in contact.
-    pub contact: f64,
-    /// Fraction of contact time sticking.
-    pub stick: f64,
-    /// Mean sliding speed in contact.
-    pub slide_speed: f64,
-    /// Mean normal speed at impact.
-    pub impact_speed: f64,
-    /// Net turns around the support per drive cycle (signed).
-    pub turns_per_cycle: f64,
-}
-
-/// Motion regime from the study's thresholds, in this order: no contact; sticking
-/// (stick fraction of contact time ≥ `sticking_above`); rubbing (contact fraction ≥
-/// `rubbing_above`: continuous sliding contact; or, when the study sets `whirl_above`, the
-/// tube going round the support at least that many turns per drive cycle while in
-/// contact at least `whirl_contact_above` of the time: whirling on the support);
-/// impacting (sliding speed / impact speed < `impacting_below`); else impact-sliding.
-pub fn classify(r: &Regimes, m: &Motion) -> Regime {
-    let whirl = r
-        .whirl_above
-        .is_some_and(|w| m.turns_per_cycle.abs() >= w && m.contact >= r.whirl_contact_above);
-    if m.contact < r.no_contact_below {
-        Regime::NoContact
-    } else if m.stick >= r.sticking_above {
-        Regime::Sticking
-    } else if m.contact >= r.rubbing_above || whirl {
-        Regime::Rubbing
-    } else if m.impact_speed > 0.0 && m.slide_speed / m.impact_speed < r.impacting_below {
-        Regime::Impacting
-    } else {
-        Regime::ImpactSliding
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -468,7 +432,12 @@ mod tests {
     fn regimes_by_threshold() {
         let r = Regimes::default();
         assert_eq!(classify(&r, &m(0.0, 0.0, 0.0, 0.0, 0.0)), Regime::NoContact);
-        assert_eq!(classify(&r, &m(0.3, 0.8, 0.0, 0.1, 0.0)), Regime::Sticking);
+        // short contacts mostly stuck are impacts that do not slide; lasting ones stick
+        assert_eq!(
+            classify(&r, &m(0.3, 0.8, 0.0, 0.1, 0.0)),
+            Regime::Impacting
+        );
+        assert_eq!(classify(&r, &m(0.95, 0.8, 0.0, 0.1, 0.0)), Regime::Sticking);
         assert_eq!(classify(&r, &m(0.95, 0.1, 0.05, 0.0, 0.0)), Regime::Rubbing);
         assert_eq!(
             classify(&r, &m(0.2, 0.1, 0.001, 0.1, 0.0)),
@@ -505,7 +474,8 @@ mod tests {
             classify(&r, &m(0.2, 0.1, 0.05, 0.1, 1.0)),
             Regime::ImpactSliding
         );
-        assert_eq!(classify(&r, &m(0.5, 0.7, 0.05, 0.1, 1.0)), Regime::Sticking);
+        // a whirl slides round the support: rubbing, whatever its stick fraction
+        assert_eq!(classify(&r, &m(0.5, 0.7, 0.05, 0.1, 1.0)), Regime::Rubbing);
     }
 
     /// The lane accumulator gives, bit for bit, the scalar accumulator fed the same steps
