@@ -19,3 +19,4 @@ mod studies;
 mod support;
 mod tables;
 mod verdict;
+mod whirl;
