@@ -168,6 +168,72 @@ pub fn predicted_whirl_normal_force(
     })
 }
 
+/// Largest relative deviation |simulated / predicted − 1| of one sample at which the
+/// prediction is taken to hold: the first-harmonic balance leaves out the 2ω modulation
+/// of F_n, the support offset and the losses of contact; over 1600 simulated samples of
+/// the paper's case 2 (r = 20–60 mm) rubbing samples deviated by at most 3.3 %
+/// (docs/MODEL.md §9.13).
+pub const TOLERANCE: f64 = 0.05;
+
+/// The simulated mean normal force of a case's whirling (rubbing) samples beside the
+/// prediction (N).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WhirlCheck {
+    /// Samples compared.
+    pub samples: usize,
+    /// Simulated mean normal force over all time: median, smallest, largest.
+    pub simulated: (f64, f64, f64),
+    /// Predicted mean normal force: median, smallest, largest.
+    pub predicted: (f64, f64, f64),
+    /// Largest |simulated / predicted − 1| over the samples.
+    pub max_deviation: f64,
+    /// Whether every sample is within [`TOLERANCE`].
+    pub holds: bool,
+}
+
+fn median_range(x: &[f64]) -> (f64, f64, f64) {
+    let mut v = x.to_vec();
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    let med = if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    };
+    (med, v[0], v[n - 1])
+}
+
+/// Compare the simulated mean normal forces `simulated[i]` (over all time, N) with the
+/// predictions `predicted[i]` (None: no whirl predicted for that sample). None when no
+/// sample has both; a sample without a prediction, or with a value that is not a finite
+/// positive force, makes `holds` false (the numbers are those of the samples that have
+/// both, so they are always finite).
+pub fn check(simulated: &[f64], predicted: &[Option<f64>]) -> Option<WhirlCheck> {
+    let good = |x: f64| x.is_finite() && x > 0.0;
+    let pairs: Vec<(f64, f64)> = simulated
+        .iter()
+        .zip(predicted)
+        .filter_map(|(&s, p)| p.filter(|&p| good(p) && good(s)).map(|p| (s, p)))
+        .collect();
+    if pairs.is_empty() {
+        return None;
+    }
+    let complete = pairs.len() == simulated.len() && simulated.len() == predicted.len();
+    let max_deviation = pairs
+        .iter()
+        .map(|(s, p)| (s / p - 1.0).abs())
+        .fold(0.0, f64::max);
+    let sim: Vec<f64> = pairs.iter().map(|x| x.0).collect();
+    let pred: Vec<f64> = pairs.iter().map(|x| x.1).collect();
+    Some(WhirlCheck {
+        samples: pairs.len(),
+        simulated: median_range(&sim),
+        predicted: median_range(&pred),
+        max_deviation,
+        holds: complete && max_deviation <= TOLERANCE,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -246,6 +312,25 @@ mod tests {
         assert!((p.cos_theta.powi(2) + sin * sin - 1.0).abs() < 1e-12);
         assert!((p.total_n - (-rho * dd.re + p.drive_n)).abs() < 1e-12);
         assert!(p.cos_theta > 0.0 && p.cos_theta < 1.0);
+    }
+
+    #[test]
+    fn check_holds_only_within_tolerance_and_complete() {
+        let c = check(&[4.0, 5.0, 6.0], &[Some(4.1), Some(5.0), Some(5.9)]).unwrap();
+        assert_eq!(c.samples, 3);
+        assert_eq!(c.simulated, (5.0, 4.0, 6.0));
+        assert_eq!(c.predicted, (5.0, 4.1, 5.9));
+        assert!((c.max_deviation - (1.0 - 4.0 / 4.1)).abs() < 1e-15 && c.holds);
+        assert!(!check(&[4.0, 6.0], &[Some(4.0), Some(5.0)]).unwrap().holds);
+        let missing = check(&[4.0, 6.0], &[Some(4.0), None]).unwrap();
+        assert!(!missing.holds && missing.samples == 1);
+        assert!(
+            !check(&[f64::NAN, 4.0], &[Some(4.0), Some(4.0)])
+                .unwrap()
+                .holds
+        );
+        assert_eq!(check(&[], &[]), None);
+        assert_eq!(check(&[4.0], &[None]), None);
     }
 
     /// A drive too weak to make up friction has no whirl.

@@ -274,7 +274,10 @@ mod tests {
             whirl_above: Some(0.98),
             ..Regimes::default()
         };
-        assert_eq!(classify(&w, &m(0.5, stuck, 0.05, 0.1, -0.99)), Regime::Rubbing);
+        assert_eq!(
+            classify(&w, &m(0.5, stuck, 0.05, 0.1, -0.99)),
+            Regime::Rubbing
+        );
         // no contact first
         assert_eq!(
             classify(&r, &m(r.no_contact_below - 1e-12, 1.0, 0.0, 0.1, 0.0)),

@@ -6,10 +6,10 @@
 //! impacts per second, % of time in contact, mean/RMS/max F_n over contact time.
 
 use super::params::Params;
-pub use super::regime::{Motion, classify};
 use super::regime::Regime;
 #[cfg(test)]
 use super::regime::Regimes;
+pub use super::regime::{Motion, classify};
 use super::simd::Simd;
 use serde::Serialize;
 
@@ -433,10 +433,7 @@ mod tests {
         let r = Regimes::default();
         assert_eq!(classify(&r, &m(0.0, 0.0, 0.0, 0.0, 0.0)), Regime::NoContact);
         // short contacts mostly stuck are impacts that do not slide; lasting ones stick
-        assert_eq!(
-            classify(&r, &m(0.3, 0.8, 0.0, 0.1, 0.0)),
-            Regime::Impacting
-        );
+        assert_eq!(classify(&r, &m(0.3, 0.8, 0.0, 0.1, 0.0)), Regime::Impacting);
         assert_eq!(classify(&r, &m(0.95, 0.8, 0.0, 0.1, 0.0)), Regime::Sticking);
         assert_eq!(classify(&r, &m(0.95, 0.1, 0.05, 0.0, 0.0)), Regime::Rubbing);
         assert_eq!(

@@ -414,6 +414,11 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
     };
     let empty = d.n == 0;
     let keep = |x: String| if empty { String::new() } else { x };
+    let whirl_text = cr
+        .whirl
+        .filter(|w| w.holds && rig)
+        .map(|w| whirl_words(&w))
+        .unwrap_or_default();
     let (stats, scatter, sensitivity, convergence) = if empty {
         (Vec::new(), Vec::new(), Vec::new(), Vec::new())
     } else {
@@ -441,6 +446,7 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
         motions_title,
         shoulders_text,
         measured_text: keep(measured_text),
+        whirl_text: keep(whirl_text),
         wear: wear.filter(|_| !empty),
         sensitivity,
         sensitivity_svg: keep(sensitivity_svg),
@@ -670,4 +676,21 @@ pub(super) fn motion(
         &format!("{}: normal force, last 4 drive cycles", r.label),
     );
     m
+}
+
+/// The rubbing samples' mean normal force and the whirl force balance's prediction, in
+/// words (a check that holds: every number finite).
+fn whirl_words(w: &analysis::whirl::WhirlCheck) -> String {
+    let (sm, slo, shi) = w.simulated;
+    let (pm, plo, phi) = w.predicted;
+    let samples = if w.samples == 1 {
+        "its rubbing sample".to_string()
+    } else {
+        format!("its {} rubbing samples", w.samples)
+    };
+    format!(
+        "What holds the tube on the support while it whirls: in {samples} the normal force averaged over the whole averaging window, time out of contact included, is {sm:.2} N (median; {slo:.2} to {shi:.2} N). A force balance of a tube going round the support ring at the drive frequency — the inertia of the tube and rig pressing it onto the ring, plus the outward part of the drive force that turns with it (the rest of that force makes up what friction and damping dissipate; docs/MODEL.md §9.13) — predicts {pm:.2} N ({plo:.2} to {phi:.2} N) for the same inputs, each sample within {:.1} % of its simulated value (the prediction is shown when every sample is within {:.0} %).",
+        100.0 * w.max_deviation,
+        100.0 * analysis::whirl::TOLERANCE
+    )
 }

@@ -108,6 +108,9 @@ pub(super) struct CaseView {
     pub(super) unit: String,
     /// The measured test against the prediction, in words (empty: none given).
     pub(super) measured_text: String,
+    /// The rubbing samples' mean normal force beside the whirl force balance's
+    /// prediction, in words (empty: no rubbing samples, or the prediction does not hold).
+    pub(super) whirl_text: String,
     /// The wear forecast (None: the study gives no wear coefficient).
     pub(super) wear: Option<WearView>,
 }

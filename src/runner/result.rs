@@ -7,6 +7,7 @@ use super::RunError;
 use super::store::{CaseIdentity, Provenance, SavedRun, Summary};
 use super::summary::{Analysed, analyse_case, scorecard_of};
 use crate::analysis::verdict::Representative;
+use crate::analysis::whirl::{self, Sense, WhirlCheck};
 use crate::dynamics::{self, Options, VecHistory};
 use crate::rig::ModalBasis;
 use crate::study::{LoadedStudy, ResolvedCase, build_basis, planning};
@@ -53,6 +54,9 @@ pub struct CaseResult {
     /// The motion of each representative sample (A, B, C, …), in the analysis' order; for
     /// the rig only.
     pub traces: Vec<Trace>,
+    /// The simulated mean normal force of the case's rubbing samples beside the whirl
+    /// force balance's prediction (`analysis::whirl`); None without rubbing samples.
+    pub whirl: Option<WhirlCheck>,
 }
 
 /// The last drive cycles of one representative sample, simulated again from its inputs.
@@ -123,6 +127,7 @@ pub fn trace(rc: &ResolvedCase, plan: &crate::sampling::Plan, r: &Representative
 /// A case's result from its resolved case and analysed samples: the representatives'
 /// motions are simulated here (the rig only).
 pub fn case_result(rc: ResolvedCase, id: CaseIdentity, analysed: Analysed) -> CaseResult {
+    let mut whirl = None;
     let traces = if id.model.is_wear_rate() {
         // the case's sampling plan (a Saltelli design counts its base points)
         let dims = rc.vars.len();
@@ -130,7 +135,11 @@ pub fn case_result(rc: ResolvedCase, id: CaseIdentity, analysed: Analysed) -> Ca
             crate::sampling::Design::Saltelli => id.samples / (dims as u64 + 2),
             _ => id.samples,
         };
-        match crate::sampling::Plan::new(id.design, id.seed, dims, base) {
+        let plan = crate::sampling::Plan::new(id.design, id.seed, dims, base);
+        if let Ok(plan) = &plan {
+            whirl = whirl_check(&rc, plan, &analysed);
+        }
+        match plan {
             Ok(plan) => analysed
                 .analysis
                 .representatives
@@ -155,7 +164,54 @@ pub fn case_result(rc: ResolvedCase, id: CaseIdentity, analysed: Analysed) -> Ca
         id,
         analysed,
         traces,
+        whirl,
     }
+}
+
+/// The whirl check of a case's rubbing samples: each one's simulated mean normal force
+/// over all time against `analysis::whirl`'s prediction for its exact inputs (the
+/// design's SI values for its index, as [`trace`] takes them), in the sense its orbit
+/// turns. None without rubbing samples (or without the rig's outputs).
+fn whirl_check(
+    rc: &ResolvedCase,
+    plan: &crate::sampling::Plan,
+    analysed: &Analysed,
+) -> Option<WhirlCheck> {
+    let s = &analysed.samples;
+    let regimes = s.regimes.as_ref()?;
+    if analysed.whirl_outputs.len() != s.index.len() {
+        return None;
+    }
+    let rubbing = dynamics::Regime::Rubbing.as_str();
+    let mut sim = Vec::new();
+    let mut pred = Vec::new();
+    let mut u = vec![0.0; rc.vars.len()];
+    for ((index, regime), &(f_all, turns)) in
+        s.index.iter().zip(regimes).zip(&analysed.whirl_outputs)
+    {
+        if regime != rubbing {
+            continue;
+        }
+        plan.point(*index, &mut u);
+        let values: Vec<f64> = rc
+            .vars
+            .iter()
+            .zip(&u)
+            .map(|(v, &x)| v.dist.quantile(x))
+            .collect();
+        sim.push(f_all);
+        pred.push(rc.params(&values).ok().and_then(|p| {
+            whirl::predicted_whirl_normal_force(
+                &p.basis,
+                &p.drive,
+                &p.contact,
+                p.friction.mu_d,
+                Sense::of_turns(turns),
+            )
+            .map(|w| w.total_n)
+        }));
+    }
+    whirl::check(&sim, &pred)
 }
 
 /// Whether a case of the study gets a full section (a sweep's grid point does not: it is

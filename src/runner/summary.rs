@@ -22,6 +22,29 @@ pub struct Analysed {
     /// Whether any sample succeeded (a case whose every sample failed is analysed for its
     /// report, but has no statistics in the summary and no place in the scorecard).
     pub has_samples: bool,
+    /// For the rig: each analysed sample's mean normal force over all time (N) and orbit
+    /// turns per drive cycle, in `samples` order (what the whirl check reads,
+    /// `analysis::whirl`); empty for an analytic model.
+    pub whirl_outputs: Vec<(f64, f64)>,
+}
+
+/// The mean normal force over all time (N) and the orbit turns per cycle of the rows of
+/// `index` (the analysed samples); empty unless every one of them has the rig's outputs.
+fn whirl_outputs(rows: &[Row], index: &[u64]) -> Vec<(f64, f64)> {
+    use super::store::csv::OUTPUTS;
+    let col = |n: &str| OUTPUTS.iter().position(|c| *c == n);
+    let (Some(f), Some(t)) = (col("fn_mean_all_n"), col("orbit_turns_per_cycle")) else {
+        return Vec::new();
+    };
+    let by: std::collections::HashMap<u64, &Row> = rows.iter().map(|r| (r.index, r)).collect();
+    let out: Option<Vec<(f64, f64)>> = index
+        .iter()
+        .map(|i| {
+            let r = by.get(i)?;
+            Some((*r.outputs.get(f)?, *r.outputs.get(t)?))
+        })
+        .collect();
+    out.unwrap_or_default()
 }
 
 /// The test-planning figures of each analysed case, added to its summary: the measured
@@ -147,12 +170,18 @@ pub fn analyse_case(id: &CaseIdentity, rows: &[Row]) -> (CaseSummary, Option<Ana
                 analysis.insert("reasons".into(), r);
             }
         }
+        let whirl_outputs = if id.model.is_wear_rate() {
+            whirl_outputs(rows, &samples.index)
+        } else {
+            Vec::new()
+        };
         analysed = Some(Analysed {
             name: id.case.clone(),
             settings: id.analysis.clone(),
             samples,
             analysis: a,
             has_samples: !ok.is_empty(),
+            whirl_outputs,
         });
     }
     let summary = CaseSummary {

@@ -16,7 +16,7 @@ fn case2_samples(sets: &[&str], n: usize) -> Vec<Params> {
     (0..n)
         .map(|i| {
             let u = |k: usize| ((i * k) % n) as f64 / (n - 1).max(1) as f64;
-            let side = |k: usize| if (i / k) % 2 == 0 { -1.0 } else { 1.0 };
+            let side = |k: usize| if (i / k).is_multiple_of(2) { -1.0 } else { 1.0 };
             rc.params(&[
                 14.9 + 0.25 * side(1),
                 10.0 * side(2),
@@ -54,8 +54,14 @@ fn whirl_force_balance_predicts_the_simulated_mean_normal_force() {
                 continue;
             }
             let sense = Sense::of_turns(o.orbit_turns_per_cycle);
-            let w = predicted_whirl_normal_force(&p.basis, &p.drive, &p.contact, p.friction.mu_d, sense)
-                .expect("a whirl exists");
+            let w = predicted_whirl_normal_force(
+                &p.basis,
+                &p.drive,
+                &p.contact,
+                p.friction.mu_d,
+                sense,
+            )
+            .expect("a whirl exists");
             let dev = (o.fn_mean_all_n - w.total_n) / w.total_n;
             assert!(
                 dev.abs() < 0.05,
@@ -79,7 +85,11 @@ fn whirl_force_balance_predicts_the_simulated_mean_normal_force() {
         if !devs.is_empty() {
             devs.sort_by(|a, b| a.total_cmp(b));
             let med = devs[devs.len() / 2];
-            assert!(med.abs() < 0.03, "r = {r} m: median deviation {:+.2} %", 100.0 * med);
+            assert!(
+                med.abs() < 0.03,
+                "r = {r} m: median deviation {:+.2} %",
+                100.0 * med
+            );
         }
     }
     assert!(rubbing >= 30, "only {rubbing} rubbing samples");
@@ -96,7 +106,10 @@ fn a_one_directional_drive_is_impacting_not_sticking() {
         .iter()
         .map(|x| x.to_string())
         .collect();
-    let mut p = s.case("case2", &parse_sets(&sets).unwrap()).unwrap().nominal_params();
+    let mut p = s
+        .case("case2", &parse_sets(&sets).unwrap())
+        .unwrap()
+        .nominal_params();
     assert_eq!(p.drive.beta_rad, 0.0);
     p.time.t_end = 4.0;
     p.time.t_avg = 2.0;
