@@ -861,3 +861,57 @@ fn captions_shoulders_and_sensitivity_words_match_the_case() {
         assert!(html.contains(term), "missing `{term}`");
     }
 }
+
+/// A case with rubbing samples whose whirl force balance holds says so beside its types
+/// of motion, with finite numbers (case 1 of the paper study whirls in every sample); a
+/// case without rubbing samples says nothing about it.
+#[test]
+fn whirl_force_is_shown_beside_the_rubbing_samples() {
+    let scratch = Scratch::new("report-whirl");
+    let out = scratch.join("out");
+    let o = wearwork(&[
+        "run",
+        &crate::support::study("delaune2000.yaml"),
+        "--case",
+        "case1",
+        "--samples",
+        "8",
+        "--threads",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", o.stderr);
+    let html = read(out.join("index.html"));
+    let at = html
+        .find("id=\"whirl-case1\"")
+        .expect("no whirl paragraph for case 1");
+    let p = &html[at..at + html[at..].find("</p>").unwrap()];
+    assert!(p.contains("in its 8 rubbing samples"), "{p}");
+    assert!(p.contains(" N (median; ") && p.contains("predicts "), "{p}");
+    for bad in ["NaN", "inf", "–"] {
+        assert!(!p.contains(bad), "`{bad}` in {p}");
+    }
+    // a case that never touches the support has no rubbing samples: no paragraph
+    let out2 = scratch.join("out2");
+    let o = wearwork(&[
+        "run",
+        &crate::support::study("delaune2000.yaml"),
+        "--case",
+        "case1",
+        "--samples",
+        "4",
+        "--threads",
+        "2",
+        "--set",
+        "drive.r=0.0001",
+        "--set",
+        "time.t_end=2.0",
+        "--set",
+        "time.t_avg=1.0",
+        "--out",
+        out2.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", o.stderr);
+    assert!(!read(out2.join("index.html")).contains("id=\"whirl-"));
+}
