@@ -123,11 +123,28 @@ pub struct RegressArgs {
     pub shared: Shared,
 }
 
+/// Which parts of a calibration `calibrate --only` runs.
+#[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CalibrationPart {
+    /// The one-at-a-time variants (`calibration.unknowns`): the sensitivity view.
+    Oat,
+    /// The joint design (`calibration.joint`).
+    Joint,
+}
+
 /// `calibrate`: each expectation against each unknown of the `calibration:` block.
 #[derive(clap::Args, Debug, Clone, Default)]
 pub struct CalibrateArgs {
     /// Study file (default: the embedded paper study).
     pub study: Option<PathBuf>,
+    /// Run only this part (default: both, the joint design when the study has one).
+    #[arg(long, value_enum, value_name = "PART")]
+    pub only: Option<CalibrationPart>,
+    /// Compute only the joint points i with i mod N = I (into OUT/joint/, nothing else
+    /// written); `auto`: the task of a SLURM job array. A later `calibrate` without
+    /// --shard (same --out) computes the missing points and writes the page.
+    #[arg(long, value_name = "I/N|auto")]
+    pub shard: Option<String>,
     /// The shared flags, copied in by the dispatch.
     #[arg(skip)]
     pub shared: Shared,

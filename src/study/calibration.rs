@@ -17,6 +17,27 @@
 //! `wearwork calibrate` runs the study as written (the baseline) and, one unknown at a time,
 //! the study with that unknown set to each listed value (everything else as written, the
 //! same seed: common random numbers), and shows every expectation against every value.
+//!
+//! A `joint:` block adds a joint design: its unknowns are drawn together (a seeded Sobol
+//! design of `points` points over the unknowns: a continuous unknown between `min` and
+//! `max`, a discrete one among its `values`), each point runs at every seed of `seeds`
+//! (the same seeds at every point: common random numbers), and the point that reproduces
+//! the most expectations is chosen (ties: the fewest departures from the values the paper
+//! states, `paper:`; then the closest to the study as written).
+//!
+//! ```yaml
+//! calibration:
+//!   samples: 100
+//!   unknowns: [...]            # one at a time, as above
+//!   joint:
+//!     points: 32
+//!     seed: 7                  # of the Sobol design of the points
+//!     seeds: [1, 2]            # sampling seeds each point runs at
+//!     unknowns:
+//!       - {path: drive.r, min: 0.020, max: 0.040, unit: mm, scale: 1000, why: ...}
+//!       - {path: support.cc, min: 0.0, max: 1000.0, paper: 0.0, why: ...}
+//!       - {path: friction.model, values: [stick_slip, regularized], paper: stick_slip, why: ...}
+//! ```
 
 use super::error::Diagnostic;
 use super::schema::{Scalar, Study};
@@ -31,7 +52,91 @@ pub struct Calibration {
     pub samples: u64,
     /// The unknowns, each varied alone over its listed values.
     pub unknowns: Vec<Unknown>,
+    /// The joint design: unknowns drawn together (optional).
+    #[serde(default)]
+    pub joint: Option<Joint>,
 }
+
+/// The `calibration.joint:` block: a design over several unknowns at once.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Joint {
+    /// Points of the design (each one is a run of the study per seed).
+    pub points: u64,
+    /// Seed of the Sobol design of the points.
+    #[serde(default = "one_u64")]
+    pub seed: u64,
+    /// Sampling seeds each point runs at (at least 2; the same at every point).
+    pub seeds: Vec<u64>,
+    /// Samples per case, point and seed (default: `calibration.samples`).
+    #[serde(default)]
+    pub samples: Option<u64>,
+    /// The unknowns drawn together.
+    pub unknowns: Vec<JointUnknown>,
+}
+
+fn one_u64() -> u64 {
+    1
+}
+
+/// One unknown of the joint design: a continuous range (`min`, `max`) or a list of values.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JointUnknown {
+    /// Dotted path of the study value (as in a case's `set:`).
+    pub path: String,
+    /// What it is, in words (default: the path).
+    #[serde(default)]
+    pub what: String,
+    /// Unit of the shown values.
+    #[serde(default)]
+    pub unit: String,
+    /// Shown value = value × scale (e.g. 1000 for m → mm).
+    #[serde(default = "one")]
+    pub scale: f64,
+    /// Lower end of a continuous unknown (in the study's unit).
+    #[serde(default)]
+    pub min: Option<f64>,
+    /// Upper end of a continuous unknown.
+    #[serde(default)]
+    pub max: Option<f64>,
+    /// The values of a discrete unknown (instead of `min` and `max`).
+    #[serde(default)]
+    pub values: Option<Vec<Scalar>>,
+    /// The value the paper states (a point whose value differs departs from the paper).
+    #[serde(default)]
+    pub paper: Option<Scalar>,
+    /// How far a continuous value may be from `paper` and still be the paper's (default:
+    /// 5 % of max − min).
+    #[serde(default)]
+    pub tolerance: Option<f64>,
+    /// Why that range.
+    pub why: String,
+}
+
+impl JointUnknown {
+    /// The range of a continuous unknown (`min`, `max`), None for a discrete one.
+    pub fn range(&self) -> Option<(f64, f64)> {
+        match (self.min, self.max, &self.values) {
+            (Some(a), Some(b), None) => Some((a, b)),
+            _ => None,
+        }
+    }
+
+    /// The paper tolerance of a continuous unknown.
+    pub fn tolerance(&self) -> f64 {
+        match (self.tolerance, self.range()) {
+            (Some(t), _) => t,
+            (None, Some((a, b))) => 0.05 * (b - a),
+            (None, None) => 0.0,
+        }
+    }
+}
+
+/// Most points of a joint design.
+pub const MAX_POINTS: u64 = 4096;
+/// Most seeds per point.
+pub const MAX_SEEDS: usize = 16;
 
 fn default_samples() -> u64 {
     100
@@ -99,6 +204,9 @@ pub fn validate(s: &Study) -> Vec<Diagnostic> {
         );
     }
     let tree = super::tree::to_tree(s);
+    if let Some(j) = &c.joint {
+        validate_joint(j, &tree, &mut out);
+    }
     for (i, u) in c.unknowns.iter().enumerate() {
         let p = format!("calibration.unknowns[{i}]");
         let path = super::tree::normalise_path(&u.path);
@@ -148,4 +256,228 @@ pub fn validate(s: &Study) -> Vec<Diagnostic> {
         }
     }
     out
+}
+
+/// Whether `v` can be written at `path` of the study tree: None when it can, else the
+/// diagnostic's (key, message, expected) with the key `{p}.path` when the path is not a
+/// value of the study, `{p}.{at}` otherwise.
+fn probe(
+    tree: &serde_json::Value,
+    path: &str,
+    v: &Scalar,
+    p: &str,
+    at: &str,
+) -> Option<(String, String, &'static str)> {
+    let mut t = tree.clone();
+    let m = super::tree::set(&mut t, path, v).err()?;
+    Some(if super::tree::get(tree, path).is_none() {
+        (
+            format!("{p}.path"),
+            m,
+            "a dotted path of a value the study sets, e.g. drive.r",
+        )
+    } else {
+        (
+            format!("{p}.{at}"),
+            m,
+            "a value of the kind the study holds there",
+        )
+    })
+}
+
+fn validate_joint(j: &Joint, tree: &serde_json::Value, out: &mut Vec<Diagnostic>) {
+    let d = |k: &str, m: &str, e: &str| Diagnostic::new(k, m).expected(e);
+    if j.points < 2 || j.points > MAX_POINTS {
+        out.push(d(
+            "calibration.joint.points",
+            &format!("{} points", j.points),
+            &format!("2 to {MAX_POINTS}"),
+        ));
+    }
+    if let Some(n) = j.samples
+        && !(8..=100_000).contains(&n)
+    {
+        out.push(d(
+            "calibration.joint.samples",
+            &format!("{n} samples per case and point"),
+            "8 to 100000",
+        ));
+    }
+    if j.seeds.len() < 2 || j.seeds.len() > MAX_SEEDS {
+        out.push(d(
+            "calibration.joint.seeds",
+            &format!("{} seed(s)", j.seeds.len()),
+            &format!("a list of 2 to {MAX_SEEDS} different seeds, e.g. [1, 2]"),
+        ));
+    }
+    for (k, s) in j.seeds.iter().enumerate() {
+        if j.seeds[..k].contains(s) {
+            out.push(d(
+                &format!("calibration.joint.seeds[{k}]"),
+                &format!("seed {s} is listed twice"),
+                "different seeds",
+            ));
+        }
+    }
+    if j.unknowns.is_empty() {
+        out.push(d(
+            "calibration.joint.unknowns",
+            "no unknown listed",
+            "a list of {path, min, max, why} or {path, values, why}",
+        ));
+    }
+    if j.unknowns.len() > crate::sampling::SOBOL_MAX_DIMS {
+        out.push(d(
+            "calibration.joint.unknowns",
+            &format!("{} unknowns", j.unknowns.len()),
+            &format!("at most {}", crate::sampling::SOBOL_MAX_DIMS),
+        ));
+    }
+    for (i, u) in j.unknowns.iter().enumerate() {
+        let p = format!("calibration.joint.unknowns[{i}]");
+        let path = super::tree::normalise_path(&u.path);
+        if j.unknowns[..i]
+            .iter()
+            .any(|o| super::tree::normalise_path(&o.path) == path)
+        {
+            out.push(d(
+                &format!("{p}.path"),
+                &format!("`{}` is listed twice", u.path),
+                "each unknown once",
+            ));
+        }
+        if path == "sampling.seed" {
+            out.push(d(
+                &format!("{p}.path"),
+                "the sampling seed is set by `calibration.joint.seeds`",
+                "a value of the rig or of the model",
+            ));
+        }
+        if !(u.scale.is_finite() && u.scale > 0.0) {
+            out.push(d(
+                &format!("{p}.scale"),
+                &format!("got {}", u.scale),
+                "a finite number > 0",
+            ));
+        }
+        let mut tried: Vec<(Scalar, String)> = Vec::new();
+        match (u.min, u.max, &u.values) {
+            (None, None, None) => {
+                out.push(d(
+                    &p,
+                    "neither `min` and `max` nor `values`",
+                    "a continuous unknown {path, min, max, why} or a discrete one {path, values, why}",
+                ));
+                continue;
+            }
+            (Some(_), _, Some(_)) | (_, Some(_), Some(_)) => {
+                out.push(d(
+                    &format!("{p}.values"),
+                    "both a range (`min`, `max`) and `values`",
+                    "one of them: a range for a continuous unknown, values for a discrete one",
+                ));
+                continue;
+            }
+            (Some(_), None, None) | (None, Some(_), None) => {
+                let missing = if u.min.is_none() { "min" } else { "max" };
+                out.push(d(
+                    &p,
+                    &format!("`{missing}` is missing"),
+                    "both `min` and `max` of a continuous unknown",
+                ));
+                continue;
+            }
+            (Some(a), Some(b), None) => {
+                if !(a.is_finite() && b.is_finite()) {
+                    out.push(d(
+                        &format!("{p}.{}", if a.is_finite() { "max" } else { "min" }),
+                        "not a finite number",
+                        "finite bounds",
+                    ));
+                    continue;
+                }
+                if a >= b {
+                    out.push(d(
+                        &format!("{p}.max"),
+                        &format!("max {b} is not above min {a}"),
+                        "min < max",
+                    ));
+                    continue;
+                }
+                tried.push((Scalar::Number(a), "min".into()));
+                tried.push((Scalar::Number(b), "max".into()));
+                if let Some(t) = u.tolerance
+                    && !(t.is_finite() && t >= 0.0)
+                {
+                    out.push(d(
+                        &format!("{p}.tolerance"),
+                        &format!("got {t}"),
+                        "a finite number ≥ 0",
+                    ));
+                }
+                match &u.paper {
+                    None => {}
+                    Some(Scalar::Number(x)) if x.is_finite() && (a..=b).contains(x) => {}
+                    Some(other) => out.push(d(
+                        &format!("{p}.paper"),
+                        &format!("got {other}"),
+                        &format!("a number from {a} to {b}"),
+                    )),
+                }
+            }
+            (None, None, Some(vs)) => {
+                if vs.len() < 2 {
+                    out.push(d(
+                        &format!("{p}.values"),
+                        &format!("{} value(s)", vs.len()),
+                        "at least 2 values to choose from",
+                    ));
+                }
+                for (k, v) in vs.iter().enumerate() {
+                    if let Scalar::Number(x) = v
+                        && !x.is_finite()
+                    {
+                        out.push(d(
+                            &format!("{p}.values[{k}]"),
+                            &format!("got {x}"),
+                            "a finite number",
+                        ));
+                    }
+                    if vs[..k].contains(v) {
+                        out.push(d(
+                            &format!("{p}.values[{k}]"),
+                            &format!("{v} is listed twice"),
+                            "different values",
+                        ));
+                    }
+                    tried.push((v.clone(), format!("values[{k}]")));
+                }
+                if u.tolerance.is_some() {
+                    out.push(d(
+                        &format!("{p}.tolerance"),
+                        "a tolerance on a discrete unknown",
+                        "a tolerance only with `min` and `max`",
+                    ));
+                }
+                if let Some(pv) = &u.paper
+                    && !vs.contains(pv)
+                {
+                    out.push(d(
+                        &format!("{p}.paper"),
+                        &format!("{pv} is not one of the values"),
+                        "one of `values`",
+                    ));
+                }
+            }
+        }
+        for (v, at) in &tried {
+            if let Some((k, m, e)) = probe(tree, &path, v, &p, at) {
+                let bad_path = k.ends_with(".path");
+                out.push(d(&k, &m, e));
+                if bad_path {
+                    break;
+                }
+            }
+        }
+    }
 }

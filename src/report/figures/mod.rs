@@ -39,12 +39,13 @@
 //! * `legend`: title and legend above the plot;
 //! * `svg`: rendering, the root tag, note figures, escaping, path thinning;
 //! * `pdf`, `scatter`, `orbit`, `series`, `bars`, `convergence`, `map` (value and verdict
-//!   maps): the figures;
+//!   maps), `calibration` (score against an unknown): the figures;
 //! * `xmlcheck`: the well-formedness checker `is_well_formed` (test support: compiled only
 //!   into the tests, the library's and the integration tests').
 
 mod axis;
 mod bars;
+mod calibration;
 mod convergence;
 mod legend;
 mod map;
@@ -61,6 +62,7 @@ mod testutil;
 pub(crate) mod xmlcheck;
 
 pub use bars::bars_figure;
+pub use calibration::calibration_figure;
 pub use convergence::convergence_figure;
 pub use map::{map_figure, map_figure_marked, verdict_map_figure};
 pub use orbit::orbit_figure;

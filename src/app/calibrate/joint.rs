@@ -1,0 +1,638 @@
+//! The joint design of `wearwork calibrate`: the unknowns of `calibration.joint` drawn
+//! together, each point run at every seed, scored, and the best point chosen.
+//!
+//! * **Points.** A seeded Sobol design (`crate::sampling::Plan`, `joint.seed`) of
+//!   `joint.points` points over the unknowns: coordinate u ∈ (0, 1) gives
+//!   `min + u (max − min)` for a continuous unknown (rounded to 4 significant digits, so
+//!   that every point is a short `--set`), and value ⌊u k⌋ of a discrete one's k values.
+//!   A point's values depend only on the block (seed, points, unknowns): never on threads,
+//!   shards or which run computed it.
+//! * **Runs.** Point `i` lives in `OUT/joint/NNNN/` (NNNN = i, 4 digits): one ordinary,
+//!   resumable run folder per seed, `seed-S/` (the study with the point's values and
+//!   `sampling.seed = S`, every case, the same seeds at every point: common random
+//!   numbers), and, once every seed is finished, `point.json` (the point's values and its
+//!   scorecards). A point whose `point.json` matches (the study apart from its
+//!   `calibration:` block, the values, samples and seeds) is reused without running; an
+//!   unfinished one resumes in its run folders.
+//! * **Shards.** `calibrate --shard I/N` computes the points with i mod N = I (in the same
+//!   `OUT/joint/`) and writes nothing else; `calibrate` without `--shard` computes the
+//!   points still missing, and writes the page.
+//! * **Score and choice.** [`score`] scores a point; [`rank`] orders them: the highest
+//!   score, then the fewest departures from the values the paper states (`paper:`), then
+//!   the closest to the study as written, then the lowest index.
+
+use super::{AppError, CalibrateOptions, run_variant, shown};
+use crate::analysis::expect::{Scorecard, Status, show};
+use crate::runner::store::{sha256_hex, write_atomic};
+use crate::sampling::{Design, Plan};
+use crate::study::LoadedStudy;
+use crate::study::calibration::{Joint, JointUnknown};
+use crate::study::schema::Scalar;
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
+
+/// One planned point: its index and the value of each unknown.
+#[derive(Debug, Clone)]
+pub struct PlannedPoint {
+    /// Index in the design, from 0.
+    pub index: usize,
+    /// One value per unknown, in the block's order.
+    pub values: Vec<Scalar>,
+}
+
+impl PlannedPoint {
+    /// The point's overrides, `path=value`, in the block's order.
+    pub fn set_args(&self, j: &Joint) -> Vec<String> {
+        j.unknowns
+            .iter()
+            .zip(&self.values)
+            .map(|(u, v)| format!("{}={v}", u.path))
+            .collect()
+    }
+}
+
+/// `x` rounded to 4 significant digits (a point's values are short `--set`s).
+fn round4(x: f64) -> f64 {
+    if x == 0.0 || !x.is_finite() {
+        return x;
+    }
+    format!("{x:.3e}").parse().unwrap_or(x)
+}
+
+/// The points of the joint design (a pure function of the block).
+pub fn plan(j: &Joint) -> Result<Vec<PlannedPoint>, AppError> {
+    let dims = j.unknowns.len();
+    let p = Plan::new(Design::Sobol, j.seed, dims, j.points)
+        .map_err(|m| AppError::Unusable(format!("calibration.joint: {m}")))?;
+    let mut u = vec![0.0; dims];
+    let mut out = Vec::new();
+    for i in 0..j.points {
+        p.point(i, &mut u);
+        let values = j
+            .unknowns
+            .iter()
+            .zip(&u)
+            .map(|(k, &x)| match (&k.values, k.range()) {
+                (Some(vs), _) => {
+                    let n = vs.len();
+                    vs[((x * n as f64) as usize).min(n.saturating_sub(1))].clone()
+                }
+                (None, Some((a, b))) => Scalar::Number(round4(a + x * (b - a)).clamp(a, b)),
+                (None, None) => Scalar::Number(f64::NAN),
+            })
+            .collect();
+        out.push(PlannedPoint {
+            index: i as usize,
+            values,
+        });
+    }
+    Ok(out)
+}
+
+/// `OUT/joint/`: every point's folder.
+pub fn joint_dir(opts: &CalibrateOptions) -> PathBuf {
+    opts.out.join("joint")
+}
+
+/// A point's folder name (`0007`).
+pub fn point_dir(index: usize) -> String {
+    format!("{index:04}")
+}
+
+/// `point.json`: a finished point (written once every seed's run is finished).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PointRecord {
+    /// Index in the design.
+    pub index: usize,
+    /// SHA-256 of the study without its `calibration:` block (what the runs read).
+    pub study: String,
+    /// Samples per case and seed.
+    pub samples: u64,
+    /// The point's overrides, `path=value`.
+    pub set: Vec<String>,
+    /// The seeds, in the block's order.
+    pub seeds: Vec<u64>,
+    /// One scorecard per seed.
+    pub scorecards: Vec<Scorecard>,
+}
+
+/// SHA-256 of the study as its runs read it: without the `calibration:` block, so that
+/// editing the block keeps the finished points whose values did not change.
+pub fn study_key(study: &LoadedStudy) -> Result<String, AppError> {
+    let mut s = study.study.clone();
+    s.calibration = None;
+    let j = super::json_text("the study", &s)?;
+    Ok(sha256_hex(j.as_bytes()))
+}
+
+/// Run one point at every seed (or reuse its `point.json`), returning its record.
+pub fn run_point(
+    study: &LoadedStudy,
+    opts: &CalibrateOptions,
+    j: &Joint,
+    samples: u64,
+    key: &str,
+    p: &PlannedPoint,
+) -> Result<(PointRecord, bool), AppError> {
+    let dir = joint_dir(opts).join(point_dir(p.index));
+    let file = dir.join("point.json");
+    let want = PointRecord {
+        index: p.index,
+        study: key.to_string(),
+        samples,
+        set: p.set_args(j),
+        seeds: j.seeds.clone(),
+        scorecards: Vec::new(),
+    };
+    if let Ok(bytes) = std::fs::read(&file)
+        && let Ok(rec) = serde_json::from_slice::<PointRecord>(&bytes)
+        && rec.scorecards.len() == rec.seeds.len()
+        && (PointRecord {
+            scorecards: Vec::new(),
+            ..rec.clone()
+        }) == want
+    {
+        return Ok((rec, true));
+    }
+    let mut cards = Vec::new();
+    for &seed in &j.seeds {
+        let mut sets: Vec<(String, Scalar)> = j
+            .unknowns
+            .iter()
+            .zip(&p.values)
+            .map(|(u, v)| (u.path.clone(), v.clone()))
+            .collect();
+        sets.push(("sampling.seed".into(), Scalar::Number(seed as f64)));
+        let name = format!("joint/{}/seed-{seed}", point_dir(p.index));
+        let v = run_variant(study, opts, samples, &name, sets)?;
+        cards.push(v.scorecard);
+    }
+    let rec = PointRecord {
+        scorecards: cards,
+        ..want
+    };
+    let text = super::json_text("a calibration point", &rec)?;
+    write_atomic(&file, text.as_bytes())?;
+    Ok((rec, false))
+}
+
+/// Whether an outcome counts as reproduced (inside its band, known failure or not).
+fn reproduced(s: Status) -> bool {
+    matches!(s, Status::Pass | Status::UnexpectedPass)
+}
+
+/// The score of one point.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Score {
+    /// Expectations counted as reproduced for the point (what the choice maximises).
+    pub rows: usize,
+    /// Expectations in all.
+    pub of: usize,
+    /// Expectations reproduced at each seed, in the seeds' order.
+    pub per_seed: Vec<usize>,
+}
+
+/// How a point is scored from its scorecards, one per seed (the one place that decides
+/// it). A row counts when it is reproduced at every seed: a result that comes and goes
+/// with the seed is not counted as reproduced. When the scorecard carries a pass
+/// probability per row and the seeds' cards can be combined into one, this becomes the
+/// rows of the combined card that are reproduced confidently; the rest of the calibration
+/// (ranking, page, calibration.json) reads only this [`Score`].
+pub fn score(cards: &[Scorecard]) -> Score {
+    let of = cards.first().map_or(0, |c| c.outcomes.len());
+    let rows = match cards.first() {
+        None => 0,
+        Some(first) => first
+            .outcomes
+            .iter()
+            .filter(|o| {
+                cards.iter().all(|c| {
+                    c.outcomes
+                        .iter()
+                        .find(|x| x.id == o.id)
+                        .is_some_and(|x| reproduced(x.status))
+                })
+            })
+            .count(),
+    };
+    Score {
+        rows,
+        of,
+        per_seed: cards
+            .iter()
+            .map(|c| c.outcomes.iter().filter(|o| reproduced(o.status)).count())
+            .collect(),
+    }
+}
+
+/// A scalar as JSON (numbers compare as numbers).
+fn same(a: &serde_json::Value, b: &serde_json::Value) -> bool {
+    match (a.as_f64(), b.as_f64()) {
+        (Some(x), Some(y)) => x == y,
+        _ => a == b,
+    }
+}
+
+fn json(v: &Scalar) -> serde_json::Value {
+    match v {
+        Scalar::Bool(b) => serde_json::Value::Bool(*b),
+        Scalar::Number(x) => serde_json::Number::from_f64(*x)
+            .map(serde_json::Value::Number)
+            .unwrap_or(serde_json::Value::Null),
+        Scalar::Text(s) => serde_json::Value::String(s.clone()),
+    }
+}
+
+/// Whether a value departs from the value the paper states (none stated: never).
+pub fn departs(u: &JointUnknown, v: &Scalar) -> bool {
+    match (&u.paper, v) {
+        (None, _) => false,
+        (Some(Scalar::Number(p)), Scalar::Number(x)) if u.range().is_some() => {
+            (x - p).abs() > u.tolerance()
+        }
+        (Some(p), v) => !same(&json(p), &json(v)),
+    }
+}
+
+/// How far a value is from the study's own: |value − study's| / (max − min) for a
+/// continuous unknown, 0 or 1 (same or other) for a discrete one.
+pub fn distance(u: &JointUnknown, v: &Scalar, study: &serde_json::Value) -> f64 {
+    match (u.range(), v, study.as_f64()) {
+        (Some((a, b)), Scalar::Number(x), Some(s)) => (x - s).abs() / (b - a),
+        _ => {
+            if same(&json(v), study) {
+                0.0
+            } else {
+                1.0
+            }
+        }
+    }
+}
+
+/// One unknown of the joint design, as the result shows it.
+#[derive(Debug, Clone, Serialize)]
+pub struct JointUnknownResult {
+    /// Dotted path of the study value.
+    pub path: String,
+    /// What it is, in words.
+    pub what: String,
+    /// Unit of the shown values.
+    pub unit: String,
+    /// The range (`min to max`, shown) or the values.
+    pub range: String,
+    /// A discrete unknown's values, shown (empty for a continuous one).
+    pub values: Vec<String>,
+    /// Shown value = value × scale.
+    pub scale: f64,
+    /// The paper's value, shown, with its tolerance ("" when the paper states none).
+    pub paper: String,
+    /// Why that range.
+    pub why: String,
+    /// The study's own value, shown.
+    pub study: String,
+}
+
+/// One point of the joint design and its score.
+#[derive(Debug, Clone, Serialize)]
+pub struct PointResult {
+    /// Index in the design.
+    pub index: usize,
+    /// Its folder under the calibration folder (`joint/0007`).
+    pub dir: String,
+    /// Its overrides, `path=value`.
+    pub set: Vec<String>,
+    /// Each unknown's value, shown (× scale).
+    pub values: Vec<String>,
+    /// Each unknown's value in the study's unit (a number, or the text of a discrete one).
+    pub raw: Vec<serde_json::Value>,
+    /// Whether each value departs from the paper's.
+    pub departs: Vec<bool>,
+    /// How many values depart from the paper's.
+    pub departures: usize,
+    /// Distance to the study as written (see [`distance`]).
+    pub distance: f64,
+    /// The point's score.
+    pub score: Score,
+    /// One scorecard per seed.
+    pub scorecards: Vec<Scorecard>,
+}
+
+/// The joint design's part of `calibration.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct JointResult {
+    /// Seed of the Sobol design of the points.
+    pub design_seed: u64,
+    /// The sampling seeds of every point.
+    pub seeds: Vec<u64>,
+    /// Samples per case, point and seed.
+    pub samples: u64,
+    /// The unknowns, in the block's order.
+    pub unknowns: Vec<JointUnknownResult>,
+    /// Every point, in index order.
+    pub points: Vec<PointResult>,
+    /// Indices of the points, best first.
+    pub ranking: Vec<usize>,
+    /// The chosen point (the first of `ranking`).
+    pub chosen: usize,
+    /// The rule that chose it, in words.
+    pub rule: String,
+    /// What set the chosen point apart from the next one, in words.
+    pub decided_by: String,
+}
+
+/// The points' order, best first: highest score, then fewest departures, then the
+/// smallest distance to the study as written, then the lowest index.
+pub fn rank(points: &[PointResult]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..points.len()).collect();
+    order.sort_by(|&a, &b| {
+        let (p, q) = (&points[a], &points[b]);
+        q.score
+            .rows
+            .cmp(&p.score.rows)
+            .then(p.departures.cmp(&q.departures))
+            .then(p.distance.total_cmp(&q.distance))
+            .then(p.index.cmp(&q.index))
+    });
+    order.into_iter().map(|i| points[i].index).collect()
+}
+
+fn decided_by(first: &PointResult, second: Option<&PointResult>) -> String {
+    let Some(s) = second else {
+        return "the only point".into();
+    };
+    if first.score.rows != s.score.rows {
+        format!(
+            "the score: {} rows against {} for point {}",
+            first.score.rows, s.score.rows, s.index
+        )
+    } else if first.departures != s.departures {
+        format!(
+            "the departures from the paper: {} against {} for point {} (same score, {} rows)",
+            first.departures, s.departures, s.index, first.score.rows
+        )
+    } else if first.distance != s.distance {
+        format!(
+            "the distance to the study as written: {} against {} for point {} (same score and departures)",
+            show(first.distance),
+            show(s.distance),
+            s.index
+        )
+    } else {
+        format!(
+            "the index: point {} ties with point {} on score, departures and distance",
+            first.index, s.index
+        )
+    }
+}
+
+/// Score every finished point and choose one.
+pub fn result(
+    study: &LoadedStudy,
+    j: &Joint,
+    samples: u64,
+    planned: &[PlannedPoint],
+    records: &[PointRecord],
+) -> Result<JointResult, AppError> {
+    let tree = super::json_value("the study", &study.study)?;
+    let study_v: Vec<serde_json::Value> = j
+        .unknowns
+        .iter()
+        .map(|u| {
+            crate::study::tree_get(&tree, &crate::study::tree_path(&u.path))
+                .unwrap_or(serde_json::Value::Null)
+        })
+        .collect();
+    let points: Vec<PointResult> = planned
+        .iter()
+        .zip(records)
+        .map(|(p, r)| {
+            let departs: Vec<bool> = j
+                .unknowns
+                .iter()
+                .zip(&p.values)
+                .map(|(u, v)| departs(u, v))
+                .collect();
+            PointResult {
+                index: p.index,
+                dir: format!("joint/{}", point_dir(p.index)),
+                set: r.set.clone(),
+                values: j
+                    .unknowns
+                    .iter()
+                    .zip(&p.values)
+                    .map(|(u, v)| shown(&json(v), u.scale))
+                    .collect(),
+                raw: p.values.iter().map(json).collect(),
+                departures: departs.iter().filter(|d| **d).count(),
+                departs,
+                distance: j
+                    .unknowns
+                    .iter()
+                    .zip(&p.values)
+                    .zip(&study_v)
+                    .map(|((u, v), s)| distance(u, v, s))
+                    .sum(),
+                score: score(&r.scorecards),
+                scorecards: r.scorecards.clone(),
+            }
+        })
+        .collect();
+    let ranking = rank(&points);
+    let chosen = ranking.first().copied().unwrap_or(0);
+    let decided = decided_by(
+        &points[chosen],
+        ranking.get(1).map(|&i| &points[i]),
+    );
+    let papers: Vec<String> = j
+        .unknowns
+        .iter()
+        .filter_map(|u| {
+            let p = u.paper.as_ref()?;
+            Some(match u.range() {
+                Some(_) => format!(
+                    "{} = {} ± {}",
+                    u.path,
+                    shown(&json(p), u.scale),
+                    show(u.tolerance() * u.scale)
+                ),
+                None => format!("{} = {p}", u.path),
+            })
+        })
+        .collect();
+    let seeds: Vec<String> = j.seeds.iter().map(u64::to_string).collect();
+    let rule = format!(
+        "the most expectations reproduced at every seed ({}); then the fewest departures from the values the paper states ({}); then the closest to the study as written (the sum over the unknowns of |value − the study's| / (max − min), and 1 for a discrete value other than the study's); then the lowest index",
+        seeds.join(", "),
+        if papers.is_empty() {
+            "none stated".to_string()
+        } else {
+            papers.join(", ")
+        }
+    );
+    let unknowns = j
+        .unknowns
+        .iter()
+        .zip(&study_v)
+        .map(|(u, s)| JointUnknownResult {
+            path: u.path.clone(),
+            what: if u.what.is_empty() {
+                u.path.clone()
+            } else {
+                u.what.clone()
+            },
+            unit: u.unit.clone(),
+            range: match (u.range(), &u.values) {
+                (Some((a, b)), _) => format!(
+                    "{} to {}",
+                    show(a * u.scale),
+                    show(b * u.scale)
+                ),
+                (None, Some(vs)) => vs
+                    .iter()
+                    .map(|v| v.to_string())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                (None, None) => String::new(),
+            },
+            values: u
+                .values
+                .iter()
+                .flatten()
+                .map(|v| shown(&json(v), u.scale))
+                .collect(),
+            scale: u.scale,
+            paper: match (&u.paper, u.range()) {
+                (None, _) => String::new(),
+                (Some(p), Some(_)) => format!(
+                    "{} ± {}",
+                    shown(&json(p), u.scale),
+                    show(u.tolerance() * u.scale)
+                ),
+                (Some(p), None) => p.to_string(),
+            },
+            why: u.why.clone(),
+            study: shown(s, u.scale),
+        })
+        .collect();
+    Ok(JointResult {
+        design_seed: j.seed,
+        seeds: j.seeds.clone(),
+        samples,
+        unknowns,
+        points,
+        ranking,
+        chosen,
+        rule,
+        decided_by: decided,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::expect::Outcome;
+
+    fn card(statuses: &[Status]) -> Scorecard {
+        Scorecard {
+            outcomes: statuses
+                .iter()
+                .enumerate()
+                .map(|(i, s)| Outcome {
+                    id: format!("e{i}"),
+                    case: "c".into(),
+                    published: String::new(),
+                    source: String::new(),
+                    measure: String::new(),
+                    band: String::new(),
+                    value: None,
+                    reproduced: String::new(),
+                    status: *s,
+                    detail: String::new(),
+                    known_failure: None,
+                })
+                .collect(),
+            ..Scorecard::default()
+        }
+    }
+
+    #[test]
+    fn a_row_counts_when_reproduced_at_every_seed() {
+        use Status::*;
+        let a = card(&[Pass, Pass, Fail, UnexpectedPass]);
+        let b = card(&[Pass, Fail, Fail, UnexpectedPass]);
+        let s = score(&[a, b]);
+        assert_eq!((s.rows, s.of, s.per_seed), (2, 4, vec![3, 2]));
+        assert_eq!(score(&[]).rows, 0);
+    }
+
+    fn unknown(min: Option<f64>, max: Option<f64>, values: Option<Vec<Scalar>>) -> JointUnknown {
+        JointUnknown {
+            path: "support.cc".into(),
+            what: String::new(),
+            unit: String::new(),
+            scale: 1.0,
+            min,
+            max,
+            values,
+            paper: None,
+            tolerance: None,
+            why: String::new(),
+        }
+    }
+
+    #[test]
+    fn departures_and_distance() {
+        let mut c = unknown(Some(0.0), Some(1000.0), None);
+        assert!(!departs(&c, &Scalar::Number(700.0)));
+        c.paper = Some(Scalar::Number(0.0));
+        assert!(!departs(&c, &Scalar::Number(50.0)));
+        assert!(departs(&c, &Scalar::Number(50.1)));
+        let study = serde_json::json!(100.0);
+        assert_eq!(distance(&c, &Scalar::Number(600.0), &study), 0.5);
+        let mut d = unknown(
+            None,
+            None,
+            Some(vec![Scalar::Text("a".into()), Scalar::Text("b".into())]),
+        );
+        d.paper = Some(Scalar::Text("a".into()));
+        assert!(!departs(&d, &Scalar::Text("a".into())));
+        assert!(departs(&d, &Scalar::Text("b".into())));
+        assert_eq!(distance(&d, &Scalar::Text("b".into()), &serde_json::json!("a")), 1.0);
+        assert_eq!(distance(&d, &Scalar::Text("a".into()), &serde_json::json!("a")), 0.0);
+    }
+
+    #[test]
+    fn the_design_is_a_pure_function_of_the_block() {
+        let j = Joint {
+            points: 16,
+            seed: 7,
+            seeds: vec![1, 2],
+            samples: None,
+            unknowns: vec![
+                unknown(Some(0.02), Some(0.04), None),
+                unknown(
+                    None,
+                    None,
+                    Some(vec![Scalar::Text("a".into()), Scalar::Text("b".into())]),
+                ),
+            ],
+        };
+        let a = plan(&j).unwrap();
+        let b = plan(&j).unwrap();
+        assert_eq!(a.len(), 16);
+        for (p, q) in a.iter().zip(&b) {
+            assert_eq!(p.values, q.values);
+            let Scalar::Number(x) = p.values[0] else {
+                panic!()
+            };
+            assert!((0.02..=0.04).contains(&x));
+            assert_eq!(x, round4(x));
+        }
+        // Sobol: both discrete values, half the points each
+        let n = a
+            .iter()
+            .filter(|p| p.values[1] == Scalar::Text("a".into()))
+            .count();
+        assert_eq!(n, 8);
+    }
+}
