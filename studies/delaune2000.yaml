@@ -221,6 +221,50 @@ calibration:
       why: the paper uses Coulomb friction with sticking; the regularised law is the usual alternative and shows how much the sticking phases matter.
       choice: "stick/slip, the paper's law: the regularised law reproduces one result fewer (case 1's |ρ(g)| falls to 0.30)."
 
+  # The same unknowns drawn together (`wearwork calibrate`: the joint design, shown first on
+  # the calibration page): 32 Sobol points, each at sampling seeds 1 and 2. Chosen: the most
+  # results reproduced at both seeds, then the fewest departures from what the paper states
+  # (K_c = 2.4e6 N/m, an elastic impact, stick/slip), then the closest to the study as written.
+  joint:
+    points: 32
+    seed: 7
+    seeds: [1, 2]
+    unknowns:
+      - path: drive.r
+        what: gyration radius r of the eccentric masses
+        unit: mm
+        scale: 1000
+        min: 0.020
+        max: 0.040
+        why: inside the generator body (110 mm across); below 20 mm case 1 splits into two regimes whatever the rest.
+      - path: rig.basis.hybrid.model.contact_at
+        what: support position along the tube (from the clamped end)
+        unit: mm
+        scale: 1000
+        min: 0.30
+        max: 0.50
+        why: clear of the clamp and of the generator at the tip; Figure 4 (the layout) is missing.
+      - path: support.kc
+        what: impact stiffness K_c
+        unit: N/m
+        min: 1.0e6
+        max: 3.0e6
+        paper: 2.4e6
+        tolerance: 1.0e5
+        why: the paper's 2.4e6 N/m "including ovalisation" is an estimate; ±50 % covers the ovalisation's uncertainty.
+      - path: support.cc
+        what: contact damping C_c
+        unit: N·s/m
+        min: 0.0
+        max: 1000.0
+        paper: 0.0
+        why: 0 is the paper's elastic impact; 1000 N·s/m gives a restitution of about 0.3 on the first mode's contact mass.
+      - path: friction.model
+        what: friction law
+        values: [stick_slip, regularized]
+        paper: stick_slip
+        why: the paper's Coulomb law with sticking (ref. [11]), or the usual regularised alternative.
+
 
 expect:
   # 1. Case 1: "this distribution is centred, and the ratio between the extreme values is

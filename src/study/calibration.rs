@@ -269,7 +269,11 @@ fn probe(
     at: &str,
 ) -> Option<(String, String, &'static str)> {
     let mut t = tree.clone();
-    let m = super::tree::set(&mut t, path, v).err()?;
+    let m = match super::tree::set(&mut t, path, v) {
+        // the value must also be one the study can hold there (an enum's word)
+        Ok(()) => super::tree::from_tree(&t).err().map(|(_, m)| m)?,
+        Err(m) => m,
+    };
     Some(if super::tree::get(tree, path).is_none() {
         (
             format!("{p}.path"),

@@ -46,6 +46,67 @@ const fn b(
 /// Every file in tests/bad_studies, with where and what its defect is, by category.
 /// Line numbers are those of the fixture files (1-based).
 const BAD_STUDIES: &[BadStudy] = &[
+    // --- calibration.joint (a joint design: seeds, points, ranges, values, paper values)
+    b(
+        "joint_bad_path.yaml",
+        "`calibration.joint.unknowns[0].path`",
+        Some(33),
+        "`drive` has no key `radius`",
+    ),
+    b(
+        "joint_bad_value.yaml",
+        "`calibration.joint.unknowns[0].values[1]`",
+        Some(33),
+        "unknown variant `sticky`",
+    ),
+    b(
+        "joint_inverted_range.yaml",
+        "`calibration.joint.unknowns[0].max`",
+        Some(33),
+        "max 0.02 is not above min 0.04",
+    ),
+    b(
+        "joint_one_point.yaml",
+        "`calibration.joint.points`",
+        Some(33),
+        "1 points (expected 2 to 4096)",
+    ),
+    b(
+        "joint_one_seed.yaml",
+        "`calibration.joint.seeds`",
+        Some(33),
+        "1 seed(s) (expected a list of 2 to 16 different seeds",
+    ),
+    b(
+        "joint_paper_not_listed.yaml",
+        "`calibration.joint.unknowns[0].paper`",
+        Some(33),
+        "coulomb is not one of the values",
+    ),
+    b(
+        "joint_paper_outside.yaml",
+        "`calibration.joint.unknowns[0].paper`",
+        Some(33),
+        "got 0.05 (expected a number from 0.02 to 0.04)",
+    ),
+    b(
+        "joint_range_and_values.yaml",
+        "`calibration.joint.unknowns[0].values`",
+        Some(33),
+        "both a range (`min`, `max`) and `values`",
+    ),
+    b(
+        "joint_seed_twice.yaml",
+        "`calibration.joint.seeds[1]`",
+        Some(33),
+        "seed 1 is listed twice",
+    ),
+    b(
+        "joint_unknown_key.yaml",
+        "`calibration.joint.unknowns[0].step`",
+        Some(33),
+        "unknown field `step`",
+    ),
     // --- YAML syntax, tabs, duplicate keys
     b(
         "syntax_unclosed_flow.yaml",

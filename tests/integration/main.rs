@@ -3,6 +3,7 @@
 mod analysis;
 mod as_run;
 mod bad_studies;
+mod calibrate;
 mod cli;
 mod data;
 mod expect;

@@ -439,10 +439,7 @@ pub fn result(
         .collect();
     let ranking = rank(&points);
     let chosen = ranking.first().copied().unwrap_or(0);
-    let decided = decided_by(
-        &points[chosen],
-        ranking.get(1).map(|&i| &points[i]),
-    );
+    let decided = decided_by(&points[chosen], ranking.get(1).map(|&i| &points[i]));
     let papers: Vec<String> = j
         .unknowns
         .iter()
@@ -482,11 +479,7 @@ pub fn result(
             },
             unit: u.unit.clone(),
             range: match (u.range(), &u.values) {
-                (Some((a, b)), _) => format!(
-                    "{} to {}",
-                    show(a * u.scale),
-                    show(b * u.scale)
-                ),
+                (Some((a, b)), _) => format!("{} to {}", show(a * u.scale), show(b * u.scale)),
                 (None, Some(vs)) => vs
                     .iter()
                     .map(|v| v.to_string())
@@ -597,8 +590,14 @@ mod tests {
         d.paper = Some(Scalar::Text("a".into()));
         assert!(!departs(&d, &Scalar::Text("a".into())));
         assert!(departs(&d, &Scalar::Text("b".into())));
-        assert_eq!(distance(&d, &Scalar::Text("b".into()), &serde_json::json!("a")), 1.0);
-        assert_eq!(distance(&d, &Scalar::Text("a".into()), &serde_json::json!("a")), 0.0);
+        assert_eq!(
+            distance(&d, &Scalar::Text("b".into()), &serde_json::json!("a")),
+            1.0
+        );
+        assert_eq!(
+            distance(&d, &Scalar::Text("a".into()), &serde_json::json!("a")),
+            0.0
+        );
     }
 
     #[test]

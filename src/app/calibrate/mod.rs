@@ -33,6 +33,7 @@ use serde::Serialize;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::atomic::Ordering;
 
 /// Template of the calibration page (embedded).
 pub const CALIBRATION_TEMPLATE: &str = include_str!("../../../templates/calibration.html");
@@ -42,7 +43,10 @@ pub const CALIBRATION_TEMPLATE: &str = include_str!("../../../templates/calibrat
 /// joint points only).
 pub fn execute(args: &CalibrateArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
     let sh = &args.shared;
-    sh.only("calibrate", &["--samples", "--threads", "--out", "--resume"])?;
+    sh.only(
+        "calibrate",
+        &["--samples", "--threads", "--out", "--resume"],
+    )?;
     let s = super::load(&args.study)?;
     let shard = args
         .shard
@@ -394,6 +398,21 @@ pub fn calibrate(
                 );
             }
             records.push(rec);
+            // Ctrl-C between two points: the finished ones are kept, the rest wait
+            if k + 1 < mine.len() && opts.interrupt.is_some_and(|f| f.load(Ordering::Relaxed)) {
+                eprintln!(
+                    "calibrate: interrupted after {} of {} points; the finished points are kept in {}: run the same command again to go on",
+                    k + 1,
+                    mine.len(),
+                    joint::joint_dir(opts).display()
+                );
+                return Err(RunError::Interrupted {
+                    saved: (k + 1) as u64,
+                    total: mine.len() as u64,
+                    out: joint::joint_dir(opts),
+                }
+                .into());
+            }
         }
         shard_points = records.len();
         if opts.shard.is_none() {

@@ -64,7 +64,10 @@ pub fn calibration_figure(
         ya.labels = whole.into_iter().map(|w| w.1).collect();
     }
     let chosen_pt = chosen.and_then(|c| pts.iter().find(|p| p.0 == c).map(|p| p.1));
-    let mut entries = vec![Entry::new(Sym::Dot(OI_BLUE), format!("point ({})", pts.len()))];
+    let mut entries = vec![Entry::new(
+        Sym::Dot(OI_BLUE),
+        format!("point ({})", pts.len()),
+    )];
     if chosen_pt.is_some() {
         entries.push(Entry::new(Sym::Dot(OI_VERMILLION), "chosen point"));
     }
@@ -123,6 +126,13 @@ mod tests {
         let svg = calibration_figure(&[f64::NAN], &[1.0], Some(0), None, "a", "b");
         check(&svg);
         assert!(is_no_data(&svg));
-        assert!(is_no_data(&calibration_figure(&[], &[], None, None, "a", "b")));
+        assert!(is_no_data(&calibration_figure(
+            &[],
+            &[],
+            None,
+            None,
+            "a",
+            "b"
+        )));
     }
 }
