@@ -28,6 +28,7 @@ cases:
   - name: c1
     random:
       f: {uniform: {min: 15.65, max: 16.15}}
+      g: {uniform: {min: 0.85e-3, max: 1.0e-3}}
 calibration:
   unknowns: [{path: drive.r, what: r, values: [0.03], bounds: 20 to 40 mm, why: w}]
   joint: {points: 8, seeds: [1, 2], unknowns: [{path: drive.r, min: 0.02, max: 0.04, values: [0.02, 0.03], why: w}]}

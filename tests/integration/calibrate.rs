@@ -83,7 +83,8 @@ fn joint_calibration_picks_the_known_best_point() {
         assert!(key(p) <= key(q), "{} before {}", p["index"], q["index"]);
     }
     // the page: the rule, one chart per unknown, every point, and the one-at-a-time view
-    let page = read(t.join("out").join("index.html"));
+    // (minijinja's HTML escaping writes `/` as `&#x2f;`, which a browser reads as `/`)
+    let page = read(t.join("out").join("index.html")).replace("&#x2f;", "/");
     assert!(page.contains("Joint design") && page.contains("One at a time"));
     assert!(page.contains("<b>Rule:</b> the most expectations reproduced at every seed"));
     assert_eq!(page.matches("<svg").count(), 2);
