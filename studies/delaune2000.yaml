@@ -46,6 +46,39 @@ rig:
         - {f_hz: 500.0, m_kg: 0.22, xi: 0.015}
         - {f_hz: 1010.0, m_kg: 0.17, xi: 0.015}
         - {f_hz: 1780.0, m_kg: 0.16, xi: 0.015}
+      # Model updating (`wearwork modes --fit`), as the paper's §3.2 adjusted its model on
+      # modal tests: which reading of Table 1's masses (phi_contact = 1 or max |phi| = 1)
+      # the beam supports, and with which values. A diagnostic: the simulation uses the
+      # values written in `model:` above.
+      fit:
+        normalisations: [contact, max_abs]
+        weights: {f: 1.0, m: 1.0}
+        starts: 24
+        unknowns:
+          - path: bodies.0.mass
+            min: 0.3
+            max: 3.0
+            why: the generator (110 x 59 mm aluminium body, eccentric masses, fixings) is not weighed in the paper; 1.51 kg is the solid body, a hollow one is lighter, a motor heavier
+          - path: bodies.0.inertia
+            min: 1.0e-4
+            max: 1.0e-2
+            why: rotary inertia of the generator about its centre; 1.58e-3 kg m2 is the solid body's, a decade either side covers a hollow body or added parts
+          - path: bodies.0.k_rot
+            min: 1.0e2
+            max: 1.0e4
+            why: K2 = 1e3 N m/rad was set in air on the third mode shape (paper 3.2); a decade either side
+          - path: root_k_rot
+            min: 2.0e3
+            max: 1.0e5
+            why: K1 = 1e4 N m/rad was set in air on the first two modes (paper 3.2); from a soft clamp to nearly rigid
+          - path: contact_at
+            min: 0.25
+            max: 0.54
+            why: the support position is not given (Figure 4 is missing); it is on the tube, short of the generator at 0.551 m
+          - path: segments.0.added_mass_per_length
+            min: 0.0
+            max: 0.3
+            why: Table 1 is in water; the potential-flow added mass of a 13.8 mm tube is about 0.15 kg/m, with water inside up to 0.22 kg/m, if the whole tube is immersed
 
 support:
   kc: 2.4e6        # impact stiffness K_c (N/m), "including ovalisation" (paper §3.2)

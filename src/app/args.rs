@@ -176,9 +176,14 @@ pub struct ModesArgs {
     /// Show this case's basis, its overrides applied (default: the study as written).
     #[arg(long, value_name = "NAME")]
     pub case: Option<String>,
-    /// JSON array of {f_hz, m_kg, k_n_per_m, xi, phi_contact, phi_drive}.
+    /// JSON array of {f_hz, m_kg, k_n_per_m, xi, phi_contact, phi_drive} (with --fit: one
+    /// object with the comparisons and the fits).
     #[arg(long)]
     pub json: bool,
+    /// Fit the beam model's unknowns (the basis's `fit:` block) to the measured table under
+    /// each declared normalisation, and compare the study's own values too.
+    #[arg(long)]
+    pub fit: bool,
     /// The shared flags, copied in by the dispatch.
     #[arg(skip)]
     pub shared: Shared,

@@ -5,7 +5,9 @@ use super::AppError;
 use super::args::ModesArgs;
 use super::error::json_text;
 use crate::rig::ModalBasis;
-use crate::study::schema::{Basis, MeasuredMode};
+use crate::rig::beam::fit::{self as beamfit, Evaluation, FitResult, Target, Unknown, Weights};
+use crate::study::schema::{Basis, BeamFit, MeasuredMode, Study};
+use serde::Serialize;
 use crate::study::{Diagnostic, StudyError, build_basis};
 use serde_json::json;
 use std::fmt::Write as _;
@@ -21,6 +23,16 @@ pub fn execute(args: &ModesArgs, out: &mut impl Write) -> Result<ExitCode, AppEr
         Some(name) => s.case(name, &[])?.study,
         None => s.study.clone(),
     };
+    if args.fit {
+        let report = fit_report(&study)?;
+        let text = if args.json {
+            json_text("the fit", &report)?
+        } else {
+            fit_table(&study, args.case.as_deref(), &report)
+        };
+        out.write_all(text.as_bytes())?;
+        return Ok(ExitCode::SUCCESS);
+    }
     let basis = build_basis(&study).map_err(|(p, m)| StudyError::Invalid {
         file: s.file.clone(),
         diagnostics: vec![Diagnostic::new(&p, &m)],
@@ -104,6 +116,271 @@ pub fn table(
             );
         }
         o.push('\n');
+    }
+    o
+}
+
+/// What `modes --fit` computes: the study's beam model and the best fit, against the
+/// measured table, under each normalisation of the `fit:` block.
+#[derive(Debug, Serialize)]
+pub struct FitReport {
+    /// Key path of the fit block (`rig.basis.hybrid.fit`).
+    pub block: String,
+    /// The normalisation the study simulates with.
+    pub study_normalisation: String,
+    /// The study's model as written, one comparison per normalisation.
+    pub current: Vec<Evaluation>,
+    /// The best fit, one per normalisation.
+    pub fits: Vec<FitResult>,
+    /// Why each unknown has its bounds (the study's `why`), in the unknowns' order.
+    pub why: Vec<String>,
+}
+
+/// Runs the fits of a study's `fit:` block (exit 2 if it has none).
+pub fn fit_report(study: &Study) -> Result<FitReport, AppError> {
+    let (block, model, measured, fit): (&str, _, &[MeasuredMode], Option<&BeamFit>) =
+        match &study.rig.basis {
+            Basis::Tabulated(_) => {
+                return Err(AppError::Unusable(format!(
+                    "study `{}` has a tabulated basis: there is no beam model to fit (`modes --fit` needs a beam or hybrid basis with a `fit:` block)",
+                    study.name
+                )));
+            }
+            Basis::Beam(b) => ("rig.basis.beam", &b.model, &b.measured, b.fit.as_ref()),
+            Basis::Hybrid(h) => ("rig.basis.hybrid", &h.model, &h.measured, h.fit.as_ref()),
+        };
+    let Some(fit) = fit else {
+        return Err(AppError::Unusable(format!(
+            "study `{}` declares no fit: `{block}` has no `fit:` block (its unknowns, their bounds and the normalisations to compare; see docs/STUDY.md)",
+            study.name
+        )));
+    };
+    let targets: Vec<Target> = measured
+        .iter()
+        .map(|m| Target {
+            f_hz: m.f_hz,
+            m_kg: m.m_kg,
+        })
+        .collect();
+    let unknowns: Vec<Unknown> = fit
+        .unknowns
+        .iter()
+        .map(|u| Unknown {
+            path: u.path.clone(),
+            min: u.min,
+            max: u.max,
+        })
+        .collect();
+    let weights = Weights {
+        f: fit.weights.f,
+        m: fit.weights.m,
+    };
+    let options = beamfit::Options {
+        starts: fit.starts,
+        ..beamfit::Options::default()
+    };
+    let fail = |e: beamfit::FitError| {
+        AppError::Unusable(format!("`{block}.fit`: the fit cannot be made: {e}"))
+    };
+    let mut current = Vec::new();
+    let mut fits = Vec::new();
+    for &n in &fit.normalisations {
+        current.push(beamfit::evaluate(model, &targets, n, weights).map_err(fail)?);
+        fits.push(beamfit::fit(model, &unknowns, &targets, n, weights, options).map_err(fail)?);
+    }
+    Ok(FitReport {
+        block: format!("{block}.fit"),
+        study_normalisation: study.rig.normalisation.as_str().to_string(),
+        current,
+        fits,
+        why: fit.unknowns.iter().map(|u| u.why.clone()).collect(),
+    })
+}
+
+fn norm_name(n: crate::rig::beam::Normalisation) -> &'static str {
+    match n {
+        crate::rig::beam::Normalisation::Contact => "contact",
+        crate::rig::beam::Normalisation::MaxAbs => "max_abs",
+        crate::rig::beam::Normalisation::UnitMass => "unit_mass",
+    }
+}
+
+fn pct(e: Option<f64>) -> String {
+    e.map(|e| format!("{:+.1}", 100.0 * e))
+        .unwrap_or_else(|| "-".into())
+}
+
+fn opt(x: Option<f64>, digits: usize) -> String {
+    x.map(|x| format!("{x:.digits$}"))
+        .unwrap_or_else(|| "-".into())
+}
+
+/// Per-mode comparison of several evaluations side by side (one column group each).
+fn side_by_side(o: &mut String, evals: &[&Evaluation]) {
+    let Some(first) = evals.first() else {
+        return;
+    };
+    let _ = write!(o, "{:>4} {:>9} {:>8}", "mode", "f meas", "m meas");
+    for e in evals {
+        let _ = write!(
+            o,
+            " | {:<9} {:>9} {:>7} {:>8} {:>7}",
+            norm_name(e.normalisation),
+            "f (Hz)",
+            "Δf (%)",
+            "m (kg)",
+            "Δm (%)"
+        );
+    }
+    o.push('\n');
+    for (i, r) in first.rows.iter().enumerate() {
+        let _ = write!(
+            o,
+            "{:>4} {:>9.2} {:>8}",
+            r.mode,
+            r.f_measured,
+            opt(r.m_measured, 3)
+        );
+        for e in evals {
+            let x = &e.rows[i];
+            let _ = write!(
+                o,
+                " | {:<9} {:>9.2} {:>7} {:>8.3} {:>7}",
+                "",
+                x.f_model,
+                pct(Some(x.f_error)),
+                x.m_model,
+                pct(x.m_error)
+            );
+        }
+        o.push('\n');
+    }
+    let _ = write!(o, "{:>4} {:>9} {:>8}", "RMS", "", "");
+    for e in evals {
+        let _ = write!(
+            o,
+            " | {:<9} {:>9} {:>7.1} {:>8} {:>7.1}",
+            format!("{:.1} %", 100.0 * e.rms),
+            "",
+            100.0 * e.rms_f,
+            "",
+            100.0 * e.rms_m
+        );
+    }
+    o.push('\n');
+}
+
+/// `modes --fit`: the comparisons and the fits as text.
+pub fn fit_table(study: &Study, case: Option<&str>, r: &FitReport) -> String {
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "model updating of `{}`{} ({}): the beam model's lowest {} modes against the measured table, by relative error; RMS over frequencies and masses together",
+        study.name,
+        case.map(|c| format!(" case `{c}`")).unwrap_or_default(),
+        r.block,
+        r.current.first().map(|e| e.rows.len()).unwrap_or(0)
+    );
+    let _ = writeln!(
+        o,
+        "the simulation uses the study's values and rig.normalisation `{}`; the fit is a diagnostic only\n",
+        r.study_normalisation
+    );
+    let _ = writeln!(o, "the study's model as written:");
+    side_by_side(&mut o, &r.current.iter().collect::<Vec<_>>());
+    let _ = writeln!(o, "\nbest fit under each normalisation:");
+    side_by_side(&mut o, &r.fits.iter().map(|f| &f.evaluation).collect::<Vec<_>>());
+    let _ = writeln!(o, "\nshapes of the best fits (φ contact, φ drive):");
+    let _ = write!(o, "{:>4}", "mode");
+    for f in &r.fits {
+        let _ = write!(
+            o,
+            " | {:<9} {:>10} {:>10}",
+            norm_name(f.normalisation),
+            "φ contact",
+            "φ drive"
+        );
+    }
+    o.push('\n');
+    if let Some(first) = r.fits.first() {
+        for i in 0..first.evaluation.rows.len() {
+            let _ = write!(o, "{:>4}", i + 1);
+            for f in &r.fits {
+                let x = &f.evaluation.rows[i];
+                let _ = write!(
+                    o,
+                    " | {:<9} {:>10.4} {:>10.4}",
+                    "", x.phi_contact, x.phi_drive
+                );
+            }
+            o.push('\n');
+        }
+    }
+    let _ = writeln!(o, "\nunknowns (the study's value, then the fitted value under each normalisation; * = at a bound):");
+    let _ = write!(o, "{:<36} {:>11} {:>11} {:>11}", "path", "min", "max", "study");
+    for f in &r.fits {
+        let _ = write!(o, " {:>12}", norm_name(f.normalisation));
+    }
+    o.push('\n');
+    if let Some(first) = r.fits.first() {
+        for (j, u) in first.unknowns.iter().enumerate() {
+            let _ = write!(
+                o,
+                "{:<36} {:>11.4e} {:>11.4e} {:>11.4e}",
+                u.path, u.min, u.max, u.start
+            );
+            for f in &r.fits {
+                let v = &f.unknowns[j];
+                let flag = match v.at_bound {
+                    Some(beamfit::Bound::Min) => "*min",
+                    Some(beamfit::Bound::Max) => "*max",
+                    None => "",
+                };
+                let _ = write!(o, " {:>12}", format!("{:.4e}{flag}", v.value));
+            }
+            o.push('\n');
+        }
+    }
+    let at_bound: Vec<String> = r
+        .fits
+        .iter()
+        .flat_map(|f| {
+            f.unknowns.iter().filter_map(move |u| {
+                u.at_bound.map(|b| {
+                    format!(
+                        "{} at its {} under {}",
+                        u.path,
+                        if b == beamfit::Bound::Min { "min" } else { "max" },
+                        norm_name(f.normalisation)
+                    )
+                })
+            })
+        })
+        .collect();
+    if !at_bound.is_empty() {
+        let _ = writeln!(
+            o,
+            "at a bound (the table asks for more than the bounds allow): {}",
+            at_bound.join("; ")
+        );
+    }
+    for f in &r.fits {
+        let _ = writeln!(
+            o,
+            "{}: best of {} starts (start {}{}), reached by {} of them; {} beam solves",
+            norm_name(f.normalisation),
+            f.starts,
+            f.best_start,
+            if f.best_start == 0 { ", the study's values" } else { "" },
+            f.starts_at_best,
+            f.solves
+        );
+    }
+    let _ = writeln!(o, "\nwhy these bounds:");
+    if let Some(first) = r.fits.first() {
+        for (u, why) in first.unknowns.iter().zip(&r.why) {
+            let _ = writeln!(o, "  {}: {}", u.path, why);
+        }
     }
     o
 }

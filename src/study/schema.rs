@@ -349,6 +349,10 @@ pub struct BeamBasis {
     /// Measured modes to compare with (`wearwork modes`); not used in the simulation.
     #[serde(default)]
     pub measured: Vec<MeasuredMode>,
+    /// Model updating against `measured` (`wearwork modes --fit`); not used in the
+    /// simulation.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fit: Option<BeamFit>,
 }
 
 /// A hybrid basis (`rig.basis.hybrid`): beam shapes with measured frequencies, masses
@@ -360,6 +364,70 @@ pub struct HybridBasis {
     pub model: BeamSpec,
     /// Measured frequency, modal mass and damping per mode; one entry per kept mode.
     pub measured: Vec<MeasuredMode>,
+    /// Model updating of `model` against `measured` (`wearwork modes --fit`); a planning
+    /// tool, not used in the simulation (which takes the model's values as written).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fit: Option<BeamFit>,
+}
+
+/// The model-updating block of a beam or hybrid basis (`fit:`): which numbers of the beam
+/// model are unknown, within which bounds and why, and under which normalisations of the
+/// modal masses the model is compared with the measured table (`crate::rig::beam::fit`).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BeamFit {
+    /// The readings of the measured masses to compare: `contact`, `max_abs` (and
+    /// `unit_mass`, only if every measured mass is 1 kg). One fit each, side by side.
+    pub normalisations: Vec<Normalisation>,
+    /// The unknowns: numbers of the beam model with bounds and a reason.
+    pub unknowns: Vec<FitUnknown>,
+    /// Weights of the relative frequency and mass errors (default 1 and 1).
+    #[serde(default)]
+    pub weights: FitWeights,
+    /// Number of optimiser starts: the model's values, then Halton points (default 16).
+    #[serde(default = "default_fit_starts")]
+    pub starts: usize,
+}
+
+fn default_fit_starts() -> usize {
+    16
+}
+
+/// One unknown of a fit (`fit.unknowns[]`).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FitUnknown {
+    /// Path of the number in the beam model, relative to `model` (`bodies.0.mass`,
+    /// `root_k_rot`, `contact_at`, `segments.0.added_mass_per_length`, ...).
+    pub path: String,
+    /// Lower bound (the number's unit).
+    pub min: f64,
+    /// Upper bound.
+    pub max: f64,
+    /// Why these bounds (what is known of the number).
+    pub why: String,
+}
+
+/// Weights of a fit's residuals (`fit.weights`).
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FitWeights {
+    /// Weight of every relative frequency error (default 1).
+    #[serde(default = "one")]
+    pub f: f64,
+    /// Weight of every relative modal-mass error (default 1).
+    #[serde(default = "one")]
+    pub m: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+impl Default for FitWeights {
+    fn default() -> Self {
+        FitWeights { f: 1.0, m: 1.0 }
+    }
 }
 
 /// One measured mode (`measured:` entry of a beam or hybrid basis).

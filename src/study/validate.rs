@@ -181,6 +181,10 @@ pub fn study(s: &Study) -> Vec<Diagnostic> {
                 c.ratio(&format!("{p}.xi[{i}]"), *x);
             }
             measured(&mut c, &format!("{p}.measured"), &b.measured, false);
+            masses_match_normalisation(&mut c, p, &b.measured, norm);
+            if let Some(f) = &b.fit {
+                fit(&mut c, p, &b.model, &b.measured, f);
+            }
         }
         Basis::Hybrid(h) => {
             let p = "rig.basis.hybrid";
@@ -195,6 +199,17 @@ pub fn study(s: &Study) -> Vec<Diagnostic> {
                 );
             }
             measured(&mut c, &format!("{p}.measured"), &h.measured, true);
+            if norm == NormalisationSpec::AsGiven {
+                c.err(
+                    "rig.normalisation",
+                    "is `as_given`, but a hybrid basis scales the beam's shapes to go with its measured masses, so it must say how".into(),
+                    "contact, max_abs or unit_mass: the normalisation the measured masses are in",
+                );
+            }
+            masses_match_normalisation(&mut c, p, &h.measured, norm);
+            if let Some(f) = &h.fit {
+                fit(&mut c, p, &h.model, &h.measured, f);
+            }
         }
     }
     // --- support
@@ -503,6 +518,150 @@ fn reference(c: &mut Check, r: &super::schema::Reference) {
             "reference.sample_count",
             t,
             "what the source says of the sample count, on one line",
+        );
+    }
+}
+
+/// Measured masses that cannot be in the declared normalisation: under `unit_mass` every
+/// modal mass is 1 kg by definition, so a measured table with other masses is in another one.
+fn masses_match_normalisation(
+    c: &mut Check,
+    p: &str,
+    list: &[super::schema::MeasuredMode],
+    norm: NormalisationSpec,
+) {
+    if norm != NormalisationSpec::UnitMass {
+        return;
+    }
+    if let Some((i, m)) = list
+        .iter()
+        .enumerate()
+        .find_map(|(i, m)| m.m_kg.filter(|x| (x - 1.0).abs() > 1e-9).map(|x| (i, x)))
+    {
+        c.err(
+            &format!("{p}.measured[{i}].m_kg"),
+            format!(
+                "is {m} kg but rig.normalisation is `unit_mass`, under which every modal mass is 1 kg: these masses are in another normalisation"
+            ),
+            "the normalisation the measured masses are in (contact or max_abs), or m_kg: 1",
+        );
+    }
+}
+
+/// The `fit:` block of a beam or hybrid basis.
+fn fit(
+    c: &mut Check,
+    p: &str,
+    model: &crate::rig::beam::BeamSpec,
+    list: &[super::schema::MeasuredMode],
+    f: &super::schema::BeamFit,
+) {
+    use crate::rig::beam::Normalisation;
+    use crate::rig::beam::fit::{FitError, Unknown, check_unknowns};
+    let q = format!("{p}.fit");
+    if list.is_empty() {
+        c.err(
+            &format!("{p}.measured"),
+            "a fit needs measured modes to fit to".into(),
+            "the measured table (f_hz and m_kg per mode)",
+        );
+    }
+    if f.normalisations.is_empty() {
+        c.err(
+            &format!("{q}.normalisations"),
+            "no normalisation given".into(),
+            "a list such as [contact, max_abs]",
+        );
+    }
+    for (i, n) in f.normalisations.iter().enumerate() {
+        if f.normalisations[..i].contains(n) {
+            c.err(
+                &format!("{q}.normalisations[{i}]"),
+                "is given twice".into(),
+                "each normalisation once",
+            );
+        }
+        if *n == Normalisation::UnitMass
+            && let Some(j) = list
+                .iter()
+                .position(|m| m.m_kg.is_some_and(|x| (x - 1.0).abs() > 1e-9))
+        {
+            c.err(
+                &format!("{q}.normalisations[{i}]"),
+                format!(
+                    "is `unit_mass`, under which every modal mass is 1 kg, but measured[{j}].m_kg is not 1 kg: the comparison means nothing"
+                ),
+                "contact or max_abs",
+            );
+        }
+    }
+    if f.unknowns.is_empty() {
+        c.err(
+            &format!("{q}.unknowns"),
+            "no unknown given".into(),
+            "at least one {path, min, max, why}",
+        );
+    }
+    if !(1..=256).contains(&f.starts) {
+        c.err(
+            &format!("{q}.starts"),
+            format!("must be 1 to 256, got {}", f.starts),
+            "a number of starts such as 16",
+        );
+    }
+    c.non_negative(&format!("{q}.weights.f"), f.weights.f);
+    c.non_negative(&format!("{q}.weights.m"), f.weights.m);
+    if f.weights.f == 0.0 && f.weights.m == 0.0 {
+        c.err(
+            &format!("{q}.weights"),
+            "both weights are 0: nothing would be fitted".into(),
+            "a positive weight for f or m",
+        );
+    }
+    for (i, u) in f.unknowns.iter().enumerate() {
+        if f.unknowns[..i].iter().any(|v| v.path == u.path) {
+            c.err(
+                &format!("{q}.unknowns[{i}].path"),
+                format!("`{}` is given twice", u.path),
+                "each unknown once",
+            );
+        }
+        if u.why.trim().is_empty() {
+            c.err(
+                &format!("{q}.unknowns[{i}].why"),
+                "is empty".into(),
+                "why these bounds: what is known of the number",
+            );
+        }
+    }
+    let unknowns: Vec<Unknown> = f
+        .unknowns
+        .iter()
+        .map(|u| Unknown {
+            path: u.path.clone(),
+            min: u.min,
+            max: u.max,
+        })
+        .collect();
+    if model.validate().is_ok()
+        && let Err((i, e)) = check_unknowns(model, &unknowns)
+    {
+        let key = match &e {
+            FitError::BadBounds { min, .. } if !min.is_finite() => "min",
+            FitError::BadBounds { .. } => "max",
+            FitError::BadPath { reason, .. } if reason.contains("at the bound") => {
+                if reason.contains(&format!("bound {}:", unknowns[i].min)) {
+                    "min"
+                } else {
+                    "max"
+                }
+            }
+            _ => "path",
+        };
+        c.err(
+            &format!("{q}.unknowns[{i}].{key}"),
+            e.to_string(),
+            "a number of the beam model (`bodies.0.mass`, `root_k_rot`, `contact_at`, `segments.0.added_mass_per_length`, ...) with finite bounds min < max inside the model's domain",
         );
     }
 }

@@ -38,6 +38,7 @@
 //! Indices of segments and bodies in messages are 0-based (as in the input lists); mode
 //! numbers are 1-based (mode 1 is the fundamental).
 
+pub mod fit;
 mod mesh;
 mod solve;
 

@@ -1,0 +1,795 @@
+//! Modal model updating: fit some parameters of a beam model ([`BeamSpec`]) to a measured
+//! modal table (frequencies f_n and, optionally, modal masses m_n), as the paper did for its
+//! finite-element model ("the numerical parameters are adjusted on modal test", Delaune et
+//! al. 2000, §3.2).
+//!
+//! # The problem
+//!
+//! The unknowns p_j (j = 1..k) are numbers of the beam spec named by a path
+//! ([`get`]/[`set`]: `bodies.0.mass`, `root_k_rot`, `contact_at`, ...), each with bounds
+//! [lo_j, hi_j]. For the model's lowest N modes, in ascending order and matched to the
+//! table's N rows in order, the residuals are relative errors
+//!
+//! ```text
+//!     r_f,n = w_f (f_n(p) / f̂_n − 1),      r_m,n = w_m (m_n(p) / m̂_n − 1)
+//! ```
+//!
+//! (f̂, m̂ the measured values; r_m only for rows with a measured mass) and the fit minimises
+//! the cost C(p) = ½ Σ r². The modal mass m_n = φ_nᵀ M φ_n (kg) depends on how the shape φ_n
+//! is scaled ([`Normalisation`]): φ_contact = 1, max |w| over the beam = 1, or unit mass
+//! (where every m_n = 1 kg and a mass row only makes sense if the table says 1 kg). The
+//! frequencies do not depend on it, so a fit is made for each normalisation separately and
+//! the one the beam reproduces best is the likelier reading of the table.
+//!
+//! # The optimiser
+//!
+//! Levenberg–Marquardt (K. Levenberg 1944, D. W. Marquardt 1963; Nocedal & Wright,
+//! *Numerical Optimization*, 2nd ed., §10.3) with Marquardt's diagonal scaling,
+//! `(JᵀJ + λ diag(JᵀJ)) δ = −Jᵀr`, λ divided by 3 after a successful step and multiplied by
+//! 4 after a failed one. It works in unbounded coordinates z_j: s_j = 1 / (1 + e^{−z_j}) ∈
+//! (0, 1) and p_j = lo_j (hi_j / lo_j)^{s_j} when lo_j > 0 (a log scale: the unknowns span
+//! decades, and relative steps are what matter), p_j = lo_j + s_j (hi_j − lo_j) otherwise. So
+//! every trial point is inside the bounds; an unknown whose best value lies on a bound ends
+//! with s_j near 0 or 1 and is flagged ([`AT_BOUND`]). The Jacobian is by central
+//! differences in z (step [`FD_STEP`]); a trial point where the beam cannot be solved (e.g.
+//! the contact on a node of a mode, under φ_contact = 1) counts as an infinite cost.
+//!
+//! LM finds a local minimum. To look for the global one, it is started from the model's own
+//! values (clamped into the bounds) and from `starts − 1` points of a Halton sequence in
+//! s-space (bases 2, 3, 5, ...: deterministic, evenly spread); the lowest final cost wins
+//! (the first start in that order on a tie), and the number of starts that reached it (to
+//! 1e-6 of its cost) says how sure that is.
+
+use super::{BeamError, BeamSpec, Normalisation, solve};
+use serde::Serialize;
+
+/// Central-difference step in the unbounded coordinate z.
+pub const FD_STEP: f64 = 1e-4;
+/// An unknown whose bounded coordinate s is within this of 0 or 1 is reported at its bound.
+pub const AT_BOUND: f64 = 5e-3;
+/// A start whose final cost is within this relative amount of the best counts as reaching it.
+const SAME_COST: f64 = 1e-6;
+/// |z| never exceeds this (s within 3e-7 of a bound).
+const Z_MAX: f64 = 15.0;
+
+/// One measured row of the table.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Target {
+    /// Measured natural frequency (Hz).
+    pub f_hz: f64,
+    /// Measured modal mass (kg) in the normalisation being compared, if measured.
+    pub m_kg: Option<f64>,
+}
+
+/// One unknown of the fit: a number of the beam spec and its bounds.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Unknown {
+    /// Path of the number in the beam spec (see [`get`]).
+    pub path: String,
+    /// Lower bound (in the unit of the number).
+    pub min: f64,
+    /// Upper bound.
+    pub max: f64,
+}
+
+/// Weights of the frequency and the mass residuals.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Weights {
+    /// Weight of every relative frequency error.
+    pub f: f64,
+    /// Weight of every relative modal-mass error.
+    pub m: f64,
+}
+
+impl Default for Weights {
+    fn default() -> Self {
+        Weights { f: 1.0, m: 1.0 }
+    }
+}
+
+/// How hard the optimiser tries.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Options {
+    /// Number of starts (the model's values, then Halton points); at least 1.
+    pub starts: usize,
+    /// Levenberg–Marquardt iterations per start.
+    pub max_iterations: usize,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            starts: 16,
+            max_iterations: 200,
+        }
+    }
+}
+
+/// What can go wrong in a fit.
+#[derive(Debug, thiserror::Error)]
+pub enum FitError {
+    /// A path does not name a number of the beam spec.
+    #[error("`{path}`: {reason}")]
+    BadPath {
+        /// The path as given.
+        path: String,
+        /// Why it is not a fittable number.
+        reason: String,
+    },
+    /// The bounds are not an interval.
+    #[error("`{path}`: the bounds [{min}, {max}] must be finite with min < max")]
+    BadBounds {
+        /// Path of the unknown.
+        path: String,
+        /// Lower bound.
+        min: f64,
+        /// Upper bound.
+        max: f64,
+    },
+    /// Nothing to fit to.
+    #[error("no measured mode to fit to")]
+    NoTargets,
+    /// The beam model cannot be solved at the given values.
+    #[error("the beam model cannot be solved: {0}")]
+    Beam(#[from] BeamError),
+    /// No start could be solved.
+    #[error("the beam model could not be solved at any start point of the fit")]
+    NoStart,
+}
+
+/// The beam's n-th mode against the n-th measured row.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ModeRow {
+    /// 1-based mode number.
+    pub mode: usize,
+    /// Measured frequency (Hz).
+    pub f_measured: f64,
+    /// Model frequency (Hz).
+    pub f_model: f64,
+    /// Relative frequency error f_model / f_measured − 1.
+    pub f_error: f64,
+    /// Measured modal mass (kg), if any.
+    pub m_measured: Option<f64>,
+    /// Model modal mass (kg) in the normalisation of the comparison.
+    pub m_model: f64,
+    /// Relative mass error m_model / m_measured − 1, if measured.
+    pub m_error: Option<f64>,
+    /// Model shape at the contact point in that normalisation.
+    pub phi_contact: f64,
+    /// Model shape at the drive point in that normalisation.
+    pub phi_drive: f64,
+}
+
+/// A beam model compared with the table under one normalisation.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Evaluation {
+    /// The normalisation of the model's modal masses.
+    pub normalisation: Normalisation,
+    /// One row per measured mode.
+    pub rows: Vec<ModeRow>,
+    /// RMS of all relative errors (frequencies and masses together, unweighted).
+    pub rms: f64,
+    /// RMS of the relative frequency errors.
+    pub rms_f: f64,
+    /// RMS of the relative mass errors (0 when no mass is measured).
+    pub rms_m: f64,
+    /// The weighted cost ½ Σ r².
+    pub cost: f64,
+}
+
+/// Which bound an unknown ended on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Bound {
+    /// The lower bound.
+    Min,
+    /// The upper bound.
+    Max,
+}
+
+/// The fitted value of one unknown.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Fitted {
+    /// Path of the number in the beam spec.
+    pub path: String,
+    /// The model's own value before the fit.
+    pub start: f64,
+    /// The fitted value.
+    pub value: f64,
+    /// Lower bound.
+    pub min: f64,
+    /// Upper bound.
+    pub max: f64,
+    /// Whether the value ended on a bound (the table asks for more than the bounds allow).
+    pub at_bound: Option<Bound>,
+}
+
+/// The best fit under one normalisation.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FitResult {
+    /// The normalisation fitted.
+    pub normalisation: Normalisation,
+    /// The fitted unknowns.
+    pub unknowns: Vec<Fitted>,
+    /// The fitted model against the table.
+    pub evaluation: Evaluation,
+    /// Starts made (including those that could not be solved).
+    pub starts: usize,
+    /// Starts that reached the best cost (to 1e-6 relative).
+    pub starts_at_best: usize,
+    /// 0-based index of the start that gave the best fit (0 = the model's own values).
+    pub best_start: usize,
+    /// Beam solves made in all.
+    pub solves: usize,
+}
+
+/// Splits `bodies.0.mass` into ("bodies", Some(0), "mass"); `root_k_rot` into
+/// ("root_k_rot", None, "").
+fn parse(path: &str) -> Result<(&str, Option<usize>, &str), FitError> {
+    let bad = |reason: &str| FitError::BadPath {
+        path: path.to_string(),
+        reason: reason.to_string(),
+    };
+    let parts: Vec<&str> = path.split('.').collect();
+    match parts.as_slice() {
+        [k] => Ok((k, None, "")),
+        [list, i, field] => {
+            let i: usize = i
+                .parse()
+                .map_err(|_| bad("the middle part must be a list index (`bodies.0.mass`)"))?;
+            Ok((list, Some(i), field))
+        }
+        _ => Err(bad(
+            "expected `root_k_rot`, `contact_at`, `bodies.<i>.<field>` or `segments.<i>.<field>`",
+        )),
+    }
+}
+
+/// Mutable reference to the number of `spec` named by `path`:
+/// `root_k_rot`, `contact_at`, `drive_at` (a position drive),
+/// `bodies.<i>.{at, mass, inertia, offset, k_rot}`,
+/// `segments.<i>.{length, d_outer, d_inner, e, rho, added_mass_per_length, joint_k_rot}`.
+/// A spring that is not set (rigid) cannot be fitted: set it first.
+fn slot<'a>(spec: &'a mut BeamSpec, path: &str) -> Result<&'a mut f64, FitError> {
+    let bad = |reason: String| FitError::BadPath {
+        path: path.to_string(),
+        reason,
+    };
+    let unset = || {
+        bad("this spring is not set (a rigid joint); give it a value to fit it".to_string())
+    };
+    let (head, index, field) = parse(path)?;
+    match (head, index) {
+        ("root_k_rot", None) => spec.root_k_rot.as_mut().ok_or_else(unset),
+        ("contact_at", None) => Ok(&mut spec.contact_at),
+        ("drive_at", None) => match &mut spec.drive_at {
+            super::DrivePoint::Position(p) => Ok(p),
+            super::DrivePoint::Body(_) => Err(bad(
+                "the drive is at a body; fit the body's `at` or `offset` instead".to_string(),
+            )),
+        },
+        ("bodies", Some(i)) => {
+            let n = spec.bodies.len();
+            let b = spec
+                .bodies
+                .get_mut(i)
+                .ok_or_else(|| bad(format!("there are {n} bodies")))?;
+            match field {
+                "at" => Ok(&mut b.at),
+                "mass" => Ok(&mut b.mass),
+                "inertia" => Ok(&mut b.inertia),
+                "offset" => Ok(&mut b.offset),
+                "k_rot" => b.k_rot.as_mut().ok_or_else(unset),
+                _ => Err(bad(
+                    "a body's fittable numbers are at, mass, inertia, offset, k_rot".to_string(),
+                )),
+            }
+        }
+        ("segments", Some(i)) => {
+            let n = spec.segments.len();
+            let s = spec
+                .segments
+                .get_mut(i)
+                .ok_or_else(|| bad(format!("there are {n} segments")))?;
+            match field {
+                "length" => Ok(&mut s.length),
+                "d_outer" => Ok(&mut s.d_outer),
+                "d_inner" => Ok(&mut s.d_inner),
+                "e" => Ok(&mut s.e),
+                "rho" => Ok(&mut s.rho),
+                "added_mass_per_length" => Ok(&mut s.added_mass_per_length),
+                "joint_k_rot" => s.joint_k_rot.as_mut().ok_or_else(unset),
+                _ => Err(bad("a segment's fittable numbers are length, d_outer, d_inner, e, rho, added_mass_per_length, joint_k_rot".to_string())),
+            }
+        }
+        _ => Err(bad(
+            "expected `root_k_rot`, `contact_at`, `drive_at`, `bodies.<i>.<field>` or `segments.<i>.<field>`"
+                .to_string(),
+        )),
+    }
+}
+
+/// The number of `spec` named by `path` (see [`slot`] for the paths).
+pub fn get(spec: &BeamSpec, path: &str) -> Result<f64, FitError> {
+    let mut s = spec.clone();
+    slot(&mut s, path).map(|v| *v)
+}
+
+/// Sets the number of `spec` named by `path` to `value`.
+pub fn set(spec: &mut BeamSpec, path: &str, value: f64) -> Result<(), FitError> {
+    *slot(spec, path)? = value;
+    Ok(())
+}
+
+/// Checks the unknowns against `spec`: every path resolves, the bounds are an interval, and
+/// the model is valid at each bound (so that the fit never leaves the model's domain).
+/// Errors name the unknown's index.
+pub fn check_unknowns(spec: &BeamSpec, unknowns: &[Unknown]) -> Result<(), (usize, FitError)> {
+    for (i, u) in unknowns.iter().enumerate() {
+        get(spec, &u.path).map_err(|e| (i, e))?;
+        if !(u.min.is_finite() && u.max.is_finite() && u.min < u.max) {
+            return Err((
+                i,
+                FitError::BadBounds {
+                    path: u.path.clone(),
+                    min: u.min,
+                    max: u.max,
+                },
+            ));
+        }
+        for v in [u.min, u.max] {
+            let mut s = spec.clone();
+            set(&mut s, &u.path, v).map_err(|e| (i, e))?;
+            s.validate().map_err(|e| {
+                (
+                    i,
+                    FitError::BadPath {
+                        path: u.path.clone(),
+                        reason: format!("the model is not valid at the bound {v}: {e}"),
+                    },
+                )
+            })?;
+        }
+    }
+    Ok(())
+}
+
+/// Compares the beam model `spec` with the table under `norm`.
+pub fn evaluate(
+    spec: &BeamSpec,
+    targets: &[Target],
+    norm: Normalisation,
+    weights: Weights,
+) -> Result<Evaluation, FitError> {
+    if targets.is_empty() {
+        return Err(FitError::NoTargets);
+    }
+    let modes = solve(spec, targets.len(), norm)?;
+    let rows: Vec<ModeRow> = modes
+        .iter()
+        .zip(targets)
+        .enumerate()
+        .map(|(i, (m, t))| ModeRow {
+            mode: i + 1,
+            f_measured: t.f_hz,
+            f_model: m.f_hz,
+            f_error: m.f_hz / t.f_hz - 1.0,
+            m_measured: t.m_kg,
+            m_model: m.m_kg,
+            m_error: t.m_kg.map(|x| m.m_kg / x - 1.0),
+            phi_contact: m.phi_contact,
+            phi_drive: m.phi_drive,
+        })
+        .collect();
+    let ef: Vec<f64> = rows.iter().map(|r| r.f_error).collect();
+    let em: Vec<f64> = rows.iter().filter_map(|r| r.m_error).collect();
+    let ms = |v: &[f64]| v.iter().map(|e| e * e).sum::<f64>();
+    let rms_of = |v: &[f64]| {
+        if v.is_empty() {
+            0.0
+        } else {
+            (ms(v) / v.len() as f64).sqrt()
+        }
+    };
+    let all: Vec<f64> = ef.iter().chain(&em).copied().collect();
+    let cost = 0.5 * (weights.f * weights.f * ms(&ef) + weights.m * weights.m * ms(&em));
+    Ok(Evaluation {
+        normalisation: norm,
+        rms: rms_of(&all),
+        rms_f: rms_of(&ef),
+        rms_m: rms_of(&em),
+        cost,
+        rows,
+    })
+}
+
+/// The bounded map of one unknown: z ↦ p (see the module documentation).
+#[derive(Debug, Clone, Copy)]
+struct Map {
+    lo: f64,
+    hi: f64,
+    log: bool,
+}
+
+impl Map {
+    fn new(u: &Unknown) -> Map {
+        Map {
+            lo: u.min,
+            hi: u.max,
+            log: u.min > 0.0,
+        }
+    }
+    fn s_of_z(z: f64) -> f64 {
+        1.0 / (1.0 + (-z).exp())
+    }
+    fn p_of_s(&self, s: f64) -> f64 {
+        if self.log {
+            (self.lo.ln() + s * (self.hi.ln() - self.lo.ln())).exp()
+        } else {
+            self.lo + s * (self.hi - self.lo)
+        }
+    }
+    fn s_of_p(&self, p: f64) -> f64 {
+        let s = if self.log {
+            (p.ln() - self.lo.ln()) / (self.hi.ln() - self.lo.ln())
+        } else {
+            (p - self.lo) / (self.hi - self.lo)
+        };
+        s.clamp(0.0, 1.0)
+    }
+    fn z_of_s(s: f64) -> f64 {
+        let s = s.clamp(1e-6, 1.0 - 1e-6);
+        (s / (1.0 - s)).ln().clamp(-Z_MAX, Z_MAX)
+    }
+    fn p(&self, z: f64) -> f64 {
+        self.p_of_s(Self::s_of_z(z))
+    }
+}
+
+/// The residual function of one fit, counting its solves.
+struct Problem<'a> {
+    spec: &'a BeamSpec,
+    unknowns: &'a [Unknown],
+    maps: Vec<Map>,
+    targets: &'a [Target],
+    norm: Normalisation,
+    weights: Weights,
+    solves: usize,
+}
+
+impl Problem<'_> {
+    fn spec_at(&self, z: &[f64]) -> BeamSpec {
+        let mut s = self.spec.clone();
+        for ((u, m), &zj) in self.unknowns.iter().zip(&self.maps).zip(z) {
+            // paths were checked by `check_unknowns`
+            let _ = set(&mut s, &u.path, m.p(zj));
+        }
+        s
+    }
+
+    /// Weighted residuals at z, or None where the beam cannot be solved.
+    fn residuals(&mut self, z: &[f64]) -> Option<Vec<f64>> {
+        self.solves += 1;
+        let s = self.spec_at(z);
+        let modes = solve(&s, self.targets.len(), self.norm).ok()?;
+        let mut r = Vec::with_capacity(2 * self.targets.len());
+        for (m, t) in modes.iter().zip(self.targets) {
+            r.push(self.weights.f * (m.f_hz / t.f_hz - 1.0));
+            if let Some(mm) = t.m_kg {
+                r.push(self.weights.m * (m.m_kg / mm - 1.0));
+            }
+        }
+        r.iter().all(|v| v.is_finite()).then_some(r)
+    }
+
+    /// Central-difference Jacobian at z (one-sided where a side cannot be solved).
+    fn jacobian(&mut self, z: &[f64], r0: &[f64]) -> Vec<Vec<f64>> {
+        let k = z.len();
+        let mut cols = Vec::with_capacity(k);
+        for j in 0..k {
+            let mut zp = z.to_vec();
+            let mut zm = z.to_vec();
+            zp[j] += FD_STEP;
+            zm[j] -= FD_STEP;
+            let rp = self.residuals(&zp);
+            let rm = self.residuals(&zm);
+            let col: Vec<f64> = match (rp, rm) {
+                (Some(p), Some(m)) => p
+                    .iter()
+                    .zip(&m)
+                    .map(|(a, b)| (a - b) / (2.0 * FD_STEP))
+                    .collect(),
+                (Some(p), None) => p.iter().zip(r0).map(|(a, b)| (a - b) / FD_STEP).collect(),
+                (None, Some(m)) => r0.iter().zip(&m).map(|(a, b)| (a - b) / FD_STEP).collect(),
+                (None, None) => vec![0.0; r0.len()],
+            };
+            cols.push(col);
+        }
+        cols
+    }
+
+    /// Levenberg–Marquardt from z0; returns the final z and cost, or None if z0 cannot be
+    /// solved.
+    fn minimise(&mut self, z0: Vec<f64>, max_iterations: usize) -> Option<(Vec<f64>, f64)> {
+        let cost = |r: &[f64]| 0.5 * r.iter().map(|v| v * v).sum::<f64>();
+        let mut z = z0;
+        let mut r = self.residuals(&z)?;
+        let mut c = cost(&r);
+        let mut lambda = 1e-3;
+        let k = z.len();
+        for _ in 0..max_iterations {
+            let jc = self.jacobian(&z, &r);
+            // normal equations: A = JᵀJ, g = Jᵀr
+            let mut a = vec![vec![0.0; k]; k];
+            let mut g = vec![0.0; k];
+            for i in 0..k {
+                g[i] = jc[i].iter().zip(&r).map(|(x, y)| x * y).sum();
+                for j in 0..k {
+                    a[i][j] = jc[i].iter().zip(&jc[j]).map(|(x, y)| x * y).sum();
+                }
+            }
+            let dmax = (0..k).map(|i| a[i][i]).fold(0.0, f64::max);
+            if dmax <= 0.0 || g.iter().map(|v| v.abs()).fold(0.0, f64::max) < 1e-14 {
+                break;
+            }
+            let mut improved = false;
+            for _ in 0..30 {
+                let mut m = a.clone();
+                for (i, row) in m.iter_mut().enumerate() {
+                    row[i] += lambda * (a[i][i] + 1e-9 * dmax);
+                }
+                let Some(delta) = solve_spd(m, g.iter().map(|v| -v).collect()) else {
+                    lambda *= 4.0;
+                    continue;
+                };
+                let zt: Vec<f64> = z
+                    .iter()
+                    .zip(&delta)
+                    .map(|(a, d)| (a + d).clamp(-Z_MAX, Z_MAX))
+                    .collect();
+                match self.residuals(&zt) {
+                    Some(rt) if cost(&rt) < c => {
+                        let ct = cost(&rt);
+                        let step: f64 = delta.iter().map(|d| d * d).sum::<f64>().sqrt();
+                        let small = c - ct <= 1e-12 * c.max(1e-300) || step < 1e-9;
+                        z = zt;
+                        r = rt;
+                        c = ct;
+                        lambda = (lambda / 3.0).max(1e-12);
+                        improved = !small;
+                        break;
+                    }
+                    _ => lambda *= 4.0,
+                }
+                if lambda > 1e12 {
+                    break;
+                }
+            }
+            if !improved {
+                break;
+            }
+        }
+        Some((z, c))
+    }
+}
+
+/// Solves the symmetric positive definite system A x = b by Cholesky (None if not SPD).
+fn solve_spd(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
+    let n = b.len();
+    for j in 0..n {
+        let mut d = a[j][j];
+        for k in 0..j {
+            d -= a[j][k] * a[j][k];
+        }
+        if !(d > 0.0 && d.is_finite()) {
+            return None;
+        }
+        let d = d.sqrt();
+        a[j][j] = d;
+        for i in j + 1..n {
+            let mut v = a[i][j];
+            for k in 0..j {
+                v -= a[i][k] * a[j][k];
+            }
+            a[i][j] = v / d;
+        }
+    }
+    for i in 0..n {
+        for k in 0..i {
+            b[i] -= a[i][k] * b[k];
+        }
+        b[i] /= a[i][i];
+    }
+    for i in (0..n).rev() {
+        for k in i + 1..n {
+            b[i] -= a[k][i] * b[k];
+        }
+        b[i] /= a[i][i];
+    }
+    Some(b)
+}
+
+/// The j-th coordinate (0-based) of the i-th point (1-based) of the Halton sequence.
+fn halton(i: usize, j: usize) -> f64 {
+    const PRIMES: [usize; 16] = [2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37, 41, 43, 47, 53];
+    let b = PRIMES[j % PRIMES.len()];
+    let (mut f, mut x, mut n) = (1.0, 0.0, i);
+    while n > 0 {
+        f /= b as f64;
+        x += f * (n % b) as f64;
+        n /= b;
+    }
+    x
+}
+
+/// Fits `unknowns` of `spec` to `targets` under `norm` (see the module documentation).
+pub fn fit(
+    spec: &BeamSpec,
+    unknowns: &[Unknown],
+    targets: &[Target],
+    norm: Normalisation,
+    weights: Weights,
+    options: Options,
+) -> Result<FitResult, FitError> {
+    if targets.is_empty() {
+        return Err(FitError::NoTargets);
+    }
+    check_unknowns(spec, unknowns).map_err(|(_, e)| e)?;
+    let mut pb = Problem {
+        spec,
+        unknowns,
+        maps: unknowns.iter().map(Map::new).collect(),
+        targets,
+        norm,
+        weights,
+        solves: 0,
+    };
+    let own: Vec<f64> = unknowns
+        .iter()
+        .map(|u| get(spec, &u.path))
+        .collect::<Result<_, _>>()?;
+    let starts = options.starts.max(1);
+    let mut finals: Vec<Option<(Vec<f64>, f64)>> = Vec::with_capacity(starts);
+    for i in 0..starts {
+        let s0: Vec<f64> = if i == 0 {
+            own.iter()
+                .zip(&pb.maps)
+                .map(|(&p, m)| m.s_of_p(p))
+                .collect()
+        } else {
+            (0..unknowns.len()).map(|j| halton(i, j)).collect()
+        };
+        let z0: Vec<f64> = s0.into_iter().map(Map::z_of_s).collect();
+        finals.push(pb.minimise(z0, options.max_iterations));
+    }
+    let (best_start, (zb, cb)) = finals
+        .iter()
+        .enumerate()
+        .filter_map(|(i, f)| f.as_ref().map(|f| (i, f)))
+        .min_by(|a, b| a.1.1.total_cmp(&b.1.1).then(a.0.cmp(&b.0)))
+        .ok_or(FitError::NoStart)?;
+    let starts_at_best = finals
+        .iter()
+        .flatten()
+        .filter(|(_, c)| *c <= cb + SAME_COST * cb.max(1e-30))
+        .count();
+    let best = pb.spec_at(zb);
+    let evaluation = evaluate(&best, targets, norm, weights)?;
+    let fitted = unknowns
+        .iter()
+        .zip(&pb.maps)
+        .zip(zb)
+        .zip(&own)
+        .map(|(((u, m), &z), &start)| {
+            let s = Map::s_of_z(z);
+            Fitted {
+                path: u.path.clone(),
+                start,
+                value: m.p(z),
+                min: u.min,
+                max: u.max,
+                at_bound: if s < AT_BOUND {
+                    Some(Bound::Min)
+                } else if s > 1.0 - AT_BOUND {
+                    Some(Bound::Max)
+                } else {
+                    None
+                },
+            }
+        })
+        .collect();
+    Ok(FitResult {
+        normalisation: norm,
+        unknowns: fitted,
+        evaluation,
+        starts,
+        starts_at_best,
+        best_start,
+        solves: pb.solves,
+    })
+}
+
+/// The spec with the fitted values of `result` put in.
+pub fn apply(spec: &BeamSpec, result: &FitResult) -> Result<BeamSpec, FitError> {
+    let mut s = spec.clone();
+    for u in &result.unknowns {
+        set(&mut s, &u.path, u.value)?;
+    }
+    Ok(s)
+}
+
+#[cfg(test)]
+mod explore {
+    use super::*;
+    use crate::rig::beam::{Body, DrivePoint, Segment};
+
+    fn paper() -> BeamSpec {
+        BeamSpec {
+            root_k_rot: Some(1e4),
+            segments: vec![Segment {
+                length: 0.551,
+                d_outer: 13.8e-3,
+                d_inner: 9.5e-3,
+                e: 2.14e11,
+                rho: 8440.0,
+                added_mass_per_length: 0.0,
+                elements: 24,
+                joint_k_rot: None,
+            }],
+            bodies: vec![Body {
+                at: 0.551,
+                mass: 1.51,
+                inertia: 1.58e-3,
+                offset: 0.0295,
+                k_rot: Some(1e3),
+            }],
+            contact_at: 0.404,
+            drive_at: DrivePoint::Body(0),
+        }
+    }
+
+    fn table() -> Vec<Target> {
+        [(11.1, 0.83), (96.0, 0.45), (239.0, 0.25), (500.0, 0.22), (1010.0, 0.17), (1780.0, 0.16)]
+            .iter()
+            .map(|&(f, m)| Target { f_hz: f, m_kg: Some(m) })
+            .collect()
+    }
+
+    fn show(e: &Evaluation) {
+        eprintln!("  {:?}: rms {:.3} (f {:.3}, m {:.3})", e.normalisation, e.rms, e.rms_f, e.rms_m);
+        for r in &e.rows {
+            eprintln!(
+                "   {} f {:8.2} {:8.2} {:+6.1}%  m {:.3} {:.3} {:+7.1}%  phic {:.4} phid {:.4}",
+                r.mode, r.f_measured, r.f_model, 100.0 * r.f_error, r.m_measured.unwrap(), r.m_model,
+                100.0 * r.m_error.unwrap(), r.phi_contact, r.phi_drive
+            );
+        }
+    }
+
+    #[test]
+    #[ignore]
+    fn explore_paper() {
+        let spec = paper();
+        for n in [Normalisation::Contact, Normalisation::MaxAbs] {
+            show(&evaluate(&spec, &table(), n, Weights::default()).unwrap());
+        }
+        let u = |p: &str, a: f64, b: f64| Unknown { path: p.into(), min: a, max: b };
+        let unknowns = vec![
+            u("bodies.0.mass", 0.3, 3.0),
+            u("bodies.0.inertia", 1e-4, 1e-2),
+            u("bodies.0.k_rot", 1e2, 1e4),
+            u("root_k_rot", 2e3, 1e5),
+            u("contact_at", 0.25, 0.54),
+            u("segments.0.added_mass_per_length", 0.0, 0.3),
+        ];
+        for n in [Normalisation::Contact, Normalisation::MaxAbs] {
+            let t = std::time::Instant::now();
+            let r = fit(&spec, &unknowns, &table(), n, Weights::default(), Options::default()).unwrap();
+            eprintln!("FIT {:?} {:.1}s solves {} best start {} at best {}", n, t.elapsed().as_secs_f64(), r.solves, r.best_start, r.starts_at_best);
+            for f in &r.unknowns {
+                eprintln!("   {} = {:.5e} [{}, {}] {:?}", f.path, f.value, f.min, f.max, f.at_bound);
+            }
+            show(&r.evaluation);
+        }
+    }
+}
