@@ -334,6 +334,7 @@ pub fn fit_table(study: &Study, case: Option<&str>, r: &FitReport) -> String {
                 let flag = match v.at_bound {
                     Some(beamfit::Bound::Min) => "*min",
                     Some(beamfit::Bound::Max) => "*max",
+                    None if v.undetermined => "?",
                     None => "",
                 };
                 let _ = write!(o, " {:>12}", format!("{:.4e}{flag}", v.value));
@@ -362,6 +363,24 @@ pub fn fit_table(study: &Study, case: Option<&str>, r: &FitReport) -> String {
             o,
             "at a bound (the table asks for more than the bounds allow): {}",
             at_bound.join("; ")
+        );
+    }
+    let loose: Vec<String> = r
+        .fits
+        .iter()
+        .flat_map(|f| {
+            f.unknowns
+                .iter()
+                .filter(|u| u.undetermined)
+                .map(move |u| format!("{} under {}", u.path, norm_name(f.normalisation)))
+        })
+        .collect();
+    if !loose.is_empty() {
+        let _ = writeln!(
+            o,
+            "? not determined by the table (a tenth of its range moves the errors by < {:.1} %; choose it by other means): {}",
+            100.0 * beamfit::UNDETERMINED,
+            loose.join("; ")
         );
     }
     for f in &r.fits {

@@ -47,6 +47,10 @@ use serde::Serialize;
 pub const FD_STEP: f64 = 1e-4;
 /// An unknown whose bounded coordinate s is within this of 0 or 1 is reported at its bound.
 pub const AT_BOUND: f64 = 5e-3;
+/// An unknown whose sensitivity (see [`Fitted::sensitivity`]) is below this is reported as
+/// not determined by the table: moving it by a tenth of its range changes the relative errors
+/// by less than 1 %.
+pub const UNDETERMINED: f64 = 1e-2;
 /// A start whose final cost is within this relative amount of the best counts as reaching it.
 const SAME_COST: f64 = 1e-6;
 /// |z| never exceeds this (s within 3e-7 of a bound).
@@ -202,6 +206,14 @@ pub struct Fitted {
     pub max: f64,
     /// Whether the value ended on a bound (the table asks for more than the bounds allow).
     pub at_bound: Option<Bound>,
+    /// How much the table says about this unknown at the fit: the norm of the change of the
+    /// (weighted) relative errors when it moves by a tenth of its range (of its log range
+    /// when min > 0), from a secant over ±5 % of the range (one-sided at a bound). None if
+    /// the model cannot be solved there.
+    pub sensitivity: Option<f64>,
+    /// The sensitivity is below [`UNDETERMINED`]: the table does not fix this unknown (its
+    /// fitted value is arbitrary; choose it by other means).
+    pub undetermined: bool,
 }
 
 /// The best fit under one normalisation.
@@ -675,26 +687,55 @@ pub fn fit(
         .count();
     let best = pb.spec_at(zb);
     let evaluation = evaluate(&best, targets, norm, weights)?;
+    // sensitivities: secants over a tenth of each range (a derivative would see the
+    // small jumps of the mesh as the contact or a body moves past a node)
+    let sb: Vec<f64> = zb.iter().map(|&z| Map::s_of_z(z)).collect();
+    let mut sens = Vec::with_capacity(sb.len());
+    for j in 0..sb.len() {
+        let at = |pb: &mut Problem, sj: f64| {
+            let mut s = sb.clone();
+            s[j] = sj;
+            let z: Vec<f64> = s.into_iter().map(Map::z_of_s).collect();
+            pb.residuals(&z)
+        };
+        let (lo, hi) = ((sb[j] - 0.05).max(0.0), (sb[j] + 0.05).min(1.0));
+        sens.push(match (at(&mut pb, lo), at(&mut pb, hi)) {
+            (Some(a), Some(b)) => Some(
+                a.iter()
+                    .zip(&b)
+                    .map(|(x, y)| (y - x) * (y - x))
+                    .sum::<f64>()
+                    .sqrt()
+                    * 0.1
+                    / (hi - lo),
+            ),
+            _ => None,
+        });
+    }
     let fitted = unknowns
         .iter()
         .zip(&pb.maps)
         .zip(zb)
         .zip(&own)
-        .map(|(((u, m), &z), &start)| {
+        .zip(sens)
+        .map(|((((u, m), &z), &start), sensitivity)| {
             let s = Map::s_of_z(z);
+            let at_bound = if s < AT_BOUND {
+                Some(Bound::Min)
+            } else if s > 1.0 - AT_BOUND {
+                Some(Bound::Max)
+            } else {
+                None
+            };
             Fitted {
+                sensitivity,
+                undetermined: sensitivity.is_some_and(|x| x < UNDETERMINED),
                 path: u.path.clone(),
                 start,
                 value: m.p(z),
                 min: u.min,
                 max: u.max,
-                at_bound: if s < AT_BOUND {
-                    Some(Bound::Min)
-                } else if s > 1.0 - AT_BOUND {
-                    Some(Bound::Max)
-                } else {
-                    None
-                },
+                at_bound,
             }
         })
         .collect();
@@ -719,11 +760,12 @@ pub fn apply(spec: &BeamSpec, result: &FitResult) -> Result<BeamSpec, FitError> 
 }
 
 #[cfg(test)]
-mod explore {
+mod tests {
     use super::*;
     use crate::rig::beam::{Body, DrivePoint, Segment};
 
-    fn paper() -> BeamSpec {
+    /// The paper's rig read as in studies/delaune2000.yaml, 12 elements (fast).
+    fn rig() -> BeamSpec {
         BeamSpec {
             root_k_rot: Some(1e4),
             segments: vec![Segment {
@@ -733,7 +775,7 @@ mod explore {
                 e: 2.14e11,
                 rho: 8440.0,
                 added_mass_per_length: 0.0,
-                elements: 24,
+                elements: 12,
                 joint_k_rot: None,
             }],
             bodies: vec![Body {
@@ -748,48 +790,206 @@ mod explore {
         }
     }
 
-    fn table() -> Vec<Target> {
-        [(11.1, 0.83), (96.0, 0.45), (239.0, 0.25), (500.0, 0.22), (1010.0, 0.17), (1780.0, 0.16)]
+    fn u(path: &str, min: f64, max: f64) -> Unknown {
+        Unknown {
+            path: path.into(),
+            min,
+            max,
+        }
+    }
+
+    /// The modal table of `spec` itself under `norm`.
+    fn own_table(spec: &BeamSpec, n: usize, norm: Normalisation) -> Vec<Target> {
+        solve(spec, n, norm)
+            .unwrap()
             .iter()
-            .map(|&(f, m)| Target { f_hz: f, m_kg: Some(m) })
+            .map(|m| Target {
+                f_hz: m.f_hz,
+                m_kg: Some(m.m_kg),
+            })
             .collect()
     }
 
-    fn show(e: &Evaluation) {
-        eprintln!("  {:?}: rms {:.3} (f {:.3}, m {:.3})", e.normalisation, e.rms, e.rms_f, e.rms_m);
-        for r in &e.rows {
+    /// The fit recovers known parameters from their own modal table: the table is made by
+    /// a beam with known generator mass, inertia, K2, K1 (and support position, under
+    /// φ_contact = 1, where the masses depend on it), the fit starts from the paper's
+    /// values. Tolerance: 1 % on every parameter, RMS relative error below 1e-5.
+    #[test]
+    fn recovers_known_parameters_from_their_own_table() {
+        let mut truth = rig();
+        truth.bodies[0].mass = 0.8;
+        truth.bodies[0].inertia = 1.1e-3;
+        truth.bodies[0].k_rot = Some(2.2e3);
+        truth.root_k_rot = Some(5.0e3);
+        truth.contact_at = 0.35;
+        for (norm, with_contact) in [(Normalisation::Contact, true), (Normalisation::MaxAbs, false)]
+        {
+            let table = own_table(&truth, 6, norm);
+            let mut unknowns = vec![
+                u("bodies.0.mass", 0.3, 3.0),
+                u("bodies.0.inertia", 1e-4, 1e-2),
+                u("bodies.0.k_rot", 1e2, 1e4),
+                u("root_k_rot", 2e3, 1e5),
+            ];
+            let mut start = rig();
+            if with_contact {
+                unknowns.push(u("contact_at", 0.25, 0.54));
+            } else {
+                // under max |φ| = 1 the support position changes neither f nor m
+                start.contact_at = truth.contact_at;
+            }
+            let options = Options {
+                starts: 4,
+                max_iterations: 200,
+            };
+            let r = fit(&start, &unknowns, &table, norm, Weights::default(), options).unwrap();
             eprintln!(
-                "   {} f {:8.2} {:8.2} {:+6.1}%  m {:.3} {:.3} {:+7.1}%  phic {:.4} phid {:.4}",
-                r.mode, r.f_measured, r.f_model, 100.0 * r.f_error, r.m_measured.unwrap(), r.m_model,
-                100.0 * r.m_error.unwrap(), r.phi_contact, r.phi_drive
+                "{norm:?}: rms {:.2e}, best start {}, {} solves",
+                r.evaluation.rms, r.best_start, r.solves
             );
+            assert!(r.evaluation.rms < 1e-5, "rms {}", r.evaluation.rms);
+            for f in &r.unknowns {
+                let want = get(&truth, &f.path).unwrap();
+                eprintln!("  {} = {:.6e} (truth {want:.6e}, start {:.4e})", f.path, f.value, f.start);
+                assert!(((f.value - want) / want).abs() < 0.01, "{}: {} vs {want}", f.path, f.value);
+                assert_eq!(f.at_bound, None);
+                assert!(!f.undetermined, "{}", f.path);
+            }
         }
     }
 
+    /// The per-normalisation comparison against an independent computation from the
+    /// unit-mass shapes: m_contact = 1/φc², m_max_abs = 1/max|w|² (φ scaled by 1/φc or
+    /// 1/max|w| scales φᵀMφ = 1 by its square); errors and RMS recomputed by hand.
     #[test]
-    #[ignore]
-    fn explore_paper() {
-        let spec = paper();
-        for n in [Normalisation::Contact, Normalisation::MaxAbs] {
-            show(&evaluate(&spec, &table(), n, Weights::default()).unwrap());
-        }
-        let u = |p: &str, a: f64, b: f64| Unknown { path: p.into(), min: a, max: b };
-        let unknowns = vec![
-            u("bodies.0.mass", 0.3, 3.0),
-            u("bodies.0.inertia", 1e-4, 1e-2),
-            u("bodies.0.k_rot", 1e2, 1e4),
-            u("root_k_rot", 2e3, 1e5),
-            u("contact_at", 0.25, 0.54),
-            u("segments.0.added_mass_per_length", 0.0, 0.3),
-        ];
-        for n in [Normalisation::Contact, Normalisation::MaxAbs] {
-            let t = std::time::Instant::now();
-            let r = fit(&spec, &unknowns, &table(), n, Weights::default(), Options::default()).unwrap();
-            eprintln!("FIT {:?} {:.1}s solves {} best start {} at best {}", n, t.elapsed().as_secs_f64(), r.solves, r.best_start, r.starts_at_best);
-            for f in &r.unknowns {
-                eprintln!("   {} = {:.5e} [{}, {}] {:?}", f.path, f.value, f.min, f.max, f.at_bound);
+    fn per_normalisation_table_matches_the_unit_mass_shapes() {
+        let spec = rig();
+        let table: Vec<Target> = [(11.1, 0.83), (96.0, 0.45), (239.0, 0.25)]
+            .iter()
+            .map(|&(f, m)| Target {
+                f_hz: f,
+                m_kg: Some(m),
+            })
+            .collect();
+        let unit = solve(&spec, 3, Normalisation::UnitMass).unwrap();
+        for norm in [Normalisation::Contact, Normalisation::MaxAbs] {
+            let e = evaluate(&spec, &table, norm, Weights { f: 1.0, m: 2.0 }).unwrap();
+            let mut sq = Vec::new();
+            let mut cost = 0.0;
+            for ((row, t), um) in e.rows.iter().zip(&table).zip(&unit) {
+                let scale = match norm {
+                    Normalisation::Contact => um.phi_contact,
+                    _ => um.node_w.iter().fold(0.0f64, |a, w| a.max(w.abs())),
+                };
+                let m = 1.0 / (scale * scale);
+                assert!((row.m_model - m).abs() < 1e-9 * m, "{norm:?}: {} vs {m}", row.m_model);
+                assert!((row.f_model - um.f_hz).abs() < 1e-9 * um.f_hz);
+                let ef = um.f_hz / t.f_hz - 1.0;
+                let em = m / t.m_kg.unwrap() - 1.0;
+                assert!((row.f_error - ef).abs() < 1e-9);
+                assert!((row.m_error.unwrap() - em).abs() < 1e-8);
+                sq.push(ef * ef);
+                sq.push(em * em);
+                cost += 0.5 * (ef * ef + 4.0 * em * em);
             }
-            show(&r.evaluation);
+            let rms = (sq.iter().sum::<f64>() / sq.len() as f64).sqrt();
+            assert!((e.rms - rms).abs() < 1e-9 * rms);
+            assert!((e.cost - cost).abs() < 1e-9 * cost);
         }
+        // a row without a measured mass counts its frequency only
+        let t = [Target {
+            f_hz: 11.1,
+            m_kg: None,
+        }];
+        let e = evaluate(&spec, &t, Normalisation::Contact, Weights::default()).unwrap();
+        assert_eq!(e.rows[0].m_error, None);
+        assert!((e.rms - e.rows[0].f_error.abs()).abs() < 1e-12);
+        assert_eq!(e.rms_m, 0.0);
+    }
+
+    /// An unknown the table cannot see is reported as such: under max |φ| = 1 neither the
+    /// frequencies nor the masses depend on where the support is.
+    #[test]
+    fn support_position_is_undetermined_under_max_abs() {
+        let spec = rig();
+        let table = own_table(&spec, 4, Normalisation::MaxAbs);
+        let unknowns = [u("bodies.0.mass", 0.3, 3.0), u("contact_at", 0.25, 0.54)];
+        let options = Options {
+            starts: 2,
+            max_iterations: 50,
+        };
+        let r = fit(&spec, &unknowns, &table, Normalisation::MaxAbs, Weights::default(), options)
+            .unwrap();
+        assert!(!r.unknowns[0].undetermined);
+        assert!(r.unknowns[1].undetermined, "{:?}", r.unknowns[1]);
+        assert!((r.unknowns[0].value / 1.51 - 1.0).abs() < 1e-3);
+    }
+
+    #[test]
+    fn paths_and_bounds_are_checked() {
+        let spec = rig();
+        assert_eq!(get(&spec, "bodies.0.mass").unwrap(), 1.51);
+        assert_eq!(get(&spec, "root_k_rot").unwrap(), 1e4);
+        let mut s = spec.clone();
+        set(&mut s, "segments.0.added_mass_per_length", 0.1).unwrap();
+        assert_eq!(s.segments[0].added_mass_per_length, 0.1);
+        for (path, frag) in [
+            ("bodies.1.mass", "there are 1 bodies"),
+            ("bodies.0.colour", "fittable numbers"),
+            ("bodies.x.mass", "list index"),
+            ("segments.0.joint_k_rot", "not set"),
+            ("drive_at", "drive is at a body"),
+            ("a.b", "expected"),
+        ] {
+            let e = get(&spec, path).unwrap_err().to_string();
+            assert!(e.contains(frag), "{path}: {e}");
+        }
+        let e = check_unknowns(&spec, &[u("bodies.0.mass", 0.3, 3.0), u("bodies.0.mass", 2.0, 1.0)])
+            .unwrap_err();
+        assert_eq!(e.0, 1);
+        assert!(matches!(e.1, FitError::BadBounds { .. }));
+        let e = check_unknowns(&spec, &[u("bodies.0.mass", 0.0, 3.0)]).unwrap_err();
+        assert!(e.1.to_string().contains("not valid at the bound 0"), "{}", e.1);
+        let e = check_unknowns(&spec, &[u("contact_at", 0.3, 0.7)]).unwrap_err();
+        assert!(e.1.to_string().contains("bound 0.7"), "{}", e.1);
+        assert!(matches!(
+            fit(&spec, &[], &[], Normalisation::Contact, Weights::default(), Options::default()),
+            Err(FitError::NoTargets)
+        ));
+    }
+
+    #[test]
+    fn bounded_map_and_linear_algebra() {
+        for m in [
+            Map::new(&u("x", 0.5, 8.0)),
+            Map::new(&u("x", 0.0, 0.3)),
+            Map::new(&u("x", -1.0, 1.0)),
+        ] {
+            for p in [m.lo + 0.1 * (m.hi - m.lo), 0.5 * (m.lo + m.hi), m.hi - 1e-3] {
+                let z = Map::z_of_s(m.s_of_p(p));
+                assert!((m.p(z) - p).abs() < 1e-9 * (m.hi - m.lo), "{p} -> {}", m.p(z));
+            }
+            assert!(m.p(-Z_MAX) >= m.lo && m.p(Z_MAX) <= m.hi);
+        }
+        // log scale: the middle of s is the geometric mean
+        let m = Map::new(&u("x", 0.5, 8.0));
+        assert!((m.p_of_s(0.5) - 2.0).abs() < 1e-12);
+        // A x = b, A SPD
+        let a = vec![
+            vec![4.0, 1.0, 0.5],
+            vec![1.0, 3.0, 0.2],
+            vec![0.5, 0.2, 2.0],
+        ];
+        let x = [1.0, -2.0, 0.5];
+        let b: Vec<f64> = a.iter().map(|r| r.iter().zip(&x).map(|(p, q)| p * q).sum()).collect();
+        let got = solve_spd(a, b).unwrap();
+        for (g, w) in got.iter().zip(&x) {
+            assert!((g - w).abs() < 1e-12);
+        }
+        assert!(solve_spd(vec![vec![1.0, 2.0], vec![2.0, 1.0]], vec![1.0, 1.0]).is_none());
+        // Halton: base 2 and 3 radical inverses
+        assert_eq!(halton(1, 0), 0.5);
+        assert_eq!(halton(3, 0), 0.75);
+        assert!((halton(2, 1) - 2.0 / 3.0).abs() < 1e-15);
     }
 }
