@@ -7,8 +7,8 @@ use super::error::json_text;
 use crate::rig::ModalBasis;
 use crate::rig::beam::fit::{self as beamfit, Evaluation, FitResult, Target, Unknown, Weights};
 use crate::study::schema::{Basis, BeamFit, MeasuredMode, Study};
-use serde::Serialize;
 use crate::study::{Diagnostic, StudyError, build_basis};
+use serde::Serialize;
 use serde_json::json;
 use std::fmt::Write as _;
 use std::io::Write;
@@ -138,17 +138,19 @@ pub struct FitReport {
 
 /// Runs the fits of a study's `fit:` block (exit 2 if it has none).
 pub fn fit_report(study: &Study) -> Result<FitReport, AppError> {
-    let (block, model, measured, fit): (&str, _, &[MeasuredMode], Option<&BeamFit>) =
-        match &study.rig.basis {
-            Basis::Tabulated(_) => {
-                return Err(AppError::Unusable(format!(
-                    "study `{}` has a tabulated basis: there is no beam model to fit (`modes --fit` needs a beam or hybrid basis with a `fit:` block)",
-                    study.name
-                )));
-            }
-            Basis::Beam(b) => ("rig.basis.beam", &b.model, &b.measured, b.fit.as_ref()),
-            Basis::Hybrid(h) => ("rig.basis.hybrid", &h.model, &h.measured, h.fit.as_ref()),
-        };
+    let (block, model, measured, fit): (&str, _, &[MeasuredMode], Option<&BeamFit>) = match &study
+        .rig
+        .basis
+    {
+        Basis::Tabulated(_) => {
+            return Err(AppError::Unusable(format!(
+                "study `{}` has a tabulated basis: there is no beam model to fit (`modes --fit` needs a beam or hybrid basis with a `fit:` block)",
+                study.name
+            )));
+        }
+        Basis::Beam(b) => ("rig.basis.beam", &b.model, &b.measured, b.fit.as_ref()),
+        Basis::Hybrid(h) => ("rig.basis.hybrid", &h.model, &h.measured, h.fit.as_ref()),
+    };
     let Some(fit) = fit else {
         return Err(AppError::Unusable(format!(
             "study `{}` declares no fit: `{block}` has no `fit:` block (its unknowns, their bounds and the normalisations to compare; see docs/STUDY.md)",
@@ -289,7 +291,10 @@ pub fn fit_table(study: &Study, case: Option<&str>, r: &FitReport) -> String {
     let _ = writeln!(o, "the study's model as written:");
     side_by_side(&mut o, &r.current.iter().collect::<Vec<_>>());
     let _ = writeln!(o, "\nbest fit under each normalisation:");
-    side_by_side(&mut o, &r.fits.iter().map(|f| &f.evaluation).collect::<Vec<_>>());
+    side_by_side(
+        &mut o,
+        &r.fits.iter().map(|f| &f.evaluation).collect::<Vec<_>>(),
+    );
     let _ = writeln!(o, "\nshapes of the best fits (φ contact, φ drive):");
     let _ = write!(o, "{:>4}", "mode");
     for f in &r.fits {
@@ -316,8 +321,15 @@ pub fn fit_table(study: &Study, case: Option<&str>, r: &FitReport) -> String {
             o.push('\n');
         }
     }
-    let _ = writeln!(o, "\nunknowns (the study's value, then the fitted value under each normalisation; * = at a bound):");
-    let _ = write!(o, "{:<36} {:>11} {:>11} {:>11}", "path", "min", "max", "study");
+    let _ = writeln!(
+        o,
+        "\nunknowns (the study's value, then the fitted value under each normalisation; * = at a bound):"
+    );
+    let _ = write!(
+        o,
+        "{:<36} {:>11} {:>11} {:>11}",
+        "path", "min", "max", "study"
+    );
     for f in &r.fits {
         let _ = write!(o, " {:>12}", norm_name(f.normalisation));
     }
@@ -351,7 +363,11 @@ pub fn fit_table(study: &Study, case: Option<&str>, r: &FitReport) -> String {
                     format!(
                         "{} at its {} under {}",
                         u.path,
-                        if b == beamfit::Bound::Min { "min" } else { "max" },
+                        if b == beamfit::Bound::Min {
+                            "min"
+                        } else {
+                            "max"
+                        },
                         norm_name(f.normalisation)
                     )
                 })
@@ -390,7 +406,11 @@ pub fn fit_table(study: &Study, case: Option<&str>, r: &FitReport) -> String {
             norm_name(f.normalisation),
             f.starts,
             f.best_start,
-            if f.best_start == 0 { ", the study's values" } else { "" },
+            if f.best_start == 0 {
+                ", the study's values"
+            } else {
+                ""
+            },
             f.starts_at_best,
             f.solves
         );

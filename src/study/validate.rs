@@ -927,3 +927,122 @@ pub fn case_structure(s: &Study, ci: usize) -> Vec<Diagnostic> {
     }
     c.out
 }
+
+#[cfg(test)]
+mod fit_tests {
+    use crate::study::{StudyError, load_str};
+
+    const HYBRID: &str = include_str!("../../studies/rig_hybrid.yaml");
+
+    /// The first diagnostic of a study text: (key path, line, message).
+    fn first(text: &str) -> (String, Option<usize>, String) {
+        let l = load_str(text, "t.yaml").unwrap();
+        match l.validate() {
+            Err(StudyError::Invalid { diagnostics, .. }) => {
+                let d = &diagnostics[0];
+                (d.path.clone(), d.loc.map(|l| l.line), d.message.clone())
+            }
+            other => panic!("not refused: {other:?}"),
+        }
+    }
+
+    fn line_of(text: &str, needle: &str) -> usize {
+        text.lines().position(|l| l.contains(needle)).unwrap() + 1
+    }
+
+    /// A hybrid basis declaring `unit_mass` while its measured masses are Table 1's (not
+    /// 1 kg) contradicts itself: refused at the first such mass, with its line.
+    #[test]
+    fn hybrid_unit_mass_with_table_masses_is_refused() {
+        let text = HYBRID.replacen("normalisation: contact", "normalisation: unit_mass", 1);
+        let (path, line, msg) = first(&text);
+        assert_eq!(path, "rig.basis.hybrid.measured[0].m_kg");
+        assert_eq!(line, Some(line_of(&text, "{f_hz: 11.1, m_kg: 0.83")));
+        assert!(
+            msg.contains("is 0.83 kg but rig.normalisation is `unit_mass`"),
+            "{msg}"
+        );
+        // with 1 kg masses it is consistent
+        let ones = text
+            .lines()
+            .map(|l| {
+                if l.trim_start().starts_with("- {f_hz:") && l.contains("m_kg:") {
+                    let a = l.find("m_kg: ").unwrap() + 6;
+                    let b = a + l[a..].find(',').unwrap();
+                    format!("{}1.0{}", &l[..a], &l[b..])
+                } else {
+                    l.to_string()
+                }
+            })
+            .collect::<Vec<_>>()
+            .join("\n");
+        load_str(&ones, "t.yaml").unwrap().validate().unwrap();
+    }
+
+    #[test]
+    fn hybrid_as_given_is_refused() {
+        let text = HYBRID.replacen("normalisation: contact", "normalisation: as_given", 1);
+        let (path, line, msg) = first(&text);
+        assert_eq!(path, "rig.normalisation");
+        assert_eq!(line, Some(line_of(&text, "normalisation: as_given")));
+        assert!(msg.contains("must say how"), "{msg}");
+    }
+
+    /// The `fit:` block's own checks: an unknown path, bounds outside the model's domain,
+    /// an empty reason, a repeated normalisation.
+    #[test]
+    fn fit_block_is_checked() {
+        let block = |unknowns: &str, norms: &str| {
+            HYBRID.replacen(
+                "      measured:\n",
+                &format!(
+                    "      fit:\n        normalisations: {norms}\n        unknowns:\n{unknowns}      measured:\n"
+                ),
+                1,
+            )
+        };
+        let good = block(
+            "          - {path: bodies.0.mass, min: 0.3, max: 3.0, why: not weighed}\n",
+            "[contact, max_abs]",
+        );
+        load_str(&good, "t.yaml").unwrap().validate().unwrap();
+        for (unknowns, norms, path, frag) in [
+            (
+                "          - {path: bodies.0.colour, min: 0.3, max: 3.0, why: x}\n",
+                "[contact]",
+                "rig.basis.hybrid.fit.unknowns[0].path",
+                "fittable numbers",
+            ),
+            (
+                "          - {path: bodies.0.mass, min: 0.0, max: 3.0, why: x}\n",
+                "[contact]",
+                "rig.basis.hybrid.fit.unknowns[0].min",
+                "not valid at the bound 0",
+            ),
+            (
+                "          - {path: contact_at, min: 0.3, max: 0.9, why: x}\n",
+                "[contact]",
+                "rig.basis.hybrid.fit.unknowns[0].max",
+                "not valid at the bound 0.9",
+            ),
+            (
+                "          - {path: root_k_rot, min: 1.0e3, max: 1.0e5, why: ' '}\n",
+                "[contact]",
+                "rig.basis.hybrid.fit.unknowns[0].why",
+                "is empty",
+            ),
+            (
+                "          - {path: root_k_rot, min: 1.0e3, max: 1.0e5, why: x}\n",
+                "[contact, contact]",
+                "rig.basis.hybrid.fit.normalisations[1]",
+                "twice",
+            ),
+        ] {
+            let text = block(unknowns, norms);
+            let (p, line, msg) = first(&text);
+            assert_eq!(p, path, "{msg}");
+            assert!(msg.contains(frag), "{path}: {msg}");
+            assert!(line.is_some(), "{path}: no line");
+        }
+    }
+}

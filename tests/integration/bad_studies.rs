@@ -531,6 +531,12 @@ const BAD_STUDIES: &[BadStudy] = &[
         "k = 4.2000e3 N/m disagrees with m (2π f)² = 4.0372e3 N/m by 4.0 %",
     ),
     b(
+        "fit_unit_mass_table.yaml",
+        "`rig.basis.hybrid.fit.normalisations[1]`",
+        Some(6),
+        "is `unit_mass`, under which every modal mass is 1 kg, but measured[0].m_kg is not 1 kg",
+    ),
+    b(
         "phi_contact_half.yaml",
         "`rig.basis.tabulated.modes[1].phi_contact`",
         Some(9),

@@ -183,6 +183,88 @@ fn modes_json_paper_table1() {
     }
 }
 
+/// `modes --fit`: the study's beam model and the best fit against the measured table,
+/// per normalisation side by side; the numbers agree with the JSON and with `modes` of a
+/// beam basis (the same model's frequencies); a study without a fit, or with a tabulated
+/// basis, is refused with exit 2.
+#[test]
+fn modes_fit_compares_both_readings() {
+    let t = Scratch::new("modes-fit");
+    let text = std::fs::read_to_string(study("rig_hybrid.yaml")).unwrap();
+    let text = text.replacen(
+        "      measured:\n",
+        "      fit:\n        normalisations: [contact, max_abs]\n        starts: 3\n        unknowns:\n          - {path: bodies.0.mass, min: 0.3, max: 3.0, why: the generator is not weighed}\n          - {path: bodies.0.inertia, min: 1.0e-4, max: 1.0e-2, why: nor its inertia}\n      measured:\n",
+        1,
+    );
+    let path = t.join("fit.yaml");
+    std::fs::write(&path, &text).unwrap();
+    let p = path.display().to_string();
+    let o = ok(&["modes", &p, "--fit"]);
+    for want in [
+        "the study's model as written:",
+        "best fit under each normalisation:",
+        "| contact",
+        "| max_abs",
+        "bodies.0.mass",
+        "the generator is not weighed",
+    ] {
+        assert!(o.stdout.contains(want), "no `{want}`: {}", o.describe());
+    }
+    // the study's model: 6 rows, mode 1 of the 1.51 kg generator at 7.88 Hz in both groups
+    let lines: Vec<&str> = o.stdout.lines().collect();
+    let h = lines
+        .iter()
+        .position(|l| l.trim_start().starts_with("mode"))
+        .unwrap();
+    let row1: Vec<&str> = lines[h + 1].split_whitespace().collect();
+    assert_eq!(row1[0], "1", "{row1:?}");
+    assert_eq!(row1[1], "11.10");
+    assert_eq!(row1[2], "0.830");
+    let j = stdout_json(&ok(&["modes", &p, "--fit", "--json"]));
+    let cur = &j["current"];
+    assert_eq!(cur.as_array().unwrap().len(), 2);
+    let f1 = cur[0]["rows"][0]["f_model"].as_f64().unwrap();
+    assert!(close(f1, 7.88, 0.01), "f1 {f1}");
+    assert_eq!(row1[4], format!("{f1:.2}"));
+    assert_eq!(cur[1]["rows"][0]["f_model"].as_f64().unwrap(), f1);
+    // the beam basis of the same model gives the same f1
+    let beam = stdout_json(&ok(&["modes", &study("rig_beam.yaml"), "--json"]));
+    assert!(close(beam[0]["f_hz"].as_f64().unwrap(), f1, 1e-9 * f1));
+    // each fit is no worse than the study's values under the same normalisation, and stays
+    // inside its bounds
+    for (c, f) in cur
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(j["fits"].as_array().unwrap())
+    {
+        let (rc, rf) = (
+            c["rms"].as_f64().unwrap(),
+            f["evaluation"]["rms"].as_f64().unwrap(),
+        );
+        assert!(
+            rf <= rc * (1.0 + 1e-9),
+            "fit {rf} worse than the study {rc}"
+        );
+        for u in f["unknowns"].as_array().unwrap() {
+            let v = u["value"].as_f64().unwrap();
+            assert!(v >= u["min"].as_f64().unwrap() && v <= u["max"].as_f64().unwrap());
+        }
+    }
+    // Table 1 read as max |φ| = 1 fits the beam better than as φ_contact = 1
+    let rms = |i: usize| j["fits"][i]["evaluation"]["rms"].as_f64().unwrap();
+    assert!(rms(1) < rms(0), "max_abs {} contact {}", rms(1), rms(0));
+
+    let o = bad_input(&["modes", &study("rig_hybrid.yaml"), "--fit"]);
+    assert!(
+        o.stderr.contains("declares no fit") && o.stderr.contains("`rig.basis.hybrid`"),
+        "{}",
+        o.describe()
+    );
+    let o = bad_input(&["modes", &small(), "--fit"]);
+    assert!(o.stderr.contains("tabulated basis"), "{}", o.describe());
+}
+
 #[test]
 fn modes_rig_beam_text_compares_with_measured() {
     let o = ok(&["modes", &study("rig_beam.yaml")]);

@@ -267,9 +267,8 @@ fn slot<'a>(spec: &'a mut BeamSpec, path: &str) -> Result<&'a mut f64, FitError>
         path: path.to_string(),
         reason,
     };
-    let unset = || {
-        bad("this spring is not set (a rigid joint); give it a value to fit it".to_string())
-    };
+    let unset =
+        || bad("this spring is not set (a rigid joint); give it a value to fit it".to_string());
     let (head, index, field) = parse(path)?;
     match (head, index) {
         ("root_k_rot", None) => spec.root_k_rot.as_mut().ok_or_else(unset),
@@ -822,8 +821,10 @@ mod tests {
         truth.bodies[0].k_rot = Some(2.2e3);
         truth.root_k_rot = Some(5.0e3);
         truth.contact_at = 0.35;
-        for (norm, with_contact) in [(Normalisation::Contact, true), (Normalisation::MaxAbs, false)]
-        {
+        for (norm, with_contact) in [
+            (Normalisation::Contact, true),
+            (Normalisation::MaxAbs, false),
+        ] {
             let table = own_table(&truth, 6, norm);
             let mut unknowns = vec![
                 u("bodies.0.mass", 0.3, 3.0),
@@ -850,8 +851,16 @@ mod tests {
             assert!(r.evaluation.rms < 1e-5, "rms {}", r.evaluation.rms);
             for f in &r.unknowns {
                 let want = get(&truth, &f.path).unwrap();
-                eprintln!("  {} = {:.6e} (truth {want:.6e}, start {:.4e})", f.path, f.value, f.start);
-                assert!(((f.value - want) / want).abs() < 0.01, "{}: {} vs {want}", f.path, f.value);
+                eprintln!(
+                    "  {} = {:.6e} (truth {want:.6e}, start {:.4e})",
+                    f.path, f.value, f.start
+                );
+                assert!(
+                    ((f.value - want) / want).abs() < 0.01,
+                    "{}: {} vs {want}",
+                    f.path,
+                    f.value
+                );
                 assert_eq!(f.at_bound, None);
                 assert!(!f.undetermined, "{}", f.path);
             }
@@ -882,7 +891,11 @@ mod tests {
                     _ => um.node_w.iter().fold(0.0f64, |a, w| a.max(w.abs())),
                 };
                 let m = 1.0 / (scale * scale);
-                assert!((row.m_model - m).abs() < 1e-9 * m, "{norm:?}: {} vs {m}", row.m_model);
+                assert!(
+                    (row.m_model - m).abs() < 1e-9 * m,
+                    "{norm:?}: {} vs {m}",
+                    row.m_model
+                );
                 assert!((row.f_model - um.f_hz).abs() < 1e-9 * um.f_hz);
                 let ef = um.f_hz / t.f_hz - 1.0;
                 let em = m / t.m_kg.unwrap() - 1.0;
@@ -918,8 +931,15 @@ mod tests {
             starts: 2,
             max_iterations: 50,
         };
-        let r = fit(&spec, &unknowns, &table, Normalisation::MaxAbs, Weights::default(), options)
-            .unwrap();
+        let r = fit(
+            &spec,
+            &unknowns,
+            &table,
+            Normalisation::MaxAbs,
+            Weights::default(),
+            options,
+        )
+        .unwrap();
         assert!(!r.unknowns[0].undetermined);
         assert!(r.unknowns[1].undetermined, "{:?}", r.unknowns[1]);
         assert!((r.unknowns[0].value / 1.51 - 1.0).abs() < 1e-3);
@@ -944,16 +964,30 @@ mod tests {
             let e = get(&spec, path).unwrap_err().to_string();
             assert!(e.contains(frag), "{path}: {e}");
         }
-        let e = check_unknowns(&spec, &[u("bodies.0.mass", 0.3, 3.0), u("bodies.0.mass", 2.0, 1.0)])
-            .unwrap_err();
+        let e = check_unknowns(
+            &spec,
+            &[u("bodies.0.mass", 0.3, 3.0), u("bodies.0.mass", 2.0, 1.0)],
+        )
+        .unwrap_err();
         assert_eq!(e.0, 1);
         assert!(matches!(e.1, FitError::BadBounds { .. }));
         let e = check_unknowns(&spec, &[u("bodies.0.mass", 0.0, 3.0)]).unwrap_err();
-        assert!(e.1.to_string().contains("not valid at the bound 0"), "{}", e.1);
+        assert!(
+            e.1.to_string().contains("not valid at the bound 0"),
+            "{}",
+            e.1
+        );
         let e = check_unknowns(&spec, &[u("contact_at", 0.3, 0.7)]).unwrap_err();
         assert!(e.1.to_string().contains("bound 0.7"), "{}", e.1);
         assert!(matches!(
-            fit(&spec, &[], &[], Normalisation::Contact, Weights::default(), Options::default()),
+            fit(
+                &spec,
+                &[],
+                &[],
+                Normalisation::Contact,
+                Weights::default(),
+                Options::default()
+            ),
             Err(FitError::NoTargets)
         ));
     }
@@ -967,7 +1001,11 @@ mod tests {
         ] {
             for p in [m.lo + 0.1 * (m.hi - m.lo), 0.5 * (m.lo + m.hi), m.hi - 1e-3] {
                 let z = Map::z_of_s(m.s_of_p(p));
-                assert!((m.p(z) - p).abs() < 1e-9 * (m.hi - m.lo), "{p} -> {}", m.p(z));
+                assert!(
+                    (m.p(z) - p).abs() < 1e-9 * (m.hi - m.lo),
+                    "{p} -> {}",
+                    m.p(z)
+                );
             }
             assert!(m.p(-Z_MAX) >= m.lo && m.p(Z_MAX) <= m.hi);
         }
@@ -981,7 +1019,10 @@ mod tests {
             vec![0.5, 0.2, 2.0],
         ];
         let x = [1.0, -2.0, 0.5];
-        let b: Vec<f64> = a.iter().map(|r| r.iter().zip(&x).map(|(p, q)| p * q).sum()).collect();
+        let b: Vec<f64> = a
+            .iter()
+            .map(|r| r.iter().zip(&x).map(|(p, q)| p * q).sum())
+            .collect();
         let got = solve_spd(a, b).unwrap();
         for (g, w) in got.iter().zip(&x) {
             assert!((g - w).abs() < 1e-12);
