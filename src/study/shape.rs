@@ -867,7 +867,7 @@ mod tests {
         assert!(d.ends_with("`fixed: a number`"), "{d}");
         let d = s.describe("rig.basis").unwrap();
         assert!(
-            d.contains("`beam: {model, n_modes, xi; optional measured}`"),
+            d.contains("`beam: {model, n_modes, xi; optional measured, fit}`"),
             "{d}"
         );
         assert_eq!(s.describe("support.kc").as_deref(), Some("a number"));

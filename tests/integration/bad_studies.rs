@@ -376,13 +376,13 @@ const BAD_STUDIES: &[BadStudy] = &[
         "variant_without_settings.yaml",
         "`rig.basis`",
         Some(5),
-        "`tabulated` is written alone, without its settings (expected a mapping with one key, one of `tabulated: {modes}`, `beam: {model, n_modes, xi; optional measured}`, `hybrid: {model, measured}`)",
+        "`tabulated` is written alone, without its settings (expected a mapping with one key, one of `tabulated: {modes}`, `beam: {model, n_modes, xi; optional measured, fit}`, `hybrid: {model, measured; optional fit}`)",
     ),
     b(
         "two_variants.yaml",
         "`rig.basis`",
         Some(6),
-        "a mapping with several keys where one variant is chosen (expected a mapping with one key, one of `tabulated: {modes}`, `beam: {model, n_modes, xi; optional measured}`, `hybrid: {model, measured}`: exactly one of them)",
+        "a mapping with several keys where one variant is chosen (expected a mapping with one key, one of `tabulated: {modes}`, `beam: {model, n_modes, xi; optional measured, fit}`, `hybrid: {model, measured; optional fit}`: exactly one of them)",
     ),
     b(
         "list_got_mapping.yaml",

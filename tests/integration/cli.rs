@@ -214,7 +214,7 @@ fn modes_fit_compares_both_readings() {
     let lines: Vec<&str> = o.stdout.lines().collect();
     let h = lines
         .iter()
-        .position(|l| l.trim_start().starts_with("mode"))
+        .position(|l| l.trim_start().starts_with("mode "))
         .unwrap();
     let row1: Vec<&str> = lines[h + 1].split_whitespace().collect();
     assert_eq!(row1[0], "1", "{row1:?}");
