@@ -101,6 +101,9 @@ fn paper_rig_is_the_hybrid_reading() {
     };
     let mut moved = h.clone();
     moved.model.contact_at = p.model.contact_at;
+    // the paper study's `fit:` block is a diagnostic (`modes --fit`), not part of the basis
+    assert!(p.fit.is_some() && h.fit.is_none());
+    moved.fit = p.fit.clone();
     assert_eq!(format!("{p:?}"), format!("{moved:?}"));
     let mut same = hybrid.study.clone();
     same.rig.basis = Basis::Hybrid(moved);
@@ -156,10 +159,15 @@ fn sweep_study_is_the_paper_rig() {
     let paper = study::load_str(DELAUNE2000, "delaune2000.yaml").unwrap();
     let sweep = load("studies/sweep_beta_f.yaml");
     let (p, s) = (&paper.study, &sweep.study);
+    // the paper study's `fit:` block is a diagnostic (`modes --fit`), not part of the rig
+    let mut rig = p.rig.clone();
+    if let Basis::Hybrid(h) = &mut rig.basis {
+        h.fit = None;
+    }
     for (what, a, b) in [
         (
             "rig",
-            serde_json::to_string(&p.rig).unwrap(),
+            serde_json::to_string(&rig).unwrap(),
             serde_json::to_string(&s.rig).unwrap(),
         ),
         (

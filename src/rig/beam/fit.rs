@@ -585,39 +585,16 @@ impl Problem<'_> {
 }
 
 /// Solves the symmetric positive definite system A x = b by Cholesky (None if not SPD).
-fn solve_spd(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
+fn solve_spd(a: Vec<Vec<f64>>, b: Vec<f64>) -> Option<Vec<f64>> {
     let n = b.len();
-    for j in 0..n {
-        let mut d = a[j][j];
-        for k in 0..j {
-            d -= a[j][k] * a[j][k];
-        }
-        if !(d > 0.0 && d.is_finite()) {
-            return None;
-        }
-        let d = d.sqrt();
-        a[j][j] = d;
-        for i in j + 1..n {
-            let mut v = a[i][j];
-            for k in 0..j {
-                v -= a[i][k] * a[j][k];
-            }
-            a[i][j] = v / d;
-        }
+    let m = nalgebra::DMatrix::from_fn(n, n, |i, j| a[i][j]);
+    if m.iter().any(|v| !v.is_finite()) {
+        return None;
     }
-    for i in 0..n {
-        for k in 0..i {
-            b[i] -= a[i][k] * b[k];
-        }
-        b[i] /= a[i][i];
-    }
-    for i in (0..n).rev() {
-        for k in i + 1..n {
-            b[i] -= a[k][i] * b[k];
-        }
-        b[i] /= a[i][i];
-    }
-    Some(b)
+    let x = nalgebra::Cholesky::new(m)?.solve(&nalgebra::DVector::from_vec(b));
+    x.iter()
+        .all(|v| v.is_finite())
+        .then(|| x.iter().copied().collect())
 }
 
 /// The j-th coordinate (0-based) of the i-th point (1-based) of the Halton sequence.
