@@ -181,6 +181,10 @@ pub fn study(s: &Study) -> Vec<Diagnostic> {
                 c.ratio(&format!("{p}.xi[{i}]"), *x);
             }
             measured(&mut c, &format!("{p}.measured"), &b.measured, false);
+            masses_match_normalisation(&mut c, p, &b.measured, norm);
+            if let Some(f) = &b.fit {
+                fit(&mut c, p, &b.model, &b.measured, f);
+            }
         }
         Basis::Hybrid(h) => {
             let p = "rig.basis.hybrid";
@@ -195,6 +199,17 @@ pub fn study(s: &Study) -> Vec<Diagnostic> {
                 );
             }
             measured(&mut c, &format!("{p}.measured"), &h.measured, true);
+            if norm == NormalisationSpec::AsGiven {
+                c.err(
+                    "rig.normalisation",
+                    "is `as_given`, but a hybrid basis scales the beam's shapes to go with its measured masses, so it must say how".into(),
+                    "contact, max_abs or unit_mass: the normalisation the measured masses are in",
+                );
+            }
+            masses_match_normalisation(&mut c, p, &h.measured, norm);
+            if let Some(f) = &h.fit {
+                fit(&mut c, p, &h.model, &h.measured, f);
+            }
         }
     }
     // --- support
@@ -507,6 +522,150 @@ fn reference(c: &mut Check, r: &super::schema::Reference) {
     }
 }
 
+/// Measured masses that cannot be in the declared normalisation: under `unit_mass` every
+/// modal mass is 1 kg by definition, so a measured table with other masses is in another one.
+fn masses_match_normalisation(
+    c: &mut Check,
+    p: &str,
+    list: &[super::schema::MeasuredMode],
+    norm: NormalisationSpec,
+) {
+    if norm != NormalisationSpec::UnitMass {
+        return;
+    }
+    if let Some((i, m)) = list
+        .iter()
+        .enumerate()
+        .find_map(|(i, m)| m.m_kg.filter(|x| (x - 1.0).abs() > 1e-9).map(|x| (i, x)))
+    {
+        c.err(
+            &format!("{p}.measured[{i}].m_kg"),
+            format!(
+                "is {m} kg but rig.normalisation is `unit_mass`, under which every modal mass is 1 kg: these masses are in another normalisation"
+            ),
+            "the normalisation the measured masses are in (contact or max_abs), or m_kg: 1",
+        );
+    }
+}
+
+/// The `fit:` block of a beam or hybrid basis.
+fn fit(
+    c: &mut Check,
+    p: &str,
+    model: &crate::rig::beam::BeamSpec,
+    list: &[super::schema::MeasuredMode],
+    f: &super::schema::BeamFit,
+) {
+    use crate::rig::beam::Normalisation;
+    use crate::rig::beam::fit::{FitError, Unknown, check_unknowns};
+    let q = format!("{p}.fit");
+    if list.is_empty() {
+        c.err(
+            &format!("{p}.measured"),
+            "a fit needs measured modes to fit to".into(),
+            "the measured table (f_hz and m_kg per mode)",
+        );
+    }
+    if f.normalisations.is_empty() {
+        c.err(
+            &format!("{q}.normalisations"),
+            "no normalisation given".into(),
+            "a list such as [contact, max_abs]",
+        );
+    }
+    for (i, n) in f.normalisations.iter().enumerate() {
+        if f.normalisations[..i].contains(n) {
+            c.err(
+                &format!("{q}.normalisations[{i}]"),
+                "is given twice".into(),
+                "each normalisation once",
+            );
+        }
+        if *n == Normalisation::UnitMass
+            && let Some(j) = list
+                .iter()
+                .position(|m| m.m_kg.is_some_and(|x| (x - 1.0).abs() > 1e-9))
+        {
+            c.err(
+                &format!("{q}.normalisations[{i}]"),
+                format!(
+                    "is `unit_mass`, under which every modal mass is 1 kg, but measured[{j}].m_kg is not 1 kg: the comparison means nothing"
+                ),
+                "contact or max_abs",
+            );
+        }
+    }
+    if f.unknowns.is_empty() {
+        c.err(
+            &format!("{q}.unknowns"),
+            "no unknown given".into(),
+            "at least one {path, min, max, why}",
+        );
+    }
+    if !(1..=256).contains(&f.starts) {
+        c.err(
+            &format!("{q}.starts"),
+            format!("must be 1 to 256, got {}", f.starts),
+            "a number of starts such as 16",
+        );
+    }
+    c.non_negative(&format!("{q}.weights.f"), f.weights.f);
+    c.non_negative(&format!("{q}.weights.m"), f.weights.m);
+    if f.weights.f == 0.0 && f.weights.m == 0.0 {
+        c.err(
+            &format!("{q}.weights"),
+            "both weights are 0: nothing would be fitted".into(),
+            "a positive weight for f or m",
+        );
+    }
+    for (i, u) in f.unknowns.iter().enumerate() {
+        if f.unknowns[..i].iter().any(|v| v.path == u.path) {
+            c.err(
+                &format!("{q}.unknowns[{i}].path"),
+                format!("`{}` is given twice", u.path),
+                "each unknown once",
+            );
+        }
+        if u.why.trim().is_empty() {
+            c.err(
+                &format!("{q}.unknowns[{i}].why"),
+                "is empty".into(),
+                "why these bounds: what is known of the number",
+            );
+        }
+    }
+    let unknowns: Vec<Unknown> = f
+        .unknowns
+        .iter()
+        .map(|u| Unknown {
+            path: u.path.clone(),
+            min: u.min,
+            max: u.max,
+        })
+        .collect();
+    if model.validate().is_ok()
+        && let Err((i, e)) = check_unknowns(model, &unknowns)
+    {
+        let key = match &e {
+            FitError::BadBounds { min, .. } if !min.is_finite() => "min",
+            FitError::BadBounds { .. } => "max",
+            FitError::BadPath { reason, .. } if reason.contains("at the bound") => {
+                if reason.contains(&format!("bound {}:", unknowns[i].min)) {
+                    "min"
+                } else {
+                    "max"
+                }
+            }
+            _ => "path",
+        };
+        c.err(
+            &format!("{q}.unknowns[{i}].{key}"),
+            e.to_string(),
+            "a number of the beam model (`bodies.0.mass`, `root_k_rot`, `contact_at`, `segments.0.added_mass_per_length`, ...) with finite bounds min < max inside the model's domain",
+        );
+    }
+}
+
 fn measured(c: &mut Check, p: &str, list: &[super::schema::MeasuredMode], need_all: bool) {
     for (i, m) in list.iter().enumerate() {
         c.positive(&format!("{p}[{i}].f_hz"), m.f_hz);
@@ -767,4 +926,123 @@ pub fn case_structure(s: &Study, ci: usize) -> Vec<Diagnostic> {
         c.err(&format!("{p}.random"), m, "a design the sampler can make");
     }
     c.out
+}
+
+#[cfg(test)]
+mod fit_tests {
+    use crate::study::{StudyError, load_str};
+
+    const HYBRID: &str = include_str!("../../studies/rig_hybrid.yaml");
+
+    /// The first diagnostic of a study text: (key path, line, message).
+    fn first(text: &str) -> (String, Option<usize>, String) {
+        let l = load_str(text, "t.yaml").unwrap();
+        match l.validate() {
+            Err(StudyError::Invalid { diagnostics, .. }) => {
+                let d = &diagnostics[0];
+                (d.path.clone(), d.loc.map(|l| l.line), d.message.clone())
+            }
+            other => panic!("not refused: {other:?}"),
+        }
+    }
+
+    fn line_of(text: &str, needle: &str) -> usize {
+        text.lines().position(|l| l.contains(needle)).unwrap() + 1
+    }
+
+    /// A hybrid basis declaring `unit_mass` while its measured masses are Table 1's (not
+    /// 1 kg) contradicts itself: refused at the first such mass, with its line.
+    #[test]
+    fn hybrid_unit_mass_with_table_masses_is_refused() {
+        let text = HYBRID.replacen("normalisation: contact", "normalisation: unit_mass", 1);
+        let (path, line, msg) = first(&text);
+        assert_eq!(path, "rig.basis.hybrid.measured[0].m_kg");
+        assert_eq!(line, Some(line_of(&text, "{f_hz: 11.1, m_kg: 0.83")));
+        assert!(
+            msg.contains("is 0.83 kg but rig.normalisation is `unit_mass`"),
+            "{msg}"
+        );
+        // with 1 kg masses it is consistent
+        let ones = text
+            .lines()
+            .map(|l| {
+                if l.trim_start().starts_with("- {f_hz:") && l.contains("m_kg:") {
+                    let a = l.find("m_kg: ").unwrap() + 6;
+                    let b = a + l[a..].find(',').unwrap();
+                    format!("{}1.0{}", &l[..a], &l[b..])
+                } else {
+                    l.to_string()
+                }
+            })
+            .collect::<Vec<_>>()
+            .join("\n");
+        load_str(&ones, "t.yaml").unwrap().validate().unwrap();
+    }
+
+    #[test]
+    fn hybrid_as_given_is_refused() {
+        let text = HYBRID.replacen("normalisation: contact", "normalisation: as_given", 1);
+        let (path, line, msg) = first(&text);
+        assert_eq!(path, "rig.normalisation");
+        assert_eq!(line, Some(line_of(&text, "normalisation: as_given")));
+        assert!(msg.contains("must say how"), "{msg}");
+    }
+
+    /// The `fit:` block's own checks: an unknown path, bounds outside the model's domain,
+    /// an empty reason, a repeated normalisation.
+    #[test]
+    fn fit_block_is_checked() {
+        let block = |unknowns: &str, norms: &str| {
+            HYBRID.replacen(
+                "      measured:\n",
+                &format!(
+                    "      fit:\n        normalisations: {norms}\n        unknowns:\n{unknowns}      measured:\n"
+                ),
+                1,
+            )
+        };
+        let good = block(
+            "          - {path: bodies.0.mass, min: 0.3, max: 3.0, why: not weighed}\n",
+            "[contact, max_abs]",
+        );
+        load_str(&good, "t.yaml").unwrap().validate().unwrap();
+        for (unknowns, norms, path, frag) in [
+            (
+                "          - {path: bodies.0.colour, min: 0.3, max: 3.0, why: x}\n",
+                "[contact]",
+                "rig.basis.hybrid.fit.unknowns[0].path",
+                "fittable numbers",
+            ),
+            (
+                "          - {path: bodies.0.mass, min: 0.0, max: 3.0, why: x}\n",
+                "[contact]",
+                "rig.basis.hybrid.fit.unknowns[0].min",
+                "not valid at the bound 0",
+            ),
+            (
+                "          - {path: contact_at, min: 0.3, max: 0.9, why: x}\n",
+                "[contact]",
+                "rig.basis.hybrid.fit.unknowns[0].max",
+                "not valid at the bound 0.9",
+            ),
+            (
+                "          - {path: root_k_rot, min: 1.0e3, max: 1.0e5, why: ' '}\n",
+                "[contact]",
+                "rig.basis.hybrid.fit.unknowns[0].why",
+                "is empty",
+            ),
+            (
+                "          - {path: root_k_rot, min: 1.0e3, max: 1.0e5, why: x}\n",
+                "[contact, contact]",
+                "rig.basis.hybrid.fit.normalisations[1]",
+                "twice",
+            ),
+        ] {
+            let text = block(unknowns, norms);
+            let (p, line, msg) = first(&text);
+            assert_eq!(p, path, "{msg}");
+            assert!(msg.contains(frag), "{path}: {msg}");
+            assert!(line.is_some(), "{path}: no line");
+        }
+    }
 }

@@ -437,13 +437,13 @@ const BAD_STUDIES: &[BadStudy] = &[
         "variant_without_settings.yaml",
         "`rig.basis`",
         Some(5),
-        "`tabulated` is written alone, without its settings (expected a mapping with one key, one of `tabulated: {modes}`, `beam: {model, n_modes, xi; optional measured}`, `hybrid: {model, measured}`)",
+        "`tabulated` is written alone, without its settings (expected a mapping with one key, one of `tabulated: {modes}`, `beam: {model, n_modes, xi; optional measured, fit}`, `hybrid: {model, measured; optional fit}`)",
     ),
     b(
         "two_variants.yaml",
         "`rig.basis`",
         Some(6),
-        "a mapping with several keys where one variant is chosen (expected a mapping with one key, one of `tabulated: {modes}`, `beam: {model, n_modes, xi; optional measured}`, `hybrid: {model, measured}`: exactly one of them)",
+        "a mapping with several keys where one variant is chosen (expected a mapping with one key, one of `tabulated: {modes}`, `beam: {model, n_modes, xi; optional measured, fit}`, `hybrid: {model, measured; optional fit}`: exactly one of them)",
     ),
     b(
         "list_got_mapping.yaml",
@@ -590,6 +590,12 @@ const BAD_STUDIES: &[BadStudy] = &[
         "`rig.basis.tabulated.modes[0].k_n_per_m`",
         Some(8),
         "k = 4.2000e3 N/m disagrees with m (2π f)² = 4.0372e3 N/m by 4.0 %",
+    ),
+    b(
+        "fit_unit_mass_table.yaml",
+        "`rig.basis.hybrid.fit.normalisations[1]`",
+        Some(6),
+        "is `unit_mass`, under which every modal mass is 1 kg, but measured[0].m_kg is not 1 kg",
     ),
     b(
         "phi_contact_half.yaml",
