@@ -43,8 +43,10 @@ enum Command {
     /// fail. Exit 0 otherwise, 3 when nothing regressed but some rows could not be
     /// evaluated.
     Regress(RegressArgs),
-    /// Show how each expectation of a study moves with each of its unknowns (its
-    /// `calibration:` block): the study as written, then one unknown changed at a time.
+    /// Calibrate a study's unknowns (its `calibration:` block): the joint design (the
+    /// unknowns drawn together, each point scored at several seeds, the best point chosen by
+    /// a stated rule), then the sensitivity view (the study as written, one unknown changed
+    /// at a time)
     Calibrate(CalibrateArgs),
     /// Measure the speed: kernel ns per time step per sample (one thread), samples per
     /// second, the study end to end (simulation, statistics, report) with 1 and 2 threads,

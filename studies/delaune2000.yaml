@@ -16,28 +16,35 @@ rig:
   # it). The mode SHAPES are not in the paper: they come from a beam model of the rig with
   # the paper's K1, K2 and segment 1's geometry (the "hybrid" basis), which is what places
   # the generator relative to the support.
-  # ASSUMPTION (normalisation): the table's modal masses are taken as referred to the
-  # contact point, i.e. every shape is scaled so that phi_contact = 1. The paper does not
-  # say; this is the normalisation that makes a modal mass directly the mass the support
-  # sees in that mode.
+  # ASSUMPTION (normalisation): the table's modal masses are taken as max-|phi|
+  # normalised: every shape is scaled so that its largest displacement along the tube is 1.
+  # The paper does not say; `wearwork modes --fit` shows the beam reproduces Table 1 within
+  # 7.4 % RMS (frequencies and masses) under this reading and no better than 69 % under
+  # phi_contact = 1, whatever its generator, K1, K2, support position and added mass.
   # ASSUMPTION (rig layout, Figure 4 missing from the paper's text): segment 1 (551 mm,
   # 13.8/9.5 mm, E1, rho1) is the cantilever excitation tube on the root spring K1; the
-  # generator body (aluminium, 110 mm × 59 mm: 1.51 kg, centre 29.5 mm above the tip) sits at
-  # its free end on the link spring K2; the support ring is at `contact_at` from the clamped
-  # end (calibrated: see `calibration:` below and `wearwork calibrate`).
+  # generator body (centre 29.5 mm above the tip) sits at its free end on the link spring
+  # K2; the support ring is at `contact_at` from the clamped end (calibrated: see
+  # `calibration:` below and `wearwork calibrate`). FITTED (`modes --fit`, max_abs, support
+  # held at 404 mm, which the table does not determine under max_abs): generator mass and
+  # inertia, K1, K2 and a water added mass per length.
   # `wearwork modes` prints the resulting basis.
-  normalisation: contact
+  normalisation: max_abs
   basis:
     hybrid:
       model:
-        root_k_rot: 1.0e4          # K1 (N·m/rad), paper §3.2
+        root_k_rot: 3.93e3         # K1 (N·m/rad), FITTED (paper §3.2: 1e4, set in air)
         segments:
-          - {length: 0.551, d_outer: 13.8e-3, d_inner: 9.5e-3, e: 2.14e11, rho: 8440.0, elements: 24}
+          # added_mass_per_length FITTED: water added mass (kg/m); the potential-flow value of a
+          # fully immersed 13.8 mm tube is 0.15 kg/m, so the tube is partly immersed or the
+          # fit trades it against the generator
+          - {length: 0.551, d_outer: 13.8e-3, d_inner: 9.5e-3, e: 2.14e11, rho: 8440.0, elements: 24, added_mass_per_length: 0.0119}
         bodies:
-          # the generator: mass and inertia of a 110 × 59 mm aluminium cylinder (rho5 = 2700),
-          # on the link spring K2 = 1e3 N·m/rad (paper §3.2)
-          - {at: 0.551, mass: 1.51, inertia: 1.58e-3, offset: 0.0295, k_rot: 1.0e3}
-        contact_at: 0.404          # ASSUMPTION: support position (m from the clamped end)
+          # the generator: mass 0.612 kg and inertia 2.20e-3 kg·m² FITTED (a solid 110 × 59 mm
+          # aluminium cylinder would be 1.51 kg, 1.58e-3 kg·m²: the body is hollow), on the
+          # link spring K2 = 2.71e3 N·m/rad FITTED (paper §3.2: 1e3, set in air)
+          - {at: 0.551, mass: 0.612, inertia: 2.20e-3, offset: 0.0295, k_rot: 2.71e3}
+        contact_at: 0.3196         # ASSUMPTION: support position (m from the clamped end), CALIBRATED (joint design)
         drive_at: {body: 0}
       measured:
         - {f_hz: 11.1, m_kg: 0.83, xi: 0.0037}
@@ -81,9 +88,12 @@ rig:
             why: Table 1 is in water; the potential-flow added mass of a 13.8 mm tube is about 0.15 kg/m, with water inside up to 0.22 kg/m, if the whole tube is immersed
 
 support:
-  kc: 2.4e6        # impact stiffness K_c (N/m), "including ovalisation" (paper §3.2)
-  # ASSUMPTION (contact damping): none. The paper speaks of "an elastic impact force".
-  cc: 0.0
+  kc: 2.423e6       # impact stiffness K_c (N/m), "including ovalisation" (paper §3.2)
+  # ASSUMPTION (contact damping): 300 N·s/m, CALIBRATED (the joint design of `calibration:`
+  # below chose it). The paper speaks of "an elastic impact force" (C_c = 0): a departure,
+  # stated in `assumptions:`. K_c: the chosen point's 2.423e6 N/m, within the design's
+  # tolerance (1e5 N/m) of the paper's 2.4e6.
+  cc: 300.0
   gap: 0.925e-3    # nominal diametral gap (m): mid-range of Table 2; cases draw it
   x: 0.0           # nominal support offset (m); cases draw it
   y: 0.0
@@ -102,10 +112,10 @@ friction:
 drive:
   m1: 8.0e-3       # overridden per case (Table 2)
   m2: 16.0e-3
-  # ASSUMPTION (gyration radius r): 30 mm, CALIBRATED (`wearwork calibrate`; see
+  # ASSUMPTION (gyration radius r): 34 mm, CALIBRATED (`wearwork calibrate`, joint design; see
   # `calibration:` below). Not in the paper; the generator body is 110 mm in diameter (d5o),
   # so the eccentric masses turn on a radius of a few centimetres at most.
-  r: 0.030
+  r: 0.03398
   alpha: 0.7       # correction factor on eqs. (5)-(6) (paper §3.2)
   beta_deg: 45.0   # nominal; cases draw it
   f_hz: 15.9       # nominal; cases draw it
@@ -137,15 +147,15 @@ regimes:
   whirl_contact_above: 0.25
 
 assumptions:
-  - what: modal mass normalisation
-    value: phi_contact = 1 (masses referred to the contact point)
-    why: the paper's Table 1 gives modal masses without a normalisation; referring them to the contact point is the usual choice for a single-support vibro-impact model.
-  - what: mode shapes and support position
-    value: beam model of segment 1 on K1 with the generator on K2 at the tip (hybrid basis); support at 404 mm from the clamped end
-    why: Figure 4 (the rig layout) is not in the paper's text; the beam model with the paper's K1, K2 and geometry gives the shapes, and Table 1 the frequencies, masses and damping. 404 mm is the paper's l2; calibration over 250-500 mm found no position that reproduces more results (350 mm ties within sampling noise).
+  - what: modal mass normalisation and the beam's unknowns
+    value: "max |phi| = 1 along the tube (Table 1's masses); generator 0.612 kg, 2.20e-3 kg m2, K2 = 2.71e3 N m/rad, K1 = 3.93e3 N m/rad, water added mass 0.0119 kg/m (fitted)"
+    why: "the paper gives Table 1's masses without a normalisation and adjusted its model on modal tests (3.2). `wearwork modes --fit` fits the beam's generator mass and inertia, K1, K2 and added mass to Table 1's frequencies and masses: under max |phi| = 1 it reproduces all six modes within 15 % (RMS 7.4 %), under phi_contact = 1 the best is 69 % RMS (modes 3, 4 and 6 off by 90-160 % in mass, modes 2-3 by 27 % in frequency), and the earlier values (1.51 kg generator) give 7.9 Hz for mode 1. The simulation takes Table 1's frequencies, masses and damping exactly; the fitted beam gives the shapes."
+  - what: support position
+    value: 320 mm from the clamped end (calibrated)
+    why: "Figure 4 (the rig layout) is not in the paper's text, and under the max |phi| reading Table 1 does not determine the support position (`modes --fit` flags it). The joint calibration (32 points over r 20-45 mm, support 300-540 mm, K_c 1e6-3e6 N/m, C_c 0/300/1000 N s/m, stick/slip or regularised friction; seeds 1 and 2, 200 samples per case) chose r = 34 mm, support 320 mm, K_c 2.42e6 N/m, C_c 300 N s/m, stick/slip: 13 of 24 rows reproduced with confidence at both seeds (the two 400-sample rows cannot be evaluated at 200 samples), one more than the next point."
   - what: gyration radius r of the eccentric masses
-    value: 30 mm (calibrated)
-    why: not given in the paper; plausible from 10 to 40 mm inside the 110 mm generator body. `wearwork calibrate` tried 10-40 mm; 30 mm is the smallest radius at which case 1 runs in one regime (one peak, suitable) while case 2 keeps its two regimes, and it reproduces the most published results (16 of 23 at 1000 samples).
+    value: 34 mm (calibrated, joint design)
+    why: not given in the paper; plausible from 20 to 45 mm inside the 110 mm generator body. Chosen jointly with the support position, K_c and C_c (see the support position).
   - what: stick parameters
     value: K_t = 5e5 N/m, C_t = critical on the contact effective mass, v_stick = 1e-4 m/s
     why: not given in the paper; stable and resolved at dt = 3e-5 s.
@@ -153,8 +163,8 @@ assumptions:
     value: "|orbit turns per drive cycle| ≥ 0.98 with ≥ 25 % contact, or ≥ 90 % contact"
     why: the model's whirl keeps losing contact briefly (40-75 % contact), so a contact-time threshold alone never finds the paper's rubbing; the orbit locked to the drive does. Added after the first calibration runs; the expectation bands were not changed.
   - what: contact damping
-    value: C_c = 0
-    why: the paper uses an elastic impact force.
+    value: C_c = 300 N s/m (calibrated; a departure from the paper)
+    why: "the paper uses an elastic impact force (C_c = 0). The joint calibration's rule puts the results reproduced first and the departures from the paper second: the best point with C_c = 0 reproduces 11 of 24 rows with confidence (r 31.5 mm, support 381 mm, K_c 1.29e6 N/m), the chosen one with 300 N s/m 13. 300 N s/m gives a coefficient of restitution of about 0.85 on the first mode's contact mass (0.83 kg / 0.455² = 4.0 kg with the support at 320 mm)."
 
 # What the paper publishes that the report shows beside this study's values: Table 1 next
 # to the modal basis (as printed: f, m, k, xi), the layout of Table 2 for the random
@@ -220,7 +230,7 @@ calibration:
       values: [0.010, 0.015, 0.020, 0.025, 0.035, 0.040]
       bounds: 10 to 40 mm
       why: the masses turn inside the generator body, 110 mm across (d5o), so their radius is at most about 45 mm; below 10 mm the masses would sit on the motor shafts.
-      choice: "30 mm: below 30 mm case 1 splits into two regimes (two peaks, unsuitable — the paper finds it suitable); at 30 mm case 1 is one regime and case 2 still has two; above, case 2 loses its second regime (A, B, C alike at 35 mm) and W̄ grows. 30 mm reproduces the most results."
+      choice: "34 mm, chosen by the joint design (see `joint:` below and the assumptions); the one-at-a-time values show how each result moves with r around that point."
 
     - path: rig.basis.hybrid.model.contact_at
       what: support position along the tube (from the clamped end)
@@ -229,15 +239,15 @@ calibration:
       values: [0.25, 0.30, 0.35, 0.45, 0.50]
       bounds: 200 to 500 mm
       why: the support ring holds the tube wear specimen somewhere on the 551 mm excitation tube, clear of the clamp and of the generator at the tip; Figure 4 (the layout) is missing.
-      choice: "404 mm (the paper's l2): moving the support mostly rescales the drive at the support (φ_drive of mode 1 from 3.8 at 250 mm to 1.25 at 500 mm), the same lever as r; 350 mm reproduces one result more at 200 samples (case 2's |Spearman(f)| 0.18 against 0.24, near the 0.2 band: sampling noise), so the position tied to the paper's geometry is kept."
+      choice: "320 mm, chosen by the joint design; under the max-|phi| reading Table 1 does not determine it, so the position only acts through the mode shapes at the support (φ_contact of mode 1: 0.46 at 320 mm, 0.64 at 404 mm)."
 
     - path: support.cc
       what: contact damping C_c
       unit: N·s/m
-      values: [100.0, 300.0, 1000.0]
+      values: [0.0, 100.0, 1000.0]
       bounds: 0 to 1000 N·s/m
-      why: 0 is the paper's elastic impact; 1000 N·s/m gives a coefficient of restitution of about 0.3 on the first mode's contact mass, the low end of what metal-on-metal impacts in water show.
-      choice: "0, the paper's elastic impact: damping raises the gap's influence (case 1 |ρ(g)| 0.36 → 0.54, case 2 0.23 → 0.27) but reproduces no further result, so nothing justifies adding it."
+      why: 0 is the paper's elastic impact; 1000 N·s/m gives a coefficient of restitution of about 0.5-0.6 on the first mode's contact mass (2.0-4.0 kg under the max-|phi| reading, with the support at 404-320 mm), the low end of what metal-on-metal impacts in water show.
+      choice: "300 N·s/m, chosen by the joint design (two rows more than the best elastic point); a departure from the paper's elastic impact, stated in the assumptions."
 
     - path: friction.k_t
       what: stick stiffness K_t
@@ -245,14 +255,14 @@ calibration:
       values: [1.0e5, 2.0e5, 9.0e5]
       bounds: 1e5 to 9e5 N/m
       why: stiff against the contact forces (a few N over less than 0.1 mm of elastic slip) and stable at dt = 3e-5 s; Code_Aster's SDND104 reports 9e5 N/m stable at that step.
-      choice: "5e5 N/m: every value from 1e5 to 9e5 reproduces the same results; the middle of the range is kept."
+      choice: "5e5 N/m, kept from the earlier calibration, where every value from 1e5 to 9e5 reproduced the same results."
 
     - path: friction.model
       what: friction law
       values: [regularized]
       bounds: stick/slip (the paper's ref. [11]) or regularised Coulomb
       why: the paper uses Coulomb friction with sticking; the regularised law is the usual alternative and shows how much the sticking phases matter.
-      choice: "stick/slip, the paper's law: the regularised law reproduces one result fewer (case 1's |ρ(g)| falls to 0.30)."
+      choice: "stick/slip, the paper's law; the joint design draws the law too, and its chosen point keeps stick/slip."
 
   # The same unknowns drawn together (`wearwork calibrate`: the joint design, shown first on
   # the calibration page): 32 Sobol points, each at sampling seeds 1 and 2. Chosen: the most
@@ -268,15 +278,15 @@ calibration:
         unit: mm
         scale: 1000
         min: 0.020
-        max: 0.040
-        why: inside the generator body (110 mm across); below 20 mm case 1 splits into two regimes whatever the rest.
+        max: 0.045
+        why: the masses turn inside the generator body, 110 mm across (d5o), so their radius is at most about 45 mm; the max-|phi| reading of Table 1 halves the drive the support sees (phi_contact phi_drive of mode 1 from 1.74 to 0.69), so the upper end matters.
       - path: rig.basis.hybrid.model.contact_at
         what: support position along the tube (from the clamped end)
         unit: mm
         scale: 1000
         min: 0.30
-        max: 0.50
-        why: clear of the clamp and of the generator at the tip; Figure 4 (the layout) is missing.
+        max: 0.54
+        why: clear of the clamp and short of the generator at the tip (0.551 m); Figure 4 (the layout) is missing, and under the max-|phi| reading Table 1 does not determine it (`wearwork modes --fit`).
       - path: support.kc
         what: impact stiffness K_c
         unit: N/m
@@ -288,10 +298,9 @@ calibration:
       - path: support.cc
         what: contact damping C_c
         unit: N·s/m
-        min: 0.0
-        max: 1000.0
+        values: [0.0, 300.0, 1000.0]
         paper: 0.0
-        why: 0 is the paper's elastic impact; 1000 N·s/m gives a restitution of about 0.3 on the first mode's contact mass.
+        why: 0 is the paper's elastic impact (a discrete choice, so that a third of the points keep it); 1000 N·s/m gives a restitution of about 0.5-0.6 on the first mode's contact mass.
       - path: friction.model
         what: friction law
         values: [stick_slip, regularized]
@@ -314,7 +323,6 @@ expect:
     source: "§3.5, Fig. 6"
     measure: extremes_ratio
     band: {min: 2.5, max: 5.0}
-    known_failure: "2.25 at 1000 samples. With case 1 in one regime the ratio stays at 1.7-2.3 for every unknown tried; 2.6-3.1 comes only with r ≤ 25 mm or the support at 450-500 mm, where case 1 splits into two regimes (two peaks, unsuitable). Likely reason: within one regime this model's W̄ varies with μ and g by about a factor 2; the paper's 3.5 needs a stronger μ effect than its contact and friction laws give here."
   # 2. Case 1: "the vibratory motions relating to the points A, B and C are similar".
   - id: case1_one_regime
     case: case1
@@ -349,7 +357,7 @@ expect:
     source: "§3.5, Fig. 7"
     measure: valley_ratio
     band: {max: 0.1}
-    known_failure: "0.50 at 1000 samples; below 0.1 only at r = 10 mm (0.008), where case 1 becomes unsuitable; 0.2 with contact damping. Likely reason: the two regimes' W̄ overlap (median 136 mW rubbing vs 84 mW impact-sliding) because μ spreads each regime more than the jump between them."
+    known_failure: "0.34 at 1000 samples (inside the band in 1.5 % of resamples). Closest in the joint calibration: 0.115 (r 25.7 mm, support 372 mm, C_c 300 N·s/m, 200 samples), a point that loses three other rows. Likely reason: the two regimes' W̄ overlap (median rubbing 1.9 times impact-sliding) because μ and g spread each regime as much as the jump between them."
   # 5. Case 2: "the motion changes from impact-sliding for the random sample of point A to
   #    rubbing at point C, and the ratio of mean wear work rate between these two points is
   #    about 11". Both regimes present (each at least 5 % of the samples), and W̄ of the
@@ -366,7 +374,7 @@ expect:
     source: "§3.5"
     measure: {regime_wbar_ratio: {high: rubbing, low: impact_sliding}}
     band: {min: 7.0, max: 16.0}
-    known_failure: "1.62 at 1000 samples; at most 3.8 (r = 10 mm, case 1 then unsuitable) over every unknown tried. Likely reason: this model's whirl keeps losing contact, so at a given μ it gives about twice the W̄ of impact-sliding — what the paper itself reports at fixed μ (§3.7, 'a factor of two') — and the paper's 11 between A and C needs a continuous-contact whirl that this contact law does not produce."
+    known_failure: "1.90 at 1000 samples; at most 2.88 over the 32 points of the joint calibration (200 samples). Quantitative reason (docs/MODEL.md §9.13): a whirl's mean normal force follows a radial force balance on the modal receptances, and impact-sliding samples carry the same mean normal force within 5 %, so the W̄ ratio is the ratio of the force-weighted sliding speeds — 27-31 mm/s for the whirl against 16-19 mm/s for impact-sliding (measured at r = 20-40 mm on the earlier phi_contact reading), with no whirl faster than ω c ≈ 43 mm/s. A ratio of 11 would need impact-sliding at 2.4-4.2 mm/s, four to seven times slower than any simulated sample."
   # The other reading of "ratio about 11": between the samples A and C themselves, the
   # lowest and highest representative as the report picks them.
   - id: case2_ac_ratio
@@ -375,7 +383,7 @@ expect:
     source: "§3.5"
     measure: representative_ratio
     band: {min: 7.0, max: 16.0}
-    known_failure: "1.74 at 1000 samples: the pdf has two peaks, so the representatives are A (83.6 mW, impact-sliding, at the lower peak) and B (145.2 mW, rubbing, at the upper peak), and B / A is the ratio of the peaks' W̄, passing in none of 200 resamples. Same likely reason as case2_rubbing_to_impact_ratio: at a given μ this model's whirl gives about twice the W̄ of impact-sliding, not 11 times."
+    known_failure: "3.25 at 1000 samples (C over A); at most 5.7 over the 32 points of the joint calibration (200 samples). Same reason as case2_rubbing_to_impact_ratio: at equal mean normal force the ratio is that of the sliding speeds, and no whirl slides faster than ω c."
   - id: case2_abc_several_motions
     case: case2
     published: "the motions at A, B and C show that several types of motion may exist"
@@ -409,14 +417,13 @@ expect:
     source: "§3.7, Fig. 10"
     measure: {abs_spearman: f}
     band: {max: 0.2}
-    known_failure: "0.32 at 1000 samples; 0.11-0.17 only with r ≤ 15 mm or the support at 250-300 mm, where case 1 is unsuitable. Likely reason: in the whirling regime W̄ ≈ F_n ω c with F_n ≈ (m ω² − k) c, so f's ±1.6 % range moves W̄ by about ±8 %, as much as the gap does."
+    known_failure: "0.30 at 1000 samples. Closest in the joint calibration: 0.003 (r 29.4 mm, support 455 mm, regularised friction, 200 samples), a point that reproduces only 6 rows with confidence. Likely reason: W̄ of the dominant regime grows steeply with the drive frequency above the first mode (11.1 Hz), so f's ±1.6 % range moves W̄ by several per cent, as much as the gap does."
   - id: case2_f_negligible
     case: case2
     published: "f has a negligible influence"
     source: "§3.7, Fig. 10"
     measure: {abs_spearman: f}
     band: {max: 0.2}
-    known_failure: "0.23 at 1000 samples; below 0.2 (0.04-0.19) only with r ≤ 25 mm or the support at 350 or 500 mm. Same likely reason as case 1: W̄ of the whirl grows steeply with the drive frequency above the first mode (11.1 Hz)."
   # 9. "the tube to support position has no significant influence".
   - id: case1_e_negligible
     case: case1
@@ -443,7 +450,7 @@ expect:
     source: "§3.7, Fig. 10"
     measure: {influence: g}
     band: {min: 0.3}
-    known_failure: "0.26 (S1 0.06) at 1000 samples; at most 0.27 (contact damping 1000 N·s/m) over every unknown tried. Likely reason: in case 2 the regime switch driven by μ dominates W̄'s variance, so the gap's smooth effect ranks second."
+    known_failure: "0.175 at 1000 samples. Closest in the joint calibration: 0.82 (r 24.7 mm, support 511 mm, regularised friction, 200 samples), a point that reproduces only 7 rows with confidence. Likely reason: in case 2 the regime switch driven by μ dominates W̄'s variance, so the gap's smooth effect ranks second."
   # 11. "β has here no effect on the mean wear work rate in the range of variability".
   - id: case1_beta_none
     case: case1
@@ -466,7 +473,6 @@ expect:
     source: "§3.4"
     measure: {converged: {at: 400, reference: 1000}}
     band: {max: 1.0}
-    known_failure: "the 5 % quantile of the first 400 samples, 184.9 mW, lies above the 95 % band [171.7, 181.2] mW of the 1000-sample run (value 1.66 half-widths); the median and the 95 % quantile are inside. The low tail of case 1 (large μ with small g) needs more than 400 samples in this model."
   - id: case2_400_enough
     case: case2
     published: "400 samples were sufficient"

@@ -17,28 +17,35 @@ rig:
   # it). The mode SHAPES are not in the paper: they come from a beam model of the rig with
   # the paper's K1, K2 and segment 1's geometry (the "hybrid" basis), which is what places
   # the generator relative to the support.
-  # ASSUMPTION (normalisation): the table's modal masses are taken as referred to the
-  # contact point, i.e. every shape is scaled so that phi_contact = 1. The paper does not
-  # say; this is the normalisation that makes a modal mass directly the mass the support
-  # sees in that mode.
+  # ASSUMPTION (normalisation): the table's modal masses are taken as max-|phi|
+  # normalised: every shape is scaled so that its largest displacement along the tube is 1.
+  # The paper does not say; `wearwork modes --fit` shows the beam reproduces Table 1 within
+  # 7.4 % RMS (frequencies and masses) under this reading and no better than 69 % under
+  # phi_contact = 1, whatever its generator, K1, K2, support position and added mass.
   # ASSUMPTION (rig layout, Figure 4 missing from the paper's text): segment 1 (551 mm,
   # 13.8/9.5 mm, E1, rho1) is the cantilever excitation tube on the root spring K1; the
-  # generator body (aluminium, 110 mm × 59 mm: 1.51 kg, centre 29.5 mm above the tip) sits at
-  # its free end on the link spring K2; the support ring is at `contact_at` from the clamped
-  # end (calibrated in studies/delaune2000.yaml).
+  # generator body (centre 29.5 mm above the tip) sits at its free end on the link spring
+  # K2; the support ring is at `contact_at` from the clamped end (calibrated: see
+  # `calibration:` below and `wearwork calibrate`). FITTED (`modes --fit`, max_abs, support
+  # held at 404 mm, which the table does not determine under max_abs): generator mass and
+  # inertia, K1, K2 and a water added mass per length.
   # `wearwork modes` prints the resulting basis.
-  normalisation: contact
+  normalisation: max_abs
   basis:
     hybrid:
       model:
-        root_k_rot: 1.0e4          # K1 (N·m/rad), paper §3.2
+        root_k_rot: 3.93e3         # K1 (N·m/rad), FITTED (paper §3.2: 1e4, set in air)
         segments:
-          - {length: 0.551, d_outer: 13.8e-3, d_inner: 9.5e-3, e: 2.14e11, rho: 8440.0, elements: 24}
+          # added_mass_per_length FITTED: water added mass (kg/m); the potential-flow value of a
+          # fully immersed 13.8 mm tube is 0.15 kg/m, so the tube is partly immersed or the
+          # fit trades it against the generator
+          - {length: 0.551, d_outer: 13.8e-3, d_inner: 9.5e-3, e: 2.14e11, rho: 8440.0, elements: 24, added_mass_per_length: 0.0119}
         bodies:
-          # the generator: mass and inertia of a 110 × 59 mm aluminium cylinder (rho5 = 2700),
-          # on the link spring K2 = 1e3 N·m/rad (paper §3.2)
-          - {at: 0.551, mass: 1.51, inertia: 1.58e-3, offset: 0.0295, k_rot: 1.0e3}
-        contact_at: 0.404          # ASSUMPTION: support position (m from the clamped end)
+          # the generator: mass 0.612 kg and inertia 2.20e-3 kg·m² FITTED (a solid 110 × 59 mm
+          # aluminium cylinder would be 1.51 kg, 1.58e-3 kg·m²: the body is hollow), on the
+          # link spring K2 = 2.71e3 N·m/rad FITTED (paper §3.2: 1e3, set in air)
+          - {at: 0.551, mass: 0.612, inertia: 2.20e-3, offset: 0.0295, k_rot: 2.71e3}
+        contact_at: 0.3196         # ASSUMPTION: support position (m from the clamped end), CALIBRATED (joint design)
         drive_at: {body: 0}
       measured:
         - {f_hz: 11.1, m_kg: 0.83, xi: 0.0037}
@@ -49,9 +56,12 @@ rig:
         - {f_hz: 1780.0, m_kg: 0.16, xi: 0.015}
 
 support:
-  kc: 2.4e6        # impact stiffness K_c (N/m), "including ovalisation" (paper §3.2)
-  # ASSUMPTION (contact damping): none. The paper speaks of "an elastic impact force".
-  cc: 0.0
+  kc: 2.423e6       # impact stiffness K_c (N/m), "including ovalisation" (paper §3.2)
+  # ASSUMPTION (contact damping): 300 N·s/m, CALIBRATED (the joint design of `calibration:`
+  # below chose it). The paper speaks of "an elastic impact force" (C_c = 0): a departure,
+  # stated in `assumptions:`. K_c: the chosen point's 2.423e6 N/m, within the design's
+  # tolerance (1e5 N/m) of the paper's 2.4e6.
+  cc: 300.0
   gap: 0.925e-3    # nominal diametral gap (m): mid-range of Table 2; cases draw it
   x: 0.0           # nominal support offset (m); cases draw it
   y: 0.0
@@ -70,9 +80,10 @@ friction:
 drive:
   m1: 8.0e-3       # overridden per case (Table 2)
   m2: 16.0e-3
-  # ASSUMPTION (gyration radius r): 30 mm, CALIBRATED in studies/delaune2000.yaml. Not in the paper; the generator body is 110 mm in diameter (d5o),
+  # ASSUMPTION (gyration radius r): 34 mm, CALIBRATED (`wearwork calibrate`, joint design; see
+  # `calibration:` below). Not in the paper; the generator body is 110 mm in diameter (d5o),
   # so the eccentric masses turn on a radius of a few centimetres at most.
-  r: 0.030
+  r: 0.03398
   alpha: 0.7       # correction factor on eqs. (5)-(6) (paper §3.2)
   beta_deg: 45.0   # nominal; cases draw it
   f_hz: 15.9       # nominal; cases draw it
@@ -104,15 +115,15 @@ regimes:
   whirl_contact_above: 0.25
 
 assumptions:
-  - what: modal mass normalisation
-    value: phi_contact = 1 (masses referred to the contact point)
-    why: the paper's Table 1 gives modal masses without a normalisation; referring them to the contact point is the usual choice for a single-support vibro-impact model.
-  - what: mode shapes and support position
-    value: beam model of segment 1 on K1 with the generator on K2 at the tip (hybrid basis); support at 404 mm from the clamped end
-    why: Figure 4 (the rig layout) is not in the paper's text; the beam model with the paper's K1, K2 and geometry gives the shapes, and Table 1 the frequencies, masses and damping. 404 mm is the paper's l2; calibration over 250-500 mm found no position that reproduces more results (350 mm ties within sampling noise).
+  - what: modal mass normalisation and the beam's unknowns
+    value: "max |phi| = 1 along the tube (Table 1's masses); generator 0.612 kg, 2.20e-3 kg m2, K2 = 2.71e3 N m/rad, K1 = 3.93e3 N m/rad, water added mass 0.0119 kg/m (fitted)"
+    why: "the paper gives Table 1's masses without a normalisation and adjusted its model on modal tests (3.2). `wearwork modes --fit` fits the beam's generator mass and inertia, K1, K2 and added mass to Table 1's frequencies and masses: under max |phi| = 1 it reproduces all six modes within 15 % (RMS 7.4 %), under phi_contact = 1 the best is 69 % RMS (modes 3, 4 and 6 off by 90-160 % in mass, modes 2-3 by 27 % in frequency), and the earlier values (1.51 kg generator) give 7.9 Hz for mode 1. The simulation takes Table 1's frequencies, masses and damping exactly; the fitted beam gives the shapes."
+  - what: support position
+    value: 320 mm from the clamped end (calibrated)
+    why: "Figure 4 (the rig layout) is not in the paper's text, and under the max |phi| reading Table 1 does not determine the support position (`modes --fit` flags it). The joint calibration (32 points over r 20-45 mm, support 300-540 mm, K_c 1e6-3e6 N/m, C_c 0/300/1000 N s/m, stick/slip or regularised friction; seeds 1 and 2, 200 samples per case) chose r = 34 mm, support 320 mm, K_c 2.42e6 N/m, C_c 300 N s/m, stick/slip: 13 of 24 rows reproduced with confidence at both seeds (the two 400-sample rows cannot be evaluated at 200 samples), one more than the next point."
   - what: gyration radius r of the eccentric masses
-    value: 30 mm (calibrated)
-    why: not given in the paper; plausible from 10 to 40 mm inside the 110 mm generator body. `wearwork calibrate` tried 10-40 mm; 30 mm is the smallest radius at which case 1 runs in one regime (one peak, suitable) while case 2 keeps its two regimes, and it reproduces the most published results (16 of 23 at 1000 samples).
+    value: 34 mm (calibrated, joint design)
+    why: not given in the paper; plausible from 20 to 45 mm inside the 110 mm generator body. Chosen jointly with the support position, K_c and C_c (see the support position).
   - what: stick parameters
     value: K_t = 5e5 N/m, C_t = critical on the contact effective mass, v_stick = 1e-4 m/s
     why: not given in the paper; stable and resolved at dt = 3e-5 s.
@@ -120,10 +131,12 @@ assumptions:
     value: "|orbit turns per drive cycle| ≥ 0.98 with ≥ 25 % contact, or ≥ 90 % contact"
     why: the model's whirl keeps losing contact briefly (40-75 % contact), so a contact-time threshold alone never finds the paper's rubbing; the orbit locked to the drive does. Added after the first calibration runs; the expectation bands were not changed.
   - what: contact damping
-    value: C_c = 0
-    why: the paper uses an elastic impact force.
+    value: C_c = 300 N s/m (calibrated; a departure from the paper)
+    why: "the paper uses an elastic impact force (C_c = 0). The joint calibration's rule puts the results reproduced first and the departures from the paper second: the best point with C_c = 0 reproduces 11 of 24 rows with confidence (r 31.5 mm, support 381 mm, K_c 1.29e6 N/m), the chosen one with 300 N s/m 13. 300 N s/m gives a coefficient of restitution of about 0.85 on the first mode's contact mass (0.83 kg / 0.455² = 4.0 kg with the support at 320 mm)."
 
-# What this study's report cites: the source of the rig and its Table 1 (beside the basis).
+# What the paper publishes that the report shows beside this study's values: Table 1 next
+# to the modal basis (as printed: f, m, k, xi), the layout of Table 2 for the random
+# variables, and the figures each of the report's figures corresponds to.
 reference:
   source: Delaune, de Langre & Phalippou (2000)
   modal_table:

@@ -28,7 +28,8 @@ pub struct Shared {
     /// random variable given here is fixed. Repeatable.
     #[arg(long = "set", value_name = "NAME=VALUE", global = true)]
     pub sets: Vec<String>,
-    /// Complete an interrupted run (run, regress): only the missing samples are computed.
+    /// Complete an interrupted run (run, regress): only the missing samples are computed
+    /// (calibrate always resumes: its finished points and variants are reused).
     #[arg(long, global = true)]
     pub resume: bool,
 }

@@ -146,7 +146,8 @@ fn modes_json_paper_table1() {
     let m = [0.83, 0.45, 0.25, 0.22, 0.17, 0.16];
     let k = [4.04e3, 1.64e5, 5.64e5, 2.16e6, 6.85e6, 2.00e7];
     let xi = [0.0037, 0.0142, 0.015, 0.015, 0.015, 0.015];
-    let phi_drive = [1.738, -0.02727, -0.08946, -0.03715, -0.04541, 0.07868];
+    let phi_drive = [1.075, -0.07989, -0.1319, -0.09568, 0.06687, 0.05068];
+    let phi_contact = [0.4553, 0.9927, 0.8530, 0.5421, 0.6707, 0.8348];
     let mut keys = vec![
         "f_hz",
         "k_n_per_m",
@@ -169,8 +170,12 @@ fn modes_json_paper_table1() {
             "k of mode {i}"
         );
         assert_eq!(num(mode, "xi"), xi[i], "xi of mode {i}");
-        assert_eq!(num(mode, "phi_contact"), 1.0, "phi_contact of mode {i}");
-        // φ drive from the beam model (support at 404 mm), to 4 digits
+        // φ from the fitted beam model under max |φ| = 1 (support at 320 mm), to 4 digits
+        assert!(
+            close(num(mode, "phi_contact"), phi_contact[i], 5e-4),
+            "phi_contact of mode {i}: {}",
+            num(mode, "phi_contact")
+        );
         assert!(
             close(
                 num(mode, "phi_drive"),

@@ -100,3 +100,54 @@ fn ctrl_c_saves_the_finished_samples_and_says_how_to_resume() {
         o.stdout
     );
 }
+
+/// SIGTERM (what SLURM sends on `scancel` or at the time limit, before SIGKILL) is taken
+/// like Ctrl-C: the finished samples are saved and the message says how to resume.
+#[cfg(unix)]
+#[test]
+fn sigterm_saves_the_finished_samples_like_ctrl_c() {
+    let t = Scratch::new("interrupt-term");
+    let out = t.join("out");
+    let study = small();
+    let mut child = command(&[
+        "run",
+        study.as_str(),
+        "--samples",
+        "400",
+        "--threads",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ])
+    .stdout(Stdio::piped())
+    .stderr(Stdio::piped())
+    .spawn()
+    .unwrap();
+    let csv = out.join("c1").join("samples.csv");
+    let t0 = Instant::now();
+    while std::fs::read_to_string(&csv).map_or(0, |s| s.lines().count()) < 3 {
+        assert!(t0.elapsed() < Duration::from_secs(120), "no rows in 120 s");
+        assert!(child.try_wait().unwrap().is_none(), "the run ended early");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    // SAFETY: kill(2) on our own child's pid
+    assert_eq!(
+        unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGTERM) },
+        0
+    );
+    let o = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(130), "{stderr}");
+    let line = stderr
+        .lines()
+        .find(|l| l.starts_with("error: interrupted: "))
+        .unwrap_or_else(|| panic!("no interruption message: {stderr}"));
+    let saved: usize = line["error: interrupted: ".len()..]
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert_eq!(read(&csv).lines().count() - 1, saved, "{line}");
+    assert!(saved < 400 && line.contains("--resume"), "{line}");
+}

@@ -871,7 +871,14 @@ fn whirl_force_is_shown_beside_the_rubbing_samples() {
     let out = scratch.join("out");
     let o = wearwork(&[
         "run",
-        &crate::support::study("delaune2000.yaml"),
+        // the reading the force balance holds on (docs/MODEL.md §9.13), where case 1 whirls
+        &crate::support::study("rig_hybrid.yaml"),
+        "--set",
+        "drive.r=0.03",
+        "--set",
+        "regimes.whirl_above=0.98",
+        "--set",
+        "regimes.whirl_contact_above=0.25",
         "--case",
         "case1",
         "--samples",

@@ -38,7 +38,12 @@ fn paper_table_1() {
             "{} vs {k}",
             b.k_n_per_m
         );
-        assert_eq!(b.phi_contact, 1.0);
+        // max |φ| = 1 along the tube: the support sees at most the largest displacement
+        assert!(
+            b.phi_contact > 0.0 && b.phi_contact <= 1.0 + 1e-12,
+            "{}",
+            b.phi_contact
+        );
     }
     // the study's `reference:` holds Table 1 as printed (the report shows it beside the basis)
     let r = s
@@ -55,7 +60,13 @@ fn paper_table_1() {
         .collect();
     assert_eq!(printed, table);
     assert_eq!(r.variables_table.as_deref(), Some("Table 2"));
-    assert_eq!(s.study.support.kc, 2.4e6);
+    // K_c: the joint calibration's point, 2.423e6 N/m, within the design's tolerance
+    // (1e5 N/m, `calibration.joint`) of the paper's 2.4e6 "including ovalisation"
+    assert!(
+        (s.study.support.kc - 2.4e6).abs() <= 1e5,
+        "{}",
+        s.study.support.kc
+    );
     assert_eq!(s.study.drive.alpha, 0.7);
     assert_eq!(
         (s.study.time.dt, s.study.time.t_end, s.study.time.t_avg),
@@ -88,29 +99,38 @@ fn paper_table_2() {
     }
 }
 
-/// The paper study's rig is the one of studies/rig_hybrid.yaml (same beam, bodies and
-/// measured modes) except where its calibration moved it (support position): at the same
-/// support position the two bases are identical.
+/// The paper study's rig is the beam of studies/rig_hybrid.yaml (same geometry, bodies and
+/// measured modes) with the values `modes --fit` fitted to Table 1 under max |φ| = 1 and
+/// the calibrated support position: with those values and that normalisation the two bases
+/// are identical.
 #[test]
-fn paper_rig_is_the_hybrid_reading() {
+fn paper_rig_is_the_fitted_hybrid_reading() {
     let paper = study::load_str(DELAUNE2000, "delaune2000.yaml").unwrap();
     let hybrid = load("studies/rig_hybrid.yaml");
     let (Basis::Hybrid(p), Basis::Hybrid(h)) = (&paper.study.rig.basis, &hybrid.study.rig.basis)
     else {
         panic!("both are hybrid bases")
     };
-    let mut moved = h.clone();
-    moved.model.contact_at = p.model.contact_at;
+    assert_eq!(hybrid.study.rig.normalisation.as_str(), "contact");
+    assert_eq!(paper.study.rig.normalisation.as_str(), "max_abs");
+    let mut fitted = h.clone();
+    fitted.model.contact_at = p.model.contact_at;
+    fitted.model.root_k_rot = p.model.root_k_rot;
+    fitted.model.segments[0].added_mass_per_length = p.model.segments[0].added_mass_per_length;
+    fitted.model.bodies[0].mass = p.model.bodies[0].mass;
+    fitted.model.bodies[0].inertia = p.model.bodies[0].inertia;
+    fitted.model.bodies[0].k_rot = p.model.bodies[0].k_rot;
     // the paper study's `fit:` block is a diagnostic (`modes --fit`), not part of the basis
     assert!(p.fit.is_some() && h.fit.is_none());
-    moved.fit = p.fit.clone();
-    assert_eq!(format!("{p:?}"), format!("{moved:?}"));
+    fitted.fit = p.fit.clone();
+    assert_eq!(format!("{p:?}"), format!("{fitted:?}"));
     let mut same = hybrid.study.clone();
-    same.rig.basis = Basis::Hybrid(moved);
+    same.rig.basis = Basis::Hybrid(fitted);
+    same.rig.normalisation = paper.study.rig.normalisation;
     let a = build_basis(&paper.study).unwrap();
     let b = build_basis(&same).unwrap();
     for (x, y) in a.modes.iter().zip(&b.modes) {
-        assert_eq!(x.phi_drive, y.phi_drive);
+        assert_eq!((x.phi_drive, x.phi_contact), (y.phi_drive, y.phi_contact));
         assert_eq!((x.f_hz, x.m_kg, x.xi), (y.f_hz, y.m_kg, y.xi));
     }
 }

@@ -388,13 +388,14 @@ pub fn calibrate(
             if opts.progress {
                 let sc = joint::score(&rec.scorecards);
                 eprintln!(
-                    "[joint {}/{}] point {}{}: {} of {} rows at every seed — {}",
+                    "[joint {}/{}] point {}{}: {} of {} rows reproduced with confidence, {} fragile — {}",
                     k + 1,
                     mine.len(),
                     p.index,
                     if reused { " (finished before)" } else { "" },
                     sc.rows,
                     sc.of,
+                    sc.fragile,
                     rec.set.join(" ")
                 );
             }
