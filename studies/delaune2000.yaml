@@ -374,7 +374,7 @@ expect:
     source: "§3.5"
     measure: {regime_wbar_ratio: {high: rubbing, low: impact_sliding}}
     band: {min: 7.0, max: 16.0}
-    known_failure: "1.90 at 1000 samples; at most 2.88 over the 32 points of the joint calibration (200 samples). Quantitative reason (docs/MODEL.md §9.13): a whirl's mean normal force follows a radial force balance on the modal receptances, and impact-sliding samples carry the same mean normal force within 5 %, so the W̄ ratio is the ratio of the force-weighted sliding speeds — 27-31 mm/s for the whirl against 16-19 mm/s for impact-sliding (measured at r = 20-40 mm on the earlier phi_contact reading), with no whirl faster than ω c ≈ 43 mm/s. A ratio of 11 would need impact-sliding at 2.4-4.2 mm/s, four to seven times slower than any simulated sample."
+    known_failure: "1.90 at 1000 samples; at most 2.88 over the 32 points of the joint calibration (200 samples). Quantitative reason (docs/MODEL.md §9.13): a whirl's mean normal force follows a radial force balance on the modal receptances, and impact-sliding samples carry the same mean normal force within 5 %, so the W̄ ratio is the ratio of the force-weighted sliding speeds — in this study's case 2, 35.8 mm/s for the whirl against 24.6 mm/s for impact-sliding (200 samples; 27-31 against 16-19 mm/s on the earlier phi_contact reading at r = 20-40 mm), and no whirl slides faster than ω c (43 mm/s at g/2 = 0.46 mm). A ratio of 11 would need impact-sliding at about 3 mm/s at the same mean normal force, eight times slower than the simulated samples."
   # The other reading of "ratio about 11": between the samples A and C themselves, the
   # lowest and highest representative as the report picks them.
   - id: case2_ac_ratio

@@ -334,6 +334,9 @@ type Measured = Result<(Option<f64>, String, String), (Status, String)>;
 fn measure(e: &Expectation, c: &CaseData) -> Measured {
     let a = c.analysis;
     let s = c.samples;
+    // the response's unit in words: W̄ in mW for the rig (its samples have regimes), an
+    // analytic model's y as it is (no unit)
+    let mw = if s.regimes.is_some() { " mW" } else { "" };
     let num = |x: f64, detail: String| Ok((Some(x), show(x), detail));
     let sens = |v: &str| {
         a.sensitivity.iter().find(|x| x.variable == v).ok_or((
@@ -349,7 +352,7 @@ fn measure(e: &Expectation, c: &CaseData) -> Measured {
                 "peaks at {}",
                 a.peaks
                     .iter()
-                    .map(|p| format!("{} mW", show(p.x)))
+                    .map(|p| format!("{}{mw}", show(p.x)))
                     .collect::<Vec<_>>()
                     .join(", ")
             ),
@@ -357,14 +360,16 @@ fn measure(e: &Expectation, c: &CaseData) -> Measured {
         Measure::ExtremesRatio => num(
             a.extremes_ratio,
             format!(
-                "min {} mW, max {} mW",
+                "min {}{mw}, max {}{mw}",
                 show(a.dispersion.min),
                 show(a.dispersion.max)
             ),
         ),
         Measure::ValleyRatio => match a.valley_ratio {
             Some(v) => num(v, format!("between the peaks, {} peaks", a.modes)),
-            None => num(1.0, "one peak: no valley".into()),
+            // one peak: there is no valley to measure, so no value (shown "—"), and the
+            // row is outside its band (the published result is two separated peaks)
+            None => Ok((None, "—".into(), "one peak: no valley".into())),
         },
         Measure::DominantRegime => {
             let (name, f) = a
@@ -406,7 +411,7 @@ fn measure(e: &Expectation, c: &CaseData) -> Measured {
                 (Some(h), Some(l)) => num(
                     h / l,
                     format!(
-                        "median W̄ {} {} mW, {} {} mW",
+                        "median W̄ {} {}{mw}, {} {}{mw}",
                         high.replace('_', "-"),
                         show(h),
                         low.replace('_', "-"),
@@ -434,7 +439,7 @@ fn measure(e: &Expectation, c: &CaseData) -> Measured {
                 (Some(x), Some(lo), Some(hi)) => num(
                     x,
                     format!(
-                        "{} {} mW ({}; {}) / {} {} mW ({}; {})",
+                        "{} {}{mw} ({}; {}) / {} {}{mw} ({}; {})",
                         hi.label,
                         show(hi.wbar),
                         hi.regime.replace('_', "-"),
@@ -527,7 +532,7 @@ fn measure(e: &Expectation, c: &CaseData) -> Measured {
                 let v = statistic(&pre, *st);
                 worst = worst.max(band_distance(v, r, lo, hi));
                 parts.push(format!(
-                    "{} {} mW vs {} mW [{}, {}]",
+                    "{} {}{mw} vs {}{mw} [{}, {}]",
                     st.name(),
                     show(v),
                     show(r),
@@ -609,7 +614,11 @@ pub fn evaluate_with(expect: &[Expectation], cases: &[CaseData], resamples: usiz
             case: e.case.clone(),
             published: e.published.clone(),
             source: e.source.clone(),
-            measure: e.measure.text(),
+            measure: match cases.iter().find(|c| c.name == e.case) {
+                // an analytic model's response is y, not W̄
+                Some(c) if c.samples.regimes.is_none() => e.measure.text().replace("W̄", "y"),
+                _ => e.measure.text(),
+            },
             band: e.band.text(),
             value,
             reproduced,

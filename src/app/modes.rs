@@ -138,6 +138,12 @@ pub struct FitReport {
 
 /// Runs the fits of a study's `fit:` block (exit 2 if it has none).
 pub fn fit_report(study: &Study) -> Result<FitReport, AppError> {
+    if !matches!(study.model, crate::study::schema::Model::Rig) {
+        return Err(AppError::Unusable(format!(
+            "study `{}` computes an analytic model, not the rig: there is no modal basis to fit (`modes --fit` needs a beam or hybrid basis with a `fit:` block)",
+            study.name
+        )));
+    }
     let (block, model, measured, fit): (&str, _, &[MeasuredMode], Option<&BeamFit>) = match &study
         .rig
         .basis

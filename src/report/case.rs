@@ -688,9 +688,22 @@ fn whirl_words(w: &analysis::whirl::WhirlCheck) -> String {
     } else {
         format!("its {} rubbing samples", w.samples)
     };
+    let (simulated, predicted, each) = if w.samples == 1 {
+        (
+            format!("{sm:.2} N"),
+            format!("{pm:.2} N"),
+            "within {:.1} % of the simulated value",
+        )
+    } else {
+        (
+            format!("{sm:.2} N (median; {slo:.2} to {shi:.2} N)"),
+            format!("{pm:.2} N ({plo:.2} to {phi:.2} N)"),
+            "each sample within {:.1} % of its simulated value",
+        )
+    };
+    let each = each.replace("{:.1}", &format!("{:.1}", 100.0 * w.max_deviation));
     format!(
-        "What holds the tube on the support while it whirls: in {samples} the normal force averaged over the whole averaging window, time out of contact included, is {sm:.2} N (median; {slo:.2} to {shi:.2} N). A force balance of a tube going round the support ring at the drive frequency — the inertia of the tube and rig pressing it onto the ring, plus the outward part of the drive force that turns with it (the rest of that force makes up what friction and damping dissipate; docs/MODEL.md §9.13) — predicts {pm:.2} N ({plo:.2} to {phi:.2} N) for the same inputs, each sample within {:.1} % of its simulated value (the prediction is shown when every sample is within {:.0} %).",
-        100.0 * w.max_deviation,
+        "What holds the tube on the support while it whirls: in {samples} the normal force averaged over the whole averaging window, time out of contact included, is {simulated}. A force balance of a tube going round the support ring at the drive frequency — the inertia of the tube and rig pressing it onto the ring, plus the outward part of the drive force that turns with it (the rest of that force makes up what friction and damping dissipate; docs/MODEL.md §9.13) — predicts {predicted} for the same inputs, {each} (the prediction is shown when every sample is within {:.0} %).",
         100.0 * analysis::whirl::TOLERANCE
     )
 }

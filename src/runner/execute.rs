@@ -443,8 +443,13 @@ fn refuse_foreign(
     if summary_path.exists() {
         let saved: Summary = store::read_json(&summary_path, "not a wearwork run summary")?;
         if saved.study != first.id.study || saved.study_sha256 != first.id.study_sha256 {
+            let what = if saved.study == first.id.study {
+                "an earlier version of this study, since edited"
+            } else {
+                "another study"
+            };
             return Err(RunError::Occupied(format!(
-                "{} holds a run of another study (`{}`, SHA-256 {}…; this run: `{}`, {}…); {replace}",
+                "{} holds a run of {what} (`{}`, SHA-256 {}…; this run: `{}`, {}…); {replace}",
                 out.display(),
                 saved.study,
                 short(&saved.study_sha256),

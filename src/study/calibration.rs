@@ -204,6 +204,33 @@ pub fn validate(s: &Study) -> Vec<Diagnostic> {
         );
     }
     let tree = super::tree::to_tree(s);
+    // an analytic model reads none of the rig sections: an unknown there would change
+    // nothing that is computed
+    if !matches!(s.model, super::schema::Model::Rig) {
+        let paths = c
+            .unknowns
+            .iter()
+            .enumerate()
+            .map(|(i, u)| (format!("calibration.unknowns[{i}].path"), &u.path))
+            .chain(c.joint.iter().flat_map(|j| {
+                j.unknowns
+                    .iter()
+                    .enumerate()
+                    .map(|(i, u)| (format!("calibration.joint.unknowns[{i}].path"), &u.path))
+            }));
+        for (key, path) in paths {
+            let head = path.split(['.', '[']).next().unwrap_or("");
+            if super::yaml::RIG_SECTIONS.contains(&head) {
+                out.push(
+                    Diagnostic::new(
+                        &key,
+                        &format!("`{path}`: the study's analytic model does not read `{head}`"),
+                    )
+                    .expected("a value the model reads, e.g. model.sobol_g.a[0]"),
+                );
+            }
+        }
+    }
     if let Some(j) = &c.joint {
         validate_joint(j, &tree, &mut out);
     }

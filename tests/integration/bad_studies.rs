@@ -54,6 +54,12 @@ const BAD_STUDIES: &[BadStudy] = &[
         "`drive` has no key `radius`",
     ),
     b(
+        "joint_analytic_rig_path.yaml",
+        "`calibration.joint.unknowns[0].path`",
+        Some(26),
+        "the study's analytic model does not read `support`",
+    ),
+    b(
         "joint_bad_value.yaml",
         "`calibration.joint.unknowns[0].values[1]`",
         Some(34),
@@ -974,6 +980,8 @@ fn bad_studies_are_small_yaml_with_one_defect() {
         "deep_nesting.yaml",
         "deep_block_nesting.yaml",
         "alias_bomb.yaml",
+        // an analytic model's study (small.yaml is a rig's): its one defect is the joint path
+        "joint_analytic_rig_path.yaml",
     ];
     for case in BAD_STUDIES
         .iter()

@@ -200,9 +200,9 @@ pub(super) fn probabilities(
                     Plan::Number(e, j) => {
                         let value: Option<f64> = match &e.measure {
                             Measure::Modes => peaks.as_ref().map(|m| m.count as f64),
-                            Measure::ValleyRatio => {
-                                peaks.as_ref().map(|m| m.valley_ratio.unwrap_or(1.0))
-                            }
+                            // one peak: no valley, no value (outside any band), as in the
+                            // measure on the whole sample
+                            Measure::ValleyRatio => peaks.as_ref().and_then(|m| m.valley_ratio),
                             Measure::DominantRegime => Some(
                                 super::super::REGIMES
                                     .iter()

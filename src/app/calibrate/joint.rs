@@ -460,7 +460,7 @@ pub fn result(
         .collect();
     let seeds: Vec<String> = j.seeds.iter().map(u64::to_string).collect();
     let rule = format!(
-        "the most expectations reproduced with confidence over the seeds ({}: inside the band at every seed, and inside in at least 90 % of the bootstrap resamples on average over the seeds; fragile rows do not count); then the fewest departures from the values the paper states ({}); then the closest to the study as written (the sum over the unknowns of |value − the study's| / (max − min), and 1 for a discrete value other than the study's); then the lowest index",
+        "the most expectations reproduced with confidence over the seeds ({}: inside the band at every seed and, for a row with a pass probability, inside in at least 90 % of the bootstrap resamples on average over the seeds; a row whose seeds disagree, or whose resamples pass between 10 % and 90 % of the time, is fragile and does not count); then the fewest departures from the reference values the study states (`paper:`; {}); then the closest to the study as written (the sum over the unknowns of |value − the study's| / (max − min), and 1 for a discrete value other than the study's); then the lowest index",
         seeds.join(", "),
         if papers.is_empty() {
             "none stated".to_string()

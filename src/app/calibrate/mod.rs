@@ -750,6 +750,7 @@ pub fn render(study: &LoadedStudy, r: &CalibrationResult) -> Result<String, AppE
         .collect();
     let ctx = serde_json::json!({
         "study": r.study,
+        "source": study.study.reference.as_ref().map(|r| r.source.clone()),
         "samples": r.samples,
         "seed": r.seed,
         "baseline_summary": r.baseline.as_ref().map(|b| b.scorecard.summary_line()),
