@@ -170,15 +170,7 @@ pub fn fit_report(study: &Study) -> Result<FitReport, AppError> {
             m_kg: m.m_kg,
         })
         .collect();
-    let unknowns: Vec<Unknown> = fit
-        .unknowns
-        .iter()
-        .map(|u| Unknown {
-            path: u.path.clone(),
-            min: u.min,
-            max: u.max,
-        })
-        .collect();
+    let unknowns: Vec<Unknown> = fit.unknowns.iter().map(|u| u.to_fit()).collect();
     let weights = Weights {
         f: fit.weights.f,
         m: fit.weights.m,

@@ -307,4 +307,51 @@ mod tests {
         assert!("impact-sliding".parse::<Regime>().is_err());
         assert_eq!(Regime::parse("none"), None);
     }
+
+    #[test]
+    fn regimes_by_threshold() {
+        let r = Regimes::default();
+        assert_eq!(classify(&r, &m(0.0, 0.0, 0.0, 0.0, 0.0)), Regime::NoContact);
+        // short contacts mostly stuck are impacts that do not slide; lasting ones stick
+        assert_eq!(classify(&r, &m(0.3, 0.8, 0.0, 0.1, 0.0)), Regime::Impacting);
+        assert_eq!(classify(&r, &m(0.95, 0.8, 0.0, 0.1, 0.0)), Regime::Sticking);
+        assert_eq!(classify(&r, &m(0.95, 0.1, 0.05, 0.0, 0.0)), Regime::Rubbing);
+        assert_eq!(
+            classify(&r, &m(0.2, 0.1, 0.001, 0.1, 0.0)),
+            Regime::Impacting
+        );
+        assert_eq!(
+            classify(&r, &m(0.2, 0.1, 0.05, 0.1, 0.0)),
+            Regime::ImpactSliding
+        );
+        // without `whirl_above` the turns do not matter
+        assert_eq!(
+            classify(&r, &m(0.5, 0.1, 0.05, 0.1, 1.0)),
+            Regime::ImpactSliding
+        );
+    }
+
+    #[test]
+    fn whirling_counts_as_rubbing_when_the_study_says_so() {
+        let r = Regimes {
+            whirl_above: Some(0.95),
+            whirl_contact_above: 0.25,
+            ..Regimes::default()
+        };
+        assert_eq!(
+            classify(&r, &m(0.5, 0.1, 0.05, 0.1, -0.99)),
+            Regime::Rubbing
+        );
+        assert_eq!(classify(&r, &m(0.5, 0.1, 0.05, 0.1, 0.97)), Regime::Rubbing);
+        assert_eq!(
+            classify(&r, &m(0.5, 0.1, 0.05, 0.1, 0.9)),
+            Regime::ImpactSliding
+        );
+        assert_eq!(
+            classify(&r, &m(0.2, 0.1, 0.05, 0.1, 1.0)),
+            Regime::ImpactSliding
+        );
+        // a whirl slides round the support: rubbing, whatever its stick fraction
+        assert_eq!(classify(&r, &m(0.5, 0.7, 0.05, 0.1, 1.0)), Regime::Rubbing);
+    }
 }

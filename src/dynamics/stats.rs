@@ -418,63 +418,6 @@ mod tests {
         }
     }
 
-    fn m(contact: f64, stick: f64, slide: f64, impact: f64, turns: f64) -> Motion {
-        Motion {
-            contact,
-            stick,
-            slide_speed: slide,
-            impact_speed: impact,
-            turns_per_cycle: turns,
-        }
-    }
-
-    #[test]
-    fn regimes_by_threshold() {
-        let r = Regimes::default();
-        assert_eq!(classify(&r, &m(0.0, 0.0, 0.0, 0.0, 0.0)), Regime::NoContact);
-        // short contacts mostly stuck are impacts that do not slide; lasting ones stick
-        assert_eq!(classify(&r, &m(0.3, 0.8, 0.0, 0.1, 0.0)), Regime::Impacting);
-        assert_eq!(classify(&r, &m(0.95, 0.8, 0.0, 0.1, 0.0)), Regime::Sticking);
-        assert_eq!(classify(&r, &m(0.95, 0.1, 0.05, 0.0, 0.0)), Regime::Rubbing);
-        assert_eq!(
-            classify(&r, &m(0.2, 0.1, 0.001, 0.1, 0.0)),
-            Regime::Impacting
-        );
-        assert_eq!(
-            classify(&r, &m(0.2, 0.1, 0.05, 0.1, 0.0)),
-            Regime::ImpactSliding
-        );
-        // without `whirl_above` the turns do not matter
-        assert_eq!(
-            classify(&r, &m(0.5, 0.1, 0.05, 0.1, 1.0)),
-            Regime::ImpactSliding
-        );
-    }
-
-    #[test]
-    fn whirling_counts_as_rubbing_when_the_study_says_so() {
-        let r = Regimes {
-            whirl_above: Some(0.95),
-            whirl_contact_above: 0.25,
-            ..Regimes::default()
-        };
-        assert_eq!(
-            classify(&r, &m(0.5, 0.1, 0.05, 0.1, -0.99)),
-            Regime::Rubbing
-        );
-        assert_eq!(classify(&r, &m(0.5, 0.1, 0.05, 0.1, 0.97)), Regime::Rubbing);
-        assert_eq!(
-            classify(&r, &m(0.5, 0.1, 0.05, 0.1, 0.9)),
-            Regime::ImpactSliding
-        );
-        assert_eq!(
-            classify(&r, &m(0.2, 0.1, 0.05, 0.1, 1.0)),
-            Regime::ImpactSliding
-        );
-        // a whirl slides round the support: rubbing, whatever its stick fraction
-        assert_eq!(classify(&r, &m(0.5, 0.7, 0.05, 0.1, 1.0)), Regime::Rubbing);
-    }
-
     /// The lane accumulator gives, bit for bit, the scalar accumulator fed the same steps
     /// (contacts, impacts, sticking, crossings of the negative x axis both ways).
     #[test]

@@ -408,6 +408,17 @@ pub struct FitUnknown {
     pub why: String,
 }
 
+impl FitUnknown {
+    /// The fit's unknown as the beam fit takes it (path and bounds; the reason stays here).
+    pub fn to_fit(&self) -> crate::rig::beam::fit::Unknown {
+        crate::rig::beam::fit::Unknown {
+            path: self.path.clone(),
+            min: self.min,
+            max: self.max,
+        }
+    }
+}
+
 /// Weights of a fit's residuals (`fit.weights`).
 #[derive(Debug, Clone, Copy, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

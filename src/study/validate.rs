@@ -634,15 +634,7 @@ fn fit(
             );
         }
     }
-    let unknowns: Vec<Unknown> = f
-        .unknowns
-        .iter()
-        .map(|u| Unknown {
-            path: u.path.clone(),
-            min: u.min,
-            max: u.max,
-        })
-        .collect();
+    let unknowns: Vec<Unknown> = f.unknowns.iter().map(|u| u.to_fit()).collect();
     if model.validate().is_ok()
         && let Err((i, e)) = check_unknowns(model, &unknowns)
     {
