@@ -54,6 +54,14 @@ enum Command {
     Bench(BenchArgs),
     /// Validate a study and print one line per case.
     Check(CheckArgs),
+    /// Compare two run folders (A the reference, B checked against it): per case in both,
+    /// two-sample tests of W̄ (Kolmogorov–Smirnov; paired Wilcoxon when the runs share
+    /// their inputs), the 5/50/95 % quantile shifts with bootstrap intervals, verdict, peaks,
+    /// regime shares and sensitivity ranking; the study keys that differ, versions and
+    /// commits, expectation rows whose outcome changed. Writes index.html and compare.json
+    /// (--out, default reports/compare-A-B/). Exit 0 when nothing moved at --level
+    /// (Bonferroni over the tests), 1 when something moved, 2 on bad input.
+    Compare(CompareArgs),
     /// Print the modal basis of a study (or of one case).
     Modes(ModesArgs),
     /// Simulate one deterministic sample of a case.
@@ -79,6 +87,7 @@ fn dispatch(cli: Cli, out: &mut impl std::io::Write) -> Result<ExitCode, AppErro
         Some(Command::Calibrate(a)) => app::calibrate::execute(&CalibrateArgs { shared, ..a }, out),
         Some(Command::Bench(a)) => app::bench::execute(&BenchArgs { shared, ..a }, out),
         Some(Command::Check(a)) => app::check::execute(&CheckArgs { shared, ..a }, out),
+        Some(Command::Compare(a)) => app::compare::execute(&CompareArgs { shared, ..a }, out),
         Some(Command::Modes(a)) => app::modes::execute(&ModesArgs { shared, ..a }, out),
         Some(Command::Simulate(a)) => app::simulate::execute(&SimulateArgs { shared, ..a }, out),
         Some(Command::Init(a)) => app::init::execute(&InitArgs { shared, ..a }, out),

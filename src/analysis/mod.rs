@@ -1,11 +1,13 @@
 //! Statistics of a case's samples: pdf of W̄, modes, dispersion, regimes and verdict,
 //! sensitivity, convergence. Pure functions: arrays in, results out.
 
+pub mod compare;
 pub mod convergence;
 pub mod expect;
 pub mod modes;
 pub mod pdf;
 pub mod sensitivity;
+pub mod twosample;
 pub mod verdict;
 pub mod whirl;
 

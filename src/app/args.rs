@@ -272,3 +272,33 @@ pub struct InitArgs {
     #[arg(skip)]
     pub shared: Shared,
 }
+
+/// A family-wise significance level: a number strictly between 0 and 1.
+fn level(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(l) if l > 0.0 && l < 1.0 => Ok(l),
+        Ok(_) => Err(format!(
+            "a significance level is above 0 and below 1 (e.g. 0.01), not {text}"
+        )),
+        Err(_) => Err(format!("`{text}` is not a number (a significance level)")),
+    }
+}
+
+/// `compare`: what moved between two run folders.
+#[derive(clap::Args, Debug, Clone)]
+pub struct CompareArgs {
+    /// Run folder A, the reference (written by `run` or `merge`).
+    pub a: PathBuf,
+    /// Run folder B, checked against A.
+    pub b: PathBuf,
+    /// Family-wise significance level: each of the comparison's N tests is held at
+    /// LEVEL / N (Bonferroni).
+    #[arg(long, value_name = "LEVEL", default_value_t = 0.01, value_parser = level)]
+    pub level: f64,
+    /// Print compare.json instead of the text summary.
+    #[arg(long)]
+    pub json: bool,
+    /// The shared flags, copied in by the dispatch.
+    #[arg(skip)]
+    pub shared: Shared,
+}

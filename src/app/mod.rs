@@ -9,6 +9,7 @@ pub mod args;
 pub mod bench;
 pub mod calibrate;
 pub mod check;
+pub mod compare;
 pub mod error;
 pub mod init;
 pub mod interrupt;

@@ -10,6 +10,7 @@
 //! and carried in the result).
 
 mod case;
+pub mod compare;
 pub mod figures;
 mod format;
 pub mod markdown;

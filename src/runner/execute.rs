@@ -384,6 +384,7 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunResult, RunError
     });
     let provenance = Provenance {
         date_utc: Some(date.clone()),
+        git_commit: Some(env!("WEARWORK_GIT_COMMIT").into()),
         merged_from: None,
         program: "wearwork".into(),
         resumed: Some(opts.resume),

@@ -584,6 +584,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunResult, RunError> {
         shards,
         program: "wearwork".into(),
         version: env!("CARGO_PKG_VERSION").into(),
+        git_commit: Some(env!("WEARWORK_GIT_COMMIT").into()),
         ..Default::default()
     };
     write_atomic(&out.join("provenance.json"), &provenance.json()?)?;

@@ -2,6 +2,7 @@
 //! parameters of one simulation.
 
 pub mod calibration;
+pub mod diff;
 pub mod error;
 pub mod expect;
 pub mod overrides;

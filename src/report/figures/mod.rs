@@ -38,6 +38,7 @@
 //! * `axis`: data ranges, ticks and labels, the chart frame;
 //! * `legend`: title and legend above the plot;
 //! * `svg`: rendering, the root tag, note figures, escaping, path thinning;
+//! * `overlay` (two runs' pdfs of one case, `wearwork compare`),
 //! * `pdf`, `scatter`, `orbit`, `series`, `bars`, `convergence`, `map` (value and verdict
 //!   maps), `calibration` (score against an unknown): the figures;
 //! * `xmlcheck`: the well-formedness checker `is_well_formed` (test support: compiled only
@@ -50,6 +51,7 @@ mod convergence;
 mod legend;
 mod map;
 mod orbit;
+mod overlay;
 mod pdf;
 mod scatter;
 mod series;
@@ -66,6 +68,7 @@ pub use calibration::calibration_figure;
 pub use convergence::convergence_figure;
 pub use map::{map_figure, map_figure_marked, verdict_map_figure};
 pub use orbit::orbit_figure;
+pub use overlay::{OverlayCurve, overlay_figure};
 pub use pdf::{pdf_figure, pdf_figure_with};
 pub use scatter::scatter_figure;
 pub use series::series_figure;

@@ -136,6 +136,11 @@ pub struct Provenance {
     /// When the run started its last invocation (`YYYY-MM-DD HH:MM:SS UTC`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub date_utc: Option<String>,
+    /// The git commit of the program that wrote the folder (`git rev-parse HEAD` at build
+    /// time, "unknown" outside a repository); absent in folders written before it was
+    /// recorded (`wearwork compare` names both runs' commits).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub git_commit: Option<String>,
     /// The shard folders a merged folder was made from.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub merged_from: Option<Vec<String>>,

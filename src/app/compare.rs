@@ -1,0 +1,325 @@
+//! `wearwork compare DIR_A DIR_B`: what moved between two runs (a regression check after
+//! a model change, a new modal test, a new program version).
+//!
+//! For every case present in both runs (sections of the report; sweep grid points are not
+//! compared): the two-sample tests of W̄ (Kolmogorov–Smirnov; when the runs share their
+//! inputs sample by sample — same design, seed and inputs, checked — also the Wilcoxon
+//! signed-rank test of the paired differences), the shifts of the 5/50/95 % quantiles
+//! and of the mean with 95 % bootstrap intervals (independent, and paired when paired),
+//! each regime's share with its test (McNemar when paired, two-proportion z otherwise),
+//! the verdicts, peaks and sensitivity rankings; for the runs: the keys of the studies as
+//! run that differ, the program versions and commits, the expectation rows whose
+//! outcome changed.
+//!
+//! **The gate.** The tests form one family: every W̄ test and every regime test of every
+//! compared case; each is held at `--level / tests` (Bonferroni: the chance that any test
+//! of two runs of one model flags a change is at most `--level`). Something moved — exit
+//! code 1 — when a test is significant at that level, a case's verdict changed, or an
+//! expectation's outcome changed. Exit 0 otherwise. Peaks and sensitivity ranking changes
+//! are listed, not counted (they follow the pdf, which the tests judge, and rank orders
+//! of weak variables swap by chance). Bad input (not a run folder, a shard, no case in
+//! common, `--out` a run folder) is exit 2. The page (`index.html`) and `compare.json`
+//! are written before the exit code is returned.
+
+use super::AppError;
+use super::args::CompareArgs;
+use super::error::json_text;
+use crate::analysis::compare::{CaseComparison, Side, compare_case};
+use crate::analysis::twosample::bonferroni;
+use crate::report::compare::{
+    COMPARE_FORMAT, Changed, Comparison, RunInfo, num as g, p_text, render_comparison,
+    test_text, text_summary,
+};
+use crate::runner::{self, RunResult};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// `wearwork compare`: compare, write the page and compare.json, print the summary; exit
+/// 1 when something moved.
+pub fn execute(args: &CompareArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
+    args.shared.only("compare", &["--out"])?;
+    let ra = runner::open(&args.a)?;
+    let rb = runner::open(&args.b)?;
+    let cmp = compare(
+        &ra,
+        &rb,
+        &args.a.display().to_string(),
+        &args.b.display().to_string(),
+        args.level,
+    )?;
+    let dir = args
+        .shared
+        .out
+        .clone()
+        .unwrap_or_else(|| default_out(&args.a, &args.b));
+    if dir.join("summary.json").exists() || dir.join("study.yaml").exists() {
+        return Err(AppError::Usage(format!(
+            "--out {} is a run folder: the comparison would replace its report; choose another folder",
+            dir.display()
+        )));
+    }
+    std::fs::create_dir_all(&dir).map_err(|source| AppError::WriteFile {
+        what: "comparison folder",
+        path: dir.clone(),
+        source,
+    })?;
+    let json = json_text("the comparison", &cmp)?;
+    let html = render_comparison(&cmp)?;
+    runner::store::write_atomic(&dir.join("index.html"), html.as_bytes())?;
+    runner::store::write_atomic(&dir.join("compare.json"), json.as_bytes())?;
+    if args.json {
+        out.write_all(json.as_bytes())?;
+    } else {
+        out.write_all(text_summary(&cmp).as_bytes())?;
+        writeln!(out, "page: {}", dir.join("index.html").display())?;
+    }
+    out.flush()?;
+    Ok(if cmp.moved {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    })
+}
+
+/// `reports/compare-<A's folder name>-<B's folder name>/`.
+fn default_out(a: &Path, b: &Path) -> PathBuf {
+    let name = |p: &Path, fallback: &str| {
+        std::fs::canonicalize(p)
+            .ok()
+            .and_then(|c| c.file_name().map(|n| n.to_string_lossy().into_owned()))
+            .unwrap_or_else(|| fallback.to_string())
+    };
+    PathBuf::from("reports").join(format!("compare-{}-{}", name(a, "a"), name(b, "b")))
+}
+
+fn run_info(label: &str, dir: &str, r: &RunResult) -> RunInfo {
+    let p = r.provenance.as_ref();
+    RunInfo {
+        label: label.into(),
+        dir: dir.into(),
+        study: r.summary.study.clone(),
+        version: p.map(|p| p.version.clone()),
+        git_commit: p.and_then(|p| p.git_commit.clone()),
+        study_sha256: r.summary.study_sha256.clone(),
+        study_as_run_sha256: r.summary.study_as_run_sha256.clone(),
+        date_utc: p.and_then(|p| p.date_utc.clone()),
+        overrides: r.summary.overrides.clone(),
+        cases: r
+            .summary
+            .cases
+            .iter()
+            .map(|c| {
+                format!(
+                    "{}: {} samples, design {}, seed {}",
+                    c.name, c.done, c.design, c.seed
+                )
+            })
+            .collect(),
+    }
+}
+
+/// The comparison of two opened runs (`dir_a`, `dir_b` as given, for the words) at the
+/// family-wise `level`. Err (exit 2) when they have no case in common.
+pub fn compare(
+    a: &RunResult,
+    b: &RunResult,
+    dir_a: &str,
+    dir_b: &str,
+    level: f64,
+) -> Result<Comparison, AppError> {
+    let names = |r: &RunResult| -> Vec<String> { r.cases.iter().map(|c| c.id.case.clone()).collect() };
+    let (na, nb) = (names(a), names(b));
+    let mut cases = Vec::new();
+    for ca in &a.cases {
+        let Some(cb) = b.cases.iter().find(|c| c.id.case == ca.id.case) else {
+            continue;
+        };
+        let side = |c: &'_ runner::CaseResult| -> (String, u64) {
+            (c.id.design.as_str().to_string(), c.id.seed)
+        };
+        let (da, db) = (side(ca), side(cb));
+        cases.push(compare_case(
+            &ca.id.case,
+            Side {
+                samples: &ca.analysed.samples,
+                analysis: &ca.analysed.analysis,
+                design: &da.0,
+                seed: da.1,
+            },
+            Side {
+                samples: &cb.analysed.samples,
+                analysis: &cb.analysed.analysis,
+                design: &db.0,
+                seed: db.1,
+            },
+            ca.id.analysis.seed,
+        ));
+    }
+    if cases.is_empty() {
+        let list = |v: &[String]| {
+            if v.is_empty() {
+                "none".to_string()
+            } else {
+                v.join(", ")
+            }
+        };
+        return Err(AppError::Unusable(format!(
+            "{dir_a} and {dir_b} have no case in common ({dir_a}: {}; {dir_b}: {}): nothing to compare",
+            list(&na),
+            list(&nb)
+        )));
+    }
+    let only_in_a = na.iter().filter(|n| !nb.contains(n)).cloned().collect();
+    let only_in_b = nb.iter().filter(|n| !na.contains(n)).cloned().collect();
+    let tests: usize = cases.iter().map(|c| c.tests().len()).sum();
+    let test_level = bonferroni(level, tests);
+    let rig = a.cases.iter().any(|c| c.id.model.is_wear_rate());
+    let unit = if rig { " mW" } else { "" };
+    let mut changes = Vec::new();
+    for c in &cases {
+        changes.extend(case_changes(c, test_level, unit));
+    }
+    changes.extend(expectation_changes(a, b));
+    let moved = changes.iter().any(|c| c.counts);
+    Ok(Comparison {
+        format: COMPARE_FORMAT,
+        a: run_info("A", dir_a, a),
+        b: run_info("B", dir_b, b),
+        level,
+        tests,
+        test_level,
+        response: if rig { "W̄ (mW)".into() } else { "y".into() },
+        study_diff: crate::study::diff::diff(&a.study, &b.study),
+        cases,
+        only_in_a,
+        only_in_b,
+        changes,
+        moved,
+    })
+}
+
+/// The rows of "what changed" of one case.
+fn case_changes(c: &CaseComparison, test_level: f64, unit: &str) -> Vec<Changed> {
+    let mut v = Vec::new();
+    let median = c.shifts.iter().find(|s| s.statistic == "q50");
+    let row = |what: String, a: String, b: String, evidence: String, counts: bool| Changed {
+        case: c.case.clone(),
+        what,
+        a,
+        b,
+        evidence,
+        counts,
+    };
+    for (what, t) in c.tests() {
+        if t.p_value >= test_level {
+            continue;
+        }
+        let (a, b) = match c.regimes.iter().find(|r| what.ends_with(&r.regime.replace('_', " "))) {
+            Some(r) if what.starts_with("the share of") => (
+                format!("{} %", g(100.0 * r.a)),
+                format!("{} %", g(100.0 * r.b)),
+            ),
+            _ => match median {
+                Some(m) => (
+                    format!("median {}{unit}", g(m.a)),
+                    format!("median {}{unit}", g(m.b)),
+                ),
+                None => ("–".into(), "–".into()),
+            },
+        };
+        v.push(row(
+            what,
+            a,
+            b,
+            format!(
+                "{}, below the test level {}",
+                test_text(t),
+                p_text(test_level)
+            ),
+            true,
+        ));
+    }
+    if c.verdict.0 != c.verdict.1 {
+        v.push(row(
+            "verdict".into(),
+            crate::analysis::verdict::verdict_words(&c.verdict.0),
+            crate::analysis::verdict::verdict_words(&c.verdict.1),
+            "each run's verdict rules on its own samples".into(),
+            true,
+        ));
+    }
+    if c.modes.0 != c.modes.1 {
+        v.push(row(
+            "peaks of the pdf".into(),
+            c.modes.0.to_string(),
+            c.modes.1.to_string(),
+            "the KDE's modes above the prominence threshold".into(),
+            false,
+        ));
+    }
+    if c.ranking.0 != c.ranking.1 {
+        v.push(row(
+            "sensitivity ranking".into(),
+            c.ranking.0.join(" > "),
+            c.ranking.1.join(" > "),
+            "variables by decreasing |Spearman ρ|".into(),
+            false,
+        ));
+    }
+    v
+}
+
+/// The expectation rows whose outcome differs (matched by id and case); rows in one run
+/// only are listed, not counted.
+fn expectation_changes(a: &RunResult, b: &RunResult) -> Vec<Changed> {
+    let (Some(sa), Some(sb)) = (&a.summary.expectations, &b.summary.expectations) else {
+        let only = |s: &Option<crate::analysis::expect::Scorecard>| s.as_ref().map(|s| s.outcomes.len()).unwrap_or(0);
+        return match (only(&a.summary.expectations), only(&b.summary.expectations)) {
+            (0, 0) => Vec::new(),
+            (x, y) => vec![Changed {
+                case: String::new(),
+                what: "expectations".into(),
+                a: format!("{x} rows"),
+                b: format!("{y} rows"),
+                evidence: "only one of the studies has an `expect:` block".into(),
+                counts: false,
+            }],
+        };
+    };
+    let mut v = Vec::new();
+    for oa in &sa.outcomes {
+        match sb.outcomes.iter().find(|o| o.id == oa.id && o.case == oa.case) {
+            Some(ob) if ob.status != oa.status => v.push(Changed {
+                case: oa.case.clone(),
+                what: format!("expectation `{}` ({})", oa.id, oa.measure),
+                a: format!("{}: {}", oa.status.label(), oa.reproduced),
+                b: format!("{}: {}", ob.status.label(), ob.reproduced),
+                evidence: format!("band {}; {} → {}", oa.band, oa.confidence, ob.confidence),
+                counts: true,
+            }),
+            Some(_) => {}
+            None => v.push(Changed {
+                case: oa.case.clone(),
+                what: format!("expectation `{}`", oa.id),
+                a: oa.status.label().into(),
+                b: "not in B's study".into(),
+                evidence: "the row is in A's study only".into(),
+                counts: false,
+            }),
+        }
+    }
+    for ob in &sb.outcomes {
+        if !sa.outcomes.iter().any(|o| o.id == ob.id && o.case == ob.case) {
+            v.push(Changed {
+                case: ob.case.clone(),
+                what: format!("expectation `{}`", ob.id),
+                a: "not in A's study".into(),
+                b: ob.status.label().into(),
+                evidence: "the row is in B's study only".into(),
+                counts: false,
+            });
+        }
+    }
+    v
+}

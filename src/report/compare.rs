@@ -1,0 +1,595 @@
+//! The comparison of two runs (`wearwork compare`): what it found ([`Comparison`], also
+//! `compare.json`), its page ([`render_comparison`], `templates/compare.html`: pure, no
+//! file read) and its text summary ([`text_summary`]). Every sentence is about the two
+//! runs compared: their folders, studies, tests and numbers; never NaN or ∞ in words.
+
+use super::figures::{OverlayCurve, overlay_figure};
+use super::format::g;
+use super::{ReportError, render_template};
+use crate::analysis::compare::CaseComparison;
+use crate::analysis::twosample::{Shift, TestResult};
+use crate::study::diff::{ChangeKind, KeyChange};
+use serde::Serialize;
+
+/// The embedded comparison page template.
+pub const COMPARE_TEMPLATE: &str = include_str!("../../templates/compare.html");
+
+/// Version of compare.json's layout.
+pub const COMPARE_FORMAT: u32 = 1;
+
+/// One of the two runs: where it is and what made it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunInfo {
+    /// "A" (the reference, first argument) or "B".
+    pub label: String,
+    /// The run folder, as given.
+    pub dir: String,
+    /// The study's name.
+    pub study: String,
+    /// The program version that wrote it (None: no provenance.json).
+    pub version: Option<String>,
+    /// Its git commit (None: not recorded, a folder from before it was).
+    pub git_commit: Option<String>,
+    /// SHA-256 of the study file as given.
+    pub study_sha256: String,
+    /// SHA-256 of the study as run.
+    pub study_as_run_sha256: String,
+    /// When it ran (None: not recorded, e.g. a merged folder).
+    pub date_utc: Option<String>,
+    /// The `--set` overrides as typed.
+    pub overrides: Vec<String>,
+    /// Per case: "name: N samples, design, seed S".
+    pub cases: Vec<String>,
+}
+
+/// One row of the table of what changed.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Changed {
+    /// The case ("" for the whole study).
+    pub case: String,
+    /// What changed ("verdict", "the distribution of W̄", …).
+    pub what: String,
+    /// In run A.
+    pub a: String,
+    /// In run B.
+    pub b: String,
+    /// The evidence: the test and its p-value against its level, or why it is not tested.
+    pub evidence: String,
+    /// Whether it counts as moved (sets the exit code 1): a significant test, a verdict or
+    /// an expectation outcome that changed. Peaks and sensitivity ranking are reported
+    /// without counting.
+    pub counts: bool,
+}
+
+/// Everything `compare` found.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Comparison {
+    /// compare.json's layout ([`COMPARE_FORMAT`]).
+    pub format: u32,
+    /// Run A (the reference).
+    pub a: RunInfo,
+    /// Run B.
+    pub b: RunInfo,
+    /// The family-wise significance level (`--level`).
+    pub level: f64,
+    /// Tests in the family (every case's W̄ tests and regime tests).
+    pub tests: usize,
+    /// The level of each test: level / tests (Bonferroni).
+    pub test_level: f64,
+    /// The response's name and unit on the figure ("W̄ (mW)", or "y").
+    pub response: String,
+    /// The keys of the studies as run that differ (A → B).
+    pub study_diff: Vec<KeyChange>,
+    /// Every case present in both runs, in A's order.
+    pub cases: Vec<CaseComparison>,
+    /// Cases run only in A.
+    pub only_in_a: Vec<String>,
+    /// Cases run only in B.
+    pub only_in_b: Vec<String>,
+    /// What changed (significant tests, verdicts, expectations, peaks, rankings).
+    pub changes: Vec<Changed>,
+    /// True when something counts as moved (exit code 1).
+    pub moved: bool,
+}
+
+/// A number as the page writes it (the report's one formatting: never NaN or ∞).
+pub fn num(x: f64) -> String {
+    g(x)
+}
+
+/// A p-value in words ("0.034", "3.2e-9", "below 1e-300").
+pub fn p_text(p: f64) -> String {
+    if p <= 0.0 {
+        "below 1e-300".into()
+    } else {
+        g(p)
+    }
+}
+
+/// A share as a percentage ("97.5 %").
+fn pct(x: f64) -> String {
+    format!("{} %", g(100.0 * x))
+}
+
+/// A test in words: "Kolmogorov–Smirnov D = 0.55, p = 3.1e-6 (exact)".
+pub fn test_text(t: &TestResult) -> String {
+    let stat = match t.test.as_str() {
+        "Kolmogorov–Smirnov" => "D",
+        "Wilcoxon signed-rank" => "W⁺",
+        "McNemar" => "min(b, c)",
+        _ => "z",
+    };
+    format!(
+        "{} {stat} = {}, p = {} ({})",
+        t.test,
+        g(t.statistic),
+        p_text(t.p_value),
+        t.method
+    )
+}
+
+fn signed(x: f64) -> String {
+    if x > 0.0 {
+        format!("+{}", g(x))
+    } else {
+        g(x)
+    }
+}
+
+/// A shift in words: "q50 +1.2 mW (95 % interval 0.8 to 1.6)".
+pub fn shift_text(s: &Shift, unit: &str) -> String {
+    let u = if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
+    };
+    format!(
+        "{} {}{u} (95 % interval {} to {})",
+        s.statistic,
+        signed(s.shift),
+        g(s.lo),
+        g(s.hi)
+    )
+}
+
+#[derive(Serialize)]
+struct TestRow {
+    what: String,
+    test: String,
+    statistic: String,
+    p: String,
+    method: String,
+    significant: bool,
+}
+
+#[derive(Serialize)]
+struct ShiftRow {
+    statistic: String,
+    a: String,
+    b: String,
+    shift: String,
+    interval: String,
+    excludes_zero: bool,
+}
+
+#[derive(Serialize)]
+struct RegimeRow {
+    regime: String,
+    a: String,
+    b: String,
+    test: String,
+}
+
+#[derive(Serialize)]
+struct CaseView {
+    name: String,
+    figure: String,
+    caption: String,
+    samples: String,
+    pairing: String,
+    tests: Vec<TestRow>,
+    shifts: Vec<ShiftRow>,
+    paired_shifts: Vec<ShiftRow>,
+    regimes: Vec<RegimeRow>,
+    verdict: String,
+    peaks: String,
+    ranking: String,
+}
+
+#[derive(Serialize)]
+struct RunView {
+    label: String,
+    dir: String,
+    study: String,
+    version: String,
+    commit: String,
+    sha: String,
+    sha_as_run: String,
+    date: String,
+    overrides: String,
+    cases: String,
+}
+
+#[derive(Serialize)]
+struct DiffRow {
+    path: String,
+    kind: String,
+    old: String,
+    new: String,
+}
+
+#[derive(Serialize)]
+struct View {
+    title: String,
+    headline: String,
+    moved: bool,
+    rule: String,
+    runs: Vec<RunView>,
+    diff: Vec<DiffRow>,
+    diff_sentence: String,
+    changes: Vec<Changed>,
+    cases: Vec<CaseView>,
+    only: String,
+}
+
+fn run_view(r: &RunInfo) -> RunView {
+    let unknown = |o: &Option<String>, what: &str| o.clone().unwrap_or_else(|| format!("not recorded ({what})"));
+    RunView {
+        label: r.label.clone(),
+        dir: r.dir.clone(),
+        study: r.study.clone(),
+        version: unknown(&r.version, "no provenance.json"),
+        commit: unknown(&r.git_commit, "written before commits were recorded"),
+        sha: r.study_sha256.clone(),
+        sha_as_run: r.study_as_run_sha256.clone(),
+        date: unknown(&r.date_utc, "a merged folder"),
+        overrides: if r.overrides.is_empty() {
+            "none".into()
+        } else {
+            r.overrides.join(" ")
+        },
+        cases: r.cases.join("; "),
+    }
+}
+
+fn shift_rows(v: &[Shift]) -> Vec<ShiftRow> {
+    v.iter()
+        .map(|s| ShiftRow {
+            statistic: match s.statistic.as_str() {
+                "q05" => "5 % quantile".into(),
+                "q50" => "median".into(),
+                "q95" => "95 % quantile".into(),
+                o => o.to_string(),
+            },
+            a: g(s.a),
+            b: g(s.b),
+            shift: signed(s.shift),
+            interval: format!("{} to {}", g(s.lo), g(s.hi)),
+            excludes_zero: s.lo > 0.0 || s.hi < 0.0,
+        })
+        .collect()
+}
+
+/// The pairing of a case in words.
+pub fn pairing_text(c: &CaseComparison) -> String {
+    if c.pairing.paired {
+        format!(
+            "Paired: {}. The per-sample differences are tested (Wilcoxon signed-rank) and resampled together; the Kolmogorov–Smirnov test ignores the pairing.",
+            c.pairing.reason
+        )
+    } else {
+        format!(
+            "Not paired: {}. The runs are compared as two independent samples.",
+            c.pairing.reason
+        )
+    }
+}
+
+fn verdict_words(v: &str) -> String {
+    crate::analysis::verdict::verdict_words(v)
+}
+
+fn case_view(c: &CaseComparison, cmp: &Comparison) -> CaseView {
+    let unit = if cmp.response.ends_with("(mW)") {
+        "mW"
+    } else {
+        ""
+    };
+    let median = |v: &[Shift], pick: fn(&Shift) -> f64| {
+        v.iter()
+            .find(|s| s.statistic == "q50")
+            .map(pick)
+            .unwrap_or(f64::NAN)
+    };
+    let la = format!("A: {}", cmp.a.dir);
+    let lb = format!("B: {}", cmp.b.dir);
+    let figure = overlay_figure(
+        OverlayCurve {
+            label: &la,
+            x: &c.kde.0.x,
+            y: &c.kde.0.y,
+            median: median(&c.shifts, |s| s.a),
+        },
+        OverlayCurve {
+            label: &lb,
+            x: &c.kde.1.x,
+            y: &c.kde.1.y,
+            median: median(&c.shifts, |s| s.b),
+        },
+        &cmp.response,
+    );
+    let tests = c
+        .tests()
+        .into_iter()
+        .map(|(what, t)| TestRow {
+            what,
+            test: t.test.clone(),
+            statistic: g(t.statistic),
+            p: p_text(t.p_value),
+            method: t.method.clone(),
+            significant: t.p_value < cmp.test_level,
+        })
+        .collect();
+    let regimes = c
+        .regimes
+        .iter()
+        .map(|r| RegimeRow {
+            regime: r.regime.replace('_', " "),
+            a: pct(r.a),
+            b: pct(r.b),
+            test: r
+                .test
+                .as_ref()
+                .map(|t| format!("{}: p = {}", t.test, p_text(t.p_value)))
+                .unwrap_or_else(|| "not tested".into()),
+        })
+        .collect();
+    let peaks = |v: &[f64]| {
+        if v.is_empty() {
+            "none".to_string()
+        } else {
+            v.iter().map(|x| g(*x)).collect::<Vec<_>>().join(", ")
+        }
+    };
+    let u = if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
+    };
+    CaseView {
+        name: c.case.clone(),
+        figure,
+        caption: format!(
+            "Case {}: the smoothed probability density (KDE, each run's own bandwidth) of {} in run A ({} samples) and run B ({} samples), each run's median dashed.",
+            c.case, cmp.response, c.samples.0, c.samples.1
+        ),
+        samples: format!(
+            "{} successful samples in A ({} failed), {} in B ({} failed).",
+            c.samples.0, c.failed.0, c.samples.1, c.failed.1
+        ),
+        pairing: pairing_text(c),
+        tests,
+        shifts: shift_rows(&c.shifts),
+        paired_shifts: shift_rows(&c.paired_shifts),
+        regimes,
+        verdict: if c.verdict.0 == c.verdict.1 {
+            format!("{} in both runs", verdict_words(&c.verdict.0))
+        } else {
+            format!(
+                "{} in A, {} in B",
+                verdict_words(&c.verdict.0),
+                verdict_words(&c.verdict.1)
+            )
+        },
+        peaks: format!(
+            "{} peak{} in A (at {}{u}), {} in B (at {}{u})",
+            c.modes.0,
+            if c.modes.0 == 1 { "" } else { "s" },
+            peaks(&c.peaks.0),
+            c.modes.1,
+            peaks(&c.peaks.1)
+        ),
+        ranking: format!(
+            "by |Spearman ρ|: A {}; B {}",
+            list_or_none(&c.ranking.0),
+            list_or_none(&c.ranking.1)
+        ),
+    }
+}
+
+fn list_or_none(v: &[String]) -> String {
+    if v.is_empty() {
+        "none".into()
+    } else {
+        v.join(" > ")
+    }
+}
+
+/// The rule of the gate in words.
+pub fn rule_text(c: &Comparison) -> String {
+    format!(
+        "Level {} over {} test{} (Bonferroni: each test at {}); something moved when a test is significant at that level, a verdict changed, or an expectation's outcome changed. Peaks and the sensitivity ranking are reported, not counted; the 95 % intervals of the shifts are percentile-bootstrap intervals ({} resamples), descriptive.",
+        g(c.level),
+        c.tests,
+        if c.tests == 1 { "" } else { "s" },
+        g(c.test_level),
+        crate::analysis::compare::SHIFT_RESAMPLES
+    )
+}
+
+/// The headline: whether something moved.
+pub fn headline(c: &Comparison) -> String {
+    let n = c.changes.iter().filter(|x| x.counts).count();
+    if c.moved {
+        format!(
+            "Something moved: {n} change{} significant at level {} (exit code 1).",
+            if n == 1 { " is" } else { "s are" },
+            g(c.level)
+        )
+    } else {
+        format!(
+            "Nothing moved at level {}: no test is significant, no verdict and no expectation outcome changed (exit code 0).",
+            g(c.level)
+        )
+    }
+}
+
+fn diff_kind(k: ChangeKind) -> &'static str {
+    match k {
+        ChangeKind::Changed => "changed",
+        ChangeKind::Added => "added in B",
+        ChangeKind::Removed => "removed in B",
+    }
+}
+
+/// The comparison page, as HTML (self-contained, inline SVG).
+pub fn render_comparison(c: &Comparison) -> Result<String, ReportError> {
+    let view = View {
+        title: format!("Comparison of {} and {}", c.a.dir, c.b.dir),
+        headline: headline(c),
+        moved: c.moved,
+        rule: rule_text(c),
+        runs: vec![run_view(&c.a), run_view(&c.b)],
+        diff: c
+            .study_diff
+            .iter()
+            .map(|d| DiffRow {
+                path: d.path.clone(),
+                kind: diff_kind(d.kind).into(),
+                old: d.old.clone().unwrap_or_else(|| "–".into()),
+                new: d.new.clone().unwrap_or_else(|| "–".into()),
+            })
+            .collect(),
+        diff_sentence: match c.study_diff.len() {
+            0 => "The two studies as run are identical (every key, defaults included).".into(),
+            1 => "One key of the studies as run differs:".into(),
+            n => format!("{n} keys of the studies as run differ:"),
+        },
+        changes: c.changes.clone(),
+        cases: c.cases.iter().map(|x| case_view(x, c)).collect(),
+        only: only_text(c),
+    };
+    render_template("comparison template", "compare.html", COMPARE_TEMPLATE, &view)
+}
+
+fn only_text(c: &Comparison) -> String {
+    let mut s = Vec::new();
+    if !c.only_in_a.is_empty() {
+        s.push(format!("Only in A (not compared): {}.", c.only_in_a.join(", ")));
+    }
+    if !c.only_in_b.is_empty() {
+        s.push(format!("Only in B (not compared): {}.", c.only_in_b.join(", ")));
+    }
+    s.join(" ")
+}
+
+/// The text summary `compare` prints.
+pub fn text_summary(c: &Comparison) -> String {
+    let mut o = String::new();
+    let unit = if c.response.ends_with("(mW)") { "mW" } else { "" };
+    for r in [&c.a, &c.b] {
+        o += &format!(
+            "{}: {} (study `{}`, wearwork {}, commit {}, run {})\n",
+            r.label,
+            r.dir,
+            r.study,
+            r.version.as_deref().unwrap_or("?"),
+            r.git_commit.as_deref().unwrap_or("not recorded"),
+            r.date_utc.as_deref().unwrap_or("date not recorded")
+        );
+    }
+    match c.study_diff.len() {
+        0 => o += "study as run: identical\n",
+        n => {
+            o += &format!("study as run: {n} key{} differ{}\n", if n == 1 { "" } else { "s" }, if n == 1 { "s" } else { "" });
+            for d in &c.study_diff {
+                o += &format!(
+                    "  {}: {} → {}\n",
+                    d.path,
+                    d.old.as_deref().unwrap_or("(absent)"),
+                    d.new.as_deref().unwrap_or("(absent)")
+                );
+            }
+        }
+    }
+    o += &format!(
+        "level {} over {} tests (Bonferroni: each at {})\n",
+        g(c.level),
+        c.tests,
+        g(c.test_level)
+    );
+    for k in &c.cases {
+        o += &format!(
+            "case {}: {} and {} samples; {}\n",
+            k.case,
+            k.samples.0,
+            k.samples.1,
+            if k.pairing.paired {
+                format!("paired ({})", k.pairing.reason)
+            } else {
+                format!("not paired ({})", k.pairing.reason)
+            }
+        );
+        for (what, t) in k.tests() {
+            o += &format!(
+                "  {what}: {}{}\n",
+                test_text(t),
+                if t.p_value < c.test_level {
+                    " — significant"
+                } else {
+                    ""
+                }
+            );
+        }
+        let shifts = if k.paired_shifts.is_empty() {
+            &k.shifts
+        } else {
+            &k.paired_shifts
+        };
+        if !shifts.is_empty() {
+            o += &format!(
+                "  shifts B − A ({}): {}\n",
+                if k.paired_shifts.is_empty() {
+                    "independent bootstrap"
+                } else {
+                    "paired bootstrap"
+                },
+                shifts
+                    .iter()
+                    .map(|s| shift_text(s, unit))
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            );
+        }
+        o += &format!(
+            "  verdict: {} → {}\n",
+            verdict_words(&k.verdict.0),
+            verdict_words(&k.verdict.1)
+        );
+    }
+    if !c.only_in_a.is_empty() || !c.only_in_b.is_empty() {
+        o += &format!("{}\n", only_text(c));
+    }
+    if c.changes.is_empty() {
+        o += "changed: nothing\n";
+    } else {
+        o += "changed:\n";
+        for x in &c.changes {
+            o += &format!(
+                "  {}{}: {} → {} ({}){}\n",
+                if x.case.is_empty() {
+                    String::new()
+                } else {
+                    format!("{}: ", x.case)
+                },
+                x.what,
+                x.a,
+                x.b,
+                x.evidence,
+                if x.counts { "" } else { " [reported, not counted]" }
+            );
+        }
+    }
+    o += &format!("{}\n", headline(c));
+    o
+}
