@@ -323,3 +323,69 @@ fn expectation_changes(a: &RunResult, b: &RunResult) -> Vec<Changed> {
     }
     v
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::{AnalysisSettings, Samples, analyse};
+
+    /// Samples of one variable `x` with responses `y`, every one rubbing.
+    fn samples(x: &[f64], y: &[f64]) -> Samples {
+        Samples {
+            index: (0..x.len() as u64).collect(),
+            names: vec!["x".into()],
+            inputs: vec![x.to_vec()],
+            e: None,
+            response: y.to_vec(),
+            regimes: Some(vec!["rubbing".into(); x.len()]),
+            failed: 0,
+            first_error: None,
+        }
+    }
+
+    #[test]
+    fn a_verdict_change_counts_and_a_peak_change_is_reported() {
+        let st = AnalysisSettings {
+            bootstrap: 50,
+            dip_simulations: 50,
+            ..Default::default()
+        };
+        let x: Vec<f64> = (0..120).map(|i| (i as f64 * 0.618_034).fract()).collect();
+        // A: one narrow peak; B: the same inputs, two far-apart peaks (x < 0.5 low, else high)
+        let ya: Vec<f64> = x.iter().map(|v| 100.0 + v).collect();
+        let yb: Vec<f64> = x
+            .iter()
+            .map(|v| if *v < 0.5 { 50.0 + v } else { 400.0 + v })
+            .collect();
+        let (sa, sb) = (samples(&x, &ya), samples(&x, &yb));
+        let (aa, ab) = (analyse(&st, &sa, None), analyse(&st, &sb, None));
+        assert_ne!(aa.verdict, ab.verdict, "{} {}", aa.verdict, ab.verdict);
+        let side = |s, a| Side {
+            samples: s,
+            analysis: a,
+            design: "mc",
+            seed: 1,
+        };
+        let c = compare_case("k", side(&sa, &aa), side(&sb, &ab), 0);
+        assert!(c.pairing.paired, "{:?}", c.pairing);
+        assert_eq!(c.pairing.shared, 120);
+        let rows = case_changes(&c, 0.01, " mW");
+        let what: Vec<(&str, bool)> = rows.iter().map(|r| (r.what.as_str(), r.counts)).collect();
+        assert!(what.contains(&("verdict", true)), "{what:?}");
+        assert!(what.contains(&("the distribution of W̄", true)), "{what:?}");
+        assert!(what.contains(&("peaks of the pdf", false)), "{what:?}");
+        // the regime did not change: McNemar with no discordant pair, not listed
+        assert!(!what.iter().any(|w| w.0.starts_with("the share")), "{what:?}");
+        // another seed: not paired, no paired test
+        let other = Side { seed: 2, ..side(&sb, &ab) };
+        let u = compare_case("k", side(&sa, &aa), other, 0);
+        assert!(!u.pairing.paired && u.paired_test.is_none());
+        assert_eq!(u.pairing.reason, "the seeds differ (1 and 2)");
+        // one input changed: not paired, and the reason names it
+        let mut moved = sb.clone();
+        moved.inputs[0][7] += 1.0;
+        let p = compare_case("k", side(&sa, &aa), side(&moved, &ab), 0);
+        assert!(!p.pairing.paired);
+        assert!(p.pairing.reason.starts_with("the inputs differ: sample 7 has x"), "{}", p.pairing.reason);
+    }
+}

@@ -185,11 +185,11 @@ cases:
     fn the_known_pair_lists_exactly_its_changes() {
         let a = load(BASE);
         let b = load(
-            &BASE
+            &(BASE
                 .replace("  mu: 0.2\n", "  mu: 0.3\n")
                 .replace("{min: 15.65, max: 16.15}", "{min: 15.65, max: 16.25}")
                 .replace("    random:\n", "    description: second\n    random:\n")
-                + "  - name: c2\n    random:\n      f: {uniform: {min: 15.0, max: 16.0}}\n",
+                + "  - name: c2\n    random:\n      f: {uniform: {min: 15.0, max: 16.0}}\n"),
         );
         let d = diff(&a, &b);
         let paths: Vec<&str> = d.iter().map(|c| c.path.as_str()).collect();
@@ -203,8 +203,12 @@ cases:
             ],
             "{d:#?}"
         );
-        assert_eq!(d[0].kind, ChangeKind::Added);
-        assert_eq!(d[0].new.as_deref(), Some("\"second\""));
+        // a case's description defaults to the empty text: a change, not an addition
+        assert_eq!(d[0].kind, ChangeKind::Changed);
+        assert_eq!(
+            (d[0].old.as_deref(), d[0].new.as_deref()),
+            (Some("\"\""), Some("\"second\""))
+        );
         assert_eq!(d[1].kind, ChangeKind::Changed);
         assert_eq!(
             (d[1].old.as_deref(), d[1].new.as_deref()),

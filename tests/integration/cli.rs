@@ -893,6 +893,11 @@ fn a_bad_command_line_value_is_exit_2_in_every_command() {
             "--history-from",
         ),
         ("init", vec!["init", "--basis", "table"], "'table'"),
+        (
+            "compare",
+            vec!["compare", &out, &out, "--level", "1.5"],
+            "--level",
+        ),
     ];
     let covered: Vec<&str> = cases.iter().map(|c| c.0).collect();
     for c in subcommands() {

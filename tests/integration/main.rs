@@ -5,6 +5,7 @@ mod as_run;
 mod bad_studies;
 mod calibrate;
 mod cli;
+mod compare;
 mod data;
 mod expect;
 mod faults;
