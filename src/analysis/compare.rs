@@ -133,7 +133,10 @@ pub fn pairing(a: Side, b: Side) -> (Pairing, Vec<(usize, usize)>) {
         )
     };
     if a.design != b.design {
-        return no(format!("the designs differ ({} and {})", a.design, b.design));
+        return no(format!(
+            "the designs differ ({} and {})",
+            a.design, b.design
+        ));
     }
     if a.seed != b.seed {
         return no(format!("the seeds differ ({} and {})", a.seed, b.seed));
@@ -219,14 +222,8 @@ pub fn compare_case(case: &str, a: Side, b: Side, seed: u64) -> CaseComparison {
         let yb: Vec<f64> = pos.iter().map(|&(_, j)| sb.response[j]).collect();
         let d: Vec<f64> = ya.iter().zip(&yb).map(|(x, y)| y - x).collect();
         paired_test = twosample::wilcoxon_signed_rank(&d);
-        paired_shifts = twosample::quantile_shifts(
-            &ya,
-            &yb,
-            true,
-            SHIFT_RESAMPLES,
-            SHIFT_COVERAGE,
-            seed,
-        );
+        paired_shifts =
+            twosample::quantile_shifts(&ya, &yb, true, SHIFT_RESAMPLES, SHIFT_COVERAGE, seed);
     }
     let regimes = match (&sa.regimes, &sb.regimes) {
         (Some(ra), Some(rb)) => super::REGIMES

@@ -148,7 +148,8 @@ pub fn ks_2samp(a: &[f64], b: &[f64]) -> Option<TestResult> {
 /// From (i, j) the path steps to (i+1, j) with probability (n−i)/(n−i+m−j) (draws without
 /// replacement), so every path has probability 1/C(n+m, n).
 fn ks_exact_sf(n: usize, m: usize, c: u128) -> f64 {
-    let outside = |i: usize, j: usize| (i as i128 * m as i128 - j as i128 * n as i128).unsigned_abs() >= c;
+    let outside =
+        |i: usize, j: usize| (i as i128 * m as i128 - j as i128 * n as i128).unsigned_abs() >= c;
     let mut prev = vec![0.0f64; m + 1];
     let mut cur = vec![0.0f64; m + 1];
     let mut exit = 0.0;
@@ -457,7 +458,6 @@ pub fn bonferroni(level: f64, tests: usize) -> f64 {
 mod tests {
     use super::*;
 
-
     // the reference values (scipy 1.17.1; the calls are in the comments of the tests)
     const SCIPY_KS_D: f64 = 0.625;
     const SCIPY_KS_P: f64 = 0.0005637012776007944;
@@ -552,7 +552,10 @@ mod tests {
         }
         for c in 1..=20i64 {
             let share = ds.iter().filter(|&&d| d >= c).count() as f64 / ds.len() as f64;
-            assert!((ks_exact_sf(n, m, c as u128) - share).abs() < 1e-12, "c {c}");
+            assert!(
+                (ks_exact_sf(n, m, c as u128) - share).abs() < 1e-12,
+                "c {c}"
+            );
         }
     }
 
@@ -594,14 +597,19 @@ mod tests {
 
     #[test]
     fn shifts_are_deterministic_and_cover_a_known_shift() {
-        let a: Vec<f64> = (0..200).map(|i| (i as f64 * 0.618).fract() * 10.0).collect();
+        let a: Vec<f64> = (0..200)
+            .map(|i| (i as f64 * 0.618).fract() * 10.0)
+            .collect();
         let b: Vec<f64> = a.iter().map(|x| x + 2.0).collect();
         let p = quantile_shifts(&a, &b, true, 300, 0.95, 4);
         assert_eq!(p, quantile_shifts(&a, &b, true, 300, 0.95, 4));
         // paired with an exact shift of 2: every resample shifts by 2 (rounding aside)
         for s in &p {
             assert!((s.shift - 2.0).abs() < 1e-9, "{s:?}");
-            assert!((s.lo - 2.0).abs() < 1e-9 && (s.hi - 2.0).abs() < 1e-9, "{s:?}");
+            assert!(
+                (s.lo - 2.0).abs() < 1e-9 && (s.hi - 2.0).abs() < 1e-9,
+                "{s:?}"
+            );
         }
         // unpaired: the interval is wider but still holds the shift
         let u = quantile_shifts(&a, &b, false, 300, 0.95, 4);

@@ -15,7 +15,10 @@
 //! compared case; each is held at `--level / tests` (Bonferroni: the chance that any test
 //! of two runs of one model flags a change is at most `--level`). Something moved — exit
 //! code 1 — when a test is significant at that level, a case's verdict changed, or an
-//! expectation's outcome changed. Exit 0 otherwise. Peaks and sensitivity ranking changes
+//! expectation's confident outcome changed (reproduced, not reproduced, known failure,
+//! unexpected pass: the outcomes `regress` gates on; a change to or from "fragile" or
+//! "not evaluated" is listed, not counted — one of the runs cannot tell). Exit 0
+//! otherwise. Peaks and sensitivity ranking changes
 //! are listed, not counted (they follow the pdf, which the tests judge, and rank orders
 //! of weak variables swap by chance). Bad input (not a run folder, a shard, no case in
 //! common, `--out` a run folder) is exit 2. The page (`index.html`) and `compare.json`
@@ -27,8 +30,8 @@ use super::error::json_text;
 use crate::analysis::compare::{CaseComparison, Side, compare_case};
 use crate::analysis::twosample::bonferroni;
 use crate::report::compare::{
-    COMPARE_FORMAT, Changed, Comparison, RunInfo, num as g, p_text, render_comparison,
-    test_text, text_summary,
+    COMPARE_FORMAT, Changed, Comparison, RunInfo, num as g, p_text, render_comparison, test_text,
+    text_summary,
 };
 use crate::runner::{self, RunResult};
 use std::io::Write;
@@ -128,7 +131,8 @@ pub fn compare(
     dir_b: &str,
     level: f64,
 ) -> Result<Comparison, AppError> {
-    let names = |r: &RunResult| -> Vec<String> { r.cases.iter().map(|c| c.id.case.clone()).collect() };
+    let names =
+        |r: &RunResult| -> Vec<String> { r.cases.iter().map(|c| c.id.case.clone()).collect() };
     let (na, nb) = (names(a), names(b));
     let mut cases = Vec::new();
     for ca in &a.cases {
@@ -215,7 +219,11 @@ fn case_changes(c: &CaseComparison, test_level: f64, unit: &str) -> Vec<Changed>
         if t.p_value >= test_level {
             continue;
         }
-        let (a, b) = match c.regimes.iter().find(|r| what.ends_with(&r.regime.replace('_', " "))) {
+        let (a, b) = match c
+            .regimes
+            .iter()
+            .find(|r| what.ends_with(&r.regime.replace('_', " ")))
+        {
             Some(r) if what.starts_with("the share of") => (
                 format!("{} %", g(100.0 * r.a)),
                 format!("{} %", g(100.0 * r.b)),
@@ -270,11 +278,20 @@ fn case_changes(c: &CaseComparison, test_level: f64, unit: &str) -> Vec<Changed>
     v
 }
 
+/// Whether an expectation's outcome is a confident one (the outcomes `regress` gates on):
+/// not fragile, and evaluated.
+fn confident(s: crate::analysis::expect::Status) -> bool {
+    use crate::analysis::expect::Status;
+    !matches!(s, Status::Fragile | Status::NotEvaluated)
+}
+
 /// The expectation rows whose outcome differs (matched by id and case); rows in one run
 /// only are listed, not counted.
 fn expectation_changes(a: &RunResult, b: &RunResult) -> Vec<Changed> {
     let (Some(sa), Some(sb)) = (&a.summary.expectations, &b.summary.expectations) else {
-        let only = |s: &Option<crate::analysis::expect::Scorecard>| s.as_ref().map(|s| s.outcomes.len()).unwrap_or(0);
+        let only = |s: &Option<crate::analysis::expect::Scorecard>| {
+            s.as_ref().map(|s| s.outcomes.len()).unwrap_or(0)
+        };
         return match (only(&a.summary.expectations), only(&b.summary.expectations)) {
             (0, 0) => Vec::new(),
             (x, y) => vec![Changed {
@@ -289,15 +306,32 @@ fn expectation_changes(a: &RunResult, b: &RunResult) -> Vec<Changed> {
     };
     let mut v = Vec::new();
     for oa in &sa.outcomes {
-        match sb.outcomes.iter().find(|o| o.id == oa.id && o.case == oa.case) {
-            Some(ob) if ob.status != oa.status => v.push(Changed {
-                case: oa.case.clone(),
-                what: format!("expectation `{}` ({})", oa.id, oa.measure),
-                a: format!("{}: {}", oa.status.label(), oa.reproduced),
-                b: format!("{}: {}", ob.status.label(), ob.reproduced),
-                evidence: format!("band {}; {} → {}", oa.band, oa.confidence, ob.confidence),
-                counts: true,
-            }),
+        match sb
+            .outcomes
+            .iter()
+            .find(|o| o.id == oa.id && o.case == oa.case)
+        {
+            Some(ob) if ob.status != oa.status => {
+                let counts = confident(oa.status) && confident(ob.status);
+                v.push(Changed {
+                    case: oa.case.clone(),
+                    what: format!("expectation `{}` ({})", oa.id, oa.measure),
+                    a: format!("{}: {}", oa.status.label(), oa.reproduced),
+                    b: format!("{}: {}", ob.status.label(), ob.reproduced),
+                    evidence: format!(
+                        "band {}; {} → {}{}",
+                        oa.band,
+                        oa.confidence,
+                        ob.confidence,
+                        if counts {
+                            ""
+                        } else {
+                            "; a fragile or unevaluated outcome is not a confident change"
+                        }
+                    ),
+                    counts,
+                })
+            }
             Some(_) => {}
             None => v.push(Changed {
                 case: oa.case.clone(),
@@ -310,7 +344,11 @@ fn expectation_changes(a: &RunResult, b: &RunResult) -> Vec<Changed> {
         }
     }
     for ob in &sb.outcomes {
-        if !sa.outcomes.iter().any(|o| o.id == ob.id && o.case == ob.case) {
+        if !sa
+            .outcomes
+            .iter()
+            .any(|o| o.id == ob.id && o.case == ob.case)
+        {
             v.push(Changed {
                 case: ob.case.clone(),
                 what: format!("expectation `{}`", ob.id),
@@ -375,9 +413,15 @@ mod tests {
         assert!(what.contains(&("the distribution of W̄", true)), "{what:?}");
         assert!(what.contains(&("peaks of the pdf", false)), "{what:?}");
         // the regime did not change: McNemar with no discordant pair, not listed
-        assert!(!what.iter().any(|w| w.0.starts_with("the share")), "{what:?}");
+        assert!(
+            !what.iter().any(|w| w.0.starts_with("the share")),
+            "{what:?}"
+        );
         // another seed: not paired, no paired test
-        let other = Side { seed: 2, ..side(&sb, &ab) };
+        let other = Side {
+            seed: 2,
+            ..side(&sb, &ab)
+        };
         let u = compare_case("k", side(&sa, &aa), other, 0);
         assert!(!u.pairing.paired && u.paired_test.is_none());
         assert_eq!(u.pairing.reason, "the seeds differ (1 and 2)");
@@ -386,6 +430,12 @@ mod tests {
         moved.inputs[0][7] += 1.0;
         let p = compare_case("k", side(&sa, &aa), side(&moved, &ab), 0);
         assert!(!p.pairing.paired);
-        assert!(p.pairing.reason.starts_with("the inputs differ: sample 7 has x"), "{}", p.pairing.reason);
+        assert!(
+            p.pairing
+                .reason
+                .starts_with("the inputs differ: sample 7 has x"),
+            "{}",
+            p.pairing.reason
+        );
     }
 }

@@ -129,11 +129,7 @@ pub fn test_text(t: &TestResult) -> String {
 }
 
 fn signed(x: f64) -> String {
-    if x > 0.0 {
-        format!("+{}", g(x))
-    } else {
-        g(x)
-    }
+    if x > 0.0 { format!("+{}", g(x)) } else { g(x) }
 }
 
 /// A shift in words: "q50 +1.2 mW (95 % interval 0.8 to 1.6)".
@@ -221,6 +217,7 @@ struct DiffRow {
 #[derive(Serialize)]
 struct View {
     title: String,
+    response: String,
     headline: String,
     moved: bool,
     rule: String,
@@ -233,7 +230,10 @@ struct View {
 }
 
 fn run_view(r: &RunInfo) -> RunView {
-    let unknown = |o: &Option<String>, what: &str| o.clone().unwrap_or_else(|| format!("not recorded ({what})"));
+    let unknown = |o: &Option<String>, what: &str| {
+        o.clone()
+            .unwrap_or_else(|| format!("not recorded ({what})"))
+    };
     RunView {
         label: r.label.clone(),
         dir: r.dir.clone(),
@@ -408,7 +408,7 @@ fn list_or_none(v: &[String]) -> String {
 /// The rule of the gate in words.
 pub fn rule_text(c: &Comparison) -> String {
     format!(
-        "Level {} over {} test{} (Bonferroni: each test at {}); something moved when a test is significant at that level, a verdict changed, or an expectation's outcome changed. Peaks and the sensitivity ranking are reported, not counted; the 95 % intervals of the shifts are percentile-bootstrap intervals ({} resamples), descriptive.",
+        "Level {} over {} test{} (Bonferroni: each test at {}); something moved when a test is significant at that level, a verdict changed, or an expectation's confident outcome changed (reproduced, not reproduced, known failure, unexpected pass; a change to or from fragile or not evaluated is listed, not counted). Peaks and the sensitivity ranking are reported, not counted; the 95 % intervals of the shifts are percentile-bootstrap intervals ({} resamples), descriptive.",
         g(c.level),
         c.tests,
         if c.tests == 1 { "" } else { "s" },
@@ -422,13 +422,13 @@ pub fn headline(c: &Comparison) -> String {
     let n = c.changes.iter().filter(|x| x.counts).count();
     if c.moved {
         format!(
-            "Something moved: {n} change{} significant at level {} (exit code 1).",
-            if n == 1 { " is" } else { "s are" },
-            g(c.level)
+            "Something moved at level {}: {n} change{} (a significant test, a verdict or a confident expectation outcome; exit code 1).",
+            g(c.level),
+            if n == 1 { "" } else { "s" },
         )
     } else {
         format!(
-            "Nothing moved at level {}: no test is significant, no verdict and no expectation outcome changed (exit code 0).",
+            "Nothing moved at level {}: no test is significant, no verdict and no confident expectation outcome changed (exit code 0).",
             g(c.level)
         )
     }
@@ -446,6 +446,7 @@ fn diff_kind(k: ChangeKind) -> &'static str {
 pub fn render_comparison(c: &Comparison) -> Result<String, ReportError> {
     let view = View {
         title: format!("Comparison of {} and {}", c.a.dir, c.b.dir),
+        response: c.response.clone(),
         headline: headline(c),
         moved: c.moved,
         rule: rule_text(c),
@@ -469,16 +470,27 @@ pub fn render_comparison(c: &Comparison) -> Result<String, ReportError> {
         cases: c.cases.iter().map(|x| case_view(x, c)).collect(),
         only: only_text(c),
     };
-    render_template("comparison template", "compare.html", COMPARE_TEMPLATE, &view)
+    render_template(
+        "comparison template",
+        "compare.html",
+        COMPARE_TEMPLATE,
+        &view,
+    )
 }
 
 fn only_text(c: &Comparison) -> String {
     let mut s = Vec::new();
     if !c.only_in_a.is_empty() {
-        s.push(format!("Only in A (not compared): {}.", c.only_in_a.join(", ")));
+        s.push(format!(
+            "Only in A (not compared): {}.",
+            c.only_in_a.join(", ")
+        ));
     }
     if !c.only_in_b.is_empty() {
-        s.push(format!("Only in B (not compared): {}.", c.only_in_b.join(", ")));
+        s.push(format!(
+            "Only in B (not compared): {}.",
+            c.only_in_b.join(", ")
+        ));
     }
     s.join(" ")
 }
@@ -486,7 +498,11 @@ fn only_text(c: &Comparison) -> String {
 /// The text summary `compare` prints.
 pub fn text_summary(c: &Comparison) -> String {
     let mut o = String::new();
-    let unit = if c.response.ends_with("(mW)") { "mW" } else { "" };
+    let unit = if c.response.ends_with("(mW)") {
+        "mW"
+    } else {
+        ""
+    };
     for r in [&c.a, &c.b] {
         o += &format!(
             "{}: {} (study `{}`, wearwork {}, commit {}, run {})\n",
@@ -501,7 +517,11 @@ pub fn text_summary(c: &Comparison) -> String {
     match c.study_diff.len() {
         0 => o += "study as run: identical\n",
         n => {
-            o += &format!("study as run: {n} key{} differ{}\n", if n == 1 { "" } else { "s" }, if n == 1 { "s" } else { "" });
+            o += &format!(
+                "study as run: {n} key{} differ{}\n",
+                if n == 1 { "" } else { "s" },
+                if n == 1 { "s" } else { "" }
+            );
             for d in &c.study_diff {
                 o += &format!(
                     "  {}: {} → {}\n",
@@ -586,7 +606,11 @@ pub fn text_summary(c: &Comparison) -> String {
                 x.a,
                 x.b,
                 x.evidence,
-                if x.counts { "" } else { " [reported, not counted]" }
+                if x.counts {
+                    ""
+                } else {
+                    " [reported, not counted]"
+                }
             );
         }
     }

@@ -173,11 +173,10 @@ cases:
         let a = load(BASE);
         assert!(diff(&a, &a).is_empty());
         // the same values written differently (2.4e6 as 2400000, a key in another order)
-        let b = load(
-            &BASE
-                .replace("kc: 2.4e6", "kc: 2400000")
-                .replace("  kc: 2400000\n  gap: 0.925e-3\n", "  gap: 0.925e-3\n  kc: 2400000\n"),
-        );
+        let b = load(&BASE.replace("kc: 2.4e6", "kc: 2400000").replace(
+            "  kc: 2400000\n  gap: 0.925e-3\n",
+            "  gap: 0.925e-3\n  kc: 2400000\n",
+        ));
         assert!(diff(&a, &b).is_empty(), "{:?}", diff(&a, &b));
     }
 

@@ -40,7 +40,10 @@ fn svgs(html: &str) -> Vec<&str> {
 fn check_page(dir: &str) -> String {
     let html = read(Path::new(dir).join("index.html"));
     assert!(html.starts_with("<!DOCTYPE html>"));
-    assert!(!html.contains("NaN") && !html.contains("inf "), "NaN in the page");
+    assert!(
+        !html.contains("NaN") && !html.contains("inf "),
+        "NaN in the page"
+    );
     let figures = svgs(&html);
     assert!(!figures.is_empty(), "no figure");
     for f in figures {
@@ -57,9 +60,17 @@ fn a_run_compared_with_itself_or_a_rerun_moves_nothing() {
     run_small(&a2, &["--threads", "1"]);
     for (other, out) in [(&a, t.at("self")), (&a2, t.at("rerun"))] {
         let o = ok(&["compare", &a, other, "--out", &out]);
-        assert!(o.stdout.contains("study as run: identical"), "{}", o.describe());
+        assert!(
+            o.stdout.contains("study as run: identical"),
+            "{}",
+            o.describe()
+        );
         assert!(o.stdout.contains("changed: nothing"), "{}", o.describe());
-        assert!(o.stdout.contains("Nothing moved at level 0.01"), "{}", o.describe());
+        assert!(
+            o.stdout.contains("Nothing moved at level 0.01"),
+            "{}",
+            o.describe()
+        );
         let j = read_json(Path::new(&out).join("compare.json"));
         assert_eq!(j["moved"], false);
         assert_eq!(j["study_diff"], Value::Array(vec![]));
@@ -86,7 +97,11 @@ fn mu_shifted_moves_wbar_with_its_sign_and_lists_the_key() {
     run_small(&b, &["--set", "friction.mu=0.3"]);
     let o = wearwork(&["compare", &a, &b, "--out", &out]);
     assert_eq!(o.code, Some(1), "{}", o.describe());
-    assert!(o.stdout.contains("friction.mu: 0.2 → 0.3"), "{}", o.describe());
+    assert!(
+        o.stdout.contains("friction.mu: 0.2 → 0.3"),
+        "{}",
+        o.describe()
+    );
     assert!(o.stdout.contains("Something moved"), "{}", o.describe());
     let j = read_json(Path::new(&out).join("compare.json"));
     assert_eq!(j["moved"], true);
@@ -95,7 +110,10 @@ fn mu_shifted_moves_wbar_with_its_sign_and_lists_the_key() {
     assert_eq!(diff.len(), 1, "{diff:?}");
     assert_eq!(diff[0]["path"], "friction.mu");
     assert_eq!(diff[0]["kind"], "changed");
-    assert_eq!((diff[0]["old"].as_str(), diff[0]["new"].as_str()), (Some("0.2"), Some("0.3")));
+    assert_eq!(
+        (diff[0]["old"].as_str(), diff[0]["new"].as_str()),
+        (Some("0.2"), Some("0.3"))
+    );
     // the sign and size of the shift, computed here from the two samples.csv files
     let (wa, wb) = (wbar(&a, "c1"), wbar(&b, "c1"));
     assert_eq!(wa.len(), 40);
@@ -103,7 +121,10 @@ fn mu_shifted_moves_wbar_with_its_sign_and_lists_the_key() {
     assert_eq!(ids, wb.iter().map(|x| x.0).collect::<Vec<_>>());
     let mean = |w: &[(u64, f64)]| w.iter().map(|x| x.1).sum::<f64>() / w.len() as f64;
     let shift = mean(&wb) - mean(&wa);
-    assert!(shift.abs() > 1.0, "μ 0.2 → 0.3 should move W̄ by more than 1 mW: {shift}");
+    assert!(
+        shift.abs() > 1.0,
+        "μ 0.2 → 0.3 should move W̄ by more than 1 mW: {shift}"
+    );
     let c = &j["cases"][0];
     assert_eq!(c["pairing"]["paired"], true, "{c}");
     let level = j["test_level"].as_f64().unwrap();
@@ -118,7 +139,10 @@ fn mu_shifted_moves_wbar_with_its_sign_and_lists_the_key() {
             .find(|s| s["statistic"] == "mean")
             .unwrap();
         let got = m["shift"].as_f64().unwrap();
-        assert!((got - shift).abs() <= 1e-9 * shift.abs(), "{key}: {got} vs {shift}");
+        assert!(
+            (got - shift).abs() <= 1e-9 * shift.abs(),
+            "{key}: {got} vs {shift}"
+        );
         // the interval holds the estimate and has the same sign: the shift is real
         let (lo, hi) = (m["lo"].as_f64().unwrap(), m["hi"].as_f64().unwrap());
         assert!(lo <= got && got <= hi, "{m}");
@@ -131,8 +155,14 @@ fn mu_shifted_moves_wbar_with_its_sign_and_lists_the_key() {
         .iter()
         .filter(|x| x["counts"] == true)
         .collect();
-    assert!(counted.iter().any(|x| x["what"] == "the distribution of W̄"), "{counted:?}");
-    assert!(counted.iter().any(|x| x["what"] == "W̄ sample by sample"), "{counted:?}");
+    assert!(
+        counted.iter().any(|x| x["what"] == "the distribution of W̄"),
+        "{counted:?}"
+    );
+    assert!(
+        counted.iter().any(|x| x["what"] == "W̄ sample by sample"),
+        "{counted:?}"
+    );
     let html = check_page(&out);
     assert!(html.contains("<code>friction.mu</code>"));
     assert!(html.contains("Something moved"));
@@ -160,7 +190,11 @@ fn runs_with_other_seeds_are_compared_unpaired() {
     assert_eq!(c["paired_test"], Value::Null);
     assert_eq!(c["paired_shifts"], Value::Array(vec![]));
     assert_eq!(j["level"], 0.05);
-    assert!(o.stdout.contains("not paired (the seeds differ (0 and 5))"), "{}", o.describe());
+    assert!(
+        o.stdout.contains("not paired (the seeds differ (0 and 5))"),
+        "{}",
+        o.describe()
+    );
 }
 
 #[test]
@@ -169,22 +203,53 @@ fn bad_input_is_exit_2_with_its_reason() {
     let (a, shard, other) = (t.at("a"), t.at("shard"), t.at("other"));
     run_small(&a, &[]);
     let s = small();
-    ok(&["run", &s, "--samples", "8", "--shard", "0/2", "--out", &shard]);
+    ok(&[
+        "run",
+        &s,
+        "--samples",
+        "8",
+        "--shard",
+        "0/2",
+        "--out",
+        &shard,
+    ]);
     // the same study with its case renamed: no case in common
     let renamed = t.join("renamed.yaml");
     std::fs::write(&renamed, read(&s).replace("- name: c1", "- name: c9")).unwrap();
-    ok(&["run", &renamed.display().to_string(), "--samples", "8", "--out", &other]);
+    ok(&[
+        "run",
+        &renamed.display().to_string(),
+        "--samples",
+        "8",
+        "--out",
+        &other,
+    ]);
     let empty = t.join("empty");
     std::fs::create_dir_all(&empty).unwrap();
     let empty = empty.display().to_string();
     let out = t.at("cmp");
     for (args, fragment) in [
-        (vec!["compare", &a, &empty, "--out", &out], "is not a wearwork run folder"),
-        (vec!["compare", &shard, &a, "--out", &out], "holds one shard of a run"),
-        (vec!["compare", &a, &other, "--out", &out], "have no case in common"),
+        (
+            vec!["compare", &a, &empty, "--out", &out],
+            "is not a wearwork run folder",
+        ),
+        (
+            vec!["compare", &shard, &a, "--out", &out],
+            "holds one shard of a run",
+        ),
+        (
+            vec!["compare", &a, &other, "--out", &out],
+            "have no case in common",
+        ),
         (vec!["compare", &a, &a, "--out", &a], "is a run folder"),
-        (vec!["compare", &a, &a, "--level", "0", "--out", &out], "--level"),
-        (vec!["compare", &a, &a, "--samples", "3"], "does not take --samples"),
+        (
+            vec!["compare", &a, &a, "--level", "0", "--out", &out],
+            "--level",
+        ),
+        (
+            vec!["compare", &a, &a, "--samples", "3"],
+            "does not take --samples",
+        ),
     ] {
         let o = bad_input(&args);
         assert!(o.stderr.contains(fragment), "{args:?}: {}", o.describe());

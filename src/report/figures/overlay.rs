@@ -117,7 +117,12 @@ mod tests {
         };
         let svg = overlay_figure(a, b, "W̄ (mW)");
         check(&svg);
-        for t in ["A: reports/one", "B: reports/two", "median of each run", "W̄ (mW)"] {
+        for t in [
+            "A: reports/one",
+            "B: reports/two",
+            "median of each run",
+            "W̄ (mW)",
+        ] {
             assert!(has_text(&svg, t), "missing {t}");
         }
         assert!(has_text(&svg, "probability density (1/mW)"));
