@@ -37,6 +37,7 @@ pub fn execute(args: &CheckArgs, out: &mut impl Write) -> Result<ExitCode, AppEr
             }
         }
     }
+    o.push_str(&drift_plan(&s));
     out.write_all(o.as_bytes())?;
     if !cases.is_empty() && failures.len() == cases.len() {
         let (case, why) = &failures[0];
@@ -53,6 +54,41 @@ pub fn execute(args: &CheckArgs, out: &mut impl Write) -> Result<ExitCode, AppEr
         )));
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The drift plan of a study with `drift:` (empty otherwise): the stages, their hours and
+/// folders, the wear coefficient and the scar model.
+pub fn drift_plan(s: &LoadedStudy) -> String {
+    let Some(d) = &s.study.drift else {
+        return String::new();
+    };
+    let mut o = String::new();
+    let cases = crate::runner::drift::drift_cases(s);
+    let _ = writeln!(
+        o,
+        "drift: {} h in {} stage(s) of {} h, cases {}; k = {} Pa⁻¹ (per sample, as the wear forecast draws it)",
+        d.duration_h,
+        d.stages,
+        d.stage_h(),
+        cases.join(", "),
+        d.k(&s.study).map(|k| k.describe()).unwrap_or_default()
+    );
+    let _ = writeln!(o, "  {}", d.scar_words());
+    for st in 0..d.stages {
+        let dir = if st == 0 {
+            "OUT/<case>/ (the ordinary run)".to_string()
+        } else {
+            format!("OUT/drift/<case>/stage-{st:02}/ (`run --stage {st}`)")
+        };
+        let _ = writeln!(
+            o,
+            "  stage {st}: {} – {} h, gaps widened by the wear of stages 0–{} → {dir}",
+            st as f64 * d.stage_h(),
+            (st + 1) as f64 * d.stage_h(),
+            st as i64 - 1
+        );
+    }
+    o.replace("stages 0–-1", "no stage (new specimens)")
 }
 
 /// Print the plausibility warnings of a valid study on standard error (`check`, and `run`

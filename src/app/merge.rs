@@ -15,7 +15,13 @@ pub fn execute(args: &MergeArgs, out: &mut impl Write) -> Result<ExitCode, AppEr
             "`wearwork merge` needs --out DIR (the merged run folder)".into(),
         ));
     };
-    let merged = crate::runner::merge::merge(&args.dirs, dest)?;
+    let mut merged = crate::runner::merge::merge(&args.dirs, dest)?;
+    // a wear-drift study: its stage folders merged too, and the drift added
+    let study = crate::study::load_str(&merged.original, crate::runner::store::STUDY_ORIGINAL)?;
+    if !crate::runner::drift::merge_stages(&study, &args.dirs, dest)?.is_empty() {
+        merged.summary =
+            crate::runner::store::read_json(&dest.join("summary.json"), "run summary")?;
+    }
     out.write_all(super::run::summary_text(&merged.summary, dest).as_bytes())?;
     let html = super::save_report(&merged)?;
     writeln!(out, "report: {}", html.display())?;

@@ -47,7 +47,20 @@ pub fn execute(args: &RunArgs, out: &mut impl Write) -> Result<ExitCode, AppErro
         progress: true,
         interrupt: Some(super::interrupt::on_ctrl_c()),
     };
-    let report = runner::run(&s, &opts)?;
+    if let Some(stage) = args.stage {
+        return run_stage(&s, &opts, stage, out);
+    }
+    let mut report = runner::run(&s, &opts)?;
+    // a wear-drift study: its stages, in order, after stage 0 (the ordinary run)
+    let stages = runner::drift::run_stages(&s, &opts, None)?;
+    stage_lines(&stages, out)?;
+    if !stages.is_empty() && report.summary.shard.is_none() {
+        runner::drift::add_to_summary(&s, &report.out)?;
+        report.summary = crate::runner::store::read_json(
+            &report.out.join("summary.json"),
+            "run summary",
+        )?;
+    }
     out.write_all(summary_text(&report.summary, &report.out).as_bytes())?;
     if report.summary.shard.is_none() {
         let html = super::save_report(&report)?;
@@ -62,6 +75,49 @@ pub fn execute(args: &RunArgs, out: &mut impl Write) -> Result<ExitCode, AppErro
         if report.threads == 1 { "" } else { "s" }
     )?;
     all_failed(&report.summary, &report.out)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// One line per drift stage run: its folder, samples computed and wall time (its cost).
+fn stage_lines(stages: &[runner::drift::StageRun], out: &mut impl Write) -> Result<(), AppError> {
+    for st in stages {
+        writeln!(
+            out,
+            "drift stage {} of case `{}` → {}: {} samples computed in {:.1} s on {} thread{}",
+            st.stage,
+            st.case,
+            st.dir.display(),
+            st.computed,
+            st.wall_s,
+            st.threads,
+            if st.threads == 1 { "" } else { "s" }
+        )?;
+    }
+    Ok(())
+}
+
+/// `run --stage S`: one stage of the drift cases; the report again once every stage of a
+/// whole (not shard) run is complete.
+fn run_stage(
+    s: &crate::study::LoadedStudy,
+    opts: &runner::RunOptions,
+    stage: u32,
+    out: &mut impl Write,
+) -> Result<ExitCode, AppError> {
+    let stages = runner::drift::run_stages(s, opts, Some(stage))?;
+    stage_lines(&stages, out)?;
+    let dir = opts
+        .out
+        .clone()
+        .unwrap_or_else(|| runner::default_out(s, opts.shard));
+    if opts.shard.is_none()
+        && dir.join("summary.json").is_file()
+        && !runner::drift::add_to_summary(s, &dir)?.is_empty()
+    {
+        let report = runner::open(&dir)?;
+        let html = super::save_report(&report)?;
+        writeln!(out, "every stage is complete; report: {}", html.display())?;
+    }
     Ok(ExitCode::SUCCESS)
 }
 

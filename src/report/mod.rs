@@ -10,6 +10,7 @@
 //! and carried in the result).
 
 mod case;
+mod drift;
 pub mod figures;
 mod format;
 pub mod markdown;
@@ -290,6 +291,7 @@ fn context(r: &RunResult) -> Context {
             })
             .filter(|v| !v.rows.is_empty())
             .collect(),
+        drifts: drift::drift_views(summary),
         provenance: Prov {
             study_text: r.original.clone(),
             study_file: crate::runner::store::STUDY_AS_RUN.into(),

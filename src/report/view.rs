@@ -180,6 +180,8 @@ pub(super) struct Context {
     pub(super) scorecard: Option<ScoreView>,
     /// Suitability maps, one per sweep.
     pub(super) sweeps: Vec<SweepView>,
+    /// Wear drift over the planned test, one section per drifting case.
+    pub(super) drifts: Vec<super::drift::DriftView>,
     pub(super) provenance: Prov,
 }
 

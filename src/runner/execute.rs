@@ -37,11 +37,32 @@ pub fn sample_rows(pc: &PreparedCase, indices: &[u64]) -> Vec<Row> {
         .iter()
         .map(|&index| {
             let values = sample_values(pc, index);
-            if let Some(y) = pc.rc.study.model.evaluate(&values) {
+            // a wear-drift stage: this sample's gap widened by its wear so far
+            let widen = match pc.gap_growth.as_deref().map(|g| g.get(&index)) {
+                None => 0.0,
+                Some(Some(dg)) => *dg,
+                Some(None) => {
+                    let msg = format!("no gap growth for sample {index} in this drift stage");
+                    return Todo::Done(Row::failed(index, &columns, &values, true, msg));
+                }
+            };
+            let model = &pc.rc.study.model;
+            let y = match super::drift::gap_input(&pc.rc) {
+                Some(g) if widen != 0.0 && model.inputs().is_some() => {
+                    let mut x = values.clone();
+                    x[g] += widen;
+                    model.evaluate(&x)
+                }
+                _ => model.evaluate(&values),
+            };
+            if let Some(y) = y {
                 return Todo::Done(Row::analytic(index, values, y));
             }
             match pc.rc.params(&values) {
-                Ok(p) => Todo::Sim(index, values, p),
+                Ok(mut p) => {
+                    p.contact.gap += widen;
+                    Todo::Sim(index, values, p)
+                }
                 Err(msg) => Todo::Done(Row::failed(index, &columns, &values, true, msg)),
             }
         })
@@ -124,9 +145,24 @@ fn load_saved(pc: &PreparedCase, file: &CaseFile, opts: &RunOptions) -> Result<V
 /// summary.json and provenance.json written. The report is not written here: the caller
 /// renders the result (the report layer's `render`) and saves it.
 pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunResult, RunError> {
+    run_with(study, opts, None)
+}
+
+/// [`run`] with each sample's gap widened by `gaps` (m, by index): one stage of a wear
+/// drift ([`super::drift`]); the representatives are not simulated again (the drift's
+/// report section reads the stage's summary).
+pub fn run_with(
+    study: &LoadedStudy,
+    opts: &RunOptions,
+    gaps: Option<std::sync::Arc<super::drift::GapGrowth>>,
+) -> Result<RunResult, RunError> {
     let t0 = std::time::Instant::now();
     let started = store::utc_now();
-    let cases = prepare(study, opts)?;
+    let mut cases = prepare(study, opts)?;
+    let stage = gaps.is_some();
+    for pc in &mut cases {
+        pc.gap_growth = gaps.clone();
+    }
     // the study as run, checked to resolve to these cases (before anything is written)
     let as_run = study.as_run(&opts.sets, &opts.set_args)?;
     let out = opts
@@ -355,7 +391,7 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunResult, RunError
     // the report's parts that need more than the saved samples: the resolved cases, the
     // study's modal basis and the representatives' motions (a shard has no report)
     let mut results = Vec::new();
-    let basis = if opts.shard.is_none() {
+    let basis = if opts.shard.is_none() && !stage {
         for (pc, a) in cases.into_iter().zip(analysed) {
             if has_section(study, &pc.id.case) {
                 results.push(case_result(pc.rc, pc.id, a));

@@ -31,6 +31,7 @@
 //! one folder), [`store`] (the run folder on disk: atomic writes, journal, lock, loader),
 //! [`error`].
 
+pub mod drift;
 pub mod error;
 pub mod execute;
 pub mod merge;

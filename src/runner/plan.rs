@@ -57,6 +57,9 @@ pub struct PreparedCase {
     pub plan: Plan,
     /// Its identity, recorded in run.json (checked on resume and merge).
     pub id: CaseIdentity,
+    /// A wear-drift stage: each sample's widening of the diametral gap (m) by index
+    /// ([`super::drift`]); None for an ordinary case (and stage 0).
+    pub gap_growth: Option<std::sync::Arc<super::drift::GapGrowth>>,
 }
 
 /// Resolve, validate and plan every case to run (nothing is simulated or written).
@@ -103,7 +106,12 @@ pub fn prepare(study: &LoadedStudy, opts: &RunOptions) -> Result<Vec<PreparedCas
             analysis: rc.study.analysis.clone(),
             model: ModelKind::of(&rc.study.model),
         };
-        out.push(PreparedCase { rc, plan, id });
+        out.push(PreparedCase {
+            rc,
+            plan,
+            id,
+            gap_growth: None,
+        });
     }
     Ok(out)
 }

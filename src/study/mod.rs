@@ -2,6 +2,7 @@
 //! parameters of one simulation.
 
 pub mod calibration;
+pub mod drift;
 pub mod error;
 pub mod expect;
 pub mod overrides;
@@ -262,6 +263,11 @@ impl LoadedStudy {
         );
         diags.extend(
             planning::validate(&self.study, self.file_cases)
+                .into_iter()
+                .map(|d| self.locate(d)),
+        );
+        diags.extend(
+            drift::validate(&self.study, self.file_cases)
                 .into_iter()
                 .map(|d| self.locate(d)),
         );

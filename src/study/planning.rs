@@ -394,24 +394,27 @@ pub struct WearForecast {
     pub volumes_mm3: Vec<f64>,
 }
 
+/// The wear coefficient k of sample `index` (Pa⁻¹): a fixed k as given, a distributed
+/// one drawn from stream `wear-k` of the seed at the sample's index (what the forecast
+/// and the wear drift both use, so they agree).
+pub fn wear_k(k: &Distribution, seed: u64, index: u64) -> f64 {
+    if matches!(k, Distribution::Fixed(_)) {
+        k.nominal()
+    } else {
+        let mut r = crate::rng::stream(seed, "wear-k", index);
+        k.quantile(crate::rng::open01(&mut r))
+    }
+}
+
 /// V = k · W̄ · t per sample: W̄ in W, t in s, k in m³/J → m³, reported in mm³. A
 /// distributed k is drawn once per sample, independently of W̄ (stream `wear-k` of the
 /// seed, indexed by the sample's index), so the forecast is reproducible.
 pub fn wear_forecast(w: &Wear, wbar_w: &[f64], index: &[u64], seed: u64) -> WearForecast {
     let t = w.duration_h * 3600.0;
-    let fixed = matches!(w.k, Distribution::Fixed(_));
     let volumes: Vec<f64> = wbar_w
         .iter()
         .zip(index)
-        .map(|(wb, i)| {
-            let k = if fixed {
-                w.k.nominal()
-            } else {
-                let mut r = crate::rng::stream(seed, "wear-k", *i);
-                w.k.quantile(crate::rng::open01(&mut r))
-            };
-            k * wb * t * 1e9
-        })
+        .map(|(wb, i)| wear_k(&w.k, seed, *i) * wb * t * 1e9)
         .collect();
     let mut s = volumes.clone();
     s.sort_by(f64::total_cmp);

@@ -79,6 +79,10 @@ pub struct Study {
     /// Sweeps over excitation settings: one Monte-Carlo study per grid point.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub sweeps: Vec<super::planning::Sweep>,
+    /// Wear drift over the planned test: stages whose gaps widen with each sample's wear
+    /// ([`super::drift`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub drift: Option<super::drift::Drift>,
     /// Plausibility warnings the study silences by name ([`super::plausible`]).
     #[serde(
         default,
@@ -585,6 +589,21 @@ pub enum Model {
     Ishigami(IshigamiSpec),
     /// Sobol' G function Π (|4 x_i − 2| + a_i) / (1 + a_i) of len(a) variables in (0, 1).
     SobolG(SobolGSpec),
+    /// VERIFICATION MODEL for the wear drift, not physics: W̄ (mW) = `wbar_mw` + `per_mm` ·
+    /// g, g the sample's diametral gap in mm (its one input, the random variable `g` in m,
+    /// widened by the drift). Its gap growth after N stages is known in closed form.
+    DriftCheck(DriftCheckSpec),
+}
+
+/// Parameters of the drift verification model (`model.drift_check`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DriftCheckSpec {
+    /// W̄ at a zero gap (mW).
+    pub wbar_mw: f64,
+    /// Growth of W̄ per mm of gap (mW/mm); default 0 (a constant W̄).
+    #[serde(default)]
+    pub per_mm: f64,
 }
 
 /// Parameters of the Ishigami test function (`model.ishigami`).
@@ -612,6 +631,7 @@ impl Model {
             Model::Rig => None,
             Model::Ishigami(_) => Some(3),
             Model::SobolG(g) => Some(g.a.len()),
+            Model::DriftCheck(_) => Some(1),
         }
     }
 
@@ -622,6 +642,8 @@ impl Model {
             Model::Rig => None,
             Model::Ishigami(m) => Some(ishigami(&[x[0], x[1], x[2]], m.a, m.b)),
             Model::SobolG(g) => Some(sobol_g(x, &g.a)),
+            // the gap from m to mm
+            Model::DriftCheck(d) => Some(d.wbar_mw + d.per_mm * x[0] * 1e3),
         }
     }
 }

@@ -38,7 +38,8 @@
 //! * `axis`: data ranges, ticks and labels, the chart frame;
 //! * `legend`: title and legend above the plot;
 //! * `svg`: rendering, the root tag, note figures, escaping, path thinning;
-//! * `pdf`, `scatter`, `orbit`, `series`, `bars`, `convergence`, `map` (value and verdict
+//! * `pdf`, `scatter`, `orbit`, `series`, `bars`, `convergence`, `drift` (statistics
+//!   against test hours), `map` (value and verdict
 //!   maps), `calibration` (score against an unknown): the figures;
 //! * `xmlcheck`: the well-formedness checker `is_well_formed` (test support: compiled only
 //!   into the tests, the library's and the integration tests').
@@ -47,6 +48,7 @@ mod axis;
 mod bars;
 mod calibration;
 mod convergence;
+mod drift;
 mod legend;
 mod map;
 mod orbit;
@@ -64,6 +66,7 @@ pub(crate) mod xmlcheck;
 pub use bars::bars_figure;
 pub use calibration::calibration_figure;
 pub use convergence::convergence_figure;
+pub use drift::drift_figure;
 pub use map::{map_figure, map_figure_marked, verdict_map_figure};
 pub use orbit::orbit_figure;
 pub use pdf::{pdf_figure, pdf_figure_with};

@@ -482,6 +482,8 @@ pub enum ModelKind {
     Ishigami,
     /// Sobol's G function (a test of the sensitivity code).
     SobolG,
+    /// The drift verification model (W̄ a closed-form function of the gap).
+    DriftCheck,
 }
 
 impl ModelKind {
@@ -492,6 +494,7 @@ impl ModelKind {
             Model::Rig => ModelKind::Rig,
             Model::Ishigami(_) => ModelKind::Ishigami,
             Model::SobolG(_) => ModelKind::SobolG,
+            Model::DriftCheck(_) => ModelKind::DriftCheck,
         }
     }
 
@@ -501,6 +504,7 @@ impl ModelKind {
             ModelKind::Rig => "rig",
             ModelKind::Ishigami => "ishigami",
             ModelKind::SobolG => "sobol_g",
+            ModelKind::DriftCheck => "drift_check",
         }
     }
 

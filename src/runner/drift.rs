@@ -1,0 +1,669 @@
+//! The wear drift of a study's cases over the planned test ([`crate::study::drift`] states
+//! the model): stage 0 is the ordinary case (`OUT/<case>/`); stage s ≥ 1 is an ordinary
+//! run folder `OUT/drift/<case>/stage-NN/` whose samples run with their gaps widened by
+//! their own wear in the stages before (`drift.csv` beside it records, per sample, the
+//! wear coefficient, the volume so far, the depths and the widening the stage ran with).
+//!
+//! Why this design: sample i's widening before stage s depends only on sample i's own W̄
+//! in the stages before s (and on its k and new-specimen gap). So
+//! - a stage is an ordinary unit of work: resumable (`--resume`), shardable (`--shard`),
+//!   mergeable (`merge` merges the stage folders too), journaled sample by sample;
+//! - a shard runs every stage of its own share of the samples without waiting for the
+//!   other shards (its stage s−1 holds exactly the samples its stage s needs);
+//! - every stage is a pure function of (study, seed, index): byte-identical whatever the
+//!   thread count, the shard split or the interruptions. The volumes are accumulated in
+//!   stage order for each sample (never across samples), and every summary figure is a
+//!   quantile or fraction over samples sorted by index.
+//!
+//! A stage needs the stage before it complete (its samples.csv finished and sorted).
+//! `wearwork run` on a drift study runs stage 0 (every case), then each drift case's
+//! stages in order; `wearwork run --case C --stage S` runs one stage (with `--shard`,
+//! `--resume` as any run). Once every stage of a case is complete (a whole run, not a
+//! shard), its per-stage figures are added to `OUT/summary.json` under the case's `drift`.
+
+use super::RunError;
+use super::plan::{PreparedCase, RunOptions, default_out, prepare, sample_values};
+use super::store::csv::{CaseFile, Row, parse_rows};
+use super::store::{self, Summary, io, write_atomic};
+use crate::study::LoadedStudy;
+use crate::study::ResolvedCase;
+use crate::study::drift::Drift;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// Each sample's widening of the diametral gap (m), by sample index.
+pub type GapGrowth = BTreeMap<u64, f64>;
+
+/// The record of each stage's per-sample state, beside the stage's run folder.
+pub const DRIFT_CSV: &str = "drift.csv";
+
+/// Fraction of samples in another regime than at the new-specimen gap above which the
+/// report says the test leaves its regime.
+pub const LEAVE_FRACTION: f64 = 0.10;
+
+/// The position of the gap among a case's random variables (the analytic verification
+/// model reads it there), if the gap is random.
+pub fn gap_input(rc: &ResolvedCase) -> Option<usize> {
+    rc.vars.iter().position(|v| v.path == "support.gap")
+}
+
+/// The run folder of stage `stage` of `case` under `out` (stage 0: `out` itself).
+pub fn stage_dir(out: &Path, case: &str, stage: u32) -> PathBuf {
+    if stage == 0 {
+        out.to_path_buf()
+    } else {
+        out.join("drift").join(case).join(format!("stage-{stage:02}"))
+    }
+}
+
+/// The cases of a drift study that drift (none without `drift:`).
+pub fn drift_cases(study: &LoadedStudy) -> Vec<String> {
+    match &study.study.drift {
+        Some(d) => d.case_names(&study.study, study.file_cases),
+        None => Vec::new(),
+    }
+}
+
+/// One sample's state at the start of a stage.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SampleState {
+    /// Sample index.
+    pub index: u64,
+    /// Wear coefficient k (Pa⁻¹).
+    pub k: f64,
+    /// New-specimen diametral gap g (m).
+    pub gap0_m: f64,
+    /// Volume lost in the stages before (m³), tube and support together.
+    pub volume_m3: f64,
+    /// Failed stages so far (a failed stage adds no wear).
+    pub failed: u32,
+}
+
+/// The rows of the case of a finished run folder (refused unless finished).
+fn finished_rows(dir: &Path, case: &str, what: &str) -> Result<Vec<Row>, RunError> {
+    let cdir = dir.join(case);
+    let file = CaseFile::new(&cdir);
+    let unfinished = || {
+        RunError::Unfinished(format!(
+            "{what} of case `{case}` is not complete in {} (run it first, or complete it with --resume)",
+            cdir.display()
+        ))
+    };
+    let Some(id) = file.read_identity()? else {
+        return Err(unfinished());
+    };
+    if file.has_unfinished()? {
+        return Err(unfinished());
+    }
+    let p = file.csv();
+    let text = fs::read_to_string(&p).map_err(io("cannot read", &p))?;
+    Ok(parse_rows(&text, &id, &p)?)
+}
+
+/// The per-sample states at the start of stage `stage` (0 … stages): V accumulated from
+/// the finished stages before it, sample by sample in stage order.
+pub fn states_at(
+    drift: &Drift,
+    study: &LoadedStudy,
+    pc: &PreparedCase,
+    out: &Path,
+    stage: u32,
+) -> Result<(Vec<SampleState>, Vec<Vec<Row>>), RunError> {
+    let case = &pc.id.case;
+    let k = drift
+        .k(&study.study)
+        .ok_or_else(|| RunError::Options("the drift has no wear coefficient".into()))?;
+    let gi = gap_input(&pc.rc);
+    let base_gap = pc.rc.study.support.gap;
+    let dt_s = drift.stage_h() * 3600.0;
+    let mut states: Vec<SampleState> = Vec::new();
+    let mut all_rows = Vec::new();
+    for s in 0..stage {
+        let rows = finished_rows(&stage_dir(out, case, s), case, &format!("stage {s}"))?;
+        if s == 0 {
+            states = rows
+                .iter()
+                .map(|r| SampleState {
+                    index: r.index,
+                    k: crate::study::planning::wear_k(k, pc.id.analysis.seed, r.index),
+                    gap0_m: gi.map_or(base_gap, |g| sample_values(pc, r.index)[g]),
+                    volume_m3: 0.0,
+                    failed: 0,
+                })
+                .collect();
+        } else if rows.len() != states.len()
+            || rows.iter().zip(&states).any(|(r, st)| r.index != st.index)
+        {
+            return Err(RunError::Merge(format!(
+                "stage {s} of case `{case}` holds other samples than stage 0 ({} rows, stage 0: {}): the stages of a drift are run on the same samples (same --samples, --shard)",
+                rows.len(),
+                states.len()
+            )));
+        }
+        for (st, r) in states.iter_mut().zip(&rows) {
+            if r.error.is_empty() && r.response.is_finite() {
+                // V += k · W̄ · Δt: W̄ from mW to W
+                st.volume_m3 += st.k * (r.response * 1e-3).max(0.0) * dt_s;
+            } else {
+                st.failed += 1;
+            }
+        }
+        all_rows.push(rows);
+    }
+    Ok((states, all_rows))
+}
+
+/// `drift.csv` of a stage: the state each sample runs it with (display units).
+fn drift_csv(drift: &Drift, states: &[SampleState]) -> String {
+    let mut o = String::from(
+        "index,k_per_pa,volume_mm3,tube_depth_mm,support_depth_mm,gap0_mm,gap_growth_mm,gap_mm,failed_stages\n",
+    );
+    for st in states {
+        let w = drift.scar.widening(st.volume_m3, st.gap0_m);
+        o.push_str(&format!(
+            "{},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{}\n",
+            st.index,
+            st.k,
+            st.volume_m3 * 1e9,
+            w.tube_m * 1e3,
+            w.support_m * 1e3,
+            st.gap0_m * 1e3,
+            w.gap_m * 1e3,
+            (st.gap0_m + w.gap_m) * 1e3,
+            st.failed
+        ));
+    }
+    o
+}
+
+/// What one stage run did.
+#[derive(Debug, Clone)]
+pub struct StageRun {
+    /// The case.
+    pub case: String,
+    /// The stage (≥ 1).
+    pub stage: u32,
+    /// Its run folder.
+    pub dir: PathBuf,
+    /// Samples computed by this invocation.
+    pub computed: u64,
+    /// Wall time (s).
+    pub wall_s: f64,
+    /// Threads.
+    pub threads: usize,
+}
+
+/// Run the drift stages (≥ 1) of the drift cases (of `opts.case` only, when given) into
+/// `opts.out`, in order; `only`: that stage alone. Stage 0 is the ordinary run, done
+/// before. Each stage is an ordinary run ([`super::execute::run_with`]).
+pub fn run_stages(
+    study: &LoadedStudy,
+    opts: &RunOptions,
+    only: Option<u32>,
+) -> Result<Vec<StageRun>, RunError> {
+    let Some(drift) = &study.study.drift else {
+        if only.is_some() {
+            return Err(RunError::Options(
+                "--stage: the study has no `drift:` block".into(),
+            ));
+        }
+        return Ok(Vec::new());
+    };
+    let out = opts
+        .out
+        .clone()
+        .unwrap_or_else(|| default_out(study, opts.shard));
+    let mut cases = drift_cases(study);
+    if let Some(c) = &opts.case {
+        if !cases.contains(c) {
+            if only.is_some() {
+                return Err(RunError::Options(format!(
+                    "--stage: case `{c}` does not drift (drift cases: {})",
+                    cases.join(", ")
+                )));
+            }
+            return Ok(Vec::new());
+        }
+        cases = vec![c.clone()];
+    }
+    if let Some(s) = only
+        && (s == 0 || s >= drift.stages)
+    {
+        return Err(RunError::Options(format!(
+            "--stage {s}: the drift's stages are 1 to {} (stage 0 is the ordinary run, without --stage)",
+            drift.stages - 1
+        )));
+    }
+    let mut done = Vec::new();
+    for case in cases {
+        let copts = RunOptions {
+            case: Some(case.clone()),
+            ..opts.clone()
+        };
+        let pc = prepare(study, &copts)?
+            .pop()
+            .ok_or_else(|| RunError::Options(format!("no case `{case}`")))?;
+        let stages: Vec<u32> = match only {
+            Some(s) => vec![s],
+            None => (1..drift.stages).collect(),
+        };
+        for s in stages {
+            let (states, _) = states_at(drift, study, &pc, &out, s)?;
+            let gaps: GapGrowth = states
+                .iter()
+                .map(|st| {
+                    (
+                        st.index,
+                        drift.scar.widening(st.volume_m3, st.gap0_m).gap_m,
+                    )
+                })
+                .collect();
+            let dir = stage_dir(&out, &case, s);
+            fs::create_dir_all(&dir).map_err(io("cannot create output folder", &dir))?;
+            let record = drift_csv(drift, &states);
+            let rec_path = dir.join(DRIFT_CSV);
+            if opts.resume
+                && let Ok(saved) = fs::read_to_string(&rec_path)
+                && saved != record
+            {
+                return Err(store::StoreError::Mismatch(format!(
+                    "cannot resume {}: its {DRIFT_CSV} records other gaps than the stages before give (were they run again?); delete that folder to run the stage again",
+                    dir.display()
+                ))
+                .into());
+            }
+            write_atomic(&rec_path, record.as_bytes())?;
+            let sopts = RunOptions {
+                out: Some(dir.clone()),
+                ..copts.clone()
+            };
+            let r = super::execute::run_with(study, &sopts, Some(Arc::new(gaps)))?;
+            done.push(StageRun {
+                case: case.clone(),
+                stage: s,
+                dir,
+                computed: r.computed,
+                wall_s: r.wall_s,
+                threads: r.threads,
+            });
+        }
+    }
+    Ok(done)
+}
+
+/// One stage of a case's drift, as summary.json gives it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DriftStage {
+    /// Stage number (0: the new-specimen gap).
+    pub stage: u32,
+    /// Test hours at the start of the stage (the gaps it runs with).
+    pub start_h: f64,
+    /// Test hours at its end.
+    pub end_h: f64,
+    /// Samples of the stage.
+    pub samples: u64,
+    /// Samples whose simulation failed in this stage.
+    pub failed: u64,
+    /// Diametral gap the stage runs with (mm): 5, 50, 95 % quantiles over the samples.
+    pub gap_q05_mm: f64,
+    /// Median gap (mm).
+    pub gap_q50_mm: f64,
+    /// 95 % quantile of the gap (mm).
+    pub gap_q95_mm: f64,
+    /// Widening of the gap since the new specimens (mm): 5, 50, 95 % quantiles.
+    pub growth_q05_mm: f64,
+    /// Median widening (mm).
+    pub growth_q50_mm: f64,
+    /// 95 % quantile of the widening (mm).
+    pub growth_q95_mm: f64,
+    /// W̄ of the successful samples (mW): 5, 50, 95 % quantiles (absent without any).
+    pub wbar_q05_mw: Option<f64>,
+    /// Median W̄ (mW).
+    pub wbar_q50_mw: Option<f64>,
+    /// 95 % quantile of W̄ (mW).
+    pub wbar_q95_mw: Option<f64>,
+    /// Fraction of the successful samples per regime (empty for the verification model).
+    pub regimes: BTreeMap<String, f64>,
+    /// Fraction of the samples successful here and at stage 0 whose regime differs from
+    /// their own at stage 0.
+    pub changed_regime: f64,
+    /// The stage's verdict (`suitable`, `unsuitable`, `inconclusive`, `no_verdict`).
+    pub verdict: String,
+}
+
+/// A case's wear drift, as summary.json gives it (`cases[].drift`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DriftSummary {
+    /// Planned test duration (h).
+    pub duration_h: f64,
+    /// Number of stages.
+    pub stages: u32,
+    /// Duration of a stage (h).
+    pub stage_h: f64,
+    /// The wear coefficient, as given (Pa⁻¹).
+    pub k: String,
+    /// The scar model in words.
+    pub scar: String,
+    /// The stages, in order.
+    pub stage: Vec<DriftStage>,
+    /// The gap at the end of the test (after the last stage's wear), mm: 5, 50, 95 %.
+    pub end_gap_q05_mm: f64,
+    /// Median gap at the end of the test (mm).
+    pub end_gap_q50_mm: f64,
+    /// 95 % quantile of the gap at the end of the test (mm).
+    pub end_gap_q95_mm: f64,
+    /// Samples whose gap stopped widening at a failed stage (counted once each).
+    pub samples_with_failures: u64,
+}
+
+fn quantiles(v: &mut [f64]) -> (f64, f64, f64) {
+    v.sort_by(f64::total_cmp);
+    let q = |p: f64| crate::analysis::pdf::quantile(v, p);
+    (q(0.05), q(0.5), q(0.95))
+}
+
+/// The drift figures of one case from its finished stages (None unless every stage is
+/// complete).
+pub fn summarise(
+    study: &LoadedStudy,
+    out: &Path,
+    case: &str,
+    samples: Option<u64>,
+    set_args: &[String],
+) -> Result<Option<DriftSummary>, RunError> {
+    let Some(drift) = &study.study.drift else {
+        return Ok(None);
+    };
+    let opts = RunOptions {
+        case: Some(case.to_string()),
+        samples,
+        threads: None,
+        out: None,
+        sets: crate::study::parse_sets(set_args)?,
+        set_args: set_args.to_vec(),
+        resume: false,
+        shard: None,
+        progress: false,
+        interrupt: None,
+    };
+    let pc = prepare(study, &opts)?
+        .pop()
+        .ok_or_else(|| RunError::Options(format!("no case `{case}`")))?;
+    let (end, rows) = match states_at(drift, study, &pc, out, drift.stages) {
+        Ok(x) => x,
+        Err(RunError::Unfinished(_)) => return Ok(None),
+        Err(e) => return Err(e),
+    };
+    // the states at the start of each stage, recomputed in stage order
+    let dt_s = drift.stage_h() * 3600.0;
+    let mut state: Vec<SampleState> = end
+        .iter()
+        .map(|st| SampleState {
+            volume_m3: 0.0,
+            failed: 0,
+            ..*st
+        })
+        .collect();
+    let mut stages = Vec::new();
+    for (s, rs) in rows.iter().enumerate() {
+        let dir = stage_dir(out, case, s as u32);
+        let summary: Summary = store::read_json(&dir.join("summary.json"), "run summary")?;
+        let verdict = summary
+            .cases
+            .iter()
+            .find(|c| c.name == case)
+            .and_then(|c| c.analysis.get("verdict"))
+            .and_then(|v| v.as_str())
+            .unwrap_or(crate::analysis::verdict::NO_VERDICT)
+            .to_string();
+        let mut gap: Vec<f64> = Vec::with_capacity(state.len());
+        let mut growth: Vec<f64> = Vec::with_capacity(state.len());
+        for st in &state {
+            let w = drift.scar.widening(st.volume_m3, st.gap0_m);
+            gap.push((st.gap0_m + w.gap_m) * 1e3);
+            growth.push(w.gap_m * 1e3);
+        }
+        let ok: Vec<&Row> = rs.iter().filter(|r| r.error.is_empty()).collect();
+        let mut w: Vec<f64> = ok.iter().map(|r| r.response).collect();
+        let (w05, w50, w95) = if w.is_empty() {
+            (None, None, None)
+        } else {
+            let (a, b, c) = quantiles(&mut w);
+            (Some(a), Some(b), Some(c))
+        };
+        let mut regimes = BTreeMap::new();
+        if ok.iter().any(|r| r.regime.is_some()) {
+            for name in crate::analysis::REGIMES {
+                let n = ok
+                    .iter()
+                    .filter(|r| r.regime.is_some_and(|g| g.as_str() == name))
+                    .count();
+                regimes.insert(name.to_string(), n as f64 / ok.len() as f64);
+            }
+        }
+        let (mut both, mut changed) = (0u64, 0u64);
+        for (r, r0) in rs.iter().zip(&rows[0]) {
+            if let (Some(a), Some(b)) = (r.regime, r0.regime)
+                && r.error.is_empty()
+                && r0.error.is_empty()
+            {
+                both += 1;
+                changed += u64::from(a != b);
+            }
+        }
+        let (g05, g50, g95) = quantiles(&mut gap);
+        let (d05, d50, d95) = quantiles(&mut growth);
+        stages.push(DriftStage {
+            stage: s as u32,
+            start_h: s as f64 * drift.stage_h(),
+            end_h: (s + 1) as f64 * drift.stage_h(),
+            samples: rs.len() as u64,
+            failed: (rs.len() - ok.len()) as u64,
+            gap_q05_mm: g05,
+            gap_q50_mm: g50,
+            gap_q95_mm: g95,
+            growth_q05_mm: d05,
+            growth_q50_mm: d50,
+            growth_q95_mm: d95,
+            wbar_q05_mw: w05,
+            wbar_q50_mw: w50,
+            wbar_q95_mw: w95,
+            regimes,
+            changed_regime: if both == 0 {
+                0.0
+            } else {
+                changed as f64 / both as f64
+            },
+            verdict,
+        });
+        for (st, r) in state.iter_mut().zip(rs) {
+            if r.error.is_empty() && r.response.is_finite() {
+                st.volume_m3 += st.k * (r.response * 1e-3).max(0.0) * dt_s;
+            } else {
+                st.failed += 1;
+            }
+        }
+    }
+    let mut endgap: Vec<f64> = state
+        .iter()
+        .map(|st| (st.gap0_m + drift.scar.widening(st.volume_m3, st.gap0_m).gap_m) * 1e3)
+        .collect();
+    let (e05, e50, e95) = quantiles(&mut endgap);
+    Ok(Some(DriftSummary {
+        duration_h: drift.duration_h,
+        stages: drift.stages,
+        stage_h: drift.stage_h(),
+        k: drift
+            .k(&study.study)
+            .map(|k| k.describe())
+            .unwrap_or_default(),
+        scar: drift.scar_words(),
+        stage: stages,
+        end_gap_q05_mm: e05,
+        end_gap_q50_mm: e50,
+        end_gap_q95_mm: e95,
+        samples_with_failures: state.iter().filter(|s| s.failed > 0).count() as u64,
+    }))
+}
+
+/// Add the drift figures of every drift case whose stages are complete to
+/// `out/summary.json` (`cases[].drift`); a shard's folder is left as it is. Returns the
+/// cases added. The samples and `--set` overrides are the run's (from its summary).
+pub fn add_to_summary(study: &LoadedStudy, out: &Path) -> Result<Vec<String>, RunError> {
+    let path = out.join("summary.json");
+    let mut summary: Summary = store::read_json(&path, "run summary")?;
+    if summary.shard.is_some() {
+        return Ok(Vec::new());
+    }
+    let mut added = Vec::new();
+    for case in drift_cases(study) {
+        let Some(n) = summary.cases.iter().find(|c| c.name == case).map(|c| c.samples) else {
+            continue;
+        };
+        let Some(d) = summarise(study, out, &case, Some(n), &summary.overrides)? else {
+            continue;
+        };
+        let v = serde_json::to_value(&d)
+            .map_err(|e| RunError::Options(format!("drift summary: {e}")))?;
+        if let Some(c) = summary.cases.iter_mut().find(|c| c.name == case) {
+            c.analysis.insert("drift".into(), v);
+            added.push(case);
+        }
+    }
+    if !added.is_empty() {
+        write_atomic(&path, &store::json_bytes("run summary", &summary)?)?;
+    }
+    Ok(added)
+}
+
+/// The sentence of a case's drift about its regime, or None when nothing changes: the
+/// first stage where at least [`LEAVE_FRACTION`] of the samples are in another regime
+/// than at the new-specimen gap ("leaves its single regime" when stage 0 was suitable).
+pub fn regime_sentence(d: &DriftSummary) -> Option<String> {
+    let first = d.stage.first()?;
+    let s = d
+        .stage
+        .iter()
+        .skip(1)
+        .find(|s| s.changed_regime >= LEAVE_FRACTION)?;
+    let pct = format!("{:.0} %", 100.0 * s.changed_regime);
+    Some(
+        if first.verdict == crate::analysis::verdict::SUITABLE {
+            format!(
+                "The test leaves its single regime after about {:.0} h in {pct} of the samples (stage {}, gaps widened by {:.3} mm at the median).",
+                s.start_h, s.stage, s.growth_q50_mm
+            )
+        } else {
+            format!(
+                "After about {:.0} h, {pct} of the samples are in another regime than with the new specimens (stage {}, gaps widened by {:.3} mm at the median).",
+                s.start_h, s.stage, s.growth_q50_mm
+            )
+        },
+    )
+}
+
+/// The sentence about the verdict over the stages, or None when it never changes.
+pub fn verdict_sentence(d: &DriftSummary) -> Option<String> {
+    use crate::analysis::verdict::verdict_words;
+    let first = d.stage.first()?;
+    let s = d.stage.iter().find(|s| s.verdict != first.verdict)?;
+    Some(format!(
+        "The verdict changes from {} with the new specimens to {} after about {:.0} h (stage {}).",
+        verdict_words(&first.verdict),
+        verdict_words(&s.verdict),
+        s.start_h,
+        s.stage
+    ))
+}
+
+/// Merge the stage folders of shards (each `DIR/drift/<case>/stage-NN/`) into `out`, in
+/// stage order, then add the drift figures to `out/summary.json`. Nothing to do without
+/// stage folders.
+pub fn merge_stages(
+    study: &LoadedStudy,
+    dirs: &[PathBuf],
+    out: &Path,
+) -> Result<Vec<String>, RunError> {
+    let Some(drift) = &study.study.drift else {
+        return Ok(Vec::new());
+    };
+    for case in drift_cases(study) {
+        for s in 1..drift.stages {
+            let parts: Vec<PathBuf> = dirs
+                .iter()
+                .map(|d| stage_dir(d, &case, s))
+                .filter(|d| d.join("summary.json").is_file())
+                .collect();
+            if parts.is_empty() {
+                continue;
+            }
+            super::merge::merge(&parts, &stage_dir(out, &case, s))?;
+        }
+    }
+    add_to_summary(study, out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn stage(s: u32, changed: f64, verdict: &str) -> DriftStage {
+        DriftStage {
+            stage: s,
+            start_h: 50.0 * s as f64,
+            end_h: 50.0 * (s + 1) as f64,
+            samples: 10,
+            failed: 0,
+            gap_q05_mm: 0.9,
+            gap_q50_mm: 0.95,
+            gap_q95_mm: 1.0,
+            growth_q05_mm: 0.0,
+            growth_q50_mm: 0.01 * s as f64,
+            growth_q95_mm: 0.0,
+            wbar_q05_mw: Some(1.0),
+            wbar_q50_mw: Some(2.0),
+            wbar_q95_mw: Some(3.0),
+            regimes: BTreeMap::new(),
+            changed_regime: changed,
+            verdict: verdict.into(),
+        }
+    }
+
+    /// The sentences appear only when true, with the first stage past the threshold.
+    #[test]
+    fn sentences_only_when_true() {
+        let mut d = DriftSummary {
+            duration_h: 200.0,
+            stages: 4,
+            stage_h: 50.0,
+            k: String::new(),
+            scar: String::new(),
+            stage: vec![
+                stage(0, 0.0, "suitable"),
+                stage(1, 0.05, "suitable"),
+                stage(2, 0.3, "suitable"),
+                stage(3, 0.5, "unsuitable"),
+            ],
+            end_gap_q05_mm: 1.0,
+            end_gap_q50_mm: 1.0,
+            end_gap_q95_mm: 1.0,
+            samples_with_failures: 0,
+        };
+        let s = regime_sentence(&d).unwrap();
+        assert!(
+            s.starts_with("The test leaves its single regime after about 100 h in 30 % of the samples"),
+            "{s}"
+        );
+        let v = verdict_sentence(&d).unwrap();
+        assert!(v.contains("from suitable") && v.contains("after about 150 h"), "{v}");
+        for st in &mut d.stage {
+            st.changed_regime = 0.05;
+            st.verdict = "suitable".into();
+        }
+        assert_eq!(regime_sentence(&d), None);
+        assert_eq!(verdict_sentence(&d), None);
+    }
+}
