@@ -3,9 +3,11 @@
 # studies/delaune2000.yaml (keep them consistent with it); what is added is `wear:`,
 # `drift:` and their assumptions. Units: SI except f_hz (Hz) and beta_deg (°).
 #
-# Cost (measured, see NOTES-wt-drift.md / README): a stage costs what an ordinary run of the
-# case costs (one 16 s simulation per sample); on the 2-vCPU Xeon Sapphire Rapids, loaded by
-# four other builds, about 1.7 s of CPU per sample.
+# Cost: a stage costs what an ordinary run of the case costs (one 16 s simulation per
+# sample, the same samples at wider gaps). Measured: 40 samples of a stage in 1.4–1.8 s wall
+# on 2 threads (Intel Xeon Sapphire Rapids, 2 vCPUs, load average 9 from four other
+# engineers' builds), about 5 s of CPU for all 8 stage-runs of 40 samples; with 200 samples
+# per stage, about 8 s per stage.
 name: drift
 description: |
   The paper ends its sensitivity analysis with: "the increase of gap due to wear may in
@@ -130,7 +132,7 @@ time:
 
 sampling:
   design: mc       # Monte Carlo, as the paper (§2.2); also: sobol, lhs
-  samples: 40      # few samples: a planning illustration (the paper: 400)
+  samples: 200     # per case and stage (the paper: 400); about 8 s per stage here
   seed: 1
 
 regimes:

@@ -85,9 +85,9 @@ pub struct RunArgs {
     /// SLURM_ARRAY_TASK_COUNT).
     #[arg(long, value_name = "I/N|auto")]
     pub shard: Option<String>,
-    /// A wear-drift study: run only this stage (1 …) of the drift cases (or of `--case`),
-    /// into OUT/drift/<case>/stage-NN/; the stage before must be complete. Without it,
-    /// `run` runs stage 0 (the ordinary cases) and then every stage in order.
+    /// A wear-drift study: run only this stage of the drift cases (or of `--case`): 0 is
+    /// the ordinary run, S ≥ 1 goes into OUT/drift/<case>/stage-SS/ and needs stage S−1
+    /// complete. Without it, `run` runs stage 0 and then every stage in order.
     #[arg(long, value_name = "S")]
     pub stage: Option<u32>,
     /// The shared flags, copied in by the dispatch.

@@ -47,12 +47,22 @@ pub fn execute(args: &RunArgs, out: &mut impl Write) -> Result<ExitCode, AppErro
         progress: true,
         interrupt: Some(super::interrupt::on_ctrl_c()),
     };
-    if let Some(stage) = args.stage {
+    if let Some(stage) = args.stage
+        && stage > 0
+    {
         return run_stage(&s, &opts, stage, out);
     }
+    if args.stage == Some(0) && s.study.drift.is_none() {
+        return Err(runner::RunError::Options("--stage: the study has no `drift:` block".into()).into());
+    }
     let mut report = runner::run(&s, &opts)?;
-    // a wear-drift study: its stages, in order, after stage 0 (the ordinary run)
-    let stages = runner::drift::run_stages(&s, &opts, None)?;
+    // a wear-drift study: its stages, in order, after stage 0 (the ordinary run), unless
+    // `--stage 0` asked for stage 0 alone
+    let stages = if args.stage == Some(0) {
+        Vec::new()
+    } else {
+        runner::drift::run_stages(&s, &opts, None)?
+    };
     stage_lines(&stages, out)?;
     if !stages.is_empty() && report.summary.shard.is_none() {
         runner::drift::add_to_summary(&s, &report.out)?;

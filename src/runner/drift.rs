@@ -233,7 +233,7 @@ pub fn run_stages(
         && (s == 0 || s >= drift.stages)
     {
         return Err(RunError::Options(format!(
-            "--stage {s}: the drift's stages are 1 to {} (stage 0 is the ordinary run, without --stage)",
+            "--stage {s}: the drift's stages are 0 to {} (stage 0 is the ordinary run)",
             drift.stages - 1
         )));
     }

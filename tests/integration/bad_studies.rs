@@ -46,6 +46,19 @@ const fn b(
 /// Every file in tests/bad_studies, with where and what its defect is, by category.
 /// Line numbers are those of the fixture files (1-based).
 const BAD_STUDIES: &[BadStudy] = &[
+    // --- drift (wear drift over the planned test)
+    b(
+        "drift_share_above_one.yaml",
+        "`drift.scar.tube_share`",
+        Some(36),
+        "got 1.5",
+    ),
+    b(
+        "drift_unknown_case.yaml",
+        "`drift.cases[0]`",
+        Some(35),
+        "no case \"c2\"",
+    ),
     // --- calibration.joint (a joint design: seeds, points, ranges, values, paper values)
     b(
         "joint_bad_path.yaml",
