@@ -53,7 +53,9 @@ pub fn execute(args: &RunArgs, out: &mut impl Write) -> Result<ExitCode, AppErro
         return run_stage(&s, &opts, stage, out);
     }
     if args.stage == Some(0) && s.study.drift.is_none() {
-        return Err(runner::RunError::Options("--stage: the study has no `drift:` block".into()).into());
+        return Err(
+            runner::RunError::Options("--stage: the study has no `drift:` block".into()).into(),
+        );
     }
     let mut report = runner::run(&s, &opts)?;
     // a wear-drift study: its stages, in order, after stage 0 (the ordinary run), unless
@@ -66,10 +68,8 @@ pub fn execute(args: &RunArgs, out: &mut impl Write) -> Result<ExitCode, AppErro
     stage_lines(&stages, out)?;
     if !stages.is_empty() && report.summary.shard.is_none() {
         runner::drift::add_to_summary(&s, &report.out)?;
-        report.summary = crate::runner::store::read_json(
-            &report.out.join("summary.json"),
-            "run summary",
-        )?;
+        report.summary =
+            crate::runner::store::read_json(&report.out.join("summary.json"), "run summary")?;
     }
     out.write_all(summary_text(&report.summary, &report.out).as_bytes())?;
     if report.summary.shard.is_none() {

@@ -86,7 +86,11 @@ fn drift_view(case: &str, d: &DriftSummary) -> DriftView {
     });
     let names: Vec<String> = crate::analysis::REGIMES
         .iter()
-        .filter(|r| d.stage.iter().any(|s| s.regimes.get(**r).is_some_and(|f| *f > 0.0)))
+        .filter(|r| {
+            d.stage
+                .iter()
+                .any(|s| s.regimes.get(**r).is_some_and(|f| *f > 0.0))
+        })
         .map(|r| r.to_string())
         .collect();
     if !names.is_empty() {
@@ -103,7 +107,9 @@ fn drift_view(case: &str, d: &DriftSummary) -> DriftView {
         let keys: Vec<Option<&str>> = names.iter().map(|r| Some(r.as_str())).collect();
         figures.push(DriftFigure {
             svg: drift_figure(&bands, &keys, x_label, "samples in the regime [%]", ""),
-            title: format!("Case {case}: fraction of the successful samples in each type of motion, per stage"),
+            title: format!(
+                "Case {case}: fraction of the successful samples in each type of motion, per stage"
+            ),
         });
     }
     let mut head: Vec<String> = [
@@ -116,7 +122,11 @@ fn drift_view(case: &str, d: &DriftSummary) -> DriftView {
     .iter()
     .map(|s| s.to_string())
     .collect();
-    head.extend(names.iter().map(|r| format!("{} (%)", figures::regime_label(r))));
+    head.extend(
+        names
+            .iter()
+            .map(|r| format!("{} (%)", figures::regime_label(r))),
+    );
     head.extend(
         ["other regime than at 0 h (%)", "failed", "verdict"]
             .iter()

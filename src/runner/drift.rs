@@ -55,7 +55,9 @@ pub fn stage_dir(out: &Path, case: &str, stage: u32) -> PathBuf {
     if stage == 0 {
         out.to_path_buf()
     } else {
-        out.join("drift").join(case).join(format!("stage-{stage:02}"))
+        out.join("drift")
+            .join(case)
+            .join(format!("stage-{stage:02}"))
     }
 }
 
@@ -254,12 +256,7 @@ pub fn run_stages(
             let (states, _) = states_at(drift, study, &pc, &out, s)?;
             let gaps: GapGrowth = states
                 .iter()
-                .map(|st| {
-                    (
-                        st.index,
-                        drift.scar.widening(st.volume_m3, st.gap0_m).gap_m,
-                    )
-                })
+                .map(|st| (st.index, drift.scar.widening(st.volume_m3, st.gap0_m).gap_m))
                 .collect();
             let dir = stage_dir(&out, &case, s);
             fs::create_dir_all(&dir).map_err(io("cannot create output folder", &dir))?;
@@ -520,7 +517,12 @@ pub fn add_to_summary(study: &LoadedStudy, out: &Path) -> Result<Vec<String>, Ru
     }
     let mut added = Vec::new();
     for case in drift_cases(study) {
-        let Some(n) = summary.cases.iter().find(|c| c.name == case).map(|c| c.samples) else {
+        let Some(n) = summary
+            .cases
+            .iter()
+            .find(|c| c.name == case)
+            .map(|c| c.samples)
+        else {
             continue;
         };
         let Some(d) = summarise(study, out, &case, Some(n), &summary.overrides)? else {
@@ -550,19 +552,17 @@ pub fn regime_sentence(d: &DriftSummary) -> Option<String> {
         .skip(1)
         .find(|s| s.changed_regime >= LEAVE_FRACTION)?;
     let pct = format!("{:.0} %", 100.0 * s.changed_regime);
-    Some(
-        if first.verdict == crate::analysis::verdict::SUITABLE {
-            format!(
-                "The test leaves its single regime after about {:.0} h in {pct} of the samples (stage {}, gaps widened by {:.3} mm at the median).",
-                s.start_h, s.stage, s.growth_q50_mm
-            )
-        } else {
-            format!(
-                "After about {:.0} h, {pct} of the samples are in another regime than with the new specimens (stage {}, gaps widened by {:.3} mm at the median).",
-                s.start_h, s.stage, s.growth_q50_mm
-            )
-        },
-    )
+    Some(if first.verdict == crate::analysis::verdict::SUITABLE {
+        format!(
+            "The test leaves its single regime after about {:.0} h in {pct} of the samples (stage {}, gaps widened by {:.3} mm at the median).",
+            s.start_h, s.stage, s.growth_q50_mm
+        )
+    } else {
+        format!(
+            "After about {:.0} h, {pct} of the samples are in another regime than with the new specimens (stage {}, gaps widened by {:.3} mm at the median).",
+            s.start_h, s.stage, s.growth_q50_mm
+        )
+    })
 }
 
 /// The sentence about the verdict over the stages, or None when it never changes.
@@ -654,11 +654,16 @@ mod tests {
         };
         let s = regime_sentence(&d).unwrap();
         assert!(
-            s.starts_with("The test leaves its single regime after about 100 h in 30 % of the samples"),
+            s.starts_with(
+                "The test leaves its single regime after about 100 h in 30 % of the samples"
+            ),
             "{s}"
         );
         let v = verdict_sentence(&d).unwrap();
-        assert!(v.contains("from suitable") && v.contains("after about 150 h"), "{v}");
+        assert!(
+            v.contains("from suitable") && v.contains("after about 150 h"),
+            "{v}"
+        );
         for st in &mut d.stage {
             st.changed_regime = 0.05;
             st.verdict = "suitable".into();

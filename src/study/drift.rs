@@ -115,7 +115,8 @@ impl ScarShape {
 /// a = r² acos(1 − h/r) − (r − h) √(2 r h − h²), solved by bisection (the area grows
 /// with h; capped at the half disc, h = r).
 pub fn segment_depth(r: f64, a: f64) -> f64 {
-    let area = |h: f64| r * r * (1.0 - h / r).acos() - (r - h) * (2.0 * r * h - h * h).max(0.0).sqrt();
+    let area =
+        |h: f64| r * r * (1.0 - h / r).acos() - (r - h) * (2.0 * r * h - h * h).max(0.0).sqrt();
     if a <= 0.0 {
         return 0.0;
     }
@@ -321,8 +322,11 @@ pub fn validate(s: &Study, written_cases: usize) -> Vec<Diagnostic> {
             }
         }
         _ => out.push(
-            Diagnostic::new("drift", "an analytic test model has no wear work rate nor gap")
-                .expected("the rig (model omitted) or the verification model `drift_check`"),
+            Diagnostic::new(
+                "drift",
+                "an analytic test model has no wear work rate nor gap",
+            )
+            .expected("the rig (model omitted) or the verification model `drift_check`"),
         ),
     }
     out
@@ -339,7 +343,7 @@ mod tests {
         let r = 7e-3;
         let pi = std::f64::consts::PI;
         assert!((segment_depth(r, 0.5 * pi * r * r) - r).abs() < 1e-12);
-        let h = 1e-6;
+        let h: f64 = 1e-6;
         let a = 4.0 / 3.0 * (2.0 * r).sqrt() * h.powf(1.5);
         assert!((segment_depth(r, a) - h).abs() < 1e-3 * h);
         for h in [1e-5, 1e-4, 1e-3, 5e-3] {

@@ -73,7 +73,11 @@ fn analytic_gap_after_n_stages() {
     let dt = 75.0 * 3600.0;
     for (a, b) in [(400.0, 0.0), (100.0, 300.0)] {
         let f = t.join(&format!("s{b}.yaml"));
-        fs::write(&f, check_study(a, b, "{uniform: {min: 1.0e-14, max: 5.0e-14}}", 4, 12)).unwrap();
+        fs::write(
+            &f,
+            check_study(a, b, "{uniform: {min: 1.0e-14, max: 5.0e-14}}", 4, 12),
+        )
+        .unwrap();
         let out = t.at(&format!("out{b}"));
         run_ok(&["run", f.to_str().unwrap(), "--out", &out, "--threads", "2"]);
         let stage1 = drift_csv(Path::new(&out), 1);
@@ -88,7 +92,10 @@ fn analytic_gap_after_n_stages() {
                 v += k * (a + b * g * 1e3) * 1e-3 * dt;
                 g = g0 + ring_widening(v, g0);
                 let got = drift_csv(Path::new(&out), s)[i].3 * 1e-3;
-                assert!((got - g).abs() <= 1e-9 * g, "b {b} sample {i} stage {s}: {got} vs {g}");
+                assert!(
+                    (got - g).abs() <= 1e-9 * g,
+                    "b {b} sample {i} stage {s}: {got} vs {g}"
+                );
                 if b == 0.0 {
                     let closed = g0 + ring_widening(s as f64 * k * a * 1e-3 * dt, g0);
                     assert!((got - closed).abs() <= 1e-9 * closed);
@@ -98,17 +105,44 @@ fn analytic_gap_after_n_stages() {
             }
         }
         // summary.json: one drift entry, every stage, quantiles in order
-        let s: serde_json::Value = serde_json::from_str(&read(Path::new(&out).join("summary.json"))).unwrap();
+        let s: serde_json::Value =
+            serde_json::from_str(&read(Path::new(&out).join("summary.json"))).unwrap();
         let d = &s["cases"][0]["drift"];
         let st = d["stage"].as_array().unwrap();
         assert_eq!(st.len(), 4);
         for w in st.windows(2) {
             assert!(w[1]["gap_q50_mm"].as_f64() > w[0]["gap_q50_mm"].as_f64());
-            assert!(w[1]["growth_q05_mm"].as_f64().unwrap() >= w[0]["growth_q05_mm"].as_f64().unwrap());
+            assert!(
+                w[1]["growth_q05_mm"].as_f64().unwrap() >= w[0]["growth_q05_mm"].as_f64().unwrap()
+            );
         }
         assert!(d["end_gap_q50_mm"].as_f64() > st[3]["gap_q50_mm"].as_f64());
         let html = read(Path::new(&out).join("index.html"));
-        assert!(html.contains("id=\"drift-table-c\""), "the report has the drift table");
+        assert!(
+            html.contains("id=\"drift-table-c\""),
+            "the report has the drift table"
+        );
+        // columns.json describes every key of the drift entry
+        let dict: serde_json::Value =
+            serde_json::from_str(&read(Path::new(&out).join("columns.json"))).unwrap();
+        let names: Vec<&str> = dict["summary.json"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|e| e["name"].as_str().unwrap())
+            .collect();
+        for k in d.as_object().unwrap().keys() {
+            assert!(
+                names.contains(&format!("cases[].drift.{k}").as_str()),
+                "{k}"
+            );
+        }
+        for k in st[0].as_object().unwrap().keys() {
+            assert!(
+                names.contains(&format!("cases[].drift.stage[].{k}").as_str()),
+                "{k}"
+            );
+        }
         assert!(!html.contains("NaN") && !html.contains("inf mm"));
     }
 }
@@ -154,18 +188,40 @@ fn threads_and_shards_give_the_same_bytes() {
     .unwrap();
     let fs_ = f.to_str().unwrap();
     let (one, two) = (t.at("one"), t.at("two"));
-    run_ok(&["run", fs_, "--samples", "6", "--threads", "1", "--out", &one]);
-    run_ok(&["run", fs_, "--samples", "6", "--threads", "2", "--out", &two]);
+    run_ok(&[
+        "run",
+        fs_,
+        "--samples",
+        "6",
+        "--threads",
+        "1",
+        "--out",
+        &one,
+    ]);
+    run_ok(&[
+        "run",
+        fs_,
+        "--samples",
+        "6",
+        "--threads",
+        "2",
+        "--out",
+        &two,
+    ]);
     let (s0, s1, m) = (t.at("s0"), t.at("s1"), t.at("merged"));
     run_ok(&["run", fs_, "--samples", "6", "--shard", "0/2", "--out", &s0]);
     run_ok(&["run", fs_, "--samples", "6", "--shard", "1/2", "--out", &s1]);
     run_ok(&["merge", &s0, &s1, "--out", &m]);
     let drift_of = |d: &str| {
-        let s: serde_json::Value = serde_json::from_str(&read(Path::new(d).join("summary.json"))).unwrap();
+        let s: serde_json::Value =
+            serde_json::from_str(&read(Path::new(d).join("summary.json"))).unwrap();
         s["cases"][0]["drift"].clone()
     };
     let d1 = drift_of(&one);
-    assert!(d1["stage"][2]["growth_q50_mm"].as_f64().unwrap() > 0.0, "{d1}");
+    assert!(
+        d1["stage"][2]["growth_q50_mm"].as_f64().unwrap() > 0.0,
+        "{d1}"
+    );
     for other in [&two, &m] {
         for s in 0..3u32 {
             let p = |d: &str| {
@@ -197,7 +253,10 @@ fn resume_in_the_middle_of_a_stage() {
     let o = output(command(&args).env(ABORT, "5"));
     crate::support::assert_crashed(&o, &args, 5);
     let journal = read(Path::new(&cut).join("drift/c/stage-01/c/samples.csv"));
-    assert!(journal.lines().count() > 1, "rows of stage 1 were saved: {journal}");
+    assert!(
+        journal.lines().count() > 1,
+        "rows of stage 1 were saved: {journal}"
+    );
     assert!(!Path::new(&cut).join("drift/c/stage-02").exists());
     // without --resume the interrupted stage is refused (exit 2), nothing lost
     let o = wearwork(&["run", fs_, "--out", &cut, "--threads", "1"]);
@@ -210,10 +269,15 @@ fn resume_in_the_middle_of_a_stage() {
         "drift/c/stage-02/c/samples.csv",
         "drift/c/stage-02/drift.csv",
     ] {
-        assert_eq!(read(Path::new(&full).join(rel)), read(Path::new(&cut).join(rel)), "{rel}");
+        assert_eq!(
+            read(Path::new(&full).join(rel)),
+            read(Path::new(&cut).join(rel)),
+            "{rel}"
+        );
     }
     let drift_of = |d: &str| {
-        let s: serde_json::Value = serde_json::from_str(&read(Path::new(d).join("summary.json"))).unwrap();
+        let s: serde_json::Value =
+            serde_json::from_str(&read(Path::new(d).join("summary.json"))).unwrap();
         s["cases"][0]["drift"].clone()
     };
     assert_eq!(drift_of(&full), drift_of(&cut));
@@ -231,7 +295,11 @@ fn one_stage_at_a_time() {
     // stage 1 before stage 0: refused, says which
     let o = wearwork(&["run", fs_, "--out", &out, "--stage", "1"]);
     assert_eq!(o.code, Some(2), "{}", o.describe());
-    assert!(o.stderr.contains("stage 0") && !o.stderr.contains("panicked"), "{}", o.describe());
+    assert!(
+        o.stderr.contains("stage 0") && !o.stderr.contains("panicked"),
+        "{}",
+        o.describe()
+    );
     let o = wearwork(&["run", fs_, "--out", &out, "--stage", "3"]);
     assert_eq!(o.code, Some(2), "{}", o.describe());
     assert!(o.stderr.contains("0 to 2"), "{}", o.describe());
@@ -243,7 +311,11 @@ fn one_stage_at_a_time() {
     run_ok(&["run", fs_, "--out", &out, "--stage", "1"]);
     let last = run_ok(&["run", fs_, "--out", &out, "--stage", "2"]);
     assert!(last.contains("every stage is complete"), "{last}");
-    for rel in ["c/samples.csv", "drift/c/stage-02/c/samples.csv", "summary.json"] {
+    for rel in [
+        "c/samples.csv",
+        "drift/c/stage-02/c/samples.csv",
+        "summary.json",
+    ] {
         let strip = |t: String| t.replace(&whole, "").replace(&out, "");
         assert_eq!(
             strip(read(Path::new(&out).join(rel))),
@@ -275,20 +347,24 @@ fn shipped_drift_study_runs() {
         &out,
     ]);
     assert!(stdout.contains("drift stage 3 of case `case1`"), "{stdout}");
-    let s: serde_json::Value = serde_json::from_str(&read(Path::new(&out).join("summary.json"))).unwrap();
+    let s: serde_json::Value =
+        serde_json::from_str(&read(Path::new(&out).join("summary.json"))).unwrap();
     assert_eq!(s["cases"][0]["drift"]["stage"].as_array().unwrap().len(), 4);
     let html = read(Path::new(&out).join("index.html"));
     assert!(html.contains("Wear drift over the planned test: case case1"));
     let o = wearwork(&["check", &study("drift.yaml")]);
     assert_eq!(o.code, Some(0), "{}", o.describe());
-    assert!(o.stdout.contains("drift: 300 h in 4 stage(s) of 75 h"), "{}", o.stdout);
+    assert!(
+        o.stdout.contains("drift: 300 h in 4 stage(s) of 75 h"),
+        "{}",
+        o.stdout
+    );
     // the rig sections are the paper study's
     let load = |n: &str| wearwork::study::load_file(Path::new(&study(n))).unwrap();
     let (d, p) = (load("drift.yaml"), load("delaune2000.yaml"));
     let json = |s: &wearwork::study::Study| {
         let v = serde_json::to_value(s).unwrap();
-        ["rig", "support", "friction", "drive", "time", "regimes"]
-            .map(|k| v[k].clone())
+        ["rig", "support", "friction", "drive", "time", "regimes"].map(|k| v[k].clone())
     };
     assert_eq!(json(&d.study), json(&p.study));
     let cases = |s: &wearwork::study::Study| serde_json::to_value(&s.cases).unwrap();

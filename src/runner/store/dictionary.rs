@@ -39,6 +39,113 @@ fn entry(name: impl Into<String>, unit: impl Into<String>, meaning: impl Into<St
     }
 }
 
+/// The keys of a case's wear drift (`cases[].drift`, a study with `drift:`; see
+/// `crate::runner::drift`).
+fn drift_entries(v: &dyn Fn(&str, &str, &str) -> Entry) -> Vec<Entry> {
+    let mut e = vec![
+        v(
+            "drift",
+            "",
+            "wear drift over the planned test, per stage (a study with `drift:`)",
+        ),
+        v("drift.duration_h", "h", "planned test duration"),
+        v(
+            "drift.stages",
+            "",
+            "number of stages (stage 0: the new-specimen gap)",
+        ),
+        v("drift.stage_h", "h", "duration of one stage"),
+        v("drift.k", "Pa⁻¹", "the wear coefficient as given (text)"),
+        v(
+            "drift.scar",
+            "",
+            "the scar model and its parameters, in words",
+        ),
+        v(
+            "drift.end_gap_q05_mm",
+            "mm",
+            "5 % quantile of the diametral gap at the end of the test",
+        ),
+        v(
+            "drift.end_gap_q50_mm",
+            "mm",
+            "median diametral gap at the end of the test",
+        ),
+        v(
+            "drift.end_gap_q95_mm",
+            "mm",
+            "95 % quantile of the diametral gap at the end of the test",
+        ),
+        v(
+            "drift.samples_with_failures",
+            "",
+            "samples that failed in at least one stage (they add no wear there)",
+        ),
+        v("drift.stage[]", "", "one entry per stage, in order"),
+        v("drift.stage[].stage", "", "stage number"),
+        v(
+            "drift.stage[].start_h",
+            "h",
+            "test hours at the start of the stage (the gaps it runs with)",
+        ),
+        v("drift.stage[].end_h", "h", "test hours at its end"),
+        v("drift.stage[].samples", "", "samples of the stage"),
+        v(
+            "drift.stage[].failed",
+            "",
+            "samples whose simulation failed in the stage",
+        ),
+        v(
+            "drift.stage[].gap_q05_mm",
+            "mm",
+            "5 % quantile of the diametral gap the stage runs with",
+        ),
+        v("drift.stage[].gap_q50_mm", "mm", "median diametral gap"),
+        v(
+            "drift.stage[].gap_q95_mm",
+            "mm",
+            "95 % quantile of the diametral gap",
+        ),
+        v(
+            "drift.stage[].growth_q05_mm",
+            "mm",
+            "5 % quantile of the widening since the new specimens",
+        ),
+        v("drift.stage[].growth_q50_mm", "mm", "median widening"),
+        v(
+            "drift.stage[].growth_q95_mm",
+            "mm",
+            "95 % quantile of the widening",
+        ),
+        v(
+            "drift.stage[].wbar_q05_mw",
+            "mW",
+            "5 % quantile of W̄ of the successful samples (null without any)",
+        ),
+        v("drift.stage[].wbar_q50_mw", "mW", "median W̄"),
+        v("drift.stage[].wbar_q95_mw", "mW", "95 % quantile of W̄"),
+        v(
+            "drift.stage[].regimes",
+            "",
+            "fraction of the successful samples per motion regime (empty for the verification model)",
+        ),
+        v(
+            "drift.stage[].changed_regime",
+            "1",
+            "fraction of the samples (successful here and at stage 0) in another regime than at stage 0",
+        ),
+        v("drift.stage[].verdict", "", "the stage's verdict"),
+    ];
+    for r in crate::analysis::REGIMES {
+        e.push(v(
+            &format!("drift.stage[].regimes.{r}"),
+            "1",
+            &format!("fraction of the successful samples of the stage in regime {r}"),
+        ));
+    }
+    e
+}
+
 /// The columns of one case's samples.csv, in order.
 pub fn csv_columns(id: &CaseIdentity) -> Vec<Entry> {
     let rig = id.model.is_wear_rate();
@@ -434,6 +541,7 @@ pub fn summary_keys(summary: &Summary, ids: &[&CaseIdentity]) -> Vec<Entry> {
         v("wear_forecast.v95_mm3", "mm³", "95 % quantile of V"),
         v("wear_forecast.mean_mm3", "mm³", "mean of V"),
     ]);
+    e.extend(drift_entries(&v));
     let x = |k: &str, u: &str, m: &str| {
         let key = if k.is_empty() {
             "expectations".to_string()
