@@ -17,8 +17,11 @@ pub fn execute(args: &MergeArgs, out: &mut impl Write) -> Result<ExitCode, AppEr
     };
     let mut merged = crate::runner::merge::merge(&args.dirs, dest)?;
     // a wear-drift study: its stage folders merged too, and the drift added
-    let study = crate::study::load_str(&merged.original, crate::runner::store::STUDY_ORIGINAL)?;
-    if !crate::runner::drift::merge_stages(&study, &args.dirs, dest)?.is_empty() {
+    // (the original text was run, so it loads; a study without `drift:` has nothing more)
+    if let Ok(study) =
+        crate::study::load_str(&merged.original, crate::runner::store::STUDY_ORIGINAL)
+        && !crate::runner::drift::merge_stages(&study, &args.dirs, dest)?.is_empty()
+    {
         merged.summary =
             crate::runner::store::read_json(&dest.join("summary.json"), "run summary")?;
     }

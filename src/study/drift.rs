@@ -160,9 +160,18 @@ impl Scar {
         let pi = std::f64::consts::PI;
         match self.shape {
             ScarShape::Ring => {
-                // π w (R_t² − (R_t − h)²) = V_t; a ring deeper than the tube is the whole tube
-                let ht = rt - (rt * rt - vt / (pi * w)).max(0.0).sqrt();
-                let hs = (rb * rb + vs / (pi * w)).sqrt() - rb;
+                // π w (R_t² − (R_t − h)²) = V_t, solved as h = x / (R + √(R² − x)) with
+                // x = V_t / (π w) (no cancellation for a shallow ring); a ring deeper than
+                // the tube is the whole tube
+                let xt = vt / (pi * w);
+                let ht = if xt >= rt * rt {
+                    rt
+                } else {
+                    xt / (rt + (rt * rt - xt).sqrt())
+                };
+                // π w ((R_b + h)² − R_b²) = V_s: h = x / (R_b + √(R_b² + x))
+                let xs = vs / (pi * w);
+                let hs = xs / (rb + (rb * rb + xs).sqrt());
                 Widening {
                     tube_m: ht,
                     support_m: hs,
@@ -368,8 +377,14 @@ mod tests {
         let pi = std::f64::consts::PI;
         let thin_t = 0.5 * v / (2.0 * pi * 6.9e-3 * 5e-3);
         let thin_s = 0.5 * v / (2.0 * pi * 7.4e-3 * 5e-3);
-        assert!((w.tube_m - thin_t).abs() < 1e-6 * thin_t);
-        assert!((w.support_m - thin_s).abs() < 1e-6 * thin_s);
+        // the thin-ring limit, within its error h / (2 R) ≈ 1e-4 here
+        assert!((w.tube_m - thin_t).abs() < 2e-4 * thin_t, "{w:?}");
+        assert!((w.support_m - thin_s).abs() < 2e-4 * thin_s, "{w:?}");
+        // and the exact annuli: the volumes come back to 1e-12
+        let vt = pi * 5e-3 * (6.9e-3f64.powi(2) - (6.9e-3 - w.tube_m).powi(2));
+        let vs = pi * 5e-3 * ((7.4e-3 + w.support_m).powi(2) - 7.4e-3f64.powi(2));
+        assert!((vt - 0.5 * v).abs() < 1e-9 * v, "{vt}");
+        assert!((vs - 0.5 * v).abs() < 1e-9 * v, "{vs}");
         assert!((w.gap_m - 2.0 * (w.tube_m + w.support_m)).abs() < 1e-18);
         assert_eq!(sc.widening(0.0, 1e-3).gap_m, 0.0);
         let flat = Scar {
