@@ -11,6 +11,7 @@
 
 mod case;
 pub mod compare;
+mod drift;
 pub mod figures;
 mod format;
 pub mod markdown;
@@ -291,6 +292,7 @@ fn context(r: &RunResult) -> Context {
             })
             .filter(|v| !v.rows.is_empty())
             .collect(),
+        drifts: drift::drift_views(summary),
         provenance: Prov {
             study_text: r.original.clone(),
             study_file: crate::runner::store::STUDY_AS_RUN.into(),

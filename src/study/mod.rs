@@ -3,6 +3,7 @@
 
 pub mod calibration;
 pub mod diff;
+pub mod drift;
 pub mod error;
 pub mod expect;
 pub mod overrides;
@@ -263,6 +264,11 @@ impl LoadedStudy {
         );
         diags.extend(
             planning::validate(&self.study, self.file_cases)
+                .into_iter()
+                .map(|d| self.locate(d)),
+        );
+        diags.extend(
+            drift::validate(&self.study, self.file_cases)
                 .into_iter()
                 .map(|d| self.locate(d)),
         );

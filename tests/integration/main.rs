@@ -7,6 +7,7 @@ mod calibrate;
 mod cli;
 mod compare;
 mod data;
+mod drift;
 mod expect;
 mod faults;
 mod fuzz;

@@ -39,7 +39,8 @@
 //! * `legend`: title and legend above the plot;
 //! * `svg`: rendering, the root tag, note figures, escaping, path thinning;
 //! * `overlay` (two runs' pdfs of one case, `wearwork compare`),
-//! * `pdf`, `scatter`, `orbit`, `series`, `bars`, `convergence`, `map` (value and verdict
+//! * `pdf`, `scatter`, `orbit`, `series`, `bars`, `convergence`, `drift` (statistics
+//!   against test hours), `map` (value and verdict
 //!   maps), `calibration` (score against an unknown): the figures;
 //! * `xmlcheck`: the well-formedness checker `is_well_formed` (test support: compiled only
 //!   into the tests, the library's and the integration tests').
@@ -48,6 +49,7 @@ mod axis;
 mod bars;
 mod calibration;
 mod convergence;
+mod drift;
 mod legend;
 mod map;
 mod orbit;
@@ -66,6 +68,7 @@ pub(crate) mod xmlcheck;
 pub use bars::bars_figure;
 pub use calibration::calibration_figure;
 pub use convergence::convergence_figure;
+pub use drift::drift_figure;
 pub use map::{map_figure, map_figure_marked, verdict_map_figure};
 pub use orbit::orbit_figure;
 pub use overlay::{OverlayCurve, overlay_figure};
