@@ -65,6 +65,17 @@ enum Command {
     /// written (its numbers are an example rig's). A file that exists is not replaced
     /// without --force.
     Init(InitArgs),
+    /// Sign a run folder as the study's controlled document: record who signs which role
+    /// of its `signoff:` block, when, with a comment and the SHA-256 of every file the
+    /// report is made from, in DIR/signoff.json, and render the report again with the
+    /// signature in its approval table. Roles sign in the declared order, each once, one
+    /// person one role; a folder whose files changed since the last signature is refused
+    /// (exit 2, naming the files).
+    Sign(SignArgs),
+    /// Check a signed run folder against its last signature, file by file (ok, changed,
+    /// missing, extra), and its report against the one rendered again from the folder:
+    /// exit 0 when everything matches, 1 otherwise.
+    Verify(VerifyArgs),
 }
 
 /// The command, with the shared flags handed to it.
@@ -82,6 +93,8 @@ fn dispatch(cli: Cli, out: &mut impl std::io::Write) -> Result<ExitCode, AppErro
         Some(Command::Modes(a)) => app::modes::execute(&ModesArgs { shared, ..a }, out),
         Some(Command::Simulate(a)) => app::simulate::execute(&SimulateArgs { shared, ..a }, out),
         Some(Command::Init(a)) => app::init::execute(&InitArgs { shared, ..a }, out),
+        Some(Command::Sign(a)) => app::sign::execute_sign(&SignArgs { shared, ..a }, out),
+        Some(Command::Verify(a)) => app::sign::execute_verify(&VerifyArgs { shared, ..a }, out),
     }
 }
 

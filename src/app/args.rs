@@ -106,6 +106,20 @@ pub struct MergeArgs {
 pub struct ReportArgs {
     /// A run folder (written by `run` or `merge`).
     pub dir: PathBuf,
+    /// Print the report to this PDF file through a headless Chromium instead (the run
+    /// folder is not written).
+    #[arg(long, value_name = "FILE.pdf")]
+    pub pdf: Option<PathBuf>,
+    /// The browser that prints the PDF (default: the first of chromium, chromium-browser,
+    /// google-chrome, google-chrome-stable on PATH).
+    #[arg(long, value_name = "PATH", requires = "pdf")]
+    pub browser: Option<PathBuf>,
+    /// The page size of the PDF (default: the study's `signoff.paper`, else A4).
+    #[arg(long, value_enum, value_name = "SIZE", requires = "pdf")]
+    pub paper: Option<PaperArg>,
+    /// The longest the browser may take to print (s); it is stopped after that.
+    #[arg(long, value_name = "S", default_value_t = 60.0, value_parser = positive_seconds, requires = "pdf")]
+    pub timeout: f64,
     /// The shared flags, copied in by the dispatch.
     #[arg(skip)]
     pub shared: Shared,
@@ -268,6 +282,55 @@ pub struct InitArgs {
     /// Replace the file if it exists.
     #[arg(long)]
     pub force: bool,
+    /// The shared flags, copied in by the dispatch.
+    #[arg(skip)]
+    pub shared: Shared,
+}
+
+/// A printed page size on the command line.
+#[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PaperArg {
+    /// ISO A4 (210 × 297 mm).
+    A4,
+    /// US Letter (8.5 × 11 in).
+    Letter,
+}
+
+impl PaperArg {
+    /// The study's page size.
+    pub fn paper(self) -> crate::study::signoff::Paper {
+        match self {
+            PaperArg::A4 => crate::study::signoff::Paper::A4,
+            PaperArg::Letter => crate::study::signoff::Paper::Letter,
+        }
+    }
+}
+
+/// `sign`: record a signature of a run folder in DIR/signoff.json.
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct SignArgs {
+    /// A complete run folder (written by `run` or `merge`) of a study with a `signoff:`
+    /// block.
+    pub dir: PathBuf,
+    /// The role signed: a `signoff.roles[].role` key of the study (e.g. `prepared`).
+    #[arg(long, value_name = "ROLE")]
+    pub role: String,
+    /// Who signs.
+    #[arg(long, value_name = "NAME")]
+    pub name: String,
+    /// A comment recorded with the signature and shown in the approval table.
+    #[arg(long, value_name = "TEXT", default_value = "")]
+    pub comment: String,
+    /// The shared flags, copied in by the dispatch.
+    #[arg(skip)]
+    pub shared: Shared,
+}
+
+/// `verify`: check a signed run folder against its last signature.
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct VerifyArgs {
+    /// A signed run folder.
+    pub dir: PathBuf,
     /// The shared flags, copied in by the dispatch.
     #[arg(skip)]
     pub shared: Shared,

@@ -33,6 +33,9 @@ pub enum AppError {
     /// empty history window.
     #[error("{0}")]
     Usage(String),
+    /// The browser that prints `report --pdf` failed, or did not finish in time.
+    #[error("{0}")]
+    Browser(String),
     /// A file the command writes besides a run folder (the `--history` CSV).
     #[error("cannot write {what} {}: {source}", path.display())]
     WriteFile {
@@ -137,6 +140,9 @@ impl AppError {
             AppError::Simulation(_) => 1,
             // a command line clap accepts but the command does not
             AppError::Usage(_) => 2,
+            // the browser of `report --pdf` failed or hung: the machine (a browser not
+            // found is bad input: `Unusable`, 2)
+            AppError::Browser(_) => 1,
             // the history CSV could not be written: the machine
             AppError::WriteFile { .. } => 1,
             // standard output failed (other than a closed pipe): the machine

@@ -17,6 +17,7 @@ pub mod modes;
 pub mod regress;
 pub mod report;
 pub mod run;
+pub mod sign;
 pub mod simulate;
 pub mod slurm;
 
@@ -33,11 +34,17 @@ pub fn load(path: &Option<PathBuf>) -> Result<LoadedStudy, StudyError> {
     }
 }
 
-/// Render a run's report and save it as `DIR/index.html` (atomically); its path.
+/// Render a run's report and save it as `DIR/index.html` (atomically); its path. A
+/// folder signed with `wearwork sign` gets its signatures in the approval table
+/// (`DIR/signoff.json`, [`sign::read_record`]).
 pub fn save_report(r: &crate::runner::RunResult) -> Result<PathBuf, AppError> {
-    let html = crate::report::render(r)?;
+    let record = sign::read_record(&r.out)?;
+    let html = crate::report::render_signed(r, record.as_ref())?;
     let out = r.out.join("index.html");
     crate::runner::store::write_atomic(&out, html.as_bytes())?;
+    if let Some(rec) = &record {
+        sign::warn_if_report_differs(rec, &html);
+    }
     Ok(out)
 }
 
@@ -64,6 +71,7 @@ mod tests {
                 threads: Some(2),
                 ..Default::default()
             },
+            ..Default::default()
         };
         let e = report::execute(&args, &mut Vec::new()).unwrap_err();
         assert_eq!(e.to_string(), "`wearwork report` does not take --threads");

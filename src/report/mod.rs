@@ -15,6 +15,7 @@ mod format;
 pub mod markdown;
 pub mod provenance;
 mod score;
+pub mod signoff;
 mod sweep;
 mod view;
 
@@ -47,8 +48,32 @@ pub const REPORT_TEMPLATE: &str = include_str!("../../templates/report.html");
 
 /// The report of a run, as HTML: a pure function of the result.
 pub fn render(r: &RunResult) -> Result<String, ReportError> {
+    render_signed(r, None)
+}
+
+/// The report of a run with the signatures of its `signoff.json` in the title page's
+/// approval table (`record`: None when the folder has none): a pure function of both.
+pub fn render_signed(
+    r: &RunResult,
+    record: Option<&signoff::Record>,
+) -> Result<String, ReportError> {
+    render_for_print(r, record, None)
+}
+
+/// [`render_signed`] with the printed page size `paper` instead of the study's
+/// (`signoff.paper`, else A4): the page `report --pdf --paper` prints.
+pub fn render_for_print(
+    r: &RunResult,
+    record: Option<&signoff::Record>,
+    paper: Option<crate::study::signoff::Paper>,
+) -> Result<String, ReportError> {
     let template = r.template.as_deref().unwrap_or(REPORT_TEMPLATE);
-    render_template("report template", "report.html", template, &context(r))
+    let mut ctx = context(r);
+    ctx.title_page = signoff::title_page(r, &ctx.cases, &ctx.title, record);
+    if let Some(p) = paper {
+        ctx.print.paper = p.css().to_string();
+    }
+    render_template("report template", "report.html", template, &ctx)
 }
 
 /// Render a minijinja template with the setup every page of wearwork uses: undefined
@@ -234,6 +259,8 @@ fn context(r: &RunResult) -> Context {
     let designs = design_comparisons(&by_signature, rig);
     let prov = r.provenance.as_ref();
     Context {
+        title_page: None,
+        print: signoff::print_info(r),
         title: if rig {
             format!("Wear-test dynamics: {}", st.name)
         } else {

@@ -153,6 +153,10 @@ pub(super) struct DesignComparison {
 
 #[derive(Serialize)]
 pub(super) struct Context {
+    /// The title page of a study with a `signoff:` block (None: no title page).
+    pub(super) title_page: Option<super::signoff::TitlePage>,
+    /// The identity every printed page carries, and the page size.
+    pub(super) print: super::signoff::PrintInfo,
     pub(super) title: String,
     /// The plausibility warnings of the study as run (`study::plausible`), one line each.
     pub(super) plausibility: Vec<String>,

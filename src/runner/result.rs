@@ -230,6 +230,23 @@ pub fn study_basis(study: &LoadedStudy) -> Result<Option<ModalBasis>, RunError> 
         .map_err(|(p, m)| RunError::Options(format!("`{p}`: {m}")))
 }
 
+/// The date a folder's report gives for itself, from its provenance.json only, so that
+/// the report rendered again from the folder is the same file (`wearwork verify` renders a
+/// signed report again and compares it byte for byte): the run's (last invocation's)
+/// date; for a merged folder, the latest date of its shards' invocations; "an unknown
+/// date" without either.
+pub fn report_date(p: Option<&Provenance>) -> String {
+    p.and_then(|p| {
+        p.date_utc.clone().or_else(|| {
+            p.shards
+                .iter()
+                .flat_map(|s| s.invocations.iter().map(|i| i.date_utc.clone()))
+                .max()
+        })
+    })
+    .unwrap_or_else(|| "an unknown date".to_string())
+}
+
 /// The result of a saved run folder: its cases analysed (once) and their representatives
 /// simulated again, for `report`, `regress` and `calibrate`.
 pub fn open(dir: &std::path::Path) -> Result<RunResult, RunError> {
@@ -278,10 +295,7 @@ pub fn from_saved(saved: SavedRun) -> Result<RunResult, RunError> {
     }
     let basis = study_basis(&study)?;
     let threads = provenance.as_ref().and_then(|p| p.threads).unwrap_or(0);
-    let report_date = provenance
-        .as_ref()
-        .and_then(|p| p.date_utc.clone())
-        .unwrap_or_else(super::store::utc_now);
+    let report_date = report_date(provenance.as_ref());
     let wall_s = provenance
         .as_ref()
         .and_then(|p| p.wall_time_s)

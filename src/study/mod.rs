@@ -9,6 +9,7 @@ pub mod planning;
 pub mod plausible;
 pub mod schema;
 pub mod shape;
+pub mod signoff;
 
 mod tree;
 mod validate;
@@ -272,6 +273,11 @@ impl LoadedStudy {
         );
         diags.extend(
             expect::validate(&self.study)
+                .into_iter()
+                .map(|d| self.locate(d)),
+        );
+        diags.extend(
+            signoff::validate(&self.study)
                 .into_iter()
                 .map(|d| self.locate(d)),
         );

@@ -88,6 +88,11 @@ pub struct Study {
     /// The study's unknowns and their plausible ranges, for `wearwork calibrate`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub calibration: Option<super::calibration::Calibration>,
+    /// The study as a controlled document: document number, revision, the roles that
+    /// sign it and its revision history ([`super::signoff`]); the report opens with a
+    /// title page, and `wearwork sign` records signatures of its roles.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub signoff: Option<super::signoff::Signoff>,
 }
 
 /// The sections of a study that describe the rig (what an analytic model does not read).

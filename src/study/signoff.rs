@@ -1,0 +1,303 @@
+//! The `signoff:` block: the study as a controlled document — its document number, title,
+//! revision and purpose, the roles that sign it (in the order they sign) and its revision
+//! history. The report opens with a title page built from it (`report::signoff`), and
+//! `wearwork sign DIR --role ROLE --name NAME` records a signature of one of its roles
+//! (`app::sign`). Without the block the report has no title page and a folder cannot be
+//! signed.
+//!
+//! ```yaml
+//! signoff:
+//!   document: WW-RIG7-2026-014
+//!   title: Suitability of the rig-7 settings for the 300-h wear campaign
+//!   revision: B
+//!   purpose: Decide whether the drive settings of cases c1 and c2 may be used.
+//!   paper: a4                       # or letter: the printed page size
+//!   roles:                          # in the order they sign
+//!     - {role: prepared, label: Prepared by, function: Test engineer}
+//!     - {role: checked, label: Checked by, name: A. Martin, function: Dynamics specialist}
+//!     - {role: approved, label: Approved by, function: Head of laboratory}
+//!   history:                        # oldest first; the last entry is this revision
+//!     - {revision: A, date: 2026-11-02, description: First issue}
+//!     - {revision: B, date: 2026-12-01, description: Gap range widened after the survey}
+//! ```
+
+use super::error::Diagnostic;
+use super::schema::Study;
+use serde::{Deserialize, Serialize};
+
+/// The `signoff:` block of a study.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Signoff {
+    /// The document number (e.g. `WW-DELAUNE2000-01`), printed on every page.
+    pub document: String,
+    /// The document's title (default: the report's own title).
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub title: String,
+    /// The revision being signed (e.g. `A`, `B`, `1.2`).
+    pub revision: String,
+    /// What the document is for: the decision the signatures commit to.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub purpose: String,
+    /// The printed page size (`a4`, the default, or `letter`).
+    #[serde(default)]
+    pub paper: Paper,
+    /// The roles that sign, in the order they sign (prepared before checked before
+    /// approved).
+    pub roles: Vec<Role>,
+    /// The revision history, oldest first; when given, its last entry is this revision.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub history: Vec<RevisionEntry>,
+}
+
+/// One role that signs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Role {
+    /// The key given to `wearwork sign --role` (e.g. `prepared`).
+    pub role: String,
+    /// The words of the approval table (default: the key, e.g. `prepared`).
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub label: String,
+    /// The person named for the role; empty: named at signing (`--name`). When given,
+    /// only that name may sign the role.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub name: String,
+    /// The signer's function (e.g. `Test engineer`).
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub function: String,
+}
+
+impl Role {
+    /// The words of the approval table: the label, else the key.
+    pub fn label(&self) -> &str {
+        if self.label.is_empty() {
+            &self.role
+        } else {
+            &self.label
+        }
+    }
+}
+
+/// One revision of the document.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RevisionEntry {
+    /// The revision (e.g. `A`).
+    pub revision: String,
+    /// Its date, `YYYY-MM-DD`.
+    pub date: String,
+    /// What changed.
+    pub description: String,
+}
+
+/// A printed page size.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Paper {
+    /// ISO A4, 210 × 297 mm.
+    #[default]
+    A4,
+    /// US Letter, 8.5 × 11 in.
+    Letter,
+}
+
+impl Paper {
+    /// The CSS `@page { size }` value.
+    pub fn css(self) -> &'static str {
+        match self {
+            Paper::A4 => "A4",
+            Paper::Letter => "letter",
+        }
+    }
+    /// As written in a study or on the command line.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Paper::A4 => "a4",
+            Paper::Letter => "letter",
+        }
+    }
+}
+
+/// Whether two names are one person's: equal after trimming, case folding and collapsing
+/// white space (`J. Smith` and ` j.  smith`).
+pub fn same_person(a: &str, b: &str) -> bool {
+    let norm = |s: &str| {
+        s.split_whitespace()
+            .map(str::to_lowercase)
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    norm(a) == norm(b)
+}
+
+/// A role key: a short identifier typed on the command line.
+fn valid_key(s: &str) -> bool {
+    !s.is_empty()
+        && s.len() <= 40
+        && s.chars().next().is_some_and(|c| c.is_ascii_alphabetic())
+        && s.chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+}
+
+/// `YYYY-MM-DD` with a month 1–12 and a day 1–31.
+fn valid_date(s: &str) -> bool {
+    let b = s.as_bytes();
+    if b.len() != 10 || b[4] != b'-' || b[7] != b'-' {
+        return false;
+    }
+    let num = |r: std::ops::Range<usize>| s[r].parse::<u32>().ok();
+    let digits = s
+        .char_indices()
+        .all(|(i, c)| i == 4 || i == 7 || c.is_ascii_digit());
+    digits
+        && matches!(num(5..7), Some(1..=12))
+        && matches!(num(8..10), Some(1..=31))
+        && num(0..4).is_some()
+}
+
+/// One line of printable text: not empty (unless `may_be_empty`), no control character,
+/// at most `max` characters.
+fn text(out: &mut Vec<Diagnostic>, path: &str, s: &str, may_be_empty: bool, max: usize) {
+    let what = if s.trim().is_empty() && !may_be_empty {
+        Some("is empty".to_string())
+    } else if s.chars().any(char::is_control) {
+        Some("contains a line break or another control character".to_string())
+    } else if s.chars().count() > max {
+        Some(format!("is {} characters long", s.chars().count()))
+    } else {
+        None
+    };
+    if let Some(w) = what {
+        out.push(
+            Diagnostic::new(path, &w)
+                .expected(&format!("some text on one line, at most {max} characters")),
+        );
+    }
+}
+
+/// Checks of the `signoff:` block: printable texts, at least one role, role keys that
+/// can be typed and are distinct, at most one role per named person (a person does not
+/// sign two roles), dates `YYYY-MM-DD`, distinct revisions, and a history whose last
+/// entry is the revision signed.
+pub fn validate(s: &Study) -> Vec<Diagnostic> {
+    let mut out = Vec::new();
+    let Some(b) = &s.signoff else {
+        return out;
+    };
+    text(&mut out, "signoff.document", &b.document, false, 80);
+    text(&mut out, "signoff.title", &b.title, true, 200);
+    text(&mut out, "signoff.revision", &b.revision, false, 20);
+    if b.purpose.chars().count() > 2000 {
+        out.push(
+            Diagnostic::new(
+                "signoff.purpose",
+                &format!("is {} characters long", b.purpose.chars().count()),
+            )
+            .expected("at most 2000 characters"),
+        );
+    }
+    if b.roles.is_empty() {
+        out.push(
+            Diagnostic::new("signoff.roles", "declares no role")
+                .expected("the roles that sign, in order, e.g. [{role: prepared}, {role: checked}, {role: approved}]"),
+        );
+    }
+    for (i, r) in b.roles.iter().enumerate() {
+        let p = format!("signoff.roles[{i}]");
+        if !valid_key(&r.role) {
+            out.push(
+                Diagnostic::new(&format!("{p}.role"), &format!("`{}` is not a role key", r.role))
+                    .expected("a letter, then letters, digits, `_` or `-` (at most 40), e.g. `prepared`"),
+            );
+        }
+        if let Some(j) = b.roles[..i].iter().position(|o| o.role == r.role) {
+            out.push(
+                Diagnostic::new(
+                    &format!("{p}.role"),
+                    &format!("role `{}` is declared twice (also signoff.roles[{j}])", r.role),
+                )
+                .expected("each role once"),
+            );
+        }
+        text(&mut out, &format!("{p}.label"), &r.label, true, 80);
+        text(&mut out, &format!("{p}.name"), &r.name, true, 120);
+        text(&mut out, &format!("{p}.function"), &r.function, true, 120);
+        if !r.name.trim().is_empty()
+            && let Some(j) = b.roles[..i]
+                .iter()
+                .position(|o| same_person(&o.name, &r.name))
+        {
+            out.push(
+                Diagnostic::new(
+                    &format!("{p}.name"),
+                    &format!(
+                        "`{}` is also named for role `{}` (signoff.roles[{j}]): one person does not sign two roles of a document",
+                        r.name, b.roles[j].role
+                    ),
+                )
+                .expected("another person for each role"),
+            );
+        }
+    }
+    for (i, h) in b.history.iter().enumerate() {
+        let p = format!("signoff.history[{i}]");
+        text(&mut out, &format!("{p}.revision"), &h.revision, false, 20);
+        text(&mut out, &format!("{p}.description"), &h.description, false, 500);
+        if !valid_date(&h.date) {
+            out.push(
+                Diagnostic::new(&format!("{p}.date"), &format!("`{}` is not a date", h.date))
+                    .expected("YYYY-MM-DD, e.g. 2026-12-01"),
+            );
+        }
+        if let Some(j) = b.history[..i].iter().position(|o| o.revision == h.revision) {
+            out.push(
+                Diagnostic::new(
+                    &format!("{p}.revision"),
+                    &format!(
+                        "revision `{}` is listed twice (also signoff.history[{j}])",
+                        h.revision
+                    ),
+                )
+                .expected("each revision once, oldest first"),
+            );
+        }
+    }
+    if let Some(last) = b.history.last()
+        && last.revision != b.revision
+    {
+        out.push(
+            Diagnostic::new(
+                &format!("signoff.history[{}].revision", b.history.len() - 1),
+                &format!(
+                    "the last revision of the history is `{}`, but the document is revision `{}`",
+                    last.revision, b.revision
+                ),
+            )
+            .expected(&format!(
+                "the history ending with revision `{}` (what it changes)",
+                b.revision
+            )),
+        );
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dates_and_keys() {
+        assert!(valid_date("2026-12-01"));
+        for bad in ["2026-13-01", "2026-12-32", "26-12-01", "2026/12/01", "2026-1a-01"] {
+            assert!(!valid_date(bad), "{bad}");
+        }
+        assert!(valid_key("prepared") && valid_key("qa-2"));
+        for bad in ["", "2nd", "pre pared", "é"] {
+            assert!(!valid_key(bad), "{bad}");
+        }
+        assert!(same_person("J. Smith", " j.  SMITH "));
+        assert!(!same_person("J. Smith", "J. Smyth"));
+    }
+}
