@@ -34,11 +34,8 @@ pub fn execute(args: &ReportArgs, out: &mut impl Write) -> Result<ExitCode, AppE
         let browser = find_browser(args.browser.as_deref())?;
         let r = crate::runner::open(&args.dir)?;
         let record = super::sign::read_record(&args.dir)?;
-        let html = crate::report::render_for_print(
-            &r,
-            record.as_ref(),
-            args.paper.map(|p| p.paper()),
-        )?;
+        let html =
+            crate::report::render_for_print(&r, record.as_ref(), args.paper.map(|p| p.paper()))?;
         let pages = print_pdf(&browser, &html, pdf, Duration::from_secs_f64(args.timeout))?;
         writeln!(out, "pdf: {} ({pages} pages)", pdf.display())?;
         return Ok(ExitCode::SUCCESS);
@@ -82,7 +79,12 @@ fn on_path(name: &str) -> Option<PathBuf> {
 }
 
 /// Print `html` to `pdf` with `browser` within `limit`; the PDF's page count.
-pub fn print_pdf(browser: &Path, html: &str, pdf: &Path, limit: Duration) -> Result<usize, AppError> {
+pub fn print_pdf(
+    browser: &Path,
+    html: &str,
+    pdf: &Path,
+    limit: Duration,
+) -> Result<usize, AppError> {
     let tmp = tempfile::Builder::new()
         .prefix("wearwork-pdf-")
         .tempdir()
@@ -135,7 +137,10 @@ pub fn print_pdf(browser: &Path, html: &str, pdf: &Path, limit: Duration) -> Res
         cmd.process_group(0);
     }
     let mut child = cmd.spawn().map_err(|e| {
-        AppError::Browser(format!("cannot start the browser {}: {e}", browser.display()))
+        AppError::Browser(format!(
+            "cannot start the browser {}: {e}",
+            browser.display()
+        ))
     })?;
     let start = Instant::now();
     let status = loop {
@@ -234,13 +239,20 @@ mod tests {
 
     #[test]
     fn file_urls_escape_what_a_url_cannot_hold() {
-        assert_eq!(file_url(Path::new("/tmp/a b/r#1.html")), "file:///tmp/a%20b/r%231.html");
+        assert_eq!(
+            file_url(Path::new("/tmp/a b/r#1.html")),
+            "file:///tmp/a%20b/r%231.html"
+        );
     }
 
     #[test]
     fn a_missing_browser_is_named() {
         let e = find_browser(Some(Path::new("/nonexistent/chromium"))).unwrap_err();
         assert_eq!(e.exit_code(), 2);
-        assert!(e.to_string().contains("--browser /nonexistent/chromium: no such file"), "{e}");
+        assert!(
+            e.to_string()
+                .contains("--browser /nonexistent/chromium: no such file"),
+            "{e}"
+        );
     }
 }

@@ -102,8 +102,7 @@ fn walk(dir: &Path, prefix: &str, out: &mut BTreeMap<String, String>) -> Result<
             )));
         };
         let rel = format!("{prefix}{name}");
-        if prefix.is_empty() && (name == RECORD_FILE || name == REPORT_FILE || name == LOCK_FILE)
-        {
+        if prefix.is_empty() && (name == RECORD_FILE || name == REPORT_FILE || name == LOCK_FILE) {
             continue;
         }
         let meta = std::fs::metadata(&path).map_err(store::io("cannot read", &path))?;
@@ -310,7 +309,11 @@ pub fn execute_sign(args: &SignArgs, out: &mut impl Write) -> Result<ExitCode, A
             role.role, s.name, s.time_utc
         )));
     }
-    if let Some(s) = record.signatures.iter().find(|s| same_person(&s.name, &name)) {
+    if let Some(s) = record
+        .signatures
+        .iter()
+        .find(|s| same_person(&s.name, &name))
+    {
         return Err(refuse(format!(
             "{} already signed role `{}` of this revision; one person does not sign two roles (independence of {} from {})",
             s.name, s.role, role.role, s.role
@@ -358,7 +361,10 @@ pub fn execute_sign(args: &SignArgs, out: &mut impl Write) -> Result<ExitCode, A
         sha256: sha256_hex(html.as_bytes()),
         program: program(),
     });
-    write_atomic(&dir.join(RECORD_FILE), &store::json_bytes(RECORD_FILE, &record)?)?;
+    write_atomic(
+        &dir.join(RECORD_FILE),
+        &store::json_bytes(RECORD_FILE, &record)?,
+    )?;
     write_atomic(&dir.join(REPORT_FILE), html.as_bytes())?;
     let s = record.signatures.last().expect("pushed above");
     let signed = record.signatures.len();
@@ -413,7 +419,11 @@ pub fn execute_verify(args: &VerifyArgs, out: &mut impl Write) -> Result<ExitCod
         record.document,
         record.revision,
         record.signatures.len(),
-        if record.signatures.len() == 1 { "" } else { "s" },
+        if record.signatures.len() == 1 {
+            ""
+        } else {
+            "s"
+        },
         last.role,
         last.name,
         last.time_utc
@@ -454,7 +464,10 @@ pub fn execute_verify(args: &VerifyArgs, out: &mut impl Write) -> Result<ExitCod
         }
         (Ok(bytes), Some(rep)) => {
             if sha256_hex(&bytes) == rep.sha256 {
-                writeln!(out, "ok       {REPORT_FILE} (the report rendered after the last signature)")?;
+                writeln!(
+                    out,
+                    "ok       {REPORT_FILE} (the report rendered after the last signature)"
+                )?;
             } else {
                 problems += 1;
                 writeln!(
@@ -488,7 +501,10 @@ pub fn execute_verify(args: &VerifyArgs, out: &mut impl Write) -> Result<ExitCod
                     }
                     Err(e) => {
                         problems += 1;
-                        writeln!(out, "BROKEN   {REPORT_FILE}: the report cannot be rendered again: {e}")?;
+                        writeln!(
+                            out,
+                            "BROKEN   {REPORT_FILE}: the report cannot be rendered again: {e}"
+                        )?;
                     }
                 }
             }
@@ -549,7 +565,10 @@ mod tests {
         let t = iso_now();
         assert_eq!(t.len(), 20, "{t}");
         let b = t.as_bytes();
-        assert_eq!((b[4], b[7], b[10], b[13], b[16], b[19]), (b'-', b'-', b'T', b':', b':', b'Z'));
+        assert_eq!(
+            (b[4], b[7], b[10], b[13], b[16], b[19]),
+            (b'-', b'-', b'T', b':', b':', b'Z')
+        );
     }
 
     /// SHA-256 as the manifest computes it, against the NIST FIPS 180-2 examples.

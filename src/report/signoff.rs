@@ -222,7 +222,9 @@ pub(super) fn title_page(
             Approval {
                 role: role.role.clone(),
                 label: role.label().to_string(),
-                name: s.map(|s| s.name.clone()).unwrap_or_else(|| role.name.clone()),
+                name: s
+                    .map(|s| s.name.clone())
+                    .unwrap_or_else(|| role.name.clone()),
                 function: role.function.clone(),
                 signed: s.is_some(),
                 time_utc: s.map(|s| s.time_utc.clone()).unwrap_or_default(),

@@ -207,15 +207,23 @@ pub fn validate(s: &Study) -> Vec<Diagnostic> {
         let p = format!("signoff.roles[{i}]");
         if !valid_key(&r.role) {
             out.push(
-                Diagnostic::new(&format!("{p}.role"), &format!("`{}` is not a role key", r.role))
-                    .expected("a letter, then letters, digits, `_` or `-` (at most 40), e.g. `prepared`"),
+                Diagnostic::new(
+                    &format!("{p}.role"),
+                    &format!("`{}` is not a role key", r.role),
+                )
+                .expected(
+                    "a letter, then letters, digits, `_` or `-` (at most 40), e.g. `prepared`",
+                ),
             );
         }
         if let Some(j) = b.roles[..i].iter().position(|o| o.role == r.role) {
             out.push(
                 Diagnostic::new(
                     &format!("{p}.role"),
-                    &format!("role `{}` is declared twice (also signoff.roles[{j}])", r.role),
+                    &format!(
+                        "role `{}` is declared twice (also signoff.roles[{j}])",
+                        r.role
+                    ),
                 )
                 .expected("each role once"),
             );
@@ -243,7 +251,13 @@ pub fn validate(s: &Study) -> Vec<Diagnostic> {
     for (i, h) in b.history.iter().enumerate() {
         let p = format!("signoff.history[{i}]");
         text(&mut out, &format!("{p}.revision"), &h.revision, false, 20);
-        text(&mut out, &format!("{p}.description"), &h.description, false, 500);
+        text(
+            &mut out,
+            &format!("{p}.description"),
+            &h.description,
+            false,
+            500,
+        );
         if !valid_date(&h.date) {
             out.push(
                 Diagnostic::new(&format!("{p}.date"), &format!("`{}` is not a date", h.date))
@@ -290,7 +304,13 @@ mod tests {
     #[test]
     fn dates_and_keys() {
         assert!(valid_date("2026-12-01"));
-        for bad in ["2026-13-01", "2026-12-32", "26-12-01", "2026/12/01", "2026-1a-01"] {
+        for bad in [
+            "2026-13-01",
+            "2026-12-32",
+            "26-12-01",
+            "2026/12/01",
+            "2026-1a-01",
+        ] {
             assert!(!valid_date(bad), "{bad}");
         }
         assert!(valid_key("prepared") && valid_key("qa-2"));

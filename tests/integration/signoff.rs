@@ -32,7 +32,14 @@ fn run(study: &str, out: &Path) {
 }
 
 fn sign(dir: &Path, role: &str, name: &str) -> Out {
-    wearwork(&["sign", dir.to_str().unwrap(), "--role", role, "--name", name])
+    wearwork(&[
+        "sign",
+        dir.to_str().unwrap(),
+        "--role",
+        role,
+        "--name",
+        name,
+    ])
 }
 
 fn verify(dir: &Path) -> Out {
@@ -46,8 +53,19 @@ fn refused(dir: &Path, role: &str, name: &str, reason: &str) {
         fs::read(dir.join("signoff.json")).ok(),
         fs::read(dir.join("index.html")).unwrap(),
     );
-    let o = bad_input(&["sign", dir.to_str().unwrap(), "--role", role, "--name", name]);
-    assert!(o.stderr.contains(reason), "expected `{reason}`: {}", o.describe());
+    let o = bad_input(&[
+        "sign",
+        dir.to_str().unwrap(),
+        "--role",
+        role,
+        "--name",
+        name,
+    ]);
+    assert!(
+        o.stderr.contains(reason),
+        "expected `{reason}`: {}",
+        o.describe()
+    );
     let after = (
         fs::read(dir.join("signoff.json")).ok(),
         fs::read(dir.join("index.html")).unwrap(),
@@ -81,7 +99,13 @@ fn sign_verify_then_a_changed_byte_is_named_and_refused() {
         "--comment",
         "settings as planned",
     ]);
-    assert!(o.stdout.starts_with("signed: WW-TEST-2026-001 revision B, Prepared by (prepared) by A. Preparer at "), "{}", o.stdout);
+    assert!(
+        o.stdout.starts_with(
+            "signed: WW-TEST-2026-001 revision B, Prepared by (prepared) by A. Preparer at "
+        ),
+        "{}",
+        o.stdout
+    );
     let o = verify(&dir);
     assert_eq!(o.code, Some(0), "{}", o.describe());
     assert!(o.stdout.contains("ok       c1/samples.csv"), "{}", o.stdout);
@@ -116,7 +140,11 @@ fn sign_verify_then_a_changed_byte_is_named_and_refused() {
     assert_eq!(o.code, Some(1), "{}", o.describe());
     assert!(o.stdout.contains("CHANGED  c1/samples.csv"), "{}", o.stdout);
     assert!(o.stdout.contains("ok       summary.json"), "{}", o.stdout);
-    assert!(o.stdout.contains("NOT VERIFIED: 1 difference"), "{}", o.stdout);
+    assert!(
+        o.stdout.contains("NOT VERIFIED: 1 difference"),
+        "{}",
+        o.stdout
+    );
     refused(&dir, "checked", "B. Checker", "changed: c1/samples.csv");
 }
 
@@ -133,36 +161,89 @@ fn signing_rules_and_the_approval_table() {
     assert!(html.contains("<b>WW-TEST-2026-001</b> · revision B"));
     assert!(html.contains("Suitability of the small rig&#x27;s drive settings"));
     assert!(html.contains("id=\"title-verdicts\""));
-    assert!(html.contains("<li class=\"inconclusive\"><b>c1</b>: <span class=\"word\">inconclusive</span>"));
+    assert!(html.contains(
+        "<li class=\"inconclusive\"><b>c1</b>: <span class=\"word\">inconclusive</span>"
+    ));
     for role in ["prepared", "checked", "approved"] {
         let row = format!("<tr class=\"unsigned\" id=\"approval-{role}\">");
         assert!(html.contains(&row), "{row}");
     }
-    assert!(html.contains("<td class=\"sig\"></td>"), "an unsigned field holds text");
+    assert!(
+        html.contains("<td class=\"sig\"></td>"),
+        "an unsigned field holds text"
+    );
     assert!(html.contains("Unsigned: none of the 3 roles"));
-    assert!(html.contains("<td class=\"l\">A</td><td class=\"l\">2026-11-02</td><td class=\"l\">First issue</td>"));
+    assert!(html.contains(
+        "<td class=\"l\">A</td><td class=\"l\">2026-11-02</td><td class=\"l\">First issue</td>"
+    ));
     let o = verify(&dir);
-    assert_eq!(o.code, Some(1), "an unsigned folder verified: {}", o.describe());
+    assert_eq!(
+        o.code,
+        Some(1),
+        "an unsigned folder verified: {}",
+        o.describe()
+    );
     assert!(o.stdout.contains("nothing was signed"));
 
-    refused(&dir, "reviewed", "A. Preparer", "role `reviewed` is not one the study's signoff block declares (it declares `prepared`, `checked`, `approved`)");
-    refused(&dir, "checked", "B. Checker", "role `checked` signs after `prepared`, which has not signed yet");
+    refused(
+        &dir,
+        "reviewed",
+        "A. Preparer",
+        "role `reviewed` is not one the study's signoff block declares (it declares `prepared`, `checked`, `approved`)",
+    );
+    refused(
+        &dir,
+        "checked",
+        "B. Checker",
+        "role `checked` signs after `prepared`, which has not signed yet",
+    );
     assert_eq!(sign(&dir, "prepared", "A. Preparer").code, Some(0));
-    refused(&dir, "prepared", "D. Other", "role `prepared` is already signed (by A. Preparer");
-    refused(&dir, "checked", "  a.  PREPARER ", "A. Preparer already signed role `prepared` of this revision; one person does not sign two roles");
+    refused(
+        &dir,
+        "prepared",
+        "D. Other",
+        "role `prepared` is already signed (by A. Preparer",
+    );
+    refused(
+        &dir,
+        "checked",
+        "  a.  PREPARER ",
+        "A. Preparer already signed role `prepared` of this revision; one person does not sign two roles",
+    );
     assert_eq!(sign(&dir, "checked", "B. Checker").code, Some(0));
-    refused(&dir, "approved", "D. Other", "the study names C. Approver for role `approved`, not D. Other");
-    let o = ok(&["sign", dir.to_str().unwrap(), "--role", "approved", "--name", "C. Approver", "--comment", "go <ahead>"]);
+    refused(
+        &dir,
+        "approved",
+        "D. Other",
+        "the study names C. Approver for role `approved`, not D. Other",
+    );
+    let o = ok(&[
+        "sign",
+        dir.to_str().unwrap(),
+        "--role",
+        "approved",
+        "--name",
+        "C. Approver",
+        "--comment",
+        "go <ahead>",
+    ]);
     assert!(o.stdout.contains("(3 of 3 roles signed)"), "{}", o.stdout);
     let html = read(dir.join("index.html"));
-    for (role, name) in [("prepared", "A. Preparer"), ("checked", "B. Checker"), ("approved", "C. Approver")] {
+    for (role, name) in [
+        ("prepared", "A. Preparer"),
+        ("checked", "B. Checker"),
+        ("approved", "C. Approver"),
+    ] {
         let row = format!("<tr class=\"signed\" id=\"approval-{role}\">");
         let at = html.find(&row).unwrap_or_else(|| panic!("{row}"));
         let tr = &html[at..at + html[at..].find("</tr>").unwrap()];
         assert!(tr.contains(name), "{tr}");
         assert!(tr.contains("manifest <code>"), "{tr}");
     }
-    assert!(html.contains("“go &lt;ahead&gt;”"), "the comment is shown, escaped");
+    assert!(
+        html.contains("“go &lt;ahead&gt;”"),
+        "the comment is shown, escaped"
+    );
     assert!(html.contains("Signed by every role (3 of 3)"));
     // each signature chains to the one before
     let rec = read_json(dir.join("signoff.json"));
@@ -172,11 +253,17 @@ fn signing_rules_and_the_approval_table() {
     assert!(sigs[1]["previous_sha256"].as_str().unwrap().len() == 64);
     let o = verify(&dir);
     assert_eq!(o.code, Some(0), "{}", o.describe());
-    assert!(o.stdout.contains("index.html is the report rendered again from the folder and signoff.json"));
+    assert!(
+        o.stdout
+            .contains("index.html is the report rendered again from the folder and signoff.json")
+    );
     // `report DIR` on a signed folder keeps the signatures (the same bytes)
     let before = fs::read(dir.join("index.html")).unwrap();
     ok(&["report", dir.to_str().unwrap()]);
-    assert!(before == fs::read(dir.join("index.html")).unwrap(), "report changed a signed report");
+    assert!(
+        before == fs::read(dir.join("index.html")).unwrap(),
+        "report changed a signed report"
+    );
     assert_eq!(verify(&dir).code, Some(0));
 }
 
@@ -201,27 +288,55 @@ fn verify_catches_hand_edits_missing_and_extra_files() {
     // the report edited by hand
     let d = copy("edited-report");
     let html = read(d.join("index.html")).replace("INCONCLUSIVE", "SUITABLE");
-    fs::write(d.join("index.html"), html.replace("inconclusive", "suitable")).unwrap();
+    fs::write(
+        d.join("index.html"),
+        html.replace("inconclusive", "suitable"),
+    )
+    .unwrap();
     let o = verify(&d);
     assert_eq!(o.code, Some(1), "{}", o.describe());
-    assert!(o.stdout.contains("CHANGED  index.html: not the report rendered after the last signature"), "{}", o.stdout);
-    assert!(o.stdout.contains("CHANGED  index.html: not the report rendered again"), "{}", o.stdout);
+    assert!(
+        o.stdout
+            .contains("CHANGED  index.html: not the report rendered after the last signature"),
+        "{}",
+        o.stdout
+    );
+    assert!(
+        o.stdout
+            .contains("CHANGED  index.html: not the report rendered again"),
+        "{}",
+        o.stdout
+    );
     // a file removed, a file added
     let d = copy("missing-extra");
     fs::remove_file(d.join("provenance.json")).unwrap();
     fs::write(d.join("c1").join("notes.txt"), "x").unwrap();
     let o = verify(&d);
     assert_eq!(o.code, Some(1), "{}", o.describe());
-    assert!(o.stdout.contains("MISSING  provenance.json"), "{}", o.stdout);
+    assert!(
+        o.stdout.contains("MISSING  provenance.json"),
+        "{}",
+        o.stdout
+    );
     assert!(o.stdout.contains("EXTRA    c1/notes.txt"), "{}", o.stdout);
-    refused(&d, "checked", "B. Checker", "missing: provenance.json; extra: c1/notes.txt");
+    refused(
+        &d,
+        "checked",
+        "B. Checker",
+        "missing: provenance.json; extra: c1/notes.txt",
+    );
     // the signer's name edited in the record: the report rendered again differs
     let d = copy("edited-record");
     let rec = read(d.join("signoff.json")).replace("A. Preparer", "Z. Someone");
     fs::write(d.join("signoff.json"), rec).unwrap();
     let o = verify(&d);
     assert_eq!(o.code, Some(1), "{}", o.describe());
-    assert!(o.stdout.contains("CHANGED  index.html: not the report rendered again"), "{}", o.stdout);
+    assert!(
+        o.stdout
+            .contains("CHANGED  index.html: not the report rendered again"),
+        "{}",
+        o.stdout
+    );
     // the folder itself still verifies
     assert_eq!(verify(&dir).code, Some(0));
 }
@@ -248,19 +363,52 @@ fn without_a_block_no_title_page_and_no_signature() {
     let dir = s.join("run");
     run(&small(), &dir);
     let html = read(dir.join("index.html"));
-    assert!(!html.contains("id=\"title-page\""), "a title page without a block");
+    assert!(
+        !html.contains("id=\"title-page\""),
+        "a title page without a block"
+    );
     assert!(html.contains("<div class=\"running-head\" aria-hidden=\"true\">small · study "));
-    let o = bad_input(&["sign", dir.to_str().unwrap(), "--role", "prepared", "--name", "A"]);
-    assert!(o.stderr.contains("has no `signoff:` block"), "{}", o.describe());
+    let o = bad_input(&[
+        "sign",
+        dir.to_str().unwrap(),
+        "--role",
+        "prepared",
+        "--name",
+        "A",
+    ]);
+    assert!(
+        o.stderr.contains("has no `signoff:` block"),
+        "{}",
+        o.describe()
+    );
     assert!(!dir.join("signoff.json").exists());
     // one shard of a run
     let shard = s.join("shard");
     ok(&[
-        "run", &study(), "--samples", "8", "--threads", "1", "--shard", "0/2", "--out",
+        "run",
+        &study(),
+        "--samples",
+        "8",
+        "--threads",
+        "1",
+        "--shard",
+        "0/2",
+        "--out",
         shard.to_str().unwrap(),
     ]);
-    let o = bad_input(&["sign", shard.to_str().unwrap(), "--role", "prepared", "--name", "A"]);
-    assert!(o.stderr.contains("holds one shard of a run"), "{}", o.describe());
+    let o = bad_input(&[
+        "sign",
+        shard.to_str().unwrap(),
+        "--role",
+        "prepared",
+        "--name",
+        "A",
+    ]);
+    assert!(
+        o.stderr.contains("holds one shard of a run"),
+        "{}",
+        o.describe()
+    );
 }
 
 /// The print stylesheet of the rendered report: A4 (or the block's letter) pages with the
@@ -291,20 +439,30 @@ fn print_stylesheet_keeps_headings_with_their_content() {
     for (at, _) in html.match_indices("<div class=\"keep\">") {
         boxes += 1;
         let inner = html[at + 18..].trim_start();
-        assert!(inner.starts_with("<h"), "a .keep box without a heading first: {}", &inner[..80]);
+        assert!(
+            inner.starts_with("<h"),
+            "a .keep box without a heading first: {}",
+            &inner[..80]
+        );
         let end = inner.find("</div>\n").unwrap_or(inner.len());
         let body = &inner[..end];
         assert!(
-            ["<figure", "<table", "<ul", "<p"].iter().any(|t| body.contains(t)),
+            ["<figure", "<table", "<ul", "<p"]
+                .iter()
+                .any(|t| body.contains(t)),
             "a .keep box with nothing after its heading: {}",
             &body[..body.len().min(200)]
         );
     }
     // title page (3) + per case: distribution, A/B/C motions, convergence
-    assert!(boxes >= 3 + 1 + 1, "{boxes} .keep boxes");
+    assert!(boxes >= 5, "{boxes} .keep boxes");
     // a letter-size block: the page size follows
     let letter = s.join("letter.yaml");
-    fs::write(&letter, read(study()).replace("  revision: B\n", "  revision: B\n  paper: letter\n")).unwrap();
+    fs::write(
+        &letter,
+        read(study()).replace("  revision: B\n", "  revision: B\n  paper: letter\n"),
+    )
+    .unwrap();
     let dir2 = s.join("run-letter");
     run(letter.to_str().unwrap(), &dir2);
     assert!(read(dir2.join("index.html")).contains("size: letter;"));
@@ -411,7 +569,10 @@ mod pdf {
         };
         for block in t.split("beginbfchar").skip(1) {
             let block = block.split("endbfchar").next().unwrap();
-            let parts: Vec<&str> = block.split(['<', '>']).filter(|s| !s.trim().is_empty()).collect();
+            let parts: Vec<&str> = block
+                .split(['<', '>'])
+                .filter(|s| !s.trim().is_empty())
+                .collect();
             for pair in parts.chunks(2) {
                 if let [a, b] = pair {
                     m.insert(u32::from_str_radix(a, 16).unwrap(), utf16(b));
@@ -438,7 +599,10 @@ mod pdf {
             let i = find(o, b"/Kids [", 0).unwrap() + 7;
             let j = find(o, b"]", i).unwrap();
             let list = String::from_utf8_lossy(&o[i..j]).into_owned();
-            let nums: Vec<u32> = list.split_whitespace().filter_map(|w| w.parse().ok()).collect();
+            let nums: Vec<u32> = list
+                .split_whitespace()
+                .filter_map(|w| w.parse().ok())
+                .collect();
             for k in nums.chunks(2) {
                 kids(objs, k[0], out);
             }
@@ -480,14 +644,21 @@ mod pdf {
                         }
                     }
                 }
-                let content = String::from_utf8_lossy(&stream(objs[&reference(o, b"/Contents ").unwrap()])).into_owned();
+                let content =
+                    String::from_utf8_lossy(&stream(objs[&reference(o, b"/Contents ").unwrap()]))
+                        .into_owned();
                 let mut text = String::new();
                 let mut font = String::new();
                 let tokens: Vec<&str> = content.split_inclusive(['\n']).collect();
                 for line in tokens {
                     let l = line.trim();
                     if l.ends_with(" Tf") {
-                        font = l.split_whitespace().next().unwrap().trim_start_matches('/').to_string();
+                        font = l
+                            .split_whitespace()
+                            .next()
+                            .unwrap()
+                            .trim_start_matches('/')
+                            .to_string();
                     } else if l.ends_with("Tj") || l.ends_with("TJ") {
                         let map = fonts.get(&font);
                         let mut rest = l;
@@ -496,14 +667,21 @@ mod pdf {
                             let h = &rest[i + 1..j];
                             for k in 0..h.len() / 4 {
                                 let g = u32::from_str_radix(&h[4 * k..4 * k + 4], 16).unwrap();
-                                text.push_str(map.and_then(|m| m.get(&g)).map(String::as_str).unwrap_or("?"));
+                                text.push_str(
+                                    map.and_then(|m| m.get(&g))
+                                        .map(String::as_str)
+                                        .unwrap_or("?"),
+                                );
                             }
                             rest = &rest[j + 1..];
                         }
                         text.push(' ');
                     }
                 }
-                Page { text, media_box: mb }
+                Page {
+                    text,
+                    media_box: mb,
+                }
             })
             .collect()
     }
@@ -555,17 +733,33 @@ fn pdf_title_page_identity_on_every_page_and_headings_kept() {
             std::env::var_os("CI").is_none(),
             "chromium is missing in CI: .ci/run should have installed it"
         );
-        skipped("pdf_title_page_identity_on_every_page_and_headings_kept", "no chromium on PATH and WEARWORK_CHROMIUM unset");
+        skipped(
+            "pdf_title_page_identity_on_every_page_and_headings_kept",
+            "no chromium on PATH and WEARWORK_CHROMIUM unset",
+        );
         return;
     };
     let s = Scratch::new("signoff-pdf");
     let dir = s.join("run");
     run(&study(), &dir);
     assert_eq!(sign(&dir, "prepared", "A. Preparer").code, Some(0));
-    let before: Vec<(PathBuf, Vec<u8>)> = walk(&dir).into_iter().map(|p| { let b = fs::read(&p).unwrap(); (p, b) }).collect();
+    let before: Vec<(PathBuf, Vec<u8>)> = walk(&dir)
+        .into_iter()
+        .map(|p| {
+            let b = fs::read(&p).unwrap();
+            (p, b)
+        })
+        .collect();
     let file = s.join("report.pdf");
     let o = wearwork_limited(
-        &["report", dir.to_str().unwrap(), "--pdf", file.to_str().unwrap(), "--browser", browser.to_str().unwrap()],
+        &[
+            "report",
+            dir.to_str().unwrap(),
+            "--pdf",
+            file.to_str().unwrap(),
+            "--browser",
+            browser.to_str().unwrap(),
+        ],
         Duration::from_secs(120),
     );
     assert_eq!(o.code, Some(0), "{}", o.describe());
@@ -576,14 +770,33 @@ fn pdf_title_page_identity_on_every_page_and_headings_kept() {
     let bytes = fs::read(&file).unwrap();
     let pages = pdf::pages(&bytes);
     let n = pages.len();
-    assert!(o.stdout.contains(&format!("({n} pages)")), "{} vs {n} pages", o.stdout);
+    assert!(
+        o.stdout.contains(&format!("({n} pages)")),
+        "{} vs {n} pages",
+        o.stdout
+    );
     assert!(n >= 4, "{n} pages");
     // A4 in points
     let mb = &pages[0].media_box;
-    assert!((mb[2] - 595.0).abs() < 1.5 && (mb[3] - 842.0).abs() < 1.5, "{mb:?}");
+    assert!(
+        (mb[2] - 595.0).abs() < 1.5 && (mb[3] - 842.0).abs() < 1.5,
+        "{mb:?}"
+    );
     // the first page is the title page
     let first = squeeze(&pages[0].text);
-    for t in ["WW-TEST-2026-001", "revisionB", "Suitabilityofthesmallrig'sdrivesettings", "Verdicts", "c1:INCONCLUSIVE", "Approval", "PreparedbyA.Preparer", "Checkedby", "ApprovedbyC.Approver", "Revisionhistory", "Firstissue"] {
+    for t in [
+        "WW-TEST-2026-001",
+        "revisionB",
+        "Suitabilityofthesmallrig'sdrivesettings",
+        "Verdicts",
+        "c1:INCONCLUSIVE",
+        "Approval",
+        "PreparedbyA.Preparer",
+        "Checkedby",
+        "ApprovedbyC.Approver",
+        "Revisionhistory",
+        "Firstissue",
+    ] {
         assert!(first.contains(t), "page 1 lacks `{t}`: {first}");
     }
     let html = read(dir.join("index.html"));
@@ -594,7 +807,11 @@ fn pdf_title_page_identity_on_every_page_and_headings_kept() {
         let number = format!("page{}of{n}", k + 1);
         assert!(t.contains(&number), "page {} lacks `{number}`", k + 1);
         // the margin box and the running head: twice on every page
-        assert!(t.matches(&identity).count() >= 2, "page {} lacks its identity twice: {t}", k + 1);
+        assert!(
+            t.matches(&identity).count() >= 2,
+            "page {} lacks its identity twice: {t}",
+            k + 1
+        );
         // the page's own text, without its margin and running head
         let mut body = t.replace(&number, "");
         while let Some(i) = body.find(&identity) {
@@ -603,7 +820,7 @@ fn pdf_title_page_identity_on_every_page_and_headings_kept() {
         }
         for h in &heads {
             assert!(
-                !(body.ends_with(h.as_str()) && !h.is_empty()),
+                h.is_empty() || !body.ends_with(h.as_str()),
                 "page {} ends with the heading `{h}`",
                 k + 1
             );
@@ -612,12 +829,24 @@ fn pdf_title_page_identity_on_every_page_and_headings_kept() {
     // US Letter on request
     let letter = s.join("letter.pdf");
     let o = wearwork_limited(
-        &["report", dir.to_str().unwrap(), "--pdf", letter.to_str().unwrap(), "--browser", browser.to_str().unwrap(), "--paper", "letter"],
+        &[
+            "report",
+            dir.to_str().unwrap(),
+            "--pdf",
+            letter.to_str().unwrap(),
+            "--browser",
+            browser.to_str().unwrap(),
+            "--paper",
+            "letter",
+        ],
         Duration::from_secs(120),
     );
     assert_eq!(o.code, Some(0), "{}", o.describe());
     let mb = pdf::pages(&fs::read(&letter).unwrap())[0].media_box.clone();
-    assert!((mb[2] - 612.0).abs() < 1.5 && (mb[3] - 792.0).abs() < 1.5, "{mb:?}");
+    assert!(
+        (mb[2] - 612.0).abs() < 1.5 && (mb[3] - 792.0).abs() < 1.5,
+        "{mb:?}"
+    );
 }
 
 /// A browser that is not there is named (exit 2); one that hangs is stopped after
@@ -630,8 +859,20 @@ fn pdf_without_a_working_browser_is_a_clear_error() {
     let file = s.join("r.pdf");
     let d = dir.to_str().unwrap();
     let f = file.to_str().unwrap();
-    let o = bad_input(&["report", d, "--pdf", f, "--browser", "/nonexistent/chromium"]);
-    assert!(o.stderr.contains("--browser /nonexistent/chromium: no such file"), "{}", o.describe());
+    let o = bad_input(&[
+        "report",
+        d,
+        "--pdf",
+        f,
+        "--browser",
+        "/nonexistent/chromium",
+    ]);
+    assert!(
+        o.stderr
+            .contains("--browser /nonexistent/chromium: no such file"),
+        "{}",
+        o.describe()
+    );
     #[cfg(unix)]
     {
         use std::os::unix::fs::PermissionsExt;
@@ -644,16 +885,41 @@ fn pdf_without_a_working_browser_is_a_clear_error() {
         let hang = script("hang.sh", "sleep 30");
         let t0 = Instant::now();
         let o = wearwork_limited(
-            &["report", d, "--pdf", f, "--browser", hang.to_str().unwrap(), "--timeout", "1"],
+            &[
+                "report",
+                d,
+                "--pdf",
+                f,
+                "--browser",
+                hang.to_str().unwrap(),
+                "--timeout",
+                "1",
+            ],
             Duration::from_secs(20),
         );
         assert_eq!(o.code, Some(1), "{}", o.describe());
-        assert!(o.stderr.contains("did not finish printing within 1 s and was stopped"), "{}", o.describe());
+        assert!(
+            o.stderr
+                .contains("did not finish printing within 1 s and was stopped"),
+            "{}",
+            o.describe()
+        );
         assert!(t0.elapsed() < Duration::from_secs(15), "{:?}", t0.elapsed());
         let silent = script("silent.sh", "echo no printer here >&2; exit 0");
-        let o = wearwork(&["report", d, "--pdf", f, "--browser", silent.to_str().unwrap()]);
+        let o = wearwork(&[
+            "report",
+            d,
+            "--pdf",
+            f,
+            "--browser",
+            silent.to_str().unwrap(),
+        ]);
         assert_eq!(o.code, Some(1), "{}", o.describe());
-        assert!(o.stderr.contains("did not print the report") && o.stderr.contains("no printer here"), "{}", o.describe());
+        assert!(
+            o.stderr.contains("did not print the report") && o.stderr.contains("no printer here"),
+            "{}",
+            o.describe()
+        );
         assert!(!file.exists(), "a failed print left {}", file.display());
     }
 }
