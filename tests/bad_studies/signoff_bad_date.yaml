@@ -1,4 +1,4 @@
-# Bad study: a revision date that is not YYYY-MM-DD (line 32)
+# Bad study: a revision date that is not YYYY-MM-DD (line 27)
 name: small
 rig:
   normalisation: contact
@@ -24,12 +24,7 @@ time:
   dt: 3.0e-5
   t_end: 2.0
   t_avg: 1.0
-signoff:
-  document: WW-1
-  revision: A
-  roles: [{role: prepared}]
-  history:
-    - {revision: A, date: 02/11/2026, description: First issue}
+signoff: {document: WW-1, revision: A, roles: [{role: prepared}], history: [{revision: A, date: 02/11/2026, description: First issue}]}
 cases:
   - name: c1
     random:

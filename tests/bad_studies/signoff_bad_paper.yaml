@@ -1,4 +1,4 @@
-# Bad study: a page size that is not a4 or letter (line 30)
+# Bad study: a page size that is not a4 or letter (line 27)
 name: small
 rig:
   normalisation: contact
@@ -24,11 +24,7 @@ time:
   dt: 3.0e-5
   t_end: 2.0
   t_avg: 1.0
-signoff:
-  document: WW-1
-  revision: A
-  paper: a5
-  roles: [{role: prepared}]
+signoff: {document: WW-1, revision: A, paper: a5, roles: [{role: prepared}]}
 cases:
   - name: c1
     random:

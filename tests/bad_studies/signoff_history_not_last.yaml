@@ -1,4 +1,4 @@
-# Bad study: the revision history does not end with the revision signed (line 32)
+# Bad study: the revision history does not end with the revision signed (line 27)
 name: small
 rig:
   normalisation: contact
@@ -24,12 +24,7 @@ time:
   dt: 3.0e-5
   t_end: 2.0
   t_avg: 1.0
-signoff:
-  document: WW-1
-  revision: B
-  roles: [{role: prepared}]
-  history:
-    - {revision: A, date: 2026-11-02, description: First issue}
+signoff: {document: WW-1, revision: B, roles: [{role: prepared}], history: [{revision: A, date: 2026-11-02, description: First issue}]}
 cases:
   - name: c1
     random:

@@ -1,4 +1,4 @@
-# Bad study: a signoff block with no role to sign (line 30)
+# Bad study: a signoff block with no role to sign (line 27)
 name: small
 rig:
   normalisation: contact
@@ -24,10 +24,7 @@ time:
   dt: 3.0e-5
   t_end: 2.0
   t_avg: 1.0
-signoff:
-  document: WW-1
-  revision: A
-  roles: []
+signoff: {document: WW-1, revision: A, roles: []}
 cases:
   - name: c1
     random:

@@ -1,4 +1,4 @@
-# Bad study: one person named for two roles (line 32)
+# Bad study: one person named for two roles (line 27)
 name: small
 rig:
   normalisation: contact
@@ -24,12 +24,7 @@ time:
   dt: 3.0e-5
   t_end: 2.0
   t_avg: 1.0
-signoff:
-  document: WW-1
-  revision: A
-  roles:
-    - {role: prepared, name: J. Smith}
-    - {role: checked, name: j.  smith}
+signoff: {document: WW-1, revision: A, roles: [{role: prepared, name: J. Smith}, {role: checked, name: j.  smith}]}
 cases:
   - name: c1
     random:

@@ -1,4 +1,4 @@
-# Bad study: the signoff block has a key it does not know (line 31)
+# Bad study: the signoff block has a key it does not know (line 27)
 name: small
 rig:
   normalisation: contact
@@ -24,11 +24,7 @@ time:
   dt: 3.0e-5
   t_end: 2.0
   t_avg: 1.0
-signoff:
-  document: WW-1
-  revision: A
-  roles: [{role: prepared}]
-  approver: J. Smith
+signoff: {document: WW-1, revision: A, roles: [{role: prepared}], approver: J. Smith}
 cases:
   - name: c1
     random:

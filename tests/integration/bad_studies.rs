@@ -804,37 +804,37 @@ const BAD_STUDIES: &[BadStudy] = &[
     b(
         "signoff_unknown_key.yaml",
         "`signoff.approver`",
-        Some(31),
+        Some(27),
         "unknown field `approver`",
     ),
     b(
         "signoff_history_not_last.yaml",
         "`signoff.history[0].revision`",
-        Some(32),
+        Some(27),
         "the last revision of the history is `A`, but the document is revision `B`",
     ),
     b(
         "signoff_same_person.yaml",
         "`signoff.roles[1].name`",
-        Some(32),
+        Some(27),
         "one person does not sign two roles",
     ),
     b(
         "signoff_bad_date.yaml",
         "`signoff.history[0].date`",
-        Some(32),
+        Some(27),
         "`02/11/2026` is not a date",
     ),
     b(
         "signoff_no_roles.yaml",
         "`signoff.roles`",
-        Some(30),
+        Some(27),
         "declares no role",
     ),
     b(
         "signoff_bad_paper.yaml",
         "`signoff.paper`",
-        Some(30),
+        Some(27),
         "unknown variant `a5`, expected `a4` or `letter`",
     ),
 ];

@@ -893,6 +893,16 @@ fn a_bad_command_line_value_is_exit_2_in_every_command() {
             "--history-from",
         ),
         ("init", vec!["init", "--basis", "table"], "'table'"),
+        (
+            "sign",
+            vec!["sign", &out, "--role", "prepared"],
+            "--name <NAME>",
+        ),
+        (
+            "verify",
+            vec!["verify", &out, "--threads", "2"],
+            "--threads",
+        ),
     ];
     let covered: Vec<&str> = cases.iter().map(|c| c.0).collect();
     for c in subcommands() {
