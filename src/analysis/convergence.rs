@@ -69,56 +69,102 @@ pub fn sizes(m: usize) -> Vec<usize> {
 
 /// Convergence table of `data` (finite values, in sample-index order).
 pub fn convergence(data: &[f64], n_boot: usize, seed: u64) -> Vec<ConvergencePoint> {
+    use rayon::prelude::*;
     let data: Vec<f64> = data.iter().copied().filter(|x| x.is_finite()).collect();
-    let mut out = Vec::new();
-    let mut buf = Vec::new();
-    for (k, n) in sizes(data.len()).into_iter().enumerate() {
-        let mut prefix = data[..n].to_vec();
-        let value = stats(&mut prefix);
-        let mut boot: [Vec<f64>; 5] = Default::default();
-        let mut rng = stream(seed, "convergence-bootstrap", k as u64);
-        for _ in 0..n_boot {
+    let sizes = sizes(data.len());
+    // size k's resamples come one after the other from `stream(seed,
+    // "convergence-bootstrap", k)`, n draws (two 32-bit words each) per resample: resample
+    // b starts at word 2·n·b, so every resample of every size is a task of its own on the
+    // thread pool, collected in (size, resample) order: the same draws, the same bands,
+    // whatever the thread count
+    let tasks: Vec<(usize, usize)> = (0..sizes.len())
+        .flat_map(|k| (0..n_boot).map(move |b| (k, b)))
+        .collect();
+    let reps: Vec<[f64; 5]> = tasks
+        .into_par_iter()
+        .map_init(Vec::new, |buf, (k, b)| {
+            let n = sizes[k];
+            let mut rng = stream(seed, "convergence-bootstrap", k as u64);
+            rng.set_word_pos(2 * n as u128 * b as u128);
             buf.clear();
             for _ in 0..n {
                 buf.push(data[(rng.next_u64() % n as u64) as usize]);
             }
-            let s = stats(&mut buf);
-            for j in 0..5 {
-                boot[j].push(s[j]);
+            stats(buf)
+        })
+        .collect();
+    sizes
+        .iter()
+        .enumerate()
+        .map(|(k, &n)| point(&data[..n], &reps[k * n_boot..(k + 1) * n_boot]))
+        .collect()
+}
+
+/// The convergence point of the first n values `prefix` from its bootstrap replicates'
+/// statistics.
+fn point(prefix: &[f64], reps: &[[f64; 5]]) -> ConvergencePoint {
+    let mut prefix = prefix.to_vec();
+    let value = stats(&mut prefix);
+    let band = |j: usize| {
+        let mut b: Vec<f64> = reps.iter().map(|r| r[j]).collect();
+        b.sort_by(f64::total_cmp);
+        if b.is_empty() {
+            Banded {
+                value: value[j],
+                lo: value[j],
+                hi: value[j],
+            }
+        } else {
+            Banded {
+                value: value[j],
+                lo: quantile(&b, 0.05),
+                hi: quantile(&b, 0.95),
             }
         }
-        let band = |j: usize| {
-            let mut b = boot[j].clone();
-            b.sort_by(f64::total_cmp);
-            if b.is_empty() {
-                Banded {
-                    value: value[j],
-                    lo: value[j],
-                    hi: value[j],
-                }
-            } else {
-                Banded {
-                    value: value[j],
-                    lo: quantile(&b, 0.05),
-                    hi: quantile(&b, 0.95),
-                }
-            }
-        };
-        out.push(ConvergencePoint {
-            n,
-            mean: band(0),
-            q05: band(1),
-            q50: band(2),
-            q95: band(3),
-            extremes_ratio: band(4),
-        });
+    };
+    ConvergencePoint {
+        n: prefix.len(),
+        mean: band(0),
+        q05: band(1),
+        q50: band(2),
+        q95: band(3),
+        extremes_ratio: band(4),
     }
-    out
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The resamples drawn from their skipped-to word positions on the thread pool are
+    /// the ones the sequential stream gives one after the other: the bands equal, bit for
+    /// bit, those of a direct sequential computation, for 1 and 3 threads.
+    #[test]
+    fn parallel_bands_equal_the_sequential_stream() {
+        let mut rng = stream(11, "test", 0);
+        let data: Vec<f64> = (0..300).map(|_| crate::rng::open01(&mut rng)).collect();
+        let (n_boot, seed) = (37, 5);
+        let mut want = Vec::new();
+        for (k, n) in sizes(data.len()).into_iter().enumerate() {
+            let mut rng = stream(seed, "convergence-bootstrap", k as u64);
+            let reps: Vec<[f64; 5]> = (0..n_boot)
+                .map(|_| {
+                    let mut b: Vec<f64> = (0..n)
+                        .map(|_| data[(rng.next_u64() % n as u64) as usize])
+                        .collect();
+                    stats(&mut b)
+                })
+                .collect();
+            want.push(point(&data[..n], &reps));
+        }
+        for threads in [1, 3] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            assert_eq!(pool.install(|| convergence(&data, n_boot, seed)), want);
+        }
+    }
 
     #[test]
     fn sizes_are_powers_of_two_then_m() {

@@ -6,6 +6,7 @@ pub mod expect;
 pub mod modes;
 pub mod pdf;
 pub mod sensitivity;
+pub mod step;
 pub mod verdict;
 pub mod whirl;
 
@@ -216,6 +217,36 @@ fn reflect_at_zero(kde: &mut pdf::Kde, data: &[f64]) {
     kde.method = format!("{}, reflected at 0", kde.method);
 }
 
+/// [`reflect_at_zero`] by [`pdf::gauss_sums`] (the kernel truncated at 10 h, each tie
+/// counted at once; about 1e-12 relative from the direct sum): for resamples.
+fn reflect_at_zero_fast(kde: &mut pdf::Kde, data: &[f64]) {
+    let h = kde.bandwidth;
+    let (Some(&lo), Some(&hi)) = (kde.grid.first(), kde.grid.last()) else {
+        return;
+    };
+    if lo >= 0.0 || hi <= 0.0 || !(h.is_finite() && h > 0.0) {
+        return;
+    }
+    if data.iter().any(|x| x.is_finite() && *x < 0.0) {
+        return;
+    }
+    let mut xs: Vec<f64> = data.iter().copied().filter(|x| x.is_finite()).collect();
+    xs.sort_unstable_by(f64::total_cmp);
+    let m = kde.grid.len().max(2);
+    let step = hi / (m - 1) as f64;
+    let mut density = vec![0.0; m];
+    // f̂(g) + f̂(−g): the values and their mirror images (ascending: −x descending)
+    pdf::gauss_sums(&xs, 0.0, step, h, &mut density);
+    let mirror: Vec<f64> = xs.iter().rev().map(|x| -x).collect();
+    pdf::gauss_sums(&mirror, 0.0, step, h, &mut density);
+    let norm = 1.0 / (xs.len() as f64 * h * (2.0 * std::f64::consts::PI).sqrt());
+    kde.grid = (0..m)
+        .map(|i| if i == m - 1 { hi } else { step * i as f64 })
+        .collect();
+    kde.density = density.into_iter().map(|v| v * norm).collect();
+    kde.method = format!("{}, reflected at 0", kde.method);
+}
+
 /// The modes of a resample `r` of a case's response: the KDE with the full sample's
 /// bandwidth `h` (no new bandwidth selection: ISJ is the costly part, and on a resample,
 /// whose repeated values look like fine structure, it selects smaller bandwidths and so
@@ -232,9 +263,9 @@ pub fn resample_modes(
     if !(h.is_finite() && h > 0.0) {
         return None;
     }
-    let mut k = pdf::kde(r, pdf::Bandwidth::Fixed(h), st.grid_points);
+    let mut k = pdf::kde_fixed_fast(r, h, st.grid_points);
     if reflect {
-        reflect_at_zero(&mut k, r);
+        reflect_at_zero_fast(&mut k, r);
     }
     Some(modes::kde_modes(&k, st.prominence))
 }
@@ -288,13 +319,26 @@ pub fn analyse(
     let dip_p_value = dip_null.p_value(dip);
     let bimodality_coefficient = modes::bimodality_coefficient(y);
     // a resample's dip against resamples of uniform samples (their repeated values raise
-    // the dip); simulated only when there are resamples
-    let resample_null = if st.bootstrap > 0 && n_finite > 0 {
-        modes::DipNull::resampled(n_finite, st.dip_simulations, st.seed)
-    } else {
-        modes::DipNull::new(0, 0, st.seed)
+    // the dip), simulated on the thread pool up front when the sample's own peaks are
+    // more than allowed (its resamples' peaks will then decide), else only if a resample
+    // asks (the first one simulates it on its own thread, which must not wait on the
+    // pool it is a task of; the same null bit for bit either way)
+    let resample_null = std::sync::OnceLock::new();
+    if st.bootstrap > 0 && n_finite > 0 && m.count > st.verdict.max_modes {
+        let _ = resample_null.set(modes::DipNull::resampled_parallel(
+            n_finite,
+            st.dip_simulations,
+            st.seed,
+        ));
+    }
+    let resample_dip_p = |r: &[f64]| {
+        resample_null
+            .get_or_init(|| match n_finite {
+                0 => modes::DipNull::new(0, 0, st.seed),
+                n => modes::DipNull::resampled(n, st.dip_simulations, st.seed),
+            })
+            .p_value(modes::dip(r))
     };
-    let resample_dip_p = |r: &[f64]| resample_null.p_value(modes::dip(r));
     let v = verdict::decide(
         &st.verdict,
         m.count,
@@ -339,10 +383,16 @@ pub fn analyse(
     let prcc = sensitivity::prcc(&s.inputs, y);
     let salt = saltelli
         .map(|r| sensitivity::saltelli_indices(&r.ya, &r.yb, &r.yab, st.bootstrap, 0.95, st.seed));
-    let mut sens = Vec::new();
-    for (j, (name, x)) in s.names.iter().zip(&s.inputs).enumerate() {
+    // one task per variable on the thread pool (each bootstrap on its own seed), in order
+    use rayon::prelude::*;
+    let mut sens: Vec<VariableSensitivity> = s
+        .names
+        .par_iter()
+        .zip(s.inputs.par_iter())
+        .enumerate()
+        .map(|(j, (name, x))| {
         let si = salt.as_ref().and_then(|v| v.get(j));
-        sens.push(VariableSensitivity {
+        VariableSensitivity {
             variable: name.clone(),
             spearman: sensitivity::spearman(x, y),
             spearman_ci: sensitivity::spearman_ci(
@@ -358,8 +408,9 @@ pub fn analyse(
             s1_ci: si.map(|i| i.s1_ci),
             st: si.map(|i| i.st),
             st_ci: si.map(|i| i.st_ci),
-        });
-    }
+        }
+        })
+        .collect();
     if let Some(e) = &s.e {
         let varies = e.iter().any(|v| (v - e[0]).abs() > 0.0);
         if varies {
@@ -399,5 +450,81 @@ pub fn analyse(
         convergence: convergence::convergence(y, st.bootstrap, st.seed),
         histogram,
         kde,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::{open01, stream};
+
+    /// A wear-rate-like sample: two groups of W̄ near 0 (so that the KDE is reflected at
+    /// 0), two inputs, regimes.
+    fn samples(n: usize) -> Samples {
+        let mut rng = stream(31, "test-analyse", 0);
+        let (mut a, mut b, mut y, mut g) = (vec![], vec![], vec![], vec![]);
+        for i in 0..n {
+            let u = open01(&mut rng);
+            let v = open01(&mut rng);
+            a.push(u);
+            b.push(v);
+            y.push(if u < 0.4 { 0.2 * v } else { 3.0 + v });
+            g.push(if i % 7 == 0 { "impacting" } else { "rubbing" }.to_string());
+        }
+        Samples {
+            index: (0..n as u64).collect(),
+            names: vec!["a".into(), "b".into()],
+            inputs: vec![a, b],
+            e: None,
+            response: y,
+            regimes: Some(g),
+            failed: 0,
+            first_error: None,
+        }
+    }
+
+    /// The whole analysis of a case is the same, field for field, on 1 and 3 threads
+    /// (every bootstrap, dip simulation and convergence band on its own stream).
+    #[test]
+    fn analysis_is_independent_of_the_thread_count() {
+        let s = samples(300);
+        let st = AnalysisSettings {
+            bootstrap: 60,
+            dip_simulations: 80,
+            ..Default::default()
+        };
+        let on = |threads: usize| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| analyse(&st, &s, None))
+        };
+        let one = on(1);
+        assert_eq!(one.kde.method.contains("reflected at 0"), true);
+        assert_eq!(one, on(3));
+    }
+
+    /// A resample's reflected KDE by the recurrence is the direct one within 1e-11 of its
+    /// peak, and counts the same modes.
+    #[test]
+    fn fast_reflection_matches_the_direct_sum() {
+        let s = samples(400);
+        let h = 0.15;
+        let mut exact = pdf::kde(&s.response, Bandwidth::Fixed(h), 256);
+        reflect_at_zero(&mut exact, &s.response);
+        let mut fast = pdf::kde_fixed_fast(&s.response, h, 256);
+        reflect_at_zero_fast(&mut fast, &s.response);
+        assert!(exact.method.ends_with("reflected at 0"));
+        assert_eq!(exact.grid, fast.grid);
+        assert_eq!(exact.method, fast.method);
+        let peak = exact.density.iter().copied().fold(0.0, f64::max);
+        for (p, q) in exact.density.iter().zip(&fast.density) {
+            assert!((p - q).abs() <= 1e-11 * peak, "{p} vs {q}");
+        }
+        assert_eq!(
+            modes::kde_modes(&exact, 0.05).count,
+            modes::kde_modes(&fast, 0.05).count
+        );
     }
 }

@@ -463,16 +463,21 @@ pub struct DipNull {
 impl DipNull {
     /// Simulate the null for samples of `n` values.
     pub fn new(n: usize, n_sim: usize, seed: u64) -> Self {
-        let mut u = vec![0.0; n];
+        use rayon::prelude::*;
+        // each simulation on its own stream, on the thread pool, collected in order
         let mut dips: Vec<f64> = (0..n_sim)
-            .map(|k| {
-                let mut rng = stream(seed, "dip", k as u64);
-                for v in u.iter_mut() {
-                    *v = open01(&mut rng);
-                }
-                u.sort_unstable_by(f64::total_cmp);
-                dip_sorted(&u)
-            })
+            .into_par_iter()
+            .map_init(
+                || vec![0.0; n],
+                |u, k| {
+                    let mut rng = stream(seed, "dip", k as u64);
+                    for v in u.iter_mut() {
+                        *v = open01(&mut rng);
+                    }
+                    u.sort_unstable_by(f64::total_cmp);
+                    dip_sorted(u)
+                },
+            )
             .collect();
         dips.sort_unstable_by(f64::total_cmp);
         DipNull { dips }
@@ -483,23 +488,45 @@ impl DipNull {
     /// that it has the repeated values a resample has. Those repeats raise the dip (AS 217
     /// counts tied values as distinct), and a resample's dip compared with the plain null
     /// would reject one peak far too often.
-    pub fn resampled(n: usize, n_sim: usize, seed: u64) -> Self {
-        let (mut u, mut x) = (vec![0.0; n], vec![0.0; n]);
+    pub fn resampled_parallel(n: usize, n_sim: usize, seed: u64) -> Self {
+        use rayon::prelude::*;
+        // each simulation on its own stream, on the thread pool, collected in order
         let mut dips: Vec<f64> = (0..n_sim)
-            .map(|k| {
-                let mut rng = stream(seed, "dip-resample", k as u64);
-                for v in u.iter_mut() {
-                    *v = open01(&mut rng);
-                }
-                for v in x.iter_mut() {
-                    *v = u[((open01(&mut rng) * n as f64) as usize).min(n - 1)];
-                }
-                x.sort_unstable_by(f64::total_cmp);
-                dip_sorted(&x)
-            })
+            .into_par_iter()
+            .map_init(
+                || (vec![0.0; n], vec![0.0; n]),
+                |(u, x), k| Self::resampled_dip(seed, k, u, x),
+            )
             .collect();
         dips.sort_unstable_by(f64::total_cmp);
         DipNull { dips }
+    }
+
+    /// [`DipNull::resampled_parallel`] on the calling thread alone (the same null, bit for
+    /// bit): for a caller that initialises a shared null from inside a task of the thread
+    /// pool (a `OnceLock`), where waiting on the pool could run, on the same thread,
+    /// another task that asks for the null being made.
+    pub fn resampled(n: usize, n_sim: usize, seed: u64) -> Self {
+        let (mut u, mut x) = (vec![0.0; n], vec![0.0; n]);
+        let mut dips: Vec<f64> = (0..n_sim)
+            .map(|k| Self::resampled_dip(seed, k, &mut u, &mut x))
+            .collect();
+        dips.sort_unstable_by(f64::total_cmp);
+        DipNull { dips }
+    }
+
+    /// The dip of simulated resample `k` (`u`, `x`: buffers of n values).
+    fn resampled_dip(seed: u64, k: usize, u: &mut [f64], x: &mut [f64]) -> f64 {
+        let n = u.len();
+        let mut rng = stream(seed, "dip-resample", k as u64);
+        for v in u.iter_mut() {
+            *v = open01(&mut rng);
+        }
+        for v in x.iter_mut() {
+            *v = u[((open01(&mut rng) * n as f64) as usize).min(n - 1)];
+        }
+        x.sort_unstable_by(f64::total_cmp);
+        dip_sorted(x)
     }
 
     /// (count + 1)/(n_sim + 1), count being the simulated dips ≥ `d0` (1 with no

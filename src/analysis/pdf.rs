@@ -237,6 +237,78 @@ pub fn kde(data: &[f64], bw: Bandwidth, grid_points: usize) -> Kde {
     }
 }
 
+/// [`kde`] with a fixed bandwidth `h` (> 0, finite), for many resamples of a sample: the
+/// same grid (min − 3h to max + 3h, `grid_points` points) and the same truncation at 10 h,
+/// but each distinct value's kernel is evaluated along the grid by the exact Gaussian
+/// recurrence φ(z + d) = φ(z)·exp(−z d − d²/2), whose ratio itself is multiplied by
+/// exp(−d²) each step (d = grid step / h): three exponentials per distinct value instead
+/// of one per (value, grid point), and a value repeated c times (a resample's ties) is
+/// counted c times at once. Agrees with [`kde`] to about 1e-12 relative (the recurrence's
+/// rounding over at most 20 h / step steps); each grid point's sum is taken in ascending
+/// order of the values, as in [`kde`]. Method: "fixed". No finite value: as [`kde`].
+pub fn kde_fixed_fast(data: &[f64], h: f64, grid_points: usize) -> Kde {
+    let sorted = finite_sorted(data);
+    if sorted.is_empty() || !(h.is_finite() && h > 0.0) {
+        return kde(data, Bandwidth::Fixed(h), grid_points);
+    }
+    let m = grid_points.clamp(2, MAX_GRID_POINTS);
+    let lo = sorted[0] - 3.0 * h;
+    let hi = sorted[sorted.len() - 1] + 3.0 * h;
+    let step = (hi - lo) / (m - 1) as f64;
+    let grid: Vec<f64> = (0..m)
+        .map(|i| if i == m - 1 { hi } else { lo + step * i as f64 })
+        .collect();
+    let mut density = vec![0.0; m];
+    gauss_sums(&sorted, lo, step, h, &mut density);
+    let norm = 1.0 / (sorted.len() as f64 * h * (2.0 * PI).sqrt());
+    for v in density.iter_mut() {
+        *v *= norm;
+    }
+    Kde {
+        grid,
+        density,
+        bandwidth: h,
+        method: "fixed".to_string(),
+    }
+}
+
+/// Add Σᵢ exp(−((g − xᵢ)/h)²/2) over the ascending finite values `sorted` within
+/// [`KERNEL_CUTOFF`]·h of each grid point g = lo + step·k (k < out.len()) to `out[k]`,
+/// by the recurrence of [`kde_fixed_fast`] (tied values once, weighted by their count).
+pub fn gauss_sums(sorted: &[f64], lo: f64, step: f64, h: f64, out: &mut [f64]) {
+    let m = out.len();
+    if m == 0 || !(step.is_finite() && step > 0.0) {
+        return;
+    }
+    let d = step / h;
+    let q = (-d * d).exp();
+    let mut s = 0;
+    while s < sorted.len() {
+        let x = sorted[s];
+        let mut e = s + 1;
+        while e < sorted.len() && sorted[e] == x {
+            e += 1;
+        }
+        let c = (e - s) as f64;
+        s = e;
+        // the grid points within the cutoff
+        let a = ((x - KERNEL_CUTOFF * h - lo) / step).ceil().max(0.0);
+        let b = ((x + KERNEL_CUTOFF * h - lo) / step).floor();
+        if !(a.is_finite() && b.is_finite()) || b < a || a >= m as f64 {
+            continue;
+        }
+        let (a, b) = (a as usize, (b as usize).min(m - 1));
+        let z = (lo + step * a as f64 - x) / h;
+        let mut k = c * (-0.5 * z * z).exp();
+        let mut r = (-z * d - 0.5 * d * d).exp();
+        for o in &mut out[a..=b] {
+            *o += k;
+            k *= r;
+            r *= q;
+        }
+    }
+}
+
 /// Histogram of the finite values over [min, max] with equal-width bins.
 ///
 /// Bin count: `Some(k)` → k, clamped to [1, [`MAX_BINS`]]. `None` → Freedman–Diaconis:
@@ -675,6 +747,33 @@ mod tests {
             .map(|(&x, &d)| (d - f(x)).powi(2))
             .collect();
         trapezoid(&k.grid, &sq)
+    }
+
+    /// The recurrence KDE of resamples agrees with the direct one within 1e-11 of the
+    /// peak density, on a bimodal sample and on a resample of it (ties), on the same grid.
+    #[test]
+    fn fast_fixed_kde_matches_the_direct_sum() {
+        let x = mixture_sample(2000, 4);
+        let mut rng = stream(8, "test-resample", 0);
+        let r: Vec<f64> = (0..x.len())
+            .map(|_| x[((open01(&mut rng) * x.len() as f64) as usize).min(x.len() - 1)])
+            .collect();
+        for data in [&x, &r] {
+            for h in [0.05, 0.3] {
+                let a = kde(data, Bandwidth::Fixed(h), 512);
+                let b = kde_fixed_fast(data, h, 512);
+                assert_eq!(a.grid, b.grid);
+                let peak = a.density.iter().copied().fold(0.0, f64::max);
+                let worst = a
+                    .density
+                    .iter()
+                    .zip(&b.density)
+                    .map(|(p, q)| (p - q).abs())
+                    .fold(0.0, f64::max);
+                assert!(worst <= 1e-11 * peak, "h {h}: {worst} vs peak {peak}");
+                assert_eq!(a.method, b.method);
+            }
+        }
     }
 
     #[test]

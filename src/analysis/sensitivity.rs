@@ -139,24 +139,97 @@ pub fn spearman(x: &[f64], y: &[f64]) -> f64 {
 /// (a resample with a constant variable) are left out. `(NaN, NaN)` if the estimate itself
 /// is undefined, if `n_boot == 0` or if `level ∉ (0, 1)`.
 pub fn spearman_ci(x: &[f64], y: &[f64], n_boot: usize, level: f64, seed: u64) -> (f64, f64) {
+    use rayon::prelude::*;
     let (x, y) = finite_pairs(x, y);
     let n = x.len();
     if n_boot == 0 || !level_ok(level) || !pearson(&ranks(&x), &ranks(&y)).is_finite() {
         return (f64::NAN, f64::NAN);
     }
-    let (mut xb, mut yb) = (vec![0.0; n], vec![0.0; n]);
+    // a resample holds only the sample's values, so its tie-averaged ranks follow from
+    // how many times it holds each distinct value (a counting pass, not a sort): the
+    // same ranks as `ranks` of the resample, bit for bit (both are (s + 1 + e) / 2 of
+    // the integer positions s..e a value spans)
+    let (gx, kx) = value_groups(&x);
+    let (gy, ky) = value_groups(&y);
+    // each replicate on its own stream, on the thread pool, collected in replicate order
     let reps: Vec<f64> = (0..n_boot)
-        .map(|b| {
-            let mut rng = crate::rng::stream(seed, "spearman-bootstrap", b as u64);
-            for k in 0..n {
-                let i = draw_index(&mut rng, n);
-                xb[k] = x[i];
-                yb[k] = y[i];
-            }
-            pearson(&ranks(&xb), &ranks(&yb))
-        })
+        .into_par_iter()
+        .map_init(
+            || ResampleRanks::new(n, kx, ky),
+            |buf, b| {
+                let mut rng = crate::rng::stream(seed, "spearman-bootstrap", b as u64);
+                buf.draw(&mut rng, &gx, &gy);
+                pearson(&buf.rx, &buf.ry)
+            },
+        )
         .collect();
     percentile_interval(reps, level)
+}
+
+/// The distinct-value group of each (finite) value, groups numbered in ascending value
+/// order (equal values, by `==`, share a group), and the number of groups.
+fn value_groups(x: &[f64]) -> (Vec<u32>, usize) {
+    let mut idx: Vec<usize> = (0..x.len()).collect();
+    idx.sort_by(|&a, &b| x[a].total_cmp(&x[b]));
+    let mut g = vec![0u32; x.len()];
+    let mut k = 0usize;
+    for (pos, &i) in idx.iter().enumerate() {
+        if pos > 0 && x[i] != x[idx[pos - 1]] {
+            k += 1;
+        }
+        g[i] = k as u32;
+    }
+    (g, if x.is_empty() { 0 } else { k + 1 })
+}
+
+/// Buffers of one bootstrap worker: the ranks of a resample's two variables.
+struct ResampleRanks {
+    pick: Vec<usize>,
+    cx: Vec<u64>,
+    cy: Vec<u64>,
+    rx: Vec<f64>,
+    ry: Vec<f64>,
+}
+
+impl ResampleRanks {
+    fn new(n: usize, kx: usize, ky: usize) -> Self {
+        ResampleRanks {
+            pick: vec![0; n],
+            cx: vec![0; kx],
+            cy: vec![0; ky],
+            rx: vec![0.0; n],
+            ry: vec![0.0; n],
+        }
+    }
+
+    /// Draw a resample (n indices from `rng`, [`draw_index`]) and rank both variables.
+    fn draw(&mut self, rng: &mut ChaCha20Rng, gx: &[u32], gy: &[u32]) {
+        let n = self.pick.len();
+        for p in self.pick.iter_mut() {
+            *p = draw_index(rng, n);
+        }
+        Self::rank(&self.pick, gx, &mut self.cx, &mut self.rx);
+        Self::rank(&self.pick, gy, &mut self.cy, &mut self.ry);
+    }
+
+    /// Tie-averaged ranks of the picked values: a value group holding c of the resample's
+    /// values after s smaller ones spans positions s..s+c, rank (2s + 1 + c) / 2.
+    fn rank(pick: &[usize], g: &[u32], count: &mut [u64], out: &mut [f64]) {
+        count.fill(0);
+        for &i in pick {
+            count[g[i] as usize] += 1;
+        }
+        let mut s = 0u64;
+        // count[k] becomes twice the group's rank (an integer)
+        for c in count.iter_mut() {
+            let k = *c;
+            *c = 2 * s + 1 + k;
+            s += k;
+        }
+        for (o, &i) in out.iter_mut().zip(pick) {
+            *o = count[g[i] as usize] as f64 / 2.0;
+        }
+    }
 }
 
 /// Partial rank correlation coefficient of each input with `y` (`inputs[j]` is column j,
@@ -491,13 +564,23 @@ pub fn saltelli_indices(
     let mut reps_s: Vec<Vec<f64>> = vec![Vec::with_capacity(n_boot); d];
     let mut reps_t: Vec<Vec<f64>> = vec![Vec::with_capacity(n_boot); d];
     if level_ok(level) {
-        let mut sample = vec![0usize; n];
-        for b in 0..n_boot {
-            let mut rng = crate::rng::stream(seed, "saltelli-bootstrap", b as u64);
-            for s in sample.iter_mut() {
-                *s = rows[draw_index(&mut rng, n)];
-            }
-            for (i, (s, t)) in saltelli_point(ya, yb, yab, &sample).into_iter().enumerate() {
+        use rayon::prelude::*;
+        // each replicate on its own stream, on the thread pool, collected in order
+        let reps: Vec<Vec<(f64, f64)>> = (0..n_boot)
+            .into_par_iter()
+            .map_init(
+                || vec![0usize; n],
+                |sample, b| {
+                    let mut rng = crate::rng::stream(seed, "saltelli-bootstrap", b as u64);
+                    for s in sample.iter_mut() {
+                        *s = rows[draw_index(&mut rng, n)];
+                    }
+                    saltelli_point(ya, yb, yab, sample)
+                },
+            )
+            .collect();
+        for rep in reps {
+            for (i, (s, t)) in rep.into_iter().enumerate() {
                 reps_s[i].push(s);
                 reps_t[i].push(t);
             }
@@ -628,6 +711,44 @@ mod tests {
     fn normal(rng: &mut ChaCha20Rng) -> f64 {
         let (u1, u2) = (open01(rng), open01(rng));
         (-2.0 * u1.ln()).sqrt() * (2.0 * PI * u2).cos()
+    }
+
+    /// The counting ranks of a resample give the interval the sort-based ranks of each
+    /// resample give (bit for bit), with ties in both variables, for 1 and 3 threads.
+    #[test]
+    fn spearman_ci_equals_sorting_each_resample() {
+        let mut rng = stream(21, "test-spearman-ci", 0);
+        // ties: x on a coarse grid, y with repeated values
+        let x: Vec<f64> = (0..150).map(|_| (open01(&mut rng) * 12.0).floor()).collect();
+        let y: Vec<f64> = x
+            .iter()
+            .map(|v| ((v + 3.0 * open01(&mut rng)) * 4.0).round() / 4.0)
+            .collect();
+        let (n_boot, seed) = (64, 9);
+        let n = x.len();
+        let reps: Vec<f64> = (0..n_boot)
+            .map(|b| {
+                let mut rng = stream(seed, "spearman-bootstrap", b as u64);
+                let (mut xb, mut yb) = (vec![0.0; n], vec![0.0; n]);
+                for k in 0..n {
+                    let i = draw_index(&mut rng, n);
+                    xb[k] = x[i];
+                    yb[k] = y[i];
+                }
+                pearson(&ranks(&xb), &ranks(&yb))
+            })
+            .collect();
+        let want = percentile_interval(reps, 0.9);
+        assert!(want.0.is_finite() && want.0 < want.1);
+        for threads in [1, 3] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let got = pool.install(|| spearman_ci(&x, &y, n_boot, 0.9, seed));
+            assert_eq!(got.0.to_bits(), want.0.to_bits());
+            assert_eq!(got.1.to_bits(), want.1.to_bits());
+        }
     }
 
     #[test]

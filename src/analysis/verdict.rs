@@ -590,7 +590,10 @@ pub fn decide(
         return v;
     }
     let full_suitable = v.verdict == SUITABLE;
+    use rayon::prelude::*;
+    // each resample on its own stream, on the thread pool, collected in order
     let words: Vec<bool> = (0..input.bootstrap as u64)
+        .into_par_iter()
         .map(|b| {
             let mut rng = crate::rng::stream(input.seed, "verdict-bootstrap", b);
             let pick: Vec<usize> = (0..n)

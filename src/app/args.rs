@@ -165,6 +165,10 @@ pub struct BenchArgs {
     /// The kernel only (no end-to-end study runs).
     #[arg(long)]
     pub kernel_only: bool,
+    /// Also time the statistics and report of N samples of the first case shortened to
+    /// 0.2 s (target: at most 10 s after the last sample, peak memory at most 200 MB).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(8..=10_000_000))]
+    pub large: Option<u64>,
     /// Simulated time of the kernel samples (s; default: the study's; --quick: 2).
     #[arg(long, value_name = "S", value_parser = positive_seconds)]
     pub kernel_seconds: Option<f64>,
@@ -181,6 +185,17 @@ pub struct BenchArgs {
 pub struct CheckArgs {
     /// Study file (default: the embedded paper study).
     pub study: Option<PathBuf>,
+    /// Also check the time step on the ensemble: a few samples per case simulated at the
+    /// study's dt and at dt/2, and how far W̄'s mean and 5/50/95 % quantiles move, with
+    /// bootstrap intervals and a conclusion in words.
+    #[arg(long)]
+    pub dt_check: bool,
+    /// Samples per case of --dt-check (default 32).
+    #[arg(long, value_name = "N", requires = "dt_check", value_parser = clap::value_parser!(u64).range(2..=100_000))]
+    pub dt_samples: Option<u64>,
+    /// With --dt-check: print its result as one JSON object (instead of the text).
+    #[arg(long, requires = "dt_check")]
+    pub json: bool,
     /// The shared flags, copied in by the dispatch.
     #[arg(skip)]
     pub shared: Shared,

@@ -35,6 +35,7 @@ pub fn execute(args: &BenchArgs, out: &mut impl Write) -> Result<ExitCode, AppEr
         repeat: args.repeat.map(|r| r as usize),
         kernel_only: args.kernel_only,
         kernel_seconds: args.kernel_seconds,
+        large: args.large,
     };
     let b = bench(&s, &opts)?;
     let text = if args.json { json(&b)? } else { text(&b) };
@@ -56,6 +57,47 @@ pub struct BenchOptions {
     pub kernel_only: bool,
     /// Simulated time of the kernel samples (s; default: the study's t_end, quick: 2 s).
     pub kernel_seconds: Option<f64>,
+    /// Samples of the large-M row ([`LargeRun`]); None: no such row.
+    pub large: Option<u64>,
+}
+
+/// Simulated time of a large-M row's samples (s).
+pub const LARGE_T_END: f64 = 0.2;
+/// Start of its averaging window (s).
+pub const LARGE_T_AVG: f64 = 0.1;
+/// Target of a large-M row: statistics and report within this many seconds after the
+/// last sample.
+pub const LARGE_TARGET_S: f64 = 10.0;
+/// Target of a large-M row: peak resident memory (MB).
+pub const LARGE_TARGET_MB: f64 = 200.0;
+
+/// The large-M row: many short samples of the first case, through the real pipeline on
+/// every thread, and what happens after the last sample.
+#[derive(Debug, Clone, Serialize)]
+pub struct LargeRun {
+    /// Case run.
+    pub case: String,
+    /// Samples.
+    pub samples: u64,
+    /// Worker threads.
+    pub threads: usize,
+    /// Simulated time of a sample (s).
+    pub t_end_s: f64,
+    /// The whole run, simulation included (s).
+    pub run_s: f64,
+    /// From the last sample to the run's result: statistics, representatives, whirl
+    /// check, summary files (s, wall).
+    pub statistics_s: f64,
+    /// CPU time of the process in that stretch (s, all threads).
+    pub statistics_cpu_s: f64,
+    /// Rendering and writing the report (s, wall).
+    pub report_s: f64,
+    /// statistics_s + report_s against [`LARGE_TARGET_S`].
+    pub after_last_sample_s: f64,
+    /// Peak resident memory of the process after the row (MB, VmHWM).
+    pub peak_rss_mb: Option<f64>,
+    /// Whether both targets are met.
+    pub pass: bool,
 }
 
 /// One kernel measurement.
@@ -125,6 +167,77 @@ pub struct Bench {
     pub analysis: Vec<AnalysisTime>,
     /// Peak resident set size of this process (MB, VmHWM).
     pub peak_rss_mb: Option<f64>,
+    /// The large-M row (`--large N`).
+    pub large: Option<LargeRun>,
+}
+
+/// The large-M row: `samples` samples of the first case of `study`, each shortened to
+/// [`LARGE_T_END`] s, run into a temporary folder on every thread, then the report.
+fn large_run(study: &LoadedStudy, samples: u64) -> Result<LargeRun, AppError> {
+    use crate::study::schema::Scalar;
+    let first = study
+        .study
+        .cases
+        .first()
+        .ok_or_else(|| AppError::Unusable("the study has no case".into()))?
+        .name
+        .clone();
+    let tmp = std::env::temp_dir().join(format!("wearwork-bench-large-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&tmp);
+    let threads = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1);
+    let opts = RunOptions {
+        case: Some(first.clone()),
+        samples: Some(samples),
+        threads: Some(threads),
+        out: Some(tmp.clone()),
+        sets: vec![
+            ("time.t_end".into(), Scalar::Number(LARGE_T_END)),
+            ("time.t_avg".into(), Scalar::Number(LARGE_T_AVG)),
+        ],
+        set_args: vec![
+            format!("time.t_end={LARGE_T_END}"),
+            format!("time.t_avg={LARGE_T_AVG}"),
+        ],
+        resume: false,
+        shard: None,
+        progress: false,
+        interrupt: None,
+    };
+    let t0 = Instant::now();
+    let result = runner::run(study, &opts);
+    let run_s = t0.elapsed().as_secs_f64();
+    let result = match result {
+        Ok(r) => r,
+        Err(e) => {
+            let _ = std::fs::remove_dir_all(&tmp);
+            return Err(e.into());
+        }
+    };
+    let statistics_s = runner::execute::last_tail_seconds();
+    let statistics_cpu_s = runner::execute::last_tail_cpu_seconds();
+    let t1 = Instant::now();
+    let saved = super::save_report(&result);
+    let report_s = t1.elapsed().as_secs_f64();
+    drop(result);
+    let _ = std::fs::remove_dir_all(&tmp);
+    saved?;
+    let peak = peak_rss_mb();
+    let after = statistics_s + report_s;
+    Ok(LargeRun {
+        case: first,
+        samples,
+        threads,
+        t_end_s: LARGE_T_END,
+        run_s,
+        statistics_s,
+        statistics_cpu_s,
+        report_s,
+        after_last_sample_s: after,
+        peak_rss_mb: peak,
+        pass: after <= LARGE_TARGET_S && peak.is_some_and(|m| m <= LARGE_TARGET_MB),
+    })
 }
 
 /// One statistic timed alone (best of the repeats).
@@ -142,21 +255,38 @@ pub struct AnalysisTime {
 
 /// Hartigan's dip-test p-value of 400 standard-normal points with 1000 simulated uniform
 /// samples (the dip test's share of a case's statistics; it was a timed unit test, and a
-/// time belongs here, not in a test).
-fn dip_time(repeat: usize) -> AnalysisTime {
+/// time belongs here, not in a test), on a pool of 1 and of 2 threads (its simulations
+/// run on the pool); the CPU time is the whole process's.
+fn dip_times(repeat: usize) -> Vec<AnalysisTime> {
     let mut r = crate::rng::stream(40, "test-normal", 0);
     let z: Vec<f64> = (0..400)
         .map(|_| crate::sampling::distributions::norm_quantile(crate::rng::open01(&mut r)))
         .collect();
-    let (wall, cpu, p) = best(repeat, || {
-        crate::analysis::modes::dip_p_value(std::hint::black_box(&z), 1000, 1)
-    });
-    AnalysisTime {
-        what: "dip test p-value, 400 points, 1000 simulations".into(),
-        ms: wall * 1e3,
-        cpu_ms: cpu * 1e3,
-        value: p,
-    }
+    [1usize, 2]
+        .into_iter()
+        .filter_map(|threads| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .ok()?;
+            let (wall, _, (p, cpu)) = best(repeat, || {
+                let c0 = runner::execute::process_cpu_seconds();
+                let p = pool.install(|| {
+                    crate::analysis::modes::dip_p_value(std::hint::black_box(&z), 1000, 1)
+                });
+                (p, runner::execute::process_cpu_seconds() - c0)
+            });
+            Some(AnalysisTime {
+                what: format!(
+                    "dip test p-value, 400 points, 1000 simulations, {threads} thread{}",
+                    if threads == 1 { "" } else { "s" }
+                ),
+                ms: wall * 1e3,
+                cpu_ms: cpu * 1e3,
+                value: p,
+            })
+        })
+        .collect()
 }
 
 /// Where the numbers came from.
@@ -399,6 +529,11 @@ pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, AppError
         }
         let _ = std::fs::remove_dir_all(&tmp);
     }
+    // the large-M row last: its peak memory is the process's
+    let large = match opts.large {
+        Some(n) => Some(large_run(study, n)?),
+        None => None,
+    };
     let parallel_efficiency = match study_runs.as_slice() {
         [a, b] => Some(a.wall_s / (2.0 * b.wall_s)),
         _ => None,
@@ -418,8 +553,9 @@ pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, AppError
         kernel_samples_per_s,
         study_runs,
         parallel_efficiency,
-        analysis: vec![dip_time(repeat)],
+        analysis: dip_times(repeat),
         peak_rss_mb: peak_rss_mb(),
+        large,
     })
 }
 
@@ -484,7 +620,7 @@ pub fn text(b: &Bench) -> String {
         }
     }
     if !b.analysis.is_empty() {
-        let _ = writeln!(o, "statistics, one thread:");
+        let _ = writeln!(o, "statistics:");
         for a in &b.analysis {
             let _ = writeln!(
                 o,
@@ -492,6 +628,27 @@ pub fn text(b: &Bench) -> String {
                 a.what, a.ms, a.cpu_ms, a.value
             );
         }
+    }
+    if let Some(l) = &b.large {
+        let _ = writeln!(
+            o,
+            "large run: {} samples of {} ({} s each), {} threads: run {:.2} s; after the last sample: statistics {:.2} s (cpu {:.2} s), report {:.2} s, together {:.2} s (target ≤ {} s); peak RSS {} MB (target ≤ {} MB): {}",
+            l.samples,
+            l.case,
+            l.t_end_s,
+            l.threads,
+            l.run_s,
+            l.statistics_s,
+            l.statistics_cpu_s,
+            l.report_s,
+            l.after_last_sample_s,
+            LARGE_TARGET_S,
+            l.peak_rss_mb
+                .map(|m| format!("{m:.1}"))
+                .unwrap_or_else(|| "?".into()),
+            LARGE_TARGET_MB,
+            if l.pass { "pass" } else { "FAIL" }
+        );
     }
     let _ = writeln!(
         o,

@@ -37,6 +37,15 @@ pub fn execute(args: &CheckArgs, out: &mut impl Write) -> Result<ExitCode, AppEr
             }
         }
     }
+    if args.dt_check {
+        let d = dt_check(&s, args.dt_samples.unwrap_or(DT_CHECK_SAMPLES))?;
+        if args.json {
+            // the JSON alone on standard output (the check's lines are not JSON)
+            out.write_all(super::error::json_text("the step check", &d)?.as_bytes())?;
+            return Ok(ExitCode::SUCCESS);
+        }
+        o.push_str(&dt_text(&d));
+    }
     out.write_all(o.as_bytes())?;
     if !cases.is_empty() && failures.len() == cases.len() {
         let (case, why) = &failures[0];
@@ -190,6 +199,223 @@ pub fn text(s: &LoadedStudy, cases: &[CaseSummary]) -> String {
             c.steps,
             random(c)
         );
+    }
+    o
+}
+
+/// Samples per case of `--dt-check` by default.
+pub const DT_CHECK_SAMPLES: u64 = 32;
+
+/// Paired bootstrap resamples of the `--dt-check` intervals.
+pub const DT_CHECK_BOOTSTRAP: usize = 1000;
+
+/// What `check --dt-check` found (its JSON).
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct DtCheck {
+    /// Study name.
+    pub study: String,
+    /// Samples per case asked for.
+    pub samples_per_case: u64,
+    /// A shift whose interval lies within ± this (%) is called adequate.
+    pub adequate_within_pct: f64,
+    /// Bootstrap resamples of each interval (95 %, paired).
+    pub bootstrap: usize,
+    /// One entry per case.
+    pub cases: Vec<DtCase>,
+}
+
+/// The step check of one case.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct DtCase {
+    /// Case name.
+    pub case: String,
+    /// Whether the check applies (not to an analytic model, which has no time step).
+    pub applies: bool,
+    /// The study's time step (s) of the case's nominal sample; None when it does not apply.
+    pub dt_s: Option<f64>,
+    /// Samples simulated at each step.
+    pub samples: u64,
+    /// Samples that failed at either step (left out).
+    pub failed: usize,
+    /// The first failure's message.
+    pub first_error: Option<String>,
+    /// Samples whose motion regime differs between dt and dt/2.
+    pub regime_changes: usize,
+    /// The shifts of W̄'s statistics (mW), None when it does not apply or no pair is left.
+    pub check: Option<crate::analysis::step::StepCheck>,
+    /// The conclusions in words, one per statistic, then the per-sample one.
+    pub conclusions: Vec<String>,
+}
+
+/// Simulate the first `samples` samples of each case of `s` (the run's design and seed)
+/// at the study's dt and at dt/2 (every other parameter the same, the averaging window
+/// too), on the thread pool, and compare W̄'s ensemble statistics
+/// ([`crate::analysis::step::step_check`]).
+pub fn dt_check(s: &LoadedStudy, samples: u64) -> Result<DtCheck, AppError> {
+    use crate::analysis::step::{ADEQUATE_PCT, shift_words, step_check};
+    use rayon::prelude::*;
+    let opts = crate::runner::RunOptions {
+        case: None,
+        samples: Some(samples),
+        threads: None,
+        out: None,
+        sets: Vec::new(),
+        set_args: Vec::new(),
+        resume: false,
+        shard: None,
+        progress: false,
+        interrupt: None,
+    };
+    let prepared = crate::runner::prepare(s, &opts)?;
+    let mut cases = Vec::new();
+    for pc in &prepared {
+        let n = pc.id.samples;
+        if !ModelKind::of(&pc.rc.study.model).is_wear_rate() {
+            cases.push(DtCase {
+                case: pc.id.case.clone(),
+                applies: false,
+                dt_s: None,
+                samples: 0,
+                failed: 0,
+                first_error: None,
+                regime_changes: 0,
+                check: None,
+                conclusions: vec![
+                    "does not apply: an analytic model has no time step".to_string(),
+                ],
+            });
+            continue;
+        }
+        let params: Vec<Result<dynamics::Params, String>> = (0..n)
+            .into_par_iter()
+            .map(|i| pc.rc.params(&crate::runner::sample_values(pc, i)))
+            .collect();
+        let ok: Vec<&dynamics::Params> = params.iter().filter_map(|p| p.as_ref().ok()).collect();
+        let halves: Vec<dynamics::Params> = ok
+            .iter()
+            .map(|p| {
+                let mut h = (*p).clone();
+                h.time.dt *= 0.5;
+                h
+            })
+            .collect();
+        let half_refs: Vec<&dynamics::Params> = halves.iter().collect();
+        // BATCH samples side by side per task, as the runner runs them; in order
+        let sim = |ps: &[&dynamics::Params]| -> Vec<Result<dynamics::Run, String>> {
+            ps.par_chunks(dynamics::BATCH)
+                .flat_map_iter(|c| {
+                    dynamics::simulate_batch(c)
+                        .into_iter()
+                        .map(|r| r.map_err(|e| e.to_string()))
+                })
+                .collect()
+        };
+        let (at_dt, at_half) = (sim(&ok), sim(&half_refs));
+        let mut first_error = params.iter().find_map(|p| p.as_ref().err().cloned());
+        let (mut w1, mut w2, mut failed, mut changes) = (Vec::new(), Vec::new(), 0, 0);
+        failed += params.len() - ok.len();
+        for (a, b) in at_dt.iter().zip(&at_half) {
+            match (a, b) {
+                (Ok(a), Ok(b)) => {
+                    w1.push(a.outputs.wbar_w * 1e3);
+                    w2.push(b.outputs.wbar_w * 1e3);
+                    changes += usize::from(a.outputs.regime != b.outputs.regime);
+                }
+                (Err(e), _) | (_, Err(e)) => {
+                    failed += 1;
+                    first_error.get_or_insert_with(|| e.clone());
+                }
+            }
+        }
+        let check = (!w1.is_empty())
+            .then(|| step_check(&w1, &w2, DT_CHECK_BOOTSTRAP, pc.id.analysis.seed));
+        let mut conclusions: Vec<String> = check
+            .iter()
+            .flat_map(|c| c.shifts.iter().map(shift_words))
+            .collect();
+        if let Some(c) = &check {
+            if let Some(m) = c.median_sample_change_pct {
+                conclusions.push(if m > ADEQUATE_PCT {
+                    format!(
+                        "one sample's W̄ moves by a median of {m:.2} % between dt and dt/2: the motion itself depends on the step (chaotic, or near a regime boundary), so only the ensemble's statistics can converge, and they are judged by their intervals above"
+                    )
+                } else {
+                    format!(
+                        "one sample's W̄ moves by a median of {m:.2} % between dt and dt/2 (within ±{ADEQUATE_PCT} %)"
+                    )
+                });
+            }
+        } else {
+            conclusions.push("no sample succeeded at both steps: nothing to compare".into());
+        }
+        cases.push(DtCase {
+            case: pc.id.case.clone(),
+            applies: true,
+            dt_s: Some(pc.rc.nominal_params().time.dt),
+            samples: n,
+            failed,
+            first_error,
+            regime_changes: changes,
+            check,
+            conclusions,
+        });
+    }
+    Ok(DtCheck {
+        study: s.study.name.clone(),
+        samples_per_case: samples,
+        adequate_within_pct: ADEQUATE_PCT,
+        bootstrap: DT_CHECK_BOOTSTRAP,
+        cases,
+    })
+}
+
+/// `check --dt-check` as text (appended to the check's lines).
+pub fn dt_text(d: &DtCheck) -> String {
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "step check: {} samples per case at dt and at dt/2 (the same samples), W̄'s mean and 5/50/95 % quantiles, 95 % paired bootstrap intervals ({} resamples); adequate: the interval within ±{} %",
+        d.samples_per_case, d.bootstrap, d.adequate_within_pct
+    );
+    for c in &d.cases {
+        let mut head = format!("  {}:", c.case);
+        if let Some(dt) = c.dt_s {
+            let _ = write!(
+                head,
+                " dt {dt:.2e} s and {:.2e} s, {} of {} samples compared",
+                dt / 2.0,
+                c.check.as_ref().map_or(0, |k| k.pairs),
+                c.samples
+            );
+            if c.failed > 0 {
+                let _ = write!(head, " ({} failed", c.failed);
+                if let Some(e) = &c.first_error {
+                    let _ = write!(head, ": {e}");
+                }
+                head.push(')');
+            }
+            let _ = write!(
+                head,
+                ", {} changed regime at dt/2",
+                match c.regime_changes {
+                    0 => "none".to_string(),
+                    k => k.to_string(),
+                }
+            );
+        }
+        let _ = writeln!(o, "{head}");
+        if let Some(k) = &c.check {
+            for sh in &k.shifts {
+                let _ = writeln!(
+                    o,
+                    "    {:<5} {:>10.3} mW at dt, {:>10.3} mW at dt/2",
+                    sh.statistic, sh.at_dt, sh.at_half
+                );
+            }
+        }
+        for line in &c.conclusions {
+            let _ = writeln!(o, "    {line}");
+        }
     }
     o
 }

@@ -58,13 +58,23 @@ pub fn sample_rows(pc: &PreparedCase, indices: &[u64]) -> Vec<Row> {
         .map(|t| match t {
             Todo::Done(row) => row,
             Todo::Sim(index, values, p) => match runs.next() {
-                Some(Ok(r)) => Row::ok(
-                    index,
-                    &columns,
-                    &values,
-                    p.contact.x0.hypot(p.contact.y0),
-                    &r.outputs,
-                ),
+                Some(Ok(r)) => {
+                    let mut row = Row::ok(
+                        index,
+                        &columns,
+                        &values,
+                        p.contact.x0.hypot(p.contact.y0),
+                        &r.outputs,
+                    );
+                    if r.outputs.regime == dynamics::Regime::Rubbing {
+                        // the whirl check's prediction, while the parameters are at hand
+                        row.whirl_n = Some(
+                            super::result::predicted_whirl_n(&p, r.outputs.orbit_turns_per_cycle)
+                                .unwrap_or(f64::NAN),
+                        );
+                    }
+                    row
+                }
                 Some(Err(err)) => Row::failed(index, &columns, &values, true, err.to_string()),
                 None => unreachable!("one run per simulated sample"),
             },
@@ -246,7 +256,10 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunResult, RunError
     let mut summaries = Vec::new();
     let mut analysed = Vec::new();
     hooks::after_append(0);
-    for (pc, st) in cases.iter().zip(states) {
+    // the last finished case whose statistics are not computed yet: they run on the pool
+    // while the next case simulates (the same statistics whenever they run)
+    let mut pending: Option<(usize, Vec<Row>)> = None;
+    for (ci, (pc, st)) in cases.iter().zip(states).enumerate() {
         let CaseState {
             file,
             mut rows,
@@ -264,6 +277,10 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunResult, RunError
             let missing = &missing;
             let pool = &pool;
             let stop = &stop;
+            let previous = pending.take().map(|(k, done)| {
+                let id = &cases[k].id;
+                scope.spawn(move || pool.install(|| analyse_case(id, &done)))
+            });
             scope.spawn(move || {
                 pool.install(|| {
                     use rayon::prelude::*;
@@ -295,6 +312,11 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunResult, RunError
                 hooks::after_append(appended);
                 rows.insert(row.index, row);
             }
+            if let Some(h) = previous {
+                let (cs, an) = h.join().unwrap_or_else(|e| std::panic::resume_unwind(e));
+                summaries.push(cs);
+                analysed.extend(an);
+            }
         });
         if let Some(e) = write_err {
             bar.abandon();
@@ -316,14 +338,21 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunResult, RunError
         for r in &mut done {
             r.line = String::new();
         }
-        let (cs, an) = analyse_case(&pc.id, &done);
-        summaries.push(cs);
-        analysed.extend(an);
+        pending = Some((ci, done));
     }
     let computed = appended;
     bar.finish_and_clear();
+    // from here on the statistics, the representatives' motions and the files: the
+    // serial tail of a run (`wearwork bench` times it)
+    let t_stats = std::time::Instant::now();
+    let cpu_stats = process_cpu_seconds();
+    if let Some((k, done)) = pending.take() {
+        let (cs, an) = pool.install(|| analyse_case(&cases[k].id, &done));
+        summaries.push(cs);
+        analysed.extend(an);
+    }
     if ModelKind::of(&study.study.model).is_wear_rate() {
-        add_planning(&study.study, &analysed, &mut summaries);
+        pool.install(|| add_planning(&study.study, &analysed, &mut summaries));
     }
     let first = cases.first().map(|c| &c.id);
     let sweeps = if opts.shard.is_none() {
@@ -344,7 +373,7 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunResult, RunError
         shard: opts.shard,
         cases: summaries,
         expectations: if opts.shard.is_none() {
-            scorecard(&study.study.expect, &analysed)
+            pool.install(|| scorecard(&study.study.expect, &analysed))
         } else {
             None
         },
@@ -356,15 +385,21 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunResult, RunError
     // study's modal basis and the representatives' motions (a shard has no report)
     let mut results = Vec::new();
     let basis = if opts.shard.is_none() {
-        for (pc, a) in cases.into_iter().zip(analysed) {
-            if has_section(study, &pc.id.case) {
-                results.push(case_result(pc.rc, pc.id, a));
+        pool.install(|| {
+            for (pc, a) in cases.into_iter().zip(analysed) {
+                if has_section(study, &pc.id.case) {
+                    results.push(case_result(pc.rc, pc.id, a));
+                }
             }
-        }
+        });
         study_basis(&as_run.study)?
     } else {
         None
     };
+    let stats_s = t_stats.elapsed().as_secs_f64();
+    LAST_TAIL_S.store(stats_s.to_bits(), std::sync::atomic::Ordering::Relaxed);
+    let cpu_s = process_cpu_seconds() - cpu_stats;
+    LAST_TAIL_CPU_S.store(cpu_s.to_bits(), std::sync::atomic::Ordering::Relaxed);
     let wall_s = t0.elapsed().as_secs_f64();
     let date = store::utc_now();
     // a resumed run keeps the record of the invocations before it
@@ -409,6 +444,42 @@ pub fn run(study: &LoadedStudy, opts: &RunOptions) -> Result<RunResult, RunError
         threads,
         wall_s,
     })
+}
+
+/// The serial tail of the last [`run`] in this process (s): from its last sample to its
+/// result (the last case's statistics, the test planning and scorecard, the
+/// representatives' motions and the whirl check, summary.json and provenance.json);
+/// what `wearwork bench` reports as "statistics after the last sample".
+pub fn last_tail_seconds() -> f64 {
+    f64::from_bits(LAST_TAIL_S.load(std::sync::atomic::Ordering::Relaxed))
+}
+
+static LAST_TAIL_S: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+
+/// The CPU time of every thread of the process during [`last_tail_seconds`] (s; NaN
+/// where the platform does not say): on a loaded machine, the work the tail did.
+pub fn last_tail_cpu_seconds() -> f64 {
+    f64::from_bits(LAST_TAIL_CPU_S.load(std::sync::atomic::Ordering::Relaxed))
+}
+
+static LAST_TAIL_CPU_S: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+
+/// User + system CPU time of the whole process so far (s; NaN off Unix).
+pub fn process_cpu_seconds() -> f64 {
+    #[cfg(unix)]
+    {
+        // SAFETY: getrusage writes one rusage struct into the zeroed value it is given.
+        let mut ru: libc::rusage = unsafe { std::mem::zeroed() };
+        if unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut ru) } == 0 {
+            let t = |v: libc::timeval| v.tv_sec as f64 + v.tv_usec as f64 * 1e-6;
+            return t(ru.ru_utime) + t(ru.ru_stime);
+        }
+        f64::NAN
+    }
+    #[cfg(not(unix))]
+    {
+        f64::NAN
+    }
 }
 
 /// Whether the run was asked to stop (Ctrl-C).

@@ -140,12 +140,16 @@ pub fn case_result(rc: ResolvedCase, id: CaseIdentity, analysed: Analysed) -> Ca
             whirl = whirl_check(&rc, plan, &analysed);
         }
         match plan {
-            Ok(plan) => analysed
-                .analysis
-                .representatives
-                .iter()
-                .map(|r| trace(&rc, &plan, r))
-                .collect(),
+            // the representatives simulated side by side on the thread pool, in order
+            Ok(plan) => {
+                use rayon::prelude::*;
+                analysed
+                    .analysis
+                    .representatives
+                    .par_iter()
+                    .map(|r| trace(&rc, &plan, r))
+                    .collect()
+            }
             Err(m) => analysed
                 .analysis
                 .representatives
@@ -177,41 +181,62 @@ fn whirl_check(
     plan: &crate::sampling::Plan,
     analysed: &Analysed,
 ) -> Option<WhirlCheck> {
+    use rayon::prelude::*;
     let s = &analysed.samples;
     let regimes = s.regimes.as_ref()?;
     if analysed.whirl_outputs.len() != s.index.len() {
         return None;
     }
     let rubbing = dynamics::Regime::Rubbing.as_str();
-    let mut sim = Vec::new();
-    let mut pred = Vec::new();
-    let mut u = vec![0.0; rc.vars.len()];
-    for ((index, regime), &(f_all, turns)) in
-        s.index.iter().zip(regimes).zip(&analysed.whirl_outputs)
-    {
-        if regime != rubbing {
-            continue;
-        }
-        plan.point(*index, &mut u);
-        let values: Vec<f64> = rc
-            .vars
-            .iter()
-            .zip(&u)
-            .map(|(v, &x)| v.dist.quantile(x))
-            .collect();
-        sim.push(f_all);
-        pred.push(rc.params(&values).ok().and_then(|p| {
-            whirl::predicted_whirl_normal_force(
-                &p.basis,
-                &p.drive,
-                &p.contact,
-                p.friction.mu_d,
-                Sense::of_turns(turns),
-            )
-            .map(|w| w.total_n)
-        }));
-    }
+    let known = |k: usize| analysed.whirl_predicted.get(k).copied().flatten();
+    let todo: Vec<(usize, u64, f64, f64)> = s
+        .index
+        .iter()
+        .zip(regimes)
+        .zip(&analysed.whirl_outputs)
+        .enumerate()
+        .filter(|(_, ((_, regime), _))| *regime == rubbing)
+        .map(|(k, ((index, _), &(f_all, turns)))| (k, *index, f_all, turns))
+        .collect();
+    let sim: Vec<f64> = todo.iter().map(|t| t.2).collect();
+    // the run's own predictions where it made them; the others (a saved run's samples)
+    // from the sample's parameters, rebuilt on the thread pool; in sample order
+    let pred: Vec<Option<f64>> = todo
+        .par_iter()
+        .map_init(
+            || vec![0.0; rc.vars.len()],
+            |u, &(k, index, _, turns)| {
+                if let Some(p) = known(k) {
+                    return p;
+                }
+                plan.point(index, u);
+                let values: Vec<f64> = rc
+                    .vars
+                    .iter()
+                    .zip(u.iter())
+                    .map(|(v, &x)| v.dist.quantile(x))
+                    .collect();
+                rc.params(&values)
+                    .ok()
+                    .and_then(|p| predicted_whirl_n(&p, turns))
+            },
+        )
+        .collect();
     whirl::check(&sim, &pred)
+}
+
+/// The whirl force balance's mean normal force (N) of a sample with parameters `p` whose
+/// orbit turns `turns` times per drive cycle (the sense of its whirl), None without a
+/// solution ([`whirl::predicted_whirl_normal_force`]).
+pub fn predicted_whirl_n(p: &dynamics::Params, turns: f64) -> Option<f64> {
+    whirl::predicted_whirl_normal_force(
+        &p.basis,
+        &p.drive,
+        &p.contact,
+        p.friction.mu_d,
+        Sense::of_turns(turns),
+    )
+    .map(|w| w.total_n)
 }
 
 /// Whether a case of the study gets a full section (a sweep's grid point does not: it is

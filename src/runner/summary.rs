@@ -26,6 +26,11 @@ pub struct Analysed {
     /// turns per drive cycle, in `samples` order (what the whirl check reads,
     /// `analysis::whirl`); empty for an analytic model.
     pub whirl_outputs: Vec<(f64, f64)>,
+    /// The whirl force balance's predicted mean normal force (N) of each analysed
+    /// sample, in `samples` order, where the run computed it beside the simulation
+    /// (`Some(None)`: no solution); None where it was not (rows read from a file, samples
+    /// that do not rub): the whirl check computes those itself.
+    pub whirl_predicted: Vec<Option<Option<f64>>>,
 }
 
 /// The mean normal force over all time (N) and the orbit turns per cycle of the rows of
@@ -45,6 +50,25 @@ fn whirl_outputs(rows: &[Row], index: &[u64]) -> Vec<(f64, f64)> {
         })
         .collect();
     out.unwrap_or_default()
+}
+
+/// The whirl predictions the run computed for the rows of `index` (the analysed
+/// samples), in that order ([`Row::whirl_n`]; NaN: no solution).
+fn whirl_predicted(rows: &[Row], index: &[u64]) -> Vec<Option<Option<f64>>> {
+    // rows and index are both in index order: one merge pass
+    let mut it = rows.iter().peekable();
+    index
+        .iter()
+        .map(|&i| {
+            while it.peek().is_some_and(|r| r.index < i) {
+                it.next();
+            }
+            it.peek()
+                .filter(|r| r.index == i)
+                .and_then(|r| r.whirl_n)
+                .map(|v| v.is_finite().then_some(v))
+        })
+        .collect()
 }
 
 /// The test-planning figures of each analysed case, added to its summary: the measured
@@ -175,6 +199,11 @@ pub fn analyse_case(id: &CaseIdentity, rows: &[Row]) -> (CaseSummary, Option<Ana
         } else {
             Vec::new()
         };
+        let whirl_predicted = if whirl_outputs.is_empty() {
+            Vec::new()
+        } else {
+            whirl_predicted(rows, &samples.index)
+        };
         analysed = Some(Analysed {
             name: id.case.clone(),
             settings: id.analysis.clone(),
@@ -182,6 +211,7 @@ pub fn analyse_case(id: &CaseIdentity, rows: &[Row]) -> (CaseSummary, Option<Ana
             analysis: a,
             has_samples: !ok.is_empty(),
             whirl_outputs,
+            whirl_predicted,
         });
     }
     let summary = CaseSummary {

@@ -15,6 +15,7 @@ mod physics;
 mod plausible;
 mod report;
 mod runner;
+mod stats;
 mod slurm;
 mod studies;
 mod support;

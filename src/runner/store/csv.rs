@@ -174,6 +174,11 @@ pub struct Row {
     pub error: String,
     /// The CSV line, without its newline.
     pub line: String,
+    /// For a rubbing sample simulated in this process: the whirl force balance's
+    /// predicted mean normal force (N; NaN when the balance has no solution), computed
+    /// beside the simulation so that the whirl check need not rebuild the sample's
+    /// parameters (`runner::result`). Not saved: None for a row read from a file.
+    pub whirl_n: Option<f64>,
 }
 
 fn num(x: f64) -> String {
@@ -251,6 +256,7 @@ impl Row {
             regime,
             error: String::new(),
             line,
+            whirl_n: None,
         }
     }
 
@@ -293,6 +299,7 @@ impl Row {
             regime: None,
             error,
             line,
+            whirl_n: None,
         }
     }
 
