@@ -391,24 +391,24 @@ pub fn analyse(
         .zip(s.inputs.par_iter())
         .enumerate()
         .map(|(j, (name, x))| {
-        let si = salt.as_ref().and_then(|v| v.get(j));
-        VariableSensitivity {
-            variable: name.clone(),
-            spearman: sensitivity::spearman(x, y),
-            spearman_ci: sensitivity::spearman_ci(
-                x,
-                y,
-                st.bootstrap,
-                0.95,
-                st.seed.wrapping_add(j as u64),
-            ),
-            prcc: prcc.get(j).copied().unwrap_or(f64::NAN),
-            s1: sensitivity::s1_given_data(x, y, None),
-            s1_saltelli: si.map(|i| i.s1),
-            s1_ci: si.map(|i| i.s1_ci),
-            st: si.map(|i| i.st),
-            st_ci: si.map(|i| i.st_ci),
-        }
+            let si = salt.as_ref().and_then(|v| v.get(j));
+            VariableSensitivity {
+                variable: name.clone(),
+                spearman: sensitivity::spearman(x, y),
+                spearman_ci: sensitivity::spearman_ci(
+                    x,
+                    y,
+                    st.bootstrap,
+                    0.95,
+                    st.seed.wrapping_add(j as u64),
+                ),
+                prcc: prcc.get(j).copied().unwrap_or(f64::NAN),
+                s1: sensitivity::s1_given_data(x, y, None),
+                s1_saltelli: si.map(|i| i.s1),
+                s1_ci: si.map(|i| i.s1_ci),
+                st: si.map(|i| i.st),
+                st_ci: si.map(|i| i.st_ci),
+            }
         })
         .collect();
     if let Some(e) = &s.e {

@@ -451,6 +451,9 @@ pub fn dip_p_value(data: &[f64], n_sim: usize, seed: u64) -> f64 {
     DipNull::new(n, n_sim, seed).p_value(dip(data))
 }
 
+/// The resampled nulls kept by [`DipNull::resampled`]: ((n, n_sim, seed), null).
+type KeptNulls = Vec<((usize, usize, u64), DipNull)>;
+
 /// The null distribution of the dip for samples of n values: the dips of `n_sim` samples
 /// of n uniform values (sample k from `stream(seed, "dip", k)`), sorted. Simulated once, it
 /// gives the p-value of any number of samples of the same size (the verdict's bootstrap
@@ -490,6 +493,10 @@ impl DipNull {
     /// would reject one peak far too often.
     pub fn resampled_parallel(n: usize, n_sim: usize, seed: u64) -> Self {
         use rayon::prelude::*;
+        let key = (n, n_sim, seed);
+        if let Some(d) = Self::cached(key) {
+            return d;
+        }
         // each simulation on its own stream, on the thread pool, collected in order
         let mut dips: Vec<f64> = (0..n_sim)
             .into_par_iter()
@@ -499,20 +506,73 @@ impl DipNull {
             )
             .collect();
         dips.sort_unstable_by(f64::total_cmp);
+        let d = DipNull { dips };
+        Self::keep(key, &d);
+        d
+    }
+
+    /// [`DipNull::resampled_parallel`] for a caller that makes a shared null from inside a
+    /// task of the thread pool (a `OnceLock`): waiting on the pool there could run, on the
+    /// same thread, another task that asks for the null being made. So the simulations
+    /// are split over plain threads of their own (as many as the current pool has), which
+    /// the caller waits for without taking other work; each simulation on its own stream,
+    /// in order: the same null, bit for bit. The last nulls made are kept (a case's
+    /// verdict and its scorecard ask for the same one), so the second asker gets a copy.
+    pub fn resampled(n: usize, n_sim: usize, seed: u64) -> Self {
+        let key = (n, n_sim, seed);
+        if let Some(d) = Self::cached(key) {
+            return d;
+        }
+        let d = Self::resampled_split(n, n_sim, seed);
+        Self::keep(key, &d);
+        d
+    }
+
+    /// [`DipNull::resampled`] without the kept nulls.
+    fn resampled_split(n: usize, n_sim: usize, seed: u64) -> Self {
+        let threads = rayon::current_num_threads().clamp(1, n_sim.max(1));
+        let per = n_sim.div_ceil(threads);
+        let mut dips: Vec<f64> = std::thread::scope(|scope| {
+            let parts: Vec<_> = (0..threads)
+                .map(|t| {
+                    scope.spawn(move || {
+                        let (mut u, mut x) = (vec![0.0; n], vec![0.0; n]);
+                        (t * per..((t + 1) * per).min(n_sim))
+                            .map(|k| Self::resampled_dip(seed, k, &mut u, &mut x))
+                            .collect::<Vec<f64>>()
+                    })
+                })
+                .collect();
+            parts
+                .into_iter()
+                .flat_map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+                .collect()
+        });
+        dips.sort_unstable_by(f64::total_cmp);
         DipNull { dips }
     }
 
-    /// [`DipNull::resampled_parallel`] on the calling thread alone (the same null, bit for
-    /// bit): for a caller that initialises a shared null from inside a task of the thread
-    /// pool (a `OnceLock`), where waiting on the pool could run, on the same thread,
-    /// another task that asks for the null being made.
-    pub fn resampled(n: usize, n_sim: usize, seed: u64) -> Self {
-        let (mut u, mut x) = (vec![0.0; n], vec![0.0; n]);
-        let mut dips: Vec<f64> = (0..n_sim)
-            .map(|k| Self::resampled_dip(seed, k, &mut u, &mut x))
-            .collect();
-        dips.sort_unstable_by(f64::total_cmp);
-        DipNull { dips }
+    /// The nulls of [`DipNull::resampled`] kept, by (n, n_sim, seed).
+    fn cache() -> &'static std::sync::Mutex<KeptNulls> {
+        static C: std::sync::OnceLock<std::sync::Mutex<KeptNulls>> = std::sync::OnceLock::new();
+        C.get_or_init(Default::default)
+    }
+
+    fn cached(key: (usize, usize, u64)) -> Option<DipNull> {
+        let c = Self::cache().lock().unwrap_or_else(|e| e.into_inner());
+        c.iter().find(|(k, _)| *k == key).map(|(_, d)| d.clone())
+    }
+
+    /// Keep `d` as the null of `key`, with at most the 4 last others.
+    fn keep(key: (usize, usize, u64), d: &DipNull) {
+        let mut c = Self::cache().lock().unwrap_or_else(|e| e.into_inner());
+        if c.iter().any(|(k, _)| *k == key) {
+            return;
+        }
+        if c.len() >= 4 {
+            c.remove(0);
+        }
+        c.push((key, d.clone()));
     }
 
     /// The dip of simulated resample `k` (`u`, `x`: buffers of n values).
@@ -540,6 +600,27 @@ impl DipNull {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The resampled null split over plain threads equals the one made on the thread
+    /// pool, bit for bit, for 1 and 3 threads; a second ask gets the kept copy.
+    #[test]
+    fn resampled_null_is_the_same_however_it_is_made() {
+        let want = DipNull::resampled_parallel(57, 41, 12345);
+        for threads in [1, 3] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            assert_eq!(
+                pool.install(|| DipNull::resampled_split(57, 41, 12345)),
+                want
+            );
+            assert_eq!(pool.install(|| DipNull::resampled(57, 41, 12345)), want);
+            let fresh = pool.install(|| DipNull::resampled_parallel(57, 41, 999));
+            assert_eq!(fresh, DipNull::resampled_split(57, 41, 999));
+        }
+        assert_eq!(want.dips.len(), 41);
+    }
     use crate::analysis::pdf::{Bandwidth, kde};
     use crate::sampling::distributions::norm_quantile;
 

@@ -719,7 +719,9 @@ mod tests {
     fn spearman_ci_equals_sorting_each_resample() {
         let mut rng = stream(21, "test-spearman-ci", 0);
         // ties: x on a coarse grid, y with repeated values
-        let x: Vec<f64> = (0..150).map(|_| (open01(&mut rng) * 12.0).floor()).collect();
+        let x: Vec<f64> = (0..150)
+            .map(|_| (open01(&mut rng) * 12.0).floor())
+            .collect();
         let y: Vec<f64> = x
             .iter()
             .map(|v| ((v + 3.0 * open01(&mut rng)) * 4.0).round() / 4.0)

@@ -43,12 +43,7 @@ pub struct StepCheck {
 fn stats(v: &mut [f64]) -> [f64; 4] {
     v.sort_by(f64::total_cmp);
     let mean = v.iter().sum::<f64>() / v.len() as f64;
-    [
-        mean,
-        quantile(v, 0.05),
-        quantile(v, 0.5),
-        quantile(v, 0.95),
-    ]
+    [mean, quantile(v, 0.05), quantile(v, 0.5), quantile(v, 0.95)]
 }
 
 fn rel(a: f64, b: f64) -> Option<f64> {

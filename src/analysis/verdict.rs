@@ -590,6 +590,9 @@ pub fn decide(
         return v;
     }
     let full_suitable = v.verdict == SUITABLE;
+    // each sample's regime as a small number, so that a resample counts its regimes in
+    // an array, not a map of names (the same counts)
+    let regime_ids = input.regimes.map(regime_ids);
     use rayon::prelude::*;
     // each resample on its own stream, on the thread pool, collected in order
     let words: Vec<bool> = (0..input.bootstrap as u64)
@@ -599,7 +602,7 @@ pub fn decide(
             let pick: Vec<usize> = (0..n)
                 .map(|_| ((crate::rng::open01(&mut rng) * n as f64) as usize).min(n - 1))
                 .collect();
-            !resample_unsuitable(rules, input, &pick, count_modes)
+            !resample_unsuitable(rules, input, regime_ids.as_ref(), &pick, count_modes)
         })
         .collect();
     let flips = words.iter().filter(|s| **s != full_suitable).count();
@@ -701,12 +704,25 @@ pub fn resample_verdict(
     SUITABLE
 }
 
+/// Each regime name of `r` as its rank among the distinct names, and their number.
+fn regime_ids(r: &[String]) -> (Vec<usize>, usize) {
+    let mut names: Vec<&str> = r.iter().map(String::as_str).collect();
+    names.sort_unstable();
+    names.dedup();
+    let ids = r
+        .iter()
+        .map(|g| names.binary_search(&g.as_str()).unwrap_or(0))
+        .collect();
+    (ids, names.len())
+}
+
 /// Whether the cheap rules call the resample `pick` (positions in the sample) unsuitable
 /// (more peaks than allowed count only when the dip test or the bimodality coefficient
 /// of the resample confirms them).
 fn resample_unsuitable(
     rules: &VerdictRules,
     input: &DecideInput,
+    regime_ids: Option<&(Vec<usize>, usize)>,
     pick: &[usize],
     count_modes: &ModeCounter,
 ) -> bool {
@@ -720,12 +736,12 @@ fn resample_unsuitable(
     if ratio.is_nan() || ratio > rules.max_extremes_ratio {
         return true;
     }
-    if let Some(r) = input.regimes {
-        let mut counts: std::collections::BTreeMap<&str, usize> = Default::default();
+    if let Some((ids, kinds)) = regime_ids {
+        let mut counts = vec![0usize; *kinds];
         for &i in pick {
-            *counts.entry(r[i].as_str()).or_default() += 1;
+            counts[ids[i]] += 1;
         }
-        let dom = counts.values().copied().max().unwrap_or(0) as f64 / pick.len() as f64;
+        let dom = counts.iter().copied().max().unwrap_or(0) as f64 / pick.len() as f64;
         if dom < rules.min_dominant_regime {
             return true;
         }
@@ -1053,7 +1069,7 @@ mod decide_tests {
                 resample_dip_p: &dip_p,
             };
             assert_eq!(
-                resample_unsuitable(&rules, &input, &pick, &many),
+                resample_unsuitable(&rules, &input, Some(&regime_ids(&regimes)), &pick, &many),
                 unsuitable
             );
         }

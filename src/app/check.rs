@@ -280,9 +280,7 @@ pub fn dt_check(s: &LoadedStudy, samples: u64) -> Result<DtCheck, AppError> {
                 first_error: None,
                 regime_changes: 0,
                 check: None,
-                conclusions: vec![
-                    "does not apply: an analytic model has no time step".to_string(),
-                ],
+                conclusions: vec!["does not apply: an analytic model has no time step".to_string()],
             });
             continue;
         }
@@ -327,8 +325,8 @@ pub fn dt_check(s: &LoadedStudy, samples: u64) -> Result<DtCheck, AppError> {
                 }
             }
         }
-        let check = (!w1.is_empty())
-            .then(|| step_check(&w1, &w2, DT_CHECK_BOOTSTRAP, pc.id.analysis.seed));
+        let check =
+            (!w1.is_empty()).then(|| step_check(&w1, &w2, DT_CHECK_BOOTSTRAP, pc.id.analysis.seed));
         let mut conclusions: Vec<String> = check
             .iter()
             .flat_map(|c| c.shifts.iter().map(shift_words))

@@ -37,10 +37,17 @@ fn run_and_saved_folder_give_the_same_statistics_and_whirl_check() {
         std::fs::remove_file(format!("{dir}/index.html")).unwrap();
         let o = wearwork(&["report", &dir]);
         assert_eq!(o.code, Some(0), "{}", o.describe());
-        assert_eq!(page, read(format!("{dir}/index.html")), "report DIR differs");
+        assert_eq!(
+            page,
+            read(format!("{dir}/index.html")),
+            "report DIR differs"
+        );
         pages.push((page, summary));
     }
-    assert!(pages[0].1 == pages[1].1, "summary.json differs between 1 and 2 threads");
+    assert!(
+        pages[0].1 == pages[1].1,
+        "summary.json differs between 1 and 2 threads"
+    );
 }
 
 /// `check --dt-check` on an analytic model: the check does not apply, exit 0.
@@ -48,7 +55,8 @@ fn run_and_saved_folder_give_the_same_statistics_and_whirl_check() {
 fn dt_check_does_not_apply_to_an_analytic_model() {
     let o = ok(&["check", &study("ishigami.yaml"), "--dt-check"]);
     assert!(
-        o.stdout.contains("does not apply: an analytic model has no time step"),
+        o.stdout
+            .contains("does not apply: an analytic model has no time step"),
         "{}",
         o.stdout
     );
@@ -62,7 +70,14 @@ fn dt_check_does_not_apply_to_an_analytic_model() {
 /// each inside its interval, words for each; the text says the same; bad options exit 2.
 #[test]
 fn dt_check_measures_the_shift_of_a_rig_study() {
-    let o = ok(&["check", &small(), "--dt-check", "--dt-samples", "8", "--json"]);
+    let o = ok(&[
+        "check",
+        &small(),
+        "--dt-check",
+        "--dt-samples",
+        "8",
+        "--json",
+    ]);
     let v: Value = serde_json::from_str(&o.stdout).expect("JSON");
     let c = &v["cases"][0];
     assert_eq!(c["case"], "c1");
@@ -90,8 +105,16 @@ fn dt_check_measures_the_shift_of_a_rig_study() {
     // the text: the check's lines, then the step check
     let t = ok(&["check", &small(), "--dt-check", "--dt-samples", "8"]);
     assert!(t.stdout.contains("is valid"), "{}", t.stdout);
-    assert!(t.stdout.contains("step check: 8 samples per case"), "{}", t.stdout);
-    assert!(t.stdout.contains(words[0].as_str().unwrap()), "{}", t.stdout);
+    assert!(
+        t.stdout.contains("step check: 8 samples per case"),
+        "{}",
+        t.stdout
+    );
+    assert!(
+        t.stdout.contains(words[0].as_str().unwrap()),
+        "{}",
+        t.stdout
+    );
     assert!(!t.stdout.contains("NaN") && !t.stdout.contains("inf "));
     bad_input(&["check", &small(), "--dt-check", "--dt-samples", "1"]);
     bad_input(&["check", &small(), "--json"]);
