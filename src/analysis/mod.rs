@@ -501,7 +501,7 @@ mod tests {
                 .install(|| analyse(&st, &s, None))
         };
         let one = on(1);
-        assert_eq!(one.kde.method.contains("reflected at 0"), true);
+        assert!(one.kde.method.contains("reflected at 0"));
         assert_eq!(one, on(3));
     }
 

@@ -13,7 +13,8 @@ fn run_and_saved_folder_give_the_same_statistics_and_whirl_check() {
     let mut pages = Vec::new();
     for threads in ["1", "2"] {
         let dir = t.at(&format!("t{threads}"));
-        ok_silent(&[
+        // (stderr has the plausibility warnings of a 0.2-s run)
+        ok(&[
             "run",
             "--case",
             "case1",
