@@ -19,6 +19,7 @@ mod report;
 mod runner;
 mod signoff;
 mod slurm;
+mod stats;
 mod studies;
 mod support;
 mod tables;
