@@ -295,7 +295,7 @@ pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, AppError
         }
         let group: Vec<(String, Params)> =
             group.into_iter().map(|(w, p)| (w, shorten(p))).collect();
-        for (what, p) in &group {
+        for (what, p) in group.iter().take(4) {
             let n = steps(p);
             let (wall, cpu, r) = best(repeat, || {
                 dynamics::simulate(p, &dynamics::Options::default(), &mut dynamics::NoHistory)
@@ -343,8 +343,8 @@ pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, AppError
         // side by side on every lane kernel this processor runs, the runner's last
         // (the widest, what the runner uses)
         let best_kernel = dynamics::LaneKernel::best();
-        for lk in [dynamics::LaneKernel::Sse2, dynamics::LaneKernel::Avx2] {
-            if !lk.available() {
+        for lk in dynamics::LaneKernel::ALL {
+            if lk == dynamics::LaneKernel::Scalar || !lk.available() {
                 continue;
             }
             let (wall, cpu, r) = best(repeat, || dynamics::simulate_batch_on(lk, &refs));

@@ -6,9 +6,9 @@
 //! type.
 
 use super::params::{FrictionModel, Params};
-use super::simd::Simd;
+use super::simd::{Simd, X2};
 #[cfg(target_arch = "x86_64")]
-use super::simd::{F64x2, F64x4};
+use super::simd::{F64x2, F64x4, F64x8};
 
 /// Contact states, lane by lane (see the module documentation, Friction).
 pub(super) const FREE: f64 = 0.0;
@@ -117,6 +117,9 @@ impl ContactLaw for f64 {
 impl ContactLaw for F64x2 {}
 #[cfg(target_arch = "x86_64")]
 impl ContactLaw for F64x4 {}
+#[cfg(target_arch = "x86_64")]
+impl ContactLaw for F64x8 {}
+impl<V: Simd> ContactLaw for X2<V> {}
 
 /// Contact-point position u and velocity w (m, m/s), lane by lane.
 #[derive(Debug, Clone, Copy)]
@@ -156,7 +159,9 @@ pub(super) fn contact_force(
         };
     }
     let delta = rho - k.c;
-    let (nx, ny) = (rx / rho, ry / rho);
+    // one division for the two components of n = r/ρ
+    let inv_rho = 1.0 / rho;
+    let (nx, ny) = (rx * inv_rho, ry * inv_rho);
     let (tx, ty) = (-ny, nx);
     let d_dot = wx * nx + wy * ny;
     let v_t = wx * tx + wy * ty;
@@ -255,7 +260,9 @@ pub(super) fn contact_lanes<V: Simd>(
     let rho = (rx * rx + ry * ry).sqrt();
     let touching = rho.gt(k.c);
     let delta = rho - k.c;
-    let (nx, ny) = (rx / rho, ry / rho);
+    // one division for the two components of n = r/ρ
+    let inv_rho = V::splat(1.0) / rho;
+    let (nx, ny) = (rx * inv_rho, ry * inv_rho);
     let (tx, ty) = (-ny, nx);
     let d_dot = wx * nx + wy * ny;
     let v_t = wx * tx + wy * ty;

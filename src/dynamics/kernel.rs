@@ -6,18 +6,26 @@
 //! The contact point moves as `u = Σ φc_n q_n`, the drive point as `Σ φd_n q_n`.
 //!
 //! # Integrator
-//! Explicit central difference in velocity-Verlet form (Newmark β = 0, γ = ½), second
-//! order in dt for smooth forces:
+//! Exact flow of each damped mode over dt (its 2×2 transition matrix) between two half
+//! kicks of the modal forces, second order in dt (Strang splitting; equations, sources
+//! and units in [`super::propagator`]):
 //! ```text
-//!   v½   = vₖ + ½ dt aₖ
-//!   qₖ₊₁ = qₖ + dt v½
-//!   v*   = v½ + ½ dt aₖ            (velocity predictor, O(dt²) accurate)
-//!   aₖ₊₁ = a(qₖ₊₁, v*, tₖ₊₁)       (modal damping, contact damping and friction use v*)
-//!   vₖ₊₁ = v½ + ½ dt aₖ₊₁
+//!   v⁺     = vₖ + β fₖ,          f = φd F_drive + φc F_contact
+//!   qₖ₊₁   = a11 qₖ + a12 v⁺,   v⁻ = a21 qₖ + a22 v⁺      (exact free flow)
+//!   fₖ₊₁   = f(qₖ₊₁, w*, tₖ₊₁),  w* = Σ φc v⁻ + Σ φc β (φd F_drive,k + φc F_contact,k)
+//!   vₖ₊₁   = v⁻ + β fₖ₊₁
 //! ```
-//! Forces that depend on velocity are evaluated with the predictor v*, which keeps the
-//! scheme explicit and second order (the error of v* enters multiplied by ½ dt).
-//! Stability: ω_max dt ≤ 2 (sqrt(1+4ζ²) − 2ζ), see [`super::Params::stability_limit`].
+//! β ≈ dt/(2m) is the half kick that makes the static deflection under a constant force
+//! exact ([`super::propagator::half_kick`]).
+//! Modal damping is exact inside the flow; contact damping and friction use the predicted
+//! contact-point velocity w*. The loop keeps v⁻ per mode and fuses the closing half kick
+//! of a step with the opening one of the next (one kick of dt/m); the contact point's
+//! velocity Σ φc v is Σ φc v⁻ plus the kick's share Σ β φc² F_contact + Σ β φc φd F_drive,
+//! computed once per lane instead of per mode. Per coordinate and step: 4
+//! operations for the kick, 6 for the flow, 2 for the contact point's sums (12, against 16
+//! for the velocity-Verlet form this replaced).
+//! The modes are unconditionally stable; the contact springs act through the kicks:
+//! stability limit [`super::Params::stability_limit`].
 //!
 //! # Contact (docs/MODEL.md §2.3; friction §2.4–2.5)
 //! r = u − (x₀, y₀), ρ = |r|; contact when ρ > c = g/2; δ = ρ − c, n = r/ρ,
@@ -43,9 +51,10 @@ use super::contact::{At, ContactLanes, ContactLaw, FREE, STICK, StateLanes};
 use super::drive::{Drive, OscLanes};
 pub use super::history::{HistoryRow, HistorySink, NoHistory, VecHistory};
 use super::params::Params;
+use super::propagator::{flow, half_kick};
 #[cfg(target_arch = "x86_64")]
-use super::simd::{F64x2, F64x4};
-use super::simd::{Mask, Simd};
+use super::simd::{F64x2, F64x4, F64x8};
+use super::simd::{Mask, Simd, X2};
 use super::stats::{AccLanes, Outputs, StepStats};
 use serde::Serialize;
 
@@ -183,7 +192,7 @@ pub fn simulate<H: HistorySink>(p: &Params, opts: &Options, hist: &mut H) -> Res
 
 /// Samples simulated together in one call of the lane kernel by [`simulate_batch`] (a
 /// multiple of every [`LaneKernel`] width).
-pub const BATCH: usize = 4;
+pub const BATCH: usize = 16;
 
 /// The lane kernels a batch can run on. Every one gives the same results bit for bit;
 /// they differ in speed only.
@@ -195,15 +204,39 @@ pub enum LaneKernel {
     Sse2,
     /// Four samples side by side in AVX registers (x86-64 with AVX2, detected at run time).
     Avx2,
+    /// Two groups of four AVX lanes interleaved in one loop (8 samples).
+    Avx2x2,
+    /// Eight samples side by side in AVX-512 registers (x86-64 with AVX-512F, detected at
+    /// run time).
+    Avx512,
+    /// Two groups of eight AVX-512 lanes interleaved in one loop (16 samples).
+    Avx512x2,
 }
 
 impl LaneKernel {
-    /// The widest kernel this processor runs.
+    /// Every kernel, narrowest first.
+    pub const ALL: [LaneKernel; 6] = [
+        LaneKernel::Scalar,
+        LaneKernel::Sse2,
+        LaneKernel::Avx2,
+        LaneKernel::Avx2x2,
+        LaneKernel::Avx512,
+        LaneKernel::Avx512x2,
+    ];
+
+    /// The fastest kernel this processor runs (measured with `wearwork bench`: on a Xeon
+    /// with AVX-512, two interleaved 8-lane groups; with AVX2 only, two 4-lane groups).
     pub fn best() -> Self {
-        [LaneKernel::Avx2, LaneKernel::Sse2]
-            .into_iter()
-            .find(|k| k.available())
-            .unwrap_or(LaneKernel::Scalar)
+        [
+            LaneKernel::Avx512x2,
+            LaneKernel::Avx512,
+            LaneKernel::Avx2x2,
+            LaneKernel::Avx2,
+            LaneKernel::Sse2,
+        ]
+        .into_iter()
+        .find(|k| k.available())
+        .unwrap_or(LaneKernel::Scalar)
     }
 
     /// Whether this processor runs it.
@@ -212,9 +245,13 @@ impl LaneKernel {
             LaneKernel::Scalar => true,
             LaneKernel::Sse2 => cfg!(target_arch = "x86_64"),
             #[cfg(target_arch = "x86_64")]
-            LaneKernel::Avx2 => std::arch::is_x86_feature_detected!("avx2"),
+            LaneKernel::Avx2 | LaneKernel::Avx2x2 => std::arch::is_x86_feature_detected!("avx2"),
+            #[cfg(target_arch = "x86_64")]
+            LaneKernel::Avx512 | LaneKernel::Avx512x2 => {
+                std::arch::is_x86_feature_detected!("avx512f")
+            }
             #[cfg(not(target_arch = "x86_64"))]
-            LaneKernel::Avx2 => false,
+            _ => false,
         }
     }
 
@@ -224,15 +261,31 @@ impl LaneKernel {
             LaneKernel::Scalar => 1,
             LaneKernel::Sse2 => 2,
             LaneKernel::Avx2 => 4,
+            LaneKernel::Avx2x2 | LaneKernel::Avx512 => 8,
+            LaneKernel::Avx512x2 => 16,
         }
     }
 
-    /// Name for messages and the benchmark ("scalar", "SSE2 (2 lanes)", "AVX2 (4 lanes)").
+    /// The instruction set it runs on ("scalar", "SSE2", "AVX2", "AVX-512F").
+    pub fn isa(self) -> &'static str {
+        match self {
+            LaneKernel::Scalar => "scalar",
+            LaneKernel::Sse2 => "SSE2",
+            LaneKernel::Avx2 | LaneKernel::Avx2x2 => "AVX2",
+            LaneKernel::Avx512 | LaneKernel::Avx512x2 => "AVX-512F",
+        }
+    }
+
+    /// Name for messages and the benchmark ("scalar", "SSE2 (2 lanes)", "AVX2 (4 lanes)",
+    /// "AVX2 (2×4 lanes)", "AVX-512F (8 lanes)", "AVX-512F (2×8 lanes)").
     pub fn name(self) -> &'static str {
         match self {
             LaneKernel::Scalar => "scalar",
             LaneKernel::Sse2 => "SSE2 (2 lanes)",
             LaneKernel::Avx2 => "AVX2 (4 lanes)",
+            LaneKernel::Avx2x2 => "AVX2 (2×4 lanes)",
+            LaneKernel::Avx512 => "AVX-512F (8 lanes)",
+            LaneKernel::Avx512x2 => "AVX-512F (2×8 lanes)",
         }
     }
 }
@@ -282,7 +335,16 @@ pub fn simulate_batch_on(kernel: LaneKernel, ps: &[&Params]) -> Vec<Result<Run, 
             LaneKernel::Sse2 => lanes::<F64x2, _, false, false>(&g, opts, h),
             // SAFETY: `available` checked that the processor has AVX2
             #[cfg(target_arch = "x86_64")]
-            LaneKernel::Avx2 => unsafe { lanes_avx2(&g, pc1) },
+            LaneKernel::Avx2 => unsafe { lanes_avx2::<F64x4>(&g, pc1) },
+            // SAFETY: as above
+            #[cfg(target_arch = "x86_64")]
+            LaneKernel::Avx2x2 => unsafe { lanes_avx2::<X2<F64x4>>(&g, pc1) },
+            // SAFETY: `available` checked that the processor has AVX-512F
+            #[cfg(target_arch = "x86_64")]
+            LaneKernel::Avx512 => unsafe { lanes_avx512::<F64x8>(&g, pc1) },
+            // SAFETY: as above
+            #[cfg(target_arch = "x86_64")]
+            LaneKernel::Avx512x2 => unsafe { lanes_avx512::<X2<F64x8>>(&g, pc1) },
             #[cfg(not(target_arch = "x86_64"))]
             _ => unreachable!("only the scalar kernel is available here"),
         };
@@ -292,29 +354,50 @@ pub fn simulate_batch_on(kernel: LaneKernel, ps: &[&Params]) -> Vec<Result<Run, 
     out
 }
 
-/// The lane kernel with four samples in the lanes of 256-bit AVX vectors.
+/// The lane kernel on 256-bit AVX vectors (`V` is [`F64x4`] or two of them).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 #[inline(never)]
-fn lanes_avx2(ps: &[&Params], pc1: bool) -> Vec<Result<Run, SimError>> {
+fn lanes_avx2<V: ContactLaw>(ps: &[&Params], pc1: bool) -> Vec<Result<Run, SimError>> {
     let (opts, h) = (&Options::default(), &mut NoHistory);
     if pc1 {
-        lanes::<F64x4, NoHistory, false, true>(ps, opts, h)
+        lanes::<V, NoHistory, false, true>(ps, opts, h)
     } else {
-        lanes::<F64x4, NoHistory, false, false>(ps, opts, h)
+        lanes::<V, NoHistory, false, false>(ps, opts, h)
+    }
+}
+
+/// The lane kernel on 512-bit AVX-512 vectors (`V` is [`F64x8`] or two of them).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+#[inline(never)]
+fn lanes_avx512<V: ContactLaw>(ps: &[&Params], pc1: bool) -> Vec<Result<Run, SimError>> {
+    let (opts, h) = (&Options::default(), &mut NoHistory);
+    if pc1 {
+        lanes::<V, NoHistory, false, true>(ps, opts, h)
+    } else {
+        lanes::<V, NoHistory, false, false>(ps, opts, h)
     }
 }
 
 /// Per-mode constants, lane by lane (the same for the x and y directions), precomputed
-/// outside the loop.
+/// outside the loop: the exact flow over dt ([`super::propagator::flow`]: a11, a22
+/// dimensionless, a12 in s, a21 in 1/s), the kick coefficients 2β φd and 2β φc (s/kg, β
+/// the half kick of [`super::propagator::half_kick`], ≈ dt/2m),
+/// and, for the energy balance, m, k, c and φd.
 #[derive(Debug, Clone, Copy)]
 struct ModeLanes<V: Simd> {
-    inv_m: V,
-    c: V,
-    k: V,
+    a11: V,
+    a12: V,
+    a21: V,
+    a22: V,
+    kick_d: V,
+    kick_c: V,
     phi_c: V,
     phi_d: V,
     m: V,
+    k: V,
+    c: V,
 }
 
 impl<V: Simd> ModeLanes<V> {
@@ -333,16 +416,62 @@ fn unit_phi_c(ps: &[&Params]) -> bool {
         .all(|p| p.basis.modes.iter().all(|m| m.phi_contact == 1.0))
 }
 
-/// Per-mode state in the x and y directions: q, v, and the predicted velocity
-/// v* = v½ + ½ dt a that the next acceleration's modal damping uses.
+/// Per-mode state in the x and y directions: q and v⁻, the velocity at the end of the
+/// last free flow, before the closing half kick (module documentation, Integrator).
 #[derive(Debug, Clone, Copy)]
 struct ModeState<V: Simd> {
     qx: V,
     qy: V,
-    vx: V,
-    vy: V,
-    px: V,
-    py: V,
+    rx: V,
+    ry: V,
+}
+
+/// The contact point after a pass over the modes: position Σ φc q and Σ φc v⁻.
+#[derive(Debug, Clone, Copy)]
+struct Sums<V> {
+    ux: V,
+    uy: V,
+    sx: V,
+    sy: V,
+}
+
+/// One step of every mode (the kick of the forces (fdx, fdy), (fcx, fcy), then the exact
+/// flow): q ← a11 q + a12 v⁺, v⁻ ← a21 q + a22 v⁺ with v⁺ = v⁻ + dt φd/m F_drive + dt φc/m
+/// F_contact; returns the contact point's sums. `each(j, m, s, kick_x, kick_y)` sees
+/// every mode before its update (the energy balance reads v = v⁻ + ½ kick there).
+#[inline(always)]
+fn pass<V: Simd, const PC1: bool>(
+    modes: &[ModeLanes<V>],
+    st: &mut [ModeState<V>],
+    (fdx, fdy): (V, V),
+    (fcx, fcy): (V, V),
+    mut each: impl FnMut(usize, &ModeLanes<V>, &ModeState<V>, V, V),
+) -> Sums<V> {
+    let zero = V::splat(0.0);
+    let mut out = Sums {
+        ux: zero,
+        uy: zero,
+        sx: zero,
+        sy: zero,
+    };
+    for (j, (m, s)) in modes.iter().zip(st.iter_mut()).enumerate() {
+        let kx = m.kick_d * fdx + m.kick_c * fcx;
+        let ky = m.kick_d * fdy + m.kick_c * fcy;
+        each(j, m, s, kx, ky);
+        let vx = s.rx + kx;
+        let vy = s.ry + ky;
+        let qx = m.a11 * s.qx + m.a12 * vx;
+        let qy = m.a11 * s.qy + m.a12 * vy;
+        s.rx = m.a21 * s.qx + m.a22 * vx;
+        s.ry = m.a21 * s.qy + m.a22 * vy;
+        s.qx = qx;
+        s.qy = qy;
+        out.ux = out.ux + m.pc::<PC1>(qx);
+        out.uy = out.uy + m.pc::<PC1>(qy);
+        out.sx = out.sx + m.pc::<PC1>(s.rx);
+        out.sy = out.sy + m.pc::<PC1>(s.ry);
+    }
+    out
 }
 
 /// The time loop for `V::W` samples side by side (`ps.len() == V::W`), all with the
@@ -352,11 +481,6 @@ struct ModeState<V: Simd> {
 /// (written branch-free: every branch of the module documentation's formulation is a
 /// select); lane results do not depend on the lane count. History and `opts.initial`
 /// apply to sample 0 only (they are used with one lane).
-///
-/// The loop is the integrator of the module documentation with its two passes over the
-/// modes fused: pass 2 of step k (a_{k+1}, v_{k+1}) and pass 1 of step k+1 (v½, q, the
-/// contact point's u and v*) are done in one sweep; every quantity is computed with the
-/// same operations in the same order as in two separate passes.
 #[inline(always)]
 fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
     ps: &[&Params],
@@ -371,30 +495,42 @@ fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
     let (n_steps, i_avg) = p0.time.steps();
     let model = p0.friction.model;
     let zero = V::splat(0.0);
+    let half = V::splat(0.5);
 
     // everything is allocated here, before the time loop
     let modes: Vec<ModeLanes<V>> = (0..n)
         .map(|j| {
             let lane =
                 |f: &dyn Fn(&crate::rig::Mode) -> f64| V::from_fn(|i| f(&ps[i].basis.modes[j]));
+            let fl = |m: &crate::rig::Mode| flow(m.m_kg, m.damping(), m.k_n_per_m, dt);
+            let beta = |m: &crate::rig::Mode| half_kick(m.m_kg, m.damping(), m.k_n_per_m, dt);
             ModeLanes {
-                inv_m: lane(&|m| 1.0 / m.m_kg),
-                c: lane(&|m| m.damping()),
-                k: lane(&|m| m.k_n_per_m),
+                a11: lane(&|m| fl(m).a11),
+                a12: lane(&|m| fl(m).a12),
+                a21: lane(&|m| fl(m).a21),
+                a22: lane(&|m| fl(m).a22),
+                kick_d: lane(&|m| 2.0 * beta(m) * m.phi_drive),
+                kick_c: lane(&|m| 2.0 * beta(m) * m.phi_contact),
                 phi_c: lane(&|m| m.phi_contact),
                 phi_d: lane(&|m| m.phi_drive),
                 m: lane(&|m| m.m_kg),
+                k: lane(&|m| m.k_n_per_m),
+                c: lane(&|m| m.damping()),
             }
         })
         .collect();
+    // the kick's share of the contact point's velocity: Σ φc β φc, Σ φc β φd
+    let (mut gc, mut gd) = (zero, zero);
+    for m in &modes {
+        gc = gc + half * m.pc::<PC1>(m.kick_c);
+        gd = gd + half * m.pc::<PC1>(m.kick_d);
+    }
     let mut st: Vec<ModeState<V>> = vec![
         ModeState {
             qx: zero,
             qy: zero,
-            vx: zero,
-            vy: zero,
-            px: zero,
-            py: zero,
+            rx: zero,
+            ry: zero,
         };
         n
     ];
@@ -402,8 +538,8 @@ fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
         for (j, m) in st.iter_mut().enumerate() {
             m.qx.set_lane(0, q0.get(j).copied().unwrap_or(0.0));
             m.qy.set_lane(0, q0.get(n + j).copied().unwrap_or(0.0));
-            m.vx.set_lane(0, v0.get(j).copied().unwrap_or(0.0));
-            m.vy.set_lane(0, v0.get(n + j).copied().unwrap_or(0.0));
+            m.rx.set_lane(0, v0.get(j).copied().unwrap_or(0.0));
+            m.ry.set_lane(0, v0.get(n + j).copied().unwrap_or(0.0));
         }
     }
     let ck = ContactLanes::<V>::new(ps);
@@ -424,14 +560,14 @@ fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
     let hist_from = hist_plan.map(|(f, _)| (f / dt).round() as usize);
     let hist_every = hist_plan.map(|(_, e)| e).unwrap_or(usize::MAX);
 
-    // Forces and accelerations at t = 0 (modal damping with v₀ itself), then pass 1 of
-    // step 0: v½ = v₀ + ½ dt a₀, q₁ = q₀ + dt v½, u₁ = Σ φc q₁, v*₁ = v½ + ½ dt a₀.
+    // Forces at t = 0 with the initial velocity itself (v₀ is in `r` so far), then
+    // v⁻ := v₀ − ½ kick₀, so that the first pass's v⁺ = v⁻ + kick₀ is v₀ + ½ kick₀.
     let (mut ux, mut uy, mut wx, mut wy) = (zero, zero, zero, zero);
     for (m, s) in modes.iter().zip(&st) {
         ux = ux + m.pc::<PC1>(s.qx);
         uy = uy + m.pc::<PC1>(s.qy);
-        wx = wx + m.pc::<PC1>(s.vx);
-        wy = wy + m.pc::<PC1>(s.vy);
+        wx = wx + m.pc::<PC1>(s.rx);
+        wy = wy + m.pc::<PC1>(s.ry);
     }
     let (mut fdx, mut fdy) = drive.force();
     let mut cf = V::contact(&ck, model, &mut cs, At { ux, uy, wx, wy });
@@ -441,31 +577,22 @@ fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
             e.stored_initial = stored_energy(&modes, &st, i, ck.kc.lane(i), cf.delta.lane(i));
         }
     }
-    let (mut u1x, mut u1y, mut w1x, mut w1y) = (zero, zero, zero, zero);
     for (m, s) in modes.iter().zip(st.iter_mut()) {
-        let ax = (m.phi_d * fdx + m.pc::<PC1>(fcx) - m.c * s.vx - m.k * s.qx) * m.inv_m;
-        let ay = (m.phi_d * fdy + m.pc::<PC1>(fcy) - m.c * s.vy - m.k * s.qy) * m.inv_m;
-        let (hax, hay) = (V::splat(h2) * ax, V::splat(h2) * ay);
-        s.vx = s.vx + hax;
-        s.vy = s.vy + hay;
-        s.qx = s.qx + V::splat(dt) * s.vx;
-        s.qy = s.qy + V::splat(dt) * s.vy;
-        u1x = u1x + m.pc::<PC1>(s.qx);
-        u1y = u1y + m.pc::<PC1>(s.qy);
-        s.px = s.vx + hax;
-        s.py = s.vy + hay;
-        w1x = w1x + m.pc::<PC1>(s.px);
-        w1y = w1y + m.pc::<PC1>(s.py);
+        s.rx = s.rx - half * (m.kick_d * fdx + m.kick_c * fcx);
+        s.ry = s.ry - half * (m.kick_d * fdy + m.kick_c * fcy);
     }
-    (ux, uy, wx, wy) = (u1x, u1y, w1x, w1y);
+    let mut sums = pass::<V, PC1>(&modes, &mut st, (fdx, fdy), (fcx, fcy), |_, _, _, _, _| {});
+    // u at t₁ and the predicted velocity w* = Σ φc v⁻ + the old force's half kick
+    (ux, uy) = (sums.ux, sums.uy);
+    wx = sums.sx + gc * fcx + gd * fdx;
+    wy = sums.sy + gc * fcy + gd * fdy;
 
-    let (vh2, vdt) = (V::splat(h2), V::splat(dt));
     let mut alive = V::W;
     let mut pending: Option<StepStats<V>> = None;
     for step in 0..n_steps {
         let t1 = (step + 1) as f64 * dt;
         let last = step + 1 == n_steps;
-        // contact at q_{k+1} with the predicted contact-point velocity v*; drive at t_{k+1}
+        // contact at q_{k+1} with the predicted contact-point velocity w*; drive at t_{k+1}
         let was_free = cs.code.eq(V::splat(FREE));
         cf = V::contact(&ck, model, &mut cs, At { ux, uy, wx, wy });
         if let Some(p) = pending.take() {
@@ -494,9 +621,7 @@ fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
             // a failed sample is parked at rest; its results are not used
             let park = |x: &mut V| *x = V::select(dead, zero, *x);
             for m in st.iter_mut() {
-                for x in [
-                    &mut m.qx, &mut m.qy, &mut m.vx, &mut m.vy, &mut m.px, &mut m.py,
-                ] {
+                for x in [&mut m.qx, &mut m.qy, &mut m.rx, &mut m.ry] {
                     park(x);
                 }
             }
@@ -513,104 +638,55 @@ fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
                 &mut fcy,
                 &mut ux,
                 &mut uy,
-                &mut wx,
-                &mut wy,
+                &mut sums.sx,
+                &mut sums.sy,
             ] {
                 park(x);
             }
         }
-        // pass 2 of step k: a_{k+1} (modal damping with v*), v_{k+1} = v½ + ½ dt a_{k+1},
-        // the contact point's velocity Σ φc v_{k+1}; pass 1 of step k+1:
-        // v½ = v_{k+1} + ½ dt a_{k+1}, q_{k+2} = q_{k+1} + dt v½, u, v* = v½ + ½ dt a_{k+1}
-        let (mut vfx, mut vfy) = (zero, zero);
-        let (mut u1x, mut u1y, mut w1x, mut w1y) = (zero, zero, zero, zero);
+        // the contact point's velocity at t_{k+1}: Σ φc (v⁻ + ½ kick_{k+1})
+        let vfx = sums.sx + gc * fcx + gd * fdx;
+        let vfy = sums.sy + gc * fcy + gd * fdy;
         // energy: drive power Σ φd v (x, y), modal damping power Σ c |v|², and the stored
-        // energy at the last step
+        // energy at the last step, with v = v⁻ + ½ kick at t_{k+1}
         let (mut pwx, mut pwy) = (zero, zero);
-        let mut pdamp = [0.0f64; 4];
-        let mut e_fin = [0.0f64; 4];
-        // K modes at a time, their operations interleaved (each mode's own operations
-        // and the order of the sums over modes unchanged): K times the independent work
-        // in the processor's scheduling window
-        const K: usize = 2;
-        let paired = if ENERGY { 0 } else { n / K * K };
-        for (mm, ss) in modes[..paired]
-            .chunks_exact(K)
-            .zip(st[..paired].chunks_exact_mut(K))
-        {
-            let fx: [V; K] = std::array::from_fn(|t| mm[t].phi_d * fdx + mm[t].pc::<PC1>(fcx));
-            let fy: [V; K] = std::array::from_fn(|t| mm[t].phi_d * fdy + mm[t].pc::<PC1>(fcy));
-            let ax: [V; K] = std::array::from_fn(|t| {
-                (fx[t] - mm[t].c * ss[t].px - mm[t].k * ss[t].qx) * mm[t].inv_m
-            });
-            let ay: [V; K] = std::array::from_fn(|t| {
-                (fy[t] - mm[t].c * ss[t].py - mm[t].k * ss[t].qy) * mm[t].inv_m
-            });
-            let hx: [V; K] = std::array::from_fn(|t| vh2 * ax[t]);
-            let hy: [V; K] = std::array::from_fn(|t| vh2 * ay[t]);
-            let v1x: [V; K] = std::array::from_fn(|t| ss[t].vx + hx[t]);
-            let v1y: [V; K] = std::array::from_fn(|t| ss[t].vy + hy[t]);
-            for t in 0..K {
-                vfx = vfx + mm[t].pc::<PC1>(v1x[t]);
-                vfy = vfy + mm[t].pc::<PC1>(v1y[t]);
-            }
-            for t in 0..K {
-                ss[t].vx = v1x[t] + hx[t];
-                ss[t].vy = v1y[t] + hy[t];
-            }
-            for s in ss.iter_mut() {
-                s.qx = s.qx + vdt * s.vx;
-                s.qy = s.qy + vdt * s.vy;
-            }
-            for t in 0..K {
-                u1x = u1x + mm[t].pc::<PC1>(ss[t].qx);
-                u1y = u1y + mm[t].pc::<PC1>(ss[t].qy);
-            }
-            for t in 0..K {
-                ss[t].px = ss[t].vx + hx[t];
-                ss[t].py = ss[t].vy + hy[t];
-            }
-            for t in 0..K {
-                w1x = w1x + mm[t].pc::<PC1>(ss[t].px);
-                w1y = w1y + mm[t].pc::<PC1>(ss[t].py);
-            }
-        }
-        for (j, (m, s)) in modes.iter().zip(st.iter_mut()).enumerate().skip(paired) {
-            let ax = (m.phi_d * fdx + m.pc::<PC1>(fcx) - m.c * s.px - m.k * s.qx) * m.inv_m;
-            let ay = (m.phi_d * fdy + m.pc::<PC1>(fcy) - m.c * s.py - m.k * s.qy) * m.inv_m;
-            let (hax, hay) = (vh2 * ax, vh2 * ay);
-            let v1x = s.vx + hax;
-            let v1y = s.vy + hay;
-            vfx = vfx + m.pc::<PC1>(v1x);
-            vfy = vfy + m.pc::<PC1>(v1y);
-            if ENERGY {
-                pwx = pwx + m.phi_d * v1x;
-                pwy = pwy + m.phi_d * v1y;
-                for i in 0..V::W {
-                    let (vx, vy) = (v1x.lane(i), v1y.lane(i));
-                    pdamp[i] += m.c.lane(i) * (vx * vx + vy * vy);
-                    if last {
-                        let (qx, qy) = (s.qx.lane(i), s.qy.lane(i));
-                        if j == 0 {
-                            let d = cf.delta.lane(i);
-                            e_fin[i] = 0.5 * ck.kc.lane(i) * d * d;
+        let mut pdamp = [0.0f64; 16];
+        let mut e_fin = [0.0f64; 16];
+        let rx = ux - ck.x0;
+        let ry = uy - ck.y0;
+        let ux1 = ux;
+        let uy1 = uy;
+        // step k+1: kick with the forces at t_{k+1}, exact flow to t_{k+2}
+        sums = pass::<V, PC1>(
+            &modes,
+            &mut st,
+            (fdx, fdy),
+            (fcx, fcy),
+            |j, m, s, kx, ky| {
+                if ENERGY {
+                    let v1x = s.rx + half * kx;
+                    let v1y = s.ry + half * ky;
+                    pwx = pwx + m.phi_d * v1x;
+                    pwy = pwy + m.phi_d * v1y;
+                    for i in 0..V::W {
+                        let (vx, vy) = (v1x.lane(i), v1y.lane(i));
+                        pdamp[i] += m.c.lane(i) * (vx * vx + vy * vy);
+                        if last {
+                            let (qx, qy) = (s.qx.lane(i), s.qy.lane(i));
+                            if j == 0 {
+                                let d = cf.delta.lane(i);
+                                e_fin[i] = 0.5 * ck.kc.lane(i) * d * d;
+                            }
+                            e_fin[i] += 0.5 * m.m.lane(i) * (vx * vx + vy * vy);
+                            e_fin[i] += 0.5 * m.k.lane(i) * (qx * qx + qy * qy);
                         }
-                        e_fin[i] += 0.5 * m.m.lane(i) * (vx * vx + vy * vy);
-                        e_fin[i] += 0.5 * m.k.lane(i) * (qx * qx + qy * qy);
                     }
                 }
-            }
-            s.vx = v1x + hax;
-            s.vy = v1y + hay;
-            s.qx = s.qx + vdt * s.vx;
-            s.qy = s.qy + vdt * s.vy;
-            u1x = u1x + m.pc::<PC1>(s.qx);
-            u1y = u1y + m.pc::<PC1>(s.qy);
-            s.px = s.vx + hax;
-            s.py = s.vy + hay;
-            w1x = w1x + m.pc::<PC1>(s.px);
-            w1y = w1y + m.pc::<PC1>(s.py);
-        }
+            },
+        );
+        (ux, uy) = (sums.ux, sums.uy);
+        wx = sums.sx + gc * fcx + gd * fdx;
+        wy = sums.sy + gc * fcy + gd * fdy;
         // the tangential and normal velocity of the contact point at t_{k+1} in the
         // contact frame of this step
         let (tx, ty) = (-cf.ny, cf.nx);
@@ -625,8 +701,8 @@ fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
                 f_n: cf.f_n,
                 v_t,
                 v_n: vfx * cf.nx + vfy * cf.ny,
-                rx: ux - ck.x0,
-                ry: uy - ck.y0,
+                rx,
+                ry,
             });
         }
         if let Some(from) = hist_from
@@ -636,8 +712,8 @@ fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
         {
             hist.record(HistoryRow {
                 t: t1,
-                ux: ux.lane(0),
-                uy: uy.lane(0),
+                ux: ux1.lane(0),
+                uy: uy1.lane(0),
                 f_n: cf.f_n.lane(0),
                 f_t: cf.f_t.lane(0),
                 v_t: v_t.lane(0),
@@ -667,7 +743,6 @@ fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
                 }
             }
         }
-        (ux, uy, wx, wy) = (u1x, u1y, w1x, w1y);
     }
     if let Some(p) = pending.take() {
         acc.add(p);
@@ -685,7 +760,8 @@ fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
         .collect()
 }
 
-/// Kinetic + modal strain + contact spring energy of lane `i` (J).
+/// Kinetic + modal strain + contact spring energy of lane `i` (J), at the start (the
+/// state's v⁻ slot still holds v₀).
 fn stored_energy<V: Simd>(
     modes: &[ModeLanes<V>],
     st: &[ModeState<V>],
@@ -695,7 +771,7 @@ fn stored_energy<V: Simd>(
 ) -> f64 {
     let mut e = 0.5 * kc * delta * delta;
     for (m, x) in modes.iter().zip(st) {
-        for (q, v) in [(x.qx.lane(i), x.vx.lane(i)), (x.qy.lane(i), x.vy.lane(i))] {
+        for (q, v) in [(x.qx.lane(i), x.rx.lane(i)), (x.qy.lane(i), x.ry.lane(i))] {
             e += 0.5 * m.m.lane(i) * v * v + 0.5 * m.k.lane(i) * q * q;
         }
     }

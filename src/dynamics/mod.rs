@@ -5,6 +5,7 @@ pub mod drive;
 pub mod history;
 pub mod kernel;
 pub mod params;
+pub mod propagator;
 pub mod regime;
 pub(crate) mod simd;
 pub mod stats;

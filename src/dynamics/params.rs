@@ -129,20 +129,18 @@ pub struct Params {
 }
 
 impl Params {
-    /// Stability limit of the explicit scheme (s), see [`crate::dynamics::kernel`]:
-    /// dt_c = (2/ω_max)(sqrt(1 + 4ζ²) − 2ζ). For ζ = 0 this is the central-difference
-    /// limit ω dt ≤ 2; damping forces evaluated with the predicted velocity v* = v + dt a
-    /// act like ζ doubled in the textbook formula (2/ω)(sqrt(1+ζ²) − ζ) of central
-    /// differences with explicit damping (Belytschko, Liu & Moran, Nonlinear Finite
-    /// Elements, §6.2). The amplification matrix of the kernel's scheme for
-    /// ẍ = −ω² x − 2ζω ẋ was checked to have spectral radius 1 exactly there
-    /// (ζ = 0.05 … 2), and the test `stability_limit_is_sharp` runs ±5 % around it.
-    /// ω_max is the highest frequency of the modal basis stiffened at the contact point by
-    /// max(K_c, K_t) (normal and tangential springs act in orthogonal directions, so one
-    /// direction sees at most the larger), ζ the damping ratio of that highest mode with
-    /// the modal dampers and the larger of the contact and stick dampers. The
-    /// regularised friction law adds a state-dependent damping μ F_n / v_reg that this
-    /// static limit cannot include.
+    /// Stability limit of the kernel's integrator (s), see [`crate::dynamics::kernel`] and
+    /// [`crate::dynamics::propagator::stability_limit`]: the modes themselves are
+    /// propagated exactly (no limit); the contact springs act through the force kicks, and
+    /// the limit is the smallest dt at which the linearised step map of the modal basis
+    /// with one spring and one damper at the contact point grows (spectral radius > 1).
+    /// One direction sees max(K_c, K_t) with max(C_c, C_t) (normal and tangential springs
+    /// act in orthogonal directions, so one direction sees at most the larger). For one
+    /// undamped mode this is the root of 2 cos ω dt − (K dt/(m ω)) sin ω dt = −2, near
+    /// dt = 2/sqrt(ω² + K/m) (the central-difference limit of the stiffened mode); the
+    /// tests `stability_limit_is_sharp` and `stability_limit_includes_the_stick_spring`
+    /// run ±5 % around it. The regularised friction law adds a state-dependent damping
+    /// μ F_n / v_reg that this static limit cannot include.
     pub fn stability_limit(&self) -> f64 {
         let k_t = match self.friction.model {
             FrictionModel::StickSlip => self.friction.k_t,
@@ -155,8 +153,7 @@ impl Params {
         // One direction sees the larger spring; take the larger damper with it.
         let k = self.contact.kc.max(k_t);
         let c = self.contact.cc.max(c_t);
-        let (w, zeta) = self.basis.omega_zeta_max(k, c);
-        2.0 / w * ((1.0 + 4.0 * zeta * zeta).sqrt() - 2.0 * zeta)
+        crate::dynamics::propagator::stability_limit(&self.basis, k, c)
     }
 }
 

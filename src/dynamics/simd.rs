@@ -15,6 +15,8 @@ use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
 
 /// A lane mask: the result of a comparison, lane by lane.
 pub trait Mask: Copy + BitAnd<Output = Self> + BitOr<Output = Self> + Not<Output = Self> {
+    /// Number of lanes.
+    const LANES: usize;
     /// Whether any lane is set.
     fn any(self) -> bool;
     /// Lane i.
@@ -22,6 +24,7 @@ pub trait Mask: Copy + BitAnd<Output = Self> + BitOr<Output = Self> + Not<Output
 }
 
 impl Mask for bool {
+    const LANES: usize = 1;
     #[inline(always)]
     fn any(self) -> bool {
         self
@@ -130,7 +133,138 @@ impl Simd for f64 {
 }
 
 #[cfg(target_arch = "x86_64")]
-pub use x86::{F64x2, F64x4};
+pub use x86::{F64x2, F64x4, F64x8};
+
+/// Two lane groups of `V` interleaved: `2 V::W` lanes, every operation done on both
+/// halves. Nothing crosses from one half to the other, so each lane is still the scalar
+/// operation of its sample; the two independent dependency chains give the processor
+/// twice the work to overlap (the kernel's step is one long chain per sample).
+#[derive(Clone, Copy, Debug)]
+pub struct X2<V>(pub V, pub V);
+
+impl<M: Mask> Mask for X2<M> {
+    const LANES: usize = 2 * M::LANES;
+    #[inline(always)]
+    fn any(self) -> bool {
+        self.0.any() | self.1.any()
+    }
+    #[inline(always)]
+    fn lane(self, i: usize) -> bool {
+        if i < M::LANES {
+            self.0.lane(i)
+        } else {
+            self.1.lane(i - M::LANES)
+        }
+    }
+}
+
+macro_rules! x2_op {
+    ($tr:ident, $f:ident) => {
+        impl<T: $tr<Output = T>> $tr for X2<T> {
+            type Output = X2<T>;
+            #[inline(always)]
+            fn $f(self, o: Self) -> Self {
+                X2($tr::$f(self.0, o.0), $tr::$f(self.1, o.1))
+            }
+        }
+    };
+}
+x2_op!(Add, add);
+x2_op!(Sub, sub);
+x2_op!(Mul, mul);
+x2_op!(Div, div);
+x2_op!(BitAnd, bitand);
+x2_op!(BitOr, bitor);
+
+impl<T: Neg<Output = T>> Neg for X2<T> {
+    type Output = X2<T>;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        X2(-self.0, -self.1)
+    }
+}
+impl<T: Not<Output = T>> Not for X2<T> {
+    type Output = X2<T>;
+    #[inline(always)]
+    fn not(self) -> Self {
+        X2(!self.0, !self.1)
+    }
+}
+
+impl<V: Simd> Simd for X2<V> {
+    const W: usize = 2 * V::W;
+    type M = X2<V::M>;
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        X2(V::splat(x), V::splat(x))
+    }
+    #[inline(always)]
+    fn from_fn(mut f: impl FnMut(usize) -> f64) -> Self {
+        let a = V::from_fn(&mut f);
+        let b = V::from_fn(|i| f(i + V::W));
+        X2(a, b)
+    }
+    #[inline(always)]
+    fn lane(self, i: usize) -> f64 {
+        if i < V::W {
+            self.0.lane(i)
+        } else {
+            self.1.lane(i - V::W)
+        }
+    }
+    #[inline(always)]
+    fn set_lane(&mut self, i: usize, x: f64) {
+        if i < V::W {
+            self.0.set_lane(i, x)
+        } else {
+            self.1.set_lane(i - V::W, x)
+        }
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        X2(self.0.sqrt(), self.1.sqrt())
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        X2(self.0.abs(), self.1.abs())
+    }
+    #[inline(always)]
+    fn max(self, o: Self) -> Self {
+        X2(Simd::max(self.0, o.0), Simd::max(self.1, o.1))
+    }
+    #[inline(always)]
+    fn gt(self, o: Self) -> Self::M {
+        X2(self.0.gt(o.0), self.1.gt(o.1))
+    }
+    #[inline(always)]
+    fn lt(self, o: Self) -> Self::M {
+        X2(self.0.lt(o.0), self.1.lt(o.1))
+    }
+    #[inline(always)]
+    fn ge(self, o: Self) -> Self::M {
+        X2(self.0.ge(o.0), self.1.ge(o.1))
+    }
+    #[inline(always)]
+    fn le(self, o: Self) -> Self::M {
+        X2(self.0.le(o.0), self.1.le(o.1))
+    }
+    #[inline(always)]
+    fn eq(self, o: Self) -> Self::M {
+        X2(self.0.eq(o.0), self.1.eq(o.1))
+    }
+    #[inline(always)]
+    fn ne(self, o: Self) -> Self::M {
+        X2(self.0.ne(o.0), self.1.ne(o.1))
+    }
+    #[inline(always)]
+    fn is_finite(self) -> Self::M {
+        X2(self.0.is_finite(), self.1.is_finite())
+    }
+    #[inline(always)]
+    fn select(m: Self::M, a: Self, b: Self) -> Self {
+        X2(V::select(m.0, a.0, b.0), V::select(m.1, a.1, b.1))
+    }
+}
 
 #[cfg(target_arch = "x86_64")]
 mod x86 {
@@ -138,8 +272,10 @@ mod x86 {
     //! baseline the default build targets), so the SSE2 intrinsics of [`F64x2`] are always
     //! available; the AVX intrinsics of [`F64x4`] are only reached from functions compiled
     //! with `#[target_feature(enable = "avx2")]` that are called after
-    //! `is_x86_feature_detected!("avx2")` (the kernel's dispatch). The types are not
-    //! exported beyond the crate.
+    //! `is_x86_feature_detected!("avx2")` (the kernel's dispatch), and the AVX-512F ones of
+    //! [`F64x8`] only from functions compiled with `#[target_feature(enable = "avx512f")]`
+    //! called after `is_x86_feature_detected!("avx512f")`. The types are not exported
+    //! beyond the crate.
     use super::{Mask, Simd};
     use std::arch::x86_64::*;
     use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
@@ -223,6 +359,7 @@ mod x86 {
                 }
             }
             impl Mask for $mask {
+                const LANES: usize = $w;
                 #[inline(always)]
                 fn any(self) -> bool {
                     unsafe { $movemask(self.0) != 0 }
@@ -326,6 +463,164 @@ mod x86 {
         unord: _mm256_cmp_pd::<_CMP_UNORD_Q>,
         select: |m, a, b| _mm256_blendv_pd(b.0, a.0, m.0)
     );
+
+    /// Eight f64 lanes in one AVX-512 register (only inside functions compiled with
+    /// `#[target_feature(enable = "avx512f")]`, after `is_x86_feature_detected!("avx512f")`).
+    /// Comparisons give a k-mask (one bit per lane); a select is a masked blend, which
+    /// moves values without computing. AVX-512F alone has no floating-point bitwise
+    /// instructions (those are AVX-512DQ): negation flips the sign bit with the integer
+    /// XOR, and |x| is VPANDQ's `_mm512_abs_pd`.
+    #[derive(Clone, Copy, Debug)]
+    #[repr(transparent)]
+    pub struct F64x8(__m512d);
+
+    /// The mask of [`F64x8`]: bit i is lane i.
+    #[derive(Clone, Copy, Debug)]
+    #[repr(transparent)]
+    pub struct M8(__mmask8);
+
+    macro_rules! op8 {
+        ($tr:ident, $f:ident, $i:ident) => {
+            impl $tr for F64x8 {
+                type Output = F64x8;
+                #[inline(always)]
+                fn $f(self, o: F64x8) -> F64x8 {
+                    unsafe { F64x8($i(self.0, o.0)) }
+                }
+            }
+        };
+    }
+    op8!(Add, add, _mm512_add_pd);
+    op8!(Sub, sub, _mm512_sub_pd);
+    op8!(Mul, mul, _mm512_mul_pd);
+    op8!(Div, div, _mm512_div_pd);
+    impl Neg for F64x8 {
+        type Output = F64x8;
+        #[inline(always)]
+        fn neg(self) -> F64x8 {
+            unsafe {
+                let sign = _mm512_set1_epi64(i64::MIN);
+                F64x8(_mm512_castsi512_pd(_mm512_xor_si512(
+                    _mm512_castpd_si512(self.0),
+                    sign,
+                )))
+            }
+        }
+    }
+    impl BitAnd for M8 {
+        type Output = M8;
+        #[inline(always)]
+        fn bitand(self, o: M8) -> M8 {
+            M8(self.0 & o.0)
+        }
+    }
+    impl BitOr for M8 {
+        type Output = M8;
+        #[inline(always)]
+        fn bitor(self, o: M8) -> M8 {
+            M8(self.0 | o.0)
+        }
+    }
+    impl Not for M8 {
+        type Output = M8;
+        #[inline(always)]
+        fn not(self) -> M8 {
+            M8(!self.0)
+        }
+    }
+    impl Mask for M8 {
+        const LANES: usize = 8;
+        #[inline(always)]
+        fn any(self) -> bool {
+            self.0 != 0
+        }
+        #[inline(always)]
+        fn lane(self, i: usize) -> bool {
+            (self.0 >> i) & 1 == 1
+        }
+    }
+    impl F64x8 {
+        #[inline(always)]
+        fn to_array(self) -> [f64; 8] {
+            unsafe { std::mem::transmute::<__m512d, [f64; 8]>(self.0) }
+        }
+        #[inline(always)]
+        fn cmp<const P: i32>(self, o: F64x8) -> M8 {
+            unsafe { M8(_mm512_cmp_pd_mask::<P>(self.0, o.0)) }
+        }
+    }
+    impl Simd for F64x8 {
+        const W: usize = 8;
+        type M = M8;
+        #[inline(always)]
+        fn splat(x: f64) -> Self {
+            unsafe { F64x8(_mm512_set1_pd(x)) }
+        }
+        #[inline(always)]
+        fn from_fn(f: impl FnMut(usize) -> f64) -> Self {
+            let a: [f64; 8] = std::array::from_fn(f);
+            unsafe { F64x8(std::mem::transmute::<[f64; 8], __m512d>(a)) }
+        }
+        #[inline(always)]
+        fn lane(self, i: usize) -> f64 {
+            self.to_array()[i]
+        }
+        #[inline(always)]
+        fn set_lane(&mut self, i: usize, x: f64) {
+            let mut a = self.to_array();
+            a[i] = x;
+            *self = F64x8::from_fn(|j| a[j]);
+        }
+        #[inline(always)]
+        fn sqrt(self) -> Self {
+            unsafe { F64x8(_mm512_sqrt_pd(self.0)) }
+        }
+        #[inline(always)]
+        fn abs(self) -> Self {
+            unsafe { F64x8(_mm512_abs_pd(self.0)) }
+        }
+        #[inline(always)]
+        fn max(self, o: Self) -> Self {
+            // as F64x4::max: a NaN → b, else MAXPD(b, a)
+            unsafe {
+                let m = F64x8(_mm512_max_pd(o.0, self.0));
+                F64x8::select(self.cmp::<_CMP_UNORD_Q>(self), o, m)
+            }
+        }
+        #[inline(always)]
+        fn gt(self, o: Self) -> M8 {
+            self.cmp::<_CMP_GT_OQ>(o)
+        }
+        #[inline(always)]
+        fn lt(self, o: Self) -> M8 {
+            self.cmp::<_CMP_LT_OQ>(o)
+        }
+        #[inline(always)]
+        fn ge(self, o: Self) -> M8 {
+            self.cmp::<_CMP_GE_OQ>(o)
+        }
+        #[inline(always)]
+        fn le(self, o: Self) -> M8 {
+            self.cmp::<_CMP_LE_OQ>(o)
+        }
+        #[inline(always)]
+        fn eq(self, o: Self) -> M8 {
+            self.cmp::<_CMP_EQ_OQ>(o)
+        }
+        #[inline(always)]
+        fn ne(self, o: Self) -> M8 {
+            self.cmp::<_CMP_NEQ_UQ>(o)
+        }
+        #[inline(always)]
+        fn is_finite(self) -> M8 {
+            self.abs().lt(F64x8::splat(f64::INFINITY))
+        }
+        #[inline(always)]
+        fn select(m: M8, a: Self, b: Self) -> Self {
+            // lane i: bit i set → the second operand (a)
+            unsafe { F64x8(_mm512_mask_blend_pd(m.0, b.0, a.0)) }
+        }
+    }
 
     vector!(
         /// Two f64 lanes in one SSE2 register (every x86-64 processor). SSE2 has no
@@ -434,6 +729,31 @@ mod tests {
         }
         // SAFETY: AVX2 detected above
         unsafe { check() }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn avx512_lanes_are_the_scalar_operations() {
+        if !std::arch::is_x86_feature_detected!("avx512f") {
+            eprintln!("SKIPPED: no AVX-512F on this processor, the 8-lane operations were not compared");
+            return;
+        }
+        #[target_feature(enable = "avx512f")]
+        fn check() {
+            check_lanes::<F64x8>();
+            check_lanes::<X2<F64x8>>();
+        }
+        // SAFETY: AVX-512F detected above
+        unsafe { check() }
+    }
+
+    /// Two interleaved groups are lane for lane the scalar operations (SSE2 halves, and
+    /// one-lane halves).
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn interleaved_lanes_are_the_scalar_operations() {
+        check_lanes::<X2<F64x2>>();
+        check_lanes::<X2<X2<F64x2>>>();
     }
 
     /// `max` of the scalar lanes is f64::max (NaN on either side gives the other).

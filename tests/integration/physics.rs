@@ -500,22 +500,31 @@ fn batch_is_bit_identical_to_single_samples() {
         }
         ps.push(p);
     }
+    // more of both cases, so that the 16-lane kernel has a full group and a short one
+    for i in 0..7 {
+        ps.push(paper_at(
+            if i % 2 == 0 { "case2" } else { "case1" },
+            0.17 + 0.015 * i as f64,
+            1.0,
+        ));
+    }
     let single: Vec<Result<dynamics::Run, dynamics::SimError>> = ps
         .iter()
         .map(|p| dynamics::simulate(p, &Options::default(), &mut NoHistory))
         .collect();
     assert!(single[2].is_err(), "{:?}", single[2]);
     assert!(single.iter().enumerate().all(|(i, r)| i == 2 || r.is_ok()));
-    for kernel in [
-        dynamics::LaneKernel::Scalar,
-        dynamics::LaneKernel::Sse2,
-        dynamics::LaneKernel::Avx2,
-    ] {
+    let mut skipped = Vec::new();
+    for kernel in dynamics::LaneKernel::ALL {
         if !kernel.available() {
-            eprintln!("{} not available on this processor", kernel.name());
+            eprintln!(
+                "SKIPPED: {} is not available on this processor; its lanes were not compared",
+                kernel.name()
+            );
+            skipped.push(kernel.name());
             continue;
         }
-        for take in [1, 2, 3, 4, 5, 8, ps.len()] {
+        for take in [1, 2, 3, 4, 5, 8, 9, 16, ps.len()] {
             let refs: Vec<&Params> = ps.iter().take(take).collect();
             let batch = dynamics::simulate_batch_on(kernel, &refs);
             assert_eq!(batch.len(), take);
@@ -523,5 +532,8 @@ fn batch_is_bit_identical_to_single_samples() {
                 assert_eq!(b, s, "sample {i} of {take} on {}", kernel.name());
             }
         }
+    }
+    if !skipped.is_empty() {
+        eprintln!("SKIPPED lane kernels (no CPU support): {}", skipped.join(", "));
     }
 }
