@@ -6,9 +6,9 @@
 //! type.
 
 use super::params::{FrictionModel, Params};
-use super::simd::{Simd, X2};
 #[cfg(target_arch = "x86_64")]
 use super::simd::{F64x2, F64x4, F64x8};
+use super::simd::{Simd, X2};
 
 /// Contact states, lane by lane (see the module documentation, Friction).
 pub(super) const FREE: f64 = 0.0;

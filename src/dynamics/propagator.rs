@@ -379,7 +379,11 @@ mod tests {
             let mut lo = hi / 1.001;
             for _ in 0..60 {
                 let mid = 0.5 * (lo + hi);
-                if trace(mid) > -2.0 { lo = mid } else { hi = mid }
+                if trace(mid) > -2.0 {
+                    lo = mid
+                } else {
+                    hi = mid
+                }
             }
             let limit = stability_limit(&basis, kc, 0.0);
             assert!(
@@ -402,7 +406,10 @@ mod tests {
         assert_eq!(half_kick(m, 0.0, 0.0, dt), dt / (2.0 * m));
         // across θ² = 1e-6
         let k0 = 1e-6 * m / (dt * dt);
-        let (a, b) = (half_kick(m, 0.0, k0 * 0.999999, dt), half_kick(m, 0.0, k0 * 1.000001, dt));
+        let (a, b) = (
+            half_kick(m, 0.0, k0 * 0.999999, dt),
+            half_kick(m, 0.0, k0 * 1.000001, dt),
+        );
         assert!((a / b - 1.0).abs() < 1e-8, "{a} {b}");
         // damped: iterate the step under a constant force until it rests
         for (c, f_n) in [(30.0, 5.0), (2.0 * (k * m).sqrt() * 1.5, -2.0)] {
@@ -415,7 +422,11 @@ mod tests {
                 q = q1;
                 v = vm + beta * f_n;
             }
-            assert!(((q - f_n / k) / (f_n / k)).abs() < 1e-9, "c {c}: {q} vs {}", f_n / k);
+            assert!(
+                ((q - f_n / k) / (f_n / k)).abs() < 1e-9,
+                "c {c}: {q} vs {}",
+                f_n / k
+            );
         }
     }
 

@@ -735,7 +735,9 @@ mod tests {
     #[test]
     fn avx512_lanes_are_the_scalar_operations() {
         if !std::arch::is_x86_feature_detected!("avx512f") {
-            eprintln!("SKIPPED: no AVX-512F on this processor, the 8-lane operations were not compared");
+            eprintln!(
+                "SKIPPED: no AVX-512F on this processor, the 8-lane operations were not compared"
+            );
             return;
         }
         #[target_feature(enable = "avx512f")]

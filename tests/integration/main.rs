@@ -6,6 +6,7 @@ mod bad_studies;
 mod calibrate;
 mod cli;
 mod data;
+mod ensemble;
 mod expect;
 mod faults;
 mod fuzz;

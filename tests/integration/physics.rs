@@ -534,6 +534,9 @@ fn batch_is_bit_identical_to_single_samples() {
         }
     }
     if !skipped.is_empty() {
-        eprintln!("SKIPPED lane kernels (no CPU support): {}", skipped.join(", "));
+        eprintln!(
+            "SKIPPED lane kernels (no CPU support): {}",
+            skipped.join(", ")
+        );
     }
 }
