@@ -124,6 +124,14 @@ pub fn half_kick(m: f64, c: f64, k: f64, dt: f64) -> f64 {
 /// ρ = lim ‖Tᴺ‖^{1/N} with N = 2³⁰ (a Jordan block or an ill-conditioned basis changes
 /// the estimate by log(N·cond)/N, below 1e-7).
 pub fn spectral_radius(basis: &ModalBasis, k: f64, c: f64, dt: f64) -> f64 {
+    let (t, dim) = step_matrix(basis, k, c, dt);
+    // (nalgebra's real Schur eigenvalues were tried: errors of 1e-5 in |λ| near 1 for
+    // an undamped mode at small dt, too coarse to tell growth from neutrality)
+    radius_by_squaring(t, dim)
+}
+
+/// The linearised step map of [`spectral_radius`], row-major, and its dimension.
+fn step_matrix(basis: &ModalBasis, k: f64, c: f64, dt: f64) -> (Vec<f64>, usize) {
     let n = basis.modes.len();
     let dim = 2 * n + 1;
     let flows: Vec<Flow> = basis
@@ -165,7 +173,12 @@ pub fn spectral_radius(basis: &ModalBasis, k: f64, c: f64, dt: f64) -> f64 {
             t[i * dim + j] = out[i];
         }
     }
-    // log ρ = lim (log ‖T^(2^i)‖) / 2^i, normalising each power to avoid overflow
+    (t, dim)
+}
+
+/// ρ = lim ‖Tᴺ‖^{1/N} with N = 2³⁰, normalising each power to avoid overflow (a Jordan
+/// block or an ill-conditioned basis changes the estimate by log(N·cond)/N, below 1e-7).
+fn radius_by_squaring(t: Vec<f64>, dim: usize) -> f64 {
     let norm = |a: &[f64]| a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     let mut log_scale = 0.0;
     let mut p = t;
@@ -196,7 +209,6 @@ pub fn spectral_radius(basis: &ModalBasis, k: f64, c: f64, dt: f64) -> f64 {
     }
     ((log_scale + s.ln()) / 2f64.powi(SQUARINGS)).exp()
 }
-
 /// A spectral radius above 1 + this is growth (module documentation of
 /// [`spectral_radius`] for the estimate's error).
 const GROWTH: f64 = 1e-6;
@@ -204,12 +216,40 @@ const GROWTH: f64 = 1e-6;
 /// The stability limit (s) of the kernel's integrator for the modes of `basis` with a
 /// spring `k` and a damper `c` at the contact point: the smallest dt at which the
 /// linearised step map grows ([`spectral_radius`] > 1 + 1e-6). Scanned upwards from
-/// 1 % of 2/ω_max (ω_max the highest frequency of the stiffened basis) in steps of 2 %,
+/// 1 % of 2/ω_max (ω_max the highest frequency of the stiffened basis) in steps of 5 %,
 /// then bisected to 1e-6 relative; an impulse method can have narrow windows of
 /// instability (kicks in resonance with a fast mode), and the scan finds the first one
 /// wider than its step, then the windows just below ω_d dt = jπ of each mode (at most
 /// 300 probes). Stable up to 1000 × 2/ω_max: that value is returned.
 pub fn stability_limit(basis: &ModalBasis, k: f64, c: f64) -> f64 {
+    // the same case is checked several times per command (validation, summary): the
+    // limits found are kept, keyed by every input's bits (the value does not depend on
+    // whether it came from the cache)
+    let key: Vec<u64> = basis
+        .modes
+        .iter()
+        .flat_map(|m| [m.m_kg, m.k_n_per_m, m.xi, m.phi_contact])
+        .chain([k, c])
+        .map(f64::to_bits)
+        .collect();
+    static CACHE: std::sync::Mutex<Vec<(Vec<u64>, f64)>> = std::sync::Mutex::new(Vec::new());
+    if let Ok(cache) = CACHE.lock()
+        && let Some((_, v)) = cache.iter().find(|(k, _)| *k == key)
+    {
+        return *v;
+    }
+    let limit = find_limit(basis, k, c);
+    if let Ok(mut cache) = CACHE.lock() {
+        if cache.len() >= 256 {
+            cache.remove(0);
+        }
+        cache.push((key, limit));
+    }
+    limit
+}
+
+/// [`stability_limit`], computed.
+fn find_limit(basis: &ModalBasis, k: f64, c: f64) -> f64 {
     let (w, _) = basis.omega_zeta_max(k, c);
     let base = 2.0 / w;
     if !(base.is_finite() && base > 0.0) {
@@ -228,7 +268,7 @@ pub fn stability_limit(basis: &ModalBasis, k: f64, c: f64) -> f64 {
         return bisect(lo, hi, stable);
     }
     while limit.is_none() {
-        let hi = lo * 1.02;
+        let hi = lo * SCAN;
         if hi > 1000.0 * base {
             limit = Some(hi);
         } else if !stable(hi) {
@@ -256,12 +296,14 @@ pub fn stability_limit(basis: &ModalBasis, k: f64, c: f64) -> f64 {
                     break 'modes;
                 }
                 if dt < limit && !stable(dt) {
-                    // the window's lower edge
+                    // the window's lower edge: step down until stable, then bisect
                     let mut below = dt;
+                    let mut above = dt;
                     while !stable(below) && below > 0.01 * base {
-                        below /= 1.001;
+                        above = below;
+                        below /= SCAN;
                     }
-                    limit = bisect(below, below * 1.001, stable).min(limit);
+                    limit = bisect(below, above, stable).min(limit);
                 }
             }
             j += 1.0;
@@ -269,6 +311,9 @@ pub fn stability_limit(basis: &ModalBasis, k: f64, c: f64) -> f64 {
     }
     limit
 }
+
+/// Ratio of successive dt of the upward scan.
+const SCAN: f64 = 1.05;
 
 /// Resonance probes at most (each is one spectral radius).
 const MAX_PROBES: usize = 300;
