@@ -8,6 +8,7 @@ mod cli;
 mod compare;
 mod data;
 mod drift;
+mod ensemble;
 mod expect;
 mod faults;
 mod fuzz;
