@@ -29,9 +29,4 @@ cases:
     random:
       f: {uniform: {min: 15.65, max: 16.15}}
       g: {uniform: {min: 0.85e-3, max: 1.0e-3}}
-drift:
-  duration_h: 300
-  stages: 3
-  cases: [c2]
-  k: {fixed: 1.0e-14}
-  scar: {tube_radius: 6.9e-3, contact_width: 5.0e-3}
+drift: {duration_h: 300, stages: 3, cases: [c2], k: {fixed: 1.0e-14}, scar: {tube_radius: 6.9e-3, contact_width: 5.0e-3}}

@@ -50,13 +50,13 @@ const BAD_STUDIES: &[BadStudy] = &[
     b(
         "drift_share_above_one.yaml",
         "`drift.scar.tube_share`",
-        Some(36),
+        Some(32),
         "got 1.5",
     ),
     b(
         "drift_unknown_case.yaml",
         "`drift.cases[0]`",
-        Some(35),
+        Some(32),
         "no case \"c2\"",
     ),
     // --- calibration.joint (a joint design: seeds, points, ranges, values, paper values)
