@@ -132,8 +132,10 @@ fn analytic_gap_after_n_stages() {
             .map(|e| e["name"].as_str().unwrap())
             .collect();
         for k in d.as_object().unwrap().keys() {
+            // the array of stages is listed as `stage[]`
+            let key = if k == "stage" { "stage[]" } else { k.as_str() };
             assert!(
-                names.contains(&format!("cases[].drift.{k}").as_str()),
+                names.contains(&format!("cases[].drift.{key}").as_str()),
                 "{k}"
             );
         }
