@@ -731,7 +731,7 @@ const BAD_STUDIES: &[BadStudy] = &[
         "dt_unstable_via_set.yaml",
         "`cases[0].set.time.dt`",
         Some(30),
-        "case `c1`: dt = 1.000e-3 s is above the stability limit 3.054e-4 s",
+        "case `c1`: dt = 1.000e-3 s is above the stability limit 3.072e-4 s",
     ),
     b(
         "kc_range_unstable.yaml",

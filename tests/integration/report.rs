@@ -669,7 +669,7 @@ fn sweep_verdict_map_is_categorical() {
         &study,
         read(fixture("expect/sweep.yaml")).replace(
             "\ncases:",
-            "\nanalysis:\n  verdict: {min_samples: 4, max_flip_share: 1.0, max_extremes_ratio: 2.0}\ncases:",
+            "\nanalysis:\n  verdict: {min_samples: 4, max_flip_share: 1.0, max_extremes_ratio: 1.5}\ncases:",
         ),
     )
     .unwrap();
@@ -761,7 +761,8 @@ fn captions_shoulders_and_sensitivity_words_match_the_case() {
         &study,
         text.replace(
             "\ncases:",
-            "\nanalysis:\n  bandwidth: {fixed: 4.0}\n  prominence: 0.05\ncases:",
+            // seed 8: two peaks, a shoulder and a negative S1 estimate at 24 samples
+            "\nsampling: {seed: 8}\nanalysis:\n  bandwidth: {fixed: 5.0}\n  prominence: 0.05\ncases:",
         ),
     )
     .unwrap();

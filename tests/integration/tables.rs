@@ -220,7 +220,7 @@ fn the_pdfs_peaks_are_peaks_with_their_unit() {
     let t = Scratch::new("tables-peaks");
     let study = read(fixture_path("report/study.yaml")).replace(
         "\ncases:",
-        "\nanalysis:\n  bandwidth: {fixed: 4.0}\n  prominence: 0.05\ncases:",
+        "\nanalysis:\n  bandwidth: {fixed: 5.0}\n  prominence: 0.05\ncases:",
     );
     let (html, ok) = run_study(&t, "two_peaks.yaml", &study, &["--samples", "24"]);
     assert!(ok);
