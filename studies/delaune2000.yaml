@@ -152,7 +152,7 @@ assumptions:
     why: "the paper gives Table 1's masses without a normalisation and adjusted its model on modal tests (3.2). `wearwork modes --fit` fits the beam's generator mass and inertia, K1, K2 and added mass to Table 1's frequencies and masses: under max |phi| = 1 it reproduces all six modes within 15 % (RMS 7.4 %), under phi_contact = 1 the best is 69 % RMS (modes 3, 4 and 6 off by 90-160 % in mass, modes 2-3 by 27 % in frequency), and the earlier values (1.51 kg generator) give 7.9 Hz for mode 1. The simulation takes Table 1's frequencies, masses and damping exactly; the fitted beam gives the shapes."
   - what: support position
     value: 320 mm from the clamped end (calibrated)
-    why: "Figure 4 (the rig layout) is not in the paper's text, and under the max |phi| reading Table 1 does not determine the support position (`modes --fit` flags it). The joint calibration (32 points over r 20-45 mm, support 300-540 mm, K_c 1e6-3e6 N/m, C_c 0/300/1000 N s/m, stick/slip or regularised friction; seeds 1 and 2, 200 samples per case) chose r = 34 mm, support 320 mm, K_c 2.42e6 N/m, C_c 300 N s/m, stick/slip: 13 of 24 rows reproduced with confidence at both seeds (the two 400-sample rows cannot be evaluated at 200 samples), one more than the next point."
+    why: "Figure 4 (the rig layout) is not in the paper's text, and under the max |phi| reading Table 1 does not determine the support position (`modes --fit` flags it). The joint calibration (32 points over r 20-45 mm, support 300-540 mm, K_c 1e6-3e6 N/m, C_c 0/300/1000 N s/m, stick/slip or regularised friction; seeds 1 and 2, 200 samples per case) chose r = 34 mm, support 320 mm, K_c 2.42e6 N/m, C_c 300 N s/m, stick/slip: 13 of 24 rows reproduced with confidence at both seeds (the two 400-sample rows cannot be evaluated at 200 samples), one more than the next point, with the velocity-Verlet kernel; rerun with the exact-flow kernel of issue 17 it chose the same point again, 12 rows, tied with a point of two departures from the paper and chosen over it by the rule's second criterion."
   - what: gyration radius r of the eccentric masses
     value: 34 mm (calibrated, joint design)
     why: not given in the paper; plausible from 20 to 45 mm inside the 110 mm generator body. Chosen jointly with the support position, K_c and C_c (see the support position).
@@ -357,7 +357,7 @@ expect:
     source: "§3.5, Fig. 7"
     measure: valley_ratio
     band: {max: 0.1}
-    known_failure: "0.34 at 1000 samples (inside the band in 1.5 % of resamples). Closest in the joint calibration: 0.115 (r 25.7 mm, support 372 mm, C_c 300 N·s/m, 200 samples), a point that loses three other rows. Likely reason: the two regimes' W̄ overlap (median rubbing 1.9 times impact-sliding) because μ and g spread each regime as much as the jump between them."
+    known_failure: "0.25 at 1000 samples (inside the band in 7.5 % of resamples; 0.34 with the velocity-Verlet kernel before issue 17). Closest in the joint calibration (velocity-Verlet kernel): 0.115 (r 25.7 mm, support 372 mm, C_c 300 N·s/m, 200 samples), a point that loses three other rows. Likely reason: the two regimes' W̄ overlap (median rubbing 1.9 times impact-sliding) because μ and g spread each regime as much as the jump between them."
   # 5. Case 2: "the motion changes from impact-sliding for the random sample of point A to
   #    rubbing at point C, and the ratio of mean wear work rate between these two points is
   #    about 11". Both regimes present (each at least 5 % of the samples), and W̄ of the
@@ -374,7 +374,7 @@ expect:
     source: "§3.5"
     measure: {regime_wbar_ratio: {high: rubbing, low: impact_sliding}}
     band: {min: 7.0, max: 16.0}
-    known_failure: "1.90 at 1000 samples; at most 2.88 over the 32 points of the joint calibration (200 samples). Quantitative reason (docs/MODEL.md §9.13): a whirl's mean normal force follows a radial force balance on the modal receptances, and impact-sliding samples carry the same mean normal force within 5 %, so the W̄ ratio is the ratio of the force-weighted sliding speeds — in this study's case 2, 35.8 mm/s for the whirl against 24.6 mm/s for impact-sliding (200 samples; 27-31 against 16-19 mm/s on the earlier phi_contact reading at r = 20-40 mm), and no whirl slides faster than ω c (43 mm/s at g/2 = 0.46 mm). A ratio of 11 would need impact-sliding at about 3 mm/s at the same mean normal force, eight times slower than the simulated samples."
+    known_failure: "1.81 at 1000 samples (1.90 with the velocity-Verlet kernel before issue 17); at most 2.88 over the 32 points of the joint calibration (200 samples). Quantitative reason (docs/MODEL.md §9.13): a whirl's mean normal force follows a radial force balance on the modal receptances, and impact-sliding samples carry the same mean normal force within 5 %, so the W̄ ratio is the ratio of the force-weighted sliding speeds — in this study's case 2, 35.8 mm/s for the whirl against 24.6 mm/s for impact-sliding (200 samples; 27-31 against 16-19 mm/s on the earlier phi_contact reading at r = 20-40 mm), and no whirl slides faster than ω c (43 mm/s at g/2 = 0.46 mm). A ratio of 11 would need impact-sliding at about 3 mm/s at the same mean normal force, eight times slower than the simulated samples."
   # The other reading of "ratio about 11": between the samples A and C themselves, the
   # lowest and highest representative as the report picks them.
   - id: case2_ac_ratio
@@ -383,7 +383,7 @@ expect:
     source: "§3.5"
     measure: representative_ratio
     band: {min: 7.0, max: 16.0}
-    known_failure: "3.25 at 1000 samples (C over A); at most 5.7 over the 32 points of the joint calibration (200 samples). Same reason as case2_rubbing_to_impact_ratio: at equal mean normal force the ratio is that of the sliding speeds, and no whirl slides faster than ω c."
+    known_failure: "3.12 at 1000 samples (C over A; 3.25 with the velocity-Verlet kernel before issue 17); at most 5.7 over the 32 points of the joint calibration (200 samples). Same reason as case2_rubbing_to_impact_ratio: at equal mean normal force the ratio is that of the sliding speeds, and no whirl slides faster than ω c."
   - id: case2_abc_several_motions
     case: case2
     published: "the motions at A, B and C show that several types of motion may exist"
@@ -417,7 +417,7 @@ expect:
     source: "§3.7, Fig. 10"
     measure: {abs_spearman: f}
     band: {max: 0.2}
-    known_failure: "0.30 at 1000 samples. Closest in the joint calibration: 0.003 (r 29.4 mm, support 455 mm, regularised friction, 200 samples), a point that reproduces only 6 rows with confidence. Likely reason: W̄ of the dominant regime grows steeply with the drive frequency above the first mode (11.1 Hz), so f's ±1.6 % range moves W̄ by several per cent, as much as the gap does."
+    known_failure: "0.30 at 1000 samples (both kernels). Closest in the joint calibration (velocity-Verlet kernel): 0.003 (r 29.4 mm, support 455 mm, regularised friction, 200 samples), a point that reproduces only 6 rows with confidence. Likely reason: W̄ of the dominant regime grows steeply with the drive frequency above the first mode (11.1 Hz), so f's ±1.6 % range moves W̄ by several per cent, as much as the gap does."
   - id: case2_f_negligible
     case: case2
     published: "f has a negligible influence"
@@ -450,7 +450,7 @@ expect:
     source: "§3.7, Fig. 10"
     measure: {influence: g}
     band: {min: 0.3}
-    known_failure: "0.175 at 1000 samples. Closest in the joint calibration: 0.82 (r 24.7 mm, support 511 mm, regularised friction, 200 samples), a point that reproduces only 7 rows with confidence. Likely reason: in case 2 the regime switch driven by μ dominates W̄'s variance, so the gap's smooth effect ranks second."
+    known_failure: "0.178 at 1000 samples (0.175 with the velocity-Verlet kernel before issue 17). Closest in the joint calibration (velocity-Verlet kernel): 0.82 (r 24.7 mm, support 511 mm, regularised friction, 200 samples), a point that reproduces only 7 rows with confidence. Likely reason: in case 2 the regime switch driven by μ dominates W̄'s variance, so the gap's smooth effect ranks second."
   # 11. "β has here no effect on the mean wear work rate in the range of variability".
   - id: case1_beta_none
     case: case1

@@ -3,10 +3,10 @@
 # studies/delaune2000.yaml (keep them consistent with it); what is added is `wear:`,
 # `drift:` and their assumptions. Units: SI except f_hz (Hz) and beta_deg (°).
 #
-# Cost (measured 2026-12-15 on the 2-vCPU Intel Xeon Sapphire Rapids, load average 9-10
-# from four other engineers' builds): a stage costs an ordinary run of its case, 200 samples
-# in 8-13 s wall on 2 threads; the whole study (2 cases x 4 stages x 200 samples = 1600
-# simulations of 16 s) in 89 s wall, 18.7 s of CPU (about 12 ms of CPU per sample).
+# Cost (measured 2026-12-15 with the issue-17 kernel on the 2-vCPU Intel Xeon Sapphire Rapids,
+# AVX-512, load average 1.4, nothing else running): a stage costs an ordinary run of its case,
+# 200 samples in 0.6-0.9 s wall on 2 threads; the whole study (2 cases x 4 stages x 200
+# samples = 1600 simulations of 16 s) in 5.9 s wall, peak RSS 15.5 MB.
 name: drift
 description: |
   The paper ends its sensitivity analysis with: "the increase of gap due to wear may in
@@ -15,8 +15,8 @@ description: |
   sample's wear volume V = k W̄ Δt becomes a ring-shaped scar on the tube and in the
   support, which widens that sample's gap for the next stage. The wear coefficient is
   illustrative (see the assumptions). Cost: each stage is an ordinary run of its case,
-  measured at 8-13 s for 200 samples on 2 threads of an Intel Xeon Sapphire Rapids (2
-  vCPUs) under a load average of 9-10 (other jobs), about 12 ms of CPU per sample.
+  measured at 0.6-0.9 s for 200 samples on 2 threads of an Intel Xeon Sapphire Rapids (2
+  vCPUs, AVX-512, otherwise idle); the whole study took 5.9 s.
 rig:
   # Paper Table 1, modal characteristics in water: the frequencies, modal masses and damping
   # below are the table's (k_n = m_n (2π f_n)², within 1 % of the table's k_n; a test checks
