@@ -30,6 +30,16 @@ pub(super) struct DriftView {
     pub(super) end: String,
 }
 
+/// Test hours in words: a whole number of hours without decimals ("300 h", not "300.0 h"),
+/// else the report's one formatting ([`g`]).
+fn hours_text(h: f64) -> String {
+    if h.is_finite() && h.fract() == 0.0 && h.abs() < 1e9 {
+        format!("{h:.0}")
+    } else {
+        g(h)
+    }
+}
+
 fn opt(x: Option<f64>) -> f64 {
     x.unwrap_or(f64::NAN)
 }
@@ -138,7 +148,7 @@ fn drift_view(case: &str, d: &DriftSummary) -> DriftView {
         .map(|s| {
             let mut r = vec![
                 s.stage.to_string(),
-                format!("{} – {}", g(s.start_h), g(s.end_h)),
+                format!("{} – {}", hours_text(s.start_h), hours_text(s.end_h)),
                 format!(
                     "{} / {} / {}",
                     g(s.gap_q05_mm),
@@ -184,9 +194,9 @@ fn drift_view(case: &str, d: &DriftSummary) -> DriftView {
     let first = d.stage.first();
     let text = format!(
         "The planned {} h test is split into {} stage(s) of {} h. Stage 0 runs each sample at its new-specimen gap (the case above); each later stage runs the same samples, their other inputs kept, with the gap widened by their own wear in the stages before: V = k · W̄ · Δt per stage (k = {} Pa⁻¹, drawn per sample as the wear forecast draws it), turned into depths by the {}.{}",
-        g(d.duration_h),
+        hours_text(d.duration_h),
         d.stages,
-        g(d.stage_h),
+        hours_text(d.stage_h),
         d.k,
         d.scar,
         if findings.is_empty() {
@@ -203,7 +213,7 @@ fn drift_view(case: &str, d: &DriftSummary) -> DriftView {
     );
     let end = format!(
         "At the end of the test ({} h) the diametral gap is {} / {} / {} mm (5 / 50 / 95 %), against {} / {} / {} mm with the new specimens.",
-        g(d.duration_h),
+        hours_text(d.duration_h),
         g(d.end_gap_q05_mm),
         g(d.end_gap_q50_mm),
         g(d.end_gap_q95_mm),
@@ -220,5 +230,20 @@ fn drift_view(case: &str, d: &DriftSummary) -> DriftView {
         head,
         rows,
         end,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::hours_text;
+
+    #[test]
+    fn whole_hours_have_no_decimals_and_others_keep_theirs() {
+        assert_eq!(hours_text(300.0), "300");
+        assert_eq!(hours_text(75.0), "75");
+        assert_eq!(hours_text(0.0), "0");
+        assert_eq!(hours_text(37.5), "37.5");
+        assert_eq!(hours_text(112.5), "112.5");
+        assert_eq!(hours_text(f64::NAN), "–");
     }
 }
