@@ -3,6 +3,7 @@
 //! reproducible), n = 8, 16, 32, … and M, each with a 90 % percentile-bootstrap band.
 
 use super::pdf::quantile;
+use super::resample::Groups;
 use crate::rng::stream;
 use rand_chacha::rand_core::Rng;
 use serde::Serialize;
@@ -80,18 +81,32 @@ pub fn convergence(data: &[f64], n_boot: usize, seed: u64) -> Vec<ConvergencePoi
     let tasks: Vec<(usize, usize)> = (0..sizes.len())
         .flat_map(|k| (0..n_boot).map(move |b| (k, b)))
         .collect();
+    // each prefix's value groups, once: a resample's sorted values then follow by counting
+    // (`super::resample`: the vector sorting gives, bit for bit), and `stats`' sort finds
+    // them sorted
+    let groups: Vec<Option<Groups>> = sizes.par_iter().map(|&n| Groups::new(&data[..n])).collect();
     let reps: Vec<[f64; 5]> = tasks
         .into_par_iter()
-        .map_init(Vec::new, |buf, (k, b)| {
-            let n = sizes[k];
-            let mut rng = stream(seed, "convergence-bootstrap", k as u64);
-            rng.set_word_pos(2 * n as u128 * b as u128);
-            buf.clear();
-            for _ in 0..n {
-                buf.push(data[(rng.next_u64() % n as u64) as usize]);
-            }
-            stats(buf)
-        })
+        .map_init(
+            || (Vec::new(), Vec::new(), Vec::new()),
+            |(buf, pick, counts), (k, b)| {
+                let n = sizes[k];
+                let mut rng = stream(seed, "convergence-bootstrap", k as u64);
+                rng.set_word_pos(2 * n as u128 * b as u128);
+                pick.clear();
+                for _ in 0..n {
+                    pick.push((rng.next_u64() % n as u64) as usize);
+                }
+                match &groups[k] {
+                    Some(g) => g.sorted(pick, counts, buf),
+                    None => {
+                        buf.clear();
+                        buf.extend(pick.iter().map(|&i| data[i]));
+                    }
+                }
+                stats(buf)
+            },
+        )
         .collect();
     sizes
         .iter()

@@ -269,27 +269,44 @@ fn representative_ratio(wbar: &[f64]) -> Option<f64> {
 /// The 95 % bootstrap band of each statistic over the whole response `y`: (statistic,
 /// lower end, upper end), from `stream(seed, "expect-converged", 0)`.
 fn converged_bands(y: &[f64], statistics: &[Statistic], st: &AnalysisSettings) -> Vec<[f64; 3]> {
+    use rayon::prelude::*;
     let mut all = y.to_vec();
     all.sort_by(f64::total_cmp);
     let n = all.len();
     let nb = st.bootstrap.max(200);
-    let mut boot: Vec<Vec<f64>> = vec![Vec::with_capacity(nb); statistics.len()];
-    let mut rng = stream(st.seed, "expect-converged", 0);
-    let mut buf = Vec::with_capacity(n);
-    for _ in 0..nb {
-        buf.clear();
-        for _ in 0..n {
-            buf.push(y[(rng.next_u64() % n as u64) as usize]);
-        }
-        buf.sort_by(f64::total_cmp);
-        for (k, s) in statistics.iter().enumerate() {
-            boot[k].push(statistic(&buf, *s));
-        }
-    }
+    // resample b takes n draws (two 32-bit words each) of `stream(seed, "expect-converged",
+    // 0)` from word 2·n·b on: each resample a task of the thread pool, the draws of one
+    // stream read in turn, collected in order; its sorted values by counting
+    // (`super::resample`: the vector sorting gives, bit for bit)
+    let groups = super::resample::Groups::new(y);
+    let reps: Vec<Vec<f64>> = (0..nb)
+        .into_par_iter()
+        .map_init(
+            || (Vec::new(), Vec::new(), Vec::new()),
+            |(buf, pick, counts), b| {
+                let mut rng = stream(st.seed, "expect-converged", 0);
+                rng.set_word_pos(2 * n as u128 * b as u128);
+                pick.clear();
+                for _ in 0..n {
+                    pick.push((rng.next_u64() % n as u64) as usize);
+                }
+                match &groups {
+                    Some(g) => g.sorted(pick, counts, buf),
+                    None => {
+                        buf.clear();
+                        buf.extend(pick.iter().map(|&i| y[i]));
+                        buf.sort_by(f64::total_cmp);
+                    }
+                }
+                statistics.iter().map(|s| statistic(buf, *s)).collect()
+            },
+        )
+        .collect();
     statistics
         .iter()
-        .zip(boot)
-        .map(|(s, mut b)| {
+        .enumerate()
+        .map(|(k, s)| {
+            let mut b: Vec<f64> = reps.iter().map(|r| r[k]).collect();
             b.sort_by(f64::total_cmp);
             [
                 statistic(&all, *s),

@@ -6,6 +6,7 @@ pub mod convergence;
 pub mod expect;
 pub mod modes;
 pub mod pdf;
+pub mod resample;
 pub mod sensitivity;
 pub mod step;
 pub mod twosample;

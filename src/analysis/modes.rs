@@ -451,6 +451,20 @@ pub fn dip_p_value(data: &[f64], n_sim: usize, seed: u64) -> f64 {
     DipNull::new(n, n_sim, seed).p_value(dip(data))
 }
 
+/// The largest sample the dip's null is simulated at. For n above it, the null is simulated
+/// with samples of this many values and each simulated dip is scaled by √(m/n): under the
+/// uniform null √n·D_n converges in distribution, and Hartigan & Hartigan (1985) read their
+/// Table 1 between sample sizes the same way ("√63·D(63) is distributed approximately as
+/// √100·D(100)"). The scaled null is the null at n up to the change of √n·D between m and n, so its
+/// p-value is an approximation, which the report says. It makes a 100 000-sample case's
+/// null of 1000 simulations cost what a 10 000-sample one costs.
+pub const DIP_NULL_MAX_N: usize = 10_000;
+
+/// The size of the samples the null of n values is simulated with.
+pub fn null_size(n: usize) -> usize {
+    n.min(DIP_NULL_MAX_N)
+}
+
 /// The resampled nulls kept by [`DipNull::resampled`]: ((n, n_sim, seed), null).
 type KeptNulls = Vec<((usize, usize, u64), DipNull)>;
 
@@ -463,26 +477,77 @@ pub struct DipNull {
     dips: Vec<f64>,
 }
 
+/// Sort values of [0, 1) ascending in expected O(n): a bucket per 1/n of the interval
+/// (uniform values fill each with about one), then insertion sort inside each bucket. The
+/// same vector as `sort_unstable_by(f64::total_cmp)` (a value's bucket only grows with
+/// it); a slice with a value outside [0, 1) is sorted that way instead.
+fn sort_unit(v: &mut [f64]) {
+    let n = v.len();
+    if n < 64 || v.iter().any(|x| !(x.is_sign_positive() && *x < 1.0)) {
+        v.sort_unstable_by(f64::total_cmp);
+        return;
+    }
+    let bucket = |x: f64| ((x * n as f64) as usize).min(n - 1);
+    let mut start = vec![0u32; n + 1];
+    for &x in v.iter() {
+        start[bucket(x) + 1] += 1;
+    }
+    for k in 0..n {
+        start[k + 1] += start[k];
+    }
+    let mut out = vec![0.0f64; n];
+    let mut next = start.clone();
+    for &x in v.iter() {
+        let b = bucket(x);
+        out[next[b] as usize] = x;
+        next[b] += 1;
+    }
+    for k in 0..n {
+        let part = &mut out[start[k] as usize..start[k + 1] as usize];
+        for i in 1..part.len() {
+            let mut j = i;
+            while j > 0 && part[j - 1] > part[j] {
+                part.swap(j - 1, j);
+                j -= 1;
+            }
+        }
+    }
+    v.copy_from_slice(&out);
+}
+
 impl DipNull {
     /// Simulate the null for samples of `n` values.
     pub fn new(n: usize, n_sim: usize, seed: u64) -> Self {
         use rayon::prelude::*;
         // each simulation on its own stream, on the thread pool, collected in order
+        let m = null_size(n);
         let mut dips: Vec<f64> = (0..n_sim)
             .into_par_iter()
             .map_init(
-                || vec![0.0; n],
+                || vec![0.0; m],
                 |u, k| {
                     let mut rng = stream(seed, "dip", k as u64);
                     for v in u.iter_mut() {
                         *v = open01(&mut rng);
                     }
-                    u.sort_unstable_by(f64::total_cmp);
+                    sort_unit(u);
                     dip_sorted(u)
                 },
             )
             .collect();
         dips.sort_unstable_by(f64::total_cmp);
+        DipNull::scaled(dips, m, n)
+    }
+
+    /// The null of simulated samples of m values as the null of n (m < n: each dip times
+    /// √(m/n), see [`DIP_NULL_MAX_N`]; multiplying keeps the order).
+    fn scaled(mut dips: Vec<f64>, m: usize, n: usize) -> DipNull {
+        if m < n {
+            let f = (m as f64 / n as f64).sqrt();
+            for d in &mut dips {
+                *d *= f;
+            }
+        }
         DipNull { dips }
     }
 
@@ -498,15 +563,16 @@ impl DipNull {
             return d;
         }
         // each simulation on its own stream, on the thread pool, collected in order
+        let m = null_size(n);
         let mut dips: Vec<f64> = (0..n_sim)
             .into_par_iter()
             .map_init(
-                || (vec![0.0; n], vec![0.0; n]),
+                || (vec![0.0; m], vec![0.0; m]),
                 |(u, x), k| Self::resampled_dip(seed, k, u, x),
             )
             .collect();
         dips.sort_unstable_by(f64::total_cmp);
-        let d = DipNull { dips };
+        let d = DipNull::scaled(dips, m, n);
         Self::keep(key, &d);
         d
     }
@@ -532,11 +598,12 @@ impl DipNull {
     fn resampled_split(n: usize, n_sim: usize, seed: u64) -> Self {
         let threads = rayon::current_num_threads().clamp(1, n_sim.max(1));
         let per = n_sim.div_ceil(threads);
+        let m = null_size(n);
         let mut dips: Vec<f64> = std::thread::scope(|scope| {
             let parts: Vec<_> = (0..threads)
                 .map(|t| {
                     scope.spawn(move || {
-                        let (mut u, mut x) = (vec![0.0; n], vec![0.0; n]);
+                        let (mut u, mut x) = (vec![0.0; m], vec![0.0; m]);
                         (t * per..((t + 1) * per).min(n_sim))
                             .map(|k| Self::resampled_dip(seed, k, &mut u, &mut x))
                             .collect::<Vec<f64>>()
@@ -549,7 +616,7 @@ impl DipNull {
                 .collect()
         });
         dips.sort_unstable_by(f64::total_cmp);
-        DipNull { dips }
+        DipNull::scaled(dips, m, n)
     }
 
     /// The nulls of [`DipNull::resampled`] kept, by (n, n_sim, seed).
@@ -585,7 +652,7 @@ impl DipNull {
         for v in x.iter_mut() {
             *v = u[((open01(&mut rng) * n as f64) as usize).min(n - 1)];
         }
-        x.sort_unstable_by(f64::total_cmp);
+        sort_unit(x);
         dip_sorted(x)
     }
 
@@ -600,6 +667,82 @@ impl DipNull {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Above `DIP_NULL_MAX_N` values the null is the scaled null of smaller samples: its
+    /// median is within 3 % of the median of dips simulated directly at n = 30 000 (an
+    /// independent simulation, 150 samples: the median's own spread is about 2 %); a uniform
+    /// sample is not rejected and two separated groups are.
+    #[test]
+    fn scaled_null_matches_a_direct_simulation() {
+        let n = 30_000;
+        let null = DipNull::new(n, 400, 3);
+        assert_eq!(null.dips.len(), 400);
+        let median = |v: &mut Vec<f64>| {
+            v.sort_unstable_by(f64::total_cmp);
+            v[v.len() / 2]
+        };
+        let mut scaled = null.dips.clone();
+        let mut direct: Vec<f64> = (0..150)
+            .map(|k| {
+                let mut rng = stream(77, "direct", k);
+                let mut u: Vec<f64> = (0..n).map(|_| open01(&mut rng)).collect();
+                u.sort_unstable_by(f64::total_cmp);
+                dip_sorted(&u)
+            })
+            .collect();
+        let (a, b) = (median(&mut scaled), median(&mut direct));
+        assert!(
+            (a / b - 1.0).abs() < 0.03,
+            "scaled null median {a}, direct {b}"
+        );
+        let mut rng = stream(8, "data", 0);
+        let uniform: Vec<f64> = (0..n).map(|_| open01(&mut rng)).collect();
+        assert!(null.p_value(dip(&uniform)) > 0.01);
+        let two: Vec<f64> = (0..n)
+            .map(|i| open01(&mut rng) * 0.2 + if i % 2 == 0 { 0.0 } else { 0.8 })
+            .collect();
+        assert_eq!(null.p_value(dip(&two)), 1.0 / 401.0);
+    }
+
+    /// The bucket sort of unit values gives the vector sorting gives, with ties, for
+    /// uniform and clustered values, and falls back outside [0, 1).
+    #[test]
+    fn unit_sort_equals_sorting() {
+        let mut rng = stream(5, "test", 0);
+        for n in [0, 1, 63, 64, 65, 1000, 4097] {
+            for clustered in [false, true] {
+                let mut v: Vec<f64> = (0..n)
+                    .map(|_| {
+                        let u = open01(&mut rng);
+                        if clustered {
+                            (u * 7.0).floor() / 8.0 + u * 1e-3
+                        } else {
+                            u
+                        }
+                    })
+                    .collect();
+                if n > 3 {
+                    v[1] = v[0];
+                    v[2] = 0.0;
+                }
+                let mut want = v.clone();
+                want.sort_unstable_by(f64::total_cmp);
+                sort_unit(&mut v);
+                assert_eq!(v, want, "n = {n}, clustered {clustered}");
+            }
+        }
+        let mut v = vec![0.5, 2.0, -1.0, 0.25];
+        let mut z: Vec<f64> = (0..100)
+            .map(|i| if i % 2 == 0 { 0.0 } else { -0.0 })
+            .collect();
+        sort_unit(&mut z);
+        assert!(
+            z[..50].iter().all(|x| x.is_sign_negative())
+                && z[50..].iter().all(|x| x.is_sign_positive())
+        );
+        sort_unit(&mut v);
+        assert_eq!(v, vec![-1.0, 0.25, 0.5, 2.0]);
+    }
 
     /// The resampled null split over plain threads equals the one made on the thread
     /// pool, bit for bit, for 1 and 3 threads; a second ask gets the kept copy.

@@ -281,7 +281,22 @@ pub fn gauss_sums(sorted: &[f64], lo: f64, step: f64, h: f64, out: &mut [f64]) {
         return;
     }
     let d = step / h;
-    let q = (-d * d).exp();
+    // With z the first grid point's offset (g_a − x)/h and i = j − a, z_j = z + i·d and
+    //   exp(−z_j²/2) = exp(−z²/2) · exp(−i²d²/2) · exp(−z·d)^i:
+    // the middle factor is the same for every value (a table, `tail`), the last a
+    // geometric sequence, advanced eight grid points at a time (eight independent products
+    // instead of one chain of dependent ones; each term is the same product in every
+    // build, so the sums do not depend on the instruction set).
+    let window = ((2.0 * KERNEL_CUTOFF / d).floor() + 2.0).min(m as f64);
+    if !window.is_finite() || window < 1.0 {
+        return;
+    }
+    let tail: Vec<f64> = (0..window as usize)
+        .map(|i| {
+            let t = i as f64 * d;
+            (-0.5 * t * t).exp()
+        })
+        .collect();
     let mut s = 0;
     while s < sorted.len() {
         let x = sorted[s];
@@ -297,14 +312,32 @@ pub fn gauss_sums(sorted: &[f64], lo: f64, step: f64, h: f64, out: &mut [f64]) {
         if !(a.is_finite() && b.is_finite()) || b < a || a >= m as f64 {
             continue;
         }
-        let (a, b) = (a as usize, (b as usize).min(m - 1));
+        let a = a as usize;
+        let b = (b as usize).min(m - 1).min(a + tail.len() - 1);
         let z = (lo + step * a as f64 - x) / h;
-        let mut k = c * (-0.5 * z * z).exp();
-        let mut r = (-z * d - 0.5 * d * d).exp();
-        for o in &mut out[a..=b] {
-            *o += k;
-            k *= r;
-            r *= q;
+        let base = c * (-0.5 * z * z).exp();
+        let ratio = (-z * d).exp();
+        let mut pow = [1.0f64; 8];
+        for l in 1..8 {
+            pow[l] = pow[l - 1] * ratio;
+        }
+        let ratio8 = pow[7] * ratio;
+        let o = &mut out[a..=b];
+        let full = o.len() / 8 * 8;
+        // whole blocks of eight in fixed-size arrays (which the compiler keeps in vector
+        // registers), then the rest
+        for (o, t) in o[..full].chunks_exact_mut(8).zip(tail.chunks_exact(8)) {
+            let o: &mut [f64; 8] = o.try_into().expect("a block of 8");
+            let t: &[f64; 8] = t.try_into().expect("a block of 8");
+            for l in 0..8 {
+                o[l] += base * t[l] * pow[l];
+            }
+            for p in &mut pow {
+                *p *= ratio8;
+            }
+        }
+        for (l, (o, t)) in o[full..].iter_mut().zip(&tail[full..]).enumerate() {
+            *o += base * t * pow[l];
         }
     }
 }
@@ -707,6 +740,57 @@ pub fn shoulders(kde: &Kde, threshold: f64) -> Vec<Shoulder> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The sums against the direct sum of exp(−((g − x)/h)²/2) over every value within the
+    /// cutoff: within 1e-12 of the largest sum, for values with ties, beyond both ends of
+    /// the grid, wide and narrow kernels, and windows longer and shorter than 8 points.
+    #[test]
+    fn gauss_sums_match_the_direct_sum() {
+        let mut seed = 9u64;
+        let mut v: Vec<f64> = (0..1003)
+            .map(|_| {
+                seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
+                let u = (seed >> 11) as f64 / (1u64 << 53) as f64;
+                if u < 0.3 {
+                    (u * 50.0).floor()
+                } else {
+                    u * 40.0 - 10.0
+                }
+            })
+            .collect();
+        v.sort_unstable_by(f64::total_cmp);
+        for (lo, step, h, m) in [
+            (0.0, 0.05, 0.7, 512),
+            (-3.0, 0.2, 0.05, 64),
+            (20.0, 0.01, 2.0, 300),
+            (-12.0, 0.1, 0.3, 512),
+        ] {
+            for len in [0, 1, 3, 4, 5, 1003] {
+                let mut got = vec![0.0; m];
+                gauss_sums(&v[..len], lo, step, h, &mut got);
+                let want: Vec<f64> = (0..m)
+                    .map(|k| {
+                        let g = lo + step * k as f64;
+                        v[..len]
+                            .iter()
+                            .filter(|x| (g - **x).abs() <= KERNEL_CUTOFF * h)
+                            .map(|x| (-0.5 * ((g - x) / h).powi(2)).exp())
+                            .sum::<f64>()
+                    })
+                    .collect();
+                let top = want.iter().copied().fold(0.0, f64::max).max(1e-300);
+                for k in 0..m {
+                    assert!(
+                        (got[k] - want[k]).abs() <= 1e-12 * top,
+                        "lo {lo} step {step} h {h} len {len} k {k}: {} against {}",
+                        got[k],
+                        want[k]
+                    );
+                }
+            }
+        }
+    }
+
     use crate::rng::{open01, stream};
     use crate::sampling::distributions::{norm_pdf, norm_quantile};
 

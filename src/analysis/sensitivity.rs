@@ -38,7 +38,7 @@ fn mean(v: &[f64]) -> f64 {
 
 /// Pearson correlation, two-pass (centred) sums in index order. NaN if fewer than two
 /// values or if either variable has zero variance.
-fn pearson(x: &[f64], y: &[f64]) -> f64 {
+pub(crate) fn pearson(x: &[f64], y: &[f64]) -> f64 {
     let n = x.len().min(y.len());
     if n < 2 {
         return f64::NAN;
@@ -142,7 +142,11 @@ pub fn spearman_ci(x: &[f64], y: &[f64], n_boot: usize, level: f64, seed: u64) -
     use rayon::prelude::*;
     let (x, y) = finite_pairs(x, y);
     let n = x.len();
-    if n_boot == 0 || !level_ok(level) || !pearson(&ranks(&x), &ranks(&y)).is_finite() {
+    if n_boot == 0
+        || !level_ok(level)
+        || n >= 1 << 31
+        || !pearson(&ranks(&x), &ranks(&y)).is_finite()
+    {
         return (f64::NAN, f64::NAN);
     }
     // a resample holds only the sample's values, so its tie-averaged ranks follow from
@@ -184,9 +188,9 @@ fn value_groups(x: &[f64]) -> (Vec<u32>, usize) {
 
 /// Buffers of one bootstrap worker: the ranks of a resample's two variables.
 struct ResampleRanks {
-    pick: Vec<usize>,
-    cx: Vec<u64>,
-    cy: Vec<u64>,
+    pick: Vec<u32>,
+    cx: Vec<u32>,
+    cy: Vec<u32>,
     rx: Vec<f64>,
     ry: Vec<f64>,
 }
@@ -206,7 +210,7 @@ impl ResampleRanks {
     fn draw(&mut self, rng: &mut ChaCha20Rng, gx: &[u32], gy: &[u32]) {
         let n = self.pick.len();
         for p in self.pick.iter_mut() {
-            *p = draw_index(rng, n);
+            *p = draw_index(rng, n) as u32;
         }
         Self::rank(&self.pick, gx, &mut self.cx, &mut self.rx);
         Self::rank(&self.pick, gy, &mut self.cy, &mut self.ry);
@@ -214,12 +218,14 @@ impl ResampleRanks {
 
     /// Tie-averaged ranks of the picked values: a value group holding c of the resample's
     /// values after s smaller ones spans positions s..s+c, rank (2s + 1 + c) / 2.
-    fn rank(pick: &[usize], g: &[u32], count: &mut [u64], out: &mut [f64]) {
+    /// (Counts and picks as u32, half the memory of u64 and usize: the passes are random
+    /// reads; twice a rank is at most 2n + 1, and n < 2³¹ is checked by the caller.)
+    fn rank(pick: &[u32], g: &[u32], count: &mut [u32], out: &mut [f64]) {
         count.fill(0);
         for &i in pick {
-            count[g[i] as usize] += 1;
+            count[g[i as usize] as usize] += 1;
         }
-        let mut s = 0u64;
+        let mut s = 0u32;
         // count[k] becomes twice the group's rank (an integer)
         for c in count.iter_mut() {
             let k = *c;
@@ -227,7 +233,7 @@ impl ResampleRanks {
             s += k;
         }
         for (o, &i) in out.iter_mut().zip(pick) {
-            *o = count[g[i] as usize] as f64 / 2.0;
+            *o = count[g[i as usize] as usize] as f64 / 2.0;
         }
     }
 }

@@ -593,6 +593,8 @@ pub fn decide(
     // each sample's regime as a small number, so that a resample counts its regimes in
     // an array, not a map of names (the same counts)
     let regime_ids = input.regimes.map(regime_ids);
+    // the response's value groups, once: a resample's sorted values by counting
+    let groups = super::resample::Groups::new(input.response);
     use rayon::prelude::*;
     // each resample on its own stream, on the thread pool, collected in order
     let words: Vec<bool> = (0..input.bootstrap as u64)
@@ -602,7 +604,14 @@ pub fn decide(
             let pick: Vec<usize> = (0..n)
                 .map(|_| ((crate::rng::open01(&mut rng) * n as f64) as usize).min(n - 1))
                 .collect();
-            !resample_unsuitable(rules, input, regime_ids.as_ref(), &pick, count_modes)
+            !resample_unsuitable(
+                rules,
+                input,
+                regime_ids.as_ref(),
+                groups.as_ref(),
+                &pick,
+                count_modes,
+            )
         })
         .collect();
     let flips = words.iter().filter(|s| **s != full_suitable).count();
@@ -723,6 +732,7 @@ fn resample_unsuitable(
     rules: &VerdictRules,
     input: &DecideInput,
     regime_ids: Option<&(Vec<usize>, usize)>,
+    groups: Option<&super::resample::Groups>,
     pick: &[usize],
     count_modes: &ModeCounter,
 ) -> bool {
@@ -746,9 +756,18 @@ fn resample_unsuitable(
             return true;
         }
     }
-    count_modes(&y) > rules.max_modes
+    // the peak count and the dip sort the values (neither depends on their order): given
+    // them sorted by counting, they sort nothing; the bimodality coefficient's sums take
+    // the resample in draw order, as before
+    let sorted = groups.map(|g| {
+        let (mut counts, mut out) = (Vec::new(), Vec::new());
+        g.sorted(pick, &mut counts, &mut out);
+        out
+    });
+    let ordered = sorted.as_deref().unwrap_or(&y);
+    count_modes(ordered) > rules.max_modes
         && peaks_confirmed(
-            (input.resample_dip_p)(&y),
+            (input.resample_dip_p)(ordered),
             super::modes::bimodality_coefficient(&y),
         )
 }
@@ -1068,10 +1087,22 @@ mod decide_tests {
                 bandwidth_method: "isj",
                 resample_dip_p: &dip_p,
             };
-            assert_eq!(
-                resample_unsuitable(&rules, &input, Some(&regime_ids(&regimes)), &pick, &many),
-                unsuitable
-            );
+            // sorted by counting or not, the same answer
+            let groups = crate::analysis::resample::Groups::new(data);
+            assert!(groups.is_some());
+            for g in [None, groups.as_ref()] {
+                assert_eq!(
+                    resample_unsuitable(
+                        &rules,
+                        &input,
+                        Some(&regime_ids(&regimes)),
+                        g,
+                        &pick,
+                        &many
+                    ),
+                    unsuitable
+                );
+            }
         }
     }
 

@@ -4,6 +4,10 @@
 
 use super::*;
 
+/// The most points a scatter plot draws: 5000 circles make a figure of about 0.4 MB; the
+/// 100 000 of a large run made 8 MB each, and a page a browser struggles with.
+pub(super) const SCATTER_POINTS: usize = 5000;
+
 pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseView {
     let (rc, id) = (&cr.rc, &cr.id);
     let s: &analysis::Samples = &cr.analysed.samples;
@@ -138,6 +142,17 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
         .regimes
         .clone()
         .unwrap_or_else(|| vec!["none".into(); s.response.len()]);
+    // at most SCATTER_POINTS points per scatter plot, the first by sample index (a prefix of
+    // a design is a sample of the same distribution); the title says how many are drawn
+    let n_all = s.response.len();
+    let n_shown = n_all.min(SCATTER_POINTS);
+    let shown_note = if n_shown < n_all {
+        format!(" (the first {n_shown} of the {n_all} samples)")
+    } else {
+        String::new()
+    };
+    let regimes_of = &regimes_of[..n_shown.min(regimes_of.len())];
+    let response = &s.response[..n_shown];
     // each input in its column's (display) unit, as saved: lengths in mm
     let columns = crate::runner::store::units::input_columns(rc);
     let mut scatter: Vec<Figure> = s
@@ -157,8 +172,14 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
                 format!("{n} ({unit})")
             };
             Figure {
-                title: format!("{} against {n}", if rig { "W̄" } else { "y" }),
-                svg: figures::scatter_figure(x, &s.response, &regimes_of, &label, &ylab),
+                title: format!("{} against {n}{shown_note}", if rig { "W̄" } else { "y" }),
+                svg: figures::scatter_figure(
+                    &x[..n_shown.min(x.len())],
+                    response,
+                    regimes_of,
+                    &label,
+                    &ylab,
+                ),
             }
         })
         .collect();
@@ -167,11 +188,11 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
     {
         // e is saved in mm
         scatter.push(Figure {
-            title: "W̄ against the eccentricity e".into(),
+            title: format!("W̄ against the eccentricity e{shown_note}"),
             svg: figures::scatter_figure(
-                e,
-                &s.response,
-                &regimes_of,
+                &e[..n_shown.min(e.len())],
+                response,
+                regimes_of,
                 "e = sqrt(x² + y²) (mm)",
                 &ylab,
             ),
@@ -357,7 +378,20 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
         ),
         (
             "Hartigan's dip (p-value)".into(),
-            needs(3, format!("{} (p = {})", g(a.dip), g(a.dip_p_value))),
+            needs(3, {
+                let n = s.response.iter().filter(|v| v.is_finite()).count();
+                let m = crate::analysis::modes::null_size(n);
+                if m < n {
+                    // the null simulated at m values and scaled (`DIP_NULL_MAX_N`)
+                    format!(
+                        "{} (p = {}, approximate: the null of {m}-value samples, scaled by √({m}/{n}))",
+                        g(a.dip),
+                        g(a.dip_p_value)
+                    )
+                } else {
+                    format!("{} (p = {})", g(a.dip), g(a.dip_p_value))
+                }
+            }),
         ),
         (
             "KDE bandwidth".into(),

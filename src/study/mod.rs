@@ -539,6 +539,13 @@ impl ResolvedCase {
     }
 
     /// Parameters for one sample: `values[i]` is the value of `vars[i]` (its own unit).
+    ///
+    /// The study with the sample's values is validated as a whole (a value the study file
+    /// could not hold is an error, as in the file), and the beam is solved again only when
+    /// a variable sets a `rig` value: the stability check of a sample that leaves `rig`
+    /// alone uses the case's basis, which is the one that `rig` gives. A variable of
+    /// [`VARIABLES`] is set on the typed study directly; any other path through the study's
+    /// tree (the same study either way: `typed_and_tree_paths_agree`).
     pub fn params(&self, values: &[f64]) -> Result<Params, String> {
         if values.len() != self.vars.len() {
             return Err(format!(
@@ -547,14 +554,20 @@ impl ResolvedCase {
                 self.vars.len()
             ));
         }
-        let mut t = self.tree.clone();
-        let mut touches_rig = false;
-        for (rv, &x) in self.vars.iter().zip(values) {
-            tree::set(&mut t, &rv.path, &Scalar::Number(x))?;
-            touches_rig |= rv.path.starts_with("rig.");
-        }
-        let study = tree::from_tree(&t).map_err(|(p, m)| format!("`{p}`: {m}"))?;
-        let problems = validate::study(&study);
+        let touches_rig = self.vars.iter().any(|rv| rv.path.starts_with("rig."));
+        let typed = self.vars.iter().all(|rv| typed_field(&rv.path).is_some());
+        let study = if typed {
+            let mut study = self.study.clone();
+            for (rv, &x) in self.vars.iter().zip(values) {
+                if let Some(set) = typed_field(&rv.path) {
+                    set(&mut study, x);
+                }
+            }
+            study
+        } else {
+            self.study_through_tree(values)?
+        };
+        let problems = validate::study_with_basis(&study, (!touches_rig).then_some(&self.basis));
         if let Some(d) = problems.first() {
             return Err(format!("`{}`: {}", d.path, d.message));
         }
@@ -565,6 +578,30 @@ impl ResolvedCase {
         };
         Ok(params_from(&study, basis))
     }
+
+    /// The study with the sample's values set through the study's tree (any path).
+    fn study_through_tree(&self, values: &[f64]) -> Result<Study, String> {
+        let mut t = self.tree.clone();
+        for (rv, &x) in self.vars.iter().zip(values) {
+            tree::set(&mut t, &rv.path, &Scalar::Number(x))?;
+        }
+        tree::from_tree(&t).map_err(|(p, m)| format!("`{p}`: {m}"))
+    }
+}
+
+/// The setter of a [`VARIABLES`] path on the typed study (None: another path).
+fn typed_field(path: &str) -> Option<fn(&mut Study, f64)> {
+    Some(match path {
+        "drive.f_hz" => |s, x| s.drive.f_hz = x,
+        "drive.beta_deg" => |s, x| s.drive.beta_deg = x,
+        "friction.mu" => |s, x| s.friction.mu = x,
+        "support.x" => |s, x| s.support.x = x,
+        "support.y" => |s, x| s.support.y = x,
+        "support.gap" => |s, x| s.support.gap = x,
+        "drive.m1" => |s, x| s.drive.m1 = x,
+        "drive.m2" => |s, x| s.drive.m2 = x,
+        _ => return None,
+    })
 }
 
 /// Build the modal basis of a (valid) study. Errors: (path, message).
@@ -928,5 +965,43 @@ mod tests {
         let utf16: String = "name: x\n".chars().flat_map(|c| [c, '\u{0}']).collect();
         let e = load_str(&utf16, "f.yaml").unwrap_err();
         assert!(e.to_string().contains("UTF-16"), "{e}");
+    }
+}
+
+#[cfg(test)]
+mod params_tests {
+    use super::*;
+
+    /// A sample's parameters set on the typed study equal those set through the study's
+    /// tree, for every variable of every case of the paper study, at values across and
+    /// outside each variable's range; and a value the study cannot hold is refused both
+    /// ways with the same message.
+    #[test]
+    fn typed_and_tree_paths_agree() {
+        let l = load_str(DELAUNE2000, "delaune2000.yaml").unwrap();
+        for case in &l.study.cases {
+            let rc = l.case(&case.name, &[]).unwrap();
+            assert!(rc.vars.iter().all(|v| typed_field(&v.path).is_some()));
+            for u in [0.0, 0.3, 0.999] {
+                let values: Vec<f64> = rc.vars.iter().map(|v| v.dist.quantile(u)).collect();
+                let typed = rc.params(&values).unwrap();
+                let study = rc.study_through_tree(&values).unwrap();
+                assert!(validate::study(&study).is_empty());
+                let tree = params_from(&study, build_basis(&study).unwrap());
+                assert_eq!(typed, tree, "case {} at u = {u}", case.name);
+            }
+            // a negative gap: refused, as the file would be
+            let mut values: Vec<f64> = rc.vars.iter().map(|v| v.dist.quantile(0.5)).collect();
+            let g = rc
+                .vars
+                .iter()
+                .position(|v| v.path == "support.gap")
+                .unwrap();
+            values[g] = -1e-3;
+            let typed = rc.params(&values).unwrap_err();
+            let study = rc.study_through_tree(&values).unwrap();
+            let d = validate::study(&study);
+            assert_eq!(typed, format!("`{}`: {}", d[0].path, d[0].message));
+        }
     }
 }

@@ -4,6 +4,7 @@
 use super::error::Diagnostic;
 use super::schema::{Basis, NormalisationSpec, Study};
 use super::{VARIABLES, build_basis, params_from, tree, variable_path};
+use crate::rig::ModalBasis;
 use crate::sampling::{Design, Distribution};
 
 /// Largest number of time steps a sample may take (a 16-s paper sample is 5.3e5).
@@ -95,6 +96,13 @@ pub fn valid_name(s: &str) -> bool {
 
 /// Physical validation of a study's values (cases not included).
 pub fn study(s: &Study) -> Vec<Diagnostic> {
+    study_with_basis(s, None)
+}
+
+/// [`study`], with the stability check on `basis` when given instead of the basis built from
+/// `s.rig` (the same basis when `s.rig` is the one `basis` was built from: a sample whose
+/// variables leave `rig` alone need not solve the beam again).
+pub fn study_with_basis(s: &Study, basis: Option<&ModalBasis>) -> Vec<Diagnostic> {
     let mut c = Check { out: Vec::new() };
     if !valid_name(&s.name) {
         c.err(
@@ -414,7 +422,11 @@ pub fn study(s: &Study) -> Vec<Diagnostic> {
 
     // --- stability of the time step (needs a valid basis and contact)
     if c.out.is_empty() {
-        match build_basis(s) {
+        let built = match basis {
+            Some(b) => Ok(b.clone()),
+            None => build_basis(s),
+        };
+        match built {
             Err((p, m)) => c.err(&p, m, "a modal basis that can be built"),
             Ok(basis) => {
                 let p = params_from(s, basis);

@@ -1,12 +1,14 @@
 //! Ensemble accuracy of the kernel's time step (issue 17): the paper study at ≥ 200
 //! samples per case, each sample at the study's dt and at dt/4 (the same samples), the
 //! mean and the 5/50/95 % quantiles of W̄ per case within 0.5 % of the dt/4 reference.
-//! Ignored by default (minutes on 2 cores):
-//! `cargo test --release --test integration ensemble -- --ignored --nocapture`
-//! (`WEARWORK_ENSEMBLE_SAMPLES=N` for another sample count, at least 200). It also prints
-//! the floor set by chaos: the same samples at dt (1 − 1e-5). On the paper study that
-//! floor is as large as the dt/4 difference (case 2's 5 % quantile moves ~9 % either
-//! way), so this test fails for any integrator at 200 samples; see NOTES-wt-kernel.md.
+//! Ignored by default: `cargo test --release --test integration ensemble -- --ignored
+//! --nocapture` runs 16 000 samples per case (about 15 min on 2 cores;
+//! `WEARWORK_ENSEMBLE_SAMPLES=N` for another count, at least 200). It also prints the floor
+//! set by chaos: the same samples at dt (1 − 1e-5), a step too close to dt to change any
+//! integration error. Each sample's W̄ depends chaotically on its impacts and sticking, so
+//! a quantile carries that noise: at 200 samples the floor moves case 2's 5 % quantile by
+//! about 9 %, and the check says nothing about the integrator; at 16 000 the floor is
+//! about 1 % or less and 7 of the 8 statistics are within 0.5 % (README, "Accuracy").
 
 use rayon::prelude::*;
 use wearwork::dynamics::{self, params::Params};
@@ -42,7 +44,7 @@ fn ensemble_wbar_within_half_a_percent_of_dt_over_4() {
     let samples: u64 = std::env::var("WEARWORK_ENSEMBLE_SAMPLES")
         .ok()
         .and_then(|s| s.parse().ok())
-        .unwrap_or(200)
+        .unwrap_or(16_000)
         .max(200);
     let s = study::load_str(DELAUNE2000, "delaune2000.yaml").unwrap();
     let opts = RunOptions {

@@ -923,3 +923,70 @@ fn whirl_force_is_shown_beside_the_rubbing_samples() {
     assert!(o.status.success(), "{}", o.stderr);
     assert!(!read(out2.join("index.html")).contains("id=\"whirl-"));
 }
+
+/// A run of more samples than a scatter plot draws: each scatter draws the first 5000
+/// samples, and its title says so; the pdf's histogram still counts every sample.
+#[test]
+fn large_runs_draw_a_stated_part_of_the_samples() {
+    let scratch = Scratch::new("report-scatter-thinned");
+    let out = scratch.join("out");
+    let o = wearwork(&[
+        "run",
+        &crate::support::study("ishigami.yaml"),
+        "--samples",
+        "5003",
+        "--threads",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", o.stderr);
+    let html = read(out.join("index.html"));
+    let scatters: Vec<&str> = svgs(&html)
+        .into_iter()
+        .filter(|s| s.contains("versus"))
+        .collect();
+    assert!(!scatters.is_empty());
+    for s in &scatters {
+        // one circle per occupied pixel, so at most 5000; the legend counts the drawn ones
+        let points = s.matches("<circle").count();
+        assert!(points <= 5000, "a scatter plot draws {points} points");
+        let texts = svg_texts(s);
+        assert!(
+            texts.iter().any(|t| t.ends_with("(5000)"))
+                && !texts.iter().any(|t| t.contains("5003")),
+            "legend: {texts:?}"
+        );
+    }
+    assert!(
+        html.contains("y against x1 (the first 5000 of the 5003 samples)"),
+        "no scatter title says how many samples it draws"
+    );
+    // 40 samples: a small run's scatter is whole and says nothing of it
+    let small = scratch.join("small");
+    let o = wearwork(&[
+        "run",
+        &crate::support::study("ishigami.yaml"),
+        "--samples",
+        "40",
+        "--threads",
+        "2",
+        "--out",
+        small.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", o.stderr);
+    let html = read(small.join("index.html"));
+    assert!(!html.contains("(the first "));
+    // the given-data cases' 40 samples, each drawn (the Saltelli case draws its 80 base runs)
+    let legends: Vec<String> = svgs(&html)
+        .into_iter()
+        .filter(|s| s.contains("versus"))
+        .flat_map(svg_texts)
+        .filter(|t| t.starts_with("none ("))
+        .collect();
+    assert!(legends.iter().any(|t| t == "none (40)"), "{legends:?}");
+    assert!(
+        legends.iter().all(|t| t == "none (40)" || t == "none (80)"),
+        "{legends:?}"
+    );
+}

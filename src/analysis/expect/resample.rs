@@ -38,6 +38,7 @@
 //!   resamples (the naive bootstrap of an extreme is inconsistent): the share would say
 //!   nothing about another run's extremes.
 
+use super::super::resample::Groups;
 use super::super::verdict::{representatives, resample_verdict};
 use super::super::{modes, resample_modes, sensitivity};
 use super::{
@@ -151,6 +152,24 @@ pub(super) fn probabilities(
             _ => None,
         })
         .collect();
+    // the value groups of the response and of each column a rank correlation needs, once:
+    // a resample's sorted values and ranks then follow by counting (bit for bit those of
+    // sorting it, `super::super::resample`); None where a value is not finite (sorted then)
+    let y_groups = Groups::new(&s.response);
+    let col_groups: Vec<Option<Groups>> = plans
+        .iter()
+        .map(|p| match p {
+            Plan::Number(_, Some(j)) => {
+                let x = if *j == usize::MAX {
+                    s.e.as_ref().map_or(&s.response, |e| e)
+                } else {
+                    &s.inputs[*j]
+                };
+                Groups::new(x)
+            }
+            _ => None,
+        })
+        .collect();
     let passes: Vec<Vec<bool>> = (0..resamples as u64)
         .into_par_iter()
         .map(|b| {
@@ -163,8 +182,17 @@ pub(super) fn probabilities(
                 .regimes
                 .as_ref()
                 .map(|r| pick.iter().map(|&i| r[i].as_str()).collect());
+            // the KDE sorts its values: given them sorted (by counting), it sorts nothing
+            let mut counts = Vec::new();
+            let mut sorted_y = Vec::new();
             let peaks = if needs_peaks {
-                resample_modes(st, h, reflect, &y)
+                match &y_groups {
+                    Some(g) => {
+                        g.sorted(&pick, &mut counts, &mut sorted_y);
+                        resample_modes(st, h, reflect, &sorted_y)
+                    }
+                    None => resample_modes(st, h, reflect, &y),
+                }
             } else {
                 None
             };
@@ -190,7 +218,8 @@ pub(super) fn probabilities(
             plans
                 .iter()
                 .zip(&bands)
-                .map(|(plan, band)| match plan {
+                .zip(&col_groups)
+                .map(|((plan, band), groups)| match plan {
                     Plan::Not(_) => false,
                     Plan::Verdict(want) => {
                         let count = peaks.as_ref().map_or(0, |m| m.count);
@@ -235,7 +264,16 @@ pub(super) fn probabilities(
                             | Measure::AbsSpearman(_)
                             | Measure::Influence(_) => {
                                 let x = col(j.unwrap_or(0));
-                                let rho = sensitivity::spearman(&x, &y);
+                                let rho = match (groups, &y_groups) {
+                                    // the ranks by counting: the same as `spearman`'s
+                                    (Some(gx), Some(gy)) => {
+                                        let (mut rx, mut ry) = (Vec::new(), Vec::new());
+                                        gx.ranks(&pick, &mut counts, &mut rx);
+                                        gy.ranks(&pick, &mut counts, &mut ry);
+                                        sensitivity::pearson(&rx, &ry)
+                                    }
+                                    _ => sensitivity::spearman(&x, &y),
+                                };
                                 Some(match &e.measure {
                                     Measure::Spearman(_) => rho,
                                     Measure::AbsSpearman(_) => rho.abs(),
@@ -253,12 +291,34 @@ pub(super) fn probabilities(
                                     s.response
                                         [lo + ((open01(&mut rng) * m as f64) as usize).min(m - 1)]
                                 };
-                                let mut all: Vec<f64> = (0..n)
-                                    .map(|i| if i < at { draw(0, at) } else { draw(at, n) })
-                                    .collect();
-                                let mut pre = all[..at].to_vec();
-                                pre.sort_by(f64::total_cmp);
-                                all.sort_by(f64::total_cmp);
+                                let (all, pre) = match &y_groups {
+                                    // the two sorted vectors by counting
+                                    Some(g) => {
+                                        let mut idraw = |lo: usize, hi: usize| {
+                                            let m = hi - lo;
+                                            lo + ((open01(&mut rng) * m as f64) as usize).min(m - 1)
+                                        };
+                                        let picks: Vec<usize> =
+                                            (0..n)
+                                                .map(|i| {
+                                                    if i < at { idraw(0, at) } else { idraw(at, n) }
+                                                })
+                                                .collect();
+                                        let (mut all, mut pre) = (Vec::new(), Vec::new());
+                                        g.sorted(&picks, &mut counts, &mut all);
+                                        g.sorted(&picks[..at], &mut counts, &mut pre);
+                                        (all, pre)
+                                    }
+                                    None => {
+                                        let mut all: Vec<f64> = (0..n)
+                                            .map(|i| if i < at { draw(0, at) } else { draw(at, n) })
+                                            .collect();
+                                        let mut pre = all[..at].to_vec();
+                                        pre.sort_by(f64::total_cmp);
+                                        all.sort_by(f64::total_cmp);
+                                        (all, pre)
+                                    }
+                                };
                                 let full = band.as_deref().unwrap_or(&[]);
                                 Some(statistics.iter().zip(full).fold(
                                     0.0f64,
