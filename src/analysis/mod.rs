@@ -386,7 +386,17 @@ pub fn analyse(
     let prcc = sensitivity::prcc(&s.inputs, y);
     let salt = saltelli
         .map(|r| sensitivity::saltelli_indices(&r.ya, &r.yb, &r.yab, st.bootstrap, 0.95, st.seed));
-    // one task per variable on the thread pool (each bootstrap on its own seed), in order
+    // the Spearman intervals of every variable (and e when it varies) from one joint
+    // bootstrap of the rows, on the thread pool
+    let e_varies =
+        s.e.as_ref()
+            .is_some_and(|e| e.iter().any(|v| (v - e[0]).abs() > 0.0));
+    let mut columns: Vec<&[f64]> = s.inputs.iter().map(Vec::as_slice).collect();
+    if let (true, Some(e)) = (e_varies, &s.e) {
+        columns.push(e);
+    }
+    let cis = sensitivity::spearman_cis(&columns, y, st.bootstrap, 0.95, st.seed);
+    // one task per variable on the thread pool, in order
     use rayon::prelude::*;
     let mut sens: Vec<VariableSensitivity> = s
         .names
@@ -398,13 +408,7 @@ pub fn analyse(
             VariableSensitivity {
                 variable: name.clone(),
                 spearman: sensitivity::spearman(x, y),
-                spearman_ci: sensitivity::spearman_ci(
-                    x,
-                    y,
-                    st.bootstrap,
-                    0.95,
-                    st.seed.wrapping_add(j as u64),
-                ),
+                spearman_ci: cis[j],
                 prcc: prcc.get(j).copied().unwrap_or(f64::NAN),
                 s1: sensitivity::s1_given_data(x, y, None),
                 s1_saltelli: si.map(|i| i.s1),
@@ -415,18 +419,11 @@ pub fn analyse(
         })
         .collect();
     if let Some(e) = &s.e {
-        let varies = e.iter().any(|v| (v - e[0]).abs() > 0.0);
-        if varies {
+        if e_varies {
             sens.push(VariableSensitivity {
                 variable: "e".into(),
                 spearman: sensitivity::spearman(e, y),
-                spearman_ci: sensitivity::spearman_ci(
-                    e,
-                    y,
-                    st.bootstrap,
-                    0.95,
-                    st.seed.wrapping_add(1000),
-                ),
+                spearman_ci: cis[s.inputs.len()],
                 prcc: f64::NAN,
                 s1: sensitivity::s1_given_data(e, y, None),
                 s1_saltelli: None,

@@ -74,10 +74,11 @@ impl Groups {
     pub fn sorted(&self, pick: &[usize], counts: &mut Vec<u32>, out: &mut Vec<f64>) {
         self.count(pick, counts);
         out.clear();
-        out.reserve(pick.len());
+        out.resize(pick.len(), 0.0);
+        let mut slots = out.iter_mut();
         for (&c, &v) in counts.iter().zip(&self.values) {
-            for _ in 0..c {
-                out.push(v);
+            for slot in slots.by_ref().take(c as usize) {
+                *slot = v;
             }
         }
     }

@@ -170,6 +170,71 @@ pub fn spearman_ci(x: &[f64], y: &[f64], n_boot: usize, level: f64, seed: u64) -
     percentile_interval(reps, level)
 }
 
+/// [`spearman_ci`] of every column of `xs` with `y` from one set of resamples: replicate b
+/// draws its n indices from `stream(seed, "spearman-bootstrap", b)` once, ranks y once and
+/// each column on the same resample (a joint bootstrap of the rows: the columns' intervals
+/// come from the same resamples, and y is ranked once per resample instead of once per
+/// column). When a value is not finite (rows would be dropped column by column), each
+/// column falls back to [`spearman_ci`] with seed `seed + j`. Each interval is
+/// `(NaN, NaN)` as in [`spearman_ci`].
+pub fn spearman_cis(
+    xs: &[&[f64]],
+    y: &[f64],
+    n_boot: usize,
+    level: f64,
+    seed: u64,
+) -> Vec<(f64, f64)> {
+    use rayon::prelude::*;
+    let n = y.len();
+    let finite = |v: &[f64]| v.len() == n && v.iter().all(|x| x.is_finite());
+    if !finite(y) || !xs.iter().all(|x| finite(x)) || n >= 1 << 31 {
+        return xs
+            .iter()
+            .enumerate()
+            .map(|(j, x)| spearman_ci(x, y, n_boot, level, seed.wrapping_add(j as u64)))
+            .collect();
+    }
+    if n_boot == 0 || !level_ok(level) {
+        return vec![(f64::NAN, f64::NAN); xs.len()];
+    }
+    let ry = ranks(y);
+    let defined: Vec<bool> = xs
+        .iter()
+        .map(|x| pearson(&ranks(x), &ry).is_finite())
+        .collect();
+    let (gy, ky) = value_groups(y);
+    let gx: Vec<(Vec<u32>, usize)> = xs.iter().map(|x| value_groups(x)).collect();
+    let kx = gx.iter().map(|g| g.1).max().unwrap_or(0);
+    // each replicate on its own stream, on the thread pool, collected in replicate order
+    let reps: Vec<Vec<f64>> = (0..n_boot)
+        .into_par_iter()
+        .map_init(
+            || ResampleRanks::new(n, kx, ky),
+            |buf, b| {
+                let mut rng = crate::rng::stream(seed, "spearman-bootstrap", b as u64);
+                for p in buf.pick.iter_mut() {
+                    *p = draw_index(&mut rng, n) as u32;
+                }
+                ResampleRanks::rank(&buf.pick, &gy, &mut buf.cy, &mut buf.ry);
+                gx.iter()
+                    .map(|(g, k)| {
+                        ResampleRanks::rank(&buf.pick, g, &mut buf.cx[..*k], &mut buf.rx);
+                        pearson(&buf.rx, &buf.ry)
+                    })
+                    .collect()
+            },
+        )
+        .collect();
+    (0..xs.len())
+        .map(|j| {
+            if !defined[j] {
+                return (f64::NAN, f64::NAN);
+            }
+            percentile_interval(reps.iter().map(|r| r[j]).collect(), level)
+        })
+        .collect()
+}
+
 /// The distinct-value group of each (finite) value, groups numbered in ascending value
 /// order (equal values, by `==`, share a group), and the number of groups.
 fn value_groups(x: &[f64]) -> (Vec<u32>, usize) {
@@ -667,6 +732,54 @@ pub fn sobol_g_indices(a: &[f64]) -> (Vec<f64>, Vec<f64>) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The joint intervals: those of a column equal `spearman_ci` on the same resamples
+    /// (checked against resamples drawn and ranked by sorting here), the same for any
+    /// thread count; a constant column gets (NaN, NaN); a column with a NaN falls back to
+    /// `spearman_ci` with seed + j.
+    #[test]
+    fn joint_spearman_intervals() {
+        let n = 300;
+        let mut rng = stream(4, "test", 0);
+        let x1: Vec<f64> = (0..n).map(|_| (open01(&mut rng) * 20.0).floor()).collect();
+        let x2: Vec<f64> = (0..n).map(|_| open01(&mut rng)).collect();
+        let flat = vec![1.0; n];
+        let y: Vec<f64> = (0..n)
+            .map(|i| x1[i] + 5.0 * x2[i] + open01(&mut rng))
+            .collect();
+        let cols: [&[f64]; 3] = [&x1, &x2, &flat];
+        let got = spearman_cis(&cols, &y, 200, 0.9, 11);
+        // the same resamples, ranked by sorting
+        for (j, x) in cols.iter().enumerate().take(2) {
+            let reps: Vec<f64> = (0..200u64)
+                .map(|b| {
+                    let mut r = stream(11, "spearman-bootstrap", b);
+                    let pick: Vec<usize> = (0..n).map(|_| draw_index(&mut r, n)).collect();
+                    let xs: Vec<f64> = pick.iter().map(|&i| x[i]).collect();
+                    let ys: Vec<f64> = pick.iter().map(|&i| y[i]).collect();
+                    spearman(&xs, &ys)
+                })
+                .collect();
+            assert_eq!(got[j], percentile_interval(reps, 0.9), "column {j}");
+        }
+        assert!(got[2].0.is_nan() && got[2].1.is_nan());
+        let one = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
+        let again = one.install(|| spearman_cis(&cols, &y, 200, 0.9, 11));
+        assert_eq!(format!("{again:?}"), format!("{got:?}"));
+        let mut x3 = x2.clone();
+        x3[5] = f64::NAN;
+        let fall: [&[f64]; 2] = [&x1, &x3];
+        assert_eq!(
+            spearman_cis(&fall, &y, 100, 0.9, 11),
+            vec![
+                spearman_ci(&x1, &y, 100, 0.9, 11),
+                spearman_ci(&x3, &y, 100, 0.9, 12)
+            ]
+        );
+    }
     use crate::rng::{open01, stream};
     use crate::sampling::{Design, Plan};
     use std::f64::consts::PI;
