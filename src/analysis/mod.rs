@@ -418,20 +418,20 @@ pub fn analyse(
             }
         })
         .collect();
-    if let Some(e) = &s.e {
-        if e_varies {
-            sens.push(VariableSensitivity {
-                variable: "e".into(),
-                spearman: sensitivity::spearman(e, y),
-                spearman_ci: cis[s.inputs.len()],
-                prcc: f64::NAN,
-                s1: sensitivity::s1_given_data(e, y, None),
-                s1_saltelli: None,
-                s1_ci: None,
-                st: None,
-                st_ci: None,
-            });
-        }
+    if let Some(e) = &s.e
+        && e_varies
+    {
+        sens.push(VariableSensitivity {
+            variable: "e".into(),
+            spearman: sensitivity::spearman(e, y),
+            spearman_ci: cis[s.inputs.len()],
+            prcc: f64::NAN,
+            s1: sensitivity::s1_given_data(e, y, None),
+            s1_saltelli: None,
+            s1_ci: None,
+            st: None,
+            st_ci: None,
+        });
     }
     CaseAnalysis {
         verdict: v.verdict,
