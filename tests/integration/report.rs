@@ -6,11 +6,16 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn run(study: &Path, out: &Path) -> String {
+    run_samples(study, out, 24)
+}
+
+/// `run` of `samples` samples per case on 2 threads into `out`: the page.
+fn run_samples(study: &Path, out: &Path, samples: u64) -> String {
     let o = wearwork(&[
         "run",
         study.to_str().unwrap(),
         "--samples",
-        "24",
+        &samples.to_string(),
         "--threads",
         "2",
         "--out",
@@ -930,18 +935,8 @@ fn whirl_force_is_shown_beside_the_rubbing_samples() {
 fn large_runs_draw_a_stated_part_of_the_samples() {
     let scratch = Scratch::new("report-scatter-thinned");
     let out = scratch.join("out");
-    let o = wearwork(&[
-        "run",
-        &crate::support::study("ishigami.yaml"),
-        "--samples",
-        "5003",
-        "--threads",
-        "2",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", o.stderr);
-    let html = read(out.join("index.html"));
+    let ishigami = PathBuf::from(crate::support::study("ishigami.yaml"));
+    let html = run_samples(&ishigami, &out, 5003);
     let scatters: Vec<&str> = svgs(&html)
         .into_iter()
         .filter(|s| s.contains("versus"))
@@ -964,18 +959,7 @@ fn large_runs_draw_a_stated_part_of_the_samples() {
     );
     // 40 samples: a small run's scatter is whole and says nothing of it
     let small = scratch.join("small");
-    let o = wearwork(&[
-        "run",
-        &crate::support::study("ishigami.yaml"),
-        "--samples",
-        "40",
-        "--threads",
-        "2",
-        "--out",
-        small.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", o.stderr);
-    let html = read(small.join("index.html"));
+    let html = run_samples(&ishigami, &small, 40);
     assert!(!html.contains("(the first "));
     // the given-data cases' 40 samples, each drawn (the Saltelli case draws its 80 base runs)
     let legends: Vec<String> = svgs(&html)
