@@ -24,12 +24,24 @@ pub struct HistoryRow {
     pub state: u8,
 }
 
-/// Where history rows go. [`NoHistory`] costs nothing.
+/// Where history rows go. [`NoHistory`] costs nothing. A sink records the first sample
+/// of a batch (lane 0) unless it says otherwise ([`LaneHistories`]: one per lane).
 pub trait HistorySink {
     /// Record every `every` steps from `from` seconds (None: record nothing).
     fn plan(&self) -> Option<(f64, usize)>;
     /// Store one row.
     fn record(&mut self, row: HistoryRow);
+    /// The plan for lane `lane` of a batch: [`HistorySink::plan`] for lane 0, nothing for
+    /// the others.
+    fn lane_plan(&self, lane: usize) -> Option<(f64, usize)> {
+        if lane == 0 { self.plan() } else { None }
+    }
+    /// Store one row of lane `lane` (called only for a lane with a plan).
+    fn record_lane(&mut self, lane: usize, row: HistoryRow) {
+        if lane == 0 {
+            self.record(row)
+        }
+    }
 }
 
 /// A [`HistorySink`] that records nothing.
@@ -74,6 +86,27 @@ impl HistorySink for VecHistory {
     fn record(&mut self, row: HistoryRow) {
         if row.t <= self.to + 1e-12 && self.rows.len() < self.rows.capacity() {
             self.rows.push(row);
+        }
+    }
+}
+
+/// One history per sample of a batch: lane i records into the i-th (lanes beyond the
+/// slice, a group's padding, record nothing).
+pub struct LaneHistories<'a>(pub &'a mut [VecHistory]);
+
+impl HistorySink for LaneHistories<'_> {
+    fn plan(&self) -> Option<(f64, usize)> {
+        self.lane_plan(0)
+    }
+    fn record(&mut self, row: HistoryRow) {
+        self.record_lane(0, row)
+    }
+    fn lane_plan(&self, lane: usize) -> Option<(f64, usize)> {
+        self.0.get(lane).and_then(|h| h.plan())
+    }
+    fn record_lane(&mut self, lane: usize, row: HistoryRow) {
+        if let Some(h) = self.0.get_mut(lane) {
+            h.record(row)
         }
     }
 }

@@ -49,7 +49,7 @@
 
 use super::contact::{At, ContactLanes, ContactLaw, FREE, STICK, StateLanes};
 use super::drive::{Drive, OscLanes};
-pub use super::history::{HistoryRow, HistorySink, NoHistory, VecHistory};
+pub use super::history::{HistoryRow, HistorySink, LaneHistories, NoHistory, VecHistory};
 use super::params::Params;
 use super::propagator::{flow, half_kick};
 #[cfg(target_arch = "x86_64")]
@@ -306,13 +306,56 @@ pub fn simulate_batch(ps: &[&Params]) -> Vec<Result<Run, SimError>> {
 /// and a group short of the width is filled with copies of its last sample whose results
 /// are dropped.
 pub fn simulate_batch_on(kernel: LaneKernel, ps: &[&Params]) -> Vec<Result<Run, SimError>> {
+    batch_on(kernel, ps, None)
+}
+
+/// Simulate several samples side by side as [`simulate_batch_on`] does, recording sample
+/// i's history in `hists[i]` (one history per sample; bit for bit the rows [`simulate`]
+/// records for that sample alone). The kernel is the narrowest one-group kernel of this
+/// processor that holds them all side by side (SSE2, AVX2 or AVX-512F), or the widest it
+/// runs.
+pub fn simulate_batch_history(
+    ps: &[&Params],
+    hists: &mut [VecHistory],
+) -> Vec<Result<Run, SimError>> {
+    let kernels = [LaneKernel::Sse2, LaneKernel::Avx2, LaneKernel::Avx512];
+    let available = || kernels.into_iter().filter(|k| k.available());
+    let kernel = available()
+        .find(|k| k.width() >= ps.len())
+        .or_else(|| available().next_back())
+        .unwrap_or(LaneKernel::Scalar);
+    simulate_batch_history_on(kernel, ps, hists)
+}
+
+/// [`simulate_batch_history`] on lane kernel `kernel` (a kernel of two interleaved groups
+/// runs as one group of its lane type).
+pub fn simulate_batch_history_on(
+    kernel: LaneKernel,
+    ps: &[&Params],
+    hists: &mut [VecHistory],
+) -> Vec<Result<Run, SimError>> {
+    assert_eq!(ps.len(), hists.len(), "one history per sample");
+    let kernel = match kernel {
+        LaneKernel::Avx2x2 => LaneKernel::Avx2,
+        LaneKernel::Avx512x2 => LaneKernel::Avx512,
+        k => k,
+    };
+    batch_on(kernel, ps, Some(hists))
+}
+
+/// [`simulate_batch_on`], with the histories of [`simulate_batch_history_on`] when given
+/// (which runs no kernel of two interleaved groups: they do not record histories).
+fn batch_on(
+    kernel: LaneKernel,
+    ps: &[&Params],
+    mut hists: Option<&mut [VecHistory]>,
+) -> Vec<Result<Run, SimError>> {
     let kernel = if kernel.available() {
         kernel
     } else {
         LaneKernel::Scalar
     };
     let w = kernel.width();
-    let (opts, h) = (&Options::default(), &mut NoHistory);
     let mut out = Vec::with_capacity(ps.len());
     let mut rest = ps;
     while !rest.is_empty() {
@@ -327,26 +370,13 @@ pub fn simulate_batch_on(kernel: LaneKernel, ps: &[&Params]) -> Vec<Result<Run, 
         let (this, tail) = rest.split_at(n);
         let g: Vec<&Params> = (0..w).map(|i| this[i.min(n - 1)]).collect();
         let pc1 = unit_phi_c(&g);
-        let runs = match kernel {
-            LaneKernel::Scalar => vec![simulate(first, opts, h)],
-            #[cfg(target_arch = "x86_64")]
-            LaneKernel::Sse2 if pc1 => lanes::<F64x2, _, false, true>(&g, opts, h),
-            #[cfg(target_arch = "x86_64")]
-            LaneKernel::Sse2 => lanes::<F64x2, _, false, false>(&g, opts, h),
-            // SAFETY: `available` checked that the processor has AVX2
-            #[cfg(target_arch = "x86_64")]
-            LaneKernel::Avx2 => unsafe { lanes_avx2::<F64x4>(&g, pc1) },
-            // SAFETY: as above
-            #[cfg(target_arch = "x86_64")]
-            LaneKernel::Avx2x2 => unsafe { lanes_avx2::<X2<F64x4>>(&g, pc1) },
-            // SAFETY: `available` checked that the processor has AVX-512F
-            #[cfg(target_arch = "x86_64")]
-            LaneKernel::Avx512 => unsafe { lanes_avx512::<F64x8>(&g, pc1) },
-            // SAFETY: as above
-            #[cfg(target_arch = "x86_64")]
-            LaneKernel::Avx512x2 => unsafe { lanes_avx512::<X2<F64x8>>(&g, pc1) },
-            #[cfg(not(target_arch = "x86_64"))]
-            _ => unreachable!("only the scalar kernel is available here"),
+        let runs = match hists.take() {
+            Some(h) => {
+                let (mine, later) = h.split_at_mut(n);
+                hists = Some(later);
+                group(kernel, &g, pc1, &mut LaneHistories(mine))
+            }
+            None => group(kernel, &g, pc1, &mut NoHistory),
         };
         out.extend(runs.into_iter().take(n));
         rest = tail;
@@ -354,16 +384,51 @@ pub fn simulate_batch_on(kernel: LaneKernel, ps: &[&Params]) -> Vec<Result<Run, 
     out
 }
 
+/// One group of `kernel`'s width (`g`, padded), history in `h`.
+fn group<H: HistorySink>(
+    kernel: LaneKernel,
+    g: &[&Params],
+    pc1: bool,
+    h: &mut H,
+) -> Vec<Result<Run, SimError>> {
+    let opts = &Options::default();
+    match kernel {
+        LaneKernel::Scalar => vec![simulate(g[0], opts, h)],
+        #[cfg(target_arch = "x86_64")]
+        LaneKernel::Sse2 if pc1 => lanes::<F64x2, _, false, true>(g, opts, h),
+        #[cfg(target_arch = "x86_64")]
+        LaneKernel::Sse2 => lanes::<F64x2, _, false, false>(g, opts, h),
+        // SAFETY: `available` checked that the processor has AVX2
+        #[cfg(target_arch = "x86_64")]
+        LaneKernel::Avx2 => unsafe { lanes_avx2::<F64x4, H>(g, pc1, h) },
+        // SAFETY: as above
+        #[cfg(target_arch = "x86_64")]
+        LaneKernel::Avx2x2 => unsafe { lanes_avx2::<X2<F64x4>, _>(g, pc1, &mut NoHistory) },
+        // SAFETY: `available` checked that the processor has AVX-512F
+        #[cfg(target_arch = "x86_64")]
+        LaneKernel::Avx512 => unsafe { lanes_avx512::<F64x8, H>(g, pc1, h) },
+        // SAFETY: as above
+        #[cfg(target_arch = "x86_64")]
+        LaneKernel::Avx512x2 => unsafe { lanes_avx512::<X2<F64x8>, _>(g, pc1, &mut NoHistory) },
+        #[cfg(not(target_arch = "x86_64"))]
+        _ => unreachable!("only the scalar kernel is available here"),
+    }
+}
+
 /// The lane kernel on 256-bit AVX vectors (`V` is [`F64x4`] or two of them).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 #[inline(never)]
-fn lanes_avx2<V: ContactLaw>(ps: &[&Params], pc1: bool) -> Vec<Result<Run, SimError>> {
-    let (opts, h) = (&Options::default(), &mut NoHistory);
+fn lanes_avx2<V: ContactLaw, H: HistorySink>(
+    ps: &[&Params],
+    pc1: bool,
+    h: &mut H,
+) -> Vec<Result<Run, SimError>> {
+    let opts = &Options::default();
     if pc1 {
-        lanes::<V, NoHistory, false, true>(ps, opts, h)
+        lanes::<V, H, false, true>(ps, opts, h)
     } else {
-        lanes::<V, NoHistory, false, false>(ps, opts, h)
+        lanes::<V, H, false, false>(ps, opts, h)
     }
 }
 
@@ -371,12 +436,16 @@ fn lanes_avx2<V: ContactLaw>(ps: &[&Params], pc1: bool) -> Vec<Result<Run, SimEr
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
 #[inline(never)]
-fn lanes_avx512<V: ContactLaw>(ps: &[&Params], pc1: bool) -> Vec<Result<Run, SimError>> {
-    let (opts, h) = (&Options::default(), &mut NoHistory);
+fn lanes_avx512<V: ContactLaw, H: HistorySink>(
+    ps: &[&Params],
+    pc1: bool,
+    h: &mut H,
+) -> Vec<Result<Run, SimError>> {
+    let opts = &Options::default();
     if pc1 {
-        lanes::<V, NoHistory, false, true>(ps, opts, h)
+        lanes::<V, H, false, true>(ps, opts, h)
     } else {
-        lanes::<V, NoHistory, false, false>(ps, opts, h)
+        lanes::<V, H, false, false>(ps, opts, h)
     }
 }
 
@@ -479,8 +548,9 @@ fn pass<V: Simd, const PC1: bool>(
 /// mode and direction one lane per sample, so the linear part of a step is the same
 /// operation on every lane, and so are the contact, friction, drive and statistics
 /// (written branch-free: every branch of the module documentation's formulation is a
-/// select); lane results do not depend on the lane count. History and `opts.initial`
-/// apply to sample 0 only (they are used with one lane).
+/// select); lane results do not depend on the lane count. `opts.initial` applies to
+/// sample 0 only (it is used with one lane); history to the lanes the sink plans for
+/// ([`HistorySink::lane_plan`]).
 #[inline(always)]
 fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
     ps: &[&Params],
@@ -556,9 +626,14 @@ fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
     let mut prev_power = vec![[0.0f64; 4]; V::W];
     let mut error: Vec<Option<SimError>> = vec![None; V::W];
     let mut dead = V::splat(0.0).ne(zero);
-    let hist_plan = hist.plan();
-    let hist_from = hist_plan.map(|(f, _)| (f / dt).round() as usize);
-    let hist_every = hist_plan.map(|(_, e)| e).unwrap_or(usize::MAX);
+    // each lane's history plan: (first step, every how many steps)
+    let hist_plans: Vec<Option<(usize, usize)>> = (0..V::W)
+        .map(|i| {
+            hist.lane_plan(i)
+                .map(|(f, e)| ((f / dt).round() as usize, e.max(1)))
+        })
+        .collect();
+    let any_hist = hist_plans.iter().any(Option::is_some);
 
     // Forces at t = 0 with the initial velocity itself (v₀ is in `r` so far), then
     // v⁻ := v₀ − ½ kick₀, so that the first pass's v⁺ = v⁻ + kick₀ is v₀ + ½ kick₀.
@@ -705,20 +780,27 @@ fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
                 ry,
             });
         }
-        if let Some(from) = hist_from
-            && step + 1 >= from
-            && (step + 1 - from) % hist_every == 0
-            && !dead.lane(0)
-        {
-            hist.record(HistoryRow {
-                t: t1,
-                ux: ux1.lane(0),
-                uy: uy1.lane(0),
-                f_n: cf.f_n.lane(0),
-                f_t: cf.f_t.lane(0),
-                v_t: v_t.lane(0),
-                state: cs.code.lane(0) as u8,
-            });
+        if any_hist {
+            for (i, plan) in hist_plans.iter().enumerate() {
+                if let Some((from, every)) = *plan
+                    && step + 1 >= from
+                    && (step + 1 - from) % every == 0
+                    && !dead.lane(i)
+                {
+                    hist.record_lane(
+                        i,
+                        HistoryRow {
+                            t: t1,
+                            ux: ux1.lane(i),
+                            uy: uy1.lane(i),
+                            f_n: cf.f_n.lane(i),
+                            f_t: cf.f_t.lane(i),
+                            v_t: v_t.lane(i),
+                            state: cs.code.lane(i) as u8,
+                        },
+                    );
+                }
+            }
         }
         if ENERGY {
             let v_n = vfx * cf.nx + vfy * cf.ny;

@@ -11,8 +11,9 @@ pub(crate) mod simd;
 pub mod stats;
 
 pub use kernel::{
-    BATCH, EnergyBalance, HistoryRow, HistorySink, LaneKernel, NoHistory, Options, Run, SimError,
-    VecHistory, simulate, simulate_batch, simulate_batch_on,
+    BATCH, EnergyBalance, HistoryRow, HistorySink, LaneHistories, LaneKernel, NoHistory, Options,
+    Run, SimError, VecHistory, simulate, simulate_batch, simulate_batch_history,
+    simulate_batch_history_on, simulate_batch_on,
 };
 pub use params::{FrictionModel, Params};
 pub use regime::{Regime, Regimes};

@@ -421,12 +421,15 @@ pub fn run_with(
     // study's modal basis and the representatives' motions (a shard has no report)
     let mut results = Vec::new();
     let basis = if opts.shard.is_none() && !stage {
-        pool.install(|| {
-            for (pc, a) in cases.into_iter().zip(analysed) {
-                if has_section(study, &pc.id.case) {
-                    results.push(case_result(pc.rc, pc.id, a));
-                }
-            }
+        // the cases side by side (each simulates its representatives in one lane batch)
+        results = pool.install(|| {
+            use rayon::prelude::*;
+            cases
+                .into_par_iter()
+                .zip(analysed)
+                .filter(|(pc, _)| has_section(study, &pc.id.case))
+                .map(|(pc, a)| case_result(pc.rc, pc.id, a))
+                .collect()
         });
         study_basis(&as_run.study)?
     } else {

@@ -8,7 +8,7 @@ use super::store::{CaseIdentity, Provenance, SavedRun, Summary};
 use super::summary::{Analysed, analyse_case, scorecard_of};
 use crate::analysis::verdict::Representative;
 use crate::analysis::whirl::{self, Sense, WhirlCheck};
-use crate::dynamics::{self, Options, VecHistory};
+use crate::dynamics::{self, Params, VecHistory};
 use crate::rig::ModalBasis;
 use crate::study::{LoadedStudy, ResolvedCase, build_basis, planning};
 use std::path::PathBuf;
@@ -91,37 +91,67 @@ pub const TRACE_CYCLES: f64 = 4.0;
 /// History rows of a trace.
 pub const TRACE_ROWS: usize = 2000;
 
-/// One representative's motion, simulated again with a history of the last
-/// [`TRACE_CYCLES`] drive cycles. Its inputs are the design's exact (SI) values for its
-/// index (`plan`: the case's sampling plan), not the saved ones converted back from their
-/// display units, so the motion is the sample's own.
-pub fn trace(rc: &ResolvedCase, plan: &crate::sampling::Plan, r: &Representative) -> Trace {
+/// The representatives' motions, simulated again side by side in one lane batch
+/// ([`dynamics::simulate_batch_history`]: each lane's history is bit for bit the one the
+/// sample alone gives), each with a history of its last [`TRACE_CYCLES`] drive cycles.
+/// Their inputs are the design's exact (SI) values for their indices (`plan`: the case's
+/// sampling plan), not the saved ones converted back from their display units, so each
+/// motion is the sample's own.
+pub fn traces(
+    rc: &ResolvedCase,
+    plan: &crate::sampling::Plan,
+    reps: &[Representative],
+) -> Vec<Trace> {
     let mut u = vec![0.0; rc.vars.len()];
-    plan.point(r.index, &mut u);
-    let values: Vec<f64> = rc
-        .vars
+    let params: Vec<Result<Params, String>> = reps
         .iter()
-        .zip(&u)
-        .map(|(v, &x)| v.dist.quantile(x))
-        .collect();
-    let motion = rc.params(&values).and_then(|p| {
-        let from = (p.time.t_end - TRACE_CYCLES / p.drive.f_hz).max(0.0);
-        let mut h = VecHistory::new(&p, from, p.time.t_end, TRACE_ROWS);
-        dynamics::simulate(&p, &Options::default(), &mut h).map_err(|e| e.to_string())?;
-        Ok(Motion {
-            t: h.rows.iter().map(|r| r.t).collect(),
-            ux: h.rows.iter().map(|r| r.ux).collect(),
-            uy: h.rows.iter().map(|r| r.uy).collect(),
-            f_n: h.rows.iter().map(|r| r.f_n).collect(),
-            support_x: p.contact.x0,
-            support_y: p.contact.y0,
-            clearance: p.contact.clearance(),
+        .map(|r| {
+            plan.point(r.index, &mut u);
+            let values: Vec<f64> = rc
+                .vars
+                .iter()
+                .zip(&u)
+                .map(|(v, &x)| v.dist.quantile(x))
+                .collect();
+            rc.params(&values)
         })
-    });
-    Trace {
-        representative: r.clone(),
-        motion,
-    }
+        .collect();
+    let ok: Vec<&Params> = params.iter().filter_map(|p| p.as_ref().ok()).collect();
+    let mut hists: Vec<VecHistory> = ok
+        .iter()
+        .map(|p| {
+            let from = (p.time.t_end - TRACE_CYCLES / p.drive.f_hz).max(0.0);
+            VecHistory::new(p, from, p.time.t_end, TRACE_ROWS)
+        })
+        .collect();
+    let mut runs = dynamics::simulate_batch_history(&ok, &mut hists)
+        .into_iter()
+        .zip(hists);
+    reps.iter()
+        .zip(&params)
+        .map(|(r, p)| {
+            let motion = match p {
+                Err(m) => Err(m.clone()),
+                Ok(p) => match runs.next() {
+                    Some((Ok(_), h)) => Ok(Motion {
+                        t: h.rows.iter().map(|r| r.t).collect(),
+                        ux: h.rows.iter().map(|r| r.ux).collect(),
+                        uy: h.rows.iter().map(|r| r.uy).collect(),
+                        f_n: h.rows.iter().map(|r| r.f_n).collect(),
+                        support_x: p.contact.x0,
+                        support_y: p.contact.y0,
+                        clearance: p.contact.clearance(),
+                    }),
+                    Some((Err(e), _)) => Err(e.to_string()),
+                    None => unreachable!("one run per simulated representative"),
+                },
+            };
+            Trace {
+                representative: r.clone(),
+                motion,
+            }
+        })
+        .collect()
 }
 
 /// A case's result from its resolved case and analysed samples: the representatives'
@@ -140,16 +170,8 @@ pub fn case_result(rc: ResolvedCase, id: CaseIdentity, analysed: Analysed) -> Ca
             whirl = whirl_check(&rc, plan, &analysed);
         }
         match plan {
-            // the representatives simulated side by side on the thread pool, in order
-            Ok(plan) => {
-                use rayon::prelude::*;
-                analysed
-                    .analysis
-                    .representatives
-                    .par_iter()
-                    .map(|r| trace(&rc, &plan, r))
-                    .collect()
-            }
+            // the representatives simulated side by side in one lane batch, in order
+            Ok(plan) => traces(&rc, &plan, &analysed.analysis.representatives),
             Err(m) => analysed
                 .analysis
                 .representatives

@@ -540,3 +540,73 @@ fn batch_is_bit_identical_to_single_samples() {
         );
     }
 }
+
+/// The representatives' histories are recorded side by side in one lane batch: each lane's
+/// rows are bit for bit the ones the sample alone records (each with its own start, as a
+/// trace starts a few drive cycles before the end and the drive frequencies differ), a
+/// diverging sample's rows stop where it diverged, and a sample on another time grid
+/// starts its own group.
+#[test]
+fn batch_histories_are_each_samples_own() {
+    let mut ps: Vec<Params> = (0..5)
+        .map(|i| {
+            let mut p = paper_at(
+                if i % 2 == 0 { "case1" } else { "case2" },
+                0.18 + 0.03 * i as f64,
+                1.0,
+            );
+            p.time.t_end = 0.3;
+            p.time.t_avg = 0.1;
+            p.drive.f_hz *= 1.0 + 0.01 * i as f64;
+            p
+        })
+        .collect();
+    ps[1].contact.kc = 1e12;
+    ps[3].time.dt = 2e-5;
+    let window =
+        |p: &Params| VecHistory::new(p, p.time.t_end - 2.0 / p.drive.f_hz, p.time.t_end, 500);
+    let bits = |h: &VecHistory| -> Vec<[u64; 7]> {
+        h.rows
+            .iter()
+            .map(|r| [r.t, r.ux, r.uy, r.f_n, r.f_t, r.v_t, r.state as f64].map(f64::to_bits))
+            .collect()
+    };
+    // each sample alone: its run and its history's bits
+    type Alone = (Result<dynamics::Run, dynamics::SimError>, Vec<[u64; 7]>);
+    let alone: Vec<Alone> = ps
+        .iter()
+        .map(|p| {
+            let mut h = window(p);
+            let r = dynamics::simulate(p, &Options::default(), &mut h);
+            (r, bits(&h))
+        })
+        .collect();
+    assert!(alone[1].0.is_err());
+    assert!(alone[0].1.len() > 100, "{} rows", alone[0].1.len());
+    let mut compared = 0;
+    for kernel in dynamics::LaneKernel::ALL {
+        if !kernel.available() {
+            eprintln!(
+                "SKIPPED: {} is not available on this processor; its histories were not compared",
+                kernel.name()
+            );
+            continue;
+        }
+        let refs: Vec<&Params> = ps.iter().collect();
+        let mut hists: Vec<VecHistory> = ps.iter().map(window).collect();
+        let runs = dynamics::simulate_batch_history_on(kernel, &refs, &mut hists);
+        for (i, ((r, h), (r0, h0))) in runs.iter().zip(&hists).zip(&alone).enumerate() {
+            assert_eq!(r, r0, "sample {i} on {}", kernel.name());
+            assert_eq!(&bits(h), h0, "history of sample {i} on {}", kernel.name());
+        }
+        compared += 1;
+    }
+    assert!(compared >= 1);
+    // the kernel it picks itself
+    let refs: Vec<&Params> = ps.iter().collect();
+    let mut hists: Vec<VecHistory> = ps.iter().map(window).collect();
+    dynamics::simulate_batch_history(&refs, &mut hists);
+    for (h, (_, h0)) in hists.iter().zip(&alone) {
+        assert_eq!(&bits(h), h0);
+    }
+}
