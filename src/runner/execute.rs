@@ -104,6 +104,29 @@ pub fn sample_rows(pc: &PreparedCase, indices: &[u64]) -> Vec<Row> {
 }
 
 /// A case ready to compute: its files, its rows so far (by index), and what is missing.
+/// What a case's simulation sends the run's writer: a row of case k; that case k has
+/// sent every row; or that its simulation panicked.
+enum Delivery {
+    Row(usize, Row),
+    Done(usize),
+    Lost(usize),
+}
+
+/// Sends [`Delivery::Done`] (or [`Delivery::Lost`] when unwinding) when dropped: the end of
+/// a case's simulation, however it ends.
+struct Finished(mpsc::Sender<Delivery>, usize);
+
+impl Drop for Finished {
+    fn drop(&mut self) {
+        let k = self.1;
+        let _ = self.0.send(if std::thread::panicking() {
+            Delivery::Lost(k)
+        } else {
+            Delivery::Done(k)
+        });
+    }
+}
+
 struct CaseState {
     file: CaseFile,
     /// By index; only the rows that exist (a slot per planned sample would cost a shard of
@@ -289,104 +312,166 @@ pub fn run_with(
     let saved_before: u64 = states.iter().map(|st| st.saved).sum();
     let bar = progress_bar(opts.progress, total);
     let mut appended = 0u64;
-    let mut summaries = Vec::new();
-    let mut analysed = Vec::new();
     hooks::after_append(0);
-    // the last finished case whose statistics are not computed yet: they run on the pool
-    // while the next case simulates (the same statistics whenever they run)
-    let mut pending: Option<(usize, Vec<Row>)> = None;
-    for (ci, (pc, st)) in cases.iter().zip(states).enumerate() {
-        let CaseState {
-            file,
-            mut rows,
-            missing,
-            saved,
-        } = st;
-        bar.inc(saved);
-        bar.set_message(pc.id.case.clone());
-        let mut journal = file.append()?;
-        let (tx, rx) = mpsc::channel::<Row>();
-        let mut write_err: Option<RunError> = None;
-        // set on a write error: the workers stop taking samples
-        let stop = std::sync::atomic::AtomicBool::new(false);
-        std::thread::scope(|scope| {
-            let missing = &missing;
-            let pool = &pool;
-            let stop = &stop;
-            let previous = pending.take().map(|(k, done)| {
-                let id = &cases[k].id;
-                scope.spawn(move || pool.install(|| analyse_case(id, &done)))
-            });
+    // The cases are simulated one after the other on the pool, overlapping: the next
+    // case's samples are handed to the pool as soon as this case's first sample is in, and
+    // the pool's workers take them only when nothing of this case is left to steal, so a
+    // worker that would wait for the other's last batch of a case starts the next case
+    // instead. Each finished case's statistics run on the pool while the later cases
+    // simulate (the same statistics whenever they run). Rows are journalled as they come,
+    // each in its case's file; a case's file is finished when its last row is in.
+    let n_cases = cases.len();
+    let mut files = Vec::with_capacity(n_cases);
+    let mut rows = Vec::with_capacity(n_cases);
+    let mut missing = Vec::with_capacity(n_cases);
+    for st in states {
+        bar.inc(st.saved);
+        files.push(st.file);
+        rows.push(Some(st.rows));
+        missing.push(st.missing);
+    }
+    let mut journals = Vec::with_capacity(n_cases);
+    for f in &files {
+        journals.push(Some(f.append()?));
+    }
+    let mut fatal: Option<RunError> = None;
+    // set on an error: the workers stop taking samples
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    let stats = std::thread::scope(|scope| {
+        let (tx, rx) = mpsc::channel::<Delivery>();
+        let (pool, stop, missing, cases) = (&pool, &stop, &missing, &cases);
+        let start = |k: usize| {
+            let tx = tx.clone();
             scope.spawn(move || {
+                // says Done(k) after every row of the case (the channel keeps each
+                // sender's order), or Lost(k) when the simulation panicked (the scope
+                // then panics too, once the writer has stopped waiting)
+                let _done = Finished(tx.clone(), k);
                 pool.install(|| {
                     use rayon::prelude::*;
                     // BATCH consecutive samples per task: simulated side by side
-                    missing
-                        .par_chunks(dynamics::BATCH)
-                        .for_each_with(tx, |tx, chunk| {
+                    missing[k].par_chunks(dynamics::BATCH).for_each_with(
+                        tx.clone(),
+                        |tx, chunk| {
                             if stop.load(std::sync::atomic::Ordering::Relaxed) || interrupted(opts)
                             {
                                 return;
                             }
-                            for row in sample_rows(pc, chunk) {
-                                let _ = tx.send(row);
+                            for row in sample_rows(&cases[k], chunk) {
+                                let _ = tx.send(Delivery::Row(k, row));
                             }
-                        });
+                        },
+                    );
                 });
             });
-            for row in rx.iter() {
-                if write_err.is_some() {
-                    continue;
+        };
+        let mut stats = Vec::with_capacity(n_cases);
+        let mut started = 0;
+        if n_cases > 0 {
+            bar.set_message(cases[0].id.case.clone());
+            start(0);
+            started = 1;
+        }
+        let mut done = 0;
+        while done < n_cases {
+            let Ok(msg) = rx.recv() else { break };
+            let k = match &msg {
+                Delivery::Row(k, _) | Delivery::Done(k) | Delivery::Lost(k) => *k,
+            };
+            if started == k + 1 && started < n_cases {
+                start(started);
+                started += 1;
+            }
+            match msg {
+                Delivery::Row(k, row) => {
+                    if fatal.is_some() {
+                        continue;
+                    }
+                    let Some(journal) = journals[k].as_mut() else {
+                        continue;
+                    };
+                    if let Err(e) = journal.append(&row) {
+                        fatal = Some(e.into());
+                        stop.store(true, std::sync::atomic::Ordering::Relaxed);
+                        continue;
+                    }
+                    appended += 1;
+                    bar.inc(1);
+                    hooks::after_append(appended);
+                    if let Some(r) = rows[k].as_mut() {
+                        r.insert(row.index, row);
+                    }
                 }
-                if let Err(e) = journal.append(&row) {
-                    write_err = Some(e.into());
+                Delivery::Lost(k) => {
+                    done += 1;
+                    drop(journals[k].take());
                     stop.store(true, std::sync::atomic::Ordering::Relaxed);
-                    continue;
                 }
-                appended += 1;
-                bar.inc(1);
-                hooks::after_append(appended);
-                rows.insert(row.index, row);
+                Delivery::Done(k) => {
+                    done += 1;
+                    drop(journals[k].take());
+                    if started > k + 1 {
+                        bar.set_message(cases[k + 1].id.case.clone());
+                    }
+                    if fatal.is_some() || interrupted(opts) {
+                        // every finished sample is in the journal; the file stays
+                        // unfinished
+                        continue;
+                    }
+                    let mut finished: Vec<Row> =
+                        rows[k].take().unwrap_or_default().into_values().collect();
+                    if let Err(e) = files[k].finish(&cases[k].id, &finished) {
+                        fatal = Some(e.into());
+                        stop.store(true, std::sync::atomic::Ordering::Relaxed);
+                        continue;
+                    }
+                    // the text of the rows is on disk now; the statistics do not read it
+                    for r in &mut finished {
+                        r.line = String::new();
+                    }
+                    let id = &cases[k].id;
+                    stats.push((
+                        k,
+                        scope.spawn(move || pool.install(|| analyse_case(id, &finished))),
+                    ));
+                }
             }
-            if let Some(h) = previous {
-                let (cs, an) = h.join().unwrap_or_else(|e| std::panic::resume_unwind(e));
-                summaries.push(cs);
-                analysed.extend(an);
-            }
-        });
-        if let Some(e) = write_err {
-            bar.abandon();
-            return Err(e);
         }
-        drop(journal);
-        if interrupted(opts) {
-            // every finished sample is in the journal; the case file stays unfinished
-            bar.abandon();
-            return Err(RunError::Interrupted {
-                saved: saved_before + appended,
-                total,
-                out,
-            });
-        }
-        let mut done: Vec<Row> = rows.into_values().collect();
-        file.finish(&pc.id, &done)?;
-        // the text of the rows is on disk now; the statistics do not read it
-        for r in &mut done {
-            r.line = String::new();
-        }
-        pending = Some((ci, done));
-    }
-    let computed = appended;
-    bar.finish_and_clear();
-    // from here on the statistics, the representatives' motions and the files: the
-    // serial tail of a run (`wearwork bench` times it)
-    let t_stats = std::time::Instant::now();
-    let cpu_stats = process_cpu_seconds();
-    if let Some((k, done)) = pending.take() {
-        let (cs, an) = pool.install(|| analyse_case(&cases[k].id, &done));
+        // from the last sample on, the statistics, the representatives' motions and the
+        // files: the serial tail of a run (`wearwork bench` times it); the statistics of
+        // every case collected in case order
+        let t_stats = std::time::Instant::now();
+        let cpu_stats = process_cpu_seconds();
+        // (a short case may finish before a long one before it)
+        stats.sort_by_key(|(k, _)| *k);
+        let stats: Vec<_> = stats
+            .into_iter()
+            .map(|(_, h)| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+            .collect();
+        (stats, t_stats, cpu_stats)
+    });
+    let (stats, t_stats, cpu_stats) = stats;
+    let mut summaries = Vec::new();
+    let mut analysed = Vec::new();
+    for (cs, an) in stats {
         summaries.push(cs);
         analysed.extend(an);
     }
+    if let Some(e) = fatal {
+        bar.abandon();
+        return Err(e);
+    }
+    if interrupted(opts) {
+        // every finished sample is in the journal; the unfinished case files stay so
+        bar.abandon();
+        return Err(RunError::Interrupted {
+            saved: saved_before + appended,
+            total,
+            out,
+        });
+    }
+    let computed = appended;
+    bar.finish_and_clear();
     if ModelKind::of(&study.study.model).is_wear_rate() {
         pool.install(|| add_planning(&study.study, &analysed, &mut summaries));
     }

@@ -118,6 +118,49 @@ fn threads_do_not_change_results() {
     assert_ne!(csvs[1], csvs[2], "lhs gave the Sobol samples");
 }
 
+/// Cases overlap on the pool (the next case starts when a worker would wait for the
+/// other's last batch), so a short case after a long one can finish first: the summary
+/// still lists the cases in the study's order, with their own counts, the same on 1 and 2
+/// threads, and each case's samples.csv is its own.
+#[test]
+fn a_short_case_after_a_long_one_keeps_the_case_order() {
+    let t = Scratch::new("overlap");
+    let text = read(small()).replacen(
+        "cases:\n",
+        "cases:\n  - name: long\n    set:\n      sampling.samples: 80\n    random:\n      f: {uniform: {min: 15.65, max: 16.15}}\n  - name: short\n    set:\n      sampling.samples: 1\n    random:\n      f: {uniform: {min: 15.65, max: 16.15}}\n",
+        1,
+    );
+    let study = t.join("overlap.yaml");
+    fs::write(&study, text).unwrap();
+    let study = study.display().to_string();
+    let mut summaries = Vec::new();
+    for threads in ["1", "2"] {
+        let out = t.at(&format!("out-{threads}"));
+        ok_silent(&["run", &study, "--threads", threads, "--out", &out]);
+        let summary = read_json(Path::new(&out).join("summary.json"));
+        let names: Vec<&str> = summary["cases"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| c["name"].as_str().unwrap())
+            .collect();
+        assert_eq!(names, ["long", "short", "c1"], "{threads} threads");
+        let done: Vec<u64> = summary["cases"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| c["done"].as_u64().unwrap())
+            .collect();
+        assert_eq!(done[..2], [80, 1], "{threads} threads");
+        for (case, n) in [("long", 80), ("short", 1)] {
+            let csv = Path::new(&out).join(case).join("samples.csv");
+            assert_eq!(indices(&csv), (0..n).collect::<Vec<u64>>(), "{case}");
+        }
+        summaries.push(read(Path::new(&out).join("summary.json")));
+    }
+    assert_eq!(summaries[0], summaries[1]);
+}
+
 /// (2) Three shards, merged (in any order), give the unsharded run's files; each shard holds
 /// exactly its own indices. LHS too (its design depends on the total sample count).
 #[test]
