@@ -124,6 +124,8 @@ pub struct KernelTime {
 pub struct StudyTime {
     /// Worker threads of the run.
     pub threads: usize,
+    /// The lane kernel the run simulated on ([`dynamics::LaneKernel::name`]).
+    pub lanes: String,
     /// Best wall time: run (simulation + statistics) and report (s).
     pub wall_s: f64,
     /// Of which the HTML report (s).
@@ -159,9 +161,10 @@ pub struct Bench {
     pub kernel: Vec<KernelTime>,
     /// Samples per second on one thread, batched (as the runner runs them), kernel only.
     pub kernel_samples_per_s: f64,
-    /// End-to-end study runs (1 and 2 threads; empty with `--kernel-only`).
+    /// End-to-end study runs (1 and 2 threads on the best kernel, then 2 threads with AVX2
+    /// only where the processor has AVX-512; empty with `--kernel-only`).
     pub study_runs: Vec<StudyTime>,
-    /// T1 / (2 T2) for the study runs with 1 and 2 threads.
+    /// T1 / (2 T2) for the study runs with 1 and 2 threads on the best kernel.
     pub parallel_efficiency: Option<f64>,
     /// The slowest steps of the statistics, timed alone on one thread.
     pub analysis: Vec<AnalysisTime>,
@@ -504,7 +507,15 @@ pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, AppError
     let mut study_runs = Vec::new();
     if !opts.kernel_only {
         let tmp = std::env::temp_dir().join(format!("wearwork-bench-{}", std::process::id()));
-        for threads in [1usize, 2] {
+        // 1 and 2 threads on the best kernel; on a processor with AVX-512, 2 threads again
+        // with AVX2 only, as on a processor without it (the same results, bit for bit)
+        let mut runs = vec![(1usize, None), (2, None)];
+        if dynamics::LaneKernel::Avx512.available() {
+            runs.push((2, Some(dynamics::LaneKernel::Avx2x2)));
+        }
+        for (threads, widest) in runs {
+            dynamics::LaneKernel::limit_best(widest);
+            let lanes = dynamics::LaneKernel::best().name().to_string();
             let mut best_run: Option<StudyTime> = None;
             for _ in 0..repeat.max(1) {
                 let _ = std::fs::remove_dir_all(&tmp);
@@ -518,6 +529,7 @@ pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, AppError
                 if best_run.as_ref().is_none_or(|b| wall < b.wall_s) {
                     best_run = Some(StudyTime {
                         threads,
+                        lanes: lanes.clone(),
                         wall_s: wall,
                         report_s,
                         samples: n,
@@ -527,6 +539,7 @@ pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, AppError
             }
             study_runs.extend(best_run);
         }
+        dynamics::LaneKernel::limit_best(None);
         let _ = std::fs::remove_dir_all(&tmp);
     }
     // the large-M row last: its peak memory is the process's
@@ -535,7 +548,7 @@ pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, AppError
         None => None,
     };
     let parallel_efficiency = match study_runs.as_slice() {
-        [a, b] => Some(a.wall_s / (2.0 * b.wall_s)),
+        [a, b, ..] => Some(a.wall_s / (2.0 * b.wall_s)),
         _ => None,
     };
     machine.load_end = load();
@@ -606,13 +619,14 @@ pub fn text(b: &Bench) -> String {
         for r in &b.study_runs {
             let _ = writeln!(
                 o,
-                "  {} thread{}: {:>7.2} s wall (report {:.2} s), {} samples, {:.1} samples/s",
+                "  {} thread{}: {:>7.2} s wall (report {:.2} s), {} samples, {:.1} samples/s, {}",
                 r.threads,
                 if r.threads == 1 { " " } else { "s" },
                 r.wall_s,
                 r.report_s,
                 r.samples,
-                r.samples_per_s
+                r.samples_per_s,
+                r.lanes
             );
         }
         if let Some(e) = b.parallel_efficiency {

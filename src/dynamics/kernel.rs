@@ -190,6 +190,9 @@ pub fn simulate<H: HistorySink>(p: &Params, opts: &Options, hist: &mut H) -> Res
         .unwrap_or_else(|| unreachable!("one sample in, one result out"))
 }
 
+/// The widest instruction set [`LaneKernel::best`] may pick ([`LaneKernel::limit_best`]).
+static BEST_UP_TO: std::sync::atomic::AtomicU8 = std::sync::atomic::AtomicU8::new(u8::MAX);
+
 /// Samples simulated together in one call of the lane kernel by [`simulate_batch`] (a
 /// multiple of every [`LaneKernel`] width).
 pub const BATCH: usize = 16;
@@ -235,8 +238,35 @@ impl LaneKernel {
             LaneKernel::Sse2,
         ]
         .into_iter()
-        .find(|k| k.available())
+        .find(|k| k.allowed())
         .unwrap_or(LaneKernel::Scalar)
+    }
+
+    /// Let [`LaneKernel::best`] (and the histories' choice) pick only kernels of
+    /// `widest`'s instruction set or narrower, for the rest of the process (None: any).
+    /// Every kernel gives the same results bit for bit, so this changes speed only:
+    /// `wearwork bench` measures the study with AVX2 only this way on a processor with
+    /// AVX-512.
+    pub fn limit_best(widest: Option<LaneKernel>) {
+        BEST_UP_TO.store(
+            widest.map_or(u8::MAX, LaneKernel::isa_rank),
+            std::sync::atomic::Ordering::Relaxed,
+        );
+    }
+
+    /// Whether this processor runs it and [`LaneKernel::limit_best`] allows it.
+    fn allowed(self) -> bool {
+        self.available() && self.isa_rank() <= BEST_UP_TO.load(std::sync::atomic::Ordering::Relaxed)
+    }
+
+    /// The instruction sets in order of width: scalar 0, SSE2 1, AVX2 2, AVX-512F 3.
+    fn isa_rank(self) -> u8 {
+        match self {
+            LaneKernel::Scalar => 0,
+            LaneKernel::Sse2 => 1,
+            LaneKernel::Avx2 | LaneKernel::Avx2x2 => 2,
+            LaneKernel::Avx512 | LaneKernel::Avx512x2 => 3,
+        }
     }
 
     /// Whether this processor runs it.
@@ -319,7 +349,7 @@ pub fn simulate_batch_history(
     hists: &mut [VecHistory],
 ) -> Vec<Result<Run, SimError>> {
     let kernels = [LaneKernel::Sse2, LaneKernel::Avx2, LaneKernel::Avx512];
-    let available = || kernels.into_iter().filter(|k| k.available());
+    let available = || kernels.into_iter().filter(|k| k.allowed());
     let kernel = available()
         .find(|k| k.width() >= ps.len())
         .or_else(|| available().next_back())

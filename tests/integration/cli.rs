@@ -617,12 +617,22 @@ fn bench_quick_reports_every_number() {
     assert!(kernel.iter().any(|k| k["samples"].as_u64() > Some(1)));
     positive(&b["kernel_samples_per_s"], "kernel_samples_per_s");
     let runs = b["study_runs"].as_array().expect("study runs");
-    assert_eq!(runs.len(), 2, "{}", o.stdout);
-    for (r, threads) in runs.iter().zip([1, 2]) {
+    // with AVX-512, a third run: 2 threads on AVX2 only (as on a processor without it)
+    let avx512 = wearwork::dynamics::LaneKernel::Avx512.available();
+    assert_eq!(runs.len(), if avx512 { 3 } else { 2 }, "{}", o.stdout);
+    for (r, threads) in runs.iter().zip([1, 2, 2]) {
         assert_eq!(r["threads"], threads);
         positive(&r["wall_s"], "wall_s");
         positive(&r["samples_per_s"], "samples_per_s");
         assert_eq!(r["samples"], 4);
+    }
+    let best = wearwork::dynamics::LaneKernel::best().name();
+    assert_eq!(runs[0]["lanes"], best);
+    assert_eq!(runs[1]["lanes"], best);
+    if avx512 {
+        assert_eq!(runs[2]["lanes"], "AVX2 (2×4 lanes)");
+    } else {
+        eprintln!("SKIPPED: bench's AVX2-only run needs a processor with AVX-512");
     }
     positive(&b["parallel_efficiency"], "parallel_efficiency");
     positive(&b["peak_rss_mb"], "peak_rss_mb");
