@@ -65,6 +65,15 @@ fn sorted(v: impl Iterator<Item = f64>) -> Vec<f64> {
     v
 }
 
+/// The pairs (a_i, b_i) of the samples finite at both steps, in sample order.
+fn pairs(a: &[f64], b: &[f64]) -> Vec<(f64, f64)> {
+    a.iter()
+        .zip(b)
+        .filter(|(x, y)| x.is_finite() && y.is_finite())
+        .map(|(&x, &y)| (x, y))
+        .collect()
+}
+
 /// Relative shifts (a − b)/b of every statistic of [`STATS`] on the pairs `ok`.
 fn shifts(ok: &[(f64, f64)]) -> [f64; 4] {
     let sa = sorted(ok.iter().map(|p| p.0));
@@ -145,12 +154,7 @@ fn ensemble_wbar_within_half_a_percent_of_dt_over_4() {
                 c.extend(wbar(&scaled(1.0 - 1e-5)));
             }
         }
-        let ok: Vec<(f64, f64)> = a
-            .iter()
-            .zip(&b)
-            .filter(|(x, y)| x.is_finite() && y.is_finite())
-            .map(|(&x, &y)| (x, y))
-            .collect();
+        let ok = pairs(&a, &b);
         assert!(
             ok.len() as u64 >= samples * 99 / 100,
             "{} diverged",
@@ -168,13 +172,7 @@ fn ensemble_wbar_within_half_a_percent_of_dt_over_4() {
             100.0 * quantile(&pair, 0.9)
         );
         if floor {
-            let fl: Vec<(f64, f64)> = c
-                .iter()
-                .zip(&a)
-                .filter(|(x, y)| x.is_finite() && y.is_finite())
-                .map(|(&x, &y)| (x, y))
-                .collect();
-            let f = shifts(&fl);
+            let f = shifts(&pairs(&c, &a));
             eprintln!(
                 "  floor, dt (1 − 1e-5) against dt: mean {:+.2} %, q05 {:+.2} %, q50 {:+.2} %, q95 {:+.2} %",
                 100.0 * f[0],
