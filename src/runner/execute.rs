@@ -373,6 +373,8 @@ pub fn run_with(
             started = 1;
         }
         let mut done = 0;
+        let mut complete = vec![false; n_cases];
+        let mut next_finish = 0;
         while done < n_cases {
             let Ok(msg) = rx.recv() else { break };
             let k = match &msg {
@@ -403,6 +405,7 @@ pub fn run_with(
                     }
                 }
                 Delivery::Lost(k) => {
+                    // the scope panics once this loop ends; no later file is finished
                     done += 1;
                     drop(journals[k].take());
                     stop.store(true, std::sync::atomic::Ordering::Relaxed);
@@ -410,30 +413,36 @@ pub fn run_with(
                 Delivery::Done(k) => {
                     done += 1;
                     drop(journals[k].take());
+                    complete[k] = true;
                     if started > k + 1 {
                         bar.set_message(cases[k + 1].id.case.clone());
                     }
-                    if fatal.is_some() || interrupted(opts) {
-                        // every finished sample is in the journal; the file stays
-                        // unfinished
-                        continue;
+                    // the cases' files are finished in case order (a short case may end
+                    // before a long one before it)
+                    while next_finish < n_cases && complete[next_finish] {
+                        let j = next_finish;
+                        next_finish += 1;
+                        if fatal.is_some() || interrupted(opts) {
+                            // every finished sample is in the journal; the file stays
+                            // unfinished
+                            continue;
+                        }
+                        let mut finished: Vec<Row> =
+                            rows[j].take().unwrap_or_default().into_values().collect();
+                        if let Err(e) = files[j].finish(&cases[j].id, &finished) {
+                            fatal = Some(e.into());
+                            stop.store(true, std::sync::atomic::Ordering::Relaxed);
+                            continue;
+                        }
+                        // the text of the rows is on disk now; the statistics do not read it
+                        for r in &mut finished {
+                            r.line = String::new();
+                        }
+                        let id = &cases[j].id;
+                        stats.push(
+                            scope.spawn(move || pool.install(|| analyse_case(id, &finished))),
+                        );
                     }
-                    let mut finished: Vec<Row> =
-                        rows[k].take().unwrap_or_default().into_values().collect();
-                    if let Err(e) = files[k].finish(&cases[k].id, &finished) {
-                        fatal = Some(e.into());
-                        stop.store(true, std::sync::atomic::Ordering::Relaxed);
-                        continue;
-                    }
-                    // the text of the rows is on disk now; the statistics do not read it
-                    for r in &mut finished {
-                        r.line = String::new();
-                    }
-                    let id = &cases[k].id;
-                    stats.push((
-                        k,
-                        scope.spawn(move || pool.install(|| analyse_case(id, &finished))),
-                    ));
                 }
             }
         }
@@ -442,11 +451,9 @@ pub fn run_with(
         // every case collected in case order
         let t_stats = std::time::Instant::now();
         let cpu_stats = process_cpu_seconds();
-        // (a short case may finish before a long one before it)
-        stats.sort_by_key(|(k, _)| *k);
         let stats: Vec<_> = stats
             .into_iter()
-            .map(|(_, h)| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+            .map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
             .collect();
         (stats, t_stats, cpu_stats)
     });

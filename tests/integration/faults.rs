@@ -170,8 +170,8 @@ fn assert_all_samples_once(csv: &Path, n: u64) {
     );
 }
 
-/// SIGKILL after 0, 1, 5, 12 (the last row of case c1, before its sorted rewrite) and 19
-/// rows, inside the sorted rewrite of c1's samples.csv, inside the write of summary.json
+/// SIGKILL after 0, 1, 5, 12 (with the cases in sequence the last row of case c1, before
+/// its sorted rewrite; c2 may have begun) and 19 rows, inside the sorted rewrite of c1's samples.csv, inside the write of summary.json
 /// and inside the write of index.html; each time `--resume` completes the run with the
 /// files of an uninterrupted run, computing exactly the missing samples.
 #[test]
@@ -201,23 +201,47 @@ fn sigkill_at_several_points_then_resume() {
         assert_all_samples_once(&Path::new(&reference).join(case).join("samples.csv"), n);
     }
 
-    // (point, rows on disk after the kill, whether a plain rerun must be refused, the
-    // temporary file left half written: FOLDER/.NAME. is the start of its unique name)
-    let points: [(&str, u64, bool, Option<&str>); 10] = [
-        ("append:0", 0, true, None),
-        ("append:1", 1, true, None),
-        ("append:5", 5, true, None),
-        ("append:12", 12, true, None),
-        ("append:19", 19, true, None),
+    // (point, rows on disk after the kill (at least, at most), whether a plain rerun must
+    // be refused, the temporary file left half written: FOLDER/.NAME. is the start of its
+    // unique name)
+    type Point<'a> = (&'a str, (u64, u64), bool, Option<&'a str>);
+    let points: [Point; 10] = [
+        ("append:0", (0, 0), true, None),
+        ("append:1", (1, 1), true, None),
+        ("append:5", (5, 5), true, None),
+        ("append:12", (12, 12), true, None),
+        ("append:19", (19, 19), true, None),
         // c1's journal being created: nothing saved yet
-        ("write:samples.csv:1", 0, false, Some("c1/.samples.csv.")),
-        // c1 done, its sorted rewrite half written
-        ("write:samples.csv:3", 12, true, Some("c1/.samples.csv.")),
-        ("write:samples.csv:4", 24, false, Some("c2/.samples.csv.")),
-        ("write:summary.json", 24, false, Some(".summary.json.")),
-        ("write:index.html", 24, false, Some(".index.html.")),
+        (
+            "write:samples.csv:1",
+            (0, 0),
+            false,
+            Some("c1/.samples.csv."),
+        ),
+        // c1 done, its sorted rewrite half written (the files are finished in case
+        // order): its 12 rows, and whatever of c2 was journalled already (c2 starts on a
+        // worker that would wait for c1's last batch)
+        (
+            "write:samples.csv:3",
+            (12, 24),
+            true,
+            Some("c1/.samples.csv."),
+        ),
+        (
+            "write:samples.csv:4",
+            (24, 24),
+            false,
+            Some("c2/.samples.csv."),
+        ),
+        (
+            "write:summary.json",
+            (24, 24),
+            false,
+            Some(".summary.json."),
+        ),
+        ("write:index.html", (24, 24), false, Some(".index.html.")),
     ];
-    for (k, (point, rows_saved, refused, tmp)) in points.into_iter().enumerate() {
+    for (k, (point, (least, most), refused, tmp)) in points.into_iter().enumerate() {
         let dir = t.at(&format!("killed-{k}"));
         let a = args(&dir);
         let a: Vec<&str> = a.iter().map(|s| s.as_str()).collect();
@@ -231,11 +255,14 @@ fn sigkill_at_several_points_then_resume() {
                 0
             }
         };
-        assert_eq!(
-            rows("c1") + rows("c2"),
-            rows_saved,
-            "rows on disk after a kill at {point}"
+        let rows_saved = rows("c1") + rows("c2");
+        assert!(
+            (least..=most).contains(&rows_saved),
+            "{rows_saved} rows on disk after a kill at {point}, not {least}..={most}"
         );
+        if point == "write:samples.csv:3" {
+            assert_eq!(rows("c1"), n, "c1's rows after a kill in its rewrite");
+        }
         let summary_written = d.join("summary.json").exists();
         assert_eq!(
             summary_written,
