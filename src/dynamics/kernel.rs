@@ -349,10 +349,10 @@ pub fn simulate_batch_history(
     hists: &mut [VecHistory],
 ) -> Vec<Result<Run, SimError>> {
     let kernels = [LaneKernel::Sse2, LaneKernel::Avx2, LaneKernel::Avx512];
-    let available = || kernels.into_iter().filter(|k| k.allowed());
-    let kernel = available()
+    let allowed = || kernels.into_iter().filter(|k| k.allowed());
+    let kernel = allowed()
         .find(|k| k.width() >= ps.len())
-        .or_else(|| available().next_back())
+        .or_else(|| allowed().next_back())
         .unwrap_or(LaneKernel::Scalar);
     simulate_batch_history_on(kernel, ps, hists)
 }

@@ -103,7 +103,6 @@ pub fn sample_rows(pc: &PreparedCase, indices: &[u64]) -> Vec<Row> {
         .collect()
 }
 
-/// A case ready to compute: its files, its rows so far (by index), and what is missing.
 /// What a case's simulation sends the run's writer: a row of case k; that case k has
 /// sent every row; or that its simulation panicked.
 enum Delivery {
@@ -127,6 +126,7 @@ impl Drop for Finished {
     }
 }
 
+/// A case ready to compute: its files, its rows so far (by index), and what is missing.
 struct CaseState {
     file: CaseFile,
     /// By index; only the rows that exist (a slot per planned sample would cost a shard of
@@ -319,7 +319,8 @@ pub fn run_with(
     // worker that would wait for the other's last batch of a case starts the next case
     // instead. Each finished case's statistics run on the pool while the later cases
     // simulate (the same statistics whenever they run). Rows are journalled as they come,
-    // each in its case's file; a case's file is finished when its last row is in.
+    // each in its case's file; a case's file is finished when its last row is in and every
+    // case before it is finished.
     let n_cases = cases.len();
     let mut files = Vec::with_capacity(n_cases);
     let mut rows = Vec::with_capacity(n_cases);
