@@ -219,8 +219,9 @@ pub fn run_with(
             threads,
             message: e.to_string(),
         })?;
-    // checked again: the folder may have changed since `prepare` validated the study
-    let templates = study.templates_folder()?;
+    // read (and checked) again: the folder may have changed since `prepare` validated
+    // the study; these bytes are the ones copied into the run folder
+    let own_template = study.report_template()?;
 
     // one run at a time in a folder: an existing folder is locked before its saved work
     // is looked at, a new one as soon as it exists
@@ -281,15 +282,17 @@ pub fn run_with(
     // known to be this study's
     write_atomic(&out.join(store::STUDY_AS_RUN), as_run.text.as_bytes())?;
     write_atomic(&out.join(store::STUDY_ORIGINAL), study.text.as_bytes())?;
-    // a study's own report template, copied so that `report DIR` finds it
+    // a study's own report template, copied so that `report DIR` finds it (and uses it
+    // only because the study as run names it)
     let mut template = None;
-    if let Some(folder) = &templates {
-        let src = folder.join("report.html");
-        let text = fs::read(&src).map_err(io("cannot read the study's report template", &src))?;
-        let dst = out.join("templates");
+    if let Some(own) = own_template {
+        let dst = out.join(crate::study::template::TEMPLATES_DIR);
         fs::create_dir_all(&dst).map_err(io("cannot create", &dst))?;
-        write_atomic(&dst.join("report.html"), &text)?;
-        template = Some(String::from_utf8_lossy(&text).into_owned());
+        write_atomic(
+            &dst.join(crate::study::template::TEMPLATE_FILE),
+            own.text.as_bytes(),
+        )?;
+        template = Some(own.text);
     }
 
     // a long run says how long before it starts

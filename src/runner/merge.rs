@@ -500,6 +500,10 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunResult, RunError> {
         return Err(RunError::Merge("merge: no shard folders given".into()));
     };
     let dirs = &shards;
+    // the study's own report template, only when the study names one (read like
+    // `report DIR` reads it: a regular file inside the first shard's folder), before
+    // anything is written
+    let template = store::run_template(&dirs[0], &loaded)?;
     fs::create_dir_all(out).map_err(io("cannot create output folder", out))?;
     let _lock = RunLock::acquire(out)?;
     store::remove_stale_temporaries(out)?;
@@ -599,18 +603,14 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunResult, RunError> {
         }
     }
     let basis = study_basis(&loaded)?;
-    let template = {
-        let t = dirs[0].join("templates").join("report.html");
-        match fs::read(&t) {
-            Ok(bytes) => {
-                let dst = out.join("templates");
-                fs::create_dir_all(&dst).map_err(io("cannot create", &dst))?;
-                write_atomic(&dst.join("report.html"), &bytes)?;
-                Some(String::from_utf8_lossy(&bytes).into_owned())
-            }
-            Err(_) => None,
-        }
-    };
+    if let Some(text) = &template {
+        let dst = out.join(crate::study::template::TEMPLATES_DIR);
+        fs::create_dir_all(&dst).map_err(io("cannot create", &dst))?;
+        write_atomic(
+            &dst.join(crate::study::template::TEMPLATE_FILE),
+            text.as_bytes(),
+        )?;
+    }
     let original =
         fs::read_to_string(out.join(store::STUDY_ORIGINAL)).unwrap_or_else(|_| loaded.text.clone());
     Ok(RunResult {

@@ -12,6 +12,7 @@ pub mod plausible;
 pub mod schema;
 pub mod shape;
 pub mod signoff;
+pub mod template;
 
 mod tree;
 mod validate;
@@ -257,7 +258,7 @@ impl LoadedStudy {
         if !diags.is_empty() {
             return Err(self.invalid(diags));
         }
-        self.templates_folder()?;
+        self.report_template()?;
         diags.extend(
             calibration::validate(&self.study)
                 .into_iter()
@@ -323,10 +324,12 @@ impl LoadedStudy {
         }
     }
 
-    /// The study's own report template folder (`report.templates`, checked by
-    /// [`validate`](Self::validate)): resolved against the study file's folder, inside it
-    /// even through symbolic links, and holding a `report.html`. None when not given.
-    pub fn templates_folder(&self) -> Result<Option<std::path::PathBuf>, StudyError> {
+    /// The study's own report template (`report.templates`, checked by
+    /// [`validate`](Self::validate)), read: the folder resolved against the study file's
+    /// folder, its `report.html` read by [`template::read_inside`] (canonicalised and
+    /// inside the study's folder even through symbolic links, a regular file, bounded,
+    /// UTF-8, no element a page's policy cannot make inert). None when not given.
+    pub fn report_template(&self) -> Result<Option<template::OwnTemplate>, StudyError> {
         let Some(t) = &self.study.report.templates else {
             return Ok(None);
         };
@@ -360,10 +363,20 @@ impl LoadedStudy {
                 "a folder inside the study's own folder (not a link out of it)",
             ));
         }
-        if !resolved.join("report.html").is_file() {
-            return Err(fail(format!("`{t}` holds no report.html"), expected));
+        let file = folder.join(template::TEMPLATE_FILE);
+        if !resolved.is_dir() {
+            return Err(fail(format!("`{t}` is not a folder"), expected));
         }
-        Ok(Some(folder))
+        let text = template::read_inside(&file, base, "the study's folder").map_err(|m| {
+            fail(
+                m,
+                "a regular file report.html (UTF-8, at most 1 MiB) inside the study's own folder",
+            )
+        })?;
+        Ok(Some(template::OwnTemplate {
+            named: format!("{}/{}", t.trim_end_matches('/'), template::TEMPLATE_FILE),
+            text,
+        }))
     }
 
     /// Resolve a case by name, with extra overrides from the command line

@@ -21,10 +21,36 @@ pub struct SavedRun {
     pub summary: Summary,
     /// DIR/provenance.json (None when the file is missing or unreadable).
     pub provenance: Option<Provenance>,
-    /// The study's own report template (DIR/templates/report.html), if it has one.
+    /// The study's own report template (DIR/templates/report.html), when the study as run
+    /// names one ([`run_template`]).
     pub template: Option<String>,
     /// Every case of the summary, in its order.
     pub cases: Vec<SavedCase>,
+}
+
+/// The study's own report template kept in run folder `dir` (`templates/report.html`),
+/// read only when the study as run names one (`report.templates`): a copy in the folder of
+/// a study that names none is never used (it would put a page nobody chose under the
+/// study's name). Read like the study's file ([`study::template::read_inside`]): a regular
+/// file inside the folder, bounded, UTF-8, no element the page's policy cannot make inert;
+/// a missing or refused copy is exit 2.
+pub fn run_template(dir: &Path, study: &LoadedStudy) -> Result<Option<String>, StoreError> {
+    let Some(named) = &study.study.report.templates else {
+        return Ok(None);
+    };
+    let file = dir
+        .join(study::template::TEMPLATES_DIR)
+        .join(study::template::TEMPLATE_FILE);
+    study::template::read_inside(&file, dir, "the run folder")
+        .map(Some)
+        .map_err(|m| {
+            StoreError::NotARun(format!(
+                "the study of {} names its own report template (report.templates: {named}), kept in the folder as {}/{}: {m}",
+                dir.display(),
+                study::template::TEMPLATES_DIR,
+                study::template::TEMPLATE_FILE
+            ))
+        })
 }
 
 /// One case's saved samples.
@@ -107,12 +133,7 @@ pub fn load_run(dir: &Path) -> Result<SavedRun, StoreError> {
         )));
     }
     let provenance = read_json(&dir.join("provenance.json"), "provenance").ok();
-    let custom = dir.join("templates").join("report.html");
-    let template = if custom.exists() {
-        Some(fs::read_to_string(&custom).map_err(io("cannot read", &custom))?)
-    } else {
-        None
-    };
+    let template = run_template(dir, &loaded)?;
     let cases = summary
         .cases
         .iter()

@@ -30,7 +30,7 @@ pub use files::{
     CaseSummary, Invocation, Provenance, ShardProvenance, Summary, SweepAxis, SweepPoint,
     SweepSummary, WbarStats, utc_now, utc_string,
 };
-pub use folder::{SavedCase, SavedRun, load_run};
+pub use folder::{SavedCase, SavedRun, load_run, run_template};
 
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
