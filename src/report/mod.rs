@@ -4,10 +4,12 @@
 //! `wearwork report DIR` loads the result of a saved folder
 //! ([`crate::runner::open`]) and calls the same function.
 //!
-//! Pieces: [`figures`] (plotters SVG → String), [`markdown`] (narrative text, no raw HTML),
-//! [`provenance`], and minijinja templates (`templates/`, embedded in the binary; a study
-//! may name its own folder with `report.templates`, copied into the run folder at run time
-//! and carried in the result).
+//! Pieces: [`figures`] (plotters SVG → String), [`markdown`] (narrative text: no raw HTML,
+//! no image, links by an allow-list), [`provenance`], [`page`] (the start of every page,
+//! with its Content-Security-Policy), and minijinja templates (`templates/`, embedded in
+//! the binary; a study may name its own folder with `report.templates`, copied into the
+//! run folder at run time and carried in the result; its page says it is not the standard
+//! one, and the policy stays).
 
 mod case;
 pub mod compare;
@@ -15,6 +17,7 @@ mod drift;
 pub mod figures;
 mod format;
 pub mod markdown;
+pub mod page;
 pub mod provenance;
 mod score;
 pub mod signoff;
@@ -69,20 +72,56 @@ pub fn render_for_print(
     record: Option<&signoff::Record>,
     paper: Option<crate::study::signoff::Paper>,
 ) -> Result<String, ReportError> {
-    let template = r.template.as_deref().unwrap_or(REPORT_TEMPLATE);
     let mut ctx = context(r);
     ctx.title_page = signoff::title_page(r, &ctx.cases, &ctx.title, record);
     if let Some(p) = paper {
         ctx.print.paper = p.css().to_string();
     }
-    render_template("report template", "report.html", template, &ctx)
+    match own_template(r) {
+        None => render_template("report template", "report.html", REPORT_TEMPLATE, &ctx),
+        Some((named, text)) => {
+            let what = format!("the study's own report template {named}");
+            let body = render_body(&what, "report.html", text, &ctx)?;
+            let sha = crate::runner::store::sha256_hex(text.as_bytes());
+            page::own(&named, &sha, &body)
+        }
+    }
+}
+
+/// The study's own template of a run, as the study names it (`<report.templates>/report.html`)
+/// and its text: only when the study as run names one (the run folder's loader reads a
+/// copy only then; a result that carries a template its study does not name renders with
+/// the standard one).
+fn own_template(r: &RunResult) -> Option<(String, &str)> {
+    let folder = r.study.study.report.templates.as_deref()?;
+    let text = r.template.as_deref()?;
+    Some((
+        format!(
+            "{}/{}",
+            folder.trim_end_matches('/'),
+            crate::study::template::TEMPLATE_FILE
+        ),
+        text,
+    ))
+}
+
+/// A page of one of wearwork's own templates: the page's start ([`page::start`]: doctype,
+/// head, charset, Content-Security-Policy) and the template rendered by [`render_body`].
+/// `what` names the template in an error ("report template: …"), `name` is its file name
+/// (in minijinja's messages).
+pub fn render_template(
+    what: &str,
+    name: &str,
+    template: &str,
+    ctx: &impl Serialize,
+) -> Result<String, ReportError> {
+    Ok(page::standard(&render_body(what, name, template, ctx)?))
 }
 
 /// Render a minijinja template with the setup every page of wearwork uses: undefined
 /// values are errors (a misspelt field never renders as empty text), and every value is
-/// HTML-escaped. `what` names the template in an error ("report template: …"), `name` is
-/// its file name (in minijinja's messages).
-pub fn render_template(
+/// HTML-escaped.
+fn render_body(
     what: &str,
     name: &str,
     template: &str,
