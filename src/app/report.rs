@@ -5,7 +5,7 @@
 //! folder) in a temporary folder, printed by the browser with its own header and footer
 //! turned off (they would print a temporary path and the time; the report's print
 //! stylesheet puts the document's identity and the page number on every page instead).
-//! The browser gets a fresh profile and no network, in its own process group, and is
+//! The browser gets a fresh profile and no network ([`OFFLINE`]), in its own process group, and is
 //! stopped after `--timeout` seconds (default 60): a browser that hangs is an error,
 //! never a hang. With `--pdf` the run folder is not written (a signed report stays as
 //! signed).
@@ -78,7 +78,34 @@ fn on_path(name: &str) -> Option<PathBuf> {
         .find(|p| p.is_file())
 }
 
-/// Print `html` to `pdf` with `browser` within `limit`; the PDF's page count.
+/// The browser's network turned off (docs/STUDY.md "Printing and sharing"): every host
+/// name and address maps to nothing (`--host-resolver-rules`, which Chromium applies to IP
+/// literals too), and every request goes to a proxy on the loopback discard port, where
+/// nothing listens, loopback addresses included (Chromium would otherwise bypass a proxy
+/// for them) — either alone keeps a page's requests in; and the browser's own traffic
+/// (updates, sync, metrics, safe browsing, domain reliability, pings, QUIC) is off. The
+/// page's own Content-Security-Policy refuses every load besides.
+/// `tests/integration/inert.rs` prints a page without the policy that refers to a local
+/// server in every way a page can load something, and the server sees no connection.
+pub const OFFLINE: [&str; 14] = [
+    "--host-resolver-rules=MAP * ~NOTFOUND",
+    "--proxy-server=127.0.0.1:9",
+    "--proxy-bypass-list=<-loopback>",
+    "--disable-quic",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--disable-domain-reliability",
+    "--disable-client-side-phishing-detection",
+    "--safebrowsing-disable-auto-update",
+    "--disable-default-apps",
+    "--metrics-recording-only",
+    "--no-pings",
+    "--disable-breakpad",
+];
+
+/// Print `html` to `pdf` with `browser` within `limit`, the network off ([`OFFLINE`]);
+/// the PDF's page count.
 pub fn print_pdf(
     browser: &Path,
     html: &str,
@@ -109,27 +136,24 @@ pub fn print_pdf(
         source,
     })?;
     let mut cmd = Command::new(browser);
-    cmd.args([
-        "--headless",
-        "--no-sandbox",
-        "--disable-gpu",
-        "--disable-quic",
-        "--no-first-run",
-        "--disable-background-networking",
-        "--disable-component-update",
-        "--disable-sync",
-        "--disable-extensions",
-        "--no-pdf-header-footer",
-    ])
-    .arg(format!(
-        "--user-data-dir={}",
-        tmp.path().join("profile").display()
-    ))
-    .arg(format!("--print-to-pdf={}", printed.display()))
-    .arg(file_url(&page))
-    .stdin(Stdio::null())
-    .stdout(Stdio::from(log))
-    .stderr(Stdio::from(log_err));
+    cmd.args(OFFLINE)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--no-first-run",
+            "--disable-extensions",
+            "--no-pdf-header-footer",
+        ])
+        .arg(format!(
+            "--user-data-dir={}",
+            tmp.path().join("profile").display()
+        ))
+        .arg(format!("--print-to-pdf={}", printed.display()))
+        .arg(file_url(&page))
+        .stdin(Stdio::null())
+        .stdout(Stdio::from(log))
+        .stderr(Stdio::from(log_err));
     #[cfg(unix)]
     {
         use std::os::unix::process::CommandExt;
