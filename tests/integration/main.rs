@@ -12,6 +12,7 @@ mod ensemble;
 mod expect;
 mod faults;
 mod fuzz;
+mod inert;
 mod interrupt;
 mod layers;
 mod physics;
