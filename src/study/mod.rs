@@ -367,6 +367,9 @@ impl LoadedStudy {
         if !resolved.is_dir() {
             return Err(fail(format!("`{t}` is not a folder"), expected));
         }
+        if std::fs::symlink_metadata(resolved.join(template::TEMPLATE_FILE)).is_err() {
+            return Err(fail(format!("`{t}` holds no report.html"), expected));
+        }
         let text = template::read_inside(&file, base, "the study's folder").map_err(|m| {
             fail(
                 m,

@@ -576,7 +576,8 @@ pub struct Case {
 #[serde(deny_unknown_fields)]
 pub struct ReportSettings {
     /// A folder with a `report.html` minijinja template replacing the embedded one,
-    /// relative to the study file and inside its folder (no absolute path, no `..`).
+    /// relative to the study file and inside its folder (no absolute path, no `..`; the
+    /// file itself a regular file inside the folder: [`crate::study::template`]).
     #[serde(default)]
     pub templates: Option<String>,
 }
