@@ -80,10 +80,14 @@ enum Command {
     /// person one role; a folder whose files changed since the last signature is refused
     /// (exit 2, naming the files).
     Sign(SignArgs),
-    /// Check a signed run folder against its last signature, file by file (ok, changed,
-    /// missing, extra), and its report against the one rendered again from the folder:
-    /// exit 0 when everything matches, 1 otherwise.
+    /// Check a signed run folder: the record's chain of signatures and its seal, the
+    /// files against the last signature, file by file (ok, changed, missing, extra), the
+    /// report against its signed hash and rendered again (--hash-only: the hash only), the
+    /// keys (--trust): exit 0 when everything matches, 1 otherwise.
     Verify(VerifyArgs),
+    /// Make an Ed25519 key pair for `sign --key`: the private key in --out FILE (mode
+    /// 0600), the public key in FILE.pub (for `verify --trust`); never replaces a file.
+    Keygen(KeygenArgs),
 }
 
 /// The command, with the shared flags handed to it.
@@ -104,6 +108,7 @@ fn dispatch(cli: Cli, out: &mut impl std::io::Write) -> Result<ExitCode, AppErro
         Some(Command::Init(a)) => app::init::execute(&InitArgs { shared, ..a }, out),
         Some(Command::Sign(a)) => app::sign::execute_sign(&SignArgs { shared, ..a }, out),
         Some(Command::Verify(a)) => app::sign::execute_verify(&VerifyArgs { shared, ..a }, out),
+        Some(Command::Keygen(_)) => app::sign::key::execute_keygen(&KeygenArgs { shared }, out),
     }
 }
 

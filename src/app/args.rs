@@ -20,7 +20,8 @@ pub struct Shared {
     pub threads: Option<usize>,
     /// Output folder (run: reports/<study name>/, a shard: …/shard-I-of-N/; regress:
     /// reports/<study name>-regress/; calibrate: reports/<study name>-calibration/;
-    /// merge: required); init: the study file to write (default study.yaml).
+    /// merge: required); init: the study file to write (default study.yaml); keygen: the
+    /// private key file to write (required).
     #[arg(long, global = true, value_name = "PATH")]
     pub out: Option<PathBuf>,
     /// NAME=VALUE (run, simulate): a random variable (f Hz, beta °, mu, x m, y m, g m,
@@ -371,6 +372,10 @@ pub struct SignArgs {
     /// A comment recorded with the signature and shown in the approval table.
     #[arg(long, value_name = "TEXT", default_value = "")]
     pub comment: String,
+    /// An Ed25519 private key (PKCS#8 PEM, as `wearwork keygen` writes): the signature is
+    /// also signed with it, and records the public key and its fingerprint.
+    #[arg(long, value_name = "FILE")]
+    pub key: Option<PathBuf>,
     /// The shared flags, copied in by the dispatch.
     #[arg(skip)]
     pub shared: Shared,
@@ -381,7 +386,27 @@ pub struct SignArgs {
 pub struct VerifyArgs {
     /// A signed run folder.
     pub dir: PathBuf,
+    /// Check the report by its recorded hash only, without rendering it again (for a
+    /// report rendered by another build of wearwork; said in the output).
+    #[arg(long)]
+    pub hash_only: bool,
+    /// A public key (PEM, or 64 hex digits) every signature must be signed with one of;
+    /// repeatable.
+    #[arg(long, value_name = "PUBKEY")]
+    pub trust: Vec<PathBuf>,
+    /// Require every role of the study's signoff block to have signed.
+    #[arg(long)]
+    pub complete: bool,
     /// The shared flags, copied in by the dispatch.
+    #[arg(skip)]
+    pub shared: Shared,
+}
+
+/// `keygen`: a new Ed25519 key pair for `sign --key` (the private key in `--out FILE`,
+/// the public key in FILE.pub).
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct KeygenArgs {
+    /// The shared flags, copied in by the dispatch (`--out FILE`).
     #[arg(skip)]
     pub shared: Shared,
 }

@@ -37,15 +37,18 @@ pub fn load(path: &Option<PathBuf>) -> Result<LoadedStudy, StudyError> {
 
 /// Render a run's report and save it as `DIR/index.html` (atomically); its path. A
 /// folder signed with `wearwork sign` gets its signatures in the approval table
-/// (`DIR/signoff.json`, [`sign::read_record`]).
+/// (`DIR/signoff.json`, [`sign::read_record`]), and its report is written only when it is
+/// the report signed last, byte for byte ([`sign::check_report_may_be_written`]: exit 2
+/// otherwise, nothing written).
 pub fn save_report(r: &crate::runner::RunResult) -> Result<PathBuf, AppError> {
     let record = sign::read_record(&r.out)?;
     let html = crate::report::render_signed(r, record.as_ref())?;
+    if let Some(rec) = &record {
+        // a signed report is replaced only by itself
+        sign::check_report_may_be_written(&r.out, rec, &html)?;
+    }
     let out = r.out.join("index.html");
     crate::runner::store::write_atomic(&out, html.as_bytes())?;
-    if let Some(rec) = &record {
-        sign::warn_if_report_differs(rec, &html);
-    }
     Ok(out)
 }
 

@@ -6,16 +6,23 @@
 //!
 //! The signatures come from the run folder's `signoff.json` ([`Record`], written by
 //! `wearwork sign`, read by the app layer and handed to [`super::render_signed`]): the
-//! report stays a pure function of what it is given. What `signoff.json` holds and which
-//! files its manifest covers is documented on [`Record`] and in README "Signing a report".
+//! report stays a pure function of what it is given. The approval table shows each
+//! signature's name, function, time, comment, manifest hash and key fingerprint, and
+//! nothing that is set after the report is rendered (the report's own hash, the key's
+//! signature, the seal), so a signature can hold the hash of the report that displays
+//! it. What `signoff.json` holds is documented on [`Record`] and in docs/SIGNOFF.md.
 
 use crate::runner::RunResult;
+use crate::runner::store::sha256_hex;
 use crate::study::signoff::Signoff;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
-/// The format of `signoff.json` (its `format` key).
-pub const RECORD_FORMAT: u32 = 1;
+/// The format of `signoff.json` (its `format` key). Format 2 (this program) puts the
+/// report's hash and program inside each signature and closes the record with a seal;
+/// format 1 records (earlier programs) had the report outside the chain and no seal, and
+/// are refused with a message that says so.
+pub const RECORD_FORMAT: u32 = 2;
 
 /// The file name of the signature record in a run folder.
 pub const RECORD_FILE: &str = "signoff.json";
@@ -24,21 +31,22 @@ pub const RECORD_FILE: &str = "signoff.json";
 /// shown on the title page).
 pub const COVERED: &str = "every file of the run folder (sub-folders included) but signoff.json itself, the report index.html (re-rendered after each signature, so checked by its own hash and by rendering it again) and the run lock .wearwork.lock";
 
-/// `DIR/signoff.json`: the signatures of a run folder, oldest first, and the hash of the
-/// report as last rendered with them.
+/// `DIR/signoff.json`: the signatures of a run folder, oldest first, and the seal that
+/// closes them (docs/SIGNOFF.md).
 ///
 /// Each signature carries a manifest: the SHA-256 of every file of the folder that the
 /// report is made from ([`COVERED`]: the study as run and as given, every case's
 /// samples.csv and run.json, summary.json, provenance.json, columns.json, a study's own
-/// template, …). The report is not in the manifest, because it changes with every
-/// signature (its approval table); `report` records its hash after the last rendering,
-/// and `wearwork verify` both compares that hash and renders the report again from the
-/// folder and this record, byte for byte. `previous_sha256` chains each signature to the
-/// one before it, so that a signature removed or edited by hand is seen.
+/// template, …), and the SHA-256 of the report rendered with it in the approval table
+/// (the report does not show that hash, so it can be inside the signature it displays).
+/// `previous_sha256` chains each signature to the one before it (the first to the
+/// record's header: format, document, revision, study hash, what is covered), and the
+/// [`Seal`] hashes the count of signatures and the last one, so that removing, adding or
+/// editing any signature — the last one included — is seen. A signature made with a key
+/// (`sign --key`) carries the public key and an Ed25519 signature of its fields.
 ///
-/// This is integrity against accidental change and a record of intent, not a
-/// cryptographic identity of the signer: anyone who can write the folder can write a
-/// signature.
+/// Without a key this is integrity against accidental and naive change, not identity:
+/// anyone who can write the folder and recomputes every hash can write a record.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Record {
@@ -54,9 +62,8 @@ pub struct Record {
     pub covered: String,
     /// The signatures, in the order they were made.
     pub signatures: Vec<Signature>,
-    /// The report as rendered after the last signature (None before the first rendering).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub report: Option<ReportHash>,
+    /// The hash that closes the record ([`Record::seal_now`]).
+    pub seal: Seal,
 }
 
 /// One signature.
@@ -70,27 +77,33 @@ pub struct Signature {
     /// Who signed (`--name`).
     pub name: String,
     /// The role's function, from the block.
-    #[serde(default)]
     pub function: String,
     /// When, UTC, ISO 8601 (`2026-12-15T05:30:00Z`).
     pub time_utc: String,
     /// The signer's comment (`--comment`; may be empty).
-    #[serde(default)]
     pub comment: String,
-    /// The program that recorded it (`wearwork 0.1.0, git abc1234 (clean)`).
+    /// The program that recorded it and rendered its report
+    /// (`wearwork 0.1.0, git abc1234 (clean)`).
     pub program: String,
     /// Relative path (with `/`) → SHA-256 (hex) of every covered file at signing.
     pub manifest: BTreeMap<String, String>,
     /// SHA-256 of the manifest written as `sha256sum` lines (`HASH  PATH\n`, paths
     /// sorted): [`manifest_text`].
     pub manifest_sha256: String,
-    /// SHA-256 of the previous signature's JSON (compact, as serde writes it); None for
-    /// the first.
-    #[serde(default)]
-    pub previous_sha256: Option<String>,
+    /// SHA-256 of the previous signature ([`Signature::sha256`]); for the first, of the
+    /// record's header ([`Record::header_sha256`]).
+    pub previous_sha256: String,
+    /// The report as rendered with this signature in its approval table.
+    pub report: ReportHash,
+    /// The public key that signed (`sign --key`), if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub key: Option<PublicKey>,
+    /// The Ed25519 signature (hex, 64 bytes) of [`Signature::signed_bytes`] by that key.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub key_signature: Option<String>,
 }
 
-/// The report as last rendered.
+/// The report as rendered with a signature.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ReportHash {
@@ -98,9 +111,114 @@ pub struct ReportHash {
     pub file: String,
     /// Its SHA-256.
     pub sha256: String,
-    /// The program that rendered it (a report rendered by another build may differ in
-    /// its provenance table).
+    /// The program that rendered it (only that build renders the same bytes again).
     pub program: String,
+}
+
+/// The public key of a keyed signature.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PublicKey {
+    /// `ed25519`.
+    pub algorithm: String,
+    /// The 32-byte public key, hex.
+    pub public_key: String,
+    /// SHA-256 (hex) of the 32 key bytes: the key's fingerprint.
+    pub fingerprint: String,
+}
+
+/// The hash that closes a record: over its header, the number of signatures and the
+/// last signature (which chains to every one before it).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Seal {
+    /// How many signatures the record holds.
+    pub signatures: usize,
+    /// SHA-256 of the last signature ([`Signature::sha256`]).
+    pub last_sha256: String,
+    /// SHA-256 of [`Record::seal_text`].
+    pub sha256: String,
+}
+
+/// The fields every signature chains to (the first through its `previous_sha256`).
+#[derive(Serialize)]
+struct Header<'a> {
+    format: u32,
+    document: &'a str,
+    revision: &'a str,
+    study_as_run_sha256: &'a str,
+    covered: &'a str,
+}
+
+fn compact<T: Serialize>(v: &T) -> Vec<u8> {
+    // plain structs of strings, numbers and maps: serialising cannot fail
+    serde_json::to_vec(v).unwrap_or_default()
+}
+
+impl Signature {
+    /// What the key signs and the chain hashes of this signature, without its
+    /// `key_signature`: `wearwork signature, signoff.json format 2\n` then the signature's
+    /// compact JSON (fields in the order above).
+    pub fn signed_bytes(&self) -> Vec<u8> {
+        let mut body = self.clone();
+        body.key_signature = None;
+        let mut out =
+            format!("wearwork signature, signoff.json format {RECORD_FORMAT}\n").into_bytes();
+        out.extend(compact(&body));
+        out
+    }
+
+    /// The SHA-256 of the whole signature (its compact JSON, `key_signature` included):
+    /// what the next signature's `previous_sha256` and the seal hold.
+    pub fn sha256(&self) -> String {
+        sha256_hex(&compact(self))
+    }
+}
+
+impl Record {
+    /// The SHA-256 of the record's header (compact JSON of format, document, revision,
+    /// study_as_run_sha256, covered): what the first signature chains to.
+    pub fn header_sha256(&self) -> String {
+        sha256_hex(&compact(&Header {
+            format: self.format,
+            document: &self.document,
+            revision: &self.revision,
+            study_as_run_sha256: &self.study_as_run_sha256,
+            covered: &self.covered,
+        }))
+    }
+
+    /// The text the seal hashes: header, number of signatures, last signature.
+    pub fn seal_text(&self, signatures: usize, last_sha256: &str) -> String {
+        format!(
+            "wearwork signoff.json seal, format {}\nheader {}\nsignatures {signatures}\nlast {last_sha256}\n",
+            self.format,
+            self.header_sha256()
+        )
+    }
+
+    /// The seal of the record as it is now (its signatures as they are).
+    pub fn seal_now(&self) -> Seal {
+        let last = self
+            .signatures
+            .last()
+            .map(Signature::sha256)
+            .unwrap_or_default();
+        let n = self.signatures.len();
+        Seal {
+            signatures: n,
+            sha256: sha256_hex(self.seal_text(n, &last).as_bytes()),
+            last_sha256: last,
+        }
+    }
+
+    /// What the next signature's `previous_sha256` is.
+    pub fn next_previous(&self) -> String {
+        match self.signatures.last() {
+            Some(s) => s.sha256(),
+            None => self.header_sha256(),
+        }
+    }
 }
 
 /// A manifest as `sha256sum` lines (`HASH  PATH\n`, paths sorted), which
@@ -148,6 +266,8 @@ struct Approval {
     comment: String,
     /// The first 16 hex digits of the manifest's SHA-256.
     manifest: String,
+    /// The first 16 hex digits of the fingerprint of the key that signed (empty: no key).
+    key: String,
 }
 
 /// The identity printed on every page, and the page size.
@@ -231,6 +351,10 @@ pub(super) fn title_page(
                 comment: s.map(|s| s.comment.clone()).unwrap_or_default(),
                 manifest: s
                     .map(|s| s.manifest_sha256.chars().take(16).collect())
+                    .unwrap_or_default(),
+                key: s
+                    .and_then(|s| s.key.as_ref())
+                    .map(|k| k.fingerprint.chars().take(16).collect())
                     .unwrap_or_default(),
             }
         })

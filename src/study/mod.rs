@@ -6,6 +6,7 @@ pub mod diff;
 pub mod drift;
 pub mod error;
 pub mod expect;
+pub mod names;
 pub mod overrides;
 pub mod planning;
 pub mod plausible;

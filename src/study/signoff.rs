@@ -119,16 +119,12 @@ impl Paper {
     }
 }
 
-/// Whether two names are one person's: equal after trimming, case folding and collapsing
-/// white space (`J. Smith` and ` j.  smith`).
+/// Whether two names are one person's, or could be taken for one person's: equal after
+/// NFKC, removing invisible characters, case folding and collapsing white space
+/// (`J. Smith` and ` j.  smith`), or with the same confusable skeleton (`Bob Smith` and
+/// `Воb Smith` with Cyrillic letters): [`super::names::compare_names`].
 pub fn same_person(a: &str, b: &str) -> bool {
-    let norm = |s: &str| {
-        s.split_whitespace()
-            .map(str::to_lowercase)
-            .collect::<Vec<_>>()
-            .join(" ")
-    };
-    norm(a) == norm(b)
+    super::names::same_or_confusable(a, b)
 }
 
 /// A role key: a short identifier typed on the command line.
@@ -157,12 +153,15 @@ fn valid_date(s: &str) -> bool {
 }
 
 /// One line of printable text: not empty (unless `may_be_empty`), no control character,
-/// at most `max` characters.
+/// no invisible or direction-changing character ([`super::names::hidden_message`]), at
+/// most `max` characters.
 fn text(out: &mut Vec<Diagnostic>, path: &str, s: &str, may_be_empty: bool, max: usize) {
     let what = if s.trim().is_empty() && !may_be_empty {
         Some("is empty".to_string())
     } else if s.chars().any(char::is_control) {
         Some("contains a line break or another control character".to_string())
+    } else if let Some(m) = super::names::hidden_message(s) {
+        Some(m)
     } else if s.chars().count() > max {
         Some(format!("is {} characters long", s.chars().count()))
     } else {
@@ -188,6 +187,12 @@ pub fn validate(s: &Study) -> Vec<Diagnostic> {
     text(&mut out, "signoff.document", &b.document, false, 80);
     text(&mut out, "signoff.title", &b.title, true, 200);
     text(&mut out, "signoff.revision", &b.revision, false, 20);
+    if let Some(m) = super::names::hidden_message(&b.purpose) {
+        out.push(
+            Diagnostic::new("signoff.purpose", &m)
+                .expected("text without invisible or direction-changing characters"),
+        );
+    }
     if b.purpose.chars().count() > 2000 {
         out.push(
             Diagnostic::new(
@@ -318,6 +323,8 @@ mod tests {
             assert!(!valid_key(bad), "{bad}");
         }
         assert!(same_person("J. Smith", " j.  SMITH "));
+        assert!(same_person("Bob Smith", "Bob\u{200b} Smith"));
+        assert!(same_person("Bob Smith", "Воb Smith"));
         assert!(!same_person("J. Smith", "J. Smyth"));
     }
 }

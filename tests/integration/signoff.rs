@@ -112,7 +112,7 @@ fn sign_verify_then_a_changed_byte_is_named_and_refused() {
     assert!(o.stdout.contains("VERIFIED: "), "{}", o.stdout);
     // the record: format, covered files, ISO 8601 UTC time, the manifest of the inputs
     let rec = read_json(dir.join("signoff.json"));
-    assert_eq!(rec["format"], 1);
+    assert_eq!(rec["format"], 2);
     assert!(rec["covered"].as_str().unwrap().contains("index.html"));
     let sig = &rec["signatures"][0];
     let t = sig["time_utc"].as_str().unwrap();
@@ -245,12 +245,20 @@ fn signing_rules_and_the_approval_table() {
         "the comment is shown, escaped"
     );
     assert!(html.contains("Signed by every role (3 of 3)"));
-    // each signature chains to the one before
+    // each signature chains to the one before (the first to the record's header), holds
+    // the hash of the report rendered with it, and the seal closes the record
     let rec = read_json(dir.join("signoff.json"));
     let sigs = rec["signatures"].as_array().unwrap();
     assert_eq!(sigs.len(), 3);
-    assert!(sigs[0]["previous_sha256"].is_null());
-    assert!(sigs[1]["previous_sha256"].as_str().unwrap().len() == 64);
+    for s in sigs {
+        assert_eq!(s["previous_sha256"].as_str().unwrap().len(), 64);
+        assert_eq!(s["report"]["sha256"].as_str().unwrap().len(), 64);
+    }
+    assert_eq!(
+        sigs[2]["report"]["sha256"].as_str().unwrap(),
+        wearwork::runner::store::sha256_hex(&fs::read(dir.join("index.html")).unwrap())
+    );
+    assert_eq!(rec["seal"]["signatures"], 3);
     let o = verify(&dir);
     assert_eq!(o.code, Some(0), "{}", o.describe());
     assert!(
@@ -297,7 +305,7 @@ fn verify_catches_hand_edits_missing_and_extra_files() {
     assert_eq!(o.code, Some(1), "{}", o.describe());
     assert!(
         o.stdout
-            .contains("CHANGED  index.html: not the report rendered after the last signature"),
+            .contains("CHANGED  index.html: not the report rendered with signature 1"),
         "{}",
         o.stdout
     );
@@ -325,12 +333,19 @@ fn verify_catches_hand_edits_missing_and_extra_files() {
         "B. Checker",
         "missing: provenance.json; extra: c1/notes.txt",
     );
-    // the signer's name edited in the record: the report rendered again differs
+    // the signer's name edited in the record: the seal and the report rendered again
+    // differ
     let d = copy("edited-record");
     let rec = read(d.join("signoff.json")).replace("A. Preparer", "Z. Someone");
     fs::write(d.join("signoff.json"), rec).unwrap();
     let o = verify(&d);
     assert_eq!(o.code, Some(1), "{}", o.describe());
+    assert!(
+        o.stdout
+            .contains("BROKEN   signoff.json: the seal does not hold the hash of signature 1"),
+        "{}",
+        o.stdout
+    );
     assert!(
         o.stdout
             .contains("CHANGED  index.html: not the report rendered again"),

@@ -11,6 +11,7 @@
 //! | `WEARWORK_TEST_ABORT_AFTER=K` | abort (SIGABRT) right after the K-th row was appended |
 //! | `WEARWORK_TEST_PAUSE_AT=append:K` | after the K-th appended row (0: before the first), print `wearwork test hook: paused at append:K` on stderr and sleep until killed |
 //! | `WEARWORK_TEST_PAUSE_AT=write:NAME[:K]` | the same, inside the first (K-th) atomic write of a file named NAME (`summary.json`, `samples.csv`, `index.html`, …): half of its bytes are in the temporary file, not yet flushed nor renamed. A fresh run writes each case's `samples.csv` twice: its header when it starts (all cases start before the first sample) and the sorted rows when the case is done |
+//! | `WEARWORK_TEST_PAUSE_AT=sign:read` | `sign`, under the folder's lock, after it read `signoff.json` and before it hashes, renders and writes anything: print the pause line, then wait until the file `WEARWORK_TEST_RESUME_FILE` exists (forever when unset) and go on (the test of two signers at once) |
 //! | `WEARWORK_TEST_DISK_BYTES=N` | a disk that is full after N bytes: the runner's writes (rows, atomic files) together get N bytes, then fail with `No space left on device` (the write that overflows stores what fits) |
 //! | `WEARWORK_TEST_SAMPLE_SECONDS=S` | the estimate of one sample's duration (s) used for the estimated duration, instead of a timed probe |
 //!
@@ -20,7 +21,7 @@
 pub const PAUSED: &str = "wearwork test hook: paused at ";
 
 #[cfg(feature = "fault-hooks")]
-pub use imp::{after_append, sample_seconds, write_all, write_file};
+pub use imp::{after_append, pause_point, sample_seconds, write_all, write_file};
 
 /// Without the `fault-hooks` feature: no crash, no pause, no simulated disk.
 #[cfg(not(feature = "fault-hooks"))]
@@ -30,6 +31,10 @@ mod off {
     /// Called after each appended row (nothing happens in this build).
     #[inline(always)]
     pub fn after_append(_appended: u64) {}
+
+    /// A named pause point (nothing happens in this build).
+    #[inline(always)]
+    pub fn pause_point(_point: &str) {}
 
     /// No forced estimate in this build.
     #[inline(always)]
@@ -50,7 +55,7 @@ mod off {
     }
 }
 #[cfg(not(feature = "fault-hooks"))]
-pub use off::{after_append, sample_seconds, write_all, write_file};
+pub use off::{after_append, pause_point, sample_seconds, write_all, write_file};
 
 #[cfg(feature = "fault-hooks")]
 mod imp {
@@ -121,6 +126,23 @@ mod imp {
             return None;
         }
         (WRITES.fetch_add(1, Ordering::Relaxed) + 1 == k).then_some(p)
+    }
+
+    /// The pause point `point` (`sign:read`), if it is the one set: say so, then wait
+    /// until the file named by `WEARWORK_TEST_RESUME_FILE` exists (checked every 10 ms),
+    /// or forever when that variable is unset.
+    pub fn pause_point(point: &str) {
+        if hooks().pause_at.as_deref() != Some(point) {
+            return;
+        }
+        let Some(resume) = std::env::var_os("WEARWORK_TEST_RESUME_FILE") else {
+            pause(point)
+        };
+        eprintln!("{PAUSED}{point}");
+        let _ = io::stderr().flush();
+        while !std::path::Path::new(&resume).exists() {
+            std::thread::sleep(std::time::Duration::from_millis(10));
+        }
     }
 
     /// The estimate of one sample's duration forced by the environment, if any.

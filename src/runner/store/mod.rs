@@ -16,6 +16,8 @@
 //!   every summary.json key, generated from one table.
 //! * [`FORMAT`]: the run folder's format; a folder of another format is refused.
 //! * [`folder`]: the loader of a complete run folder ([`load_run`]).
+//! * [`manifest`]: the SHA-256 of every file of a folder for `sign` and `verify`
+//!   (regular files only, links never followed, bounded), and the safe reading of a file.
 //! * [`hooks`]: the fault-test seam (crash, pause, full disk), compiled only with the
 //!   `fault-hooks` feature that the test suite turns on; a release build has none.
 
@@ -24,6 +26,7 @@ pub mod dictionary;
 pub mod files;
 pub mod folder;
 pub mod hooks;
+pub mod manifest;
 pub mod units;
 
 pub use files::{
@@ -225,12 +228,16 @@ impl RunLock {
         // a run that ends removes the file before the operating system drops its lock: a
         // lock taken on a file that is no longer the one at `path` is taken again
         for _ in 0..8 {
-            let file = fs::OpenOptions::new()
-                .create(true)
-                .truncate(false)
-                .write(true)
-                .open(&path)
-                .map_err(io("cannot create", &path))?;
+            let mut o = fs::OpenOptions::new();
+            o.create(true).truncate(false).write(true);
+            // never through a symbolic link (it would write "pid N" into the file it
+            // names), never waiting on a FIFO
+            #[cfg(unix)]
+            {
+                use std::os::unix::fs::OpenOptionsExt;
+                o.custom_flags(libc::O_NOFOLLOW | libc::O_NONBLOCK);
+            }
+            let file = o.open(&path).map_err(io("cannot create", &path))?;
             match file.try_lock() {
                 Ok(()) => {}
                 Err(fs::TryLockError::WouldBlock) => {
