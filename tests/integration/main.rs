@@ -19,6 +19,7 @@ mod plausible;
 mod report;
 mod runner;
 mod signoff;
+mod signoff_attacks;
 mod slurm;
 mod stats;
 mod studies;

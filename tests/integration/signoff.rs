@@ -13,12 +13,12 @@ use std::time::{Duration, Instant};
 
 /// The fixture study with a `signoff:` block (document WW-TEST-2026-001, revision B;
 /// roles prepared, checked, approved — approved named `C. Approver`).
-fn study() -> String {
+pub(crate) fn study() -> String {
     fixture("signoff/study.yaml")
 }
 
 /// A complete run of `study` into `out` (8 samples: a few seconds).
-fn run(study: &str, out: &Path) {
+pub(crate) fn run(study: &str, out: &Path) {
     ok(&[
         "run",
         study,
@@ -31,7 +31,7 @@ fn run(study: &str, out: &Path) {
     ]);
 }
 
-fn sign(dir: &Path, role: &str, name: &str) -> Out {
+pub(crate) fn sign(dir: &Path, role: &str, name: &str) -> Out {
     wearwork(&[
         "sign",
         dir.to_str().unwrap(),
@@ -42,7 +42,7 @@ fn sign(dir: &Path, role: &str, name: &str) -> Out {
     ])
 }
 
-fn verify(dir: &Path) -> Out {
+pub(crate) fn verify(dir: &Path) -> Out {
     wearwork(&["verify", dir.to_str().unwrap()])
 }
 
