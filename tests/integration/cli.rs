@@ -918,6 +918,7 @@ fn a_bad_command_line_value_is_exit_2_in_every_command() {
             vec!["verify", &out, "--threads", "2"],
             "--threads",
         ),
+        ("keygen", vec!["keygen"], "needs --out FILE"),
     ];
     let covered: Vec<&str> = cases.iter().map(|c| c.0).collect();
     for c in subcommands() {

@@ -167,6 +167,48 @@ fn refuse_links(dir: &Path, listing: &manifest::Listing) -> Result<(), AppError>
     }
 }
 
+/// The folder's record (if any), read under the lock; one whose chain or seal does not
+/// check is refused.
+fn checked_record(dir: &Path) -> Result<Option<Record>, AppError> {
+    let earlier = read_record(dir)?;
+    if let Some(rec) = &earlier {
+        let checked = record::check_chain(rec);
+        if !checked.problems.is_empty() {
+            return Err(AppError::Unusable(format!(
+                "cannot sign {}: {RECORD_FILE} does not hold an unbroken, sealed chain of signatures: {}; `wearwork verify` says more",
+                dir.display(),
+                checked.problems.join("; ")
+            )));
+        }
+    }
+    Ok(earlier)
+}
+
+/// The files as signed (path → SHA-256), hashed under the lock before anything parses
+/// them (a changed samples.csv may no longer parse): the same as the last signature's,
+/// and no symbolic link, FIFO, device or socket among them.
+fn files_as_signed(
+    dir: &Path,
+    earlier: Option<&Record>,
+) -> Result<std::collections::BTreeMap<String, String>, AppError> {
+    let listing = manifest::walk(dir, &NOT_COVERED)?;
+    if let Some(last) = earlier.and_then(|rec| rec.signatures.last()) {
+        let c = manifest::compare(&last.manifest, &listing);
+        if !c.matches() {
+            return Err(AppError::Unusable(format!(
+                "cannot sign {}: its files changed since the last signature ({} by {}, {}): {}; a signed folder is not signed again after a change (run the study again into a new folder, or restore the files)",
+                dir.display(),
+                last.role,
+                last.name,
+                last.time_utc,
+                c.differences()
+            )));
+        }
+    }
+    refuse_links(dir, &listing)?;
+    Ok(manifest::hashes(&listing))
+}
+
 /// `wearwork sign`: record a signature, render the report again; a refusal is exit 2.
 pub fn execute_sign(args: &SignArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
     args.shared.only("sign", &[])?;
@@ -186,34 +228,9 @@ pub fn execute_sign(args: &SignArgs, out: &mut impl Write) -> Result<ExitCode, A
     }
     // the lock first: the record is read, checked and written under it
     let _lock = lock_for_signing(dir)?;
-    let earlier = read_record(dir)?;
-    if let Some(rec) = &earlier {
-        let checked = record::check_chain(rec);
-        if !checked.problems.is_empty() {
-            return Err(refuse(format!(
-                "{RECORD_FILE} does not hold an unbroken, sealed chain of signatures: {}; `wearwork verify` says more",
-                checked.problems.join("; ")
-            )));
-        }
-    }
+    let earlier = checked_record(dir)?;
     hooks::pause_point("sign:read");
-    // the files as signed, hashed under the lock, before anything parses them (a changed
-    // samples.csv may no longer parse)
-    let listing = manifest::walk(dir, &NOT_COVERED)?;
-    if let Some(last) = earlier.as_ref().and_then(|rec| rec.signatures.last()) {
-        let c = manifest::compare(&last.manifest, &listing);
-        if !c.matches() {
-            return Err(refuse(format!(
-                "its files changed since the last signature ({} by {}, {}): {}; a signed folder is not signed again after a change (run the study again into a new folder, or restore the files)",
-                last.role,
-                last.name,
-                last.time_utc,
-                c.differences()
-            )));
-        }
-    }
-    refuse_links(dir, &listing)?;
-    let now = manifest::hashes(&listing);
+    let now = files_as_signed(dir, earlier.as_ref())?;
     let r = crate::runner::open(dir)?;
     let Some(block) = r.study.study.signoff.as_ref() else {
         return Err(refuse(format!(
