@@ -89,31 +89,45 @@ pub fn kolmogorov_sf(lambda: f64) -> f64 {
     }
 }
 
-/// The two-sided two-sample Kolmogorov–Smirnov test of `a` against `b` (finite values;
-/// any order). None when either sample is empty.
+/// The finite values of `v`, sorted ascending (every two-sample statistic leaves out a
+/// value that is not finite: it is no observation of the response).
+fn finite_sorted(v: &[f64]) -> Vec<f64> {
+    let mut s: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
+    s.sort_by(f64::total_cmp);
+    s
+}
+
+/// The two-sided two-sample Kolmogorov–Smirnov test of `a` against `b` (any order; a
+/// value that is not finite is left out). None when either has no finite value.
 pub fn ks_2samp(a: &[f64], b: &[f64]) -> Option<TestResult> {
-    let (n, m) = (a.len(), b.len());
+    let x = finite_sorted(a);
+    let y = finite_sorted(b);
+    let (n, m) = (x.len(), y.len());
     if n == 0 || m == 0 {
         return None;
     }
-    let mut x = a.to_vec();
-    let mut y = b.to_vec();
-    x.sort_by(f64::total_cmp);
-    y.sort_by(f64::total_cmp);
-    // c = max |i·m − j·n| over the distinct values of the pooled data (D = c / (n·m))
+    // c = max |i·m − j·n| over the distinct values of the pooled data (D = c / (n·m)).
+    // Each pass takes at least the smaller of the two next values (compared in the total
+    // order, so that the loop ends whatever the values): it always advances.
     let (mut i, mut j) = (0usize, 0usize);
     let mut c: u128 = 0;
     while i < n || j < m {
         let v = match (x.get(i), y.get(j)) {
-            (Some(&p), Some(&q)) => p.min(q),
+            (Some(&p), Some(&q)) => {
+                if p.total_cmp(&q).is_le() {
+                    p
+                } else {
+                    q
+                }
+            }
             (Some(&p), None) => p,
             (None, Some(&q)) => q,
             (None, None) => break,
         };
-        while i < n && x[i] <= v {
+        while i < n && x[i].total_cmp(&v).is_le() {
             i += 1;
         }
-        while j < m && y[j] <= v {
+        while j < m && y[j].total_cmp(&v).is_le() {
             j += 1;
         }
         let gap = (i as i128 * m as i128 - j as i128 * n as i128).unsigned_abs();
@@ -203,8 +217,11 @@ fn average_ranks(v: &[f64]) -> Vec<f64> {
 }
 
 /// The paired Wilcoxon signed-rank test of the differences `d` (B − A per shared sample)
-/// against a zero median. None when `d` is empty.
+/// against a zero median; a difference that is not finite is left out. None when no
+/// difference is finite.
 pub fn wilcoxon_signed_rank(d: &[f64]) -> Option<TestResult> {
+    let d: Vec<f64> = d.iter().copied().filter(|x| x.is_finite()).collect();
+    let d = d.as_slice();
     if d.is_empty() {
         return None;
     }
@@ -371,8 +388,9 @@ fn draw_index(rng: &mut rand_chacha::ChaCha20Rng, n: usize) -> usize {
 /// `coverage` (e.g. 0.95) percentile-bootstrap intervals from `resamples` resamples.
 /// `paired`: `a[i]` and `b[i]` are one shared sample (same length required), resampled
 /// together; otherwise each run is resampled on its own. Deterministic: resample `r`
-/// draws from `stream(seed, "compare-bootstrap", r)`, A's indices then B's. Empty when
-/// either sample is empty (or paired lengths differ).
+/// draws from `stream(seed, "compare-bootstrap", r)`, A's indices then B's. A value that
+/// is not finite is left out (paired: the pair). Empty when either sample has no finite
+/// value (or paired lengths differ).
 pub fn quantile_shifts(
     a: &[f64],
     b: &[f64],
@@ -381,7 +399,23 @@ pub fn quantile_shifts(
     coverage: f64,
     seed: u64,
 ) -> Vec<Shift> {
-    if a.is_empty() || b.is_empty() || (paired && a.len() != b.len()) {
+    if paired && a.len() != b.len() {
+        return Vec::new();
+    }
+    let (a, b): (Vec<f64>, Vec<f64>) = if paired {
+        a.iter()
+            .zip(b)
+            .filter(|(x, y)| x.is_finite() && y.is_finite())
+            .map(|(x, y)| (*x, *y))
+            .unzip()
+    } else {
+        (
+            a.iter().copied().filter(|x| x.is_finite()).collect(),
+            b.iter().copied().filter(|x| x.is_finite()).collect(),
+        )
+    };
+    let (a, b) = (a.as_slice(), b.as_slice());
+    if a.is_empty() || b.is_empty() {
         return Vec::new();
     }
     let sorted = |v: &[f64]| {
