@@ -105,6 +105,7 @@ mod tests {
                 RunError::Store(StoreError::Corrupt {
                     path: "p".into(),
                     line: 3,
+                    column: None,
                     what: "x".into(),
                 })
                 .into(),

@@ -6,6 +6,7 @@ mod bad_studies;
 mod calibrate;
 mod cli;
 mod compare;
+mod damaged;
 mod data;
 mod drift;
 mod ensemble;

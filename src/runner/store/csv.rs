@@ -220,6 +220,20 @@ impl Row {
         ];
         let inputs = display_inputs(columns, si);
         let e = e_m * super::units::MM.factor;
+        // a row is written only as it reads back (finite values, W̄ and e at least 0): a
+        // sample that gives anything else failed
+        let named = OUTPUTS.iter().zip(&outputs).chain([(&E_COLUMN, &e)]);
+        let inputs_named = columns.iter().map(|c| c.column.as_str()).zip(&inputs);
+        if let Some((name, x)) = named
+            .map(|(n, x)| (*n, x))
+            .chain(inputs_named)
+            .find(|(_, x)| !x.is_finite())
+            .or_else(|| (outputs[0] < 0.0).then_some((OUTPUTS[0], &outputs[0])))
+            .or_else(|| (e < 0.0).then_some((E_COLUMN, &e)))
+        {
+            let msg = format!("the simulation gave {name} = {x}, not a value a sample can have");
+            return Row::failed(index, columns, si, true, msg);
+        }
         let mut f: Vec<String> = vec![index.to_string()];
         f.extend(inputs.iter().map(|x| num(*x)));
         f.push(num(e));
@@ -232,6 +246,14 @@ impl Row {
     /// A sample of an analytic test model: its (dimensionless) inputs and value y.
     pub fn analytic(index: u64, inputs: Vec<f64>, y: f64) -> Row {
         let mut f: Vec<String> = vec![index.to_string()];
+        if !y.is_finite() {
+            // written as it reads back: a value that is not finite is a failed sample
+            f.extend(inputs.iter().map(|x| num(*x)));
+            f.push(String::new());
+            let error = format!("the model gave y = {y}, not a finite number");
+            f.push(quote(&error));
+            return Row::failure(index, inputs, error, f.join(","));
+        }
         f.extend(inputs.iter().map(|x| num(*x)));
         f.push(num(y));
         f.push(String::new());
@@ -305,22 +327,45 @@ impl Row {
 
     /// Parse a line of a case laid out as `layout`. Err: what is wrong with it.
     pub fn parse(line: &str, layout: Layout) -> Result<Row, String> {
+        Row::parse_line(line, layout).map_err(|e| e.what)
+    }
+
+    /// [`Row::parse`], with the field at fault when the fault is in one. A saved row must
+    /// hold what a sample gives: finite numbers (a NaN or an infinity is damage, never a
+    /// sample), a W̄ and an eccentricity of at least 0 (the rig).
+    pub fn parse_line(line: &str, layout: Layout) -> Result<Row, LineError> {
         let n = layout.fields() - 1; // fields before `error`
         let n_inputs = layout.n_inputs;
         let parts: Vec<&str> = line.splitn(n + 1, ',').collect();
         if parts.len() != n + 1 {
-            return Err(format!("{} fields instead of {}", parts.len(), n + 1));
+            return Err(LineError::line(format!(
+                "{} fields instead of {}",
+                parts.len(),
+                n + 1
+            )));
         }
+        let at = |field: usize, what: String| LineError {
+            field: Some(field),
+            what,
+        };
         let index: u64 = parts[0]
             .parse()
-            .map_err(|_| format!("index `{}` is not a whole number", parts[0]))?;
-        let number = |s: &str, what: &str| -> Result<f64, String> {
-            s.parse::<f64>()
-                .map_err(|_| format!("{what} `{s}` is not a number"))
+            .map_err(|_| at(0, format!("index `{}` is not a whole number", parts[0])))?;
+        let number = |k: usize, what: &str| -> Result<f64, LineError> {
+            let s = parts[k];
+            let x = s
+                .parse::<f64>()
+                .map_err(|_| at(k, format!("{what} `{s}` is not a number")))?;
+            if !x.is_finite() {
+                return Err(at(
+                    k,
+                    format!("{what} `{s}` is not a finite number (a sample gives finite values)"),
+                ));
+            }
+            Ok(x)
         };
-        let inputs = parts[1..=n_inputs]
-            .iter()
-            .map(|s| number(s, "input"))
+        let inputs = (1..=n_inputs)
+            .map(|k| number(k, "input"))
             .collect::<Result<Vec<_>, _>>()?;
         let err_field = parts[n];
         let error = if err_field.is_empty() {
@@ -329,7 +374,7 @@ impl Row {
             let inner = err_field
                 .strip_prefix('"')
                 .and_then(|s| s.strip_suffix('"'))
-                .ok_or_else(|| format!("error field `{err_field}` is not quoted"))?;
+                .ok_or_else(|| at(n, format!("error field `{err_field}` is not quoted")))?;
             inner.replace("\"\"", "\"")
         };
         // after the inputs: e, the outputs, the regime (rig); y (an analytic model)
@@ -338,22 +383,45 @@ impl Row {
         } else {
             n_inputs + 1
         };
-        let out_fields = &parts[first_out..first_out + layout.n_outputs()];
+        let out_range = first_out..first_out + layout.n_outputs();
         let regime_field = if layout.rig { parts[n - 1] } else { "" };
         let row = if error.is_empty() {
             let e = if layout.rig {
-                Some(number(parts[n_inputs + 1], "e")?)
+                let k = n_inputs + 1;
+                let e = number(k, "e")?;
+                if e < 0.0 {
+                    return Err(at(
+                        k,
+                        format!(
+                            "e `{}` is negative (an eccentricity is at least 0)",
+                            parts[k]
+                        ),
+                    ));
+                }
+                Some(e)
             } else {
                 None
             };
-            let outputs = out_fields
-                .iter()
-                .map(|s| number(s, "output"))
+            let outputs = out_range
+                .clone()
+                .map(|k| number(k, "output"))
                 .collect::<Result<Vec<_>, _>>()?;
+            if layout.rig && outputs[0] < 0.0 {
+                return Err(at(
+                    first_out,
+                    format!(
+                        "W̄ `{}` is negative (a wear work rate is at least 0)",
+                        parts[first_out]
+                    ),
+                ));
+            }
             let regime = if layout.rig {
                 let name = regime_field;
                 Some(Regime::parse(name).ok_or_else(|| {
-                    format!("regime `{name}` is not one of {}", Regime::NAMES.join(", "))
+                    at(
+                        n - 1,
+                        format!("regime `{name}` is not one of {}", Regime::NAMES.join(", ")),
+                    )
                 })?)
             } else {
                 None
@@ -361,15 +429,44 @@ impl Row {
             Row::success(index, inputs, e, outputs, regime, line.to_string())
         } else {
             let e_field = if layout.rig { parts[n_inputs + 1] } else { "" };
-            if out_fields.iter().any(|s| !s.is_empty())
+            if out_range.clone().any(|k| !parts[k].is_empty())
                 || !regime_field.is_empty()
                 || !e_field.is_empty()
             {
-                return Err("a failed sample has outputs".into());
+                return Err(LineError::line("a failed sample has outputs".into()));
             }
             Row::failure(index, inputs, error, line.to_string())
         };
         Ok(row)
+    }
+}
+
+/// What is wrong with a line of a samples.csv: the field (0-based) when the fault is in
+/// one, and what.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LineError {
+    /// The field at fault, if the fault is in one.
+    pub field: Option<usize>,
+    /// What is wrong.
+    pub what: String,
+}
+
+impl LineError {
+    /// A fault of the whole line.
+    fn line(what: String) -> LineError {
+        LineError { field: None, what }
+    }
+
+    /// The 1-based column (in characters) where the field at fault starts in `line`.
+    pub fn column(&self, line: &str) -> Option<usize> {
+        let k = self.field?;
+        Some(
+            1 + line
+                .split(',')
+                .take(k)
+                .map(|f| f.chars().count() + 1)
+                .sum::<usize>(),
+        )
     }
 }
 
@@ -511,6 +608,7 @@ impl CaseFile {
             StoreError::Corrupt {
                 path: p.display().to_string(),
                 line,
+                column: None,
                 what: format!("not UTF-8 text (byte {at})"),
             }
         })?;
@@ -572,6 +670,7 @@ pub fn parse_rows_checked(
     let layout = Layout::of(id).map_err(|what| StoreError::Corrupt {
         path: path.display().to_string(),
         line: 1,
+        column: None,
         what: format!("its run.json lists {what}"),
     })?;
     let mut lines: Vec<&str> = text.split('\n').collect();
@@ -580,10 +679,21 @@ pub fn parse_rows_checked(
     let bad = |line: usize, what: String| StoreError::Corrupt {
         path: path.display().to_string(),
         line,
+        column: None,
         what,
     };
     let header = id.columns.join(",");
     match lines.first() {
+        // wearwork writes the header first (atomically): an empty file is damage, never
+        // an empty run
+        None if text.is_empty() => {
+            return Err(bad(
+                1,
+                format!(
+                    "the file is empty (no header, no sample; a samples.csv that wearwork writes starts with its header `{header}`)"
+                ),
+            ));
+        }
         None => return Ok(Vec::new()),
         Some(h) if *h != header => {
             return Err(bad(1, format!("the header is `{h}`, expected `{header}`")));
@@ -593,7 +703,15 @@ pub fn parse_rows_checked(
     let mut seen = std::collections::HashMap::new();
     let mut rows = Vec::new();
     for (k, line) in lines.iter().enumerate().skip(1) {
-        let r = Row::parse(line, layout).map_err(|m| bad(k + 1, m))?;
+        let r = Row::parse_line(line, layout).map_err(|e| StoreError::Corrupt {
+            path: path.display().to_string(),
+            line: k + 1,
+            column: e.column(line),
+            what: match e.field.and_then(|f| id.columns.get(f)) {
+                Some(name) => format!("{} (column `{name}`)", e.what),
+                None => e.what.clone(),
+            },
+        })?;
         if r.index >= id.samples {
             return Err(bad(
                 k + 1,

@@ -755,7 +755,9 @@ pub fn case_json(id: &CaseIdentity) -> Result<Vec<u8>, StoreError> {
 /// Write summary.json and the dictionaries beside the data: DIR/columns.json and each
 /// case's DIR/<case>/columns.json.
 pub fn write(out: &Path, summary: &Summary, ids: &[&CaseIdentity]) -> Result<(), StoreError> {
-    write_atomic(&out.join("summary.json"), &summary.json()?)?;
+    let path = out.join("summary.json");
+    let bytes = summary.json(&path)?;
+    write_atomic(&path, &bytes)?;
     for id in ids {
         write_atomic(&out.join(&id.case).join("columns.json"), &case_json(id)?)?;
     }

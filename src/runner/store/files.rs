@@ -123,9 +123,20 @@ pub struct SweepPoint {
 }
 
 impl Summary {
-    /// The summary.json bytes (pretty JSON, trailing newline).
-    pub fn json(&self) -> Result<Vec<u8>, super::StoreError> {
-        super::json_bytes("summary.json", self)
+    /// The bytes of `path` (a summary.json: pretty JSON, trailing newline), checked to read
+    /// back: a statistic that is not a finite number (JSON has none: serde writes null)
+    /// would make a summary wearwork cannot read, so it is refused with the line and
+    /// column where it would be, and nothing is written.
+    pub fn json(&self, path: &std::path::Path) -> Result<Vec<u8>, super::StoreError> {
+        let bytes = super::json_bytes("summary.json", self)?;
+        if let Err(e) = serde_json::from_slice::<Summary>(&bytes) {
+            return Err(super::json_error(
+                path,
+                "the summary of these samples would not read back (a statistic that is not a finite number: are the saved values absurdly large?); nothing was written",
+                &e,
+            ));
+        }
+        Ok(bytes)
     }
 }
 

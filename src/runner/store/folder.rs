@@ -129,14 +129,52 @@ pub fn load_run(dir: &Path) -> Result<SavedRun, StoreError> {
     })
 }
 
-/// A case folder's identity and rows in sample order (the CSV text is dropped).
+/// A file of a complete run folder that is not there: the folder is damaged (bad input,
+/// exit 2), not the machine failing; any other failure to read it is the machine's.
+fn read_saved(p: &Path, what: &str) -> Result<String, StoreError> {
+    fs::read_to_string(p).map_err(|e| {
+        if e.kind() == std::io::ErrorKind::NotFound {
+            StoreError::NotARun(format!(
+                "{} is missing: {what} (the folder is damaged or incomplete; run the study again into a new --out folder)",
+                p.display()
+            ))
+        } else {
+            io("cannot read", p)(e)
+        }
+    })
+}
+
+/// A case folder's identity and every one of its rows in sample order (the CSV text is
+/// dropped). A finished case has a row for every sample of the run (a failed sample is
+/// a row too): fewer is damage.
 pub fn load_case(cdir: &Path) -> Result<SavedCase, StoreError> {
-    let id: CaseIdentity = read_json(&cdir.join("run.json"), "not a wearwork run description")?;
-    super::check_format(id.format, &cdir.join("run.json"))?;
+    let run_json = cdir.join("run.json");
+    read_saved(
+        &run_json,
+        "a finished case has the run.json that says what its samples are",
+    )?;
+    let id: CaseIdentity = read_json(&run_json, "not a wearwork run description")?;
+    super::check_format(id.format, &run_json)?;
     let file = CaseFile::new(cdir);
-    let csv_text = fs::read_to_string(file.csv()).map_err(io("cannot read", &file.csv()))?;
+    let csv_text = read_saved(&file.csv(), "a finished case has its samples.csv")?;
     let mut rows = parse_rows(&csv_text, &id, &file.csv())?;
+    let lines = csv_text.lines().count();
     drop(csv_text);
+    let expected = match id.shard {
+        Some(s) => (0..id.samples).filter(|i| s.contains(*i)).count(),
+        None => id.samples as usize,
+    };
+    if rows.len() != expected {
+        return Err(StoreError::Corrupt {
+            path: file.csv().display().to_string(),
+            line: lines + 1,
+            column: None,
+            what: format!(
+                "the file ends after {} of the {expected} samples of the run (a finished case has a row for every sample, a failed one too): rows are missing",
+                rows.len()
+            ),
+        });
+    }
     rows.sort_by_key(|r| r.index);
     for r in &mut rows {
         r.line = String::new();

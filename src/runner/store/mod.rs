@@ -55,15 +55,20 @@ pub enum StoreError {
         #[source]
         source: std::io::Error,
     },
-    /// A saved file is damaged: the line at fault and what is wrong (exit code 2).
+    /// A saved file is damaged: the line (and column) at fault and what is wrong (exit
+    /// code 2).
     #[error(
-        "{path}:{line}: {what}; the saved samples are not usable (delete the folder to start again)"
+        "{path}:{line}{}: {what}; the saved samples are not usable (delete the folder to start again)",
+        .column.map(|c| format!(":{c}")).unwrap_or_default()
     )]
     Corrupt {
         /// The file.
         path: String,
         /// Its line (1-based).
         line: usize,
+        /// The column (1-based, in characters) where the field at fault starts, when the
+        /// fault is in one field.
+        column: Option<usize>,
         /// What is wrong with it.
         what: String,
     },
@@ -119,14 +124,31 @@ pub fn json_bytes<T: Serialize + ?Sized>(what: &str, value: &T) -> Result<Vec<u8
     Ok(v)
 }
 
-/// Read a JSON file that wearwork wrote; `what` names it in the message when it is not.
+/// Read a JSON file that wearwork wrote; `what` names it in the message when it is not
+/// (with the line and column where reading stopped).
 pub fn read_json<T: serde::de::DeserializeOwned>(p: &Path, what: &str) -> Result<T, StoreError> {
     let text = fs::read_to_string(p).map_err(io("cannot read", p))?;
-    serde_json::from_str(&text).map_err(|e| StoreError::NotOurs {
-        path: p.display().to_string(),
+    serde_json::from_str(&text).map_err(|e| json_error(p, what, &e))
+}
+
+/// [`StoreError::NotOurs`] for a JSON text at `p` that does not read: `path:line:column`
+/// (where the parser stopped) and the parser's message without its own position.
+pub fn json_error(p: &Path, what: &str, e: &serde_json::Error) -> StoreError {
+    let detail = e.to_string();
+    let (path, detail) = if e.line() > 0 {
+        let tail = format!(" at line {} column {}", e.line(), e.column());
+        (
+            format!("{}:{}:{}", p.display(), e.line(), e.column()),
+            detail.strip_suffix(&tail).unwrap_or(&detail).to_string(),
+        )
+    } else {
+        (p.display().to_string(), detail)
+    };
+    StoreError::NotOurs {
+        path,
         what: what.to_string(),
-        detail: e.to_string(),
-    })
+        detail,
+    }
 }
 
 /// The prefix and suffix of the temporary files of [`write_atomic`]: `.NAME.<random>.tmp`.
