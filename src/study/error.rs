@@ -4,6 +4,26 @@
 use super::yaml::Loc;
 use std::fmt;
 
+/// A number in a message, as a person would write it: at most 10 significant digits (no
+/// rounding noise such as 0.30000000000000004, no 300-digit integer for 1e308), plain from
+/// 1e-4 to 1e7, in scientific notation outside (`1e308`, `3e-5`), NaN and inf as Rust
+/// writes them. The one formatting of numbers in wearwork's messages (the report's
+/// tables and sentences have their own, `report::format`).
+pub fn number(x: f64) -> String {
+    if !x.is_finite() {
+        return format!("{x}");
+    }
+    if x == 0.0 {
+        return "0".into();
+    }
+    let r: f64 = format!("{x:.9e}").parse().unwrap_or(x);
+    if (1e-4..1e7).contains(&r.abs()) {
+        format!("{r}")
+    } else {
+        format!("{r:e}")
+    }
+}
+
 /// One problem in a study, located where possible.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Diagnostic {
@@ -117,4 +137,36 @@ fn render(file: &str, diags: &[Diagnostic]) -> String {
         s.push_str(&format!("\n{} problems in {file}", diags.len()));
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::number;
+
+    /// Numbers in messages: as typed for the usual ones, 10 significant digits at most,
+    /// scientific outside 1e-4 to 1e7, never hundreds of digits.
+    #[test]
+    fn numbers_in_messages() {
+        for (x, want) in [
+            (1e308, "1e308"),
+            (-1e308, "-1e308"),
+            (1.7e308, "1.7e308"),
+            (3e-5, "3e-5"),
+            (0.925e-3, "0.000925"),
+            (15.65, "15.65"),
+            (-0.0001, "-0.0001"),
+            (0.1 + 0.2, "0.3"),
+            (200.0 / 3.0, "66.66666667"),
+            (2.4e6, "2400000"),
+            (1e12, "1e12"),
+            (0.0, "0"),
+            (f64::NAN, "NaN"),
+            (f64::INFINITY, "inf"),
+            (f64::NEG_INFINITY, "-inf"),
+        ] {
+            assert_eq!(number(x), want, "{x:e}");
+        }
+        assert!(number(f64::MAX).len() < 30, "{}", number(f64::MAX));
+        assert!(number(f64::MIN_POSITIVE).len() < 30);
+    }
 }

@@ -15,12 +15,13 @@ pub mod signoff;
 
 mod tree;
 mod validate;
+mod validate_blocks;
 pub mod yaml;
 
-pub use error::{Diagnostic, StudyError};
+pub use error::{Diagnostic, StudyError, number};
 pub use overrides::parse_sets;
 pub use schema::Study;
-pub use validate::{MAX_SAMPLES, MAX_STEPS};
+pub use validate::{MAX_SAMPLES, MAX_STEPS, RESERVED_CASE_NAMES};
 
 use crate::dynamics::FrictionModel;
 use crate::dynamics::params::{ContactParams, DriveParams, FrictionParams, Params, TimeParams};
@@ -413,7 +414,7 @@ impl LoadedStudy {
         for (k, v) in sets {
             let path = variable_path(k);
             tree::set(&mut tree, &path, v)
-                .map_err(|m| StudyError::Usage(format!("--set {k}={v}: {m}")))?;
+                .map_err(|m| StudyError::Usage(format!("--set {k}={}: {m}", v.text())))?;
         }
         // command-line values of random variables fix them: each keeps its place (its
         // design dimension), so the other variables draw the same values as without the
@@ -457,7 +458,7 @@ impl LoadedStudy {
         let from_cli = |path: &str| -> Option<String> {
             sets.iter()
                 .find(|(k, _)| variable_path(k) == path)
-                .map(|(k, v)| format!("--set {k}={v}"))
+                .map(|(k, v)| format!("--set {k}={}", v.text()))
         };
         let study = tree::from_tree(&nominal).map_err(|(p, m)| match from_cli(&p) {
             Some(arg) => StudyError::Usage(format!("{arg}: `{p}`: {m}")),
@@ -743,7 +744,8 @@ impl LoadedStudy {
                     .map(|(s, _)| s)
                 {
                     return Err(StudyError::Usage(format!(
-                        "--set {k}={v}: `{axis}` is an axis of sweep `{}`; fixing it would make every grid point the same (drop the --set, or the axis from the sweep)",
+                        "--set {k}={}: `{axis}` is an axis of sweep `{}`; fixing it would make every grid point the same (drop the --set, or the axis from the sweep)",
+                        v.text(),
                         sw.name
                     )));
                 }
@@ -756,7 +758,7 @@ impl LoadedStudy {
         let mut t = tree::to_tree(&base);
         for ((k, v), path) in sets.iter().zip(&paths) {
             tree::set(&mut t, path, v)
-                .map_err(|m| StudyError::Usage(format!("--set {k}={v}: {m}")))?;
+                .map_err(|m| StudyError::Usage(format!("--set {k}={}: {m}", v.text())))?;
         }
         let mut study = tree::from_tree(&t).map_err(|(p, m)| {
             StudyError::Usage(format!("the command line's overrides: `{p}`: {m}"))

@@ -19,6 +19,14 @@ pub fn parse_sets(args: &[String]) -> Result<Vec<(String, Scalar)>, StudyError> 
                     "--set {a}: the name before `=` is empty"
                 )));
             }
+            // the cases (and the sweeps, which make cases) are the run's list, not one value
+            // of every case: `--set` applies to every case and cannot reach into them
+            let head = k.split(['.', '[']).next().unwrap_or(k);
+            if head == "cases" || head == "sweeps" {
+                return Err(StudyError::Usage(format!(
+                    "--set {a}: `{head}` cannot be set from the command line: --set changes a value of every case (a random variable by its name fixes it in every case, e.g. --set f=15.9; a study value by its dotted path, e.g. --set drive.m1=0.01); to change one case, edit its `set:` or `random:` in the study, or run it alone with --case"
+                )));
+            }
             let v = yaml::parse_scalar(v.trim())
                 .map_err(|m| StudyError::Usage(format!("--set {a}: {m}")))?;
             Ok((k.to_string(), v))

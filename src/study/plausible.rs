@@ -174,13 +174,9 @@ impl Warning {
     }
 }
 
-/// A number as a study writes it (`0.0012`, `2400000`, `1e-9`).
+/// A number as a study writes it (`0.0012`, `2400000`, `1e-9`): [`super::number`].
 fn num(x: f64) -> String {
-    if x != 0.0 && !(1e-4..1e7).contains(&x.abs()) {
-        format!("{x:e}")
-    } else {
-        format!("{}", (x * 1e9).round() / 1e9)
-    }
+    super::number(x)
 }
 
 /// The rest of a warning after the value: the range and the rule.
@@ -205,7 +201,7 @@ impl<'a> CaseCheck<'a> {
     /// `set:` override, or the study's own key.
     fn at(&self, path: &str) -> (String, Option<String>) {
         if let Some((k, v)) = self.sets.iter().find(|(k, _)| variable_path(k) == path) {
-            return (path.to_string(), Some(format!("--set {k}={v}")));
+            return (path.to_string(), Some(format!("--set {k}={}", v.text())));
         }
         let case = &self.s.study.cases[self.ci];
         if let Some((k, _)) = case

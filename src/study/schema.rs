@@ -697,6 +697,16 @@ pub enum Scalar {
     Text(String),
 }
 
+impl Scalar {
+    /// The value in a message: a number by [`super::number`] (`1e308`, not 309 digits).
+    pub fn text(&self) -> String {
+        match self {
+            Scalar::Number(x) => super::number(*x),
+            other => other.to_string(),
+        }
+    }
+}
+
 impl fmt::Display for Scalar {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {

@@ -110,7 +110,10 @@ pub fn set(t: &mut Value, path: &str, v: &Scalar) -> Result<(), String> {
                 let len = arr.len();
                 walked = format!("{walked}[{i}]");
                 arr.get_mut(*i).ok_or_else(|| {
-                    format!("`{walked}`: index {i} is out of range (the list has {len} entries)")
+                    format!(
+                        "`{walked}`: index {i} is out of range (the list has {len} {})",
+                        if len == 1 { "entry" } else { "entries" }
+                    )
                 })?
             }
         };
@@ -120,11 +123,15 @@ pub fn set(t: &mut Value, path: &str, v: &Scalar) -> Result<(), String> {
             return Err(format!("`{path}` is a section, not a single value"));
         }
         (Value::Number(_), Scalar::Number(_)) | (Value::Null, _) => {}
-        (Value::Number(_), _) => return Err(format!("`{path}` takes a number, not `{v}`")),
+        (Value::Number(_), _) => {
+            return Err(format!("`{path}` takes a number, not `{}`", v.text()));
+        }
         (Value::Bool(_), Scalar::Bool(_)) => {}
-        (Value::Bool(_), _) => return Err(format!("`{path}` takes true or false, not `{v}`")),
+        (Value::Bool(_), _) => {
+            return Err(format!("`{path}` takes true or false, not `{}`", v.text()));
+        }
         (Value::String(_), Scalar::Text(_)) => {}
-        (Value::String(_), _) => return Err(format!("`{path}` takes a word, not `{v}`")),
+        (Value::String(_), _) => return Err(format!("`{path}` takes a word, not `{}`", v.text())),
     }
     *cur = match v {
         Scalar::Bool(b) => Value::Bool(*b),
@@ -135,7 +142,7 @@ pub fn set(t: &mut Value, path: &str, v: &Scalar) -> Result<(), String> {
         }
         Scalar::Number(x) => serde_json::Number::from_f64(*x)
             .map(Value::Number)
-            .ok_or_else(|| format!("`{path}`: {x} is not a finite number"))?,
+            .ok_or_else(|| format!("`{path}`: {} is not a finite number", super::number(*x)))?,
     };
     Ok(())
 }

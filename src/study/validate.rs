@@ -1,14 +1,17 @@
 //! Physical validation of a study: every value that makes no sense is reported with its
 //! key path and what was expected.
 
-use super::error::Diagnostic;
+use super::error::{Diagnostic, number};
 use super::schema::{Basis, NormalisationSpec, Study};
+use super::validate_blocks::{fit, masses_match_normalisation, measured, reference};
 use super::{VARIABLES, build_basis, params_from, tree, variable_path};
 use crate::rig::ModalBasis;
 use crate::sampling::{Design, Distribution};
 
 /// Largest number of time steps a sample may take (a 16-s paper sample is 5.3e5).
 pub const MAX_STEPS: f64 = 1.0e9;
+/// Largest magnitude of an angle in degrees (one turn, either way).
+pub const MAX_ANGLE_DEG: f64 = 360.0;
 /// Largest number of samples per case.
 pub const MAX_SAMPLES: u64 = 10_000_000;
 
@@ -26,62 +29,104 @@ pub fn case_sampling(s: &Study, ci: usize) -> crate::study::schema::Sampling {
         .unwrap_or_else(|_| s.sampling.clone())
 }
 
-struct Check {
-    out: Vec<Diagnostic>,
+/// The diagnostics found so far, with the checks of one value each (also used by
+/// [`super::validate_blocks`]).
+pub(super) struct Check {
+    pub(super) out: Vec<Diagnostic>,
 }
 
 impl Check {
-    fn err(&mut self, path: &str, msg: String, expected: &str) {
+    pub(super) fn err(&mut self, path: &str, msg: String, expected: &str) {
         self.out
             .push(Diagnostic::new(path, &msg).expected(expected));
     }
     /// finite and > 0
-    fn positive(&mut self, path: &str, x: f64) {
+    pub(super) fn positive(&mut self, path: &str, x: f64) {
         if !(x.is_finite() && x > 0.0) {
             self.err(
                 path,
-                format!("must be a positive number, got {x}"),
+                format!("must be a positive number, got {}", number(x)),
                 "a finite number > 0",
             );
         }
     }
     /// finite and ≥ 0
-    fn non_negative(&mut self, path: &str, x: f64) {
+    pub(super) fn non_negative(&mut self, path: &str, x: f64) {
         if !(x.is_finite() && x >= 0.0) {
             self.err(
                 path,
-                format!("must be zero or positive, got {x}"),
+                format!("must be zero or positive, got {}", number(x)),
                 "a finite number ≥ 0",
             );
         }
     }
-    fn finite(&mut self, path: &str, x: f64) {
+    pub(super) fn finite(&mut self, path: &str, x: f64) {
         if !x.is_finite() {
             self.err(
                 path,
-                format!("must be a finite number, got {x}"),
+                format!("must be a finite number, got {}", number(x)),
                 "a finite number",
             );
         }
     }
+    /// an angle in degrees: finite and from −[`MAX_ANGLE_DEG`] to +[`MAX_ANGLE_DEG`] (any
+    /// direction once round, either way; 1e300° is a typo, not an angle)
+    pub(super) fn angle(&mut self, path: &str, x: f64) {
+        if !(x.is_finite() && x.abs() <= MAX_ANGLE_DEG) {
+            self.err(
+                path,
+                format!(
+                    "must be an angle from −{} to {} degrees, got {}",
+                    number(MAX_ANGLE_DEG),
+                    number(MAX_ANGLE_DEG),
+                    number(x)
+                ),
+                "an angle in degrees, e.g. 45 (at most one turn either way)",
+            );
+        }
+    }
     /// damping ratio in [0, 1)
-    fn ratio(&mut self, path: &str, x: f64) {
+    pub(super) fn ratio(&mut self, path: &str, x: f64) {
         if !(x.is_finite() && (0.0..1.0).contains(&x)) {
             self.err(
                 path,
-                format!("damping ratio must be in [0, 1), got {x}"),
+                format!("damping ratio must be in [0, 1), got {}", number(x)),
                 "a fraction such as 0.015 (1.5 %), at least 0 and below 1",
             );
         }
     }
-    fn fraction(&mut self, path: &str, x: f64) {
+    pub(super) fn fraction(&mut self, path: &str, x: f64) {
         if !(x.is_finite() && (0.0..=1.0).contains(&x)) {
             self.err(
                 path,
-                format!("must be a fraction in [0, 1], got {x}"),
+                format!("must be a fraction in [0, 1], got {}", number(x)),
                 "a number from 0 to 1",
             );
         }
+    }
+}
+
+/// The names at a run folder's top level that are wearwork's own (its files and the
+/// folders that are not cases): a case of one of these names would share its folder with
+/// them. Compared without regard to case (a case-insensitive file system).
+pub const RESERVED_CASE_NAMES: [&str; 9] = [
+    "templates",
+    "drift",
+    "study.yaml",
+    "study-original.yaml",
+    "summary.json",
+    "provenance.json",
+    "columns.json",
+    "index.html",
+    "signoff.json",
+];
+
+/// A count of steps in words: 4 significant digits, "more than 1e308" when it overflows.
+fn steps_text(n: f64) -> String {
+    if n.is_finite() {
+        number(format!("{n:.3e}").parse().unwrap_or(n))
+    } else {
+        "more than 1e308".into()
     }
 }
 
@@ -147,12 +192,15 @@ pub fn study_with_basis(s: &Study, basis: Option<&ModalBasis>) -> Vec<Diagnostic
                 match norm {
                     NormalisationSpec::Contact if (m.phi_contact - 1.0).abs() > 1e-9 => c.err(
                         &format!("{p}.phi_contact"),
-                        format!("is {} but the normalisation is `contact`", m.phi_contact),
+                        format!(
+                            "is {} but the normalisation is `contact`",
+                            number(m.phi_contact)
+                        ),
                         "phi_contact: 1 for every mode (or another rig.normalisation)",
                     ),
                     NormalisationSpec::UnitMass if (m.m_kg - 1.0).abs() > 1e-9 => c.err(
                         &format!("{p}.m_kg"),
-                        format!("is {} but the normalisation is `unit_mass`", m.m_kg),
+                        format!("is {} but the normalisation is `unit_mass`", number(m.m_kg)),
                         "m_kg: 1 for every mode (or another rig.normalisation)",
                     ),
                     _ => {}
@@ -262,7 +310,7 @@ pub fn study_with_basis(s: &Study, basis: Option<&ModalBasis>) -> Vec<Diagnostic
     c.positive("drive.m2", s.drive.m2);
     c.positive("drive.r", s.drive.r);
     c.positive("drive.alpha", s.drive.alpha);
-    c.finite("drive.beta_deg", s.drive.beta_deg);
+    c.angle("drive.beta_deg", s.drive.beta_deg);
     c.positive("drive.f_hz", s.drive.f_hz);
     // --- time
     let t = &s.time;
@@ -274,7 +322,8 @@ pub fn study_with_basis(s: &Study, basis: Option<&ModalBasis>) -> Vec<Diagnostic
             "time.t_avg",
             format!(
                 "the averaging window starts at {} s, not before the end t_end = {} s",
-                t.t_avg, t.t_end
+                number(t.t_avg),
+                number(t.t_end)
             ),
             "t_avg < t_end",
         );
@@ -283,8 +332,9 @@ pub fn study_with_basis(s: &Study, basis: Option<&ModalBasis>) -> Vec<Diagnostic
         c.err(
             "time.t_end",
             format!(
-                "t_end / dt = {:.3e} steps per sample is beyond the limit of {MAX_STEPS:.0e}",
-                t.t_end / t.dt
+                "t_end / dt = {} steps per sample is beyond the limit of {}",
+                steps_text(t.t_end / t.dt),
+                number(MAX_STEPS)
             ),
             "a duration of seconds to minutes (the paper: 16 s at dt = 3e-5 s)",
         );
@@ -354,7 +404,7 @@ pub fn study_with_basis(s: &Study, basis: Option<&ModalBasis>) -> Vec<Diagnostic
     if !(a.prominence.is_finite() && (0.0..1.0).contains(&a.prominence)) {
         c.err(
             "analysis.prominence",
-            format!("must be in [0, 1), got {}", a.prominence),
+            format!("must be in [0, 1), got {}", number(a.prominence)),
             "a fraction of the highest density, e.g. 0.05",
         );
     }
@@ -448,252 +498,6 @@ pub fn study_with_basis(s: &Study, basis: Option<&ModalBasis>) -> Vec<Diagnostic
     c.out
 }
 
-/// A label the report prints (a source, a table or figure name): some text, on one line.
-fn label(c: &mut Check, path: &str, text: &str, example: &str) {
-    if text.trim().is_empty() {
-        c.err(path, "is empty".into(), example);
-    } else if text.chars().any(char::is_control) {
-        c.err(
-            path,
-            "contains a line break or another control character".into(),
-            example,
-        );
-    } else if text.chars().count() > 200 {
-        c.err(
-            path,
-            format!("is {} characters long", text.chars().count()),
-            "at most 200 characters",
-        );
-    }
-}
-
-/// The `reference:` block: labels that can be printed, published modes that are numbers.
-fn reference(c: &mut Check, r: &super::schema::Reference) {
-    label(
-        c,
-        "reference.source",
-        &r.source,
-        "the source as cited, e.g. \"Delaune, de Langre & Phalippou (2000)\"",
-    );
-    if let Some(t) = &r.modal_table {
-        let p = "reference.modal_table";
-        label(
-            c,
-            &format!("{p}.name"),
-            &t.name,
-            "the table's name, e.g. \"Table 1\"",
-        );
-        if !t.caption.is_empty() {
-            label(
-                c,
-                &format!("{p}.caption"),
-                &t.caption,
-                "what the table gives, on one line",
-            );
-        }
-        if t.modes.is_empty() || t.modes.len() > 64 {
-            c.err(
-                &format!("{p}.modes"),
-                format!("{} modes given", t.modes.len()),
-                "1 to 64 published modes",
-            );
-        }
-        for (i, m) in t.modes.iter().enumerate() {
-            let q = format!("{p}.modes[{i}]");
-            c.positive(&format!("{q}.f_hz"), m.f_hz);
-            c.positive(&format!("{q}.m_kg"), m.m_kg);
-            if let Some(k) = m.k_n_per_m {
-                c.positive(&format!("{q}.k_n_per_m"), k);
-            }
-            c.ratio(&format!("{q}.xi"), m.xi);
-        }
-    }
-    if let Some(t) = &r.variables_table {
-        label(
-            c,
-            "reference.variables_table",
-            t,
-            "the table's name, e.g. \"Table 2\"",
-        );
-    }
-    for (k, v) in r.figures.labels() {
-        label(
-            c,
-            &format!("reference.figures.{k}"),
-            v,
-            "the figure's name, e.g. \"Fig. 10\"",
-        );
-    }
-    if let Some(t) = &r.sample_count {
-        label(
-            c,
-            "reference.sample_count",
-            t,
-            "what the source says of the sample count, on one line",
-        );
-    }
-}
-
-/// Measured masses that cannot be in the declared normalisation: under `unit_mass` every
-/// modal mass is 1 kg by definition, so a measured table with other masses is in another one.
-fn masses_match_normalisation(
-    c: &mut Check,
-    p: &str,
-    list: &[super::schema::MeasuredMode],
-    norm: NormalisationSpec,
-) {
-    if norm != NormalisationSpec::UnitMass {
-        return;
-    }
-    if let Some((i, m)) = list
-        .iter()
-        .enumerate()
-        .find_map(|(i, m)| m.m_kg.filter(|x| (x - 1.0).abs() > 1e-9).map(|x| (i, x)))
-    {
-        c.err(
-            &format!("{p}.measured[{i}].m_kg"),
-            format!(
-                "is {m} kg but rig.normalisation is `unit_mass`, under which every modal mass is 1 kg: these masses are in another normalisation"
-            ),
-            "the normalisation the measured masses are in (contact or max_abs), or m_kg: 1",
-        );
-    }
-}
-
-/// The `fit:` block of a beam or hybrid basis.
-fn fit(
-    c: &mut Check,
-    p: &str,
-    model: &crate::rig::beam::BeamSpec,
-    list: &[super::schema::MeasuredMode],
-    f: &super::schema::BeamFit,
-) {
-    use crate::rig::beam::Normalisation;
-    use crate::rig::beam::fit::{FitError, Unknown, check_unknowns};
-    let q = format!("{p}.fit");
-    if list.is_empty() {
-        c.err(
-            &format!("{p}.measured"),
-            "a fit needs measured modes to fit to".into(),
-            "the measured table (f_hz and m_kg per mode)",
-        );
-    }
-    if f.normalisations.is_empty() {
-        c.err(
-            &format!("{q}.normalisations"),
-            "no normalisation given".into(),
-            "a list such as [contact, max_abs]",
-        );
-    }
-    for (i, n) in f.normalisations.iter().enumerate() {
-        if f.normalisations[..i].contains(n) {
-            c.err(
-                &format!("{q}.normalisations[{i}]"),
-                "is given twice".into(),
-                "each normalisation once",
-            );
-        }
-        if *n == Normalisation::UnitMass
-            && let Some(j) = list
-                .iter()
-                .position(|m| m.m_kg.is_some_and(|x| (x - 1.0).abs() > 1e-9))
-        {
-            c.err(
-                &format!("{q}.normalisations[{i}]"),
-                format!(
-                    "is `unit_mass`, under which every modal mass is 1 kg, but measured[{j}].m_kg is not 1 kg: the comparison means nothing"
-                ),
-                "contact or max_abs",
-            );
-        }
-    }
-    if f.unknowns.is_empty() {
-        c.err(
-            &format!("{q}.unknowns"),
-            "no unknown given".into(),
-            "at least one {path, min, max, why}",
-        );
-    }
-    if !(1..=256).contains(&f.starts) {
-        c.err(
-            &format!("{q}.starts"),
-            format!("must be 1 to 256, got {}", f.starts),
-            "a number of starts such as 16",
-        );
-    }
-    c.non_negative(&format!("{q}.weights.f"), f.weights.f);
-    c.non_negative(&format!("{q}.weights.m"), f.weights.m);
-    if f.weights.f == 0.0 && f.weights.m == 0.0 {
-        c.err(
-            &format!("{q}.weights"),
-            "both weights are 0: nothing would be fitted".into(),
-            "a positive weight for f or m",
-        );
-    }
-    for (i, u) in f.unknowns.iter().enumerate() {
-        if f.unknowns[..i].iter().any(|v| v.path == u.path) {
-            c.err(
-                &format!("{q}.unknowns[{i}].path"),
-                format!("`{}` is given twice", u.path),
-                "each unknown once",
-            );
-        }
-        if u.why.trim().is_empty() {
-            c.err(
-                &format!("{q}.unknowns[{i}].why"),
-                "is empty".into(),
-                "why these bounds: what is known of the number",
-            );
-        }
-    }
-    let unknowns: Vec<Unknown> = f.unknowns.iter().map(|u| u.to_fit()).collect();
-    if model.validate().is_ok()
-        && let Err((i, e)) = check_unknowns(model, &unknowns)
-    {
-        let key = match &e {
-            FitError::BadBounds { min, .. } if !min.is_finite() => "min",
-            FitError::BadBounds { .. } => "max",
-            FitError::BadPath { reason, .. } if reason.contains("at the bound") => {
-                if reason.contains(&format!("bound {}:", unknowns[i].min)) {
-                    "min"
-                } else {
-                    "max"
-                }
-            }
-            _ => "path",
-        };
-        c.err(
-            &format!("{q}.unknowns[{i}].{key}"),
-            e.to_string(),
-            "a number of the beam model (`bodies.0.mass`, `root_k_rot`, `contact_at`, `segments.0.added_mass_per_length`, ...) with finite bounds min < max inside the model's domain",
-        );
-    }
-}
-
-fn measured(c: &mut Check, p: &str, list: &[super::schema::MeasuredMode], need_all: bool) {
-    for (i, m) in list.iter().enumerate() {
-        c.positive(&format!("{p}[{i}].f_hz"), m.f_hz);
-        match m.m_kg {
-            Some(x) => c.positive(&format!("{p}[{i}].m_kg"), x),
-            None if need_all => c.err(
-                &format!("{p}[{i}]"),
-                "no m_kg given".into(),
-                "m_kg: the measured modal mass (kg)",
-            ),
-            None => {}
-        }
-        match m.xi {
-            Some(x) => c.ratio(&format!("{p}[{i}].xi"), x),
-            None if need_all => c.err(
-                &format!("{p}[{i}]"),
-                "no xi given".into(),
-                "xi: the measured damping ratio",
-            ),
-            None => {}
-        }
-    }
-}
-
 /// The two ends of a distribution's range, with the key they come from (for unbounded
 /// distributions, the 1e-9 and 1 − 1e-9 quantiles).
 pub fn range_ends(d: &Distribution) -> Vec<(&'static str, f64)> {
@@ -732,7 +536,11 @@ fn distribution(c: &mut Check, vp: &str, d: &Distribution) {
         if lo.is_finite() && hi.is_finite() && lo >= hi {
             c.err(
                 path,
-                format!("the bounds are inverted or empty: min = {lo} ≥ max = {hi}"),
+                format!(
+                    "the bounds are inverted or empty: min = {} ≥ max = {}",
+                    number(lo),
+                    number(hi)
+                ),
                 "min < max (use `fixed: VALUE` for a constant)",
             );
         }
@@ -814,6 +622,22 @@ pub fn case_structure(s: &Study, ci: usize) -> Vec<Diagnostic> {
             &format!("{p}.name"),
             format!("`{}` cannot be used as a folder name", case.name),
             "letters, digits, `-`, `_` or `.` (not first)",
+        );
+    }
+    if let Some(r) = RESERVED_CASE_NAMES
+        .iter()
+        .find(|r| r.eq_ignore_ascii_case(&case.name))
+    {
+        c.err(
+            &format!("{p}.name"),
+            format!(
+                "`{}` is the name of wearwork's own `{r}` in a run folder: the case's folder would share it",
+                case.name
+            ),
+            &format!(
+                "a case name other than {}",
+                RESERVED_CASE_NAMES.join(", ")
+            ),
         );
     }
     if let Some(j) = s.cases[..ci].iter().position(|o| o.name == case.name) {

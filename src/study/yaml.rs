@@ -316,11 +316,34 @@ fn split_message(message: &str) -> (String, Option<Loc>, Option<String>) {
     (head, at, context)
 }
 
-/// "found a tab …" and "while scanning a plain scalar that starts at …" as one message.
+/// "found a tab …" and "while scanning a plain scalar that starts at …" as one message,
+/// the numbers serde quotes in it written by [`super::number`] (`1e308`, not 309 digits).
 fn with_context(message: String, context: Option<String>) -> String {
+    let message = numbers_in_words(&message);
     match context {
         Some(c) => format!("{message}, {c}"),
         None => message,
+    }
+}
+
+/// serde's "floating point `1000000000000.0`" as "floating point `1e12`".
+fn numbers_in_words(message: &str) -> String {
+    const HEAD: &str = "floating point `";
+    let Some(i) = message.find(HEAD) else {
+        return message.to_string();
+    };
+    let start = i + HEAD.len();
+    let Some(len) = message[start..].find('`') else {
+        return message.to_string();
+    };
+    match message[start..start + len].parse::<f64>() {
+        Ok(x) => format!(
+            "{}{}{}",
+            &message[..start],
+            super::number(x),
+            &message[start + len..]
+        ),
+        Err(_) => message.to_string(),
     }
 }
 
@@ -497,6 +520,25 @@ pub fn parse<T: DeserializeOwned + 'static>(text: &str) -> Result<(T, Locations)
                 }
                 .or(loc);
                 path = join_key(&path, &field);
+            } else if let Some(field) = message
+                .strip_prefix("unknown field `")
+                .and_then(|r| r.split('`').next())
+                .and_then(|f| {
+                    // the key under the tracked section, or the tracked path itself when
+                    // serde_path_to_error stepped into the key already
+                    let under = join_key(&path, f);
+                    let stepped =
+                        (path == f || path.ends_with(&format!(".{f}"))).then(|| path.clone());
+                    [Some(under), stepped]
+                        .into_iter()
+                        .flatten()
+                        .find(|p| sc.locations.has_key(p))
+                })
+            {
+                // an unknown key: named as written, its key's own position (not a value
+                // inside it, e.g. `a[0]` for `a: [1, 2]`)
+                loc = sc.locations.find_key(&field).or(loc);
+                path = field;
             } else if message.starts_with("unknown field")
                 && let Some(l) = loc
                 && let Some(p) = sc.locations.path_on_line(l.line)

@@ -375,7 +375,7 @@ const BAD_STUDIES: &[BadStudy] = &[
         "wrong_type_samples_float.yaml",
         "`sampling.samples`",
         Some(28),
-        "invalid type: floating point `1000000000000.0`",
+        "invalid type: floating point `1e12`",
     ),
     b(
         "negative_samples.yaml",
@@ -596,7 +596,7 @@ const BAD_STUDIES: &[BadStudy] = &[
         "neg_inf_beta.yaml",
         "`drive.beta_deg`",
         Some(21),
-        "must be a finite number, got -inf",
+        "must be an angle from −360 to 360 degrees, got -inf",
     ),
     b(
         "normal_negative_sd.yaml",
@@ -782,6 +782,33 @@ const BAD_STUDIES: &[BadStudy] = &[
         "`cases[0].name`",
         Some(28),
         "`../c1` cannot be used as a folder name",
+    ),
+    // --- a case name that is one of wearwork's own names in a run folder (issue 28)
+    b(
+        "case_name_templates.yaml",
+        "`cases[0].name`",
+        Some(28),
+        "`templates` is the name of wearwork's own `templates` in a run folder",
+    ),
+    b(
+        "case_name_drift.yaml",
+        "`cases[0].name`",
+        Some(28),
+        "`Drift` is the name of wearwork's own `drift` in a run folder",
+    ),
+    // --- an angle is finite and at most one turn either way (issue 28)
+    b(
+        "beta_huge.yaml",
+        "`drive.beta_deg`",
+        Some(21),
+        "must be an angle from −360 to 360 degrees, got 1e300",
+    ),
+    // --- an unknown top-level key is named as written, not a value inside it (issue 28)
+    b(
+        "unknown_top_key_list.yaml",
+        "`a`:",
+        Some(32),
+        "unknown field `a`, expected one of",
     ),
     b(
         "templates_parent.yaml",

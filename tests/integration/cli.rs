@@ -933,6 +933,85 @@ fn a_bad_command_line_value_is_exit_2_in_every_command() {
     assert!(!Path::new(&out).exists(), "a bad command line wrote {out}");
 }
 
+/// The longest run of digits in `text`.
+fn longest_digits(text: &str) -> usize {
+    text.split(|c: char| !c.is_ascii_digit())
+        .map(str::len)
+        .max()
+        .unwrap_or(0)
+}
+
+/// Issue 28, finding 17: bad `--set` values are exit 2 with short numbers (`1e308`, not
+/// 309 digits), an angle out of range is refused, `--set cases[0]…` says why it cannot be
+/// set (not "the list has 0 entries" for a study with one case), and a list index out of
+/// range counts its entries in words that agree ("1 entry").
+#[test]
+fn bad_set_values_have_short_numbers_and_their_reason() {
+    let s = small();
+    let t = Scratch::new("bad-set-messages");
+    let out = t.at("out");
+    for (set, want) in [
+        ("time.t_end=1e308", "1e308"),
+        ("time.t_avg=1e300", "the averaging window starts at 1e300 s"),
+        (
+            "drive.beta_deg=1e300",
+            "must be an angle from −360 to 360 degrees, got 1e300",
+        ),
+        ("drive.beta_deg=-400", "got -400"),
+        ("beta=720", "got 720"),
+        (
+            "cases[0].random.f.uniform.min=15.7",
+            "`cases` cannot be set from the command line",
+        ),
+        (
+            "cases.0.name=x",
+            "`cases` cannot be set from the command line",
+        ),
+        (
+            "rig.basis.tabulated.modes[2].f_hz=1",
+            "index 2 is out of range (the list has 2 entries)",
+        ),
+    ] {
+        let o = bad_input(&["run", &s, "--samples", "4", "--set", set, "--out", &out]);
+        assert!(
+            o.stderr.contains(want),
+            "--set {set}: expected `{want}`: {}",
+            o.describe()
+        );
+        assert!(
+            longest_digits(&o.stderr) < 20,
+            "--set {set}: a number of {} digits: {}",
+            longest_digits(&o.stderr),
+            o.describe()
+        );
+        assert!(!o.stderr.contains("0 entries"), "{}", o.describe());
+    }
+    // a list of one entry, in words that agree
+    let one = t.join("one.yaml");
+    std::fs::write(
+        &one,
+        read(&s).replace(
+            "        - {f_hz: 96.0, m_kg: 0.45, xi: 0.0142, phi_contact: 1.0, phi_drive: -0.03}\n",
+            "",
+        ),
+    )
+    .unwrap();
+    let o = bad_input(&[
+        "run",
+        one.to_str().unwrap(),
+        "--set",
+        "rig.basis.tabulated.modes[1].f_hz=1",
+        "--out",
+        &out,
+    ]);
+    assert!(
+        o.stderr.contains("(the list has 1 entry)"),
+        "{}",
+        o.describe()
+    );
+    assert!(!Path::new(&out).exists(), "a bad --set wrote {out}");
+}
+
 // ---------------------------------------------------------------------------------------
 // docs/STUDY.md, the schema reference
 
