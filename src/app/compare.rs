@@ -42,6 +42,12 @@ use std::process::ExitCode;
 /// 1 when something moved.
 pub fn execute(args: &CompareArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
     args.shared.only("compare", &["--out"])?;
+    let dir = args
+        .shared
+        .out
+        .clone()
+        .unwrap_or_else(|| default_out(&args.a, &args.b));
+    check_out(&dir, &args.a, &args.b)?;
     let ra = runner::open(&args.a)?;
     let rb = runner::open(&args.b)?;
     let cmp = compare(
@@ -51,17 +57,6 @@ pub fn execute(args: &CompareArgs, out: &mut impl Write) -> Result<ExitCode, App
         &args.b.display().to_string(),
         args.level,
     )?;
-    let dir = args
-        .shared
-        .out
-        .clone()
-        .unwrap_or_else(|| default_out(&args.a, &args.b));
-    if dir.join("summary.json").exists() || dir.join("study.yaml").exists() {
-        return Err(AppError::Usage(format!(
-            "--out {} is a run folder: the comparison would replace its report; choose another folder",
-            dir.display()
-        )));
-    }
     std::fs::create_dir_all(&dir).map_err(|source| AppError::WriteFile {
         what: "comparison folder",
         path: dir.clone(),
@@ -69,8 +64,9 @@ pub fn execute(args: &CompareArgs, out: &mut impl Write) -> Result<ExitCode, App
     })?;
     let json = json_text("the comparison", &cmp)?;
     let html = render_comparison(&cmp)?;
+    // compare.json first: it is what marks the folder as a comparison wearwork wrote
+    runner::store::write_atomic(&dir.join(COMPARE_JSON), json.as_bytes())?;
     runner::store::write_atomic(&dir.join("index.html"), html.as_bytes())?;
-    runner::store::write_atomic(&dir.join("compare.json"), json.as_bytes())?;
     if args.json {
         out.write_all(json.as_bytes())?;
     } else {
@@ -83,6 +79,28 @@ pub fn execute(args: &CompareArgs, out: &mut impl Write) -> Result<ExitCode, App
     } else {
         ExitCode::SUCCESS
     })
+}
+
+/// The comparison's data beside its page.
+const COMPARE_JSON: &str = "compare.json";
+
+/// The comparison's `--out` before anything is read or written (exit 2): not a file, not a
+/// run folder, not one of the compared folders nor inside one, and holding nothing but a
+/// comparison wearwork wrote (its index.html and compare.json; the page is taken as
+/// wearwork's only beside a compare.json that reads as one).
+fn check_out(dir: &Path, a: &Path, b: &Path) -> Result<(), AppError> {
+    use runner::outdir;
+    outdir::refuse_not_folder(dir)?;
+    if dir.join("summary.json").exists() || dir.join("study.yaml").exists() {
+        return Err(AppError::Usage(format!(
+            "--out {} is a run folder: the comparison would replace its report; choose another folder",
+            dir.display()
+        )));
+    }
+    outdir::refuse_inside_inputs(dir, &[a, b], "compared run folder")?;
+    let marked = outdir::is_json_with(&dir.join(COMPARE_JSON), &["format", "a", "b", "moved"]);
+    let strangers = outdir::strangers_of(dir, &["index.html", COMPARE_JSON], marked, &|_, _| false);
+    Ok(outdir::refuse_strangers(dir, &strangers, "a comparison")?)
 }
 
 /// `reports/compare-<A's folder name>-<B's folder name>/`.

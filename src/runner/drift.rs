@@ -218,6 +218,9 @@ pub fn run_stages(
         .out
         .clone()
         .unwrap_or_else(|| default_out(study, opts.shard));
+    // a signed run folder's stages are its data too
+    super::outdir::refuse_not_folder(&out)?;
+    super::outdir::refuse_signed(&out, "run the drift stages of")?;
     let mut cases = drift_cases(study);
     if let Some(c) = &opts.case {
         if !cases.contains(c) {
@@ -259,6 +262,18 @@ pub fn run_stages(
                 .map(|st| (st.index, drift.scar.widening(st.volume_m3, st.gap0_m).gap_m))
                 .collect();
             let dir = stage_dir(&out, &case, s);
+            // the stage's folder holds nothing wearwork did not write (its drift.csv is
+            // written before the stage's own run checks it)
+            let stage_folder = super::outdir::RunFolder {
+                stage: true,
+                ..Default::default()
+            };
+            super::outdir::refuse_not_folder(&dir)?;
+            super::outdir::refuse_strangers(
+                &dir,
+                &super::outdir::run_strangers(&dir, &stage_folder),
+                "a drift stage",
+            )?;
             fs::create_dir_all(&dir).map_err(io("cannot create output folder", &dir))?;
             let record = drift_csv(drift, &states);
             let rec_path = dir.join(DRIFT_CSV);
@@ -536,7 +551,7 @@ pub fn add_to_summary(study: &LoadedStudy, out: &Path) -> Result<Vec<String>, Ru
         }
     }
     if !added.is_empty() {
-        write_atomic(&path, &store::json_bytes("run summary", &summary)?)?;
+        write_atomic(&path, &summary.json(&path)?)?;
     }
     Ok(added)
 }

@@ -222,6 +222,10 @@ pub fn run_with(
     // checked again: the folder may have changed since `prepare` validated the study
     let templates = study.templates_folder()?;
 
+    // never into a signed folder or over the study file (checked before anything is
+    // written, the lock file included)
+    let study_file = std::path::Path::new(&study.file);
+    super::outdir::check_run_out(&out, Some(study_file))?;
     // one run at a time in a folder: an existing folder is locked before its saved work
     // is looked at, a new one as soon as it exists
     let lock = if out.is_dir() {
@@ -232,7 +236,7 @@ pub fn run_with(
     // never write over the work of another study, another shard or another shard count
     // (a typo in --out must not destroy finished work), nor mix with saved work unless
     // resuming: every case is checked before anything is written
-    refuse_foreign(&out, &cases, opts)?;
+    refuse_foreign(&out, &cases, opts, stage)?;
 
     fs::create_dir_all(&out).map_err(io("cannot create output folder", &out))?;
     let _lock = match lock {
@@ -280,7 +284,11 @@ pub fn run_with(
     // the original file) and the file as given beside it, written once the saved work is
     // known to be this study's
     write_atomic(&out.join(store::STUDY_AS_RUN), as_run.text.as_bytes())?;
-    write_atomic(&out.join(store::STUDY_ORIGINAL), study.text.as_bytes())?;
+    // (the study file given may be this copy itself, `--resume` of a folder's own copy:
+    // never a target)
+    if !super::outdir::is_own_original(study_file, &out) {
+        write_atomic(&out.join(store::STUDY_ORIGINAL), study.text.as_bytes())?;
+    }
     // a study's own report template, copied so that `report DIR` finds it
     let mut template = None;
     if let Some(folder) = &templates {
@@ -630,9 +638,31 @@ fn short(sha: &str) -> &str {
 /// this run's: a run of another study (summary.json, study-original.yaml or a case's
 /// run.json of another study), of another shard or shard count (with or without
 /// `--resume`), an interrupted run without `--resume`, saved samples of another design,
-/// seed, count or `--set` with `--resume`, and a `samples.csv` without the run.json that
-/// wearwork writes beside it (data from elsewhere). The folder is left as it was.
+/// seed, count or `--set` with `--resume`, a `samples.csv` without the run.json that
+/// wearwork writes beside it (data from elsewhere), and then any file wearwork did not
+/// write ([`super::outdir`]; `stage`: a drift stage's folder). The folder is left as it
+/// was.
 fn refuse_foreign(
+    out: &std::path::Path,
+    cases: &[PreparedCase],
+    opts: &RunOptions,
+    stage: bool,
+) -> Result<(), RunError> {
+    refuse_other_runs(out, cases, opts)?;
+    let folder = super::outdir::RunFolder {
+        study_sha256: cases.first().map(|pc| pc.id.study_sha256.as_str()),
+        cases: cases
+            .iter()
+            .map(|pc| (pc.id.case.as_str(), pc.id.columns.join(",")))
+            .collect(),
+        stage,
+    };
+    let strangers = super::outdir::run_strangers(out, &folder);
+    super::outdir::refuse_strangers(out, &strangers, "a run folder")
+}
+
+/// [`refuse_foreign`]'s saved work of other runs.
+fn refuse_other_runs(
     out: &std::path::Path,
     cases: &[PreparedCase],
     opts: &RunOptions,

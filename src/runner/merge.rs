@@ -322,6 +322,29 @@ fn check_out(
         ));
         return;
     }
+    // never inside a shard, into a signed folder or over files wearwork did not write
+    let inputs: Vec<&Path> = shards.iter().map(PathBuf::as_path).collect();
+    let names: Vec<(&str, String)> = first
+        .cases
+        .iter()
+        .map(|c| (c.name.as_str(), String::new()))
+        .collect();
+    let folder = super::outdir::RunFolder {
+        study_sha256: Some(&first.study_sha256),
+        cases: names,
+        stage: false,
+    };
+    for check in [
+        super::outdir::refuse_not_folder(out),
+        super::outdir::refuse_inside_inputs(out, &inputs, "shard folder"),
+        super::outdir::refuse_signed(out, "merge into"),
+    ] {
+        if let Err(e) = check {
+            problems.push(e.to_string());
+            return;
+        }
+    }
+    let before = problems.len();
     let existing = out.join("summary.json");
     if existing.exists() {
         match read_json::<Summary>(&existing, "not a wearwork run summary") {
@@ -350,6 +373,15 @@ fn check_out(
             out.display(),
             store::STUDY_ORIGINAL
         ));
+    }
+    if problems.len() == before
+        && let Err(e) = super::outdir::refuse_strangers(
+            out,
+            &super::outdir::run_strangers(out, &folder),
+            "the merged run folder",
+        )
+    {
+        problems.push(e.to_string());
     }
 }
 

@@ -35,6 +35,7 @@ pub mod drift;
 pub mod error;
 pub mod execute;
 pub mod merge;
+pub mod outdir;
 pub mod plan;
 pub mod result;
 pub mod store;

@@ -468,8 +468,9 @@ fn read_only_output_folder() {
     assert_same_run(&dir, &reference);
 }
 
-/// Missing parent folders of `--out` are created; a file in the way is a clear error
-/// (exit 1, the path and the OS error); a history file on a full device (/dev/full) too.
+/// Missing parent folders of `--out` are created; a file in the way is bad input (exit 2,
+/// the path: issue 28); a history file on a full device (/dev/full) is the machine's
+/// error (exit 1, the path and the OS error).
 #[test]
 fn output_paths_that_cannot_be_folders() {
     let t = Scratch::new("out-paths");
@@ -491,11 +492,11 @@ fn output_paths_that_cannot_be_folders() {
     fs::write(&file, b"not a folder\n").unwrap();
     for out in [file.clone(), format!("{file}/sub")] {
         let o = wearwork(&["run", &s, "--samples", "3", "--out", &out]);
-        assert_eq!(o.status.code(), Some(1), "{}", o.describe());
+        assert_eq!(o.status.code(), Some(2), "{}", o.describe());
         assert!(
-            o.stderr.starts_with("error: cannot create output folder ")
-                && o.stderr.contains(&out)
-                && o.stderr.contains("os error"),
+            o.stderr.starts_with(&format!("error: --out {out}"))
+                && o.stderr
+                    .contains(&format!("{file} is a file, not a folder")),
             "{}",
             o.describe()
         );

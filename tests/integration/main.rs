@@ -18,6 +18,7 @@ mod layers;
 mod physics;
 mod plausible;
 mod report;
+mod run_folder;
 mod runner;
 mod signoff;
 mod slurm;

@@ -20,6 +20,7 @@
 //! calibration run again gives the same bytes as one never interrupted.
 
 pub mod joint;
+mod out;
 
 use super::AppError;
 use super::args::{CalibrateArgs, CalibrationPart};
@@ -360,6 +361,7 @@ pub fn calibrate(
         }
         None => Vec::new(),
     };
+    out::check_out(&opts.out, cal)?;
     std::fs::create_dir_all(&opts.out).map_err(crate::runner::store::io(
         "cannot create output folder",
         &opts.out,
