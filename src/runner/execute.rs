@@ -648,6 +648,8 @@ fn refuse_foreign(
     opts: &RunOptions,
     stage: bool,
 ) -> Result<(), RunError> {
+    // again under the lock, which `sign` takes too: a signature made since the first look
+    super::outdir::refuse_signed(out, "run into")?;
     refuse_other_runs(out, cases, opts)?;
     let folder = super::outdir::RunFolder {
         study_sha256: cases.first().map(|pc| pc.id.study_sha256.as_str()),

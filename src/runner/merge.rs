@@ -534,6 +534,8 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunResult, RunError> {
     let dirs = &shards;
     fs::create_dir_all(out).map_err(io("cannot create output folder", out))?;
     let _lock = RunLock::acquire(out)?;
+    // again under the lock, which `sign` takes too: a signature made since the checks
+    super::outdir::refuse_signed(out, "merge into")?;
     store::remove_stale_temporaries(out)?;
     for name in [store::STUDY_AS_RUN, store::STUDY_ORIGINAL] {
         let study_text = dirs[0].join(name);

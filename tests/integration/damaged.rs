@@ -325,7 +325,12 @@ fn every_statistic_answers_damaged_input() {
         problems.extend(every_statistic(bad));
     }
     for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
-        problems.extend(leaves_out(bad));
+        match bounded("the statistics that leave values out", move || {
+            leaves_out(bad)
+        }) {
+            Ok(p) => problems.extend(p),
+            Err(e) => problems.push(format!("{bad}: {e}")),
+        }
     }
     assert!(problems.is_empty(), "{}", problems.join("\n"));
 }
