@@ -322,6 +322,29 @@ fn check_out(
         ));
         return;
     }
+    // never inside a shard, into a signed folder or over files wearwork did not write
+    let inputs: Vec<&Path> = shards.iter().map(PathBuf::as_path).collect();
+    let names: Vec<(&str, String)> = first
+        .cases
+        .iter()
+        .map(|c| (c.name.as_str(), String::new()))
+        .collect();
+    let folder = super::outdir::RunFolder {
+        study_sha256: Some(&first.study_sha256),
+        cases: names,
+        stage: false,
+    };
+    for check in [
+        super::outdir::refuse_not_folder(out),
+        super::outdir::refuse_inside_inputs(out, &inputs, "shard folder"),
+        super::outdir::refuse_signed(out, "merge into"),
+    ] {
+        if let Err(e) = check {
+            problems.push(e.to_string());
+            return;
+        }
+    }
+    let before = problems.len();
     let existing = out.join("summary.json");
     if existing.exists() {
         match read_json::<Summary>(&existing, "not a wearwork run summary") {
@@ -350,6 +373,15 @@ fn check_out(
             out.display(),
             store::STUDY_ORIGINAL
         ));
+    }
+    if problems.len() == before
+        && let Err(e) = super::outdir::refuse_strangers(
+            out,
+            &super::outdir::run_strangers(out, &folder),
+            "the merged run folder",
+        )
+    {
+        problems.push(e.to_string());
     }
 }
 
@@ -506,6 +538,8 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunResult, RunError> {
     let template = store::run_template(&dirs[0], &loaded)?;
     fs::create_dir_all(out).map_err(io("cannot create output folder", out))?;
     let _lock = RunLock::acquire(out)?;
+    // again under the lock, which `sign` takes too: a signature made since the checks
+    super::outdir::refuse_signed(out, "merge into")?;
     store::remove_stale_temporaries(out)?;
     for name in [store::STUDY_AS_RUN, store::STUDY_ORIGINAL] {
         let study_text = dirs[0].join(name);
