@@ -120,10 +120,118 @@ struct Scan {
     second_document: Option<Loc>,
     /// Where the nesting first goes deeper than [`MAX_DEPTH`], and the key path there.
     too_deep: Option<(Loc, String)>,
+    /// The first alias that takes the expansion beyond [`MAX_ALIASES`] or
+    /// [`MAX_EXPANDED_BYTES`] (or names a node it is inside of).
+    alias_bomb: Option<AliasBomb>,
 }
 
 /// Deepest nesting of mappings and lists read (a study needs 7).
 pub const MAX_DEPTH: usize = 32;
+
+/// Most alias uses (`*name`) in a study. A study's aliases share a few settings between
+/// cases (a thousand cases sharing one `random:` block are a thousand uses); serde_yaml
+/// copies the anchored node at every use, so the count bounds that work.
+pub const MAX_ALIASES: u64 = 10_000;
+
+/// Largest size of a study with every alias written out (its scalars' bytes plus
+/// [`NODE_BYTES`] per node): as large as a study file may be ([`super::MAX_STUDY_BYTES`],
+/// 16 MiB). One 100 KB text used 3000 times is 300 MB once deserialised (and 1.8 GB of
+/// memory in serde_yaml): refused here, before any deserialising.
+pub const MAX_EXPANDED_BYTES: u64 = super::MAX_STUDY_BYTES;
+
+/// What one node (a scalar, a list, a mapping) counts in the expanded size besides its
+/// text: so that an expansion into many empty nodes is bounded too.
+const NODE_BYTES: u64 = 8;
+
+/// Why an alias is refused.
+#[derive(Debug, Clone, PartialEq)]
+enum AliasLimit {
+    /// The alias use that is one more than [`MAX_ALIASES`].
+    Count,
+    /// The expanded size reached with it (bytes).
+    Size(u64),
+    /// It names a node that it is inside of (a structure that never ends).
+    Recursive,
+}
+
+/// An alias refused by [`scan`]: where, its name, its key path and why.
+#[derive(Debug, Clone)]
+struct AliasBomb {
+    at: Loc,
+    name: String,
+    path: String,
+    limit: AliasLimit,
+}
+
+/// The anchor name written at `at` in `text` (`*name` or `&name`), without its sigil.
+fn anchor_name_at(text: &str, at: Loc) -> String {
+    let Some(line) = text.lines().nth(at.line.saturating_sub(1)) else {
+        return String::new();
+    };
+    line.chars()
+        .skip(at.col.saturating_sub(1))
+        .skip_while(|c| *c == '*' || *c == '&')
+        .take_while(|c| !c.is_whitespace() && !matches!(c, ',' | '[' | ']' | '{' | '}'))
+        .collect()
+}
+
+/// How the aliases of one document expand: the size of the document so far with each
+/// alias replaced by its node, the size of each anchored node, the uses counted.
+#[derive(Default)]
+struct Expansion {
+    /// The document's expanded size so far (bytes, [`NODE_BYTES`] per node).
+    size: u64,
+    /// Alias uses so far.
+    aliases: u64,
+    /// Expanded size of each finished anchored node, by anchor id.
+    anchored: HashMap<usize, u64>,
+    /// Anchored nodes still open: (anchor id, `size` when they started).
+    open: Vec<(usize, u64)>,
+}
+
+impl Expansion {
+    /// A scalar of `len` bytes, anchored when `anchor` ≠ 0.
+    fn scalar(&mut self, len: usize, anchor: usize) {
+        let n = len as u64 + NODE_BYTES;
+        self.size = self.size.saturating_add(n);
+        if anchor != 0 {
+            self.anchored.insert(anchor, n);
+        }
+    }
+
+    /// A list or mapping starts (anchored when `anchor` ≠ 0).
+    fn start(&mut self, anchor: usize) {
+        self.size = self.size.saturating_add(NODE_BYTES);
+        // every collection is pushed, so that its end pops its own entry
+        self.open.push((anchor, self.size - NODE_BYTES));
+    }
+
+    /// A list or mapping ends.
+    fn end(&mut self) {
+        if let Some((anchor, from)) = self.open.pop()
+            && anchor != 0
+        {
+            self.anchored.insert(anchor, self.size - from);
+        }
+    }
+
+    /// An alias of anchor `id`: its node counted again, or why it is refused.
+    fn alias(&mut self, id: usize) -> Result<(), AliasLimit> {
+        self.aliases += 1;
+        if self.aliases > MAX_ALIASES {
+            return Err(AliasLimit::Count);
+        }
+        let Some(&n) = self.anchored.get(&id) else {
+            // an anchor the parser knows but that has not ended: the alias is inside it
+            return Err(AliasLimit::Recursive);
+        };
+        self.size = self.size.saturating_add(n);
+        if self.size > MAX_EXPANDED_BYTES {
+            return Err(AliasLimit::Size(self.size));
+        }
+        Ok(())
+    }
+}
 
 /// Build the location index and find duplicate keys.
 fn scan(text: &str) -> Scan {
@@ -134,6 +242,8 @@ fn scan(text: &str) -> Scan {
     let mut documents = 0usize;
     let mut too_deep = None;
     let mut second_document = None;
+    let mut alias_bomb = None;
+    let mut expansion = Expansion::default();
     let mut stack: Vec<Frame> = Vec::new();
     let mut parser = Parser::new_from_str(text);
     // Where the next value goes: computed from the top frame.
@@ -184,8 +294,9 @@ fn scan(text: &str) -> Scan {
                     second_document = Some(here);
                 }
             }
-            Event::Scalar(value, ..) => {
+            Event::Scalar(value, _, anchor, _) => {
                 has_content = true;
+                expansion.scalar(value.len(), anchor);
                 // A scalar is a key when the top frame is a map waiting for one.
                 if let Some(Frame::Map {
                     path,
@@ -208,13 +319,36 @@ fn scan(text: &str) -> Scan {
                     loc.values.entry(p).or_insert(here);
                 }
             }
-            Event::Alias(_) => {
-                if let Some(p) = next_path(&mut stack) {
-                    loc.values.entry(p).or_insert(here);
+            Event::Alias(id) => {
+                // an alias as a mapping's key is a complex key: indexed as "?"
+                let p = match stack.last_mut() {
+                    Some(Frame::Map { pending_key, .. }) if pending_key.is_none() => {
+                        *pending_key = Some("?".into());
+                        None
+                    }
+                    _ => next_path(&mut stack),
+                };
+                if let Some(p) = &p {
+                    loc.values.entry(p.clone()).or_insert(here);
+                }
+                if let Err(limit) = expansion.alias(id) {
+                    alias_bomb = Some(AliasBomb {
+                        at: here,
+                        name: anchor_name_at(text, here),
+                        path: p.unwrap_or_else(|| match stack.last() {
+                            Some(Frame::Map { path, .. }) | Some(Frame::Seq { path, .. }) => {
+                                path.clone()
+                            }
+                            None => String::new(),
+                        }),
+                        limit,
+                    });
+                    break;
                 }
             }
-            Event::MappingStart(..) | Event::SequenceStart(..) => {
+            Event::MappingStart(anchor, _) | Event::SequenceStart(anchor, _) => {
                 has_content = true;
+                expansion.start(anchor);
                 let is_map = matches!(ev, Event::MappingStart(..));
                 // A complex key (mapping as key) is not used in studies: index it as "?".
                 let p = match stack.last_mut() {
@@ -243,6 +377,7 @@ fn scan(text: &str) -> Scan {
             }
             Event::MappingEnd | Event::SequenceEnd => {
                 stack.pop();
+                expansion.end();
             }
             _ => {}
         }
@@ -254,7 +389,40 @@ fn scan(text: &str) -> Scan {
         has_content,
         second_document,
         too_deep,
+        alias_bomb,
     }
+}
+
+/// The diagnostic of an alias refused by [`scan`].
+fn alias_diagnostic(b: &AliasBomb, text_len: usize) -> Diagnostic {
+    let mib = |n: u64| format!("{:.1} MiB", n as f64 / (1u64 << 20) as f64);
+    let name = if b.name.is_empty() {
+        "an alias".to_string()
+    } else {
+        format!("alias `*{}`", b.name)
+    };
+    let expected = format!(
+        "aliases that expand the study to at most {} (its text with every alias written out), at most {MAX_ALIASES} alias uses, none inside the node it names",
+        mib(MAX_EXPANDED_BYTES)
+    );
+    let message = match &b.limit {
+        AliasLimit::Count => format!(
+            "{name} is alias use number {}: more than the {MAX_ALIASES} alias uses a study may have",
+            MAX_ALIASES + 1
+        ),
+        AliasLimit::Size(n) => format!(
+            "{name} expands the study to {} or more (from a file of {:.1} KiB), beyond the limit of {}",
+            mib(*n),
+            text_len as f64 / 1024.0,
+            mib(MAX_EXPANDED_BYTES)
+        ),
+        AliasLimit::Recursive => {
+            format!("{name} is inside the node it names: the structure would never end")
+        }
+    };
+    Diagnostic::new(&b.path, &message)
+        .expected(&expected)
+        .at(b.at)
 }
 
 /// The first character YAML does not allow in a file (YAML 1.2 `c-printable`): C0 controls
@@ -394,6 +562,10 @@ pub fn parse<T: DeserializeOwned + 'static>(text: &str) -> Result<(T, Locations)
                 ))
                 .at(*at),
         );
+    }
+    if let Some(b) = &sc.alias_bomb {
+        // before anything is deserialised: serde_yaml copies an alias's node at each use
+        return Err(alias_diagnostic(b, text.len()));
     }
     if sc.syntax.is_none() && !sc.has_content {
         return Err(Diagnostic::new(
@@ -663,6 +835,73 @@ mod tests {
         let d = parse::<serde_json::Value>(&deep(100_000)).unwrap_err();
         assert_eq!(d.path, "a");
         assert!(d.message.contains("nested too deeply"), "{d}");
+    }
+
+    /// Alias uses are counted and expanded before anything is deserialised: a nested bomb
+    /// and one large text used many times are refused at the alias that crosses the
+    /// limit, too many uses of a small node at the one past the count, an alias inside
+    /// the node it names always; a few aliases pass.
+    #[test]
+    fn alias_expansion_is_bounded() {
+        // a few aliases: fine, and their size is counted once per use
+        let ok = "a: &x [1, 2, 3]\nb: *x\nc: *x\n";
+        let sc = scan(ok);
+        assert!(sc.alias_bomb.is_none());
+        let v = parse::<serde_json::Value>(ok).unwrap().0;
+        assert_eq!(v["c"], serde_json::json!([1, 2, 3]));
+        // one 100 kB text used 3000 times: 300 MB expanded
+        let big = "x".repeat(100_000);
+        let mut text = format!("t: &big {big}\nl:\n");
+        for _ in 0..3000 {
+            text.push_str("  - *big\n");
+        }
+        let b = scan(&text).alias_bomb.expect("refused");
+        // the use whose expansion passes 16 MiB: (k + 1) copies of 100 008 bytes
+        let per = 100_000 + NODE_BYTES;
+        let k = (MAX_EXPANDED_BYTES / per) as usize; // uses before it fit
+        assert_eq!(
+            b.at,
+            Loc {
+                line: 3 + k - 1,
+                col: 5
+            },
+            "{b:?}"
+        );
+        assert_eq!(b.name, "big");
+        assert_eq!(b.path, format!("l[{}]", k - 1));
+        assert!(matches!(b.limit, AliasLimit::Size(n) if n > MAX_EXPANDED_BYTES));
+        let d = parse::<serde_json::Value>(&text).unwrap_err();
+        assert!(
+            d.message
+                .contains("alias `*big` expands the study to 16.0 MiB or more")
+                && d.expected
+                    .as_deref()
+                    .unwrap_or("")
+                    .contains("at most 16.0 MiB"),
+            "{d}"
+        );
+        // many uses of a tiny node: the count
+        let mut text = String::from("t: &s 1\nl: [");
+        for _ in 0..=MAX_ALIASES {
+            text.push_str("*s, ");
+        }
+        text.push_str("]\n");
+        let b = scan(&text).alias_bomb.expect("refused");
+        assert_eq!(b.limit, AliasLimit::Count);
+        assert_eq!(b.path, format!("l[{MAX_ALIASES}]"));
+        // an alias inside the node it names
+        let b = scan("a: &r [1, *r]\n").alias_bomb.expect("refused");
+        assert_eq!((b.limit, b.path.as_str()), (AliasLimit::Recursive, "a[1]"));
+        // a nested bomb of empty lists is bounded by the node count too
+        let mut text = String::from("a0: &a0 [[], [], [], [], [], [], [], [], [], []]\n");
+        for i in 1..12 {
+            let prev = format!("*a{}", i - 1);
+            text.push_str(&format!("a{i}: &a{i} [{}]\n", vec![prev; 10].join(", ")));
+        }
+        assert!(matches!(
+            scan(&text).alias_bomb.map(|b| b.limit),
+            Some(AliasLimit::Size(_))
+        ));
     }
 
     #[test]

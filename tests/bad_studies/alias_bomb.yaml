@@ -1,4 +1,4 @@
-# Bad study: an alias bomb in the description (lines 3-12): 10^9 strings if expanded.
+# Bad study: an alias bomb (lines 3-12): 10^9 strings if expanded; refused at line 10, past 16 MiB.
 name: small
 anchors:
   - &a0 ["lol","lol","lol","lol","lol","lol","lol","lol","lol","lol"]

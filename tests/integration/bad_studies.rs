@@ -322,11 +322,13 @@ const BAD_STUDIES: &[BadStudy] = &[
         Some(28),
         "unknown variant `montecarlo`",
     ),
+    // refused while the text is scanned, at the alias that takes the expansion past
+    // 16 MiB (before, serde stopped at the unknown key `anchors` by chance)
     b(
         "alias_bomb.yaml",
-        "`anchors`",
-        Some(3),
-        "unknown field `anchors`",
+        "`anchors[6][0]`",
+        Some(10),
+        "alias `*a5` expands the study to",
     ),
     b(
         "unknown_key_reference.yaml",
