@@ -12,11 +12,11 @@ use std::path::PathBuf;
 pub struct Shared {
     /// Samples per case (default: the study's `sampling.samples`; regress: more if an
     /// expectation needs more; calibrate: `calibration.samples`; bench --quick: 20).
-    #[arg(long, global = true, value_name = "N")]
+    #[arg(long, global = true, value_name = "N", value_parser = samples)]
     pub samples: Option<u64>,
     /// Worker threads (default: SLURM_CPUS_PER_TASK when set, else every CPU this process
-    /// may run on).
-    #[arg(long, global = true, value_name = "N")]
+    /// may run on; more than that is clamped to it, with a notice).
+    #[arg(long, global = true, value_name = "N", value_parser = threads)]
     pub threads: Option<usize>,
     /// Output folder (run: reports/<study name>/, a shard: …/shard-I-of-N/; regress:
     /// reports/<study name>-regress/; calibrate: reports/<study name>-calibration/;
@@ -53,22 +53,79 @@ impl Shared {
     }
 }
 
-/// A time on the command line (s): a finite number, 0 or more.
-fn seconds(text: &str) -> Result<f64, String> {
+// Every numeric option has a stated range, checked when the command line is read (exit 2,
+// the range in the message): a value outside it is refused before anything runs, so none
+// can overflow a conversion (`--timeout 1e300` panicked turning into a Duration) or ask
+// for unbounded work. The ranges are listed in docs/STUDY.md ("Limits").
+
+/// Longest `--timeout` of `report --pdf` (s): an hour.
+pub const MAX_TIMEOUT_S: f64 = 3600.0;
+/// Longest `bench --kernel-seconds` (s): an hour of simulated time.
+pub const MAX_KERNEL_SECONDS: f64 = 3600.0;
+/// Latest time of `simulate --history-from/--history-to` (s); the window must also lie
+/// in the study's 0 to t_end, checked against the study.
+pub const MAX_HISTORY_S: f64 = 1.0e9;
+
+/// A time on the command line (s): a finite number from 0 to `max`.
+fn seconds_upto(text: &str, max: f64) -> Result<f64, String> {
     match text.trim().parse::<f64>() {
-        Ok(t) if t.is_finite() && t >= 0.0 => Ok(t),
+        Ok(t) if t.is_finite() && (0.0..=max).contains(&t) => Ok(t),
         Ok(_) => Err(format!(
-            "a time in seconds is finite and 0 or more, not {text}"
+            "a time in seconds from 0 to {max:e} is expected, not {text}"
         )),
         Err(_) => Err(format!("`{text}` is not a number (a time in seconds)")),
     }
 }
 
-/// A duration on the command line (s): a finite number above 0.
-fn positive_seconds(text: &str) -> Result<f64, String> {
-    match seconds(text)? {
-        0.0 => Err("a duration in seconds is above 0".to_string()),
-        t => Ok(t),
+/// A time of the history window (s): 0 to [`MAX_HISTORY_S`].
+fn seconds(text: &str) -> Result<f64, String> {
+    seconds_upto(text, MAX_HISTORY_S)
+}
+
+/// A duration on the command line (s): above 0 and at most `max`.
+fn duration_upto(text: &str, max: f64) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(t) if t.is_finite() && t > 0.0 && t <= max => Ok(t),
+        Ok(_) => Err(format!(
+            "a duration in seconds above 0 and at most {max} is expected, not {text}"
+        )),
+        Err(_) => Err(format!("`{text}` is not a number (a duration in seconds)")),
+    }
+}
+
+/// `report --pdf --timeout`: above 0, at most [`MAX_TIMEOUT_S`].
+fn timeout(text: &str) -> Result<f64, String> {
+    duration_upto(text, MAX_TIMEOUT_S)
+}
+
+/// `bench --kernel-seconds`: above 0, at most [`MAX_KERNEL_SECONDS`].
+fn kernel_seconds(text: &str) -> Result<f64, String> {
+    duration_upto(text, MAX_KERNEL_SECONDS)
+}
+
+/// `--samples`: 1 to [`crate::study::MAX_SAMPLES`] per case.
+fn samples(text: &str) -> Result<u64, String> {
+    let max = crate::study::MAX_SAMPLES;
+    match text.trim().parse::<u64>() {
+        Ok(n) if (1..=max).contains(&n) => Ok(n),
+        Ok(n) => Err(format!(
+            "--samples {n}: expected 1 to {max} samples per case"
+        )),
+        Err(_) => Err(format!(
+            "`{text}` is not a whole number of samples (1 to {max} per case)"
+        )),
+    }
+}
+
+/// `--threads`: at least 1 (more than the CPUs available is clamped to them where the
+/// threads are started, [`super::slurm::worker_threads`]).
+fn threads(text: &str) -> Result<usize, String> {
+    match text.trim().parse::<u64>() {
+        Ok(0) => Err("--threads 0: at least one thread is needed (1 to the CPUs available)".into()),
+        Ok(n) => Ok(usize::try_from(n).unwrap_or(usize::MAX)),
+        Err(_) => Err(format!(
+            "`{text}` is not a whole number of threads (1 to the CPUs available)"
+        )),
     }
 }
 
@@ -122,8 +179,9 @@ pub struct ReportArgs {
     /// The page size of the PDF (default: the study's `signoff.paper`, else A4).
     #[arg(long, value_enum, value_name = "SIZE", requires = "pdf")]
     pub paper: Option<PaperArg>,
-    /// The longest the browser may take to print (s); it is stopped after that.
-    #[arg(long, value_name = "S", default_value_t = 60.0, value_parser = positive_seconds, requires = "pdf")]
+    /// The longest the browser may take to print (s, above 0 and at most 3600); it is
+    /// stopped after that.
+    #[arg(long, value_name = "S", default_value_t = 60.0, value_parser = timeout, requires = "pdf")]
     pub timeout: f64,
     /// The shared flags, copied in by the dispatch.
     #[arg(skip)]
@@ -188,8 +246,9 @@ pub struct BenchArgs {
     /// 0.2 s (target: at most 10 s after the last sample, peak memory at most 200 MB).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(8..=10_000_000))]
     pub large: Option<u64>,
-    /// Simulated time of the kernel samples (s; default: the study's; --quick: 2).
-    #[arg(long, value_name = "S", value_parser = positive_seconds)]
+    /// Simulated time of the kernel samples (s, above 0 and at most 3600; default: the
+    /// study's; --quick: 2; never longer than the study's).
+    #[arg(long, value_name = "S", value_parser = kernel_seconds)]
     pub kernel_seconds: Option<f64>,
     /// Print one JSON object.
     #[arg(long)]

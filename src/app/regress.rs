@@ -41,7 +41,7 @@ pub fn execute(args: &RegressArgs, out: &mut impl Write) -> Result<ExitCode, App
             let opts = runner::RunOptions {
                 case: None,
                 samples: Some(n),
-                threads: sh.threads,
+                threads: super::slurm::run_threads(sh.threads)?,
                 out: Some(sh.out.clone().unwrap_or_else(|| {
                     PathBuf::from("reports").join(format!("{}-regress", s.study.name))
                 })),

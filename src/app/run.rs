@@ -30,11 +30,8 @@ pub fn execute(args: &RunArgs, out: &mut impl Write) -> Result<ExitCode, AppErro
         .as_deref()
         .map(|v| super::slurm::shard(v, &super::slurm::env))
         .transpose()?;
-    // a SLURM task runs on the CPUs it was given
-    let threads = match sh.threads {
-        Some(t) => Some(t),
-        None => super::slurm::threads(&super::slurm::env)?,
-    };
+    // a SLURM task runs on the CPUs it was given; more threads than CPUs are clamped
+    let threads = super::slurm::run_threads(sh.threads)?;
     let opts = runner::RunOptions {
         case: args.case.clone(),
         samples: sh.samples,

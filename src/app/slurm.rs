@@ -55,6 +55,55 @@ pub fn threads(get: &dyn Fn(&str) -> Option<String>) -> Result<Option<usize>, Ap
     }
 }
 
+/// The CPUs this process may use: `SLURM_CPUS_PER_TASK` when SLURM set it, else the
+/// operating system's count for this process (its affinity mask and CPU quota).
+pub fn cpus(get: &dyn Fn(&str) -> Option<String>) -> Result<usize, AppError> {
+    Ok(match threads(get)? {
+        Some(n) => n,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    })
+}
+
+/// The worker threads of `run`, `regress` and `calibrate`: `--threads` (None: the default,
+/// [`threads`]) capped at the [`cpus`] available. More threads than CPUs would not make a
+/// run faster (the samples are CPU-bound, and the results are the same for any count),
+/// and tens of thousands of them exhaust the machine; so a larger `--threads` is clamped
+/// to the CPUs, and the notice saying so (for standard error) is returned with the count.
+pub fn worker_threads(
+    asked: Option<usize>,
+    get: &dyn Fn(&str) -> Option<String>,
+) -> Result<(Option<usize>, Option<String>), AppError> {
+    let Some(n) = asked else {
+        return Ok((threads(get)?, None));
+    };
+    let cpus = cpus(get)?;
+    if n <= cpus {
+        return Ok((Some(n), None));
+    }
+    let source = if get("SLURM_CPUS_PER_TASK").is_some() {
+        "SLURM_CPUS_PER_TASK"
+    } else {
+        "the CPUs this process may run on"
+    };
+    Ok((
+        Some(cpus),
+        Some(format!(
+            "note: --threads {n} is more than the {cpus} CPU{} available ({source}): using {cpus} thread{} (the results do not depend on the thread count)",
+            if cpus == 1 { "" } else { "s" },
+            if cpus == 1 { "" } else { "s" }
+        )),
+    ))
+}
+
+/// [`worker_threads`] in the process environment, its notice printed on standard error.
+pub fn run_threads(asked: Option<usize>) -> Result<Option<usize>, AppError> {
+    let (n, note) = worker_threads(asked, &env)?;
+    if let Some(note) = note {
+        eprintln!("{note}");
+    }
+    Ok(n)
+}
+
 /// The process environment, for [`shard`] and [`threads`].
 pub fn env(name: &str) -> Option<String> {
     std::env::var(name).ok()
@@ -134,5 +183,28 @@ mod tests {
         assert_eq!(threads(&vars(&[])).unwrap(), None);
         assert!(threads(&vars(&[("SLURM_CPUS_PER_TASK", "0")])).is_err());
         assert!(threads(&vars(&[("SLURM_CPUS_PER_TASK", "two")])).is_err());
+    }
+
+    /// `--threads` above the CPUs available is clamped to them, with a notice; at or
+    /// below, it is kept; without it, SLURM's count is the default.
+    #[test]
+    fn threads_are_capped_at_the_cpus() {
+        let slurm = vars(&[("SLURM_CPUS_PER_TASK", "3")]);
+        assert_eq!(worker_threads(Some(2), &slurm).unwrap(), (Some(2), None));
+        assert_eq!(worker_threads(Some(3), &slurm).unwrap(), (Some(3), None));
+        let (n, note) = worker_threads(Some(100_000), &slurm).unwrap();
+        assert_eq!(n, Some(3));
+        let note = note.unwrap();
+        assert!(
+            note.contains("--threads 100000 is more than the 3 CPUs available (SLURM_CPUS_PER_TASK): using 3 threads"),
+            "{note}"
+        );
+        assert_eq!(worker_threads(None, &slurm).unwrap(), (Some(3), None));
+        // without SLURM: the operating system's count
+        let os = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let (n, note) = worker_threads(Some(os + 1), &vars(&[])).unwrap();
+        assert_eq!(n, Some(os));
+        assert!(note.unwrap().contains("the CPUs this process may run on"));
+        assert_eq!(worker_threads(None, &vars(&[])).unwrap(), (None, None));
     }
 }

@@ -60,7 +60,7 @@ pub fn execute(args: &CalibrateArgs, out: &mut impl Write) -> Result<ExitCode, A
     }
     let opts = CalibrateOptions {
         out: sh.out.clone().unwrap_or_else(|| default_out(&s)),
-        threads: sh.threads,
+        threads: crate::app::slurm::run_threads(sh.threads)?,
         samples: sh.samples,
         progress: true,
         only: args.only,
