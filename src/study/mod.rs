@@ -20,7 +20,9 @@ pub mod yaml;
 pub use error::{Diagnostic, StudyError};
 pub use overrides::parse_sets;
 pub use schema::Study;
-pub use validate::{MAX_SAMPLES, MAX_STEPS};
+pub use validate::{
+    MAX_MODES, MAX_SAMPLES, MAX_STEPS, MAX_STUDY_SAMPLES, MAX_STUDY_STEPS, study_totals,
+};
 
 use crate::dynamics::FrictionModel;
 use crate::dynamics::params::{ContactParams, DriveParams, FrictionParams, Params, TimeParams};
@@ -201,7 +203,9 @@ pub struct ResolvedCase {
     pub name: String,
     /// Free text describing the case.
     pub description: String,
-    /// The study with the case's (and the command line's) overrides applied.
+    /// The study with the case's (and the command line's) overrides applied; its `cases`
+    /// and `sweeps` are left out ([`tree::shell`]: what a case resolves to does not depend
+    /// on them, and a sample's parameters need not copy them).
     pub study: Study,
     /// The case's random variables, in the file's order.
     pub vars: Vec<RandomVar>,
@@ -223,6 +227,8 @@ pub struct CaseSummary {
     pub dt_limit: f64,
     /// Number of time steps to the end of the simulation.
     pub steps: usize,
+    /// Samples of the case (`sampling.samples` with the case's overrides).
+    pub samples: u64,
     /// Names of the case's random variables.
     pub vars: Vec<String>,
     /// Friction law used by the case.
@@ -247,9 +253,28 @@ impl LoadedStudy {
         d
     }
 
+    /// Attach the position of the diagnostic's key (`grid:` for a sweep's grid) when it
+    /// lacks one.
+    fn locate_key(&self, mut d: Diagnostic) -> Diagnostic {
+        if d.loc.is_none() {
+            d.loc = self.locations.find_key(&d.path);
+        }
+        d
+    }
+
     /// Validate the whole study: the base values, then every case. Returns one summary per
     /// case, or every problem found.
     pub fn validate(&self) -> Result<Vec<CaseSummary>, StudyError> {
+        // the counts that bound the work, first and at their keys: a basis's modes (the
+        // stability limit's cost), the sweeps' grid points and the cases
+        let counts: Vec<Diagnostic> = validate::mode_count(&self.study)
+            .into_iter()
+            .chain(planning::validate_counts(&self.study, self.file_cases))
+            .map(|d| self.locate_key(d))
+            .collect();
+        if !counts.is_empty() {
+            return Err(self.invalid(counts));
+        }
         let mut diags: Vec<Diagnostic> = validate::study(&self.study)
             .into_iter()
             .map(|d| self.locate(d))
@@ -307,6 +332,7 @@ impl LoadedStudy {
                         dt: p.time.dt,
                         dt_limit: p.stability_limit(),
                         steps: p.time.steps().0,
+                        samples: rc.study.sampling.samples,
                         vars: rc.vars.iter().map(|v| v.name.clone()).collect(),
                         friction: p.friction.model,
                     });
@@ -315,6 +341,23 @@ impl LoadedStudy {
                 Err(e) => return Err(e),
             }
             let _ = i;
+        }
+        // the whole study's work, with checked arithmetic (an analytic model has no steps)
+        let analytic = self.study.model.inputs().is_some();
+        let totals: Vec<(u64, u64)> = out
+            .iter()
+            .map(|c| (c.samples, if analytic { 0 } else { c.steps as u64 }))
+            .collect();
+        if diags.is_empty()
+            && let Err(m) = study_totals(&totals)
+        {
+            let mut d = Diagnostic::new("cases", &m).expected(
+                "fewer samples per case (`sampling.samples`, a case's `set`, a sweep's `samples`) or fewer cases",
+            );
+            if let Some(l) = self.locations.find_key("cases") {
+                d = d.at(l);
+            }
+            diags.push(d);
         }
         if diags.is_empty() {
             Ok(out)
@@ -392,7 +435,9 @@ impl LoadedStudy {
             return Err(self.invalid(case_diags.into_iter().map(|d| self.locate(d)).collect()));
         }
         let prefix = format!("cases[{ci}]");
-        let mut tree = tree::to_tree(&self.study);
+        // the study without its cases (a case cannot set them): the cost of resolving a
+        // case does not grow with their number
+        let mut tree = tree::to_tree(&tree::shell(&self.study));
         // the case's overrides, then the command line's
         for (k, v) in case.set.iter() {
             tree::set(&mut tree, &tree::normalise_path(k), v).map_err(|m| {

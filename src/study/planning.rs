@@ -71,6 +71,10 @@ pub struct Sweep {
 /// Most grid points of one sweep.
 pub const MAX_POINTS: usize = 10_000;
 
+/// Most cases of a study: the cases written and every sweep's grid points (each case is a
+/// folder of its own, checked and previewed by `check` one after the other).
+pub const MAX_CASES: usize = 20_000;
+
 /// One grid point of a sweep.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Point {
@@ -83,28 +87,43 @@ pub struct Point {
 }
 
 impl Sweep {
-    /// The grid points, the last variable fastest.
+    /// The number of grid points (the product of the axes' lengths), or None when it does
+    /// not fit in a `u64` (16 axes of 16 values are 2^64 points: a wrapped product would
+    /// read 0). Checked, so that a grid too large is refused as too large.
+    pub fn count(&self) -> Option<u64> {
+        self.grid
+            .iter()
+            .try_fold(1u64, |n, (_, v)| n.checked_mul(v.len() as u64))
+    }
+
+    /// The grid points, the last variable fastest (none when the grid is empty or has more
+    /// than [`MAX_POINTS`]: validation refuses it).
     pub fn points(&self) -> Vec<Point> {
-        let dims: Vec<(&String, &Vec<f64>)> = self.grid.iter().map(|(k, v)| (k, v)).collect();
-        let total: usize = dims.iter().map(|(_, v)| v.len()).product();
-        if dims.is_empty() || total == 0 || total > MAX_POINTS {
-            return Vec::new();
+        match self.count() {
+            Some(total) if !self.grid.is_empty() && total <= MAX_POINTS as u64 => {
+                (0..total as usize).filter_map(|k| self.point(k)).collect()
+            }
+            _ => Vec::new(),
         }
-        (0..total)
-            .map(|k| {
-                let mut rest = k;
-                let mut at = vec![(String::new(), 0.0); dims.len()];
-                for (d, (name, vals)) in dims.iter().enumerate().rev() {
-                    at[d] = ((*name).clone(), vals[rest % vals.len()]);
-                    rest /= vals.len();
-                }
-                Point {
-                    sweep: self.name.clone(),
-                    case: format!("{}-{k}", self.name),
-                    at,
-                }
-            })
-            .collect()
+    }
+
+    /// Grid point `k` (None outside the grid, or for a grid validation refuses).
+    pub fn point(&self, k: usize) -> Option<Point> {
+        let total = self.count()?;
+        if self.grid.is_empty() || total > MAX_POINTS as u64 || k as u64 >= total {
+            return None;
+        }
+        let mut rest = k;
+        let mut at = vec![(String::new(), 0.0); self.grid.len()];
+        for (d, (name, vals)) in self.grid.0.iter().enumerate().rev() {
+            at[d] = (name.clone(), vals[rest % vals.len()]);
+            rest /= vals.len();
+        }
+        Some(Point {
+            sweep: self.name.clone(),
+            case: format!("{}-{k}", self.name),
+            at,
+        })
     }
 }
 
@@ -151,7 +170,14 @@ pub fn shifted(d: &Distribution, delta: f64) -> Distribution {
 /// The cases of every sweep's grid points (appended to the study's cases at load time).
 pub fn sweep_cases(s: &Study) -> Vec<Case> {
     let mut out = Vec::new();
+    // a sweep that would take the study beyond MAX_CASES is not expanded, nor any after
+    // it (validation refuses the study): the points are never all made
+    let mut total = s.cases.len() as u64;
     for sw in &s.sweeps {
+        match sw.count().and_then(|n| total.checked_add(n)) {
+            Some(t) if t <= MAX_CASES as u64 => total = t,
+            _ => break,
+        }
         let Some(base) = s.cases.iter().find(|c| c.name == sw.case) else {
             continue;
         };
@@ -191,10 +217,84 @@ pub fn sweep_cases(s: &Study) -> Vec<Case> {
 
 /// The grid point a generated case stands for.
 pub fn point_of(s: &Study, case: &str) -> Option<Point> {
-    s.sweeps
-        .iter()
-        .flat_map(|sw| sw.points())
-        .find(|p| p.case == case)
+    // `<sweep>-<k>`: the point is computed, not searched for among every sweep's points
+    // (that made a report of a study with many grid points quadratic in their number)
+    s.sweeps.iter().find_map(|sw| {
+        let k = case.strip_prefix(sw.name.as_str())?.strip_prefix('-')?;
+        if k.is_empty()
+            || !k.bytes().all(|b| b.is_ascii_digit())
+            || (k.len() > 1 && k.starts_with('0'))
+        {
+            return None;
+        }
+        sw.point(k.parse().ok()?)
+    })
+}
+
+/// The counts of the sweeps, checked before anything else: each sweep's grid points (the
+/// product of its axes' lengths, with checked arithmetic: 16 axes of 16 values are 2^64
+/// points, which a wrapping product counted as 0) at most [`MAX_POINTS`], and the study's
+/// cases (written and grid points) at most [`MAX_CASES`]. Each problem is at its key
+/// (`sweeps[i].grid`, `cases`).
+pub fn validate_counts(s: &Study, written_cases: usize) -> Vec<Diagnostic> {
+    let mut out = Vec::new();
+    let written = written_cases.min(s.cases.len());
+    if written > MAX_CASES {
+        out.push(
+            Diagnostic::new("cases", &format!("{written} cases are written")).expected(&format!(
+                "at most {MAX_CASES} cases (written and sweep grid points together)"
+            )),
+        );
+    }
+    // the study's cases so far: the written ones, then each sweep's grid points
+    let mut cases = Some(written as u64);
+    for (i, sw) in s.sweeps.iter().enumerate() {
+        let grid = format!("sweeps[{i}].grid");
+        let before = cases;
+        cases = cases.and_then(|c| c.checked_add(sw.count()?));
+        let sizes: Vec<String> = sw.grid.iter().map(|(_, v)| v.len().to_string()).collect();
+        let too_many = match sw.count() {
+            Some(n) if n <= MAX_POINTS as u64 => None,
+            Some(n) => Some(n.to_string()),
+            // beyond u64: the exact product while u128 holds it, else its magnitude
+            None => Some(
+                sw.grid
+                    .iter()
+                    .try_fold(1u128, |n, (_, v)| n.checked_mul(v.len() as u128))
+                    .map(|n| n.to_string())
+                    .unwrap_or_else(|| {
+                        let log10: f64 =
+                            sw.grid.iter().map(|(_, v)| (v.len() as f64).log10()).sum();
+                        format!("about 10^{}", log10.floor())
+                    }),
+            ),
+        };
+        if let Some(n) = too_many {
+            out.push(
+                Diagnostic::new(&grid, &format!("{} = {n} grid points", sizes.join(" × ")))
+                    .expected(&format!(
+                        "at most {MAX_POINTS} grid points per sweep (each is a case of its own)"
+                    )),
+            );
+        } else if before.is_some_and(|b| b <= MAX_CASES as u64)
+            && !cases.is_some_and(|c| c <= MAX_CASES as u64)
+        {
+            out.push(
+                Diagnostic::new(
+                    &grid,
+                    &format!(
+                        "with this sweep's {} grid points the study has {} cases ({written} written and the grid points of sweeps 0 to {i})",
+                        sw.count().unwrap_or(0),
+                        cases.map_or("more than 2^64".to_string(), |c| c.to_string()),
+                    ),
+                )
+                .expected(&format!(
+                    "at most {MAX_CASES} cases in a study (written and sweep grid points together)"
+                )),
+            );
+        }
+    }
+    out
 }
 
 /// Checks of the planning inputs (sweeps before their cases are generated).
@@ -258,13 +358,6 @@ pub fn validate(s: &Study, written_cases: usize) -> Vec<Diagnostic> {
             out.push(
                 Diagnostic::new(&format!("{p}.grid"), "no swept variable")
                     .expected("e.g. {beta: [-10, 10, 30], f: [14.9, 15.4]}"),
-            );
-        }
-        let total: usize = sw.grid.iter().map(|(_, v)| v.len()).product();
-        if total > MAX_POINTS {
-            out.push(
-                Diagnostic::new(&format!("{p}.grid"), &format!("{total} grid points"))
-                    .expected(&format!("at most {MAX_POINTS}")),
             );
         }
         if let Some(n) = sw.samples
@@ -550,6 +643,28 @@ mod tests {
             p[3].at,
             vec![("beta".to_string(), 10.0), ("f".to_string(), 1.0)]
         );
+    }
+
+    /// The grid's point count is checked, not wrapped: 16 axes of 16 values are 2^64
+    /// points (a wrapping product reads 0, which made such a grid "valid, 1 case").
+    #[test]
+    fn grid_counts_do_not_wrap() {
+        let sw = |axes: usize, values: usize| Sweep {
+            name: "s".into(),
+            case: "c".into(),
+            samples: None,
+            grid: OrderedMap(
+                (0..axes)
+                    .map(|i| (format!("v{i}"), vec![1.0; values]))
+                    .collect(),
+            ),
+        };
+        assert_eq!(sw(15, 16).count(), Some(1 << 60));
+        assert_eq!(sw(16, 16).count(), None);
+        assert!(sw(16, 16).points().is_empty());
+        assert!(sw(16, 16).point(0).is_none());
+        assert_eq!(sw(2, 3).point(8).map(|p| p.case), Some("s-8".to_string()));
+        assert!(sw(2, 3).point(9).is_none());
     }
 
     #[test]

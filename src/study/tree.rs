@@ -60,6 +60,62 @@ pub fn to_tree(study: &Study) -> Value {
     serde_json::to_value(study).unwrap_or(Value::Null)
 }
 
+/// The study without its cases and sweeps: what a case's overrides act on (a case cannot
+/// set the cases), and what a resolved case keeps. Its cost does not grow with the number
+/// of cases, so resolving every case of a study is linear in their number (a tree of the
+/// whole study per case made `check` quadratic: 1000 cases took minutes).
+pub fn shell(study: &Study) -> Study {
+    // every field named (no `..`): a new field of Study must be decided on here
+    let Study {
+        name,
+        description,
+        rig,
+        support,
+        friction,
+        drive,
+        time,
+        regimes,
+        sampling,
+        analysis,
+        report,
+        model,
+        assumptions,
+        reference,
+        cases: _,
+        expect,
+        wear,
+        sweeps: _,
+        drift,
+        plausibility,
+        calibration,
+        signoff,
+    } = study;
+    Study {
+        name: name.clone(),
+        description: description.clone(),
+        rig: rig.clone(),
+        support: support.clone(),
+        friction: friction.clone(),
+        drive: drive.clone(),
+        time: time.clone(),
+        regimes: regimes.clone(),
+        sampling: sampling.clone(),
+        analysis: analysis.clone(),
+        report: report.clone(),
+        model: model.clone(),
+        assumptions: assumptions.clone(),
+        reference: reference.clone(),
+        cases: Vec::new(),
+        expect: expect.clone(),
+        wear: wear.clone(),
+        sweeps: Vec::new(),
+        drift: drift.clone(),
+        plausibility: plausibility.clone(),
+        calibration: calibration.clone(),
+        signoff: signoff.clone(),
+    }
+}
+
 /// Back from the tree. Err: (path, message).
 pub fn from_tree(t: &Value) -> Result<Study, (String, String)> {
     serde_path_to_error::deserialize::<_, Study>(t).map_err(|e| {
