@@ -27,12 +27,8 @@ pub enum RunError {
     #[error("{0}")]
     Merge(String),
     /// Stopped on request (Ctrl-C): every finished sample is saved, the folder is not
-    /// complete.
-    #[error(
-        "interrupted: {saved} of {total} samples are saved in {}; run the same command with --resume to compute the other {}",
-        .out.display(),
-        .total - .saved
-    )]
+    /// complete (when every sample is saved, the statistics were not computed).
+    #[error("{}", interrupted_words(*.saved, *.total, .out))]
     Interrupted {
         /// Samples saved in the folder (this invocation's and earlier ones').
         saved: u64,
@@ -49,4 +45,52 @@ pub enum RunError {
         /// rayon's message.
         message: String,
     },
+}
+
+/// The message of [`RunError::Interrupted`]: how many samples are saved and what
+/// `--resume` does with them (when all are, it only computes the statistics).
+fn interrupted_words(saved: u64, total: u64, out: &std::path::Path) -> String {
+    if saved >= total {
+        format!(
+            "interrupted after the last sample, during the statistics: all {total} samples are saved in {}, the statistics and the report are not computed; run the same command with --resume to compute them from the saved samples (no sample is simulated again)",
+            out.display()
+        )
+    } else {
+        format!(
+            "interrupted: {saved} of {total} samples are saved in {}; run the same command with --resume to compute the other {}",
+            out.display(),
+            total - saved
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_interrupt_after_the_last_sample_says_what_resume_does() {
+        let out = std::path::PathBuf::from("reports/x");
+        let e = RunError::Interrupted {
+            saved: 400,
+            total: 400,
+            out: out.clone(),
+        };
+        let m = e.to_string();
+        assert!(
+            m.contains("all 400 samples are saved in reports/x")
+                && m.contains("--resume to compute them from the saved samples")
+                && !m.contains("the other 0"),
+            "{m}"
+        );
+        let e = RunError::Interrupted {
+            saved: 10,
+            total: 400,
+            out,
+        };
+        assert_eq!(
+            e.to_string(),
+            "interrupted: 10 of 400 samples are saved in reports/x; run the same command with --resume to compute the other 390"
+        );
+    }
 }

@@ -4,13 +4,15 @@
 //! result handed to the caller.
 
 use super::RunError;
+use super::estimate;
 use super::plan::{
-    PreparedCase, RunOptions, default_out, duration_notice, prepare, sample_seconds, sample_values,
+    CaseCost, PreparedCase, RunOptions, default_out, duration_notice, prepare, sample_seconds,
+    sample_values,
 };
-use super::result::{RunResult, case_result, has_section, study_basis};
+use super::result::{RunResult, study_basis};
 use super::store::csv::{CaseFile, Row};
-use super::store::{self, ModelKind, Provenance, RunLock, Shard, Summary, hooks, io, write_atomic};
-use super::summary::{add_planning, analyse_case, scorecard};
+use super::store::{self, Provenance, RunLock, Shard, Summary, hooks, io, write_atomic};
+use super::tail;
 use crate::dynamics;
 use crate::study::LoadedStudy;
 use std::fs;
@@ -212,13 +214,37 @@ pub fn run_with(
             "--threads 0: at least one thread is needed".into(),
         ));
     }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| RunError::Threads {
-            threads,
-            message: e.to_string(),
-        })?;
+    if threads > MAX_THREADS {
+        // (the application clamps --threads to the CPUs available before this)
+        return Err(RunError::Options(format!(
+            "--threads {threads}: at most {MAX_THREADS} worker threads"
+        )));
+    }
+    let pool = std::sync::Arc::new(
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .map_err(|e| RunError::Threads {
+                threads,
+                message: e.to_string(),
+            })?,
+    );
+    // the peak memory, before anything is written: every sample of a case is held at
+    // once while it is finished and analysed
+    let held: Vec<(u64, usize)> = cases
+        .iter()
+        .map(|pc| (shard_samples(pc.id.samples, opts.shard), pc.rc.vars.len()))
+        .collect();
+    let held_samples: u64 = held.iter().map(|(n, _)| n).sum();
+    match estimate::memory_check(
+        estimate::memory_estimate(&held),
+        held_samples,
+        estimate::machine_memory(),
+    ) {
+        Err(m) => return Err(RunError::Options(m)),
+        Ok(Some(w)) if opts.progress => eprintln!("{w}"),
+        Ok(_) => {}
+    }
     // checked again: the folder may have changed since `prepare` validated the study
     let templates = study.templates_folder()?;
 
@@ -294,11 +320,21 @@ pub fn run_with(
 
     // a long run says how long before it starts
     if opts.progress {
-        let per_case: Vec<(f64, u64)> = cases
+        let per_case: Vec<CaseCost> = cases
             .iter()
             .zip(&states)
             .filter(|(_, st)| !st.missing.is_empty())
-            .map(|(pc, st)| (sample_seconds(pc), st.missing.len() as u64))
+            .map(|(pc, st)| CaseCost {
+                sample_s: sample_seconds(pc),
+                samples: st.missing.len() as u64,
+                // the statistics run on every sample of the case, the saved ones too
+                tail_s: estimate::statistics_seconds(
+                    pc,
+                    &study.study.expect,
+                    st.saved + st.missing.len() as u64,
+                    &pool,
+                ),
+            })
             .collect();
         if let Some(line) = duration_notice(&per_case, threads) {
             eprintln!("{line}");
@@ -338,9 +374,14 @@ pub fn run_with(
     let mut fatal: Option<RunError> = None;
     // set on an error: the workers stop taking samples
     let stop = std::sync::atomic::AtomicBool::new(false);
-    let stats = std::thread::scope(|scope| {
+    // each finished case's statistics: on a thread of their own, not waited for by this
+    // scope, so that an interrupt during them is answered at once (tail::wait)
+    let (stats_tx, stats_rx) = mpsc::channel();
+    let mut stats_threads = Vec::with_capacity(n_cases);
+    std::thread::scope(|scope| {
         let (tx, rx) = mpsc::channel::<Delivery>();
-        let (pool, stop, missing, cases) = (&pool, &stop, &missing, &cases);
+        let shared_pool = &pool;
+        let (pool, stop, missing, cases) = (&*pool, &stop, &missing, &cases);
         let start = |k: usize| {
             let tx = tx.clone();
             scope.spawn(move || {
@@ -366,7 +407,6 @@ pub fn run_with(
                 });
             });
         };
-        let mut stats = Vec::with_capacity(n_cases);
         let mut started = 0;
         if n_cases > 0 {
             bar.set_message(cases[0].id.case.clone());
@@ -439,32 +479,28 @@ pub fn run_with(
                         for r in &mut finished {
                             r.line = String::new();
                         }
-                        let id = &cases[j].id;
-                        stats.push(
-                            scope.spawn(move || pool.install(|| analyse_case(id, &finished))),
-                        );
+                        stats_threads.push(tail::spawn(
+                            j,
+                            std::sync::Arc::clone(shared_pool),
+                            cases[j].id.clone(),
+                            finished,
+                            stats_tx.clone(),
+                        ));
                     }
                 }
             }
         }
-        // from the last sample on, the statistics, the representatives' motions and the
-        // files: the serial tail of a run (`wearwork bench` times it); the statistics of
-        // every case collected in case order
-        let t_stats = std::time::Instant::now();
-        let cpu_stats = process_cpu_seconds();
-        let stats: Vec<_> = stats
-            .into_iter()
-            .map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
-            .collect();
-        (stats, t_stats, cpu_stats)
     });
-    let (stats, t_stats, cpu_stats) = stats;
-    let mut summaries = Vec::new();
-    let mut analysed = Vec::new();
-    for (cs, an) in stats {
-        summaries.push(cs);
-        analysed.extend(an);
-    }
+    drop(stats_tx);
+    // from the last sample on, the statistics, the representatives' motions and the
+    // files: the serial tail of a run (`wearwork bench` times it)
+    let t_stats = std::time::Instant::now();
+    let cpu_stats = process_cpu_seconds();
+    let interrupted_now = || RunError::Interrupted {
+        saved: saved_before + appended,
+        total,
+        out: out.clone(),
+    };
     if let Some(e) = fatal {
         bar.abandon();
         return Err(e);
@@ -472,18 +508,45 @@ pub fn run_with(
     if interrupted(opts) {
         // every finished sample is in the journal; the unfinished case files stay so
         bar.abandon();
-        return Err(RunError::Interrupted {
-            saved: saved_before + appended,
-            total,
-            out,
-        });
+        return Err(interrupted_now());
+    }
+    // the statistics of every case in case order, waited for while watching for Ctrl-C:
+    // an interrupt stops the run within a poll, the samples saved (every case file is
+    // finished), the statistics left to `--resume`
+    let Some(stats) = tail::wait(stats_rx, stats_threads, opts.interrupt) else {
+        bar.abandon();
+        return Err(interrupted_now());
+    };
+    let mut summaries = Vec::new();
+    let mut analysed = Vec::new();
+    for (cs, an) in stats {
+        summaries.push(cs);
+        analysed.extend(an);
     }
     let computed = appended;
     bar.finish_and_clear();
-    if ModelKind::of(&study.study.model).is_wear_rate() {
-        pool.install(|| add_planning(&study.study, &analysed, &mut summaries));
-    }
-    let first = cases.first().map(|c| &c.id);
+    let ids: Vec<store::CaseIdentity> = cases.iter().map(|c| c.id.clone()).collect();
+    // the test planning, the scorecard and the representatives' motions: on a thread of
+    // their own too, waited for in the same way
+    let job = tail::Job {
+        study: study.clone(),
+        pool: std::sync::Arc::clone(&pool),
+        cases,
+        summaries,
+        analysed,
+        whole: opts.shard.is_none(),
+        traces: opts.shard.is_none() && !stage,
+    };
+    let Some(done) = tail::wait_for(opts.interrupt, move || job.compute()) else {
+        bar.abandon();
+        return Err(interrupted_now());
+    };
+    let tail::Done {
+        summaries,
+        expectations,
+        results,
+    } = done;
+    let first = ids.first();
     let sweeps = if opts.shard.is_none() {
         super::summary::sweeps(&study.study, &summaries)
     } else {
@@ -501,29 +564,13 @@ pub fn run_with(
         overrides: opts.set_args.clone(),
         shard: opts.shard,
         cases: summaries,
-        expectations: if opts.shard.is_none() {
-            pool.install(|| scorecard(&study.study.expect, &analysed))
-        } else {
-            None
-        },
+        expectations,
         sweeps,
     };
-    let ids: Vec<&store::CaseIdentity> = cases.iter().map(|c| &c.id).collect();
-    store::dictionary::write(&out, &summary, &ids)?;
-    // the report's parts that need more than the saved samples: the resolved cases, the
-    // study's modal basis and the representatives' motions (a shard has no report)
-    let mut results = Vec::new();
+    let id_refs: Vec<&store::CaseIdentity> = ids.iter().collect();
+    store::dictionary::write(&out, &summary, &id_refs)?;
+    // the study's modal basis, for the report (a shard has no report)
     let basis = if opts.shard.is_none() && !stage {
-        // the cases side by side (each simulates its representatives in one lane batch)
-        results = pool.install(|| {
-            use rayon::prelude::*;
-            cases
-                .into_par_iter()
-                .zip(analysed)
-                .filter(|(pc, _)| has_section(study, &pc.id.case))
-                .map(|(pc, a)| case_result(pc.rc, pc.id, a))
-                .collect()
-        });
         study_basis(&as_run.study)?
     } else {
         None
@@ -612,6 +659,17 @@ pub fn process_cpu_seconds() -> f64 {
     #[cfg(not(unix))]
     {
         f64::NAN
+    }
+}
+
+/// Most worker threads of a run (the application clamps `--threads` to the CPUs first).
+pub const MAX_THREADS: usize = 4096;
+
+/// The samples of a case of `samples` that a run of `shard` holds.
+fn shard_samples(samples: u64, shard: Option<Shard>) -> u64 {
+    match shard {
+        None => samples,
+        Some(s) => samples / s.count + u64::from(samples % s.count > s.index),
     }
 }
 

@@ -26,24 +26,28 @@
 //! again by `--resume`). The fault tests reach these points through [`store::hooks`].
 //!
 //! Modules: [`plan`] (options, cases resolved and planned, duration estimate),
-//! [`execute`] (the samples computed and journaled), [`summary`] (statistics once per
+//! [`estimate`] (the statistics' duration and the peak memory, before the run),
+//! [`execute`] (the samples computed and journaled), `tail` (the statistics after the
+//! last sample, waited for while watching for Ctrl-C), [`summary`] (statistics once per
 //! case), [`result`] (what a run hands its caller: [`RunResult`]), [`merge`] (shards into
 //! one folder), [`store`] (the run folder on disk: atomic writes, journal, lock, loader),
 //! [`error`].
 
 pub mod drift;
 pub mod error;
+pub mod estimate;
 pub mod execute;
 pub mod merge;
 pub mod plan;
 pub mod result;
 pub mod store;
 pub mod summary;
+mod tail;
 
 pub use error::RunError;
 pub use execute::{run, sample_row, sample_rows};
 pub use plan::{
-    ANNOUNCE_ABOVE_S, MAX_SAMPLES, PROBE_STEPS, PreparedCase, RunOptions, default_out,
+    ANNOUNCE_ABOVE_S, CaseCost, MAX_SAMPLES, PROBE_STEPS, PreparedCase, RunOptions, default_out,
     duration_notice, human_duration, prepare, sample_values,
 };
 pub use result::{CaseResult, Motion, RunResult, Trace, open};

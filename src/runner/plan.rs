@@ -113,6 +113,23 @@ pub fn prepare(study: &LoadedStudy, opts: &RunOptions) -> Result<Vec<PreparedCas
             gap_growth: None,
         });
     }
+    // the run's work in all (validation checked the study's own counts; --samples may
+    // ask for more)
+    if let Some(n) = opts.samples {
+        let totals: Vec<(u64, u64)> = out
+            .iter()
+            .map(|pc| {
+                let steps = if pc.rc.study.model.inputs().is_some() {
+                    0
+                } else {
+                    pc.rc.nominal_params().time.steps().0 as u64
+                };
+                (pc.id.samples, steps)
+            })
+            .collect();
+        crate::study::study_totals(&totals)
+            .map_err(|m| RunError::Options(format!("--samples {n}: {m}")))?;
+    }
     Ok(out)
 }
 
@@ -148,7 +165,16 @@ pub(super) fn sample_seconds(pc: &PreparedCase) -> f64 {
     p.time.t_end = p.time.dt * probe as f64;
     p.time.t_avg = 0.5 * p.time.t_end;
     let _ = dynamics::simulate(&p, &dynamics::Options::default(), &mut dynamics::NoHistory);
-    t0.elapsed().as_secs_f64() * steps as f64 / probe as f64
+    let simulate = t0.elapsed().as_secs_f64() * steps as f64 / probe as f64;
+    // a random variable that sets a `rig` value gives every sample its own modal basis:
+    // built and its stability limit found per sample (the limit is not monotonic in a
+    // modal parameter, so no end of a range bounds it): one sample's parameters timed
+    if pc.rc.vars.iter().any(|v| v.path.starts_with("rig.")) {
+        let t1 = std::time::Instant::now();
+        let _ = pc.rc.params(&sample_values(pc, 0));
+        return simulate + t1.elapsed().as_secs_f64();
+    }
+    simulate
 }
 
 /// Time steps of the probe that estimates a sample's duration.
@@ -173,27 +199,48 @@ pub fn human_duration(s: f64) -> String {
     }
 }
 
-/// The line printed before a long run, or None for a run of at most a minute.
-pub fn duration_notice(per_sample_s: &[(f64, u64)], threads: usize) -> Option<String> {
-    let samples: u64 = per_sample_s.iter().map(|(_, n)| n).sum();
-    let work: f64 = per_sample_s.iter().map(|(s, n)| s * *n as f64).sum();
+/// What one case of a run will take: the samples still to compute and the seconds of
+/// each on one thread ([`sample_seconds`]), and the wall seconds of its statistics after
+/// them ([`super::estimate::statistics_seconds`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CaseCost {
+    /// Seconds per sample on one thread.
+    pub sample_s: f64,
+    /// Samples still to compute.
+    pub samples: u64,
+    /// Wall seconds of the case's statistics on the run's threads (0: not counted).
+    pub tail_s: f64,
+}
+
+/// The line printed before a long run, or None for a run of at most a minute: the samples
+/// spread over the threads, then the statistics.
+pub fn duration_notice(cases: &[CaseCost], threads: usize) -> Option<String> {
+    let samples: u64 = cases.iter().map(|c| c.samples).sum();
+    let work: f64 = cases.iter().map(|c| c.sample_s * c.samples as f64).sum();
+    let tail: f64 = cases.iter().map(|c| c.tail_s).sum();
     // samples are spread over the threads, but a thread cannot share one sample
-    let longest = per_sample_s
+    let longest = cases
         .iter()
-        .filter(|(_, n)| *n > 0)
-        .map(|(s, _)| *s)
+        .filter(|c| c.samples > 0)
+        .map(|c| c.sample_s)
         .fold(0.0, f64::max);
-    let total = (work / threads.max(1) as f64).max(longest);
+    let total = (work / threads.max(1) as f64).max(longest) + tail;
     (total > ANNOUNCE_ABOVE_S).then(|| {
+        let per = match work / samples.max(1) as f64 {
+            per if per < 1e-3 => format!("{:.0} µs", 1e6 * per),
+            per if per < 1.0 => format!("{:.1} ms", 1e3 * per),
+            per if per < 60.0 => format!("{per:.2} s"),
+            per => human_duration(per),
+        };
+        let stats = if tail >= 1.0 {
+            format!(", then about {} of statistics", human_duration(tail))
+        } else {
+            String::new()
+        };
         format!(
-            "estimated duration: {} for {samples} samples on {threads} thread{} (about {} per sample); an interrupted run keeps its finished samples (--resume)",
+            "estimated duration: {} for {samples} samples on {threads} thread{} (about {per} per sample{stats}); an interrupted run keeps its finished samples (--resume)",
             human_duration(total),
             if threads == 1 { "" } else { "s" },
-            match work / samples.max(1) as f64 {
-                per if per < 1.0 => format!("{:.1} ms", 1e3 * per),
-                per if per < 60.0 => format!("{per:.2} s"),
-                per => human_duration(per),
-            }
         )
     })
 }
@@ -210,23 +257,50 @@ mod tests {
         assert_eq!(human_duration(3.0 * 86400.0), "3.0 days");
     }
 
+    fn cost(sample_s: f64, samples: u64) -> CaseCost {
+        CaseCost {
+            sample_s,
+            samples,
+            tail_s: 0.0,
+        }
+    }
+
     #[test]
     fn the_duration_is_announced_above_a_minute() {
         // 40 samples of 2 s: 80 s on one thread, 40 s on two
-        let line = duration_notice(&[(2.0, 40)], 1).expect("80 s is announced");
+        let line = duration_notice(&[cost(2.0, 40)], 1).expect("80 s is announced");
         assert!(
             line.starts_with("estimated duration: 1 min 20 s for 40 samples on 1 thread "),
             "{line}"
         );
-        assert_eq!(duration_notice(&[(2.0, 40)], 2), None);
+        assert_eq!(duration_notice(&[cost(2.0, 40)], 2), None);
         // two cases add up; more threads than samples do not make one sample shorter
-        let line = duration_notice(&[(2.0, 20), (1.0, 30)], 1).unwrap();
+        let line = duration_notice(&[cost(2.0, 20), cost(1.0, 30)], 1).unwrap();
         assert!(line.contains("1 min 10 s for 50 samples"), "{line}");
-        let line = duration_notice(&[(100.0, 2)], 8).unwrap();
+        let line = duration_notice(&[cost(100.0, 2)], 8).unwrap();
         assert!(
             line.contains("1 min 40 s for 2 samples on 8 threads"),
             "{line}"
         );
         assert_eq!(duration_notice(&[], 4), None);
+    }
+
+    /// The statistics after the last sample count: 10⁶ quick samples (50 s on two
+    /// threads) with 3 min of statistics are announced as 3 min 50 s, saying so.
+    #[test]
+    fn the_duration_includes_the_statistics() {
+        let c = CaseCost {
+            sample_s: 1e-4,
+            samples: 1_000_000,
+            tail_s: 180.0,
+        };
+        let line = duration_notice(&[c], 2).expect("announced");
+        assert!(
+            line.starts_with(
+                "estimated duration: 3 min 50 s for 1000000 samples on 2 threads (about 100 µs per sample, then about 3 min 00 s of statistics)"
+            ),
+            "{line}"
+        );
+        assert_eq!(duration_notice(&[CaseCost { tail_s: 0.0, ..c }], 2), None);
     }
 }

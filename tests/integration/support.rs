@@ -26,9 +26,14 @@ pub(crate) const DISK: &str = "WEARWORK_TEST_DISK_BYTES";
 /// The hook that overrides the measured CPU time per sample.
 pub(crate) const SAMPLE_SECONDS: &str = "WEARWORK_TEST_SAMPLE_SECONDS";
 
+/// The hook that overrides the estimated statistics time per sample.
+pub(crate) const STATS_SECONDS: &str = "WEARWORK_TEST_STATS_SECONDS";
+/// The hook that sets the machine's memory (bytes).
+pub(crate) const MEMORY: &str = "WEARWORK_TEST_MEMORY_BYTES";
+
 /// Every test hook of the runner (`src/runner/hooks.rs`): removed from the environment of
 /// each child unless a test sets it.
-pub(crate) const HOOKS: [&str; 4] = [ABORT, PAUSE, DISK, SAMPLE_SECONDS];
+pub(crate) const HOOKS: [&str; 6] = [ABORT, PAUSE, DISK, SAMPLE_SECONDS, STATS_SECONDS, MEMORY];
 
 /// The variables of a SLURM job that change a run's defaults (`--shard auto`, the thread
 /// count): removed from every child's environment, so that the suite means the same

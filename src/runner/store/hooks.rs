@@ -12,7 +12,10 @@
 //! | `WEARWORK_TEST_PAUSE_AT=append:K` | after the K-th appended row (0: before the first), print `wearwork test hook: paused at append:K` on stderr and sleep until killed |
 //! | `WEARWORK_TEST_PAUSE_AT=write:NAME[:K]` | the same, inside the first (K-th) atomic write of a file named NAME (`summary.json`, `samples.csv`, `index.html`, …): half of its bytes are in the temporary file, not yet flushed nor renamed. A fresh run writes each case's `samples.csv` twice: its header when it starts (all cases start before the first sample) and the sorted rows when the case is done |
 //! | `WEARWORK_TEST_DISK_BYTES=N` | a disk that is full after N bytes: the runner's writes (rows, atomic files) together get N bytes, then fail with `No space left on device` (the write that overflows stores what fits) |
+//! | `WEARWORK_TEST_PAUSE_AT=analysis` | the same, when the first case's statistics start (its `samples.csv` is finished): the statistics then never end, as if they took very long |
 //! | `WEARWORK_TEST_SAMPLE_SECONDS=S` | the estimate of one sample's duration (s) used for the estimated duration, instead of a timed probe |
+//! | `WEARWORK_TEST_STATS_SECONDS=S` | the estimate of the statistics' duration per sample (s), instead of a timed probe |
+//! | `WEARWORK_TEST_MEMORY_BYTES=N` | the machine's memory (all of it and what is available), instead of /proc/meminfo |
 //!
 //! K counts the rows appended by this process, over all cases.
 
@@ -20,7 +23,9 @@
 pub const PAUSED: &str = "wearwork test hook: paused at ";
 
 #[cfg(feature = "fault-hooks")]
-pub use imp::{after_append, sample_seconds, write_all, write_file};
+pub use imp::{
+    after_append, at, memory_bytes, sample_seconds, statistics_seconds, write_all, write_file,
+};
 
 /// Without the `fault-hooks` feature: no crash, no pause, no simulated disk.
 #[cfg(not(feature = "fault-hooks"))]
@@ -37,6 +42,22 @@ mod off {
         None
     }
 
+    /// No forced estimate in this build.
+    #[inline(always)]
+    pub fn statistics_seconds() -> Option<f64> {
+        None
+    }
+
+    /// No forced memory in this build.
+    #[inline(always)]
+    pub fn memory_bytes() -> Option<u64> {
+        None
+    }
+
+    /// A named pause point (nothing happens in this build).
+    #[inline(always)]
+    pub fn at(_point: &str) {}
+
     /// `w.write_all(bytes)`.
     #[inline(always)]
     pub fn write_all(w: &mut impl Write, bytes: &[u8]) -> io::Result<()> {
@@ -50,7 +71,9 @@ mod off {
     }
 }
 #[cfg(not(feature = "fault-hooks"))]
-pub use off::{after_append, sample_seconds, write_all, write_file};
+pub use off::{
+    after_append, at, memory_bytes, sample_seconds, statistics_seconds, write_all, write_file,
+};
 
 #[cfg(feature = "fault-hooks")]
 mod imp {
@@ -64,6 +87,8 @@ mod imp {
         pause_at: Option<String>,
         disk_bytes: Option<u64>,
         sample_seconds: Option<f64>,
+        statistics_seconds: Option<f64>,
+        memory_bytes: Option<u64>,
     }
 
     fn hooks() -> &'static Hooks {
@@ -75,6 +100,8 @@ mod imp {
                 pause_at: var("WEARWORK_TEST_PAUSE_AT"),
                 disk_bytes: var("WEARWORK_TEST_DISK_BYTES").and_then(|s| s.parse().ok()),
                 sample_seconds: var("WEARWORK_TEST_SAMPLE_SECONDS").and_then(|s| s.parse().ok()),
+                statistics_seconds: var("WEARWORK_TEST_STATS_SECONDS").and_then(|s| s.parse().ok()),
+                memory_bytes: var("WEARWORK_TEST_MEMORY_BYTES").and_then(|s| s.parse().ok()),
             }
         })
     }
@@ -128,6 +155,27 @@ mod imp {
         hooks()
             .sample_seconds
             .filter(|s| s.is_finite() && *s >= 0.0)
+    }
+
+    /// The estimate of the statistics' duration per sample forced by the environment.
+    pub fn statistics_seconds() -> Option<f64> {
+        hooks()
+            .statistics_seconds
+            .filter(|s| s.is_finite() && *s >= 0.0)
+    }
+
+    /// The machine's memory forced by the environment (bytes).
+    pub fn memory_bytes() -> Option<u64> {
+        hooks().memory_bytes
+    }
+
+    /// The pause point `point` (`WEARWORK_TEST_PAUSE_AT=point`): pause there, the first
+    /// time it is reached.
+    pub fn at(point: &str) {
+        static ONCE: std::sync::Once = std::sync::Once::new();
+        if hooks().pause_at.as_deref() == Some(point) {
+            ONCE.call_once(|| pause(point));
+        }
     }
 
     /// Write `bytes` to `w` through the simulated disk: all of them, or what still fits and
