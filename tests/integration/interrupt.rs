@@ -151,3 +151,133 @@ fn sigterm_saves_the_finished_samples_like_ctrl_c() {
     assert_eq!(read(&csv).lines().count() - 1, saved, "{line}");
     assert!(saved < 400 && line.contains("--resume"), "{line}");
 }
+
+/// Ctrl-C while the statistics run (after the last sample; at 400 000 samples they took
+/// 33 s, during which the first Ctrl-C was ignored): the run stops within a second or two,
+/// exit 130, every sample kept in the finished `samples.csv`, and the message says that
+/// `--resume` computes the statistics; it then does, without simulating again, to the
+/// summary an uninterrupted run gives. The statistics are held at the start by the pause
+/// hook (`WEARWORK_TEST_PAUSE_AT=analysis`), as if they took very long.
+#[cfg(unix)]
+#[test]
+fn ctrl_c_during_the_statistics_stops_at_once_and_keeps_the_samples() {
+    use crate::support::{PAUSE, wearwork};
+    use std::io::BufRead;
+    let t = Scratch::new("interrupt-stats");
+    let out = t.join("out");
+    let study = small();
+    let args = [
+        "run",
+        study.as_str(),
+        "--samples",
+        "40",
+        "--threads",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let mut child = command(&args)
+        .env(PAUSE, "analysis")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let stderr = child.stderr.take().unwrap();
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        for line in std::io::BufReader::new(stderr).lines() {
+            let Ok(line) = line else { break };
+            if tx.send(line).is_err() {
+                break;
+            }
+        }
+    });
+    // wait for the statistics to start (the case's file is finished by then)
+    let t0 = Instant::now();
+    loop {
+        match rx.recv_timeout(Duration::from_secs(1)) {
+            Ok(l) if l.contains("paused at analysis") => break,
+            Ok(_) => {}
+            Err(_) => {
+                assert!(
+                    t0.elapsed() < Duration::from_secs(60),
+                    "the statistics did not start in 60 s"
+                );
+                assert!(child.try_wait().unwrap().is_none(), "the run ended early");
+            }
+        }
+    }
+    let csv = out.join("c1").join("samples.csv");
+    let rows = read(&csv);
+    assert_eq!(rows.lines().count(), 41, "the case's file is not finished");
+    // SAFETY: kill(2) on our own child's pid
+    assert_eq!(
+        unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGINT) },
+        0
+    );
+    let sent = Instant::now();
+    let status = loop {
+        if let Some(st) = child.try_wait().unwrap() {
+            break st;
+        }
+        if sent.elapsed() > Duration::from_secs(10) {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("Ctrl-C during the statistics was ignored for 10 s");
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    };
+    let took = sent.elapsed();
+    assert_eq!(status.code(), Some(130), "{status}");
+    assert!(
+        took < Duration::from_secs(2),
+        "stopped {took:?} after Ctrl-C"
+    );
+    let rest: Vec<String> = rx.try_iter().collect();
+    let line = rest
+        .iter()
+        .find(|l| l.starts_with("error: interrupted"))
+        .unwrap_or_else(|| panic!("no interruption message: {rest:?}"));
+    assert_eq!(
+        line,
+        &format!(
+            "error: interrupted after the last sample, during the statistics: all 40 samples are saved in {}, the statistics and the report are not computed; run the same command with --resume to compute them from the saved samples (no sample is simulated again)",
+            out.display()
+        )
+    );
+    // the samples are kept as they were; no summary, and `report` says how to complete it
+    assert_eq!(read(&csv), rows);
+    assert!(!out.join("summary.json").exists());
+    let o = output(&mut command(&["report", out.to_str().unwrap()]));
+    assert_eq!(o.code, Some(2), "{}", o.describe());
+    assert!(
+        o.stderr
+            .contains("holds an unfinished run (40 of 40 samples saved, no summary yet)"),
+        "{}",
+        o.stderr
+    );
+    // --resume computes the statistics from them, nothing simulated again
+    let mut resume = args.to_vec();
+    resume.push("--resume");
+    let o = output(&mut command(&resume));
+    assert!(o.status.success(), "{}", o.describe());
+    assert!(o.stdout.contains("0 samples computed"), "{}", o.stdout);
+    assert_eq!(read(&csv), rows);
+    // as an uninterrupted run
+    let fresh = t.join("fresh");
+    let o = wearwork(&[
+        "run",
+        &study,
+        "--samples",
+        "40",
+        "--threads",
+        "1",
+        "--out",
+        fresh.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", o.describe());
+    assert_eq!(
+        read(out.join("summary.json")),
+        read(fresh.join("summary.json"))
+    );
+}
