@@ -342,6 +342,12 @@ fn name_representatives(
 pub fn sweeps(study: &crate::study::schema::Study, cases: &[CaseSummary]) -> Vec<SweepSummary> {
     use super::store::units::variable_column;
     let analytic = study.model.inputs().is_some();
+    // by name, once (a search per grid point is quadratic in a sweep of 10 000 points)
+    let mut by_name: std::collections::HashMap<&str, &CaseSummary> =
+        std::collections::HashMap::new();
+    for c in cases {
+        by_name.entry(c.name.as_str()).or_insert(c);
+    }
     study
         .sweeps
         .iter()
@@ -366,7 +372,7 @@ pub fn sweeps(study: &crate::study::schema::Study, cases: &[CaseSummary]) -> Vec
                 .points()
                 .into_iter()
                 .map(|p| {
-                    let cs = cases.iter().find(|c| c.name == p.case);
+                    let cs = by_name.get(p.case.as_str()).copied();
                     let get = |k: &str| cs.and_then(|c| c.analysis.get(k));
                     let at =
                         p.at.iter()

@@ -414,12 +414,13 @@ impl LoadedStudy {
             .run();
         }
         let silenced = &self.study.plausibility.silence;
-        let mut seen: Vec<(&'static str, String)> = Vec::new();
+        // one pass with a set (a list searched per warning is quadratic in a study of
+        // thousands of cases)
+        let mut seen: std::collections::HashSet<(&'static str, String)> =
+            std::collections::HashSet::new();
         out.retain(|w| {
-            let key = (w.rule, w.path.clone());
-            let keep = !silenced.iter().any(|n| n == w.rule) && !seen.contains(&key);
-            seen.push(key);
-            keep
+            let fresh = seen.insert((w.rule, w.path.clone()));
+            !silenced.iter().any(|n| n == w.rule) && fresh
         });
         out
     }

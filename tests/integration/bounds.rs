@@ -533,3 +533,47 @@ fn a_run_beyond_the_machines_memory_is_refused() {
     );
     assert!(!Path::new(&out).exists(), "a refused run wrote {out}");
 }
+
+/// Finding 14: a random variable that sets a `rig` value gives each sample its own modal
+/// basis, whose stability limit is found per sample (the limit is not monotonic in a modal
+/// parameter: a kick-resonance window moves with each mode's frequency, so no end of the
+/// range bounds it). That cost is measured and stated before the run: 10 000 quick
+/// samples of a 24-mode basis with a random first frequency are announced as long.
+#[test]
+fn the_per_sample_stability_limit_is_in_the_estimate() {
+    let t = Scratch::new("bounds-rig-var");
+    let modes: String = (1..=24)
+        .map(|i| {
+            format!(
+                "        - {{f_hz: {:.1}, m_kg: 0.5, xi: 0.01, phi_contact: 1.0, phi_drive: 0.1}}\n",
+                11.1 * (i as f64).powf(1.3)
+            )
+        })
+        .collect();
+    let file = small_with(&t, "rigvar.yaml", |s| {
+        let start = s.find("        - {f_hz: 11.1").unwrap();
+        let end = s.find("support:").unwrap();
+        format!("{}{modes}{}", &s[..start], &s[end..])
+            .replace("t_end: 2.0", "t_end: 0.02")
+            .replace("t_avg: 1.0", "t_avg: 0.01")
+            + "      rig.basis.tabulated.modes[0].f_hz: {uniform: {min: 10.5, max: 11.5}}\n"
+    });
+    let out = t.at("out");
+    let mut cmd = command(&[
+        "run",
+        &file,
+        "--samples",
+        "10000",
+        "--threads",
+        "1",
+        "--out",
+        &out,
+    ]);
+    cmd.stdout(Stdio::null()).stderr(Stdio::piped());
+    let line = first_stderr_line(cmd.spawn().unwrap())
+        .expect("no estimate printed: the per-sample basis and limit were not counted");
+    assert!(
+        line.starts_with("estimated duration: ") && line.contains("for 10000 samples on 1 thread"),
+        "{line}"
+    );
+}

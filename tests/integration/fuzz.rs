@@ -255,6 +255,46 @@ const KEYS: &[&str] = &[
     "silence",
     "a",
     "b",
+    // the signoff, drift, calibration and reference blocks
+    "signoff",
+    "document",
+    "title",
+    "revision",
+    "purpose",
+    "roles",
+    "role",
+    "label",
+    "function",
+    "history",
+    "date",
+    "paper",
+    "drift",
+    "duration_h",
+    "stages",
+    "scar",
+    "shape",
+    "tube_radius",
+    "contact_width",
+    "tube_share",
+    "calibration",
+    "unknowns",
+    "joint",
+    "points",
+    "seeds",
+    "path",
+    "what",
+    "unit",
+    "scale",
+    "bounds",
+    "why",
+    "choice",
+    "reference",
+    "source",
+    "modal_table",
+    "caption",
+    "variables_table",
+    "figures",
+    "sample_count",
 ];
 
 /// Byte ranges of the numbers in `text` (a digit run with sign, point and exponent).
@@ -586,6 +626,122 @@ fn mutated_studies_never_panic() {
         "the mutations should give both valid and refused studies"
     );
     assert!(failures.is_empty(), "\n{}", failures.join("\n"));
+}
+
+/// The blocks the uniform mutations seldom reach (a few lines of a long study), each
+/// with a study that carries it.
+const BLOCKS: &[(&str, &str)] = &[
+    ("signoff", "tests/fixtures/signoff/study.yaml"),
+    ("drift", "studies/drift.yaml"),
+    ("calibration", "studies/delaune2000.yaml"),
+    ("calibration", "tests/fixtures/calibrate_g.yaml"),
+    ("reference", "studies/delaune2000.yaml"),
+];
+
+/// Mutants of the blocks, in all (a few seconds in release: the paper's and the drift
+/// study's hybrid bases are solved by each validation).
+const BLOCK_MUTANTS: u64 = 500;
+
+/// The byte range of the top-level block `key` in `text`: from its `key:` line to the
+/// next line that starts a top-level key (or the end).
+fn block_range(text: &[u8], key: &str) -> Option<(usize, usize)> {
+    let head = format!("{key}:");
+    let mut at = 0;
+    let mut start = None;
+    for line in text.split_inclusive(|&c| c == b'\n') {
+        let top = line.first().is_some_and(|c| c.is_ascii_alphabetic());
+        match start {
+            None if line.starts_with(head.as_bytes()) => start = Some(at),
+            Some(s) if top => return Some((s, at)),
+            _ => {}
+        }
+        at += line.len();
+    }
+    start.map(|s| (s, text.len()))
+}
+
+/// The signoff, drift, calibration and reference blocks mutated where they are (each
+/// mutation inside the block, the rest of the study intact): the same path as
+/// [`mutated_studies_never_panic`], no panic, every refusal with a message, and each
+/// block both accepted and refused by some mutants (the mutations reach its checks).
+#[test]
+fn mutated_blocks_never_panic() {
+    let seed = env_u64("WEARWORK_FUZZ_SEED").unwrap_or(28);
+    let mutants = env_u64("WEARWORK_FUZZ_BLOCK_MUTANTS").unwrap_or(BLOCK_MUTANTS);
+    let (corpus, _) = corpus();
+    let inputs: Vec<(&str, &str, Vec<u8>)> = BLOCKS
+        .iter()
+        .map(|(key, file)| {
+            let bytes = std::fs::read(Path::new(ROOT).join(file)).unwrap();
+            assert!(block_range(&bytes, key).is_some(), "{file} has no `{key}:`");
+            assert!(
+                matches!(exercise(&bytes), Verdict::Valid),
+                "{file} is not valid as shipped"
+            );
+            (*key, *file, bytes)
+        })
+        .collect();
+    let mut rng = ChaCha20Rng::seed_from_u64(seed);
+    let t0 = Instant::now();
+    let mut counts = vec![(0u64, 0u64); inputs.len()];
+    let mut failures: Vec<String> = Vec::new();
+    for done in 0..mutants {
+        let b = (done % inputs.len() as u64) as usize;
+        let (key, file, original) = &inputs[b];
+        let Some((s, e)) = block_range(original, key) else {
+            unreachable!("checked above")
+        };
+        let mut block = original[s..e].to_vec();
+        for _ in 0..1 + below(&mut rng, 3) {
+            if below(&mut rng, 2) == 0 {
+                replace_number(&mut rng, &mut block);
+            } else {
+                mutate(&mut rng, &mut block, &corpus);
+            }
+        }
+        let mut text = original[..s].to_vec();
+        text.extend_from_slice(&block);
+        text.extend_from_slice(&original[e..]);
+        let t = Instant::now();
+        let verdict = exercise(&text);
+        let took = t.elapsed();
+        let what = format!("block mutant {done} (seed {seed}, `{key}` of {file})");
+        match verdict {
+            Verdict::Valid => counts[b].0 += 1,
+            Verdict::Refused => counts[b].1 += 1,
+            Verdict::Panicked(m) => {
+                let p = keep(&text);
+                failures.push(format!("{what}: panicked: {m}; input in {}", p.display()));
+            }
+            Verdict::EmptyMessage(m) => {
+                let p = keep(&text);
+                failures.push(format!(
+                    "{what}: refused without a proper message `{m}`; input in {}",
+                    p.display()
+                ));
+            }
+        }
+        if took > SLOW {
+            let p = keep(&text);
+            failures.push(format!("{what}: took {took:?}; input in {}", p.display()));
+        }
+    }
+    eprintln!(
+        "fuzz of the blocks: seed {seed}, {mutants} mutants in {:.1} s; (valid, refused) per block: {:?}",
+        t0.elapsed().as_secs_f64(),
+        inputs
+            .iter()
+            .zip(&counts)
+            .map(|((k, f, _), c)| format!("{k} of {f}: {c:?}"))
+            .collect::<Vec<_>>()
+    );
+    assert!(failures.is_empty(), "\n{}", failures.join("\n"));
+    for ((key, file, _), (valid, refused)) in inputs.iter().zip(&counts) {
+        assert!(
+            *valid > 0 && *refused > 0,
+            "`{key}` of {file}: {valid} valid, {refused} refused (the mutations should give both)"
+        );
+    }
 }
 
 /// Inputs that once made the library panic (kept from fuzzing in
