@@ -111,6 +111,27 @@ fn synthetic_samples(pc: &PreparedCase, m: usize) -> analysis::Samples {
     s
 }
 
+/// The peak memory of a run of `cases` (of `shard`), against the machine's: Err (the
+/// refusal) when it cannot fit, a warning on standard error (when `progress`) when it is
+/// more than is free now.
+pub fn check_memory(
+    cases: &[PreparedCase],
+    shard: Option<super::store::Shard>,
+    progress: bool,
+) -> Result<(), String> {
+    let held: Vec<(u64, usize)> = cases
+        .iter()
+        .map(|pc| (shard_samples(pc.id.samples, shard), pc.rc.vars.len()))
+        .collect();
+    let samples: u64 = held.iter().map(|(n, _)| n).sum();
+    if let Some(w) = memory_check(memory_estimate(&held), samples, machine_memory())?
+        && progress
+    {
+        eprintln!("{w}");
+    }
+    Ok(())
+}
+
 /// Peak memory per sample held at once (bytes), before its variables.
 pub const BYTES_PER_SAMPLE: u64 = 1024;
 /// Peak memory per sample and random variable (bytes).
@@ -210,6 +231,17 @@ pub fn memory_check(estimate: u64, samples: u64, mem: Memory) -> Result<Option<S
         )));
     }
     Ok(None)
+}
+
+/// Most worker threads of a run (the application clamps `--threads` to the CPUs first).
+pub const MAX_THREADS: usize = 4096;
+
+/// The samples of a case of `samples` that a run of `shard` holds.
+pub fn shard_samples(samples: u64, shard: Option<super::store::Shard>) -> u64 {
+    match shard {
+        None => samples,
+        Some(s) => samples / s.count + u64::from(samples % s.count > s.index),
+    }
 }
 
 #[cfg(test)]

@@ -204,47 +204,9 @@ pub fn run_with(
         .out
         .clone()
         .unwrap_or_else(|| default_out(study, opts.shard));
-    let threads = opts.threads.unwrap_or_else(|| {
-        std::thread::available_parallelism()
-            .map(|n| n.get())
-            .unwrap_or(1)
-    });
-    if threads == 0 {
-        return Err(RunError::Options(
-            "--threads 0: at least one thread is needed".into(),
-        ));
-    }
-    if threads > MAX_THREADS {
-        // (the application clamps --threads to the CPUs available before this)
-        return Err(RunError::Options(format!(
-            "--threads {threads}: at most {MAX_THREADS} worker threads"
-        )));
-    }
-    let pool = std::sync::Arc::new(
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .map_err(|e| RunError::Threads {
-                threads,
-                message: e.to_string(),
-            })?,
-    );
-    // the peak memory, before anything is written: every sample of a case is held at
-    // once while it is finished and analysed
-    let held: Vec<(u64, usize)> = cases
-        .iter()
-        .map(|pc| (shard_samples(pc.id.samples, opts.shard), pc.rc.vars.len()))
-        .collect();
-    let held_samples: u64 = held.iter().map(|(n, _)| n).sum();
-    match estimate::memory_check(
-        estimate::memory_estimate(&held),
-        held_samples,
-        estimate::machine_memory(),
-    ) {
-        Err(m) => return Err(RunError::Options(m)),
-        Ok(Some(w)) if opts.progress => eprintln!("{w}"),
-        Ok(_) => {}
-    }
+    let (threads, pool) = worker_pool(opts)?;
+    // the peak memory, before anything is written
+    estimate::check_memory(&cases, opts.shard, opts.progress).map_err(RunError::Options)?;
     // checked again: the folder may have changed since `prepare` validated the study
     let templates = study.templates_folder()?;
 
@@ -320,25 +282,7 @@ pub fn run_with(
 
     // a long run says how long before it starts
     if opts.progress {
-        let per_case: Vec<CaseCost> = cases
-            .iter()
-            .zip(&states)
-            .filter(|(_, st)| !st.missing.is_empty())
-            .map(|(pc, st)| CaseCost {
-                sample_s: sample_seconds(pc),
-                samples: st.missing.len() as u64,
-                // the statistics run on every sample of the case, the saved ones too
-                tail_s: estimate::statistics_seconds(
-                    pc,
-                    &study.study.expect,
-                    st.saved + st.missing.len() as u64,
-                    &pool,
-                ),
-            })
-            .collect();
-        if let Some(line) = duration_notice(&per_case, threads) {
-            eprintln!("{line}");
-        }
+        announce(study, &cases, &states, &pool, threads);
     }
 
     let total: u64 = states
@@ -510,37 +454,24 @@ pub fn run_with(
         bar.abandon();
         return Err(interrupted_now());
     }
-    // the statistics of every case in case order, waited for while watching for Ctrl-C:
-    // an interrupt stops the run within a poll, the samples saved (every case file is
-    // finished), the statistics left to `--resume`
-    let Some(stats) = tail::wait(stats_rx, stats_threads, opts.interrupt) else {
-        bar.abandon();
-        return Err(interrupted_now());
-    };
-    let mut summaries = Vec::new();
-    let mut analysed = Vec::new();
-    for (cs, an) in stats {
-        summaries.push(cs);
-        analysed.extend(an);
-    }
-    let computed = appended;
-    bar.finish_and_clear();
+    // the statistics of every case, then the test planning, the scorecard and the
+    // representatives' motions, waited for while watching for Ctrl-C: an interrupt stops
+    // the run within a poll, the samples saved (every case file is finished), the
+    // statistics left to `--resume`
     let ids: Vec<store::CaseIdentity> = cases.iter().map(|c| c.id.clone()).collect();
-    // the test planning, the scorecard and the representatives' motions: on a thread of
-    // their own too, waited for in the same way
     let job = tail::Job {
         study: study.clone(),
         pool: std::sync::Arc::clone(&pool),
         cases,
-        summaries,
-        analysed,
         whole: opts.shard.is_none(),
         traces: opts.shard.is_none() && !stage,
     };
-    let Some(done) = tail::wait_for(opts.interrupt, move || job.compute()) else {
+    let Some(done) = job.run(stats_rx, stats_threads, opts.interrupt) else {
         bar.abandon();
         return Err(interrupted_now());
     };
+    let computed = appended;
+    bar.finish_and_clear();
     let tail::Done {
         summaries,
         expectations,
@@ -576,9 +507,9 @@ pub fn run_with(
         None
     };
     let stats_s = t_stats.elapsed().as_secs_f64();
-    LAST_TAIL_S.store(stats_s.to_bits(), std::sync::atomic::Ordering::Relaxed);
+    tail::LAST_TAIL_S.store(stats_s.to_bits(), std::sync::atomic::Ordering::Relaxed);
     let cpu_s = process_cpu_seconds() - cpu_stats;
-    LAST_TAIL_CPU_S.store(cpu_s.to_bits(), std::sync::atomic::Ordering::Relaxed);
+    tail::LAST_TAIL_CPU_S.store(cpu_s.to_bits(), std::sync::atomic::Ordering::Relaxed);
     let wall_s = t0.elapsed().as_secs_f64();
     let date = store::utc_now();
     // a resumed run keeps the record of the invocations before it
@@ -626,50 +557,64 @@ pub fn run_with(
     })
 }
 
-/// The serial tail of the last [`run`] in this process (s): from its last sample to its
-/// result (the last case's statistics, the test planning and scorecard, the
-/// representatives' motions and the whirl check, summary.json and provenance.json);
-/// what `wearwork bench` reports as "statistics after the last sample".
-pub fn last_tail_seconds() -> f64 {
-    f64::from_bits(LAST_TAIL_S.load(std::sync::atomic::Ordering::Relaxed))
-}
+pub use super::tail::{last_tail_cpu_seconds, last_tail_seconds, process_cpu_seconds};
 
-static LAST_TAIL_S: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
-
-/// The CPU time of every thread of the process during [`last_tail_seconds`] (s; NaN
-/// where the platform does not say): on a loaded machine, the work the tail did.
-pub fn last_tail_cpu_seconds() -> f64 {
-    f64::from_bits(LAST_TAIL_CPU_S.load(std::sync::atomic::Ordering::Relaxed))
-}
-
-static LAST_TAIL_CPU_S: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
-
-/// User + system CPU time of the whole process so far (s; NaN off Unix).
-pub fn process_cpu_seconds() -> f64 {
-    #[cfg(unix)]
-    {
-        // SAFETY: getrusage writes one rusage struct into the zeroed value it is given.
-        let mut ru: libc::rusage = unsafe { std::mem::zeroed() };
-        if unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut ru) } == 0 {
-            let t = |v: libc::timeval| v.tv_sec as f64 + v.tv_usec as f64 * 1e-6;
-            return t(ru.ru_utime) + t(ru.ru_stime);
-        }
-        f64::NAN
+/// The run's thread count (`--threads`, else every CPU) and its pool.
+fn worker_pool(opts: &RunOptions) -> Result<(usize, std::sync::Arc<rayon::ThreadPool>), RunError> {
+    let threads = opts.threads.unwrap_or_else(|| {
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    });
+    if threads == 0 {
+        return Err(RunError::Options(
+            "--threads 0: at least one thread is needed".into(),
+        ));
     }
-    #[cfg(not(unix))]
-    {
-        f64::NAN
+    if threads > estimate::MAX_THREADS {
+        // (the application clamps --threads to the CPUs available before this)
+        return Err(RunError::Options(format!(
+            "--threads {threads}: at most {} worker threads",
+            estimate::MAX_THREADS
+        )));
     }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| RunError::Threads {
+            threads,
+            message: e.to_string(),
+        })?;
+    Ok((threads, std::sync::Arc::new(pool)))
 }
 
-/// Most worker threads of a run (the application clamps `--threads` to the CPUs first).
-pub const MAX_THREADS: usize = 4096;
-
-/// The samples of a case of `samples` that a run of `shard` holds.
-fn shard_samples(samples: u64, shard: Option<Shard>) -> u64 {
-    match shard {
-        None => samples,
-        Some(s) => samples / s.count + u64::from(samples % s.count > s.index),
+/// Print the estimated duration of a long run (the samples still missing, and each case's
+/// statistics after them) on standard error.
+fn announce(
+    study: &LoadedStudy,
+    cases: &[PreparedCase],
+    states: &[CaseState],
+    pool: &rayon::ThreadPool,
+    threads: usize,
+) {
+    let per_case: Vec<CaseCost> = cases
+        .iter()
+        .zip(states)
+        .filter(|(_, st)| !st.missing.is_empty())
+        .map(|(pc, st)| CaseCost {
+            sample_s: sample_seconds(pc),
+            samples: st.missing.len() as u64,
+            // the statistics run on every sample of the case, the saved ones too
+            tail_s: estimate::statistics_seconds(
+                pc,
+                &study.study.expect,
+                st.saved + st.missing.len() as u64,
+                pool,
+            ),
+        })
+        .collect();
+    if let Some(line) = duration_notice(&per_case, threads) {
+        eprintln!("{line}");
     }
 }
 

@@ -116,10 +116,6 @@ pub struct Job {
     pub pool: Arc<rayon::ThreadPool>,
     /// The run's cases.
     pub cases: Vec<PreparedCase>,
-    /// Each case's summary, in case order.
-    pub summaries: Vec<CaseSummary>,
-    /// Each case's analysed data (a whole run), in case order.
-    pub analysed: Vec<Analysed>,
     /// A whole run (not a shard): the scorecard of the expectations is computed.
     pub whole: bool,
     /// The representatives' motions are simulated (a whole run, not a drift stage).
@@ -137,15 +133,32 @@ pub struct Done {
 }
 
 impl Job {
-    /// The test planning, the scorecard and (when asked) the representatives' motions,
-    /// the cases side by side (each simulates its representatives in one lane batch).
-    pub fn compute(self) -> Done {
+    /// The statistics of every case ([`wait`]), then [`Self::compute`] on a thread of its
+    /// own ([`wait_for`]); None as soon as `stop` is set.
+    pub fn run(
+        self,
+        rx: Receiver<(usize, Stats)>,
+        threads: Vec<(usize, JoinHandle<()>)>,
+        stop: Option<&AtomicBool>,
+    ) -> Option<Done> {
+        let stats = wait(rx, threads, stop)?;
+        let mut summaries = Vec::new();
+        let mut analysed = Vec::new();
+        for (cs, an) in stats {
+            summaries.push(cs);
+            analysed.extend(an);
+        }
+        wait_for(stop, move || self.compute(summaries, analysed))
+    }
+
+    /// The test planning, the scorecard and (when asked) the representatives' motions of
+    /// the cases' summaries and analysed data (in case order), the cases side by side
+    /// (each simulates its representatives in one lane batch).
+    pub fn compute(self, mut summaries: Vec<CaseSummary>, analysed: Vec<Analysed>) -> Done {
         let Job {
             study,
             pool,
             cases,
-            mut summaries,
-            analysed,
             whole,
             traces,
         } = self;
@@ -175,5 +188,42 @@ impl Job {
             expectations,
             results,
         }
+    }
+}
+
+/// The serial tail of the last [`super::run`] in this process (s): from its last sample to its
+/// result (the last case's statistics, the test planning and scorecard, the
+/// representatives' motions and the whirl check, summary.json and provenance.json);
+/// what `wearwork bench` reports as "statistics after the last sample".
+pub fn last_tail_seconds() -> f64 {
+    f64::from_bits(LAST_TAIL_S.load(std::sync::atomic::Ordering::Relaxed))
+}
+
+pub(super) static LAST_TAIL_S: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+
+/// The CPU time of every thread of the process during [`last_tail_seconds`] (s; NaN
+/// where the platform does not say): on a loaded machine, the work the tail did.
+pub fn last_tail_cpu_seconds() -> f64 {
+    f64::from_bits(LAST_TAIL_CPU_S.load(std::sync::atomic::Ordering::Relaxed))
+}
+
+pub(super) static LAST_TAIL_CPU_S: std::sync::atomic::AtomicU64 =
+    std::sync::atomic::AtomicU64::new(0);
+
+/// User + system CPU time of the whole process so far (s; NaN off Unix).
+pub fn process_cpu_seconds() -> f64 {
+    #[cfg(unix)]
+    {
+        // SAFETY: getrusage writes one rusage struct into the zeroed value it is given.
+        let mut ru: libc::rusage = unsafe { std::mem::zeroed() };
+        if unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut ru) } == 0 {
+            let t = |v: libc::timeval| v.tv_sec as f64 + v.tv_usec as f64 * 1e-6;
+            return t(ru.ru_utime) + t(ru.ru_stime);
+        }
+        f64::NAN
+    }
+    #[cfg(not(unix))]
+    {
+        f64::NAN
     }
 }

@@ -13,16 +13,17 @@ pub mod schema;
 pub mod shape;
 pub mod signoff;
 
+pub mod limits;
 mod tree;
 mod validate;
 pub mod yaml;
 
 pub use error::{Diagnostic, StudyError};
-pub use overrides::parse_sets;
-pub use schema::Study;
-pub use validate::{
+pub use limits::{
     MAX_MODES, MAX_SAMPLES, MAX_STEPS, MAX_STUDY_SAMPLES, MAX_STUDY_STEPS, study_totals,
 };
+pub use overrides::parse_sets;
+pub use schema::Study;
 
 use crate::dynamics::FrictionModel;
 use crate::dynamics::params::{ContactParams, DriveParams, FrictionParams, Params, TimeParams};
@@ -204,8 +205,8 @@ pub struct ResolvedCase {
     /// Free text describing the case.
     pub description: String,
     /// The study with the case's (and the command line's) overrides applied; its `cases`
-    /// and `sweeps` are left out ([`tree::shell`]: what a case resolves to does not depend
-    /// on them, and a sample's parameters need not copy them).
+    /// are this case alone and its `sweeps` none ([`tree::shell`]: what a case resolves to
+    /// does not depend on the others, and a sample's parameters need not copy them).
     pub study: Study,
     /// The case's random variables, in the file's order.
     pub vars: Vec<RandomVar>,
@@ -253,28 +254,10 @@ impl LoadedStudy {
         d
     }
 
-    /// Attach the position of the diagnostic's key (`grid:` for a sweep's grid) when it
-    /// lacks one.
-    fn locate_key(&self, mut d: Diagnostic) -> Diagnostic {
-        if d.loc.is_none() {
-            d.loc = self.locations.find_key(&d.path);
-        }
-        d
-    }
-
     /// Validate the whole study: the base values, then every case. Returns one summary per
     /// case, or every problem found.
     pub fn validate(&self) -> Result<Vec<CaseSummary>, StudyError> {
-        // the counts that bound the work, first and at their keys: a basis's modes (the
-        // stability limit's cost), the sweeps' grid points and the cases
-        let counts: Vec<Diagnostic> = validate::mode_count(&self.study)
-            .into_iter()
-            .chain(planning::validate_counts(&self.study, self.file_cases))
-            .map(|d| self.locate_key(d))
-            .collect();
-        if !counts.is_empty() {
-            return Err(self.invalid(counts));
-        }
+        self.refuse_counts()?;
         let mut diags: Vec<Diagnostic> = validate::study(&self.study)
             .into_iter()
             .map(|d| self.locate(d))
@@ -342,22 +325,8 @@ impl LoadedStudy {
             }
             let _ = i;
         }
-        // the whole study's work, with checked arithmetic (an analytic model has no steps)
-        let analytic = self.study.model.inputs().is_some();
-        let totals: Vec<(u64, u64)> = out
-            .iter()
-            .map(|c| (c.samples, if analytic { 0 } else { c.steps as u64 }))
-            .collect();
-        if diags.is_empty()
-            && let Err(m) = study_totals(&totals)
-        {
-            let mut d = Diagnostic::new("cases", &m).expected(
-                "fewer samples per case (`sampling.samples`, a case's `set`, a sweep's `samples`) or fewer cases",
-            );
-            if let Some(l) = self.locations.find_key("cases") {
-                d = d.at(l);
-            }
-            diags.push(d);
+        if diags.is_empty() {
+            diags.extend(self.totals_problem(&out));
         }
         if diags.is_empty() {
             Ok(out)
@@ -435,9 +404,9 @@ impl LoadedStudy {
             return Err(self.invalid(case_diags.into_iter().map(|d| self.locate(d)).collect()));
         }
         let prefix = format!("cases[{ci}]");
-        // the study without its cases (a case cannot set them): the cost of resolving a
-        // case does not grow with their number
-        let mut tree = tree::to_tree(&tree::shell(&self.study));
+        let mut shell = tree::shell(&self.study);
+        shell.cases.push(case.clone());
+        let mut tree = tree::to_tree(&shell);
         // the case's overrides, then the command line's
         for (k, v) in case.set.iter() {
             tree::set(&mut tree, &tree::normalise_path(k), v).map_err(|m| {
@@ -862,7 +831,7 @@ impl LoadedStudy {
                 }
                 t
             };
-            let differs = first_difference(&values(&ran.study), &values(&saved.study), "")
+            let differs = tree::first_difference(&values(&ran.study), &values(&saved.study), "")
                 .or_else(|| (ran.vars != saved.vars).then(|| format!("cases.{}.random", c.name)));
             if let Some(at) = differs {
                 return Err(StudyError::Usage(format!(
@@ -882,35 +851,6 @@ impl LoadedStudy {
             overridden: !sets.is_empty(),
             study: again,
         })
-    }
-}
-
-/// The first path at which two study trees differ (None when equal).
-fn first_difference(a: &serde_json::Value, b: &serde_json::Value, at: &str) -> Option<String> {
-    use serde_json::Value;
-    let join = |k: &str| {
-        if at.is_empty() {
-            k.to_string()
-        } else {
-            format!("{at}.{k}")
-        }
-    };
-    match (a, b) {
-        (Value::Object(x), Value::Object(y)) => {
-            let mut keys: Vec<&String> = x.keys().chain(y.keys()).collect();
-            keys.sort();
-            keys.dedup();
-            keys.into_iter().find_map(|k| match (x.get(k), y.get(k)) {
-                (Some(p), Some(q)) => first_difference(p, q, &join(k)),
-                _ => Some(join(k)),
-            })
-        }
-        (Value::Array(x), Value::Array(y)) if x.len() == y.len() => x
-            .iter()
-            .zip(y)
-            .enumerate()
-            .find_map(|(i, (p, q))| first_difference(p, q, &format!("{at}[{i}]"))),
-        _ => (a != b).then(|| at.to_string()),
     }
 }
 

@@ -277,7 +277,7 @@ pub fn validate_counts(s: &Study, written_cases: usize) -> Vec<Diagnostic> {
                     )),
             );
         } else if before.is_some_and(|b| b <= MAX_CASES as u64)
-            && !cases.is_some_and(|c| c <= MAX_CASES as u64)
+            && cases.is_none_or(|c| c > MAX_CASES as u64)
         {
             out.push(
                 Diagnostic::new(

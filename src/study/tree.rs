@@ -61,7 +61,7 @@ pub fn to_tree(study: &Study) -> Value {
 }
 
 /// The study without its cases and sweeps: what a case's overrides act on (a case cannot
-/// set the cases), and what a resolved case keeps. Its cost does not grow with the number
+/// set the cases), and, with the case alone, what a resolved case keeps. Its cost does not grow with the number
 /// of cases, so resolving every case of a study is linear in their number (a tree of the
 /// whole study per case made `check` quadratic: 1000 cases took minutes).
 pub fn shell(study: &Study) -> Study {
@@ -224,6 +224,39 @@ pub fn get(t: &Value, path: &str) -> Option<Value> {
         };
     }
     Some(cur.clone())
+}
+
+/// The first path at which two study trees differ (None when equal).
+pub(super) fn first_difference(
+    a: &serde_json::Value,
+    b: &serde_json::Value,
+    at: &str,
+) -> Option<String> {
+    use serde_json::Value;
+    let join = |k: &str| {
+        if at.is_empty() {
+            k.to_string()
+        } else {
+            format!("{at}.{k}")
+        }
+    };
+    match (a, b) {
+        (Value::Object(x), Value::Object(y)) => {
+            let mut keys: Vec<&String> = x.keys().chain(y.keys()).collect();
+            keys.sort();
+            keys.dedup();
+            keys.into_iter().find_map(|k| match (x.get(k), y.get(k)) {
+                (Some(p), Some(q)) => first_difference(p, q, &join(k)),
+                _ => Some(join(k)),
+            })
+        }
+        (Value::Array(x), Value::Array(y)) if x.len() == y.len() => x
+            .iter()
+            .zip(y)
+            .enumerate()
+            .find_map(|(i, (p, q))| first_difference(p, q, &format!("{at}[{i}]"))),
+        _ => (a != b).then(|| at.to_string()),
+    }
 }
 
 #[cfg(test)]

@@ -7,56 +7,7 @@ use super::{VARIABLES, build_basis, params_from, tree, variable_path};
 use crate::rig::ModalBasis;
 use crate::sampling::{Design, Distribution};
 
-/// Largest number of time steps a sample may take (a 16-s paper sample is 5.3e5).
-pub const MAX_STEPS: f64 = 1.0e9;
-/// Largest number of samples per case. The statistics hold every sample of a case in
-/// memory at once (about 1 KiB each while a case is finished and analysed: 10 GB at this
-/// cap), so a run also estimates its peak memory before it starts
-/// (`runner::plan::memory_estimate`).
-pub const MAX_SAMPLES: u64 = 10_000_000;
-
-/// Most modes of a modal basis (tabulated, beam or hybrid). The stability limit of the
-/// time step is found from the spectral radius of the (2n + 1)-square step map, about
-/// 400 probes of (2n + 1)³ operations each and more probes for more modes: 32 modes take
-/// about 0.5 s, 64 about 5 s, 100 about 30 s and 200 four minutes, per basis (a random
-/// variable that sets a `rig` value gives each sample its own basis).
-pub const MAX_MODES: usize = 64;
-
-/// Most samples of a whole study: the samples of every case (the cases written and the
-/// sweeps' grid points) added up.
-pub const MAX_STUDY_SAMPLES: u64 = 100_000_000;
-
-/// Most time steps of a whole study: each case's samples × its steps per sample, added
-/// up (about three years of one core at 10 ns per step; the paper's study is 4.2e8).
-pub const MAX_STUDY_STEPS: u64 = 10_000_000_000_000_000;
-
-/// The totals of a study's cases, each (samples, time steps per sample; 0 for an analytic
-/// model), checked against [`MAX_STUDY_SAMPLES`] and [`MAX_STUDY_STEPS`] with checked
-/// arithmetic (a sum beyond u64 is beyond the caps). Err: what is too large, in words.
-pub fn study_totals(cases: &[(u64, u64)]) -> Result<(), String> {
-    let n = cases.len();
-    let samples = cases
-        .iter()
-        .try_fold(0u64, |t, (s, _)| t.checked_add(*s))
-        .filter(|t| *t <= MAX_STUDY_SAMPLES);
-    if samples.is_none() {
-        let total: u128 = cases.iter().map(|(s, _)| *s as u128).sum();
-        return Err(format!(
-            "{total} samples in all over the study's {n} case(s), beyond the limit of {MAX_STUDY_SAMPLES} per study"
-        ));
-    }
-    let steps = cases
-        .iter()
-        .try_fold(0u64, |t, (s, k)| t.checked_add(s.checked_mul(*k)?))
-        .filter(|t| *t <= MAX_STUDY_STEPS);
-    if steps.is_none() {
-        let total: f64 = cases.iter().map(|(s, k)| *s as f64 * *k as f64).sum();
-        return Err(format!(
-            "{total:.3e} time steps in all (samples × steps per sample over the study's {n} case(s)), beyond the limit of {MAX_STUDY_STEPS:.0e} per study"
-        ));
-    }
-    Ok(())
-}
+pub use super::limits::{MAX_MODES, MAX_SAMPLES, MAX_STEPS, mode_count};
 
 /// The sampling of case `ci`, with its `set: {sampling.…}` overrides.
 pub fn case_sampling(s: &Study, ci: usize) -> crate::study::schema::Sampling {
@@ -129,26 +80,6 @@ impl Check {
             );
         }
     }
-}
-
-/// A tabulated basis of more than [`MAX_MODES`] modes (a beam's and a hybrid's counts are
-/// checked with their other settings): refused before its stability limit is computed.
-pub fn mode_count(s: &Study) -> Option<Diagnostic> {
-    let Basis::Tabulated(t) = &s.rig.basis else {
-        return None;
-    };
-    (t.modes.len() > MAX_MODES).then(|| {
-        Diagnostic::new(
-            "rig.basis.tabulated.modes",
-            &format!(
-                "{} modes: more than the {MAX_MODES} a basis may have (the stability limit of the time step costs about n⁴: 64 modes take seconds per basis, 200 minutes)",
-                t.modes.len()
-            ),
-        )
-        .expected(&format!(
-            "1 to {MAX_MODES} modes (the modes in the frequency range the drive and the impacts excite)"
-        ))
-    })
 }
 
 /// A folder-safe name: letters, digits, `-`, `_`, `.`, not starting with `.`.
@@ -865,19 +796,14 @@ pub fn cases(s: &Study) -> Vec<Diagnostic> {
                 .expected("at least one case with a name"),
         );
     }
-    // a name's first case, by name (a linear pass, not a search of the cases before each)
-    let mut first: std::collections::HashMap<&str, usize> = std::collections::HashMap::new();
+    // each name's first case (one pass, not a search of the cases before each)
+    let mut first = std::collections::HashMap::new();
     for (i, case) in s.cases.iter().enumerate() {
-        if let Some(&j) = first.get(case.name.as_str()) {
-            out.push(
-                Diagnostic::new(
-                    &format!("cases[{i}].name"),
-                    &format!("case name `{}` is already used by cases[{j}]", case.name),
-                )
-                .expected("a unique name per case"),
-            );
-        } else {
-            first.insert(&case.name, i);
+        let j = *first.entry(case.name.as_str()).or_insert(i);
+        if j != i {
+            let m = format!("case name `{}` is already used by cases[{j}]", case.name);
+            let d = Diagnostic::new(&format!("cases[{i}].name"), &m);
+            out.push(d.expected("a unique name per case"));
         }
         out.extend(case_structure(s, i));
     }
@@ -896,7 +822,6 @@ pub fn case_structure(s: &Study, ci: usize) -> Vec<Diagnostic> {
             "letters, digits, `-`, `_` or `.` (not first)",
         );
     }
-    // (a repeated name is found by `cases`: a case resolved by name is its name's first)
     let t = tree::to_tree(&tree::shell(s));
     for (k, v) in case.set.iter() {
         let path = tree::normalise_path(k);

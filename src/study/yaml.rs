@@ -233,6 +233,41 @@ impl Expansion {
     }
 }
 
+/// Where the next value goes: computed from the top frame.
+fn next_path(stack: &mut [Frame]) -> Option<String> {
+    match stack.last_mut() {
+        None => Some(String::new()),
+        Some(Frame::Map {
+            path, pending_key, ..
+        }) => pending_key.take().map(|k| join_key(path, &k)),
+        Some(Frame::Seq { path, index }) => {
+            let p = format!("{path}[{index}]");
+            *index += 1;
+            Some(p)
+        }
+    }
+}
+
+/// The path of a list, a mapping or an alias starting here: [`next_path`], or None when it
+/// is a mapping's key (a complex key, not used in studies: its value is indexed as "?").
+fn node_path(stack: &mut [Frame]) -> Option<String> {
+    match stack.last_mut() {
+        Some(Frame::Map { pending_key, .. }) if pending_key.is_none() => {
+            *pending_key = Some("?".into());
+            None
+        }
+        _ => next_path(stack),
+    }
+}
+
+/// The key path of the innermost open list or mapping ("" at the top).
+fn section(stack: &[Frame]) -> String {
+    match stack.last() {
+        Some(Frame::Map { path, .. }) | Some(Frame::Seq { path, .. }) => path.clone(),
+        None => String::new(),
+    }
+}
+
 /// Build the location index and find duplicate keys.
 fn scan(text: &str) -> Scan {
     let mut loc = Locations::default();
@@ -246,29 +281,12 @@ fn scan(text: &str) -> Scan {
     let mut expansion = Expansion::default();
     let mut stack: Vec<Frame> = Vec::new();
     let mut parser = Parser::new_from_str(text);
-    // Where the next value goes: computed from the top frame.
-    fn next_path(stack: &mut [Frame]) -> Option<String> {
-        match stack.last_mut() {
-            None => Some(String::new()),
-            Some(Frame::Map {
-                path, pending_key, ..
-            }) => pending_key.take().map(|k| join_key(path, &k)),
-            Some(Frame::Seq { path, index }) => {
-                let p = format!("{path}[{index}]");
-                *index += 1;
-                Some(p)
-            }
-        }
-    }
     loop {
         let (ev, mark) = match parser.next_token() {
             Ok(x) => x,
             Err(e) => {
                 let m = e.marker();
-                let section = match stack.last() {
-                    Some(Frame::Map { path, .. }) | Some(Frame::Seq { path, .. }) => path.clone(),
-                    None => String::new(),
-                };
+                let section = section(&stack);
                 let at = Loc {
                     line: m.line(),
                     col: m.col() + 1,
@@ -320,27 +338,17 @@ fn scan(text: &str) -> Scan {
                 }
             }
             Event::Alias(id) => {
-                // an alias as a mapping's key is a complex key: indexed as "?"
-                let p = match stack.last_mut() {
-                    Some(Frame::Map { pending_key, .. }) if pending_key.is_none() => {
-                        *pending_key = Some("?".into());
-                        None
-                    }
-                    _ => next_path(&mut stack),
-                };
+                let p = node_path(&mut stack);
                 if let Some(p) = &p {
                     loc.values.entry(p.clone()).or_insert(here);
                 }
                 if let Err(limit) = expansion.alias(id) {
+                    let path = p.unwrap_or_else(|| section(&stack));
+                    let name = anchor_name_at(text, here);
                     alias_bomb = Some(AliasBomb {
                         at: here,
-                        name: anchor_name_at(text, here),
-                        path: p.unwrap_or_else(|| match stack.last() {
-                            Some(Frame::Map { path, .. }) | Some(Frame::Seq { path, .. }) => {
-                                path.clone()
-                            }
-                            None => String::new(),
-                        }),
+                        name,
+                        path,
                         limit,
                     });
                     break;
@@ -350,15 +358,7 @@ fn scan(text: &str) -> Scan {
                 has_content = true;
                 expansion.start(anchor);
                 let is_map = matches!(ev, Event::MappingStart(..));
-                // A complex key (mapping as key) is not used in studies: index it as "?".
-                let p = match stack.last_mut() {
-                    Some(Frame::Map { pending_key, .. }) if pending_key.is_none() => {
-                        *pending_key = Some("?".into());
-                        None
-                    }
-                    _ => next_path(&mut stack),
-                };
-                let p = p.unwrap_or_else(|| "?".into());
+                let p = node_path(&mut stack).unwrap_or_else(|| "?".into());
                 if stack.len() >= MAX_DEPTH {
                     // the key paths of a deeper nesting would take memory quadratic in it
                     too_deep = Some((here, p));

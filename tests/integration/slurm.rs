@@ -72,7 +72,23 @@ fn shard_auto_is_the_array_task_and_threads_follow_the_cpus_given() {
     // one CPU given, one thread used
     let p = read_json(auto.join("provenance.json"));
     assert_eq!(p["threads"], 1, "{p}");
-    // --threads still wins over the environment
+    // --threads wins over the environment up to the CPUs given, and is clamped to them
+    // beyond, with a notice
+    let o = run_with(
+        &[
+            "run",
+            &study,
+            "--samples",
+            "2",
+            "--threads",
+            "1",
+            "--out",
+            t.join("one").to_str().unwrap(),
+        ],
+        &[("SLURM_CPUS_PER_TASK", "2")],
+    );
+    assert!(o.status.success(), "{}", o.describe());
+    assert_eq!(read_json(t.join("one/provenance.json"))["threads"], 1);
     let o = run_with(
         &[
             "run",
@@ -87,7 +103,13 @@ fn shard_auto_is_the_array_task_and_threads_follow_the_cpus_given() {
         &[("SLURM_CPUS_PER_TASK", "1")],
     );
     assert!(o.status.success(), "{}", o.describe());
-    assert_eq!(read_json(t.join("two/provenance.json"))["threads"], 2);
+    assert!(
+        o.stderr
+            .contains("note: --threads 2 is more than the 1 CPU available (SLURM_CPUS_PER_TASK): using 1 thread"),
+        "{}",
+        o.describe()
+    );
+    assert_eq!(read_json(t.join("two/provenance.json"))["threads"], 1);
 }
 
 #[test]

@@ -1,0 +1,126 @@
+//! The caps on the work a study can ask for, each with why (the table of every limit,
+//! the command line's too, is docs/STUDY.md, "Limits"): the counts are checked with
+//! checked arithmetic, before the work they bound starts. The sweeps' caps are with the
+//! sweeps ([`super::planning::MAX_POINTS`], [`super::planning::MAX_CASES`]), the YAML
+//! text's with its parser ([`super::MAX_STUDY_BYTES`], [`super::yaml::MAX_DEPTH`],
+//! [`super::yaml::MAX_ALIASES`], [`super::yaml::MAX_EXPANDED_BYTES`]).
+
+use super::error::Diagnostic;
+use super::schema::{Basis, Study};
+
+/// Largest number of time steps a sample may take (a 16-s paper sample is 5.3e5).
+pub const MAX_STEPS: f64 = 1.0e9;
+/// Largest number of samples per case. The statistics hold every sample of a case in
+/// memory at once (about 1 KiB each while a case is finished and analysed: 10 GB at this
+/// cap), so a run also estimates its peak memory before it starts
+/// (`runner::estimate::memory_estimate`).
+pub const MAX_SAMPLES: u64 = 10_000_000;
+
+/// Most modes of a modal basis (tabulated, beam or hybrid). The stability limit of the
+/// time step is found from the spectral radius of the (2n + 1)-square step map, about
+/// 400 probes of (2n + 1)³ operations each and more probes for more modes: 32 modes take
+/// about 0.5 s, 64 about 5 s, 100 about 30 s and 200 four minutes, per basis (a random
+/// variable that sets a `rig` value gives each sample its own basis).
+pub const MAX_MODES: usize = 64;
+
+/// Most samples of a whole study: the samples of every case (the cases written and the
+/// sweeps' grid points) added up.
+pub const MAX_STUDY_SAMPLES: u64 = 100_000_000;
+
+/// Most time steps of a whole study: each case's samples × its steps per sample, added
+/// up (about three years of one core at 10 ns per step; the paper's study is 4.2e8).
+pub const MAX_STUDY_STEPS: u64 = 10_000_000_000_000_000;
+
+/// The totals of a study's cases, each (samples, time steps per sample; 0 for an analytic
+/// model), checked against [`MAX_STUDY_SAMPLES`] and [`MAX_STUDY_STEPS`] with checked
+/// arithmetic (a sum beyond u64 is beyond the caps). Err: what is too large, in words.
+pub fn study_totals(cases: &[(u64, u64)]) -> Result<(), String> {
+    let n = cases.len();
+    let samples = cases
+        .iter()
+        .try_fold(0u64, |t, (s, _)| t.checked_add(*s))
+        .filter(|t| *t <= MAX_STUDY_SAMPLES);
+    if samples.is_none() {
+        let total: u128 = cases.iter().map(|(s, _)| *s as u128).sum();
+        return Err(format!(
+            "{total} samples in all over the study's {n} case(s), beyond the limit of {MAX_STUDY_SAMPLES} per study"
+        ));
+    }
+    let steps = cases
+        .iter()
+        .try_fold(0u64, |t, (s, k)| t.checked_add(s.checked_mul(*k)?))
+        .filter(|t| *t <= MAX_STUDY_STEPS);
+    if steps.is_none() {
+        let total: f64 = cases.iter().map(|(s, k)| *s as f64 * *k as f64).sum();
+        return Err(format!(
+            "{total:.3e} time steps in all (samples × steps per sample over the study's {n} case(s)), beyond the limit of {MAX_STUDY_STEPS:.0e} per study"
+        ));
+    }
+    Ok(())
+}
+
+/// A tabulated basis of more than [`MAX_MODES`] modes (a beam's and a hybrid's counts are
+/// checked with their other settings): refused before its stability limit is computed.
+pub fn mode_count(s: &Study) -> Option<Diagnostic> {
+    let Basis::Tabulated(t) = &s.rig.basis else {
+        return None;
+    };
+    (t.modes.len() > MAX_MODES).then(|| {
+        Diagnostic::new(
+            "rig.basis.tabulated.modes",
+            &format!(
+                "{} modes: more than the {MAX_MODES} a basis may have (the stability limit of the time step costs about n⁴: 64 modes take seconds per basis, 200 minutes)",
+                t.modes.len()
+            ),
+        )
+        .expected(&format!(
+            "1 to {MAX_MODES} modes (the modes in the frequency range the drive and the impacts excite)"
+        ))
+    })
+}
+
+impl super::LoadedStudy {
+    /// Attach the position of the diagnostic's key (`grid:` for a sweep's grid) when it
+    /// lacks one.
+    fn locate_key(&self, mut d: Diagnostic) -> Diagnostic {
+        if d.loc.is_none() {
+            d.loc = self.locations.find_key(&d.path);
+        }
+        d
+    }
+
+    /// The counts that bound the work, refused first (by [`Self::validate`]) and at their
+    /// keys: a basis's modes (the stability limit's cost), the sweeps' grid points and the
+    /// cases.
+    pub(super) fn refuse_counts(&self) -> Result<(), super::StudyError> {
+        let counts: Vec<Diagnostic> = mode_count(&self.study)
+            .into_iter()
+            .chain(super::planning::validate_counts(
+                &self.study,
+                self.file_cases,
+            ))
+            .map(|d| self.locate_key(d))
+            .collect();
+        if counts.is_empty() {
+            Ok(())
+        } else {
+            Err(self.invalid(counts))
+        }
+    }
+
+    /// The whole study's samples and time steps, from its cases' summaries, beyond
+    /// [`study_totals`]'s caps: the diagnostic at the `cases` key (an analytic model has
+    /// no time steps).
+    pub(super) fn totals_problem(&self, cases: &[super::CaseSummary]) -> Option<Diagnostic> {
+        let analytic = self.study.model.inputs().is_some();
+        let totals: Vec<(u64, u64)> = cases
+            .iter()
+            .map(|c| (c.samples, if analytic { 0 } else { c.steps as u64 }))
+            .collect();
+        study_totals(&totals).err().map(|m| {
+            self.locate_key(Diagnostic::new("cases", &m).expected(
+                "fewer samples per case (`sampling.samples`, a case's `set`, a sweep's `samples`) or fewer cases",
+            ))
+        })
+    }
+}
