@@ -4,13 +4,15 @@
 //! result handed to the caller.
 
 use super::RunError;
+use super::estimate;
 use super::plan::{
-    PreparedCase, RunOptions, default_out, duration_notice, prepare, sample_seconds, sample_values,
+    CaseCost, PreparedCase, RunOptions, default_out, duration_notice, prepare, sample_seconds,
+    sample_values,
 };
-use super::result::{RunResult, case_result, has_section, study_basis};
+use super::result::{RunResult, study_basis};
 use super::store::csv::{CaseFile, Row};
-use super::store::{self, ModelKind, Provenance, RunLock, Shard, Summary, hooks, io, write_atomic};
-use super::summary::{add_planning, analyse_case, scorecard};
+use super::store::{self, Provenance, RunLock, Shard, Summary, hooks, io, write_atomic};
+use super::tail;
 use crate::dynamics;
 use crate::study::LoadedStudy;
 use std::fs;
@@ -202,23 +204,9 @@ pub fn run_with(
         .out
         .clone()
         .unwrap_or_else(|| default_out(study, opts.shard));
-    let threads = opts.threads.unwrap_or_else(|| {
-        std::thread::available_parallelism()
-            .map(|n| n.get())
-            .unwrap_or(1)
-    });
-    if threads == 0 {
-        return Err(RunError::Options(
-            "--threads 0: at least one thread is needed".into(),
-        ));
-    }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| RunError::Threads {
-            threads,
-            message: e.to_string(),
-        })?;
+    let (threads, pool) = worker_pool(opts)?;
+    // the peak memory, before anything is written
+    estimate::check_memory(&cases, opts.shard, opts.progress).map_err(RunError::Options)?;
     // read (and checked) again: the folder may have changed since `prepare` validated
     // the study; these bytes are the ones copied into the run folder
     let own_template = study.report_template()?;
@@ -305,15 +293,7 @@ pub fn run_with(
 
     // a long run says how long before it starts
     if opts.progress {
-        let per_case: Vec<(f64, u64)> = cases
-            .iter()
-            .zip(&states)
-            .filter(|(_, st)| !st.missing.is_empty())
-            .map(|(pc, st)| (sample_seconds(pc), st.missing.len() as u64))
-            .collect();
-        if let Some(line) = duration_notice(&per_case, threads) {
-            eprintln!("{line}");
-        }
+        announce(study, &cases, &states, &pool, threads);
     }
 
     let total: u64 = states
@@ -349,9 +329,14 @@ pub fn run_with(
     let mut fatal: Option<RunError> = None;
     // set on an error: the workers stop taking samples
     let stop = std::sync::atomic::AtomicBool::new(false);
-    let stats = std::thread::scope(|scope| {
+    // each finished case's statistics: on a thread of their own, not waited for by this
+    // scope, so that an interrupt during them is answered at once (tail::wait)
+    let (stats_tx, stats_rx) = mpsc::channel();
+    let mut stats_threads = Vec::with_capacity(n_cases);
+    std::thread::scope(|scope| {
         let (tx, rx) = mpsc::channel::<Delivery>();
-        let (pool, stop, missing, cases) = (&pool, &stop, &missing, &cases);
+        let shared_pool = &pool;
+        let (pool, stop, missing, cases) = (&*pool, &stop, &missing, &cases);
         let start = |k: usize| {
             let tx = tx.clone();
             scope.spawn(move || {
@@ -377,7 +362,6 @@ pub fn run_with(
                 });
             });
         };
-        let mut stats = Vec::with_capacity(n_cases);
         let mut started = 0;
         if n_cases > 0 {
             bar.set_message(cases[0].id.case.clone());
@@ -450,32 +434,28 @@ pub fn run_with(
                         for r in &mut finished {
                             r.line = String::new();
                         }
-                        let id = &cases[j].id;
-                        stats.push(
-                            scope.spawn(move || pool.install(|| analyse_case(id, &finished))),
-                        );
+                        stats_threads.push(tail::spawn(
+                            j,
+                            std::sync::Arc::clone(shared_pool),
+                            cases[j].id.clone(),
+                            finished,
+                            stats_tx.clone(),
+                        ));
                     }
                 }
             }
         }
-        // from the last sample on, the statistics, the representatives' motions and the
-        // files: the serial tail of a run (`wearwork bench` times it); the statistics of
-        // every case collected in case order
-        let t_stats = std::time::Instant::now();
-        let cpu_stats = process_cpu_seconds();
-        let stats: Vec<_> = stats
-            .into_iter()
-            .map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
-            .collect();
-        (stats, t_stats, cpu_stats)
     });
-    let (stats, t_stats, cpu_stats) = stats;
-    let mut summaries = Vec::new();
-    let mut analysed = Vec::new();
-    for (cs, an) in stats {
-        summaries.push(cs);
-        analysed.extend(an);
-    }
+    drop(stats_tx);
+    // from the last sample on, the statistics, the representatives' motions and the
+    // files: the serial tail of a run (`wearwork bench` times it)
+    let t_stats = std::time::Instant::now();
+    let cpu_stats = process_cpu_seconds();
+    let interrupted_now = || RunError::Interrupted {
+        saved: saved_before + appended,
+        total,
+        out: out.clone(),
+    };
     if let Some(e) = fatal {
         bar.abandon();
         return Err(e);
@@ -483,18 +463,32 @@ pub fn run_with(
     if interrupted(opts) {
         // every finished sample is in the journal; the unfinished case files stay so
         bar.abandon();
-        return Err(RunError::Interrupted {
-            saved: saved_before + appended,
-            total,
-            out,
-        });
+        return Err(interrupted_now());
     }
+    // the statistics of every case, then the test planning, the scorecard and the
+    // representatives' motions, waited for while watching for Ctrl-C: an interrupt stops
+    // the run within a poll, the samples saved (every case file is finished), the
+    // statistics left to `--resume`
+    let ids: Vec<store::CaseIdentity> = cases.iter().map(|c| c.id.clone()).collect();
+    let job = tail::Job {
+        study: study.clone(),
+        pool: std::sync::Arc::clone(&pool),
+        cases,
+        whole: opts.shard.is_none(),
+        traces: opts.shard.is_none() && !stage,
+    };
+    let Some(done) = job.run(stats_rx, stats_threads, opts.interrupt) else {
+        bar.abandon();
+        return Err(interrupted_now());
+    };
     let computed = appended;
     bar.finish_and_clear();
-    if ModelKind::of(&study.study.model).is_wear_rate() {
-        pool.install(|| add_planning(&study.study, &analysed, &mut summaries));
-    }
-    let first = cases.first().map(|c| &c.id);
+    let tail::Done {
+        summaries,
+        expectations,
+        results,
+    } = done;
+    let first = ids.first();
     let sweeps = if opts.shard.is_none() {
         super::summary::sweeps(&study.study, &summaries)
     } else {
@@ -512,37 +506,21 @@ pub fn run_with(
         overrides: opts.set_args.clone(),
         shard: opts.shard,
         cases: summaries,
-        expectations: if opts.shard.is_none() {
-            pool.install(|| scorecard(&study.study.expect, &analysed))
-        } else {
-            None
-        },
+        expectations,
         sweeps,
     };
-    let ids: Vec<&store::CaseIdentity> = cases.iter().map(|c| &c.id).collect();
-    store::dictionary::write(&out, &summary, &ids)?;
-    // the report's parts that need more than the saved samples: the resolved cases, the
-    // study's modal basis and the representatives' motions (a shard has no report)
-    let mut results = Vec::new();
+    let id_refs: Vec<&store::CaseIdentity> = ids.iter().collect();
+    store::dictionary::write(&out, &summary, &id_refs)?;
+    // the study's modal basis, for the report (a shard has no report)
     let basis = if opts.shard.is_none() && !stage {
-        // the cases side by side (each simulates its representatives in one lane batch)
-        results = pool.install(|| {
-            use rayon::prelude::*;
-            cases
-                .into_par_iter()
-                .zip(analysed)
-                .filter(|(pc, _)| has_section(study, &pc.id.case))
-                .map(|(pc, a)| case_result(pc.rc, pc.id, a))
-                .collect()
-        });
         study_basis(&as_run.study)?
     } else {
         None
     };
     let stats_s = t_stats.elapsed().as_secs_f64();
-    LAST_TAIL_S.store(stats_s.to_bits(), std::sync::atomic::Ordering::Relaxed);
+    tail::LAST_TAIL_S.store(stats_s.to_bits(), std::sync::atomic::Ordering::Relaxed);
     let cpu_s = process_cpu_seconds() - cpu_stats;
-    LAST_TAIL_CPU_S.store(cpu_s.to_bits(), std::sync::atomic::Ordering::Relaxed);
+    tail::LAST_TAIL_CPU_S.store(cpu_s.to_bits(), std::sync::atomic::Ordering::Relaxed);
     let wall_s = t0.elapsed().as_secs_f64();
     let date = store::utc_now();
     // a resumed run keeps the record of the invocations before it
@@ -590,39 +568,64 @@ pub fn run_with(
     })
 }
 
-/// The serial tail of the last [`run`] in this process (s): from its last sample to its
-/// result (the last case's statistics, the test planning and scorecard, the
-/// representatives' motions and the whirl check, summary.json and provenance.json);
-/// what `wearwork bench` reports as "statistics after the last sample".
-pub fn last_tail_seconds() -> f64 {
-    f64::from_bits(LAST_TAIL_S.load(std::sync::atomic::Ordering::Relaxed))
-}
+pub use super::tail::{last_tail_cpu_seconds, last_tail_seconds, process_cpu_seconds};
 
-static LAST_TAIL_S: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
-
-/// The CPU time of every thread of the process during [`last_tail_seconds`] (s; NaN
-/// where the platform does not say): on a loaded machine, the work the tail did.
-pub fn last_tail_cpu_seconds() -> f64 {
-    f64::from_bits(LAST_TAIL_CPU_S.load(std::sync::atomic::Ordering::Relaxed))
-}
-
-static LAST_TAIL_CPU_S: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
-
-/// User + system CPU time of the whole process so far (s; NaN off Unix).
-pub fn process_cpu_seconds() -> f64 {
-    #[cfg(unix)]
-    {
-        // SAFETY: getrusage writes one rusage struct into the zeroed value it is given.
-        let mut ru: libc::rusage = unsafe { std::mem::zeroed() };
-        if unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut ru) } == 0 {
-            let t = |v: libc::timeval| v.tv_sec as f64 + v.tv_usec as f64 * 1e-6;
-            return t(ru.ru_utime) + t(ru.ru_stime);
-        }
-        f64::NAN
+/// The run's thread count (`--threads`, else every CPU) and its pool.
+fn worker_pool(opts: &RunOptions) -> Result<(usize, std::sync::Arc<rayon::ThreadPool>), RunError> {
+    let threads = opts.threads.unwrap_or_else(|| {
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    });
+    if threads == 0 {
+        return Err(RunError::Options(
+            "--threads 0: at least one thread is needed".into(),
+        ));
     }
-    #[cfg(not(unix))]
-    {
-        f64::NAN
+    if threads > estimate::MAX_THREADS {
+        // (the application clamps --threads to the CPUs available before this)
+        return Err(RunError::Options(format!(
+            "--threads {threads}: at most {} worker threads",
+            estimate::MAX_THREADS
+        )));
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| RunError::Threads {
+            threads,
+            message: e.to_string(),
+        })?;
+    Ok((threads, std::sync::Arc::new(pool)))
+}
+
+/// Print the estimated duration of a long run (the samples still missing, and each case's
+/// statistics after them) on standard error.
+fn announce(
+    study: &LoadedStudy,
+    cases: &[PreparedCase],
+    states: &[CaseState],
+    pool: &rayon::ThreadPool,
+    threads: usize,
+) {
+    let per_case: Vec<CaseCost> = cases
+        .iter()
+        .zip(states)
+        .filter(|(_, st)| !st.missing.is_empty())
+        .map(|(pc, st)| CaseCost {
+            sample_s: sample_seconds(pc),
+            samples: st.missing.len() as u64,
+            // the statistics run on every sample of the case, the saved ones too
+            tail_s: estimate::statistics_seconds(
+                pc,
+                &study.study.expect,
+                st.saved + st.missing.len() as u64,
+                pool,
+            ),
+        })
+        .collect();
+    if let Some(line) = duration_notice(&per_case, threads) {
+        eprintln!("{line}");
     }
 }
 

@@ -15,15 +15,19 @@ pub mod shape;
 pub mod signoff;
 pub mod template;
 
+pub mod limits;
 mod tree;
 mod validate;
 mod validate_blocks;
 pub mod yaml;
 
 pub use error::{Diagnostic, StudyError, number};
+pub use limits::{
+    MAX_MODES, MAX_SAMPLES, MAX_STEPS, MAX_STUDY_SAMPLES, MAX_STUDY_STEPS, study_totals,
+};
 pub use overrides::parse_sets;
 pub use schema::Study;
-pub use validate::{MAX_SAMPLES, MAX_STEPS, RESERVED_CASE_NAMES};
+pub use validate::RESERVED_CASE_NAMES;
 
 use crate::dynamics::FrictionModel;
 use crate::dynamics::params::{ContactParams, DriveParams, FrictionParams, Params, TimeParams};
@@ -204,7 +208,9 @@ pub struct ResolvedCase {
     pub name: String,
     /// Free text describing the case.
     pub description: String,
-    /// The study with the case's (and the command line's) overrides applied.
+    /// The study with the case's (and the command line's) overrides applied; its `cases`
+    /// are this case alone and its `sweeps` none ([`tree::shell`]: what a case resolves to
+    /// does not depend on the others, and a sample's parameters need not copy them).
     pub study: Study,
     /// The case's random variables, in the file's order.
     pub vars: Vec<RandomVar>,
@@ -226,6 +232,8 @@ pub struct CaseSummary {
     pub dt_limit: f64,
     /// Number of time steps to the end of the simulation.
     pub steps: usize,
+    /// Samples of the case (`sampling.samples` with the case's overrides).
+    pub samples: u64,
     /// Names of the case's random variables.
     pub vars: Vec<String>,
     /// Friction law used by the case.
@@ -253,6 +261,7 @@ impl LoadedStudy {
     /// Validate the whole study: the base values, then every case. Returns one summary per
     /// case, or every problem found.
     pub fn validate(&self) -> Result<Vec<CaseSummary>, StudyError> {
+        self.refuse_counts()?;
         let mut diags: Vec<Diagnostic> = validate::study(&self.study)
             .into_iter()
             .map(|d| self.locate(d))
@@ -310,6 +319,7 @@ impl LoadedStudy {
                         dt: p.time.dt,
                         dt_limit: p.stability_limit(),
                         steps: p.time.steps().0,
+                        samples: rc.study.sampling.samples,
                         vars: rc.vars.iter().map(|v| v.name.clone()).collect(),
                         friction: p.friction.model,
                     });
@@ -318,6 +328,9 @@ impl LoadedStudy {
                 Err(e) => return Err(e),
             }
             let _ = i;
+        }
+        if diags.is_empty() {
+            diags.extend(self.totals_problem(&out));
         }
         if diags.is_empty() {
             Ok(out)
@@ -410,7 +423,9 @@ impl LoadedStudy {
             return Err(self.invalid(case_diags.into_iter().map(|d| self.locate(d)).collect()));
         }
         let prefix = format!("cases[{ci}]");
-        let mut tree = tree::to_tree(&self.study);
+        let mut shell = tree::shell(&self.study);
+        shell.cases.push(case.clone());
+        let mut tree = tree::to_tree(&shell);
         // the case's overrides, then the command line's
         for (k, v) in case.set.iter() {
             tree::set(&mut tree, &tree::normalise_path(k), v).map_err(|m| {
@@ -836,7 +851,7 @@ impl LoadedStudy {
                 }
                 t
             };
-            let differs = first_difference(&values(&ran.study), &values(&saved.study), "")
+            let differs = tree::first_difference(&values(&ran.study), &values(&saved.study), "")
                 .or_else(|| (ran.vars != saved.vars).then(|| format!("cases.{}.random", c.name)));
             if let Some(at) = differs {
                 return Err(StudyError::Usage(format!(
@@ -856,35 +871,6 @@ impl LoadedStudy {
             overridden: !sets.is_empty(),
             study: again,
         })
-    }
-}
-
-/// The first path at which two study trees differ (None when equal).
-fn first_difference(a: &serde_json::Value, b: &serde_json::Value, at: &str) -> Option<String> {
-    use serde_json::Value;
-    let join = |k: &str| {
-        if at.is_empty() {
-            k.to_string()
-        } else {
-            format!("{at}.{k}")
-        }
-    };
-    match (a, b) {
-        (Value::Object(x), Value::Object(y)) => {
-            let mut keys: Vec<&String> = x.keys().chain(y.keys()).collect();
-            keys.sort();
-            keys.dedup();
-            keys.into_iter().find_map(|k| match (x.get(k), y.get(k)) {
-                (Some(p), Some(q)) => first_difference(p, q, &join(k)),
-                _ => Some(join(k)),
-            })
-        }
-        (Value::Array(x), Value::Array(y)) if x.len() == y.len() => x
-            .iter()
-            .zip(y)
-            .enumerate()
-            .find_map(|(i, (p, q))| first_difference(p, q, &format!("{at}[{i}]"))),
-        _ => (a != b).then(|| at.to_string()),
     }
 }
 

@@ -8,16 +8,13 @@ use super::{VARIABLES, build_basis, params_from, tree, variable_path};
 use crate::rig::ModalBasis;
 use crate::sampling::{Design, Distribution};
 
-/// Largest number of time steps a sample may take (a 16-s paper sample is 5.3e5).
-pub const MAX_STEPS: f64 = 1.0e9;
+pub use super::limits::{MAX_MODES, MAX_SAMPLES, MAX_STEPS, mode_count};
 /// Largest magnitude of an angle in degrees (one turn, either way).
 pub const MAX_ANGLE_DEG: f64 = 360.0;
-/// Largest number of samples per case.
-pub const MAX_SAMPLES: u64 = 10_000_000;
 
 /// The sampling of case `ci`, with its `set: {sampling.…}` overrides.
 pub fn case_sampling(s: &Study, ci: usize) -> crate::study::schema::Sampling {
-    let mut t = tree::to_tree(s);
+    let mut t = tree::to_tree(&tree::shell(s));
     for (k, v) in s.cases[ci].set.iter() {
         let path = tree::normalise_path(k);
         if path.starts_with("sampling.") {
@@ -167,6 +164,7 @@ pub fn study_with_basis(s: &Study, basis: Option<&ModalBasis>) -> Vec<Diagnostic
                     "at least one mode",
                 );
             }
+            c.out.extend(mode_count(s));
             for (i, m) in t.modes.iter().enumerate() {
                 let p = format!("rig.basis.tabulated.modes[{i}]");
                 c.positive(&format!("{p}.f_hz"), m.f_hz);
@@ -219,11 +217,11 @@ pub fn study_with_basis(s: &Study, basis: Option<&ModalBasis>) -> Vec<Diagnostic
             if let Err(e) = b.model.validate() {
                 c.err(&format!("{p}.model"), e.to_string(), "a valid beam model");
             }
-            if b.n_modes == 0 || b.n_modes > 64 {
+            if b.n_modes == 0 || b.n_modes > MAX_MODES {
                 c.err(
                     &format!("{p}.n_modes"),
-                    format!("must be 1 to 64, got {}", b.n_modes),
-                    "1 to 64 modes",
+                    format!("must be 1 to {MAX_MODES}, got {}", b.n_modes),
+                    &format!("1 to {MAX_MODES} modes"),
                 );
             }
             if b.xi.is_empty() {
@@ -247,11 +245,11 @@ pub fn study_with_basis(s: &Study, basis: Option<&ModalBasis>) -> Vec<Diagnostic
             if let Err(e) = h.model.validate() {
                 c.err(&format!("{p}.model"), e.to_string(), "a valid beam model");
             }
-            if h.measured.is_empty() || h.measured.len() > 64 {
+            if h.measured.is_empty() || h.measured.len() > MAX_MODES {
                 c.err(
                     &format!("{p}.measured"),
                     format!("{} measured modes given", h.measured.len()),
-                    "1 to 64 measured modes",
+                    &format!("1 to {MAX_MODES} measured modes"),
                 );
             }
             measured(&mut c, &format!("{p}.measured"), &h.measured, true);
@@ -606,7 +604,15 @@ pub fn cases(s: &Study) -> Vec<Diagnostic> {
                 .expected("at least one case with a name"),
         );
     }
-    for i in 0..s.cases.len() {
+    // each name's first case (one pass, not a search of the cases before each)
+    let mut first = std::collections::HashMap::new();
+    for (i, case) in s.cases.iter().enumerate() {
+        let j = *first.entry(case.name.as_str()).or_insert(i);
+        if j != i {
+            let m = format!("case name `{}` is already used by cases[{j}]", case.name);
+            let d = Diagnostic::new(&format!("cases[{i}].name"), &m);
+            out.push(d.expected("a unique name per case"));
+        }
         out.extend(case_structure(s, i));
     }
     out
@@ -640,14 +646,7 @@ pub fn case_structure(s: &Study, ci: usize) -> Vec<Diagnostic> {
             ),
         );
     }
-    if let Some(j) = s.cases[..ci].iter().position(|o| o.name == case.name) {
-        c.err(
-            &format!("{p}.name"),
-            format!("case name `{}` is already used by cases[{j}]", case.name),
-            "a unique name per case",
-        );
-    }
-    let t = tree::to_tree(s);
+    let t = tree::to_tree(&tree::shell(s));
     for (k, v) in case.set.iter() {
         let path = tree::normalise_path(k);
         if path.starts_with("cases") {
