@@ -682,7 +682,8 @@ fn refuse_other_runs(
     let replace = "choose another --out, or delete that folder to replace it";
     let summary_path = out.join("summary.json");
     let original = out.join(store::STUDY_ORIGINAL);
-    if summary_path.exists() {
+    let finished = summary_path.exists();
+    if finished {
         let saved: Summary = store::read_json(&summary_path, "not a wearwork run summary")?;
         if saved.study != first.id.study || saved.study_sha256 != first.id.study_sha256 {
             let what = if saved.study == first.id.study {
@@ -779,7 +780,11 @@ fn refuse_other_runs(
                 ))
                 .into());
             }
-        } else if file.has_unfinished()? {
+        } else if file.has_unfinished()? || (!finished && file.has_rows()?) {
+            // a case whose rows are all in, in a run without its summary, is as
+            // interrupted as one whose rows are not: the run stopped after its samples
+            // (in the statistics, or between two cases' sorted rewrites), and a plain
+            // rerun would compute them again
             return Err(RunError::Unfinished(format!(
                 "{} holds an interrupted run of case `{}` ({}); add --resume to complete it, or delete that folder to start again",
                 dir.display(),

@@ -170,6 +170,37 @@ fn assert_all_samples_once(csv: &Path, n: u64) {
     );
 }
 
+/// A run stopped after every sample was saved (all journals complete and sorted, no
+/// summary yet: a kill in the statistics, or between two cases' rewrites) is an
+/// interrupted run: a plain rerun is refused and `--resume` completes it without
+/// simulating again. Deterministic form of the race in the next test (a kill inside c1's
+/// rewrite while c2's samples were all journalled already).
+#[test]
+fn complete_journals_without_a_summary_are_an_interrupted_run() {
+    let t = Scratch::new("complete-no-summary");
+    let study = two_case_study(&t);
+    let dir = t.at("out");
+    let args = [
+        "run",
+        &study,
+        "--samples",
+        "12",
+        "--threads",
+        "2",
+        "--out",
+        &dir,
+    ];
+    ok_silent(&args);
+    fs::remove_file(Path::new(&dir).join("summary.json")).unwrap();
+    let o = bad_input_limited(&args);
+    assert!(o.stderr.contains("--resume"), "{}", o.describe());
+    let mut resume = args.to_vec();
+    resume.push("--resume");
+    let o = ok_silent(&resume);
+    assert_eq!(computed(&o), 0, "{}", o.describe());
+    assert!(Path::new(&dir).join("summary.json").exists());
+}
+
 /// SIGKILL after 0, 1, 5, 12 (with the cases in sequence the last row of case c1, before
 /// its sorted rewrite; c2 may have begun) and 19 rows, inside the sorted rewrite of c1's samples.csv, inside the write of summary.json
 /// and inside the write of index.html; each time `--resume` completes the run with the

@@ -533,6 +533,22 @@ impl CaseFile {
             })
     }
 
+    /// Whether the folder holds saved rows of a run (an identity and at least one row).
+    pub fn has_rows(&self) -> Result<bool, StoreError> {
+        if self.read_identity()?.is_none() {
+            return Ok(false);
+        }
+        let p = self.csv();
+        if !p.exists() {
+            return Ok(false);
+        }
+        let bytes = fs::read(&p).map_err(io("cannot read", &p))?;
+        Ok(String::from_utf8_lossy(&bytes)
+            .lines()
+            .skip(1)
+            .any(|l| !l.trim().is_empty()))
+    }
+
     /// Whether the folder holds an interrupted run (rows fewer than planned, or unsorted).
     pub fn has_unfinished(&self) -> Result<bool, StoreError> {
         let Some(id) = self.read_identity()? else {
