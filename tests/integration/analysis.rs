@@ -1,7 +1,7 @@
 //! The whole pipeline — design, samples, indices — against analytic Sobol indices, run
 //! through the binary on the shipped validation studies. Tolerances from the issue.
 
-use crate::support::{ROOT, Scratch, read, read_json, wearwork};
+use crate::support::{ROOT, Scratch, StudyVariant, read, read_json, wearwork};
 use std::path::PathBuf;
 
 fn run_study(study: &str, tag: &str) -> serde_json::Value {
@@ -200,11 +200,11 @@ fn an_analytic_study_needs_no_rig_sections() {
         "the rig sections changed an analytic sample"
     );
     // the rig needs them: the first missing one is named, at the file's first key
-    let text = read(std::path::Path::new(&full))
-        .replace("model: {ishigami: {a: 7.0, b: 0.1}}\n", "")
-        .replace("support: {kc: 2.4e6, gap: 0.925e-3}\n", "");
     let rig = scratch.join("rig.yaml");
-    std::fs::write(&rig, text).unwrap();
+    StudyVariant::of(&full)
+        .edit_all("model: {ishigami: {a: 7.0, b: 0.1}}\n", "")
+        .edit_all("support: {kc: 2.4e6, gap: 0.925e-3}\n", "")
+        .write_to(&rig);
     let o = wearwork(&["check", rig.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2), "{}", o.stderr);
     assert!(

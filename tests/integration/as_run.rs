@@ -3,7 +3,7 @@
 //! `study-original.yaml`, both are hashed in summary.json, and the report says what was
 //! overridden.
 
-use crate::support::{Scratch, fixture, read, read_json, small, wearwork};
+use crate::support::{SamplesCsv, Scratch, fixture, read, read_json, small, wearwork};
 use sha2::{Digest, Sha256};
 use std::path::Path;
 
@@ -203,13 +203,8 @@ fn fixing_a_variable_leaves_the_other_draws_alone() {
     let t = Scratch::new("as-run-paired");
     let study_file = small();
     let column = |dir: &Path, name: &str| -> Vec<String> {
-        let text = read(dir.join("c1/samples.csv"));
-        let mut lines = text.lines();
-        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-        let j = header.iter().position(|h| *h == name).unwrap();
-        lines
-            .map(|l| l.split(',').nth(j).unwrap().to_string())
-            .collect()
+        let csv = SamplesCsv::of(dir, "c1");
+        csv.column(name).into_iter().map(String::from).collect()
     };
     let plain = t.join("plain");
     let fixed = t.join("fixed");

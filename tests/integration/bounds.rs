@@ -8,8 +8,8 @@
 //! unbounded work fails the test instead of hanging it.
 
 use crate::support::{
-    MEMORY, Out, SAMPLE_SECONDS, STATS_SECONDS, Scratch, assert_bad_input, command, read,
-    read_json, small, wearwork_limited,
+    MEMORY, Out, SAMPLE_SECONDS, STATS_SECONDS, Scratch, StudyVariant, assert_bad_input, command,
+    read, read_json, small, wearwork_limited,
 };
 use std::io::{BufRead, BufReader};
 use std::path::Path;
@@ -19,12 +19,11 @@ use std::time::{Duration, Instant};
 /// The bound on one invocation of these tests (each takes well under a second here).
 const LIMIT: Duration = Duration::from_secs(20);
 
-/// small.yaml with its text changed by `edit`, written as `name` in `t`.
-fn small_with(t: &Scratch, name: &str, edit: impl FnOnce(String) -> String) -> String {
-    let text = edit(read(small()));
-    let p = t.at(name);
-    std::fs::write(&p, text).unwrap();
-    p
+/// small.yaml's text with its two tabulated modes replaced by the lines `modes`.
+fn with_modes(small: String, modes: &str) -> String {
+    let start = small.find("        - {f_hz: 11.1").unwrap();
+    let end = small.find("support:").unwrap();
+    format!("{}{modes}{}", &small[..start], &small[end..])
 }
 
 /// `check FILE`, required to be refused (exit 2), within [`LIMIT`].
@@ -72,7 +71,7 @@ fn sweep_grid_counts_do_not_wrap() {
     for a in axes {
         sweep.push_str(&format!("      {a}: [{}]\n", values.join(", ")));
     }
-    let file = small_with(&t, "grid.yaml", |s| format!("{s}{sweep}"));
+    let file = StudyVariant::small().append(&sweep).write(&t, "grid.yaml");
     let o = refused(&file);
     let text = read(&file);
     let grid = format!(
@@ -88,7 +87,7 @@ fn sweep_grid_counts_do_not_wrap() {
         "sweeps:\n  - name: a\n    case: c1\n    grid:\n      drive.f_hz: [{0}]\n  - name: b\n    case: c1\n    grid:\n      drive.f_hz: [{0}]\n",
         axis.join(", ")
     );
-    let file = small_with(&t, "cases.yaml", |s| format!("{s}{two}"));
+    let file = StudyVariant::small().append(&two).write(&t, "cases.yaml");
     let o = refused(&file);
     assert!(
         o.stderr.contains(
@@ -108,11 +107,11 @@ fn study_totals_are_capped() {
     let cases: String = (0..11)
         .map(|i| format!("  - name: k{i}\n"))
         .collect::<String>();
-    let eleven = |s: String| {
-        let head = s.split("cases:\n").next().unwrap().to_string();
-        format!("{head}sampling:\n  samples: 10000000\ncases:\n{cases}")
-    };
-    let file = small_with(&t, "samples.yaml", eleven);
+    let file = StudyVariant::small()
+        .without_cases()
+        .append("sampling:\n  samples: 10000000\ncases:\n")
+        .append(&cases)
+        .write(&t, "samples.yaml");
     let o = refused(&file);
     let line = line_of(&read(&file), "cases:");
     assert!(
@@ -123,14 +122,11 @@ fn study_totals_are_capped() {
         o.describe()
     );
     // 2 cases × 10^7 samples × 10^9 steps: 2e16 steps
-    let long = |s: String| {
-        let head = s.split("cases:\n").next().unwrap().to_string();
-        format!(
-            "{}sampling:\n  samples: 10000000\ncases:\n  - name: a\n  - name: b\n",
-            head.replace("t_end: 2.0", "t_end: 3.0e4")
-        )
-    };
-    let file = small_with(&t, "steps.yaml", long);
+    let file = StudyVariant::small()
+        .without_cases()
+        .edit_all("t_end: 2.0", "t_end: 3.0e4")
+        .append("sampling:\n  samples: 10000000\ncases:\n  - name: a\n  - name: b\n")
+        .write(&t, "steps.yaml");
     let o = refused(&file);
     assert!(
         o.stderr
@@ -139,10 +135,7 @@ fn study_totals_are_capped() {
         o.describe()
     );
     // the command line's --samples: 11 cases × 10^7
-    let file = small_with(&t, "eleven.yaml", |s| {
-        let head = s.split("cases:\n").next().unwrap().to_string();
-        format!("{head}cases:\n{cases}")
-    });
+    let file = StudyVariant::small().cases(&cases).write(&t, "eleven.yaml");
     let out = t.at("out");
     let args = ["run", &file, "--samples", "10000000", "--out", &out];
     let o = wearwork_limited(&args, LIMIT);
@@ -159,19 +152,20 @@ fn study_totals_are_capped() {
 /// The study text with `uses` aliases of a text of `size` bytes, each an assumption's
 /// `what` (a valid place for a text): what the review used to exhaust `check`'s memory.
 fn amplified(size: usize, uses: usize) -> String {
-    let mut s = read(small());
-    s = s.replacen(
-        "name: small\n",
-        &format!(
-            "name: small\ndescription: &big {}\nassumptions:\n",
-            "x".repeat(size)
-        ),
-        1,
-    );
     let list: String = (0..uses)
         .map(|_| "  - {what: *big, value: v, why: w}\n".to_string())
         .collect();
-    s.replacen("assumptions:\n", &format!("assumptions:\n{list}"), 1)
+    StudyVariant::small()
+        .edit(
+            "name: small\n",
+            &format!(
+                "name: small\ndescription: &big {}\nassumptions:\n",
+                "x".repeat(size)
+            ),
+        )
+        .edit("assumptions:\n", &format!("assumptions:\n{list}"))
+        .text()
+        .to_string()
 }
 
 /// Finding 10: a 300 kB study referencing one 100 kB text 3000 times (300 MB expanded:
@@ -204,17 +198,17 @@ fn yaml_alias_amplification_is_refused() {
         assert!(parts.next().unwrap().starts_with(" `assumptions["), "{at}");
     }
     // 10 001 uses of a one-character text
-    let mut text = read(small()).replacen(
-        "name: small\n",
-        "name: small\ndescription: &d x\nassumptions:\n",
-        1,
-    );
     let list: String = (0..10_001)
         .map(|_| "  - {what: *d, value: v, why: w}\n")
         .collect();
-    text = text.replacen("assumptions:\n", &format!("assumptions:\n{list}"), 1);
-    let file = t.at("count.yaml");
-    std::fs::write(&file, &text).unwrap();
+    let count = StudyVariant::small()
+        .edit(
+            "name: small\n",
+            "name: small\ndescription: &d x\nassumptions:\n",
+        )
+        .edit("assumptions:\n", &format!("assumptions:\n{list}"));
+    let text = count.text().to_string();
+    let file = count.write(&t, "count.yaml");
     let o = refused(&file);
     assert!(
         o.stderr.contains(&format!(
@@ -227,13 +221,13 @@ fn yaml_alias_amplification_is_refused() {
         o.describe()
     );
     // three uses of a shared range: a valid study
-    let file = small_with(&t, "shared.yaml", |s| {
-        s.replacen(
+    let file = StudyVariant::small()
+        .edit(
             "      f: {uniform: {min: 15.65, max: 16.15}}\n",
             "      f: &f {uniform: {min: 15.65, max: 16.15}}\n",
-            1,
-        ) + "  - name: c2\n    random: {f: *f}\n  - name: c3\n    random: {f: *f}\n  - name: c4\n    random: {f: *f}\n"
-    });
+        )
+        .append("  - name: c2\n    random: {f: *f}\n  - name: c3\n    random: {f: *f}\n  - name: c4\n    random: {f: *f}\n")
+        .write(&t, "shared.yaml");
     let args = ["check", file.as_str()];
     let o = wearwork_limited(&args, LIMIT);
     assert_eq!(o.code, Some(0), "{}", o.describe());
@@ -363,11 +357,9 @@ fn a_tabulated_basis_has_a_mode_cap() {
             )
         })
         .collect();
-    let file = small_with(&t, "modes.yaml", |s| {
-        let start = s.find("        - {f_hz: 11.1").unwrap();
-        let end = s.find("support:").unwrap();
-        format!("{}{modes}{}", &s[..start], &s[end..])
-    });
+    let file = StudyVariant::small()
+        .map(|s| with_modes(s, &modes))
+        .write(&t, "modes.yaml");
     let t0 = Instant::now();
     let o = refused(&file);
     assert!(t0.elapsed() < Duration::from_secs(5), "{:?}", t0.elapsed());
@@ -386,24 +378,22 @@ fn a_tabulated_basis_has_a_mode_cap() {
 #[test]
 fn check_is_linear_in_the_cases() {
     let t = Scratch::new("bounds-linear");
-    let file = small_with(&t, "many.yaml", |s| {
-        let head = s
-            .split("cases:\n")
-            .next()
-            .unwrap()
-            .replace("t_end: 2.0", "t_end: 0.003")
-            .replace("t_avg: 1.0", "t_avg: 0.0015");
-        let cases: String = (0..2000)
-            .map(|i| {
-                format!(
-                    "  - name: c{i}\n    random:\n      f: {{uniform: {{min: 15.65, max: 16.15}}}}\n      g: {{uniform: {{min: 0.85e-3, max: 1.0e-3}}}}\n"
-                )
-            })
-            .collect();
-        format!(
-            "{head}plausibility: {{silence: [t_end_below_20_periods, window_below_10_periods]}}\ncases:\n{cases}"
+    let cases: String = (0..2000)
+        .map(|i| {
+            format!(
+                "  - name: c{i}\n    random:\n      f: {{uniform: {{min: 15.65, max: 16.15}}}}\n      g: {{uniform: {{min: 0.85e-3, max: 1.0e-3}}}}\n"
+            )
+        })
+        .collect();
+    let file = StudyVariant::small()
+        .without_cases()
+        .edit_all("t_end: 2.0", "t_end: 0.003")
+        .edit_all("t_avg: 1.0", "t_avg: 0.0015")
+        .append(
+            "plausibility: {silence: [t_end_below_20_periods, window_below_10_periods]}\ncases:\n",
         )
-    });
+        .append(&cases)
+        .write(&t, "many.yaml");
     // its 4000 lines of output go to a file (a pipe read only at the end would fill)
     let (stdout, stderr) = (t.join("stdout"), t.join("stderr"));
     let mut child = command(&["check", &file])
@@ -550,14 +540,12 @@ fn the_per_sample_stability_limit_is_in_the_estimate() {
             )
         })
         .collect();
-    let file = small_with(&t, "rigvar.yaml", |s| {
-        let start = s.find("        - {f_hz: 11.1").unwrap();
-        let end = s.find("support:").unwrap();
-        format!("{}{modes}{}", &s[..start], &s[end..])
-            .replace("t_end: 2.0", "t_end: 0.02")
-            .replace("t_avg: 1.0", "t_avg: 0.01")
-            + "      rig.basis.tabulated.modes[0].f_hz: {uniform: {min: 10.5, max: 11.5}}\n"
-    });
+    let file = StudyVariant::small()
+        .map(|s| with_modes(s, &modes))
+        .edit_all("t_end: 2.0", "t_end: 0.02")
+        .edit_all("t_avg: 1.0", "t_avg: 0.01")
+        .append("      rig.basis.tabulated.modes[0].f_hz: {uniform: {min: 10.5, max: 11.5}}\n")
+        .write(&t, "rigvar.yaml");
     let out = t.at("out");
     let mut cmd = command(&[
         "run",

@@ -4,8 +4,8 @@
 //! sample). The bad studies have their own module, `bad_studies.rs`.
 
 use crate::support::{
-    FIXTURES, Out, Scratch, bad_input, close, number_after, ok, read, small, stdout_json, study,
-    wearwork,
+    FIXTURES, Out, Scratch, StudyVariant, bad_input, close, number_after, ok, read, small,
+    stdout_json, study, wearwork,
 };
 use serde_json::Value;
 use std::path::Path;
@@ -195,15 +195,11 @@ fn modes_json_paper_table1() {
 #[test]
 fn modes_fit_compares_both_readings() {
     let t = Scratch::new("modes-fit");
-    let text = std::fs::read_to_string(study("rig_hybrid.yaml")).unwrap();
-    let text = text.replacen(
+    let fit = StudyVariant::of(study("rig_hybrid.yaml")).edit(
         "      measured:\n",
         "      fit:\n        normalisations: [contact, max_abs]\n        starts: 3\n        unknowns:\n          - {path: bodies.0.mass, min: 0.3, max: 3.0, why: the generator is not weighed}\n          - {path: bodies.0.inertia, min: 1.0e-4, max: 1.0e-2, why: nor its inertia}\n      measured:\n",
-        1,
     );
-    let path = t.join("fit.yaml");
-    std::fs::write(&path, &text).unwrap();
-    let p = path.display().to_string();
+    let p = fit.write(&t, "fit.yaml");
     let o = ok(&["modes", &p, "--fit"]);
     for want in [
         "the study's model as written:",
@@ -988,18 +984,15 @@ fn bad_set_values_have_short_numbers_and_their_reason() {
         assert!(!o.stderr.contains("0 entries"), "{}", o.describe());
     }
     // a list of one entry, in words that agree
-    let one = t.join("one.yaml");
-    std::fs::write(
-        &one,
-        read(&s).replace(
+    let one = StudyVariant::of(&s)
+        .edit_all(
             "        - {f_hz: 96.0, m_kg: 0.45, xi: 0.0142, phi_contact: 1.0, phi_drive: -0.03}\n",
             "",
-        ),
-    )
-    .unwrap();
+        )
+        .write(&t, "one.yaml");
     let o = bad_input(&[
         "run",
-        one.to_str().unwrap(),
+        &one,
         "--set",
         "rig.basis.tabulated.modes[1].f_hz=1",
         "--out",

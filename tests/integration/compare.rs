@@ -18,23 +18,7 @@ fn run_small(out: &str, extra: &[&str]) {
 
 /// The W̄ column (mW) of a case's samples.csv, by sample index.
 fn wbar(dir: &str, case: &str) -> Vec<(u64, f64)> {
-    let text = read(Path::new(dir).join(case).join("samples.csv"));
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let iw = header.iter().position(|h| *h == "wbar_mw").unwrap();
-    lines
-        .map(|l| {
-            let f: Vec<&str> = l.split(',').collect();
-            (f[0].parse().unwrap(), f[iw].parse().unwrap())
-        })
-        .collect()
-}
-
-/// The SVGs of a page.
-fn svgs(html: &str) -> Vec<&str> {
-    html.match_indices("<svg")
-        .map(|(i, _)| &html[i..i + html[i..].find("</svg>").unwrap() + 6])
-        .collect()
+    SamplesCsv::of(dir, case).indexed("wbar_mw")
 }
 
 fn check_page(dir: &str) -> String {
@@ -214,16 +198,10 @@ fn bad_input_is_exit_2_with_its_reason() {
         &shard,
     ]);
     // the same study with its case renamed: no case in common
-    let renamed = t.join("renamed.yaml");
-    std::fs::write(&renamed, read(&s).replace("- name: c1", "- name: c9")).unwrap();
-    ok(&[
-        "run",
-        &renamed.display().to_string(),
-        "--samples",
-        "8",
-        "--out",
-        &other,
-    ]);
+    let renamed = StudyVariant::small()
+        .edit_all("- name: c1", "- name: c9")
+        .write(&t, "renamed.yaml");
+    ok(&["run", &renamed, "--samples", "8", "--out", &other]);
     let empty = t.join("empty");
     std::fs::create_dir_all(&empty).unwrap();
     let empty = empty.display().to_string();

@@ -7,9 +7,8 @@
 //! panic — each on its own thread with a time limit, so that a regression fails here
 //! instead of hanging the suite.
 
-use crate::runner::csv_path;
 use crate::support::{
-    Scratch, bad_input, bad_input_limited, crashed, ok, read, small, wearwork_limited,
+    Scratch, bad_input, bad_input_limited, crashed, csv_path, ok, read, small, wearwork_limited,
 };
 use std::fs;
 use std::path::Path;

@@ -7,34 +7,17 @@
 //! Fixture: `tests/fixtures/units.yaml` (every kind of input column and a two-axis sweep,
 //! 1 s simulated per sample).
 
-use crate::support::{Scratch, bad_input, fixture, ok, ok_silent, read, read_json};
+use crate::support::{SamplesCsv, Scratch, bad_input, fixture, ok, ok_silent, read, read_json};
 use serde_json::Value;
 use std::collections::{BTreeSet, HashMap};
 use std::fs;
 use std::path::Path;
 
-/// Header and rows of a samples.csv (the error column is last and may hold commas).
-fn table(p: &Path) -> (Vec<String>, Vec<HashMap<String, String>>) {
-    let text = read(p);
-    let mut lines = text.lines();
-    let header: Vec<String> = lines
-        .next()
-        .unwrap_or_default()
-        .split(',')
-        .map(str::to_string)
-        .collect();
-    let rows = lines
-        .map(|l| {
-            let f: Vec<&str> = l.splitn(header.len(), ',').collect();
-            assert_eq!(f.len(), header.len(), "{}: {l}", p.display());
-            header
-                .iter()
-                .cloned()
-                .zip(f.iter().map(|s| s.to_string()))
-                .collect()
-        })
-        .collect();
-    (header, rows)
+/// Header and rows (column → field) of a samples.csv.
+fn samples_table(p: &Path) -> (Vec<String>, Vec<HashMap<String, String>>) {
+    let csv = SamplesCsv::read(p);
+    let rows = csv.maps();
+    (csv.header, rows)
 }
 
 fn num(r: &HashMap<String, String>, k: &str) -> f64 {
@@ -101,7 +84,7 @@ fn run_analytic(t: &Scratch) -> String {
 fn samples_csv_names_carry_their_units() {
     let t = Scratch::new("data-header");
     let dir = run_units(&t);
-    let (header, rows) = table(&Path::new(&dir).join("c1/samples.csv"));
+    let (header, rows) = samples_table(&Path::new(&dir).join("c1/samples.csv"));
     let want = "index,f_hz,beta_deg,mu,x_mm,y_mm,g_mm,m1_kg,drive.r_mm,e_mm,wbar_mw,contact_fraction,impacts_per_second,impacts_per_cycle,fn_mean_n,fn_rms_n,fn_max_n,fn_mean_all_n,impact_duration_s,stick_fraction,sliding_speed_m_s,impact_speed_m_s,orbit_turns_per_cycle,regime,error";
     assert_eq!(header.join(","), want);
     assert_eq!(rows.len(), 6);
@@ -143,7 +126,7 @@ fn samples_csv_names_carry_their_units() {
     assert!(!html.contains("x (m)"), "a length in m in the report");
 
     let dir = run_analytic(&t);
-    let (header, rows) = table(&Path::new(&dir).join("saltelli/samples.csv"));
+    let (header, rows) = samples_table(&Path::new(&dir).join("saltelli/samples.csv"));
     assert_eq!(header.join(","), "index,x1,x2,x3,y,error");
     assert_eq!(rows.len(), 40, "8 Saltelli base points × (3 + 2)");
     let pi = std::f64::consts::PI;
@@ -194,7 +177,7 @@ fn columns_json_describes_every_column_and_key() {
         let groups = dict["samples.csv"].as_array().unwrap();
         for c in summary["cases"].as_array().unwrap() {
             let name = c["name"].as_str().unwrap();
-            let (header, _) = table(&d.join(name).join("samples.csv"));
+            let (header, _) = samples_table(&d.join(name).join("samples.csv"));
             let names = |cols: &Value| -> Vec<String> {
                 cols.as_array()
                     .unwrap()
@@ -259,7 +242,7 @@ fn representatives_inputs_are_an_object() {
         (run_analytic(&t), "saltelli", "y"),
     ] {
         let d = Path::new(&dir);
-        let (header, rows) = table(&d.join(case).join("samples.csv"));
+        let (header, rows) = samples_table(&d.join(case).join("samples.csv"));
         let summary = read_json(d.join("summary.json"));
         let c = summary["cases"]
             .as_array()

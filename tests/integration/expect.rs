@@ -5,33 +5,12 @@
 //! of malformed expectation and calibration entry). The reproduced values are checked
 //! against a direct computation from the saved `samples.csv`.
 
-use crate::support::{ABORT, Scratch, fixture, read, read_json, small, wearwork, wearwork_env};
+use crate::support::{
+    ABORT, SamplesCsv, Scratch, StudyVariant, fixture, read, read_json, small, wearwork,
+    wearwork_env,
+};
 use serde_json::Value;
 use std::fs;
-
-/// A copy of the fixture with one text replaced.
-fn variant(s: &Scratch, from: &str, to: &str) -> String {
-    let text = read(fixture("expect/expect.yaml"));
-    assert!(text.contains(from), "fixture lacks {from:?}");
-    let path = s.at("variant.yaml");
-    fs::write(&path, text.replacen(from, to, 1)).unwrap();
-    path
-}
-
-/// Rows of a samples.csv as (header → value) maps.
-fn rows(path: &str) -> Vec<std::collections::HashMap<String, String>> {
-    let text = read(path);
-    let mut lines = text.lines();
-    let head: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
-    lines
-        .map(|l| {
-            head.iter()
-                .cloned()
-                .zip(l.split(',').map(String::from))
-                .collect()
-        })
-        .collect()
-}
 
 /// Ranks with ties averaged.
 fn ranks(v: &[f64]) -> Vec<f64> {
@@ -92,8 +71,8 @@ fn regress_study_scorecard_against_direct_computation() {
     // the same scorecard is in summary.json
     assert_eq!(summary["expectations"], sc);
 
-    let c1 = rows(&format!("{out}/c1/samples.csv"));
-    let c2 = rows(&format!("{out}/c2/samples.csv"));
+    let c1 = SamplesCsv::read(format!("{out}/c1/samples.csv")).maps();
+    let c2 = SamplesCsv::read(format!("{out}/c2/samples.csv")).maps();
     let col = |r: &[std::collections::HashMap<String, String>], k: &str| -> Vec<f64> {
         r.iter().map(|x| x[k].parse::<f64>().unwrap()).collect()
     };
@@ -162,11 +141,12 @@ fn summary_line(sc: &Value) -> String {
 #[test]
 fn regress_fails_on_an_unmet_expectation() {
     let s = Scratch::new("unmet");
-    let study = variant(
-        &s,
-        "band: {min: 1.0, max: 20.0}",
-        "band: {min: 25.0, max: 30.0}",
-    );
+    let study = StudyVariant::of(fixture("expect/expect.yaml"))
+        .edit(
+            "band: {min: 1.0, max: 20.0}",
+            "band: {min: 25.0, max: 30.0}",
+        )
+        .write(&s, "variant.yaml");
     let o = wearwork(&["regress", &study, "--out", &s.at("run")]);
     assert_eq!(o.code, Some(1), "{}", o.describe());
     assert!(o.stdout.contains("NOT reproduced"), "{}", o.stdout);
@@ -203,7 +183,9 @@ fn regress_gates_on_confident_outcomes_only() {
     assert_eq!(sc["resamples"], 200);
     // the band's upper end at the value itself (Rust writes the shortest text that reads
     // back as the same number, so the value is inside, inclusive)
-    let at_value = variant(&s, "band: {max: -0.3}", &format!("band: {{max: {v}}}"));
+    let at_value = StudyVariant::of(fixture("expect/expect.yaml"))
+        .edit("band: {max: -0.3}", &format!("band: {{max: {v}}}"))
+        .write(&s, "variant.yaml");
     let o = wearwork(&["regress", &at_value, "--out", &s.at("edge")]);
     assert_eq!(
         o.code,
@@ -230,7 +212,9 @@ fn regress_gates_on_confident_outcomes_only() {
     assert!((0.1..0.9).contains(&p), "{p}");
     assert_eq!(sc["fragile"], 1);
     // a band beyond any Spearman correlation: confidently not reproduced
-    let beyond = variant(&s, "band: {max: -0.3}", "band: {max: -1.5}");
+    let beyond = StudyVariant::of(fixture("expect/expect.yaml"))
+        .edit("band: {max: -0.3}", "band: {max: -1.5}")
+        .write(&s, "variant.yaml");
     let o = wearwork(&["regress", &beyond, "--out", &s.at("beyond"), "--json"]);
     assert_eq!(o.code, Some(1), "{}", o.describe());
     let sc: Value = serde_json::from_str(&o.stdout).unwrap();
@@ -243,11 +227,12 @@ fn regress_gates_on_confident_outcomes_only() {
 #[test]
 fn regress_flags_a_stale_known_failure() {
     let s = Scratch::new("stale");
-    let study = variant(
-        &s,
-        "    band: {min: 1.0, max: 20.0}\n",
-        "    band: {min: 1.0, max: 20.0}\n    known_failure: \"said to fail\"\n",
-    );
+    let study = StudyVariant::of(fixture("expect/expect.yaml"))
+        .edit(
+            "    band: {min: 1.0, max: 20.0}\n",
+            "    band: {min: 1.0, max: 20.0}\n    known_failure: \"said to fail\"\n",
+        )
+        .write(&s, "variant.yaml");
     let o = wearwork(&["regress", &study, "--out", &s.at("run"), "--json"]);
     assert_eq!(o.code, Some(1), "{}", o.describe());
     let sc: Value = serde_json::from_str(&o.stdout).unwrap();
@@ -462,7 +447,7 @@ fn planning_tools_end_to_end() {
         .collect();
     assert_eq!(names, ["base", "fm-0", "fm-1", "fm-2", "fm-3"]);
     // grid point fm-1 = (f 15.0, m1 8e-3): f drawn in [14.75, 15.25], m1 set, 6 samples
-    let rows1 = rows(&format!("{out}/fm-1/samples.csv"));
+    let rows1 = SamplesCsv::read(format!("{out}/fm-1/samples.csv")).maps();
     assert_eq!(rows1.len(), 6);
     for r in &rows1 {
         let f: f64 = r["f_hz"].parse().unwrap();
@@ -476,7 +461,7 @@ fn planning_tools_end_to_end() {
     assert_eq!(st.case("base", &[]).unwrap().study.drive.m1, 8e-3);
 
     // the measured test: percentile (mid-rank) of 150 mW among the base case's W̄
-    let base = rows(&format!("{out}/base/samples.csv"));
+    let base = SamplesCsv::read(format!("{out}/base/samples.csv")).maps();
     let mut w: Vec<f64> = base
         .iter()
         .map(|r| r["wbar_mw"].parse::<f64>().unwrap())
@@ -595,7 +580,7 @@ fn sweep_resumed_equals_uninterrupted() {
 #[test]
 fn bad_planning_inputs_are_located() {
     let s = Scratch::new("bad-planning");
-    let text = read(fixture("expect/sweep.yaml"));
+    let sweep = StudyVariant::of(fixture("expect/sweep.yaml"));
     for (from, to, path, what) in [
         (
             "duration_h: 300",
@@ -624,9 +609,7 @@ fn bad_planning_inputs_are_located() {
         ),
         ("f: [15.0, 15.9]", "f: []", "sweeps[0].grid.f", "no value"),
     ] {
-        assert!(text.contains(from), "{from}");
-        let p = s.at("bad.yaml");
-        fs::write(&p, text.replacen(from, to, 1)).unwrap();
+        let p = sweep.clone().edit(from, to).write(&s, "bad.yaml");
         let o = wearwork(&["check", &p]);
         assert_eq!(o.code, Some(2), "{to}: {}", o.describe());
         assert!(

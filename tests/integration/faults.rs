@@ -7,11 +7,11 @@
 //! After each fault the folder must hold intact earlier results, and `--resume` must end
 //! with the files of an uninterrupted run, byte for byte: no sample lost or duplicated.
 
-use crate::runner::{assert_same_run, computed, csv_path, data_rows, indices};
 use crate::support::{
-    ABORT, BIN, DISK, NOBODY, PAUSE, SAMPLE_SECONDS, Scratch, assert_crashed, assert_ok_silent,
-    bad_input_limited, command, command_as, crashed, ok_silent, output, read, read_json, skipped,
-    small, wearwork, wearwork_env,
+    ABORT, BIN, DISK, NOBODY, PAUSE, SAMPLE_SECONDS, Scratch, StudyVariant, assert_crashed,
+    assert_ok_silent, assert_same_run, bad_input_limited, command, command_as, computed, crashed,
+    csv_path, data_rows, indices, ok_silent, output, read, read_json, skipped, small, wearwork,
+    wearwork_env,
 };
 use std::fs;
 use std::io::{BufRead, BufReader};
@@ -143,12 +143,9 @@ fn a_second_run_into_a_locked_folder_is_refused() {
 
 /// small.yaml with a second case (another variable, another seed): two journals.
 fn two_case_study(t: &Scratch) -> String {
-    let text = read(Path::new(&small()));
-    let study = t.at("two.yaml");
-    let text = text
-        + "  - name: c2\n    set:\n      sampling.seed: 7\n    random:\n      mu: {uniform: {min: 0.15, max: 0.3}}\n";
-    fs::write(&study, text).unwrap();
-    study
+    StudyVariant::small()
+        .append("  - name: c2\n    set:\n      sampling.seed: 7\n    random:\n      mu: {uniform: {min: 0.15, max: 0.3}}\n")
+        .write(t, "two.yaml")
 }
 
 /// Every deterministic file of a two-case run folder, byte for byte.

@@ -7,7 +7,8 @@
 //! same page without the policy and the flags would have been fetched from it).
 
 use crate::support::{
-    Scratch, bad_input, bad_input_limited, fixture, fixture_path, ok, read, skipped, wearwork,
+    Scratch, StudyVariant, bad_input, bad_input_limited, chromium, fixture, fixture_path, ok, read,
+    wearwork,
 };
 use std::io::{Read, Write};
 use std::net::TcpListener;
@@ -29,14 +30,17 @@ const PAGE_START: &str = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta cha
 fn study_in(root: &Path, description: Option<&str>, template: Option<&str>) -> PathBuf {
     let dir = root.join("study");
     std::fs::create_dir_all(dir.join("custom_templates")).unwrap();
-    let mut text = read(fixture_path("report/custom.yaml"));
+    let mut study = StudyVariant::of(fixture_path("report/custom.yaml"));
     if let Some(d) = description {
-        let start = text.find("description: |\n").unwrap();
-        let end = text.find("rig:\n").unwrap();
-        let block: String = d.lines().map(|l| format!("  {l}\n")).collect();
-        text.replace_range(start..end, &format!("description: |\n{block}"));
+        study = study.map(|mut text| {
+            let start = text.find("description: |\n").unwrap();
+            let end = text.find("rig:\n").unwrap();
+            let block: String = d.lines().map(|l| format!("  {l}\n")).collect();
+            text.replace_range(start..end, &format!("description: |\n{block}"));
+            text
+        });
     }
-    std::fs::write(dir.join("s.yaml"), text).unwrap();
+    study.write_to(dir.join("s.yaml"));
     if let Some(t) = template {
         std::fs::write(dir.join("custom_templates/report.html"), t).unwrap();
     }
@@ -310,8 +314,9 @@ fn markdown_shows_no_image_and_links_by_an_allow_list() {
     let description = "Images: ![remote](http://127.0.0.1:9/x.png) ![local](file:///etc/hosts) ![relative](rig.png) ![data](data:image/png;base64,AAAA)\n\nKept: [web](https://example.org/a) [mail](mailto:lab@example.org) [samples](c1/samples.csv) [top](#study)\n\nText: [disk](file:///etc/passwd) [share](smb://server/share) [up](../../etc/passwd) [root](/etc/passwd) [host](//example.org/x) [js](JaVaScRiPt:alert(1)) [ent](&#106;avascript:alert(1)) [ws](<java\tscript:alert(1)>) [bs](\\\\server\\share) <file:///etc/shadow>";
     let study = study_in(s.path(), Some(description), None);
     // the standard template (the study's own is not the point here)
-    let text = read(&study).replace("report: {templates: custom_templates}\n", "");
-    std::fs::write(&study, text).unwrap();
+    StudyVariant::of(&study)
+        .edit_all("report: {templates: custom_templates}\n", "")
+        .write_to(&study);
     let out = s.at("out");
     ok(&run_args(study.to_str().unwrap(), &out));
     let html = read(s.join("out/index.html")).replace("&#x2f;", "/");
@@ -367,10 +372,10 @@ fn every_page_starts_with_the_policy() {
     let cmp = s.at("compare");
     ok(&["compare", &out, &out, "--out", &cmp]);
     let cal_study = s.join("calibrate.yaml");
-    let text = read(fixture_path("calibrate_g.yaml"))
-        .replace("points: 32", "points: 2")
-        .replace("values: [0.5, 1.0, 4.0]", "values: [1.0]");
-    std::fs::write(&cal_study, text).unwrap();
+    StudyVariant::of(fixture_path("calibrate_g.yaml"))
+        .edit_all("points: 32", "points: 2")
+        .edit_all("values: [0.5, 1.0, 4.0]", "values: [1.0]")
+        .write_to(&cal_study);
     let cal = s.at("calibrate");
     let o = wearwork(&[
         "calibrate",
@@ -469,28 +474,6 @@ impl Drop for Counter {
             let _ = t.join();
         }
     }
-}
-
-/// The chromium binary (`WEARWORK_CHROMIUM`, else `chromium` on PATH), or None with the
-/// test's SKIPPED line (never in CI, where .ci/run installs it).
-fn chromium(test: &str) -> Option<PathBuf> {
-    let found = std::env::var_os("WEARWORK_CHROMIUM")
-        .map(PathBuf::from)
-        .or_else(|| {
-            std::env::var_os("PATH").and_then(|paths| {
-                std::env::split_paths(&paths)
-                    .map(|d| d.join("chromium"))
-                    .find(|p| p.is_file())
-            })
-        });
-    if found.is_none() {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "chromium is missing in CI: .ci/run should have installed it"
-        );
-        skipped(test, "no chromium on PATH and WEARWORK_CHROMIUM unset");
-    }
-    found
 }
 
 /// The page opened as a reader would open it: an ordinary headless Chromium, network on,

@@ -2,20 +2,8 @@
 //! the start of `run`, never an error; silenced by name; the nominal-sample preview of
 //! `check`. The studies are `tests/fixtures/small.yaml` with one value changed.
 
-use crate::support::{Scratch, bad_input, ok, read, small, study, wearwork};
+use crate::support::{Scratch, StudyVariant, bad_input, ok, read, small, study, wearwork};
 use std::path::Path;
-
-/// small.yaml with `from` replaced by `to` (each must be there), written to `dir/name`.
-fn variant(t: &Scratch, name: &str, edits: &[(&str, &str)]) -> String {
-    let mut text = read(small());
-    for (from, to) in edits {
-        assert!(text.contains(from), "small.yaml has no `{from}`");
-        text = text.replacen(from, to, 1);
-    }
-    let p = t.at(name);
-    std::fs::write(&p, text).unwrap();
-    p
-}
 
 /// The case draws g in small.yaml: without it, the study's own gap is the case's.
 const NO_RANDOM_G: (&str, &str) = ("      g: {uniform: {min: 0.85e-3, max: 1.0e-3}}\n", "");
@@ -30,11 +18,9 @@ fn warnings(stderr: &str) -> Vec<&str> {
 #[test]
 fn a_gap_in_millimetres_warns_at_its_line_and_never_touches() {
     let t = Scratch::new("plausible_gap");
-    let f = variant(
-        &t,
-        "gap.yaml",
-        &[("gap: 0.925e-3", "gap: 1.2"), NO_RANDOM_G],
-    );
+    let f = StudyVariant::small()
+        .edits(&[("gap: 0.925e-3", "gap: 1.2"), NO_RANDOM_G])
+        .write(&t, "gap.yaml");
     let o = ok(&["check", &f]);
     let w = warnings(&o.stderr);
     assert_eq!(w.len(), 1, "{}", o.describe());
@@ -67,14 +53,12 @@ fn a_gap_in_millimetres_warns_at_its_line_and_never_touches() {
 #[test]
 fn a_random_gap_in_millimetres_warns_at_the_variable() {
     let t = Scratch::new("plausible_random_gap");
-    let f = variant(
-        &t,
-        "g.yaml",
-        &[(
+    let f = StudyVariant::small()
+        .edits(&[(
             "g: {uniform: {min: 0.85e-3, max: 1.0e-3}}",
             "g: {uniform: {min: 1.0, max: 1.2}}",
-        )],
-    );
+        )])
+        .write(&t, "g.yaml");
     let o = ok(&["check", &f]);
     let w = warnings(&o.stderr);
     assert_eq!(w.len(), 1, "{}", o.describe());
@@ -90,7 +74,9 @@ fn a_random_gap_in_millimetres_warns_at_the_variable() {
 #[test]
 fn a_radius_in_millimetres_warns_at_drive_r() {
     let t = Scratch::new("plausible_r");
-    let f = variant(&t, "r.yaml", &[("r: 0.02", "r: 25")]);
+    let f = StudyVariant::small()
+        .edits(&[("r: 0.02", "r: 25")])
+        .write(&t, "r.yaml");
     // the warning does not change the exit code; the nominal sample, which diverges with
     // r = 25 m, does: a study no case of which can be simulated fails `check` (exit 2)
     let o = wearwork(&["check", &f]);
@@ -116,19 +102,19 @@ fn a_radius_in_millimetres_warns_at_drive_r() {
 fn a_silenced_warning_is_not_printed_and_the_report_lists_it() {
     let t = Scratch::new("plausible_silence");
     let silence = "plausibility:\n  silence: [gap_above_10mm]\ncases:";
-    let f = variant(
-        &t,
-        "silenced.yaml",
-        &[
+    let f = StudyVariant::small()
+        .edits(&[
             ("gap: 0.925e-3", "gap: 1.2"),
             NO_RANDOM_G,
             ("cases:", silence),
-        ],
-    );
+        ])
+        .write(&t, "silenced.yaml");
     let o = ok(&["check", &f]);
     assert_eq!(o.stderr, "", "{}", o.describe());
     // the report of a run of a plausible study that silences the rule lists it
-    let f = variant(&t, "run.yaml", &[("cases:", silence)]);
+    let f = StudyVariant::small()
+        .edits(&[("cases:", silence)])
+        .write(&t, "run.yaml");
     let dir = t.at("out");
     let o = ok(&["run", &f, "--samples", "8", "--threads", "1", "--out", &dir]);
     assert_eq!(o.stderr, "", "{}", o.describe());
@@ -143,14 +129,12 @@ fn a_silenced_warning_is_not_printed_and_the_report_lists_it() {
 #[test]
 fn an_unknown_silenced_name_is_an_error_with_its_line() {
     let t = Scratch::new("plausible_unknown");
-    let f = variant(
-        &t,
-        "unknown.yaml",
-        &[(
+    let f = StudyVariant::small()
+        .edits(&[(
             "cases:",
             "plausibility: {silence: [gap_above_10mm, gap_in_mm]}\ncases:",
-        )],
-    );
+        )])
+        .write(&t, "unknown.yaml");
     let never = t.at("never");
     for args in [vec!["check", &f], vec!["run", &f, "--out", &never]] {
         let o = bad_input(&args);
@@ -169,11 +153,9 @@ fn an_unknown_silenced_name_is_an_error_with_its_line() {
 fn run_prints_the_warnings_of_check_before_it_starts() {
     let t = Scratch::new("plausible_run");
     // 1 s is 15.65 periods of the lowest f (15.65 Hz), the last 0.5 s 7.8
-    let f = variant(
-        &t,
-        "short.yaml",
-        &[("t_end: 2.0", "t_end: 1.0"), ("t_avg: 1.0", "t_avg: 0.5")],
-    );
+    let f = StudyVariant::small()
+        .edits(&[("t_end: 2.0", "t_end: 1.0"), ("t_avg: 1.0", "t_avg: 0.5")])
+        .write(&t, "short.yaml");
     let checked = ok(&["check", &f]);
     let w = warnings(&checked.stderr);
     assert_eq!(w.len(), 2, "{}", checked.describe());

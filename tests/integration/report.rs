@@ -1,7 +1,9 @@
 //! The HTML report: structure, figures, escaping, re-rendering, custom templates.
 
-use crate::support::is_well_formed;
-use crate::support::{Scratch, fixture_path as fixture, read, skipped, wearwork};
+use crate::support::{
+    Scratch, StudyVariant, chromium, figure_with, fixture_path as fixture, is_well_formed, read,
+    svg_texts, svgs, wearwork,
+};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -23,19 +25,6 @@ fn run_samples(study: &Path, out: &Path, samples: u64) -> String {
     ]);
     assert!(o.status.success(), "{}", o.stderr);
     read(out.join("index.html"))
-}
-
-/// Every `<svg …>…</svg>` element of the page.
-fn svgs(html: &str) -> Vec<&str> {
-    let mut out = Vec::new();
-    let mut rest = html;
-    while let Some(i) = rest.find("<svg") {
-        let tail = &rest[i..];
-        let j = tail.find("</svg>").expect("an <svg> without </svg>") + "</svg>".len();
-        out.push(&tail[..j]);
-        rest = &tail[j..];
-    }
-    out
 }
 
 #[test]
@@ -138,17 +127,14 @@ fn custom_template_and_escaping_paths() {
     let scratch_escape = Scratch::new("report-escape");
     let dir = scratch_escape.join("out");
     std::fs::create_dir_all(&dir).unwrap();
-    let text = read(fixture("report/custom.yaml"));
     for bad in ["../custom_templates", "/etc", "a/../../b"] {
         let f = dir.join("s.yaml");
-        std::fs::write(
-            &f,
-            text.replace(
+        StudyVariant::of(fixture("report/custom.yaml"))
+            .edit_all(
                 "templates: custom_templates",
                 &format!("templates: \"{bad}\""),
-            ),
-        )
-        .unwrap();
+            )
+            .write_to(&f);
         let o = wearwork(&["check", f.to_str().unwrap()]);
         assert_eq!(o.status.code(), Some(2), "{bad}");
         assert!(o.stderr.contains("report.templates"), "{bad}");
@@ -194,18 +180,6 @@ fn template_symlink_outside_is_refused() {
     std::fs::remove_dir_all(&root).unwrap();
 }
 
-/// The chromium binary for the browser test: `WEARWORK_CHROMIUM`, else `chromium` on PATH.
-fn chromium() -> Option<PathBuf> {
-    if let Ok(p) = std::env::var("WEARWORK_CHROMIUM") {
-        return Some(PathBuf::from(p));
-    }
-    std::env::var_os("PATH").and_then(|paths| {
-        std::env::split_paths(&paths)
-            .map(|d| d.join("chromium"))
-            .find(|p| p.is_file())
-    })
-}
-
 /// Width and height of a PNG, from its IHDR chunk.
 fn png_size(bytes: &[u8]) -> Option<(u32, u32)> {
     if bytes.len() < 24 || &bytes[..8] != b"\x89PNG\r\n\x1a\n" || &bytes[12..16] != b"IHDR" {
@@ -222,15 +196,7 @@ fn png_size(bytes: &[u8]) -> Option<(u32, u32)> {
 /// the page as the browser parsed it.
 #[test]
 fn browser_renders_the_report() {
-    let Some(browser) = chromium() else {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "chromium is missing in CI: .ci/run should have installed it"
-        );
-        skipped(
-            "browser_renders_the_report",
-            "no chromium on PATH and WEARWORK_CHROMIUM unset (install Debian's `chromium`)",
-        );
+    let Some(browser) = chromium("browser_renders_the_report") else {
         return;
     };
     let scratch_browser = Scratch::new("report-browser");
@@ -467,33 +433,6 @@ fn the_tables_show_the_values_as_run() {
     assert!(g.contains("0.9 (fixed)"), "{g}");
 }
 
-/// The texts of the `<text>` elements of an SVG (trimmed, tags inside removed).
-pub(crate) fn svg_texts(svg: &str) -> Vec<String> {
-    let mut out = Vec::new();
-    let mut rest = svg;
-    while let Some(p) = rest.find("<text") {
-        let after = &rest[p..];
-        let (Some(open), Some(close)) = (after.find('>'), after.find("</text>")) else {
-            break;
-        };
-        out.push(after[open + 1..close].trim().to_string());
-        rest = &after[close..];
-    }
-    out
-}
-
-/// The figure (`<figure>…</figure>`) of the page whose caption contains `caption`.
-pub(crate) fn figure_with<'a>(html: &'a str, caption: &str) -> &'a str {
-    let at = html
-        .find(caption)
-        .unwrap_or_else(|| panic!("no caption `{caption}`"));
-    let start = html[..at]
-        .rfind("<figure>")
-        .expect("a caption outside a figure");
-    let end = at + html[at..].find("</figure>").unwrap();
-    &html[start..end]
-}
-
 /// What the injected script found in one window width: (inner width of the window the
 /// report was laid out in, texts measured, texts in the page, min, median, the smallest).
 struct TextSizes {
@@ -599,15 +538,7 @@ addEventListener('load', function () {
 /// without it, as `browser_renders_the_report`, but never in CI).
 #[test]
 fn figure_text_is_readable_in_a_browser() {
-    let Some(browser) = chromium() else {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "chromium is missing in CI: .ci/run should have installed it"
-        );
-        skipped(
-            "figure_text_is_readable_in_a_browser",
-            "no chromium on PATH and WEARWORK_CHROMIUM unset (install Debian's `chromium`)",
-        );
+    let Some(browser) = chromium("figure_text_is_readable_in_a_browser") else {
         return;
     };
     let scratch = Scratch::new("report-text-size");
@@ -670,14 +601,12 @@ fn sweep_verdict_map_is_categorical() {
     // the tiny sweep with verdict rules loose enough for a verdict from 6 samples, and an
     // extremes ratio that splits the grid (the base case and f = 15 Hz, m1 = 5 g unsuitable)
     let study = scratch.join("sweep.yaml");
-    std::fs::write(
-        &study,
-        read(fixture("expect/sweep.yaml")).replace(
+    StudyVariant::of(fixture("expect/sweep.yaml"))
+        .edit_all(
             "\ncases:",
             "\nanalysis:\n  verdict: {min_samples: 4, max_flip_share: 1.0, max_extremes_ratio: 1.5}\ncases:",
-        ),
-    )
-    .unwrap();
+        )
+        .write_to(&study);
     let out = scratch.join("out");
     let o = wearwork(&[
         "run",
@@ -761,16 +690,13 @@ fn sweep_verdict_map_is_categorical() {
 fn captions_shoulders_and_sensitivity_words_match_the_case() {
     let t = Scratch::new("report-captions");
     let study = t.0.join("two_peaks.yaml");
-    let text = read(fixture("report/study.yaml"));
-    std::fs::write(
-        &study,
-        text.replace(
+    StudyVariant::of(fixture("report/study.yaml"))
+        .edit_all(
             "\ncases:",
             // seed 8: two peaks, a shoulder and a negative S1 estimate at 24 samples
             "\nsampling: {seed: 8}\nanalysis:\n  bandwidth: {fixed: 5.0}\n  prominence: 0.05\ncases:",
-        ),
-    )
-    .unwrap();
+        )
+        .write_to(&study);
     let out = t.0.join("out");
     let html = run(&study, &out);
     let summary: serde_json::Value = serde_json::from_str(&read(out.join("summary.json"))).unwrap();

@@ -8,73 +8,13 @@
 //! process id and the test name, removed when the test ends.
 
 use crate::support::{
-    FIXTURES, Out, Scratch, bad_input_limited, command, crashed, ok_silent, read, read_json, small,
-    wearwork,
+    FIXTURES, SamplesCsv, Scratch, StudyVariant, assert_same_run, bad_input_limited, command,
+    computed, crashed, csv_path, data_rows, indices, ok_silent, read, read_json, small, wearwork,
 };
 use std::fs;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Stdio;
 use std::time::{Duration, Instant};
-
-pub(crate) fn csv_path(dir: &str) -> PathBuf {
-    Path::new(dir).join("c1").join("samples.csv")
-}
-
-/// Complete data lines of a samples.csv (header and an unterminated last line excluded).
-pub(crate) fn data_rows(p: &Path) -> Vec<String> {
-    let text = read(p);
-    let mut lines: Vec<&str> = text.split('\n').collect();
-    lines.pop(); // "" after the final newline, or a line cut short
-    lines.iter().skip(1).map(|s| s.to_string()).collect()
-}
-
-/// The index column of the data rows.
-pub(crate) fn indices(p: &Path) -> Vec<u64> {
-    data_rows(p)
-        .iter()
-        .map(|l| l.split(',').next().unwrap().parse().expect("index"))
-        .collect()
-}
-
-/// N in the "N samples computed in …" line of `run`.
-pub(crate) fn computed(o: &Out) -> u64 {
-    let line = o
-        .stdout
-        .lines()
-        .find(|l| l.contains("samples computed"))
-        .unwrap_or_else(|| panic!("no `samples computed` line: {}", o.describe()));
-    line.split_whitespace()
-        .next()
-        .and_then(|n| n.parse().ok())
-        .unwrap_or_else(|| panic!("cannot parse `{line}`"))
-}
-
-/// samples.csv, run.json, columns.json (case c1), summary.json and columns.json of two
-/// output folders, byte for byte.
-pub(crate) fn assert_same_run(a: &str, b: &str) {
-    for rel in [
-        "c1/samples.csv",
-        "c1/run.json",
-        "c1/columns.json",
-        "summary.json",
-        "columns.json",
-    ] {
-        let (pa, pb) = (Path::new(a).join(rel), Path::new(b).join(rel));
-        let (ta, tb) = (read(&pa), read(&pb));
-        if ta != tb {
-            let first = ta
-                .lines()
-                .zip(tb.lines())
-                .enumerate()
-                .find(|(_, (x, y))| x != y)
-                .map(|(k, (x, y))| format!("line {}:\n  {x}\n  {y}", k + 1))
-                .unwrap_or_else(|| {
-                    format!("{} vs {} lines", ta.lines().count(), tb.lines().count())
-                });
-            panic!("{rel} differs between {a} and {b}: {first}");
-        }
-    }
-}
 
 /// (1) The thread count changes nothing, for each design; `--set sampling.design=…` is
 /// accepted and really selects the design.
@@ -125,14 +65,12 @@ fn threads_do_not_change_results() {
 #[test]
 fn a_short_case_after_a_long_one_keeps_the_case_order() {
     let t = Scratch::new("overlap");
-    let text = read(small()).replacen(
-        "cases:\n",
-        "cases:\n  - name: long\n    set:\n      sampling.samples: 80\n    random:\n      f: {uniform: {min: 15.65, max: 16.15}}\n  - name: short\n    set:\n      sampling.samples: 1\n    random:\n      f: {uniform: {min: 15.65, max: 16.15}}\n",
-        1,
-    );
-    let study = t.join("overlap.yaml");
-    fs::write(&study, text).unwrap();
-    let study = study.display().to_string();
+    let study = StudyVariant::small()
+        .edit(
+            "cases:\n",
+            "cases:\n  - name: long\n    set:\n      sampling.samples: 80\n    random:\n      f: {uniform: {min: 15.65, max: 16.15}}\n  - name: short\n    set:\n      sampling.samples: 1\n    random:\n      f: {uniform: {min: 15.65, max: 16.15}}\n",
+        )
+        .write(&t, "overlap.yaml");
     let mut summaries = Vec::new();
     for threads in ["1", "2"] {
         let out = t.at(&format!("out-{threads}"));
@@ -516,11 +454,10 @@ fn resume_refuses_another_run() {
 
     // the study file edited (its description): refused, then accepted once restored
     let original = read(Path::new(&study));
-    let edited = original.replacen(
-        "name: small\n",
-        "name: small\ndescription: edited copy\n",
-        1,
-    );
+    let edited = StudyVariant::of(&study)
+        .edit("name: small\n", "name: small\ndescription: edited copy\n")
+        .text()
+        .to_string();
     assert_ne!(edited, original);
     fs::write(&study, &edited).unwrap();
     ok_silent(&["check", &study]);
@@ -590,19 +527,12 @@ fn bad_run_arguments_exit_2() {
 fn merge_refuses_shards_of_different_studies() {
     let t = Scratch::new("merge-studies");
     let s = small();
-    let text = read(Path::new(&s));
-    let renamed = t.at("renamed.yaml");
-    fs::write(
-        &renamed,
-        text.replacen("name: small\n", "name: small_b\n", 1),
-    )
-    .unwrap();
-    let described = t.at("described.yaml");
-    fs::write(
-        &described,
-        text.replacen("name: small\n", "name: small\ndescription: another\n", 1),
-    )
-    .unwrap();
+    let renamed = StudyVariant::small()
+        .edit("name: small\n", "name: small_b\n")
+        .write(&t, "renamed.yaml");
+    let described = StudyVariant::small()
+        .edit("name: small\n", "name: small\ndescription: another\n")
+        .write(&t, "described.yaml");
 
     let a0 = t.at("a0");
     ok_silent(&[
@@ -671,16 +601,13 @@ fn failed_samples_are_recorded() {
     );
     assert_eq!(case["done"], 40);
 
-    let text = read(csv_path(&dir));
-    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
-    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
-    let (w, err) = (col("wbar_mw"), col("error"));
-    assert_eq!(err, header.len() - 1);
+    let csv = SamplesCsv::read(csv_path(&dir));
+    let (w, err) = (csv.col("wbar_mw"), csv.col("error"));
+    assert_eq!(err, csv.header.len() - 1);
     let mut n_failed = 0;
     let mut wbar = Vec::new();
-    for line in text.lines().skip(1) {
-        let fields: Vec<&str> = line.splitn(header.len(), ',').collect();
-        assert_eq!(fields.len(), header.len(), "{line}");
+    for fields in &csv.rows {
+        let line = fields.join(",");
         if fields[err].is_empty() {
             wbar.push(fields[w].parse::<f64>().expect("wbar_mw"));
         } else {
@@ -759,12 +686,9 @@ fn a_run_never_overwrites_another_studys_or_shards_samples() {
     let summary_before = read(Path::new(&dir).join("summary.json"));
 
     // another study (same case name): refused, nothing written
-    let other = t.at("other.yaml");
-    fs::write(
-        &other,
-        read(&small).replacen("name: small", "name: other_study", 1),
-    )
-    .unwrap();
+    let other = StudyVariant::small()
+        .edit("name: small", "name: other_study")
+        .write(&t, "other.yaml");
     let b = run(&other, &[]);
     let o = bad_input_limited(&b.iter().map(|s| s.as_str()).collect::<Vec<_>>());
     assert!(

@@ -4,7 +4,7 @@
 //! every page's identity, no page ending with a heading; a missing or hanging browser).
 
 use crate::support::{
-    Out, Scratch, bad_input, fixture, ok, read, read_json, skipped, small, wearwork,
+    Out, Scratch, StudyVariant, bad_input, chromium, fixture, ok, read, read_json, small, wearwork,
     wearwork_limited,
 };
 use std::fs;
@@ -472,32 +472,16 @@ fn print_stylesheet_keeps_headings_with_their_content() {
     // title page (3) + per case: distribution, A/B/C motions, convergence
     assert!(boxes >= 5, "{boxes} .keep boxes");
     // a letter-size block: the page size follows
-    let letter = s.join("letter.yaml");
-    fs::write(
-        &letter,
-        read(study()).replace("  revision: B\n", "  revision: B\n  paper: letter\n"),
-    )
-    .unwrap();
+    let letter = StudyVariant::of(study())
+        .edit_all("  revision: B\n", "  revision: B\n  paper: letter\n")
+        .write(&s, "letter.yaml");
     let dir2 = s.join("run-letter");
-    run(letter.to_str().unwrap(), &dir2);
+    run(&letter, &dir2);
     assert!(read(dir2.join("index.html")).contains("size: letter;"));
 }
 
 // ---------------------------------------------------------------------------------------
 // the PDF
-
-/// The chromium binary: `WEARWORK_CHROMIUM`, else `chromium` on PATH (as the browser
-/// test of tests/integration/report.rs).
-fn chromium() -> Option<PathBuf> {
-    if let Ok(p) = std::env::var("WEARWORK_CHROMIUM") {
-        return Some(PathBuf::from(p));
-    }
-    std::env::var_os("PATH").and_then(|paths| {
-        std::env::split_paths(&paths)
-            .map(|d| d.join("chromium"))
-            .find(|p| p.is_file())
-    })
-}
 
 /// A PDF as Chromium (Skia) writes it, read just enough to get each page's text: the
 /// objects, the page tree in order, each page's content stream (FlateDecode), its fonts'
@@ -743,15 +727,7 @@ fn headings(html: &str) -> Vec<String> {
 /// `--paper letter` prints on US Letter.
 #[test]
 fn pdf_title_page_identity_on_every_page_and_headings_kept() {
-    let Some(browser) = chromium() else {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "chromium is missing in CI: .ci/run should have installed it"
-        );
-        skipped(
-            "pdf_title_page_identity_on_every_page_and_headings_kept",
-            "no chromium on PATH and WEARWORK_CHROMIUM unset",
-        );
+    let Some(browser) = chromium("pdf_title_page_identity_on_every_page_and_headings_kept") else {
         return;
     };
     let s = Scratch::new("signoff-pdf");

@@ -8,7 +8,8 @@
 
 use crate::signoff::{run, sign, study, verify};
 use crate::support::{
-    Out, PAUSE, Scratch, bad_input, command, ok, read, read_json, wearwork, wearwork_limited,
+    Out, PAUSE, Scratch, StudyVariant, bad_input, command, ok, read, read_json, wearwork,
+    wearwork_limited,
 };
 use serde_json::Value;
 use std::fs;
@@ -526,14 +527,12 @@ fn special_files_are_refused_and_links_never_followed() {
 
 /// A study file with a `signoff:` block whose roles are `roles` (YAML flow list).
 fn study_with_roles(s: &Scratch, roles: &str) -> String {
-    let text = read(study()).replace(
-        "  roles:\n    - {role: prepared, label: Prepared by, function: Test engineer}\n    - {role: checked, label: Checked by, function: Dynamics specialist}\n    - {role: approved, label: Approved by, name: C. Approver, function: Head of laboratory}\n",
-        &format!("  roles: {roles}\n"),
-    );
-    assert!(text.contains(roles), "the fixture's roles changed");
-    let p = s.join("study.yaml");
-    fs::write(&p, text).unwrap();
-    p.display().to_string()
+    StudyVariant::of(study())
+        .edit_all(
+            "  roles:\n    - {role: prepared, label: Prepared by, function: Test engineer}\n    - {role: checked, label: Checked by, function: Dynamics specialist}\n    - {role: approved, label: Approved by, name: C. Approver, function: Head of laboratory}\n",
+            &format!("  roles: {roles}\n"),
+        )
+        .write(s, "study.yaml")
 }
 
 /// One person cannot sign two roles under two spellings: a name with a right-to-left

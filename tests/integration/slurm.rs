@@ -6,10 +6,9 @@
 //! README's sbatch recipe runs as is (here with bash and the array's variables; on a real
 //! SLURM in `.ci/slurm`).
 
-use crate::runner::assert_same_run;
 use crate::support::{
-    BIN, FIXTURES, HOOKS, SLURM_VARS, Scratch, bad_input_limited, command, ok_silent, output, read,
-    read_json, small,
+    BIN, FIXTURES, HOOKS, SLURM_VARS, Scratch, StudyVariant, assert_same_run, bad_input_limited,
+    command, ok_silent, output, read, read_json, small,
 };
 use std::collections::BTreeMap;
 use std::fs;
@@ -234,12 +233,9 @@ fn a_run_never_overwrites_finished_work_of_another_shard_or_study() {
         refused(&args, dir, &["shard 0/4", "this run: unsharded"]);
     }
     // another study (the same case names): with and without --resume
-    let other = t.at("other.yaml");
-    fs::write(
-        &other,
-        read(&study).replacen("name: small", "name: other_study", 1),
-    )
-    .unwrap();
+    let other = StudyVariant::small()
+        .edit("name: small", "name: other_study")
+        .write(&t, "other.yaml");
     refused(
         &run8(&other, &a, &["--shard", "0/4"]),
         dir,

@@ -3,6 +3,7 @@
 //! study paths, reading files, and the `SKIPPED:` line of a test that cannot run here.
 
 use serde_json::Value;
+use std::collections::HashMap;
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitStatus, Stdio};
@@ -317,10 +318,321 @@ pub(crate) fn stdout_json(o: &Out) -> Value {
 }
 
 // ---------------------------------------------------------------------------------------
+// study variants
+
+/// A study file's text, changed for one test and written into its scratch folder:
+/// `StudyVariant::small().edit("mu: 0.2", "mu: 0.3").write(&t, "mu.yaml")`. Every edit
+/// requires the text it replaces to be there (a fixture that drifts fails the test that
+/// relies on it, at the edit, instead of testing the unchanged file).
+#[derive(Clone)]
+pub(crate) struct StudyVariant {
+    /// The file it was read from, for the messages.
+    origin: String,
+    text: String,
+}
+
+impl StudyVariant {
+    /// `tests/fixtures/small.yaml` (see [`small`]).
+    pub(crate) fn small() -> StudyVariant {
+        StudyVariant::of(small())
+    }
+
+    /// Any study file: a fixture ([`fixture`]), a shipped study ([`study`]), a run
+    /// folder's `study.yaml`.
+    pub(crate) fn of(path: impl AsRef<Path>) -> StudyVariant {
+        let path = path.as_ref();
+        StudyVariant {
+            origin: path.display().to_string(),
+            text: read(path),
+        }
+    }
+
+    /// `from` replaced by `to`, its first occurrence.
+    pub(crate) fn edit(mut self, from: &str, to: &str) -> StudyVariant {
+        self.require(from);
+        self.text = self.text.replacen(from, to, 1);
+        self
+    }
+
+    /// `from` replaced by `to`, every occurrence.
+    pub(crate) fn edit_all(mut self, from: &str, to: &str) -> StudyVariant {
+        self.require(from);
+        self.text = self.text.replace(from, to);
+        self
+    }
+
+    /// Each `(from, to)` in turn, as [`StudyVariant::edit`].
+    pub(crate) fn edits(self, edits: &[(&str, &str)]) -> StudyVariant {
+        edits.iter().fold(self, |v, (from, to)| v.edit(from, to))
+    }
+
+    /// The text before its `cases:` line (the study without its cases), to append others.
+    pub(crate) fn without_cases(mut self) -> StudyVariant {
+        let at = self
+            .text
+            .find("\ncases:\n")
+            .unwrap_or_else(|| panic!("{} has no `cases:` line", self.origin));
+        self.text.truncate(at + 1);
+        self
+    }
+
+    /// The study's cases replaced by `cases` (the text of the list, and whatever follows
+    /// it).
+    pub(crate) fn cases(self, cases: &str) -> StudyVariant {
+        self.without_cases().append("cases:\n").append(cases)
+    }
+
+    /// `more` appended to the text.
+    pub(crate) fn append(mut self, more: &str) -> StudyVariant {
+        self.text.push_str(more);
+        self
+    }
+
+    /// Any other change of the text.
+    pub(crate) fn map(mut self, f: impl FnOnce(String) -> String) -> StudyVariant {
+        self.text = f(self.text);
+        self
+    }
+
+    /// The text as it is now.
+    pub(crate) fn text(&self) -> &str {
+        &self.text
+    }
+
+    /// Written to `path`.
+    pub(crate) fn write_to(&self, path: impl AsRef<Path>) {
+        let path = path.as_ref();
+        fs::write(path, &self.text)
+            .unwrap_or_else(|e| panic!("cannot write {}: {e}", path.display()));
+    }
+
+    /// Written as `name` in `t`: its path, as a string for the command line.
+    pub(crate) fn write(&self, t: &Scratch, name: &str) -> String {
+        let p = t.at(name);
+        self.write_to(&p);
+        p
+    }
+
+    fn require(&self, from: &str) {
+        assert!(
+            self.text.contains(from),
+            "{} (as edited so far) has no `{from}`",
+            self.origin
+        );
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// samples.csv
+
+/// `DIR/c1/samples.csv`: the journal of the one case of [`small`].
+pub(crate) fn csv_path(dir: &str) -> PathBuf {
+    Path::new(dir).join("c1").join("samples.csv")
+}
+
+/// A `samples.csv` read whole: its header and its rows, each split into as many fields as
+/// the header has (the error column is last and may hold commas); a row with fewer fields
+/// fails the test.
+pub(crate) struct SamplesCsv {
+    pub(crate) header: Vec<String>,
+    pub(crate) rows: Vec<Vec<String>>,
+}
+
+impl SamplesCsv {
+    /// The file at `p`.
+    pub(crate) fn read(p: impl AsRef<Path>) -> SamplesCsv {
+        let p = p.as_ref();
+        let text = read(p);
+        let mut lines = text.lines();
+        let header: Vec<String> = lines
+            .next()
+            .unwrap_or_default()
+            .split(',')
+            .map(str::to_string)
+            .collect();
+        let rows = lines
+            .map(|l| {
+                let f: Vec<String> = l.splitn(header.len(), ',').map(str::to_string).collect();
+                assert_eq!(f.len(), header.len(), "{}: {l}", p.display());
+                f
+            })
+            .collect();
+        SamplesCsv { header, rows }
+    }
+
+    /// `DIR/CASE/samples.csv`.
+    pub(crate) fn of(dir: impl AsRef<Path>, case: &str) -> SamplesCsv {
+        SamplesCsv::read(dir.as_ref().join(case).join("samples.csv"))
+    }
+
+    /// The position of the column `name`.
+    pub(crate) fn col(&self, name: &str) -> usize {
+        self.header
+            .iter()
+            .position(|h| h == name)
+            .unwrap_or_else(|| panic!("no column `{name}` in {:?}", self.header))
+    }
+
+    /// The column `name`, as written.
+    pub(crate) fn column(&self, name: &str) -> Vec<&str> {
+        let j = self.col(name);
+        self.rows.iter().map(|r| r[j].as_str()).collect()
+    }
+
+    /// The column `name` as numbers, with each row's sample index (a field that is not a
+    /// number, such as a failed sample's empty output, fails the test).
+    pub(crate) fn indexed(&self, name: &str) -> Vec<(u64, f64)> {
+        let j = self.col(name);
+        self.rows
+            .iter()
+            .map(|r| {
+                let index = r[0].parse().unwrap_or_else(|_| panic!("index in {r:?}"));
+                let value = r[j].parse().unwrap_or_else(|_| panic!("`{name}` in {r:?}"));
+                (index, value)
+            })
+            .collect()
+    }
+
+    /// The rows as maps from column name to field.
+    pub(crate) fn maps(&self) -> Vec<HashMap<String, String>> {
+        self.rows
+            .iter()
+            .map(|r| self.header.iter().cloned().zip(r.iter().cloned()).collect())
+            .collect()
+    }
+}
+
+/// The complete data lines of a journal (its header and an unterminated last line, a
+/// write cut short, left out).
+pub(crate) fn data_rows(p: &Path) -> Vec<String> {
+    let text = read(p);
+    let mut lines: Vec<&str> = text.split('\n').collect();
+    lines.pop(); // "" after the final newline, or a line cut short
+    lines.iter().skip(1).map(|s| s.to_string()).collect()
+}
+
+/// The index column of [`data_rows`].
+pub(crate) fn indices(p: &Path) -> Vec<u64> {
+    data_rows(p)
+        .iter()
+        .map(|l| l.split(',').next().unwrap().parse().expect("index"))
+        .collect()
+}
+
+/// samples.csv, run.json, columns.json (case c1), summary.json and columns.json of two
+/// output folders, byte for byte.
+pub(crate) fn assert_same_run(a: &str, b: &str) {
+    for rel in [
+        "c1/samples.csv",
+        "c1/run.json",
+        "c1/columns.json",
+        "summary.json",
+        "columns.json",
+    ] {
+        let (pa, pb) = (Path::new(a).join(rel), Path::new(b).join(rel));
+        let (ta, tb) = (read(&pa), read(&pb));
+        if ta != tb {
+            let first = ta
+                .lines()
+                .zip(tb.lines())
+                .enumerate()
+                .find(|(_, (x, y))| x != y)
+                .map(|(k, (x, y))| format!("line {}:\n  {x}\n  {y}", k + 1))
+                .unwrap_or_else(|| {
+                    format!("{} vs {} lines", ta.lines().count(), tb.lines().count())
+                });
+            panic!("{rel} differs between {a} and {b}: {first}");
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// the report's page
+
+/// Every `<svg …>…</svg>` element of a page, in order.
+pub(crate) fn svgs(html: &str) -> Vec<&str> {
+    let mut out = Vec::new();
+    let mut rest = html;
+    while let Some(i) = rest.find("<svg") {
+        let tail = &rest[i..];
+        let j = tail.find("</svg>").expect("an <svg> without </svg>") + "</svg>".len();
+        out.push(&tail[..j]);
+        rest = &tail[j..];
+    }
+    out
+}
+
+/// The texts of the `<text>` elements of an SVG (trimmed, tags inside removed).
+pub(crate) fn svg_texts(svg: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut rest = svg;
+    while let Some(p) = rest.find("<text") {
+        let after = &rest[p..];
+        let (Some(open), Some(close)) = (after.find('>'), after.find("</text>")) else {
+            break;
+        };
+        out.push(after[open + 1..close].trim().to_string());
+        rest = &after[close..];
+    }
+    out
+}
+
+/// The figure (`<figure>…</figure>`) of the page whose caption contains `caption`.
+pub(crate) fn figure_with<'a>(html: &'a str, caption: &str) -> &'a str {
+    let at = html
+        .find(caption)
+        .unwrap_or_else(|| panic!("no caption `{caption}`"));
+    let start = html[..at]
+        .rfind("<figure>")
+        .expect("a caption outside a figure");
+    let end = at + html[at..].find("</figure>").unwrap();
+    &html[start..end]
+}
+
+/// The Chromium of the browser tests: `WEARWORK_CHROMIUM`, else `chromium` on PATH
+/// (Debian's package; `.ci/run` installs it). None, with `test`'s `SKIPPED:` line, when
+/// there is none — never in CI, where a missing browser fails the test.
+pub(crate) fn chromium(test: &str) -> Option<PathBuf> {
+    let found = std::env::var_os("WEARWORK_CHROMIUM")
+        .map(PathBuf::from)
+        .or_else(|| {
+            std::env::var_os("PATH").and_then(|paths| {
+                std::env::split_paths(&paths)
+                    .map(|d| d.join("chromium"))
+                    .find(|p| p.is_file())
+            })
+        });
+    if found.is_none() {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "chromium is missing in CI: .ci/run should have installed it"
+        );
+        skipped(
+            test,
+            "no chromium on PATH and WEARWORK_CHROMIUM unset (install Debian's `chromium`)",
+        );
+    }
+    found
+}
+
+// ---------------------------------------------------------------------------------------
 // reading what the binary printed
 
 pub(crate) fn close(a: f64, b: f64, tol: f64) -> bool {
     (a - b).abs() <= tol
+}
+
+/// N in the "N samples computed in …" line of `run`.
+pub(crate) fn computed(o: &Out) -> u64 {
+    let line = o
+        .stdout
+        .lines()
+        .find(|l| l.contains("samples computed"))
+        .unwrap_or_else(|| panic!("no `samples computed` line: {}", o.describe()));
+    line.split_whitespace()
+        .next()
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("cannot parse `{line}`"))
 }
 
 /// The number printed after `marker` (e.g. "stability limit "), up to a space or `)`.

@@ -1,24 +1,15 @@
 //! The report's study tables and per-case statistics: every value as run, in the run
-//! folder's units (README "Units of the run folder"); a case without a successful sample
+//! folder's units (docs/RUN-FOLDER.md, "Units"); a case without a successful sample
 //! shows one sentence instead of statistics; a pdf's peaks are peaks, not modes; a sweep
 //! map rings only the cases inside its grid.
 
-use crate::report::{figure_with, svg_texts};
-use crate::support::{Scratch, fixture_path, read, wearwork};
-use std::path::Path;
-
-/// small.yaml without its cases, followed by `cases` (and whatever else is given).
-fn small_with(cases: &str) -> String {
-    let small = read(Path::new(&crate::support::small()));
-    let head = &small[..small.find("\ncases:").expect("small.yaml has cases")];
-    format!("{head}\ncases:\n{cases}")
-}
+use crate::support::{Scratch, StudyVariant, figure_with, fixture_path, read, svg_texts, wearwork};
 
 /// Runs `study` (written into `t` as `name`) with `args`; the page (minijinja writes `/`
 /// as `&#x2f;`, decoded here) and the process's success.
-fn run_study(t: &Scratch, name: &str, study: &str, args: &[&str]) -> (String, bool) {
+fn run_study(t: &Scratch, name: &str, study: &StudyVariant, args: &[&str]) -> (String, bool) {
     let file = t.join(name);
-    std::fs::write(&file, study).unwrap();
+    study.write_to(&file);
     let out = t.join("out");
     let mut all = vec![
         "run",
@@ -60,7 +51,7 @@ fn row(html: &str, name: &str) -> Vec<String> {
 #[test]
 fn tables_show_every_value_as_run_in_the_folders_units() {
     let t = Scratch::new("tables-as-run");
-    let study = small_with(
+    let study = StudyVariant::small().cases(
         "  - name: set_gap
     set:
       support.gap: 0.6e-3
@@ -150,23 +141,19 @@ fn tables_show_every_value_as_run_in_the_folders_units() {
 #[test]
 fn a_case_without_successful_samples_has_no_statistics() {
     let t = Scratch::new("tables-failed");
-    let failing = read(fixture_path("failing.yaml"));
-    let head = &failing[..failing.find("\ncases:").unwrap()];
-    let study = format!(
-        "{head}
-cases:
-  - name: dead
+    let study = StudyVariant::of(fixture_path("failing.yaml")).cases(
+        "  - name: dead
     set:
       drive.r: 25.0
     random:
-      f: {{uniform: {{min: 15.65, max: 16.15}}}}
+      f: {uniform: {min: 15.65, max: 16.15}}
   - name: few
     random:
-      f: {{uniform: {{min: 15.65, max: 16.15}}}}
-      drive.r: {{uniform: {{min: 0.001, max: 0.02}}}}
+      f: {uniform: {min: 15.65, max: 16.15}}
+      drive.r: {uniform: {min: 0.001, max: 0.02}}
 plausibility:
   silence: [kc_outside_1e4_1e9]
-"
+",
     );
     let (html, ok) = run_study(&t, "failing.yaml", &study, &["--samples", "4"]);
     assert!(
@@ -218,7 +205,7 @@ plausibility:
 #[test]
 fn the_pdfs_peaks_are_peaks_with_their_unit() {
     let t = Scratch::new("tables-peaks");
-    let study = read(fixture_path("report/study.yaml")).replace(
+    let study = StudyVariant::of(fixture_path("report/study.yaml")).edit_all(
         "\ncases:",
         "\nanalysis:\n  bandwidth: {fixed: 5.0}\n  prominence: 0.05\ncases:",
     );
@@ -260,7 +247,7 @@ fn the_pdfs_peaks_are_peaks_with_their_unit() {
 #[test]
 fn sweep_maps_ring_only_cases_inside_the_grid() {
     let t = Scratch::new("tables-sweep");
-    let study = small_with(
+    let study = StudyVariant::small().cases(
         "  - name: base
     random:
       f: {uniform: {min: 15.65, max: 16.15}}

@@ -2,20 +2,8 @@
 //! `tests/fixtures/small.yaml`, run through the binary — every sample failed, a gap typed
 //! in millimetres, too few samples.
 
-use crate::support::{Scratch, read, read_json, small, wearwork};
+use crate::support::{Scratch, StudyVariant, read, read_json, small, wearwork};
 use serde_json::Value;
-
-/// `small.yaml` with `from` replaced by `to` (each must occur), written into `scratch`.
-fn variant(scratch: &Scratch, name: &str, edits: &[(&str, &str)]) -> String {
-    let mut s = read(small());
-    for (from, to) in edits {
-        assert!(s.contains(from), "{from} not in small.yaml");
-        s = s.replace(from, to);
-    }
-    let p = scratch.join(name);
-    std::fs::write(&p, s).unwrap();
-    p.display().to_string()
-}
 
 /// The words of the report's text (tags, style and the study listing removed).
 fn words_of_report(html: &str) -> Vec<String> {
@@ -82,7 +70,9 @@ fn first_reason(c: &Value) -> String {
 fn every_sample_failed_exits_3_with_no_verdict() {
     let scratch = Scratch::new("verdict-all-failed");
     // the gyration radius in millimetres: every sample diverges
-    let study = variant(&scratch, "failed.yaml", &[("  r: 0.02", "  r: 25")]);
+    let study = StudyVariant::small()
+        .edits(&[("  r: 0.02", "  r: 25")])
+        .write(&scratch, "failed.yaml");
     let (code, text, c, html) = run(&study, &scratch, "6");
     assert_eq!(code, Some(3), "{text}");
     assert_eq!(c["verdict"], "no_verdict", "{c}");
@@ -106,17 +96,15 @@ fn every_sample_failed_exits_3_with_no_verdict() {
 #[test]
 fn a_gap_in_millimetres_never_touches_and_has_no_verdict() {
     let scratch = Scratch::new("verdict-gap-mm");
-    let study = variant(
-        &scratch,
-        "gap.yaml",
-        &[
+    let study = StudyVariant::small()
+        .edits(&[
             ("  gap: 0.925e-3", "  gap: 1.2"),
             (
                 "g: {uniform: {min: 0.85e-3, max: 1.0e-3}}",
                 "g: {uniform: {min: 1.1, max: 1.3}}",
             ),
-        ],
-    );
+        ])
+        .write(&scratch, "gap.yaml");
     let (code, text, c, html) = run(&study, &scratch, "8");
     assert_eq!(code, Some(0), "{text}");
     assert_eq!(c["verdict"], "no_verdict", "{c}");
@@ -162,11 +150,9 @@ fn four_samples_are_inconclusive() {
 #[test]
 fn unconfirmed_peaks_are_inconclusive_with_their_reason() {
     let scratch = Scratch::new("verdict-peaks-unconfirmed");
-    let study = variant(
-        &scratch,
-        "peaks.yaml",
-        &[("cases:", "analysis:\n  bandwidth: {fixed: 0.5}\ncases:")],
-    );
+    let study = StudyVariant::small()
+        .edits(&[("cases:", "analysis:\n  bandwidth: {fixed: 0.5}\ncases:")])
+        .write(&scratch, "peaks.yaml");
     let (code, text, c, html) = run(&study, &scratch, "30");
     assert_eq!(code, Some(0), "{text}");
     assert_eq!(c["verdict"], "inconclusive", "{c}");
@@ -205,7 +191,9 @@ fn unconfirmed_peaks_are_inconclusive_with_their_reason() {
 #[test]
 fn check_of_a_radius_in_millimetres_names_the_drive_and_exits_2() {
     let scratch = Scratch::new("verdict-check-r25");
-    let study = variant(&scratch, "r25.yaml", &[("  r: 0.02", "  r: 25")]);
+    let study = StudyVariant::small()
+        .edits(&[("  r: 0.02", "  r: 25")])
+        .write(&scratch, "r25.yaml");
     let o = wearwork(&["check", &study]);
     assert_eq!(o.code, Some(2), "{}", o.describe());
     assert!(!o.stderr.contains("panicked"), "{}", o.describe());
