@@ -3,8 +3,8 @@
 //! writes over finished work of another study, shard or shard count (the folder is byte
 //! for byte as it was); `merge` checks every input before it writes, lists every problem
 //! at once (exit 2, `--out` untouched), and takes the folder holding the shards; the
-//! README's sbatch recipe runs as is (here with bash and the array's variables; on a real
-//! SLURM in `.ci/slurm`).
+//! sbatch recipe `scripts/run.sbatch` (docs/CLUSTER.md) runs as is (here with bash and the
+//! array's variables; on a real SLURM in `.ci/slurm`).
 
 use crate::support::{
     BIN, FIXTURES, HOOKS, SLURM_VARS, Scratch, StudyVariant, assert_same_run, bad_input_limited,
@@ -387,28 +387,18 @@ fn merge_of_folders_that_hold_no_shards_is_bad_input() {
     assert!(!Path::new(&out).exists());
 }
 
-/// The README's sbatch script, between its recipe markers.
+/// The sbatch recipe of docs/CLUSTER.md, `scripts/run.sbatch` (which `.ci/slurm` submits).
 fn recipe() -> String {
-    let readme = read(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md"));
-    let (_, rest) = readme
-        .split_once("<!-- recipe:run.sbatch -->\n")
-        .expect("no recipe marker in README.md");
-    let (block, _) = rest
-        .split_once("<!-- /recipe:run.sbatch -->")
-        .expect("no end marker of the recipe in README.md");
-    let body = block
-        .strip_prefix("```bash\n")
-        .and_then(|b| b.strip_suffix("```\n"))
-        .expect("the recipe is one ```bash block");
-    body.to_string()
+    read(concat!(env!("CARGO_MANIFEST_DIR"), "/scripts/run.sbatch"))
 }
 
 /// The recipe as is, run by bash with the variables of an array task (2 tasks, the sample
 /// count lowered through SAMPLES): each task a shard, the first run and the rerun the same
 /// command (--resume), and the merge of the shards' folder the unsharded run. Outside an
-/// array, and without the binary on PATH, the script says so (exit 2).
+/// array, and without the binary on PATH, the script says so (exit 2). docs/CLUSTER.md
+/// names the script and the settings it reads.
 #[test]
-fn the_readme_recipe_runs_as_is() {
+fn the_sbatch_recipe_runs_as_is() {
     let text = recipe();
     assert!(text.starts_with("#!/bin/bash\n"), "{text}");
     for want in [
@@ -418,6 +408,17 @@ fn the_readme_recipe_runs_as_is() {
         "SAMPLES",
     ] {
         assert!(text.contains(want), "no `{want}` in the recipe:\n{text}");
+    }
+    let doc = read(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/CLUSTER.md"));
+    for want in [
+        "scripts/run.sbatch",
+        "STUDY",
+        "TASKS",
+        "SHARDS",
+        "SAMPLES",
+        "ARGS",
+    ] {
+        assert!(doc.contains(want), "docs/CLUSTER.md does not name `{want}`");
     }
     let t = Scratch::new("slurm-recipe");
     let script = t.join("run.sbatch");
