@@ -93,7 +93,7 @@ pub enum AppError {
 }
 
 impl AppError {
-    /// The exit code (README "Commands"): 0 ok, 1 a failure of the machine (a write
+    /// The exit code (docs/CLI.md, "Exit codes"): 0 ok, 1 a failure of the machine (a write
     /// refused, disk full) or a regression, 2 bad input (the study, the command line,
     /// saved work that cannot be resumed), 3 a run whose every sample of some case failed
     /// (the folder is written). Clap's own parse errors exit 2 before this.

@@ -3,7 +3,7 @@
 //! mean and the 5/50/95 % quantiles of W̄ per case within 0.5 % of the dt/4 reference.
 //! Ignored by default: `cargo test --release --test integration ensemble -- --ignored
 //! --nocapture` (`WEARWORK_ENSEMBLE_SAMPLES=N` per case, default 262 144 = 2^18, at least 200;
-//! README, "Accuracy", for the counts and times).
+//! docs/PERFORMANCE.md, "Accuracy", for the counts and times).
 //!
 //! Each sample's W̄ over its 16 s depends chaotically on its sequence of impacts and
 //! sticking: any change of the trajectory, however small, moves one sample's W̄ by a few

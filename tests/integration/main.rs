@@ -9,6 +9,7 @@ mod cli;
 mod compare;
 mod damaged;
 mod data;
+mod docs;
 mod drift;
 mod ensemble;
 mod expect;
