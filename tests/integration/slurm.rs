@@ -3,13 +3,12 @@
 //! writes over finished work of another study, shard or shard count (the folder is byte
 //! for byte as it was); `merge` checks every input before it writes, lists every problem
 //! at once (exit 2, `--out` untouched), and takes the folder holding the shards; the
-//! README's sbatch recipe runs as is (here with bash and the array's variables; on a real
-//! SLURM in `.ci/slurm`).
+//! sbatch recipe `scripts/run.sbatch` (docs/CLUSTER.md) runs as is (here with bash and the
+//! array's variables; on a real SLURM in `.ci/slurm`).
 
-use crate::runner::assert_same_run;
 use crate::support::{
-    BIN, FIXTURES, HOOKS, SLURM_VARS, Scratch, bad_input_limited, command, ok_silent, output, read,
-    read_json, small,
+    BIN, FIXTURES, HOOKS, SLURM_VARS, Scratch, StudyVariant, assert_same_run, bad_input_limited,
+    command, ok_silent, output, read, read_json, small,
 };
 use std::collections::BTreeMap;
 use std::fs;
@@ -234,12 +233,9 @@ fn a_run_never_overwrites_finished_work_of_another_shard_or_study() {
         refused(&args, dir, &["shard 0/4", "this run: unsharded"]);
     }
     // another study (the same case names): with and without --resume
-    let other = t.at("other.yaml");
-    fs::write(
-        &other,
-        read(&study).replacen("name: small", "name: other_study", 1),
-    )
-    .unwrap();
+    let other = StudyVariant::small()
+        .edit("name: small", "name: other_study")
+        .write(&t, "other.yaml");
     refused(
         &run8(&other, &a, &["--shard", "0/4"]),
         dir,
@@ -391,28 +387,18 @@ fn merge_of_folders_that_hold_no_shards_is_bad_input() {
     assert!(!Path::new(&out).exists());
 }
 
-/// The README's sbatch script, between its recipe markers.
+/// The sbatch recipe of docs/CLUSTER.md, `scripts/run.sbatch` (which `.ci/slurm` submits).
 fn recipe() -> String {
-    let readme = read(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md"));
-    let (_, rest) = readme
-        .split_once("<!-- recipe:run.sbatch -->\n")
-        .expect("no recipe marker in README.md");
-    let (block, _) = rest
-        .split_once("<!-- /recipe:run.sbatch -->")
-        .expect("no end marker of the recipe in README.md");
-    let body = block
-        .strip_prefix("```bash\n")
-        .and_then(|b| b.strip_suffix("```\n"))
-        .expect("the recipe is one ```bash block");
-    body.to_string()
+    read(concat!(env!("CARGO_MANIFEST_DIR"), "/scripts/run.sbatch"))
 }
 
 /// The recipe as is, run by bash with the variables of an array task (2 tasks, the sample
 /// count lowered through SAMPLES): each task a shard, the first run and the rerun the same
 /// command (--resume), and the merge of the shards' folder the unsharded run. Outside an
-/// array, and without the binary on PATH, the script says so (exit 2).
+/// array, and without the binary on PATH, the script says so (exit 2). docs/CLUSTER.md
+/// names the script and the settings it reads.
 #[test]
-fn the_readme_recipe_runs_as_is() {
+fn the_sbatch_recipe_runs_as_is() {
     let text = recipe();
     assert!(text.starts_with("#!/bin/bash\n"), "{text}");
     for want in [
@@ -422,6 +408,17 @@ fn the_readme_recipe_runs_as_is() {
         "SAMPLES",
     ] {
         assert!(text.contains(want), "no `{want}` in the recipe:\n{text}");
+    }
+    let doc = read(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/CLUSTER.md"));
+    for want in [
+        "scripts/run.sbatch",
+        "STUDY",
+        "TASKS",
+        "SHARDS",
+        "SAMPLES",
+        "ARGS",
+    ] {
+        assert!(doc.contains(want), "docs/CLUSTER.md does not name `{want}`");
     }
     let t = Scratch::new("slurm-recipe");
     let script = t.join("run.sbatch");
