@@ -16,3 +16,4 @@ pub mod rng;
 pub mod runner;
 pub mod sampling;
 pub mod study;
+pub mod units;

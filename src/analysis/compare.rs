@@ -2,7 +2,8 @@
 //! the quantile shifts with bootstrap intervals, the regime shares with their tests, the
 //! verdicts, peaks and sensitivity rankings. Pure: the two runs' analysed samples in, a
 //! [`CaseComparison`] out; which of its tests count as "moved" at which level is decided
-//! by the caller, over every case at once (a Bonferroni family, `app::compare`).
+//! over every case at once by the gate ([`gate`]: a Bonferroni family), which also makes
+//! compare.json's [`Comparison`].
 //!
 //! **Pairing.** Two runs with the same design and seed draw the same inputs for the same
 //! sample index (common random numbers); then sample i of A and sample i of B differ only
@@ -14,7 +15,14 @@
 //! (which ignores the pairing; under common random numbers it is conservative) and the
 //! independent quantile shifts are reported for every pair of runs.
 
+mod gate;
+
+pub use gate::{
+    COMPARE_FORMAT, ChangeKind, Changed, Compared, Comparison, KeyChange, RunInfo, gate,
+};
+
 use super::twosample::{self, Shift, TestResult};
+use super::verdict::Verdict;
 use super::{CaseAnalysis, Samples};
 use serde::Serialize;
 
@@ -90,7 +98,7 @@ pub struct CaseComparison {
     /// The same over the shared samples, paired bootstrap (paired runs only).
     pub paired_shifts: Vec<Shift>,
     /// The verdicts of A and B.
-    pub verdict: (String, String),
+    pub verdict: (Verdict, Verdict),
     /// Peaks of the pdf in A and B.
     pub modes: (usize, usize),
     /// The peaks' positions in A and B (the response's unit).
@@ -269,7 +277,7 @@ pub fn compare_case(case: &str, a: Side, b: Side, seed: u64) -> CaseComparison {
         paired_test,
         shifts,
         paired_shifts,
-        verdict: (a.analysis.verdict.clone(), b.analysis.verdict.clone()),
+        verdict: (a.analysis.verdict, b.analysis.verdict),
         modes: (a.analysis.modes, b.analysis.modes),
         peaks: (
             a.analysis.peaks.iter().map(|p| p.x).collect(),

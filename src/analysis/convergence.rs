@@ -2,25 +2,29 @@
 //! quantiles and extremes ratio of the first n samples (index order, so the curve is
 //! reproducible), n = 8, 16, 32, … and M, each with a 90 % percentile-bootstrap band.
 
-use super::pdf::quantile;
+use super::nullable;
 use super::resample::Groups;
+use super::stats::{mean, quantile, quantile_pair};
 use crate::rng::stream;
 use rand_chacha::rand_core::Rng;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// A statistic and its bootstrap band (5 % and 95 % quantiles of the bootstrap values).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Banded {
     /// The statistic over the first n samples.
+    #[serde(deserialize_with = "nullable::f64")]
     pub value: f64,
     /// Lower end of the band (5 % quantile of the bootstrap values).
+    #[serde(deserialize_with = "nullable::f64")]
     pub lo: f64,
     /// Upper end of the band (95 % quantile of the bootstrap values).
+    #[serde(deserialize_with = "nullable::f64")]
     pub hi: f64,
 }
 
 /// The statistics of W̄ over the first `n` samples (index order), each with its band.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ConvergencePoint {
     /// Number of samples the statistics are computed on.
     pub n: usize,
@@ -39,7 +43,7 @@ pub struct ConvergencePoint {
 fn stats(v: &mut [f64]) -> [f64; 5] {
     v.sort_by(f64::total_cmp);
     let n = v.len();
-    let mean = v.iter().sum::<f64>() / n as f64;
+    let mean = mean(v);
     let ratio = if v[0] > 0.0 {
         v[n - 1] / v[0]
     } else {
@@ -130,10 +134,11 @@ fn point(prefix: &[f64], reps: &[[f64; 5]]) -> ConvergencePoint {
                 hi: value[j],
             }
         } else {
+            let (lo, hi) = quantile_pair(&b, 0.05, 0.95);
             Banded {
                 value: value[j],
-                lo: quantile(&b, 0.05),
-                hi: quantile(&b, 0.95),
+                lo,
+                hi,
             }
         }
     };

@@ -16,8 +16,9 @@ pub const CONFIDENT_PASS: f64 = 0.9;
 /// resamples; between the two it is fragile.
 pub const CONFIDENT_FAIL: f64 = 0.1;
 
-use super::pdf::quantile;
+use super::stats::{mean, quantile, quantile_pair};
 use super::{AnalysisSettings, CaseAnalysis, Samples};
+use crate::dynamics::Regime;
 use crate::rng::stream;
 use rand_chacha::rand_core::Rng;
 use serde::{Deserialize, Serialize};
@@ -308,11 +309,8 @@ fn converged_bands(y: &[f64], statistics: &[Statistic], st: &AnalysisSettings) -
         .map(|(k, s)| {
             let mut b: Vec<f64> = reps.iter().map(|r| r[k]).collect();
             b.sort_by(f64::total_cmp);
-            [
-                statistic(&all, *s),
-                quantile(&b, 0.025),
-                quantile(&b, 0.975),
-            ]
+            let (lo, hi) = quantile_pair(&b, 0.025, 0.975);
+            [statistic(&all, *s), lo, hi]
         })
         .collect()
 }
@@ -337,7 +335,7 @@ fn band_distance(v: f64, r: f64, lo: f64, hi: f64) -> f64 {
 
 fn statistic(sorted: &[f64], s: Statistic) -> f64 {
     match s {
-        Statistic::Mean => sorted.iter().sum::<f64>() / sorted.len() as f64,
+        Statistic::Mean => mean(sorted),
         Statistic::Q05 => quantile(sorted, 0.05),
         Statistic::Q50 => quantile(sorted, 0.5),
         Statistic::Q95 => quantile(sorted, 0.95),
@@ -361,7 +359,12 @@ fn measure(e: &Expectation, c: &CaseData) -> Measured {
             format!("no sensitivity for {v:?} in this run"),
         ))
     };
-    let regime_fraction = |r: &str| a.regimes.get(r).copied().unwrap_or(0.0);
+    let regime_fraction = |r: &str| {
+        Regime::parse(r)
+            .and_then(|g| a.regimes.get(&g))
+            .copied()
+            .unwrap_or(0.0)
+    };
     match &e.measure {
         Measure::Modes => num(
             a.modes as f64,
@@ -393,7 +396,7 @@ fn measure(e: &Expectation, c: &CaseData) -> Measured {
                 .regimes
                 .iter()
                 .max_by(|x, y| x.1.total_cmp(y.1))
-                .map(|(n, f)| (n.clone(), *f))
+                .map(|(n, f)| (n.as_str(), *f))
                 .unwrap_or_default();
             num(
                 f,
@@ -492,7 +495,7 @@ fn measure(e: &Expectation, c: &CaseData) -> Measured {
         }
         Measure::Verdict => Ok((
             None,
-            a.verdict.clone(),
+            a.verdict.to_string(),
             a.reasons
                 .iter()
                 .map(|r| r.text.clone())
@@ -701,7 +704,7 @@ pub fn combine_seeds(cards: &[Scorecard]) -> Scorecard {
             .iter()
             .copied()
             .collect::<Option<Vec<f64>>>()
-            .map(|v| v.iter().sum::<f64>() / v.len() as f64);
+            .map(|v| mean(&v));
         let values: Option<Vec<f64>> = rows.iter().map(|r| r.and_then(|r| r.value)).collect();
         let each = |f: &dyn Fn(&Outcome) -> String| {
             rows.iter()
@@ -731,7 +734,7 @@ pub fn combine_seeds(cards: &[Scorecard]) -> Scorecard {
             ),
         };
         sc.outcomes.push(Outcome {
-            value: values.map(|v| v.iter().sum::<f64>() / v.len() as f64),
+            value: values.map(|v| mean(&v)),
             reproduced: each(&|r: &Outcome| r.reproduced.clone()).join(" / "),
             status,
             detail: each(&|r: &Outcome| r.detail.clone())

@@ -5,13 +5,17 @@ pub mod compare;
 pub mod convergence;
 pub mod expect;
 pub mod modes;
+pub mod nullable;
 pub mod pdf;
+pub mod planning;
 pub mod resample;
 pub mod sensitivity;
+pub mod stats;
 pub mod step;
 pub mod twosample;
 pub mod verdict;
 pub mod whirl;
+pub mod words;
 
 use crate::dynamics::Regime;
 use pdf::Bandwidth;
@@ -104,38 +108,63 @@ pub struct Samples {
     pub first_error: Option<String>,
 }
 
-/// Sensitivity of the response to one variable.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// Sensitivity of the response to one variable. A value that is not a finite number is
+/// written null in summary.json and read back as NaN ([`nullable`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct VariableSensitivity {
     /// Variable name (`e` for the derived eccentricity).
     pub variable: String,
     /// Spearman's rank correlation ρ of the response with the variable.
+    #[serde(deserialize_with = "nullable::f64")]
     pub spearman: f64,
     /// 95 % percentile-bootstrap interval.
+    #[serde(deserialize_with = "nullable::pair")]
     pub spearman_ci: (f64, f64),
     /// Partial rank correlation (NaN, i.e. null, for the derived e).
+    #[serde(deserialize_with = "nullable::f64")]
     pub prcc: f64,
     /// First-order Sobol index from the given sample (binning estimator).
+    #[serde(deserialize_with = "nullable::f64")]
     pub s1: f64,
     /// From a Saltelli design, when the run has one.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "nullable::some"
+    )]
     pub s1_saltelli: Option<f64>,
     /// 95 % percentile-bootstrap interval of the Saltelli S1.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "nullable::some_pair"
+    )]
     pub s1_ci: Option<(f64, f64)>,
     /// Jansen total-effect index ST, from a Saltelli design.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "nullable::some"
+    )]
     pub st: Option<f64>,
     /// 95 % percentile-bootstrap interval of ST.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "nullable::some_pair"
+    )]
     pub st_ci: Option<(f64, f64)>,
 }
+
+/// The fraction of a case's samples in each motion regime, by regime (listed, and
+/// written, in alphabetical order of the names: [`Regime`]'s order).
+pub type RegimeShares = BTreeMap<Regime, f64>;
 
 /// Everything the analysis says about a case.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CaseAnalysis {
-    /// "suitable", "unsuitable", "inconclusive" or "no_verdict" ([`verdict::decide`]).
-    pub verdict: String,
+    /// The verdict ([`verdict::decide`]).
+    pub verdict: verdict::Verdict,
     /// Each verdict rule's value, threshold and outcome.
     pub reasons: Vec<verdict::RuleOutcome>,
     /// Number of modes of the KDE.
@@ -155,8 +184,8 @@ pub struct CaseAnalysis {
     pub extremes_ratio: f64,
     /// Spread of the response: moments and quantiles.
     pub dispersion: verdict::Dispersion,
-    /// Fraction of samples in each motion regime, by regime name.
-    pub regimes: BTreeMap<String, f64>,
+    /// Fraction of samples in each motion regime (empty for a model without regimes).
+    pub regimes: RegimeShares,
     /// The samples whose motion the report shows (A, B, C, …).
     pub representatives: Vec<verdict::Representative>,
     /// Sensitivity to each random variable (and to e when it varies).
@@ -167,6 +196,9 @@ pub struct CaseAnalysis {
     pub histogram: pdf::Histogram,
     /// Gaussian kernel density estimate of the response.
     pub kde: pdf::Kde,
+    /// The bumps of the KDE below the prominence threshold, not counted as peaks
+    /// ([`pdf::shoulders`]; not in summary.json).
+    pub shoulders: Vec<pdf::Shoulder>,
 }
 
 /// The regime names, in the order the report lists them ([`Regime::NAMES`]).
@@ -182,47 +214,23 @@ pub struct SaltelliRuns {
     pub yab: Vec<Vec<f64>>,
 }
 
-/// A KDE of a non-negative response (W̄ ≥ 0) whose grid starts below 0: reflected at 0
-/// (f̂(x) + f̂(−x) on a grid from 0 to the old end, same number of points), so that the
-/// curve neither extends below 0 nor loses the mass the kernel puts there. A KDE whose
-/// grid starts at or above 0 (every usual case) is left as it is, bit for bit.
-fn reflect_at_zero(kde: &mut pdf::Kde, data: &[f64]) {
-    let h = kde.bandwidth;
-    let (Some(&lo), Some(&hi)) = (kde.grid.first(), kde.grid.last()) else {
-        return;
-    };
-    if lo >= 0.0 || hi <= 0.0 || !(h.is_finite() && h > 0.0) {
-        return;
-    }
-    if data.iter().any(|x| x.is_finite() && *x < 0.0) {
-        return;
-    }
-    let xs: Vec<f64> = data.iter().copied().filter(|x| x.is_finite()).collect();
-    let m = kde.grid.len().max(2);
-    let step = hi / (m - 1) as f64;
-    let norm = 1.0 / (xs.len() as f64 * h * (2.0 * std::f64::consts::PI).sqrt());
-    kde.grid = (0..m)
-        .map(|i| if i == m - 1 { hi } else { step * i as f64 })
-        .collect();
-    kde.density = kde
-        .grid
-        .iter()
-        .map(|&g| {
-            xs.iter()
-                .map(|&x| {
-                    let (a, b) = ((g - x) / h, (g + x) / h);
-                    (-0.5 * a * a).exp() + (-0.5 * b * b).exp()
-                })
-                .sum::<f64>()
-                * norm
-        })
-        .collect();
-    kde.method = format!("{}, reflected at 0", kde.method);
+/// How [`reflect_at_zero`] sums the kernels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum KernelSums {
+    /// Each (value, grid point) pair's exponentials, in the data's order: the case's own
+    /// KDE.
+    Direct,
+    /// [`pdf::gauss_sums`] (the kernel truncated at 10 h, each tie counted at once; about
+    /// 1e-12 relative from the direct sum): for resamples.
+    Recurrence,
 }
 
-/// [`reflect_at_zero`] by [`pdf::gauss_sums`] (the kernel truncated at 10 h, each tie
-/// counted at once; about 1e-12 relative from the direct sum): for resamples.
-fn reflect_at_zero_fast(kde: &mut pdf::Kde, data: &[f64]) {
+/// A KDE of a non-negative response (W̄ ≥ 0) whose grid starts below 0: reflected at 0
+/// (f̂(x) + f̂(−x) on a grid from 0 to the old end, same number of points), so that the
+/// curve neither extends below 0 nor loses the mass the kernel puts there; the sums taken
+/// as `sums` says. A KDE whose grid starts at or above 0 (every usual case) is left as it
+/// is, bit for bit.
+fn reflect_at_zero(kde: &mut pdf::Kde, data: &[f64], sums: KernelSums) {
     let h = kde.bandwidth;
     let (Some(&lo), Some(&hi)) = (kde.grid.first(), kde.grid.last()) else {
         return;
@@ -234,20 +242,37 @@ fn reflect_at_zero_fast(kde: &mut pdf::Kde, data: &[f64]) {
         return;
     }
     let mut xs: Vec<f64> = data.iter().copied().filter(|x| x.is_finite()).collect();
-    xs.sort_unstable_by(f64::total_cmp);
     let m = kde.grid.len().max(2);
     let step = hi / (m - 1) as f64;
-    let mut density = vec![0.0; m];
-    // f̂(g) + f̂(−g): the values and their mirror images (ascending: −x descending)
-    pdf::gauss_sums(&xs, 0.0, step, h, &mut density);
-    let mirror: Vec<f64> = xs.iter().rev().map(|x| -x).collect();
-    pdf::gauss_sums(&mirror, 0.0, step, h, &mut density);
     let norm = 1.0 / (xs.len() as f64 * h * (2.0 * std::f64::consts::PI).sqrt());
     kde.grid = (0..m)
         .map(|i| if i == m - 1 { hi } else { step * i as f64 })
         .collect();
-    kde.density = density.into_iter().map(|v| v * norm).collect();
-    kde.method = format!("{}, reflected at 0", kde.method);
+    kde.density = match sums {
+        KernelSums::Direct => kde
+            .grid
+            .iter()
+            .map(|&g| {
+                xs.iter()
+                    .map(|&x| {
+                        let (a, b) = ((g - x) / h, (g + x) / h);
+                        (-0.5 * a * a).exp() + (-0.5 * b * b).exp()
+                    })
+                    .sum::<f64>()
+                    * norm
+            })
+            .collect(),
+        KernelSums::Recurrence => {
+            xs.sort_unstable_by(f64::total_cmp);
+            let mut density = vec![0.0; m];
+            // f̂(g) + f̂(−g): the values and their mirror images (ascending: −x descending)
+            pdf::gauss_sums(&xs, 0.0, step, h, &mut density);
+            let mirror: Vec<f64> = xs.iter().rev().map(|x| -x).collect();
+            pdf::gauss_sums(&mirror, 0.0, step, h, &mut density);
+            density.into_iter().map(|v| v * norm).collect()
+        }
+    };
+    kde.method.reflected = true;
 }
 
 /// The modes of a resample `r` of a case's response: the KDE with the full sample's
@@ -268,7 +293,7 @@ pub fn resample_modes(
     }
     let mut k = pdf::kde_fixed_fast(r, h, st.grid_points);
     if reflect {
-        reflect_at_zero_fast(&mut k, r);
+        reflect_at_zero(&mut k, r, KernelSums::Recurrence);
     }
     Some(modes::kde_modes(&k, st.prominence))
 }
@@ -282,30 +307,70 @@ pub fn analyse(
     let y = &s.response;
     let mut kde = pdf::kde(y, st.bandwidth, st.grid_points);
     if s.regimes.is_some() {
-        reflect_at_zero(&mut kde, y);
+        reflect_at_zero(&mut kde, y, KernelSums::Direct);
     }
     let histogram = pdf::histogram(y, st.histogram_bins);
     let m = modes::kde_modes(&kde, st.prominence);
     let disp = verdict::dispersion(y);
-    let mut regimes = BTreeMap::new();
-    if let Some(r) = &s.regimes {
-        for name in REGIMES {
-            let k = r.iter().filter(|x| *x == name).count();
-            regimes.insert(
-                name.to_string(),
-                if r.is_empty() {
-                    0.0
-                } else {
-                    k as f64 / r.len() as f64
-                },
-            );
-        }
+    let regimes = regime_shares(s);
+    let dip = modes::dip(y);
+    let bimodality_coefficient = modes::bimodality_coefficient(y);
+    let (v, dip_p_value) = decide_case(st, s, &kde, &m, &regimes, &disp, dip);
+    CaseAnalysis {
+        verdict: v.verdict,
+        reasons: v.reasons,
+        modes: m.count,
+        peaks: m.peaks.clone(),
+        valley_ratio: m.valley_ratio,
+        bimodality_coefficient,
+        dip,
+        dip_p_value,
+        extremes_ratio: disp.extremes_ratio,
+        dispersion: disp,
+        regimes,
+        representatives: representatives_of(s, &m),
+        sensitivity: sensitivity_of(st, s, saltelli),
+        convergence: convergence::convergence(y, st.bootstrap, st.seed),
+        histogram,
+        shoulders: pdf::shoulders(&kde, st.prominence),
+        kde,
     }
-    let regime_list: Vec<(String, f64)> = REGIMES
-        .iter()
-        .filter_map(|n| regimes.get(*n).map(|f| (n.to_string(), *f)))
-        .collect();
-    // a resample's mode count: the KDE with the full sample's bandwidth (no new selection)
+}
+
+/// The fraction of a case's samples in each regime (every regime, 0 for those none is
+/// in; empty for a model without regimes).
+fn regime_shares(s: &Samples) -> RegimeShares {
+    let Some(r) = &s.regimes else {
+        return RegimeShares::new();
+    };
+    Regime::ALL
+        .into_iter()
+        .map(|g| {
+            let k = r.iter().filter(|x| *x == g.as_str()).count();
+            let f = if r.is_empty() {
+                0.0
+            } else {
+                k as f64 / r.len() as f64
+            };
+            (g, f)
+        })
+        .collect()
+}
+
+/// The verdict on a case ([`verdict::decide`]) with the dip test's p-value of its
+/// response (`dip`: its dip statistic): the dip test's null simulated once for the sample
+/// and every resample, a resample's mode count by the KDE with the full sample's
+/// bandwidth (no new selection).
+fn decide_case(
+    st: &AnalysisSettings,
+    s: &Samples,
+    kde: &pdf::Kde,
+    m: &modes::ModeAnalysis,
+    regimes: &RegimeShares,
+    disp: &verdict::Dispersion,
+    dip: f64,
+) -> (verdict::Decision, f64) {
+    let y = &s.response;
     let h = kde.bandwidth;
     let reflect = s.regimes.is_some();
     let count_modes = |r: &[f64]| resample_modes(st, h, reflect, r).map_or(m.count, |x| x.count);
@@ -315,12 +380,9 @@ pub fn analyse(
         let hi = c.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         (lo, hi)
     });
-    // the dip test's null, simulated once for the sample and every resample (same size)
     let n_finite = y.iter().filter(|v| v.is_finite()).count();
     let dip_null = modes::DipNull::new(n_finite, st.dip_simulations, st.seed);
-    let dip = modes::dip(y);
     let dip_p_value = dip_null.p_value(dip);
-    let bimodality_coefficient = modes::bimodality_coefficient(y);
     // a resample's dip against resamples of uniform samples (their repeated values raise
     // the dip), simulated on the thread pool up front when the sample's own peaks are
     // more than allowed (its resamples' peaks will then decide), else only if a resample
@@ -345,7 +407,7 @@ pub fn analyse(
     let v = verdict::decide(
         &st.verdict,
         m.count,
-        &regime_list,
+        regimes,
         disp.extremes_ratio,
         &verdict::DecideInput {
             response: y,
@@ -356,13 +418,20 @@ pub fn analyse(
             bootstrap: st.bootstrap,
             seed: st.seed,
             dip_p_value,
-            bimodality_coefficient,
-            bandwidth_method: &kde.method,
+            bimodality_coefficient: modes::bimodality_coefficient(y),
+            bandwidth_fallback: kde.method.fallback,
             resample_dip_p: &resample_dip_p,
         },
         &count_modes,
     );
-    let reps = verdict::representatives(y, &m)
+    (v, dip_p_value)
+}
+
+/// The samples whose motion the report shows ([`verdict::representatives`]), with their
+/// index, W̄, regime and inputs.
+fn representatives_of(s: &Samples, m: &modes::ModeAnalysis) -> Vec<verdict::Representative> {
+    let y = &s.response;
+    verdict::representatives(y, m)
         .into_iter()
         .map(|(label, role, i)| verdict::Representative {
             label,
@@ -381,8 +450,18 @@ pub fn analyse(
                 .map(|(n, c)| (n.clone(), c[i]))
                 .collect(),
         })
-        .collect();
-    // sensitivity: every random variable, then e
+        .collect()
+}
+
+/// The sensitivity of the response to every random variable, then to e when it varies:
+/// Spearman's ρ with the intervals of one joint bootstrap of the rows, PRCC, the
+/// given-data S1, and the Saltelli indices of a Saltelli design.
+fn sensitivity_of(
+    st: &AnalysisSettings,
+    s: &Samples,
+    saltelli: Option<&SaltelliRuns>,
+) -> Vec<VariableSensitivity> {
+    let y = &s.response;
     let prcc = sensitivity::prcc(&s.inputs, y);
     let salt = saltelli
         .map(|r| sensitivity::saltelli_indices(&r.ya, &r.yb, &r.yab, st.bootstrap, 0.95, st.seed));
@@ -433,24 +512,7 @@ pub fn analyse(
             st_ci: None,
         });
     }
-    CaseAnalysis {
-        verdict: v.verdict,
-        reasons: v.reasons,
-        modes: m.count,
-        peaks: m.peaks.clone(),
-        valley_ratio: m.valley_ratio,
-        bimodality_coefficient,
-        dip,
-        dip_p_value,
-        extremes_ratio: disp.extremes_ratio,
-        dispersion: disp,
-        regimes,
-        representatives: reps,
-        sensitivity: sens,
-        convergence: convergence::convergence(y, st.bootstrap, st.seed),
-        histogram,
-        kde,
-    }
+    sens
 }
 
 #[cfg(test)]
@@ -501,7 +563,7 @@ mod tests {
                 .install(|| analyse(&st, &s, None))
         };
         let one = on(1);
-        assert!(one.kde.method.contains("reflected at 0"));
+        assert!(one.kde.method.reflected);
         assert_eq!(one, on(3));
     }
 
@@ -512,10 +574,10 @@ mod tests {
         let s = samples(400);
         let h = 0.15;
         let mut exact = pdf::kde(&s.response, Bandwidth::Fixed(h), 256);
-        reflect_at_zero(&mut exact, &s.response);
+        reflect_at_zero(&mut exact, &s.response, KernelSums::Direct);
         let mut fast = pdf::kde_fixed_fast(&s.response, h, 256);
-        reflect_at_zero_fast(&mut fast, &s.response);
-        assert!(exact.method.ends_with("reflected at 0"));
+        reflect_at_zero(&mut fast, &s.response, KernelSums::Recurrence);
+        assert!(exact.method.reflected);
         assert_eq!(exact.grid, fast.grid);
         assert_eq!(exact.method, fast.method);
         let peak = exact.density.iter().copied().fold(0.0, f64::max);

@@ -13,13 +13,16 @@ use crate::rng::{open01, stream};
 use serde::Serialize;
 
 /// One mode of a density.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct Peak {
     /// Position (the middle of the peak's plateau when several grid points share the top).
+    #[serde(deserialize_with = "super::nullable::f64")]
     pub x: f64,
     /// Density at the peak (1/data unit).
+    #[serde(deserialize_with = "super::nullable::f64")]
     pub density: f64,
     /// Topographic prominence (density units), see [`kde_modes`].
+    #[serde(deserialize_with = "super::nullable::f64")]
     pub prominence: f64,
 }
 
@@ -793,7 +796,7 @@ mod tests {
             grid: (0..density.len()).map(|i| i as f64).collect(),
             density: density.to_vec(),
             bandwidth: 1.0,
-            method: "test".into(),
+            method: crate::analysis::pdf::Method::of(crate::analysis::pdf::Rule::Fixed),
         }
     }
 
@@ -1274,7 +1277,7 @@ mod tests {
     /// lengths 0–12 (run in debug too: integer overflow would panic there).
     #[test]
     fn awkward_inputs_do_not_panic() {
-        use crate::analysis::pdf::{histogram, quantile};
+        use crate::analysis::{pdf::histogram, stats::quantile};
         let pool = [
             0.0,
             -0.0,

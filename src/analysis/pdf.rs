@@ -1,12 +1,13 @@
 //! Probability density of a case's samples (the mean wear work rate W̄): Gaussian kernel
-//! density estimate on a regular grid, histogram, type-7 quantiles and bandwidth rules.
+//! density estimate on a regular grid, histogram and bandwidth rules (the quantiles and
+//! the standard deviation they use are [`super::stats`]').
 //!
 //! Every function is pure and total: it never panics and gives the same result for the same
 //! input on every machine and thread count (sequential sums in a fixed order, no hashing).
 //!
 //! **Input handling.** Non-finite values (NaN, ±∞) are removed before anything else, and the
 //! remaining values are sorted (`f64::total_cmp`); `n` below always means the number of
-//! finite values. [`quantile`] is the exception: it takes an already sorted slice as is.
+//! finite values.
 //!
 //! **Bandwidth rules** ([`bandwidth`], used by [`kde`]); `sd` is the sample standard
 //! deviation (divisor n − 1), IQR the type-7 interquartile range:
@@ -32,6 +33,9 @@ use serde::{Deserialize, Serialize};
 use std::cmp::Ordering;
 use std::f64::consts::PI;
 
+use super::nullable;
+use super::stats::{self, quantile};
+
 /// Bandwidth selector of the KDE. Serialised externally tagged in snake case:
 /// `isj`, `silverman`, `scott`, `{fixed: 0.05}` (data units).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -47,28 +51,189 @@ pub enum Bandwidth {
     Fixed(f64),
 }
 
-/// A Gaussian KDE evaluated on a regular grid.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// A Gaussian KDE evaluated on a regular grid. A value that is not a finite number is
+/// written null in summary.json and read back as NaN ([`super::nullable`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Kde {
     /// Regular, ascending grid over [min − 3h, max + 3h] of the finite data.
+    #[serde(deserialize_with = "nullable::vec")]
     pub grid: Vec<f64>,
     /// Density at each grid point (1/data unit).
+    #[serde(deserialize_with = "nullable::vec")]
     pub density: Vec<f64>,
     /// Bandwidth h actually used (standard deviation of the Gaussian kernel, data units).
+    #[serde(deserialize_with = "nullable::f64")]
     pub bandwidth: f64,
-    /// Rule that gave h: "isj", "silverman", "scott", "fixed", or a fallback such as
-    /// "silverman (isj found no root)".
-    pub method: String,
+    /// How h was chosen: the rule, a fallback, a reflection at 0.
+    pub method: Method,
+}
+
+/// The rule that gave a KDE's bandwidth.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Rule {
+    /// Improved Sheather–Jones.
+    Isj,
+    /// Silverman's rule (asked for, or a [`Fallback`]).
+    Silverman,
+    /// Scott's rule.
+    Scott,
+    /// A fixed bandwidth.
+    Fixed,
+    /// No finite value: no bandwidth.
+    None,
+}
+
+/// Why the bandwidth is Silverman's rather than the rule asked for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Fallback {
+    /// ISJ's fixed-point equation has no root in its bracket.
+    IsjNoRoot,
+    /// ISJ needs two distinct values.
+    IsjDegenerate,
+    /// ISJ's data range (× 1.2) overflows.
+    IsjOverflow,
+    /// A fixed bandwidth that is not finite and positive.
+    InvalidFixed,
+}
+
+impl Fallback {
+    const ALL: [Fallback; 4] = [
+        Fallback::IsjNoRoot,
+        Fallback::IsjDegenerate,
+        Fallback::IsjOverflow,
+        Fallback::InvalidFixed,
+    ];
+
+    /// Why, in words ("isj found no root").
+    pub const fn words(self) -> &'static str {
+        match self {
+            Fallback::IsjNoRoot => "isj found no root",
+            Fallback::IsjDegenerate => "isj needs two distinct values",
+            Fallback::IsjOverflow => "isj: data range overflows",
+            Fallback::InvalidFixed => "invalid fixed bandwidth",
+        }
+    }
+}
+
+/// How a KDE's bandwidth was chosen ([`Kde::method`]). summary.json and the report write
+/// it as one text: the rule's name (`isj`, `silverman`, `scott`, `fixed`; `none (no
+/// finite data)`), a fallback in parentheses (`silverman (isj found no root)`), then
+/// `, replaced by 1 (non-finite)` and `, reflected at 0` where they apply; that text
+/// reads back.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Method {
+    /// The rule that gave h.
+    pub rule: Rule,
+    /// Why it is Silverman's rather than the rule asked for (None: as asked).
+    pub fallback: Option<Fallback>,
+    /// The rule's h was not finite and positive, and 1 was used.
+    pub replaced: bool,
+    /// The KDE was reflected at 0 (a non-negative response whose grid started below 0).
+    pub reflected: bool,
+}
+
+impl Method {
+    /// The rule as asked, nothing else.
+    pub const fn of(rule: Rule) -> Method {
+        Method {
+            rule,
+            fallback: None,
+            replaced: false,
+            reflected: false,
+        }
+    }
+
+    /// Silverman's rule in place of the one asked for.
+    const fn fallback(why: Fallback) -> Method {
+        Method {
+            fallback: Some(why),
+            ..Method::of(Rule::Silverman)
+        }
+    }
+}
+
+impl std::fmt::Display for Method {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self.rule {
+            Rule::Isj => "isj",
+            Rule::Silverman => "silverman",
+            Rule::Scott => "scott",
+            Rule::Fixed => "fixed",
+            Rule::None => "none (no finite data)",
+        })?;
+        if let Some(why) = self.fallback {
+            write!(f, " ({})", why.words())?;
+        }
+        if self.replaced {
+            f.write_str(", replaced by 1 (non-finite)")?;
+        }
+        if self.reflected {
+            f.write_str(", reflected at 0")?;
+        }
+        Ok(())
+    }
+}
+
+impl std::str::FromStr for Method {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Method, String> {
+        let bad = || format!("not a KDE bandwidth method: {s:?}");
+        let (rest, reflected) = match s.strip_suffix(", reflected at 0") {
+            Some(r) => (r, true),
+            None => (s, false),
+        };
+        let (rest, replaced) = match rest.strip_suffix(", replaced by 1 (non-finite)") {
+            Some(r) => (r, true),
+            None => (rest, false),
+        };
+        let (rule, fallback) = match rest {
+            "isj" => (Rule::Isj, None),
+            "silverman" => (Rule::Silverman, None),
+            "scott" => (Rule::Scott, None),
+            "fixed" => (Rule::Fixed, None),
+            "none (no finite data)" => (Rule::None, None),
+            other => {
+                let why = other
+                    .strip_prefix("silverman (")
+                    .and_then(|w| w.strip_suffix(')'))
+                    .and_then(|w| Fallback::ALL.into_iter().find(|f| f.words() == w))
+                    .ok_or_else(bad)?;
+                (Rule::Silverman, Some(why))
+            }
+        };
+        Ok(Method {
+            rule,
+            fallback,
+            replaced,
+            reflected,
+        })
+    }
+}
+
+impl Serialize for Method {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
+}
+
+impl<'de> Deserialize<'de> for Method {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Method, D::Error> {
+        String::deserialize(d)?
+            .parse()
+            .map_err(serde::de::Error::custom)
+    }
 }
 
 /// A histogram: `counts[i]` values in [edges[i], edges[i+1]) (the last bin is closed).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Histogram {
     /// Bin edges, one more than the bins (data units).
+    #[serde(deserialize_with = "nullable::vec")]
     pub edges: Vec<f64>,
     /// Number of values per bin.
     pub counts: Vec<u64>,
     /// count / (n · bin width): integrates to 1 over the bins.
+    #[serde(deserialize_with = "nullable::vec")]
     pub density: Vec<f64>,
 }
 
@@ -91,43 +256,10 @@ fn finite_sorted(data: &[f64]) -> Vec<f64> {
     v
 }
 
-/// Quantile of type 7 in Hyndman & Fan (1996), R's default: with h = (n − 1)·p,
-/// Q(p) = x₍⌊h⌋₎ + (h − ⌊h⌋)·(x₍⌊h⌋+1₎ − x₍⌊h⌋₎) (0-based order statistics), computed as
-/// R does, (1 − f)·x₍ⱼ₎ + f·x₍ⱼ₊₁₎, and only where the two differ.
-///
-/// `sorted` must be ascending (it is not checked nor filtered: NaN in it propagates).
-/// p is clamped to [0, 1]; an empty slice or a NaN p gives NaN.
-pub fn quantile(sorted: &[f64], p: f64) -> f64 {
-    let n = sorted.len();
-    if n == 0 || p.is_nan() {
-        return f64::NAN;
-    }
-    let h = (n - 1) as f64 * p.clamp(0.0, 1.0);
-    let j = (h.floor() as usize).min(n - 1);
-    let f = h - j as f64;
-    let lo = sorted[j];
-    let hi = sorted[(j + 1).min(n - 1)];
-    if f > 0.0 && hi != lo {
-        (1.0 - f) * lo + f * hi
-    } else {
-        lo
-    }
-}
-
-/// Sample mean and standard deviation (divisor n − 1; 0 for n < 2), two-pass.
-fn mean_sd(x: &[f64]) -> (f64, f64) {
-    let n = x.len();
-    if n == 0 {
-        return (f64::NAN, f64::NAN);
-    }
-    let mut mean = x.iter().sum::<f64>() / n as f64;
-    // one correction pass (removes most of the rounding error of the first sum)
-    mean += x.iter().map(|v| v - mean).sum::<f64>() / n as f64;
-    if n < 2 {
-        return (mean, 0.0);
-    }
-    let ss: f64 = x.iter().map(|v| (v - mean) * (v - mean)).sum();
-    (mean, (ss / (n - 1) as f64).sqrt())
+/// The standard deviation of the bandwidth rules: about the refined mean
+/// ([`stats::refined_mean`]), divisor n − 1, 0 for n < 2.
+fn rule_sd(x: &[f64]) -> f64 {
+    stats::sd(x, stats::refined_mean(x))
 }
 
 /// Replace a zero (or non-finite) scale as R's `bw.nrd0` does: sd, then |x₍₁₎|, then 1.
@@ -141,7 +273,7 @@ fn scale_fallback(scale: f64, sd: f64, sorted: &[f64]) -> f64 {
 /// Silverman's rule on sorted finite data (n ≥ 1).
 fn silverman(sorted: &[f64]) -> f64 {
     let n = sorted.len() as f64;
-    let (_, sd) = mean_sd(sorted);
+    let sd = rule_sd(sorted);
     let iqr = quantile(sorted, 0.75) - quantile(sorted, 0.25);
     let scale = scale_fallback(sd.min(iqr / 1.34), sd, sorted);
     0.9 * scale * n.powf(-0.2)
@@ -150,30 +282,31 @@ fn silverman(sorted: &[f64]) -> f64 {
 /// Scott's rule on sorted finite data (n ≥ 1).
 fn scott(sorted: &[f64]) -> f64 {
     let n = sorted.len() as f64;
-    let (_, sd) = mean_sd(sorted);
+    let sd = rule_sd(sorted);
     1.06 * scale_fallback(sd, sd, sorted) * n.powf(-0.2)
 }
 
-/// Bandwidth and method name for sorted finite data (n ≥ 1).
-fn select(sorted: &[f64], bw: Bandwidth) -> (f64, String) {
-    let fallback = |why: &str| (silverman(sorted), format!("silverman ({why})"));
-    let (h, method) = match bw {
-        Bandwidth::Silverman => (silverman(sorted), "silverman".to_string()),
-        Bandwidth::Scott => (scott(sorted), "scott".to_string()),
-        Bandwidth::Fixed(h) if h.is_finite() && h > 0.0 => (h, "fixed".to_string()),
-        Bandwidth::Fixed(_) => fallback("invalid fixed bandwidth"),
+/// Bandwidth and how it was chosen, for sorted finite data (n ≥ 1).
+fn select(sorted: &[f64], bw: Bandwidth) -> (f64, Method) {
+    let fallback = |why| (silverman(sorted), Method::fallback(why));
+    let (h, mut method) = match bw {
+        Bandwidth::Silverman => (silverman(sorted), Method::of(Rule::Silverman)),
+        Bandwidth::Scott => (scott(sorted), Method::of(Rule::Scott)),
+        Bandwidth::Fixed(h) if h.is_finite() && h > 0.0 => (h, Method::of(Rule::Fixed)),
+        Bandwidth::Fixed(_) => fallback(Fallback::InvalidFixed),
         Bandwidth::Isj => match isj(sorted) {
-            IsjResult::Bandwidth(h) => (h, "isj".to_string()),
-            IsjResult::Degenerate => fallback("isj needs two distinct values"),
-            IsjResult::Overflow => fallback("isj: data range overflows"),
-            IsjResult::NoRoot => fallback("isj found no root"),
+            IsjResult::Bandwidth(h) => (h, Method::of(Rule::Isj)),
+            IsjResult::Degenerate => fallback(Fallback::IsjDegenerate),
+            IsjResult::Overflow => fallback(Fallback::IsjOverflow),
+            IsjResult::NoRoot => fallback(Fallback::IsjNoRoot),
         },
     };
     // last guard (overflowing data ranges): a bandwidth is always finite and positive
     if h.is_finite() && h > 0.0 {
         (h, method)
     } else {
-        (1.0, format!("{method}, replaced by 1 (non-finite)"))
+        method.replaced = true;
+        (1.0, method)
     }
 }
 
@@ -202,7 +335,7 @@ pub fn kde(data: &[f64], bw: Bandwidth, grid_points: usize) -> Kde {
             grid: Vec::new(),
             density: Vec::new(),
             bandwidth: f64::NAN,
-            method: "none (no finite data)".to_string(),
+            method: Method::of(Rule::None),
         };
     }
     let (h, method) = select(&sorted, bw);
@@ -268,7 +401,7 @@ pub fn kde_fixed_fast(data: &[f64], h: f64, grid_points: usize) -> Kde {
         grid,
         density,
         bandwidth: h,
-        method: "fixed".to_string(),
+        method: Method::of(Rule::Fixed),
     }
 }
 
@@ -741,6 +874,54 @@ pub fn shoulders(kde: &Kde, threshold: f64) -> Vec<Shoulder> {
 mod tests {
     use super::*;
 
+    /// Every method's text reads back as itself (summary.json's `kde.method`), and the
+    /// texts are the ones the files have always had.
+    #[test]
+    fn method_text_round_trips() {
+        let mut all = Vec::new();
+        for rule in [
+            Rule::Isj,
+            Rule::Silverman,
+            Rule::Scott,
+            Rule::Fixed,
+            Rule::None,
+        ] {
+            all.push(Method::of(rule));
+        }
+        for why in Fallback::ALL {
+            all.push(Method::fallback(why));
+        }
+        for m in all.clone() {
+            all.push(Method {
+                replaced: true,
+                ..m
+            });
+            all.push(Method {
+                reflected: true,
+                ..m
+            });
+            all.push(Method {
+                replaced: true,
+                reflected: true,
+                ..m
+            });
+        }
+        for m in &all {
+            assert_eq!(m.to_string().parse::<Method>(), Ok(*m), "{m}");
+        }
+        let m = Method {
+            reflected: true,
+            replaced: true,
+            ..Method::fallback(Fallback::IsjNoRoot)
+        };
+        assert_eq!(
+            m.to_string(),
+            "silverman (isj found no root), replaced by 1 (non-finite), reflected at 0"
+        );
+        assert!("silverman (why not)".parse::<Method>().is_err());
+        assert!("ISJ".parse::<Method>().is_err());
+    }
+
     /// The sums against the direct sum of exp(−((g − x)/h)²/2) over every value within the
     /// cutoff: within 1e-12 of the largest sum, for values with ties, beyond both ends of
     /// the grid, wide and narrow kernels, and windows longer and shorter than 8 points.
@@ -914,7 +1095,7 @@ mod tests {
     fn bandwidth_rules_exact() {
         let x = normal_sample(500, 3);
         let s = finite_sorted(&x);
-        let (_, sd) = mean_sd(&s);
+        let sd = rule_sd(&s);
         let iqr = quantile(&s, 0.75) - quantile(&s, 0.25);
         let n = 500f64;
         let silv = 0.9 * sd.min(iqr / 1.34) * n.powf(-0.2);
@@ -928,12 +1109,12 @@ mod tests {
             bandwidth(&x, Bandwidth::Silverman)
         );
         assert_eq!(
-            kde(&x, Bandwidth::Fixed(f64::NAN), 64).method,
+            kde(&x, Bandwidth::Fixed(f64::NAN), 64).method.to_string(),
             "silverman (invalid fixed bandwidth)"
         );
         // scale fallbacks (R's bw.nrd0): IQR = 0 but sd > 0 → sd
         let y = [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 5.0];
-        let (_, sdy) = mean_sd(&y);
+        let sdy = rule_sd(&y);
         assert!((bandwidth(&y, Bandwidth::Silverman) - 0.9 * sdy * 8f64.powf(-0.2)).abs() < 1e-14);
         // all equal → |x|; zero → 1
         assert!(
@@ -966,7 +1147,7 @@ mod tests {
         let x = normal_sample(2000, 11);
         let k_isj = kde(&x, Bandwidth::Isj, 512);
         let k_sil = kde(&x, Bandwidth::Silverman, 512);
-        assert_eq!(k_isj.method, "isj");
+        assert_eq!(k_isj.method, Method::of(Rule::Isj));
         let (e_isj, e_sil) = (ise(&k_isj, norm_pdf), ise(&k_sil, norm_pdf));
         eprintln!(
             "normal n=2000: h_isj = {:.5}, h_silverman = {:.5}, ISE isj = {e_isj:.3e}, silverman = {e_sil:.3e}",
@@ -985,7 +1166,7 @@ mod tests {
             m_sil.bandwidth,
             ise(&m_sil, mixture_pdf)
         );
-        assert_eq!(m_isj.method, "isj");
+        assert_eq!(m_isj.method, Method::of(Rule::Isj));
         assert!(e_m < 0.005);
         assert!(m_isj.bandwidth < 0.6 * m_sil.bandwidth);
     }
@@ -1023,7 +1204,10 @@ mod tests {
         assert!(nan_only.grid.is_empty());
         // one value: a single Gaussian, ∫ over ±3h = 0.9973
         let one = kde(&[3.0], Bandwidth::Isj, 1001);
-        assert_eq!(one.method, "silverman (isj needs two distinct values)");
+        assert_eq!(
+            one.method.to_string(),
+            "silverman (isj needs two distinct values)"
+        );
         assert!((trapezoid(&one.grid, &one.density) - 0.9973).abs() < 1e-3);
         let eq = kde(&[5.0; 400], Bandwidth::Isj, 512);
         assert!(eq.bandwidth > 0.0 && eq.density.iter().all(|d| d.is_finite()));
@@ -1187,7 +1371,7 @@ mod tests {
             grid,
             density,
             bandwidth: 0.1,
-            method: "test".into(),
+            method: Method::of(Rule::Fixed),
         };
         // the peak finder at 5 %: two modes (0 and 6), the bump is not one of them
         let m = crate::analysis::modes::kde_modes(&k, 0.05);

@@ -14,27 +14,18 @@
 //!   mathematically undefined (a zero variance in a denominator, too few observations);
 //!   each function says when.
 //! * Bootstrap intervals are percentile intervals: the `(1 − level)/2` and `(1 + level)/2`
-//!   quantiles (linear interpolation between order statistics, "type 7") of the finite
-//!   bootstrap replicates. `level` must lie in the open interval (0, 1) and `n_boot` must be
+//!   quantiles ([`super::stats::percentile_interval`]: the one type-7 quantile) of the
+//!   finite bootstrap replicates. `level` must lie in the open interval (0, 1) and `n_boot` must be
 //!   positive, otherwise the interval is `(NaN, NaN)`.
 
+use super::stats::{draw_index, level_ok, mean, percentile_interval};
 use nalgebra::DMatrix;
 use rand_chacha::ChaCha20Rng;
-use rand_chacha::rand_core::Rng;
 use serde::Serialize;
 
 // ---------------------------------------------------------------------------------------
 // small helpers
 // ---------------------------------------------------------------------------------------
-
-/// Uniform index in 0..n (n ≥ 1) by Lemire's multiply-shift; bias ≤ n / 2^64.
-fn draw_index(rng: &mut ChaCha20Rng, n: usize) -> usize {
-    ((rng.next_u64() as u128 * n as u128) >> 64) as usize
-}
-
-fn mean(v: &[f64]) -> f64 {
-    v.iter().sum::<f64>() / v.len() as f64
-}
 
 /// Pearson correlation, two-pass (centred) sums in index order. NaN if fewer than two
 /// values or if either variable has zero variance.
@@ -65,35 +56,6 @@ fn finite_pairs(x: &[f64], y: &[f64]) -> (Vec<f64>, Vec<f64>) {
         .filter(|(a, b)| a.is_finite() && b.is_finite())
         .map(|(a, b)| (*a, *b))
         .unzip()
-}
-
-/// Quantile of sorted data by linear interpolation between order statistics (type 7).
-fn quantile_sorted(s: &[f64], p: f64) -> f64 {
-    if s.is_empty() {
-        return f64::NAN;
-    }
-    let h = (s.len() - 1) as f64 * p;
-    let lo = h.floor() as usize;
-    let hi = (lo + 1).min(s.len() - 1);
-    s[lo] + (h - lo as f64) * (s[hi] - s[lo])
-}
-
-/// Percentile interval of bootstrap replicates; non-finite replicates are ignored.
-fn percentile_interval(mut reps: Vec<f64>, level: f64) -> (f64, f64) {
-    reps.retain(|v| v.is_finite());
-    if reps.is_empty() || !level_ok(level) {
-        return (f64::NAN, f64::NAN);
-    }
-    reps.sort_by(f64::total_cmp);
-    let alpha = 1.0 - level;
-    (
-        quantile_sorted(&reps, alpha / 2.0),
-        quantile_sorted(&reps, 1.0 - alpha / 2.0),
-    )
-}
-
-fn level_ok(level: f64) -> bool {
-    level.is_finite() && level > 0.0 && level < 1.0
 }
 
 // ---------------------------------------------------------------------------------------

@@ -3,7 +3,7 @@
 //! of the response move, each with a paired percentile-bootstrap interval. Pure
 //! functions: the two responses in, the shifts out.
 
-use super::pdf::quantile;
+use super::stats::{mean, quantile, quantile_pair};
 use serde::Serialize;
 
 /// Shifts inside ± this (%) with an interval inside it too say "adequate".
@@ -42,7 +42,7 @@ pub struct StepCheck {
 /// place).
 fn stats(v: &mut [f64]) -> [f64; 4] {
     v.sort_by(f64::total_cmp);
-    let mean = v.iter().sum::<f64>() / v.len() as f64;
+    let mean = mean(v);
     [mean, quantile(v, 0.05), quantile(v, 0.5), quantile(v, 0.95)]
 }
 
@@ -98,7 +98,7 @@ pub fn step_check(at_dt: &[f64], at_half: &[f64], n_boot: usize, seed: u64) -> S
                 at_half: sb[k],
                 shift_pct: rel(sa[k], sb[k]),
                 interval_pct: (!v.is_empty() && rel(sa[k], sb[k]).is_some())
-                    .then(|| (quantile(&v, 0.025), quantile(&v, 0.975))),
+                    .then(|| quantile_pair(&v, 0.025, 0.975)),
             }
         })
         .collect();

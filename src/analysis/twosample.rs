@@ -30,8 +30,8 @@
 //! (`scipy.stats.ks_2samp`, `kstwobign.sf`, `wilcoxon`, `binomtest`); the test needs no
 //! Python.
 
+use super::stats::draw_index;
 use crate::rng::stream;
-use rand_chacha::rand_core::Rng;
 use serde::{Deserialize, Serialize};
 
 /// Largest n·m for which [`ks_2samp`] computes the exact p-value (O(n·m) operations).
@@ -370,18 +370,14 @@ pub struct Shift {
 pub const SHIFT_QUANTILES: [(f64, &str); 3] = [(0.05, "q05"), (0.5, "q50"), (0.95, "q95")];
 
 fn stats_of(sorted: &[f64]) -> [f64; 4] {
-    let q = |p| super::pdf::quantile(sorted, p);
-    let mean = sorted.iter().sum::<f64>() / sorted.len() as f64;
+    let q = |p| super::stats::quantile(sorted, p);
+    let mean = super::stats::mean(sorted);
     [
         q(SHIFT_QUANTILES[0].0),
         q(SHIFT_QUANTILES[1].0),
         q(SHIFT_QUANTILES[2].0),
         mean,
     ]
-}
-
-fn draw_index(rng: &mut rand_chacha::ChaCha20Rng, n: usize) -> usize {
-    ((rng.next_u64() as u128 * n as u128) >> 64) as usize
 }
 
 /// The shifts of the 5/50/95 % quantiles (type 7) and of the mean from `a` to `b`, with
@@ -466,10 +462,7 @@ pub fn quantile_shifts(
             let (lo, hi) = if s.is_empty() {
                 (shift, shift)
             } else {
-                (
-                    super::pdf::quantile(&s, tail),
-                    super::pdf::quantile(&s, 1.0 - tail),
-                )
+                super::stats::quantile_pair(&s, tail, 1.0 - tail)
             };
             Shift {
                 statistic: names[k].to_string(),

@@ -4,38 +4,60 @@
 //! of W̄ is "well centred around a mean value" — one mode, one type of motion, a limited
 //! spread — and unsuitable when "several ranges of wear work rate" can exist.
 
-use super::modes::ModeAnalysis;
-use super::pdf::quantile;
-use serde::{Deserialize, Serialize};
+mod stability;
 
-/// Spread of W̄ (same unit as the data).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+pub use stability::resample_verdict;
+
+use super::RegimeShares;
+use super::modes::ModeAnalysis;
+use super::nullable;
+use super::pdf::Fallback;
+use super::stats::quantile;
+use crate::dynamics::Regime;
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// Spread of W̄ (same unit as the data). A value that is not a finite number is written
+/// null in summary.json and read back as NaN ([`nullable`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Dispersion {
     /// Number of finite values.
     pub n: usize,
     /// Smallest value.
+    #[serde(deserialize_with = "nullable::f64")]
     pub min: f64,
     /// Largest value.
+    #[serde(deserialize_with = "nullable::f64")]
     pub max: f64,
     /// Mean.
+    #[serde(deserialize_with = "nullable::f64")]
     pub mean: f64,
     /// Standard deviation (divisor n − 1).
+    #[serde(deserialize_with = "nullable::f64")]
     pub sd: f64,
     /// Coefficient of variation sd / mean.
+    #[serde(deserialize_with = "nullable::f64")]
     pub cv: f64,
     /// max / min (the paper: "the ratio between the extreme values is about 3.5").
+    #[serde(deserialize_with = "nullable::f64")]
     pub extremes_ratio: f64,
     /// 5 % quantile (type 7).
+    #[serde(deserialize_with = "nullable::f64")]
     pub q05: f64,
     /// 25 % quantile (type 7).
+    #[serde(deserialize_with = "nullable::f64")]
     pub q25: f64,
     /// Median (type 7).
+    #[serde(deserialize_with = "nullable::f64")]
     pub q50: f64,
     /// 75 % quantile (type 7).
+    #[serde(deserialize_with = "nullable::f64")]
     pub q75: f64,
     /// 95 % quantile (type 7).
+    #[serde(deserialize_with = "nullable::f64")]
     pub q95: f64,
     /// q95 / q05: a spread measure that ignores the single extremes.
+    #[serde(deserialize_with = "nullable::f64")]
     pub q95_q05: f64,
 }
 
@@ -60,12 +82,8 @@ pub fn dispersion(data: &[f64]) -> Dispersion {
             q95_q05: f64::NAN,
         };
     }
-    let mean = v.iter().sum::<f64>() / n as f64;
-    let var = if n > 1 {
-        v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64
-    } else {
-        0.0
-    };
+    let mean = super::stats::mean(&v);
+    let sd = super::stats::sd(&v, mean);
     let mut s = v.clone();
     s.sort_by(f64::total_cmp);
     let ratio = |a: f64, b: f64| if b > 0.0 { a / b } else { f64::INFINITY };
@@ -75,8 +93,8 @@ pub fn dispersion(data: &[f64]) -> Dispersion {
         min: s[0],
         max: s[n - 1],
         mean,
-        sd: var.sqrt(),
-        cv: ratio(var.sqrt(), mean),
+        sd,
+        cv: ratio(sd, mean),
         extremes_ratio: ratio(s[n - 1], s[0]),
         q05: q(0.05),
         q25: q(0.25),
@@ -87,13 +105,87 @@ pub fn dispersion(data: &[f64]) -> Dispersion {
     }
 }
 
+/// Why a sample stands for its case ([`Representative::role`]): the sample nearest to a
+/// quantile of W̄ (one peak), or to a peak of the pdf (several). summary.json writes it
+/// in words ("low W̄ (5 % quantile)", "mode 2 (peak at 140.5371)"; [`Role`]'s
+/// `Display`), and reads that text back.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Role {
+    /// Nearest to the quantile p of W̄ (0.05, 0.5, 0.95).
+    Quantile(f64),
+    /// Nearest to the k-th peak of the pdf (1-based, ascending W̄), at x.
+    Peak {
+        /// The peak's rank, 1 for the lowest.
+        k: usize,
+        /// Its position (the response's unit).
+        x: f64,
+    },
+}
+
+impl fmt::Display for Role {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Role::Quantile(p) if p == 0.5 => f.write_str("middle W̄ (median)"),
+            Role::Quantile(p) => write!(
+                f,
+                "{} W̄ ({} % quantile)",
+                if p < 0.5 { "low" } else { "high" },
+                100.0 * p
+            ),
+            Role::Peak { k, x } => write!(f, "mode {k} (peak at {x:.4})"),
+        }
+    }
+}
+
+impl std::str::FromStr for Role {
+    type Err = String;
+    /// The words of [`Role`]'s `Display` back (a peak's x as written, to 4 decimals).
+    fn from_str(s: &str) -> Result<Role, String> {
+        let bad = || format!("not a representative's role: {s:?}");
+        if s == "middle W̄ (median)" {
+            return Ok(Role::Quantile(0.5));
+        }
+        if let Some(rest) = s.strip_prefix("mode ") {
+            let (k, x) = rest.split_once(" (peak at ").ok_or_else(bad)?;
+            let x = x.strip_suffix(')').ok_or_else(bad)?;
+            return Ok(Role::Peak {
+                k: k.parse().map_err(|_| bad())?,
+                x: x.parse().map_err(|_| bad())?,
+            });
+        }
+        let rest = s
+            .strip_prefix("low W̄ (")
+            .or_else(|| s.strip_prefix("high W̄ ("))
+            .ok_or_else(bad)?;
+        let pct: f64 = rest
+            .strip_suffix(" % quantile)")
+            .ok_or_else(bad)?
+            .parse()
+            .map_err(|_| bad())?;
+        Ok(Role::Quantile(pct / 100.0))
+    }
+}
+
+impl Serialize for Role {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
+}
+
+impl<'de> Deserialize<'de> for Role {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Role, D::Error> {
+        let s = String::deserialize(d)?;
+        s.parse().map_err(serde::de::Error::custom)
+    }
+}
+
 /// A sample whose motion the report shows (the paper's points A, B, C).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Representative {
     /// Label in ascending W̄ order: "A", "B", "C", …
     pub label: String,
-    /// Why this sample: "low W̄ (5 % quantile)", "mode 2 (peak at 140 mW)", …
-    pub role: String,
+    /// Why this sample.
+    pub role: Role,
     /// Sample index in the run.
     pub index: u64,
     /// Its W̄ (the response unit: mW for the rig).
@@ -108,7 +200,7 @@ pub struct Representative {
 /// 95 % quantiles (low, middle, high W̄; quantiles rather than the extremes so that one
 /// outlier does not stand for a whole tail), or, when the pdf has several modes, the
 /// sample nearest to each peak. Labels A, B, C, … in ascending W̄.
-pub fn representatives(wbar: &[f64], modes: &ModeAnalysis) -> Vec<(String, String, usize)> {
+pub fn representatives(wbar: &[f64], modes: &ModeAnalysis) -> Vec<(String, Role, usize)> {
     let finite: Vec<usize> = (0..wbar.len()).filter(|&i| wbar[i].is_finite()).collect();
     if finite.is_empty() {
         return Vec::new();
@@ -125,21 +217,20 @@ pub fn representatives(wbar: &[f64], modes: &ModeAnalysis) -> Vec<(String, Strin
             })
             .unwrap_or(0)
     };
-    let targets: Vec<(String, f64)> = if modes.count >= 2 {
+    let targets: Vec<(Role, f64)> = if modes.count >= 2 {
         modes
             .peaks
             .iter()
             .enumerate()
-            .map(|(k, p)| (format!("mode {} (peak at {:.4})", k + 1, p.x), p.x))
+            .map(|(k, p)| (Role::Peak { k: k + 1, x: p.x }, p.x))
             .collect()
     } else {
         let mut s: Vec<f64> = finite.iter().map(|&i| wbar[i]).collect();
         s.sort_by(f64::total_cmp);
-        vec![
-            ("low W̄ (5 % quantile)".to_string(), quantile(&s, 0.05)),
-            ("middle W̄ (median)".to_string(), quantile(&s, 0.5)),
-            ("high W̄ (95 % quantile)".to_string(), quantile(&s, 0.95)),
-        ]
+        [0.05, 0.5, 0.95]
+            .into_iter()
+            .map(|p| (Role::Quantile(p), quantile(&s, p)))
+            .collect()
     };
     targets
         .into_iter()
@@ -192,14 +283,6 @@ fn default_max_flip_share() -> f64 {
     MAX_FLIP_SHARE
 }
 
-/// Serialised verdict words (`verdict` in summary.json): the test is suitable.
-pub const SUITABLE: &str = "suitable";
-/// The test is unsuitable (several regimes or a wide spread of W̄).
-pub const UNSUITABLE: &str = "unsuitable";
-/// The verdict is not stable under resampling, or rests on too few samples.
-pub const INCONCLUSIVE: &str = "inconclusive";
-/// Nothing to judge: every sample failed, no sample touches the support, or W̄ = 0 for all.
-pub const NO_VERDICT: &str = "no_verdict";
 /// Default of `analysis.verdict.min_samples`.
 pub const MIN_SAMPLES: usize = 30;
 /// Default of `analysis.verdict.max_flip_share`.
@@ -215,11 +298,6 @@ pub const PEAKS_DIP_ALPHA: f64 = 0.05;
 /// 2013 write it; a normal distribution gives 1/3).
 pub const PEAKS_BC_BIMODAL: f64 = 0.555;
 
-/// The verdict word as people read it (`no_verdict` → "no verdict").
-pub fn verdict_words(v: &str) -> String {
-    v.replace('_', " ")
-}
-
 impl Default for VerdictRules {
     fn default() -> Self {
         VerdictRules {
@@ -232,20 +310,104 @@ impl Default for VerdictRules {
     }
 }
 
+/// The verdict on a case (`verdict` in summary.json: its snake_case name).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Verdict {
+    /// The test is suitable: one peak, one type of motion, a limited spread.
+    Suitable,
+    /// The test is unsuitable (several regimes or a wide spread of W̄).
+    Unsuitable,
+    /// The verdict is not stable under resampling, rests on too few samples, or on peaks
+    /// that neither test confirms.
+    Inconclusive,
+    /// Nothing to judge: every sample failed, no sample touches the support, W̄ = 0 for
+    /// all, or an analytic model.
+    NoVerdict,
+}
+
+impl Verdict {
+    /// Every verdict, in the order the report's tables count them.
+    pub const ALL: [Verdict; 4] = [
+        Verdict::Suitable,
+        Verdict::Unsuitable,
+        Verdict::Inconclusive,
+        Verdict::NoVerdict,
+    ];
+
+    /// The snake_case name (summary.json, the report's CSS classes).
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            Verdict::Suitable => "suitable",
+            Verdict::Unsuitable => "unsuitable",
+            Verdict::Inconclusive => "inconclusive",
+            Verdict::NoVerdict => "no_verdict",
+        }
+    }
+
+    /// The verdict as people read it ("no verdict").
+    pub const fn words(self) -> &'static str {
+        match self {
+            Verdict::NoVerdict => "no verdict",
+            v => v.as_str(),
+        }
+    }
+
+    /// The verdict of a name ([`Verdict::as_str`]), None for any other text.
+    pub fn parse(name: &str) -> Option<Verdict> {
+        Verdict::ALL.into_iter().find(|v| v.as_str() == name)
+    }
+
+    /// Suitable or unsuitable: a verdict on the test (not one withheld).
+    pub fn is_conclusive(self) -> bool {
+        matches!(self, Verdict::Suitable | Verdict::Unsuitable)
+    }
+}
+
+impl fmt::Display for Verdict {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// A rule behind a verdict (`reasons[].rule` in summary.json: its snake_case name).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Rule {
+    /// At most `max_modes` peaks in the pdf of W̄.
+    Modes,
+    /// The most frequent regime covers at least `min_dominant_regime` of the samples.
+    DominantRegime,
+    /// max/min of W̄ at most `max_extremes_ratio`.
+    ExtremesRatio,
+    /// With more peaks than `max_modes`: whether Hartigan's dip test or the bimodality
+    /// coefficient confirms them (value the dip test's p-value, threshold
+    /// [`PEAKS_DIP_ALPHA`], the coefficient in the text).
+    PeaksUnconfirmed,
+    /// No sample succeeded (no verdict).
+    Samples,
+    /// An analytic test function, not a wear test (no verdict).
+    Model,
+    /// No sample touches the support (no verdict).
+    Contact,
+    /// W̄ = 0 for every sample (no verdict).
+    WbarZero,
+    /// Fewer successful samples than `min_samples` (inconclusive).
+    MinSamples,
+    /// The share of bootstrap resamples giving another verdict.
+    Stability,
+}
+
 /// One rule's outcome, kept so that the report can say why in words.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RuleOutcome {
-    /// Rule name: `modes`, `dominant_regime` or `extremes_ratio`; `peaks_unconfirmed`
-    /// (with more peaks than `max_modes`: whether Hartigan's dip test or the bimodality
-    /// coefficient confirms them; value the dip test's p-value, threshold
-    /// [`PEAKS_DIP_ALPHA`], the coefficient in the text); for the outcomes that
-    /// say no, `samples` (none succeeded), `contact` (none touches the support),
-    /// `wbar_zero` (W̄ = 0 for all), `min_samples` (too few) or `stability` (the share of
-    /// bootstrap resamples giving another verdict).
-    pub rule: String,
+    /// The rule.
+    pub rule: Rule,
     /// The case's value of the measure.
+    #[serde(deserialize_with = "nullable::f64")]
     pub value: f64,
     /// The rule's threshold.
+    #[serde(deserialize_with = "nullable::f64")]
     pub threshold: f64,
     /// Whether the rule holds.
     pub pass: bool,
@@ -255,48 +417,75 @@ pub struct RuleOutcome {
 
 /// The verdict on a case and the rules behind it.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Verdict {
-    /// [`SUITABLE`], [`UNSUITABLE`], [`INCONCLUSIVE`] or [`NO_VERDICT`].
-    pub verdict: String,
-    /// Each rule's outcome.
+pub struct Decision {
+    /// The verdict.
+    pub verdict: Verdict,
+    /// Each rule's outcome (the deciding ones first when the verdict is withheld).
     pub reasons: Vec<RuleOutcome>,
 }
 
-/// Apply the rules. `regimes`: (name, fraction of samples), `modes`: mode count.
+impl Decision {
+    /// The reason a sentence about the verdict names: the first failing one, else the
+    /// first (every rule passes).
+    pub fn first_reason(&self) -> Option<&RuleOutcome> {
+        self.reasons
+            .iter()
+            .find(|r| !r.pass)
+            .or(self.reasons.first())
+    }
+}
+
+/// The regimes of `shares` in the order the report lists them ([`Regime::ALL`]), with
+/// their names as the words write them (`impact-sliding`).
+fn listed(shares: &RegimeShares) -> Vec<(Regime, f64)> {
+    Regime::ALL
+        .into_iter()
+        .filter_map(|r| shares.get(&r).map(|f| (r, *f)))
+        .collect()
+}
+
+/// A regime's name in words (`impact_sliding` → `impact-sliding`).
+pub fn regime_words(r: Regime) -> String {
+    r.as_str().replace('_', "-")
+}
+
+/// Apply the rules. `regimes`: the fraction of samples in each regime, `modes`: mode
+/// count.
 pub fn verdict(
     rules: &VerdictRules,
     modes: usize,
-    regimes: &[(String, f64)],
+    regimes: &RegimeShares,
     extremes_ratio: f64,
-) -> Verdict {
+) -> Decision {
+    let regimes = listed(regimes);
     let (dom_name, dom) = regimes
         .iter()
-        .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)))
-        .map(|(n, f)| (n.replace('_', "-"), *f))
+        .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.as_str().cmp(a.0.as_str())))
+        .map(|(n, f)| (regime_words(*n), *f))
         .unwrap_or_else(|| ("none".into(), 0.0));
     let others: Vec<String> = regimes
         .iter()
-        .filter(|(n, f)| *f > 0.0 && n.replace('_', "-") != dom_name)
-        .map(|(n, f)| format!("{:.0} % {}", 100.0 * f, n.replace('_', "-")))
+        .filter(|(n, f)| *f > 0.0 && regime_words(*n) != dom_name)
+        .map(|(n, f)| format!("{:.0} % {}", 100.0 * f, regime_words(*n)))
         .collect();
-    let r_modes = RuleOutcome {
-        rule: "modes".into(),
-        value: modes as f64,
-        threshold: rules.max_modes as f64,
-        pass: modes <= rules.max_modes,
-        text: match modes {
+    let r_modes = rule(
+        Rule::Modes,
+        modes as f64,
+        rules.max_modes as f64,
+        modes <= rules.max_modes,
+        match modes {
             0 => "no pdf could be estimated".into(),
             1 => "the pdf of W̄ has one peak".into(),
             2 => "the pdf of W̄ has two separate peaks".into(),
             k => format!("the pdf of W̄ has {k} separate peaks"),
         },
-    };
-    let r_regime = RuleOutcome {
-        rule: "dominant_regime".into(),
-        value: dom,
-        threshold: rules.min_dominant_regime,
-        pass: dom >= rules.min_dominant_regime,
-        text: if others.is_empty() {
+    );
+    let r_regime = rule(
+        Rule::DominantRegime,
+        dom,
+        rules.min_dominant_regime,
+        dom >= rules.min_dominant_regime,
+        if others.is_empty() {
             format!("all samples are {dom_name}")
         } else {
             format!(
@@ -305,13 +494,13 @@ pub fn verdict(
                 others.join(", ")
             )
         },
-    };
-    let r_ratio = RuleOutcome {
-        rule: "extremes_ratio".into(),
-        value: extremes_ratio,
-        threshold: rules.max_extremes_ratio,
-        pass: extremes_ratio <= rules.max_extremes_ratio,
-        text: if extremes_ratio.is_finite() {
+    );
+    let r_ratio = rule(
+        Rule::ExtremesRatio,
+        extremes_ratio,
+        rules.max_extremes_ratio,
+        extremes_ratio <= rules.max_extremes_ratio,
+        if extremes_ratio.is_finite() {
             format!(
                 "the largest W̄ is {:.1} times the smallest ({} {})",
                 extremes_ratio,
@@ -328,15 +517,14 @@ pub fn verdict(
                 rules.max_extremes_ratio
             )
         },
-    };
+    );
     let reasons = vec![r_modes, r_regime, r_ratio];
-    Verdict {
+    Decision {
         verdict: if reasons.iter().all(|r| r.pass) {
-            "suitable"
+            Verdict::Suitable
         } else {
-            "unsuitable"
-        }
-        .into(),
+            Verdict::Unsuitable
+        },
         reasons,
     }
 }
@@ -362,9 +550,9 @@ pub struct DecideInput<'a> {
     pub dip_p_value: f64,
     /// Sarle's bimodality coefficient of the response.
     pub bimodality_coefficient: f64,
-    /// The KDE's bandwidth rule as [`super::pdf::Kde::method`] names it (a fallback such
-    /// as "silverman (isj found no root)" is said in the `peaks_unconfirmed` reason).
-    pub bandwidth_method: &'a str,
+    /// Why the KDE's bandwidth is Silverman's rather than the rule asked for, if it is
+    /// ([`super::pdf::Method::fallback`]: said in the `peaks_unconfirmed` reason).
+    pub bandwidth_fallback: Option<Fallback>,
     /// The dip test's p-value of a resample (same size as the sample; against the null of
     /// resampled uniform samples, simulated once, [`super::modes::DipNull::resampled`]).
     pub resample_dip_p: &'a DipTest<'a>,
@@ -383,20 +571,19 @@ pub fn peaks_confirmed(dip_p: f64, bc: f64) -> bool {
     dip_p < PEAKS_DIP_ALPHA || bc >= PEAKS_BC_BIMODAL
 }
 
-/// "silverman (isj found no root)" → Some("isj found no root"): the bandwidth rule fell
-/// back to Silverman's; None for a rule used as asked.
-fn bandwidth_fallback(method: &str) -> Option<&str> {
-    let rest = method.strip_prefix("silverman (")?;
-    rest.find(')').map(|e| &rest[..e])
-}
-
 /// The `peaks_unconfirmed` outcome of a case with `modes` > `max_modes` peaks. `decisive`:
 /// the peak count is the only rule that makes the case unsuitable.
 fn peaks_outcome(modes: usize, n: usize, input: &DecideInput, decisive: bool) -> RuleOutcome {
     let (p, bc) = (input.dip_p_value, input.bimodality_coefficient);
     let confirmed = peaks_confirmed(p, bc);
-    let fallback = bandwidth_fallback(input.bandwidth_method)
-        .map(|why| format!(" (its bandwidth from Silverman's rule, a fallback: {why})"))
+    let fallback = input
+        .bandwidth_fallback
+        .map(|why| {
+            format!(
+                " (its bandwidth from Silverman's rule, a fallback: {})",
+                why.words()
+            )
+        })
         .unwrap_or_default();
     let text = if confirmed {
         let mut by = Vec::new();
@@ -424,12 +611,12 @@ fn peaks_outcome(modes: usize, n: usize, input: &DecideInput, decisive: bool) ->
             format!("{head}; the verdict rests on the other rules")
         }
     };
-    rule("peaks_unconfirmed", p, PEAKS_DIP_ALPHA, confirmed, text)
+    rule(Rule::PeaksUnconfirmed, p, PEAKS_DIP_ALPHA, confirmed, text)
 }
 
-fn rule(rule: &str, value: f64, threshold: f64, pass: bool, text: String) -> RuleOutcome {
+fn rule(rule: Rule, value: f64, threshold: f64, pass: bool, text: String) -> RuleOutcome {
     RuleOutcome {
-        rule: rule.into(),
+        rule,
         value,
         threshold,
         pass,
@@ -437,14 +624,86 @@ fn rule(rule: &str, value: f64, threshold: f64, pass: bool, text: String) -> Rul
     }
 }
 
+/// The one reason there is nothing to judge, if there is none: no successful sample, an
+/// analytic model, no sample touching the support, or W̄ = 0 for every sample.
+fn nothing_to_judge(input: &DecideInput) -> Option<RuleOutcome> {
+    let n = input.response.len();
+    if n == 0 {
+        let total = input.failed;
+        let err = input
+            .first_error
+            .filter(|e| {
+                !e.contains("NaN")
+                    && !e
+                        .split_whitespace()
+                        .any(|w| w.contains("inf") && !w.contains("infinite"))
+            })
+            .map(|e| format!(" (the first: {e})"))
+            .unwrap_or_default();
+        return Some(rule(
+            Rule::Samples,
+            0.0,
+            1.0,
+            false,
+            if total == 0 {
+                "no sample was run, so there is nothing to judge".into()
+            } else {
+                format!(
+                    "every one of the {total} samples failed to simulate, so there is nothing to judge; the failed samples and their errors are in samples.csv{err}"
+                )
+            },
+        ));
+    }
+    let Some(r) = input.regimes else {
+        // an analytic test function: no motion, no wear test to judge
+        return Some(rule(
+            Rule::Model,
+            0.0,
+            1.0,
+            false,
+            "the model is an analytic test function, not a wear test: its samples have no type of motion, so no verdict on a test is given; its results are the distribution of y and the sensitivity indices".into(),
+        ));
+    };
+    if !r.is_empty() && r.iter().all(|g| g == Regime::NoContact.as_str()) {
+        let gap = match input.gap_range {
+            Some((lo, hi)) if lo.is_finite() && hi.is_finite() => {
+                if lo == hi {
+                    format!(" (g = {lo:.4} mm)")
+                } else {
+                    format!(" ({lo:.4}–{hi:.4} mm)")
+                }
+            }
+            _ => String::new(),
+        };
+        return Some(rule(
+            Rule::Contact,
+            0.0,
+            0.0,
+            false,
+            format!(
+                "the tube never touches the support in any of the {n} samples: the gap{gap} is larger than any displacement of the tube (is the gap in metres?)"
+            ),
+        ));
+    }
+    stability::all_zero(input.response).then(|| {
+        rule(
+            Rule::WbarZero,
+            0.0,
+            0.0,
+            false,
+            format!("W̄ is 0 in every one of the {n} samples: there is no wear work to judge"),
+        )
+    })
+}
+
 /// The verdict with its outcomes that say no.
 ///
-/// * **no verdict** ([`NO_VERDICT`]): no successful sample; or every sample's regime is
+/// * **no verdict** ([`Verdict::NoVerdict`]): no successful sample; or every sample's regime is
 ///   `no_contact`; or W̄ = 0 for every sample. One reason, in words.
-/// * **inconclusive** ([`INCONCLUSIVE`]): fewer than `rules.min_samples` successful
+/// * **inconclusive** ([`Verdict::Inconclusive`]): fewer than `rules.min_samples` successful
 ///   samples; or the verdict, recomputed on `input.bootstrap` resamples (with replacement,
-///   stream `verdict-bootstrap`/b of the analysis seed, collected in order then counted),
-///   differs from the full-sample one in more than `rules.max_flip_share` of them; the
+///   stream `verdict-bootstrap`/b of the analysis seed, collected in order then counted:
+///   [`stability`]), differs from the full-sample one in more than `rules.max_flip_share` of them; the
 ///   reason states the share and suggests [`SETTLE_FACTOR`] × the current count.
 ///   Only the cheap deciding rules are recomputed on a resample: the mode count of a KDE
 ///   with the full sample's bandwidth (`count_modes`), the dominant regime's share,
@@ -471,89 +730,22 @@ fn rule(rule: &str, value: f64, threshold: f64, pass: bool, text: String) -> Rul
 pub fn decide(
     rules: &VerdictRules,
     modes: usize,
-    regimes: &[(String, f64)],
+    regimes: &RegimeShares,
     extremes_ratio: f64,
     input: &DecideInput,
     count_modes: &ModeCounter,
-) -> Verdict {
-    let n = input.response.len();
-    let no = |r: RuleOutcome| Verdict {
-        verdict: NO_VERDICT.into(),
-        reasons: vec![r],
-    };
-    if n == 0 {
-        let total = input.failed;
-        let err = input
-            .first_error
-            .filter(|e| {
-                !e.contains("NaN")
-                    && !e
-                        .split_whitespace()
-                        .any(|w| w.contains("inf") && !w.contains("infinite"))
-            })
-            .map(|e| format!(" (the first: {e})"))
-            .unwrap_or_default();
-        return no(rule(
-            "samples",
-            0.0,
-            1.0,
-            false,
-            if total == 0 {
-                "no sample was run, so there is nothing to judge".into()
-            } else {
-                format!(
-                    "every one of the {total} samples failed to simulate, so there is nothing to judge; the failed samples and their errors are in samples.csv{err}"
-                )
-            },
-        ));
-    }
-    if input.regimes.is_none() {
-        // an analytic test function: no motion, no wear test to judge
-        return no(rule(
-            "model",
-            0.0,
-            1.0,
-            false,
-            "the model is an analytic test function, not a wear test: its samples have no type of motion, so no verdict on a test is given; its results are the distribution of y and the sensitivity indices".into(),
-        ));
-    }
-    if let Some(r) = input.regimes
-        && !r.is_empty()
-        && r.iter().all(|g| g == "no_contact")
-    {
-        let gap = match input.gap_range {
-            Some((lo, hi)) if lo.is_finite() && hi.is_finite() => {
-                if lo == hi {
-                    format!(" (g = {lo:.4} mm)")
-                } else {
-                    format!(" ({lo:.4}–{hi:.4} mm)")
-                }
-            }
-            _ => String::new(),
+) -> Decision {
+    if let Some(r) = nothing_to_judge(input) {
+        return Decision {
+            verdict: Verdict::NoVerdict,
+            reasons: vec![r],
         };
-        return no(rule(
-            "contact",
-            0.0,
-            0.0,
-            false,
-            format!(
-                "the tube never touches the support in any of the {n} samples: the gap{gap} is larger than any displacement of the tube (is the gap in metres?)"
-            ),
-        ));
     }
-    if input.response.iter().all(|w| *w == 0.0) {
-        return no(rule(
-            "wbar_zero",
-            0.0,
-            0.0,
-            false,
-            format!("W̄ is 0 in every one of the {n} samples: there is no wear work to judge"),
-        ));
-    }
+    let n = input.response.len();
     let mut v = verdict(rules, modes, regimes, extremes_ratio);
     let mut unconfirmed = false;
     if modes > rules.max_modes {
-        let decisive = v.reasons.iter().all(|r| r.pass || r.rule == "modes");
+        let decisive = v.reasons.iter().all(|r| r.pass || r.rule == Rule::Modes);
         let r = peaks_outcome(modes, n, input, decisive);
         unconfirmed = decisive && !r.pass;
         v.reasons.push(r);
@@ -562,7 +754,7 @@ pub fn decide(
         v.reasons.insert(
             0,
             rule(
-                "min_samples",
+                Rule::MinSamples,
                 n as f64,
                 rules.min_samples as f64,
                 false,
@@ -574,7 +766,7 @@ pub fn decide(
                 ),
             ),
         );
-        v.verdict = INCONCLUSIVE.into();
+        v.verdict = Verdict::Inconclusive;
         return v;
     }
     if unconfirmed {
@@ -583,201 +775,61 @@ pub fn decide(
             .pop()
             .unwrap_or_else(|| unreachable!("pushed above"));
         v.reasons.insert(0, r);
-        v.verdict = INCONCLUSIVE.into();
+        v.verdict = Verdict::Inconclusive;
         return v;
     }
     if input.bootstrap == 0 {
         return v;
     }
-    let full_suitable = v.verdict == SUITABLE;
-    // each sample's regime as a small number, so that a resample counts its regimes in
-    // an array, not a map of names (the same counts)
-    let regime_ids = input.regimes.map(regime_ids);
-    // the response's value groups, once: a resample's sorted values by counting
-    let groups = super::resample::Groups::new(input.response);
-    use rayon::prelude::*;
-    // each resample on its own stream, on the thread pool, collected in order
-    let words: Vec<bool> = (0..input.bootstrap as u64)
-        .into_par_iter()
-        .map(|b| {
-            let mut rng = crate::rng::stream(input.seed, "verdict-bootstrap", b);
-            let pick: Vec<usize> = (0..n)
-                .map(|_| ((crate::rng::open01(&mut rng) * n as f64) as usize).min(n - 1))
-                .collect();
-            !resample_unsuitable(
-                rules,
-                input,
-                regime_ids.as_ref(),
-                groups.as_ref(),
-                &pick,
-                count_modes,
-            )
-        })
-        .collect();
-    let flips = words.iter().filter(|s| **s != full_suitable).count();
-    let share = flips as f64 / words.len() as f64;
-    let other = if full_suitable {
-        "say unsuitable"
-    } else {
-        "are not unsuitable by the same rules"
-    };
-    if share > rules.max_flip_share {
-        v.reasons.insert(
-            0,
-            rule(
-                "stability",
-                share,
-                rules.max_flip_share,
-                false,
-                format!(
-                    "the verdict is not stable: the {n} samples say {}, but {:.0} % of {} bootstrap resamples of them {other} (more than {:.0} %); at least {} samples ({SETTLE_FACTOR} × {n}, which halves the sampling noise) should settle it",
-                    v.verdict,
-                    100.0 * share,
-                    words.len(),
-                    100.0 * rules.max_flip_share,
-                    SETTLE_FACTOR * n
-                ),
-            ),
-        );
-        v.verdict = INCONCLUSIVE.into();
-    } else {
-        v.reasons.push(rule(
-            "stability",
-            share,
-            rules.max_flip_share,
-            true,
-            format!(
-                "the verdict holds in {:.0} % of {} bootstrap resamples",
-                100.0 * (1.0 - share),
-                words.len()
-            ),
-        ));
-    }
-    v
-}
-
-/// The verdict of a bootstrap resample by the rules [`decide`] applies, without the
-/// stability check of its own (a bootstrap inside the bootstrap): [`NO_VERDICT`] when every
-/// resampled regime is `no_contact` or every W̄ is 0; [`INCONCLUSIVE`] with fewer than
-/// `rules.min_samples` values, or when more peaks than allowed are the only rule that
-/// fails and neither the resample's dip test (`dip_p`, against the null of resampled
-/// uniform samples) nor its bimodality coefficient confirms them; otherwise
-/// [`UNSUITABLE`] when max/min, the dominant regime's share or the (confirmed) peaks fail,
-/// [`SUITABLE`] when they pass. `y`: the resampled W̄; `regimes`: their regimes (None: a
-/// model without regimes, which has no verdict); `modes`: the resample's peak count (a
-/// KDE with the full sample's bandwidth, [`super::resample_modes`]); `dip_p` is called only
-/// when the peaks decide.
-pub fn resample_verdict(
-    rules: &VerdictRules,
-    y: &[f64],
-    regimes: Option<&[&str]>,
-    modes: usize,
-    dip_p: &dyn Fn(&[f64]) -> f64,
-) -> &'static str {
-    let Some(r) = regimes else {
-        return NO_VERDICT;
-    };
-    if y.is_empty()
-        || (!r.is_empty() && r.iter().all(|g| *g == "no_contact"))
-        || y.iter().all(|w| *w == 0.0)
-    {
-        return NO_VERDICT;
-    }
-    if y.len() < rules.min_samples {
-        return INCONCLUSIVE;
-    }
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for w in y.iter().filter(|w| w.is_finite()) {
-        lo = lo.min(*w);
-        hi = hi.max(*w);
-    }
-    let ratio = if lo > 0.0 { hi / lo } else { f64::INFINITY };
-    if ratio.is_nan() || ratio > rules.max_extremes_ratio {
-        return UNSUITABLE;
-    }
-    let mut counts: std::collections::BTreeMap<&str, usize> = Default::default();
-    for g in r {
-        *counts.entry(g).or_default() += 1;
-    }
-    let dom = counts.values().copied().max().unwrap_or(0) as f64 / r.len().max(1) as f64;
-    if dom < rules.min_dominant_regime {
-        return UNSUITABLE;
-    }
-    if modes > rules.max_modes {
-        return if peaks_confirmed(dip_p(y), super::modes::bimodality_coefficient(y)) {
-            UNSUITABLE
-        } else {
-            INCONCLUSIVE
-        };
-    }
-    SUITABLE
-}
-
-/// Each regime name of `r` as its rank among the distinct names, and their number.
-fn regime_ids(r: &[String]) -> (Vec<usize>, usize) {
-    let mut names: Vec<&str> = r.iter().map(String::as_str).collect();
-    names.sort_unstable();
-    names.dedup();
-    let ids = r
-        .iter()
-        .map(|g| names.binary_search(&g.as_str()).unwrap_or(0))
-        .collect();
-    (ids, names.len())
-}
-
-/// Whether the cheap rules call the resample `pick` (positions in the sample) unsuitable
-/// (more peaks than allowed count only when the dip test or the bimodality coefficient
-/// of the resample confirms them).
-fn resample_unsuitable(
-    rules: &VerdictRules,
-    input: &DecideInput,
-    regime_ids: Option<&(Vec<usize>, usize)>,
-    groups: Option<&super::resample::Groups>,
-    pick: &[usize],
-    count_modes: &ModeCounter,
-) -> bool {
-    let y: Vec<f64> = pick.iter().map(|&i| input.response[i]).collect();
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for w in y.iter().filter(|w| w.is_finite()) {
-        lo = lo.min(*w);
-        hi = hi.max(*w);
-    }
-    let ratio = if lo > 0.0 { hi / lo } else { f64::INFINITY };
-    if ratio.is_nan() || ratio > rules.max_extremes_ratio {
-        return true;
-    }
-    if let Some((ids, kinds)) = regime_ids {
-        let mut counts = vec![0usize; *kinds];
-        for &i in pick {
-            counts[ids[i]] += 1;
-        }
-        let dom = counts.iter().copied().max().unwrap_or(0) as f64 / pick.len() as f64;
-        if dom < rules.min_dominant_regime {
-            return true;
-        }
-    }
-    // the peak count and the dip sort the values (neither depends on their order): given
-    // them sorted by counting, they sort nothing; the bimodality coefficient's sums take
-    // the resample in draw order, as before
-    let sorted = groups.map(|g| {
-        let (mut counts, mut out) = (Vec::new(), Vec::new());
-        g.sorted(pick, &mut counts, &mut out);
-        out
-    });
-    let ordered = sorted.as_deref().unwrap_or(&y);
-    count_modes(ordered) > rules.max_modes
-        && peaks_confirmed(
-            (input.resample_dip_p)(ordered),
-            super::modes::bimodality_coefficient(&y),
-        )
+    stability::check(rules, input, count_modes, v)
 }
 
 #[cfg(test)]
 mod tests {
+    use super::super::{modes, pdf};
     use super::*;
 
-    fn reg(v: &[(&str, f64)]) -> Vec<(String, f64)> {
-        v.iter().map(|(n, f)| (n.to_string(), *f)).collect()
+    fn reg(v: &[(&str, f64)]) -> RegimeShares {
+        v.iter()
+            .map(|(n, f)| (Regime::parse(n).expect("a regime"), *f))
+            .collect()
+    }
+
+    /// The verdict, a rule and a representative's role are written as the files have
+    /// always had them, and read back as themselves.
+    #[test]
+    fn typed_results_are_written_in_their_old_words() {
+        for v in Verdict::ALL {
+            let text = serde_json::to_string(&v).unwrap();
+            assert_eq!(text, format!("\"{}\"", v.as_str()));
+            assert_eq!(serde_json::from_str::<Verdict>(&text).unwrap(), v);
+            assert_eq!(Verdict::parse(v.as_str()), Some(v));
+        }
+        assert_eq!(Verdict::NoVerdict.words(), "no verdict");
+        assert_eq!(
+            serde_json::to_string(&Rule::PeaksUnconfirmed).unwrap(),
+            "\"peaks_unconfirmed\""
+        );
+        for (role, text) in [
+            (Role::Quantile(0.05), "low W̄ (5 % quantile)"),
+            (Role::Quantile(0.5), "middle W̄ (median)"),
+            (Role::Quantile(0.95), "high W̄ (95 % quantile)"),
+            (
+                Role::Peak { k: 2, x: 140.5371 },
+                "mode 2 (peak at 140.5371)",
+            ),
+        ] {
+            assert_eq!(role.to_string(), text);
+            assert_eq!(text.parse::<Role>(), Ok(role));
+        }
+        // a peak's x is written to 4 decimals
+        let r = Role::Peak {
+            k: 1,
+            x: 3.14159265,
+        };
+        assert_eq!(r.to_string(), "mode 1 (peak at 3.1416)");
+        assert!("mode two (peak at 1)".parse::<Role>().is_err());
+        assert!("the best one".parse::<Role>().is_err());
     }
 
     #[test]
@@ -788,7 +840,7 @@ mod tests {
             &reg(&[("impact_sliding", 1.0)]),
             3.5,
         );
-        assert_eq!(v.verdict, "suitable");
+        assert_eq!(v.verdict, Verdict::Suitable);
         assert!(v.reasons.iter().all(|r| r.pass));
     }
 
@@ -796,20 +848,20 @@ mod tests {
     fn each_rule_alone_makes_it_unsuitable() {
         let r = VerdictRules::default();
         let one = reg(&[("impact_sliding", 1.0)]);
-        assert_eq!(verdict(&r, 2, &one, 3.0).verdict, "unsuitable");
+        assert_eq!(verdict(&r, 2, &one, 3.0).verdict, Verdict::Unsuitable);
         let mixed = reg(&[("impact_sliding", 0.69), ("rubbing", 0.31)]);
         let v = verdict(&r, 1, &mixed, 3.0);
-        assert_eq!(v.verdict, "unsuitable");
+        assert_eq!(v.verdict, Verdict::Unsuitable);
         assert!(
             v.reasons[1].text.contains("31 % rubbing"),
             "{}",
             v.reasons[1].text
         );
-        assert_eq!(verdict(&r, 1, &one, 11.0).verdict, "unsuitable");
+        assert_eq!(verdict(&r, 1, &one, 11.0).verdict, Verdict::Unsuitable);
         // thresholds are inclusive
         assert_eq!(
             verdict(&r, 1, &reg(&[("impacting", 0.95), ("rubbing", 0.05)]), 5.0).verdict,
-            "suitable"
+            Verdict::Suitable
         );
     }
 
@@ -822,16 +874,10 @@ mod tests {
         assert!((d.sd - (5.0f64 / 3.0).sqrt()).abs() < 1e-15);
         assert_eq!(d.q50, 2.5);
     }
-}
-
-#[cfg(test)]
-mod decide_tests {
-    use super::super::{modes, pdf};
-    use super::*;
 
     /// n points of a two-group sample (deterministic normal quantiles): a share `w` of
     /// them around 100 + `d`, the rest around 100, each with sd 5.
-    fn two_groups(n: usize, d: f64, w: f64) -> Vec<f64> {
+    pub(super) fn two_groups(n: usize, d: f64, w: f64) -> Vec<f64> {
         let k = (w * n as f64).round() as usize;
         let q = |i: usize, m: usize| {
             // a crude normal quantile: the logistic approximation, enough for a test
@@ -843,7 +889,7 @@ mod decide_tests {
         y
     }
 
-    fn run(y: &[f64], bootstrap: usize) -> Verdict {
+    fn run(y: &[f64], bootstrap: usize) -> Decision {
         run_with(
             y,
             bootstrap,
@@ -854,9 +900,8 @@ mod decide_tests {
 
     /// `decide` as `analyse` calls it: a KDE of fixed bandwidth `h`, the dip test's null
     /// simulated once (200 simulations), the regimes' shares from `regimes`.
-    fn run_with(y: &[f64], bootstrap: usize, h: f64, regimes: &[String]) -> Verdict {
-        let method = format!("fixed {h}");
-        run_method(y, bootstrap, h, regimes, &method)
+    fn run_with(y: &[f64], bootstrap: usize, h: f64, regimes: &[String]) -> Decision {
+        run_method(y, bootstrap, h, regimes, None)
     }
 
     fn run_method(
@@ -864,18 +909,19 @@ mod decide_tests {
         bootstrap: usize,
         h: f64,
         regimes: &[String],
-        method: &str,
-    ) -> Verdict {
+        fallback: Option<Fallback>,
+    ) -> Decision {
         let count =
             |r: &[f64]| modes::kde_modes(&pdf::kde(r, pdf::Bandwidth::Fixed(h), 512), 0.05).count;
-        let mut shares: std::collections::BTreeMap<String, f64> = Default::default();
+        let mut shares = RegimeShares::new();
         for r in regimes {
-            *shares.entry(r.clone()).or_default() += 1.0;
+            *shares
+                .entry(Regime::parse(r).expect("a regime"))
+                .or_default() += 1.0;
         }
-        let shares: Vec<(String, f64)> = shares
-            .into_iter()
-            .map(|(k, c)| (k, c / regimes.len() as f64))
-            .collect();
+        for f in shares.values_mut() {
+            *f /= regimes.len() as f64;
+        }
         let d = dispersion(y);
         let null = modes::DipNull::new(y.len(), 200, 7);
         let rnull = modes::DipNull::resampled(y.len(), 200, 7);
@@ -896,14 +942,14 @@ mod decide_tests {
                 seed: 7,
                 dip_p_value: dip_p(y),
                 bimodality_coefficient: modes::bimodality_coefficient(y),
-                bandwidth_method: method,
+                bandwidth_fallback: fallback,
                 resample_dip_p: &rdip_p,
             },
             &count,
         )
     }
 
-    fn no_nan_inf(v: &Verdict) {
+    fn no_nan_inf(v: &Decision) {
         for r in &v.reasons {
             assert!(
                 !r.text.contains("NaN") && !r.text.contains("inf"),
@@ -917,8 +963,12 @@ mod decide_tests {
     fn a_clear_unimodal_sample_is_stable_and_suitable() {
         let y = two_groups(200, 0.0, 0.5);
         let v = run(&y, 200);
-        assert_eq!(v.verdict, SUITABLE, "{v:?}");
-        let s = v.reasons.iter().find(|r| r.rule == "stability").unwrap();
+        assert_eq!(v.verdict, Verdict::Suitable, "{v:?}");
+        let s = v
+            .reasons
+            .iter()
+            .find(|r| r.rule == Rule::Stability)
+            .unwrap();
         assert!(s.pass && s.value <= 0.1, "{s:?}");
         no_nan_inf(&v);
     }
@@ -927,8 +977,12 @@ mod decide_tests {
     fn a_borderline_bimodal_sample_is_inconclusive_with_its_flip_share() {
         let y = two_groups(60, BORDER, 0.3);
         let v = run(&y, 200);
-        let s = v.reasons.iter().find(|r| r.rule == "stability").unwrap();
-        assert_eq!(v.verdict, INCONCLUSIVE, "{v:?}");
+        let s = v
+            .reasons
+            .iter()
+            .find(|r| r.rule == Rule::Stability)
+            .unwrap();
+        assert_eq!(v.verdict, Verdict::Inconclusive, "{v:?}");
         assert!(!s.pass && s.value > 0.1 && s.value < 0.9, "{s:?}");
         assert!(
             s.text.contains("bootstrap resamples") && s.text.contains("at least 240 samples"),
@@ -947,7 +1001,7 @@ mod decide_tests {
     const BORDER: f64 = 18.0;
 
     /// n values of N(100, 5²) from a seeded stream.
-    fn normal(n: usize, seed: u64) -> Vec<f64> {
+    pub(super) fn normal(n: usize, seed: u64) -> Vec<f64> {
         let mut rng = crate::rng::stream(seed, "test-normal", 0);
         (0..n)
             .map(|_| {
@@ -960,15 +1014,15 @@ mod decide_tests {
             .collect()
     }
 
-    fn sliding(n: usize) -> Vec<String> {
+    pub(super) fn sliding(n: usize) -> Vec<String> {
         vec!["impact_sliding".to_string(); n]
     }
 
-    fn reason<'v>(v: &'v Verdict, rule: &str) -> &'v RuleOutcome {
+    fn reason(v: &Decision, rule: Rule) -> &RuleOutcome {
         v.reasons
             .iter()
             .find(|r| r.rule == rule)
-            .unwrap_or_else(|| panic!("no `{rule}` in {v:?}"))
+            .unwrap_or_else(|| panic!("no `{rule:?}` in {v:?}"))
     }
 
     #[test]
@@ -976,11 +1030,11 @@ mod decide_tests {
         // one normal, a bandwidth far too small for 40 values: a KDE with many peaks
         let y = normal(40, 3);
         let v = run_with(&y, 200, 0.3, &sliding(40));
-        let m = reason(&v, "modes");
+        let m = reason(&v, Rule::Modes);
         assert!(!m.pass && m.value >= 3.0, "{m:?}");
-        assert_eq!(v.verdict, INCONCLUSIVE, "{v:?}");
+        assert_eq!(v.verdict, Verdict::Inconclusive, "{v:?}");
         let r = &v.reasons[0];
-        assert_eq!(r.rule, "peaks_unconfirmed");
+        assert_eq!(r.rule, Rule::PeaksUnconfirmed);
         assert!(!r.pass && r.value >= PEAKS_DIP_ALPHA, "{r:?}");
         let k = m.value as usize;
         let bc = modes::bimodality_coefficient(&y);
@@ -994,9 +1048,12 @@ mod decide_tests {
             r.text
         );
         // no bootstrap: the verdict is not a definite one to test
-        assert!(v.reasons.iter().all(|r| r.rule != "stability"), "{v:?}");
+        assert!(v.reasons.iter().all(|r| r.rule != Rule::Stability), "{v:?}");
         // the same sample with a sensible bandwidth: one peak, suitable
-        assert_eq!(run_with(&y, 200, 3.0, &sliding(40)).verdict, SUITABLE);
+        assert_eq!(
+            run_with(&y, 200, 3.0, &sliding(40)).verdict,
+            Verdict::Suitable
+        );
         // deterministic
         assert_eq!(v, run_with(&y, 200, 0.3, &sliding(40)));
         no_nan_inf(&v);
@@ -1005,14 +1062,8 @@ mod decide_tests {
     #[test]
     fn a_bandwidth_fallback_is_said_in_the_reason() {
         let y = normal(40, 3);
-        let v = run_method(
-            &y,
-            0,
-            0.3,
-            &sliding(40),
-            "silverman (isj found no root), reflected at 0",
-        );
-        assert_eq!(v.verdict, INCONCLUSIVE);
+        let v = run_method(&y, 0, 0.3, &sliding(40), Some(Fallback::IsjNoRoot));
+        assert_eq!(v.verdict, Verdict::Inconclusive);
         assert!(
             v.reasons[0].text.starts_with(
                 "the pdf estimate (its bandwidth from Silverman's rule, a fallback: isj found no root) has "
@@ -1020,16 +1071,14 @@ mod decide_tests {
             "{}",
             v.reasons[0].text
         );
-        assert_eq!(bandwidth_fallback("isj, reflected at 0"), None);
-        assert_eq!(bandwidth_fallback("silverman"), None);
     }
 
     #[test]
     fn clearly_bimodal_peaks_are_confirmed_and_unsuitable() {
         let y = two_groups(200, 40.0, 0.5);
         let v = run(&y, 200);
-        assert_eq!(v.verdict, UNSUITABLE, "{v:?}");
-        let r = reason(&v, "peaks_unconfirmed");
+        assert_eq!(v.verdict, Verdict::Unsuitable, "{v:?}");
+        let r = reason(&v, Rule::PeaksUnconfirmed);
         assert!(r.pass && r.value < PEAKS_DIP_ALPHA, "{r:?}");
         assert!(
             r.text
@@ -1037,7 +1086,7 @@ mod decide_tests {
             "{}",
             r.text
         );
-        let s = reason(&v, "stability");
+        let s = reason(&v, Rule::Stability);
         assert!(s.pass, "{s:?}");
         no_nan_inf(&v);
     }
@@ -1051,9 +1100,9 @@ mod decide_tests {
             *r = "rubbing".into();
         }
         let v = run_with(&y, 200, 0.3, &regimes);
-        assert_eq!(v.verdict, UNSUITABLE, "{v:?}");
-        assert!(!reason(&v, "dominant_regime").pass);
-        let r = reason(&v, "peaks_unconfirmed");
+        assert_eq!(v.verdict, Verdict::Unsuitable, "{v:?}");
+        assert!(!reason(&v, Rule::DominantRegime).pass);
+        let r = reason(&v, Rule::PeaksUnconfirmed);
         assert!(!r.pass, "{r:?}");
         assert!(
             r.text.ends_with("; the verdict rests on the other rules"),
@@ -1064,54 +1113,11 @@ mod decide_tests {
     }
 
     #[test]
-    fn a_resample_with_unconfirmed_peaks_is_not_unsuitable() {
-        let rules = VerdictRules::default();
-        let many = |_: &[f64]| 5;
-        let y = normal(100, 4);
-        let b = two_groups(100, 40.0, 0.5);
-        let regimes = sliding(100);
-        let null = modes::DipNull::new(100, 200, 1);
-        let dip_p = |r: &[f64]| null.p_value(modes::dip(r));
-        let pick: Vec<usize> = (0..100).collect();
-        for (data, unsuitable) in [(&y, false), (&b, true)] {
-            let input = DecideInput {
-                response: data,
-                regimes: Some(&regimes),
-                failed: 0,
-                first_error: None,
-                gap_range: None,
-                bootstrap: 0,
-                seed: 0,
-                dip_p_value: 1.0,
-                bimodality_coefficient: 0.0,
-                bandwidth_method: "isj",
-                resample_dip_p: &dip_p,
-            };
-            // sorted by counting or not, the same answer
-            let groups = crate::analysis::resample::Groups::new(data);
-            assert!(groups.is_some());
-            for g in [None, groups.as_ref()] {
-                assert_eq!(
-                    resample_unsuitable(
-                        &rules,
-                        &input,
-                        Some(&regime_ids(&regimes)),
-                        g,
-                        &pick,
-                        &many
-                    ),
-                    unsuitable
-                );
-            }
-        }
-    }
-
-    #[test]
     fn too_few_samples_is_inconclusive() {
         let y = two_groups(4, 0.0, 0.5);
         let v = run(&y, 100);
-        assert_eq!(v.verdict, INCONCLUSIVE);
-        assert_eq!(v.reasons[0].rule, "min_samples");
+        assert_eq!(v.verdict, Verdict::Inconclusive);
+        assert_eq!(v.reasons[0].rule, Rule::MinSamples);
         assert!(
             v.reasons[0]
                 .text
@@ -1136,11 +1142,11 @@ mod decide_tests {
             seed: 0,
             dip_p_value: 1.0,
             bimodality_coefficient: 0.0,
-            bandwidth_method: "isj",
+            bandwidth_fallback: None,
             resample_dip_p: &dip_p,
         };
-        let v = decide(&rules, 0, &[], f64::NAN, &base, &count);
-        assert_eq!(v.verdict, NO_VERDICT);
+        let v = decide(&rules, 0, &reg(&[]), f64::NAN, &base, &count);
+        assert_eq!(v.verdict, Verdict::NoVerdict);
         assert!(
             v.reasons[0]
                 .text
@@ -1153,7 +1159,7 @@ mod decide_tests {
         let v = decide(
             &rules,
             1,
-            &[("no_contact".into(), 1.0)],
+            &reg(&[("no_contact", 1.0)]),
             f64::INFINITY,
             &DecideInput {
                 response: &zeros,
@@ -1164,7 +1170,7 @@ mod decide_tests {
             },
             &count,
         );
-        assert_eq!(v.verdict, NO_VERDICT);
+        assert_eq!(v.verdict, Verdict::NoVerdict);
         assert!(
             v.reasons[0].text.contains("never touches the support"),
             "{}",
@@ -1174,7 +1180,7 @@ mod decide_tests {
         let v = decide(
             &rules,
             1,
-            &[("sticking".into(), 1.0)],
+            &reg(&[("sticking", 1.0)]),
             f64::INFINITY,
             &DecideInput {
                 response: &zeros,
@@ -1184,13 +1190,13 @@ mod decide_tests {
             },
             &count,
         );
-        assert_eq!(v.verdict, NO_VERDICT);
-        assert_eq!(v.reasons[0].rule, "wbar_zero");
+        assert_eq!(v.verdict, Verdict::NoVerdict);
+        assert_eq!(v.reasons[0].rule, Rule::WbarZero);
         // an analytic model (no regimes): no verdict on a wear test, whatever its values
         let v = decide(
             &rules,
             1,
-            &[],
+            &reg(&[]),
             f64::INFINITY,
             &DecideInput {
                 response: &zeros,
@@ -1200,12 +1206,12 @@ mod decide_tests {
             },
             &count,
         );
-        assert_eq!(v.verdict, NO_VERDICT);
-        assert_eq!(v.reasons[0].rule, "model");
+        assert_eq!(v.verdict, Verdict::NoVerdict);
+        assert_eq!(v.reasons[0].rule, Rule::Model);
         assert!(v.reasons[0].text.contains("analytic test function"));
         for v in [
-            verdict(&rules, 1, &[], f64::INFINITY),
-            verdict(&rules, 1, &[], f64::NAN),
+            verdict(&rules, 1, &reg(&[]), f64::INFINITY),
+            verdict(&rules, 1, &reg(&[]), f64::NAN),
         ] {
             no_nan_inf(&v);
         }

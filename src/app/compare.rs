@@ -11,28 +11,18 @@
 //! run that differ, the program versions and commits, the expectation rows whose
 //! outcome changed.
 //!
-//! **The gate.** The tests form one family: every W̄ test and every regime test of every
-//! compared case; each is held at `--level / tests` (Bonferroni: the chance that any test
-//! of two runs of one model flags a change is at most `--level`). Something moved — exit
-//! code 1 — when a test is significant at that level, a case's verdict changed, or an
-//! expectation's confident outcome changed (reproduced, not reproduced, known failure,
-//! unexpected pass: the outcomes `regress` gates on; a change to or from "fragile" or
-//! "not evaluated" is listed, not counted — one of the runs cannot tell). Exit 0
-//! otherwise. Peaks and sensitivity ranking changes
-//! are listed, not counted (they follow the pdf, which the tests judge, and rank orders
-//! of weak variables swap by chance). Bad input (not a run folder, a shard, no case in
+//! **The gate** ([`crate::analysis::compare::gate`]): the tests form one family, each
+//! held at `--level / tests` (Bonferroni); something moved — exit code 1 — when a test is
+//! significant at that level, a case's verdict changed, or an expectation's confident
+//! outcome changed. Exit 0 otherwise. Bad input (not a run folder, a shard, no case in
 //! common, `--out` a run folder) is exit 2. The page (`index.html`) and `compare.json`
 //! are written before the exit code is returned.
 
 use super::AppError;
 use super::args::CompareArgs;
 use super::error::json_text;
-use crate::analysis::compare::{CaseComparison, Side, compare_case};
-use crate::analysis::twosample::bonferroni;
-use crate::report::compare::{
-    COMPARE_FORMAT, Changed, Comparison, RunInfo, num as g, p_text, render_comparison, test_text,
-    text_summary,
-};
+use crate::analysis::compare::{Compared, Comparison, RunInfo, Side, compare_case, gate};
+use crate::report::compare::{render_comparison, text_summary};
 use crate::runner::{self, RunResult};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -141,7 +131,8 @@ fn run_info(label: &str, dir: &str, r: &RunResult) -> RunInfo {
 }
 
 /// The comparison of two opened runs (`dir_a`, `dir_b` as given, for the words) at the
-/// family-wise `level`. Err (exit 2) when they have no case in common.
+/// family-wise `level` ([`crate::analysis::compare::gate`]). Err (exit 2) when they have
+/// no case in common.
 pub fn compare(
     a: &RunResult,
     b: &RunResult,
@@ -152,13 +143,13 @@ pub fn compare(
     let names =
         |r: &RunResult| -> Vec<String> { r.cases.iter().map(|c| c.id.case.clone()).collect() };
     let (na, nb) = (names(a), names(b));
+    let side = |c: &'_ runner::CaseResult| -> (String, u64) {
+        (c.id.design.as_str().to_string(), c.id.seed)
+    };
     let mut cases = Vec::new();
     for ca in &a.cases {
         let Some(cb) = b.cases.iter().find(|c| c.id.case == ca.id.case) else {
             continue;
-        };
-        let side = |c: &'_ runner::CaseResult| -> (String, u64) {
-            (c.id.design.as_str().to_string(), c.id.seed)
         };
         let (da, db) = (side(ca), side(cb));
         cases.push(compare_case(
@@ -192,268 +183,18 @@ pub fn compare(
             list(&nb)
         )));
     }
-    let only_in_a = na.iter().filter(|n| !nb.contains(n)).cloned().collect();
-    let only_in_b = nb.iter().filter(|n| !na.contains(n)).cloned().collect();
-    let tests: usize = cases.iter().map(|c| c.tests().len()).sum();
-    let test_level = bonferroni(level, tests);
-    let rig = a.cases.iter().any(|c| c.id.model.is_wear_rate());
-    let unit = if rig { " mW" } else { "" };
-    let mut changes = Vec::new();
-    for c in &cases {
-        changes.extend(case_changes(c, test_level, unit));
-    }
-    changes.extend(expectation_changes(a, b));
-    let moved = changes.iter().any(|c| c.counts);
-    Ok(Comparison {
-        format: COMPARE_FORMAT,
+    let compared = Compared {
         a: run_info("A", dir_a, a),
         b: run_info("B", dir_b, b),
-        level,
-        tests,
-        test_level,
-        response: if rig { "W̄ (mW)".into() } else { "y".into() },
-        study_diff: crate::study::diff::diff(&a.study, &b.study),
         cases,
-        only_in_a,
-        only_in_b,
-        changes,
-        moved,
-    })
-}
-
-/// The rows of "what changed" of one case.
-fn case_changes(c: &CaseComparison, test_level: f64, unit: &str) -> Vec<Changed> {
-    let mut v = Vec::new();
-    let median = c.shifts.iter().find(|s| s.statistic == "q50");
-    let row = |what: String, a: String, b: String, evidence: String, counts: bool| Changed {
-        case: c.case.clone(),
-        what,
-        a,
-        b,
-        evidence,
-        counts,
+        only_in_a: na.iter().filter(|n| !nb.contains(n)).cloned().collect(),
+        only_in_b: nb.iter().filter(|n| !na.contains(n)).cloned().collect(),
+        study_diff: crate::study::diff::diff(&a.study, &b.study),
+        expectations: (
+            a.summary.expectations.as_ref(),
+            b.summary.expectations.as_ref(),
+        ),
+        rig: a.cases.iter().any(|c| c.id.model.is_wear_rate()),
     };
-    for (what, t) in c.tests() {
-        if t.p_value >= test_level {
-            continue;
-        }
-        let (a, b) = match c
-            .regimes
-            .iter()
-            .find(|r| what.ends_with(&r.regime.replace('_', " ")))
-        {
-            Some(r) if what.starts_with("the share of") => (
-                format!("{} %", g(100.0 * r.a)),
-                format!("{} %", g(100.0 * r.b)),
-            ),
-            _ => match median {
-                Some(m) => (
-                    format!("median {}{unit}", g(m.a)),
-                    format!("median {}{unit}", g(m.b)),
-                ),
-                None => ("–".into(), "–".into()),
-            },
-        };
-        v.push(row(
-            what,
-            a,
-            b,
-            format!(
-                "{}, below the test level {}",
-                test_text(t),
-                p_text(test_level)
-            ),
-            true,
-        ));
-    }
-    if c.verdict.0 != c.verdict.1 {
-        v.push(row(
-            "verdict".into(),
-            crate::analysis::verdict::verdict_words(&c.verdict.0),
-            crate::analysis::verdict::verdict_words(&c.verdict.1),
-            "each run's verdict rules on its own samples".into(),
-            true,
-        ));
-    }
-    if c.modes.0 != c.modes.1 {
-        v.push(row(
-            "peaks of the pdf".into(),
-            c.modes.0.to_string(),
-            c.modes.1.to_string(),
-            "the KDE's modes above the prominence threshold".into(),
-            false,
-        ));
-    }
-    if c.ranking.0 != c.ranking.1 {
-        v.push(row(
-            "sensitivity ranking".into(),
-            c.ranking.0.join(" > "),
-            c.ranking.1.join(" > "),
-            "variables by decreasing |Spearman ρ|".into(),
-            false,
-        ));
-    }
-    v
-}
-
-/// Whether an expectation's outcome is a confident one (the outcomes `regress` gates on):
-/// not fragile, and evaluated.
-fn confident(s: crate::analysis::expect::Status) -> bool {
-    use crate::analysis::expect::Status;
-    !matches!(s, Status::Fragile | Status::NotEvaluated)
-}
-
-/// The expectation rows whose outcome differs (matched by id and case); rows in one run
-/// only are listed, not counted.
-fn expectation_changes(a: &RunResult, b: &RunResult) -> Vec<Changed> {
-    let (Some(sa), Some(sb)) = (&a.summary.expectations, &b.summary.expectations) else {
-        let only = |s: &Option<crate::analysis::expect::Scorecard>| {
-            s.as_ref().map(|s| s.outcomes.len()).unwrap_or(0)
-        };
-        return match (only(&a.summary.expectations), only(&b.summary.expectations)) {
-            (0, 0) => Vec::new(),
-            (x, y) => vec![Changed {
-                case: String::new(),
-                what: "expectations".into(),
-                a: format!("{x} rows"),
-                b: format!("{y} rows"),
-                evidence: "only one of the studies has an `expect:` block".into(),
-                counts: false,
-            }],
-        };
-    };
-    let mut v = Vec::new();
-    for oa in &sa.outcomes {
-        match sb
-            .outcomes
-            .iter()
-            .find(|o| o.id == oa.id && o.case == oa.case)
-        {
-            Some(ob) if ob.status != oa.status => {
-                let counts = confident(oa.status) && confident(ob.status);
-                v.push(Changed {
-                    case: oa.case.clone(),
-                    what: format!("expectation `{}` ({})", oa.id, oa.measure),
-                    a: format!("{}: {}", oa.status.label(), oa.reproduced),
-                    b: format!("{}: {}", ob.status.label(), ob.reproduced),
-                    evidence: format!(
-                        "band {}; {} → {}{}",
-                        oa.band,
-                        oa.confidence,
-                        ob.confidence,
-                        if counts {
-                            ""
-                        } else {
-                            "; a fragile or unevaluated outcome is not a confident change"
-                        }
-                    ),
-                    counts,
-                })
-            }
-            Some(_) => {}
-            None => v.push(Changed {
-                case: oa.case.clone(),
-                what: format!("expectation `{}`", oa.id),
-                a: oa.status.label().into(),
-                b: "not in B's study".into(),
-                evidence: "the row is in A's study only".into(),
-                counts: false,
-            }),
-        }
-    }
-    for ob in &sb.outcomes {
-        if !sa
-            .outcomes
-            .iter()
-            .any(|o| o.id == ob.id && o.case == ob.case)
-        {
-            v.push(Changed {
-                case: ob.case.clone(),
-                what: format!("expectation `{}`", ob.id),
-                a: "not in A's study".into(),
-                b: ob.status.label().into(),
-                evidence: "the row is in B's study only".into(),
-                counts: false,
-            });
-        }
-    }
-    v
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::analysis::{AnalysisSettings, Samples, analyse};
-
-    /// Samples of one variable `x` with responses `y`, every one rubbing.
-    fn samples(x: &[f64], y: &[f64]) -> Samples {
-        Samples {
-            index: (0..x.len() as u64).collect(),
-            names: vec!["x".into()],
-            inputs: vec![x.to_vec()],
-            e: None,
-            response: y.to_vec(),
-            regimes: Some(vec!["rubbing".into(); x.len()]),
-            failed: 0,
-            first_error: None,
-        }
-    }
-
-    #[test]
-    fn a_verdict_change_counts_and_a_peak_change_is_reported() {
-        let st = AnalysisSettings {
-            bootstrap: 50,
-            dip_simulations: 50,
-            ..Default::default()
-        };
-        let x: Vec<f64> = (0..120).map(|i| (i as f64 * 0.618_034).fract()).collect();
-        // A: one narrow peak; B: the same inputs, two far-apart peaks (x < 0.5 low, else high)
-        let ya: Vec<f64> = x.iter().map(|v| 100.0 + v).collect();
-        let yb: Vec<f64> = x
-            .iter()
-            .map(|v| if *v < 0.5 { 50.0 + v } else { 400.0 + v })
-            .collect();
-        let (sa, sb) = (samples(&x, &ya), samples(&x, &yb));
-        let (aa, ab) = (analyse(&st, &sa, None), analyse(&st, &sb, None));
-        assert_ne!(aa.verdict, ab.verdict, "{} {}", aa.verdict, ab.verdict);
-        let side = |s, a| Side {
-            samples: s,
-            analysis: a,
-            design: "mc",
-            seed: 1,
-        };
-        let c = compare_case("k", side(&sa, &aa), side(&sb, &ab), 0);
-        assert!(c.pairing.paired, "{:?}", c.pairing);
-        assert_eq!(c.pairing.shared, 120);
-        let rows = case_changes(&c, 0.01, " mW");
-        let what: Vec<(&str, bool)> = rows.iter().map(|r| (r.what.as_str(), r.counts)).collect();
-        assert!(what.contains(&("verdict", true)), "{what:?}");
-        assert!(what.contains(&("the distribution of W̄", true)), "{what:?}");
-        assert!(what.contains(&("peaks of the pdf", false)), "{what:?}");
-        // the regime did not change: McNemar with no discordant pair, not listed
-        assert!(
-            !what.iter().any(|w| w.0.starts_with("the share")),
-            "{what:?}"
-        );
-        // another seed: not paired, no paired test
-        let other = Side {
-            seed: 2,
-            ..side(&sb, &ab)
-        };
-        let u = compare_case("k", side(&sa, &aa), other, 0);
-        assert!(!u.pairing.paired && u.paired_test.is_none());
-        assert_eq!(u.pairing.reason, "the seeds differ (1 and 2)");
-        // one input changed: not paired, and the reason names it
-        let mut moved = sb.clone();
-        moved.inputs[0][7] += 1.0;
-        let p = compare_case("k", side(&sa, &aa), side(&moved, &ab), 0);
-        assert!(!p.pairing.paired);
-        assert!(
-            p.pairing
-                .reason
-                .starts_with("the inputs differ: sample 7 has x"),
-            "{}",
-            p.pairing.reason
-        );
-    }
+    Ok(gate(compared, level))
 }

@@ -179,33 +179,13 @@ pub fn summary_text(s: &Summary, out: &Path) -> String {
         if !regimes.is_empty() {
             let _ = writeln!(o, "    regimes: {}", regimes.join(", "));
         }
-        if let Some(v) = c.analysis.get("verdict").and_then(|v| v.as_str()) {
+        if let Some(d) = &c.decision {
             // the report's summary line: the first failing reason (the first reason when
             // every rule passes)
-            let reasons: Vec<(&str, bool)> = c
-                .analysis
-                .get("reasons")
-                .and_then(|r| r.as_array())
-                .map(|a| {
-                    a.iter()
-                        .filter_map(|r| {
-                            Some((
-                                r.get("text")?.as_str()?,
-                                r.get("pass")?.as_bool().unwrap_or(false),
-                            ))
-                        })
-                        .collect()
-                })
-                .unwrap_or_default();
-            let first = reasons
-                .iter()
-                .find(|r| !r.1)
-                .or(reasons.first())
-                .map(|r| r.0);
-            let word = crate::analysis::verdict::verdict_words(v);
-            match first {
+            let word = d.verdict.words();
+            match d.first_reason() {
                 Some(r) => {
-                    let _ = writeln!(o, "    verdict: {word}: {r}");
+                    let _ = writeln!(o, "    verdict: {word}: {}", r.text);
                 }
                 None => {
                     let _ = writeln!(o, "    verdict: {word}");

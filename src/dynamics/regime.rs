@@ -72,6 +72,20 @@ impl Regime {
     }
 }
 
+/// Regimes are ordered by name, so that a map keyed by regime (`BTreeMap<Regime, _>`)
+/// lists them as summary.json always has: alphabetically.
+impl Ord for Regime {
+    fn cmp(&self, other: &Regime) -> std::cmp::Ordering {
+        self.as_str().cmp(other.as_str())
+    }
+}
+
+impl PartialOrd for Regime {
+    fn partial_cmp(&self, other: &Regime) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
 impl fmt::Display for Regime {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.as_str())

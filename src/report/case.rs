@@ -3,6 +3,10 @@
 //! convergence, the measured test and the wear forecast.
 
 use super::*;
+use crate::analysis::planning::{MeasuredPosition, WearPlan};
+use crate::analysis::verdict::{Role, Verdict, regime_words};
+use crate::dynamics::Regime;
+use crate::units::MM;
 
 /// The most points a scatter plot draws: 5000 circles make a figure of about 0.4 MB; the
 /// 100 000 of a large run made 8 MB each, and a page a browser struggles with.
@@ -12,13 +16,197 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
     let (rc, id) = (&cr.rc, &cr.id);
     let s: &analysis::Samples = &cr.analysed.samples;
     let a: &CaseAnalysis = &cr.analysed.analysis;
+    let planning = &cr.analysed.planning;
     let unit = if rig { "mW" } else { "" };
     let ylab = if rig {
         "W̄ (mW)".to_string()
     } else {
         "y".to_string()
     };
-    let marks: Vec<figures::Mark> = a
+    let position = planning.measured.as_ref().filter(|_| rig);
+    let wear = planning.wear.as_ref().filter(|_| rig).map(wear_view);
+    let pdf_svg = pdf_svg(a, s, position, &ylab);
+    let columns = crate::runner::store::units::input_columns(rc);
+    let scatter = scatter_figures(a, s, &columns, rig, &ylab);
+    let motions: Vec<Motion> = if rig {
+        cr.traces.iter().map(|t| motion(t, &columns)).collect()
+    } else {
+        Vec::new()
+    };
+    let (marks_caption, motions_title) = motion_words(a, &motions, rig);
+    let shoulders_text = shoulder_text(&a.shoulders, id.analysis.prominence, rig);
+    let response = if rig { "W̄" } else { "y" };
+    let sens = sensitivity_section(&a.sensitivity, response);
+    let (convergence_svg, convergence) = convergence_section(&a.convergence, &ylab);
+    let d = &a.dispersion;
+    let stats = stats_rows(a, s, unit);
+    let regimes = Regime::ALL
+        .into_iter()
+        .filter_map(|r| {
+            a.regimes
+                .get(&r)
+                .map(|f| (regime_words(r), format!("{:.1} %", 100.0 * f)))
+        })
+        .collect();
+    let (reasons, summary_line) = verdict_lines(a.verdict, &a.reasons);
+    // no successful sample: one sentence instead of statistics, figures and tables drawn
+    // from no data
+    let empty = d.n == 0;
+    let no_statistics = if empty {
+        format!(
+            "No sample of this case simulated ({} of {} failed): there are no statistics; the errors are in",
+            cs.failed, cs.done
+        )
+    } else {
+        String::new()
+    };
+    let keep = |x: String| if empty { String::new() } else { x };
+    let whirl_text = cr
+        .whirl
+        .filter(|w| w.holds && rig)
+        .map(|w| whirl_words(&w))
+        .unwrap_or_default();
+    let (stats, scatter, sensitivity, convergence) = if empty {
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new())
+    } else {
+        (stats, scatter, sens.rows, convergence)
+    };
+    CaseView {
+        no_statistics,
+        name: rc.name.clone(),
+        description_html: markdown::to_html(&rc.description),
+        suitable: a.verdict == Verdict::Suitable,
+        verdict_class: a.verdict.as_str().to_string(),
+        verdict: a.verdict.words().to_string(),
+        reasons,
+        summary_line,
+        samples: cs.done,
+        failed: cs.failed,
+        design: id.design.as_str().to_string(),
+        seed: id.seed,
+        stats,
+        regimes,
+        pdf_svg: keep(pdf_svg),
+        scatter,
+        motions,
+        marks_caption,
+        motions_title,
+        shoulders_text,
+        measured_text: keep(position.map(measured_text).unwrap_or_default()),
+        whirl_text: keep(whirl_text),
+        wear: wear.filter(|_| !empty),
+        sensitivity,
+        sensitivity_svg: keep(sens.svg),
+        sensitivity_caption: sens.caption,
+        sensitivity_terms: sens.terms,
+        sensitivity_notes: sens.notes,
+        convergence_svg: keep(convergence_svg),
+        convergence,
+        samples_link: format!("{}/samples.csv", rc.name),
+        unit: unit.into(),
+        response: response.into(),
+        pdf_title: if rig {
+            "Distribution of the mean wear work rate W̄".into()
+        } else {
+            "Distribution of the response y".into()
+        },
+    }
+}
+
+/// The measured test against the predicted distribution, in words.
+fn measured_text(p: &MeasuredPosition) -> String {
+    let unc = p
+        .uncertainty_mw
+        .map(|u| format!(" ± {}", g(u)))
+        .unwrap_or_default();
+    let range = p
+        .percentile_range
+        .map(|(a, b)| format!(" (percentiles {:.1}–{:.1} % within its uncertainty)", a, b))
+        .unwrap_or_default();
+    format!(
+        "The measured test, W̄ = {}{unc} mW{}, is at the {:.1} % percentile of the predicted distribution{range}; it is {} the predicted range [{}, {}] mW{}.",
+        g(p.wbar_mw),
+        if p.note.is_empty() {
+            String::new()
+        } else {
+            format!(" ({})", p.note)
+        },
+        p.percentile,
+        if p.inside_range { "inside" } else { "outside" },
+        g(p.predicted_min_mw),
+        g(p.predicted_max_mw),
+        if p.inside_90 {
+            " and inside its central 90 %"
+        } else {
+            ", outside its central 90 %"
+        }
+    )
+}
+
+/// The wear forecast's part of a case: its sentence, table and figure (the volumes'
+/// histogram and KDE, computed by the runner, with the 5/50/95 % quantiles marked).
+fn wear_view(w: &WearPlan) -> WearView {
+    let f = &w.forecast;
+    let marks = vec![
+        figures::Mark {
+            label: "5 %".into(),
+            x: f.v05_mm3,
+        },
+        figures::Mark {
+            label: "50 %".into(),
+            x: f.v50_mm3,
+        },
+        figures::Mark {
+            label: "95 %".into(),
+            x: f.v95_mm3,
+        },
+    ];
+    WearView {
+        text: format!(
+            "Predicted volume loss V = k · W̄ · t of a {} h test with k = {} Pa⁻¹ (m³/J): 5 % {} mm³, median {} mm³, 95 % {} mm³ (mean {} mm³). Each sample's W̄ is multiplied by the test duration and by a wear coefficient{}.",
+            g(f.duration_h),
+            f.k,
+            g(f.v05_mm3),
+            g(f.v50_mm3),
+            g(f.v95_mm3),
+            g(f.mean_mm3),
+            if w.k_drawn {
+                " drawn independently from its distribution"
+            } else {
+                ""
+            }
+        ),
+        rows: vec![
+            ("test duration".into(), format!("{} h", g(f.duration_h))),
+            ("wear coefficient k".into(), format!("{} Pa⁻¹", f.k)),
+            ("V, 5 % quantile".into(), format!("{} mm³", g(f.v05_mm3))),
+            ("V, median".into(), format!("{} mm³", g(f.v50_mm3))),
+            ("V, 95 % quantile".into(), format!("{} mm³", g(f.v95_mm3))),
+        ],
+        svg: figures::pdf_figure_with(
+            &figures::PdfData {
+                edges: &w.histogram.edges,
+                density: &w.histogram.density,
+                grid: &w.kde.grid,
+                kde: &w.kde.density,
+                samples: &f.volumes_mm3,
+            },
+            &marks,
+            "quantiles of V",
+            "volume loss V (mm³)",
+        ),
+    }
+}
+
+/// The pdf of the response: its histogram and KDE, the representatives marked (and the
+/// measured test, `position`).
+fn pdf_svg(
+    a: &CaseAnalysis,
+    s: &analysis::Samples,
+    position: Option<&MeasuredPosition>,
+    ylab: &str,
+) -> String {
+    let mut marks: Vec<figures::Mark> = a
         .representatives
         .iter()
         .map(|r| figures::Mark {
@@ -26,124 +214,46 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
             x: r.wbar,
         })
         .collect();
-    let mut marks = marks;
-    let measured = rc
-        .study
-        .cases
-        .iter()
-        .find(|c| c.name == rc.name)
-        .and_then(|c| c.measured.as_ref())
-        .filter(|_| rig);
-    let position = measured.and_then(|m| crate::study::planning::measured_position(m, &s.response));
-    let measured_text = match &position {
-        Some(p) => {
-            marks.push(figures::Mark {
-                label: "test".into(),
-                x: p.wbar_mw,
-            });
-            let unc = p
-                .uncertainty_mw
-                .map(|u| format!(" ± {}", g(u)))
-                .unwrap_or_default();
-            let range = p
-                .percentile_range
-                .map(|(a, b)| format!(" (percentiles {:.1}–{:.1} % within its uncertainty)", a, b))
-                .unwrap_or_default();
-            format!(
-                "The measured test, W̄ = {}{unc} mW{}, is at the {:.1} % percentile of the predicted distribution{range}; it is {} the predicted range [{}, {}] mW{}.",
-                g(p.wbar_mw),
-                if p.note.is_empty() {
-                    String::new()
-                } else {
-                    format!(" ({})", p.note)
-                },
-                p.percentile,
-                if p.inside_range { "inside" } else { "outside" },
-                g(p.predicted_min_mw),
-                g(p.predicted_max_mw),
-                if p.inside_90 {
-                    " and inside its central 90 %"
-                } else {
-                    ", outside its central 90 %"
-                }
-            )
-        }
-        None => String::new(),
-    };
-    let wear = rc.study.wear.as_ref().filter(|_| rig).map(|w| {
-        let wbar_w: Vec<f64> = s.response.iter().map(|x| x * 1e-3).collect();
-        let f = crate::study::planning::wear_forecast(w, &wbar_w, &s.index, id.analysis.seed);
-        let h = analysis::pdf::histogram(&f.volumes_mm3, None);
-        let k = analysis::pdf::kde(&f.volumes_mm3, analysis::pdf::Bandwidth::Silverman, 256);
-        let marks = vec![
-            figures::Mark {
-                label: "5 %".into(),
-                x: f.v05_mm3,
-            },
-            figures::Mark {
-                label: "50 %".into(),
-                x: f.v50_mm3,
-            },
-            figures::Mark {
-                label: "95 %".into(),
-                x: f.v95_mm3,
-            },
-        ];
-        WearView {
-            text: format!(
-                "Predicted volume loss V = k · W̄ · t of a {} h test with k = {} Pa⁻¹ (m³/J): 5 % {} mm³, median {} mm³, 95 % {} mm³ (mean {} mm³). Each sample's W̄ is multiplied by the test duration and by a wear coefficient{}.",
-                g(f.duration_h),
-                f.k,
-                g(f.v05_mm3),
-                g(f.v50_mm3),
-                g(f.v95_mm3),
-                g(f.mean_mm3),
-                if matches!(w.k, Distribution::Fixed(_)) {
-                    ""
-                } else {
-                    " drawn independently from its distribution"
-                }
-            ),
-            rows: vec![
-                ("test duration".into(), format!("{} h", g(f.duration_h))),
-                ("wear coefficient k".into(), format!("{} Pa⁻¹", f.k)),
-                ("V, 5 % quantile".into(), format!("{} mm³", g(f.v05_mm3))),
-                ("V, median".into(), format!("{} mm³", g(f.v50_mm3))),
-                ("V, 95 % quantile".into(), format!("{} mm³", g(f.v95_mm3))),
-            ],
-            svg: figures::pdf_figure_with(
-                &h.edges,
-                &h.density,
-                &k.grid,
-                &k.density,
-                &f.volumes_mm3,
-                &marks,
-                "quantiles of V",
-                "volume loss V (mm³)",
-            ),
-        }
-    });
+    if let Some(p) = position {
+        marks.push(figures::Mark {
+            label: "test".into(),
+            x: p.wbar_mw,
+        });
+    }
     let marks_legend = if position.is_some() {
         "representative samples; test: the measured result"
     } else {
         "representative samples"
     };
-    let pdf_svg = figures::pdf_figure_with(
-        &a.histogram.edges,
-        &a.histogram.density,
-        &a.kde.grid,
-        &a.kde.density,
-        &s.response,
+    figures::pdf_figure_with(
+        &figures::PdfData {
+            edges: &a.histogram.edges,
+            density: &a.histogram.density,
+            grid: &a.kde.grid,
+            kde: &a.kde.density,
+            samples: &s.response,
+        },
         &marks,
         marks_legend,
-        &ylab,
-    );
+        ylab,
+    )
+}
+
+/// The response against each input (and e when it varies), at most [`SCATTER_POINTS`]
+/// points each: the first by sample index (a prefix of a design is a sample of the same
+/// distribution); the title says how many are drawn. Each input in its column's
+/// (display) unit, as saved: lengths in mm.
+fn scatter_figures(
+    a: &CaseAnalysis,
+    s: &analysis::Samples,
+    columns: &[units::InputColumn],
+    rig: bool,
+    ylab: &str,
+) -> Vec<Figure> {
     let regimes_of = s
         .regimes
         .clone()
         .unwrap_or_else(|| vec!["none".into(); s.response.len()]);
-    // at most SCATTER_POINTS points per scatter plot, the first by sample index (a prefix of
-    // a design is a sample of the same distribution); the title says how many are drawn
     let n_all = s.response.len();
     let n_shown = n_all.min(SCATTER_POINTS);
     let shown_note = if n_shown < n_all {
@@ -153,8 +263,6 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
     };
     let regimes_of = &regimes_of[..n_shown.min(regimes_of.len())];
     let response = &s.response[..n_shown];
-    // each input in its column's (display) unit, as saved: lengths in mm
-    let columns = crate::runner::store::units::input_columns(rc);
     let mut scatter: Vec<Figure> = s
         .names
         .iter()
@@ -164,7 +272,7 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
                 .iter()
                 .find(|c| c.variable == *n)
                 .map(|c| c.unit)
-                .filter(|u| *u != crate::runner::store::units::AS_DECLARED)
+                .filter(|u| *u != units::AS_DECLARED)
                 .unwrap_or("");
             let label = if unit.is_empty() || unit == "1" {
                 n.clone()
@@ -178,7 +286,7 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
                     response,
                     regimes_of,
                     &label,
-                    &ylab,
+                    ylab,
                 ),
             }
         })
@@ -194,19 +302,16 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
                 response,
                 regimes_of,
                 "e = sqrt(x² + y²) (mm)",
-                &ylab,
+                ylab,
             ),
         });
     }
-    let motions: Vec<Motion> = if rig {
-        cr.traces
-            .iter()
-            .map(|t| motion(t, &columns, &a.peaks))
-            .collect()
-    } else {
-        Vec::new()
-    };
-    // the pdf's caption names the marks it draws, the motions' title the motions shown
+    scatter
+}
+
+/// The pdf caption's words on the marks it draws, and the motions' title naming the
+/// motions shown.
+fn motion_words(a: &CaseAnalysis, motions: &[Motion], rig: bool) -> (String, String) {
     let shown: Vec<String> = motions.iter().map(|m| m.label.clone()).collect();
     let marks_caption = match (shown.len(), a.representatives.len()) {
         (0, 0) => String::new(),
@@ -214,7 +319,7 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
             "; the dashed lines mark the representative samples: {}",
             a.representatives
                 .iter()
-                .map(|r| format!("{} ({})", r.label, role_words(&r.role, &a.peaks, rig)))
+                .map(|r| format!("{} ({})", r.label, role_words(r.role, rig)))
                 .collect::<Vec<_>>()
                 .join(", ")
         ),
@@ -228,48 +333,55 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
         1 => format!("Motion of the sample {}", shown[0]),
         _ => format!("Motions of the samples {}", and_list(&shown)),
     };
-    let shoulders_text = shoulder_text(
-        &analysis::pdf::shoulders(&a.kde, id.analysis.prominence),
-        id.analysis.prominence,
-        rig,
-    );
-    let sens_groups: Vec<String> = a.sensitivity.iter().map(|v| v.variable.clone()).collect();
+    (marks_caption, motions_title)
+}
+
+/// The sensitivity part of a case: its table, figure, caption and words.
+struct SensitivitySection {
+    rows: Vec<SensRow>,
+    svg: String,
+    caption: String,
+    terms: Vec<(String, String)>,
+    notes: Vec<String>,
+}
+
+/// The sensitivity part of a case whose response is `response` (W̄ or y).
+fn sensitivity_section(
+    sens: &[analysis::VariableSensitivity],
+    response: &str,
+) -> SensitivitySection {
+    let groups: Vec<String> = sens.iter().map(|v| v.variable.clone()).collect();
+    let saltelli = sens.iter().any(|v| v.st.is_some());
     let mut series = vec![
         (
             "|Spearman|".to_string(),
-            a.sensitivity
-                .iter()
-                .map(|v| v.spearman.abs())
-                .collect::<Vec<_>>(),
+            sens.iter().map(|v| v.spearman.abs()).collect::<Vec<_>>(),
         ),
         (
             "|PRCC|".to_string(),
-            a.sensitivity.iter().map(|v| v.prcc.abs()).collect(),
+            sens.iter().map(|v| v.prcc.abs()).collect(),
         ),
         (
             "S1 (given data)".to_string(),
-            a.sensitivity.iter().map(|v| at_least_0(v.s1)).collect(),
+            sens.iter().map(|v| at_least_0(v.s1)).collect(),
         ),
     ];
-    if a.sensitivity.iter().any(|v| v.st.is_some()) {
+    if saltelli {
         series.push((
             "S1 (Saltelli)".to_string(),
-            a.sensitivity
-                .iter()
+            sens.iter()
                 .map(|v| at_least_0(v.s1_saltelli.unwrap_or(f64::NAN)))
                 .collect(),
         ));
         series.push((
             "ST (Jansen)".to_string(),
-            a.sensitivity
-                .iter()
+            sens.iter()
                 .map(|v| at_least_0(v.st.unwrap_or(f64::NAN)))
                 .collect(),
         ));
     }
-    let sensitivity_svg = figures::bars_figure(&sens_groups, &series, "index");
-    let sensitivity = a
-        .sensitivity
+    let svg = figures::bars_figure(&groups, &series, "index");
+    let rows = sens
         .iter()
         .map(|v| SensRow {
             variable: v.variable.clone(),
@@ -280,11 +392,8 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
             st: v.st.map(index).unwrap_or_else(|| "–".into()),
         })
         .collect();
-    let saltelli = a.sensitivity.iter().any(|v| v.st.is_some());
-    let response = if rig { "W̄" } else { "y" };
-    let sensitivity_notes = negative_indices(&a.sensitivity, response);
-    let sensitivity_terms = sensitivity_terms(response, saltelli);
-    let sensitivity_caption = if a.sensitivity.is_empty() {
+    let notes = negative_indices(sens, response);
+    let caption = if sens.is_empty() {
         "No sensitivity indices: the case has no sampled variable to rank".to_string()
     } else {
         format!(
@@ -294,50 +403,62 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
             } else {
                 ""
             },
-            if sensitivity_notes.is_empty() {
+            if notes.is_empty() {
                 ""
             } else {
                 "; a negative estimate of an index is drawn as 0 (see below)"
             }
         )
     };
-    let c = &a.convergence;
-    let band = |label: &str,
-                f: &dyn Fn(
-        &analysis::convergence::ConvergencePoint,
-    ) -> analysis::convergence::Banded| figures::Band {
+    SensitivitySection {
+        rows,
+        svg,
+        caption,
+        terms: sensitivity_terms(response, saltelli),
+        notes,
+    }
+}
+
+/// The convergence figure (each statistic with its bootstrap band) and table.
+fn convergence_section(
+    c: &[analysis::convergence::ConvergencePoint],
+    ylab: &str,
+) -> (String, Vec<Vec<String>>) {
+    use analysis::convergence::{Banded, ConvergencePoint};
+    let band = |label: &str, f: &dyn Fn(&ConvergencePoint) -> Banded| figures::Band {
         label: label.into(),
         n: c.iter().map(|p| p.n as f64).collect(),
         value: c.iter().map(|p| f(p).value).collect(),
         lo: c.iter().map(|p| f(p).lo).collect(),
         hi: c.iter().map(|p| f(p).hi).collect(),
     };
-    let convergence_svg = figures::convergence_figure(
+    let svg = figures::convergence_figure(
         &[
             band("5 % quantile", &|p| p.q05),
             band("mean", &|p| p.mean),
             band("median", &|p| p.q50),
             band("95 % quantile", &|p| p.q95),
         ],
-        &ylab,
+        ylab,
     );
-    let convergence = c
+    let banded = |b: Banded| format!("{} [{}, {}]", g(b.value), g(b.lo), g(b.hi));
+    let rows = c
         .iter()
         .map(|p| {
             vec![
                 p.n.to_string(),
-                format!("{} [{}, {}]", g(p.mean.value), g(p.mean.lo), g(p.mean.hi)),
-                format!("{} [{}, {}]", g(p.q05.value), g(p.q05.lo), g(p.q05.hi)),
-                format!("{} [{}, {}]", g(p.q95.value), g(p.q95.lo), g(p.q95.hi)),
-                format!(
-                    "{} [{}, {}]",
-                    g(p.extremes_ratio.value),
-                    g(p.extremes_ratio.lo),
-                    g(p.extremes_ratio.hi)
-                ),
+                banded(p.mean),
+                banded(p.q05),
+                banded(p.q95),
+                banded(p.extremes_ratio),
             ]
         })
         .collect();
+    (svg, rows)
+}
+
+/// The statistics table of a case (`unit`: the response's).
+fn stats_rows(a: &CaseAnalysis, s: &analysis::Samples, unit: &str) -> Vec<(String, String)> {
     let d = &a.dispersion;
     // a statistic that needs more successful samples than the case has: a dash and why
     let needs = |k: usize, value: String| {
@@ -350,7 +471,21 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
             value
         }
     };
-    let stats = vec![
+    let dip = {
+        let n = s.response.iter().filter(|v| v.is_finite()).count();
+        let m = crate::analysis::modes::null_size(n);
+        if m < n {
+            // the null simulated at m values and scaled (`DIP_NULL_MAX_N`)
+            format!(
+                "{} (p = {}, approximate: the null of {m}-value samples, scaled by √({m}/{n}))",
+                g(a.dip),
+                g(a.dip_p_value)
+            )
+        } else {
+            format!("{} (p = {})", g(a.dip), g(a.dip_p_value))
+        }
+    };
+    vec![
         ("samples used".into(), d.n.to_string()),
         (
             "min / median / max".into(),
@@ -376,152 +511,62 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
             "bimodality coefficient (> 0.555: bimodal)".into(),
             needs(4, g(a.bimodality_coefficient)),
         ),
-        (
-            "Hartigan's dip (p-value)".into(),
-            needs(3, {
-                let n = s.response.iter().filter(|v| v.is_finite()).count();
-                let m = crate::analysis::modes::null_size(n);
-                if m < n {
-                    // the null simulated at m values and scaled (`DIP_NULL_MAX_N`)
-                    format!(
-                        "{} (p = {}, approximate: the null of {m}-value samples, scaled by √({m}/{n}))",
-                        g(a.dip),
-                        g(a.dip_p_value)
-                    )
-                } else {
-                    format!("{} (p = {})", g(a.dip), g(a.dip_p_value))
-                }
-            }),
-        ),
+        ("Hartigan's dip (p-value)".into(), needs(3, dip)),
         (
             "KDE bandwidth".into(),
             format!("{} {unit} ({})", g(a.kde.bandwidth), a.kde.method),
         ),
-    ];
-    let regimes = analysis::REGIMES
-        .iter()
-        .filter_map(|r| {
-            a.regimes
-                .get(*r)
-                .map(|f| (r.replace('_', "-"), format!("{:.1} %", 100.0 * f)))
-        })
-        .collect();
-    let reasons: Vec<(String, bool)> = a.reasons.iter().map(|r| (r.text.clone(), r.pass)).collect();
-    let word = analysis::verdict::verdict_words(&a.verdict);
-    let conclusive =
-        a.verdict == analysis::verdict::SUITABLE || a.verdict == analysis::verdict::UNSUITABLE;
-    let summary_line = if !conclusive {
+    ]
+}
+
+/// Each reason in words with whether it passed, and the verdict's summary line: a
+/// withheld verdict with its first reason, a definite one with the rules that fail (or,
+/// suitable, every rule).
+pub(super) fn verdict_lines(
+    verdict: Verdict,
+    reasons: &[analysis::verdict::RuleOutcome],
+) -> (Vec<(String, bool)>, String) {
+    let listed: Vec<(String, bool)> = reasons.iter().map(|r| (r.text.clone(), r.pass)).collect();
+    let line = if !verdict.is_conclusive() {
         format!(
-            "{word}: {}",
-            a.reasons.first().map(|r| r.text.as_str()).unwrap_or("")
+            "{}: {}",
+            verdict.words(),
+            reasons.first().map(|r| r.text.as_str()).unwrap_or("")
         )
     } else {
-        let failing: Vec<&str> = a
-            .reasons
+        let failing: Vec<&str> = reasons
             .iter()
             .filter(|r| !r.pass)
             .map(|r| r.text.as_str())
             .collect();
         if failing.is_empty() {
             format!(
-                "{}: one regime, one peak — {}",
-                a.verdict,
-                reasons
+                "{verdict}: one regime, one peak — {}",
+                listed
                     .iter()
                     .map(|r| r.0.as_str())
                     .collect::<Vec<_>>()
                     .join("; ")
             )
         } else {
-            format!("{}: {}", a.verdict, failing.join("; "))
+            format!("{verdict}: {}", failing.join("; "))
         }
     };
-    // no successful sample: one sentence instead of statistics, figures and tables drawn
-    // from no data
-    let no_statistics = if d.n == 0 {
-        format!(
-            "No sample of this case simulated ({} of {} failed): there are no statistics; the errors are in",
-            cs.failed, cs.done
-        )
-    } else {
-        String::new()
-    };
-    let empty = d.n == 0;
-    let keep = |x: String| if empty { String::new() } else { x };
-    let whirl_text = cr
-        .whirl
-        .filter(|w| w.holds && rig)
-        .map(|w| whirl_words(&w))
-        .unwrap_or_default();
-    let (stats, scatter, sensitivity, convergence) = if empty {
-        (Vec::new(), Vec::new(), Vec::new(), Vec::new())
-    } else {
-        (stats, scatter, sensitivity, convergence)
-    };
-    CaseView {
-        no_statistics,
-        name: rc.name.clone(),
-        description_html: markdown::to_html(&rc.description),
-        suitable: a.verdict == "suitable",
-        verdict_class: a.verdict.clone(),
-        verdict: word,
-        reasons,
-        summary_line,
-        samples: cs.done,
-        failed: cs.failed,
-        design: id.design.as_str().to_string(),
-        seed: id.seed,
-        stats,
-        regimes,
-        pdf_svg: keep(pdf_svg),
-        scatter,
-        motions,
-        marks_caption,
-        motions_title,
-        shoulders_text,
-        measured_text: keep(measured_text),
-        whirl_text: keep(whirl_text),
-        wear: wear.filter(|_| !empty),
-        sensitivity,
-        sensitivity_svg: keep(sensitivity_svg),
-        sensitivity_caption,
-        sensitivity_terms,
-        sensitivity_notes,
-        convergence_svg: keep(convergence_svg),
-        convergence,
-        samples_link: format!("{}/samples.csv", rc.name),
-        unit: unit.into(),
-        response: response.into(),
-        pdf_title: if rig {
-            "Distribution of the mean wear work rate W̄".into()
-        } else {
-            "Distribution of the response y".into()
-        },
-    }
+    (listed, line)
 }
 
-/// A representative's role in the report's words. The analysis calls a representative at
-/// a peak of the pdf "mode k (peak at x)"; the report calls it "peak k (at x mW)", with
+/// A representative's role in the report's words. summary.json calls a representative
+/// at a peak of the pdf "mode k (peak at x)"; the report calls it "peak k (at x mW)", with
 /// the peak's position in the response's unit, so that "mode" is only ever the rig's
-/// vibration mode (the modal table). Other roles as they are (y for W̄ in an analytic
-/// study).
-pub(super) fn role_words(role: &str, peaks: &[analysis::modes::Peak], rig: bool) -> String {
-    let k = role
-        .strip_prefix("mode ")
-        .and_then(|rest| rest.split_whitespace().next())
-        .and_then(|n| n.parse::<usize>().ok())
-        .filter(|k| *k >= 1);
-    if let Some(k) = k {
-        return match peaks.get(k - 1).map(|p| p.x).filter(|x| x.is_finite()) {
-            Some(x) if rig => format!("peak {k} (at {} mW)", g(x)),
-            Some(x) => format!("peak {k} (at y = {})", g(x)),
-            None => format!("peak {k}"),
-        };
-    }
-    if rig {
-        role.to_string()
-    } else {
-        role.replace("W̄", "y")
+/// vibration mode (the modal table). A quantile's role as summary.json words it (y for
+/// W̄ in an analytic study).
+pub(super) fn role_words(role: Role, rig: bool) -> String {
+    match role {
+        Role::Peak { k, x } if x.is_finite() && rig => format!("peak {k} (at {} mW)", g(x)),
+        Role::Peak { k, x } if x.is_finite() => format!("peak {k} (at y = {})", g(x)),
+        Role::Peak { k, .. } => format!("peak {k}"),
+        Role::Quantile(_) if rig => role.to_string(),
+        Role::Quantile(_) => role.to_string().replace("W̄", "y"),
     }
 }
 
@@ -645,11 +690,7 @@ fn shoulder_text(shoulders: &[analysis::pdf::Shoulder], threshold: f64, rig: boo
 }
 
 /// One representative's motion: its trace (simulated by the runner) as figures.
-pub(super) fn motion(
-    tr: &Trace,
-    columns: &[crate::runner::store::units::InputColumn],
-    peaks: &[analysis::modes::Peak],
-) -> Motion {
+pub(super) fn motion(tr: &Trace, columns: &[crate::runner::store::units::InputColumn]) -> Motion {
     let r = &tr.representative;
     // each input in its saved (display) unit
     let unit = |n: &str| {
@@ -675,7 +716,7 @@ pub(super) fn motion(
         .join(", ");
     let mut m = Motion {
         label: r.label.clone(),
-        role: role_words(&r.role, peaks, true),
+        role: role_words(r.role, true),
         index: r.index,
         wbar: g(r.wbar),
         regime: r.regime.replace('_', "-"),
@@ -692,14 +733,14 @@ pub(super) fn motion(
         }
     };
     // mm at the edge (the trace is SI)
-    let ux: Vec<f64> = h.ux.iter().map(|x| x * 1e3).collect();
-    let uy: Vec<f64> = h.uy.iter().map(|y| y * 1e3).collect();
+    let ux: Vec<f64> = h.ux.iter().map(|x| MM.display(*x)).collect();
+    let uy: Vec<f64> = h.uy.iter().map(|y| MM.display(*y)).collect();
     m.orbit_svg = figures::orbit_figure(
         &ux,
         &uy,
-        h.support_x * 1e3,
-        h.support_y * 1e3,
-        h.clearance * 1e3,
+        MM.display(h.support_x),
+        MM.display(h.support_y),
+        MM.display(h.clearance),
         &format!("{}: tube orbit in the clearance", r.label),
     );
     m.force_svg = figures::series_figure(

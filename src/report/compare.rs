@@ -6,126 +6,19 @@
 use super::figures::{OverlayCurve, overlay_figure};
 use super::format::g;
 use super::{ReportError, render_template};
-use crate::analysis::compare::CaseComparison;
-use crate::analysis::twosample::{Shift, TestResult};
-use crate::study::diff::{ChangeKind, KeyChange};
+use crate::analysis::compare::{CaseComparison, ChangeKind};
+use crate::analysis::twosample::Shift;
 use serde::Serialize;
 
 /// The embedded comparison page template.
 pub const COMPARE_TEMPLATE: &str = include_str!("../../templates/compare.html");
 
-/// Version of compare.json's layout.
-pub const COMPARE_FORMAT: u32 = 1;
-
-/// One of the two runs: where it is and what made it.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct RunInfo {
-    /// "A" (the reference, first argument) or "B".
-    pub label: String,
-    /// The run folder, as given.
-    pub dir: String,
-    /// The study's name.
-    pub study: String,
-    /// The program version that wrote it (None: no provenance.json).
-    pub version: Option<String>,
-    /// Its git commit (None: not recorded, a folder from before it was).
-    pub git_commit: Option<String>,
-    /// SHA-256 of the study file as given.
-    pub study_sha256: String,
-    /// SHA-256 of the study as run.
-    pub study_as_run_sha256: String,
-    /// When it ran (None: not recorded, e.g. a merged folder).
-    pub date_utc: Option<String>,
-    /// The `--set` overrides as typed.
-    pub overrides: Vec<String>,
-    /// Per case: "name: N samples, design, seed S".
-    pub cases: Vec<String>,
-}
-
-/// One row of the table of what changed.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Changed {
-    /// The case ("" for the whole study).
-    pub case: String,
-    /// What changed ("verdict", "the distribution of W̄", …).
-    pub what: String,
-    /// In run A.
-    pub a: String,
-    /// In run B.
-    pub b: String,
-    /// The evidence: the test and its p-value against its level, or why it is not tested.
-    pub evidence: String,
-    /// Whether it counts as moved (sets the exit code 1): a significant test, a verdict or
-    /// an expectation outcome that changed. Peaks and sensitivity ranking are reported
-    /// without counting.
-    pub counts: bool,
-}
-
-/// Everything `compare` found.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Comparison {
-    /// compare.json's layout ([`COMPARE_FORMAT`]).
-    pub format: u32,
-    /// Run A (the reference).
-    pub a: RunInfo,
-    /// Run B.
-    pub b: RunInfo,
-    /// The family-wise significance level (`--level`).
-    pub level: f64,
-    /// Tests in the family (every case's W̄ tests and regime tests).
-    pub tests: usize,
-    /// The level of each test: level / tests (Bonferroni).
-    pub test_level: f64,
-    /// The response's name and unit on the figure ("W̄ (mW)", or "y").
-    pub response: String,
-    /// The keys of the studies as run that differ (A → B).
-    pub study_diff: Vec<KeyChange>,
-    /// Every case present in both runs, in A's order.
-    pub cases: Vec<CaseComparison>,
-    /// Cases run only in A.
-    pub only_in_a: Vec<String>,
-    /// Cases run only in B.
-    pub only_in_b: Vec<String>,
-    /// What changed (significant tests, verdicts, expectations, peaks, rankings).
-    pub changes: Vec<Changed>,
-    /// True when something counts as moved (exit code 1).
-    pub moved: bool,
-}
-
-/// A number as the page writes it (the report's one formatting: never NaN or ∞).
-pub fn num(x: f64) -> String {
-    g(x)
-}
-
-/// A p-value in words ("0.034", "3.2e-9", "below 1e-300").
-pub fn p_text(p: f64) -> String {
-    if p <= 0.0 {
-        "below 1e-300".into()
-    } else {
-        g(p)
-    }
-}
+pub use crate::analysis::compare::{COMPARE_FORMAT, Changed, Comparison, RunInfo};
+pub use crate::analysis::words::{p_text, test_text};
 
 /// A share as a percentage ("97.5 %").
 fn pct(x: f64) -> String {
     format!("{} %", g(100.0 * x))
-}
-
-/// A test in words: "Kolmogorov–Smirnov D = 0.55, p = 3.1e-6 (exact)".
-pub fn test_text(t: &TestResult) -> String {
-    let stat = match t.test.as_str() {
-        "Kolmogorov–Smirnov" => "D",
-        "Wilcoxon signed-rank" => "W⁺",
-        "McNemar" => "min(b, c)",
-        _ => "z",
-    };
-    format!(
-        "{} {stat} = {}, p = {} ({})",
-        t.test,
-        g(t.statistic),
-        p_text(t.p_value),
-        t.method
-    )
 }
 
 fn signed(x: f64) -> String {
@@ -285,10 +178,6 @@ pub fn pairing_text(c: &CaseComparison) -> String {
     }
 }
 
-fn verdict_words(v: &str) -> String {
-    crate::analysis::verdict::verdict_words(v)
-}
-
 fn case_view(c: &CaseComparison, cmp: &Comparison) -> CaseView {
     let unit = if cmp.response.ends_with("(mW)") {
         "mW"
@@ -373,13 +262,9 @@ fn case_view(c: &CaseComparison, cmp: &Comparison) -> CaseView {
         paired_shifts: shift_rows(&c.paired_shifts),
         regimes,
         verdict: if c.verdict.0 == c.verdict.1 {
-            format!("{} in both runs", verdict_words(&c.verdict.0))
+            format!("{} in both runs", c.verdict.0.words())
         } else {
-            format!(
-                "{} in A, {} in B",
-                verdict_words(&c.verdict.0),
-                verdict_words(&c.verdict.1)
-            )
+            format!("{} in A, {} in B", c.verdict.0.words(), c.verdict.1.words())
         },
         peaks: format!(
             "{} peak{} in A (at {}{u}), {} in B (at {}{u})",
@@ -583,8 +468,8 @@ pub fn text_summary(c: &Comparison) -> String {
         }
         o += &format!(
             "  verdict: {} → {}\n",
-            verdict_words(&k.verdict.0),
-            verdict_words(&k.verdict.1)
+            k.verdict.0.words(),
+            k.verdict.1.words()
         );
     }
     if !c.only_in_a.is_empty() || !c.only_in_b.is_empty() {

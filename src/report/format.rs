@@ -1,21 +1,5 @@
 //! Numbers in words: the one formatting of a value in the report's tables and sentences
-//! (never NaN or inf: a value that is not finite is a dash).
+//! ([`crate::analysis::words::num`], which the analysis' own words use too; never NaN or
+//! inf: a value that is not finite is a dash).
 
-/// A value for a table cell or a sentence: up to four significant decimals, scientific
-/// notation outside 1e-3 to 1e5, a dash when it is not finite.
-pub(super) fn g(x: f64) -> String {
-    if !x.is_finite() {
-        return "–".into();
-    }
-    let a = x.abs();
-    if a != 0.0 && !(1e-3..1e5).contains(&a) {
-        format!("{x:.3e}")
-    } else if a >= 100.0 {
-        format!("{x:.1}")
-    } else {
-        format!("{x:.4}")
-            .trim_end_matches('0')
-            .trim_end_matches('.')
-            .to_string()
-    }
-}
+pub(super) use crate::analysis::words::num as g;

@@ -24,11 +24,13 @@
 use super::RunError;
 use super::plan::{PreparedCase, RunOptions, default_out, prepare, sample_values};
 use super::store::csv::{CaseFile, Row, parse_rows};
+pub use super::store::files::{DriftStage, DriftSummary};
 use super::store::{self, Summary, io, write_atomic};
+use crate::analysis::verdict::Verdict;
 use crate::study::LoadedStudy;
 use crate::study::ResolvedCase;
 use crate::study::drift::Drift;
-use serde::{Deserialize, Serialize};
+use crate::units::{MM, MM3, MW};
 use std::collections::BTreeMap;
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -130,7 +132,7 @@ pub fn states_at(
                 .iter()
                 .map(|r| SampleState {
                     index: r.index,
-                    k: crate::study::planning::wear_k(k, pc.id.analysis.seed, r.index),
+                    k: crate::analysis::planning::wear_k(k, pc.id.analysis.seed, r.index),
                     gap0_m: gi.map_or(base_gap, |g| sample_values(pc, r.index)[g]),
                     volume_m3: 0.0,
                     failed: 0,
@@ -148,7 +150,7 @@ pub fn states_at(
         for (st, r) in states.iter_mut().zip(&rows) {
             if r.error.is_empty() && r.response.is_finite() {
                 // V += k · W̄ · Δt: W̄ from mW to W
-                st.volume_m3 += st.k * (r.response * 1e-3).max(0.0) * dt_s;
+                st.volume_m3 += st.k * MW.to_si(r.response).max(0.0) * dt_s;
             } else {
                 st.failed += 1;
             }
@@ -169,12 +171,12 @@ fn drift_csv(drift: &Drift, states: &[SampleState]) -> String {
             "{},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{}\n",
             st.index,
             st.k,
-            st.volume_m3 * 1e9,
-            w.tube_m * 1e3,
-            w.support_m * 1e3,
-            st.gap0_m * 1e3,
-            w.gap_m * 1e3,
-            (st.gap0_m + w.gap_m) * 1e3,
+            MM3.display(st.volume_m3),
+            MM.display(w.tube_m),
+            MM.display(w.support_m),
+            MM.display(st.gap0_m),
+            MM.display(w.gap_m),
+            MM.display(st.gap0_m + w.gap_m),
             st.failed
         ));
     }
@@ -306,74 +308,9 @@ pub fn run_stages(
     Ok(done)
 }
 
-/// One stage of a case's drift, as summary.json gives it.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct DriftStage {
-    /// Stage number (0: the new-specimen gap).
-    pub stage: u32,
-    /// Test hours at the start of the stage (the gaps it runs with).
-    pub start_h: f64,
-    /// Test hours at its end.
-    pub end_h: f64,
-    /// Samples of the stage.
-    pub samples: u64,
-    /// Samples whose simulation failed in this stage.
-    pub failed: u64,
-    /// Diametral gap the stage runs with (mm): 5, 50, 95 % quantiles over the samples.
-    pub gap_q05_mm: f64,
-    /// Median gap (mm).
-    pub gap_q50_mm: f64,
-    /// 95 % quantile of the gap (mm).
-    pub gap_q95_mm: f64,
-    /// Widening of the gap since the new specimens (mm): 5, 50, 95 % quantiles.
-    pub growth_q05_mm: f64,
-    /// Median widening (mm).
-    pub growth_q50_mm: f64,
-    /// 95 % quantile of the widening (mm).
-    pub growth_q95_mm: f64,
-    /// W̄ of the successful samples (mW): 5, 50, 95 % quantiles (absent without any).
-    pub wbar_q05_mw: Option<f64>,
-    /// Median W̄ (mW).
-    pub wbar_q50_mw: Option<f64>,
-    /// 95 % quantile of W̄ (mW).
-    pub wbar_q95_mw: Option<f64>,
-    /// Fraction of the successful samples per regime (empty for the verification model).
-    pub regimes: BTreeMap<String, f64>,
-    /// Fraction of the samples successful here and at stage 0 whose regime differs from
-    /// their own at stage 0.
-    pub changed_regime: f64,
-    /// The stage's verdict (`suitable`, `unsuitable`, `inconclusive`, `no_verdict`).
-    pub verdict: String,
-}
-
-/// A case's wear drift, as summary.json gives it (`cases[].drift`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct DriftSummary {
-    /// Planned test duration (h).
-    pub duration_h: f64,
-    /// Number of stages.
-    pub stages: u32,
-    /// Duration of a stage (h).
-    pub stage_h: f64,
-    /// The wear coefficient, as given (Pa⁻¹).
-    pub k: String,
-    /// The scar model in words.
-    pub scar: String,
-    /// The stages, in order.
-    pub stage: Vec<DriftStage>,
-    /// The gap at the end of the test (after the last stage's wear), mm: 5, 50, 95 %.
-    pub end_gap_q05_mm: f64,
-    /// Median gap at the end of the test (mm).
-    pub end_gap_q50_mm: f64,
-    /// 95 % quantile of the gap at the end of the test (mm).
-    pub end_gap_q95_mm: f64,
-    /// Samples whose gap stopped widening at a failed stage (counted once each).
-    pub samples_with_failures: u64,
-}
-
 fn quantiles(v: &mut [f64]) -> (f64, f64, f64) {
     v.sort_by(f64::total_cmp);
-    let q = |p: f64| crate::analysis::pdf::quantile(v, p);
+    let q = |p: f64| crate::analysis::stats::quantile(v, p);
     (q(0.05), q(0.5), q(0.95))
 }
 
@@ -427,16 +364,14 @@ pub fn summarise(
             .cases
             .iter()
             .find(|c| c.name == case)
-            .and_then(|c| c.analysis.get("verdict"))
-            .and_then(|v| v.as_str())
-            .unwrap_or(crate::analysis::verdict::NO_VERDICT)
-            .to_string();
+            .and_then(|c| c.verdict())
+            .unwrap_or(Verdict::NoVerdict);
         let mut gap: Vec<f64> = Vec::with_capacity(state.len());
         let mut growth: Vec<f64> = Vec::with_capacity(state.len());
         for st in &state {
             let w = drift.scar.widening(st.volume_m3, st.gap0_m);
-            gap.push((st.gap0_m + w.gap_m) * 1e3);
-            growth.push(w.gap_m * 1e3);
+            gap.push(MM.display(st.gap0_m + w.gap_m));
+            growth.push(MM.display(w.gap_m));
         }
         let ok: Vec<&Row> = rs.iter().filter(|r| r.error.is_empty()).collect();
         let mut w: Vec<f64> = ok.iter().map(|r| r.response).collect();
@@ -446,14 +381,11 @@ pub fn summarise(
             let (a, b, c) = quantiles(&mut w);
             (Some(a), Some(b), Some(c))
         };
-        let mut regimes = BTreeMap::new();
+        let mut regimes = crate::analysis::RegimeShares::new();
         if ok.iter().any(|r| r.regime.is_some()) {
-            for name in crate::analysis::REGIMES {
-                let n = ok
-                    .iter()
-                    .filter(|r| r.regime.is_some_and(|g| g.as_str() == name))
-                    .count();
-                regimes.insert(name.to_string(), n as f64 / ok.len() as f64);
+            for g in crate::dynamics::Regime::ALL {
+                let n = ok.iter().filter(|r| r.regime == Some(g)).count();
+                regimes.insert(g, n as f64 / ok.len() as f64);
             }
         }
         let (mut both, mut changed) = (0u64, 0u64);
@@ -493,7 +425,7 @@ pub fn summarise(
         });
         for (st, r) in state.iter_mut().zip(rs) {
             if r.error.is_empty() && r.response.is_finite() {
-                st.volume_m3 += st.k * (r.response * 1e-3).max(0.0) * dt_s;
+                st.volume_m3 += st.k * MW.to_si(r.response).max(0.0) * dt_s;
             } else {
                 st.failed += 1;
             }
@@ -501,7 +433,7 @@ pub fn summarise(
     }
     let mut endgap: Vec<f64> = state
         .iter()
-        .map(|st| (st.gap0_m + drift.scar.widening(st.volume_m3, st.gap0_m).gap_m) * 1e3)
+        .map(|st| MM.display(st.gap0_m + drift.scar.widening(st.volume_m3, st.gap0_m).gap_m))
         .collect();
     let (e05, e50, e95) = quantiles(&mut endgap);
     Ok(Some(DriftSummary {
@@ -543,10 +475,8 @@ pub fn add_to_summary(study: &LoadedStudy, out: &Path) -> Result<Vec<String>, Ru
         let Some(d) = summarise(study, out, &case, Some(n), &summary.overrides)? else {
             continue;
         };
-        let v = serde_json::to_value(&d)
-            .map_err(|e| RunError::Options(format!("drift summary: {e}")))?;
         if let Some(c) = summary.cases.iter_mut().find(|c| c.name == case) {
-            c.analysis.insert("drift".into(), v);
+            c.drift = Some(d);
             added.push(case);
         }
     }
@@ -554,44 +484,6 @@ pub fn add_to_summary(study: &LoadedStudy, out: &Path) -> Result<Vec<String>, Ru
         write_atomic(&path, &summary.json(&path)?)?;
     }
     Ok(added)
-}
-
-/// The sentence of a case's drift about its regime, or None when nothing changes: the
-/// first stage where at least [`LEAVE_FRACTION`] of the samples are in another regime
-/// than at the new-specimen gap ("leaves its single regime" when stage 0 was suitable).
-pub fn regime_sentence(d: &DriftSummary) -> Option<String> {
-    let first = d.stage.first()?;
-    let s = d
-        .stage
-        .iter()
-        .skip(1)
-        .find(|s| s.changed_regime >= LEAVE_FRACTION)?;
-    let pct = format!("{:.0} %", 100.0 * s.changed_regime);
-    Some(if first.verdict == crate::analysis::verdict::SUITABLE {
-        format!(
-            "The test leaves its single regime after about {:.0} h in {pct} of the samples (stage {}, gaps widened by {:.3} mm at the median).",
-            s.start_h, s.stage, s.growth_q50_mm
-        )
-    } else {
-        format!(
-            "After about {:.0} h, {pct} of the samples are in another regime than with the new specimens (stage {}, gaps widened by {:.3} mm at the median).",
-            s.start_h, s.stage, s.growth_q50_mm
-        )
-    })
-}
-
-/// The sentence about the verdict over the stages, or None when it never changes.
-pub fn verdict_sentence(d: &DriftSummary) -> Option<String> {
-    use crate::analysis::verdict::verdict_words;
-    let first = d.stage.first()?;
-    let s = d.stage.iter().find(|s| s.verdict != first.verdict)?;
-    Some(format!(
-        "The verdict changes from {} with the new specimens to {} after about {:.0} h (stage {}).",
-        verdict_words(&first.verdict),
-        verdict_words(&s.verdict),
-        s.start_h,
-        s.stage
-    ))
 }
 
 /// Merge the stage folders of shards (each `DIR/drift/<case>/stage-NN/`) into `out`, in
@@ -619,71 +511,4 @@ pub fn merge_stages(
         }
     }
     add_to_summary(study, out)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn stage(s: u32, changed: f64, verdict: &str) -> DriftStage {
-        DriftStage {
-            stage: s,
-            start_h: 50.0 * s as f64,
-            end_h: 50.0 * (s + 1) as f64,
-            samples: 10,
-            failed: 0,
-            gap_q05_mm: 0.9,
-            gap_q50_mm: 0.95,
-            gap_q95_mm: 1.0,
-            growth_q05_mm: 0.0,
-            growth_q50_mm: 0.01 * s as f64,
-            growth_q95_mm: 0.0,
-            wbar_q05_mw: Some(1.0),
-            wbar_q50_mw: Some(2.0),
-            wbar_q95_mw: Some(3.0),
-            regimes: BTreeMap::new(),
-            changed_regime: changed,
-            verdict: verdict.into(),
-        }
-    }
-
-    /// The sentences appear only when true, with the first stage past the threshold.
-    #[test]
-    fn sentences_only_when_true() {
-        let mut d = DriftSummary {
-            duration_h: 200.0,
-            stages: 4,
-            stage_h: 50.0,
-            k: String::new(),
-            scar: String::new(),
-            stage: vec![
-                stage(0, 0.0, "suitable"),
-                stage(1, 0.05, "suitable"),
-                stage(2, 0.3, "suitable"),
-                stage(3, 0.5, "unsuitable"),
-            ],
-            end_gap_q05_mm: 1.0,
-            end_gap_q50_mm: 1.0,
-            end_gap_q95_mm: 1.0,
-            samples_with_failures: 0,
-        };
-        let s = regime_sentence(&d).unwrap();
-        assert!(
-            s.starts_with(
-                "The test leaves its single regime after about 100 h in 30 % of the samples"
-            ),
-            "{s}"
-        );
-        let v = verdict_sentence(&d).unwrap();
-        assert!(
-            v.contains("from suitable") && v.contains("after about 150 h"),
-            "{v}"
-        );
-        for st in &mut d.stage {
-            st.changed_regime = 0.05;
-            st.verdict = "suitable".into();
-        }
-        assert_eq!(regime_sentence(&d), None);
-        assert_eq!(verdict_sentence(&d), None);
-    }
 }

@@ -591,7 +591,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunResult, RunError> {
     // the expectations of the study the shards ran (its copy in the merged folder)
     let expect = loaded.study.expect.clone();
     if ModelKind::of(&loaded.study.model).is_wear_rate() {
-        add_planning(&loaded.study, &analysed, &mut cases);
+        add_planning(&loaded.study, &mut analysed, &mut cases);
     }
     let sweeps = super::summary::sweeps(&loaded.study, &cases);
     let summary = Summary {

@@ -5,7 +5,7 @@
 
 use super::RunError;
 use super::store::{CaseIdentity, Provenance, SavedRun, Summary};
-use super::summary::{Analysed, analyse_case, scorecard_of};
+use super::summary::{Analysed, analyse_case, plan_case, scorecard_of};
 use crate::analysis::verdict::Representative;
 use crate::analysis::whirl::{self, Sense, WhirlCheck};
 use crate::dynamics::{self, Params, VecHistory};
@@ -322,8 +322,12 @@ pub fn from_saved(saved: SavedRun) -> Result<RunResult, RunError> {
         }
         let (_, analysed) = analyse_case(&sc.id, &sc.rows);
         drop(sc.rows);
-        let Some(analysed) = analysed else { continue };
+        let Some(mut analysed) = analysed else {
+            continue;
+        };
         if section {
+            // the report's planning figures (the summary read has its numbers)
+            plan_case(&study.study, &mut analysed);
             // the study as run has the overrides applied already
             let rc = study.case(&sc.id.case, &[])?;
             cases.push(case_result(rc, sc.id, analysed));

@@ -3,9 +3,12 @@
 //! (measured test, wear forecast) and the scorecard of the study's expectations.
 
 use super::store::csv::{Layout, NO_REGIME, Row};
+use super::store::files::{CaseStats, SavedRepresentative};
 use super::store::{CaseIdentity, CaseSummary, SweepAxis, SweepPoint, SweepSummary, WbarStats};
 use crate::analysis;
 use crate::analysis::expect::Expectation;
+use crate::analysis::planning::WearForecast;
+use crate::analysis::verdict::Decision;
 use crate::dynamics::Regime;
 use crate::sampling::Design;
 
@@ -31,6 +34,9 @@ pub struct Analysed {
     /// (`Some(None)`: no solution); None where it was not (rows read from a file, samples
     /// that do not rub): the whirl check computes those itself.
     pub whirl_predicted: Vec<Option<Option<f64>>>,
+    /// The case's test planning (measured result, wear forecast), once [`plan_case`] has
+    /// computed it (a case with samples of a study that asks for it).
+    pub planning: analysis::planning::CasePlanning,
 }
 
 /// The mean normal force over all time (N) and the orbit turns per cycle of the rows of
@@ -71,37 +77,56 @@ fn whirl_predicted(rows: &[Row], index: &[u64]) -> Vec<Option<Option<f64>>> {
         .collect()
 }
 
-/// The test-planning figures of each analysed case, added to its summary: the measured
-/// result against the predicted W̄ (`measured`) and the wear forecast (`wear_forecast`,
-/// without the per-sample volumes).
+/// The test planning of an analysed case ([`analysis::planning::plan`]: the measured
+/// result against the predicted W̄, the wear forecast with its figure's histogram and
+/// KDE), kept in `a.planning` for the report; nothing for a case without samples or an
+/// analytic model (whose response is not a W̄).
+pub fn plan_case(study: &crate::study::schema::Study, a: &mut Analysed) {
+    use analysis::planning::{MeasuredInput, WearInput, plan};
+    if !a.has_samples || !super::store::ModelKind::of(&study.model).is_wear_rate() {
+        return;
+    }
+    let measured = study
+        .cases
+        .iter()
+        .find(|c| c.name == a.name)
+        .and_then(|c| c.measured.as_ref())
+        .map(|m| MeasuredInput {
+            wbar_mw: m.wbar_mw,
+            uncertainty_mw: m.uncertainty_mw,
+            note: &m.note,
+        });
+    let wear = study.wear.as_ref().map(|w| WearInput {
+        k: &w.k,
+        duration_h: w.duration_h,
+    });
+    a.planning = plan(
+        measured,
+        wear,
+        &a.samples.response,
+        &a.samples.index,
+        a.settings.seed,
+    );
+}
+
+/// The test planning of each analysed case ([`plan_case`]), added to its summary: the
+/// measured result against the predicted W̄ (`measured`) and the wear forecast
+/// (`wear_forecast`, without the per-sample volumes).
 pub fn add_planning(
     study: &crate::study::schema::Study,
-    analysed: &[Analysed],
+    analysed: &mut [Analysed],
     cases: &mut [CaseSummary],
 ) {
-    use crate::study::planning;
-    for a in analysed.iter().filter(|a| a.has_samples) {
+    for a in analysed.iter_mut().filter(|a| a.has_samples) {
+        plan_case(study, a);
         let Some(cs) = cases.iter_mut().find(|c| c.name == a.name) else {
             continue;
         };
-        let Some(case) = study.cases.iter().find(|c| c.name == a.name) else {
-            continue;
-        };
-        if let Some(m) = &case.measured
-            && let Some(pos) = planning::measured_position(m, &a.samples.response)
-            && let Ok(v) = serde_json::to_value(pos)
-        {
-            cs.analysis.insert("measured".into(), v);
-        }
-        if let Some(w) = &study.wear {
-            // the forecast works in SI: W̄ from mW to W
-            let wbar_w: Vec<f64> = a.samples.response.iter().map(|x| x * 1e-3).collect();
-            let mut f = planning::wear_forecast(w, &wbar_w, &a.samples.index, a.settings.seed);
-            f.volumes_mm3.clear();
-            if let Ok(v) = serde_json::to_value(f) {
-                cs.analysis.insert("wear_forecast".into(), v);
-            }
-        }
+        cs.measured = a.planning.measured.clone();
+        cs.wear_forecast = a.planning.wear.as_ref().map(|w| WearForecast {
+            volumes_mm3: Vec::new(),
+            ..w.forecast.clone()
+        });
     }
 }
 
@@ -144,77 +169,28 @@ pub fn analyse_case(id: &CaseIdentity, rows: &[Row]) -> (CaseSummary, Option<Ana
     let wbar_mw = if w.is_empty() || !id.model.is_wear_rate() {
         None
     } else {
-        let mean = w.iter().sum::<f64>() / w.len() as f64;
+        let mean = analysis::stats::mean(&w);
         w.sort_by(f64::total_cmp);
-        let n = w.len();
-        let median = if n % 2 == 1 {
-            w[n / 2]
-        } else {
-            0.5 * (w[n / 2 - 1] + w[n / 2])
-        };
         Some(WbarStats {
             min: w[0],
-            median,
+            median: analysis::stats::quantile(&w, 0.5),
             mean,
-            max: w[n - 1],
+            max: w[w.len() - 1],
         })
     };
-    let regimes = analysis::REGIMES
-        .iter()
-        .map(|name| {
-            let k = ok
-                .iter()
-                .filter(|r| r.regime.is_some_and(|g| g.as_str() == *name))
-                .count();
-            (
-                name.to_string(),
-                if ok.is_empty() {
-                    0.0
-                } else {
-                    k as f64 / ok.len() as f64
-                },
-            )
+    let regimes = Regime::ALL
+        .into_iter()
+        .map(|g| {
+            let k = ok.iter().filter(|r| r.regime == Some(g)).count();
+            let f = if ok.is_empty() {
+                0.0
+            } else {
+                k as f64 / ok.len() as f64
+            };
+            (g, f)
         })
         .collect();
-    let mut analysis = serde_json::Map::new();
-    let mut analysed = None;
-    if id.shard.is_none() {
-        let (samples, saltelli) = analysis_input(id, rows);
-        let a = analysis::analyse(&id.analysis, &samples, saltelli.as_ref());
-        if !ok.is_empty()
-            && let Ok(serde_json::Value::Object(m)) = serde_json::to_value(&a)
-        {
-            // `regimes` is already a field of the summary
-            analysis = m.into_iter().filter(|(k, _)| k != "regimes").collect();
-            name_representatives(id, &mut analysis);
-        } else if ok.is_empty() {
-            // no statistics, but the verdict (no_verdict) and its reason
-            analysis.insert("verdict".into(), a.verdict.clone().into());
-            if let Ok(r) = serde_json::to_value(&a.reasons) {
-                analysis.insert("reasons".into(), r);
-            }
-        }
-        let whirl_outputs = if id.model.is_wear_rate() {
-            whirl_outputs(rows, &samples.index)
-        } else {
-            Vec::new()
-        };
-        let whirl_predicted = if whirl_outputs.is_empty() {
-            Vec::new()
-        } else {
-            whirl_predicted(rows, &samples.index)
-        };
-        analysed = Some(Analysed {
-            name: id.case.clone(),
-            settings: id.analysis.clone(),
-            samples,
-            analysis: a,
-            has_samples: !ok.is_empty(),
-            whirl_outputs,
-            whirl_predicted,
-        });
-    }
-    let summary = CaseSummary {
+    let mut summary = CaseSummary {
         name: id.case.clone(),
         design: id.design.as_str().to_string(),
         seed: id.seed,
@@ -223,9 +199,90 @@ pub fn analyse_case(id: &CaseIdentity, rows: &[Row]) -> (CaseSummary, Option<Ana
         failed: (rows.len() - ok.len()) as u64,
         wbar_mw,
         regimes,
-        analysis,
+        decision: None,
+        stats: None,
+        measured: None,
+        wear_forecast: None,
+        drift: None,
     };
-    (summary, analysed)
+    if id.shard.is_some() {
+        return (summary, None);
+    }
+    let (samples, saltelli) = analysis_input(id, rows);
+    let a = analysis::analyse(&id.analysis, &samples, saltelli.as_ref());
+    // no successful sample: no statistics, but the verdict (no verdict) and its reason
+    summary.decision = Some(Decision {
+        verdict: a.verdict,
+        reasons: a.reasons.clone(),
+    });
+    if !ok.is_empty() {
+        summary.stats = Some(case_stats(id, &a));
+    }
+    let whirl_outputs = if id.model.is_wear_rate() {
+        whirl_outputs(rows, &samples.index)
+    } else {
+        Vec::new()
+    };
+    let whirl_predicted = if whirl_outputs.is_empty() {
+        Vec::new()
+    } else {
+        whirl_predicted(rows, &samples.index)
+    };
+    let analysed = Analysed {
+        name: id.case.clone(),
+        settings: id.analysis.clone(),
+        samples,
+        analysis: a,
+        has_samples: !ok.is_empty(),
+        whirl_outputs,
+        whirl_predicted,
+        planning: Default::default(),
+    };
+    (summary, Some(analysed))
+}
+
+/// The statistics of a case as its summary keeps them: the analysis without its verdict,
+/// regimes and the figures' parts, each representative's inputs by column name
+/// (`{"f_hz": 15.9, "g_mm": 0.93}`) and its response named for what it is (`wbar_mw` for
+/// the rig, `y` for an analytic model).
+fn case_stats(id: &CaseIdentity, a: &analysis::CaseAnalysis) -> CaseStats {
+    let rig = id.model.is_wear_rate();
+    let column = |name: &str| {
+        id.variables
+            .iter()
+            .position(|v| v == name)
+            .and_then(|j| id.columns.get(1 + j))
+            .cloned()
+            .unwrap_or_else(|| name.to_string())
+    };
+    let representatives = a
+        .representatives
+        .iter()
+        .map(|r| SavedRepresentative {
+            index: r.index,
+            inputs: r.inputs.iter().map(|(n, v)| (column(n), *v)).collect(),
+            label: r.label.clone(),
+            regime: r.regime.clone(),
+            role: r.role,
+            wbar_mw: rig.then_some(r.wbar),
+            y: (!rig).then_some(r.wbar),
+        })
+        .collect();
+    CaseStats {
+        bimodality_coefficient: a.bimodality_coefficient,
+        convergence: a.convergence.clone(),
+        dip: a.dip,
+        dip_p_value: a.dip_p_value,
+        dispersion: a.dispersion.clone(),
+        extremes_ratio: a.extremes_ratio,
+        histogram: a.histogram.clone(),
+        kde: a.kde.clone(),
+        modes: a.modes,
+        peaks: a.peaks.clone(),
+        representatives,
+        sensitivity: a.sensitivity.clone(),
+        valley_ratio: a.valley_ratio,
+    }
 }
 
 /// What the analysis reads from a case's rows (index order): the successful samples, and
@@ -293,48 +350,6 @@ pub fn analysis_input(
     (s, runs)
 }
 
-/// The representatives of a case's summary as summary.json gives them: each one's inputs
-/// an object by column name (`{"f_hz": 15.9, "g_mm": 0.93}`), its response named for what
-/// it is (`wbar_mw` for the rig, `y` for an analytic model).
-fn name_representatives(
-    id: &CaseIdentity,
-    analysis: &mut serde_json::Map<String, serde_json::Value>,
-) {
-    use serde_json::Value;
-    let Some(Value::Array(reps)) = analysis.get_mut("representatives") else {
-        return;
-    };
-    let response = if id.model.is_wear_rate() {
-        "wbar_mw"
-    } else {
-        super::store::csv::Y_COLUMN
-    };
-    for r in reps.iter_mut() {
-        let Value::Object(m) = r else { continue };
-        if let Some(w) = m.remove("wbar") {
-            m.insert(response.into(), w);
-        }
-        if let Some(Value::Array(pairs)) = m.remove("inputs") {
-            let mut obj = serde_json::Map::new();
-            for p in pairs {
-                if let Value::Array(nv) = p
-                    && let [Value::String(name), value] = nv.as_slice()
-                {
-                    let column = id
-                        .variables
-                        .iter()
-                        .position(|v| v == name)
-                        .and_then(|j| id.columns.get(1 + j))
-                        .cloned()
-                        .unwrap_or_else(|| name.clone());
-                    obj.insert(column, value.clone());
-                }
-            }
-            m.insert("inputs".into(), Value::Object(obj));
-        }
-    }
-}
-
 /// The sweeps of a whole run's summary: per sweep of the study its axes (column names and
 /// display units, the grid's values converted) and per grid point the verdict and the
 /// statistics the report's sweep section shows, from the points' case summaries. Empty
@@ -373,21 +388,18 @@ pub fn sweeps(study: &crate::study::schema::Study, cases: &[CaseSummary]) -> Vec
                 .into_iter()
                 .map(|p| {
                     let cs = by_name.get(p.case.as_str()).copied();
-                    let get = |k: &str| cs.and_then(|c| c.analysis.get(k));
+                    let stats = cs.and_then(|c| c.stats.as_ref());
                     let at =
                         p.at.iter()
                             .zip(&columns)
-                            .map(|((_, v), c)| (c.column.clone(), serde_json::json!(c.display(*v))))
+                            .map(|((_, v), c)| (c.column.clone(), c.display(*v)))
                             .collect();
                     SweepPoint {
                         case: p.case.clone(),
                         at,
-                        verdict: get("verdict")
-                            .and_then(|v| v.as_str())
-                            .unwrap_or("not run")
-                            .to_string(),
-                        modes: get("modes").and_then(|v| v.as_u64()),
-                        extremes_ratio: get("extremes_ratio").and_then(|v| v.as_f64()),
+                        verdict: cs.and_then(CaseSummary::verdict),
+                        modes: stats.map(|s| s.modes as u64),
+                        extremes_ratio: stats.map(|s| s.extremes_ratio),
                         median_wbar_mw: cs.and_then(|c| c.wbar_mw.as_ref()).map(|w| w.median),
                         done: cs.map_or(0, |c| c.done),
                         failed: cs.map_or(0, |c| c.failed),

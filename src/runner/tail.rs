@@ -154,7 +154,7 @@ impl Job {
     /// The test planning, the scorecard and (when asked) the representatives' motions of
     /// the cases' summaries and analysed data (in case order), the cases side by side
     /// (each simulates its representatives in one lane batch).
-    pub fn compute(self, mut summaries: Vec<CaseSummary>, analysed: Vec<Analysed>) -> Done {
+    pub fn compute(self, mut summaries: Vec<CaseSummary>, mut analysed: Vec<Analysed>) -> Done {
         let Job {
             study,
             pool,
@@ -163,7 +163,7 @@ impl Job {
             traces,
         } = self;
         if ModelKind::of(&study.study.model).is_wear_rate() {
-            pool.install(|| add_planning(&study.study, &analysed, &mut summaries));
+            pool.install(|| add_planning(&study.study, &mut analysed, &mut summaries));
         }
         let expectations = if whole {
             pool.install(|| scorecard(&study.study.expect, &analysed))

@@ -13,33 +13,9 @@
 //! are equal).
 
 use super::LoadedStudy;
-use serde::Serialize;
 use serde_json::Value;
 
-/// How a key differs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum ChangeKind {
-    /// The key has a value in both studies, and they differ.
-    Changed,
-    /// The key has a value only in the new study.
-    Added,
-    /// The key has a value only in the old study.
-    Removed,
-}
-
-/// One key that differs.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct KeyChange {
-    /// The dotted path (`friction.mu`, `cases[1].set.drive.m1`).
-    pub path: String,
-    /// How it differs.
-    pub kind: ChangeKind,
-    /// The old value, as compact JSON (None when added).
-    pub old: Option<String>,
-    /// The new value, as compact JSON (None when removed).
-    pub new: Option<String>,
-}
+pub use crate::analysis::compare::{ChangeKind, KeyChange};
 
 /// The keys that differ from `old` to `new`, in path order (the schema's key order within
 /// a section, alphabetical; list entries by position).

@@ -137,10 +137,10 @@ fn every_statistic(bad: f64) -> Vec<String> {
         }
     }));
     let v = y.clone();
-    check(bounded("pdf::quantile", move || {
+    check(bounded("stats::quantile", move || {
         let mut s = v.clone();
         s.sort_by(f64::total_cmp);
-        let _ = pdf::quantile(&s, 0.5);
+        let _ = wearwork::analysis::stats::quantile(&s, 0.5);
     }));
     let v = y.clone();
     check(bounded("modes::kde_modes", move || {

@@ -390,3 +390,50 @@ fn an_old_format_folder_is_refused() {
     ok_silent(&["run", &small, "--samples", "4", "--out", &dir]);
     assert_eq!(read_json(d.join("c1/run.json"))["format"], 2);
 }
+
+/// summary.json reads back into its types and writes the same bytes again (issue 29):
+/// the paper study at its own sample count (measured tests, the wear forecast,
+/// representatives, sensitivity, the scorecard), the drift study (each case's `drift`),
+/// the units fixture (a two-axis sweep, every kind of column) and an analytic study (`y`
+/// for the response), each through `Summary`'s Deserialize and Serialize.
+#[test]
+fn summary_json_reads_back_into_its_types_byte_for_byte() {
+    let t = Scratch::new("summary-types-round-trip");
+    let (paper, drift) = (t.at("paper"), t.at("drift"));
+    ok_silent(&["run", "--threads", "2", "--out", &paper]);
+    let drift_study = crate::support::study("drift.yaml");
+    ok_silent(&["run", &drift_study, "--samples", "8", "--out", &drift]);
+    let v: Value = read_json(Path::new(&drift).join("summary.json"));
+    assert!(v["cases"][0]["drift"].is_object(), "{v}");
+    let p: Value = read_json(Path::new(&paper).join("summary.json"));
+    assert!(p["cases"][0]["wear_forecast"].is_object() && p["cases"][0]["measured"].is_object());
+    let folders = [paper, drift, run_units(&t), run_analytic(&t)];
+    for dir in &folders {
+        let path = Path::new(dir).join("summary.json");
+        let bytes = fs::read(&path).unwrap();
+        let summary: wearwork::runner::Summary =
+            serde_json::from_slice(&bytes).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let again = summary.json(&path).unwrap();
+        assert!(
+            again == bytes,
+            "{} does not write back byte for byte",
+            path.display()
+        );
+        // the typed readers see what the file says
+        let v: Value = serde_json::from_slice(&bytes).unwrap();
+        for (c, j) in summary.cases.iter().zip(v["cases"].as_array().unwrap()) {
+            assert_eq!(
+                c.verdict().map(|v| v.as_str()),
+                j["verdict"].as_str(),
+                "{}",
+                c.name
+            );
+            assert_eq!(
+                c.stats.as_ref().map(|s| s.modes as u64),
+                j["modes"].as_u64(),
+                "{}",
+                c.name
+            );
+        }
+    }
+}

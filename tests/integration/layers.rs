@@ -18,8 +18,9 @@ use std::path::Path;
 
 /// The layers, lowest first: a module may import only modules to its left. (`store` is
 /// listed for a top-level store module; this crate keeps it inside `runner`.)
-const LAYERS: [&str; 10] = [
-    "rng", "sampling", "rig", "dynamics", "analysis", "study", "runner", "store", "report", "app",
+const LAYERS: [&str; 11] = [
+    "units", "rng", "sampling", "rig", "dynamics", "analysis", "study", "runner", "store",
+    "report", "app",
 ];
 
 /// The layer of a top-level module name.

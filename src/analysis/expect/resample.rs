@@ -39,7 +39,7 @@
 //!   nothing about another run's extremes.
 
 use super::super::resample::Groups;
-use super::super::verdict::{representatives, resample_verdict};
+use super::super::verdict::{Verdict, representatives, resample_verdict};
 use super::super::{modes, resample_modes, sensitivity};
 use super::{
     CaseData, Expectation, Measure, band_distance, converged_bands, regime_median,
@@ -58,8 +58,8 @@ enum Plan<'a> {
     Not(String),
     /// A number from the resample, compared with the band.
     Number(&'a Expectation, Option<usize>),
-    /// The verdict word, compared with `equals`.
-    Verdict(&'a str),
+    /// The verdict, compared with `equals`.
+    Verdict(Verdict),
 }
 
 /// One pass probability per row (`rows` all measured on case `c`), or why a row has none.
@@ -100,8 +100,9 @@ pub(super) fn probabilities(
             }
             match &e.measure {
                 Measure::ExtremesRatio => Plan::Not(EXTREMES_WHY.into()),
-                Measure::Verdict => match &e.band.equals {
-                    Some(w) => Plan::Verdict(w),
+                Measure::Verdict => match e.band.equals.as_deref().map(Verdict::parse) {
+                    Some(Some(w)) => Plan::Verdict(w),
+                    Some(None) => Plan::Not("`equals` is not a verdict".into()),
                     None => Plan::Not("no verdict to compare with".into()),
                 },
                 Measure::Spearman(v) | Measure::AbsSpearman(v) | Measure::Influence(v) => {

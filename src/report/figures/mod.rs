@@ -72,7 +72,7 @@ pub use drift::drift_figure;
 pub use map::{map_figure, map_figure_marked, verdict_map_figure};
 pub use orbit::orbit_figure;
 pub use overlay::{OverlayCurve, overlay_figure};
-pub use pdf::{pdf_figure, pdf_figure_with};
+pub use pdf::{PdfData, pdf_figure, pdf_figure_with};
 pub use scatter::scatter_figure;
 pub use series::series_figure;
 pub use style::{regime_colour, regime_label};

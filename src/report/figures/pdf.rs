@@ -12,7 +12,7 @@ use super::style::{
     FIG_H, FIG_W, INK, KI, MARK_PX, OI_SKY, OI_VERMILLION, PAPER, bold, fill, stroke, text_style,
     text_w,
 };
-use super::svg::{clean_label, dedup_pixels, no_data, render, runs};
+use super::svg::{Area, DynResult, clean_label, dedup_pixels, no_data, render, runs};
 
 /// The unit at the end of an axis label, "W̄ [mm³/s]" or "W̄ (mW)", with
 /// its bracket pair. A "(…)" only counts when a space (or nothing) precedes
@@ -60,6 +60,23 @@ fn density_label(x_label: &str) -> String {
     }
 }
 
+/// What a pdf figure draws: a histogram (`edges` has one more entry than `density`: bar
+/// `i` spans `edges[i]..edges[i+1]`), a KDE curve (`grid` and `kde` paired) and the
+/// samples' rug.
+#[derive(Debug, Clone, Copy)]
+pub struct PdfData<'a> {
+    /// Histogram bin edges.
+    pub edges: &'a [f64],
+    /// Histogram density per bin.
+    pub density: &'a [f64],
+    /// KDE grid.
+    pub grid: &'a [f64],
+    /// KDE density at each grid point.
+    pub kde: &'a [f64],
+    /// The samples (one rug tick each).
+    pub samples: &'a [f64],
+}
+
 /// Probability density of W̄ (paper Figs. 6–7): histogram bars (density),
 /// KDE curve, rug of the samples, and labelled vertical marks (cases A/B/C).
 ///
@@ -76,120 +93,146 @@ pub fn pdf_figure(
     marks: &[Mark],
     x_label: &str,
 ) -> String {
-    pdf_figure_with(
+    let data = PdfData {
         edges,
         density,
-        kde_x,
-        kde_y,
+        grid: kde_x,
+        kde: kde_y,
         samples,
-        marks,
-        "marked values",
-        x_label,
-    )
+    };
+    pdf_figure_with(&data, marks, "marked values", x_label)
+}
+
+/// The drawable parts of a pdf figure: finite bars, KDE runs, rug values and marks
+/// (labels cleaned, ascending x).
+struct Prepared {
+    bars: Vec<(f64, f64, f64)>,
+    kde: Vec<Vec<(f64, f64)>>,
+    rug: Vec<f64>,
+    marks: Vec<Mark>,
+}
+
+impl Prepared {
+    fn of(d: &PdfData, marks: &[Mark]) -> Prepared {
+        let nb = d.edges.len().saturating_sub(1).min(d.density.len());
+        let bars = (0..nb)
+            .filter_map(|i| {
+                let (a, b, v) = (d.edges[i], d.edges[i + 1], d.density[i]);
+                (ok(a) && ok(b) && ok(v) && a != b).then(|| (a.min(b), a.max(b), v.max(0.0)))
+            })
+            .collect();
+        let kde = runs(
+            d.grid
+                .iter()
+                .zip(d.kde)
+                .map(|(&x, &y)| (ok(x) && ok(y)).then_some((x, y))),
+        );
+        let mut marks: Vec<Mark> = marks
+            .iter()
+            .filter(|m| ok(m.x))
+            .map(|m| Mark {
+                label: clean_label(m.label.trim()),
+                x: m.x,
+            })
+            .collect();
+        marks.sort_by(|a, b| a.x.total_cmp(&b.x));
+        Prepared {
+            bars,
+            kde,
+            rug: d.samples.iter().copied().filter(|v| ok(*v)).collect(),
+            marks,
+        }
+    }
+
+    /// The axes: x over everything drawn (padded 3 %), y from 0 to the highest bar or
+    /// curve with headroom for the marks' labels.
+    fn axes(&self, x_label: &str) -> (Axis, Axis) {
+        let xr = [
+            data_range(self.bars.iter().flat_map(|b| [b.0, b.1])),
+            data_range(self.kde.iter().flatten().map(|p| p.0)),
+            data_range(self.rug.iter().copied()),
+            data_range(self.marks.iter().map(|m| m.x)),
+        ]
+        .into_iter()
+        .fold(None, merge)
+        .unwrap_or((0.0, 1.0));
+        let (x0, x1) = pad_range(xr, 0.03);
+        let ymax = data_range(
+            self.bars
+                .iter()
+                .map(|b| b.2)
+                .chain(self.kde.iter().flatten().map(|p| p.1)),
+        )
+        .map(|r| r.1)
+        .filter(|m| *m > 0.0)
+        .unwrap_or(1.0);
+        let headroom = if self.marks.is_empty() { 1.08 } else { 1.2 };
+        (
+            Axis::linear(x0, x1, 7, x_label),
+            Axis::linear(0.0, ymax * headroom, 5, &density_label(x_label)),
+        )
+    }
+
+    /// The legend: one entry per part drawn.
+    fn entries(&self, marks_legend: &str) -> Vec<Entry> {
+        let mut entries = Vec::new();
+        if !self.bars.is_empty() {
+            entries.push(Entry::new(Sym::Swatch(OI_SKY, 0.6), "histogram (density)"));
+        }
+        if !self.kde.is_empty() {
+            entries.push(Entry::new(
+                Sym::Line(OI_VERMILLION),
+                "smoothed density (KDE)",
+            ));
+        }
+        if !self.rug.is_empty() {
+            entries.push(Entry::new(Sym::Rug, "samples (one tick each)"));
+        }
+        if !self.marks.is_empty() {
+            entries.push(Entry::new(Sym::Dash, marks_legend));
+        }
+        entries
+    }
 }
 
 /// [`pdf_figure`] with the legend's words for the marks (`representative samples`, …).
-#[allow(clippy::too_many_arguments)]
 pub fn pdf_figure_with(
-    edges: &[f64],
-    density: &[f64],
-    kde_x: &[f64],
-    kde_y: &[f64],
-    samples: &[f64],
+    data: &PdfData,
     marks: &[Mark],
     marks_legend: &str,
     x_label: &str,
 ) -> String {
     let aria = format!("Probability density of {}", x_label.trim());
-    let nb = edges.len().saturating_sub(1).min(density.len());
-    let bars: Vec<(f64, f64, f64)> = (0..nb)
-        .filter_map(|i| {
-            let (a, b, d) = (edges[i], edges[i + 1], density[i]);
-            (ok(a) && ok(b) && ok(d) && a != b).then(|| (a.min(b), a.max(b), d.max(0.0)))
-        })
-        .collect();
-    let kde: Vec<Vec<(f64, f64)>> = runs(
-        kde_x
-            .iter()
-            .zip(kde_y)
-            .map(|(&x, &y)| (ok(x) && ok(y)).then_some((x, y))),
-    );
-    let rug: Vec<f64> = samples.iter().copied().filter(|v| ok(*v)).collect();
-    let mut marks: Vec<Mark> = marks
-        .iter()
-        .filter(|m| ok(m.x))
-        .map(|m| Mark {
-            label: clean_label(m.label.trim()),
-            x: m.x,
-        })
-        .collect();
-    marks.sort_by(|a, b| a.x.total_cmp(&b.x));
-    if bars.is_empty() && kde.is_empty() && rug.is_empty() {
+    let p = Prepared::of(data, marks);
+    if p.bars.is_empty() && p.kde.is_empty() && p.rug.is_empty() {
         return no_data(FIG_W, FIG_H, &aria);
     }
-
-    let xr = [
-        data_range(bars.iter().flat_map(|b| [b.0, b.1])),
-        data_range(kde.iter().flatten().map(|p| p.0)),
-        data_range(rug.iter().copied()),
-        data_range(marks.iter().map(|m| m.x)),
-    ]
-    .into_iter()
-    .fold(None, merge)
-    .unwrap_or((0.0, 1.0));
-    let (x0, x1) = pad_range(xr, 0.03);
-    let ymax = data_range(
-        bars.iter()
-            .map(|b| b.2)
-            .chain(kde.iter().flatten().map(|p| p.1)),
-    )
-    .map(|r| r.1)
-    .filter(|m| *m > 0.0)
-    .unwrap_or(1.0);
-    let headroom = if marks.is_empty() { 1.08 } else { 1.2 };
-    let x = Axis::linear(x0, x1, 7, x_label);
-    let y = Axis::linear(0.0, ymax * headroom, 5, &density_label(x_label));
-
-    let mut entries = Vec::new();
-    if !bars.is_empty() {
-        entries.push(Entry::new(Sym::Swatch(OI_SKY, 0.6), "histogram (density)"));
-    }
-    if !kde.is_empty() {
-        entries.push(Entry::new(
-            Sym::Line(OI_VERMILLION),
-            "smoothed density (KDE)",
-        ));
-    }
-    if !rug.is_empty() {
-        entries.push(Entry::new(Sym::Rug, "samples (one tick each)"));
-    }
-    if !marks.is_empty() {
-        entries.push(Entry::new(Sym::Dash, marks_legend));
-    }
-    let header = Header::new("", entries, FIG_W);
-
+    let (x, y) = p.axes(x_label);
+    let header = Header::new("", p.entries(marks_legend), FIG_W);
     render(FIG_W, FIG_H, &aria, |root| {
         header.draw(root, FIG_W)?;
         let (_, body) = root.split_vertically(header.height);
         let mut chart = build_chart(&body, &x, &y, Margins::for_axes(&x), y.y_area())?;
         chart.draw_series(
-            bars.iter()
+            p.bars
+                .iter()
                 .map(|&(a, b, d)| Rectangle::new([(a, 0.0), (b, d)], fill(OI_SKY, 0.6))),
         )?;
         chart.draw_series(
-            bars.iter()
+            p.bars
+                .iter()
                 .map(|&(a, b, d)| Rectangle::new([(a, 0.0), (b, d)], stroke(PAPER, 1.0, 1))),
         )?;
-        for run in &kde {
+        for run in &p.kde {
             let pts = dedup_pixels(&chart, run);
             chart.draw_series(LineSeries::new(pts, stroke(OI_VERMILLION, 1.0, 2)))?;
         }
         // rug: one tick per occupied pixel column
         let mut cols: BTreeMap<i32, f64> = BTreeMap::new();
-        for &v in &rug {
+        for &v in &p.rug {
             cols.entry(chart.backend_coord(&(v, 0.0)).0).or_insert(v);
         }
-        let (px0, py0, px1, py1) = plot_rect(&chart);
+        let (_, py0, _, py1) = plot_rect(&chart);
         let rug_h = ((py1 - py0) / 22).max(5 * KI);
         for (&cx, _) in cols.iter() {
             root.draw(&PathElement::new(
@@ -197,39 +240,54 @@ pub fn pdf_figure_with(
                 stroke(INK, 0.6, 1),
             ))?;
         }
-        // marks: dashed line + bold label, staggered when labels would touch
-        let mut level_right: Vec<i32> = vec![i32::MIN; 3];
-        for mk in &marks {
-            let cx = chart.backend_coord(&(mk.x, 0.0)).0;
-            dashed_vline(root, cx, py0, py1, INK)?;
-            if mk.label.is_empty() {
-                continue;
-            }
-            let tw = text_w(&mk.label, MARK_PX).ceil() as i32;
-            let gap = 4 * KI;
-            let right_side = cx + gap + tw <= px1;
-            let (left, right) = if right_side {
-                (cx + gap, cx + gap + tw)
-            } else {
-                (cx - gap - tw, cx - gap)
-            };
-            let level = level_right
-                .iter()
-                .position(|&r| r + gap < left)
-                .unwrap_or(0);
-            level_right[level] = right;
-            let ty = py0 + 3 * KI + level as i32 * (MARK_PX as i32 + 5) * KI;
-            let (h, tx) = if right_side {
-                (HPos::Left, left)
-            } else {
-                (HPos::Right, right)
-            };
-            let st = bold(text_style(MARK_PX, INK, h, VPos::Top));
-            root.draw(&Text::new(mk.label.clone(), (tx, ty), st))?;
-            let _ = px0;
-        }
-        Ok(())
+        let xs: Vec<i32> = p
+            .marks
+            .iter()
+            .map(|mk| chart.backend_coord(&(mk.x, 0.0)).0)
+            .collect();
+        draw_marks(root, &p.marks, &xs, plot_rect(&chart))
     })
+}
+
+/// The marks: a dashed line at each (`xs`: their pixel columns) and its bold label,
+/// staggered on up to three levels when labels would touch, on the side of the line
+/// where it fits in the plot (`rect`: its pixels, left, top, right, bottom).
+fn draw_marks(
+    root: &Area<'_>,
+    marks: &[Mark],
+    xs: &[i32],
+    rect: (i32, i32, i32, i32),
+) -> DynResult<()> {
+    let (_, py0, px1, py1) = rect;
+    let mut level_right: Vec<i32> = vec![i32::MIN; 3];
+    for (mk, &cx) in marks.iter().zip(xs) {
+        dashed_vline(root, cx, py0, py1, INK)?;
+        if mk.label.is_empty() {
+            continue;
+        }
+        let tw = text_w(&mk.label, MARK_PX).ceil() as i32;
+        let gap = 4 * KI;
+        let right_side = cx + gap + tw <= px1;
+        let (left, right) = if right_side {
+            (cx + gap, cx + gap + tw)
+        } else {
+            (cx - gap - tw, cx - gap)
+        };
+        let level = level_right
+            .iter()
+            .position(|&r| r + gap < left)
+            .unwrap_or(0);
+        level_right[level] = right;
+        let ty = py0 + 3 * KI + level as i32 * (MARK_PX as i32 + 5) * KI;
+        let (h, tx) = if right_side {
+            (HPos::Left, left)
+        } else {
+            (HPos::Right, right)
+        };
+        let st = bold(text_style(MARK_PX, INK, h, VPos::Top));
+        root.draw(&Text::new(mk.label.clone(), (tx, ty), st))?;
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -237,9 +295,9 @@ mod tests {
     use super::*;
     use crate::report::figures::testutil::{check, has_text, is_no_data, lcg, texts};
 
-    type PdfData = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<Mark>);
+    type Data = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<Mark>);
 
-    fn pdf_data() -> PdfData {
+    fn pdf_data() -> Data {
         let mut seed = 7;
         let samples: Vec<f64> = (0..400)
             .map(|_| (lcg(&mut seed) + lcg(&mut seed) + lcg(&mut seed)) * 1e-15)

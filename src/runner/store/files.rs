@@ -2,11 +2,24 @@
 //! pure function of the study, the overrides and the samples) and `provenance.json`
 //! (where and how the run was made: not deterministic).
 
-use super::Shard;
-use serde::{Deserialize, Serialize};
+mod case_file;
 
-/// Per-case result of a run (one entry of `summary.json`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+use super::Shard;
+use crate::analysis::RegimeShares;
+use crate::analysis::VariableSensitivity;
+use crate::analysis::convergence::ConvergencePoint;
+use crate::analysis::modes::Peak;
+use crate::analysis::pdf::{Histogram, Kde};
+use crate::analysis::planning::{MeasuredPosition, WearForecast};
+use crate::analysis::verdict::{Decision, Dispersion, Role, Verdict};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// Per-case result of a run (one entry of `summary.json`). The file writes every key of
+/// a case at one level, the counts first, then the analysis' keys in alphabetical order
+/// (as the files have always had them; [`case_file`] writes and reads that layout).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(try_from = "case_file::CaseFile")]
 pub struct CaseSummary {
     /// The case's name.
     pub name: String,
@@ -23,11 +36,154 @@ pub struct CaseSummary {
     /// W̄ statistics in mW (the rig; none for an analytic model).
     pub wbar_mw: Option<WbarStats>,
     /// Fraction of (successful) samples per motion regime.
-    pub regimes: std::collections::BTreeMap<String, f64>,
-    /// The statistics of the case ([`crate::analysis::CaseAnalysis`]: verdict, reasons,
-    /// modes, sensitivity, convergence, …), for a whole run (not a single shard).
-    #[serde(flatten)]
-    pub analysis: serde_json::Map<String, serde_json::Value>,
+    pub regimes: RegimeShares,
+    /// The verdict and the rules behind it, for a whole run (None for a shard).
+    pub decision: Option<Decision>,
+    /// The statistics of the case, for a whole run with at least one successful sample.
+    pub stats: Option<CaseStats>,
+    /// Where the measured test result falls (a case with `measured:`).
+    pub measured: Option<MeasuredPosition>,
+    /// The wear forecast (a study with `wear:`; without the per-sample volumes).
+    pub wear_forecast: Option<WearForecast>,
+    /// The wear drift over the planned test (a drift case whose stages are complete).
+    pub drift: Option<DriftSummary>,
+}
+
+impl CaseSummary {
+    /// The case's verdict (None for a shard).
+    pub fn verdict(&self) -> Option<Verdict> {
+        self.decision.as_ref().map(|d| d.verdict)
+    }
+}
+
+/// The statistics of a case as summary.json keeps them ([`crate::analysis::CaseAnalysis`]
+/// without its verdict, regimes and figures-only parts; the representatives' inputs by
+/// column).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CaseStats {
+    /// Sarle's bimodality coefficient.
+    pub bimodality_coefficient: f64,
+    /// Statistics of the first n samples with bootstrap bands.
+    pub convergence: Vec<ConvergencePoint>,
+    /// Hartigan's dip statistic.
+    pub dip: f64,
+    /// Its simulated p-value.
+    pub dip_p_value: f64,
+    /// Moments and quantiles of the response.
+    pub dispersion: Dispersion,
+    /// max / min of the response (∞, written null, when min ≤ 0).
+    pub extremes_ratio: f64,
+    /// Histogram of the response.
+    pub histogram: Histogram,
+    /// KDE of the response.
+    pub kde: Kde,
+    /// Number of modes of the KDE.
+    pub modes: usize,
+    /// The retained modes, ascending.
+    pub peaks: Vec<Peak>,
+    /// The samples whose motion the report shows.
+    pub representatives: Vec<SavedRepresentative>,
+    /// Sensitivity to each random variable (and to e when it varies).
+    pub sensitivity: Vec<VariableSensitivity>,
+    /// Deepest valley between consecutive modes / lower peak density (None with < 2).
+    pub valley_ratio: Option<f64>,
+}
+
+/// A representative sample as summary.json gives it: its inputs by column name
+/// (`{"f_hz": 15.9, "g_mm": 0.93}`), its response named for what it is (`wbar_mw` for the
+/// rig, `y` for an analytic model).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SavedRepresentative {
+    /// Its sample index.
+    pub index: u64,
+    /// Its inputs, by column name, in their display units.
+    #[serde(deserialize_with = "crate::analysis::nullable::map")]
+    pub inputs: BTreeMap<String, f64>,
+    /// A, B, C, …
+    pub label: String,
+    /// Its motion regime ("" for an analytic model).
+    pub regime: String,
+    /// Why this sample.
+    pub role: Role,
+    /// Its W̄ (mW; the rig).
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "crate::analysis::nullable::some"
+    )]
+    pub wbar_mw: Option<f64>,
+    /// Its response (an analytic model).
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "crate::analysis::nullable::some"
+    )]
+    pub y: Option<f64>,
+}
+
+/// One stage of a case's drift, as summary.json gives it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DriftStage {
+    /// Stage number (0: the new-specimen gap).
+    pub stage: u32,
+    /// Test hours at the start of the stage (the gaps it runs with).
+    pub start_h: f64,
+    /// Test hours at its end.
+    pub end_h: f64,
+    /// Samples of the stage.
+    pub samples: u64,
+    /// Samples whose simulation failed in this stage.
+    pub failed: u64,
+    /// Diametral gap the stage runs with (mm): 5, 50, 95 % quantiles over the samples.
+    pub gap_q05_mm: f64,
+    /// Median gap (mm).
+    pub gap_q50_mm: f64,
+    /// 95 % quantile of the gap (mm).
+    pub gap_q95_mm: f64,
+    /// Widening of the gap since the new specimens (mm): 5, 50, 95 % quantiles.
+    pub growth_q05_mm: f64,
+    /// Median widening (mm).
+    pub growth_q50_mm: f64,
+    /// 95 % quantile of the widening (mm).
+    pub growth_q95_mm: f64,
+    /// W̄ of the successful samples (mW): 5, 50, 95 % quantiles (absent without any).
+    pub wbar_q05_mw: Option<f64>,
+    /// Median W̄ (mW).
+    pub wbar_q50_mw: Option<f64>,
+    /// 95 % quantile of W̄ (mW).
+    pub wbar_q95_mw: Option<f64>,
+    /// Fraction of the successful samples per regime (empty for the verification model).
+    pub regimes: RegimeShares,
+    /// Fraction of the samples successful here and at stage 0 whose regime differs from
+    /// their own at stage 0.
+    pub changed_regime: f64,
+    /// The stage's verdict.
+    pub verdict: Verdict,
+}
+
+/// A case's wear drift, as summary.json gives it (`cases[].drift`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DriftSummary {
+    /// Planned test duration (h).
+    pub duration_h: f64,
+    /// Number of stages.
+    pub stages: u32,
+    /// Duration of a stage (h).
+    pub stage_h: f64,
+    /// The wear coefficient, as given (Pa⁻¹).
+    pub k: String,
+    /// The scar model in words.
+    pub scar: String,
+    /// The stages, in order.
+    pub stage: Vec<DriftStage>,
+    /// The gap at the end of the test (after the last stage's wear), mm: 5, 50, 95 %.
+    pub end_gap_q05_mm: f64,
+    /// Median gap at the end of the test (mm).
+    pub end_gap_q50_mm: f64,
+    /// 95 % quantile of the gap at the end of the test (mm).
+    pub end_gap_q95_mm: f64,
+    /// Samples whose gap stopped widening at a failed stage (counted once each).
+    pub samples_with_failures: u64,
 }
 
 /// Minimum, median, mean and maximum of W̄ (mW).
@@ -107,9 +263,10 @@ pub struct SweepPoint {
     /// The grid point's case (its folder, its entry of `cases`).
     pub case: String,
     /// The point's value of each axis, by the axis' name (its unit).
-    pub at: serde_json::Map<String, serde_json::Value>,
-    /// The case's verdict (`suitable`, `unsuitable`, `inconclusive`, `no_verdict`).
-    pub verdict: String,
+    pub at: BTreeMap<String, f64>,
+    /// The case's verdict (None: the point's case is not in the run, written `not run`).
+    #[serde(with = "case_file::not_run")]
+    pub verdict: Option<Verdict>,
     /// Peaks of its pdf.
     pub modes: Option<u64>,
     /// Its extremes ratio max/min of the response.
@@ -266,6 +423,116 @@ pub fn utc_string(secs: i64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A case of an analysis with the numbers JSON cannot hold (∞, NaN), and a case
+    /// without statistics, written and read back: the same bytes again, every null a NaN,
+    /// the keys in the file's alphabetical order after the counts.
+    #[test]
+    fn a_case_with_non_finite_statistics_reads_back_byte_for_byte() {
+        use crate::analysis::{AnalysisSettings, Samples, analyse};
+        let y: Vec<f64> = (0..40)
+            .map(|i| if i < 3 { 0.0 } else { 1.0 + i as f64 })
+            .collect();
+        let s = Samples {
+            index: (0..40).collect(),
+            names: vec!["c".into()],
+            // a constant input: its Spearman ρ and PRCC are NaN
+            inputs: vec![vec![2.0; 40]],
+            e: None,
+            response: y,
+            regimes: Some(vec!["rubbing".into(); 40]),
+            ..Default::default()
+        };
+        let st = AnalysisSettings {
+            bootstrap: 20,
+            dip_simulations: 20,
+            ..Default::default()
+        };
+        let a = analyse(&st, &s, None);
+        assert!(a.extremes_ratio.is_infinite() && a.sensitivity[0].spearman.is_nan());
+        let stats = CaseStats {
+            bimodality_coefficient: a.bimodality_coefficient,
+            convergence: a.convergence.clone(),
+            dip: a.dip,
+            dip_p_value: a.dip_p_value,
+            dispersion: a.dispersion.clone(),
+            extremes_ratio: a.extremes_ratio,
+            histogram: a.histogram.clone(),
+            kde: a.kde.clone(),
+            modes: a.modes,
+            peaks: a.peaks.clone(),
+            representatives: Vec::new(),
+            sensitivity: a.sensitivity.clone(),
+            valley_ratio: a.valley_ratio,
+        };
+        let case = |name: &str, stats: Option<CaseStats>| CaseSummary {
+            name: name.into(),
+            design: "mc".into(),
+            seed: 1,
+            samples: 40,
+            done: 40,
+            failed: 0,
+            wbar_mw: None,
+            regimes: a.regimes.clone(),
+            decision: Some(Decision {
+                verdict: a.verdict,
+                reasons: a.reasons.clone(),
+            }),
+            stats,
+            measured: None,
+            wear_forecast: None,
+            drift: None,
+        };
+        let cases = vec![case("with", Some(stats)), case("without", None)];
+        let text = serde_json::to_string_pretty(&cases).unwrap();
+        assert!(text.contains("\"extremes_ratio\": null"), "{text}");
+        let back: Vec<CaseSummary> = serde_json::from_str(&text).unwrap();
+        assert_eq!(serde_json::to_string_pretty(&back).unwrap(), text);
+        let st = back[0].stats.as_ref().unwrap();
+        assert!(st.extremes_ratio.is_nan() && st.sensitivity[0].spearman.is_nan());
+        assert!(back[1].stats.is_none());
+        assert_eq!(back[1].verdict(), Some(a.verdict));
+        // the keys after the counts are in alphabetical order, as the file always had
+        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let keys: Vec<&String> = v[0].as_object().unwrap().keys().collect();
+        let at = keys.iter().position(|k| *k == "regimes").unwrap();
+        let rest: Vec<&String> = keys[at + 1..].to_vec();
+        let mut sorted = rest.clone();
+        sorted.sort();
+        assert_eq!(rest, sorted);
+        // statistics without all their keys, or reasons without a verdict: refused
+        let mut broken = v.clone();
+        broken[0].as_object_mut().unwrap().remove("kde");
+        let e = serde_json::from_value::<Vec<CaseSummary>>(broken).unwrap_err();
+        assert!(e.to_string().contains("`modes` without `kde`"), "{e}");
+        let mut broken = v;
+        broken[1].as_object_mut().unwrap().remove("verdict");
+        let e = serde_json::from_value::<Vec<CaseSummary>>(broken).unwrap_err();
+        assert!(
+            e.to_string().contains("`reasons` without a `verdict`"),
+            "{e}"
+        );
+    }
+
+    /// A sweep point whose case did not run says `not run`, and reads back as no verdict.
+    #[test]
+    fn a_sweep_point_not_run_round_trips() {
+        let p = SweepPoint {
+            case: "s-0".into(),
+            at: [("f_hz".to_string(), 15.0)].into_iter().collect(),
+            verdict: None,
+            modes: None,
+            extremes_ratio: None,
+            median_wbar_mw: None,
+            done: 0,
+            failed: 0,
+        };
+        let text = serde_json::to_string(&p).unwrap();
+        assert!(text.contains("\"verdict\":\"not run\""), "{text}");
+        assert_eq!(serde_json::from_str::<SweepPoint>(&text).unwrap(), p);
+        let bad = text.replace("not run", "fine");
+        assert!(serde_json::from_str::<SweepPoint>(&bad).is_err());
+    }
 
     #[test]
     fn known_dates() {

@@ -7,88 +7,14 @@
 //!
 //! A column or key name carries its unit's suffix (`g_mm`, `f_hz`, `wbar_mw`); a
 //! dimensionless one has none (`mu`).
+//!
+//! The units themselves (symbol, suffix, factor from SI) are [`crate::units`], at the
+//! bottom of the layers so that every layer converts through them (re-exported here);
+//! this module says which output is in which.
 
 use crate::study::ResolvedCase;
 
-/// A display unit: its symbol, the suffix of a name in it, and the factor from SI.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Unit {
-    /// The symbol written in columns.json and the report, e.g. `mm`; `1` for a
-    /// dimensionless quantity.
-    pub symbol: &'static str,
-    /// The suffix of a column or key name in this unit, e.g. `mm` (`g_mm`); empty for a
-    /// dimensionless quantity.
-    pub suffix: &'static str,
-    /// Display value = factor × SI value.
-    pub factor: f64,
-}
-
-/// mW (W̄).
-pub const MW: Unit = Unit {
-    symbol: "mW",
-    suffix: "mw",
-    factor: 1e3,
-};
-/// mm (every length).
-pub const MM: Unit = Unit {
-    symbol: "mm",
-    suffix: "mm",
-    factor: 1e3,
-};
-/// Degrees (angles).
-pub const DEG: Unit = Unit {
-    symbol: "°",
-    suffix: "deg",
-    factor: 1.0,
-};
-/// Hz (frequencies).
-pub const HZ: Unit = Unit {
-    symbol: "Hz",
-    suffix: "hz",
-    factor: 1.0,
-};
-/// N (forces).
-pub const N: Unit = Unit {
-    symbol: "N",
-    suffix: "n",
-    factor: 1.0,
-};
-/// s (times).
-pub const S: Unit = Unit {
-    symbol: "s",
-    suffix: "s",
-    factor: 1.0,
-};
-/// m/s (speeds).
-pub const M_S: Unit = Unit {
-    symbol: "m/s",
-    suffix: "m_s",
-    factor: 1.0,
-};
-/// kg (masses).
-pub const KG: Unit = Unit {
-    symbol: "kg",
-    suffix: "kg",
-    factor: 1.0,
-};
-/// N/m (stiffnesses).
-pub const N_M: Unit = Unit {
-    symbol: "N/m",
-    suffix: "n_per_m",
-    factor: 1.0,
-};
-/// N·s/m (viscous damping coefficients).
-pub const N_S_M: Unit = Unit {
-    symbol: "N·s/m",
-    suffix: "n_s_per_m",
-    factor: 1.0,
-};
-/// Dimensionless.
-pub const ONE: Unit = Unit {
-    symbol: "1",
-    suffix: "",
-    factor: 1.0,
-};
+pub use crate::units::*;
 
 /// The unit written in columns.json for a study path the table below does not know: its
 /// value is as the study declares it (SI, the schema's unit), unconverted.
