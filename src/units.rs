@@ -60,6 +60,12 @@ pub const MS: Unit = Unit {
     suffix: "ms",
     factor: 1e3,
 };
+/// µs (the operating system's times).
+pub const US: Unit = Unit {
+    symbol: "µs",
+    suffix: "us",
+    factor: 1e6,
+};
 /// ns (timings per step).
 pub const NS: Unit = Unit {
     symbol: "ns",
@@ -135,6 +141,8 @@ mod tests {
             assert_eq!(MM3.display(x), x * 1e9);
             assert_eq!(MS.display(x), x * 1e3);
             assert_eq!(NS.display(x), x * 1e9);
+            assert_eq!(NS.to_si(x), x * 1e-9);
+            assert_eq!(US.to_si(x), x * 1e-6);
         }
     }
 }

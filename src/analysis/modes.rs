@@ -291,9 +291,61 @@ fn dip_sorted(sorted: &[f64]) -> f64 {
     if n < 2 || x[n] == x[1] {
         return dip / two_n;
     }
-    let fi = |i: usize| i as f64;
+    let (mn, mj) = hull_links(&x, n);
+    let mut gcm = vec![0usize; n + 2];
+    let mut lcm = vec![0usize; n + 2];
+    let (mut low, mut high) = (1usize, n);
+    // each cycle strictly shrinks [low, high], so at most n cycles
+    for _ in 0..=n {
+        if low >= high {
+            break;
+        }
+        // GCM change points from high down to low
+        gcm[1] = high;
+        let mut i = 1;
+        while gcm[i] > low {
+            gcm[i + 1] = mn[gcm[i]];
+            i += 1;
+        }
+        let l_gcm = i;
+        // LCM change points from low up to high
+        lcm[1] = low;
+        i = 1;
+        while lcm[i] < high {
+            lcm[i + 1] = mj[lcm[i]];
+            i += 1;
+        }
+        let l_lcm = i;
+        let (d, ig, ih) = largest_distance(&x, &gcm, l_gcm, &lcm, l_lcm);
+        if d < dip {
+            break;
+        }
+        dip = dip.max(majorant_dip(&x, &lcm, ih, l_lcm).max(minorant_dip(&x, &gcm, ig, l_gcm)));
+        if low == gcm[ig] && high == lcm[ih] {
+            break;
+        }
+        low = gcm[ig];
+        high = lcm[ih];
+    }
+    // The true value lies in [1/(2n), 1/4]; only data spanning more than ~300 decades
+    // (differences below the smallest normal f64 after scaling) can push the floating-point
+    // result outside, and are brought back into the range.
+    let d = dip / two_n;
+    if d.is_nan() {
+        0.25
+    } else {
+        d.clamp(1.0 / two_n, 0.25)
+    }
+}
 
-    // change points mn[] of the convex minorant, mj[] of the concave majorant
+fn fi(i: usize) -> f64 {
+    i as f64
+}
+
+/// The change points of the convex minorant (`mn[j]`: the previous vertex from j) and of
+/// the concave majorant (`mj[k]`: the next vertex from k) of the empirical distribution of
+/// the 1-based `x[1..=n]` (AS 217).
+fn hull_links(x: &[f64], n: usize) -> (Vec<usize>, Vec<usize>) {
     let mut mn = vec![0usize; n + 1];
     let mut mj = vec![0usize; n + 1];
     mn[1] = 1;
@@ -324,123 +376,94 @@ fn dip_sorted(sorted: &[f64]) -> f64 {
             mj[k] = mjmjk;
         }
     }
+    (mn, mj)
+}
 
-    let mut gcm = vec![0usize; n + 2];
-    let mut lcm = vec![0usize; n + 2];
-    let (mut low, mut high) = (1usize, n);
-    // each cycle strictly shrinks [low, high], so at most n cycles
-    for _ in 0..=n {
-        if low >= high {
-            break;
-        }
-        // GCM change points from high down to low
-        gcm[1] = high;
-        let mut i = 1;
-        while gcm[i] > low {
-            gcm[i + 1] = mn[gcm[i]];
-            i += 1;
-        }
-        let l_gcm = i;
-        let mut ig = l_gcm;
-        let mut ix = l_gcm - 1;
-        // LCM change points from low up to high
-        lcm[1] = low;
-        i = 1;
-        while lcm[i] < high {
-            lcm[i + 1] = mj[lcm[i]];
-            i += 1;
-        }
-        let l_lcm = i;
-        let mut ih = l_lcm;
-        let mut iv = 2;
-
-        // largest distance between the GCM and the LCM from low to high
-        let mut d = 0.0f64;
-        if l_gcm != 2 || l_lcm != 2 {
-            for _ in 0..(l_gcm + l_lcm + 2) {
-                let (gcmix, lcmiv) = (gcm[ix], lcm[iv]);
-                if gcmix > lcmiv {
-                    // the next point is from the LCM: distance there
-                    let gcmi1 = gcm[ix + 1];
-                    let dx = (fi(lcmiv) - fi(gcmi1) + 1.0)
-                        - (x[lcmiv] - x[gcmi1]) * (fi(gcmix) - fi(gcmi1)) / (x[gcmix] - x[gcmi1]);
-                    iv += 1;
-                    if dx >= d {
-                        d = dx;
-                        ig = ix + 1;
-                        ih = iv - 1;
-                    }
-                } else {
-                    // the next point is from the GCM: distance there
-                    let lcmiv1 = lcm[iv - 1];
-                    let dx = (x[gcmix] - x[lcmiv1]) * (fi(lcmiv) - fi(lcmiv1))
-                        / (x[lcmiv] - x[lcmiv1])
-                        - (fi(gcmix) - fi(lcmiv1) - 1.0);
-                    ix -= 1;
-                    if dx >= d {
-                        d = dx;
-                        ig = ix + 1;
-                        ih = iv;
-                    }
-                }
-                ix = ix.max(1);
-                iv = iv.min(l_lcm);
-                if gcm[ix] == lcm[iv] {
-                    break;
-                }
+/// The largest distance between the GCM (`gcm[1..=l_gcm]`, from high down to low) and
+/// the LCM (`lcm[1..=l_lcm]`, from low up to high), and where it is (the GCM's and the
+/// LCM's indices ig, ih); 1 when both are a single segment.
+fn largest_distance(
+    x: &[f64],
+    gcm: &[usize],
+    l_gcm: usize,
+    lcm: &[usize],
+    l_lcm: usize,
+) -> (f64, usize, usize) {
+    let (mut ig, mut ih) = (l_gcm, l_lcm);
+    if l_gcm == 2 && l_lcm == 2 {
+        return (1.0, ig, ih);
+    }
+    let mut ix = l_gcm - 1;
+    let mut iv = 2;
+    let mut d = 0.0f64;
+    for _ in 0..(l_gcm + l_lcm + 2) {
+        let (gcmix, lcmiv) = (gcm[ix], lcm[iv]);
+        if gcmix > lcmiv {
+            // the next point is from the LCM: distance there
+            let gcmi1 = gcm[ix + 1];
+            let dx = (fi(lcmiv) - fi(gcmi1) + 1.0)
+                - (x[lcmiv] - x[gcmi1]) * (fi(gcmix) - fi(gcmi1)) / (x[gcmix] - x[gcmi1]);
+            iv += 1;
+            if dx >= d {
+                d = dx;
+                ig = ix + 1;
+                ih = iv - 1;
             }
         } else {
-            d = 1.0;
+            // the next point is from the GCM: distance there
+            let lcmiv1 = lcm[iv - 1];
+            let dx = (x[gcmix] - x[lcmiv1]) * (fi(lcmiv) - fi(lcmiv1)) / (x[lcmiv] - x[lcmiv1])
+                - (fi(gcmix) - fi(lcmiv1) - 1.0);
+            ix -= 1;
+            if dx >= d {
+                d = dx;
+                ig = ix + 1;
+                ih = iv;
+            }
         }
-        if d < dip {
+        ix = ix.max(1);
+        iv = iv.min(l_lcm);
+        if gcm[ix] == lcm[iv] {
             break;
         }
-
-        // dip of the convex minorant
-        let mut dip_l = 0.0f64;
-        for j in ig..l_gcm {
-            let mut temp = 1.0f64;
-            let (jb, je) = (gcm[j + 1], gcm[j]);
-            if je - jb > 1 && x[je] != x[jb] {
-                let c = (fi(je) - fi(jb)) / (x[je] - x[jb]);
-                for (jr, &xr) in x.iter().enumerate().take(je + 1).skip(jb) {
-                    let t = (fi(jr) - fi(jb) + 1.0) - (xr - x[jb]) * c;
-                    temp = temp.max(t);
-                }
-            }
-            dip_l = dip_l.max(temp);
-        }
-        // dip of the concave majorant
-        let mut dip_u = 0.0f64;
-        for k in ih..l_lcm {
-            let mut temp = 1.0f64;
-            let (kb, ke) = (lcm[k], lcm[k + 1]);
-            if ke - kb > 1 && x[ke] != x[kb] {
-                let c = (fi(ke) - fi(kb)) / (x[ke] - x[kb]);
-                for (kr, &xr) in x.iter().enumerate().take(ke + 1).skip(kb) {
-                    let t = (xr - x[kb]) * c - (fi(kr) - fi(kb) - 1.0);
-                    temp = temp.max(t);
-                }
-            }
-            dip_u = dip_u.max(temp);
-        }
-        dip = dip.max(dip_u.max(dip_l));
-
-        if low == gcm[ig] && high == lcm[ih] {
-            break;
-        }
-        low = gcm[ig];
-        high = lcm[ih];
     }
-    // The true value lies in [1/(2n), 1/4]; only data spanning more than ~300 decades
-    // (differences below the smallest normal f64 after scaling) can push the floating-point
-    // result outside, and are brought back into the range.
-    let d = dip / two_n;
-    if d.is_nan() {
-        0.25
-    } else {
-        d.clamp(1.0 / two_n, 0.25)
+    (d, ig, ih)
+}
+
+/// The dip of the convex minorant on its segments from ig.
+fn minorant_dip(x: &[f64], gcm: &[usize], ig: usize, l_gcm: usize) -> f64 {
+    let mut dip_l = 0.0f64;
+    for j in ig..l_gcm {
+        let mut temp = 1.0f64;
+        let (jb, je) = (gcm[j + 1], gcm[j]);
+        if je - jb > 1 && x[je] != x[jb] {
+            let c = (fi(je) - fi(jb)) / (x[je] - x[jb]);
+            for (jr, &xr) in x.iter().enumerate().take(je + 1).skip(jb) {
+                let t = (fi(jr) - fi(jb) + 1.0) - (xr - x[jb]) * c;
+                temp = temp.max(t);
+            }
+        }
+        dip_l = dip_l.max(temp);
     }
+    dip_l
+}
+
+/// The dip of the concave majorant on its segments from ih.
+fn majorant_dip(x: &[f64], lcm: &[usize], ih: usize, l_lcm: usize) -> f64 {
+    let mut dip_u = 0.0f64;
+    for k in ih..l_lcm {
+        let mut temp = 1.0f64;
+        let (kb, ke) = (lcm[k], lcm[k + 1]);
+        if ke - kb > 1 && x[ke] != x[kb] {
+            let c = (fi(ke) - fi(kb)) / (x[ke] - x[kb]);
+            for (kr, &xr) in x.iter().enumerate().take(ke + 1).skip(kb) {
+                let t = (xr - x[kb]) * c - (fi(kr) - fi(kb) - 1.0);
+                temp = temp.max(t);
+            }
+        }
+        dip_u = dip_u.max(temp);
+    }
+    dip_u
 }
 
 /// Monte Carlo p-value of the dip test against the uniform distribution (the least

@@ -18,6 +18,7 @@ use super::error::json_text;
 use crate::dynamics::{self, Params};
 use crate::runner::{self, RunOptions};
 use crate::study::LoadedStudy;
+use crate::units::{MS, MW, NS};
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::io::Write;
@@ -284,8 +285,8 @@ fn dip_times(repeat: usize) -> Vec<AnalysisTime> {
                     "dip test p-value, 400 points, 1000 simulations, {threads} thread{}",
                     if threads == 1 { "" } else { "s" }
                 ),
-                ms: wall * 1e3,
-                cpu_ms: cpu * 1e3,
+                ms: MS.display(wall),
+                cpu_ms: MS.display(cpu),
                 value: p,
             })
         })
@@ -362,7 +363,7 @@ fn best<T>(repeat: usize, mut f: impl FnMut() -> T) -> (f64, f64, T) {
         let r = f();
         let wall = t0.elapsed().as_secs_f64();
         let cpu = match (c0, thread_cpu_ns()) {
-            (Some(a), Some(b)) => (b.saturating_sub(a)) as f64 * 1e-9,
+            (Some(a), Some(b)) => NS.to_si((b.saturating_sub(a)) as f64),
             _ => f64::NAN,
         };
         if out.as_ref().is_none_or(|(w, _, _)| wall < *w) {
@@ -437,9 +438,9 @@ pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, AppError
                 what: what.clone(),
                 samples: 1,
                 steps: n,
-                ns_per_step: wall * 1e9 / n as f64,
-                cpu_ns_per_step: cpu * 1e9 / n as f64,
-                ms_per_sample: wall * 1e3,
+                ns_per_step: NS.display(wall) / n as f64,
+                cpu_ns_per_step: NS.display(cpu) / n as f64,
+                ms_per_sample: MS.display(wall),
                 wbar_w: r.map(|r| r.outputs.wbar_w).unwrap_or(f64::NAN),
             });
         }
@@ -461,9 +462,9 @@ pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, AppError
                 what,
                 samples,
                 steps: n,
-                ns_per_step: per * 1e9 / n as f64,
-                cpu_ns_per_step: cpu / k as f64 * 1e9 / n as f64,
-                ms_per_sample: per * 1e3,
+                ns_per_step: NS.display(per) / n as f64,
+                cpu_ns_per_step: NS.display(cpu / k as f64) / n as f64,
+                ms_per_sample: MS.display(per),
                 wbar_w: r
                     .first()
                     .and_then(|r| r.as_ref().ok())
@@ -606,7 +607,7 @@ pub fn text(b: &Bench) -> String {
             k.cpu_ns_per_step,
             k.ms_per_sample,
             k.steps,
-            k.wbar_w * 1e3
+            MW.display(k.wbar_w)
         );
     }
     let _ = writeln!(

@@ -9,6 +9,7 @@ use super::args::CheckArgs;
 use crate::dynamics::{self, NoHistory, Options, VecHistory};
 use crate::runner::store::ModelKind;
 use crate::study::{CaseSummary, LoadedStudy, ResolvedCase};
+use crate::units::{MM, MW};
 use std::fmt::Write as _;
 use std::io::Write;
 use std::process::ExitCode;
@@ -161,7 +162,7 @@ fn preview_of(rc: &ResolvedCase) -> (String, Option<String>) {
         "{head}: contact {:.1} % of the time, {}, W̄ {:.2} mW\n",
         100.0 * o.contact_fraction,
         o.regime.as_str(),
-        o.wbar_w * 1e3
+        MW.display(o.wbar_w)
     );
     if o.contact_fraction == 0.0 {
         // how far the tube goes in the averaging window, from the support's centre
@@ -177,14 +178,14 @@ fn preview_of(rc: &ResolvedCase) -> (String, Option<String>) {
         let _ = write!(
             line,
             "    the nominal sample never touches the support: the gap (radial clearance g/2 = {:.4} mm) is larger than its displacement",
-            0.5 * p.contact.gap * 1e3
+            MM.display(0.5 * p.contact.gap)
         );
         match reach {
             Some(d) => {
                 let _ = writeln!(
                     line,
                     " (at most {:.4} mm from the support's centre in the averaging window)",
-                    d * 1e3
+                    MM.display(d)
                 );
             }
             None => line.push('\n'),
@@ -351,8 +352,8 @@ pub fn dt_check(s: &LoadedStudy, samples: u64) -> Result<DtCheck, AppError> {
         for (a, b) in at_dt.iter().zip(&at_half) {
             match (a, b) {
                 (Ok(a), Ok(b)) => {
-                    w1.push(a.outputs.wbar_w * 1e3);
-                    w2.push(b.outputs.wbar_w * 1e3);
+                    w1.push(MW.display(a.outputs.wbar_w));
+                    w2.push(MW.display(b.outputs.wbar_w));
                     changes += usize::from(a.outputs.regime != b.outputs.regime);
                 }
                 (Err(e), _) | (_, Err(e)) => {

@@ -11,6 +11,7 @@ use super::error::{json_text, json_value};
 use crate::dynamics::{self, HistoryRow, NoHistory, Options, Params, Run, VecHistory};
 use crate::study::ResolvedCase;
 use crate::study::parse_sets;
+use crate::units::{G, MM, MS, MW};
 use serde_json::json;
 use std::fmt::Write as _;
 use std::io::Write;
@@ -118,7 +119,7 @@ pub fn sim_json(rc: &ResolvedCase, sim: &Simulated) -> Result<serde_json::Value,
     let o = &sim.run.outputs;
     let mut v = json_value("the outputs", o)?;
     if let Some(map) = v.as_object_mut() {
-        map.insert("wbar_mw".into(), json!(o.wbar_w * 1e3));
+        map.insert("wbar_mw".into(), json!(MW.display(o.wbar_w)));
         map.insert("case".into(), json!(rc.name));
         map.insert("inputs".into(), json_value("the inputs", &sim.params)?);
         map.insert(
@@ -155,14 +156,18 @@ pub fn text(rc: &ResolvedCase, sim: &Simulated) -> String {
         p.drive.f_hz,
         p.drive.beta_rad.to_degrees(),
         p.friction.mu_d,
-        p.contact.x0 * 1e3,
-        p.contact.y0 * 1e3,
-        p.contact.gap * 1e3,
-        p.drive.m1 * 1e3,
-        p.drive.m2 * 1e3,
-        p.drive.r * 1e3
+        MM.display(p.contact.x0),
+        MM.display(p.contact.y0),
+        MM.display(p.contact.gap),
+        G.display(p.drive.m1),
+        G.display(p.drive.m2),
+        MM.display(p.drive.r)
     );
-    let _ = writeln!(s, "  mean wear work rate W̄   {:.4} mW", o.wbar_w * 1e3);
+    let _ = writeln!(
+        s,
+        "  mean wear work rate W̄   {:.4} mW",
+        MW.display(o.wbar_w)
+    );
     let _ = writeln!(s, "  motion regime            {}", o.regime.as_str());
     let _ = writeln!(s, "  contact time fraction    {:.4}", o.contact_fraction);
     let _ = writeln!(
@@ -173,7 +178,7 @@ pub fn text(rc: &ResolvedCase, sim: &Simulated) -> String {
     let _ = writeln!(
         s,
         "  mean impact duration     {:.3} ms",
-        o.impact_duration_s * 1e3
+        MS.display(o.impact_duration_s)
     );
     let _ = writeln!(
         s,

@@ -399,10 +399,30 @@ pub fn text_summary(c: &Comparison) -> String {
             r.date_utc.as_deref().unwrap_or("date not recorded")
         );
     }
+    o += &diff_text(c);
+    o += &format!(
+        "level {} over {} tests (Bonferroni: each at {})\n",
+        g(c.level),
+        c.tests,
+        g(c.test_level)
+    );
+    for k in &c.cases {
+        o += &case_text(k, c.test_level, unit);
+    }
+    if !c.only_in_a.is_empty() || !c.only_in_b.is_empty() {
+        o += &format!("{}\n", only_text(c));
+    }
+    o += &changes_text(&c.changes);
+    o += &format!("{}\n", headline(c));
+    o
+}
+
+/// The keys of the studies as run that differ, one line each.
+fn diff_text(c: &Comparison) -> String {
     match c.study_diff.len() {
-        0 => o += "study as run: identical\n",
+        0 => "study as run: identical\n".into(),
         n => {
-            o += &format!(
+            let mut o = format!(
                 "study as run: {n} key{} differ{}\n",
                 if n == 1 { "" } else { "s" },
                 if n == 1 { "s" } else { "" }
@@ -415,90 +435,88 @@ pub fn text_summary(c: &Comparison) -> String {
                     d.new.as_deref().unwrap_or("(absent)")
                 );
             }
+            o
         }
     }
-    o += &format!(
-        "level {} over {} tests (Bonferroni: each at {})\n",
-        g(c.level),
-        c.tests,
-        g(c.test_level)
+}
+
+/// One case of the text summary: its samples and pairing, each test (significant at
+/// `test_level` or not), the shifts and the verdicts.
+fn case_text(k: &CaseComparison, test_level: f64, unit: &str) -> String {
+    let mut o = format!(
+        "case {}: {} and {} samples; {}\n",
+        k.case,
+        k.samples.0,
+        k.samples.1,
+        if k.pairing.paired {
+            format!("paired ({})", k.pairing.reason)
+        } else {
+            format!("not paired ({})", k.pairing.reason)
+        }
     );
-    for k in &c.cases {
+    for (what, t) in k.tests() {
         o += &format!(
-            "case {}: {} and {} samples; {}\n",
-            k.case,
-            k.samples.0,
-            k.samples.1,
-            if k.pairing.paired {
-                format!("paired ({})", k.pairing.reason)
+            "  {what}: {}{}\n",
+            test_text(t),
+            if t.p_value < test_level {
+                " — significant"
             } else {
-                format!("not paired ({})", k.pairing.reason)
+                ""
             }
         );
-        for (what, t) in k.tests() {
-            o += &format!(
-                "  {what}: {}{}\n",
-                test_text(t),
-                if t.p_value < c.test_level {
-                    " — significant"
-                } else {
-                    ""
-                }
-            );
-        }
-        let shifts = if k.paired_shifts.is_empty() {
-            &k.shifts
-        } else {
-            &k.paired_shifts
-        };
-        if !shifts.is_empty() {
-            o += &format!(
-                "  shifts B − A ({}): {}\n",
-                if k.paired_shifts.is_empty() {
-                    "independent bootstrap"
-                } else {
-                    "paired bootstrap"
-                },
-                shifts
-                    .iter()
-                    .map(|s| shift_text(s, unit))
-                    .collect::<Vec<_>>()
-                    .join("; ")
-            );
-        }
+    }
+    let shifts = if k.paired_shifts.is_empty() {
+        &k.shifts
+    } else {
+        &k.paired_shifts
+    };
+    if !shifts.is_empty() {
         o += &format!(
-            "  verdict: {} → {}\n",
-            k.verdict.0.words(),
-            k.verdict.1.words()
+            "  shifts B − A ({}): {}\n",
+            if k.paired_shifts.is_empty() {
+                "independent bootstrap"
+            } else {
+                "paired bootstrap"
+            },
+            shifts
+                .iter()
+                .map(|s| shift_text(s, unit))
+                .collect::<Vec<_>>()
+                .join("; ")
         );
     }
-    if !c.only_in_a.is_empty() || !c.only_in_b.is_empty() {
-        o += &format!("{}\n", only_text(c));
+    o += &format!(
+        "  verdict: {} → {}\n",
+        k.verdict.0.words(),
+        k.verdict.1.words()
+    );
+    o
+}
+
+/// What changed, one line each (those not counted marked so).
+fn changes_text(changes: &[Changed]) -> String {
+    if changes.is_empty() {
+        return "changed: nothing\n".into();
     }
-    if c.changes.is_empty() {
-        o += "changed: nothing\n";
-    } else {
-        o += "changed:\n";
-        for x in &c.changes {
-            o += &format!(
-                "  {}{}: {} → {} ({}){}\n",
-                if x.case.is_empty() {
-                    String::new()
-                } else {
-                    format!("{}: ", x.case)
-                },
-                x.what,
-                x.a,
-                x.b,
-                x.evidence,
-                if x.counts {
-                    ""
-                } else {
-                    " [reported, not counted]"
-                }
-            );
-        }
+    let mut o = String::from("changed:\n");
+    for x in changes {
+        o += &format!(
+            "  {}{}: {} → {} ({}){}\n",
+            if x.case.is_empty() {
+                String::new()
+            } else {
+                format!("{}: ", x.case)
+            },
+            x.what,
+            x.a,
+            x.b,
+            x.evidence,
+            if x.counts {
+                ""
+            } else {
+                " [reported, not counted]"
+            }
+        );
     }
-    o += &format!("{}\n", headline(c));
     o
 }

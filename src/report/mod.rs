@@ -51,6 +51,10 @@ pub enum ReportError {
 /// The embedded template.
 pub const REPORT_TEMPLATE: &str = include_str!("../../templates/report.html");
 
+/// The stylesheet every page of wearwork shares (the report, the comparison, the
+/// calibration page), included by each as `{% include "style.css" %}`.
+pub const STYLESHEET: &str = include_str!("../../templates/style.css");
+
 /// The report of a run, as HTML: a pure function of the result.
 pub fn render(r: &RunResult) -> Result<String, ReportError> {
     render_signed(r, None)
@@ -119,8 +123,8 @@ pub fn render_template(
 }
 
 /// Render a minijinja template with the setup every page of wearwork uses: undefined
-/// values are errors (a misspelt field never renders as empty text), and every value is
-/// HTML-escaped.
+/// values are errors (a misspelt field never renders as empty text), every value is
+/// HTML-escaped, and the shared stylesheet is there to include ([`STYLESHEET`]).
 fn render_body(
     what: &str,
     name: &str,
@@ -131,6 +135,7 @@ fn render_body(
     env.set_undefined_behavior(minijinja::UndefinedBehavior::Strict);
     env.set_auto_escape_callback(|_| minijinja::AutoEscape::Html);
     let fail = |e: minijinja::Error| ReportError::Template(format!("{what}: {e}"));
+    env.add_template("style.css", STYLESHEET).map_err(fail)?;
     env.add_template_owned(name.to_string(), template.to_string())
         .map_err(fail)?;
     let tpl = env.get_template(name).map_err(fail)?;
@@ -143,78 +148,151 @@ fn context(r: &RunResult) -> Context {
     let summary = &r.summary;
     let st = &loaded.study;
     let rig = ModelKind::of(&st.model).is_wear_rate();
-    let mut cases = Vec::new();
-    let mut resolved: Vec<&ResolvedCase> = Vec::new();
-    // (signature, case, design, convergence)
-    let mut by_signature: Vec<Signed> = Vec::new();
-    let mut sweep_points: Vec<(crate::study::planning::Point, CaseSummary)> = Vec::new();
-    for cs in &summary.cases {
+    let sections = case_sections(r, rig);
+    let tables = modal_tables(r);
+    let resolved = &sections.resolved;
+    // the values each case ran with (the study's, its `set:` and the command line's
+    // overrides applied); one value when every case ran with the same
+    let fixed = if rig {
+        let per_case: Vec<Vec<Param>> = if resolved.is_empty() {
+            vec![fixed_params(st, None, &[])]
+        } else {
+            resolved
+                .iter()
+                .map(|rc| {
+                    let drawn: Vec<String> = rc.vars.iter().map(|v| v.path.clone()).collect();
+                    fixed_params(&rc.study, Some(&rc.nominal_params()), &drawn)
+                })
+                .collect()
+        };
+        merge_per_case(&per_case, resolved)
+    } else {
+        Vec::new()
+    };
+    Context {
+        title_page: None,
+        print: signoff::print_info(r),
+        title: if rig {
+            format!("Wear-test dynamics: {}", st.name)
+        } else {
+            format!("Sensitivity study: {}", st.name)
+        },
+        name: st.name.clone(),
+        description_html: markdown::to_html(&st.description),
+        date: r.report_date.clone(),
+        rig,
+        basis_source: tables.basis_source,
+        normalisation: tables.normalisation,
+        modal_table: tables.modal_table,
+        ref_table: tables.ref_table,
+        ref_table_text: tables.ref_table_text,
+        captions: Captions::of(st.reference.as_ref(), rig),
+        fixed,
+        case_names: resolved.iter().map(|r| r.name.clone()).collect(),
+        random_table: random_table(r, resolved, rig),
+        plausibility: if rig {
+            loaded
+                .plausibility_warnings(None, &[])
+                .iter()
+                .map(|w| format!("`{}`: {}", w.path, w.message))
+                .collect()
+        } else {
+            Vec::new()
+        },
+        assumptions: assumptions(st),
+        designs: design_comparisons(&sections.by_signature, rig),
+        cases: sections.cases,
+        scorecard: summary.expectations.as_ref().map(score_view),
+        sweeps: st
+            .sweeps
+            .iter()
+            .map(|sw| {
+                let pts: Vec<_> = sections
+                    .sweep_points
+                    .iter()
+                    .filter(|(p, _)| p.sweep == sw.name)
+                    .cloned()
+                    .collect();
+                sweep_view(loaded, sw, &pts)
+            })
+            .filter(|v| !v.rows.is_empty())
+            .collect(),
+        drifts: drift::drift_views(summary),
+        provenance: provenance_view(r),
+    }
+}
+
+/// The cases of a report: the view of each case with a section, their resolved cases,
+/// their design signatures (for the design comparisons), and the sweeps' grid points.
+struct Sections<'a> {
+    cases: Vec<CaseView>,
+    resolved: Vec<&'a ResolvedCase>,
+    by_signature: Vec<Signed>,
+    sweep_points: Vec<(crate::study::planning::Point, CaseSummary)>,
+}
+
+fn case_sections(r: &RunResult, rig: bool) -> Sections<'_> {
+    let st = &r.study.study;
+    let mut out = Sections {
+        cases: Vec::new(),
+        resolved: Vec::new(),
+        by_signature: Vec::new(),
+        sweep_points: Vec::new(),
+    };
+    for cs in &r.summary.cases {
         if let Some(p) = crate::study::planning::point_of(st, &cs.name) {
-            sweep_points.push((p, cs.clone()));
+            out.sweep_points.push((p, cs.clone()));
             continue;
         }
         let Some(cr) = r.cases.iter().find(|c| c.id.case == cs.name) else {
             continue;
         };
-        let a = &cr.analysed.analysis;
-        cases.push(case_view(cr, cs, rig));
-        by_signature.push((
-            design_signature(loaded, &cr.rc),
+        out.cases.push(case_view(cr, cs, rig));
+        out.by_signature.push((
+            design_signature(&r.study, &cr.rc),
             cr.rc.name.clone(),
             cr.id.design.as_str().to_string(),
-            a.convergence.clone(),
+            cr.analysed.analysis.convergence.clone(),
         ));
-        resolved.push(&cr.rc);
+        out.resolved.push(&cr.rc);
     }
-    // the study tables (from the first case's resolved study, per-case values beside)
+    out
+}
+
+/// The modal basis' table beside the reference's, with their words.
+struct ModalTables {
+    basis_source: String,
+    modal_table: Vec<ModeRow>,
+    normalisation: String,
+    ref_table: String,
+    ref_table_text: String,
+}
+
+/// The study tables' modal part: the basis (from the first case's resolved study) and the
+/// study's reference table beside it, row by row.
+fn modal_tables(r: &RunResult) -> ModalTables {
+    let st = &r.study.study;
     let reference = st.reference.as_ref();
     let ref_table = reference.and_then(|r| r.modal_table.as_ref().map(|t| (r, t)));
-    let (basis_source, modal_table, normalisation) = if let Some(basis) = r.basis.as_ref() {
-        let src = match &st.rig.basis {
-            Basis::Tabulated(_) => "tabulated modes",
-            Basis::Beam(_) => "beam finite elements",
-            Basis::Hybrid(_) => "hybrid: beam shapes with measured frequencies, masses and damping",
+    let Some(basis) = r.basis.as_ref() else {
+        return ModalTables {
+            basis_source: String::new(),
+            modal_table: Vec::new(),
+            normalisation: String::new(),
+            ref_table: String::new(),
+            ref_table_text: String::new(),
         };
-        let published: &[crate::study::schema::ReferenceMode] =
-            ref_table.map(|(_, t)| t.modes.as_slice()).unwrap_or(&[]);
-        let rows = (0..basis.modes.len().max(published.len()))
-            .map(|i| {
-                let m = basis.modes.get(i);
-                let p = published.get(i);
-                let own = |f: &dyn Fn(&crate::rig::Mode) -> String| {
-                    m.map(f).unwrap_or_else(|| "–".into())
-                };
-                ModeRow {
-                    n: i + 1,
-                    f: own(&|m| g(m.f_hz)),
-                    m: own(&|m| g(m.m_kg)),
-                    k: own(&|m| format!("{:.3e}", m.k_n_per_m)),
-                    xi: own(&|m| format!("{:.2}", 100.0 * m.xi)),
-                    phi_c: own(&|m| g(m.phi_contact)),
-                    phi_d: own(&|m| g(m.phi_drive)),
-                    ref_f: p.map(|p| g(p.f_hz)).unwrap_or_default(),
-                    ref_m: p.map(|p| g(p.m_kg)).unwrap_or_default(),
-                    ref_k: p
-                        .map(|p| {
-                            p.k_n_per_m
-                                .map(|k| format!("{k:.3e}"))
-                                .unwrap_or_else(|| "–".into())
-                        })
-                        .unwrap_or_default(),
-                    ref_xi: p
-                        .map(|p| format!("{:.2}", 100.0 * p.xi))
-                        .unwrap_or_default(),
-                }
-            })
-            .collect();
-        (
-            src.to_string(),
-            rows,
-            st.rig.normalisation.as_str().to_string(),
-        )
-    } else {
-        (String::new(), Vec::new(), String::new())
     };
+    let src = match &st.rig.basis {
+        Basis::Tabulated(_) => "tabulated modes",
+        Basis::Beam(_) => "beam finite elements",
+        Basis::Hybrid(_) => "hybrid: beam shapes with measured frequencies, masses and damping",
+    };
+    let published: &[crate::study::schema::ReferenceMode] =
+        ref_table.map(|(_, t)| t.modes.as_slice()).unwrap_or(&[]);
+    let modal_table: Vec<ModeRow> = (0..basis.modes.len().max(published.len()))
+        .map(|i| mode_row(i, basis.modes.get(i), published.get(i)))
+        .collect();
     let (ref_table_name, ref_table_text) = match ref_table {
         Some((r, t)) if !modal_table.is_empty() => (
             t.name.clone(),
@@ -231,35 +309,59 @@ fn context(r: &RunResult) -> Context {
         ),
         _ => (String::new(), String::new()),
     };
-    // the values each case ran with (the study's, its `set:` and the command line's
-    // overrides applied); one value when every case ran with the same
-    let fixed = if rig {
-        let per_case: Vec<Vec<Param>> = if resolved.is_empty() {
-            vec![fixed_params(st, None, &[])]
-        } else {
-            resolved
-                .iter()
-                .map(|rc| {
-                    let drawn: Vec<String> = rc.vars.iter().map(|v| v.path.clone()).collect();
-                    fixed_params(&rc.study, Some(&rc.nominal_params()), &drawn)
-                })
-                .collect()
-        };
-        merge_per_case(&per_case, &resolved)
-    } else {
-        Vec::new()
-    };
-    // rows = variables (m1, m2 first for the rig), columns = cases
+    ModalTables {
+        basis_source: src.to_string(),
+        modal_table,
+        normalisation: st.rig.normalisation.as_str().to_string(),
+        ref_table: ref_table_name,
+        ref_table_text,
+    }
+}
+
+/// Row i of the modal table: the basis' mode `m` and the reference's `p` beside it.
+fn mode_row(
+    i: usize,
+    m: Option<&crate::rig::Mode>,
+    p: Option<&crate::study::schema::ReferenceMode>,
+) -> ModeRow {
+    let own = |f: &dyn Fn(&crate::rig::Mode) -> String| m.map(f).unwrap_or_else(|| "–".into());
+    ModeRow {
+        n: i + 1,
+        f: own(&|m| g(m.f_hz)),
+        m: own(&|m| g(m.m_kg)),
+        k: own(&|m| format!("{:.3e}", m.k_n_per_m)),
+        xi: own(&|m| format!("{:.2}", 100.0 * m.xi)),
+        phi_c: own(&|m| g(m.phi_contact)),
+        phi_d: own(&|m| g(m.phi_drive)),
+        ref_f: p.map(|p| g(p.f_hz)).unwrap_or_default(),
+        ref_m: p.map(|p| g(p.m_kg)).unwrap_or_default(),
+        ref_k: p
+            .map(|p| {
+                p.k_n_per_m
+                    .map(|k| format!("{k:.3e}"))
+                    .unwrap_or_else(|| "–".into())
+            })
+            .unwrap_or_default(),
+        ref_xi: p
+            .map(|p| format!("{:.2}", 100.0 * p.xi))
+            .unwrap_or_default(),
+    }
+}
+
+/// The random-variable table: rows = variables (m1, m2 first for the rig), columns =
+/// cases, each value in its display unit (store::units: a length in mm, a stiffness in
+/// N/m). The variables each case declares random in the file as given keep their row
+/// when fixed on the command line, marked fixed (the study as run no longer draws them).
+fn random_table(r: &RunResult, resolved: &[&ResolvedCase], rig: bool) -> Vec<VarRow> {
+    let st = &r.study.study;
     let mut names: Vec<String> = if rig {
         vec!["m1".into(), "m2".into()]
     } else {
         Vec::new()
     };
-    // the variables each case declares random in the file as given: one fixed on the
-    // command line keeps its row, marked fixed (the study as run no longer draws it)
     let original = study::load_str(&r.original, "study-original.yaml").ok();
     let declared_in = original.as_ref().map_or(st, |o| &o.study);
-    for rc in &resolved {
+    for rc in resolved {
         let declared = declared_in
             .cases
             .iter()
@@ -272,8 +374,7 @@ fn context(r: &RunResult) -> Context {
             }
         }
     }
-    // each value in its display unit (store::units): a length in mm, a stiffness in N/m
-    let random_table = names
+    names
         .iter()
         .map(|n| {
             let (unit, factor) = unit_words(n, !rig);
@@ -296,93 +397,53 @@ fn context(r: &RunResult) -> Context {
                     .collect(),
             }
         })
-        .collect();
-    let designs = design_comparisons(&by_signature, rig);
+        .collect()
+}
+
+/// The study's assumptions, and the plausibility warnings it silences
+/// (`plausibility.silence`).
+fn assumptions(st: &crate::study::schema::Study) -> Vec<(String, String, String)> {
+    st.assumptions
+        .iter()
+        .map(|a| (a.what.clone(), a.value.clone(), a.why.clone()))
+        .chain(crate::study::plausible::silenced(st).into_iter().map(|r| {
+            (
+                format!("plausibility warning `{}`", r.name),
+                "silenced by the study".to_string(),
+                format!("{} outside {}: {}", r.what, r.plausible, r.why),
+            )
+        }))
+        .collect()
+}
+
+/// The provenance section: the study as given and as run, their hashes, the build, the
+/// run's threads, wall time, date, overrides and history.
+fn provenance_view(r: &RunResult) -> Prov {
+    let summary = &r.summary;
     let prov = r.provenance.as_ref();
-    Context {
-        title_page: None,
-        print: signoff::print_info(r),
-        title: if rig {
-            format!("Wear-test dynamics: {}", st.name)
+    Prov {
+        study_text: r.original.clone(),
+        study_file: crate::runner::store::STUDY_AS_RUN.into(),
+        original_file: crate::runner::store::STUDY_ORIGINAL.into(),
+        sha256: summary.study_sha256.clone(),
+        as_run_sha256: summary.study_as_run_sha256.clone(),
+        build: provenance::build(),
+        threads: prov
+            .and_then(|p| p.threads)
+            .map(|t| t.to_string())
+            .unwrap_or_else(|| "–".into()),
+        wall_time: prov
+            .and_then(|p| p.wall_time_s)
+            .map(|s| format!("{s:.1} s"))
+            .unwrap_or_else(|| "–".into()),
+        date: prov
+            .and_then(|p| p.date_utc.clone())
+            .unwrap_or_else(|| "–".into()),
+        history: history(prov),
+        overrides: if summary.overrides.is_empty() {
+            "none".into()
         } else {
-            format!("Sensitivity study: {}", st.name)
-        },
-        name: st.name.clone(),
-        description_html: markdown::to_html(&st.description),
-        date: r.report_date.clone(),
-        rig,
-        basis_source,
-        normalisation,
-        modal_table,
-        ref_table: ref_table_name,
-        ref_table_text,
-        captions: Captions::of(reference, rig),
-        fixed,
-        case_names: resolved.iter().map(|r| r.name.clone()).collect(),
-        random_table,
-        plausibility: if rig {
-            loaded
-                .plausibility_warnings(None, &[])
-                .iter()
-                .map(|w| format!("`{}`: {}", w.path, w.message))
-                .collect()
-        } else {
-            Vec::new()
-        },
-        assumptions: st
-            .assumptions
-            .iter()
-            .map(|a| (a.what.clone(), a.value.clone(), a.why.clone()))
-            // the plausibility warnings the study silences (`plausibility.silence`)
-            .chain(crate::study::plausible::silenced(st).into_iter().map(|r| {
-                (
-                    format!("plausibility warning `{}`", r.name),
-                    "silenced by the study".to_string(),
-                    format!("{} outside {}: {}", r.what, r.plausible, r.why),
-                )
-            }))
-            .collect(),
-        cases,
-        designs,
-        scorecard: summary.expectations.as_ref().map(score_view),
-        sweeps: st
-            .sweeps
-            .iter()
-            .map(|sw| {
-                let pts: Vec<_> = sweep_points
-                    .iter()
-                    .filter(|(p, _)| p.sweep == sw.name)
-                    .cloned()
-                    .collect();
-                sweep_view(loaded, sw, &pts)
-            })
-            .filter(|v| !v.rows.is_empty())
-            .collect(),
-        drifts: drift::drift_views(summary),
-        provenance: Prov {
-            study_text: r.original.clone(),
-            study_file: crate::runner::store::STUDY_AS_RUN.into(),
-            original_file: crate::runner::store::STUDY_ORIGINAL.into(),
-            sha256: summary.study_sha256.clone(),
-            as_run_sha256: summary.study_as_run_sha256.clone(),
-            build: provenance::build(),
-            threads: prov
-                .and_then(|p| p.threads)
-                .map(|t| t.to_string())
-                .unwrap_or_else(|| "–".into()),
-            wall_time: prov
-                .and_then(|p| p.wall_time_s)
-                .map(|s| format!("{s:.1} s"))
-                .unwrap_or_else(|| "–".into()),
-            date: prov
-                .and_then(|p| p.date_utc.clone())
-                .unwrap_or_else(|| "–".into()),
-            history: history(prov),
-            overrides: if summary.overrides.is_empty() {
-                "none".into()
-            } else {
-                summary.overrides.join(" ")
-            },
+            summary.overrides.join(" ")
         },
     }
 }

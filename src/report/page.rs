@@ -128,9 +128,24 @@ mod tests {
         for t in [
             super::super::REPORT_TEMPLATE,
             super::super::compare::COMPARE_TEMPLATE,
+            super::super::STYLESHEET,
         ] {
             assert_eq!(crate::study::template::forbidden(t), None);
             assert!(!t.contains("<!DOCTYPE") && !t.contains("<head>"));
+        }
+    }
+
+    /// One stylesheet: the report's and the comparison's pages include it, and neither
+    /// copies its rules.
+    #[test]
+    fn the_pages_share_one_stylesheet() {
+        let first = super::super::STYLESHEET.lines().next().unwrap();
+        for t in [
+            super::super::REPORT_TEMPLATE,
+            super::super::compare::COMPARE_TEMPLATE,
+        ] {
+            assert!(t.contains("{% include \"style.css\" %}"));
+            assert!(!t.contains(first), "a copy of the stylesheet");
         }
     }
 }

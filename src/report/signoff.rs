@@ -12,6 +12,7 @@
 //! signature, the seal), so a signature can hold the hash of the report that displays
 //! it. What `signoff.json` holds is documented on [`Record`] and in docs/SIGNOFF.md.
 
+use crate::analysis::verdict::Verdict;
 use crate::runner::RunResult;
 use crate::runner::store::sha256_hex;
 use crate::study::signoff::Signoff;
@@ -379,8 +380,8 @@ pub(super) fn title_page(
     let verdicts = if cases.is_empty() {
         vec![[
             "–".to_string(),
-            "no verdict".to_string(),
-            "no_verdict".to_string(),
+            Verdict::NoVerdict.words().to_string(),
+            Verdict::NoVerdict.as_str().to_string(),
             "this run has no case with a section of its own".to_string(),
         ]]
     } else {

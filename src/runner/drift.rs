@@ -86,6 +86,18 @@ pub struct SampleState {
     pub failed: u32,
 }
 
+impl SampleState {
+    /// The sample's wear in a stage of `dt_s` seconds with row `r`: V += k · W̄ · Δt (W̄
+    /// from mW to W); a failed stage adds none and is counted.
+    fn wear(&mut self, r: &Row, dt_s: f64) {
+        if r.error.is_empty() && r.response.is_finite() {
+            self.volume_m3 += self.k * MW.to_si(r.response).max(0.0) * dt_s;
+        } else {
+            self.failed += 1;
+        }
+    }
+}
+
 /// The rows of the case of a finished run folder (refused unless finished).
 fn finished_rows(dir: &Path, case: &str, what: &str) -> Result<Vec<Row>, RunError> {
     let cdir = dir.join(case);
@@ -148,12 +160,7 @@ pub fn states_at(
             )));
         }
         for (st, r) in states.iter_mut().zip(&rows) {
-            if r.error.is_empty() && r.response.is_finite() {
-                // V += k · W̄ · Δt: W̄ from mW to W
-                st.volume_m3 += st.k * MW.to_si(r.response).max(0.0) * dt_s;
-            } else {
-                st.failed += 1;
-            }
+            st.wear(r, dt_s);
         }
         all_rows.push(rows);
     }
@@ -366,69 +373,9 @@ pub fn summarise(
             .find(|c| c.name == case)
             .and_then(|c| c.verdict())
             .unwrap_or(Verdict::NoVerdict);
-        let mut gap: Vec<f64> = Vec::with_capacity(state.len());
-        let mut growth: Vec<f64> = Vec::with_capacity(state.len());
-        for st in &state {
-            let w = drift.scar.widening(st.volume_m3, st.gap0_m);
-            gap.push(MM.display(st.gap0_m + w.gap_m));
-            growth.push(MM.display(w.gap_m));
-        }
-        let ok: Vec<&Row> = rs.iter().filter(|r| r.error.is_empty()).collect();
-        let mut w: Vec<f64> = ok.iter().map(|r| r.response).collect();
-        let (w05, w50, w95) = if w.is_empty() {
-            (None, None, None)
-        } else {
-            let (a, b, c) = quantiles(&mut w);
-            (Some(a), Some(b), Some(c))
-        };
-        let mut regimes = crate::analysis::RegimeShares::new();
-        if ok.iter().any(|r| r.regime.is_some()) {
-            for g in crate::dynamics::Regime::ALL {
-                let n = ok.iter().filter(|r| r.regime == Some(g)).count();
-                regimes.insert(g, n as f64 / ok.len() as f64);
-            }
-        }
-        let (mut both, mut changed) = (0u64, 0u64);
-        for (r, r0) in rs.iter().zip(&rows[0]) {
-            if let (Some(a), Some(b)) = (r.regime, r0.regime)
-                && r.error.is_empty()
-                && r0.error.is_empty()
-            {
-                both += 1;
-                changed += u64::from(a != b);
-            }
-        }
-        let (g05, g50, g95) = quantiles(&mut gap);
-        let (d05, d50, d95) = quantiles(&mut growth);
-        stages.push(DriftStage {
-            stage: s as u32,
-            start_h: s as f64 * drift.stage_h(),
-            end_h: (s + 1) as f64 * drift.stage_h(),
-            samples: rs.len() as u64,
-            failed: (rs.len() - ok.len()) as u64,
-            gap_q05_mm: g05,
-            gap_q50_mm: g50,
-            gap_q95_mm: g95,
-            growth_q05_mm: d05,
-            growth_q50_mm: d50,
-            growth_q95_mm: d95,
-            wbar_q05_mw: w05,
-            wbar_q50_mw: w50,
-            wbar_q95_mw: w95,
-            regimes,
-            changed_regime: if both == 0 {
-                0.0
-            } else {
-                changed as f64 / both as f64
-            },
-            verdict,
-        });
+        stages.push(stage_of(drift, s as u32, rs, &rows[0], &state, verdict));
         for (st, r) in state.iter_mut().zip(rs) {
-            if r.error.is_empty() && r.response.is_finite() {
-                st.volume_m3 += st.k * MW.to_si(r.response).max(0.0) * dt_s;
-            } else {
-                st.failed += 1;
-            }
+            st.wear(r, dt_s);
         }
     }
     let mut endgap: Vec<f64> = state
@@ -451,6 +398,75 @@ pub fn summarise(
         end_gap_q95_mm: e95,
         samples_with_failures: state.iter().filter(|s| s.failed > 0).count() as u64,
     }))
+}
+
+/// The figures of stage `s` of a drift from its rows `rs` (`rows0`: stage 0's, for the
+/// samples whose regime changed), the samples' states at its start and its verdict.
+fn stage_of(
+    drift: &Drift,
+    s: u32,
+    rs: &[Row],
+    rows0: &[Row],
+    state: &[SampleState],
+    verdict: Verdict,
+) -> DriftStage {
+    let mut gap: Vec<f64> = Vec::with_capacity(state.len());
+    let mut growth: Vec<f64> = Vec::with_capacity(state.len());
+    for st in state {
+        let w = drift.scar.widening(st.volume_m3, st.gap0_m);
+        gap.push(MM.display(st.gap0_m + w.gap_m));
+        growth.push(MM.display(w.gap_m));
+    }
+    let ok: Vec<&Row> = rs.iter().filter(|r| r.error.is_empty()).collect();
+    let mut w: Vec<f64> = ok.iter().map(|r| r.response).collect();
+    let (w05, w50, w95) = if w.is_empty() {
+        (None, None, None)
+    } else {
+        let (a, b, c) = quantiles(&mut w);
+        (Some(a), Some(b), Some(c))
+    };
+    let mut regimes = crate::analysis::RegimeShares::new();
+    if ok.iter().any(|r| r.regime.is_some()) {
+        for g in crate::dynamics::Regime::ALL {
+            let n = ok.iter().filter(|r| r.regime == Some(g)).count();
+            regimes.insert(g, n as f64 / ok.len() as f64);
+        }
+    }
+    let (mut both, mut changed) = (0u64, 0u64);
+    for (r, r0) in rs.iter().zip(rows0) {
+        if let (Some(a), Some(b)) = (r.regime, r0.regime)
+            && r.error.is_empty()
+            && r0.error.is_empty()
+        {
+            both += 1;
+            changed += u64::from(a != b);
+        }
+    }
+    let (g05, g50, g95) = quantiles(&mut gap);
+    let (d05, d50, d95) = quantiles(&mut growth);
+    DriftStage {
+        stage: s,
+        start_h: s as f64 * drift.stage_h(),
+        end_h: (s + 1) as f64 * drift.stage_h(),
+        samples: rs.len() as u64,
+        failed: (rs.len() - ok.len()) as u64,
+        gap_q05_mm: g05,
+        gap_q50_mm: g50,
+        gap_q95_mm: g95,
+        growth_q05_mm: d05,
+        growth_q50_mm: d50,
+        growth_q95_mm: d95,
+        wbar_q05_mw: w05,
+        wbar_q50_mw: w50,
+        wbar_q95_mw: w95,
+        regimes,
+        changed_regime: if both == 0 {
+            0.0
+        } else {
+            changed as f64 / both as f64
+        },
+        verdict,
+    }
 }
 
 /// Add the drift figures of every drift case whose stages are complete to

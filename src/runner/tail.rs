@@ -217,7 +217,7 @@ pub fn process_cpu_seconds() -> f64 {
         // SAFETY: getrusage writes one rusage struct into the zeroed value it is given.
         let mut ru: libc::rusage = unsafe { std::mem::zeroed() };
         if unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut ru) } == 0 {
-            let t = |v: libc::timeval| v.tv_sec as f64 + v.tv_usec as f64 * 1e-6;
+            let t = |v: libc::timeval| v.tv_sec as f64 + crate::units::US.to_si(v.tv_usec as f64);
             return t(ru.ru_utime) + t(ru.ru_stime);
         }
         f64::NAN

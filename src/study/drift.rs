@@ -220,8 +220,8 @@ impl Drift {
         format!(
             "{} scar: tube outer radius {} mm, support contact width {} mm, tube share of the volume {} % (support {} %); {}",
             s.shape.as_str(),
-            trim(s.tube_radius * 1e3),
-            trim(s.contact_width * 1e3),
+            trim(crate::units::MM.display(s.tube_radius)),
+            trim(crate::units::MM.display(s.contact_width)),
             trim(100.0 * s.tube_share),
             trim(100.0 * (1.0 - s.tube_share)),
             match s.shape {

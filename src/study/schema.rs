@@ -648,8 +648,8 @@ impl Model {
             Model::Rig => None,
             Model::Ishigami(m) => Some(ishigami(&[x[0], x[1], x[2]], m.a, m.b)),
             Model::SobolG(g) => Some(sobol_g(x, &g.a)),
-            // the gap from m to mm
-            Model::DriftCheck(d) => Some(d.wbar_mw + d.per_mm * x[0] * 1e3),
+            // per mm of the gap (x[0] in m): (per_mm · x[0]) × 1e3, mm per m
+            Model::DriftCheck(d) => Some(d.wbar_mw + crate::units::MM.display(d.per_mm * x[0])),
         }
     }
 }

@@ -392,22 +392,29 @@ fn an_old_format_folder_is_refused() {
 }
 
 /// summary.json reads back into its types and writes the same bytes again (issue 29):
-/// the paper study at its own sample count (measured tests, the wear forecast,
-/// representatives, sensitivity, the scorecard), the drift study (each case's `drift`),
-/// the units fixture (a two-axis sweep, every kind of column) and an analytic study (`y`
-/// for the response), each through `Summary`'s Deserialize and Serialize.
+/// the paper study at its own sample count (representatives, sensitivity, convergence,
+/// the scorecard), the drift study (each case's `drift` and wear forecast), the sweep
+/// fixture of the expectations (a measured test, the sweeps' points), the units fixture
+/// (a two-axis sweep, every kind of column) and an analytic study
+/// (`y` for the response), each through `Summary`'s Deserialize and Serialize.
 #[test]
 fn summary_json_reads_back_into_its_types_byte_for_byte() {
     let t = Scratch::new("summary-types-round-trip");
-    let (paper, drift) = (t.at("paper"), t.at("drift"));
+    let (paper, drift, sweep) = (t.at("paper"), t.at("drift"), t.at("sweep"));
     ok_silent(&["run", "--threads", "2", "--out", &paper]);
     let drift_study = crate::support::study("drift.yaml");
     ok_silent(&["run", &drift_study, "--samples", "8", "--out", &drift]);
-    let v: Value = read_json(Path::new(&drift).join("summary.json"));
-    assert!(v["cases"][0]["drift"].is_object(), "{v}");
-    let p: Value = read_json(Path::new(&paper).join("summary.json"));
-    assert!(p["cases"][0]["wear_forecast"].is_object() && p["cases"][0]["measured"].is_object());
-    let folders = [paper, drift, run_units(&t), run_analytic(&t)];
+    let sweep_study = fixture("expect/sweep.yaml");
+    // a sweep prints each point's line on stderr
+    ok(&["run", &sweep_study, "--samples", "12", "--out", &sweep]);
+    let case0 = |dir: &str| read_json(Path::new(dir).join("summary.json"))["cases"][0].clone();
+    let (d, w) = (case0(&drift), case0(&sweep));
+    assert!(
+        d["drift"].is_object() && d["wear_forecast"].is_object(),
+        "{d}"
+    );
+    assert!(w["measured"].is_object(), "{w}");
+    let folders = [paper, drift, sweep, run_units(&t), run_analytic(&t)];
     for dir in &folders {
         let path = Path::new(dir).join("summary.json");
         let bytes = fs::read(&path).unwrap();

@@ -1,12 +1,11 @@
 //! The convergence figure: statistics with (lo, hi) bands against a log₂ sample count.
 
-use plotters::prelude::*;
-
 use super::Band;
-use super::axis::{Axis, Margins, build_chart, data_range, ok, pad_range, superscript};
+use super::axis::{Axis, Margins, build_chart, ok, pad_range, superscript};
+use super::bands::{Banded, draw, extent};
 use super::legend::{Entry, Header, Sym};
-use super::style::{FIG_H, FIG_W, K, SERIES_PALETTE, fill, stroke};
-use super::svg::{no_data, render, runs};
+use super::style::{FIG_H, FIG_W, SERIES_PALETTE};
+use super::svg::{no_data, render};
 
 /// Convergence against sample count: for each statistic a line with markers
 /// and a shaded (lo, hi) band. The x axis is logarithmic (base 2): ticks at
@@ -17,59 +16,42 @@ pub fn convergence_figure(bands: &[Band], y_label: &str) -> String {
         "Convergence of {} with the number of samples",
         y_label.trim()
     );
-    struct Prepared {
-        label: String,
-        colour: RGBColor,
-        line: Vec<Vec<(f64, f64)>>,
-        band: Vec<Vec<(f64, f64, f64)>>,
-    }
-    let prepared: Vec<Prepared> = bands
+    let log2 = |n: f64| (ok(n) && n > 0.0).then(|| n.log2());
+    let prepared: Vec<Banded> = bands
         .iter()
         .enumerate()
-        .map(|(i, b)| {
-            let len = b.n.len().min(b.value.len());
-            let lx = |k: usize| {
-                let n = b.n[k];
-                (ok(n) && n > 0.0).then(|| n.log2())
-            };
-            let line = runs((0..len).map(|k| {
-                let v = b.value[k];
-                lx(k).filter(|_| ok(v)).map(|x| (x, v))
-            }));
-            let blen = b.n.len().min(b.lo.len()).min(b.hi.len());
-            let band = runs((0..blen).map(|k| {
-                let (lo, hi) = (b.lo[k], b.hi[k]);
-                lx(k)
-                    .filter(|_| ok(lo) && ok(hi))
-                    .map(|x| (x, lo.min(hi), lo.max(hi)))
-            }));
-            Prepared {
-                label: b.label.trim().to_string(),
-                colour: SERIES_PALETTE[i % SERIES_PALETTE.len()],
-                line,
-                band,
-            }
-        })
-        .filter(|p| !p.line.is_empty() || !p.band.is_empty())
+        .map(|(i, b)| Banded::of(b, SERIES_PALETTE[i % SERIES_PALETTE.len()], log2))
+        .filter(|p| !p.is_empty())
         .collect();
-    let xr = data_range(prepared.iter().flat_map(|p| {
-        p.line
-            .iter()
-            .flatten()
-            .map(|q| q.0)
-            .chain(p.band.iter().flatten().map(|q| q.0))
-    }));
-    let yr = data_range(prepared.iter().flat_map(|p| {
-        p.line
-            .iter()
-            .flatten()
-            .map(|q| q.1)
-            .chain(p.band.iter().flatten().flat_map(|q| [q.1, q.2]))
-    }));
-    let (Some(xr), Some(yr)) = (xr, yr) else {
+    let Some((xr, yr)) = extent(&prepared) else {
         return no_data(FIG_W, FIG_H, &aria);
     };
-    // log2 axis: pad by 0.3 decade-of-two, ticks at integer exponents
+    let xa = log2_axis(xr);
+    let (y0, y1) = pad_range(yr, 0.06);
+    let ya = Axis::linear(y0, y1, 5, y_label);
+    let entries = prepared
+        .iter()
+        .map(|p| {
+            let label = if p.label.is_empty() {
+                "estimate".to_string()
+            } else {
+                p.label.clone()
+            };
+            Entry::new(Sym::Band(p.colour), label)
+        })
+        .collect();
+    let header = Header::new("", entries, FIG_W);
+    render(FIG_W, FIG_H, &aria, |root| {
+        header.draw(root, FIG_W)?;
+        let (_, body) = root.split_vertically(header.height);
+        let mut chart = build_chart(&body, &xa, &ya, Margins::for_axes(&xa), ya.y_area())?;
+        draw(&mut chart, &prepared)
+    })
+}
+
+/// The log₂ axis of a sample count over the exponents `xr`: padded by 0.3, ticks at
+/// integer exponents (at most about 8), labelled with the plain count.
+fn log2_axis(xr: (f64, f64)) -> Axis {
     let (x0, x1) = (xr.0 - 0.3, xr.1 + 0.3);
     let k0 = x0.ceil() as i64;
     let k1 = x1.floor() as i64;
@@ -89,58 +71,13 @@ pub fn convergence_figure(bands: &[Band], y_label: &str) -> String {
             }
         })
         .collect();
-    let xa = Axis {
+    Axis {
         lo: x0,
         hi: x1,
         ticks,
         labels,
         desc: "number of samples N (log scale)".to_string(),
-    };
-    let (y0, y1) = pad_range(yr, 0.06);
-    let ya = Axis::linear(y0, y1, 5, y_label);
-    let entries = prepared
-        .iter()
-        .map(|p| {
-            let label = if p.label.is_empty() {
-                "estimate".to_string()
-            } else {
-                p.label.clone()
-            };
-            Entry::new(Sym::Band(p.colour), label)
-        })
-        .collect();
-    let header = Header::new("", entries, FIG_W);
-
-    render(FIG_W, FIG_H, &aria, |root| {
-        header.draw(root, FIG_W)?;
-        let (_, body) = root.split_vertically(header.height);
-        let mut chart = build_chart(&body, &xa, &ya, Margins::for_axes(&xa), ya.y_area())?;
-        for p in &prepared {
-            for run in &p.band {
-                let mut poly: Vec<(f64, f64)> = run.iter().map(|q| (q.0, q.2)).collect();
-                poly.extend(run.iter().rev().map(|q| (q.0, q.1)));
-                if run.len() == 1 {
-                    let q = run[0];
-                    chart.draw_series(std::iter::once(PathElement::new(
-                        vec![(q.0, q.1), (q.0, q.2)],
-                        stroke(p.colour, 0.5, 3),
-                    )))?;
-                } else {
-                    chart.draw_series(std::iter::once(Polygon::new(poly, fill(p.colour, 0.22))))?;
-                }
-            }
-        }
-        for p in &prepared {
-            for run in &p.line {
-                chart.draw_series(LineSeries::new(run.clone(), stroke(p.colour, 1.0, 2)))?;
-                chart.draw_series(
-                    run.iter()
-                        .map(|&q| Circle::new(q, 3 * K, fill(p.colour, 1.0))),
-                )?;
-            }
-        }
-        Ok(())
-    })
+    }
 }
 
 #[cfg(test)]

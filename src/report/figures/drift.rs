@@ -2,13 +2,12 @@
 //! optional shaded (lo, hi) band (e.g. the W̄ median in its 5–95 % band, the gap
 //! quantiles, the regime fractions, one line per regime in its fixed colour).
 
-use plotters::prelude::*;
-
 use super::Band;
-use super::axis::{Axis, Margins, build_chart, data_range, ok, pad_range};
+use super::axis::{Margins, build_chart, ok};
+use super::bands::{Banded, draw, extent, linear_axes};
 use super::legend::{Entry, Header, Sym};
-use super::style::{FIG_H, FIG_W, K, REGIMES, SERIES_PALETTE, fill, regime_key, stroke};
-use super::svg::{no_data, render, runs};
+use super::style::{FIG_H, FIG_W, REGIMES, SERIES_PALETTE, regime_key};
+use super::svg::{no_data, render};
 
 /// Statistics against test hours (`Band::n` holds the hours): for each band a line with
 /// markers and, where lo and hi are finite, a shaded band. `regime[i]`, when given, names
@@ -26,62 +25,24 @@ pub fn drift_figure(
     } else {
         title.trim().to_string()
     };
-    struct Prepared {
-        label: String,
-        colour: RGBColor,
-        line: Vec<Vec<(f64, f64)>>,
-        band: Vec<Vec<(f64, f64, f64)>>,
-    }
-    let prepared: Vec<Prepared> = bands
+    let prepared: Vec<Banded> = bands
         .iter()
         .enumerate()
         .map(|(i, b)| {
-            let len = b.n.len().min(b.value.len());
-            let line = runs((0..len).map(|k| {
-                let (x, v) = (b.n[k], b.value[k]);
-                (ok(x) && ok(v)).then_some((x, v))
-            }));
-            let blen = b.n.len().min(b.lo.len()).min(b.hi.len());
-            let band = runs((0..blen).map(|k| {
-                let (x, lo, hi) = (b.n[k], b.lo[k], b.hi[k]);
-                (ok(x) && ok(lo) && ok(hi)).then(|| (x, lo.min(hi), lo.max(hi)))
-            }));
             let colour = regime
                 .get(i)
                 .copied()
                 .flatten()
                 .and_then(|r| REGIMES.iter().find(|g| g.0 == regime_key(r)).map(|g| g.2))
                 .unwrap_or(SERIES_PALETTE[i % SERIES_PALETTE.len()]);
-            Prepared {
-                label: b.label.trim().to_string(),
-                colour,
-                line,
-                band,
-            }
+            Banded::of(b, colour, |x| ok(x).then_some(x))
         })
-        .filter(|p| !p.line.is_empty() || !p.band.is_empty())
+        .filter(|p| !p.is_empty())
         .collect();
-    let xr = data_range(prepared.iter().flat_map(|p| {
-        p.line
-            .iter()
-            .flatten()
-            .map(|q| q.0)
-            .chain(p.band.iter().flatten().map(|q| q.0))
-    }));
-    let yr = data_range(prepared.iter().flat_map(|p| {
-        p.line
-            .iter()
-            .flatten()
-            .map(|q| q.1)
-            .chain(p.band.iter().flatten().flat_map(|q| [q.1, q.2]))
-    }));
-    let (Some(xr), Some(yr)) = (xr, yr) else {
+    let Some((xr, yr)) = extent(&prepared) else {
         return no_data(FIG_W, FIG_H, &aria);
     };
-    let (x0, x1) = pad_range(xr, 0.04);
-    let (y0, y1) = pad_range(yr, 0.06);
-    let xa = Axis::linear(x0, x1, 7, x_label);
-    let ya = Axis::linear(y0, y1, 5, y_label);
+    let (xa, ya) = linear_axes(xr, yr, x_label, y_label);
     let entries = prepared
         .iter()
         .map(|p| {
@@ -98,31 +59,7 @@ pub fn drift_figure(
         header.draw(root, FIG_W)?;
         let (_, body) = root.split_vertically(header.height);
         let mut chart = build_chart(&body, &xa, &ya, Margins::for_axes(&xa), ya.y_area())?;
-        for p in &prepared {
-            for run in &p.band {
-                if run.len() == 1 {
-                    let q = run[0];
-                    chart.draw_series(std::iter::once(PathElement::new(
-                        vec![(q.0, q.1), (q.0, q.2)],
-                        stroke(p.colour, 0.5, 3),
-                    )))?;
-                } else {
-                    let mut poly: Vec<(f64, f64)> = run.iter().map(|q| (q.0, q.2)).collect();
-                    poly.extend(run.iter().rev().map(|q| (q.0, q.1)));
-                    chart.draw_series(std::iter::once(Polygon::new(poly, fill(p.colour, 0.22))))?;
-                }
-            }
-        }
-        for p in &prepared {
-            for run in &p.line {
-                chart.draw_series(LineSeries::new(run.clone(), stroke(p.colour, 1.0, 2)))?;
-                chart.draw_series(
-                    run.iter()
-                        .map(|&q| Circle::new(q, 3 * K, fill(p.colour, 1.0))),
-                )?;
-            }
-        }
-        Ok(())
+        draw(&mut chart, &prepared)
     })
 }
 

@@ -37,6 +37,8 @@
 //! * `style`: drawing resolution, sizes, font sizes, palette, regime colours, styles;
 //! * `axis`: data ranges, ticks and labels, the chart frame;
 //! * `legend`: title and legend above the plot;
+//! * `bands`: lines with markers and shaded (lo, hi) bands (convergence, drift), and
+//!   the padded linear axes of the drift and scatter figures;
 //! * `svg`: rendering, the root tag, note figures, escaping, path thinning;
 //! * `overlay` (two runs' pdfs of one case, `wearwork compare`),
 //! * `pdf`, `scatter`, `orbit`, `series`, `bars`, `convergence`, `drift` (statistics
@@ -46,6 +48,7 @@
 //!   into the tests, the library's and the integration tests').
 
 mod axis;
+mod bands;
 mod bars;
 mod calibration;
 mod convergence;

@@ -4,7 +4,8 @@ use std::collections::{BTreeMap, BTreeSet};
 
 use plotters::prelude::*;
 
-use super::axis::{Axis, Margins, build_chart, data_range, ok, pad_range};
+use super::axis::{Margins, build_chart, data_range, ok};
+use super::bands::linear_axes;
 use super::legend::{Entry, Header, Sym};
 use super::style::{
     EXTRA_REGIME_COLOURS, FIG_H, FIG_W, K, REGIMES, fill, regime_key, regime_label,
@@ -75,10 +76,7 @@ pub fn scatter_figure(
     let (Some(xr), Some(yr)) = (xr, yr) else {
         return no_data(FIG_W, FIG_H, &aria);
     };
-    let (x0, x1) = pad_range(xr, 0.04);
-    let (y0, y1) = pad_range(yr, 0.06);
-    let xa = Axis::linear(x0, x1, 7, x_label);
-    let ya = Axis::linear(y0, y1, 5, y_label);
+    let (xa, ya) = linear_axes(xr, yr, x_label, y_label);
     let entries = groups
         .iter()
         .map(|(label, c, pts)| Entry::new(Sym::Dot(*c), format!("{label} ({})", pts.len())))
