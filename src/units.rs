@@ -72,6 +72,28 @@ pub const NS: Unit = Unit {
     suffix: "ns",
     factor: 1e9,
 };
+/// h (a drift stage's and a wear test's durations): display = s / 3600 (to_si is the
+/// exact `h × 3600`).
+pub const H: Unit = Unit {
+    symbol: "h",
+    suffix: "h",
+    factor: 1.0 / 3600.0,
+};
+/// Decimal megabytes and gigabytes: bytes per MB and per GB (memory estimates in words).
+pub const BYTES_PER_MB: f64 = 1e6;
+/// Bytes per (decimal) GB.
+pub const BYTES_PER_GB: f64 = 1e9;
+
+/// Degrees of the angle `rad` (radians inside the model, degrees at the edges).
+pub fn degrees(rad: f64) -> f64 {
+    rad.to_degrees()
+}
+
+/// Radians of the angle `deg` given in degrees.
+pub fn radians(deg: f64) -> f64 {
+    deg.to_radians()
+}
+
 /// Degrees (angles).
 pub const DEG: Unit = Unit {
     symbol: "°",
@@ -143,6 +165,10 @@ mod tests {
             assert_eq!(NS.display(x), x * 1e9);
             assert_eq!(NS.to_si(x), x * 1e-9);
             assert_eq!(US.to_si(x), x * 1e-6);
+            assert_eq!(US.display(x), x * 1e6);
+            assert_eq!(H.to_si(x), x * 3600.0);
+            assert_eq!(degrees(x), x.to_degrees());
+            assert_eq!(radians(x), x.to_radians());
         }
     }
 }

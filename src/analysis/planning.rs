@@ -8,7 +8,7 @@ use super::nullable;
 use super::pdf::{self, Histogram, Kde};
 use super::stats::{mean, quantile};
 use crate::sampling::Distribution;
-use crate::units::MM3;
+use crate::units::{H, MM3};
 use serde::{Deserialize, Serialize};
 
 /// The test planning of one case, computed once ([`plan`]): what summary.json keeps of it
@@ -196,7 +196,7 @@ pub fn wear_forecast(
     index: &[u64],
     seed: u64,
 ) -> WearForecast {
-    let t = duration_h * 3600.0;
+    let t = H.to_si(duration_h);
     let volumes: Vec<f64> = wbar_w
         .iter()
         .zip(index)

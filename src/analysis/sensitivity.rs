@@ -18,7 +18,7 @@
 //!   finite bootstrap replicates. `level` must lie in the open interval (0, 1) and `n_boot` must be
 //!   positive, otherwise the interval is `(NaN, NaN)`.
 
-use super::stats::{draw_index, level_ok, mean, percentile_interval};
+use super::stats::{draw_index, level_ok, mean, percentile_interval, variance};
 use nalgebra::DMatrix;
 use rand_chacha::ChaCha20Rng;
 use serde::Serialize;
@@ -455,7 +455,7 @@ pub fn s1_given_data_detail(x: &[f64], y: &[f64], bins: Option<usize>) -> GivenD
     bounds.push(n);
 
     let ybar = mean(&ys);
-    let vy = ys.iter().map(|v| (v - ybar).powi(2)).sum::<f64>() / (n - 1) as f64;
+    let vy = variance(&ys, ybar);
     let nb_bins = bounds.len() - 1;
     if vy.is_nan() || vy <= 0.0 {
         return undefined(nb_bins);
@@ -466,7 +466,7 @@ pub fn s1_given_data_detail(x: &[f64], y: &[f64], bins: Option<usize>) -> GivenD
         let seg = &ys[w[0]..w[1]];
         let nb = seg.len() as f64;
         let mb = mean(seg);
-        let s2 = seg.iter().map(|v| (v - mb).powi(2)).sum::<f64>() / (nb - 1.0);
+        let s2 = variance(seg, mb);
         let wb = nb / nf;
         between += wb * (mb - ybar).powi(2);
         correction += wb * (1.0 - wb) * s2 / nb;

@@ -40,14 +40,20 @@ pub fn mean(x: &[f64]) -> f64 {
     x.iter().sum::<f64>() / x.len() as f64
 }
 
-/// The sample standard deviation about `mean`: √(Σ(x − mean)² / (n − 1)), summed in the
-/// slice's order; 0 for fewer than two values.
+/// The sample variance about `mean`: Σ(x − mean)² / (n − 1), summed in the slice's
+/// order (NaN for one value, as the estimator is undefined there; 0 / 0 for none).
+pub fn variance(x: &[f64], mean: f64) -> f64 {
+    let ss: f64 = x.iter().map(|v| (v - mean) * (v - mean)).sum();
+    ss / (x.len() as f64 - 1.0)
+}
+
+/// The sample standard deviation about `mean`: √[`variance`]; 0 for fewer than two
+/// values.
 pub fn sd(x: &[f64], mean: f64) -> f64 {
     if x.len() < 2 {
         return 0.0;
     }
-    let ss: f64 = x.iter().map(|v| (v - mean) * (v - mean)).sum();
-    (ss / (x.len() - 1) as f64).sqrt()
+    variance(x, mean).sqrt()
 }
 
 /// The mean refined by one correction pass, [`mean`] + Σ(x − mean) / n (removes most of

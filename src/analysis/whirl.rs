@@ -191,16 +191,11 @@ pub struct WhirlCheck {
     pub holds: bool,
 }
 
+/// (median, min, max) of `x` (the median the one type-7 quantile, [`super::stats`]).
 fn median_range(x: &[f64]) -> (f64, f64, f64) {
     let mut v = x.to_vec();
     v.sort_by(f64::total_cmp);
-    let n = v.len();
-    let med = if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    };
-    (med, v[0], v[n - 1])
+    (super::stats::quantile(&v, 0.5), v[0], v[v.len() - 1])
 }
 
 /// Compare the simulated mean normal forces `simulated[i]` (over all time, N) with the

@@ -500,8 +500,8 @@ pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, AppError
     let kernel_samples_per_s = if batch_rate.is_empty() {
         0.0
     } else {
-        let ns: f64 = batch_rate.iter().sum::<f64>() / batch_rate.len() as f64;
-        1e9 / (ns * full)
+        let ns = crate::analysis::stats::mean(&batch_rate);
+        1.0 / (NS.to_si(ns) * full)
     };
 
     // the study end to end, with 1 and 2 threads

@@ -154,7 +154,7 @@ pub fn text(rc: &ResolvedCase, sim: &Simulated) -> String {
         s,
         "  inputs: f = {:.4} Hz, beta = {:.2}°, mu = {:.4}, x = {:.4} mm, y = {:.4} mm, g = {:.4} mm, m1 = {} g, m2 = {} g, r = {} mm",
         p.drive.f_hz,
-        p.drive.beta_rad.to_degrees(),
+        crate::units::degrees(p.drive.beta_rad),
         p.friction.mu_d,
         MM.display(p.contact.x0),
         MM.display(p.contact.y0),

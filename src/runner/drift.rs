@@ -30,7 +30,7 @@ use crate::analysis::verdict::Verdict;
 use crate::study::LoadedStudy;
 use crate::study::ResolvedCase;
 use crate::study::drift::Drift;
-use crate::units::{MM, MM3, MW};
+use crate::units::{H, MM, MM3, MW};
 use std::collections::BTreeMap;
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -134,7 +134,7 @@ pub fn states_at(
         .ok_or_else(|| RunError::Options("the drift has no wear coefficient".into()))?;
     let gi = gap_input(&pc.rc);
     let base_gap = pc.rc.study.support.gap;
-    let dt_s = drift.stage_h() * 3600.0;
+    let dt_s = H.to_si(drift.stage_h());
     let mut states: Vec<SampleState> = Vec::new();
     let mut all_rows = Vec::new();
     for s in 0..stage {
@@ -354,7 +354,7 @@ pub fn summarise(
         Err(e) => return Err(e),
     };
     // the states at the start of each stage, recomputed in stage order
-    let dt_s = drift.stage_h() * 3600.0;
+    let dt_s = H.to_si(drift.stage_h());
     let mut state: Vec<SampleState> = end
         .iter()
         .map(|st| SampleState {

@@ -18,6 +18,7 @@ use super::plan::PreparedCase;
 use super::store::hooks;
 use crate::analysis;
 use crate::analysis::expect::Expectation;
+use crate::units::{BYTES_PER_GB, BYTES_PER_MB};
 
 /// Samples from which a case's statistics are timed (below, they take a few seconds at
 /// most, within the estimate's precision, and are not counted).
@@ -196,11 +197,11 @@ pub fn machine_memory() -> Memory {
 
 /// `1.2 GB`, `350 MB`.
 pub fn bytes_words(b: u64) -> String {
-    let gb = b as f64 / 1e9;
+    let gb = b as f64 / BYTES_PER_GB;
     if gb >= 1.0 {
         format!("{gb:.1} GB")
     } else {
-        format!("{:.0} MB", b as f64 / 1e6)
+        format!("{:.0} MB", b as f64 / BYTES_PER_MB)
     }
 }
 

@@ -227,7 +227,7 @@ pub fn duration_notice(cases: &[CaseCost], threads: usize) -> Option<String> {
     let total = (work / threads.max(1) as f64).max(longest) + tail;
     (total > ANNOUNCE_ABOVE_S).then(|| {
         let per = match work / samples.max(1) as f64 {
-            per if per < 1e-3 => format!("{:.0} µs", 1e6 * per),
+            per if per < 1e-3 => format!("{:.0} µs", crate::units::US.display(per)),
             per if per < 1.0 => format!("{:.1} ms", crate::units::MS.display(per)),
             per if per < 60.0 => format!("{per:.2} s"),
             per => human_duration(per),
