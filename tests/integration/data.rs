@@ -391,6 +391,111 @@ fn an_old_format_folder_is_refused() {
     assert_eq!(read_json(d.join("c1/run.json"))["format"], 2);
 }
 
+/// A JSON value with each object's keys in the order of the text (serde_json's `Value`
+/// sorts them: it is built without `preserve_order`).
+enum Ordered {
+    Leaf,
+    List(Vec<Ordered>),
+    Object(Vec<(String, Ordered)>),
+}
+
+impl<'de> serde::Deserialize<'de> for Ordered {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Ordered, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = Ordered;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("JSON")
+            }
+            fn visit_bool<E>(self, _: bool) -> Result<Ordered, E> {
+                Ok(Ordered::Leaf)
+            }
+            fn visit_i64<E>(self, _: i64) -> Result<Ordered, E> {
+                Ok(Ordered::Leaf)
+            }
+            fn visit_u64<E>(self, _: u64) -> Result<Ordered, E> {
+                Ok(Ordered::Leaf)
+            }
+            fn visit_f64<E>(self, _: f64) -> Result<Ordered, E> {
+                Ok(Ordered::Leaf)
+            }
+            fn visit_str<E>(self, _: &str) -> Result<Ordered, E> {
+                Ok(Ordered::Leaf)
+            }
+            fn visit_unit<E>(self) -> Result<Ordered, E> {
+                Ok(Ordered::Leaf)
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut a: A,
+            ) -> Result<Ordered, A::Error> {
+                let mut v = Vec::new();
+                while let Some(x) = a.next_element()? {
+                    v.push(x);
+                }
+                Ok(Ordered::List(v))
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                mut a: A,
+            ) -> Result<Ordered, A::Error> {
+                let mut v = Vec::new();
+                while let Some(kv) = a.next_entry()? {
+                    v.push(kv);
+                }
+                Ok(Ordered::Object(v))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+/// Every object in `v` has its keys in alphabetical order (`path` names it).
+fn assert_sorted_keys(v: &Ordered, path: &str) {
+    match v {
+        Ordered::Leaf => {}
+        Ordered::List(l) => l.iter().for_each(|x| assert_sorted_keys(x, path)),
+        Ordered::Object(o) => {
+            let keys: Vec<&str> = o.iter().map(|(k, _)| k.as_str()).collect();
+            assert!(keys.is_sorted(), "{path}: keys not alphabetical: {keys:?}");
+            for (k, x) in o {
+                assert_sorted_keys(x, &format!("{path}.{k}"));
+            }
+        }
+    }
+}
+
+/// The layout each case of summary.json has had since its analysis was a generic
+/// (sorted) map: the counts in their order, then the analysis' keys alphabetically, every
+/// object inside them with its keys alphabetically too.
+fn assert_old_case_layout(bytes: &[u8], file: &Path) {
+    const COUNTS: [&str; 8] = [
+        "name", "design", "seed", "samples", "done", "failed", "wbar_mw", "regimes",
+    ];
+    let Ok(Ordered::Object(top)) = serde_json::from_slice::<Ordered>(bytes) else {
+        panic!("{}: not an object", file.display());
+    };
+    let Some((_, Ordered::List(cases))) = top.iter().find(|(k, _)| k == "cases") else {
+        panic!("{}: no cases", file.display());
+    };
+    for case in cases {
+        let Ordered::Object(o) = case else {
+            panic!("{}: a case is not an object", file.display())
+        };
+        let keys: Vec<&str> = o.iter().map(|(k, _)| k.as_str()).collect();
+        assert_eq!(keys[..COUNTS.len()], COUNTS, "{}: {keys:?}", file.display());
+        let rest = &keys[COUNTS.len()..];
+        assert!(
+            rest.is_sorted(),
+            "{}: analysis keys not alphabetical: {rest:?}",
+            file.display()
+        );
+        for (k, x) in &o[COUNTS.len()..] {
+            assert_sorted_keys(x, &format!("{}: {k}", file.display()));
+        }
+    }
+}
+
 /// summary.json reads back into its types and writes the same bytes again (issue 29):
 /// the paper study at its own sample count (representatives, sensitivity, convergence,
 /// the scorecard), the drift study (each case's `drift` and wear forecast), the sweep
@@ -428,6 +533,7 @@ fn summary_json_reads_back_into_its_types_byte_for_byte() {
         );
         // the typed readers see what the file says
         let v: Value = serde_json::from_slice(&bytes).unwrap();
+        assert_old_case_layout(&bytes, &path);
         for (c, j) in summary.cases.iter().zip(v["cases"].as_array().unwrap()) {
             assert_eq!(
                 c.verdict().map(|v| v.as_str()),
