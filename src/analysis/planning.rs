@@ -132,8 +132,8 @@ pub fn measured_position(
     let q = |p: f64| quantile(&v, p);
     let (lo, hi) = (v[0], v[v.len() - 1]);
     Some(MeasuredPosition {
-        wbar_mw: wbar_mw,
-        uncertainty_mw: uncertainty_mw,
+        wbar_mw,
+        uncertainty_mw,
         note: note.to_string(),
         percentile: percentile_of(&v, wbar_mw),
         percentile_range: uncertainty_mw.map(|u| {

@@ -125,7 +125,7 @@ pub enum Role {
 impl fmt::Display for Role {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
-            Role::Quantile(p) if p == 0.5 => f.write_str("middle W̄ (median)"),
+            Role::Quantile(0.5) => f.write_str("middle W̄ (median)"),
             Role::Quantile(p) => write!(
                 f,
                 "{} W̄ ({} % quantile)",
@@ -825,9 +825,9 @@ mod tests {
         // a peak's x is written to 4 decimals
         let r = Role::Peak {
             k: 1,
-            x: 3.14159265,
+            x: 1.23456789,
         };
-        assert_eq!(r.to_string(), "mode 1 (peak at 3.1416)");
+        assert_eq!(r.to_string(), "mode 1 (peak at 1.2346)");
         assert!("mode two (peak at 1)".parse::<Role>().is_err());
         assert!("the best one".parse::<Role>().is_err());
     }
