@@ -233,7 +233,12 @@ fn ctrl_c_during_the_statistics_stops_at_once_and_keeps_the_samples() {
         took < Duration::from_secs(2),
         "stopped {took:?} after Ctrl-C"
     );
-    let rest: Vec<String> = rx.try_iter().collect();
+    // the rest of stderr, to its end (the reader thread may not have passed the last
+    // line on yet when the child's exit is seen)
+    let mut rest: Vec<String> = Vec::new();
+    while let Ok(l) = rx.recv_timeout(Duration::from_secs(10)) {
+        rest.push(l);
+    }
     let line = rest
         .iter()
         .find(|l| l.starts_with("error: interrupted"))
