@@ -1,6 +1,7 @@
 //! The scorecard: each expectation of a study ([`Expectation`], the `expect:` block)
 //! measured on the analysed cases of a run, with its band and outcome.
 
+mod measure;
 mod resample;
 mod spec;
 
@@ -16,10 +17,12 @@ pub const CONFIDENT_PASS: f64 = 0.9;
 /// resamples; between the two it is fragile.
 pub const CONFIDENT_FAIL: f64 = 0.1;
 
-use super::pdf::quantile;
+use super::stats::mean;
 use super::{AnalysisSettings, CaseAnalysis, Samples};
-use crate::rng::stream;
-use rand_chacha::rand_core::Rng;
+use measure::{
+    Measured, band_distance, converged_bands, measure, regime_median, representative_ratio,
+    statistic,
+};
 use serde::{Deserialize, Serialize};
 
 /// One analysed case of a run, as the scorecard reads it.
@@ -237,334 +240,6 @@ pub fn show(x: f64) -> String {
     s.replace('-', "−")
 }
 
-fn median_of(mut v: Vec<f64>) -> Option<f64> {
-    if v.is_empty() {
-        return None;
-    }
-    v.sort_by(f64::total_cmp);
-    Some(quantile(&v, 0.5))
-}
-
-/// Median W̄ of the samples in regime `r` (None: no sample is).
-fn regime_median(response: &[f64], regimes: &[&str], r: &str) -> Option<f64> {
-    median_of(
-        response
-            .iter()
-            .zip(regimes)
-            .filter(|(_, g)| **g == r)
-            .map(|(w, _)| *w)
-            .collect(),
-    )
-}
-
-/// W̄ of the highest representative / W̄ of the lowest (labels in ascending W̄: the last
-/// over A; None with fewer than two).
-fn representative_ratio(wbar: &[f64]) -> Option<f64> {
-    match wbar {
-        [lo, .., hi] => Some(hi / lo),
-        _ => None,
-    }
-}
-
-/// The 95 % bootstrap band of each statistic over the whole response `y`: (statistic,
-/// lower end, upper end), from `stream(seed, "expect-converged", 0)`.
-fn converged_bands(y: &[f64], statistics: &[Statistic], st: &AnalysisSettings) -> Vec<[f64; 3]> {
-    use rayon::prelude::*;
-    let mut all = y.to_vec();
-    all.sort_by(f64::total_cmp);
-    let n = all.len();
-    let nb = st.bootstrap.max(200);
-    // resample b takes n draws (two 32-bit words each) of `stream(seed, "expect-converged",
-    // 0)` from word 2·n·b on: each resample a task of the thread pool, the draws of one
-    // stream read in turn, collected in order; its sorted values by counting
-    // (`super::resample`: the vector sorting gives, bit for bit)
-    let groups = super::resample::Groups::new(y);
-    let reps: Vec<Vec<f64>> = (0..nb)
-        .into_par_iter()
-        .map_init(
-            || (Vec::new(), Vec::new(), Vec::new()),
-            |(buf, pick, counts), b| {
-                let mut rng = stream(st.seed, "expect-converged", 0);
-                rng.set_word_pos(2 * n as u128 * b as u128);
-                pick.clear();
-                for _ in 0..n {
-                    pick.push((rng.next_u64() % n as u64) as usize);
-                }
-                match &groups {
-                    Some(g) => g.sorted(pick, counts, buf),
-                    None => {
-                        buf.clear();
-                        buf.extend(pick.iter().map(|&i| y[i]));
-                        buf.sort_by(f64::total_cmp);
-                    }
-                }
-                statistics.iter().map(|s| statistic(buf, *s)).collect()
-            },
-        )
-        .collect();
-    statistics
-        .iter()
-        .enumerate()
-        .map(|(k, s)| {
-            let mut b: Vec<f64> = reps.iter().map(|r| r[k]).collect();
-            b.sort_by(f64::total_cmp);
-            [
-                statistic(&all, *s),
-                quantile(&b, 0.025),
-                quantile(&b, 0.975),
-            ]
-        })
-        .collect()
-}
-
-/// Distance of `v` from the reference `r` in half-widths of the band [lo, hi] on its
-/// side (≤ 1 inside; ∞ on a side of zero width).
-fn band_distance(v: f64, r: f64, lo: f64, hi: f64) -> f64 {
-    if v >= r {
-        if hi > r {
-            (v - r) / (hi - r)
-        } else if v > r {
-            f64::INFINITY
-        } else {
-            0.0
-        }
-    } else if r > lo {
-        (r - v) / (r - lo)
-    } else {
-        f64::INFINITY
-    }
-}
-
-fn statistic(sorted: &[f64], s: Statistic) -> f64 {
-    match s {
-        Statistic::Mean => sorted.iter().sum::<f64>() / sorted.len() as f64,
-        Statistic::Q05 => quantile(sorted, 0.05),
-        Statistic::Q50 => quantile(sorted, 0.5),
-        Statistic::Q95 => quantile(sorted, 0.95),
-    }
-}
-
-/// The measured value of one expectation: Ok((value, shown, detail)) or Err((status,
-/// detail)) when it cannot be measured.
-type Measured = Result<(Option<f64>, String, String), (Status, String)>;
-
-fn measure(e: &Expectation, c: &CaseData) -> Measured {
-    let a = c.analysis;
-    let s = c.samples;
-    // the response's unit in words: W̄ in mW for the rig (its samples have regimes), an
-    // analytic model's y as it is (no unit)
-    let mw = if s.regimes.is_some() { " mW" } else { "" };
-    let num = |x: f64, detail: String| Ok((Some(x), show(x), detail));
-    let sens = |v: &str| {
-        a.sensitivity.iter().find(|x| x.variable == v).ok_or((
-            Status::NotEvaluated,
-            format!("no sensitivity for {v:?} in this run"),
-        ))
-    };
-    let regime_fraction = |r: &str| a.regimes.get(r).copied().unwrap_or(0.0);
-    match &e.measure {
-        Measure::Modes => num(
-            a.modes as f64,
-            format!(
-                "peaks at {}",
-                a.peaks
-                    .iter()
-                    .map(|p| format!("{}{mw}", show(p.x)))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ),
-        ),
-        Measure::ExtremesRatio => num(
-            a.extremes_ratio,
-            format!(
-                "min {}{mw}, max {}{mw}",
-                show(a.dispersion.min),
-                show(a.dispersion.max)
-            ),
-        ),
-        Measure::ValleyRatio => match a.valley_ratio {
-            Some(v) => num(v, format!("between the peaks, {} peaks", a.modes)),
-            // one peak: there is no valley to measure, so no value (shown "—"), and the
-            // row is outside its band (the published result is two separated peaks)
-            None => Ok((None, "—".into(), "one peak: no valley".into())),
-        },
-        Measure::DominantRegime => {
-            let (name, f) = a
-                .regimes
-                .iter()
-                .max_by(|x, y| x.1.total_cmp(y.1))
-                .map(|(n, f)| (n.clone(), *f))
-                .unwrap_or_default();
-            num(
-                f,
-                format!("{} is the most frequent", name.replace('_', "-")),
-            )
-        }
-        Measure::RegimeFraction(r) => num(regime_fraction(r), String::new()),
-        Measure::RegimesPresent(v) => {
-            let parts: Vec<String> = v
-                .iter()
-                .map(|r| {
-                    format!(
-                        "{} {} %",
-                        r.replace('_', "-"),
-                        show(100.0 * regime_fraction(r))
-                    )
-                })
-                .collect();
-            let m = v
-                .iter()
-                .map(|r| regime_fraction(r))
-                .fold(f64::INFINITY, f64::min);
-            num(m, parts.join(", "))
-        }
-        Measure::RegimeWbarRatio { high, low } => {
-            let Some(regimes) = &s.regimes else {
-                return Err((Status::NotEvaluated, "no motion regimes in this run".into()));
-            };
-            let regimes: Vec<&str> = regimes.iter().map(String::as_str).collect();
-            let of = |r: &str| regime_median(&s.response, &regimes, r);
-            match (of(high), of(low)) {
-                (Some(h), Some(l)) => num(
-                    h / l,
-                    format!(
-                        "median W̄ {} {}{mw}, {} {}{mw}",
-                        high.replace('_', "-"),
-                        show(h),
-                        low.replace('_', "-"),
-                        show(l)
-                    ),
-                ),
-                (h, l) => {
-                    let missing: Vec<String> = [(high, h), (low, l)]
-                        .iter()
-                        .filter(|(_, m)| m.is_none())
-                        .map(|(r, _)| r.replace('_', "-"))
-                        .collect();
-                    Ok((
-                        None,
-                        "—".into(),
-                        format!("no sample is {}", missing.join(" or ")),
-                    ))
-                }
-            }
-        }
-        Measure::RepresentativeRatio => {
-            let reps = &a.representatives;
-            let w: Vec<f64> = reps.iter().map(|r| r.wbar).collect();
-            match (representative_ratio(&w), reps.first(), reps.last()) {
-                (Some(x), Some(lo), Some(hi)) => num(
-                    x,
-                    format!(
-                        "{} {}{mw} ({}; {}) / {} {}{mw} ({}; {})",
-                        hi.label,
-                        show(hi.wbar),
-                        hi.regime.replace('_', "-"),
-                        hi.role,
-                        lo.label,
-                        show(lo.wbar),
-                        lo.regime.replace('_', "-"),
-                        lo.role
-                    ),
-                ),
-                _ => Ok((
-                    None,
-                    "—".into(),
-                    format!("{} representative(s): no ratio", reps.len()),
-                )),
-            }
-        }
-        Measure::RepresentativeRegimes => {
-            let mut r: Vec<&str> = a
-                .representatives
-                .iter()
-                .map(|x| x.regime.as_str())
-                .collect();
-            let detail = a
-                .representatives
-                .iter()
-                .map(|x| format!("{}: {}", x.label, x.regime.replace('_', "-")))
-                .collect::<Vec<_>>()
-                .join(", ");
-            r.sort();
-            r.dedup();
-            num(r.len() as f64, detail)
-        }
-        Measure::Verdict => Ok((
-            None,
-            a.verdict.clone(),
-            a.reasons
-                .iter()
-                .map(|r| r.text.clone())
-                .collect::<Vec<_>>()
-                .join("; "),
-        )),
-        Measure::Spearman(v) => {
-            let x = sens(v)?;
-            num(
-                x.spearman,
-                format!(
-                    "95 % CI [{}, {}]",
-                    show(x.spearman_ci.0),
-                    show(x.spearman_ci.1)
-                ),
-            )
-        }
-        Measure::AbsSpearman(v) => {
-            let x = sens(v)?;
-            num(x.spearman.abs(), format!("Spearman {}", show(x.spearman)))
-        }
-        Measure::Influence(v) => {
-            let x = sens(v)?;
-            let s1 = if x.s1.is_finite() { x.s1 } else { 0.0 };
-            num(
-                x.spearman.abs().max(s1),
-                format!("Spearman {}, S1 {}", show(x.spearman), show(x.s1)),
-            )
-        }
-        Measure::Converged {
-            at,
-            reference,
-            statistics,
-        } => {
-            let y = &s.response;
-            if y.len() < *reference {
-                return Err((
-                    Status::NotEvaluated,
-                    format!(
-                        "needs a run of at least {reference} samples, this one has {} (`wearwork regress` runs {reference})",
-                        y.len()
-                    ),
-                ));
-            }
-            let n = y.len();
-            let mut pre = y[..*at].to_vec();
-            pre.sort_by(f64::total_cmp);
-            let mut worst: f64 = 0.0;
-            let mut parts = Vec::new();
-            for (st, [r, lo, hi]) in statistics
-                .iter()
-                .zip(converged_bands(y, statistics, c.settings))
-            {
-                let v = statistic(&pre, *st);
-                worst = worst.max(band_distance(v, r, lo, hi));
-                parts.push(format!(
-                    "{} {}{mw} vs {}{mw} [{}, {}]",
-                    st.name(),
-                    show(v),
-                    show(r),
-                    show(lo),
-                    show(hi)
-                ));
-            }
-            num(
-                worst,
-                format!("first {at} vs all {n}: {}", parts.join("; ")),
-            )
-        }
-    }
-}
-
 /// Measure every expectation on the cases of a run, each with its pass probability over
 /// [`RESAMPLES`] bootstrap resamples of its case's samples ([`resample`]).
 pub fn evaluate(expect: &[Expectation], cases: &[CaseData]) -> Scorecard {
@@ -701,7 +376,7 @@ pub fn combine_seeds(cards: &[Scorecard]) -> Scorecard {
             .iter()
             .copied()
             .collect::<Option<Vec<f64>>>()
-            .map(|v| v.iter().sum::<f64>() / v.len() as f64);
+            .map(|v| mean(&v));
         let values: Option<Vec<f64>> = rows.iter().map(|r| r.and_then(|r| r.value)).collect();
         let each = |f: &dyn Fn(&Outcome) -> String| {
             rows.iter()
@@ -731,7 +406,7 @@ pub fn combine_seeds(cards: &[Scorecard]) -> Scorecard {
             ),
         };
         sc.outcomes.push(Outcome {
-            value: values.map(|v| v.iter().sum::<f64>() / v.len() as f64),
+            value: values.map(|v| mean(&v)),
             reproduced: each(&|r: &Outcome| r.reproduced.clone()).join(" / "),
             status,
             detail: each(&|r: &Outcome| r.detail.clone())
@@ -844,6 +519,8 @@ pub fn text_table(sc: &Scorecard) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::rng::stream;
+    use rand_chacha::rand_core::Rng;
 
     fn analysed(y: Vec<f64>, regimes: Vec<&str>, x: Vec<f64>) -> (Samples, CaseAnalysis) {
         let n = y.len();

@@ -1,12 +1,13 @@
 //! Probability density of a case's samples (the mean wear work rate W̄): Gaussian kernel
-//! density estimate on a regular grid, histogram, type-7 quantiles and bandwidth rules.
+//! density estimate on a regular grid, histogram and bandwidth rules (the quantiles and
+//! the standard deviation they use are [`super::stats`]').
 //!
 //! Every function is pure and total: it never panics and gives the same result for the same
 //! input on every machine and thread count (sequential sums in a fixed order, no hashing).
 //!
 //! **Input handling.** Non-finite values (NaN, ±∞) are removed before anything else, and the
 //! remaining values are sorted (`f64::total_cmp`); `n` below always means the number of
-//! finite values. [`quantile`] is the exception: it takes an already sorted slice as is.
+//! finite values.
 //!
 //! **Bandwidth rules** ([`bandwidth`], used by [`kde`]); `sd` is the sample standard
 //! deviation (divisor n − 1), IQR the type-7 interquartile range:
@@ -32,6 +33,13 @@ use serde::{Deserialize, Serialize};
 use std::cmp::Ordering;
 use std::f64::consts::PI;
 
+mod method;
+
+pub use method::{Fallback, Method, Rule};
+
+use super::nullable;
+use super::stats::{self, quantile};
+
 /// Bandwidth selector of the KDE. Serialised externally tagged in snake case:
 /// `isj`, `silverman`, `scott`, `{fixed: 0.05}` (data units).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -47,28 +55,33 @@ pub enum Bandwidth {
     Fixed(f64),
 }
 
-/// A Gaussian KDE evaluated on a regular grid.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// A Gaussian KDE evaluated on a regular grid. A value that is not a finite number is
+/// written null in summary.json and read back as NaN ([`super::nullable`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Kde {
     /// Regular, ascending grid over [min − 3h, max + 3h] of the finite data.
+    #[serde(deserialize_with = "nullable::vec")]
     pub grid: Vec<f64>,
     /// Density at each grid point (1/data unit).
+    #[serde(deserialize_with = "nullable::vec")]
     pub density: Vec<f64>,
     /// Bandwidth h actually used (standard deviation of the Gaussian kernel, data units).
+    #[serde(deserialize_with = "nullable::f64")]
     pub bandwidth: f64,
-    /// Rule that gave h: "isj", "silverman", "scott", "fixed", or a fallback such as
-    /// "silverman (isj found no root)".
-    pub method: String,
+    /// How h was chosen: the rule, a fallback, a reflection at 0.
+    pub method: Method,
 }
 
 /// A histogram: `counts[i]` values in [edges[i], edges[i+1]) (the last bin is closed).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Histogram {
     /// Bin edges, one more than the bins (data units).
+    #[serde(deserialize_with = "nullable::vec")]
     pub edges: Vec<f64>,
     /// Number of values per bin.
     pub counts: Vec<u64>,
     /// count / (n · bin width): integrates to 1 over the bins.
+    #[serde(deserialize_with = "nullable::vec")]
     pub density: Vec<f64>,
 }
 
@@ -91,43 +104,10 @@ fn finite_sorted(data: &[f64]) -> Vec<f64> {
     v
 }
 
-/// Quantile of type 7 in Hyndman & Fan (1996), R's default: with h = (n − 1)·p,
-/// Q(p) = x₍⌊h⌋₎ + (h − ⌊h⌋)·(x₍⌊h⌋+1₎ − x₍⌊h⌋₎) (0-based order statistics), computed as
-/// R does, (1 − f)·x₍ⱼ₎ + f·x₍ⱼ₊₁₎, and only where the two differ.
-///
-/// `sorted` must be ascending (it is not checked nor filtered: NaN in it propagates).
-/// p is clamped to [0, 1]; an empty slice or a NaN p gives NaN.
-pub fn quantile(sorted: &[f64], p: f64) -> f64 {
-    let n = sorted.len();
-    if n == 0 || p.is_nan() {
-        return f64::NAN;
-    }
-    let h = (n - 1) as f64 * p.clamp(0.0, 1.0);
-    let j = (h.floor() as usize).min(n - 1);
-    let f = h - j as f64;
-    let lo = sorted[j];
-    let hi = sorted[(j + 1).min(n - 1)];
-    if f > 0.0 && hi != lo {
-        (1.0 - f) * lo + f * hi
-    } else {
-        lo
-    }
-}
-
-/// Sample mean and standard deviation (divisor n − 1; 0 for n < 2), two-pass.
-fn mean_sd(x: &[f64]) -> (f64, f64) {
-    let n = x.len();
-    if n == 0 {
-        return (f64::NAN, f64::NAN);
-    }
-    let mut mean = x.iter().sum::<f64>() / n as f64;
-    // one correction pass (removes most of the rounding error of the first sum)
-    mean += x.iter().map(|v| v - mean).sum::<f64>() / n as f64;
-    if n < 2 {
-        return (mean, 0.0);
-    }
-    let ss: f64 = x.iter().map(|v| (v - mean) * (v - mean)).sum();
-    (mean, (ss / (n - 1) as f64).sqrt())
+/// The standard deviation of the bandwidth rules: about the refined mean
+/// ([`stats::refined_mean`]), divisor n − 1, 0 for n < 2.
+fn rule_sd(x: &[f64]) -> f64 {
+    stats::sd(x, stats::refined_mean(x))
 }
 
 /// Replace a zero (or non-finite) scale as R's `bw.nrd0` does: sd, then |x₍₁₎|, then 1.
@@ -141,7 +121,7 @@ fn scale_fallback(scale: f64, sd: f64, sorted: &[f64]) -> f64 {
 /// Silverman's rule on sorted finite data (n ≥ 1).
 fn silverman(sorted: &[f64]) -> f64 {
     let n = sorted.len() as f64;
-    let (_, sd) = mean_sd(sorted);
+    let sd = rule_sd(sorted);
     let iqr = quantile(sorted, 0.75) - quantile(sorted, 0.25);
     let scale = scale_fallback(sd.min(iqr / 1.34), sd, sorted);
     0.9 * scale * n.powf(-0.2)
@@ -150,30 +130,31 @@ fn silverman(sorted: &[f64]) -> f64 {
 /// Scott's rule on sorted finite data (n ≥ 1).
 fn scott(sorted: &[f64]) -> f64 {
     let n = sorted.len() as f64;
-    let (_, sd) = mean_sd(sorted);
+    let sd = rule_sd(sorted);
     1.06 * scale_fallback(sd, sd, sorted) * n.powf(-0.2)
 }
 
-/// Bandwidth and method name for sorted finite data (n ≥ 1).
-fn select(sorted: &[f64], bw: Bandwidth) -> (f64, String) {
-    let fallback = |why: &str| (silverman(sorted), format!("silverman ({why})"));
-    let (h, method) = match bw {
-        Bandwidth::Silverman => (silverman(sorted), "silverman".to_string()),
-        Bandwidth::Scott => (scott(sorted), "scott".to_string()),
-        Bandwidth::Fixed(h) if h.is_finite() && h > 0.0 => (h, "fixed".to_string()),
-        Bandwidth::Fixed(_) => fallback("invalid fixed bandwidth"),
+/// Bandwidth and how it was chosen, for sorted finite data (n ≥ 1).
+fn select(sorted: &[f64], bw: Bandwidth) -> (f64, Method) {
+    let fallback = |why| (silverman(sorted), Method::fallback(why));
+    let (h, mut method) = match bw {
+        Bandwidth::Silverman => (silverman(sorted), Method::of(Rule::Silverman)),
+        Bandwidth::Scott => (scott(sorted), Method::of(Rule::Scott)),
+        Bandwidth::Fixed(h) if h.is_finite() && h > 0.0 => (h, Method::of(Rule::Fixed)),
+        Bandwidth::Fixed(_) => fallback(Fallback::InvalidFixed),
         Bandwidth::Isj => match isj(sorted) {
-            IsjResult::Bandwidth(h) => (h, "isj".to_string()),
-            IsjResult::Degenerate => fallback("isj needs two distinct values"),
-            IsjResult::Overflow => fallback("isj: data range overflows"),
-            IsjResult::NoRoot => fallback("isj found no root"),
+            IsjResult::Bandwidth(h) => (h, Method::of(Rule::Isj)),
+            IsjResult::Degenerate => fallback(Fallback::IsjDegenerate),
+            IsjResult::Overflow => fallback(Fallback::IsjOverflow),
+            IsjResult::NoRoot => fallback(Fallback::IsjNoRoot),
         },
     };
     // last guard (overflowing data ranges): a bandwidth is always finite and positive
     if h.is_finite() && h > 0.0 {
         (h, method)
     } else {
-        (1.0, format!("{method}, replaced by 1 (non-finite)"))
+        method.replaced = true;
+        (1.0, method)
     }
 }
 
@@ -202,7 +183,7 @@ pub fn kde(data: &[f64], bw: Bandwidth, grid_points: usize) -> Kde {
             grid: Vec::new(),
             density: Vec::new(),
             bandwidth: f64::NAN,
-            method: "none (no finite data)".to_string(),
+            method: Method::of(Rule::None),
         };
     }
     let (h, method) = select(&sorted, bw);
@@ -268,7 +249,7 @@ pub fn kde_fixed_fast(data: &[f64], h: f64, grid_points: usize) -> Kde {
         grid,
         density,
         bandwidth: h,
-        method: "fixed".to_string(),
+        method: Method::of(Rule::Fixed),
     }
 }
 
@@ -914,7 +895,7 @@ mod tests {
     fn bandwidth_rules_exact() {
         let x = normal_sample(500, 3);
         let s = finite_sorted(&x);
-        let (_, sd) = mean_sd(&s);
+        let sd = rule_sd(&s);
         let iqr = quantile(&s, 0.75) - quantile(&s, 0.25);
         let n = 500f64;
         let silv = 0.9 * sd.min(iqr / 1.34) * n.powf(-0.2);
@@ -928,12 +909,12 @@ mod tests {
             bandwidth(&x, Bandwidth::Silverman)
         );
         assert_eq!(
-            kde(&x, Bandwidth::Fixed(f64::NAN), 64).method,
+            kde(&x, Bandwidth::Fixed(f64::NAN), 64).method.to_string(),
             "silverman (invalid fixed bandwidth)"
         );
         // scale fallbacks (R's bw.nrd0): IQR = 0 but sd > 0 → sd
         let y = [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 5.0];
-        let (_, sdy) = mean_sd(&y);
+        let sdy = rule_sd(&y);
         assert!((bandwidth(&y, Bandwidth::Silverman) - 0.9 * sdy * 8f64.powf(-0.2)).abs() < 1e-14);
         // all equal → |x|; zero → 1
         assert!(
@@ -966,7 +947,7 @@ mod tests {
         let x = normal_sample(2000, 11);
         let k_isj = kde(&x, Bandwidth::Isj, 512);
         let k_sil = kde(&x, Bandwidth::Silverman, 512);
-        assert_eq!(k_isj.method, "isj");
+        assert_eq!(k_isj.method, Method::of(Rule::Isj));
         let (e_isj, e_sil) = (ise(&k_isj, norm_pdf), ise(&k_sil, norm_pdf));
         eprintln!(
             "normal n=2000: h_isj = {:.5}, h_silverman = {:.5}, ISE isj = {e_isj:.3e}, silverman = {e_sil:.3e}",
@@ -985,7 +966,7 @@ mod tests {
             m_sil.bandwidth,
             ise(&m_sil, mixture_pdf)
         );
-        assert_eq!(m_isj.method, "isj");
+        assert_eq!(m_isj.method, Method::of(Rule::Isj));
         assert!(e_m < 0.005);
         assert!(m_isj.bandwidth < 0.6 * m_sil.bandwidth);
     }
@@ -1023,7 +1004,10 @@ mod tests {
         assert!(nan_only.grid.is_empty());
         // one value: a single Gaussian, ∫ over ±3h = 0.9973
         let one = kde(&[3.0], Bandwidth::Isj, 1001);
-        assert_eq!(one.method, "silverman (isj needs two distinct values)");
+        assert_eq!(
+            one.method.to_string(),
+            "silverman (isj needs two distinct values)"
+        );
         assert!((trapezoid(&one.grid, &one.density) - 0.9973).abs() < 1e-3);
         let eq = kde(&[5.0; 400], Bandwidth::Isj, 512);
         assert!(eq.bandwidth > 0.0 && eq.density.iter().all(|d| d.is_finite()));
@@ -1187,7 +1171,7 @@ mod tests {
             grid,
             density,
             bandwidth: 0.1,
-            method: "test".into(),
+            method: Method::of(Rule::Fixed),
         };
         // the peak finder at 5 %: two modes (0 and 6), the bump is not one of them
         let m = crate::analysis::modes::kde_modes(&k, 0.05);

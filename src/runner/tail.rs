@@ -154,7 +154,7 @@ impl Job {
     /// The test planning, the scorecard and (when asked) the representatives' motions of
     /// the cases' summaries and analysed data (in case order), the cases side by side
     /// (each simulates its representatives in one lane batch).
-    pub fn compute(self, mut summaries: Vec<CaseSummary>, analysed: Vec<Analysed>) -> Done {
+    pub fn compute(self, mut summaries: Vec<CaseSummary>, mut analysed: Vec<Analysed>) -> Done {
         let Job {
             study,
             pool,
@@ -163,7 +163,7 @@ impl Job {
             traces,
         } = self;
         if ModelKind::of(&study.study.model).is_wear_rate() {
-            pool.install(|| add_planning(&study.study, &analysed, &mut summaries));
+            pool.install(|| add_planning(&study.study, &mut analysed, &mut summaries));
         }
         let expectations = if whole {
             pool.install(|| scorecard(&study.study.expect, &analysed))
@@ -217,7 +217,7 @@ pub fn process_cpu_seconds() -> f64 {
         // SAFETY: getrusage writes one rusage struct into the zeroed value it is given.
         let mut ru: libc::rusage = unsafe { std::mem::zeroed() };
         if unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut ru) } == 0 {
-            let t = |v: libc::timeval| v.tv_sec as f64 + v.tv_usec as f64 * 1e-6;
+            let t = |v: libc::timeval| v.tv_sec as f64 + crate::units::US.to_si(v.tv_usec as f64);
             return t(ru.ru_utime) + t(ru.ru_stime);
         }
         f64::NAN
