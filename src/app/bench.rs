@@ -195,21 +195,23 @@ fn large_run(study: &LoadedStudy, samples: u64) -> Result<LargeRun, AppError> {
         samples: Some(samples),
         threads: Some(threads),
         out: Some(tmp.clone()),
-        sets: vec![
+        ..Default::default()
+    };
+    let overrides = crate::study::Overrides::new(
+        vec![
             ("time.t_end".into(), Scalar::Number(LARGE_T_END)),
             ("time.t_avg".into(), Scalar::Number(LARGE_T_AVG)),
         ],
-        set_args: vec![
+        vec![
             format!("time.t_end={LARGE_T_END}"),
             format!("time.t_avg={LARGE_T_AVG}"),
         ],
-        resume: false,
-        shard: None,
-        progress: false,
-        interrupt: None,
-    };
+    );
     let t0 = Instant::now();
-    let result = runner::run(study, &opts);
+    let result = study
+        .validate(&overrides)
+        .map_err(runner::RunError::from)
+        .and_then(|v| runner::run(&v, &opts));
     let run_s = t0.elapsed().as_secs_f64();
     let result = match result {
         Ok(r) => r,
@@ -218,8 +220,8 @@ fn large_run(study: &LoadedStudy, samples: u64) -> Result<LargeRun, AppError> {
             return Err(e.into());
         }
     };
-    let statistics_s = runner::execute::last_tail_seconds();
-    let statistics_cpu_s = runner::execute::last_tail_cpu_seconds();
+    let statistics_s = result.timing.tail_s;
+    let statistics_cpu_s = result.timing.tail_cpu_s;
     let t1 = Instant::now();
     let saved = super::save_report(&result);
     let report_s = t1.elapsed().as_secs_f64();
@@ -381,19 +383,15 @@ pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, AppError
     } else {
         study.study.sampling.samples
     });
-    let run_opts = |threads: usize, out: Option<PathBuf>| RunOptions {
-        case: None,
+    let run_opts = |threads: usize, out: Option<PathBuf>, kernel| RunOptions {
         samples: Some(samples),
         threads: Some(threads),
         out,
-        sets: Vec::new(),
-        set_args: Vec::new(),
-        resume: false,
-        shard: None,
-        progress: false,
-        interrupt: None,
+        kernel,
+        ..Default::default()
     };
-    let cases = runner::prepare(study, &run_opts(1, None))?;
+    let valid = study.validate(&crate::study::Overrides::none())?;
+    let cases = runner::prepare(&valid, &run_opts(1, None, None))?;
     let first = cases
         .first()
         .ok_or_else(|| AppError::Unusable("the study has no case".into()))?;
@@ -513,14 +511,16 @@ pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, AppError
         if dynamics::LaneKernel::Avx512.available() {
             runs.push((2, Some(dynamics::LaneKernel::Avx2x2)));
         }
-        for (threads, widest) in runs {
-            dynamics::LaneKernel::limit_best(widest);
-            let lanes = dynamics::LaneKernel::best().name().to_string();
+        for (threads, kernel) in runs {
+            let lanes = kernel
+                .unwrap_or_else(dynamics::LaneKernel::best)
+                .name()
+                .to_string();
             let mut best_run: Option<StudyTime> = None;
             for _ in 0..repeat.max(1) {
                 let _ = std::fs::remove_dir_all(&tmp);
                 let t0 = Instant::now();
-                let report = runner::run(study, &run_opts(threads, Some(tmp.clone())))?;
+                let report = runner::run(&valid, &run_opts(threads, Some(tmp.clone()), kernel))?;
                 let t1 = Instant::now();
                 super::save_report(&report)?;
                 let wall = t0.elapsed().as_secs_f64();
@@ -539,7 +539,6 @@ pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, AppError
             }
             study_runs.extend(best_run);
         }
-        dynamics::LaneKernel::limit_best(None);
         let _ = std::fs::remove_dir_all(&tmp);
     }
     // the large-M row last: its peak memory is the process's

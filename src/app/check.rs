@@ -8,7 +8,7 @@ use super::AppError;
 use super::args::CheckArgs;
 use crate::dynamics::{self, NoHistory, Options, VecHistory};
 use crate::runner::store::ModelKind;
-use crate::study::{CaseSummary, LoadedStudy, ResolvedCase};
+use crate::study::{CaseSummary, LoadedStudy, ResolvedCase, ValidStudy};
 use std::fmt::Write as _;
 use std::io::Write;
 use std::process::ExitCode;
@@ -17,8 +17,9 @@ use std::process::ExitCode;
 pub fn execute(args: &CheckArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
     args.shared.only("check", &[])?;
     let s = super::load(&args.study)?;
-    let cases = s.validate()?;
-    print_warnings(&s, None, &[]);
+    let s = s.validate(&crate::study::Overrides::none())?;
+    let cases = s.summaries();
+    print_warnings(&s, None);
     let mut o = text(&s, &cases);
     let mut failures: Vec<(String, String)> = Vec::new();
     if s.study.model.inputs().is_none() {
@@ -30,7 +31,10 @@ pub fn execute(args: &CheckArgs, out: &mut impl Write) -> Result<ExitCode, AppEr
         for (line, c) in lines[1..].iter().zip(&cases) {
             o.push_str(line);
             o.push('\n');
-            let (p, failed) = preview_checked(&s, &c.name);
+            let (p, failed) = match s.resolved(&c.name) {
+                Some(rc) => preview_of(rc),
+                None => preview_checked(&s, &c.name),
+            };
             o.push_str(&p);
             if let Some(why) = failed {
                 failures.push((c.name.clone(), why));
@@ -102,12 +106,8 @@ pub fn drift_plan(s: &LoadedStudy) -> String {
 
 /// Print the plausibility warnings of a valid study on standard error (`check`, and `run`
 /// before it starts).
-pub fn print_warnings(
-    s: &LoadedStudy,
-    case: Option<&str>,
-    sets: &[(String, crate::study::schema::Scalar)],
-) {
-    for w in s.plausibility_warnings(case, sets) {
+pub fn print_warnings(s: &ValidStudy, case: Option<&str>) {
+    for w in s.warnings(case) {
         eprintln!("{}", w.line(&s.file));
     }
 }
@@ -287,20 +287,12 @@ pub struct DtCase {
 /// at the study's dt and at dt/2 (every other parameter the same, the averaging window
 /// too), on the thread pool, and compare W̄'s ensemble statistics
 /// ([`crate::analysis::step::step_check`]).
-pub fn dt_check(s: &LoadedStudy, samples: u64) -> Result<DtCheck, AppError> {
+pub fn dt_check(s: &ValidStudy, samples: u64) -> Result<DtCheck, AppError> {
     use crate::analysis::step::{ADEQUATE_PCT, shift_words, step_check};
     use rayon::prelude::*;
     let opts = crate::runner::RunOptions {
-        case: None,
         samples: Some(samples),
-        threads: None,
-        out: None,
-        sets: Vec::new(),
-        set_args: Vec::new(),
-        resume: false,
-        shard: None,
-        progress: false,
-        interrupt: None,
+        ..Default::default()
     };
     let prepared = crate::runner::prepare(s, &opts)?;
     let mut cases = Vec::new();

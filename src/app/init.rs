@@ -92,7 +92,8 @@ mod tests {
             assert!(text.contains(&format!("{}:", basis.name())), "{basis:?}");
             assert!(text.contains("ASSUMPTION"), "{basis:?}");
             let s = study::load_str(&text, "init").unwrap_or_else(|e| panic!("{basis:?}: {e}"));
-            s.validate().unwrap_or_else(|e| panic!("{basis:?}: {e}"));
+            s.validate(&study::Overrides::none())
+                .unwrap_or_else(|e| panic!("{basis:?}: {e}"));
         }
     }
 }

@@ -16,12 +16,9 @@ pub fn execute(args: &MergeArgs, out: &mut impl Write) -> Result<ExitCode, AppEr
         ));
     };
     let mut merged = crate::runner::merge::merge(&args.dirs, dest)?;
-    // a wear-drift study: its stage folders merged too, and the drift added
-    // (the original text was run, so it loads; a study without `drift:` has nothing more)
-    if let Ok(study) =
-        crate::study::load_str(&merged.original, crate::runner::store::STUDY_ORIGINAL)
-        && !crate::runner::drift::merge_stages(&study, &args.dirs, dest)?.is_empty()
-    {
+    // a wear-drift study: its stage folders merged too, and the drift added (the study as
+    // run; a study without `drift:` has nothing more)
+    if !crate::runner::drift::merge_stages(&merged.study, &args.dirs, dest)?.is_empty() {
         merged.summary =
             crate::runner::store::read_json(&dest.join("summary.json"), "run summary")?;
     }

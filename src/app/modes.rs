@@ -18,7 +18,7 @@ use std::process::ExitCode;
 pub fn execute(args: &ModesArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
     args.shared.only("modes", &[])?;
     let s = super::load(&args.study)?;
-    s.validate()?;
+    s.validate(&crate::study::Overrides::none())?;
     let study = match &args.case {
         Some(name) => s.case(name, &[])?.study,
         None => s.study.clone(),

@@ -29,7 +29,7 @@ pub fn execute(args: &RegressArgs, out: &mut impl Write) -> Result<ExitCode, App
         Some(t) if t.is_dir() => t.clone(),
         target => {
             let s = super::load(target)?;
-            s.validate()?;
+            let valid = s.validate(&study::Overrides::none())?;
             if s.study.expect.is_empty() {
                 return Err(AppError::Unusable(format!(
                     "study `{}` has no `expect:` block: nothing to regress",
@@ -39,20 +39,17 @@ pub fn execute(args: &RegressArgs, out: &mut impl Write) -> Result<ExitCode, App
             let needed = study::expect::samples_needed(&s.study) as u64;
             let n = sh.samples.unwrap_or(s.study.sampling.samples.max(needed));
             let opts = runner::RunOptions {
-                case: None,
                 samples: Some(n),
                 threads: super::slurm::run_threads(sh.threads)?,
                 out: Some(sh.out.clone().unwrap_or_else(|| {
                     PathBuf::from("reports").join(format!("{}-regress", s.study.name))
                 })),
-                sets: Vec::new(),
-                set_args: Vec::new(),
                 resume: sh.resume,
-                shard: None,
                 progress: true,
                 interrupt: Some(super::interrupt::on_ctrl_c()),
+                ..Default::default()
             };
-            let report = runner::run(&s, &opts)?;
+            let report = runner::run(&valid, &opts)?;
             super::save_report(&report)?;
             report.out
         }

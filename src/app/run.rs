@@ -4,7 +4,7 @@
 use super::AppError;
 use super::args::RunArgs;
 use crate::runner::{self, Summary};
-use crate::study::parse_sets;
+use crate::study::{Overrides, ValidStudy};
 use std::fmt::Write as _;
 use std::io::Write;
 use std::path::Path;
@@ -19,12 +19,7 @@ pub fn execute(args: &RunArgs, out: &mut impl Write) -> Result<ExitCode, AppErro
         &["--samples", "--threads", "--out", "--set", "--resume"],
     )?;
     let s = super::load(&args.study)?;
-    let sets = parse_sets(&sh.sets)?;
-    // the plausibility warnings of a valid study, before anything runs (an invalid one
-    // is refused by the runner with its errors, as before)
-    if s.validate().is_ok() {
-        super::check::print_warnings(&s, args.case.as_deref(), &sets);
-    }
+    let overrides = Overrides::parse(&sh.sets)?;
     let shard = args
         .shard
         .as_deref()
@@ -37,37 +32,30 @@ pub fn execute(args: &RunArgs, out: &mut impl Write) -> Result<ExitCode, AppErro
         samples: sh.samples,
         threads,
         out: sh.out.clone(),
-        sets,
-        set_args: sh.sets.clone(),
         resume: sh.resume,
         shard,
         progress: true,
         interrupt: Some(super::interrupt::on_ctrl_c()),
+        kernel: None,
+        // a wear-drift study: its stages, in order, after stage 0 (the ordinary run),
+        // unless `--stage 0` asks for stage 0 alone
+        drift: args.stage != Some(0),
     };
-    if let Some(stage) = args.stage
-        && stage > 0
-    {
-        return run_stage(&s, &opts, stage, out);
-    }
     if args.stage == Some(0) && s.study.drift.is_none() {
         return Err(
             runner::RunError::Options("--stage: the study has no `drift:` block".into()).into(),
         );
     }
-    let mut report = runner::run(&s, &opts)?;
-    // a wear-drift study: its stages, in order, after stage 0 (the ordinary run), unless
-    // `--stage 0` asked for stage 0 alone
-    let stages = if args.stage == Some(0) {
-        Vec::new()
-    } else {
-        runner::drift::run_stages(&s, &opts, None)?
-    };
-    stage_lines(&stages, out)?;
-    if !stages.is_empty() && report.summary.shard.is_none() {
-        runner::drift::add_to_summary(&s, &report.out)?;
-        report.summary =
-            crate::runner::store::read_json(&report.out.join("summary.json"), "run summary")?;
+    // validated once, with the overrides; its plausibility warnings before anything runs
+    let s = s.validate(&overrides)?;
+    super::check::print_warnings(&s, args.case.as_deref());
+    if let Some(stage) = args.stage
+        && stage > 0
+    {
+        return run_stage(&s, &opts, stage, out);
     }
+    let report = runner::run(&s, &opts)?;
+    stage_lines(&report.stages, out)?;
     out.write_all(summary_text(&report.summary, &report.out).as_bytes())?;
     if report.summary.shard.is_none() {
         let html = super::save_report(&report)?;
@@ -86,7 +74,7 @@ pub fn execute(args: &RunArgs, out: &mut impl Write) -> Result<ExitCode, AppErro
 }
 
 /// One line per drift stage run: its folder, samples computed and wall time (its cost).
-fn stage_lines(stages: &[runner::drift::StageRun], out: &mut impl Write) -> Result<(), AppError> {
+fn stage_lines(stages: &[runner::StageRun], out: &mut impl Write) -> Result<(), AppError> {
     for st in stages {
         writeln!(
             out,
@@ -106,22 +94,14 @@ fn stage_lines(stages: &[runner::drift::StageRun], out: &mut impl Write) -> Resu
 /// `run --stage S`: one stage of the drift cases; the report again once every stage of a
 /// whole (not shard) run is complete.
 fn run_stage(
-    s: &crate::study::LoadedStudy,
+    s: &ValidStudy,
     opts: &runner::RunOptions,
     stage: u32,
     out: &mut impl Write,
 ) -> Result<ExitCode, AppError> {
-    let stages = runner::drift::run_stages(s, opts, Some(stage))?;
+    let (stages, complete) = runner::run_stage(s, opts, stage)?;
     stage_lines(&stages, out)?;
-    let dir = opts
-        .out
-        .clone()
-        .unwrap_or_else(|| runner::default_out(s, opts.shard));
-    if opts.shard.is_none()
-        && dir.join("summary.json").is_file()
-        && !runner::drift::add_to_summary(s, &dir)?.is_empty()
-    {
-        let report = runner::open(&dir)?;
+    if let Some(report) = complete {
         let html = super::save_report(&report)?;
         writeln!(out, "every stage is complete; report: {}", html.display())?;
     }

@@ -21,7 +21,7 @@ use std::process::ExitCode;
 pub fn execute(args: &SimulateArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
     args.shared.only("simulate", &["--set"])?;
     let s = super::load(&args.study)?;
-    s.validate()?;
+    s.validate(&crate::study::Overrides::none())?;
     let sets = parse_sets(&args.shared.sets)?;
     let rc = s.case(&args.case, &sets)?;
     let want = args.history.as_ref().map(|_| HistoryWindow {

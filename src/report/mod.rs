@@ -36,7 +36,7 @@ use crate::runner::store::{CaseSummary, ModelKind, units};
 use crate::runner::{CaseResult, RunResult, Trace};
 use crate::sampling::Distribution;
 use crate::study::schema::Basis;
-use crate::study::{self, LoadedStudy, ResolvedCase};
+use crate::study::{LoadedStudy, ResolvedCase};
 use serde::Serialize;
 
 /// Why a report could not be rendered.
@@ -169,7 +169,7 @@ fn context(r: &RunResult) -> Context {
     // the study tables (from the first case's resolved study, per-case values beside)
     let reference = st.reference.as_ref();
     let ref_table = reference.and_then(|r| r.modal_table.as_ref().map(|t| (r, t)));
-    let (basis_source, modal_table, normalisation) = if let Some(basis) = r.basis.as_ref() {
+    let (basis_source, modal_table, normalisation) = if let Some(basis) = r.study.basis.as_ref() {
         let src = match &st.rig.basis {
             Basis::Tabulated(_) => "tabulated modes",
             Basis::Beam(_) => "beam finite elements",
@@ -257,8 +257,8 @@ fn context(r: &RunResult) -> Context {
     };
     // the variables each case declares random in the file as given: one fixed on the
     // command line keeps its row, marked fixed (the study as run no longer draws it)
-    let original = study::load_str(&r.original, "study-original.yaml").ok();
-    let declared_in = original.as_ref().map_or(st, |o| &o.study);
+    // (the study as run keeps each declared variable in its case, fixed in its place)
+    let declared_in = st;
     for rc in &resolved {
         let declared = declared_in
             .cases
@@ -322,7 +322,7 @@ fn context(r: &RunResult) -> Context {
         random_table,
         plausibility: if rig {
             loaded
-                .plausibility_warnings(None, &[])
+                .warnings(None)
                 .iter()
                 .map(|w| format!("`{}`: {}", w.path, w.message))
                 .collect()

@@ -5,7 +5,7 @@ use super::*;
 
 /// The suitability map of one sweep, from the summaries of its grid points.
 pub(super) fn sweep_view(
-    loaded: &LoadedStudy,
+    loaded: &crate::study::ValidStudy,
     sw: &crate::study::planning::Sweep,
     points: &[(crate::study::planning::Point, crate::runner::CaseSummary)],
 ) -> SweepView {
@@ -91,7 +91,7 @@ pub(super) fn sweep_view(
     );
     // a variable the sweep's case draws is swept by the centre of its range
     let drawn: Vec<String> = loaded
-        .case(&sw.case, &[])
+        .resolved(&sw.case)
         .map(|rc| rc.vars.iter().map(|v| v.name.clone()).collect())
         .unwrap_or_default();
     let axis = |k: usize| {
@@ -152,7 +152,7 @@ pub(super) fn sweep_view(
         let mut marks: Vec<figures::MapMark> = Vec::new();
         let mut outside: Vec<(String, String)> = Vec::new();
         for c in &st.cases[..loaded.file_cases] {
-            let Some(rc) = loaded.case(&c.name, &[]).ok() else {
+            let Some(rc) = loaded.resolved(&c.name) else {
                 continue;
             };
             let (Some(x), Some(y)) = (rc.value(&vars[0]), rc.value(&vars[1])) else {

@@ -22,11 +22,14 @@
 //! shard), its per-stage figures are added to `OUT/summary.json` under the case's `drift`.
 
 use super::RunError;
-use super::plan::{PreparedCase, RunOptions, default_out, prepare, sample_values};
+use super::plan::{PreparedCase, RunOptions, SampleHook, default_out, prepare, sample_values};
+use super::result::StageRun;
 use super::store::csv::{CaseFile, Row, parse_rows};
+use super::store::names::{DRIFT, SUMMARY};
 use super::store::{self, Summary, io, write_atomic};
-use crate::study::LoadedStudy;
+use crate::dynamics::Params;
 use crate::study::ResolvedCase;
+use crate::study::ValidStudy;
 use crate::study::drift::Drift;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -38,7 +41,41 @@ use std::sync::Arc;
 pub type GapGrowth = BTreeMap<u64, f64>;
 
 /// The record of each stage's per-sample state, beside the stage's run folder.
-pub const DRIFT_CSV: &str = "drift.csv";
+pub use super::store::names::DRIFT_CSV;
+
+/// A drift stage's change of each sample ([`SampleHook`]): its diametral gap widened by
+/// its own wear in the stages before (`gaps`, m, by index); for the analytic verification
+/// model, its gap input (`gap`: the input's position) widened.
+struct Widened {
+    gaps: GapGrowth,
+    gap: Option<usize>,
+}
+
+impl Widened {
+    fn widening(&self, index: u64) -> Result<f64, String> {
+        self.gaps
+            .get(&index)
+            .copied()
+            .ok_or_else(|| format!("no gap growth for sample {index} in this drift stage"))
+    }
+}
+
+impl SampleHook for Widened {
+    fn inputs(&self, index: u64, x: &mut [f64]) -> Result<(), String> {
+        let dg = self.widening(index)?;
+        if let Some(g) = self.gap
+            && dg != 0.0
+        {
+            x[g] += dg;
+        }
+        Ok(())
+    }
+
+    fn params(&self, index: u64, p: &mut Params) -> Result<(), String> {
+        p.contact.gap += self.widening(index)?;
+        Ok(())
+    }
+}
 
 /// Fraction of samples in another regime than at the new-specimen gap above which the
 /// report says the test leaves its regime.
@@ -55,14 +92,12 @@ pub fn stage_dir(out: &Path, case: &str, stage: u32) -> PathBuf {
     if stage == 0 {
         out.to_path_buf()
     } else {
-        out.join("drift")
-            .join(case)
-            .join(format!("stage-{stage:02}"))
+        out.join(DRIFT).join(case).join(format!("stage-{stage:02}"))
     }
 }
 
 /// The cases of a drift study that drift (none without `drift:`).
-pub fn drift_cases(study: &LoadedStudy) -> Vec<String> {
+pub fn drift_cases(study: &crate::study::LoadedStudy) -> Vec<String> {
     match &study.study.drift {
         Some(d) => d.case_names(&study.study, study.file_cases),
         None => Vec::new(),
@@ -109,7 +144,7 @@ fn finished_rows(dir: &Path, case: &str, what: &str) -> Result<Vec<Row>, RunErro
 /// the finished stages before it, sample by sample in stage order.
 pub fn states_at(
     drift: &Drift,
-    study: &LoadedStudy,
+    study: &ValidStudy,
     pc: &PreparedCase,
     out: &Path,
     stage: u32,
@@ -181,28 +216,12 @@ fn drift_csv(drift: &Drift, states: &[SampleState]) -> String {
     o
 }
 
-/// What one stage run did.
-#[derive(Debug, Clone)]
-pub struct StageRun {
-    /// The case.
-    pub case: String,
-    /// The stage (≥ 1).
-    pub stage: u32,
-    /// Its run folder.
-    pub dir: PathBuf,
-    /// Samples computed by this invocation.
-    pub computed: u64,
-    /// Wall time (s).
-    pub wall_s: f64,
-    /// Threads.
-    pub threads: usize,
-}
-
 /// Run the drift stages (≥ 1) of the drift cases (of `opts.case` only, when given) into
 /// `opts.out`, in order; `only`: that stage alone. Stage 0 is the ordinary run, done
-/// before. Each stage is an ordinary run ([`super::execute::run_with`]).
+/// before. Each stage is an ordinary run of the drift case with its gaps widened (a
+/// [`SampleHook`]).
 pub fn run_stages(
-    study: &LoadedStudy,
+    study: &ValidStudy,
     opts: &RunOptions,
     only: Option<u32>,
 ) -> Result<Vec<StageRun>, RunError> {
@@ -292,7 +311,11 @@ pub fn run_stages(
                 out: Some(dir.clone()),
                 ..copts.clone()
             };
-            let r = super::execute::run_with(study, &sopts, Some(Arc::new(gaps)))?;
+            let widened = Widened {
+                gaps,
+                gap: gap_input(&pc.rc),
+            };
+            let r = super::execute::run_cases(study, &sopts, Some(Arc::new(widened)))?;
             done.push(StageRun {
                 case: case.clone(),
                 stage: s,
@@ -380,11 +403,10 @@ fn quantiles(v: &mut [f64]) -> (f64, f64, f64) {
 /// The drift figures of one case from its finished stages (None unless every stage is
 /// complete).
 pub fn summarise(
-    study: &LoadedStudy,
+    study: &ValidStudy,
     out: &Path,
     case: &str,
     samples: Option<u64>,
-    set_args: &[String],
 ) -> Result<Option<DriftSummary>, RunError> {
     let Some(drift) = &study.study.drift else {
         return Ok(None);
@@ -392,14 +414,7 @@ pub fn summarise(
     let opts = RunOptions {
         case: Some(case.to_string()),
         samples,
-        threads: None,
-        out: None,
-        sets: crate::study::parse_sets(set_args)?,
-        set_args: set_args.to_vec(),
-        resume: false,
-        shard: None,
-        progress: false,
-        interrupt: None,
+        ..Default::default()
     };
     let pc = prepare(study, &opts)?
         .pop()
@@ -422,7 +437,7 @@ pub fn summarise(
     let mut stages = Vec::new();
     for (s, rs) in rows.iter().enumerate() {
         let dir = stage_dir(out, case, s as u32);
-        let summary: Summary = store::read_json(&dir.join("summary.json"), "run summary")?;
+        let summary: Summary = store::read_json(&dir.join(SUMMARY), "run summary")?;
         let verdict = summary
             .cases
             .iter()
@@ -523,9 +538,10 @@ pub fn summarise(
 
 /// Add the drift figures of every drift case whose stages are complete to
 /// `out/summary.json` (`cases[].drift`); a shard's folder is left as it is. Returns the
-/// cases added. The samples and `--set` overrides are the run's (from its summary).
-pub fn add_to_summary(study: &LoadedStudy, out: &Path) -> Result<Vec<String>, RunError> {
-    let path = out.join("summary.json");
+/// cases added. The samples are the run's (from its summary), the overrides the study's
+/// (validated with them: the run's).
+pub fn add_to_summary(study: &ValidStudy, out: &Path) -> Result<Vec<String>, RunError> {
+    let path = out.join(SUMMARY);
     let mut summary: Summary = store::read_json(&path, "run summary")?;
     if summary.shard.is_some() {
         return Ok(Vec::new());
@@ -540,7 +556,7 @@ pub fn add_to_summary(study: &LoadedStudy, out: &Path) -> Result<Vec<String>, Ru
         else {
             continue;
         };
-        let Some(d) = summarise(study, out, &case, Some(n), &summary.overrides)? else {
+        let Some(d) = summarise(study, out, &case, Some(n))? else {
             continue;
         };
         let v = serde_json::to_value(&d)
@@ -598,7 +614,7 @@ pub fn verdict_sentence(d: &DriftSummary) -> Option<String> {
 /// stage order, then add the drift figures to `out/summary.json`. Nothing to do without
 /// stage folders.
 pub fn merge_stages(
-    study: &LoadedStudy,
+    study: &ValidStudy,
     dirs: &[PathBuf],
     out: &Path,
 ) -> Result<Vec<String>, RunError> {
@@ -610,7 +626,7 @@ pub fn merge_stages(
             let parts: Vec<PathBuf> = dirs
                 .iter()
                 .map(|d| stage_dir(d, &case, s))
-                .filter(|d| d.join("summary.json").is_file())
+                .filter(|d| d.join(SUMMARY).is_file())
                 .collect();
             if parts.is_empty() {
                 continue;

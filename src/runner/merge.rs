@@ -1,12 +1,17 @@
 //! `wearwork merge`: shards of one run into the folder an unsharded run would have written.
 
 use super::RunError;
-use super::result::{RunResult, case_result, has_section, study_basis};
+use super::conclude::{Ending, Head, Record, Summarised, conclude};
+use super::result::RunResult;
 use super::store::csv::{CaseFile, csv_bytes, parse_rows};
+use super::store::names::{PROVENANCE, RUN_JSON, SAMPLES, STUDY_AS_RUN, STUDY_ORIGINAL, SUMMARY};
 use super::store::{
-    self, CaseIdentity, ModelKind, Provenance, RunLock, Shard, Summary, io, read_json, write_atomic,
+    self, CaseIdentity, CaseSummary, Provenance, RunLock, Shard, Summary, io, read_json,
+    write_atomic,
 };
-use super::summary::{Analysed, add_planning, analyse_case, scorecard};
+use super::summary::{Analysed, analyse_case};
+use crate::dynamics::LaneKernel;
+use crate::study::ValidStudy;
 use std::fs;
 use std::path::{Path, PathBuf};
 
@@ -22,9 +27,9 @@ struct Input {
 /// Whether `d` looks like a run folder (finished or not): its summary, its study, or a
 /// case folder with a run.json.
 fn is_run_folder(d: &Path) -> bool {
-    d.join("summary.json").exists()
-        || d.join(store::STUDY_AS_RUN).exists()
-        || d.join(store::STUDY_ORIGINAL).exists()
+    d.join(SUMMARY).exists()
+        || d.join(STUDY_AS_RUN).exists()
+        || d.join(STUDY_ORIGINAL).exists()
         || case_dirs(d).next().is_some()
 }
 
@@ -33,7 +38,7 @@ fn case_dirs(d: &Path) -> std::vec::IntoIter<PathBuf> {
     let mut v: Vec<PathBuf> = fs::read_dir(d)
         .map(|it| {
             it.filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| p.join("run.json").is_file())
+                .filter(|p| p.join(RUN_JSON).is_file())
                 .collect()
         })
         .unwrap_or_default();
@@ -97,7 +102,7 @@ fn shell_word(s: &str) -> String {
 fn unfinished(d: &Path) -> (Option<Option<Shard>>, String) {
     let mut ids: Vec<(PathBuf, CaseIdentity)> = Vec::new();
     for c in case_dirs(d) {
-        if let Ok(id) = read_json::<CaseIdentity>(&c.join("run.json"), "run.json") {
+        if let Ok(id) = read_json::<CaseIdentity>(&c.join(RUN_JSON), "run.json") {
             ids.push((c, id));
         }
     }
@@ -124,7 +129,7 @@ fn unfinished(d: &Path) -> (Option<Option<Shard>>, String) {
     let dir = shell_word(&d.display().to_string());
     // the study file by the name it was run with (the study as run names it, and a
     // shard run from a file of another name would not merge with the others)
-    let named = fs::read_to_string(d.join(store::STUDY_AS_RUN))
+    let named = fs::read_to_string(d.join(STUDY_AS_RUN))
         .ok()
         .and_then(|t| {
             let line = t.lines().next()?;
@@ -137,7 +142,7 @@ fn unfinished(d: &Path) -> (Option<Option<Shard>>, String) {
             format!(".../{n}"),
             format!(
                 " (.../{n}: the study file the shard was started with; {} in the folder is a copy of it)",
-                store::STUDY_ORIGINAL
+                STUDY_ORIGINAL
             ),
         ),
         None => (
@@ -147,7 +152,7 @@ fn unfinished(d: &Path) -> (Option<Option<Shard>>, String) {
     };
     let mut cmd = format!("wearwork run {}", shell_word(&study));
     // one case of a study of several: the run had --case
-    let study_cases = fs::read_to_string(d.join(store::STUDY_ORIGINAL))
+    let study_cases = fs::read_to_string(d.join(STUDY_ORIGINAL))
         .ok()
         .and_then(|t| crate::study::load_str(&t, "study").ok())
         .map(|l| l.file_cases);
@@ -189,7 +194,7 @@ fn inspect(d: &Path, problems: &mut Vec<String>) -> Input {
         shard: None,
         summary: None,
     };
-    let path = d.join("summary.json");
+    let path = d.join(SUMMARY);
     if !path.exists() {
         let (shard, msg) = unfinished(d);
         input.shard = shard;
@@ -345,7 +350,7 @@ fn check_out(
         }
     }
     let before = problems.len();
-    let existing = out.join("summary.json");
+    let existing = out.join(SUMMARY);
     if existing.exists() {
         match read_json::<Summary>(&existing, "not a wearwork run summary") {
             Ok(saved) if saved.study != first.study || saved.study_sha256 != first.study_sha256 => {
@@ -365,13 +370,13 @@ fn check_out(
             Ok(_) => {}
             Err(e) => problems.push(format!("--out: {e}")),
         }
-    } else if let Ok(bytes) = fs::read(out.join(store::STUDY_ORIGINAL))
+    } else if let Ok(bytes) = fs::read(out.join(STUDY_ORIGINAL))
         && store::sha256_hex(&bytes) != first.study_sha256
     {
         problems.push(format!(
             "--out {} holds an unfinished run of another study (its {} is not the shards' study); choose another --out, or delete that folder to replace it",
             out.display(),
-            store::STUDY_ORIGINAL
+            STUDY_ORIGINAL
         ));
     }
     if problems.len() == before
@@ -397,10 +402,10 @@ fn check_samples(shards: &[PathBuf], first: &Summary, problems: &mut Vec<String>
         for (k, d) in shards.iter().enumerate() {
             let cdir = d.join(&case.name);
             let id = match read_json::<CaseIdentity>(
-                &cdir.join("run.json"),
+                &cdir.join(RUN_JSON),
                 "not a wearwork run description",
             )
-            .and_then(|id| store::check_format(id.format, &cdir.join("run.json")).map(|()| id))
+            .and_then(|id| store::check_format(id.format, &cdir.join(RUN_JSON)).map(|()| id))
             {
                 Ok(id) => id,
                 Err(e) => {
@@ -484,8 +489,102 @@ fn check_samples(shards: &[PathBuf], first: &Summary, problems: &mut Vec<String>
 /// every index once), are finished, and hold every sample index exactly once; `out` is
 /// not another study's run. All problems are listed at once (exit 2) and `out` is left
 /// untouched. A folder that holds the shard folders stands for them. The merged cases are
-/// analysed once and returned for the report, as [`super::run`] does.
+/// analysed once and returned for the report, as [`super::run`] does (the same ending).
 pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunResult, RunError> {
+    let Checked {
+        shards,
+        first,
+        study,
+    } = check_all(dirs, out)?;
+    let dirs = &shards;
+    // the study's own report template, only when the study names one (read like
+    // `report DIR` reads it: a regular file inside the first shard's folder), before
+    // anything is written
+    let template = store::run_template(&dirs[0], &study)?;
+    fs::create_dir_all(out).map_err(io("cannot create output folder", out))?;
+    let _lock = RunLock::acquire(out)?;
+    // again under the lock, which `sign` takes too: a signature made since the checks
+    super::outdir::refuse_signed(out, "merge into")?;
+    store::remove_stale_temporaries(out)?;
+    for name in [STUDY_AS_RUN, STUDY_ORIGINAL] {
+        let study_text = dirs[0].join(name);
+        if study_text.exists() {
+            let bytes = fs::read(&study_text).map_err(io("cannot read", &study_text))?;
+            write_atomic(&out.join(name), &bytes)?;
+        }
+    }
+    let mut cases = Vec::new();
+    let mut summaries = Vec::new();
+    for case in &first.cases {
+        if let Some((id, cs, analysed)) = merge_case(dirs, &case.name, out)? {
+            summaries.push(cs);
+            cases.push((id, analysed));
+        }
+    }
+    let provenance = Provenance {
+        merged_from: Some(dirs.iter().map(|d| d.display().to_string()).collect()),
+        shards: dirs
+            .iter()
+            .map(|d| store::ShardProvenance {
+                dir: d.display().to_string(),
+                invocations: read_json::<Provenance>(&d.join(PROVENANCE), "provenance")
+                    .map(|p| p.all_invocations())
+                    .unwrap_or_default(),
+            })
+            .collect(),
+        program: "wearwork".into(),
+        version: env!("CARGO_PKG_VERSION").into(),
+        git_commit: Some(env!("WEARWORK_GIT_COMMIT").into()),
+        ..Default::default()
+    };
+    let original =
+        fs::read_to_string(out.join(STUDY_ORIGINAL)).unwrap_or_else(|_| study.text.clone());
+    let head = Head {
+        study_sha256: first.study_sha256.clone(),
+        study_as_run_sha256: first.study_as_run_sha256.clone(),
+        design: first.design.clone(),
+        seed: first.seed,
+        overrides: first.overrides.clone(),
+        shard: None,
+    };
+    let ending = Ending {
+        out: out.to_path_buf(),
+        study,
+        cases,
+        summary: Summarised::New(head, summaries),
+        traces: true,
+        whole: true,
+        kernel: LaneKernel::best(),
+        pool: None,
+    };
+    let record = Record {
+        original,
+        report_date: super::result::report_date(Some(&provenance)),
+        provenance: Some(provenance.clone()),
+        template: template.clone(),
+        computed: 0,
+        threads: 0,
+        wall_s: f64::NAN,
+        timing: Default::default(),
+    };
+    let result = conclude(ending, record)?;
+    write_atomic(&out.join(PROVENANCE), &provenance.json()?)?;
+    if let Some(text) = &template {
+        super::folder::write_template(out, text)?;
+    }
+    Ok(result)
+}
+
+/// What the checks of every input found: the shard folders, the first one's summary and
+/// the shards' study as run.
+struct Checked {
+    shards: Vec<PathBuf>,
+    first: Summary,
+    study: ValidStudy,
+}
+
+/// Every input checked before anything is written ([`merge`]); all problems at once.
+fn check_all(dirs: &[PathBuf], out: &Path) -> Result<Checked, RunError> {
     if dirs.is_empty() {
         return Err(RunError::Merge("merge: no shard folders given".into()));
     }
@@ -501,20 +600,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunResult, RunError> {
     let mut loaded = None;
     if let Some(&(d0, first)) = finished.first() {
         check_out(out, dirs, &shards, first, &mut problems);
-        let study_path = d0.join(store::STUDY_AS_RUN);
-        match fs::read_to_string(&study_path) {
-            Ok(text) => match crate::study::load_str(&text, store::STUDY_AS_RUN) {
-                Ok(l) => loaded = Some(l),
-                Err(e) => problems.push(format!(
-                    "{} (the shards' study as run): {e}",
-                    study_path.display()
-                )),
-            },
-            Err(e) => problems.push(format!(
-                "{}: {e}: the shards' study as run is needed for the report",
-                study_path.display()
-            )),
-        }
+        loaded = shards_study(d0, &mut problems);
         if problems.is_empty() {
             check_samples(&shards, first, &mut problems);
         }
@@ -528,137 +614,79 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunResult, RunError> {
             problems.join("\n  - ")
         )));
     }
-    let (Some(loaded), Some(&(_, first))) = (loaded, finished.first()) else {
+    let (Some(study), Some(&(_, first))) = (loaded, finished.first()) else {
         return Err(RunError::Merge("merge: no shard folders given".into()));
     };
-    let dirs = &shards;
-    // the study's own report template, only when the study names one (read like
-    // `report DIR` reads it: a regular file inside the first shard's folder), before
-    // anything is written
-    let template = store::run_template(&dirs[0], &loaded)?;
-    fs::create_dir_all(out).map_err(io("cannot create output folder", out))?;
-    let _lock = RunLock::acquire(out)?;
-    // again under the lock, which `sign` takes too: a signature made since the checks
-    super::outdir::refuse_signed(out, "merge into")?;
-    store::remove_stale_temporaries(out)?;
-    for name in [store::STUDY_AS_RUN, store::STUDY_ORIGINAL] {
-        let study_text = dirs[0].join(name);
-        if study_text.exists() {
-            let bytes = fs::read(&study_text).map_err(io("cannot read", &study_text))?;
-            write_atomic(&out.join(name), &bytes)?;
-        }
-    }
-    let mut cases = Vec::new();
-    let mut analysed: Vec<Analysed> = Vec::new();
-    let mut ids: Vec<CaseIdentity> = Vec::new();
-    for case in &first.cases {
-        let mut id0: Option<CaseIdentity> = None;
-        let mut rows = Vec::new();
-        for d in dirs {
-            let cdir = d.join(&case.name);
-            let id: CaseIdentity =
-                read_json(&cdir.join("run.json"), "not a wearwork run description")?;
-            let file = CaseFile::new(&cdir);
-            let text = fs::read_to_string(file.csv()).map_err(io("cannot read", &file.csv()))?;
-            rows.extend(parse_rows(&text, &id, &file.csv())?);
-            id0.get_or_insert(id);
-        }
-        let Some(mut id) = id0 else { continue };
-        // checked above; a folder changed since is refused, never merged wrong
-        rows.sort_by_key(|r| r.index);
-        if rows.len() as u64 != id.samples
-            || rows.iter().enumerate().any(|(i, r)| r.index != i as u64)
-        {
-            return Err(RunError::Merge(format!(
-                "case `{}`: the shards changed while they were merged; merge again",
-                case.name
-            )));
-        }
-        id.shard = None;
-        let cdir = out.join(&case.name);
-        fs::create_dir_all(&cdir).map_err(io("cannot create output folder", &cdir))?;
-        store::remove_stale_temporaries(&cdir)?;
-        write_atomic(&cdir.join("run.json"), &id.json()?)?;
-        write_atomic(&cdir.join("samples.csv"), &csv_bytes(&id, &rows))?;
-        for r in &mut rows {
-            r.line = String::new();
-        }
-        let (cs, an) = analyse_case(&id, &rows);
-        cases.push(cs);
-        analysed.extend(an);
-        ids.push(id);
-    }
-    // the expectations of the study the shards ran (its copy in the merged folder)
-    let expect = loaded.study.expect.clone();
-    if ModelKind::of(&loaded.study.model).is_wear_rate() {
-        add_planning(&loaded.study, &analysed, &mut cases);
-    }
-    let sweeps = super::summary::sweeps(&loaded.study, &cases);
-    let summary = Summary {
-        format: store::FORMAT,
-        study: first.study.clone(),
-        study_sha256: first.study_sha256.clone(),
-        study_as_run_sha256: first.study_as_run_sha256.clone(),
-        design: first.design.clone(),
-        seed: first.seed,
-        overrides: first.overrides.clone(),
-        shard: None,
-        cases,
-        expectations: scorecard(&expect, &analysed),
-        sweeps,
-    };
-    store::dictionary::write(out, &summary, &ids.iter().collect::<Vec<_>>())?;
-    let shards = dirs
-        .iter()
-        .map(|d| store::ShardProvenance {
-            dir: d.display().to_string(),
-            invocations: read_json::<Provenance>(&d.join("provenance.json"), "provenance")
-                .map(|p| p.all_invocations())
-                .unwrap_or_default(),
-        })
-        .collect();
-    let provenance = Provenance {
-        merged_from: Some(dirs.iter().map(|d| d.display().to_string()).collect()),
+    let first = first.clone();
+    Ok(Checked {
         shards,
-        program: "wearwork".into(),
-        version: env!("CARGO_PKG_VERSION").into(),
-        git_commit: Some(env!("WEARWORK_GIT_COMMIT").into()),
-        ..Default::default()
-    };
-    write_atomic(&out.join("provenance.json"), &provenance.json()?)?;
-    // the report's parts: the cases resolved with the run's overrides, their
-    // representatives' motions, the study's modal basis
-    let mut results = Vec::new();
-    for (id, a) in ids.into_iter().zip(analysed) {
-        if has_section(&loaded, &id.case) {
-            // the study as run has the overrides applied already
-            let rc = loaded.case(&id.case, &[])?;
-            results.push(case_result(rc, id, a));
+        first,
+        study,
+    })
+}
+
+/// The shards' study as run (the first shard's `study.yaml`), validated; None with the
+/// problem when it cannot be.
+fn shards_study(d0: &Path, problems: &mut Vec<String>) -> Option<ValidStudy> {
+    let study_path = d0.join(STUDY_AS_RUN);
+    match fs::read_to_string(&study_path) {
+        Ok(text) => {
+            match crate::study::load_str(&text, STUDY_AS_RUN).and_then(|l| l.validate_as_run()) {
+                Ok(l) => Some(l),
+                Err(e) => {
+                    problems.push(format!(
+                        "{} (the shards' study as run): {e}",
+                        study_path.display()
+                    ));
+                    None
+                }
+            }
+        }
+        Err(e) => {
+            problems.push(format!(
+                "{}: {e}: the shards' study as run is needed for the report",
+                study_path.display()
+            ));
+            None
         }
     }
-    let basis = study_basis(&loaded)?;
-    if let Some(text) = &template {
-        let dst = out.join(crate::study::template::TEMPLATES_DIR);
-        fs::create_dir_all(&dst).map_err(io("cannot create", &dst))?;
-        write_atomic(
-            &dst.join(crate::study::template::TEMPLATE_FILE),
-            text.as_bytes(),
-        )?;
+}
+
+/// One case's rows over the shards, written into `out` (its run.json without a shard,
+/// its samples.csv sorted) and analysed; None when no shard holds it.
+fn merge_case(
+    dirs: &[PathBuf],
+    case: &str,
+    out: &Path,
+) -> Result<Option<(CaseIdentity, CaseSummary, Option<Analysed>)>, RunError> {
+    let mut id0: Option<CaseIdentity> = None;
+    let mut rows = Vec::new();
+    for d in dirs {
+        let cdir = d.join(case);
+        let id: CaseIdentity = read_json(&cdir.join(RUN_JSON), "not a wearwork run description")?;
+        let file = CaseFile::new(&cdir);
+        let text = fs::read_to_string(file.csv()).map_err(io("cannot read", &file.csv()))?;
+        rows.extend(parse_rows(&text, &id, &file.csv())?);
+        id0.get_or_insert(id);
     }
-    let original =
-        fs::read_to_string(out.join(store::STUDY_ORIGINAL)).unwrap_or_else(|_| loaded.text.clone());
-    Ok(RunResult {
-        out: out.to_path_buf(),
-        study: loaded,
-        original,
-        basis,
-        summary,
-        cases: results,
-        template,
-        report_date: super::result::report_date(Some(&provenance)),
-        provenance: Some(provenance),
-        computed: 0,
-        threads: 0,
-        wall_s: f64::NAN,
-    })
+    let Some(mut id) = id0 else { return Ok(None) };
+    // checked above; a folder changed since is refused, never merged wrong
+    rows.sort_by_key(|r| r.index);
+    if rows.len() as u64 != id.samples || rows.iter().enumerate().any(|(i, r)| r.index != i as u64)
+    {
+        return Err(RunError::Merge(format!(
+            "case `{case}`: the shards changed while they were merged; merge again"
+        )));
+    }
+    id.shard = None;
+    let cdir = out.join(case);
+    fs::create_dir_all(&cdir).map_err(io("cannot create output folder", &cdir))?;
+    store::remove_stale_temporaries(&cdir)?;
+    write_atomic(&cdir.join(RUN_JSON), &id.json()?)?;
+    write_atomic(&cdir.join(SAMPLES), &csv_bytes(&id, &rows))?;
+    for r in &mut rows {
+        r.line = String::new();
+    }
+    let (cs, an) = analyse_case(&id, &rows);
+    Ok(Some((id, cs, an)))
 }

@@ -25,13 +25,18 @@
 //! keeps every row appended before the failure (a row cut short is dropped and computed
 //! again by `--resume`). The fault tests reach these points through [`store::hooks`].
 //!
-//! Modules: [`plan`] (options, cases resolved and planned, duration estimate),
-//! [`estimate`] (the statistics' duration and the peak memory, before the run),
-//! [`execute`] (the samples computed and journaled), `tail` (the statistics after the
-//! last sample, waited for while watching for Ctrl-C), [`summary`] (statistics once per
-//! case), [`result`] (what a run hands its caller: [`RunResult`]), [`merge`] (shards into
-//! one folder), [`store`] (the run folder on disk: atomic writes, journal, lock, loader),
-//! [`error`].
+//! Modules, lowest first (each names only modules before it): [`store`] (the run folder
+//! on disk: atomic writes, journal, lock, loader, file names), [`error`], [`summary`]
+//! (statistics once per case), [`outdir`] (what an `--out` may hold), [`plan`] (options,
+//! cases planned, the per-sample hook, duration estimate), [`estimate`] (the statistics'
+//! duration and the peak memory, before the run), [`result`] (what a run hands its
+//! caller: [`RunResult`]; the representatives' motions), `sample` (one sample's row),
+//! `folder` (the run folder claimed: lock, refusals, saved state, the study files),
+//! `tail` (the statistics after the last sample, waited for while watching for Ctrl-C),
+//! `schedule` (the samples computed and journaled), `conclude` (the end a run, a merge
+//! and an opened folder share), `open` (a saved folder as a result), [`merge`] (shards
+//! into one folder), [`execute`] (one run into one folder), [`drift`] (the stages of a
+//! drift study), `run` ([`run`]: the study, then its stages).
 
 pub mod drift;
 pub mod error;
@@ -43,14 +48,24 @@ pub mod plan;
 pub mod result;
 pub mod store;
 pub mod summary;
+
+mod conclude;
+mod folder;
+mod open;
+mod run;
+mod sample;
+mod schedule;
 mod tail;
 
 pub use error::RunError;
-pub use execute::{run, sample_row, sample_rows};
+pub use open::{from_saved, open};
 pub use plan::{
-    ANNOUNCE_ABOVE_S, CaseCost, MAX_SAMPLES, PROBE_STEPS, PreparedCase, RunOptions, default_out,
-    duration_notice, human_duration, prepare, sample_values,
+    ANNOUNCE_ABOVE_S, CaseCost, MAX_SAMPLES, PROBE_STEPS, PreparedCase, RunOptions, SampleHook,
+    default_out, duration_notice, human_duration, prepare, sample_values,
 };
-pub use result::{CaseResult, Motion, RunResult, Trace, open};
+pub use result::{CaseResult, Motion, RunResult, RunTiming, StageRun, Trace};
+pub use run::{run, run_stage};
+pub use sample::{sample_row, sample_rows};
 pub use store::{CaseIdentity, CaseSummary, Shard, StoreError, Summary, WbarStats};
 pub use summary::{Analysed, analyse_case, analysis_input, scorecard};
+pub use tail::process_cpu_seconds;

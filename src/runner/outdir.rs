@@ -245,7 +245,7 @@ pub fn run_strangers(dir: &Path, ctx: &RunFolder) -> Vec<String> {
                         && is_file(f)
                         && fs::read_to_string(f).is_ok_and(|t| t == format!("{header}\n"))
                 })
-        } else if ctx.stage && name == super::drift::DRIFT_CSV {
+        } else if ctx.stage && name == super::store::names::DRIFT_CSV {
             // a stage's record of its gaps, written before the stage's run starts
             is_file(&p)
         } else if !marked {

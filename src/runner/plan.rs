@@ -4,17 +4,18 @@
 
 use super::RunError;
 use super::store::{CaseIdentity, ModelKind, Shard, csv, sha256_hex};
-use crate::dynamics;
+use crate::dynamics::{self, LaneKernel, Params};
 use crate::sampling::Plan;
-use crate::study::schema::Scalar;
-use crate::study::{LoadedStudy, ResolvedCase};
+use crate::study::{LoadedStudy, ResolvedCase, ValidStudy};
 use std::path::PathBuf;
+use std::sync::Arc;
 
 /// Most samples per case from `--samples`: the limit on `sampling.samples` in a study.
 pub use crate::study::MAX_SAMPLES;
 
-/// Options of `wearwork run`.
-#[derive(Debug, Clone)]
+/// Options of `wearwork run` (`RunOptions { threads: Some(2), ..Default::default() }`;
+/// the `--set` overrides are the study's: [`ValidStudy::overrides`]).
+#[derive(Debug, Clone, Default)]
 pub struct RunOptions {
     /// Run only this case (default: every case).
     pub case: Option<String>,
@@ -24,10 +25,6 @@ pub struct RunOptions {
     pub threads: Option<usize>,
     /// Output folder (default: [`default_out`]).
     pub out: Option<PathBuf>,
-    /// Parsed `--set` overrides (name, value), applied to every case.
-    pub sets: Vec<(String, Scalar)>,
-    /// The `--set` arguments as typed (recorded in run.json).
-    pub set_args: Vec<String>,
     /// Complete an interrupted run: compute only the missing samples.
     pub resume: bool,
     /// Run only this shard of the sample indices.
@@ -38,6 +35,13 @@ pub struct RunOptions {
     /// are finished and saved, no new ones are started, and the run returns
     /// [`super::RunError::Interrupted`].
     pub interrupt: Option<&'static std::sync::atomic::AtomicBool>,
+    /// The lane kernel the samples are simulated on (default: the fastest this processor
+    /// runs, [`LaneKernel::best`]). Every kernel gives the same results bit for bit: this
+    /// changes speed only (`wearwork bench` compares them).
+    pub kernel: Option<LaneKernel>,
+    /// After the ordinary run (stage 0), the wear-drift stages of a study with `drift:`,
+    /// their figures added to the summary (`wearwork run`; `--stage 0`: false).
+    pub drift: bool,
 }
 
 /// The default output folder: `reports/<study name>/` (a shard: `…/shard-I-of-N/`).
@@ -49,22 +53,34 @@ pub fn default_out(study: &LoadedStudy, shard: Option<Shard>) -> PathBuf {
     }
 }
 
+/// A change of each sample's inputs or parameters before it runs, made by the run's
+/// caller: a wear-drift stage widens each sample's gap by its own wear in the stages
+/// before ([`super::drift`]). The run itself knows nothing of why.
+pub trait SampleHook: Send + Sync {
+    /// The inputs of analytic sample `index` (its random variables' values, each in its
+    /// own unit), changed in place; an error fails the sample with this message.
+    fn inputs(&self, index: u64, x: &mut [f64]) -> Result<(), String>;
+    /// The parameters of rig sample `index`, changed in place; an error fails the sample.
+    fn params(&self, index: u64, p: &mut Params) -> Result<(), String>;
+}
+
 /// A case prepared for running: resolved parameters, design and identity.
 pub struct PreparedCase {
-    /// The case, overrides applied and validated.
-    pub rc: ResolvedCase,
+    /// The case, overrides applied and validated (the study's, not resolved again).
+    pub rc: Arc<ResolvedCase>,
     /// Its sampling plan (design points).
     pub plan: Plan,
     /// Its identity, recorded in run.json (checked on resume and merge).
     pub id: CaseIdentity,
-    /// A wear-drift stage: each sample's widening of the diametral gap (m) by index
-    /// ([`super::drift`]); None for an ordinary case (and stage 0).
-    pub gap_growth: Option<std::sync::Arc<super::drift::GapGrowth>>,
+    /// The lane kernel its samples are simulated on ([`RunOptions::kernel`]).
+    pub kernel: LaneKernel,
+    /// The caller's change of each sample before it runs (None: the samples as the
+    /// design gives them).
+    pub hook: Option<Arc<dyn SampleHook>>,
 }
 
-/// Resolve, validate and plan every case to run (nothing is simulated or written).
-pub fn prepare(study: &LoadedStudy, opts: &RunOptions) -> Result<Vec<PreparedCase>, RunError> {
-    study.validate()?;
+/// Plan every case to run of a validated study (nothing is simulated or written).
+pub fn prepare(study: &ValidStudy, opts: &RunOptions) -> Result<Vec<PreparedCase>, RunError> {
     // checked before planning (a plan of 0 or 10^11 samples fails or exhausts memory)
     match opts.samples {
         Some(0) => {
@@ -79,38 +95,39 @@ pub fn prepare(study: &LoadedStudy, opts: &RunOptions) -> Result<Vec<PreparedCas
         }
         _ => {}
     }
-    let names: Vec<String> = match &opts.case {
-        Some(c) => vec![c.clone()],
-        None => study.study.cases.iter().map(|c| c.name.clone()).collect(),
+    let chosen: Vec<&Arc<ResolvedCase>> = match &opts.case {
+        Some(c) => vec![&study.cases[study.case_index(c)?]],
+        None => study.cases.iter().collect(),
     };
+    let kernel = opts.kernel.unwrap_or_else(LaneKernel::best);
     let sha = sha256_hex(study.text.as_bytes());
     let mut out = Vec::new();
-    for name in names {
-        let rc = study.case(&name, &opts.sets)?;
+    for rc in chosen {
         let sampling = &rc.study.sampling;
         let n = opts.samples.unwrap_or(sampling.samples);
         let plan = Plan::new(sampling.design, sampling.seed, rc.vars.len(), n)
-            .map_err(|m| RunError::Options(format!("case `{name}`: {m}")))?;
+            .map_err(|m| RunError::Options(format!("case `{}`: {m}", rc.name)))?;
         let id = CaseIdentity {
             format: super::store::FORMAT,
             study: study.study.name.clone(),
             study_sha256: sha.clone(),
-            case: name.clone(),
+            case: rc.name.clone(),
             design: sampling.design,
             seed: sampling.seed,
             samples: plan.samples(),
-            overrides: opts.set_args.clone(),
-            columns: csv::columns(&rc),
+            overrides: study.overrides.args().to_vec(),
+            columns: csv::columns(rc),
             variables: rc.vars.iter().map(|v| v.name.clone()).collect(),
             shard: opts.shard,
             analysis: rc.study.analysis.clone(),
             model: ModelKind::of(&rc.study.model),
         };
         out.push(PreparedCase {
-            rc,
+            rc: Arc::clone(rc),
             plan,
             id,
-            gap_growth: None,
+            kernel,
+            hook: None,
         });
     }
     // the run's work in all (validation checked the study's own counts; --samples may
@@ -200,7 +217,7 @@ pub fn human_duration(s: f64) -> String {
 }
 
 /// What one case of a run will take: the samples still to compute and the seconds of
-/// each on one thread ([`sample_seconds`]), and the wall seconds of its statistics after
+/// each on one thread (`sample_seconds`), and the wall seconds of its statistics after
 /// them ([`super::estimate::statistics_seconds`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CaseCost {

@@ -3,26 +3,24 @@
 //! the summary and the provenance. The report renders this without reading a file or
 //! computing anything (the report layer's `render`).
 
-use super::RunError;
-use super::store::{CaseIdentity, Provenance, SavedRun, Summary};
-use super::summary::{Analysed, analyse_case, scorecard_of};
+use super::store::{CaseIdentity, Provenance, Summary};
+use super::summary::Analysed;
 use crate::analysis::verdict::Representative;
 use crate::analysis::whirl::{self, Sense, WhirlCheck};
-use crate::dynamics::{self, Params, VecHistory};
-use crate::rig::ModalBasis;
-use crate::study::{LoadedStudy, ResolvedCase, build_basis, planning};
+use crate::dynamics::{self, LaneKernel, Params, VecHistory};
+use crate::study::{ResolvedCase, ValidStudy, planning};
 use std::path::PathBuf;
+use std::sync::Arc;
 
 /// Everything a run did and found.
 pub struct RunResult {
     /// The run folder.
     pub out: PathBuf,
-    /// The study as run (a run folder's `study.yaml`: every override applied).
-    pub study: LoadedStudy,
+    /// The study as run (a run folder's `study.yaml`: every override applied), validated:
+    /// its cases resolved, its plausibility warnings ([`ValidStudy::warnings`]).
+    pub study: ValidStudy,
     /// The study file as given (a run folder's `study-original.yaml`), with its comments.
     pub original: String,
-    /// The modal basis of the study as written (the rig; None for an analytic model).
-    pub basis: Option<ModalBasis>,
     /// summary.json.
     pub summary: Summary,
     /// The cases that get a full section in the report (every case but sweep grid
@@ -41,12 +39,51 @@ pub struct RunResult {
     pub threads: usize,
     /// Wall time of this invocation (s).
     pub wall_s: f64,
+    /// Where that time went (all zero for a folder opened or merged).
+    pub timing: RunTiming,
+    /// The wear-drift stages this invocation ran after the ordinary run (a drift study run
+    /// with [`super::RunOptions::drift`]), in order.
+    pub stages: Vec<StageRun>,
+}
+
+/// Where the wall time of a run went (s), for `wearwork bench`.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RunTiming {
+    /// From the start of the run until the first samples are handed to the workers
+    /// (planning, checks of the saved work, the files written first).
+    pub start_s: f64,
+    /// From then until the last sample is in.
+    pub samples_s: f64,
+    /// From the last sample to the result: the statistics not yet done, the test planning
+    /// and scorecard, the representatives' motions and the whirl check, summary.json and
+    /// the data dictionary (the serial tail of a run).
+    pub tail_s: f64,
+    /// CPU time of every thread of the process during the tail (s; NaN where the
+    /// platform does not say): on a loaded machine, the work the tail did.
+    pub tail_cpu_s: f64,
+}
+
+/// What one wear-drift stage run did.
+#[derive(Debug, Clone)]
+pub struct StageRun {
+    /// The case.
+    pub case: String,
+    /// The stage (≥ 1).
+    pub stage: u32,
+    /// Its run folder.
+    pub dir: PathBuf,
+    /// Samples computed by this invocation.
+    pub computed: u64,
+    /// Wall time (s).
+    pub wall_s: f64,
+    /// Threads.
+    pub threads: usize,
 }
 
 /// One case of a run, analysed.
 pub struct CaseResult {
-    /// The case resolved with the run's overrides.
-    pub rc: ResolvedCase,
+    /// The case resolved with the run's overrides (the study as run's).
+    pub rc: Arc<ResolvedCase>,
     /// What its saved samples are.
     pub id: CaseIdentity,
     /// Its samples and their analysis.
@@ -91,9 +128,10 @@ pub const TRACE_CYCLES: f64 = 4.0;
 /// History rows of a trace.
 pub const TRACE_ROWS: usize = 2000;
 
-/// The representatives' motions, simulated again side by side in one lane batch
-/// ([`dynamics::simulate_batch_history`]: each lane's history is bit for bit the one the
-/// sample alone gives), each with a history of its last [`TRACE_CYCLES`] drive cycles.
+/// The representatives' motions, simulated again side by side in one lane batch on a
+/// kernel of `kernel`'s instruction set or a narrower one
+/// ([`dynamics::simulate_batch_history_on`]: each lane's history is bit for bit the one
+/// the sample alone gives), each with a history of its last [`TRACE_CYCLES`] drive cycles.
 /// Their inputs are the design's exact (SI) values for their indices (`plan`: the case's
 /// sampling plan), not the saved ones converted back from their display units, so each
 /// motion is the sample's own.
@@ -101,6 +139,7 @@ pub fn traces(
     rc: &ResolvedCase,
     plan: &crate::sampling::Plan,
     reps: &[Representative],
+    kernel: LaneKernel,
 ) -> Vec<Trace> {
     let mut u = vec![0.0; rc.vars.len()];
     let params: Vec<Result<Params, String>> = reps
@@ -124,9 +163,10 @@ pub fn traces(
             VecHistory::new(p, from, p.time.t_end, TRACE_ROWS)
         })
         .collect();
-    let mut runs = dynamics::simulate_batch_history(&ok, &mut hists)
-        .into_iter()
-        .zip(hists);
+    let mut runs =
+        dynamics::simulate_batch_history_on(history_kernel(kernel, ok.len()), &ok, &mut hists)
+            .into_iter()
+            .zip(hists);
     reps.iter()
         .zip(&params)
         .map(|(r, p)| {
@@ -154,9 +194,34 @@ pub fn traces(
         .collect()
 }
 
+/// The kernel of `n` histories side by side: the narrowest one-group kernel of `kernel`'s
+/// instruction set or a narrower one that holds them all, else the widest of them (the
+/// choice of [`dynamics::simulate_batch_history`], within the run's kernel).
+fn history_kernel(kernel: LaneKernel, n: usize) -> LaneKernel {
+    let rank = |k: LaneKernel| {
+        ["scalar", "SSE2", "AVX2", "AVX-512F"]
+            .iter()
+            .position(|i| *i == k.isa())
+    };
+    let allowed = || {
+        [LaneKernel::Sse2, LaneKernel::Avx2, LaneKernel::Avx512]
+            .into_iter()
+            .filter(move |k| k.available() && rank(*k) <= rank(kernel))
+    };
+    allowed()
+        .find(|k| k.width() >= n)
+        .or_else(|| allowed().next_back())
+        .unwrap_or(LaneKernel::Scalar)
+}
+
 /// A case's result from its resolved case and analysed samples: the representatives'
-/// motions are simulated here (the rig only).
-pub fn case_result(rc: ResolvedCase, id: CaseIdentity, analysed: Analysed) -> CaseResult {
+/// motions are simulated here (the rig only), on `kernel` or a narrower one.
+pub fn case_result(
+    rc: Arc<ResolvedCase>,
+    id: CaseIdentity,
+    analysed: Analysed,
+    kernel: LaneKernel,
+) -> CaseResult {
     let mut whirl = None;
     let traces = if id.model.is_wear_rate() {
         // the case's sampling plan (a Saltelli design counts its base points)
@@ -171,7 +236,7 @@ pub fn case_result(rc: ResolvedCase, id: CaseIdentity, analysed: Analysed) -> Ca
         }
         match plan {
             // the representatives simulated side by side in one lane batch, in order
-            Ok(plan) => traces(&rc, &plan, &analysed.analysis.representatives),
+            Ok(plan) => traces(&rc, &plan, &analysed.analysis.representatives, kernel),
             Err(m) => analysed
                 .analysis
                 .representatives
@@ -263,18 +328,8 @@ pub fn predicted_whirl_n(p: &dynamics::Params, turns: f64) -> Option<f64> {
 
 /// Whether a case of the study gets a full section (a sweep's grid point does not: it is
 /// a row of its sweep's table).
-pub fn has_section(study: &LoadedStudy, case: &str) -> bool {
-    planning::point_of(&study.study, case).is_none()
-}
-
-/// The modal basis of the study as written (None for an analytic model).
-pub fn study_basis(study: &LoadedStudy) -> Result<Option<ModalBasis>, RunError> {
-    if study.study.model.inputs().is_some() {
-        return Ok(None);
-    }
-    build_basis(&study.study)
-        .map(Some)
-        .map_err(|(p, m)| RunError::Options(format!("`{p}`: {m}")))
+pub fn has_section(study: &crate::study::Study, case: &str) -> bool {
+    planning::point_of(study, case).is_none()
 }
 
 /// The date a folder's report gives for itself, from its provenance.json only, so that
@@ -292,73 +347,4 @@ pub fn report_date(p: Option<&Provenance>) -> String {
         })
     })
     .unwrap_or_else(|| "an unknown date".to_string())
-}
-
-/// The result of a saved run folder: its cases analysed (once) and their representatives
-/// simulated again, for `report`, `regress` and `calibrate`.
-pub fn open(dir: &std::path::Path) -> Result<RunResult, RunError> {
-    from_saved(super::store::load_run(dir)?)
-}
-
-/// [`open`] on a folder already read.
-pub fn from_saved(saved: SavedRun) -> Result<RunResult, RunError> {
-    let SavedRun {
-        dir,
-        study,
-        original,
-        mut summary,
-        provenance,
-        template,
-        cases: saved_cases,
-    } = saved;
-    let expect = &study.study.expect;
-    let mut cases = Vec::new();
-    // the cases that only the scorecard reads (sweep grid points)
-    let mut others = Vec::new();
-    for sc in saved_cases {
-        let section = has_section(&study, &sc.id.case);
-        if !section && expect.is_empty() {
-            continue;
-        }
-        let (_, analysed) = analyse_case(&sc.id, &sc.rows);
-        drop(sc.rows);
-        let Some(analysed) = analysed else { continue };
-        if section {
-            // the study as run has the overrides applied already
-            let rc = study.case(&sc.id.case, &[])?;
-            cases.push(case_result(rc, sc.id, analysed));
-        } else {
-            others.push(analysed);
-        }
-    }
-    // the scorecard measured again on the saved samples, so that it reflects this
-    // program's analysis (`regress DIR` after a change of the analysis)
-    if !expect.is_empty() {
-        let mut all: Vec<&Analysed> = cases.iter().map(|c| &c.analysed).collect();
-        all.extend(&others);
-        let order = |a: &&Analysed| summary.cases.iter().position(|c| c.name == a.name);
-        all.sort_by_key(order);
-        summary.expectations = scorecard_of(expect, &all);
-    }
-    let basis = study_basis(&study)?;
-    let threads = provenance.as_ref().and_then(|p| p.threads).unwrap_or(0);
-    let report_date = report_date(provenance.as_ref());
-    let wall_s = provenance
-        .as_ref()
-        .and_then(|p| p.wall_time_s)
-        .unwrap_or(f64::NAN);
-    Ok(RunResult {
-        out: dir,
-        study,
-        original,
-        basis,
-        summary,
-        cases,
-        provenance,
-        template,
-        report_date,
-        computed: 0,
-        threads,
-        wall_s,
-    })
 }

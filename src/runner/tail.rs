@@ -1,6 +1,7 @@
 //! The end of a run, after its last sample: each case's statistics on a thread of its own
 //! (started as soon as the case's file is finished, while later cases simulate), then the
-//! test planning, the scorecard and the representatives' motions on another. The run waits
+//! run's ending ([`super::conclude`]: the test planning, the scorecard and the
+//! representatives' motions) on another. The run waits
 //! for them while watching the interrupt flag every [`POLL`]: Ctrl-C during the statistics
 //! (which take longer than the samples at large counts: 33 s for 400 000 samples) stops the
 //! run within a poll instead of when they end. Every sample is saved by then (each case's
@@ -8,12 +9,9 @@
 //! the threads left behind end with the process, and `--resume` computes the statistics
 //! from the saved samples without simulating any again.
 
-use super::plan::PreparedCase;
-use super::result::{CaseResult, case_result, has_section};
 use super::store::csv::Row;
-use super::store::{CaseIdentity, CaseSummary, ModelKind, hooks};
-use super::summary::{Analysed, add_planning, analyse_case, scorecard};
-use crate::study::LoadedStudy;
+use super::store::{CaseIdentity, CaseSummary, hooks};
+use super::summary::{Analysed, analyse_case};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{self, Receiver, RecvTimeoutError, Sender};
@@ -107,108 +105,6 @@ pub fn wait_for<T: Send + 'static>(
         }
     }
 }
-
-/// What the run computes after the statistics: owned, for [`wait_for`].
-pub struct Job {
-    /// The study as given.
-    pub study: LoadedStudy,
-    /// The run's thread pool.
-    pub pool: Arc<rayon::ThreadPool>,
-    /// The run's cases.
-    pub cases: Vec<PreparedCase>,
-    /// A whole run (not a shard): the scorecard of the expectations is computed.
-    pub whole: bool,
-    /// The representatives' motions are simulated (a whole run, not a drift stage).
-    pub traces: bool,
-}
-
-/// What a [`Job`] gives.
-pub struct Done {
-    /// The summaries, with the test planning added.
-    pub summaries: Vec<CaseSummary>,
-    /// The scorecard (a whole run with expectations).
-    pub expectations: Option<crate::analysis::expect::Scorecard>,
-    /// The report's part of each case with a section.
-    pub results: Vec<CaseResult>,
-}
-
-impl Job {
-    /// The statistics of every case ([`wait`]), then [`Self::compute`] on a thread of its
-    /// own ([`wait_for`]); None as soon as `stop` is set.
-    pub fn run(
-        self,
-        rx: Receiver<(usize, Stats)>,
-        threads: Vec<(usize, JoinHandle<()>)>,
-        stop: Option<&AtomicBool>,
-    ) -> Option<Done> {
-        let stats = wait(rx, threads, stop)?;
-        let mut summaries = Vec::new();
-        let mut analysed = Vec::new();
-        for (cs, an) in stats {
-            summaries.push(cs);
-            analysed.extend(an);
-        }
-        wait_for(stop, move || self.compute(summaries, analysed))
-    }
-
-    /// The test planning, the scorecard and (when asked) the representatives' motions of
-    /// the cases' summaries and analysed data (in case order), the cases side by side
-    /// (each simulates its representatives in one lane batch).
-    pub fn compute(self, mut summaries: Vec<CaseSummary>, analysed: Vec<Analysed>) -> Done {
-        let Job {
-            study,
-            pool,
-            cases,
-            whole,
-            traces,
-        } = self;
-        if ModelKind::of(&study.study.model).is_wear_rate() {
-            pool.install(|| add_planning(&study.study, &analysed, &mut summaries));
-        }
-        let expectations = if whole {
-            pool.install(|| scorecard(&study.study.expect, &analysed))
-        } else {
-            None
-        };
-        let results = if traces {
-            pool.install(|| {
-                use rayon::prelude::*;
-                cases
-                    .into_par_iter()
-                    .zip(analysed)
-                    .filter(|(pc, _)| has_section(&study, &pc.id.case))
-                    .map(|(pc, a)| case_result(pc.rc, pc.id, a))
-                    .collect()
-            })
-        } else {
-            Vec::new()
-        };
-        Done {
-            summaries,
-            expectations,
-            results,
-        }
-    }
-}
-
-/// The serial tail of the last [`super::run`] in this process (s): from its last sample to its
-/// result (the last case's statistics, the test planning and scorecard, the
-/// representatives' motions and the whirl check, summary.json and provenance.json);
-/// what `wearwork bench` reports as "statistics after the last sample".
-pub fn last_tail_seconds() -> f64 {
-    f64::from_bits(LAST_TAIL_S.load(std::sync::atomic::Ordering::Relaxed))
-}
-
-pub(super) static LAST_TAIL_S: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
-
-/// The CPU time of every thread of the process during [`last_tail_seconds`] (s; NaN
-/// where the platform does not say): on a loaded machine, the work the tail did.
-pub fn last_tail_cpu_seconds() -> f64 {
-    f64::from_bits(LAST_TAIL_CPU_S.load(std::sync::atomic::Ordering::Relaxed))
-}
-
-pub(super) static LAST_TAIL_CPU_S: std::sync::atomic::AtomicU64 =
-    std::sync::atomic::AtomicU64::new(0);
 
 /// User + system CPU time of the whole process so far (s; NaN off Unix).
 pub fn process_cpu_seconds() -> f64 {

@@ -12,7 +12,7 @@
 //! `sweeps:` block, which is). Numbers are equal when they are the same f64 (`1` and `1.0`
 //! are equal).
 
-use super::LoadedStudy;
+use super::loaded::LoadedStudy;
 use serde::Serialize;
 use serde_json::Value;
 

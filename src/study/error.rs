@@ -1,8 +1,16 @@
 //! User-facing errors about a study file: what is wrong, where (key path, line, column),
 //! and what was expected.
 
-use super::yaml::Loc;
 use std::fmt;
+
+/// A position in the study text (1-based line and column).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Loc {
+    /// Line, 1-based.
+    pub line: usize,
+    /// Column, 1-based.
+    pub col: usize,
+}
 
 /// A number in a message, as a person would write it: at most 10 significant digits (no
 /// rounding noise such as 0.30000000000000004, no 300-digit integer for 1e308), plain from
@@ -97,7 +105,7 @@ pub enum StudyError {
         /// What was found (e.g. invalid UTF-8, a NUL byte).
         detail: String,
     },
-    /// The file is larger than [`super::MAX_STUDY_BYTES`].
+    /// The file is larger than [`super::limits::MAX_STUDY_BYTES`].
     #[error("{file}: the study file is larger than {} MiB; a study is a short text (is this the right file?)", .limit >> 20)]
     TooLarge {
         /// File name as given.

@@ -47,7 +47,7 @@ pub fn validate(s: &Study) -> Vec<Diagnostic> {
     let mut ids: Vec<&str> = Vec::new();
     for (i, e) in s.expect.iter().enumerate() {
         let p = format!("expect[{i}]");
-        if !super::validate::valid_name(&e.id) {
+        if !super::names::valid_name(&e.id) {
             out.push(
                 Diagnostic::new(&format!("{p}.id"), &format!("bad id {:?}", e.id))
                     .expected("letters, digits, `_` or `-`"),

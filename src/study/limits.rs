@@ -2,11 +2,14 @@
 //! the command line's too, is docs/STUDY.md, "Limits"): the counts are checked with
 //! checked arithmetic, before the work they bound starts. The sweeps' caps are with the
 //! sweeps ([`super::planning::MAX_POINTS`], [`super::planning::MAX_CASES`]), the YAML
-//! text's with its parser ([`super::MAX_STUDY_BYTES`], [`super::yaml::MAX_DEPTH`],
+//! text's with its parser ([`MAX_STUDY_BYTES`], [`super::yaml::MAX_DEPTH`],
 //! [`super::yaml::MAX_ALIASES`], [`super::yaml::MAX_EXPANDED_BYTES`]).
 
 use super::error::Diagnostic;
 use super::schema::{Basis, Study};
+
+/// Largest study file read (16 MiB; the paper study is 8 KiB).
+pub const MAX_STUDY_BYTES: u64 = 16 << 20;
 
 /// Largest number of time steps a sample may take (a 16-s paper sample is 5.3e5).
 pub const MAX_STEPS: f64 = 1.0e9;
@@ -77,50 +80,4 @@ pub fn mode_count(s: &Study) -> Option<Diagnostic> {
             "1 to {MAX_MODES} modes (the modes in the frequency range the drive and the impacts excite)"
         ))
     })
-}
-
-impl super::LoadedStudy {
-    /// Attach the position of the diagnostic's key (`grid:` for a sweep's grid) when it
-    /// lacks one.
-    fn locate_key(&self, mut d: Diagnostic) -> Diagnostic {
-        if d.loc.is_none() {
-            d.loc = self.locations.find_key(&d.path);
-        }
-        d
-    }
-
-    /// The counts that bound the work, refused first (by [`Self::validate`]) and at their
-    /// keys: a basis's modes (the stability limit's cost), the sweeps' grid points and the
-    /// cases.
-    pub(super) fn refuse_counts(&self) -> Result<(), super::StudyError> {
-        let counts: Vec<Diagnostic> = mode_count(&self.study)
-            .into_iter()
-            .chain(super::planning::validate_counts(
-                &self.study,
-                self.file_cases,
-            ))
-            .map(|d| self.locate_key(d))
-            .collect();
-        if counts.is_empty() {
-            Ok(())
-        } else {
-            Err(self.invalid(counts))
-        }
-    }
-
-    /// The whole study's samples and time steps, from its cases' summaries, beyond
-    /// [`study_totals`]'s caps: the diagnostic at the `cases` key (an analytic model has
-    /// no time steps).
-    pub(super) fn totals_problem(&self, cases: &[super::CaseSummary]) -> Option<Diagnostic> {
-        let analytic = self.study.model.inputs().is_some();
-        let totals: Vec<(u64, u64)> = cases
-            .iter()
-            .map(|c| (c.samples, if analytic { 0 } else { c.steps as u64 }))
-            .collect();
-        study_totals(&totals).err().map(|m| {
-            self.locate_key(Diagnostic::new("cases", &m).expected(
-                "fewer samples per case (`sampling.samples`, a case's `set`, a sweep's `samples`) or fewer cases",
-            ))
-        })
-    }
 }

@@ -225,6 +225,15 @@ pub fn confusion_detail(name: &str, other: &str) -> String {
     out
 }
 
+/// A folder-safe name: letters, digits, `-`, `_`, `.`, not starting with `.`.
+pub fn valid_name(s: &str) -> bool {
+    !s.is_empty()
+        && s.len() <= 100
+        && !s.starts_with('.')
+        && s.bytes()
+            .all(|b| b.is_ascii_alphanumeric() || b == b'-' || b == b'_' || b == b'.')
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -24,108 +24,17 @@
 //! so `run`, `--case`, `--resume`, `--shard` and `merge` work on sweeps unchanged, and a
 //! grid point is a unit of work a cluster job can take (`--case beta_f-7`).
 
+pub use super::schema::sweep::{MAX_POINTS, Point, Sweep};
+pub use super::schema::{Measured, Wear};
+
 use super::error::Diagnostic;
-use super::schema::{Case, OrderedMap, Scalar, Study};
+use super::schema::{Case, Scalar, Study};
 use crate::sampling::Distribution;
 use serde::{Deserialize, Serialize};
-
-/// The measured result of a test run of a case (the paper's Fig. 8).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Measured {
-    /// Measured mean wear work rate W̄ (mW).
-    pub wbar_mw: f64,
-    /// Its uncertainty (± mW), if known.
-    #[serde(default)]
-    pub uncertainty_mw: Option<f64>,
-    /// Free text about the measurement (e.g. the source figure).
-    #[serde(default)]
-    pub note: String,
-}
-
-/// Wear forecast: V = k · W̄ · t (Archard / Frick, the paper's eq. 1).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Wear {
-    /// Wear coefficient k (Pa⁻¹, i.e. m³ of volume lost per joule of wear work).
-    pub k: Distribution,
-    /// Planned test duration (hours).
-    pub duration_h: f64,
-}
-
-/// A sweep over excitation settings.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Sweep {
-    /// Folder-safe name; grid points are the cases `<name>-<k>`.
-    pub name: String,
-    /// The case that runs at every grid point.
-    pub case: String,
-    /// Samples per grid point (default: the case's).
-    #[serde(default)]
-    pub samples: Option<u64>,
-    /// Values per swept variable, in order.
-    pub grid: OrderedMap<Vec<f64>>,
-}
-
-/// Most grid points of one sweep.
-pub const MAX_POINTS: usize = 10_000;
 
 /// Most cases of a study: the cases written and every sweep's grid points (each case is a
 /// folder of its own, checked and previewed by `check` one after the other).
 pub const MAX_CASES: usize = 20_000;
-
-/// One grid point of a sweep.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Point {
-    /// Name of the sweep the point belongs to.
-    pub sweep: String,
-    /// The generated case's name.
-    pub case: String,
-    /// (variable, value) in the grid's order.
-    pub at: Vec<(String, f64)>,
-}
-
-impl Sweep {
-    /// The number of grid points (the product of the axes' lengths), or None when it does
-    /// not fit in a `u64` (16 axes of 16 values are 2^64 points: a wrapped product would
-    /// read 0). Checked, so that a grid too large is refused as too large.
-    pub fn count(&self) -> Option<u64> {
-        self.grid
-            .iter()
-            .try_fold(1u64, |n, (_, v)| n.checked_mul(v.len() as u64))
-    }
-
-    /// The grid points, the last variable fastest (none when the grid is empty or has more
-    /// than [`MAX_POINTS`]: validation refuses it).
-    pub fn points(&self) -> Vec<Point> {
-        match self.count() {
-            Some(total) if !self.grid.is_empty() && total <= MAX_POINTS as u64 => {
-                (0..total as usize).filter_map(|k| self.point(k)).collect()
-            }
-            _ => Vec::new(),
-        }
-    }
-
-    /// Grid point `k` (None outside the grid, or for a grid validation refuses).
-    pub fn point(&self, k: usize) -> Option<Point> {
-        let total = self.count()?;
-        if self.grid.is_empty() || total > MAX_POINTS as u64 || k as u64 >= total {
-            return None;
-        }
-        let mut rest = k;
-        let mut at = vec![(String::new(), 0.0); self.grid.len()];
-        for (d, (name, vals)) in self.grid.0.iter().enumerate().rev() {
-            at[d] = (name.clone(), vals[rest % vals.len()]);
-            rest /= vals.len();
-        }
-        Some(Point {
-            sweep: self.name.clone(),
-            case: format!("{}-{k}", self.name),
-            at,
-        })
-    }
-}
 
 /// A distribution moved by `delta` (in the variable's unit), its shape kept.
 pub fn shifted(d: &Distribution, delta: f64) -> Distribution {
@@ -198,7 +107,7 @@ pub fn sweep_cases(s: &Study) -> Vec<Case> {
                     let delta = v - slot.1.nominal();
                     slot.1 = shifted(&slot.1, delta);
                 } else {
-                    let path = super::variable_path(name);
+                    let path = super::schema::variable_path(name);
                     c.set.0.retain(|(k, _)| k != name && *k != path);
                     c.set.0.push((path, Scalar::Number(*v)));
                 }
@@ -341,7 +250,7 @@ pub fn validate(s: &Study, written_cases: usize) -> Vec<Diagnostic> {
     let names: Vec<&str> = file_cases.iter().map(|c| c.name.as_str()).collect();
     for (i, sw) in s.sweeps.iter().enumerate() {
         let p = format!("sweeps[{i}]");
-        if !super::validate::valid_name(&sw.name) {
+        if !super::names::valid_name(&sw.name) {
             out.push(
                 Diagnostic::new(&format!("{p}.name"), &format!("bad name {:?}", sw.name))
                     .expected("letters, digits, `-`, `_`"),
@@ -384,7 +293,7 @@ pub fn validate(s: &Study, written_cases: usize) -> Vec<Diagnostic> {
             }
             let random = base.random.iter().any(|(k, _)| k == name);
             if !random {
-                let path = super::tree::normalise_path(&super::variable_path(name));
+                let path = super::tree::normalise_path(&super::schema::variable_path(name));
                 if let Err(m) = super::tree::is_number_slot(&tree, &path) {
                     out.push(
                         Diagnostic::new(&gp, &m).expected(
@@ -536,6 +445,7 @@ pub fn wear_forecast(w: &Wear, wbar_w: &[f64], index: &[u64], seed: u64) -> Wear
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::study::schema::OrderedMap;
 
     #[test]
     fn percentile_and_range_of_a_measured_value() {

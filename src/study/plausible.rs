@@ -15,27 +15,14 @@
 //! cases written in the file are checked (not the points of a sweep), and only a rig
 //! study (an analytic model does not read the rig's values).
 
-use super::error::Diagnostic;
-use super::schema::{Basis, Scalar};
-use super::yaml::Loc;
-use super::{LoadedStudy, ResolvedCase, tree, validate, variable_path};
-use serde::{Deserialize, Serialize};
+pub use super::schema::Plausibility;
 
-/// The `plausibility:` block of a study.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Plausibility {
-    /// Names of the rules ([`RULES`]) whose warnings the study silences.
-    #[serde(default)]
-    pub silence: Vec<String>,
-}
-
-impl Plausibility {
-    /// True when nothing is silenced (the block is then not written out).
-    pub fn is_empty(&self) -> bool {
-        self.silence.is_empty()
-    }
-}
+use super::error::{Diagnostic, Loc, number};
+use super::loaded::LoadedStudy;
+use super::resolve::{RandomVar, ResolvedCase};
+use super::schema::{Basis, Scalar, Study, variable_path};
+use super::tree;
+use super::validate_cases::range_ends;
 
 /// One plausibility rule.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -118,7 +105,7 @@ pub fn rule(name: &str) -> Option<&'static Rule> {
 }
 
 /// The rules a study silences (known names only; validation refuses the others).
-pub fn silenced(study: &super::Study) -> Vec<&'static Rule> {
+pub fn silenced(study: &Study) -> Vec<&'static Rule> {
     study
         .plausibility
         .silence
@@ -128,7 +115,7 @@ pub fn silenced(study: &super::Study) -> Vec<&'static Rule> {
 }
 
 /// An unknown name in `plausibility.silence` is an error, with the known names.
-pub(crate) fn validate(study: &super::Study) -> Vec<Diagnostic> {
+pub(crate) fn validate(study: &Study) -> Vec<Diagnostic> {
     let known: Vec<&str> = RULES.iter().map(|r| r.name).collect();
     study
         .plausibility
@@ -174,9 +161,9 @@ impl Warning {
     }
 }
 
-/// A number as a study writes it (`0.0012`, `2400000`, `1e-9`): [`super::number`].
+/// A number as a study writes it (`0.0012`, `2400000`, `1e-9`): [`number`].
 fn num(x: f64) -> String {
-    super::number(x)
+    number(x)
 }
 
 /// The rest of a warning after the value: the range and the rule.
@@ -230,7 +217,7 @@ impl<'a> CaseCheck<'a> {
     }
 
     /// The random variable of this case that sets `path`, if any.
-    fn var(&self, path: &str) -> Option<&'a super::RandomVar> {
+    fn var(&self, path: &str) -> Option<&'a RandomVar> {
         self.rc.vars.iter().find(|v| v.path == path)
     }
 
@@ -238,10 +225,7 @@ impl<'a> CaseCheck<'a> {
     fn values(&self, path: &str, nominal: f64) -> Vec<f64> {
         match self.var(path) {
             Some(v) => {
-                let mut xs: Vec<f64> = validate::range_ends(&v.dist)
-                    .into_iter()
-                    .map(|(_, x)| x)
-                    .collect();
+                let mut xs: Vec<f64> = range_ends(&v.dist).into_iter().map(|(_, x)| x).collect();
                 xs.push(v.dist.nominal());
                 xs
             }
@@ -379,52 +363,45 @@ impl<'a> CaseCheck<'a> {
     }
 }
 
-impl LoadedStudy {
-    /// The plausibility warnings of a valid study (call after [`validate`](Self::validate)):
-    /// every case written in the file (or only `case`), with the command line's `--set`
-    /// values; the rules the study silences left out; one warning per rule and key.
-    pub fn plausibility_warnings(
-        &self,
-        case: Option<&str>,
-        sets: &[(String, Scalar)],
-    ) -> Vec<Warning> {
-        if self.study.model.inputs().is_some() {
-            return Vec::new();
-        }
-        let mut out = Vec::new();
-        for (ci, c) in self.study.cases.iter().enumerate().take(self.file_cases) {
-            if case.is_some_and(|n| n != c.name) {
-                continue;
-            }
-            // a case that does not resolve is an error, reported by validation
-            let Ok(rc) = self.case(&c.name, sets) else {
-                continue;
-            };
-            CaseCheck {
-                s: self,
-                rc: &rc,
-                ci,
-                sets,
-                out: &mut out,
-            }
-            .run();
-        }
-        let silenced = &self.study.plausibility.silence;
-        // one pass with a set (a list searched per warning is quadratic in a study of
-        // thousands of cases)
-        let mut seen: std::collections::HashSet<(&'static str, String)> =
-            std::collections::HashSet::new();
-        out.retain(|w| {
+/// The plausibility warnings of case `ci` of a valid study, resolved as `rc` with the
+/// command line's `sets` (every warning, before [`retained`]).
+pub(crate) fn case_warnings(
+    s: &LoadedStudy,
+    ci: usize,
+    rc: &ResolvedCase,
+    sets: &[(String, Scalar)],
+) -> Vec<Warning> {
+    let mut out = Vec::new();
+    CaseCheck {
+        s,
+        rc,
+        ci,
+        sets,
+        out: &mut out,
+    }
+    .run();
+    out
+}
+
+/// The warnings the study does not silence, one per rule and key, in order.
+pub(crate) fn retained(study: &Study, warnings: impl Iterator<Item = Warning>) -> Vec<Warning> {
+    let silenced = &study.plausibility.silence;
+    // one pass with a set (a list searched per warning is quadratic in a study of
+    // thousands of cases)
+    let mut seen: std::collections::HashSet<(&'static str, String)> =
+        std::collections::HashSet::new();
+    warnings
+        .filter(|w| {
             let fresh = seen.insert((w.rule, w.path.clone()));
             !silenced.iter().any(|n| n == w.rule) && fresh
-        });
-        out
-    }
+        })
+        .collect()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::study::Overrides;
 
     #[test]
     fn rule_names_are_unique_and_plain() {
@@ -443,16 +420,15 @@ mod tests {
     #[test]
     fn the_paper_study_is_plausible() {
         let s = super::super::load_str(super::super::DELAUNE2000, "paper.yaml").unwrap();
-        s.validate().unwrap();
-        assert_eq!(s.plausibility_warnings(None, &[]), vec![]);
+        let v = s.validate(&Overrides::none()).unwrap();
+        assert_eq!(v.warnings(None), vec![]);
     }
 
     #[test]
     fn a_gap_in_mm_warns_where_it_is_written() {
         let text = super::super::DELAUNE2000.replace("gap: 0.925e-3", "gap: 1.2");
         let s = super::super::load_str(&text, "p.yaml").unwrap();
-        s.validate().unwrap();
-        let w = s.plausibility_warnings(None, &[]);
+        let w = s.validate(&Overrides::none()).unwrap().warnings(None);
         // every case draws g: the base value is not read, the cases' ranges are plausible
         assert_eq!(w, vec![]);
         let s = super::super::load_str(
@@ -460,12 +436,13 @@ mod tests {
             "p.yaml",
         )
         .unwrap();
-        let w = s.plausibility_warnings(None, &[]);
+        let w = s.validate(&Overrides::none()).unwrap().warnings(None);
         assert_eq!(w.len(), 2, "{w:?}");
         assert_eq!(w[0].path, "cases[0].random.g");
         assert!(w[0].line("p.yaml").contains("reaches 1.2 m"), "{w:?}");
         // from the command line
-        let w = s.plausibility_warnings(Some("case1"), &[("drive.r".into(), Scalar::Number(25.0))]);
+        let sets = Overrides::parse(&["drive.r=25".to_string()]).unwrap();
+        let w = s.validate(&sets).unwrap().warnings(Some("case1"));
         assert!(
             w.iter()
                 .any(|w| w.cli.as_deref() == Some("--set drive.r=25") && w.path == "drive.r"),

@@ -4,21 +4,7 @@
 use super::schema::{Scalar, Study};
 use serde_json::Value;
 
-/// `a.b[2].c` and `a.b.2.c` both become `a.b[2].c`.
-pub fn normalise_path(p: &str) -> String {
-    let mut out = String::new();
-    for seg in p.split('.') {
-        if !seg.is_empty() && seg.bytes().all(|b| b.is_ascii_digit()) {
-            out.push_str(&format!("[{seg}]"));
-        } else {
-            if !out.is_empty() {
-                out.push('.');
-            }
-            out.push_str(seg);
-        }
-    }
-    out
-}
+pub use super::schema::normalise_path;
 
 enum Seg<'a> {
     Key(&'a str),
@@ -198,7 +184,12 @@ pub fn set(t: &mut Value, path: &str, v: &Scalar) -> Result<(), String> {
         }
         Scalar::Number(x) => serde_json::Number::from_f64(*x)
             .map(Value::Number)
-            .ok_or_else(|| format!("`{path}`: {} is not a finite number", super::number(*x)))?,
+            .ok_or_else(|| {
+                format!(
+                    "`{path}`: {} is not a finite number",
+                    super::error::number(*x)
+                )
+            })?,
     };
     Ok(())
 }

@@ -1,13 +1,141 @@
-//! The validation of a study's blocks beside its physics (split from [`super::validate`]):
-//! the `reference:` block's labels and published modes, measured modal tables, their
-//! masses against the normalisation, and a beam's `fit:` block.
+//! The validation of a study's blocks beside its physics (used by [`super::validate`]):
+//! the rig's modal basis (tabulated, beam, hybrid), the `reference:` block's labels and
+//! published modes, measured modal tables, their masses against the normalisation, and a
+//! beam's `fit:` block.
 
+use super::checks::Check;
 use super::error::number;
-use super::schema::NormalisationSpec;
-use super::validate::Check;
+use super::limits::{MAX_MODES, mode_count};
+use super::schema::{Basis, BeamBasis, HybridBasis, NormalisationSpec, Study, Tabulated};
+
+/// The rig's modal basis (`rig:`): its modes, model and measured tables.
+pub(crate) fn rig(c: &mut Check, s: &Study) {
+    let norm = s.rig.normalisation;
+    match &s.rig.basis {
+        Basis::Tabulated(t) => tabulated(c, s, t, norm),
+        Basis::Beam(b) => beam(c, b, norm),
+        Basis::Hybrid(h) => hybrid(c, h, norm),
+    }
+}
+
+/// A tabulated basis: each mode's values, its stiffness against its mass and frequency,
+/// the declared normalisation.
+fn tabulated(c: &mut Check, s: &Study, t: &Tabulated, norm: NormalisationSpec) {
+    if t.modes.is_empty() {
+        c.err(
+            "rig.basis.tabulated.modes",
+            "no modes given".into(),
+            "at least one mode",
+        );
+    }
+    c.out.extend(mode_count(s));
+    for (i, m) in t.modes.iter().enumerate() {
+        let p = format!("rig.basis.tabulated.modes[{i}]");
+        c.positive(&format!("{p}.f_hz"), m.f_hz);
+        c.positive(&format!("{p}.m_kg"), m.m_kg);
+        c.ratio(&format!("{p}.xi"), m.xi);
+        c.finite(&format!("{p}.phi_contact"), m.phi_contact);
+        c.finite(&format!("{p}.phi_drive"), m.phi_drive);
+        if let Some(k) = m.k_n_per_m {
+            c.positive(&format!("{p}.k_n_per_m"), k);
+            let w = 2.0 * std::f64::consts::PI * m.f_hz;
+            let kd = m.m_kg * w * w;
+            if k.is_finite() && kd.is_finite() && kd > 0.0 && ((k - kd) / kd).abs() > 0.01 {
+                c.err(
+                    &format!("{p}.k_n_per_m"),
+                    format!(
+                        "k = {k:.4e} N/m disagrees with m (2π f)² = {kd:.4e} N/m by {:.1} %",
+                        100.0 * (k - kd) / kd
+                    ),
+                    "k_n_per_m within 1 % of m_kg·(2π·f_hz)², or leave it out to derive it",
+                );
+            }
+        }
+        match norm {
+            NormalisationSpec::Contact if (m.phi_contact - 1.0).abs() > 1e-9 => c.err(
+                &format!("{p}.phi_contact"),
+                format!(
+                    "is {} but the normalisation is `contact`",
+                    number(m.phi_contact)
+                ),
+                "phi_contact: 1 for every mode (or another rig.normalisation)",
+            ),
+            NormalisationSpec::UnitMass if (m.m_kg - 1.0).abs() > 1e-9 => c.err(
+                &format!("{p}.m_kg"),
+                format!("is {} but the normalisation is `unit_mass`", number(m.m_kg)),
+                "m_kg: 1 for every mode (or another rig.normalisation)",
+            ),
+            _ => {}
+        }
+    }
+    if !t.modes.is_empty() && t.modes.iter().all(|m| m.phi_contact == 0.0) {
+        c.err(
+            "rig.basis.tabulated.modes",
+            "no mode moves the contact point (every phi_contact is 0)".into(),
+            "at least one non-zero phi_contact",
+        );
+    }
+}
+
+/// A beam basis: the model, the modes kept, their damping, the measured table and fit.
+fn beam(c: &mut Check, b: &BeamBasis, norm: NormalisationSpec) {
+    let p = "rig.basis.beam";
+    if let Err(e) = b.model.validate() {
+        c.err(&format!("{p}.model"), e.to_string(), "a valid beam model");
+    }
+    if b.n_modes == 0 || b.n_modes > MAX_MODES {
+        c.err(
+            &format!("{p}.n_modes"),
+            format!("must be 1 to {MAX_MODES}, got {}", b.n_modes),
+            &format!("1 to {MAX_MODES} modes"),
+        );
+    }
+    if b.xi.is_empty() {
+        c.err(
+            &format!("{p}.xi"),
+            "no damping ratio given".into(),
+            "a list of at least one damping ratio",
+        );
+    }
+    for (i, x) in b.xi.iter().enumerate() {
+        c.ratio(&format!("{p}.xi[{i}]"), *x);
+    }
+    measured(c, &format!("{p}.measured"), &b.measured, false);
+    masses_match_normalisation(c, p, &b.measured, norm);
+    if let Some(f) = &b.fit {
+        fit(c, p, &b.model, &b.measured, f);
+    }
+}
+
+/// A hybrid basis: the model, the measured modes and the normalisation of their masses.
+fn hybrid(c: &mut Check, h: &HybridBasis, norm: NormalisationSpec) {
+    let p = "rig.basis.hybrid";
+    if let Err(e) = h.model.validate() {
+        c.err(&format!("{p}.model"), e.to_string(), "a valid beam model");
+    }
+    if h.measured.is_empty() || h.measured.len() > MAX_MODES {
+        c.err(
+            &format!("{p}.measured"),
+            format!("{} measured modes given", h.measured.len()),
+            &format!("1 to {MAX_MODES} measured modes"),
+        );
+    }
+    measured(c, &format!("{p}.measured"), &h.measured, true);
+    if norm == NormalisationSpec::AsGiven {
+        c.err(
+            "rig.normalisation",
+            "is `as_given`, but a hybrid basis scales the beam's shapes to go with its measured masses, so it must say how".into(),
+            "contact, max_abs or unit_mass: the normalisation the measured masses are in",
+        );
+    }
+    masses_match_normalisation(c, p, &h.measured, norm);
+    if let Some(f) = &h.fit {
+        fit(c, p, &h.model, &h.measured, f);
+    }
+}
 
 /// A label the report prints (a source, a table or figure name): some text, on one line.
-pub(super) fn label(c: &mut Check, path: &str, text: &str, example: &str) {
+pub(crate) fn label(c: &mut Check, path: &str, text: &str, example: &str) {
     if text.trim().is_empty() {
         c.err(path, "is empty".into(), example);
     } else if text.chars().any(char::is_control) {
@@ -26,7 +154,7 @@ pub(super) fn label(c: &mut Check, path: &str, text: &str, example: &str) {
 }
 
 /// The `reference:` block: labels that can be printed, published modes that are numbers.
-pub(super) fn reference(c: &mut Check, r: &super::schema::Reference) {
+pub(crate) fn reference(c: &mut Check, r: &super::schema::Reference) {
     label(
         c,
         "reference.source",
@@ -94,7 +222,7 @@ pub(super) fn reference(c: &mut Check, r: &super::schema::Reference) {
 
 /// Measured masses that cannot be in the declared normalisation: under `unit_mass` every
 /// modal mass is 1 kg by definition, so a measured table with other masses is in another one.
-pub(super) fn masses_match_normalisation(
+pub(crate) fn masses_match_normalisation(
     c: &mut Check,
     p: &str,
     list: &[super::schema::MeasuredMode],
@@ -120,7 +248,7 @@ pub(super) fn masses_match_normalisation(
 }
 
 /// The `fit:` block of a beam or hybrid basis.
-pub(super) fn fit(
+pub(crate) fn fit(
     c: &mut Check,
     p: &str,
     model: &crate::rig::beam::BeamSpec,
@@ -229,7 +357,7 @@ pub(super) fn fit(
     }
 }
 
-pub(super) fn measured(
+pub(crate) fn measured(
     c: &mut Check,
     p: &str,
     list: &[super::schema::MeasuredMode],

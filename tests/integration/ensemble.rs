@@ -112,17 +112,10 @@ fn ensemble_wbar_within_half_a_percent_of_dt_over_4() {
     let floor = env("WEARWORK_ENSEMBLE_FLOOR").is_some_and(|s| s == "1");
     let s = study::load_str(DELAUNE2000, "delaune2000.yaml").unwrap();
     let opts = RunOptions {
-        case: None,
         samples: Some(samples),
-        threads: None,
-        out: None,
-        sets: Vec::new(),
-        set_args: Vec::new(),
-        resume: false,
-        shard: None,
-        progress: false,
-        interrupt: None,
+        ..Default::default()
     };
+    let s = s.validate(&study::Overrides::none()).unwrap();
     let cases = runner::prepare(&s, &opts).unwrap();
     eprintln!(
         "lane kernel {}; {samples} samples per case; relative difference (dt − dt/4)/(dt/4)",

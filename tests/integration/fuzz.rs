@@ -461,9 +461,9 @@ enum Verdict {
 fn exercise(bytes: &[u8]) -> Verdict {
     let r = catch_unwind(AssertUnwindSafe(|| -> Result<(), StudyError> {
         let s = study::load_bytes(bytes, "fuzz.yaml")?;
-        s.validate()?;
+        let s = s.validate(&study::Overrides::none())?;
         // the plausibility warnings of a valid study (what `check` and `run` print)
-        for w in s.plausibility_warnings(None, &[]) {
+        for w in s.warnings(None) {
             assert!(!w.message.is_empty() && !w.path.is_empty(), "{w:?}");
         }
         // beam bases take tens of ms to build: the deeper path is for the quick rigs
@@ -473,16 +473,9 @@ fn exercise(bytes: &[u8]) -> Verdict {
             return Ok(());
         }
         let opts = wearwork::runner::RunOptions {
-            case: None,
             samples: Some(4),
             threads: Some(1),
-            out: None,
-            sets: vec![],
-            set_args: vec![],
-            resume: false,
-            shard: None,
-            progress: false,
-            interrupt: None,
+            ..Default::default()
         };
         let cases = wearwork::runner::prepare(&s, &opts).map_err(|e| match e {
             wearwork::runner::RunError::Study(se) => se,

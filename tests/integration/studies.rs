@@ -164,7 +164,10 @@ fn shipped_studies_validate() {
         "studies/sweep_beta_f.yaml",
     ] {
         let s = load(f);
-        let cases = s.validate().unwrap_or_else(|e| panic!("{f}: {e}"));
+        let cases = s
+            .validate(&study::Overrides::none())
+            .unwrap_or_else(|e| panic!("{f}: {e}"))
+            .summaries();
         assert!(!cases.is_empty());
         for c in cases {
             assert!(c.dt <= c.dt_limit, "{f} {}", c.name);

@@ -263,18 +263,16 @@ fn run_variant(
         || std::fs::read_dir(&out).is_ok_and(|mut d| d.next().is_some());
     let set_args: Vec<String> = sets.iter().map(|(p, v)| format!("{p}={v}")).collect();
     let ro = RunOptions {
-        case: None,
         samples: Some(samples),
         threads: opts.threads,
         out: Some(out.clone()),
-        sets,
-        set_args: set_args.clone(),
         resume,
-        shard: None,
         progress: opts.progress,
         interrupt: opts.interrupt,
+        ..Default::default()
     };
-    let report = runner::run(study, &ro).map_err(|e| match e {
+    let valid = study.validate(&crate::study::Overrides::new(sets, set_args.clone()))?;
+    let report = runner::run(&valid, &ro).map_err(|e| match e {
         RunError::Options(m) => RunError::Options(format!(
             "calibration variant `{dir}` ({}): {m}",
             if set_args.is_empty() {
@@ -299,7 +297,7 @@ pub fn calibrate(
     study: &LoadedStudy,
     opts: &CalibrateOptions,
 ) -> Result<CalibrationResult, AppError> {
-    study.validate()?;
+    study.validate(&crate::study::Overrides::none())?;
     let st = &study.study;
     let Some(cal) = &st.calibration else {
         return Err(AppError::Unusable(format!(

@@ -510,11 +510,11 @@ impl CaseFile {
     }
     /// Path of the samples file, `samples.csv`.
     pub fn csv(&self) -> PathBuf {
-        self.dir.join("samples.csv")
+        self.dir.join(super::names::SAMPLES)
     }
     /// Path of the case's identity file, `run.json`.
     pub fn run_json(&self) -> PathBuf {
-        self.dir.join("run.json")
+        self.dir.join(super::names::RUN_JSON)
     }
 
     /// What the folder's saved samples are (its run.json), if it has any.

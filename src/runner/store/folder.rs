@@ -4,6 +4,7 @@
 
 use super::csv::{CaseFile, Row, parse_rows};
 use super::files::{Provenance, Summary};
+use super::names::{PROVENANCE, RUN_JSON, STUDY_AS_RUN, STUDY_ORIGINAL, SUMMARY};
 use super::{CaseIdentity, StoreError, io, read_json};
 use crate::study::{self, LoadedStudy};
 use std::fs;
@@ -55,7 +56,7 @@ pub fn run_template(dir: &Path, study: &LoadedStudy) -> Result<Option<String>, S
 
 /// One case's saved samples.
 pub struct SavedCase {
-    /// DIR/<case>/run.json.
+    /// `DIR/<case>/run.json`.
     pub id: CaseIdentity,
     /// Its rows in sample order (their CSV text dropped).
     pub rows: Vec<Row>,
@@ -77,11 +78,11 @@ fn unfinished(dir: &Path) -> StoreError {
     if let Ok(entries) = fs::read_dir(dir) {
         let mut cases: Vec<PathBuf> = entries
             .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| p.join("run.json").is_file())
+            .filter(|p| p.join(RUN_JSON).is_file())
             .collect();
         cases.sort();
         for c in cases {
-            if let Ok(id) = read_json::<CaseIdentity>(&c.join("run.json"), "run.json") {
+            if let Ok(id) = read_json::<CaseIdentity>(&c.join(RUN_JSON), "run.json") {
                 total += match id.shard {
                     Some(s) => (0..id.samples).filter(|i| s.contains(*i)).count() as u64,
                     None => id.samples,
@@ -103,11 +104,11 @@ fn unfinished(dir: &Path) -> StoreError {
 
 /// Read a complete (unsharded) run folder.
 pub fn load_run(dir: &Path) -> Result<SavedRun, StoreError> {
-    let study_path = dir.join("study.yaml");
-    if study_path.exists() && !dir.join("summary.json").exists() {
+    let study_path = dir.join(STUDY_AS_RUN);
+    if study_path.exists() && !dir.join(SUMMARY).exists() {
         return Err(unfinished(dir));
     }
-    if !study_path.exists() || !dir.join("summary.json").exists() {
+    if !study_path.exists() || !dir.join(SUMMARY).exists() {
         return Err(StoreError::NotARun(format!(
             "{} is not a wearwork run folder (it needs the study.yaml and summary.json that `wearwork run` writes)",
             dir.display()
@@ -118,9 +119,9 @@ pub fn load_run(dir: &Path) -> Result<SavedRun, StoreError> {
         &study_path,
     ))?;
     let loaded = study::load_str(&text, &study_path.display().to_string())?;
-    let summary: Summary = read_json(&dir.join("summary.json"), "not a wearwork run summary")?;
-    super::check_format(summary.format, &dir.join("summary.json"))?;
-    let original_path = dir.join(super::STUDY_ORIGINAL);
+    let summary: Summary = read_json(&dir.join(SUMMARY), "not a wearwork run summary")?;
+    super::check_format(summary.format, &dir.join(SUMMARY))?;
+    let original_path = dir.join(STUDY_ORIGINAL);
     let original = if original_path.exists() {
         fs::read_to_string(&original_path).map_err(io("cannot read", &original_path))?
     } else {
@@ -132,7 +133,7 @@ pub fn load_run(dir: &Path) -> Result<SavedRun, StoreError> {
             dir.display()
         )));
     }
-    let provenance = read_json(&dir.join("provenance.json"), "provenance").ok();
+    let provenance = read_json(&dir.join(PROVENANCE), "provenance").ok();
     let template = run_template(dir, &loaded)?;
     let cases = summary
         .cases
@@ -169,7 +170,7 @@ fn read_saved(p: &Path, what: &str) -> Result<String, StoreError> {
 /// dropped). A finished case has a row for every sample of the run (a failed sample is
 /// a row too): fewer is damage.
 pub fn load_case(cdir: &Path) -> Result<SavedCase, StoreError> {
-    let run_json = cdir.join("run.json");
+    let run_json = cdir.join(RUN_JSON);
     read_saved(
         &run_json,
         "a finished case has the run.json that says what its samples are",

@@ -18,6 +18,7 @@
 //! * [`folder`]: the loader of a complete run folder ([`load_run`]).
 //! * [`manifest`]: the SHA-256 of every file of a folder for `sign` and `verify`
 //!   (regular files only, links never followed, bounded), and the safe reading of a file.
+//! * [`names`]: the name of every file wearwork writes in a run folder.
 //! * [`hooks`]: the fault-test seam (crash, pause, full disk), compiled only with the
 //!   `fault-hooks` feature that the test suite turns on; a release build has none.
 
@@ -27,6 +28,7 @@ pub mod files;
 pub mod folder;
 pub mod hooks;
 pub mod manifest;
+pub mod names;
 pub mod units;
 
 pub use files::{
@@ -34,6 +36,7 @@ pub use files::{
     SweepSummary, WbarStats, utc_now, utc_string,
 };
 pub use folder::{SavedCase, SavedRun, load_run, run_template};
+pub use names::{STUDY_AS_RUN, STUDY_ORIGINAL};
 
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
@@ -246,7 +249,7 @@ impl RunLock {
     /// Take the lock of `dir` (which must exist), or refuse at once when another process
     /// holds it ([`StoreError::Locked`]).
     pub fn acquire(dir: &Path) -> Result<RunLock, StoreError> {
-        let path = dir.join(".wearwork.lock");
+        let path = dir.join(names::LOCK);
         // a run that ends removes the file before the operating system drops its lock: a
         // lock taken on a file that is no longer the one at `path` is taken again
         for _ in 0..8 {
@@ -543,12 +546,6 @@ impl ModelKind {
         matches!(self, ModelKind::Rig)
     }
 }
-
-/// The study as run in a run folder: the file with every command-line override applied.
-pub const STUDY_AS_RUN: &str = "study.yaml";
-
-/// The study file as given, kept beside the study as run.
-pub const STUDY_ORIGINAL: &str = "study-original.yaml";
 
 /// SHA-256 of some bytes (the study's exact text), hex.
 pub fn sha256_hex(bytes: &[u8]) -> String {

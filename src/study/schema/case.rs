@@ -1,0 +1,39 @@
+//! A named case (`cases:`): its overrides, random variables and measured result.
+
+use super::values::{OrderedMap, Scalar};
+use crate::sampling::distributions::Distribution;
+use serde::{Deserialize, Serialize};
+
+/// A named case: overrides and random variables.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Case {
+    /// Case name; unique in the study, used in output paths and on the command line.
+    pub name: String,
+    /// Free text (Markdown) describing the case; empty by default.
+    #[serde(default)]
+    pub description: String,
+    /// Overrides of study values by dotted path, e.g. `drive.m1: 8.0e-3`.
+    #[serde(default)]
+    pub set: OrderedMap<Scalar>,
+    /// Random variables by name (`f`, `beta`, `mu`, `x`, `y`, `g`, `m1`, `m2`) or dotted path.
+    #[serde(default)]
+    pub random: OrderedMap<Distribution>,
+    /// The measured result of a test run with these settings (drawn on the pdf).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub measured: Option<Measured>,
+}
+
+/// The measured result of a test run of a case (the paper's Fig. 8).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Measured {
+    /// Measured mean wear work rate W̄ (mW).
+    pub wbar_mw: f64,
+    /// Its uncertainty (± mW), if known.
+    #[serde(default)]
+    pub uncertainty_mw: Option<f64>,
+    /// Free text about the measurement (e.g. the source figure).
+    #[serde(default)]
+    pub note: String,
+}

@@ -1,0 +1,228 @@
+//! The study file schema (YAML). Every struct denies unknown fields; enums are
+//! externally tagged (`{tabulated: {...}}`), which keeps serde_yaml's line numbers.
+//!
+//! Units: SI everywhere (m, kg, s, N, Pa) except where the key says otherwise
+//! (`f_hz` in hertz, `beta_deg` in degrees). Damping ratios `xi` are fractions (0.0037, not 0.37 %).
+
+//!
+//! One file per block's types (`rig`, `support`, `friction`, `drive`, `time`, `sampling`,
+//! `model`, `report`, `reference`, `assumption`, `case`, `wear`, `sweep`, `drift`,
+//! `plausibility`, `calibration`, `signoff`), the values they share (`values`) and the
+//! random variables' names (`variables`); [`Study`] composes them here. Each block's
+//! checks are in the study module of the same name (they read the schema only).
+
+pub mod assumption;
+pub mod calibration;
+pub mod case;
+pub mod drift;
+pub mod drive;
+pub mod friction;
+pub mod model;
+pub mod plausibility;
+pub mod reference;
+pub mod report;
+pub mod rig;
+pub mod sampling;
+pub mod signoff;
+pub mod support;
+pub mod sweep;
+pub mod time;
+pub mod values;
+pub mod variables;
+pub mod wear;
+
+pub use assumption::Assumption;
+pub use case::{Case, Measured};
+pub use drive::Drive;
+pub use friction::{DEFAULT_K_T, Friction};
+pub use model::{DriftCheckSpec, IshigamiSpec, Model, SobolGSpec};
+pub use plausibility::Plausibility;
+pub use reference::{Reference, ReferenceFigures, ReferenceModalTable, ReferenceMode};
+pub use report::ReportSettings;
+pub use rig::{
+    Basis, BeamBasis, BeamFit, FitUnknown, FitWeights, HybridBasis, MeasuredMode,
+    NormalisationSpec, Rig, Tabulated, TabulatedMode,
+};
+pub use sampling::Sampling;
+pub use support::Support;
+pub use sweep::{Point, Sweep};
+pub use time::Time;
+pub use values::{OrderedMap, Scalar};
+pub use variables::{VARIABLES, normalise_path, variable_path};
+pub use wear::Wear;
+
+// The schema composes the lower layers' types (each owned where it is used).
+use crate::analysis::expect::Expectation;
+use crate::dynamics::Regimes;
+use serde::{Deserialize, Serialize};
+
+/// A whole study: the rig, the fixed parameters, and the cases to run.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Study {
+    /// Short name; used as the output folder name (`reports/<name>/`).
+    pub name: String,
+    /// Free text (Markdown) describing the purpose of the study.
+    #[serde(default)]
+    pub description: String,
+    /// The rig: its modal basis and shape normalisation (`rig:`). This and the four
+    /// sections below are required for the rig (the loader says which is missing); a study
+    /// of an analytic `model` may leave them out (they are not read).
+    #[serde(default = "unused::rig")]
+    pub rig: Rig,
+    /// The annular support: impact stiffness, damping, gap and offset (`support:`).
+    #[serde(default = "unused::support")]
+    pub support: Support,
+    /// The friction law and its coefficients (`friction:`).
+    #[serde(default = "unused::friction")]
+    pub friction: Friction,
+    /// The eccentric-mass generator (`drive:`).
+    #[serde(default = "unused::drive")]
+    pub drive: Drive,
+    /// Time step, duration and averaging window (`time:`).
+    #[serde(default = "unused::time")]
+    pub time: Time,
+    /// Regime classification thresholds (`regimes:`); defaults as in [`Regimes`].
+    #[serde(default)]
+    pub regimes: Regimes,
+    /// Design, sample count and seed.
+    #[serde(default)]
+    pub sampling: Sampling,
+    /// Statistics settings: KDE, modes, bootstrap, verdict rules.
+    #[serde(default)]
+    pub analysis: crate::analysis::AnalysisSettings,
+    /// Report settings.
+    #[serde(default)]
+    pub report: ReportSettings,
+    /// What a sample computes: the rig (default), or an analytic test function that
+    /// validates designs, indices and report end to end against known Sobol indices.
+    #[serde(default)]
+    pub model: Model,
+    /// Assumptions the source does not settle, shown in the report.
+    #[serde(default)]
+    pub assumptions: Vec<Assumption>,
+    /// Published values the study compares itself with (`reference:`): a source's modal
+    /// table, shown beside the study's modal basis, and the numbers of the source's tables
+    /// and figures that the report's tables and figures correspond to. Without it the
+    /// report cites no source.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reference: Option<Reference>,
+    /// Named cases; each may override any value (`set`) and declares its random variables.
+    pub cases: Vec<Case>,
+    /// Published results to reproduce, each a measure of a case and an acceptance band
+    /// ([`crate::study::expect`]); `wearwork regress` prints the scorecard.
+    #[serde(default)]
+    pub expect: Vec<Expectation>,
+    /// Wear forecast: wear coefficient k and planned test duration ([`crate::study::planning`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wear: Option<Wear>,
+    /// Sweeps over excitation settings: one Monte-Carlo study per grid point.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub sweeps: Vec<Sweep>,
+    /// Wear drift over the planned test: stages whose gaps widen with each sample's wear
+    /// ([`crate::study::drift`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub drift: Option<drift::Drift>,
+    /// Plausibility warnings the study silences by name ([`crate::study::plausible`]).
+    #[serde(default, skip_serializing_if = "Plausibility::is_empty")]
+    pub plausibility: Plausibility,
+    /// The study's unknowns and their plausible ranges, for `wearwork calibrate`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub calibration: Option<calibration::Calibration>,
+    /// The study as a controlled document: document number, revision, the roles that
+    /// sign it and its revision history ([`crate::study::signoff`]); the report opens with a
+    /// title page, and `wearwork sign` records signatures of its roles.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub signoff: Option<signoff::Signoff>,
+}
+
+/// The sections of a study that describe the rig (what an analytic model does not read).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RigSections {
+    /// `rig:`.
+    pub rig: Rig,
+    /// `support:`.
+    pub support: Support,
+    /// `friction:`.
+    pub friction: Friction,
+    /// `drive:`.
+    pub drive: Drive,
+    /// `time:`.
+    pub time: Time,
+}
+
+/// The rig sections' keys, in the schema's order.
+pub const RIG_SECTIONS: [&str; 5] = ["rig", "support", "friction", "drive", "time"];
+
+/// The rig sections of a study whose model is an analytic test function, which does not
+/// read them: a study of such a model may leave them out, and these stand in (valid values,
+/// so that validation passes; none of them changes an analytic sample). A study of the rig
+/// must write every one of them (the loader says which it lacks).
+pub fn unused_rig_sections() -> RigSections {
+    RigSections {
+        rig: Rig {
+            normalisation: NormalisationSpec::Contact,
+            basis: Basis::Tabulated(Tabulated {
+                modes: vec![TabulatedMode {
+                    f_hz: 11.1,
+                    m_kg: 0.83,
+                    k_n_per_m: None,
+                    xi: 0.0037,
+                    phi_contact: 1.0,
+                    phi_drive: 1.7,
+                }],
+            }),
+        },
+        support: Support {
+            kc: 2.4e6,
+            cc: 0.0,
+            gap: 0.925e-3,
+            x: 0.0,
+            y: 0.0,
+        },
+        friction: Friction {
+            model: crate::dynamics::FrictionModel::StickSlip,
+            mu: 0.2,
+            mu_static: None,
+            k_t: None,
+            c_t: None,
+            v_stick: friction::DEFAULT_V_STICK,
+            v_reg: friction::DEFAULT_V_REG,
+        },
+        drive: Drive {
+            m1: 8.0e-3,
+            m2: 16.0e-3,
+            r: 0.02,
+            alpha: 0.7,
+            beta_deg: 45.0,
+            f_hz: 15.9,
+        },
+        time: Time {
+            dt: 3.0e-5,
+            t_end: 2.0,
+            t_avg: 1.0,
+        },
+    }
+}
+
+/// The stand-ins of the rig sections that a study of an analytic model leaves out
+/// ([`unused_rig_sections`]).
+mod unused {
+    use super::*;
+    pub(super) fn rig() -> Rig {
+        unused_rig_sections().rig
+    }
+    pub(super) fn support() -> Support {
+        unused_rig_sections().support
+    }
+    pub(super) fn friction() -> Friction {
+        unused_rig_sections().friction
+    }
+    pub(super) fn drive() -> Drive {
+        unused_rig_sections().drive
+    }
+    pub(super) fn time() -> Time {
+        unused_rig_sections().time
+    }
+}
