@@ -29,8 +29,8 @@ use super::store::names::{DRIFT, SUMMARY};
 use super::store::{self, Summary, io, write_atomic};
 use crate::dynamics::Params;
 use crate::study::ResolvedCase;
-use crate::study::ValidStudy;
 use crate::study::drift::Drift;
+use crate::study::{AsRun, ValidStudy};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::fs;
@@ -222,6 +222,7 @@ fn drift_csv(drift: &Drift, states: &[SampleState]) -> String {
 /// [`SampleHook`]).
 pub fn run_stages(
     study: &ValidStudy,
+    as_run: &AsRun,
     opts: &RunOptions,
     only: Option<u32>,
 ) -> Result<Vec<StageRun>, RunError> {
@@ -315,7 +316,7 @@ pub fn run_stages(
                 gaps,
                 gap: gap_input(&pc.rc),
             };
-            let r = super::execute::run_cases(study, &sopts, Some(Arc::new(widened)))?;
+            let r = super::execute::run_cases(study, as_run, &sopts, Some(Arc::new(widened)))?;
             done.push(StageRun {
                 case: case.clone(),
                 stage: s,

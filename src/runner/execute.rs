@@ -16,7 +16,7 @@ use super::schedule::{interrupted, simulate};
 use super::store::names::PROVENANCE;
 use super::store::{self, Provenance, write_atomic};
 use super::tail;
-use crate::study::ValidStudy;
+use crate::study::{AsRun, ValidStudy};
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -25,12 +25,14 @@ pub use super::tail::process_cpu_seconds;
 /// Run (or resume) the cases of `study` into their folder (`opts.out`, else
 /// [`default_out`]): every sample computed and saved, each case analysed once, the
 /// representatives of each case simulated again for their traces, summary.json and
-/// provenance.json written. `hook`: a drift stage's change of each sample (its
-/// representatives are then not simulated again: the drift's report section reads the
-/// stage's summary). The report is not written here: the caller renders the result (the
-/// report layer's `render`) and saves it.
+/// provenance.json written. `as_run`: the study as run ([`ValidStudy::as_run`], made once
+/// per invocation). `hook`: a drift stage's change of each sample (its representatives
+/// are then not simulated again: the drift's report section reads the stage's summary).
+/// The report is not written here: the caller renders the result (the report layer's
+/// `render`) and saves it.
 pub(super) fn run_cases(
     study: &ValidStudy,
+    as_run: &AsRun,
     opts: &RunOptions,
     hook: Option<Arc<dyn SampleHook>>,
 ) -> Result<RunResult, RunError> {
@@ -41,8 +43,6 @@ pub(super) fn run_cases(
     for pc in &mut cases {
         pc.hook = hook.clone();
     }
-    // the study as run, checked to resolve to these cases (before anything is written)
-    let as_run = study.as_run()?;
     let out = opts
         .out
         .clone()
@@ -105,7 +105,7 @@ pub(super) fn run_cases(
     let (summaries, analysed): (Vec<_>, Vec<_>) = stats.into_iter().unzip();
     let ending = Ending {
         out: out.clone(),
-        study: as_run.study,
+        study: as_run.study.clone(),
         cases: cases.iter().map(|pc| pc.id.clone()).zip(analysed).collect(),
         summary: Summarised::New(head, summaries),
         traces: opts.shard.is_none() && !stage,

@@ -266,6 +266,37 @@ pub fn duration_notice(cases: &[CaseCost], threads: usize) -> Option<String> {
 mod tests {
     use super::*;
 
+    /// Planning resolves nothing again: each prepared case is the validated study's own
+    /// resolved case (one resolution per run), with the run's kernel.
+    #[test]
+    fn prepare_takes_the_validated_cases() {
+        let s = crate::study::load_str(crate::study::DELAUNE2000, "p.yaml")
+            .unwrap()
+            .validate(&crate::study::Overrides::none())
+            .unwrap();
+        let opts = RunOptions {
+            samples: Some(4),
+            kernel: Some(LaneKernel::Scalar),
+            ..Default::default()
+        };
+        let cases = prepare(&s, &opts).unwrap();
+        assert_eq!(cases.len(), s.cases.len());
+        for (pc, rc) in cases.iter().zip(&s.cases) {
+            assert!(Arc::ptr_eq(&pc.rc, rc), "{}", pc.id.case);
+            assert_eq!(pc.kernel, LaneKernel::Scalar);
+            assert!(pc.hook.is_none());
+        }
+        let one = prepare(
+            &s,
+            &RunOptions {
+                case: Some(s.cases[1].name.clone()),
+                ..opts
+            },
+        )
+        .unwrap();
+        assert!(Arc::ptr_eq(&one[0].rc, &s.cases[1]));
+    }
+
     #[test]
     fn durations_for_people() {
         assert_eq!(human_duration(45.2), "45 s");

@@ -19,9 +19,11 @@ use crate::study::ValidStudy;
 /// a whole run is complete. The report is not written here: the caller renders the result
 /// (the report layer's `render`) and saves it.
 pub fn run(study: &ValidStudy, opts: &RunOptions) -> Result<RunResult, RunError> {
-    let mut result = run_cases(study, opts, None)?;
+    // the study as run, checked to resolve to these cases (before anything is written)
+    let as_run = study.as_run()?;
+    let mut result = run_cases(study, &as_run, opts, None)?;
     if opts.drift && study.study.drift.is_some() {
-        result.stages = drift::run_stages(study, opts, None)?;
+        result.stages = drift::run_stages(study, &as_run, opts, None)?;
         if !result.stages.is_empty() && result.summary.shard.is_none() {
             drift::add_to_summary(study, &result.out)?;
             result.summary = store::read_json(&result.out.join(SUMMARY), "run summary")?;
@@ -38,7 +40,7 @@ pub fn run_stage(
     opts: &RunOptions,
     stage: u32,
 ) -> Result<(Vec<StageRun>, Option<RunResult>), RunError> {
-    let stages = drift::run_stages(study, opts, Some(stage))?;
+    let stages = drift::run_stages(study, &study.as_run()?, opts, Some(stage))?;
     let dir = opts
         .out
         .clone()
@@ -48,4 +50,67 @@ pub fn run_stage(
         && !drift::add_to_summary(study, &dir)?.is_empty();
     let result = if complete { Some(open(&dir)?) } else { None };
     Ok((stages, result))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::study::{Overrides, load_file};
+
+    fn out(name: &str) -> std::path::PathBuf {
+        let d = std::env::temp_dir().join(format!("wearwork-run-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        d
+    }
+
+    /// A run says where its time went (no process-wide record of the last run), and a
+    /// drift study run with `drift` runs its stages after stage 0 and adds their figures
+    /// to the summary; without, stage 0 alone.
+    #[test]
+    fn the_run_runs_the_stages_and_times_itself() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let s = load_file(&root.join("studies/drift.yaml"))
+            .unwrap()
+            .validate(&Overrides::none())
+            .unwrap();
+        let dir = out("drift");
+        let opts = RunOptions {
+            case: Some("case1".into()),
+            samples: Some(3),
+            threads: Some(1),
+            out: Some(dir.clone()),
+            ..Default::default()
+        };
+        let plain = run(&s, &opts).unwrap();
+        assert!(plain.stages.is_empty());
+        let t = plain.timing;
+        assert!(
+            t.start_s >= 0.0 && t.samples_s >= 0.0 && t.tail_s >= 0.0,
+            "{t:?}"
+        );
+        assert!(
+            t.start_s + t.samples_s + t.tail_s <= plain.wall_s + 1e-9,
+            "{t:?}"
+        );
+        let _ = std::fs::remove_dir_all(&dir);
+        let r = run(
+            &s,
+            &RunOptions {
+                drift: true,
+                ..opts
+            },
+        )
+        .unwrap();
+        let stages: Vec<u32> = r.stages.iter().map(|st| st.stage).collect();
+        let n = s.study.drift.as_ref().unwrap().stages;
+        assert_eq!(stages, (1..n).collect::<Vec<_>>());
+        assert!(
+            r.stages
+                .iter()
+                .all(|st| st.computed == 3 && st.case == "case1")
+        );
+        let c = r.summary.cases.iter().find(|c| c.name == "case1").unwrap();
+        assert!(c.analysis.contains_key("drift"), "{:?}", c.analysis.keys());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }

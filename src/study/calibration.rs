@@ -189,7 +189,20 @@ fn probe(
 }
 
 fn validate_joint(j: &Joint, tree: &serde_json::Value, out: &mut Vec<Diagnostic>) {
-    let d = |k: &str, m: &str, e: &str| Diagnostic::new(k, m).expected(e);
+    joint_counts(j, out);
+    for (i, u) in j.unknowns.iter().enumerate() {
+        joint_unknown(j, i, u, tree, out);
+    }
+}
+
+/// A diagnostic at `k`: what is wrong, what was expected.
+fn diag(k: &str, m: &str, e: &str) -> Diagnostic {
+    Diagnostic::new(k, m).expected(e)
+}
+
+/// The joint design's counts: points, samples, seeds (each once), unknowns.
+fn joint_counts(j: &Joint, out: &mut Vec<Diagnostic>) {
+    let d = diag;
     if j.points < 2 || j.points > MAX_POINTS {
         out.push(d(
             "calibration.joint.points",
@@ -236,151 +249,175 @@ fn validate_joint(j: &Joint, tree: &serde_json::Value, out: &mut Vec<Diagnostic>
             &format!("at most {}", crate::sampling::SOBOL_MAX_DIMS),
         ));
     }
-    for (i, u) in j.unknowns.iter().enumerate() {
-        let p = format!("calibration.joint.unknowns[{i}]");
-        let path = super::tree::normalise_path(&u.path);
-        if j.unknowns[..i]
-            .iter()
-            .any(|o| super::tree::normalise_path(&o.path) == path)
-        {
-            out.push(d(
-                &format!("{p}.path"),
-                &format!("`{}` is listed twice", u.path),
-                "each unknown once",
-            ));
-        }
-        if path == "sampling.seed" {
-            out.push(d(
-                &format!("{p}.path"),
-                "the sampling seed is set by `calibration.joint.seeds`",
-                "a value of the rig or of the model",
-            ));
-        }
-        if !(u.scale.is_finite() && u.scale > 0.0) {
-            out.push(d(
-                &format!("{p}.scale"),
-                &format!("got {}", u.scale),
-                "a finite number > 0",
-            ));
-        }
-        let mut tried: Vec<(Scalar, String)> = Vec::new();
-        match (u.min, u.max, &u.values) {
-            (None, None, None) => {
-                out.push(d(
-                    &p,
-                    "neither `min` and `max` nor `values`",
-                    "a continuous unknown {path, min, max, why} or a discrete one {path, values, why}",
-                ));
-                continue;
-            }
-            (Some(_), _, Some(_)) | (_, Some(_), Some(_)) => {
-                out.push(d(
-                    &format!("{p}.values"),
-                    "both a range (`min`, `max`) and `values`",
-                    "one of them: a range for a continuous unknown, values for a discrete one",
-                ));
-                continue;
-            }
-            (Some(_), None, None) | (None, Some(_), None) => {
-                let missing = if u.min.is_none() { "min" } else { "max" };
-                out.push(d(
-                    &p,
-                    &format!("`{missing}` is missing"),
-                    "both `min` and `max` of a continuous unknown",
-                ));
-                continue;
-            }
-            (Some(a), Some(b), None) => {
-                if !(a.is_finite() && b.is_finite()) {
-                    out.push(d(
-                        &format!("{p}.{}", if a.is_finite() { "max" } else { "min" }),
-                        "not a finite number",
-                        "finite bounds",
-                    ));
-                    continue;
-                }
-                if a >= b {
-                    out.push(d(
-                        &format!("{p}.max"),
-                        &format!("max {b} is not above min {a}"),
-                        "min < max",
-                    ));
-                    continue;
-                }
-                tried.push((Scalar::Number(a), "min".into()));
-                tried.push((Scalar::Number(b), "max".into()));
-                if let Some(t) = u.tolerance
-                    && !(t.is_finite() && t >= 0.0)
-                {
-                    out.push(d(
-                        &format!("{p}.tolerance"),
-                        &format!("got {t}"),
-                        "a finite number ≥ 0",
-                    ));
-                }
-                match &u.paper {
-                    None => {}
-                    Some(Scalar::Number(x)) if x.is_finite() && (a..=b).contains(x) => {}
-                    Some(other) => out.push(d(
-                        &format!("{p}.paper"),
-                        &format!("got {other}"),
-                        &format!("a number from {a} to {b}"),
-                    )),
-                }
-            }
-            (None, None, Some(vs)) => {
-                if vs.len() < 2 {
-                    out.push(d(
-                        &format!("{p}.values"),
-                        &format!("{} value(s)", vs.len()),
-                        "at least 2 values to choose from",
-                    ));
-                }
-                for (k, v) in vs.iter().enumerate() {
-                    if let Scalar::Number(x) = v
-                        && !x.is_finite()
-                    {
-                        out.push(d(
-                            &format!("{p}.values[{k}]"),
-                            &format!("got {x}"),
-                            "a finite number",
-                        ));
-                    }
-                    if vs[..k].contains(v) {
-                        out.push(d(
-                            &format!("{p}.values[{k}]"),
-                            &format!("{v} is listed twice"),
-                            "different values",
-                        ));
-                    }
-                    tried.push((v.clone(), format!("values[{k}]")));
-                }
-                if u.tolerance.is_some() {
-                    out.push(d(
-                        &format!("{p}.tolerance"),
-                        "a tolerance on a discrete unknown",
-                        "a tolerance only with `min` and `max`",
-                    ));
-                }
-                if let Some(pv) = &u.paper
-                    && !vs.contains(pv)
-                {
-                    out.push(d(
-                        &format!("{p}.paper"),
-                        &format!("{pv} is not one of the values"),
-                        "one of `values`",
-                    ));
-                }
-            }
-        }
-        for (v, at) in &tried {
-            if let Some((k, m, e)) = probe(tree, &path, v, &p, at) {
-                let bad_path = k.ends_with(".path");
-                out.push(d(&k, &m, e));
-                if bad_path {
-                    break;
-                }
+}
+
+/// One unknown of the joint design (`i`-th): its path once and not the seed, its scale,
+/// its range or values, and each value it takes set in the study.
+fn joint_unknown(
+    j: &Joint,
+    i: usize,
+    u: &JointUnknown,
+    tree: &serde_json::Value,
+    out: &mut Vec<Diagnostic>,
+) {
+    let d = diag;
+    let p = format!("calibration.joint.unknowns[{i}]");
+    let path = super::tree::normalise_path(&u.path);
+    if j.unknowns[..i]
+        .iter()
+        .any(|o| super::tree::normalise_path(&o.path) == path)
+    {
+        out.push(d(
+            &format!("{p}.path"),
+            &format!("`{}` is listed twice", u.path),
+            "each unknown once",
+        ));
+    }
+    if path == "sampling.seed" {
+        out.push(d(
+            &format!("{p}.path"),
+            "the sampling seed is set by `calibration.joint.seeds`",
+            "a value of the rig or of the model",
+        ));
+    }
+    if !(u.scale.is_finite() && u.scale > 0.0) {
+        out.push(d(
+            &format!("{p}.scale"),
+            &format!("got {}", u.scale),
+            "a finite number > 0",
+        ));
+    }
+    let Some(tried) = joint_values(&p, u, out) else {
+        return;
+    };
+    for (v, at) in &tried {
+        if let Some((k, m, e)) = probe(tree, &path, v, &p, at) {
+            let bad_path = k.ends_with(".path");
+            out.push(d(&k, &m, e));
+            if bad_path {
+                break;
             }
         }
     }
+}
+
+/// The values a joint unknown takes (its range's ends, or its values), with the key each
+/// is at; None when its shape is wrong (the problem said).
+fn joint_values(
+    p: &str,
+    u: &JointUnknown,
+    out: &mut Vec<Diagnostic>,
+) -> Option<Vec<(Scalar, String)>> {
+    let d = diag;
+    let mut tried: Vec<(Scalar, String)> = Vec::new();
+    match (u.min, u.max, &u.values) {
+        (None, None, None) => {
+            out.push(d(
+                p,
+                "neither `min` and `max` nor `values`",
+                "a continuous unknown {path, min, max, why} or a discrete one {path, values, why}",
+            ));
+            return None;
+        }
+        (Some(_), _, Some(_)) | (_, Some(_), Some(_)) => {
+            out.push(d(
+                &format!("{p}.values"),
+                "both a range (`min`, `max`) and `values`",
+                "one of them: a range for a continuous unknown, values for a discrete one",
+            ));
+            return None;
+        }
+        (Some(_), None, None) | (None, Some(_), None) => {
+            let missing = if u.min.is_none() { "min" } else { "max" };
+            out.push(d(
+                p,
+                &format!("`{missing}` is missing"),
+                "both `min` and `max` of a continuous unknown",
+            ));
+            return None;
+        }
+        (Some(a), Some(b), None) => {
+            if !(a.is_finite() && b.is_finite()) {
+                out.push(d(
+                    &format!("{p}.{}", if a.is_finite() { "max" } else { "min" }),
+                    "not a finite number",
+                    "finite bounds",
+                ));
+                return None;
+            }
+            if a >= b {
+                out.push(d(
+                    &format!("{p}.max"),
+                    &format!("max {b} is not above min {a}"),
+                    "min < max",
+                ));
+                return None;
+            }
+            tried.push((Scalar::Number(a), "min".into()));
+            tried.push((Scalar::Number(b), "max".into()));
+            if let Some(t) = u.tolerance
+                && !(t.is_finite() && t >= 0.0)
+            {
+                out.push(d(
+                    &format!("{p}.tolerance"),
+                    &format!("got {t}"),
+                    "a finite number ≥ 0",
+                ));
+            }
+            match &u.paper {
+                None => {}
+                Some(Scalar::Number(x)) if x.is_finite() && (a..=b).contains(x) => {}
+                Some(other) => out.push(d(
+                    &format!("{p}.paper"),
+                    &format!("got {other}"),
+                    &format!("a number from {a} to {b}"),
+                )),
+            }
+        }
+        (None, None, Some(vs)) => {
+            if vs.len() < 2 {
+                out.push(d(
+                    &format!("{p}.values"),
+                    &format!("{} value(s)", vs.len()),
+                    "at least 2 values to choose from",
+                ));
+            }
+            for (k, v) in vs.iter().enumerate() {
+                if let Scalar::Number(x) = v
+                    && !x.is_finite()
+                {
+                    out.push(d(
+                        &format!("{p}.values[{k}]"),
+                        &format!("got {x}"),
+                        "a finite number",
+                    ));
+                }
+                if vs[..k].contains(v) {
+                    out.push(d(
+                        &format!("{p}.values[{k}]"),
+                        &format!("{v} is listed twice"),
+                        "different values",
+                    ));
+                }
+                tried.push((v.clone(), format!("values[{k}]")));
+            }
+            if u.tolerance.is_some() {
+                out.push(d(
+                    &format!("{p}.tolerance"),
+                    "a tolerance on a discrete unknown",
+                    "a tolerance only with `min` and `max`",
+                ));
+            }
+            if let Some(pv) = &u.paper
+                && !vs.contains(pv)
+            {
+                out.push(d(
+                    &format!("{p}.paper"),
+                    &format!("{pv} is not one of the values"),
+                    "one of `values`",
+                ));
+            }
+        }
+    }
+    Some(tried)
 }

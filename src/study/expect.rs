@@ -29,7 +29,8 @@
 //! against the study (cases, variables, regimes, bands).
 
 use super::error::Diagnostic;
-use super::schema::Study;
+use super::schema::{Case, Study};
+use crate::analysis::expect::Expectation;
 use crate::analysis::expect::Measure;
 
 /// The most samples any expectation needs (what `wearwork regress` runs at least).
@@ -68,106 +69,8 @@ pub fn validate(s: &Study) -> Vec<Diagnostic> {
             );
             continue;
         };
-        let regime = |out: &mut Vec<Diagnostic>, r: &str| {
-            if !crate::analysis::REGIMES.contains(&r) {
-                out.push(
-                    Diagnostic::new(&format!("{p}.measure"), &format!("unknown regime {r:?}"))
-                        .expected(&format!("one of: {}", crate::analysis::REGIMES.join(", "))),
-                );
-            }
-        };
-        let variable = |out: &mut Vec<Diagnostic>, v: &str| {
-            if v != "e" && !case.random.iter().any(|(k, _)| k == v) {
-                let vars: Vec<&str> = case.random.iter().map(|(k, _)| k.as_str()).collect();
-                out.push(
-                    Diagnostic::new(
-                        &format!("{p}.measure"),
-                        &format!("case {:?} has no random variable {v:?}", e.case),
-                    )
-                    .expected(&format!("one of: {}, e", vars.join(", "))),
-                );
-            }
-        };
-        match &e.measure {
-            Measure::RegimeFraction(r) => regime(&mut out, r),
-            Measure::RegimesPresent(v) => {
-                if v.is_empty() {
-                    out.push(
-                        Diagnostic::new(&format!("{p}.measure"), "no regime listed")
-                            .expected("a list of regimes"),
-                    );
-                }
-                for r in v {
-                    regime(&mut out, r);
-                }
-            }
-            Measure::RegimeWbarRatio { high, low } => {
-                regime(&mut out, high);
-                regime(&mut out, low);
-            }
-            Measure::Spearman(v) | Measure::AbsSpearman(v) | Measure::Influence(v) => {
-                variable(&mut out, v)
-            }
-            Measure::Converged { at, reference, .. } if *at < 8 || reference <= at => {
-                out.push(
-                    Diagnostic::new(
-                        &format!("{p}.measure"),
-                        &format!(
-                            "converged needs 8 ≤ at < reference, got at = {at}, reference = {reference}"
-                        ),
-                    )
-                    .expected("e.g. {converged: {at: 400, reference: 1000}}"),
-                );
-            }
-            _ => {}
-        }
-        let b = &e.band;
-        let bp = format!("{p}.band");
-        match (&e.measure, &b.equals) {
-            (Measure::Verdict, Some(v)) => {
-                if v != "suitable" && v != "unsuitable" || b.min.is_some() || b.max.is_some() {
-                    out.push(
-                        Diagnostic::new(&bp, &format!("a verdict band is `equals: suitable` or `equals: unsuitable`, got {b:?}"))
-                            .expected("{equals: suitable} or {equals: unsuitable}"),
-                    );
-                }
-            }
-            (Measure::Verdict, None) => out.push(
-                Diagnostic::new(&bp, "a verdict is compared with `equals`")
-                    .expected("{equals: suitable} or {equals: unsuitable}"),
-            ),
-            (_, Some(_)) => out.push(
-                Diagnostic::new(&bp, "`equals` is only for the verdict").expected("min and/or max"),
-            ),
-            (_, None) => {
-                if b.min.is_none() && b.max.is_none() {
-                    out.push(
-                        Diagnostic::new(&bp, "the band has no bound").expected("min and/or max"),
-                    );
-                }
-                for (k, x) in [("min", b.min), ("max", b.max)] {
-                    if let Some(x) = x
-                        && !x.is_finite()
-                    {
-                        out.push(
-                            Diagnostic::new(
-                                &format!("{bp}.{k}"),
-                                &format!("must be finite, got {x}"),
-                            )
-                            .expected("a finite number"),
-                        );
-                    }
-                }
-                if let (Some(a), Some(c)) = (b.min, b.max)
-                    && a > c
-                {
-                    out.push(
-                        Diagnostic::new(&bp, &format!("min {a} is above max {c}"))
-                            .expected("min ≤ max"),
-                    );
-                }
-            }
-        }
+        measure(&mut out, &p, e, case);
+        band(&mut out, &p, e);
         if let Some(k) = &e.known_failure
             && k.trim().is_empty()
         {
@@ -178,4 +81,107 @@ pub fn validate(s: &Study) -> Vec<Diagnostic> {
         }
     }
     out
+}
+
+/// An expectation's measure (at `p`): its regimes known, its variable one of the case's,
+/// a convergence's sample counts in order.
+fn measure(out: &mut Vec<Diagnostic>, p: &str, e: &Expectation, case: &Case) {
+    let regime = |out: &mut Vec<Diagnostic>, r: &str| {
+        if !crate::analysis::REGIMES.contains(&r) {
+            out.push(
+                Diagnostic::new(&format!("{p}.measure"), &format!("unknown regime {r:?}"))
+                    .expected(&format!("one of: {}", crate::analysis::REGIMES.join(", "))),
+            );
+        }
+    };
+    let variable = |out: &mut Vec<Diagnostic>, v: &str| {
+        if v != "e" && !case.random.iter().any(|(k, _)| k == v) {
+            let vars: Vec<&str> = case.random.iter().map(|(k, _)| k.as_str()).collect();
+            out.push(
+                Diagnostic::new(
+                    &format!("{p}.measure"),
+                    &format!("case {:?} has no random variable {v:?}", e.case),
+                )
+                .expected(&format!("one of: {}, e", vars.join(", "))),
+            );
+        }
+    };
+    match &e.measure {
+        Measure::RegimeFraction(r) => regime(out, r),
+        Measure::RegimesPresent(v) => {
+            if v.is_empty() {
+                out.push(
+                    Diagnostic::new(&format!("{p}.measure"), "no regime listed")
+                        .expected("a list of regimes"),
+                );
+            }
+            for r in v {
+                regime(out, r);
+            }
+        }
+        Measure::RegimeWbarRatio { high, low } => {
+            regime(out, high);
+            regime(out, low);
+        }
+        Measure::Spearman(v) | Measure::AbsSpearman(v) | Measure::Influence(v) => variable(out, v),
+        Measure::Converged { at, reference, .. } if *at < 8 || reference <= at => {
+            out.push(
+                Diagnostic::new(
+                    &format!("{p}.measure"),
+                    &format!(
+                        "converged needs 8 ≤ at < reference, got at = {at}, reference = {reference}"
+                    ),
+                )
+                .expected("e.g. {converged: {at: 400, reference: 1000}}"),
+            );
+        }
+        _ => {}
+    }
+}
+
+/// An expectation's band (at `p`.band): `equals` for the verdict only, else finite
+/// bounds in order.
+fn band(out: &mut Vec<Diagnostic>, p: &str, e: &Expectation) {
+    let b = &e.band;
+    let bp = format!("{p}.band");
+    match (&e.measure, &b.equals) {
+        (Measure::Verdict, Some(v)) => {
+            if v != "suitable" && v != "unsuitable" || b.min.is_some() || b.max.is_some() {
+                out.push(
+                    Diagnostic::new(&bp, &format!("a verdict band is `equals: suitable` or `equals: unsuitable`, got {b:?}"))
+                        .expected("{equals: suitable} or {equals: unsuitable}"),
+                );
+            }
+        }
+        (Measure::Verdict, None) => out.push(
+            Diagnostic::new(&bp, "a verdict is compared with `equals`")
+                .expected("{equals: suitable} or {equals: unsuitable}"),
+        ),
+        (_, Some(_)) => out.push(
+            Diagnostic::new(&bp, "`equals` is only for the verdict").expected("min and/or max"),
+        ),
+        (_, None) => {
+            if b.min.is_none() && b.max.is_none() {
+                out.push(Diagnostic::new(&bp, "the band has no bound").expected("min and/or max"));
+            }
+            for (k, x) in [("min", b.min), ("max", b.max)] {
+                if let Some(x) = x
+                    && !x.is_finite()
+                {
+                    out.push(
+                        Diagnostic::new(&format!("{bp}.{k}"), &format!("must be finite, got {x}"))
+                            .expected("a finite number"),
+                    );
+                }
+            }
+            if let (Some(a), Some(c)) = (b.min, b.max)
+                && a > c
+            {
+                out.push(
+                    Diagnostic::new(&bp, &format!("min {a} is above max {c}"))
+                        .expected("min ≤ max"),
+                );
+            }
+        }
+    }
 }

@@ -115,6 +115,13 @@ pub fn validate(s: &Study) -> Vec<Diagnostic> {
                 .expected("the roles that sign, in order, e.g. [{role: prepared}, {role: checked}, {role: approved}]"),
         );
     }
+    roles(&mut out, b);
+    history(&mut out, b);
+    out
+}
+
+/// The roles that sign: keys, each once, their words, one person per role.
+fn roles(out: &mut Vec<Diagnostic>, b: &Signoff) {
     for (i, r) in b.roles.iter().enumerate() {
         let p = format!("signoff.roles[{i}]");
         if !valid_key(&r.role) {
@@ -140,9 +147,9 @@ pub fn validate(s: &Study) -> Vec<Diagnostic> {
                 .expected("each role once"),
             );
         }
-        text(&mut out, &format!("{p}.label"), &r.label, true, 80);
-        text(&mut out, &format!("{p}.name"), &r.name, true, 120);
-        text(&mut out, &format!("{p}.function"), &r.function, true, 120);
+        text(out, &format!("{p}.label"), &r.label, true, 80);
+        text(out, &format!("{p}.name"), &r.name, true, 120);
+        text(out, &format!("{p}.function"), &r.function, true, 120);
         if !r.name.trim().is_empty()
             && let Some(j) = b.roles[..i]
                 .iter()
@@ -160,16 +167,15 @@ pub fn validate(s: &Study) -> Vec<Diagnostic> {
             );
         }
     }
+}
+
+/// The revision history: revisions once with a date and a description, ending with this
+/// revision.
+fn history(out: &mut Vec<Diagnostic>, b: &Signoff) {
     for (i, h) in b.history.iter().enumerate() {
         let p = format!("signoff.history[{i}]");
-        text(&mut out, &format!("{p}.revision"), &h.revision, false, 20);
-        text(
-            &mut out,
-            &format!("{p}.description"),
-            &h.description,
-            false,
-            500,
-        );
+        text(out, &format!("{p}.revision"), &h.revision, false, 20);
+        text(out, &format!("{p}.description"), &h.description, false, 500);
         if !valid_date(&h.date) {
             out.push(
                 Diagnostic::new(&format!("{p}.date"), &format!("`{}` is not a date", h.date))
@@ -206,7 +212,6 @@ pub fn validate(s: &Study) -> Vec<Diagnostic> {
             )),
         );
     }
-    out
 }
 
 #[cfg(test)]

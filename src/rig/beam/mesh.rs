@@ -142,80 +142,20 @@ impl Mesh {
                 required[s].push(p);
             }
         }
-
-        let mut xs = vec![0.0];
-        let mut boundary_node = vec![0usize];
-        let mut elements = Vec::new();
-        for (s, seg) in spec.segments.iter().enumerate() {
-            let (a, b) = (bounds[s], bounds[s + 1]);
-            let n = seg.elements;
-            let h = seg.length / n as f64;
-            let req = &mut required[s];
-            req.sort_by(f64::total_cmp);
-            req.dedup_by(|later, kept| (*later - *kept).abs() <= POS_TOL);
-            let mut interior: Vec<f64> = (1..n)
-                .map(|k| a + seg.length * k as f64 / n as f64)
-                .filter(|x| req.iter().all(|r| (x - r).abs() >= SNAP_FRACTION * h))
-                .collect();
-            interior.extend(req.iter().copied());
-            interior.sort_by(f64::total_cmp);
-            for x in interior.into_iter().chain(std::iter::once(b)) {
-                let start = xs.len() - 1;
-                xs.push(x);
-                elements.push((s, start, start + 1));
-            }
-            boundary_node.push(xs.len() - 1);
-        }
-
-        // DOF numbering.
+        let (xs, boundary_node, elements) = node_positions(spec, &bounds, required);
         let mut next = 0usize;
-        let mut new_dof = || {
-            next += 1;
-            next - 1
-        };
-        let mut nodes: Vec<Node> = Vec::with_capacity(xs.len());
-        let mut joints = Vec::new();
-        for (j, &x) in xs.iter().enumerate() {
-            if j == 0 {
-                let rot = spec.root_k_rot.map(|_| new_dof());
-                nodes.push(Node {
-                    x,
-                    w: None,
-                    rot_left: rot,
-                    rot_right: rot,
-                });
-                continue;
-            }
-            let w = Some(new_dof());
-            let rot_left = Some(new_dof());
-            // Flexible joint at the start of segment s (1 <= s < n_seg)?
-            let joint = boundary_node[1..n_seg]
-                .iter()
-                .position(|&bn| bn == j)
-                .map(|i| i + 1)
-                .and_then(|s| spec.segments[s].joint_k_rot);
-            let rot_right = match joint {
-                Some(kr) => {
-                    let right = Some(new_dof());
-                    joints.push((rot_left, right, kr));
-                    right
-                }
-                None => rot_left,
-            };
-            nodes.push(Node {
-                x,
-                w,
-                rot_left,
-                rot_right,
-            });
-        }
+        let (nodes, joints) = number_dofs(spec, &xs, &boundary_node, &mut next);
         let body_rot: Vec<Option<usize>> = spec
             .bodies
             .iter()
-            .map(|b| b.k_rot.map(|_| new_dof()))
+            .map(|b| {
+                b.k_rot.map(|_| {
+                    next += 1;
+                    next - 1
+                })
+            })
             .collect();
         let n_dofs = next;
-
         let node_at = |p: f64| -> usize {
             match locate(&bounds, p) {
                 Location::Boundary(i) => boundary_node[i],
@@ -343,6 +283,96 @@ impl Mesh {
         }
         (k, m)
     }
+}
+
+/// Node positions along the beam: each segment's `elements` equal elements, with the
+/// `required` points inside it (contact, drive, bodies) as nodes (a regular node closer
+/// than [`SNAP_FRACTION`] of an element dropped for them). Returns the positions, the
+/// node at each segment boundary, and each element as (segment, first node, second node).
+#[allow(clippy::type_complexity)]
+fn node_positions(
+    spec: &BeamSpec,
+    bounds: &[f64],
+    mut required: Vec<Vec<f64>>,
+) -> (Vec<f64>, Vec<usize>, Vec<(usize, usize, usize)>) {
+    let mut xs = vec![0.0];
+    let mut boundary_node = vec![0usize];
+    let mut elements = Vec::new();
+    for (s, seg) in spec.segments.iter().enumerate() {
+        let (a, b) = (bounds[s], bounds[s + 1]);
+        let n = seg.elements;
+        let h = seg.length / n as f64;
+        let req = &mut required[s];
+        req.sort_by(f64::total_cmp);
+        req.dedup_by(|later, kept| (*later - *kept).abs() <= POS_TOL);
+        let mut interior: Vec<f64> = (1..n)
+            .map(|k| a + seg.length * k as f64 / n as f64)
+            .filter(|x| req.iter().all(|r| (x - r).abs() >= SNAP_FRACTION * h))
+            .collect();
+        interior.extend(req.iter().copied());
+        interior.sort_by(f64::total_cmp);
+        for x in interior.into_iter().chain(std::iter::once(b)) {
+            let start = xs.len() - 1;
+            xs.push(x);
+            elements.push((s, start, start + 1));
+        }
+        boundary_node.push(xs.len() - 1);
+    }
+    (xs, boundary_node, elements)
+}
+
+/// The degrees of freedom of the nodes at `xs` (numbered from `next` on): deflection and
+/// rotation, a second rotation on each side of a flexible joint, none at a clamped root.
+/// Returns the nodes and the joints (left rotation, right rotation, stiffness).
+#[allow(clippy::type_complexity)]
+fn number_dofs(
+    spec: &BeamSpec,
+    xs: &[f64],
+    boundary_node: &[usize],
+    next: &mut usize,
+) -> (Vec<Node>, Vec<(Option<usize>, Option<usize>, f64)>) {
+    let n_seg = spec.segments.len();
+    let mut new_dof = || {
+        *next += 1;
+        *next - 1
+    };
+    let mut nodes: Vec<Node> = Vec::with_capacity(xs.len());
+    let mut joints = Vec::new();
+    for (j, &x) in xs.iter().enumerate() {
+        if j == 0 {
+            let rot = spec.root_k_rot.map(|_| new_dof());
+            nodes.push(Node {
+                x,
+                w: None,
+                rot_left: rot,
+                rot_right: rot,
+            });
+            continue;
+        }
+        let w = Some(new_dof());
+        let rot_left = Some(new_dof());
+        // Flexible joint at the start of segment s (1 <= s < n_seg)?
+        let joint = boundary_node[1..n_seg]
+            .iter()
+            .position(|&bn| bn == j)
+            .map(|i| i + 1)
+            .and_then(|s| spec.segments[s].joint_k_rot);
+        let rot_right = match joint {
+            Some(kr) => {
+                let right = Some(new_dof());
+                joints.push((rot_left, right, kr));
+                right
+            }
+            None => rot_left,
+        };
+        nodes.push(Node {
+            x,
+            w,
+            rot_left,
+            rot_right,
+        });
+    }
+    (nodes, joints)
 }
 
 #[cfg(test)]

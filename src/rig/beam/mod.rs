@@ -349,6 +349,103 @@ pub enum BeamError {
     },
 }
 
+/// One segment's numbers (segment `index`): sizes, material, added mass, elements, its
+/// joint spring.
+fn check_segment(index: usize, s: &Segment) -> Result<(), BeamError> {
+    let bad = |reason: String| BeamError::InvalidSegment { index, reason };
+    if !(s.length.is_finite() && s.length >= MIN_SEGMENT_LENGTH) {
+        return Err(bad(format!(
+            "length ({} m) must be positive and finite (at least {MIN_SEGMENT_LENGTH} m)",
+            s.length
+        )));
+    }
+    if !positive_finite(s.d_outer) {
+        return Err(bad(format!(
+            "d_outer ({} m) must be positive and finite",
+            s.d_outer
+        )));
+    }
+    if !(s.d_inner.is_finite() && s.d_inner >= 0.0) {
+        return Err(bad(format!(
+            "d_inner ({} m) must be >= 0 and finite",
+            s.d_inner
+        )));
+    }
+    if s.d_inner >= s.d_outer {
+        return Err(bad(format!(
+            "d_inner ({} m) must be smaller than d_outer ({} m)",
+            s.d_inner, s.d_outer
+        )));
+    }
+    if !positive_finite(s.e) {
+        return Err(bad(format!("e ({} Pa) must be positive and finite", s.e)));
+    }
+    if !positive_finite(s.rho) {
+        return Err(bad(format!(
+            "rho ({} kg/m³) must be positive and finite",
+            s.rho
+        )));
+    }
+    if !(s.added_mass_per_length.is_finite() && s.added_mass_per_length >= 0.0) {
+        return Err(bad(format!(
+            "added_mass_per_length ({} kg/m) must be >= 0 and finite",
+            s.added_mass_per_length
+        )));
+    }
+    if s.elements == 0 || s.elements > MAX_ELEMENTS {
+        return Err(bad(format!(
+            "elements ({}) must be between 1 and {MAX_ELEMENTS}",
+            s.elements
+        )));
+    }
+    if index == 0 && s.joint_k_rot.is_some() {
+        return Err(bad(
+            "joint_k_rot must not be set on the first segment (use root_k_rot for the root spring)"
+                .to_string(),
+        ));
+    }
+    if let Err(k) = check_spring(s.joint_k_rot) {
+        return Err(bad(format!(
+            "joint_k_rot ({k} N·m/rad) must be positive and finite"
+        )));
+    }
+    Ok(())
+}
+
+/// One body's numbers (body `index`, already inside the beam): mass, inertia, offset, its
+/// own spring.
+fn check_body(index: usize, b: &Body) -> Result<(), BeamError> {
+    let bad = |reason: String| BeamError::InvalidBody { index, reason };
+    if !positive_finite(b.mass) {
+        return Err(bad(format!(
+            "mass ({} kg) must be positive and finite",
+            b.mass
+        )));
+    }
+    if !(b.inertia.is_finite() && b.inertia >= 0.0) {
+        return Err(bad(format!(
+            "inertia ({} kg·m²) must be >= 0 and finite",
+            b.inertia
+        )));
+    }
+    if !b.offset.is_finite() {
+        return Err(bad(format!("offset ({} m) must be finite", b.offset)));
+    }
+    if let Err(k) = check_spring(b.k_rot) {
+        return Err(bad(format!(
+            "k_rot ({k} N·m/rad) must be positive and finite"
+        )));
+    }
+    if b.k_rot.is_some() && b.inertia + b.mass * b.offset * b.offset <= 0.0 {
+        return Err(bad(
+            "a body with its own rotation (k_rot) needs inertia > 0 or offset != 0, \
+             otherwise its rotation has no mass"
+                .to_string(),
+        ));
+    }
+    Ok(())
+}
+
 fn positive_finite(v: f64) -> bool {
     v.is_finite() && v > 0.0
 }
@@ -377,63 +474,7 @@ impl BeamSpec {
             return Err(BeamError::NoSegments);
         }
         for (index, s) in self.segments.iter().enumerate() {
-            let bad = |reason: String| BeamError::InvalidSegment { index, reason };
-            if !(s.length.is_finite() && s.length >= MIN_SEGMENT_LENGTH) {
-                return Err(bad(format!(
-                    "length ({} m) must be positive and finite (at least {MIN_SEGMENT_LENGTH} m)",
-                    s.length
-                )));
-            }
-            if !positive_finite(s.d_outer) {
-                return Err(bad(format!(
-                    "d_outer ({} m) must be positive and finite",
-                    s.d_outer
-                )));
-            }
-            if !(s.d_inner.is_finite() && s.d_inner >= 0.0) {
-                return Err(bad(format!(
-                    "d_inner ({} m) must be >= 0 and finite",
-                    s.d_inner
-                )));
-            }
-            if s.d_inner >= s.d_outer {
-                return Err(bad(format!(
-                    "d_inner ({} m) must be smaller than d_outer ({} m)",
-                    s.d_inner, s.d_outer
-                )));
-            }
-            if !positive_finite(s.e) {
-                return Err(bad(format!("e ({} Pa) must be positive and finite", s.e)));
-            }
-            if !positive_finite(s.rho) {
-                return Err(bad(format!(
-                    "rho ({} kg/m³) must be positive and finite",
-                    s.rho
-                )));
-            }
-            if !(s.added_mass_per_length.is_finite() && s.added_mass_per_length >= 0.0) {
-                return Err(bad(format!(
-                    "added_mass_per_length ({} kg/m) must be >= 0 and finite",
-                    s.added_mass_per_length
-                )));
-            }
-            if s.elements == 0 || s.elements > MAX_ELEMENTS {
-                return Err(bad(format!(
-                    "elements ({}) must be between 1 and {MAX_ELEMENTS}",
-                    s.elements
-                )));
-            }
-            if index == 0 && s.joint_k_rot.is_some() {
-                return Err(bad(
-                    "joint_k_rot must not be set on the first segment (use root_k_rot for the root spring)"
-                        .to_string(),
-                ));
-            }
-            if let Err(k) = check_spring(s.joint_k_rot) {
-                return Err(bad(format!(
-                    "joint_k_rot ({k} N·m/rad) must be positive and finite"
-                )));
-            }
+            check_segment(index, s)?;
         }
         let length = self.total_length();
         if !length.is_finite() {
@@ -444,7 +485,6 @@ impl BeamSpec {
         }
         let inside = |p: f64| p.is_finite() && p >= -POS_TOL && p <= length + POS_TOL;
         for (index, b) in self.bodies.iter().enumerate() {
-            let bad = |reason: String| BeamError::InvalidBody { index, reason };
             if !inside(b.at) {
                 return Err(BeamError::BodyOutside {
                     index,
@@ -452,33 +492,7 @@ impl BeamSpec {
                     length,
                 });
             }
-            if !positive_finite(b.mass) {
-                return Err(bad(format!(
-                    "mass ({} kg) must be positive and finite",
-                    b.mass
-                )));
-            }
-            if !(b.inertia.is_finite() && b.inertia >= 0.0) {
-                return Err(bad(format!(
-                    "inertia ({} kg·m²) must be >= 0 and finite",
-                    b.inertia
-                )));
-            }
-            if !b.offset.is_finite() {
-                return Err(bad(format!("offset ({} m) must be finite", b.offset)));
-            }
-            if let Err(k) = check_spring(b.k_rot) {
-                return Err(bad(format!(
-                    "k_rot ({k} N·m/rad) must be positive and finite"
-                )));
-            }
-            if b.k_rot.is_some() && b.inertia + b.mass * b.offset * b.offset <= 0.0 {
-                return Err(bad(
-                    "a body with its own rotation (k_rot) needs inertia > 0 or offset != 0, \
-                     otherwise its rotation has no mass"
-                        .to_string(),
-                ));
-            }
+            check_body(index, b)?;
         }
         if !(inside(self.contact_at) && self.contact_at > POS_TOL) {
             return Err(BeamError::ContactOutside {

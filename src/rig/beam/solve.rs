@@ -7,14 +7,11 @@
 //! problem `A y = ω² y` with `A = L⁻¹ K L⁻ᵀ` and `φ = L⁻ᵀ y`; eigenvectors `y` of unit norm give
 //! mass-normalised modes `φᵀ M φ = 1 kg`.
 //!
-//! # Solved once
-//! A study resolves the same beam several times (validation, each case, the study as run,
-//! the report); [`solve`] is a pure function of its arguments, so its last
-//! [`SOLVED_KEEP`] results are kept for the process and returned again for the same
-//! arguments, bit for bit the modes a new solve gives.
+//! [`solve`] is a pure function of its arguments (the same bits every time); a study is
+//! validated once and reuses its beam's modes where its cases leave the rig alone, so
+//! nothing here remembers earlier solves.
 
 use std::f64::consts::PI;
-use std::sync::Mutex;
 
 use nalgebra::{Cholesky, SymmetricEigen};
 
@@ -24,39 +21,9 @@ use super::{BeamError, BeamMode, BeamSpec, MAX_DOFS, Normalisation};
 /// Relative threshold under which `phi_contact` is considered zero.
 const CONTACT_ZERO_REL: f64 = 1e-9;
 
-/// How many solved beams [`solve`] keeps (a calibration's grid of support positions
-/// solves many once each; a study's cases share one or a few).
-pub const SOLVED_KEEP: usize = 8;
-
-/// The beams solved in this process, the most recent last: (arguments, modes). The key
-/// is the arguments' `Debug` text, which writes every number exactly (shortest
-/// round-trip form), so equal keys mean equal arguments.
-static SOLVED: Mutex<Vec<(String, Vec<BeamMode>)>> = Mutex::new(Vec::new());
-
 /// Solves the beam eigenproblem `K φ = ω² M φ` and returns the lowest `n_modes` modes,
-/// ascending in frequency, normalised according to `norm` (a beam solved before in this
-/// process is returned from memory: module documentation, Solved once).
+/// ascending in frequency, normalised according to `norm`.
 pub fn solve(
-    spec: &BeamSpec,
-    n_modes: usize,
-    norm: Normalisation,
-) -> Result<Vec<BeamMode>, BeamError> {
-    let key = format!("{spec:?} {n_modes} {norm:?}");
-    let solved = || SOLVED.lock().unwrap_or_else(|e| e.into_inner());
-    if let Some((_, modes)) = solved().iter().find(|(k, _)| *k == key) {
-        return Ok(modes.clone());
-    }
-    let modes = solve_afresh(spec, n_modes, norm)?;
-    let mut kept = solved();
-    if kept.len() >= SOLVED_KEEP {
-        kept.remove(0);
-    }
-    kept.push((key, modes.clone()));
-    Ok(modes)
-}
-
-/// [`solve`] without the memory of earlier solves.
-pub fn solve_afresh(
     spec: &BeamSpec,
     n_modes: usize,
     norm: Normalisation,
@@ -190,29 +157,19 @@ mod tests {
             .collect()
     }
 
+    /// A solve is a pure function of its arguments: the same bits every time, another
+    /// beam for any change of an argument, however small.
     #[test]
     fn a_beam_solved_again_is_the_same_solve() {
         let spec = cantilever(24);
-        let fresh = super::solve_afresh(&spec, 4, Normalisation::MaxAbs).unwrap();
         let first = solve(&spec, 4, Normalisation::MaxAbs).unwrap();
         let again = solve(&spec, 4, Normalisation::MaxAbs).unwrap();
-        assert_eq!(bits(&fresh), bits(&first));
-        assert_eq!(bits(&fresh), bits(&again));
-        // any change of an argument, however small, is another beam
+        assert_eq!(bits(&first), bits(&again));
         let mut other = spec.clone();
         other.segments[0].length = f64::from_bits(other.segments[0].length.to_bits() + 1);
         let moved = solve(&other, 4, Normalisation::MaxAbs).unwrap();
-        assert_eq!(
-            bits(&moved),
-            bits(&super::solve_afresh(&other, 4, Normalisation::MaxAbs).unwrap())
-        );
-        assert_ne!(bits(&moved), bits(&fresh));
+        assert_ne!(bits(&moved), bits(&first));
         assert_eq!(solve(&spec, 3, Normalisation::MaxAbs).unwrap().len(), 3);
-        let unit = solve(&spec, 4, Normalisation::UnitMass).unwrap();
-        assert_eq!(
-            bits(&unit),
-            bits(&super::solve_afresh(&spec, 4, Normalisation::UnitMass).unwrap())
-        );
     }
 
     #[test]
