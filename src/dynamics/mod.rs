@@ -4,6 +4,7 @@ pub(crate) mod contact;
 pub mod drive;
 pub mod history;
 pub mod kernel;
+mod lane_kernel;
 pub mod params;
 pub mod propagator;
 pub mod regime;

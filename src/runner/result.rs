@@ -198,15 +198,10 @@ pub fn traces(
 /// instruction set or a narrower one that holds them all, else the widest of them (the
 /// choice of [`dynamics::simulate_batch_history`], within the run's kernel).
 fn history_kernel(kernel: LaneKernel, n: usize) -> LaneKernel {
-    let rank = |k: LaneKernel| {
-        ["scalar", "SSE2", "AVX2", "AVX-512F"]
-            .iter()
-            .position(|i| *i == k.isa())
-    };
     let allowed = || {
         [LaneKernel::Sse2, LaneKernel::Avx2, LaneKernel::Avx512]
             .into_iter()
-            .filter(move |k| k.available() && rank(*k) <= rank(kernel))
+            .filter(move |k| k.available() && k.isa_rank() <= kernel.isa_rank())
     };
     allowed()
         .find(|k| k.width() >= n)

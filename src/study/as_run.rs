@@ -20,8 +20,9 @@ pub struct AsRun {
     pub text: String,
     /// Whether any override was applied (when none, the text says the same as the file).
     pub overridden: bool,
-    /// The text loaded again and validated: what a run folder's `study.yaml` gives its
-    /// reader (its cases are the cases run).
+    /// The text loaded again and validated, its cases not resolved again (each the values
+    /// it resolves to, checked equal to the case run, with that case's modal basis): what
+    /// a run folder's `study.yaml` gives its reader.
     pub study: ValidStudy,
 }
 
@@ -54,7 +55,8 @@ impl ValidStudy {
             env!("CARGO_PKG_VERSION")
         );
         // the study as run must resolve, with no override, to the cases that were run
-        let again = load_str(&text, "study.yaml")?.validate_as_run()?;
+        // (compared value by value, not validated again)
+        let again = load_str(&text, "study.yaml")?.validate_as_run_of(self)?;
         self.same_cases(&again)?;
         Ok(AsRun {
             text,
@@ -169,6 +171,35 @@ impl LoadedStudy {
 mod tests {
     use super::*;
     use crate::study::load_file;
+    use std::sync::Arc;
+
+    /// The study as run takes each case's modal basis from the case that was run: no case
+    /// is resolved (its basis built) again. A basis marked in the validated study comes
+    /// back marked; a case resolved again would bring the beam's own.
+    #[test]
+    fn the_study_as_run_resolves_no_case_again() {
+        let mut v = crate::study::load_str(crate::study::DELAUNE2000, "p.yaml")
+            .unwrap()
+            .validate(&Overrides::none())
+            .unwrap();
+        let marked = 12345.678;
+        for rc in &mut v.cases {
+            let mut c = (**rc).clone();
+            c.basis.modes[0].f_hz = marked;
+            *rc = Arc::new(c);
+        }
+        let a = v.as_run().unwrap();
+        assert_eq!(a.study.cases.len(), v.cases.len());
+        for rc in &a.study.cases {
+            assert_eq!(rc.basis.modes[0].f_hz, marked, "{}", rc.name);
+        }
+        // and a case that resolves differently from the one run is refused
+        let mut c = (*v.cases[0]).clone();
+        c.study.drive.f_hz += 1.0;
+        v.cases[0] = Arc::new(c);
+        let e = v.as_run().unwrap_err().to_string();
+        assert!(e.contains("resolves differently"), "{e}");
+    }
 
     /// Every shipped study, as run with no override and with a random variable of its
     /// first case fixed, passes the self-check of [`ValidStudy::as_run`] (each case of the

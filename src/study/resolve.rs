@@ -97,25 +97,31 @@ pub(crate) fn resolve(
         sets,
         prefix: format!("cases[{ci}]"),
     };
-    let tree = r.tree()?;
-    let vars = r.vars();
-    let nominal = r.nominal(&tree, &vars)?;
-    let study = tree::from_tree(&nominal).map_err(|(p, m)| match r.cli_arg(&p) {
-        Some(arg) => StudyError::Usage(format!("{arg}: `{p}`: {m}")),
-        None => s.invalid(vec![s.locate(Diagnostic::new(&r.at(&p), &m))]),
-    })?;
+    let (tree, vars, nominal, study) = r.values()?;
     let reuse = rig_basis.filter(|_| !r.touches_rig(&vars));
     let basis = r.check_nominal(&study, reuse)?;
     r.check_range_ends(&nominal, &vars, &basis)?;
-    let case = &s.study.cases[ci];
-    Ok(ResolvedCase {
-        name: case.name.clone(),
-        description: case.description.clone(),
-        study,
-        vars,
-        tree,
-        basis,
-    })
+    Ok(r.resolved(study, vars, tree, basis))
+}
+
+/// Case `ci` as [`resolve`] gives it, its values not validated and its modal basis
+/// `basis` given, not built: for a case whose values were validated already, with this
+/// basis (the study as run of a validated study, checked value by value against the case
+/// that was run: [`super::ValidStudy::as_run`]).
+pub(crate) fn resolve_validated(
+    s: &LoadedStudy,
+    ci: usize,
+    sets: &[(String, Scalar)],
+    basis: ModalBasis,
+) -> Result<ResolvedCase, StudyError> {
+    let r = Resolution {
+        s,
+        ci,
+        sets,
+        prefix: format!("cases[{ci}]"),
+    };
+    let (tree, vars, _, study) = r.values()?;
+    Ok(r.resolved(study, vars, tree, basis))
 }
 
 /// One case being resolved: the study, the case's index and the command line's values.
@@ -130,6 +136,41 @@ struct Resolution<'a> {
 impl Resolution<'_> {
     fn case(&self) -> &super::schema::Case {
         &self.s.study.cases[self.ci]
+    }
+
+    /// The case's values: its tree (the study with the case's and the command line's
+    /// overrides), its random variables, the nominal tree (every variable at its nominal
+    /// value) and the nominal study.
+    fn values(&self) -> Result<(Value, Vec<RandomVar>, Value, Study), StudyError> {
+        let tree = self.tree()?;
+        let vars = self.vars();
+        let nominal = self.nominal(&tree, &vars)?;
+        let study = tree::from_tree(&nominal).map_err(|(p, m)| match self.cli_arg(&p) {
+            Some(arg) => StudyError::Usage(format!("{arg}: `{p}`: {m}")),
+            None => self
+                .s
+                .invalid(vec![self.s.locate(Diagnostic::new(&self.at(&p), &m))]),
+        })?;
+        Ok((tree, vars, nominal, study))
+    }
+
+    /// The resolved case of these values and basis.
+    fn resolved(
+        &self,
+        study: Study,
+        vars: Vec<RandomVar>,
+        tree: Value,
+        basis: ModalBasis,
+    ) -> ResolvedCase {
+        let case = self.case();
+        ResolvedCase {
+            name: case.name.clone(),
+            description: case.description.clone(),
+            study,
+            vars,
+            tree,
+            basis,
+        }
     }
 
     fn invalid(&self, d: Vec<Diagnostic>) -> StudyError {

@@ -10,7 +10,7 @@ use super::loaded::LoadedStudy;
 use super::overrides::Overrides;
 use super::params::build_basis;
 use super::plausible::{self, Warning};
-use super::resolve::{ResolvedCase, resolve};
+use super::resolve::{ResolvedCase, resolve, resolve_validated};
 use super::schema::variable_path;
 use super::tree;
 use super::validate;
@@ -84,8 +84,66 @@ impl LoadedStudy {
         overrides: &Overrides,
         template: bool,
     ) -> Result<ValidStudy, StudyError> {
+        let basis = self.checked_base(None, template)?;
+        self.refuse_swept(overrides)?;
+        let cases = self.resolve_cases(overrides, basis.as_ref())?;
+        if let Some(d) = self.totals_problem(&cases) {
+            return Err(self.invalid(vec![d]));
+        }
+        let warnings = self.case_warnings(&cases, overrides);
+        let basis = self.rig_basis(overrides, basis)?;
+        Ok(ValidStudy {
+            loaded: self.clone(),
+            overrides: overrides.clone(),
+            cases,
+            basis,
+            warnings,
+        })
+    }
+
+    /// The study as run of `ran` (this study: the text [`ValidStudy::as_run`] wrote,
+    /// loaded again), validated with no override and no case resolved again: the counts,
+    /// the base values on `ran`'s basis, every block and every case's structure; each case
+    /// its values (not validated again) with the modal basis of the case `ran` ran.
+    /// [`ValidStudy::as_run`] then checks each case's values against the case run: equal
+    /// values are an equal validation and an equal basis (both pure functions of them).
+    pub(crate) fn validate_as_run_of(&self, ran: &ValidStudy) -> Result<ValidStudy, StudyError> {
+        self.checked_base(ran.basis.as_ref(), false)?;
+        let cases = ran
+            .cases
+            .iter()
+            .take(self.study.cases.len())
+            .enumerate()
+            .map(|(ci, rc)| resolve_validated(self, ci, &[], rc.basis.clone()).map(Arc::new))
+            .collect::<Result<Vec<_>, _>>()?;
+        if let Some(d) = self.totals_problem(&cases) {
+            return Err(self.invalid(vec![d]));
+        }
+        let none = Overrides::none();
+        let warnings = self.case_warnings(&cases, &none);
+        Ok(ValidStudy {
+            loaded: self.clone(),
+            overrides: none,
+            cases,
+            basis: ran.basis.clone(),
+            warnings,
+        })
+    }
+
+    /// Everything before the cases are resolved: the counts, the base values (the
+    /// stability check on `basis` when given, else on the basis built here, which is
+    /// returned), the study's own report template when `template`, every block and the
+    /// cases' structure.
+    fn checked_base(
+        &self,
+        basis: Option<&ModalBasis>,
+        template: bool,
+    ) -> Result<Option<ModalBasis>, StudyError> {
         self.refuse_counts()?;
-        let (base, basis) = validate::study_and_basis(&self.study);
+        let (base, built) = match basis {
+            Some(b) => (validate::study_with_basis(&self.study, Some(b)), None),
+            None => validate::study_and_basis(&self.study),
+        };
         if !base.is_empty() {
             return Err(self.invalid(base.into_iter().map(|d| self.locate(d)).collect()));
         }
@@ -96,29 +154,25 @@ impl LoadedStudy {
         if !blocks.is_empty() {
             return Err(self.invalid(blocks));
         }
-        self.refuse_swept(overrides)?;
-        let cases = self.resolve_cases(overrides, basis.as_ref())?;
-        if let Some(d) = self.totals_problem(&cases) {
-            return Err(self.invalid(vec![d]));
+        Ok(built)
+    }
+
+    /// Each written case's plausibility warnings with the overrides (none for an analytic
+    /// model).
+    fn case_warnings(
+        &self,
+        cases: &[Arc<ResolvedCase>],
+        overrides: &Overrides,
+    ) -> Vec<Vec<Warning>> {
+        if self.study.model.inputs().is_some() {
+            return Vec::new();
         }
-        let warnings = if self.study.model.inputs().is_some() {
-            Vec::new()
-        } else {
-            cases
-                .iter()
-                .take(self.file_cases)
-                .enumerate()
-                .map(|(ci, rc)| plausible::case_warnings(self, ci, rc, overrides.sets()))
-                .collect()
-        };
-        let basis = self.rig_basis(overrides, basis)?;
-        Ok(ValidStudy {
-            loaded: self.clone(),
-            overrides: overrides.clone(),
-            cases,
-            basis,
-            warnings,
-        })
+        cases
+            .iter()
+            .take(self.file_cases)
+            .enumerate()
+            .map(|(ci, rc)| plausible::case_warnings(self, ci, rc, overrides.sets()))
+            .collect()
     }
 
     /// The counts that bound the work, refused first and at their keys: a basis's modes
