@@ -36,7 +36,7 @@ use crate::runner::store::{CaseSummary, ModelKind, units};
 use crate::runner::{CaseResult, RunResult, Trace};
 use crate::sampling::Distribution;
 use crate::study::schema::Basis;
-use crate::study::{self, LoadedStudy, ResolvedCase};
+use crate::study::{LoadedStudy, ResolvedCase};
 use serde::Serialize;
 
 /// Why a report could not be rendered.
@@ -192,7 +192,7 @@ fn context(r: &RunResult) -> Context {
         random_table: random_table(r, resolved, rig),
         plausibility: if rig {
             loaded
-                .plausibility_warnings(None, &[])
+                .warnings(None)
                 .iter()
                 .map(|w| format!("`{}`: {}", w.path, w.message))
                 .collect()
@@ -274,7 +274,7 @@ fn modal_tables(r: &RunResult) -> ModalTables {
     let st = &r.study.study;
     let reference = st.reference.as_ref();
     let ref_table = reference.and_then(|r| r.modal_table.as_ref().map(|t| (r, t)));
-    let Some(basis) = r.basis.as_ref() else {
+    let Some(basis) = r.study.basis.as_ref() else {
         return ModalTables {
             basis_source: String::new(),
             modal_table: Vec::new(),
@@ -359,8 +359,8 @@ fn random_table(r: &RunResult, resolved: &[&ResolvedCase], rig: bool) -> Vec<Var
     } else {
         Vec::new()
     };
-    let original = study::load_str(&r.original, "study-original.yaml").ok();
-    let declared_in = original.as_ref().map_or(st, |o| &o.study);
+    // (the study as run keeps each declared variable in its case, fixed in its place)
+    let declared_in = st;
     for rc in resolved {
         let declared = declared_in
             .cases

@@ -65,7 +65,7 @@ fn median(cs: &CaseSummary) -> f64 {
 
 /// The suitability map of one sweep, from the summaries of its grid points.
 pub(super) fn sweep_view(
-    loaded: &LoadedStudy,
+    loaded: &crate::study::ValidStudy,
     sw: &Sweep,
     points: &[(Point, CaseSummary)],
 ) -> SweepView {
@@ -137,7 +137,7 @@ fn sweep_rows(points: &[(Point, CaseSummary)], ax: &Axes) -> Vec<SweepRow> {
 /// variables): the marks of those inside the grid's span (`xs`, `ys`: its sorted values),
 /// and the others with where they are, in words.
 fn ringed_cases(
-    loaded: &LoadedStudy,
+    loaded: &crate::study::ValidStudy,
     ax: &Axes,
     xs: &[f64],
     ys: &[f64],
@@ -153,7 +153,7 @@ fn ringed_cases(
     let mut marks: Vec<figures::MapMark> = Vec::new();
     let mut outside: Vec<(String, String)> = Vec::new();
     for c in &loaded.study.cases[..loaded.file_cases] {
-        let Some(rc) = loaded.case(&c.name, &[]).ok() else {
+        let Some(rc) = loaded.resolved(&c.name) else {
             continue;
         };
         let (Some(x), Some(y)) = (rc.value(&ax.vars[0]), rc.value(&ax.vars[1])) else {
@@ -212,7 +212,7 @@ fn ringed_words(marks: &[figures::MapMark], outside: &[(String, String)]) -> Str
 /// The verdict map and the median-W̄ map of a sweep over two variables (none unless both
 /// axes' values increase once sorted).
 fn sweep_maps(
-    loaded: &LoadedStudy,
+    loaded: &crate::study::ValidStudy,
     sw: &Sweep,
     points: &[(Point, CaseSummary)],
     ax: &Axes,
@@ -249,7 +249,7 @@ fn sweep_maps(
     let ringed = ringed_words(&marks, &outside);
     // a variable the sweep's case draws is swept by the centre of its range
     let drawn: Vec<String> = loaded
-        .case(&sw.case, &[])
+        .resolved(&sw.case)
         .map(|rc| rc.vars.iter().map(|v| v.name.clone()).collect())
         .unwrap_or_default();
     let axis = |k: usize| {

@@ -39,140 +39,12 @@
 //!       - {path: friction.model, values: [stick_slip, regularized], paper: stick_slip, why: ...}
 //! ```
 
+pub use super::schema::calibration::{
+    Calibration, Joint, JointUnknown, MAX_POINTS, MAX_SEEDS, MAX_VARIANTS, Unknown,
+};
+
 use super::error::Diagnostic;
 use super::schema::{Scalar, Study};
-use serde::{Deserialize, Serialize};
-
-/// The `calibration:` block: samples per variant and the unknowns to vary.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Calibration {
-    /// Samples per case for each variant.
-    #[serde(default = "default_samples")]
-    pub samples: u64,
-    /// The unknowns, each varied alone over its listed values.
-    pub unknowns: Vec<Unknown>,
-    /// The joint design: unknowns drawn together (optional).
-    #[serde(default)]
-    pub joint: Option<Joint>,
-}
-
-/// The `calibration.joint:` block: a design over several unknowns at once.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Joint {
-    /// Points of the design (each one is a run of the study per seed).
-    pub points: u64,
-    /// Seed of the Sobol design of the points.
-    #[serde(default = "one_u64")]
-    pub seed: u64,
-    /// Sampling seeds each point runs at (at least 2; the same at every point).
-    pub seeds: Vec<u64>,
-    /// Samples per case, point and seed (default: `calibration.samples`).
-    #[serde(default)]
-    pub samples: Option<u64>,
-    /// The unknowns drawn together.
-    pub unknowns: Vec<JointUnknown>,
-}
-
-fn one_u64() -> u64 {
-    1
-}
-
-/// One unknown of the joint design: a continuous range (`min`, `max`) or a list of values.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct JointUnknown {
-    /// Dotted path of the study value (as in a case's `set:`).
-    pub path: String,
-    /// What it is, in words (default: the path).
-    #[serde(default)]
-    pub what: String,
-    /// Unit of the shown values.
-    #[serde(default)]
-    pub unit: String,
-    /// Shown value = value × scale (e.g. 1000 for m → mm).
-    #[serde(default = "one")]
-    pub scale: f64,
-    /// Lower end of a continuous unknown (in the study's unit).
-    #[serde(default)]
-    pub min: Option<f64>,
-    /// Upper end of a continuous unknown.
-    #[serde(default)]
-    pub max: Option<f64>,
-    /// The values of a discrete unknown (instead of `min` and `max`).
-    #[serde(default)]
-    pub values: Option<Vec<Scalar>>,
-    /// The value the paper states (a point whose value differs departs from the paper).
-    #[serde(default)]
-    pub paper: Option<Scalar>,
-    /// How far a continuous value may be from `paper` and still be the paper's (default:
-    /// 5 % of max − min).
-    #[serde(default)]
-    pub tolerance: Option<f64>,
-    /// Why that range.
-    pub why: String,
-}
-
-impl JointUnknown {
-    /// The range of a continuous unknown (`min`, `max`), None for a discrete one.
-    pub fn range(&self) -> Option<(f64, f64)> {
-        match (self.min, self.max, &self.values) {
-            (Some(a), Some(b), None) => Some((a, b)),
-            _ => None,
-        }
-    }
-
-    /// The paper tolerance of a continuous unknown.
-    pub fn tolerance(&self) -> f64 {
-        match (self.tolerance, self.range()) {
-            (Some(t), _) => t,
-            (None, Some((a, b))) => 0.05 * (b - a),
-            (None, None) => 0.0,
-        }
-    }
-}
-
-/// Most points of a joint design.
-pub const MAX_POINTS: u64 = 4096;
-/// Most seeds per point.
-pub const MAX_SEEDS: usize = 16;
-
-fn default_samples() -> u64 {
-    100
-}
-
-/// One unknown of the rig: the study value it is, the values to try and why.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Unknown {
-    /// Dotted path of the study value (as in a case's `set:`).
-    pub path: String,
-    /// What it is, in words.
-    pub what: String,
-    /// Unit of the shown values.
-    #[serde(default)]
-    pub unit: String,
-    /// Shown value = value × scale (e.g. 1000 for m → mm).
-    #[serde(default = "one")]
-    pub scale: f64,
-    /// Values tried (the study's own value is the baseline and need not be listed).
-    pub values: Vec<Scalar>,
-    /// The plausible range, in words.
-    pub bounds: String,
-    /// Why that range.
-    pub why: String,
-    /// Why the study's own value was chosen (written after looking at the calibration).
-    #[serde(default)]
-    pub choice: String,
-}
-
-fn one() -> f64 {
-    1.0
-}
-
-/// Most variants a calibration may run (each is a full study run).
-pub const MAX_VARIANTS: usize = 200;
 
 /// Check the `calibration:` block (sample count, variant count, paths, values, scale);
 /// empty when there is no block or nothing is wrong.
@@ -220,7 +92,7 @@ pub fn validate(s: &Study) -> Vec<Diagnostic> {
             }));
         for (key, path) in paths {
             let head = path.split(['.', '[']).next().unwrap_or("");
-            if super::yaml::RIG_SECTIONS.contains(&head) {
+            if super::schema::RIG_SECTIONS.contains(&head) {
                 out.push(
                     Diagnostic::new(
                         &key,
@@ -317,7 +189,20 @@ fn probe(
 }
 
 fn validate_joint(j: &Joint, tree: &serde_json::Value, out: &mut Vec<Diagnostic>) {
-    let d = |k: &str, m: &str, e: &str| Diagnostic::new(k, m).expected(e);
+    joint_counts(j, out);
+    for (i, u) in j.unknowns.iter().enumerate() {
+        joint_unknown(j, i, u, tree, out);
+    }
+}
+
+/// A diagnostic at `k`: what is wrong, what was expected.
+fn diag(k: &str, m: &str, e: &str) -> Diagnostic {
+    Diagnostic::new(k, m).expected(e)
+}
+
+/// The joint design's counts: points, samples, seeds (each once), unknowns.
+fn joint_counts(j: &Joint, out: &mut Vec<Diagnostic>) {
+    let d = diag;
     if j.points < 2 || j.points > MAX_POINTS {
         out.push(d(
             "calibration.joint.points",
@@ -364,151 +249,175 @@ fn validate_joint(j: &Joint, tree: &serde_json::Value, out: &mut Vec<Diagnostic>
             &format!("at most {}", crate::sampling::SOBOL_MAX_DIMS),
         ));
     }
-    for (i, u) in j.unknowns.iter().enumerate() {
-        let p = format!("calibration.joint.unknowns[{i}]");
-        let path = super::tree::normalise_path(&u.path);
-        if j.unknowns[..i]
-            .iter()
-            .any(|o| super::tree::normalise_path(&o.path) == path)
-        {
-            out.push(d(
-                &format!("{p}.path"),
-                &format!("`{}` is listed twice", u.path),
-                "each unknown once",
-            ));
-        }
-        if path == "sampling.seed" {
-            out.push(d(
-                &format!("{p}.path"),
-                "the sampling seed is set by `calibration.joint.seeds`",
-                "a value of the rig or of the model",
-            ));
-        }
-        if !(u.scale.is_finite() && u.scale > 0.0) {
-            out.push(d(
-                &format!("{p}.scale"),
-                &format!("got {}", u.scale),
-                "a finite number > 0",
-            ));
-        }
-        let mut tried: Vec<(Scalar, String)> = Vec::new();
-        match (u.min, u.max, &u.values) {
-            (None, None, None) => {
-                out.push(d(
-                    &p,
-                    "neither `min` and `max` nor `values`",
-                    "a continuous unknown {path, min, max, why} or a discrete one {path, values, why}",
-                ));
-                continue;
-            }
-            (Some(_), _, Some(_)) | (_, Some(_), Some(_)) => {
-                out.push(d(
-                    &format!("{p}.values"),
-                    "both a range (`min`, `max`) and `values`",
-                    "one of them: a range for a continuous unknown, values for a discrete one",
-                ));
-                continue;
-            }
-            (Some(_), None, None) | (None, Some(_), None) => {
-                let missing = if u.min.is_none() { "min" } else { "max" };
-                out.push(d(
-                    &p,
-                    &format!("`{missing}` is missing"),
-                    "both `min` and `max` of a continuous unknown",
-                ));
-                continue;
-            }
-            (Some(a), Some(b), None) => {
-                if !(a.is_finite() && b.is_finite()) {
-                    out.push(d(
-                        &format!("{p}.{}", if a.is_finite() { "max" } else { "min" }),
-                        "not a finite number",
-                        "finite bounds",
-                    ));
-                    continue;
-                }
-                if a >= b {
-                    out.push(d(
-                        &format!("{p}.max"),
-                        &format!("max {b} is not above min {a}"),
-                        "min < max",
-                    ));
-                    continue;
-                }
-                tried.push((Scalar::Number(a), "min".into()));
-                tried.push((Scalar::Number(b), "max".into()));
-                if let Some(t) = u.tolerance
-                    && !(t.is_finite() && t >= 0.0)
-                {
-                    out.push(d(
-                        &format!("{p}.tolerance"),
-                        &format!("got {t}"),
-                        "a finite number ≥ 0",
-                    ));
-                }
-                match &u.paper {
-                    None => {}
-                    Some(Scalar::Number(x)) if x.is_finite() && (a..=b).contains(x) => {}
-                    Some(other) => out.push(d(
-                        &format!("{p}.paper"),
-                        &format!("got {other}"),
-                        &format!("a number from {a} to {b}"),
-                    )),
-                }
-            }
-            (None, None, Some(vs)) => {
-                if vs.len() < 2 {
-                    out.push(d(
-                        &format!("{p}.values"),
-                        &format!("{} value(s)", vs.len()),
-                        "at least 2 values to choose from",
-                    ));
-                }
-                for (k, v) in vs.iter().enumerate() {
-                    if let Scalar::Number(x) = v
-                        && !x.is_finite()
-                    {
-                        out.push(d(
-                            &format!("{p}.values[{k}]"),
-                            &format!("got {x}"),
-                            "a finite number",
-                        ));
-                    }
-                    if vs[..k].contains(v) {
-                        out.push(d(
-                            &format!("{p}.values[{k}]"),
-                            &format!("{v} is listed twice"),
-                            "different values",
-                        ));
-                    }
-                    tried.push((v.clone(), format!("values[{k}]")));
-                }
-                if u.tolerance.is_some() {
-                    out.push(d(
-                        &format!("{p}.tolerance"),
-                        "a tolerance on a discrete unknown",
-                        "a tolerance only with `min` and `max`",
-                    ));
-                }
-                if let Some(pv) = &u.paper
-                    && !vs.contains(pv)
-                {
-                    out.push(d(
-                        &format!("{p}.paper"),
-                        &format!("{pv} is not one of the values"),
-                        "one of `values`",
-                    ));
-                }
-            }
-        }
-        for (v, at) in &tried {
-            if let Some((k, m, e)) = probe(tree, &path, v, &p, at) {
-                let bad_path = k.ends_with(".path");
-                out.push(d(&k, &m, e));
-                if bad_path {
-                    break;
-                }
+}
+
+/// One unknown of the joint design (`i`-th): its path once and not the seed, its scale,
+/// its range or values, and each value it takes set in the study.
+fn joint_unknown(
+    j: &Joint,
+    i: usize,
+    u: &JointUnknown,
+    tree: &serde_json::Value,
+    out: &mut Vec<Diagnostic>,
+) {
+    let d = diag;
+    let p = format!("calibration.joint.unknowns[{i}]");
+    let path = super::tree::normalise_path(&u.path);
+    if j.unknowns[..i]
+        .iter()
+        .any(|o| super::tree::normalise_path(&o.path) == path)
+    {
+        out.push(d(
+            &format!("{p}.path"),
+            &format!("`{}` is listed twice", u.path),
+            "each unknown once",
+        ));
+    }
+    if path == "sampling.seed" {
+        out.push(d(
+            &format!("{p}.path"),
+            "the sampling seed is set by `calibration.joint.seeds`",
+            "a value of the rig or of the model",
+        ));
+    }
+    if !(u.scale.is_finite() && u.scale > 0.0) {
+        out.push(d(
+            &format!("{p}.scale"),
+            &format!("got {}", u.scale),
+            "a finite number > 0",
+        ));
+    }
+    let Some(tried) = joint_values(&p, u, out) else {
+        return;
+    };
+    for (v, at) in &tried {
+        if let Some((k, m, e)) = probe(tree, &path, v, &p, at) {
+            let bad_path = k.ends_with(".path");
+            out.push(d(&k, &m, e));
+            if bad_path {
+                break;
             }
         }
     }
+}
+
+/// The values a joint unknown takes (its range's ends, or its values), with the key each
+/// is at; None when its shape is wrong (the problem said).
+fn joint_values(
+    p: &str,
+    u: &JointUnknown,
+    out: &mut Vec<Diagnostic>,
+) -> Option<Vec<(Scalar, String)>> {
+    let d = diag;
+    let mut tried: Vec<(Scalar, String)> = Vec::new();
+    match (u.min, u.max, &u.values) {
+        (None, None, None) => {
+            out.push(d(
+                p,
+                "neither `min` and `max` nor `values`",
+                "a continuous unknown {path, min, max, why} or a discrete one {path, values, why}",
+            ));
+            return None;
+        }
+        (Some(_), _, Some(_)) | (_, Some(_), Some(_)) => {
+            out.push(d(
+                &format!("{p}.values"),
+                "both a range (`min`, `max`) and `values`",
+                "one of them: a range for a continuous unknown, values for a discrete one",
+            ));
+            return None;
+        }
+        (Some(_), None, None) | (None, Some(_), None) => {
+            let missing = if u.min.is_none() { "min" } else { "max" };
+            out.push(d(
+                p,
+                &format!("`{missing}` is missing"),
+                "both `min` and `max` of a continuous unknown",
+            ));
+            return None;
+        }
+        (Some(a), Some(b), None) => {
+            if !(a.is_finite() && b.is_finite()) {
+                out.push(d(
+                    &format!("{p}.{}", if a.is_finite() { "max" } else { "min" }),
+                    "not a finite number",
+                    "finite bounds",
+                ));
+                return None;
+            }
+            if a >= b {
+                out.push(d(
+                    &format!("{p}.max"),
+                    &format!("max {b} is not above min {a}"),
+                    "min < max",
+                ));
+                return None;
+            }
+            tried.push((Scalar::Number(a), "min".into()));
+            tried.push((Scalar::Number(b), "max".into()));
+            if let Some(t) = u.tolerance
+                && !(t.is_finite() && t >= 0.0)
+            {
+                out.push(d(
+                    &format!("{p}.tolerance"),
+                    &format!("got {t}"),
+                    "a finite number ≥ 0",
+                ));
+            }
+            match &u.paper {
+                None => {}
+                Some(Scalar::Number(x)) if x.is_finite() && (a..=b).contains(x) => {}
+                Some(other) => out.push(d(
+                    &format!("{p}.paper"),
+                    &format!("got {other}"),
+                    &format!("a number from {a} to {b}"),
+                )),
+            }
+        }
+        (None, None, Some(vs)) => {
+            if vs.len() < 2 {
+                out.push(d(
+                    &format!("{p}.values"),
+                    &format!("{} value(s)", vs.len()),
+                    "at least 2 values to choose from",
+                ));
+            }
+            for (k, v) in vs.iter().enumerate() {
+                if let Scalar::Number(x) = v
+                    && !x.is_finite()
+                {
+                    out.push(d(
+                        &format!("{p}.values[{k}]"),
+                        &format!("got {x}"),
+                        "a finite number",
+                    ));
+                }
+                if vs[..k].contains(v) {
+                    out.push(d(
+                        &format!("{p}.values[{k}]"),
+                        &format!("{v} is listed twice"),
+                        "different values",
+                    ));
+                }
+                tried.push((v.clone(), format!("values[{k}]")));
+            }
+            if u.tolerance.is_some() {
+                out.push(d(
+                    &format!("{p}.tolerance"),
+                    "a tolerance on a discrete unknown",
+                    "a tolerance only with `min` and `max`",
+                ));
+            }
+            if let Some(pv) = &u.paper
+                && !vs.contains(pv)
+            {
+                out.push(d(
+                    &format!("{p}.paper"),
+                    &format!("{pv} is not one of the values"),
+                    "one of `values`",
+                ));
+            }
+        }
+    }
+    Some(tried)
 }

@@ -21,103 +21,10 @@
 //!     - {revision: B, date: 2026-12-01, description: Gap range widened after the survey}
 //! ```
 
+pub use super::schema::signoff::{Paper, RevisionEntry, Role, Signoff};
+
 use super::error::Diagnostic;
 use super::schema::Study;
-use serde::{Deserialize, Serialize};
-
-/// The `signoff:` block of a study.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Signoff {
-    /// The document number (e.g. `WW-DELAUNE2000-01`), printed on every page.
-    pub document: String,
-    /// The document's title (default: the report's own title).
-    #[serde(default, skip_serializing_if = "String::is_empty")]
-    pub title: String,
-    /// The revision being signed (e.g. `A`, `B`, `1.2`).
-    pub revision: String,
-    /// What the document is for: the decision the signatures commit to.
-    #[serde(default, skip_serializing_if = "String::is_empty")]
-    pub purpose: String,
-    /// The printed page size (`a4`, the default, or `letter`).
-    #[serde(default)]
-    pub paper: Paper,
-    /// The roles that sign, in the order they sign (prepared before checked before
-    /// approved).
-    pub roles: Vec<Role>,
-    /// The revision history, oldest first; when given, its last entry is this revision.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub history: Vec<RevisionEntry>,
-}
-
-/// One role that signs.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Role {
-    /// The key given to `wearwork sign --role` (e.g. `prepared`).
-    pub role: String,
-    /// The words of the approval table (default: the key, e.g. `prepared`).
-    #[serde(default, skip_serializing_if = "String::is_empty")]
-    pub label: String,
-    /// The person named for the role; empty: named at signing (`--name`). When given,
-    /// only that name may sign the role.
-    #[serde(default, skip_serializing_if = "String::is_empty")]
-    pub name: String,
-    /// The signer's function (e.g. `Test engineer`).
-    #[serde(default, skip_serializing_if = "String::is_empty")]
-    pub function: String,
-}
-
-impl Role {
-    /// The words of the approval table: the label, else the key.
-    pub fn label(&self) -> &str {
-        if self.label.is_empty() {
-            &self.role
-        } else {
-            &self.label
-        }
-    }
-}
-
-/// One revision of the document.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RevisionEntry {
-    /// The revision (e.g. `A`).
-    pub revision: String,
-    /// Its date, `YYYY-MM-DD`.
-    pub date: String,
-    /// What changed.
-    pub description: String,
-}
-
-/// A printed page size.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Paper {
-    /// ISO A4, 210 × 297 mm.
-    #[default]
-    A4,
-    /// US Letter, 8.5 × 11 in.
-    Letter,
-}
-
-impl Paper {
-    /// The CSS `@page { size }` value.
-    pub fn css(self) -> &'static str {
-        match self {
-            Paper::A4 => "A4",
-            Paper::Letter => "letter",
-        }
-    }
-    /// As written in a study or on the command line.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Paper::A4 => "a4",
-            Paper::Letter => "letter",
-        }
-    }
-}
 
 /// Whether two names are one person's, or could be taken for one person's: equal after
 /// NFKC, removing invisible characters, case folding and collapsing white space
@@ -208,6 +115,13 @@ pub fn validate(s: &Study) -> Vec<Diagnostic> {
                 .expected("the roles that sign, in order, e.g. [{role: prepared}, {role: checked}, {role: approved}]"),
         );
     }
+    roles(&mut out, b);
+    history(&mut out, b);
+    out
+}
+
+/// The roles that sign: keys, each once, their words, one person per role.
+fn roles(out: &mut Vec<Diagnostic>, b: &Signoff) {
     for (i, r) in b.roles.iter().enumerate() {
         let p = format!("signoff.roles[{i}]");
         if !valid_key(&r.role) {
@@ -233,9 +147,9 @@ pub fn validate(s: &Study) -> Vec<Diagnostic> {
                 .expected("each role once"),
             );
         }
-        text(&mut out, &format!("{p}.label"), &r.label, true, 80);
-        text(&mut out, &format!("{p}.name"), &r.name, true, 120);
-        text(&mut out, &format!("{p}.function"), &r.function, true, 120);
+        text(out, &format!("{p}.label"), &r.label, true, 80);
+        text(out, &format!("{p}.name"), &r.name, true, 120);
+        text(out, &format!("{p}.function"), &r.function, true, 120);
         if !r.name.trim().is_empty()
             && let Some(j) = b.roles[..i]
                 .iter()
@@ -253,16 +167,15 @@ pub fn validate(s: &Study) -> Vec<Diagnostic> {
             );
         }
     }
+}
+
+/// The revision history: revisions once with a date and a description, ending with this
+/// revision.
+fn history(out: &mut Vec<Diagnostic>, b: &Signoff) {
     for (i, h) in b.history.iter().enumerate() {
         let p = format!("signoff.history[{i}]");
-        text(&mut out, &format!("{p}.revision"), &h.revision, false, 20);
-        text(
-            &mut out,
-            &format!("{p}.description"),
-            &h.description,
-            false,
-            500,
-        );
+        text(out, &format!("{p}.revision"), &h.revision, false, 20);
+        text(out, &format!("{p}.description"), &h.description, false, 500);
         if !valid_date(&h.date) {
             out.push(
                 Diagnostic::new(&format!("{p}.date"), &format!("`{}` is not a date", h.date))
@@ -299,7 +212,6 @@ pub fn validate(s: &Study) -> Vec<Diagnostic> {
             )),
         );
     }
-    out
 }
 
 #[cfg(test)]
