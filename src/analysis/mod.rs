@@ -4,6 +4,7 @@
 pub mod compare;
 pub mod convergence;
 pub mod expect;
+pub mod limits_text;
 pub mod modes;
 pub mod nullable;
 pub mod pdf;
@@ -102,6 +103,9 @@ pub struct Samples {
     pub response: Vec<f64>,
     /// Motion regime per sample, when the model has one.
     pub regimes: Option<Vec<String>>,
+    /// Each sample's motion features (empty: not known, e.g. a model without motion;
+    /// the verdict's motion rule `motion_groups` reads them).
+    pub motion: verdict::MotionColumns,
     /// Samples of the case that failed to simulate (not in the columns above).
     pub failed: usize,
     /// The first failed sample's error message, if any.
@@ -167,6 +171,11 @@ pub struct CaseAnalysis {
     pub verdict: verdict::Verdict,
     /// Each verdict rule's value, threshold and outcome.
     pub reasons: Vec<verdict::RuleOutcome>,
+    /// The verdict's rule parameters: values, defaults, source (not in summary.json).
+    pub rule_settings: Vec<verdict::RuleSetting>,
+    /// The motion rule's evidence per feature (None without motion features; not in
+    /// summary.json).
+    pub motion: Option<verdict::MotionGroups>,
     /// Number of modes of the KDE.
     pub modes: usize,
     /// The retained modes of the KDE, ascending W̄.
@@ -315,10 +324,12 @@ pub fn analyse(
     let regimes = regime_shares(s);
     let dip = modes::dip(y);
     let bimodality_coefficient = modes::bimodality_coefficient(y);
-    let (v, dip_p_value) = decide_case(st, s, &kde, &m, &regimes, &disp, dip);
+    let (v, dip_p_value, motion) = decide_case(st, s, &kde, &m, &regimes, &disp, dip);
     CaseAnalysis {
         verdict: v.verdict,
         reasons: v.reasons,
+        rule_settings: v.settings,
+        motion,
         modes: m.count,
         peaks: m.peaks.clone(),
         valley_ratio: m.valley_ratio,
@@ -369,7 +380,7 @@ fn decide_case(
     regimes: &RegimeShares,
     disp: &verdict::Dispersion,
     dip: f64,
-) -> (verdict::Decision, f64) {
+) -> (verdict::Decision, f64, Option<verdict::MotionGroups>) {
     let y = &s.response;
     let h = kde.bandwidth;
     let reflect = s.regimes.is_some();
@@ -404,7 +415,23 @@ fn decide_case(
             })
             .p_value(modes::dip(r))
     };
-    let v = verdict::decide(
+    // the motion rule: each feature's dip against the same simulated null as W̄'s (a
+    // feature with another count of finite values gets its own, simulated once)
+    let motion = (!s.motion.is_empty() && s.regimes.is_some()).then(|| {
+        let others = std::sync::Mutex::new(BTreeMap::<usize, modes::DipNull>::new());
+        let dip_p = |v: &[f64]| {
+            if v.len() == n_finite {
+                return dip_null.p_value(modes::dip(v));
+            }
+            let mut o = others.lock().unwrap_or_else(|e| e.into_inner());
+            o.entry(v.len())
+                .or_insert_with(|| modes::DipNull::new(v.len(), st.dip_simulations, st.seed))
+                .p_value(modes::dip(v))
+        };
+        verdict::motion_groups(&s.motion, st.verdict.motion_dip_alpha, &dip_p)
+    });
+    let modes_at = |p: f64| modes::kde_modes(kde, p).count;
+    let mut v = verdict::decide(
         &st.verdict,
         m.count,
         regimes,
@@ -421,10 +448,14 @@ fn decide_case(
             bimodality_coefficient: modes::bimodality_coefficient(y),
             bandwidth_fallback: kde.method.fallback,
             resample_dip_p: &resample_dip_p,
+            motion: motion.as_ref(),
+            modes_at: Some(&modes_at),
+            prominence: st.prominence,
         },
         &count_modes,
     );
-    (v, dip_p_value)
+    v.settings = verdict::rule_settings(&st.verdict, st.prominence, motion.is_some());
+    (v, dip_p_value, motion)
 }
 
 /// The samples whose motion the report shows ([`verdict::representatives`]), with their

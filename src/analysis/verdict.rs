@@ -4,11 +4,16 @@
 //! of W̄ is "well centred around a mean value" — one mode, one type of motion, a limited
 //! spread — and unsuitable when "several ranges of wear work rate" can exist.
 
+pub mod motion;
+mod robustness;
 mod stability;
 
+pub use motion::{MotionColumns, MotionFeature, MotionGroups, motion_groups};
+pub use robustness::{Move, RuleSetting, settings as rule_settings};
 pub use stability::resample_verdict;
 
 use super::RegimeShares;
+use super::limits_text::{self, Kind};
 use super::modes::ModeAnalysis;
 use super::nullable;
 use super::pdf::Fallback;
@@ -252,9 +257,16 @@ pub struct VerdictRules {
     /// At most this many modes in the pdf of W̄.
     #[serde(default = "default_max_modes")]
     pub max_modes: usize,
-    /// The most frequent motion regime covers at least this fraction of the samples.
+    /// The most frequent motion regime covers at least this fraction of the samples. A
+    /// description of the labels only when the samples' motion features are known (the
+    /// rule `motion_groups` decides then); deciding for samples without them.
     #[serde(default = "default_dominant")]
     pub min_dominant_regime: f64,
+    /// Family-wise level of the motion rule `motion_groups`: separated groups of motions
+    /// are confirmed when a motion feature's dip-test p-value is below this / m (m: the
+    /// features that vary). Default 0.05.
+    #[serde(default = "default_motion_alpha")]
+    pub motion_dip_alpha: f64,
     /// max/min of W̄ at most this.
     #[serde(default = "default_extremes")]
     pub max_extremes_ratio: f64,
@@ -273,6 +285,9 @@ fn default_max_modes() -> usize {
 fn default_dominant() -> f64 {
     0.95
 }
+fn default_motion_alpha() -> f64 {
+    MOTION_DIP_ALPHA
+}
 fn default_extremes() -> f64 {
     5.0
 }
@@ -285,6 +300,8 @@ fn default_max_flip_share() -> f64 {
 
 /// Default of `analysis.verdict.min_samples`.
 pub const MIN_SAMPLES: usize = 30;
+/// Default of `analysis.verdict.motion_dip_alpha`.
+pub const MOTION_DIP_ALPHA: f64 = 0.05;
 /// Default of `analysis.verdict.max_flip_share`.
 pub const MAX_FLIP_SHARE: f64 = 0.1;
 /// An unstable verdict suggests this many times the current sample count (the bootstrap
@@ -303,6 +320,7 @@ impl Default for VerdictRules {
         VerdictRules {
             max_modes: default_max_modes(),
             min_dominant_regime: default_dominant(),
+            motion_dip_alpha: default_motion_alpha(),
             max_extremes_ratio: default_extremes(),
             min_samples: default_min_samples(),
             max_flip_share: default_max_flip_share(),
@@ -396,6 +414,13 @@ pub enum Rule {
     MinSamples,
     /// The share of bootstrap resamples giving another verdict.
     Stability,
+    /// Whether the samples form separated groups in their motion features (value the
+    /// smallest dip-test p-value, threshold the Bonferroni level α / m).
+    MotionGroups,
+    /// Whether the verdict holds with every rule parameter moved by ±20 % (shares ±2
+    /// points) one at a time (value the flip value of the first parameter that flips it,
+    /// NaN when none does).
+    Robustness,
 }
 
 /// One rule's outcome, kept so that the report can say why in words.
@@ -422,6 +447,9 @@ pub struct Decision {
     pub verdict: Verdict,
     /// Each rule's outcome (the deciding ones first when the verdict is withheld).
     pub reasons: Vec<RuleOutcome>,
+    /// The rule parameters the verdict rests on, their values and where they come from
+    /// (filled by the analysis; empty from [`verdict`] and [`decide`] alone).
+    pub settings: Vec<RuleSetting>,
 }
 
 impl Decision {
@@ -466,7 +494,13 @@ pub fn verdict(
     let others: Vec<String> = regimes
         .iter()
         .filter(|(n, f)| *f > 0.0 && regime_words(*n) != dom_name)
-        .map(|(n, f)| format!("{:.0} % {}", 100.0 * f, regime_words(*n)))
+        .map(|(n, f)| {
+            format!(
+                "{} {}",
+                limits_text::across(*f, 1.0 - rules.min_dominant_regime, Kind::Share),
+                regime_words(*n)
+            )
+        })
         .collect();
     let r_modes = rule(
         Rule::Modes,
@@ -489,8 +523,8 @@ pub fn verdict(
             format!("all samples are {dom_name}")
         } else {
             format!(
-                "{:.0} % of samples are {dom_name}, {}",
-                100.0 * dom,
+                "{} of samples are {dom_name}, {}",
+                limits_text::across(dom, rules.min_dominant_regime, Kind::Share),
                 others.join(", ")
             )
         },
@@ -502,19 +536,19 @@ pub fn verdict(
         extremes_ratio <= rules.max_extremes_ratio,
         if extremes_ratio.is_finite() {
             format!(
-                "the largest W̄ is {:.1} times the smallest ({} {})",
-                extremes_ratio,
+                "the largest W̄ is {} times the smallest ({} {})",
+                limits_text::across(extremes_ratio, rules.max_extremes_ratio, Kind::Ratio),
                 if extremes_ratio <= rules.max_extremes_ratio {
                     "at most"
                 } else {
                     "more than"
                 },
-                rules.max_extremes_ratio
+                limits_text::limit(rules.max_extremes_ratio)
             )
         } else {
             format!(
                 "the smallest W̄ is 0 (or not positive), so the spread max/min is unbounded (more than {})",
-                rules.max_extremes_ratio
+                limits_text::limit(rules.max_extremes_ratio)
             )
         },
     );
@@ -526,6 +560,7 @@ pub fn verdict(
             Verdict::Unsuitable
         },
         reasons,
+        settings: Vec::new(),
     }
 }
 
@@ -556,6 +591,14 @@ pub struct DecideInput<'a> {
     /// The dip test's p-value of a resample (same size as the sample; against the null of
     /// resampled uniform samples, simulated once, [`super::modes::DipNull::resampled`]).
     pub resample_dip_p: &'a DipTest<'a>,
+    /// The motion rule's evidence (None: samples without motion features, whose labels'
+    /// dominant share then decides as `min_dominant_regime` says).
+    pub motion: Option<&'a MotionGroups>,
+    /// The KDE's peak count at a prominence threshold (the same KDE grid; None: the
+    /// robustness check does not move the prominence).
+    pub modes_at: Option<&'a (dyn Fn(f64) -> usize + Sync)>,
+    /// The study's peak-prominence threshold (`analysis.prominence`).
+    pub prominence: f64,
 }
 
 /// The mode count of a resample: the KDE with the full sample's bandwidth `h` (no new
@@ -589,18 +632,22 @@ fn peaks_outcome(modes: usize, n: usize, input: &DecideInput, decisive: bool) ->
         let mut by = Vec::new();
         if p < PEAKS_DIP_ALPHA {
             by.push(format!(
-                "Hartigan's dip test rejects a single peak (p = {p:.3}, below {PEAKS_DIP_ALPHA})"
+                "Hartigan's dip test rejects a single peak ({}, below {PEAKS_DIP_ALPHA})",
+                limits_text::p_value_across(p, PEAKS_DIP_ALPHA)
             ));
         }
         if bc >= PEAKS_BC_BIMODAL {
             by.push(format!(
-                "the bimodality coefficient is {bc:.2} (at least {PEAKS_BC_BIMODAL})"
+                "the bimodality coefficient is {} (at least {PEAKS_BC_BIMODAL})",
+                limits_text::across(bc, PEAKS_BC_BIMODAL, Kind::Ratio)
             ));
         }
         format!("the peaks are confirmed: {}", by.join(" and "))
     } else {
         let head = format!(
-            "the pdf estimate{fallback} has {modes} peaks, but neither Hartigan's dip test (p = {p:.2}) nor the bimodality coefficient ({bc:.2}, below {PEAKS_BC_BIMODAL}) finds more than one"
+            "the pdf estimate{fallback} has {modes} peaks, but neither Hartigan's dip test ({}) nor the bimodality coefficient ({}, below {PEAKS_BC_BIMODAL}) finds more than one",
+            limits_text::p_value_across(p, PEAKS_DIP_ALPHA),
+            limits_text::across(bc, PEAKS_BC_BIMODAL, Kind::Ratio)
         );
         if decisive {
             format!(
@@ -739,10 +786,14 @@ pub fn decide(
         return Decision {
             verdict: Verdict::NoVerdict,
             reasons: vec![r],
+            settings: Vec::new(),
         };
     }
     let n = input.response.len();
     let mut v = verdict(rules, modes, regimes, extremes_ratio);
+    if let Some(g) = input.motion {
+        with_motion_rule(&mut v, g, regimes, rules);
+    }
     let mut unconfirmed = false;
     if modes > rules.max_modes {
         let decisive = v.reasons.iter().all(|r| r.pass || r.rule == Rule::Modes);
@@ -778,10 +829,68 @@ pub fn decide(
         v.verdict = Verdict::Inconclusive;
         return v;
     }
-    if input.bootstrap == 0 {
-        return v;
+    if input.bootstrap > 0 {
+        v = stability::check(rules, input, count_modes, v);
     }
-    stability::check(rules, input, count_modes, v)
+    if v.verdict.is_conclusive() {
+        v = robustness::check(rules, modes, regimes, extremes_ratio, input, v);
+    }
+    v
+}
+
+/// The labels' shares in words ("80 % rubbing, 20 % impact-sliding"), largest first.
+fn label_words(regimes: &RegimeShares) -> String {
+    let mut l: Vec<(Regime, f64)> = listed(regimes)
+        .into_iter()
+        .filter(|(_, f)| *f > 0.0)
+        .collect();
+    l.sort_by(|a, b| b.1.total_cmp(&a.1));
+    l.iter()
+        .map(|(r, f)| {
+            format!(
+                "{} {}",
+                limits_text::across(*f, 0.5, Kind::Share),
+                regime_words(*r)
+            )
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The motion rule in place of the labels' share: `motion_groups` decides (listed
+/// second, after the peaks), `dominant_regime` stays as a description that passes.
+fn with_motion_rule(
+    v: &mut Decision,
+    g: &MotionGroups,
+    regimes: &RegimeShares,
+    rules: &VerdictRules,
+) {
+    if let Some(d) = v
+        .reasons
+        .iter_mut()
+        .find(|r| r.rule == Rule::DominantRegime)
+    {
+        let side = if d.value >= rules.min_dominant_regime {
+            "at least"
+        } else {
+            "below"
+        };
+        d.text = format!(
+            "{} ({side} the {} of min_dominant_regime: labels, a description that does not decide; the rule motion_groups decides)",
+            d.text,
+            limits_text::share_limit(rules.min_dominant_regime)
+        );
+        d.pass = true;
+    }
+    v.reasons.insert(
+        1.min(v.reasons.len()),
+        motion::outcome(g, &label_words(regimes)),
+    );
+    v.verdict = if v.reasons.iter().all(|r| r.pass) {
+        Verdict::Suitable
+    } else {
+        Verdict::Unsuitable
+    };
 }
 
 #[cfg(test)]
@@ -944,6 +1053,9 @@ mod tests {
                 bimodality_coefficient: modes::bimodality_coefficient(y),
                 bandwidth_fallback: fallback,
                 resample_dip_p: &rdip_p,
+                motion: None,
+                modes_at: None,
+                prominence: 0.05,
             },
             &count,
         )
@@ -1144,6 +1256,9 @@ mod tests {
             bimodality_coefficient: 0.0,
             bandwidth_fallback: None,
             resample_dip_p: &dip_p,
+            motion: None,
+            modes_at: None,
+            prominence: 0.05,
         };
         let v = decide(&rules, 0, &reg(&[]), f64::NAN, &base, &count);
         assert_eq!(v.verdict, Verdict::NoVerdict);

@@ -214,6 +214,7 @@ pub fn analyse_case(id: &CaseIdentity, rows: &[Row]) -> (CaseSummary, Option<Ana
     summary.decision = Some(Decision {
         verdict: a.verdict,
         reasons: a.reasons.clone(),
+        settings: a.rule_settings.clone(),
     });
     if !ok.is_empty() {
         summary.stats = Some(case_stats(id, &a));
@@ -331,6 +332,9 @@ pub fn analysis_input(
         }
         s.response.push(r.response);
     }
+    if s.regimes.is_some() {
+        s.motion = motion_columns(rows.iter().filter(|r| r.error.is_empty() && role(r) <= 1));
+    }
     let runs = saltelli.then(|| {
         let base = (id.samples / width) as usize;
         let mut ya = vec![f64::NAN; base];
@@ -348,6 +352,38 @@ pub fn analysis_input(
         analysis::SaltelliRuns { ya, yb, yab }
     });
     (s, runs)
+}
+
+/// The motion features of the rows (the rig's outputs, [`super::store::csv::OUTPUTS`]
+/// order): contact fraction, impacts per cycle, orbit turns per cycle, stick fraction and
+/// sliding / impact speed. Empty when a row has not the rig's outputs.
+fn motion_columns<'a>(rows: impl Iterator<Item = &'a Row>) -> analysis::verdict::MotionColumns {
+    use super::store::csv::OUTPUTS;
+    use analysis::verdict::MotionFeature as F;
+    let at = |name: &str| OUTPUTS.iter().position(|c| *c == name);
+    let (Some(c), Some(i), Some(t), Some(st), Some(sl), Some(im)) = (
+        at("contact_fraction"),
+        at("impacts_per_cycle"),
+        at("orbit_turns_per_cycle"),
+        at("stick_fraction"),
+        at("sliding_speed_m_s"),
+        at("impact_speed_m_s"),
+    ) else {
+        return Vec::new();
+    };
+    let mut cols: analysis::verdict::MotionColumns =
+        F::ALL.iter().map(|f| (*f, Vec::new())).collect();
+    for r in rows {
+        let o = &r.outputs;
+        if o.len() != OUTPUTS.len() {
+            return Vec::new();
+        }
+        let ratio = if o[im] > 0.0 { o[sl] / o[im] } else { f64::NAN };
+        for ((_, col), x) in cols.iter_mut().zip([o[c], o[i], o[t], o[st], ratio]) {
+            col.push(x);
+        }
+    }
+    cols
 }
 
 /// The sweeps of a whole run's summary: per sweep of the study its axes (column names and

@@ -166,7 +166,7 @@ fn every_statistic(bad: f64) -> Vec<String> {
     let v = y.clone();
     check(bounded("verdict::resample_verdict", move || {
         let r: Vec<&str> = vec!["impacting"; v.len()];
-        let _ = verdict::resample_verdict(&Default::default(), &v, Some(&r), 1, &|_| 0.5);
+        let _ = verdict::resample_verdict(&Default::default(), &v, Some(&r), None, 1, &|_| 0.5);
     }));
     let v = y.clone();
     check(bounded(

@@ -179,6 +179,8 @@ struct Case<'a> {
     bands: Vec<Option<Vec<[f64; 3]>>>,
     y_groups: Option<Groups>,
     col_groups: Vec<Option<Groups>>,
+    /// The full sample's motion rule (`motion_groups`), reused by every resample.
+    motion_separated: Option<bool>,
 }
 
 impl<'a> Case<'a> {
@@ -214,6 +216,7 @@ impl<'a> Case<'a> {
             bands,
             y_groups: Groups::new(&s.response),
             col_groups,
+            motion_separated: c.analysis.motion.as_ref().map(|g| g.separated),
         }
     }
 
@@ -311,6 +314,7 @@ impl Drawn<'_> {
             &case.st.verdict,
             &self.y,
             self.regimes.as_deref(),
+            case.motion_separated,
             count,
             &|y| case.dip_p(y),
         )

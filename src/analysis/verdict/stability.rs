@@ -7,6 +7,7 @@ use super::{
     DecideInput, Decision, ModeCounter, Rule, SETTLE_FACTOR, Verdict, VerdictRules,
     peaks_confirmed, rule,
 };
+use crate::analysis::limits_text::{Kind, across};
 use crate::dynamics::Regime;
 
 /// The stability check of a definite verdict `v` on the samples of `input`: the share of
@@ -63,11 +64,11 @@ pub(super) fn check(
                 rules.max_flip_share,
                 false,
                 format!(
-                    "the verdict is not stable: the {n} samples say {}, but {:.0} % of {} bootstrap resamples of them {other} (more than {:.0} %); at least {} samples ({SETTLE_FACTOR} × {n}, which halves the sampling noise) should settle it",
+                    "the verdict is not stable: the {n} samples say {}, but {} of {} bootstrap resamples of them {other} (more than {}); at least {} samples ({SETTLE_FACTOR} × {n}, which halves the sampling noise) should settle it",
                     v.verdict,
-                    100.0 * share,
+                    across(share, rules.max_flip_share, Kind::Share),
                     words.len(),
-                    100.0 * rules.max_flip_share,
+                    crate::analysis::limits_text::share_limit(rules.max_flip_share),
                     SETTLE_FACTOR * n
                 ),
             ),
@@ -80,8 +81,8 @@ pub(super) fn check(
             rules.max_flip_share,
             true,
             format!(
-                "the verdict holds in {:.0} % of {} bootstrap resamples",
-                100.0 * (1.0 - share),
+                "the verdict holds in {} of {} bootstrap resamples",
+                across(1.0 - share, 1.0 - rules.max_flip_share, Kind::Share),
                 words.len()
             ),
         ));
@@ -95,8 +96,9 @@ pub(super) fn check(
 /// `rules.min_samples` values, or when more peaks than allowed are the only rule that
 /// fails and neither the resample's dip test (`dip_p`, against the null of resampled
 /// uniform samples) nor its bimodality coefficient confirms them; otherwise unsuitable
-/// when max/min, the dominant regime's share or the (confirmed) peaks fail, suitable
-/// when they pass. `y`: the resampled W̄; `regimes`: their regimes (None: a model without
+/// when max/min, the motion rule (`motion_separated`: the full sample's `motion_groups`
+/// outcome, reused; None: samples without motion features, whose dominant regime's share
+/// decides) or the (confirmed) peaks fail, suitable when they pass. `y`: the resampled W̄; `regimes`: their regimes (None: a model without
 /// regimes, which has no verdict); `modes`: the resample's peak count (a KDE with the
 /// full sample's bandwidth, [`crate::analysis::resample_modes`]); `dip_p` is called only
 /// when the peaks decide.
@@ -104,6 +106,7 @@ pub fn resample_verdict(
     rules: &VerdictRules,
     y: &[f64],
     regimes: Option<&[&str]>,
+    motion_separated: Option<bool>,
     modes: usize,
     dip_p: &dyn Fn(&[f64]) -> f64,
 ) -> Verdict {
@@ -125,7 +128,7 @@ pub fn resample_verdict(
         *counts.entry(g).or_default() += 1;
     }
     let dom = counts.values().copied().max().unwrap_or(0) as f64 / r.len().max(1) as f64;
-    if dom < rules.min_dominant_regime {
+    if motion_separated.unwrap_or(dom < rules.min_dominant_regime) {
         return Verdict::Unsuitable;
     }
     if modes > rules.max_modes {
@@ -182,7 +185,13 @@ fn resample_unsuitable(
     if spread_fails(rules, &y) {
         return true;
     }
-    if let Some((ids, kinds)) = regime_ids {
+    if let Some(g) = input.motion {
+        // the motion rule's full-sample outcome, reused: its dip tests per feature are
+        // not run again per resample (docs/MODEL.md §9.12)
+        if g.separated {
+            return true;
+        }
+    } else if let Some((ids, kinds)) = regime_ids {
         let mut counts = vec![0usize; *kinds];
         for &i in pick {
             counts[ids[i]] += 1;
@@ -238,6 +247,9 @@ mod tests {
                 bimodality_coefficient: 0.0,
                 bandwidth_fallback: None,
                 resample_dip_p: &dip_p,
+                motion: None,
+                modes_at: None,
+                prominence: 0.05,
             };
             // sorted by counting or not, the same answer
             let groups = crate::analysis::resample::Groups::new(data);

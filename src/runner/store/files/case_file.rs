@@ -119,7 +119,11 @@ impl TryFrom<CaseFile> for CaseSummary {
     fn try_from(f: CaseFile) -> Result<CaseSummary, String> {
         let case = f.name.clone();
         let decision = match (f.verdict, f.reasons) {
-            (Some(verdict), Some(reasons)) => Some(Decision { verdict, reasons }),
+            (Some(verdict), Some(reasons)) => Some(Decision {
+                verdict,
+                reasons,
+                settings: Vec::new(),
+            }),
             (None, None) => None,
             (Some(_), None) => return Err(format!("case `{case}`: a `verdict` without `reasons`")),
             (None, Some(_)) => return Err(format!("case `{case}`: `reasons` without a `verdict`")),
