@@ -533,6 +533,7 @@ mod tests {
             regimes: Some(regimes.into_iter().map(String::from).collect()),
             failed: 0,
             first_error: None,
+            motion: Vec::new(),
         };
         let a = super::super::analyse(&AnalysisSettings::default(), &s, None);
         (s, a)

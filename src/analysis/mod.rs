@@ -573,6 +573,7 @@ mod tests {
             regimes: Some(g),
             failed: 0,
             first_error: None,
+            motion: Vec::new(),
         }
     }
 

@@ -419,7 +419,7 @@ pub enum Rule {
     MotionGroups,
     /// Whether the verdict holds with every rule parameter moved by ±20 % (shares ±2
     /// points) one at a time (value the flip value of the first parameter that flips it,
-    /// NaN when none does).
+    /// 0 when none does).
     Robustness,
 }
 
@@ -1153,8 +1153,9 @@ mod tests {
         assert!(bc < PEAKS_BC_BIMODAL, "{bc}");
         assert!(
             r.text.starts_with(&format!(
-                "the pdf estimate has {k} peaks, but neither Hartigan's dip test (p = {:.2}) nor the bimodality coefficient ({bc:.2}, below 0.555) finds more than one: about 160 samples (4 × 40) would settle it",
-                r.value
+                "the pdf estimate has {k} peaks, but neither Hartigan's dip test ({}) nor the bimodality coefficient ({}, below 0.555) finds more than one: about 160 samples (4 × 40) would settle it",
+                limits_text::p_value_across(r.value, PEAKS_DIP_ALPHA),
+                limits_text::across(bc, PEAKS_BC_BIMODAL, Kind::Ratio)
             )),
             "{}",
             r.text

@@ -77,6 +77,7 @@ fn samples(y: &[f64]) -> Samples {
                 .collect(),
         ],
         e: Some(vec![0.0; n]),
+        motion: Vec::new(),
         response: y.to_vec(),
         regimes: Some(
             (0..n)

@@ -342,6 +342,7 @@ mod tests {
             regimes: Some(vec!["rubbing".into(); x.len()]),
             failed: 0,
             first_error: None,
+            motion: Vec::new(),
         }
     }
 

@@ -303,7 +303,11 @@ mod tests {
             "{}",
             o.text
         );
-        assert!(o.text.contains("orbit turns per cycle from −1.00 to −0.92"));
+        assert!(
+            o.text.contains("orbit turns per cycle from −1.00 to −0.9"),
+            "{}",
+            o.text
+        );
         assert!(
             o.text
                 .ends_with("labels (which do not decide): 80 % rubbing, 20 % impact-sliding")

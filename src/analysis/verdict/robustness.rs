@@ -207,7 +207,7 @@ pub(super) fn check(
     } else {
         v.reasons.push(rule(
             Rule::Robustness,
-            f64::NAN,
+            0.0,
             RELATIVE,
             true,
             "the verdict holds for every rule parameter within ±20 % (shares and fractions ±2 points), one at a time; max_modes and min_samples are integers and not moved, and the regimes.* thresholds change only the labels, which do not decide".into(),

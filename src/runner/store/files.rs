@@ -477,6 +477,7 @@ mod tests {
             decision: Some(Decision {
                 verdict: a.verdict,
                 reasons: a.reasons.clone(),
+                settings: Vec::new(),
             }),
             stats,
             measured: None,
