@@ -428,7 +428,12 @@ fn decide_case(
                 .or_insert_with(|| modes::DipNull::new(v.len(), st.dip_simulations, st.seed))
                 .p_value(modes::dip(v))
         };
-        verdict::motion_groups(&s.motion, st.verdict.motion_dip_alpha, &dip_p)
+        verdict::motion_groups(
+            &s.motion,
+            st.verdict.motion_dip_alpha,
+            1.0 - st.verdict.min_dominant_regime,
+            &dip_p,
+        )
     });
     let modes_at = |p: f64| modes::kde_modes(kde, p).count;
     let mut v = verdict::decide(

@@ -258,8 +258,9 @@ pub struct VerdictRules {
     #[serde(default = "default_max_modes")]
     pub max_modes: usize,
     /// The most frequent motion regime covers at least this fraction of the samples. A
-    /// description of the labels only when the samples' motion features are known (the
-    /// rule `motion_groups` decides then); deciding for samples without them.
+    /// description of the labels only when the samples' motion features are known: the
+    /// rule `motion_groups` decides then, with `1 −` this as the smallest group of samples
+    /// a second regime needs; deciding for samples without them.
     #[serde(default = "default_dominant")]
     pub min_dominant_regime: f64,
     /// Family-wise level of the motion rule `motion_groups`: separated groups of motions
@@ -876,9 +877,10 @@ fn with_motion_rule(
             "below"
         };
         d.text = format!(
-            "{} ({side} the {} of min_dominant_regime: labels, a description that does not decide; the rule motion_groups decides)",
+            "{} ({side} the {} of min_dominant_regime: labels, a description that does not decide; the rule motion_groups decides, with 1 − min_dominant_regime = {} as the smallest group a second regime needs)",
             d.text,
-            limits_text::share_limit(rules.min_dominant_regime)
+            limits_text::share_limit(rules.min_dominant_regime),
+            limits_text::share_limit(1.0 - rules.min_dominant_regime)
         );
         d.pass = true;
     }

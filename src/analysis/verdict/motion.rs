@@ -3,10 +3,23 @@
 //! cut a continuum at thresholds; they name the motions but do not decide. What decides
 //! is the same evidence standard as the pdf's peaks: Hartigan's dip test on each motion
 //! feature that varies by more than its resolution, with a Bonferroni level over them.
+//!
+//! Group size: a dip test on 1000 samples sees a group of 20 (the paper's case 1, about
+//! 2 % rubbing samples), which is not a second regime of the test. Separated groups
+//! therefore count only when the smaller side holds at least `1 − min_dominant_regime`
+//! of the samples (default 5 %): for each feature whose dip test rejects, its values are
+//! split at the deepest antimode of their KDE (Silverman bandwidth, the valleys between
+//! consecutive peaks of prominence ≥ 1 % of the highest density; with fewer than two such
+//! peaks, at the largest gap between consecutive sorted values), and the smaller side's
+//! share is that feature's minority. The rule fails only if some rejecting feature's
+//! minority reaches that share; a smaller separated minority is described in the reason
+//! ("a separate group of 2.1 % of the samples in contact fraction (p = 0.002), below the
+//! 5 % a second regime needs").
 
 use super::{Rule, RuleOutcome, rule};
-use crate::analysis::limits_text;
+use crate::analysis::limits_text::{self, Kind};
 use crate::analysis::stats::quantile;
+use crate::analysis::{modes, pdf};
 use serde::Serialize;
 
 /// A motion feature of a sample (samples.csv columns, or a ratio of two).
@@ -74,6 +87,9 @@ pub struct FeatureTest {
     pub takes_part: bool,
     /// The dip test's simulated p-value (features taking part only).
     pub dip_p: Option<f64>,
+    /// The smaller side's share of the finite values when split at the deepest antimode
+    /// of their KDE (or the largest gap), [`minority_share`] (features taking part only).
+    pub minority: Option<f64>,
 }
 
 /// The motion rule's evidence: each feature's test and the Bonferroni decision.
@@ -83,18 +99,33 @@ pub struct MotionGroups {
     pub features: Vec<FeatureTest>,
     /// The family-wise level α (`analysis.verdict.motion_dip_alpha`).
     pub alpha: f64,
+    /// The smallest group a second regime needs, as a share of the samples
+    /// (`1 − analysis.verdict.min_dominant_regime`).
+    pub min_group: f64,
     /// Features taking part (m of the Bonferroni level α / m).
     pub taking_part: usize,
     /// The smallest dip p-value among them (NaN when none takes part).
     pub min_p: f64,
-    /// Separated groups confirmed: min p < α / m.
+    /// Separated groups confirmed: some feature's p < α / m with a minority of at least
+    /// `min_group`.
     pub separated: bool,
 }
 
 impl MotionGroups {
-    /// Whether the groups are confirmed at the family-wise level `alpha`.
-    pub fn separated_at(&self, alpha: f64) -> bool {
-        self.taking_part > 0 && self.min_p < alpha / self.taking_part as f64
+    /// Whether the groups are confirmed at the family-wise level `alpha` with the smallest
+    /// group `min_group`: some feature taking part has p < α / m and a minority ≥
+    /// `min_group`.
+    pub fn separated_at(&self, alpha: f64, min_group: f64) -> bool {
+        self.rejecting_at(alpha)
+            .any(|t| t.minority.is_some_and(|s| s >= min_group))
+    }
+
+    /// The features whose dip test rejects one family at the level α / m.
+    fn rejecting_at(&self, alpha: f64) -> impl Iterator<Item = &FeatureTest> {
+        let level = alpha / self.taking_part.max(1) as f64;
+        self.features
+            .iter()
+            .filter(move |t| t.dip_p.is_some_and(|p| p < level))
     }
 
     /// The Bonferroni level α / m (α when no feature takes part).
@@ -103,13 +134,48 @@ impl MotionGroups {
     }
 }
 
+/// Relative prominence of the KDE peaks between which [`minority_share`] looks for the
+/// antimode (1 % of the highest density: a single outlier's bump at 1000 samples is
+/// about 0.4 %, a group of 2 % is above it).
+pub const SPLIT_PROMINENCE: f64 = 0.01;
+
+/// The smaller side's share of the sorted finite values `v` split at the deepest
+/// antimode of their KDE (Silverman bandwidth; the lowest density between consecutive
+/// peaks of prominence ≥ [`SPLIT_PROMINENCE`]), or, with fewer than two such peaks, at
+/// the middle of the largest gap between consecutive values. 0 with fewer than 2 values.
+pub fn minority_share(v: &[f64]) -> f64 {
+    let n = v.len();
+    if n < 2 {
+        return 0.0;
+    }
+    let kde = pdf::kde(v, pdf::Bandwidth::Silverman, 512);
+    let m = modes::kde_modes(&kde, SPLIT_PROMINENCE);
+    let split = match (m.count >= 2, m.valley_x) {
+        (true, Some(x)) if x.is_finite() => x,
+        _ => {
+            let (mut at, mut gap) = (v[0], f64::NEG_INFINITY);
+            for w in v.windows(2) {
+                if w[1] - w[0] > gap {
+                    (at, gap) = (0.5 * (w[0] + w[1]), w[1] - w[0]);
+                }
+            }
+            at
+        }
+    };
+    let below = v.partition_point(|&x| x < split);
+    below.min(n - below) as f64 / n as f64
+}
+
 /// The motion rule on `columns` at level `alpha`: a feature takes part when its spread
 /// q95 − q05 (finite values) exceeds its resolution; each that does gets the dip test's
-/// p-value (`dip_p` of its values, against the study's simulated null); separated groups
-/// are confirmed when the smallest p is below α / m (Bonferroni over the m features).
+/// p-value (`dip_p` of its values, against the study's simulated null) and its minority
+/// share ([`minority_share`]); separated groups are confirmed when some feature's p is
+/// below α / m (Bonferroni over the m features) and its minority is at least `min_group`
+/// (`1 − min_dominant_regime`).
 pub fn motion_groups(
     columns: &MotionColumns,
     alpha: f64,
+    min_group: f64,
     dip_p: &dyn Fn(&[f64]) -> f64,
 ) -> MotionGroups {
     let mut features = Vec::new();
@@ -127,6 +193,7 @@ pub fn motion_groups(
             q95,
             takes_part,
             dip_p: takes_part.then(|| dip_p(&v)),
+            minority: takes_part.then(|| minority_share(&v)),
         });
     }
     let taking_part = features.iter().filter(|t| t.takes_part).count();
@@ -137,11 +204,12 @@ pub fn motion_groups(
     let mut g = MotionGroups {
         features,
         alpha,
+        min_group,
         taking_part,
         min_p,
         separated: false,
     };
-    g.separated = g.separated_at(alpha);
+    g.separated = g.separated_at(alpha, min_group);
     g
 }
 
@@ -191,15 +259,17 @@ pub fn outcome(g: &MotionGroups, labels: &str) -> RuleOutcome {
             fixed.join(", ")
         )
     } else if g.separated {
-        let by: Vec<String> = varying
-            .iter()
-            .filter(|t| t.dip_p.is_some_and(|p| p < level))
+        let by: Vec<String> = g
+            .rejecting_at(g.alpha)
+            .filter(|t| t.minority.is_some_and(|s| s >= g.min_group))
             .map(|t| {
                 format!(
-                    "{} ({}, {})",
+                    "{} ({}, {}; the smaller group {} of the samples, at least the {} a second regime needs)",
                     t.feature.words(),
                     limits_text::p_value_across(t.dip_p.unwrap_or(f64::NAN), level),
-                    range(t)
+                    range(t),
+                    limits_text::across(t.minority.unwrap_or(0.0), g.min_group, Kind::Share),
+                    limits_text::share_limit(g.min_group)
                 )
             })
             .collect();
@@ -208,10 +278,32 @@ pub fn outcome(g: &MotionGroups, labels: &str) -> RuleOutcome {
             by.join(" and ")
         )
     } else {
+        let small: Vec<String> = g
+            .rejecting_at(g.alpha)
+            .map(|t| {
+                format!(
+                    "a separate group of {} of the samples in {} ({})",
+                    limits_text::across(t.minority.unwrap_or(0.0), g.min_group, Kind::Share),
+                    t.feature.words(),
+                    limits_text::p_value_across(t.dip_p.unwrap_or(f64::NAN), level)
+                )
+            })
+            .collect();
+        let tests = if small.is_empty() {
+            format!(
+                "no dip test finds separated groups (smallest {}, not below {bonferroni})",
+                limits_text::p_value_across(g.min_p, level)
+            )
+        } else {
+            format!(
+                "{}, below the {} a second regime needs (1 − min_dominant_regime; dip tests below {bonferroni})",
+                small.join(" and "),
+                limits_text::share_limit(g.min_group)
+            )
+        };
         format!(
-            "one family of motions: {} (q5–q95); no dip test finds separated groups (smallest {}, not below {bonferroni}){labelled}",
-            ranges.join(", "),
-            limits_text::p_value_across(g.min_p, level)
+            "one family of motions: {} (q5–q95); {tests}{labelled}",
+            ranges.join(", ")
         )
     };
     rule(Rule::MotionGroups, g.min_p, level, !g.separated, text)
@@ -272,7 +364,7 @@ mod tests {
     }
 
     fn run(c: &MotionColumns, null: &modes::DipNull) -> MotionGroups {
-        motion_groups(c, 0.05, &|v| null.p_value(modes::dip(v)))
+        motion_groups(c, 0.05, 0.05, &|v| null.p_value(modes::dip(v)))
     }
 
     /// The issue's test: a smooth family straddling the whirl threshold 0.98 (orbit turns
@@ -318,6 +410,62 @@ mod tests {
             m.text.starts_with("the motions form separated groups: Hartigan's dip test rejects one family in contact fraction (p < 0.001"),
             "{}",
             m.text
+        );
+    }
+
+    /// A smooth family of `n` with its first `share` × n samples rubbing (contact fraction
+    /// 1, no impacts), as the paper's case 1 at 1000 samples.
+    fn with_rubbing_minority(n: usize, share: f64, seed: u64) -> MotionColumns {
+        let mut c = smooth_family(n, seed);
+        let k = (share * n as f64).round() as usize;
+        for (f, col) in c.iter_mut() {
+            for x in col.iter_mut().take(k) {
+                match f {
+                    MotionFeature::ContactFraction => *x = 1.0,
+                    MotionFeature::ImpactsPerCycle => *x = 0.0,
+                    _ => {}
+                }
+            }
+        }
+        c
+    }
+
+    /// The group-size criterion: a rubbing minority of 2 % of 4000 samples is a
+    /// separated group to the dip test (at 1000 samples it does not reject a 2 % group at
+    /// the edge: p ≈ 0.6) but not a second regime (smaller than the 5 % of
+    /// 1 − min_dominant_regime): the rule passes and describes it; with 20 % it fails.
+    #[test]
+    fn a_small_separated_minority_is_described_not_a_second_regime() {
+        let null = modes::DipNull::new(4000, 1000, 11);
+        let small = run(&with_rubbing_minority(4000, 0.02, 5), &null);
+        let rejecting: Vec<&FeatureTest> = small.rejecting_at(0.05).collect();
+        assert!(!rejecting.is_empty(), "{small:?}");
+        for t in &rejecting {
+            let m = t.minority.unwrap();
+            assert!((m - 0.02).abs() < 0.005, "{t:?}");
+        }
+        assert!(!small.separated, "{small:?}");
+        let o = outcome(&small, "");
+        assert!(o.pass, "{}", o.text);
+        assert!(
+            o.text
+                .contains("a separate group of 2 % of the samples in contact fraction (p = 0.0"),
+            "{}",
+            o.text
+        );
+        assert!(
+            o.text.contains("below the 5 % a second regime needs"),
+            "{}",
+            o.text
+        );
+        let large = run(&with_rubbing_minority(4000, 0.2, 5), &null);
+        assert!(large.separated, "{large:?}");
+        let o = outcome(&large, "");
+        assert!(!o.pass);
+        assert!(
+            o.text.contains("the smaller group 20 % of the samples, at least the 5 %"),
+            "{}",
+            o.text
         );
     }
 }

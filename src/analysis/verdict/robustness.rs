@@ -44,8 +44,9 @@ pub struct RuleSetting {
     pub from_study: bool,
     /// How the robustness check moves it.
     pub moved: Move,
-    /// Whether it decides the verdict (false: `min_dominant_regime` when the motion
-    /// features are known, a description).
+    /// Whether it decides the verdict (false: `motion_dip_alpha` without motion features;
+    /// `min_dominant_regime` decides either way: the labels' share without motion
+    /// features, the smallest group a second regime needs with them).
     pub decides: bool,
 }
 
@@ -81,7 +82,7 @@ fn outcome(p: &Params, f: &Facts) -> Verdict {
     let others_fail = f.extremes_ratio.is_nan()
         || f.extremes_ratio > p.max_extremes_ratio
         || match f.motion {
-            Some(g) => g.separated_at(p.motion_dip_alpha),
+            Some(g) => g.separated_at(p.motion_dip_alpha, 1.0 - p.min_dominant),
             None => f.dominant < p.min_dominant,
         };
     if modes > f.max_modes && !others_fail && !(f.dip_p < p.peaks_dip_alpha || f.bc >= p.peaks_bc) {
@@ -111,11 +112,12 @@ fn slots(motion: bool, prominence: bool) -> Vec<Slot> {
         s.push(("analysis.verdict.motion_dip_alpha", Move::Relative, |p| {
             &mut p.motion_dip_alpha
         }));
-    } else {
-        s.push(("analysis.verdict.min_dominant_regime", Move::Points, |p| {
-            &mut p.min_dominant
-        }));
     }
+    // the labels' dominant share without motion features; with them, the smallest
+    // group a second regime needs (1 − min_dominant_regime)
+    s.push(("analysis.verdict.min_dominant_regime", Move::Points, |p| {
+        &mut p.min_dominant
+    }));
     s.push(("peaks_dip_alpha (built in)", Move::Relative, |p| {
         &mut p.peaks_dip_alpha
     }));
@@ -271,7 +273,8 @@ fn flip(nominal: &Params, f: &Facts, v0: Verdict, s: Slot) -> Option<Flip> {
 
 /// The rule parameters of `rules` and the study's prominence, with their defaults and
 /// how the robustness check moves them; `motion`: the motion features are known (the
-/// labels' share then describes and does not decide).
+/// motion rule and its level then decide, and `min_dominant_regime` sets its smallest
+/// group).
 pub fn settings(rules: &VerdictRules, prominence: f64, motion: bool) -> Vec<RuleSetting> {
     let d = VerdictRules::default();
     let set = |key: &str, value: f64, default: f64, moved: Move, decides: bool| RuleSetting {
@@ -309,7 +312,7 @@ pub fn settings(rules: &VerdictRules, prominence: f64, motion: bool) -> Vec<Rule
             rules.min_dominant_regime,
             d.min_dominant_regime,
             Move::Points,
-            !motion,
+            true,
         ),
         set(
             "analysis.verdict.min_samples",
@@ -440,7 +443,7 @@ mod tests {
             .iter()
             .find(|s| s.key == "analysis.verdict.min_dominant_regime")
             .unwrap();
-        assert!(!d.decides && !d.from_study);
+        assert!(d.decides && !d.from_study);
         assert!(
             s.iter()
                 .any(|s| s.key == "analysis.verdict.motion_dip_alpha" && s.decides)
