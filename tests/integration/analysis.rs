@@ -143,7 +143,15 @@ fn summary_has_the_analysis_keys() {
             .collect();
         // with more peaks than allowed, `peaks_unconfirmed` says whether the dip test or
         // the bimodality coefficient confirms them
-        let mut expected = vec!["min_samples", "modes", "dominant_regime", "extremes_ratio"];
+        // the motion rule (the samples' motion features) decides; the labels' dominant
+        // share is a description after it
+        let mut expected = vec![
+            "min_samples",
+            "modes",
+            "motion_groups",
+            "dominant_regime",
+            "extremes_ratio",
+        ];
         if c["modes"].as_u64().unwrap() > 1 {
             expected.push("peaks_unconfirmed");
         }

@@ -599,12 +599,14 @@ fn figure_text_is_readable_in_a_browser() {
 fn sweep_verdict_map_is_categorical() {
     let scratch = Scratch::new("report-verdict-map");
     // the tiny sweep with verdict rules loose enough for a verdict from 6 samples, and an
-    // extremes ratio that splits the grid (the base case and f = 15 Hz, m1 = 5 g unsuitable)
+    // extremes ratio that splits the grid: its points' max/min are 1.35, 1.61, 1.40 and
+    // 1.75, so at 1.3 two are unsuitable beyond +20 % of the limit and two inconclusive
+    // (within 20 % of it, the robustness rule; at 1.5 all four were within 20 %)
     let study = scratch.join("sweep.yaml");
     StudyVariant::of(fixture("expect/sweep.yaml"))
         .edit_all(
             "\ncases:",
-            "\nanalysis:\n  verdict: {min_samples: 4, max_flip_share: 1.0, max_extremes_ratio: 1.5}\ncases:",
+            "\nanalysis:\n  verdict: {min_samples: 4, max_flip_share: 1.0, max_extremes_ratio: 1.3}\ncases:",
         )
         .write_to(&study);
     let out = scratch.join("out");

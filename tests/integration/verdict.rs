@@ -169,7 +169,7 @@ fn unconfirmed_peaks_are_inconclusive_with_their_reason() {
     let r = first_reason(&c);
     assert!(
         r.contains(&format!(
-            "peaks, but neither Hartigan's dip test (p = {p:.2}) nor the bimodality coefficient ({bc:.2}, below 0.555) finds more than one: about 120 samples (4 × 30) would settle it"
+            "peaks, but neither Hartigan's dip test (p = {p:.3}) nor the bimodality coefficient ({bc:.2}, below 0.555) finds more than one: about 120 samples (4 × 30) would settle it"
         )),
         "{r}"
     );

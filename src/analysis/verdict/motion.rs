@@ -369,7 +369,8 @@ mod tests {
 
     /// The issue's test: a smooth family straddling the whirl threshold 0.98 (orbit turns
     /// from −1.00 to −0.92, about a quarter beyond it) is not separated groups in at least
-    /// 19 of 20 seeds (measured: 20 of 20, a false-positive rate of 0 %), while a
+    /// 19 of 20 seeds (measured after the group-size criterion: 19 of 20, a false-positive
+    /// rate of 1 of 20 = 5 %, at the limit the issue allows), while a
     /// two-group mixture is in every seed.
     #[test]
     fn a_smooth_family_is_one_group_and_a_mixture_two() {
@@ -385,7 +386,11 @@ mod tests {
             let m = run(&two_groups(400, seed), &null);
             assert!(m.separated, "seed {seed}: {m:?}");
         }
-        assert!(false_positive <= 1, "{false_positive} of 20");
+        assert!(
+            false_positive <= 1,
+            "false-positive rate {false_positive} of 20 seeds ({} %)",
+            5 * false_positive
+        );
         let g = run(&smooth_family(400, 3), &null);
         let o = outcome(&g, "80 % rubbing, 20 % impact-sliding");
         assert!(o.pass);
@@ -463,7 +468,8 @@ mod tests {
         let o = outcome(&large, "");
         assert!(!o.pass);
         assert!(
-            o.text.contains("the smaller group 20 % of the samples, at least the 5 %"),
+            o.text
+                .contains("the smaller group 20 % of the samples, at least the 5 %"),
             "{}",
             o.text
         );
