@@ -38,6 +38,19 @@ pub struct ModeAnalysis {
     pub valley_ratio: Option<f64>,
     /// position of that valley (middle of its flat bottom if several grid points share it)
     pub valley_x: Option<f64>,
+    /// every valley between consecutive retained peaks, ascending x (the deepest is
+    /// `valley_ratio` at `valley_x`); not written to the run folder
+    #[serde(skip)]
+    pub valleys: Vec<Valley>,
+}
+
+/// The lowest point of the density between two consecutive retained peaks.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Valley {
+    /// Position (middle of its flat bottom if several grid points share it).
+    pub x: f64,
+    /// Valley density / lower of the two peak densities (0 = empty valley, 1 = no dip).
+    pub ratio: f64,
 }
 
 /// Modes of a density given on a grid (a [`Kde`]), kept when their topographic prominence
@@ -71,6 +84,7 @@ pub fn kde_modes(kde: &Kde, prominence: f64) -> ModeAnalysis {
         peaks: Vec::new(),
         valley_ratio: None,
         valley_x: None,
+        valleys: Vec::new(),
     };
     let top = d.iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b));
     if top <= 0.0 {
@@ -129,7 +143,7 @@ pub fn kde_modes(kde: &Kde, prominence: f64) -> ModeAnalysis {
         })
         .collect();
 
-    let mut valley: Option<(f64, f64)> = None; // (ratio, x)
+    let mut valleys: Vec<Valley> = Vec::new();
     for w in kept.windows(2) {
         let ((_, ra, pa), (lb, _, pb)) = (&w[0], &w[1]);
         let (a, b) = (ra + 1, *lb);
@@ -146,16 +160,22 @@ pub fn kde_modes(kde: &Kde, prominence: f64) -> ModeAnalysis {
         while i1 + 1 < b && d[i1 + 1] == d[i0] {
             i1 += 1;
         }
-        let ratio = d[i0] / pa.density.min(pb.density);
-        if valley.is_none_or(|(best, _)| ratio < best) {
-            valley = Some((ratio, 0.5 * (grid[i0] + grid[i1])));
-        }
+        valleys.push(Valley {
+            x: 0.5 * (grid[i0] + grid[i1]),
+            ratio: d[i0] / pa.density.min(pb.density),
+        });
     }
+    // the deepest valley, the first in x on ties
+    let deepest = valleys.iter().fold(None::<Valley>, |best, v| match best {
+        Some(b) if b.ratio <= v.ratio => Some(b),
+        _ => Some(*v),
+    });
     ModeAnalysis {
         count: kept.len(),
         peaks: kept.into_iter().map(|(_, _, p)| p).collect(),
-        valley_ratio: valley.map(|v| v.0),
-        valley_x: valley.map(|v| v.1),
+        valley_ratio: deepest.map(|v| v.ratio),
+        valley_x: deepest.map(|v| v.x),
+        valleys,
     }
 }
 

@@ -4,17 +4,26 @@
 //! is the same evidence standard as the pdf's peaks: Hartigan's dip test on each motion
 //! feature that varies by more than its resolution, with a Bonferroni level over them.
 //!
-//! Group size: a dip test on 1000 samples sees a group of 20 (the paper's case 1, about
-//! 2 % rubbing samples), which is not a second regime of the test. Separated groups
-//! therefore count only when the smaller side holds at least `1 − min_dominant_regime`
-//! of the samples (default 5 %): for each feature whose dip test rejects, its values are
-//! split at the deepest antimode of their KDE (Silverman bandwidth, the valleys between
-//! consecutive peaks of prominence ≥ 1 % of the highest density; with fewer than two such
-//! peaks, at the largest gap between consecutive sorted values), and the smaller side's
-//! share is that feature's minority. The rule fails only if some rejecting feature's
-//! minority reaches that share; a smaller separated minority is described in the reason
-//! ("a separate group of 2.1 % of the samples in contact fraction (p = 0.002), below the
-//! 5 % a second regime needs").
+//! The dip test alone is not enough at a thousand samples: it rejects one family for two
+//! overlapping lobes (the paper's case 1: contact fraction in two lobes whose density
+//! between them stays at 76–89 % of the lower lobe's peak) and for a group of 20 samples
+//! (case 1's 2 % rubbing). Separated groups are those the paper means: "several peaks
+//! separated by" a near-empty range. So, for each feature whose dip test rejects, the
+//! valleys of its KDE (Silverman bandwidth; the lowest density between consecutive peaks
+//! of prominence ≥ 1 % of the highest density, [`SPLIT_PROMINENCE`]) are examined:
+//!
+//! - **Depth**: a valley separates two groups when its density is at most
+//!   [`VALLEY_RATIO`] (one half) of the lower of its two peaks — the two groups are
+//!   resolved at half height, the classical resolution criterion for two peaks (two equal
+//!   normal groups 3.3 standard deviations apart, where the mixture turns bimodal at 2).
+//! - **Size**: the smaller side of the samples split there holds at least
+//!   `1 − min_dominant_regime` of them (default 5 %, the paper's "the type of motion remains
+//!   the same" for 95 %).
+//!
+//! The rule fails only if some rejecting feature has a valley that is deep enough and a
+//! smaller side large enough; overlapping lobes and smaller separated minorities are
+//! described in the reason ("a separate group of 2.1 % of the samples in contact fraction
+//! (p = 0.002), below the 5 % a second regime needs").
 
 use super::{Rule, RuleOutcome, rule};
 use crate::analysis::limits_text::{self, Kind};
@@ -87,9 +96,45 @@ pub struct FeatureTest {
     pub takes_part: bool,
     /// The dip test's simulated p-value (features taking part only).
     pub dip_p: Option<f64>,
-    /// The smaller side's share of the finite values when split at the deepest antimode
-    /// of their KDE (or the largest gap), [`minority_share`] (features taking part only).
-    pub minority: Option<f64>,
+    /// Every valley of the feature's KDE with the smaller side's share when the values
+    /// are split there, [`splits`] (features taking part only; empty otherwise).
+    pub splits: Vec<Split>,
+}
+
+/// A valley of a feature's KDE as a possible split into two groups.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Split {
+    /// The valley's density / the lower of its two peaks' (0: an empty range between them).
+    pub ratio: f64,
+    /// The smaller side's share of the finite values split at the valley.
+    pub minority: f64,
+}
+
+impl FeatureTest {
+    /// The valley at most `max_ratio` deep with the largest smaller side (the first on
+    /// ties; None: no such valley — one peak, or lobes that overlap).
+    pub fn split(&self, max_ratio: f64) -> Option<Split> {
+        self.splits.iter().filter(|s| s.ratio <= max_ratio).fold(
+            None,
+            |a: Option<Split>, s| match a {
+                Some(a) if a.minority >= s.minority => Some(a),
+                _ => Some(*s),
+            },
+        )
+    }
+
+    /// The largest smaller side among the valleys at most `max_ratio` deep, [`Self::split`].
+    pub fn minority(&self, max_ratio: f64) -> Option<f64> {
+        self.split(max_ratio).map(|s| s.minority)
+    }
+
+    /// The deepest valley's ratio (None: one peak).
+    pub fn deepest(&self) -> Option<f64> {
+        self.splits
+            .iter()
+            .map(|s| s.ratio)
+            .fold(None, |a: Option<f64>, r| Some(a.map_or(r, |a| a.min(r))))
+    }
 }
 
 /// The motion rule's evidence: each feature's test and the Bonferroni decision.
@@ -106,18 +151,21 @@ pub struct MotionGroups {
     pub taking_part: usize,
     /// The smallest dip p-value among them (NaN when none takes part).
     pub min_p: f64,
-    /// Separated groups confirmed: some feature's p < α / m with a minority of at least
-    /// `min_group`.
+    /// The deepest valley ratio that separates two groups ([`VALLEY_RATIO`]).
+    pub max_ratio: f64,
+    /// Separated groups confirmed: some feature's p < α / m with a valley at most
+    /// `max_ratio` deep whose smaller side holds at least `min_group`.
     pub separated: bool,
 }
 
 impl MotionGroups {
-    /// Whether the groups are confirmed at the family-wise level `alpha` with the smallest
-    /// group `min_group`: some feature taking part has p < α / m and a minority ≥
-    /// `min_group`.
-    pub fn separated_at(&self, alpha: f64, min_group: f64) -> bool {
+    /// Whether the groups are confirmed at the family-wise level `alpha`, with the
+    /// smallest group `min_group` and the valley ratio `max_ratio`: some feature taking
+    /// part has p < α / m and a valley at most `max_ratio` deep whose smaller side holds
+    /// at least `min_group` of the samples.
+    pub fn separated_at(&self, alpha: f64, min_group: f64, max_ratio: f64) -> bool {
         self.rejecting_at(alpha)
-            .any(|t| t.minority.is_some_and(|s| s >= min_group))
+            .any(|t| t.minority(max_ratio).is_some_and(|s| s >= min_group))
     }
 
     /// The features whose dip test rejects one family at the level α / m.
@@ -134,43 +182,45 @@ impl MotionGroups {
     }
 }
 
-/// Relative prominence of the KDE peaks between which [`minority_share`] looks for the
-/// antimode (1 % of the highest density: a single outlier's bump at 1000 samples is
-/// about 0.4 %, a group of 2 % is above it).
+/// Relative prominence of the KDE peaks between which [`splits`] looks for valleys (1 %
+/// of the highest density: a single outlier's bump at 1000 samples is about 0.4 %, a group
+/// of 2 % is above it).
 pub const SPLIT_PROMINENCE: f64 = 0.01;
 
-/// The smaller side's share of the sorted finite values `v` split at the deepest
-/// antimode of their KDE (Silverman bandwidth; the lowest density between consecutive
-/// peaks of prominence ≥ [`SPLIT_PROMINENCE`]), or, with fewer than two such peaks, at
-/// the middle of the largest gap between consecutive values. 0 with fewer than 2 values.
-pub fn minority_share(v: &[f64]) -> f64 {
+/// The deepest a valley may be, as its density over the lower of its two peaks', and still
+/// separate two groups: one half, the two groups resolved at half height (docs/MODEL.md
+/// §9.12). Moved ±20 % by the robustness check.
+pub const VALLEY_RATIO: f64 = 0.5;
+
+/// The valleys of the sorted finite values `v`'s KDE (Silverman bandwidth, 512 points;
+/// between consecutive peaks of prominence ≥ [`SPLIT_PROMINENCE`]), each with the smaller
+/// side's share of `v` split there. Empty with fewer than 2 values or one peak.
+pub fn splits(v: &[f64]) -> Vec<Split> {
     let n = v.len();
     if n < 2 {
-        return 0.0;
+        return Vec::new();
     }
     let kde = pdf::kde(v, pdf::Bandwidth::Silverman, 512);
-    let m = modes::kde_modes(&kde, SPLIT_PROMINENCE);
-    let split = match (m.count >= 2, m.valley_x) {
-        (true, Some(x)) if x.is_finite() => x,
-        _ => {
-            let (mut at, mut gap) = (v[0], f64::NEG_INFINITY);
-            for w in v.windows(2) {
-                if w[1] - w[0] > gap {
-                    (at, gap) = (0.5 * (w[0] + w[1]), w[1] - w[0]);
-                }
+    modes::kde_modes(&kde, SPLIT_PROMINENCE)
+        .valleys
+        .iter()
+        .filter(|w| w.x.is_finite() && w.ratio.is_finite())
+        .map(|w| {
+            let below = v.partition_point(|&x| x < w.x);
+            Split {
+                ratio: w.ratio,
+                minority: below.min(n - below) as f64 / n as f64,
             }
-            at
-        }
-    };
-    let below = v.partition_point(|&x| x < split);
-    below.min(n - below) as f64 / n as f64
+        })
+        .collect()
 }
 
 /// The motion rule on `columns` at level `alpha`: a feature takes part when its spread
 /// q95 − q05 (finite values) exceeds its resolution; each that does gets the dip test's
 /// p-value (`dip_p` of its values, against the study's simulated null) and its minority
-/// share ([`minority_share`]); separated groups are confirmed when some feature's p is
-/// below α / m (Bonferroni over the m features) and its minority is at least `min_group`
+/// KDE's valleys ([`splits`]); separated groups are confirmed when some feature's p is
+/// below α / m (Bonferroni over the m features) and one of its valleys is at most
+/// [`VALLEY_RATIO`] deep with a smaller side of at least `min_group`
 /// (`1 − min_dominant_regime`).
 pub fn motion_groups(
     columns: &MotionColumns,
@@ -193,7 +243,7 @@ pub fn motion_groups(
             q95,
             takes_part,
             dip_p: takes_part.then(|| dip_p(&v)),
-            minority: takes_part.then(|| minority_share(&v)),
+            splits: if takes_part { splits(&v) } else { Vec::new() },
         });
     }
     let taking_part = features.iter().filter(|t| t.takes_part).count();
@@ -207,9 +257,10 @@ pub fn motion_groups(
         min_group,
         taking_part,
         min_p,
+        max_ratio: VALLEY_RATIO,
         separated: false,
     };
-    g.separated = g.separated_at(alpha, min_group);
+    g.separated = g.separated_at(alpha, min_group, VALLEY_RATIO);
     g
 }
 
@@ -230,6 +281,56 @@ fn range(t: &FeatureTest) -> String {
             num(t.q05),
             num(t.q95)
         )
+    }
+}
+
+/// Why the features whose dip test rejects do not make separated groups: a separated
+/// minority too small, or lobes that overlap (a valley not deep enough), in words.
+fn not_separated(g: &MotionGroups, bonferroni: &str) -> String {
+    let level = g.level();
+    let mut small = Vec::new();
+    let mut overlap = Vec::new();
+    for t in g.rejecting_at(g.alpha) {
+        let p = limits_text::p_value_across(t.dip_p.unwrap_or(f64::NAN), level);
+        match (t.split(g.max_ratio), t.deepest()) {
+            (Some(s), _) => small.push(format!(
+                "a separate group of {} of the samples in {} ({p})",
+                limits_text::across(s.minority, g.min_group, Kind::Share),
+                t.feature.words(),
+            )),
+            (None, Some(r)) => overlap.push(format!(
+                "{} ({p}; the density between its lobes stays at {} of the lower lobe's peak)",
+                t.feature.words(),
+                limits_text::across(r, g.max_ratio, Kind::Share),
+            )),
+            (None, None) => overlap.push(format!(
+                "{} ({p}; its density estimate has one peak)",
+                t.feature.words()
+            )),
+        }
+    }
+    let mut parts = Vec::new();
+    if !small.is_empty() {
+        parts.push(format!(
+            "{}, below the {} a second regime needs (1 − min_dominant_regime)",
+            small.join(" and "),
+            limits_text::share_limit(g.min_group)
+        ));
+    }
+    if !overlap.is_empty() {
+        parts.push(format!(
+            "the dip test rejects one family in {}, but lobes that overlap are not separated groups (a valley must fall to at most {} of the lower peak)",
+            overlap.join(" and "),
+            limits_text::share_limit(g.max_ratio)
+        ));
+    }
+    if parts.is_empty() {
+        format!(
+            "no dip test finds separated groups (smallest {}, not below {bonferroni})",
+            limits_text::p_value_across(g.min_p, level)
+        )
+    } else {
+        format!("{} (dip tests below {bonferroni})", parts.join("; "))
     }
 }
 
@@ -261,15 +362,18 @@ pub fn outcome(g: &MotionGroups, labels: &str) -> RuleOutcome {
     } else if g.separated {
         let by: Vec<String> = g
             .rejecting_at(g.alpha)
-            .filter(|t| t.minority.is_some_and(|s| s >= g.min_group))
-            .map(|t| {
+            .filter_map(|t| Some((t, t.split(g.max_ratio)?)))
+            .filter(|(_, s)| s.minority >= g.min_group)
+            .map(|(t, s)| {
                 format!(
-                    "{} ({}, {}; the smaller group {} of the samples, at least the {} a second regime needs)",
+                    "{} ({}, {}; the smaller group {} of the samples, at least the {} a second regime needs; the density between the groups {} of the lower group's peak, at most the {} that separates groups)",
                     t.feature.words(),
                     limits_text::p_value_across(t.dip_p.unwrap_or(f64::NAN), level),
                     range(t),
-                    limits_text::across(t.minority.unwrap_or(0.0), g.min_group, Kind::Share),
-                    limits_text::share_limit(g.min_group)
+                    limits_text::across(s.minority, g.min_group, Kind::Share),
+                    limits_text::share_limit(g.min_group),
+                    limits_text::across(s.ratio, g.max_ratio, Kind::Share),
+                    limits_text::share_limit(g.max_ratio)
                 )
             })
             .collect();
@@ -278,29 +382,7 @@ pub fn outcome(g: &MotionGroups, labels: &str) -> RuleOutcome {
             by.join(" and ")
         )
     } else {
-        let small: Vec<String> = g
-            .rejecting_at(g.alpha)
-            .map(|t| {
-                format!(
-                    "a separate group of {} of the samples in {} ({})",
-                    limits_text::across(t.minority.unwrap_or(0.0), g.min_group, Kind::Share),
-                    t.feature.words(),
-                    limits_text::p_value_across(t.dip_p.unwrap_or(f64::NAN), level)
-                )
-            })
-            .collect();
-        let tests = if small.is_empty() {
-            format!(
-                "no dip test finds separated groups (smallest {}, not below {bonferroni})",
-                limits_text::p_value_across(g.min_p, level)
-            )
-        } else {
-            format!(
-                "{}, below the {} a second regime needs (1 − min_dominant_regime; dip tests below {bonferroni})",
-                small.join(" and "),
-                limits_text::share_limit(g.min_group)
-            )
-        };
+        let tests = not_separated(g, &bonferroni);
         format!(
             "one family of motions: {} (q5–q95); {tests}{labelled}",
             ranges.join(", ")
@@ -369,9 +451,9 @@ mod tests {
 
     /// The issue's test: a smooth family straddling the whirl threshold 0.98 (orbit turns
     /// from −1.00 to −0.92, about a quarter beyond it) is not separated groups in at least
-    /// 19 of 20 seeds (measured after the group-size criterion: 19 of 20, a false-positive
-    /// rate of 1 of 20 = 5 %, at the limit the issue allows), while a
-    /// two-group mixture is in every seed.
+    /// 19 of 20 seeds (the issue's 95 %; measured with the depth and size criteria: 0 of
+    /// 20, with the size criterion alone 1 of 20), while a two-group mixture is in every
+    /// seed.
     #[test]
     fn a_smooth_family_is_one_group_and_a_mixture_two() {
         let null = modes::DipNull::new(400, 1000, 11);
@@ -446,7 +528,7 @@ mod tests {
         let rejecting: Vec<&FeatureTest> = small.rejecting_at(0.05).collect();
         assert!(!rejecting.is_empty(), "{small:?}");
         for t in &rejecting {
-            let m = t.minority.unwrap();
+            let m = t.minority(VALLEY_RATIO).unwrap();
             assert!((m - 0.02).abs() < 0.005, "{t:?}");
         }
         assert!(!small.separated, "{small:?}");
@@ -473,5 +555,63 @@ mod tests {
             "{}",
             o.text
         );
+    }
+
+    /// Two normal lobes of 2000 samples each in contact fraction, `sep` standard deviations
+    /// (0.01) apart, the other features from the smooth family.
+    fn two_lobes(sep: f64, seed: u64) -> MotionColumns {
+        let mut c = smooth_family(4000, seed);
+        let mut rng = crate::rng::stream(seed, "test-motion-lobes", 0);
+        let normal = |rng: &mut _| {
+            // Box–Muller from two open uniforms
+            let (u, v) = (crate::rng::open01(rng), crate::rng::open01(rng));
+            (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+        };
+        for (f, col) in c.iter_mut() {
+            if *f == MotionFeature::ContactFraction {
+                for (i, x) in col.iter_mut().enumerate() {
+                    let centre = if i % 2 == 0 { 0.5 } else { 0.5 + sep * 0.01 };
+                    *x = centre + 0.01 * normal(&mut rng);
+                }
+            }
+        }
+        c
+    }
+
+    /// The depth criterion: two equal normal lobes 2.6 standard deviations apart (the
+    /// mixture's valley at about 80 % of its peaks, as the paper's case 1 at 1000
+    /// samples) are rejected by the dip test at 4000 samples but are one family; 4.5
+    /// standard deviations apart (valley about 15 %) they are separated groups.
+    #[test]
+    fn overlapping_lobes_are_one_family_and_separated_lobes_two() {
+        let null = modes::DipNull::new(4000, 1000, 11);
+        let near = run(&two_lobes(2.6, 7), &null);
+        let cf = &near.features[0];
+        assert_eq!(cf.feature, MotionFeature::ContactFraction);
+        assert!(cf.dip_p.unwrap() < near.level(), "{cf:?}");
+        let deepest = cf.deepest().unwrap();
+        assert!(deepest > VALLEY_RATIO && deepest < 0.95, "{cf:?}");
+        assert!(!near.separated, "{near:?}");
+        let o = outcome(&near, "");
+        assert!(o.pass, "{}", o.text);
+        assert!(
+            o.text
+                .contains("the dip test rejects one family in contact fraction (p = 0.0")
+                && o.text.contains("; the density between its lobes stays at "),
+            "{}",
+            o.text
+        );
+        assert!(
+            o.text
+                .contains("a valley must fall to at most 50 % of the lower peak"),
+            "{}",
+            o.text
+        );
+        let far = run(&two_lobes(4.5, 7), &null);
+        assert!(far.separated, "{far:?}");
+        let s = far.features[0].split(VALLEY_RATIO).unwrap();
+        assert!(s.ratio < 0.3 && (s.minority - 0.5).abs() < 0.03, "{s:?}");
+        // the depth limit decides: at a limit above the near lobes' valley they separate
+        assert!(near.separated_at(0.05, 0.05, 0.99));
     }
 }

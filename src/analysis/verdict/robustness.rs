@@ -60,6 +60,7 @@ struct Params {
     prominence: f64,
     max_flip_share: f64,
     min_dominant: f64,
+    valley_ratio: f64,
 }
 
 /// The case's rule values, fixed while the parameters move.
@@ -82,7 +83,7 @@ fn outcome(p: &Params, f: &Facts) -> Verdict {
     let others_fail = f.extremes_ratio.is_nan()
         || f.extremes_ratio > p.max_extremes_ratio
         || match f.motion {
-            Some(g) => g.separated_at(p.motion_dip_alpha, 1.0 - p.min_dominant),
+            Some(g) => g.separated_at(p.motion_dip_alpha, 1.0 - p.min_dominant, p.valley_ratio),
             None => f.dominant < p.min_dominant,
         };
     if modes > f.max_modes && !others_fail && !(f.dip_p < p.peaks_dip_alpha || f.bc >= p.peaks_bc) {
@@ -111,6 +112,9 @@ fn slots(motion: bool, prominence: bool) -> Vec<Slot> {
     if motion {
         s.push(("analysis.verdict.motion_dip_alpha", Move::Relative, |p| {
             &mut p.motion_dip_alpha
+        }));
+        s.push(("motion_valley_ratio (built in)", Move::Relative, |p| {
+            &mut p.valley_ratio
         }));
     }
     // the labels' dominant share without motion features; with them, the smallest
@@ -155,6 +159,7 @@ pub(super) fn check(
         prominence: input.prominence,
         max_flip_share: rules.max_flip_share,
         min_dominant: rules.min_dominant_regime,
+        valley_ratio: super::motion::VALLEY_RATIO,
     };
     let facts = Facts {
         max_modes: rules.max_modes,
@@ -353,6 +358,16 @@ pub fn settings(rules: &VerdictRules, prominence: f64, motion: bool) -> Vec<Rule
                 PEAKS_BC_BIMODAL,
                 Move::Relative,
                 true,
+            )
+        },
+        RuleSetting {
+            from_study: false,
+            ..set(
+                "motion_valley_ratio (built in)",
+                super::motion::VALLEY_RATIO,
+                super::motion::VALLEY_RATIO,
+                Move::Relative,
+                motion,
             )
         },
     ]
