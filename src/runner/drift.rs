@@ -101,7 +101,7 @@ fn finished_rows(dir: &Path, case: &str, what: &str) -> Result<Vec<Row>, RunErro
         return Err(unfinished());
     }
     let p = file.csv();
-    let text = fs::read_to_string(&p).map_err(io("cannot read", &p))?;
+    let text = store::read::text(&p)?;
     Ok(parse_rows(&text, &id, &p)?)
 }
 
@@ -278,7 +278,7 @@ pub fn run_stages(
             let record = drift_csv(drift, &states);
             let rec_path = dir.join(DRIFT_CSV);
             if opts.resume
-                && let Ok(saved) = fs::read_to_string(&rec_path)
+                && let Ok(saved) = store::read::text(&rec_path)
                 && saved != record
             {
                 return Err(store::StoreError::Mismatch(format!(

@@ -710,7 +710,7 @@ fn refuse_other_runs(
             )));
         }
     } else if original.is_file() {
-        let bytes = fs::read(&original).map_err(io("cannot read", &original))?;
+        let bytes = store::read::bytes(&original)?;
         let sha = store::sha256_hex(&bytes);
         if sha != first.id.study_sha256 {
             return Err(RunError::Occupied(format!(
@@ -731,7 +731,7 @@ fn refuse_other_runs(
             // writes of a start leaves at most the header)
             let csv = file.csv();
             if csv.is_file() {
-                let bytes = fs::read(&csv).map_err(io("cannot read", &csv))?;
+                let bytes = store::read::bytes(&csv)?;
                 let rows = String::from_utf8_lossy(&bytes)
                     .lines()
                     .skip(1)

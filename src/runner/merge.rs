@@ -117,14 +117,14 @@ fn unfinished(d: &Path) -> (Option<Option<Shard>>, String) {
             Some(s) => (0..id.samples).filter(|i| s.contains(*i)).count() as u64,
             None => id.samples,
         };
-        if let Ok(text) = fs::read_to_string(CaseFile::new(c).csv()) {
+        if let Ok(text) = store::read::text(&CaseFile::new(c).csv()) {
             saved += text.lines().skip(1).filter(|l| !l.is_empty()).count() as u64;
         }
     }
     let dir = shell_word(&d.display().to_string());
     // the study file by the name it was run with (the study as run names it, and a
     // shard run from a file of another name would not merge with the others)
-    let named = fs::read_to_string(d.join(store::STUDY_AS_RUN))
+    let named = store::read::text(&d.join(store::STUDY_AS_RUN))
         .ok()
         .and_then(|t| {
             let line = t.lines().next()?;
@@ -147,7 +147,7 @@ fn unfinished(d: &Path) -> (Option<Option<Shard>>, String) {
     };
     let mut cmd = format!("wearwork run {}", shell_word(&study));
     // one case of a study of several: the run had --case
-    let study_cases = fs::read_to_string(d.join(store::STUDY_ORIGINAL))
+    let study_cases = store::read::text(&d.join(store::STUDY_ORIGINAL))
         .ok()
         .and_then(|t| crate::study::load_str(&t, "study").ok())
         .map(|l| l.file_cases);
@@ -365,7 +365,7 @@ fn check_out(
             Ok(_) => {}
             Err(e) => problems.push(format!("--out: {e}")),
         }
-    } else if let Ok(bytes) = fs::read(out.join(store::STUDY_ORIGINAL))
+    } else if let Ok(bytes) = store::read::bytes(&out.join(store::STUDY_ORIGINAL))
         && store::sha256_hex(&bytes) != first.study_sha256
     {
         problems.push(format!(
@@ -422,9 +422,8 @@ fn check_samples(shards: &[PathBuf], first: &Summary, problems: &mut Vec<String>
                 continue;
             }
             let file = CaseFile::new(&cdir);
-            let rows = fs::read_to_string(file.csv())
-                .map_err(io("cannot read", &file.csv()))
-                .and_then(|text| parse_rows(&text, &id, &file.csv()));
+            let rows =
+                store::read::text(&file.csv()).and_then(|text| parse_rows(&text, &id, &file.csv()));
             let rows = match rows {
                 Ok(r) => r,
                 Err(e) => {
@@ -502,7 +501,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunResult, RunError> {
     if let Some(&(d0, first)) = finished.first() {
         check_out(out, dirs, &shards, first, &mut problems);
         let study_path = d0.join(store::STUDY_AS_RUN);
-        match fs::read_to_string(&study_path) {
+        match store::read::text(&study_path) {
             Ok(text) => match crate::study::load_str(&text, store::STUDY_AS_RUN) {
                 Ok(l) => loaded = Some(l),
                 Err(e) => problems.push(format!(
@@ -544,7 +543,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunResult, RunError> {
     for name in [store::STUDY_AS_RUN, store::STUDY_ORIGINAL] {
         let study_text = dirs[0].join(name);
         if study_text.exists() {
-            let bytes = fs::read(&study_text).map_err(io("cannot read", &study_text))?;
+            let bytes = store::read::bytes(&study_text)?;
             write_atomic(&out.join(name), &bytes)?;
         }
     }
@@ -559,7 +558,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunResult, RunError> {
             let id: CaseIdentity =
                 read_json(&cdir.join("run.json"), "not a wearwork run description")?;
             let file = CaseFile::new(&cdir);
-            let text = fs::read_to_string(file.csv()).map_err(io("cannot read", &file.csv()))?;
+            let text = store::read::text(&file.csv())?;
             rows.extend(parse_rows(&text, &id, &file.csv())?);
             id0.get_or_insert(id);
         }
@@ -646,7 +645,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunResult, RunError> {
         )?;
     }
     let original =
-        fs::read_to_string(out.join(store::STUDY_ORIGINAL)).unwrap_or_else(|_| loaded.text.clone());
+        store::read::text(&out.join(store::STUDY_ORIGINAL)).unwrap_or_else(|_| loaded.text.clone());
     Ok(RunResult {
         out: out.to_path_buf(),
         study: loaded,

@@ -72,7 +72,7 @@ pub fn signatures(dir: &Path) -> Option<Result<Vec<SignedBy>, String>> {
     if fs::symlink_metadata(&p).is_err() {
         return None;
     }
-    let text = match fs::read_to_string(&p) {
+    let text = match store::read::text(&p) {
         Ok(t) => t,
         Err(e) => return Some(Err(e.to_string())),
     };
@@ -166,10 +166,11 @@ fn entries(dir: &Path) -> Vec<(String, PathBuf)> {
     v
 }
 
-/// The run lock and the temporary files of an atomic write (`.NAME.<random>.tmp`).
+/// The run lock and the temporary files of an atomic write (exactly
+/// `.NAME.XXXXXX.tmp` with NAME a file wearwork writes: [`store::temporary`]).
 fn is_ours_transient(name: &str, p: &Path) -> bool {
     let file = fs::symlink_metadata(p).is_ok_and(|m| m.is_file());
-    file && (name == LOCK_FILE || (name.starts_with('.') && name.ends_with(".tmp")))
+    file && (name == LOCK_FILE || store::temporary::is_temporary(name))
 }
 
 /// Whether `p` is a regular file (not a link, not a folder).
@@ -185,7 +186,7 @@ fn is_dir(p: &Path) -> bool {
 /// Whether the JSON file `p` is an object with every one of `keys`.
 fn json_with(p: &Path, keys: &[&str]) -> bool {
     is_file(p)
-        && fs::read_to_string(p)
+        && store::read::text(p)
             .ok()
             .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
             .is_some_and(|v| keys.iter().all(|k| v.get(*k).is_some()))
@@ -216,13 +217,13 @@ fn is_marked(dir: &Path, ctx: &RunFolder) -> bool {
     json_with(
         &dir.join("summary.json"),
         &["study", "study_sha256", "cases"],
-    ) || fs::read_to_string(dir.join("provenance.json"))
+    ) || store::read::text(&dir.join("provenance.json"))
         .ok()
         .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
         .is_some_and(|v| v.get("program").and_then(|p| p.as_str()) == Some("wearwork"))
         || ctx.study_sha256.is_some_and(|sha| {
             let p = dir.join(store::STUDY_ORIGINAL);
-            is_file(&p) && fs::read(&p).is_ok_and(|b| store::sha256_hex(&b) == sha)
+            is_file(&p) && store::read::bytes(&p).is_ok_and(|b| store::sha256_hex(&b) == sha)
         })
         || entries(dir).iter().any(|(_, p)| is_case_folder(p))
 }
@@ -243,7 +244,7 @@ pub fn run_strangers(dir: &Path, ctx: &RunFolder) -> Vec<String> {
                 && entries(&p).iter().all(|(n, f)| {
                     n == "samples.csv"
                         && is_file(f)
-                        && fs::read_to_string(f).is_ok_and(|t| t == format!("{header}\n"))
+                        && store::read::text(f).is_ok_and(|t| t == format!("{header}\n"))
                 })
         } else if ctx.stage && name == super::drift::DRIFT_CSV {
             // a stage's record of its gaps, written before the stage's run starts

@@ -20,6 +20,7 @@ mod layers;
 mod physics;
 mod plausible;
 mod report;
+mod review28;
 mod run_folder;
 mod runner;
 mod signoff;

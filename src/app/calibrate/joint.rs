@@ -144,7 +144,7 @@ pub fn run_point(
         seeds: j.seeds.clone(),
         scorecards: Vec::new(),
     };
-    if let Ok(bytes) = std::fs::read(&file)
+    if let Ok(bytes) = crate::runner::store::read::bytes(&file)
         && let Ok(rec) = serde_json::from_slice::<PointRecord>(&bytes)
         && rec.scorecards.len() == rec.seeds.len()
         && (PointRecord {

@@ -167,6 +167,18 @@ fn refuse_links(dir: &Path, listing: &manifest::Listing) -> Result<(), AppError>
     }
 }
 
+/// A file with more than one hard link in a folder to be signed is refused: another name
+/// of the same file (perhaps outside the folder) would change it unseen by the folder.
+fn refuse_hard_links(dir: &Path, listing: &manifest::Listing) -> Result<(), AppError> {
+    match manifest::hard_links(listing).first() {
+        Some((p, n)) => Err(AppError::Unusable(format!(
+            "cannot sign {}: {p} has {n} hard links (other names of the same file, perhaps outside the folder, would change it unseen); a signed folder holds files of its own: replace it by a copy (`cp {p} {p}.new && mv {p}.new {p}`)",
+            dir.display()
+        ))),
+        None => Ok(()),
+    }
+}
+
 /// The folder's record (if any), read under the lock; one whose chain or seal does not
 /// check is refused.
 fn checked_record(dir: &Path) -> Result<Option<Record>, AppError> {
@@ -206,6 +218,7 @@ fn files_as_signed(
         }
     }
     refuse_links(dir, &listing)?;
+    refuse_hard_links(dir, &listing)?;
     Ok(manifest::hashes(&listing))
 }
 
@@ -290,6 +303,7 @@ pub fn execute_sign(args: &SignArgs, out: &mut impl Write) -> Result<ExitCode, A
     // the files the report was made from are the files hashed
     let again = manifest::walk(dir, &NOT_COVERED)?;
     refuse_links(dir, &again)?;
+    refuse_hard_links(dir, &again)?;
     if manifest::hashes(&again) != now {
         return Err(refuse(
             "its files changed while it was being signed (another program is writing into it); nothing was written".into(),

@@ -523,7 +523,7 @@ impl CaseFile {
         if !p.exists() {
             return Ok(None);
         }
-        let text = fs::read_to_string(&p).map_err(io("cannot read", &p))?;
+        let text = super::read::text(&p)?;
         serde_json::from_str(&text)
             .map(Some)
             .map_err(|e| StoreError::NotOurs {
@@ -542,7 +542,7 @@ impl CaseFile {
         if !p.exists() {
             return Ok(false);
         }
-        let bytes = fs::read(&p).map_err(io("cannot read", &p))?;
+        let bytes = super::read::bytes(&p)?;
         Ok(String::from_utf8_lossy(&bytes)
             .lines()
             .skip(1)
@@ -559,7 +559,7 @@ impl CaseFile {
             return Ok(true);
         }
         // (damaged text is reported by the resume that reads it line by line)
-        let bytes = fs::read(&p).map_err(io("cannot read", &p))?;
+        let bytes = super::read::bytes(&p)?;
         let text = String::from_utf8_lossy(&bytes);
         let expected = (0..id.samples)
             .filter(|i| id.shard.is_none_or(|s| s.contains(*i)))
@@ -617,17 +617,9 @@ impl CaseFile {
             self.start(id)?;
             return Ok(Vec::new());
         }
-        let bytes = fs::read(&p).map_err(io("cannot read", &p))?;
-        let text = String::from_utf8(bytes).map_err(|e| {
-            let at = e.utf8_error().valid_up_to();
-            let line = e.as_bytes()[..at].iter().filter(|&&b| b == b'\n').count() + 1;
-            StoreError::Corrupt {
-                path: p.display().to_string(),
-                line,
-                column: None,
-                what: format!("not UTF-8 text (byte {at})"),
-            }
-        })?;
+        let text = super::read::text(&p)?;
+        // resumed rows are appended to this file: refused before any sample is computed
+        super::read::refuse_hard_linked(&p, &super::manifest::open_regular(&p)?.0)?;
         let rows = parse_rows_checked(&text, id, &p, check)?;
         let mut out = id.columns.join(",") + "\n";
         for r in &rows {
@@ -647,6 +639,7 @@ impl CaseFile {
             .append(true)
             .open(&p)
             .map_err(io("cannot open", &p))?;
+        super::read::refuse_hard_linked(&p, &file)?;
         Ok(Journal::new(Box::new(file), &p))
     }
 

@@ -4,7 +4,7 @@
 
 use super::csv::{CaseFile, Row, parse_rows};
 use super::files::{Provenance, Summary};
-use super::{CaseIdentity, StoreError, io, read_json};
+use super::{CaseIdentity, StoreError, read_json};
 use crate::study::{self, LoadedStudy};
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -87,7 +87,7 @@ fn unfinished(dir: &Path) -> StoreError {
                     None => id.samples,
                 };
                 let csv = CaseFile::new(&c).csv();
-                if let Ok(text) = fs::read_to_string(&csv) {
+                if let Ok(text) = super::read::text(&csv) {
                     saved += text.lines().skip(1).filter(|l| !l.is_empty()).count() as u64;
                 }
             }
@@ -113,16 +113,13 @@ pub fn load_run(dir: &Path) -> Result<SavedRun, StoreError> {
             dir.display()
         )));
     }
-    let text = fs::read_to_string(&study_path).map_err(io(
-        "cannot read (is this a wearwork run folder?)",
-        &study_path,
-    ))?;
+    let text = super::read::text(&study_path)?;
     let loaded = study::load_str(&text, &study_path.display().to_string())?;
     let summary: Summary = read_json(&dir.join("summary.json"), "not a wearwork run summary")?;
     super::check_format(summary.format, &dir.join("summary.json"))?;
     let original_path = dir.join(super::STUDY_ORIGINAL);
     let original = if original_path.exists() {
-        fs::read_to_string(&original_path).map_err(io("cannot read", &original_path))?
+        super::read::text(&original_path)?
     } else {
         text.clone()
     };
@@ -153,15 +150,14 @@ pub fn load_run(dir: &Path) -> Result<SavedRun, StoreError> {
 /// A file of a complete run folder that is not there: the folder is damaged (bad input,
 /// exit 2), not the machine failing; any other failure to read it is the machine's.
 fn read_saved(p: &Path, what: &str) -> Result<String, StoreError> {
-    fs::read_to_string(p).map_err(|e| {
-        if e.kind() == std::io::ErrorKind::NotFound {
+    super::read::text(p).map_err(|e| match e {
+        StoreError::Io { source, .. } if source.kind() == std::io::ErrorKind::NotFound => {
             StoreError::NotARun(format!(
                 "{} is missing: {what} (the folder is damaged or incomplete; run the study again into a new --out folder)",
                 p.display()
             ))
-        } else {
-            io("cannot read", p)(e)
         }
+        e => e,
     })
 }
 

@@ -38,12 +38,15 @@ pub const MAX_DEPTH: usize = 16;
 /// One entry of a folder as the manifest sees it.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Entry {
-    /// A regular file: its SHA-256 (hex) and size.
+    /// A regular file: its SHA-256 (hex), size and hard-link count.
     File {
         /// SHA-256 of the content, hex.
         sha256: String,
         /// Size in bytes.
         bytes: u64,
+        /// Its hard links (names of the same file, here or anywhere on its file system):
+        /// 1 for a file of its own; `sign` refuses more ([`hard_links`]).
+        links: u64,
     },
     /// A symbolic link (never followed): the text of its target.
     Symlink {
@@ -87,7 +90,7 @@ fn refuse(path: &Path, what: String, detail: &str) -> StoreError {
 
 /// Open `path` for reading: never through a symbolic link, never waiting on a FIFO;
 /// anything but a regular file is refused (exit code 2), naming what it is.
-fn open_regular(path: &Path) -> Result<(fs::File, u64), StoreError> {
+pub fn open_regular(path: &Path) -> Result<(fs::File, u64), StoreError> {
     let mut o = fs::OpenOptions::new();
     o.read(true);
     #[cfg(unix)]
@@ -108,7 +111,7 @@ fn open_regular(path: &Path) -> Result<(fs::File, u64), StoreError> {
                 return Err(refuse(
                     path,
                     format!("a symbolic link (to {target}), not a regular file"),
-                    "wearwork never follows a link in a signed folder",
+                    "wearwork never follows a link in a run folder",
                 ));
             }
             return Err(io("cannot read", path)(e));
@@ -174,10 +177,30 @@ pub fn read_regular(path: &Path, cap: u64) -> Result<Vec<u8>, StoreError> {
 /// The SHA-256 (hex) and size of the regular file `path`, read in chunks, at most `cap`
 /// bytes (the report `index.html`, every file of the manifest).
 pub fn hash_regular(path: &Path, cap: u64) -> Result<(String, u64), StoreError> {
+    hash_regular_links(path, cap).map(|(h, n, _)| (h, n))
+}
+
+/// [`hash_regular`], with the file's hard-link count (of the open file).
+fn hash_regular_links(path: &Path, cap: u64) -> Result<(String, u64, u64), StoreError> {
     let (mut f, _) = open_regular(path)?;
+    let links = link_count(&f);
     let mut h = Sha256::new();
     let n = read_bounded(path, &mut f, cap, |b| h.update(b))?;
-    Ok((hex(&h.finalize()), n))
+    Ok((hex(&h.finalize()), n, links))
+}
+
+/// The hard links of an open file (1 off Unix).
+pub fn link_count(f: &fs::File) -> u64 {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        f.metadata().map_or(1, |m| m.nlink())
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = f;
+        1
+    }
 }
 
 fn hex(bytes: &[u8]) -> String {
@@ -256,7 +279,7 @@ impl Walk {
             } else if ft.is_file() {
                 let left = MAX_TOTAL_BYTES.saturating_sub(self.bytes);
                 let cap = MAX_FILE_BYTES.min(left);
-                let (sha256, bytes) = hash_regular(&path, cap).map_err(|e| match e {
+                let (sha256, bytes, links) = hash_regular_links(&path, cap).map_err(|e| match e {
                     StoreError::NotOurs { path, what, .. }
                         if what == "too large" && cap < MAX_FILE_BYTES =>
                     {
@@ -271,7 +294,14 @@ impl Walk {
                     e => e,
                 })?;
                 self.bytes += bytes;
-                self.out.insert(rel, Entry::File { sha256, bytes });
+                self.out.insert(
+                    rel,
+                    Entry::File {
+                        sha256,
+                        bytes,
+                        links,
+                    },
+                );
             } else {
                 return Err(refuse(
                     &path,
@@ -356,6 +386,18 @@ pub fn links(l: &Listing) -> Vec<(String, String)> {
         .collect()
 }
 
+/// The regular files of a listing with more than one hard link (path and count): another
+/// name of the same file, inside the folder or out of it, changes it without a trace in
+/// the folder, so `sign` refuses them.
+pub fn hard_links(l: &Listing) -> Vec<(String, u64)> {
+    l.iter()
+        .filter_map(|(p, e)| match e {
+            Entry::File { links, .. } if *links > 1 => Some((p.clone(), *links)),
+            _ => None,
+        })
+        .collect()
+}
+
 /// The hashes of a listing's regular files (path → SHA-256), as a signature records them.
 pub fn hashes(l: &Listing) -> BTreeMap<String, String> {
     l.iter()
@@ -374,6 +416,7 @@ mod tests {
         Entry::File {
             sha256: h.into(),
             bytes: 1,
+            links: 1,
         }
     }
 
@@ -420,7 +463,8 @@ mod tests {
             l["sub/a.txt"],
             Entry::File {
                 sha256: "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad".into(),
-                bytes: 3
+                bytes: 3,
+                links: 1
             }
         );
         assert_eq!(

@@ -18,6 +18,8 @@
 //! * [`folder`]: the loader of a complete run folder ([`load_run`]).
 //! * [`manifest`]: the SHA-256 of every file of a folder for `sign` and `verify`
 //!   (regular files only, links never followed, bounded), and the safe reading of a file.
+//! * [`read`]: every read of a run folder's file (no link followed, no FIFO, device or
+//!   socket, at most a cap per kind of file, UTF-8 checked at its line).
 //! * [`hooks`]: the fault-test seam (crash, pause, full disk), compiled only with the
 //!   `fault-hooks` feature that the test suite turns on; a release build has none.
 
@@ -27,6 +29,8 @@ pub mod files;
 pub mod folder;
 pub mod hooks;
 pub mod manifest;
+pub mod read;
+pub mod temporary;
 pub mod units;
 
 pub use files::{
@@ -130,7 +134,7 @@ pub fn json_bytes<T: Serialize + ?Sized>(what: &str, value: &T) -> Result<Vec<u8
 /// Read a JSON file that wearwork wrote; `what` names it in the message when it is not
 /// (with the line and column where reading stopped).
 pub fn read_json<T: serde::de::DeserializeOwned>(p: &Path, what: &str) -> Result<T, StoreError> {
-    let text = fs::read_to_string(p).map_err(io("cannot read", p))?;
+    let text = read::text(p)?;
     serde_json::from_str(&text).map_err(|e| json_error(p, what, &e))
 }
 
@@ -154,8 +158,9 @@ pub fn json_error(p: &Path, what: &str, e: &serde_json::Error) -> StoreError {
     }
 }
 
-/// The prefix and suffix of the temporary files of [`write_atomic`]: `.NAME.<random>.tmp`.
-const TMP_SUFFIX: &str = ".tmp";
+/// The suffix of the temporary files of [`write_atomic`]: `.NAME.<random>.tmp`
+/// ([`temporary`]).
+const TMP_SUFFIX: &str = temporary::SUFFIX;
 
 /// Write a file atomically: a uniquely named temporary file in the same folder, written,
 /// fsynced, renamed over `path`, then the folder fsynced (so the rename survives a power
@@ -186,7 +191,10 @@ pub fn write_atomic_with(
         .unwrap_or_default();
     let prefix = format!(".{name}.");
     let mut builder = tempfile::Builder::new();
-    builder.prefix(&prefix).suffix(TMP_SUFFIX);
+    builder
+        .prefix(&prefix)
+        .suffix(TMP_SUFFIX)
+        .rand_bytes(temporary::RANDOM_CHARS);
     // the mode a plain `File::create` gives (0666 less the umask: readable by the lab),
     // not tempfile's owner-only 0600
     #[cfg(unix)]
@@ -221,14 +229,16 @@ fn sync_folder(dir: &Path) -> std::io::Result<()> {
 }
 
 /// Remove the temporary files that a process killed inside [`write_atomic`] left in
-/// `dir` (only while holding the folder's [`RunLock`]: no other run is writing there).
+/// `dir` (only while holding the folder's [`RunLock`]: no other run is writing there):
+/// exactly the names wearwork makes ([`temporary::is_temporary`]), regular files only.
 pub fn remove_stale_temporaries(dir: &Path) -> Result<(), StoreError> {
     let Ok(entries) = fs::read_dir(dir) else {
         return Ok(());
     };
     for e in entries.flatten() {
         let name = e.file_name().to_string_lossy().into_owned();
-        if name.starts_with('.') && name.ends_with(TMP_SUFFIX) && e.path().is_file() {
+        let regular = fs::symlink_metadata(e.path()).is_ok_and(|m| m.is_file());
+        if temporary::is_temporary(&name) && regular {
             fs::remove_file(e.path()).map_err(io("cannot remove", &e.path()))?;
         }
     }
@@ -260,6 +270,8 @@ impl RunLock {
                 o.custom_flags(libc::O_NOFOLLOW | libc::O_NONBLOCK);
             }
             let file = o.open(&path).map_err(io("cannot create", &path))?;
+            // "pid N" is written into it: never into a file with other names
+            read::refuse_hard_linked(&path, &file)?;
             match file.try_lock() {
                 Ok(()) => {}
                 Err(fs::TryLockError::WouldBlock) => {
