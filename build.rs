@@ -46,7 +46,36 @@ fn main() {
     println!("cargo:rustc-env=WEARWORK_GIT_STATE={dirty}");
     println!("cargo:rustc-env=WEARWORK_RUSTC={rustc_version}");
     println!("cargo:rustc-env=WEARWORK_CRATES={}", crates.join(", "));
-    println!("cargo:rerun-if-changed=.git/HEAD");
-    println!("cargo:rerun-if-changed=.git/index");
+    // the commit moves when HEAD names another ref or commit, and when the branch HEAD
+    // names moves (a commit, a reset): its loose ref file, or packed-refs once it is
+    // packed (the loose file then goes, which reruns this too). In a worktree `.git` is a
+    // file, so the paths are git's own. A path that does not exist is not named (cargo
+    // would rerun the script at every build).
+    for p in rerun_paths() {
+        println!("cargo:rerun-if-changed={p}");
+    }
     println!("cargo:rerun-if-changed=Cargo.lock");
+}
+
+/// The files whose change moves the commit or the dirty state: the worktree's HEAD and
+/// index, the ref HEAD points to (loose) and packed-refs, those that exist.
+fn rerun_paths() -> Vec<String> {
+    let git_dir = run("git", &["rev-parse", "--git-dir"]);
+    let common = run("git", &["rev-parse", "--git-common-dir"]);
+    let head_ref = run("git", &["symbolic-ref", "-q", "HEAD"]);
+    let mut paths = Vec::new();
+    if let Some(g) = &git_dir {
+        paths.push(format!("{g}/HEAD"));
+        paths.push(format!("{g}/index"));
+    }
+    if let Some(c) = common.as_ref().or(git_dir.as_ref()) {
+        if let Some(r) = &head_ref {
+            paths.push(format!("{c}/{r}"));
+        }
+        paths.push(format!("{c}/packed-refs"));
+    }
+    paths
+        .into_iter()
+        .filter(|p| std::path::Path::new(p).exists())
+        .collect()
 }
