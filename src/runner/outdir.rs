@@ -112,7 +112,11 @@ pub fn refuse_signed(dir: &Path, action: &str) -> Result<(), RunError> {
         Ok(list) if list.is_empty() => "a signature record without signatures".to_string(),
         Ok(list) => list
             .iter()
-            .map(|s| format!("{} {}, {}", s.role, s.name, s.time))
+            .map(|s| {
+                // the record's text escaped: it can neither drive a terminal nor hide
+                let e = crate::study::names::escaped;
+                format!("{} {}, {}", e(&s.role), e(&s.name), e(&s.time))
+            })
             .collect::<Vec<_>>()
             .join("; "),
         Err(e) => format!("a signature record that does not read: {e}"),
@@ -127,6 +131,18 @@ pub fn refuse_signed(dir: &Path, action: &str) -> Result<(), RunError> {
 
 /// Refuse (exit 2) an `--out` that exists and is not a folder, or below a file.
 pub fn refuse_not_folder(dir: &Path) -> Result<(), RunError> {
+    // a link that leads nowhere: a folder cannot be made there
+    if fs::symlink_metadata(dir).is_ok_and(|m| m.file_type().is_symlink())
+        && fs::metadata(dir).is_err()
+    {
+        let to = fs::read_link(dir)
+            .map(|t| t.display().to_string())
+            .unwrap_or_default();
+        return Err(RunError::Occupied(format!(
+            "--out {} is a symbolic link to {to}, which leads nowhere: give a folder wearwork may create or write into (remove the link, or create what it points to)",
+            dir.display()
+        )));
+    }
     // the nearest part of the path that exists must be a folder
     let mut p = Some(dir);
     while let Some(q) = p {

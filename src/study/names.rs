@@ -7,11 +7,19 @@
 //!   marks, the soft hyphen, tags) and the invisible fillers and variation selectors that
 //!   are default-ignorable without being Cf. A name or comment that holds one is refused,
 //!   with the character's code point, name and position ([`hidden_message`]).
+//! * [`unsafe_message`]: the same for a name or a comment, which is one line: a control
+//!   character (category Cc: a line break, a tab, ESC, BEL, …) is refused too, so that a
+//!   record cannot hold a terminal's escape sequence; [`escaped`] shows such characters
+//!   as `\u{1b}` wherever a record's text is printed.
 //! * [`compare_names`]: whether two names are one person's ([`NameMatch::Same`]: equal
 //!   after NFKC, removing the hidden characters, case folding and collapsing white space)
 //!   or look like one person's ([`NameMatch::Confusable`]: their UTS #39 confusable
 //!   skeletons agree after the same folding, e.g. `Bob Smith` and `Воb Smith` with a
-//!   Cyrillic В and о, or `B0b Smith`); different otherwise.
+//!   Cyrillic В and о, or `B0b Smith`); different otherwise. The skeletons are taken
+//!   without combining marks (after NFD, the nonspacing and enclosing marks, categories
+//!   Mn and Me, are removed), so `Bob Smi\u{307}th`, `Bob Smith\u{323}`, `Bob
+//!   Sm\u{131}\u{307}th` (a dotless ı under a dot) and `Bob Smith\u{e47}` (a Thai mark on
+//!   a Latin name) are taken for `Bob Smith`; so are `José` and `Jose`.
 //!
 //! The tables are the `unicode-properties` (general category), `unicode-normalization`
 //! (NFKC) and `unicode-security` (confusable skeleton, script sets) crates'.
@@ -89,12 +97,75 @@ fn invisible_name(c: char) -> Option<&'static str> {
         .map(|(_, _, n)| *n)
 }
 
+/// Whether `c` may not be in a one-line text of a record (a name, a comment): a control
+/// character (Cc) or a hidden one ([`is_hidden`]).
+pub fn is_unsafe(c: char) -> bool {
+    c.is_control() || is_hidden(c)
+}
+
+/// The names of the control characters (Cc) a person may meet.
+const CONTROL_NAMES: &[(u32, &str)] = &[
+    (0x00, "NULL"),
+    (0x07, "BELL"),
+    (0x08, "BACKSPACE"),
+    (0x09, "CHARACTER TABULATION"),
+    (0x0A, "LINE FEED"),
+    (0x0D, "CARRIAGE RETURN"),
+    (0x1B, "ESCAPE"),
+    (0x7F, "DELETE"),
+    (0x85, "NEXT LINE"),
+    (0x9B, "CONTROL SEQUENCE INTRODUCER"),
+];
+
+/// `s` with every control or hidden character ([`is_unsafe`]) shown as `\u{1b}` and a
+/// backslash as `\\`: a record's text as `verify` and the messages print it, so that it
+/// can neither drive a terminal (erase a line, hide text) nor look like another text.
+pub fn escaped(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        if c == '\\' {
+            out.push_str("\\\\");
+        } else if is_unsafe(c) {
+            out.push_str(&format!("\\u{{{:x}}}", c as u32));
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// Why the one-line text `s` (a name, a comment) is refused, if it holds a control
+/// character or a hidden one ([`is_unsafe`]): `contains U+001B ESCAPE at character 10
+/// (…)`; a hidden character first is said as [`hidden_message`] says it.
+pub fn unsafe_message(s: &str) -> Option<String> {
+    let found: Vec<(usize, char)> = s
+        .chars()
+        .enumerate()
+        .filter(|(_, c)| is_unsafe(*c))
+        .map(|(i, c)| (i + 1, c))
+        .collect();
+    let (at, c) = *found.first()?;
+    if !c.is_control() {
+        return hidden_message(s);
+    }
+    let more = match found.len() - 1 {
+        0 => String::new(),
+        1 => " (and 1 more such character)".to_string(),
+        n => format!(" (and {n} more such characters)"),
+    };
+    Some(format!(
+        "contains {} at character {at}{more}: a control character (a line break, a tab, a terminal's escape sequence) is refused in a name or a comment, which is one line of plain text",
+        describe(c)
+    ))
+}
+
 /// `U+202E RIGHT-TO-LEFT OVERRIDE`: the code point and the character's name (or its kind
 /// when the name is not in the tables above).
 pub fn describe(c: char) -> String {
     let u = c as u32;
     let name = FORMAT_NAMES
         .iter()
+        .chain(CONTROL_NAMES)
         .find(|(x, _)| *x == u)
         .map(|(_, n)| n.to_string())
         .or_else(|| invisible_name(c).map(str::to_string))
@@ -105,7 +176,9 @@ pub fn describe(c: char) -> String {
                 .then(|| format!("TAG for `{}`", char::from((u - 0xE0000) as u8)))
         })
         .unwrap_or_else(|| {
-            if c.general_category() == GeneralCategory::Format {
+            if c.is_control() {
+                "(a control character, Unicode category Cc)".to_string()
+            } else if c.general_category() == GeneralCategory::Format {
                 "(a format character, Unicode category Cf)".to_string()
             } else {
                 "(an invisible character)".to_string()
@@ -151,9 +224,13 @@ pub enum NameMatch {
     Different,
 }
 
-/// NFKC, hidden characters removed, white space collapsed to single spaces and trimmed.
+/// NFKC, hidden and control characters removed, white space collapsed to single spaces
+/// and trimmed.
 fn base(s: &str) -> String {
-    let n: String = s.nfkc().filter(|c| !is_hidden(*c)).collect();
+    let n: String = s
+        .nfkc()
+        .filter(|c| !is_unsafe(*c) || c.is_whitespace())
+        .collect();
     n.split_whitespace().collect::<Vec<_>>().join(" ")
 }
 
@@ -162,11 +239,29 @@ pub fn fold(s: &str) -> String {
     base(s).to_lowercase()
 }
 
-/// The UTS #39 confusable skeletons of a name, lower-cased: of the name as written (the
-/// skeleton maps `I` and `1` to `l`, `0` to `O`, Cyrillic `В` to `B`) and of its lower
-/// case.
+/// `s` after NFD without its nonspacing and enclosing marks (categories Mn and Me: the
+/// accents, dots and rings a combining character puts on the letter before it).
+fn unmarked(s: &str) -> String {
+    s.nfd()
+        .filter(|c| {
+            !matches!(
+                c.general_category(),
+                GeneralCategory::NonspacingMark | GeneralCategory::EnclosingMark
+            )
+        })
+        .collect()
+}
+
+/// The UTS #39 confusable skeletons of a name without its combining marks
+/// ([`unmarked`], before the skeleton and after), lower-cased: of the name as written
+/// (the skeleton maps `I` and `1` to `l`, `0` to `O`, Cyrillic `В` to `B`, a dotless `ı`
+/// to `i`) and of its lower case.
 fn skeletons(s: &str) -> [String; 2] {
-    let sk = |t: &str| fold(&unicode_security::skeleton(t).collect::<String>());
+    let sk = |t: &str| {
+        fold(&unmarked(
+            &unicode_security::skeleton(&unmarked(t)).collect::<String>(),
+        ))
+    };
     [sk(&base(s)), sk(&fold(s))]
 }
 
@@ -294,5 +389,49 @@ mod tests {
             "{d}"
         );
         assert!(d.contains("mixes scripts"), "{d}");
+    }
+
+    /// Findings 4 and 5 of the review of issue 28: control characters are refused in a
+    /// name and a comment and escaped when printed; names that differ only by combining
+    /// marks (or a dotless ı under a dot) are taken for one another.
+    #[test]
+    fn control_characters_and_combining_marks() {
+        let m = unsafe_message("Bob Smith\x1b[2K\rVERIFIED").unwrap();
+        assert!(
+            m.starts_with("contains U+001B ESCAPE at character 10 (and 1 more such character)"),
+            "{m}"
+        );
+        assert!(unsafe_message("fine, checked").is_none());
+        assert!(
+            unsafe_message("a\u{202e}b")
+                .unwrap()
+                .starts_with("contains U+202E RIGHT-TO-LEFT OVERRIDE")
+        );
+        assert_eq!(
+            escaped("Bob\x1b[8m\u{202e}x\\y\n"),
+            "Bob\\u{1b}[8m\\u{202e}x\\\\y\\u{a}"
+        );
+        for look_alike in [
+            "Bob Sm\u{131}\u{307}th",
+            "Bob Smi\u{307}th",
+            "Bob Smith\u{323}",
+            "Bob Smith\u{e47}",
+            "Bob Sm\u{131}th",
+        ] {
+            assert_eq!(
+                compare_names("Bob Smith", look_alike),
+                NameMatch::Confusable,
+                "{look_alike:?}"
+            );
+        }
+        assert_eq!(
+            compare_names("José Müller", "Jose Muller"),
+            NameMatch::Confusable
+        );
+        assert_eq!(compare_names("José Müller", "José Müller"), NameMatch::Same);
+        assert_eq!(
+            compare_names("Bob Smith", "Rob Smith"),
+            NameMatch::Different
+        );
     }
 }

@@ -211,7 +211,7 @@ fn files_as_signed(
                 "cannot sign {}: its files changed since the last signature ({} by {}, {}): {}; a signed folder is not signed again after a change (run the study again into a new folder, or restore the files)",
                 dir.display(),
                 last.role,
-                last.name,
+                names::escaped(&last.name),
                 last.time_utc,
                 c.differences()
             )));
@@ -368,7 +368,9 @@ fn check_rules(
     if let Some(s) = record.signatures.iter().find(|s| s.role == role.role) {
         return Err(format!(
             "role `{}` is already signed (by {}, {}); a role is signed once per revision",
-            role.role, s.name, s.time_utc
+            role.role,
+            names::escaped(&s.name),
+            s.time_utc
         ));
     }
     for s in &record.signatures {
@@ -376,13 +378,16 @@ fn check_rules(
             NameMatch::Same => {
                 return Err(format!(
                     "{} already signed role `{}` of this revision; one person does not sign two roles (independence of {} from {})",
-                    s.name, s.role, role.role, s.role
+                    names::escaped(&s.name),
+                    s.role,
+                    role.role,
+                    s.role
                 ));
             }
             NameMatch::Confusable => {
                 return Err(format!(
                     "`{name}` can be taken for {}, who signed role `{}` of this revision ({}); one person does not sign two roles, and names that look alike are refused",
-                    s.name,
+                    names::escaped(&s.name),
                     s.role,
                     names::confusion_detail(name, &s.name)
                 ));

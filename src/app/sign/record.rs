@@ -70,9 +70,14 @@ pub struct Checked {
     pub keys: Vec<Option<VerifyingKey>>,
 }
 
-/// Who a signature is, in messages.
+/// Who a signature is, in messages (its role and name escaped: [`names::escaped`]).
 pub fn who(i: usize, role: &str, name: &str) -> String {
-    format!("signature {} ({role} by {name})", i + 1)
+    format!(
+        "signature {} ({} by {})",
+        i + 1,
+        names::escaped(role),
+        names::escaped(name)
+    )
 }
 
 fn is_sha256(s: &str) -> bool {
@@ -194,7 +199,7 @@ pub fn rule_problems(r: &Record, b: &Signoff) -> Vec<String> {
             None => {}
         }
         for (field, text) in [("name", &s.name), ("comment", &s.comment)] {
-            if let Some(m) = names::hidden_message(text) {
+            if let Some(m) = names::unsafe_message(text) {
                 out.push(format!("{who}: its {field} {m}"));
             }
         }
@@ -205,7 +210,7 @@ pub fn rule_problems(r: &Record, b: &Signoff) -> Vec<String> {
         {
             out.push(format!(
                 "{who}: {} also signed {} (one person does not sign two roles)",
-                s.name,
+                names::escaped(&s.name),
                 self::who(j, &o.role, &o.name)
             ));
         }

@@ -19,6 +19,7 @@ use super::record::{self, read_record, who};
 use super::{NOT_COVERED, REPORT_CAP, REPORT_FILE, key};
 use crate::report::signoff::{RECORD_FILE, Record, program};
 use crate::runner::store::{manifest, sha256_hex};
+use crate::study::names;
 use ed25519_dalek::VerifyingKey;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -30,17 +31,24 @@ struct Report<'a, W: Write> {
     problems: usize,
 }
 
+/// One line of `verify`'s output, every control or hidden character of a record's (or a
+/// file name's) text escaped ([`names::escaped`]): the output cannot drive the terminal
+/// (erase a line, hide text) nor read as another text.
+fn line(out: &mut impl Write, text: &str) -> Result<(), AppError> {
+    Ok(writeln!(out, "{}", names::escaped(text))?)
+}
+
 impl<W: Write> Report<'_, W> {
     fn ok(&mut self, what: &str) -> Result<(), AppError> {
-        Ok(writeln!(self.out, "ok       {what}")?)
+        line(self.out, &format!("ok       {what}"))
     }
     fn note(&mut self, what: &str) -> Result<(), AppError> {
-        Ok(writeln!(self.out, "note     {what}")?)
+        line(self.out, &format!("note     {what}"))
     }
     /// A problem: `WORD` (CHANGED, MISSING, EXTRA, BROKEN, …) padded to 8 columns.
     fn bad(&mut self, word: &str, what: &str) -> Result<(), AppError> {
         self.problems += 1;
-        Ok(writeln!(self.out, "{word:<8} {what}")?)
+        line(self.out, &format!("{word:<8} {what}"))
     }
 }
 
@@ -78,15 +86,17 @@ pub fn execute_verify(args: &VerifyArgs, out: &mut impl Write) -> Result<ExitCod
         return Ok(ExitCode::from(1));
     };
     let n = record.signatures.len();
-    writeln!(
+    line(
         out,
-        "{} revision {}: {n} signature{}, the last {} by {} at {}",
-        record.document,
-        record.revision,
-        if n == 1 { "" } else { "s" },
-        last.role,
-        last.name,
-        last.time_utc
+        &format!(
+            "{} revision {}: {n} signature{}, the last {} by {} at {}",
+            record.document,
+            record.revision,
+            if n == 1 { "" } else { "s" },
+            last.role,
+            last.name,
+            last.time_utc
+        ),
     )?;
     let mut rep = Report { out, problems: 0 };
     let checked = record::check_chain(&record);
@@ -123,27 +133,33 @@ pub fn execute_verify(args: &VerifyArgs, out: &mut impl Write) -> Result<ExitCod
     let ok_files = c.ok.len();
     let Report { out, problems, .. } = rep;
     if problems == 0 {
-        writeln!(
+        line(
             out,
-            "VERIFIED: {ok_files} files and the report match signature {n} ({} by {}, manifest {}){}",
-            last.role,
-            last.name,
-            &last.manifest_sha256[..16.min(last.manifest_sha256.len())],
-            if args.hash_only {
-                "; the report checked by its hash only (--hash-only)"
-            } else {
-                ""
-            }
+            &format!(
+                "VERIFIED: {ok_files} files and the report match signature {n} ({} by {}, manifest {}){}",
+                last.role,
+                last.name,
+                last.manifest_sha256
+                    .get(..16)
+                    .unwrap_or(&last.manifest_sha256),
+                if args.hash_only {
+                    "; the report checked by its hash only (--hash-only)"
+                } else {
+                    ""
+                }
+            ),
         )?;
         Ok(ExitCode::SUCCESS)
     } else {
-        writeln!(
+        line(
             out,
-            "NOT VERIFIED: {problems} difference{} from signature {n} ({} by {}, {})",
-            if problems == 1 { "" } else { "s" },
-            last.role,
-            last.name,
-            last.time_utc
+            &format!(
+                "NOT VERIFIED: {problems} difference{} from signature {n} ({} by {}, {})",
+                if problems == 1 { "" } else { "s" },
+                last.role,
+                last.name,
+                last.time_utc
+            ),
         )?;
         Ok(ExitCode::from(1))
     }
