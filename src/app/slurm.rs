@@ -55,42 +55,69 @@ pub fn threads(get: &dyn Fn(&str) -> Option<String>) -> Result<Option<usize>, Ap
     }
 }
 
-/// The CPUs this process may use: `SLURM_CPUS_PER_TASK` when SLURM set it, else the
-/// operating system's count for this process (its affinity mask and CPU quota).
+/// The CPUs the operating system lets this process run on (its affinity mask and CPU
+/// quota; 1 when it cannot say).
+fn os_cpus() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
+/// The CPUs this process may use: `SLURM_CPUS_PER_TASK` when SLURM set it, at most the
+/// operating system's count for this process (its affinity mask and CPU quota: a variable
+/// that says more than the process may run on is not trusted), else that count.
 pub fn cpus(get: &dyn Fn(&str) -> Option<String>) -> Result<usize, AppError> {
-    Ok(match threads(get)? {
-        Some(n) => n,
-        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
-    })
+    let os = os_cpus();
+    Ok(threads(get)?.map_or(os, |n| n.min(os)))
 }
 
 /// The worker threads of `run`, `regress` and `calibrate`: `--threads` (None: the default,
 /// [`threads`]) capped at the [`cpus`] available. More threads than CPUs would not make a
 /// run faster (the samples are CPU-bound, and the results are the same for any count),
-/// and tens of thousands of them exhaust the machine; so a larger `--threads` is clamped
-/// to the CPUs, and the notice saying so (for standard error) is returned with the count.
+/// and tens of thousands of them exhaust the machine; so a larger `--threads`, or a
+/// `SLURM_CPUS_PER_TASK` above the CPUs this process may run on, is clamped, and the
+/// notice saying so (for standard error, naming where the number came from) is returned
+/// with the count.
 pub fn worker_threads(
     asked: Option<usize>,
     get: &dyn Fn(&str) -> Option<String>,
 ) -> Result<(Option<usize>, Option<String>), AppError> {
+    worker_threads_on(asked, get, os_cpus())
+}
+
+/// [`worker_threads`] on a machine where this process may run on `os` CPUs.
+fn worker_threads_on(
+    asked: Option<usize>,
+    get: &dyn Fn(&str) -> Option<String>,
+    os: usize,
+) -> Result<(Option<usize>, Option<String>), AppError> {
+    let plural = |n: usize| if n == 1 { "" } else { "s" };
+    let slurm = threads(get)?;
     let Some(n) = asked else {
-        return Ok((threads(get)?, None));
+        return Ok(match slurm {
+            Some(s) if s > os => (
+                Some(os),
+                Some(format!(
+                    "note: SLURM_CPUS_PER_TASK={s} is more than the {os} CPU{} this process may run on: using {os} thread{} (the results do not depend on the thread count)",
+                    plural(os),
+                    plural(os)
+                )),
+            ),
+            s => (s, None),
+        });
     };
-    let cpus = cpus(get)?;
+    let cpus = slurm.map_or(os, |s| s.min(os));
     if n <= cpus {
         return Ok((Some(n), None));
     }
-    let source = if get("SLURM_CPUS_PER_TASK").is_some() {
-        "SLURM_CPUS_PER_TASK"
-    } else {
-        "the CPUs this process may run on"
+    let source = match slurm {
+        Some(s) if s <= os => "SLURM_CPUS_PER_TASK",
+        _ => "the CPUs this process may run on",
     };
     Ok((
         Some(cpus),
         Some(format!(
             "note: --threads {n} is more than the {cpus} CPU{} available ({source}): using {cpus} thread{} (the results do not depend on the thread count)",
-            if cpus == 1 { "" } else { "s" },
-            if cpus == 1 { "" } else { "s" }
+            plural(cpus),
+            plural(cpus)
         )),
     ))
 }
@@ -186,25 +213,40 @@ mod tests {
     }
 
     /// `--threads` above the CPUs available is clamped to them, with a notice; at or
-    /// below, it is kept; without it, SLURM's count is the default.
+    /// below, it is kept; without it, SLURM's count is the default — at most the CPUs the
+    /// process may run on, the notice naming the variable (finding 10 of the review of
+    /// issue 28: SLURM_CPUS_PER_TASK=4096 on two cores started thousands of threads).
     #[test]
     fn threads_are_capped_at_the_cpus() {
         let slurm = vars(&[("SLURM_CPUS_PER_TASK", "3")]);
-        assert_eq!(worker_threads(Some(2), &slurm).unwrap(), (Some(2), None));
-        assert_eq!(worker_threads(Some(3), &slurm).unwrap(), (Some(3), None));
-        let (n, note) = worker_threads(Some(100_000), &slurm).unwrap();
+        let on = |asked, get: &dyn Fn(&str) -> Option<String>, os| {
+            worker_threads_on(asked, get, os).unwrap()
+        };
+        assert_eq!(on(Some(2), &slurm, 8), (Some(2), None));
+        assert_eq!(on(Some(3), &slurm, 8), (Some(3), None));
+        let (n, note) = on(Some(100_000), &slurm, 8);
         assert_eq!(n, Some(3));
         let note = note.unwrap();
         assert!(
             note.contains("--threads 100000 is more than the 3 CPUs available (SLURM_CPUS_PER_TASK): using 3 threads"),
             "{note}"
         );
-        assert_eq!(worker_threads(None, &slurm).unwrap(), (Some(3), None));
-        // without SLURM: the operating system's count
-        let os = std::thread::available_parallelism().map_or(1, |n| n.get());
-        let (n, note) = worker_threads(Some(os + 1), &vars(&[])).unwrap();
-        assert_eq!(n, Some(os));
+        assert_eq!(on(None, &slurm, 8), (Some(3), None));
+        // SLURM saying more than the process may run on
+        let (n, note) = on(None, &vars(&[("SLURM_CPUS_PER_TASK", "4096")]), 2);
+        assert_eq!(n, Some(2));
+        let note = note.unwrap();
+        assert!(
+            note.contains("SLURM_CPUS_PER_TASK=4096 is more than the 2 CPUs this process may run on: using 2 threads") && !note.contains("--threads"),
+            "{note}"
+        );
+        let (n, note) = on(Some(100_000), &vars(&[("SLURM_CPUS_PER_TASK", "4096")]), 2);
+        assert_eq!(n, Some(2));
         assert!(note.unwrap().contains("the CPUs this process may run on"));
-        assert_eq!(worker_threads(None, &vars(&[])).unwrap(), (None, None));
+        // without SLURM: the operating system's count
+        let (n, note) = on(Some(5), &vars(&[]), 4);
+        assert_eq!(n, Some(4));
+        assert!(note.unwrap().contains("the CPUs this process may run on"));
+        assert_eq!(on(None, &vars(&[]), 4), (None, None));
     }
 }
