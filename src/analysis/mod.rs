@@ -3,6 +3,7 @@
 
 pub mod compare;
 pub mod convergence;
+pub mod digits;
 pub mod expect;
 pub mod modes;
 pub mod pdf;

@@ -130,7 +130,10 @@ pub fn representatives(wbar: &[f64], modes: &ModeAnalysis) -> Vec<(String, Strin
             .peaks
             .iter()
             .enumerate()
-            .map(|(k, p)| (format!("mode {} (peak at {:.4})", k + 1, p.x), p.x))
+            .map(|(k, p)| {
+                let at = super::digits::fixed_or_scientific(p.x, 4);
+                (format!("mode {} (peak at {at})", k + 1), p.x)
+            })
             .collect()
     } else {
         let mut s: Vec<f64> = finite.iter().map(|&i| wbar[i]).collect();
@@ -313,8 +316,8 @@ pub fn verdict(
         pass: extremes_ratio <= rules.max_extremes_ratio,
         text: if extremes_ratio.is_finite() {
             format!(
-                "the largest W̄ is {:.1} times the smallest ({} {})",
-                extremes_ratio,
+                "the largest W̄ is {} times the smallest ({} {})",
+                super::digits::fixed_or_scientific(extremes_ratio, 1),
                 if extremes_ratio <= rules.max_extremes_ratio {
                     "at most"
                 } else {

@@ -13,9 +13,11 @@ pub(super) fn g(x: f64) -> String {
     } else if a >= 100.0 {
         format!("{x:.1}")
     } else {
-        format!("{x:.4}")
+        let t = format!("{x:.4}")
             .trim_end_matches('0')
             .trim_end_matches('.')
-            .to_string()
+            .to_string();
+        // a value that rounds to zero is 0, never "-0"
+        if t == "-0" { "0".into() } else { t }
     }
 }

@@ -97,7 +97,7 @@ fn shell_word(s: &str) -> String {
 fn unfinished(d: &Path) -> (Option<Option<Shard>>, String) {
     let mut ids: Vec<(PathBuf, CaseIdentity)> = Vec::new();
     for c in case_dirs(d) {
-        if let Ok(id) = read_json::<CaseIdentity>(&c.join("run.json"), "run.json") {
+        if let Ok(id) = store::read::identity(&c.join("run.json")) {
             ids.push((c, id));
         }
     }
@@ -396,11 +396,8 @@ fn check_samples(shards: &[PathBuf], first: &Summary, problems: &mut Vec<String>
         let mut readable = true;
         for (k, d) in shards.iter().enumerate() {
             let cdir = d.join(&case.name);
-            let id = match read_json::<CaseIdentity>(
-                &cdir.join("run.json"),
-                "not a wearwork run description",
-            )
-            .and_then(|id| store::check_format(id.format, &cdir.join("run.json")).map(|()| id))
+            let id = match store::read::identity(&cdir.join("run.json"))
+                .and_then(|id| store::check_format(id.format, &cdir.join("run.json")).map(|()| id))
             {
                 Ok(id) => id,
                 Err(e) => {
@@ -555,8 +552,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunResult, RunError> {
         let mut rows = Vec::new();
         for d in dirs {
             let cdir = d.join(&case.name);
-            let id: CaseIdentity =
-                read_json(&cdir.join("run.json"), "not a wearwork run description")?;
+            let id: CaseIdentity = store::read::identity(&cdir.join("run.json"))?;
             let file = CaseFile::new(&cdir);
             let text = store::read::text(&file.csv())?;
             rows.extend(parse_rows(&text, &id, &file.csv())?);

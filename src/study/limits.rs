@@ -5,8 +5,10 @@
 //! text's with its parser ([`super::MAX_STUDY_BYTES`], [`super::yaml::MAX_DEPTH`],
 //! [`super::yaml::MAX_ALIASES`], [`super::yaml::MAX_EXPANDED_BYTES`]).
 
-use super::error::Diagnostic;
+use super::error::{Diagnostic, number};
 use super::schema::{Basis, Study};
+use super::validate::Check;
+use crate::analysis::AnalysisSettings;
 
 /// Largest number of time steps a sample may take (a 16-s paper sample is 5.3e5).
 pub const MAX_STEPS: f64 = 1.0e9;
@@ -30,6 +32,100 @@ pub const MAX_STUDY_SAMPLES: u64 = 100_000_000;
 /// Most time steps of a whole study: each case's samples × its steps per sample, added
 /// up (about three years of one core at 10 ns per step; the paper's study is 4.2e8).
 pub const MAX_STUDY_STEPS: u64 = 10_000_000_000_000_000;
+
+/// Points of the KDE grid (`analysis.grid_points`).
+pub const GRID_POINTS: std::ops::RangeInclusive<usize> = 16..=65536;
+/// Histogram bins (`analysis.histogram_bins`).
+pub const HISTOGRAM_BINS: std::ops::RangeInclusive<usize> = 1..=10_000;
+/// Most uniform samples simulated for the dip test's p-value (`analysis.dip_simulations`).
+pub const MAX_DIP_SIMULATIONS: usize = 100_000;
+/// Most bootstrap resamples (`analysis.bootstrap`).
+pub const MAX_BOOTSTRAP: usize = 100_000;
+
+/// The checks of the analysis settings (`analysis:`), each a factor of the statistics'
+/// cost or a rule of the verdict: the study's (`validate`) and, read back, a case's
+/// run.json's ([`analysis_settings`]), so a settings block edited in a run folder is held
+/// to the same limits.
+pub(super) fn analysis(c: &mut Check, a: &AnalysisSettings) {
+    if !GRID_POINTS.contains(&a.grid_points) {
+        c.err(
+            "analysis.grid_points",
+            format!("{} grid points", a.grid_points),
+            "16 to 65536",
+        );
+    }
+    if let Some(b) = a.histogram_bins
+        && !HISTOGRAM_BINS.contains(&b)
+    {
+        c.err(
+            "analysis.histogram_bins",
+            format!("{b} bins"),
+            "1 to 10000 (or leave it out for Freedman–Diaconis)",
+        );
+    }
+    if !(a.prominence.is_finite() && (0.0..1.0).contains(&a.prominence)) {
+        c.err(
+            "analysis.prominence",
+            format!("must be in [0, 1), got {}", number(a.prominence)),
+            "a fraction of the highest density, e.g. 0.05",
+        );
+    }
+    if a.dip_simulations > MAX_DIP_SIMULATIONS {
+        c.err(
+            "analysis.dip_simulations",
+            format!("{} simulations", a.dip_simulations),
+            "at most 100000",
+        );
+    }
+    if a.bootstrap > MAX_BOOTSTRAP {
+        c.err(
+            "analysis.bootstrap",
+            format!("{} resamples", a.bootstrap),
+            "at most 100000",
+        );
+    }
+    if let crate::analysis::pdf::Bandwidth::Fixed(h) = a.bandwidth {
+        c.positive("analysis.bandwidth.fixed", h);
+    }
+    c.fraction(
+        "analysis.verdict.min_dominant_regime",
+        a.verdict.min_dominant_regime,
+    );
+    c.positive(
+        "analysis.verdict.max_extremes_ratio",
+        a.verdict.max_extremes_ratio,
+    );
+    c.fraction("analysis.verdict.max_flip_share", a.verdict.max_flip_share);
+    if a.verdict.min_samples == 0 {
+        c.err(
+            "analysis.verdict.min_samples",
+            "must be at least 1".into(),
+            "the fewest successful samples a verdict rests on, e.g. 30",
+        );
+    }
+    if a.verdict.max_modes == 0 {
+        c.err(
+            "analysis.verdict.max_modes",
+            "must be at least 1".into(),
+            "1 (one peak) or more",
+        );
+    }
+}
+
+/// The problems of analysis settings read back (a run.json's), one sentence each
+/// (`analysis.bootstrap: 4000000000 resamples (expected at most 100000)`); empty when
+/// they keep the limits of a study's.
+pub fn analysis_settings(a: &AnalysisSettings) -> Vec<String> {
+    let mut c = Check { out: Vec::new() };
+    analysis(&mut c, a);
+    c.out
+        .into_iter()
+        .map(|d| match &d.expected {
+            Some(e) => format!("{}: {} (expected {e})", d.path, d.message),
+            None => format!("{}: {}", d.path, d.message),
+        })
+        .collect()
+}
 
 /// The totals of a study's cases, each (samples, time steps per sample; 0 for an analytic
 /// model), checked against [`MAX_STUDY_SAMPLES`] and [`MAX_STUDY_STEPS`] with checked

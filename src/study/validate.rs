@@ -381,71 +381,8 @@ pub fn study_with_basis(s: &Study, basis: Option<&ModalBasis>) -> Vec<Diagnostic
     if let Some(r) = &s.reference {
         reference(&mut c, r);
     }
-    // --- analysis
-    let a = &s.analysis;
-    if !(16..=65536).contains(&a.grid_points) {
-        c.err(
-            "analysis.grid_points",
-            format!("{} grid points", a.grid_points),
-            "16 to 65536",
-        );
-    }
-    if let Some(b) = a.histogram_bins
-        && !(1..=10_000).contains(&b)
-    {
-        c.err(
-            "analysis.histogram_bins",
-            format!("{b} bins"),
-            "1 to 10000 (or leave it out for Freedman–Diaconis)",
-        );
-    }
-    if !(a.prominence.is_finite() && (0.0..1.0).contains(&a.prominence)) {
-        c.err(
-            "analysis.prominence",
-            format!("must be in [0, 1), got {}", number(a.prominence)),
-            "a fraction of the highest density, e.g. 0.05",
-        );
-    }
-    if a.dip_simulations > 100_000 {
-        c.err(
-            "analysis.dip_simulations",
-            format!("{} simulations", a.dip_simulations),
-            "at most 100000",
-        );
-    }
-    if a.bootstrap > 100_000 {
-        c.err(
-            "analysis.bootstrap",
-            format!("{} resamples", a.bootstrap),
-            "at most 100000",
-        );
-    }
-    if let crate::analysis::pdf::Bandwidth::Fixed(h) = a.bandwidth {
-        c.positive("analysis.bandwidth.fixed", h);
-    }
-    c.fraction(
-        "analysis.verdict.min_dominant_regime",
-        a.verdict.min_dominant_regime,
-    );
-    c.positive(
-        "analysis.verdict.max_extremes_ratio",
-        a.verdict.max_extremes_ratio,
-    );
-    c.fraction("analysis.verdict.max_flip_share", a.verdict.max_flip_share);
-    if a.verdict.min_samples == 0 {
-        c.err(
-            "analysis.verdict.min_samples",
-            "must be at least 1".into(),
-            "the fewest successful samples a verdict rests on, e.g. 30",
-        );
-    }
-    if a.verdict.max_modes == 0 {
-        c.err(
-            "analysis.verdict.max_modes",
-            "must be at least 1".into(),
-            "1 (one peak) or more",
-        );
-    }
+    // --- analysis (its counts are among the Limits: the same checks read a run.json back)
+    super::limits::analysis(&mut c, &s.analysis);
     if let crate::study::schema::Model::SobolG(g) = &s.model {
         if g.a.is_empty() {
             c.err(

@@ -534,9 +534,9 @@ fn an_empty_or_cut_journal_is_refused() {
     assert_eq!(read(csv_path(&dir)), "");
 }
 
-/// Finding 8: a summary that would not read back (W̄ so large that its mean overflows to
-/// inf, which JSON writes as null) is refused with the place it would be in, and nothing
-/// is written; a summary.json holding such a null is refused by `report` with its line
+/// Finding 8: saved W̄ so large that their mean would overflow to inf (which JSON writes
+/// as null) are refused at their place (beyond the physical range of a sample), and
+/// nothing is written; a summary.json holding such a null is refused by `report` with its line
 /// and column.
 #[test]
 fn a_summary_that_would_not_read_back_is_refused() {
@@ -560,8 +560,10 @@ fn a_summary_that_would_not_read_back_is_refused() {
     let mut resume = args.to_vec();
     resume.push("--resume");
     let o = bad_input_limited(&resume);
+    // the rows are refused first, at their line and column: a W̄ beyond the physical
+    // range of a sample (finding 11 of the review of issue 28)
     assert!(
-        o.stderr.contains("summary.json:") && o.stderr.contains("would not read back"),
+        o.stderr.contains("samples.csv:2:") && o.stderr.contains("is beyond 1e12 mW"),
         "{}",
         o.describe()
     );

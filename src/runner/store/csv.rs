@@ -182,7 +182,8 @@ pub struct Row {
 }
 
 fn num(x: f64) -> String {
-    format!("{x}")
+    // −0 is written 0, as it reads back
+    format!("{}", x + 0.0)
 }
 
 fn quote(s: &str) -> String {
@@ -232,6 +233,10 @@ impl Row {
             .or_else(|| (e < 0.0).then_some((E_COLUMN, &e)))
         {
             let msg = format!("the simulation gave {name} = {x}, not a value a sample can have");
+            return Row::failed(index, columns, si, true, msg);
+        }
+        if let Some((_, what)) = super::range::out_of_range(&outputs) {
+            let msg = format!("the simulation gave {what}, not a value a sample can have");
             return Row::failed(index, columns, si, true, msg);
         }
         let mut f: Vec<String> = vec![index.to_string()];
@@ -362,7 +367,8 @@ impl Row {
                     format!("{what} `{s}` is not a finite number (a sample gives finite values)"),
                 ));
             }
-            Ok(x)
+            // −0 is 0 (a value is never shown as "-0")
+            Ok(x + 0.0)
         };
         let inputs = (1..=n_inputs)
             .map(|k| number(k, "input"))
@@ -414,6 +420,11 @@ impl Row {
                         parts[first_out]
                     ),
                 ));
+            }
+            if layout.rig
+                && let Some((k, what)) = super::range::out_of_range(&outputs)
+            {
+                return Err(at(first_out + k, what));
             }
             let regime = if layout.rig {
                 let name = regime_field;
@@ -524,13 +535,13 @@ impl CaseFile {
             return Ok(None);
         }
         let text = super::read::text(&p)?;
-        serde_json::from_str(&text)
-            .map(Some)
-            .map_err(|e| StoreError::NotOurs {
-                path: p.display().to_string(),
-                what: "not a wearwork run description".into(),
-                detail: e.to_string(),
-            })
+        let id: CaseIdentity = serde_json::from_str(&text).map_err(|e| StoreError::NotOurs {
+            path: p.display().to_string(),
+            what: "not a wearwork run description".into(),
+            detail: e.to_string(),
+        })?;
+        super::read::check_identity(&p, &id)?;
+        Ok(Some(id))
     }
 
     /// Whether the folder holds saved rows of a run (an identity and at least one row).

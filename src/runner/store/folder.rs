@@ -172,6 +172,7 @@ pub fn load_case(cdir: &Path) -> Result<SavedCase, StoreError> {
     )?;
     let id: CaseIdentity = read_json(&run_json, "not a wearwork run description")?;
     super::check_format(id.format, &run_json)?;
+    super::read::check_identity(&run_json, &id)?;
     let file = CaseFile::new(cdir);
     let csv_text = read_saved(&file.csv(), "a finished case has its samples.csv")?;
     let mut rows = parse_rows(&csv_text, &id, &file.csv())?;

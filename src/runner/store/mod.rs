@@ -29,6 +29,7 @@ pub mod files;
 pub mod folder;
 pub mod hooks;
 pub mod manifest;
+pub mod range;
 pub mod read;
 pub mod temporary;
 pub mod units;

@@ -86,6 +86,41 @@ pub fn utf8(path: &Path, bytes: Vec<u8>) -> Result<String, StoreError> {
     })
 }
 
+/// A case's `run.json` read back ([`text`]) and checked against the limits a study's
+/// settings keep ([`check_identity`]).
+pub fn identity(path: &Path) -> Result<super::CaseIdentity, StoreError> {
+    let id = super::read_json(path, "not a wearwork run description")?;
+    check_identity(path, &id)?;
+    Ok(id)
+}
+
+/// Refuse (exit code 2) a run.json whose numbers a study could not have given: analysis
+/// settings beyond the limits of a study's `analysis:` block (docs/STUDY.md "Limits",
+/// [`crate::study::limits::analysis_settings`]: a bootstrap of 4 000 000 000 resamples
+/// would ask for 96 GB), or a sample count outside 1 to
+/// [`crate::study::limits::MAX_SAMPLES`].
+pub fn check_identity(path: &Path, id: &super::CaseIdentity) -> Result<(), StoreError> {
+    let mut problems = crate::study::limits::analysis_settings(&id.analysis);
+    let max = crate::study::limits::MAX_SAMPLES;
+    if !(1..=max).contains(&id.samples) {
+        problems.push(format!(
+            "samples: {} (expected 1 to {max}, the samples a case may have)",
+            id.samples
+        ));
+    }
+    if problems.is_empty() {
+        return Ok(());
+    }
+    Err(StoreError::NotOurs {
+        path: path.display().to_string(),
+        what: "settings no study can have".into(),
+        detail: format!(
+            "{}; a run.json holds the settings of the study as run (was it edited?): run the study again into a new --out folder",
+            problems.join("; ")
+        ),
+    })
+}
+
 /// Refuse (exit code 2) to write into the open file `f` at `path` in place (a journal
 /// appended to, the run lock) when it has more than one hard link: another name of the
 /// same file, perhaps outside the folder, would change with it. wearwork never makes a
