@@ -184,6 +184,9 @@ pub struct ReportArgs {
     /// stopped after that.
     #[arg(long, value_name = "S", default_value_t = 60.0, value_parser = timeout, requires = "pdf")]
     pub timeout: f64,
+    /// Replace an existing PDF (only a file that is a PDF, never one inside a run folder).
+    #[arg(long, requires = "pdf")]
+    pub force: bool,
     /// The shared flags, copied in by the dispatch.
     #[arg(skip)]
     pub shared: Shared,

@@ -51,7 +51,15 @@ pub fn execute(args: &InitArgs, out: &mut impl Write) -> Result<ExitCode, AppErr
         .clone()
         .unwrap_or_else(|| PathBuf::from(DEFAULT_FILE));
     refuse_existing(&path, args.force)?;
-    crate::runner::store::write_atomic(&path, template(args.basis).as_bytes())?;
+    let target = super::outfile::Target {
+        flag: "--out",
+        path: &path,
+        kind: super::outfile::Kind::Study,
+        force: args.force,
+        inputs: &[],
+    };
+    super::outfile::check(&target)?;
+    super::outfile::write(&target, template(args.basis).as_bytes())?;
     let p = path.display();
     writeln!(
         out,

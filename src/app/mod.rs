@@ -15,6 +15,7 @@ pub mod init;
 pub mod interrupt;
 pub mod merge;
 pub mod modes;
+pub mod outfile;
 pub mod regress;
 pub mod report;
 pub mod run;

@@ -30,13 +30,26 @@ pub const BROWSERS: [&str; 4] = [
 pub fn execute(args: &ReportArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
     args.shared.only("report", &[])?;
     if let Some(pdf) = &args.pdf {
-        // the browser first: a missing one is said before the folder is read
+        // the file, then the browser: each refusal said before the folder is read
+        let target = super::outfile::Target {
+            flag: "--pdf",
+            path: pdf,
+            kind: super::outfile::Kind::Pdf,
+            force: args.force,
+            inputs: &[args.dir.as_path()],
+        };
+        super::outfile::check(&target)?;
         let browser = find_browser(args.browser.as_deref())?;
         let r = crate::runner::open(&args.dir)?;
         let record = super::sign::read_record(&args.dir)?;
         let html =
             crate::report::render_for_print(&r, record.as_ref(), args.paper.map(|p| p.paper()))?;
-        let pages = print_pdf(&browser, &html, pdf, Duration::from_secs_f64(args.timeout))?;
+        let pages = print_pdf_to(
+            &browser,
+            &html,
+            &target,
+            Duration::from_secs_f64(args.timeout),
+        )?;
         writeln!(out, "pdf: {} ({pages} pages)", pdf.display())?;
         return Ok(ExitCode::SUCCESS);
     }
@@ -105,11 +118,31 @@ pub const OFFLINE: [&str; 14] = [
 ];
 
 /// Print `html` to `pdf` with `browser` within `limit`, the network off ([`OFFLINE`]);
-/// the PDF's page count.
+/// the PDF's page count. The file is checked like every single-file output
+/// ([`super::outfile`]: never inside a run folder, never a link or a device, an existing
+/// file only a PDF and only when forced — here never).
 pub fn print_pdf(
     browser: &Path,
     html: &str,
     pdf: &Path,
+    limit: Duration,
+) -> Result<usize, AppError> {
+    let target = super::outfile::Target {
+        flag: "--pdf",
+        path: pdf,
+        kind: super::outfile::Kind::Pdf,
+        force: false,
+        inputs: &[],
+    };
+    super::outfile::check(&target)?;
+    print_pdf_to(browser, html, &target, limit)
+}
+
+/// [`print_pdf`] to a target already checked.
+fn print_pdf_to(
+    browser: &Path,
+    html: &str,
+    target: &super::outfile::Target,
     limit: Duration,
 ) -> Result<usize, AppError> {
     let tmp = tempfile::Builder::new()
@@ -214,7 +247,7 @@ pub fn print_pdf(
             tail()
         )));
     }
-    crate::runner::store::write_atomic(pdf, &bytes)?;
+    super::outfile::write(target, &bytes)?;
     Ok(count_pages(&bytes))
 }
 

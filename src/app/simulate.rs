@@ -20,6 +20,19 @@ use std::process::ExitCode;
 /// `out`, and write the history CSV if asked.
 pub fn execute(args: &SimulateArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
     args.shared.only("simulate", &["--set"])?;
+    let inputs: Vec<&std::path::Path> = args.study.iter().map(|p| p.as_path()).collect();
+    let history_target = args.history.as_deref().map(|path| super::outfile::Target {
+        flag: "--history",
+        path,
+        // an existing history CSV (its header) is replaced; any other file is refused
+        kind: super::outfile::Kind::History(HISTORY_HEADER),
+        force: false,
+        inputs: &inputs,
+    });
+    if let Some(t) = &history_target {
+        // before the sample is simulated
+        super::outfile::check(t)?;
+    }
     let s = super::load(&args.study)?;
     s.validate()?;
     let sets = parse_sets(&args.shared.sets)?;
@@ -30,12 +43,8 @@ pub fn execute(args: &SimulateArgs, out: &mut impl Write) -> Result<ExitCode, Ap
         rows: args.history_rows as usize,
     });
     let sim = simulate_case(&rc, want)?;
-    if let (Some(path), Some(rows)) = (&args.history, &sim.history) {
-        std::fs::write(path, history_csv(rows)).map_err(|source| AppError::WriteFile {
-            what: "history file",
-            path: path.clone(),
-            source,
-        })?;
+    if let (Some(t), Some(rows)) = (&history_target, &sim.history) {
+        super::outfile::write(t, history_csv(rows).as_bytes())?;
     }
     let text = if args.json {
         json_text("the sample", &sim_json(&rc, &sim)?)?
@@ -99,9 +108,12 @@ pub fn simulate_case(
     })
 }
 
+/// The header line of the history CSV.
+pub const HISTORY_HEADER: &str = "t_s,u_x_m,u_y_m,f_n_n,f_t_n,v_t_m_s,state\n";
+
 /// History as CSV (SI units).
 pub fn history_csv(rows: &[HistoryRow]) -> String {
-    let mut o = String::from("t_s,u_x_m,u_y_m,f_n_n,f_t_n,v_t_m_s,state\n");
+    let mut o = String::from(HISTORY_HEADER);
     for r in rows {
         let _ = writeln!(
             o,

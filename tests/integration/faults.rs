@@ -500,8 +500,8 @@ fn read_only_output_folder() {
 }
 
 /// Missing parent folders of `--out` are created; a file in the way is bad input (exit 2,
-/// the path: issue 28); a history file on a full device (/dev/full) is the machine's
-/// error (exit 1, the path and the OS error).
+/// the path: issue 28); a history file on a full disk is the machine's error (exit 1,
+/// the path and the OS error); a device (/dev/full) is never written (exit 2).
 #[test]
 fn output_paths_that_cannot_be_folders() {
     let t = Scratch::new("out-paths");
@@ -535,15 +535,31 @@ fn output_paths_that_cannot_be_folders() {
     }
     assert_eq!(read(Path::new(&file)), "not a folder\n");
 
+    // a device is never written (review of issue 28, finding 2): refused, exit 2
     if Path::new("/dev/full").exists() {
         let o = wearwork(&["simulate", &s, "--case", "c1", "--history", "/dev/full"]);
-        assert_eq!(o.status.code(), Some(1), "{}", o.describe());
+        assert_eq!(o.status.code(), Some(2), "{}", o.describe());
         assert!(
-            o.stderr.contains("/dev/full") && o.stderr.contains("No space left on device"),
+            o.stderr
+                .contains("--history /dev/full: is a device, not a regular file"),
             "{}",
             o.describe()
         );
     }
+    // a full disk under the history file is the machine's error (exit 1, the path and
+    // the OS error), the file not written
+    let history = t.at("history.csv");
+    let o = wearwork_env(
+        &["simulate", &s, "--case", "c1", "--history", &history],
+        &[(DISK, "100")],
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", o.describe());
+    assert!(
+        o.stderr.contains(&history) && o.stderr.contains("No space left on device"),
+        "{}",
+        o.describe()
+    );
+    assert!(!Path::new(&history).exists());
 }
 
 /// Sizes of the files a one-case run writes, in the order it writes them.

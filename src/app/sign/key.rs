@@ -203,6 +203,14 @@ pub fn execute_keygen(args: &KeygenArgs, out: &mut impl Write) -> Result<ExitCod
                 p.display()
             )));
         }
+        // a folder that exists, not inside a run folder, not a link
+        super::super::outfile::check(&super::super::outfile::Target {
+            flag: "--out",
+            path: p,
+            kind: super::super::outfile::Kind::Key,
+            force: false,
+            inputs: &[],
+        })?;
     }
     let mut seed = [0u8; 32];
     getrandom::fill(&mut seed).map_err(|e| AppError::WriteFile {
