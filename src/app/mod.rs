@@ -46,7 +46,7 @@ pub fn save_report(r: &crate::runner::RunResult) -> Result<PathBuf, AppError> {
     let html = crate::report::render_signed(r, record.as_ref())?;
     if let Some(rec) = &record {
         // a signed report is replaced only by itself
-        sign::check_report_may_be_written(&r.out, rec, &html)?;
+        sign::check_report_may_be_written(r, rec, &html)?;
     }
     let out = r.out.join("index.html");
     crate::runner::store::write_atomic(&out, html.as_bytes())?;

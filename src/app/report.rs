@@ -42,6 +42,12 @@ pub fn execute(args: &ReportArgs, out: &mut impl Write) -> Result<ExitCode, AppE
         let browser = find_browser(args.browser.as_deref())?;
         let r = crate::runner::open(&args.dir)?;
         let record = super::sign::read_record(&args.dir)?;
+        if let Some(rec) = &record {
+            // a signed folder is printed only as `report` would write it: its record
+            // checks, its files are the signed ones, its report is the one signed
+            let signed = crate::report::render_signed(&r, Some(rec))?;
+            super::sign::check_report_may_be_written(&r, rec, &signed)?;
+        }
         let html =
             crate::report::render_for_print(&r, record.as_ref(), args.paper.map(|p| p.paper()))?;
         let pages = print_pdf_to(

@@ -62,30 +62,52 @@ pub const LOCK_WAIT: Duration = Duration::from_secs(30);
 pub const REPORT_CAP: u64 = 1 << 30;
 
 /// Whether the report rendered now may be written over `DIR/index.html` of a signed
-/// folder: only when the record checks (chain and seal) and the rendering is the report
-/// of its last signature, byte for byte. Otherwise bad input (exit 2), saying why;
-/// nothing is written (`wearwork report DIR` never replaces a signed report by one
-/// nobody signed).
-pub fn check_report_may_be_written(dir: &Path, rec: &Record, html: &str) -> Result<(), AppError> {
-    let checked = record::check_chain(rec);
-    if !checked.problems.is_empty() {
+/// folder, or printed from it (`report --pdf`): only when the record checks (chain and
+/// seal, and the study's signing rules), the folder's files are those of its last
+/// signature ([`manifest::compare`]) and the rendering is the report of that signature,
+/// byte for byte. Otherwise bad input (exit 2), saying why; nothing is written or printed
+/// (`wearwork report DIR` never replaces a signed report by one nobody signed, nor prints
+/// signatures from a record that does not check).
+pub fn check_report_may_be_written(
+    r: &crate::runner::RunResult,
+    rec: &Record,
+    html: &str,
+) -> Result<(), AppError> {
+    let dir = &r.out;
+    let mut problems = record::check_chain(rec).problems;
+    if let Some(block) = r.study.study.signoff.as_ref() {
+        problems.extend(record::rule_problems(rec, block));
+    }
+    if !problems.is_empty() {
         return Err(AppError::Unusable(format!(
             "{}/{RECORD_FILE} does not check ({}): the report is not rendered from a record that was edited; `wearwork verify {}` says more",
             dir.display(),
-            checked.problems.join("; "),
+            problems.join("; "),
             dir.display()
         )));
     }
     let Some(last) = rec.signatures.last() else {
         return Ok(());
     };
+    let c = manifest::compare(&last.manifest, &manifest::walk(dir, &NOT_COVERED)?);
+    if !c.matches() {
+        return Err(AppError::Unusable(format!(
+            "{} is signed and its files changed since the last signature ({} by {}, {}): {}; the report of a signed folder is rendered only from the files signed (restore them, or run the study again into a new folder); `wearwork verify {}` says more",
+            dir.display(),
+            names::escaped(&last.role),
+            names::escaped(&last.name),
+            names::escaped(&last.time_utc),
+            c.differences(),
+            dir.display()
+        )));
+    }
     if sha256_hex(html.as_bytes()) != last.report.sha256 {
         return Err(AppError::Unusable(format!(
-            "{} is signed ({} signature{}) and the report rendered now is not the report signed (that one was rendered by {}; this is {}): {REPORT_FILE} is not replaced; render it with the build that signed, or run the study again into a new folder",
+            "{} is signed ({} signature{}) and the report rendered now is not the report signed (that one was rendered by {}; this is {}): {REPORT_FILE} is not replaced nor printed; render it with the build that signed, or run the study again into a new folder",
             dir.display(),
             rec.signatures.len(),
             if rec.signatures.len() == 1 { "" } else { "s" },
-            last.report.program,
+            names::escaped(&last.report.program),
             program()
         )));
     }
@@ -265,6 +287,21 @@ pub fn execute_sign(args: &SignArgs, out: &mut impl Write) -> Result<ExitCode, A
         },
     });
     let pos = check_rules(&record, block, &args.role, &name).map_err(refuse)?;
+    if let Some(k) = &signing_key {
+        let pk = key::public_key(&k.verifying_key());
+        if let Some(o) = record.signatures.iter().find(|o| {
+            o.key
+                .as_ref()
+                .is_some_and(|ok| ok.public_key.eq_ignore_ascii_case(&pk.public_key))
+        }) {
+            return Err(refuse(format!(
+                "the key {} already signed role `{}` (by {}): one key signs one signature (a key is one person's; give --key the signer's own key, made with `wearwork keygen`)",
+                pk.fingerprint,
+                names::escaped(&o.role),
+                names::escaped(&o.name)
+            )));
+        }
+    }
     let role = &block.roles[pos];
     let signing_program = program();
     record.signatures.push(Signature {
