@@ -443,6 +443,39 @@ pub struct SignArgs {
     pub shared: Shared,
 }
 
+/// One `verify --trust`: a public key file, for any role or (`ROLE=FILE`) for one.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Trust {
+    /// The role the key is trusted for; None: any role.
+    pub role: Option<String>,
+    /// The public key file.
+    pub path: PathBuf,
+}
+
+/// `--trust [ROLE=]FILE`: `ROLE=` when the text before the first `=` is a role key (ASCII
+/// letters, digits, `_` and `-`) and the whole text is not the name of a file.
+fn trust(s: &str) -> Result<Trust, String> {
+    if let Some((role, path)) = s.split_once('=')
+        && !role.is_empty()
+        && role
+            .bytes()
+            .all(|b| b.is_ascii_alphanumeric() || b == b'_' || b == b'-')
+        && std::fs::symlink_metadata(s).is_err()
+    {
+        if path.is_empty() {
+            return Err(format!("`{s}`: ROLE=FILE names no file after `=`"));
+        }
+        return Ok(Trust {
+            role: Some(role.to_string()),
+            path: PathBuf::from(path),
+        });
+    }
+    Ok(Trust {
+        role: None,
+        path: PathBuf::from(s),
+    })
+}
+
 /// `verify`: check a signed run folder against its last signature.
 #[derive(clap::Args, Debug, Clone, Default)]
 pub struct VerifyArgs {
@@ -453,9 +486,9 @@ pub struct VerifyArgs {
     #[arg(long)]
     pub hash_only: bool,
     /// A public key (PEM, or 64 hex digits) every signature must be signed with one of;
-    /// repeatable.
-    #[arg(long, value_name = "PUBKEY")]
-    pub trust: Vec<PathBuf>,
+    /// `ROLE=PUBKEY` trusts the key for that role's signature only; repeatable.
+    #[arg(long, value_name = "[ROLE=]PUBKEY", value_parser = trust)]
+    pub trust: Vec<Trust>,
     /// Require every role of the study's signoff block to have signed.
     #[arg(long)]
     pub complete: bool,

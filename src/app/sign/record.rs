@@ -3,7 +3,7 @@
 
 use super::super::AppError;
 use super::key;
-use crate::report::signoff::{RECORD_FILE, RECORD_FORMAT, Record, manifest_text};
+use crate::report::signoff::{RECORD_FILE, RECORD_FORMAT, Record, Signature, manifest_text};
 use crate::runner::store::{StoreError, io, manifest, sha256_hex};
 use crate::study::names::{self, NameMatch};
 use crate::study::signoff::Signoff;
@@ -203,6 +203,13 @@ pub fn rule_problems(r: &Record, b: &Signoff) -> Vec<String> {
                 out.push(format!("{who}: its {field} {m}"));
             }
         }
+        if let Some((j, o)) = same_key(&r.signatures[..i], s) {
+            out.push(format!(
+                "{who}: it is signed with the key of {} ({}): one key signs one signature (a key is one person's)",
+                self::who(j, &o.role, &o.name),
+                s.key.as_ref().map_or("", |k| k.fingerprint.as_str())
+            ));
+        }
         if let Some((j, o)) = r.signatures[..i]
             .iter()
             .enumerate()
@@ -216,6 +223,18 @@ pub fn rule_problems(r: &Record, b: &Signoff) -> Vec<String> {
         }
     }
     out
+}
+
+/// The first of `earlier` signed with the key `s` is signed with (the same public key),
+/// with its index: one key signs one signature of a record (finding 3 of the review of
+/// issue 28: one key signed all three roles).
+pub fn same_key<'a>(earlier: &'a [Signature], s: &Signature) -> Option<(usize, &'a Signature)> {
+    let k = s.key.as_ref()?;
+    earlier.iter().enumerate().find(|(_, o)| {
+        o.key
+            .as_ref()
+            .is_some_and(|ok| ok.public_key.eq_ignore_ascii_case(&k.public_key))
+    })
 }
 
 #[cfg(test)]

@@ -64,10 +64,16 @@ pub fn execute_verify(args: &VerifyArgs, out: &mut impl Write) -> Result<ExitCod
         )));
     }
     // the keys first: a bad --trust file is said before the folder is read
-    let trusted: Vec<(PathBuf, VerifyingKey)> = args
+    let trusted: Vec<Trusted> = args
         .trust
         .iter()
-        .map(|p| key::load_public_key(p).map(|k| (p.clone(), k)))
+        .map(|t| {
+            key::load_public_key(&t.path).map(|k| Trusted {
+                role: t.role.clone(),
+                path: t.path.clone(),
+                key: k,
+            })
+        })
         .collect::<Result<_, _>>()?;
     let Some(record) = read_record(dir)? else {
         writeln!(
@@ -210,7 +216,16 @@ fn check_report<W: Write>(
     if !files_match {
         return Ok(None);
     }
-    let r = crate::runner::open(dir)?;
+    // a folder whose files match but do not read back as the run they say (summary.json
+    // not what its samples give, …) is a difference, said as such
+    let r = match crate::runner::open(dir).map_err(AppError::from) {
+        Ok(r) => r,
+        Err(e) if e.exit_code() == 2 => {
+            rep.bad("BROKEN", &format!("the folder does not read back: {e}"))?;
+            return Ok(None);
+        }
+        Err(e) => return Err(e),
+    };
     let roles = check_rules(record, &r, rep)?;
     if hash_only {
         rep.note(&format!(
@@ -293,29 +308,57 @@ fn check_rules<W: Write>(
     Ok(roles)
 }
 
+/// A `--trust` key: for any role, or for one.
+struct Trusted {
+    role: Option<String>,
+    path: PathBuf,
+    key: VerifyingKey,
+}
+
+impl Trusted {
+    fn what(&self) -> String {
+        match &self.role {
+            Some(r) => format!("{r}={}", self.path.display()),
+            None => self.path.display().to_string(),
+        }
+    }
+}
+
 /// Whose key signed each signature; with `--trust`, every signature must be signed by
-/// one of the keys given.
+/// one of the keys given for any role or (`ROLE=FILE`) for its role (one key on two
+/// signatures is BROKEN by the record's rules, [`record::rule_problems`]).
 fn check_keys<W: Write>(
     record: &Record,
     keys: &[Option<VerifyingKey>],
-    trusted: &[(PathBuf, VerifyingKey)],
+    trusted: &[Trusted],
     rep: &mut Report<'_, W>,
 ) -> Result<(), AppError> {
     for (i, (s, k)) in record.signatures.iter().zip(keys).enumerate() {
         let who = who(i, &s.role, &s.name);
         let fp = k.as_ref().map(key::fingerprint);
-        let from = k.and_then(|k| trusted.iter().find(|(_, t)| *t == k));
+        let for_role = |t: &&Trusted| t.role.as_deref().is_none_or(|r| r == s.role);
+        let from = k.and_then(|k| trusted.iter().filter(for_role).find(|t| t.key == k));
+        let other_role = k.and_then(|k| trusted.iter().find(|t| t.key == k));
         match (&fp, from) {
-            (Some(fp), Some((p, _))) => {
-                rep.ok(&format!("{who}: signed with key {fp}, trusted ({})", p.display()))?
+            (Some(fp), Some(t)) => {
+                rep.ok(&format!("{who}: signed with key {fp}, trusted ({})", t.what()))?
             }
             (Some(fp), None) if trusted.is_empty() => rep.note(&format!(
                 "{who}: signed with key {fp} (Ed25519; give --trust PUBKEY to require it)"
             ))?,
-            (Some(fp), None) => rep.bad(
-                "UNTRUSTED",
-                &format!("{who}: signed with key {fp}, which is none of the --trust keys"),
-            )?,
+            (Some(fp), None) => match other_role {
+                Some(t) => rep.bad(
+                    "UNTRUSTED",
+                    &format!(
+                        "{who}: signed with key {fp}, which is trusted for another role only ({})",
+                        t.what()
+                    ),
+                )?,
+                None => rep.bad(
+                    "UNTRUSTED",
+                    &format!("{who}: signed with key {fp}, which is none of the --trust keys"),
+                )?,
+            },
             (None, _) if s.key.is_some() => {} // its key did not verify: said as BROKEN
             (None, _) if trusted.is_empty() => rep.note(&format!(
                 "{who}: no key (a record without keys is tamper-evident, not proof of who signed)"
@@ -324,6 +367,16 @@ fn check_keys<W: Write>(
                 "UNTRUSTED",
                 &format!("{who}: not signed with a key, and --trust requires every signature signed by one of its keys"),
             )?,
+        }
+    }
+    for t in trusted {
+        if let Some(r) = &t.role
+            && !record.signatures.iter().any(|s| s.role == *r)
+        {
+            rep.note(&format!(
+                "--trust {}: no signature of role `{r}` in this record",
+                t.what()
+            ))?;
         }
     }
     Ok(())
