@@ -40,6 +40,7 @@ pub mod execute;
 pub mod merge;
 pub mod outdir;
 pub mod plan;
+pub mod recheck;
 pub mod result;
 pub mod store;
 pub mod summary;

@@ -320,8 +320,12 @@ pub fn from_saved(saved: SavedRun) -> Result<RunResult, RunError> {
         if !section && expect.is_empty() {
             continue;
         }
-        let (_, analysed) = analyse_case(&sc.id, &sc.rows);
+        let (again, analysed) = analyse_case(&sc.id, &sc.rows);
         drop(sc.rows);
+        // summary.json is what the samples give (a forged verdict or mean is refused)
+        if let Some(saved) = summary.cases.iter().find(|c| c.name == again.name) {
+            super::recheck::check_case(&dir.join("summary.json"), saved, &again)?;
+        }
         let Some(analysed) = analysed else { continue };
         if section {
             // the study as run has the overrides applied already
