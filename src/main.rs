@@ -88,6 +88,10 @@ enum Command {
     /// Make an Ed25519 key pair for `sign --key`: the private key in --out FILE (mode
     /// 0600), the public key in FILE.pub (for `verify --trust`); never replaces a file.
     Keygen(KeygenArgs),
+    /// (internal) Render a study's own report template from standard input, within the
+    /// limits its parent set.
+    #[command(name = "__render-template", hide = true)]
+    RenderTemplate,
 }
 
 /// The command, with the shared flags handed to it.
@@ -109,10 +113,13 @@ fn dispatch(cli: Cli, out: &mut impl std::io::Write) -> Result<ExitCode, AppErro
         Some(Command::Sign(a)) => app::sign::execute_sign(&SignArgs { shared, ..a }, out),
         Some(Command::Verify(a)) => app::sign::execute_verify(&VerifyArgs { shared, ..a }, out),
         Some(Command::Keygen(_)) => app::sign::key::execute_keygen(&KeygenArgs { shared }, out),
+        Some(Command::RenderTemplate) => app::sandbox::serve(out),
     }
 }
 
 fn main() -> ExitCode {
+    // a study's own report template renders in a child process with limits
+    wearwork::report::bounded::set_own_renderer(app::sandbox::render_in_child);
     let cli = Cli::parse();
     let stdout = std::io::stdout();
     match dispatch(cli, &mut stdout.lock()) {

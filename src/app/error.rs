@@ -134,6 +134,8 @@ impl AppError {
             },
             // a report template (the study's own) that does not compile or render
             AppError::Report(ReportError::Template(_)) => 2,
+            // its renderer's process could not be started: the machine
+            AppError::Report(ReportError::Machine(_)) => 1,
             // nothing to regress or calibrate against
             AppError::Unusable(_) => 2,
             // a sample that diverged in `simulate`

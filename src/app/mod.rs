@@ -19,6 +19,7 @@ pub mod outfile;
 pub mod regress;
 pub mod report;
 pub mod run;
+pub mod sandbox;
 pub mod sign;
 pub mod simulate;
 pub mod slurm;

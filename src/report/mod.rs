@@ -11,6 +11,7 @@
 //! run folder at run time and carried in the result; its page says it is not the standard
 //! one, and the policy stays).
 
+pub mod bounded;
 mod case;
 pub mod compare;
 mod drift;
@@ -46,6 +47,10 @@ pub enum ReportError {
     /// compile or render; the message names which.
     #[error("{0}")]
     Template(String),
+    /// The study's own template could not be rendered for a reason of the machine (its
+    /// renderer's process could not be started).
+    #[error("{0}")]
+    Machine(String),
 }
 
 /// The embedded template.
@@ -81,7 +86,8 @@ pub fn render_for_print(
         None => render_template("report template", "report.html", REPORT_TEMPLATE, &ctx),
         Some((named, text)) => {
             let what = format!("the study's own report template {named}");
-            let body = render_body(&what, "report.html", text, &ctx)?;
+            // bounded: fuel, output, and (the program's renderer) memory and time
+            let body = bounded::render_own(&what, "report.html", text, &ctx)?;
             let sha = crate::runner::store::sha256_hex(text.as_bytes());
             page::own(&named, &sha, &body)
         }
