@@ -82,6 +82,31 @@ pub fn check_case(path: &Path, saved: &CaseSummary, again: &CaseSummary) -> Resu
     })
 }
 
+/// Refuse (exit code 2) a case's run.json whose analysis settings are not those of the
+/// study as run (`settings`, the case resolved from the folder's study.yaml): a run.json
+/// edited (finding 7 of the review of issue 28: a bootstrap of 4 000 000 000 resamples).
+/// The Limits are checked when the run.json is read ([`super::store::read::check_identity`]).
+pub fn check_settings(
+    dir: &Path,
+    id: &super::store::CaseIdentity,
+    settings: &crate::analysis::AnalysisSettings,
+) -> Result<(), StoreError> {
+    if id.analysis == *settings {
+        return Ok(());
+    }
+    let value =
+        |a: &crate::analysis::AnalysisSettings| serde_json::to_value(a).unwrap_or(Value::Null);
+    let (key, was, is) = first_difference(&value(&id.analysis), &value(settings), "")
+        .unwrap_or_else(|| ("analysis".into(), "?".into(), "?".into()));
+    Err(StoreError::NotOurs {
+        path: dir.join(&id.case).join("run.json").display().to_string(),
+        what: "analysis settings that are not the study's as run".into(),
+        detail: format!(
+            "its `analysis.{key}` is {was}, the study as run (study.yaml) has {is}; a run.json holds the settings its samples were run with (was it edited?): run the study again into a new --out folder"
+        ),
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -320,6 +320,15 @@ pub fn from_saved(saved: SavedRun) -> Result<RunResult, RunError> {
         if !section && expect.is_empty() {
             continue;
         }
+        // the study as run: its case's analysis settings are the run.json's
+        let rc = if section {
+            Some(study.case(&sc.id.case, &[])?)
+        } else {
+            None
+        };
+        if let Some(rc) = &rc {
+            super::recheck::check_settings(&dir, &sc.id, &rc.study.analysis)?;
+        }
         let (again, analysed) = analyse_case(&sc.id, &sc.rows);
         drop(sc.rows);
         // summary.json is what the samples give (a forged verdict or mean is refused)
@@ -327,9 +336,8 @@ pub fn from_saved(saved: SavedRun) -> Result<RunResult, RunError> {
             super::recheck::check_case(&dir.join("summary.json"), saved, &again)?;
         }
         let Some(analysed) = analysed else { continue };
-        if section {
+        if let Some(rc) = rc {
             // the study as run has the overrides applied already
-            let rc = study.case(&sc.id.case, &[])?;
             cases.push(case_result(rc, sc.id, analysed));
         } else {
             others.push(analysed);
