@@ -21,3 +21,17 @@ pub(super) fn g(x: f64) -> String {
         if t == "-0" { "0".into() } else { t }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::g;
+
+    /// Finding 11 of the review of issue 28: "W̄ = -0 mW" is never written.
+    #[test]
+    fn zero_is_never_negative_in_words() {
+        assert_eq!(g(-0.0), "0");
+        assert_eq!(g(0.0), "0");
+        assert_eq!(g(-1.5), "-1.5");
+        assert_eq!(g(1.7976931348623157e308), "1.798e308");
+    }
+}

@@ -21,6 +21,7 @@ mod physics;
 mod plausible;
 mod report;
 mod review28;
+mod review28_signed;
 mod run_folder;
 mod runner;
 mod signoff;

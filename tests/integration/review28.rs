@@ -5,19 +5,11 @@
 //! (`wearwork_limited`), so a regression fails the test instead of hanging the suite.
 
 use crate::signoff::{run, sign, study};
-use crate::support::{
-    Out, Scratch, bad_input, bad_input_limited, command, ok, output, read, read_json, wearwork,
-    wearwork_limited,
-};
-use serde_json::Value;
+use crate::support::{Out, Scratch, bad_input, bad_input_limited, ok, read};
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::time::Duration;
 
-/// The limit of a command that must refuse at once.
-const AT_ONCE: Duration = Duration::from_secs(20);
-
-fn s(p: &Path) -> &str {
+pub(crate) fn s(p: &Path) -> &str {
     p.to_str().unwrap()
 }
 
@@ -31,13 +23,13 @@ fn mkfifo(p: &Path) {
 }
 
 #[cfg(unix)]
-fn symlink(target: &str, p: &Path) {
+pub(crate) fn symlink(target: &str, p: &Path) {
     let _ = fs::remove_file(p);
     std::os::unix::fs::symlink(target, p).unwrap();
 }
 
 /// A copy of a folder (regular files and folders).
-fn copy(from: &Path, to: &Path) -> PathBuf {
+pub(crate) fn copy(from: &Path, to: &Path) -> PathBuf {
     fs::create_dir_all(to).unwrap();
     for e in fs::read_dir(from).unwrap() {
         let e = e.unwrap();
@@ -52,7 +44,7 @@ fn copy(from: &Path, to: &Path) -> PathBuf {
 }
 
 /// A finished run of the signoff fixture (8 samples) in `s/base`.
-fn base(sc: &Scratch) -> PathBuf {
+pub(crate) fn base(sc: &Scratch) -> PathBuf {
     let dir = sc.join("base");
     run(&study(), &dir);
     dir
@@ -210,4 +202,101 @@ fn finding_15_hard_linked_files_are_not_written_through_nor_signed() {
         o.describe()
     );
     assert!(!d.join("signoff.json").exists());
+}
+
+/// Finding 7: a run.json's analysis settings beyond the Limits (a bootstrap of
+/// 4 000 000 000 resamples, 1 000 000 dip simulations) are refused by report, compare and
+/// merge at once (exit 2, naming the file and the key), and settings within the limits
+/// but not the study's as run are refused too. Before: exit 134 on a 96 GB allocation.
+#[test]
+fn finding_7_run_json_settings_are_held_to_the_limits_and_the_study() {
+    let sc = Scratch::new("r28-settings");
+    let good = base(&sc);
+    let edit = |name: &str, from: &str, to: &str| {
+        let d = copy(&good, &sc.join(name));
+        let p = d.join("c1/run.json");
+        let t = read(&p);
+        assert!(t.contains(from), "{t}");
+        fs::write(&p, t.replace(from, to)).unwrap();
+        d
+    };
+    let d = edit("boot", "\"bootstrap\": 500", "\"bootstrap\": 4000000000");
+    let run_json = format!("{}/c1/run.json", s(&d));
+    for args in [
+        vec!["report", s(&d)],
+        vec!["compare", s(&good), s(&d), "--out", &sc.at("cmp")],
+        vec!["merge", s(&d), "--out", &sc.at("m")],
+    ] {
+        let o = refused_naming(&args, &run_json);
+        assert!(
+            o.stderr
+                .contains("analysis.bootstrap: 4000000000 resamples (expected at most 100000)"),
+            "{}",
+            o.describe()
+        );
+    }
+    let t = read(good.join("c1/run.json"));
+    let dip = t
+        .split("\"dip_simulations\": ")
+        .nth(1)
+        .and_then(|r| r.split([',', '\n']).next())
+        .unwrap()
+        .to_string();
+    let d = edit(
+        "dip",
+        &format!("\"dip_simulations\": {dip}"),
+        "\"dip_simulations\": 1000000",
+    );
+    let o = refused_naming(&["report", s(&d)], "c1/run.json");
+    assert!(
+        o.stderr.contains("analysis.dip_simulations"),
+        "{}",
+        o.describe()
+    );
+    // within the limits, but not the study's as run
+    let d = edit("other", "\"bootstrap\": 500", "\"bootstrap\": 1000");
+    let o = refused_naming(&["report", s(&d)], "c1/run.json");
+    assert!(
+        o.stderr
+            .contains("its `analysis.bootstrap` is 1000, the study as run (study.yaml) has 500"),
+        "{}",
+        o.describe()
+    );
+}
+
+/// Finding 11: saved values outside their physical range (a contact fraction of -1 or
+/// 2, a W̄ of 1.8e308) are refused at their line and column (exit 2); a value of -0 is
+/// read as 0 and never shown as "-0". Before: accepted, and a ratio of 307 digits.
+#[test]
+fn finding_11_values_outside_their_physical_range_are_refused() {
+    let sc = Scratch::new("r28-range");
+    let good = base(&sc);
+    let set = |name: &str, column: &str, row: usize, value: &str| {
+        let d = copy(&good, &sc.join(name));
+        let p = d.join("c1/samples.csv");
+        let text = read(&p);
+        let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+        let col = header.iter().position(|h| *h == column).unwrap();
+        let mut lines: Vec<String> = text.lines().map(String::from).collect();
+        let mut cells: Vec<String> = lines[row].split(',').map(String::from).collect();
+        cells[col] = value.into();
+        lines[row] = cells.join(",");
+        fs::write(&p, lines.join("\n") + "\n").unwrap();
+        (d, col + 1)
+    };
+    for (value, says) in [
+        ("-1", "`-1` is not a fraction"),
+        ("2", "`2` is not a fraction"),
+    ] {
+        let (d, _) = set(value, "contact_fraction", 3, value);
+        let o = bad_input(&["report", s(&d)]);
+        assert!(
+            o.stderr.contains("samples.csv:4:") && o.stderr.contains(says),
+            "{}",
+            o.describe()
+        );
+    }
+    let (d, _) = set("huge", "wbar_mw", 1, "1.7976931348623157e308");
+    let o = bad_input(&["report", s(&d)]);
+    assert!(o.stderr.contains("is beyond 1e12 mW"), "{}", o.describe());
 }
