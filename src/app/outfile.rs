@@ -133,39 +133,16 @@ fn special(ft: &std::fs::FileType) -> &'static str {
     "not a regular file"
 }
 
-/// Refuse (exit code 2) an output file that may not be written (the rules above);
-/// Ok(true) when a file of the kind exists and `--force` allows replacing it.
-pub fn check(t: &Target) -> Result<bool, AppError> {
-    let path = t.path;
-    if path.as_os_str().is_empty() || path.to_string_lossy().ends_with('/') {
-        return Err(refuse(t, "names a folder, not a file".into()));
-    }
-    let parent = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let folder = match std::fs::metadata(&parent) {
-        Ok(m) if m.is_dir() => parent.canonicalize().unwrap_or(parent.clone()),
-        Ok(_) => {
-            return Err(refuse(t, format!("{} is not a folder", parent.display())));
-        }
-        Err(_) => {
-            return Err(refuse(
-                t,
-                format!(
-                    "its folder {} does not exist (create it first)",
-                    parent.display()
-                ),
-            ));
-        }
-    };
-    let existing = match std::fs::symlink_metadata(path) {
+/// The metadata of the target when it exists as a regular file; None when it does not
+/// exist; refused when it is a link (dangling or not), a folder or a special file.
+fn existing(t: &Target) -> Result<Option<std::fs::Metadata>, AppError> {
+    Ok(match std::fs::symlink_metadata(t.path) {
         Err(_) => None,
         Ok(m) if m.file_type().is_symlink() => {
-            let to = std::fs::read_link(path)
+            let to = std::fs::read_link(t.path)
                 .map(|t| t.display().to_string())
                 .unwrap_or_default();
-            let dangling = if std::fs::metadata(path).is_err() {
+            let dangling = if std::fs::metadata(t.path).is_err() {
                 ", which leads nowhere"
             } else {
                 ""
@@ -193,7 +170,36 @@ pub fn check(t: &Target) -> Result<bool, AppError> {
             ));
         }
         Ok(m) => Some(m),
+    })
+}
+
+/// Refuse (exit code 2) an output file that may not be written (the rules above);
+/// Ok(true) when a file of the kind exists and `--force` allows replacing it.
+pub fn check(t: &Target) -> Result<bool, AppError> {
+    let path = t.path;
+    if path.as_os_str().is_empty() || path.to_string_lossy().ends_with('/') {
+        return Err(refuse(t, "names a folder, not a file".into()));
+    }
+    let parent = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
     };
+    let folder = match std::fs::metadata(&parent) {
+        Ok(m) if m.is_dir() => parent.canonicalize().unwrap_or(parent.clone()),
+        Ok(_) => {
+            return Err(refuse(t, format!("{} is not a folder", parent.display())));
+        }
+        Err(_) => {
+            return Err(refuse(
+                t,
+                format!(
+                    "its folder {} does not exist (create it first)",
+                    parent.display()
+                ),
+            ));
+        }
+    };
+    let existing = existing(t)?;
     if let Some((dir, marker)) = wearwork_folder(&folder) {
         return Err(refuse(
             t,
@@ -311,7 +317,7 @@ mod tests {
     fn existing_files_are_replaced_only_when_forced_and_of_the_kind() {
         let d = tempfile::tempdir().unwrap();
         let pdf = d.path().join("a.pdf");
-        assert_eq!(check(&target(&pdf, Kind::Pdf, false)).unwrap(), false);
+        assert!(!check(&target(&pdf, Kind::Pdf, false)).unwrap());
         std::fs::write(&pdf, b"%PDF-1.4\n").unwrap();
         let e = check(&target(&pdf, Kind::Pdf, false)).unwrap_err();
         assert!(e.to_string().contains("--force"), "{e}");

@@ -288,19 +288,7 @@ pub fn execute_sign(args: &SignArgs, out: &mut impl Write) -> Result<ExitCode, A
     });
     let pos = check_rules(&record, block, &args.role, &name).map_err(refuse)?;
     if let Some(k) = &signing_key {
-        let pk = key::public_key(&k.verifying_key());
-        if let Some(o) = record.signatures.iter().find(|o| {
-            o.key
-                .as_ref()
-                .is_some_and(|ok| ok.public_key.eq_ignore_ascii_case(&pk.public_key))
-        }) {
-            return Err(refuse(format!(
-                "the key {} already signed role `{}` (by {}): one key signs one signature (a key is one person's; give --key the signer's own key, made with `wearwork keygen`)",
-                pk.fingerprint,
-                names::escaped(&o.role),
-                names::escaped(&o.name)
-            )));
-        }
+        refuse_reused_key(&record, k).map_err(refuse)?;
     }
     let role = &block.roles[pos];
     let signing_program = program();
@@ -374,6 +362,25 @@ pub fn execute_sign(args: &SignArgs, out: &mut impl Write) -> Result<ExitCode, A
     writeln!(out, "record: {}", dir.join(RECORD_FILE).display())?;
     writeln!(out, "report: {}", dir.join(REPORT_FILE).display())?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// One key signs one signature (finding 3 of the review of issue 28): the key `k` may not
+/// have signed a role of `record` already.
+fn refuse_reused_key(record: &Record, k: &ed25519_dalek::SigningKey) -> Result<(), String> {
+    let pk = key::public_key(&k.verifying_key());
+    match record.signatures.iter().find(|o| {
+        o.key
+            .as_ref()
+            .is_some_and(|ok| ok.public_key.eq_ignore_ascii_case(&pk.public_key))
+    }) {
+        Some(o) => Err(format!(
+            "the key {} already signed role `{}` (by {}): one key signs one signature (a key is one person's; give --key the signer's own key, made with `wearwork keygen`)",
+            pk.fingerprint,
+            names::escaped(&o.role),
+            names::escaped(&o.name)
+        )),
+        None => Ok(()),
+    }
 }
 
 /// The signing rules for `name` signing `role` after the signatures of `record`: the
