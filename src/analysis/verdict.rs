@@ -132,7 +132,11 @@ impl fmt::Display for Role {
                 if p < 0.5 { "low" } else { "high" },
                 100.0 * p
             ),
-            Role::Peak { k, x } => write!(f, "mode {k} (peak at {x:.4})"),
+            Role::Peak { k, x } => write!(
+                f,
+                "mode {k} (peak at {})",
+                super::digits::fixed_or_scientific(x, 4)
+            ),
         }
     }
 }
@@ -502,8 +506,8 @@ pub fn verdict(
         extremes_ratio <= rules.max_extremes_ratio,
         if extremes_ratio.is_finite() {
             format!(
-                "the largest W̄ is {:.1} times the smallest ({} {})",
-                extremes_ratio,
+                "the largest W̄ is {} times the smallest ({} {})",
+                super::digits::fixed_or_scientific(extremes_ratio, 1),
                 if extremes_ratio <= rules.max_extremes_ratio {
                     "at most"
                 } else {

@@ -15,9 +15,11 @@ pub mod init;
 pub mod interrupt;
 pub mod merge;
 pub mod modes;
+pub mod outfile;
 pub mod regress;
 pub mod report;
 pub mod run;
+pub mod sandbox;
 pub mod sign;
 pub mod simulate;
 pub mod slurm;
@@ -45,7 +47,7 @@ pub fn save_report(r: &crate::runner::RunResult) -> Result<PathBuf, AppError> {
     let html = crate::report::render_signed(r, record.as_ref())?;
     if let Some(rec) = &record {
         // a signed report is replaced only by itself
-        sign::check_report_may_be_written(&r.out, rec, &html)?;
+        sign::check_report_may_be_written(r, rec, &html)?;
     }
     let out = r.out.join("index.html");
     crate::runner::store::write_atomic(&out, html.as_bytes())?;

@@ -102,7 +102,7 @@ fn shell_word(s: &str) -> String {
 fn unfinished(d: &Path) -> (Option<Option<Shard>>, String) {
     let mut ids: Vec<(PathBuf, CaseIdentity)> = Vec::new();
     for c in case_dirs(d) {
-        if let Ok(id) = read_json::<CaseIdentity>(&c.join(RUN_JSON), "run.json") {
+        if let Ok(id) = store::read::identity(&c.join(RUN_JSON)) {
             ids.push((c, id));
         }
     }
@@ -122,14 +122,14 @@ fn unfinished(d: &Path) -> (Option<Option<Shard>>, String) {
             Some(s) => (0..id.samples).filter(|i| s.contains(*i)).count() as u64,
             None => id.samples,
         };
-        if let Ok(text) = fs::read_to_string(CaseFile::new(c).csv()) {
+        if let Ok(text) = store::read::text(&CaseFile::new(c).csv()) {
             saved += text.lines().skip(1).filter(|l| !l.is_empty()).count() as u64;
         }
     }
     let dir = shell_word(&d.display().to_string());
     // the study file by the name it was run with (the study as run names it, and a
     // shard run from a file of another name would not merge with the others)
-    let named = fs::read_to_string(d.join(STUDY_AS_RUN))
+    let named = store::read::text(&d.join(STUDY_AS_RUN))
         .ok()
         .and_then(|t| {
             let line = t.lines().next()?;
@@ -152,7 +152,7 @@ fn unfinished(d: &Path) -> (Option<Option<Shard>>, String) {
     };
     let mut cmd = format!("wearwork run {}", shell_word(&study));
     // one case of a study of several: the run had --case
-    let study_cases = fs::read_to_string(d.join(STUDY_ORIGINAL))
+    let study_cases = store::read::text(&d.join(STUDY_ORIGINAL))
         .ok()
         .and_then(|t| crate::study::load_str(&t, "study").ok())
         .map(|l| l.file_cases);
@@ -370,7 +370,7 @@ fn check_out(
             Ok(_) => {}
             Err(e) => problems.push(format!("--out: {e}")),
         }
-    } else if let Ok(bytes) = fs::read(out.join(STUDY_ORIGINAL))
+    } else if let Ok(bytes) = store::read::bytes(&out.join(STUDY_ORIGINAL))
         && store::sha256_hex(&bytes) != first.study_sha256
     {
         problems.push(format!(
@@ -401,11 +401,8 @@ fn check_samples(shards: &[PathBuf], first: &Summary, problems: &mut Vec<String>
         let mut readable = true;
         for (k, d) in shards.iter().enumerate() {
             let cdir = d.join(&case.name);
-            let id = match read_json::<CaseIdentity>(
-                &cdir.join(RUN_JSON),
-                "not a wearwork run description",
-            )
-            .and_then(|id| store::check_format(id.format, &cdir.join(RUN_JSON)).map(|()| id))
+            let id = match store::read::identity(&cdir.join(RUN_JSON))
+                .and_then(|id| store::check_format(id.format, &cdir.join(RUN_JSON)).map(|()| id))
             {
                 Ok(id) => id,
                 Err(e) => {
@@ -427,9 +424,8 @@ fn check_samples(shards: &[PathBuf], first: &Summary, problems: &mut Vec<String>
                 continue;
             }
             let file = CaseFile::new(&cdir);
-            let rows = fs::read_to_string(file.csv())
-                .map_err(io("cannot read", &file.csv()))
-                .and_then(|text| parse_rows(&text, &id, &file.csv()));
+            let rows =
+                store::read::text(&file.csv()).and_then(|text| parse_rows(&text, &id, &file.csv()));
             let rows = match rows {
                 Ok(r) => r,
                 Err(e) => {
@@ -509,7 +505,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunResult, RunError> {
     for name in [STUDY_AS_RUN, STUDY_ORIGINAL] {
         let study_text = dirs[0].join(name);
         if study_text.exists() {
-            let bytes = fs::read(&study_text).map_err(io("cannot read", &study_text))?;
+            let bytes = store::read::bytes(&study_text)?;
             write_atomic(&out.join(name), &bytes)?;
         }
     }
@@ -538,7 +534,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunResult, RunError> {
         ..Default::default()
     };
     let original =
-        fs::read_to_string(out.join(STUDY_ORIGINAL)).unwrap_or_else(|_| study.text.clone());
+        store::read::text(&out.join(STUDY_ORIGINAL)).unwrap_or_else(|_| study.text.clone());
     let head = Head {
         study_sha256: first.study_sha256.clone(),
         study_as_run_sha256: first.study_as_run_sha256.clone(),
@@ -629,7 +625,7 @@ fn check_all(dirs: &[PathBuf], out: &Path) -> Result<Checked, RunError> {
 /// problem when it cannot be.
 fn shards_study(d0: &Path, problems: &mut Vec<String>) -> Option<ValidStudy> {
     let study_path = d0.join(STUDY_AS_RUN);
-    match fs::read_to_string(&study_path) {
+    match store::read::text(&study_path) {
         Ok(text) => {
             match crate::study::load_str(&text, STUDY_AS_RUN).and_then(|l| l.validate_as_run()) {
                 Ok(l) => Some(l),
@@ -663,9 +659,9 @@ fn merge_case(
     let mut rows = Vec::new();
     for d in dirs {
         let cdir = d.join(case);
-        let id: CaseIdentity = read_json(&cdir.join(RUN_JSON), "not a wearwork run description")?;
+        let id: CaseIdentity = store::read::identity(&cdir.join(RUN_JSON))?;
         let file = CaseFile::new(&cdir);
-        let text = fs::read_to_string(file.csv()).map_err(io("cannot read", &file.csv()))?;
+        let text = store::read::text(&file.csv())?;
         rows.extend(parse_rows(&text, &id, &file.csv())?);
         id0.get_or_insert(id);
     }

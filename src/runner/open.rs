@@ -35,8 +35,16 @@ pub fn from_saved(saved: SavedRun) -> Result<RunResult, RunError> {
         if !has_section(&study.study, &sc.id.case) && !scored {
             continue;
         }
-        let (_, analysed) = analyse_case(&sc.id, &sc.rows);
+        // the study as run: its case's analysis settings are the run.json's
+        if let Some(rc) = study.resolved(&sc.id.case) {
+            super::recheck::check_settings(&dir, &sc.id, &rc.study.analysis)?;
+        }
+        let (again, analysed) = analyse_case(&sc.id, &sc.rows);
         drop(sc.rows);
+        // summary.json is what the samples give (a forged verdict or mean is refused)
+        if let Some(saved) = summary.cases.iter().find(|c| c.name == again.name) {
+            super::recheck::check_case(&dir.join(store::names::SUMMARY), saved, &again)?;
+        }
         if let Some(a) = analysed {
             cases.push((sc.id, Some(a)));
         }

@@ -72,7 +72,7 @@ pub fn signatures(dir: &Path) -> Option<Result<Vec<SignedBy>, String>> {
     if fs::symlink_metadata(&p).is_err() {
         return None;
     }
-    let text = match fs::read_to_string(&p) {
+    let text = match store::read::text(&p) {
         Ok(t) => t,
         Err(e) => return Some(Err(e.to_string())),
     };
@@ -112,7 +112,11 @@ pub fn refuse_signed(dir: &Path, action: &str) -> Result<(), RunError> {
         Ok(list) if list.is_empty() => "a signature record without signatures".to_string(),
         Ok(list) => list
             .iter()
-            .map(|s| format!("{} {}, {}", s.role, s.name, s.time))
+            .map(|s| {
+                // the record's text escaped: it can neither drive a terminal nor hide
+                let e = crate::study::names::escaped;
+                format!("{} {}, {}", e(&s.role), e(&s.name), e(&s.time))
+            })
             .collect::<Vec<_>>()
             .join("; "),
         Err(e) => format!("a signature record that does not read: {e}"),
@@ -127,6 +131,18 @@ pub fn refuse_signed(dir: &Path, action: &str) -> Result<(), RunError> {
 
 /// Refuse (exit 2) an `--out` that exists and is not a folder, or below a file.
 pub fn refuse_not_folder(dir: &Path) -> Result<(), RunError> {
+    // a link that leads nowhere: a folder cannot be made there
+    if fs::symlink_metadata(dir).is_ok_and(|m| m.file_type().is_symlink())
+        && fs::metadata(dir).is_err()
+    {
+        let to = fs::read_link(dir)
+            .map(|t| t.display().to_string())
+            .unwrap_or_default();
+        return Err(RunError::Occupied(format!(
+            "--out {} is a symbolic link to {to}, which leads nowhere: give a folder wearwork may create or write into (remove the link, or create what it points to)",
+            dir.display()
+        )));
+    }
     // the nearest part of the path that exists must be a folder
     let mut p = Some(dir);
     while let Some(q) = p {
@@ -166,10 +182,11 @@ fn entries(dir: &Path) -> Vec<(String, PathBuf)> {
     v
 }
 
-/// The run lock and the temporary files of an atomic write (`.NAME.<random>.tmp`).
+/// The run lock and the temporary files of an atomic write (exactly
+/// `.NAME.XXXXXX.tmp` with NAME a file wearwork writes: [`store::temporary`]).
 fn is_ours_transient(name: &str, p: &Path) -> bool {
     let file = fs::symlink_metadata(p).is_ok_and(|m| m.is_file());
-    file && (name == LOCK_FILE || (name.starts_with('.') && name.ends_with(".tmp")))
+    file && (name == LOCK_FILE || store::temporary::is_temporary(name))
 }
 
 /// Whether `p` is a regular file (not a link, not a folder).
@@ -185,7 +202,7 @@ fn is_dir(p: &Path) -> bool {
 /// Whether the JSON file `p` is an object with every one of `keys`.
 fn json_with(p: &Path, keys: &[&str]) -> bool {
     is_file(p)
-        && fs::read_to_string(p)
+        && store::read::text(p)
             .ok()
             .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
             .is_some_and(|v| keys.iter().all(|k| v.get(*k).is_some()))
@@ -216,13 +233,13 @@ fn is_marked(dir: &Path, ctx: &RunFolder) -> bool {
     json_with(
         &dir.join("summary.json"),
         &["study", "study_sha256", "cases"],
-    ) || fs::read_to_string(dir.join("provenance.json"))
+    ) || store::read::text(&dir.join("provenance.json"))
         .ok()
         .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
         .is_some_and(|v| v.get("program").and_then(|p| p.as_str()) == Some("wearwork"))
         || ctx.study_sha256.is_some_and(|sha| {
             let p = dir.join(store::STUDY_ORIGINAL);
-            is_file(&p) && fs::read(&p).is_ok_and(|b| store::sha256_hex(&b) == sha)
+            is_file(&p) && store::read::bytes(&p).is_ok_and(|b| store::sha256_hex(&b) == sha)
         })
         || entries(dir).iter().any(|(_, p)| is_case_folder(p))
 }
@@ -243,7 +260,7 @@ pub fn run_strangers(dir: &Path, ctx: &RunFolder) -> Vec<String> {
                 && entries(&p).iter().all(|(n, f)| {
                     n == "samples.csv"
                         && is_file(f)
-                        && fs::read_to_string(f).is_ok_and(|t| t == format!("{header}\n"))
+                        && store::read::text(f).is_ok_and(|t| t == format!("{header}\n"))
                 })
         } else if ctx.stage && name == super::store::names::DRIFT_CSV {
             // a stage's record of its gaps, written before the stage's run starts

@@ -62,30 +62,52 @@ pub const LOCK_WAIT: Duration = Duration::from_secs(30);
 pub const REPORT_CAP: u64 = 1 << 30;
 
 /// Whether the report rendered now may be written over `DIR/index.html` of a signed
-/// folder: only when the record checks (chain and seal) and the rendering is the report
-/// of its last signature, byte for byte. Otherwise bad input (exit 2), saying why;
-/// nothing is written (`wearwork report DIR` never replaces a signed report by one
-/// nobody signed).
-pub fn check_report_may_be_written(dir: &Path, rec: &Record, html: &str) -> Result<(), AppError> {
-    let checked = record::check_chain(rec);
-    if !checked.problems.is_empty() {
+/// folder, or printed from it (`report --pdf`): only when the record checks (chain and
+/// seal, and the study's signing rules), the folder's files are those of its last
+/// signature ([`manifest::compare`]) and the rendering is the report of that signature,
+/// byte for byte. Otherwise bad input (exit 2), saying why; nothing is written or printed
+/// (`wearwork report DIR` never replaces a signed report by one nobody signed, nor prints
+/// signatures from a record that does not check).
+pub fn check_report_may_be_written(
+    r: &crate::runner::RunResult,
+    rec: &Record,
+    html: &str,
+) -> Result<(), AppError> {
+    let dir = &r.out;
+    let mut problems = record::check_chain(rec).problems;
+    if let Some(block) = r.study.study.signoff.as_ref() {
+        problems.extend(record::rule_problems(rec, block));
+    }
+    if !problems.is_empty() {
         return Err(AppError::Unusable(format!(
             "{}/{RECORD_FILE} does not check ({}): the report is not rendered from a record that was edited; `wearwork verify {}` says more",
             dir.display(),
-            checked.problems.join("; "),
+            problems.join("; "),
             dir.display()
         )));
     }
     let Some(last) = rec.signatures.last() else {
         return Ok(());
     };
+    let c = manifest::compare(&last.manifest, &manifest::walk(dir, &NOT_COVERED)?);
+    if !c.matches() {
+        return Err(AppError::Unusable(format!(
+            "{} is signed and its files changed since the last signature ({} by {}, {}): {}; the report of a signed folder is rendered only from the files signed (restore them, or run the study again into a new folder); `wearwork verify {}` says more",
+            dir.display(),
+            names::escaped(&last.role),
+            names::escaped(&last.name),
+            names::escaped(&last.time_utc),
+            c.differences(),
+            dir.display()
+        )));
+    }
     if sha256_hex(html.as_bytes()) != last.report.sha256 {
         return Err(AppError::Unusable(format!(
-            "{} is signed ({} signature{}) and the report rendered now is not the report signed (that one was rendered by {}; this is {}): {REPORT_FILE} is not replaced; render it with the build that signed, or run the study again into a new folder",
+            "{} is signed ({} signature{}) and the report rendered now is not the report signed (that one was rendered by {}; this is {}): {REPORT_FILE} is not replaced nor printed; render it with the build that signed, or run the study again into a new folder",
             dir.display(),
             rec.signatures.len(),
             if rec.signatures.len() == 1 { "" } else { "s" },
-            last.report.program,
+            names::escaped(&last.report.program),
             program()
         )));
     }
@@ -167,6 +189,18 @@ fn refuse_links(dir: &Path, listing: &manifest::Listing) -> Result<(), AppError>
     }
 }
 
+/// A file with more than one hard link in a folder to be signed is refused: another name
+/// of the same file (perhaps outside the folder) would change it unseen by the folder.
+fn refuse_hard_links(dir: &Path, listing: &manifest::Listing) -> Result<(), AppError> {
+    match manifest::hard_links(listing).first() {
+        Some((p, n)) => Err(AppError::Unusable(format!(
+            "cannot sign {}: {p} has {n} hard links (other names of the same file, perhaps outside the folder, would change it unseen); a signed folder holds files of its own: replace it by a copy (`cp {p} {p}.new && mv {p}.new {p}`)",
+            dir.display()
+        ))),
+        None => Ok(()),
+    }
+}
+
 /// The folder's record (if any), read under the lock; one whose chain or seal does not
 /// check is refused.
 fn checked_record(dir: &Path) -> Result<Option<Record>, AppError> {
@@ -199,13 +233,14 @@ fn files_as_signed(
                 "cannot sign {}: its files changed since the last signature ({} by {}, {}): {}; a signed folder is not signed again after a change (run the study again into a new folder, or restore the files)",
                 dir.display(),
                 last.role,
-                last.name,
+                names::escaped(&last.name),
                 last.time_utc,
                 c.differences()
             )));
         }
     }
     refuse_links(dir, &listing)?;
+    refuse_hard_links(dir, &listing)?;
     Ok(manifest::hashes(&listing))
 }
 
@@ -252,6 +287,9 @@ pub fn execute_sign(args: &SignArgs, out: &mut impl Write) -> Result<ExitCode, A
         },
     });
     let pos = check_rules(&record, block, &args.role, &name).map_err(refuse)?;
+    if let Some(k) = &signing_key {
+        refuse_reused_key(&record, k).map_err(refuse)?;
+    }
     let role = &block.roles[pos];
     let signing_program = program();
     record.signatures.push(Signature {
@@ -290,6 +328,7 @@ pub fn execute_sign(args: &SignArgs, out: &mut impl Write) -> Result<ExitCode, A
     // the files the report was made from are the files hashed
     let again = manifest::walk(dir, &NOT_COVERED)?;
     refuse_links(dir, &again)?;
+    refuse_hard_links(dir, &again)?;
     if manifest::hashes(&again) != now {
         return Err(refuse(
             "its files changed while it was being signed (another program is writing into it); nothing was written".into(),
@@ -325,6 +364,25 @@ pub fn execute_sign(args: &SignArgs, out: &mut impl Write) -> Result<ExitCode, A
     Ok(ExitCode::SUCCESS)
 }
 
+/// One key signs one signature (finding 3 of the review of issue 28): the key `k` may not
+/// have signed a role of `record` already.
+fn refuse_reused_key(record: &Record, k: &ed25519_dalek::SigningKey) -> Result<(), String> {
+    let pk = key::public_key(&k.verifying_key());
+    match record.signatures.iter().find(|o| {
+        o.key
+            .as_ref()
+            .is_some_and(|ok| ok.public_key.eq_ignore_ascii_case(&pk.public_key))
+    }) {
+        Some(o) => Err(format!(
+            "the key {} already signed role `{}` (by {}): one key signs one signature (a key is one person's; give --key the signer's own key, made with `wearwork keygen`)",
+            pk.fingerprint,
+            names::escaped(&o.role),
+            names::escaped(&o.name)
+        )),
+        None => Ok(()),
+    }
+}
+
 /// The signing rules for `name` signing `role` after the signatures of `record`: the
 /// role's index in the block, or why not.
 fn check_rules(
@@ -354,7 +412,9 @@ fn check_rules(
     if let Some(s) = record.signatures.iter().find(|s| s.role == role.role) {
         return Err(format!(
             "role `{}` is already signed (by {}, {}); a role is signed once per revision",
-            role.role, s.name, s.time_utc
+            role.role,
+            names::escaped(&s.name),
+            s.time_utc
         ));
     }
     for s in &record.signatures {
@@ -362,13 +422,16 @@ fn check_rules(
             NameMatch::Same => {
                 return Err(format!(
                     "{} already signed role `{}` of this revision; one person does not sign two roles (independence of {} from {})",
-                    s.name, s.role, role.role, s.role
+                    names::escaped(&s.name),
+                    s.role,
+                    role.role,
+                    s.role
                 ));
             }
             NameMatch::Confusable => {
                 return Err(format!(
                     "`{name}` can be taken for {}, who signed role `{}` of this revision ({}); one person does not sign two roles, and names that look alike are refused",
-                    s.name,
+                    names::escaped(&s.name),
                     s.role,
                     names::confusion_detail(name, &s.name)
                 ));
