@@ -1,57 +1,57 @@
-//! The arguments of each command (clap derive types, parsed by the binary). The flags
-//! several commands share are one [`Shared`] struct, flattened once into the top-level
-//! parser as global flags; each command's struct carries a copy (`shared`, filled in by
-//! the dispatch) and refuses the shared flags it does not use.
+//! The arguments of each command (clap derive types, parsed by the binary): the
+//! [`Command`] enum (one variant per command, its one-line `about` and its `long_about`),
+//! each command's own struct, and the small flag groups several commands share
+//! ([`Sampling`], [`Threads`], [`Output`], [`Sets`], [`Resume`]). A command flattens only
+//! the groups it takes, so clap itself refuses any other flag (exit 2) and a command's
+//! `--help` lists only what it accepts; no flag is global.
 
-use super::AppError;
 use std::path::PathBuf;
 
-/// Flags shared by the commands that run a study (global: given before or after the
-/// command name).
+/// `--samples N` (run, regress, calibrate, bench).
 #[derive(clap::Args, Debug, Clone, Default)]
-pub struct Shared {
+pub struct Sampling {
     /// Samples per case (default: the study's `sampling.samples`; regress: more if an
     /// expectation needs more; calibrate: `calibration.samples`; bench --quick: 20).
-    #[arg(long, global = true, value_name = "N", value_parser = samples)]
+    #[arg(long, value_name = "N", value_parser = samples)]
     pub samples: Option<u64>,
-    /// Worker threads (default: SLURM_CPUS_PER_TASK when set, else every CPU this process
-    /// may run on; more than that is clamped to it, with a notice).
-    #[arg(long, global = true, value_name = "N", value_parser = threads)]
-    pub threads: Option<usize>,
-    /// Output folder (run: reports/<study name>/, a shard: …/shard-I-of-N/; regress:
-    /// reports/<study name>-regress/; calibrate: reports/<study name>-calibration/;
-    /// merge: required); init: the study file to write (default study.yaml); keygen: the
-    /// private key file to write (required).
-    #[arg(long, global = true, value_name = "PATH")]
-    pub out: Option<PathBuf>,
-    /// NAME=VALUE (run, simulate): a random variable (f Hz, beta °, mu, x m, y m, g m,
-    /// m1 kg, m2 kg) or a dotted study path (friction.model=regularized); in `run` a
-    /// random variable given here is fixed. Repeatable.
-    #[arg(long = "set", value_name = "NAME=VALUE", global = true)]
-    pub sets: Vec<String>,
-    /// Complete an interrupted run (run, regress): only the missing samples are computed
-    /// (calibrate always resumes: its finished points and variants are reused).
-    #[arg(long, global = true)]
-    pub resume: bool,
 }
 
-impl Shared {
-    /// A usage error for a shared flag given to a command that does not take it.
-    pub fn only(&self, command: &str, takes: &[&str]) -> Result<(), AppError> {
-        let given = [
-            ("--samples", self.samples.is_some()),
-            ("--threads", self.threads.is_some()),
-            ("--out", self.out.is_some()),
-            ("--set", !self.sets.is_empty()),
-            ("--resume", self.resume),
-        ];
-        match given.iter().find(|(flag, on)| *on && !takes.contains(flag)) {
-            Some((flag, _)) => Err(AppError::Usage(format!(
-                "`wearwork {command}` does not take {flag}"
-            ))),
-            None => Ok(()),
-        }
-    }
+/// `--threads N` (run, regress, calibrate).
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct Threads {
+    /// Worker threads (default: SLURM_CPUS_PER_TASK when set, else every CPU this process
+    /// may run on; more than that is clamped to it, with a notice).
+    #[arg(long, value_name = "N", value_parser = threads)]
+    pub threads: Option<usize>,
+}
+
+/// `--out DIR`: the folder a command writes (run, merge, regress, calibrate, compare).
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct Output {
+    /// Output folder (run: reports/<study name>/, a shard: …/shard-I-of-N/; regress:
+    /// reports/<study name>-regress/; calibrate: reports/<study name>-calibration/;
+    /// compare: reports/compare-A-B/; merge: required).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+}
+
+/// `--set NAME=VALUE`, repeatable (run, simulate).
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct Sets {
+    /// NAME=VALUE: a random variable (f Hz, beta °, mu, x m, y m, g m, m1 kg, m2 kg) or a
+    /// dotted study path (friction.model=regularized); in `run` a random variable given
+    /// here is fixed. Repeatable.
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub sets: Vec<String>,
+}
+
+/// `--resume` (run, regress, calibrate).
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct Resume {
+    /// Complete an interrupted run: only the missing samples are computed (calibrate
+    /// always resumes: its finished points and variants are reused).
+    #[arg(long)]
+    pub resume: bool,
 }
 
 // Every numeric option has a stated range, checked when the command line is read (exit 2,
@@ -148,9 +148,21 @@ pub struct RunArgs {
     /// complete. Without it, `run` runs stage 0 and then every stage in order.
     #[arg(long, value_name = "S")]
     pub stage: Option<u32>,
-    /// The shared flags, copied in by the dispatch.
-    #[arg(skip)]
-    pub shared: Shared,
+    /// --samples (a flag group).
+    #[command(flatten)]
+    pub sampling: Sampling,
+    /// --threads (a flag group).
+    #[command(flatten)]
+    pub threads: Threads,
+    /// --out (a flag group).
+    #[command(flatten)]
+    pub output: Output,
+    /// --set (a flag group).
+    #[command(flatten)]
+    pub sets: Sets,
+    /// --resume (a flag group).
+    #[command(flatten)]
+    pub resume: Resume,
 }
 
 /// `merge`: shard folders into the folder an unsharded run would write (`--out`).
@@ -159,9 +171,9 @@ pub struct MergeArgs {
     /// Shard folders (each written by `run --shard I/N`).
     #[arg(required = true)]
     pub dirs: Vec<PathBuf>,
-    /// The shared flags, copied in by the dispatch.
-    #[arg(skip)]
-    pub shared: Shared,
+    /// --out (a flag group).
+    #[command(flatten)]
+    pub output: Output,
 }
 
 /// `report`: DIR/index.html again.
@@ -184,9 +196,6 @@ pub struct ReportArgs {
     /// stopped after that.
     #[arg(long, value_name = "S", default_value_t = 60.0, value_parser = timeout, requires = "pdf")]
     pub timeout: f64,
-    /// The shared flags, copied in by the dispatch.
-    #[arg(skip)]
-    pub shared: Shared,
 }
 
 /// `regress`: a run or a study against the study's published expectations.
@@ -197,9 +206,18 @@ pub struct RegressArgs {
     /// Print the scorecard as JSON.
     #[arg(long)]
     pub json: bool,
-    /// The shared flags, copied in by the dispatch.
-    #[arg(skip)]
-    pub shared: Shared,
+    /// --samples (a flag group).
+    #[command(flatten)]
+    pub sampling: Sampling,
+    /// --threads (a flag group).
+    #[command(flatten)]
+    pub threads: Threads,
+    /// --out (a flag group).
+    #[command(flatten)]
+    pub output: Output,
+    /// --resume (a flag group).
+    #[command(flatten)]
+    pub resume: Resume,
 }
 
 /// Which parts of a calibration `calibrate --only` runs.
@@ -224,9 +242,18 @@ pub struct CalibrateArgs {
     /// --shard (same --out) computes the missing points and writes the page.
     #[arg(long, value_name = "I/N|auto")]
     pub shard: Option<String>,
-    /// The shared flags, copied in by the dispatch.
-    #[arg(skip)]
-    pub shared: Shared,
+    /// --samples (a flag group).
+    #[command(flatten)]
+    pub sampling: Sampling,
+    /// --threads (a flag group).
+    #[command(flatten)]
+    pub threads: Threads,
+    /// --out (a flag group).
+    #[command(flatten)]
+    pub output: Output,
+    /// --resume (a flag group).
+    #[command(flatten)]
+    pub resume: Resume,
 }
 
 /// `bench`: the speed of the kernel and of the study end to end.
@@ -254,9 +281,9 @@ pub struct BenchArgs {
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
-    /// The shared flags, copied in by the dispatch.
-    #[arg(skip)]
-    pub shared: Shared,
+    /// --samples (a flag group).
+    #[command(flatten)]
+    pub sampling: Sampling,
 }
 
 /// `check`: validate a study, one line per case.
@@ -275,9 +302,6 @@ pub struct CheckArgs {
     /// With --dt-check: print its result as one JSON object (instead of the text).
     #[arg(long, requires = "dt_check")]
     pub json: bool,
-    /// The shared flags, copied in by the dispatch.
-    #[arg(skip)]
-    pub shared: Shared,
 }
 
 /// `modes`: the modal basis of a study (or of one case).
@@ -296,9 +320,6 @@ pub struct ModesArgs {
     /// each declared normalisation, and compare the study's own values too.
     #[arg(long)]
     pub fit: bool,
-    /// The shared flags, copied in by the dispatch.
-    #[arg(skip)]
-    pub shared: Shared,
 }
 
 /// `simulate`: one deterministic sample of a case.
@@ -324,9 +345,9 @@ pub struct SimulateArgs {
     /// Most rows in the history file.
     #[arg(long, value_name = "N", default_value_t = 20_000, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
     pub history_rows: u64,
-    /// The shared flags, copied in by the dispatch.
-    #[arg(skip)]
-    pub shared: Shared,
+    /// --set (a flag group).
+    #[command(flatten)]
+    pub sets: Sets,
 }
 
 /// The kind of modal basis of the study `init` writes.
@@ -362,9 +383,9 @@ pub struct InitArgs {
     /// Replace the file if it exists.
     #[arg(long)]
     pub force: bool,
-    /// The shared flags, copied in by the dispatch.
-    #[arg(skip)]
-    pub shared: Shared,
+    /// The study file to write (default study.yaml).
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
 }
 
 /// A family-wise significance level: a number strictly between 0 and 1.
@@ -392,9 +413,9 @@ pub struct CompareArgs {
     /// Print compare.json instead of the text summary.
     #[arg(long)]
     pub json: bool,
-    /// The shared flags, copied in by the dispatch.
-    #[arg(skip)]
-    pub shared: Shared,
+    /// --out (a flag group).
+    #[command(flatten)]
+    pub output: Output,
 }
 
 /// A printed page size on the command line.
@@ -435,9 +456,6 @@ pub struct SignArgs {
     /// also signed with it, and records the public key and its fingerprint.
     #[arg(long, value_name = "FILE")]
     pub key: Option<PathBuf>,
-    /// The shared flags, copied in by the dispatch.
-    #[arg(skip)]
-    pub shared: Shared,
 }
 
 /// `verify`: check a signed run folder against its last signature.
@@ -456,16 +474,117 @@ pub struct VerifyArgs {
     /// Require every role of the study's signoff block to have signed.
     #[arg(long)]
     pub complete: bool,
-    /// The shared flags, copied in by the dispatch.
-    #[arg(skip)]
-    pub shared: Shared,
 }
 
 /// `keygen`: a new Ed25519 key pair for `sign --key` (the private key in `--out FILE`,
 /// the public key in FILE.pub).
 #[derive(clap::Args, Debug, Clone, Default)]
 pub struct KeygenArgs {
-    /// The shared flags, copied in by the dispatch (`--out FILE`).
-    #[arg(skip)]
-    pub shared: Shared,
+    /// The private key file to write (required; the public key goes to FILE.pub).
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+}
+
+/// The commands of `wearwork` (each one's first doc line is its `about`, the whole text its
+/// `long_about`: `wearwork help COMMAND`).
+#[derive(clap::Subcommand, Debug, Clone)]
+pub enum Command {
+    /// Run every sample of every case (or one), save them and write the report.
+    ///
+    /// The default command. Writes the run folder (--out, default reports/<study name>/;
+    /// a shard: its own folder), one samples.csv per case, summary.json, provenance.json
+    /// and the report index.html; --resume completes an interrupted run.
+    Run(RunArgs),
+    /// Merge shard folders of one run into the folder an unsharded run would write.
+    ///
+    /// The shards (each written by `run --shard I/N`) must make one run: same study, seed
+    /// and sample count, every shard once. The merged folder (--out, required) holds what
+    /// an unsharded run writes, its report included.
+    Merge(MergeArgs),
+    /// Render a run folder's report (DIR/index.html) again, or print it to a PDF.
+    ///
+    /// No sample is simulated again: the report is made from the saved samples; the
+    /// motions of the representatives A, B, C are simulated again from their saved inputs.
+    Report(ReportArgs),
+    /// Check a run, or run a study, against the study's published expectations.
+    ///
+    /// Check a run (DIR) or run a study (STUDY, default: the embedded paper study) against
+    /// the study's published expectations; print the scorecard, each row with the share of
+    /// 200 bootstrap resamples of its case's samples in which it passes. The gate reads
+    /// only confident outcomes: exit 1 when a row not declared a known failure is outside
+    /// its band and passes in fewer than 10 % of the resamples, or a known failure is
+    /// inside in at least 90 % (its note is out of date); a fragile row (passing in 10 % to
+    /// 90 %, or a value and resamples that disagree) is printed as fragile and does not
+    /// fail. Exit 0 otherwise, 3 when nothing regressed but some rows could not be
+    /// evaluated.
+    Regress(RegressArgs),
+    /// Calibrate a study's unknowns (its `calibration:` block), jointly and one at a time.
+    ///
+    /// The joint design (the unknowns drawn together, each point scored at several seeds,
+    /// the best point chosen by a stated rule), then the sensitivity view (the study as
+    /// written, one unknown changed at a time). Writes calibration.json and index.html
+    /// (--out, default reports/<study name>-calibration/); finished points and variants are
+    /// reused by a later run with the same --out.
+    Calibrate(CalibrateArgs),
+    /// Measure the speed of the kernel and of the study end to end.
+    ///
+    /// Kernel ns per time step per sample (one thread), samples per second, the study end
+    /// to end (simulation, statistics, report) with 1 and 2 threads, parallel efficiency and
+    /// peak memory. Take the numbers on a quiet machine.
+    Bench(BenchArgs),
+    /// Validate a study and print one line per case.
+    ///
+    /// Loads and validates the study (every error with its key path, line and column),
+    /// prints its plausibility warnings and one line per case with its nominal sample;
+    /// --dt-check also checks the time step on a few samples of the ensemble.
+    Check(CheckArgs),
+    /// Compare two run folders: what moved from run A (the reference) to run B.
+    ///
+    /// Per case in both, two-sample tests of W̄ (Kolmogorov–Smirnov; paired Wilcoxon when
+    /// the runs share their inputs), the 5/50/95 % quantile shifts with bootstrap
+    /// intervals, verdict, peaks, regime shares and sensitivity ranking; the study keys
+    /// that differ, versions and commits, expectation rows whose outcome changed. Writes
+    /// index.html and compare.json (--out, default reports/compare-A-B/). Exit 0 when
+    /// nothing moved at --level (Bonferroni over the tests), 1 when something moved, 2 on
+    /// bad input.
+    Compare(CompareArgs),
+    /// Print the modal basis of a study (or of one case).
+    ///
+    /// One row per mode: frequency, modal mass and stiffness, damping ratio and the shapes
+    /// at the contact and drive points (--json: an array); --fit fits a beam model's
+    /// unknowns to the measured table (the basis's `fit:` block).
+    Modes(ModesArgs),
+    /// Simulate one deterministic sample of a case.
+    ///
+    /// The case's nominal sample (each random variable at its median), or the values given
+    /// with --set; prints its wear work rate, regime and contact statistics (--json: one
+    /// object) and writes its time history with --history.
+    Simulate(SimulateArgs),
+    /// Write a commented starting study (study.yaml, or --out FILE).
+    ///
+    /// Every key is commented with its unit and what to measure or choose, ASSUMPTION
+    /// marks what the laboratory must decide; the study passes `check` and runs as
+    /// written (its numbers are an example rig's). A file that exists is not replaced
+    /// without --force.
+    Init(InitArgs),
+    /// Sign a run folder as the study's controlled document (DIR/signoff.json).
+    ///
+    /// Records who signs which role of its `signoff:` block, when, with a comment and the
+    /// SHA-256 of every file the report is made from, in DIR/signoff.json, and renders the
+    /// report again with the signature in its approval table. Roles sign in the declared
+    /// order, each once, one person one role; a folder whose files changed since the last
+    /// signature is refused (exit 2, naming the files).
+    Sign(SignArgs),
+    /// Check a signed run folder against its last signature.
+    ///
+    /// The record's chain of signatures and its seal, the files against the last
+    /// signature, file by file (ok, changed, missing, extra), the report against its signed
+    /// hash and rendered again (--hash-only: the hash only), the keys (--trust): exit 0
+    /// when everything matches, 1 otherwise.
+    Verify(VerifyArgs),
+    /// Make an Ed25519 key pair for `sign --key`.
+    ///
+    /// The private key in --out FILE (mode 0600), the public key in FILE.pub (for `verify
+    /// --trust`); never replaces a file.
+    Keygen(KeygenArgs),
 }

@@ -28,11 +28,10 @@ use std::time::Instant;
 
 /// `wearwork bench`: measure, then print the text or the JSON to `out`.
 pub fn execute(args: &BenchArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
-    args.shared.only("bench", &["--samples"])?;
     let s = super::load(&args.study)?;
     let opts = BenchOptions {
         quick: args.quick,
-        samples: args.shared.samples,
+        samples: args.sampling.samples,
         repeat: args.repeat.map(|r| r as usize),
         kernel_only: args.kernel_only,
         kernel_seconds: args.kernel_seconds,

@@ -16,7 +16,6 @@ use std::process::ExitCode;
 
 /// `wearwork check`: validate the study and print one line per case to `out`.
 pub fn execute(args: &CheckArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
-    args.shared.only("check", &[])?;
     let s = super::load(&args.study)?;
     let s = s.validate(&crate::study::Overrides::none())?;
     let cases = s.summaries();

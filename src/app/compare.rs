@@ -31,9 +31,8 @@ use std::process::ExitCode;
 /// `wearwork compare`: compare, write the page and compare.json, print the summary; exit
 /// 1 when something moved.
 pub fn execute(args: &CompareArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
-    args.shared.only("compare", &["--out"])?;
     let dir = args
-        .shared
+        .output
         .out
         .clone()
         .unwrap_or_else(|| default_out(&args.a, &args.b));

@@ -29,7 +29,8 @@ pub enum AppError {
     /// One sample's simulation failed (it diverged).
     #[error(transparent)]
     Simulation(#[from] SimError),
-    /// A bad command line that clap cannot see: a flag the command does not take, an
+    /// A bad command line that clap cannot see: a combination of flags the command's
+    /// logic refuses (`merge` without --out, `calibrate --shard` with `--only oat`), an
     /// empty history window.
     #[error("{0}")]
     Usage(String),

@@ -44,9 +44,7 @@ pub fn template(basis: InitBasis) -> String {
 /// `wearwork init`: write the starting study to `--out` (default `study.yaml`), refusing
 /// to replace a file that exists unless `--force`; prints what it wrote and what to do next.
 pub fn execute(args: &InitArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
-    args.shared.only("init", &["--out"])?;
     let path: PathBuf = args
-        .shared
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from(DEFAULT_FILE));

@@ -9,8 +9,7 @@ use std::process::ExitCode;
 /// `wearwork merge`: merge the shard folders into `--out`, print the summary and write the
 /// report.
 pub fn execute(args: &MergeArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
-    args.shared.only("merge", &["--out"])?;
-    let Some(dest) = &args.shared.out else {
+    let Some(dest) = &args.output.out else {
         return Err(AppError::Usage(
             "`wearwork merge` needs --out DIR (the merged run folder)".into(),
         ));

@@ -54,7 +54,7 @@ pub fn save_report(r: &crate::runner::RunResult) -> Result<PathBuf, AppError> {
 
 #[cfg(test)]
 mod tests {
-    use super::args::{CheckArgs, ReportArgs, Shared};
+    use super::args::CheckArgs;
     use super::*;
     use crate::runner::{RunError, StoreError};
 
@@ -65,21 +65,6 @@ mod tests {
         assert_eq!(code, std::process::ExitCode::SUCCESS);
         let text = String::from_utf8(out).unwrap();
         assert!(text.starts_with("<embedded studies/delaune2000.yaml>: study `"));
-    }
-
-    #[test]
-    fn a_shared_flag_the_command_does_not_take_is_bad_input() {
-        let args = ReportArgs {
-            dir: "nowhere".into(),
-            shared: Shared {
-                threads: Some(2),
-                ..Default::default()
-            },
-            ..Default::default()
-        };
-        let e = report::execute(&args, &mut Vec::new()).unwrap_err();
-        assert_eq!(e.to_string(), "`wearwork report` does not take --threads");
-        assert_eq!(e.exit_code(), 2);
     }
 
     #[test]

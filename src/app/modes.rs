@@ -16,7 +16,6 @@ use std::process::ExitCode;
 
 /// `wearwork modes`: print the modal basis (a table, or JSON with `--json`) to `out`.
 pub fn execute(args: &ModesArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
-    args.shared.only("modes", &[])?;
     let s = super::load(&args.study)?;
     s.validate(&crate::study::Overrides::none())?;
     let study = match &args.case {

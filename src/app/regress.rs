@@ -23,8 +23,6 @@ use std::process::ExitCode;
 /// `wearwork regress`: run the study if given one, print the scorecard to `out`; a lost
 /// expectation is [`AppError::Regression`].
 pub fn execute(args: &RegressArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
-    let sh = &args.shared;
-    sh.only("regress", &["--samples", "--threads", "--out", "--resume"])?;
     let dir = match &args.target {
         Some(t) if t.is_dir() => t.clone(),
         target => {
@@ -37,14 +35,17 @@ pub fn execute(args: &RegressArgs, out: &mut impl Write) -> Result<ExitCode, App
                 )));
             }
             let needed = study::expect::samples_needed(&s.study) as u64;
-            let n = sh.samples.unwrap_or(s.study.sampling.samples.max(needed));
+            let n = args
+                .sampling
+                .samples
+                .unwrap_or(s.study.sampling.samples.max(needed));
             let opts = runner::RunOptions {
                 samples: Some(n),
-                threads: super::slurm::run_threads(sh.threads)?,
-                out: Some(sh.out.clone().unwrap_or_else(|| {
+                threads: super::slurm::run_threads(args.threads.threads)?,
+                out: Some(args.output.out.clone().unwrap_or_else(|| {
                     PathBuf::from("reports").join(format!("{}-regress", s.study.name))
                 })),
-                resume: sh.resume,
+                resume: args.resume.resume,
                 progress: true,
                 interrupt: Some(super::interrupt::on_ctrl_c()),
                 ..Default::default()

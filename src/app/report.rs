@@ -28,7 +28,6 @@ pub const BROWSERS: [&str; 4] = [
 /// `wearwork report`: write DIR/index.html again from the run folder and print its path;
 /// with `--pdf`, print the report to that file instead.
 pub fn execute(args: &ReportArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
-    args.shared.only("report", &[])?;
     if let Some(pdf) = &args.pdf {
         // the browser first: a missing one is said before the folder is read
         let browser = find_browser(args.browser.as_deref())?;

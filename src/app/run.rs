@@ -13,26 +13,21 @@ use std::process::ExitCode;
 /// `wearwork run`: run the study (or one case, or one shard), print the summary to `out`
 /// and write the report (not for a shard).
 pub fn execute(args: &RunArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
-    let sh = &args.shared;
-    sh.only(
-        "run",
-        &["--samples", "--threads", "--out", "--set", "--resume"],
-    )?;
     let s = super::load(&args.study)?;
-    let overrides = Overrides::parse(&sh.sets)?;
+    let overrides = Overrides::parse(&args.sets.sets)?;
     let shard = args
         .shard
         .as_deref()
         .map(|v| super::slurm::shard(v, &super::slurm::env))
         .transpose()?;
     // a SLURM task runs on the CPUs it was given; more threads than CPUs are clamped
-    let threads = super::slurm::run_threads(sh.threads)?;
+    let threads = super::slurm::run_threads(args.threads.threads)?;
     let opts = runner::RunOptions {
         case: args.case.clone(),
-        samples: sh.samples,
+        samples: args.sampling.samples,
         threads,
-        out: sh.out.clone(),
-        resume: sh.resume,
+        out: args.output.out.clone(),
+        resume: args.resume.resume,
         shard,
         progress: true,
         interrupt: Some(super::interrupt::on_ctrl_c()),

@@ -20,10 +20,9 @@ use std::process::ExitCode;
 /// `wearwork simulate`: simulate one case's nominal sample, print it (text or JSON) to
 /// `out`, and write the history CSV if asked.
 pub fn execute(args: &SimulateArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
-    args.shared.only("simulate", &["--set"])?;
     let s = super::load(&args.study)?;
     s.validate(&crate::study::Overrides::none())?;
-    let sets = parse_sets(&args.shared.sets)?;
+    let sets = parse_sets(&args.sets.sets)?;
     let rc = s.case(&args.case, &sets)?;
     let want = args.history.as_ref().map(|_| HistoryWindow {
         from: args.history_from,

@@ -883,7 +883,7 @@ fn a_bad_command_line_value_is_exit_2_in_every_command() {
             vec!["merge", &out, "--out", &out, "--threads", "0"],
             "--threads",
         ),
-        ("report", vec!["report", &out, "--threads", "two"], "'two'"),
+        ("report", vec!["report", &out, "--timeout", "two"], "'two'"),
         ("regress", vec!["regress", "--samples", "many"], "'many'"),
         ("calibrate", vec!["calibrate", "--samples", "-1"], "-1"),
         (

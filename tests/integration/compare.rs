@@ -226,7 +226,7 @@ fn bad_input_is_exit_2_with_its_reason() {
         ),
         (
             vec!["compare", &a, &a, "--samples", "3"],
-            "does not take --samples",
+            "unexpected argument '--samples'",
         ),
     ] {
         let o = bad_input(&args);

@@ -14,6 +14,7 @@ mod drift;
 mod ensemble;
 mod expect;
 mod faults;
+mod flags;
 mod fuzz;
 mod inert;
 mod interrupt;

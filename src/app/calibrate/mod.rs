@@ -43,11 +43,6 @@ pub const CALIBRATION_TEMPLATE: &str = include_str!("../../../templates/calibrat
 /// scorecard line to `out`, write `OUT/calibration.json` and `OUT/index.html` (a shard: its
 /// joint points only).
 pub fn execute(args: &CalibrateArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
-    let sh = &args.shared;
-    sh.only(
-        "calibrate",
-        &["--samples", "--threads", "--out", "--resume"],
-    )?;
     let s = super::load(&args.study)?;
     let shard = args
         .shard
@@ -60,9 +55,9 @@ pub fn execute(args: &CalibrateArgs, out: &mut impl Write) -> Result<ExitCode, A
         ));
     }
     let opts = CalibrateOptions {
-        out: sh.out.clone().unwrap_or_else(|| default_out(&s)),
-        threads: crate::app::slurm::run_threads(sh.threads)?,
-        samples: sh.samples,
+        out: args.output.out.clone().unwrap_or_else(|| default_out(&s)),
+        threads: crate::app::slurm::run_threads(args.threads.threads)?,
+        samples: args.sampling.samples,
         progress: true,
         only: args.only,
         shard,

@@ -189,8 +189,7 @@ fn create_new(path: &Path, bytes: &[u8], mode: u32) -> Result<(), AppError> {
 /// `wearwork keygen --out FILE`: a new Ed25519 key pair, the private key in FILE (mode
 /// 0600), the public key in FILE.pub; neither file may exist (exit 2).
 pub fn execute_keygen(args: &KeygenArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
-    args.shared.only("keygen", &["--out"])?;
-    let Some(private) = args.shared.out.as_deref() else {
+    let Some(private) = args.out.as_deref() else {
         return Err(AppError::Usage(
             "`wearwork keygen` needs --out FILE: the private key file to write (the public key goes to FILE.pub)".into(),
         ));

@@ -211,7 +211,6 @@ fn files_as_signed(
 
 /// `wearwork sign`: record a signature, render the report again; a refusal is exit 2.
 pub fn execute_sign(args: &SignArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
-    args.shared.only("sign", &[])?;
     let dir = &args.dir;
     one_line("--name", &args.name, false, 120)?;
     one_line("--comment", &args.comment, true, 500)?;

@@ -47,7 +47,6 @@ impl<W: Write> Report<'_, W> {
 /// `wearwork verify`: the folder against its record; exit 0 when everything holds, 1
 /// otherwise.
 pub fn execute_verify(args: &VerifyArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
-    args.shared.only("verify", &[])?;
     let dir = &args.dir;
     if !dir.is_dir() {
         return Err(AppError::Unusable(format!(
