@@ -20,7 +20,6 @@ use std::process::ExitCode;
 /// `wearwork simulate`: simulate one case's nominal sample, print it (text or JSON) to
 /// `out`, and write the history CSV if asked.
 pub fn execute(args: &SimulateArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
-    args.shared.only("simulate", &["--set"])?;
     let inputs: Vec<&std::path::Path> = args.study.iter().map(|p| p.as_path()).collect();
     let history_target = args.history.as_deref().map(|path| super::outfile::Target {
         flag: "--history",
@@ -36,7 +35,7 @@ pub fn execute(args: &SimulateArgs, out: &mut impl Write) -> Result<ExitCode, Ap
     }
     let s = super::load(&args.study)?;
     s.validate(&crate::study::Overrides::none())?;
-    let sets = parse_sets(&args.shared.sets)?;
+    let sets = parse_sets(&args.sets.sets)?;
     let rc = s.case(&args.case, &sets)?;
     let want = args.history.as_ref().map(|_| HistoryWindow {
         from: args.history_from,
