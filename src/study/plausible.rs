@@ -97,6 +97,13 @@ pub const RULES: &[Rule] = &[
         plausible: "at least 10 drive periods (10 / f)",
         why: "a mean over fewer periods depends on where the window starts in the cycle and in slow beats (a published study: the last 9 s, about 140 periods)",
     },
+    Rule {
+        name: "drive_near_resonance",
+        keys: "drive.f_hz (its range over the samples), the modes' f_hz and xi",
+        what: "the drive frequency range",
+        plausible: "farther from every natural frequency f_n of the case's nominal modal basis than 3 half-power bandwidths (3 · 2ξ f_n) or 10 % of f_n, whichever is larger",
+        why: "near a resonance the tube's amplitude, and with it the contact and the wear work rate, changes steeply with f, f_n and ξ, all uncertain: the motion then rests on the modal basis more than on the settings under test (a published study drives 40 % above its first mode)",
+    },
 ];
 
 /// The rule of that name.
@@ -306,6 +313,68 @@ impl<'a> CaseCheck<'a> {
         self.push(r, path, cli, message);
     }
 
+    /// The drive frequency range against each natural frequency of the case's nominal
+    /// modal basis: a warning per mode within max(3 · 2ξ f_n, 0.1 f_n) of the range
+    /// (3 half-power bandwidths Δf = 2ξ f_n of a lightly damped mode, or 10 %).
+    fn resonance(&mut self, r: &'static Rule) {
+        let f = self.rc.study.drive.f_hz;
+        let fs = self.values("drive.f_hz", f);
+        let lo = fs.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = fs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        if !(lo.is_finite() && hi.is_finite() && lo > 0.0) {
+            return;
+        }
+        let (path, cli) = match self.var("drive.f_hz") {
+            Some(v) => (format!("cases[{}].random.{}", self.ci, v.name), None),
+            None => self.at("drive.f_hz"),
+        };
+        let drive = if hi > lo {
+            format!("drive {}–{} Hz", sig3(lo), sig3(hi))
+        } else {
+            format!("drive {} Hz", sig3(lo))
+        };
+        let near: Vec<(usize, f64, f64)> = self
+            .rc
+            .basis
+            .modes
+            .iter()
+            .enumerate()
+            .map(|(i, m)| (i + 1, m.f_hz, m.xi))
+            .filter(|&(_, fnat, xi)| {
+                let d = resonance_distance(lo, hi, fnat);
+                fnat > 0.0 && d <= resonance_limit(fnat, xi)
+            })
+            .collect();
+        for (n, fnat, xi) in near {
+            let span = |a: f64, b: f64| {
+                if (a - b).abs() < 0.5e-2 * fnat {
+                    format!("{} %", pct(a / fnat))
+                } else {
+                    format!("{}–{} %", pct(a / fnat), pct(b / fnat))
+                }
+            };
+            let where_ = if hi < fnat {
+                format!("is {} below", span(fnat - hi, fnat - lo))
+            } else if lo > fnat {
+                format!("is {} above", span(lo - fnat, hi - fnat))
+            } else {
+                "spans".to_string()
+            };
+            let limit = resonance_limit(fnat, xi);
+            let message = format!(
+                "case `{}`: {drive} {where_} mode {n} ({} Hz, ξ = {} %), within {} Hz = max(3 half-power bandwidths 3 · 2ξ f_n = {} Hz, 10 % of f_n = {} Hz), {}",
+                self.rc.name,
+                sig3(fnat),
+                sig3(xi * 100.0),
+                sig3(limit),
+                sig3(6.0 * xi * fnat),
+                sig3(0.1 * fnat),
+                tail(r)
+            );
+            self.push(r, path.clone(), cli.clone(), message);
+        }
+    }
+
     fn run(&mut self) {
         let rc = self.rc;
         let st = &rc.study;
@@ -360,6 +429,43 @@ impl<'a> CaseCheck<'a> {
             10.0,
             "the averaging window t_end − t_avg",
         );
+        self.resonance(rule("drive_near_resonance"));
+    }
+}
+
+/// Distance (Hz) from the drive range [lo, hi] to the natural frequency `fnat`: zero
+/// when the range contains it.
+fn resonance_distance(lo: f64, hi: f64, fnat: f64) -> f64 {
+    (lo - fnat).max(fnat - hi).max(0.0)
+}
+
+/// How close (Hz) a drive may come to mode f_n, ξ before the warning: 3 half-power
+/// bandwidths 3 · 2ξ f_n, or 10 % of f_n, whichever is larger.
+fn resonance_limit(fnat: f64, xi: f64) -> f64 {
+    (6.0 * xi * fnat).max(0.1 * fnat)
+}
+
+/// Three significant digits, no trailing zeros (`13.2`, `0.37`, `1420`).
+fn sig3(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return num(x);
+    }
+    let d = (2 - x.abs().log10().floor() as i32).max(0) as usize;
+    let t = format!("{x:.d$}");
+    if t.contains('.') {
+        t.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        t
+    }
+}
+
+/// A fraction as whole per cent, or with one decimal below 1 % (`3`, `0.4`).
+fn pct(x: f64) -> String {
+    let p = 100.0 * x;
+    if p >= 1.0 {
+        format!("{p:.0}")
+    } else {
+        sig3((p * 10.0).round() / 10.0)
     }
 }
 
@@ -422,6 +528,71 @@ mod tests {
         let s = super::super::load_str(super::super::DELAUNE2000, "paper.yaml").unwrap();
         let v = s.validate(&Overrides::none()).unwrap();
         assert_eq!(v.warnings(None), vec![]);
+    }
+
+    /// The small fixture's case with its drive range centred at `ratio` · f₁.
+    fn driven_at(ratio: f64) -> Vec<Warning> {
+        let f1 = 11.1;
+        let (lo, hi) = (ratio * f1 - 0.25, ratio * f1 + 0.25);
+        let text = include_str!("../../tests/fixtures/small.yaml").replace(
+            "f: {uniform: {min: 15.65, max: 16.15}}",
+            &format!("f: {{uniform: {{min: {lo}, max: {hi}}}}}"),
+        );
+        assert!(text.contains(&format!("max: {hi}")));
+        let s = super::super::load_str(&text, "r.yaml").unwrap();
+        s.validate(&Overrides::none()).unwrap().warnings(None)
+    }
+
+    #[test]
+    fn a_drive_near_a_natural_frequency_warns_and_names_the_mode() {
+        let w = driven_at(0.95);
+        let r: Vec<_> = w
+            .iter()
+            .filter(|w| w.rule == "drive_near_resonance")
+            .collect();
+        assert_eq!(r.len(), 1, "{w:?}");
+        assert_eq!(r[0].path, "cases[0].random.f");
+        assert!(r[0].loc.is_some());
+        let m = &r[0].message;
+        // 10.295–10.795 Hz against 11.1 Hz: 3–7 % below; 10 % of f1 (1.11 Hz) > 6ξf1
+        assert!(
+            m.contains("drive 10.3–10.8 Hz is 3–7 % below mode 1 (11.1 Hz, ξ = 0.37 %)"),
+            "{m}"
+        );
+        assert!(m.contains("10 % of f_n = 1.11 Hz"), "{m}");
+        assert!(m.contains("[rule `drive_near_resonance`"), "{m}");
+        assert!(driven_at(1.5).iter().all(|w| w.rule != "drive_near_resonance"));
+        // a fixed drive frequency on the command line, right on mode 2 (96 Hz)
+        let s = super::super::load_str(include_str!("../../tests/fixtures/small.yaml"), "r.yaml")
+            .unwrap();
+        let sets = Overrides::parse(&["f=96".to_string()]).unwrap();
+        let w = s.validate(&sets).unwrap().warnings(None);
+        let r: Vec<_> = w.iter().filter(|w| w.rule == "drive_near_resonance").collect();
+        assert_eq!(r.len(), 1, "{w:?}");
+        assert!(r[0].message.contains("drive 96 Hz spans mode 2 (96 Hz, ξ = 1.42 %)"), "{}", r[0].message);
+    }
+
+    #[test]
+    fn the_resonance_warning_is_silenced_by_name() {
+        let text = include_str!("../../tests/fixtures/small.yaml")
+            .replace("{min: 15.65, max: 16.15}", "{min: 10.3, max: 10.8}")
+            + "plausibility:\n  silence: [drive_near_resonance]\n";
+        let s = super::super::load_str(&text, "r.yaml").unwrap();
+        let w = s.validate(&Overrides::none()).unwrap().warnings(None);
+        assert!(w.iter().all(|w| w.rule != "drive_near_resonance"), "{w:?}");
+    }
+
+    #[test]
+    fn the_resonance_distance_and_limit() {
+        assert_eq!(resonance_distance(10.0, 12.0, 11.0), 0.0);
+        assert!((resonance_distance(13.2, 13.8, 14.2) - 0.4).abs() < 1e-12);
+        assert!((resonance_distance(15.0, 16.0, 14.2) - 0.8).abs() < 1e-12);
+        // 10 % wins at light damping, 3 half-power bandwidths at heavy damping
+        assert!((resonance_limit(14.2, 0.005) - 1.42).abs() < 1e-12);
+        assert!((resonance_limit(100.0, 0.05) - 30.0).abs() < 1e-12);
+        assert_eq!(sig3(13.2), "13.2");
+        assert_eq!(sig3(0.0037 * 100.0), "0.37");
+        assert_eq!(pct(0.0282), "3");
     }
 
     #[test]
