@@ -116,6 +116,49 @@ pub fn step_check(at_dt: &[f64], at_half: &[f64], n_boot: usize, seed: u64) -> S
     }
 }
 
+/// What a shift's interval says against ±[`ADEQUATE_PCT`] %.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Resolution {
+    /// The interval lies within ±ADEQUATE_PCT: the step is adequate for the statistic.
+    Adequate,
+    /// The interval lies beyond +ADEQUATE_PCT or below −ADEQUATE_PCT: the step is too large.
+    TooLarge,
+    /// The interval reaches over a limit (or there is none): more samples would settle it.
+    Unresolved,
+}
+
+/// The resolution of one shift ([`shift_words`] says the same in words).
+pub fn resolution(s: &Shift) -> Resolution {
+    match (s.shift_pct, s.interval_pct) {
+        (Some(_), Some((lo, hi))) if lo >= -ADEQUATE_PCT && hi <= ADEQUATE_PCT => {
+            Resolution::Adequate
+        }
+        (Some(_), Some((lo, hi))) if lo > ADEQUATE_PCT || hi < -ADEQUATE_PCT => {
+            Resolution::TooLarge
+        }
+        _ => Resolution::Unresolved,
+    }
+}
+
+/// About how many pairs would resolve an unresolved shift measured on `pairs` pairs: the
+/// interval's wider half-width h shrinks as 1/√n, so it clears the nearer of the limits
+/// ±[`ADEQUATE_PCT`] % (at distance m from the shift) once n > pairs · (h / m)². None when
+/// the shift is resolved already, has no interval, or sits on a limit (m = 0: no count
+/// would settle it).
+pub fn pairs_to_resolve(s: &Shift, pairs: usize) -> Option<u64> {
+    let (Some(d), Some((lo, hi))) = (s.shift_pct, s.interval_pct) else {
+        return None;
+    };
+    if resolution(s) != Resolution::Unresolved {
+        return None;
+    }
+    let h = (d - lo).max(hi - d);
+    let m = (d - ADEQUATE_PCT).abs().min((d + ADEQUATE_PCT).abs());
+    let n = pairs as f64 * (h / m).powi(2);
+    (m > 0.0 && h > 0.0 && n.is_finite()).then(|| (n.ceil() as u64).max(pairs as u64 + 1))
+}
+
 /// The plain-words conclusion about one statistic's shift.
 pub fn shift_words(s: &Shift) -> String {
     let what = match s.statistic.as_str() {
@@ -153,6 +196,30 @@ pub fn shift_words(s: &Shift) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn shift(d: f64, lo: f64, hi: f64) -> Shift {
+        Shift {
+            statistic: "q05".into(),
+            at_dt: 1.0,
+            at_half: 1.0 + d / 100.0,
+            shift_pct: Some(d),
+            interval_pct: Some((lo, hi)),
+        }
+    }
+
+    /// An interval [−2, +2] around 0 is half-width 2 at distance 1 from the limits: four
+    /// times the pairs; resolved shifts need none; a shift on the limit has no count.
+    #[test]
+    fn the_pairs_that_would_resolve_a_shift() {
+        assert_eq!(resolution(&shift(0.0, -2.0, 2.0)), Resolution::Unresolved);
+        assert_eq!(pairs_to_resolve(&shift(0.0, -2.0, 2.0), 32), Some(128));
+        assert_eq!(resolution(&shift(0.2, -0.5, 0.9)), Resolution::Adequate);
+        assert_eq!(pairs_to_resolve(&shift(0.2, -0.5, 0.9), 32), None);
+        assert_eq!(resolution(&shift(3.0, 2.0, 4.0)), Resolution::TooLarge);
+        assert_eq!(pairs_to_resolve(&shift(1.0, 0.5, 1.5), 32), None);
+        // asymmetric: the wider half (3 − 1.5 = 1.5) against the distance 0.5 to +1 %
+        assert_eq!(pairs_to_resolve(&shift(1.5, 1.0, 3.0), 10), Some(90));
+    }
 
     /// A response scaled by 1.02 at dt/2 moves every statistic by 2 % (to rounding), with
     /// an interval of zero width at 2 %; the words say too large for ±1 %.

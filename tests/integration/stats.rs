@@ -117,6 +117,17 @@ fn dt_check_measures_the_shift_of_a_rig_study() {
         t.stdout
     );
     assert!(!t.stdout.contains("NaN") && !t.stdout.contains("inf "));
+    // the bottom line: last, the verdict first, then the mean shift; the same in the JSON
+    let b = &v["bottom_line"];
+    assert_eq!(b["applies"], true);
+    assert!(b["verdict_same"].is_boolean(), "{b}");
+    assert_eq!(b["scorecard_rows"], Value::Null, "small.yaml has no expect:");
+    assert_eq!(b["mean_shifts"][0]["case"], "c1");
+    let line = b["text"].as_str().unwrap();
+    assert!(line.starts_with("bottom line: the verdict "), "{line}");
+    assert!(line.contains("on the 8 pilot samples per case"), "{line}");
+    assert!(line.contains("c1: W̄'s mean moves "), "{line}");
+    assert_eq!(t.stdout.lines().last(), Some(line), "{}", t.stdout);
     bad_input(&["check", &small(), "--dt-check", "--dt-samples", "1"]);
     bad_input(&["check", &small(), "--json"]);
     bad_input(&["check", &small(), "--dt-samples", "8"]);
