@@ -15,7 +15,9 @@ use std::io::Write;
 use std::process::ExitCode;
 
 mod dt;
-pub use dt::{BottomLine, DT_CHECK_BOOTSTRAP, DT_CHECK_SAMPLES, DtCase, DtCheck, dt_check, dt_text};
+pub use dt::{
+    BottomLine, DT_CHECK_BOOTSTRAP, DT_CHECK_SAMPLES, DtCase, DtCheck, dt_check, dt_text,
+};
 
 /// `wearwork check`: validate the study and print one line per case to `out`.
 pub fn execute(args: &CheckArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {

@@ -172,6 +172,9 @@ pub fn summary_text(s: &Summary, out: &Path) -> String {
                 }
             }
         }
+        if let Some(dv) = c.drift.as_ref().and_then(runner::DriftVerdict::of) {
+            let _ = writeln!(o, "    over the planned test: {}", dv.sentence());
+        }
     }
     if let Some(sc) = &s.expectations {
         let _ = writeln!(

@@ -49,6 +49,7 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
         })
         .collect();
     let (reasons, summary_line) = verdict_lines(a.verdict, &a.reasons);
+    let over = cs.drift.as_ref().and_then(crate::runner::DriftVerdict::of);
     // no successful sample: one sentence instead of statistics, figures and tables drawn
     // from no data
     let empty = d.n == 0;
@@ -80,6 +81,15 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
         verdict: a.verdict.words().to_string(),
         reasons,
         summary_line,
+        over_test: over.as_ref().map(|d| d.sentence()).unwrap_or_default(),
+        over_test_class: over
+            .as_ref()
+            .map(|d| d.overall().as_str().to_string())
+            .unwrap_or_default(),
+        over_test_word: over
+            .as_ref()
+            .map(|d| d.overall().words().to_string())
+            .unwrap_or_default(),
         samples: cs.done,
         failed: cs.failed,
         design: id.design.as_str().to_string(),

@@ -388,12 +388,25 @@ pub(super) fn title_page(
         cases
             .iter()
             .map(|c| {
-                [
-                    c.name.clone(),
-                    c.verdict.clone(),
-                    c.verdict_class.clone(),
-                    c.summary_line.clone(),
-                ]
+                if c.over_test.is_empty() {
+                    [
+                        c.name.clone(),
+                        c.verdict.clone(),
+                        c.verdict_class.clone(),
+                        c.summary_line.clone(),
+                    ]
+                } else {
+                    // a drift study: the verdict over the planned test, then stage 0's
+                    [
+                        c.name.clone(),
+                        c.over_test_word.clone(),
+                        c.over_test_class.clone(),
+                        format!(
+                            "over the planned test: {}; with the new specimens: {}",
+                            c.over_test, c.summary_line
+                        ),
+                    ]
+                }
             })
             .collect()
     };

@@ -79,6 +79,13 @@ pub(super) struct CaseView {
     pub(super) suitable: bool,
     pub(super) reasons: Vec<(String, bool)>,
     pub(super) summary_line: String,
+    /// With a `drift:` block, the verdict over the planned test in words ("suitable for
+    /// the first 300 h, then inconclusive"); empty without one.
+    pub(super) over_test: String,
+    /// The verdict over the planned test as one (its CSS class); empty without drift.
+    pub(super) over_test_class: String,
+    /// [`Self::over_test_class`] in words.
+    pub(super) over_test_word: String,
     pub(super) samples: u64,
     pub(super) failed: u64,
     pub(super) design: String,

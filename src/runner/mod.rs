@@ -39,6 +39,7 @@
 //! drift study), `run` ([`run`]: the study, then its stages).
 
 pub mod drift;
+pub mod drift_verdict;
 pub mod error;
 pub mod estimate;
 pub mod execute;
@@ -57,6 +58,7 @@ mod sample;
 mod schedule;
 mod tail;
 
+pub use drift_verdict::DriftVerdict;
 pub use error::RunError;
 pub use open::{from_saved, open};
 pub use plan::{

@@ -561,15 +561,27 @@ mod tests {
         );
         assert!(m.contains("10 % of f_n = 1.11 Hz"), "{m}");
         assert!(m.contains("[rule `drive_near_resonance`"), "{m}");
-        assert!(driven_at(1.5).iter().all(|w| w.rule != "drive_near_resonance"));
+        assert!(
+            driven_at(1.5)
+                .iter()
+                .all(|w| w.rule != "drive_near_resonance")
+        );
         // a fixed drive frequency on the command line, right on mode 2 (96 Hz)
         let s = super::super::load_str(include_str!("../../tests/fixtures/small.yaml"), "r.yaml")
             .unwrap();
         let sets = Overrides::parse(&["f=96".to_string()]).unwrap();
         let w = s.validate(&sets).unwrap().warnings(None);
-        let r: Vec<_> = w.iter().filter(|w| w.rule == "drive_near_resonance").collect();
+        let r: Vec<_> = w
+            .iter()
+            .filter(|w| w.rule == "drive_near_resonance")
+            .collect();
         assert_eq!(r.len(), 1, "{w:?}");
-        assert!(r[0].message.contains("drive 96 Hz spans mode 2 (96 Hz, ξ = 1.42 %)"), "{}", r[0].message);
+        assert!(
+            r[0].message
+                .contains("drive 96 Hz spans mode 2 (96 Hz, ξ = 1.42 %)"),
+            "{}",
+            r[0].message
+        );
     }
 
     #[test]

@@ -372,3 +372,60 @@ fn shipped_drift_study_runs() {
     let cases = |s: &wearwork::study::Study| serde_json::to_value(&s.cases).unwrap();
     assert_eq!(cases(&d.study), cases(&p.study));
 }
+
+/// One verdict over the planned test (issue 30): the signed small study with a drift whose
+/// wear coefficient opens the gap past any contact after the first stage says "suitable
+/// for the first 100 h, then no verdict" on the title page, in the verdict box and in
+/// `run`'s summary; the same study without wear says "suitable for the whole planned
+/// 500 h".
+#[test]
+fn the_verdict_over_the_planned_test() {
+    let t = Scratch::new("drift-verdict");
+    let base =
+        read(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/signoff/study.yaml"));
+    let go = |name: &str, drift: &str| {
+        let f = t.join(&format!("{name}.yaml"));
+        fs::write(&f, format!("{base}{drift}")).unwrap();
+        let out = t.at(name);
+        let stdout = run_ok(&["run", f.to_str().unwrap(), "--samples", "40", "--out", &out]);
+        (stdout, read(Path::new(&out).join("index.html")))
+    };
+    let scar = "  scar: {tube_radius: 6.9e-3, contact_width: 5.0e-3}\n";
+    let (stdout, html) = go(
+        "wearing",
+        &format!("drift:\n  duration_h: 400\n  stages: 4\n  k: {{fixed: 1.0e-10}}\n{scar}"),
+    );
+    let sentence = "suitable for the first 100 h, then no verdict";
+    assert!(
+        stdout.contains(&format!("    over the planned test: {sentence}\n")),
+        "{stdout}"
+    );
+    assert!(
+        html.contains(&format!(
+            "<li class=\"inconclusive\"><b>c1</b>: <span class=\"word\">inconclusive</span> — over the planned test: {sentence}; with the new specimens: suitable"
+        )),
+        "title page"
+    );
+    assert!(
+        html.contains(&format!(
+            "id=\"over-test-c1\">Over the planned test: <b>{sentence}</b>"
+        )),
+        "verdict box"
+    );
+    let (stdout, html) = go(
+        "unworn",
+        &format!("drift:\n  duration_h: 500\n  stages: 2\n  k: {{fixed: 0.0}}\n{scar}"),
+    );
+    let sentence = "suitable for the whole planned 500 h";
+    assert!(
+        stdout.contains(&format!("    over the planned test: {sentence}\n")),
+        "{stdout}"
+    );
+    assert!(
+        html.contains(&format!(
+            "<li class=\"suitable\"><b>c1</b>: <span class=\"word\">suitable</span> — over the planned test: {sentence};"
+        )),
+        "title page"
+    );
+    assert!(html.contains(&format!("<b>{sentence}</b>")), "verdict box");
+}

@@ -121,7 +121,11 @@ fn dt_check_measures_the_shift_of_a_rig_study() {
     let b = &v["bottom_line"];
     assert_eq!(b["applies"], true);
     assert!(b["verdict_same"].is_boolean(), "{b}");
-    assert_eq!(b["scorecard_rows"], Value::Null, "small.yaml has no expect:");
+    assert_eq!(
+        b["scorecard_rows"],
+        Value::Null,
+        "small.yaml has no expect:"
+    );
     assert_eq!(b["mean_shifts"][0]["case"], "c1");
     let line = b["text"].as_str().unwrap();
     assert!(line.starts_with("bottom line: the verdict "), "{line}");

@@ -225,7 +225,11 @@ fn compare_case(
             changes += usize::from(a.regime != b.regime);
         } else {
             failed += 1;
-            let e = if a.error.is_empty() { &b.error } else { &a.error };
+            let e = if a.error.is_empty() {
+                &b.error
+            } else {
+                &a.error
+            };
             first_error.get_or_insert_with(|| e.clone());
         }
     }
@@ -344,9 +348,16 @@ fn bottom_text(samples: u64, run: &[&DtCase], b: &BottomLine) -> String {
     if b.verdict_same {
         let vs: Vec<String> = run
             .iter()
-            .filter_map(|c| c.verdict_at_dt.map(|v| format!("{}: {}", c.case, v.as_str())))
+            .filter_map(|c| {
+                c.verdict_at_dt
+                    .map(|v| format!("{}: {}", c.case, v.as_str()))
+            })
             .collect();
-        let _ = write!(t, "the verdict is the same at dt/2 {on} ({})", vs.join(", "));
+        let _ = write!(
+            t,
+            "the verdict is the same at dt/2 {on} ({})",
+            vs.join(", ")
+        );
     } else {
         let vs: Vec<String> = b
             .verdict_changes
