@@ -73,9 +73,7 @@ impl DriftVerdict {
 
 /// Test hours: whole hours without decimals, else three significant digits.
 fn hours(h: f64) -> String {
-    if h.is_finite() && h.fract() == 0.0 && h.abs() < 1e9 {
-        format!("{h:.0}")
-    } else if h.abs() >= 100.0 {
+    if (h.is_finite() && h.fract() == 0.0 && h.abs() < 1e9) || h.abs() >= 100.0 {
         format!("{h:.0}")
     } else if h.abs() >= 10.0 {
         format!("{h:.1}")
