@@ -869,8 +869,9 @@ fn large_runs_draw_a_stated_part_of_the_samples() {
         .collect();
     assert!(!scatters.is_empty());
     for s in &scatters {
-        // one circle per occupied pixel, so at most 5000; the legend counts the drawn ones
-        let points = s.matches("<circle").count();
+        // one dot per occupied pixel, so at most 5000; the legend counts the drawn ones
+        // (a point is a round-capped zero-length path, `figures::svg::dots`)
+        let points = s.matches("<circle").count() + s.matches("h0\"").count();
         assert!(points <= 5000, "a scatter plot draws {points} points");
         let texts = svg_texts(s);
         assert!(

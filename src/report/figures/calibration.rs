@@ -5,7 +5,7 @@ use plotters::prelude::*;
 
 use super::axis::{Axis, Margins, build_chart, data_range, ok, pad_range};
 use super::legend::{Entry, Header, Sym};
-use super::style::{FIG_H, FIG_W, K, OI_BLUE, OI_VERMILLION, fill, stroke};
+use super::style::{FIG_H, FIG_W, K, OI_BLUE, OI_VERMILLION, fill, solid, stroke};
 use super::svg::{no_data, render};
 
 /// Score against one unknown: one dot per point (`x[i]`, `score[i]`), the point `chosen`
@@ -78,7 +78,7 @@ pub fn calibration_figure(
         let mut chart = build_chart(&body, &xa, &ya, Margins::for_axes(&xa), ya.y_area())?;
         chart.draw_series(
             pts.iter()
-                .map(|p| Circle::new(p.1, 4 * K, fill(OI_BLUE, 0.6))),
+                .map(|p| Circle::new(p.1, 4 * K, solid(OI_BLUE, 0.6))),
         )?;
         if let Some(p) = chosen_pt {
             chart.draw_series([

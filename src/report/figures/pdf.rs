@@ -9,8 +9,8 @@ use super::Mark;
 use super::axis::{Axis, Margins, build_chart, data_range, merge, ok, pad_range, plot_rect};
 use super::legend::{Entry, Header, Sym, dashed_vline};
 use super::style::{
-    FIG_H, FIG_W, INK, KI, MARK_PX, OI_SKY, OI_VERMILLION, PAPER, bold, fill, stroke, text_style,
-    text_w,
+    FIG_H, FIG_W, INK, KI, MARK_PX, OI_SKY, OI_VERMILLION, PAPER, bold, solid, solid_stroke,
+    stroke, text_style, text_w,
 };
 use super::svg::{Area, DynResult, clean_label, dedup_pixels, no_data, render, runs};
 
@@ -216,7 +216,7 @@ pub fn pdf_figure_with(
         chart.draw_series(
             p.bars
                 .iter()
-                .map(|&(a, b, d)| Rectangle::new([(a, 0.0), (b, d)], fill(OI_SKY, 0.6))),
+                .map(|&(a, b, d)| Rectangle::new([(a, 0.0), (b, d)], solid(OI_SKY, 0.6))),
         )?;
         chart.draw_series(
             p.bars
@@ -237,7 +237,7 @@ pub fn pdf_figure_with(
         for (&cx, _) in cols.iter() {
             root.draw(&PathElement::new(
                 vec![(cx, py1 - 1), (cx, py1 - 1 - rug_h)],
-                stroke(INK, 0.6, 1),
+                solid_stroke(INK, 0.6, 1),
             ))?;
         }
         let xs: Vec<i32> = p

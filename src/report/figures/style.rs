@@ -142,6 +142,27 @@ pub(super) fn stroke(c: RGBColor, alpha: f64, width: u32) -> ShapeStyle {
     }
 }
 
+/// `c` at opacity `alpha` over the white paper, as an opaque colour. Many small marks
+/// (scatter points, histogram bars, rug ticks) are drawn with it instead of a translucent
+/// colour: a printer's PDF (Chromium's) turns every translucent SVG element into a
+/// transparency group of its own, about 400 bytes each, which made 6 400 scatter points
+/// 2.5 MB of the paper study's printed report.
+pub(super) fn on_paper(c: RGBColor, alpha: f64) -> RGBColor {
+    let a = alpha.clamp(0.0, 1.0);
+    let mix = |v: u8, p: u8| (a * f64::from(v) + (1.0 - a) * f64::from(p)).round() as u8;
+    RGBColor(mix(c.0, PAPER.0), mix(c.1, PAPER.1), mix(c.2, PAPER.2))
+}
+
+/// An opaque filled style of `c` at opacity `alpha` over the paper ([`on_paper`]).
+pub(super) fn solid(c: RGBColor, alpha: f64) -> ShapeStyle {
+    fill(on_paper(c, alpha), 1.0)
+}
+
+/// An opaque stroke of `c` at opacity `alpha` over the paper ([`on_paper`]).
+pub(super) fn solid_stroke(c: RGBColor, alpha: f64, width: u32) -> ShapeStyle {
+    stroke(on_paper(c, alpha), 1.0, width)
+}
+
 pub(super) fn fill(c: RGBColor, alpha: f64) -> ShapeStyle {
     ShapeStyle {
         color: c.mix(alpha),

@@ -142,6 +142,51 @@ where
     }
 }
 
+/// Rewrite each opaque filled circle without a stroke (a scatter point: `<circle cx="X"
+/// cy="Y" r="R" opacity="1" fill="#C" stroke="none" …/>`, as plotters writes it) as a
+/// zero-length path with a round cap of width 2R: `<path d="MX Yh0" stroke="#C"
+/// stroke-width="2R" stroke-linecap="round" fill="none"/>`. It draws the same dot on
+/// screen and in print, where a printed PDF (Chromium's) writes a circle as 16 Bézier
+/// segments (about 700 bytes) and the dot as one line (SVG 2 and PDF 1.7 §8.5.3.2 paint
+/// a degenerate subpath with round caps as a filled circle). Other elements are kept.
+pub(super) fn dots(svg: &str) -> String {
+    const KEY: &str = "<circle ";
+    let mut out = String::with_capacity(svg.len() / 2);
+    let mut rest = svg;
+    while let Some(p) = rest.find(KEY) {
+        out.push_str(&rest[..p]);
+        let tail = &rest[p..];
+        let Some(end) = tail.find("/>") else { break };
+        let el = &tail[..end + 2];
+        match dot(el) {
+            Some(d) => out.push_str(&d),
+            None => out.push_str(el),
+        }
+        rest = &tail[end + 2..];
+    }
+    out.push_str(rest);
+    out
+}
+
+/// One circle element as a round-capped dot (None: not an opaque point without stroke).
+fn dot(el: &str) -> Option<String> {
+    let attr = |name: &str| -> Option<&str> {
+        let key = format!(" {name}=\"");
+        let at = el.find(&key)? + key.len();
+        let len = el[at..].find('"')?;
+        Some(&el[at..at + len])
+    };
+    if attr("opacity")? != "1" || attr("stroke")? != "none" {
+        return None;
+    }
+    let (cx, cy, r, fill) = (attr("cx")?, attr("cy")?, attr("r")?, attr("fill")?);
+    let r: f64 = r.parse().ok().filter(|r: &f64| r.is_finite() && *r > 0.0)?;
+    Some(format!(
+        "<path d=\"M{cx} {cy}h0\" stroke=\"{fill}\" stroke-width=\"{}\" stroke-linecap=\"round\" fill=\"none\"/>",
+        2.0 * r
+    ))
+}
+
 /// Round the `font-size` values plotters writes (`size / 1.24`, e.g.
 /// `26.000000000000004`) to two decimals.
 fn tidy_font_sizes(svg: &str) -> String {
@@ -251,6 +296,22 @@ mod tests {
         let svg = series_figure(&[0.0, 1.0], &[0.0, 1.0], "t [s]", "y [m]", "T");
         assert!(svg.contains("font-size=\"34\""), "{svg}");
         assert!(!svg.contains("0000000"));
+    }
+
+    /// A scatter point becomes a round-capped dot of the same centre, diameter and colour;
+    /// a translucent or stroked circle is kept.
+    #[test]
+    fn opaque_points_become_dots() {
+        let svg = "<g><circle cx=\"267\" cy=\"209\" r=\"6\" opacity=\"1\" fill=\"#DD7E33\" stroke=\"none\" stroke-width=\"2\"/>\
+                   <circle cx=\"1\" cy=\"2\" r=\"10\" opacity=\"0.85\" fill=\"#D55E00\" stroke=\"none\" stroke-width=\"2\"/>\
+                   <circle cx=\"1\" cy=\"2\" r=\"10\" opacity=\"1\" fill=\"none\" stroke=\"#000000\" stroke-width=\"2\"/></g>";
+        let out = dots(svg);
+        assert!(out.starts_with("<g><path d=\"M267 209h0\" stroke=\"#DD7E33\" stroke-width=\"12\" stroke-linecap=\"round\" fill=\"none\"/>"), "{out}");
+        assert_eq!(out.matches("<circle").count(), 2);
+        crate::report::figures::xmlcheck::is_well_formed(&format!(
+            "<svg xmlns=\"http://www.w3.org/2000/svg\">{out}</svg>"
+        ))
+        .unwrap();
     }
 
     #[test]
