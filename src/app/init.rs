@@ -84,6 +84,31 @@ mod tests {
     use super::*;
     use crate::study;
 
+    /// The `regimes:` block names every threshold, each after a comment, with its default
+    /// value (the whirl rule written explicitly as null: off).
+    #[test]
+    fn the_template_writes_every_regime_threshold_with_a_comment() {
+        let text = template(InitBasis::Tabulated);
+        let block = &text[text.find("\nregimes:\n").expect("a regimes: block")..];
+        let block = &block[..block[1..].find("\n\n").map_or(block.len(), |e| e + 1)];
+        let lines: Vec<&str> = block.lines().collect();
+        let d = crate::dynamics::Regimes::default();
+        for st in d.settings() {
+            let value = st.default.map_or("null".to_string(), |v| format!("{v}"));
+            let at = lines
+                .iter()
+                .position(|l| l.trim() == format!("{}: {value}", st.key))
+                .unwrap_or_else(|| panic!("`{}: {value}` missing in {block}", st.key));
+            assert!(
+                lines[at - 1].trim_start().starts_with('#'),
+                "{}: no comment",
+                st.key
+            );
+        }
+        let s = study::load_str(&text, "init").unwrap();
+        assert_eq!(s.study.regimes, d);
+    }
+
     #[test]
     fn every_template_is_a_valid_study_without_placeholders() {
         for basis in [InitBasis::Tabulated, InitBasis::Beam, InitBasis::Hybrid] {

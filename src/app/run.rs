@@ -129,13 +129,15 @@ pub fn all_failed(s: &Summary, out: &Path) -> Result<(), AppError> {
 /// What `run` and `merge` print: one block per case.
 pub fn summary_text(s: &Summary, out: &Path) -> String {
     let mut o = String::new();
-    let _ = writeln!(
-        o,
-        "study `{}` (SHA-256 {}…) → {}",
-        s.study,
-        &s.study_sha256[..12.min(s.study_sha256.len())],
-        out.display()
-    );
+    let _ = writeln!(o, "study `{}` → {}", s.study, out.display());
+    // the file's hash as `sha256sum` gives it, and the study as run's when it differs
+    let as_run = &s.study_as_run_sha256;
+    if as_run.is_empty() || *as_run == s.study_sha256 {
+        let _ = writeln!(o, "  study file as given (sha256sum): {}", s.study_sha256);
+    } else {
+        let _ = writeln!(o, "  study file as given (sha256sum): {}", s.study_sha256);
+        let _ = writeln!(o, "  study as run (with overrides): {as_run}");
+    }
     for c in &s.cases {
         let _ = write!(
             o,

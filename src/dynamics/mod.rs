@@ -2,6 +2,7 @@
 
 pub(crate) mod contact;
 pub mod drive;
+pub mod features;
 pub mod history;
 pub mod kernel;
 mod lane_kernel;
@@ -11,6 +12,7 @@ pub mod regime;
 pub(crate) mod simd;
 pub mod stats;
 
+pub use features::{Feature, MotionFeatures, RegimeSetting};
 pub use kernel::{
     BATCH, EnergyBalance, HistoryRow, HistorySink, LaneHistories, LaneKernel, NoHistory, Options,
     Run, SimError, VecHistory, simulate, simulate_batch, simulate_batch_history,

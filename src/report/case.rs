@@ -95,6 +95,7 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
         measured_text: keep(position.map(measured_text).unwrap_or_default()),
         whirl_text: keep(whirl_text),
         wear: wear.filter(|_| !empty),
+        features: None,
         sensitivity,
         sensitivity_svg: keep(sens.svg),
         sensitivity_caption: sens.caption,

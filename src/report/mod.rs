@@ -17,6 +17,7 @@ mod drift;
 pub mod figures;
 mod format;
 pub mod markdown;
+mod motion;
 pub mod page;
 pub mod provenance;
 mod score;
@@ -247,7 +248,9 @@ fn case_sections(r: &RunResult, rig: bool) -> Sections<'_> {
         let Some(cr) = r.cases.iter().find(|c| c.id.case == cs.name) else {
             continue;
         };
-        out.cases.push(case_view(cr, cs, rig));
+        let mut view = case_view(cr, cs, rig);
+        view.features = motion::features_view(r, cr, rig);
+        out.cases.push(view);
         out.by_signature.push((
             design_signature(&r.study, &cr.rc),
             cr.rc.name.clone(),

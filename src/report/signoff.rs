@@ -310,11 +310,19 @@ pub(super) fn print_info(r: &RunResult) -> PrintInfo {
         Some(b) => format!("{} rev {}", b.document, b.revision),
         None => r.study.study.name.clone(),
     };
-    let study_hash: String = r.summary.study_as_run_sha256.chars().take(12).collect();
-    let footer = if study_hash.is_empty() {
-        identity.clone()
-    } else {
-        format!("{identity} · study {study_hash}")
+    // the file's hash (what `sha256sum` gives) first, then the study as run's
+    let short = |h: &str| -> String { h.chars().take(12).collect() };
+    let (file, as_run) = (
+        short(&r.summary.study_sha256),
+        short(&r.summary.study_as_run_sha256),
+    );
+    let study_hash = as_run.clone();
+    let footer = match (file.is_empty(), as_run.is_empty()) {
+        (true, true) => identity.clone(),
+        (false, true) => format!("{identity} · study file {file}"),
+        (true, false) => format!("{identity} · study as run {as_run}"),
+        (false, false) if file == as_run => format!("{identity} · study file {file}"),
+        (false, false) => format!("{identity} · study file {file} · as run {as_run}"),
     };
     PrintInfo {
         identity,

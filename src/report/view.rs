@@ -113,6 +113,9 @@ pub(super) struct CaseView {
     pub(super) whirl_text: String,
     /// The wear forecast (None: the study gives no wear coefficient).
     pub(super) wear: Option<WearView>,
+    /// The motion-feature figure and the labelling rules in force (None: an analytic
+    /// model, or no successful sample).
+    pub(super) features: Option<super::motion::FeaturesView>,
 }
 
 #[derive(Serialize)]

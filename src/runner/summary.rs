@@ -34,6 +34,10 @@ pub struct Analysed {
     /// (`Some(None)`: no solution); None where it was not (rows read from a file, samples
     /// that do not rub): the whirl check computes those itself.
     pub whirl_predicted: Vec<Option<Option<f64>>>,
+    /// For the rig: each analysed sample's motion features, in `samples` order (what its
+    /// regime label is decided on, and what the report's motion-feature figure plots);
+    /// empty for an analytic model.
+    pub motion: Vec<crate::dynamics::MotionFeatures>,
     /// The case's test planning (measured result, wear forecast), once [`plan_case`] has
     /// computed it (a case with samples of a study that asks for it).
     pub planning: analysis::planning::CasePlanning,
@@ -53,6 +57,45 @@ fn whirl_outputs(rows: &[Row], index: &[u64]) -> Vec<(f64, f64)> {
         .map(|i| {
             let r = by.get(i)?;
             Some((*r.outputs.get(f)?, *r.outputs.get(t)?))
+        })
+        .collect();
+    out.unwrap_or_default()
+}
+
+/// The motion features of the rows of `index` (the analysed samples), in that order;
+/// empty unless every one of them has the rig's outputs.
+fn motion_features(rows: &[Row], index: &[u64]) -> Vec<crate::dynamics::MotionFeatures> {
+    use super::store::csv::OUTPUTS;
+    use crate::dynamics::{MotionFeatures, regime::Motion};
+    let col = |n: &str| OUTPUTS.iter().position(|c| *c == n);
+    let cols = [
+        "contact_fraction",
+        "stick_fraction",
+        "sliding_speed_m_s",
+        "impact_speed_m_s",
+        "orbit_turns_per_cycle",
+        "impacts_per_cycle",
+    ]
+    .map(col);
+    let Some(cols) = cols.iter().copied().collect::<Option<Vec<usize>>>() else {
+        return Vec::new();
+    };
+    let by: std::collections::HashMap<u64, &Row> = rows.iter().map(|r| (r.index, r)).collect();
+    let out: Option<Vec<MotionFeatures>> = index
+        .iter()
+        .map(|i| {
+            let r = by.get(i)?;
+            let v = |k: usize| r.outputs.get(cols[k]).copied();
+            Some(MotionFeatures {
+                motion: Motion {
+                    contact: v(0)?,
+                    stick: v(1)?,
+                    slide_speed: v(2)?,
+                    impact_speed: v(3)?,
+                    turns_per_cycle: v(4)?,
+                },
+                impacts_per_cycle: v(5)?,
+            })
         })
         .collect();
     out.unwrap_or_default()
@@ -228,8 +271,14 @@ pub fn analyse_case(id: &CaseIdentity, rows: &[Row]) -> (CaseSummary, Option<Ana
     } else {
         whirl_predicted(rows, &samples.index)
     };
+    let motion = if id.model.is_wear_rate() {
+        motion_features(rows, &samples.index)
+    } else {
+        Vec::new()
+    };
     let analysed = Analysed {
         name: id.case.clone(),
+        motion,
         settings: id.analysis.clone(),
         samples,
         analysis: a,

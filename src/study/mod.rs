@@ -22,6 +22,7 @@ pub mod names;
 pub mod overrides;
 pub mod planning;
 pub mod plausible;
+pub mod regime_rules;
 pub mod schema;
 pub mod shape;
 pub mod signoff;

@@ -50,6 +50,31 @@ sampling:
   samples: 400
   seed: 0
 
+# How each sample's motion is named (its "type of motion", docs/MODEL.md §4.5), from its
+# features in samples.csv: contact_fraction, stick_fraction, orbit_turns_per_cycle and the
+# sliding / impact speed ratio. The values below are the defaults; the report lists the
+# rules in force and draws them on each case's motion-feature figure.
+regimes:
+  # Contact fraction below which a sample is "no contact".
+  no_contact_below: 0.001
+  # Contact fraction at or above which the contact is lasting: "rubbing" (continuous
+  # sliding contact), or "sticking" when the stick share is at least sticking_above.
+  rubbing_above: 0.9
+  # Stick share of the contact time at or above which a lasting contact is "sticking"
+  # and intermittent contact "impacting" (impacts that do not slide).
+  sticking_above: 0.5
+  # ASSUMPTION: the whirl rule. null (off): a tube orbiting the support with intermittent
+  # contact (|orbit turns per cycle| near 1, contact broken every cycle) stays
+  # "impact-sliding", its wear mechanism. A number w (e.g. 0.98): a tube going round the
+  # support at least w turns per drive cycle while in contact at least
+  # whirl_contact_above of the time is "rubbing" (whirling); state why in assumptions:.
+  whirl_above: null
+  # Contact fraction the whirl rule needs (read only when whirl_above is set).
+  whirl_contact_above: 0.25
+  # Sliding / impact speed below which intermittent contact is "impacting" rather than
+  # "impact-sliding".
+  impacting_below: 0.1
+
 # The choices that are not measurements: the report lists them.
 assumptions:
   - what: shapes and masses of the modal basis

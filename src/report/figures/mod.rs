@@ -41,6 +41,8 @@
 //!   the padded linear axes of the drift and scatter figures;
 //! * `svg`: rendering, the root tag, note figures, escaping, path thinning;
 //! * `overlay` (two runs' pdfs of one case, `wearwork compare`),
+//! * `features` (a case's samples in the plane of the two motion features that separate
+//!   its regime labels best, the regime thresholds drawn as lines),
 //! * `pdf`, `scatter`, `orbit`, `series`, `bars`, `convergence`, `drift` (statistics
 //!   against test hours), `map` (value and verdict
 //!   maps), `calibration` (score against an unknown): the figures;
@@ -53,6 +55,7 @@ mod bars;
 mod calibration;
 mod convergence;
 mod drift;
+mod features;
 mod legend;
 mod map;
 mod orbit;
@@ -72,6 +75,7 @@ pub use bars::bars_figure;
 pub use calibration::calibration_figure;
 pub use convergence::convergence_figure;
 pub use drift::drift_figure;
+pub use features::{FeaturesFigure, best_pair, features_figure};
 pub use map::{map_figure, map_figure_marked, verdict_map_figure};
 pub use orbit::orbit_figure;
 pub use overlay::{OverlayCurve, overlay_figure};

@@ -4,13 +4,16 @@ use std::collections::{BTreeMap, BTreeSet};
 
 use plotters::prelude::*;
 
-use super::axis::{Margins, build_chart, data_range, ok};
+use plotters::style::text_anchor::{HPos, VPos};
+
+use super::axis::{Margins, build_chart, data_range, ok, plot_rect};
 use super::bands::linear_axes;
 use super::legend::{Entry, Header, Sym};
 use super::style::{
-    EXTRA_REGIME_COLOURS, FIG_H, FIG_W, K, REGIMES, fill, regime_key, regime_label,
+    EXTRA_REGIME_COLOURS, FIG_H, FIG_W, INK, K, KI, MARK_PX, REGIMES, regime_key, regime_label,
+    solid, stroke, text_style,
 };
-use super::svg::{clean_label, no_data, render};
+use super::svg::{clean_label, dots, no_data, render};
 
 /// A regime group of the scatter figure: legend text, colour, points.
 type Group = (String, RGBColor, Vec<(f64, f64)>);
@@ -30,6 +33,12 @@ pub fn scatter_figure(
         y_label.trim(),
         x_label.trim()
     );
+    regime_scatter(x, y, regime, x_label, y_label, &aria, &[])
+}
+
+/// The points of `x`, `y` grouped by regime: canonical regimes first, then unknown names
+/// in sorted order (missing entries count as `none`).
+fn groups(x: &[f64], y: &[f64], regime: &[String]) -> Vec<Group> {
     let n = x.len().min(y.len());
     let mut by_key: BTreeMap<String, (String, Vec<(f64, f64)>)> = BTreeMap::new();
     for i in 0..n {
@@ -49,10 +58,6 @@ pub fn scatter_figure(
             .1
             .push((x[i], y[i]));
     }
-    if by_key.is_empty() {
-        return no_data(FIG_W, FIG_H, &aria);
-    }
-    // groups in canonical order, then unknown names in sorted order
     let mut groups: Vec<Group> = Vec::new();
     for (key, _, colour) in REGIMES {
         if let Some((label, pts)) = by_key.remove(key) {
@@ -71,10 +76,46 @@ pub fn scatter_figure(
             pts,
         ));
     }
-    let xr = data_range(groups.iter().flat_map(|g| g.2.iter().map(|p| p.0)));
-    let yr = data_range(groups.iter().flat_map(|g| g.2.iter().map(|p| p.1)));
+    groups
+}
+
+/// Points coloured by regime, with straight lines (`lines`: thresholds) across the plot;
+/// the axes cover the points and every line's value. What [`scatter_figure`] and the
+/// motion-feature figure draw.
+pub(super) fn regime_scatter(
+    x: &[f64],
+    y: &[f64],
+    regime: &[String],
+    x_label: &str,
+    y_label: &str,
+    aria: &str,
+    lines: &[Line],
+) -> String {
+    let groups = groups(x, y, regime);
+    if groups.is_empty() {
+        return no_data(FIG_W, FIG_H, aria);
+    }
+    let drawn: Vec<&Line> = lines.iter().filter(|l| ok(l.value)).collect();
+    let on = |vertical: bool| {
+        drawn
+            .iter()
+            .filter(move |l| l.vertical == vertical)
+            .map(|l| l.value)
+    };
+    let xr = data_range(
+        groups
+            .iter()
+            .flat_map(|g| g.2.iter().map(|p| p.0))
+            .chain(on(true)),
+    );
+    let yr = data_range(
+        groups
+            .iter()
+            .flat_map(|g| g.2.iter().map(|p| p.1))
+            .chain(on(false)),
+    );
     let (Some(xr), Some(yr)) = (xr, yr) else {
-        return no_data(FIG_W, FIG_H, &aria);
+        return no_data(FIG_W, FIG_H, aria);
     };
     let (xa, ya) = linear_axes(xr, yr, x_label, y_label);
     let entries = groups
@@ -83,7 +124,7 @@ pub fn scatter_figure(
         .collect();
     let header = Header::new("", entries, FIG_W);
 
-    render(FIG_W, FIG_H, &aria, |root| {
+    let svg = render(FIG_W, FIG_H, aria, |root| {
         header.draw(root, FIG_W)?;
         let (_, body) = root.split_vertically(header.height);
         let mut chart = build_chart(&body, &xa, &ya, Margins::for_axes(&xa), ya.y_area())?;
@@ -97,11 +138,48 @@ pub fn scatter_figure(
                 .collect();
             chart.draw_series(
                 pts.into_iter()
-                    .map(|p| Circle::new(p, 3 * K, fill(*c, 0.8))),
+                    .map(|p| Circle::new(p, 3 * K, solid(*c, 0.8))),
             )?;
         }
+        let (px0, py0, px1, py1) = plot_rect(&chart);
+        for l in &drawn {
+            let (a, b) = if l.vertical {
+                let x = chart.backend_coord(&(l.value, ya.lo)).0;
+                ((x, py0), (x, py1))
+            } else {
+                let y = chart.backend_coord(&(xa.lo, l.value)).1;
+                ((px0, y), (px1, y))
+            };
+            root.draw(&PathElement::new(vec![a, b], stroke(INK, 1.0, 1)))?;
+            // a vertical line's name at its top right, a horizontal one's above its right end
+            let (style, at) = if l.vertical {
+                (
+                    text_style(MARK_PX, INK, HPos::Left, VPos::Top),
+                    (a.0 + 3 * KI, py0 + 2 * KI),
+                )
+            } else {
+                (
+                    text_style(MARK_PX, INK, HPos::Right, VPos::Bottom),
+                    (px1 - 3 * KI, a.1 - 2 * KI),
+                )
+            };
+            root.draw(&Text::new(clean_label(&l.name), at, style))?;
+        }
         Ok(())
-    })
+    });
+    // the points as round-capped dots: the same picture, a tenth of the printed bytes
+    dots(&svg)
+}
+
+/// A straight line across a scatter figure at `value` of one axis, named.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Line {
+    /// Its name, written beside it.
+    pub name: String,
+    /// Where it is, in the axis's units.
+    pub value: f64,
+    /// Vertical (a value of the x axis) or horizontal (of the y axis).
+    pub vertical: bool,
 }
 
 #[cfg(test)]

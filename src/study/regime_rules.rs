@@ -1,0 +1,131 @@
+//! The labelling rules in force for one case: every `regimes:` threshold, its value and
+//! where it comes from (the built-in default, the study file, the case's `set:`, or a
+//! `--set` on the command line), for the report's table and `wearwork check`.
+
+use super::{Overrides, ValidStudy};
+use crate::dynamics::Regimes;
+
+/// One threshold in force.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct RuleRow {
+    /// Its key path (`regimes.rubbing_above`).
+    pub key: String,
+    /// Its value as the study writes it ("off" for a rule that is not set).
+    pub value: String,
+    /// Where the value comes from: "default", "study", "case set:", "command line".
+    pub source: &'static str,
+    /// What it does.
+    pub what: &'static str,
+}
+
+/// The rules of a case whose resolved thresholds are `case`, in a study whose file writes
+/// `study` (at its top level) and that ran with `overrides`.
+pub fn regime_rules(study: &Regimes, case: &Regimes, overrides: &Overrides) -> Vec<RuleRow> {
+    let file = study.settings();
+    case.settings()
+        .into_iter()
+        .zip(file)
+        .map(|(c, f)| {
+            let key = format!("regimes.{}", c.key);
+            let same = |a: Option<f64>, b: Option<f64>| a.map(f64::to_bits) == b.map(f64::to_bits);
+            let source = if overrides.sets().iter().any(|(k, _)| *k == key) {
+                "command line"
+            } else if !same(c.value, f.value) {
+                "case set:"
+            } else if !same(c.value, c.default) {
+                "study"
+            } else {
+                "default"
+            };
+            RuleRow {
+                key,
+                value: c
+                    .value
+                    .map_or_else(|| "off".to_string(), |v| format!("{v}")),
+                source,
+                what: c.what,
+            }
+        })
+        .collect()
+}
+
+/// What `check` prints: the labelling rules of each case (one block when every case has
+/// the same), a line per threshold; nothing for an analytic model.
+pub fn text(s: &ValidStudy) -> String {
+    use std::fmt::Write;
+    if s.study.model.inputs().is_some() {
+        return String::new();
+    }
+    let rows: Vec<(&str, Vec<RuleRow>)> = s
+        .cases
+        .iter()
+        .map(|rc| {
+            let r = regime_rules(&s.study.regimes, &rc.study.regimes, &s.overrides);
+            (rc.name.as_str(), r)
+        })
+        .collect();
+    let mut o = String::new();
+    let all_same = rows.windows(2).all(|w| w[0].1 == w[1].1);
+    let blocks: Vec<(String, &Vec<RuleRow>)> = if all_same {
+        rows.first()
+            .map(|(_, r)| vec![("every case".to_string(), r)])
+            .unwrap_or_default()
+    } else {
+        rows.iter()
+            .map(|(n, r)| (format!("case `{n}`"), r))
+            .collect()
+    };
+    for (who, r) in blocks {
+        let _ = writeln!(
+            o,
+            "labelling rules in force ({who}; they name the motion of each sample):"
+        );
+        for row in r {
+            let _ = writeln!(
+                o,
+                "  {} = {} ({}): {}",
+                row.key, row.value, row.source, row.what
+            );
+        }
+    }
+    o
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::study::Overrides;
+
+    /// Each threshold's source: the command line before a case's `set:`, before the
+    /// study's own value, before the default; a rule that is off is written "off".
+    #[test]
+    fn every_threshold_says_where_it_comes_from() {
+        let study = Regimes {
+            whirl_above: Some(0.98),
+            ..Regimes::default()
+        };
+        let case = Regimes {
+            whirl_above: Some(0.98),
+            rubbing_above: 0.8,
+            impacting_below: 0.2,
+            ..Regimes::default()
+        };
+        let o = Overrides::parse(&["regimes.impacting_below=0.2".to_string()]).unwrap();
+        let r = regime_rules(&study, &case, &o);
+        let get = |k: &str| r.iter().find(|x| x.key == k).unwrap();
+        assert_eq!(get("regimes.whirl_above").source, "study");
+        assert_eq!(get("regimes.whirl_above").value, "0.98");
+        assert_eq!(get("regimes.rubbing_above").source, "case set:");
+        assert_eq!(get("regimes.impacting_below").source, "command line");
+        assert_eq!(get("regimes.no_contact_below").source, "default");
+        assert_eq!(get("regimes.no_contact_below").value, "0.001");
+        let r = regime_rules(&Regimes::default(), &Regimes::default(), &Overrides::none());
+        assert_eq!(get_value(&r, "regimes.whirl_above"), "off");
+        assert!(r.iter().all(|x| x.source == "default"));
+        assert_eq!(r.len(), 6);
+    }
+
+    fn get_value(r: &[RuleRow], k: &str) -> String {
+        r.iter().find(|x| x.key == k).unwrap().value.clone()
+    }
+}
