@@ -27,7 +27,7 @@ pub(super) fn features_view(r: &RunResult, cr: &CaseResult, rig: bool) -> Option
         return None;
     }
     let regimes = &cr.rc.study.regimes;
-    let rules = regime_rules(&r.study.study.regimes, regimes, &r.study.overrides);
+    let rules = regime_rules(&r.study.study.regimes, regimes, &r.summary.overrides);
     let labels = a.samples.regimes.clone().unwrap_or_default();
     let (svg, caption) = if a.motion.is_empty() || a.motion.len() != labels.len() {
         (String::new(), String::new())

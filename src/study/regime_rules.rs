@@ -2,7 +2,7 @@
 //! where it comes from (the built-in default, the study file, the case's `set:`, or a
 //! `--set` on the command line), for the report's table and `wearwork check`.
 
-use super::{Overrides, ValidStudy};
+use super::ValidStudy;
 use crate::dynamics::Regimes;
 
 /// One threshold in force.
@@ -19,8 +19,9 @@ pub struct RuleRow {
 }
 
 /// The rules of a case whose resolved thresholds are `case`, in a study whose file writes
-/// `study` (at its top level) and that ran with `overrides`.
-pub fn regime_rules(study: &Regimes, case: &Regimes, overrides: &Overrides) -> Vec<RuleRow> {
+/// `study` (at its top level) and that ran with the command line's `overrides` (its
+/// `--set` arguments, `KEY=VALUE`).
+pub fn regime_rules(study: &Regimes, case: &Regimes, overrides: &[String]) -> Vec<RuleRow> {
     let file = study.settings();
     case.settings()
         .into_iter()
@@ -28,7 +29,8 @@ pub fn regime_rules(study: &Regimes, case: &Regimes, overrides: &Overrides) -> V
         .map(|(c, f)| {
             let key = format!("regimes.{}", c.key);
             let same = |a: Option<f64>, b: Option<f64>| a.map(f64::to_bits) == b.map(f64::to_bits);
-            let source = if overrides.sets().iter().any(|(k, _)| *k == key) {
+            let set = |o: &String| o.split_once('=').is_some_and(|(k, _)| k.trim() == key);
+            let source = if overrides.iter().any(set) {
                 "command line"
             } else if !same(c.value, f.value) {
                 "case set:"
@@ -60,7 +62,7 @@ pub fn text(s: &ValidStudy) -> String {
         .cases
         .iter()
         .map(|rc| {
-            let r = regime_rules(&s.study.regimes, &rc.study.regimes, &s.overrides);
+            let r = regime_rules(&s.study.regimes, &rc.study.regimes, s.overrides.args());
             (rc.name.as_str(), r)
         })
         .collect();
@@ -94,7 +96,6 @@ pub fn text(s: &ValidStudy) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::study::Overrides;
 
     /// Each threshold's source: the command line before a case's `set:`, before the
     /// study's own value, before the default; a rule that is off is written "off".
@@ -110,7 +111,7 @@ mod tests {
             impacting_below: 0.2,
             ..Regimes::default()
         };
-        let o = Overrides::parse(&["regimes.impacting_below=0.2".to_string()]).unwrap();
+        let o = ["regimes.impacting_below=0.2".to_string()];
         let r = regime_rules(&study, &case, &o);
         let get = |k: &str| r.iter().find(|x| x.key == k).unwrap();
         assert_eq!(get("regimes.whirl_above").source, "study");
@@ -119,7 +120,7 @@ mod tests {
         assert_eq!(get("regimes.impacting_below").source, "command line");
         assert_eq!(get("regimes.no_contact_below").source, "default");
         assert_eq!(get("regimes.no_contact_below").value, "0.001");
-        let r = regime_rules(&Regimes::default(), &Regimes::default(), &Overrides::none());
+        let r = regime_rules(&Regimes::default(), &Regimes::default(), &[]);
         assert_eq!(get_value(&r, "regimes.whirl_above"), "off");
         assert!(r.iter().all(|x| x.source == "default"));
         assert_eq!(r.len(), 6);

@@ -18,6 +18,7 @@ mod fuzz;
 mod inert;
 mod interrupt;
 mod layers;
+mod page;
 mod physics;
 mod plausible;
 mod report;

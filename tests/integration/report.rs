@@ -37,7 +37,6 @@ fn report_structure_figures_and_escaping() {
         "id=\"verdict-c1\"",
         "id=\"study\"",
         "id=\"case-c1\"",
-        "id=\"published\"",
         "id=\"provenance\"",
     ];
     let mut last = 0;
