@@ -51,8 +51,9 @@ pub fn regime_rules(study: &Regimes, case: &Regimes, overrides: &[String]) -> Ve
         .collect()
 }
 
-/// What `check` prints: the labelling rules of each case (one block when every case has
-/// the same), a line per threshold; nothing for an analytic model.
+/// What `check` prints: one line of the labelling rules in force (one per case when
+/// the cases differ), each threshold with its value and, when it is not the default,
+/// where it comes from; nothing for an analytic model.
 pub fn text(s: &ValidStudy) -> String {
     use std::fmt::Write;
     if s.study.model.inputs().is_some() {
@@ -66,28 +67,32 @@ pub fn text(s: &ValidStudy) -> String {
             (rc.name.as_str(), r)
         })
         .collect();
-    let mut o = String::new();
-    let all_same = rows.windows(2).all(|w| w[0].1 == w[1].1);
-    let blocks: Vec<(String, &Vec<RuleRow>)> = if all_same {
-        rows.first()
-            .map(|(_, r)| vec![("every case".to_string(), r)])
-            .unwrap_or_default()
-    } else {
-        rows.iter()
-            .map(|(n, r)| (format!("case `{n}`"), r))
-            .collect()
+    let line = |r: &[RuleRow]| {
+        let items: Vec<String> = r
+            .iter()
+            .map(|x| {
+                let key = x.key.trim_start_matches("regimes.");
+                match x.source {
+                    "default" => format!("{key} {}", x.value),
+                    src => format!("{key} {} ({src})", x.value),
+                }
+            })
+            .collect();
+        let all_default = r.iter().all(|x| x.source == "default");
+        format!(
+            "regimes.* {}{}",
+            items.join(", "),
+            if all_default { " (all defaults)" } else { "" }
+        )
     };
-    for (who, r) in blocks {
-        let _ = writeln!(
-            o,
-            "labelling rules in force ({who}; they name the motion of each sample):"
-        );
-        for row in r {
-            let _ = writeln!(
-                o,
-                "  {} = {} ({}): {}",
-                row.key, row.value, row.source, row.what
-            );
+    let mut o = String::new();
+    if rows.windows(2).all(|w| w[0].1 == w[1].1) {
+        if let Some((_, r)) = rows.first() {
+            let _ = writeln!(o, "labelling rules in force: {}", line(r));
+        }
+    } else {
+        for (n, r) in &rows {
+            let _ = writeln!(o, "labelling rules in force, case `{n}`: {}", line(r));
         }
     }
     o

@@ -31,6 +31,10 @@ fn assert_check_report(o: &Out, study_name: &str, cases: &[&str]) {
     let mut lines = vec![all[0]];
     let mut rest = all[1..].iter().copied();
     while let Some(case_line) = rest.next() {
+        if case_line.starts_with("labelling rules in force") {
+            // the rules in force follow the cases (study::regime_rules::text)
+            break;
+        }
         lines.push(case_line);
         let preview = rest
             .next()

@@ -499,7 +499,8 @@ fn planning_tools_end_to_end() {
         assert!(html.contains(needle), "{needle} not in the report");
     }
     // two maps (verdict, median W̄) in the sweep section, the base case ringed on them
-    let sec = &html[html.find("id=\"sweep-fm\"").unwrap()..html.find("id=\"published\"").unwrap()];
+    let sec = &html[html.find("id=\"sweep-fm\"").unwrap()..];
+    let sec = &sec[..sec.find("</section>").unwrap()];
     assert_eq!(sec.matches("<svg").count(), 2, "maps in the sweep section");
     assert!(
         sec.contains(">\nbase\n</text>"),

@@ -37,7 +37,9 @@ fn sha256sum(bytes: &[u8]) -> String {
 /// The page's text between `from` and `to` (both found).
 fn between<'a>(html: &'a str, from: &str, to: &str) -> &'a str {
     let a = html.find(from).unwrap_or_else(|| panic!("no `{from}`"));
-    let b = a + html[a..].find(to).unwrap_or_else(|| panic!("no `{to}` after `{from}`"));
+    let b = a + html[a..]
+        .find(to)
+        .unwrap_or_else(|| panic!("no `{to}` after `{from}`"));
     &html[a..b]
 }
 
@@ -126,7 +128,12 @@ fn a_plain_study_prints_no_empty_section() {
 fn each_case_shows_its_motion_features_and_the_rules_in_force() {
     let scratch = Scratch::new("page-features");
     let out = scratch.join("out");
-    run(Path::new(&small()), &out, 16, &["--set", "regimes.whirl_above=0.9"]);
+    run(
+        Path::new(&small()),
+        &out,
+        16,
+        &["--set", "regimes.whirl_above=0.9"],
+    );
     let header = read(out.join("c1/samples.csv"));
     let header = header.lines().find(|l| !l.starts_with('#')).unwrap();
     for col in [
@@ -137,7 +144,10 @@ fn each_case_shows_its_motion_features_and_the_rules_in_force() {
         "sliding_speed_m_s",
         "impact_speed_m_s",
     ] {
-        assert!(header.split(',').any(|c| c == col), "samples.csv lacks {col}");
+        assert!(
+            header.split(',').any(|c| c == col),
+            "samples.csv lacks {col}"
+        );
     }
     let html = read(out.join("index.html"));
     let fig = between(&html, "id=\"motion-features-c1\"", "</figure>");
@@ -155,7 +165,10 @@ fn each_case_shows_its_motion_features_and_the_rules_in_force() {
         "whirl_contact_above",
         "impacting_below",
     ] {
-        assert!(table.contains(&format!("regimes.{key}")), "table lacks {key}");
+        assert!(
+            table.contains(&format!("regimes.{key}")),
+            "table lacks {key}"
+        );
     }
     assert!(
         table.contains("<td>0.9</td><td class=\"l\">command line</td>"),
@@ -163,14 +176,26 @@ fn each_case_shows_its_motion_features_and_the_rules_in_force() {
     );
     let o = wearwork(&["check", &small()]);
     assert!(o.status.success(), "{}", o.stderr);
-    assert!(o.stdout.contains("labelling rules in force"), "{}", o.stdout);
-    for line in [
-        "regimes.rubbing_above = 0.9 (default)",
-        "regimes.whirl_above = off (default)",
-        "regimes.impacting_below = 0.1 (default)",
-    ] {
-        assert!(o.stdout.contains(line), "check lacks `{line}`: {}", o.stdout);
-    }
+    assert!(
+        o.stdout.contains("labelling rules in force"),
+        "{}",
+        o.stdout
+    );
+    assert!(
+        o.stdout.contains(
+            "labelling rules in force: regimes.* no_contact_below 0.001, rubbing_above 0.9, \
+             sticking_above 0.5, whirl_above off, whirl_contact_above 0.25, impacting_below 0.1 \
+             (all defaults)\n"
+        ),
+        "{}",
+        o.stdout
+    );
+    let paper = wearwork(&["check"]);
+    assert!(
+        paper.stdout.contains("whirl_above 0.98 (study)"),
+        "{}",
+        paper.stdout
+    );
 }
 
 /// The scatter figures' points are opaque round-capped dots, not translucent circles: a

@@ -257,7 +257,9 @@ fn browser_renders_the_report() {
         );
         assert!(dom.contains(&line), "the page does not show `{line}`");
     }
-    for id in ["study", "case-c1", "published", "provenance"] {
+    // (no "published" section: the fixture has no expectations, and an empty section is
+    // not printed)
+    for id in ["study", "case-c1", "provenance"] {
         assert!(
             dom.contains(&format!("id=\"{id}\"")),
             "section {id} missing in the DOM"
