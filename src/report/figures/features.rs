@@ -49,7 +49,7 @@ pub fn separation(v: &[f64], labels: &[String]) -> Option<f64> {
         .filter(|x| x.is_finite())
         .map(|x| (x - mean).powi(2))
         .sum();
-    if !(total > 0.0) {
+    if total.is_nan() || total <= 0.0 {
         return None;
     }
     let between: f64 = by
