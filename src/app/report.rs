@@ -40,6 +40,7 @@ pub fn execute(args: &ReportArgs, out: &mut impl Write) -> Result<ExitCode, AppE
         super::outfile::check(&target)?;
         let browser = find_browser(args.browser.as_deref())?;
         let r = crate::runner::open(&args.dir)?;
+        recomputed_notice(&r);
         let record = super::sign::read_record(&args.dir)?;
         if let Some(rec) = &record {
             // a signed folder is printed only as `report` would write it: its record
@@ -58,9 +59,22 @@ pub fn execute(args: &ReportArgs, out: &mut impl Write) -> Result<ExitCode, AppE
         writeln!(out, "pdf: {} ({pages} pages)", pdf.display())?;
         return Ok(ExitCode::SUCCESS);
     }
-    let html = super::save_report(&crate::runner::open(&args.dir)?)?;
+    let r = crate::runner::open(&args.dir)?;
+    recomputed_notice(&r);
+    let html = super::save_report(&r)?;
     writeln!(out, "report: {}", html.display())?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// Say on stderr which cases of a folder written by another build show this build's
+/// statistics, computed again from the samples (the folder's summary.json differs).
+fn recomputed_notice(r: &crate::runner::RunResult) {
+    for why in &r.recomputed {
+        eprintln!(
+            "notice: {} was written by another build of wearwork; the report shows this build's statistics, computed again from the samples ({why})",
+            r.out.display()
+        );
+    }
 }
 
 /// The browser to print with: `given` (which must exist), else the first of [`BROWSERS`]

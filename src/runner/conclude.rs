@@ -86,6 +86,9 @@ pub(super) struct Record {
     pub(super) threads: usize,
     /// Wall time of this invocation (s; NaN: none).
     pub(super) wall_s: f64,
+    /// The cases of a folder written by another build whose statistics this build computed
+    /// again from the samples (what differed, in words; empty: none).
+    pub(super) recomputed: Vec<String>,
     /// Where that time went.
     pub(super) timing: RunTiming,
 }
@@ -249,6 +252,7 @@ impl Settled {
             wall_s: r.wall_s,
             timing: r.timing,
             stages: Vec::new(),
+            recomputed: r.recomputed,
         }
     }
 }

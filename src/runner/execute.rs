@@ -140,6 +140,7 @@ pub(super) fn run_cases(
         threads,
         wall_s,
         timing,
+        recomputed: Vec::new(),
     }))
 }
 

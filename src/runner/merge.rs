@@ -562,6 +562,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunResult, RunError> {
         threads: 0,
         wall_s: f64::NAN,
         timing: Default::default(),
+        recomputed: Vec::new(),
     };
     let result = conclude(ending, record)?;
     write_atomic(&out.join(PROVENANCE), &provenance.json()?)?;

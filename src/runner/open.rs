@@ -29,6 +29,9 @@ pub fn from_saved(saved: SavedRun) -> Result<RunResult, RunError> {
     // the study as run has the overrides applied already
     let study = study.validate_as_run()?;
     let scored = !study.study.expect.is_empty();
+    let this_build = provenance.as_ref().is_some_and(written_by_this_build);
+    let mut summary = summary;
+    let mut recomputed = Vec::new();
     let mut cases = Vec::new();
     for sc in saved_cases {
         // the cases that only the scorecard reads (sweep grid points) only when it does
@@ -41,9 +44,19 @@ pub fn from_saved(saved: SavedRun) -> Result<RunResult, RunError> {
         }
         let (again, analysed) = analyse_case(&sc.id, &sc.rows);
         drop(sc.rows);
-        // summary.json is what the samples give (a forged verdict or mean is refused)
-        if let Some(saved) = summary.cases.iter().find(|c| c.name == again.name) {
-            super::recheck::check_case(&dir.join(store::names::SUMMARY), saved, &again)?;
+        // summary.json is what the samples give: from this build, exactly (a forged
+        // verdict or mean is refused); from another build (whose analysis may differ),
+        // the case's statistics are this build's, computed again, and said so
+        if let Some(saved) = summary.cases.iter_mut().find(|c| c.name == again.name) {
+            let path = dir.join(store::names::SUMMARY);
+            match super::recheck::check_case(&path, saved, &again) {
+                Ok(()) => {}
+                Err(e) if this_build => return Err(e.into()),
+                Err(e) => {
+                    recomputed.push(e.to_string());
+                    super::recheck::take_recomputed(saved, again);
+                }
+            }
         }
         if let Some(a) = analysed {
             cases.push((sc.id, Some(a)));
@@ -61,6 +74,7 @@ pub fn from_saved(saved: SavedRun) -> Result<RunResult, RunError> {
         template,
         computed: 0,
         timing: Default::default(),
+        recomputed,
     };
     let ending = Ending {
         out: dir,
@@ -73,4 +87,11 @@ pub fn from_saved(saved: SavedRun) -> Result<RunResult, RunError> {
         pool: None,
     };
     conclude(ending, record)
+}
+
+/// Whether `p` names this build as the one that wrote the folder (its version and commit,
+/// `git describe`-style with a dirty mark, as provenance.json records them).
+fn written_by_this_build(p: &store::Provenance) -> bool {
+    p.version == env!("CARGO_PKG_VERSION")
+        && p.git_commit.as_deref() == Some(env!("WEARWORK_GIT_COMMIT"))
 }

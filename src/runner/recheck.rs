@@ -107,6 +107,22 @@ pub fn check_settings(
     })
 }
 
+/// A saved case summary written by another build replaced by this build's (`again`,
+/// computed from the same samples): the statistics and the verdict are this build's; the
+/// parts computed after the statistics (the measured test's position, the wear forecast,
+/// the drift stages) are kept from the folder.
+pub fn take_recomputed(saved: &mut CaseSummary, again: CaseSummary) {
+    let measured = saved.measured.take();
+    let wear_forecast = saved.wear_forecast.take();
+    let drift = saved.drift.take();
+    *saved = CaseSummary {
+        measured,
+        wear_forecast,
+        drift,
+        ..again
+    };
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -44,6 +44,10 @@ pub struct RunResult {
     /// The wear-drift stages this invocation ran after the ordinary run (a drift study run
     /// with [`super::RunOptions::drift`]), in order.
     pub stages: Vec<StageRun>,
+    /// A saved folder written by another build: the cases whose statistics this build
+    /// computed again from the samples, with what differed (empty: none; `sign` refuses a
+    /// folder with any, `report` says so).
+    pub recomputed: Vec<String>,
 }
 
 /// Where the wall time of a run went (s), for `wearwork bench`.

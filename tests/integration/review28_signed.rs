@@ -394,6 +394,47 @@ fn finding_9_a_forged_summary_is_refused() {
     );
 }
 
+/// A folder written by ANOTHER build (its provenance names another commit) whose
+/// summary.json differs from what this build computes from the samples (an analysis
+/// changed between the builds — or a forger who also edited provenance.json): `report`
+/// shows this build's statistics, computed again, and says so; the forged numbers are on
+/// no page; `sign` refuses it (a signature would cover a summary the report does not
+/// show).
+#[test]
+fn a_folder_of_another_build_is_recomputed_not_refused_and_not_signed() {
+    let sc = Scratch::new("r28-other-build");
+    let good = signed(&sc);
+    let d = copy(&good, &sc.join("other"));
+    fs::remove_file(d.join("signoff.json")).unwrap();
+    let p = d.join("summary.json");
+    let mut v: serde_json::Value = serde_json::from_str(&read(&p)).unwrap();
+    v["cases"][0]["wbar_mw"]["mean"] = 123456.0.into();
+    fs::write(&p, serde_json::to_string_pretty(&v).unwrap()).unwrap();
+    let pp = d.join("provenance.json");
+    let mut pv: serde_json::Value = serde_json::from_str(&read(&pp)).unwrap();
+    pv["git_commit"] = "0000000 (another build)".into();
+    fs::write(&pp, serde_json::to_string_pretty(&pv).unwrap()).unwrap();
+    let o = wearwork(&["report", s(&d)]);
+    assert_eq!(o.code, Some(0), "{}", o.describe());
+    assert!(
+        o.stderr
+            .contains("was written by another build of wearwork")
+            && o.stderr.contains("wbar_mw.mean"),
+        "{}",
+        o.describe()
+    );
+    let html = read(d.join("index.html"));
+    assert!(!html.contains("123456"), "the forged mean is on the page");
+    let o = sign(&d, "prepared", "Alice Doe");
+    assert_eq!(o.code, Some(2), "{}", o.describe());
+    assert!(
+        o.stderr.contains("written by another build"),
+        "{}",
+        o.describe()
+    );
+    assert!(!d.join("signoff.json").exists());
+}
+
 /// Finding 8: a study's own template of nested loops, or one that doubles a text again
 /// and again, is refused (exit 2, at once), naming the bound. Before: 20 s and a 100 MB
 /// report; a 2 GB allocation aborted the program (exit 134).

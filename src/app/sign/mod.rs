@@ -266,6 +266,13 @@ pub fn execute_sign(args: &SignArgs, out: &mut impl Write) -> Result<ExitCode, A
     hooks::pause_point("sign:read");
     let now = files_as_signed(dir, earlier.as_ref())?;
     let r = crate::runner::open(dir)?;
+    if let Some(first) = r.recomputed.first() {
+        // its summary.json is not what this build computes from its samples: a signature
+        // would cover statistics the signed report does not show
+        return Err(refuse(format!(
+            "it was written by another build of wearwork, whose statistics differ from this build's ({first}); sign it with the build that ran it, or run the study again with this build into a new --out folder"
+        )));
+    }
     let Some(block) = r.study.study.signoff.as_ref() else {
         return Err(refuse(format!(
             "its study `{}` has no `signoff:` block (document number, revision, the roles that sign); add one to the study and run it again: a report is signed as a numbered, revised document",
