@@ -16,8 +16,8 @@ use super::AppError;
 use super::args::BenchArgs;
 use super::error::json_text;
 use crate::dynamics::{self, Params};
-use crate::runner::{self, RunOptions};
-use crate::study::LoadedStudy;
+use crate::runner::{self, PreparedCase, RunOptions};
+use crate::study::{LoadedStudy, ValidStudy};
 use crate::units::{MS, MW, NS};
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -374,6 +374,176 @@ fn best<T>(repeat: usize, mut f: impl FnMut() -> T) -> (f64, f64, T) {
     out.unwrap_or_else(|| unreachable!("at least one run"))
 }
 
+/// Options of one benchmark run: `samples` per case on `threads` threads, into `out`
+/// (none: plan only), on lane kernel `kernel` (none: the best this processor runs).
+fn run_opts(
+    samples: u64,
+    threads: usize,
+    out: Option<PathBuf>,
+    kernel: Option<dynamics::LaneKernel>,
+) -> RunOptions {
+    RunOptions {
+        samples: Some(samples),
+        threads: Some(threads),
+        out,
+        kernel,
+        ..Default::default()
+    }
+}
+
+/// Time steps of a sample with parameters `p`.
+fn steps(p: &Params) -> usize {
+    p.time.steps().0
+}
+
+/// `p` shortened to `kernel_t` seconds when that is shorter than its run, with the same
+/// fraction of the run outside the averaging window.
+fn shorten(mut p: Params, kernel_t: Option<f64>) -> Params {
+    if let Some(t) = kernel_t
+        && t < p.time.t_end
+    {
+        p.time.t_avg *= t / p.time.t_end;
+        p.time.t_end = t;
+    }
+    p
+}
+
+/// The kernel rows of one case, appended to `kernel`: its nominal sample and its first
+/// design points (a batch's worth, each shortened to `kernel_t`), the first 4 alone, then
+/// all of them one after the other and side by side on every lane kernel this processor
+/// runs. The ns per step of the runner's (widest) lane kernel goes to `batch_rate`.
+fn case_kernel_times(
+    pc: &PreparedCase,
+    kernel_t: Option<f64>,
+    repeat: usize,
+    kernel: &mut Vec<KernelTime>,
+    batch_rate: &mut Vec<f64>,
+) {
+    let mut group = vec![(format!("{} nominal", pc.id.case), pc.rc.nominal_params())];
+    for i in 0..(dynamics::BATCH as u64 - 1).min(pc.id.samples) {
+        let values = runner::sample_values(pc, i);
+        if let Ok(p) = pc.rc.params(&values) {
+            group.push((format!("{} sample {i}", pc.id.case), p));
+        }
+    }
+    let group: Vec<(String, Params)> = group
+        .into_iter()
+        .map(|(w, p)| (w, shorten(p, kernel_t)))
+        .collect();
+    for (what, p) in group.iter().take(4) {
+        let n = steps(p);
+        let (wall, cpu, r) = best(repeat, || {
+            dynamics::simulate(p, &dynamics::Options::default(), &mut dynamics::NoHistory)
+        });
+        kernel.push(KernelTime {
+            what: what.clone(),
+            samples: 1,
+            steps: n,
+            ns_per_step: NS.display(wall) / n as f64,
+            cpu_ns_per_step: NS.display(cpu) / n as f64,
+            ms_per_sample: MS.display(wall),
+            wbar_w: r.map(|r| r.outputs.wbar_w).unwrap_or(f64::NAN),
+        });
+    }
+    let refs: Vec<&Params> = group.iter().map(|(_, p)| p).collect();
+    let n = steps(refs[0]);
+    let k = refs.len();
+    // the same samples one after the other (as long a measurement as the batch)
+    let (wall, cpu, r) = best(repeat, || {
+        refs.iter()
+            .map(|p| dynamics::simulate(p, &dynamics::Options::default(), &mut dynamics::NoHistory))
+            .collect::<Vec<_>>()
+    });
+    // one line: k samples in `wall` (`cpu`) seconds, the first one's W̄
+    let line = |what: String, samples, wall: f64, cpu: f64, r: &[Result<dynamics::Run, _>]| {
+        let per = wall / k as f64;
+        KernelTime {
+            what,
+            samples,
+            steps: n,
+            ns_per_step: NS.display(per) / n as f64,
+            cpu_ns_per_step: NS.display(cpu / k as f64) / n as f64,
+            ms_per_sample: MS.display(per),
+            wbar_w: r
+                .first()
+                .and_then(|r| r.as_ref().ok())
+                .map(|r| r.outputs.wbar_w)
+                .unwrap_or(f64::NAN),
+        }
+    };
+    let what = format!("{} {k} alone in a row", pc.id.case);
+    kernel.push(line(what, 1, wall, cpu, &r));
+    // side by side on every lane kernel this processor runs, the runner's last
+    // (the widest, what the runner uses)
+    let best_kernel = dynamics::LaneKernel::best();
+    for lk in dynamics::LaneKernel::ALL {
+        if lk == dynamics::LaneKernel::Scalar || !lk.available() {
+            continue;
+        }
+        let (wall, cpu, r) = best(repeat, || dynamics::simulate_batch_on(lk, &refs));
+        let row = line(
+            format!("{} batch of {k}, {}", pc.id.case, lk.name()),
+            k,
+            wall,
+            cpu,
+            &r,
+        );
+        if lk == best_kernel {
+            batch_rate.push(row.ns_per_step);
+        }
+        kernel.push(row);
+    }
+}
+
+/// The study end to end (`samples` per case) into a temporary folder, best of `repeat`:
+/// 1 and 2 threads on the best kernel; on a processor with AVX-512, 2 threads again with
+/// AVX2 only, as on a processor without it (the same results, bit for bit).
+fn study_times(
+    valid: &ValidStudy,
+    samples: u64,
+    repeat: usize,
+) -> Result<Vec<StudyTime>, AppError> {
+    let mut study_runs = Vec::new();
+    let tmp = std::env::temp_dir().join(format!("wearwork-bench-{}", std::process::id()));
+    let mut runs = vec![(1usize, None), (2, None)];
+    if dynamics::LaneKernel::Avx512.available() {
+        runs.push((2, Some(dynamics::LaneKernel::Avx2x2)));
+    }
+    for (threads, kernel) in runs {
+        let lanes = kernel
+            .unwrap_or_else(dynamics::LaneKernel::best)
+            .name()
+            .to_string();
+        let mut best_run: Option<StudyTime> = None;
+        for _ in 0..repeat.max(1) {
+            let _ = std::fs::remove_dir_all(&tmp);
+            let t0 = Instant::now();
+            let report = runner::run(
+                valid,
+                &run_opts(samples, threads, Some(tmp.clone()), kernel),
+            )?;
+            let t1 = Instant::now();
+            super::save_report(&report)?;
+            let wall = t0.elapsed().as_secs_f64();
+            let report_s = t1.elapsed().as_secs_f64();
+            let n = report.computed;
+            if best_run.as_ref().is_none_or(|b| wall < b.wall_s) {
+                best_run = Some(StudyTime {
+                    threads,
+                    lanes: lanes.clone(),
+                    wall_s: wall,
+                    report_s,
+                    samples: n,
+                    samples_per_s: n as f64 / wall,
+                });
+            }
+        }
+        study_runs.extend(best_run);
+    }
+    let _ = std::fs::remove_dir_all(&tmp);
+    Ok(study_runs)
+}
+
 /// Run the benchmark on `study` (the paper study for the documented numbers).
 pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, AppError> {
     let mut machine = machine();
@@ -383,33 +553,15 @@ pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, AppError
     } else {
         study.study.sampling.samples
     });
-    let run_opts = |threads: usize, out: Option<PathBuf>, kernel| RunOptions {
-        samples: Some(samples),
-        threads: Some(threads),
-        out,
-        kernel,
-        ..Default::default()
-    };
     let valid = study.validate(&crate::study::Overrides::none())?;
-    let cases = runner::prepare(&valid, &run_opts(1, None, None))?;
+    let cases = runner::prepare(&valid, &run_opts(samples, 1, None, None))?;
     let first = cases
         .first()
         .ok_or_else(|| AppError::Unusable("the study has no case".into()))?;
     let nominal = first.rc.nominal_params();
-    let steps = |p: &Params| p.time.steps().0;
 
     // kernel: per case its nominal sample and the first design points
     let kernel_t = opts.kernel_seconds.or(opts.quick.then_some(2.0));
-    let shorten = |mut p: Params| {
-        if let Some(t) = kernel_t
-            && t < p.time.t_end
-        {
-            // the same fraction of the run outside the averaging window
-            p.time.t_avg *= t / p.time.t_end;
-            p.time.t_end = t;
-        }
-        p
-    };
     let mut kernel = Vec::new();
     // ns per step per sample side by side on the runner's kernel, per case
     let mut batch_rate = Vec::new();
@@ -417,80 +569,7 @@ pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, AppError
         if !crate::runner::store::ModelKind::of(&pc.rc.study.model).is_wear_rate() {
             continue;
         }
-        let mut group = vec![(format!("{} nominal", pc.id.case), pc.rc.nominal_params())];
-        for i in 0..(dynamics::BATCH as u64 - 1).min(pc.id.samples) {
-            let values = runner::sample_values(pc, i);
-            if let Ok(p) = pc.rc.params(&values) {
-                group.push((format!("{} sample {i}", pc.id.case), p));
-            }
-        }
-        let group: Vec<(String, Params)> =
-            group.into_iter().map(|(w, p)| (w, shorten(p))).collect();
-        for (what, p) in group.iter().take(4) {
-            let n = steps(p);
-            let (wall, cpu, r) = best(repeat, || {
-                dynamics::simulate(p, &dynamics::Options::default(), &mut dynamics::NoHistory)
-            });
-            kernel.push(KernelTime {
-                what: what.clone(),
-                samples: 1,
-                steps: n,
-                ns_per_step: NS.display(wall) / n as f64,
-                cpu_ns_per_step: NS.display(cpu) / n as f64,
-                ms_per_sample: MS.display(wall),
-                wbar_w: r.map(|r| r.outputs.wbar_w).unwrap_or(f64::NAN),
-            });
-        }
-        let refs: Vec<&Params> = group.iter().map(|(_, p)| p).collect();
-        let n = steps(refs[0]);
-        let k = refs.len();
-        // the same samples one after the other (as long a measurement as the batch)
-        let (wall, cpu, r) = best(repeat, || {
-            refs.iter()
-                .map(|p| {
-                    dynamics::simulate(p, &dynamics::Options::default(), &mut dynamics::NoHistory)
-                })
-                .collect::<Vec<_>>()
-        });
-        // one line: k samples in `wall` (`cpu`) seconds, the first one's W̄
-        let line = |what: String, samples, wall: f64, cpu: f64, r: &[Result<dynamics::Run, _>]| {
-            let per = wall / k as f64;
-            KernelTime {
-                what,
-                samples,
-                steps: n,
-                ns_per_step: NS.display(per) / n as f64,
-                cpu_ns_per_step: NS.display(cpu / k as f64) / n as f64,
-                ms_per_sample: MS.display(per),
-                wbar_w: r
-                    .first()
-                    .and_then(|r| r.as_ref().ok())
-                    .map(|r| r.outputs.wbar_w)
-                    .unwrap_or(f64::NAN),
-            }
-        };
-        let what = format!("{} {k} alone in a row", pc.id.case);
-        kernel.push(line(what, 1, wall, cpu, &r));
-        // side by side on every lane kernel this processor runs, the runner's last
-        // (the widest, what the runner uses)
-        let best_kernel = dynamics::LaneKernel::best();
-        for lk in dynamics::LaneKernel::ALL {
-            if lk == dynamics::LaneKernel::Scalar || !lk.available() {
-                continue;
-            }
-            let (wall, cpu, r) = best(repeat, || dynamics::simulate_batch_on(lk, &refs));
-            let row = line(
-                format!("{} batch of {k}, {}", pc.id.case, lk.name()),
-                k,
-                wall,
-                cpu,
-                &r,
-            );
-            if lk == best_kernel {
-                batch_rate.push(row.ns_per_step);
-            }
-            kernel.push(row);
-        }
+        case_kernel_times(pc, kernel_t, repeat, &mut kernel, &mut batch_rate);
     }
     // full-length samples per second (the kernel lines of --quick are 2-s samples)
     let full = steps(&nominal) as f64;
@@ -502,45 +581,11 @@ pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, AppError
     };
 
     // the study end to end, with 1 and 2 threads
-    let mut study_runs = Vec::new();
-    if !opts.kernel_only {
-        let tmp = std::env::temp_dir().join(format!("wearwork-bench-{}", std::process::id()));
-        // 1 and 2 threads on the best kernel; on a processor with AVX-512, 2 threads again
-        // with AVX2 only, as on a processor without it (the same results, bit for bit)
-        let mut runs = vec![(1usize, None), (2, None)];
-        if dynamics::LaneKernel::Avx512.available() {
-            runs.push((2, Some(dynamics::LaneKernel::Avx2x2)));
-        }
-        for (threads, kernel) in runs {
-            let lanes = kernel
-                .unwrap_or_else(dynamics::LaneKernel::best)
-                .name()
-                .to_string();
-            let mut best_run: Option<StudyTime> = None;
-            for _ in 0..repeat.max(1) {
-                let _ = std::fs::remove_dir_all(&tmp);
-                let t0 = Instant::now();
-                let report = runner::run(&valid, &run_opts(threads, Some(tmp.clone()), kernel))?;
-                let t1 = Instant::now();
-                super::save_report(&report)?;
-                let wall = t0.elapsed().as_secs_f64();
-                let report_s = t1.elapsed().as_secs_f64();
-                let n = report.computed;
-                if best_run.as_ref().is_none_or(|b| wall < b.wall_s) {
-                    best_run = Some(StudyTime {
-                        threads,
-                        lanes: lanes.clone(),
-                        wall_s: wall,
-                        report_s,
-                        samples: n,
-                        samples_per_s: n as f64 / wall,
-                    });
-                }
-            }
-            study_runs.extend(best_run);
-        }
-        let _ = std::fs::remove_dir_all(&tmp);
-    }
+    let study_runs = if opts.kernel_only {
+        Vec::new()
+    } else {
+        study_times(&valid, samples, repeat)?
+    };
     // the large-M row last: its peak memory is the process's
     let large = match opts.large {
         Some(n) => Some(large_run(study, n)?),

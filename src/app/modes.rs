@@ -292,6 +292,15 @@ pub fn fit_table(study: &Study, case: Option<&str>, r: &FitReport) -> String {
         &mut o,
         &r.fits.iter().map(|f| &f.evaluation).collect::<Vec<_>>(),
     );
+    fit_shapes(&mut o, r);
+    fit_unknowns(&mut o, r);
+    fit_notes(&mut o, r);
+    o
+}
+
+/// The fit table's shapes section: φ at the contact and at the drive of each mode, one
+/// column pair per normalisation's best fit.
+fn fit_shapes(o: &mut String, r: &FitReport) {
     let _ = writeln!(o, "\nshapes of the best fits (φ contact, φ drive):");
     let _ = write!(o, "{:>4}", "mode");
     for f in &r.fits {
@@ -318,6 +327,11 @@ pub fn fit_table(study: &Study, case: Option<&str>, r: &FitReport) -> String {
             o.push('\n');
         }
     }
+}
+
+/// The fit table's unknowns section: each unknown's bounds and study value, then its
+/// fitted value under each normalisation (`*min` / `*max` at a bound, `?` undetermined).
+fn fit_unknowns(o: &mut String, r: &FitReport) {
     let _ = writeln!(
         o,
         "\nunknowns (the study's value, then the fitted value under each normalisation; * = at a bound):"
@@ -351,6 +365,12 @@ pub fn fit_table(study: &Study, case: Option<&str>, r: &FitReport) -> String {
             o.push('\n');
         }
     }
+}
+
+/// The fit table's closing notes: unknowns at a bound, unknowns the table does not
+/// determine, how each normalisation's best fit was reached, and why the bounds are
+/// what they are.
+fn fit_notes(o: &mut String, r: &FitReport) {
     let at_bound: Vec<String> = r
         .fits
         .iter()
@@ -418,5 +438,4 @@ pub fn fit_table(study: &Study, case: Option<&str>, r: &FitReport) -> String {
             let _ = writeln!(o, "  {}: {}", u.path, why);
         }
     }
-    o
 }

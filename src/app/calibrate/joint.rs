@@ -407,41 +407,73 @@ pub fn result(
     let points: Vec<PointResult> = planned
         .iter()
         .zip(records)
-        .map(|(p, r)| {
-            let departs: Vec<bool> = j
-                .unknowns
-                .iter()
-                .zip(&p.values)
-                .map(|(u, v)| departs(u, v))
-                .collect();
-            PointResult {
-                index: p.index,
-                dir: format!("joint/{}", point_dir(p.index)),
-                set: r.set.clone(),
-                values: j
-                    .unknowns
-                    .iter()
-                    .zip(&p.values)
-                    .map(|(u, v)| shown(&json(v), u.scale))
-                    .collect(),
-                raw: p.values.iter().map(json).collect(),
-                departures: departs.iter().filter(|d| **d).count(),
-                departs,
-                distance: j
-                    .unknowns
-                    .iter()
-                    .zip(&p.values)
-                    .zip(&study_v)
-                    .map(|((u, v), s)| distance(u, v, s))
-                    .sum(),
-                score: score(&r.scorecards),
-                scorecards: r.scorecards.clone(),
-            }
-        })
+        .map(|(p, r)| point_result(j, p, r, &study_v))
         .collect();
     let ranking = rank(&points);
     let chosen = ranking.first().copied().unwrap_or(0);
     let decided = decided_by(&points[chosen], ranking.get(1).map(|&i| &points[i]));
+    let unknowns = j
+        .unknowns
+        .iter()
+        .zip(&study_v)
+        .map(|(u, s)| unknown_result(u, s))
+        .collect();
+    Ok(JointResult {
+        design_seed: j.seed,
+        seeds: j.seeds.clone(),
+        samples,
+        unknowns,
+        points,
+        ranking,
+        chosen,
+        rule: choice_rule(j),
+        decided_by: decided,
+    })
+}
+
+/// Finished point `p` (its record `r`) as the page shows it: its values, its departures
+/// from `paper:`, its distance from the study's values `study_v` (one per unknown) and
+/// its score.
+fn point_result(
+    j: &Joint,
+    p: &PlannedPoint,
+    r: &PointRecord,
+    study_v: &[serde_json::Value],
+) -> PointResult {
+    let departs: Vec<bool> = j
+        .unknowns
+        .iter()
+        .zip(&p.values)
+        .map(|(u, v)| departs(u, v))
+        .collect();
+    PointResult {
+        index: p.index,
+        dir: format!("joint/{}", point_dir(p.index)),
+        set: r.set.clone(),
+        values: j
+            .unknowns
+            .iter()
+            .zip(&p.values)
+            .map(|(u, v)| shown(&json(v), u.scale))
+            .collect(),
+        raw: p.values.iter().map(json).collect(),
+        departures: departs.iter().filter(|d| **d).count(),
+        departs,
+        distance: j
+            .unknowns
+            .iter()
+            .zip(&p.values)
+            .zip(study_v)
+            .map(|((u, v), s)| distance(u, v, s))
+            .sum(),
+        score: score(&r.scorecards),
+        scorecards: r.scorecards.clone(),
+    }
+}
+
+/// The rule that chose the point, in words: the seeds, then the reference values the
+/// study states (`paper:`), then the distance from the study as written.
+fn choice_rule(j: &Joint) -> String {
     let papers: Vec<String> = j
         .unknowns
         .iter()
@@ -459,7 +491,7 @@ pub fn result(
         })
         .collect();
     let seeds: Vec<String> = j.seeds.iter().map(u64::to_string).collect();
-    let rule = format!(
+    format!(
         "the most expectations reproduced with confidence over the seeds ({}: inside the band at every seed and, for a row with a pass probability, inside in at least 90 % of the bootstrap resamples on average over the seeds; a row whose seeds disagree, or whose resamples pass between 10 % and 90 % of the time, is fragile and does not count); then the fewest departures from the reference values the study states (`paper:`; {}); then the closest to the study as written (the sum over the unknowns of |value − the study's| / (max − min), and 1 for a discrete value other than the study's); then the lowest index",
         seeds.join(", "),
         if papers.is_empty() {
@@ -467,59 +499,48 @@ pub fn result(
         } else {
             papers.join(", ")
         }
-    );
-    let unknowns = j
-        .unknowns
-        .iter()
-        .zip(&study_v)
-        .map(|(u, s)| JointUnknownResult {
-            path: u.path.clone(),
-            what: if u.what.is_empty() {
-                u.path.clone()
-            } else {
-                u.what.clone()
-            },
-            unit: u.unit.clone(),
-            range: match (u.range(), &u.values) {
-                (Some((a, b)), _) => format!("{} to {}", show(a * u.scale), show(b * u.scale)),
-                (None, Some(vs)) => vs
-                    .iter()
-                    .map(|v| v.to_string())
-                    .collect::<Vec<_>>()
-                    .join(", "),
-                (None, None) => String::new(),
-            },
-            values: u
-                .values
+    )
+}
+
+/// Unknown `u` of the joint design as the page shows it: what it is, its range or
+/// values, its reference value and the study's value `s`, in display units.
+fn unknown_result(u: &JointUnknown, s: &serde_json::Value) -> JointUnknownResult {
+    JointUnknownResult {
+        path: u.path.clone(),
+        what: if u.what.is_empty() {
+            u.path.clone()
+        } else {
+            u.what.clone()
+        },
+        unit: u.unit.clone(),
+        range: match (u.range(), &u.values) {
+            (Some((a, b)), _) => format!("{} to {}", show(a * u.scale), show(b * u.scale)),
+            (None, Some(vs)) => vs
                 .iter()
-                .flatten()
-                .map(|v| shown(&json(v), u.scale))
-                .collect(),
-            scale: u.scale,
-            paper: match (&u.paper, u.range()) {
-                (None, _) => String::new(),
-                (Some(p), Some(_)) => format!(
-                    "{} ± {}",
-                    shown(&json(p), u.scale),
-                    show(u.tolerance() * u.scale)
-                ),
-                (Some(p), None) => p.to_string(),
-            },
-            why: u.why.clone(),
-            study: shown(s, u.scale),
-        })
-        .collect();
-    Ok(JointResult {
-        design_seed: j.seed,
-        seeds: j.seeds.clone(),
-        samples,
-        unknowns,
-        points,
-        ranking,
-        chosen,
-        rule,
-        decided_by: decided,
-    })
+                .map(|v| v.to_string())
+                .collect::<Vec<_>>()
+                .join(", "),
+            (None, None) => String::new(),
+        },
+        values: u
+            .values
+            .iter()
+            .flatten()
+            .map(|v| shown(&json(v), u.scale))
+            .collect(),
+        scale: u.scale,
+        paper: match (&u.paper, u.range()) {
+            (None, _) => String::new(),
+            (Some(p), Some(_)) => format!(
+                "{} ± {}",
+                shown(&json(p), u.scale),
+                show(u.tolerance() * u.scale)
+            ),
+            (Some(p), None) => p.to_string(),
+        },
+        why: u.why.clone(),
+        study: shown(s, u.scale),
+    }
 }
 
 #[cfg(test)]

@@ -29,6 +29,7 @@ use crate::analysis::expect::{Scorecard, Status, show};
 use crate::runner::store::write_atomic;
 use crate::runner::{self, RunError, RunOptions, Shard};
 use crate::study::LoadedStudy;
+use crate::study::calibration::{Calibration, Joint};
 use crate::study::schema::Scalar;
 use serde::Serialize;
 use std::io::Write;
@@ -319,6 +320,54 @@ pub fn calibrate(
     }
     let with_oat = opts.shard.is_none() && opts.only != Some(CalibrationPart::Joint);
     let samples = opts.samples.unwrap_or(cal.samples);
+    let planned = check_plan(study, cal, joint_block, with_oat)?;
+    out::check_out(&opts.out, cal)?;
+    std::fs::create_dir_all(&opts.out).map_err(crate::runner::store::io(
+        "cannot create output folder",
+        &opts.out,
+    ))?;
+    let (baseline, unknowns) = if with_oat {
+        let (b, u) = one_at_a_time(study, opts, samples)?;
+        (Some(b), u)
+    } else {
+        (None, Vec::new())
+    };
+    let (joint_result, shard_points) = match joint_block {
+        Some(j) => run_joint(study, opts, cal, j, &planned)?,
+        None => (None, 0),
+    };
+    let seed = st.sampling.seed;
+    let result = CalibrationResult {
+        study: st.name.clone(),
+        samples,
+        seed,
+        baseline,
+        unknowns,
+        joint: joint_result,
+        shard: opts.shard,
+        shard_points,
+        joint_points: planned.len(),
+    };
+    if opts.shard.is_some() {
+        return Ok(result);
+    }
+    let j = json_text("the calibration", &result)?;
+    write_atomic(&opts.out.join("calibration.json"), j.as_bytes())?;
+    let html = render(study, &result)?;
+    write_atomic(&opts.out.join("index.html"), html.as_bytes())?;
+    Ok(result)
+}
+
+/// Check every one-at-a-time variant (with `with_oat`) and every point of the joint
+/// design (`joint_block`) on every case before anything runs; the joint design's
+/// points.
+fn check_plan(
+    study: &LoadedStudy,
+    cal: &Calibration,
+    joint_block: Option<&Joint>,
+    with_oat: bool,
+) -> Result<Vec<joint::PlannedPoint>, AppError> {
+    let st = &study.study;
     // every variant and every point is checked before anything runs
     if with_oat {
         for u in &cal.unknowns {
@@ -329,7 +378,7 @@ pub fn calibrate(
             }
         }
     }
-    let planned = match joint_block {
+    Ok(match joint_block {
         Some(j) => {
             let pts = joint::plan(j)?;
             for p in &pts {
@@ -353,89 +402,69 @@ pub fn calibrate(
             pts
         }
         None => Vec::new(),
-    };
-    out::check_out(&opts.out, cal)?;
-    std::fs::create_dir_all(&opts.out).map_err(crate::runner::store::io(
-        "cannot create output folder",
-        &opts.out,
-    ))?;
-    let (baseline, unknowns) = if with_oat {
-        let (b, u) = one_at_a_time(study, opts, samples)?;
-        (Some(b), u)
+    })
+}
+
+/// Run this shard's points of the joint design `j` (every point without `--shard`),
+/// reusing finished ones, with a progress line each and a clean stop on Ctrl-C between
+/// two points; the scored result (none with `--shard`) and the number of points run
+/// here.
+fn run_joint(
+    study: &LoadedStudy,
+    opts: &CalibrateOptions,
+    cal: &Calibration,
+    j: &Joint,
+    planned: &[joint::PlannedPoint],
+) -> Result<(Option<joint::JointResult>, usize), AppError> {
+    let jsamples = opts.samples.or(j.samples).unwrap_or(cal.samples);
+    let key = joint::study_key(study)?;
+    let mine: Vec<&joint::PlannedPoint> = planned
+        .iter()
+        .filter(|p| {
+            opts.shard
+                .is_none_or(|sd| p.index as u64 % sd.count == sd.index)
+        })
+        .collect();
+    let mut records = Vec::new();
+    for (k, p) in mine.iter().enumerate() {
+        let (rec, reused) = joint::run_point(study, opts, j, jsamples, &key, p)?;
+        if opts.progress {
+            let sc = joint::score(&rec.scorecards);
+            eprintln!(
+                "[joint {}/{}] point {}{}: {} of {} rows reproduced with confidence, {} fragile — {}",
+                k + 1,
+                mine.len(),
+                p.index,
+                if reused { " (finished before)" } else { "" },
+                sc.rows,
+                sc.of,
+                sc.fragile,
+                rec.set.join(" ")
+            );
+        }
+        records.push(rec);
+        // Ctrl-C between two points: the finished ones are kept, the rest wait
+        if k + 1 < mine.len() && opts.interrupt.is_some_and(|f| f.load(Ordering::Relaxed)) {
+            eprintln!(
+                "calibrate: interrupted after {} of {} points; the finished points are kept in {}: run the same command again to go on",
+                k + 1,
+                mine.len(),
+                joint::joint_dir(opts).display()
+            );
+            return Err(RunError::Interrupted {
+                saved: (k + 1) as u64,
+                total: mine.len() as u64,
+                out: joint::joint_dir(opts),
+            }
+            .into());
+        }
+    }
+    let joint_result = if opts.shard.is_none() {
+        Some(joint::result(study, j, jsamples, planned, &records)?)
     } else {
-        (None, Vec::new())
+        None
     };
-    let mut joint_result = None;
-    let mut shard_points = 0;
-    if let Some(j) = joint_block {
-        let jsamples = opts.samples.or(j.samples).unwrap_or(cal.samples);
-        let key = joint::study_key(study)?;
-        let mine: Vec<&joint::PlannedPoint> = planned
-            .iter()
-            .filter(|p| {
-                opts.shard
-                    .is_none_or(|sd| p.index as u64 % sd.count == sd.index)
-            })
-            .collect();
-        let mut records = Vec::new();
-        for (k, p) in mine.iter().enumerate() {
-            let (rec, reused) = joint::run_point(study, opts, j, jsamples, &key, p)?;
-            if opts.progress {
-                let sc = joint::score(&rec.scorecards);
-                eprintln!(
-                    "[joint {}/{}] point {}{}: {} of {} rows reproduced with confidence, {} fragile — {}",
-                    k + 1,
-                    mine.len(),
-                    p.index,
-                    if reused { " (finished before)" } else { "" },
-                    sc.rows,
-                    sc.of,
-                    sc.fragile,
-                    rec.set.join(" ")
-                );
-            }
-            records.push(rec);
-            // Ctrl-C between two points: the finished ones are kept, the rest wait
-            if k + 1 < mine.len() && opts.interrupt.is_some_and(|f| f.load(Ordering::Relaxed)) {
-                eprintln!(
-                    "calibrate: interrupted after {} of {} points; the finished points are kept in {}: run the same command again to go on",
-                    k + 1,
-                    mine.len(),
-                    joint::joint_dir(opts).display()
-                );
-                return Err(RunError::Interrupted {
-                    saved: (k + 1) as u64,
-                    total: mine.len() as u64,
-                    out: joint::joint_dir(opts),
-                }
-                .into());
-            }
-        }
-        shard_points = records.len();
-        if opts.shard.is_none() {
-            joint_result = Some(joint::result(study, j, jsamples, &planned, &records)?);
-        }
-    }
-    let seed = st.sampling.seed;
-    let result = CalibrationResult {
-        study: st.name.clone(),
-        samples,
-        seed,
-        baseline,
-        unknowns,
-        joint: joint_result,
-        shard: opts.shard,
-        shard_points,
-        joint_points: planned.len(),
-    };
-    if opts.shard.is_some() {
-        return Ok(result);
-    }
-    let j = json_text("the calibration", &result)?;
-    write_atomic(&opts.out.join("calibration.json"), j.as_bytes())?;
-    let html = render(study, &result)?;
-    write_atomic(&opts.out.join("index.html"), html.as_bytes())?;
-    Ok(result)
+    Ok((joint_result, records.len()))
 }
 
 /// The one-at-a-time part: the baseline, then each unknown at each value.

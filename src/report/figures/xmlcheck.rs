@@ -38,6 +38,236 @@ fn words(s: &str) -> impl Iterator<Item = &str> {
         .filter(|w| !w.is_empty())
 }
 
+/// The document being checked (after the optional declaration) and what the
+/// scan has seen so far: the open elements, innermost last, and whether the
+/// root element has closed. Byte positions in messages count from the start
+/// of the whole input (`offset` is the length of what was skipped before `s`).
+struct Scan<'a> {
+    s: &'a str,
+    b: &'a [u8],
+    offset: usize,
+    stack: Vec<&'a str>,
+    root_done: bool,
+}
+
+impl<'a> Scan<'a> {
+    /// Byte `i` of `s` as a position in the whole input.
+    fn at(&self, i: usize) -> usize {
+        self.offset + i
+    }
+
+    /// The end of the run of XML name characters starting at `j`.
+    fn name_end(&self, mut j: usize) -> usize {
+        while j < self.b.len() && is_name_char(self.b[j]) {
+            j += 1;
+        }
+        j
+    }
+
+    /// The first non-whitespace byte at or after `j`.
+    fn skip_ws(&self, mut j: usize) -> usize {
+        while j < self.b.len() && self.b[j].is_ascii_whitespace() {
+            j += 1;
+        }
+        j
+    }
+
+    /// Markup starting at `s[i] == '<'`: a comment, CDATA, a processing
+    /// instruction, a closing tag or an opening / self-closing tag. Returns the
+    /// index just past it.
+    fn markup(&mut self, i: usize) -> Result<usize, String> {
+        let rest = &self.s[i..];
+        if let Some(body) = rest.strip_prefix("<!--") {
+            let end = body
+                .find("-->")
+                .ok_or_else(|| format!("unterminated comment at byte {}", self.at(i)))?;
+            return Ok(i + 4 + end + 3);
+        }
+        if self.root_done {
+            return Err(format!(
+                "content after the root element at byte {}",
+                self.at(i)
+            ));
+        }
+        if rest.starts_with("<![CDATA[") {
+            if self.stack.is_empty() {
+                return Err(format!("CDATA outside the root at byte {}", self.at(i)));
+            }
+            let end = rest
+                .find("]]>")
+                .ok_or_else(|| format!("unterminated CDATA at byte {}", self.at(i)))?;
+            return Ok(i + end + 3);
+        }
+        if rest.starts_with("<?") {
+            let end = rest.find("?>").ok_or_else(|| {
+                format!("unterminated processing instruction at byte {}", self.at(i))
+            })?;
+            return Ok(i + end + 2);
+        }
+        if rest.starts_with("<!") {
+            return Err(format!("unexpected '<!' (DOCTYPE?) at byte {}", self.at(i)));
+        }
+        if rest.starts_with("</") {
+            return self.closing_tag(i);
+        }
+        self.opening_tag(i)
+    }
+
+    /// A closing tag `</name>` starting at `i`: it must match the innermost
+    /// open element. Returns the index just past the `>`.
+    fn closing_tag(&mut self, i: usize) -> Result<usize, String> {
+        let start = i + 2;
+        let end = self.name_end(start);
+        let name = &self.s[start..end];
+        let j = self.skip_ws(end);
+        if j >= self.b.len() || self.b[j] != b'>' {
+            return Err(format!("malformed closing tag at byte {}", self.at(i)));
+        }
+        match self.stack.pop() {
+            Some(open) if open == name => {}
+            Some(open) => {
+                return Err(format!("</{name}> at byte {} closes <{open}>", self.at(i)));
+            }
+            None => return Err(format!("stray </{name}> at byte {}", self.at(i))),
+        }
+        if self.stack.is_empty() {
+            self.root_done = true;
+        }
+        Ok(j + 1)
+    }
+
+    /// An opening or self-closing tag starting at `i`: its name, then its
+    /// attributes (unique per element) up to `>` or `/>`. Returns the index
+    /// just past the tag.
+    fn opening_tag(&mut self, i: usize) -> Result<usize, String> {
+        let s = self.s;
+        let b = self.b;
+        let start = i + 1;
+        if start >= b.len() || !is_name_start(b[start]) {
+            return Err(format!("bad tag name at byte {}", self.at(i)));
+        }
+        let mut j = self.name_end(start);
+        let name = &s[start..j];
+        let mut attrs: Vec<&str> = Vec::new();
+        loop {
+            let ws_start = j;
+            j = self.skip_ws(j);
+            if j >= b.len() {
+                return Err(format!("unterminated tag <{name}> at byte {}", self.at(i)));
+            }
+            if b[j] == b'>' {
+                self.stack.push(name);
+                return Ok(j + 1);
+            }
+            if b[j] == b'/' {
+                if b.get(j + 1) != Some(&b'>') {
+                    return Err(format!("bad '/' in <{name}> at byte {}", self.at(j)));
+                }
+                if self.stack.is_empty() {
+                    self.root_done = true;
+                }
+                return Ok(j + 2);
+            }
+            if j == ws_start {
+                return Err(format!(
+                    "missing space before attribute in <{name}> at byte {}",
+                    self.at(j)
+                ));
+            }
+            j = self.attribute(name, j, &mut attrs)?;
+        }
+    }
+
+    /// One attribute `name="value"` (or single-quoted) of element `tag`,
+    /// starting at `j`; its name is added to `attrs`, the element's names so
+    /// far. The value may hold no `<`, only known entities, and no word
+    /// `NaN`, `inf` or `infinity`. Returns the index just past the closing
+    /// quote.
+    fn attribute(
+        &self,
+        tag: &str,
+        mut j: usize,
+        attrs: &mut Vec<&'a str>,
+    ) -> Result<usize, String> {
+        let s = self.s;
+        let b = self.b;
+        if !is_name_start(b[j]) {
+            return Err(format!(
+                "bad attribute name in <{tag}> at byte {}",
+                self.at(j)
+            ));
+        }
+        let a0 = j;
+        j = self.name_end(j);
+        let attr = &s[a0..j];
+        if attrs.contains(&attr) {
+            return Err(format!(
+                "duplicate attribute '{attr}' in <{tag}> at byte {}",
+                self.at(a0)
+            ));
+        }
+        attrs.push(attr);
+        j = self.skip_ws(j);
+        if b.get(j) != Some(&b'=') {
+            return Err(format!(
+                "attribute '{attr}' in <{tag}> has no value (byte {})",
+                self.at(j)
+            ));
+        }
+        j = self.skip_ws(j + 1);
+        let q = match b.get(j) {
+            Some(&q) if q == b'"' || q == b'\'' => q,
+            _ => {
+                return Err(format!(
+                    "attribute '{attr}' in <{tag}> is not quoted (byte {})",
+                    self.at(j)
+                ));
+            }
+        };
+        let v0 = j + 1;
+        let len = s[v0..]
+            .find(q as char)
+            .ok_or_else(|| format!("unterminated value of '{attr}' at byte {}", self.at(j)))?;
+        let value = &s[v0..v0 + len];
+        if value.contains('<') {
+            return Err(format!(
+                "'<' in the value of '{attr}' at byte {}",
+                self.at(v0)
+            ));
+        }
+        let mut k = 0;
+        while let Some(p) = value[k..].find('&') {
+            k += p;
+            k += entity_len(value, k).map_err(|e| format!("in '{attr}': {e}"))?;
+        }
+        if let Some(w) = words(value).find(|w| {
+            let w = w.to_ascii_lowercase();
+            w == "nan" || w == "inf" || w == "infinity"
+        }) {
+            return Err(format!(
+                "'{w}' in the value of '{attr}' in <{tag}> at byte {}",
+                self.at(v0)
+            ));
+        }
+        Ok(v0 + len + 1)
+    }
+
+    /// A run of text starting at `i` (a byte that is neither `<` nor `&`) up
+    /// to the next markup character: only whitespace outside the root, and
+    /// no word `NaN` or `inf`. Returns the index where the run ends.
+    fn text(&self, i: usize) -> Result<usize, String> {
+        let s = self.s;
+        if self.stack.is_empty() && !self.b[i].is_ascii_whitespace() {
+            return Err(format!("text outside the root at byte {}", self.at(i)));
+        }
+        let end = s[i..].find(['<', '&']).map_or(s.len(), |e| i + e);
+        if let Some(w) = words(&s[i..end]).find(|w| *w == "NaN" || *w == "inf") {
+            return Err(format!("'{w}' in text at byte {}", self.at(i)));
+        }
+        Ok(end)
+    }
+}
+
 /// A tiny XML well-formedness check for the SVG strings of this module (and
 /// for other tests to reuse):
 ///
@@ -60,9 +290,7 @@ pub fn is_well_formed(svg: &str) -> Result<(), String> {
         let end = s.find("?>").ok_or("unterminated XML declaration")?;
         s = s[end + 2..].trim_start();
     }
-    let offset = svg.len() - s.len();
     let b = s.as_bytes();
-    let at = |i: usize| offset + i;
     if !s.starts_with("<svg")
         || !b
             .get(4)
@@ -70,196 +298,31 @@ pub fn is_well_formed(svg: &str) -> Result<(), String> {
     {
         return Err("the root element is not <svg>".to_string());
     }
-    let mut stack: Vec<&str> = Vec::new();
-    let mut root_done = false;
+    let mut scan = Scan {
+        s,
+        b,
+        offset: svg.len() - s.len(),
+        stack: Vec::new(),
+        root_done: false,
+    };
     let mut i = 0;
     while i < b.len() {
-        match b[i] {
-            b'<' => {
-                let rest = &s[i..];
-                if let Some(body) = rest.strip_prefix("<!--") {
-                    let end = body
-                        .find("-->")
-                        .ok_or_else(|| format!("unterminated comment at byte {}", at(i)))?;
-                    i += 4 + end + 3;
-                    continue;
-                }
-                if root_done {
-                    return Err(format!("content after the root element at byte {}", at(i)));
-                }
-                if rest.starts_with("<![CDATA[") {
-                    if stack.is_empty() {
-                        return Err(format!("CDATA outside the root at byte {}", at(i)));
-                    }
-                    let end = rest
-                        .find("]]>")
-                        .ok_or_else(|| format!("unterminated CDATA at byte {}", at(i)))?;
-                    i += end + 3;
-                    continue;
-                }
-                if rest.starts_with("<?") {
-                    let end = rest.find("?>").ok_or_else(|| {
-                        format!("unterminated processing instruction at byte {}", at(i))
-                    })?;
-                    i += end + 2;
-                    continue;
-                }
-                if rest.starts_with("<!") {
-                    return Err(format!("unexpected '<!' (DOCTYPE?) at byte {}", at(i)));
-                }
-                if rest.starts_with("</") {
-                    let mut j = i + 2;
-                    let start = j;
-                    while j < b.len() && is_name_char(b[j]) {
-                        j += 1;
-                    }
-                    let name = &s[start..j];
-                    while j < b.len() && b[j].is_ascii_whitespace() {
-                        j += 1;
-                    }
-                    if j >= b.len() || b[j] != b'>' {
-                        return Err(format!("malformed closing tag at byte {}", at(i)));
-                    }
-                    match stack.pop() {
-                        Some(open) if open == name => {}
-                        Some(open) => {
-                            return Err(format!("</{name}> at byte {} closes <{open}>", at(i)));
-                        }
-                        None => return Err(format!("stray </{name}> at byte {}", at(i))),
-                    }
-                    if stack.is_empty() {
-                        root_done = true;
-                    }
-                    i = j + 1;
-                    continue;
-                }
-                // opening or self-closing tag
-                let mut j = i + 1;
-                if j >= b.len() || !is_name_start(b[j]) {
-                    return Err(format!("bad tag name at byte {}", at(i)));
-                }
-                let start = j;
-                while j < b.len() && is_name_char(b[j]) {
-                    j += 1;
-                }
-                let name = &s[start..j];
-                let mut attrs: Vec<&str> = Vec::new();
-                loop {
-                    let ws_start = j;
-                    while j < b.len() && b[j].is_ascii_whitespace() {
-                        j += 1;
-                    }
-                    if j >= b.len() {
-                        return Err(format!("unterminated tag <{name}> at byte {}", at(i)));
-                    }
-                    if b[j] == b'>' {
-                        stack.push(name);
-                        j += 1;
-                        break;
-                    }
-                    if b[j] == b'/' {
-                        if b.get(j + 1) != Some(&b'>') {
-                            return Err(format!("bad '/' in <{name}> at byte {}", at(j)));
-                        }
-                        if stack.is_empty() {
-                            root_done = true;
-                        }
-                        j += 2;
-                        break;
-                    }
-                    if j == ws_start {
-                        return Err(format!(
-                            "missing space before attribute in <{name}> at byte {}",
-                            at(j)
-                        ));
-                    }
-                    if !is_name_start(b[j]) {
-                        return Err(format!("bad attribute name in <{name}> at byte {}", at(j)));
-                    }
-                    let a0 = j;
-                    while j < b.len() && is_name_char(b[j]) {
-                        j += 1;
-                    }
-                    let attr = &s[a0..j];
-                    if attrs.contains(&attr) {
-                        return Err(format!(
-                            "duplicate attribute '{attr}' in <{name}> at byte {}",
-                            at(a0)
-                        ));
-                    }
-                    attrs.push(attr);
-                    while j < b.len() && b[j].is_ascii_whitespace() {
-                        j += 1;
-                    }
-                    if b.get(j) != Some(&b'=') {
-                        return Err(format!(
-                            "attribute '{attr}' in <{name}> has no value (byte {})",
-                            at(j)
-                        ));
-                    }
-                    j += 1;
-                    while j < b.len() && b[j].is_ascii_whitespace() {
-                        j += 1;
-                    }
-                    let q = match b.get(j) {
-                        Some(&q) if q == b'"' || q == b'\'' => q,
-                        _ => {
-                            return Err(format!(
-                                "attribute '{attr}' in <{name}> is not quoted (byte {})",
-                                at(j)
-                            ));
-                        }
-                    };
-                    let v0 = j + 1;
-                    let len = s[v0..].find(q as char).ok_or_else(|| {
-                        format!("unterminated value of '{attr}' at byte {}", at(j))
-                    })?;
-                    let value = &s[v0..v0 + len];
-                    if value.contains('<') {
-                        return Err(format!("'<' in the value of '{attr}' at byte {}", at(v0)));
-                    }
-                    let mut k = 0;
-                    while let Some(p) = value[k..].find('&') {
-                        k += p;
-                        k += entity_len(value, k).map_err(|e| format!("in '{attr}': {e}"))?;
-                    }
-                    if let Some(w) = words(value).find(|w| {
-                        let w = w.to_ascii_lowercase();
-                        w == "nan" || w == "inf" || w == "infinity"
-                    }) {
-                        return Err(format!(
-                            "'{w}' in the value of '{attr}' in <{name}> at byte {}",
-                            at(v0)
-                        ));
-                    }
-                    j = v0 + len + 1;
-                }
-                i = j;
-            }
+        i = match b[i] {
+            b'<' => scan.markup(i)?,
             b'&' => {
-                if stack.is_empty() {
-                    return Err(format!("text outside the root at byte {}", at(i)));
+                if scan.stack.is_empty() {
+                    return Err(format!("text outside the root at byte {}", scan.at(i)));
                 }
-                i += entity_len(s, i).map_err(|e| format!("{e} (offset {offset})"))?;
+                let offset = scan.offset;
+                i + entity_len(s, i).map_err(|e| format!("{e} (offset {offset})"))?
             }
-            c => {
-                if stack.is_empty() && !c.is_ascii_whitespace() {
-                    return Err(format!("text outside the root at byte {}", at(i)));
-                }
-                // scan a run of text up to the next markup character
-                let end = s[i..].find(['<', '&']).map_or(s.len(), |e| i + e);
-                let text = &s[i..end];
-                if let Some(w) = words(text).find(|w| *w == "NaN" || *w == "inf") {
-                    return Err(format!("'{w}' in text at byte {}", at(i)));
-                }
-                i = end;
-            }
-        }
+            _ => scan.text(i)?,
+        };
     }
-    if let Some(open) = stack.last() {
+    if let Some(open) = scan.stack.last() {
         return Err(format!("<{open}> is never closed"));
     }
-    if !root_done {
+    if !scan.root_done {
         return Err("the root element is never closed".to_string());
     }
     Ok(())
