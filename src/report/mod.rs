@@ -12,6 +12,7 @@
 //! one, and the policy stays).
 
 pub mod bounded;
+pub mod calibration;
 mod case;
 pub mod compare;
 mod drift;

@@ -23,6 +23,7 @@
 
 use super::{AppError, CalibrateOptions, run_variant, shown};
 use crate::analysis::expect::{Scorecard, Status, combine_seeds, show};
+pub use crate::runner::calibration::{JointResult, JointUnknownResult, PointResult, Score};
 use crate::runner::store::{sha256_hex, write_atomic};
 use crate::sampling::{Design, Plan};
 use crate::study::LoadedStudy;
@@ -181,22 +182,6 @@ fn reproduced(s: Status) -> bool {
     matches!(s, Status::Pass | Status::UnexpectedPass)
 }
 
-/// The score of one point.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Score {
-    /// Expectations reproduced with confidence over the point's seeds (what the choice
-    /// maximises): inside the band at every seed, and inside in at least 90 % of the
-    /// bootstrap resamples on average over the seeds ([`combine_seeds`]).
-    pub rows: usize,
-    /// Expectations that are fragile over the seeds (the seeds disagree, or the resamples
-    /// pass between 10 % and 90 % of the time): counted apart, never as reproduced.
-    pub fragile: usize,
-    /// Expectations in all.
-    pub of: usize,
-    /// Expectations reproduced with confidence at each seed alone, in the seeds' order.
-    pub per_seed: Vec<usize>,
-}
-
 /// How a point is scored from its scorecards, one per seed (the one place that decides
 /// it): the seeds' cards are combined into one ([`combine_seeds`]: a row's pass
 /// probability is the mean over the seeds, and it is reproduced only when its value is
@@ -269,77 +254,6 @@ pub fn distance(u: &JointUnknown, v: &Scalar, study: &serde_json::Value) -> f64 
             }
         }
     }
-}
-
-/// One unknown of the joint design, as the result shows it.
-#[derive(Debug, Clone, Serialize)]
-pub struct JointUnknownResult {
-    /// Dotted path of the study value.
-    pub path: String,
-    /// What it is, in words.
-    pub what: String,
-    /// Unit of the shown values.
-    pub unit: String,
-    /// The range (`min to max`, shown) or the values.
-    pub range: String,
-    /// A discrete unknown's values, shown (empty for a continuous one).
-    pub values: Vec<String>,
-    /// Shown value = value × scale.
-    pub scale: f64,
-    /// The paper's value, shown, with its tolerance ("" when the paper states none).
-    pub paper: String,
-    /// Why that range.
-    pub why: String,
-    /// The study's own value, shown.
-    pub study: String,
-}
-
-/// One point of the joint design and its score.
-#[derive(Debug, Clone, Serialize)]
-pub struct PointResult {
-    /// Index in the design.
-    pub index: usize,
-    /// Its folder under the calibration folder (`joint/0007`).
-    pub dir: String,
-    /// Its overrides, `path=value`.
-    pub set: Vec<String>,
-    /// Each unknown's value, shown (× scale).
-    pub values: Vec<String>,
-    /// Each unknown's value in the study's unit (a number, or the text of a discrete one).
-    pub raw: Vec<serde_json::Value>,
-    /// Whether each value departs from the paper's.
-    pub departs: Vec<bool>,
-    /// How many values depart from the paper's.
-    pub departures: usize,
-    /// Distance to the study as written (see [`distance`]).
-    pub distance: f64,
-    /// The point's score.
-    pub score: Score,
-    /// One scorecard per seed.
-    pub scorecards: Vec<Scorecard>,
-}
-
-/// The joint design's part of `calibration.json`.
-#[derive(Debug, Clone, Serialize)]
-pub struct JointResult {
-    /// Seed of the Sobol design of the points.
-    pub design_seed: u64,
-    /// The sampling seeds of every point.
-    pub seeds: Vec<u64>,
-    /// Samples per case, point and seed.
-    pub samples: u64,
-    /// The unknowns, in the block's order.
-    pub unknowns: Vec<JointUnknownResult>,
-    /// Every point, in index order.
-    pub points: Vec<PointResult>,
-    /// Indices of the points, best first.
-    pub ranking: Vec<usize>,
-    /// The chosen point (the first of `ranking`).
-    pub chosen: usize,
-    /// The rule that chose it, in words.
-    pub rule: String,
-    /// What set the chosen point apart from the next one, in words.
-    pub decided_by: String,
 }
 
 /// The points' order, best first: highest score, then fewest departures, then the
