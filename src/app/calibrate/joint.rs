@@ -23,6 +23,7 @@
 
 use super::{AppError, CalibrateOptions, run_variant, shown};
 use crate::analysis::expect::{Scorecard, Status, combine_seeds, show};
+pub use crate::runner::calibration::{JointResult, JointUnknownResult, PointResult, Score};
 use crate::runner::store::{sha256_hex, write_atomic};
 use crate::sampling::{Design, Plan};
 use crate::study::LoadedStudy;
@@ -181,22 +182,6 @@ fn reproduced(s: Status) -> bool {
     matches!(s, Status::Pass | Status::UnexpectedPass)
 }
 
-/// The score of one point.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Score {
-    /// Expectations reproduced with confidence over the point's seeds (what the choice
-    /// maximises): inside the band at every seed, and inside in at least 90 % of the
-    /// bootstrap resamples on average over the seeds ([`combine_seeds`]).
-    pub rows: usize,
-    /// Expectations that are fragile over the seeds (the seeds disagree, or the resamples
-    /// pass between 10 % and 90 % of the time): counted apart, never as reproduced.
-    pub fragile: usize,
-    /// Expectations in all.
-    pub of: usize,
-    /// Expectations reproduced with confidence at each seed alone, in the seeds' order.
-    pub per_seed: Vec<usize>,
-}
-
 /// How a point is scored from its scorecards, one per seed (the one place that decides
 /// it): the seeds' cards are combined into one ([`combine_seeds`]: a row's pass
 /// probability is the mean over the seeds, and it is reproduced only when its value is
@@ -271,77 +256,6 @@ pub fn distance(u: &JointUnknown, v: &Scalar, study: &serde_json::Value) -> f64 
     }
 }
 
-/// One unknown of the joint design, as the result shows it.
-#[derive(Debug, Clone, Serialize)]
-pub struct JointUnknownResult {
-    /// Dotted path of the study value.
-    pub path: String,
-    /// What it is, in words.
-    pub what: String,
-    /// Unit of the shown values.
-    pub unit: String,
-    /// The range (`min to max`, shown) or the values.
-    pub range: String,
-    /// A discrete unknown's values, shown (empty for a continuous one).
-    pub values: Vec<String>,
-    /// Shown value = value × scale.
-    pub scale: f64,
-    /// The paper's value, shown, with its tolerance ("" when the paper states none).
-    pub paper: String,
-    /// Why that range.
-    pub why: String,
-    /// The study's own value, shown.
-    pub study: String,
-}
-
-/// One point of the joint design and its score.
-#[derive(Debug, Clone, Serialize)]
-pub struct PointResult {
-    /// Index in the design.
-    pub index: usize,
-    /// Its folder under the calibration folder (`joint/0007`).
-    pub dir: String,
-    /// Its overrides, `path=value`.
-    pub set: Vec<String>,
-    /// Each unknown's value, shown (× scale).
-    pub values: Vec<String>,
-    /// Each unknown's value in the study's unit (a number, or the text of a discrete one).
-    pub raw: Vec<serde_json::Value>,
-    /// Whether each value departs from the paper's.
-    pub departs: Vec<bool>,
-    /// How many values depart from the paper's.
-    pub departures: usize,
-    /// Distance to the study as written (see [`distance`]).
-    pub distance: f64,
-    /// The point's score.
-    pub score: Score,
-    /// One scorecard per seed.
-    pub scorecards: Vec<Scorecard>,
-}
-
-/// The joint design's part of `calibration.json`.
-#[derive(Debug, Clone, Serialize)]
-pub struct JointResult {
-    /// Seed of the Sobol design of the points.
-    pub design_seed: u64,
-    /// The sampling seeds of every point.
-    pub seeds: Vec<u64>,
-    /// Samples per case, point and seed.
-    pub samples: u64,
-    /// The unknowns, in the block's order.
-    pub unknowns: Vec<JointUnknownResult>,
-    /// Every point, in index order.
-    pub points: Vec<PointResult>,
-    /// Indices of the points, best first.
-    pub ranking: Vec<usize>,
-    /// The chosen point (the first of `ranking`).
-    pub chosen: usize,
-    /// The rule that chose it, in words.
-    pub rule: String,
-    /// What set the chosen point apart from the next one, in words.
-    pub decided_by: String,
-}
-
 /// The points' order, best first: highest score, then fewest departures, then the
 /// smallest distance to the study as written, then the lowest index.
 pub fn rank(points: &[PointResult]) -> Vec<usize> {
@@ -407,41 +321,73 @@ pub fn result(
     let points: Vec<PointResult> = planned
         .iter()
         .zip(records)
-        .map(|(p, r)| {
-            let departs: Vec<bool> = j
-                .unknowns
-                .iter()
-                .zip(&p.values)
-                .map(|(u, v)| departs(u, v))
-                .collect();
-            PointResult {
-                index: p.index,
-                dir: format!("joint/{}", point_dir(p.index)),
-                set: r.set.clone(),
-                values: j
-                    .unknowns
-                    .iter()
-                    .zip(&p.values)
-                    .map(|(u, v)| shown(&json(v), u.scale))
-                    .collect(),
-                raw: p.values.iter().map(json).collect(),
-                departures: departs.iter().filter(|d| **d).count(),
-                departs,
-                distance: j
-                    .unknowns
-                    .iter()
-                    .zip(&p.values)
-                    .zip(&study_v)
-                    .map(|((u, v), s)| distance(u, v, s))
-                    .sum(),
-                score: score(&r.scorecards),
-                scorecards: r.scorecards.clone(),
-            }
-        })
+        .map(|(p, r)| point_result(j, p, r, &study_v))
         .collect();
     let ranking = rank(&points);
     let chosen = ranking.first().copied().unwrap_or(0);
     let decided = decided_by(&points[chosen], ranking.get(1).map(|&i| &points[i]));
+    let unknowns = j
+        .unknowns
+        .iter()
+        .zip(&study_v)
+        .map(|(u, s)| unknown_result(u, s))
+        .collect();
+    Ok(JointResult {
+        design_seed: j.seed,
+        seeds: j.seeds.clone(),
+        samples,
+        unknowns,
+        points,
+        ranking,
+        chosen,
+        rule: choice_rule(j),
+        decided_by: decided,
+    })
+}
+
+/// Finished point `p` (its record `r`) as the page shows it: its values, its departures
+/// from `paper:`, its distance from the study's values `study_v` (one per unknown) and
+/// its score.
+fn point_result(
+    j: &Joint,
+    p: &PlannedPoint,
+    r: &PointRecord,
+    study_v: &[serde_json::Value],
+) -> PointResult {
+    let departs: Vec<bool> = j
+        .unknowns
+        .iter()
+        .zip(&p.values)
+        .map(|(u, v)| departs(u, v))
+        .collect();
+    PointResult {
+        index: p.index,
+        dir: format!("joint/{}", point_dir(p.index)),
+        set: r.set.clone(),
+        values: j
+            .unknowns
+            .iter()
+            .zip(&p.values)
+            .map(|(u, v)| shown(&json(v), u.scale))
+            .collect(),
+        raw: p.values.iter().map(json).collect(),
+        departures: departs.iter().filter(|d| **d).count(),
+        departs,
+        distance: j
+            .unknowns
+            .iter()
+            .zip(&p.values)
+            .zip(study_v)
+            .map(|((u, v), s)| distance(u, v, s))
+            .sum(),
+        score: score(&r.scorecards),
+        scorecards: r.scorecards.clone(),
+    }
+}
+
+/// The rule that chose the point, in words: the seeds, then the reference values the
+/// study states (`paper:`), then the distance from the study as written.
+fn choice_rule(j: &Joint) -> String {
     let papers: Vec<String> = j
         .unknowns
         .iter()
@@ -459,7 +405,7 @@ pub fn result(
         })
         .collect();
     let seeds: Vec<String> = j.seeds.iter().map(u64::to_string).collect();
-    let rule = format!(
+    format!(
         "the most expectations reproduced with confidence over the seeds ({}: inside the band at every seed and, for a row with a pass probability, inside in at least 90 % of the bootstrap resamples on average over the seeds; a row whose seeds disagree, or whose resamples pass between 10 % and 90 % of the time, is fragile and does not count); then the fewest departures from the reference values the study states (`paper:`; {}); then the closest to the study as written (the sum over the unknowns of |value − the study's| / (max − min), and 1 for a discrete value other than the study's); then the lowest index",
         seeds.join(", "),
         if papers.is_empty() {
@@ -467,59 +413,48 @@ pub fn result(
         } else {
             papers.join(", ")
         }
-    );
-    let unknowns = j
-        .unknowns
-        .iter()
-        .zip(&study_v)
-        .map(|(u, s)| JointUnknownResult {
-            path: u.path.clone(),
-            what: if u.what.is_empty() {
-                u.path.clone()
-            } else {
-                u.what.clone()
-            },
-            unit: u.unit.clone(),
-            range: match (u.range(), &u.values) {
-                (Some((a, b)), _) => format!("{} to {}", show(a * u.scale), show(b * u.scale)),
-                (None, Some(vs)) => vs
-                    .iter()
-                    .map(|v| v.to_string())
-                    .collect::<Vec<_>>()
-                    .join(", "),
-                (None, None) => String::new(),
-            },
-            values: u
-                .values
+    )
+}
+
+/// Unknown `u` of the joint design as the page shows it: what it is, its range or
+/// values, its reference value and the study's value `s`, in display units.
+fn unknown_result(u: &JointUnknown, s: &serde_json::Value) -> JointUnknownResult {
+    JointUnknownResult {
+        path: u.path.clone(),
+        what: if u.what.is_empty() {
+            u.path.clone()
+        } else {
+            u.what.clone()
+        },
+        unit: u.unit.clone(),
+        range: match (u.range(), &u.values) {
+            (Some((a, b)), _) => format!("{} to {}", show(a * u.scale), show(b * u.scale)),
+            (None, Some(vs)) => vs
                 .iter()
-                .flatten()
-                .map(|v| shown(&json(v), u.scale))
-                .collect(),
-            scale: u.scale,
-            paper: match (&u.paper, u.range()) {
-                (None, _) => String::new(),
-                (Some(p), Some(_)) => format!(
-                    "{} ± {}",
-                    shown(&json(p), u.scale),
-                    show(u.tolerance() * u.scale)
-                ),
-                (Some(p), None) => p.to_string(),
-            },
-            why: u.why.clone(),
-            study: shown(s, u.scale),
-        })
-        .collect();
-    Ok(JointResult {
-        design_seed: j.seed,
-        seeds: j.seeds.clone(),
-        samples,
-        unknowns,
-        points,
-        ranking,
-        chosen,
-        rule,
-        decided_by: decided,
-    })
+                .map(|v| v.to_string())
+                .collect::<Vec<_>>()
+                .join(", "),
+            (None, None) => String::new(),
+        },
+        values: u
+            .values
+            .iter()
+            .flatten()
+            .map(|v| shown(&json(v), u.scale))
+            .collect(),
+        scale: u.scale,
+        paper: match (&u.paper, u.range()) {
+            (None, _) => String::new(),
+            (Some(p), Some(_)) => format!(
+                "{} ± {}",
+                shown(&json(p), u.scale),
+                show(u.tolerance() * u.scale)
+            ),
+            (Some(p), None) => p.to_string(),
+        },
+        why: u.why.clone(),
+        study: shown(s, u.scale),
+    }
 }
 
 #[cfg(test)]
