@@ -317,21 +317,7 @@ fn case_stats(id: &CaseIdentity, a: &analysis::CaseAnalysis) -> CaseStats {
             y: (!rig).then_some(r.wbar),
         })
         .collect();
-    CaseStats {
-        bimodality_coefficient: a.bimodality_coefficient,
-        convergence: a.convergence.clone(),
-        dip: a.dip,
-        dip_p_value: a.dip_p_value,
-        dispersion: a.dispersion.clone(),
-        extremes_ratio: a.extremes_ratio,
-        histogram: a.histogram.clone(),
-        kde: a.kde.clone(),
-        modes: a.modes,
-        peaks: a.peaks.clone(),
-        representatives,
-        sensitivity: a.sensitivity.clone(),
-        valley_ratio: a.valley_ratio,
-    }
+    CaseStats::of(a, representatives)
 }
 
 /// What the analysis reads from a case's rows (index order): the successful samples, and

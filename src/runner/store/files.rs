@@ -89,6 +89,30 @@ pub struct CaseStats {
     pub valley_ratio: Option<f64>,
 }
 
+impl CaseStats {
+    /// The saved statistics of a case's analysis `a`, with its representatives as saved.
+    pub fn of(
+        a: &crate::analysis::CaseAnalysis,
+        representatives: Vec<SavedRepresentative>,
+    ) -> Self {
+        CaseStats {
+            bimodality_coefficient: a.bimodality_coefficient,
+            convergence: a.convergence.clone(),
+            dip: a.dip,
+            dip_p_value: a.dip_p_value,
+            dispersion: a.dispersion.clone(),
+            extremes_ratio: a.extremes_ratio,
+            histogram: a.histogram.clone(),
+            kde: a.kde.clone(),
+            modes: a.modes,
+            peaks: a.peaks.clone(),
+            representatives,
+            sensitivity: a.sensitivity.clone(),
+            valley_ratio: a.valley_ratio,
+        }
+    }
+}
+
 /// A representative sample as summary.json gives it: its inputs by column name
 /// (`{"f_hz": 15.9, "g_mm": 0.93}`), its response named for what it is (`wbar_mw` for the
 /// rig, `y` for an analytic model).
@@ -450,21 +474,7 @@ mod tests {
         };
         let a = analyse(&st, &s, None);
         assert!(a.extremes_ratio.is_infinite() && a.sensitivity[0].spearman.is_nan());
-        let stats = CaseStats {
-            bimodality_coefficient: a.bimodality_coefficient,
-            convergence: a.convergence.clone(),
-            dip: a.dip,
-            dip_p_value: a.dip_p_value,
-            dispersion: a.dispersion.clone(),
-            extremes_ratio: a.extremes_ratio,
-            histogram: a.histogram.clone(),
-            kde: a.kde.clone(),
-            modes: a.modes,
-            peaks: a.peaks.clone(),
-            representatives: Vec::new(),
-            sensitivity: a.sensitivity.clone(),
-            valley_ratio: a.valley_ratio,
-        };
+        let stats = CaseStats::of(&a, Vec::new());
         let case = |name: &str, stats: Option<CaseStats>| CaseSummary {
             name: name.into(),
             design: "mc".into(),
