@@ -52,6 +52,11 @@ pub fn across(value: f64, limit: f64, kind: Kind) -> String {
             "unbounded".into()
         };
     }
+    if v.abs() >= 1e6 {
+        // a huge value (a ratio from damaged samples): four significant digits, never
+        // hundreds of digits (analysis::digits)
+        return format!("{}{unit}", super::digits::fixed_or_scientific(v, 0));
+    }
     format!("{}{unit}", digits(v, l, kind))
 }
 

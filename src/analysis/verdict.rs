@@ -137,7 +137,11 @@ impl fmt::Display for Role {
                 if p < 0.5 { "low" } else { "high" },
                 100.0 * p
             ),
-            Role::Peak { k, x } => write!(f, "mode {k} (peak at {x:.4})"),
+            Role::Peak { k, x } => write!(
+                f,
+                "mode {k} (peak at {})",
+                super::digits::fixed_or_scientific(x, 4)
+            ),
         }
     }
 }

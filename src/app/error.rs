@@ -29,7 +29,8 @@ pub enum AppError {
     /// One sample's simulation failed (it diverged).
     #[error(transparent)]
     Simulation(#[from] SimError),
-    /// A bad command line that clap cannot see: a flag the command does not take, an
+    /// A bad command line that clap cannot see: a combination of flags the command's
+    /// logic refuses (`merge` without --out, `calibrate --shard` with `--only oat`), an
     /// empty history window.
     #[error("{0}")]
     Usage(String),
@@ -134,6 +135,8 @@ impl AppError {
             },
             // a report template (the study's own) that does not compile or render
             AppError::Report(ReportError::Template(_)) => 2,
+            // its renderer's process could not be started: the machine
+            AppError::Report(ReportError::Machine(_)) => 1,
             // nothing to regress or calibrate against
             AppError::Unusable(_) => 2,
             // a sample that diverged in `simulate`

@@ -44,14 +44,20 @@ pub fn template(basis: InitBasis) -> String {
 /// `wearwork init`: write the starting study to `--out` (default `study.yaml`), refusing
 /// to replace a file that exists unless `--force`; prints what it wrote and what to do next.
 pub fn execute(args: &InitArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
-    args.shared.only("init", &["--out"])?;
     let path: PathBuf = args
-        .shared
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from(DEFAULT_FILE));
     refuse_existing(&path, args.force)?;
-    crate::runner::store::write_atomic(&path, template(args.basis).as_bytes())?;
+    let target = super::outfile::Target {
+        flag: "--out",
+        path: &path,
+        kind: super::outfile::Kind::Study,
+        force: args.force,
+        inputs: &[],
+    };
+    super::outfile::check(&target)?;
+    super::outfile::write(&target, template(args.basis).as_bytes())?;
     let p = path.display();
     writeln!(
         out,
@@ -83,6 +89,31 @@ fn refuse_existing(path: &Path, force: bool) -> Result<(), AppError> {
 mod tests {
     use super::*;
     use crate::study;
+
+    /// The `regimes:` block names every threshold, each after a comment, with its default
+    /// value (the whirl rule written explicitly as null: off).
+    #[test]
+    fn the_template_writes_every_regime_threshold_with_a_comment() {
+        let text = template(InitBasis::Tabulated);
+        let block = &text[text.find("\nregimes:\n").expect("a regimes: block")..];
+        let block = &block[..block[1..].find("\n\n").map_or(block.len(), |e| e + 1)];
+        let lines: Vec<&str> = block.lines().collect();
+        let d = crate::dynamics::Regimes::default();
+        for st in d.settings() {
+            let value = st.default.map_or("null".to_string(), |v| format!("{v}"));
+            let at = lines
+                .iter()
+                .position(|l| l.trim() == format!("{}: {value}", st.key))
+                .unwrap_or_else(|| panic!("`{}: {value}` missing in {block}", st.key));
+            assert!(
+                lines[at - 1].trim_start().starts_with('#'),
+                "{}: no comment",
+                st.key
+            );
+        }
+        let s = study::load_str(&text, "init").unwrap();
+        assert_eq!(s.study.regimes, d);
+    }
 
     #[test]
     fn every_template_is_a_valid_study_without_placeholders() {

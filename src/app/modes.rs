@@ -16,7 +16,6 @@ use std::process::ExitCode;
 
 /// `wearwork modes`: print the modal basis (a table, or JSON with `--json`) to `out`.
 pub fn execute(args: &ModesArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
-    args.shared.only("modes", &[])?;
     let s = super::load(&args.study)?;
     s.validate(&crate::study::Overrides::none())?;
     let study = match &args.case {
@@ -293,6 +292,15 @@ pub fn fit_table(study: &Study, case: Option<&str>, r: &FitReport) -> String {
         &mut o,
         &r.fits.iter().map(|f| &f.evaluation).collect::<Vec<_>>(),
     );
+    fit_shapes(&mut o, r);
+    fit_unknowns(&mut o, r);
+    fit_notes(&mut o, r);
+    o
+}
+
+/// The fit table's shapes section: φ at the contact and at the drive of each mode, one
+/// column pair per normalisation's best fit.
+fn fit_shapes(o: &mut String, r: &FitReport) {
     let _ = writeln!(o, "\nshapes of the best fits (φ contact, φ drive):");
     let _ = write!(o, "{:>4}", "mode");
     for f in &r.fits {
@@ -319,6 +327,11 @@ pub fn fit_table(study: &Study, case: Option<&str>, r: &FitReport) -> String {
             o.push('\n');
         }
     }
+}
+
+/// The fit table's unknowns section: each unknown's bounds and study value, then its
+/// fitted value under each normalisation (`*min` / `*max` at a bound, `?` undetermined).
+fn fit_unknowns(o: &mut String, r: &FitReport) {
     let _ = writeln!(
         o,
         "\nunknowns (the study's value, then the fitted value under each normalisation; * = at a bound):"
@@ -352,6 +365,12 @@ pub fn fit_table(study: &Study, case: Option<&str>, r: &FitReport) -> String {
             o.push('\n');
         }
     }
+}
+
+/// The fit table's closing notes: unknowns at a bound, unknowns the table does not
+/// determine, how each normalisation's best fit was reached, and why the bounds are
+/// what they are.
+fn fit_notes(o: &mut String, r: &FitReport) {
     let at_bound: Vec<String> = r
         .fits
         .iter()
@@ -419,5 +438,4 @@ pub fn fit_table(study: &Study, case: Option<&str>, r: &FitReport) -> String {
             let _ = writeln!(o, "  {}: {}", u.path, why);
         }
     }
-    o
 }

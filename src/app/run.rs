@@ -13,26 +13,21 @@ use std::process::ExitCode;
 /// `wearwork run`: run the study (or one case, or one shard), print the summary to `out`
 /// and write the report (not for a shard).
 pub fn execute(args: &RunArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
-    let sh = &args.shared;
-    sh.only(
-        "run",
-        &["--samples", "--threads", "--out", "--set", "--resume"],
-    )?;
     let s = super::load(&args.study)?;
-    let overrides = Overrides::parse(&sh.sets)?;
+    let overrides = Overrides::parse(&args.sets.sets)?;
     let shard = args
         .shard
         .as_deref()
         .map(|v| super::slurm::shard(v, &super::slurm::env))
         .transpose()?;
     // a SLURM task runs on the CPUs it was given; more threads than CPUs are clamped
-    let threads = super::slurm::run_threads(sh.threads)?;
+    let threads = super::slurm::run_threads(args.threads.threads)?;
     let opts = runner::RunOptions {
         case: args.case.clone(),
-        samples: sh.samples,
+        samples: args.sampling.samples,
         threads,
-        out: sh.out.clone(),
-        resume: sh.resume,
+        out: args.output.out.clone(),
+        resume: args.resume.resume,
         shard,
         progress: true,
         interrupt: Some(super::interrupt::on_ctrl_c()),
@@ -129,13 +124,15 @@ pub fn all_failed(s: &Summary, out: &Path) -> Result<(), AppError> {
 /// What `run` and `merge` print: one block per case.
 pub fn summary_text(s: &Summary, out: &Path) -> String {
     let mut o = String::new();
-    let _ = writeln!(
-        o,
-        "study `{}` (SHA-256 {}…) → {}",
-        s.study,
-        &s.study_sha256[..12.min(s.study_sha256.len())],
-        out.display()
-    );
+    let _ = writeln!(o, "study `{}` → {}", s.study, out.display());
+    // the file's hash as `sha256sum` gives it, and the study as run's when it differs
+    let as_run = &s.study_as_run_sha256;
+    if as_run.is_empty() || *as_run == s.study_sha256 {
+        let _ = writeln!(o, "  study file as given (sha256sum): {}", s.study_sha256);
+    } else {
+        let _ = writeln!(o, "  study file as given (sha256sum): {}", s.study_sha256);
+        let _ = writeln!(o, "  study as run (with overrides): {as_run}");
+    }
     for c in &s.cases {
         let _ = write!(
             o,
@@ -171,6 +168,9 @@ pub fn summary_text(s: &Summary, out: &Path) -> String {
                     let _ = writeln!(o, "    verdict: {word}");
                 }
             }
+        }
+        if let Some(dv) = c.drift.as_ref().and_then(runner::DriftVerdict::of) {
+            let _ = writeln!(o, "    over the planned test: {}", dv.sentence());
         }
     }
     if let Some(sc) = &s.expectations {

@@ -11,12 +11,15 @@
 //! run folder at run time and carried in the result; its page says it is not the standard
 //! one, and the policy stays).
 
+pub mod bounded;
+pub mod calibration;
 mod case;
 pub mod compare;
 mod drift;
 pub mod figures;
 mod format;
 pub mod markdown;
+mod motion;
 pub mod page;
 pub mod provenance;
 mod score;
@@ -46,6 +49,10 @@ pub enum ReportError {
     /// compile or render; the message names which.
     #[error("{0}")]
     Template(String),
+    /// The study's own template could not be rendered for a reason of the machine (its
+    /// renderer's process could not be started).
+    #[error("{0}")]
+    Machine(String),
 }
 
 /// The embedded template.
@@ -85,7 +92,8 @@ pub fn render_for_print(
         None => render_template("report template", "report.html", REPORT_TEMPLATE, &ctx),
         Some((named, text)) => {
             let what = format!("the study's own report template {named}");
-            let body = render_body(&what, "report.html", text, &ctx)?;
+            // bounded: fuel, output, and (the program's renderer) memory and time
+            let body = bounded::render_own(&what, "report.html", text, &ctx)?;
             let sha = crate::runner::store::sha256_hex(text.as_bytes());
             page::own(&named, &sha, &body)
         }
@@ -247,7 +255,9 @@ fn case_sections(r: &RunResult, rig: bool) -> Sections<'_> {
         let Some(cr) = r.cases.iter().find(|c| c.id.case == cs.name) else {
             continue;
         };
-        out.cases.push(case_view(cr, cs, rig));
+        let mut view = case_view(cr, cs, rig);
+        view.features = motion::features_view(r, cr, rig);
+        out.cases.push(view);
         out.by_signature.push((
             design_signature(&r.study, &cr.rc),
             cr.rc.name.clone(),

@@ -263,7 +263,7 @@ fn refuse_other_study(
             )));
         }
     } else if original.is_file() {
-        let bytes = fs::read(&original).map_err(io("cannot read", &original))?;
+        let bytes = store::read::bytes(&original)?;
         let sha = store::sha256_hex(&bytes);
         if sha != first.id.study_sha256 {
             return Err(RunError::Occupied(format!(
@@ -350,7 +350,7 @@ fn refuse_rows_without_identity(
     if !csv.is_file() {
         return Ok(());
     }
-    let bytes = fs::read(&csv).map_err(io("cannot read", &csv))?;
+    let bytes = store::read::bytes(&csv)?;
     let rows = String::from_utf8_lossy(&bytes)
         .lines()
         .skip(1)

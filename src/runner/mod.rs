@@ -38,13 +38,16 @@
 //! into one folder), [`execute`] (one run into one folder), [`drift`] (the stages of a
 //! drift study), `run` ([`run`]: the study, then its stages).
 
+pub mod calibration;
 pub mod drift;
+pub mod drift_verdict;
 pub mod error;
 pub mod estimate;
 pub mod execute;
 pub mod merge;
 pub mod outdir;
 pub mod plan;
+pub mod recheck;
 pub mod result;
 pub mod store;
 pub mod summary;
@@ -57,6 +60,7 @@ mod sample;
 mod schedule;
 mod tail;
 
+pub use drift_verdict::DriftVerdict;
 pub use error::RunError;
 pub use open::{from_saved, open};
 pub use plan::{

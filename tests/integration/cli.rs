@@ -31,6 +31,10 @@ fn assert_check_report(o: &Out, study_name: &str, cases: &[&str]) {
     let mut lines = vec![all[0]];
     let mut rest = all[1..].iter().copied();
     while let Some(case_line) = rest.next() {
+        if case_line.starts_with("labelling rules in force") {
+            // the rules in force follow the cases (study::regime_rules::text)
+            break;
+        }
         lines.push(case_line);
         let preview = rest
             .next()
@@ -883,7 +887,7 @@ fn a_bad_command_line_value_is_exit_2_in_every_command() {
             vec!["merge", &out, "--out", &out, "--threads", "0"],
             "--threads",
         ),
-        ("report", vec!["report", &out, "--threads", "two"], "'two'"),
+        ("report", vec!["report", &out, "--timeout", "two"], "'two'"),
         ("regress", vec!["regress", "--samples", "many"], "'many'"),
         ("calibrate", vec!["calibrate", "--samples", "-1"], "-1"),
         (

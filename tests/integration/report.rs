@@ -37,7 +37,6 @@ fn report_structure_figures_and_escaping() {
         "id=\"verdict-c1\"",
         "id=\"study\"",
         "id=\"case-c1\"",
-        "id=\"published\"",
         "id=\"provenance\"",
     ];
     let mut last = 0;
@@ -258,7 +257,9 @@ fn browser_renders_the_report() {
         );
         assert!(dom.contains(&line), "the page does not show `{line}`");
     }
-    for id in ["study", "case-c1", "published", "provenance"] {
+    // (no "published" section: the fixture has no expectations, and an empty section is
+    // not printed)
+    for id in ["study", "case-c1", "provenance"] {
         assert!(
             dom.contains(&format!("id=\"{id}\"")),
             "section {id} missing in the DOM"
@@ -871,8 +872,9 @@ fn large_runs_draw_a_stated_part_of_the_samples() {
         .collect();
     assert!(!scatters.is_empty());
     for s in &scatters {
-        // one circle per occupied pixel, so at most 5000; the legend counts the drawn ones
-        let points = s.matches("<circle").count();
+        // one dot per occupied pixel, so at most 5000; the legend counts the drawn ones
+        // (a point is a round-capped zero-length path, `figures::svg::dots`)
+        let points = s.matches("<circle").count() + s.matches("h0\"").count();
         assert!(points <= 5000, "a scatter plot draws {points} points");
         let texts = svg_texts(s);
         assert!(

@@ -182,7 +182,8 @@ pub struct Row {
 }
 
 fn num(x: f64) -> String {
-    format!("{x}")
+    // −0 is written 0, as it reads back
+    format!("{}", x + 0.0)
 }
 
 fn quote(s: &str) -> String {
@@ -232,6 +233,10 @@ impl Row {
             .or_else(|| (e < 0.0).then_some((E_COLUMN, &e)))
         {
             let msg = format!("the simulation gave {name} = {x}, not a value a sample can have");
+            return Row::failed(index, columns, si, true, msg);
+        }
+        if let Some((_, what)) = super::range::out_of_range(&OUTPUTS, &outputs) {
+            let msg = format!("the simulation gave {what}, not a value a sample can have");
             return Row::failed(index, columns, si, true, msg);
         }
         let mut f: Vec<String> = vec![index.to_string()];
@@ -362,7 +367,8 @@ impl Row {
                     format!("{what} `{s}` is not a finite number (a sample gives finite values)"),
                 ));
             }
-            Ok(x)
+            // −0 is 0 (a value is never shown as "-0")
+            Ok(x + 0.0)
         };
         let inputs = (1..=n_inputs)
             .map(|k| number(k, "input"))
@@ -414,6 +420,11 @@ impl Row {
                         parts[first_out]
                     ),
                 ));
+            }
+            if layout.rig
+                && let Some((k, what)) = super::range::out_of_range(&OUTPUTS, &outputs)
+            {
+                return Err(at(first_out + k, what));
             }
             let regime = if layout.rig {
                 let name = regime_field;
@@ -523,14 +534,14 @@ impl CaseFile {
         if !p.exists() {
             return Ok(None);
         }
-        let text = fs::read_to_string(&p).map_err(io("cannot read", &p))?;
-        serde_json::from_str(&text)
-            .map(Some)
-            .map_err(|e| StoreError::NotOurs {
-                path: p.display().to_string(),
-                what: "not a wearwork run description".into(),
-                detail: e.to_string(),
-            })
+        let text = super::read::text(&p)?;
+        let id: CaseIdentity = serde_json::from_str(&text).map_err(|e| StoreError::NotOurs {
+            path: p.display().to_string(),
+            what: "not a wearwork run description".into(),
+            detail: e.to_string(),
+        })?;
+        super::read::check_identity(&p, &id)?;
+        Ok(Some(id))
     }
 
     /// Whether the folder holds saved rows of a run (an identity and at least one row).
@@ -542,7 +553,7 @@ impl CaseFile {
         if !p.exists() {
             return Ok(false);
         }
-        let bytes = fs::read(&p).map_err(io("cannot read", &p))?;
+        let bytes = super::read::bytes(&p)?;
         Ok(String::from_utf8_lossy(&bytes)
             .lines()
             .skip(1)
@@ -559,7 +570,7 @@ impl CaseFile {
             return Ok(true);
         }
         // (damaged text is reported by the resume that reads it line by line)
-        let bytes = fs::read(&p).map_err(io("cannot read", &p))?;
+        let bytes = super::read::bytes(&p)?;
         let text = String::from_utf8_lossy(&bytes);
         let expected = (0..id.samples)
             .filter(|i| id.shard.is_none_or(|s| s.contains(*i)))
@@ -617,17 +628,9 @@ impl CaseFile {
             self.start(id)?;
             return Ok(Vec::new());
         }
-        let bytes = fs::read(&p).map_err(io("cannot read", &p))?;
-        let text = String::from_utf8(bytes).map_err(|e| {
-            let at = e.utf8_error().valid_up_to();
-            let line = e.as_bytes()[..at].iter().filter(|&&b| b == b'\n').count() + 1;
-            StoreError::Corrupt {
-                path: p.display().to_string(),
-                line,
-                column: None,
-                what: format!("not UTF-8 text (byte {at})"),
-            }
-        })?;
+        let text = super::read::text(&p)?;
+        // resumed rows are appended to this file: refused before any sample is computed
+        super::manifest::refuse_hard_linked(&p, &super::manifest::open_regular(&p)?.0)?;
         let rows = parse_rows_checked(&text, id, &p, check)?;
         let mut out = id.columns.join(",") + "\n";
         for r in &rows {
@@ -647,6 +650,7 @@ impl CaseFile {
             .append(true)
             .open(&p)
             .map_err(io("cannot open", &p))?;
+        super::manifest::refuse_hard_linked(&p, &file)?;
         Ok(Journal::new(Box::new(file), &p))
     }
 

@@ -19,105 +19,38 @@
 //! * [`manifest`]: the SHA-256 of every file of a folder for `sign` and `verify`
 //!   (regular files only, links never followed, bounded), and the safe reading of a file.
 //! * [`names`]: the name of every file wearwork writes in a run folder.
+//! * [`read`]: every read of a run folder's file (no link followed, no FIFO, device or
+//!   socket, at most a cap per kind of file, UTF-8 checked at its line).
 //! * [`hooks`]: the fault-test seam (crash, pause, full disk), compiled only with the
 //!   `fault-hooks` feature that the test suite turns on; a release build has none.
 
 pub mod csv;
 pub mod dictionary;
+pub mod error;
 pub mod files;
 pub mod folder;
 pub mod hooks;
 pub mod manifest;
 pub mod names;
+pub mod range;
+pub mod read;
+pub mod temporary;
 pub mod units;
 
+pub use error::{StoreError, io};
 pub use files::{
     CaseSummary, Invocation, Provenance, ShardProvenance, Summary, SweepAxis, SweepPoint,
     SweepSummary, WbarStats, utc_now, utc_string,
 };
 pub use folder::{SavedCase, SavedRun, load_run, run_template};
 pub use names::{STUDY_AS_RUN, STUDY_ORIGINAL};
+pub use read::{json_error, read_json};
 
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
-
-/// Why the run folder could not be read or written.
-#[derive(Debug, thiserror::Error)]
-pub enum StoreError {
-    /// The study saved in the folder does not load (its own exit code).
-    #[error(transparent)]
-    Study(#[from] crate::study::StudyError),
-    /// The operating system refused a read or a write (exit code 1 in `app::error`).
-    #[error("{what} {path}: {source}")]
-    Io {
-        /// What was being done, e.g. "cannot write".
-        what: &'static str,
-        /// The file or folder.
-        path: String,
-        /// The operating system's error.
-        #[source]
-        source: std::io::Error,
-    },
-    /// A saved file is damaged: the line (and column) at fault and what is wrong (exit
-    /// code 2).
-    #[error(
-        "{path}:{line}{}: {what}; the saved samples are not usable (delete the folder to start again)",
-        .column.map(|c| format!(":{c}")).unwrap_or_default()
-    )]
-    Corrupt {
-        /// The file.
-        path: String,
-        /// Its line (1-based).
-        line: usize,
-        /// The column (1-based, in characters) where the field at fault starts, when the
-        /// fault is in one field.
-        column: Option<usize>,
-        /// What is wrong with it.
-        what: String,
-    },
-    /// A saved JSON file is not what wearwork writes (exit code 2).
-    #[error("{path}: {what}: {detail}")]
-    NotOurs {
-        /// The file.
-        path: String,
-        /// What it should have been, e.g. "not a wearwork run description".
-        what: String,
-        /// The parser's message.
-        detail: String,
-    },
-    /// Saved work that belongs to another run (exit code 2).
-    #[error("{0}")]
-    Mismatch(String),
-    /// The folder is not a complete run folder (exit code 2).
-    #[error("{0}")]
-    NotARun(String),
-    /// Another run is writing into the folder (exit code 2).
-    #[error(
-        "{dir} is in use by another wearwork run (its lock {dir}/.wearwork.lock is held); wait for that run to finish, or choose another --out"
-    )]
-    Locked {
-        /// The folder.
-        dir: String,
-    },
-    /// A result could not be turned into JSON (a program error; exit code 1 in `app::error`).
-    #[error("cannot write {what} as JSON: {source}")]
-    Json {
-        /// What was being written.
-        what: String,
-        /// serde_json's error.
-        #[source]
-        source: serde_json::Error,
-    },
-}
-
-/// A function that turns an [`std::io::Error`] into a [`StoreError::Io`] naming `path`.
-pub fn io(what: &'static str, path: &Path) -> impl FnOnce(std::io::Error) -> StoreError {
-    let path = path.display().to_string();
-    move |source| StoreError::Io { what, path, source }
-}
 
 /// Pretty JSON with a trailing newline; a value that cannot be serialised is an error,
 /// never an empty file.
@@ -130,35 +63,9 @@ pub fn json_bytes<T: Serialize + ?Sized>(what: &str, value: &T) -> Result<Vec<u8
     Ok(v)
 }
 
-/// Read a JSON file that wearwork wrote; `what` names it in the message when it is not
-/// (with the line and column where reading stopped).
-pub fn read_json<T: serde::de::DeserializeOwned>(p: &Path, what: &str) -> Result<T, StoreError> {
-    let text = fs::read_to_string(p).map_err(io("cannot read", p))?;
-    serde_json::from_str(&text).map_err(|e| json_error(p, what, &e))
-}
-
-/// [`StoreError::NotOurs`] for a JSON text at `p` that does not read: `path:line:column`
-/// (where the parser stopped) and the parser's message without its own position.
-pub fn json_error(p: &Path, what: &str, e: &serde_json::Error) -> StoreError {
-    let detail = e.to_string();
-    let (path, detail) = if e.line() > 0 {
-        let tail = format!(" at line {} column {}", e.line(), e.column());
-        (
-            format!("{}:{}:{}", p.display(), e.line(), e.column()),
-            detail.strip_suffix(&tail).unwrap_or(&detail).to_string(),
-        )
-    } else {
-        (p.display().to_string(), detail)
-    };
-    StoreError::NotOurs {
-        path,
-        what: what.to_string(),
-        detail,
-    }
-}
-
-/// The prefix and suffix of the temporary files of [`write_atomic`]: `.NAME.<random>.tmp`.
-const TMP_SUFFIX: &str = ".tmp";
+/// The suffix of the temporary files of [`write_atomic`]: `.NAME.<random>.tmp`
+/// ([`temporary`]).
+const TMP_SUFFIX: &str = temporary::SUFFIX;
 
 /// Write a file atomically: a uniquely named temporary file in the same folder, written,
 /// fsynced, renamed over `path`, then the folder fsynced (so the rename survives a power
@@ -189,7 +96,10 @@ pub fn write_atomic_with(
         .unwrap_or_default();
     let prefix = format!(".{name}.");
     let mut builder = tempfile::Builder::new();
-    builder.prefix(&prefix).suffix(TMP_SUFFIX);
+    builder
+        .prefix(&prefix)
+        .suffix(TMP_SUFFIX)
+        .rand_bytes(temporary::RANDOM_CHARS);
     // the mode a plain `File::create` gives (0666 less the umask: readable by the lab),
     // not tempfile's owner-only 0600
     #[cfg(unix)]
@@ -224,14 +134,16 @@ fn sync_folder(dir: &Path) -> std::io::Result<()> {
 }
 
 /// Remove the temporary files that a process killed inside [`write_atomic`] left in
-/// `dir` (only while holding the folder's [`RunLock`]: no other run is writing there).
+/// `dir` (only while holding the folder's [`RunLock`]: no other run is writing there):
+/// exactly the names wearwork makes ([`temporary::is_temporary`]), regular files only.
 pub fn remove_stale_temporaries(dir: &Path) -> Result<(), StoreError> {
     let Ok(entries) = fs::read_dir(dir) else {
         return Ok(());
     };
     for e in entries.flatten() {
         let name = e.file_name().to_string_lossy().into_owned();
-        if name.starts_with('.') && name.ends_with(TMP_SUFFIX) && e.path().is_file() {
+        let regular = fs::symlink_metadata(e.path()).is_ok_and(|m| m.is_file());
+        if temporary::is_temporary(&name) && regular {
             fs::remove_file(e.path()).map_err(io("cannot remove", &e.path()))?;
         }
     }
@@ -263,6 +175,8 @@ impl RunLock {
                 o.custom_flags(libc::O_NOFOLLOW | libc::O_NONBLOCK);
             }
             let file = o.open(&path).map_err(io("cannot create", &path))?;
+            // "pid N" is written into it: never into a file with other names
+            manifest::refuse_hard_linked(&path, &file)?;
             match file.try_lock() {
                 Ok(()) => {}
                 Err(fs::TryLockError::WouldBlock) => {
