@@ -4,8 +4,10 @@
 
 use super::twosample::TestResult;
 
-/// A value for a table cell or a sentence: up to four significant decimals, scientific
-/// notation outside 1e-3 to 1e5, a dash when it is not finite.
+/// A value for a table cell or a sentence, the report's policy (docs/MODEL.md §9.12,
+/// "Numbers across a limit"): four significant digits (one decimal from 100 up, so
+/// 418.1 and 1234.5), trailing zeros trimmed (64.63, 3.142, 0.5), scientific notation
+/// outside 1e-3 to 1e5, a dash when it is not finite, never "-0".
 pub fn num(x: f64) -> String {
     if !x.is_finite() {
         return "–".into();
@@ -16,19 +18,55 @@ pub fn num(x: f64) -> String {
     } else if a >= 100.0 {
         format!("{x:.1}")
     } else {
-        let t = format!("{x:.4}")
-            .trim_end_matches('0')
-            .trim_end_matches('.')
-            .to_string();
+        // 4 significant digits: 2 decimals in [10, 100), … 6 in [0.001, 0.01)
+        let d = if a == 0.0 {
+            0
+        } else {
+            (3 - a.log10().floor() as i32).clamp(0, 6) as usize
+        };
+        let t = format!("{x:.d$}");
+        let t = if t.contains('.') {
+            t.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            t
+        };
         // a value that rounds to zero is 0, never "-0"
         if t == "-0" { "0".into() } else { t }
     }
 }
 
-/// A p-value in words ("0.034", "3.2e-9", "below 1e-300").
+/// A quantity the study wrote, converted to display units, without the conversion's
+/// float noise (0.01899772 kg is "18.99772" g, not "18.997719999999997"): up to 10
+/// significant digits, trailing zeros trimmed; a dash when it is not finite.
+pub fn as_written(x: f64) -> String {
+    if !x.is_finite() {
+        return "–".into();
+    }
+    if x == 0.0 {
+        return "0".into();
+    }
+    let s = format!("{x:.9e}");
+    let v: f64 = s.parse().unwrap_or(x);
+    let a = v.abs();
+    if !(1e-6..1e12).contains(&a) {
+        return format!("{v:e}");
+    }
+    let d = (9 - a.log10().floor() as i32).clamp(0, 15) as usize;
+    let t = format!("{v:.d$}");
+    if t.contains('.') {
+        t.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        t
+    }
+}
+
+/// A p-value in words ("0.034", "3.2e-9", "below 1e-300"; "above 0.9999" for a p-value
+/// below 1 that four digits would round to 1, which is written only when it is 1).
 pub fn p_text(p: f64) -> String {
     if p <= 0.0 {
         "below 1e-300".into()
+    } else if p < 1.0 && num(p) == "1" {
+        "above 0.9999".into()
     } else {
         num(p)
     }
@@ -64,5 +102,19 @@ mod tests {
         assert_eq!(num(140.53), "140.5");
         assert_eq!(num(1.5e6), "1.500e6");
         assert_eq!(p_text(0.0), "below 1e-300");
+        // issue 30 point 6: four significant digits, never a p-value rounded to 1
+        assert_eq!(num(64.6282), "64.63");
+        assert_eq!(num(418.14), "418.1");
+        assert_eq!(num(4.56789), "4.568");
+        assert_eq!(num(0.012345), "0.01235");
+        assert_eq!(num(0.5), "0.5");
+        assert_eq!(num(99.996), "100");
+        assert_eq!(num(-0.00001), "-1.000e-5");
+        assert_eq!(p_text(0.99996), "above 0.9999");
+        assert_eq!(p_text(1.0), "1");
+        assert_eq!(as_written(0.01899772 * 1e3), "18.99772");
+        assert_eq!(as_written(0.030 * 1e3), "30");
+        assert_eq!(as_written(2.5e-4 * 1e3), "0.25");
+        assert_eq!(as_written(-1.0), "-1");
     }
 }

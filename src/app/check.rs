@@ -47,6 +47,7 @@ pub fn execute(args: &CheckArgs, out: &mut impl Write) -> Result<ExitCode, AppEr
         }
     }
     o.push_str(&crate::study::regime_rules::text(&s));
+    o.push_str(&crate::study::regime_rules::verdict_text(&s));
     o.push_str(&drift_plan(&s));
     if args.dt_check {
         let d = dt_check(&s, args.dt_samples.unwrap_or(DT_CHECK_SAMPLES))?;

@@ -170,9 +170,9 @@ pub fn text(rc: &ResolvedCase, sim: &Simulated) -> String {
         MM.display(p.contact.x0),
         MM.display(p.contact.y0),
         MM.display(p.contact.gap),
-        G.display(p.drive.m1),
-        G.display(p.drive.m2),
-        MM.display(p.drive.r)
+        crate::analysis::words::as_written(G.display(p.drive.m1)),
+        crate::analysis::words::as_written(G.display(p.drive.m2)),
+        crate::analysis::words::as_written(MM.display(p.drive.r))
     );
     let _ = writeln!(
         s,

@@ -20,14 +20,17 @@ pub struct MotionFeatures {
     pub impacts_per_cycle: f64,
 }
 
-/// One motion feature.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+/// One motion feature (the report's axes and the verdict's motion rule,
+/// `analysis::verdict::motion`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Feature {
     /// Fraction of the averaging window in contact.
     ContactFraction,
     /// Impacts per drive cycle.
     ImpactsPerCycle,
     /// Net turns round the support per drive cycle (signed).
+    #[serde(rename = "orbit_turns_per_cycle")]
     OrbitTurns,
     /// Fraction of the contact time spent sticking.
     StickFraction,
@@ -53,6 +56,18 @@ impl Feature {
             Feature::OrbitTurns => "orbit turns per drive cycle",
             Feature::StickFraction => "stick share of the contact time",
             Feature::SlideImpactRatio => "sliding / impact speed",
+        }
+    }
+
+    /// The smallest spread q95 − q05 at which the feature takes part in the verdict's
+    /// motion rule: below it the samples do not differ in this feature by more than its
+    /// resolution (a fraction 0.02, a turn count 0.05, impacts per cycle 0.1, a speed
+    /// ratio 0.05; docs/MODEL.md §9.12).
+    pub const fn resolution(self) -> f64 {
+        match self {
+            Feature::ContactFraction | Feature::StickFraction => 0.02,
+            Feature::ImpactsPerCycle => 0.1,
+            Feature::OrbitTurns | Feature::SlideImpactRatio => 0.05,
         }
     }
 

@@ -106,6 +106,7 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
         whirl_text: keep(whirl_text),
         wear: wear.filter(|_| !empty),
         features: None,
+        verdict_rules: Vec::new(),
         sensitivity,
         sensitivity_svg: keep(sens.svg),
         sensitivity_caption: sens.caption,
@@ -488,12 +489,16 @@ fn stats_rows(a: &CaseAnalysis, s: &analysis::Samples, unit: &str) -> Vec<(Strin
         if m < n {
             // the null simulated at m values and scaled (`DIP_NULL_MAX_N`)
             format!(
-                "{} (p = {}, approximate: the null of {m}-value samples, scaled by √({m}/{n}))",
+                "{} ({}, approximate: the null of {m}-value samples, scaled by √({m}/{n}))",
                 g(a.dip),
-                g(a.dip_p_value)
+                crate::analysis::limits_text::p_value(a.dip_p_value)
             )
         } else {
-            format!("{} (p = {})", g(a.dip), g(a.dip_p_value))
+            format!(
+                "{} ({})",
+                g(a.dip),
+                crate::analysis::limits_text::p_value(a.dip_p_value)
+            )
         }
     };
     vec![

@@ -257,6 +257,10 @@ fn case_sections(r: &RunResult, rig: bool) -> Sections<'_> {
         };
         let mut view = case_view(cr, cs, rig);
         view.features = motion::features_view(r, cr, rig);
+        if rig {
+            view.verdict_rules =
+                motion::verdict_rules(&cr.analysed.analysis.rule_settings, &r.summary.overrides);
+        }
         out.cases.push(view);
         out.by_signature.push((
             design_signature(&r.study, &cr.rc),

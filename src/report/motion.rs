@@ -1,12 +1,106 @@
 //! A case's motion features on the page: the figure of its samples in the plane of the
 //! two features that separate its regime labels best, with the thresholds in force drawn
-//! as lines, and the table of the labelling rules in force (each `regimes:` threshold, its
-//! value and where it comes from).
+//! as lines, and the tables of the rules in force: the labelling rules (each `regimes:`
+//! threshold, its value and where it comes from) and the verdict's rules (each parameter
+//! the verdict rests on, its value, default, source and how the robustness check moves it).
 
 use super::figures::{FeaturesFigure, features_figure};
+use crate::analysis::limits_text;
+use crate::analysis::verdict::{Move, RuleSetting};
 use crate::runner::{CaseResult, RunResult};
 use crate::study::regime_rules::{RuleRow, regime_rules};
 use serde::Serialize;
+
+/// One parameter the verdict rests on, as the page shows it.
+#[derive(Serialize)]
+pub(super) struct VerdictRuleRow {
+    /// Its key path (`analysis.verdict.max_extremes_ratio`) or built-in name.
+    key: String,
+    /// The value in force (shortest exact form).
+    value: String,
+    /// Its default.
+    default: String,
+    /// "study", "command line", "default" or "built in".
+    source: &'static str,
+    /// How the robustness check moves it ("±20 %", "±2 points", "not moved: an integer").
+    moved: &'static str,
+    /// What it does (and, when it does not decide this case, why).
+    what: String,
+}
+
+/// The verdict's rule parameters of a case (`settings`, [`RuleSetting`]) for the page;
+/// `overrides`: the run's `--set` arguments (a key given there is "command line").
+pub(super) fn verdict_rules(settings: &[RuleSetting], overrides: &[String]) -> Vec<VerdictRuleRow> {
+    settings
+        .iter()
+        .map(|s| {
+            let built_in = s.key.ends_with("(built in)");
+            let on_line = overrides
+                .iter()
+                .any(|o| o.split_once('=').is_some_and(|(k, _)| k.trim() == s.key));
+            let source = match (built_in, on_line, s.from_study) {
+                (true, _, _) => "built in",
+                (false, true, _) => "command line",
+                (false, false, true) => "study",
+                _ => "default",
+            };
+            let moved = match s.moved {
+                Move::Relative => "±20 %",
+                Move::Points => "±2 points",
+                Move::NotMoved => "not moved: an integer",
+            };
+            let what = if s.decides {
+                rule_what(&s.key).to_string()
+            } else {
+                format!(
+                    "{} (does not decide here: the samples have no motion features)",
+                    rule_what(&s.key)
+                )
+            };
+            VerdictRuleRow {
+                key: s.key.clone(),
+                value: limits_text::limit(s.value),
+                default: limits_text::limit(s.default),
+                source,
+                moved,
+                what,
+            }
+        })
+        .collect()
+}
+
+/// What a verdict rule parameter does, in one sentence (docs/MODEL.md §9.12).
+fn rule_what(key: &str) -> &'static str {
+    match key.rsplit('.').next().unwrap_or(key) {
+        "max_modes" => {
+            "most peaks the pdf of W̄ may have (peaks confirmed by the dip test or the bimodality coefficient)"
+        }
+        "max_extremes_ratio" => "largest W̄ over smallest W̄ above which the case is unsuitable",
+        "motion_dip_alpha" => {
+            "family-wise level of the dip tests on the motion features (Bonferroni over the features that vary)"
+        }
+        "min_dominant_regime" => {
+            "1 − this is the smallest group of samples that counts as a second type of motion"
+        }
+        "min_samples" => "fewest successful samples a verdict needs (fewer: inconclusive)",
+        "max_flip_share" => {
+            "largest share of bootstrap resamples whose verdict may differ (more: inconclusive)"
+        }
+        "prominence" => {
+            "smallest prominence, as a share of the highest density, of a peak of the pdf of W̄"
+        }
+        "peaks_dip_alpha (built in)" => {
+            "level at which Hartigan's dip test confirms several peaks of the pdf of W̄"
+        }
+        "peaks_bc_bimodal (built in)" => {
+            "bimodality coefficient at or above which several peaks of the pdf of W̄ are confirmed"
+        }
+        "motion_valley_ratio (built in)" => {
+            "deepest valley, as a share of the lower peak, that still separates two groups in a motion feature"
+        }
+        _ => "a rule parameter of the verdict",
+    }
+}
 
 /// What the page shows of a rig case's motion features.
 #[derive(Serialize)]

@@ -123,6 +123,8 @@ pub(super) struct CaseView {
     /// The motion-feature figure and the labelling rules in force (None: an analytic
     /// model, or no successful sample).
     pub(super) features: Option<super::motion::FeaturesView>,
+    /// The verdict's rule parameters in force (empty: an analytic model).
+    pub(super) verdict_rules: Vec<super::motion::VerdictRuleRow>,
 }
 
 #[derive(Serialize)]

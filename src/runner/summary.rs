@@ -62,42 +62,33 @@ fn whirl_outputs(rows: &[Row], index: &[u64]) -> Vec<(f64, f64)> {
     out.unwrap_or_default()
 }
 
+/// The motion features of one row (None unless it has the rig's outputs,
+/// [`super::store::csv::OUTPUTS`]): the one reader of them, for the labels' figure
+/// ([`motion_features`]) and the verdict's motion rule ([`motion_columns`]).
+fn motion_of(r: &Row) -> Option<crate::dynamics::MotionFeatures> {
+    use super::store::csv::OUTPUTS;
+    use crate::dynamics::{MotionFeatures, regime::Motion};
+    let v = |name: &str| {
+        let at = OUTPUTS.iter().position(|c| *c == name)?;
+        r.outputs.get(at).copied()
+    };
+    Some(MotionFeatures {
+        motion: Motion {
+            contact: v("contact_fraction")?,
+            stick: v("stick_fraction")?,
+            slide_speed: v("sliding_speed_m_s")?,
+            impact_speed: v("impact_speed_m_s")?,
+            turns_per_cycle: v("orbit_turns_per_cycle")?,
+        },
+        impacts_per_cycle: v("impacts_per_cycle")?,
+    })
+}
+
 /// The motion features of the rows of `index` (the analysed samples), in that order;
 /// empty unless every one of them has the rig's outputs.
 fn motion_features(rows: &[Row], index: &[u64]) -> Vec<crate::dynamics::MotionFeatures> {
-    use super::store::csv::OUTPUTS;
-    use crate::dynamics::{MotionFeatures, regime::Motion};
-    let col = |n: &str| OUTPUTS.iter().position(|c| *c == n);
-    let cols = [
-        "contact_fraction",
-        "stick_fraction",
-        "sliding_speed_m_s",
-        "impact_speed_m_s",
-        "orbit_turns_per_cycle",
-        "impacts_per_cycle",
-    ]
-    .map(col);
-    let Some(cols) = cols.iter().copied().collect::<Option<Vec<usize>>>() else {
-        return Vec::new();
-    };
     let by: std::collections::HashMap<u64, &Row> = rows.iter().map(|r| (r.index, r)).collect();
-    let out: Option<Vec<MotionFeatures>> = index
-        .iter()
-        .map(|i| {
-            let r = by.get(i)?;
-            let v = |k: usize| r.outputs.get(cols[k]).copied();
-            Some(MotionFeatures {
-                motion: Motion {
-                    contact: v(0)?,
-                    stick: v(1)?,
-                    slide_speed: v(2)?,
-                    impact_speed: v(3)?,
-                    turns_per_cycle: v(4)?,
-                },
-                impacts_per_cycle: v(5)?,
-            })
-        })
-        .collect();
+    let out: Option<Vec<_>> = index.iter().map(|i| motion_of(by.get(i)?)).collect();
     out.unwrap_or_default()
 }
 
@@ -389,36 +380,18 @@ pub fn analysis_input(
     (s, runs)
 }
 
-/// The motion features of the rows (the rig's outputs, [`super::store::csv::OUTPUTS`]
-/// order): contact fraction, impacts per cycle, orbit turns per cycle, stick fraction and
-/// sliding / impact speed. Empty when a row has not the rig's outputs.
+/// The motion features of the rows by feature ([`motion_of`], in
+/// [`analysis::verdict::MotionFeature::ALL`] order; the speed ratio NaN without impacts).
+/// Empty when a row has not the rig's outputs.
 fn motion_columns<'a>(rows: impl Iterator<Item = &'a Row>) -> analysis::verdict::MotionColumns {
-    use super::store::csv::OUTPUTS;
     use analysis::verdict::MotionFeature as F;
-    let at = |name: &str| OUTPUTS.iter().position(|c| *c == name);
-    let (Some(c), Some(i), Some(t), Some(st), Some(sl), Some(im)) = (
-        at("contact_fraction"),
-        at("impacts_per_cycle"),
-        at("orbit_turns_per_cycle"),
-        at("stick_fraction"),
-        at("sliding_speed_m_s"),
-        at("impact_speed_m_s"),
-    ) else {
+    let Some(features) = rows.map(motion_of).collect::<Option<Vec<_>>>() else {
         return Vec::new();
     };
-    let mut cols: analysis::verdict::MotionColumns =
-        F::ALL.iter().map(|f| (*f, Vec::new())).collect();
-    for r in rows {
-        let o = &r.outputs;
-        if o.len() != OUTPUTS.len() {
-            return Vec::new();
-        }
-        let ratio = if o[im] > 0.0 { o[sl] / o[im] } else { f64::NAN };
-        for ((_, col), x) in cols.iter_mut().zip([o[c], o[i], o[t], o[st], ratio]) {
-            col.push(x);
-        }
-    }
-    cols
+    F::ALL
+        .iter()
+        .map(|f| (*f, features.iter().map(|m| f.of(m)).collect()))
+        .collect()
 }
 
 /// The sweeps of a whole run's summary: per sweep of the study its axes (column names and

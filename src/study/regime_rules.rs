@@ -98,6 +98,55 @@ pub fn text(s: &ValidStudy) -> String {
     o
 }
 
+/// What `check` prints of the verdict's rules: one line of the parameters the verdict
+/// rests on (one per case when the cases differ), each with its value and "(study)" when
+/// it is not the default, the built-in ones, and how the robustness check moves them
+/// (docs/MODEL.md §9.12); nothing for an analytic model.
+pub fn verdict_text(s: &ValidStudy) -> String {
+    use crate::analysis::limits_text::limit;
+    use crate::analysis::verdict::{Move, rule_settings};
+    use std::fmt::Write;
+    if s.study.model.inputs().is_some() {
+        return String::new();
+    }
+    let line = |a: &crate::analysis::AnalysisSettings| {
+        let rows = rule_settings(&a.verdict, a.prominence, true);
+        let (built, set): (Vec<_>, Vec<_>) =
+            rows.iter().partition(|r| r.key.ends_with("(built in)"));
+        let item = |r: &&crate::analysis::verdict::RuleSetting| {
+            let key = r.key.trim_start_matches("analysis.verdict.");
+            let key = key.trim_end_matches(" (built in)");
+            let tail = match (r.from_study, r.moved) {
+                (true, _) => " (study)",
+                (false, Move::NotMoved) => " (not moved)",
+                _ => "",
+            };
+            format!("{key} {}{tail}", limit(r.value))
+        };
+        format!(
+            "{}; built in: {}; the robustness check moves each ±20 % (shares ±2 points)",
+            set.iter().map(item).collect::<Vec<_>>().join(", "),
+            built.iter().map(item).collect::<Vec<_>>().join(", ")
+        )
+    };
+    let lines: Vec<(&str, String)> = s
+        .cases
+        .iter()
+        .map(|rc| (rc.name.as_str(), line(&rc.study.analysis)))
+        .collect();
+    let mut o = String::new();
+    if lines.windows(2).all(|w| w[0].1 == w[1].1) {
+        if let Some((_, l)) = lines.first() {
+            let _ = writeln!(o, "verdict rules in force: {l}");
+        }
+    } else {
+        for (n, l) in &lines {
+            let _ = writeln!(o, "verdict rules in force, case `{n}`: {l}");
+        }
+    }
+    o
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

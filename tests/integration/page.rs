@@ -190,11 +190,74 @@ fn each_case_shows_its_motion_features_and_the_rules_in_force() {
         "{}",
         o.stdout
     );
+    assert!(
+        o.stdout.contains(
+            "verdict rules in force: max_modes 1 (not moved), max_extremes_ratio 5, \
+             motion_dip_alpha 0.05, min_dominant_regime 0.95, min_samples 30 (not moved), \
+             max_flip_share 0.1, analysis.prominence 0.05; built in: peaks_dip_alpha 0.05, \
+             peaks_bc_bimodal 0.555, motion_valley_ratio 0.5; the robustness check moves \
+             each ±20 % (shares ±2 points)\n"
+        ),
+        "{}",
+        o.stdout
+    );
     let paper = wearwork(&["check"]);
     assert!(
         paper.stdout.contains("whirl_above 0.98 (study)"),
         "{}",
         paper.stdout
+    );
+}
+
+/// Every parameter the verdict rests on is on the page, in each case's table of verdict
+/// rules: its value, default, source (a `--set` one is "command line") and how the
+/// robustness check moves it; and the verdict's reasons end with the robustness sentence
+/// (it holds within ±20 %, or names the parameter and the value where it flips).
+#[test]
+fn each_case_lists_the_verdict_rules_and_their_robustness() {
+    let scratch = Scratch::new("page-verdict-rules");
+    let out = scratch.join("out");
+    run(
+        Path::new(&small()),
+        &out,
+        40,
+        &["--set", "analysis.verdict.max_extremes_ratio=7"],
+    );
+    let html = read(out.join("index.html"));
+    let table = between(&html, "id=\"verdict-rules-c1\"", "</table>");
+    for key in [
+        "analysis.verdict.max_modes",
+        "analysis.verdict.max_extremes_ratio",
+        "analysis.verdict.motion_dip_alpha",
+        "analysis.verdict.min_dominant_regime",
+        "analysis.verdict.min_samples",
+        "analysis.verdict.max_flip_share",
+        "analysis.prominence",
+        "peaks_dip_alpha (built in)",
+        "peaks_bc_bimodal (built in)",
+        "motion_valley_ratio (built in)",
+    ] {
+        assert!(
+            table.contains(&format!("<code>{key}</code>")),
+            "table lacks {key}: {table}"
+        );
+    }
+    assert!(
+        table.contains(
+            "<td>7</td><td>5</td><td class=\"l\">command line</td><td class=\"l\">±20 %</td>"
+        ),
+        "{table}"
+    );
+    assert!(table.contains("not moved: an integer"), "{table}");
+    let badge = between(&html, "id=\"verdict-c1\"", "</ul>");
+    // 40 samples of c1 are suitable with W̄'s extremes 1.8 apart, far from the limit 7
+    assert!(
+        badge.contains("<span class=\"word\">suitable</span>"),
+        "{badge}"
+    );
+    assert!(
+        badge.contains("the verdict holds for every rule parameter within ±20 %"),
+        "{badge}"
     );
 }
 

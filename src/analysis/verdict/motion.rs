@@ -31,54 +31,9 @@ use crate::analysis::stats::quantile;
 use crate::analysis::{modes, pdf};
 use serde::Serialize;
 
-/// A motion feature of a sample (samples.csv columns, or a ratio of two).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum MotionFeature {
-    /// Fraction of the window in contact (`contact_fraction`).
-    ContactFraction,
-    /// Impacts per drive cycle (`impacts_per_cycle`).
-    ImpactsPerCycle,
-    /// Net turns round the support per drive cycle (`orbit_turns_per_cycle`).
-    OrbitTurnsPerCycle,
-    /// Fraction of the contact time sticking (`stick_fraction`).
-    StickFraction,
-    /// Mean sliding speed / mean impact speed (`sliding_speed_m_s / impact_speed_m_s`).
-    SlideImpactRatio,
-}
-
-impl MotionFeature {
-    /// Every feature, in the order the words list them.
-    pub const ALL: [MotionFeature; 5] = [
-        MotionFeature::ContactFraction,
-        MotionFeature::ImpactsPerCycle,
-        MotionFeature::OrbitTurnsPerCycle,
-        MotionFeature::StickFraction,
-        MotionFeature::SlideImpactRatio,
-    ];
-
-    /// The feature's name in words.
-    pub const fn words(self) -> &'static str {
-        match self {
-            MotionFeature::ContactFraction => "contact fraction",
-            MotionFeature::ImpactsPerCycle => "impacts per cycle",
-            MotionFeature::OrbitTurnsPerCycle => "orbit turns per cycle",
-            MotionFeature::StickFraction => "stick fraction",
-            MotionFeature::SlideImpactRatio => "sliding / impact speed",
-        }
-    }
-
-    /// The smallest spread q95 − q05 at which the feature takes part in the rule: below
-    /// it the samples do not differ in this feature by more than its resolution (a
-    /// fraction 0.02, a turn count 0.05, impacts per cycle 0.1, a speed ratio 0.05).
-    pub const fn resolution(self) -> f64 {
-        match self {
-            MotionFeature::ContactFraction | MotionFeature::StickFraction => 0.02,
-            MotionFeature::ImpactsPerCycle => 0.1,
-            MotionFeature::OrbitTurnsPerCycle | MotionFeature::SlideImpactRatio => 0.05,
-        }
-    }
-}
+/// A motion feature of a sample (samples.csv columns, or a ratio of two): the one list
+/// of [`crate::dynamics::features`], which the labels and the report's figure use too.
+pub use crate::dynamics::features::Feature as MotionFeature;
 
 /// Each sample's motion features (successful samples, index order), by feature.
 pub type MotionColumns = Vec<(MotionFeature, Vec<f64>)>;
@@ -264,7 +219,7 @@ pub fn motion_groups(
     g
 }
 
-/// A feature's range in words: "orbit turns per cycle from −1.00 to −0.92".
+/// A feature's range in words: "orbit turns per drive cycle from −1.00 to −0.92".
 fn range(t: &FeatureTest) -> String {
     let d = if t.feature == MotionFeature::ImpactsPerCycle {
         1
@@ -415,7 +370,7 @@ mod tests {
                 u.iter().map(|u| 1.0 + 0.05 * u).collect(),
             ),
             (
-                MotionFeature::OrbitTurnsPerCycle,
+                MotionFeature::OrbitTurns,
                 u.iter().map(|u| -1.0 + 0.08 * u).collect(),
             ),
             (MotionFeature::StickFraction, vec![0.1; u.len()]),
@@ -437,7 +392,7 @@ mod tests {
             for x in col.iter_mut().take(k) {
                 match f {
                     MotionFeature::ContactFraction => *x -= 0.35,
-                    MotionFeature::OrbitTurnsPerCycle => *x += 0.8,
+                    MotionFeature::OrbitTurns => *x += 0.8,
                     _ => {}
                 }
             }
@@ -483,7 +438,8 @@ mod tests {
             o.text
         );
         assert!(
-            o.text.contains("orbit turns per cycle from −1.00 to −0.9"),
+            o.text
+                .contains("orbit turns per drive cycle from −1.00 to −0.9"),
             "{}",
             o.text
         );
