@@ -21,6 +21,7 @@ mod format;
 pub mod markdown;
 mod motion;
 pub mod page;
+mod planning;
 pub mod provenance;
 mod score;
 pub mod signoff;
