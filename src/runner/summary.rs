@@ -62,42 +62,33 @@ fn whirl_outputs(rows: &[Row], index: &[u64]) -> Vec<(f64, f64)> {
     out.unwrap_or_default()
 }
 
+/// The motion features of one row (None unless it has the rig's outputs,
+/// [`super::store::csv::OUTPUTS`]): the one reader of them, for the labels' figure
+/// ([`motion_features`]) and the verdict's motion rule ([`motion_columns`]).
+fn motion_of(r: &Row) -> Option<crate::dynamics::MotionFeatures> {
+    use super::store::csv::OUTPUTS;
+    use crate::dynamics::{MotionFeatures, regime::Motion};
+    let v = |name: &str| {
+        let at = OUTPUTS.iter().position(|c| *c == name)?;
+        r.outputs.get(at).copied()
+    };
+    Some(MotionFeatures {
+        motion: Motion {
+            contact: v("contact_fraction")?,
+            stick: v("stick_fraction")?,
+            slide_speed: v("sliding_speed_m_s")?,
+            impact_speed: v("impact_speed_m_s")?,
+            turns_per_cycle: v("orbit_turns_per_cycle")?,
+        },
+        impacts_per_cycle: v("impacts_per_cycle")?,
+    })
+}
+
 /// The motion features of the rows of `index` (the analysed samples), in that order;
 /// empty unless every one of them has the rig's outputs.
 fn motion_features(rows: &[Row], index: &[u64]) -> Vec<crate::dynamics::MotionFeatures> {
-    use super::store::csv::OUTPUTS;
-    use crate::dynamics::{MotionFeatures, regime::Motion};
-    let col = |n: &str| OUTPUTS.iter().position(|c| *c == n);
-    let cols = [
-        "contact_fraction",
-        "stick_fraction",
-        "sliding_speed_m_s",
-        "impact_speed_m_s",
-        "orbit_turns_per_cycle",
-        "impacts_per_cycle",
-    ]
-    .map(col);
-    let Some(cols) = cols.iter().copied().collect::<Option<Vec<usize>>>() else {
-        return Vec::new();
-    };
     let by: std::collections::HashMap<u64, &Row> = rows.iter().map(|r| (r.index, r)).collect();
-    let out: Option<Vec<MotionFeatures>> = index
-        .iter()
-        .map(|i| {
-            let r = by.get(i)?;
-            let v = |k: usize| r.outputs.get(cols[k]).copied();
-            Some(MotionFeatures {
-                motion: Motion {
-                    contact: v(0)?,
-                    stick: v(1)?,
-                    slide_speed: v(2)?,
-                    impact_speed: v(3)?,
-                    turns_per_cycle: v(4)?,
-                },
-                impacts_per_cycle: v(5)?,
-            })
-        })
-        .collect();
+    let out: Option<Vec<_>> = index.iter().map(|i| motion_of(by.get(i)?)).collect();
     out.unwrap_or_default()
 }
 
@@ -257,6 +248,7 @@ pub fn analyse_case(id: &CaseIdentity, rows: &[Row]) -> (CaseSummary, Option<Ana
     summary.decision = Some(Decision {
         verdict: a.verdict,
         reasons: a.reasons.clone(),
+        settings: a.rule_settings.clone(),
     });
     if !ok.is_empty() {
         summary.stats = Some(case_stats(id, &a));
@@ -366,6 +358,9 @@ pub fn analysis_input(
         }
         s.response.push(r.response);
     }
+    if s.regimes.is_some() {
+        s.motion = motion_columns(rows.iter().filter(|r| r.error.is_empty() && role(r) <= 1));
+    }
     let runs = saltelli.then(|| {
         let base = (id.samples / width) as usize;
         let mut ya = vec![f64::NAN; base];
@@ -383,6 +378,20 @@ pub fn analysis_input(
         analysis::SaltelliRuns { ya, yb, yab }
     });
     (s, runs)
+}
+
+/// The motion features of the rows by feature ([`motion_of`], in
+/// [`analysis::verdict::MotionFeature::ALL`] order; the speed ratio NaN without impacts).
+/// Empty when a row has not the rig's outputs.
+fn motion_columns<'a>(rows: impl Iterator<Item = &'a Row>) -> analysis::verdict::MotionColumns {
+    use analysis::verdict::MotionFeature as F;
+    let Some(features) = rows.map(motion_of).collect::<Option<Vec<_>>>() else {
+        return Vec::new();
+    };
+    F::ALL
+        .iter()
+        .map(|f| (*f, features.iter().map(|m| f.of(m)).collect()))
+        .collect()
 }
 
 /// The sweeps of a whole run's summary: per sweep of the study its axes (column names and
