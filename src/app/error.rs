@@ -107,6 +107,8 @@ impl AppError {
             // bad command-line values (`--samples 0`, an unknown case, a design that cannot
             // give that many points)
             AppError::Run(RunError::Options(_)) => 2,
+            // nothing to calibrate against (no `calibration:` or `expect:` block)
+            AppError::Run(RunError::Unusable(_)) => 2,
             // the output folder holds an interrupted run (add --resume)
             AppError::Run(RunError::Unfinished(_)) => 2,
             // the output folder holds another study's or another shard's samples

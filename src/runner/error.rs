@@ -17,6 +17,10 @@ pub enum RunError {
     /// the study does not have, a design that cannot give that many points, …).
     #[error("{0}")]
     Options(String),
+    /// The study has nothing this command can work on (no `calibration:` or `expect:`
+    /// block for `calibrate`, a joint design that cannot be drawn).
+    #[error("{0}")]
+    Unusable(String),
     /// Saved work in the output folder that this run would overwrite.
     #[error("{0}")]
     Unfinished(String),

@@ -38,6 +38,7 @@
 //! into one folder), [`execute`] (one run into one folder), [`drift`] (the stages of a
 //! drift study), `run` ([`run`]: the study, then its stages).
 
+pub mod calibrate;
 pub mod calibration;
 pub mod drift;
 pub mod drift_verdict;

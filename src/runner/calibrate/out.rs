@@ -1,8 +1,8 @@
 //! The `--out` folder of `wearwork calibrate`: what it may hold before the calibration
 //! writes into it (docs/RUN-FOLDER.md).
 
-use super::slug;
-use crate::app::AppError;
+use super::variant::slug;
+use crate::runner::RunError;
 use std::path::Path;
 
 /// The calibration's `--out` before anything is written (exit 2): not a file, not signed,
@@ -11,15 +11,12 @@ use std::path::Path;
 /// that reads as one), `joint/`, and run folders: those of this block's variants
 /// (`baseline`, one per unknown and value; each checked in full when it runs), others
 /// wearwork wrote (a value since removed from the block), and empty folders.
-pub(super) fn check_out(
-    out: &Path,
-    cal: &crate::study::calibration::Calibration,
-) -> Result<(), AppError> {
+pub fn check_out(out: &Path, cal: &crate::study::calibration::Calibration) -> Result<(), RunError> {
     use crate::runner::outdir;
     outdir::refuse_not_folder(out)?;
     outdir::refuse_signed(out, "calibrate into")?;
     if outdir::is_run_folder(out) {
-        return Err(AppError::Usage(format!(
+        return Err(RunError::Options(format!(
             "--out {} is a run folder: the calibration would replace its report; choose another folder",
             out.display()
         )));
