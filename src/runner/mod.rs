@@ -49,6 +49,7 @@ pub mod merge;
 pub mod outdir;
 pub mod plan;
 pub mod recheck;
+pub mod signoff;
 pub mod result;
 pub mod store;
 pub mod summary;

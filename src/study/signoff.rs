@@ -2,7 +2,7 @@
 //! revision and purpose, the roles that sign it (in the order they sign) and its revision
 //! history. The report opens with a title page built from it (`report::signoff`), and
 //! `wearwork sign DIR --role ROLE --name NAME` records a signature of one of its roles
-//! (`app::sign`). Without the block the report has no title page and a folder cannot be
+//! (`runner::signoff`, the command `app::sign`). Without the block the report has no title page and a folder cannot be
 //! signed.
 //!
 //! ```yaml

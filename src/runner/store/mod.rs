@@ -19,6 +19,8 @@
 //! * [`manifest`]: the SHA-256 of every file of a folder for `sign` and `verify`
 //!   (regular files only, links never followed, bounded), and the safe reading of a file.
 //! * [`names`]: the name of every file wearwork writes in a run folder.
+//! * [`signoff`]: a signed folder's `signoff.json` (its types, read safely, its chain,
+//!   keys and seal checked, the block's signing rules), and what a manifest leaves out.
 //! * [`read`]: every read of a run folder's file (no link followed, no FIFO, device or
 //!   socket, at most a cap per kind of file, UTF-8 checked at its line).
 //! * [`hooks`]: the fault-test seam (crash, pause, full disk), compiled only with the
@@ -34,6 +36,7 @@ pub mod manifest;
 pub mod names;
 pub mod range;
 pub mod read;
+pub mod signoff;
 pub mod temporary;
 pub mod units;
 

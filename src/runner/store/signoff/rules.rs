@@ -1,156 +1,13 @@
-//! `signoff.json` read safely and checked: the chain of signatures, the seal that closes
-//! it, the keys, and the signing rules of the study's block (docs/SIGNOFF.md).
+//! The signing rules of a study's `signoff:` block as a record must keep them: which
+//! role the next signature may be ([`check_rules`], `wearwork sign`), one key per
+//! signature, and what every signature of a record must have kept ([`rule_problems`],
+//! `verify` and the report's writer).
 
-use super::super::AppError;
-use super::key;
-use crate::report::signoff::{RECORD_FILE, RECORD_FORMAT, Record, Signature, manifest_text};
-use crate::runner::store::{StoreError, io, manifest, sha256_hex};
+use super::check::{same_key, who};
+use super::keys;
+use super::record::{RECORD_FILE, Record};
 use crate::study::names::{self, NameMatch};
 use crate::study::signoff::Signoff;
-use ed25519_dalek::VerifyingKey;
-use std::path::Path;
-
-/// The largest `signoff.json` read: 64 MiB (a record of three signatures of a folder of a
-/// thousand files is about 300 KB).
-pub const RECORD_CAP: u64 = 64 << 20;
-
-fn not_ours(p: &Path, what: &str, detail: String) -> AppError {
-    StoreError::NotOurs {
-        path: p.display().to_string(),
-        what: what.to_string(),
-        detail,
-    }
-    .into()
-}
-
-/// The folder's `signoff.json`, if it has one, read without following a link and without
-/// waiting on a FIFO, at most [`RECORD_CAP`] bytes. A file that is not a record of this
-/// format is bad input (exit 2); a record of format 1 is named as such.
-pub fn read_record(dir: &Path) -> Result<Option<Record>, AppError> {
-    let p = dir.join(RECORD_FILE);
-    match std::fs::symlink_metadata(&p) {
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
-        Err(e) => return Err(io("cannot read", &p)(e).into()),
-        Ok(_) => {}
-    }
-    let bytes = manifest::read_regular(&p, RECORD_CAP)?;
-    let what = "not a wearwork signature record";
-    let v: serde_json::Value =
-        serde_json::from_slice(&bytes).map_err(|e| not_ours(&p, what, e.to_string()))?;
-    match v.get("format").and_then(serde_json::Value::as_u64) {
-        Some(f) if f == u64::from(RECORD_FORMAT) => {}
-        Some(1) => {
-            return Err(not_ours(
-                &p,
-                "a signature record of format 1",
-                format!(
-                    "written by an earlier wearwork, whose records left the report's hash, its program and the last signature outside the chain of signatures (a rewritten report or a removed last signature went unseen); this program reads format {RECORD_FORMAT} only: check the folder with the build that signed it, and sign a new run of the study to get a record of format {RECORD_FORMAT}"
-                ),
-            ));
-        }
-        Some(f) => {
-            return Err(not_ours(
-                &p,
-                "a signature record of another format",
-                format!("format {f}, this program reads format {RECORD_FORMAT}"),
-            ));
-        }
-        None => return Err(not_ours(&p, what, "it has no `format`".into())),
-    }
-    let r: Record = serde_json::from_value(v).map_err(|e| not_ours(&p, what, e.to_string()))?;
-    Ok(Some(r))
-}
-
-/// What a record's checks found: the problems, and per signature the key that signed it
-/// (None: no key, or a key that did not verify).
-pub struct Checked {
-    /// One sentence per problem (`signature 2 (checked by B. Checker): …`).
-    pub problems: Vec<String>,
-    /// The key of each signature that verified.
-    pub keys: Vec<Option<VerifyingKey>>,
-}
-
-/// Who a signature is, in messages (its role and name escaped: [`names::escaped`]).
-pub fn who(i: usize, role: &str, name: &str) -> String {
-    format!(
-        "signature {} ({} by {})",
-        i + 1,
-        names::escaped(role),
-        names::escaped(name)
-    )
-}
-
-fn is_sha256(s: &str) -> bool {
-    s.len() == 64 && s.bytes().all(|b| matches!(b, b'0'..=b'9' | b'a'..=b'f'))
-}
-
-/// The chain of a record: each signature's manifest hash is its manifest's; each links to
-/// the one before it (the first to the header); each keyed signature verifies; the seal
-/// counts the signatures and hashes the last one as it is.
-pub fn check_chain(r: &Record) -> Checked {
-    let mut problems = Vec::new();
-    let mut keys = Vec::new();
-    let mut previous = r.header_sha256();
-    for (i, s) in r.signatures.iter().enumerate() {
-        let who = who(i, &s.role, &s.name);
-        if sha256_hex(manifest_text(&s.manifest).as_bytes()) != s.manifest_sha256 {
-            problems.push(format!(
-                "{who}: its manifest_sha256 is not the hash of its manifest (the manifest or its hash was edited)"
-            ));
-        }
-        if s.previous_sha256 != previous {
-            problems.push(if i == 0 {
-                format!(
-                    "{who}: previous_sha256 is not the hash of the record's header (its document, revision, study hash or format was edited)"
-                )
-            } else {
-                format!(
-                    "{who}: previous_sha256 is not the hash of signature {i} (a signature before it was removed, added or edited)"
-                )
-            });
-        }
-        if !is_sha256(&s.report.sha256) || s.report.program.is_empty() {
-            problems.push(format!(
-                "{who}: it holds no hash of the report rendered with it"
-            ));
-        }
-        match (&s.key, &s.key_signature) {
-            (Some(pk), sig) => match key::check(pk, &s.signed_bytes(), sig.as_deref()) {
-                Ok(k) => keys.push(Some(k)),
-                Err(e) => {
-                    problems.push(format!("{who}: {e}"));
-                    keys.push(None);
-                }
-            },
-            (None, Some(_)) => {
-                problems.push(format!(
-                    "{who}: it holds a key_signature but no key (the key was removed)"
-                ));
-                keys.push(None);
-            }
-            (None, None) => keys.push(None),
-        }
-        previous = s.sha256();
-    }
-    let now = r.seal_now();
-    let n = r.signatures.len();
-    if r.seal.signatures != n {
-        problems.push(format!(
-            "the seal counts {} signature{}, the record holds {n}: a signature was removed or added after the record was sealed",
-            r.seal.signatures,
-            if r.seal.signatures == 1 { "" } else { "s" }
-        ));
-    } else if r.seal.last_sha256 != now.last_sha256 {
-        problems.push(format!(
-            "the seal does not hold the hash of signature {n} as it is now: the last signature was edited (its name, comment, manifest, report hash or key) or replaced"
-        ));
-    } else if r.seal.sha256 != now.sha256 {
-        problems.push(
-            "the seal's sha256 is not the hash of the record's header, count and last signature (the seal or the header was edited)".into(),
-        );
-    }
-    Checked { problems, keys }
-}
 
 /// The rules of the study's block that every signature of `r` must have kept: the
 /// document and revision, roles declared and signed in order, each once, the block's
@@ -225,22 +82,120 @@ pub fn rule_problems(r: &Record, b: &Signoff) -> Vec<String> {
     out
 }
 
-/// The first of `earlier` signed with the key `s` is signed with (the same public key),
-/// with its index: one key signs one signature of a record (finding 3 of the review of
-/// issue 28: one key signed all three roles).
-pub fn same_key<'a>(earlier: &'a [Signature], s: &Signature) -> Option<(usize, &'a Signature)> {
-    let k = s.key.as_ref()?;
-    earlier.iter().enumerate().find(|(_, o)| {
+/// One key signs one signature (finding 3 of the review of issue 28): the key `k` may not
+/// have signed a role of `record` already.
+pub fn refuse_reused_key(record: &Record, k: &ed25519_dalek::SigningKey) -> Result<(), String> {
+    let pk = keys::public_key(&k.verifying_key());
+    match record.signatures.iter().find(|o| {
         o.key
             .as_ref()
-            .is_some_and(|ok| ok.public_key.eq_ignore_ascii_case(&k.public_key))
-    })
+            .is_some_and(|ok| ok.public_key.eq_ignore_ascii_case(&pk.public_key))
+    }) {
+        Some(o) => Err(format!(
+            "the key {} already signed role `{}` (by {}): one key signs one signature (a key is one person's; give --key the signer's own key, made with `wearwork keygen`)",
+            pk.fingerprint,
+            names::escaped(&o.role),
+            names::escaped(&o.name)
+        )),
+        None => Ok(()),
+    }
+}
+
+/// The signing rules for `name` signing `role` after the signatures of `record`: the
+/// role's index in the block, or why not.
+pub fn check_rules(
+    record: &Record,
+    block: &Signoff,
+    role_key: &str,
+    name: &str,
+) -> Result<usize, String> {
+    let declared: Vec<&str> = block.roles.iter().map(|x| x.role.as_str()).collect();
+    let Some(pos) = block.roles.iter().position(|x| x.role == role_key) else {
+        return Err(format!(
+            "role `{role_key}` is not one the study's signoff block declares (it declares {})",
+            declared
+                .iter()
+                .map(|d| format!("`{d}`"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+    };
+    let role = &block.roles[pos];
+    if record.document != block.document || record.revision != block.revision {
+        return Err(format!(
+            "{RECORD_FILE} holds signatures of {} revision {}, but the study as run is {} revision {}",
+            record.document, record.revision, block.document, block.revision
+        ));
+    }
+    if let Some(s) = record.signatures.iter().find(|s| s.role == role.role) {
+        return Err(format!(
+            "role `{}` is already signed (by {}, {}); a role is signed once per revision",
+            role.role,
+            names::escaped(&s.name),
+            s.time_utc
+        ));
+    }
+    for s in &record.signatures {
+        match names::compare_names(&s.name, name) {
+            NameMatch::Same => {
+                return Err(format!(
+                    "{} already signed role `{}` of this revision; one person does not sign two roles (independence of {} from {})",
+                    names::escaped(&s.name),
+                    s.role,
+                    role.role,
+                    s.role
+                ));
+            }
+            NameMatch::Confusable => {
+                return Err(format!(
+                    "`{name}` can be taken for {}, who signed role `{}` of this revision ({}); one person does not sign two roles, and names that look alike are refused",
+                    names::escaped(&s.name),
+                    s.role,
+                    names::confusion_detail(name, &s.name)
+                ));
+            }
+            NameMatch::Different => {}
+        }
+    }
+    if let Some(before) = block.roles[..pos]
+        .iter()
+        .find(|x| !record.signatures.iter().any(|s| s.role == x.role))
+    {
+        return Err(format!(
+            "role `{}` signs after `{}`, which has not signed yet (the roles sign in the order the study declares: {})",
+            role.role,
+            before.role,
+            declared.join(", ")
+        ));
+    }
+    if !role.name.trim().is_empty() {
+        match names::compare_names(&role.name, name) {
+            NameMatch::Same => {}
+            NameMatch::Confusable => {
+                return Err(format!(
+                    "the study names {} for role `{}`; `{name}` looks like it but is another text ({}): sign with the name as the study writes it",
+                    role.name,
+                    role.role,
+                    names::confusion_detail(name, &role.name)
+                ));
+            }
+            NameMatch::Different => {
+                return Err(format!(
+                    "the study names {} for role `{}`, not {name} (to delegate, name the new signer in a new revision of the study)",
+                    role.name, role.role
+                ));
+            }
+        }
+    }
+    Ok(pos)
 }
 
 #[cfg(test)]
 mod tests {
+    use super::super::check::check_chain;
+    use super::super::record::{PublicKey, RECORD_FORMAT, ReportHash, Seal, Signature, manifest_text};
     use super::*;
-    use crate::report::signoff::{PublicKey, ReportHash, Seal, Signature};
+    use crate::runner::store::sha256_hex;
     use ed25519_dalek::SigningKey;
     use std::collections::BTreeMap;
 
@@ -288,8 +243,8 @@ mod tests {
         for (i, n) in names.iter().enumerate() {
             let mut s = signature(["prepared", "checked", "approved"][i], n, r.next_previous());
             if keyed.contains(&i) {
-                s.key = Some(key::public_key(&k.verifying_key()));
-                s.key_signature = Some(key::sign(&k, &s.signed_bytes()));
+                s.key = Some(keys::public_key(&k.verifying_key()));
+                s.key_signature = Some(keys::sign(&k, &s.signed_bytes()));
             }
             r.signatures.push(s);
         }
@@ -363,8 +318,8 @@ mod tests {
         // another key put in its place is not the key a reader trusts (verify --trust)
         let other = SigningKey::from_bytes(&[4u8; 32]);
         let s = &mut x.signatures[1];
-        s.key = Some(key::public_key(&other.verifying_key()));
-        s.key_signature = Some(key::sign(&other, &s.signed_bytes()));
+        s.key = Some(keys::public_key(&other.verifying_key()));
+        s.key_signature = Some(keys::sign(&other, &s.signed_bytes()));
         x.seal = x.seal_now();
         let c = check_chain(&x);
         assert_eq!(c.problems, Vec::<String>::new());
