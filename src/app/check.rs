@@ -6,7 +6,8 @@
 
 use super::AppError;
 use super::args::CheckArgs;
-use crate::dynamics::{self, NoHistory, Options, VecHistory};
+pub use crate::runner::nominal::PREVIEW_MAX_STEPS;
+use crate::runner::nominal;
 use crate::runner::store::ModelKind;
 use crate::study::{CaseSummary, LoadedStudy, ResolvedCase, ValidStudy};
 use crate::units::{MM, MW};
@@ -118,10 +119,6 @@ pub fn print_warnings(s: &ValidStudy, case: Option<&str>) {
     }
 }
 
-/// Most time steps the preview simulates (about 0.1 s of one core); a longer study is
-/// previewed over its first `PREVIEW_MAX_STEPS` steps, and the line says so.
-pub const PREVIEW_MAX_STEPS: usize = 2_000_000;
-
 /// The preview of one case: its nominal sample (every random variable at its nominal
 /// value) simulated, as one indented line (two when it never touches the support).
 pub fn preview(s: &LoadedStudy, case: &str) -> String {
@@ -139,30 +136,22 @@ fn preview_checked(s: &LoadedStudy, case: &str) -> (String, Option<String>) {
     }
 }
 
+/// The preview lines of a resolved case ([`nominal::preview`]), and why its nominal
+/// sample could not be simulated (None when it was).
 fn preview_of(rc: &ResolvedCase) -> (String, Option<String>) {
-    let mut p = rc.nominal_params();
-    let (steps, _) = p.time.steps();
+    let pv = nominal::preview(rc);
     let mut head = String::from("    nominal sample");
-    if steps > PREVIEW_MAX_STEPS {
-        let t_end = PREVIEW_MAX_STEPS as f64 * p.time.dt;
-        let t_avg = p.time.t_avg * t_end / p.time.t_end;
+    if let Some((t_end, t_avg, full)) = pv.shortened {
         let _ = write!(
             head,
-            " (first {t_end:.3} s of {} s, averaged from {t_avg:.3} s, to keep check fast)",
-            p.time.t_end
+            " (first {t_end:.3} s of {full} s, averaged from {t_avg:.3} s, to keep check fast)"
         );
-        p.time.t_end = t_end;
-        p.time.t_avg = t_avg;
     }
-    let o = match dynamics::simulate(&p, &Options::default(), &mut NoHistory) {
-        Ok(r) => r.outputs,
-        Err(e) => {
-            return (
-                format!("{head}: could not be simulated: {e}\n"),
-                Some(e.to_string()),
-            );
-        }
+    let run = match pv.outcome {
+        Ok(run) => run,
+        Err(e) => return (format!("{head}: could not be simulated: {e}\n"), Some(e)),
     };
+    let o = &run.outputs;
     let mut line = format!(
         "{head}: contact {:.1} % of the time, {}, W̄ {:.2} mW\n",
         100.0 * o.contact_fraction,
@@ -170,22 +159,12 @@ fn preview_of(rc: &ResolvedCase) -> (String, Option<String>) {
         MW.display(o.wbar_w)
     );
     if o.contact_fraction == 0.0 {
-        // how far the tube goes in the averaging window, from the support's centre
-        let mut h = VecHistory::new(&p, p.time.t_avg, p.time.t_end, 20_000);
-        let reach = dynamics::simulate(&p, &Options::default(), &mut h)
-            .ok()
-            .map(|_| {
-                h.rows
-                    .iter()
-                    .map(|r| (r.ux - p.contact.x0).hypot(r.uy - p.contact.y0))
-                    .fold(0.0, f64::max)
-            });
         let _ = write!(
             line,
             "    the nominal sample never touches the support: the gap (radial clearance g/2 = {:.4} mm) is larger than its displacement",
-            MM.display(0.5 * p.contact.gap)
+            MM.display(run.half_gap)
         );
-        match reach {
+        match run.reach {
             Some(d) => {
                 let _ = writeln!(
                     line,

@@ -15,7 +15,6 @@ pub mod init;
 pub mod interrupt;
 pub mod merge;
 pub mod modes;
-pub mod outfile;
 pub mod regress;
 pub mod report;
 pub mod run;
@@ -24,6 +23,7 @@ pub mod sign;
 pub mod simulate;
 pub mod slurm;
 
+pub use crate::runner::outfile;
 pub use error::AppError;
 
 use crate::study::{self, LoadedStudy, StudyError};

@@ -1,14 +1,14 @@
 //! `wearwork simulate`: one deterministic sample of a case (nominal values after
 //! `--set`), with its energy balance and, if asked, its decimated history.
 //!
-//! [`simulate_case`] runs the kernel. It is library logic (a case's nominal sample and
-//! its history), kept here because its obvious homes (`dynamics`, `study`) are being
-//! reorganised; the text, JSON and CSV below are pure functions of its result.
+//! [`simulate_case`] (the runner's [`crate::runner::nominal`]) runs the kernel; the
+//! text, JSON and CSV below are pure functions of its result.
 
 use super::AppError;
 use super::args::SimulateArgs;
 use super::error::{json_text, json_value};
-use crate::dynamics::{self, HistoryRow, NoHistory, Options, Params, Run, VecHistory};
+use crate::dynamics::HistoryRow;
+pub use crate::runner::nominal::{HistoryWindow, NominalError, Simulated, simulate_case};
 use crate::study::ResolvedCase;
 use crate::study::parse_sets;
 use crate::units::{G, MM, MS, MW};
@@ -42,7 +42,10 @@ pub fn execute(args: &SimulateArgs, out: &mut impl Write) -> Result<ExitCode, Ap
         to: args.history_to,
         rows: args.history_rows as usize,
     });
-    let sim = simulate_case(&rc, want)?;
+    let sim = simulate_case(&rc, want).map_err(|e| match e {
+        NominalError::EmptyWindow(m) => AppError::Usage(m),
+        NominalError::Simulation(e) => AppError::Simulation(e),
+    })?;
     if let (Some(t), Some(rows)) = (&history_target, &sim.history) {
         super::outfile::write(t, history_csv(rows).as_bytes())?;
     }
@@ -53,59 +56,6 @@ pub fn execute(args: &SimulateArgs, out: &mut impl Write) -> Result<ExitCode, Ap
     };
     out.write_all(text.as_bytes())?;
     Ok(ExitCode::SUCCESS)
-}
-
-/// Which part of the run to keep as history.
-#[derive(Debug, Clone, Copy)]
-pub struct HistoryWindow {
-    /// History start (s); None: the start of the averaging window.
-    pub from: Option<f64>,
-    /// History end (s); None: t_end.
-    pub to: Option<f64>,
-    /// Most rows kept.
-    pub rows: usize,
-}
-
-/// One simulated sample with what was asked for.
-pub struct Simulated {
-    /// The sample's parameters (overrides applied, nominal values).
-    pub params: Params,
-    /// The kernel's result, with its energy balance.
-    pub run: Run,
-    /// The decimated history, when a window was asked for.
-    pub history: Option<Vec<HistoryRow>>,
-}
-
-/// Simulate a case at its nominal values (after `--set`), with the energy balance.
-pub fn simulate_case(
-    rc: &ResolvedCase,
-    history: Option<HistoryWindow>,
-) -> Result<Simulated, AppError> {
-    let params = rc.nominal_params();
-    let opts = Options {
-        energy: true,
-        ..Default::default()
-    };
-    let (run, rows) = match history {
-        None => (dynamics::simulate(&params, &opts, &mut NoHistory)?, None),
-        Some(w) => {
-            let from = w.from.unwrap_or(params.time.t_avg).max(0.0);
-            let to = w.to.unwrap_or(params.time.t_end).min(params.time.t_end);
-            if to <= from {
-                return Err(AppError::Usage(format!(
-                    "history window from {from} s to {to} s is empty"
-                )));
-            }
-            let mut h = VecHistory::new(&params, from, to, w.rows);
-            let run = dynamics::simulate(&params, &opts, &mut h)?;
-            (run, Some(h.rows))
-        }
-    };
-    Ok(Simulated {
-        params,
-        run,
-        history: rows,
-    })
 }
 
 /// The header line of the history CSV.

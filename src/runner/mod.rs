@@ -37,16 +37,28 @@
 //! and an opened folder share), `open` (a saved folder as a result), [`merge`] (shards
 //! into one folder), [`execute`] (one run into one folder), [`drift`] (the stages of a
 //! drift study), `run` ([`run`]: the study, then its stages).
+//!
+//! The commands' engines beside the run (each names only the modules above, never
+//! another of these): [`calibrate`] (calibrate's variants, joint design, scoring; its
+//! result types in [`calibration`]), [`signoff`] (sign's claim, rules, seal and write;
+//! verify's checks; whether a signed report may be written — the record itself is
+//! [`store::signoff`]), [`bench`] (bench's measurements), [`fit`] (`modes --fit`),
+//! [`nominal`] (one case's nominal sample: `simulate` and `check`'s preview),
+//! [`outfile`] (what a single-file output may replace).
 
+pub mod bench;
 pub mod calibrate;
 pub mod calibration;
 pub mod drift;
 pub mod drift_verdict;
 pub mod error;
 pub mod estimate;
+pub mod fit;
 pub mod execute;
 pub mod merge;
+pub mod nominal;
 pub mod outdir;
+pub mod outfile;
 pub mod plan;
 pub mod recheck;
 pub mod signoff;

@@ -1,7 +1,7 @@
 //! The one guard of every single-file output (docs/RUN-FOLDER.md, "Single files"):
 //! `report --pdf FILE`, `simulate --history FILE`, `init --out FILE` and `keygen --out
 //! FILE` (and `FILE.pub`). As the `--out` folder guard (`runner::outdir`) does for
-//! folders, it refuses, before anything is computed (exit code 2):
+//! folders, it refuses, before anything is computed (exit code 2: `RunError::Options`):
 //!
 //! * a path **inside a wearwork folder**: any folder from the file's up to the root that
 //!   holds one of [`MARKERS`] (a run folder's `summary.json`, a case's `run.json`, a
@@ -23,7 +23,7 @@
 //! a temporary file over it): a path that became a link, a device or anything but a
 //! regular file since is refused, so a rename never replaces a device node.
 
-use super::AppError;
+use crate::runner::RunError;
 use std::path::{Path, PathBuf};
 
 /// The files whose presence makes a folder one of wearwork's (a run folder, a case
@@ -95,8 +95,8 @@ pub struct Target<'a> {
     pub inputs: &'a [&'a Path],
 }
 
-fn refuse(t: &Target, why: String) -> AppError {
-    AppError::Usage(format!("{} {}: {why}", t.flag, t.path.display()))
+fn refuse(t: &Target, why: String) -> RunError {
+    RunError::Options(format!("{} {}: {why}", t.flag, t.path.display()))
 }
 
 /// The nearest wearwork folder (one holding a [`MARKERS`] file) at `dir` or above it.
@@ -135,7 +135,7 @@ fn special(ft: &std::fs::FileType) -> &'static str {
 
 /// The metadata of the target when it exists as a regular file; None when it does not
 /// exist; refused when it is a link (dangling or not), a folder or a special file.
-fn existing(t: &Target) -> Result<Option<std::fs::Metadata>, AppError> {
+fn existing(t: &Target) -> Result<Option<std::fs::Metadata>, RunError> {
     Ok(match std::fs::symlink_metadata(t.path) {
         Err(_) => None,
         Ok(m) if m.file_type().is_symlink() => {
@@ -175,7 +175,7 @@ fn existing(t: &Target) -> Result<Option<std::fs::Metadata>, AppError> {
 
 /// Refuse (exit code 2) an output file that may not be written (the rules above);
 /// Ok(true) when a file of the kind exists and `--force` allows replacing it.
-pub fn check(t: &Target) -> Result<bool, AppError> {
+pub fn check(t: &Target) -> Result<bool, RunError> {
     let path = t.path;
     if path.as_os_str().is_empty() || path.to_string_lossy().ends_with('/') {
         return Err(refuse(t, "names a folder, not a file".into()));
@@ -285,7 +285,7 @@ fn first_bytes(path: &Path) -> Vec<u8> {
 /// Write `bytes` to the target checked by [`check`]: the path checked again (it must
 /// still be missing or a regular file, never a link or a device), then written
 /// atomically (a temporary file beside it, renamed into place).
-pub fn write(t: &Target, bytes: &[u8]) -> Result<(), AppError> {
+pub fn write(t: &Target, bytes: &[u8]) -> Result<(), RunError> {
     if let Ok(m) = std::fs::symlink_metadata(t.path)
         && !m.file_type().is_file()
     {
@@ -326,7 +326,7 @@ mod tests {
         std::fs::write(&yaml, b"name: x\n").unwrap();
         let e = check(&target(&yaml, Kind::Pdf, true)).unwrap_err();
         assert!(e.to_string().contains("is not a PDF"), "{e}");
-        assert_eq!(e.exit_code(), 2);
+        assert!(matches!(e, RunError::Options(_)), "exit 2: {e}");
         let e = check(&target(d.path(), Kind::Pdf, true)).unwrap_err();
         assert!(e.to_string().contains("is a folder"), "{e}");
         let e = check(&target(&d.path().join("no/x.pdf"), Kind::Pdf, true)).unwrap_err();
