@@ -6,8 +6,8 @@
 
 use super::AppError;
 use super::args::CheckArgs;
-pub use crate::runner::nominal::PREVIEW_MAX_STEPS;
 use crate::runner::nominal;
+pub use crate::runner::nominal::PREVIEW_MAX_STEPS;
 use crate::runner::store::ModelKind;
 use crate::study::{CaseSummary, LoadedStudy, ResolvedCase, ValidStudy};
 use crate::units::{MM, MW};

@@ -53,16 +53,16 @@ pub mod drift;
 pub mod drift_verdict;
 pub mod error;
 pub mod estimate;
-pub mod fit;
 pub mod execute;
+pub mod fit;
 pub mod merge;
 pub mod nominal;
 pub mod outdir;
 pub mod outfile;
 pub mod plan;
 pub mod recheck;
-pub mod signoff;
 pub mod result;
+pub mod signoff;
 pub mod store;
 pub mod summary;
 

@@ -3,7 +3,9 @@
 //! its decimated history ([`simulate_case`]), and `check`'s preview of each case
 //! ([`preview`]). The app prints them.
 
-use crate::dynamics::{self, HistoryRow, NoHistory, Options, Outputs, Params, Run, SimError, VecHistory};
+use crate::dynamics::{
+    self, HistoryRow, NoHistory, Options, Outputs, Params, Run, SimError, VecHistory,
+};
 use crate::study::ResolvedCase;
 
 /// Why a nominal sample was not simulated.

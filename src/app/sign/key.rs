@@ -11,8 +11,8 @@
 
 use super::super::AppError;
 use super::super::args::KeygenArgs;
-pub use crate::runner::store::signoff::keys::{ALGORITHM, check, fingerprint, public_key, sign};
 use crate::runner::store::signoff::keys::unhex;
+pub use crate::runner::store::signoff::keys::{ALGORITHM, check, fingerprint, public_key, sign};
 use ed25519_dalek::pkcs8::spki::der::pem::LineEnding;
 use ed25519_dalek::pkcs8::{DecodePrivateKey, DecodePublicKey, EncodePrivateKey, EncodePublicKey};
 use ed25519_dalek::{SigningKey, VerifyingKey};

@@ -87,7 +87,6 @@ pub fn execute_sign(args: &SignArgs, out: &mut impl Write) -> Result<ExitCode, A
     Ok(ExitCode::SUCCESS)
 }
 
-
 #[cfg(test)]
 mod tests {
     use super::*;

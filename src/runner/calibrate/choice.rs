@@ -7,8 +7,8 @@
 use super::joint::{PlannedPoint, PointRecord, point_dir};
 use super::variant::{json_value, shown};
 use crate::analysis::expect::{Scorecard, Status, combine_seeds, show};
-pub use crate::runner::calibration::{JointResult, JointUnknownResult, PointResult, Score};
 use crate::runner::RunError;
+pub use crate::runner::calibration::{JointResult, JointUnknownResult, PointResult, Score};
 use crate::study::LoadedStudy;
 use crate::study::calibration::{Joint, JointUnknown};
 use crate::study::schema::Scalar;

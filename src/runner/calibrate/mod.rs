@@ -31,9 +31,9 @@ pub mod variant;
 
 pub use variant::{CalibrateOptions, Part, SaveRun, slug};
 
+use crate::runner::RunError;
 use crate::runner::calibration::CalibrationResult;
 use crate::runner::store::write_atomic;
-use crate::runner::RunError;
 use crate::study::LoadedStudy;
 use crate::study::calibration::{Calibration, Joint};
 use crate::study::schema::Scalar;
@@ -70,8 +70,7 @@ pub fn calibrate<E: From<RunError>>(
         Some(Part::Oat) => None,
         _ => cal.joint.as_ref(),
     };
-    if joint_block.is_none() && (opts.shard.is_some() || opts.only == Some(Part::Joint))
-    {
+    if joint_block.is_none() && (opts.shard.is_some() || opts.only == Some(Part::Joint)) {
         return Err(RunError::Unusable(format!(
             "study `{}` has no `calibration.joint:` block (the unknowns to draw together)",
             st.name
@@ -83,7 +82,10 @@ pub fn calibrate<E: From<RunError>>(
     let planned = check_plan(study, cal, joint_block, with_oat)?;
     out::check_out(&opts.out, cal)?;
     std::fs::create_dir_all(&opts.out)
-        .map_err(crate::runner::store::io("cannot create output folder", &opts.out))
+        .map_err(crate::runner::store::io(
+            "cannot create output folder",
+            &opts.out,
+        ))
         .map_err(RunError::from)?;
     let (baseline, unknowns) = if with_oat {
         let (b, u) = oat::one_at_a_time(study, opts, save, samples)?;

@@ -1,7 +1,9 @@
 //! The one-at-a-time part of a calibration: the study as written, then each unknown of
 //! `calibration.unknowns` at each of its values, every other value as written.
 
-use super::variant::{CalibrateOptions, SaveRun, json_value, run_variant, scalar_json, shown, slug};
+use super::variant::{
+    CalibrateOptions, SaveRun, json_value, run_variant, scalar_json, shown, slug,
+};
 use crate::analysis::expect::Scorecard;
 use crate::runner::RunError;
 use crate::runner::calibration::{UnknownResult, Variant};

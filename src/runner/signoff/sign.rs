@@ -8,9 +8,7 @@ use crate::runner::store::signoff::{
     COVERED, LOCK_FILE, LOCK_WAIT, NOT_COVERED, RECORD_FILE, RECORD_FORMAT, REPORT_FILE, Record,
     ReportHash, Seal, Signature, check, keys, manifest_text, program, read_record, rules,
 };
-use crate::runner::store::{
-    self, RunLock, StoreError, hooks, manifest, sha256_hex, write_atomic,
-};
+use crate::runner::store::{self, RunLock, StoreError, hooks, manifest, sha256_hex, write_atomic};
 use crate::runner::{RunError, RunResult};
 use crate::study::names;
 use ed25519_dalek::SigningKey;

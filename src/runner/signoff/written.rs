@@ -1,7 +1,9 @@
 //! Whether a signed folder's report may be written or printed: only the report signed
 //! last, from a record that checks and the files signed.
 
-use crate::runner::store::signoff::{NOT_COVERED, RECORD_FILE, REPORT_FILE, Record, check, program, rules};
+use crate::runner::store::signoff::{
+    NOT_COVERED, RECORD_FILE, REPORT_FILE, Record, check, program, rules,
+};
 use crate::runner::store::{manifest, sha256_hex};
 use crate::runner::{RunError, RunResult};
 use crate::study::names;

@@ -193,7 +193,9 @@ pub fn check_rules(
 #[cfg(test)]
 mod tests {
     use super::super::check::check_chain;
-    use super::super::record::{PublicKey, RECORD_FORMAT, ReportHash, Seal, Signature, manifest_text};
+    use super::super::record::{
+        PublicKey, RECORD_FORMAT, ReportHash, Seal, Signature, manifest_text,
+    };
     use super::*;
     use crate::runner::store::sha256_hex;
     use ed25519_dalek::SigningKey;
