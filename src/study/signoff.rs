@@ -2,8 +2,9 @@
 //! revision and purpose, the roles that sign it (in the order they sign) and its revision
 //! history. The report opens with a title page built from it (`report::signoff`), and
 //! `wearwork sign DIR --role ROLE --name NAME` records a signature of one of its roles
-//! (`runner::signoff`, the command `app::sign`). Without the block the report has no title page and a folder cannot be
-//! signed.
+//! (`runner::signoff`, the command `app::sign`) as the block's rules allow
+//! ([`role_index`], [`may_sign`]). Without the block the report has no title page and a
+//! folder cannot be signed.
 //!
 //! ```yaml
 //! signoff:
@@ -214,6 +215,103 @@ fn history(out: &mut Vec<Diagnostic>, b: &Signoff) {
     }
 }
 
+/// One signature already made, as the signing rules see it.
+#[derive(Debug, Clone, Copy)]
+pub struct Signed<'a> {
+    /// Its role key.
+    pub role: &'a str,
+    /// Who signed.
+    pub name: &'a str,
+    /// When (UTC, ISO 8601).
+    pub time_utc: &'a str,
+}
+
+/// The index of role `key` in the block's order, or why it is not one of its roles.
+pub fn role_index(b: &Signoff, key: &str) -> Result<usize, String> {
+    b.roles.iter().position(|x| x.role == key).ok_or_else(|| {
+        format!(
+            "role `{key}` is not one the study's signoff block declares (it declares {})",
+            b.roles
+                .iter()
+                .map(|d| format!("`{}`", d.role))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    })
+}
+
+/// Whether `name` may sign role `pos` of the block after the signatures `signed` of
+/// the same revision: each role once; one person one role (names compared as
+/// [`super::names::compare_names`] does, names that only look alike refused too); the
+/// roles in the declared order; a role the block names a person for signed by that
+/// person. Why not, in words.
+pub fn may_sign(b: &Signoff, pos: usize, signed: &[Signed<'_>], name: &str) -> Result<(), String> {
+    use super::names::{self, NameMatch};
+    let role = &b.roles[pos];
+    if let Some(s) = signed.iter().find(|s| s.role == role.role) {
+        return Err(format!(
+            "role `{}` is already signed (by {}, {}); a role is signed once per revision",
+            role.role,
+            names::escaped(s.name),
+            s.time_utc
+        ));
+    }
+    for s in signed {
+        match names::compare_names(s.name, name) {
+            NameMatch::Same => {
+                return Err(format!(
+                    "{} already signed role `{}` of this revision; one person does not sign two roles (independence of {} from {})",
+                    names::escaped(s.name),
+                    s.role,
+                    role.role,
+                    s.role
+                ));
+            }
+            NameMatch::Confusable => {
+                return Err(format!(
+                    "`{name}` can be taken for {}, who signed role `{}` of this revision ({}); one person does not sign two roles, and names that look alike are refused",
+                    names::escaped(s.name),
+                    s.role,
+                    names::confusion_detail(name, s.name)
+                ));
+            }
+            NameMatch::Different => {}
+        }
+    }
+    if let Some(before) = b.roles[..pos]
+        .iter()
+        .find(|x| !signed.iter().any(|s| s.role == x.role))
+    {
+        let declared: Vec<&str> = b.roles.iter().map(|x| x.role.as_str()).collect();
+        return Err(format!(
+            "role `{}` signs after `{}`, which has not signed yet (the roles sign in the order the study declares: {})",
+            role.role,
+            before.role,
+            declared.join(", ")
+        ));
+    }
+    if !role.name.trim().is_empty() {
+        match names::compare_names(&role.name, name) {
+            NameMatch::Same => {}
+            NameMatch::Confusable => {
+                return Err(format!(
+                    "the study names {} for role `{}`; `{name}` looks like it but is another text ({}): sign with the name as the study writes it",
+                    role.name,
+                    role.role,
+                    names::confusion_detail(name, &role.name)
+                ));
+            }
+            NameMatch::Different => {
+                return Err(format!(
+                    "the study names {} for role `{}`, not {name} (to delegate, name the new signer in a new revision of the study)",
+                    role.name, role.role
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -238,5 +336,63 @@ mod tests {
         assert!(same_person("Bob Smith", "Bob\u{200b} Smith"));
         assert!(same_person("Bob Smith", "Воb Smith"));
         assert!(!same_person("J. Smith", "J. Smyth"));
+    }
+
+    fn block() -> Signoff {
+        let role = |r: &str, name: &str| Role {
+            role: r.into(),
+            label: String::new(),
+            name: name.into(),
+            function: String::new(),
+        };
+        Signoff {
+            document: "WW-1".into(),
+            title: "t".into(),
+            revision: "A".into(),
+            purpose: "p".into(),
+            paper: Paper::A4,
+            roles: vec![
+                role("prepared", ""),
+                role("checked", ""),
+                role("approved", "C. Approver"),
+            ],
+            history: Vec::new(),
+        }
+    }
+
+    /// The signing rules of the block: roles declared, once each, in order, one person
+    /// one role (look-alike names too), the named person for a named role.
+    #[test]
+    fn who_may_sign_which_role() {
+        let b = block();
+        assert_eq!(role_index(&b, "checked"), Ok(1));
+        let e = role_index(&b, "qa").unwrap_err();
+        assert!(
+            e.contains("declares `prepared`, `checked`, `approved`"),
+            "{e}"
+        );
+        let first = Signed {
+            role: "prepared",
+            name: "A. Author",
+            time_utc: "2026-12-15T05:30:00Z",
+        };
+        assert!(may_sign(&b, 0, &[], "A. Author").is_ok());
+        let e = may_sign(&b, 0, &[first], "B. Other").unwrap_err();
+        assert!(e.contains("already signed"), "{e}");
+        let e = may_sign(&b, 1, &[first], " a.  author").unwrap_err();
+        assert!(e.contains("one person does not sign two roles"), "{e}");
+        let e = may_sign(&b, 1, &[first], "А. Author").unwrap_err();
+        assert!(e.contains("can be taken for"), "{e}");
+        assert!(may_sign(&b, 1, &[first], "B. Checker").is_ok());
+        let e = may_sign(&b, 2, &[first], "C. Approver").unwrap_err();
+        assert!(e.contains("signs after `checked`"), "{e}");
+        let second = Signed {
+            role: "checked",
+            name: "B. Checker",
+            time_utc: "2026-12-15T06:00:00Z",
+        };
+        let e = may_sign(&b, 2, &[first, second], "D. Delegate").unwrap_err();
+        assert!(e.contains("the study names C. Approver"), "{e}");
+        assert!(may_sign(&b, 2, &[first, second], "C. Approver").is_ok());
     }
 }

@@ -36,5 +36,5 @@ pub fn check_out(out: &Path, cal: &crate::study::calibration::Calibration) -> Re
     };
     let strangers =
         outdir::strangers_of(out, &["calibration.json", "index.html"], marked, &folder_ok);
-    Ok(outdir::refuse_strangers(out, &strangers, "a calibration")?)
+    outdir::refuse_strangers(out, &strangers, "a calibration")
 }

@@ -1,5 +1,5 @@
-//! The signing rules of a study's `signoff:` block as a record must keep them: which
-//! role the next signature may be ([`check_rules`], `wearwork sign`), one key per
+//! The signing rules of a study's `signoff:` block (`study::signoff`) applied to a
+//! record: which role the next signature may be ([`check_rules`], `wearwork sign`), one key per
 //! signature, and what every signature of a record must have kept ([`rule_problems`],
 //! `verify` and the report's writer).
 
@@ -7,7 +7,7 @@ use super::check::{same_key, who};
 use super::keys;
 use super::record::{RECORD_FILE, Record};
 use crate::study::names::{self, NameMatch};
-use crate::study::signoff::Signoff;
+use crate::study::signoff::{self, Signed, Signoff};
 
 /// The rules of the study's block that every signature of `r` must have kept: the
 /// document and revision, roles declared and signed in order, each once, the block's
@@ -102,91 +102,32 @@ pub fn refuse_reused_key(record: &Record, k: &ed25519_dalek::SigningKey) -> Resu
 }
 
 /// The signing rules for `name` signing `role` after the signatures of `record`: the
-/// role's index in the block, or why not.
+/// record of this document and revision, then the study's rules
+/// ([`signoff::role_index`], [`signoff::may_sign`]); the role's index in the block, or
+/// why not.
 pub fn check_rules(
     record: &Record,
     block: &Signoff,
     role_key: &str,
     name: &str,
 ) -> Result<usize, String> {
-    let declared: Vec<&str> = block.roles.iter().map(|x| x.role.as_str()).collect();
-    let Some(pos) = block.roles.iter().position(|x| x.role == role_key) else {
-        return Err(format!(
-            "role `{role_key}` is not one the study's signoff block declares (it declares {})",
-            declared
-                .iter()
-                .map(|d| format!("`{d}`"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        ));
-    };
-    let role = &block.roles[pos];
+    let pos = signoff::role_index(block, role_key)?;
     if record.document != block.document || record.revision != block.revision {
         return Err(format!(
             "{RECORD_FILE} holds signatures of {} revision {}, but the study as run is {} revision {}",
             record.document, record.revision, block.document, block.revision
         ));
     }
-    if let Some(s) = record.signatures.iter().find(|s| s.role == role.role) {
-        return Err(format!(
-            "role `{}` is already signed (by {}, {}); a role is signed once per revision",
-            role.role,
-            names::escaped(&s.name),
-            s.time_utc
-        ));
-    }
-    for s in &record.signatures {
-        match names::compare_names(&s.name, name) {
-            NameMatch::Same => {
-                return Err(format!(
-                    "{} already signed role `{}` of this revision; one person does not sign two roles (independence of {} from {})",
-                    names::escaped(&s.name),
-                    s.role,
-                    role.role,
-                    s.role
-                ));
-            }
-            NameMatch::Confusable => {
-                return Err(format!(
-                    "`{name}` can be taken for {}, who signed role `{}` of this revision ({}); one person does not sign two roles, and names that look alike are refused",
-                    names::escaped(&s.name),
-                    s.role,
-                    names::confusion_detail(name, &s.name)
-                ));
-            }
-            NameMatch::Different => {}
-        }
-    }
-    if let Some(before) = block.roles[..pos]
+    let signed: Vec<Signed<'_>> = record
+        .signatures
         .iter()
-        .find(|x| !record.signatures.iter().any(|s| s.role == x.role))
-    {
-        return Err(format!(
-            "role `{}` signs after `{}`, which has not signed yet (the roles sign in the order the study declares: {})",
-            role.role,
-            before.role,
-            declared.join(", ")
-        ));
-    }
-    if !role.name.trim().is_empty() {
-        match names::compare_names(&role.name, name) {
-            NameMatch::Same => {}
-            NameMatch::Confusable => {
-                return Err(format!(
-                    "the study names {} for role `{}`; `{name}` looks like it but is another text ({}): sign with the name as the study writes it",
-                    role.name,
-                    role.role,
-                    names::confusion_detail(name, &role.name)
-                ));
-            }
-            NameMatch::Different => {
-                return Err(format!(
-                    "the study names {} for role `{}`, not {name} (to delegate, name the new signer in a new revision of the study)",
-                    role.name, role.role
-                ));
-            }
-        }
-    }
+        .map(|s| Signed {
+            role: &s.role,
+            name: &s.name,
+            time_utc: &s.time_utc,
+        })
+        .collect();
+    signoff::may_sign(block, pos, &signed, name)?;
     Ok(pos)
 }
 
