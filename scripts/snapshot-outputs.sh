@@ -21,7 +21,8 @@ cd "$root"
 
 mask() { # files in a run folder whose lines carry the date, wall time or threads
   local d=$1
-  rm -f "$d/provenance.json"
+  # the run's provenance and every drift stage's (drift/<case>/stage-NN/)
+  find "$d" -name provenance.json -delete
   find "$d" -name index.html -o -name '*.html' | while read -r f; do
     sed -i -E \
       -e 's/[0-9]{4}-[0-9]{2}-[0-9]{2} [0-9]{2}:[0-9]{2}:[0-9]{2} UTC/DATE/g' \
