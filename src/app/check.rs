@@ -46,6 +46,10 @@ pub fn execute(args: &CheckArgs, out: &mut impl Write) -> Result<ExitCode, AppEr
             }
         }
     }
+    // a hybrid basis mixes measured and computed numbers: its table says which is which
+    if let (crate::study::schema::Basis::Hybrid(_), Some(b)) = (&s.study.rig.basis, &s.basis) {
+        o.push_str(&super::modes::table(&s.study, None, b));
+    }
     o.push_str(&crate::study::regime_rules::text(&s));
     o.push_str(&drift_plan(&s));
     if args.dt_check {

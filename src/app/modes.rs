@@ -7,7 +7,7 @@ use super::error::json_text;
 use crate::rig::ModalBasis;
 use crate::rig::beam::fit::{self as beamfit, Evaluation, FitResult, Target, Unknown, Weights};
 use crate::study::schema::{Basis, BeamFit, MeasuredMode, Study};
-use crate::study::{Diagnostic, StudyError, build_basis};
+use crate::study::{Diagnostic, StudyError, build_basis, hybrid_modes, modal_sources};
 use serde::Serialize;
 use serde_json::json;
 use std::fmt::Write as _;
@@ -37,7 +37,7 @@ pub fn execute(args: &ModesArgs, out: &mut impl Write) -> Result<ExitCode, AppEr
         diagnostics: vec![Diagnostic::new(&p, &m)],
     })?;
     let text = if args.json {
-        json(&basis)?
+        json(&study, &basis)?
     } else {
         table(&study, args.case.as_deref(), &basis)
     };
@@ -45,17 +45,35 @@ pub fn execute(args: &ModesArgs, out: &mut impl Write) -> Result<ExitCode, AppEr
     Ok(ExitCode::SUCCESS)
 }
 
-/// `modes --json`: one object per mode.
-pub fn json(basis: &ModalBasis) -> Result<String, AppError> {
+/// `modes --json`: one object per mode, with `source` (where each number comes from:
+/// measured, computed, tabulated) and, for a hybrid basis, `beam_f_hz`.
+pub fn json(study: &Study, basis: &ModalBasis) -> Result<String, AppError> {
+    let sources = modal_sources(study);
+    let beam_f = beam_frequencies(study);
     let arr: Vec<_> = basis
         .modes
         .iter()
-        .map(|m| {
-            json!({"f_hz": m.f_hz, "m_kg": m.m_kg, "k_n_per_m": m.k_n_per_m, "xi": m.xi,
-                   "phi_contact": m.phi_contact, "phi_drive": m.phi_drive})
+        .enumerate()
+        .map(|(i, m)| {
+            let mut o = json!({"f_hz": m.f_hz, "m_kg": m.m_kg, "k_n_per_m": m.k_n_per_m, "xi": m.xi,
+                   "phi_contact": m.phi_contact, "phi_drive": m.phi_drive,
+                   "source": sources.get(i)});
+            if let Some(f) = beam_f.get(i) {
+                o["beam_f_hz"] = json!(f);
+            }
+            o
         })
         .collect();
     json_text("the modal basis", &arr)
+}
+
+/// The beam model's own frequency of each hybrid mode (empty for another basis, or when
+/// the beam cannot be solved: then the basis cannot be built either).
+fn beam_frequencies(study: &Study) -> Vec<f64> {
+    match hybrid_modes(study) {
+        Some(Ok(modes)) => modes.iter().map(|h| h.beam_f_hz).collect(),
+        _ => Vec::new(),
+    }
 }
 
 /// `modes`: the basis as a table, with the measured values of a beam source.
@@ -67,8 +85,13 @@ pub fn table(
     let (source, measured): (&str, &[MeasuredMode]) = match &study.rig.basis {
         Basis::Tabulated(_) => ("tabulated", &[]),
         Basis::Beam(b) => ("beam finite elements", &b.measured),
-        Basis::Hybrid(h) => ("hybrid (beam shapes, measured f, m, ξ)", &h.measured),
+        Basis::Hybrid(h) => (
+            "hybrid (beam shapes, measured f, ξ, and m where given)",
+            &h.measured,
+        ),
     };
+    let sources = modal_sources(study);
+    let beam_f = beam_frequencies(study);
     let mut o = String::new();
     let _ = writeln!(
         o,
@@ -90,7 +113,10 @@ pub fn table(
             "measured f", "Δf (%)", "measured m"
         );
     }
-    o.push('\n');
+    if !beam_f.is_empty() {
+        let _ = write!(o, " {:>10} {:>8}", "beam f", "Δf (%)");
+    }
+    o.push_str("  source\n");
     for (i, m) in basis.modes.iter().enumerate() {
         let _ = write!(
             o,
@@ -114,7 +140,18 @@ pub fn table(
                     .unwrap_or_else(|| "-".into())
             );
         }
+        if let Some(fb) = beam_f.get(i) {
+            let _ = write!(o, " {fb:>10.2} {:>+8.1}", 100.0 * (fb - m.f_hz) / m.f_hz);
+        }
+        let _ = write!(
+            o,
+            "  {}",
+            sources.get(i).map(|s| s.describe()).unwrap_or_default()
+        );
         o.push('\n');
+    }
+    if !beam_f.is_empty() {
+        o.push_str("  beam f: the beam model's own frequency of the mode, Δf its difference from the measured f; a mode without a measured m takes the beam's modal mass with its shape (docs/MODEL.md §5.4)\n");
     }
     o
 }

@@ -296,12 +296,18 @@ fn modal_tables(r: &RunResult) -> ModalTables {
     let src = match &st.rig.basis {
         Basis::Tabulated(_) => "tabulated modes",
         Basis::Beam(_) => "beam finite elements",
-        Basis::Hybrid(_) => "hybrid: beam shapes with measured frequencies, masses and damping",
+        Basis::Hybrid(h) if h.measured.iter().all(|m| m.m_kg.is_some()) => {
+            "hybrid: beam shapes with measured frequencies, masses and damping"
+        }
+        Basis::Hybrid(_) => {
+            "hybrid: beam shapes with measured frequencies and damping, the modal masses measured where given and the beam model's where not"
+        }
     };
+    let sources = crate::study::modal_sources(st);
     let published: &[crate::study::schema::ReferenceMode] =
         ref_table.map(|(_, t)| t.modes.as_slice()).unwrap_or(&[]);
     let modal_table: Vec<ModeRow> = (0..basis.modes.len().max(published.len()))
-        .map(|i| mode_row(i, basis.modes.get(i), published.get(i)))
+        .map(|i| mode_row(i, basis.modes.get(i), sources.get(i), published.get(i)))
         .collect();
     let (ref_table_name, ref_table_text) = match ref_table {
         Some((r, t)) if !modal_table.is_empty() => (
@@ -332,6 +338,7 @@ fn modal_tables(r: &RunResult) -> ModalTables {
 fn mode_row(
     i: usize,
     m: Option<&crate::rig::Mode>,
+    source: Option<&crate::rig::hybrid::Sources>,
     p: Option<&crate::study::schema::ReferenceMode>,
 ) -> ModeRow {
     let own = |f: &dyn Fn(&crate::rig::Mode) -> String| m.map(f).unwrap_or_else(|| "–".into());
@@ -343,6 +350,10 @@ fn mode_row(
         xi: own(&|m| format!("{:.2}", 100.0 * m.xi)),
         phi_c: own(&|m| g(m.phi_contact)),
         phi_d: own(&|m| g(m.phi_drive)),
+        source: match (m, source) {
+            (Some(_), Some(s)) => s.describe(),
+            _ => "–".into(),
+        },
         ref_f: p.map(|p| g(p.f_hz)).unwrap_or_default(),
         ref_m: p.map(|p| g(p.m_kg)).unwrap_or_default(),
         ref_k: p

@@ -12,6 +12,8 @@ pub(super) struct ModeRow {
     pub(super) xi: String,
     pub(super) phi_c: String,
     pub(super) phi_d: String,
+    /// Where the numbers come from (`measured f ξ; computed m k φc φd`).
+    pub(super) source: String,
     /// The study's reference table, same row (empty: none, or the table is shorter).
     pub(super) ref_f: String,
     pub(super) ref_m: String,

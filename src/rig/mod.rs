@@ -10,6 +10,7 @@
 //! with φc_n, φd_n the shape at the contact and drive points. Units: Hz, kg, N/m.
 
 pub mod beam;
+pub mod hybrid;
 
 use nalgebra::{DMatrix, SymmetricEigen};
 use serde::Serialize;

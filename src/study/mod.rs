@@ -47,7 +47,7 @@ pub use limits::{
 };
 pub use loaded::{LoadedStudy, load_bytes, load_file, load_str};
 pub use overrides::{Overrides, parse_sets};
-pub use params::{build_basis, params_from};
+pub use params::{build_basis, hybrid_modes, modal_sources, params_from};
 pub use resolve::{RandomVar, ResolvedCase};
 pub use schema::{Study, VARIABLES, variable_path};
 pub use valid::{CaseSummary, ValidStudy};

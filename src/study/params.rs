@@ -1,8 +1,9 @@
 //! A (valid) study's modal basis and the kernel parameters it gives: the one place where
 //! the study's values become the simulation's.
 
-use super::schema::{Basis, DEFAULT_K_T, Study};
+use super::schema::{Basis, DEFAULT_K_T, HybridBasis, NormalisationSpec, Study};
 use crate::dynamics::params::{ContactParams, DriveParams, FrictionParams, Params, TimeParams};
+use crate::rig::hybrid::{HybridMode, Measured, Sources};
 use crate::rig::{ModalBasis, Mode};
 
 /// Build the modal basis of a (valid) study. Errors: (path, message).
@@ -44,28 +45,54 @@ pub fn build_basis(study: &Study) -> Result<ModalBasis, (String, String)> {
                     .collect(),
             })
         }
-        Basis::Hybrid(h) => {
-            let modes = crate::rig::beam::solve(&h.model, h.measured.len(), norm.for_beam())
-                .map_err(|e| ("rig.basis.hybrid.model".to_string(), e.to_string()))?;
-            Ok(ModalBasis {
-                modes: modes
-                    .iter()
-                    .zip(&h.measured)
-                    .map(|(m, meas)| {
-                        let w = 2.0 * std::f64::consts::PI * meas.f_hz;
-                        let mass = meas.m_kg.unwrap_or(m.m_kg);
-                        Mode {
-                            f_hz: meas.f_hz,
-                            m_kg: mass,
-                            k_n_per_m: mass * w * w,
-                            xi: meas.xi.unwrap_or(0.0),
-                            phi_contact: m.phi_contact,
-                            phi_drive: m.phi_drive,
-                        }
-                    })
-                    .collect(),
-            })
-        }
+        Basis::Hybrid(h) => Ok(ModalBasis {
+            modes: hybrid_of(h, norm)?.into_iter().map(|h| h.mode).collect(),
+        }),
+    }
+}
+
+/// The modes of a hybrid basis with their sources and the beam's own frequencies
+/// (`crate::rig::hybrid`: measured mode n matched to beam mode n); None for another basis.
+/// Errors: (path, message).
+pub fn hybrid_modes(study: &Study) -> Option<Result<Vec<HybridMode>, (String, String)>> {
+    match &study.rig.basis {
+        Basis::Hybrid(h) => Some(hybrid_of(h, study.rig.normalisation)),
+        _ => None,
+    }
+}
+
+fn hybrid_of(
+    h: &HybridBasis,
+    norm: NormalisationSpec,
+) -> Result<Vec<HybridMode>, (String, String)> {
+    let measured: Vec<Measured> = h
+        .measured
+        .iter()
+        .map(|m| Measured {
+            f_hz: m.f_hz,
+            m_kg: m.m_kg,
+            xi: m.xi,
+        })
+        .collect();
+    crate::rig::hybrid::solve(&h.model, &measured, norm.for_beam())
+        .map_err(|e| ("rig.basis.hybrid.model".to_string(), e.to_string()))
+}
+
+/// Where each number of each mode of the study's basis comes from (measured, computed,
+/// tabulated), from the study's keys alone (no solve): what the modal tables print.
+pub fn modal_sources(study: &Study) -> Vec<Sources> {
+    match &study.rig.basis {
+        Basis::Tabulated(t) => t
+            .modes
+            .iter()
+            .map(|m| Sources::tabulated(m.k_n_per_m.is_some()))
+            .collect(),
+        Basis::Beam(b) => vec![Sources::COMPUTED; b.n_modes],
+        Basis::Hybrid(h) => h
+            .measured
+            .iter()
+            .map(|m| Sources::hybrid(m.m_kg.is_some()))
+            .collect(),
     }
 }
 

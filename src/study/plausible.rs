@@ -104,6 +104,13 @@ pub const RULES: &[Rule] = &[
         plausible: "farther from every natural frequency f_n of the case's nominal modal basis than 3 half-power bandwidths (3 · 2ξ f_n) or 10 % of f_n, whichever is larger",
         why: "near a resonance the tube's amplitude, and with it the contact and the wear work rate, changes steeply with f, f_n and ξ, all uncertain: the motion then rests on the modal basis more than on the settings under test (a published study drives 40 % above its first mode)",
     },
+    Rule {
+        name: "beam_f_off_measured_10pct",
+        keys: "rig.basis.hybrid.measured[].f_hz of a mode without m_kg",
+        what: "the measured frequency of a mode whose modal mass and shape the beam model gives",
+        plausible: "within 10 % of the beam model's frequency of that mode",
+        why: "without a measured m_kg a hybrid mode takes the beam's modal mass and shape with the measured frequency, which only corrects the mode's stiffness; a beam mode far from the measured one may be another mode (one the model misses or adds) or a model far off the rig, and its mass then does not belong to the measurement: update the model with `wearwork modes --fit` (a `fit:` block) or give the measured m_kg",
+    },
 ];
 
 /// The rule of that name.
@@ -430,6 +437,50 @@ impl<'a> CaseCheck<'a> {
             "the averaging window t_end − t_avg",
         );
         self.resonance(rule("drive_near_resonance"));
+        self.beam_frequencies(rule("beam_f_off_measured_10pct"));
+    }
+
+    /// A hybrid basis' modes without a measured mass whose beam frequency is more than
+    /// 10 % from the measured one (`crate::rig::hybrid::F_MISMATCH`). The beam is solved
+    /// for the first case, and again only for a case that changes a `rig.` value (the
+    /// others have the first's rig, and their warning the same key); not at all when every
+    /// mode has its mass.
+    fn beam_frequencies(&mut self, r: &'static Rule) {
+        let st = &self.rc.study;
+        let Basis::Hybrid(h) = &st.rig.basis else {
+            return;
+        };
+        if h.measured.iter().all(|m| m.m_kg.is_some()) {
+            return;
+        }
+        let case = &self.s.study.cases[self.ci];
+        let own_rig = case
+            .set
+            .iter()
+            .any(|(k, _)| tree::normalise_path(k).starts_with("rig."))
+            || self.rc.vars.iter().any(|v| v.path.starts_with("rig."));
+        if self.ci > 0 && !own_rig {
+            return;
+        }
+        let Some(Ok(modes)) = super::params::hybrid_modes(st) else {
+            return;
+        };
+        for (i, m) in modes.iter().enumerate() {
+            if !m.beam_mass_off_frequency() {
+                continue;
+            }
+            let (path, cli) = self.at(&format!("rig.basis.hybrid.measured[{i}].f_hz"));
+            let message = format!(
+                "case `{}`: mode {}: measured {} Hz, the beam model gives {} Hz ({:+.0} %, more than 10 %), and the mode has no m_kg, so its modal mass and shape are the beam model's: check the model with `wearwork modes --fit`; {}",
+                self.rc.name,
+                i + 1,
+                sig3(m.mode.f_hz),
+                sig3(m.beam_f_hz),
+                100.0 * m.f_mismatch(),
+                tail(r)
+            );
+            self.push(r, path, cli, message);
+        }
     }
 }
 

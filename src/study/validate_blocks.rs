@@ -357,26 +357,23 @@ pub(crate) fn fit(
     }
 }
 
+/// The measured modes of a beam or hybrid basis: f > 0, m > 0 where given (a hybrid
+/// basis takes the beam's mass where not), ξ a ratio (required when `need_xi`: hybrid).
 pub(crate) fn measured(
     c: &mut Check,
     p: &str,
     list: &[super::schema::MeasuredMode],
-    need_all: bool,
+    need_xi: bool,
 ) {
     for (i, m) in list.iter().enumerate() {
         c.positive(&format!("{p}[{i}].f_hz"), m.f_hz);
-        match m.m_kg {
-            Some(x) => c.positive(&format!("{p}[{i}].m_kg"), x),
-            None if need_all => c.err(
-                &format!("{p}[{i}]"),
-                "no m_kg given".into(),
-                "m_kg: the measured modal mass (kg)",
-            ),
-            None => {}
+        // no m_kg: a hybrid basis takes the beam model's modal mass (crate::rig::hybrid)
+        if let Some(x) = m.m_kg {
+            c.positive(&format!("{p}[{i}].m_kg"), x);
         }
         match m.xi {
             Some(x) => c.ratio(&format!("{p}[{i}].xi"), x),
-            None if need_all => c.err(
+            None if need_xi => c.err(
                 &format!("{p}[{i}]"),
                 "no xi given".into(),
                 "xi: the measured damping ratio",

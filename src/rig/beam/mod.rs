@@ -527,7 +527,7 @@ impl BeamSpec {
 
 /// Specs and helpers shared by the unit tests of `beam`, `mesh` and `solve`.
 #[cfg(test)]
-mod test_fixtures {
+pub(in crate::rig) mod test_fixtures {
     use super::*;
     use std::f64::consts::PI;
 
@@ -554,7 +554,7 @@ mod test_fixtures {
         (s.e * i, s.rho * a)
     }
 
-    pub(super) fn cantilever(elements: usize) -> BeamSpec {
+    pub(in crate::rig) fn cantilever(elements: usize) -> BeamSpec {
         BeamSpec {
             root_k_rot: None,
             segments: vec![steel(L, elements)],

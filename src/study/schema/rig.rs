@@ -111,14 +111,15 @@ pub struct BeamBasis {
     pub fit: Option<BeamFit>,
 }
 
-/// A hybrid basis (`rig.basis.hybrid`): beam shapes with measured frequencies, masses
-/// and damping (paper §3.2).
+/// A hybrid basis (`rig.basis.hybrid`): beam shapes with measured frequencies and damping,
+/// and measured modal masses where given, the beam's where not (paper §3.2).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct HybridBasis {
     /// Beam model giving the shapes (phi_contact, phi_drive).
     pub model: BeamSpec,
-    /// Measured frequency, modal mass and damping per mode; one entry per kept mode.
+    /// Measured frequency, damping and (optionally) modal mass per mode; one entry per kept
+    /// mode, matched in order to the beam's modes (ascending frequency).
     pub measured: Vec<MeasuredMode>,
     /// Model updating of `model` against `measured` (`wearwork modes --fit`); a planning
     /// tool, not used in the simulation (which takes the model's values as written).
@@ -203,7 +204,8 @@ impl Default for FitWeights {
 pub struct MeasuredMode {
     /// Measured natural frequency (Hz).
     pub f_hz: f64,
-    /// Measured modal mass (kg), in the declared normalisation; required by a hybrid basis.
+    /// Measured modal mass (kg), in the declared normalisation; a hybrid basis takes the
+    /// beam model's modal mass of the mode when absent (`crate::rig::hybrid`).
     #[serde(default)]
     pub m_kg: Option<f64>,
     /// Measured damping ratio (fraction); a hybrid basis takes 0 when absent.
