@@ -315,7 +315,8 @@ pub struct ModesArgs {
     /// Show this case's basis, its overrides applied (default: the study as written).
     #[arg(long, value_name = "NAME")]
     pub case: Option<String>,
-    /// JSON array of {f_hz, m_kg, k_n_per_m, xi, phi_contact, phi_drive} (with --fit: one
+    /// JSON array of {f_hz, m_kg, k_n_per_m, xi, phi_contact, phi_drive, source (each
+    /// number: measured, computed or tabulated), beam_f_hz (hybrid)} (with --fit: one
     /// object with the comparisons and the fits).
     #[arg(long)]
     pub json: bool,

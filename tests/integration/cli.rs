@@ -153,11 +153,13 @@ fn modes_json_paper_table1() {
     let phi_drive = [1.075, -0.07989, -0.1319, -0.09568, 0.06687, 0.05068];
     let phi_contact = [0.4553, 0.9927, 0.8530, 0.5421, 0.6707, 0.8348];
     let mut keys = vec![
+        "beam_f_hz",
         "f_hz",
         "k_n_per_m",
         "m_kg",
         "phi_contact",
         "phi_drive",
+        "source",
         "xi",
     ];
     keys.sort();
@@ -288,8 +290,9 @@ fn modes_rig_beam_text_compares_with_measured() {
     let measured = [11.1, 96.0, 239.0, 500.0, 1010.0, 1780.0];
     for (i, r) in rows.iter().enumerate() {
         assert_eq!(r[0], (i + 1).to_string(), "row {i}: {r:?}");
-        // mode, f, m, k, xi, phi contact, phi drive, measured f, Δf, measured m
-        assert_eq!(r.len(), 10, "row {i}: {r:?}");
+        // mode, f, m, k, xi, phi contact, phi drive, measured f, Δf, measured m, source
+        assert_eq!(r.len(), 11, "row {i}: {r:?}");
+        assert_eq!(r[10], "computed", "row {i}: {r:?}");
         let f: f64 = r[1].parse().unwrap();
         let fm: f64 = r[7].parse().unwrap();
         let df: f64 = r[8].parse().unwrap();

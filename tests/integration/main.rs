@@ -19,6 +19,7 @@ mod fuzz;
 mod inert;
 mod interrupt;
 mod layers;
+mod measured;
 mod page;
 mod physics;
 mod plausible;
