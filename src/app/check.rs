@@ -46,12 +46,12 @@ pub fn execute(args: &CheckArgs, out: &mut impl Write) -> Result<ExitCode, AppEr
             }
         }
     }
+    o.push_str(&crate::study::regime_rules::text(&s));
+    o.push_str(&drift_plan(&s));
     // a hybrid basis mixes measured and computed numbers: its table says which is which
     if let (crate::study::schema::Basis::Hybrid(_), Some(b)) = (&s.study.rig.basis, &s.basis) {
         o.push_str(&super::modes::table(&s.study, None, b));
     }
-    o.push_str(&crate::study::regime_rules::text(&s));
-    o.push_str(&drift_plan(&s));
     if args.dt_check {
         let d = dt_check(&s, args.dt_samples.unwrap_or(DT_CHECK_SAMPLES))?;
         if args.json {

@@ -310,7 +310,7 @@ fn report_of_another_rig_cites_no_paper() {
         assert!(html.contains(own), "the modal table lacks `{own}`");
     }
     assert!(
-        html.contains("<th>φ drive</th></tr>"),
+        html.contains("<th>φ drive</th><th>source</th></tr>"),
         "extra columns beside the basis"
     );
     // neutral titles and captions

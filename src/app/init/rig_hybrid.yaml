@@ -5,11 +5,12 @@ rig:
   basis:
     hybrid:
       # The mode SHAPES come from this beam model; the frequencies, modal masses and
-      # damping from the measured list below (one entry per mode kept).
+      # damping from the measured list below (one entry per mode kept, ascending).
       model:
 {{BEAM_MODEL}}
       # Measure on the rig, in its fluid: f_hz natural frequency (Hz), m_kg modal mass
-      # (kg, in the normalisation above), xi damping ratio (fraction).
+      # (kg, in the normalisation above), xi damping ratio (fraction). Without m_kg a
+      # mode takes the beam model's modal mass (check warns if its frequency is > 10 % off).
       measured:
         - {f_hz: 11.1,   m_kg: 0.83, xi: 0.0037}
         - {f_hz: 96.0,   m_kg: 0.45, xi: 0.0142}
