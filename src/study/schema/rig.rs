@@ -208,7 +208,7 @@ pub struct MeasuredMode {
     /// beam model's modal mass of the mode when absent (`crate::rig::hybrid`).
     #[serde(default)]
     pub m_kg: Option<f64>,
-    /// Measured damping ratio (fraction); a hybrid basis takes 0 when absent.
+    /// Measured damping ratio (fraction); required by a hybrid basis.
     #[serde(default)]
     pub xi: Option<f64>,
 }
