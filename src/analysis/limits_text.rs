@@ -44,6 +44,7 @@ pub fn across(value: f64, limit: f64, kind: Kind) -> String {
         Kind::Share => (100.0 * value, 100.0 * limit),
         _ => (value, limit),
     };
+    let v = v + 0.0; // never "-0"
     let unit = if kind == Kind::Share { " %" } else { "" };
     if !v.is_finite() {
         return if v.is_nan() {
@@ -68,6 +69,17 @@ fn digits(v: f64, l: f64, kind: Kind) -> String {
     } else {
         &[]
     };
+    // a share of a hair above 0 (or below 100 %) far from its limit: "< 0.01 %" rather
+    // than six zeros (a valley's density of 1e-12 of its peak is an empty valley)
+    if kind == Kind::Share && gap >= 0.1 {
+        let floor = 10f64.powi(-((kind.decimals() + 2) as i32));
+        if v > 0.0 && v < 0.5 * floor {
+            return format!("< {floor:.prec$}", prec = kind.decimals() + 2);
+        }
+        if v < 100.0 && v > 100.0 - 0.5 * floor {
+            return format!("> {:.prec$}", 100.0 - floor, prec = kind.decimals() + 2);
+        }
+    }
     let mut d = kind.decimals();
     loop {
         let s = format!("{v:.d$}");
@@ -134,6 +146,11 @@ mod tests {
     /// "99.8 %", not "100 %"; an exact share keeps its usual digits.
     #[test]
     fn a_share_across_a_limit_shows_its_side() {
+        // a hair above 0 far from its limit, and a negative zero (review of issue 30)
+        assert_eq!(across(1e-12, 0.5, Kind::Share), "< 0.01 %");
+        assert_eq!(across(5e-8, 0.5, Kind::Share), "< 0.01 %");
+        assert_eq!(across(-0.0, 0.5, Kind::Share), "0 %");
+        assert_eq!(across(1.0 - 1e-9, 0.95, Kind::Share), "> 99.99 %");
         assert_eq!(across(0.9475, 0.95, Kind::Share), "94.75 %");
         assert_eq!(across(0.9975, 0.95, Kind::Share), "99.8 %");
         assert_eq!(across(0.96, 0.95, Kind::Share), "96 %");

@@ -23,7 +23,10 @@
 //!   Brent's method in a growing bracket [0, τ ≤ 0.1], h = √t·(1.2·range). The formulas are
 //!   in the doc comment of the private function `isj` below. Fallbacks to Silverman, named in
 //!   [`Kde::method`]: "silverman (isj found no root)", "silverman (isj needs two distinct
-//!   values)", "silverman (isj: data range overflows)".
+//!   values)", "silverman (isj: data range overflows)", "silverman (isj: 5 % or more of the
+//!   values are one value)" — ISJ assumes a smooth density; a point mass (W̄ = 0 for every
+//!   sample that never touches) makes its roughness estimate diverge and its bandwidth
+//!   collapse onto that one value, hiding the rest of the distribution.
 //! - Fixed(h): h in data units; a non-finite or non-positive h falls back to Silverman
 //!   (method "silverman (invalid fixed bandwidth)").
 //!
@@ -93,6 +96,24 @@ pub const MAX_AUTO_BINS: usize = 200;
 pub const MAX_BINS: usize = 1 << 16;
 /// ISJ: the data are binned on 2^ISJ_GRID_LOG2 points.
 pub const ISJ_GRID_LOG2: u32 = 14;
+/// The largest share of the values that may be one value for ISJ to be used (5 %): above
+/// it [`select`] falls back to Silverman ([`Fallback::IsjTies`]).
+pub const ISJ_MAX_TIE_SHARE: f64 = 0.05;
+
+/// The largest share of the sorted values `v` equal to one value (0 for no value).
+fn largest_tie_share(v: &[f64]) -> f64 {
+    let (mut best, mut run) = (0usize, 0usize);
+    for (i, x) in v.iter().enumerate() {
+        run = if i > 0 && v[i - 1] == *x { run + 1 } else { 1 };
+        best = best.max(run);
+    }
+    if v.is_empty() {
+        0.0
+    } else {
+        best as f64 / v.len() as f64
+    }
+}
+
 /// Kernel truncation in [`kde`]: points farther than this many bandwidths from a grid
 /// point are skipped (their weight is below exp(−50) ≈ 2e−22 of the peak).
 const KERNEL_CUTOFF: f64 = 10.0;
@@ -142,6 +163,9 @@ fn select(sorted: &[f64], bw: Bandwidth) -> (f64, Method) {
         Bandwidth::Scott => (scott(sorted), Method::of(Rule::Scott)),
         Bandwidth::Fixed(h) if h.is_finite() && h > 0.0 => (h, Method::of(Rule::Fixed)),
         Bandwidth::Fixed(_) => fallback(Fallback::InvalidFixed),
+        Bandwidth::Isj if (ISJ_MAX_TIE_SHARE..1.0).contains(&largest_tie_share(sorted)) => {
+            fallback(Fallback::IsjTies)
+        }
         Bandwidth::Isj => match isj(sorted) {
             IsjResult::Bandwidth(h) => (h, Method::of(Rule::Isj)),
             IsjResult::Degenerate => fallback(Fallback::IsjDegenerate),
@@ -1040,6 +1064,31 @@ mod tests {
         let mut r = x.clone();
         r.reverse();
         assert_eq!(kde(&x, Bandwidth::Isj, 128), kde(&r, Bandwidth::Isj, 128));
+    }
+
+    #[test]
+    fn isj_falls_back_on_a_point_mass() {
+        // a new user's rig (review of issue 30): 38 % of the samples never touch (W̄ = 0
+        // exactly), the rest spread over 50–150 mW; ISJ's bandwidth collapsed onto the
+        // zeros (0.001 mW) and the pdf showed one peak
+        let mut v: Vec<f64> = (0..152).map(|_| 0.0).collect();
+        v.extend((0..248).map(|i| 50.0 + 100.0 * (i as f64 + 0.5) / 248.0));
+        let k = kde(&v, Bandwidth::Isj, 512);
+        assert_eq!(
+            k.method,
+            Method::fallback(Fallback::IsjTies),
+            "{}",
+            k.method
+        );
+        assert!(k.bandwidth > 1.0, "{}", k.bandwidth);
+        let m = crate::analysis::modes::kde_modes(&k, 0.05);
+        assert!(m.count >= 2, "{m:?}");
+        // under 5 % tied, ISJ is kept; every value equal is still "two distinct values"
+        let mut w: Vec<f64> = (0..19).map(|_| 0.0).collect();
+        w.extend((0..381).map(|i| 50.0 + 100.0 * (i as f64 + 0.5) / 381.0));
+        assert_eq!(kde(&w, Bandwidth::Isj, 512).method, Method::of(Rule::Isj));
+        let c = kde(&[3.0; 10], Bandwidth::Isj, 64);
+        assert_eq!(c.method, Method::fallback(Fallback::IsjDegenerate));
     }
 
     #[test]

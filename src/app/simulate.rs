@@ -111,60 +111,85 @@ pub fn text(rc: &ResolvedCase, sim: &Simulated) -> String {
         p.time.dt,
         p.time.t_end - p.time.t_avg
     );
+    // the report's number policy: four significant digits (analysis::words::num), the
+    // study's own numbers as written, "–" for what a sample without contact has not
+    use crate::analysis::words::{as_written, num};
     let _ = writeln!(
         s,
-        "  inputs: f = {:.4} Hz, beta = {:.2}°, mu = {:.4}, x = {:.4} mm, y = {:.4} mm, g = {:.4} mm, m1 = {} g, m2 = {} g, r = {} mm",
-        p.drive.f_hz,
-        crate::units::degrees(p.drive.beta_rad),
-        p.friction.mu_d,
-        MM.display(p.contact.x0),
-        MM.display(p.contact.y0),
-        MM.display(p.contact.gap),
-        crate::analysis::words::as_written(G.display(p.drive.m1)),
-        crate::analysis::words::as_written(G.display(p.drive.m2)),
-        crate::analysis::words::as_written(MM.display(p.drive.r))
+        "  inputs: f = {} Hz, beta = {}°, mu = {}, x = {} mm, y = {} mm, g = {} mm, m1 = {} g, m2 = {} g, r = {} mm",
+        num(p.drive.f_hz),
+        num(crate::units::degrees(p.drive.beta_rad)),
+        num(p.friction.mu_d),
+        num(MM.display(p.contact.x0)),
+        num(MM.display(p.contact.y0)),
+        num(MM.display(p.contact.gap)),
+        as_written(G.display(p.drive.m1)),
+        as_written(G.display(p.drive.m2)),
+        as_written(MM.display(p.drive.r))
     );
     let _ = writeln!(
         s,
-        "  mean wear work rate W̄   {:.4} mW",
-        MW.display(o.wbar_w)
+        "  mean wear work rate W̄   {} mW",
+        num(MW.display(o.wbar_w))
     );
     let _ = writeln!(s, "  motion regime            {}", o.regime.as_str());
-    let _ = writeln!(s, "  contact time fraction    {:.4}", o.contact_fraction);
+    let _ = writeln!(s, "  contact time fraction    {}", num(o.contact_fraction));
+    let touched = o.contact_fraction > 0.0;
+    let in_contact = |x: f64, unit: &str| {
+        if touched {
+            format!("{}{unit}", num(x))
+        } else {
+            "– (no contact)".to_string()
+        }
+    };
     let _ = writeln!(
         s,
-        "  impacts                  {:.2} /s, {:.3} per drive cycle",
-        o.impacts_per_second, o.impacts_per_cycle
+        "  impacts                  {} /s, {} per drive cycle",
+        num(o.impacts_per_second),
+        num(o.impacts_per_cycle)
     );
     let _ = writeln!(
         s,
-        "  mean impact duration     {:.3} ms",
-        MS.display(o.impact_duration_s)
+        "  mean impact duration     {}",
+        in_contact(MS.display(o.impact_duration_s), " ms")
     );
     let _ = writeln!(
         s,
-        "  F_n in contact           mean {:.3} N, RMS {:.3} N, max {:.3} N",
-        o.fn_mean_n, o.fn_rms_n, o.fn_max_n
+        "  F_n in contact           mean {} N, RMS {} N, max {} N",
+        num(o.fn_mean_n),
+        num(o.fn_rms_n),
+        num(o.fn_max_n)
     );
     let _ = writeln!(
         s,
-        "  F_n over all time        mean {:.3} N",
-        o.fn_mean_all_n
+        "  F_n over all time        mean {} N",
+        num(o.fn_mean_all_n)
     );
     let _ = writeln!(
         s,
-        "  sticking                 {:.2} % of contact time",
-        100.0 * o.stick_fraction
+        "  sticking                 {}",
+        in_contact(100.0 * o.stick_fraction, " % of contact time")
     );
     let _ = writeln!(
         s,
-        "  mean sliding speed       {:.4} m/s (impact speed {:.4} m/s)",
-        o.sliding_speed_m_s, o.impact_speed_m_s
+        "  mean sliding speed       {}",
+        if touched {
+            format!(
+                "{} m/s (impact speed {} m/s)",
+                num(o.sliding_speed_m_s),
+                num(o.impact_speed_m_s)
+            )
+        } else {
+            "– (no contact)".to_string()
+        }
     );
     let _ = writeln!(
         s,
-        "  orbit                    {:.3} turns round the support per drive cycle",
-        o.orbit_turns_per_cycle
+        "  orbit                    {}",
+        in_contact(
+            o.orbit_turns_per_cycle,
+            " turns round the support per drive cycle"
+        )
     );
     if let Some(e) = &sim.run.energy {
         let _ = writeln!(

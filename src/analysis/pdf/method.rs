@@ -27,15 +27,20 @@ pub enum Fallback {
     IsjDegenerate,
     /// ISJ's data range (× 1.2) overflows.
     IsjOverflow,
+    /// At least [`super::ISJ_MAX_TIE_SHARE`] of the values are one value (a point mass,
+    /// such as W̄ = 0 for every sample that never touches): ISJ assumes a smooth density
+    /// and its bandwidth collapses onto the point mass.
+    IsjTies,
     /// A fixed bandwidth that is not finite and positive.
     InvalidFixed,
 }
 
 impl Fallback {
-    pub(super) const ALL: [Fallback; 4] = [
+    pub(super) const ALL: [Fallback; 5] = [
         Fallback::IsjNoRoot,
         Fallback::IsjDegenerate,
         Fallback::IsjOverflow,
+        Fallback::IsjTies,
         Fallback::InvalidFixed,
     ];
 
@@ -45,6 +50,7 @@ impl Fallback {
             Fallback::IsjNoRoot => "isj found no root",
             Fallback::IsjDegenerate => "isj needs two distinct values",
             Fallback::IsjOverflow => "isj: data range overflows",
+            Fallback::IsjTies => "isj: 5 % or more of the values are one value",
             Fallback::InvalidFixed => "invalid fixed bandwidth",
         }
     }

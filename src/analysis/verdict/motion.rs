@@ -163,7 +163,8 @@ pub fn splits(v: &[f64]) -> Vec<Split> {
         .map(|w| {
             let below = v.partition_point(|&x| x < w.x);
             Split {
-                ratio: w.ratio,
+                // a density a rounding below 0 is an empty valley
+                ratio: w.ratio.max(0.0),
                 minority: below.min(n - below) as f64 / n as f64,
             }
         })

@@ -199,13 +199,16 @@ pub(super) fn check(
                 f.nominal,
                 false,
                 format!(
-                    "the verdict rests on a rule parameter: {} if `{}` {} {}, {} {} (the study's value {} is within 20 % of the flip{more})",
+                    "the verdict rests on a rule parameter: {} if `{}` {}, {} (the value in force, {}, is within 20 % of the flip{more})",
                     f.other.words(),
                     f.key,
-                    if f.up { "≥" } else { "≤" },
-                    limits_text::limit(f.at),
-                    v0.words(),
-                    if f.up { "below" } else { "above" },
+                    f.shown,
+                    match (f.strict, f.up) {
+                        (true, true) => format!("{} at {} and below", v0.words(), f.shown_x),
+                        (true, false) => format!("{} at {} and above", v0.words(), f.shown_x),
+                        (false, true) => format!("{} below", v0.words()),
+                        (false, false) => format!("{} above", v0.words()),
+                    },
                     limits_text::limit(f.nominal),
                 ),
             ),
@@ -223,6 +226,30 @@ pub(super) fn check(
     v
 }
 
+/// The flip value `x` to five significant digits, rounded towards the flipped side (up
+/// when the verdict flips at or above it, down when at or below), so that the printed
+/// value itself gives the flipped verdict (3.30054 flipping at or below: "3.3005", not
+/// "3.301"); trailing zeros trimmed.
+fn toward(x: f64, up: bool) -> String {
+    if !x.is_finite() || x == 0.0 {
+        return limits_text::limit(x);
+    }
+    let mag = x.abs().log10().floor() as i32;
+    let d = (4 - mag).max(0);
+    let scale = 10f64.powi(d);
+    let r = if up {
+        (x * scale).ceil() / scale
+    } else {
+        (x * scale).floor() / scale
+    };
+    let s = format!("{r:.0$}", d as usize);
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
 /// A parameter whose move flips the verdict.
 struct Flip {
     key: &'static str,
@@ -232,6 +259,38 @@ struct Flip {
     /// Moving up flips it.
     up: bool,
     other: Verdict,
+    /// The flip in words ("≤ 3.3005", "< 4.5"), [`shown`].
+    shown: String,
+    /// Its number alone ("4.5").
+    shown_x: String,
+    /// The flip is at the printed number itself, which keeps the verdict ("< 4.5").
+    strict: bool,
+}
+
+/// The flip value `at` (on the flipped side, found by bisection) as the page prints it,
+/// so that what it says holds: the limit's 4 significant digits when that number gives
+/// the flipped verdict (`≤ x`, `≥ x`), or when the flip is that number itself, which
+/// keeps the nominal verdict (`< x`, `> x`: max/min 4.5 against a limit flips below
+/// 4.5); else 5 significant digits rounded towards the flipped side ([`toward`]).
+/// `gives(x)`: the verdict at parameter value x. Returns (words, number, strict).
+fn shown(
+    at: f64,
+    up: bool,
+    other: Verdict,
+    gives: &dyn Fn(f64) -> Verdict,
+) -> (String, String, bool) {
+    let r: f64 = limits_text::limit(at).parse().unwrap_or(at);
+    let (le, lt) = if up { ("≥", ">") } else { ("≤", "<") };
+    if gives(r) == other {
+        let x = limits_text::limit(r);
+        return (format!("{le} {x}"), x, false);
+    }
+    if (r - at).abs() <= 1e-9 * r.abs().max(1e-300) {
+        let x = limits_text::limit(r);
+        return (format!("{lt} {x}"), x, true);
+    }
+    let x = toward(at, up);
+    (format!("{le} {x}"), x, false)
 }
 
 /// Whether moving slot `s` within its range flips `v0`, and where (40 bisection steps
@@ -265,12 +324,17 @@ fn flip(nominal: &Params, f: &Facts, v0: Verdict, s: Slot) -> Option<Flip> {
                 outside = mid;
             }
         }
+        let other = at(outside);
+        let (shown, shown_x, strict) = shown(outside, up, other, &at);
         return Some(Flip {
             key,
             nominal: x0,
             at: outside,
             up,
-            other: at(outside),
+            other,
+            shown,
+            shown_x,
+            strict,
         });
     }
     None
@@ -424,7 +488,7 @@ mod tests {
         assert!((r.value - 4.5).abs() < 1e-9, "{r:?}");
         assert!(
             r.text.starts_with(
-                "the verdict rests on a rule parameter: unsuitable if `analysis.verdict.max_extremes_ratio` ≤ 4.5, suitable above"
+                "the verdict rests on a rule parameter: unsuitable if `analysis.verdict.max_extremes_ratio` < 4.5, suitable at 4.5 and above"
             ),
             "{}",
             r.text
@@ -440,6 +504,18 @@ mod tests {
             "{}",
             r.text
         );
+    }
+
+    /// The flip value is printed on its flipped side (review of issue 30: 3.30054 was
+    /// printed "≤ 3.301", where 3.3008 is suitable).
+    #[test]
+    fn the_flip_value_is_printed_on_its_side() {
+        assert_eq!(toward(3.300_54, false), "3.3005");
+        assert_eq!(toward(3.300_54, true), "3.3006");
+        assert_eq!(toward(2.852_5, false), "2.8525");
+        assert_eq!(toward(0.049_999_7, false), "0.049999");
+        assert_eq!(toward(4.5, false), "4.5");
+        assert_eq!(toward(120.0, true), "120");
     }
 
     #[test]
