@@ -281,6 +281,11 @@ pub struct BenchArgs {
     /// study's; --quick: 2; never longer than the study's).
     #[arg(long, value_name = "S", value_parser = kernel_seconds)]
     pub kernel_seconds: Option<f64>,
+    /// Run the whole table on one kernel path: the kernel rows of that instruction set
+    /// only, and the study runs on its fastest kernel (refused when this processor lacks
+    /// it). Default: a row per kernel this processor runs, the study on the widest.
+    #[arg(long, value_name = "ISA", value_parser = ["scalar", "sse2", "avx2", "avx512"])]
+    pub kernel: Option<String>,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,

@@ -143,7 +143,7 @@ pub(super) fn contact_force(
     let At { ux, uy, wx, wy } = at;
     let rx = ux - k.x0;
     let ry = uy - k.y0;
-    let rho = (rx * rx + ry * ry).sqrt();
+    let rho = rx.mul_add(rx, ry * ry).sqrt();
     // (NaN: not touching; the NaN penetration below reports the divergence)
     let touching = rho > k.c;
     if !touching {
@@ -162,10 +162,10 @@ pub(super) fn contact_force(
     // one division for the two components of n = r/ρ
     let inv_rho = 1.0 / rho;
     let (nx, ny) = (rx * inv_rho, ry * inv_rho);
-    let (tx, ty) = (-ny, nx);
-    let d_dot = wx * nx + wy * ny;
-    let v_t = wx * tx + wy * ty;
-    let f = k.kc * delta + k.cc * d_dot;
+    // t = (−n_y, n_x): v_t = w · t = w_y n_x − w_x n_y
+    let d_dot = wx.mul_add(nx, wy * ny);
+    let v_t = wy.mul_add(nx, -(wx * ny));
+    let f = k.kc.mul_add(delta, k.cc * d_dot);
     let f_n = if f > 0.0 { f } else { 0.0 };
     let f_t = match model {
         FrictionModel::Regularized => {
@@ -201,8 +201,9 @@ pub(super) fn contact_force(
                 }
             }
             if st.code == STICK {
-                let s = (ux - st.ax) * tx + (uy - st.ay) * ty;
-                let ft = k.neg_k_t * s - k.c_t * v_t;
+                // s = (u − u₀) · t
+                let s = (uy - st.ay).mul_add(nx, -((ux - st.ax) * ny));
+                let ft = k.neg_k_t.mul_add(s, -(k.c_t * v_t));
                 if ft.abs() > k.mu_s * f_n {
                     // breakaway: slide in the direction the load pushes
                     let dir = -sign(ft);
@@ -218,9 +219,10 @@ pub(super) fn contact_force(
             }
         }
     };
+    // −F_n n + F_t t
     ForceLanes {
-        fx: -f_n * nx + f_t * tx,
-        fy: -f_n * ny + f_t * ty,
+        fx: (-f_t).mul_add(ny, -(f_n * nx)),
+        fy: f_t.mul_add(nx, -(f_n * ny)),
         f_n,
         f_t,
         delta,
@@ -257,17 +259,18 @@ pub(super) fn contact_lanes<V: Simd>(
     let zero = V::splat(0.0);
     let rx = ux - k.x0;
     let ry = uy - k.y0;
-    let rho = (rx * rx + ry * ry).sqrt();
+    let rho = rx.mul_add(rx, ry * ry).sqrt();
     let touching = rho.gt(k.c);
     let delta = rho - k.c;
     // one division for the two components of n = r/ρ
     let inv_rho = V::splat(1.0) / rho;
     let (nx, ny) = (rx * inv_rho, ry * inv_rho);
-    let (tx, ty) = (-ny, nx);
-    let d_dot = wx * nx + wy * ny;
-    let v_t = wx * tx + wy * ty;
-    let f = k.kc * delta + k.cc * d_dot;
-    let f_n = pick(f.gt(zero), f, zero);
+    // t = (−n_y, n_x): v_t = w · t = w_y n_x − w_x n_y
+    let d_dot = wx.mul_add(nx, wy * ny);
+    let v_t = wy.mul_add(nx, -(wx * ny));
+    let f = k.kc.mul_add(delta, k.cc * d_dot);
+    // (`if f > 0 { f } else { 0 }`)
+    let f_n = f.pos();
     let f_t = match model {
         FrictionModel::StickSlip => {
             let avt = v_t.abs();
@@ -289,8 +292,8 @@ pub(super) fn contact_lanes<V: Simd>(
             let sticking = !sliding | to_stick;
             // sticking: F_t = −K_t (s − s₀) − C_t v_t; breakaway when |F_t| > μ_s F_n,
             // sliding in the direction the load pushes; sliding: F_t = −μ_d F_n dir
-            let s = (ux - ax) * tx + (uy - ay) * ty;
-            let ft_stick = k.neg_k_t * s - k.c_t * v_t;
+            let s = (uy - ay).mul_add(nx, -((ux - ax) * ny));
+            let ft_stick = k.neg_k_t.mul_add(s, -(k.c_t * v_t));
             let holds = sticking & !ft_stick.abs().gt(k.mu_s * f_n);
             let dir = pick(sticking, -sign(ft_stick), dir1);
             let established = !sticking & (est0 | avt.ge(k.v_stick));
@@ -314,8 +317,8 @@ pub(super) fn contact_lanes<V: Simd>(
     };
     let not_finite = pick(rho.is_finite(), zero, V::splat(f64::NAN));
     ForceLanes {
-        fx: pick(touching, -f_n * nx + f_t * tx, zero),
-        fy: pick(touching, -f_n * ny + f_t * ty, zero),
+        fx: pick(touching, (-f_t).mul_add(ny, -(f_n * nx)), zero),
+        fy: pick(touching, f_t.mul_add(nx, -(f_n * ny)), zero),
         f_n: pick(touching, f_n, zero),
         f_t: pick(touching, f_t, zero),
         delta: pick(touching, delta, not_finite),

@@ -6,7 +6,11 @@
 //!   F_v = α (2π f)² r (m1 − m2) sin(2π f t)
 //!   F_x = F_u cos β − F_v sin β,   F_y = F_u sin β + F_v cos β
 //! ```
-//! Units: kg, m, Hz, rad → N.
+//! Units: kg, m, Hz, rad → N. The force is a fixed 2×2 matrix applied to the phase
+//! (cos ωt, sin ωt): F_x = (A_u cos β) cos ωt − (A_v sin β) sin ωt,
+//! F_y = (A_u sin β) cos ωt + (A_v cos β) sin ωt with A_u, A_v the amplitudes of F_u, F_v;
+//! its four entries are computed once, and each component is one product and one fused
+//! multiply-add per step.
 
 use super::params::DriveParams;
 use super::simd::Simd;
@@ -15,22 +19,25 @@ use super::simd::Simd;
 #[derive(Debug, Clone, Copy)]
 pub struct Drive {
     omega: f64,
-    au: f64,
-    av: f64,
-    cb: f64,
-    sb: f64,
+    /// F_x = xc cos ωt + xs sin ωt (N)
+    xc: f64,
+    xs: f64,
+    /// F_y = yc cos ωt + ys sin ωt (N)
+    yc: f64,
+    ys: f64,
 }
 
 impl Drive {
     /// The generator of the drive parameters `p` (amplitudes, ω = 2π f, cos β, sin β).
     pub fn new(p: &DriveParams) -> Self {
         let (au, av) = p.amplitudes();
+        let (sb, cb) = p.beta_rad.sin_cos();
         Drive {
             omega: 2.0 * std::f64::consts::PI * p.f_hz,
-            au,
-            av,
-            cb: p.beta_rad.cos(),
-            sb: p.beta_rad.sin(),
+            xc: au * cb,
+            xs: -(av * sb),
+            yc: au * sb,
+            ys: av * cb,
         }
     }
 
@@ -38,14 +45,16 @@ impl Drive {
     #[inline]
     pub fn force(&self, t: f64) -> (f64, f64) {
         let (s, c) = (self.omega * t).sin_cos();
-        let fu = self.au * c;
-        let fv = self.av * s;
-        (fu * self.cb - fv * self.sb, fu * self.sb + fv * self.cb)
+        (
+            self.xc.mul_add(c, self.xs * s),
+            self.yc.mul_add(c, self.ys * s),
+        )
     }
 }
 
 /// The drive sampled on the time grid t_k = k dt, with the phase advanced by a rotation
-/// recurrence (cos, sin)_{k+1} = R(ω dt) (cos, sin)_k instead of a trig call per step.
+/// recurrence (cos, sin)_{k+1} = R(ω dt) (cos, sin)_k instead of a trig call per step
+/// (each component one product and one fused multiply-add).
 /// Every 1024 steps the phase is recomputed exactly from t_k, so rounding drift stays at
 /// the 1e-13 level; the result depends only on k, never on timing.
 #[derive(Debug, Clone, Copy)]
@@ -85,8 +94,8 @@ impl Oscillator {
             self.cos = c;
             self.sin = s;
         } else {
-            let c = self.cos * self.cos_step - self.sin * self.sin_step;
-            let s = self.sin * self.cos_step + self.cos * self.sin_step;
+            let c = self.cos.mul_add(self.cos_step, -(self.sin * self.sin_step));
+            let s = self.sin.mul_add(self.cos_step, self.cos * self.sin_step);
             self.cos = c;
             self.sin = s;
         }
@@ -96,9 +105,10 @@ impl Oscillator {
     #[inline]
     pub fn force(&self) -> (f64, f64) {
         let d = &self.drive;
-        let fu = d.au * self.cos;
-        let fv = d.av * self.sin;
-        (fu * d.cb - fv * d.sb, fu * d.sb + fv * d.cb)
+        (
+            d.xc.mul_add(self.cos, d.xs * self.sin),
+            d.yc.mul_add(self.cos, d.ys * self.sin),
+        )
     }
 }
 
@@ -108,10 +118,10 @@ impl Oscillator {
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct OscLanes<V: Simd> {
     omega: V,
-    au: V,
-    av: V,
-    cb: V,
-    sb: V,
+    xc: V,
+    xs: V,
+    yc: V,
+    ys: V,
     dt: f64,
     k: u64,
     cos: V,
@@ -127,10 +137,10 @@ impl<V: Simd> OscLanes<V> {
         let f = |g: &dyn Fn(&Oscillator) -> f64| V::from_fn(|i| g(&o[i]));
         OscLanes {
             omega: f(&|o| o.drive.omega),
-            au: f(&|o| o.drive.au),
-            av: f(&|o| o.drive.av),
-            cb: f(&|o| o.drive.cb),
-            sb: f(&|o| o.drive.sb),
+            xc: f(&|o| o.drive.xc),
+            xs: f(&|o| o.drive.xs),
+            yc: f(&|o| o.drive.yc),
+            ys: f(&|o| o.drive.ys),
             dt,
             k: 0,
             cos: f(&|o| o.cos),
@@ -151,8 +161,8 @@ impl<V: Simd> OscLanes<V> {
                 self.sin.set_lane(i, s);
             }
         } else {
-            let c = self.cos * self.cos_step - self.sin * self.sin_step;
-            let s = self.sin * self.cos_step + self.cos * self.sin_step;
+            let c = self.cos.mul_add(self.cos_step, -(self.sin * self.sin_step));
+            let s = self.sin.mul_add(self.cos_step, self.cos * self.sin_step);
             self.cos = c;
             self.sin = s;
         }
@@ -161,9 +171,10 @@ impl<V: Simd> OscLanes<V> {
     /// [`Oscillator::force`] for every lane: (F_x, F_y) (N).
     #[inline(always)]
     pub fn force(&self) -> (V, V) {
-        let fu = self.au * self.cos;
-        let fv = self.av * self.sin;
-        (fu * self.cb - fv * self.sb, fu * self.sb + fv * self.cb)
+        (
+            self.xc.mul_add(self.cos, self.xs * self.sin),
+            self.yc.mul_add(self.cos, self.ys * self.sin),
+        )
     }
 }
 

@@ -50,12 +50,9 @@
 use super::contact::{At, ContactLanes, ContactLaw, FREE, STICK, StateLanes};
 use super::drive::{Drive, OscLanes};
 pub use super::history::{HistoryRow, HistorySink, LaneHistories, NoHistory, VecHistory};
-pub use super::lane_kernel::{BATCH, LaneKernel};
 use super::params::Params;
 use super::propagator::{flow, half_kick};
-#[cfg(target_arch = "x86_64")]
-use super::simd::{F64x2, F64x4, F64x8};
-use super::simd::{Mask, Simd, X2};
+use super::simd::{Mask, Simd};
 use super::stats::{AccLanes, Outputs, StepStats};
 use serde::Serialize;
 
@@ -179,177 +176,6 @@ pub fn divergence_cause(p: &Params, delta: f64) -> String {
     }
 }
 
-/// Simulate one sample.
-pub fn simulate<H: HistorySink>(p: &Params, opts: &Options, hist: &mut H) -> Result<Run, SimError> {
-    let ps = [p];
-    let mut out = match (opts.energy, unit_phi_c(&ps)) {
-        (true, _) => lanes::<f64, H, true, false>(&ps, opts, hist),
-        (false, true) => lanes::<f64, H, false, true>(&ps, opts, hist),
-        (false, false) => lanes::<f64, H, false, false>(&ps, opts, hist),
-    };
-    out.pop()
-        .unwrap_or_else(|| unreachable!("one sample in, one result out"))
-}
-
-/// Simulate several samples (no history, no energy balance, initial rest) on the widest
-/// lane kernel of this processor ([`LaneKernel::best`]).
-pub fn simulate_batch(ps: &[&Params]) -> Vec<Result<Run, SimError>> {
-    simulate_batch_on(LaneKernel::best(), ps)
-}
-
-/// Simulate several samples on lane kernel `kernel` (or one at a time when this
-/// processor does not run it): groups of its width run side by side in one time loop,
-/// one sample per vector lane. Each result is bit-for-bit the one [`simulate`] gives for
-/// that sample alone: the samples share nothing but the loop, and each sample's
-/// floating-point operations are the same IEEE operations, in the same order (see
-/// [`super::simd`]). Samples of a group must have the same number of modes, time grid
-/// and friction law; a sample that does not fit the group before it starts a new group,
-/// and a group short of the width is filled with copies of its last sample whose results
-/// are dropped.
-pub fn simulate_batch_on(kernel: LaneKernel, ps: &[&Params]) -> Vec<Result<Run, SimError>> {
-    batch_on(kernel, ps, None)
-}
-
-/// Simulate several samples side by side as [`simulate_batch_on`] does, recording sample
-/// i's history in `hists[i]` (one history per sample; bit for bit the rows [`simulate`]
-/// records for that sample alone). The kernel is the narrowest one-group kernel of this
-/// processor that holds them all side by side (SSE2, AVX2 or AVX-512F), or the widest it
-/// runs.
-pub fn simulate_batch_history(
-    ps: &[&Params],
-    hists: &mut [VecHistory],
-) -> Vec<Result<Run, SimError>> {
-    let kernels = [LaneKernel::Sse2, LaneKernel::Avx2, LaneKernel::Avx512];
-    let allowed = || kernels.into_iter().filter(|k| k.available());
-    let kernel = allowed()
-        .find(|k| k.width() >= ps.len())
-        .or_else(|| allowed().next_back())
-        .unwrap_or(LaneKernel::Scalar);
-    simulate_batch_history_on(kernel, ps, hists)
-}
-
-/// [`simulate_batch_history`] on lane kernel `kernel` (a kernel of two interleaved groups
-/// runs as one group of its lane type).
-pub fn simulate_batch_history_on(
-    kernel: LaneKernel,
-    ps: &[&Params],
-    hists: &mut [VecHistory],
-) -> Vec<Result<Run, SimError>> {
-    assert_eq!(ps.len(), hists.len(), "one history per sample");
-    let kernel = match kernel {
-        LaneKernel::Avx2x2 => LaneKernel::Avx2,
-        LaneKernel::Avx512x2 => LaneKernel::Avx512,
-        k => k,
-    };
-    batch_on(kernel, ps, Some(hists))
-}
-
-/// [`simulate_batch_on`], with the histories of [`simulate_batch_history_on`] when given
-/// (which runs no kernel of two interleaved groups: they do not record histories).
-fn batch_on(
-    kernel: LaneKernel,
-    ps: &[&Params],
-    mut hists: Option<&mut [VecHistory]>,
-) -> Vec<Result<Run, SimError>> {
-    let kernel = if kernel.available() {
-        kernel
-    } else {
-        LaneKernel::Scalar
-    };
-    let w = kernel.width();
-    let mut out = Vec::with_capacity(ps.len());
-    let mut rest = ps;
-    while !rest.is_empty() {
-        let first = rest[0];
-        let fits = |q: &&Params| {
-            q.basis.modes.len() == first.basis.modes.len()
-                && q.time.dt.to_bits() == first.time.dt.to_bits()
-                && q.time.steps() == first.time.steps()
-                && q.friction.model == first.friction.model
-        };
-        let n = rest.iter().take(w).take_while(|q| fits(q)).count();
-        let (this, tail) = rest.split_at(n);
-        let g: Vec<&Params> = (0..w).map(|i| this[i.min(n - 1)]).collect();
-        let pc1 = unit_phi_c(&g);
-        let runs = match hists.take() {
-            Some(h) => {
-                let (mine, later) = h.split_at_mut(n);
-                hists = Some(later);
-                group(kernel, &g, pc1, &mut LaneHistories(mine))
-            }
-            None => group(kernel, &g, pc1, &mut NoHistory),
-        };
-        out.extend(runs.into_iter().take(n));
-        rest = tail;
-    }
-    out
-}
-
-/// One group of `kernel`'s width (`g`, padded), history in `h`.
-fn group<H: HistorySink>(
-    kernel: LaneKernel,
-    g: &[&Params],
-    pc1: bool,
-    h: &mut H,
-) -> Vec<Result<Run, SimError>> {
-    let opts = &Options::default();
-    match kernel {
-        LaneKernel::Scalar => vec![simulate(g[0], opts, h)],
-        #[cfg(target_arch = "x86_64")]
-        LaneKernel::Sse2 if pc1 => lanes::<F64x2, _, false, true>(g, opts, h),
-        #[cfg(target_arch = "x86_64")]
-        LaneKernel::Sse2 => lanes::<F64x2, _, false, false>(g, opts, h),
-        // SAFETY: `available` checked that the processor has AVX2
-        #[cfg(target_arch = "x86_64")]
-        LaneKernel::Avx2 => unsafe { lanes_avx2::<F64x4, H>(g, pc1, h) },
-        // SAFETY: as above
-        #[cfg(target_arch = "x86_64")]
-        LaneKernel::Avx2x2 => unsafe { lanes_avx2::<X2<F64x4>, _>(g, pc1, &mut NoHistory) },
-        // SAFETY: `available` checked that the processor has AVX-512F
-        #[cfg(target_arch = "x86_64")]
-        LaneKernel::Avx512 => unsafe { lanes_avx512::<F64x8, H>(g, pc1, h) },
-        // SAFETY: as above
-        #[cfg(target_arch = "x86_64")]
-        LaneKernel::Avx512x2 => unsafe { lanes_avx512::<X2<F64x8>, _>(g, pc1, &mut NoHistory) },
-        #[cfg(not(target_arch = "x86_64"))]
-        _ => unreachable!("only the scalar kernel is available here"),
-    }
-}
-
-/// The lane kernel on 256-bit AVX vectors (`V` is [`F64x4`] or two of them).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-#[inline(never)]
-fn lanes_avx2<V: ContactLaw, H: HistorySink>(
-    ps: &[&Params],
-    pc1: bool,
-    h: &mut H,
-) -> Vec<Result<Run, SimError>> {
-    let opts = &Options::default();
-    if pc1 {
-        lanes::<V, H, false, true>(ps, opts, h)
-    } else {
-        lanes::<V, H, false, false>(ps, opts, h)
-    }
-}
-
-/// The lane kernel on 512-bit AVX-512 vectors (`V` is [`F64x8`] or two of them).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-#[inline(never)]
-fn lanes_avx512<V: ContactLaw, H: HistorySink>(
-    ps: &[&Params],
-    pc1: bool,
-    h: &mut H,
-) -> Vec<Result<Run, SimError>> {
-    let opts = &Options::default();
-    if pc1 {
-        lanes::<V, H, false, true>(ps, opts, h)
-    } else {
-        lanes::<V, H, false, false>(ps, opts, h)
-    }
-}
-
 /// Per-mode constants, lane by lane (the same for the x and y directions), precomputed
 /// outside the loop: the exact flow over dt ([`super::propagator::flow`]: a11, a22
 /// dimensionless, a12 in s, a21 in 1/s), the kick coefficients 2β φd and 2β φc (s/kg, β
@@ -378,10 +204,21 @@ impl<V: Simd> ModeLanes<V> {
     fn pc<const PC1: bool>(&self, x: V) -> V {
         if PC1 { x } else { self.phi_c * x }
     }
+
+    /// φc x + acc, fused; with `PC1` x + acc, which is the same number (the fused
+    /// 1·x + acc is rounded once, as the sum is).
+    #[inline(always)]
+    fn pc_add<const PC1: bool>(&self, x: V, acc: V) -> V {
+        if PC1 {
+            acc + x
+        } else {
+            self.phi_c.mul_add(x, acc)
+        }
+    }
 }
 
 /// Whether every mode of every sample has φc = 1 exactly.
-fn unit_phi_c(ps: &[&Params]) -> bool {
+pub(super) fn unit_phi_c(ps: &[&Params]) -> bool {
     ps.iter()
         .all(|p| p.basis.modes.iter().all(|m| m.phi_contact == 1.0))
 }
@@ -406,16 +243,22 @@ struct Sums<V> {
 }
 
 /// One step of every mode (the kick of the forces (fdx, fdy), (fcx, fcy), then the exact
-/// flow): q ← a11 q + a12 v⁺, v⁻ ← a21 q + a22 v⁺ with v⁺ = v⁻ + dt φd/m F_drive + dt φc/m
-/// F_contact; returns the contact point's sums. `each(j, m, s, kick_x, kick_y)` sees
-/// every mode before its update (the energy balance reads v = v⁻ + ½ kick there).
+/// flow), each line one fused multiply-add after the first product:
+/// ```text
+///   v⁺ = 2βφc F_contact + (2βφd F_drive + v⁻)
+///   q  ← a12 v⁺ + (a11 q),   v⁻ ← a22 v⁺ + (a21 q)
+///   u  ← φc q + u,           s  ← φc v⁻ + s
+/// ```
+/// (the contact force, the last to be known, enters through the outer fused operation);
+/// returns the contact point's sums. `each(j, m, s)` sees every mode before its update
+/// (the energy balance reads v = v⁻ + ½ kick there).
 #[inline(always)]
 fn pass<V: Simd, const PC1: bool>(
     modes: &[ModeLanes<V>],
     st: &mut [ModeState<V>],
     (fdx, fdy): (V, V),
     (fcx, fcy): (V, V),
-    mut each: impl FnMut(usize, &ModeLanes<V>, &ModeState<V>, V, V),
+    mut each: impl FnMut(usize, &ModeLanes<V>, &ModeState<V>),
 ) -> Sums<V> {
     let zero = V::splat(0.0);
     let mut out = Sums {
@@ -424,22 +267,24 @@ fn pass<V: Simd, const PC1: bool>(
         sx: zero,
         sy: zero,
     };
-    for (j, (m, s)) in modes.iter().zip(st.iter_mut()).enumerate() {
-        let kx = m.kick_d * fdx + m.kick_c * fcx;
-        let ky = m.kick_d * fdy + m.kick_c * fcy;
-        each(j, m, s, kx, ky);
-        let vx = s.rx + kx;
-        let vy = s.ry + ky;
-        let qx = m.a11 * s.qx + m.a12 * vx;
-        let qy = m.a11 * s.qy + m.a12 * vy;
-        s.rx = m.a21 * s.qx + m.a22 * vx;
-        s.ry = m.a21 * s.qy + m.a22 * vy;
+    // (indices, not a zip of the two slices: the zip's constructor was not always inlined
+    // into the kernels compiled for a wider instruction set)
+    let n = modes.len().min(st.len());
+    for j in 0..n {
+        let (m, s) = (&modes[j], &mut st[j]);
+        each(j, m, s);
+        let vx = m.kick_c.mul_add(fcx, m.kick_d.mul_add(fdx, s.rx));
+        let vy = m.kick_c.mul_add(fcy, m.kick_d.mul_add(fdy, s.ry));
+        let qx = m.a12.mul_add(vx, m.a11 * s.qx);
+        let qy = m.a12.mul_add(vy, m.a11 * s.qy);
+        s.rx = m.a22.mul_add(vx, m.a21 * s.qx);
+        s.ry = m.a22.mul_add(vy, m.a21 * s.qy);
         s.qx = qx;
         s.qy = qy;
-        out.ux = out.ux + m.pc::<PC1>(qx);
-        out.uy = out.uy + m.pc::<PC1>(qy);
-        out.sx = out.sx + m.pc::<PC1>(s.rx);
-        out.sy = out.sy + m.pc::<PC1>(s.ry);
+        out.ux = m.pc_add::<PC1>(qx, out.ux);
+        out.uy = m.pc_add::<PC1>(qy, out.uy);
+        out.sx = m.pc_add::<PC1>(s.rx, out.sx);
+        out.sy = m.pc_add::<PC1>(s.ry, out.sy);
     }
     out
 }
@@ -453,7 +298,7 @@ fn pass<V: Simd, const PC1: bool>(
 /// sample 0 only (it is used with one lane); history to the lanes the sink plans for
 /// ([`HistorySink::lane_plan`]).
 #[inline(always)]
-fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
+pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
     ps: &[&Params],
     opts: &Options,
     hist: &mut H,
@@ -554,14 +399,14 @@ fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
         }
     }
     for (m, s) in modes.iter().zip(st.iter_mut()) {
-        s.rx = s.rx - half * (m.kick_d * fdx + m.kick_c * fcx);
-        s.ry = s.ry - half * (m.kick_d * fdy + m.kick_c * fcy);
+        s.rx = s.rx - half * m.kick_c.mul_add(fcx, m.kick_d * fdx);
+        s.ry = s.ry - half * m.kick_c.mul_add(fcy, m.kick_d * fdy);
     }
-    let mut sums = pass::<V, PC1>(&modes, &mut st, (fdx, fdy), (fcx, fcy), |_, _, _, _, _| {});
+    let mut sums = pass::<V, PC1>(&modes, &mut st, (fdx, fdy), (fcx, fcy), |_, _, _| {});
     // u at t₁ and the predicted velocity w* = Σ φc v⁻ + the old force's half kick
     (ux, uy) = (sums.ux, sums.uy);
-    wx = sums.sx + gc * fcx + gd * fdx;
-    wy = sums.sy + gc * fcy + gd * fdy;
+    wx = gc.mul_add(fcx, gd.mul_add(fdx, sums.sx));
+    wy = gc.mul_add(fcy, gd.mul_add(fdy, sums.sy));
 
     let mut alive = V::W;
     let mut pending: Option<StepStats<V>> = None;
@@ -621,8 +466,8 @@ fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
             }
         }
         // the contact point's velocity at t_{k+1}: Σ φc (v⁻ + ½ kick_{k+1})
-        let vfx = sums.sx + gc * fcx + gd * fdx;
-        let vfy = sums.sy + gc * fcy + gd * fdy;
+        let vfx = gc.mul_add(fcx, gd.mul_add(fdx, sums.sx));
+        let vfy = gc.mul_add(fcy, gd.mul_add(fdy, sums.sy));
         // energy: drive power Σ φd v (x, y), modal damping power Σ c |v|², and the stored
         // energy at the last step, with v = v⁻ + ½ kick at t_{k+1}
         let (mut pwx, mut pwy) = (zero, zero);
@@ -633,40 +478,36 @@ fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
         let ux1 = ux;
         let uy1 = uy;
         // step k+1: kick with the forces at t_{k+1}, exact flow to t_{k+2}
-        sums = pass::<V, PC1>(
-            &modes,
-            &mut st,
-            (fdx, fdy),
-            (fcx, fcy),
-            |j, m, s, kx, ky| {
-                if ENERGY {
-                    let v1x = s.rx + half * kx;
-                    let v1y = s.ry + half * ky;
-                    pwx = pwx + m.phi_d * v1x;
-                    pwy = pwy + m.phi_d * v1y;
-                    for i in 0..V::W {
-                        let (vx, vy) = (v1x.lane(i), v1y.lane(i));
-                        pdamp[i] += m.c.lane(i) * (vx * vx + vy * vy);
-                        if last {
-                            let (qx, qy) = (s.qx.lane(i), s.qy.lane(i));
-                            if j == 0 {
-                                let d = cf.delta.lane(i);
-                                e_fin[i] = 0.5 * ck.kc.lane(i) * d * d;
-                            }
-                            e_fin[i] += 0.5 * m.m.lane(i) * (vx * vx + vy * vy);
-                            e_fin[i] += 0.5 * m.k.lane(i) * (qx * qx + qy * qy);
+        sums = pass::<V, PC1>(&modes, &mut st, (fdx, fdy), (fcx, fcy), |j, m, s| {
+            if ENERGY {
+                let kx = m.kick_c.mul_add(fcx, m.kick_d * fdx);
+                let ky = m.kick_c.mul_add(fcy, m.kick_d * fdy);
+                let v1x = half.mul_add(kx, s.rx);
+                let v1y = half.mul_add(ky, s.ry);
+                pwx = pwx + m.phi_d * v1x;
+                pwy = pwy + m.phi_d * v1y;
+                for i in 0..V::W {
+                    let (vx, vy) = (v1x.lane(i), v1y.lane(i));
+                    pdamp[i] += m.c.lane(i) * (vx * vx + vy * vy);
+                    if last {
+                        let (qx, qy) = (s.qx.lane(i), s.qy.lane(i));
+                        if j == 0 {
+                            let d = cf.delta.lane(i);
+                            e_fin[i] = 0.5 * ck.kc.lane(i) * d * d;
                         }
+                        e_fin[i] += 0.5 * m.m.lane(i) * (vx * vx + vy * vy);
+                        e_fin[i] += 0.5 * m.k.lane(i) * (qx * qx + qy * qy);
                     }
                 }
-            },
-        );
+            }
+        });
         (ux, uy) = (sums.ux, sums.uy);
-        wx = sums.sx + gc * fcx + gd * fdx;
-        wy = sums.sy + gc * fcy + gd * fdy;
+        wx = gc.mul_add(fcx, gd.mul_add(fdx, sums.sx));
+        wy = gc.mul_add(fcy, gd.mul_add(fdy, sums.sy));
         // the tangential and normal velocity of the contact point at t_{k+1} in the
         // contact frame of this step
-        let (tx, ty) = (-cf.ny, cf.nx);
-        let v_t = vfx * tx + vfy * ty;
+        // (t = (−n_y, n_x): v_t = w_y n_x − w_x n_y, as the contact law computes it)
+        let v_t = vfy.mul_add(cf.nx, -(vfx * cf.ny));
         if step + 1 > i_avg {
             // added to the statistics after the next step's contact force: independent
             // work for the processor while that force's long dependency chain runs
@@ -676,7 +517,7 @@ fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
                 sticking: cs.code.eq(V::splat(STICK)),
                 f_n: cf.f_n,
                 v_t,
-                v_n: vfx * cf.nx + vfy * cf.ny,
+                v_n: vfx.mul_add(cf.nx, vfy * cf.ny),
                 rx,
                 ry,
             });
@@ -704,7 +545,7 @@ fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
             }
         }
         if ENERGY {
-            let v_n = vfx * cf.nx + vfy * cf.ny;
+            let v_n = vfx.mul_add(cf.nx, vfy * cf.ny);
             for i in (0..V::W).filter(|&i| !dead.lane(i)) {
                 let (vt, vn, delta) = (v_t.lane(i), v_n.lane(i), cf.delta.lane(i));
                 // powers at t_{k+1}: drive input, modal damping, friction, contact damping

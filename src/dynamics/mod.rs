@@ -1,22 +1,26 @@
 //! Simulation kernel: integrator, contact, friction, drive, wear statistics.
 
+pub mod ceiling;
 pub(crate) mod contact;
+pub mod dispatch;
 pub mod drive;
 pub mod features;
 pub mod history;
 pub mod kernel;
-mod lane_kernel;
 pub mod params;
 pub mod propagator;
 pub mod regime;
 pub(crate) mod simd;
 pub mod stats;
 
+pub use dispatch::{
+    BATCH, Isa, LaneKernel, has_fma, simulate, simulate_batch, simulate_batch_history,
+    simulate_batch_history_on, simulate_batch_on,
+};
 pub use features::{Feature, MotionFeatures, RegimeSetting};
 pub use kernel::{
-    BATCH, EnergyBalance, HistoryRow, HistorySink, LaneHistories, LaneKernel, NoHistory, Options,
-    Run, SimError, VecHistory, simulate, simulate_batch, simulate_batch_history,
-    simulate_batch_history_on, simulate_batch_on,
+    EnergyBalance, HistoryRow, HistorySink, LaneHistories, NoHistory, Options, Run, SimError,
+    VecHistory,
 };
 pub use params::{FrictionModel, Params};
 pub use regime::{Regime, Regimes};

@@ -4,12 +4,21 @@
 //! (four lanes in one AVX register, used only inside functions compiled for AVX2 after
 //! run-time detection).
 //!
-//! Every operation is the IEEE operation the scalar code does (+, −, ×, ÷, √ are correctly
-//! rounded in both; negation and |x| touch the sign bit only; comparisons are the ordered
-//! ones of Rust's `<`, `>`, `==`, and `!=` is unordered as in Rust), and a branch of the
-//! scalar code is a [`Simd::select`], which moves values without computing. So a lane
-//! of a vector gives, bit for bit, what `f64` gives for that sample alone. `max` is
-//! `f64::max` as the compiler lowers it on x86-64 (`a` NaN → `b`, else MAXSD(b, a)).
+//! Every operation is the IEEE operation the scalar code does (+, −, ×, ÷, √ and the fused
+//! multiply-add a·b + c are correctly rounded in both; negation and |x| touch the sign bit
+//! only; comparisons are the ordered ones of Rust's `<`, `>`, `==`, and `!=` is unordered
+//! as in Rust), and a branch of the scalar code is a [`Simd::select`], which moves values
+//! without computing. So a lane of a vector gives, bit for bit, what `f64` gives for that
+//! sample alone. `max` is `f64::max` as the compiler lowers it on x86-64 (`a` NaN → `b`,
+//! else MAXSD(b, a)).
+//!
+//! The fused multiply-add ([`Simd::mul_add`]) is one rounding of the exact a·b + c (IEEE
+//! 754 fusedMultiplyAdd): `f64::mul_add` in the scalar code, VFMADD (FMA3, or AVX-512F for
+//! [`F64x8`]) in the vectors. Its result does not depend on how it is computed, so the
+//! scalar reference compiled without FMA (the C library's `fma`, in software on a
+//! processor without FMA) gives the same bits as the instruction; the vector types'
+//! `mul_add` is only reached from functions compiled with FMA after run-time detection
+//! (the kernel's dispatch).
 
 use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
 
@@ -54,6 +63,11 @@ pub trait Simd:
     fn set_lane(&mut self, i: usize, x: f64);
     fn sqrt(self) -> Self;
     fn abs(self) -> Self;
+    /// `self · a + b` with one rounding (`f64::mul_add`), lane by lane.
+    fn mul_add(self, a: Self, b: Self) -> Self;
+    /// `if self > 0 { self } else { +0 }` lane by lane (NaN gives +0): one MAXPD(self, +0)
+    /// in the vectors, which returns its second operand when the first is NaN, and on ties.
+    fn pos(self) -> Self;
     /// `f64::max` lane by lane.
     fn max(self, o: Self) -> Self;
     fn gt(self, o: Self) -> Self::M;
@@ -93,6 +107,14 @@ impl Simd for f64 {
     #[inline(always)]
     fn abs(self) -> Self {
         f64::abs(self)
+    }
+    #[inline(always)]
+    fn mul_add(self, a: Self, b: Self) -> Self {
+        f64::mul_add(self, a, b)
+    }
+    #[inline(always)]
+    fn pos(self) -> Self {
+        if self > 0.0 { self } else { 0.0 }
     }
     #[inline(always)]
     fn max(self, o: Self) -> Self {
@@ -229,6 +251,14 @@ impl<V: Simd> Simd for X2<V> {
         X2(self.0.abs(), self.1.abs())
     }
     #[inline(always)]
+    fn mul_add(self, a: Self, b: Self) -> Self {
+        X2(self.0.mul_add(a.0, b.0), self.1.mul_add(a.1, b.1))
+    }
+    #[inline(always)]
+    fn pos(self) -> Self {
+        X2(self.0.pos(), self.1.pos())
+    }
+    #[inline(always)]
     fn max(self, o: Self) -> Self {
         X2(Simd::max(self.0, o.0), Simd::max(self.1, o.1))
     }
@@ -270,12 +300,14 @@ impl<V: Simd> Simd for X2<V> {
 mod x86 {
     //! SAFETY of every `unsafe` block here: SSE2 is part of every x86-64 processor (the
     //! baseline the default build targets), so the SSE2 intrinsics of [`F64x2`] are always
-    //! available; the AVX intrinsics of [`F64x4`] are only reached from functions compiled
-    //! with `#[target_feature(enable = "avx2")]` that are called after
-    //! `is_x86_feature_detected!("avx2")` (the kernel's dispatch), and the AVX-512F ones of
-    //! [`F64x8`] only from functions compiled with `#[target_feature(enable = "avx512f")]`
-    //! called after `is_x86_feature_detected!("avx512f")`. The types are not exported
-    //! beyond the crate.
+    //! available; its fused multiply-add (FMA3) is only reached from functions compiled
+    //! with `#[target_feature(enable = "fma")]` that are called after
+    //! `is_x86_feature_detected!("fma")`; the AVX and FMA intrinsics of [`F64x4`] only
+    //! from functions compiled with `#[target_feature(enable = "avx2,fma")]` called after
+    //! both are detected (the kernel's dispatch, `LaneKernel::available`), and the
+    //! AVX-512F ones of [`F64x8`] only from functions compiled with
+    //! `#[target_feature(enable = "avx512f,fma")]` called after both are detected. The
+    //! types are not exported beyond the crate.
     use super::{Mask, Simd};
     use std::arch::x86_64::*;
     use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
@@ -286,7 +318,8 @@ mod x86 {
             $(#[$doc:meta])* $ty:ident, $mask:ident, $reg:ty, $w:literal,
             set1: $set1:ident, add: $add:ident, sub: $sub:ident, mul: $mul:ident,
             div: $div:ident, and: $and:ident, or: $or:ident, xor: $xor:ident,
-            andnot: $andnot:ident, sqrt: $sqrt:ident, max: $max:ident,
+            andnot: $andnot:ident, sqrt: $sqrt:ident, max: $max:ident, fmadd: $fmadd:ident,
+            zero: $zero:ident,
             movemask: $movemask:ident, gt: $gt:expr, lt: $lt:expr, ge: $ge:expr, le: $le:expr,
             eq: $eq:expr, ne: $ne:expr, unord: $unord:expr,
             select: |$m:ident, $a:ident, $b:ident| $select:expr
@@ -406,6 +439,16 @@ mod x86 {
                     unsafe { $ty($andnot($set1(-0.0), self.0)) }
                 }
                 #[inline(always)]
+                fn mul_add(self, a: Self, b: Self) -> Self {
+                    unsafe { $ty($fmadd(self.0, a.0, b.0)) }
+                }
+                #[inline(always)]
+                fn pos(self) -> Self {
+                    // MAXPD(x, +0): x when x > +0, else the second operand (+0), also
+                    // when x is NaN or ±0
+                    unsafe { $ty($max(self.0, $zero())) }
+                }
+                #[inline(always)]
                 fn max(self, o: Self) -> Self {
                     // f64::max(a, b) as lowered for x86-64: a NaN → b, else MAXSD(b, a),
                     // which is b when b > a and a otherwise (on ties and when b is NaN)
@@ -456,7 +499,7 @@ mod x86 {
         set1: _mm256_set1_pd, add: _mm256_add_pd, sub: _mm256_sub_pd, mul: _mm256_mul_pd,
         div: _mm256_div_pd, and: _mm256_and_pd, or: _mm256_or_pd, xor: _mm256_xor_pd,
         andnot: _mm256_andnot_pd, sqrt: _mm256_sqrt_pd, max: _mm256_max_pd,
-        movemask: _mm256_movemask_pd, gt: _mm256_cmp_pd::<_CMP_GT_OQ>,
+        fmadd: _mm256_fmadd_pd, zero: _mm256_setzero_pd, movemask: _mm256_movemask_pd, gt: _mm256_cmp_pd::<_CMP_GT_OQ>,
         lt: _mm256_cmp_pd::<_CMP_LT_OQ>, ge: _mm256_cmp_pd::<_CMP_GE_OQ>,
         le: _mm256_cmp_pd::<_CMP_LE_OQ>,
         eq: _mm256_cmp_pd::<_CMP_EQ_OQ>, ne: _mm256_cmp_pd::<_CMP_NEQ_UQ>,
@@ -580,6 +623,15 @@ mod x86 {
             unsafe { F64x8(_mm512_abs_pd(self.0)) }
         }
         #[inline(always)]
+        fn mul_add(self, a: Self, b: Self) -> Self {
+            unsafe { F64x8(_mm512_fmadd_pd(self.0, a.0, b.0)) }
+        }
+        #[inline(always)]
+        fn pos(self) -> Self {
+            // as F64x4::pos: MAXPD(x, +0)
+            unsafe { F64x8(_mm512_max_pd(self.0, _mm512_setzero_pd())) }
+        }
+        #[inline(always)]
         fn max(self, o: Self) -> Self {
             // as F64x4::max: a NaN → b, else MAXPD(b, a)
             unsafe {
@@ -629,7 +681,7 @@ mod x86 {
         set1: _mm_set1_pd, add: _mm_add_pd, sub: _mm_sub_pd, mul: _mm_mul_pd,
         div: _mm_div_pd, and: _mm_and_pd, or: _mm_or_pd, xor: _mm_xor_pd,
         andnot: _mm_andnot_pd, sqrt: _mm_sqrt_pd, max: _mm_max_pd,
-        movemask: _mm_movemask_pd, gt: _mm_cmpgt_pd, lt: _mm_cmplt_pd, ge: _mm_cmpge_pd,
+        fmadd: _mm_fmadd_pd, zero: _mm_setzero_pd, movemask: _mm_movemask_pd, gt: _mm_cmpgt_pd, lt: _mm_cmplt_pd, ge: _mm_cmpge_pd,
         le: _mm_cmple_pd,
         eq: _mm_cmpeq_pd, ne: _mm_cmpneq_pd, unord: _mm_cmpunord_pd,
         select: |m, a, b| _mm_or_pd(_mm_and_pd(m.0, a.0), _mm_andnot_pd(m.0, b.0))
@@ -657,7 +709,8 @@ mod tests {
     ];
 
     /// Every lane operation of a vector type against the f64 one, bit for bit (NaN for
-    /// NaN), on all pairs of edge values, four or two pairs at once.
+    /// NaN), on all pairs of edge values (and, for the fused multiply-add, a third edge
+    /// value), four or two pairs at once.
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
     fn check_lanes<V: Simd>() {
@@ -667,6 +720,18 @@ mod tests {
             for b0 in 0..n {
                 let b = V::from_fn(|i| EDGE[(b0 + 3 * i) % n]);
                 let bits = |x: f64| x.to_bits();
+                for c0 in 0..n {
+                    let c = V::from_fn(|i| EDGE[(c0 + 5 * i) % n]);
+                    for i in 0..V::W {
+                        let (x, y, z) = (a.lane(i), b.lane(i), c.lane(i));
+                        let v = a.mul_add(b, c).lane(i);
+                        let s = x.mul_add(y, z);
+                        assert!(
+                            bits(v) == bits(s) || (v.is_nan() && s.is_nan()),
+                            "mul_add({x}, {y}, {z}): {v} vs {s}"
+                        );
+                    }
+                }
                 for i in 0..V::W {
                     let (x, y) = (a.lane(i), b.lane(i));
                     // (NaN payloads may differ where the compiler commutes operands)
@@ -684,6 +749,8 @@ mod tests {
                     same(-a, -x, "neg");
                     same(a.sqrt(), x.sqrt(), "sqrt");
                     same(a.abs(), x.abs(), "abs");
+                    // (pos never gives NaN: compared bit for bit)
+                    assert_eq!(bits(a.pos().lane(i)), bits(Simd::pos(x)), "pos({x})");
                     same(Simd::max(a, b), Simd::max(x, y), "max");
                     same(V::select(a.gt(b), a, b), if x > y { x } else { y }, "sel");
                     assert_eq!(a.gt(b).lane(i), x > y);
@@ -708,44 +775,108 @@ mod tests {
                 }
             }
         }
+        check_fused::<V>();
+    }
+
+    /// `mul_add` rounds once: (1 + 2⁻³⁰)(1 − 2⁻³⁰) − 1 is −2⁻⁶⁰ fused and 0 when the
+    /// product is rounded first (then added), in every lane.
+    #[inline(always)]
+    fn check_fused<V: Simd>() {
+        let e = 2f64.powi(-30);
+        let (a, b, c) = (V::splat(1.0 + e), V::splat(1.0 - e), V::splat(-1.0));
+        for i in 0..V::W {
+            assert_eq!(a.mul_add(b, c).lane(i), -(e * e), "lane {i} is not fused");
+            assert_eq!((a * b + c).lane(i), 0.0);
+        }
+    }
+
+    /// The scalar reference's `mul_add` (the C library's `fma` in this test build, which
+    /// is compiled without FMA) is fused too.
+    #[test]
+    fn scalar_mul_add_is_fused() {
+        check_fused::<f64>();
+    }
+
+    /// The FMA instruction (a function compiled with FMA) and the C library's `fma` (this
+    /// test build, compiled without it: what a processor without FMA runs) give the same
+    /// bits on every triple of edge values.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn fma_instruction_is_the_library_fma() {
+        if !std::arch::is_x86_feature_detected!("fma") {
+            eprintln!("SKIPPED: no FMA on this processor, only the library's fma runs here");
+            return;
+        }
+        #[target_feature(enable = "fma")]
+        fn fused(x: f64, y: f64, z: f64) -> f64 {
+            x.mul_add(y, z)
+        }
+        for &x in &EDGE {
+            for &y in &EDGE {
+                for &z in &EDGE {
+                    let lib = std::hint::black_box(x).mul_add(y, z);
+                    // SAFETY: FMA detected above
+                    let ins = unsafe { fused(x, y, z) };
+                    assert!(
+                        lib.to_bits() == ins.to_bits() || (lib.is_nan() && ins.is_nan()),
+                        "fma({x}, {y}, {z}): library {lib}, instruction {ins}"
+                    );
+                }
+            }
+        }
     }
 
     #[cfg(target_arch = "x86_64")]
     #[test]
     fn sse2_lanes_are_the_scalar_operations() {
-        check_lanes::<F64x2>();
+        if !std::arch::is_x86_feature_detected!("fma") {
+            eprintln!("SKIPPED: no FMA on this processor, the 2-lane operations were not compared");
+            return;
+        }
+        #[target_feature(enable = "fma")]
+        fn check() {
+            check_lanes::<F64x2>();
+        }
+        // SAFETY: FMA detected above
+        unsafe { check() }
     }
 
     #[cfg(target_arch = "x86_64")]
     #[test]
     fn avx_lanes_are_the_scalar_operations() {
-        if !std::arch::is_x86_feature_detected!("avx2") {
-            eprintln!("no AVX2 on this processor: nothing to compare");
+        if !(std::arch::is_x86_feature_detected!("avx2")
+            && std::arch::is_x86_feature_detected!("fma"))
+        {
+            eprintln!(
+                "SKIPPED: no AVX2 and FMA on this processor, the 4-lane operations were not compared"
+            );
             return;
         }
-        #[target_feature(enable = "avx2")]
+        #[target_feature(enable = "avx2,fma")]
         fn check() {
             check_lanes::<F64x4>();
         }
-        // SAFETY: AVX2 detected above
+        // SAFETY: AVX2 and FMA detected above
         unsafe { check() }
     }
 
     #[cfg(target_arch = "x86_64")]
     #[test]
     fn avx512_lanes_are_the_scalar_operations() {
-        if !std::arch::is_x86_feature_detected!("avx512f") {
+        if !(std::arch::is_x86_feature_detected!("avx512f")
+            && std::arch::is_x86_feature_detected!("fma"))
+        {
             eprintln!(
                 "SKIPPED: no AVX-512F on this processor, the 8-lane operations were not compared"
             );
             return;
         }
-        #[target_feature(enable = "avx512f")]
+        #[target_feature(enable = "avx512f,fma")]
         fn check() {
             check_lanes::<F64x8>();
             check_lanes::<X2<F64x8>>();
         }
-        // SAFETY: AVX-512F detected above
+        // SAFETY: AVX-512F and FMA detected above
         unsafe { check() }
     }
 
@@ -754,8 +885,18 @@ mod tests {
     #[cfg(target_arch = "x86_64")]
     #[test]
     fn interleaved_lanes_are_the_scalar_operations() {
-        check_lanes::<X2<F64x2>>();
-        check_lanes::<X2<X2<F64x2>>>();
+        if !std::arch::is_x86_feature_detected!("fma") {
+            eprintln!("SKIPPED: no FMA on this processor, the interleaved lanes were not compared");
+            return;
+        }
+        #[target_feature(enable = "fma")]
+        fn check() {
+            check_lanes::<X2<F64x2>>();
+            check_lanes::<X2<X2<F64x2>>>();
+            check_lanes::<X2<f64>>();
+        }
+        // SAFETY: FMA detected above
+        unsafe { check() }
     }
 
     /// `max` of the scalar lanes is f64::max (NaN on either side gives the other).

@@ -108,7 +108,7 @@ impl Accumulator {
         } else {
             let (px, py) = self.prev;
             if (py >= 0.0) != (ry >= 0.0) {
-                let cross = px * ry - py * rx;
+                let cross = px.mul_add(ry, -(py * rx));
                 if py >= 0.0 && cross > 0.0 {
                     self.windings += 1;
                 } else if py < 0.0 && cross < 0.0 {
@@ -150,9 +150,9 @@ impl Accumulator {
             self.impacts += 1;
             self.impact_speed += v_n.abs();
         }
-        self.wear += f_n * v_t.abs();
+        self.wear = f_n.mul_add(v_t.abs(), self.wear);
         self.fn_sum += f_n;
-        self.fn_sq += f_n * f_n;
+        self.fn_sq = f_n.mul_add(f_n, self.fn_sq);
         self.fn_max = self.fn_max.max(f_n);
         if sticking {
             self.stick_steps += 1;
@@ -304,9 +304,9 @@ impl<V: Simd> AccLanes<V> {
         self.contact_steps = pick(in_contact, self.contact_steps + one, self.contact_steps);
         self.impacts = pick(impact, self.impacts + one, self.impacts);
         self.impact_speed = pick(impact, self.impact_speed + v_n.abs(), self.impact_speed);
-        self.wear = pick(in_contact, self.wear + f_n * avt, self.wear);
+        self.wear = pick(in_contact, f_n.mul_add(avt, self.wear), self.wear);
         self.fn_sum = pick(in_contact, self.fn_sum + f_n, self.fn_sum);
-        self.fn_sq = pick(in_contact, self.fn_sq + f_n * f_n, self.fn_sq);
+        self.fn_sq = pick(in_contact, f_n.mul_add(f_n, self.fn_sq), self.fn_sq);
         self.fn_max = pick(in_contact, self.fn_max.max(f_n), self.fn_max);
         self.stick_steps = pick(stick, self.stick_steps + one, self.stick_steps);
         self.slide_steps = pick(slide, self.slide_steps + one, self.slide_steps);
@@ -315,7 +315,7 @@ impl<V: Simd> AccLanes<V> {
         // x axis (see Accumulator::orbit)
         if self.started {
             let (px, py) = (self.prev_x, self.prev_y);
-            let cross = px * ry - py * rx;
+            let cross = px.mul_add(ry, -(py * rx));
             let (up, r_up) = (py.ge(zero), ry.ge(zero));
             let ccw = up & !r_up & cross.gt(zero);
             let cw = !up & r_up & cross.lt(zero);

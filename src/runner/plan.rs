@@ -99,7 +99,17 @@ pub fn prepare(study: &ValidStudy, opts: &RunOptions) -> Result<Vec<PreparedCase
         Some(c) => vec![&study.cases[study.case_index(c)?]],
         None => study.cases.iter().collect(),
     };
-    let kernel = opts.kernel.unwrap_or_else(LaneKernel::best);
+    let kernel = match opts.kernel {
+        Some(k) if !k.available() => {
+            return Err(RunError::Options(format!(
+                "this processor cannot run the {} kernel (it needs {})",
+                k.name(),
+                k.isa().needs()
+            )));
+        }
+        Some(k) => k,
+        None => LaneKernel::best(),
+    };
     let sha = sha256_hex(study.text.as_bytes());
     let mut out = Vec::new();
     for rc in chosen {

@@ -134,7 +134,7 @@ pub const TRACE_ROWS: usize = 2000;
 
 /// The representatives' motions, simulated again side by side in one lane batch on a
 /// kernel of `kernel`'s instruction set or a narrower one
-/// ([`dynamics::simulate_batch_history_on`]: each lane's history is bit for bit the one
+/// ([`dynamics::simulate_batch_history`]: each lane's history is bit for bit the one
 /// the sample alone gives), each with a history of its last [`TRACE_CYCLES`] drive cycles.
 /// Their inputs are the design's exact (SI) values for their indices (`plan`: the case's
 /// sampling plan), not the saved ones converted back from their display units, so each
@@ -167,10 +167,9 @@ pub fn traces(
             VecHistory::new(p, from, p.time.t_end, TRACE_ROWS)
         })
         .collect();
-    let mut runs =
-        dynamics::simulate_batch_history_on(history_kernel(kernel, ok.len()), &ok, &mut hists)
-            .into_iter()
-            .zip(hists);
+    let mut runs = dynamics::simulate_batch_history(kernel.isa(), &ok, &mut hists)
+        .into_iter()
+        .zip(hists);
     reps.iter()
         .zip(&params)
         .map(|(r, p)| {
@@ -196,21 +195,6 @@ pub fn traces(
             }
         })
         .collect()
-}
-
-/// The kernel of `n` histories side by side: the narrowest one-group kernel of `kernel`'s
-/// instruction set or a narrower one that holds them all, else the widest of them (the
-/// choice of [`dynamics::simulate_batch_history`], within the run's kernel).
-fn history_kernel(kernel: LaneKernel, n: usize) -> LaneKernel {
-    let allowed = || {
-        [LaneKernel::Sse2, LaneKernel::Avx2, LaneKernel::Avx512]
-            .into_iter()
-            .filter(move |k| k.available() && k.isa_rank() <= kernel.isa_rank())
-    };
-    allowed()
-        .find(|k| k.width() >= n)
-        .or_else(|| allowed().next_back())
-        .unwrap_or(LaneKernel::Scalar)
 }
 
 /// A case's result from its resolved case and analysed samples: the representatives'

@@ -605,7 +605,7 @@ fn batch_histories_are_each_samples_own() {
     // the kernel it picks itself
     let refs: Vec<&Params> = ps.iter().collect();
     let mut hists: Vec<VecHistory> = ps.iter().map(window).collect();
-    dynamics::simulate_batch_history(&refs, &mut hists);
+    dynamics::simulate_batch_history(dynamics::Isa::widest(), &refs, &mut hists);
     for (h, (_, h0)) in hists.iter().zip(&alone) {
         assert_eq!(&bits(h), h0);
     }

@@ -694,8 +694,10 @@ fn captions_shoulders_and_sensitivity_words_match_the_case() {
     StudyVariant::of(fixture("report/study.yaml"))
         .edit_all(
             "\ncases:",
-            // seed 8: two peaks, a shoulder and a negative S1 estimate at 24 samples
-            "\nsampling: {seed: 8}\nanalysis:\n  bandwidth: {fixed: 5.0}\n  prominence: 0.05\ncases:",
+            // seed 1: two peaks, a shoulder and a negative S1 estimate at 24 samples (the
+            // seed was chosen again when the kernel's arithmetic changed to fused
+            // multiply-adds: seed 8 gave three peaks then)
+            "\nsampling: {seed: 1}\nanalysis:\n  bandwidth: {fixed: 5.0}\n  prominence: 0.05\ncases:",
         )
         .write_to(&study);
     let out = t.0.join("out");

@@ -207,7 +207,9 @@ fn the_pdfs_peaks_are_peaks_with_their_unit() {
     let t = Scratch::new("tables-peaks");
     let study = StudyVariant::of(fixture_path("report/study.yaml")).edit_all(
         "\ncases:",
-        "\nanalysis:\n  bandwidth: {fixed: 5.0}\n  prominence: 0.05\ncases:",
+        // seed 1: two peaks at 24 samples (chosen when the kernel's arithmetic changed to
+        // fused multiply-adds: the fixture's own seed gives one peak since)
+        "\nsampling: {seed: 1}\nanalysis:\n  bandwidth: {fixed: 5.0}\n  prominence: 0.05\ncases:",
     );
     let (html, ok) = run_study(&t, "two_peaks.yaml", &study, &["--samples", "24"]);
     assert!(ok);
