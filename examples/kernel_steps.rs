@@ -5,7 +5,8 @@
 //! scalar-libm, scalar, sse2, avx2, avx2x2, avx512, avx512x2. Run it at two durations under
 //! `valgrind --tool=callgrind`: the difference of the instruction counts over the
 //! difference of the steps is the kernel's instructions per step per sample, without the
-//! set-up.
+//! set-up. A third argument N runs the batch N times and prints the best time per step
+//! per sample (wall clock, and the CPU time of the run that gave it).
 use wearwork::dynamics::{self, LaneKernel, Params};
 use wearwork::runner::{self, RunOptions};
 use wearwork::study::{self, DELAUNE2000};
@@ -53,8 +54,27 @@ fn main() {
         }
     }
     let refs: Vec<&Params> = ps.iter().collect();
-    let runs = dynamics::simulate_batch_on(kernel, &refs);
+    let repeat: usize = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(1);
     let steps = refs[0].time.steps().0;
+    let mut best = (f64::INFINITY, f64::NAN);
+    let mut runs = Vec::new();
+    for _ in 0..repeat {
+        let (t0, c0) = (std::time::Instant::now(), cpu_seconds());
+        runs = dynamics::simulate_batch_on(kernel, &refs);
+        let (wall, cpu) = (t0.elapsed().as_secs_f64(), cpu_seconds() - c0);
+        if wall < best.0 {
+            best = (wall, cpu);
+        }
+    }
+    if repeat > 1 {
+        let per = 1e9 / (steps * refs.len()) as f64;
+        println!(
+            "{}: best of {repeat}: {:.2} ns per step per sample (cpu {:.2})",
+            kernel.name(),
+            best.0 * per,
+            best.1 * per
+        );
+    }
     let sum: f64 = runs
         .iter()
         .map(|r| r.as_ref().map_or(0.0, |r| r.outputs.wbar_w))
@@ -65,4 +85,12 @@ fn main() {
         refs.len(),
         sum
     );
+}
+
+/// CPU time of this thread (s), from /proc/thread-self/schedstat (Linux; NaN elsewhere).
+fn cpu_seconds() -> f64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next()?.parse::<f64>().ok())
+        .map_or(f64::NAN, |ns| ns * 1e-9)
 }

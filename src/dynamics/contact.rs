@@ -8,26 +8,74 @@
 use super::params::{FrictionModel, Params};
 #[cfg(target_arch = "x86_64")]
 use super::simd::{F64x2, F64x4, F64x8};
-use super::simd::{Simd, X2};
+use super::simd::{Mask, Simd, X2};
 
-/// Contact states, lane by lane (see the module documentation, Friction).
-pub(super) const FREE: f64 = 0.0;
-pub(super) const SLIDE: f64 = 1.0;
-pub(super) const STICK: f64 = 2.0;
-
-/// Contact/friction state carried between steps, lane by lane: the state (FREE, SLIDE,
-/// STICK); while sliding its direction `dir` (±1, 0 = not yet known) and whether the
-/// slide is `established` (0 after a breakaway until |v_t| ≥ v_stick, while the slide is
-/// starting from rest; else 1); while sticking the anchor, the contact-point position
-/// (ax, ay) where sticking began. Fields that the state does not use keep stale values
-/// that no later step reads.
+/// Contact/friction state carried between steps, lane by lane: the state — FREE (out of
+/// contact at the last evaluation), STICK, or SLIDE (neither) — as two masks; while
+/// sliding its direction `dir` (±1, 0 = not yet known) and whether the slide is
+/// `established` (not after a breakaway until |v_t| ≥ v_stick, while the slide is
+/// starting from rest); while sticking the anchor, the contact-point position (ax, ay)
+/// where sticking began. Fields that the state does not use keep stale values that no
+/// later step reads. (Masks, not a number per state: the kernel tests them every step,
+/// and a mask is tested for free.)
 #[derive(Debug, Clone, Copy)]
 pub(super) struct StateLanes<V: Simd> {
-    pub(super) code: V,
+    pub(super) free: V::M,
+    pub(super) stick: V::M,
     pub(super) dir: V,
-    pub(super) established: V,
+    pub(super) established: V::M,
     pub(super) ax: V,
     pub(super) ay: V,
+}
+
+/// The states' numbers in a history row ([`super::history::HistoryRow::state`]).
+pub(super) const FREE: u8 = 0;
+pub(super) const SLIDE: u8 = 1;
+pub(super) const STICK: u8 = 2;
+
+impl<V: Simd> StateLanes<V> {
+    /// Every lane free (before the first contact).
+    pub(super) fn free() -> Self {
+        let zero = V::splat(0.0);
+        StateLanes {
+            free: V::M::splat(true),
+            stick: V::M::splat(false),
+            dir: zero,
+            established: V::M::splat(false),
+            ax: zero,
+            ay: zero,
+        }
+    }
+
+    /// The lanes that were out of contact at the last evaluation.
+    #[inline(always)]
+    pub(super) fn is_free(&self) -> V::M {
+        self.free
+    }
+
+    /// The lanes sticking.
+    #[inline(always)]
+    pub(super) fn is_stick(&self) -> V::M {
+        self.stick
+    }
+
+    /// Lane i's state as a history row gives it (FREE 0, SLIDE 1, STICK 2).
+    pub(super) fn code_lane(&self, i: usize) -> u8 {
+        if self.free.lane(i) {
+            FREE
+        } else if self.stick.lane(i) {
+            STICK
+        } else {
+            SLIDE
+        }
+    }
+
+    /// The lanes of `dead` set free (a failed sample parked at rest).
+    #[inline(always)]
+    pub(super) fn park(&mut self, dead: V::M) {
+        self.free = self.free | dead;
+        self.stick = self.stick & !dead;
+    }
 }
 
 /// Result of one force evaluation at the contact, lane by lane.
@@ -119,7 +167,110 @@ impl ContactLaw for F64x2 {}
 impl ContactLaw for F64x4 {}
 #[cfg(target_arch = "x86_64")]
 impl ContactLaw for F64x8 {}
-impl<V: Simd> ContactLaw for X2<V> {}
+/// Two interleaved groups: the contact law of each group on its own, one after the
+/// other. Nothing crosses between the groups, so each lane is the same operations as on
+/// one group; the law holds some twenty values per group at once, and one group's worth,
+/// not two, is what the sixteen AVX2 registers can hold (the processor still overlaps
+/// the two groups' independent chains).
+impl<V: ContactLaw> ContactLaw for X2<V> {
+    #[inline(always)]
+    fn contact(
+        k: &ContactLanes<Self>,
+        model: FrictionModel,
+        st: &mut StateLanes<Self>,
+        at: At<Self>,
+    ) -> ForceLanes<Self> {
+        let (k0, k1) = k.halves();
+        let (mut s0, mut s1) = st.halves();
+        let (a0, a1) = (
+            At {
+                ux: at.ux.0,
+                uy: at.uy.0,
+                wx: at.wx.0,
+                wy: at.wy.0,
+            },
+            At {
+                ux: at.ux.1,
+                uy: at.uy.1,
+                wx: at.wx.1,
+                wy: at.wy.1,
+            },
+        );
+        let f0 = V::contact(&k0, model, &mut s0, a0);
+        let f1 = V::contact(&k1, model, &mut s1, a1);
+        *st = StateLanes::join(s0, s1);
+        ForceLanes {
+            fx: X2(f0.fx, f1.fx),
+            fy: X2(f0.fy, f1.fy),
+            f_n: X2(f0.f_n, f1.f_n),
+            f_t: X2(f0.f_t, f1.f_t),
+            delta: X2(f0.delta, f1.delta),
+            nx: X2(f0.nx, f1.nx),
+            ny: X2(f0.ny, f1.ny),
+        }
+    }
+}
+
+impl<V: Simd> ContactLanes<X2<V>> {
+    /// The constants of each group.
+    #[inline(always)]
+    fn halves(&self) -> (ContactLanes<V>, ContactLanes<V>) {
+        let h = |f: fn(&X2<V>) -> V| ContactLanes {
+            x0: f(&self.x0),
+            y0: f(&self.y0),
+            c: f(&self.c),
+            kc: f(&self.kc),
+            cc: f(&self.cc),
+            neg_mu_d: f(&self.neg_mu_d),
+            mu_s: f(&self.mu_s),
+            neg_k_t: f(&self.neg_k_t),
+            c_t: f(&self.c_t),
+            v_stick: f(&self.v_stick),
+            v_reg: f(&self.v_reg),
+            delta_max: f(&self.delta_max),
+        };
+        (h(|x| x.0), h(|x| x.1))
+    }
+}
+
+impl<V: Simd> StateLanes<X2<V>> {
+    /// The state of each group.
+    #[inline(always)]
+    fn halves(&self) -> (StateLanes<V>, StateLanes<V>) {
+        let s = self;
+        (
+            StateLanes {
+                free: s.free.0,
+                stick: s.stick.0,
+                dir: s.dir.0,
+                established: s.established.0,
+                ax: s.ax.0,
+                ay: s.ay.0,
+            },
+            StateLanes {
+                free: s.free.1,
+                stick: s.stick.1,
+                dir: s.dir.1,
+                established: s.established.1,
+                ax: s.ax.1,
+                ay: s.ay.1,
+            },
+        )
+    }
+
+    /// The state of two groups side by side.
+    #[inline(always)]
+    fn join(a: StateLanes<V>, b: StateLanes<V>) -> Self {
+        StateLanes {
+            free: X2(a.free, b.free),
+            stick: X2(a.stick, b.stick),
+            dir: X2(a.dir, b.dir),
+            established: X2(a.established, b.established),
+            ax: X2(a.ax, b.ax),
+            ay: X2(a.ay, b.ay),
+        }
+    }
+}
 
 /// Contact-point position u and velocity w (m, m/s), lane by lane.
 #[derive(Debug, Clone, Copy)]
@@ -147,7 +298,8 @@ pub(super) fn contact_force(
     // (NaN: not touching; the NaN penetration below reports the divergence)
     let touching = rho > k.c;
     if !touching {
-        st.code = FREE;
+        st.free = true;
+        st.stick = false;
         return ForceLanes {
             fx: 0.0,
             fy: 0.0,
@@ -170,46 +322,45 @@ pub(super) fn contact_force(
     let f_t = match model {
         FrictionModel::Regularized => {
             // no stick state; the contact is marked sliding so impacts are counted once
-            st.code = SLIDE;
+            st.free = false;
+            st.stick = false;
             k.neg_mu_d * f_n * v_t / v_t.abs().max(k.v_reg)
         }
         FrictionModel::StickSlip => {
-            if st.code == FREE {
+            if st.free {
                 // every new impact starts sliding in the direction of v_t, established —
                 // unless it arrives with |v_t| below the stick threshold, when it adheres
                 // at once (as Code_Aster's CHOC: sliding needs |v_t| above the threshold);
                 // a full μ F_n against a near-zero v_t would kick the tube backwards
-                st.code = SLIDE;
+                st.free = false;
+                st.stick = false;
                 st.dir = sign(v_t);
-                st.established = 1.0;
+                st.established = true;
             }
-            if st.code == SLIDE {
+            if !st.stick {
+                // sliding
                 let dir = if st.dir == 0.0 { sign(v_t) } else { st.dir };
-                let established = st.established != 0.0;
+                let established = st.established;
                 if v_t * dir < 0.0 || (established && v_t.abs() < k.v_stick) {
                     // v_t reversed within the step, or slowed below v_stick: stick here
-                    st.code = STICK;
+                    st.stick = true;
                     st.ax = ux;
                     st.ay = uy;
                 } else {
                     st.dir = dir;
-                    st.established = if established || v_t.abs() >= k.v_stick {
-                        1.0
-                    } else {
-                        0.0
-                    };
+                    st.established = established || v_t.abs() >= k.v_stick;
                 }
             }
-            if st.code == STICK {
+            if st.stick {
                 // s = (u − u₀) · t
                 let s = (uy - st.ay).mul_add(nx, -((ux - st.ax) * ny));
                 let ft = k.neg_k_t.mul_add(s, -(k.c_t * v_t));
                 if ft.abs() > k.mu_s * f_n {
                     // breakaway: slide in the direction the load pushes
                     let dir = -sign(ft);
-                    st.code = SLIDE;
+                    st.stick = false;
                     st.dir = dir;
-                    st.established = 0.0;
+                    st.established = false;
                     k.neg_mu_d * f_n * dir
                 } else {
                     ft
@@ -278,32 +429,29 @@ pub(super) fn contact_lanes<V: Simd>(
             // unless it arrives with |v_t| below the stick threshold, when it adheres at
             // once (as Code_Aster's CHOC: sliding needs |v_t| above the threshold); a
             // full μ F_n against a near-zero v_t would kick the tube backwards
-            let free = st.code.eq(V::splat(FREE));
-            let sliding = st.code.ne(V::splat(STICK));
-            let dir0 = pick(free, sign(v_t), st.dir);
-            let est0 = free | st.established.ne(zero);
+            let free = st.free;
+            let sliding = !st.stick;
+            let sgn = sign(v_t);
+            let dir0 = pick(free, sgn, st.dir);
+            let est0 = free | st.established;
             // a slide sticks when v_t reverses within the step or, once established,
             // |v_t| < v_stick; it is anchored at the current contact-point position
-            let dir1 = pick(dir0.eq(zero), sign(v_t), dir0);
+            let dir1 = pick(dir0.eq(zero), sgn, dir0);
             let to_stick = (v_t * dir1).lt(zero) | (est0 & avt.lt(k.v_stick));
             let stick_now = sliding & to_stick;
             let ax = pick(stick_now, ux, st.ax);
             let ay = pick(stick_now, uy, st.ay);
-            let sticking = !sliding | to_stick;
+            let sticking = st.stick | to_stick;
             // sticking: F_t = −K_t (s − s₀) − C_t v_t; breakaway when |F_t| > μ_s F_n,
             // sliding in the direction the load pushes; sliding: F_t = −μ_d F_n dir
             let s = (uy - ay).mul_add(nx, -((ux - ax) * ny));
             let ft_stick = k.neg_k_t.mul_add(s, -(k.c_t * v_t));
             let holds = sticking & !ft_stick.abs().gt(k.mu_s * f_n);
             let dir = pick(sticking, -sign(ft_stick), dir1);
-            let established = !sticking & (est0 | avt.ge(k.v_stick));
-            st.code = pick(
-                touching,
-                pick(holds, V::splat(STICK), V::splat(SLIDE)),
-                V::splat(FREE),
-            );
+            st.free = !touching;
+            st.stick = touching & holds;
             st.dir = dir;
-            st.established = pick(established, V::splat(1.0), zero);
+            st.established = !sticking & (est0 | avt.ge(k.v_stick));
             st.ax = ax;
             st.ay = ay;
             pick(holds, ft_stick, k.neg_mu_d * f_n * dir)
@@ -311,7 +459,8 @@ pub(super) fn contact_lanes<V: Simd>(
         FrictionModel::Regularized => {
             // F_t = −μ_d F_n v_t / max(|v_t|, v_reg); no stick state, the contact is
             // marked sliding so that impacts are counted once
-            st.code = pick(touching, V::splat(SLIDE), V::splat(FREE));
+            st.free = !touching;
+            st.stick = V::M::splat(false);
             k.neg_mu_d * f_n * v_t / v_t.abs().max(k.v_reg)
         }
     };

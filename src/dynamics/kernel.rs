@@ -47,7 +47,7 @@
 //! # Outputs (averaging window t > t_avg)
 //! W̄ = (1/T) ∫ F_n |v_t| dt (paper eq. 4, W), contact statistics, motion regime.
 
-use super::contact::{At, ContactLanes, ContactLaw, FREE, STICK, StateLanes};
+use super::contact::{At, ContactLanes, ContactLaw, ForceLanes, StateLanes};
 use super::drive::{Drive, OscLanes};
 pub use super::history::{HistoryRow, HistorySink, LaneHistories, NoHistory, VecHistory};
 use super::params::Params;
@@ -243,78 +243,106 @@ struct Sums<V> {
 }
 
 /// One step of every mode (the kick of the forces (fdx, fdy), (fcx, fcy), then the exact
-/// flow), each line one fused multiply-add after the first product:
-/// ```text
-///   v⁺ = 2βφc F_contact + (2βφd F_drive + v⁻)
-///   q  ← a12 v⁺ + (a11 q),   v⁻ ← a22 v⁺ + (a21 q)
-///   u  ← φc q + u,           s  ← φc v⁻ + s
-/// ```
-/// (the contact force, the last to be known, enters through the outer fused operation);
-/// returns the contact point's sums. `each(j, m, s)` sees every mode before its update
-/// (the energy balance reads v = v⁻ + ½ kick there).
+/// flow), the x direction over every mode, then the y direction ([`pass_dir`]); returns
+/// the contact point's sums.
 #[inline(always)]
 fn pass<V: Simd, const PC1: bool>(
     modes: &[ModeLanes<V>],
     st: &mut [ModeState<V>],
     (fdx, fdy): (V, V),
     (fcx, fcy): (V, V),
-    mut each: impl FnMut(usize, &ModeLanes<V>, &ModeState<V>),
 ) -> Sums<V> {
+    let (ux, sx) = pass_dir::<V, PC1, false>(modes, st, fdx, fcx);
+    let (uy, sy) = pass_dir::<V, PC1, true>(modes, st, fdy, fcy);
+    Sums { ux, uy, sx, sy }
+}
+
+/// One step of every mode in one direction (y with `Y`), each line one fused
+/// multiply-add after the first product:
+/// ```text
+///   v⁺ = 2βφc F_contact + (2βφd F_drive + v⁻)
+///   q  ← a12 v⁺ + (a11 q),   v⁻ ← a22 v⁺ + (a21 q)
+///   u  ← φc q + u,           s  ← φc v⁻ + s
+/// ```
+/// (the contact force, the last to be known, enters through the outer fused operation);
+/// returns (u, s) = (Σ φc q, Σ φc v⁻). One direction at a time, the loop holds two
+/// sums and two forces per lane group, not four of each: with two interleaved groups of
+/// AVX2 lanes that is what fits in the sixteen vector registers.
+#[inline(always)]
+fn pass_dir<V: Simd, const PC1: bool, const Y: bool>(
+    modes: &[ModeLanes<V>],
+    st: &mut [ModeState<V>],
+    fd: V,
+    fc: V,
+) -> (V, V) {
     let zero = V::splat(0.0);
-    let mut out = Sums {
-        ux: zero,
-        uy: zero,
-        sx: zero,
-        sy: zero,
-    };
+    let (mut u, mut sum) = (zero, zero);
     // (indices, not a zip of the two slices: the zip's constructor was not always inlined
     // into the kernels compiled for a wider instruction set)
     let n = modes.len().min(st.len());
     for j in 0..n {
         let (m, s) = (&modes[j], &mut st[j]);
-        each(j, m, s);
-        let vx = m.kick_c.mul_add(fcx, m.kick_d.mul_add(fdx, s.rx));
-        let vy = m.kick_c.mul_add(fcy, m.kick_d.mul_add(fdy, s.ry));
-        let qx = m.a12.mul_add(vx, m.a11 * s.qx);
-        let qy = m.a12.mul_add(vy, m.a11 * s.qy);
-        s.rx = m.a22.mul_add(vx, m.a21 * s.qx);
-        s.ry = m.a22.mul_add(vy, m.a21 * s.qy);
-        s.qx = qx;
-        s.qy = qy;
-        out.ux = m.pc_add::<PC1>(qx, out.ux);
-        out.uy = m.pc_add::<PC1>(qy, out.uy);
-        out.sx = m.pc_add::<PC1>(s.rx, out.sx);
-        out.sy = m.pc_add::<PC1>(s.ry, out.sy);
+        let (q, r) = if Y {
+            (&mut s.qy, &mut s.ry)
+        } else {
+            (&mut s.qx, &mut s.rx)
+        };
+        let v = m.kick_c.mul_add(fc, m.kick_d.mul_add(fd, *r));
+        let q1 = m.a12.mul_add(v, m.a11 * *q);
+        *r = m.a22.mul_add(v, m.a21 * *q);
+        *q = q1;
+        u = m.pc_add::<PC1>(q1, u);
+        sum = m.pc_add::<PC1>(*r, sum);
     }
-    out
+    (u, sum)
 }
 
-/// The time loop for `V::W` samples side by side (`ps.len() == V::W`), all with the
-/// friction law of the first. The modal coordinates are stored structure-of-arrays: per
-/// mode and direction one lane per sample, so the linear part of a step is the same
-/// operation on every lane, and so are the contact, friction, drive and statistics
-/// (written branch-free: every branch of the module documentation's formulation is a
-/// select); lane results do not depend on the lane count. `opts.initial` applies to
-/// sample 0 only (it is used with one lane); history to the lanes the sink plans for
-/// ([`HistorySink::lane_plan`]).
+/// The energy balance's sums over the modes before a pass with the forces (fdx, fdy),
+/// (fcx, fcy) (the velocity v = v⁻ + ½ kick at the step's time): the drive point's
+/// velocity Σ φd v (x, y) added to `pw`, the modal damping power Σ c |v|² per lane added
+/// to `pdamp`, and, when `fin` is given (the last step), the stored energy per lane
+/// (½ K_c δ² + Σ ½ m |v|² + ½ k |q|²) written there.
+#[allow(clippy::too_many_arguments)]
 #[inline(always)]
-pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
-    ps: &[&Params],
-    opts: &Options,
-    hist: &mut H,
-) -> Vec<Result<Run, SimError>> {
-    assert_eq!(ps.len(), V::W, "one Params per lane");
-    let p0 = ps[0];
-    let n = p0.basis.modes.len();
-    let dt = p0.time.dt;
-    let h2 = 0.5 * dt;
-    let (n_steps, i_avg) = p0.time.steps();
-    let model = p0.friction.model;
-    let zero = V::splat(0.0);
+fn energy_sums<V: Simd>(
+    modes: &[ModeLanes<V>],
+    st: &[ModeState<V>],
+    (fdx, fdy): (V, V),
+    (fcx, fcy): (V, V),
+    pw: &mut (V, V),
+    pdamp: &mut [f64],
+    fin: Option<(&mut [f64], &ContactLanes<V>, V)>,
+) {
     let half = V::splat(0.5);
+    let mut fin = fin;
+    if let Some((e, ck, delta)) = fin.as_mut() {
+        for (i, e) in e.iter_mut().enumerate().take(V::W) {
+            let d = delta.lane(i);
+            *e = 0.5 * ck.kc.lane(i) * d * d;
+        }
+    }
+    for (m, s) in modes.iter().zip(st) {
+        let kx = m.kick_c.mul_add(fcx, m.kick_d * fdx);
+        let ky = m.kick_c.mul_add(fcy, m.kick_d * fdy);
+        let v1x = half.mul_add(kx, s.rx);
+        let v1y = half.mul_add(ky, s.ry);
+        pw.0 = pw.0 + m.phi_d * v1x;
+        pw.1 = pw.1 + m.phi_d * v1y;
+        for i in 0..V::W {
+            let (vx, vy) = (v1x.lane(i), v1y.lane(i));
+            pdamp[i] += m.c.lane(i) * (vx * vx + vy * vy);
+            if let Some((e, _, _)) = fin.as_mut() {
+                let (qx, qy) = (s.qx.lane(i), s.qy.lane(i));
+                e[i] += 0.5 * m.m.lane(i) * (vx * vx + vy * vy);
+                e[i] += 0.5 * m.k.lane(i) * (qx * qx + qy * qy);
+            }
+        }
+    }
+}
 
-    // everything is allocated here, before the time loop
-    let modes: Vec<ModeLanes<V>> = (0..n)
+/// The per-mode constants of the samples `ps` (lane i: `ps[i]`), time step `dt`.
+fn mode_lanes<V: Simd>(ps: &[&Params], dt: f64) -> Vec<ModeLanes<V>> {
+    (0..ps[0].basis.modes.len())
         .map(|j| {
             let lane =
                 |f: &dyn Fn(&crate::rig::Mode) -> f64| V::from_fn(|i| f(&ps[i].basis.modes[j]));
@@ -334,7 +362,103 @@ pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1
                 c: lane(&|m| m.damping()),
             }
         })
-        .collect();
+        .collect()
+}
+
+/// The energy balance of every lane, carried through the time loop (`ENERGY`): the
+/// powers of the last step (for the trapezoidal rule) and the sums of the current one.
+struct EnergyLanes<V> {
+    balance: Vec<EnergyBalance>,
+    prev_power: Vec<[f64; 4]>,
+    /// Σ φd v (x, y) of this step
+    pw: (V, V),
+    /// Σ c |v|² of this step, per lane
+    pdamp: [f64; 16],
+    /// the stored energy at the last step, per lane
+    fin: [f64; 16],
+}
+
+impl<V: Simd> EnergyLanes<V> {
+    /// Lane i's powers at this step (drive input, modal damping, friction, contact
+    /// damping) added by the trapezoidal rule with step `dt`; the stored energy kept at
+    /// the `last` step.
+    #[allow(clippy::too_many_arguments)]
+    fn add(
+        &mut self,
+        i: usize,
+        dt: f64,
+        last: bool,
+        fd: (V, V),
+        cf: &ForceLanes<V>,
+        kc: f64,
+        v: (f64, f64),
+    ) {
+        let (vt, vn) = v;
+        let delta = cf.delta.lane(i);
+        let power = [
+            fd.0.lane(i) * self.pw.0.lane(i) + fd.1.lane(i) * self.pw.1.lane(i),
+            self.pdamp[i],
+            -cf.f_t.lane(i) * vt,
+            (cf.f_n.lane(i) - kc * delta) * vn,
+        ];
+        let h2 = 0.5 * dt;
+        let pp = self.prev_power[i];
+        let e = &mut self.balance[i];
+        e.drive_work += h2 * (pp[0] + power[0]);
+        e.modal_damping += h2 * (pp[1] + power[1]);
+        e.friction += h2 * (pp[2] + power[2]);
+        e.contact_damping += h2 * (pp[3] + power[3]);
+        self.prev_power[i] = power;
+        if last {
+            e.stored_final = self.fin[i];
+        }
+    }
+}
+
+/// The contact point's velocity at t_{k+1}, Σ φc (v⁻ + ½ kick_{k+1}), from Σ φc v⁻
+/// (`s`), the forces of t_{k+1} and the kick shares (gc, gd); and its tangential and
+/// normal components in the contact frame of that step (t = (−n_y, n_x):
+/// v_t = w_y n_x − w_x n_y, as the contact law computes it).
+#[inline(always)]
+#[allow(clippy::type_complexity)]
+fn contact_velocity<V: Simd>(
+    (sx, sy): (V, V),
+    ((fdx, fdy), (fcx, fcy), (gc, gd)): ((V, V), (V, V), (V, V)),
+    cf: &ForceLanes<V>,
+) -> (V, V) {
+    let vfx = gc.mul_add(fcx, gd.mul_add(fdx, sx));
+    let vfy = gc.mul_add(fcy, gd.mul_add(fdy, sy));
+    let v_t = vfy.mul_add(cf.nx, -(vfx * cf.ny));
+    let v_n = vfx.mul_add(cf.nx, vfy * cf.ny);
+    (v_t, v_n)
+}
+
+/// The time loop for `V::W` samples side by side (`ps.len() == V::W`), all with the
+/// friction law of the first. The modal coordinates are stored structure-of-arrays: per
+/// mode and direction one lane per sample, so the linear part of a step is the same
+/// operation on every lane, and so are the contact, friction, drive and statistics
+/// (written branch-free: every branch of the module documentation's formulation is a
+/// select); lane results do not depend on the lane count. `opts.initial` applies to
+/// sample 0 only (it is used with one lane); history to the lanes the sink plans for
+/// ([`HistorySink::lane_plan`]).
+#[inline(always)]
+pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
+    ps: &[&Params],
+    opts: &Options,
+    hist: &mut H,
+) -> Vec<Result<Run, SimError>> {
+    assert_eq!(ps.len(), V::W, "one Params per lane");
+    assert!(V::W <= 16, "at most 16 lanes");
+    let p0 = ps[0];
+    let n = p0.basis.modes.len();
+    let dt = p0.time.dt;
+    let (n_steps, i_avg) = p0.time.steps();
+    let model = p0.friction.model;
+    let zero = V::splat(0.0);
+    let half = V::splat(0.5);
+
+    // everything is allocated here, before the time loop
+    let modes: Vec<ModeLanes<V>> = mode_lanes(ps, dt);
     // the kick's share of the contact point's velocity: Σ φc β φc, Σ φc β φd
     let (mut gc, mut gd) = (zero, zero);
     for m in &modes {
@@ -359,17 +483,16 @@ pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1
         }
     }
     let ck = ContactLanes::<V>::new(ps);
-    let mut cs = StateLanes::<V> {
-        code: V::splat(FREE),
-        dir: zero,
-        established: zero,
-        ax: zero,
-        ay: zero,
-    };
+    let mut cs = StateLanes::<V>::free();
     let mut acc = AccLanes::<V>::default();
     let mut drive = OscLanes::<V>::new(|i| Drive::new(&ps[i].drive), dt);
-    let mut energy = vec![EnergyBalance::default(); V::W];
-    let mut prev_power = vec![[0.0f64; 4]; V::W];
+    let mut en = EnergyLanes::<V> {
+        balance: vec![EnergyBalance::default(); V::W],
+        prev_power: vec![[0.0f64; 4]; V::W],
+        pw: (zero, zero),
+        pdamp: [0.0; 16],
+        fin: [0.0; 16],
+    };
     let mut error: Vec<Option<SimError>> = vec![None; V::W];
     let mut dead = V::splat(0.0).ne(zero);
     // each lane's history plan: (first step, every how many steps)
@@ -394,7 +517,7 @@ pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1
     let mut cf = V::contact(&ck, model, &mut cs, At { ux, uy, wx, wy });
     let (mut fcx, mut fcy) = (cf.fx, cf.fy);
     if ENERGY {
-        for (i, e) in energy.iter_mut().enumerate() {
+        for (i, e) in en.balance.iter_mut().enumerate() {
             e.stored_initial = stored_energy(&modes, &st, i, ck.kc.lane(i), cf.delta.lane(i));
         }
     }
@@ -402,26 +525,22 @@ pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1
         s.rx = s.rx - half * m.kick_c.mul_add(fcx, m.kick_d * fdx);
         s.ry = s.ry - half * m.kick_c.mul_add(fcy, m.kick_d * fdy);
     }
-    let mut sums = pass::<V, PC1>(&modes, &mut st, (fdx, fdy), (fcx, fcy), |_, _, _| {});
+    let mut sums = pass::<V, PC1>(&modes, &mut st, (fdx, fdy), (fcx, fcy));
     // u at t₁ and the predicted velocity w* = Σ φc v⁻ + the old force's half kick
     (ux, uy) = (sums.ux, sums.uy);
     wx = gc.mul_add(fcx, gd.mul_add(fdx, sums.sx));
     wy = gc.mul_add(fcy, gd.mul_add(fdy, sums.sy));
 
     let mut alive = V::W;
-    let mut pending: Option<StepStats<V>> = None;
     for step in 0..n_steps {
         let t1 = (step + 1) as f64 * dt;
         let last = step + 1 == n_steps;
         // contact at q_{k+1} with the predicted contact-point velocity w*; drive at t_{k+1}
-        let was_free = cs.code.eq(V::splat(FREE));
+        let was_free = cs.is_free();
         cf = V::contact(&ck, model, &mut cs, At { ux, uy, wx, wy });
-        if let Some(p) = pending.take() {
-            acc.add(p);
-        }
-        // (NaN fails every comparison, so `delta <= delta_max` is false for it)
-        let sane = cf.delta.le(ck.delta_max) & ux.is_finite() & uy.is_finite();
-        let failed = !sane & !dead;
+        // (a position that is not finite gives a NaN or infinite penetration; NaN fails
+        // every comparison, so `delta <= delta_max` is false for both)
+        let failed = !cf.delta.le(ck.delta_max) & !dead;
         if failed.any() {
             for i in (0..V::W).filter(|&i| failed.lane(i)) {
                 error[i] = Some(SimError::Diverged {
@@ -446,7 +565,7 @@ pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1
                     park(x);
                 }
             }
-            cs.code = V::select(dead, V::splat(FREE), cs.code);
+            cs.park(dead);
             for x in [
                 &mut cf.fx,
                 &mut cf.fy,
@@ -465,64 +584,49 @@ pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1
                 park(x);
             }
         }
-        // the contact point's velocity at t_{k+1}: Σ φc (v⁻ + ½ kick_{k+1})
-        let vfx = gc.mul_add(fcx, gd.mul_add(fdx, sums.sx));
-        let vfy = gc.mul_add(fcy, gd.mul_add(fdy, sums.sy));
-        // energy: drive power Σ φd v (x, y), modal damping power Σ c |v|², and the stored
-        // energy at the last step, with v = v⁻ + ½ kick at t_{k+1}
-        let (mut pwx, mut pwy) = (zero, zero);
-        let mut pdamp = [0.0f64; 16];
-        let mut e_fin = [0.0f64; 16];
-        let rx = ux - ck.x0;
-        let ry = uy - ck.y0;
-        let ux1 = ux;
-        let uy1 = uy;
+        // the contact point at t_{k+1}: position u and Σ φc v⁻ (the pass below moves on)
+        let (ux1, uy1, s1) = (ux, uy, (sums.sx, sums.sy));
+        if ENERGY {
+            // drive power Σ φd v (x, y), modal damping power Σ c |v|², and the stored
+            // energy at the last step, with v = v⁻ + ½ kick at t_{k+1}
+            en.pw = (zero, zero);
+            en.pdamp = [0.0; 16];
+            let fin = last.then_some((&mut en.fin[..], &ck, cf.delta));
+            energy_sums(
+                &modes,
+                &st,
+                (fdx, fdy),
+                (fcx, fcy),
+                &mut en.pw,
+                &mut en.pdamp,
+                fin,
+            );
+        }
         // step k+1: kick with the forces at t_{k+1}, exact flow to t_{k+2}
-        sums = pass::<V, PC1>(&modes, &mut st, (fdx, fdy), (fcx, fcy), |j, m, s| {
-            if ENERGY {
-                let kx = m.kick_c.mul_add(fcx, m.kick_d * fdx);
-                let ky = m.kick_c.mul_add(fcy, m.kick_d * fdy);
-                let v1x = half.mul_add(kx, s.rx);
-                let v1y = half.mul_add(ky, s.ry);
-                pwx = pwx + m.phi_d * v1x;
-                pwy = pwy + m.phi_d * v1y;
-                for i in 0..V::W {
-                    let (vx, vy) = (v1x.lane(i), v1y.lane(i));
-                    pdamp[i] += m.c.lane(i) * (vx * vx + vy * vy);
-                    if last {
-                        let (qx, qy) = (s.qx.lane(i), s.qy.lane(i));
-                        if j == 0 {
-                            let d = cf.delta.lane(i);
-                            e_fin[i] = 0.5 * ck.kc.lane(i) * d * d;
-                        }
-                        e_fin[i] += 0.5 * m.m.lane(i) * (vx * vx + vy * vy);
-                        e_fin[i] += 0.5 * m.k.lane(i) * (qx * qx + qy * qy);
-                    }
-                }
-            }
-        });
+        sums = pass::<V, PC1>(&modes, &mut st, (fdx, fdy), (fcx, fcy));
         (ux, uy) = (sums.ux, sums.uy);
         wx = gc.mul_add(fcx, gd.mul_add(fdx, sums.sx));
         wy = gc.mul_add(fcy, gd.mul_add(fdy, sums.sy));
-        // the tangential and normal velocity of the contact point at t_{k+1} in the
-        // contact frame of this step
-        // (t = (−n_y, n_x): v_t = w_y n_x − w_x n_y, as the contact law computes it)
-        let v_t = vfy.mul_add(cf.nx, -(vfx * cf.ny));
+        // (the statistics are independent of the next step's contact force: the processor
+        // overlaps the two)
+        // (a function, not a closure: a closure is not always inlined into the kernels
+        // compiled for a wider instruction set, and its vector operations are then calls)
+        let forces = ((fdx, fdy), (fcx, fcy), (gc, gd));
         if step + 1 > i_avg {
-            // added to the statistics after the next step's contact force: independent
-            // work for the processor while that force's long dependency chain runs
-            pending = Some(StepStats {
+            let (v_t, v_n) = contact_velocity(s1, forces, &cf);
+            acc.add(StepStats {
                 in_contact: cf.delta.gt(zero),
                 was_free,
-                sticking: cs.code.eq(V::splat(STICK)),
+                sticking: cs.is_stick(),
                 f_n: cf.f_n,
                 v_t,
-                v_n: vfx.mul_add(cf.nx, vfy * cf.ny),
-                rx,
-                ry,
+                v_n,
+                rx: ux1 - ck.x0,
+                ry: uy1 - ck.y0,
             });
         }
         if any_hist {
+            let (v_t, _) = contact_velocity(s1, forces, &cf);
             for (i, plan) in hist_plans.iter().enumerate() {
                 if let Some((from, every)) = *plan
                     && step + 1 >= from
@@ -538,38 +642,19 @@ pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1
                             f_n: cf.f_n.lane(i),
                             f_t: cf.f_t.lane(i),
                             v_t: v_t.lane(i),
-                            state: cs.code.lane(i) as u8,
+                            state: cs.code_lane(i),
                         },
                     );
                 }
             }
         }
         if ENERGY {
-            let v_n = vfx.mul_add(cf.nx, vfy * cf.ny);
+            let (v_t, v_n) = contact_velocity(s1, forces, &cf);
             for i in (0..V::W).filter(|&i| !dead.lane(i)) {
-                let (vt, vn, delta) = (v_t.lane(i), v_n.lane(i), cf.delta.lane(i));
-                // powers at t_{k+1}: drive input, modal damping, friction, contact damping
-                let power = [
-                    fdx.lane(i) * pwx.lane(i) + fdy.lane(i) * pwy.lane(i),
-                    pdamp[i],
-                    -cf.f_t.lane(i) * vt,
-                    (cf.f_n.lane(i) - ck.kc.lane(i) * delta) * vn,
-                ];
-                let pp = prev_power[i];
-                let e = &mut energy[i];
-                e.drive_work += h2 * (pp[0] + power[0]);
-                e.modal_damping += h2 * (pp[1] + power[1]);
-                e.friction += h2 * (pp[2] + power[2]);
-                e.contact_damping += h2 * (pp[3] + power[3]);
-                prev_power[i] = power;
-                if last {
-                    e.stored_final = e_fin[i];
-                }
+                let v = (v_t.lane(i), v_n.lane(i));
+                en.add(i, dt, last, (fdx, fdy), &cf, ck.kc.lane(i), v);
             }
         }
-    }
-    if let Some(p) = pending.take() {
-        acc.add(p);
     }
     error
         .into_iter()
@@ -578,7 +663,7 @@ pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1
             Some(e) => Err(e),
             None => Ok(Run {
                 outputs: acc.lane(i).finish(ps[i]),
-                energy: ENERGY.then_some(energy[i]),
+                energy: ENERGY.then_some(en.balance[i]),
             }),
         })
         .collect()

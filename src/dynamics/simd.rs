@@ -26,6 +26,8 @@ use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
 pub trait Mask: Copy + BitAnd<Output = Self> + BitOr<Output = Self> + Not<Output = Self> {
     /// Number of lanes.
     const LANES: usize;
+    /// Every lane `b`.
+    fn splat(b: bool) -> Self;
     /// Whether any lane is set.
     fn any(self) -> bool;
     /// Lane i.
@@ -34,6 +36,10 @@ pub trait Mask: Copy + BitAnd<Output = Self> + BitOr<Output = Self> + Not<Output
 
 impl Mask for bool {
     const LANES: usize = 1;
+    #[inline(always)]
+    fn splat(b: bool) -> Self {
+        b
+    }
     #[inline(always)]
     fn any(self) -> bool {
         self
@@ -68,6 +74,9 @@ pub trait Simd:
     /// `if self > 0 { self } else { +0 }` lane by lane (NaN gives +0): one MAXPD(self, +0)
     /// in the vectors, which returns its second operand when the first is NaN, and on ties.
     fn pos(self) -> Self;
+    /// `if o > self { o } else { self }` lane by lane (ties and NaN in either: self): one
+    /// MAXPD(o, self) in the vectors. It is `f64::max(self, o)` when self is not NaN.
+    fn greater(self, o: Self) -> Self;
     /// `f64::max` lane by lane.
     fn max(self, o: Self) -> Self;
     fn gt(self, o: Self) -> Self::M;
@@ -115,6 +124,10 @@ impl Simd for f64 {
     #[inline(always)]
     fn pos(self) -> Self {
         if self > 0.0 { self } else { 0.0 }
+    }
+    #[inline(always)]
+    fn greater(self, o: Self) -> Self {
+        if o > self { o } else { self }
     }
     #[inline(always)]
     fn max(self, o: Self) -> Self {
@@ -166,6 +179,10 @@ pub struct X2<V>(pub V, pub V);
 
 impl<M: Mask> Mask for X2<M> {
     const LANES: usize = 2 * M::LANES;
+    #[inline(always)]
+    fn splat(b: bool) -> Self {
+        X2(M::splat(b), M::splat(b))
+    }
     #[inline(always)]
     fn any(self) -> bool {
         self.0.any() | self.1.any()
@@ -257,6 +274,10 @@ impl<V: Simd> Simd for X2<V> {
     #[inline(always)]
     fn pos(self) -> Self {
         X2(self.0.pos(), self.1.pos())
+    }
+    #[inline(always)]
+    fn greater(self, o: Self) -> Self {
+        X2(self.0.greater(o.0), self.1.greater(o.1))
     }
     #[inline(always)]
     fn max(self, o: Self) -> Self {
@@ -394,6 +415,11 @@ mod x86 {
             impl Mask for $mask {
                 const LANES: usize = $w;
                 #[inline(always)]
+                fn splat(b: bool) -> Self {
+                    let bits = f64::from_bits(if b { u64::MAX } else { 0 });
+                    unsafe { $mask($set1(bits)) }
+                }
+                #[inline(always)]
                 fn any(self) -> bool {
                     unsafe { $movemask(self.0) != 0 }
                 }
@@ -447,6 +473,11 @@ mod x86 {
                     // MAXPD(x, +0): x when x > +0, else the second operand (+0), also
                     // when x is NaN or ±0
                     unsafe { $ty($max(self.0, $zero())) }
+                }
+                #[inline(always)]
+                fn greater(self, o: Self) -> Self {
+                    // MAXPD(o, x): o when o > x, else the second operand (x)
+                    unsafe { $ty($max(o.0, self.0)) }
                 }
                 #[inline(always)]
                 fn max(self, o: Self) -> Self {
@@ -574,6 +605,10 @@ mod x86 {
     impl Mask for M8 {
         const LANES: usize = 8;
         #[inline(always)]
+        fn splat(b: bool) -> Self {
+            M8(if b { 0xff } else { 0 })
+        }
+        #[inline(always)]
         fn any(self) -> bool {
             self.0 != 0
         }
@@ -630,6 +665,11 @@ mod x86 {
         fn pos(self) -> Self {
             // as F64x4::pos: MAXPD(x, +0)
             unsafe { F64x8(_mm512_max_pd(self.0, _mm512_setzero_pd())) }
+        }
+        #[inline(always)]
+        fn greater(self, o: Self) -> Self {
+            // as F64x4::greater: MAXPD(o, x)
+            unsafe { F64x8(_mm512_max_pd(o.0, self.0)) }
         }
         #[inline(always)]
         fn max(self, o: Self) -> Self {
@@ -751,6 +791,11 @@ mod tests {
                     same(a.abs(), x.abs(), "abs");
                     // (pos never gives NaN: compared bit for bit)
                     assert_eq!(bits(a.pos().lane(i)), bits(Simd::pos(x)), "pos({x})");
+                    same(a.greater(b), Simd::greater(x, y), "greater");
+                    if !x.is_nan() {
+                        // (the property the statistics' running maximum relies on)
+                        same(a.greater(b), x.max(y), "greater = max");
+                    }
                     same(Simd::max(a, b), Simd::max(x, y), "max");
                     same(V::select(a.gt(b), a, b), if x > y { x } else { y }, "sel");
                     assert_eq!(a.gt(b).lane(i), x > y);
@@ -761,6 +806,7 @@ mod tests {
                     assert_eq!(a.ne(b).lane(i), x != y);
                     assert_eq!((!a.ne(b)).lane(i), x == y);
                     assert_eq!(a.is_finite().lane(i), x.is_finite());
+                    assert!(V::M::splat(true).lane(i) && !V::M::splat(false).lane(i));
                     assert!(!(a.gt(b) & a.lt(b)).lane(i));
                     // (`x != y` would be wrong: it is true for NaN)
                     let ordered_ne = x.partial_cmp(&y).is_some_and(|o| o.is_ne());

@@ -230,14 +230,20 @@ pub(crate) struct StepStats<V: Simd> {
 /// The running sums of [`Accumulator`] for [`Simd::W`] samples side by side (lane i:
 /// sample i), for the lane kernel. Every lane does the same floating-point operations in
 /// the same order as [`Accumulator::add`] and [`Accumulator::orbit`] do for that sample
-/// alone; a step that does not count for a lane keeps its value by a select, never by an
-/// arithmetic identity, so [`AccLanes::lane`] gives that accumulator bit for bit. Counts
-/// are kept as f64 (exact below 2⁵³ steps).
+/// alone, so [`AccLanes::lane`] gives that accumulator bit for bit. A step that does not
+/// count for a lane adds +0 to its sums (the addend selected, never the sum: selecting
+/// the sum of a value kept in memory becomes a masked store, which is slow on AMD
+/// processors): a sum that starts at +0 is never −0 (in round-to-nearest x + y is −0
+/// only when both are), and s + (+0) = s for every other s, NaN and ±∞ included; a
+/// fused s ← a·b + s gets a = b = +0. The running maximum is kept with
+/// [`Simd::greater`], which is `f64::max` because the maximum is never NaN (it starts at
+/// 0, and a NaN force leaves it as it is), and a step out of contact offers it +0. Counts
+/// are kept as f64 (exact below 2⁵³ steps); the sliding steps are counted at the end, as
+/// the contact steps less the sticking ones (exact integers).
 pub(crate) struct AccLanes<V: Simd> {
     steps: u64,
     contact_steps: V,
     stick_steps: V,
-    slide_steps: V,
     impacts: V,
     wear: V,
     fn_sum: V,
@@ -260,7 +266,6 @@ impl<V: Simd> Default for AccLanes<V> {
             steps: 0,
             contact_steps: z,
             stick_steps: z,
-            slide_steps: z,
             impacts: z,
             wear: z,
             fn_sum: z,
@@ -300,17 +305,19 @@ impl<V: Simd> AccLanes<V> {
         let impact = in_contact & was_free;
         let stick = in_contact & sticking;
         let slide = in_contact & !sticking;
+        // the addends of this step, +0 where it does not count
+        let f_n = pick(in_contact, f_n, zero);
         let avt = v_t.abs();
-        self.contact_steps = pick(in_contact, self.contact_steps + one, self.contact_steps);
-        self.impacts = pick(impact, self.impacts + one, self.impacts);
-        self.impact_speed = pick(impact, self.impact_speed + v_n.abs(), self.impact_speed);
-        self.wear = pick(in_contact, f_n.mul_add(avt, self.wear), self.wear);
-        self.fn_sum = pick(in_contact, self.fn_sum + f_n, self.fn_sum);
-        self.fn_sq = pick(in_contact, f_n.mul_add(f_n, self.fn_sq), self.fn_sq);
-        self.fn_max = pick(in_contact, self.fn_max.max(f_n), self.fn_max);
-        self.stick_steps = pick(stick, self.stick_steps + one, self.stick_steps);
-        self.slide_steps = pick(slide, self.slide_steps + one, self.slide_steps);
-        self.slide_speed = pick(slide, self.slide_speed + avt, self.slide_speed);
+        let avt_c = pick(in_contact, avt, zero);
+        self.contact_steps = self.contact_steps + pick(in_contact, one, zero);
+        self.impacts = self.impacts + pick(impact, one, zero);
+        self.impact_speed = self.impact_speed + pick(impact, v_n.abs(), zero);
+        self.wear = f_n.mul_add(avt_c, self.wear);
+        self.fn_sum = self.fn_sum + f_n;
+        self.fn_sq = f_n.mul_add(f_n, self.fn_sq);
+        self.fn_max = self.fn_max.greater(f_n);
+        self.stick_steps = self.stick_steps + pick(stick, one, zero);
+        self.slide_speed = self.slide_speed + pick(slide, avt, zero);
         // orbit: the first position of the window, then the crossings of the negative
         // x axis (see Accumulator::orbit)
         if self.started {
@@ -337,7 +344,7 @@ impl<V: Simd> AccLanes<V> {
             steps: self.steps,
             contact_steps: n(self.contact_steps),
             stick_steps: n(self.stick_steps),
-            slide_steps: n(self.slide_steps),
+            slide_steps: n(self.contact_steps) - n(self.stick_steps),
             impacts: n(self.impacts),
             wear: self.wear.lane(i),
             fn_sum: self.fn_sum.lane(i),
@@ -419,7 +426,8 @@ mod tests {
     }
 
     /// The lane accumulator gives, bit for bit, the scalar accumulator fed the same steps
-    /// (contacts, impacts, sticking, crossings of the negative x axis both ways).
+    /// (contacts, impacts, sticking, crossings of the negative x axis both ways; NaN, ±∞
+    /// and −0 out of contact, which the scalar accumulator skips and the lanes add as +0).
     #[test]
     fn lanes_accumulate_as_the_scalar_accumulator() {
         let p = paper_like();
@@ -436,7 +444,15 @@ mod tests {
             let contact = rnd() < 0.6;
             let free = rnd() < 0.2;
             let stick = rnd() < 0.3;
-            let (f_n, v_t, v_n) = (rnd() * 50.0, rnd() - 0.5, rnd() - 0.5);
+            let (mut f_n, mut v_t, mut v_n) = (rnd() * 50.0, rnd() - 0.5, rnd() - 0.5);
+            if !contact && rnd() < 0.2 {
+                // what a step out of contact carries must not count, whatever it is
+                (f_n, v_t, v_n) = [
+                    (f64::NAN, f64::INFINITY, f64::NAN),
+                    (f64::INFINITY, f64::NAN, -f64::INFINITY),
+                    (-0.0, -0.0, -0.0),
+                ][k % 3];
+            }
             let th = 0.002 * k as f64 + 0.3 * (rnd() - 0.5);
             let (rx, ry) = (1e-3 * th.cos(), 1e-3 * th.sin());
             acc.add(contact, free, stick, f_n, v_t, v_n);
