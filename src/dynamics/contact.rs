@@ -466,12 +466,12 @@ pub(super) fn contact_lanes<V: Simd>(
     };
     let not_finite = pick(rho.is_finite(), zero, V::splat(f64::NAN));
     ForceLanes {
-        fx: pick(touching, (-f_t).mul_add(ny, -(f_n * nx)), zero),
-        fy: pick(touching, f_t.mul_add(nx, -(f_n * ny)), zero),
-        f_n: pick(touching, f_n, zero),
-        f_t: pick(touching, f_t, zero),
+        fx: V::keep(touching, (-f_t).mul_add(ny, -(f_n * nx))),
+        fy: V::keep(touching, f_t.mul_add(nx, -(f_n * ny))),
+        f_n: V::keep(touching, f_n),
+        f_t: V::keep(touching, f_t),
         delta: pick(touching, delta, not_finite),
-        nx: pick(touching, nx, zero),
-        ny: pick(touching, ny, zero),
+        nx: V::keep(touching, nx),
+        ny: V::keep(touching, ny),
     }
 }

@@ -75,6 +75,29 @@ impl Isa {
             .any(|k| k.isa() == self && k.available())
     }
 
+    /// Why this processor cannot run it, in words (None: it can).
+    pub fn refusal(self) -> Option<String> {
+        self.refusal_on(Isa::available)
+    }
+
+    /// [`Isa::refusal`] on a processor that runs the instruction sets `runs` says it does.
+    pub fn refusal_on(self, runs: impl Fn(Isa) -> bool) -> Option<String> {
+        if runs(self) {
+            return None;
+        }
+        let here: Vec<&str> = Isa::ALL
+            .into_iter()
+            .filter(|&i| runs(i))
+            .map(Isa::key)
+            .collect();
+        Some(format!(
+            "this processor cannot run the {} kernel (it needs {}); it runs {}",
+            self.key(),
+            self.needs(),
+            here.join(", ")
+        ))
+    }
+
     /// The widest instruction set this processor runs.
     pub fn widest() -> Isa {
         Isa::ALL

@@ -88,6 +88,9 @@ pub trait Simd:
     fn is_finite(self) -> Self::M;
     /// Lane by lane: `if m { a } else { b }`.
     fn select(m: Self::M, a: Self, b: Self) -> Self;
+    /// Lane by lane: `if m { a } else { +0 }` — `select(m, a, 0)` as one AND with the mask
+    /// (a comparison's mask is all ones or all zeros per lane, and so are its ∧, ∨, ¬).
+    fn keep(m: Self::M, a: Self) -> Self;
 }
 
 impl Simd for f64 {
@@ -164,6 +167,10 @@ impl Simd for f64 {
     #[inline(always)]
     fn select(m: bool, a: Self, b: Self) -> Self {
         if m { a } else { b }
+    }
+    #[inline(always)]
+    fn keep(m: bool, a: Self) -> Self {
+        if m { a } else { 0.0 }
     }
 }
 
@@ -314,6 +321,10 @@ impl<V: Simd> Simd for X2<V> {
     #[inline(always)]
     fn select(m: Self::M, a: Self, b: Self) -> Self {
         X2(V::select(m.0, a.0, b.0), V::select(m.1, a.1, b.1))
+    }
+    #[inline(always)]
+    fn keep(m: Self::M, a: Self) -> Self {
+        X2(V::keep(m.0, a.0), V::keep(m.1, a.1))
     }
 }
 
@@ -520,6 +531,10 @@ mod x86 {
                 fn select($m: $mask, $a: Self, $b: Self) -> Self {
                     unsafe { $ty($select) }
                 }
+                #[inline(always)]
+                fn keep(m: $mask, a: Self) -> Self {
+                    unsafe { $ty($and(m.0, a.0)) }
+                }
             }
         };
     }
@@ -712,6 +727,11 @@ mod x86 {
             // lane i: bit i set → the second operand (a)
             unsafe { F64x8(_mm512_mask_blend_pd(m.0, b.0, a.0)) }
         }
+        #[inline(always)]
+        fn keep(m: M8, a: Self) -> Self {
+            // lane i: bit i set → a, else +0
+            unsafe { F64x8(_mm512_maskz_mov_pd(m.0, a.0)) }
+        }
     }
 
     vector!(
@@ -798,6 +818,17 @@ mod tests {
                     }
                     same(Simd::max(a, b), Simd::max(x, y), "max");
                     same(V::select(a.gt(b), a, b), if x > y { x } else { y }, "sel");
+                    same(V::keep(a.gt(b), a), if x > y { x } else { 0.0 }, "keep");
+                    same(
+                        V::keep(!a.gt(b) & a.ne(b), a),
+                        // (¬(x > y), NaN included)
+                        if x.partial_cmp(&y) != Some(std::cmp::Ordering::Greater) && x != y {
+                            x
+                        } else {
+                            0.0
+                        },
+                        "keep ¬∧",
+                    );
                     assert_eq!(a.gt(b).lane(i), x > y);
                     assert_eq!(a.lt(b).lane(i), x < y);
                     assert_eq!(a.ge(b).lane(i), x >= y);

@@ -300,24 +300,24 @@ impl<V: Simd> AccLanes<V> {
         } = s;
         let one = V::splat(1.0);
         let zero = V::splat(0.0);
-        let pick = V::select;
+        let keep = V::keep;
         self.steps += 1;
         let impact = in_contact & was_free;
         let stick = in_contact & sticking;
         let slide = in_contact & !sticking;
         // the addends of this step, +0 where it does not count
-        let f_n = pick(in_contact, f_n, zero);
+        let f_n = keep(in_contact, f_n);
         let avt = v_t.abs();
-        let avt_c = pick(in_contact, avt, zero);
-        self.contact_steps = self.contact_steps + pick(in_contact, one, zero);
-        self.impacts = self.impacts + pick(impact, one, zero);
-        self.impact_speed = self.impact_speed + pick(impact, v_n.abs(), zero);
+        let avt_c = keep(in_contact, avt);
+        self.contact_steps = self.contact_steps + keep(in_contact, one);
+        self.impacts = self.impacts + keep(impact, one);
+        self.impact_speed = self.impact_speed + keep(impact, v_n.abs());
         self.wear = f_n.mul_add(avt_c, self.wear);
         self.fn_sum = self.fn_sum + f_n;
         self.fn_sq = f_n.mul_add(f_n, self.fn_sq);
         self.fn_max = self.fn_max.greater(f_n);
-        self.stick_steps = self.stick_steps + pick(stick, one, zero);
-        self.slide_speed = self.slide_speed + pick(slide, avt, zero);
+        self.stick_steps = self.stick_steps + keep(stick, one);
+        self.slide_speed = self.slide_speed + keep(slide, avt);
         // orbit: the first position of the window, then the crossings of the negative
         // x axis (see Accumulator::orbit)
         if self.started {
@@ -326,7 +326,8 @@ impl<V: Simd> AccLanes<V> {
             let (up, r_up) = (py.ge(zero), ry.ge(zero));
             let ccw = up & !r_up & cross.gt(zero);
             let cw = !up & r_up & cross.lt(zero);
-            let turn = pick(ccw, one, pick(cw, -one, zero));
+            // (at most one of the two: 1 + 0, 0 + −1 and 0 + 0 are exact)
+            let turn = keep(ccw, one) + keep(cw, -one);
             self.windings = self.windings + turn;
         } else {
             self.first_x = rx;
@@ -337,7 +338,9 @@ impl<V: Simd> AccLanes<V> {
         self.prev_y = ry;
     }
 
-    /// The accumulator of lane i alone.
+    /// The accumulator of lane i alone. (Inlined: called with the accumulators' address,
+    /// it would make the kernel store every sum to memory before each call in its loop.)
+    #[inline(always)]
     pub fn lane(&self, i: usize) -> Accumulator {
         let n = |x: V| x.lane(i) as u64;
         Accumulator {

@@ -101,11 +101,9 @@ pub fn prepare(study: &ValidStudy, opts: &RunOptions) -> Result<Vec<PreparedCase
     };
     let kernel = match opts.kernel {
         Some(k) if !k.available() => {
-            return Err(RunError::Options(format!(
-                "this processor cannot run the {} kernel (it needs {})",
-                k.name(),
-                k.isa().needs()
-            )));
+            return Err(RunError::Options(k.isa().refusal().unwrap_or_else(|| {
+                format!("this processor cannot run the {} kernel", k.name())
+            })));
         }
         Some(k) => k,
         None => LaneKernel::best(),

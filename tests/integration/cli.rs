@@ -635,6 +635,27 @@ fn bench_quick_reports_every_number() {
         eprintln!("SKIPPED: bench's AVX2-only run needs a processor with AVX-512");
     }
     positive(&b["parallel_efficiency"], "parallel_efficiency");
+    // a row per kernel path this processor runs (the scalar reference with and without
+    // the FMA instruction, each vector kernel), for each case
+    let paths: Vec<&str> = wearwork::dynamics::LaneKernel::ALL
+        .into_iter()
+        .filter(|k| k.available())
+        .map(|k| k.name())
+        .collect();
+    let isas: Vec<&str> = wearwork::dynamics::Isa::ALL
+        .into_iter()
+        .filter(|i| i.available())
+        .map(|i| i.key())
+        .collect();
+    assert_eq!(b["machine"]["paths"], serde_json::json!(isas));
+    assert_eq!(b["machine"]["fma"], wearwork::dynamics::has_fma());
+    for p in &paths {
+        let rows = kernel
+            .iter()
+            .filter(|k| k["what"].as_str().is_some_and(|w| w.ends_with(p)))
+            .count();
+        assert_eq!(rows, 1, "one row of {p} (one case) in {}", o.stdout);
+    }
     positive(&b["peak_rss_mb"], "peak_rss_mb");
     positive(&b["machine"]["cores"], "cores");
     // the dip test's time (a bench row since it left the unit tests), with its p-value
@@ -663,6 +684,71 @@ fn bench_quick_reports_every_number() {
     ] {
         assert!(t.stdout.contains(what), "{what}: {}", t.stdout);
     }
+}
+
+/// `bench --kernel ISA` runs the whole table on one kernel path: the kernel rows of that
+/// instruction set only (the single-sample rows only for `scalar`), the study runs on its
+/// fastest kernel; a path this processor lacks is refused with
+/// exit 2 and what it needs; a name that is no path is a usage error (exit 2).
+#[test]
+fn bench_kernel_forces_one_path_for_the_whole_table() {
+    use wearwork::dynamics::{Isa, LaneKernel};
+    let study = format!("{FIXTURES}/small.yaml");
+    for isa in Isa::ALL {
+        let args = [
+            "bench",
+            &study,
+            "--quick",
+            "--samples",
+            "2",
+            "--json",
+            "--kernel",
+            isa.key(),
+        ];
+        if !isa.available() {
+            let o = wearwork(&args);
+            assert_eq!(o.code, Some(2), "{}", o.describe());
+            assert!(
+                o.stderr.contains(&format!("--kernel {}", isa.key()))
+                    && o.stderr.contains(isa.needs()),
+                "{}",
+                o.describe()
+            );
+            eprintln!(
+                "SKIPPED: {} is refused here (no {})",
+                isa.key(),
+                isa.needs()
+            );
+            continue;
+        }
+        let o = ok(&args);
+        let b: Value = serde_json::from_str(&o.stdout).expect("bench --json is JSON");
+        assert_eq!(b["machine"]["forced"], isa.key());
+        let names: Vec<&str> = LaneKernel::ALL
+            .into_iter()
+            .filter(|k| k.isa() == isa && k.available())
+            .map(|k| k.name())
+            .collect();
+        let rows = b["kernel"].as_array().unwrap();
+        assert!(!rows.is_empty());
+        for r in rows {
+            let what = r["what"].as_str().unwrap();
+            let alone = !what.contains(", ");
+            assert!(
+                names.iter().any(|n| what.ends_with(n)) || (alone && isa == Isa::Scalar),
+                "{what} is not a {} row",
+                isa.key()
+            );
+        }
+        let best = LaneKernel::best_for(isa);
+        let runs = b["study_runs"].as_array().unwrap();
+        assert_eq!(runs.len(), 2, "{}", o.stdout);
+        for r in runs {
+            assert_eq!(r["lanes"], best.name());
+        }
+    }
+    let o = wearwork(&["bench", &study, "--kernel", "avx9"]);
+    assert_eq!(o.code, Some(2), "{}", o.describe());
 }
 
 /// `wearwork STUDY [options]` (no command) is `wearwork run STUDY [options]`, as the

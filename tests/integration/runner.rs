@@ -787,3 +787,67 @@ fn resumed_and_merged_runs_say_how_they_were_made() {
         "no shard list in the report"
     );
 }
+
+/// Every lane kernel forced through the run's options (`RunOptions::kernel`, what
+/// `bench --kernel` sets; the default picks the fastest) gives the same run byte for byte:
+/// samples, summaries, and the representatives' motions, which are simulated again on
+/// the same instruction set.
+#[test]
+fn forced_kernel_paths_give_byte_identical_runs() {
+    use wearwork::dynamics::LaneKernel;
+    use wearwork::runner::{self, RunOptions};
+    let t = Scratch::new("forced-kernels");
+    let study = wearwork::study::load_file(Path::new(&small()))
+        .expect("the small study")
+        .validate(&wearwork::study::Overrides::none())
+        .expect("it validates");
+    let mut first: Option<(String, Vec<Vec<u64>>)> = None;
+    let mut compared = 0;
+    for kernel in std::iter::once(None).chain(LaneKernel::ALL.map(Some)) {
+        if let Some(k) = kernel
+            && !k.available()
+        {
+            eprintln!(
+                "SKIPPED: this processor has no {} for the {} kernel",
+                k.isa().needs(),
+                k.name()
+            );
+            continue;
+        }
+        let out = t.at(&format!("{kernel:?}"));
+        let opts = RunOptions {
+            samples: Some(12),
+            threads: Some(2),
+            out: Some(PathBuf::from(&out)),
+            kernel,
+            ..Default::default()
+        };
+        let cases = runner::prepare(&study, &opts).expect("the small study plans");
+        let want = kernel.unwrap_or_else(LaneKernel::best);
+        assert!(cases.iter().all(|c| c.kernel == want), "{kernel:?}");
+        let r = runner::run(&study, &opts).expect("the small study runs");
+        let motions: Vec<Vec<u64>> = r
+            .cases
+            .iter()
+            .flat_map(|c| &c.traces)
+            .map(|tr| {
+                let m = tr.motion.as_ref().expect("a representative's motion");
+                [&m.t, &m.ux, &m.uy, &m.f_n]
+                    .into_iter()
+                    .flatten()
+                    .map(|x| x.to_bits())
+                    .collect()
+            })
+            .collect();
+        assert!(!motions.is_empty() && motions.iter().all(|m| !m.is_empty()));
+        match &first {
+            None => first = Some((out, motions)),
+            Some((dir, m0)) => {
+                assert_same_run(dir, &out);
+                assert!(m0 == &motions, "the motions on {kernel:?} differ");
+                compared += 1;
+            }
+        }
+    }
+    assert!(compared >= 1);
+}
