@@ -443,9 +443,19 @@ pub(super) fn contact_lanes<V: Simd>(
             let ay = pick(stick_now, uy, st.ay);
             let sticking = st.stick | to_stick;
             // sticking: F_t = −K_t (s − s₀) − C_t v_t; breakaway when |F_t| > μ_s F_n,
-            // sliding in the direction the load pushes; sliding: F_t = −μ_d F_n dir
-            let s = (uy - ay).mul_add(nx, -((ux - ax) * ny));
-            let ft_stick = k.neg_k_t.mul_add(s, -(k.c_t * v_t));
+            // sliding in the direction the load pushes; sliding: F_t = −μ_d F_n dir. The
+            // stick force is computed for both anchors, the old one and one set here, and
+            // the one that applies selected: which one is known late in the step, and the
+            // force's five operations are then off the step's longest chain (each lane
+            // still gets the operations of its own branch)
+            let damp = -(k.c_t * v_t);
+            let s_old = (uy - st.ay).mul_add(nx, -((ux - st.ax) * ny));
+            let s_here = (uy - uy).mul_add(nx, -((ux - ux) * ny));
+            let ft_stick = pick(
+                stick_now,
+                k.neg_k_t.mul_add(s_here, damp),
+                k.neg_k_t.mul_add(s_old, damp),
+            );
             let holds = sticking & !ft_stick.abs().gt(k.mu_s * f_n);
             let dir = pick(sticking, -sign(ft_stick), dir1);
             st.free = !touching;
