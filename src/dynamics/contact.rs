@@ -450,6 +450,9 @@ pub(super) fn contact_lanes<V: Simd>(
             // still gets the operations of its own branch)
             let damp = -(k.c_t * v_t);
             let s_old = (uy - st.ay).mul_add(nx, -((ux - st.ax) * ny));
+            // (u − u₀ with u₀ = u: the subtraction the anchoring branch does, +0, or NaN
+            // for a position that is not finite)
+            #[allow(clippy::eq_op)]
             let s_here = (uy - uy).mul_add(nx, -((ux - ux) * ny));
             let ft_stick = pick(
                 stick_now,

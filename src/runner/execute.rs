@@ -87,7 +87,7 @@ pub(super) fn run_cases(
     // the statistics of every case, then the run's ending, waited for while watching for
     // Ctrl-C: an interrupt stops the run within a poll, the samples saved (every case
     // file is finished), the statistics left to `--resume`
-    let Some(stats) = tail::wait(sim.stats, sim.threads, opts.interrupt) else {
+    let Some(stats) = tail::wait(sim.stats, sim.queued, sim.drain, opts.interrupt) else {
         bar.abandon();
         return Err(interrupted_now());
     };
@@ -127,6 +127,7 @@ pub(super) fn run_cases(
         samples_s: (t_stats - t0).as_secs_f64() - start_s,
         tail_s: t_stats.elapsed().as_secs_f64(),
         tail_cpu_s: process_cpu_seconds() - cpu_stats,
+        analysed_early: sim.analysed_early,
     };
     let computed = sim.appended;
     let wall_s = t0.elapsed().as_secs_f64();

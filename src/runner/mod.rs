@@ -52,6 +52,7 @@ pub mod result;
 pub mod store;
 pub mod summary;
 
+mod analyses;
 mod conclude;
 mod folder;
 mod open;

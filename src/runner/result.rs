@@ -65,6 +65,9 @@ pub struct RunTiming {
     /// CPU time of every thread of the process during the tail (s; NaN where the
     /// platform does not say): on a loaded machine, the work the tail did.
     pub tail_cpu_s: f64,
+    /// Cases whose statistics the pool's workers ran between batches, while later cases
+    /// simulated (at most all but the last; the rest run after the last sample).
+    pub analysed_early: usize,
 }
 
 /// What one wear-drift stage run did.

@@ -3,18 +3,20 @@
 //! case's first sample is in, and the pool's workers take them only when nothing of this
 //! case is left to steal, so a worker that would wait for the other's last batch of a
 //! case starts the next case instead. Rows are journalled as they come, each in its
-//! case's file; a case's file is finished (sorted) when its last row is in and every case
-//! before it is finished, and its statistics then start on a thread of their own
-//! ([`tail::spawn`]) while the later cases simulate (the same statistics whenever they
-//! run).
+//! case's file; a case is complete when its last row is in (or, stopped early or lost,
+//! when its simulation ends), its file is finished (sorted) when it is complete and every
+//! case before it is finished, and its statistics are then queued for the pool's workers,
+//! who take them between the later cases' batches ([`Analyses`]; the same statistics
+//! whenever they run).
 
 use super::RunError;
+use super::analyses::Analyses;
 use super::folder::CaseState;
 use super::plan::{PreparedCase, RunOptions};
 use super::sample::sample_rows;
 use super::store::csv::{CaseFile, Journal, Row};
 use super::store::hooks;
-use super::tail::{self, Stats};
+use super::tail::Outcome;
 use crate::dynamics;
 use std::collections::BTreeMap;
 use std::sync::Arc;
@@ -22,16 +24,21 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{self, Receiver, Sender};
 use std::thread::JoinHandle;
 
-/// What the samples' schedule leaves: the rows appended, and each finished case's
-/// statistics under way (on threads of their own, not waited for here, so that an
-/// interrupt during them is answered at once: [`tail::wait`]).
+/// What the samples' schedule leaves: the rows appended, and the finished cases'
+/// statistics, run or under way (those left after the last batch on a thread of their
+/// own, not waited for here, so that an interrupt during them is answered at once:
+/// [`super::tail::wait`]).
 pub(super) struct Simulated {
     /// Rows appended to the journals by this run.
     pub(super) appended: u64,
     /// Where the statistics arrive.
-    pub(super) stats: Receiver<(usize, Stats)>,
-    /// The statistics' threads, by case.
-    pub(super) threads: Vec<(usize, JoinHandle<()>)>,
+    pub(super) stats: Receiver<Outcome>,
+    /// How many cases' statistics were queued.
+    pub(super) queued: usize,
+    /// The thread running the statistics left after the last batch.
+    pub(super) drain: Option<JoinHandle<()>>,
+    /// Cases whose statistics the workers ran between batches.
+    pub(super) analysed_early: usize,
 }
 
 /// What a case's simulation sends the run's writer: a row of case k; that case k has
@@ -91,25 +98,28 @@ pub(super) fn simulate(
     // set on an error: the workers stop taking samples
     let stop = AtomicBool::new(false);
     let (stats_tx, stats_rx) = mpsc::channel();
+    let analyses = Arc::new(Analyses::default());
     let mut w = Writer {
         cases,
         files,
         rows,
         journals,
         complete: vec![false; n_cases],
+        received: vec![0; n_cases],
+        missing: missing.iter().map(Vec::len).collect(),
         next_finish: 0,
         fatal: None,
         appended: 0,
         stop: &stop,
         opts,
         bar,
-        pool,
         stats_tx,
-        stats_threads: Vec::with_capacity(n_cases),
+        analyses: &analyses,
+        queued: 0,
     };
     std::thread::scope(|scope| {
         let (tx, rx) = mpsc::channel::<Delivery>();
-        let (stop, missing) = (&stop, &missing);
+        let (stop, missing, analyses) = (&stop, &missing, &*analyses);
         let start = |k: usize| {
             let tx = tx.clone();
             scope.spawn(move || {
@@ -117,7 +127,7 @@ pub(super) fn simulate(
                 // sender's order), or Lost(k) when the simulation panicked (the scope
                 // then panics too, once the writer has stopped waiting)
                 let _done = Finished(tx.clone(), k);
-                simulate_case(k, &cases[k], &missing[k], pool, stop, opts, tx);
+                simulate_case(k, &cases[k], &missing[k], pool, stop, opts, analyses, tx);
             });
         };
         let mut started = 0;
@@ -142,21 +152,23 @@ pub(super) fn simulate(
                     // the scope panics once this loop ends; no later file is finished
                     done += 1;
                     w.lost(k);
+                    continue;
                 }
                 Delivery::Done(k) => {
                     done += 1;
-                    if started > k + 1 {
-                        bar.set_message(cases[k + 1].id.case.clone());
-                    }
-                    w.done(k);
+                    w.complete(k);
                 }
             }
+            if w.complete[k] && started > k + 1 {
+                bar.set_message(cases[k + 1].id.case.clone());
+            }
+            w.finish_complete();
         }
     });
     let Writer {
         fatal,
         appended,
-        stats_threads,
+        queued,
         ..
     } = w;
     match fatal {
@@ -164,13 +176,17 @@ pub(super) fn simulate(
         None => Ok(Simulated {
             appended,
             stats: stats_rx,
-            threads: stats_threads,
+            queued,
+            analysed_early: analyses.early(),
+            drain: (queued > 0).then(|| analyses.drain(Arc::clone(pool))),
         }),
     }
 }
 
 /// Case `k`'s missing samples on the pool, [`dynamics::BATCH`] consecutive samples per
-/// task (simulated side by side), each row sent to `tx`.
+/// task (simulated side by side), each row sent to `tx`; before each batch, a worker runs
+/// one finished case's statistics if one is queued.
+#[allow(clippy::too_many_arguments)]
 fn simulate_case(
     k: usize,
     pc: &PreparedCase,
@@ -178,6 +194,7 @@ fn simulate_case(
     pool: &rayon::ThreadPool,
     stop: &AtomicBool,
     opts: &RunOptions,
+    analyses: &Analyses,
     tx: Sender<Delivery>,
 ) {
     pool.install(|| {
@@ -188,6 +205,8 @@ fn simulate_case(
                 if stop.load(Ordering::Relaxed) || interrupted(opts) {
                     return;
                 }
+                // a finished case's statistics first, then this batch
+                analyses.run_one();
                 for row in sample_rows(pc, chunk) {
                     let _ = tx.send(Delivery::Row(k, row));
                 }
@@ -204,7 +223,15 @@ struct Writer<'a> {
     rows: Vec<Option<BTreeMap<u64, Row>>>,
     /// Each case's open journal (closed when it has sent every row).
     journals: Vec<Option<Journal>>,
+    /// Each case's completeness: every row in, or its simulation ended (stopped early or
+    /// lost). Not when the pool's call for it returns, which can be much later: a worker
+    /// waiting in it for the case's last batch takes the next case's batches meanwhile,
+    /// and the call returns only when those are done too.
     complete: Vec<bool>,
+    /// Rows received from each case's simulation.
+    received: Vec<usize>,
+    /// Rows each case's simulation is to send.
+    missing: Vec<usize>,
     /// The next case whose file is finished (in case order).
     next_finish: usize,
     fatal: Option<RunError>,
@@ -212,9 +239,10 @@ struct Writer<'a> {
     stop: &'a AtomicBool,
     opts: &'a RunOptions,
     bar: &'a indicatif::ProgressBar,
-    pool: &'a Arc<rayon::ThreadPool>,
-    stats_tx: Sender<(usize, Stats)>,
-    stats_threads: Vec<(usize, JoinHandle<()>)>,
+    stats_tx: Sender<Outcome>,
+    analyses: &'a Analyses,
+    /// Cases whose statistics were queued.
+    queued: usize,
 }
 
 impl Writer<'_> {
@@ -242,6 +270,10 @@ impl Writer<'_> {
         if let Some(r) = self.rows[k].as_mut() {
             r.insert(row.index, row);
         }
+        self.received[k] += 1;
+        if self.received[k] == self.missing[k] {
+            self.complete(k);
+        }
     }
 
     /// Case `k`'s simulation panicked: its journal closed, the run stopped.
@@ -250,12 +282,15 @@ impl Writer<'_> {
         self.stop.store(true, Ordering::Relaxed);
     }
 
-    /// Case `k` has sent every row: its journal closed, and the files of the cases
-    /// complete so far finished in case order (a short case may end before a long one
-    /// before it).
-    fn done(&mut self, k: usize) {
+    /// Case `k` has sent every row (or its simulation has ended): its journal closed.
+    fn complete(&mut self, k: usize) {
         drop(self.journals[k].take());
         self.complete[k] = true;
+    }
+
+    /// The files of the cases complete so far finished in case order (a short case may
+    /// end before a long one before it).
+    fn finish_complete(&mut self) {
         while self.next_finish < self.cases.len() && self.complete[self.next_finish] {
             let j = self.next_finish;
             self.next_finish += 1;
@@ -267,7 +302,7 @@ impl Writer<'_> {
         }
     }
 
-    /// Case `j`'s file rewritten sorted, and its statistics started.
+    /// Case `j`'s file rewritten sorted, and its statistics queued.
     fn finish(&mut self, j: usize) {
         let mut finished: Vec<Row> = self.rows[j]
             .take()
@@ -282,12 +317,8 @@ impl Writer<'_> {
         for r in &mut finished {
             r.line = String::new();
         }
-        self.stats_threads.push(tail::spawn(
-            j,
-            Arc::clone(self.pool),
-            self.cases[j].id.clone(),
-            finished,
-            self.stats_tx.clone(),
-        ));
+        self.analyses
+            .push(j, self.cases[j].id.clone(), finished, self.stats_tx.clone());
+        self.queued += 1;
     }
 }

@@ -1,5 +1,6 @@
-//! The end of a run, after its last sample: each case's statistics on a thread of its own
-//! (started as soon as the case's file is finished, while later cases simulate), then the
+//! The end of a run, after its last sample: the cases' statistics not yet run (each is
+//! queued as soon as the case's file is finished, and the pool's workers take them between
+//! the later cases' batches: [`super::analyses`]), then the
 //! run's ending ([`super::conclude`]: the test planning, the scorecard and the
 //! representatives' motions) on another. The run waits
 //! for them while watching the interrupt flag every [`POLL`]: Ctrl-C during the statistics
@@ -9,12 +10,10 @@
 //! the threads left behind end with the process, and `--resume` computes the statistics
 //! from the saved samples without simulating any again.
 
-use super::store::csv::Row;
-use super::store::{CaseIdentity, CaseSummary, hooks};
-use super::summary::{Analysed, analyse_case};
-use std::sync::Arc;
+use super::store::CaseSummary;
+use super::summary::Analysed;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{self, Receiver, RecvTimeoutError, Sender};
+use std::sync::mpsc::{self, Receiver, RecvTimeoutError};
 use std::thread::JoinHandle;
 use std::time::Duration;
 
@@ -24,53 +23,43 @@ pub const POLL: Duration = Duration::from_millis(50);
 /// One case's statistics: its summary, and (a whole run) its analysed data.
 pub type Stats = (CaseSummary, Option<Analysed>);
 
+/// What a case's statistics send: the case's index and its statistics, or the panic that
+/// stopped them (raised again where the results are collected, [`wait`]).
+pub type Outcome = (usize, std::thread::Result<Stats>);
+
 fn stopped(stop: Option<&AtomicBool>) -> bool {
     stop.is_some_and(|f| f.load(Ordering::Relaxed))
 }
 
-/// Start the statistics of case `k` (its finished rows, in index order) on a thread of
-/// their own, on `pool`; the result is sent to `tx` with `k`.
-pub fn spawn(
-    k: usize,
-    pool: Arc<rayon::ThreadPool>,
-    id: CaseIdentity,
-    rows: Vec<Row>,
-    tx: Sender<(usize, Stats)>,
-) -> (usize, JoinHandle<()>) {
-    let h = std::thread::spawn(move || {
-        hooks::at("analysis");
-        let r = pool.install(|| analyse_case(&id, &rows));
-        drop(rows);
-        let _ = tx.send((k, r));
-    });
-    (k, h)
-}
-
-/// The statistics of the cases started by [`spawn`] (every sender but theirs dropped), in
-/// case order; None as soon as `stop` is set. A panic in one is raised here.
+/// The statistics of the `expected` cases queued on `analyses` ([`super::analyses`]:
+/// run by the pool's workers between batches, the rest by `drain`), in case order; None as
+/// soon as `stop` is set. A panic in one is raised here.
 pub fn wait(
-    rx: Receiver<(usize, Stats)>,
-    threads: Vec<(usize, JoinHandle<()>)>,
+    rx: Receiver<Outcome>,
+    expected: usize,
+    drain: Option<JoinHandle<()>>,
     stop: Option<&AtomicBool>,
 ) -> Option<Vec<Stats>> {
-    let mut got: Vec<(usize, Stats)> = Vec::with_capacity(threads.len());
-    while got.len() < threads.len() {
+    let mut got: Vec<(usize, Stats)> = Vec::with_capacity(expected);
+    while got.len() < expected {
         if stopped(stop) {
             return None;
         }
         match rx.recv_timeout(POLL) {
-            Ok(r) => got.push(r),
+            Ok((k, Ok(r))) => got.push((k, r)),
+            Ok((_, Err(e))) => std::panic::resume_unwind(e),
             Err(RecvTimeoutError::Timeout) => {}
             Err(RecvTimeoutError::Disconnected) => {
-                // every thread has ended and one did not send: it panicked
-                for (_, h) in threads {
-                    if let Err(e) = h.join() {
-                        std::panic::resume_unwind(e);
-                    }
+                // every job has ended and one did not send: the drain panicked
+                if let Some(Err(e)) = drain.map(JoinHandle::join) {
+                    std::panic::resume_unwind(e);
                 }
-                unreachable!("a statistics thread ended without its result and without a panic");
+                unreachable!("a case's statistics ended without their result and without a panic");
             }
         }
+    }
+    if let Some(h) = drain {
+        let _ = h.join();
     }
     got.sort_by_key(|(k, _)| *k);
     Some(got.into_iter().map(|(_, s)| s).collect())

@@ -1018,3 +1018,43 @@ fn temporary_of(dir: &Path, prefix: &str) -> bool {
         n.starts_with(start) && n.ends_with(".tmp")
     })
 }
+
+/// A case's file is finished, and its statistics queued, as soon as its last row is in,
+/// while the next case still simulates: killed inside c1's sorted rewrite, c2 has not all
+/// its rows yet. (Before: a case was finished when the pool's call for it returned, and a
+/// worker waiting in that call for the case's last batch took c2's batches meanwhile, so
+/// c1's rewrite, and its statistics, came only once c2 had been simulated.)
+#[test]
+fn a_case_is_finished_while_the_next_one_simulates() {
+    let t = Scratch::new("finished-early");
+    let study = two_case_study(&t);
+    let n = 160u64; // per case: ten batches each
+    let mut early = 0;
+    for k in 0..3 {
+        let dir = t.at(&format!("run-{k}"));
+        let n_text = n.to_string();
+        let args = [
+            "run",
+            &study,
+            "--samples",
+            &n_text,
+            "--threads",
+            "2",
+            "--out",
+            &dir,
+        ];
+        kill_at(&args, "write:samples.csv:3");
+        let d = Path::new(&dir);
+        assert_eq!(data_rows(&d.join("c1").join("samples.csv")).len() as u64, n);
+        let c2 = data_rows(&d.join("c2").join("samples.csv")).len() as u64;
+        if c2 < n {
+            early += 1;
+        }
+    }
+    assert_eq!(
+        early,
+        3,
+        "c1 was finished only after c2's last row (in {} of 3 runs)",
+        3 - early
+    );
+}

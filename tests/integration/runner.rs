@@ -851,3 +851,33 @@ fn forced_kernel_paths_give_byte_identical_runs() {
     }
     assert!(compared >= 1);
 }
+
+/// A finished case's statistics run while the next case simulates (the pool's workers take
+/// them before their next batch): with two cases, the first case's are done before the
+/// last sample is in (`RunTiming::analysed_early`). Before, they were handed to the pool
+/// from outside (a thread of their own) and waited until it had no batch left.
+#[test]
+fn a_finished_case_is_analysed_while_the_next_one_simulates() {
+    use wearwork::runner::{self, RunOptions};
+    use wearwork::study::schema::Scalar;
+    let t = Scratch::new("analysed-early");
+    let text = read(Path::new(&small()))
+        + "  - name: c2\n    set:\n      sampling.seed: 7\n    random:\n      mu: {uniform: {min: 0.15, max: 0.3}}\n";
+    // eight-second samples: the second case simulates long after the first's last row
+    let overrides = wearwork::study::Overrides::new(
+        vec![("time.t_end".into(), Scalar::Number(8.0))],
+        vec!["time.t_end=8".into()],
+    );
+    let study = wearwork::study::load_str(&text, "two.yaml")
+        .expect("two cases")
+        .validate(&overrides)
+        .expect("it validates");
+    let opts = RunOptions {
+        samples: Some(240),
+        threads: Some(2),
+        out: Some(std::path::PathBuf::from(t.at("out"))),
+        ..Default::default()
+    };
+    let r = runner::run(&study, &opts).expect("the run");
+    assert_eq!(r.timing.analysed_early, 1, "{:?}", r.timing);
+}
