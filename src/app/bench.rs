@@ -15,7 +15,7 @@
 use super::AppError;
 use super::args::BenchArgs;
 use super::error::json_text;
-use crate::dynamics::{self, Params};
+use crate::dynamics::{self, Isa, LaneKernel, Params};
 use crate::runner::{self, PreparedCase, RunOptions};
 use crate::study::{LoadedStudy, ValidStudy};
 use crate::units::{MS, MW, NS};
@@ -28,8 +28,10 @@ use std::time::Instant;
 
 /// `wearwork bench`: measure, then print the text or the JSON to `out`.
 pub fn execute(args: &BenchArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
+    let kernel = args.kernel.as_deref().map(forced_kernel).transpose()?;
     let s = super::load(&args.study)?;
     let opts = BenchOptions {
+        kernel,
         quick: args.quick,
         samples: args.sampling.samples,
         repeat: args.repeat.map(|r| r as usize),
@@ -43,9 +45,31 @@ pub fn execute(args: &BenchArgs, out: &mut impl Write) -> Result<ExitCode, AppEr
     Ok(ExitCode::SUCCESS)
 }
 
+/// The instruction set of `--kernel NAME`, refused (a usage error, exit 2) when this
+/// processor does not run it.
+pub fn forced_kernel(name: &str) -> Result<Isa, AppError> {
+    forced_kernel_on(name, Isa::available)
+}
+
+/// [`forced_kernel`] on a processor that runs the instruction sets `runs` says it does.
+pub fn forced_kernel_on(name: &str, runs: impl Fn(Isa) -> bool) -> Result<Isa, AppError> {
+    let isa = Isa::parse(name).ok_or_else(|| {
+        AppError::Usage(format!(
+            "--kernel {name}: not a kernel path (scalar, sse2, avx2 or avx512)"
+        ))
+    })?;
+    match isa.refusal_on(runs) {
+        Some(why) => Err(AppError::Usage(format!("--kernel {name}: {why}"))),
+        None => Ok(isa),
+    }
+}
+
 /// Options of `wearwork bench`.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct BenchOptions {
+    /// Run the whole table on this instruction set's kernels (None: every kernel path this
+    /// processor runs; the study on the widest).
+    pub kernel: Option<Isa>,
     /// Short version: kernel samples of 2 s simulated time, 1 repeat, the study with
     /// `samples` (default 20) samples per case.
     pub quick: bool,
@@ -305,6 +329,12 @@ pub struct Machine {
     pub load_start: Option<f64>,
     /// 1-minute load average at the end.
     pub load_end: Option<f64>,
+    /// Whether the processor has the FMA instruction (every vector kernel needs it).
+    pub fma: bool,
+    /// The kernel paths it runs ([`Isa::key`]).
+    pub paths: Vec<&'static str>,
+    /// The path the table was forced to (`--kernel`), if any.
+    pub forced: Option<&'static str>,
 }
 
 fn machine() -> Machine {
@@ -324,6 +354,13 @@ fn machine() -> Machine {
             .unwrap_or(1),
         load_start: load(),
         load_end: None,
+        fma: dynamics::has_fma(),
+        paths: Isa::ALL
+            .into_iter()
+            .filter(|i| i.available())
+            .map(Isa::key)
+            .collect(),
+        forced: None,
     }
 }
 
@@ -411,9 +448,11 @@ fn shorten(mut p: Params, kernel_t: Option<f64>) -> Params {
 /// The kernel rows of one case, appended to `kernel`: its nominal sample and its first
 /// design points (a batch's worth, each shortened to `kernel_t`), the first 4 alone, then
 /// all of them one after the other and side by side on every lane kernel this processor
-/// runs. The ns per step of the runner's (widest) lane kernel goes to `batch_rate`.
+/// runs (`forced`: only that instruction set's, the scalar rows only for `scalar`). The ns
+/// per step of the study runs' lane kernel ([`LaneKernel::best_for`]) goes to `batch_rate`.
 fn case_kernel_times(
     pc: &PreparedCase,
+    forced: Option<Isa>,
     kernel_t: Option<f64>,
     repeat: usize,
     kernel: &mut Vec<KernelTime>,
@@ -430,7 +469,9 @@ fn case_kernel_times(
         .into_iter()
         .map(|(w, p)| (w, shorten(p, kernel_t)))
         .collect();
-    for (what, p) in group.iter().take(4) {
+    // the scalar reference's rows (not with --kernel of a vector path)
+    let alone = forced.is_none_or(|i| i == Isa::Scalar);
+    for (what, p) in group.iter().take(if alone { 4 } else { 0 }) {
         let n = steps(p);
         let (wall, cpu, r) = best(repeat, || {
             dynamics::simulate(p, &dynamics::Options::default(), &mut dynamics::NoHistory)
@@ -448,12 +489,6 @@ fn case_kernel_times(
     let refs: Vec<&Params> = group.iter().map(|(_, p)| p).collect();
     let n = steps(refs[0]);
     let k = refs.len();
-    // the same samples one after the other (as long a measurement as the batch)
-    let (wall, cpu, r) = best(repeat, || {
-        refs.iter()
-            .map(|p| dynamics::simulate(p, &dynamics::Options::default(), &mut dynamics::NoHistory))
-            .collect::<Vec<_>>()
-    });
     // one line: k samples in `wall` (`cpu`) seconds, the first one's W̄
     let line = |what: String, samples, wall: f64, cpu: f64, r: &[Result<dynamics::Run, _>]| {
         let per = wall / k as f64;
@@ -471,13 +506,23 @@ fn case_kernel_times(
                 .unwrap_or(f64::NAN),
         }
     };
-    let what = format!("{} {k} alone in a row", pc.id.case);
-    kernel.push(line(what, 1, wall, cpu, &r));
+    if alone {
+        // the same samples one after the other (as long a measurement as the batch)
+        let (wall, cpu, r) = best(repeat, || {
+            refs.iter()
+                .map(|p| {
+                    dynamics::simulate(p, &dynamics::Options::default(), &mut dynamics::NoHistory)
+                })
+                .collect::<Vec<_>>()
+        });
+        let what = format!("{} {k} alone in a row", pc.id.case);
+        kernel.push(line(what, 1, wall, cpu, &r));
+    }
     // side by side on every lane kernel this processor runs, the runner's last
     // (the widest, what the runner uses)
-    let best_kernel = dynamics::LaneKernel::best();
-    for lk in dynamics::LaneKernel::ALL {
-        if lk == dynamics::LaneKernel::Scalar || !lk.available() {
+    let study_kernel = LaneKernel::best_for(forced.unwrap_or_else(Isa::widest));
+    for lk in LaneKernel::ALL {
+        if !lk.available() || forced.is_some_and(|i| lk.isa() != i) {
             continue;
         }
         let (wall, cpu, r) = best(repeat, || dynamics::simulate_batch_on(lk, &refs));
@@ -488,7 +533,7 @@ fn case_kernel_times(
             cpu,
             &r,
         );
-        if lk == best_kernel {
+        if lk == study_kernel {
             batch_rate.push(row.ns_per_step);
         }
         kernel.push(row);
@@ -500,20 +545,19 @@ fn case_kernel_times(
 /// AVX2 only, as on a processor without it (the same results, bit for bit).
 fn study_times(
     valid: &ValidStudy,
+    forced: Option<Isa>,
     samples: u64,
     repeat: usize,
 ) -> Result<Vec<StudyTime>, AppError> {
     let mut study_runs = Vec::new();
     let tmp = std::env::temp_dir().join(format!("wearwork-bench-{}", std::process::id()));
-    let mut runs = vec![(1usize, None), (2, None)];
-    if dynamics::LaneKernel::Avx512.available() {
-        runs.push((2, Some(dynamics::LaneKernel::Avx2x2)));
+    let on = forced.map(LaneKernel::best_for);
+    let mut runs = vec![(1usize, on), (2, on)];
+    if forced.is_none() && LaneKernel::Avx512.available() {
+        runs.push((2, Some(LaneKernel::best_for(Isa::Avx2))));
     }
     for (threads, kernel) in runs {
-        let lanes = kernel
-            .unwrap_or_else(dynamics::LaneKernel::best)
-            .name()
-            .to_string();
+        let lanes = kernel.unwrap_or_else(LaneKernel::best).name().to_string();
         let mut best_run: Option<StudyTime> = None;
         for _ in 0..repeat.max(1) {
             let _ = std::fs::remove_dir_all(&tmp);
@@ -547,6 +591,7 @@ fn study_times(
 /// Run the benchmark on `study` (the paper study for the documented numbers).
 pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, AppError> {
     let mut machine = machine();
+    machine.forced = opts.kernel.map(Isa::key);
     let repeat = opts.repeat.unwrap_or(if opts.quick { 1 } else { 3 });
     let samples = opts.samples.unwrap_or(if opts.quick {
         20
@@ -569,7 +614,14 @@ pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, AppError
         if !crate::runner::store::ModelKind::of(&pc.rc.study.model).is_wear_rate() {
             continue;
         }
-        case_kernel_times(pc, kernel_t, repeat, &mut kernel, &mut batch_rate);
+        case_kernel_times(
+            pc,
+            opts.kernel,
+            kernel_t,
+            repeat,
+            &mut kernel,
+            &mut batch_rate,
+        );
     }
     // full-length samples per second (the kernel lines of --quick are 2-s samples)
     let full = steps(&nominal) as f64;
@@ -584,7 +636,7 @@ pub fn bench(study: &LoadedStudy, opts: &BenchOptions) -> Result<Bench, AppError
     let study_runs = if opts.kernel_only {
         Vec::new()
     } else {
-        study_times(&valid, samples, repeat)?
+        study_times(&valid, opts.kernel, samples, repeat)?
     };
     // the large-M row last: its peak memory is the process's
     let large = match opts.large {
@@ -639,6 +691,20 @@ pub fn text(b: &Bench) -> String {
         f(b.machine.load_start),
         f(b.machine.load_end),
         b.repeat
+    );
+    let _ = writeln!(
+        o,
+        "kernel paths: FMA {}; this processor runs {}{}",
+        if b.machine.fma {
+            "yes"
+        } else {
+            "no (the scalar reference only, each fused multiply-add in software)"
+        },
+        b.machine.paths.join(", "),
+        b.machine
+            .forced
+            .map(|k| format!("; the whole table forced to {k} (--kernel)"))
+            .unwrap_or_default()
     );
     let _ = writeln!(o, "kernel, one thread:");
     for k in &b.kernel {
@@ -721,4 +787,53 @@ pub fn text(b: &Bench) -> String {
 /// The benchmark as JSON (pretty, trailing newline).
 pub fn json(b: &Bench) -> Result<String, AppError> {
     json_text("the benchmark", b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `--kernel` names an instruction set this processor runs, or is refused with a usage
+    /// error (exit 2) that says what it needs and what the processor runs.
+    #[test]
+    fn a_kernel_the_processor_lacks_is_refused() {
+        let avx2_only = |i: Isa| i <= Isa::Avx2;
+        assert_eq!(forced_kernel_on("avx2", avx2_only).ok(), Some(Isa::Avx2));
+        assert_eq!(
+            forced_kernel_on("scalar", avx2_only).ok(),
+            Some(Isa::Scalar)
+        );
+        let e = forced_kernel_on("avx512", avx2_only).unwrap_err();
+        assert_eq!(e.exit_code(), 2);
+        let m = e.to_string();
+        assert!(
+            m.contains("--kernel avx512")
+                && m.contains("needs AVX-512F")
+                && m.contains("it runs scalar, sse2, avx2"),
+            "{m}"
+        );
+        // a processor without FMA runs the scalar reference only
+        let no_fma = |i: Isa| i == Isa::Scalar;
+        for k in ["sse2", "avx2", "avx512"] {
+            let m = forced_kernel_on(k, no_fma).unwrap_err().to_string();
+            assert!(
+                m.contains("it runs scalar") && !m.contains("it runs scalar,"),
+                "{m}"
+            );
+        }
+        assert!(
+            forced_kernel_on("sse2", no_fma)
+                .unwrap_err()
+                .to_string()
+                .contains("needs FMA3")
+        );
+        assert_eq!(
+            forced_kernel_on("mmx", avx2_only).unwrap_err().exit_code(),
+            2
+        );
+        // on this processor: what it runs is accepted, what it lacks refused
+        for isa in Isa::ALL {
+            assert_eq!(forced_kernel(isa.key()).is_ok(), isa.available(), "{isa:?}");
+        }
+    }
 }

@@ -818,7 +818,7 @@ fn forced_kernel_paths_give_byte_identical_runs() {
         let opts = RunOptions {
             samples: Some(12),
             threads: Some(2),
-            out: Some(PathBuf::from(&out)),
+            out: Some(std::path::PathBuf::from(&out)),
             kernel,
             ..Default::default()
         };
