@@ -164,10 +164,15 @@ impl LaneKernel {
     /// The fastest kernel of instruction set `widest` or a narrower one that this
     /// processor runs (the scalar reference without FMA at worst).
     pub fn best_for(widest: Isa) -> Self {
+        LaneKernel::best_for_on(widest, LaneKernel::available)
+    }
+
+    /// [`LaneKernel::best_for`] on a processor that runs the kernels `runs` says it does.
+    pub fn best_for_on(widest: Isa, runs: impl Fn(LaneKernel) -> bool) -> Self {
         LaneKernel::ALL
             .into_iter()
             .rev()
-            .find(|k| k.isa() <= widest && k.available())
+            .find(|&k| k.isa() <= widest && runs(k))
             .unwrap_or(LaneKernel::ScalarLibm)
     }
 
@@ -470,4 +475,44 @@ fn lanes_avx512<V: ContactLaw, H: HistorySink>(
     h: &mut H,
 ) -> Vec<Result<Run, SimError>> {
     lanes_pc::<V, H>(ps, pc1, h)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The choice within a limit, on processors with and without FMA, AVX2, AVX-512F: the
+    /// widest kernel of the instruction sets allowed; without FMA the scalar reference
+    /// with the library's `fma`, whatever the limit.
+    #[test]
+    fn the_kernel_is_the_widest_the_processor_runs_within_the_limit() {
+        let all = |_: LaneKernel| true;
+        assert_eq!(
+            LaneKernel::best_for_on(Isa::Avx512, all),
+            LaneKernel::Avx512x2
+        );
+        assert_eq!(LaneKernel::best_for_on(Isa::Avx2, all), LaneKernel::Avx2x2);
+        assert_eq!(LaneKernel::best_for_on(Isa::Sse2, all), LaneKernel::Sse2);
+        assert_eq!(
+            LaneKernel::best_for_on(Isa::Scalar, all),
+            LaneKernel::Scalar
+        );
+        let avx2_fma = |k: LaneKernel| k.isa() <= Isa::Avx2;
+        assert_eq!(
+            LaneKernel::best_for_on(Isa::Avx512, avx2_fma),
+            LaneKernel::Avx2x2
+        );
+        let no_fma = |k: LaneKernel| k == LaneKernel::ScalarLibm;
+        for isa in Isa::ALL {
+            assert_eq!(LaneKernel::best_for_on(isa, no_fma), LaneKernel::ScalarLibm);
+            assert!(isa == Isa::Scalar || isa.refusal_on(|i| i == Isa::Scalar).is_some());
+        }
+        // every vector kernel needs FMA here: none is available without it
+        for k in LaneKernel::ALL {
+            if k.width() > 1 || k == LaneKernel::Scalar {
+                assert!(!k.available() || has_fma(), "{k:?}");
+            }
+        }
+        assert_eq!(LaneKernel::best(), LaneKernel::best_for(Isa::widest()));
+    }
 }
