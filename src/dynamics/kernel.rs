@@ -21,9 +21,11 @@
 //! contact-point velocity w*. The loop keeps v⁻ per mode and fuses the closing half kick
 //! of a step with the opening one of the next (one kick of dt/m); the contact point's
 //! velocity Σ φc v is Σ φc v⁻ plus the kick's share Σ β φc² F_contact + Σ β φc φd F_drive,
-//! computed once per lane instead of per mode. Per coordinate and step: 4
-//! operations for the kick, 6 for the flow, 2 for the contact point's sums (12, against 16
-//! for the velocity-Verlet form this replaced).
+//! computed once per lane instead of per mode. Per coordinate and step, each a·b + c one
+//! fused multiply-add (rounded once, in every lane kernel as in the scalar reference;
+//! [`super::simd`], docs/MODEL.md §3.7): 2 operations for the kick, 4 for the flow, 2 for
+//! the contact point's sums (8; 12 before the fused operations, 16 for the velocity-Verlet
+//! form this replaced).
 //! The modes are unconditionally stable; the contact springs act through the kicks:
 //! stability limit [`super::Params::stability_limit`].
 //!

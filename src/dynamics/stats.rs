@@ -231,8 +231,8 @@ pub(crate) struct StepStats<V: Simd> {
 /// sample i), for the lane kernel. Every lane does the same floating-point operations in
 /// the same order as [`Accumulator::add`] and [`Accumulator::orbit`] do for that sample
 /// alone, so [`AccLanes::lane`] gives that accumulator bit for bit. A step that does not
-/// count for a lane adds +0 to its sums (the addend selected, never the sum: selecting
-/// the sum of a value kept in memory becomes a masked store, which is slow on AMD
+/// count for a lane adds +0 to its sums (the addend selected, never the sum: a select of
+/// a sum kept in memory may be compiled to a masked store, which is slow on AMD
 /// processors): a sum that starts at +0 is never −0 (in round-to-nearest x + y is −0
 /// only when both are), and s + (+0) = s for every other s, NaN and ±∞ included; a
 /// fused s ← a·b + s gets a = b = +0. The running maximum is kept with
