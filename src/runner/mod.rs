@@ -41,6 +41,7 @@
 pub mod calibration;
 pub mod drift;
 pub mod drift_verdict;
+pub mod dtstep;
 pub mod error;
 pub mod estimate;
 pub mod execute;
