@@ -5,6 +5,7 @@
 use super::AppError;
 use super::args::BenchArgs;
 use super::error::json_text;
+use crate::dynamics::Isa;
 pub use crate::runner::bench::{
     AnalysisTime, Bench, BenchOptions, KernelTime, LARGE_T_AVG, LARGE_T_END, LARGE_TARGET_MB,
     LARGE_TARGET_S, LargeRun, Machine, StudyTime, load, peak_rss_mb,
@@ -17,7 +18,9 @@ use std::process::ExitCode;
 /// `wearwork bench`: measure, then print the text or the JSON to `out`.
 pub fn execute(args: &BenchArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
     let s = super::load(&args.study)?;
+    let kernel = args.kernel.as_deref().map(forced_kernel).transpose()?;
     let opts = BenchOptions {
+        kernel,
         quick: args.quick,
         samples: args.sampling.samples,
         repeat: args.repeat.map(|r| r as usize),
@@ -30,6 +33,25 @@ pub fn execute(args: &BenchArgs, out: &mut impl Write) -> Result<ExitCode, AppEr
     let text = if args.json { json(&b)? } else { text(&b) };
     out.write_all(text.as_bytes())?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// The instruction set of `--kernel NAME`, refused (a usage error, exit 2) when this
+/// processor does not run it.
+pub fn forced_kernel(name: &str) -> Result<Isa, AppError> {
+    forced_kernel_on(name, Isa::available)
+}
+
+/// [`forced_kernel`] on a processor that runs the instruction sets `runs` says it does.
+pub fn forced_kernel_on(name: &str, runs: impl Fn(Isa) -> bool) -> Result<Isa, AppError> {
+    let isa = Isa::parse(name).ok_or_else(|| {
+        AppError::Usage(format!(
+            "--kernel {name}: not a kernel path (scalar, sse2, avx2 or avx512)"
+        ))
+    })?;
+    match isa.refusal_on(runs) {
+        Some(why) => Err(AppError::Usage(format!("--kernel {name}: {why}"))),
+        None => Ok(isa),
+    }
 }
 
 /// The benchmark as text.
@@ -55,6 +77,20 @@ pub fn text(b: &Bench) -> String {
         f(b.machine.load_start),
         f(b.machine.load_end),
         b.repeat
+    );
+    let _ = writeln!(
+        o,
+        "kernel paths: FMA {}; this processor runs {}{}",
+        if b.machine.fma {
+            "yes"
+        } else {
+            "no (the scalar reference only, each fused multiply-add in software)"
+        },
+        b.machine.paths.join(", "),
+        b.machine
+            .forced
+            .map(|k| format!("; the whole table forced to {k} (--kernel)"))
+            .unwrap_or_default()
     );
     let _ = writeln!(o, "kernel, one thread:");
     for k in &b.kernel {
@@ -137,4 +173,53 @@ pub fn text(b: &Bench) -> String {
 /// The benchmark as JSON (pretty, trailing newline).
 pub fn json(b: &Bench) -> Result<String, AppError> {
     json_text("the benchmark", b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `--kernel` names an instruction set this processor runs, or is refused with a usage
+    /// error (exit 2) that says what it needs and what the processor runs.
+    #[test]
+    fn a_kernel_the_processor_lacks_is_refused() {
+        let avx2_only = |i: Isa| i <= Isa::Avx2;
+        assert_eq!(forced_kernel_on("avx2", avx2_only).ok(), Some(Isa::Avx2));
+        assert_eq!(
+            forced_kernel_on("scalar", avx2_only).ok(),
+            Some(Isa::Scalar)
+        );
+        let e = forced_kernel_on("avx512", avx2_only).unwrap_err();
+        assert_eq!(e.exit_code(), 2);
+        let m = e.to_string();
+        assert!(
+            m.contains("--kernel avx512")
+                && m.contains("needs AVX-512F")
+                && m.contains("it runs scalar, sse2, avx2"),
+            "{m}"
+        );
+        // a processor without FMA runs the scalar reference only
+        let no_fma = |i: Isa| i == Isa::Scalar;
+        for k in ["sse2", "avx2", "avx512"] {
+            let m = forced_kernel_on(k, no_fma).unwrap_err().to_string();
+            assert!(
+                m.contains("it runs scalar") && !m.contains("it runs scalar,"),
+                "{m}"
+            );
+        }
+        assert!(
+            forced_kernel_on("sse2", no_fma)
+                .unwrap_err()
+                .to_string()
+                .contains("needs FMA3")
+        );
+        assert_eq!(
+            forced_kernel_on("mmx", avx2_only).unwrap_err().exit_code(),
+            2
+        );
+        // on this processor: what it runs is accepted, what it lacks refused
+        for isa in Isa::ALL {
+            assert_eq!(forced_kernel(isa.key()).is_ok(), isa.available(), "{isa:?}");
+        }
+    }
 }

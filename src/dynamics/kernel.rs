@@ -21,9 +21,11 @@
 //! contact-point velocity w*. The loop keeps v⁻ per mode and fuses the closing half kick
 //! of a step with the opening one of the next (one kick of dt/m); the contact point's
 //! velocity Σ φc v is Σ φc v⁻ plus the kick's share Σ β φc² F_contact + Σ β φc φd F_drive,
-//! computed once per lane instead of per mode. Per coordinate and step: 4
-//! operations for the kick, 6 for the flow, 2 for the contact point's sums (12, against 16
-//! for the velocity-Verlet form this replaced).
+//! computed once per lane instead of per mode. Per coordinate and step, each a·b + c one
+//! fused multiply-add (rounded once, in every lane kernel as in the scalar reference;
+//! [`super::simd`], docs/MODEL.md §3.7): 2 operations for the kick, 4 for the flow, 2 for
+//! the contact point's sums (8; 12 before the fused operations, 16 for the velocity-Verlet
+//! form this replaced).
 //! The modes are unconditionally stable; the contact springs act through the kicks:
 //! stability limit [`super::Params::stability_limit`].
 //!
@@ -47,15 +49,12 @@
 //! # Outputs (averaging window t > t_avg)
 //! W̄ = (1/T) ∫ F_n |v_t| dt (paper eq. 4, W), contact statistics, motion regime.
 
-use super::contact::{At, ContactLanes, ContactLaw, FREE, STICK, StateLanes};
+use super::contact::{At, ContactLanes, ContactLaw, ForceLanes, StateLanes};
 use super::drive::{Drive, OscLanes};
 pub use super::history::{HistoryRow, HistorySink, LaneHistories, NoHistory, VecHistory};
-pub use super::lane_kernel::{BATCH, LaneKernel};
 use super::params::Params;
 use super::propagator::{flow, half_kick};
-#[cfg(target_arch = "x86_64")]
-use super::simd::{F64x2, F64x4, F64x8};
-use super::simd::{Mask, Simd, X2};
+use super::simd::{Mask, Simd};
 use super::stats::{AccLanes, Outputs, StepStats};
 use serde::Serialize;
 
@@ -179,177 +178,6 @@ pub fn divergence_cause(p: &Params, delta: f64) -> String {
     }
 }
 
-/// Simulate one sample.
-pub fn simulate<H: HistorySink>(p: &Params, opts: &Options, hist: &mut H) -> Result<Run, SimError> {
-    let ps = [p];
-    let mut out = match (opts.energy, unit_phi_c(&ps)) {
-        (true, _) => lanes::<f64, H, true, false>(&ps, opts, hist),
-        (false, true) => lanes::<f64, H, false, true>(&ps, opts, hist),
-        (false, false) => lanes::<f64, H, false, false>(&ps, opts, hist),
-    };
-    out.pop()
-        .unwrap_or_else(|| unreachable!("one sample in, one result out"))
-}
-
-/// Simulate several samples (no history, no energy balance, initial rest) on the widest
-/// lane kernel of this processor ([`LaneKernel::best`]).
-pub fn simulate_batch(ps: &[&Params]) -> Vec<Result<Run, SimError>> {
-    simulate_batch_on(LaneKernel::best(), ps)
-}
-
-/// Simulate several samples on lane kernel `kernel` (or one at a time when this
-/// processor does not run it): groups of its width run side by side in one time loop,
-/// one sample per vector lane. Each result is bit-for-bit the one [`simulate`] gives for
-/// that sample alone: the samples share nothing but the loop, and each sample's
-/// floating-point operations are the same IEEE operations, in the same order (see
-/// [`super::simd`]). Samples of a group must have the same number of modes, time grid
-/// and friction law; a sample that does not fit the group before it starts a new group,
-/// and a group short of the width is filled with copies of its last sample whose results
-/// are dropped.
-pub fn simulate_batch_on(kernel: LaneKernel, ps: &[&Params]) -> Vec<Result<Run, SimError>> {
-    batch_on(kernel, ps, None)
-}
-
-/// Simulate several samples side by side as [`simulate_batch_on`] does, recording sample
-/// i's history in `hists[i]` (one history per sample; bit for bit the rows [`simulate`]
-/// records for that sample alone). The kernel is the narrowest one-group kernel of this
-/// processor that holds them all side by side (SSE2, AVX2 or AVX-512F), or the widest it
-/// runs.
-pub fn simulate_batch_history(
-    ps: &[&Params],
-    hists: &mut [VecHistory],
-) -> Vec<Result<Run, SimError>> {
-    let kernels = [LaneKernel::Sse2, LaneKernel::Avx2, LaneKernel::Avx512];
-    let allowed = || kernels.into_iter().filter(|k| k.available());
-    let kernel = allowed()
-        .find(|k| k.width() >= ps.len())
-        .or_else(|| allowed().next_back())
-        .unwrap_or(LaneKernel::Scalar);
-    simulate_batch_history_on(kernel, ps, hists)
-}
-
-/// [`simulate_batch_history`] on lane kernel `kernel` (a kernel of two interleaved groups
-/// runs as one group of its lane type).
-pub fn simulate_batch_history_on(
-    kernel: LaneKernel,
-    ps: &[&Params],
-    hists: &mut [VecHistory],
-) -> Vec<Result<Run, SimError>> {
-    assert_eq!(ps.len(), hists.len(), "one history per sample");
-    let kernel = match kernel {
-        LaneKernel::Avx2x2 => LaneKernel::Avx2,
-        LaneKernel::Avx512x2 => LaneKernel::Avx512,
-        k => k,
-    };
-    batch_on(kernel, ps, Some(hists))
-}
-
-/// [`simulate_batch_on`], with the histories of [`simulate_batch_history_on`] when given
-/// (which runs no kernel of two interleaved groups: they do not record histories).
-fn batch_on(
-    kernel: LaneKernel,
-    ps: &[&Params],
-    mut hists: Option<&mut [VecHistory]>,
-) -> Vec<Result<Run, SimError>> {
-    let kernel = if kernel.available() {
-        kernel
-    } else {
-        LaneKernel::Scalar
-    };
-    let w = kernel.width();
-    let mut out = Vec::with_capacity(ps.len());
-    let mut rest = ps;
-    while !rest.is_empty() {
-        let first = rest[0];
-        let fits = |q: &&Params| {
-            q.basis.modes.len() == first.basis.modes.len()
-                && q.time.dt.to_bits() == first.time.dt.to_bits()
-                && q.time.steps() == first.time.steps()
-                && q.friction.model == first.friction.model
-        };
-        let n = rest.iter().take(w).take_while(|q| fits(q)).count();
-        let (this, tail) = rest.split_at(n);
-        let g: Vec<&Params> = (0..w).map(|i| this[i.min(n - 1)]).collect();
-        let pc1 = unit_phi_c(&g);
-        let runs = match hists.take() {
-            Some(h) => {
-                let (mine, later) = h.split_at_mut(n);
-                hists = Some(later);
-                group(kernel, &g, pc1, &mut LaneHistories(mine))
-            }
-            None => group(kernel, &g, pc1, &mut NoHistory),
-        };
-        out.extend(runs.into_iter().take(n));
-        rest = tail;
-    }
-    out
-}
-
-/// One group of `kernel`'s width (`g`, padded), history in `h`.
-fn group<H: HistorySink>(
-    kernel: LaneKernel,
-    g: &[&Params],
-    pc1: bool,
-    h: &mut H,
-) -> Vec<Result<Run, SimError>> {
-    let opts = &Options::default();
-    match kernel {
-        LaneKernel::Scalar => vec![simulate(g[0], opts, h)],
-        #[cfg(target_arch = "x86_64")]
-        LaneKernel::Sse2 if pc1 => lanes::<F64x2, _, false, true>(g, opts, h),
-        #[cfg(target_arch = "x86_64")]
-        LaneKernel::Sse2 => lanes::<F64x2, _, false, false>(g, opts, h),
-        // SAFETY: `available` checked that the processor has AVX2
-        #[cfg(target_arch = "x86_64")]
-        LaneKernel::Avx2 => unsafe { lanes_avx2::<F64x4, H>(g, pc1, h) },
-        // SAFETY: as above
-        #[cfg(target_arch = "x86_64")]
-        LaneKernel::Avx2x2 => unsafe { lanes_avx2::<X2<F64x4>, _>(g, pc1, &mut NoHistory) },
-        // SAFETY: `available` checked that the processor has AVX-512F
-        #[cfg(target_arch = "x86_64")]
-        LaneKernel::Avx512 => unsafe { lanes_avx512::<F64x8, H>(g, pc1, h) },
-        // SAFETY: as above
-        #[cfg(target_arch = "x86_64")]
-        LaneKernel::Avx512x2 => unsafe { lanes_avx512::<X2<F64x8>, _>(g, pc1, &mut NoHistory) },
-        #[cfg(not(target_arch = "x86_64"))]
-        _ => unreachable!("only the scalar kernel is available here"),
-    }
-}
-
-/// The lane kernel on 256-bit AVX vectors (`V` is [`F64x4`] or two of them).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-#[inline(never)]
-fn lanes_avx2<V: ContactLaw, H: HistorySink>(
-    ps: &[&Params],
-    pc1: bool,
-    h: &mut H,
-) -> Vec<Result<Run, SimError>> {
-    let opts = &Options::default();
-    if pc1 {
-        lanes::<V, H, false, true>(ps, opts, h)
-    } else {
-        lanes::<V, H, false, false>(ps, opts, h)
-    }
-}
-
-/// The lane kernel on 512-bit AVX-512 vectors (`V` is [`F64x8`] or two of them).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-#[inline(never)]
-fn lanes_avx512<V: ContactLaw, H: HistorySink>(
-    ps: &[&Params],
-    pc1: bool,
-    h: &mut H,
-) -> Vec<Result<Run, SimError>> {
-    let opts = &Options::default();
-    if pc1 {
-        lanes::<V, H, false, true>(ps, opts, h)
-    } else {
-        lanes::<V, H, false, false>(ps, opts, h)
-    }
-}
-
 /// Per-mode constants, lane by lane (the same for the x and y directions), precomputed
 /// outside the loop: the exact flow over dt ([`super::propagator::flow`]: a11, a22
 /// dimensionless, a12 in s, a21 in 1/s), the kick coefficients 2β φd and 2β φc (s/kg, β
@@ -378,10 +206,21 @@ impl<V: Simd> ModeLanes<V> {
     fn pc<const PC1: bool>(&self, x: V) -> V {
         if PC1 { x } else { self.phi_c * x }
     }
+
+    /// φc x + acc, fused; with `PC1` x + acc, which is the same number (the fused
+    /// 1·x + acc is rounded once, as the sum is).
+    #[inline(always)]
+    fn pc_add<const PC1: bool>(&self, x: V, acc: V) -> V {
+        if PC1 {
+            acc + x
+        } else {
+            self.phi_c.mul_add(x, acc)
+        }
+    }
 }
 
 /// Whether every mode of every sample has φc = 1 exactly.
-fn unit_phi_c(ps: &[&Params]) -> bool {
+pub(super) fn unit_phi_c(ps: &[&Params]) -> bool {
     ps.iter()
         .all(|p| p.basis.modes.iter().all(|m| m.phi_contact == 1.0))
 }
@@ -406,70 +245,106 @@ struct Sums<V> {
 }
 
 /// One step of every mode (the kick of the forces (fdx, fdy), (fcx, fcy), then the exact
-/// flow): q ← a11 q + a12 v⁺, v⁻ ← a21 q + a22 v⁺ with v⁺ = v⁻ + dt φd/m F_drive + dt φc/m
-/// F_contact; returns the contact point's sums. `each(j, m, s, kick_x, kick_y)` sees
-/// every mode before its update (the energy balance reads v = v⁻ + ½ kick there).
+/// flow), the x direction over every mode, then the y direction ([`pass_dir`]); returns
+/// the contact point's sums.
 #[inline(always)]
 fn pass<V: Simd, const PC1: bool>(
     modes: &[ModeLanes<V>],
     st: &mut [ModeState<V>],
     (fdx, fdy): (V, V),
     (fcx, fcy): (V, V),
-    mut each: impl FnMut(usize, &ModeLanes<V>, &ModeState<V>, V, V),
 ) -> Sums<V> {
-    let zero = V::splat(0.0);
-    let mut out = Sums {
-        ux: zero,
-        uy: zero,
-        sx: zero,
-        sy: zero,
-    };
-    for (j, (m, s)) in modes.iter().zip(st.iter_mut()).enumerate() {
-        let kx = m.kick_d * fdx + m.kick_c * fcx;
-        let ky = m.kick_d * fdy + m.kick_c * fcy;
-        each(j, m, s, kx, ky);
-        let vx = s.rx + kx;
-        let vy = s.ry + ky;
-        let qx = m.a11 * s.qx + m.a12 * vx;
-        let qy = m.a11 * s.qy + m.a12 * vy;
-        s.rx = m.a21 * s.qx + m.a22 * vx;
-        s.ry = m.a21 * s.qy + m.a22 * vy;
-        s.qx = qx;
-        s.qy = qy;
-        out.ux = out.ux + m.pc::<PC1>(qx);
-        out.uy = out.uy + m.pc::<PC1>(qy);
-        out.sx = out.sx + m.pc::<PC1>(s.rx);
-        out.sy = out.sy + m.pc::<PC1>(s.ry);
-    }
-    out
+    let (ux, sx) = pass_dir::<V, PC1, false>(modes, st, fdx, fcx);
+    let (uy, sy) = pass_dir::<V, PC1, true>(modes, st, fdy, fcy);
+    Sums { ux, uy, sx, sy }
 }
 
-/// The time loop for `V::W` samples side by side (`ps.len() == V::W`), all with the
-/// friction law of the first. The modal coordinates are stored structure-of-arrays: per
-/// mode and direction one lane per sample, so the linear part of a step is the same
-/// operation on every lane, and so are the contact, friction, drive and statistics
-/// (written branch-free: every branch of the module documentation's formulation is a
-/// select); lane results do not depend on the lane count. `opts.initial` applies to
-/// sample 0 only (it is used with one lane); history to the lanes the sink plans for
-/// ([`HistorySink::lane_plan`]).
+/// One step of every mode in one direction (y with `Y`), each line one fused
+/// multiply-add after the first product:
+/// ```text
+///   v⁺ = 2βφc F_contact + (2βφd F_drive + v⁻)
+///   q  ← a12 v⁺ + (a11 q),   v⁻ ← a22 v⁺ + (a21 q)
+///   u  ← φc q + u,           s  ← φc v⁻ + s
+/// ```
+/// (the contact force, the last to be known, enters through the outer fused operation);
+/// returns (u, s) = (Σ φc q, Σ φc v⁻). One direction at a time, the loop holds two
+/// sums and two forces per lane group, not four of each: with two interleaved groups of
+/// AVX2 lanes that is what fits in the sixteen vector registers.
 #[inline(always)]
-fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
-    ps: &[&Params],
-    opts: &Options,
-    hist: &mut H,
-) -> Vec<Result<Run, SimError>> {
-    assert_eq!(ps.len(), V::W, "one Params per lane");
-    let p0 = ps[0];
-    let n = p0.basis.modes.len();
-    let dt = p0.time.dt;
-    let h2 = 0.5 * dt;
-    let (n_steps, i_avg) = p0.time.steps();
-    let model = p0.friction.model;
+fn pass_dir<V: Simd, const PC1: bool, const Y: bool>(
+    modes: &[ModeLanes<V>],
+    st: &mut [ModeState<V>],
+    fd: V,
+    fc: V,
+) -> (V, V) {
     let zero = V::splat(0.0);
-    let half = V::splat(0.5);
+    let (mut u, mut sum) = (zero, zero);
+    // (indices, not a zip of the two slices: the zip's constructor was not always inlined
+    // into the kernels compiled for a wider instruction set)
+    let n = modes.len().min(st.len());
+    for j in 0..n {
+        let (m, s) = (&modes[j], &mut st[j]);
+        let (q, r) = if Y {
+            (&mut s.qy, &mut s.ry)
+        } else {
+            (&mut s.qx, &mut s.rx)
+        };
+        let v = m.kick_c.mul_add(fc, m.kick_d.mul_add(fd, *r));
+        let q1 = m.a12.mul_add(v, m.a11 * *q);
+        *r = m.a22.mul_add(v, m.a21 * *q);
+        *q = q1;
+        u = m.pc_add::<PC1>(q1, u);
+        sum = m.pc_add::<PC1>(*r, sum);
+    }
+    (u, sum)
+}
 
-    // everything is allocated here, before the time loop
-    let modes: Vec<ModeLanes<V>> = (0..n)
+/// The energy balance's sums over the modes before a pass with the forces (fdx, fdy),
+/// (fcx, fcy) (the velocity v = v⁻ + ½ kick at the step's time): the drive point's
+/// velocity Σ φd v (x, y) added to `pw`, the modal damping power Σ c |v|² per lane added
+/// to `pdamp`, and, when `fin` is given (the last step), the stored energy per lane
+/// (½ K_c δ² + Σ ½ m |v|² + ½ k |q|²) written there.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn energy_sums<V: Simd>(
+    modes: &[ModeLanes<V>],
+    st: &[ModeState<V>],
+    (fdx, fdy): (V, V),
+    (fcx, fcy): (V, V),
+    pw: &mut (V, V),
+    pdamp: &mut [f64],
+    fin: Option<(&mut [f64], &ContactLanes<V>, V)>,
+) {
+    let half = V::splat(0.5);
+    let mut fin = fin;
+    if let Some((e, ck, delta)) = fin.as_mut() {
+        for (i, e) in e.iter_mut().enumerate().take(V::W) {
+            let d = delta.lane(i);
+            *e = 0.5 * ck.kc.lane(i) * d * d;
+        }
+    }
+    for (m, s) in modes.iter().zip(st) {
+        let kx = m.kick_c.mul_add(fcx, m.kick_d * fdx);
+        let ky = m.kick_c.mul_add(fcy, m.kick_d * fdy);
+        let v1x = half.mul_add(kx, s.rx);
+        let v1y = half.mul_add(ky, s.ry);
+        pw.0 = pw.0 + m.phi_d * v1x;
+        pw.1 = pw.1 + m.phi_d * v1y;
+        for i in 0..V::W {
+            let (vx, vy) = (v1x.lane(i), v1y.lane(i));
+            pdamp[i] += m.c.lane(i) * (vx * vx + vy * vy);
+            if let Some((e, _, _)) = fin.as_mut() {
+                let (qx, qy) = (s.qx.lane(i), s.qy.lane(i));
+                e[i] += 0.5 * m.m.lane(i) * (vx * vx + vy * vy);
+                e[i] += 0.5 * m.k.lane(i) * (qx * qx + qy * qy);
+            }
+        }
+    }
+}
+
+/// The per-mode constants of the samples `ps` (lane i: `ps[i]`), time step `dt`.
+fn mode_lanes<V: Simd>(ps: &[&Params], dt: f64) -> Vec<ModeLanes<V>> {
+    (0..ps[0].basis.modes.len())
         .map(|j| {
             let lane =
                 |f: &dyn Fn(&crate::rig::Mode) -> f64| V::from_fn(|i| f(&ps[i].basis.modes[j]));
@@ -489,7 +364,103 @@ fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
                 c: lane(&|m| m.damping()),
             }
         })
-        .collect();
+        .collect()
+}
+
+/// The energy balance of every lane, carried through the time loop (`ENERGY`): the
+/// powers of the last step (for the trapezoidal rule) and the sums of the current one.
+struct EnergyLanes<V> {
+    balance: Vec<EnergyBalance>,
+    prev_power: Vec<[f64; 4]>,
+    /// Σ φd v (x, y) of this step
+    pw: (V, V),
+    /// Σ c |v|² of this step, per lane
+    pdamp: [f64; 16],
+    /// the stored energy at the last step, per lane
+    fin: [f64; 16],
+}
+
+impl<V: Simd> EnergyLanes<V> {
+    /// Lane i's powers at this step (drive input, modal damping, friction, contact
+    /// damping) added by the trapezoidal rule with step `dt`; the stored energy kept at
+    /// the `last` step.
+    #[allow(clippy::too_many_arguments)]
+    fn add(
+        &mut self,
+        i: usize,
+        dt: f64,
+        last: bool,
+        fd: (V, V),
+        cf: &ForceLanes<V>,
+        kc: f64,
+        v: (f64, f64),
+    ) {
+        let (vt, vn) = v;
+        let delta = cf.delta.lane(i);
+        let power = [
+            fd.0.lane(i) * self.pw.0.lane(i) + fd.1.lane(i) * self.pw.1.lane(i),
+            self.pdamp[i],
+            -cf.f_t.lane(i) * vt,
+            (cf.f_n.lane(i) - kc * delta) * vn,
+        ];
+        let h2 = 0.5 * dt;
+        let pp = self.prev_power[i];
+        let e = &mut self.balance[i];
+        e.drive_work += h2 * (pp[0] + power[0]);
+        e.modal_damping += h2 * (pp[1] + power[1]);
+        e.friction += h2 * (pp[2] + power[2]);
+        e.contact_damping += h2 * (pp[3] + power[3]);
+        self.prev_power[i] = power;
+        if last {
+            e.stored_final = self.fin[i];
+        }
+    }
+}
+
+/// The contact point's velocity at t_{k+1}, Σ φc (v⁻ + ½ kick_{k+1}), from Σ φc v⁻
+/// (`s`), the forces of t_{k+1} and the kick shares (gc, gd); and its tangential and
+/// normal components in the contact frame of that step (t = (−n_y, n_x):
+/// v_t = w_y n_x − w_x n_y, as the contact law computes it).
+#[inline(always)]
+#[allow(clippy::type_complexity)]
+fn contact_velocity<V: Simd>(
+    (sx, sy): (V, V),
+    ((fdx, fdy), (fcx, fcy), (gc, gd)): ((V, V), (V, V), (V, V)),
+    cf: &ForceLanes<V>,
+) -> (V, V) {
+    let vfx = gc.mul_add(fcx, gd.mul_add(fdx, sx));
+    let vfy = gc.mul_add(fcy, gd.mul_add(fdy, sy));
+    let v_t = vfy.mul_add(cf.nx, -(vfx * cf.ny));
+    let v_n = vfx.mul_add(cf.nx, vfy * cf.ny);
+    (v_t, v_n)
+}
+
+/// The time loop for `V::W` samples side by side (`ps.len() == V::W`), all with the
+/// friction law of the first. The modal coordinates are stored structure-of-arrays: per
+/// mode and direction one lane per sample, so the linear part of a step is the same
+/// operation on every lane, and so are the contact, friction, drive and statistics
+/// (written branch-free: every branch of the module documentation's formulation is a
+/// select); lane results do not depend on the lane count. `opts.initial` applies to
+/// sample 0 only (it is used with one lane); history to the lanes the sink plans for
+/// ([`HistorySink::lane_plan`]).
+#[inline(always)]
+pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
+    ps: &[&Params],
+    opts: &Options,
+    hist: &mut H,
+) -> Vec<Result<Run, SimError>> {
+    assert_eq!(ps.len(), V::W, "one Params per lane");
+    assert!(V::W <= 16, "at most 16 lanes");
+    let p0 = ps[0];
+    let n = p0.basis.modes.len();
+    let dt = p0.time.dt;
+    let (n_steps, i_avg) = p0.time.steps();
+    let model = p0.friction.model;
+    let zero = V::splat(0.0);
+    let half = V::splat(0.5);
+
+    // everything is allocated here, before the time loop
+    let modes: Vec<ModeLanes<V>> = mode_lanes(ps, dt);
     // the kick's share of the contact point's velocity: Σ φc β φc, Σ φc β φd
     let (mut gc, mut gd) = (zero, zero);
     for m in &modes {
@@ -514,17 +485,16 @@ fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
         }
     }
     let ck = ContactLanes::<V>::new(ps);
-    let mut cs = StateLanes::<V> {
-        code: V::splat(FREE),
-        dir: zero,
-        established: zero,
-        ax: zero,
-        ay: zero,
-    };
+    let mut cs = StateLanes::<V>::free();
     let mut acc = AccLanes::<V>::default();
     let mut drive = OscLanes::<V>::new(|i| Drive::new(&ps[i].drive), dt);
-    let mut energy = vec![EnergyBalance::default(); V::W];
-    let mut prev_power = vec![[0.0f64; 4]; V::W];
+    let mut en = EnergyLanes::<V> {
+        balance: vec![EnergyBalance::default(); V::W],
+        prev_power: vec![[0.0f64; 4]; V::W],
+        pw: (zero, zero),
+        pdamp: [0.0; 16],
+        fin: [0.0; 16],
+    };
     let mut error: Vec<Option<SimError>> = vec![None; V::W];
     let mut dead = V::splat(0.0).ne(zero);
     // each lane's history plan: (first step, every how many steps)
@@ -549,34 +519,30 @@ fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
     let mut cf = V::contact(&ck, model, &mut cs, At { ux, uy, wx, wy });
     let (mut fcx, mut fcy) = (cf.fx, cf.fy);
     if ENERGY {
-        for (i, e) in energy.iter_mut().enumerate() {
+        for (i, e) in en.balance.iter_mut().enumerate() {
             e.stored_initial = stored_energy(&modes, &st, i, ck.kc.lane(i), cf.delta.lane(i));
         }
     }
     for (m, s) in modes.iter().zip(st.iter_mut()) {
-        s.rx = s.rx - half * (m.kick_d * fdx + m.kick_c * fcx);
-        s.ry = s.ry - half * (m.kick_d * fdy + m.kick_c * fcy);
+        s.rx = s.rx - half * m.kick_c.mul_add(fcx, m.kick_d * fdx);
+        s.ry = s.ry - half * m.kick_c.mul_add(fcy, m.kick_d * fdy);
     }
-    let mut sums = pass::<V, PC1>(&modes, &mut st, (fdx, fdy), (fcx, fcy), |_, _, _, _, _| {});
+    let mut sums = pass::<V, PC1>(&modes, &mut st, (fdx, fdy), (fcx, fcy));
     // u at t₁ and the predicted velocity w* = Σ φc v⁻ + the old force's half kick
     (ux, uy) = (sums.ux, sums.uy);
-    wx = sums.sx + gc * fcx + gd * fdx;
-    wy = sums.sy + gc * fcy + gd * fdy;
+    wx = gc.mul_add(fcx, gd.mul_add(fdx, sums.sx));
+    wy = gc.mul_add(fcy, gd.mul_add(fdy, sums.sy));
 
     let mut alive = V::W;
-    let mut pending: Option<StepStats<V>> = None;
     for step in 0..n_steps {
         let t1 = (step + 1) as f64 * dt;
         let last = step + 1 == n_steps;
         // contact at q_{k+1} with the predicted contact-point velocity w*; drive at t_{k+1}
-        let was_free = cs.code.eq(V::splat(FREE));
+        let was_free = cs.is_free();
         cf = V::contact(&ck, model, &mut cs, At { ux, uy, wx, wy });
-        if let Some(p) = pending.take() {
-            acc.add(p);
-        }
-        // (NaN fails every comparison, so `delta <= delta_max` is false for it)
-        let sane = cf.delta.le(ck.delta_max) & ux.is_finite() & uy.is_finite();
-        let failed = !sane & !dead;
+        // (a position that is not finite gives a NaN or infinite penetration; NaN fails
+        // every comparison, so `delta <= delta_max` is false for both)
+        let failed = !cf.delta.le(ck.delta_max) & !dead;
         if failed.any() {
             for i in (0..V::W).filter(|&i| failed.lane(i)) {
                 error[i] = Some(SimError::Diverged {
@@ -601,7 +567,7 @@ fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
                     park(x);
                 }
             }
-            cs.code = V::select(dead, V::splat(FREE), cs.code);
+            cs.park(dead);
             for x in [
                 &mut cf.fx,
                 &mut cf.fy,
@@ -620,68 +586,49 @@ fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
                 park(x);
             }
         }
-        // the contact point's velocity at t_{k+1}: Σ φc (v⁻ + ½ kick_{k+1})
-        let vfx = sums.sx + gc * fcx + gd * fdx;
-        let vfy = sums.sy + gc * fcy + gd * fdy;
-        // energy: drive power Σ φd v (x, y), modal damping power Σ c |v|², and the stored
-        // energy at the last step, with v = v⁻ + ½ kick at t_{k+1}
-        let (mut pwx, mut pwy) = (zero, zero);
-        let mut pdamp = [0.0f64; 16];
-        let mut e_fin = [0.0f64; 16];
-        let rx = ux - ck.x0;
-        let ry = uy - ck.y0;
-        let ux1 = ux;
-        let uy1 = uy;
+        // the contact point at t_{k+1}: position u and Σ φc v⁻ (the pass below moves on)
+        let (ux1, uy1, s1) = (ux, uy, (sums.sx, sums.sy));
+        if ENERGY {
+            // drive power Σ φd v (x, y), modal damping power Σ c |v|², and the stored
+            // energy at the last step, with v = v⁻ + ½ kick at t_{k+1}
+            en.pw = (zero, zero);
+            en.pdamp = [0.0; 16];
+            let fin = last.then_some((&mut en.fin[..], &ck, cf.delta));
+            energy_sums(
+                &modes,
+                &st,
+                (fdx, fdy),
+                (fcx, fcy),
+                &mut en.pw,
+                &mut en.pdamp,
+                fin,
+            );
+        }
         // step k+1: kick with the forces at t_{k+1}, exact flow to t_{k+2}
-        sums = pass::<V, PC1>(
-            &modes,
-            &mut st,
-            (fdx, fdy),
-            (fcx, fcy),
-            |j, m, s, kx, ky| {
-                if ENERGY {
-                    let v1x = s.rx + half * kx;
-                    let v1y = s.ry + half * ky;
-                    pwx = pwx + m.phi_d * v1x;
-                    pwy = pwy + m.phi_d * v1y;
-                    for i in 0..V::W {
-                        let (vx, vy) = (v1x.lane(i), v1y.lane(i));
-                        pdamp[i] += m.c.lane(i) * (vx * vx + vy * vy);
-                        if last {
-                            let (qx, qy) = (s.qx.lane(i), s.qy.lane(i));
-                            if j == 0 {
-                                let d = cf.delta.lane(i);
-                                e_fin[i] = 0.5 * ck.kc.lane(i) * d * d;
-                            }
-                            e_fin[i] += 0.5 * m.m.lane(i) * (vx * vx + vy * vy);
-                            e_fin[i] += 0.5 * m.k.lane(i) * (qx * qx + qy * qy);
-                        }
-                    }
-                }
-            },
-        );
+        sums = pass::<V, PC1>(&modes, &mut st, (fdx, fdy), (fcx, fcy));
         (ux, uy) = (sums.ux, sums.uy);
-        wx = sums.sx + gc * fcx + gd * fdx;
-        wy = sums.sy + gc * fcy + gd * fdy;
-        // the tangential and normal velocity of the contact point at t_{k+1} in the
-        // contact frame of this step
-        let (tx, ty) = (-cf.ny, cf.nx);
-        let v_t = vfx * tx + vfy * ty;
+        wx = gc.mul_add(fcx, gd.mul_add(fdx, sums.sx));
+        wy = gc.mul_add(fcy, gd.mul_add(fdy, sums.sy));
+        // (the statistics are independent of the next step's contact force: the processor
+        // overlaps the two)
+        // (a function, not a closure: a closure is not always inlined into the kernels
+        // compiled for a wider instruction set, and its vector operations are then calls)
+        let forces = ((fdx, fdy), (fcx, fcy), (gc, gd));
         if step + 1 > i_avg {
-            // added to the statistics after the next step's contact force: independent
-            // work for the processor while that force's long dependency chain runs
-            pending = Some(StepStats {
+            let (v_t, v_n) = contact_velocity(s1, forces, &cf);
+            acc.add(StepStats {
                 in_contact: cf.delta.gt(zero),
                 was_free,
-                sticking: cs.code.eq(V::splat(STICK)),
+                sticking: cs.is_stick(),
                 f_n: cf.f_n,
                 v_t,
-                v_n: vfx * cf.nx + vfy * cf.ny,
-                rx,
-                ry,
+                v_n,
+                rx: ux1 - ck.x0,
+                ry: uy1 - ck.y0,
             });
         }
         if any_hist {
+            let (v_t, _) = contact_velocity(s1, forces, &cf);
             for (i, plan) in hist_plans.iter().enumerate() {
                 if let Some((from, every)) = *plan
                     && step + 1 >= from
@@ -697,38 +644,19 @@ fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
                             f_n: cf.f_n.lane(i),
                             f_t: cf.f_t.lane(i),
                             v_t: v_t.lane(i),
-                            state: cs.code.lane(i) as u8,
+                            state: cs.code_lane(i),
                         },
                     );
                 }
             }
         }
         if ENERGY {
-            let v_n = vfx * cf.nx + vfy * cf.ny;
+            let (v_t, v_n) = contact_velocity(s1, forces, &cf);
             for i in (0..V::W).filter(|&i| !dead.lane(i)) {
-                let (vt, vn, delta) = (v_t.lane(i), v_n.lane(i), cf.delta.lane(i));
-                // powers at t_{k+1}: drive input, modal damping, friction, contact damping
-                let power = [
-                    fdx.lane(i) * pwx.lane(i) + fdy.lane(i) * pwy.lane(i),
-                    pdamp[i],
-                    -cf.f_t.lane(i) * vt,
-                    (cf.f_n.lane(i) - ck.kc.lane(i) * delta) * vn,
-                ];
-                let pp = prev_power[i];
-                let e = &mut energy[i];
-                e.drive_work += h2 * (pp[0] + power[0]);
-                e.modal_damping += h2 * (pp[1] + power[1]);
-                e.friction += h2 * (pp[2] + power[2]);
-                e.contact_damping += h2 * (pp[3] + power[3]);
-                prev_power[i] = power;
-                if last {
-                    e.stored_final = e_fin[i];
-                }
+                let v = (v_t.lane(i), v_n.lane(i));
+                en.add(i, dt, last, (fdx, fdy), &cf, ck.kc.lane(i), v);
             }
         }
-    }
-    if let Some(p) = pending.take() {
-        acc.add(p);
     }
     error
         .into_iter()
@@ -737,7 +665,7 @@ fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1: bool>(
             Some(e) => Err(e),
             None => Ok(Run {
                 outputs: acc.lane(i).finish(ps[i]),
-                energy: ENERGY.then_some(energy[i]),
+                energy: ENERGY.then_some(en.balance[i]),
             }),
         })
         .collect()

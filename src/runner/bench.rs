@@ -25,8 +25,11 @@ use std::time::Instant;
 pub type SaveRun<'a, E> = &'a dyn Fn(&RunResult) -> Result<(), E>;
 
 /// Options of `wearwork bench`.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct BenchOptions {
+    /// Run the whole table on this instruction set's kernels (None: every kernel path this
+    /// processor runs; the study on the widest).
+    pub kernel: Option<dynamics::Isa>,
     /// Short version: kernel samples of 2 s simulated time, 1 repeat, the study with
     /// `samples` (default 20) samples per case.
     pub quick: bool,
@@ -290,6 +293,12 @@ pub struct Machine {
     pub load_start: Option<f64>,
     /// 1-minute load average at the end.
     pub load_end: Option<f64>,
+    /// Whether the processor has the FMA instruction (every vector kernel needs it).
+    pub fma: bool,
+    /// The kernel paths it runs ([`dynamics::Isa::key`]).
+    pub paths: Vec<&'static str>,
+    /// The path the table was forced to (`--kernel`), if any.
+    pub forced: Option<&'static str>,
 }
 
 fn machine() -> Machine {
@@ -309,6 +318,13 @@ fn machine() -> Machine {
             .unwrap_or(1),
         load_start: load(),
         load_end: None,
+        fma: dynamics::has_fma(),
+        paths: dynamics::Isa::ALL
+            .into_iter()
+            .filter(|i| i.available())
+            .map(dynamics::Isa::key)
+            .collect(),
+        forced: None,
     }
 }
 
@@ -396,9 +412,12 @@ fn shorten(mut p: Params, kernel_t: Option<f64>) -> Params {
 /// The kernel rows of one case, appended to `kernel`: its nominal sample and its first
 /// design points (a batch's worth, each shortened to `kernel_t`), the first 4 alone, then
 /// all of them one after the other and side by side on every lane kernel this processor
-/// runs. The ns per step of the runner's (widest) lane kernel goes to `batch_rate`.
+/// runs (`forced`: only that instruction set's, the scalar rows only for `scalar`). The ns
+/// per step of the study runs' lane kernel ([`dynamics::LaneKernel::best_for`]) goes to
+/// `batch_rate`.
 fn case_kernel_times(
     pc: &PreparedCase,
+    forced: Option<dynamics::Isa>,
     kernel_t: Option<f64>,
     repeat: usize,
     kernel: &mut Vec<KernelTime>,
@@ -415,7 +434,9 @@ fn case_kernel_times(
         .into_iter()
         .map(|(w, p)| (w, shorten(p, kernel_t)))
         .collect();
-    for (what, p) in group.iter().take(4) {
+    // the scalar reference's rows (not with --kernel of a vector path)
+    let alone = forced.is_none_or(|i| i == dynamics::Isa::Scalar);
+    for (what, p) in group.iter().take(if alone { 4 } else { 0 }) {
         let n = steps(p);
         let (wall, cpu, r) = best(repeat, || {
             dynamics::simulate(p, &dynamics::Options::default(), &mut dynamics::NoHistory)
@@ -433,12 +454,6 @@ fn case_kernel_times(
     let refs: Vec<&Params> = group.iter().map(|(_, p)| p).collect();
     let n = steps(refs[0]);
     let k = refs.len();
-    // the same samples one after the other (as long a measurement as the batch)
-    let (wall, cpu, r) = best(repeat, || {
-        refs.iter()
-            .map(|p| dynamics::simulate(p, &dynamics::Options::default(), &mut dynamics::NoHistory))
-            .collect::<Vec<_>>()
-    });
     // one line: k samples in `wall` (`cpu`) seconds, the first one's W̄
     let line = |what: String, samples, wall: f64, cpu: f64, r: &[Result<dynamics::Run, _>]| {
         let per = wall / k as f64;
@@ -456,13 +471,23 @@ fn case_kernel_times(
                 .unwrap_or(f64::NAN),
         }
     };
-    let what = format!("{} {k} alone in a row", pc.id.case);
-    kernel.push(line(what, 1, wall, cpu, &r));
-    // side by side on every lane kernel this processor runs, the runner's last
-    // (the widest, what the runner uses)
-    let best_kernel = dynamics::LaneKernel::best();
+    if alone {
+        // the same samples one after the other (as long a measurement as the batch)
+        let (wall, cpu, r) = best(repeat, || {
+            refs.iter()
+                .map(|p| {
+                    dynamics::simulate(p, &dynamics::Options::default(), &mut dynamics::NoHistory)
+                })
+                .collect::<Vec<_>>()
+        });
+        let what = format!("{} {k} alone in a row", pc.id.case);
+        kernel.push(line(what, 1, wall, cpu, &r));
+    }
+    // side by side on every lane kernel this processor runs (or the forced one's), the
+    // study runs' kernel's rate kept
+    let study_kernel = dynamics::LaneKernel::best_for(forced.unwrap_or_else(dynamics::Isa::widest));
     for lk in dynamics::LaneKernel::ALL {
-        if lk == dynamics::LaneKernel::Scalar || !lk.available() {
+        if !lk.available() || forced.is_some_and(|i| lk.isa() != i) {
             continue;
         }
         let (wall, cpu, r) = best(repeat, || dynamics::simulate_batch_on(lk, &refs));
@@ -473,7 +498,7 @@ fn case_kernel_times(
             cpu,
             &r,
         );
-        if lk == best_kernel {
+        if lk == study_kernel {
             batch_rate.push(row.ns_per_step);
         }
         kernel.push(row);
@@ -485,15 +510,17 @@ fn case_kernel_times(
 /// AVX2 only, as on a processor without it (the same results, bit for bit).
 fn study_times<E: From<RunError>>(
     valid: &ValidStudy,
+    forced: Option<dynamics::Isa>,
     samples: u64,
     repeat: usize,
     save: SaveRun<'_, E>,
 ) -> Result<Vec<StudyTime>, E> {
     let mut study_runs = Vec::new();
     let tmp = std::env::temp_dir().join(format!("wearwork-bench-{}", std::process::id()));
-    let mut runs = vec![(1usize, None), (2, None)];
-    if dynamics::LaneKernel::Avx512.available() {
-        runs.push((2, Some(dynamics::LaneKernel::Avx2x2)));
+    let on = forced.map(dynamics::LaneKernel::best_for);
+    let mut runs = vec![(1usize, on), (2, on)];
+    if forced.is_none() && dynamics::LaneKernel::Avx512.available() {
+        runs.push((2, Some(dynamics::LaneKernel::best_for(dynamics::Isa::Avx2))));
     }
     for (threads, kernel) in runs {
         let lanes = kernel
@@ -538,6 +565,7 @@ pub fn bench<E: From<RunError>>(
     save: SaveRun<'_, E>,
 ) -> Result<Bench, E> {
     let mut machine = machine();
+    machine.forced = opts.kernel.map(dynamics::Isa::key);
     let repeat = opts.repeat.unwrap_or(if opts.quick { 1 } else { 3 });
     let samples = opts.samples.unwrap_or(if opts.quick {
         20
@@ -562,7 +590,14 @@ pub fn bench<E: From<RunError>>(
         if !crate::runner::store::ModelKind::of(&pc.rc.study.model).is_wear_rate() {
             continue;
         }
-        case_kernel_times(pc, kernel_t, repeat, &mut kernel, &mut batch_rate);
+        case_kernel_times(
+            pc,
+            opts.kernel,
+            kernel_t,
+            repeat,
+            &mut kernel,
+            &mut batch_rate,
+        );
     }
     // full-length samples per second (the kernel lines of --quick are 2-s samples)
     let full = steps(&nominal) as f64;
@@ -577,7 +612,7 @@ pub fn bench<E: From<RunError>>(
     let study_runs = if opts.kernel_only {
         Vec::new()
     } else {
-        study_times(&valid, samples, repeat, save)?
+        study_times(&valid, opts.kernel, samples, repeat, save)?
     };
     // the large-M row last: its peak memory is the process's
     let large = match opts.large {

@@ -51,6 +51,7 @@ pub mod calibrate;
 pub mod calibration;
 pub mod drift;
 pub mod drift_verdict;
+pub mod dtstep;
 pub mod error;
 pub mod estimate;
 pub mod execute;
@@ -66,6 +67,7 @@ pub mod signoff;
 pub mod store;
 pub mod summary;
 
+mod analyses;
 mod conclude;
 mod folder;
 mod open;
