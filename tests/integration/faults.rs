@@ -997,6 +997,7 @@ fn the_timed_probe_announces_a_long_run() {
         .nth(1)
         .and_then(|r| r.split(" per sample").next())
         .and_then(|x| match x.split_once(' ') {
+            Some((v, "µs")) => v.parse::<f64>().ok().map(|v| v * 1e-6),
             Some((v, "ms")) => v.parse::<f64>().ok().map(|v| v * 1e-3),
             Some((v, "s")) => v.parse::<f64>().ok(),
             _ => None,

@@ -151,8 +151,10 @@ fn measured_frequencies_without_masses_take_the_beams_mass_and_run() {
 }
 
 /// With every `m_kg` given nothing changed: the samples of the shortened rig_hybrid.yaml
-/// are byte for byte those of the build before `m_kg` became optional (commit 5353190,
-/// `run --samples 3`, SHA-256 of each case's samples.csv), no frequency warning is given
+/// are byte for byte those of the build before `m_kg` became optional (`run --samples 3`,
+/// SHA-256 of each case's samples.csv: pinned at commit 5353190, and again after the
+/// kernel's fused multiply-add of issue 33 changed every sample once, equal to that
+/// kernel's build without this change), no frequency warning is given
 /// (its mode 1 is 29 % from the beam's, but its mass is measured), and `modes --json`
 /// says the masses are measured.
 #[test]
@@ -164,11 +166,11 @@ fn with_measured_masses_the_samples_are_those_of_before() {
     for (case, sha) in [
         (
             "case1",
-            "8f53832b8cfc15e92a1c78559289bb2c0a41fc4fb0fb39747434496c46ed8f9a",
+            "9a1c67b9b7e4f78625e3b8446c8686a3a5c70ec1a2de77c4dc529879a9119fec",
         ),
         (
             "case2",
-            "40d1408358cf351d5a1a1bb7b7e6344ee37724415ffcc27d4017ad78e14f871b",
+            "a222fa040075b09268ae1c11ca8d173c928fb7c3d6f66a6ab296ec991e281f26",
         ),
     ] {
         let bytes = std::fs::read(Path::new(&out).join(case).join("samples.csv")).unwrap();

@@ -147,11 +147,17 @@ fn four_samples_are_inconclusive() {
 /// A KDE over-fitted to 30 samples (a bandwidth far too small) has many peaks; one regime,
 /// a small spread, and neither the dip test nor the bimodality coefficient finds more than
 /// one peak: inconclusive by `peaks_unconfirmed`, with both tests' values in the reason.
+/// The motion rule is kept out of it (its smallest group raised to 50 %): these 30
+/// samples have a separated group of 2 in orbit turns at a valley near the depth limit,
+/// which would make the verdict rest on the robustness check instead.
 #[test]
 fn unconfirmed_peaks_are_inconclusive_with_their_reason() {
     let scratch = Scratch::new("verdict-peaks-unconfirmed");
     let study = StudyVariant::small()
-        .edits(&[("cases:", "analysis:\n  bandwidth: {fixed: 0.5}\ncases:")])
+        .edits(&[(
+            "cases:",
+            "analysis:\n  bandwidth: {fixed: 0.5}\n  verdict: {min_dominant_regime: 0.5}\ncases:",
+        )])
         .write(&scratch, "peaks.yaml");
     let (code, text, c, html) = run(&study, &scratch, "30");
     assert_eq!(code, Some(0), "{text}");
