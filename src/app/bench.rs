@@ -128,6 +128,23 @@ pub fn text(b: &Bench) -> String {
         if let Some(e) = b.parallel_efficiency {
             let _ = writeln!(o, "  parallel efficiency T1/(2·T2): {:.1} %", 100.0 * e);
         }
+        if let Some(c) = &b.ceiling {
+            let _ = writeln!(
+                o,
+                "  the machine's own ceiling, T1/(2·T2) of a pure arithmetic loop without memory traffic ({}, {:.2} s on 1 thread, {:.2} s on 2): {:.1} %",
+                c.isa,
+                c.t1_s,
+                c.t2_s,
+                100.0 * c.efficiency
+            );
+        }
+        if let Some(r) = b.efficiency_of_ceiling {
+            let _ = writeln!(
+                o,
+                "  the study's efficiency is {:.1} % of that ceiling (target ≥ 95 %)",
+                100.0 * r
+            );
+        }
     }
     if !b.analysis.is_empty() {
         let _ = writeln!(o, "statistics:");

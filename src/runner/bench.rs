@@ -150,12 +150,68 @@ pub struct Bench {
     pub study_runs: Vec<StudyTime>,
     /// T1 / (2 T2) for the study runs with 1 and 2 threads on the best kernel.
     pub parallel_efficiency: Option<f64>,
+    /// The machine's own parallel ceiling (a pure arithmetic loop; not with
+    /// `--kernel-only`).
+    pub ceiling: Option<Ceiling>,
+    /// The study's parallel efficiency as a share of the ceiling's (target ≥ 0.95).
+    pub efficiency_of_ceiling: Option<f64>,
     /// The slowest steps of the statistics, timed alone on one thread.
     pub analysis: Vec<AnalysisTime>,
     /// Peak resident set size of this process (MB, VmHWM).
     pub peak_rss_mb: Option<f64>,
     /// The large-M row (`--large N`).
     pub large: Option<LargeRun>,
+}
+
+/// The machine's own parallel ceiling: a pure arithmetic loop without memory traffic
+/// ([`dynamics::ceiling`]) on the study runs' lane type, the same work on one thread and
+/// split over two at once.
+#[derive(Debug, Clone, Serialize)]
+pub struct Ceiling {
+    /// The lane type's instruction set (`scalar`, `sse2`, `avx2`, `avx512`).
+    pub isa: String,
+    /// Rounds of the loop per thread in the two-thread run (twice that on one thread).
+    pub rounds: u64,
+    /// Best wall time on one thread (s).
+    pub t1_s: f64,
+    /// Best wall time on two threads (s).
+    pub t2_s: f64,
+    /// T1 / (2 T2).
+    pub efficiency: f64,
+}
+
+/// The machine's own ceiling on lane type `isa` ([`Ceiling`]): about 0.3 s of work
+/// (0.1 s with `quick`), best of `repeat`.
+fn measure_ceiling(isa: dynamics::Isa, repeat: usize, quick: bool) -> Ceiling {
+    // calibrate: rounds per second on one thread
+    let probe = 1u64 << 16;
+    let t = Instant::now();
+    std::hint::black_box(dynamics::ceiling::arithmetic(isa, probe));
+    let rate = probe as f64 / t.elapsed().as_secs_f64().max(1e-9);
+    let target = if quick { 0.05 } else { 0.15 };
+    let rounds = ((rate * target) as u64).max(probe);
+    let (t1_s, _, _) = best(repeat, || {
+        std::hint::black_box(dynamics::ceiling::arithmetic(isa, 2 * rounds))
+    });
+    let (t2_s, _, _) = best(repeat, || {
+        let start = std::sync::Barrier::new(2);
+        std::thread::scope(|s| {
+            let other = s.spawn(|| {
+                start.wait();
+                std::hint::black_box(dynamics::ceiling::arithmetic(isa, rounds))
+            });
+            start.wait();
+            let mine = std::hint::black_box(dynamics::ceiling::arithmetic(isa, rounds));
+            mine + other.join().unwrap_or(f64::NAN)
+        })
+    });
+    Ceiling {
+        isa: dynamics::LaneKernel::best_for(isa).isa().key().to_string(),
+        rounds,
+        t1_s,
+        t2_s,
+        efficiency: t1_s / (2.0 * t2_s),
+    }
 }
 
 /// The large-M row: `samples` samples of the first case of `study`, each shortened to
@@ -623,6 +679,14 @@ pub fn bench<E: From<RunError>>(
         [a, b, ..] => Some(a.wall_s / (2.0 * b.wall_s)),
         _ => None,
     };
+    let ceiling = (!opts.kernel_only).then(|| {
+        let isa = opts.kernel.unwrap_or_else(dynamics::Isa::widest);
+        measure_ceiling(isa, repeat, opts.quick)
+    });
+    let efficiency_of_ceiling = match (parallel_efficiency, &ceiling) {
+        (Some(e), Some(c)) if c.efficiency > 0.0 => Some(e / c.efficiency),
+        _ => None,
+    };
     machine.load_end = load();
     Ok(Bench {
         study: study.study.name.clone(),
@@ -638,6 +702,8 @@ pub fn bench<E: From<RunError>>(
         kernel_samples_per_s,
         study_runs,
         parallel_efficiency,
+        ceiling,
+        efficiency_of_ceiling,
         analysis: dip_times(repeat),
         peak_rss_mb: peak_rss_mb(),
         large,

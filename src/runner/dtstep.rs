@@ -64,6 +64,10 @@ pub struct DtCase {
     pub verdict_at_dt: Option<Verdict>,
     /// The case's verdict on the same samples at dt/2.
     pub verdict_at_half: Option<Verdict>,
+    /// The fewest samples a verdict of this case needs (`analysis.verdict.min_samples`;
+    /// 0 when the check does not apply): fewer pilot samples give "inconclusive" at both
+    /// steps, which says nothing about the step.
+    pub min_samples: u64,
     /// The shifts of W̄'s statistics (mW), None when it does not apply or no pair is left.
     pub check: Option<crate::analysis::step::StepCheck>,
     /// The conclusions in words, one per statistic, then the per-sample one.
@@ -182,6 +186,7 @@ pub fn dt_check(s: &ValidStudy, samples: u64) -> Result<DtCheck, RunError> {
                 regime_changes: 0,
                 verdict_at_dt: None,
                 verdict_at_half: None,
+                min_samples: 0,
                 check: None,
                 conclusions: vec!["does not apply: an analytic model has no time step".to_string()],
             });
@@ -260,6 +265,7 @@ fn compare_case(
         regime_changes: changes,
         verdict_at_dt: a_dt.as_ref().map(|a| a.analysis.verdict),
         verdict_at_half: a_half.as_ref().map(|a| a.analysis.verdict),
+        min_samples: pc.rc.study.analysis.verdict.min_samples as u64,
         check,
         conclusions,
     }

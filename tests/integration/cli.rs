@@ -638,6 +638,8 @@ fn bench_quick_reports_every_number() {
         eprintln!("SKIPPED: bench's AVX2-only run needs a processor with AVX-512");
     }
     positive(&b["parallel_efficiency"], "parallel_efficiency");
+    positive(&b["ceiling"]["efficiency"], "ceiling.efficiency");
+    positive(&b["efficiency_of_ceiling"], "efficiency_of_ceiling");
     // a row per kernel path this processor runs (the scalar reference with and without
     // the FMA instruction, each vector kernel), for each case
     let paths: Vec<&str> = wearwork::dynamics::LaneKernel::ALL

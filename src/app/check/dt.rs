@@ -69,6 +69,19 @@ fn bottom_text(samples: u64, run: &[&DtCase], b: &BottomLine) -> String {
             "the verdict is the same at dt/2 {on} ({})",
             vs.join(", ")
         );
+        let few: Vec<String> = run
+            .iter()
+            .filter(|c| samples < c.min_samples)
+            .map(|c| format!("{} needs {}", c.case, c.min_samples))
+            .collect();
+        if !few.is_empty() {
+            let need = run.iter().map(|c| c.min_samples).max().unwrap_or(0);
+            let _ = write!(
+                t,
+                ", but {samples} pilot samples are fewer than a verdict needs ({}): a verdict on too few samples is inconclusive at any step, so this says nothing about the step's effect on the verdict (use --dt-samples {need} or more)",
+                few.join(", ")
+            );
+        }
     } else {
         let vs: Vec<String> = b
             .verdict_changes
@@ -213,6 +226,7 @@ mod tests {
             regime_changes: 0,
             verdict_at_dt: Some(v1),
             verdict_at_half: Some(v2),
+            min_samples: 30,
             check: Some(StepCheck {
                 pairs: 32,
                 shifts: vec![
@@ -265,6 +279,33 @@ mod tests {
         assert_eq!(
             b.text,
             "bottom line: the verdict is the same at dt/2 on the 32 pilot samples per case (c1: suitable); c1: W̄'s mean moves +0.12 % [-0.30, +0.51] (within ±1 %); every quantile is resolved"
+        );
+    }
+
+    /// Fewer pilot samples than a verdict needs: the same "inconclusive" at both steps is
+    /// said to say nothing about the step (review of issue 30: 16 pilot samples against
+    /// min_samples 30).
+    #[test]
+    fn too_few_pilot_samples_say_so() {
+        let mut c = case(
+            Verdict::Inconclusive,
+            Verdict::Inconclusive,
+            (0.3, -0.2, 0.8),
+        );
+        c.samples = 16;
+        let b = bottom_line(16, &[c], None);
+        assert!(
+            b.text.starts_with(
+                "bottom line: the verdict is the same at dt/2 on the 16 pilot samples per case (c1: inconclusive), but 16 pilot samples are fewer than a verdict needs (c1 needs 30): a verdict on too few samples is inconclusive at any step, so this says nothing about the step's effect on the verdict (use --dt-samples 30 or more); "
+            ),
+            "{}",
+            b.text
+        );
+        let c = case(Verdict::Suitable, Verdict::Suitable, (0.3, -0.2, 0.8));
+        assert!(
+            !bottom_line(32, &[c], None)
+                .text
+                .contains("fewer than a verdict needs")
         );
     }
 
