@@ -134,9 +134,21 @@ pub(crate) fn command_as(bin: &Path, args: &[&str], user: Option<u32>) -> Comman
     cmd
 }
 
-/// Run a command to the end and collect what it printed.
+/// Run a command to the end and collect what it printed. A binary the test has just
+/// copied can be "busy" (ETXTBSY) for a moment: another test thread's fork may still hold
+/// the copy's write descriptor until its child execs (a known race of copying an
+/// executable in a multi-threaded process), so that error is retried for up to 5 s.
 pub(crate) fn output(cmd: &mut Command) -> Out {
-    let o = cmd.output().expect("cannot run the wearwork binary");
+    let mut tries = 0;
+    let o = loop {
+        match cmd.output() {
+            Err(e) if e.kind() == std::io::ErrorKind::ExecutableFileBusy && tries < 250 => {
+                tries += 1;
+                std::thread::sleep(std::time::Duration::from_millis(20));
+            }
+            r => break r.expect("cannot run the wearwork binary"),
+        }
+    };
     out(o.status, o.stdout, o.stderr)
 }
 
