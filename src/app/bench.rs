@@ -115,11 +115,16 @@ pub fn text(b: &Bench) -> String {
         for r in &b.study_runs {
             let _ = writeln!(
                 o,
-                "  {} thread{}: {:>7.2} s wall (report {:.2} s), {} samples, {:.1} samples/s, {}",
+                "  {} thread{}: {:>7.2} s wall (start {:.2} s, samples {:.2} s, after the last sample {:.2} s, report {:.2} s; {} case{} analysed while a later one simulated), {} samples, {:.1} samples/s, {}",
                 r.threads,
                 if r.threads == 1 { " " } else { "s" },
                 r.wall_s,
+                r.start_s,
+                r.samples_s,
+                r.tail_s,
                 r.report_s,
+                r.analysed_early,
+                if r.analysed_early == 1 { "" } else { "s" },
                 r.samples,
                 r.samples_per_s,
                 r.lanes

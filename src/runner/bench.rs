@@ -114,6 +114,14 @@ pub struct StudyTime {
     pub wall_s: f64,
     /// Of which the HTML report (s).
     pub report_s: f64,
+    /// Of the run: until the first samples are handed out (s, [`runner::RunTiming`]).
+    pub start_s: f64,
+    /// From then until the last sample is in (s).
+    pub samples_s: f64,
+    /// From the last sample to the run's result (s).
+    pub tail_s: f64,
+    /// Cases analysed while a later case simulated.
+    pub analysed_early: usize,
     /// Samples computed.
     pub samples: u64,
     /// Samples computed per second of wall time.
@@ -602,6 +610,10 @@ fn study_times<E: From<RunError>>(
                     lanes: lanes.clone(),
                     wall_s: wall,
                     report_s,
+                    start_s: report.timing.start_s,
+                    samples_s: report.timing.samples_s,
+                    tail_s: report.timing.tail_s,
+                    analysed_early: report.timing.analysed_early,
                     samples: n,
                     samples_per_s: n as f64 / wall,
                 });

@@ -628,6 +628,11 @@ fn bench_quick_reports_every_number() {
         positive(&r["wall_s"], "wall_s");
         positive(&r["samples_per_s"], "samples_per_s");
         assert_eq!(r["samples"], 4);
+        // where the run's time went: its parts are within its wall time
+        let part = |k: &str| r[k].as_f64().unwrap_or_else(|| panic!("no {k} in {r}"));
+        positive(&r["samples_s"], "samples_s");
+        let parts = part("start_s") + part("samples_s") + part("tail_s") + part("report_s");
+        assert!(parts <= part("wall_s") * 1.05 + 0.05, "{r}");
     }
     let best = wearwork::dynamics::LaneKernel::best().name();
     assert_eq!(runs[0]["lanes"], best);
