@@ -35,7 +35,7 @@ pub struct Output {
     pub out: Option<PathBuf>,
 }
 
-/// `--set NAME=VALUE`, repeatable (run, simulate).
+/// `--set NAME=VALUE`, repeatable (run, simulate, check).
 #[derive(clap::Args, Debug, Clone, Default)]
 pub struct Sets {
     /// NAME=VALUE: a random variable (f Hz, beta °, mu, x m, y m, g m, m1 kg, m2 kg) or a
@@ -310,6 +310,10 @@ pub struct CheckArgs {
     /// With --dt-check: print its result as one JSON object (instead of the text).
     #[arg(long, requires = "dt_check")]
     pub json: bool,
+    /// `--set`: check the study as `run --set` would run it (the rules in force name
+    /// such a value "command line").
+    #[command(flatten)]
+    pub sets: Sets,
 }
 
 /// `modes`: the modal basis of a study (or of one case).

@@ -23,7 +23,7 @@ pub use dt::{
 /// `wearwork check`: validate the study and print one line per case to `out`.
 pub fn execute(args: &CheckArgs, out: &mut impl Write) -> Result<ExitCode, AppError> {
     let s = super::load(&args.study)?;
-    let s = s.validate(&crate::study::Overrides::none())?;
+    let s = s.validate(&crate::study::Overrides::parse(&args.sets.sets)?)?;
     let cases = s.summaries();
     print_warnings(&s, None);
     let mut o = text(&s, &cases);

@@ -991,7 +991,11 @@ fn a_bad_command_line_value_is_exit_2_in_every_command() {
             vec!["bench", "--kernel-seconds", "0"],
             "--kernel-seconds",
         ),
-        ("check", vec!["check", &s, "--set", "mu=0.2"], "--set"),
+        (
+            "check",
+            vec!["check", &s, "--set", "nope=1"],
+            "--set nope=1",
+        ),
         ("modes", vec!["modes", &s, "--case", "nosuch"], "nosuch"),
         (
             "simulate",

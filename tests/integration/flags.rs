@@ -65,7 +65,9 @@ fn help_check_lists_only_the_options_check_takes() {
     for args in [&["help", "check"][..], &["check", "--help"][..]] {
         let flags = listed(&ok(args).stdout);
         assert!(flags.contains("--dt-check"), "{args:?}: {flags:?}");
-        for refused in ["--samples", "--threads", "--out", "--set", "--resume"] {
+        // --set: the study checked as `run --set` would run it
+        assert!(flags.contains("--set"), "{args:?}: {flags:?}");
+        for refused in ["--samples", "--threads", "--out", "--resume"] {
             assert!(
                 !flags.contains(refused),
                 "{args:?} lists {refused}: {flags:?}"

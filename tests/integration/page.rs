@@ -201,6 +201,15 @@ fn each_case_shows_its_motion_features_and_the_rules_in_force() {
         "{}",
         o.stdout
     );
+    // check --set previews the rules as `run --set` would run them (review of issue 30:
+    // check took no --set although its line names "command line" values)
+    let o = wearwork(&["check", &small(), "--set", "regimes.whirl_above=0.9"]);
+    assert!(o.status.success(), "{}", o.stderr);
+    assert!(
+        o.stdout.contains("whirl_above 0.9 (command line)"),
+        "{}",
+        o.stdout
+    );
     let paper = wearwork(&["check"]);
     assert!(
         paper.stdout.contains("whirl_above 0.98 (study)"),
