@@ -27,7 +27,7 @@
 //! the beam's shape. This is the consistent reading only while the beam mode is the
 //! measured mode: far apart frequencies (a mode missed or added by the model) make the
 //! mass and shape another mode's, hence the plausibility warning of a beam frequency
-//! more than [`F_MISMATCH`] from the measured one (`crate::study::plausible`).
+//! more than [`F_MISMATCH`] from the measured one (the study's plausibility rules).
 //!
 //! Sources: Delaune, de Langre & Phalippou (2000) §3.2 (beam shapes, measured modal
 //! data); Ewins, *Modal Testing* (2nd ed. 2000) §2.3 (modal mass and stiffness depend on
