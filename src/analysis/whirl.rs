@@ -266,6 +266,7 @@ mod tests {
             gap,
             x0: 0.0,
             y0: 0.0,
+            shape: Default::default(),
         }
     }
 

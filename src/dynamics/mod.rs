@@ -22,6 +22,6 @@ pub use kernel::{
     EnergyBalance, HistoryRow, HistorySink, LaneHistories, NoHistory, Options, Run, SimError,
     VecHistory,
 };
-pub use params::{FrictionModel, Params};
+pub use params::{FrictionModel, OtherSupport, Params, Shape};
 pub use regime::{Regime, Regimes};
-pub use stats::Outputs;
+pub use stats::{Outputs, SupportOutputs};

@@ -24,7 +24,88 @@ impl FrictionModel {
     }
 }
 
-/// Annular support (docs/MODEL.md §2.3 "Support and impact").
+/// The geometry of a support as the tube's centre line sees it (docs/MODEL.md §2.3):
+/// where contact starts and along which normal it pushes. The clearance c = g/2 is the
+/// radius (ring) or the distance from the support centre to each face (flat bars, lands)
+/// that the tube's centre line can reach without touching.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Shape {
+    /// An annular hole: contact when |r| > c, normal r/|r|.
+    #[default]
+    Ring,
+    /// Two parallel flat bars: the faces' outward normals are (cos θ, sin θ) and its
+    /// opposite, θ = `angle_rad`; contact on face k when r·n_k > c. No contact along the
+    /// bars' length.
+    FlatBars {
+        /// Direction θ of the bars' normal in the (x, y) frame (rad).
+        angle_rad: f64,
+    },
+    /// A broached hole of `n` equal flat lands (3 trefoil, 4 quatrefoil; n ≥ 3): land k's
+    /// outward normal at θ + 2πk/n, θ = `angle_rad`; contact on land k when r·n_k > c (the
+    /// inscribed circle of the tube's centre line has radius c). Near a corner two lands
+    /// at once.
+    Lands {
+        /// Number of lands N.
+        n: usize,
+        /// Direction θ of land 0's normal (rad).
+        angle_rad: f64,
+    },
+}
+
+impl Shape {
+    /// The faces' outward unit normals (n_x, n_y); none for a ring.
+    pub fn normals(&self) -> Vec<(f64, f64)> {
+        let at = |a: f64| (a.cos(), a.sin());
+        match *self {
+            Shape::Ring => Vec::new(),
+            Shape::FlatBars { angle_rad } => {
+                vec![at(angle_rad), at(angle_rad + std::f64::consts::PI)]
+            }
+            Shape::Lands { n, angle_rad } => (0..n)
+                .map(|k| at(angle_rad + std::f64::consts::TAU * k as f64 / n as f64))
+                .collect(),
+        }
+    }
+
+    /// Number of faces (0 for a ring).
+    pub fn faces(&self) -> usize {
+        match *self {
+            Shape::Ring => 0,
+            Shape::FlatBars { .. } => 2,
+            Shape::Lands { n, .. } => n,
+        }
+    }
+
+    /// The shape's name as a study writes it (`ring`, `flat_bars`, `lands`).
+    pub fn key(&self) -> &'static str {
+        match self {
+            Shape::Ring => "ring",
+            Shape::FlatBars { .. } => "flat_bars",
+            Shape::Lands { .. } => "lands",
+        }
+    }
+
+    /// Largest stiffness one direction of the support point can see from normal springs
+    /// `kn` and tangential springs `kt` on the faces touched at once (N/m, or N·s/m for
+    /// dampers): a ring or flat bars touch along one normal at a time, max(kn, kt); lands
+    /// touch two faces at a corner, whose normals make the angle 2π/N:
+    /// Σ_i (kn n_i n_iᵀ + kt t_i t_iᵀ) = 2 min·I + (max − min) Σ_i e_i e_iᵀ, whose largest
+    /// eigenvalue is 2 min + (max − min)(1 + |cos 2π/N|) (e_i the normals or tangents of
+    /// the larger spring).
+    pub fn directional(&self, kn: f64, kt: f64) -> f64 {
+        let (lo, hi) = (kn.min(kt), kn.max(kt));
+        match *self {
+            Shape::Ring | Shape::FlatBars { .. } => hi,
+            Shape::Lands { n, .. } => {
+                let c = (std::f64::consts::TAU / n.max(1) as f64).cos().abs();
+                2.0 * lo + (hi - lo) * (1.0 + c)
+            }
+        }
+    }
+}
+
+/// One support's contact (docs/MODEL.md §2.3 "Support and impact").
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ContactParams {
     /// Impact stiffness K_c (N/m).
@@ -37,6 +118,8 @@ pub struct ContactParams {
     pub x0: f64,
     /// Support centre offset along y (m).
     pub y0: f64,
+    /// The support's geometry.
+    pub shape: Shape,
 }
 
 impl ContactParams {
@@ -126,6 +209,24 @@ pub struct Params {
     pub time: TimeParams,
     /// Regime classification thresholds.
     pub regimes: Regimes,
+    /// The supports besides the wear specimen (whose contact and friction are
+    /// [`Params::contact`] and [`Params::friction`], its shape values the modes'
+    /// `phi_contact`), in the study's order; empty for a one-support rig.
+    pub others: Vec<OtherSupport>,
+}
+
+/// A support besides the wear specimen: its shape value per mode, contact and friction.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct OtherSupport {
+    /// The support's name (`supports[].name`).
+    pub name: String,
+    /// The shape φ_s,n of each mode of the basis at this support (dimensionless), in the
+    /// basis's mode order.
+    pub phi: Vec<f64>,
+    /// Its contact law.
+    pub contact: ContactParams,
+    /// Its friction law.
+    pub friction: FrictionParams,
 }
 
 impl Params {

@@ -47,6 +47,19 @@ pub struct Outputs {
     pub orbit_turns_per_cycle: f64,
     /// The motion regime ([`classify`] with the study's `regimes:` thresholds).
     pub regime: Regime,
+    /// The same outputs at each support besides the wear specimen ([`Params::others`], in
+    /// its order); empty for a one-support rig.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub others: Vec<SupportOutputs>,
+}
+
+/// The outputs at one support besides the wear specimen.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SupportOutputs {
+    /// The support's name.
+    pub name: String,
+    /// Its outputs, as [`Outputs`] gives them for the wear specimen (`others` empty).
+    pub outputs: Outputs,
 }
 
 /// Running sums over the averaging window.
@@ -207,6 +220,7 @@ impl Accumulator {
             impact_speed_m_s: impact_speed,
             orbit_turns_per_cycle,
             regime,
+            others: Vec::new(),
         }
     }
 }
@@ -397,6 +411,7 @@ mod tests {
                 gap: 0.925e-3,
                 x0: 0.0,
                 y0: 0.0,
+                shape: Default::default(),
             },
             friction: FrictionParams {
                 model: FrictionModel::StickSlip,
@@ -425,6 +440,7 @@ mod tests {
                 whirl_contact_above: 0.25,
                 ..Regimes::default()
             },
+            others: Vec::new(),
         }
     }
 

@@ -108,6 +108,7 @@ pub fn params_from(study: &Study, basis: ModalBasis) -> Params {
             gap: study.support.gap,
             x0: study.support.x,
             y0: study.support.y,
+            shape: Default::default(),
         },
         friction: FrictionParams {
             model: fr.model,
@@ -134,5 +135,6 @@ pub fn params_from(study: &Study, basis: ModalBasis) -> Params {
         },
         regimes: study.regimes.clone(),
         basis,
+        others: Vec::new(),
     }
 }

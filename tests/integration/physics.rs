@@ -30,6 +30,7 @@ fn free_params(modes: Vec<Mode>, dt: f64, t_end: f64) -> Params {
             gap: 1.0,
             x0: 0.0,
             y0: 0.0,
+            shape: Default::default(),
         },
         friction: FrictionParams {
             model: FrictionModel::StickSlip,
@@ -54,6 +55,7 @@ fn free_params(modes: Vec<Mode>, dt: f64, t_end: f64) -> Params {
             t_avg: 0.5 * t_end,
         },
         regimes: Regimes::default(),
+        others: Vec::new(),
     }
 }
 

@@ -774,6 +774,7 @@ mod tests {
             impact_speed_m_s: 0.053,
             orbit_turns_per_cycle: -1.004,
             regime: Regime::ImpactSliding,
+            others: Vec::new(),
         }
     }
 
