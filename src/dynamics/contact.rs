@@ -405,9 +405,7 @@ pub(super) fn contact_lanes<V: Simd>(
     st: &mut StateLanes<V>,
     at: At<V>,
 ) -> ForceLanes<V> {
-    let At { ux, uy, wx, wy } = at;
-    let pick = V::select;
-    let zero = V::splat(0.0);
+    let At { ux, uy, .. } = at;
     let rx = ux - k.x0;
     let ry = uy - k.y0;
     let rho = rx.mul_add(rx, ry * ry).sqrt();
@@ -416,6 +414,82 @@ pub(super) fn contact_lanes<V: Simd>(
     // one division for the two components of n = r/ρ
     let inv_rho = V::splat(1.0) / rho;
     let (nx, ny) = (rx * inv_rho, ry * inv_rho);
+    face_law(
+        k,
+        model,
+        st,
+        at,
+        Touch {
+            touching,
+            delta,
+            nx,
+            ny,
+            gauge: rho,
+        },
+    )
+}
+
+/// Where one face of a support is touched, lane by lane: whether (`touching`), the
+/// penetration δ (m; meaningful where touching), the face's outward unit normal n, and
+/// the number whose finiteness tells a finite position (ρ for the ring, r·n for a face).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Touch<V: Simd> {
+    pub(super) touching: V::M,
+    pub(super) delta: V,
+    pub(super) nx: V,
+    pub(super) ny: V,
+    pub(super) gauge: V,
+}
+
+/// A flat face of normal n (fixed, unit) at distance c from the support centre, lane by
+/// lane (docs/MODEL.md §2.3, flat bars and lands): r = u − (x₀, y₀), contact when
+/// r·n > c, δ = r·n − c; then the ring's normal and friction law along that normal and
+/// the face's tangent t = (−n_y, n_x), with this face's own stick state.
+#[inline(always)]
+pub(super) fn face_lanes<V: Simd>(
+    k: &ContactLanes<V>,
+    model: FrictionModel,
+    st: &mut StateLanes<V>,
+    at: At<V>,
+    (nx, ny): (V, V),
+) -> ForceLanes<V> {
+    let p = (at.ux - k.x0).mul_add(nx, (at.uy - k.y0) * ny);
+    face_law(
+        k,
+        model,
+        st,
+        at,
+        Touch {
+            touching: p.gt(k.c),
+            delta: p - k.c,
+            nx,
+            ny,
+            gauge: p,
+        },
+    )
+}
+
+/// The normal and friction law at a touched face ([`Touch`]), lane by lane, branch-free;
+/// updates the stick/slip state (module documentation of the kernel, Contact and
+/// Friction). Out of contact every force is +0 and the state is FREE.
+#[inline(always)]
+pub(super) fn face_law<V: Simd>(
+    k: &ContactLanes<V>,
+    model: FrictionModel,
+    st: &mut StateLanes<V>,
+    at: At<V>,
+    touch: Touch<V>,
+) -> ForceLanes<V> {
+    let At { ux, uy, wx, wy } = at;
+    let Touch {
+        touching,
+        delta,
+        nx,
+        ny,
+        gauge,
+    } = touch;
+    let pick = V::select;
+    let zero = V::splat(0.0);
     // t = (−n_y, n_x): v_t = w · t = w_y n_x − w_x n_y
     let d_dot = wx.mul_add(nx, wy * ny);
     let v_t = wy.mul_add(nx, -(wx * ny));
@@ -477,7 +551,7 @@ pub(super) fn contact_lanes<V: Simd>(
             k.neg_mu_d * f_n * v_t / v_t.abs().max(k.v_reg)
         }
     };
-    let not_finite = pick(rho.is_finite(), zero, V::splat(f64::NAN));
+    let not_finite = pick(gauge.is_finite(), zero, V::splat(f64::NAN));
     ForceLanes {
         fx: V::keep(touching, (-f_t).mul_add(ny, -(f_n * nx))),
         fy: V::keep(touching, f_t.mul_add(nx, -(f_n * ny))),

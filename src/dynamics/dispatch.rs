@@ -270,6 +270,13 @@ fn scalar_lanes<H: HistorySink>(
     opts: &Options,
     hist: &mut H,
 ) -> Vec<Result<Run, SimError>> {
+    if super::multi::needed(ps[0]) {
+        return if opts.energy {
+            super::multi::lanes::<f64, H, true>(ps, opts, hist)
+        } else {
+            super::multi::lanes::<f64, H, false>(ps, opts, hist)
+        };
+    }
     match (opts.energy, unit_phi_c(ps)) {
         (true, _) => lanes::<f64, H, true, false>(ps, opts, hist),
         (false, true) => lanes::<f64, H, false, true>(ps, opts, hist),
@@ -379,6 +386,8 @@ fn batch_on(
                 && q.time.dt.to_bits() == first.time.dt.to_bits()
                 && q.time.steps() == first.time.steps()
                 && q.friction.model == first.friction.model
+                && super::multi::needed(q) == super::multi::needed(first)
+                && super::multi::structure(q) == super::multi::structure(first)
         };
         let n = rest.iter().take(w).take_while(|q| fits(q)).count();
         let (this, tail) = rest.split_at(n);
@@ -434,7 +443,9 @@ fn lanes_pc<V: ContactLaw, H: HistorySink>(
     h: &mut H,
 ) -> Vec<Result<Run, SimError>> {
     let opts = &Options::default();
-    if pc1 {
+    if super::multi::needed(ps[0]) {
+        super::multi::lanes::<V, H, false>(ps, opts, h)
+    } else if pc1 {
         lanes::<V, H, false, true>(ps, opts, h)
     } else {
         lanes::<V, H, false, false>(ps, opts, h)

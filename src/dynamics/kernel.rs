@@ -101,6 +101,15 @@ impl EnergyBalance {
     }
 }
 
+/// What one support dissipated over the whole run (J), for the energy balance per support.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct SupportEnergy {
+    /// Dissipated by friction at this support, the stick spring's included (J).
+    pub friction: f64,
+    /// Dissipated by this support's contact damper C_c (J).
+    pub contact_damping: f64,
+}
+
 /// Kernel options.
 #[derive(Debug, Clone, Default)]
 pub struct Options {
@@ -117,6 +126,11 @@ pub struct Run {
     pub outputs: Outputs,
     /// The energy balance, when [`Options::energy`] was set.
     pub energy: Option<EnergyBalance>,
+    /// Each support's share of the dissipation (the wear specimen first, then
+    /// [`Params::others`]), when [`Options::energy`] was set and the rig has other
+    /// supports or faces (empty otherwise: the one support's is in `energy`).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub support_energy: Vec<SupportEnergy>,
 }
 
 /// dt at or above this share of the stability limit is blamed for a divergence.
@@ -666,6 +680,7 @@ pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1
             None => Ok(Run {
                 outputs: acc.lane(i).finish(ps[i]),
                 energy: ENERGY.then_some(en.balance[i]),
+                support_energy: Vec::new(),
             }),
         })
         .collect()

@@ -7,6 +7,7 @@ pub mod drive;
 pub mod features;
 pub mod history;
 pub mod kernel;
+pub(crate) mod multi;
 pub mod params;
 pub mod propagator;
 pub mod regime;
@@ -20,7 +21,7 @@ pub use dispatch::{
 pub use features::{Feature, MotionFeatures, RegimeSetting};
 pub use kernel::{
     EnergyBalance, HistoryRow, HistorySink, LaneHistories, NoHistory, Options, Run, SimError,
-    VecHistory,
+    SupportEnergy, VecHistory,
 };
 pub use params::{FrictionModel, OtherSupport, Params, Shape};
 pub use regime::{Regime, Regimes};

@@ -241,20 +241,29 @@ impl Params {
     /// dt = 2/sqrt(ω² + K/m) (the central-difference limit of the stiffened mode); the
     /// tests `stability_limit_is_sharp` and `stability_limit_includes_the_stick_spring`
     /// run ±5 % around it. The regularised friction law adds a state-dependent damping
-    /// μ F_n / v_reg that this static limit cannot include.
+    /// μ F_n / v_reg that this static limit cannot include. Several supports: a spring and a
+    /// damper at each ([`crate::dynamics::propagator::stability_limit_springs`]).
     pub fn stability_limit(&self) -> f64 {
-        let k_t = match self.friction.model {
-            FrictionModel::StickSlip => self.friction.k_t,
-            FrictionModel::Regularized => 0.0,
+        use crate::dynamics::propagator::{Spring, stability_limit_springs};
+        let spring = |phi: Vec<f64>, c: &ContactParams, f: &FrictionParams| {
+            let (k_t, c_t) = match f.model {
+                FrictionModel::StickSlip => (f.k_t, f.c_t),
+                FrictionModel::Regularized => (0.0, 0.0),
+            };
+            // one direction sees the larger spring (two faces' at a corner of lands,
+            // [`Shape::directional`]); the larger damper with it
+            Spring {
+                phi,
+                k: c.shape.directional(c.kc, k_t),
+                c: c.shape.directional(c.cc, c_t),
+            }
         };
-        let c_t = match self.friction.model {
-            FrictionModel::StickSlip => self.friction.c_t,
-            FrictionModel::Regularized => 0.0,
-        };
-        // One direction sees the larger spring; take the larger damper with it.
-        let k = self.contact.kc.max(k_t);
-        let c = self.contact.cc.max(c_t);
-        crate::dynamics::propagator::stability_limit(&self.basis, k, c)
+        let phi_c = self.basis.modes.iter().map(|m| m.phi_contact).collect();
+        let mut springs = vec![spring(phi_c, &self.contact, &self.friction)];
+        for o in &self.others {
+            springs.push(spring(o.phi.clone(), &o.contact, &o.friction));
+        }
+        stability_limit_springs(&self.basis, &springs)
     }
 }
 

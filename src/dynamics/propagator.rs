@@ -124,16 +124,47 @@ pub fn half_kick(m: f64, c: f64, k: f64, dt: f64) -> f64 {
 /// ρ = lim ‖Tᴺ‖^{1/N} with N = 2³⁰ (a Jordan block or an ill-conditioned basis changes
 /// the estimate by log(N·cond)/N, below 1e-7).
 pub fn spectral_radius(basis: &ModalBasis, k: f64, c: f64, dt: f64) -> f64 {
-    let (t, dim) = step_matrix(basis, k, c, dt);
+    spectral_radius_springs(basis, &[Spring::at_contact(basis, k, c)], dt)
+}
+
+/// A spring k (N/m) and a damper c (N·s/m) at a point of the tube where mode n's shape
+/// is `phi[n]`: one support as the stability limit sees it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Spring {
+    /// The shape of each mode at the point.
+    pub phi: Vec<f64>,
+    /// Stiffness (N/m).
+    pub k: f64,
+    /// Damping (N·s/m).
+    pub c: f64,
+}
+
+impl Spring {
+    /// At the contact point (the modes' `phi_contact`).
+    pub fn at_contact(basis: &ModalBasis, k: f64, c: f64) -> Spring {
+        Spring {
+            phi: basis.modes.iter().map(|m| m.phi_contact).collect(),
+            k,
+            c,
+        }
+    }
+}
+
+/// [`spectral_radius`] with a spring and damper at each support of `springs` (state
+/// z = (q, v⁻, F₁…F_S); one step: v⁺ = v⁻ + 2β Σ_s φ_s F_s, the exact flow, then
+/// F_s' = −k_s Σ φ_s q' − c_s (Σ φ_s v⁻' + Σ_r Σ β φ_s φ_r F_r)).
+pub fn spectral_radius_springs(basis: &ModalBasis, springs: &[Spring], dt: f64) -> f64 {
+    let (t, dim) = step_matrix(basis, springs, dt);
     // (nalgebra's real Schur eigenvalues were tried: errors of 1e-5 in |λ| near 1 for
     // an undamped mode at small dt, too coarse to tell growth from neutrality)
     radius_by_squaring(t, dim)
 }
 
-/// The linearised step map of [`spectral_radius`], row-major, and its dimension.
-fn step_matrix(basis: &ModalBasis, k: f64, c: f64, dt: f64) -> (Vec<f64>, usize) {
+/// The linearised step map of [`spectral_radius_springs`], row-major, and its dimension.
+fn step_matrix(basis: &ModalBasis, springs: &[Spring], dt: f64) -> (Vec<f64>, usize) {
     let n = basis.modes.len();
-    let dim = 2 * n + 1;
+    let ns = springs.len();
+    let dim = 2 * n + ns;
     let flows: Vec<Flow> = basis
         .modes
         .iter()
@@ -144,31 +175,44 @@ fn step_matrix(basis: &ModalBasis, k: f64, c: f64, dt: f64) -> (Vec<f64>, usize)
         .iter()
         .map(|m| half_kick(m.m_kg, m.damping(), m.k_n_per_m, dt))
         .collect();
-    let g: f64 = basis
-        .modes
+    // g[s][r] = Σ β φ_s φ_r: the share of force r's half kick in support s's velocity
+    let g: Vec<Vec<f64>> = springs
         .iter()
-        .zip(&beta)
-        .map(|(m, b)| b * m.phi_contact * m.phi_contact)
-        .sum();
+        .map(|a| {
+            springs
+                .iter()
+                .map(|b| (0..n).map(|i| beta[i] * a.phi[i] * b.phi[i]).sum())
+                .collect()
+        })
+        .collect();
     // column j of T: the step applied to unit vector j
     let mut t = vec![0.0; dim * dim];
     let mut z = vec![0.0; dim];
     let mut out = vec![0.0; dim];
+    let (mut u, mut s) = (vec![0.0; ns], vec![0.0; ns]);
     for j in 0..dim {
         z.iter_mut().for_each(|x| *x = 0.0);
         z[j] = 1.0;
-        let f = z[2 * n];
-        let (mut u, mut s) = (0.0, 0.0);
-        for (i, ((m, fl), b)) in basis.modes.iter().zip(&flows).zip(&beta).enumerate() {
-            let vp = z[n + i] + 2.0 * b * m.phi_contact * f;
+        u.iter_mut().for_each(|x| *x = 0.0);
+        s.iter_mut().for_each(|x| *x = 0.0);
+        for (i, (fl, b)) in flows.iter().zip(&beta).enumerate() {
+            let mut vp = z[n + i];
+            for (k, sp) in springs.iter().enumerate() {
+                vp += 2.0 * b * sp.phi[i] * z[2 * n + k];
+            }
             let q = fl.a11 * z[i] + fl.a12 * vp;
             let r = fl.a21 * z[i] + fl.a22 * vp;
             out[i] = q;
             out[n + i] = r;
-            u += m.phi_contact * q;
-            s += m.phi_contact * r;
+            for (k, sp) in springs.iter().enumerate() {
+                u[k] += sp.phi[i] * q;
+                s[k] += sp.phi[i] * r;
+            }
         }
-        out[2 * n] = -k * u - c * (s + g * f);
+        for (k, sp) in springs.iter().enumerate() {
+            let kick: f64 = (0..ns).map(|r| g[k][r] * z[2 * n + r]).sum();
+            out[2 * n + k] = -sp.k * u[k] - sp.c * (s[k] + kick);
+        }
         for i in 0..dim {
             t[i * dim + j] = out[i];
         }
@@ -222,14 +266,24 @@ const GROWTH: f64 = 1e-6;
 /// wider than its step, then the windows just below ω_d dt = jπ of each mode (at most
 /// 300 probes). Stable up to 1000 × 2/ω_max: that value is returned.
 pub fn stability_limit(basis: &ModalBasis, k: f64, c: f64) -> f64 {
+    stability_limit_springs(basis, &[Spring::at_contact(basis, k, c)])
+}
+
+/// [`stability_limit`] with a spring and a damper at each support of `springs`
+/// ([`spectral_radius_springs`]).
+pub fn stability_limit_springs(basis: &ModalBasis, springs: &[Spring]) -> f64 {
     // the same case is checked several times per command (validation, summary): the
     // limits found are kept, keyed by every input's bits (the value does not depend on
     // whether it came from the cache)
     let key: Vec<u64> = basis
         .modes
         .iter()
-        .flat_map(|m| [m.m_kg, m.k_n_per_m, m.xi, m.phi_contact])
-        .chain([k, c])
+        .flat_map(|m| [m.m_kg, m.k_n_per_m, m.xi])
+        .chain(
+            springs
+                .iter()
+                .flat_map(|s| s.phi.iter().copied().chain([s.k, s.c])),
+        )
         .map(f64::to_bits)
         .collect();
     static CACHE: std::sync::Mutex<Vec<(Vec<u64>, f64)>> = std::sync::Mutex::new(Vec::new());
@@ -238,7 +292,7 @@ pub fn stability_limit(basis: &ModalBasis, k: f64, c: f64) -> f64 {
     {
         return *v;
     }
-    let limit = find_limit(basis, k, c);
+    let limit = find_limit(basis, springs);
     if let Ok(mut cache) = CACHE.lock() {
         if cache.len() >= 256 {
             cache.remove(0);
@@ -249,13 +303,14 @@ pub fn stability_limit(basis: &ModalBasis, k: f64, c: f64) -> f64 {
 }
 
 /// [`stability_limit`], computed.
-fn find_limit(basis: &ModalBasis, k: f64, c: f64) -> f64 {
-    let (w, _) = basis.omega_zeta_max(k, c);
+fn find_limit(basis: &ModalBasis, springs: &[Spring]) -> f64 {
+    let at: Vec<(&[f64], f64, f64)> = springs.iter().map(|s| (&s.phi[..], s.k, s.c)).collect();
+    let (w, _) = basis.omega_zeta_max_springs(&at);
     let base = 2.0 / w;
     if !(base.is_finite() && base > 0.0) {
         return base;
     }
-    let stable = |dt: f64| spectral_radius(basis, k, c, dt) <= 1.0 + GROWTH;
+    let stable = |dt: f64| spectral_radius_springs(basis, springs, dt) <= 1.0 + GROWTH;
     let mut lo = 0.01 * base;
     let mut limit = None;
     if !stable(lo) {

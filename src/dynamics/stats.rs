@@ -302,6 +302,23 @@ impl<V: Simd> AccLanes<V> {
     /// [`Accumulator::orbit`]`(rx, ry)`.
     #[inline(always)]
     pub fn add(&mut self, s: StepStats<V>) {
+        let in_contact = s.in_contact;
+        self.add_wear(in_contact, s.f_n, s.v_t);
+        self.add_rest(s);
+    }
+
+    /// One face's share of this step's wear work: F_n |v_t| where `touching` (+0 where not),
+    /// fused into the sum (the whole of it for a ring).
+    #[inline(always)]
+    pub fn add_wear(&mut self, touching: V::M, f_n: V, v_t: V) {
+        let keep = V::keep;
+        self.wear = keep(touching, f_n).mul_add(keep(touching, v_t.abs()), self.wear);
+    }
+
+    /// [`AccLanes::add`] without the wear work (added by [`AccLanes::add_wear`], face by
+    /// face): the contact, impact, force, stick and orbit sums of this step.
+    #[inline(always)]
+    pub fn add_rest(&mut self, s: StepStats<V>) {
         let StepStats {
             in_contact,
             was_free,
@@ -322,11 +339,9 @@ impl<V: Simd> AccLanes<V> {
         // the addends of this step, +0 where it does not count
         let f_n = keep(in_contact, f_n);
         let avt = v_t.abs();
-        let avt_c = keep(in_contact, avt);
         self.contact_steps = self.contact_steps + keep(in_contact, one);
         self.impacts = self.impacts + keep(impact, one);
         self.impact_speed = self.impact_speed + keep(impact, v_n.abs());
-        self.wear = f_n.mul_add(avt_c, self.wear);
         self.fn_sum = self.fn_sum + f_n;
         self.fn_sq = f_n.mul_add(f_n, self.fn_sq);
         self.fn_max = self.fn_max.greater(f_n);

@@ -74,6 +74,15 @@ impl ModalBasis {
     /// ζ = yᵀ M^-1/2 (C + c φc φcᵀ) M^-1/2 y / (2ω), C = diag(a_n) (exact when the damping
     /// does not couple that mode to the others, a Rayleigh-quotient estimate otherwise).
     pub fn omega_zeta_max(&self, k_extra: f64, c_extra: f64) -> (f64, f64) {
+        let phi: Vec<f64> = self.modes.iter().map(|m| m.phi_contact).collect();
+        self.omega_zeta_max_springs(&[(&phi, k_extra, c_extra)])
+    }
+
+    /// [`ModalBasis::omega_zeta_max`] with a spring and a damper at each of several points:
+    /// `springs[s]` = (the shape of each mode there, k_s in N/m, c_s in N·s/m); A and C
+    /// gain Σ_s k_s φ_s φ_sᵀ and Σ_s c_s φ_s φ_sᵀ (one point: the same numbers as with the
+    /// contact point's shapes).
+    pub fn omega_zeta_max_springs(&self, springs: &[(&[f64], f64, f64)]) -> (f64, f64) {
         let n = self.modes.len();
         let mut a = DMatrix::<f64>::zeros(n, n);
         let mut c = DMatrix::<f64>::zeros(n, n);
@@ -82,9 +91,12 @@ impl ModalBasis {
                 let mi = &self.modes[i];
                 let mj = &self.modes[j];
                 let s = (mi.m_kg * mj.m_kg).sqrt();
-                let phi2 = mi.phi_contact * mj.phi_contact;
-                let mut kv = k_extra * phi2;
-                let mut cv = c_extra * phi2;
+                let (mut kv, mut cv) = (0.0, 0.0);
+                for (phi, k_extra, c_extra) in springs {
+                    let phi2 = phi[i] * phi[j];
+                    kv += k_extra * phi2;
+                    cv += c_extra * phi2;
+                }
                 if i == j {
                     kv += mi.k_n_per_m;
                     cv += mi.damping();

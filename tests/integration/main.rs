@@ -28,6 +28,7 @@ mod review28;
 mod review28_signed;
 mod run_folder;
 mod runner;
+mod shapes;
 mod signoff;
 mod signoff_attacks;
 mod slurm;

@@ -1,0 +1,821 @@
+//! The time loop for any rig: up to [`MAX_SUPPORTS`] supports along the tube, each a ring,
+//! two flat bars or a broached hole of N lands (docs/MODEL.md §2.3; the kernel's module
+//! documentation for the integrator, the contact and the friction laws, which are the
+//! same here).
+//!
+//! # Equations
+//! For each mode n and direction d ∈ {x, y}, with supports s = 1…S at shape values φ_s,n:
+//! `m_n q̈ + a_n q̇ + k_n q = φd_n F_drive,d(t) + Σ_s φ_s,n F_s,d(t)`; support s sees the
+//! tube's centre line at u_s = Σ_n φ_s,n q_n. The step is the kernel's (exact modal flow
+//! between kicks of the modal forces); the half kick's share of support s's velocity is
+//! Σ_r g_sr F_r + g_sd F_drive with g_sr = ½ Σ_n φ_s,n 2β_n φ_r,n.
+//!
+//! # Faces
+//! A ring is one contact law ([`super::contact::ContactLaw`], the one-support kernel's).
+//! Flat bars and lands are N flat faces of fixed outward normals n_k at distance c = g/2
+//! from the support centre ([`super::contact::face_lanes`]); each face has its own
+//! normal force, friction force along its tangent and stick state (one anchor per face);
+//! the support's force on the tube is the sum over its faces. Its statistics: in contact
+//! when any face is; W̄ = (1/T) ∫ Σ_k F_n,k |v_t,k| dt; the normal force Σ_k F_n,k;
+//! sticking when every touched face sticks; the sliding and impact speeds those of the
+//! face with the largest normal force.
+//!
+//! Each lane gives, bit for bit, what the one-lane (scalar) form of this loop gives for
+//! that sample alone; with one ring support it is the one-support kernel's loop
+//! ([`super::kernel::lanes`]) operation for operation (a test holds them to the same bits).
+
+// (the loops over supports index several arrays at once, and stop at the supports in use)
+#![allow(clippy::needless_range_loop)]
+
+use super::contact::{At, ContactLanes, ContactLaw, ForceLanes, StateLanes, face_lanes};
+use super::drive::{Drive, OscLanes};
+use super::history::{HistoryRow, HistorySink};
+use super::kernel::{EnergyBalance, Options, Run, SimError, SupportEnergy, divergence_cause};
+use super::params::{ContactParams, FrictionModel, FrictionParams, Params, Shape};
+use super::propagator::{flow, half_kick};
+use super::simd::{Mask, Simd};
+use super::stats::{AccLanes, StepStats, SupportOutputs};
+
+/// Supports one sample can have.
+pub const MAX_SUPPORTS: usize = 4;
+
+/// Per-mode constants (the one-support kernel's `ModeLanes`), with the kick coefficient
+/// 2β φ_s and the shape φ_s at each support s.
+#[derive(Debug, Clone, Copy)]
+struct ModeM<V: Simd> {
+    a11: V,
+    a12: V,
+    a21: V,
+    a22: V,
+    kick_d: V,
+    phi_d: V,
+    m: V,
+    k: V,
+    c: V,
+    kick: [V; MAX_SUPPORTS],
+    phi: [V; MAX_SUPPORTS],
+}
+
+/// Per-mode state: q and v⁻ in x and y.
+#[derive(Debug, Clone, Copy)]
+struct StateM<V: Simd> {
+    qx: V,
+    qy: V,
+    rx: V,
+    ry: V,
+}
+
+/// Position Σ φ_s q and Σ φ_s v⁻ at each support, x and y.
+#[derive(Debug, Clone, Copy)]
+struct SumsM<V: Simd> {
+    ux: [V; MAX_SUPPORTS],
+    uy: [V; MAX_SUPPORTS],
+    sx: [V; MAX_SUPPORTS],
+    sy: [V; MAX_SUPPORTS],
+}
+
+/// One support of every lane: its constants, geometry, stick states, this step's force on
+/// each face and the statistics.
+struct SupportLanes<V: Simd> {
+    k: ContactLanes<V>,
+    model: FrictionModel,
+    /// The faces' outward normals; empty for a ring.
+    normals: Vec<(V, V)>,
+    /// One stick state per face (one for a ring).
+    states: Vec<StateLanes<V>>,
+    /// This step's force on each face (one for a ring).
+    slots: Vec<ForceLanes<V>>,
+    /// The support's force on the tube, summed over its faces.
+    fx: V,
+    fy: V,
+    acc: AccLanes<V>,
+    /// Dissipated by friction and by the contact damper (J), per lane (energy balance).
+    energy: Vec<SupportEnergy>,
+    prev_power: Vec<[f64; 2]>,
+}
+
+/// The per-lane constants of one support from each lane's sample.
+fn support_lanes<V: Simd>(
+    ps: &[&Params],
+    pick: impl Fn(&Params) -> (&ContactParams, &FrictionParams),
+) -> SupportLanes<V> {
+    // (ContactLanes reads `contact` and `friction` of a Params: one built per lane)
+    let views: Vec<Params> = ps
+        .iter()
+        .map(|p| {
+            let (c, f) = pick(p);
+            Params {
+                contact: c.clone(),
+                friction: f.clone(),
+                others: Vec::new(),
+                ..(*p).clone()
+            }
+        })
+        .collect();
+    let refs: Vec<&Params> = views.iter().collect();
+    let k = ContactLanes::<V>::new(&refs);
+    let shape = views[0].contact.shape;
+    let normals: Vec<(V, V)> = (0..shape.faces())
+        .map(|j| {
+            let n = |i: usize| views[i].contact.shape.normals()[j];
+            (V::from_fn(|i| n(i).0), V::from_fn(|i| n(i).1))
+        })
+        .collect();
+    let slots = normals.len().max(1);
+    SupportLanes {
+        k,
+        model: views[0].friction.model,
+        normals,
+        states: vec![StateLanes::free(); slots],
+        slots: vec![ForceLanes::zero(); slots],
+        fx: V::splat(0.0),
+        fy: V::splat(0.0),
+        acc: AccLanes::default(),
+        energy: vec![SupportEnergy::default(); V::W],
+        prev_power: vec![[0.0; 2]; V::W],
+    }
+}
+
+impl<V: ContactLaw> SupportLanes<V> {
+    /// Whether every face was out of contact at the last evaluation, lane by lane.
+    #[inline(always)]
+    fn is_free(&self) -> V::M {
+        let mut free = self.states[0].is_free();
+        for s in &self.states[1..] {
+            free = free & s.is_free();
+        }
+        free
+    }
+
+    /// The forces at contact-point position and velocity `at`; returns the lanes whose
+    /// penetration exceeds max(g, 1e-6 m) on some face or whose position is not finite,
+    /// with the penetration to report.
+    #[inline(always)]
+    fn evaluate(&mut self, at: At<V>) -> (V::M, V) {
+        let zero = V::splat(0.0);
+        if self.normals.is_empty() {
+            let f = V::contact(&self.k, self.model, &mut self.states[0], at);
+            self.slots[0] = f;
+            (self.fx, self.fy) = (f.fx, f.fy);
+            return (!f.delta.le(self.k.delta_max), f.delta);
+        }
+        // a step where no lane reaches any face (the commonest) sets every face free: what
+        // the law gives out of contact, without its friction arithmetic
+        let mut reach = V::M::splat(false);
+        for &(nx, ny) in &self.normals {
+            let p = (at.ux - self.k.x0).mul_add(nx, (at.uy - self.k.y0) * ny);
+            // (NaN fails `<=`: a position that is not finite takes the full law)
+            reach = reach | !p.le(self.k.c);
+        }
+        if !reach.any() {
+            for (st, slot) in self.states.iter_mut().zip(self.slots.iter_mut()) {
+                st.park(V::M::splat(true));
+                *slot = ForceLanes::zero();
+            }
+            (self.fx, self.fy) = (zero, zero);
+            return (V::M::splat(false), zero);
+        }
+        let mut failed = V::M::splat(false);
+        let mut worst = zero;
+        let (mut fx, mut fy) = (zero, zero);
+        for ((st, slot), &n) in self
+            .states
+            .iter_mut()
+            .zip(self.slots.iter_mut())
+            .zip(&self.normals)
+        {
+            let f = face_lanes(&self.k, self.model, st, at, n);
+            let bad = !f.delta.le(self.k.delta_max);
+            worst = V::select(bad & !failed, f.delta, worst);
+            failed = failed | bad;
+            fx = fx + f.fx;
+            fy = fy + f.fy;
+            *slot = f;
+        }
+        (self.fx, self.fy) = (fx, fy);
+        (failed, worst)
+    }
+
+    /// Lane i's state code for a history row: the ring's, or the most loaded face's.
+    fn code_lane(&self, i: usize) -> u8 {
+        let j = self.loaded_lane(i);
+        self.states[j].code_lane(i)
+    }
+
+    /// The face with the largest normal force in lane i (the first of equals).
+    fn loaded_lane(&self, i: usize) -> usize {
+        let mut j = 0;
+        for (k, s) in self.slots.iter().enumerate() {
+            if s.f_n.lane(i) > self.slots[j].f_n.lane(i) {
+                j = k;
+            }
+        }
+        j
+    }
+
+    /// Lanes of `dead` parked: free, no force.
+    fn park(&mut self, dead: V::M) {
+        let zero = V::splat(0.0);
+        for (st, f) in self.states.iter_mut().zip(self.slots.iter_mut()) {
+            st.park(dead);
+            for x in [
+                &mut f.fx,
+                &mut f.fy,
+                &mut f.f_n,
+                &mut f.f_t,
+                &mut f.delta,
+                &mut f.nx,
+                &mut f.ny,
+            ] {
+                *x = V::select(dead, zero, *x);
+            }
+        }
+        self.fx = V::select(dead, zero, self.fx);
+        self.fy = V::select(dead, zero, self.fy);
+    }
+
+    /// This step's statistics at the support's velocity (vfx, vfy) and position `u`.
+    #[inline(always)]
+    fn stats(&mut self, was_free: V::M, (vfx, vfy): (V, V), (ux, uy): (V, V)) {
+        let zero = V::splat(0.0);
+        let (rx, ry) = (ux - self.k.x0, uy - self.k.y0);
+        if self.normals.is_empty() {
+            let cf = &self.slots[0];
+            let v_t = vfy.mul_add(cf.nx, -(vfx * cf.ny));
+            let v_n = vfx.mul_add(cf.nx, vfy * cf.ny);
+            self.acc.add(StepStats {
+                in_contact: cf.delta.gt(zero),
+                was_free,
+                sticking: self.states[0].is_stick(),
+                f_n: cf.f_n,
+                v_t,
+                v_n,
+                rx,
+                ry,
+            });
+            return;
+        }
+        let mut in_contact = V::M::splat(false);
+        let mut all_stick = V::M::splat(true);
+        let (mut f_n, mut best, mut v_t_best, mut v_n_best) = (zero, zero, zero, zero);
+        for (cf, st) in self.slots.iter().zip(&self.states) {
+            let touching = cf.delta.gt(zero);
+            let v_t = vfy.mul_add(cf.nx, -(vfx * cf.ny));
+            let v_n = vfx.mul_add(cf.nx, vfy * cf.ny);
+            self.acc.add_wear(touching, cf.f_n, v_t);
+            in_contact = in_contact | touching;
+            all_stick = all_stick & (!touching | st.is_stick());
+            f_n = f_n + V::keep(touching, cf.f_n);
+            let more = cf.f_n.gt(best);
+            best = V::select(more, cf.f_n, best);
+            v_t_best = V::select(more, v_t, v_t_best);
+            v_n_best = V::select(more, v_n, v_n_best);
+        }
+        self.acc.add_rest(StepStats {
+            in_contact,
+            was_free,
+            sticking: all_stick,
+            f_n,
+            v_t: v_t_best,
+            v_n: v_n_best,
+            rx,
+            ry,
+        });
+    }
+
+    /// Lane i's friction and contact-damper powers at this step, at velocity (vx, vy),
+    /// added by the trapezoidal rule; returns ½ K_c Σ δ² (J).
+    fn energy_lane(&mut self, i: usize, dt: f64, (vx, vy): (f64, f64)) -> f64 {
+        let kc = self.k.kc.lane(i);
+        let (mut fric, mut damp, mut stored) = (0.0, 0.0, 0.0);
+        for cf in &self.slots {
+            let (nx, ny) = (cf.nx.lane(i), cf.ny.lane(i));
+            let v_t = vy.mul_add(nx, -(vx * ny));
+            let v_n = vx.mul_add(nx, vy * ny);
+            let d = cf.delta.lane(i);
+            fric += -cf.f_t.lane(i) * v_t;
+            damp += (cf.f_n.lane(i) - kc * d) * v_n;
+            stored += 0.5 * kc * d * d;
+        }
+        let pp = self.prev_power[i];
+        let e = &mut self.energy[i];
+        e.friction += 0.5 * dt * (pp[0] + fric);
+        e.contact_damping += 0.5 * dt * (pp[1] + damp);
+        self.prev_power[i] = [fric, damp];
+        stored
+    }
+}
+
+impl<V: Simd> ForceLanes<V> {
+    /// No force, out of contact.
+    fn zero() -> Self {
+        let z = V::splat(0.0);
+        ForceLanes {
+            fx: z,
+            fy: z,
+            f_n: z,
+            f_t: z,
+            delta: z,
+            nx: z,
+            ny: z,
+        }
+    }
+}
+
+/// The per-mode constants of the samples `ps`, time step `dt`.
+fn mode_lanes<V: Simd>(ps: &[&Params], dt: f64) -> Vec<ModeM<V>> {
+    let ns = 1 + ps[0].others.len();
+    (0..ps[0].basis.modes.len())
+        .map(|j| {
+            let lane = |f: &dyn Fn(&Params, &crate::rig::Mode) -> f64| {
+                V::from_fn(|i| f(ps[i], &ps[i].basis.modes[j]))
+            };
+            let fl = |m: &crate::rig::Mode| flow(m.m_kg, m.damping(), m.k_n_per_m, dt);
+            let beta = |m: &crate::rig::Mode| half_kick(m.m_kg, m.damping(), m.k_n_per_m, dt);
+            // φ of support s (0: the wear specimen, the modes' phi_contact)
+            let phi = move |p: &Params, m: &crate::rig::Mode, s: usize| {
+                if s == 0 {
+                    m.phi_contact
+                } else {
+                    p.others[s - 1].phi[j]
+                }
+            };
+            let mut kick = [V::splat(0.0); MAX_SUPPORTS];
+            let mut phis = [V::splat(0.0); MAX_SUPPORTS];
+            for s in 0..ns {
+                kick[s] = lane(&|p, m| 2.0 * beta(m) * phi(p, m, s));
+                phis[s] = lane(&|p, m| phi(p, m, s));
+            }
+            ModeM {
+                a11: lane(&|_, m| fl(m).a11),
+                a12: lane(&|_, m| fl(m).a12),
+                a21: lane(&|_, m| fl(m).a21),
+                a22: lane(&|_, m| fl(m).a22),
+                kick_d: lane(&|_, m| 2.0 * beta(m) * m.phi_drive),
+                phi_d: lane(&|_, m| m.phi_drive),
+                m: lane(&|_, m| m.m_kg),
+                k: lane(&|_, m| m.k_n_per_m),
+                c: lane(&|_, m| m.damping()),
+                kick,
+                phi: phis,
+            }
+        })
+        .collect()
+}
+
+/// One step of every mode in one direction (y with `Y`) for `NS` supports: the kick of
+/// the drive force `fd` and the supports' forces `fc`, the exact flow, and each support's
+/// sums (the one-support kernel's `pass_dir`, the kick's support terms in support order):
+/// ```text
+///   v⁺ = 2βφ_S F_S + (… + (2βφ_1 F_1 + (2βφd F_drive + v⁻)))
+///   q  ← a12 v⁺ + (a11 q),   v⁻ ← a22 v⁺ + (a21 q)
+///   u_s ← φ_s q + u_s,       s_s ← φ_s v⁻ + s_s
+/// ```
+#[inline(always)]
+fn pass_dir<V: Simd, const Y: bool, const NS: usize>(
+    modes: &[ModeM<V>],
+    st: &mut [StateM<V>],
+    fd: V,
+    fc: &[V; MAX_SUPPORTS],
+) -> ([V; MAX_SUPPORTS], [V; MAX_SUPPORTS]) {
+    let zero = V::splat(0.0);
+    let (mut u, mut sum) = ([zero; MAX_SUPPORTS], [zero; MAX_SUPPORTS]);
+    let n = modes.len().min(st.len());
+    for j in 0..n {
+        let (m, s) = (&modes[j], &mut st[j]);
+        let (q, r) = if Y {
+            (&mut s.qy, &mut s.ry)
+        } else {
+            (&mut s.qx, &mut s.rx)
+        };
+        let mut v = m.kick_d.mul_add(fd, *r);
+        for k in 0..NS {
+            v = m.kick[k].mul_add(fc[k], v);
+        }
+        let q1 = m.a12.mul_add(v, m.a11 * *q);
+        *r = m.a22.mul_add(v, m.a21 * *q);
+        *q = q1;
+        for k in 0..NS {
+            u[k] = m.phi[k].mul_add(q1, u[k]);
+            sum[k] = m.phi[k].mul_add(*r, sum[k]);
+        }
+    }
+    (u, sum)
+}
+
+/// [`pass_dir`] in x then y, for `ns` supports.
+#[inline(always)]
+fn pass<V: Simd>(
+    ns: usize,
+    modes: &[ModeM<V>],
+    st: &mut [StateM<V>],
+    (fdx, fdy): (V, V),
+    (fcx, fcy): (&[V; MAX_SUPPORTS], &[V; MAX_SUPPORTS]),
+) -> SumsM<V> {
+    let ((ux, sx), (uy, sy)) = match ns {
+        1 => (
+            pass_dir::<V, false, 1>(modes, st, fdx, fcx),
+            pass_dir::<V, true, 1>(modes, st, fdy, fcy),
+        ),
+        2 => (
+            pass_dir::<V, false, 2>(modes, st, fdx, fcx),
+            pass_dir::<V, true, 2>(modes, st, fdy, fcy),
+        ),
+        3 => (
+            pass_dir::<V, false, 3>(modes, st, fdx, fcx),
+            pass_dir::<V, true, 3>(modes, st, fdy, fcy),
+        ),
+        _ => (
+            pass_dir::<V, false, 4>(modes, st, fdx, fcx),
+            pass_dir::<V, true, 4>(modes, st, fdy, fcy),
+        ),
+    };
+    SumsM { ux, uy, sx, sy }
+}
+
+/// Support s's velocity from its Σ φ_s v⁻ (`sum`), the drive force and every support's
+/// force: sum + g_sd F_drive + Σ_r g_sr F_r (fused, in support order).
+#[inline(always)]
+fn velocity<V: Simd>(
+    ns: usize,
+    g: &[V; MAX_SUPPORTS],
+    gd: V,
+    sum: V,
+    fd: V,
+    fc: &[V; MAX_SUPPORTS],
+) -> V {
+    let mut w = gd.mul_add(fd, sum);
+    for r in 0..ns {
+        w = g[r].mul_add(fc[r], w);
+    }
+    w
+}
+
+/// The time loop for `V::W` samples side by side with the supports of `ps[0]` (every
+/// sample: the same number of supports, shapes and face counts, friction laws); as the
+/// one-support kernel's [`super::kernel::lanes`] otherwise (options, history, energy).
+#[inline(always)]
+pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool>(
+    ps: &[&Params],
+    opts: &Options,
+    hist: &mut H,
+) -> Vec<Result<Run, SimError>> {
+    assert_eq!(ps.len(), V::W, "one Params per lane");
+    assert!(V::W <= 16, "at most 16 lanes");
+    let p0 = ps[0];
+    let ns = 1 + p0.others.len();
+    assert!(ns <= MAX_SUPPORTS, "at most {MAX_SUPPORTS} supports");
+    let n = p0.basis.modes.len();
+    let dt = p0.time.dt;
+    let (n_steps, i_avg) = p0.time.steps();
+    let zero = V::splat(0.0);
+    let half = V::splat(0.5);
+
+    // everything is allocated here, before the time loop
+    let modes: Vec<ModeM<V>> = mode_lanes(ps, dt);
+    let mut sup: Vec<SupportLanes<V>> = (0..ns)
+        .map(|s| {
+            if s == 0 {
+                support_lanes(ps, |p| (&p.contact, &p.friction))
+            } else {
+                support_lanes(ps, |p| {
+                    (&p.others[s - 1].contact, &p.others[s - 1].friction)
+                })
+            }
+        })
+        .collect();
+    // g[s][r] = ½ Σ φ_s 2β φ_r, gd[s] = ½ Σ φ_s 2β φd
+    let mut g = [[zero; MAX_SUPPORTS]; MAX_SUPPORTS];
+    let mut gd = [zero; MAX_SUPPORTS];
+    for m in &modes {
+        for s in 0..ns {
+            for r in 0..ns {
+                g[s][r] = g[s][r] + half * (m.phi[s] * m.kick[r]);
+            }
+            gd[s] = gd[s] + half * (m.phi[s] * m.kick_d);
+        }
+    }
+    let mut st: Vec<StateM<V>> = vec![
+        StateM {
+            qx: zero,
+            qy: zero,
+            rx: zero,
+            ry: zero,
+        };
+        n
+    ];
+    if let Some((q0, v0)) = &opts.initial {
+        for (j, m) in st.iter_mut().enumerate() {
+            m.qx.set_lane(0, q0.get(j).copied().unwrap_or(0.0));
+            m.qy.set_lane(0, q0.get(n + j).copied().unwrap_or(0.0));
+            m.rx.set_lane(0, v0.get(j).copied().unwrap_or(0.0));
+            m.ry.set_lane(0, v0.get(n + j).copied().unwrap_or(0.0));
+        }
+    }
+    let mut drive = OscLanes::<V>::new(|i| Drive::new(&ps[i].drive), dt);
+    let mut balance = vec![EnergyBalance::default(); V::W];
+    let mut prev_power = vec![[0.0f64; 2]; V::W];
+    let mut error: Vec<Option<SimError>> = vec![None; V::W];
+    let mut dead = zero.ne(zero);
+    let hist_plans: Vec<Option<(usize, usize)>> = (0..V::W)
+        .map(|i| {
+            hist.lane_plan(i)
+                .map(|(f, e)| ((f / dt).round() as usize, e.max(1)))
+        })
+        .collect();
+    let any_hist = hist_plans.iter().any(Option::is_some);
+    let (mut fcx, mut fcy) = ([zero; MAX_SUPPORTS], [zero; MAX_SUPPORTS]);
+    let mut was_free = vec![V::M::splat(true); ns];
+
+    // forces at t = 0 with the initial velocity (v₀ is in `r` so far), then
+    // v⁻ := v₀ − ½ kick₀
+    let (mut fdx, mut fdy) = drive.force();
+    for (s, sp) in sup.iter_mut().enumerate() {
+        let (mut ux, mut uy, mut wx, mut wy) = (zero, zero, zero, zero);
+        for (m, x) in modes.iter().zip(&st) {
+            // (a sum of products, not fused: the one-support kernel's start)
+            ux = ux + m.phi[s] * x.qx;
+            uy = uy + m.phi[s] * x.qy;
+            wx = wx + m.phi[s] * x.rx;
+            wy = wy + m.phi[s] * x.ry;
+        }
+        sp.evaluate(At { ux, uy, wx, wy });
+        (fcx[s], fcy[s]) = (sp.fx, sp.fy);
+    }
+    if ENERGY {
+        for (i, e) in balance.iter_mut().enumerate() {
+            let mut stored = 0.0;
+            for sp in &sup {
+                let kc = sp.k.kc.lane(i);
+                for cf in &sp.slots {
+                    let d = cf.delta.lane(i);
+                    stored += 0.5 * kc * d * d;
+                }
+            }
+            for (m, x) in modes.iter().zip(&st) {
+                for (q, v) in [(x.qx.lane(i), x.rx.lane(i)), (x.qy.lane(i), x.ry.lane(i))] {
+                    stored += 0.5 * m.m.lane(i) * v * v + 0.5 * m.k.lane(i) * q * q;
+                }
+            }
+            e.stored_initial = stored;
+        }
+    }
+    for (m, x) in modes.iter().zip(st.iter_mut()) {
+        let (mut kx, mut ky) = (m.kick_d * fdx, m.kick_d * fdy);
+        for s in 0..ns {
+            kx = m.kick[s].mul_add(fcx[s], kx);
+            ky = m.kick[s].mul_add(fcy[s], ky);
+        }
+        x.rx = x.rx - half * kx;
+        x.ry = x.ry - half * ky;
+    }
+    let mut sums = pass(ns, &modes, &mut st, (fdx, fdy), (&fcx, &fcy));
+    let (mut wx, mut wy) = ([zero; MAX_SUPPORTS], [zero; MAX_SUPPORTS]);
+    for s in 0..ns {
+        wx[s] = velocity(ns, &g[s], gd[s], sums.sx[s], fdx, &fcx);
+        wy[s] = velocity(ns, &g[s], gd[s], sums.sy[s], fdy, &fcy);
+    }
+
+    let mut alive = V::W;
+    for step in 0..n_steps {
+        let t1 = (step + 1) as f64 * dt;
+        let last = step + 1 == n_steps;
+        // every support at q_{k+1} with its predicted velocity; the drive at t_{k+1}
+        let mut failed = V::M::splat(false);
+        let mut worst = (zero, [0usize; 16]);
+        for (s, sp) in sup.iter_mut().enumerate() {
+            was_free[s] = sp.is_free();
+            let at = At {
+                ux: sums.ux[s],
+                uy: sums.uy[s],
+                wx: wx[s],
+                wy: wy[s],
+            };
+            let (bad, delta) = sp.evaluate(at);
+            let new = bad & !failed & !dead;
+            if new.any() {
+                worst.0 = V::select(new, delta, worst.0);
+                for i in (0..V::W).filter(|&i| new.lane(i)) {
+                    worst.1[i] = s;
+                }
+            }
+            failed = failed | new;
+            (fcx[s], fcy[s]) = (sp.fx, sp.fy);
+        }
+        if failed.any() {
+            for i in (0..V::W).filter(|&i| failed.lane(i)) {
+                let s = worst.1[i];
+                let what = divergence_cause(ps[i], worst.0.lane(i));
+                let what = if s == 0 {
+                    what
+                } else {
+                    format!("at support `{}`: {what}", ps[i].others[s - 1].name)
+                };
+                error[i] = Some(SimError::Diverged { t: t1, what });
+                alive -= 1;
+            }
+            dead = dead | failed;
+            if alive == 0 {
+                break;
+            }
+        }
+        drive.advance();
+        (fdx, fdy) = drive.force();
+        if alive < V::W {
+            // a failed sample is parked at rest; its results are not used
+            let park = |x: &mut V| *x = V::select(dead, zero, *x);
+            for m in st.iter_mut() {
+                for x in [&mut m.qx, &mut m.qy, &mut m.rx, &mut m.ry] {
+                    park(x);
+                }
+            }
+            for s in 0..ns {
+                sup[s].park(dead);
+                for x in [
+                    &mut fcx[s],
+                    &mut fcy[s],
+                    &mut sums.ux[s],
+                    &mut sums.uy[s],
+                    &mut sums.sx[s],
+                    &mut sums.sy[s],
+                ] {
+                    park(x);
+                }
+            }
+        }
+        let before = sums;
+        if ENERGY {
+            energy_modes(
+                &modes,
+                &st,
+                ns,
+                (fdx, fdy),
+                (&fcx, &fcy),
+                &mut balance,
+                &mut prev_power,
+                dt,
+                &dead,
+            );
+        }
+        sums = pass(ns, &modes, &mut st, (fdx, fdy), (&fcx, &fcy));
+        for s in 0..ns {
+            wx[s] = velocity(ns, &g[s], gd[s], sums.sx[s], fdx, &fcx);
+            wy[s] = velocity(ns, &g[s], gd[s], sums.sy[s], fdy, &fcy);
+        }
+        let window = step + 1 > i_avg;
+        if window || any_hist || ENERGY {
+            for s in 0..ns {
+                let vf = (
+                    velocity(ns, &g[s], gd[s], before.sx[s], fdx, &fcx),
+                    velocity(ns, &g[s], gd[s], before.sy[s], fdy, &fcy),
+                );
+                let u = (before.ux[s], before.uy[s]);
+                if window {
+                    sup[s].stats(was_free[s], vf, u);
+                }
+                if s == 0 && any_hist {
+                    record(&sup[0], &hist_plans, hist, step, t1, vf, u, &dead);
+                }
+                if ENERGY {
+                    for i in (0..V::W).filter(|&i| !dead.lane(i)) {
+                        let stored = sup[s].energy_lane(i, dt, (vf.0.lane(i), vf.1.lane(i)));
+                        if last {
+                            balance[i].stored_final += stored;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    let p_out = |i: usize| -> Run {
+        let mut outputs = sup[0].acc.lane(i).finish(ps[i]);
+        outputs.others = (1..ns)
+            .map(|s| SupportOutputs {
+                name: ps[i].others[s - 1].name.clone(),
+                outputs: sup[s].acc.lane(i).finish(ps[i]),
+            })
+            .collect();
+        let (energy, support_energy) = if ENERGY {
+            let mut e = balance[i];
+            for sp in &sup {
+                e.friction += sp.energy[i].friction;
+                e.contact_damping += sp.energy[i].contact_damping;
+            }
+            (Some(e), sup.iter().map(|sp| sp.energy[i]).collect())
+        } else {
+            (None, Vec::new())
+        };
+        Run {
+            outputs,
+            energy,
+            support_energy,
+        }
+    };
+    error
+        .into_iter()
+        .enumerate()
+        .map(|(i, e)| match e {
+            Some(e) => Err(e),
+            None => Ok(p_out(i)),
+        })
+        .collect()
+}
+
+/// The wear specimen's history row of each lane with a plan due at this step.
+#[allow(clippy::too_many_arguments)]
+fn record<V: ContactLaw, H: HistorySink>(
+    sp: &SupportLanes<V>,
+    plans: &[Option<(usize, usize)>],
+    hist: &mut H,
+    step: usize,
+    t1: f64,
+    (vfx, vfy): (V, V),
+    (ux, uy): (V, V),
+    dead: &V::M,
+) {
+    for (i, plan) in plans.iter().enumerate() {
+        if let Some((from, every)) = *plan
+            && step + 1 >= from
+            && (step + 1 - from).is_multiple_of(every)
+            && !dead.lane(i)
+        {
+            let j = sp.loaded_lane(i);
+            let cf = &sp.slots[j];
+            let (nx, ny) = (cf.nx.lane(i), cf.ny.lane(i));
+            let f_n: f64 = sp.slots.iter().map(|s| s.f_n.lane(i)).sum();
+            hist.record_lane(
+                i,
+                HistoryRow {
+                    t: t1,
+                    ux: ux.lane(i),
+                    uy: uy.lane(i),
+                    f_n,
+                    f_t: cf.f_t.lane(i),
+                    v_t: vfy.lane(i).mul_add(nx, -(vfx.lane(i) * ny)),
+                    state: sp.code_lane(i),
+                },
+            );
+        }
+    }
+}
+
+/// The energy balance's modal terms at this step (v = v⁻ + ½ kick at t_{k+1}): the drive
+/// power F_drive · Σ φd v and the modal damping power Σ c |v|², added by the trapezoidal
+/// rule; the kinetic and strain energy at the last step kept in `stored_final`.
+#[allow(clippy::too_many_arguments)]
+fn energy_modes<V: Simd>(
+    modes: &[ModeM<V>],
+    st: &[StateM<V>],
+    ns: usize,
+    (fdx, fdy): (V, V),
+    (fcx, fcy): (&[V; MAX_SUPPORTS], &[V; MAX_SUPPORTS]),
+    balance: &mut [EnergyBalance],
+    prev: &mut [[f64; 2]],
+    dt: f64,
+    dead: &V::M,
+) {
+    let half = V::splat(0.5);
+    let mut pw = [0.0f64; 16];
+    let mut pdamp = [0.0f64; 16];
+    let mut stored = [0.0f64; 16];
+    for (m, x) in modes.iter().zip(st) {
+        let (mut kx, mut ky) = (m.kick_d * fdx, m.kick_d * fdy);
+        for s in 0..ns {
+            kx = m.kick[s].mul_add(fcx[s], kx);
+            ky = m.kick[s].mul_add(fcy[s], ky);
+        }
+        let vx = half.mul_add(kx, x.rx);
+        let vy = half.mul_add(ky, x.ry);
+        for i in 0..V::W {
+            let (a, b) = (vx.lane(i), vy.lane(i));
+            pw[i] += m.phi_d.lane(i) * (fdx.lane(i) * a + fdy.lane(i) * b);
+            pdamp[i] += m.c.lane(i) * (a * a + b * b);
+            let (qx, qy) = (x.qx.lane(i), x.qy.lane(i));
+            stored[i] +=
+                0.5 * m.m.lane(i) * (a * a + b * b) + 0.5 * m.k.lane(i) * (qx * qx + qy * qy);
+        }
+    }
+    for i in (0..V::W).filter(|&i| !dead.lane(i)) {
+        let e = &mut balance[i];
+        e.drive_work += 0.5 * dt * (prev[i][0] + pw[i]);
+        e.modal_damping += 0.5 * dt * (prev[i][1] + pdamp[i]);
+        prev[i] = [pw[i], pdamp[i]];
+        // (overwritten every step; the last step's stays; the supports' springs are
+        // added by the caller at the last step)
+        e.stored_final = stored[i];
+    }
+}
+
+/// Whether these samples need this loop (a shape other than the ring, or other supports).
+pub(super) fn needed(p: &Params) -> bool {
+    !p.others.is_empty() || p.contact.shape != Shape::Ring
+}
+
+/// The supports' structure, which every sample of one lane group must share: the number
+/// of supports, and each one's shape kind, face count and friction law.
+pub(super) fn structure(p: &Params) -> Vec<(&'static str, usize, FrictionModel)> {
+    std::iter::once((&p.contact, &p.friction))
+        .chain(p.others.iter().map(|o| (&o.contact, &o.friction)))
+        .map(|(c, f)| (c.shape.key(), c.shape.faces(), f.model))
+        .collect()
+}
