@@ -110,6 +110,29 @@ pub fn text(b: &Bench) -> String {
         "  samples per second, one thread, batched: {:.1} ({} s samples)",
         b.kernel_samples_per_s, b.t_end_s
     );
+    if !b.rig.is_empty() {
+        let _ = writeln!(
+            o,
+            "other supports, the first case's samples side by side, timed in turn (ns per step per sample):"
+        );
+        for r in &b.rig {
+            let limit = match r.limit {
+                Some(l) => format!(
+                    "{:.2}× the first row (limit {l:.1}×: {})",
+                    r.ratio,
+                    if r.ratio <= l { "met" } else { "NOT met" }
+                ),
+                None => "the reference".into(),
+            };
+            let _ = writeln!(
+                o,
+                "  {:<28} {:>7.2} ns  {limit}; contact {:.0} % of the window",
+                r.what,
+                r.ns_per_step,
+                100.0 * r.contact_fraction
+            );
+        }
+    }
     if !b.study_runs.is_empty() {
         let _ = writeln!(o, "study end to end (simulation, statistics, report):");
         for r in &b.study_runs {

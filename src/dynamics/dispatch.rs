@@ -186,6 +186,15 @@ impl LaneKernel {
         }
     }
 
+    /// The kernel of one group of the same lanes (itself when it is one group).
+    pub fn one_group(self) -> Self {
+        match self {
+            LaneKernel::Avx2x2 => LaneKernel::Avx2,
+            LaneKernel::Avx512x2 => LaneKernel::Avx512,
+            k => k,
+        }
+    }
+
     /// Whether this processor runs it.
     pub fn available(self) -> bool {
         match self {
@@ -376,11 +385,18 @@ fn batch_on(
     } else {
         LaneKernel::best_for(Isa::Scalar)
     };
-    let w = kernel.width();
     let mut out = Vec::with_capacity(ps.len());
     let mut rest = ps;
     while !rest.is_empty() {
         let first = rest[0];
+        // other supports or faces: one group of lanes, not two interleaved (the loop over
+        // supports holds more values than two groups' worth of registers)
+        let kernel = if super::multi::needed(first) {
+            kernel.one_group()
+        } else {
+            kernel
+        };
+        let w = kernel.width();
         let fits = |q: &&Params| {
             q.basis.modes.len() == first.basis.modes.len()
                 && q.time.dt.to_bits() == first.time.dt.to_bits()

@@ -81,6 +81,14 @@ struct SupportLanes<V: Simd> {
     model: FrictionModel,
     /// The faces' outward normals; empty for a ring.
     normals: Vec<(V, V)>,
+    /// Flat bars: the two faces are evaluated as one, the bar on the side of the support
+    /// centre the tube is on (the two are never touched at once: between them the tube is
+    /// free, and a step that crosses from one side to the other starts the other bar's
+    /// contact FREE, as its own state would be) — the same operations as the two faces'
+    /// laws for the bar that can be touched, half the work.
+    bars: bool,
+    /// Flat bars: the lanes whose state belongs to the second bar (normal −n₀).
+    side: V::M,
     /// One stick state per face (one for a ring).
     states: Vec<StateLanes<V>>,
     /// This step's force on each face (one for a ring).
@@ -121,11 +129,14 @@ fn support_lanes<V: Simd>(
             (V::from_fn(|i| n(i).0), V::from_fn(|i| n(i).1))
         })
         .collect();
-    let slots = normals.len().max(1);
+    let bars = matches!(shape, Shape::FlatBars { .. });
+    let slots = if bars { 1 } else { normals.len().max(1) };
     SupportLanes {
         k,
         model: views[0].friction.model,
         normals,
+        bars,
+        side: V::M::splat(false),
         states: vec![StateLanes::free(); slots],
         slots: vec![ForceLanes::zero(); slots],
         fx: V::splat(0.0),
@@ -159,32 +170,43 @@ impl<V: ContactLaw> SupportLanes<V> {
             (self.fx, self.fy) = (f.fx, f.fy);
             return (!f.delta.le(self.k.delta_max), f.delta);
         }
-        // a step where no lane reaches any face (the commonest) sets every face free: what
-        // the law gives out of contact, without its friction arithmetic
-        let mut reach = V::M::splat(false);
-        for &(nx, ny) in &self.normals {
-            let p = (at.ux - self.k.x0).mul_add(nx, (at.uy - self.k.y0) * ny);
-            // (NaN fails `<=`: a position that is not finite takes the full law)
-            reach = reach | !p.le(self.k.c);
+        if self.bars {
+            let (nx0, ny0) = self.normals[0];
+            let p0 = (at.ux - self.k.x0).mul_add(nx0, (at.uy - self.k.y0) * ny0);
+            let neg = p0.lt(zero);
+            let switch = (neg & !self.side) | (!neg & self.side);
+            let st = &mut self.states[0];
+            st.park(switch);
+            self.side = neg;
+            // n = ±n₀ (negation is exact: r·(−n₀) is −(r·n₀) to the bit)
+            let n = (V::select(neg, -nx0, nx0), V::select(neg, -ny0, ny0));
+            let f = face_lanes(&self.k, self.model, st, at, n);
+            self.slots[0] = f;
+            (self.fx, self.fy) = (f.fx, f.fy);
+            return (!f.delta.le(self.k.delta_max), f.delta);
         }
-        if !reach.any() {
-            for (st, slot) in self.states.iter_mut().zip(self.slots.iter_mut()) {
-                st.park(V::M::splat(true));
-                *slot = ForceLanes::zero();
-            }
-            (self.fx, self.fy) = (zero, zero);
-            return (V::M::splat(false), zero);
-        }
+        // a face that no lane reaches at this step (most of them, most steps) is set free
+        // with no force: what its law gives out of contact, without the law's arithmetic
         let mut failed = V::M::splat(false);
         let mut worst = zero;
         let (mut fx, mut fy) = (zero, zero);
-        for ((st, slot), &n) in self
-            .states
-            .iter_mut()
-            .zip(self.slots.iter_mut())
-            .zip(&self.normals)
-        {
-            let f = face_lanes(&self.k, self.model, st, at, n);
+        // (indices, not zips: a zip's constructor is not always inlined into the kernels
+        // compiled for a wider instruction set)
+        let nf = self
+            .normals
+            .len()
+            .min(self.states.len())
+            .min(self.slots.len());
+        for j in 0..nf {
+            let (st, slot, (nx, ny)) = (&mut self.states[j], &mut self.slots[j], self.normals[j]);
+            let p = (at.ux - self.k.x0).mul_add(nx, (at.uy - self.k.y0) * ny);
+            // (NaN fails `<=`: a position that is not finite takes the full law)
+            if !(!p.le(self.k.c)).any() {
+                st.park(V::M::splat(true));
+                *slot = ForceLanes::zero();
+                continue;
+            }
+            let f = face_lanes(&self.k, self.model, st, at, (nx, ny));
             let bad = !f.delta.le(self.k.delta_max);
             worst = V::select(bad & !failed, f.delta, worst);
             failed = failed | bad;
@@ -258,7 +280,9 @@ impl<V: ContactLaw> SupportLanes<V> {
         let mut in_contact = V::M::splat(false);
         let mut all_stick = V::M::splat(true);
         let (mut f_n, mut best, mut v_t_best, mut v_n_best) = (zero, zero, zero, zero);
-        for (cf, st) in self.slots.iter().zip(&self.states) {
+        let nf = self.slots.len().min(self.states.len());
+        for j in 0..nf {
+            let (cf, st) = (&self.slots[j], &self.states[j]);
             let touching = cf.delta.gt(zero);
             let v_t = vfy.mul_add(cf.nx, -(vfx * cf.ny));
             let v_n = vfx.mul_add(cf.nx, vfy * cf.ny);
@@ -308,6 +332,7 @@ impl<V: ContactLaw> SupportLanes<V> {
 
 impl<V: Simd> ForceLanes<V> {
     /// No force, out of contact.
+    #[inline(always)]
     fn zero() -> Self {
         let z = V::splat(0.0);
         ForceLanes {

@@ -60,7 +60,9 @@ impl Shape {
         match *self {
             Shape::Ring => Vec::new(),
             Shape::FlatBars { angle_rad } => {
-                vec![at(angle_rad), at(angle_rad + std::f64::consts::PI)]
+                // the second bar's normal is the first's negated (exactly)
+                let (nx, ny) = at(angle_rad);
+                vec![(nx, ny), (-nx, -ny)]
             }
             Shape::Lands { n, angle_rad } => (0..n)
                 .map(|k| at(angle_rad + std::f64::consts::TAU * k as f64 / n as f64))

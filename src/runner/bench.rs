@@ -169,6 +169,9 @@ pub struct Bench {
     pub peak_rss_mb: Option<f64>,
     /// The large-M row (`--large N`).
     pub large: Option<LargeRun>,
+    /// The cost of other supports against the study's own rig, same samples
+    /// ([`crate::runner::bench_rig`]; the first case, a one-support ring study only).
+    pub rig: Vec<crate::runner::bench_rig::RigTime>,
 }
 
 /// The machine's own parallel ceiling: a pure arithmetic loop without memory traffic
@@ -473,6 +476,30 @@ fn shorten(mut p: Params, kernel_t: Option<f64>) -> Params {
     p
 }
 
+/// A case's nominal sample and its first design points (a batch's worth), each named and
+/// shortened to `kernel_t`: the samples of the kernel rows.
+fn named_group(pc: &PreparedCase, kernel_t: Option<f64>) -> Vec<(String, Params)> {
+    let mut group = vec![(format!("{} nominal", pc.id.case), pc.rc.nominal_params())];
+    for i in 0..(dynamics::BATCH as u64 - 1).min(pc.id.samples) {
+        let values = runner::sample_values(pc, i);
+        if let Ok(p) = pc.rc.params(&values) {
+            group.push((format!("{} sample {i}", pc.id.case), p));
+        }
+    }
+    group
+        .into_iter()
+        .map(|(w, p)| (w, shorten(p, kernel_t)))
+        .collect()
+}
+
+/// [`named_group`]'s samples.
+fn kernel_group(pc: &PreparedCase, kernel_t: Option<f64>) -> Vec<Params> {
+    named_group(pc, kernel_t)
+        .into_iter()
+        .map(|(_, p)| p)
+        .collect()
+}
+
 /// The kernel rows of one case, appended to `kernel`: its nominal sample and its first
 /// design points (a batch's worth, each shortened to `kernel_t`), the first 4 alone, then
 /// all of them one after the other and side by side on every lane kernel this processor
@@ -487,17 +514,7 @@ fn case_kernel_times(
     kernel: &mut Vec<KernelTime>,
     batch_rate: &mut Vec<f64>,
 ) {
-    let mut group = vec![(format!("{} nominal", pc.id.case), pc.rc.nominal_params())];
-    for i in 0..(dynamics::BATCH as u64 - 1).min(pc.id.samples) {
-        let values = runner::sample_values(pc, i);
-        if let Ok(p) = pc.rc.params(&values) {
-            group.push((format!("{} sample {i}", pc.id.case), p));
-        }
-    }
-    let group: Vec<(String, Params)> = group
-        .into_iter()
-        .map(|(w, p)| (w, shorten(p, kernel_t)))
-        .collect();
+    let group = named_group(pc, kernel_t);
     // the scalar reference's rows (not with --kernel of a vector path)
     let alone = forced.is_none_or(|i| i == dynamics::Isa::Scalar);
     for (what, p) in group.iter().take(if alone { 4 } else { 0 }) {
@@ -654,6 +671,7 @@ pub fn bench<E: From<RunError>>(
     let mut kernel = Vec::new();
     // ns per step per sample side by side on the runner's kernel, per case
     let mut batch_rate = Vec::new();
+    let mut rig = Vec::new();
     for pc in &cases {
         if !crate::runner::store::ModelKind::of(&pc.rc.study.model).is_wear_rate() {
             continue;
@@ -666,6 +684,13 @@ pub fn bench<E: From<RunError>>(
             &mut kernel,
             &mut batch_rate,
         );
+        let one_ring = nominal.others.is_empty() && nominal.contact.shape == dynamics::Shape::Ring;
+        if rig.is_empty() && one_ring {
+            let group = kernel_group(pc, kernel_t);
+            let lk =
+                dynamics::LaneKernel::best_for(opts.kernel.unwrap_or_else(dynamics::Isa::widest));
+            rig = crate::runner::bench_rig::rig_times(&group, lk, repeat);
+        }
     }
     // full-length samples per second (the kernel lines of --quick are 2-s samples)
     let full = steps(&nominal) as f64;
@@ -719,5 +744,6 @@ pub fn bench<E: From<RunError>>(
         analysis: dip_times(repeat),
         peak_rss_mb: peak_rss_mb(),
         large,
+        rig,
     })
 }

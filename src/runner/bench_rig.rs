@@ -1,0 +1,155 @@
+//! `wearwork bench`'s rig rows (issue 31): the cost per time step of the supports the
+//! kernel can simulate — flat bars, a trefoil, a quatrefoil, two supports — against the
+//! study's own one-ring rig, on the same samples, side by side in one run.
+//!
+//! Each variant is the study's first case's samples (a batch's worth, shortened as the
+//! kernel rows are) with only the support changed: the shape (the same gap, so the tube
+//! reaches the faces as it reaches the ring), or a second ring support (`guide`, the
+//! same gap and stiffness, shape values 0.6 of the wear specimen's: touched too). The
+//! variants are timed in turn, `repeat` rounds, and each keeps its best round, so a
+//! drift of the machine's speed during the run affects them alike.
+
+use crate::dynamics::{self, LaneKernel, OtherSupport, Params, Shape};
+use serde::Serialize;
+use std::time::Instant;
+
+/// One rig variant's cost.
+#[derive(Debug, Clone, Serialize)]
+pub struct RigTime {
+    /// The variant, e.g. `flat bars` or `two supports (ring + ring)`.
+    pub what: String,
+    /// Best wall time per time step per sample, side by side on the study's lane kernel
+    /// (ns).
+    pub ns_per_step: f64,
+    /// That time over the one-ring rig's (the first row's).
+    pub ratio: f64,
+    /// The limit issue 31 sets for the ratio (none for the reference row).
+    pub limit: Option<f64>,
+    /// Mean contact fraction of the samples at the wear specimen: how often the faces
+    /// were reached.
+    pub contact_fraction: f64,
+}
+
+/// The variants of `group` (the study's samples) and their limits.
+fn variants(group: &[Params]) -> Vec<(String, Option<f64>, Vec<Params>)> {
+    let with = |f: &dyn Fn(&mut Params)| -> Vec<Params> {
+        group
+            .iter()
+            .map(|p| {
+                let mut q = p.clone();
+                f(&mut q);
+                q
+            })
+            .collect()
+    };
+    let shape = |s: Shape| move |p: &mut Params| p.contact.shape = s;
+    vec![
+        ("one ring (the study's rig)".into(), None, group.to_vec()),
+        (
+            "flat bars".into(),
+            Some(1.3),
+            with(&shape(Shape::FlatBars { angle_rad: 0.0 })),
+        ),
+        (
+            "trefoil (3 lands)".into(),
+            Some(1.3),
+            with(&shape(Shape::Lands {
+                n: 3,
+                angle_rad: 0.0,
+            })),
+        ),
+        (
+            "quatrefoil (4 lands)".into(),
+            Some(1.3),
+            with(&shape(Shape::Lands {
+                n: 4,
+                angle_rad: 0.0,
+            })),
+        ),
+        (
+            "two supports (ring + ring)".into(),
+            Some(1.6),
+            with(&|p: &mut Params| {
+                p.others.push(OtherSupport {
+                    name: "guide".into(),
+                    phi: p.basis.modes.iter().map(|m| 0.6 * m.phi_contact).collect(),
+                    contact: p.contact.clone(),
+                    friction: p.friction.clone(),
+                })
+            }),
+        ),
+    ]
+}
+
+/// The rig rows for `group` on lane kernel `kernel`, best of `repeat` rounds.
+pub fn rig_times(group: &[Params], kernel: LaneKernel, repeat: usize) -> Vec<RigTime> {
+    let vs = variants(group);
+    let steps = group.first().map(|p| p.time.steps().0).unwrap_or(0).max(1);
+    let mut best = vec![f64::INFINITY; vs.len()];
+    let mut contact = vec![0.0; vs.len()];
+    for _ in 0..repeat.max(1) {
+        for (j, (_, _, ps)) in vs.iter().enumerate() {
+            let refs: Vec<&Params> = ps.iter().collect();
+            let t0 = Instant::now();
+            let runs = dynamics::simulate_batch_on(kernel, &refs);
+            let wall = t0.elapsed().as_secs_f64();
+            best[j] = best[j].min(wall);
+            let ok: Vec<f64> = runs
+                .iter()
+                .filter_map(|r| r.as_ref().ok())
+                .map(|r| r.outputs.contact_fraction)
+                .collect();
+            contact[j] = if ok.is_empty() {
+                0.0
+            } else {
+                ok.iter().sum::<f64>() / ok.len() as f64
+            };
+        }
+    }
+    let per = |w: f64| 1e9 * w / (steps as f64 * group.len().max(1) as f64);
+    let reference = per(best[0]);
+    vs.into_iter()
+        .enumerate()
+        .map(|(j, (what, limit, _))| RigTime {
+            what,
+            ns_per_step: per(best[j]),
+            ratio: per(best[j]) / reference,
+            limit,
+            contact_fraction: contact[j],
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::study::{self, DELAUNE2000};
+
+    /// Every variant is the study's samples with only the support changed, and each row
+    /// reports its own contact (the faces are reached), its ratio to the first row.
+    #[test]
+    fn rig_rows_change_only_the_support() {
+        let s = study::load_str(DELAUNE2000, "delaune2000.yaml").unwrap();
+        let mut p = s.case("case1", &[]).unwrap().nominal_params();
+        p.time.t_end = 0.4;
+        p.time.t_avg = 0.2;
+        let group = vec![p.clone(), p];
+        let vs = variants(&group);
+        assert_eq!(vs.len(), 5);
+        for (what, _, ps) in &vs[1..] {
+            for (a, b) in ps.iter().zip(&group) {
+                assert_eq!(a.basis, b.basis, "{what}");
+                assert_eq!(a.drive, b.drive, "{what}");
+                assert_eq!(a.contact.gap, b.contact.gap, "{what}");
+            }
+        }
+        let rows = rig_times(&group, LaneKernel::best_for(dynamics::Isa::Scalar), 1);
+        assert_eq!(rows[0].ratio, 1.0);
+        assert!(
+            rows.iter()
+                .all(|r| r.ns_per_step > 0.0 && r.ratio.is_finite())
+        );
+        assert!(rows[1..].iter().all(|r| r.limit.is_some()));
+        assert!(rows.iter().all(|r| r.contact_fraction > 0.0), "{rows:?}");
+    }
+}
