@@ -110,70 +110,8 @@ pub fn text(b: &Bench) -> String {
         "  samples per second, one thread, batched: {:.1} ({} s samples)",
         b.kernel_samples_per_s, b.t_end_s
     );
-    if !b.rig.is_empty() {
-        let _ = writeln!(
-            o,
-            "other supports, the first case's samples side by side, timed in turn (ns per step per sample):"
-        );
-        for r in &b.rig {
-            let limit = match r.limit {
-                Some(l) => format!(
-                    "{:.2}× the first row (limit {l:.1}×: {})",
-                    r.ratio,
-                    if r.ratio <= l { "met" } else { "NOT met" }
-                ),
-                None => "the reference".into(),
-            };
-            let _ = writeln!(
-                o,
-                "  {:<28} {:>7.2} ns  {limit}; contact {:.0} % of the window",
-                r.what,
-                r.ns_per_step,
-                100.0 * r.contact_fraction
-            );
-        }
-    }
-    if !b.study_runs.is_empty() {
-        let _ = writeln!(o, "study end to end (simulation, statistics, report):");
-        for r in &b.study_runs {
-            let _ = writeln!(
-                o,
-                "  {} thread{}: {:>7.2} s wall (start {:.2} s, samples {:.2} s, after the last sample {:.2} s, report {:.2} s; {} case{} analysed while a later one simulated), {} samples, {:.1} samples/s, {}",
-                r.threads,
-                if r.threads == 1 { " " } else { "s" },
-                r.wall_s,
-                r.start_s,
-                r.samples_s,
-                r.tail_s,
-                r.report_s,
-                r.analysed_early,
-                if r.analysed_early == 1 { "" } else { "s" },
-                r.samples,
-                r.samples_per_s,
-                r.lanes
-            );
-        }
-        if let Some(e) = b.parallel_efficiency {
-            let _ = writeln!(o, "  parallel efficiency T1/(2·T2): {:.1} %", 100.0 * e);
-        }
-        if let Some(c) = &b.ceiling {
-            let _ = writeln!(
-                o,
-                "  the machine's own ceiling, T1/(2·T2) of a pure arithmetic loop without memory traffic ({}, {:.2} s on 1 thread, {:.2} s on 2): {:.1} %",
-                c.isa,
-                c.t1_s,
-                c.t2_s,
-                100.0 * c.efficiency
-            );
-        }
-        if let Some(r) = b.efficiency_of_ceiling {
-            let _ = writeln!(
-                o,
-                "  the study's efficiency is {:.1} % of that ceiling (target ≥ 95 %)",
-                100.0 * r
-            );
-        }
-    }
+    rig_rows(&mut o, b);
+    study_rows(&mut o, b);
     if !b.analysis.is_empty() {
         let _ = writeln!(o, "statistics:");
         for a in &b.analysis {
@@ -218,6 +156,79 @@ pub fn text(b: &Bench) -> String {
 /// The benchmark as JSON (pretty, trailing newline).
 pub fn json(b: &Bench) -> Result<String, AppError> {
     json_text("the benchmark", b)
+}
+
+/// The end-to-end study rows (`Bench::study_runs`) and the parallel efficiency.
+fn study_rows(o: &mut String, b: &Bench) {
+    if !b.study_runs.is_empty() {
+        let _ = writeln!(*o, "study end to end (simulation, statistics, report):");
+        for r in &b.study_runs {
+            let _ = writeln!(
+                *o,
+                "  {} thread{}: {:>7.2} s wall (start {:.2} s, samples {:.2} s, after the last sample {:.2} s, report {:.2} s; {} case{} analysed while a later one simulated), {} samples, {:.1} samples/s, {}",
+                r.threads,
+                if r.threads == 1 { " " } else { "s" },
+                r.wall_s,
+                r.start_s,
+                r.samples_s,
+                r.tail_s,
+                r.report_s,
+                r.analysed_early,
+                if r.analysed_early == 1 { "" } else { "s" },
+                r.samples,
+                r.samples_per_s,
+                r.lanes
+            );
+        }
+        if let Some(e) = b.parallel_efficiency {
+            let _ = writeln!(*o, "  parallel efficiency T1/(2·T2): {:.1} %", 100.0 * e);
+        }
+        if let Some(c) = &b.ceiling {
+            let _ = writeln!(
+                *o,
+                "  the machine's own ceiling, T1/(2·T2) of a pure arithmetic loop without memory traffic ({}, {:.2} s on 1 thread, {:.2} s on 2): {:.1} %",
+                c.isa,
+                c.t1_s,
+                c.t2_s,
+                100.0 * c.efficiency
+            );
+        }
+        if let Some(r) = b.efficiency_of_ceiling {
+            let _ = writeln!(
+                *o,
+                "  the study's efficiency is {:.1} % of that ceiling (target ≥ 95 %)",
+                100.0 * r
+            );
+        }
+    }
+}
+
+/// The rig rows (`Bench::rig`): each variant's ns per step and its ratio to the study's
+/// one-ring rig against the limit.
+fn rig_rows(o: &mut String, b: &Bench) {
+    if !b.rig.is_empty() {
+        let _ = writeln!(
+            *o,
+            "other supports, the first case's samples side by side, timed in turn (ns per step per sample):"
+        );
+        for r in &b.rig {
+            let limit = match r.limit {
+                Some(l) => format!(
+                    "{:.2}× the first row (limit {l:.1}×: {})",
+                    r.ratio,
+                    if r.ratio <= l { "met" } else { "NOT met" }
+                ),
+                None => "the reference".into(),
+            };
+            let _ = writeln!(
+                *o,
+                "  {:<28} {:>7.2} ns  {limit}; contact {:.0} % of the window",
+                r.what,
+                r.ns_per_step,
+                100.0 * r.contact_fraction
+            );
+        }
+    }
 }
 
 #[cfg(test)]

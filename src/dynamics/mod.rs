@@ -13,6 +13,7 @@ pub mod propagator;
 pub mod regime;
 pub(crate) mod simd;
 pub mod stats;
+mod support;
 
 pub use dispatch::{
     BATCH, Isa, LaneKernel, has_fma, simulate, simulate_batch, simulate_batch_history,

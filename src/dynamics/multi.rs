@@ -27,14 +27,15 @@
 // (the loops over supports index several arrays at once, and stop at the supports in use)
 #![allow(clippy::needless_range_loop)]
 
-use super::contact::{At, ContactLanes, ContactLaw, ForceLanes, StateLanes, face_lanes};
+use super::contact::{At, ContactLaw};
 use super::drive::{Drive, OscLanes};
 use super::history::{HistoryRow, HistorySink};
-use super::kernel::{EnergyBalance, Options, Run, SimError, SupportEnergy, divergence_cause};
-use super::params::{ContactParams, FrictionModel, FrictionParams, Params, Shape};
+use super::kernel::{EnergyBalance, Options, Run, SimError, divergence_cause};
+use super::params::{FrictionModel, Params, Shape};
 use super::propagator::{flow, half_kick};
 use super::simd::{Mask, Simd};
-use super::stats::{AccLanes, StepStats, SupportOutputs};
+use super::stats::SupportOutputs;
+use super::support::{SupportLanes, support_lanes};
 
 /// Supports one sample can have.
 pub const MAX_SUPPORTS: usize = 4;
@@ -72,279 +73,6 @@ struct SumsM<V: Simd> {
     uy: [V; MAX_SUPPORTS],
     sx: [V; MAX_SUPPORTS],
     sy: [V; MAX_SUPPORTS],
-}
-
-/// One support of every lane: its constants, geometry, stick states, this step's force on
-/// each face and the statistics.
-struct SupportLanes<V: Simd> {
-    k: ContactLanes<V>,
-    model: FrictionModel,
-    /// The faces' outward normals; empty for a ring.
-    normals: Vec<(V, V)>,
-    /// Flat bars: the two faces are evaluated as one, the bar on the side of the support
-    /// centre the tube is on (the two are never touched at once: between them the tube is
-    /// free, and a step that crosses from one side to the other starts the other bar's
-    /// contact FREE, as its own state would be) — the same operations as the two faces'
-    /// laws for the bar that can be touched, half the work.
-    bars: bool,
-    /// Flat bars: the lanes whose state belongs to the second bar (normal −n₀).
-    side: V::M,
-    /// One stick state per face (one for a ring).
-    states: Vec<StateLanes<V>>,
-    /// This step's force on each face (one for a ring).
-    slots: Vec<ForceLanes<V>>,
-    /// The support's force on the tube, summed over its faces.
-    fx: V,
-    fy: V,
-    acc: AccLanes<V>,
-    /// Dissipated by friction and by the contact damper (J), per lane (energy balance).
-    energy: Vec<SupportEnergy>,
-    prev_power: Vec<[f64; 2]>,
-}
-
-/// The per-lane constants of one support from each lane's sample.
-fn support_lanes<V: Simd>(
-    ps: &[&Params],
-    pick: impl Fn(&Params) -> (&ContactParams, &FrictionParams),
-) -> SupportLanes<V> {
-    // (ContactLanes reads `contact` and `friction` of a Params: one built per lane)
-    let views: Vec<Params> = ps
-        .iter()
-        .map(|p| {
-            let (c, f) = pick(p);
-            Params {
-                contact: c.clone(),
-                friction: f.clone(),
-                others: Vec::new(),
-                ..(*p).clone()
-            }
-        })
-        .collect();
-    let refs: Vec<&Params> = views.iter().collect();
-    let k = ContactLanes::<V>::new(&refs);
-    let shape = views[0].contact.shape;
-    let normals: Vec<(V, V)> = (0..shape.faces())
-        .map(|j| {
-            let n = |i: usize| views[i].contact.shape.normals()[j];
-            (V::from_fn(|i| n(i).0), V::from_fn(|i| n(i).1))
-        })
-        .collect();
-    let bars = matches!(shape, Shape::FlatBars { .. });
-    let slots = if bars { 1 } else { normals.len().max(1) };
-    SupportLanes {
-        k,
-        model: views[0].friction.model,
-        normals,
-        bars,
-        side: V::M::splat(false),
-        states: vec![StateLanes::free(); slots],
-        slots: vec![ForceLanes::zero(); slots],
-        fx: V::splat(0.0),
-        fy: V::splat(0.0),
-        acc: AccLanes::default(),
-        energy: vec![SupportEnergy::default(); V::W],
-        prev_power: vec![[0.0; 2]; V::W],
-    }
-}
-
-impl<V: ContactLaw> SupportLanes<V> {
-    /// Whether every face was out of contact at the last evaluation, lane by lane.
-    #[inline(always)]
-    fn is_free(&self) -> V::M {
-        let mut free = self.states[0].is_free();
-        for s in &self.states[1..] {
-            free = free & s.is_free();
-        }
-        free
-    }
-
-    /// The forces at contact-point position and velocity `at`; returns the lanes whose
-    /// penetration exceeds max(g, 1e-6 m) on some face or whose position is not finite,
-    /// with the penetration to report.
-    #[inline(always)]
-    fn evaluate(&mut self, at: At<V>) -> (V::M, V) {
-        let zero = V::splat(0.0);
-        if self.normals.is_empty() {
-            let f = V::contact(&self.k, self.model, &mut self.states[0], at);
-            self.slots[0] = f;
-            (self.fx, self.fy) = (f.fx, f.fy);
-            return (!f.delta.le(self.k.delta_max), f.delta);
-        }
-        if self.bars {
-            let (nx0, ny0) = self.normals[0];
-            let p0 = (at.ux - self.k.x0).mul_add(nx0, (at.uy - self.k.y0) * ny0);
-            let neg = p0.lt(zero);
-            let switch = (neg & !self.side) | (!neg & self.side);
-            let st = &mut self.states[0];
-            st.park(switch);
-            self.side = neg;
-            // n = ±n₀ (negation is exact: r·(−n₀) is −(r·n₀) to the bit)
-            let n = (V::select(neg, -nx0, nx0), V::select(neg, -ny0, ny0));
-            let f = face_lanes(&self.k, self.model, st, at, n);
-            self.slots[0] = f;
-            (self.fx, self.fy) = (f.fx, f.fy);
-            return (!f.delta.le(self.k.delta_max), f.delta);
-        }
-        // a face that no lane reaches at this step (most of them, most steps) is set free
-        // with no force: what its law gives out of contact, without the law's arithmetic
-        let mut failed = V::M::splat(false);
-        let mut worst = zero;
-        let (mut fx, mut fy) = (zero, zero);
-        // (indices, not zips: a zip's constructor is not always inlined into the kernels
-        // compiled for a wider instruction set)
-        let nf = self
-            .normals
-            .len()
-            .min(self.states.len())
-            .min(self.slots.len());
-        for j in 0..nf {
-            let (st, slot, (nx, ny)) = (&mut self.states[j], &mut self.slots[j], self.normals[j]);
-            let p = (at.ux - self.k.x0).mul_add(nx, (at.uy - self.k.y0) * ny);
-            // (NaN fails `<=`: a position that is not finite takes the full law)
-            if !(!p.le(self.k.c)).any() {
-                st.park(V::M::splat(true));
-                *slot = ForceLanes::zero();
-                continue;
-            }
-            let f = face_lanes(&self.k, self.model, st, at, (nx, ny));
-            let bad = !f.delta.le(self.k.delta_max);
-            worst = V::select(bad & !failed, f.delta, worst);
-            failed = failed | bad;
-            fx = fx + f.fx;
-            fy = fy + f.fy;
-            *slot = f;
-        }
-        (self.fx, self.fy) = (fx, fy);
-        (failed, worst)
-    }
-
-    /// Lane i's state code for a history row: the ring's, or the most loaded face's.
-    fn code_lane(&self, i: usize) -> u8 {
-        let j = self.loaded_lane(i);
-        self.states[j].code_lane(i)
-    }
-
-    /// The face with the largest normal force in lane i (the first of equals).
-    fn loaded_lane(&self, i: usize) -> usize {
-        let mut j = 0;
-        for (k, s) in self.slots.iter().enumerate() {
-            if s.f_n.lane(i) > self.slots[j].f_n.lane(i) {
-                j = k;
-            }
-        }
-        j
-    }
-
-    /// Lanes of `dead` parked: free, no force.
-    fn park(&mut self, dead: V::M) {
-        let zero = V::splat(0.0);
-        for (st, f) in self.states.iter_mut().zip(self.slots.iter_mut()) {
-            st.park(dead);
-            for x in [
-                &mut f.fx,
-                &mut f.fy,
-                &mut f.f_n,
-                &mut f.f_t,
-                &mut f.delta,
-                &mut f.nx,
-                &mut f.ny,
-            ] {
-                *x = V::select(dead, zero, *x);
-            }
-        }
-        self.fx = V::select(dead, zero, self.fx);
-        self.fy = V::select(dead, zero, self.fy);
-    }
-
-    /// This step's statistics at the support's velocity (vfx, vfy) and position `u`.
-    #[inline(always)]
-    fn stats(&mut self, was_free: V::M, (vfx, vfy): (V, V), (ux, uy): (V, V)) {
-        let zero = V::splat(0.0);
-        let (rx, ry) = (ux - self.k.x0, uy - self.k.y0);
-        if self.normals.is_empty() {
-            let cf = &self.slots[0];
-            let v_t = vfy.mul_add(cf.nx, -(vfx * cf.ny));
-            let v_n = vfx.mul_add(cf.nx, vfy * cf.ny);
-            self.acc.add(StepStats {
-                in_contact: cf.delta.gt(zero),
-                was_free,
-                sticking: self.states[0].is_stick(),
-                f_n: cf.f_n,
-                v_t,
-                v_n,
-                rx,
-                ry,
-            });
-            return;
-        }
-        let mut in_contact = V::M::splat(false);
-        let mut all_stick = V::M::splat(true);
-        let (mut f_n, mut best, mut v_t_best, mut v_n_best) = (zero, zero, zero, zero);
-        let nf = self.slots.len().min(self.states.len());
-        for j in 0..nf {
-            let (cf, st) = (&self.slots[j], &self.states[j]);
-            let touching = cf.delta.gt(zero);
-            let v_t = vfy.mul_add(cf.nx, -(vfx * cf.ny));
-            let v_n = vfx.mul_add(cf.nx, vfy * cf.ny);
-            self.acc.add_wear(touching, cf.f_n, v_t);
-            in_contact = in_contact | touching;
-            all_stick = all_stick & (!touching | st.is_stick());
-            f_n = f_n + V::keep(touching, cf.f_n);
-            let more = cf.f_n.gt(best);
-            best = V::select(more, cf.f_n, best);
-            v_t_best = V::select(more, v_t, v_t_best);
-            v_n_best = V::select(more, v_n, v_n_best);
-        }
-        self.acc.add_rest(StepStats {
-            in_contact,
-            was_free,
-            sticking: all_stick,
-            f_n,
-            v_t: v_t_best,
-            v_n: v_n_best,
-            rx,
-            ry,
-        });
-    }
-
-    /// Lane i's friction and contact-damper powers at this step, at velocity (vx, vy),
-    /// added by the trapezoidal rule; returns ½ K_c Σ δ² (J).
-    fn energy_lane(&mut self, i: usize, dt: f64, (vx, vy): (f64, f64)) -> f64 {
-        let kc = self.k.kc.lane(i);
-        let (mut fric, mut damp, mut stored) = (0.0, 0.0, 0.0);
-        for cf in &self.slots {
-            let (nx, ny) = (cf.nx.lane(i), cf.ny.lane(i));
-            let v_t = vy.mul_add(nx, -(vx * ny));
-            let v_n = vx.mul_add(nx, vy * ny);
-            let d = cf.delta.lane(i);
-            fric += -cf.f_t.lane(i) * v_t;
-            damp += (cf.f_n.lane(i) - kc * d) * v_n;
-            stored += 0.5 * kc * d * d;
-        }
-        let pp = self.prev_power[i];
-        let e = &mut self.energy[i];
-        e.friction += 0.5 * dt * (pp[0] + fric);
-        e.contact_damping += 0.5 * dt * (pp[1] + damp);
-        self.prev_power[i] = [fric, damp];
-        stored
-    }
-}
-
-impl<V: Simd> ForceLanes<V> {
-    /// No force, out of contact.
-    #[inline(always)]
-    fn zero() -> Self {
-        let z = V::splat(0.0);
-        ForceLanes {
-            fx: z,
-            fy: z,
-            f_n: z,
-            f_t: z,
-            delta: z,
-            nx: z,
-            ny: z,
-        }
-    }
 }
 
 /// The per-mode constants of the samples `ps`, time step `dt`.
@@ -494,7 +222,6 @@ pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool>(
     let dt = p0.time.dt;
     let (n_steps, i_avg) = p0.time.steps();
     let zero = V::splat(0.0);
-    let half = V::splat(0.5);
 
     // everything is allocated here, before the time loop
     let modes: Vec<ModeM<V>> = mode_lanes(ps, dt);
@@ -509,45 +236,14 @@ pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool>(
             }
         })
         .collect();
-    // g[s][r] = ½ Σ φ_s 2β φ_r, gd[s] = ½ Σ φ_s 2β φd
-    let mut g = [[zero; MAX_SUPPORTS]; MAX_SUPPORTS];
-    let mut gd = [zero; MAX_SUPPORTS];
-    for m in &modes {
-        for s in 0..ns {
-            for r in 0..ns {
-                g[s][r] = g[s][r] + half * (m.phi[s] * m.kick[r]);
-            }
-            gd[s] = gd[s] + half * (m.phi[s] * m.kick_d);
-        }
-    }
-    let mut st: Vec<StateM<V>> = vec![
-        StateM {
-            qx: zero,
-            qy: zero,
-            rx: zero,
-            ry: zero,
-        };
-        n
-    ];
-    if let Some((q0, v0)) = &opts.initial {
-        for (j, m) in st.iter_mut().enumerate() {
-            m.qx.set_lane(0, q0.get(j).copied().unwrap_or(0.0));
-            m.qy.set_lane(0, q0.get(n + j).copied().unwrap_or(0.0));
-            m.rx.set_lane(0, v0.get(j).copied().unwrap_or(0.0));
-            m.ry.set_lane(0, v0.get(n + j).copied().unwrap_or(0.0));
-        }
-    }
+    let (g, gd) = kick_shares(&modes, ns);
+    let mut st = initial_state::<V>(n, opts);
     let mut drive = OscLanes::<V>::new(|i| Drive::new(&ps[i].drive), dt);
     let mut balance = vec![EnergyBalance::default(); V::W];
     let mut prev_power = vec![[0.0f64; 2]; V::W];
     let mut error: Vec<Option<SimError>> = vec![None; V::W];
     let mut dead = zero.ne(zero);
-    let hist_plans: Vec<Option<(usize, usize)>> = (0..V::W)
-        .map(|i| {
-            hist.lane_plan(i)
-                .map(|(f, e)| ((f / dt).round() as usize, e.max(1)))
-        })
-        .collect();
+    let hist_plans = lane_plans::<V, H>(hist, dt);
     let any_hist = hist_plans.iter().any(Option::is_some);
     let (mut fcx, mut fcy) = ([zero; MAX_SUPPORTS], [zero; MAX_SUPPORTS]);
     let mut was_free = vec![V::M::splat(true); ns];
@@ -556,44 +252,13 @@ pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool>(
     // v⁻ := v₀ − ½ kick₀
     let (mut fdx, mut fdy) = drive.force();
     for (s, sp) in sup.iter_mut().enumerate() {
-        let (mut ux, mut uy, mut wx, mut wy) = (zero, zero, zero, zero);
-        for (m, x) in modes.iter().zip(&st) {
-            // (a sum of products, not fused: the one-support kernel's start)
-            ux = ux + m.phi[s] * x.qx;
-            uy = uy + m.phi[s] * x.qy;
-            wx = wx + m.phi[s] * x.rx;
-            wy = wy + m.phi[s] * x.ry;
-        }
-        sp.evaluate(At { ux, uy, wx, wy });
+        sp.evaluate(start_point(&modes, &st, s));
         (fcx[s], fcy[s]) = (sp.fx, sp.fy);
     }
     if ENERGY {
-        for (i, e) in balance.iter_mut().enumerate() {
-            let mut stored = 0.0;
-            for sp in &sup {
-                let kc = sp.k.kc.lane(i);
-                for cf in &sp.slots {
-                    let d = cf.delta.lane(i);
-                    stored += 0.5 * kc * d * d;
-                }
-            }
-            for (m, x) in modes.iter().zip(&st) {
-                for (q, v) in [(x.qx.lane(i), x.rx.lane(i)), (x.qy.lane(i), x.ry.lane(i))] {
-                    stored += 0.5 * m.m.lane(i) * v * v + 0.5 * m.k.lane(i) * q * q;
-                }
-            }
-            e.stored_initial = stored;
-        }
+        stored_initial(&sup, &modes, &st, &mut balance);
     }
-    for (m, x) in modes.iter().zip(st.iter_mut()) {
-        let (mut kx, mut ky) = (m.kick_d * fdx, m.kick_d * fdy);
-        for s in 0..ns {
-            kx = m.kick[s].mul_add(fcx[s], kx);
-            ky = m.kick[s].mul_add(fcy[s], ky);
-        }
-        x.rx = x.rx - half * kx;
-        x.ry = x.ry - half * ky;
-    }
+    half_kick_back(&modes, &mut st, ns, (fdx, fdy), (&fcx, &fcy));
     let mut sums = pass(ns, &modes, &mut st, (fdx, fdy), (&fcx, &fcy));
     let (mut wx, mut wy) = ([zero; MAX_SUPPORTS], [zero; MAX_SUPPORTS]);
     for s in 0..ns {
@@ -606,37 +271,13 @@ pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool>(
         let t1 = (step + 1) as f64 * dt;
         let last = step + 1 == n_steps;
         // every support at q_{k+1} with its predicted velocity; the drive at t_{k+1}
-        let mut failed = V::M::splat(false);
-        let mut worst = (zero, [0usize; 16]);
-        for (s, sp) in sup.iter_mut().enumerate() {
-            was_free[s] = sp.is_free();
-            let at = At {
-                ux: sums.ux[s],
-                uy: sums.uy[s],
-                wx: wx[s],
-                wy: wy[s],
-            };
-            let (bad, delta) = sp.evaluate(at);
-            let new = bad & !failed & !dead;
-            if new.any() {
-                worst.0 = V::select(new, delta, worst.0);
-                for i in (0..V::W).filter(|&i| new.lane(i)) {
-                    worst.1[i] = s;
-                }
-            }
-            failed = failed | new;
-            (fcx[s], fcy[s]) = (sp.fx, sp.fy);
+        let (failed, worst) = evaluate_all(&mut sup, &sums, (&wx, &wy), dead, &mut was_free);
+        for s in 0..ns {
+            (fcx[s], fcy[s]) = (sup[s].fx, sup[s].fy);
         }
         if failed.any() {
             for i in (0..V::W).filter(|&i| failed.lane(i)) {
-                let s = worst.1[i];
-                let what = divergence_cause(ps[i], worst.0.lane(i));
-                let what = if s == 0 {
-                    what
-                } else {
-                    format!("at support `{}`: {what}", ps[i].others[s - 1].name)
-                };
-                error[i] = Some(SimError::Diverged { t: t1, what });
+                error[i] = Some(diverged(ps[i], t1, worst.1[i], worst.0.lane(i)));
                 alive -= 1;
             }
             dead = dead | failed;
@@ -648,25 +289,7 @@ pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool>(
         (fdx, fdy) = drive.force();
         if alive < V::W {
             // a failed sample is parked at rest; its results are not used
-            let park = |x: &mut V| *x = V::select(dead, zero, *x);
-            for m in st.iter_mut() {
-                for x in [&mut m.qx, &mut m.qy, &mut m.rx, &mut m.ry] {
-                    park(x);
-                }
-            }
-            for s in 0..ns {
-                sup[s].park(dead);
-                for x in [
-                    &mut fcx[s],
-                    &mut fcy[s],
-                    &mut sums.ux[s],
-                    &mut sums.uy[s],
-                    &mut sums.sx[s],
-                    &mut sums.sy[s],
-                ] {
-                    park(x);
-                }
-            }
+            park_dead(dead, &mut st, &mut sup, (&mut fcx, &mut fcy), &mut sums);
         }
         let before = sums;
         if ENERGY {
@@ -702,48 +325,264 @@ pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool>(
                     record(&sup[0], &hist_plans, hist, step, t1, vf, u, &dead);
                 }
                 if ENERGY {
-                    for i in (0..V::W).filter(|&i| !dead.lane(i)) {
-                        let stored = sup[s].energy_lane(i, dt, (vf.0.lane(i), vf.1.lane(i)));
-                        if last {
-                            balance[i].stored_final += stored;
-                        }
-                    }
+                    support_energy(&mut sup[s], dt, vf, dead, last.then_some(&mut balance));
                 }
             }
         }
     }
-    let p_out = |i: usize| -> Run {
-        let mut outputs = sup[0].acc.lane(i).finish(ps[i]);
-        outputs.others = (1..ns)
-            .map(|s| SupportOutputs {
-                name: ps[i].others[s - 1].name.clone(),
-                outputs: sup[s].acc.lane(i).finish(ps[i]),
-            })
-            .collect();
-        let (energy, support_energy) = if ENERGY {
-            let mut e = balance[i];
-            for sp in &sup {
-                e.friction += sp.energy[i].friction;
-                e.contact_damping += sp.energy[i].contact_damping;
-            }
-            (Some(e), sup.iter().map(|sp| sp.energy[i]).collect())
-        } else {
-            (None, Vec::new())
-        };
-        Run {
-            outputs,
-            energy,
-            support_energy,
-        }
-    };
     error
         .into_iter()
         .enumerate()
         .map(|(i, e)| match e {
             Some(e) => Err(e),
-            None => Ok(p_out(i)),
+            None => Ok(run_of(ps[i], i, &sup, ENERGY.then_some(balance[i]))),
         })
         .collect()
+}
+
+/// v⁻ := v₀ − ½ kick₀ with the forces at t = 0, so that the first pass's v⁺ = v⁻ + kick₀
+/// is v₀ + ½ kick₀.
+fn half_kick_back<V: Simd>(
+    modes: &[ModeM<V>],
+    st: &mut [StateM<V>],
+    ns: usize,
+    (fdx, fdy): (V, V),
+    (fcx, fcy): (&[V; MAX_SUPPORTS], &[V; MAX_SUPPORTS]),
+) {
+    let half = V::splat(0.5);
+    for (m, x) in modes.iter().zip(st.iter_mut()) {
+        let (mut kx, mut ky) = (m.kick_d * fdx, m.kick_d * fdy);
+        for s in 0..ns {
+            kx = m.kick[s].mul_add(fcx[s], kx);
+            ky = m.kick[s].mul_add(fcy[s], ky);
+        }
+        x.rx = x.rx - half * kx;
+        x.ry = x.ry - half * ky;
+    }
+}
+
+/// Each lane's history plan: (first step, every how many steps).
+fn lane_plans<V: Simd, H: HistorySink>(hist: &H, dt: f64) -> Vec<Option<(usize, usize)>> {
+    (0..V::W)
+        .map(|i| {
+            hist.lane_plan(i)
+                .map(|(f, e)| ((f / dt).round() as usize, e.max(1)))
+        })
+        .collect()
+}
+
+/// Support s's position and velocity at the start, Σ φ_s q and Σ φ_s v₀ (a sum of
+/// products, not fused: the one-support kernel's start).
+#[inline(always)]
+fn start_point<V: Simd>(modes: &[ModeM<V>], st: &[StateM<V>], s: usize) -> At<V> {
+    let zero = V::splat(0.0);
+    let (mut ux, mut uy, mut wx, mut wy) = (zero, zero, zero, zero);
+    for (m, x) in modes.iter().zip(st) {
+        ux = ux + m.phi[s] * x.qx;
+        uy = uy + m.phi[s] * x.qy;
+        wx = wx + m.phi[s] * x.rx;
+        wy = wy + m.phi[s] * x.ry;
+    }
+    At { ux, uy, wx, wy }
+}
+
+/// Support `sp`'s friction and contact-damper powers at velocity `vf`, every live lane;
+/// at the `last` step its springs' energy added to each lane's stored energy.
+fn support_energy<V: ContactLaw>(
+    sp: &mut SupportLanes<V>,
+    dt: f64,
+    vf: (V, V),
+    dead: V::M,
+    mut last: Option<&mut Vec<EnergyBalance>>,
+) {
+    for i in (0..V::W).filter(|&i| !dead.lane(i)) {
+        let stored = sp.energy_lane(i, dt, (vf.0.lane(i), vf.1.lane(i)));
+        if let Some(b) = last.as_mut() {
+            b[i].stored_final += stored;
+        }
+    }
+}
+
+/// Every support at the positions of `sums` and velocities (wx, wy): each one's forces
+/// (in the support), whether it was free before (`was_free`), and the lanes newly failed
+/// (not `dead`) with, per lane, the penetration and the support that failed first.
+#[inline(always)]
+#[allow(clippy::type_complexity)]
+fn evaluate_all<V: ContactLaw>(
+    sup: &mut [SupportLanes<V>],
+    sums: &SumsM<V>,
+    (wx, wy): (&[V; MAX_SUPPORTS], &[V; MAX_SUPPORTS]),
+    dead: V::M,
+    was_free: &mut [V::M],
+) -> (V::M, (V, [usize; 16])) {
+    let mut failed = V::M::splat(false);
+    let mut worst = (V::splat(0.0), [0usize; 16]);
+    let n = sup.len().min(was_free.len());
+    for s in 0..n {
+        let sp = &mut sup[s];
+        was_free[s] = sp.is_free();
+        let at = At {
+            ux: sums.ux[s],
+            uy: sums.uy[s],
+            wx: wx[s],
+            wy: wy[s],
+        };
+        let (bad, delta) = sp.evaluate(at);
+        let new = bad & !failed & !dead;
+        if new.any() {
+            worst.0 = V::select(new, delta, worst.0);
+            for i in (0..V::W).filter(|&i| new.lane(i)) {
+                worst.1[i] = s;
+            }
+        }
+        failed = failed | new;
+    }
+    (failed, worst)
+}
+
+/// g[s][r] = ½ Σ φ_s 2β φ_r and gd[s] = ½ Σ φ_s 2β φd over the modes: the half kicks'
+/// shares of each support's velocity (the one-support kernel's gc, gd).
+fn kick_shares<V: Simd>(
+    modes: &[ModeM<V>],
+    ns: usize,
+) -> ([[V; MAX_SUPPORTS]; MAX_SUPPORTS], [V; MAX_SUPPORTS]) {
+    let (zero, half) = (V::splat(0.0), V::splat(0.5));
+    let mut g = [[zero; MAX_SUPPORTS]; MAX_SUPPORTS];
+    let mut gd = [zero; MAX_SUPPORTS];
+    for m in modes {
+        for s in 0..ns {
+            for r in 0..ns {
+                g[s][r] = g[s][r] + half * (m.phi[s] * m.kick[r]);
+            }
+            gd[s] = gd[s] + half * (m.phi[s] * m.kick_d);
+        }
+    }
+    (g, gd)
+}
+
+/// Rest, or `opts.initial` in lane 0 (v₀ in the v⁻ slot until the start).
+fn initial_state<V: Simd>(n: usize, opts: &Options) -> Vec<StateM<V>> {
+    let zero = V::splat(0.0);
+    let mut st = vec![
+        StateM {
+            qx: zero,
+            qy: zero,
+            rx: zero,
+            ry: zero,
+        };
+        n
+    ];
+    if let Some((q0, v0)) = &opts.initial {
+        for (j, m) in st.iter_mut().enumerate() {
+            m.qx.set_lane(0, q0.get(j).copied().unwrap_or(0.0));
+            m.qy.set_lane(0, q0.get(n + j).copied().unwrap_or(0.0));
+            m.rx.set_lane(0, v0.get(j).copied().unwrap_or(0.0));
+            m.ry.set_lane(0, v0.get(n + j).copied().unwrap_or(0.0));
+        }
+    }
+    st
+}
+
+/// The stored energy at the start, per lane: ½ K_c δ² at every face of every support and
+/// Σ ½ m |v|² + ½ k |q|² (v₀ still in the v⁻ slot).
+fn stored_initial<V: ContactLaw>(
+    sup: &[SupportLanes<V>],
+    modes: &[ModeM<V>],
+    st: &[StateM<V>],
+    balance: &mut [EnergyBalance],
+) {
+    for (i, e) in balance.iter_mut().enumerate() {
+        let mut stored = 0.0;
+        for sp in sup {
+            let kc = sp.k.kc.lane(i);
+            for cf in &sp.slots {
+                let d = cf.delta.lane(i);
+                stored += 0.5 * kc * d * d;
+            }
+        }
+        for (m, x) in modes.iter().zip(st) {
+            for (q, v) in [(x.qx.lane(i), x.rx.lane(i)), (x.qy.lane(i), x.ry.lane(i))] {
+                stored += 0.5 * m.m.lane(i) * v * v + 0.5 * m.k.lane(i) * q * q;
+            }
+        }
+        e.stored_initial = stored;
+    }
+}
+
+/// The divergence of sample `p` at time `t` found at support `s` with penetration
+/// `delta`, in words (the support named when it is not the wear specimen).
+fn diverged(p: &Params, t: f64, s: usize, delta: f64) -> SimError {
+    let what = divergence_cause(p, delta);
+    let what = if s == 0 {
+        what
+    } else {
+        format!("at support `{}`: {what}", p.others[s - 1].name)
+    };
+    SimError::Diverged { t, what }
+}
+
+/// The lanes of `dead` parked at rest: modes, supports, forces and sums.
+fn park_dead<V: ContactLaw>(
+    dead: V::M,
+    st: &mut [StateM<V>],
+    sup: &mut [SupportLanes<V>],
+    (fcx, fcy): (&mut [V; MAX_SUPPORTS], &mut [V; MAX_SUPPORTS]),
+    sums: &mut SumsM<V>,
+) {
+    let zero = V::splat(0.0);
+    let park = |x: &mut V| *x = V::select(dead, zero, *x);
+    for m in st.iter_mut() {
+        for x in [&mut m.qx, &mut m.qy, &mut m.rx, &mut m.ry] {
+            park(x);
+        }
+    }
+    for (s, sp) in sup.iter_mut().enumerate() {
+        sp.park(dead);
+        for x in [
+            &mut fcx[s],
+            &mut fcy[s],
+            &mut sums.ux[s],
+            &mut sums.uy[s],
+            &mut sums.sx[s],
+            &mut sums.sy[s],
+        ] {
+            park(x);
+        }
+    }
+}
+
+/// Lane i's run: the wear specimen's outputs with the other supports', and the energy
+/// balance (with each support's share) when it was kept.
+fn run_of<V: ContactLaw>(
+    p: &Params,
+    i: usize,
+    sup: &[SupportLanes<V>],
+    balance: Option<EnergyBalance>,
+) -> Run {
+    let mut outputs = sup[0].acc.lane(i).finish(p);
+    outputs.others = sup[1..]
+        .iter()
+        .zip(&p.others)
+        .map(|(sp, o)| SupportOutputs {
+            name: o.name.clone(),
+            outputs: sp.acc.lane(i).finish(p),
+        })
+        .collect();
+    let (energy, support_energy) = match balance {
+        Some(mut e) => {
+            for sp in sup {
+                e.friction += sp.energy[i].friction;
+                e.contact_damping += sp.energy[i].contact_damping;
+            }
+            (Some(e), sup.iter().map(|sp| sp.energy[i]).collect())
+        }
+        None => (None, Vec::new()),
+    };
+    Run {
+        outputs,
+        energy,
+        support_energy,
+    }
 }
 
 /// The wear specimen's history row of each lane with a plan due at this step.

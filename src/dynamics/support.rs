@@ -1,0 +1,282 @@
+//! One support of every lane of the multi-support loop ([`super::multi`]): its contact
+//! constants, geometry (a ring, or flat faces), the stick state and this step's force on
+//! each face, and its statistics and energy (docs/MODEL.md §2.3a–b).
+
+use super::contact::{At, ContactLanes, ContactLaw, ForceLanes, StateLanes, face_lanes};
+use super::kernel::SupportEnergy;
+use super::params::{ContactParams, FrictionModel, FrictionParams, Params, Shape};
+use super::simd::{Mask, Simd};
+use super::stats::{AccLanes, StepStats};
+
+/// One support of every lane: its constants, geometry, stick states, this step's force on
+/// each face and the statistics.
+pub(super) struct SupportLanes<V: Simd> {
+    pub(super) k: ContactLanes<V>,
+    pub(super) model: FrictionModel,
+    /// The faces' outward normals; empty for a ring.
+    pub(super) normals: Vec<(V, V)>,
+    /// Flat bars: the two faces are evaluated as one, the bar on the side of the support
+    /// centre the tube is on (the two are never touched at once: between them the tube is
+    /// free, and a step that crosses from one side to the other starts the other bar's
+    /// contact FREE, as its own state would be) — the same operations as the two faces'
+    /// laws for the bar that can be touched, half the work.
+    pub(super) bars: bool,
+    /// Flat bars: the lanes whose state belongs to the second bar (normal −n₀).
+    pub(super) side: V::M,
+    /// One stick state per face (one for a ring).
+    pub(super) states: Vec<StateLanes<V>>,
+    /// This step's force on each face (one for a ring).
+    pub(super) slots: Vec<ForceLanes<V>>,
+    /// The support's force on the tube, summed over its faces.
+    pub(super) fx: V,
+    pub(super) fy: V,
+    pub(super) acc: AccLanes<V>,
+    /// Dissipated by friction and by the contact damper (J), per lane (energy balance).
+    pub(super) energy: Vec<SupportEnergy>,
+    pub(super) prev_power: Vec<[f64; 2]>,
+}
+
+/// The per-lane constants of one support from each lane's sample.
+pub(super) fn support_lanes<V: Simd>(
+    ps: &[&Params],
+    pick: impl Fn(&Params) -> (&ContactParams, &FrictionParams),
+) -> SupportLanes<V> {
+    // (ContactLanes reads `contact` and `friction` of a Params: one built per lane)
+    let views: Vec<Params> = ps
+        .iter()
+        .map(|p| {
+            let (c, f) = pick(p);
+            Params {
+                contact: c.clone(),
+                friction: f.clone(),
+                others: Vec::new(),
+                ..(*p).clone()
+            }
+        })
+        .collect();
+    let refs: Vec<&Params> = views.iter().collect();
+    let k = ContactLanes::<V>::new(&refs);
+    let shape = views[0].contact.shape;
+    let normals: Vec<(V, V)> = (0..shape.faces())
+        .map(|j| {
+            let n = |i: usize| views[i].contact.shape.normals()[j];
+            (V::from_fn(|i| n(i).0), V::from_fn(|i| n(i).1))
+        })
+        .collect();
+    let bars = matches!(shape, Shape::FlatBars { .. });
+    let slots = if bars { 1 } else { normals.len().max(1) };
+    SupportLanes {
+        k,
+        model: views[0].friction.model,
+        normals,
+        bars,
+        side: V::M::splat(false),
+        states: vec![StateLanes::free(); slots],
+        slots: vec![ForceLanes::zero(); slots],
+        fx: V::splat(0.0),
+        fy: V::splat(0.0),
+        acc: AccLanes::default(),
+        energy: vec![SupportEnergy::default(); V::W],
+        prev_power: vec![[0.0; 2]; V::W],
+    }
+}
+
+impl<V: ContactLaw> SupportLanes<V> {
+    /// Whether every face was out of contact at the last evaluation, lane by lane.
+    #[inline(always)]
+    pub(super) fn is_free(&self) -> V::M {
+        let mut free = self.states[0].is_free();
+        for s in &self.states[1..] {
+            free = free & s.is_free();
+        }
+        free
+    }
+
+    /// The forces at contact-point position and velocity `at`; returns the lanes whose
+    /// penetration exceeds max(g, 1e-6 m) on some face or whose position is not finite,
+    /// with the penetration to report.
+    #[inline(always)]
+    pub(super) fn evaluate(&mut self, at: At<V>) -> (V::M, V) {
+        let zero = V::splat(0.0);
+        if self.normals.is_empty() {
+            let f = V::contact(&self.k, self.model, &mut self.states[0], at);
+            self.slots[0] = f;
+            (self.fx, self.fy) = (f.fx, f.fy);
+            return (!f.delta.le(self.k.delta_max), f.delta);
+        }
+        if self.bars {
+            let (nx0, ny0) = self.normals[0];
+            let p0 = (at.ux - self.k.x0).mul_add(nx0, (at.uy - self.k.y0) * ny0);
+            let neg = p0.lt(zero);
+            let switch = (neg & !self.side) | (!neg & self.side);
+            let st = &mut self.states[0];
+            st.park(switch);
+            self.side = neg;
+            // n = ±n₀ (negation is exact: r·(−n₀) is −(r·n₀) to the bit)
+            let n = (V::select(neg, -nx0, nx0), V::select(neg, -ny0, ny0));
+            let f = face_lanes(&self.k, self.model, st, at, n);
+            self.slots[0] = f;
+            (self.fx, self.fy) = (f.fx, f.fy);
+            return (!f.delta.le(self.k.delta_max), f.delta);
+        }
+        // a face that no lane reaches at this step (most of them, most steps) is set free
+        // with no force: what its law gives out of contact, without the law's arithmetic
+        let mut failed = V::M::splat(false);
+        let mut worst = zero;
+        let (mut fx, mut fy) = (zero, zero);
+        // (indices, not zips: a zip's constructor is not always inlined into the kernels
+        // compiled for a wider instruction set)
+        let nf = self
+            .normals
+            .len()
+            .min(self.states.len())
+            .min(self.slots.len());
+        for j in 0..nf {
+            let (st, slot, (nx, ny)) = (&mut self.states[j], &mut self.slots[j], self.normals[j]);
+            let p = (at.ux - self.k.x0).mul_add(nx, (at.uy - self.k.y0) * ny);
+            // (NaN fails `<=`: a position that is not finite takes the full law)
+            if !(!p.le(self.k.c)).any() {
+                st.park(V::M::splat(true));
+                *slot = ForceLanes::zero();
+                continue;
+            }
+            let f = face_lanes(&self.k, self.model, st, at, (nx, ny));
+            let bad = !f.delta.le(self.k.delta_max);
+            worst = V::select(bad & !failed, f.delta, worst);
+            failed = failed | bad;
+            fx = fx + f.fx;
+            fy = fy + f.fy;
+            *slot = f;
+        }
+        (self.fx, self.fy) = (fx, fy);
+        (failed, worst)
+    }
+
+    /// Lane i's state code for a history row: the ring's, or the most loaded face's.
+    pub(super) fn code_lane(&self, i: usize) -> u8 {
+        let j = self.loaded_lane(i);
+        self.states[j].code_lane(i)
+    }
+
+    /// The face with the largest normal force in lane i (the first of equals).
+    pub(super) fn loaded_lane(&self, i: usize) -> usize {
+        let mut j = 0;
+        for (k, s) in self.slots.iter().enumerate() {
+            if s.f_n.lane(i) > self.slots[j].f_n.lane(i) {
+                j = k;
+            }
+        }
+        j
+    }
+
+    /// Lanes of `dead` parked: free, no force.
+    pub(super) fn park(&mut self, dead: V::M) {
+        let zero = V::splat(0.0);
+        for (st, f) in self.states.iter_mut().zip(self.slots.iter_mut()) {
+            st.park(dead);
+            for x in [
+                &mut f.fx,
+                &mut f.fy,
+                &mut f.f_n,
+                &mut f.f_t,
+                &mut f.delta,
+                &mut f.nx,
+                &mut f.ny,
+            ] {
+                *x = V::select(dead, zero, *x);
+            }
+        }
+        self.fx = V::select(dead, zero, self.fx);
+        self.fy = V::select(dead, zero, self.fy);
+    }
+
+    /// This step's statistics at the support's velocity (vfx, vfy) and position `u`.
+    #[inline(always)]
+    pub(super) fn stats(&mut self, was_free: V::M, (vfx, vfy): (V, V), (ux, uy): (V, V)) {
+        let zero = V::splat(0.0);
+        let (rx, ry) = (ux - self.k.x0, uy - self.k.y0);
+        if self.normals.is_empty() {
+            let cf = &self.slots[0];
+            let v_t = vfy.mul_add(cf.nx, -(vfx * cf.ny));
+            let v_n = vfx.mul_add(cf.nx, vfy * cf.ny);
+            self.acc.add(StepStats {
+                in_contact: cf.delta.gt(zero),
+                was_free,
+                sticking: self.states[0].is_stick(),
+                f_n: cf.f_n,
+                v_t,
+                v_n,
+                rx,
+                ry,
+            });
+            return;
+        }
+        let mut in_contact = V::M::splat(false);
+        let mut all_stick = V::M::splat(true);
+        let (mut f_n, mut best, mut v_t_best, mut v_n_best) = (zero, zero, zero, zero);
+        let nf = self.slots.len().min(self.states.len());
+        for j in 0..nf {
+            let (cf, st) = (&self.slots[j], &self.states[j]);
+            let touching = cf.delta.gt(zero);
+            let v_t = vfy.mul_add(cf.nx, -(vfx * cf.ny));
+            let v_n = vfx.mul_add(cf.nx, vfy * cf.ny);
+            self.acc.add_wear(touching, cf.f_n, v_t);
+            in_contact = in_contact | touching;
+            all_stick = all_stick & (!touching | st.is_stick());
+            f_n = f_n + V::keep(touching, cf.f_n);
+            let more = cf.f_n.gt(best);
+            best = V::select(more, cf.f_n, best);
+            v_t_best = V::select(more, v_t, v_t_best);
+            v_n_best = V::select(more, v_n, v_n_best);
+        }
+        self.acc.add_rest(StepStats {
+            in_contact,
+            was_free,
+            sticking: all_stick,
+            f_n,
+            v_t: v_t_best,
+            v_n: v_n_best,
+            rx,
+            ry,
+        });
+    }
+
+    /// Lane i's friction and contact-damper powers at this step, at velocity (vx, vy),
+    /// added by the trapezoidal rule; returns ½ K_c Σ δ² (J).
+    pub(super) fn energy_lane(&mut self, i: usize, dt: f64, (vx, vy): (f64, f64)) -> f64 {
+        let kc = self.k.kc.lane(i);
+        let (mut fric, mut damp, mut stored) = (0.0, 0.0, 0.0);
+        for cf in &self.slots {
+            let (nx, ny) = (cf.nx.lane(i), cf.ny.lane(i));
+            let v_t = vy.mul_add(nx, -(vx * ny));
+            let v_n = vx.mul_add(nx, vy * ny);
+            let d = cf.delta.lane(i);
+            fric += -cf.f_t.lane(i) * v_t;
+            damp += (cf.f_n.lane(i) - kc * d) * v_n;
+            stored += 0.5 * kc * d * d;
+        }
+        let pp = self.prev_power[i];
+        let e = &mut self.energy[i];
+        e.friction += 0.5 * dt * (pp[0] + fric);
+        e.contact_damping += 0.5 * dt * (pp[1] + damp);
+        self.prev_power[i] = [fric, damp];
+        stored
+    }
+}
+
+impl<V: Simd> ForceLanes<V> {
+    /// No force, out of contact.
+    #[inline(always)]
+    pub(super) fn zero() -> Self {
+        let z = V::splat(0.0);
+        ForceLanes {
+            fx: z,
+            fy: z,
+            f_n: z,
+            f_t: z,
+            delta: z,
+            nx: z,
+            ny: z,
+        }
+    }
+}
