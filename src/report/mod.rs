@@ -572,7 +572,7 @@ fn fixed_params(
             },
         )
     };
-    let s = &st.support;
+    let s = &st.specimen();
     let d = &st.drive;
     let mut v = vec![
         q("support", "impact stiffness K_c", "support.kc", s.kc),

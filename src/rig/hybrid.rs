@@ -231,6 +231,18 @@ pub fn solve(
     Ok(combine(&beam, measured))
 }
 
+/// [`solve`], and each mode's shape at each of `points` (the beam's: a hybrid mode's
+/// shapes are its beam mode's, [`crate::rig::beam::solve_at`]).
+pub fn solve_at(
+    model: &BeamSpec,
+    measured: &[Measured],
+    norm: Normalisation,
+    points: &[f64],
+) -> Result<(Vec<HybridMode>, Vec<Vec<f64>>), BeamError> {
+    let (beam, at) = super::beam::solve_at(model, measured.len(), norm, points)?;
+    Ok((combine(&beam, measured), at))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -168,7 +168,7 @@ pub fn states_at(
         .k(&study.study)
         .ok_or_else(|| RunError::Options("the drift has no wear coefficient".into()))?;
     let gi = gap_input(&pc.rc);
-    let base_gap = pc.rc.study.support.gap;
+    let base_gap = pc.rc.study.specimen().gap;
     let dt_s = H.to_si(drift.stage_h());
     let mut states: Vec<SampleState> = Vec::new();
     let mut all_rows = Vec::new();

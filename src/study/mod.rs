@@ -38,6 +38,7 @@ mod valid;
 mod validate;
 mod validate_blocks;
 mod validate_cases;
+pub mod validate_supports;
 
 pub use as_run::AsRun;
 pub use error::{Diagnostic, Loc, StudyError, number};
@@ -47,7 +48,10 @@ pub use limits::{
 };
 pub use loaded::{LoadedStudy, load_bytes, load_file, load_str};
 pub use overrides::{Overrides, parse_sets};
-pub use params::{build_basis, hybrid_modes, modal_sources, params_from};
+pub use params::{
+    build_basis, hybrid_modes, modal_sources, other_supports, params_from, params_with,
+    support_shapes,
+};
 pub use resolve::{RandomVar, ResolvedCase};
 pub use schema::{Study, VARIABLES, variable_path};
 pub use valid::{CaseSummary, ValidStudy};

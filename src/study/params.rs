@@ -1,8 +1,12 @@
 //! A (valid) study's modal basis and the kernel parameters it gives: the one place where
 //! the study's values become the simulation's.
 
-use super::schema::{Basis, DEFAULT_K_T, HybridBasis, NormalisationSpec, Study};
-use crate::dynamics::params::{ContactParams, DriveParams, FrictionParams, Params, TimeParams};
+use super::schema::{
+    Basis, DEFAULT_K_T, Friction, HybridBasis, NormalisationSpec, ShapeKind, Study, Support,
+};
+use crate::dynamics::params::{
+    ContactParams, DriveParams, FrictionParams, OtherSupport, Params, Shape, TimeParams,
+};
 use crate::rig::hybrid::{HybridMode, Measured, Sources};
 use crate::rig::{ModalBasis, Mode};
 
@@ -61,19 +65,22 @@ pub fn hybrid_modes(study: &Study) -> Option<Result<Vec<HybridMode>, (String, St
     }
 }
 
-fn hybrid_of(
-    h: &HybridBasis,
-    norm: NormalisationSpec,
-) -> Result<Vec<HybridMode>, (String, String)> {
-    let measured: Vec<Measured> = h
-        .measured
+fn measured_of(h: &HybridBasis) -> Vec<Measured> {
+    h.measured
         .iter()
         .map(|m| Measured {
             f_hz: m.f_hz,
             m_kg: m.m_kg,
             xi: m.xi,
         })
-        .collect();
+        .collect()
+}
+
+fn hybrid_of(
+    h: &HybridBasis,
+    norm: NormalisationSpec,
+) -> Result<Vec<HybridMode>, (String, String)> {
+    let measured = measured_of(h);
     crate::rig::hybrid::solve(&h.model, &measured, norm.for_beam())
         .map_err(|e| ("rig.basis.hybrid.model".to_string(), e.to_string()))
 }
@@ -96,30 +103,156 @@ pub fn modal_sources(study: &Study) -> Vec<Sources> {
     }
 }
 
-/// Kernel parameters of a (valid) study and its modal basis; study defaults applied.
-pub fn params_from(study: &Study, basis: ModalBasis) -> Params {
-    let fr = &study.friction;
-    let mc = basis.contact_effective_mass();
+/// The supports of `supports:` besides the wear specimen, in the study's order, as
+/// (index in `supports:`, name).
+pub fn other_supports(study: &Study) -> Vec<(usize, &str)> {
+    let spec = study.specimen_index();
+    study
+        .supports
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| Some(*i) != spec)
+        .map(|(i, s)| (i, s.name.as_str()))
+        .collect()
+}
+
+/// Each support besides the wear specimen ([`other_supports`]' order): the shape value of
+/// each mode of the study's basis there, in the basis's normalisation — a tabulated mode's
+/// `phi_at`, a beam's or hybrid's mode evaluated at the support's `at`
+/// ([`crate::rig::beam::solve_at`], the same modes as [`build_basis`]). Empty for a
+/// one-support rig. Errors: (path, message).
+pub fn support_shapes(study: &Study) -> Result<Vec<Vec<f64>>, (String, String)> {
+    let others = other_supports(study);
+    if others.is_empty() {
+        return Ok(Vec::new());
+    }
+    let norm = study.rig.normalisation.for_beam();
+    let points = || -> Result<Vec<f64>, (String, String)> {
+        others
+            .iter()
+            .map(|&(i, name)| {
+                study.supports[i].at.ok_or_else(|| {
+                    (
+                        format!("supports[{i}].at"),
+                        format!("support `{name}` needs `at`, its distance from the clamp (m)"),
+                    )
+                })
+            })
+            .collect()
+    };
+    match &study.rig.basis {
+        Basis::Tabulated(t) => others
+            .iter()
+            .map(|&(_, name)| {
+                t.modes
+                    .iter()
+                    .enumerate()
+                    .map(|(n, m)| {
+                        m.phi_at.get(name).copied().ok_or_else(|| {
+                            (
+                                format!("rig.basis.tabulated.modes[{n}].phi_at"),
+                                format!("mode {} has no shape value for support `{name}`", n + 1),
+                            )
+                        })
+                    })
+                    .collect()
+            })
+            .collect(),
+        Basis::Beam(b) => crate::rig::beam::solve_at(&b.model, b.n_modes, norm, &points()?)
+            .map(|(_, at)| at)
+            .map_err(|e| ("rig.basis.beam.model".to_string(), e.to_string())),
+        Basis::Hybrid(h) => {
+            let measured = measured_of(h);
+            crate::rig::hybrid::solve_at(&h.model, &measured, norm, &points()?)
+                .map(|(_, at)| at)
+                .map_err(|e| ("rig.basis.hybrid.model".to_string(), e.to_string()))
+        }
+    }
+}
+
+/// A support block's geometry in the kernel's terms (angles in radians inside). A shape
+/// whose keys are missing takes 0 (validation refuses it before).
+pub fn shape_of(s: &Support) -> Shape {
+    let angle_rad = s.angle_deg.unwrap_or(0.0).to_radians();
+    match s.shape {
+        ShapeKind::Ring => Shape::Ring,
+        ShapeKind::FlatBars => Shape::FlatBars { angle_rad },
+        ShapeKind::Lands => Shape::Lands {
+            n: s.lands.unwrap_or(0) as usize,
+            angle_rad,
+        },
+    }
+}
+
+fn contact_of(s: &Support) -> ContactParams {
+    ContactParams {
+        kc: s.kc,
+        cc: s.cc,
+        gap: s.gap,
+        x0: s.x,
+        y0: s.y,
+        shape: shape_of(s),
+    }
+}
+
+/// A friction block in the kernel's terms; `mc` the effective mass of the support's
+/// point (the default stick damping's).
+fn friction_of(fr: &Friction, mc: f64) -> FrictionParams {
     let k_t = fr.k_t.unwrap_or(DEFAULT_K_T);
+    FrictionParams {
+        model: fr.model,
+        mu_d: fr.mu,
+        mu_s: fr.mu_static.unwrap_or(fr.mu),
+        k_t,
+        // default: critical damping of the contact effective mass on the stick spring
+        c_t: fr.c_t.unwrap_or(2.0 * (k_t * mc).sqrt()),
+        v_stick: fr.v_stick,
+        v_reg: fr.v_reg,
+    }
+}
+
+/// Effective mass of a point whose shape values are `phi` (kg): 1 / Σ φ_n²/m_n, as
+/// [`ModalBasis::contact_effective_mass`] at the contact point.
+fn effective_mass(basis: &ModalBasis, phi: &[f64]) -> f64 {
+    1.0 / basis
+        .modes
+        .iter()
+        .zip(phi)
+        .map(|(m, p)| p * p / m.m_kg)
+        .sum::<f64>()
+}
+
+/// Kernel parameters of a (valid) study and its modal basis; study defaults applied.
+/// The shape values at the other supports are computed here ([`support_shapes`]: for a
+/// beam or hybrid basis, one more solve); a valid study's cannot fail (an error leaves
+/// them out, which validation reports first).
+pub fn params_from(study: &Study, basis: ModalBasis) -> Params {
+    let shapes = support_shapes(study).unwrap_or_default();
+    params_with(study, basis, &shapes)
+}
+
+/// [`params_from`] with the other supports' shape values given ([`support_shapes`]).
+pub fn params_with(study: &Study, basis: ModalBasis, shapes: &[Vec<f64>]) -> Params {
+    let mc = basis.contact_effective_mass();
+    let others = other_supports(study)
+        .into_iter()
+        .zip(shapes)
+        .map(|((i, name), phi)| {
+            let s = &study.supports[i];
+            OtherSupport {
+                name: name.to_string(),
+                phi: phi.clone(),
+                contact: contact_of(&s.contact()),
+                friction: friction_of(
+                    s.friction.as_ref().unwrap_or(&study.friction),
+                    effective_mass(&basis, phi),
+                ),
+            }
+        })
+        .collect();
     Params {
-        contact: ContactParams {
-            kc: study.support.kc,
-            cc: study.support.cc,
-            gap: study.support.gap,
-            x0: study.support.x,
-            y0: study.support.y,
-            shape: Default::default(),
-        },
-        friction: FrictionParams {
-            model: fr.model,
-            mu_d: fr.mu,
-            mu_s: fr.mu_static.unwrap_or(fr.mu),
-            k_t,
-            // default: critical damping of the contact effective mass on the stick spring
-            c_t: fr.c_t.unwrap_or(2.0 * (k_t * mc).sqrt()),
-            v_stick: fr.v_stick,
-            v_reg: fr.v_reg,
-        },
+        contact: contact_of(&study.specimen()),
+        friction: friction_of(study.specimen_friction(), mc),
         drive: DriveParams {
             m1: study.drive.m1,
             m2: study.drive.m2,
@@ -135,6 +268,6 @@ pub fn params_from(study: &Study, basis: ModalBasis) -> Params {
         },
         regimes: study.regimes.clone(),
         basis,
-        others: Vec::new(),
+        others,
     }
 }

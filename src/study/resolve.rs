@@ -394,7 +394,10 @@ impl ResolvedCase {
             ));
         }
         let touches_rig = self.vars.iter().any(|rv| rv.path.starts_with("rig."));
-        let typed = self.vars.iter().all(|rv| typed_field(&rv.path).is_some());
+        let typed = self.vars.iter().all(|rv| {
+            typed_field(&rv.path).is_some()
+                && (self.study.support.is_some() || !rv.path.starts_with("support."))
+        });
         let study = if typed {
             let mut study = self.study.clone();
             for (rv, &x) in self.vars.iter().zip(values) {
@@ -440,9 +443,10 @@ pub(crate) fn typed_field(path: &str) -> Option<fn(&mut Study, f64)> {
         "drive.f_hz" => |s, x| s.drive.f_hz = x,
         "drive.beta_deg" => |s, x| s.drive.beta_deg = x,
         "friction.mu" => |s, x| s.friction.mu = x,
-        "support.x" => |s, x| s.support.x = x,
-        "support.y" => |s, x| s.support.y = x,
-        "support.gap" => |s, x| s.support.gap = x,
+        // a one-support study's (a `supports:` study's go through the tree: `params`)
+        "support.x" => |s, x| s.support.iter_mut().for_each(|p| p.x = x),
+        "support.y" => |s, x| s.support.iter_mut().for_each(|p| p.y = x),
+        "support.gap" => |s, x| s.support.iter_mut().for_each(|p| p.gap = x),
         "drive.m1" => |s, x| s.drive.m1 = x,
         "drive.m2" => |s, x| s.drive.m2 = x,
         _ => return None,

@@ -57,6 +57,7 @@ pub fn shell(study: &Study) -> Study {
         description,
         rig,
         support,
+        supports,
         friction,
         drive,
         time,
@@ -81,6 +82,7 @@ pub fn shell(study: &Study) -> Study {
         description: description.clone(),
         rig: rig.clone(),
         support: support.clone(),
+        supports: supports.clone(),
         friction: friction.clone(),
         drive: drive.clone(),
         time: time.clone(),
@@ -113,13 +115,58 @@ pub fn from_tree(t: &Value) -> Result<Study, (String, String)> {
     })
 }
 
+/// The path a value of the study's tree has: a one-support path (`support.gap`) of a
+/// study of `supports:` is its wear specimen's (`supports[i].gap`: the support marked
+/// `wear_specimen: true`, else the first), so that the short names x, y, g keep meaning
+/// the wear specimen's values; any other path as it is.
+pub fn alias(t: &Value, path: &str) -> String {
+    let Some(rest) = path.strip_prefix("support.") else {
+        return path.to_string();
+    };
+    match (t.get("support"), t.get("supports").and_then(Value::as_array)) {
+        (None | Some(Value::Null), Some(list)) if !list.is_empty() => {
+            let i = list
+                .iter()
+                .position(|s| s.get("wear_specimen") == Some(&Value::Bool(true)))
+                .unwrap_or(0);
+            format!("supports[{i}].{rest}")
+        }
+        _ => path.to_string(),
+    }
+}
+
+/// The entry of a list of named entries (`supports:`) whose `name` is `key`: a path
+/// names a support by its name (`supports.guide.gap`).
+fn named(list: &[Value], key: &str) -> Option<usize> {
+    list.iter()
+        .position(|e| e.get("name").and_then(Value::as_str) == Some(key))
+}
+
 /// Set an existing value at `path` (which must exist and hold a value, not a section).
+/// A key on a list of named entries is the entry of that name ([`named`]); a one-support
+/// path of a `supports:` study the wear specimen's ([`alias`]).
 pub fn set(t: &mut Value, path: &str, v: &Scalar) -> Result<(), String> {
+    let path = &alias(t, path);
     let segs = segments(path)?;
     let mut cur = t;
     let mut walked = String::new();
     for s in &segs {
         cur = match s {
+            Seg::Key(k) if cur.is_array() => {
+                let arr = cur.as_array_mut().ok_or("unreachable")?;
+                let Some(i) = named(arr, k) else {
+                    let names: Vec<&str> = arr
+                        .iter()
+                        .filter_map(|e| e.get("name").and_then(Value::as_str))
+                        .collect();
+                    return Err(format!(
+                        "`{walked}` has no entry named `{k}` (it has: {})",
+                        names.join(", ")
+                    ));
+                };
+                walked = format!("{walked}.{k}");
+                arr.get_mut(i).ok_or("unreachable")?
+            }
             Seg::Key(k) => {
                 let here = if walked.is_empty() {
                     "the study".to_string()
@@ -196,14 +243,21 @@ pub fn set(t: &mut Value, path: &str, v: &Scalar) -> Result<(), String> {
 
 /// The number at `path`, if there is one.
 pub fn get_number(t: &Value, path: &str) -> Option<f64> {
+    get_ref(t, path)?.as_f64()
+}
+
+/// The value at `path` (names and aliases as [`set`] takes them).
+fn get_ref<'a>(t: &'a Value, path: &str) -> Option<&'a Value> {
+    let path = alias(t, path);
     let mut cur = t;
-    for s in segments(path).ok()? {
-        cur = match s {
-            Seg::Key(k) => cur.get(k)?,
-            Seg::Index(i) => cur.get(i)?,
+    for s in segments(&path).ok()? {
+        cur = match (s, cur) {
+            (Seg::Key(k), Value::Array(list)) => &list[named(list, k)?],
+            (Seg::Key(k), c) => c.get(k)?,
+            (Seg::Index(i), c) => c.get(i)?,
         };
     }
-    cur.as_f64()
+    Some(cur)
 }
 
 /// Whether `path` exists and holds a number (or an unset optional value).
@@ -214,14 +268,7 @@ pub fn is_number_slot(t: &Value, path: &str) -> Result<(), String> {
 
 /// The value at `path`, if there is one (a copy).
 pub fn get(t: &Value, path: &str) -> Option<Value> {
-    let mut cur = t;
-    for s in segments(path).ok()? {
-        cur = match s {
-            Seg::Key(k) => cur.get(k)?,
-            Seg::Index(i) => cur.get(i)?,
-        };
-    }
-    Some(cur.clone())
+    get_ref(t, path).cloned()
 }
 
 /// The first path at which two study trees differ (None when equal).

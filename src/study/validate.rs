@@ -68,7 +68,7 @@ fn values(s: &Study) -> Check {
         );
     }
     rig(&mut c, s);
-    support(&mut c, s);
+    super::validate_supports::supports(&mut c, s);
     friction(&mut c, s);
     drive(&mut c, s);
     time(&mut c, s);
@@ -116,47 +116,25 @@ fn stability(c: &mut Check, s: &Study, basis: &ModalBasis) {
     }
 }
 
-/// The annular support (`support:`): stiffness, damping, gap, offset inside the clearance.
-fn support(c: &mut Check, s: &Study) {
-    c.positive("support.kc", s.support.kc);
-    c.non_negative("support.cc", s.support.cc);
-    c.positive("support.gap", s.support.gap);
-    c.finite("support.x", s.support.x);
-    c.finite("support.y", s.support.y);
-    let e = s.support.x.hypot(s.support.y);
-    if s.support.gap > 0.0 && e.is_finite() && e >= 0.5 * s.support.gap {
-        // blamed on the larger of the two offsets
-        let key = if s.support.y.abs() > s.support.x.abs() {
-            "support.y"
-        } else {
-            "support.x"
-        };
-        c.err(
-            key,
-            format!(
-                "the support offset sqrt(x² + y²) = {e:.3e} m is not inside the radial clearance g/2 = {:.3e} m: the tube would rest pressed on the support",
-                0.5 * s.support.gap
-            ),
-            "an offset smaller than half the diametral gap",
-        );
-    }
-}
-
 /// The friction law (`friction:`).
 fn friction(c: &mut Check, s: &Study) {
-    let f = &s.friction;
-    c.non_negative("friction.mu", f.mu);
+    friction_block(c, "friction", &s.friction);
+}
+
+/// A friction block at `at` (`friction`, or a support's own `supports[i].friction`).
+pub(super) fn friction_block(c: &mut Check, at: &str, f: &super::schema::Friction) {
+    c.non_negative(&format!("{at}.mu"), f.mu);
     if let Some(ms) = f.mu_static {
-        c.non_negative("friction.mu_static", ms);
+        c.non_negative(&format!("{at}.mu_static"), ms);
     }
     if let Some(k) = f.k_t {
-        c.positive("friction.k_t", k);
+        c.positive(&format!("{at}.k_t"), k);
     }
     if let Some(ct) = f.c_t {
-        c.non_negative("friction.c_t", ct);
+        c.non_negative(&format!("{at}.c_t"), ct);
     }
-    c.positive("friction.v_stick", f.v_stick);
-    c.positive("friction.v_reg", f.v_reg);
+    c.positive(&format!("{at}.v_stick"), f.v_stick);
+    c.positive(&format!("{at}.v_reg"), f.v_reg);
 }
 
 /// The eccentric-mass generator (`drive:`).

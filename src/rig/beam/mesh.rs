@@ -189,6 +189,30 @@ impl Mesh {
         dof.map_or(0.0, |i| v[i])
     }
 
+    /// Transverse displacement at `x` (m from the root) of the shape `phi`: the element's
+    /// own Hermite cubic interpolation (module doc) of its end values (w₁, θ₁, w₂, θ₂),
+    /// ξ = (x − x₁)/l: w = (1 − 3ξ² + 2ξ³) w₁ + l (ξ − 2ξ² + ξ³) θ₁ + (3ξ² − 2ξ³) w₂
+    /// + l (ξ³ − ξ²) θ₂, the node's value at a node. None outside the beam.
+    pub(super) fn shape_at(&self, phi: &DVector<f64>, x: f64) -> Option<f64> {
+        if let Some(nd) = self.nodes.iter().find(|nd| (nd.x - x).abs() <= POS_TOL) {
+            return Some(Self::value(phi, nd.w));
+        }
+        let &(_, na, nb) = self
+            .elements
+            .iter()
+            .find(|&&(_, a, b)| self.nodes[a].x < x && x < self.nodes[b].x)?;
+        let (a, b) = (&self.nodes[na], &self.nodes[nb]);
+        let l = b.x - a.x;
+        let xi = (x - a.x) / l;
+        let (x2, x3) = (xi * xi, xi * xi * xi);
+        Some(
+            (1.0 - 3.0 * x2 + 2.0 * x3) * Self::value(phi, a.w)
+                + l * (xi - 2.0 * x2 + x3) * Self::value(phi, a.rot_right)
+                + (3.0 * x2 - 2.0 * x3) * Self::value(phi, b.w)
+                + l * (x3 - x2) * Self::value(phi, b.rot_left),
+        )
+    }
+
     /// The rotation DOF the body `i` moves with.
     fn body_rotation(&self, i: usize) -> Option<usize> {
         self.body_rot[i].or(self.nodes[self.body_node[i]].rot_right)

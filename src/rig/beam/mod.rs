@@ -42,7 +42,7 @@ pub mod fit;
 mod mesh;
 mod solve;
 
-pub use solve::solve;
+pub use solve::{solve, solve_at};
 
 use mesh::Mesh;
 use serde::{Deserialize, Serialize};
@@ -281,6 +281,19 @@ pub enum BeamError {
         "contact_at = {at} m is outside the beam: it must be > 0 (the root is fixed) and <= the beam length ({length} m)"
     )]
     ContactOutside {
+        /// Given position (m).
+        at: f64,
+        /// Total beam length (m).
+        length: f64,
+    },
+    /// A point where a mode shape is asked for (a support's `at`) is outside the beam or
+    /// at the root.
+    #[error(
+        "{what} at {at} m is outside the beam: it must be > 0 (the root is fixed) and <= the beam length ({length} m)"
+    )]
+    PositionOutsideBeam {
+        /// What stands there.
+        what: &'static str,
         /// Given position (m).
         at: f64,
         /// Total beam length (m).

@@ -28,7 +28,31 @@ pub fn solve(
     n_modes: usize,
     norm: Normalisation,
 ) -> Result<Vec<BeamMode>, BeamError> {
+    solve_at(spec, n_modes, norm, &[]).map(|(modes, _)| modes)
+}
+
+/// [`solve`], and each mode's shape at each of `points` (m from the root), in the same
+/// normalisation: `at[k][n]` is mode n's transverse displacement at `points[k]`, the
+/// elements' Hermite interpolation (the modes are those of [`solve`], bit for bit: the
+/// points add no node). Err [`BeamError::PositionOutsideBeam`] for a point off the beam.
+pub fn solve_at(
+    spec: &BeamSpec,
+    n_modes: usize,
+    norm: Normalisation,
+    points: &[f64],
+) -> Result<(Vec<BeamMode>, Vec<Vec<f64>>), BeamError> {
     spec.validate()?;
+    let length = spec.total_length();
+    if let Some(&x) = points
+        .iter()
+        .find(|&&x| !(x.is_finite() && x > 0.0 && x <= length + super::POS_TOL))
+    {
+        return Err(BeamError::PositionOutsideBeam {
+            what: "a support",
+            at: x,
+            length,
+        });
+    }
     let mesh = Mesh::build(spec);
     let n = mesh.n_dofs;
     if n_modes == 0 || n_modes > n {
@@ -72,6 +96,7 @@ pub fn solve(
 
     let node_x: Vec<f64> = mesh.nodes.iter().map(|nd| nd.x).collect();
     let mut modes = Vec::with_capacity(n_modes);
+    let mut at = vec![Vec::with_capacity(n_modes); points.len()];
     for (mode_idx, &col) in order.iter().take(n_modes).enumerate() {
         let mode = mode_idx + 1;
         let lambda = eig.eigenvalues[col];
@@ -115,6 +140,9 @@ pub fn solve(
             .iter()
             .map(|nd| Mesh::value(&phi, nd.w))
             .collect();
+        for (k, &x) in points.iter().enumerate() {
+            at[k].push(mesh.shape_at(&phi, x).unwrap_or(0.0));
+        }
         modes.push(BeamMode {
             omega,
             f_hz: omega / (2.0 * PI),
@@ -126,7 +154,7 @@ pub fn solve(
             node_w,
         });
     }
-    Ok(modes)
+    Ok((modes, at))
 }
 
 #[cfg(test)]
@@ -155,6 +183,38 @@ mod tests {
             })
             .map(f64::to_bits)
             .collect()
+    }
+
+    /// The shape at any point: at the contact point it is `phi_contact`, at a node the
+    /// node's value, between nodes the Euler–Bernoulli cantilever's closed-form shape
+    /// (w ∝ cosh βx − cos βx − σ (sinh βx − sin βx), βL = 1.8751, σ = 0.7341) within
+    /// 1e-4 of the tip's on a coarse mesh; the modes are those of `solve` bit for bit; a
+    /// point off the beam is refused.
+    #[test]
+    fn the_shape_at_any_point_is_the_elements_interpolation() {
+        let spec = cantilever(12);
+        let plain = solve(&spec, 2, Normalisation::MaxAbs).unwrap();
+        let x_mid = 0.5 * (0.551 / 12.0) * 7.0; // inside an element
+        let points = [spec.contact_at, plain[0].node_x[5], x_mid, L];
+        let (modes, at) = solve_at(&spec, 2, Normalisation::MaxAbs, &points).unwrap();
+        assert_eq!(bits(&plain), bits(&modes));
+        for n in 0..2 {
+            assert_eq!(at[0][n], modes[n].phi_contact);
+            assert_eq!(at[1][n], modes[n].node_w[5]);
+        }
+        let (bl, sigma) = (1.875_104_068_711_961, 0.734_095_514_288_825);
+        let w = |x: f64| {
+            let b = bl * x / L;
+            b.cosh() - b.cos() - sigma * (b.sinh() - b.sin())
+        };
+        let exact = w(x_mid) / w(L);
+        assert!((at[2][0] / at[3][0] - exact).abs() < 1e-4, "{} vs {exact}", at[2][0] / at[3][0]);
+        for bad in [0.0, -0.1, L + 1e-3, f64::NAN] {
+            assert!(matches!(
+                solve_at(&spec, 2, Normalisation::MaxAbs, &[bad]),
+                Err(BeamError::PositionOutsideBeam { .. })
+            ));
+        }
     }
 
     /// A solve is a pure function of its arguments: the same bits every time, another

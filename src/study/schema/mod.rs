@@ -44,7 +44,7 @@ pub use rig::{
     NormalisationSpec, Rig, Tabulated, TabulatedMode,
 };
 pub use sampling::Sampling;
-pub use support::Support;
+pub use support::{MAX_SUPPORTS, NamedSupport, ShapeKind, Support};
 pub use sweep::{Point, Sweep};
 pub use time::Time;
 pub use values::{OrderedMap, Scalar};
@@ -70,9 +70,15 @@ pub struct Study {
     /// of an analytic `model` may leave them out (they are not read).
     #[serde(default = "unused::rig")]
     pub rig: Rig,
-    /// The annular support: impact stiffness, damping, gap and offset (`support:`).
-    #[serde(default = "unused::support")]
-    pub support: Support,
+    /// The one support: shape, impact stiffness, damping, gap and offset (`support:`);
+    /// a rig study writes it or `supports:` (the loader says when it has neither). Read it
+    /// through [`Study::specimen`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub support: Option<Support>,
+    /// Several supports along the tube (`supports:`, instead of `support:`), in the
+    /// study's order; one is the wear specimen ([`Study::specimen_index`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub supports: Vec<NamedSupport>,
     /// The friction law and its coefficients (`friction:`).
     #[serde(default = "unused::friction")]
     pub friction: Friction,
@@ -136,6 +142,47 @@ pub struct Study {
     pub signoff: Option<signoff::Signoff>,
 }
 
+impl Study {
+    /// The index in `supports:` of the wear specimen: the one marked `wear_specimen: true`
+    /// (the first of them, if several: validation refuses that), else the first; None for
+    /// a one-support study.
+    pub fn specimen_index(&self) -> Option<usize> {
+        if self.supports.is_empty() {
+            return None;
+        }
+        Some(
+            self.supports
+                .iter()
+                .position(|s| s.wear_specimen == Some(true))
+                .unwrap_or(0),)
+    }
+
+    /// The wear specimen's contact values: `support:`, or the wear specimen of
+    /// `supports:` (a study of an analytic model that writes neither: the stand-in).
+    pub fn specimen(&self) -> Support {
+        match (&self.support, self.specimen_index()) {
+            (Some(s), _) => s.clone(),
+            (None, Some(i)) => self.supports[i].contact(),
+            (None, None) => unused_rig_sections().support,
+        }
+    }
+
+    /// The wear specimen's friction law: its own override, else `friction:`.
+    pub fn specimen_friction(&self) -> &Friction {
+        self.specimen_index()
+            .and_then(|i| self.supports[i].friction.as_ref())
+            .unwrap_or(&self.friction)
+    }
+
+    /// The tree path prefix of the wear specimen's values: `support`, or `supports[i]`.
+    pub fn specimen_path(&self) -> String {
+        match (&self.support, self.specimen_index()) {
+            (None, Some(i)) => format!("supports[{i}]"),
+            _ => "support".to_string(),
+        }
+    }
+}
+
 /// The sections of a study that describe the rig (what an analytic model does not read).
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -171,6 +218,7 @@ pub fn unused_rig_sections() -> RigSections {
                     xi: 0.0037,
                     phi_contact: 1.0,
                     phi_drive: 1.7,
+                    phi_at: OrderedMap::default(),
                 }],
             }),
         },
@@ -180,6 +228,9 @@ pub fn unused_rig_sections() -> RigSections {
             gap: 0.925e-3,
             x: 0.0,
             y: 0.0,
+            shape: ShapeKind::Ring,
+            angle_deg: None,
+            lands: None,
         },
         friction: Friction {
             model: crate::dynamics::FrictionModel::StickSlip,
@@ -212,9 +263,6 @@ mod unused {
     use super::*;
     pub(super) fn rig() -> Rig {
         unused_rig_sections().rig
-    }
-    pub(super) fn support() -> Support {
-        unused_rig_sections().support
     }
     pub(super) fn friction() -> Friction {
         unused_rig_sections().friction

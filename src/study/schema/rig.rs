@@ -2,6 +2,7 @@
 //! hybrid) and how the shapes are normalised.
 
 use crate::rig::beam::{BeamSpec, Normalisation};
+use super::values::OrderedMap;
 use serde::{Deserialize, Serialize};
 
 /// The rig: where its modal basis comes from and how the shapes are normalised.
@@ -89,6 +90,11 @@ pub struct TabulatedMode {
     pub phi_contact: f64,
     /// Mode shape at the drive point, φd_n (dimensionless).
     pub phi_drive: f64,
+    /// Mode shape at each support of `supports:` by name (dimensionless): every support
+    /// but the wear specimen needs one (the wear specimen's is `phi_contact`; written here
+    /// too, it must equal it).
+    #[serde(default, skip_serializing_if = "OrderedMap::is_empty")]
+    pub phi_at: OrderedMap<f64>,
 }
 
 /// A beam finite-element modal basis (`rig.basis.beam`).

@@ -232,9 +232,10 @@ fn where_in_file(
 /// The first rig section a study of the rig leaves out, as the diagnostic serde gives a
 /// missing field (the section's name, at the file's first key); None when it has them all.
 pub(crate) fn missing_rig_section(locations: &Locations) -> Option<Diagnostic> {
+    // `supports:` stands for `support:` (validation refuses both)
     let key = super::schema::RIG_SECTIONS
         .iter()
-        .find(|k| !locations.has_key(k))?;
+        .find(|k| !locations.has_key(k) && !(**k == "support" && locations.has_key("supports")))?;
     let d = Diagnostic::new(key, &format!("missing field `{key}`"));
     Some(match locations.first_key() {
         Some(l) => d.at(l),
