@@ -11,7 +11,9 @@ pub use fit::fit_table;
 
 use crate::rig::ModalBasis;
 use crate::study::schema::{Basis, MeasuredMode, Study};
-use crate::study::{Diagnostic, StudyError, build_basis, hybrid_modes, modal_sources};
+use crate::study::{
+    Diagnostic, StudyError, build_basis, hybrid_modes, modal_sources, support_shapes,
+};
 use serde_json::json;
 use std::fmt::Write as _;
 use std::io::Write;
@@ -48,11 +50,40 @@ pub fn execute(args: &ModesArgs, out: &mut impl Write) -> Result<ExitCode, AppEr
     Ok(ExitCode::SUCCESS)
 }
 
+/// Each support of a `supports:` study, in its order, with each mode's shape value there
+/// (the wear specimen's its `phi_contact`); empty for a one-support study (or when the
+/// shapes cannot be computed: then the study is not valid).
+pub fn phi_at(study: &Study, basis: &ModalBasis) -> Vec<(String, Vec<f64>)> {
+    let Some(spec) = study.specimen_index() else {
+        return Vec::new();
+    };
+    let Ok(shapes) = support_shapes(study) else {
+        return Vec::new();
+    };
+    let mut others = shapes.into_iter();
+    study
+        .supports
+        .iter()
+        .enumerate()
+        .map(|(i, sp)| {
+            let phi = if i == spec {
+                basis.modes.iter().map(|m| m.phi_contact).collect()
+            } else {
+                others.next().unwrap_or_default()
+            };
+            (sp.name.clone(), phi)
+        })
+        .collect()
+}
+
 /// `modes --json`: one object per mode, with `source` (where each number comes from:
-/// measured, computed, tabulated) and, for a hybrid basis, `beam_f_hz`.
+/// measured, computed, tabulated), for a hybrid basis `beam_f_hz`, and for a `supports:`
+/// study `phi_at` (the mode's shape at each support by name, `phi_contact` the wear
+/// specimen's).
 pub fn json(study: &Study, basis: &ModalBasis) -> Result<String, AppError> {
     let sources = modal_sources(study);
     let beam_f = beam_frequencies(study);
+    let at = phi_at(study, basis);
     let arr: Vec<_> = basis
         .modes
         .iter()
@@ -63,6 +94,13 @@ pub fn json(study: &Study, basis: &ModalBasis) -> Result<String, AppError> {
                    "source": sources.get(i)});
             if let Some(f) = beam_f.get(i) {
                 o["beam_f_hz"] = json!(f);
+            }
+            if !at.is_empty() {
+                let mut by_name = serde_json::Map::new();
+                for (name, phi) in &at {
+                    by_name.insert(name.clone(), json!(phi.get(i)));
+                }
+                o["phi_at"] = serde_json::Value::Object(by_name);
             }
             o
         })
@@ -95,6 +133,8 @@ pub fn table(
     };
     let sources = modal_sources(study);
     let beam_f = beam_frequencies(study);
+    let at = phi_at(study, basis);
+    let spec = study.specimen_index();
     let mut o = String::new();
     let _ = writeln!(
         o,
@@ -109,6 +149,10 @@ pub fn table(
         "{:>4} {:>10} {:>10} {:>12} {:>8} {:>12} {:>12}",
         "mode", "f (Hz)", "m (kg)", "k (N/m)", "ξ (%)", "φ contact", "φ drive"
     );
+    // a column per support of a `supports:` study (the wear specimen's is φ contact)
+    for (name, _) in &at {
+        let _ = write!(o, " {:>12}", format!("φ {name}"));
+    }
     if beam && !measured.is_empty() {
         let _ = write!(
             o,
@@ -132,6 +176,9 @@ pub fn table(
             m.phi_contact,
             m.phi_drive
         );
+        for (_, phi) in &at {
+            let _ = write!(o, " {:>12.5}", phi.get(i).copied().unwrap_or(f64::NAN));
+        }
         if beam && let Some(me) = measured.get(i) {
             let _ = write!(
                 o,
@@ -152,6 +199,13 @@ pub fn table(
             sources.get(i).map(|s| s.describe()).unwrap_or_default()
         );
         o.push('\n');
+    }
+    if let (Some(k), false) = (spec, at.is_empty()) {
+        let _ = writeln!(
+            o,
+            "  φ NAME: the mode's shape at support NAME; `{}` is the wear specimen (its φ is φ contact)",
+            study.supports[k].name
+        );
     }
     if !beam_f.is_empty() {
         o.push_str("  beam f: the beam model's own frequency of the mode, Δf its difference from the measured f; a mode without a measured m takes the beam's modal mass with its shape (docs/MODEL.md §5.4)\n");

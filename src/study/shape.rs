@@ -819,7 +819,10 @@ mod tests {
                     ("cc", false),
                     ("gap", true),
                     ("x", false),
-                    ("y", false)
+                    ("y", false),
+                    ("shape", false),
+                    ("angle_deg", false),
+                    ("lands", false)
                 ]
             ),
             k => panic!("{k:?}"),
