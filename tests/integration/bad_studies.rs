@@ -440,7 +440,7 @@ const BAD_STUDIES: &[BadStudy] = &[
         "struct_got_scalar.yaml",
         "`support`",
         Some(10),
-        "invalid type: integer `5` (expected a mapping with the keys `kc` (required), `cc`, `gap` (required), `x`, `y`)",
+        "invalid type: integer `5` (expected a mapping with the keys `kc` (required), `cc`, `gap` (required), `x`, `y`, `shape`, `angle_deg`, `lands`)",
     ),
     b(
         "enum_got_sequence.yaml",

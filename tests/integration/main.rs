@@ -34,6 +34,7 @@ mod slurm;
 mod stats;
 mod studies;
 mod support;
+mod supports;
 mod tables;
 mod verdict;
 mod whirl;

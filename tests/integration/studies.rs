@@ -63,9 +63,9 @@ fn paper_table_1() {
     // K_c: the joint calibration's point, 2.423e6 N/m, within the design's tolerance
     // (1e5 N/m, `calibration.joint`) of the paper's 2.4e6 "including ovalisation"
     assert!(
-        (s.study.support.kc - 2.4e6).abs() <= 1e5,
+        (s.study.specimen().kc - 2.4e6).abs() <= 1e5,
         "{}",
-        s.study.support.kc
+        s.study.specimen().kc
     );
     assert_eq!(s.study.drive.alpha, 0.7);
     assert_eq!(
@@ -162,6 +162,9 @@ fn shipped_studies_validate() {
         "studies/rig_beam.yaml",
         "studies/rig_hybrid.yaml",
         "studies/sweep_beta_f.yaml",
+        "studies/avb_flat_bars.yaml",
+        "studies/trefoil.yaml",
+        "studies/two_supports.yaml",
     ] {
         let s = load(f);
         let cases = s
@@ -231,4 +234,42 @@ fn sweep_study_is_the_paper_rig() {
         );
     }
     assert_eq!(sweep.study.sweeps[0].points().len(), 12);
+}
+
+/// The support shapes and the list of supports (issue 31) leave every existing study's
+/// kernel parameters as they were: the paper study's, the beam and hybrid studies' and
+/// the small fixture's Params (nominal, and at two points of each case's design) are
+/// byte for byte those of main before issue 31 (`tests/fixtures/params_before_issue31.json`,
+/// written by this test at commit 41c5f43 with `WEARWORK_WRITE_PARAMS_FIXTURE=1`): the
+/// new fields at their defaults (a ring, no other support).
+#[test]
+fn existing_studies_resolve_to_the_same_params() {
+    let mut all = Vec::new();
+    for f in [
+        "studies/delaune2000.yaml",
+        "studies/rig_beam.yaml",
+        "studies/rig_hybrid.yaml",
+        "tests/fixtures/small.yaml",
+    ] {
+        let s = load(f);
+        for case in &s.study.cases {
+            let rc = s.case(&case.name, &[]).unwrap();
+            all.push(serde_json::to_value(rc.nominal_params()).unwrap());
+            for u in [0.1, 0.7] {
+                let values: Vec<f64> = rc.vars.iter().map(|v| v.dist.quantile(u)).collect();
+                all.push(serde_json::to_value(rc.params(&values).unwrap()).unwrap());
+            }
+        }
+    }
+    let text = serde_json::to_string_pretty(&all).unwrap();
+    let path = format!("{ROOT}/tests/fixtures/params_before_issue31.json");
+    if std::env::var_os("WEARWORK_WRITE_PARAMS_FIXTURE").is_some() {
+        std::fs::write(&path, &text).unwrap();
+    }
+    let before = std::fs::read_to_string(&path).unwrap();
+    assert!(text == before, "the resolved Params changed");
+    for p in &all {
+        assert_eq!(p["contact"]["shape"], serde_json::json!("ring"));
+        assert_eq!(p["others"], serde_json::json!([]));
+    }
 }
