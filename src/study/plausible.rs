@@ -17,6 +17,8 @@
 
 pub use super::schema::Plausibility;
 
+mod supports;
+
 use super::error::{Diagnostic, Loc, number};
 use super::loaded::LoadedStudy;
 use super::resolve::{RandomVar, ResolvedCase};
@@ -110,6 +112,20 @@ pub const RULES: &[Rule] = &[
         what: "the measured frequency of a mode whose modal mass and shape the beam model gives",
         plausible: "within 10 % of the beam model's frequency of that mode",
         why: "without a measured m_kg a hybrid mode takes the beam's modal mass and shape with the measured frequency, which only corrects the mode's stiffness; a beam mode far from the measured one may be another mode (one the model misses or adds) or a model far off the rig, and its mass then does not belong to the measurement: update the model with `wearwork modes --fit` (a `fit:` block) or give the measured m_kg",
+    },
+    Rule {
+        name: "supports_closer_than_diameter",
+        keys: "supports[].at (their ranges), the beam's d_outer there",
+        what: "the distance along the tube between two supports",
+        plausible: "at least the tube's outer diameter",
+        why: "a support is as wide as a tube diameter or more, and the model's supports are points: two supports nearer than that touch the same length of tube, act as one support with two clearances that the model does not describe, and a position meant in mm reads 1000 times too close",
+    },
+    Rule {
+        name: "tube_rests_on_supports",
+        keys: "support.x, support.y, support.gap (or each support's), their ranges together",
+        what: "a support's offset against its radial clearance, with the offsets at the ends of their ranges and the gap at its smallest together",
+        plausible: "smaller than half the gap (the tube at rest clear of every support)",
+        why: "the tube starts at rest on its straight line; a support whose face reaches it there presses it before any vibration (on two supports the tube rests on both), so the samples that combine a large offset with a small gap test a preloaded tube, not the settings under test; validation checks each range's end with the other values nominal, not their combination",
     },
 ];
 
@@ -438,6 +454,8 @@ impl<'a> CaseCheck<'a> {
         );
         self.resonance(rule("drive_near_resonance"));
         self.beam_frequencies(rule("beam_f_off_measured_10pct"));
+        self.supports_apart(rule("supports_closer_than_diameter"));
+        self.rests_clear(rule("tube_rests_on_supports"));
     }
 
     /// A hybrid basis' modes without a measured mass whose beam frequency is more than
