@@ -387,12 +387,30 @@ impl InitBasis {
     }
 }
 
+/// The support of `init`'s starting study.
+#[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum InitSupport {
+    /// One annular support (a drilled hole).
+    #[default]
+    Ring,
+    /// One support of two parallel flat bars (anti-vibration bars).
+    #[value(name = "flat_bars")]
+    FlatBars,
+    /// One broached support of three flat lands (a trefoil).
+    Lands,
+    /// Two supports along the tube: a guide ring and the wear specimen.
+    Two,
+}
+
 /// `init`: a commented starting study.
 #[derive(clap::Args, Debug, Clone, Default)]
 pub struct InitArgs {
     /// The kind of modal basis of the study.
     #[arg(long, value_enum, default_value_t = InitBasis::Tabulated)]
     pub basis: InitBasis,
+    /// The support: one ring (default), flat bars or lands, or two supports.
+    #[arg(long, value_enum, default_value_t = InitSupport::Ring)]
+    pub support: InitSupport,
     /// Replace the file if it exists.
     #[arg(long)]
     pub force: bool,

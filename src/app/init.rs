@@ -7,7 +7,7 @@
 //! every basis).
 
 use super::AppError;
-use super::args::{InitArgs, InitBasis};
+use super::args::{InitArgs, InitBasis, InitSupport};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -18,9 +18,71 @@ const BEAM_MODEL: &str = include_str!("init/beam_model.yaml");
 const RIG_TABULATED: &str = include_str!("init/rig_tabulated.yaml");
 const RIG_BEAM: &str = include_str!("init/rig_beam.yaml");
 const RIG_HYBRID: &str = include_str!("init/rig_hybrid.yaml");
+const SUPPORT_FLAT_BARS: &str = include_str!("init/support_flat_bars.yaml");
+const SUPPORT_LANDS: &str = include_str!("init/support_lands.yaml");
+const SUPPORTS_TWO: &str = include_str!("init/supports_two.yaml");
+
+/// The example beam's first six modes at 0.2 m from the clamp (the guide of `--support
+/// two`), contact-normalised: `wearwork modes` of studies/two_supports.yaml, whose beam is
+/// the examples' (rounded as the tabulated `phi_drive` are).
+const GUIDE_PHI: [&str; 6] = ["0.317", "0.643", "1.358", "-0.935", "-0.0431", "-3.761"];
 
 /// The file `init` writes without `--out`.
 pub const DEFAULT_FILE: &str = "study.yaml";
+
+/// The starting study for a basis and a support, as text.
+pub fn template_with(basis: InitBasis, support: InitSupport) -> String {
+    let text = template(basis);
+    match support {
+        InitSupport::Ring => text,
+        InitSupport::FlatBars => text.replacen("support:\n", &format!("support:\n{SUPPORT_FLAT_BARS}"), 1),
+        InitSupport::Lands => text.replacen("support:\n", &format!("support:\n{SUPPORT_LANDS}"), 1),
+        InitSupport::Two => two_supports(&text, basis),
+    }
+}
+
+/// `--support two`: the one `support:` block replaced by a guide and the wear specimen;
+/// a beam or hybrid basis places them (`at`), a tabulated one gives each mode's shape at
+/// the guide (`phi_at`).
+fn two_supports(text: &str, basis: InitBasis) -> String {
+    let (start, end) = match (text.find("\nsupport:\n"), text.find("\nfriction:\n")) {
+        (Some(a), Some(b)) => (a + 1, b),
+        _ => return text.to_string(),
+    };
+    let tabulated = matches!(basis, InitBasis::Tabulated);
+    let (guide_at, specimen_at) = if tabulated {
+        (String::new(), String::new())
+    } else {
+        (
+            "    at: 0.200\n".to_string(),
+            "    # at the beam's contact_at (m from the clamp)\n    at: 0.404\n".to_string(),
+        )
+    };
+    let block = SUPPORTS_TWO
+        .replace("{{GUIDE_AT}}", &guide_at)
+        .replace("{{SPECIMEN_AT}}", &specimen_at);
+    let mut out = format!("{}{block}\n{}", &text[..start], &text[end + 1..]);
+    if tabulated {
+        // each mode's shape at the guide, after its phi_drive
+        let mut lines: Vec<String> = Vec::new();
+        let mut n = 0;
+        for line in out.lines() {
+            if line.trim_start().starts_with("- {f_hz:") && line.ends_with('}') && n < GUIDE_PHI.len() {
+                lines.push(format!("{}, phi_at: {{guide: {}}}}}", &line[..line.len() - 1], GUIDE_PHI[n]));
+                n += 1;
+            } else {
+                lines.push(line.to_string());
+            }
+        }
+        out = lines.join("\n") + "\n";
+        out = out.replacen(
+            "      #   k_n_per_m ",
+            "      #   phi_at       with several supports: the shape at each (the wear\n      #                specimen's is phi_contact)\n      #   k_n_per_m ",
+            1,
+        );
+    }
+    out
+}
 
 /// The starting study for a basis, as text.
 pub fn template(basis: InitBasis) -> String {
@@ -57,7 +119,7 @@ pub fn execute(args: &InitArgs, out: &mut impl Write) -> Result<ExitCode, AppErr
         inputs: &[],
     };
     super::outfile::check(&target)?;
-    super::outfile::write(&target, template(args.basis).as_bytes())?;
+    super::outfile::write(&target, template_with(args.basis, args.support).as_bytes())?;
     let p = path.display();
     writeln!(
         out,

@@ -354,3 +354,39 @@ fn modes_gives_the_shape_at_each_support() {
     let o = ok(&["modes", &fixture("small.yaml"), "--json"]);
     assert!(!o.stdout.contains("phi_at"), "{}", o.stdout);
 }
+
+/// `init --support flat_bars|lands|two` writes, for every basis, a study that `check`
+/// accepts without a warning, of that support (its shape, or a guide and the wear
+/// specimen with the guide's shape values), that runs.
+#[test]
+fn init_writes_a_study_of_each_support() {
+    let t = Scratch::new("init-supports");
+    for basis in ["tabulated", "beam", "hybrid"] {
+        for (support, shape) in [
+            ("flat_bars", "flat_bars"),
+            ("lands", "lands"),
+            ("two", "ring"),
+        ] {
+            let file = t.at(&format!("{basis}-{support}.yaml"));
+            ok(&["init", "--basis", basis, "--support", support, "--out", &file]);
+            let check = ok(&["check", &file]);
+            assert_eq!(check.stderr, "", "{basis} {support}: {}", check.describe());
+            let s = loaded(&file);
+            let rc = s.case("setting1", &[]).unwrap();
+            let p = rc.nominal_params();
+            assert_eq!(p.contact.shape.key(), shape, "{basis} {support}");
+            if support == "two" {
+                assert_eq!(s.study.specimen_index(), Some(1));
+                assert_eq!(p.others.len(), 1);
+                assert_eq!(p.others[0].name, "guide");
+                // the guide at 0.2 m moves less than the specimen at 0.404 m in mode 1
+                let phi = p.others[0].phi[0];
+                assert!((phi - 0.317).abs() < 1e-3, "{basis}: {phi}");
+            } else {
+                assert!(p.others.is_empty());
+            }
+            let out = t.at(&format!("run-{basis}-{support}"));
+            ok(&["run", &file, "--samples", "2", "--threads", "1", "--out", &out]);
+        }
+    }
+}
