@@ -35,7 +35,9 @@ pub fn template_with(basis: InitBasis, support: InitSupport) -> String {
     let text = template(basis);
     match support {
         InitSupport::Ring => text,
-        InitSupport::FlatBars => text.replacen("support:\n", &format!("support:\n{SUPPORT_FLAT_BARS}"), 1),
+        InitSupport::FlatBars => {
+            text.replacen("support:\n", &format!("support:\n{SUPPORT_FLAT_BARS}"), 1)
+        }
         InitSupport::Lands => text.replacen("support:\n", &format!("support:\n{SUPPORT_LANDS}"), 1),
         InitSupport::Two => two_supports(&text, basis),
     }
@@ -67,8 +69,15 @@ fn two_supports(text: &str, basis: InitBasis) -> String {
         let mut lines: Vec<String> = Vec::new();
         let mut n = 0;
         for line in out.lines() {
-            if line.trim_start().starts_with("- {f_hz:") && line.ends_with('}') && n < GUIDE_PHI.len() {
-                lines.push(format!("{}, phi_at: {{guide: {}}}}}", &line[..line.len() - 1], GUIDE_PHI[n]));
+            if line.trim_start().starts_with("- {f_hz:")
+                && line.ends_with('}')
+                && n < GUIDE_PHI.len()
+            {
+                lines.push(format!(
+                    "{}, phi_at: {{guide: {}}}}}",
+                    &line[..line.len() - 1],
+                    GUIDE_PHI[n]
+                ));
                 n += 1;
             } else {
                 lines.push(line.to_string());

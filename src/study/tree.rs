@@ -123,7 +123,10 @@ pub fn alias(t: &Value, path: &str) -> String {
     let Some(rest) = path.strip_prefix("support.") else {
         return path.to_string();
     };
-    match (t.get("support"), t.get("supports").and_then(Value::as_array)) {
+    match (
+        t.get("support"),
+        t.get("supports").and_then(Value::as_array),
+    ) {
         (None | Some(Value::Null), Some(list)) if !list.is_empty() => {
             let i = list
                 .iter()
@@ -336,5 +339,31 @@ mod tests {
                 .unwrap_err()
                 .contains("section")
         );
+    }
+
+    /// A key on a list of named entries is the entry of that name; a one-support path
+    /// of a `supports:` tree the wear specimen's (the one marked, else the first); a
+    /// one-support tree keeps its paths.
+    #[test]
+    fn named_entries_and_the_wear_specimens_alias() {
+        let mut t = serde_json::json!({"supports": [
+            {"name": "guide", "gap": 1.0},
+            {"name": "specimen", "gap": 2.0, "wear_specimen": true}
+        ]});
+        assert_eq!(alias(&t, "support.gap"), "supports[1].gap");
+        set(&mut t, "supports.guide.gap", &Scalar::Number(3.0)).unwrap();
+        set(&mut t, "support.gap", &Scalar::Number(4.0)).unwrap();
+        assert_eq!(get_number(&t, "supports.guide.gap"), Some(3.0));
+        assert_eq!(get_number(&t, "supports[1].gap"), Some(4.0));
+        assert_eq!(get_number(&t, "support.gap"), Some(4.0));
+        let e = set(&mut t, "supports.guard.gap", &Scalar::Number(1.0)).unwrap_err();
+        assert!(
+            e.contains("no entry named `guard` (it has: guide, specimen)"),
+            "{e}"
+        );
+        t["supports"][1]["wear_specimen"] = serde_json::Value::Null;
+        assert_eq!(alias(&t, "support.gap"), "supports[0].gap");
+        let one = serde_json::json!({"support": {"gap": 1.0}});
+        assert_eq!(alias(&one, "support.gap"), "support.gap");
     }
 }

@@ -231,7 +231,7 @@ fn overrides(c: &mut Check, p: &str, case: &Case, t: &serde_json::Value) {
             c.err(
                 &format!("{p}.set.{k}"),
                 "a case cannot override the cases".into(),
-                "a path into rig, support, friction, drive, time or regimes",
+                "a path into rig, support, supports, friction, drive, time or regimes",
             );
             continue;
         }

@@ -145,7 +145,10 @@ fn list(c: &mut Check, s: &Study) {
     if l.len() > MAX_SUPPORTS {
         c.err(
             "supports",
-            format!("{} supports: the simulation holds at most {MAX_SUPPORTS}", l.len()),
+            format!(
+                "{} supports: the simulation holds at most {MAX_SUPPORTS}",
+                l.len()
+            ),
             &format!("1 to {MAX_SUPPORTS} supports"),
         );
     }
@@ -160,7 +163,10 @@ fn list(c: &mut Check, s: &Study) {
         } else if let Some(j) = l[..i].iter().position(|o| o.name == sp.name) {
             c.err(
                 &format!("{at}.name"),
-                format!("two supports are named `{}` (supports[{j}] and supports[{i}])", sp.name),
+                format!(
+                    "two supports are named `{}` (supports[{j}] and supports[{i}])",
+                    sp.name
+                ),
                 "a name of its own for each support",
             );
         }
@@ -224,7 +230,10 @@ fn list(c: &mut Check, s: &Study) {
                             n + 1,
                             sp.name
                         ),
-                        &format!("`phi_at: {{{}: VALUE}}`: the mode's shape at that support", sp.name),
+                        &format!(
+                            "`phi_at: {{{}: VALUE}}`: the mode's shape at that support",
+                            sp.name
+                        ),
                     );
                 }
             }
@@ -277,7 +286,10 @@ fn positions(c: &mut Check, s: &Study) {
             (false, None) => {
                 c.err(
                     &format!("supports[{i}]"),
-                    format!("support `{}` needs `at`, its distance from the clamp (m)", sp.name),
+                    format!(
+                        "support `{}` needs `at`, its distance from the clamp (m)",
+                        sp.name
+                    ),
                     "`at: 0.3`: a distance from the clamp, inside the beam",
                 );
                 continue;

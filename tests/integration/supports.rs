@@ -216,7 +216,12 @@ fn line_of(text: &str, marker: &str) -> usize {
 fn refused(base: &str, defects: &[Defect], t: &Scratch) {
     let text = std::fs::read_to_string(base).unwrap();
     for (i, d) in defects.iter().enumerate() {
-        assert!(text.contains(d.from), "{}: `{}` not in {base}", d.what, d.from);
+        assert!(
+            text.contains(d.from),
+            "{}: `{}` not in {base}",
+            d.what,
+            d.from
+        );
         let bad = text.replacen(d.from, d.to, 1);
         let file = t.at(&format!("defect{i}.yaml"));
         std::fs::write(&file, &bad).unwrap();
@@ -266,7 +271,11 @@ fn a_one_support_shape_without_its_angle_is_refused() {
         "{}",
         o.describe()
     );
-    let good = bad.replacen("  shape: flat_bars\n", "  shape: flat_bars\n  angle_deg: 30\n", 1);
+    let good = bad.replacen(
+        "  shape: flat_bars\n",
+        "  shape: flat_bars\n  angle_deg: 30\n",
+        1,
+    );
     std::fs::write(&file, &good).unwrap();
     ok(&["check", &file]);
 }
@@ -312,7 +321,10 @@ fn short_names_are_the_wear_specimens_and_paths_name_a_support() {
         study::schema::Scalar::Number(1.5e-3),
     )];
     let e = s.case("c1", &sets).unwrap_err().to_string();
-    assert!(e.contains("no entry named `guard`") && e.contains("guide, specimen"), "{e}");
+    assert!(
+        e.contains("no entry named `guard`") && e.contains("guide, specimen"),
+        "{e}"
+    );
 }
 
 /// A random variable by path draws the named support's value, sample by sample; the
@@ -348,7 +360,11 @@ fn modes_gives_the_shape_at_each_support() {
     assert_eq!(v[1]["phi_at"]["guide"], -0.9);
     assert_eq!(v[1]["phi_at"]["specimen"], v[1]["phi_contact"]);
     let o = ok(&["modes", &f]);
-    assert!(o.stdout.contains("φ guide") && o.stdout.contains("φ specimen"), "{}", o.stdout);
+    assert!(
+        o.stdout.contains("φ guide") && o.stdout.contains("φ specimen"),
+        "{}",
+        o.stdout
+    );
     assert!(o.stdout.contains("-0.90000"), "{}", o.stdout);
     // a one-support study has no phi_at
     let o = ok(&["modes", &fixture("small.yaml"), "--json"]);
@@ -368,7 +384,15 @@ fn init_writes_a_study_of_each_support() {
             ("two", "ring"),
         ] {
             let file = t.at(&format!("{basis}-{support}.yaml"));
-            ok(&["init", "--basis", basis, "--support", support, "--out", &file]);
+            ok(&[
+                "init",
+                "--basis",
+                basis,
+                "--support",
+                support,
+                "--out",
+                &file,
+            ]);
             let check = ok(&["check", &file]);
             assert_eq!(check.stderr, "", "{basis} {support}: {}", check.describe());
             let s = loaded(&file);
@@ -386,7 +410,16 @@ fn init_writes_a_study_of_each_support() {
                 assert!(p.others.is_empty());
             }
             let out = t.at(&format!("run-{basis}-{support}"));
-            ok(&["run", &file, "--samples", "2", "--threads", "1", "--out", &out]);
+            ok(&[
+                "run",
+                &file,
+                "--samples",
+                "2",
+                "--threads",
+                "1",
+                "--out",
+                &out,
+            ]);
         }
     }
 }

@@ -208,7 +208,11 @@ mod tests {
             b.cosh() - b.cos() - sigma * (b.sinh() - b.sin())
         };
         let exact = w(x_mid) / w(L);
-        assert!((at[2][0] / at[3][0] - exact).abs() < 1e-4, "{} vs {exact}", at[2][0] / at[3][0]);
+        assert!(
+            (at[2][0] / at[3][0] - exact).abs() < 1e-4,
+            "{} vs {exact}",
+            at[2][0] / at[3][0]
+        );
         for bad in [0.0, -0.1, L + 1e-3, f64::NAN] {
             assert!(matches!(
                 solve_at(&spec, 2, Normalisation::MaxAbs, &[bad]),

@@ -177,7 +177,10 @@ mod tests {
         assert_eq!(rules(TWO), vec![]);
         assert_eq!(
             rules(&TWO.replace("at: 0.200", "at: 0.395")),
-            vec![("supports_closer_than_diameter", "supports[1].at".to_string())]
+            vec![(
+                "supports_closer_than_diameter",
+                "supports[1].at".to_string()
+            )]
         );
         assert_eq!(rules(&TWO.replace("at: 0.200", "at: 0.390")), vec![]);
         // a random `at` counts with its range
@@ -187,7 +190,10 @@ mod tests {
         );
         assert_eq!(
             rules(&random),
-            vec![("supports_closer_than_diameter", "supports[1].at".to_string())]
+            vec![(
+                "supports_closer_than_diameter",
+                "supports[1].at".to_string()
+            )]
         );
     }
 

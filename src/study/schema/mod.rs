@@ -154,7 +154,8 @@ impl Study {
             self.supports
                 .iter()
                 .position(|s| s.wear_specimen == Some(true))
-                .unwrap_or(0),)
+                .unwrap_or(0),
+        )
     }
 
     /// The wear specimen's contact values: `support:`, or the wear specimen of

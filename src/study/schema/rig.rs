@@ -1,8 +1,8 @@
 //! The rig (`rig:`): where its modal basis comes from (tabulated, beam finite elements,
 //! hybrid) and how the shapes are normalised.
 
-use crate::rig::beam::{BeamSpec, Normalisation};
 use super::values::OrderedMap;
+use crate::rig::beam::{BeamSpec, Normalisation};
 use serde::{Deserialize, Serialize};
 
 /// The rig: where its modal basis comes from and how the shapes are normalised.

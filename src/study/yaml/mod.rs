@@ -235,7 +235,7 @@ pub(crate) fn missing_rig_section(locations: &Locations) -> Option<Diagnostic> {
     // `supports:` stands for `support:` (validation refuses both)
     let key = super::schema::RIG_SECTIONS
         .iter()
-        .find(|k| !locations.has_key(k) && !(**k == "support" && locations.has_key("supports")))?;
+        .find(|k| !(locations.has_key(k) || (**k == "support" && locations.has_key("supports"))))?;
     let d = Diagnostic::new(key, &format!("missing field `{key}`"));
     Some(match locations.first_key() {
         Some(l) => d.at(l),
