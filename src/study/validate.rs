@@ -118,23 +118,7 @@ fn stability(c: &mut Check, s: &Study, basis: &ModalBasis) {
 
 /// The friction law (`friction:`).
 fn friction(c: &mut Check, s: &Study) {
-    friction_block(c, "friction", &s.friction);
-}
-
-/// A friction block at `at` (`friction`, or a support's own `supports[i].friction`).
-pub(super) fn friction_block(c: &mut Check, at: &str, f: &super::schema::Friction) {
-    c.non_negative(&format!("{at}.mu"), f.mu);
-    if let Some(ms) = f.mu_static {
-        c.non_negative(&format!("{at}.mu_static"), ms);
-    }
-    if let Some(k) = f.k_t {
-        c.positive(&format!("{at}.k_t"), k);
-    }
-    if let Some(ct) = f.c_t {
-        c.non_negative(&format!("{at}.c_t"), ct);
-    }
-    c.positive(&format!("{at}.v_stick"), f.v_stick);
-    c.positive(&format!("{at}.v_reg"), f.v_reg);
+    super::validate_supports::friction_block(c, "friction", &s.friction);
 }
 
 /// The eccentric-mass generator (`drive:`).

@@ -5,7 +5,6 @@
 use super::checks::Check;
 use super::error::number;
 use super::schema::{Basis, MAX_SUPPORTS, ShapeKind, Study, Support};
-use super::validate::friction_block;
 
 /// Fewest lands of a broached hole (a trefoil).
 pub const MIN_LANDS: u32 = 3;
@@ -348,4 +347,20 @@ pub fn support_positions(s: &Study) -> Option<Vec<f64>> {
             })
             .collect(),
     )
+}
+
+/// A friction block at `at` (`friction`, or a support's own `supports[i].friction`).
+pub(super) fn friction_block(c: &mut Check, at: &str, f: &super::schema::Friction) {
+    c.non_negative(&format!("{at}.mu"), f.mu);
+    if let Some(ms) = f.mu_static {
+        c.non_negative(&format!("{at}.mu_static"), ms);
+    }
+    if let Some(k) = f.k_t {
+        c.positive(&format!("{at}.k_t"), k);
+    }
+    if let Some(ct) = f.c_t {
+        c.non_negative(&format!("{at}.c_t"), ct);
+    }
+    c.positive(&format!("{at}.v_stick"), f.v_stick);
+    c.positive(&format!("{at}.v_reg"), f.v_reg);
 }

@@ -1254,7 +1254,8 @@ fn the_study_reference_example_passes_check() {
     else {
         panic!("the study is a mapping");
     };
-    for (key, _) in fields {
+    // `support:` and `supports:` exclude each other: the example has the first
+    for (key, _) in fields.iter().filter(|(k, _)| *k != "supports") {
         assert!(
             example.lines().any(|l| l.starts_with(&format!("{key}:"))),
             "the example has no `{key}:` section"
