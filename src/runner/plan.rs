@@ -115,6 +115,9 @@ pub fn prepare(study: &ValidStudy, opts: &RunOptions) -> Result<Vec<PreparedCase
         let n = opts.samples.unwrap_or(sampling.samples);
         let plan = Plan::new(sampling.design, sampling.seed, rc.vars.len(), n)
             .map_err(|m| RunError::Options(format!("case `{}`: {m}", rc.name)))?;
+        let columns = csv::columns(rc);
+        super::store::supports::check_columns(&super::store::supports::support_names(rc), &columns)
+            .map_err(|m| RunError::Options(format!("case `{}`: {m}", rc.name)))?;
         let id = CaseIdentity {
             format: super::store::FORMAT,
             study: study.study.name.clone(),
@@ -124,7 +127,7 @@ pub fn prepare(study: &ValidStudy, opts: &RunOptions) -> Result<Vec<PreparedCase
             seed: sampling.seed,
             samples: plan.samples(),
             overrides: study.overrides.args().to_vec(),
-            columns: csv::columns(rc),
+            columns,
             variables: rc.vars.iter().map(|v| v.name.clone()).collect(),
             shard: opts.shard,
             analysis: rc.study.analysis.clone(),

@@ -31,11 +31,16 @@ enum Todo {
 pub fn sample_rows(pc: &PreparedCase, indices: &[u64]) -> Vec<Row> {
     // each input in its column's unit (converted once, here)
     let columns = store::units::input_columns(&pc.rc);
+    // the rig's failed rows leave every support's cells empty too
+    let shape = (
+        true,
+        store::csv::Layout::of(&pc.id).map_or(0, |l| l.supports),
+    );
     let todo: Vec<Todo> = indices
         .iter()
         .map(|&index| {
             let values = sample_values(pc, index);
-            let failed = |msg| Todo::Done(Row::failed(index, &columns, &values, true, msg));
+            let failed = |msg| Todo::Done(Row::failed(index, &columns, &values, shape, msg));
             let model = &pc.rc.study.model;
             if model.inputs().is_some() {
                 let mut x = values.clone();
@@ -86,7 +91,7 @@ pub fn sample_rows(pc: &PreparedCase, indices: &[u64]) -> Vec<Row> {
                     }
                     row
                 }
-                Some(Err(err)) => Row::failed(index, &columns, &values, true, err.to_string()),
+                Some(Err(err)) => Row::failed(index, &columns, &values, shape, err.to_string()),
                 None => unreachable!("one run per simulated sample"),
             },
         })

@@ -5,6 +5,12 @@
 //! `y` and the error column. Values are converted from SI once, when the row is built, and
 //! written in Rust's shortest round-trip form, so the text of a row is a pure function of
 //! its values and a row parsed back holds the same numbers.
+//!
+//! A rig with supports besides the wear specimen has, after `regime` and before `error`,
+//! four columns per support (`wbar_mw_<name>`, `contact_fraction_<name>`,
+//! `impacts_per_cycle_<name>`, `regime_<name>`; the wear specimen first, then the others
+//! in the study's order: [`super::supports`]); a one-support rig's file has none and is
+//! the historical one.
 
 use super::units::InputColumn;
 use super::{CaseIdentity, StoreError, io, write_atomic};
@@ -100,31 +106,87 @@ pub fn columns(rc: &ResolvedCase) -> Vec<String> {
         c.push(E_COLUMN.into());
         c.extend(OUTPUTS.iter().map(|s| s.to_string()));
         c.push("regime".into());
+        for name in super::supports::support_names(rc) {
+            c.extend(super::supports::columns_of(&name));
+        }
     }
     c.push("error".into());
     c
 }
 
 /// Where a case's fields are in its CSV lines: how many inputs, and whether the rig's
-/// columns (e, outputs, regime) follow them or an analytic model's `y`.
+/// columns (e, outputs, regime, each support's four) follow them or an analytic model's
+/// `y`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Layout {
     /// Input columns after the index.
     pub n_inputs: usize,
     /// The rig's layout (e, 13 outputs, regime); false: an analytic model's (`y`).
     pub rig: bool,
+    /// Supports with their own four columns after `regime` (the wear specimen among
+    /// them): 0 for a one-support rig and an analytic model, else every support.
+    pub supports: usize,
 }
+
+/// One support's cells of a row ([`super::supports::SUPPORT_COLUMNS`]), in their columns'
+/// units.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SupportCells {
+    /// W̄ at this support (mW).
+    pub wbar_mw: f64,
+    /// Fraction of the window in contact with it.
+    pub contact_fraction: f64,
+    /// Impacts on it per drive cycle.
+    pub impacts_per_cycle: f64,
+    /// The motion regime at it.
+    pub regime: Regime,
+}
+
+impl SupportCells {
+    /// The cells of one support's outputs (SI; W̄ converted here to mW).
+    pub fn of(o: &Outputs) -> SupportCells {
+        SupportCells {
+            wbar_mw: o.wbar_w * super::units::MW.factor,
+            contact_fraction: o.contact_fraction,
+            impacts_per_cycle: o.impacts_per_cycle,
+            regime: o.regime,
+        }
+    }
+
+    /// Its three numbers in column order.
+    fn numbers(&self) -> [f64; 3] {
+        [self.wbar_mw, self.contact_fraction, self.impacts_per_cycle]
+    }
+}
+
+/// The names of the numeric per-support columns, as [`super::range::out_of_range`] knows
+/// them.
+const SUPPORT_NUMBERS: [&str; 3] = ["wbar_mw", "contact_fraction", "impacts_per_cycle"];
 
 impl Layout {
     /// The layout of a case's saved samples, from its identity (its header and model).
     /// Err: the header is too short for the model.
     pub fn of(id: &CaseIdentity) -> Result<Layout, String> {
         let rig = id.model.is_wear_rate();
-        let fixed = Layout { n_inputs: 0, rig }.fields();
+        let supports = if rig {
+            super::supports::names_in_header(&id.columns).map_or(0, |n| n.len())
+        } else {
+            0
+        };
+        let fixed = Layout {
+            n_inputs: 0,
+            rig,
+            supports,
+        }
+        .fields();
         id.columns
             .len()
             .checked_sub(fixed)
-            .map(|n_inputs| Layout { n_inputs, rig })
+            .map(|n_inputs| Layout {
+                n_inputs,
+                rig,
+                supports,
+            })
             .ok_or_else(|| {
                 format!(
                     "{} columns, fewer than the {fixed} of every {} sample",
@@ -142,7 +204,7 @@ impl Layout {
     /// Fields of a line.
     pub fn fields(&self) -> usize {
         if self.rig {
-            1 + self.n_inputs + 1 + OUTPUTS.len() + 1 + 1
+            1 + self.n_inputs + 1 + OUTPUTS.len() + 1 + 4 * self.supports + 1
         } else {
             1 + self.n_inputs + 1 + 1
         }
@@ -170,6 +232,10 @@ pub struct Row {
     /// The rig's motion regime; None for an analytic model's sample and for a failed
     /// sample (written empty).
     pub regime: Option<Regime>,
+    /// Each support's cells (the wear specimen first, [`super::supports`]) for a rig with
+    /// several supports; empty for a one-support rig, an analytic model and a failed
+    /// sample.
+    pub supports: Vec<SupportCells>,
     /// Why the sample failed; empty for a successful one.
     pub error: String,
     /// The CSV line, without its newline.
@@ -204,6 +270,12 @@ impl Row {
     /// eccentricity e (m) and the kernel outputs (SI); converted here, once, to the
     /// columns' units.
     pub fn ok(index: u64, columns: &[InputColumn], si: &[f64], e_m: f64, o: &Outputs) -> Row {
+        // every support has its cells when there are several (the wear specimen first)
+        let n_supports = if o.others.is_empty() {
+            0
+        } else {
+            1 + o.others.len()
+        };
         let outputs = vec![
             o.wbar_w * super::units::MW.factor,
             o.contact_fraction,
@@ -233,19 +305,45 @@ impl Row {
             .or_else(|| (e < 0.0).then_some((E_COLUMN, &e)))
         {
             let msg = format!("the simulation gave {name} = {x}, not a value a sample can have");
-            return Row::failed(index, columns, si, true, msg);
+            return Row::failed(index, columns, si, (true, n_supports), msg);
         }
         if let Some((_, what)) = super::range::out_of_range(&OUTPUTS, &outputs) {
             let msg = format!("the simulation gave {what}, not a value a sample can have");
-            return Row::failed(index, columns, si, true, msg);
+            return Row::failed(index, columns, si, (true, n_supports), msg);
+        }
+        let supports: Vec<SupportCells> = if o.others.is_empty() {
+            Vec::new()
+        } else {
+            std::iter::once(o)
+                .chain(o.others.iter().map(|s| &s.outputs))
+                .map(SupportCells::of)
+                .collect()
+        };
+        for (j, c) in supports.iter().enumerate() {
+            if let Some(what) = support_fault(c) {
+                let name = if j == 0 {
+                    "the wear specimen".to_string()
+                } else {
+                    format!("support `{}`", o.others[j - 1].name)
+                };
+                let msg =
+                    format!("the simulation gave {what} at {name}, not a value a sample can have");
+                return Row::failed(index, columns, si, (true, n_supports), msg);
+            }
         }
         let mut f: Vec<String> = vec![index.to_string()];
         f.extend(inputs.iter().map(|x| num(*x)));
         f.push(num(e));
         f.extend(outputs.iter().map(|x| num(*x)));
         f.push(o.regime.as_str().to_string());
+        for c in &supports {
+            f.extend(c.numbers().iter().map(|x| num(*x)));
+            f.push(c.regime.as_str().to_string());
+        }
         f.push(String::new());
-        Row::success(index, inputs, Some(e), outputs, Some(o.regime), f.join(","))
+        let mut row = Row::success(index, inputs, Some(e), outputs, Some(o.regime), f.join(","));
+        row.supports = supports;
+        row
     }
 
     /// A sample of an analytic test model: its (dimensionless) inputs and value y.
@@ -281,6 +379,7 @@ impl Row {
             response: outputs[0],
             outputs,
             regime,
+            supports: Vec::new(),
             error: String::new(),
             line,
             whirl_n: None,
@@ -289,18 +388,20 @@ impl Row {
 
     /// A failed sample: the study's (SI) values of its inputs (converted here to the
     /// columns' units) and the error (written `failed` when empty); `rig`: the rig's
-    /// layout (empty e, outputs and regime), else an analytic model's (empty y).
+    /// layout (empty e, outputs, regime and `supports` supports' cells), else an analytic
+    /// model's (empty y).
     pub fn failed(
         index: u64,
         columns: &[InputColumn],
         si: &[f64],
-        rig: bool,
+        (rig, supports): (bool, usize),
         error: String,
     ) -> Row {
         let inputs = display_inputs(columns, si);
         let layout = Layout {
             n_inputs: inputs.len(),
             rig,
+            supports,
         };
         let mut f: Vec<String> = vec![index.to_string()];
         f.extend(inputs.iter().map(|x| num(*x)));
@@ -324,6 +425,7 @@ impl Row {
             outputs: Vec::new(),
             response: f64::NAN,
             regime: None,
+            supports: Vec::new(),
             error,
             line,
             whirl_n: None,
@@ -390,7 +492,10 @@ impl Row {
             n_inputs + 1
         };
         let out_range = first_out..first_out + layout.n_outputs();
-        let regime_field = if layout.rig { parts[n - 1] } else { "" };
+        // the rig's regime, after the outputs; each support's four cells after it
+        let regime_at = first_out + layout.n_outputs();
+        let regime_field = if layout.rig { parts[regime_at] } else { "" };
+        let cells = regime_at + 1..n;
         let row = if error.is_empty() {
             let e = if layout.rig {
                 let k = n_inputs + 1;
@@ -428,19 +533,40 @@ impl Row {
             }
             let regime = if layout.rig {
                 let name = regime_field;
-                Some(Regime::parse(name).ok_or_else(|| {
-                    at(
-                        n - 1,
-                        format!("regime `{name}` is not one of {}", Regime::NAMES.join(", ")),
-                    )
-                })?)
+                Some(parse_regime(name).map_err(|w| at(regime_at, w))?)
             } else {
                 None
             };
-            Row::success(index, inputs, e, outputs, regime, line.to_string())
+            let supports = (0..layout.supports)
+                .map(|j| {
+                    let k = regime_at + 1 + 4 * j;
+                    let [w, c, i] = [k, k + 1, k + 2].map(|k| number(k, "output"));
+                    let cells = SupportCells {
+                        wbar_mw: w?,
+                        contact_fraction: c?,
+                        impacts_per_cycle: i?,
+                        regime: parse_regime(parts[k + 3]).map_err(|w| at(k + 3, w))?,
+                    };
+                    match support_fault(&cells) {
+                        Some(what) => {
+                            // the field at fault: the one the message names
+                            let f = SUPPORT_NUMBERS
+                                .iter()
+                                .position(|n| what.starts_with(n))
+                                .unwrap_or(0);
+                            Err(at(k + f, what))
+                        }
+                        None => Ok(cells),
+                    }
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+            let mut row = Row::success(index, inputs, e, outputs, regime, line.to_string());
+            row.supports = supports;
+            row
         } else {
             let e_field = if layout.rig { parts[n_inputs + 1] } else { "" };
             if out_range.clone().any(|k| !parts[k].is_empty())
+                || cells.clone().any(|k| !parts[k].is_empty())
                 || !regime_field.is_empty()
                 || !e_field.is_empty()
             {
@@ -450,6 +576,33 @@ impl Row {
         };
         Ok(row)
     }
+}
+
+/// A regime's name read back, or what is wrong with it.
+fn parse_regime(name: &str) -> Result<Regime, String> {
+    Regime::parse(name)
+        .ok_or_else(|| format!("regime `{name}` is not one of {}", Regime::NAMES.join(", ")))
+}
+
+/// What is wrong with one support's cells, if anything: a W̄ below 0 or beyond the
+/// largest a sample may have, a contact fraction outside [0, 1], a negative count
+/// ([`super::range`], the rules of the wear specimen's columns). The message starts with
+/// the column's prefix.
+fn support_fault(c: &SupportCells) -> Option<String> {
+    if c.wbar_mw < 0.0 {
+        return Some(format!(
+            "wbar_mw `{}` is negative (a wear work rate is at least 0)",
+            crate::study::error::number(c.wbar_mw)
+        ));
+    }
+    if let Some((name, x)) = SUPPORT_NUMBERS
+        .iter()
+        .zip(c.numbers())
+        .find(|(_, x)| !x.is_finite())
+    {
+        return Some(format!("{name} `{x}` is not a finite number"));
+    }
+    super::range::out_of_range(&SUPPORT_NUMBERS, &c.numbers()).map(|(_, what)| what)
 }
 
 /// What is wrong with a line of a samples.csv: the field (0-based) when the fault is in
@@ -803,6 +956,7 @@ mod tests {
             Layout {
                 n_inputs: 6,
                 rig: true,
+                supports: 0,
             },
         )
         .unwrap();
@@ -816,13 +970,14 @@ mod tests {
             assert_eq!(a.to_bits(), b.to_bits());
         }
         // a failed sample: its inputs converted too, every other field empty
-        let f = Row::failed(8, &cols, &si, true, "diverged".into());
+        let f = Row::failed(8, &cols, &si, (true, 0), "diverged".into());
         assert_eq!(f.inputs, r.inputs);
         let back = Row::parse(
             &f.line,
             Layout {
                 n_inputs: 6,
                 rig: true,
+                supports: 0,
             },
         )
         .unwrap();
@@ -834,7 +989,8 @@ mod tests {
             f.line.split(',').count(),
             Layout {
                 n_inputs: 6,
-                rig: true
+                rig: true,
+                supports: 0,
             }
             .fields()
         );
@@ -848,13 +1004,14 @@ mod tests {
         let layout = Layout {
             n_inputs: 2,
             rig: false,
+            supports: 0,
         };
         assert_eq!(Row::parse(&r.line, layout).unwrap(), r);
         let f = Row::failed(
             4,
             &[variable_column("x1", true), variable_column("x2", true)],
             &[0.5, 1.0],
-            false,
+            (false, 0),
             String::new(),
         );
         assert_eq!(f.line, "4,0.5,1,,\"failed\"");
@@ -866,5 +1023,139 @@ mod tests {
             Row::parse("4,0.5,1,2,x,", layout).is_err(),
             "too many fields"
         );
+    }
+
+    /// Outputs at two supports besides the wear specimen.
+    fn three_supports() -> Outputs {
+        use crate::dynamics::stats::SupportOutputs;
+        let mut o = outputs();
+        let mut guide = outputs();
+        guide.wbar_w = 0.002_5;
+        guide.contact_fraction = 0.75;
+        guide.impacts_per_cycle = 2.0;
+        guide.regime = Regime::Rubbing;
+        let mut far = outputs();
+        far.wbar_w = 0.0;
+        far.contact_fraction = 0.0;
+        far.impacts_per_cycle = 0.0;
+        far.regime = Regime::NoContact;
+        o.others = vec![
+            SupportOutputs {
+                name: "guide".into(),
+                outputs: guide,
+            },
+            SupportOutputs {
+                name: "far".into(),
+                outputs: far,
+            },
+        ];
+        o
+    }
+
+    /// A one-support rig's row is today's text, field for field (the historical
+    /// samples.csv, byte for byte): no per-support cells.
+    #[test]
+    fn a_one_support_row_is_the_historical_line() {
+        let cols = vec![variable_column("g", false)];
+        let r = Row::ok(3, &cols, &[0.925e-3], 3.3e-5, &outputs());
+        assert_eq!(
+            r.line,
+            "3,0.925,0.033,123.45678901234567,0.3,120.5,7.6,32.1,39.3,95.5,5.6,0.0012,0.25,0.028,0.053,-1.004,impact_sliding,"
+        );
+        assert!(r.supports.is_empty());
+    }
+
+    /// Every support's W̄ (mW), contact fraction, impacts per cycle and regime follow the
+    /// regime column, the wear specimen first; the line reads back to the same cells, the
+    /// layout found from the header's names; a failed row leaves them empty.
+    #[test]
+    fn each_supports_cells_are_written_and_read_back() {
+        let cols = vec![variable_column("g", false)];
+        let o = three_supports();
+        let r = Row::ok(5, &cols, &[0.925e-3], 3.3e-5, &o);
+        assert!(r.error.is_empty(), "{}", r.error);
+        assert!(
+            r.line.ends_with(
+                ",impact_sliding,123.45678901234567,0.3,7.6,impact_sliding,2.5,0.75,2,rubbing,0,0,0,no_contact,"
+            ),
+            "{}",
+            r.line
+        );
+        let mut header = vec!["index".to_string(), "g_mm".into(), E_COLUMN.into()];
+        header.extend(OUTPUTS.iter().map(|s| s.to_string()));
+        header.push("regime".into());
+        for n in ["support", "guide", "far"] {
+            header.extend(super::super::supports::columns_of(n));
+        }
+        header.push("error".into());
+        let layout = Layout {
+            n_inputs: 1,
+            rig: true,
+            supports: 3,
+        };
+        assert_eq!(r.line.split(',').count(), layout.fields());
+        assert_eq!(header.len(), layout.fields());
+        let back = Row::parse(&r.line, layout).unwrap();
+        assert_eq!(back, r);
+        assert_eq!(back.supports[1].regime, Regime::Rubbing);
+        assert_eq!(back.supports[1].wbar_mw, 2.5);
+        // a failed sample: every cell empty, and it reads back
+        let f = Row::failed(6, &cols, &[0.925e-3], (true, 3), "diverged".into());
+        assert_eq!(f.line.split(',').count(), layout.fields());
+        assert_eq!(Row::parse(&f.line, layout).unwrap().error, "diverged");
+        // a cell out of its range is damage, named at its field
+        let bad = r.line.replace(",0.75,2,rubbing,", ",1.5,2,rubbing,");
+        let e = Row::parse_line(&bad, layout).unwrap_err();
+        assert!(e.what.contains("contact_fraction `1.5`"), "{}", e.what);
+        assert_eq!(header[e.field.unwrap()], "contact_fraction_guide");
+        let bad = r.line.replace(",2,rubbing,", ",2,whirling,");
+        let e = Row::parse_line(&bad, layout).unwrap_err();
+        assert_eq!(header[e.field.unwrap()], "regime_guide");
+        let bad = r.line.replace(",2.5,0.75,", ",-2.5,0.75,");
+        let e = Row::parse_line(&bad, layout).unwrap_err();
+        assert_eq!(header[e.field.unwrap()], "wbar_mw_guide");
+        // a saved file (resume, merge, open) reads back through its identity's header
+        let id = CaseIdentity {
+            format: super::super::FORMAT,
+            study: "s".into(),
+            study_sha256: "0".into(),
+            case: "c".into(),
+            design: crate::sampling::Design::Mc,
+            seed: 0,
+            samples: 10,
+            overrides: vec![],
+            columns: header,
+            variables: vec!["g".into()],
+            shard: None,
+            analysis: Default::default(),
+            model: super::super::ModelKind::Rig,
+        };
+        assert_eq!(Layout::of(&id), Ok(layout));
+        let text = String::from_utf8(csv_bytes(&id, &[f.clone(), r.clone()])).unwrap();
+        let rows = parse_rows(&text, &id, Path::new("samples.csv")).unwrap();
+        assert_eq!(rows[0], r);
+        assert_eq!(
+            (rows[1].line.as_str(), rows[1].supports.len()),
+            (f.line.as_str(), 0)
+        );
+        assert_eq!(csv_bytes(&id, &rows), text.as_bytes());
+    }
+
+    /// A support's output out of its range fails the sample, naming the support.
+    #[test]
+    fn a_support_output_out_of_range_fails_the_sample() {
+        let cols = vec![variable_column("g", false)];
+        let mut o = three_supports();
+        o.others[1].outputs.contact_fraction = 1.25;
+        let r = Row::ok(5, &cols, &[0.925e-3], 3.3e-5, &o);
+        assert!(r.error.contains("support `far`"), "{}", r.error);
+        assert!(r.error.contains("contact_fraction"), "{}", r.error);
+        // (the error, quoted, holds commas: the line is read as the parser reads it)
+        let layout = Layout {
+            n_inputs: 1,
+            rig: true,
+            supports: 3,
+        };
+        assert_eq!(Row::parse(&r.line, layout).unwrap().error, r.error);
     }
 }

@@ -99,6 +99,24 @@ pub fn csv_columns(id: &CaseIdentity) -> Vec<Entry> {
                 crate::dynamics::Regime::NAMES.join(", ")
             ),
         ));
+        let names = super::supports::names_in_header(&id.columns).unwrap_or_default();
+        for (j, support) in names.iter().enumerate() {
+            let which = if j == 0 {
+                format!("the wear specimen `{support}` (the same values as the columns above)")
+            } else {
+                format!("support `{support}`")
+            };
+            for ((_, unit, meaning), name) in super::supports::SUPPORT_COLUMNS
+                .iter()
+                .zip(super::supports::columns_of(support))
+            {
+                out.push(entry(
+                    name,
+                    *unit,
+                    format!("{meaning}: {which}; empty for a failed sample"),
+                ));
+            }
+        }
     } else {
         out.push(entry(
             Y_COLUMN,
@@ -187,4 +205,50 @@ pub fn write(out: &Path, summary: &Summary, ids: &[&CaseIdentity]) -> Result<(),
         write_atomic(&out.join(&id.case).join("columns.json"), &case_json(id)?)?;
     }
     write_atomic(&out.join("columns.json"), &run_json(summary, ids)?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every column of a header with per-support columns has its entry, in order, the
+    /// support named in its meaning.
+    #[test]
+    fn each_supports_columns_are_in_the_dictionary() {
+        let mut columns = vec!["index".to_string(), "g_mm".into(), E_COLUMN.into()];
+        columns.extend(super::super::csv::OUTPUTS.iter().map(|s| s.to_string()));
+        columns.push("regime".into());
+        for n in ["support", "guide"] {
+            columns.extend(super::super::supports::columns_of(n));
+        }
+        columns.push("error".into());
+        let id = CaseIdentity {
+            format: FORMAT,
+            study: "s".into(),
+            study_sha256: "0".into(),
+            case: "c".into(),
+            design: crate::sampling::Design::Mc,
+            seed: 0,
+            samples: 1,
+            overrides: vec![],
+            columns: columns.clone(),
+            variables: vec!["g".into()],
+            shard: None,
+            analysis: Default::default(),
+            model: super::super::ModelKind::Rig,
+        };
+        let entries = csv_columns(&id);
+        let names: Vec<&str> = entries.iter().map(|e| e.name.as_str()).collect();
+        assert_eq!(
+            names,
+            columns.iter().map(String::as_str).collect::<Vec<_>>()
+        );
+        let guide = entries.iter().find(|e| e.name == "wbar_mw_guide").unwrap();
+        assert_eq!(guide.unit, "mW");
+        assert!(
+            guide.meaning.contains("support `guide`"),
+            "{}",
+            guide.meaning
+        );
+    }
 }

@@ -18,6 +18,8 @@
 //! * [`folder`]: the loader of a complete run folder ([`load_run`]).
 //! * [`manifest`]: the SHA-256 of every file of a folder for `sign` and `verify`
 //!   (regular files only, links never followed, bounded), and the safe reading of a file.
+//! * [`supports`]: the supports' names in the files (the wear specimen's, the columns
+//!   of each support, which names can suffix a column).
 //! * [`names`]: the name of every file wearwork writes in a run folder.
 //! * [`signoff`]: a signed folder's `signoff.json` (its types, read safely, its chain,
 //!   keys and seal checked, the block's signing rules), and what a manifest leaves out.
@@ -37,6 +39,7 @@ pub mod names;
 pub mod range;
 pub mod read;
 pub mod signoff;
+pub mod supports;
 pub mod temporary;
 pub mod units;
 

@@ -20,8 +20,9 @@ pub const MAX_WBAR_MW: f64 = 1e12;
 /// the output columns' names in the order of `outputs` (`csv::OUTPUTS`).
 pub fn out_of_range(names: &[&str], outputs: &[f64]) -> Option<(usize, String)> {
     let at = |name: &str| names.iter().position(|n| *n == name);
-    let w = at("wbar_mw")?;
-    if let Some(&x) = outputs.get(w)
+    // a name not among `names` is not checked (a support's columns have three of them)
+    if let Some(w) = at("wbar_mw")
+        && let Some(&x) = outputs.get(w)
         && x > MAX_WBAR_MW
     {
         return Some((
@@ -34,7 +35,7 @@ pub fn out_of_range(names: &[&str], outputs: &[f64]) -> Option<(usize, String)> 
         ));
     }
     for name in ["contact_fraction", "stick_fraction"] {
-        let k = at(name)?;
+        let Some(k) = at(name) else { continue };
         if let Some(&x) = outputs.get(k)
             && !(0.0..=1.0).contains(&x)
         {
@@ -48,7 +49,7 @@ pub fn out_of_range(names: &[&str], outputs: &[f64]) -> Option<(usize, String)> 
         }
     }
     for name in ["impacts_per_second", "impacts_per_cycle"] {
-        let k = at(name)?;
+        let Some(k) = at(name) else { continue };
         if let Some(&x) = outputs.get(k)
             && x < 0.0
         {
