@@ -144,7 +144,13 @@ fn preview_checked(s: &LoadedStudy, case: &str) -> (String, Option<String>) {
 /// The preview lines of a resolved case ([`nominal::preview`]), and why its nominal
 /// sample could not be simulated (None when it was).
 fn preview_of(rc: &ResolvedCase) -> (String, Option<String>) {
-    let pv = nominal::preview(rc);
+    preview_lines(rc, nominal::preview(rc))
+}
+
+/// The preview lines of a simulated preview (pure): the wear specimen's line, then for a
+/// rig with several supports one line per support (W̄, contact fraction, motion type; the
+/// wear specimen first), and why the sample could not be simulated (None when it was).
+fn preview_lines(rc: &ResolvedCase, pv: nominal::Preview) -> (String, Option<String>) {
     let mut head = String::from("    nominal sample");
     if let Some((t_end, t_avg, full)) = pv.shortened {
         let _ = write!(
@@ -179,6 +185,10 @@ fn preview_of(rc: &ResolvedCase) -> (String, Option<String>) {
             }
             None => line.push('\n'),
         }
+    }
+    if !o.others.is_empty() {
+        line.push_str("    at each support:\n");
+        line.push_str(&super::simulate::supports_text(rc, o, "      "));
     }
     (line, None)
 }
@@ -227,4 +237,52 @@ pub fn text(s: &LoadedStudy, cases: &[CaseSummary]) -> String {
         );
     }
     o
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The preview gives each support's W̄, contact fraction and motion type when the rig
+    /// has several, and no such lines for one support.
+    #[test]
+    fn the_preview_has_a_line_per_support() {
+        let rc = super::super::simulate::tests::case1();
+        let mut o = crate::dynamics::simulate(
+            &{
+                let mut p = rc.nominal_params();
+                p.time.t_end = 0.05;
+                p.time.t_avg = 0.025;
+                p
+            },
+            &crate::dynamics::Options::default(),
+            &mut crate::dynamics::NoHistory,
+        )
+        .unwrap()
+        .outputs;
+        let pv = |o: &crate::dynamics::Outputs| nominal::Preview {
+            shortened: None,
+            outcome: Ok(nominal::PreviewRun {
+                outputs: o.clone(),
+                half_gap: 0.5e-3,
+                reach: None,
+            }),
+        };
+        let (one, _) = preview_lines(&rc, pv(&o));
+        assert!(!one.contains("at each support"), "{one}");
+        o = super::super::simulate::tests::two_supports(&o);
+        let (two, err) = preview_lines(&rc, pv(&o));
+        assert_eq!(err, None);
+        assert!(two.contains("at each support:\n"), "{two}");
+        assert!(
+            two.contains(
+                "support `support` (the wear specimen): W̄ 4.25 mW, contact 37.5 % of the time"
+            ),
+            "{two}"
+        );
+        assert!(
+            two.contains("support `guide`: W̄ 0 mW, contact 0 % of the time, 0 impacts per drive cycle, no-contact"),
+            "{two}"
+        );
+    }
 }

@@ -80,6 +80,9 @@ pub fn sim_json(rc: &ResolvedCase, sim: &Simulated) -> Result<serde_json::Value,
     let o = &sim.run.outputs;
     let mut v = json_value("the outputs", o)?;
     if let Some(map) = v.as_object_mut() {
+        // the other supports' outputs are in `supports`, with the wear specimen's
+        map.remove("others");
+        map.insert("supports".into(), supports_json(rc, o));
         map.insert("wbar_mw".into(), json!(MW.display(o.wbar_w)));
         map.insert("case".into(), json!(rc.name));
         map.insert("inputs".into(), json_value("the inputs", &sim.params)?);
@@ -96,6 +99,52 @@ pub fn sim_json(rc: &ResolvedCase, sim: &Simulated) -> Result<serde_json::Value,
         }
     }
     Ok(v)
+}
+
+/// `simulate --json`'s `supports`: every support, the wear specimen first (`wbar_w` at the
+/// top level is its W̄) then the others in the study's order; always present, one element
+/// for a one-support rig (a stable schema).
+fn supports_json(rc: &ResolvedCase, o: &crate::dynamics::Outputs) -> serde_json::Value {
+    crate::runner::nominal::each_support(rc, o)
+        .into_iter()
+        .enumerate()
+        .map(|(j, (name, s))| {
+            json!({
+                "name": name,
+                "wear_specimen": j == 0,
+                "wbar_w": s.wbar_w,
+                "wbar_mw": MW.display(s.wbar_w),
+                "contact_fraction": s.contact_fraction,
+                "impacts_per_cycle": s.impacts_per_cycle,
+                "regime": s.regime.as_str(),
+            })
+        })
+        .collect()
+}
+
+/// The text lines of every support of a rig with several (none for one support): name,
+/// W̄, contact fraction and motion regime, the wear specimen first and said to be.
+pub fn supports_text(rc: &ResolvedCase, o: &crate::dynamics::Outputs, indent: &str) -> String {
+    use crate::analysis::words::num;
+    let mut s = String::new();
+    if o.others.is_empty() {
+        return s;
+    }
+    for (j, (name, x)) in crate::runner::nominal::each_support(rc, o)
+        .into_iter()
+        .enumerate()
+    {
+        let _ = writeln!(
+            s,
+            "{indent}support `{name}`{}: W̄ {} mW, contact {} % of the time, {} impacts per drive cycle, {}",
+            if j == 0 { " (the wear specimen)" } else { "" },
+            num(MW.display(x.wbar_w)),
+            num(100.0 * x.contact_fraction),
+            num(x.impacts_per_cycle),
+            x.regime.as_str().replace('_', "-")
+        );
+    }
+    s
 }
 
 /// `simulate` for people.
@@ -191,6 +240,10 @@ pub fn text(rc: &ResolvedCase, sim: &Simulated) -> String {
             " turns round the support per drive cycle"
         )
     );
+    if !o.others.is_empty() {
+        let _ = writeln!(s, "  at each support (W̄ above: the wear specimen's):");
+        s.push_str(&supports_text(rc, o, "    "));
+    }
     if let Some(e) = &sim.run.energy {
         let _ = writeln!(
             s,
@@ -204,4 +257,91 @@ pub fn text(rc: &ResolvedCase, sim: &Simulated) -> String {
         );
     }
     s
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+    use crate::dynamics::Regime;
+    use crate::dynamics::stats::SupportOutputs;
+
+    /// The paper's case 1, resolved.
+    pub(crate) fn case1() -> ResolvedCase {
+        crate::study::load_str(crate::study::DELAUNE2000, "delaune2000.yaml")
+            .expect("the embedded study")
+            .case("case1", &[])
+            .expect("case 1 resolves")
+    }
+
+    /// Outputs at the wear specimen and at one other support, `guide`, never touched.
+    pub(crate) fn two_supports(o: &crate::dynamics::Outputs) -> crate::dynamics::Outputs {
+        let mut guide = o.clone();
+        guide.wbar_w = 0.0;
+        guide.contact_fraction = 0.0;
+        guide.impacts_per_cycle = 0.0;
+        guide.regime = Regime::NoContact;
+        let mut o = o.clone();
+        o.wbar_w = 0.004_25;
+        o.contact_fraction = 0.375;
+        o.regime = Regime::Rubbing;
+        o.others = vec![SupportOutputs {
+            name: "guide".into(),
+            outputs: guide,
+        }];
+        o
+    }
+
+    /// `supports` is always there: one element (the wear specimen, `support`) for one
+    /// support; the wear specimen then the other for two, with their own numbers; the
+    /// kernel's `others` is not printed as it is.
+    #[test]
+    fn the_json_lists_every_support_the_wear_specimen_first() {
+        let rc = case1();
+        let mut params = rc.nominal_params();
+        params.time.t_end = 0.05;
+        params.time.t_avg = 0.025;
+        let run = crate::dynamics::simulate(
+            &params,
+            &crate::dynamics::Options::default(),
+            &mut crate::dynamics::NoHistory,
+        )
+        .unwrap();
+        let mut sim = Simulated {
+            params,
+            run,
+            history: None,
+        };
+        let v = sim_json(&rc, &sim).unwrap();
+        let s = v["supports"].as_array().unwrap();
+        assert_eq!(s.len(), 1);
+        assert_eq!(s[0]["name"], "support");
+        assert_eq!(s[0]["wear_specimen"], true);
+        assert_eq!(s[0]["wbar_w"], v["wbar_w"]);
+        sim.run.outputs = two_supports(&sim.run.outputs);
+        let v = sim_json(&rc, &sim).unwrap();
+        assert!(v.get("others").is_none(), "{v}");
+        let s = v["supports"].as_array().unwrap();
+        assert_eq!(s.len(), 2);
+        assert_eq!(
+            (s[0]["wbar_w"].as_f64(), s[0]["regime"].as_str()),
+            (Some(0.004_25), Some("rubbing"))
+        );
+        assert_eq!(s[0]["contact_fraction"].as_f64(), Some(0.375));
+        assert_eq!(
+            (s[1]["name"].as_str(), s[1]["wear_specimen"].as_bool()),
+            (Some("guide"), Some(false))
+        );
+        assert_eq!(
+            (s[1]["wbar_w"].as_f64(), s[1]["regime"].as_str()),
+            (Some(0.0), Some("no_contact"))
+        );
+        let t = text(&rc, &sim);
+        assert!(
+            t.contains(
+                "support `support` (the wear specimen): W̄ 4.25 mW, contact 37.5 % of the time"
+            ),
+            "{t}"
+        );
+        assert!(t.contains("support `guide`: W̄ 0 mW, contact 0 %"), "{t}");
+    }
 }

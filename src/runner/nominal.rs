@@ -72,6 +72,16 @@ pub fn simulate_case(
     })
 }
 
+/// Every support's outputs with its name, the wear specimen first (named by
+/// [`crate::runner::store::supports::wear_specimen_name`]), then the others in the
+/// study's order: one element for a one-support rig.
+pub fn each_support<'a>(rc: &ResolvedCase, o: &'a Outputs) -> Vec<(String, &'a Outputs)> {
+    let first = crate::runner::store::supports::wear_specimen_name(&rc.study);
+    std::iter::once((first, o))
+        .chain(o.others.iter().map(|s| (s.name.clone(), &s.outputs)))
+        .collect()
+}
+
 /// Most time steps the preview simulates (about 0.1 s of one core); a longer study is
 /// previewed over its first `PREVIEW_MAX_STEPS` steps, and the line says so.
 pub const PREVIEW_MAX_STEPS: usize = 2_000_000;
