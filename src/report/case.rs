@@ -30,7 +30,13 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
     let columns = crate::runner::store::units::input_columns(rc);
     let scatter = scatter_figures(a, s, &columns, rig, &ylab);
     let motions: Vec<Motion> = if rig {
-        cr.traces.iter().map(|t| motion(t, &columns)).collect()
+        {
+            let wear = crate::runner::store::supports::wear_specimen_name(&cr.rc.study);
+            cr.traces
+                .iter()
+                .map(|t| motion(t, &columns, &wear))
+                .collect()
+        }
     } else {
         Vec::new()
     };
@@ -622,7 +628,13 @@ fn shoulder_text(shoulders: &[analysis::pdf::Shoulder], threshold: f64, rig: boo
 }
 
 /// One representative's motion: its trace (simulated by the runner) as figures.
-pub(super) fn motion(tr: &Trace, columns: &[crate::runner::store::units::InputColumn]) -> Motion {
+/// `wear`: the wear specimen's name (its panel's title names it when the rig has other
+/// supports).
+pub(super) fn motion(
+    tr: &Trace,
+    columns: &[crate::runner::store::units::InputColumn],
+    wear: &str,
+) -> Motion {
     let r = &tr.representative;
     // each input in its saved (display) unit
     let unit = |n: &str| {
@@ -654,6 +666,7 @@ pub(super) fn motion(tr: &Trace, columns: &[crate::runner::store::units::InputCo
         regime: r.regime.replace('_', "-"),
         inputs,
         orbit_svg: String::new(),
+        support_orbits: Vec::new(),
         force_svg: String::new(),
         note: String::new(),
     };
@@ -667,14 +680,41 @@ pub(super) fn motion(tr: &Trace, columns: &[crate::runner::store::units::InputCo
     // mm at the edge (the trace is SI)
     let ux: Vec<f64> = h.ux.iter().map(|x| MM.display(*x)).collect();
     let uy: Vec<f64> = h.uy.iter().map(|y| MM.display(*y)).collect();
-    m.orbit_svg = figures::orbit_figure(
+    let several = !h.others.is_empty();
+    let at = if several {
+        format!(" at the wear specimen `{wear}`")
+    } else {
+        String::new()
+    };
+    m.orbit_svg = figures::orbit_figure_of(
         &ux,
         &uy,
-        MM.display(h.support_x),
-        MM.display(h.support_y),
+        (MM.display(h.support_x), MM.display(h.support_y)),
         MM.display(h.clearance),
-        &format!("{}: tube orbit in the clearance", r.label),
+        h.shape,
+        &format!("{}: tube orbit in the clearance{at}", r.label),
     );
+    // one panel per other support, its own orbit and outline
+    m.support_orbits = h
+        .others
+        .iter()
+        .map(|s| {
+            let title = format!("{}: tube orbit at support `{}`", r.label, s.name);
+            let ux: Vec<f64> = s.ux.iter().map(|x| MM.display(*x)).collect();
+            let uy: Vec<f64> = s.uy.iter().map(|y| MM.display(*y)).collect();
+            super::view::Figure {
+                svg: figures::orbit_figure_of(
+                    &ux,
+                    &uy,
+                    (MM.display(s.support_x), MM.display(s.support_y)),
+                    MM.display(s.clearance),
+                    s.shape,
+                    &title,
+                ),
+                title,
+            }
+        })
+        .collect();
     m.force_svg = figures::series_figure(
         &h.t,
         &h.f_n,
@@ -713,4 +753,71 @@ fn whirl_words(w: &analysis::whirl::WhirlCheck) -> String {
         "What holds the tube on the support while it whirls: in {samples} the normal force averaged over the whole averaging window, time out of contact included, is {simulated}. A force balance of a tube going round the support ring at the drive frequency — the inertia of the tube and rig pressing it onto the ring, plus the outward part of the drive force that turns with it (the rest of that force makes up what friction and damping dissipate; docs/MODEL.md §9.13) — predicts {predicted} for the same inputs, {each} (the prediction is shown when every sample is within {:.0} %).",
         100.0 * analysis::whirl::TOLERANCE
     )
+}
+
+#[cfg(test)]
+mod support_tests {
+    use super::*;
+    use crate::dynamics::params::Shape;
+    use crate::runner::result::{Motion as Trajectory, SupportMotion};
+
+    fn trace(others: Vec<SupportMotion>) -> Trace {
+        let t: Vec<f64> = (0..200).map(|i| i as f64 * 1e-3).collect();
+        let ux: Vec<f64> = t.iter().map(|t| 4e-4 * (60.0 * t).cos()).collect();
+        let uy: Vec<f64> = t.iter().map(|t| 1e-4 * (60.0 * t).sin()).collect();
+        Trace {
+            representative: crate::analysis::verdict::Representative {
+                label: "A".into(),
+                role: crate::analysis::verdict::Role::Quantile(0.5),
+                index: 3,
+                wbar: 1.5,
+                regime: "rubbing".into(),
+                inputs: vec![],
+            },
+            motion: Ok(Trajectory {
+                t,
+                f_n: vec![0.0; 200],
+                support_x: 0.0,
+                support_y: 0.0,
+                clearance: 4.6e-4,
+                shape: Shape::Lands {
+                    n: 3,
+                    angle_rad: 0.0,
+                },
+                others,
+                ux,
+                uy,
+            }),
+        }
+    }
+
+    /// The wear specimen's panel draws its own shape; a rig with another support has
+    /// one more panel, titled with that support's name and drawing its shape, and the
+    /// wear specimen's panel names it.
+    #[test]
+    fn one_orbit_panel_per_support_each_its_shape() {
+        let one = motion(&trace(vec![]), &[], "specimen");
+        assert!(one.orbit_svg.contains("3 lands"), "{}", one.orbit_svg);
+        assert!(!one.orbit_svg.contains("wear specimen"));
+        assert!(one.support_orbits.is_empty());
+        let guide = SupportMotion {
+            name: "guide".into(),
+            ux: vec![1e-4, -2e-4, 3e-4],
+            uy: vec![0.0, 1e-4, -1e-4],
+            support_x: 0.0,
+            support_y: 0.0,
+            clearance: 5e-4,
+            shape: Shape::FlatBars { angle_rad: 0.0 },
+        };
+        let two = motion(&trace(vec![guide]), &[], "specimen");
+        assert!(
+            two.orbit_svg.contains("at the wear specimen `specimen`"),
+            "{}",
+            two.orbit_svg
+        );
+        assert_eq!(two.support_orbits.len(), 1);
+        let f = &two.support_orbits[0];
+        assert_eq!(f.title, "A: tube orbit at support `guide`");
+        assert!(f.svg.contains("flat bars"), "{}", f.svg);
+    }
 }

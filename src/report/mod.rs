@@ -195,7 +195,16 @@ fn context(r: &RunResult) -> Context {
         modal_table: tables.modal_table,
         ref_table: tables.ref_table,
         ref_table_text: tables.ref_table_text,
-        captions: Captions::of(st.reference.as_ref(), rig),
+        captions: Captions::of(
+            st.reference.as_ref(),
+            rig,
+            &view::outline_words(
+                &r.cases
+                    .iter()
+                    .map(|c| c.rc.nominal_params().contact.shape)
+                    .collect::<Vec<_>>(),
+            ),
+        ),
         fixed,
         case_names: resolved.iter().map(|r| r.name.clone()).collect(),
         random_table: random_table(r, resolved, rig),

@@ -44,6 +44,8 @@ pub(super) struct Motion {
     pub(super) regime: String,
     pub(super) inputs: String,
     pub(super) orbit_svg: String,
+    /// One orbit panel per support besides the wear specimen (a rig with several).
+    pub(super) support_orbits: Vec<Figure>,
     pub(super) force_svg: String,
     pub(super) note: String,
 }
@@ -217,8 +219,40 @@ pub(super) struct Captions {
     pub(super) convergence: String,
 }
 
+/// Where the orbit figures show the tube, for the shapes of the wear specimen in the
+/// cases that were run (each shape once, in the cases' order): "inside the clearance
+/// circle" for rings alone, as the report always said.
+pub(super) fn outline_words(shapes: &[crate::dynamics::params::Shape]) -> String {
+    use crate::dynamics::params::Shape;
+    let mut words: Vec<String> = Vec::new();
+    for s in shapes {
+        let w = match *s {
+            Shape::Ring => "inside the clearance circle".to_string(),
+            Shape::FlatBars { .. } => {
+                "between the two flat bars (drawn at c = g/2 either side of the support centre)"
+                    .to_string()
+            }
+            Shape::Lands { n, .. } => {
+                format!("inside the {n} lands (the polygon of inscribed radius c = g/2)")
+            }
+        };
+        if !words.contains(&w) {
+            words.push(w);
+        }
+    }
+    if words.is_empty() {
+        "inside the clearance circle".to_string()
+    } else {
+        words.join("; or ")
+    }
+}
+
 impl Captions {
-    pub(super) fn of(reference: Option<&crate::study::schema::Reference>, rig: bool) -> Captions {
+    pub(super) fn of(
+        reference: Option<&crate::study::schema::Reference>,
+        rig: bool,
+        outline: &str,
+    ) -> Captions {
         let cite = |label: Option<&String>| match (reference, label) {
             (Some(r), Some(l)) => format!(" (as in {l} of {})", r.source),
             _ => String::new(),
@@ -250,10 +284,7 @@ impl Captions {
             } else {
                 format!(", one point per sample{}", fig(|f| &f.scatter))
             },
-            orbits: format!(
-                "Tube orbit at the support, inside the clearance circle{}",
-                fig(|f| &f.orbits)
-            ),
+            orbits: format!("Tube orbit at the support, {outline}{}", fig(|f| &f.orbits)),
             forces: format!(
                 "Normal contact force over the last four drive cycles{}",
                 fig(|f| &f.forces)

@@ -127,6 +127,31 @@ pub struct Motion {
     pub support_y: f64,
     /// Radial clearance c = g/2 (m).
     pub clearance: f64,
+    /// The wear specimen's shape (what the orbit figure draws).
+    pub shape: crate::dynamics::params::Shape,
+    /// The tube at each support besides the wear specimen ([`Params::others`]' order):
+    /// one orbit panel each in the report. Empty until the kernel's history records the
+    /// displacement at every support (issue 31: the kernel fills it).
+    pub others: Vec<SupportMotion>,
+}
+
+/// The tube's displacement at one support besides the wear specimen, with that
+/// support's geometry.
+pub struct SupportMotion {
+    /// The support's name.
+    pub name: String,
+    /// Displacement at the support in x (m), at the times of [`Motion::t`].
+    pub ux: Vec<f64>,
+    /// Displacement at the support in y (m).
+    pub uy: Vec<f64>,
+    /// Its centre offset (m).
+    pub support_x: f64,
+    /// Its centre offset (m).
+    pub support_y: f64,
+    /// Its clearance c = g/2 (m).
+    pub clearance: f64,
+    /// Its shape.
+    pub shape: crate::dynamics::params::Shape,
 }
 
 /// Drive cycles of a representative's trace (the end of the simulated time).
@@ -187,6 +212,9 @@ pub fn traces(
                         support_x: p.contact.x0,
                         support_y: p.contact.y0,
                         clearance: p.contact.clearance(),
+                        shape: p.contact.shape,
+                        // the kernel's history has the wear specimen's point only
+                        others: Vec::new(),
                     }),
                     Some((Err(e), _)) => Err(e.to_string()),
                     None => unreachable!("one run per simulated representative"),

@@ -1,6 +1,9 @@
-//! The orbit figure: the tube trajectory inside the clearance circle, equal scales.
+//! The orbit figure: the tube trajectory inside the support's outline (the clearance
+//! circle of a ring, the two lines of flat bars, the polygon of lands), equal scales.
 
 use plotters::prelude::*;
+
+use crate::dynamics::params::Shape;
 
 use super::axis::{Axis, Margins, build_chart, data_range, merge, ok, pad_range};
 use super::legend::{Entry, Header, Sym};
@@ -19,6 +22,94 @@ pub fn orbit_figure(
     clearance_mm: f64,
     title: &str,
 ) -> String {
+    orbit_figure_of(
+        ux_mm,
+        uy_mm,
+        (cx_mm, cy_mm),
+        clearance_mm,
+        Shape::Ring,
+        title,
+    )
+}
+
+/// The outline of a support centred at `c` (mm) whose faces the tube's centre line
+/// reaches at `clearance` (mm), as polylines (docs/MODEL.md §2.3): a ring's circle of
+/// radius c (361 points); flat bars' two lines r·n = c and r·(−n) = c, each drawn
+/// across the orbit's extent along the bars (`reach`: the orbit's largest distance
+/// from the centre, mm); lands' closed polygon of N faces r·n_k = c (inscribed radius
+/// c, the corners between faces k and k+1 at c / cos(π/N)). The normals are
+/// [`Shape::normals`]'s.
+pub fn support_outline(
+    shape: &Shape,
+    (cx, cy): (f64, f64),
+    clearance: f64,
+    reach: f64,
+) -> Vec<Vec<(f64, f64)>> {
+    let c = clearance;
+    match *shape {
+        Shape::Ring => vec![
+            (0..=360)
+                .map(|k| {
+                    let a = (k as f64).to_radians();
+                    (cx + c * a.cos(), cy + c * a.sin())
+                })
+                .collect(),
+        ],
+        Shape::FlatBars { .. } => {
+            // along each bar: its tangent t = (−n_y, n_x), as far as the orbit goes
+            let half = reach.max(2.0 * c) * 1.1;
+            shape
+                .normals()
+                .into_iter()
+                .map(|(nx, ny)| {
+                    let (px, py) = (cx + c * nx, cy + c * ny);
+                    vec![
+                        (px + half * ny, py - half * nx),
+                        (px - half * ny, py + half * nx),
+                    ]
+                })
+                .collect()
+        }
+        Shape::Lands { n, .. } => {
+            let normals = shape.normals();
+            let corner = c / (std::f64::consts::PI / n as f64).cos();
+            // the corner between land k and land k+1 lies on their bisector
+            let mut poly: Vec<(f64, f64)> = (0..n)
+                .map(|k| {
+                    let (a, b) = (normals[k], normals[(k + 1) % n]);
+                    let (bx, by) = (a.0 + b.0, a.1 + b.1);
+                    let l = bx.hypot(by);
+                    (cx + corner * bx / l, cy + corner * by / l)
+                })
+                .collect();
+            poly.push(poly[0]);
+            vec![poly]
+        }
+    }
+}
+
+/// The legend's words for a support's outline.
+fn outline_words(shape: &Shape) -> String {
+    match *shape {
+        Shape::Ring => "clearance circle".to_string(),
+        Shape::FlatBars { .. } => "flat bars (at c = g/2 each side)".to_string(),
+        Shape::Lands { n, .. } => format!("{n} lands (inscribed radius c = g/2)"),
+    }
+}
+
+/// [`orbit_figure`] against a support of any shape ([`support_outline`]): the orbit
+/// (ux, uy) in mm and the support centred at `centre_mm` whose faces the tube reaches at
+/// `clearance_mm`. A non-finite or non-positive clearance, or a non-finite centre, leaves
+/// the outline out.
+pub fn orbit_figure_of(
+    ux_mm: &[f64],
+    uy_mm: &[f64],
+    centre_mm: (f64, f64),
+    clearance_mm: f64,
+    shape: Shape,
+    title: &str,
+) -> String {
+    let (cx_mm, cy_mm) = centre_mm;
     let (w, h) = (ORBIT_SIZE, ORBIT_SIZE);
     let aria = if title.trim().is_empty() {
         "Tube orbit inside the clearance circle".to_string()
@@ -34,29 +125,26 @@ pub fn orbit_figure(
     if path.is_empty() {
         return no_data(w, h, title);
     }
-    let circle: Option<Vec<(f64, f64)>> =
-        (ok(cx_mm) && ok(cy_mm) && ok(clearance_mm) && clearance_mm > 0.0).then(|| {
-            (0..=360)
-                .map(|k| {
-                    let a = (k as f64).to_radians();
-                    (
-                        cx_mm + clearance_mm * a.cos(),
-                        cy_mm + clearance_mm * a.sin(),
-                    )
-                })
-                .collect()
-        });
+    let reach = path
+        .iter()
+        .flatten()
+        .map(|p| (p.0 - cx_mm).hypot(p.1 - cy_mm))
+        .filter(|d| d.is_finite())
+        .fold(0.0, f64::max);
+    let circle: Option<Vec<Vec<(f64, f64)>>> =
+        (ok(cx_mm) && ok(cy_mm) && ok(clearance_mm) && clearance_mm > 0.0)
+            .then(|| support_outline(&shape, (cx_mm, cy_mm), clearance_mm, reach));
     let xr = merge(
         data_range(path.iter().flatten().map(|p| p.0)),
         circle
             .as_ref()
-            .and_then(|c| data_range(c.iter().map(|p| p.0))),
+            .and_then(|c| data_range(c.iter().flatten().map(|p| p.0))),
     );
     let yr = merge(
         data_range(path.iter().flatten().map(|p| p.1)),
         circle
             .as_ref()
-            .and_then(|c| data_range(c.iter().map(|p| p.1))),
+            .and_then(|c| data_range(c.iter().flatten().map(|p| p.1))),
     );
     let (Some(xr), Some(yr)) = (xr, yr) else {
         return no_data(w, h, title);
@@ -65,7 +153,12 @@ pub fn orbit_figure(
 
     let mut entries = vec![Entry::new(Sym::Line(OI_BLUE), "tube orbit")];
     if circle.is_some() {
-        entries.push(Entry::new(Sym::Circle(OI_VERMILLION), "clearance circle"));
+        let sym = if shape == Shape::Ring {
+            Sym::Circle(OI_VERMILLION)
+        } else {
+            Sym::Line(OI_VERMILLION)
+        };
+        entries.push(Entry::new(sym, outline_words(&shape)));
     }
     let header = Header::new(title, entries, w);
     let body_h = h - header.height.min(h - 100 * K);
@@ -104,8 +197,10 @@ pub fn orbit_figure(
         header.draw(root, w)?;
         let (_, body) = root.split_vertically(h - body_h);
         let mut chart = build_chart(&body, &xa, &ya, m, y_area)?;
-        if let Some(c) = &circle {
-            chart.draw_series(LineSeries::new(c.clone(), stroke(OI_VERMILLION, 1.0, 2)))?;
+        if let Some(lines) = &circle {
+            for c in lines {
+                chart.draw_series(LineSeries::new(c.clone(), stroke(OI_VERMILLION, 1.0, 2)))?;
+            }
             // centre cross
             let (px, py) = chart.backend_coord(&(cx_mm, cy_mm));
             let d = 5 * KI;
@@ -215,5 +310,104 @@ mod tests {
         let uy = vec![0.0; 100];
         let svg = orbit_figure(&ux, &uy, 500.0, 0.0, 1e-3, "");
         check(&svg);
+    }
+
+    /// Flat bars are two parallel lines at distance c on either side of the centre,
+    /// along the bars' length (perpendicular to their normal); lands are a closed polygon
+    /// of N faces, each at distance c from the centre; a ring stays its circle.
+    #[test]
+    fn the_outline_is_the_supports_shape() {
+        let c = 0.5;
+        let centre = (0.1, -0.2);
+        let th = 30f64.to_radians();
+        let bars = support_outline(&Shape::FlatBars { angle_rad: th }, centre, c, 2.0);
+        assert_eq!(bars.len(), 2);
+        let n = (th.cos(), th.sin());
+        for (line, sign) in bars.iter().zip([1.0, -1.0]) {
+            assert_eq!(line.len(), 2);
+            for p in line {
+                let d = (p.0 - centre.0) * n.0 + (p.1 - centre.1) * n.1;
+                assert!((d - sign * c).abs() < 1e-12, "{d}");
+            }
+            // as long as the orbit's reach, both ways
+            let len = (line[0].0 - line[1].0).hypot(line[0].1 - line[1].1);
+            assert!(len >= 4.0, "{len}");
+        }
+        for k in [3usize, 4, 7] {
+            let shape = Shape::Lands {
+                n: k,
+                angle_rad: th,
+            };
+            let poly = &support_outline(&shape, centre, c, 2.0)[0];
+            assert_eq!(poly.len(), k + 1);
+            assert_eq!(poly[0], poly[k], "closed");
+            // each side j lies on face r·n_j = c (the corners of lands j−1, j and j, j+1)
+            for (j, nj) in shape.normals().iter().enumerate() {
+                for p in [poly[(j + k - 1) % k], poly[j]] {
+                    let d = (p.0 - centre.0) * nj.0 + (p.1 - centre.1) * nj.1;
+                    assert!((d - c).abs() < 1e-12, "land {j} of {k}: {d}");
+                }
+            }
+        }
+        let ring = &support_outline(&Shape::Ring, centre, c, 2.0)[0];
+        assert_eq!(ring.len(), 361);
+        assert!(
+            ring.iter()
+                .all(|p| ((p.0 - centre.0).hypot(p.1 - centre.1) - c).abs() < 1e-12)
+        );
+    }
+
+    /// The figure draws the shape it is given and names it; a ring's figure is the
+    /// historical one.
+    #[test]
+    fn the_figure_draws_bars_and_lands() {
+        let (ux, uy) = orbit_data();
+        let ring = orbit_figure_of(&ux, &uy, (0.1, 0.0), 0.5, Shape::Ring, "o");
+        assert_eq!(ring, orbit_figure(&ux, &uy, 0.1, 0.0, 0.5, "o"));
+        let bars = orbit_figure_of(
+            &ux,
+            &uy,
+            (0.1, 0.0),
+            0.5,
+            Shape::FlatBars { angle_rad: 0.0 },
+            "o",
+        );
+        check(&bars);
+        assert!(
+            has_text(&bars, "flat bars (at c = g/2 each side)"),
+            "{bars}"
+        );
+        assert!(!has_text(&bars, "clearance circle"));
+        let polylines = |svg: &str| {
+            attributes(svg)
+                .into_iter()
+                .filter(|(k, v)| {
+                    *k == "points" && v.split(' ').filter(|p| !p.is_empty()).count() == 2
+                })
+                .count()
+        };
+        // (the centre cross is two segments in both figures)
+        assert_eq!(
+            polylines(&bars),
+            polylines(&ring) + 2,
+            "two bars, one segment each"
+        );
+        let lands = orbit_figure_of(
+            &ux,
+            &uy,
+            (0.1, 0.0),
+            0.5,
+            Shape::Lands {
+                n: 3,
+                angle_rad: 0.0,
+            },
+            "o",
+        );
+        check(&lands);
+        assert!(has_text(&lands, "3 lands (inscribed radius c = g/2)"));
+        let four = attributes(&lands)
+            .into_iter()
+            .any(|(k, v)| k == "points" && v.split(' ').filter(|p| !p.is_empty()).count() == 4);
+        assert!(four, "a closed triangle of 4 points");
     }
 }
