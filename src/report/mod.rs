@@ -217,6 +217,11 @@ fn context(r: &RunResult) -> Context {
         } else {
             Vec::new()
         },
+        plausibility_results: r
+            .cases
+            .iter()
+            .flat_map(|c| case::untouched_notes(&c.analysed.name, &c.analysed.supports))
+            .collect(),
         assumptions: assumptions(st),
         designs: design_comparisons(&sections.by_signature, rig),
         cases: sections.cases,

@@ -50,6 +50,21 @@ pub(super) struct Motion {
     pub(super) note: String,
 }
 
+/// One support's row of a case's per-support table: W̄ (mean, 5 %, median, 95 %), the
+/// mean contact fraction and the shares of the motion types at it.
+#[derive(Serialize)]
+pub(super) struct SupportRow {
+    pub(super) name: String,
+    /// "wear specimen (the verdict and the pdf use it)", or empty.
+    pub(super) role: String,
+    pub(super) mean: String,
+    pub(super) q05: String,
+    pub(super) median: String,
+    pub(super) q95: String,
+    pub(super) contact: String,
+    pub(super) motion: String,
+}
+
 #[derive(Serialize)]
 pub(super) struct SensRow {
     pub(super) variable: String,
@@ -96,6 +111,9 @@ pub(super) struct CaseView {
     pub(super) seed: u64,
     pub(super) stats: Vec<(String, String)>,
     pub(super) regimes: Vec<(String, String)>,
+    /// A rig with several supports: W̄ and the motion types at each (the wear specimen
+    /// first); empty for one support.
+    pub(super) supports: Vec<SupportRow>,
     pub(super) pdf_svg: String,
     pub(super) scatter: Vec<Figure>,
     pub(super) motions: Vec<Motion>,
@@ -176,6 +194,8 @@ pub(super) struct Context {
     pub(super) title: String,
     /// The plausibility warnings of the study as run (`study::plausible`), one line each.
     pub(super) plausibility: Vec<String>,
+    /// What the results say is implausible (a support no sample touches), one line each.
+    pub(super) plausibility_results: Vec<String>,
     pub(super) name: String,
     pub(super) description_html: String,
     pub(super) date: String,

@@ -41,6 +41,68 @@ pub struct Analysed {
     /// The case's test planning (measured result, wear forecast), once [`plan_case`] has
     /// computed it (a case with samples of a study that asks for it).
     pub planning: analysis::planning::CasePlanning,
+    /// For a rig with several supports: each support's statistics over the successful
+    /// samples (the wear specimen first, [`super::store::supports`]); empty for one
+    /// support.
+    pub supports: Vec<SupportStats>,
+}
+
+/// One support's W̄ and motion types over a case's successful samples.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SupportStats {
+    /// The support's name.
+    pub name: String,
+    /// Whether it is the wear specimen (the one the verdict and the pdf use).
+    pub wear_specimen: bool,
+    /// Samples counted (the successful ones).
+    pub samples: usize,
+    /// W̄ at it (mW): mean, 5 % quantile, median, 95 % quantile (type 7,
+    /// `analysis::stats::quantile`).
+    pub wbar_mw: [f64; 4],
+    /// The mean fraction of the window in contact with it.
+    pub contact_mean: f64,
+    /// Samples with any contact with it (contact fraction above 0).
+    pub touched: usize,
+    /// The share of the samples in each motion regime at it, in [`Regime::ALL`] order.
+    pub regimes: Vec<(Regime, f64)>,
+}
+
+/// Each support's statistics over the successful rows `ok` (index order) of a case
+/// whose header `columns` has per-support columns; empty for a one-support rig or when
+/// there is no successful row.
+pub fn support_stats(columns: &[String], ok: &[&Row]) -> Vec<SupportStats> {
+    let Some(names) = super::store::supports::names_in_header(columns) else {
+        return Vec::new();
+    };
+    if ok.is_empty() || ok.iter().any(|r| r.supports.len() != names.len()) {
+        return Vec::new();
+    }
+    names
+        .into_iter()
+        .enumerate()
+        .map(|(j, name)| {
+            let mut w: Vec<f64> = ok.iter().map(|r| r.supports[j].wbar_mw).collect();
+            let contact: Vec<f64> = ok.iter().map(|r| r.supports[j].contact_fraction).collect();
+            let mean = analysis::stats::mean(&w);
+            w.sort_by(f64::total_cmp);
+            let q = |p| analysis::stats::quantile(&w, p);
+            SupportStats {
+                name,
+                wear_specimen: j == 0,
+                samples: ok.len(),
+                wbar_mw: [mean, q(0.05), q(0.5), q(0.95)],
+                contact_mean: analysis::stats::mean(&contact),
+                touched: contact.iter().filter(|c| **c > 0.0).count(),
+                regimes: Regime::ALL
+                    .into_iter()
+                    .map(|g| {
+                        let k = ok.iter().filter(|r| r.supports[j].regime == g).count();
+                        (g, k as f64 / ok.len() as f64)
+                    })
+                    .collect(),
+            }
+        })
+        .collect()
 }
 
 /// The mean normal force over all time (N) and the orbit turns per cycle of the rows of
@@ -278,6 +340,7 @@ pub fn analyse_case(id: &CaseIdentity, rows: &[Row]) -> (CaseSummary, Option<Ana
         whirl_outputs,
         whirl_predicted,
         planning: Default::default(),
+        supports: support_stats(&id.columns, &ok),
     };
     (summary, Some(analysed))
 }
@@ -458,4 +521,63 @@ pub fn sweeps(study: &crate::study::schema::Study, cases: &[CaseSummary]) -> Vec
             }
         })
         .collect()
+}
+
+#[cfg(test)]
+mod support_tests {
+    use super::*;
+    use crate::runner::store::csv::SupportCells;
+
+    fn row(index: u64, cells: &[(f64, f64, Regime)]) -> Row {
+        let mut r = Row::analytic(index, vec![], 1.0);
+        r.supports = cells
+            .iter()
+            .map(|&(w, c, g)| SupportCells {
+                wbar_mw: w,
+                contact_fraction: c,
+                impacts_per_cycle: 0.0,
+                regime: g,
+            })
+            .collect();
+        r
+    }
+
+    /// Each support's W̄ statistics and motion shares are its own cells', in header
+    /// order; a support untouched in every sample counts no touched sample.
+    #[test]
+    fn each_support_has_its_own_statistics() {
+        let mut columns = vec!["index".to_string(), "regime".into()];
+        for n in ["spec", "guide"] {
+            columns.extend(crate::runner::store::supports::columns_of(n));
+        }
+        columns.push("error".into());
+        let rows: Vec<Row> = (0..4)
+            .map(|i| {
+                let w = i as f64;
+                let g = if i < 3 {
+                    Regime::Rubbing
+                } else {
+                    Regime::Impacting
+                };
+                row(i, &[(w, 0.5, g), (0.0, 0.0, Regime::NoContact)])
+            })
+            .collect();
+        let ok: Vec<&Row> = rows.iter().collect();
+        let s = support_stats(&columns, &ok);
+        assert_eq!(s.len(), 2);
+        assert_eq!((s[0].name.as_str(), s[0].wear_specimen), ("spec", true));
+        for (a, b) in s[0].wbar_mw.iter().zip([1.5, 0.15, 1.5, 2.85]) {
+            assert!((a - b).abs() < 1e-12, "{:?}", s[0].wbar_mw);
+        }
+        assert_eq!((s[0].touched, s[0].contact_mean), (4, 0.5));
+        let share = |st: &SupportStats, g| st.regimes.iter().find(|x| x.0 == g).unwrap().1;
+        assert_eq!(share(&s[0], Regime::Rubbing), 0.75);
+        assert_eq!(share(&s[0], Regime::Impacting), 0.25);
+        assert_eq!((s[1].name.as_str(), s[1].wear_specimen), ("guide", false));
+        assert_eq!((s[1].touched, s[1].wbar_mw), (0, [0.0; 4]));
+        assert_eq!(share(&s[1], Regime::NoContact), 1.0);
+        // a one-support header: none
+        let one = vec!["index".to_string(), "regime".into(), "error".into()];
+        assert!(support_stats(&one, &ok).is_empty());
+    }
 }
