@@ -103,7 +103,7 @@ pub fn names_in_header(columns: &[String]) -> Option<Vec<String>> {
     let end = columns.len().checked_sub(1)?; // `error`
     let regime = columns.iter().rposition(|c| c == "regime")?;
     let cells = &columns[regime + 1..end];
-    if cells.is_empty() || cells.len() % 4 != 0 {
+    if cells.is_empty() || !cells.len().is_multiple_of(4) {
         return None;
     }
     cells
