@@ -44,8 +44,25 @@ pub(super) struct Motion {
     pub(super) regime: String,
     pub(super) inputs: String,
     pub(super) orbit_svg: String,
+    /// One orbit panel per support besides the wear specimen (a rig with several).
+    pub(super) support_orbits: Vec<Figure>,
     pub(super) force_svg: String,
     pub(super) note: String,
+}
+
+/// One support's row of a case's per-support table: W̄ (mean, 5 %, median, 95 %), the
+/// mean contact fraction and the shares of the motion types at it.
+#[derive(Serialize)]
+pub(super) struct SupportRow {
+    pub(super) name: String,
+    /// "wear specimen (the verdict and the pdf use it)", or empty.
+    pub(super) role: String,
+    pub(super) mean: String,
+    pub(super) q05: String,
+    pub(super) median: String,
+    pub(super) q95: String,
+    pub(super) contact: String,
+    pub(super) motion: String,
 }
 
 #[derive(Serialize)]
@@ -94,6 +111,9 @@ pub(super) struct CaseView {
     pub(super) seed: u64,
     pub(super) stats: Vec<(String, String)>,
     pub(super) regimes: Vec<(String, String)>,
+    /// A rig with several supports: W̄ and the motion types at each (the wear specimen
+    /// first); empty for one support.
+    pub(super) supports: Vec<SupportRow>,
     pub(super) pdf_svg: String,
     pub(super) scatter: Vec<Figure>,
     pub(super) motions: Vec<Motion>,
@@ -174,6 +194,8 @@ pub(super) struct Context {
     pub(super) title: String,
     /// The plausibility warnings of the study as run (`study::plausible`), one line each.
     pub(super) plausibility: Vec<String>,
+    /// What the results say is implausible (a support no sample touches), one line each.
+    pub(super) plausibility_results: Vec<String>,
     pub(super) name: String,
     pub(super) description_html: String,
     pub(super) date: String,
@@ -217,8 +239,40 @@ pub(super) struct Captions {
     pub(super) convergence: String,
 }
 
+/// Where the orbit figures show the tube, for the shapes of the wear specimen in the
+/// cases that were run (each shape once, in the cases' order): "inside the clearance
+/// circle" for rings alone, as the report always said.
+pub(super) fn outline_words(shapes: &[crate::dynamics::params::Shape]) -> String {
+    use crate::dynamics::params::Shape;
+    let mut words: Vec<String> = Vec::new();
+    for s in shapes {
+        let w = match *s {
+            Shape::Ring => "inside the clearance circle".to_string(),
+            Shape::FlatBars { .. } => {
+                "between the two flat bars (drawn at c = g/2 either side of the support centre)"
+                    .to_string()
+            }
+            Shape::Lands { n, .. } => {
+                format!("inside the {n} lands (the polygon of inscribed radius c = g/2)")
+            }
+        };
+        if !words.contains(&w) {
+            words.push(w);
+        }
+    }
+    if words.is_empty() {
+        "inside the clearance circle".to_string()
+    } else {
+        words.join("; or ")
+    }
+}
+
 impl Captions {
-    pub(super) fn of(reference: Option<&crate::study::schema::Reference>, rig: bool) -> Captions {
+    pub(super) fn of(
+        reference: Option<&crate::study::schema::Reference>,
+        rig: bool,
+        outline: &str,
+    ) -> Captions {
         let cite = |label: Option<&String>| match (reference, label) {
             (Some(r), Some(l)) => format!(" (as in {l} of {})", r.source),
             _ => String::new(),
@@ -250,10 +304,7 @@ impl Captions {
             } else {
                 format!(", one point per sample{}", fig(|f| &f.scatter))
             },
-            orbits: format!(
-                "Tube orbit at the support, inside the clearance circle{}",
-                fig(|f| &f.orbits)
-            ),
+            orbits: format!("Tube orbit at the support, {outline}{}", fig(|f| &f.orbits)),
             forces: format!(
                 "Normal contact force over the last four drive cycles{}",
                 fig(|f| &f.forces)
