@@ -32,13 +32,16 @@ rig:
         drive_at: {body: 0}
 
 supports:
-  # ILLUSTRATIVE: a guide 200 mm from the clamp, half-way to the specimen, with a gap
-  # 1.5 times the specimen's, so that it limits large motions without carrying the test
+  # ILLUSTRATIVE: a guide 200 mm from the clamp, half-way to the specimen. The tube moves
+  # about a third as far there as at the specimen, so a guide as loose as the specimen
+  # would never be touched (wearwork check --set supports.guide.gap=0.6e-3: contact 0 %);
+  # a gap of 0.28 mm (0.25-0.32 mm drawn) makes it touched at the larger motions only
+  # (check: contact about 2-5 % of the time), limiting them without carrying the test
   - name: guide
     at: 0.200
     kc: 2.4e6      # as the specimen
     cc: 0.0
-    gap: 1.4e-3
+    gap: 0.28e-3
   # the wear specimen at the beam's contact_at (404 mm), the ring of studies/rig_beam.yaml
   - name: specimen
     wear_specimen: true
@@ -94,8 +97,8 @@ assumptions:
     value: 6 s, the mean over the last 3 s
     why: ILLUSTRATIVE - short enough that a check-size run takes seconds; a real study simulates longer or shows W̄ converged.
   - what: the guide
-    value: a ring 200 mm from the clamp, gap 1.4 mm (1.3-1.5 mm drawn), K_c 2.4e6 N/m, the study's friction
-    why: ILLUSTRATIVE - half-way between the clamp and the specimen, looser than the specimen so that it limits large motions without carrying the test; a real rig gives its guide's position and clearance.
+    value: a ring 200 mm from the clamp, gap 0.28 mm (0.25-0.32 mm drawn), K_c 2.4e6 N/m, the study's friction
+    why: ILLUSTRATIVE - half-way between the clamp and the specimen; the tube moves about a third as far there, so the gap is about a third of the specimen's, touched at the larger motions only; a real rig gives its guide's position and clearance.
   - what: the wear specimen
     value: a ring at the beam's contact_at (404 mm), gap 0.925 mm (0.85-1.0 mm drawn), K_c 2.4e6 N/m
     why: ILLUSTRATIVE - the ring of studies/rig_beam.yaml, so that the two studies differ only by the guide.
@@ -108,4 +111,4 @@ cases:
       beta: {uniform: {min: 35.0, max: 55.0}}
       mu:   {uniform: {min: 0.15, max: 0.30}}
       g:    {uniform: {min: 0.85e-3, max: 1.0e-3}}
-      supports.guide.gap: {uniform: {min: 1.3e-3, max: 1.5e-3}}
+      supports.guide.gap: {uniform: {min: 0.25e-3, max: 0.32e-3}}

@@ -22,7 +22,14 @@ pub struct HistoryRow {
     pub v_t: f64,
     /// 0 free, 1 sliding, 2 sticking.
     pub state: u8,
+    /// The tube's displacement (x, y) at each support besides the wear specimen, in
+    /// [`Params::others`] order (m); (0, 0) past the last one.
+    pub others: [(f64, f64); OTHER_SUPPORTS],
 }
+
+/// Supports besides the wear specimen a history row has room for (the kernel's limit
+/// less one).
+pub const OTHER_SUPPORTS: usize = 3;
 
 /// Where history rows go. [`NoHistory`] costs nothing. A sink records the first sample
 /// of a batch (lane 0) unless it says otherwise ([`LaneHistories`]: one per lane).

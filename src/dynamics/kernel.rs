@@ -659,6 +659,7 @@ pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1
                             f_t: cf.f_t.lane(i),
                             v_t: v_t.lane(i),
                             state: cs.code_lane(i),
+                            others: [(0.0, 0.0); super::history::OTHER_SUPPORTS],
                         },
                     );
                 }

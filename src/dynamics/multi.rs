@@ -39,6 +39,7 @@ use super::support::{SupportLanes, support_lanes};
 
 /// Supports one sample can have.
 pub const MAX_SUPPORTS: usize = 4;
+const _: () = assert!(super::history::OTHER_SUPPORTS == MAX_SUPPORTS - 1);
 
 /// Per-mode constants (the one-support kernel's `ModeLanes`), with the kick coefficient
 /// 2β φ_s and the shape φ_s at each support s.
@@ -322,7 +323,7 @@ pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool>(
                     sup[s].stats(was_free[s], vf, u);
                 }
                 if s == 0 && any_hist {
-                    record(&sup[0], &hist_plans, hist, step, t1, vf, u, &dead);
+                    record(&sup[0], &hist_plans, hist, (step, t1), vf, &before, &dead);
                 }
                 if ENERGY {
                     support_energy(&mut sup[s], dt, vf, dead, last.then_some(&mut balance));
@@ -585,18 +586,19 @@ fn run_of<V: ContactLaw>(
     }
 }
 
-/// The wear specimen's history row of each lane with a plan due at this step.
+/// The wear specimen's history row of each lane with a plan due at this step, with the
+/// tube's displacement at every other support (`at`: each support's position).
 #[allow(clippy::too_many_arguments)]
 fn record<V: ContactLaw, H: HistorySink>(
     sp: &SupportLanes<V>,
     plans: &[Option<(usize, usize)>],
     hist: &mut H,
-    step: usize,
-    t1: f64,
+    (step, t1): (usize, f64),
     (vfx, vfy): (V, V),
-    (ux, uy): (V, V),
+    at: &SumsM<V>,
     dead: &V::M,
 ) {
+    let (ux, uy) = (at.ux[0], at.uy[0]);
     for (i, plan) in plans.iter().enumerate() {
         if let Some((from, every)) = *plan
             && step + 1 >= from
@@ -617,6 +619,7 @@ fn record<V: ContactLaw, H: HistorySink>(
                     f_t: cf.f_t.lane(i),
                     v_t: vfy.lane(i).mul_add(nx, -(vfx.lane(i) * ny)),
                     state: sp.code_lane(i),
+                    others: std::array::from_fn(|s| (at.ux[s + 1].lane(i), at.uy[s + 1].lane(i))),
                 },
             );
         }

@@ -213,8 +213,21 @@ pub fn traces(
                         support_y: p.contact.y0,
                         clearance: p.contact.clearance(),
                         shape: p.contact.shape,
-                        // the kernel's history has the wear specimen's point only
-                        others: Vec::new(),
+                        others: p
+                            .others
+                            .iter()
+                            .take(dynamics::history::OTHER_SUPPORTS)
+                            .enumerate()
+                            .map(|(s, o)| SupportMotion {
+                                name: o.name.clone(),
+                                ux: h.rows.iter().map(|r| r.others[s].0).collect(),
+                                uy: h.rows.iter().map(|r| r.others[s].1).collect(),
+                                support_x: o.contact.x0,
+                                support_y: o.contact.y0,
+                                clearance: o.contact.clearance(),
+                                shape: o.contact.shape,
+                            })
+                            .collect(),
                     }),
                     Some((Err(e), _)) => Err(e.to_string()),
                     None => unreachable!("one run per simulated representative"),

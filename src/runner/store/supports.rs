@@ -12,11 +12,14 @@
 use crate::study::ResolvedCase;
 use crate::study::schema::Study;
 
-/// The name of the wear specimen's support. The one place it is taken from: until the
-/// study gives supports names (`supports[].name`, issue 31), it is `support` (the
-/// one-support study's key).
-pub fn wear_specimen_name(_study: &Study) -> String {
-    DEFAULT_NAME.to_string()
+/// The name of the wear specimen's support, the one place it is taken from: its
+/// `supports[].name` in a study with a `supports:` list, `support` (the one-support
+/// study's key) otherwise.
+pub fn wear_specimen_name(study: &Study) -> String {
+    match study.specimen_index() {
+        Some(i) if study.support.is_none() => study.supports[i].name.clone(),
+        _ => DEFAULT_NAME.to_string(),
+    }
 }
 
 /// The wear specimen's name when the study does not give one.

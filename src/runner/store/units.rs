@@ -45,9 +45,27 @@ pub const PATH_UNITS: &[(&str, Unit)] = &[
     ("time.t_avg", S),
 ];
 
-/// The display unit of a study path (None: not in [`PATH_UNITS`], shown as declared).
+/// The display unit of a study path (None: not in [`PATH_UNITS`], shown as declared). A
+/// value of one support of a `supports:` list (`supports.guide.gap`, `supports[1].x`,
+/// `supports.guide.friction.mu`) has the unit of the same key of `support:` (or of
+/// `friction:`).
 pub fn of_path(path: &str) -> Option<Unit> {
-    PATH_UNITS.iter().find(|(p, _)| *p == path).map(|(_, u)| *u)
+    let find = |path: &str| PATH_UNITS.iter().find(|(p, _)| *p == path).map(|(_, u)| *u);
+    if let Some(u) = find(path) {
+        return Some(u);
+    }
+    let rest = path.strip_prefix("supports")?;
+    // past the support's name (`.guide`) or index (`[1]`)
+    let key = if let Some(r) = rest.strip_prefix('[') {
+        r.split_once("].")?.1
+    } else {
+        rest.strip_prefix('.')?.split_once('.')?.1
+    };
+    if key.starts_with("friction.") {
+        find(key)
+    } else {
+        find(&format!("support.{key}"))
+    }
 }
 
 /// `name` with the unit's suffix (`g` → `g_mm`), unless it is dimensionless or the name
@@ -138,6 +156,18 @@ mod tests {
         assert_eq!(c("m1"), "m1_kg");
         assert_eq!(c("drive.r"), "drive.r_mm");
         assert_eq!(c("drive.f_hz"), "drive.f_hz");
+        // a support of a `supports:` list: the unit of the same key of `support:`
+        assert_eq!(c("supports.guide.gap"), "supports.guide.gap_mm");
+        assert_eq!(c("supports[1].x"), "supports[1].x_mm");
+        assert_eq!(c("supports.guide.kc"), "supports.guide.kc_n_per_m");
+        assert_eq!(
+            c("supports.guide.friction.mu"),
+            "supports.guide.friction.mu"
+        );
+        assert_eq!(
+            variable_column("supports.guide.shape_x", false).unit,
+            AS_DECLARED
+        );
         let g = variable_column("g", false);
         assert_eq!((g.unit, g.display(1e-3)), ("mm", 1.0));
         // an analytic model's x is not the support's offset

@@ -216,7 +216,7 @@ mod tests {
             vec![("tube_rests_on_supports", "support.gap".to_string())]
         );
         let guide = TWO.replace(
-            "      supports.guide.gap: {uniform: {min: 1.3e-3, max: 1.5e-3}}",
+            "      supports.guide.gap: {uniform: {min: 0.25e-3, max: 0.32e-3}}",
             "      supports.guide.gap: {uniform: {min: 1.0e-3, max: 1.5e-3}}\n      \
              supports.guide.x: {uniform: {min: -0.4e-3, max: 0.4e-3}}\n      \
              supports.guide.y: {uniform: {min: -0.4e-3, max: 0.4e-3}}",
