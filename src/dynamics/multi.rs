@@ -44,7 +44,7 @@ const _: () = assert!(super::history::OTHER_SUPPORTS == MAX_SUPPORTS - 1);
 /// Per-mode constants (the one-support kernel's `ModeLanes`), with the kick coefficient
 /// 2β φ_s and the shape φ_s at each support s.
 #[derive(Debug, Clone, Copy)]
-struct ModeM<V: Simd> {
+struct ModeM<V: Simd, const NS: usize> {
     a11: V,
     a12: V,
     a21: V,
@@ -54,8 +54,8 @@ struct ModeM<V: Simd> {
     m: V,
     k: V,
     c: V,
-    kick: [V; MAX_SUPPORTS],
-    phi: [V; MAX_SUPPORTS],
+    kick: [V; NS],
+    phi: [V; NS],
 }
 
 /// Per-mode state: q and v⁻ in x and y.
@@ -69,15 +69,15 @@ struct StateM<V: Simd> {
 
 /// Position Σ φ_s q and Σ φ_s v⁻ at each support, x and y.
 #[derive(Debug, Clone, Copy)]
-struct SumsM<V: Simd> {
-    ux: [V; MAX_SUPPORTS],
-    uy: [V; MAX_SUPPORTS],
-    sx: [V; MAX_SUPPORTS],
-    sy: [V; MAX_SUPPORTS],
+struct SumsM<V: Simd, const NS: usize> {
+    ux: [V; NS],
+    uy: [V; NS],
+    sx: [V; NS],
+    sy: [V; NS],
 }
 
 /// The per-mode constants of the samples `ps`, time step `dt`.
-fn mode_lanes<V: Simd>(ps: &[&Params], dt: f64) -> Vec<ModeM<V>> {
+fn mode_lanes<V: Simd, const NS: usize>(ps: &[&Params], dt: f64) -> Vec<ModeM<V, NS>> {
     let ns = 1 + ps[0].others.len();
     (0..ps[0].basis.modes.len())
         .map(|j| {
@@ -94,8 +94,8 @@ fn mode_lanes<V: Simd>(ps: &[&Params], dt: f64) -> Vec<ModeM<V>> {
                     p.others[s - 1].phi[j]
                 }
             };
-            let mut kick = [V::splat(0.0); MAX_SUPPORTS];
-            let mut phis = [V::splat(0.0); MAX_SUPPORTS];
+            let mut kick = [V::splat(0.0); NS];
+            let mut phis = [V::splat(0.0); NS];
             for s in 0..ns {
                 kick[s] = lane(&|p, m| 2.0 * beta(m) * phi(p, m, s));
                 phis[s] = lane(&|p, m| phi(p, m, s));
@@ -127,13 +127,13 @@ fn mode_lanes<V: Simd>(ps: &[&Params], dt: f64) -> Vec<ModeM<V>> {
 /// ```
 #[inline(always)]
 fn pass_dir<V: Simd, const Y: bool, const NS: usize>(
-    modes: &[ModeM<V>],
+    modes: &[ModeM<V, NS>],
     st: &mut [StateM<V>],
     fd: V,
-    fc: &[V; MAX_SUPPORTS],
-) -> ([V; MAX_SUPPORTS], [V; MAX_SUPPORTS]) {
+    fc: &[V; NS],
+) -> ([V; NS], [V; NS]) {
     let zero = V::splat(0.0);
-    let (mut u, mut sum) = ([zero; MAX_SUPPORTS], [zero; MAX_SUPPORTS]);
+    let (mut u, mut sum) = ([zero; NS], [zero; NS]);
     let n = modes.len().min(st.len());
     for j in 0..n {
         let (m, s) = (&modes[j], &mut st[j]);
@@ -157,46 +157,29 @@ fn pass_dir<V: Simd, const Y: bool, const NS: usize>(
     (u, sum)
 }
 
-/// [`pass_dir`] in x then y, for `ns` supports.
+/// [`pass_dir`] in x then y.
 #[inline(always)]
-fn pass<V: Simd>(
-    ns: usize,
-    modes: &[ModeM<V>],
+fn pass<V: Simd, const NS: usize>(
+    modes: &[ModeM<V, NS>],
     st: &mut [StateM<V>],
     (fdx, fdy): (V, V),
-    (fcx, fcy): (&[V; MAX_SUPPORTS], &[V; MAX_SUPPORTS]),
-) -> SumsM<V> {
-    let ((ux, sx), (uy, sy)) = match ns {
-        1 => (
-            pass_dir::<V, false, 1>(modes, st, fdx, fcx),
-            pass_dir::<V, true, 1>(modes, st, fdy, fcy),
-        ),
-        2 => (
-            pass_dir::<V, false, 2>(modes, st, fdx, fcx),
-            pass_dir::<V, true, 2>(modes, st, fdy, fcy),
-        ),
-        3 => (
-            pass_dir::<V, false, 3>(modes, st, fdx, fcx),
-            pass_dir::<V, true, 3>(modes, st, fdy, fcy),
-        ),
-        _ => (
-            pass_dir::<V, false, 4>(modes, st, fdx, fcx),
-            pass_dir::<V, true, 4>(modes, st, fdy, fcy),
-        ),
-    };
+    (fcx, fcy): (&[V; NS], &[V; NS]),
+) -> SumsM<V, NS> {
+    let (ux, sx) = pass_dir::<V, false, NS>(modes, st, fdx, fcx);
+    let (uy, sy) = pass_dir::<V, true, NS>(modes, st, fdy, fcy);
     SumsM { ux, uy, sx, sy }
 }
 
 /// Support s's velocity from its Σ φ_s v⁻ (`sum`), the drive force and every support's
 /// force: sum + g_sd F_drive + Σ_r g_sr F_r (fused, in support order).
 #[inline(always)]
-fn velocity<V: Simd>(
+fn velocity<V: Simd, const NS: usize>(
     ns: usize,
-    g: &[V; MAX_SUPPORTS],
+    g: &[V; NS],
     gd: V,
     sum: V,
     fd: V,
-    fc: &[V; MAX_SUPPORTS],
+    fc: &[V; NS],
 ) -> V {
     let mut w = gd.mul_add(fd, sum);
     for r in 0..ns {
@@ -214,18 +197,34 @@ pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool>(
     opts: &Options,
     hist: &mut H,
 ) -> Vec<Result<Run, SimError>> {
+    match 1 + ps[0].others.len() {
+        1 => lanes_ns::<V, H, ENERGY, 1>(ps, opts, hist),
+        2 => lanes_ns::<V, H, ENERGY, 2>(ps, opts, hist),
+        3 => lanes_ns::<V, H, ENERGY, 3>(ps, opts, hist),
+        4 => lanes_ns::<V, H, ENERGY, 4>(ps, opts, hist),
+        n => panic!("{n} supports: at most {MAX_SUPPORTS}"),
+    }
+}
+
+/// [`lanes`] for `NS` supports (the arrays of the loop sized to them).
+#[inline(always)]
+fn lanes_ns<V: ContactLaw, H: HistorySink, const ENERGY: bool, const NS: usize>(
+    ps: &[&Params],
+    opts: &Options,
+    hist: &mut H,
+) -> Vec<Result<Run, SimError>> {
     assert_eq!(ps.len(), V::W, "one Params per lane");
     assert!(V::W <= 16, "at most 16 lanes");
     let p0 = ps[0];
-    let ns = 1 + p0.others.len();
-    assert!(ns <= MAX_SUPPORTS, "at most {MAX_SUPPORTS} supports");
+    assert_eq!(1 + p0.others.len(), NS, "one group's supports");
+    let ns = NS;
     let n = p0.basis.modes.len();
     let dt = p0.time.dt;
     let (n_steps, i_avg) = p0.time.steps();
     let zero = V::splat(0.0);
 
     // everything is allocated here, before the time loop
-    let modes: Vec<ModeM<V>> = mode_lanes(ps, dt);
+    let modes: Vec<ModeM<V, NS>> = mode_lanes(ps, dt);
     let mut sup: Vec<SupportLanes<V>> = (0..ns)
         .map(|s| {
             if s == 0 {
@@ -246,7 +245,7 @@ pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool>(
     let mut dead = zero.ne(zero);
     let hist_plans = lane_plans::<V, H>(hist, dt);
     let any_hist = hist_plans.iter().any(Option::is_some);
-    let (mut fcx, mut fcy) = ([zero; MAX_SUPPORTS], [zero; MAX_SUPPORTS]);
+    let (mut fcx, mut fcy) = ([zero; NS], [zero; NS]);
     let mut was_free = vec![V::M::splat(true); ns];
 
     // forces at t = 0 with the initial velocity (v₀ is in `r` so far), then
@@ -260,8 +259,8 @@ pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool>(
         stored_initial(&sup, &modes, &st, &mut balance);
     }
     half_kick_back(&modes, &mut st, ns, (fdx, fdy), (&fcx, &fcy));
-    let mut sums = pass(ns, &modes, &mut st, (fdx, fdy), (&fcx, &fcy));
-    let (mut wx, mut wy) = ([zero; MAX_SUPPORTS], [zero; MAX_SUPPORTS]);
+    let mut sums = pass(&modes, &mut st, (fdx, fdy), (&fcx, &fcy));
+    let (mut wx, mut wy) = ([zero; NS], [zero; NS]);
     for s in 0..ns {
         wx[s] = velocity(ns, &g[s], gd[s], sums.sx[s], fdx, &fcx);
         wy[s] = velocity(ns, &g[s], gd[s], sums.sy[s], fdy, &fcy);
@@ -306,7 +305,7 @@ pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool>(
                 &dead,
             );
         }
-        sums = pass(ns, &modes, &mut st, (fdx, fdy), (&fcx, &fcy));
+        sums = pass(&modes, &mut st, (fdx, fdy), (&fcx, &fcy));
         for s in 0..ns {
             wx[s] = velocity(ns, &g[s], gd[s], sums.sx[s], fdx, &fcx);
             wy[s] = velocity(ns, &g[s], gd[s], sums.sy[s], fdy, &fcy);
@@ -343,12 +342,12 @@ pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool>(
 
 /// v⁻ := v₀ − ½ kick₀ with the forces at t = 0, so that the first pass's v⁺ = v⁻ + kick₀
 /// is v₀ + ½ kick₀.
-fn half_kick_back<V: Simd>(
-    modes: &[ModeM<V>],
+fn half_kick_back<V: Simd, const NS: usize>(
+    modes: &[ModeM<V, NS>],
     st: &mut [StateM<V>],
     ns: usize,
     (fdx, fdy): (V, V),
-    (fcx, fcy): (&[V; MAX_SUPPORTS], &[V; MAX_SUPPORTS]),
+    (fcx, fcy): (&[V; NS], &[V; NS]),
 ) {
     let half = V::splat(0.5);
     for (m, x) in modes.iter().zip(st.iter_mut()) {
@@ -375,7 +374,11 @@ fn lane_plans<V: Simd, H: HistorySink>(hist: &H, dt: f64) -> Vec<Option<(usize, 
 /// Support s's position and velocity at the start, Σ φ_s q and Σ φ_s v₀ (a sum of
 /// products, not fused: the one-support kernel's start).
 #[inline(always)]
-fn start_point<V: Simd>(modes: &[ModeM<V>], st: &[StateM<V>], s: usize) -> At<V> {
+fn start_point<V: Simd, const NS: usize>(
+    modes: &[ModeM<V, NS>],
+    st: &[StateM<V>],
+    s: usize,
+) -> At<V> {
     let zero = V::splat(0.0);
     let (mut ux, mut uy, mut wx, mut wy) = (zero, zero, zero, zero);
     for (m, x) in modes.iter().zip(st) {
@@ -409,10 +412,10 @@ fn support_energy<V: ContactLaw>(
 /// (not `dead`) with, per lane, the penetration and the support that failed first.
 #[inline(always)]
 #[allow(clippy::type_complexity)]
-fn evaluate_all<V: ContactLaw>(
+fn evaluate_all<V: ContactLaw, const NS: usize>(
     sup: &mut [SupportLanes<V>],
-    sums: &SumsM<V>,
-    (wx, wy): (&[V; MAX_SUPPORTS], &[V; MAX_SUPPORTS]),
+    sums: &SumsM<V, NS>,
+    (wx, wy): (&[V; NS], &[V; NS]),
     dead: V::M,
     was_free: &mut [V::M],
 ) -> (V::M, (V, [usize; 16])) {
@@ -443,13 +446,13 @@ fn evaluate_all<V: ContactLaw>(
 
 /// g[s][r] = ½ Σ φ_s 2β φ_r and gd[s] = ½ Σ φ_s 2β φd over the modes: the half kicks'
 /// shares of each support's velocity (the one-support kernel's gc, gd).
-fn kick_shares<V: Simd>(
-    modes: &[ModeM<V>],
+fn kick_shares<V: Simd, const NS: usize>(
+    modes: &[ModeM<V, NS>],
     ns: usize,
-) -> ([[V; MAX_SUPPORTS]; MAX_SUPPORTS], [V; MAX_SUPPORTS]) {
+) -> ([[V; NS]; NS], [V; NS]) {
     let (zero, half) = (V::splat(0.0), V::splat(0.5));
-    let mut g = [[zero; MAX_SUPPORTS]; MAX_SUPPORTS];
-    let mut gd = [zero; MAX_SUPPORTS];
+    let mut g = [[zero; NS]; NS];
+    let mut gd = [zero; NS];
     for m in modes {
         for s in 0..ns {
             for r in 0..ns {
@@ -486,9 +489,9 @@ fn initial_state<V: Simd>(n: usize, opts: &Options) -> Vec<StateM<V>> {
 
 /// The stored energy at the start, per lane: ½ K_c δ² at every face of every support and
 /// Σ ½ m |v|² + ½ k |q|² (v₀ still in the v⁻ slot).
-fn stored_initial<V: ContactLaw>(
+fn stored_initial<V: ContactLaw, const NS: usize>(
     sup: &[SupportLanes<V>],
-    modes: &[ModeM<V>],
+    modes: &[ModeM<V, NS>],
     st: &[StateM<V>],
     balance: &mut [EnergyBalance],
 ) {
@@ -523,12 +526,12 @@ fn diverged(p: &Params, t: f64, s: usize, delta: f64) -> SimError {
 }
 
 /// The lanes of `dead` parked at rest: modes, supports, forces and sums.
-fn park_dead<V: ContactLaw>(
+fn park_dead<V: ContactLaw, const NS: usize>(
     dead: V::M,
     st: &mut [StateM<V>],
     sup: &mut [SupportLanes<V>],
-    (fcx, fcy): (&mut [V; MAX_SUPPORTS], &mut [V; MAX_SUPPORTS]),
-    sums: &mut SumsM<V>,
+    (fcx, fcy): (&mut [V; NS], &mut [V; NS]),
+    sums: &mut SumsM<V, NS>,
 ) {
     let zero = V::splat(0.0);
     let park = |x: &mut V| *x = V::select(dead, zero, *x);
@@ -589,13 +592,13 @@ fn run_of<V: ContactLaw>(
 /// The wear specimen's history row of each lane with a plan due at this step, with the
 /// tube's displacement at every other support (`at`: each support's position).
 #[allow(clippy::too_many_arguments)]
-fn record<V: ContactLaw, H: HistorySink>(
+fn record<V: ContactLaw, H: HistorySink, const NS: usize>(
     sp: &SupportLanes<V>,
     plans: &[Option<(usize, usize)>],
     hist: &mut H,
     (step, t1): (usize, f64),
     (vfx, vfy): (V, V),
-    at: &SumsM<V>,
+    at: &SumsM<V, NS>,
     dead: &V::M,
 ) {
     let (ux, uy) = (at.ux[0], at.uy[0]);
@@ -619,7 +622,14 @@ fn record<V: ContactLaw, H: HistorySink>(
                     f_t: cf.f_t.lane(i),
                     v_t: vfy.lane(i).mul_add(nx, -(vfx.lane(i) * ny)),
                     state: sp.code_lane(i),
-                    others: std::array::from_fn(|s| (at.ux[s + 1].lane(i), at.uy[s + 1].lane(i))),
+                    // (0, 0) past the last support
+                    others: std::array::from_fn(|s| {
+                        if s + 1 < NS {
+                            (at.ux[s + 1].lane(i), at.uy[s + 1].lane(i))
+                        } else {
+                            (0.0, 0.0)
+                        }
+                    }),
                 },
             );
         }
@@ -630,12 +640,12 @@ fn record<V: ContactLaw, H: HistorySink>(
 /// power F_drive · Σ φd v and the modal damping power Σ c |v|², added by the trapezoidal
 /// rule; the kinetic and strain energy at the last step kept in `stored_final`.
 #[allow(clippy::too_many_arguments)]
-fn energy_modes<V: Simd>(
-    modes: &[ModeM<V>],
+fn energy_modes<V: Simd, const NS: usize>(
+    modes: &[ModeM<V, NS>],
     st: &[StateM<V>],
     ns: usize,
     (fdx, fdy): (V, V),
-    (fcx, fcy): (&[V; MAX_SUPPORTS], &[V; MAX_SUPPORTS]),
+    (fcx, fcy): (&[V; NS], &[V; NS]),
     balance: &mut [EnergyBalance],
     prev: &mut [[f64; 2]],
     dt: f64,

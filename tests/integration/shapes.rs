@@ -329,6 +329,16 @@ fn an_untouched_second_support_changes_nothing() {
         }
         assert_eq!(a.regime, b.regime);
         assert!(a.wbar_w > 0.0);
+        // the history gives the tube's displacement at the guide: Σ 0.4 φ q = 0.4 u
+        let mut h = VecHistory::new(&two, 1.9, two.time.t_end, 1_000_000);
+        dynamics::simulate(&two, &Options::default(), &mut h).unwrap();
+        assert!(h.rows.len() > 100);
+        for r in &h.rows {
+            let (gx, gy) = r.others[0];
+            assert!((gx - 0.4 * r.ux).abs() <= 1e-12 * r.ux.abs() + 1e-18, "{r:?}");
+            assert!((gy - 0.4 * r.uy).abs() <= 1e-12 * r.uy.abs() + 1e-18, "{r:?}");
+            assert_eq!(r.others[1], (0.0, 0.0));
+        }
         assert_eq!(b.others.len(), 1);
         let g = &b.others[0];
         assert_eq!(g.name, "guide");
