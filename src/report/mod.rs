@@ -25,6 +25,7 @@ mod planning;
 pub mod provenance;
 mod score;
 pub mod signoff;
+mod supports;
 mod sweep;
 mod view;
 
@@ -220,7 +221,7 @@ fn context(r: &RunResult) -> Context {
         plausibility_results: r
             .cases
             .iter()
-            .flat_map(|c| case::untouched_notes(&c.analysed.name, &c.analysed.supports))
+            .flat_map(|c| supports::untouched_notes(&c.analysed.name, &c.analysed.supports))
             .collect(),
         assumptions: assumptions(st),
         designs: design_comparisons(&sections.by_signature, rig),

@@ -24,7 +24,8 @@
 use super::RunError;
 use super::plan::{PreparedCase, RunOptions, SampleHook, default_out, prepare, sample_values};
 use super::result::StageRun;
-use super::store::csv::{CaseFile, Row, parse_rows};
+use super::store::casefile::CaseFile;
+use super::store::csv::{Row, parse_rows};
 pub use super::store::files::{DriftStage, DriftSummary};
 use super::store::names::{DRIFT, SUMMARY};
 use super::store::{self, Summary, io, write_atomic};

@@ -7,7 +7,8 @@
 use super::RunError;
 use super::outdir;
 use super::plan::{PreparedCase, RunOptions};
-use super::store::csv::{CaseFile, Row};
+use super::store::casefile::CaseFile;
+use super::store::csv::Row;
 use super::store::names::{STUDY_AS_RUN, STUDY_ORIGINAL, SUMMARY};
 use super::store::{self, RunLock, Shard, Summary, io, write_atomic};
 use crate::study::template::{OwnTemplate, TEMPLATE_FILE, TEMPLATES_DIR};

@@ -3,7 +3,8 @@
 use super::RunError;
 use super::conclude::{Ending, Head, Record, Summarised, conclude};
 use super::result::RunResult;
-use super::store::csv::{CaseFile, csv_bytes, parse_rows};
+use super::store::casefile::CaseFile;
+use super::store::csv::{csv_bytes, parse_rows};
 use super::store::names::{PROVENANCE, RUN_JSON, SAMPLES, STUDY_AS_RUN, STUDY_ORIGINAL, SUMMARY};
 use super::store::{
     self, CaseIdentity, CaseSummary, Provenance, RunLock, Shard, Summary, io, read_json,

@@ -335,8 +335,14 @@ fn an_untouched_second_support_changes_nothing() {
         assert!(h.rows.len() > 100);
         for r in &h.rows {
             let (gx, gy) = r.others[0];
-            assert!((gx - 0.4 * r.ux).abs() <= 1e-12 * r.ux.abs() + 1e-18, "{r:?}");
-            assert!((gy - 0.4 * r.uy).abs() <= 1e-12 * r.uy.abs() + 1e-18, "{r:?}");
+            assert!(
+                (gx - 0.4 * r.ux).abs() <= 1e-12 * r.ux.abs() + 1e-18,
+                "{r:?}"
+            );
+            assert!(
+                (gy - 0.4 * r.uy).abs() <= 1e-12 * r.uy.abs() + 1e-18,
+                "{r:?}"
+            );
             assert_eq!(r.others[1], (0.0, 0.0));
         }
         assert_eq!(b.others.len(), 1);

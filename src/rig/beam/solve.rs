@@ -31,6 +31,23 @@ pub fn solve(
     solve_at(spec, n_modes, norm, &[]).map(|(modes, _)| modes)
 }
 
+/// Err [`BeamError::PositionOutsideBeam`] for the first of `points` (m from the clamp)
+/// that is not on the beam (0, length].
+fn points_on_beam(spec: &BeamSpec, points: &[f64]) -> Result<(), BeamError> {
+    let length = spec.total_length();
+    match points
+        .iter()
+        .find(|&&x| !(x.is_finite() && x > 0.0 && x <= length + super::POS_TOL))
+    {
+        Some(&x) => Err(BeamError::PositionOutsideBeam {
+            what: "a support",
+            at: x,
+            length,
+        }),
+        None => Ok(()),
+    }
+}
+
 /// [`solve`], and each mode's shape at each of `points` (m from the root), in the same
 /// normalisation: `at[k][n]` is mode n's transverse displacement at `points[k]`, the
 /// elements' Hermite interpolation (the modes are those of [`solve`], bit for bit: the
@@ -42,17 +59,7 @@ pub fn solve_at(
     points: &[f64],
 ) -> Result<(Vec<BeamMode>, Vec<Vec<f64>>), BeamError> {
     spec.validate()?;
-    let length = spec.total_length();
-    if let Some(&x) = points
-        .iter()
-        .find(|&&x| !(x.is_finite() && x > 0.0 && x <= length + super::POS_TOL))
-    {
-        return Err(BeamError::PositionOutsideBeam {
-            what: "a support",
-            at: x,
-            length,
-        });
-    }
+    points_on_beam(spec, points)?;
     let mesh = Mesh::build(spec);
     let n = mesh.n_dofs;
     if n_modes == 0 || n_modes > n {

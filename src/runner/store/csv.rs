@@ -12,13 +12,13 @@
 //! in the study's order: [`super::supports`]); a one-support rig's file has none and is
 //! the historical one.
 
+pub use super::supports::SupportCells;
+use super::supports::{SUPPORT_NUMBERS, support_fault};
 use super::units::InputColumn;
-use super::{CaseIdentity, StoreError, io, write_atomic};
+use super::{CaseIdentity, StoreError};
 use crate::dynamics::{Outputs, Regime};
 use crate::study::ResolvedCase;
-use std::fs;
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// Kernel output columns of the rig, in order: (name, unit, meaning). Every one is SI but
 /// W̄, which is in mW.
@@ -127,41 +127,6 @@ pub struct Layout {
     /// them): 0 for a one-support rig and an analytic model, else every support.
     pub supports: usize,
 }
-
-/// One support's cells of a row ([`super::supports::SUPPORT_COLUMNS`]), in their columns'
-/// units.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SupportCells {
-    /// W̄ at this support (mW).
-    pub wbar_mw: f64,
-    /// Fraction of the window in contact with it.
-    pub contact_fraction: f64,
-    /// Impacts on it per drive cycle.
-    pub impacts_per_cycle: f64,
-    /// The motion regime at it.
-    pub regime: Regime,
-}
-
-impl SupportCells {
-    /// The cells of one support's outputs (SI; W̄ converted here to mW).
-    pub fn of(o: &Outputs) -> SupportCells {
-        SupportCells {
-            wbar_mw: o.wbar_w * super::units::MW.factor,
-            contact_fraction: o.contact_fraction,
-            impacts_per_cycle: o.impacts_per_cycle,
-            regime: o.regime,
-        }
-    }
-
-    /// Its three numbers in column order.
-    fn numbers(&self) -> [f64; 3] {
-        [self.wbar_mw, self.contact_fraction, self.impacts_per_cycle]
-    }
-}
-
-/// The names of the numeric per-support columns, as [`super::range::out_of_range`] knows
-/// them.
-const SUPPORT_NUMBERS: [&str; 3] = ["wbar_mw", "contact_fraction", "impacts_per_cycle"];
 
 impl Layout {
     /// The layout of a case's saved samples, from its identity (its header and model).
@@ -538,27 +503,7 @@ impl Row {
                 None
             };
             let supports = (0..layout.supports)
-                .map(|j| {
-                    let k = regime_at + 1 + 4 * j;
-                    let [w, c, i] = [k, k + 1, k + 2].map(|k| number(k, "output"));
-                    let cells = SupportCells {
-                        wbar_mw: w?,
-                        contact_fraction: c?,
-                        impacts_per_cycle: i?,
-                        regime: parse_regime(parts[k + 3]).map_err(|w| at(k + 3, w))?,
-                    };
-                    match support_fault(&cells) {
-                        Some(what) => {
-                            // the field at fault: the one the message names
-                            let f = SUPPORT_NUMBERS
-                                .iter()
-                                .position(|n| what.starts_with(n))
-                                .unwrap_or(0);
-                            Err(at(k + f, what))
-                        }
-                        None => Ok(cells),
-                    }
-                })
+                .map(|j| support_cells(&parts, regime_at + 1 + 4 * j, &number, &at))
                 .collect::<Result<Vec<_>, _>>()?;
             let mut row = Row::success(index, inputs, e, outputs, regime, line.to_string());
             row.supports = supports;
@@ -578,31 +523,38 @@ impl Row {
     }
 }
 
+/// The four cells of one support starting at field `k` of a line (`parts`), read with the
+/// line's `number` and checked; a fault is reported at the field its message names.
+fn support_cells(
+    parts: &[&str],
+    k: usize,
+    number: &dyn Fn(usize, &str) -> Result<f64, LineError>,
+    at: &dyn Fn(usize, String) -> LineError,
+) -> Result<SupportCells, LineError> {
+    let [w, c, i] = [k, k + 1, k + 2].map(|k| number(k, "output"));
+    let cells = SupportCells {
+        wbar_mw: w?,
+        contact_fraction: c?,
+        impacts_per_cycle: i?,
+        regime: parse_regime(parts[k + 3]).map_err(|w| at(k + 3, w))?,
+    };
+    match support_fault(&cells) {
+        Some(what) => {
+            // the field at fault: the one the message names
+            let f = SUPPORT_NUMBERS
+                .iter()
+                .position(|n| what.starts_with(n))
+                .unwrap_or(0);
+            Err(at(k + f, what))
+        }
+        None => Ok(cells),
+    }
+}
+
 /// A regime's name read back, or what is wrong with it.
 fn parse_regime(name: &str) -> Result<Regime, String> {
     Regime::parse(name)
         .ok_or_else(|| format!("regime `{name}` is not one of {}", Regime::NAMES.join(", ")))
-}
-
-/// What is wrong with one support's cells, if anything: a W̄ below 0 or beyond the
-/// largest a sample may have, a contact fraction outside [0, 1], a negative count
-/// ([`super::range`], the rules of the wear specimen's columns). The message starts with
-/// the column's prefix.
-fn support_fault(c: &SupportCells) -> Option<String> {
-    if c.wbar_mw < 0.0 {
-        return Some(format!(
-            "wbar_mw `{}` is negative (a wear work rate is at least 0)",
-            crate::study::error::number(c.wbar_mw)
-        ));
-    }
-    if let Some((name, x)) = SUPPORT_NUMBERS
-        .iter()
-        .zip(c.numbers())
-        .find(|(_, x)| !x.is_finite())
-    {
-        return Some(format!("{name} `{x}` is not a finite number"));
-    }
-    super::range::out_of_range(&SUPPORT_NUMBERS, &c.numbers()).map(|(_, what)| what)
 }
 
 /// What is wrong with a line of a samples.csv: the field (0-based) when the fault is in
@@ -631,187 +583,6 @@ impl LineError {
                 .map(|f| f.chars().count() + 1)
                 .sum::<usize>(),
         )
-    }
-}
-
-/// The files of one case's folder.
-pub struct CaseFile {
-    dir: PathBuf,
-}
-
-/// An open `samples.csv` that rows are appended to.
-pub struct Journal {
-    out: Box<dyn Write + Send>,
-    path: PathBuf,
-}
-
-impl Journal {
-    /// A journal that appends to `out` (the file, or in tests a writer that fails like a
-    /// full disk); `path` names it in messages.
-    pub fn new(out: Box<dyn Write + Send>, path: &Path) -> Journal {
-        Journal {
-            out,
-            path: path.to_path_buf(),
-        }
-    }
-
-    /// Append one row and flush it to the operating system (one write call per row).
-    pub fn append(&mut self, row: &Row) -> Result<(), StoreError> {
-        let mut line = row.line.clone();
-        line.push('\n');
-        super::hooks::write_all(&mut self.out, line.as_bytes())
-            .map_err(io("cannot append to", &self.path))?;
-        self.out.flush().map_err(io("cannot flush", &self.path))
-    }
-}
-
-impl CaseFile {
-    /// The files of the case folder `dir`.
-    pub fn new(dir: &Path) -> CaseFile {
-        CaseFile {
-            dir: dir.to_path_buf(),
-        }
-    }
-    /// Path of the samples file, `samples.csv`.
-    pub fn csv(&self) -> PathBuf {
-        self.dir.join(super::names::SAMPLES)
-    }
-    /// Path of the case's identity file, `run.json`.
-    pub fn run_json(&self) -> PathBuf {
-        self.dir.join(super::names::RUN_JSON)
-    }
-
-    /// What the folder's saved samples are (its run.json), if it has any.
-    pub fn read_identity(&self) -> Result<Option<CaseIdentity>, StoreError> {
-        let p = self.run_json();
-        if !p.exists() {
-            return Ok(None);
-        }
-        let text = super::read::text(&p)?;
-        let id: CaseIdentity = serde_json::from_str(&text).map_err(|e| StoreError::NotOurs {
-            path: p.display().to_string(),
-            what: "not a wearwork run description".into(),
-            detail: e.to_string(),
-        })?;
-        super::read::check_identity(&p, &id)?;
-        Ok(Some(id))
-    }
-
-    /// Whether the folder holds saved rows of a run (an identity and at least one row).
-    pub fn has_rows(&self) -> Result<bool, StoreError> {
-        if self.read_identity()?.is_none() {
-            return Ok(false);
-        }
-        let p = self.csv();
-        if !p.exists() {
-            return Ok(false);
-        }
-        let bytes = super::read::bytes(&p)?;
-        Ok(String::from_utf8_lossy(&bytes)
-            .lines()
-            .skip(1)
-            .any(|l| !l.trim().is_empty()))
-    }
-
-    /// Whether the folder holds an interrupted run (rows fewer than planned, or unsorted).
-    pub fn has_unfinished(&self) -> Result<bool, StoreError> {
-        let Some(id) = self.read_identity()? else {
-            return Ok(false);
-        };
-        let p = self.csv();
-        if !p.exists() {
-            return Ok(true);
-        }
-        // (damaged text is reported by the resume that reads it line by line)
-        let bytes = super::read::bytes(&p)?;
-        let text = String::from_utf8_lossy(&bytes);
-        let expected = (0..id.samples)
-            .filter(|i| id.shard.is_none_or(|s| s.contains(*i)))
-            .count();
-        let rows = text.lines().count().saturating_sub(1);
-        let sorted = text
-            .lines()
-            .skip(1)
-            .map(|l| l.split(',').next().and_then(|s| s.parse::<u64>().ok()))
-            .collect::<Option<Vec<u64>>>()
-            .is_some_and(|v| v.windows(2).all(|w| w[0] < w[1]));
-        Ok(rows != expected || !sorted || !text.ends_with('\n'))
-    }
-
-    /// Start afresh: an empty CSV with its header, then the identity. In this order, a crash
-    /// between the two writes cannot leave old rows under a new identity (they would be
-    /// taken as samples of the new run on resume): it leaves an empty CSV instead.
-    pub fn start(&self, id: &CaseIdentity) -> Result<(), StoreError> {
-        write_atomic(&self.csv(), (id.columns.join(",") + "\n").as_bytes())?;
-        write_atomic(&self.run_json(), &id.json()?)
-    }
-
-    /// Saved rows for a resume, after checking they come from the same study and design.
-    /// A last line cut short by an interruption is dropped (its sample runs again); any
-    /// other bad line is refused with its line number. The file is rewritten without the
-    /// cut line so that appending can go on.
-    /// `check` is asked about every row; its Err is reported with the row's line.
-    pub fn load(
-        &self,
-        id: &CaseIdentity,
-        check: impl FnMut(&Row) -> Result<(), String>,
-    ) -> Result<Vec<Row>, StoreError> {
-        let Some(saved) = self.read_identity()? else {
-            self.start(id)?;
-            return Ok(Vec::new());
-        };
-        // a folder of another format holds its numbers in other units: never mixed in
-        super::check_format(saved.format, &self.run_json())?;
-        if let Some(m) = id.mismatch_labelled(&saved, "in this run", "in the saved samples") {
-            return Err(StoreError::Mismatch(format!(
-                "cannot resume {}: the saved samples come from another run: {m}",
-                self.dir.display()
-            )));
-        }
-        if saved.shard != id.shard {
-            return Err(StoreError::Mismatch(format!(
-                "cannot resume {}: it holds the samples of {}, this run is {}",
-                self.dir.display(),
-                super::Shard::words(saved.shard),
-                super::Shard::words(id.shard)
-            )));
-        }
-        let p = self.csv();
-        if !p.exists() {
-            self.start(id)?;
-            return Ok(Vec::new());
-        }
-        let text = super::read::text(&p)?;
-        // resumed rows are appended to this file: refused before any sample is computed
-        super::manifest::refuse_hard_linked(&p, &super::manifest::open_regular(&p)?.0)?;
-        let rows = parse_rows_checked(&text, id, &p, check)?;
-        let mut out = id.columns.join(",") + "\n";
-        for r in &rows {
-            out.push_str(&r.line);
-            out.push('\n');
-        }
-        if out != text {
-            write_atomic(&p, out.as_bytes())?;
-        }
-        Ok(rows)
-    }
-
-    /// Open the CSV for appending.
-    pub fn append(&self) -> Result<Journal, StoreError> {
-        let p = self.csv();
-        let file = fs::OpenOptions::new()
-            .append(true)
-            .open(&p)
-            .map_err(io("cannot open", &p))?;
-        super::manifest::refuse_hard_linked(&p, &file)?;
-        Ok(Journal::new(Box::new(file), &p))
-    }
-
-    /// The case is done: rewrite the CSV sorted by index.
-    pub fn finish(&self, id: &CaseIdentity, rows: &[Row]) -> Result<(), StoreError> {
-        // through the one atomic-write path (its fault seam included); the CSV's bytes are
-        // one copy of the rows' text, a few hundred bytes per sample
-        write_atomic(&self.csv(), &csv_bytes(id, rows))
     }
 }
 

@@ -2,7 +2,8 @@
 //! study's own report template and every case's rows, for `report`, `regress` and
 //! `calibrate`.
 
-use super::csv::{CaseFile, Row, parse_rows};
+use super::casefile::CaseFile;
+use super::csv::{Row, parse_rows};
 use super::files::{Provenance, Summary};
 use super::names::{PROVENANCE, RUN_JSON, STUDY_AS_RUN, STUDY_ORIGINAL, SUMMARY};
 use super::{CaseIdentity, StoreError, read_json};

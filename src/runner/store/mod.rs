@@ -28,6 +28,7 @@
 //! * [`hooks`]: the fault-test seam (crash, pause, full disk), compiled only with the
 //!   `fault-hooks` feature that the test suite turns on; a release build has none.
 
+pub mod casefile;
 pub mod csv;
 pub mod dictionary;
 pub mod error;
@@ -475,7 +476,8 @@ pub fn sha256_hex(bytes: &[u8]) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::csv::{Journal, Row, parse_rows};
+    use super::casefile::Journal;
+    use super::csv::{Row, parse_rows};
     use super::*;
     use std::io::Write;
     use std::path::PathBuf;

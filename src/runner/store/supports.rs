@@ -9,6 +9,7 @@
 //! order of `Params::others` and `Outputs::others`). The same order is used by
 //! `simulate --json`'s `supports` array, `check`'s preview and the report.
 
+use crate::dynamics::{Outputs, Regime};
 use crate::study::ResolvedCase;
 use crate::study::schema::Study;
 
@@ -116,6 +117,62 @@ pub fn names_in_header(columns: &[String]) -> Option<Vec<String>> {
             (columns_of(name).as_slice() == g).then(|| name.to_string())
         })
         .collect()
+}
+
+/// One support's cells of a row ([`SUPPORT_COLUMNS`]), in their columns'
+/// units.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SupportCells {
+    /// W̄ at this support (mW).
+    pub wbar_mw: f64,
+    /// Fraction of the window in contact with it.
+    pub contact_fraction: f64,
+    /// Impacts on it per drive cycle.
+    pub impacts_per_cycle: f64,
+    /// The motion regime at it.
+    pub regime: Regime,
+}
+
+impl SupportCells {
+    /// The cells of one support's outputs (SI; W̄ converted here to mW).
+    pub fn of(o: &Outputs) -> SupportCells {
+        SupportCells {
+            wbar_mw: o.wbar_w * super::units::MW.factor,
+            contact_fraction: o.contact_fraction,
+            impacts_per_cycle: o.impacts_per_cycle,
+            regime: o.regime,
+        }
+    }
+
+    /// Its three numbers in column order.
+    pub(super) fn numbers(&self) -> [f64; 3] {
+        [self.wbar_mw, self.contact_fraction, self.impacts_per_cycle]
+    }
+}
+
+/// The names of the numeric per-support columns, as [`super::range::out_of_range`] knows
+/// them.
+pub(super) const SUPPORT_NUMBERS: [&str; 3] = ["wbar_mw", "contact_fraction", "impacts_per_cycle"];
+
+/// What is wrong with one support's cells, if anything: a W̄ below 0 or beyond the
+/// largest a sample may have, a contact fraction outside [0, 1], a negative count
+/// ([`super::range`], the rules of the wear specimen's columns). The message starts with
+/// the column's prefix.
+pub(super) fn support_fault(c: &SupportCells) -> Option<String> {
+    if c.wbar_mw < 0.0 {
+        return Some(format!(
+            "wbar_mw `{}` is negative (a wear work rate is at least 0)",
+            crate::study::error::number(c.wbar_mw)
+        ));
+    }
+    if let Some((name, x)) = SUPPORT_NUMBERS
+        .iter()
+        .zip(c.numbers())
+        .find(|(_, x)| !x.is_finite())
+    {
+        return Some(format!("{name} `{x}` is not a finite number"));
+    }
+    super::range::out_of_range(&SUPPORT_NUMBERS, &c.numbers()).map(|(_, what)| what)
 }
 
 #[cfg(test)]
