@@ -423,3 +423,60 @@ fn init_writes_a_study_of_each_support() {
         }
     }
 }
+
+/// Each shipped study of issue 31 runs from the repository at a few samples to a verdict
+/// line (inconclusive below 30 samples), its samples.csv has a column set per support
+/// for the two-support rig, and its report speaks of its own rig only.
+#[test]
+fn shipped_rig_studies_run_at_a_few_samples() {
+    let t = Scratch::new("shipped-rigs");
+    for (name, supports) in [
+        ("avb_flat_bars", &[][..]),
+        ("trefoil", &[][..]),
+        ("two_supports", &["specimen", "guide"][..]),
+    ] {
+        let out = t.at(&format!("run-{name}"));
+        let r = ok(&[
+            "run",
+            &format!("studies/{name}.yaml"),
+            "--samples",
+            "4",
+            "--threads",
+            "2",
+            "--out",
+            &out,
+        ]);
+        assert!(r.stdout.contains("verdict:"), "{name}: {}", r.describe());
+        let csv = std::fs::read_dir(&out)
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .map(|e| e.path().join("samples.csv"))
+            .find(|p| p.exists())
+            .expect("a case's samples.csv");
+        let header = std::fs::read_to_string(&csv).unwrap();
+        let header = header.lines().next().unwrap();
+        for s in supports {
+            for col in [
+                "wbar_mw_",
+                "contact_fraction_",
+                "impacts_per_cycle_",
+                "regime_",
+            ] {
+                assert!(header.contains(&format!("{col}{s}")), "{name}: {header}");
+            }
+        }
+        if supports.is_empty() {
+            assert!(!header.contains("wbar_mw_"), "{name}: {header}");
+        }
+        let page = std::fs::read_to_string(format!("{out}/index.html")).unwrap();
+        // (the method is cited once, in the header; the paper's cases are not there — the
+        // study file shown in the report may cite the paper's tables as its sources)
+        assert_eq!(page.matches("Delaune").count(), 1, "{name}");
+        for foreign in ["case1", "case2", "Fig. 8", "Figure 8"] {
+            assert!(
+                !page.contains(foreign),
+                "{name}'s report speaks of {foreign}"
+            );
+        }
+    }
+}
