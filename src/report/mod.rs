@@ -194,6 +194,8 @@ fn context(r: &RunResult) -> Context {
         basis_source: tables.basis_source,
         normalisation: tables.normalisation,
         modal_table: tables.modal_table,
+        other_supports: tables.other_supports,
+        wear_specimen: crate::runner::store::supports::wear_specimen_name(st),
         ref_table: tables.ref_table,
         ref_table_text: tables.ref_table_text,
         captions: Captions::of(
@@ -292,6 +294,8 @@ fn case_sections(r: &RunResult, rig: bool) -> Sections<'_> {
 /// The modal basis' table beside the reference's, with their words.
 struct ModalTables {
     basis_source: String,
+    /// The other supports' names, a `φ NAME` column each (the first case's rig).
+    other_supports: Vec<String>,
     modal_table: Vec<ModeRow>,
     normalisation: String,
     ref_table: String,
@@ -307,6 +311,7 @@ fn modal_tables(r: &RunResult) -> ModalTables {
     let Some(basis) = r.study.basis.as_ref() else {
         return ModalTables {
             basis_source: String::new(),
+            other_supports: Vec::new(),
             modal_table: Vec::new(),
             normalisation: String::new(),
             ref_table: String::new(),
@@ -326,8 +331,22 @@ fn modal_tables(r: &RunResult) -> ModalTables {
     let sources = crate::study::modal_sources(st);
     let published: &[crate::study::schema::ReferenceMode] =
         ref_table.map(|(_, t)| t.modes.as_slice()).unwrap_or(&[]);
+    // the shape at each other support: the first case's rig (every case has the same
+    // supports; a case that draws a support's position has its nominal one here)
+    let others = r
+        .cases
+        .first()
+        .map(|c| c.rc.nominal_params().others)
+        .unwrap_or_default();
     let modal_table: Vec<ModeRow> = (0..basis.modes.len().max(published.len()))
-        .map(|i| mode_row(i, basis.modes.get(i), sources.get(i), published.get(i)))
+        .map(|i| {
+            let mut row = mode_row(i, basis.modes.get(i), sources.get(i), published.get(i));
+            row.phi_others = others
+                .iter()
+                .map(|o| o.phi.get(i).map(|&x| g(x)).unwrap_or_else(|| "–".into()))
+                .collect();
+            row
+        })
         .collect();
     let (ref_table_name, ref_table_text) = match ref_table {
         Some((r, t)) if !modal_table.is_empty() => (
@@ -347,6 +366,7 @@ fn modal_tables(r: &RunResult) -> ModalTables {
     };
     ModalTables {
         basis_source: src.to_string(),
+        other_supports: others.iter().map(|o| o.name.clone()).collect(),
         modal_table,
         normalisation: st.rig.normalisation.as_str().to_string(),
         ref_table: ref_table_name,
@@ -370,6 +390,7 @@ fn mode_row(
         xi: own(&|m| format!("{:.2}", 100.0 * m.xi)),
         phi_c: own(&|m| g(m.phi_contact)),
         phi_d: own(&|m| g(m.phi_drive)),
+        phi_others: Vec::new(),
         source: match (m, source) {
             (Some(_), Some(s)) => s.describe(),
             _ => "–".into(),

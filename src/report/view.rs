@@ -12,6 +12,8 @@ pub(super) struct ModeRow {
     pub(super) xi: String,
     pub(super) phi_c: String,
     pub(super) phi_d: String,
+    /// The shape at each other support (the modal table's `φ NAME` columns).
+    pub(super) phi_others: Vec<String>,
     /// Where the numbers come from (`measured f ξ; computed m k φc φd`).
     pub(super) source: String,
     /// The study's reference table, same row (empty: none, or the table is shorter).
@@ -203,6 +205,10 @@ pub(super) struct Context {
     pub(super) basis_source: String,
     pub(super) normalisation: String,
     pub(super) modal_table: Vec<ModeRow>,
+    /// The other supports' names (a modal-table column each; empty: one support).
+    pub(super) other_supports: Vec<String>,
+    /// The wear specimen's name.
+    pub(super) wear_specimen: String,
     /// The name of the reference's modal table beside the basis (empty: none).
     pub(super) ref_table: String,
     /// The sentence introducing the reference table (empty: none).

@@ -469,6 +469,13 @@ fn shipped_rig_studies_run_at_a_few_samples() {
             assert!(!header.contains("wbar_mw_"), "{name}: {header}");
         }
         let page = std::fs::read_to_string(format!("{out}/index.html")).unwrap();
+        // the modal table has the shape at each support
+        for s in supports.iter().skip(1) {
+            assert!(
+                page.contains(&format!("<th>φ {s}</th>")),
+                "{name}: no φ {s} column"
+            );
+        }
         // (the method is cited once, in the header; the paper's cases are not there — the
         // study file shown in the report may cite the paper's tables as its sources)
         assert_eq!(page.matches("Delaune").count(), 1, "{name}");
