@@ -242,11 +242,35 @@ pub(super) fn unit_phi_c(ps: &[&Params]) -> bool {
 /// Per-mode state in the x and y directions: q and v⁻, the velocity at the end of the
 /// last free flow, before the closing half kick (module documentation, Integrator).
 #[derive(Debug, Clone, Copy)]
-struct ModeState<V: Simd> {
-    qx: V,
-    qy: V,
-    rx: V,
-    ry: V,
+pub(super) struct ModeState<V: Simd> {
+    pub(super) qx: V,
+    pub(super) qy: V,
+    pub(super) rx: V,
+    pub(super) ry: V,
+}
+
+/// The modes' state at the start: rest, or `opts.initial` in lane 0 (v₀ in the v⁻ slot
+/// until the first kick).
+pub(super) fn initial_state<V: Simd>(n: usize, opts: &Options) -> Vec<ModeState<V>> {
+    let zero = V::splat(0.0);
+    let mut st = vec![
+        ModeState {
+            qx: zero,
+            qy: zero,
+            rx: zero,
+            ry: zero,
+        };
+        n
+    ];
+    if let Some((q0, v0)) = &opts.initial {
+        for (j, m) in st.iter_mut().enumerate() {
+            m.qx.set_lane(0, q0.get(j).copied().unwrap_or(0.0));
+            m.qy.set_lane(0, q0.get(n + j).copied().unwrap_or(0.0));
+            m.rx.set_lane(0, v0.get(j).copied().unwrap_or(0.0));
+            m.ry.set_lane(0, v0.get(n + j).copied().unwrap_or(0.0));
+        }
+    }
+    st
 }
 
 /// The contact point after a pass over the modes: position Σ φc q and Σ φc v⁻.
@@ -481,23 +505,7 @@ pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1
         gc = gc + half * m.pc::<PC1>(m.kick_c);
         gd = gd + half * m.pc::<PC1>(m.kick_d);
     }
-    let mut st: Vec<ModeState<V>> = vec![
-        ModeState {
-            qx: zero,
-            qy: zero,
-            rx: zero,
-            ry: zero,
-        };
-        n
-    ];
-    if let Some((q0, v0)) = &opts.initial {
-        for (j, m) in st.iter_mut().enumerate() {
-            m.qx.set_lane(0, q0.get(j).copied().unwrap_or(0.0));
-            m.qy.set_lane(0, q0.get(n + j).copied().unwrap_or(0.0));
-            m.rx.set_lane(0, v0.get(j).copied().unwrap_or(0.0));
-            m.ry.set_lane(0, v0.get(n + j).copied().unwrap_or(0.0));
-        }
-    }
+    let mut st: Vec<ModeState<V>> = initial_state(n, opts);
     let ck = ContactLanes::<V>::new(ps);
     let mut cs = StateLanes::<V>::free();
     let mut acc = AccLanes::<V>::default();

@@ -30,7 +30,9 @@
 use super::contact::{At, ContactLaw};
 use super::drive::{Drive, OscLanes};
 use super::history::{HistoryRow, HistorySink};
-use super::kernel::{EnergyBalance, Options, Run, SimError, divergence_cause};
+use super::kernel::{
+    EnergyBalance, ModeState, Options, Run, SimError, divergence_cause, initial_state,
+};
 use super::params::{FrictionModel, Params, Shape};
 use super::propagator::{flow, half_kick};
 use super::simd::{Mask, Simd};
@@ -56,15 +58,6 @@ struct ModeM<V: Simd, const NS: usize> {
     c: V,
     kick: [V; NS],
     phi: [V; NS],
-}
-
-/// Per-mode state: q and v⁻ in x and y.
-#[derive(Debug, Clone, Copy)]
-struct StateM<V: Simd> {
-    qx: V,
-    qy: V,
-    rx: V,
-    ry: V,
 }
 
 /// Position Σ φ_s q and Σ φ_s v⁻ at each support, x and y.
@@ -128,7 +121,7 @@ fn mode_lanes<V: Simd, const NS: usize>(ps: &[&Params], dt: f64) -> Vec<ModeM<V,
 #[inline(always)]
 fn pass_dir<V: Simd, const Y: bool, const NS: usize>(
     modes: &[ModeM<V, NS>],
-    st: &mut [StateM<V>],
+    st: &mut [ModeState<V>],
     fd: V,
     fc: &[V; NS],
 ) -> ([V; NS], [V; NS]) {
@@ -161,7 +154,7 @@ fn pass_dir<V: Simd, const Y: bool, const NS: usize>(
 #[inline(always)]
 fn pass<V: Simd, const NS: usize>(
     modes: &[ModeM<V, NS>],
-    st: &mut [StateM<V>],
+    st: &mut [ModeState<V>],
     (fdx, fdy): (V, V),
     (fcx, fcy): (&[V; NS], &[V; NS]),
 ) -> SumsM<V, NS> {
@@ -344,7 +337,7 @@ fn lanes_ns<V: ContactLaw, H: HistorySink, const ENERGY: bool, const NS: usize>(
 /// is v₀ + ½ kick₀.
 fn half_kick_back<V: Simd, const NS: usize>(
     modes: &[ModeM<V, NS>],
-    st: &mut [StateM<V>],
+    st: &mut [ModeState<V>],
     ns: usize,
     (fdx, fdy): (V, V),
     (fcx, fcy): (&[V; NS], &[V; NS]),
@@ -376,7 +369,7 @@ fn lane_plans<V: Simd, H: HistorySink>(hist: &H, dt: f64) -> Vec<Option<(usize, 
 #[inline(always)]
 fn start_point<V: Simd, const NS: usize>(
     modes: &[ModeM<V, NS>],
-    st: &[StateM<V>],
+    st: &[ModeState<V>],
     s: usize,
 ) -> At<V> {
     let zero = V::splat(0.0);
@@ -464,35 +457,12 @@ fn kick_shares<V: Simd, const NS: usize>(
     (g, gd)
 }
 
-/// Rest, or `opts.initial` in lane 0 (v₀ in the v⁻ slot until the start).
-fn initial_state<V: Simd>(n: usize, opts: &Options) -> Vec<StateM<V>> {
-    let zero = V::splat(0.0);
-    let mut st = vec![
-        StateM {
-            qx: zero,
-            qy: zero,
-            rx: zero,
-            ry: zero,
-        };
-        n
-    ];
-    if let Some((q0, v0)) = &opts.initial {
-        for (j, m) in st.iter_mut().enumerate() {
-            m.qx.set_lane(0, q0.get(j).copied().unwrap_or(0.0));
-            m.qy.set_lane(0, q0.get(n + j).copied().unwrap_or(0.0));
-            m.rx.set_lane(0, v0.get(j).copied().unwrap_or(0.0));
-            m.ry.set_lane(0, v0.get(n + j).copied().unwrap_or(0.0));
-        }
-    }
-    st
-}
-
 /// The stored energy at the start, per lane: ½ K_c δ² at every face of every support and
 /// Σ ½ m |v|² + ½ k |q|² (v₀ still in the v⁻ slot).
 fn stored_initial<V: ContactLaw, const NS: usize>(
     sup: &[SupportLanes<V>],
     modes: &[ModeM<V, NS>],
-    st: &[StateM<V>],
+    st: &[ModeState<V>],
     balance: &mut [EnergyBalance],
 ) {
     for (i, e) in balance.iter_mut().enumerate() {
@@ -528,7 +498,7 @@ fn diverged(p: &Params, t: f64, s: usize, delta: f64) -> SimError {
 /// The lanes of `dead` parked at rest: modes, supports, forces and sums.
 fn park_dead<V: ContactLaw, const NS: usize>(
     dead: V::M,
-    st: &mut [StateM<V>],
+    st: &mut [ModeState<V>],
     sup: &mut [SupportLanes<V>],
     (fcx, fcy): (&mut [V; NS], &mut [V; NS]),
     sums: &mut SumsM<V, NS>,
@@ -642,7 +612,7 @@ fn record<V: ContactLaw, H: HistorySink, const NS: usize>(
 #[allow(clippy::too_many_arguments)]
 fn energy_modes<V: Simd, const NS: usize>(
     modes: &[ModeM<V, NS>],
-    st: &[StateM<V>],
+    st: &[ModeState<V>],
     ns: usize,
     (fdx, fdy): (V, V),
     (fcx, fcy): (&[V; NS], &[V; NS]),
