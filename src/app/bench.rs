@@ -220,9 +220,13 @@ fn rig_rows(o: &mut String, b: &Bench) {
                 ),
                 None => "the reference".into(),
             };
+            let guide = r
+                .guide_contact_fraction
+                .map(|g| format!(" (the guide {:.0} %)", 100.0 * g))
+                .unwrap_or_default();
             let _ = writeln!(
                 *o,
-                "  {:<28} {:>7.2} ns  {limit}; contact {:.0} % of the window",
+                "  {:<38} {:>7.2} ns  {limit}; contact {:.0} % of the window{guide}",
                 r.what,
                 r.ns_per_step,
                 100.0 * r.contact_fraction

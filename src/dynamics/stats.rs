@@ -330,7 +330,6 @@ impl<V: Simd> AccLanes<V> {
             ry,
         } = s;
         let one = V::splat(1.0);
-        let zero = V::splat(0.0);
         let keep = V::keep;
         self.steps += 1;
         let impact = in_contact & was_free;
@@ -347,8 +346,25 @@ impl<V: Simd> AccLanes<V> {
         self.fn_max = self.fn_max.greater(f_n);
         self.stick_steps = self.stick_steps + keep(stick, one);
         self.slide_speed = self.slide_speed + keep(slide, avt);
-        // orbit: the first position of the window, then the crossings of the negative
-        // x axis (see Accumulator::orbit)
+        self.orbit(rx, ry);
+    }
+
+    /// [`AccLanes::add_rest`] of a step out of contact in every lane (no wear work
+    /// either): the step and the orbit; the contact sums would each add +0 to a sum that
+    /// is +0 or positive, which leaves it as it is.
+    #[inline(always)]
+    pub fn add_free(&mut self, rx: V, ry: V) {
+        self.steps += 1;
+        self.orbit(rx, ry);
+    }
+
+    /// The orbit's share of a step: the first position of the window, then the crossings
+    /// of the negative x axis (see Accumulator::orbit).
+    #[inline(always)]
+    fn orbit(&mut self, rx: V, ry: V) {
+        let one = V::splat(1.0);
+        let zero = V::splat(0.0);
+        let keep = V::keep;
         if self.started {
             let (px, py) = (self.prev_x, self.prev_y);
             let cross = px.mul_add(ry, -(py * rx));

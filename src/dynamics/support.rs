@@ -27,6 +27,12 @@ pub(super) struct SupportLanes<V: Simd> {
     pub(super) states: Vec<StateLanes<V>>,
     /// This step's force on each face (one for a ring).
     pub(super) slots: Vec<ForceLanes<V>>,
+    /// Per slot: whether it is parked in every lane (free, no force), as a law that no
+    /// lane reached left it; such a slot's law, statistics and parking are skipped.
+    pub(super) parked: Vec<bool>,
+    /// A ring: c²(1 − 2⁻⁴⁸) rounded, below which |r|² proves every lane free (see
+    /// [`SupportLanes::evaluate`]).
+    pub(super) c2_lo: V,
     /// The support's force on the tube, summed over its faces.
     pub(super) fx: V,
     pub(super) fy: V,
@@ -73,6 +79,8 @@ pub(super) fn support_lanes<V: Simd>(
         side: V::M::splat(false),
         states: vec![StateLanes::free(); slots],
         slots: vec![ForceLanes::zero(); slots],
+        parked: vec![true; slots],
+        c2_lo: k.c * k.c * V::splat(1.0 - 2f64.powi(-48)),
         fx: V::splat(0.0),
         fy: V::splat(0.0),
         acc: AccLanes::default(),
@@ -99,8 +107,18 @@ impl<V: ContactLaw> SupportLanes<V> {
     pub(super) fn evaluate(&mut self, at: At<V>) -> (V::M, V) {
         let zero = V::splat(0.0);
         if self.normals.is_empty() {
+            // |r|² < c²(1 − 2⁻⁴⁸) (computed: below c²(1 − 2⁻⁴⁹)) gives √|r|² < c(1 − 2⁻⁵⁰),
+            // rounded to at most c: the law's ρ > c is false in every lane, and it would
+            // park the state and give no force (a NaN fails `<` and takes the law)
+            let (rx, ry) = (at.ux - self.k.x0, at.uy - self.k.y0);
+            if !(!rx.mul_add(rx, ry * ry).lt(self.c2_lo)).any() {
+                self.park_all(0);
+                (self.fx, self.fy) = (zero, zero);
+                return (V::M::splat(false), zero);
+            }
             let f = V::contact(&self.k, self.model, &mut self.states[0], at);
             self.slots[0] = f;
+            self.parked[0] = false;
             (self.fx, self.fy) = (f.fx, f.fy);
             return (!f.delta.le(self.k.delta_max), f.delta);
         }
@@ -113,9 +131,16 @@ impl<V: ContactLaw> SupportLanes<V> {
             st.park(switch);
             self.side = neg;
             // n = ±n₀ (negation is exact: r·(−n₀) is −(r·n₀) to the bit)
+            // (the law's r·n > c is false in every lane when |r·n₀| ≤ c; NaN fails `<=`)
+            if !(!p0.abs().le(self.k.c)).any() {
+                self.park_all(0);
+                (self.fx, self.fy) = (zero, zero);
+                return (V::M::splat(false), zero);
+            }
             let n = (V::select(neg, -nx0, nx0), V::select(neg, -ny0, ny0));
             let f = face_lanes(&self.k, self.model, st, at, n);
             self.slots[0] = f;
+            self.parked[0] = false;
             (self.fx, self.fy) = (f.fx, f.fy);
             return (!f.delta.le(self.k.delta_max), f.delta);
         }
@@ -132,14 +157,15 @@ impl<V: ContactLaw> SupportLanes<V> {
             .min(self.states.len())
             .min(self.slots.len());
         for j in 0..nf {
-            let (st, slot, (nx, ny)) = (&mut self.states[j], &mut self.slots[j], self.normals[j]);
+            let (nx, ny) = self.normals[j];
             let p = (at.ux - self.k.x0).mul_add(nx, (at.uy - self.k.y0) * ny);
             // (NaN fails `<=`: a position that is not finite takes the full law)
             if !(!p.le(self.k.c)).any() {
-                st.park(V::M::splat(true));
-                *slot = ForceLanes::zero();
+                self.park_all(j);
                 continue;
             }
+            self.parked[j] = false;
+            let (st, slot) = (&mut self.states[j], &mut self.slots[j]);
             let f = face_lanes(&self.k, self.model, st, at, (nx, ny));
             let bad = !f.delta.le(self.k.delta_max);
             worst = V::select(bad & !failed, f.delta, worst);
@@ -150,6 +176,18 @@ impl<V: ContactLaw> SupportLanes<V> {
         }
         (self.fx, self.fy) = (fx, fy);
         (failed, worst)
+    }
+
+    /// Slot j parked in every lane, free with no force: what its law gives where no lane
+    /// touches (its other state fields are not read while free); nothing to do when it
+    /// is parked already.
+    #[inline(always)]
+    fn park_all(&mut self, j: usize) {
+        if !self.parked[j] {
+            self.states[j].park(V::M::splat(true));
+            self.slots[j] = ForceLanes::zero();
+            self.parked[j] = true;
+        }
     }
 
     /// Lane i's state code for a history row: the ring's, or the most loaded face's.
@@ -195,6 +233,11 @@ impl<V: ContactLaw> SupportLanes<V> {
     pub(super) fn stats(&mut self, was_free: V::M, (vfx, vfy): (V, V), (ux, uy): (V, V)) {
         let zero = V::splat(0.0);
         let (rx, ry) = (ux - self.k.x0, uy - self.k.y0);
+        if !self.parked.contains(&false) {
+            // every face free in every lane: no wear, no contact, force or stick sums
+            self.acc.add_free(rx, ry);
+            return;
+        }
         if self.normals.is_empty() {
             let cf = &self.slots[0];
             let v_t = vfy.mul_add(cf.nx, -(vfx * cf.ny));
@@ -216,6 +259,10 @@ impl<V: ContactLaw> SupportLanes<V> {
         let (mut f_n, mut best, mut v_t_best, mut v_n_best) = (zero, zero, zero, zero);
         let nf = self.slots.len().min(self.states.len());
         for j in 0..nf {
+            if self.parked[j] {
+                // (free with no force in every lane: each sum below would be unchanged)
+                continue;
+            }
             let (cf, st) = (&self.slots[j], &self.states[j]);
             let touching = cf.delta.gt(zero);
             let v_t = vfy.mul_add(cf.nx, -(vfx * cf.ny));

@@ -4,8 +4,10 @@
 //!
 //! Each variant is the study's first case's samples (a batch's worth, shortened as the
 //! kernel rows are) with only the support changed: the shape (the same gap, so the tube
-//! reaches the faces as it reaches the ring), or a second ring support (`guide`, the
-//! same gap and stiffness, shape values 0.6 of the wear specimen's: touched too). The
+//! reaches the faces as it reaches the ring), or a second ring support (`guide`, shape
+//! values 0.6 of the wear specimen's, the same stiffness): with the same gap it is never
+//! reached (the wear specimen's ring stops the tube first), with 0.6 of the gap both are
+//! touched (about 70 % of the time each on the paper study's case 1). The
 //! variants are timed in turn, `repeat` rounds, and each keeps its best round, so a
 //! drift of the machine's speed during the run affects them alike.
 
@@ -28,6 +30,8 @@ pub struct RigTime {
     /// Mean contact fraction of the samples at the wear specimen: how often the faces
     /// were reached.
     pub contact_fraction: f64,
+    /// The same at the second support, where there is one.
+    pub guide_contact_fraction: Option<f64>,
 }
 
 /// The variants of `group` (the study's samples) and their limits.
@@ -43,6 +47,20 @@ fn variants(group: &[Params]) -> Vec<(String, Option<f64>, Vec<Params>)> {
             .collect()
     };
     let shape = |s: Shape| move |p: &mut Params| p.contact.shape = s;
+    // a second ring, `guide`, at shape values 0.6 of the wear specimen's, with `gap` times
+    // its gap
+    let guide = |gap: f64| {
+        move |p: &mut Params| {
+            let mut contact = p.contact.clone();
+            contact.gap *= gap;
+            p.others.push(OtherSupport {
+                name: "guide".into(),
+                phi: p.basis.modes.iter().map(|m| 0.6 * m.phi_contact).collect(),
+                contact,
+                friction: p.friction.clone(),
+            })
+        }
+    };
     vec![
         ("one ring (the study's rig)".into(), None, group.to_vec()),
         (
@@ -67,16 +85,14 @@ fn variants(group: &[Params]) -> Vec<(String, Option<f64>, Vec<Params>)> {
             })),
         ),
         (
-            "two supports (ring + ring)".into(),
+            "two supports, the guide never reached".into(),
             Some(1.6),
-            with(&|p: &mut Params| {
-                p.others.push(OtherSupport {
-                    name: "guide".into(),
-                    phi: p.basis.modes.iter().map(|m| 0.6 * m.phi_contact).collect(),
-                    contact: p.contact.clone(),
-                    friction: p.friction.clone(),
-                })
-            }),
+            with(&guide(1.0)),
+        ),
+        (
+            "two supports, both touched".into(),
+            Some(1.6),
+            with(&guide(0.6)),
         ),
     ]
 }
@@ -87,6 +103,7 @@ pub fn rig_times(group: &[Params], kernel: LaneKernel, repeat: usize) -> Vec<Rig
     let steps = group.first().map(|p| p.time.steps().0).unwrap_or(0).max(1);
     let mut best = vec![f64::INFINITY; vs.len()];
     let mut contact = vec![0.0; vs.len()];
+    let mut guide = vec![None; vs.len()];
     for _ in 0..repeat.max(1) {
         for (j, (_, _, ps)) in vs.iter().enumerate() {
             let refs: Vec<&Params> = ps.iter().collect();
@@ -94,16 +111,19 @@ pub fn rig_times(group: &[Params], kernel: LaneKernel, repeat: usize) -> Vec<Rig
             let runs = dynamics::simulate_batch_on(kernel, &refs);
             let wall = t0.elapsed().as_secs_f64();
             best[j] = best[j].min(wall);
-            let ok: Vec<f64> = runs
+            let ok: Vec<&dynamics::Outputs> = runs
                 .iter()
                 .filter_map(|r| r.as_ref().ok())
-                .map(|r| r.outputs.contact_fraction)
+                .map(|r| &r.outputs)
                 .collect();
-            contact[j] = if ok.is_empty() {
-                0.0
-            } else {
-                ok.iter().sum::<f64>() / ok.len() as f64
-            };
+            let mean = |xs: Vec<f64>| xs.iter().sum::<f64>() / xs.len().max(1) as f64;
+            contact[j] = mean(ok.iter().map(|o| o.contact_fraction).collect());
+            let others: Vec<f64> = ok
+                .iter()
+                .filter_map(|o| o.others.first())
+                .map(|s| s.outputs.contact_fraction)
+                .collect();
+            guide[j] = (!others.is_empty()).then(|| mean(others));
         }
     }
     let per = |w: f64| 1e9 * w / (steps as f64 * group.len().max(1) as f64);
@@ -116,6 +136,7 @@ pub fn rig_times(group: &[Params], kernel: LaneKernel, repeat: usize) -> Vec<Rig
             ratio: per(best[j]) / reference,
             limit,
             contact_fraction: contact[j],
+            guide_contact_fraction: guide[j],
         })
         .collect()
 }
@@ -135,7 +156,7 @@ mod tests {
         p.time.t_avg = 0.2;
         let group = vec![p.clone(), p];
         let vs = variants(&group);
-        assert_eq!(vs.len(), 5);
+        assert_eq!(vs.len(), 6);
         for (what, _, ps) in &vs[1..] {
             for (a, b) in ps.iter().zip(&group) {
                 assert_eq!(a.basis, b.basis, "{what}");
@@ -151,5 +172,9 @@ mod tests {
         );
         assert!(rows[1..].iter().all(|r| r.limit.is_some()));
         assert!(rows.iter().all(|r| r.contact_fraction > 0.0), "{rows:?}");
+        // the guide: never reached at the wear specimen's gap, reached at 0.6 of it
+        assert_eq!(rows[4].guide_contact_fraction, Some(0.0), "{rows:?}");
+        assert!(rows[5].guide_contact_fraction > Some(0.0), "{rows:?}");
+        assert!(rows[..4].iter().all(|r| r.guide_contact_fraction.is_none()));
     }
 }
