@@ -12,6 +12,7 @@ pub mod pdf;
 pub mod planning;
 pub mod resample;
 pub mod sensitivity;
+pub mod spectrum;
 pub mod stats;
 pub mod step;
 pub mod twosample;

@@ -10,6 +10,7 @@ pub mod kernel;
 pub(crate) mod multi;
 pub mod params;
 pub mod propagator;
+pub mod random_force;
 pub mod regime;
 pub(crate) mod simd;
 pub mod stats;

@@ -23,6 +23,7 @@ mod measured;
 mod page;
 mod physics;
 mod plausible;
+mod random_force;
 mod report;
 mod review28;
 mod review28_signed;

@@ -1,0 +1,476 @@
+//! A stationary Gaussian random force of a given one-sided power spectral density, for a
+//! shaker's random drive (issue 32; docs/MODEL.md §2.2a): the spectral representation of
+//! Shinozuka & Deodatis (1991, "Simulation of stochastic processes by spectral
+//! representation", Appl. Mech. Rev. 44(4)), with a jittered frequency per line.
+//!
+//! # Equations
+//! The band [f_lo, f_hi] of the PSD S(f) (N²/Hz) is cut into K bins of equal ratio,
+//! e_k = f_lo (f_hi/f_lo)^(k/K); line k has a frequency drawn uniformly in its bin, a
+//! phase drawn uniformly in [0, 2π), and the amplitude of the bin's power:
+//! ```text
+//!   F(t) = Σ_k a_k cos(2π f_k t + φ_k),   f_k = e_k + u_k (e_{k+1} − e_k),
+//!   a_k  = √(2 S(f_k) (e_{k+1} − e_k)) / sinc²(f_k h)
+//! ```
+//! Each realisation's power is Σ a_k² sinc⁴(f_k h) / 2 = Σ S(f_k) Δe_k, whose mean over
+//! the draws of u_k is ∫ S df exactly (for a flat band every draw gives it); the mean of
+//! any response power Σ S(f_k)|H(f_k)|² Δe_k is ∫ S |H|² df, for any K. The process is
+//! Gaussian as K grows (a sum of independent phases); a lightly damped mode sees few lines
+//! in its half-power band when K is small, and its response then varies from one
+//! realisation to the next more than a Gaussian process's would over the same window.
+//!
+//! # Time grid
+//! The lines are summed on a coarse grid t_j = j h, h = M dt (M = the largest whole
+//! number with h ≤ 1/(8 f_hi), at least 1) and the force is interpolated linearly in
+//! between, one fused multiply-add per step and direction. Linear interpolation passes a
+//! line of frequency f with gain sinc²(f h) (sinc x = sin πx / πx: the transform of the
+//! hat function) plus images at multiples of 1/h ± f below 0.2 % in amplitude
+//! (sinc²(7/8) at f h = 1/8); the amplitudes above divide the gain out. Each line's phase
+//! advances on the coarse grid by a rotation recurrence, recomputed exactly every 1024
+//! coarse steps (as [`super::drive::Oscillator`]). Memory per sample: 5 numbers per line
+//! and direction, whatever the duration.
+//!
+//! A realisation is a pure function of (`seed`, `stream`) (the caller's key: the study's
+//! seed, and the case and sample), through [`crate::rng::stream`]; every lane kernel does
+//! the same operations lane by lane, so each lane is, bit for bit, its sample alone.
+
+use super::simd::Simd;
+use serde::Serialize;
+
+/// A one-sided power spectral density of force (N²/Hz).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub enum Psd {
+    /// Flat between `lo_hz` and `hi_hz` with total rms `rms_n` (N): S = rms² / (hi − lo).
+    Band {
+        /// Lower band edge (Hz, above 0).
+        lo_hz: f64,
+        /// Upper band edge (Hz, above `lo_hz`).
+        hi_hz: f64,
+        /// RMS of the force over the band (N).
+        rms_n: f64,
+    },
+    /// A table of (f (Hz), S (N²/Hz)), f increasing and S above 0, interpolated log-log
+    /// (a straight line between two points on log axes); 0 outside the table.
+    Table(Vec<(f64, f64)>),
+}
+
+impl Psd {
+    /// The frequencies it spans (Hz).
+    pub fn range(&self) -> (f64, f64) {
+        match self {
+            Psd::Band { lo_hz, hi_hz, .. } => (*lo_hz, *hi_hz),
+            Psd::Table(t) => (
+                t.first().map_or(0.0, |p| p.0),
+                t.last().map_or(0.0, |p| p.0),
+            ),
+        }
+    }
+
+    /// S(f) (N²/Hz); 0 outside the range.
+    pub fn density(&self, f: f64) -> f64 {
+        let (lo, hi) = self.range();
+        if !(f >= lo && f <= hi) {
+            return 0.0;
+        }
+        match self {
+            Psd::Band { rms_n, .. } => rms_n * rms_n / (hi - lo),
+            Psd::Table(t) => {
+                let i = t.partition_point(|p| p.0 <= f).clamp(1, t.len() - 1);
+                let ((f1, s1), (f2, s2)) = (t[i - 1], t[i]);
+                let b = (s2 / s1).ln() / (f2 / f1).ln();
+                s1 * (f / f1).powf(b)
+            }
+        }
+    }
+
+    /// ∫ S df over [a, b] (N²), exact for both forms (a power law per table segment).
+    pub fn band_variance(&self, a: f64, b: f64) -> f64 {
+        let (lo, hi) = self.range();
+        let (a, b) = (a.max(lo), b.min(hi));
+        if !(b > a) {
+            return 0.0;
+        }
+        match self {
+            Psd::Band { .. } => self.density(0.5 * (a + b)) * (b - a),
+            Psd::Table(t) => t
+                .windows(2)
+                .map(|w| {
+                    let ((f1, s1), (f2, s2)) = (w[0], w[1]);
+                    let (x1, x2) = (f1.max(a), f2.min(b));
+                    if !(x2 > x1) {
+                        return 0.0;
+                    }
+                    let e = (s2 / s1).ln() / (f2 / f1).ln() + 1.0;
+                    // ∫ s1 (f/f1)^(e−1) df = s1 f1 [(f/f1)^e]/e, or s1 f1 ln(f/f1) at e = 0
+                    if e.abs() < 1e-12 {
+                        s1 * f1 * (x2 / x1).ln()
+                    } else {
+                        s1 * f1 / e * ((x2 / f1).powf(e) - (x1 / f1).powf(e))
+                    }
+                })
+                .sum(),
+        }
+    }
+
+    /// ∫ S df over the whole range (N²): the force's variance.
+    pub fn variance(&self) -> f64 {
+        let (lo, hi) = self.range();
+        self.band_variance(lo, hi)
+    }
+}
+
+/// A random drive: the PSD of each direction (None: no force along it), x and y
+/// independent, and the number of lines per direction.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RandomSpec {
+    /// PSD of F_x.
+    pub x: Option<Psd>,
+    /// PSD of F_y.
+    pub y: Option<Psd>,
+    /// Lines K per direction.
+    pub lines: usize,
+}
+
+impl RandomSpec {
+    /// The highest frequency of either direction (Hz).
+    pub fn f_hi(&self) -> f64 {
+        [&self.x, &self.y]
+            .into_iter()
+            .flatten()
+            .map(|p| p.range().1)
+            .fold(0.0, f64::max)
+    }
+
+    /// Fine steps per coarse step, M: the largest with M dt ≤ 1/(8 f_hi), at least 1.
+    pub fn coarse_every(&self, dt: f64) -> usize {
+        let f = self.f_hi();
+        if f > 0.0 {
+            ((1.0 / (8.0 * f * dt)).floor() as usize).max(1)
+        } else {
+            1
+        }
+    }
+}
+
+/// One line of the sum: frequency (Hz), amplitude (N, the interpolation's gain divided
+/// out), phase at t = 0 (rad).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Line {
+    /// f_k (Hz).
+    pub f_hz: f64,
+    /// a_k (N).
+    pub amp_n: f64,
+    /// φ_k (rad).
+    pub phase_rad: f64,
+}
+
+/// sinc x = sin(πx)/(πx), 1 at 0.
+fn sinc(x: f64) -> f64 {
+    if x == 0.0 {
+        1.0
+    } else {
+        let px = std::f64::consts::PI * x;
+        px.sin() / px
+    }
+}
+
+/// The K lines of `psd` for coarse step `h`, drawn from `rng` (module documentation).
+pub fn lines(psd: &Psd, k: usize, h: f64, rng: &mut rand_chacha::ChaCha20Rng) -> Vec<Line> {
+    let (lo, hi) = psd.range();
+    let k = k.max(1);
+    let edge = |i: usize| lo * (hi / lo).powf(i as f64 / k as f64);
+    (0..k)
+        .map(|i| {
+            let (e0, e1) = (edge(i), if i + 1 == k { hi } else { edge(i + 1) });
+            let u = crate::rng::open01(rng);
+            let phase = std::f64::consts::TAU * crate::rng::open01(rng);
+            let f = e0 + u * (e1 - e0);
+            let gain = sinc(f * h);
+            Line {
+                f_hz: f,
+                amp_n: (2.0 * psd.density(f) * (e1 - e0)).sqrt() / (gain * gain),
+                phase_rad: phase,
+            }
+        })
+        .collect()
+}
+
+/// One sample's random force: its lines in x and y on the grid of step `dt`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RandomForce {
+    /// Lines of F_x (empty: no force along x).
+    pub x: Vec<Line>,
+    /// Lines of F_y.
+    pub y: Vec<Line>,
+    /// Fine steps per coarse step M.
+    pub every: usize,
+    /// Fine time step (s).
+    pub dt: f64,
+}
+
+impl RandomForce {
+    /// The realisation of `spec` keyed by (`seed`, `stream`) on the grid of step `dt`:
+    /// the x lines drawn first, then the y lines, from one stream.
+    pub fn new(spec: &RandomSpec, dt: f64, seed: u64, stream: u64) -> Self {
+        let every = spec.coarse_every(dt);
+        let h = every as f64 * dt;
+        let mut rng = crate::rng::stream(seed, "random-drive", stream);
+        let mut draw = |p: &Option<Psd>| {
+            p.as_ref()
+                .map(|p| lines(p, spec.lines, h, &mut rng))
+                .unwrap_or_default()
+        };
+        let x = draw(&spec.x);
+        let y = draw(&spec.y);
+        RandomForce { x, y, every, dt }
+    }
+
+    /// The force (F_x, F_y) at the first `n` grid times t = 0, dt, … (N), by the scalar
+    /// form of the lane generator.
+    pub fn history(&self, n: usize) -> Vec<(f64, f64)> {
+        let mut g = RandomLanes::<f64>::new(|_| self);
+        (0..n)
+            .map(|_| {
+                let f = g.force();
+                g.advance();
+                f
+            })
+            .collect()
+    }
+}
+
+/// One line of every lane, as the loop carries it.
+#[derive(Debug, Clone, Copy)]
+struct LineLanes<V: Simd> {
+    omega_h: V,
+    phase: V,
+    amp: V,
+    cos: V,
+    sin: V,
+    cos_step: V,
+    sin_step: V,
+}
+
+/// One direction's lines of every lane and its two coarse values.
+#[derive(Debug, Clone)]
+struct DirLanes<V: Simd> {
+    lines: Vec<LineLanes<V>>,
+    /// F at the coarse times t_j and t_{j+1}.
+    f0: V,
+    f1: V,
+}
+
+impl<V: Simd> DirLanes<V> {
+    fn new(ls: &[&[Line]], h: f64) -> Self {
+        let n = ls[0].len();
+        let lines: Vec<LineLanes<V>> = (0..n)
+            .map(|k| {
+                let f = |g: &dyn Fn(&Line) -> f64| V::from_fn(|i| g(&ls[i][k]));
+                let omega_h = f(&|l| std::f64::consts::TAU * l.f_hz * h);
+                let (s, c) = (f(&|l| l.phase_rad.sin()), f(&|l| l.phase_rad.cos()));
+                LineLanes {
+                    omega_h,
+                    phase: f(&|l| l.phase_rad),
+                    amp: f(&|l| l.amp_n),
+                    cos: c,
+                    sin: s,
+                    cos_step: f(&|l| (std::f64::consts::TAU * l.f_hz * h).cos()),
+                    sin_step: f(&|l| (std::f64::consts::TAU * l.f_hz * h).sin()),
+                }
+            })
+            .collect();
+        let zero = V::splat(0.0);
+        let mut d = DirLanes {
+            lines,
+            f0: zero,
+            f1: zero,
+        };
+        d.f1 = d.sum();
+        d
+    }
+
+    /// Σ a_k cos θ_k, fused, in line order.
+    #[inline(always)]
+    fn sum(&self) -> V {
+        let mut s = V::splat(0.0);
+        for l in &self.lines {
+            s = l.amp.mul_add(l.cos, s);
+        }
+        s
+    }
+
+    /// Every line to coarse time index `j` (rotation, or exactly every 1024), and the
+    /// coarse values moved on: f0 ← f1, f1 ← F(t_j).
+    #[inline(always)]
+    fn coarse(&mut self, j: u64) {
+        if j.is_multiple_of(1024) {
+            for l in &mut self.lines {
+                for i in 0..V::W {
+                    let th = l.omega_h.lane(i).mul_add(j as f64, l.phase.lane(i));
+                    let (s, c) = th.sin_cos();
+                    l.cos.set_lane(i, c);
+                    l.sin.set_lane(i, s);
+                }
+            }
+        } else {
+            for l in &mut self.lines {
+                let c = l.cos.mul_add(l.cos_step, -(l.sin * l.sin_step));
+                let s = l.sin.mul_add(l.cos_step, l.cos * l.sin_step);
+                l.cos = c;
+                l.sin = s;
+            }
+        }
+        self.f0 = self.f1;
+        self.f1 = self.sum();
+    }
+}
+
+/// [`RandomForce`]s of [`Simd::W`] samples side by side (lane i: sample i), on one grid
+/// (every sample the same dt, M and line counts).
+#[derive(Debug, Clone)]
+pub(crate) struct RandomLanes<V: Simd> {
+    x: DirLanes<V>,
+    y: DirLanes<V>,
+    every: usize,
+    inv_every: f64,
+    /// Fine step index within the coarse step, and the coarse index of `f1`.
+    r: usize,
+    j: u64,
+}
+
+impl<V: Simd> RandomLanes<V> {
+    /// The generators of `force(i)` (lane i), at t = 0.
+    pub fn new<'a>(force: impl Fn(usize) -> &'a RandomForce) -> Self {
+        let fs: Vec<&RandomForce> = (0..V::W).map(force).collect();
+        let every = fs[0].every;
+        let h = every as f64 * fs[0].dt;
+        let xs: Vec<&[Line]> = fs.iter().map(|f| &f.x[..]).collect();
+        let ys: Vec<&[Line]> = fs.iter().map(|f| &f.y[..]).collect();
+        let mut g = RandomLanes {
+            x: DirLanes::new(&xs, h),
+            y: DirLanes::new(&ys, h),
+            every,
+            inv_every: 1.0 / every as f64,
+            r: 0,
+            j: 0,
+        };
+        // f1 holds F(t_0); move on so that f0 = F(t_0), f1 = F(t_1)
+        g.x.coarse(1);
+        g.y.coarse(1);
+        g.j = 1;
+        g
+    }
+
+    /// Move to the next fine grid time.
+    #[inline(always)]
+    pub fn advance(&mut self) {
+        self.r += 1;
+        if self.r == self.every {
+            self.r = 0;
+            self.j += 1;
+            self.x.coarse(self.j);
+            self.y.coarse(self.j);
+        }
+    }
+
+    /// (F_x, F_y) at the current grid time (N): F(t_j) + (F(t_{j+1}) − F(t_j)) r/M.
+    #[inline(always)]
+    pub fn force(&self) -> (V, V) {
+        let w = V::splat(self.r as f64 * self.inv_every);
+        (
+            (self.x.f1 - self.x.f0).mul_add(w, self.x.f0),
+            (self.y.f1 - self.y.f0).mul_add(w, self.y.f0),
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn band() -> Psd {
+        Psd::Band {
+            lo_hz: 5.0,
+            hi_hz: 40.0,
+            rms_n: 2.0,
+        }
+    }
+
+    /// The table's integral is the power law's, segment by segment (against a fine
+    /// trapezoidal sum, 1e-6), and the band's is rms².
+    #[test]
+    fn variances_are_the_integrals() {
+        assert!((band().variance() - 4.0).abs() < 1e-12);
+        let t = Psd::Table(vec![(2.0, 0.5), (10.0, 0.05), (40.0, 0.05), (80.0, 0.001)]);
+        let n = 400_000;
+        let (lo, hi) = t.range();
+        let dx = (hi - lo) / n as f64;
+        let trap: f64 = (0..n)
+            .map(|i| {
+                let a = lo + i as f64 * dx;
+                0.5 * (t.density(a) + t.density(a + dx)) * dx
+            })
+            .sum();
+        assert!(
+            (t.variance() - trap).abs() < 1e-6 * trap,
+            "{} {trap}",
+            t.variance()
+        );
+        // the log-log interpolation passes through the points
+        assert!((t.density(10.0) - 0.05).abs() < 1e-15);
+        assert_eq!(t.density(1.0), 0.0);
+        assert_eq!(t.density(81.0), 0.0);
+    }
+
+    /// Lanes side by side are, bit for bit, each sample alone (across a resync), and a
+    /// realisation depends only on its key.
+    #[test]
+    fn lanes_are_the_samples_alone() {
+        let spec = RandomSpec {
+            x: Some(band()),
+            y: Some(Psd::Table(vec![(3.0, 0.2), (30.0, 0.01)])),
+            lines: 16,
+        };
+        let dt = 4e-4;
+        let fs: Vec<RandomForce> = (0..2).map(|s| RandomForce::new(&spec, dt, 7, s)).collect();
+        assert_eq!(fs[0], RandomForce::new(&spec, dt, 7, 0));
+        assert_ne!(fs[0].x, fs[1].x);
+        let n = 1024 * fs[0].every + 50;
+        let alone: Vec<Vec<(f64, f64)>> = fs.iter().map(|f| f.history(n)).collect();
+        let mut two = RandomLanes::<crate::dynamics::simd::X2<f64>>::new(|i| &fs[i]);
+        for k in 0..n {
+            let (x, y) = two.force();
+            for (i, a) in alone.iter().enumerate() {
+                assert_eq!(x.lane(i).to_bits(), a[k].0.to_bits(), "step {k} lane {i}");
+                assert_eq!(y.lane(i).to_bits(), a[k].1.to_bits(), "step {k} lane {i}");
+            }
+            two.advance();
+        }
+    }
+
+    /// At the coarse times the interpolation is the sum of the lines itself (to rounding),
+    /// against the sum evaluated directly with cos.
+    #[test]
+    fn coarse_values_are_the_sum_of_lines() {
+        let spec = RandomSpec {
+            x: Some(band()),
+            y: None,
+            lines: 32,
+        };
+        let f = RandomForce::new(&spec, 1e-4, 1, 3);
+        let h = f.every as f64 * f.dt;
+        let hist = f.history(5000 * f.every + 1);
+        for j in [0usize, 1, 7, 1023, 1024, 1025, 4999] {
+            let t = j as f64 * h;
+            let direct: f64 =
+                f.x.iter()
+                    .map(|l| l.amp_n * (std::f64::consts::TAU * l.f_hz * t + l.phase_rad).cos())
+                    .sum();
+            let got = hist[j * f.every].0;
+            assert!(
+                (got - direct).abs() < 1e-9 * 4.0,
+                "t_{j}: {got} vs {direct}"
+            );
+            assert_eq!(hist[j * f.every].1, 0.0);
+        }
+    }
+}
