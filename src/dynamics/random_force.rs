@@ -86,7 +86,7 @@ impl Psd {
     pub fn band_variance(&self, a: f64, b: f64) -> f64 {
         let (lo, hi) = self.range();
         let (a, b) = (a.max(lo), b.min(hi));
-        if !(b > a) {
+        if b.partial_cmp(&a) != Some(std::cmp::Ordering::Greater) {
             return 0.0;
         }
         match self {
@@ -96,7 +96,7 @@ impl Psd {
                 .map(|w| {
                     let ((f1, s1), (f2, s2)) = (w[0], w[1]);
                     let (x1, x2) = (f1.max(a), f2.min(b));
-                    if !(x2 > x1) {
+                    if x2.partial_cmp(&x1) != Some(std::cmp::Ordering::Greater) {
                         return 0.0;
                     }
                     let e = (s2 / s1).ln() / (f2 / f1).ln() + 1.0;
