@@ -106,9 +106,11 @@ assumptions:
 cases:
   - name: guided
     description: The test at the nominal excitation, its uncertain settings and the guide's gap drawn.
+    names:
+      gg: supports.guide.gap      # the guide's gap (g is the specimen's)
     random:
       f:    {uniform: {min: 11.11, max: 11.47}}
       beta: {uniform: {min: 35.0, max: 55.0}}
       mu:   {uniform: {min: 0.15, max: 0.30}}
       g:    {uniform: {min: 0.85e-3, max: 1.0e-3}}
-      supports.guide.gap: {uniform: {min: 0.25e-3, max: 0.32e-3}}
+      gg:   {uniform: {min: 0.25e-3, max: 0.32e-3}}

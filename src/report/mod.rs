@@ -439,9 +439,21 @@ fn random_table(r: &RunResult, resolved: &[&ResolvedCase], rig: bool) -> Vec<Var
     names
         .iter()
         .map(|n| {
-            let (unit, factor) = unit_words(n, !rig);
+            // a case's own short name: the unit of the path it stands for
+            let path = resolved
+                .iter()
+                .find_map(|rc| rc.vars.iter().find(|v| &v.name == n).map(|v| v.path.clone()))
+                .or_else(|| resolved.first().map(|rc| rc.path_of(n)))
+                .unwrap_or_else(|| crate::study::variable_path(n));
+            let (unit, factor) = unit_words(n, &path, !rig);
+            let stands_for = st
+                .cases
+                .iter()
+                .find_map(|c| c.names.get(n).cloned())
+                .unwrap_or_default();
             VarRow {
                 variable: n.clone(),
+                stands_for,
                 unit,
                 values: resolved
                     .iter()
@@ -528,8 +540,8 @@ fn value_of_path(path: &str, si: f64) -> String {
 
 /// The unit column of the random-variable table: the display unit of the path a variable
 /// (or sweep axis) sets, or the words of a path the table does not know.
-fn unit_words(name: &str, analytic: bool) -> (String, f64) {
-    let c = units::variable_column(name, analytic);
+fn unit_words(name: &str, path: &str, analytic: bool) -> (String, f64) {
+    let c = units::input_column(name, path, analytic);
     (c.unit.to_string(), c.factor)
 }
 

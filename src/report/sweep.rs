@@ -14,11 +14,16 @@ struct Axes {
 }
 
 impl Axes {
-    fn of(sw: &Sweep, analytic: bool) -> Axes {
+    fn of(st: &crate::study::Study, sw: &Sweep, analytic: bool) -> Axes {
         let vars: Vec<String> = sw.grid.iter().map(|(k, _)| k.clone()).collect();
+        // an axis named by the case's own short name: the unit of the path it stands for
+        let base = st.cases.iter().find(|c| c.name == sw.case);
         let columns = vars
             .iter()
-            .map(|v| units::variable_column(v, analytic))
+            .map(|v| match base {
+                Some(c) => units::input_column(v, &c.path_of(v), analytic),
+                None => units::variable_column(v, analytic),
+            })
             .collect();
         Axes { vars, columns }
     }
@@ -70,7 +75,7 @@ pub(super) fn sweep_view(
     points: &[(Point, CaseSummary)],
 ) -> SweepView {
     let st = &loaded.study;
-    let ax = Axes::of(sw, !ModelKind::of(&st.model).is_wear_rate());
+    let ax = Axes::of(st, sw, !ModelKind::of(&st.model).is_wear_rate());
     let total: u64 = points.iter().map(|(_, c)| c.samples).sum();
     let per = points.first().map(|(_, c)| c.samples).unwrap_or(0);
     let text = format!(

@@ -33,6 +33,9 @@ pub(super) struct Param {
 #[derive(Serialize)]
 pub(super) struct VarRow {
     pub(super) variable: String,
+    /// The study path a case's declared short name stands for (`supports.guide.gap` of
+    /// `gg`); empty for a built-in short name or a path.
+    pub(super) stands_for: String,
     pub(super) unit: String,
     pub(super) values: Vec<String>,
 }

@@ -129,6 +129,11 @@ pub fn prepare(study: &ValidStudy, opts: &RunOptions) -> Result<Vec<PreparedCase
             overrides: study.overrides.args().to_vec(),
             columns,
             variables: rc.vars.iter().map(|v| v.name.clone()).collect(),
+            names: rc
+                .names()
+                .into_iter()
+                .filter(|(n, _)| rc.vars.iter().any(|v| &v.name == n))
+                .collect(),
             shard: opts.shard,
             analysis: rc.study.analysis.clone(),
             model: ModelKind::of(&rc.study.model),

@@ -462,7 +462,7 @@ fn motion_columns<'a>(rows: impl Iterator<Item = &'a Row>) -> analysis::verdict:
 /// statistics the report's sweep section shows, from the points' case summaries. Empty
 /// for a study without sweeps.
 pub fn sweeps(study: &crate::study::schema::Study, cases: &[CaseSummary]) -> Vec<SweepSummary> {
-    use super::store::units::variable_column;
+    use super::store::units::input_column;
     let analytic = study.model.inputs().is_some();
     // by name, once (a search per grid point is quadratic in a sweep of 10 000 points)
     let mut by_name: std::collections::HashMap<&str, &CaseSummary> =
@@ -474,10 +474,15 @@ pub fn sweeps(study: &crate::study::schema::Study, cases: &[CaseSummary]) -> Vec
         .sweeps
         .iter()
         .map(|sw| {
+            // an axis named by the case's own short name is the path it stands for
+            let base = study.cases.iter().find(|c| c.name == sw.case);
             let columns: Vec<_> = sw
                 .grid
                 .iter()
-                .map(|(k, _)| variable_column(k, analytic))
+                .map(|(k, _)| {
+                    let path = base.map_or_else(|| crate::study::variable_path(k), |c| c.path_of(k));
+                    input_column(k, &path, analytic)
+                })
                 .collect();
             let axes = sw
                 .grid

@@ -5,7 +5,7 @@
 use super::error::StudyError;
 use super::loaded::{LoadedStudy, load_str};
 use super::overrides::Overrides;
-use super::schema::{RIG_SECTIONS, Scalar, Study, variable_path};
+use super::schema::{RIG_SECTIONS, Scalar, Study, canonical_path};
 use super::tree;
 use super::valid::ValidStudy;
 use super::yaml;
@@ -70,7 +70,7 @@ impl ValidStudy {
     /// variable fixed on the command line written `fixed` in its place.
     fn overridden_study(&self) -> Result<Study, StudyError> {
         let sets = self.overrides.sets();
-        let paths: Vec<String> = sets.iter().map(|(k, _)| variable_path(k)).collect();
+        let paths: Vec<String> = sets.iter().map(|(k, _)| self.study.set_path(k)).collect();
         let mut base = self.study.clone();
         let mut cases = std::mem::take(&mut base.cases);
         cases.truncate(self.file_cases);
@@ -84,16 +84,31 @@ impl ValidStudy {
             StudyError::Usage(format!("the command line's overrides: `{p}`: {m}"))
         })?;
         for c in &mut cases {
+            // the overridden values of this case, one spelling each (its own short names
+            // first: `canonical_path`)
+            let keys: Vec<String> = sets
+                .iter()
+                .map(|(k, _)| {
+                    let path = if c.names.get(k).is_some() {
+                        c.path_of(k)
+                    } else {
+                        self.study.set_path(k)
+                    };
+                    canonical_path(&self.study, &path)
+                })
+                .collect();
+            let own = c.clone();
             c.set
                 .0
-                .retain(|(k, _)| !paths.contains(&tree::normalise_path(k)));
+                .retain(|(k, _)| !keys.contains(&self.study.canonical_in(&own, k)));
             // a random variable fixed on the command line keeps its place, fixed
             for (n, d) in c.random.0.iter_mut() {
+                let key = self.study.canonical_in(&own, n);
                 if let Some((_, Scalar::Number(x))) = sets
                     .iter()
-                    .zip(&paths)
+                    .zip(&keys)
                     .rev()
-                    .find(|(_, p)| **p == variable_path(n))
+                    .find(|(_, p)| **p == key)
                     .map(|(s, _)| s)
                 {
                     *d = Distribution::Fixed(*x);
@@ -170,6 +185,7 @@ impl LoadedStudy {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::study::variable_path;
     use crate::study::load_file;
     use std::sync::Arc;
 

@@ -101,13 +101,22 @@ pub fn sweep_cases(s: &Study) -> Vec<Case> {
                 at.join(", ")
             );
             for (name, v) in &p.at {
-                if let Some(slot) = c.random.0.iter_mut().find(|(k, _)| k == name) {
+                // the case's variable of that value, by any of its names
+                let key = s.canonical_in(base, name);
+                if let Some(slot) = c
+                    .random
+                    .0
+                    .iter_mut()
+                    .find(|(k, _)| k == name || s.canonical_in(base, k) == key)
+                {
                     // the uncertain range, kept around the point
                     let delta = v - slot.1.nominal();
                     slot.1 = shifted(&slot.1, delta);
                 } else {
-                    let path = super::schema::variable_path(name);
-                    c.set.0.retain(|(k, _)| k != name && *k != path);
+                    let path = base.path_of(name);
+                    c.set
+                        .0
+                        .retain(|(k, _)| k != name && *k != path && s.canonical_in(base, k) != key);
                     c.set.0.push((path, Scalar::Number(*v)));
                 }
             }
@@ -290,9 +299,13 @@ pub fn validate(s: &Study, written_cases: usize) -> Vec<Diagnostic> {
                     );
                 }
             }
-            let random = base.random.iter().any(|(k, _)| k == name);
+            let key = s.canonical_in(base, name);
+            let random = base
+                .random
+                .iter()
+                .any(|(k, _)| k == name || s.canonical_in(base, k) == key);
             if !random {
-                let path = super::tree::normalise_path(&super::schema::variable_path(name));
+                let path = base.path_of(name);
                 if let Err(m) = super::tree::is_number_slot(&tree, &path) {
                     out.push(
                         Diagnostic::new(&gp, &m).expected(

@@ -22,8 +22,7 @@ mod supports;
 use super::error::{Diagnostic, Loc, number};
 use super::loaded::LoadedStudy;
 use super::resolve::{RandomVar, ResolvedCase};
-use super::schema::{Basis, Scalar, Study, variable_path};
-use super::tree;
+use super::schema::{Basis, Scalar, Study, canonical_path};
 use super::validate_cases::range_ends;
 
 /// One plausibility rule.
@@ -127,6 +126,13 @@ pub const RULES: &[Rule] = &[
         plausible: "smaller than half the gap (the tube at rest clear of every support)",
         why: "the tube starts at rest on its straight line; a support whose face reaches it there presses it before any vibration (on two supports the tube rests on both), so the samples that combine a large offset with a small gap test a preloaded tube, not the settings under test; validation checks each range's end with the other values nominal, not their combination",
     },
+    Rule {
+        name: "short_name_not_used",
+        keys: "cases[].names",
+        what: "a short name the case declares",
+        plausible: "used in the case's `random:` or `set:`, or as an axis of a sweep of the case",
+        why: "a name declared and never used is most often a slip of the name written in `random:` or `set:` (which then names another value, or none); a name kept only for `--set` may be silenced",
+    },
 ];
 
 /// The rule of that name.
@@ -204,6 +210,18 @@ fn tail(r: &Rule) -> String {
     )
 }
 
+/// The paths of a support key (`gap`, `kc`) of every support: `support.KEY`, or
+/// `supports[i].KEY` of each support of a `supports:` list.
+fn support_keys(st: &Study, key: &str) -> Vec<String> {
+    if st.supports.is_empty() {
+        vec![format!("support.{key}")]
+    } else {
+        (0..st.supports.len())
+            .map(|i| format!("supports[{i}].{key}"))
+            .collect()
+    }
+}
+
 /// The checks of one case.
 struct CaseCheck<'a> {
     s: &'a LoadedStudy,
@@ -217,14 +235,22 @@ impl<'a> CaseCheck<'a> {
     /// Where a value at study path `path` comes from: a `--set` argument, the case's
     /// `set:` override, or the study's own key.
     fn at(&self, path: &str) -> (String, Option<String>) {
-        if let Some((k, v)) = self.sets.iter().find(|(k, _)| variable_path(k) == path) {
+        let key = self.key(path);
+        let case = &self.s.study.cases[self.ci];
+        if let Some((k, v)) = self.sets.iter().find(|(k, _)| {
+            let p = if case.names.get(k).is_some() {
+                case.path_of(k)
+            } else {
+                self.s.study.set_path(k)
+            };
+            self.key(&p) == key
+        }) {
             return (path.to_string(), Some(format!("--set {k}={}", v.text())));
         }
-        let case = &self.s.study.cases[self.ci];
         if let Some((k, _)) = case
             .set
             .iter()
-            .find(|(k, _)| tree::normalise_path(k) == path)
+            .find(|(k, _)| self.key(&case.path_of(k)) == key)
         {
             return (format!("cases[{}].set.{k}", self.ci), None);
         }
@@ -246,9 +272,17 @@ impl<'a> CaseCheck<'a> {
         });
     }
 
-    /// The random variable of this case that sets `path`, if any.
+    /// The one spelling of a study path ([`canonical_path`]): a support by its name or
+    /// its index, a supports study's `support.KEY` as its wear specimen's, are one value.
+    fn key(&self, path: &str) -> String {
+        canonical_path(&self.rc.study, path)
+    }
+
+    /// The random variable of this case that sets `path` (named in any of its ways: by
+    /// path, by index, by a short name), if any.
     fn var(&self, path: &str) -> Option<&'a RandomVar> {
-        self.rc.vars.iter().find(|v| v.path == path)
+        let key = self.key(&self.rc.path_of(path));
+        self.rc.vars.iter().find(|v| self.key(&v.path) == key)
     }
 
     /// Every value a study path takes in this case: its range's ends when it is random.
@@ -402,7 +436,9 @@ impl<'a> CaseCheck<'a> {
         let rc = self.rc;
         let st = &rc.study;
         let rule = |n: &str| rule(n).unwrap_or_else(|| unreachable!("rule {n}"));
-        self.scalar(rule("gap_above_10mm"), "support.gap", "m", |x| x > 0.01);
+        for p in support_keys(st, "gap") {
+            self.scalar(rule("gap_above_10mm"), &p, "m", |x| x > 0.01);
+        }
         self.scalar(rule("radius_above_0.2m"), "drive.r", "m", |x| x > 0.2);
         for p in ["drive.m1", "drive.m2"] {
             self.scalar(rule("mass_above_1kg"), p, "kg", |x| x > 1.0);
@@ -430,9 +466,11 @@ impl<'a> CaseCheck<'a> {
         for (p, x) in xis {
             self.scalar_value(rule("damping_above_0.2"), &p, x, "", |x| x > 0.2);
         }
-        self.scalar(rule("kc_outside_1e4_1e9"), "support.kc", "N/m", |x| {
-            !(1e4..=1e9).contains(&x)
-        });
+        for p in support_keys(st, "kc") {
+            self.scalar(rule("kc_outside_1e4_1e9"), &p, "N/m", |x| {
+                !(1e4..=1e9).contains(&x)
+            });
+        }
         self.scalar(rule("mu_above_1"), "friction.mu", "", |x| x > 1.0);
         if st.friction.mu_static.is_some() {
             self.scalar(rule("mu_above_1"), "friction.mu_static", "", |x| x > 1.0);
@@ -456,6 +494,31 @@ impl<'a> CaseCheck<'a> {
         self.beam_frequencies(rule("beam_f_off_measured_10pct"));
         self.supports_apart(rule("supports_closer_than_diameter"));
         self.rests_clear(rule("tube_rests_on_supports"));
+        self.unused_names(rule("short_name_not_used"));
+    }
+
+    /// Rule `short_name_not_used`: a name of the case's `names:` that neither its
+    /// `random:` nor its `set:` nor a sweep of the case uses.
+    fn unused_names(&mut self, r: &'static Rule) {
+        let st = &self.s.study;
+        let case = &st.cases[self.ci];
+        for (name, target) in case.names.iter() {
+            let used = case.random.iter().any(|(k, _)| k == name)
+                || case.set.iter().any(|(k, _)| k == name)
+                || st
+                    .sweeps
+                    .iter()
+                    .filter(|sw| sw.case == case.name)
+                    .any(|sw| sw.grid.iter().any(|(k, _)| k == name));
+            if !used {
+                let message = format!(
+                    "case `{}`: the short name `{name}` (for `{target}`) is declared but not used in the case's `random:` or `set:` or a sweep's grid [rule `{}`: silence it with `plausibility: {{silence: [{}]}}`]",
+                    case.name, r.name, r.name
+                );
+                let path = format!("cases[{}].names.{name}", self.ci);
+                self.push(r, path, None, message);
+            }
+        }
     }
 
     /// A hybrid basis' modes without a measured mass whose beam frequency is more than
@@ -475,7 +538,7 @@ impl<'a> CaseCheck<'a> {
         let own_rig = case
             .set
             .iter()
-            .any(|(k, _)| tree::normalise_path(k).starts_with("rig."))
+            .any(|(k, _)| case.path_of(k).starts_with("rig."))
             || self.rc.vars.iter().any(|v| v.path.starts_with("rig."));
         if self.ci > 0 && !own_rig {
             return;

@@ -7,7 +7,7 @@ use super::loaded::LoadedStudy;
 use super::params::{build_basis, params_from};
 #[cfg(doc)]
 use super::schema::VARIABLES;
-use super::schema::{Scalar, Study, variable_path};
+use super::schema::{Scalar, Study, canonical_path, variable_path};
 use super::tree;
 use super::validate;
 use super::validate_cases::{case_structure, range_ends};
@@ -138,6 +138,20 @@ impl Resolution<'_> {
         &self.s.study.cases[self.ci]
     }
 
+    /// The study path a `--set` name stands for in this case: the case's own short
+    /// name, else the study's ([`Study::set_path`]).
+    fn set_path(&self, k: &str) -> String {
+        match self.case().names.get(k) {
+            Some(_) => self.case().path_of(k),
+            None => self.s.study.set_path(k),
+        }
+    }
+
+    /// The one spelling of a path ([`canonical_path`]), to compare two names of a value.
+    fn canonical(&self, path: &str) -> String {
+        canonical_path(&self.s.study, path)
+    }
+
     /// The case's values: its tree (the study with the case's and the command line's
     /// overrides), its random variables, the nominal tree (every variable at its nominal
     /// value) and the nominal study.
@@ -184,7 +198,7 @@ impl Resolution<'_> {
         shell.cases.push(self.case().clone());
         let mut t = tree::to_tree(&shell);
         for (k, v) in self.case().set.iter() {
-            tree::set(&mut t, &tree::normalise_path(k), v).map_err(|m| {
+            tree::set(&mut t, &self.case().path_of(k), v).map_err(|m| {
                 self.invalid(vec![Diagnostic::new(
                     &format!("{}.set.{k}", self.prefix),
                     &m,
@@ -192,7 +206,7 @@ impl Resolution<'_> {
             })?;
         }
         for (k, v) in self.sets {
-            tree::set(&mut t, &variable_path(k), v)
+            tree::set(&mut t, &self.set_path(k), v)
                 .map_err(|m| StudyError::Usage(format!("--set {k}={}: {m}", v.text())))?;
         }
         Ok(t)
@@ -206,12 +220,13 @@ impl Resolution<'_> {
             .random
             .iter()
             .map(|(n, d)| {
-                let path = variable_path(n);
+                let path = self.case().path_of(n);
+                let key = self.canonical(&path);
                 let fixed = self
                     .sets
                     .iter()
                     .rev()
-                    .find(|(k, _)| variable_path(k) == path);
+                    .find(|(k, _)| self.canonical(&self.set_path(k)) == key);
                 let dist = match fixed {
                     Some((_, Scalar::Number(x))) => Distribution::Fixed(*x),
                     _ => d.clone(),
@@ -232,19 +247,20 @@ impl Resolution<'_> {
         self.case()
             .set
             .iter()
-            .any(|(k, _)| rig(&tree::normalise_path(k)))
-            || self.sets.iter().any(|(k, _)| rig(&variable_path(k)))
+            .any(|(k, _)| rig(&self.case().path_of(k)))
+            || self.sets.iter().any(|(k, _)| rig(&self.set_path(k)))
             || vars.iter().any(|v| rig(&v.path))
     }
 
     /// Where an overridden value is reported: at its override, other values where they
     /// stand.
     fn at(&self, path: &str) -> String {
+        let key = self.canonical(path);
         match self
             .case()
             .set
             .iter()
-            .find(|(k, _)| tree::normalise_path(k) == path)
+            .find(|(k, _)| self.canonical(&self.case().path_of(k)) == key)
         {
             Some((k, _)) => format!("{}.set.{k}", self.prefix),
             None => path.to_string(),
@@ -254,9 +270,10 @@ impl Resolution<'_> {
     /// The `--set` argument of a value given on the command line (a problem with it is
     /// blamed on `--set`, not the file).
     fn cli_arg(&self, path: &str) -> Option<String> {
+        let key = self.canonical(path);
         self.sets
             .iter()
-            .find(|(k, _)| variable_path(k) == path)
+            .find(|(k, _)| self.canonical(&self.set_path(k)) == key)
             .map(|(k, v)| format!("--set {k}={}", v.text()))
     }
 
@@ -368,7 +385,25 @@ impl ResolvedCase {
     /// The value of a study path (or random-variable name) in this case, as resolved
     /// (random variables at their nominal value).
     pub fn value(&self, name_or_path: &str) -> Option<f64> {
-        tree::get_number(&tree::to_tree(&self.study), &variable_path(name_or_path))
+        tree::get_number(&tree::to_tree(&self.study), &self.path_of(name_or_path))
+    }
+
+    /// The study path a name stands for in this case: one of its declared short names
+    /// (`cases[].names`), a built-in short name or a dotted path.
+    pub fn path_of(&self, name: &str) -> String {
+        match self.study.cases.first() {
+            Some(c) => c.path_of(name),
+            None => variable_path(name),
+        }
+    }
+
+    /// The case's declared short names and the paths they stand for, in the file's order.
+    pub fn names(&self) -> Vec<(String, String)> {
+        self.study
+            .cases
+            .first()
+            .map(|c| c.names.iter().map(|(n, _)| (n.clone(), c.path_of(n))).collect())
+            .unwrap_or_default()
     }
 
     /// Parameters with every random variable at its nominal value.

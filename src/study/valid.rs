@@ -11,7 +11,7 @@ use super::overrides::Overrides;
 use super::params::build_basis;
 use super::plausible::{self, Warning};
 use super::resolve::{ResolvedCase, resolve, resolve_validated};
-use super::schema::variable_path;
+use super::schema::canonical_path;
 use super::tree;
 use super::validate;
 use super::{calibration, drift, expect, planning, signoff};
@@ -85,6 +85,7 @@ impl LoadedStudy {
         template: bool,
     ) -> Result<ValidStudy, StudyError> {
         let basis = self.checked_base(None, template)?;
+        self.refuse_ambiguous(overrides)?;
         self.refuse_swept(overrides)?;
         let cases = self.resolve_cases(overrides, basis.as_ref())?;
         if let Some(d) = self.totals_problem(&cases) {
@@ -207,15 +208,51 @@ impl LoadedStudy {
             .collect()
     }
 
+    /// A `--set` name that cases declare as a short name for different values (which
+    /// one would it set?): refused, naming each case's.
+    pub(crate) fn refuse_ambiguous(&self, overrides: &Overrides) -> Result<(), StudyError> {
+        let st = &self.study;
+        for (k, v) in overrides.sets() {
+            let mut meanings: Vec<(&str, String, String)> = Vec::new();
+            for c in st.cases.iter().take(self.file_cases) {
+                if c.names.get(k).is_some() {
+                    let path = c.path_of(k);
+                    meanings.push((&c.name, canonical_path(st, &path), path));
+                }
+            }
+            if meanings.iter().any(|(_, key, _)| *key != meanings[0].1) {
+                let each: Vec<String> = meanings
+                    .iter()
+                    .map(|(case, _, path)| format!("`{path}` in case `{case}`"))
+                    .collect();
+                return Err(StudyError::Usage(format!(
+                    "--set {k}={}: `{k}` is a short name the cases declare for different values ({}); give the value's dotted path instead",
+                    v.text(),
+                    each.join(", ")
+                )));
+            }
+        }
+        Ok(())
+    }
+
     /// A sweep axis cannot be fixed on the command line (every grid point would be the
     /// same point): refused.
     fn refuse_swept(&self, overrides: &Overrides) -> Result<(), StudyError> {
-        for sw in &self.study.sweeps {
+        let st = &self.study;
+        for sw in &st.sweeps {
+            let Some(base) = st.cases.iter().find(|c| c.name == sw.case) else {
+                continue;
+            };
             for (axis, _) in &sw.grid.0 {
-                let fixed = overrides
-                    .sets()
-                    .iter()
-                    .find(|(k, _)| variable_path(k) == variable_path(axis));
+                let key = st.canonical_in(base, axis);
+                let fixed = overrides.sets().iter().find(|(k, _)| {
+                    let path = if base.names.get(k).is_some() {
+                        base.path_of(k)
+                    } else {
+                        st.set_path(k)
+                    };
+                    canonical_path(st, &path) == key
+                });
                 if let Some((k, v)) = fixed {
                     return Err(StudyError::Usage(format!(
                         "--set {k}={}: `{axis}` is an axis of sweep `{}`; fixing it would make every grid point the same (drop the --set, or the axis from the sweep)",
@@ -290,13 +327,13 @@ impl LoadedStudy {
         let touches = overrides
             .sets()
             .iter()
-            .any(|(k, _)| variable_path(k).starts_with("rig."));
+            .any(|(k, _)| self.study.set_path(k).starts_with("rig."));
         if let (false, Some(b)) = (touches, base) {
             return Ok(Some(b));
         }
         let mut t = tree::to_tree(&tree::shell(&self.study));
         for (k, v) in overrides.sets() {
-            tree::set(&mut t, &variable_path(k), v)
+            tree::set(&mut t, &self.study.set_path(k), v)
                 .map_err(|m| StudyError::Usage(format!("--set {k}={}: {m}", v.text())))?;
         }
         let study = tree::from_tree(&t).map_err(|(p, m)| {

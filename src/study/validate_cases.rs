@@ -5,7 +5,7 @@
 use super::checks::Check;
 use super::error::{Diagnostic, number};
 use super::names::valid_name;
-use super::schema::{Case, Sampling, Study, VARIABLES, variable_path};
+use super::schema::{Case, Sampling, Study, VARIABLES};
 use super::tree;
 use crate::sampling::Distribution;
 
@@ -167,6 +167,7 @@ pub fn case_structure(s: &Study, ci: usize) -> Vec<Diagnostic> {
     let p = format!("cases[{ci}]");
     name(&mut c, &p, &case.name);
     let t = tree::to_tree(&tree::shell(s));
+    names(&mut c, s, &p, case, &t);
     overrides(&mut c, &p, case, &t);
     if let Some(k) = s.model.inputs() {
         // an analytic model: the variables are its inputs, in order, with any names
@@ -184,8 +185,8 @@ pub fn case_structure(s: &Study, ci: usize) -> Vec<Diagnostic> {
             distribution(&mut c, &format!("{p}.random.{name}"), d);
         }
     } else {
-        let drawn = variables(&mut c, &p, case, &t);
-        set_and_drawn(&mut c, &p, case, &drawn);
+        let drawn = variables(&mut c, s, &p, case, &t);
+        set_and_drawn(&mut c, s, &p, case, &drawn);
     }
     let sampling = case_sampling(s, ci);
     if let Err(m) =
@@ -226,7 +227,7 @@ fn name(c: &mut Check, p: &str, name: &str) {
 /// cases.
 fn overrides(c: &mut Check, p: &str, case: &Case, t: &serde_json::Value) {
     for (k, v) in case.set.iter() {
-        let path = tree::normalise_path(k);
+        let path = case.path_of(k);
         if path.starts_with("cases") {
             c.err(
                 &format!("{p}.set.{k}"),
@@ -248,12 +249,18 @@ fn overrides(c: &mut Check, p: &str, case: &Case, t: &serde_json::Value) {
 
 /// A rig case's random variables: each a known name or a numeric study value, each value
 /// drawn by one variable, each distribution valid. Returns (name, path) of each.
-fn variables(c: &mut Check, p: &str, case: &Case, t: &serde_json::Value) -> Vec<(String, String)> {
+fn variables(
+    c: &mut Check,
+    s: &Study,
+    p: &str,
+    case: &Case,
+    t: &serde_json::Value,
+) -> Vec<(String, String)> {
     let mut seen: Vec<(String, String)> = Vec::new();
     for (name, d) in case.random.iter() {
         let vp = format!("{p}.random.{name}");
-        let path = variable_path(name);
-        let known = VARIABLES.iter().any(|(n, _, _)| *n == name);
+        let path = case.path_of(name);
+        let known = VARIABLES.iter().any(|(n, _, _)| *n == name) || case.names.get(name).is_some();
         if path.starts_with("cases") || path.starts_with("name") || path.starts_with("description")
         {
             c.err(
@@ -279,7 +286,8 @@ fn variables(c: &mut Check, p: &str, case: &Case, t: &serde_json::Value) -> Vec<
             );
             continue;
         }
-        if let Some((other, _)) = seen.iter().find(|(_, q)| *q == path) {
+        let key = s.canonical_in(case, name);
+        if let Some((other, _)) = seen.iter().find(|(_, q)| *q == key) {
             c.err(
                 &vp,
                 if *name == path {
@@ -287,20 +295,22 @@ fn variables(c: &mut Check, p: &str, case: &Case, t: &serde_json::Value) -> Vec<
                 } else {
                     format!("`{name}` sets `{path}`, already set by random variable `{other}`")
                 },
-                "each study value drawn by one variable",
+                "each study value drawn by one variable (by its path or by a short name, not both)",
             );
         }
-        seen.push((name.clone(), path));
+        seen.push((name.clone(), key));
         distribution(c, &vp, d);
     }
     seen
 }
 
 /// A value both set and drawn: the draw would silently replace the set value.
-fn set_and_drawn(c: &mut Check, p: &str, case: &Case, drawn: &[(String, String)]) {
+/// `drawn`: each random variable's name and canonical path.
+fn set_and_drawn(c: &mut Check, s: &Study, p: &str, case: &Case, drawn: &[(String, String)]) {
     for (k, _) in case.set.iter() {
-        let path = tree::normalise_path(k);
-        if let Some((name, _)) = drawn.iter().find(|(_, q)| *q == path) {
+        let path = case.path_of(k);
+        let key = s.canonical_in(case, k);
+        if let Some((name, _)) = drawn.iter().find(|(_, q)| *q == key) {
             c.err(
                 &format!("{p}.set.{k}"),
                 format!(
@@ -310,4 +320,70 @@ fn set_and_drawn(c: &mut Check, p: &str, case: &Case, drawn: &[(String, String)]
             );
         }
     }
+}
+
+/// A case's declared short names (`cases[].names`): each an identifier, none a built-in
+/// short name, each naming an existing number of the study, no value under two names.
+fn names(c: &mut Check, s: &Study, p: &str, case: &Case, t: &serde_json::Value) {
+    let mut seen: Vec<(&str, String)> = Vec::new();
+    for (name, target) in case.names.iter() {
+        let np = format!("{p}.names.{name}");
+        if !is_identifier(name) {
+            c.err(
+                &np,
+                format!("`{name}` is not a short name"),
+                "an identifier: a letter, then letters, digits or `_` (at most 32)",
+            );
+            continue;
+        }
+        if let Some((_, path, _)) = VARIABLES.iter().find(|(n, _, _)| *n == name) {
+            c.err(
+                &np,
+                format!("`{name}` is a built-in short name (it stands for `{path}`)"),
+                &format!(
+                    "a name other than {}",
+                    VARIABLES
+                        .iter()
+                        .map(|(n, _, _)| *n)
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            );
+            continue;
+        }
+        let path = tree::normalise_path(target);
+        if path.starts_with("cases") || path.starts_with("sweeps") {
+            c.err(
+                &np,
+                format!("`{target}` is not a value a case sets"),
+                "the dotted path of a numeric study value, e.g. supports.guide.gap",
+            );
+            continue;
+        }
+        if let Err(m) = tree::is_number_slot(t, &path) {
+            c.err(
+                &np,
+                format!("`{name}` stands for `{target}`: {m}"),
+                "the dotted path of a numeric study value, e.g. supports.guide.gap",
+            );
+            continue;
+        }
+        let key = super::schema::canonical_path(s, &path);
+        if let Some((other, _)) = seen.iter().find(|(_, q)| *q == key) {
+            c.err(
+                &np,
+                format!("`{target}` is already named `{other}` in this case"),
+                "one short name per study value",
+            );
+        }
+        seen.push((name, key));
+    }
+}
+
+/// A letter, then letters, digits or `_`, at most 32 characters (ASCII).
+pub fn is_identifier(name: &str) -> bool {
+    let mut b = name.bytes();
+    name.len() <= 32
+        && b.next().is_some_and(|f| f.is_ascii_alphabetic())
+        && b.all(|x| x.is_ascii_alphanumeric() || x == b'_')
 }

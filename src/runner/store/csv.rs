@@ -897,6 +897,7 @@ mod tests {
             overrides: vec![],
             columns: header,
             variables: vec!["g".into()],
+            names: Vec::new(),
             shard: None,
             analysis: Default::default(),
             model: super::super::ModelKind::Rig,

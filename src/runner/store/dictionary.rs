@@ -12,7 +12,7 @@
 //! their summary's response statistics are in the unit of `y` (dimensionless).
 
 use super::csv::{E_COLUMN, OUTPUT_COLUMNS, Y_COLUMN};
-use super::units::{AS_DECLARED, variable_column};
+use super::units::{AS_DECLARED, input_column, variable_column};
 use super::{CaseIdentity, FORMAT, StoreError, Summary, json_bytes, write_atomic};
 mod summary;
 
@@ -52,7 +52,10 @@ pub fn csv_columns(id: &CaseIdentity) -> Vec<Entry> {
         "sample index in the run (0-based); the design's point and so the inputs are a function of it and the seed",
     )];
     for (j, v) in id.variables.iter().enumerate() {
-        let c = variable_column(v, !rig);
+        let c = match id.names.iter().find(|(n, _)| n == v) {
+            Some((_, path)) => input_column(v, path, !rig),
+            None => variable_column(v, !rig),
+        };
         let name = id.columns.get(1 + j).cloned().unwrap_or(c.column.clone());
         let (unit, how) = if name != c.column || c.unit == AS_DECLARED {
             (
@@ -233,6 +236,7 @@ mod tests {
             overrides: vec![],
             columns: columns.clone(),
             variables: vec!["g".into()],
+            names: Vec::new(),
             shard: None,
             analysis: Default::default(),
             model: super::super::ModelKind::Rig,

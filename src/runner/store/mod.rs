@@ -349,6 +349,11 @@ pub struct CaseIdentity {
     /// The random variables as the study names them (`g`), in the order of their columns
     /// (the analysis and the expectations name them so).
     pub variables: Vec<String>,
+    /// The variables named by a short name the case declares (`cases[].names`), each
+    /// with the study path it stands for (`gg`, `supports.guide.gap`): their columns'
+    /// units and meanings are the path's. Absent when the case declares none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub names: Vec<(String, String)>,
     /// The shard these samples are, if any.
     pub shard: Option<Shard>,
     /// The study's analysis settings (so that `merge` analyses as the run would).
@@ -623,6 +628,7 @@ mod tests {
             overrides: vec![],
             columns,
             variables: vec!["x".into()],
+            names: Vec::new(),
             shard: None,
             analysis: Default::default(),
             model: ModelKind::Ishigami,

@@ -21,14 +21,11 @@ fn support_paths(st: &crate::study::schema::Study) -> Vec<(String, String)> {
 
 impl CaseCheck<'_> {
     /// The smallest and largest values a study path takes in this case (its range's
-    /// ends when random; its value otherwise); the wear specimen's one-support paths
-    /// (x, y, g) as well as its `supports.NAME` paths.
-    fn span(&self, path: &str, also: Option<&str>) -> Option<(f64, f64)> {
+    /// ends when random, however the case names the variable: the wear specimen's x, y,
+    /// g, a support's path by name or by index, a short name; its value otherwise).
+    fn span(&self, path: &str) -> Option<(f64, f64)> {
         let nominal = self.rc.value(path)?;
-        let mut xs = self.values(path, nominal);
-        if let Some(a) = also {
-            xs.extend(self.values(a, nominal));
-        }
+        let xs = self.values(path, nominal);
         let lo = xs.iter().copied().fold(f64::INFINITY, f64::min);
         let hi = xs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         Some((lo, hi))
@@ -62,7 +59,7 @@ impl CaseCheck<'_> {
             .iter()
             .zip(&at)
             .map(|(s, &x)| {
-                self.span(&format!("supports.{}.at", s.name), None)
+                self.span(&format!("supports.{}.at", s.name))
                     .unwrap_or((x, x))
             })
             .collect();
@@ -96,12 +93,10 @@ impl CaseCheck<'_> {
         let mut touching: Vec<String> = Vec::new();
         let mut first: Option<String> = None;
         for (k, (prefix, label)) in support_paths(st).into_iter().enumerate() {
-            let is_spec = st.supports.is_empty() || st.specimen_index() == Some(k);
-            let alias = |key: &str| is_spec.then(|| format!("support.{key}"));
             let (Some(x), Some(y), Some(g)) = (
-                self.span(&format!("{prefix}.x"), alias("x").as_deref()),
-                self.span(&format!("{prefix}.y"), alias("y").as_deref()),
-                self.span(&format!("{prefix}.gap"), alias("gap").as_deref()),
+                self.span(&format!("{prefix}.x")),
+                self.span(&format!("{prefix}.y")),
+                self.span(&format!("{prefix}.gap")),
             ) else {
                 continue;
             };
@@ -183,18 +178,33 @@ mod tests {
             )]
         );
         assert_eq!(rules(&TWO.replace("at: 0.200", "at: 0.390")), vec![]);
-        // a random `at` counts with its range
-        let random = TWO.replace(
-            "      supports.guide.gap:",
-            "      supports.guide.at: {uniform: {min: 0.2, max: 0.395}}\n      supports.guide.gap:",
-        );
-        assert_eq!(
-            rules(&random),
-            vec![(
-                "supports_closer_than_diameter",
-                "supports[1].at".to_string()
-            )]
-        );
+        // a random `at` counts with its range, however the case names it: by the
+        // support's name, by its index, by a short name of the case
+        for (name, declared) in [
+            ("supports.guide.at", ""),
+            ("supports[0].at", ""),
+            ("supports.0.at", ""),
+            ("ga", "      ga: supports.guide.at\n"),
+            ("ga", "      ga: supports[0].at\n"),
+        ] {
+            let random = TWO
+                .replace(
+                    "      gg:   {uniform:",
+                    &format!("      {name}: {{uniform: {{min: 0.2, max: 0.395}}}}\n      gg:   {{uniform:"),
+                )
+                .replace(
+                    "      gg: supports.guide.gap",
+                    &format!("{declared}      gg: supports.guide.gap"),
+                );
+            assert_eq!(
+                rules(&random),
+                vec![(
+                    "supports_closer_than_diameter",
+                    "supports[1].at".to_string()
+                )],
+                "{name} {declared}"
+            );
+        }
     }
 
     /// Offsets of ±0.35 mm with a gap down to 0.85 mm: each alone is inside the
@@ -215,15 +225,69 @@ mod tests {
             rules(&at("0.35e-3")),
             vec![("tube_rests_on_supports", "support.gap".to_string())]
         );
-        let guide = TWO.replace(
-            "      supports.guide.gap: {uniform: {min: 0.25e-3, max: 0.32e-3}}",
-            "      supports.guide.gap: {uniform: {min: 1.0e-3, max: 1.5e-3}}\n      \
-             supports.guide.x: {uniform: {min: -0.4e-3, max: 0.4e-3}}\n      \
-             supports.guide.y: {uniform: {min: -0.4e-3, max: 0.4e-3}}",
+        // the guide's gap, x and y by name, by index and by the case's short names
+        for (gap, x, y) in [
+            ("gg", "supports.guide.x", "supports.guide.y"),
+            ("supports[0].gap", "supports[0].x", "supports.0.y"),
+            ("gg", "gx", "gy"),
+        ] {
+            let guide = TWO
+                .replace(
+                    "      gg:   {uniform: {min: 0.25e-3, max: 0.32e-3}}",
+                    &format!(
+                        "      {gap}: {{uniform: {{min: 1.0e-3, max: 1.5e-3}}}}\n      \
+                         {x}: {{uniform: {{min: -0.4e-3, max: 0.4e-3}}}}\n      \
+                         {y}: {{uniform: {{min: -0.4e-3, max: 0.4e-3}}}}"
+                    ),
+                )
+                .replace(
+                    "      gg: supports.guide.gap",
+                    "      gg: supports.guide.gap\n      gx: supports[0].x\n      gy: supports.guide.y",
+                );
+            let silenced = guide.replace(
+                "sampling:\n",
+                "plausibility: {silence: [short_name_not_used]}\nsampling:\n",
+            );
+            assert_eq!(
+                rules(&silenced),
+                vec![("tube_rests_on_supports", "supports[0].gap".to_string())],
+                "{gap} {x} {y}"
+            );
+        }
+    }
+
+    /// A guide's gap above 10 mm warns at its variable's key, whether the case draws it
+    /// by name, by index or by a short name (the rule read the wear specimen's alone);
+    /// a short name no key of the case uses warns too.
+    #[test]
+    fn a_supports_gap_warns_however_it_is_named() {
+        let wide = "{uniform: {min: 0.25e-3, max: 12.0e-3}}";
+        for name in ["gg", "supports.guide.gap", "supports[0].gap", "supports.0.gap"] {
+            let text = TWO.replace(
+                "      gg:   {uniform: {min: 0.25e-3, max: 0.32e-3}}",
+                &format!("      {name}: {wide}"),
+            );
+            let text = if name == "gg" {
+                text.replace("      gg: supports.guide.gap", "      gg: supports[0].gap")
+            } else {
+                // no short name declared (it would be unused)
+                let names = text.find("    names:\n").unwrap();
+                let end = names + text[names..].find("    random:").unwrap();
+                format!("{}{}", &text[..names], &text[end..])
+            };
+            assert_eq!(
+                rules(&text),
+                vec![("gap_above_10mm", format!("cases[0].random.{name}"))],
+                "{name}"
+            );
+        }
+        let unused = TWO.replace(
+            "      gg: supports.guide.gap",
+            "      gg: supports.guide.gap\n      kk: supports.guide.kc",
         );
         assert_eq!(
-            rules(&guide),
-            vec![("tube_rests_on_supports", "supports[0].gap".to_string())]
+            rules(&unused),
+            vec![("short_name_not_used", "cases[0].names.kk".to_string())]
         );
     }
 }

@@ -13,6 +13,11 @@ pub struct Case {
     /// Free text (Markdown) describing the case; empty by default.
     #[serde(default)]
     pub description: String,
+    /// Short names the case declares for study values, e.g. `gg: supports.guide.gap`:
+    /// usable in its `random:` and `set:`, on the command line's `--set` and as a sweep's
+    /// axis; its outputs name the variable so (`gg_mm`). Empty by default.
+    #[serde(default, skip_serializing_if = "OrderedMap::is_empty")]
+    pub names: OrderedMap<String>,
     /// Overrides of study values by dotted path, e.g. `drive.m1: 8.0e-3`.
     #[serde(default)]
     pub set: OrderedMap<Scalar>,
@@ -22,6 +27,17 @@ pub struct Case {
     /// The measured result of a test run with these settings (drawn on the pdf).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub measured: Option<Measured>,
+}
+
+impl Case {
+    /// The study path a name stands for in this case: one of its declared `names`, else
+    /// a built-in short name or a dotted path ([`super::variable_path`]).
+    pub fn path_of(&self, name: &str) -> String {
+        match self.names.get(name) {
+            Some(target) => super::normalise_path(target),
+            None => super::variable_path(name),
+        }
+    }
 }
 
 /// The measured result of a test run of a case (the paper's Fig. 8).

@@ -48,7 +48,7 @@ pub use support::{MAX_SUPPORTS, NamedSupport, ShapeKind, Support};
 pub use sweep::{Point, Sweep};
 pub use time::Time;
 pub use values::{OrderedMap, Scalar};
-pub use variables::{VARIABLES, normalise_path, variable_path};
+pub use variables::{VARIABLES, canonical_path, normalise_path, variable_path};
 pub use wear::Wear;
 
 // The schema composes the lower layers' types (each owned where it is used).
@@ -143,6 +143,21 @@ pub struct Study {
 }
 
 impl Study {
+    /// The path a name given on the command line (`--set NAME=VALUE`) stands for: a short
+    /// name declared by the cases (`cases[].names`; validation refuses one the cases
+    /// declare for different values), else a built-in short name or a dotted path.
+    pub fn set_path(&self, name: &str) -> String {
+        match self.cases.iter().find(|c| c.names.get(name).is_some()) {
+            Some(c) => c.path_of(name),
+            None => variable_path(name),
+        }
+    }
+
+    /// [`canonical_path`] of a name in case `case` (its own short names first).
+    pub fn canonical_in(&self, case: &Case, name: &str) -> String {
+        canonical_path(self, &case.path_of(name))
+    }
+
     /// The index in `supports:` of the wear specimen: the one marked `wear_specimen: true`
     /// (the first of them, if several: validation refuses that), else the first; None for
     /// a one-support study.
