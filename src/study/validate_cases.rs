@@ -271,7 +271,12 @@ fn variables(
             continue;
         }
         if let Err(m) = tree::is_number_slot(t, &path) {
-            let names: Vec<&str> = VARIABLES.iter().map(|(n, _, _)| *n).collect();
+            // the built-in short names, then the case's own
+            let names: Vec<&str> = VARIABLES
+                .iter()
+                .map(|(n, _, _)| *n)
+                .chain(case.names.iter().map(|(n, _)| n.as_str()))
+                .collect();
             c.err(
                 &vp,
                 if known {

@@ -20,6 +20,7 @@ mod inert;
 mod interrupt;
 mod layers;
 mod measured;
+mod names;
 mod page;
 mod physics;
 mod plausible;
