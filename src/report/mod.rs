@@ -442,7 +442,12 @@ fn random_table(r: &RunResult, resolved: &[&ResolvedCase], rig: bool) -> Vec<Var
             // a case's own short name: the unit of the path it stands for
             let path = resolved
                 .iter()
-                .find_map(|rc| rc.vars.iter().find(|v| &v.name == n).map(|v| v.path.clone()))
+                .find_map(|rc| {
+                    rc.vars
+                        .iter()
+                        .find(|v| &v.name == n)
+                        .map(|v| v.path.clone())
+                })
                 .or_else(|| resolved.first().map(|rc| rc.path_of(n)))
                 .unwrap_or_else(|| crate::study::variable_path(n));
             let (unit, factor) = unit_words(n, &path, !rig);

@@ -480,7 +480,8 @@ pub fn sweeps(study: &crate::study::schema::Study, cases: &[CaseSummary]) -> Vec
                 .grid
                 .iter()
                 .map(|(k, _)| {
-                    let path = base.map_or_else(|| crate::study::variable_path(k), |c| c.path_of(k));
+                    let path =
+                        base.map_or_else(|| crate::study::variable_path(k), |c| c.path_of(k));
                     input_column(k, &path, analytic)
                 })
                 .collect();

@@ -185,8 +185,8 @@ impl LoadedStudy {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::study::variable_path;
     use crate::study::load_file;
+    use crate::study::variable_path;
     use std::sync::Arc;
 
     /// The study as run takes each case's modal basis from the case that was run: no case

@@ -402,7 +402,12 @@ impl ResolvedCase {
         self.study
             .cases
             .first()
-            .map(|c| c.names.iter().map(|(n, _)| (n.clone(), c.path_of(n))).collect())
+            .map(|c| {
+                c.names
+                    .iter()
+                    .map(|(n, _)| (n.clone(), c.path_of(n)))
+                    .collect()
+            })
             .unwrap_or_default()
     }
 

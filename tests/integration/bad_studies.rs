@@ -470,7 +470,7 @@ const BAD_STUDIES: &[BadStudy] = &[
         "list_got_mapping.yaml",
         "`cases`",
         Some(28),
-        "invalid type: a mapping (expected a list (one `- ` entry per item), each a mapping with the keys `name` (required), `description`, `set`, `random`, `measured`)",
+        "invalid type: a mapping (expected a list (one `- ` entry per item), each a mapping with the keys `name` (required), `description`, `names`, `set`, `random`, `measured`)",
     ),
     b(
         "unknown_normalisation.yaml",

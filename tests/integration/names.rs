@@ -12,13 +12,17 @@ fn two() -> String {
 }
 
 /// The declared `names:` block of the shipped study's case, and its random line of `gg`.
-const NAMES: &str = "    names:\n      gg: supports.guide.gap      # the guide's gap (g is the specimen's)\n";
+const NAMES: &str =
+    "    names:\n      gg: supports.guide.gap      # the guide's gap (g is the specimen's)\n";
 const GG: &str = "      gg:   {uniform: {min: 0.25e-3, max: 0.32e-3}}";
 
 /// The shipped study with the guide's gap drawn by its path `path` instead of `gg`.
 fn by_path(path: &str) -> String {
     let t = two();
-    assert!(t.contains(NAMES) && t.contains(GG), "the shipped study changed");
+    assert!(
+        t.contains(NAMES) && t.contains(GG),
+        "the shipped study changed"
+    );
     t.replace(NAMES, "").replace(
         GG,
         &format!("      {path}: {{uniform: {{min: 0.25e-3, max: 0.32e-3}}}}"),
@@ -55,7 +59,10 @@ fn a_short_name_resolves_to_the_same_params_as_its_path() {
     let at = |name: &str| {
         let sets = [(name.to_string(), Scalar::Number(0.3e-3))];
         let rc = named.case("guided", &sets).unwrap();
-        assert_eq!(rc.vars[4].dist, wearwork::sampling::Distribution::Fixed(0.3e-3));
+        assert_eq!(
+            rc.vars[4].dist,
+            wearwork::sampling::Distribution::Fixed(0.3e-3)
+        );
         rc.nominal_params()
     };
     assert_eq!(at("gg"), at("supports.guide.gap"));
@@ -67,7 +74,11 @@ fn a_short_name_resolves_to_the_same_params_as_its_path() {
         .validate(&Overrides::parse(&["gg=0.3e-3".to_string()]).unwrap())
         .unwrap();
     let run = v.as_run().unwrap();
-    assert!(run.text.contains("gg:") && run.text.contains("fixed: 0.0003"), "{}", run.text);
+    assert!(
+        run.text.contains("gg:") && run.text.contains("fixed: 0.0003"),
+        "{}",
+        run.text
+    );
 }
 
 /// The samples drawn under the short name are the path's, byte for byte; only the
@@ -81,12 +92,25 @@ fn the_csv_column_is_named_by_the_short_name() {
         let file = t.at(&format!("{name}.yaml"));
         std::fs::write(&file, text).unwrap();
         let out = t.at(name);
-        let args = ["run", &file, "--samples", "3", "--threads", "2", "--out", &out];
+        let args = [
+            "run",
+            &file,
+            "--samples",
+            "3",
+            "--threads",
+            "2",
+            "--out",
+            &out,
+        ];
         ok(&args);
         // resumed: the saved columns read back, nothing computed again
         let again = [&args[..], &["--resume"]].concat();
         let r = ok(&again);
-        assert!(r.stdout.contains("0 samples computed") || r.stderr.contains("0 samples computed"), "{}", r.describe());
+        assert!(
+            r.stdout.contains("0 samples computed") || r.stderr.contains("0 samples computed"),
+            "{}",
+            r.describe()
+        );
         out
     };
     let named = run(&two(), "named");
@@ -100,7 +124,10 @@ fn the_csv_column_is_named_by_the_short_name() {
     assert_eq!(ha.replace(",gg_mm,", ",supports.guide.gap_mm,"), hb);
     let page = std::fs::read_to_string(format!("{named}/index.html")).unwrap();
     assert!(page.contains("gg = supports.guide.gap"), "no legend of gg");
-    assert!(page.contains("versus gg (mm)"), "the scatter is not labelled gg");
+    assert!(
+        page.contains("versus gg (mm)"),
+        "the scatter is not labelled gg"
+    );
     assert!(!page.contains("supports.guide.gap (mm)"));
     let cols: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(format!("{named}/guided/columns.json")).unwrap(),
@@ -113,7 +140,12 @@ fn the_csv_column_is_named_by_the_short_name() {
         .find(|c| c["name"] == "gg_mm")
         .expect("a gg_mm column");
     assert_eq!(gg["unit"], "mm");
-    assert!(gg["meaning"].as_str().unwrap().contains("supports.guide.gap"));
+    assert!(
+        gg["meaning"]
+            .as_str()
+            .unwrap()
+            .contains("supports.guide.gap")
+    );
 }
 
 /// `--set gg=…` when two cases declare `gg` for different values: refused, naming both;

@@ -262,7 +262,12 @@ mod tests {
     #[test]
     fn a_supports_gap_warns_however_it_is_named() {
         let wide = "{uniform: {min: 0.25e-3, max: 12.0e-3}}";
-        for name in ["gg", "supports.guide.gap", "supports[0].gap", "supports.0.gap"] {
+        for name in [
+            "gg",
+            "supports.guide.gap",
+            "supports[0].gap",
+            "supports.0.gap",
+        ] {
             let text = TWO.replace(
                 "      gg:   {uniform: {min: 0.25e-3, max: 0.32e-3}}",
                 &format!("      {name}: {wide}"),

@@ -48,7 +48,7 @@ pub use support::{MAX_SUPPORTS, NamedSupport, ShapeKind, Support};
 pub use sweep::{Point, Sweep};
 pub use time::Time;
 pub use values::{OrderedMap, Scalar};
-pub use variables::{VARIABLES, canonical_path, normalise_path, variable_path};
+pub use variables::{VARIABLES, normalise_path, variable_path};
 pub use wear::Wear;
 
 // The schema composes the lower layers' types (each owned where it is used).
@@ -288,5 +288,80 @@ mod unused {
     }
     pub(super) fn time() -> Time {
         unused_rig_sections().time
+    }
+}
+
+/// The one spelling of a study value's path, whatever way it names it: digits as indices
+/// (`a.2.b` → `a[2].b`), a support of `supports:` by its index (`supports.guide.gap` →
+/// `supports[0].gap`), and the one-support form of a `supports:` study as its wear
+/// specimen's (`support.gap` → `supports[i].gap`, as [`crate::study`]'s tree sets it).
+/// Two names set the same value exactly when their canonical paths are equal; a case's
+/// own short name is first turned into its path ([`Case::path_of`]).
+pub fn canonical_path(study: &Study, path: &str) -> String {
+    let p = normalise_path(path);
+    if study.supports.is_empty() {
+        return p;
+    }
+    if study.support.is_none()
+        && let Some(rest) = p.strip_prefix("support.")
+    {
+        let i = study.specimen_index().unwrap_or(0);
+        return format!("supports[{i}].{rest}");
+    }
+    if let Some(rest) = p.strip_prefix("supports.") {
+        let (head, tail) = match rest.find(['.', '[']) {
+            Some(k) => (&rest[..k], &rest[k..]),
+            None => (rest, ""),
+        };
+        if let Some(i) = study.supports.iter().position(|s| s.name == head) {
+            return format!("supports[{i}]{tail}");
+        }
+    }
+    p
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::study::load_str;
+
+    /// Every spelling of one value is one canonical path: a support by name, by index
+    /// (`[0]` or `.0`), the one-support form of the wear specimen, a case's short name;
+    /// a one-support study's paths only normalised.
+    #[test]
+    fn every_way_of_naming_a_value_is_one_path() {
+        let two = load_str(
+            include_str!("../../../studies/two_supports.yaml"),
+            "two_supports.yaml",
+        )
+        .unwrap();
+        let st = &two.study;
+        for p in ["supports.guide.gap", "supports[0].gap", "supports.0.gap"] {
+            assert_eq!(canonical_path(st, p), "supports[0].gap", "{p}");
+        }
+        let case = &st.cases[0];
+        assert_eq!(st.canonical_in(case, "gg"), "supports[0].gap");
+        // the wear specimen's (the second support): g, support.gap, by name, by index
+        for p in [
+            "g",
+            "support.gap",
+            "supports.specimen.gap",
+            "supports[1].gap",
+        ] {
+            assert_eq!(st.canonical_in(case, p), "supports[1].gap", "{p}");
+        }
+        assert_eq!(
+            canonical_path(st, "supports.guide.friction.mu"),
+            "supports[0].friction.mu"
+        );
+        // not a support's name: as written (validation names the problem)
+        assert_eq!(canonical_path(st, "supports.guid.gap"), "supports.guid.gap");
+        assert_eq!(canonical_path(st, "drive.f_hz"), "drive.f_hz");
+        let one = load_str(crate::study::DELAUNE2000, "delaune2000.yaml").unwrap();
+        assert_eq!(canonical_path(&one.study, "support.gap"), "support.gap");
+        assert_eq!(
+            canonical_path(&one.study, "rig.basis.tabulated.modes.1.xi"),
+            "rig.basis.tabulated.modes[1].xi"
+        );
     }
 }

@@ -37,32 +37,3 @@ pub fn normalise_path(p: &str) -> String {
     }
     out
 }
-
-/// The one spelling of a study value's path, whatever way it names it: digits as indices
-/// (`a.2.b` → `a[2].b`), a support of `supports:` by its index (`supports.guide.gap` →
-/// `supports[0].gap`), and the one-support form of a `supports:` study as its wear
-/// specimen's (`support.gap` → `supports[i].gap`, as [`crate::study`]'s tree sets it).
-/// Two names set the same value exactly when their canonical paths are equal; a case's
-/// own short name is first turned into its path ([`super::Case::path_of`]).
-pub fn canonical_path(study: &super::Study, path: &str) -> String {
-    let p = normalise_path(path);
-    if study.supports.is_empty() {
-        return p;
-    }
-    if study.support.is_none()
-        && let Some(rest) = p.strip_prefix("support.")
-    {
-        let i = study.specimen_index().unwrap_or(0);
-        return format!("supports[{i}].{rest}");
-    }
-    if let Some(rest) = p.strip_prefix("supports.") {
-        let (head, tail) = match rest.find(['.', '[']) {
-            Some(k) => (&rest[..k], &rest[k..]),
-            None => (rest, ""),
-        };
-        if let Some(i) = study.supports.iter().position(|s| s.name == head) {
-            return format!("supports[{i}]{tail}");
-        }
-    }
-    p
-}
