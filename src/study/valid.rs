@@ -61,7 +61,7 @@ pub struct CaseSummary {
     pub steps: usize,
     /// Samples of the case (`sampling.samples` with the case's overrides).
     pub samples: u64,
-    /// Names of the case's random variables.
+    /// Names of the case's random variables (a declared short name as `gg = its.path`).
     pub vars: Vec<String>,
     /// Friction law used by the case.
     pub friction: FrictionModel,
@@ -377,7 +377,18 @@ impl ValidStudy {
                     dt_limit: p.stability_limit(),
                     steps: p.time.steps().0,
                     samples: rc.study.sampling.samples,
-                    vars: rc.vars.iter().map(|v| v.name.clone()).collect(),
+                    // a case's own short name with what it stands for (`gg =
+                    // supports.guide.gap`)
+                    vars: rc
+                        .vars
+                        .iter()
+                        .map(
+                            |v| match rc.names().into_iter().find(|(n, _)| *n == v.name) {
+                                Some((n, path)) => format!("{n} = {path}"),
+                                None => v.name.clone(),
+                            },
+                        )
+                        .collect(),
                     friction: p.friction.model,
                 }
             })

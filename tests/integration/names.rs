@@ -156,7 +156,22 @@ fn an_ambiguous_short_name_on_the_command_line_is_refused() {
     let second = "  - name: other\n    names: {gg: supports.specimen.gap}\n    random:\n      gg: {uniform: {min: 0.85e-3, max: 1.0e-3}}\n";
     let file = t.at("two.yaml");
     std::fs::write(&file, format!("{}\n{second}", two().trim_end())).unwrap();
-    ok(&["check", &file]);
+    let o = ok(&["check", &file]);
+    // check's line of each case says what its short name stands for
+    for (case, path) in [
+        ("guided", "supports.guide.gap"),
+        ("other", "supports.specimen.gap"),
+    ] {
+        let line = o
+            .stdout
+            .lines()
+            .find(|l| l.trim_start().starts_with(&format!("{case}:")));
+        assert!(
+            line.is_some_and(|l| l.ends_with(&format!(" gg = {path}"))),
+            "{case}: {}",
+            o.describe()
+        );
+    }
     let o = bad_input(&["check", &file, "--set", "gg=0.3e-3"]);
     assert!(
         o.stderr.contains("--set gg=0.0003")
