@@ -109,6 +109,36 @@ pub fn receptance(
         .sum()
 }
 
+/// The drive's force turning in sense `sense` at ω (N): the generator's α ω² r m1
+/// (forward) or α ω² r m2 (backward); a harmonic force's F_x + i F_y =
+/// ½ (X + iY) e^{iωt} + ½ (X̄ + iȲ) e^{−iωt} (X = A_x e^{iφ_x}, Y = A_y e^{iφ_y}), so
+/// |X + iY|/2 forward and |X̄ + iȲ|/2 backward. None for a force with further harmonics
+/// (the balance is of the first harmonic).
+fn rotating_force(drive: &DriveParams, omega: f64, sense: Sense) -> Option<f64> {
+    match drive {
+        DriveParams::Eccentric(drive) => Some(
+            drive.alpha
+                * omega
+                * omega
+                * drive.r
+                * match sense {
+                    Sense::Forward => drive.m1,
+                    Sense::Backward => drive.m2,
+                },
+        ),
+        DriveParams::Harmonic(h) if h.harmonics.is_empty() => {
+            let x = Complex::<f64>::from_polar(h.fx.amplitude_n, h.fx.phase_rad);
+            let y = Complex::<f64>::from_polar(h.fy.amplitude_n, h.fy.phase_rad);
+            let i = Complex::<f64>::new(0.0, 1.0);
+            Some(match sense {
+                Sense::Forward => 0.5 * (x + i * y).norm(),
+                Sense::Backward => 0.5 * (x.conj() + i * y.conj()).norm(),
+            })
+        }
+        DriveParams::Harmonic(_) => None,
+    }
+}
+
 /// The mean normal force of a steady whirl in sense `sense` on the support of `contact`
 /// (clearance c = gap/2, stiffness K_c), driven by `drive` through `basis`, with friction
 /// coefficient `mu` (module doc). None when no such whirl exists: the rotating drive is
@@ -121,18 +151,11 @@ pub fn predicted_whirl_normal_force(
     mu: f64,
     sense: Sense,
 ) -> Option<WhirlForce> {
-    let omega = 2.0 * std::f64::consts::PI * drive.f_hz;
+    let omega = 2.0 * std::f64::consts::PI * drive.f_hz();
     let h_cc = receptance(basis, omega, |m| m.phi_contact, |m| m.phi_contact);
     let h_cd = receptance(basis, omega, |m| m.phi_contact, |m| m.phi_drive);
     let d = h_cc.inv();
-    let f_s = drive.alpha
-        * omega
-        * omega
-        * drive.r
-        * match sense {
-            Sense::Forward => drive.m1,
-            Sense::Backward => drive.m2,
-        };
+    let f_s = rotating_force(drive, omega, sense)?;
     let r = (h_cd / h_cc).norm() * f_s;
     let c = 0.5 * contact.gap;
     let kc = contact.kc;
@@ -249,14 +272,14 @@ mod tests {
     }
 
     fn drive(f_hz: f64, m1: f64, m2: f64) -> DriveParams {
-        DriveParams {
+        DriveParams::Eccentric(crate::dynamics::params::EccentricParams {
             m1,
             m2,
             r: 0.03,
             alpha: 0.7,
             beta_rad: 0.0,
             f_hz,
-        }
+        })
     }
 
     fn support(gap: f64) -> ContactParams {

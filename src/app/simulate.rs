@@ -8,6 +8,7 @@ use super::AppError;
 use super::args::SimulateArgs;
 use super::error::{json_text, json_value};
 use crate::dynamics::HistoryRow;
+use crate::dynamics::params::DriveParams;
 pub use crate::runner::nominal::{HistoryWindow, NominalError, Simulated, simulate_case};
 use crate::study::ResolvedCase;
 use crate::study::parse_sets;
@@ -163,19 +164,34 @@ pub fn text(rc: &ResolvedCase, sim: &Simulated) -> String {
     // the report's number policy: four significant digits (analysis::words::num), the
     // study's own numbers as written, "–" for what a sample without contact has not
     use crate::analysis::words::{as_written, num};
-    let _ = writeln!(
-        s,
-        "  inputs: f = {} Hz, beta = {}°, mu = {}, x = {} mm, y = {} mm, g = {} mm, m1 = {} g, m2 = {} g, r = {} mm",
-        num(p.drive.f_hz),
-        num(crate::units::degrees(p.drive.beta_rad)),
-        num(p.friction.mu_d),
-        num(MM.display(p.contact.x0)),
-        num(MM.display(p.contact.y0)),
-        num(MM.display(p.contact.gap)),
-        as_written(G.display(p.drive.m1)),
-        as_written(G.display(p.drive.m2)),
-        as_written(MM.display(p.drive.r))
-    );
+    let drive = match &p.drive {
+        DriveParams::Eccentric(d) => format!(
+            "beta = {}°, mu = {}, x = {} mm, y = {} mm, g = {} mm, m1 = {} g, m2 = {} g, r = {} mm",
+            num(crate::units::degrees(d.beta_rad)),
+            num(p.friction.mu_d),
+            num(MM.display(p.contact.x0)),
+            num(MM.display(p.contact.y0)),
+            num(MM.display(p.contact.gap)),
+            as_written(G.display(d.m1)),
+            as_written(G.display(d.m2)),
+            as_written(MM.display(d.r))
+        ),
+        DriveParams::Harmonic(h) => format!(
+            "mu = {}, x = {} mm, y = {} mm, g = {} mm, a prescribed force F_x = {} N, F_y = {} N at f{}",
+            num(p.friction.mu_d),
+            num(MM.display(p.contact.x0)),
+            num(MM.display(p.contact.y0)),
+            num(MM.display(p.contact.gap)),
+            num(h.fx.amplitude_n),
+            num(h.fy.amplitude_n),
+            if h.harmonics.is_empty() {
+                String::new()
+            } else {
+                format!(" and {} further harmonics", h.harmonics.len())
+            }
+        ),
+    };
+    let _ = writeln!(s, "  inputs: f = {} Hz, {drive}", num(p.drive.f_hz()));
     let _ = writeln!(
         s,
         "  mean wear work rate W̄   {} mW",

@@ -52,7 +52,7 @@
 use super::contact::{At, ContactLanes, ContactLaw, ForceLanes, StateLanes};
 use super::drive::{Drive, OscLanes};
 pub use super::history::{HistoryRow, HistorySink, LaneHistories, NoHistory, VecHistory};
-use super::params::Params;
+use super::params::{DriveParams, Params};
 use super::propagator::{flow, half_kick};
 use super::simd::{Mask, Simd};
 use super::stats::{AccLanes, Outputs, StepStats};
@@ -142,10 +142,11 @@ pub const DRIVE_SUSPECT_SHARE: f64 = 0.05;
 
 /// Why a sample diverged, in words, from the evidence: the penetration `delta` (m) reached
 /// against the gap; then, if dt ≥ [`DT_BLAME_SHARE`] × the stability limit, the time step;
-/// otherwise the time step is cleared, and the drive force amplitude
-/// α (2π f)² r (m1 + m2) is compared with K_c·g: above [`DRIVE_SUSPECT_SHARE`] of it, the
-/// drive's values are named (a radius in mm, a mass in g); below, the support and the
-/// modal basis are.
+/// otherwise the time step is cleared, and the drive force's size
+/// ([`DriveParams::force_bound_n`]: the generator's α (2π f)² r (m1 + m2), a harmonic
+/// force's amplitudes at their peaks at once) is compared with K_c·g: above
+/// [`DRIVE_SUSPECT_SHARE`] of it, the drive's values are named (a radius in mm, a mass in
+/// g; a force amplitude); below, the support and the modal basis are.
 pub fn divergence_cause(p: &Params, delta: f64) -> String {
     let gap = p.contact.gap;
     let reached = if delta.is_finite() {
@@ -168,9 +169,7 @@ pub fn divergence_cause(p: &Params, delta: f64) -> String {
             p.contact.kc
         );
     }
-    let d = &p.drive;
-    let w = 2.0 * std::f64::consts::PI * d.f_hz;
-    let drive = (d.alpha * w * w * d.r * (d.m1.abs() + d.m2.abs())).abs();
+    let drive = p.drive.force_bound_n();
     let support = p.contact.kc * gap;
     let head = format!(
         "{reached}: the motion grew without bound although dt = {dt:.2e} s is below the stability limit {limit:.2e} s, so the time step is not the cause"
@@ -181,10 +180,15 @@ pub fn divergence_cause(p: &Params, delta: f64) -> String {
         } else {
             "a large share of"
         };
-        format!(
-            "{head}: the drive force amplitude α·(2πf)²·r·(m1 + m2) = {drive:.2e} N is {far} what this support takes (K_c·g = {support:.2e} N); is `drive.r` ({} m) or a mass (`drive.m1` {} kg, `drive.m2` {} kg) in the wrong unit (mm for m, g for kg), or `support.kc` too small?",
-            d.r, d.m1, d.m2
-        )
+        match &p.drive {
+            DriveParams::Eccentric(d) => format!(
+                "{head}: the drive force amplitude α·(2πf)²·r·(m1 + m2) = {drive:.2e} N is {far} what this support takes (K_c·g = {support:.2e} N); is `drive.r` ({} m) or a mass (`drive.m1` {} kg, `drive.m2` {} kg) in the wrong unit (mm for m, g for kg), or `support.kc` too small?",
+                d.r, d.m1, d.m2
+            ),
+            DriveParams::Harmonic(_) => format!(
+                "{head}: the prescribed drive force, up to {drive:.2e} N (its amplitudes `drive.harmonic.fx.amplitude_n`, `fy` and the harmonics' at their peaks at once), is {far} what this support takes (K_c·g = {support:.2e} N); is an amplitude in the wrong unit (N expected), or `support.kc` too small?"
+            ),
+        }
     } else {
         format!(
             "{head}, nor is the drive (force amplitude {drive:.2e} N against K_c·g = {support:.2e} N); check the support (`support.kc`, `support.cc`, the gap) and the modal basis for a value in the wrong unit"

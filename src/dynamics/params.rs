@@ -150,9 +150,23 @@ pub struct FrictionParams {
     pub v_reg: f64,
 }
 
+/// The drive of one sample (docs/MODEL.md §2.6–2.7): the paper's eccentric-mass
+/// generator or a prescribed harmonic force (a shaker). Serialised without a tag
+/// (`untagged`), so that an eccentric drive is written exactly as before the harmonic
+/// one existed (the same `params.json` bytes); further kinds (a random force, a
+/// measured history) are further variants.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum DriveParams {
+    /// Eccentric-mass generator, paper eqs. (5)–(6).
+    Eccentric(EccentricParams),
+    /// A prescribed force F_d = Σ_h A_d,h cos(h ω t + φ_d,h) per direction d.
+    Harmonic(HarmonicParams),
+}
+
 /// Eccentric-mass generator, paper eqs. (5)–(6).
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct DriveParams {
+pub struct EccentricParams {
     /// First eccentric mass (kg).
     pub m1: f64,
     /// Second eccentric mass (kg).
@@ -167,12 +181,123 @@ pub struct DriveParams {
     pub f_hz: f64,
 }
 
-impl DriveParams {
+impl EccentricParams {
     /// Force amplitudes along u and v (N): α (2π f)² r (m1 ± m2).
     pub fn amplitudes(&self) -> (f64, f64) {
         let w = 2.0 * std::f64::consts::PI * self.f_hz;
         let base = self.alpha * w * w * self.r;
         (base * (self.m1 + self.m2), base * (self.m1 - self.m2))
+    }
+}
+
+/// One direction's harmonic force A cos(h ω t + φ).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Component {
+    /// Amplitude A (N), ≥ 0.
+    pub amplitude_n: f64,
+    /// Phase φ (rad).
+    pub phase_rad: f64,
+}
+
+/// A harmonic of order h ≥ 2 of a harmonic drive: frequency h f.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Overtone {
+    /// The order h (the frequency is h f).
+    pub order: u32,
+    /// Force along x.
+    pub fx: Component,
+    /// Force along y.
+    pub fy: Component,
+}
+
+/// A prescribed harmonic force at the drive point (a shaker), docs/MODEL.md §2.7:
+/// F_x = A_x cos(ω t + φ_x) + Σ_h A_x,h cos(h ω t + φ_x,h), F_y likewise, ω = 2π f.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HarmonicParams {
+    /// Fundamental frequency f (Hz).
+    pub f_hz: f64,
+    /// Force along x at f.
+    pub fx: Component,
+    /// Force along y at f.
+    pub fy: Component,
+    /// Further harmonics (order ≥ 2), in the study's order.
+    pub harmonics: Vec<Overtone>,
+}
+
+impl DriveParams {
+    /// The generator's parameters, if the drive is the generator.
+    pub fn eccentric(&self) -> Option<&EccentricParams> {
+        match self {
+            DriveParams::Eccentric(e) => Some(e),
+            DriveParams::Harmonic(_) => None,
+        }
+    }
+
+    /// The generator's parameters to change, if the drive is the generator.
+    pub fn eccentric_mut(&mut self) -> Option<&mut EccentricParams> {
+        match self {
+            DriveParams::Eccentric(e) => Some(e),
+            DriveParams::Harmonic(_) => None,
+        }
+    }
+
+    /// The drive frequency f (Hz): the generator's, or the harmonic force's fundamental.
+    pub fn f_hz(&self) -> f64 {
+        match self {
+            DriveParams::Eccentric(e) => e.f_hz,
+            DriveParams::Harmonic(h) => h.f_hz,
+        }
+    }
+
+    /// An upper bound of the drive force's magnitude |F_d(t)| over time (N): for the
+    /// generator α (2π f)² r (|m1| + |m2|) (the two rotating forces in phase), for a
+    /// harmonic force √((Σ_h A_x,h)² + (Σ_h A_y,h)²) (every harmonic at its peak at once).
+    pub fn force_bound_n(&self) -> f64 {
+        match self {
+            DriveParams::Eccentric(d) => {
+                let w = 2.0 * std::f64::consts::PI * d.f_hz;
+                (d.alpha * w * w * d.r * (d.m1.abs() + d.m2.abs())).abs()
+            }
+            DriveParams::Harmonic(h) => {
+                let ax = h.fx.amplitude_n.abs()
+                    + h.harmonics
+                        .iter()
+                        .map(|o| o.fx.amplitude_n.abs())
+                        .sum::<f64>();
+                let ay = h.fy.amplitude_n.abs()
+                    + h.harmonics
+                        .iter()
+                        .map(|o| o.fy.amplitude_n.abs())
+                        .sum::<f64>();
+                ax.hypot(ay)
+            }
+        }
+    }
+
+    /// The highest frequency the drive has (Hz): f, or the highest harmonic's h f.
+    pub fn highest_hz(&self) -> f64 {
+        match self {
+            DriveParams::Eccentric(e) => e.f_hz,
+            DriveParams::Harmonic(h) => {
+                let top = h
+                    .harmonics
+                    .iter()
+                    .map(|o| o.order)
+                    .max()
+                    .unwrap_or(1)
+                    .max(1);
+                h.f_hz * top as f64
+            }
+        }
+    }
+
+    /// What drives the tube, in words (`the eccentric-mass generator`, `the harmonic
+    /// force`).
+    pub fn what(&self) -> &'static str {
+        match self {
+            DriveParams::Eccentric(_) => "the eccentric-mass generator",
+            DriveParams::Harmonic(_) => "the prescribed harmonic force",
+        }
     }
 }
 
@@ -205,7 +330,7 @@ pub struct Params {
     pub contact: ContactParams,
     /// Friction law and coefficients.
     pub friction: FrictionParams,
-    /// The eccentric-mass generator.
+    /// The drive: the eccentric-mass generator or a prescribed force.
     pub drive: DriveParams,
     /// Time step, duration and averaging window.
     pub time: TimeParams,

@@ -189,7 +189,7 @@ impl Accumulator {
         let stick_fraction = per(self.stick_steps as f64, self.contact_steps);
         let sliding_speed = per(self.slide_speed, self.slide_steps);
         let impact_speed = per(self.impact_speed, self.impacts);
-        let cycles = p.drive.f_hz * t;
+        let cycles = p.drive.f_hz() * t;
         let orbit_turns_per_cycle = if cycles > 0.0 {
             self.angle() / (2.0 * std::f64::consts::PI * cycles)
         } else {
@@ -209,7 +209,7 @@ impl Accumulator {
             wbar_w: if t > 0.0 { self.wear * dt / t } else { 0.0 },
             contact_fraction,
             impacts_per_second,
-            impacts_per_cycle: impacts_per_second / p.drive.f_hz,
+            impacts_per_cycle: impacts_per_second / p.drive.f_hz(),
             fn_mean_n: per(self.fn_sum, self.contact_steps),
             fn_rms_n: per(self.fn_sq, self.contact_steps).sqrt(),
             fn_max_n: self.fn_max,
@@ -405,7 +405,9 @@ mod tests {
     /// regime thresholds of `studies/delaune2000.yaml`; its first mode only): what the
     /// accumulators read of a sample, built here so that the kernel's tests need no study.
     fn paper_like() -> Params {
-        use super::super::params::{ContactParams, DriveParams, FrictionParams, TimeParams};
+        use super::super::params::{
+            ContactParams, DriveParams, EccentricParams, FrictionParams, TimeParams,
+        };
         use crate::dynamics::FrictionModel;
         use crate::rig::{ModalBasis, Mode};
         let w = 2.0 * std::f64::consts::PI * 11.1;
@@ -437,14 +439,14 @@ mod tests {
                 v_stick: 1.0e-4,
                 v_reg: 1.0e-3,
             },
-            drive: DriveParams {
+            drive: DriveParams::Eccentric(EccentricParams {
                 m1: 8.0e-3,
                 m2: 16.0e-3,
                 r: 0.030,
                 alpha: 0.7,
                 beta_rad: 45f64.to_radians(),
                 f_hz: 15.9,
-            },
+            }),
             time: TimeParams {
                 dt: 3.0e-5,
                 t_end: 16.0,

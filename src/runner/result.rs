@@ -191,7 +191,7 @@ pub fn traces(
     let mut hists: Vec<VecHistory> = ok
         .iter()
         .map(|p| {
-            let from = (p.time.t_end - TRACE_CYCLES / p.drive.f_hz).max(0.0);
+            let from = (p.time.t_end - TRACE_CYCLES / p.drive.f_hz()).max(0.0);
             VecHistory::new(p, from, p.time.t_end, TRACE_ROWS)
         })
         .collect();

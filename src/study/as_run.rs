@@ -195,7 +195,8 @@ mod tests {
         }
         // and a case that resolves differently from the one run is refused
         let mut c = (*v.cases[0]).clone();
-        c.study.drive.f_hz += 1.0;
+        let f = c.study.drive.f_hz();
+        c.study.drive.set("f_hz", f + 1.0);
         v.cases[0] = Arc::new(c);
         let e = v.as_run().unwrap_err().to_string();
         assert!(e.contains("resolves differently"), "{e}");

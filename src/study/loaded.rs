@@ -146,6 +146,14 @@ impl LoadedStudy {
 
     /// Attach file positions to diagnostics that lack one.
     pub(crate) fn locate(&self, mut d: Diagnostic) -> Diagnostic {
+        // a key the file lacks (`missing field …`, as serde's own): at its section's key
+        if d.loc.is_none()
+            && d.message.starts_with("missing field `")
+            && let Some((section, _)) = d.path.rsplit_once('.')
+            && let Some(l) = self.locations.find_key(section)
+        {
+            d.loc = Some(l);
+        }
         if d.loc.is_none()
             && let Some(l) = self.locations.find(&d.path)
         {

@@ -38,6 +38,7 @@ mod valid;
 mod validate;
 mod validate_blocks;
 mod validate_cases;
+pub mod validate_drive;
 pub mod validate_supports;
 
 pub use as_run::AsRun;

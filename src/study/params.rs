@@ -2,10 +2,12 @@
 //! the study's values become the simulation's.
 
 use super::schema::{
-    Basis, DEFAULT_K_T, Friction, HybridBasis, NormalisationSpec, ShapeKind, Study, Support,
+    Basis, Component, DEFAULT_K_T, DriveForm, Eccentric, Friction, HybridBasis, NormalisationSpec,
+    ShapeKind, Study, Support,
 };
 use crate::dynamics::params::{
-    ContactParams, DriveParams, FrictionParams, OtherSupport, Params, Shape, TimeParams,
+    Component as KComponent, ContactParams, DriveParams, EccentricParams, FrictionParams,
+    HarmonicParams, OtherSupport, Overtone as KOvertone, Params, Shape, TimeParams,
 };
 use crate::rig::hybrid::{HybridMode, Measured, Sources};
 use crate::rig::{ModalBasis, Mode};
@@ -32,8 +34,13 @@ pub fn build_basis(study: &Study) -> Result<ModalBasis, (String, String)> {
                 .collect(),
         }),
         Basis::Beam(b) => {
-            let modes = crate::rig::beam::solve(&b.model, b.n_modes, norm.for_beam())
-                .map_err(|e| ("rig.basis.beam.model".to_string(), e.to_string()))?;
+            let (modes, at) = crate::rig::beam::solve_at(
+                &b.model,
+                b.n_modes,
+                norm.for_beam(),
+                &drive_point(study),
+            )
+            .map_err(|e| ("rig.basis.beam.model".to_string(), e.to_string()))?;
             Ok(ModalBasis {
                 modes: modes
                     .iter()
@@ -44,14 +51,43 @@ pub fn build_basis(study: &Study) -> Result<ModalBasis, (String, String)> {
                         k_n_per_m: m.k_n_per_m,
                         xi: b.xi[i.min(b.xi.len() - 1)],
                         phi_contact: m.phi_contact,
-                        phi_drive: m.phi_drive,
+                        phi_drive: at.first().map_or(m.phi_drive, |at| at[i]),
                     })
                     .collect(),
             })
         }
-        Basis::Hybrid(h) => Ok(ModalBasis {
-            modes: hybrid_of(h, norm)?.into_iter().map(|h| h.mode).collect(),
-        }),
+        Basis::Hybrid(h) => {
+            let points = drive_point(study);
+            if points.is_empty() {
+                return Ok(ModalBasis {
+                    modes: hybrid_of(h, norm)?.into_iter().map(|h| h.mode).collect(),
+                });
+            }
+            let (modes, at) =
+                crate::rig::hybrid::solve_at(&h.model, &measured_of(h), norm.for_beam(), &points)
+                    .map_err(|e| ("rig.basis.hybrid.model".to_string(), e.to_string()))?;
+            Ok(ModalBasis {
+                modes: modes
+                    .into_iter()
+                    .enumerate()
+                    .map(|(i, h)| Mode {
+                        phi_drive: at[0][i],
+                        ..h.mode
+                    })
+                    .collect(),
+            })
+        }
+    }
+}
+
+/// Where a prescribed force acts along a beam or hybrid basis's tube: `[drive.at]` for a
+/// harmonic drive that gives it, else none (the beam model's `drive_at`, where the
+/// generator is). The modes are the same either way ([`crate::rig::beam::solve_at`] adds
+/// no node); only φd changes.
+fn drive_point(study: &Study) -> Vec<f64> {
+    match (study.drive.harmonic.is_some(), study.drive.at) {
+        (true, Some(at)) => vec![at],
+        _ => Vec::new(),
     }
 }
 
@@ -222,6 +258,52 @@ fn effective_mass(basis: &ModalBasis, phi: &[f64]) -> f64 {
         .sum::<f64>()
 }
 
+/// The drive in the kernel's terms (angles in radians). A section that describes no
+/// drive (validation refuses it first) gives a generator of NaN.
+pub fn drive_of(study: &Study) -> DriveParams {
+    let component = |c: &Component| KComponent {
+        amplitude_n: c.amplitude_n,
+        phase_rad: c.phase_deg.to_radians(),
+    };
+    match study.drive.form() {
+        Ok(DriveForm::Harmonic(h)) => DriveParams::Harmonic(HarmonicParams {
+            f_hz: h.f_hz,
+            fx: component(&h.fx),
+            fy: component(&h.fy),
+            harmonics: h
+                .harmonics
+                .iter()
+                .map(|o| KOvertone {
+                    order: o.order,
+                    fx: component(&o.fx),
+                    fy: component(&o.fy),
+                })
+                .collect(),
+        }),
+        form => {
+            let e = match form {
+                Ok(DriveForm::Eccentric(e)) => e,
+                _ => Eccentric {
+                    m1: f64::NAN,
+                    m2: f64::NAN,
+                    r: f64::NAN,
+                    alpha: f64::NAN,
+                    beta_deg: f64::NAN,
+                    f_hz: f64::NAN,
+                },
+            };
+            DriveParams::Eccentric(EccentricParams {
+                m1: e.m1,
+                m2: e.m2,
+                r: e.r,
+                alpha: e.alpha,
+                beta_rad: e.beta_deg.to_radians(),
+                f_hz: e.f_hz,
+            })
+        }
+    }
+}
+
 /// Kernel parameters of a (valid) study and its modal basis; study defaults applied.
 /// The shape values at the other supports are computed here ([`support_shapes`]: for a
 /// beam or hybrid basis, one more solve); a valid study's cannot fail (an error leaves
@@ -253,14 +335,7 @@ pub fn params_with(study: &Study, basis: ModalBasis, shapes: &[Vec<f64>]) -> Par
     Params {
         contact: contact_of(&study.specimen()),
         friction: friction_of(study.specimen_friction(), mc),
-        drive: DriveParams {
-            m1: study.drive.m1,
-            m2: study.drive.m2,
-            r: study.drive.r,
-            alpha: study.drive.alpha,
-            beta_rad: study.drive.beta_deg.to_radians(),
-            f_hz: study.drive.f_hz,
-        },
+        drive: drive_of(study),
         time: TimeParams {
             dt: study.time.dt,
             t_end: study.time.t_end,

@@ -303,7 +303,7 @@ impl<'a> CaseCheck<'a> {
     /// The lowest drive frequency of the case (its longest period), with the name of the
     /// random variable that gives it, if any.
     fn lowest_f(&self) -> (f64, Option<String>) {
-        let f = self.rc.study.drive.f_hz;
+        let f = self.rc.study.drive.f_hz();
         match self.var("drive.f_hz") {
             Some(v) => (
                 self.values("drive.f_hz", f)
@@ -340,7 +340,7 @@ impl<'a> CaseCheck<'a> {
     /// modal basis: a warning per mode within max(3 · 2ξ f_n, 0.1 f_n) of the range
     /// (3 half-power bandwidths Δf = 2ξ f_n of a lightly damped mode, or 10 %).
     fn resonance(&mut self, r: &'static Rule) {
-        let f = self.rc.study.drive.f_hz;
+        let f = self.rc.study.drive.f_hz();
         let fs = self.values("drive.f_hz", f);
         let lo = fs.iter().copied().fold(f64::INFINITY, f64::min);
         let hi = fs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -349,7 +349,7 @@ impl<'a> CaseCheck<'a> {
         }
         let (path, cli) = match self.var("drive.f_hz") {
             Some(v) => (format!("cases[{}].random.{}", self.ci, v.name), None),
-            None => self.at("drive.f_hz"),
+            None => self.at(self.rc.study.drive.f_path()),
         };
         let drive = if hi > lo {
             format!("drive {}–{} Hz", sig3(lo), sig3(hi))

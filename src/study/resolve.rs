@@ -206,12 +206,12 @@ impl Resolution<'_> {
             .random
             .iter()
             .map(|(n, d)| {
-                let path = variable_path(n);
+                let path = tree::canonical(&variable_path(n));
                 let fixed = self
                     .sets
                     .iter()
                     .rev()
-                    .find(|(k, _)| variable_path(k) == path);
+                    .find(|(k, _)| tree::canonical(&variable_path(k)) == path);
                 let dist = match fixed {
                     Some((_, Scalar::Number(x))) => Distribution::Fixed(*x),
                     _ => d.clone(),
@@ -440,15 +440,23 @@ impl ResolvedCase {
 /// The setter of a [`VARIABLES`] path on the typed study (None: another path).
 pub(crate) fn typed_field(path: &str) -> Option<fn(&mut Study, f64)> {
     Some(match path {
-        "drive.f_hz" => |s, x| s.drive.f_hz = x,
-        "drive.beta_deg" => |s, x| s.drive.beta_deg = x,
+        "drive.f_hz" => |s, x| {
+            s.drive.set("f_hz", x);
+        },
+        "drive.beta_deg" => |s, x| {
+            s.drive.set("beta_deg", x);
+        },
         "friction.mu" => |s, x| s.friction.mu = x,
         // a one-support study's (a `supports:` study's go through the tree: `params`)
         "support.x" => |s, x| s.support.iter_mut().for_each(|p| p.x = x),
         "support.y" => |s, x| s.support.iter_mut().for_each(|p| p.y = x),
         "support.gap" => |s, x| s.support.iter_mut().for_each(|p| p.gap = x),
-        "drive.m1" => |s, x| s.drive.m1 = x,
-        "drive.m2" => |s, x| s.drive.m2 = x,
+        "drive.m1" => |s, x| {
+            s.drive.set("m1", x);
+        },
+        "drive.m2" => |s, x| {
+            s.drive.set("m2", x);
+        },
         _ => return None,
     })
 }

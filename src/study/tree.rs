@@ -120,6 +120,9 @@ pub fn from_tree(t: &Value) -> Result<Study, (String, String)> {
 /// `wear_specimen: true`, else the first), so that the short names x, y, g keep meaning
 /// the wear specimen's values; any other path as it is.
 pub fn alias(t: &Value, path: &str) -> String {
+    if let Some(rest) = path.strip_prefix("drive.") {
+        return drive_alias(t, rest).unwrap_or_else(|| path.to_string());
+    }
     let Some(rest) = path.strip_prefix("support.") else {
         return path.to_string();
     };
@@ -136,6 +139,36 @@ pub fn alias(t: &Value, path: &str) -> String {
         }
         _ => path.to_string(),
     }
+}
+
+/// A drive value named without its form (`drive.f_hz`, `drive.m1`: the flat form's
+/// paths) in a study whose drive is written `eccentric:` or `harmonic:`: the path inside
+/// it (`drive.harmonic.f_hz`), so that the short names (`f`, `beta`, …) and today's
+/// paths keep meaning the drive's values whichever form it is written in. None: the path
+/// as it is.
+fn drive_alias(t: &Value, rest: &str) -> Option<String> {
+    let head = rest.split(['.', '[']).next().unwrap_or(rest);
+    if matches!(head, "eccentric" | "harmonic" | "at") {
+        return None;
+    }
+    let drive = t.get("drive")?;
+    ["eccentric", "harmonic"]
+        .into_iter()
+        .find(|k| drive.get(*k).is_some_and(|v| !v.is_null()))
+        .map(|k| format!("drive.{k}.{rest}"))
+}
+
+/// The one path of a drive value that has several (the inverse of [`alias`] for the
+/// drive): `drive.eccentric.KEY` is `drive.KEY`, and so is `drive.harmonic.f_hz`
+/// (`drive.f_hz`, the random variable `f`, whichever the form); any other path as it is.
+pub fn canonical(path: &str) -> String {
+    if let Some(rest) = path.strip_prefix("drive.eccentric.") {
+        return format!("drive.{rest}");
+    }
+    if path == "drive.harmonic.f_hz" {
+        return "drive.f_hz".into();
+    }
+    path.to_string()
 }
 
 /// The entry of a list of named entries (`supports:`) whose `name` is `key`: a path

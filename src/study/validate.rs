@@ -70,7 +70,7 @@ fn values(s: &Study) -> Check {
     rig(&mut c, s);
     super::validate_supports::supports(&mut c, s);
     friction(&mut c, s);
-    drive(&mut c, s);
+    super::validate_drive::drive(&mut c, s);
     time(&mut c, s);
     sampling(&mut c, s);
     report(&mut c, s);
@@ -119,16 +119,6 @@ fn stability(c: &mut Check, s: &Study, basis: &ModalBasis) {
 /// The friction law (`friction:`).
 fn friction(c: &mut Check, s: &Study) {
     super::validate_supports::friction_block(c, "friction", &s.friction);
-}
-
-/// The eccentric-mass generator (`drive:`).
-fn drive(c: &mut Check, s: &Study) {
-    c.positive("drive.m1", s.drive.m1);
-    c.positive("drive.m2", s.drive.m2);
-    c.positive("drive.r", s.drive.r);
-    c.positive("drive.alpha", s.drive.alpha);
-    c.angle("drive.beta_deg", s.drive.beta_deg);
-    c.positive("drive.f_hz", s.drive.f_hz);
 }
 
 /// Time step, duration and averaging window (`time:`), and the steps per sample.

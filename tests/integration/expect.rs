@@ -456,9 +456,36 @@ fn planning_tools_end_to_end() {
     // the grid point's fixed value is set, the base case is untouched
     let st =
         wearwork::study::load_file(std::path::Path::new(&fixture("expect/sweep.yaml"))).unwrap();
-    assert_eq!(st.case("fm-0", &[]).unwrap().study.drive.m1, 5e-3);
-    assert_eq!(st.case("fm-3", &[]).unwrap().study.drive.m1, 8e-3);
-    assert_eq!(st.case("base", &[]).unwrap().study.drive.m1, 8e-3);
+    assert_eq!(
+        st.case("fm-0", &[])
+            .unwrap()
+            .study
+            .drive
+            .eccentric()
+            .unwrap()
+            .m1,
+        5e-3
+    );
+    assert_eq!(
+        st.case("fm-3", &[])
+            .unwrap()
+            .study
+            .drive
+            .eccentric()
+            .unwrap()
+            .m1,
+        8e-3
+    );
+    assert_eq!(
+        st.case("base", &[])
+            .unwrap()
+            .study
+            .drive
+            .eccentric()
+            .unwrap()
+            .m1,
+        8e-3
+    );
 
     // the measured test: percentile (mid-rank) of 150 mW among the base case's W̄
     let base = SamplesCsv::read(format!("{out}/base/samples.csv")).maps();

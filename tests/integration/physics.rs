@@ -2,7 +2,9 @@
 //! independent computation, with the tolerance stated in the issue (never widened).
 
 use std::f64::consts::PI;
-use wearwork::dynamics::params::{ContactParams, DriveParams, FrictionParams, Params, TimeParams};
+use wearwork::dynamics::params::{
+    ContactParams, DriveParams, EccentricParams, FrictionParams, Params, TimeParams,
+};
 use wearwork::dynamics::{self, NoHistory, Options, Regime, VecHistory};
 use wearwork::dynamics::{FrictionModel, Regimes};
 use wearwork::rig::{ModalBasis, Mode};
@@ -41,14 +43,14 @@ fn free_params(modes: Vec<Mode>, dt: f64, t_end: f64) -> Params {
             v_stick: 1e-4,
             v_reg: 1e-3,
         },
-        drive: DriveParams {
+        drive: DriveParams::Eccentric(EccentricParams {
             m1: 8e-3,
             m2: 16e-3,
             r: 0.02,
             alpha: 0.7,
             beta_rad: 0.0,
             f_hz: 15.9,
-        },
+        }),
         time: TimeParams {
             dt,
             t_end,
@@ -83,10 +85,13 @@ fn linear_forced_response_matches_frequency_response() {
         mode(96.0, 0.45, 0.03, 1.0, -0.4),
     ];
     let mut p = free_params(modes.clone(), 3e-5, 6.0);
-    p.drive.beta_rad = 30f64.to_radians();
-    let w = 2.0 * PI * p.drive.f_hz;
-    let (au, av) = p.drive.amplitudes();
-    let (cb, sb) = (p.drive.beta_rad.cos(), p.drive.beta_rad.sin());
+    p.drive.eccentric_mut().unwrap().beta_rad = 30f64.to_radians();
+    let w = 2.0 * PI * p.drive.f_hz();
+    let (au, av) = p.drive.eccentric().unwrap().amplitudes();
+    let (cb, sb) = (
+        p.drive.eccentric().unwrap().beta_rad.cos(),
+        p.drive.eccentric().unwrap().beta_rad.sin(),
+    );
     // complex amplitudes of F_x, F_y: F_u = au cos wt, F_v = av sin wt = Re(-i av e^{iwt})
     let fx = (au * cb, av * sb);
     let fy = (au * sb, -av * cb);
@@ -102,7 +107,7 @@ fn linear_forced_response_matches_frequency_response() {
         |f: (f64, f64)| ((hr * f.0 - hi * f.1).powi(2) + (hr * f.1 + hi * f.0).powi(2)).sqrt();
     let (ax, ay) = (amp(fx), amp(fy));
     // transient decays as exp(−ξ ω t): ξω = 3.5 /s for mode 1, so after 4 s it is e^-14
-    let rows = history(&p, p.time.t_end - 3.0 / p.drive.f_hz);
+    let rows = history(&p, p.time.t_end - 3.0 / p.drive.f_hz());
     let mx = rows.iter().map(|r| r.ux.abs()).fold(0.0, f64::max);
     let my = rows.iter().map(|r| r.uy.abs()).fold(0.0, f64::max);
     assert!(
@@ -122,7 +127,7 @@ fn free_decay_damping_ratio() {
     let xi = 0.02;
     let m = mode(11.1, 0.83, xi, 1.0, 1.0);
     let mut p = free_params(vec![m], 3e-5, 1.5);
-    p.drive.alpha = 0.0; // no drive
+    p.drive.eccentric_mut().unwrap().alpha = 0.0; // no drive
     let opts = Options {
         initial: Some((vec![1e-3, 0.0], vec![0.0, 0.0])),
         ..Default::default()
@@ -162,7 +167,7 @@ fn single_impact_duration_and_rebound() {
     p.contact.gap = 2e-3; // clearance 1 mm
     p.friction.mu_d = 0.0;
     p.friction.mu_s = 0.0;
-    p.drive.alpha = 0.0;
+    p.drive.eccentric_mut().unwrap().alpha = 0.0;
     let v0 = 0.1;
     let opts = Options {
         initial: Some((vec![0.0, 0.0], vec![v0, 0.0])),
@@ -305,12 +310,12 @@ fn stick_slip_block() {
         // tangential (y) pull F_y = A cos(ω t), slow; share carried by the stick spring
         let share = p.friction.k_t / (p.friction.k_t + k);
         let a = pull_factor * p.friction.mu_s * f_n / share;
-        p.drive.beta_rad = PI / 2.0;
-        p.drive.f_hz = 1.0;
-        p.drive.m1 = 0.5;
-        p.drive.m2 = 0.5;
+        p.drive.eccentric_mut().unwrap().beta_rad = PI / 2.0;
+        p.drive.eccentric_mut().unwrap().f_hz = 1.0;
+        p.drive.eccentric_mut().unwrap().m1 = 0.5;
+        p.drive.eccentric_mut().unwrap().m2 = 0.5;
         let w = 2.0 * PI;
-        p.drive.r = a / (p.drive.alpha * w * w * 1.0);
+        p.drive.eccentric_mut().unwrap().r = a / (p.drive.eccentric().unwrap().alpha * w * w * 1.0);
         let rows = history(&p, 2.0);
         // tangential oscillation amplitude (half peak-to-peak; the anchor may be offset by
         // the sliding of the first impact)
@@ -355,7 +360,7 @@ fn stability_limit_is_sharp() {
     p.contact.x0 = -0.6e-3; // pressed: penetration 0.1 mm at u = 0
     p.friction.model = FrictionModel::Regularized;
     p.friction.mu_d = 0.0;
-    p.drive.alpha = 0.0;
+    p.drive.eccentric_mut().unwrap().alpha = 0.0;
     let kc = p.contact.kc;
     let u_eq = -kc * 0.1e-3 / (m.k_n_per_m + kc);
     let growth = |factor: f64| {
@@ -426,7 +431,7 @@ fn stability_limit_includes_the_stick_spring() {
     p.friction.mu_s = 100.0;
     p.friction.k_t = 5e7;
     p.friction.c_t = 0.0;
-    p.drive.alpha = 0.0;
+    p.drive.eccentric_mut().unwrap().alpha = 0.0;
     let kc = p.contact.kc;
     let u_eq = -kc * 0.1e-3 / (m.k_n_per_m + kc);
     let limit = p.stability_limit();
@@ -559,14 +564,14 @@ fn batch_histories_are_each_samples_own() {
             );
             p.time.t_end = 0.3;
             p.time.t_avg = 0.1;
-            p.drive.f_hz *= 1.0 + 0.01 * i as f64;
+            p.drive.eccentric_mut().unwrap().f_hz *= 1.0 + 0.01 * i as f64;
             p
         })
         .collect();
     ps[1].contact.kc = 1e12;
     ps[3].time.dt = 2e-5;
     let window =
-        |p: &Params| VecHistory::new(p, p.time.t_end - 2.0 / p.drive.f_hz, p.time.t_end, 500);
+        |p: &Params| VecHistory::new(p, p.time.t_end - 2.0 / p.drive.f_hz(), p.time.t_end, 500);
     let bits = |h: &VecHistory| -> Vec<[u64; 7]> {
         h.rows
             .iter()

@@ -4,7 +4,8 @@
 
 use std::f64::consts::PI;
 use wearwork::dynamics::params::{
-    ContactParams, DriveParams, FrictionParams, OtherSupport, Params, Shape, TimeParams,
+    ContactParams, DriveParams, EccentricParams, FrictionParams, OtherSupport, Params, Shape,
+    TimeParams,
 };
 use wearwork::dynamics::{self, FrictionModel, NoHistory, Options, Regimes, VecHistory};
 use wearwork::rig::{ModalBasis, Mode};
@@ -51,14 +52,14 @@ fn one_mode(m: Mode, c: ContactParams, dt: f64, t_end: f64) -> Params {
         basis: ModalBasis { modes: vec![m] },
         contact: c,
         friction: friction(0.0),
-        drive: DriveParams {
+        drive: DriveParams::Eccentric(EccentricParams {
             m1: 0.0,
             m2: 0.0,
             r: 0.0,
             alpha: 0.0,
             beta_rad: 0.0,
             f_hz: 15.9,
-        },
+        }),
         time: TimeParams {
             dt,
             t_end,
@@ -145,9 +146,9 @@ fn flat_bars_driven_along_their_length_are_never_touched() {
     let mut p = paper_case("case1");
     p.time.t_end = 2.0;
     p.time.t_avg = 1.0;
-    p.drive.m1 = 0.012;
-    p.drive.m2 = 0.012; // a force along u only: F_v = 0
-    p.drive.beta_rad = 0.0; // u = x
+    p.drive.eccentric_mut().unwrap().m1 = 0.012;
+    p.drive.eccentric_mut().unwrap().m2 = 0.012; // a force along u only: F_v = 0
+    p.drive.eccentric_mut().unwrap().beta_rad = 0.0; // u = x
     p.contact.x0 = 0.0;
     p.contact.y0 = 0.0;
     let ring = dynamics::simulate(&p, &Options::default(), &mut NoHistory).unwrap();
@@ -183,14 +184,14 @@ fn whirling() -> Params {
     p.contact.cc = 2000.0;
     p.friction = friction(0.2);
     // one eccentric mass: F = α (2π f)² r m1, rotating
-    p.drive = DriveParams {
+    p.drive = DriveParams::Eccentric(EccentricParams {
         m1: f0 / (w * w * 0.05),
         m2: 0.0,
         r: 0.05,
         alpha: 1.0,
         beta_rad: 0.0,
         f_hz: 20.0,
-    };
+    });
     p.time.t_avg = 1.5;
     p
 }
@@ -201,7 +202,7 @@ fn sixty_four_lands_are_a_ring() {
     let mut p = whirling();
     // started on the whirl: x = −ρ cos ωt, y = −ρ sin ωt at ρ = c (the free response above
     // resonance is in opposition to the force)
-    let (c, w) = (0.5 * p.contact.gap, 2.0 * PI * p.drive.f_hz);
+    let (c, w) = (0.5 * p.contact.gap, 2.0 * PI * p.drive.f_hz());
     let opts = Options {
         initial: Some((vec![-c, 0.0], vec![0.0, -c * w])),
         ..Default::default()
@@ -249,7 +250,7 @@ fn trefoil_turned_by_120_degrees_with_the_drive_gives_the_same_wear() {
     let a = dynamics::simulate(&p, &Options::default(), &mut NoHistory).unwrap();
     assert!(a.outputs.wbar_w > 0.0, "{:?}", a.outputs);
     let mut q = p.clone();
-    q.drive.beta_rad += 2.0 * PI / 3.0;
+    q.drive.eccentric_mut().unwrap().beta_rad += 2.0 * PI / 3.0;
     q.contact.shape = Shape::Lands {
         n: 3,
         angle_rad: 0.3 + 2.0 * PI / 3.0,
@@ -263,7 +264,7 @@ fn trefoil_turned_by_120_degrees_with_the_drive_gives_the_same_wear() {
     assert!(err < 1e-6, "W̄ differs by {err:.3e}");
     // and a drive turned by 60° meets the hole differently
     let mut r = p.clone();
-    r.drive.beta_rad += PI / 3.0;
+    r.drive.eccentric_mut().unwrap().beta_rad += PI / 3.0;
     let c = dynamics::simulate(&r, &Options::default(), &mut NoHistory).unwrap();
     assert!(
         rel(c.outputs.wbar_w, a.outputs.wbar_w) > 1e-3,
@@ -363,8 +364,8 @@ fn energy_balance_per_support() {
     p.time.t_end = 2.0;
     p.time.t_avg = 1.0;
     p.contact.cc = 0.0;
-    p.drive.m1 = 0.024;
-    p.drive.m2 = 0.0;
+    p.drive.eccentric_mut().unwrap().m1 = 0.024;
+    p.drive.eccentric_mut().unwrap().m2 = 0.0;
     let mut guide = untouched_guide(&p);
     guide.phi = p.basis.modes.iter().map(|m| 0.9 * m.phi_contact).collect();
     guide.contact.gap = 0.8 * p.contact.gap;
@@ -473,7 +474,7 @@ fn lanes_are_bit_identical_on_any_rig() {
         let mut p = base.clone();
         p.friction.mu_d = 0.15 + 0.01 * i as f64;
         p.friction.mu_s = p.friction.mu_d;
-        p.drive.beta_rad = 0.2 * i as f64;
+        p.drive.eccentric_mut().unwrap().beta_rad = 0.2 * i as f64;
         match i / 5 {
             0 => p.contact.shape = Shape::FlatBars { angle_rad: 0.4 },
             1 => {

@@ -67,7 +67,7 @@ fn paper_table_1() {
         "{}",
         s.study.specimen().kc
     );
-    assert_eq!(s.study.drive.alpha, 0.7);
+    assert_eq!(s.study.drive.eccentric().unwrap().alpha, 0.7);
     assert_eq!(
         (s.study.time.dt, s.study.time.t_end, s.study.time.t_avg),
         (3e-5, 16.0, 7.0)
@@ -84,7 +84,14 @@ fn paper_table_2() {
     ];
     for (name, m1, m2, f, beta) in expect {
         let rc = s.case(name, &[]).unwrap();
-        assert_eq!((rc.study.drive.m1, rc.study.drive.m2), (m1, m2), "{name}");
+        assert_eq!(
+            (
+                rc.study.drive.eccentric().unwrap().m1,
+                rc.study.drive.eccentric().unwrap().m2
+            ),
+            (m1, m2),
+            "{name}"
+        );
         let range = |v: &str| match rc.vars.iter().find(|r| r.name == v).map(|r| &r.dist) {
             Some(Distribution::Uniform(b)) => (b.min, b.max),
             other => panic!("{name}: {v} is {other:?}"),

@@ -129,7 +129,7 @@ fn a_one_directional_drive_is_impacting_not_sticking() {
         .case("case2", &parse_sets(&sets).unwrap())
         .unwrap()
         .nominal_params();
-    assert_eq!(p.drive.beta_rad, 0.0);
+    assert_eq!(p.drive.eccentric().unwrap().beta_rad, 0.0);
     p.time.t_end = 4.0;
     p.time.t_avg = 2.0;
     let o = dynamics::simulate(&p, &Options::default(), &mut NoHistory)

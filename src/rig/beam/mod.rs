@@ -48,7 +48,7 @@ use mesh::Mesh;
 use serde::{Deserialize, Serialize};
 
 /// Tolerance (m) under which two positions along the beam are considered identical.
-const POS_TOL: f64 = 1e-12;
+pub const POS_TOL: f64 = 1e-12;
 /// Maximum number of elements per segment.
 const MAX_ELEMENTS: usize = 10_000;
 /// Maximum total number of DOFs handled by the dense eigen-solver.

@@ -54,6 +54,24 @@ pub fn of_path(path: &str) -> Option<Unit> {
     if let Some(u) = find(path) {
         return Some(u);
     }
+    if let Some(rest) = path.strip_prefix("drive.") {
+        // the generator written `eccentric:` has the flat form's units; a harmonic
+        // force's amplitudes are in N, its phases in degrees, its point in mm
+        if let Some(key) = rest.strip_prefix("eccentric.") {
+            return find(&format!("drive.{key}"));
+        }
+        return if rest == "harmonic.f_hz" {
+            Some(HZ)
+        } else if rest.ends_with(".amplitude_n") {
+            Some(N)
+        } else if rest.ends_with(".phase_deg") {
+            Some(DEG)
+        } else if rest == "at" {
+            Some(MM)
+        } else {
+            None
+        };
+    }
     let rest = path.strip_prefix("supports")?;
     // past the support's name (`.guide`) or index (`[1]`)
     let key = if let Some(r) = rest.strip_prefix('[') {

@@ -33,7 +33,7 @@ pub mod wear;
 
 pub use assumption::Assumption;
 pub use case::{Case, Measured};
-pub use drive::Drive;
+pub use drive::{Component, Drive, Eccentric, Form as DriveForm, Harmonic, Overtone};
 pub use friction::{DEFAULT_K_T, Friction};
 pub use model::{DriftCheckSpec, IshigamiSpec, Model, SobolGSpec};
 pub use plausibility::Plausibility;
@@ -82,7 +82,8 @@ pub struct Study {
     /// The friction law and its coefficients (`friction:`).
     #[serde(default = "unused::friction")]
     pub friction: Friction,
-    /// The eccentric-mass generator (`drive:`).
+    /// The drive (`drive:`): the eccentric-mass generator or a prescribed harmonic force
+    /// ([`Drive::form`]).
     #[serde(default = "unused::drive")]
     pub drive: Drive,
     /// Time step, duration and averaging window (`time:`).
@@ -242,14 +243,14 @@ pub fn unused_rig_sections() -> RigSections {
             v_stick: friction::DEFAULT_V_STICK,
             v_reg: friction::DEFAULT_V_REG,
         },
-        drive: Drive {
+        drive: Drive::flat(drive::Eccentric {
             m1: 8.0e-3,
             m2: 16.0e-3,
             r: 0.02,
             alpha: 0.7,
             beta_deg: 45.0,
             f_hz: 15.9,
-        },
+        }),
         time: Time {
             dt: 3.0e-5,
             t_end: 2.0,
