@@ -36,8 +36,8 @@ struct Matrix {
 impl Matrix {
     /// The matrix of A_x cos(ωt + φ_x), A_y cos(ωt + φ_y).
     fn harmonic(omega: f64, fx: &Component, fy: &Component) -> Self {
-        let (sx, cx) = fx.phase_rad.sin_cos();
-        let (sy, cy) = fy.phase_rad.sin_cos();
+        let (sx, cx) = quadrant_sin_cos(fx.phase_rad);
+        let (sy, cy) = quadrant_sin_cos(fy.phase_rad);
         Matrix {
             omega,
             xc: fx.amplitude_n * cx,
@@ -54,6 +54,23 @@ impl Matrix {
             self.yc.mul_add(c, self.ys * s),
         )
     }
+}
+
+/// (sin φ, cos φ), exact at the whole quadrants: a phase that is the nearest double to
+/// k·π/2 (what 0°, ±90°, ±180°, ±270° become in radians) gives sine and cosine in
+/// {−1, 0, 1} (libm's cos(π/2) is 6.1e-17, a force of 1e-16 N along an axis the study
+/// wrote none in); any other phase libm's.
+fn quadrant_sin_cos(phi: f64) -> (f64, f64) {
+    let k = (phi / std::f64::consts::FRAC_PI_2).round();
+    if k.abs() <= 4.0 && k * std::f64::consts::FRAC_PI_2 == phi {
+        return match (k as i64).rem_euclid(4) {
+            0 => (0.0, 1.0),
+            1 => (1.0, 0.0),
+            2 => (0.0, -1.0),
+            _ => (-1.0, 0.0),
+        };
+    }
+    phi.sin_cos()
 }
 
 /// The drive of one sample, ready to give its force at any time: the fundamental's
@@ -364,6 +381,25 @@ mod tests {
                 "t = {t}"
             );
         }
+    }
+
+    /// The whole quadrants in degrees (as a study writes them) give exact sines and
+    /// cosines; the others libm's.
+    #[test]
+    fn quadrant_phases_are_exact() {
+        for (deg, sc) in [
+            (0.0, (0.0, 1.0)),
+            (90.0, (1.0, 0.0)),
+            (-90.0, (-1.0, 0.0)),
+            (180.0, (0.0, -1.0)),
+            (-180.0, (0.0, -1.0)),
+            (270.0, (-1.0, 0.0)),
+            (360.0, (0.0, 1.0)),
+        ] {
+            assert_eq!(quadrant_sin_cos(f64::to_radians(deg)), sc, "{deg}°");
+        }
+        let x = 30f64.to_radians();
+        assert_eq!(quadrant_sin_cos(x), x.sin_cos());
     }
 
     #[test]

@@ -11,6 +11,7 @@ mod damaged;
 mod data;
 mod docs;
 mod drift;
+mod drive;
 mod ensemble;
 mod expect;
 mod faults;
