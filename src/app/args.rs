@@ -387,6 +387,16 @@ impl InitBasis {
     }
 }
 
+/// The drive of `init`'s starting study.
+#[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum InitDrive {
+    /// The eccentric-mass generator (the paper's).
+    #[default]
+    Eccentric,
+    /// A prescribed harmonic force (a shaker).
+    Harmonic,
+}
+
 /// The support of `init`'s starting study.
 #[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum InitSupport {
@@ -411,6 +421,9 @@ pub struct InitArgs {
     /// The support: one ring (default), flat bars or lands, or two supports.
     #[arg(long, value_enum, default_value_t = InitSupport::Ring)]
     pub support: InitSupport,
+    /// The drive: the eccentric-mass generator (default) or a prescribed harmonic force.
+    #[arg(long, value_enum, default_value_t = InitDrive::Eccentric)]
+    pub drive: InitDrive,
     /// Replace the file if it exists.
     #[arg(long)]
     pub force: bool,

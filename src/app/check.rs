@@ -186,11 +186,42 @@ fn preview_lines(rc: &ResolvedCase, pv: nominal::Preview) -> (String, Option<Str
             None => line.push('\n'),
         }
     }
+    line.push_str(&drive_line(&rc.nominal_params().drive));
     if !o.others.is_empty() {
         line.push_str("    at each support:\n");
         line.push_str(&super::simulate::supports_text(rc, o, "      "));
     }
     (line, None)
+}
+
+/// The nominal sample's drive force in one line: the generator's amplitudes along its
+/// axes, or a prescribed force's per direction (and its largest value at once).
+fn drive_line(d: &crate::dynamics::params::DriveParams) -> String {
+    use crate::analysis::words::num;
+    use crate::dynamics::params::DriveParams;
+    match d {
+        DriveParams::Eccentric(e) => {
+            let (au, av) = e.amplitudes();
+            format!(
+                "    drive: the eccentric-mass generator at f = {} Hz, force amplitudes α (2πf)² r (m1 + m2) = {} N and α (2πf)² r |m1 − m2| = {} N along its axes\n",
+                num(e.f_hz),
+                num(au.abs()),
+                num(av.abs())
+            )
+        }
+        DriveParams::Harmonic(h) => format!(
+            "    drive: a prescribed harmonic force at f = {} Hz, amplitudes F_x {} N, F_y {} N{}, at most {} N\n",
+            num(h.f_hz),
+            num(h.fx.amplitude_n),
+            num(h.fy.amplitude_n),
+            if h.harmonics.is_empty() {
+                String::new()
+            } else {
+                format!(" and {} further harmonics", h.harmonics.len())
+            },
+            num(d.force_bound_n())
+        ),
+    }
 }
 
 /// One line for the study, one per case.

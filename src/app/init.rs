@@ -7,7 +7,7 @@
 //! every basis).
 
 use super::AppError;
-use super::args::{InitArgs, InitBasis, InitSupport};
+use super::args::{InitArgs, InitBasis, InitDrive, InitSupport};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -21,6 +21,7 @@ const RIG_HYBRID: &str = include_str!("init/rig_hybrid.yaml");
 const SUPPORT_FLAT_BARS: &str = include_str!("init/support_flat_bars.yaml");
 const SUPPORT_LANDS: &str = include_str!("init/support_lands.yaml");
 const SUPPORTS_TWO: &str = include_str!("init/supports_two.yaml");
+const DRIVE_HARMONIC: &str = include_str!("init/drive_harmonic.yaml");
 
 /// The example beam's first six modes at 0.2 m from the clamp (the guide of `--support
 /// two`), contact-normalised: `wearwork modes` of studies/two_supports.yaml, whose beam is
@@ -41,6 +42,38 @@ pub fn template_with(basis: InitBasis, support: InitSupport) -> String {
         InitSupport::Lands => text.replacen("support:\n", &format!("support:\n{SUPPORT_LANDS}"), 1),
         InitSupport::Two => two_supports(&text, basis),
     }
+}
+
+/// `--drive harmonic`: the generator's `drive:` block replaced by a prescribed force at
+/// the same frequency (on a beam or hybrid basis placed by `at` on the tube), and the
+/// generator's angle `beta` no longer drawn.
+pub fn with_drive(text: String, basis: InitBasis, drive: InitDrive) -> String {
+    if drive == InitDrive::Eccentric {
+        return text;
+    }
+    let (start, end) = match (text.find("\ndrive:\n"), text.find("\ntime:\n")) {
+        (Some(a), Some(b)) => (a + 1, b),
+        _ => return text,
+    };
+    let f = text[start..end]
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("f_hz: "))
+        .unwrap_or("15.9")
+        .to_string();
+    let at = if basis == InitBasis::Tabulated {
+        String::new()
+    } else {
+        "  # ASSUMPTION: where the shaker's stinger acts, m from the clamp.\n  at: 0.500\n"
+            .to_string()
+    };
+    let block = DRIVE_HARMONIC
+        .replace("{{F_HZ}}", &f)
+        .replace("{{DRIVE_AT}}\n", &at);
+    let out = format!("{}{block}{}", &text[..start], &text[end..]);
+    out.lines()
+        .filter(|l| !l.trim_start().starts_with("beta: {uniform"))
+        .map(|l| format!("{l}\n"))
+        .collect()
 }
 
 /// `--support two`: the one `support:` block replaced by a guide and the wear specimen;
@@ -128,7 +161,12 @@ pub fn execute(args: &InitArgs, out: &mut impl Write) -> Result<ExitCode, AppErr
         inputs: &[],
     };
     super::outfile::check(&target)?;
-    super::outfile::write(&target, template_with(args.basis, args.support).as_bytes())?;
+    let text = with_drive(
+        template_with(args.basis, args.support),
+        args.basis,
+        args.drive,
+    );
+    super::outfile::write(&target, text.as_bytes())?;
     let p = path.display();
     writeln!(
         out,
@@ -196,6 +234,29 @@ mod tests {
             let s = study::load_str(&text, "init").unwrap_or_else(|e| panic!("{basis:?}: {e}"));
             s.validate(&study::Overrides::none())
                 .unwrap_or_else(|e| panic!("{basis:?}: {e}"));
+        }
+    }
+
+    /// `--drive harmonic`: for every basis and support a valid study with a prescribed
+    /// force (placed by `at` on a beam or hybrid basis) and no generator left, `beta` not
+    /// drawn.
+    #[test]
+    fn every_harmonic_template_is_a_valid_study() {
+        for basis in [InitBasis::Tabulated, InitBasis::Beam, InitBasis::Hybrid] {
+            for support in [InitSupport::Ring, InitSupport::Two] {
+                let text = with_drive(template_with(basis, support), basis, InitDrive::Harmonic);
+                assert!(!text.contains("{{"), "{basis:?}: a placeholder is left");
+                assert!(
+                    text.contains("  harmonic:\n") && !text.contains("m1:"),
+                    "{text}"
+                );
+                assert!(!text.contains("beta:"), "{basis:?}");
+                assert_eq!(text.contains("  at: 0.500"), basis != InitBasis::Tabulated);
+                let s = study::load_str(&text, "init").unwrap_or_else(|e| panic!("{basis:?}: {e}"));
+                assert!(s.study.drive.harmonic.is_some());
+                s.validate(&study::Overrides::none())
+                    .unwrap_or_else(|e| panic!("{basis:?} {support:?}: {e}"));
+            }
         }
     }
 }

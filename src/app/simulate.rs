@@ -26,7 +26,7 @@ pub fn execute(args: &SimulateArgs, out: &mut impl Write) -> Result<ExitCode, Ap
         flag: "--history",
         path,
         // an existing history CSV (its header) is replaced; any other file is refused
-        kind: super::outfile::Kind::History(HISTORY_HEADER),
+        kind: super::outfile::Kind::History(HISTORY_FIRST_COLUMNS),
         force: false,
         inputs: &inputs,
     });
@@ -48,7 +48,7 @@ pub fn execute(args: &SimulateArgs, out: &mut impl Write) -> Result<ExitCode, Ap
         NominalError::Simulation(e) => AppError::Simulation(e),
     })?;
     if let (Some(t), Some(rows)) = (&history_target, &sim.history) {
-        super::outfile::write(t, history_csv(rows).as_bytes())?;
+        super::outfile::write(t, history_csv(rows, &sim.params.drive).as_bytes())?;
     }
     let text = if args.json {
         json_text("the sample", &sim_json(&rc, &sim)?)?
@@ -60,16 +60,25 @@ pub fn execute(args: &SimulateArgs, out: &mut impl Write) -> Result<ExitCode, Ap
 }
 
 /// The header line of the history CSV.
-pub const HISTORY_HEADER: &str = "t_s,u_x_m,u_y_m,f_n_n,f_t_n,v_t_m_s,state\n";
+pub const HISTORY_HEADER: &str = "t_s,u_x_m,u_y_m,f_n_n,f_t_n,v_t_m_s,state,fd_x_n,fd_y_n\n";
 
-/// History as CSV (SI units).
-pub fn history_csv(rows: &[HistoryRow]) -> String {
+/// The columns every history CSV wearwork wrote starts with (before issue 32 it ended
+/// there): what an existing history file must start with to be replaced.
+pub const HISTORY_FIRST_COLUMNS: &str = "t_s,u_x_m,u_y_m,f_n_n,f_t_n,v_t_m_s,state";
+
+/// History as CSV (SI units), with the drive force (F_x, F_y) of `drive` at each row's
+/// time: [`crate::dynamics::drive::Drive::force`]'s closed form, which the kernel's
+/// rotation on the time grid follows within 1e-13 of the force (below the 7 digits
+/// written).
+pub fn history_csv(rows: &[HistoryRow], drive: &DriveParams) -> String {
+    let d = crate::dynamics::drive::Drive::new(drive);
     let mut o = String::from(HISTORY_HEADER);
     for r in rows {
+        let (fx, fy) = d.force(r.t);
         let _ = writeln!(
             o,
-            "{:.6},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{}",
-            r.t, r.ux, r.uy, r.f_n, r.f_t, r.v_t, r.state
+            "{:.6},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{},{:.6e},{:.6e}",
+            r.t, r.ux, r.uy, r.f_n, r.f_t, r.v_t, r.state, fx, fy
         );
     }
     o

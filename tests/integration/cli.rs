@@ -24,7 +24,8 @@ fn num(v: &Value, path: &str) -> f64 {
 
 /// `check` output: a header line, then exactly one line per case, each with its stability
 /// limit and followed by the preview of its nominal sample (contact, regime, W̄; one line
-/// more, saying so, when it never touches the support), and no plausibility warning.
+/// more, saying so, when it never touches the support; then the drive's force amplitude),
+/// and no plausibility warning.
 fn assert_check_report(o: &Out, study_name: &str, cases: &[&str]) {
     assert!(!o.stderr.contains("warning: "), "{}", o.describe());
     let all: Vec<&str> = o.stdout.lines().collect();
@@ -57,6 +58,12 @@ fn assert_check_report(o: &Out, study_name: &str, cases: &[&str]) {
                 "`{never}` after `{preview}`"
             );
         }
+        // the drive's force amplitude (issue 32)
+        let drive = rest.next().unwrap_or_default();
+        assert!(
+            drive.starts_with("    drive: ") && drive.contains(" N"),
+            "`{drive}` after `{preview}`"
+        );
     }
     assert_eq!(lines.len(), 1 + cases.len(), "{}", o.describe());
     assert!(
@@ -502,7 +509,7 @@ fn read_history(path: &Path) -> (String, Vec<Vec<f64>>) {
                 .split(',')
                 .map(|x| x.parse().unwrap_or_else(|_| panic!("bad field in `{l}`")))
                 .collect();
-            assert_eq!(r.len(), 7, "`{l}`");
+            assert_eq!(r.len(), 9, "`{l}`");
             r
         })
         .collect();
@@ -565,7 +572,26 @@ fn simulate_history_csv() {
     let plain = ok(&["simulate", &file, "--case", "c1", "--json"]);
     assert_eq!(o.stdout, plain.stdout);
     let (header, rows) = read_history(&csv);
-    assert_eq!(header, "t_s,u_x_m,u_y_m,f_n_n,f_t_n,v_t_m_s,state");
+    assert_eq!(
+        header,
+        "t_s,u_x_m,u_y_m,f_n_n,f_t_n,v_t_m_s,state,fd_x_n,fd_y_n"
+    );
+    // the drive force: the generator's F_x = A_u cos β cos ωt − A_v sin β sin ωt at
+    // f = 15.9 Hz, β = 45°, α ω² r (m1 ± m2) (small.yaml's nominal sample)
+    let w = 2.0 * std::f64::consts::PI * 15.9;
+    let (au, av) = (0.7 * w * w * 0.02 * 24e-3, 0.7 * w * w * 0.02 * (-8e-3));
+    let s45 = std::f64::consts::FRAC_1_SQRT_2;
+    for r in rows.iter().step_by(997) {
+        let (c, s) = ((w * r[0]).cos(), (w * r[0]).sin());
+        let (fx, fy) = (s45 * (au * c - av * s), s45 * (au * c + av * s));
+        assert!(
+            (r[7] - fx).abs() < 1e-4 * au && (r[8] - fy).abs() < 1e-4 * au,
+            "t {}: fd ({}, {}) against ({fx}, {fy})",
+            r[0],
+            r[7],
+            r[8]
+        );
+    }
     // 1 s at dt = 3e-5 s is 33 334 steps: decimated to at most 20 000 rows, by 2
     assert_history_rows(&rows, 20_000);
     assert!(rows.len() > 10_000, "{} rows", rows.len());
