@@ -16,6 +16,7 @@ pub mod calibration;
 mod case;
 pub mod compare;
 mod drift;
+mod drive;
 pub mod figures;
 mod format;
 pub mod markdown;
@@ -659,7 +660,7 @@ fn fixed_params(
             f.v_reg,
         ),
     ]);
-    v.extend(drive_params(d, &q, &p));
+    v.extend(drive::drive_params(d, &q, &p));
     v.extend([
         q("time", "time step dt", "time.dt", st.time.dt),
         q("time", "simulated time", "time.t_end", st.time.t_end),
@@ -670,63 +671,6 @@ fn fixed_params(
         ),
     ]);
     v
-}
-
-/// The drive's rows of the parameter table, for the drive the study has: the generator's
-/// masses, radius, α, β and f; or a prescribed force's frequency, each direction's
-/// amplitude and phase per harmonic, and its point along the tube when `drive.at` gives it.
-fn drive_params(
-    d: &crate::study::schema::Drive,
-    q: &dyn Fn(&str, &str, &str, f64) -> Param,
-    p: &dyn Fn(&str, &str, String) -> Param,
-) -> Vec<Param> {
-    use crate::study::schema::DriveForm;
-    match d.form() {
-        Ok(DriveForm::Eccentric(e)) => vec![
-            q("drive", "eccentric mass m1", "drive.m1", e.m1),
-            q("drive", "eccentric mass m2", "drive.m2", e.m2),
-            q("drive", "gyration radius r", "drive.r", e.r),
-            q("drive", "correction factor α", "drive.alpha", e.alpha),
-            q("drive", "generator angle β", "drive.beta_deg", e.beta_deg),
-            q("drive", "drive frequency f", "drive.f_hz", e.f_hz),
-        ],
-        Ok(DriveForm::Harmonic(h)) => {
-            let mut v = vec![
-                p(
-                    "drive",
-                    "kind",
-                    "a prescribed harmonic force (a shaker)".into(),
-                ),
-                q("drive", "drive frequency f", "drive.f_hz", h.f_hz),
-            ];
-            let mut component = |what: &str, at: &str, c: &crate::study::schema::Component| {
-                v.push(q(
-                    "drive",
-                    &format!("force amplitude {what}"),
-                    &format!("{at}.amplitude_n"),
-                    c.amplitude_n,
-                ));
-                v.push(q(
-                    "drive",
-                    &format!("force phase {what}"),
-                    &format!("{at}.phase_deg"),
-                    c.phase_deg,
-                ));
-            };
-            component("F_x", "drive.harmonic.fx", &h.fx);
-            component("F_y", "drive.harmonic.fy", &h.fy);
-            for (i, o) in h.harmonics.iter().enumerate() {
-                let at = format!("drive.harmonic.harmonics[{i}]");
-                component(&format!("F_x at {} f", o.order), &format!("{at}.fx"), &o.fx);
-                component(&format!("F_y at {} f", o.order), &format!("{at}.fy"), &o.fy);
-            }
-            if let Some(x) = d.at {
-                v.push(q("drive", "drive point from the clamp", "drive.at", x));
-            }
-            v
-        }
-        Err(_) => Vec::new(),
-    }
 }
 
 /// One row per parameter: its value when every case ran with the same, else each case's

@@ -367,3 +367,36 @@ fn bad_drives_are_refused_at_their_key() {
     }
     assert!(problems.is_empty(), "\n{}", problems.join("\n"));
 }
+
+/// The report of a shaker-driven study speaks of its prescribed force, never of eccentric
+/// masses; `check` previews the force's amplitude.
+#[test]
+fn a_harmonic_study_reports_its_force() {
+    let text = small_with_drive(
+        "  harmonic:\n    f_hz: 15.9\n    fx: {amplitude_n: 4.0}\n    fy: {amplitude_n: 2.0, phase_deg: 90.0}\n",
+    )
+    .replace("name: small", "name: shaker_small");
+    let f = write("shaker_small.yaml", &text);
+    let o = ok(&["check", &f]);
+    assert!(
+        o.stdout.contains(
+            "    drive: a prescribed harmonic force at f = 15.9 Hz, amplitudes F_x 4 N, F_y 2 N, at most 4.472 N"
+        ),
+        "{}",
+        o.stdout
+    );
+    let dir = std::path::Path::new(&f)
+        .parent()
+        .unwrap()
+        .join("shaker_run");
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = dir.to_string_lossy().into_owned();
+    ok(&["run", &f, "--samples", "4", "--out", &out]);
+    let html = std::fs::read_to_string(dir.join("index.html")).unwrap();
+    assert!(html.contains("a prescribed harmonic force (a shaker)"));
+    assert!(html.contains("force amplitude F_x"));
+    assert!(
+        !html.to_lowercase().contains("eccentric"),
+        "the report names eccentric masses"
+    );
+}
