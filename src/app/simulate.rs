@@ -8,6 +8,7 @@ use super::AppError;
 use super::args::SimulateArgs;
 use super::error::{json_text, json_value};
 use crate::dynamics::HistoryRow;
+use crate::dynamics::params::DriveParams;
 pub use crate::runner::nominal::{HistoryWindow, NominalError, Simulated, simulate_case};
 use crate::study::ResolvedCase;
 use crate::study::parse_sets;
@@ -25,7 +26,7 @@ pub fn execute(args: &SimulateArgs, out: &mut impl Write) -> Result<ExitCode, Ap
         flag: "--history",
         path,
         // an existing history CSV (its header) is replaced; any other file is refused
-        kind: super::outfile::Kind::History(HISTORY_HEADER),
+        kind: super::outfile::Kind::History(HISTORY_FIRST_COLUMNS),
         force: false,
         inputs: &inputs,
     });
@@ -47,7 +48,7 @@ pub fn execute(args: &SimulateArgs, out: &mut impl Write) -> Result<ExitCode, Ap
         NominalError::Simulation(e) => AppError::Simulation(e),
     })?;
     if let (Some(t), Some(rows)) = (&history_target, &sim.history) {
-        super::outfile::write(t, history_csv(rows).as_bytes())?;
+        super::outfile::write(t, history_csv(rows, &sim.params.drive).as_bytes())?;
     }
     let text = if args.json {
         json_text("the sample", &sim_json(&rc, &sim)?)?
@@ -59,16 +60,25 @@ pub fn execute(args: &SimulateArgs, out: &mut impl Write) -> Result<ExitCode, Ap
 }
 
 /// The header line of the history CSV.
-pub const HISTORY_HEADER: &str = "t_s,u_x_m,u_y_m,f_n_n,f_t_n,v_t_m_s,state\n";
+pub const HISTORY_HEADER: &str = "t_s,u_x_m,u_y_m,f_n_n,f_t_n,v_t_m_s,state,fd_x_n,fd_y_n\n";
 
-/// History as CSV (SI units).
-pub fn history_csv(rows: &[HistoryRow]) -> String {
+/// The columns every history CSV wearwork wrote starts with (before issue 32 it ended
+/// there): what an existing history file must start with to be replaced.
+pub const HISTORY_FIRST_COLUMNS: &str = "t_s,u_x_m,u_y_m,f_n_n,f_t_n,v_t_m_s,state";
+
+/// History as CSV (SI units), with the drive force (F_x, F_y) of `drive` at each row's
+/// time: [`crate::dynamics::drive::Drive::force`]'s closed form, which the kernel's
+/// rotation on the time grid follows within 1e-13 of the force (below the 7 digits
+/// written).
+pub fn history_csv(rows: &[HistoryRow], drive: &DriveParams) -> String {
+    let d = crate::dynamics::drive::Drive::new(drive);
     let mut o = String::from(HISTORY_HEADER);
     for r in rows {
+        let (fx, fy) = d.force(r.t);
         let _ = writeln!(
             o,
-            "{:.6},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{}",
-            r.t, r.ux, r.uy, r.f_n, r.f_t, r.v_t, r.state
+            "{:.6},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{},{:.6e},{:.6e}",
+            r.t, r.ux, r.uy, r.f_n, r.f_t, r.v_t, r.state, fx, fy
         );
     }
     o
@@ -163,19 +173,34 @@ pub fn text(rc: &ResolvedCase, sim: &Simulated) -> String {
     // the report's number policy: four significant digits (analysis::words::num), the
     // study's own numbers as written, "–" for what a sample without contact has not
     use crate::analysis::words::{as_written, num};
-    let _ = writeln!(
-        s,
-        "  inputs: f = {} Hz, beta = {}°, mu = {}, x = {} mm, y = {} mm, g = {} mm, m1 = {} g, m2 = {} g, r = {} mm",
-        num(p.drive.f_hz),
-        num(crate::units::degrees(p.drive.beta_rad)),
-        num(p.friction.mu_d),
-        num(MM.display(p.contact.x0)),
-        num(MM.display(p.contact.y0)),
-        num(MM.display(p.contact.gap)),
-        as_written(G.display(p.drive.m1)),
-        as_written(G.display(p.drive.m2)),
-        as_written(MM.display(p.drive.r))
-    );
+    let drive = match &p.drive {
+        DriveParams::Eccentric(d) => format!(
+            "beta = {}°, mu = {}, x = {} mm, y = {} mm, g = {} mm, m1 = {} g, m2 = {} g, r = {} mm",
+            num(crate::units::degrees(d.beta_rad)),
+            num(p.friction.mu_d),
+            num(MM.display(p.contact.x0)),
+            num(MM.display(p.contact.y0)),
+            num(MM.display(p.contact.gap)),
+            as_written(G.display(d.m1)),
+            as_written(G.display(d.m2)),
+            as_written(MM.display(d.r))
+        ),
+        DriveParams::Harmonic(h) => format!(
+            "mu = {}, x = {} mm, y = {} mm, g = {} mm, a prescribed force F_x = {} N, F_y = {} N at f{}",
+            num(p.friction.mu_d),
+            num(MM.display(p.contact.x0)),
+            num(MM.display(p.contact.y0)),
+            num(MM.display(p.contact.gap)),
+            num(h.fx.amplitude_n),
+            num(h.fy.amplitude_n),
+            if h.harmonics.is_empty() {
+                String::new()
+            } else {
+                format!(" and {} further harmonics", h.harmonics.len())
+            }
+        ),
+    };
+    let _ = writeln!(s, "  inputs: f = {} Hz, {drive}", num(p.drive.f_hz()));
     let _ = writeln!(
         s,
         "  mean wear work rate W̄   {} mW",

@@ -16,6 +16,7 @@ pub mod calibration;
 mod case;
 pub mod compare;
 mod drift;
+mod drive;
 pub mod figures;
 mod format;
 pub mod markdown;
@@ -675,12 +676,9 @@ fn fixed_params(
             "friction.v_reg",
             f.v_reg,
         ),
-        q("drive", "eccentric mass m1", "drive.m1", d.m1),
-        q("drive", "eccentric mass m2", "drive.m2", d.m2),
-        q("drive", "gyration radius r", "drive.r", d.r),
-        q("drive", "correction factor α", "drive.alpha", d.alpha),
-        q("drive", "generator angle β", "drive.beta_deg", d.beta_deg),
-        q("drive", "drive frequency f", "drive.f_hz", d.f_hz),
+    ]);
+    v.extend(drive::drive_params(d, &q, &p));
+    v.extend([
         q("time", "time step dt", "time.dt", st.time.dt),
         q("time", "simulated time", "time.t_end", st.time.t_end),
         p(

@@ -33,7 +33,7 @@ pub mod wear;
 
 pub use assumption::Assumption;
 pub use case::{Case, Measured};
-pub use drive::Drive;
+pub use drive::{Component, Drive, Eccentric, Form as DriveForm, Harmonic, Overtone};
 pub use friction::{DEFAULT_K_T, Friction};
 pub use model::{DriftCheckSpec, IshigamiSpec, Model, SobolGSpec};
 pub use plausibility::Plausibility;
@@ -82,7 +82,8 @@ pub struct Study {
     /// The friction law and its coefficients (`friction:`).
     #[serde(default = "unused::friction")]
     pub friction: Friction,
-    /// The eccentric-mass generator (`drive:`).
+    /// The drive (`drive:`): the eccentric-mass generator or a prescribed harmonic force
+    /// ([`Drive::form`]).
     #[serde(default = "unused::drive")]
     pub drive: Drive,
     /// Time step, duration and averaging window (`time:`).
@@ -257,14 +258,14 @@ pub fn unused_rig_sections() -> RigSections {
             v_stick: friction::DEFAULT_V_STICK,
             v_reg: friction::DEFAULT_V_REG,
         },
-        drive: Drive {
+        drive: Drive::flat(drive::Eccentric {
             m1: 8.0e-3,
             m2: 16.0e-3,
             r: 0.02,
             alpha: 0.7,
             beta_deg: 45.0,
             f_hz: 15.9,
-        },
+        }),
         time: Time {
             dt: 3.0e-5,
             t_end: 2.0,
@@ -291,14 +292,29 @@ mod unused {
     }
 }
 
+/// The one path of a drive value that has several (the inverse of the tree's alias
+/// for the drive): `drive.eccentric.KEY` is `drive.KEY`, and so is `drive.harmonic.f_hz`
+/// (`drive.f_hz`, the random variable `f`, whichever the form); any other path as it is.
+pub fn drive_canonical(path: &str) -> String {
+    if let Some(rest) = path.strip_prefix("drive.eccentric.") {
+        return format!("drive.{rest}");
+    }
+    if path == "drive.harmonic.f_hz" {
+        return "drive.f_hz".into();
+    }
+    path.to_string()
+}
+
 /// The one spelling of a study value's path, whatever way it names it: digits as indices
 /// (`a.2.b` → `a[2].b`), a support of `supports:` by its index (`supports.guide.gap` →
 /// `supports[0].gap`), and the one-support form of a `supports:` study as its wear
-/// specimen's (`support.gap` → `supports[i].gap`, as [`crate::study`]'s tree sets it).
-/// Two names set the same value exactly when their canonical paths are equal; a case's
-/// own short name is first turned into its path ([`Case::path_of`]).
+/// specimen's (`support.gap` → `supports[i].gap`, as [`crate::study`]'s tree sets it); a
+/// drive's key by its form's path is the flat one (`drive.eccentric.m1` → `drive.m1`,
+/// [`drive_canonical`]). Two names set the same value exactly when their canonical
+/// paths are equal; a case's own short name is first turned into its path
+/// ([`Case::path_of`]).
 pub fn canonical_path(study: &Study, path: &str) -> String {
-    let p = normalise_path(path);
+    let p = drive_canonical(&normalise_path(path));
     if study.supports.is_empty() {
         return p;
     }
