@@ -328,3 +328,46 @@ fn a_sweep_axis_may_be_a_short_name() {
         assert!(e.contains("is an axis of sweep `guide_map`"), "{k}: {e}");
     }
 }
+
+/// A short name for a harmonic drive's value, and the frequency drawn by its form's path
+/// beside `f`: one value under two names is refused at its line (the drive's two
+/// spellings, `drive.harmonic.f_hz` and `drive.f_hz`, are one path), a short name of a
+/// drive value is the value (`--set ax=4.5` fixes it, check previews the force).
+#[test]
+fn a_drive_value_has_one_path_under_every_name() {
+    let t = Scratch::new("short-names-drive");
+    let base = t.at("h.yaml");
+    ok(&[
+        "init", "--drive", "harmonic", "--basis", "beam", "--out", &base,
+    ]);
+    let s = std::fs::read_to_string(&base).unwrap();
+    assert!(s.contains("    random:\n"), "the template changed");
+    let named = s.replacen(
+        "    random:\n",
+        "    names:\n      ax: drive.harmonic.fx.amplitude_n\n    random:\n      ax: {uniform: {min: 3.0, max: 5.0}}\n",
+        1,
+    );
+    let a = t.at("a.yaml");
+    std::fs::write(&a, &named).unwrap();
+    let o = ok(&["check", &a, "--set", "ax=4.5"]);
+    assert!(
+        o.stdout.contains("ax = drive.harmonic.fx.amplitude_n") && o.stdout.contains("F_x 4.5 N"),
+        "{}",
+        o.describe()
+    );
+    let twice = s.replacen(
+        "    random:\n",
+        "    random:\n      drive.harmonic.f_hz: {uniform: {min: 11.0, max: 11.5}}\n",
+        1,
+    );
+    let b = t.at("b.yaml");
+    std::fs::write(&b, &twice).unwrap();
+    let o = bad_input(&["check", &b]);
+    assert!(
+        o.stderr.contains(
+            "`f` sets `drive.f_hz`, already set by random variable `drive.harmonic.f_hz`"
+        ),
+        "{}",
+        o.describe()
+    );
+}
