@@ -200,19 +200,55 @@ struct OvertoneLanes<V: Simd> {
 
 /// The drives of [`Simd::W`] samples on one time grid, side by side (lane i: sample i),
 /// for the lane kernels: the same operations lane by lane, so each lane is bit for bit
-/// its sample's drive alone (`V = f64`: the scalar reference). A generator or a
-/// one-harmonic force runs the fundamental's rotation only (`overtones` is empty and no
-/// step of its loop runs); the further harmonics were allocated before the time loop.
-#[derive(Clone)]
+/// its sample's drive alone (`V = f64`: the scalar reference). This is the fundamental's
+/// rotation (a generator's or a one-harmonic force's whole drive); the further harmonics
+/// are [`Overtones`], which the kernels hold beside it and touch only when a lane has
+/// some — so that this stays the small `Copy` value the generator's always was, and a
+/// drive without further harmonics runs the generator's loop.
+#[derive(Debug, Clone, Copy)]
 pub(crate) struct OscLanes<V: Simd> {
     base: Phase<V>,
-    overtones: Vec<OvertoneLanes<V>>,
     dt: f64,
     k: u64,
 }
 
 impl<V: Simd> OscLanes<V> {
-    /// The drives `drive(i)` (lane i) on the grid of step `dt`.
+    /// The fundamentals of the drives `drive(i)` (lane i) on the grid of step `dt`.
+    pub fn new(drive: impl Fn(usize) -> Drive, dt: f64) -> Self {
+        OscLanes {
+            base: Phase::new(|i| drive(i).base, dt),
+            dt,
+            k: 0,
+        }
+    }
+
+    /// Move to the next grid time.
+    #[inline(always)]
+    pub fn advance(&mut self) {
+        self.k += 1;
+        self.base.advance(self.k, self.dt);
+    }
+
+    /// The fundamental's force (F_x, F_y) of every lane at the current grid time (N).
+    #[inline(always)]
+    pub fn force(&self) -> (V, V) {
+        self.base.force()
+    }
+}
+
+/// The further harmonics of [`Simd::W`] drives side by side, each its own rotation, added
+/// after the fundamental in the study's order (none for a generator or a one-harmonic
+/// force: [`Overtones::is_empty`], and the kernels skip it). Allocated before the time
+/// loop.
+#[derive(Clone)]
+pub(crate) struct Overtones<V: Simd> {
+    list: Vec<OvertoneLanes<V>>,
+    dt: f64,
+    k: u64,
+}
+
+impl<V: Simd> Overtones<V> {
+    /// The further harmonics of the drives `drive(i)` (lane i) on the grid of step `dt`.
     pub fn new(drive: impl Fn(usize) -> Drive, dt: f64) -> Self {
         let d: Vec<Drive> = (0..V::W).map(drive).collect();
         let most = d.iter().map(|d| d.overtones.len()).max().unwrap_or(0);
@@ -224,42 +260,72 @@ impl<V: Simd> OscLanes<V> {
             yc: 0.0,
             ys: 0.0,
         };
-        let overtones = (0..most)
+        let list = (0..most)
             .map(|h| OvertoneLanes {
                 phase: Phase::new(|i| d[i].overtones.get(h).copied().unwrap_or(zero), dt),
                 on: V::from_fn(|i| if h < d[i].overtones.len() { 1.0 } else { 0.0 })
                     .ne(V::splat(0.0)),
             })
             .collect();
-        OscLanes {
-            base: Phase::new(|i| d[i].base, dt),
-            overtones,
-            dt,
-            k: 0,
-        }
+        Overtones { list, dt, k: 0 }
+    }
+
+    /// Whether no lane has a further harmonic.
+    #[inline(always)]
+    pub fn is_empty(&self) -> bool {
+        self.list.is_empty()
     }
 
     /// Move to the next grid time.
     #[inline(always)]
     pub fn advance(&mut self) {
         self.k += 1;
-        self.base.advance(self.k, self.dt);
-        for o in &mut self.overtones {
+        for o in &mut self.list {
             o.phase.advance(self.k, self.dt);
         }
     }
 
-    /// The drive force (F_x, F_y) of every lane at the current grid time (N): the
-    /// fundamental's, then each further harmonic's added in order.
+    /// The fundamental's force `(fx, fy)` with each further harmonic's added in order, at
+    /// the current grid time (N).
     #[inline(always)]
-    pub fn force(&self) -> (V, V) {
-        let (mut fx, mut fy) = self.base.force();
-        for o in &self.overtones {
+    pub fn add(&self, (mut fx, mut fy): (V, V)) -> (V, V) {
+        for o in &self.list {
             let (x, y) = o.phase.force();
             fx = V::select(o.on, fx + x, fx);
             fy = V::select(o.on, fy + y, fy);
         }
         (fx, fy)
+    }
+}
+
+/// A drive's lanes: the fundamental and the further harmonics together, for the tests;
+/// the kernels hold the two apart.
+#[cfg(test)]
+#[derive(Clone)]
+pub(crate) struct DriveLanes<V: Simd> {
+    base: OscLanes<V>,
+    extra: Overtones<V>,
+}
+
+#[cfg(test)]
+impl<V: Simd> DriveLanes<V> {
+    /// The drives `drive(i)` (lane i) on the grid of step `dt`.
+    pub fn new(drive: impl Fn(usize) -> Drive, dt: f64) -> Self {
+        DriveLanes {
+            base: OscLanes::new(&drive, dt),
+            extra: Overtones::new(&drive, dt),
+        }
+    }
+
+    /// Move to the next grid time.
+    pub fn advance(&mut self) {
+        self.base.advance();
+        self.extra.advance();
+    }
+
+    /// The drive force (F_x, F_y) of every lane at the current grid time (N).
+    pub fn force(&self) -> (V, V) {
+        self.extra.add(self.base.force())
     }
 }
 
@@ -317,10 +383,10 @@ mod tests {
         for a in &ds {
             for b in &ds {
                 let pair = [a, b];
-                let mut lanes = OscLanes::<X2<f64>>::new(|i| Drive::new(pair[i]), 3e-5);
-                let mut alone: Vec<OscLanes<f64>> = pair
+                let mut lanes = DriveLanes::<X2<f64>>::new(|i| Drive::new(pair[i]), 3e-5);
+                let mut alone: Vec<DriveLanes<f64>> = pair
                     .iter()
-                    .map(|p| OscLanes::<f64>::new(|_| Drive::new(p), 3e-5))
+                    .map(|p| DriveLanes::<f64>::new(|_| Drive::new(p), 3e-5))
                     .collect();
                 for _ in 0..3000 {
                     let (fx, fy) = lanes.force();
@@ -348,7 +414,7 @@ mod tests {
         ] {
             let d = Drive::new(&p);
             let dt = 3e-5;
-            let mut o = OscLanes::<f64>::new(|_| d.clone(), dt);
+            let mut o = DriveLanes::<f64>::new(|_| d.clone(), dt);
             let mut worst: f64 = 0.0;
             for k in 0..600_000u64 {
                 let (fx, fy) = o.force();

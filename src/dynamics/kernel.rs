@@ -50,7 +50,7 @@
 //! W̄ = (1/T) ∫ F_n |v_t| dt (paper eq. 4, W), contact statistics, motion regime.
 
 use super::contact::{At, ContactLanes, ContactLaw, ForceLanes, StateLanes};
-use super::drive::{Drive, OscLanes};
+use super::drive::{Drive, OscLanes, Overtones};
 pub use super::history::{HistoryRow, HistorySink, LaneHistories, NoHistory, VecHistory};
 use super::params::{DriveParams, Params};
 use super::propagator::{flow, half_kick};
@@ -514,6 +514,8 @@ pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1
     let mut cs = StateLanes::<V>::free();
     let mut acc = AccLanes::<V>::default();
     let mut drive = OscLanes::<V>::new(|i| Drive::new(&ps[i].drive), dt);
+    // a generator's or a one-harmonic force's drive has none: not touched in the loop
+    let mut extra = Overtones::<V>::new(|i| Drive::new(&ps[i].drive), dt);
     let mut en = EnergyLanes::<V> {
         balance: vec![EnergyBalance::default(); V::W],
         prev_power: vec![[0.0f64; 4]; V::W],
@@ -542,6 +544,9 @@ pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1
         wy = wy + m.pc::<PC1>(s.ry);
     }
     let (mut fdx, mut fdy) = drive.force();
+    if !extra.is_empty() {
+        (fdx, fdy) = extra.add((fdx, fdy));
+    }
     let mut cf = V::contact(&ck, model, &mut cs, At { ux, uy, wx, wy });
     let (mut fcx, mut fcy) = (cf.fx, cf.fy);
     if ENERGY {
@@ -585,6 +590,10 @@ pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1
         (fcx, fcy) = (cf.fx, cf.fy);
         drive.advance();
         (fdx, fdy) = drive.force();
+        if !extra.is_empty() {
+            extra.advance();
+            (fdx, fdy) = extra.add((fdx, fdy));
+        }
         if alive < V::W {
             // a failed sample is parked at rest; its results are not used
             let park = |x: &mut V| *x = V::select(dead, zero, *x);

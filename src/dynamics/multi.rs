@@ -28,7 +28,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::contact::{At, ContactLaw};
-use super::drive::{Drive, OscLanes};
+use super::drive::{Drive, OscLanes, Overtones};
 use super::history::{HistoryRow, HistorySink};
 use super::kernel::{
     EnergyBalance, ModeState, Options, Run, SimError, divergence_cause, initial_state,
@@ -232,6 +232,8 @@ fn lanes_ns<V: ContactLaw, H: HistorySink, const ENERGY: bool, const NS: usize>(
     let (g, gd) = kick_shares(&modes, ns);
     let mut st = initial_state::<V>(n, opts);
     let mut drive = OscLanes::<V>::new(|i| Drive::new(&ps[i].drive), dt);
+    // a generator's or a one-harmonic force's drive has none: not touched in the loop
+    let mut extra = Overtones::<V>::new(|i| Drive::new(&ps[i].drive), dt);
     let mut balance = vec![EnergyBalance::default(); V::W];
     let mut prev_power = vec![[0.0f64; 2]; V::W];
     let mut error: Vec<Option<SimError>> = vec![None; V::W];
@@ -244,6 +246,9 @@ fn lanes_ns<V: ContactLaw, H: HistorySink, const ENERGY: bool, const NS: usize>(
     // forces at t = 0 with the initial velocity (v₀ is in `r` so far), then
     // v⁻ := v₀ − ½ kick₀
     let (mut fdx, mut fdy) = drive.force();
+    if !extra.is_empty() {
+        (fdx, fdy) = extra.add((fdx, fdy));
+    }
     for (s, sp) in sup.iter_mut().enumerate() {
         sp.evaluate(start_point(&modes, &st, s));
         (fcx[s], fcy[s]) = (sp.fx, sp.fy);
@@ -280,6 +285,10 @@ fn lanes_ns<V: ContactLaw, H: HistorySink, const ENERGY: bool, const NS: usize>(
         }
         drive.advance();
         (fdx, fdy) = drive.force();
+        if !extra.is_empty() {
+            extra.advance();
+            (fdx, fdy) = extra.add((fdx, fdy));
+        }
         if alive < V::W {
             // a failed sample is parked at rest; its results are not used
             park_dead(dead, &mut st, &mut sup, (&mut fcx, &mut fcy), &mut sums);
