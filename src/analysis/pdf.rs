@@ -658,7 +658,8 @@ fn dct2(x: &[f64]) -> Vec<f64> {
 }
 
 /// In-place iterative radix-2 FFT (forward, e^(−2πi jk/m)); m must be a power of two.
-fn fft(re: &mut [f64], im: &mut [f64]) {
+/// (Also Welch's PSD estimate's, [`super::spectrum`].)
+pub(crate) fn fft(re: &mut [f64], im: &mut [f64]) {
     let m = re.len();
     if m < 2 || !m.is_power_of_two() || im.len() != m {
         return;

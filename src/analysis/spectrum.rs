@@ -7,7 +7,10 @@
 //! One-sided density in units² per Hz: for segment x_0…x_{L−1} at sampling rate f_s with
 //! window w, P_k = 2 |Σ w_n x_n e^{−2πikn/L}|² / (f_s Σ w_n²) for 0 < k < L/2 (the
 //! factor 2 folding the negative frequencies; 1 at k = 0 and k = L/2), so that
-//! Σ_k P_k f_s/L is the signal's mean square.
+//! Σ_k P_k f_s/L is the signal's mean square. The transform is the kernel density
+//! estimate's ([`super::pdf::fft`]).
+
+use super::pdf::fft;
 
 /// Welch's estimate of the one-sided PSD of `x` sampled at `fs` (Hz), segments of `seg`
 /// points (a power of 2, at most `x.len()`): the frequencies k f_s/seg (Hz) and the
@@ -55,41 +58,6 @@ pub fn band_power(f: &[f64], p: &[f64], lo: f64, hi: f64) -> f64 {
         .filter(|(fk, _)| **fk >= lo && **fk < hi)
         .map(|(_, pk)| pk * df)
         .sum()
-}
-
-/// In-place radix-2 decimation-in-time FFT of (re, im), length a power of 2:
-/// X_k = Σ x_n e^{−2πikn/L}.
-fn fft(re: &mut [f64], im: &mut [f64]) {
-    let n = re.len();
-    let mut j = 0;
-    for i in 1..n {
-        let mut bit = n >> 1;
-        while j & bit != 0 {
-            j ^= bit;
-            bit >>= 1;
-        }
-        j |= bit;
-        if i < j {
-            re.swap(i, j);
-            im.swap(i, j);
-        }
-    }
-    let mut len = 2;
-    while len <= n {
-        let ang = -std::f64::consts::TAU / len as f64;
-        for start in (0..n).step_by(len) {
-            for k in 0..len / 2 {
-                let (s, c) = (ang * k as f64).sin_cos();
-                let (a, b) = (start + k, start + k + len / 2);
-                let (tr, ti) = (re[b] * c - im[b] * s, re[b] * s + im[b] * c);
-                re[b] = re[a] - tr;
-                im[b] = im[a] - ti;
-                re[a] += tr;
-                im[a] += ti;
-            }
-        }
-        len <<= 1;
-    }
 }
 
 #[cfg(test)]
