@@ -214,11 +214,7 @@ fn drive_line(d: &crate::dynamics::params::DriveParams) -> String {
             num(h.f_hz),
             num(h.fx.amplitude_n),
             num(h.fy.amplitude_n),
-            if h.harmonics.is_empty() {
-                String::new()
-            } else {
-                format!(" and {} further harmonics", h.harmonics.len())
-            },
+            super::simulate::further_harmonics(h),
             num(d.force_bound_n())
         ),
     }

@@ -157,21 +157,8 @@ pub fn supports_text(rc: &ResolvedCase, o: &crate::dynamics::Outputs, indent: &s
     s
 }
 
-/// `simulate` for people.
-pub fn text(rc: &ResolvedCase, sim: &Simulated) -> String {
-    let o = &sim.run.outputs;
-    let p = &sim.params;
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "case `{}`: one sample, {} s at dt = {:.2e} s, averaged over the last {} s",
-        rc.name,
-        p.time.t_end,
-        p.time.dt,
-        p.time.t_end - p.time.t_avg
-    );
-    // the report's number policy: four significant digits (analysis::words::num), the
-    // study's own numbers as written, "–" for what a sample without contact has not
+/// The sample's inputs in words: f, the drive's values, μ, the support's offsets and gap.
+fn inputs(p: &crate::dynamics::Params) -> String {
     use crate::analysis::words::{as_written, num};
     let drive = match &p.drive {
         DriveParams::Eccentric(d) => format!(
@@ -193,14 +180,38 @@ pub fn text(rc: &ResolvedCase, sim: &Simulated) -> String {
             num(MM.display(p.contact.gap)),
             num(h.fx.amplitude_n),
             num(h.fy.amplitude_n),
-            if h.harmonics.is_empty() {
-                String::new()
-            } else {
-                format!(" and {} further harmonics", h.harmonics.len())
-            }
+            further_harmonics(h)
         ),
     };
-    let _ = writeln!(s, "  inputs: f = {} Hz, {drive}", num(p.drive.f_hz()));
+    format!("f = {} Hz, {drive}", num(p.drive.f_hz()))
+}
+
+/// " and N further harmonics" of a harmonic drive that has some (empty otherwise).
+pub(crate) fn further_harmonics(h: &crate::dynamics::params::HarmonicParams) -> String {
+    if h.harmonics.is_empty() {
+        String::new()
+    } else {
+        format!(" and {} further harmonics", h.harmonics.len())
+    }
+}
+
+/// `simulate` for people.
+pub fn text(rc: &ResolvedCase, sim: &Simulated) -> String {
+    let o = &sim.run.outputs;
+    let p = &sim.params;
+    // the report's number policy: four significant digits (analysis::words::num), the
+    // study's own numbers as written, "–" for what a sample without contact has not
+    use crate::analysis::words::num;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "case `{}`: one sample, {} s at dt = {:.2e} s, averaged over the last {} s",
+        rc.name,
+        p.time.t_end,
+        p.time.dt,
+        p.time.t_end - p.time.t_avg
+    );
+    let _ = writeln!(s, "  inputs: {}", inputs(p));
     let _ = writeln!(
         s,
         "  mean wear work rate W̄   {} mW",
