@@ -217,6 +217,25 @@ fn drive_line(d: &crate::dynamics::params::DriveParams) -> String {
             super::simulate::further_harmonics(h),
             num(d.force_bound_n())
         ),
+        DriveParams::Measured(m) => format!(
+            "    drive: the measured force history `{}` ({} rows over {} s, SHA-256 {}…), replayed {} × {}, at most {} N, mean frequency {}\n",
+            m.file,
+            m.rows,
+            num(m.span_s),
+            &m.sha256[..m.sha256.len().min(12)],
+            if m.repeat {
+                format!("every {} s", num(m.period_s))
+            } else {
+                "once".to_string()
+            },
+            num(m.scale),
+            num(d.force_bound_n()),
+            if m.mean_hz.is_finite() {
+                format!("{} Hz", num(m.mean_hz))
+            } else {
+                "none (the force never crosses its mean)".to_string()
+            }
+        ),
     }
 }
 

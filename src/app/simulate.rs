@@ -182,7 +182,19 @@ fn inputs(p: &crate::dynamics::Params) -> String {
             num(h.fy.amplitude_n),
             further_harmonics(h)
         ),
+        DriveParams::Measured(m) => format!(
+            "mu = {}, x = {} mm, y = {} mm, g = {} mm, the measured force `{}` × {}",
+            num(p.friction.mu_d),
+            num(MM.display(p.contact.x0)),
+            num(MM.display(p.contact.y0)),
+            num(MM.display(p.contact.gap)),
+            m.file,
+            num(m.scale)
+        ),
     };
+    if p.drive.measured().is_some() {
+        return drive;
+    }
     format!("f = {} Hz, {drive}", num(p.drive.f_hz()))
 }
 

@@ -402,6 +402,7 @@ fn batch_on(
                 && q.time.dt.to_bits() == first.time.dt.to_bits()
                 && q.time.steps() == first.time.steps()
                 && q.friction.model == first.friction.model
+                && q.drive.lanes_key() == first.drive.lanes_key()
                 && super::multi::needed(q) == super::multi::needed(first)
                 && super::multi::structure(q) == super::multi::structure(first)
         };

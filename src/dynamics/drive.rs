@@ -79,6 +79,8 @@ fn quadrant_sin_cos(phi: f64) -> (f64, f64) {
 pub struct Drive {
     base: Matrix,
     overtones: Vec<Matrix>,
+    /// A measured history's replay (its force is this, the matrices zero).
+    replay: Option<super::measured_force::Replay>,
 }
 
 impl Drive {
@@ -99,8 +101,20 @@ impl Drive {
                         ys: av * cb,
                     },
                     overtones: Vec::new(),
+                    replay: None,
                 }
             }
+            DriveParams::Measured(m) => Drive {
+                base: Matrix {
+                    omega: 0.0,
+                    xc: 0.0,
+                    xs: 0.0,
+                    yc: 0.0,
+                    ys: 0.0,
+                },
+                overtones: Vec::new(),
+                replay: m.replay(),
+            },
             DriveParams::Harmonic(h) => {
                 let omega = tau * h.f_hz;
                 Drive {
@@ -110,6 +124,7 @@ impl Drive {
                         .iter()
                         .map(|o| Matrix::harmonic(o.order as f64 * omega, &o.fx, &o.fy))
                         .collect(),
+                    replay: None,
                 }
             }
         }
@@ -118,6 +133,9 @@ impl Drive {
     /// Drive force (F_x, F_y) at time t (N), in closed form.
     #[inline]
     pub fn force(&self, t: f64) -> (f64, f64) {
+        if let Some(r) = &self.replay {
+            return r.force(t);
+        }
         let (s, c) = (self.base.omega * t).sin_cos();
         let (mut fx, mut fy) = self.base.at(c, s);
         for o in &self.overtones {

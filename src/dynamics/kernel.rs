@@ -52,6 +52,7 @@
 use super::contact::{At, ContactLanes, ContactLaw, ForceLanes, StateLanes};
 use super::drive::{Drive, OscLanes, Overtones};
 pub use super::history::{HistoryRow, HistorySink, LaneHistories, NoHistory, VecHistory};
+use super::measured_force::ReplayLanes;
 use super::params::{DriveParams, Params};
 use super::propagator::{flow, half_kick};
 use super::simd::{Mask, Simd};
@@ -187,6 +188,10 @@ pub fn divergence_cause(p: &Params, delta: f64) -> String {
             ),
             DriveParams::Harmonic(_) => format!(
                 "{head}: the prescribed drive force, up to {drive:.2e} N (its amplitudes `drive.harmonic.fx.amplitude_n`, `fy` and the harmonics' at their peaks at once), is {far} what this support takes (K_c·g = {support:.2e} N); is an amplitude in the wrong unit (N expected), or `support.kc` too small?"
+            ),
+            DriveParams::Measured(m) => format!(
+                "{head}: the measured drive force, up to {drive:.2e} N (the history `{}` × `drive.measured.scale` {}), is {far} what this support takes (K_c·g = {support:.2e} N); is the file's force in N (not kN or mN), the scale right, or `support.kc` too small?",
+                m.file, m.scale
             ),
         }
     } else {
@@ -516,6 +521,8 @@ pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1
     let mut drive = OscLanes::<V>::new(|i| Drive::new(&ps[i].drive), dt);
     // a generator's or a one-harmonic force's drive has none: not touched in the loop
     let mut extra = Overtones::<V>::new(|i| Drive::new(&ps[i].drive), dt);
+    // a measured history's replay (none for the other drives: not touched in the loop)
+    let mut replay = ReplayLanes::<V>::new(|i| ps[i].drive.measured().and_then(|m| m.replay()), dt);
     let mut en = EnergyLanes::<V> {
         balance: vec![EnergyBalance::default(); V::W],
         prev_power: vec![[0.0f64; 4]; V::W],
@@ -546,6 +553,9 @@ pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1
     let (mut fdx, mut fdy) = drive.force();
     if !extra.is_empty() {
         (fdx, fdy) = extra.add((fdx, fdy));
+    }
+    if let Some(r) = &replay {
+        (fdx, fdy) = r.add((fdx, fdy));
     }
     let mut cf = V::contact(&ck, model, &mut cs, At { ux, uy, wx, wy });
     let (mut fcx, mut fcy) = (cf.fx, cf.fy);
@@ -593,6 +603,10 @@ pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1
         if !extra.is_empty() {
             extra.advance();
             (fdx, fdy) = extra.add((fdx, fdy));
+        }
+        if let Some(r) = &mut replay {
+            r.advance();
+            (fdx, fdy) = r.add((fdx, fdy));
         }
         if alive < V::W {
             // a failed sample is parked at rest; its results are not used

@@ -7,6 +7,7 @@ pub mod drive;
 pub mod features;
 pub mod history;
 pub mod kernel;
+pub mod measured_force;
 pub(crate) mod multi;
 pub mod params;
 pub mod propagator;

@@ -33,6 +33,7 @@ use super::history::{HistoryRow, HistorySink};
 use super::kernel::{
     EnergyBalance, ModeState, Options, Run, SimError, divergence_cause, initial_state,
 };
+use super::measured_force::ReplayLanes;
 use super::params::{FrictionModel, Params, Shape};
 use super::propagator::{flow, half_kick};
 use super::simd::{Mask, Simd};
@@ -234,6 +235,8 @@ fn lanes_ns<V: ContactLaw, H: HistorySink, const ENERGY: bool, const NS: usize>(
     let mut drive = OscLanes::<V>::new(|i| Drive::new(&ps[i].drive), dt);
     // a generator's or a one-harmonic force's drive has none: not touched in the loop
     let mut extra = Overtones::<V>::new(|i| Drive::new(&ps[i].drive), dt);
+    // a measured history's replay (none for the other drives: not touched in the loop)
+    let mut replay = ReplayLanes::<V>::new(|i| ps[i].drive.measured().and_then(|m| m.replay()), dt);
     let mut balance = vec![EnergyBalance::default(); V::W];
     let mut prev_power = vec![[0.0f64; 2]; V::W];
     let mut error: Vec<Option<SimError>> = vec![None; V::W];
@@ -248,6 +251,9 @@ fn lanes_ns<V: ContactLaw, H: HistorySink, const ENERGY: bool, const NS: usize>(
     let (mut fdx, mut fdy) = drive.force();
     if !extra.is_empty() {
         (fdx, fdy) = extra.add((fdx, fdy));
+    }
+    if let Some(r) = &replay {
+        (fdx, fdy) = r.add((fdx, fdy));
     }
     for (s, sp) in sup.iter_mut().enumerate() {
         sp.evaluate(start_point(&modes, &st, s));
@@ -288,6 +294,10 @@ fn lanes_ns<V: ContactLaw, H: HistorySink, const ENERGY: bool, const NS: usize>(
         if !extra.is_empty() {
             extra.advance();
             (fdx, fdy) = extra.add((fdx, fdy));
+        }
+        if let Some(r) = &mut replay {
+            r.advance();
+            (fdx, fdy) = r.add((fdx, fdy));
         }
         if alive < V::W {
             // a failed sample is parked at rest; its results are not used

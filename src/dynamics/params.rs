@@ -162,6 +162,48 @@ pub enum DriveParams {
     Eccentric(EccentricParams),
     /// A prescribed force F_d = Σ_h A_d,h cos(h ω t + φ_d,h) per direction d.
     Harmonic(HarmonicParams),
+    /// A measured force history replayed (docs/MODEL.md §2.2b).
+    Measured(Box<MeasuredParams>),
+}
+
+/// A measured force history replayed at the drive point ([`super::measured_force`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MeasuredParams {
+    /// The CSV file as the study names it (relative to the study file).
+    pub file: String,
+    /// SHA-256 of the file's bytes (hex).
+    pub sha256: String,
+    /// Rows of the record.
+    pub rows: usize,
+    /// Replayed periodically.
+    pub repeat: bool,
+    /// The replay period P (s) (repeated), else the record's span.
+    pub period_s: f64,
+    /// The factor s on the force.
+    pub scale: f64,
+    /// The record's mean frequency (Hz; [`super::measured_force::Table::mean_frequency`]),
+    /// what per-cycle outputs count cycles of; NaN without a crossing of its mean.
+    pub mean_hz: f64,
+    /// The record's largest |F| (N), unscaled.
+    pub peak_n: f64,
+    /// The record's span (s).
+    pub span_s: f64,
+    /// The record, read from the file when the case was resolved (not in params.json:
+    /// the file and its SHA-256 are).
+    #[serde(skip)]
+    pub table: Option<std::sync::Arc<super::measured_force::Table>>,
+}
+
+impl MeasuredParams {
+    /// The replay the kernels run (None before the record is read).
+    pub fn replay(&self) -> Option<super::measured_force::Replay> {
+        Some(super::measured_force::Replay {
+            table: self.table.clone()?,
+            repeat: self.repeat,
+            period: self.period_s,
+            scale: self.scale,
+        })
+    }
 }
 
 /// Eccentric-mass generator, paper eqs. (5)–(6).
@@ -229,7 +271,26 @@ impl DriveParams {
     pub fn eccentric(&self) -> Option<&EccentricParams> {
         match self {
             DriveParams::Eccentric(e) => Some(e),
-            DriveParams::Harmonic(_) => None,
+            DriveParams::Harmonic(_) | DriveParams::Measured(_) => None,
+        }
+    }
+
+    /// The measured history, if the drive replays one.
+    pub fn measured(&self) -> Option<&MeasuredParams> {
+        match self {
+            DriveParams::Measured(m) => Some(m),
+            _ => None,
+        }
+    }
+
+    /// What must be equal for two samples to run side by side in one group of lanes: the
+    /// kind of drive and, for a replay, the record (its SHA-256), once or repeated, and
+    /// the period.
+    pub fn lanes_key(&self) -> (u8, Option<(&str, bool, u64)>) {
+        match self {
+            DriveParams::Eccentric(_) => (0, None),
+            DriveParams::Harmonic(_) => (1, None),
+            DriveParams::Measured(m) => (2, Some((&m.sha256, m.repeat, m.period_s.to_bits()))),
         }
     }
 
@@ -237,15 +298,17 @@ impl DriveParams {
     pub fn eccentric_mut(&mut self) -> Option<&mut EccentricParams> {
         match self {
             DriveParams::Eccentric(e) => Some(e),
-            DriveParams::Harmonic(_) => None,
+            DriveParams::Harmonic(_) | DriveParams::Measured(_) => None,
         }
     }
 
-    /// The drive frequency f (Hz): the generator's, or the harmonic force's fundamental.
+    /// The drive frequency f (Hz): the generator's, the harmonic force's fundamental, or
+    /// a measured history's mean frequency (NaN when it has none).
     pub fn f_hz(&self) -> f64 {
         match self {
             DriveParams::Eccentric(e) => e.f_hz,
             DriveParams::Harmonic(h) => h.f_hz,
+            DriveParams::Measured(m) => m.mean_hz,
         }
     }
 
@@ -271,6 +334,7 @@ impl DriveParams {
                         .sum::<f64>();
                 ax.hypot(ay)
             }
+            DriveParams::Measured(m) => (m.scale * m.peak_n).abs(),
         }
     }
 
@@ -288,6 +352,7 @@ impl DriveParams {
                     .max(1);
                 h.f_hz * top as f64
             }
+            DriveParams::Measured(m) => m.mean_hz,
         }
     }
 
@@ -297,6 +362,7 @@ impl DriveParams {
         match self {
             DriveParams::Eccentric(_) => "the eccentric-mass generator",
             DriveParams::Harmonic(_) => "the prescribed harmonic force",
+            DriveParams::Measured(_) => "the measured force history",
         }
     }
 }

@@ -55,6 +55,38 @@ pub(super) fn drive_params(
             }
             v
         }
+        Ok(DriveForm::Measured(m)) => {
+            let mut v = vec![
+                p(
+                    "drive",
+                    "kind",
+                    "a measured force history, replayed (a shaker)".into(),
+                ),
+                p("drive", "force history file", format!("`{}`", m.file)),
+                p(
+                    "drive",
+                    "replayed",
+                    if m.repeat {
+                        "periodically".into()
+                    } else {
+                        "once".into()
+                    },
+                ),
+                q(
+                    "drive",
+                    "scale on the force",
+                    "drive.measured.scale",
+                    m.scale,
+                ),
+            ];
+            if let Some(t) = m.period_s {
+                v.push(q("drive", "replay period", "drive.measured.period_s", t));
+            }
+            if let Some(x) = d.at {
+                v.push(q("drive", "drive point from the clamp", "drive.at", x));
+            }
+            v
+        }
         Err(_) => Vec::new(),
     }
 }

@@ -56,6 +56,7 @@ pub(super) fn run_cases(
     let study_file = std::path::Path::new(&study.file);
     let claimed = claim(&out, study_file, &cases, opts, stage)?;
     let template = claimed.write_study(&as_run.text, study_file, &study.text, own_template)?;
+    super::folder::write_inputs(&out, study_file, &input_files(&cases))?;
     // a long run says how long before it starts
     if opts.progress {
         announce(study, &cases, &claimed.states, &pool, threads);
@@ -131,7 +132,8 @@ pub(super) fn run_cases(
     };
     let computed = sim.appended;
     let wall_s = t0.elapsed().as_secs_f64();
-    let provenance = provenance(&out, opts, started, threads, wall_s, computed)?;
+    let inputs = input_files(&cases);
+    let provenance = provenance(&out, opts, started, (threads, wall_s, computed), inputs)?;
     Ok(settled.into_result(Record {
         original: study.text.clone(),
         report_date: provenance.date_utc.clone().unwrap_or_default(),
@@ -145,15 +147,25 @@ pub(super) fn run_cases(
     }))
 }
 
+/// The run's input files besides the study, once each, in the cases' order.
+fn input_files(cases: &[PreparedCase]) -> Vec<store::InputFile> {
+    let mut v: Vec<store::InputFile> = Vec::new();
+    for f in cases.iter().flat_map(|pc| pc.id.inputs.iter()) {
+        if !v.contains(f) {
+            v.push(f.clone());
+        }
+    }
+    v
+}
+
 /// provenance.json of this invocation written (a resumed run keeps the record of the
 /// invocations before it).
 fn provenance(
     out: &std::path::Path,
     opts: &RunOptions,
     started: String,
-    threads: usize,
-    wall_s: f64,
-    computed: u64,
+    (threads, wall_s, computed): (usize, f64, u64),
+    inputs: Vec<store::InputFile>,
 ) -> Result<Provenance, RunError> {
     let date = store::utc_now();
     let mut invocations = if opts.resume {
@@ -182,6 +194,7 @@ fn provenance(
         wall_time_s: Some(wall_s),
         invocations,
         shards: Vec::new(),
+        inputs,
     };
     write_atomic(&out.join(PROVENANCE), &provenance.json()?)?;
     Ok(provenance)

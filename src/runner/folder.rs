@@ -141,6 +141,33 @@ impl Claimed {
     }
 }
 
+/// The files the study reads (a measured drive's history) copied into run folder `out`,
+/// under [`store::names::INPUTS_DIR`] at their paths in the study, so that the folder's
+/// own study finds them (`report DIR`, `merge`); each read again and refused when it is
+/// no longer the file the run's identity holds (changed since validation).
+pub(super) fn write_inputs(
+    out: &Path,
+    study_file: &Path,
+    inputs: &[store::InputFile],
+) -> Result<(), RunError> {
+    for f in inputs {
+        let bytes = crate::study::measured::history_bytes(study_file, &f.file)
+            .map_err(|e| RunError::Options(format!("`{}`: {}", f.key, e.message)))?;
+        if store::sha256_hex(&bytes) != f.sha256 {
+            return Err(RunError::Options(format!(
+                "`{}`: `{}` changed while the run started (SHA-256 {} when the study was checked); run again",
+                f.key, f.file, f.sha256
+            )));
+        }
+        let dst = out.join(store::names::INPUTS_DIR).join(&f.file);
+        if let Some(dir) = dst.parent() {
+            fs::create_dir_all(dir).map_err(io("cannot create", dir))?;
+        }
+        write_atomic(&dst, &bytes)?;
+    }
+    Ok(())
+}
+
 /// A study's own report template written into run folder `out`
 /// (`templates/report.html`).
 pub(super) fn write_template(out: &Path, text: &str) -> Result<(), RunError> {

@@ -518,6 +518,21 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunResult, RunError> {
             cases.push((id, analysed));
         }
     }
+    // the shards' copies of the files the study reads (the first shard's; every shard's
+    // identity holds the same SHA-256)
+    let inputs: Vec<store::InputFile> = {
+        let mut v: Vec<store::InputFile> = Vec::new();
+        for f in cases
+            .iter()
+            .flat_map(|(id, _): &(store::CaseIdentity, _)| id.inputs.iter())
+        {
+            if !v.contains(f) {
+                v.push(f.clone());
+            }
+        }
+        v
+    };
+    super::folder::write_inputs(out, &dirs[0].join(STUDY_ORIGINAL), &inputs)?;
     let provenance = Provenance {
         merged_from: Some(dirs.iter().map(|d| d.display().to_string()).collect()),
         shards: dirs
@@ -532,6 +547,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<RunResult, RunError> {
         program: "wearwork".into(),
         version: env!("CARGO_PKG_VERSION").into(),
         git_commit: Some(env!("WEARWORK_GIT_COMMIT").into()),
+        inputs,
         ..Default::default()
     };
     let original =

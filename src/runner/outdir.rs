@@ -45,8 +45,9 @@ pub const RUN_FILES: [&str; 7] = [
 ];
 
 /// The folders of a run folder's top level that are not cases: a study's own report
-/// template, the stages of a wear drift.
-pub const RUN_FOLDERS: [&str; 2] = ["templates", "drift"];
+/// template, the stages of a wear drift, the copies of the files the study reads
+/// (`inputs/`: a measured drive's history).
+pub const RUN_FOLDERS: [&str; 3] = ["templates", "drift", super::store::names::INPUTS_DIR];
 
 /// The files of a case folder.
 const CASE_FILES: [&str; 3] = ["run.json", "samples.csv", "columns.json"];
@@ -194,6 +195,11 @@ fn is_file(p: &Path) -> bool {
     fs::symlink_metadata(p).is_ok_and(|m| m.is_file())
 }
 
+/// Whether `p` is a folder holding only regular files and folders of them (no link).
+fn only_files(p: &Path) -> bool {
+    is_dir(p) && entries(p).iter().all(|(_, f)| is_file(f) || only_files(f))
+}
+
 /// Whether `p` is a folder (not a link to one).
 fn is_dir(p: &Path) -> bool {
     fs::symlink_metadata(p).is_ok_and(|m| m.is_dir())
@@ -274,6 +280,8 @@ pub fn run_strangers(dir: &Path, ctx: &RunFolder) -> Vec<String> {
                 && entries(&p)
                     .iter()
                     .all(|(n, f)| n == "report.html" && is_file(f))
+        } else if name == super::store::names::INPUTS_DIR {
+            only_files(&p)
         } else if name == "drift" && is_dir(&p) {
             drift_strangers(&p, &mut out);
             true

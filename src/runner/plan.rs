@@ -134,6 +134,7 @@ pub fn prepare(study: &ValidStudy, opts: &RunOptions) -> Result<Vec<PreparedCase
                 .into_iter()
                 .filter(|(n, _)| rc.vars.iter().any(|v| &v.name == n))
                 .collect(),
+            inputs: super::store::InputFile::of_case(rc),
             shard: opts.shard,
             analysis: rc.study.analysis.clone(),
             model: ModelKind::of(&rc.study.model),

@@ -18,6 +18,7 @@ pub mod drift;
 pub mod error;
 pub mod expect;
 pub mod limits;
+pub mod measured;
 pub mod names;
 pub mod overrides;
 pub mod planning;

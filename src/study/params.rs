@@ -7,7 +7,7 @@ use super::schema::{
 };
 use crate::dynamics::params::{
     Component as KComponent, ContactParams, DriveParams, EccentricParams, FrictionParams,
-    HarmonicParams, OtherSupport, Overtone as KOvertone, Params, Shape, TimeParams,
+    HarmonicParams, MeasuredParams, OtherSupport, Overtone as KOvertone, Params, Shape, TimeParams,
 };
 use crate::rig::hybrid::{HybridMode, Measured, Sources};
 use crate::rig::{ModalBasis, Mode};
@@ -85,7 +85,7 @@ pub fn build_basis(study: &Study) -> Result<ModalBasis, (String, String)> {
 /// generator is). The modes are the same either way ([`crate::rig::beam::solve_at`] adds
 /// no node); only φd changes.
 fn drive_point(study: &Study) -> Vec<f64> {
-    match (study.drive.harmonic.is_some(), study.drive.at) {
+    match (study.drive.prescribed(), study.drive.at) {
         (true, Some(at)) => vec![at],
         _ => Vec::new(),
     }
@@ -280,6 +280,19 @@ pub fn drive_of(study: &Study) -> DriveParams {
                 })
                 .collect(),
         }),
+        // the record's numbers come with it ([`super::measured::attach`])
+        Ok(DriveForm::Measured(m)) => DriveParams::Measured(Box::new(MeasuredParams {
+            file: m.file.clone(),
+            sha256: String::new(),
+            rows: 0,
+            repeat: m.repeat,
+            period_s: m.period_s.unwrap_or(f64::NAN),
+            scale: m.scale,
+            mean_hz: f64::NAN,
+            peak_n: f64::NAN,
+            span_s: f64::NAN,
+            table: None,
+        })),
         form => {
             let e = match form {
                 Ok(DriveForm::Eccentric(e)) => e,

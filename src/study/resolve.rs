@@ -44,6 +44,9 @@ pub struct ResolvedCase {
     tree: Value,
     /// Modal basis of the nominal configuration (reused unless a variable touches `rig`).
     pub basis: ModalBasis,
+    /// A measured drive's force history, read when the case was resolved (None for
+    /// another drive).
+    pub record: Option<super::measured::Record>,
 }
 
 impl LoadedStudy {
@@ -101,18 +104,21 @@ pub(crate) fn resolve(
     let reuse = rig_basis.filter(|_| !r.touches_rig(&vars));
     let basis = r.check_nominal(&study, reuse)?;
     r.check_range_ends(&nominal, &vars, &basis)?;
-    Ok(r.resolved(study, vars, tree, basis))
+    let record = r.record(&study)?;
+    Ok(r.resolved(study, vars, tree, basis, record))
 }
 
 /// Case `ci` as [`resolve`] gives it, its values not validated and its modal basis
 /// `basis` given, not built: for a case whose values were validated already, with this
 /// basis (the study as run of a validated study, checked value by value against the case
-/// that was run: [`super::ValidStudy::as_run`]).
+/// that was run: [`super::ValidStudy::as_run`]), and a measured drive's record `record`
+/// (the case run's: the text as run is not next to the file).
 pub(crate) fn resolve_validated(
     s: &LoadedStudy,
     ci: usize,
     sets: &[(String, Scalar)],
     basis: ModalBasis,
+    record: Option<super::measured::Record>,
 ) -> Result<ResolvedCase, StudyError> {
     let r = Resolution {
         s,
@@ -121,7 +127,7 @@ pub(crate) fn resolve_validated(
         prefix: format!("cases[{ci}]"),
     };
     let (tree, vars, _, study) = r.values()?;
-    Ok(r.resolved(study, vars, tree, basis))
+    Ok(r.resolved(study, vars, tree, basis, record))
 }
 
 /// One case being resolved: the study, the case's index and the command line's values.
@@ -175,6 +181,7 @@ impl Resolution<'_> {
         vars: Vec<RandomVar>,
         tree: Value,
         basis: ModalBasis,
+        record: Option<super::measured::Record>,
     ) -> ResolvedCase {
         let case = self.case();
         ResolvedCase {
@@ -184,7 +191,23 @@ impl Resolution<'_> {
             vars,
             tree,
             basis,
+            record,
         }
+    }
+
+    /// The case's measured drive's force history, read next to the study file and
+    /// checked against the case's run ([`super::measured::load`]); None for another drive.
+    fn record(&self, study: &Study) -> Result<Option<super::measured::Record>, StudyError> {
+        let Some(m) = &study.drive.measured else {
+            return Ok(None);
+        };
+        super::measured::load(&self.s.file, m, study.time.t_end)
+            .map(Some)
+            .map_err(|e| {
+                self.invalid(vec![
+                    Diagnostic::new(e.path, &e.message).expected(&e.expected),
+                ])
+            })
     }
 
     fn invalid(&self, d: Vec<Diagnostic>) -> StudyError {
@@ -413,7 +436,10 @@ impl ResolvedCase {
 
     /// Parameters with every random variable at its nominal value.
     pub fn nominal_params(&self) -> Params {
-        params_from(&self.study, self.basis.clone())
+        super::measured::attach(
+            params_from(&self.study, self.basis.clone()),
+            self.record.as_ref(),
+        )
     }
 
     /// Parameters for one sample: `values[i]` is the value of `vars[i]` (its own unit).
@@ -464,7 +490,10 @@ impl ResolvedCase {
             first(validate::study_with_basis(&study, Some(&self.basis)))?;
             self.basis.clone()
         };
-        Ok(params_from(&study, basis))
+        Ok(super::measured::attach(
+            params_from(&study, basis),
+            self.record.as_ref(),
+        ))
     }
 
     /// The study with the sample's values set through the study's tree (any path).

@@ -115,7 +115,9 @@ impl LoadedStudy {
             .iter()
             .take(self.study.cases.len())
             .enumerate()
-            .map(|(ci, rc)| resolve_validated(self, ci, &[], rc.basis.clone()).map(Arc::new))
+            .map(|(ci, rc)| {
+                resolve_validated(self, ci, &[], rc.basis.clone(), rc.record.clone()).map(Arc::new)
+            })
             .collect::<Result<Vec<_>, _>>()?;
         if let Some(d) = self.totals_problem(&cases) {
             return Err(self.invalid(vec![d]));

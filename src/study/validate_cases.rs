@@ -26,9 +26,10 @@ pub fn case_sampling(s: &Study, ci: usize) -> Sampling {
 /// The names at a run folder's top level that are wearwork's own (its files and the
 /// folders that are not cases): a case of one of these names would share its folder with
 /// them. Compared without regard to case (a case-insensitive file system).
-pub const RESERVED_CASE_NAMES: [&str; 9] = [
+pub const RESERVED_CASE_NAMES: [&str; 10] = [
     "templates",
     "drift",
+    "inputs",
     "study.yaml",
     "study-original.yaml",
     "summary.json",

@@ -30,6 +30,22 @@ pub(crate) fn drive(c: &mut Check, s: &Study) {
             c.positive(&format!("{p}.f_hz"), e.f_hz);
         }
         DriveForm::Harmonic(h) => harmonic(c, h, s.time.dt),
+        DriveForm::Measured(m) => {
+            // the file's contents are checked where it is read
+            // (`crate::study::measured::load`), with the run's duration
+            c.non_negative("drive.measured.scale", m.scale);
+            if let Some(p) = m.period_s {
+                c.positive("drive.measured.period_s", p);
+            }
+            if m.period_s.is_some() && !m.repeat {
+                c.err(
+                    "drive.measured.period_s",
+                    "a replay period is given but `repeat` is false (the history is replayed once)"
+                        .into(),
+                    "`repeat: true` with `period_s`, or no `period_s`",
+                );
+            }
+        }
     }
     at(c, s, matches!(form, DriveForm::Eccentric(_)));
 }

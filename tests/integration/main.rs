@@ -26,6 +26,7 @@ mod page;
 mod physics;
 mod plausible;
 mod random_force;
+mod replay;
 mod report;
 mod review28;
 mod review28_signed;

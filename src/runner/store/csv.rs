@@ -898,6 +898,7 @@ mod tests {
             columns: header,
             variables: vec!["g".into()],
             names: Vec::new(),
+            inputs: Vec::new(),
             shard: None,
             analysis: Default::default(),
             model: super::super::ModelKind::Rig,

@@ -237,6 +237,7 @@ mod tests {
             columns: columns.clone(),
             variables: vec!["g".into()],
             names: Vec::new(),
+            inputs: Vec::new(),
             shard: None,
             analysis: Default::default(),
             model: super::super::ModelKind::Rig,

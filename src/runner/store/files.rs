@@ -359,6 +359,10 @@ pub struct Provenance {
     /// A merged folder: each shard's own provenance, in the order merged.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub shards: Vec<ShardProvenance>,
+    /// The files the run read besides the study (a measured drive's force history), each
+    /// with its SHA-256, once each, in the cases' order.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub inputs: Vec<super::InputFile>,
 }
 
 /// One invocation of `run` on a folder.

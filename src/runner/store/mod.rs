@@ -354,12 +354,49 @@ pub struct CaseIdentity {
     /// units and meanings are the path's. Absent when the case declares none.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub names: Vec<(String, String)>,
+    /// The files the case reads besides the study (a measured drive's force history),
+    /// each with its SHA-256: a changed file is another run. Absent when there are none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub inputs: Vec<InputFile>,
     /// The shard these samples are, if any.
     pub shard: Option<Shard>,
     /// The study's analysis settings (so that `merge` analyses as the run would).
     pub analysis: crate::analysis::AnalysisSettings,
     /// What computes a sample: the rig, or an analytic test model.
     pub model: ModelKind,
+}
+
+/// A file a case reads besides the study, as the study names it, with its SHA-256.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct InputFile {
+    /// The key that names it (`drive.measured.file`).
+    pub key: String,
+    /// The path as the study writes it (relative to the study file).
+    pub file: String,
+    /// SHA-256 of its bytes (hex).
+    pub sha256: String,
+}
+
+impl InputFile {
+    /// The input files of a resolved case: its measured drive's history.
+    pub fn of_case(rc: &crate::study::ResolvedCase) -> Vec<InputFile> {
+        match (&rc.study.drive.measured, &rc.record) {
+            (Some(m), Some(r)) => vec![InputFile {
+                key: "drive.measured.file".into(),
+                file: m.file.clone(),
+                sha256: r.sha256.clone(),
+            }],
+            _ => Vec::new(),
+        }
+    }
+
+    /// `file (SHA-256 …)` of each, for messages.
+    pub fn words(list: &[InputFile]) -> String {
+        list.iter()
+            .map(|f| format!("{} (SHA-256 {})", f.file, f.sha256))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
 }
 
 impl CaseIdentity {
@@ -401,6 +438,11 @@ impl CaseIdentity {
                 other.overrides.join(" "),
             ),
             ("columns", self.columns.join(","), other.columns.join(",")),
+            (
+                "input files",
+                InputFile::words(&self.inputs),
+                InputFile::words(&other.inputs),
+            ),
             (
                 "model",
                 self.model.as_str().to_string(),
@@ -629,6 +671,7 @@ mod tests {
             columns,
             variables: vec!["x".into()],
             names: Vec::new(),
+            inputs: Vec::new(),
             shard: None,
             analysis: Default::default(),
             model: ModelKind::Ishigami,

@@ -4,6 +4,8 @@
 
 /// `DIR/summary.json`: per case, counts and W̄ statistics (deterministic).
 pub const SUMMARY: &str = "summary.json";
+/// The folder of a run folder's copies of the files its study reads.
+pub use crate::study::measured::INPUTS_DIR;
 /// `DIR/provenance.json`: threads, wall time, versions, date (not deterministic).
 pub const PROVENANCE: &str = "provenance.json";
 /// `DIR/columns.json` and `DIR/<case>/columns.json`: the data dictionary.

@@ -48,6 +48,9 @@ pub struct Drive {
     /// A prescribed harmonic force (`drive.harmonic`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub harmonic: Option<Harmonic>,
+    /// A measured force history replayed (`drive.measured`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub measured: Option<MeasuredDrive>,
     /// Where a prescribed force acts, m from the clamp (beam and hybrid bases); None: the
     /// beam model's `drive_at` (a tabulated basis: its `phi_drive`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -115,6 +118,31 @@ pub struct Overtone {
     pub fy: Component,
 }
 
+/// A force history measured on a rig and replayed at the drive point
+/// (`drive.measured`; docs/MODEL.md §2.2b): a CSV file `t_s,fx_n,fy_n`, interpolated
+/// linearly at the step times, once or periodically.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MeasuredDrive {
+    /// The CSV file, relative to the study file's folder (no absolute path, no `..`).
+    pub file: String,
+    /// Replay the history periodically (true) or once (false: it must last the run).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub repeat: bool,
+    /// The replay period (s) when repeated; default: the record's span plus its last
+    /// interval (the last row is not a repeat of the first).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub period_s: Option<f64>,
+    /// A factor on the force (≥ 0, default 1); a random variable may draw it
+    /// (`drive.measured.scale`).
+    #[serde(default = "one")]
+    pub scale: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
 /// The drive a section describes.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Form<'a> {
@@ -122,6 +150,8 @@ pub enum Form<'a> {
     Eccentric(Eccentric),
     /// A prescribed harmonic force.
     Harmonic(&'a Harmonic),
+    /// A measured force history.
+    Measured(&'a MeasuredDrive),
 }
 
 /// Why a section describes no drive: (the key path, the message, what was expected).
@@ -166,7 +196,30 @@ impl Drive {
     /// the flat form with a key missing.
     pub fn form(&self) -> Result<Form<'_>, FormError> {
         let flat = self.flat_written();
-        let expected = "one of `eccentric: {m1, m2, r, alpha, beta_deg, f_hz}` or `harmonic: {f_hz, fx, fy, harmonics}` (or the generator's keys directly under `drive:`)".to_string();
+        let expected = "one of `eccentric: {m1, m2, r, alpha, beta_deg, f_hz}`, `harmonic: {f_hz, fx, fy, harmonics}` or `measured: {file, repeat, period_s, scale}` (or the generator's keys directly under `drive:`)".to_string();
+        if let Some(m) = &self.measured {
+            let other = [
+                ("eccentric", self.eccentric.is_some()),
+                ("harmonic", self.harmonic.is_some()),
+            ]
+            .into_iter()
+            .find(|(_, on)| *on);
+            return match (other, flat.first()) {
+                (Some((k, _)), _) => Err((
+                    "drive.measured".into(),
+                    format!("`drive` has both `{k}` and `measured`"),
+                    expected,
+                )),
+                (None, Some(k)) => Err((
+                    format!("drive.{k}"),
+                    format!(
+                        "`drive.{k}` is a key of the flat eccentric form; with `drive.measured` the drive's keys are inside it"
+                    ),
+                    expected,
+                )),
+                (None, None) => Ok(Form::Measured(m)),
+            };
+        }
         match (&self.eccentric, &self.harmonic) {
             (Some(_), Some(_)) => Err((
                 "drive.harmonic".into(),
@@ -230,6 +283,12 @@ impl Drive {
         }
     }
 
+    /// Whether the section prescribes a force (harmonic or measured), which `drive.at`
+    /// may place, rather than the generator.
+    pub fn prescribed(&self) -> bool {
+        self.harmonic.is_some() || self.measured.is_some()
+    }
+
     /// The generator, if the section is one.
     pub fn eccentric(&self) -> Option<Eccentric> {
         match self.form() {
@@ -243,7 +302,7 @@ impl Drive {
         match self.form() {
             Ok(Form::Eccentric(e)) => e.f_hz,
             Ok(Form::Harmonic(h)) => h.f_hz,
-            Err(_) => f64::NAN,
+            Ok(Form::Measured(_)) | Err(_) => f64::NAN,
         }
     }
 

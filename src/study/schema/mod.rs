@@ -33,7 +33,9 @@ pub mod wear;
 
 pub use assumption::Assumption;
 pub use case::{Case, Measured};
-pub use drive::{Component, Drive, Eccentric, Form as DriveForm, Harmonic, Overtone};
+pub use drive::{
+    Component, Drive, Eccentric, Form as DriveForm, Harmonic, MeasuredDrive, Overtone,
+};
 pub use friction::{DEFAULT_K_T, Friction};
 pub use model::{DriftCheckSpec, IshigamiSpec, Model, SobolGSpec};
 pub use plausibility::Plausibility;
