@@ -113,7 +113,7 @@ pub fn receptance(
 /// (forward) or α ω² r m2 (backward); a harmonic force's F_x + i F_y =
 /// ½ (X + iY) e^{iωt} + ½ (X̄ + iȲ) e^{−iωt} (X = A_x e^{iφ_x}, Y = A_y e^{iφ_y}), so
 /// |X + iY|/2 forward and |X̄ + iȲ|/2 backward. None for a force with further harmonics
-/// (the balance is of the first harmonic).
+/// (the balance is of the first harmonic) or a random force (no steady whirl).
 fn rotating_force(drive: &DriveParams, omega: f64, sense: Sense) -> Option<f64> {
     match drive {
         DriveParams::Eccentric(drive) => Some(
@@ -135,7 +135,7 @@ fn rotating_force(drive: &DriveParams, omega: f64, sense: Sense) -> Option<f64> 
                 Sense::Backward => 0.5 * (x.conj() + i * y.conj()).norm(),
             })
         }
-        DriveParams::Harmonic(_) => None,
+        DriveParams::Harmonic(_) | DriveParams::Random(_) => None,
     }
 }
 

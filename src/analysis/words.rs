@@ -118,3 +118,42 @@ mod tests {
         assert_eq!(as_written(-1.0), "-1");
     }
 }
+
+/// A random drive's force in words, per direction: its rms and its band or table
+/// (`F_x 2 N rms flat over 5–80 Hz, F_y 1 N rms over a 3-point PSD table 5–80 Hz`), the
+/// coherence when x and y have one, and the lines.
+pub fn random_drive(s: &crate::dynamics::params::RandomSpec) -> String {
+    use crate::dynamics::params::Psd;
+    let dir = |name: &str, p: &Option<Psd>| match p {
+        None => format!("no {name}"),
+        Some(p) => {
+            let (lo, hi) = p.range();
+            let how = match p {
+                Psd::Band { .. } => "flat over".to_string(),
+                Psd::Table(t) => format!("over a {}-point PSD table spanning", t.len()),
+            };
+            format!(
+                "{name} {} N rms {how} {}–{} Hz",
+                num(p.variance().sqrt()),
+                num(lo),
+                num(hi)
+            )
+        }
+    };
+    let coh = if s.is_coherent() {
+        format!(
+            ", coherence γ = {} (γ² at every frequency)",
+            num(s.coherence)
+        )
+    } else if s.x.is_some() && s.y.is_some() {
+        ", x and y independent".to_string()
+    } else {
+        String::new()
+    };
+    format!(
+        "{}, {}{coh}; {} lines per direction",
+        dir("F_x", &s.x),
+        dir("F_y", &s.y),
+        s.lines
+    )
+}

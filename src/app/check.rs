@@ -217,6 +217,11 @@ fn drive_line(d: &crate::dynamics::params::DriveParams) -> String {
             super::simulate::further_harmonics(h),
             num(d.force_bound_n())
         ),
+        DriveParams::Random(r) => format!(
+            "    drive: a random force, {} (4 × the rms of |F| = {} N)\n",
+            crate::analysis::words::random_drive(&r.spec),
+            num(d.force_bound_n())
+        ),
     }
 }
 

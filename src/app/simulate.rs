@@ -48,7 +48,7 @@ pub fn execute(args: &SimulateArgs, out: &mut impl Write) -> Result<ExitCode, Ap
         NominalError::Simulation(e) => AppError::Simulation(e),
     })?;
     if let (Some(t), Some(rows)) = (&history_target, &sim.history) {
-        super::outfile::write(t, history_csv(rows, &sim.params.drive).as_bytes())?;
+        super::outfile::write(t, history_csv(rows).as_bytes())?;
     }
     let text = if args.json {
         json_text("the sample", &sim_json(&rc, &sim)?)?
@@ -66,15 +66,14 @@ pub const HISTORY_HEADER: &str = "t_s,u_x_m,u_y_m,f_n_n,f_t_n,v_t_m_s,state,fd_x
 /// there): what an existing history file must start with to be replaced.
 pub const HISTORY_FIRST_COLUMNS: &str = "t_s,u_x_m,u_y_m,f_n_n,f_t_n,v_t_m_s,state";
 
-/// History as CSV (SI units), with the drive force (F_x, F_y) of `drive` at each row's
-/// time: [`crate::dynamics::drive::Drive::force`]'s closed form, which the kernel's
-/// rotation on the time grid follows within 1e-13 of the force (below the 7 digits
-/// written).
-pub fn history_csv(rows: &[HistoryRow], drive: &DriveParams) -> String {
-    let d = crate::dynamics::drive::Drive::new(drive);
+/// History as CSV (SI units), with the drive force (F_x, F_y) the kernel applied at each
+/// row's time ([`HistoryRow::fd`]: a harmonic drive's rotation on the time grid, within
+/// 1e-13 of [`crate::dynamics::drive::Drive::force`]'s closed form; a random drive's
+/// generated force).
+pub fn history_csv(rows: &[HistoryRow]) -> String {
     let mut o = String::from(HISTORY_HEADER);
     for r in rows {
-        let (fx, fy) = d.force(r.t);
+        let (fx, fy) = r.fd;
         let _ = writeln!(
             o,
             "{:.6},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{},{:.6e},{:.6e}",
@@ -182,6 +181,17 @@ fn inputs(p: &crate::dynamics::Params) -> String {
             num(h.fy.amplitude_n),
             further_harmonics(h)
         ),
+        DriveParams::Random(r) => {
+            return format!(
+                "mu = {}, x = {} mm, y = {} mm, g = {} mm, a random force: {} (its mean zero up-crossing rate {} Hz counts the cycles)",
+                num(p.friction.mu_d),
+                num(MM.display(p.contact.x0)),
+                num(MM.display(p.contact.y0)),
+                num(MM.display(p.contact.gap)),
+                crate::analysis::words::random_drive(&r.spec),
+                num(p.drive.f_hz())
+            );
+        }
     };
     format!("f = {} Hz, {drive}", num(p.drive.f_hz()))
 }

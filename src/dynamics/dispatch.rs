@@ -327,7 +327,8 @@ pub fn simulate_batch(ps: &[&Params]) -> Vec<Result<Run, SimError>> {
 /// gives for that sample alone: the samples share nothing but the loop, and each sample's
 /// floating-point operations are the same IEEE operations, in the same order (see
 /// [`super::simd`]). Samples of a group must have the same number of modes, time grid
-/// and friction law; a sample that does not fit the group before it starts a new group,
+/// and friction law (and a random drive's grid and line counts, or none); a sample that
+/// does not fit the group before it starts a new group,
 /// and a group short of the width is filled with copies of its last sample whose results
 /// are dropped.
 pub fn simulate_batch_on(kernel: LaneKernel, ps: &[&Params]) -> Vec<Result<Run, SimError>> {
@@ -404,6 +405,8 @@ fn batch_on(
                 && q.friction.model == first.friction.model
                 && super::multi::needed(q) == super::multi::needed(first)
                 && super::multi::structure(q) == super::multi::structure(first)
+                && q.drive.random_structure(q.time.dt)
+                    == first.drive.random_structure(first.time.dt)
         };
         let n = rest.iter().take(w).take_while(|q| fits(q)).count();
         let (this, tail) = rest.split_at(n);

@@ -101,6 +101,18 @@ impl Drive {
                     overtones: Vec::new(),
                 }
             }
+            // a random force is the kernels' [`super::random_force::RandomLanes`]; its
+            // rotation here is the zero matrix
+            DriveParams::Random(_) => Drive {
+                base: Matrix {
+                    omega: 0.0,
+                    xc: 0.0,
+                    xs: 0.0,
+                    yc: 0.0,
+                    ys: 0.0,
+                },
+                overtones: Vec::new(),
+            },
             DriveParams::Harmonic(h) => {
                 let omega = tau * h.f_hz;
                 Drive {

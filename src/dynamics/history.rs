@@ -22,6 +22,8 @@ pub struct HistoryRow {
     pub v_t: f64,
     /// 0 free, 1 sliding, 2 sticking.
     pub state: u8,
+    /// The drive force (F_x, F_y) the kernel applied at this time (N).
+    pub fd: (f64, f64),
     /// The tube's displacement (x, y) at each support besides the wear specimen, in
     /// [`Params::others`] order (m); (0, 0) past the last one.
     pub others: [(f64, f64); OTHER_SUPPORTS],

@@ -54,6 +54,7 @@ use super::drive::{Drive, OscLanes, Overtones};
 pub use super::history::{HistoryRow, HistorySink, LaneHistories, NoHistory, VecHistory};
 use super::params::{DriveParams, Params};
 use super::propagator::{flow, half_kick};
+use super::random_force::RandomLanes;
 use super::simd::{Mask, Simd};
 use super::stats::{AccLanes, Outputs, StepStats};
 use serde::Serialize;
@@ -144,7 +145,7 @@ pub const DRIVE_SUSPECT_SHARE: f64 = 0.05;
 /// against the gap; then, if dt ≥ [`DT_BLAME_SHARE`] × the stability limit, the time step;
 /// otherwise the time step is cleared, and the drive force's size
 /// ([`DriveParams::force_bound_n`]: the generator's α (2π f)² r (m1 + m2), a harmonic
-/// force's amplitudes at their peaks at once) is compared with K_c·g: above
+/// force's amplitudes at their peaks at once, a random force's 4 × rms) is compared with K_c·g: above
 /// [`DRIVE_SUSPECT_SHARE`] of it, the drive's values are named (a radius in mm, a mass in
 /// g; a force amplitude); below, the support and the modal basis are.
 pub fn divergence_cause(p: &Params, delta: f64) -> String {
@@ -187,6 +188,9 @@ pub fn divergence_cause(p: &Params, delta: f64) -> String {
             ),
             DriveParams::Harmonic(_) => format!(
                 "{head}: the prescribed drive force, up to {drive:.2e} N (its amplitudes `drive.harmonic.fx.amplitude_n`, `fy` and the harmonics' at their peaks at once), is {far} what this support takes (K_c·g = {support:.2e} N); is an amplitude in the wrong unit (N expected), or `support.kc` too small?"
+            ),
+            DriveParams::Random(_) => format!(
+                "{head}: the random drive force, {drive:.2e} N at 4 × its rms (`drive.random.x`, `y`: `rms_n` or the PSD table's N²/Hz), is {far} what this support takes (K_c·g = {support:.2e} N); is an rms or a PSD in the wrong unit (N and N²/Hz expected), or `support.kc` too small?"
             ),
         }
     } else {
@@ -516,6 +520,8 @@ pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1
     let mut drive = OscLanes::<V>::new(|i| Drive::new(&ps[i].drive), dt);
     // a generator's or a one-harmonic force's drive has none: not touched in the loop
     let mut extra = Overtones::<V>::new(|i| Drive::new(&ps[i].drive), dt);
+    // a random force replaces the (zero) rotation; None for any other drive
+    let mut rnd = RandomLanes::<V>::of(ps, dt);
     let mut en = EnergyLanes::<V> {
         balance: vec![EnergyBalance::default(); V::W],
         prev_power: vec![[0.0f64; 4]; V::W],
@@ -546,6 +552,9 @@ pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1
     let (mut fdx, mut fdy) = drive.force();
     if !extra.is_empty() {
         (fdx, fdy) = extra.add((fdx, fdy));
+    }
+    if let Some(r) = &rnd {
+        (fdx, fdy) = r.force();
     }
     let mut cf = V::contact(&ck, model, &mut cs, At { ux, uy, wx, wy });
     let (mut fcx, mut fcy) = (cf.fx, cf.fy);
@@ -593,6 +602,10 @@ pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1
         if !extra.is_empty() {
             extra.advance();
             (fdx, fdy) = extra.add((fdx, fdy));
+        }
+        if let Some(r) = rnd.as_mut() {
+            r.advance();
+            (fdx, fdy) = r.force();
         }
         if alive < V::W {
             // a failed sample is parked at rest; its results are not used
@@ -680,6 +693,7 @@ pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1
                             f_t: cf.f_t.lane(i),
                             v_t: v_t.lane(i),
                             state: cs.code_lane(i),
+                            fd: (fdx.lane(i), fdy.lane(i)),
                             others: [(0.0, 0.0); super::history::OTHER_SUPPORTS],
                         },
                     );

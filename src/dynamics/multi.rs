@@ -35,6 +35,7 @@ use super::kernel::{
 };
 use super::params::{FrictionModel, Params, Shape};
 use super::propagator::{flow, half_kick};
+use super::random_force::RandomLanes;
 use super::simd::{Mask, Simd};
 use super::stats::SupportOutputs;
 use super::support::{SupportLanes, support_lanes};
@@ -234,6 +235,8 @@ fn lanes_ns<V: ContactLaw, H: HistorySink, const ENERGY: bool, const NS: usize>(
     let mut drive = OscLanes::<V>::new(|i| Drive::new(&ps[i].drive), dt);
     // a generator's or a one-harmonic force's drive has none: not touched in the loop
     let mut extra = Overtones::<V>::new(|i| Drive::new(&ps[i].drive), dt);
+    // a random force replaces the (zero) rotation; None for any other drive
+    let mut rnd = RandomLanes::<V>::of(ps, dt);
     let mut balance = vec![EnergyBalance::default(); V::W];
     let mut prev_power = vec![[0.0f64; 2]; V::W];
     let mut error: Vec<Option<SimError>> = vec![None; V::W];
@@ -248,6 +251,9 @@ fn lanes_ns<V: ContactLaw, H: HistorySink, const ENERGY: bool, const NS: usize>(
     let (mut fdx, mut fdy) = drive.force();
     if !extra.is_empty() {
         (fdx, fdy) = extra.add((fdx, fdy));
+    }
+    if let Some(r) = &rnd {
+        (fdx, fdy) = r.force();
     }
     for (s, sp) in sup.iter_mut().enumerate() {
         sp.evaluate(start_point(&modes, &st, s));
@@ -289,6 +295,10 @@ fn lanes_ns<V: ContactLaw, H: HistorySink, const ENERGY: bool, const NS: usize>(
             extra.advance();
             (fdx, fdy) = extra.add((fdx, fdy));
         }
+        if let Some(r) = rnd.as_mut() {
+            r.advance();
+            (fdx, fdy) = r.force();
+        }
         if alive < V::W {
             // a failed sample is parked at rest; its results are not used
             park_dead(dead, &mut st, &mut sup, (&mut fcx, &mut fcy), &mut sums);
@@ -324,7 +334,16 @@ fn lanes_ns<V: ContactLaw, H: HistorySink, const ENERGY: bool, const NS: usize>(
                     sup[s].stats(was_free[s], vf, u);
                 }
                 if s == 0 && any_hist {
-                    record(&sup[0], &hist_plans, hist, (step, t1), vf, &before, &dead);
+                    record(
+                        &sup[0],
+                        &hist_plans,
+                        hist,
+                        (step, t1),
+                        vf,
+                        &before,
+                        &dead,
+                        (fdx, fdy),
+                    );
                 }
                 if ENERGY {
                     support_energy(&mut sup[s], dt, vf, dead, last.then_some(&mut balance));
@@ -579,6 +598,7 @@ fn record<V: ContactLaw, H: HistorySink, const NS: usize>(
     (vfx, vfy): (V, V),
     at: &SumsM<V, NS>,
     dead: &V::M,
+    (fdx, fdy): (V, V),
 ) {
     let (ux, uy) = (at.ux[0], at.uy[0]);
     for (i, plan) in plans.iter().enumerate() {
@@ -601,6 +621,7 @@ fn record<V: ContactLaw, H: HistorySink, const NS: usize>(
                     f_t: cf.f_t.lane(i),
                     v_t: vfy.lane(i).mul_add(nx, -(vfx.lane(i) * ny)),
                     state: sp.code_lane(i),
+                    fd: (fdx.lane(i), fdy.lane(i)),
                     // (0, 0) past the last support
                     others: std::array::from_fn(|s| {
                         if s + 1 < NS {

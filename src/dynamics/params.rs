@@ -1,5 +1,6 @@
 //! Fully resolved inputs of one simulation, SI units (β in radians here).
 
+pub use super::random_force::{Psd, RandomKey, RandomSpec};
 use super::regime::Regimes;
 use crate::rig::ModalBasis;
 use serde::{Deserialize, Serialize};
@@ -162,6 +163,63 @@ pub enum DriveParams {
     Eccentric(EccentricParams),
     /// A prescribed force F_d = Σ_h A_d,h cos(h ω t + φ_d,h) per direction d.
     Harmonic(HarmonicParams),
+    /// A stationary Gaussian random force of given PSDs (docs/MODEL.md §2.2a).
+    Random(RandomParams),
+}
+
+/// A random drive: the PSDs, coherence and lines ([`RandomSpec`]), and the key of the
+/// sample's realisation ([`RandomKey`]: set by the study layer for the case and by the
+/// runner for the sample).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RandomParams {
+    /// The force's spectra.
+    pub spec: RandomSpec,
+    /// The realisation's key.
+    pub key: RandomKey,
+}
+
+impl RandomParams {
+    /// The bound used where a force amplitude is needed (N): 4 × the rms of |F|,
+    /// √(σ_x² + σ_y²) (a Gaussian exceeds 4 σ 0.006 % of the time).
+    pub fn force_bound_n(&self) -> f64 {
+        4.0 * (self.variance(0) + self.variance(1)).sqrt()
+    }
+
+    /// The force's variance along x (0) or y (1) (N²), 0 for an absent direction.
+    pub fn variance(&self, dir: usize) -> f64 {
+        let p = if dir == 0 { &self.spec.x } else { &self.spec.y };
+        p.as_ref().map_or(0.0, |p| p.variance())
+    }
+
+    /// The rms of the force along x (0) or y (1) (N).
+    pub fn rms_n(&self, dir: usize) -> f64 {
+        self.variance(dir).sqrt()
+    }
+
+    /// The force's mean zero up-crossing rate (Rice): √(∫ f² S df / ∫ S df) of the
+    /// direction with the more power (Hz), the frequency a random drive's "per cycle"
+    /// outputs count with; NaN without power.
+    pub fn crossing_hz(&self) -> f64 {
+        let p = if self.variance(0) >= self.variance(1) {
+            &self.spec.x
+        } else {
+            &self.spec.y
+        };
+        let Some(p) = p else { return f64::NAN };
+        let (lo, hi) = p.range();
+        // midpoint rule on 4096 bins of equal ratio (ample for a power law per segment)
+        let n = 4096;
+        let (mut m0, mut m2) = (0.0, 0.0);
+        for i in 0..n {
+            let a = lo * (hi / lo).powf(i as f64 / n as f64);
+            let b = lo * (hi / lo).powf((i + 1) as f64 / n as f64);
+            let f = 0.5 * (a + b);
+            let s = p.density(f) * (b - a);
+            m0 += s;
+            m2 += f * f * s;
+        }
+        (m2 / m0).sqrt()
+    }
 }
 
 /// Eccentric-mass generator, paper eqs. (5)–(6).
@@ -229,31 +287,58 @@ impl DriveParams {
     pub fn eccentric(&self) -> Option<&EccentricParams> {
         match self {
             DriveParams::Eccentric(e) => Some(e),
-            DriveParams::Harmonic(_) => None,
+            _ => None,
         }
+    }
+
+    /// The random drive's parameters, if the drive is random.
+    pub fn random(&self) -> Option<&RandomParams> {
+        match self {
+            DriveParams::Random(r) => Some(r),
+            _ => None,
+        }
+    }
+
+    /// The random drive's realisation for sample `index` (its key's `sample`); nothing
+    /// for another drive.
+    pub fn set_sample(&mut self, index: u64) {
+        if let DriveParams::Random(r) = self {
+            r.key.sample = index;
+        }
+    }
+
+    /// The random drive's time grid on step `dt` ([`RandomSpec::structure`]), None for
+    /// another drive: samples side by side must have the same.
+    pub fn random_structure(&self, dt: f64) -> Option<(usize, usize, usize)> {
+        self.random().map(|r| r.spec.structure(dt))
     }
 
     /// The generator's parameters to change, if the drive is the generator.
     pub fn eccentric_mut(&mut self) -> Option<&mut EccentricParams> {
         match self {
             DriveParams::Eccentric(e) => Some(e),
-            DriveParams::Harmonic(_) => None,
+            _ => None,
         }
     }
 
-    /// The drive frequency f (Hz): the generator's, or the harmonic force's fundamental.
+    /// The drive frequency f (Hz): the generator's, the harmonic force's fundamental, or
+    /// a random force's mean zero up-crossing rate ([`RandomParams::crossing_hz`]).
     pub fn f_hz(&self) -> f64 {
         match self {
             DriveParams::Eccentric(e) => e.f_hz,
             DriveParams::Harmonic(h) => h.f_hz,
+            DriveParams::Random(r) => r.crossing_hz(),
         }
     }
 
     /// An upper bound of the drive force's magnitude |F_d(t)| over time (N): for the
     /// generator α (2π f)² r (|m1| + |m2|) (the two rotating forces in phase), for a
-    /// harmonic force √((Σ_h A_x,h)² + (Σ_h A_y,h)²) (every harmonic at its peak at once).
+    /// harmonic force √((Σ_h A_x,h)² + (Σ_h A_y,h)²) (every harmonic at its peak at once),
+    /// for a random force 4 × its rms ([`RandomParams::force_bound_n`]: not a bound, a
+    /// level exceeded 0.006 % of the time).
     pub fn force_bound_n(&self) -> f64 {
         match self {
+            DriveParams::Random(r) => r.force_bound_n(),
             DriveParams::Eccentric(d) => {
                 let w = 2.0 * std::f64::consts::PI * d.f_hz;
                 (d.alpha * w * w * d.r * (d.m1.abs() + d.m2.abs())).abs()
@@ -277,6 +362,7 @@ impl DriveParams {
     /// The highest frequency the drive has (Hz): f, or the highest harmonic's h f.
     pub fn highest_hz(&self) -> f64 {
         match self {
+            DriveParams::Random(r) => r.spec.f_hi(),
             DriveParams::Eccentric(e) => e.f_hz,
             DriveParams::Harmonic(h) => {
                 let top = h
@@ -297,6 +383,7 @@ impl DriveParams {
         match self {
             DriveParams::Eccentric(_) => "the eccentric-mass generator",
             DriveParams::Harmonic(_) => "the prescribed harmonic force",
+            DriveParams::Random(_) => "the random force",
         }
     }
 }

@@ -9,9 +9,9 @@
 //! phase drawn uniformly in [0, 2π), and the amplitude of the bin's power:
 //! ```text
 //!   F(t) = Σ_k a_k cos(2π f_k t + φ_k),   f_k = e_k + u_k (e_{k+1} − e_k),
-//!   a_k  = √(2 S(f_k) (e_{k+1} − e_k)) / sinc²(f_k h)
+//!   a_k  = √(2 S(f_k) (e_{k+1} − e_k)) / G(f_k),   G(f) = sinc²(f h) / sinc²(f dt)
 //! ```
-//! Each realisation's power is Σ a_k² sinc⁴(f_k h) / 2 = Σ S(f_k) Δe_k, whose mean over
+//! Each realisation's power is Σ a_k² G(f_k)² / 2 = Σ S(f_k) Δe_k, whose mean over
 //! the draws of u_k is ∫ S df exactly (for a flat band every draw gives it); the mean of
 //! any response power Σ S(f_k)|H(f_k)|² Δe_k is ∫ S |H|² df, for any K. The process is
 //! Gaussian as K grows (a sum of independent phases); a lightly damped mode sees few lines
@@ -24,7 +24,10 @@
 //! between, one fused multiply-add per step and direction. Linear interpolation passes a
 //! line of frequency f with gain sinc²(f h) (sinc x = sin πx / πx: the transform of the
 //! hat function) plus images at multiples of 1/h ± f below 0.2 % in amplitude
-//! (sinc²(7/8) at f h = 1/8); the amplitudes above divide the gain out. Each line's phase
+//! (sinc²(7/8) at f h = 1/8); on the fine grid the kernel sees, the gain is exactly the
+//! triangle filter's G(f) = sinc²(f h) / sinc²(f dt) (1 at M = 1, where no interpolation
+//! happens); the amplitudes above divide G out. A study's frequencies are at most
+//! 1/(8 dt) (checked), so that M ≥ 1 always meets h ≤ 1/(8 f_hi). Each line's phase
 //! advances on the coarse grid by a rotation recurrence, recomputed exactly every 1024
 //! coarse steps (as [`super::drive::Oscillator`]). Memory per sample: 5 numbers per line
 //! and direction, whatever the duration.
@@ -73,6 +76,7 @@ impl Psd {
         }
         match self {
             Psd::Band { rms_n, .. } => rms_n * rms_n / (hi - lo),
+            Psd::Table(t) if t.len() < 2 => 0.0,
             Psd::Table(t) => {
                 let i = t.partition_point(|p| p.0 <= f).clamp(1, t.len() - 1);
                 let ((f1, s1), (f2, s2)) = (t[i - 1], t[i]);
@@ -118,8 +122,8 @@ impl Psd {
     }
 }
 
-/// A random drive: the PSD of each direction (None: no force along it), x and y
-/// independent, and the number of lines per direction.
+/// A random drive: the PSD of each direction (None: no force along it), the coherence
+/// γ of x and y (0: independent), and the number of lines per direction.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RandomSpec {
     /// PSD of F_x.
@@ -128,6 +132,9 @@ pub struct RandomSpec {
     pub y: Option<Psd>,
     /// Lines K per direction.
     pub lines: usize,
+    /// Coherence γ ∈ [0, 1] of F_x and F_y (the magnitude-squared coherence is γ² at every
+    /// frequency); used only when both directions are given over the same range.
+    pub coherence: f64,
 }
 
 impl RandomSpec {
@@ -138,6 +145,29 @@ impl RandomSpec {
             .flatten()
             .map(|p| p.range().1)
             .fold(0.0, f64::max)
+    }
+
+    /// Whether the y force is [`coherent`] with the x force: γ > 0 and both directions
+    /// given over the same range.
+    pub fn is_coherent(&self) -> bool {
+        match (&self.x, &self.y) {
+            (Some(x), Some(y)) => self.coherence > 0.0 && x.range() == y.range(),
+            _ => false,
+        }
+    }
+
+    /// The time grid a realisation on step `dt` has: (M, lines of F_x, lines of F_y);
+    /// samples side by side in the lane kernels must have the same.
+    pub fn structure(&self, dt: f64) -> (usize, usize, usize) {
+        let k = self.lines.max(1);
+        let nx = if self.x.is_some() { k } else { 0 };
+        let ny = match &self.y {
+            None => 0,
+            Some(_) if self.is_coherent() && self.coherence.min(1.0) >= 1.0 => k,
+            Some(_) if self.is_coherent() => 2 * k,
+            Some(_) => k,
+        };
+        (self.coarse_every(dt), nx, ny)
     }
 
     /// Fine steps per coarse step, M: the largest with M dt ≤ 1/(8 f_hi), at least 1.
@@ -173,8 +203,23 @@ fn sinc(x: f64) -> f64 {
     }
 }
 
-/// The K lines of `psd` for coarse step `h`, drawn from `rng` (module documentation).
-pub fn lines(psd: &Psd, k: usize, h: f64, rng: &mut rand_chacha::ChaCha20Rng) -> Vec<Line> {
+/// The gain of the linear interpolation between coarse times h = M dt as the kernel sees
+/// it, on the fine grid of step dt: the triangle filter's sinc²(f h) / sinc²(f dt) (the
+/// squared Dirichlet kernel over M: 1 at M = 1, where the fine force is the sum itself;
+/// sinc²(f h) as M grows).
+pub fn interpolation_gain(f: f64, h: f64, dt: f64) -> f64 {
+    let (a, b) = (sinc(f * h), sinc(f * dt));
+    (a * a) / (b * b)
+}
+
+/// The K lines of `psd` for coarse step `h` on the fine grid `dt`, drawn from `rng`
+/// (module documentation; the gain divided out is [`interpolation_gain`]).
+pub fn lines(
+    psd: &Psd,
+    k: usize,
+    (h, dt): (f64, f64),
+    rng: &mut rand_chacha::ChaCha20Rng,
+) -> Vec<Line> {
     let (lo, hi) = psd.range();
     let k = k.max(1);
     let edge = |i: usize| lo * (hi / lo).powf(i as f64 / k as f64);
@@ -184,10 +229,9 @@ pub fn lines(psd: &Psd, k: usize, h: f64, rng: &mut rand_chacha::ChaCha20Rng) ->
             let u = crate::rng::open01(rng);
             let phase = std::f64::consts::TAU * crate::rng::open01(rng);
             let f = e0 + u * (e1 - e0);
-            let gain = sinc(f * h);
             Line {
                 f_hz: f,
-                amp_n: (2.0 * psd.density(f) * (e1 - e0)).sqrt() / (gain * gain),
+                amp_n: (2.0 * psd.density(f) * (e1 - e0)).sqrt() / interpolation_gain(f, h, dt),
                 phase_rad: phase,
             }
         })
@@ -209,19 +253,31 @@ pub struct RandomForce {
 
 impl RandomForce {
     /// The realisation of `spec` keyed by (`seed`, `stream`) on the grid of step `dt`:
-    /// the x lines drawn first, then the y lines, from one stream.
+    /// the x lines drawn first, then the y lines, from one stream; with a coherence γ > 0
+    /// the y force is [`coherent`]'s.
     pub fn new(spec: &RandomSpec, dt: f64, seed: u64, stream: u64) -> Self {
         let every = spec.coarse_every(dt);
         let h = every as f64 * dt;
         let mut rng = crate::rng::stream(seed, "random-drive", stream);
         let mut draw = |p: &Option<Psd>| {
             p.as_ref()
-                .map(|p| lines(p, spec.lines, h, &mut rng))
+                .map(|p| lines(p, spec.lines, (h, dt), &mut rng))
                 .unwrap_or_default()
         };
         let x = draw(&spec.x);
-        let y = draw(&spec.y);
+        let mut y = draw(&spec.y);
+        if let (Some(px), Some(py)) = (&spec.x, &spec.y)
+            && spec.is_coherent()
+        {
+            y = coherent(spec.coherence, &x, px, py, &y);
+        }
         RandomForce { x, y, every, dt }
+    }
+
+    /// The realisation of `spec` for a sample's key ([`RandomKey`]).
+    pub fn of(spec: &RandomSpec, dt: f64, key: &RandomKey) -> Self {
+        let (seed, stream) = key.seed_and_stream();
+        Self::new(spec, dt, seed, stream)
     }
 
     /// The force (F_x, F_y) at the first `n` grid times t = 0, dt, … (N), by the scalar
@@ -236,6 +292,81 @@ impl RandomForce {
             })
             .collect()
     }
+}
+
+/// The y lines of coherence γ with the x lines `x` (docs/MODEL.md §2.2a): the x lines'
+/// frequencies and phases with y's amplitudes scaled by γ, then y's own independent lines
+/// `own` scaled by √(1 − γ²):
+/// ```text
+///   F_y = γ Σ_k b_k cos(2π f_k t + φ_k) + √(1 − γ²) Σ_k b'_k cos(2π f'_k t + φ'_k),
+///   b_k = a_k √(S_y(f_k) / S_x(f_k))
+/// ```
+/// (the same bins, as the two ranges are equal). Per bin, the cross-spectrum is
+/// γ a_k b_k / 2 and the y power (γ² + 1 − γ²) b_k² / 2, so the coherence
+/// |S_xy|² / (S_xx S_yy) is γ² at every frequency, the y PSD is S_y, and for equal PSDs
+/// the correlation coefficient of F_x and F_y is γ. γ = 1: the coherent lines only.
+pub fn coherent(gamma: f64, x: &[Line], px: &Psd, py: &Psd, own: &[Line]) -> Vec<Line> {
+    let g = gamma.min(1.0);
+    let rest = (1.0 - g * g).max(0.0).sqrt();
+    let mut y: Vec<Line> = x
+        .iter()
+        .map(|l| {
+            let (sx, sy) = (px.density(l.f_hz), py.density(l.f_hz));
+            let ratio = if sx > 0.0 { (sy / sx).sqrt() } else { 0.0 };
+            Line {
+                amp_n: g * l.amp_n * ratio,
+                ..*l
+            }
+        })
+        .collect();
+    if rest > 0.0 {
+        y.extend(own.iter().map(|l| Line {
+            amp_n: rest * l.amp_n,
+            ..*l
+        }));
+    }
+    y
+}
+
+/// What a sample's realisation is keyed by: the study's seed, its case, its sample index
+/// and the realisation of that sample (0 until a case runs several per parameter set).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+pub struct RandomKey {
+    /// The study's `sampling.seed`.
+    pub seed: u64,
+    /// The case's key ([`case_key`] of its name).
+    pub case: u64,
+    /// The sample's index in the case's design.
+    pub sample: u64,
+    /// The realisation of the sample's parameter set (0).
+    pub realisation: u64,
+}
+
+/// SplitMix64's finaliser of one word.
+fn mix(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+impl RandomKey {
+    /// The [`crate::rng::stream`] seed and stream of the realisation: the seed mixed with
+    /// the case and the realisation (one SplitMix64 finaliser after each), the stream the
+    /// sample index. A pure function of the key: the same lines whatever thread, shard or
+    /// lane width computes them.
+    pub fn seed_and_stream(&self) -> (u64, u64) {
+        let s = mix(mix(self.seed ^ mix(self.case)) ^ self.realisation);
+        (s, self.sample)
+    }
+}
+
+/// A case's key for [`RandomKey::case`]: FNV-1a of its name (the same whatever order the
+/// study lists its cases in).
+pub fn case_key(name: &str) -> u64 {
+    name.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
+        (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01B3)
+    })
 }
 
 /// One line of every lane, as the loop carries it.
@@ -338,6 +469,20 @@ pub(crate) struct RandomLanes<V: Simd> {
 }
 
 impl<V: Simd> RandomLanes<V> {
+    /// The random forces of the samples `ps` (lane i: `ps[i]`, each its own key's
+    /// realisation) on the grid of step `dt`, None when the drive is not random (a batch's
+    /// lanes are all random or none: [`super::dispatch`] groups them so, with the same
+    /// [`RandomSpec::structure`]). Allocated here, before the time loop.
+    pub fn of(ps: &[&super::Params], dt: f64) -> Option<Self> {
+        let rs: Vec<&super::params::RandomParams> =
+            ps.iter().map(|p| p.drive.random()).collect::<Option<_>>()?;
+        let fs: Vec<RandomForce> = rs
+            .iter()
+            .map(|r| RandomForce::of(&r.spec, dt, &r.key))
+            .collect();
+        Some(Self::new(|i| &fs[i]))
+    }
+
     /// The generators of `force(i)` (lane i), at t = 0.
     pub fn new<'a>(force: impl Fn(usize) -> &'a RandomForce) -> Self {
         let fs: Vec<&RandomForce> = (0..V::W).map(force).collect();
@@ -429,6 +574,7 @@ mod tests {
             x: Some(band()),
             y: Some(Psd::Table(vec![(3.0, 0.2), (30.0, 0.01)])),
             lines: 16,
+            coherence: 0.0,
         };
         let dt = 4e-4;
         let fs: Vec<RandomForce> = (0..2).map(|s| RandomForce::new(&spec, dt, 7, s)).collect();
@@ -455,6 +601,7 @@ mod tests {
             x: Some(band()),
             y: None,
             lines: 32,
+            coherence: 0.0,
         };
         let f = RandomForce::new(&spec, 1e-4, 1, 3);
         let h = f.every as f64 * f.dt;

@@ -55,6 +55,35 @@ pub(super) fn drive_params(
             }
             v
         }
+        Ok(DriveForm::Random(r)) => {
+            let mut v = vec![p(
+                "drive",
+                "kind",
+                "a random force of given spectra (a shaker)".into(),
+            )];
+            let spec = r.spec();
+            v.push(p(
+                "drive",
+                "force",
+                crate::analysis::words::random_drive(&spec),
+            ));
+            for (k, dir) in [("x", &r.x), ("y", &r.y)] {
+                if let Some(dir) = dir
+                    && let Some(rms) = dir.rms_n
+                {
+                    v.push(q(
+                        "drive",
+                        &format!("force rms F_{k}"),
+                        &format!("drive.random.{k}.rms_n"),
+                        rms,
+                    ));
+                }
+            }
+            if let Some(x) = d.at {
+                v.push(q("drive", "drive point from the clamp", "drive.at", x));
+            }
+            v
+        }
         Err(_) => Vec::new(),
     }
 }

@@ -184,7 +184,11 @@ pub fn traces(
                 .zip(&u)
                 .map(|(v, &x)| v.dist.quantile(x))
                 .collect();
-            rc.params(&values)
+            // the representative's own realisation of a random drive
+            rc.params(&values).map(|mut p| {
+                p.drive.set_sample(r.index);
+                p
+            })
         })
         .collect();
     let ok: Vec<&Params> = params.iter().filter_map(|p| p.as_ref().ok()).collect();
@@ -330,9 +334,10 @@ fn whirl_check(
                     .zip(u.iter())
                     .map(|(v, &x)| v.dist.quantile(x))
                     .collect();
-                rc.params(&values)
-                    .ok()
-                    .and_then(|p| predicted_whirl_n(&p, turns))
+                rc.params(&values).ok().and_then(|mut p| {
+                    p.drive.set_sample(index);
+                    predicted_whirl_n(&p, turns)
+                })
             },
         )
         .collect();

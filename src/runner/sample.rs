@@ -54,10 +54,14 @@ pub fn sample_rows(pc: &PreparedCase, indices: &[u64]) -> Vec<Row> {
                 }
             }
             match pc.rc.params(&values) {
-                Ok(mut p) => match pc.hook.as_ref().map(|h| h.params(index, &mut p)) {
-                    Some(Err(msg)) => failed(msg),
-                    _ => Todo::Sim(index, values, p),
-                },
+                Ok(mut p) => {
+                    // a random drive's realisation is the sample's
+                    p.drive.set_sample(index);
+                    match pc.hook.as_ref().map(|h| h.params(index, &mut p)) {
+                        Some(Err(msg)) => failed(msg),
+                        _ => Todo::Sim(index, values, p),
+                    }
+                }
                 Err(msg) => failed(msg),
             }
         })

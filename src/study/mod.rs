@@ -39,6 +39,7 @@ mod validate;
 mod validate_blocks;
 mod validate_cases;
 pub mod validate_drive;
+pub mod validate_drive_random;
 pub mod validate_supports;
 
 pub use as_run::AsRun;

@@ -85,7 +85,10 @@ pub fn build_basis(study: &Study) -> Result<ModalBasis, (String, String)> {
 /// generator is). The modes are the same either way ([`crate::rig::beam::solve_at`] adds
 /// no node); only φd changes.
 fn drive_point(study: &Study) -> Vec<f64> {
-    match (study.drive.harmonic.is_some(), study.drive.at) {
+    match (
+        study.drive.harmonic.is_some() || study.drive.random.is_some(),
+        study.drive.at,
+    ) {
         (true, Some(at)) => vec![at],
         _ => Vec::new(),
     }
@@ -266,6 +269,15 @@ pub fn drive_of(study: &Study) -> DriveParams {
         phase_rad: c.phase_deg.to_radians(),
     };
     match study.drive.form() {
+        // the key's seed and case are the case's ([`crate::study::ResolvedCase::params`]),
+        // its sample the runner's
+        Ok(DriveForm::Random(r)) => DriveParams::Random(crate::dynamics::params::RandomParams {
+            spec: r.spec(),
+            key: crate::dynamics::params::RandomKey {
+                seed: study.sampling.seed,
+                ..Default::default()
+            },
+        }),
         Ok(DriveForm::Harmonic(h)) => DriveParams::Harmonic(HarmonicParams {
             f_hz: h.f_hz,
             fx: component(&h.fx),

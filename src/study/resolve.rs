@@ -413,7 +413,17 @@ impl ResolvedCase {
 
     /// Parameters with every random variable at its nominal value.
     pub fn nominal_params(&self) -> Params {
-        params_from(&self.study, self.basis.clone())
+        self.keyed(params_from(&self.study, self.basis.clone()))
+    }
+
+    /// A random drive's realisation key given the case (its name's
+    /// [`crate::dynamics::random_force::case_key`]); its sample is 0 until the runner sets
+    /// the sample's ([`crate::dynamics::params::DriveParams::set_sample`]).
+    fn keyed(&self, mut p: Params) -> Params {
+        if let crate::dynamics::params::DriveParams::Random(r) = &mut p.drive {
+            r.key.case = crate::dynamics::random_force::case_key(&self.name);
+        }
+        p
     }
 
     /// Parameters for one sample: `values[i]` is the value of `vars[i]` (its own unit).
@@ -464,7 +474,7 @@ impl ResolvedCase {
             first(validate::study_with_basis(&study, Some(&self.basis)))?;
             self.basis.clone()
         };
-        Ok(params_from(&study, basis))
+        Ok(self.keyed(params_from(&study, basis)))
     }
 
     /// The study with the sample's values set through the study's tree (any path).

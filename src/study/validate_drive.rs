@@ -30,6 +30,7 @@ pub(crate) fn drive(c: &mut Check, s: &Study) {
             c.positive(&format!("{p}.f_hz"), e.f_hz);
         }
         DriveForm::Harmonic(h) => harmonic(c, h, s.time.dt),
+        DriveForm::Random(r) => super::validate_drive_random::random(c, r, s.time.dt),
     }
     at(c, s, matches!(form, DriveForm::Eccentric(_)));
 }

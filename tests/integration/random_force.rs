@@ -21,6 +21,7 @@ fn generated_force_has_its_target_rms_and_psd() {
         x: Some(flat.clone()),
         y: Some(table.clone()),
         lines: 256,
+        coherence: 0.0,
     };
     let f = RandomForce::new(&spec, dt, 11, 0);
     let n = (200.0 / dt) as usize;
@@ -70,6 +71,7 @@ fn interpolation_gain_is_divided_out() {
         }),
         y: None,
         lines: 4,
+        coherence: 0.0,
     };
     let f = RandomForce::new(&spec, dt, 5, 2);
     let h = f.every as f64 * dt;

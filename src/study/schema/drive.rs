@@ -4,6 +4,8 @@
 //! - `eccentric: {m1, m2, r, alpha, beta_deg, f_hz}` — the paper's generator, eqs. (5)–(6);
 //! - `harmonic: {f_hz, fx: {amplitude_n, phase_deg}, fy: {…}, harmonics: [{order, fx, fy}]}`
 //!   — a prescribed force at the drive point (a shaker);
+//! - `random: {x: {band_hz, rms_n} | {psd}, y: {…}, coherence, lines}` — a stationary
+//!   Gaussian force of given one-sided PSDs ([`super::drive_random`]);
 //! - the generator's keys written directly under `drive:` (the form of every study before
 //!   the harmonic drive existed), read as `eccentric:`; a study written so is written back
 //!   so (`study.yaml` of a run, the same bytes as before).
@@ -48,6 +50,9 @@ pub struct Drive {
     /// A prescribed harmonic force (`drive.harmonic`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub harmonic: Option<Harmonic>,
+    /// A random force of given spectra (`drive.random`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub random: Option<super::drive_random::Random>,
     /// Where a prescribed force acts, m from the clamp (beam and hybrid bases); None: the
     /// beam model's `drive_at` (a tabulated basis: its `phi_drive`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -122,6 +127,8 @@ pub enum Form<'a> {
     Eccentric(Eccentric),
     /// A prescribed harmonic force.
     Harmonic(&'a Harmonic),
+    /// A random force.
+    Random(&'a super::drive_random::Random),
 }
 
 /// Why a section describes no drive: (the key path, the message, what was expected).
@@ -166,7 +173,31 @@ impl Drive {
     /// the flat form with a key missing.
     pub fn form(&self) -> Result<Form<'_>, FormError> {
         let flat = self.flat_written();
-        let expected = "one of `eccentric: {m1, m2, r, alpha, beta_deg, f_hz}` or `harmonic: {f_hz, fx, fy, harmonics}` (or the generator's keys directly under `drive:`)".to_string();
+        let expected = "one of `eccentric: {m1, m2, r, alpha, beta_deg, f_hz}`, `harmonic: {f_hz, fx, fy, harmonics}` or `random: {x, y, coherence, lines}` (or the generator's keys directly under `drive:`)".to_string();
+        if let Some(r) = &self.random {
+            let other = if self.eccentric.is_some() {
+                Some("eccentric")
+            } else if self.harmonic.is_some() {
+                Some("harmonic")
+            } else {
+                None
+            };
+            return match (other, flat.first()) {
+                (Some(o), _) => Err((
+                    "drive.random".into(),
+                    format!("`drive` has both `{o}` and `random`"),
+                    expected,
+                )),
+                (None, Some(k)) => Err((
+                    format!("drive.{k}"),
+                    format!(
+                        "`drive.{k}` is a key of the flat eccentric form; with `drive.random` the drive's keys are inside it"
+                    ),
+                    expected,
+                )),
+                (None, None) => Ok(Form::Random(r)),
+            };
+        }
         match (&self.eccentric, &self.harmonic) {
             (Some(_), Some(_)) => Err((
                 "drive.harmonic".into(),
@@ -243,6 +274,7 @@ impl Drive {
         match self.form() {
             Ok(Form::Eccentric(e)) => e.f_hz,
             Ok(Form::Harmonic(h)) => h.f_hz,
+            Ok(Form::Random(r)) => r.crossing_hz(),
             Err(_) => f64::NAN,
         }
     }
@@ -250,7 +282,9 @@ impl Drive {
     /// The path of the frequency in this section: `drive.f_hz` (flat),
     /// `drive.eccentric.f_hz`, `drive.harmonic.f_hz`.
     pub fn f_path(&self) -> &'static str {
-        if self.harmonic.is_some() {
+        if self.random.is_some() {
+            "drive.random"
+        } else if self.harmonic.is_some() {
             "drive.harmonic.f_hz"
         } else if self.eccentric.is_some() {
             "drive.eccentric.f_hz"
@@ -263,6 +297,9 @@ impl Drive {
     /// form's, `eccentric`'s; `f_hz` also a harmonic force's); false when the section
     /// has no such value.
     pub fn set(&mut self, key: &str, x: f64) -> bool {
+        if self.random.is_some() {
+            return false;
+        }
         if let Some(h) = &mut self.harmonic {
             if key == "f_hz" {
                 h.f_hz = x;

@@ -16,6 +16,7 @@ pub mod calibration;
 pub mod case;
 pub mod drift;
 pub mod drive;
+pub mod drive_random;
 pub mod friction;
 pub mod model;
 pub mod plausibility;
