@@ -330,3 +330,194 @@ fn coherence_is_gamma_squared() {
         }
     }
 }
+
+/// The small fixture with its drive replaced by `drive` (YAML lines under `drive:`), the
+/// frequency variable (a random force has no `f`) left out.
+fn small_random(drive: &str) -> String {
+    let text = std::fs::read_to_string(fixture("small.yaml")).unwrap();
+    let (head, rest) = text.split_once("drive:\n").unwrap();
+    let (_, tail) = rest.split_once("time:\n").unwrap();
+    let tail = tail.replace("      f: {uniform: {min: 15.65, max: 16.15}}\n", "");
+    format!("{head}drive:\n{drive}time:\n{tail}")
+}
+
+fn write(name: &str, text: &str) -> String {
+    let dir = std::env::temp_dir().join(format!("ww-drive-random-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.to_string_lossy().into_owned()
+}
+
+/// (6) A random drive's bad input, at `check`, with file:line:col (the line of the value
+/// at fault: a section's, its first key's) and exit 2.
+#[test]
+fn bad_random_drives_are_refused_at_their_key() {
+    let r = |x: &str| format!("  random:\n    x: {x}\n");
+    let band = "{band_hz: [5.0, 60.0], rms_n: 2.0}";
+    // (name, drive, the text of the line at fault, the message)
+    let cases: Vec<(&str, String, &str, &str)> = vec![
+        (
+            "negative_rms",
+            r("{band_hz: [5.0, 60.0], rms_n: -2.0}"),
+            "rms_n: -2.0",
+            "`drive.random.x.rms_n`: must be zero or positive",
+        ),
+        (
+            "negative_psd",
+            "  random:\n    x:\n      psd:\n        - [5.0, 0.1]\n        - [60.0, -0.01]\n".into(),
+            "[60.0, -0.01]",
+            "`drive.random.x.psd[1][1]`: the PSD must be above 0 N²/Hz",
+        ),
+        (
+            "band_lo_above_hi",
+            r("{band_hz: [60.0, 5.0], rms_n: 2.0}"),
+            "band_hz: [60.0, 5.0]",
+            "`drive.random.x.band_hz[1]`: the band's upper edge 5 Hz is not above its lower edge 60 Hz",
+        ),
+        (
+            "band_lo_zero",
+            r("{band_hz: [0.0, 60.0], rms_n: 2.0}"),
+            "band_hz: [0.0, 60.0]",
+            "`drive.random.x.band_hz[0]`: the band's lower edge must be above 0 Hz",
+        ),
+        (
+            "band_above_the_grid",
+            r("{band_hz: [5.0, 5000.0], rms_n: 2.0}"),
+            "band_hz: [5.0, 5000.0]",
+            "the spectrum reaches 5000 Hz, above 1/(8 dt) = 4166.666667 Hz",
+        ),
+        (
+            "table_above_nyquist",
+            "  random:\n    y:\n      psd: [[5.0, 0.1], [20000.0, 0.1]]\n".into(),
+            "psd: [[5.0, 0.1], [20000.0, 0.1]]",
+            "the Nyquist frequency 1/(2 dt) is 16666.66667 Hz",
+        ),
+        (
+            "table_not_increasing",
+            "  random:\n    x:\n      psd:\n        - [5.0, 0.1]\n        - [4.0, 0.1]\n".into(),
+            "[4.0, 0.1]",
+            "`drive.random.x.psd[1][0]`: the frequencies must increase: 4 Hz after 5 Hz",
+        ),
+        (
+            "table_one_point",
+            r("{psd: [[5.0, 0.1]]}"),
+            "psd: [[5.0, 0.1]]",
+            "`drive.random.x.psd`: a PSD table needs at least 2 points, got 1",
+        ),
+        (
+            "coherence_above_one",
+            format!("{}    y: {band}\n    coherence: 1.5\n", r(band)),
+            "coherence: 1.5",
+            "`drive.random.coherence`: must be a fraction in [0, 1], got 1.5",
+        ),
+        (
+            "coherence_negative",
+            format!("{}    y: {band}\n    coherence: -0.1\n", r(band)),
+            "coherence: -0.1",
+            "`drive.random.coherence`: must be a fraction in [0, 1]",
+        ),
+        (
+            "coherence_over_other_bands",
+            format!(
+                "{}    y: {{band_hz: [5.0, 80.0], rms_n: 1.0}}\n    coherence: 0.5\n",
+                r(band)
+            ),
+            "coherence: 0.5",
+            "a coherence needs x and y over the same frequencies",
+        ),
+        (
+            "eccentric_key_beside_random",
+            format!("  m1: 8.0e-3\n{}", r(band)),
+            "m1: 8.0e-3",
+            "`drive.m1` is a key of the flat eccentric form; with `drive.random`",
+        ),
+        (
+            "harmonic_and_random",
+            format!("  harmonic: {{f_hz: 15.9, fx: {{amplitude_n: 1.0}}}}\n{}", r(band)),
+            "x: {band_hz",
+            "`drive` has both `harmonic` and `random`",
+        ),
+        (
+            "band_and_table",
+            r("{band_hz: [5.0, 60.0], rms_n: 2.0, psd: [[5.0, 0.1], [60.0, 0.1]]}"),
+            "psd: [[5.0, 0.1], [60.0, 0.1]]",
+            "a direction has both a flat band (`band_hz`) and a table (`psd`)",
+        ),
+        (
+            "unknown_key",
+            r("{band_hz: [5.0, 60.0], rms: 2.0}"),
+            "rms: 2.0",
+            "unknown field `rms`",
+        ),
+        (
+            "no_direction",
+            "  random:\n    lines: 64\n".into(),
+            "lines: 64",
+            "`drive.random` has no force",
+        ),
+        (
+            "zero_lines",
+            format!("{}    lines: 0\n", r(band)),
+            "lines: 0",
+            "`drive.random.lines`: 0 lines per direction",
+        ),
+    ];
+    let mut problems = Vec::new();
+    for (name, drive, at_line, message) in &cases {
+        let text = small_random(drive);
+        let line = 1 + text
+            .lines()
+            .position(|l| l.contains(at_line))
+            .unwrap_or_else(|| panic!("{name}: no line `{at_line}`"));
+        let f = write(&format!("{name}.yaml"), &text);
+        let o = bad_input(&["check", &f]);
+        let head = o.stderr.lines().next().unwrap_or_default().to_string();
+        let at = format!("error: {f}:{line}:");
+        if !(head.starts_with(&at) && head.contains(message)) {
+            problems.push(format!("{name}: expected `{at}` … `{message}`, got {head}"));
+        }
+        let pos = head.strip_prefix(&at).unwrap_or_default();
+        if !pos
+            .split(':')
+            .next()
+            .is_some_and(|c| c.parse::<u32>().is_ok())
+        {
+            problems.push(format!("{name}: no column in {head}"));
+        }
+    }
+    assert!(problems.is_empty(), "\n{}", problems.join("\n"));
+}
+
+/// A random drive's values by path and by a case's short name: `drive.random.x.rms_n`
+/// drawn, its short name declared, the sample's realisation its own (another index,
+/// another force; the same index, the same), and `check` accepts the study.
+#[test]
+fn a_random_drive_value_draws_by_path_and_short_name() {
+    let drive = "  random:\n    x: {band_hz: [5.0, 60.0], rms_n: 2.0}\n    y: {psd: [[5.0, 0.05], [60.0, 0.005]]}\n    coherence: 0.4\n";
+    let text = small_random(drive).replace(
+        "      g: {uniform: {min: 0.85e-3, max: 1.0e-3}}\n",
+        "      g: {uniform: {min: 0.85e-3, max: 1.0e-3}}\n      fx_rms: {uniform: {min: 1.0, max: 3.0}}\n      drive.random.y.psd[1][1]: {uniform: {min: 0.001, max: 0.01}}\n    names:\n      fx_rms: drive.random.x.rms_n\n",
+    );
+    let l = study::load_str(&text, "r.yaml").unwrap();
+    let rc = l.case("c1", &[]).unwrap();
+    let p = rc.params(&[0.9e-3, 2.5, 0.004]).unwrap();
+    let DriveParams::Random(r) = &p.drive else {
+        panic!("a random drive")
+    };
+    assert_eq!(r.spec.x, Some(band(5.0, 60.0, 2.5)));
+    assert_eq!(r.spec.y, Some(Psd::Table(vec![(5.0, 0.05), (60.0, 0.004)])));
+    assert_eq!(r.spec.coherence, 0.4);
+    assert_eq!(r.spec.lines, 128, "the default lines");
+    assert_eq!(r.key.seed, rc.study.sampling.seed);
+    assert_ne!(r.key.case, 0, "the case's key");
+    let f = write("random_ok.yaml", &text);
+    ok(&["check", &f]);
+    // `check` previews the force per direction
+    let o = ok(&["check", &f]);
+    assert!(
+        o.stdout.contains("drive: a random force, F_x 2 N rms flat over 5–60 Hz"),
+        "{}",
+        o.stdout
+    );
+}

@@ -172,6 +172,7 @@ fn shipped_studies_validate() {
         "studies/avb_flat_bars.yaml",
         "studies/trefoil.yaml",
         "studies/two_supports.yaml",
+        "studies/shaker_random.yaml",
     ] {
         let s = load(f);
         let cases = s

@@ -434,6 +434,8 @@ fn shipped_rig_studies_run_at_a_few_samples() {
         ("avb_flat_bars", &[][..]),
         ("trefoil", &[][..]),
         ("two_supports", &["specimen", "guide"][..]),
+        // issue 32: a random shaker drive on flat bars
+        ("shaker_random", &[][..]),
     ] {
         let out = t.at(&format!("run-{name}"));
         let r = ok(&[
