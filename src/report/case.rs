@@ -27,6 +27,7 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
     let position = planning.measured.as_ref().filter(|_| rig);
     let wear = planning.wear.as_ref().filter(|_| rig).map(wear_view);
     let pdf_svg = pdf_svg(a, s, position, &ylab);
+    let (drive_svg, drive_caption) = super::drive::drive_figure(cr.drive.as_ref());
     let columns = crate::runner::store::units::input_columns(rc);
     let scatter = scatter_figures(a, s, &columns, rig, &ylab);
     let motions: Vec<Motion> = if rig {
@@ -105,6 +106,8 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
         regimes,
         supports: super::supports::support_rows(&cr.analysed.supports),
         pdf_svg: keep(pdf_svg),
+        drive_svg,
+        drive_caption,
         scatter,
         motions,
         marks_caption,

@@ -87,3 +87,49 @@ pub(super) fn drive_params(
         Err(_) => Vec::new(),
     }
 }
+
+/// The drive figure of a case and its caption: a random force's target PSD against the
+/// Welch estimate of the force generated for sample 0; a harmonic force's orbit
+/// (F_x, F_y) over one period; nothing for the eccentric generator.
+pub(super) fn drive_figure(d: Option<&crate::runner::drive_data::DriveData>) -> (String, String) {
+    use super::figures::{SpectrumCurve, force_orbit_figure, spectrum_figure};
+    use crate::analysis::words::num;
+    use crate::runner::drive_data::DriveData;
+    match d {
+        None => (String::new(), String::new()),
+        Some(DriveData::Orbit { fx, fy, f_hz }) => (
+            force_orbit_figure(fx, fy, "Drive force over one period"),
+            format!(
+                "The prescribed force (F_x, F_y) at the drive point over one period of its fundamental (f = {} Hz), at the nominal values",
+                num(*f_hz)
+            ),
+        ),
+        Some(DriveData::Spectrum {
+            f_hz,
+            dirs,
+            seconds,
+            segment,
+        }) => {
+            let mut curves = Vec::new();
+            for (k, target, est) in dirs {
+                curves.push(SpectrumCurve {
+                    label: format!("F_{k} generated (Welch)"),
+                    s: est.clone(),
+                    target: false,
+                });
+                curves.push(SpectrumCurve {
+                    label: format!("F_{k} target"),
+                    s: target.clone(),
+                    target: true,
+                });
+            }
+            (
+                spectrum_figure(f_hz, &curves, "the PSD (N²/Hz)", "Drive force spectrum"),
+                format!(
+                    "The random force's target one-sided PSD against the Welch estimate (Hann segments of {segment} steps, half overlapping) of the force generated for sample 0 at the nominal values, over {} s",
+                    num(*seconds)
+                ),
+            )
+        }
+    }
+}

@@ -120,6 +120,10 @@ pub(super) struct CaseView {
     /// first); empty for one support.
     pub(super) supports: Vec<SupportRow>,
     pub(super) pdf_svg: String,
+    /// The drive figure (a random or harmonic force; empty for the generator).
+    pub(super) drive_svg: String,
+    /// Its caption.
+    pub(super) drive_caption: String,
     pub(super) scatter: Vec<Figure>,
     pub(super) motions: Vec<Motion>,
     /// The pdf caption's words on its marks ("; A and B are the samples whose motions…").

@@ -52,6 +52,7 @@ pub mod calibrate;
 pub mod calibration;
 pub mod drift;
 pub mod drift_verdict;
+pub mod drive_data;
 pub mod dtstep;
 pub mod error;
 pub mod estimate;

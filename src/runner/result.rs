@@ -101,6 +101,8 @@ pub struct CaseResult {
     /// The simulated mean normal force of the case's rubbing samples beside the whirl
     /// force balance's prediction (`analysis::whirl`); None without rubbing samples.
     pub whirl: Option<WhirlCheck>,
+    /// What the drive figure draws (a random or harmonic force; the rig only).
+    pub drive: Option<super::drive_data::DriveData>,
 }
 
 /// The last drive cycles of one representative sample, simulated again from its inputs.
@@ -281,12 +283,18 @@ pub fn case_result(
     } else {
         Vec::new()
     };
+    let drive = if id.model.is_wear_rate() {
+        super::drive_data::drive_data(&rc)
+    } else {
+        None
+    };
     CaseResult {
         rc,
         id,
         analysed,
         traces,
         whirl,
+        drive,
     }
 }
 

@@ -43,6 +43,8 @@
 //! * `overlay` (two runs' pdfs of one case, `wearwork compare`),
 //! * `features` (a case's samples in the plane of the two motion features that separate
 //!   its regime labels best, the regime thresholds drawn as lines),
+//! * `spectrum` (PSDs on log-log axes: a random drive's target against its generated
+//!   force), `force_orbit` (a harmonic drive's (F_x, F_y) over one period),
 //! * `pdf`, `scatter`, `orbit`, `series`, `bars`, `convergence`, `drift` (statistics
 //!   against test hours), `map` (value and verdict
 //!   maps), `calibration` (score against an unknown): the figures;
@@ -56,6 +58,7 @@ mod calibration;
 mod convergence;
 mod drift;
 mod features;
+mod force_orbit;
 mod legend;
 mod map;
 mod orbit;
@@ -63,6 +66,7 @@ mod overlay;
 mod pdf;
 mod scatter;
 mod series;
+mod spectrum;
 mod style;
 mod svg;
 #[cfg(test)]
@@ -82,6 +86,8 @@ pub use overlay::{OverlayCurve, overlay_figure};
 pub use pdf::{PdfData, pdf_figure, pdf_figure_with};
 pub use scatter::scatter_figure;
 pub use series::series_figure;
+pub use force_orbit::force_orbit_figure;
+pub use spectrum::{SpectrumCurve, spectrum_figure};
 pub use style::{regime_colour, regime_label};
 
 /// A labelled vertical mark on the pdf figure (e.g. cases A, B, C).
