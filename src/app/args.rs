@@ -395,6 +395,8 @@ pub enum InitDrive {
     Eccentric,
     /// A prescribed harmonic force (a shaker).
     Harmonic,
+    /// A random force of a given spectrum (a shaker fed noise).
+    Random,
 }
 
 /// The support of `init`'s starting study.
@@ -421,7 +423,8 @@ pub struct InitArgs {
     /// The support: one ring (default), flat bars or lands, or two supports.
     #[arg(long, value_enum, default_value_t = InitSupport::Ring)]
     pub support: InitSupport,
-    /// The drive: the eccentric-mass generator (default) or a prescribed harmonic force.
+    /// The drive: the eccentric-mass generator (default), a prescribed harmonic force or a
+    /// random force.
     #[arg(long, value_enum, default_value_t = InitDrive::Eccentric)]
     pub drive: InitDrive,
     /// Replace the file if it exists.

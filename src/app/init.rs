@@ -22,6 +22,7 @@ const SUPPORT_FLAT_BARS: &str = include_str!("init/support_flat_bars.yaml");
 const SUPPORT_LANDS: &str = include_str!("init/support_lands.yaml");
 const SUPPORTS_TWO: &str = include_str!("init/supports_two.yaml");
 const DRIVE_HARMONIC: &str = include_str!("init/drive_harmonic.yaml");
+const DRIVE_RANDOM: &str = include_str!("init/drive_random.yaml");
 
 /// The example beam's first six modes at 0.2 m from the clamp (the guide of `--support
 /// two`), contact-normalised: `wearwork modes` of studies/two_supports.yaml, whose beam is
@@ -46,7 +47,8 @@ pub fn template_with(basis: InitBasis, support: InitSupport) -> String {
 
 /// `--drive harmonic`: the generator's `drive:` block replaced by a prescribed force at
 /// the same frequency (on a beam or hybrid basis placed by `at` on the tube), and the
-/// generator's angle `beta` no longer drawn.
+/// generator's angle `beta` no longer drawn; `--drive random`: by a random force (placed
+/// likewise), its x rms drawn instead of the frequency.
 pub fn with_drive(text: String, basis: InitBasis, drive: InitDrive) -> String {
     if drive == InitDrive::Eccentric {
         return text;
@@ -66,13 +68,22 @@ pub fn with_drive(text: String, basis: InitBasis, drive: InitDrive) -> String {
         "  # ASSUMPTION: where the shaker's stinger acts, m from the clamp.\n  at: 0.500\n"
             .to_string()
     };
-    let block = DRIVE_HARMONIC
-        .replace("{{F_HZ}}", &f)
-        .replace("{{DRIVE_AT}}\n", &at);
+    let block = match drive {
+        InitDrive::Random => DRIVE_RANDOM.replace("{{DRIVE_AT}}\n", &at),
+        _ => DRIVE_HARMONIC
+            .replace("{{F_HZ}}", &f)
+            .replace("{{DRIVE_AT}}\n", &at),
+    };
     let out = format!("{}{block}{}", &text[..start], &text[end..]);
     out.lines()
         .filter(|l| !l.trim_start().starts_with("beta: {uniform"))
-        .map(|l| format!("{l}\n"))
+        .map(|l| match l.trim_start().strip_prefix("f:    {uniform") {
+            // a random force has no frequency: its x rms is drawn instead
+            Some(_) if drive == InitDrive::Random => {
+                "      drive.random.x.rms_n: {uniform: {min: 1.5, max: 2.5}}\n".to_string()
+            }
+            _ => format!("{l}\n"),
+        })
         .collect()
 }
 
@@ -254,6 +265,25 @@ mod tests {
                 assert_eq!(text.contains("  at: 0.500"), basis != InitBasis::Tabulated);
                 let s = study::load_str(&text, "init").unwrap_or_else(|e| panic!("{basis:?}: {e}"));
                 assert!(s.study.drive.harmonic.is_some());
+                s.validate(&study::Overrides::none())
+                    .unwrap_or_else(|e| panic!("{basis:?} {support:?}: {e}"));
+            }
+        }
+    }
+
+    /// `--drive random`: for every basis and support a valid study with a random force,
+    /// no generator left, its x rms drawn and no frequency.
+    #[test]
+    fn every_random_template_is_a_valid_study() {
+        for basis in [InitBasis::Tabulated, InitBasis::Beam, InitBasis::Hybrid] {
+            for support in [InitSupport::Ring, InitSupport::FlatBars, InitSupport::Two] {
+                let text = with_drive(template_with(basis, support), basis, InitDrive::Random);
+                assert!(!text.contains("{{"), "{basis:?}: a placeholder is left");
+                assert!(text.contains("  random:\n") && !text.contains("m1:"), "{text}");
+                assert!(!text.contains("beta:") && !text.contains("f:    {"), "{basis:?}");
+                assert!(text.contains("drive.random.x.rms_n: {uniform"));
+                let s = study::load_str(&text, "init").unwrap_or_else(|e| panic!("{basis:?}: {e}"));
+                assert!(s.study.drive.random.is_some());
                 s.validate(&study::Overrides::none())
                     .unwrap_or_else(|e| panic!("{basis:?} {support:?}: {e}"));
             }
