@@ -89,36 +89,6 @@ pub fn test_text(t: &TestResult) -> String {
     )
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn numbers_in_words_never_say_nan() {
-        assert_eq!(num(f64::NAN), "–");
-        assert_eq!(num(f64::INFINITY), "–");
-        assert_eq!(num(0.0), "0");
-        assert_eq!(num(2.5), "2.5");
-        assert_eq!(num(140.53), "140.5");
-        assert_eq!(num(1.5e6), "1.500e6");
-        assert_eq!(p_text(0.0), "below 1e-300");
-        // issue 30 point 6: four significant digits, never a p-value rounded to 1
-        assert_eq!(num(64.6282), "64.63");
-        assert_eq!(num(418.14), "418.1");
-        assert_eq!(num(4.56789), "4.568");
-        assert_eq!(num(0.012345), "0.01235");
-        assert_eq!(num(0.5), "0.5");
-        assert_eq!(num(99.996), "100");
-        assert_eq!(num(-0.00001), "-1.000e-5");
-        assert_eq!(p_text(0.99996), "above 0.9999");
-        assert_eq!(p_text(1.0), "1");
-        assert_eq!(as_written(0.01899772 * 1e3), "18.99772");
-        assert_eq!(as_written(0.030 * 1e3), "30");
-        assert_eq!(as_written(2.5e-4 * 1e3), "0.25");
-        assert_eq!(as_written(-1.0), "-1");
-    }
-}
-
 /// A random drive's force in words, per direction: its rms and its band or table
 /// (`F_x 2 N rms flat over 5–80 Hz, F_y 1 N rms over a 3-point PSD table 5–80 Hz`), the
 /// coherence when x and y have one, and the lines.
@@ -156,4 +126,34 @@ pub fn random_drive(s: &crate::dynamics::params::RandomSpec) -> String {
         dir("F_y", &s.y),
         s.lines
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_in_words_never_say_nan() {
+        assert_eq!(num(f64::NAN), "–");
+        assert_eq!(num(f64::INFINITY), "–");
+        assert_eq!(num(0.0), "0");
+        assert_eq!(num(2.5), "2.5");
+        assert_eq!(num(140.53), "140.5");
+        assert_eq!(num(1.5e6), "1.500e6");
+        assert_eq!(p_text(0.0), "below 1e-300");
+        // issue 30 point 6: four significant digits, never a p-value rounded to 1
+        assert_eq!(num(64.6282), "64.63");
+        assert_eq!(num(418.14), "418.1");
+        assert_eq!(num(4.56789), "4.568");
+        assert_eq!(num(0.012345), "0.01235");
+        assert_eq!(num(0.5), "0.5");
+        assert_eq!(num(99.996), "100");
+        assert_eq!(num(-0.00001), "-1.000e-5");
+        assert_eq!(p_text(0.99996), "above 0.9999");
+        assert_eq!(p_text(1.0), "1");
+        assert_eq!(as_written(0.01899772 * 1e3), "18.99772");
+        assert_eq!(as_written(0.030 * 1e3), "30");
+        assert_eq!(as_written(2.5e-4 * 1e3), "0.25");
+        assert_eq!(as_written(-1.0), "-1");
+    }
 }

@@ -279,8 +279,14 @@ mod tests {
             for support in [InitSupport::Ring, InitSupport::FlatBars, InitSupport::Two] {
                 let text = with_drive(template_with(basis, support), basis, InitDrive::Random);
                 assert!(!text.contains("{{"), "{basis:?}: a placeholder is left");
-                assert!(text.contains("  random:\n") && !text.contains("m1:"), "{text}");
-                assert!(!text.contains("beta:") && !text.contains("f:    {"), "{basis:?}");
+                assert!(
+                    text.contains("  random:\n") && !text.contains("m1:"),
+                    "{text}"
+                );
+                assert!(
+                    !text.contains("beta:") && !text.contains("f:    {"),
+                    "{basis:?}"
+                );
                 assert!(text.contains("drive.random.x.rms_n: {uniform"));
                 let s = study::load_str(&text, "init").unwrap_or_else(|e| panic!("{basis:?}: {e}"));
                 assert!(s.study.drive.random.is_some());

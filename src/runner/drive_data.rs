@@ -98,5 +98,9 @@ pub fn drive_data(rc: &ResolvedCase) -> Option<DriveData> {
 
 /// The largest power of two at most `n` (1 for 0).
 fn prev_pow2(n: usize) -> usize {
-    if n < 2 { 1 } else { 1 << (usize::BITS - 1 - n.leading_zeros()) }
+    if n < 2 {
+        1
+    } else {
+        1 << (usize::BITS - 1 - n.leading_zeros())
+    }
 }

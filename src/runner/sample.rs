@@ -22,7 +22,7 @@ pub fn sample_row(pc: &PreparedCase, index: u64) -> Row {
 /// failure), or its parameters to simulate.
 enum Todo {
     Done(Row),
-    Sim(u64, Vec<f64>, dynamics::Params),
+    Sim(u64, Vec<f64>, Box<dynamics::Params>),
 }
 
 /// The rows of several samples, in the order of `indices`; the rig's samples are
@@ -59,7 +59,7 @@ pub fn sample_rows(pc: &PreparedCase, indices: &[u64]) -> Vec<Row> {
                     p.drive.set_sample(index);
                     match pc.hook.as_ref().map(|h| h.params(index, &mut p)) {
                         Some(Err(msg)) => failed(msg),
-                        _ => Todo::Sim(index, values, p),
+                        _ => Todo::Sim(index, values, Box::new(p)),
                     }
                 }
                 Err(msg) => failed(msg),
@@ -69,7 +69,7 @@ pub fn sample_rows(pc: &PreparedCase, indices: &[u64]) -> Vec<Row> {
     let params: Vec<&dynamics::Params> = todo
         .iter()
         .filter_map(|t| match t {
-            Todo::Sim(_, _, p) => Some(p),
+            Todo::Sim(_, _, p) => Some(&**p),
             Todo::Done(_) => None,
         })
         .collect();

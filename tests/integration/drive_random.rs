@@ -6,13 +6,13 @@
 use crate::support::{bad_input, fixture, ok};
 use std::f64::consts::PI;
 use wearwork::dynamics::params::{
-    ContactParams, DriveParams, FrictionParams, OtherSupport, Params, Psd, RandomKey,
-    RandomParams, RandomSpec, Shape, TimeParams,
+    ContactParams, DriveParams, FrictionParams, OtherSupport, Params, Psd, RandomKey, RandomParams,
+    RandomSpec, Shape, TimeParams,
 };
 use wearwork::dynamics::random_force::RandomForce;
+use wearwork::dynamics::{self, NoHistory, Options, VecHistory};
 use wearwork::dynamics::{FrictionModel, Regimes};
 use wearwork::rig::{ModalBasis, Mode};
-use wearwork::dynamics::{self, NoHistory, Options, VecHistory};
 use wearwork::study::{self, DELAUNE2000};
 
 fn band(lo_hz: f64, hi_hz: f64, rms_n: f64) -> Psd {
@@ -118,7 +118,11 @@ fn random_drive_lanes_are_bit_identical_on_any_rig() {
             h
         })
         .collect();
-    for widest in [dynamics::Isa::Sse2, dynamics::Isa::Avx2, dynamics::Isa::Avx512] {
+    for widest in [
+        dynamics::Isa::Sse2,
+        dynamics::Isa::Avx2,
+        dynamics::Isa::Avx512,
+    ] {
         let mut hs: Vec<VecHistory> = ps.iter().map(hist).collect();
         dynamics::simulate_batch_history(widest, &refs, &mut hs);
         for (i, (a, b)) in alone.iter().zip(&hs).enumerate() {
@@ -434,7 +438,10 @@ fn bad_random_drives_are_refused_at_their_key() {
         ),
         (
             "harmonic_and_random",
-            format!("  harmonic: {{f_hz: 15.9, fx: {{amplitude_n: 1.0}}}}\n{}", r(band)),
+            format!(
+                "  harmonic: {{f_hz: 15.9, fx: {{amplitude_n: 1.0}}}}\n{}",
+                r(band)
+            ),
             "x: {band_hz",
             "`drive` has both `harmonic` and `random`",
         ),
@@ -478,10 +485,10 @@ fn bad_random_drives_are_refused_at_their_key() {
             problems.push(format!("{name}: expected `{at}` … `{message}`, got {head}"));
         }
         let pos = head.strip_prefix(&at).unwrap_or_default();
-        if !pos
+        if pos
             .split(':')
             .next()
-            .is_some_and(|c| c.parse::<u32>().is_ok())
+            .is_none_or(|c| c.parse::<u32>().is_err())
         {
             problems.push(format!("{name}: no column in {head}"));
         }
@@ -516,7 +523,8 @@ fn a_random_drive_value_draws_by_path_and_short_name() {
     // `check` previews the force per direction
     let o = ok(&["check", &f]);
     assert!(
-        o.stdout.contains("drive: a random force, F_x 2 N rms flat over 5–60 Hz"),
+        o.stdout
+            .contains("drive: a random force, F_x 2 N rms flat over 5–60 Hz"),
         "{}",
         o.stdout
     );

@@ -24,7 +24,7 @@ pub fn force_orbit_figure(fx: &[f64], fy: &[f64], title: &str) -> String {
         .map(|p| p.0.abs().max(p.1.abs()))
         .fold(0.0, f64::max);
     let r = data_range(path.iter().flatten().map(|p| p.0.abs().max(p.1.abs())));
-    if r.is_none() || !(reach > 0.0) {
+    if r.is_none() || reach <= 0.0 {
         return no_data(w, h, title);
     }
     let (lo, hi) = pad_range((-reach, reach), 0.05);

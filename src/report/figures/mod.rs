@@ -80,13 +80,13 @@ pub use calibration::calibration_figure;
 pub use convergence::convergence_figure;
 pub use drift::drift_figure;
 pub use features::{FeaturesFigure, best_pair, features_figure};
+pub use force_orbit::force_orbit_figure;
 pub use map::{map_figure, map_figure_marked, verdict_map_figure};
 pub use orbit::{orbit_figure, orbit_figure_of, support_outline};
 pub use overlay::{OverlayCurve, overlay_figure};
 pub use pdf::{PdfData, pdf_figure, pdf_figure_with};
 pub use scatter::scatter_figure;
 pub use series::series_figure;
-pub use force_orbit::force_orbit_figure;
 pub use spectrum::{SpectrumCurve, spectrum_figure};
 pub use style::{regime_colour, regime_label};
 

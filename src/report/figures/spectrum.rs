@@ -27,13 +27,7 @@ pub fn spectrum_figure(f: &[f64], curves: &[SpectrumCurve], y_label: &str, title
     let log = |v: f64| (ok(v) && v > 0.0).then(|| v.log10());
     let paths: Vec<Vec<Vec<(f64, f64)>>> = curves
         .iter()
-        .map(|c| {
-            runs(
-                f.iter()
-                    .zip(&c.s)
-                    .map(|(&a, &b)| log(a).zip(log(b))),
-            )
-        })
+        .map(|c| runs(f.iter().zip(&c.s).map(|(&a, &b)| log(a).zip(log(b)))))
         .collect();
     let all = || paths.iter().flatten().flatten();
     let xr = data_range(all().map(|p| p.0));
@@ -124,7 +118,12 @@ mod tests {
             s: vec![0.0, -1.0, f64::NAN],
             target: true,
         }];
-        assert!(is_no_data(&spectrum_figure(&[1.0, 2.0, 3.0], &zero, "S", "")));
+        assert!(is_no_data(&spectrum_figure(
+            &[1.0, 2.0, 3.0],
+            &zero,
+            "S",
+            ""
+        )));
         assert!(is_no_data(&spectrum_figure(&[], &[], "S", "")));
     }
 }
