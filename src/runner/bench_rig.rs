@@ -1,6 +1,7 @@
 //! `wearwork bench`'s rig rows (issue 31): the cost per time step of the supports the
-//! kernel can simulate — flat bars, a trefoil, a quatrefoil, two supports — against the
-//! study's own one-ring rig, on the same samples, side by side in one run.
+//! kernel can simulate — flat bars, a trefoil, a quatrefoil, two supports — and of a
+//! random drive (issue 32) against the study's own one-ring rig, on the same samples,
+//! side by side in one run.
 //!
 //! Each variant is the study's first case's samples (a batch's worth, shortened as the
 //! kernel rows are) with only the support changed: the shape (the same gap, so the tube
@@ -25,7 +26,8 @@ pub struct RigTime {
     pub ns_per_step: f64,
     /// That time over the one-ring rig's (the first row's).
     pub ratio: f64,
-    /// The limit issue 31 sets for the ratio (none for the reference row).
+    /// The limit issue 31 (32 for the random drive) sets for the ratio (none for the
+    /// reference row).
     pub limit: Option<f64>,
     /// Mean contact fraction of the samples at the wear specimen: how often the faces
     /// were reached.
@@ -94,7 +96,48 @@ fn variants(group: &[Params]) -> Vec<(String, Option<f64>, Vec<Params>)> {
             Some(1.6),
             with(&guide(0.6)),
         ),
+        (
+            "random drive (flat f/2–2f, 128 lines), one ring".into(),
+            Some(1.25),
+            random_drive(group),
+        ),
     ]
+}
+
+/// The samples of `group` with their drive replaced by a random force (issue 32's bench
+/// row): flat from f/2 to 2f around the sample's drive frequency, in x and y, each
+/// direction's rms the generator's larger amplitude over √2 (the same power as its
+/// rotating force), 128 lines, each sample its own realisation (its index in the group).
+fn random_drive(group: &[Params]) -> Vec<Params> {
+    use crate::dynamics::params::{DriveParams, Psd, RandomKey, RandomParams, RandomSpec};
+    group
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let mut q = p.clone();
+            let f = p.drive.f_hz();
+            let rms = p.drive.force_bound_n() / std::f64::consts::SQRT_2;
+            let band = Psd::Band {
+                lo_hz: 0.5 * f,
+                hi_hz: 2.0 * f,
+                rms_n: rms,
+            };
+            q.drive = DriveParams::Random(RandomParams {
+                spec: RandomSpec {
+                    x: Some(band.clone()),
+                    y: Some(band),
+                    lines: 128,
+                    coherence: 0.0,
+                },
+                key: RandomKey {
+                    seed: 32,
+                    sample: i as u64,
+                    ..RandomKey::default()
+                },
+            });
+            q
+        })
+        .collect()
 }
 
 /// The rig rows for `group` on lane kernel `kernel`, best of `repeat` rounds.
@@ -156,11 +199,17 @@ mod tests {
         p.time.t_avg = 0.2;
         let group = vec![p.clone(), p];
         let vs = variants(&group);
-        assert_eq!(vs.len(), 6);
-        for (what, _, ps) in &vs[1..] {
+        assert_eq!(vs.len(), 7);
+        for (j, (what, _, ps)) in vs.iter().enumerate().skip(1) {
             for (a, b) in ps.iter().zip(&group) {
                 assert_eq!(a.basis, b.basis, "{what}");
-                assert_eq!(a.drive, b.drive, "{what}");
+                // the last row changes the drive only, the others the support only
+                if j == 6 {
+                    assert!(a.drive.random().is_some(), "{what}");
+                    assert_eq!((&a.contact, &a.others), (&b.contact, &b.others));
+                } else {
+                    assert_eq!(a.drive, b.drive, "{what}");
+                }
                 assert_eq!(a.contact.gap, b.contact.gap, "{what}");
             }
         }
@@ -176,5 +225,6 @@ mod tests {
         assert_eq!(rows[4].guide_contact_fraction, Some(0.0), "{rows:?}");
         assert!(rows[5].guide_contact_fraction > Some(0.0), "{rows:?}");
         assert!(rows[..4].iter().all(|r| r.guide_contact_fraction.is_none()));
+        assert!(rows[6].guide_contact_fraction.is_none());
     }
 }
