@@ -236,6 +236,11 @@ fn drive_line(d: &crate::dynamics::params::DriveParams) -> String {
                 "none (the force never crosses its mean)".to_string()
             }
         ),
+        DriveParams::Random(r) => format!(
+            "    drive: a random force, {} (4 × the rms of |F| = {} N)\n",
+            crate::analysis::words::random_drive(&r.spec),
+            num(d.force_bound_n())
+        ),
     }
 }
 

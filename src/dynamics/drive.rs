@@ -104,7 +104,10 @@ impl Drive {
                     replay: None,
                 }
             }
-            DriveParams::Measured(m) => Drive {
+            // a random force is the kernels' [`super::random_force::RandomLanes`], a
+            // measured history their [`super::measured_force::ReplayLanes`]: the rotation
+            // here is the zero matrix
+            DriveParams::Random(_) | DriveParams::Measured(_) => Drive {
                 base: Matrix {
                     omega: 0.0,
                     xc: 0.0,
@@ -113,7 +116,7 @@ impl Drive {
                     ys: 0.0,
                 },
                 overtones: Vec::new(),
-                replay: m.replay(),
+                replay: p.measured().and_then(|m| m.replay()),
             },
             DriveParams::Harmonic(h) => {
                 let omega = tau * h.f_hz;

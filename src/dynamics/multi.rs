@@ -36,6 +36,7 @@ use super::kernel::{
 use super::measured_force::ReplayLanes;
 use super::params::{FrictionModel, Params, Shape};
 use super::propagator::{flow, half_kick};
+use super::random_force::RandomLanes;
 use super::simd::{Mask, Simd};
 use super::stats::SupportOutputs;
 use super::support::{SupportLanes, support_lanes};
@@ -237,6 +238,8 @@ fn lanes_ns<V: ContactLaw, H: HistorySink, const ENERGY: bool, const NS: usize>(
     let mut extra = Overtones::<V>::new(|i| Drive::new(&ps[i].drive), dt);
     // a measured history's replay (none for the other drives: not touched in the loop)
     let mut replay = ReplayLanes::<V>::new(|i| ps[i].drive.measured().and_then(|m| m.replay()), dt);
+    // a random force replaces the (zero) rotation; None for any other drive
+    let mut rnd = RandomLanes::<V>::of(ps, dt);
     let mut balance = vec![EnergyBalance::default(); V::W];
     let mut prev_power = vec![[0.0f64; 2]; V::W];
     let mut error: Vec<Option<SimError>> = vec![None; V::W];
@@ -254,6 +257,9 @@ fn lanes_ns<V: ContactLaw, H: HistorySink, const ENERGY: bool, const NS: usize>(
     }
     if let Some(r) = &replay {
         (fdx, fdy) = r.add((fdx, fdy));
+    }
+    if let Some(r) = &rnd {
+        (fdx, fdy) = r.force();
     }
     for (s, sp) in sup.iter_mut().enumerate() {
         sp.evaluate(start_point(&modes, &st, s));
@@ -299,6 +305,10 @@ fn lanes_ns<V: ContactLaw, H: HistorySink, const ENERGY: bool, const NS: usize>(
             r.advance();
             (fdx, fdy) = r.add((fdx, fdy));
         }
+        if let Some(r) = rnd.as_mut() {
+            r.advance();
+            (fdx, fdy) = r.force();
+        }
         if alive < V::W {
             // a failed sample is parked at rest; its results are not used
             park_dead(dead, &mut st, &mut sup, (&mut fcx, &mut fcy), &mut sums);
@@ -334,7 +344,16 @@ fn lanes_ns<V: ContactLaw, H: HistorySink, const ENERGY: bool, const NS: usize>(
                     sup[s].stats(was_free[s], vf, u);
                 }
                 if s == 0 && any_hist {
-                    record(&sup[0], &hist_plans, hist, (step, t1), vf, &before, &dead);
+                    record(
+                        &sup[0],
+                        &hist_plans,
+                        hist,
+                        (step, t1),
+                        vf,
+                        &before,
+                        &dead,
+                        (fdx, fdy),
+                    );
                 }
                 if ENERGY {
                     support_energy(&mut sup[s], dt, vf, dead, last.then_some(&mut balance));
@@ -589,6 +608,7 @@ fn record<V: ContactLaw, H: HistorySink, const NS: usize>(
     (vfx, vfy): (V, V),
     at: &SumsM<V, NS>,
     dead: &V::M,
+    (fdx, fdy): (V, V),
 ) {
     let (ux, uy) = (at.ux[0], at.uy[0]);
     for (i, plan) in plans.iter().enumerate() {
@@ -611,6 +631,7 @@ fn record<V: ContactLaw, H: HistorySink, const NS: usize>(
                     f_t: cf.f_t.lane(i),
                     v_t: vfy.lane(i).mul_add(nx, -(vfx.lane(i) * ny)),
                     state: sp.code_lane(i),
+                    fd: (fdx.lane(i), fdy.lane(i)),
                     // (0, 0) past the last support
                     others: std::array::from_fn(|s| {
                         if s + 1 < NS {

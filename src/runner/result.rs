@@ -101,6 +101,8 @@ pub struct CaseResult {
     /// The simulated mean normal force of the case's rubbing samples beside the whirl
     /// force balance's prediction (`analysis::whirl`); None without rubbing samples.
     pub whirl: Option<WhirlCheck>,
+    /// What the drive figure draws (a random or harmonic force; the rig only).
+    pub drive: Option<super::drive_data::DriveData>,
 }
 
 /// The last drive cycles of one representative sample, simulated again from its inputs.
@@ -184,7 +186,11 @@ pub fn traces(
                 .zip(&u)
                 .map(|(v, &x)| v.dist.quantile(x))
                 .collect();
-            rc.params(&values)
+            // the representative's own realisation of a random drive
+            rc.params(&values).map(|mut p| {
+                p.drive.set_sample(r.index);
+                p
+            })
         })
         .collect();
     let ok: Vec<&Params> = params.iter().filter_map(|p| p.as_ref().ok()).collect();
@@ -277,12 +283,18 @@ pub fn case_result(
     } else {
         Vec::new()
     };
+    let drive = if id.model.is_wear_rate() {
+        super::drive_data::drive_data(&rc)
+    } else {
+        None
+    };
     CaseResult {
         rc,
         id,
         analysed,
         traces,
         whirl,
+        drive,
     }
 }
 
@@ -330,9 +342,10 @@ fn whirl_check(
                     .zip(u.iter())
                     .map(|(v, &x)| v.dist.quantile(x))
                     .collect();
-                rc.params(&values)
-                    .ok()
-                    .and_then(|p| predicted_whirl_n(&p, turns))
+                rc.params(&values).ok().and_then(|mut p| {
+                    p.drive.set_sample(index);
+                    predicted_whirl_n(&p, turns)
+                })
             },
         )
         .collect();

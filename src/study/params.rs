@@ -266,6 +266,15 @@ pub fn drive_of(study: &Study) -> DriveParams {
         phase_rad: c.phase_deg.to_radians(),
     };
     match study.drive.form() {
+        // the key's seed and case are the case's ([`crate::study::ResolvedCase::params`]),
+        // its sample the runner's
+        Ok(DriveForm::Random(r)) => DriveParams::Random(crate::dynamics::params::RandomParams {
+            spec: r.spec(),
+            key: crate::dynamics::params::RandomKey {
+                seed: study.sampling.seed,
+                ..Default::default()
+            },
+        }),
         Ok(DriveForm::Harmonic(h)) => DriveParams::Harmonic(HarmonicParams {
             f_hz: h.f_hz,
             fx: component(&h.fx),

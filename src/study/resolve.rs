@@ -437,9 +437,19 @@ impl ResolvedCase {
     /// Parameters with every random variable at its nominal value.
     pub fn nominal_params(&self) -> Params {
         super::measured::attach(
-            params_from(&self.study, self.basis.clone()),
+            self.keyed(params_from(&self.study, self.basis.clone())),
             self.record.as_ref(),
         )
+    }
+
+    /// A random drive's realisation key given the case (its name's
+    /// [`crate::dynamics::random_force::case_key`]); its sample is 0 until the runner sets
+    /// the sample's ([`crate::dynamics::params::DriveParams::set_sample`]).
+    fn keyed(&self, mut p: Params) -> Params {
+        if let crate::dynamics::params::DriveParams::Random(r) = &mut p.drive {
+            r.key.case = crate::dynamics::random_force::case_key(&self.name);
+        }
+        p
     }
 
     /// Parameters for one sample: `values[i]` is the value of `vars[i]` (its own unit).
@@ -491,7 +501,7 @@ impl ResolvedCase {
             self.basis.clone()
         };
         Ok(super::measured::attach(
-            params_from(&study, basis),
+            self.keyed(params_from(&study, basis)),
             self.record.as_ref(),
         ))
     }

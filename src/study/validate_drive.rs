@@ -46,6 +46,7 @@ pub(crate) fn drive(c: &mut Check, s: &Study) {
                 );
             }
         }
+        DriveForm::Random(r) => super::validate_drive_random::random(c, r, s.time.dt),
     }
     at(c, s, matches!(form, DriveForm::Eccentric(_)));
 }

@@ -43,6 +43,8 @@
 //! * `overlay` (two runs' pdfs of one case, `wearwork compare`),
 //! * `features` (a case's samples in the plane of the two motion features that separate
 //!   its regime labels best, the regime thresholds drawn as lines),
+//! * `spectrum` (PSDs on log-log axes: a random drive's target against its generated
+//!   force), `force_orbit` (a harmonic drive's (F_x, F_y) over one period),
 //! * `pdf`, `scatter`, `orbit`, `series`, `bars`, `convergence`, `drift` (statistics
 //!   against test hours), `map` (value and verdict
 //!   maps), `calibration` (score against an unknown): the figures;
@@ -56,6 +58,7 @@ mod calibration;
 mod convergence;
 mod drift;
 mod features;
+mod force_orbit;
 mod legend;
 mod map;
 mod orbit;
@@ -63,6 +66,7 @@ mod overlay;
 mod pdf;
 mod scatter;
 mod series;
+mod spectrum;
 mod style;
 mod svg;
 #[cfg(test)]
@@ -76,12 +80,14 @@ pub use calibration::calibration_figure;
 pub use convergence::convergence_figure;
 pub use drift::drift_figure;
 pub use features::{FeaturesFigure, best_pair, features_figure};
+pub use force_orbit::force_orbit_figure;
 pub use map::{map_figure, map_figure_marked, verdict_map_figure};
 pub use orbit::{orbit_figure, orbit_figure_of, support_outline};
 pub use overlay::{OverlayCurve, overlay_figure};
 pub use pdf::{PdfData, pdf_figure, pdf_figure_with};
 pub use scatter::scatter_figure;
 pub use series::series_figure;
+pub use spectrum::{SpectrumCurve, spectrum_figure};
 pub use style::{regime_colour, regime_label};
 
 /// A labelled vertical mark on the pdf figure (e.g. cases A, B, C).

@@ -4,6 +4,8 @@
 //! - `eccentric: {m1, m2, r, alpha, beta_deg, f_hz}` — the paper's generator, eqs. (5)–(6);
 //! - `harmonic: {f_hz, fx: {amplitude_n, phase_deg}, fy: {…}, harmonics: [{order, fx, fy}]}`
 //!   — a prescribed force at the drive point (a shaker);
+//! - `random: {x: {band_hz, rms_n} | {psd}, y: {…}, coherence, lines}` — a stationary
+//!   Gaussian force of given one-sided PSDs ([`super::drive_random`]);
 //! - the generator's keys written directly under `drive:` (the form of every study before
 //!   the harmonic drive existed), read as `eccentric:`; a study written so is written back
 //!   so (`study.yaml` of a run, the same bytes as before).
@@ -51,6 +53,9 @@ pub struct Drive {
     /// A measured force history replayed (`drive.measured`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub measured: Option<MeasuredDrive>,
+    /// A random force of given spectra (`drive.random`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub random: Option<super::drive_random::Random>,
     /// Where a prescribed force acts, m from the clamp (beam and hybrid bases); None: the
     /// beam model's `drive_at` (a tabulated basis: its `phi_drive`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -152,6 +157,8 @@ pub enum Form<'a> {
     Harmonic(&'a Harmonic),
     /// A measured force history.
     Measured(&'a MeasuredDrive),
+    /// A random force.
+    Random(&'a super::drive_random::Random),
 }
 
 /// Why a section describes no drive: (the key path, the message, what was expected).
@@ -196,28 +203,35 @@ impl Drive {
     /// the flat form with a key missing.
     pub fn form(&self) -> Result<Form<'_>, FormError> {
         let flat = self.flat_written();
-        let expected = "one of `eccentric: {m1, m2, r, alpha, beta_deg, f_hz}`, `harmonic: {f_hz, fx, fy, harmonics}` or `measured: {file, repeat, period_s, scale}` (or the generator's keys directly under `drive:`)".to_string();
-        if let Some(m) = &self.measured {
+        let expected = "one of `eccentric: {m1, m2, r, alpha, beta_deg, f_hz}`, `harmonic: {f_hz, fx, fy, harmonics}`, `random: {x, y, coherence, lines}` or `measured: {file, repeat, period_s, scale}` (or the generator's keys directly under `drive:`)".to_string();
+        // a random force or a measured history: alone (the first of the others written
+        // beside it is named)
+        let alone = [
+            ("random", self.random.as_ref().map(Form::Random)),
+            ("measured", self.measured.as_ref().map(Form::Measured)),
+        ];
+        if let Some((kind, Some(form))) = alone.iter().find(|(_, f)| f.is_some()) {
             let other = [
                 ("eccentric", self.eccentric.is_some()),
                 ("harmonic", self.harmonic.is_some()),
+                ("random", self.random.is_some() && *kind != "random"),
             ]
             .into_iter()
             .find(|(_, on)| *on);
             return match (other, flat.first()) {
-                (Some((k, _)), _) => Err((
-                    "drive.measured".into(),
-                    format!("`drive` has both `{k}` and `measured`"),
+                (Some((o, _)), _) => Err((
+                    format!("drive.{kind}"),
+                    format!("`drive` has both `{o}` and `{kind}`"),
                     expected,
                 )),
                 (None, Some(k)) => Err((
                     format!("drive.{k}"),
                     format!(
-                        "`drive.{k}` is a key of the flat eccentric form; with `drive.measured` the drive's keys are inside it"
+                        "`drive.{k}` is a key of the flat eccentric form; with `drive.{kind}` the drive's keys are inside it"
                     ),
                     expected,
                 )),
-                (None, None) => Ok(Form::Measured(m)),
+                (None, None) => Ok(*form),
             };
         }
         match (&self.eccentric, &self.harmonic) {
@@ -283,10 +297,10 @@ impl Drive {
         }
     }
 
-    /// Whether the section prescribes a force (harmonic or measured), which `drive.at`
+    /// Whether the section prescribes a force (harmonic, random or measured), which `drive.at`
     /// may place, rather than the generator.
     pub fn prescribed(&self) -> bool {
-        self.harmonic.is_some() || self.measured.is_some()
+        self.harmonic.is_some() || self.measured.is_some() || self.random.is_some()
     }
 
     /// The generator, if the section is one.
@@ -302,6 +316,7 @@ impl Drive {
         match self.form() {
             Ok(Form::Eccentric(e)) => e.f_hz,
             Ok(Form::Harmonic(h)) => h.f_hz,
+            Ok(Form::Random(r)) => r.crossing_hz(),
             Ok(Form::Measured(_)) | Err(_) => f64::NAN,
         }
     }
@@ -309,7 +324,9 @@ impl Drive {
     /// The path of the frequency in this section: `drive.f_hz` (flat),
     /// `drive.eccentric.f_hz`, `drive.harmonic.f_hz`.
     pub fn f_path(&self) -> &'static str {
-        if self.harmonic.is_some() {
+        if self.random.is_some() {
+            "drive.random"
+        } else if self.harmonic.is_some() {
             "drive.harmonic.f_hz"
         } else if self.eccentric.is_some() {
             "drive.eccentric.f_hz"
@@ -322,6 +339,9 @@ impl Drive {
     /// form's, `eccentric`'s; `f_hz` also a harmonic force's); false when the section
     /// has no such value.
     pub fn set(&mut self, key: &str, x: f64) -> bool {
+        if self.random.is_some() {
+            return false;
+        }
         if let Some(h) = &mut self.harmonic {
             if key == "f_hz" {
                 h.f_hz = x;
