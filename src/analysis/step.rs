@@ -130,13 +130,15 @@ pub enum Resolution {
 
 /// The resolution of one shift ([`shift_words`] says the same in words).
 pub fn resolution(s: &Shift) -> Resolution {
+    resolution_within(s, ADEQUATE_PCT)
+}
+
+/// The resolution of one shift against ±`tol` % (`time.dt: auto`'s stated tolerance;
+/// [`resolution`] is ±[`ADEQUATE_PCT`]): adequate when its whole interval lies within.
+pub fn resolution_within(s: &Shift, tol: f64) -> Resolution {
     match (s.shift_pct, s.interval_pct) {
-        (Some(_), Some((lo, hi))) if lo >= -ADEQUATE_PCT && hi <= ADEQUATE_PCT => {
-            Resolution::Adequate
-        }
-        (Some(_), Some((lo, hi))) if lo > ADEQUATE_PCT || hi < -ADEQUATE_PCT => {
-            Resolution::TooLarge
-        }
+        (Some(_), Some((lo, hi))) if lo >= -tol && hi <= tol => Resolution::Adequate,
+        (Some(_), Some((lo, hi))) if lo > tol || hi < -tol => Resolution::TooLarge,
         _ => Resolution::Unresolved,
     }
 }

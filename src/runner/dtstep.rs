@@ -133,25 +133,43 @@ pub struct BottomLine {
     pub text: String,
 }
 
-/// The caller's hook, then dt halved.
-struct HalfStep(Option<Arc<dyn SampleHook>>);
+/// The caller's hook, then each sample's dt multiplied by `factor` (a power of two: the
+/// product is exact); with `share`, a sample whose step is then above `share` × its own
+/// stability limit fails (a candidate of `time.dt: auto` the sample cannot take).
+pub(super) struct ScaledStep {
+    pub(super) inner: Option<Arc<dyn SampleHook>>,
+    pub(super) factor: f64,
+    pub(super) share: Option<f64>,
+}
 
-impl SampleHook for HalfStep {
+impl SampleHook for ScaledStep {
     fn inputs(&self, index: u64, x: &mut [f64]) -> Result<(), String> {
-        self.0.as_ref().map_or(Ok(()), |h| h.inputs(index, x))
+        self.inner.as_ref().map_or(Ok(()), |h| h.inputs(index, x))
     }
     fn params(&self, index: u64, p: &mut dynamics::Params) -> Result<(), String> {
-        if let Some(h) = &self.0 {
+        if let Some(h) = &self.inner {
             h.params(index, p)?;
         }
-        p.time.dt *= 0.5;
+        p.time.dt *= self.factor;
+        if let Some(share) = self.share {
+            let limit = p.stability_limit();
+            if p.time.dt > share * limit {
+                return Err(format!(
+                    "dt = {:.3e} s is above {share} of this sample's stability limit {limit:.3e} s",
+                    p.time.dt
+                ));
+            }
+        }
         Ok(())
     }
 }
 
+/// One case's pilot: its rows (index order) and their analysis.
+pub(super) type Pilot = (Vec<super::store::csv::Row>, Option<Analysed>);
+
 /// The case's pilot rows (index order), BATCH samples side by side per task as the
 /// runner runs them, analysed as a run analyses them.
-fn pilot(pc: &PreparedCase) -> (Vec<super::store::csv::Row>, Option<Analysed>) {
+fn pilot(pc: &PreparedCase) -> Pilot {
     use rayon::prelude::*;
     let indices: Vec<u64> = (0..pc.id.samples).collect();
     let rows: Vec<_> = indices
@@ -160,6 +178,41 @@ fn pilot(pc: &PreparedCase) -> (Vec<super::store::csv::Row>, Option<Analysed>) {
         .collect();
     let (_, analysed) = analyse_case(&pc.id, &rows);
     (rows, analysed)
+}
+
+/// The case's pilot with each sample's step multiplied by `factor` ([`ScaledStep`]; the
+/// case's own hook first, and kept).
+pub(super) fn pilot_scaled(pc: &mut PreparedCase, factor: f64, share: Option<f64>) -> Pilot {
+    if factor == 1.0 && share.is_none() {
+        return pilot(pc);
+    }
+    let inner = pc.hook.clone();
+    pc.hook = Some(Arc::new(ScaledStep {
+        inner: inner.clone(),
+        factor,
+        share,
+    }));
+    let out = pilot(pc);
+    pc.hook = inner;
+    out
+}
+
+/// The case that does not apply (an analytic model has no time step).
+fn not_applicable(pc: &PreparedCase) -> DtCase {
+    DtCase {
+        case: pc.id.case.clone(),
+        applies: false,
+        dt_s: None,
+        samples: 0,
+        failed: 0,
+        first_error: None,
+        regime_changes: 0,
+        verdict_at_dt: None,
+        verdict_at_half: None,
+        min_samples: 0,
+        check: None,
+        conclusions: vec!["does not apply: an analytic model has no time step".to_string()],
+    }
 }
 
 /// Simulate the first `samples` samples of each case of `s` (the run's design and seed)
@@ -176,25 +229,11 @@ pub fn dt_check(s: &ValidStudy, samples: u64) -> Result<DtCheck, RunError> {
     let (mut analysed_dt, mut analysed_half) = (Vec::new(), Vec::new());
     for pc in &mut prepared {
         if !ModelKind::of(&pc.rc.study.model).is_wear_rate() {
-            cases.push(DtCase {
-                case: pc.id.case.clone(),
-                applies: false,
-                dt_s: None,
-                samples: 0,
-                failed: 0,
-                first_error: None,
-                regime_changes: 0,
-                verdict_at_dt: None,
-                verdict_at_half: None,
-                min_samples: 0,
-                check: None,
-                conclusions: vec!["does not apply: an analytic model has no time step".to_string()],
-            });
+            cases.push(not_applicable(pc));
             continue;
         }
-        let (rows_dt, a_dt) = pilot(pc);
-        pc.hook = Some(Arc::new(HalfStep(pc.hook.take())));
-        let (rows_half, a_half) = pilot(pc);
+        let (rows_dt, a_dt) = pilot_scaled(pc, 1.0, None);
+        let (rows_half, a_half) = pilot_scaled(pc, 0.5, None);
         cases.push(compare_case(pc, &rows_dt, &rows_half, &a_dt, &a_half));
         analysed_dt.extend(a_dt);
         analysed_half.extend(a_half);
@@ -213,8 +252,9 @@ pub fn dt_check(s: &ValidStudy, samples: u64) -> Result<DtCheck, RunError> {
     })
 }
 
-/// One case's rows at dt and at dt/2 compared.
-fn compare_case(
+/// One case's rows at dt and at dt/2 compared (`time.dt: auto`: at the smallest candidate
+/// and at a larger one).
+pub(super) fn compare_case(
     pc: &PreparedCase,
     rows_dt: &[super::store::csv::Row],
     rows_half: &[super::store::csv::Row],

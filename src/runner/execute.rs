@@ -188,7 +188,7 @@ fn provenance(
 }
 
 /// The run's thread count (`--threads`, else every CPU) and its pool.
-fn worker_pool(opts: &RunOptions) -> Result<(usize, Arc<rayon::ThreadPool>), RunError> {
+pub(super) fn worker_pool(opts: &RunOptions) -> Result<(usize, Arc<rayon::ThreadPool>), RunError> {
     let threads = opts.threads.unwrap_or_else(|| {
         std::thread::available_parallelism()
             .map(|n| n.get())

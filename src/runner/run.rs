@@ -19,6 +19,9 @@ use crate::study::ValidStudy;
 /// a whole run is complete. The report is not written here: the caller renders the result
 /// (the report layer's `render`) and saves it.
 pub fn run(study: &ValidStudy, opts: &RunOptions) -> Result<RunResult, RunError> {
+    // `time.dt: auto`: the step chosen first (or the one the folder records)
+    let chosen = super::dtauto::for_run(study, opts)?;
+    let study = chosen.as_ref().map_or(study, |(s, _)| s);
     // the study as run, checked to resolve to these cases (before anything is written)
     let as_run = study.as_run()?;
     let mut result = run_cases(study, &as_run, opts, None)?;
@@ -40,6 +43,8 @@ pub fn run_stage(
     opts: &RunOptions,
     stage: u32,
 ) -> Result<(Vec<StageRun>, Option<RunResult>), RunError> {
+    let chosen = super::dtauto::for_run(study, opts)?;
+    let study = chosen.as_ref().map_or(study, |(s, _)| s);
     let stages = drift::run_stages(study, &study.as_run()?, opts, Some(stage))?;
     let dir = opts
         .out

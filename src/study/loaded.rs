@@ -123,6 +123,8 @@ pub fn load_str(text: &str, file: &str) -> Result<LoadedStudy, StudyError> {
             diagnostics: vec![d],
         });
     }
+    // `time.dt: auto` without dt0: the smallest candidate from the stability limit
+    super::dt_auto::set_default_dt0(&mut study);
     let file_cases = study.cases.len();
     let generated = super::planning::sweep_cases(&study);
     study.cases.extend(generated);

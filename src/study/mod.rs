@@ -14,6 +14,7 @@
 pub mod calibration;
 mod checks;
 pub mod diff;
+pub mod dt_auto;
 pub mod drift;
 pub mod error;
 pub mod expect;

@@ -103,6 +103,7 @@ fn built(c: &mut Check, s: &Study) -> Option<ModalBasis> {
 fn stability(c: &mut Check, s: &Study, basis: &ModalBasis) {
     let p = params_from(s, basis.clone());
     let limit = p.stability_limit();
+    super::dt_auto::dt0_stable(c, s, limit);
     let stable = p.time.dt <= limit;
     if !stable {
         c.err(
@@ -124,7 +125,10 @@ fn friction(c: &mut Check, s: &Study) {
 /// Time step, duration and averaging window (`time:`), and the steps per sample.
 fn time(c: &mut Check, s: &Study) {
     let t = &s.time;
-    c.positive("time.dt", t.dt);
+    super::dt_auto::check(c, s);
+    if !(t.auto && t.dt == 0.0) {
+        c.positive("time.dt", t.dt);
+    }
     c.positive("time.t_end", t.t_end);
     c.non_negative("time.t_avg", t.t_avg);
     if t.t_avg.is_finite() && t.t_end.is_finite() && t.t_avg >= t.t_end {

@@ -46,7 +46,7 @@ pub use rig::{
 pub use sampling::Sampling;
 pub use support::{MAX_SUPPORTS, NamedSupport, ShapeKind, Support};
 pub use sweep::{Point, Sweep};
-pub use time::Time;
+pub use time::{DtAuto, DtChosen, DtRung, DtRungCase, Time};
 pub use values::{OrderedMap, Scalar};
 pub use variables::{VARIABLES, normalise_path, variable_path};
 pub use wear::Wear;
@@ -266,11 +266,7 @@ pub fn unused_rig_sections() -> RigSections {
             beta_deg: 45.0,
             f_hz: 15.9,
         }),
-        time: Time {
-            dt: 3.0e-5,
-            t_end: 2.0,
-            t_avg: 1.0,
-        },
+        time: Time::fixed(3.0e-5, 2.0, 1.0),
     }
 }
 

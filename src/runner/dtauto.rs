@@ -1,0 +1,241 @@
+//! `time.dt: auto`: the step chosen by a pilot ([`choose`], which a run and
+//! `check --dt-check` share). The first `samples` samples of every case (the run's design
+//! and seed) are simulated at the candidate steps dt0, 2·dt0, 4·dt0, … up to
+//! `max_share_of_limit` × the smallest of the cases' stability limits, with the pilot and
+//! the comparison of `check --dt-check` ([`super::dtstep`]: the same samples, W̄'s mean
+//! with its paired bootstrap interval, the verdicts and the scorecard). Each candidate is
+//! compared with the smallest:
+//!
+//! a candidate **agrees** when, in every case, the verdict on the pilot samples is the
+//! smallest's, no more samples fail, and the whole 95 % interval of the shift of W̄'s
+//! mean lies within ±`tolerance_pct` %; and every scorecard row (with `expect:`) has the
+//! smallest's status. The step chosen is the largest candidate that agrees and below
+//! which every candidate agrees: the ladder stops at the first that does not. One step
+//! for the study (the largest that agrees in every case): the cases of one study share
+//! its `time:` block, and a per-case step would make cases differ in a setting the lab
+//! does not choose.
+//!
+//! Deterministic: the samples are the run's (a pure function of study + seed + index),
+//! the intervals' resamples on their own streams, so the same study gives the same step
+//! on any thread count.
+
+use super::RunError;
+use super::dtstep::{DtCase, bottom_line, compare_case, pilot_scaled};
+use crate::analysis::step::{Resolution, resolution_within};
+use crate::study::ValidStudy;
+use crate::study::schema::{DtChosen, DtRung, DtRungCase};
+
+/// Most candidates of a ladder (dt0 · 2^k, k < this).
+pub const MAX_RUNGS: u32 = 24;
+
+/// One candidate step and what the pilot found at it.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Rung {
+    /// The candidate (s).
+    pub dt: f64,
+    /// Each case against the smallest candidate (`at_dt`: the smallest, `at_half`: this).
+    pub cases: Vec<DtCase>,
+    /// Whether it agrees with the smallest (the rule in the module's words).
+    pub pass: bool,
+    /// The record written into the study as run.
+    pub record: DtRung,
+}
+
+/// What [`choose`] found: the ladder, the step chosen, and its record.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Ladder {
+    /// Study name.
+    pub study: String,
+    /// The candidates piloted, smallest first.
+    pub rungs: Vec<Rung>,
+    /// The record of the choice (`time.dt_chosen` of the study as run).
+    pub chosen: DtChosen,
+}
+
+/// The candidates dt0 · 2^k (exact: powers of two) not above `max_dt`.
+pub fn candidates(dt0: f64, max_dt: f64) -> Vec<f64> {
+    (0..MAX_RUNGS)
+        .map(|k| dt0 * f64::from(1u32 << k))
+        .take_while(|&dt| dt <= max_dt * (1.0 + 1e-12))
+        .collect()
+}
+
+/// Choose the step of a `time.dt: auto` study by its pilot (the rule: module docs). The
+/// study's `time.dt` is the smallest candidate (`dt0`). None for a study whose step is a
+/// number.
+pub fn choose(s: &ValidStudy) -> Result<Option<Ladder>, RunError> {
+    let Some(a) = s.study.time.pilot() else {
+        return Ok(None);
+    };
+    let (samples, tol, share) = (a.samples(), a.tolerance_pct(), a.share());
+    let opts = super::RunOptions {
+        samples: Some(samples),
+        ..Default::default()
+    };
+    let mut prepared = super::prepare(s, &opts)?;
+    let limit = prepared
+        .iter()
+        .map(|pc| pc.rc.nominal_params().stability_limit())
+        .fold(f64::INFINITY, f64::min);
+    let max_dt = share * limit;
+    let dt0 = s.study.time.dt;
+    let steps = candidates(dt0, max_dt);
+    let base: Vec<_> = prepared
+        .iter_mut()
+        .map(|pc| pilot_scaled(pc, 1.0, Some(share)))
+        .collect();
+    let expect = &s.study.expect;
+    let base_card = super::scorecard_of(expect, &collect(&base));
+    let mut rungs: Vec<Rung> = Vec::new();
+    for (k, &dt) in steps.iter().enumerate() {
+        let factor = f64::from(1u32 << k);
+        // the smallest against itself: its own pilot, not simulated again
+        let again: Vec<_>;
+        let here: &[super::dtstep::Pilot] = if k == 0 {
+            &base
+        } else {
+            again = prepared
+                .iter_mut()
+                .map(|pc| pilot_scaled(pc, factor, Some(share)))
+                .collect();
+            &again
+        };
+        let mut cases: Vec<DtCase> = prepared
+            .iter()
+            .zip(&base)
+            .zip(here)
+            .map(|((pc, b), h)| compare_case(pc, &b.0, &h.0, &b.1, &h.1))
+            .collect();
+        for c in &mut cases {
+            c.dt_s = Some(dt);
+        }
+        let card = super::scorecard_of(expect, &collect(here));
+        let bl = bottom_line(&cases, base_card.as_ref().zip(card.as_ref()));
+        let base_failed: Vec<usize> = base
+            .iter()
+            .map(|(rows, _)| rows.iter().filter(|r| !r.error.is_empty()).count())
+            .collect();
+        let case_records: Vec<DtRungCase> = cases
+            .iter()
+            .zip(here)
+            .zip(&base_failed)
+            .map(|((c, h), &bf)| case_record(c, h, bf, tol))
+            .collect();
+        let pass = bl.rows_moved.is_empty() && case_records.iter().all(|c| c.pass);
+        rungs.push(Rung {
+            dt,
+            cases,
+            pass,
+            record: DtRung {
+                dt,
+                pass,
+                rows_moved: bl.rows_moved.iter().map(|r| r.id.clone()).collect(),
+                cases: case_records,
+            },
+        });
+        if !pass {
+            break;
+        }
+    }
+    let chosen_dt = rungs
+        .iter()
+        .take_while(|r| r.pass)
+        .last()
+        .map_or(dt0, |r| r.dt);
+    let chosen = DtChosen {
+        dt: chosen_dt,
+        samples,
+        tolerance_pct: tol,
+        max_dt,
+        ladder: rungs.iter().map(|r| r.record.clone()).collect(),
+    };
+    Ok(Some(Ladder {
+        study: s.study.name.clone(),
+        rungs,
+        chosen,
+    }))
+}
+
+/// The analysed cases of one candidate, in the study's order.
+fn collect(p: &[super::dtstep::Pilot]) -> Vec<&super::Analysed> {
+    p.iter().filter_map(|(_, a)| a.as_ref()).collect()
+}
+
+/// One case's record at a candidate: its verdict and mean, the shift of the mean against
+/// the smallest, and whether it agrees (the same verdict, no sample failed that did not
+/// at the smallest, the shift's interval within ±`tol` %).
+fn case_record(c: &DtCase, here: &super::dtstep::Pilot, base_failed: usize, tol: f64) -> DtRungCase {
+    let mean = c
+        .check
+        .as_ref()
+        .and_then(|k| k.shifts.iter().find(|s| s.statistic == "mean"));
+    let verdict_same = c.verdict_at_dt == c.verdict_at_half;
+    let within = mean.is_some_and(|m| resolution_within(m, tol) == Resolution::Adequate);
+    let ok = verdict_same && within && c.failed == base_failed;
+    DtRungCase {
+        case: c.case.clone(),
+        verdict: c
+            .verdict_at_half
+            .map_or("none".to_string(), |v| v.as_str().to_string()),
+        mean_mw: mean.map_or_else(
+            || {
+                let v: Vec<f64> = here
+                    .0
+                    .iter()
+                    .filter(|r| r.error.is_empty())
+                    .map(|r| r.response)
+                    .collect();
+                if v.is_empty() { 0.0 } else { crate::analysis::stats::mean(&v) }
+            },
+            |m| m.at_half,
+        ),
+        shift_pct: mean.and_then(|m| m.shift_pct),
+        interval_pct: mean.and_then(|m| m.interval_pct),
+        failed: c.failed,
+        pass: ok,
+    }
+}
+
+/// The study a run runs: for a `time.dt: auto` study, the study at the step chosen
+/// (`ValidStudy::with_chosen_dt`), None for a number. The choice is the one the run folder's
+/// study as run (`DIR/study.yaml`, `time.dt_chosen`) records when it was made with the same
+/// pilot (samples, tolerance, smallest candidate): a resumed run, a later stage, never
+/// chooses again; otherwise the pilot runs (on the run's `--threads`), the same for every
+/// shard (a pure function of the study and its seed).
+pub fn for_run(
+    s: &ValidStudy,
+    opts: &super::RunOptions,
+) -> Result<Option<(ValidStudy, bool)>, RunError> {
+    let Some(a) = s.study.time.pilot() else {
+        return Ok(None);
+    };
+    let dir = opts
+        .out
+        .clone()
+        .unwrap_or_else(|| super::plan::default_out(s, opts.shard));
+    let saved = saved_choice(&dir).filter(|c| {
+        c.samples == a.samples()
+            && c.tolerance_pct.to_bits() == a.tolerance_pct().to_bits()
+            && c.ladder.first().is_some_and(|r| r.dt.to_bits() == s.study.time.dt.to_bits())
+    });
+    let (chosen, piloted) = match saved {
+        Some(c) => (c, false),
+        None => {
+            let (_, pool) = super::execute::worker_pool(opts)?;
+            let ladder = pool.install(|| choose(s))?;
+            match ladder {
+                Some(l) => (l.chosen, true),
+                None => return Ok(None),
+            }
+        }
+    };
+    Ok(Some((s.with_chosen_dt(chosen)?, piloted)))
+}
+
+/// The choice recorded in a run folder's study as run, if it holds one.
+fn saved_choice(dir: &std::path::Path) -> Option<DtChosen> {
+    let path = dir.join(super::store::STUDY_AS_RUN);
+    let text = super::store::read::text(&path).ok()?;
+    let l = crate::study::load_str(&text, super::store::STUDY_AS_RUN).ok()?;
+    l.study.time.dt_chosen
+}
