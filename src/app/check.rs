@@ -54,7 +54,24 @@ pub fn execute(args: &CheckArgs, out: &mut impl Write) -> Result<ExitCode, AppEr
     if let (crate::study::schema::Basis::Hybrid(_), Some(b)) = (&s.study.rig.basis, &s.basis) {
         o.push_str(&super::modes::table(&s.study, None, b));
     }
-    if args.dt_check {
+    o.push_str(&dt::auto_line(
+        &s,
+        &cases.iter().map(|c| c.dt_limit).collect::<Vec<_>>(),
+    ));
+    if args.dt_check && s.study.time.auto {
+        if args.dt_samples.is_some() {
+            return Err(AppError::Usage(
+                "--dt-samples: a `time.dt: auto` study's pilot takes its samples from `time.dt_auto.samples` (a run uses the same)".into(),
+            ));
+        }
+        if let Some(l) = dt::ladder(&s)? {
+            if args.json {
+                out.write_all(super::error::json_text("the pilot", &l)?.as_bytes())?;
+                return Ok(ExitCode::SUCCESS);
+            }
+            o.push_str(&crate::runner::dtauto::ladder_text(&l.chosen));
+        }
+    } else if args.dt_check {
         let d = dt_check(&s, args.dt_samples.unwrap_or(DT_CHECK_SAMPLES))?;
         if args.json {
             // the JSON alone on standard output (the check's lines are not JSON)

@@ -35,6 +35,7 @@ pub fn execute(args: &RunArgs, out: &mut impl Write) -> Result<ExitCode, AppErro
         // a wear-drift study: its stages, in order, after stage 0 (the ordinary run),
         // unless `--stage 0` asks for stage 0 alone
         drift: args.stage != Some(0),
+        dt_pilot_s: None,
     };
     if args.stage == Some(0) && s.study.drift.is_none() {
         return Err(

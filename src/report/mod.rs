@@ -16,6 +16,7 @@ pub mod calibration;
 mod case;
 pub mod compare;
 mod drift;
+mod dt_auto;
 mod drive;
 pub mod figures;
 mod format;
@@ -221,6 +222,7 @@ fn context(r: &RunResult) -> Context {
         } else {
             Vec::new()
         },
+        dt_auto: dt_auto::view(st.time.dt_chosen.as_ref()),
         plausibility_results: r
             .cases
             .iter()

@@ -201,6 +201,8 @@ pub(super) struct Context {
     pub(super) plausibility: Vec<String>,
     /// What the results say is implausible (a support no sample touches), one line each.
     pub(super) plausibility_results: Vec<String>,
+    /// The section "Time step chosen automatically" (`time.dt: auto`), None otherwise.
+    pub(super) dt_auto: Option<super::dt_auto::DtAutoView>,
     pub(super) name: String,
     pub(super) description_html: String,
     pub(super) date: String,

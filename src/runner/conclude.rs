@@ -152,6 +152,7 @@ pub(super) fn settle(e: Ending) -> Result<Settled, RunError> {
                 cases,
                 expectations,
                 sweeps,
+                dt_chosen: study.study.time.dt_chosen.clone(),
             };
             (true, summary)
         }

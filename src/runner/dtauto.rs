@@ -201,11 +201,12 @@ fn case_record(c: &DtCase, here: &super::dtstep::Pilot, base_failed: usize, tol:
 /// study as run (`DIR/study.yaml`, `time.dt_chosen`) records when it was made with the same
 /// pilot (samples, tolerance, smallest candidate): a resumed run, a later stage, never
 /// chooses again; otherwise the pilot runs (on the run's `--threads`), the same for every
-/// shard (a pure function of the study and its seed).
+/// shard (a pure function of the study and its seed). With the study, the pilot's wall
+/// time (s), None when the recorded choice was kept.
 pub fn for_run(
     s: &ValidStudy,
     opts: &super::RunOptions,
-) -> Result<Option<(ValidStudy, bool)>, RunError> {
+) -> Result<Option<(ValidStudy, Option<f64>)>, RunError> {
     let Some(a) = s.study.time.pilot() else {
         return Ok(None);
     };
@@ -219,12 +220,13 @@ pub fn for_run(
             && c.ladder.first().is_some_and(|r| r.dt.to_bits() == s.study.time.dt.to_bits())
     });
     let (chosen, piloted) = match saved {
-        Some(c) => (c, false),
+        Some(c) => (c, None),
         None => {
+            let t0 = std::time::Instant::now();
             let (_, pool) = super::execute::worker_pool(opts)?;
             let ladder = pool.install(|| choose(s))?;
             match ladder {
-                Some(l) => (l.chosen, true),
+                Some(l) => (l.chosen, Some(t0.elapsed().as_secs_f64())),
                 None => return Ok(None),
             }
         }
@@ -238,4 +240,89 @@ fn saved_choice(dir: &std::path::Path) -> Option<DtChosen> {
     let text = super::store::read::text(&path).ok()?;
     let l = crate::study::load_str(&text, super::store::STUDY_AS_RUN).ok()?;
     l.study.time.dt_chosen
+}
+
+/// The rule of the choice in words, with its tolerance.
+pub fn rule_words(c: &DtChosen) -> String {
+    format!(
+        "The time step was chosen automatically (time.dt: auto): the first {} samples of every case were simulated at the candidate steps dt0, 2·dt0, 4·dt0, … up to {:.3e} s (the study's share of the smallest stability limit of its cases). A candidate agrees with the smallest when, in every case, the verdict on these samples is the same, no more samples fail, and the whole 95 % paired bootstrap interval of the shift of the mean of W̄ lies within ±{} %; and every scorecard row keeps its status. The step chosen is the largest candidate that agrees, every smaller one agreeing too (the pilot stops at the first that does not).",
+        c.samples,
+        c.max_dt,
+        crate::study::number(c.tolerance_pct)
+    )
+}
+
+/// The choice in words: the step, and why no larger one.
+pub fn chosen_words(c: &DtChosen) -> String {
+    let n = c.ladder.iter().take_while(|r| r.pass).count();
+    let next = match c.ladder.iter().find(|r| !r.pass) {
+        Some(r) => {
+            let why: Vec<String> = r
+                .cases
+                .iter()
+                .filter(|k| !k.pass)
+                .map(|k| k.case.clone())
+                .chain(r.rows_moved.iter().map(|id| format!("scorecard row {id}")))
+                .collect();
+            format!(
+                "the next candidate, {:.3e} s, does not agree ({})",
+                r.dt,
+                why.join(", ")
+            )
+        }
+        None => format!(
+            "no larger candidate is within the largest allowed step {:.3e} s",
+            c.max_dt
+        ),
+    };
+    format!(
+        "Chosen: dt = {:.3e} s, candidate {} of the {} piloted; {next}.",
+        c.dt,
+        n.max(1),
+        c.ladder.len()
+    )
+}
+
+/// A shift with its interval: "+0.12 % [−0.30, +0.51]" (the smallest: "(the reference)").
+pub fn shift_text(k: &DtRungCase, first: bool) -> String {
+    if first {
+        return "(the reference)".into();
+    }
+    match (k.shift_pct, k.interval_pct) {
+        (Some(d), Some((lo, hi))) => format!("{d:+.2} % [{lo:+.2}, {hi:+.2}]"),
+        (Some(d), None) => format!("{d:+.2} % (no interval)"),
+        _ => "not a percentage".into(),
+    }
+}
+
+/// The ladder as text lines (`check --dt-check` on a `dt: auto` study).
+pub fn ladder_text(c: &DtChosen) -> String {
+    use std::fmt::Write as _;
+    let mut o = String::new();
+    let _ = writeln!(o, "{}", rule_words(c));
+    for (i, r) in c.ladder.iter().enumerate() {
+        for k in &r.cases {
+            let _ = writeln!(
+                o,
+                "  dt {:.3e} s  {}: {}, mean of W̄ {:.3} mW, shift {}, {} failed: {}",
+                r.dt,
+                k.case,
+                k.verdict,
+                k.mean_mw,
+                shift_text(k, i == 0),
+                k.failed,
+                if k.pass { "agrees" } else { "does not agree" }
+            );
+        }
+        if !r.rows_moved.is_empty() {
+            let _ = writeln!(
+                o,
+                "  dt {:.3e} s  scorecard rows moved: {}",
+                r.dt,
+                r.rows_moved.join(", ")
+            );
+        }
+    }
+    let _ = writeln!(o, "{}", chosen_words(c));
+    o
 }

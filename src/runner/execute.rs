@@ -131,7 +131,8 @@ pub(super) fn run_cases(
     };
     let computed = sim.appended;
     let wall_s = t0.elapsed().as_secs_f64();
-    let provenance = provenance(&out, opts, started, threads, wall_s, computed)?;
+    let dt_run = as_run.study.study.time.dt_chosen.as_ref().map(|c| c.dt);
+    let provenance = provenance(&out, opts, started, threads, wall_s, computed, dt_run)?;
     Ok(settled.into_result(Record {
         original: study.text.clone(),
         report_date: provenance.date_utc.clone().unwrap_or_default(),
@@ -154,6 +155,7 @@ fn provenance(
     threads: usize,
     wall_s: f64,
     computed: u64,
+    dt_run: Option<f64>,
 ) -> Result<Provenance, RunError> {
     let date = store::utc_now();
     let mut invocations = if opts.resume {
@@ -182,6 +184,10 @@ fn provenance(
         wall_time_s: Some(wall_s),
         invocations,
         shards: Vec::new(),
+        dt_auto: dt_run.map(|dt_s| store::DtAutoProvenance {
+            dt_s,
+            pilot_wall_s: opts.dt_pilot_s,
+        }),
     };
     write_atomic(&out.join(PROVENANCE), &provenance.json()?)?;
     Ok(provenance)

@@ -42,6 +42,9 @@ pub struct RunOptions {
     /// After the ordinary run (stage 0), the wear-drift stages of a study with `drift:`,
     /// their figures added to the summary (`wearwork run`; `--stage 0`: false).
     pub drift: bool,
+    /// A `time.dt: auto` study: the pilot's wall time (s) when this invocation chose the
+    /// step (set by `runner::run`, recorded in provenance.json).
+    pub dt_pilot_s: Option<f64>,
 }
 
 /// The default output folder: `reports/<study name>/` (a shard: `…/shard-I-of-N/`).

@@ -22,6 +22,17 @@ pub fn run(study: &ValidStudy, opts: &RunOptions) -> Result<RunResult, RunError>
     // `time.dt: auto`: the step chosen first (or the one the folder records)
     let chosen = super::dtauto::for_run(study, opts)?;
     let study = chosen.as_ref().map_or(study, |(s, _)| s);
+    let with_pilot;
+    let opts = match &chosen {
+        Some((_, secs)) => {
+            with_pilot = RunOptions {
+                dt_pilot_s: *secs,
+                ..opts.clone()
+            };
+            &with_pilot
+        }
+        None => opts,
+    };
     // the study as run, checked to resolve to these cases (before anything is written)
     let as_run = study.as_run()?;
     let mut result = run_cases(study, &as_run, opts, None)?;

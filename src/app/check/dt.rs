@@ -198,6 +198,30 @@ pub fn dt_text(d: &DtCheck) -> String {
     o
 }
 
+/// `check` on a `time.dt: auto` study: the step is chosen at run time (one line, the
+/// candidates it will try); empty for a number. `limits`: each case's stability limit.
+pub fn auto_line(s: &ValidStudy, limits: &[f64]) -> String {
+    let Some(a) = s.study.time.pilot() else {
+        return String::new();
+    };
+    let limit = limits.iter().copied().fold(f64::INFINITY, f64::min);
+    let steps = crate::runner::dtauto::candidates(s.study.time.dt, a.share() * limit);
+    let list: Vec<String> = steps.iter().map(|d| format!("{d:.3e}")).collect();
+    format!(
+        "time step: `auto`, chosen at run time by a pilot of {} samples per case at the candidates {} s (up to {} of the smallest stability limit {limit:.3e} s; the mean's shift within ±{} %); the lines above show the smallest, dt0; `check --dt-check` runs the pilot now\n",
+        a.samples(),
+        list.join(", "),
+        crate::study::number(a.share()),
+        crate::study::number(a.tolerance_pct())
+    )
+}
+
+/// `check --dt-check` on a `time.dt: auto` study: the pilot a run makes
+/// ([`crate::runner::dtauto::choose`]), its ladder.
+pub fn ladder(s: &ValidStudy) -> Result<Option<crate::runner::dtauto::Ladder>, AppError> {
+    Ok(crate::runner::dtauto::choose(s)?)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -223,6 +223,16 @@ pub struct WbarStats {
     pub max: f64,
 }
 
+/// The time step a pilot chose, in provenance.json.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DtAutoProvenance {
+    /// The step run (s).
+    pub dt_s: f64,
+    /// The pilot's wall time in this invocation (s); None when the choice recorded in the
+    /// folder's study as run was kept (a resumed run, a later stage).
+    pub pilot_wall_s: Option<f64>,
+}
+
 /// DIR/summary.json (every name and unit in DIR/columns.json).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
@@ -253,6 +263,10 @@ pub struct Summary {
     /// axes and each grid point's verdict and statistics, as the report's sweep section.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub sweeps: Vec<SweepSummary>,
+    /// The step a pilot chose and its evidence (a `time.dt: auto` study: its study as
+    /// run's `time.dt_chosen`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dt_chosen: Option<crate::study::schema::DtChosen>,
 }
 
 /// One sweep of a run (an entry of `sweeps` in summary.json).
@@ -359,6 +373,10 @@ pub struct Provenance {
     /// A merged folder: each shard's own provenance, in the order merged.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub shards: Vec<ShardProvenance>,
+    /// A `time.dt: auto` study: the step run (s) and the pilot's wall time (s) in this
+    /// invocation (None: the choice the folder's study as run records was kept).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dt_auto: Option<DtAutoProvenance>,
 }
 
 /// One invocation of `run` on a folder.

@@ -46,7 +46,8 @@ pub mod units;
 
 pub use error::{StoreError, io};
 pub use files::{
-    CaseSummary, Invocation, Provenance, ShardProvenance, Summary, SweepAxis, SweepPoint,
+    CaseSummary, DtAutoProvenance, Invocation, Provenance, ShardProvenance, Summary, SweepAxis,
+    SweepPoint,
     SweepSummary, WbarStats, utc_now, utc_string,
 };
 pub use folder::{SavedCase, SavedRun, load_run, run_template};

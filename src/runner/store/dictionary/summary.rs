@@ -148,7 +148,68 @@ pub fn summary_keys(summary: &Summary, ids: &[&CaseIdentity]) -> Vec<Entry> {
     e.extend(planning_keys(&resp));
     e.extend(expectation_keys());
     e.extend(sweep_keys(summary, resp.resp));
+    e.extend(dt_chosen_keys());
     e
+}
+
+/// The keys of the step a pilot chose (`time.dt: auto`).
+fn dt_chosen_keys() -> Vec<Entry> {
+    let d = |k: &str, u: &str, m: &str| entry(format!("dt_chosen{k}"), u, m);
+    vec![
+        d(
+            "",
+            "",
+            "the time step a pilot chose and its evidence (a study with `time.dt: auto`)",
+        ),
+        d(".dt", "s", "the step chosen: time.dt of the study as run"),
+        d(".samples", "1", "pilot samples per case"),
+        d(
+            ".tolerance_pct",
+            "%",
+            "the largest shift of W̄'s mean (its whole 95 % interval) a candidate may show against the smallest",
+        ),
+        d(
+            ".max_dt",
+            "s",
+            "the largest candidate allowed: max_share_of_limit × the smallest stability limit of the cases",
+        ),
+        d(".ladder[]", "", "the candidates piloted, smallest first"),
+        d(".ladder[].dt", "s", "the candidate step"),
+        d(
+            ".ladder[].pass",
+            "",
+            "true when it agrees with the smallest in every case and no scorecard row moves",
+        ),
+        d(
+            ".ladder[].rows_moved[]",
+            "",
+            "the scorecard rows whose status differs from the smallest's",
+        ),
+        d(".ladder[].cases[]", "", "each case at this candidate"),
+        d(".ladder[].cases[].case", "", "the case's name"),
+        d(".ladder[].cases[].verdict", "", "its verdict on the pilot samples"),
+        d(".ladder[].cases[].mean_mw", "mW", "W̄'s mean on the pilot samples"),
+        d(
+            ".ladder[].cases[].shift_pct",
+            "%",
+            "the mean's shift against the smallest candidate (null: not a percentage)",
+        ),
+        d(
+            ".ladder[].cases[].interval_pct[]",
+            "%",
+            "its 95 % paired bootstrap interval (low, high)",
+        ),
+        d(
+            ".ladder[].cases[].failed",
+            "1",
+            "samples that failed at this candidate or at the smallest",
+        ),
+        d(
+            ".ladder[].cases[].pass",
+            "",
+            "true when the case agrees with the smallest (verdict, no more failed samples, the shift's interval within the tolerance)",
+        ),
+    ]
 }
 
 /// The keys of the run and each case's counts and regimes.
