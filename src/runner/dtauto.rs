@@ -79,7 +79,11 @@ pub fn choose(s: &ValidStudy) -> Result<Option<Ladder>, RunError> {
         .fold(f64::INFINITY, f64::min);
     let max_dt = share * limit;
     let dt0 = s.study.time.dt;
-    let steps = candidates(dt0, max_dt);
+    // dt0 is always piloted (the reference), even above a case's share of its limit
+    let mut steps = candidates(dt0, max_dt);
+    if steps.is_empty() {
+        steps.push(dt0);
+    }
     let base: Vec<_> = prepared
         .iter_mut()
         .map(|pc| pilot_scaled(pc, 1.0, Some(share)))
@@ -164,7 +168,12 @@ fn collect(p: &[super::dtstep::Pilot]) -> Vec<&super::Analysed> {
 /// One case's record at a candidate: its verdict and mean, the shift of the mean against
 /// the smallest, and whether it agrees (the same verdict, no sample failed that did not
 /// at the smallest, the shift's interval within ±`tol` %).
-fn case_record(c: &DtCase, here: &super::dtstep::Pilot, base_failed: usize, tol: f64) -> DtRungCase {
+fn case_record(
+    c: &DtCase,
+    here: &super::dtstep::Pilot,
+    base_failed: usize,
+    tol: f64,
+) -> DtRungCase {
     let mean = c
         .check
         .as_ref()
@@ -185,7 +194,11 @@ fn case_record(c: &DtCase, here: &super::dtstep::Pilot, base_failed: usize, tol:
                     .filter(|r| r.error.is_empty())
                     .map(|r| r.response)
                     .collect();
-                if v.is_empty() { 0.0 } else { crate::analysis::stats::mean(&v) }
+                if v.is_empty() {
+                    0.0
+                } else {
+                    crate::analysis::stats::mean(&v)
+                }
             },
             |m| m.at_half,
         ),
@@ -217,7 +230,9 @@ pub fn for_run(
     let saved = saved_choice(&dir).filter(|c| {
         c.samples == a.samples()
             && c.tolerance_pct.to_bits() == a.tolerance_pct().to_bits()
-            && c.ladder.first().is_some_and(|r| r.dt.to_bits() == s.study.time.dt.to_bits())
+            && c.ladder
+                .first()
+                .is_some_and(|r| r.dt.to_bits() == s.study.time.dt.to_bits())
     });
     let (chosen, piloted) = match saved {
         Some(c) => (c, None),
@@ -325,4 +340,21 @@ pub fn ladder_text(c: &DtChosen) -> String {
     }
     let _ = writeln!(o, "{}", chosen_words(c));
     o
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The ladder doubles exactly (powers of two) and stops at the largest allowed step,
+    /// which it may reach.
+    #[test]
+    fn the_candidates_double_up_to_the_largest_step() {
+        let dt0 = 1.920252877062077e-5;
+        let c = candidates(dt0, 8.0 * dt0);
+        assert_eq!(c, vec![dt0, 2.0 * dt0, 4.0 * dt0, 8.0 * dt0]);
+        assert_eq!(candidates(dt0, 7.9 * dt0).len(), 3);
+        assert!(candidates(dt0, 0.5 * dt0).is_empty());
+        assert_eq!(candidates(1.0, 1e300).len(), MAX_RUNGS as usize);
+    }
 }

@@ -102,7 +102,8 @@ pub(crate) fn check(c: &mut Check, s: &Study) {
             "a share of the stability limit, > 0 and ≤ 1",
         );
     }
-    if a.dt0.is_none() && !(t.dt.is_finite() && t.dt > 0.0) {
+    let share_ok = a.share().is_finite() && a.share() > 0.0 && a.share() <= 1.0;
+    if share_ok && a.dt0.is_none() && !(t.dt.is_finite() && t.dt > 0.0) {
         c.err(
             "time.dt",
             "`auto`, but no smallest candidate: `auto` is written in the study's own `time:` block (not in a case's `set:` or a `--set`), and its default dt0 needs the rig's stability limit".into(),
@@ -135,23 +136,5 @@ pub(crate) fn dt0_stable(c: &mut Check, s: &Study, limit: f64) {
             ),
             &format!("dt0 ≤ {top:.3e} s (max_share_of_limit × the limit)"),
         );
-    }
-}
-
-impl super::ValidStudy {
-    /// The study of a `time.dt: auto` study run at the step a pilot chose: `time.dt` the
-    /// chosen number, `time.dt_chosen` its record, no `dt_auto` (so the study as run shows
-    /// the number), validated again with the same overrides.
-    pub fn with_chosen_dt(
-        &self,
-        chosen: super::schema::DtChosen,
-    ) -> Result<super::ValidStudy, super::StudyError> {
-        let mut l = self.loaded.clone();
-        let t = &mut l.study.time;
-        t.dt = chosen.dt;
-        t.auto = false;
-        t.dt_auto = None;
-        t.dt_chosen = Some(chosen);
-        l.validate(&self.overrides)
     }
 }

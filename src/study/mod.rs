@@ -14,8 +14,8 @@
 pub mod calibration;
 mod checks;
 pub mod diff;
-pub mod dt_auto;
 pub mod drift;
+pub mod dt_auto;
 pub mod error;
 pub mod expect;
 pub mod limits;

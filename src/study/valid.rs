@@ -395,3 +395,21 @@ impl ValidStudy {
             .collect()
     }
 }
+
+impl ValidStudy {
+    /// The study of a `time.dt: auto` study run at the step a pilot chose: `time.dt` the
+    /// chosen number, `time.dt_chosen` its record, no `dt_auto` (so the study as run shows
+    /// the number), validated again with the same overrides.
+    pub fn with_chosen_dt(
+        &self,
+        chosen: super::schema::DtChosen,
+    ) -> Result<ValidStudy, StudyError> {
+        let mut l = self.loaded.clone();
+        let t = &mut l.study.time;
+        t.dt = chosen.dt;
+        t.auto = false;
+        t.dt_auto = None;
+        t.dt_chosen = Some(chosen);
+        l.validate(&self.overrides)
+    }
+}

@@ -723,6 +723,61 @@ const BAD_STUDIES: &[BadStudy] = &[
         "`drive.f_hz` is already drawn by random variable `f`",
     ),
     // --- time step and averaging window
+    // --- time.dt: auto (the pilot that chooses the step)
+    b(
+        "dt_auto_samples_one.yaml",
+        "`time.dt_auto.samples`",
+        Some(25),
+        "1 pilot samples per case",
+    ),
+    b(
+        "dt_auto_dt0_negative.yaml",
+        "`time.dt_auto.dt0`",
+        Some(25),
+        "must be a positive number, got -1e-5",
+    ),
+    b(
+        "dt_auto_dt0_zero.yaml",
+        "`time.dt_auto.dt0`",
+        Some(25),
+        "must be a positive number, got 0",
+    ),
+    b(
+        "dt_auto_dt0_above_limit.yaml",
+        "`time.dt_auto.dt0`",
+        Some(25),
+        "the smallest candidate step 2.000e-4 s is above 0.5 of the stability limit 3.072e-4 s",
+    ),
+    b(
+        "dt_auto_share_zero.yaml",
+        "`time.dt_auto.max_share_of_limit`",
+        Some(25),
+        "got 0",
+    ),
+    b(
+        "dt_auto_tolerance_negative.yaml",
+        "`time.dt_auto.tolerance_pct`",
+        Some(25),
+        "must be zero or positive, got -1",
+    ),
+    b(
+        "dt_auto_without_auto.yaml",
+        "`time.dt_auto`",
+        Some(25),
+        "the pilot's settings of an automatic time step, but `time.dt` is a number",
+    ),
+    b(
+        "dt_auto_unknown_key.yaml",
+        "`time.dt_auto.sample`",
+        Some(25),
+        "unknown field `sample`",
+    ),
+    b(
+        "dt_not_a_number.yaml",
+        "`time.dt`",
+        Some(24),
+        "string \"fast\"",
+    ),
     b(
         "dt_unstable.yaml",
         "`time.dt`",

@@ -12,6 +12,7 @@ mod data;
 mod docs;
 mod drift;
 mod drive;
+mod dt_auto;
 mod ensemble;
 mod expect;
 mod faults;

@@ -47,8 +47,7 @@ pub mod units;
 pub use error::{StoreError, io};
 pub use files::{
     CaseSummary, DtAutoProvenance, Invocation, Provenance, ShardProvenance, Summary, SweepAxis,
-    SweepPoint,
-    SweepSummary, WbarStats, utc_now, utc_string,
+    SweepPoint, SweepSummary, WbarStats, utc_now, utc_string,
 };
 pub use folder::{SavedCase, SavedRun, load_run, run_template};
 pub use names::{STUDY_AS_RUN, STUDY_ORIGINAL};

@@ -209,10 +209,7 @@ impl<'de> Deserialize<'de> for Time {
         let (dt, auto) = match f.dt {
             Step::Number(x) => (x, false),
             // dt0, or 0 until the study's loading sets its default (`study::dt_auto`)
-            Step::Auto => (
-                f.dt_auto.as_ref().and_then(|a| a.dt0).unwrap_or(0.0),
-                true,
-            ),
+            Step::Auto => (f.dt_auto.as_ref().and_then(|a| a.dt0).unwrap_or(0.0), true),
         };
         Ok(Time {
             dt,
@@ -241,7 +238,31 @@ impl Time {
     /// The pilot's settings of a `dt: auto` study (the defaults when `dt_auto` is absent);
     /// None for a number.
     pub fn pilot(&self) -> Option<DtAuto> {
-        self.auto
-            .then(|| self.dt_auto.clone().unwrap_or_default())
+        self.auto.then(|| self.dt_auto.clone().unwrap_or_default())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A number is written as before (no new key); `auto` is written back as `auto` with
+    /// its settings; anything else is refused.
+    #[test]
+    fn the_step_is_a_number_or_auto() {
+        let t: Time = serde_yaml::from_str("dt: 3.0e-5\nt_end: 2.0\nt_avg: 1.0\n").unwrap();
+        assert_eq!(t, Time::fixed(3.0e-5, 2.0, 1.0));
+        assert_eq!(
+            serde_yaml::to_string(&t).unwrap(),
+            "dt: 0.00003\nt_end: 2.0\nt_avg: 1.0\n"
+        );
+        let a: Time =
+            serde_yaml::from_str("dt: auto\nt_end: 2.0\nt_avg: 1.0\ndt_auto: {dt0: 1.0e-5}\n")
+                .unwrap();
+        assert!(a.auto && a.dt == 1.0e-5 && a.pilot().unwrap().samples() == DT_AUTO_SAMPLES);
+        let back = serde_yaml::to_string(&a).unwrap();
+        assert!(back.starts_with("dt: auto\n"), "{back}");
+        assert!(serde_yaml::from_str::<Time>("dt: fast\nt_end: 2.0\nt_avg: 1.0\n").is_err());
+        assert_eq!(Time::fixed(1.0, 2.0, 1.0).pilot(), None);
     }
 }

@@ -187,8 +187,16 @@ fn dt_chosen_keys() -> Vec<Entry> {
         ),
         d(".ladder[].cases[]", "", "each case at this candidate"),
         d(".ladder[].cases[].case", "", "the case's name"),
-        d(".ladder[].cases[].verdict", "", "its verdict on the pilot samples"),
-        d(".ladder[].cases[].mean_mw", "mW", "W̄'s mean on the pilot samples"),
+        d(
+            ".ladder[].cases[].verdict",
+            "",
+            "its verdict on the pilot samples",
+        ),
+        d(
+            ".ladder[].cases[].mean_mw",
+            "mW",
+            "W̄'s mean on the pilot samples",
+        ),
         d(
             ".ladder[].cases[].shift_pct",
             "%",
