@@ -17,6 +17,7 @@ mod case;
 pub mod compare;
 mod drift;
 mod drive;
+mod dt_auto;
 pub mod figures;
 mod format;
 pub mod markdown;
@@ -221,6 +222,7 @@ fn context(r: &RunResult) -> Context {
         } else {
             Vec::new()
         },
+        dt_auto: dt_auto::view(st.time.dt_chosen.as_ref()),
         plausibility_results: r
             .cases
             .iter()

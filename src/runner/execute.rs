@@ -133,7 +133,14 @@ pub(super) fn run_cases(
     let computed = sim.appended;
     let wall_s = t0.elapsed().as_secs_f64();
     let inputs = input_files(&cases);
-    let provenance = provenance(&out, opts, started, (threads, wall_s, computed), inputs)?;
+    let dt_run = as_run.study.study.time.dt_chosen.as_ref().map(|c| c.dt);
+    let provenance = provenance(
+        &out,
+        opts,
+        started,
+        (threads, wall_s, computed),
+        (inputs, dt_run),
+    )?;
     Ok(settled.into_result(Record {
         original: study.text.clone(),
         report_date: provenance.date_utc.clone().unwrap_or_default(),
@@ -165,7 +172,7 @@ fn provenance(
     opts: &RunOptions,
     started: String,
     (threads, wall_s, computed): (usize, f64, u64),
-    inputs: Vec<store::InputFile>,
+    (inputs, dt_run): (Vec<store::InputFile>, Option<f64>),
 ) -> Result<Provenance, RunError> {
     let date = store::utc_now();
     let mut invocations = if opts.resume {
@@ -195,13 +202,17 @@ fn provenance(
         invocations,
         shards: Vec::new(),
         inputs,
+        dt_auto: dt_run.map(|dt_s| store::DtAutoProvenance {
+            dt_s,
+            pilot_wall_s: opts.dt_pilot_s,
+        }),
     };
     write_atomic(&out.join(PROVENANCE), &provenance.json()?)?;
     Ok(provenance)
 }
 
 /// The run's thread count (`--threads`, else every CPU) and its pool.
-fn worker_pool(opts: &RunOptions) -> Result<(usize, Arc<rayon::ThreadPool>), RunError> {
+pub(super) fn worker_pool(opts: &RunOptions) -> Result<(usize, Arc<rayon::ThreadPool>), RunError> {
     let threads = opts.threads.unwrap_or_else(|| {
         std::thread::available_parallelism()
             .map(|n| n.get())

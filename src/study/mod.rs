@@ -15,6 +15,7 @@ pub mod calibration;
 mod checks;
 pub mod diff;
 pub mod drift;
+pub mod dt_auto;
 pub mod error;
 pub mod expect;
 pub mod limits;

@@ -13,6 +13,7 @@ mod docs;
 mod drift;
 mod drive;
 mod drive_random;
+mod dt_auto;
 mod ensemble;
 mod expect;
 mod faults;
