@@ -30,17 +30,11 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
     let (drive_svg, drive_caption) = super::drive::drive_figure(cr.drive.as_ref());
     let columns = crate::runner::store::units::input_columns(rc);
     let scatter = scatter_figures(a, s, &columns, rig, &ylab);
-    let motions: Vec<Motion> = if rig {
-        {
-            let wear = crate::runner::store::supports::wear_specimen_name(&cr.rc.study);
-            cr.traces
-                .iter()
-                .map(|t| motion(t, &columns, &wear))
-                .collect()
-        }
-    } else {
-        Vec::new()
-    };
+    let wear_name = crate::runner::store::supports::wear_specimen_name(&cr.rc.study);
+    let motions: Vec<Motion> = (cr.traces.iter())
+        .filter(|_| rig)
+        .map(|t| motion(t, &columns, &wear_name))
+        .collect();
     let (marks_caption, motions_title) = motion_words(a, &motions, rig);
     let shoulders_text = shoulder_text(&a.shoulders, id.analysis.prominence, rig);
     let response = if rig { "W̄" } else { "y" };

@@ -132,15 +132,11 @@ pub(super) fn run_cases(
     };
     let computed = sim.appended;
     let wall_s = t0.elapsed().as_secs_f64();
-    let inputs = input_files(&cases);
-    let dt_run = as_run.study.study.time.dt_chosen.as_ref().map(|c| c.dt);
-    let provenance = provenance(
-        &out,
-        opts,
-        started,
-        (threads, wall_s, computed),
-        (inputs, dt_run),
-    )?;
+    let inputs = (
+        input_files(&cases),
+        as_run.study.study.time.dt_chosen.as_ref(),
+    );
+    let provenance = provenance(&out, opts, started, (threads, wall_s, computed), inputs)?;
     Ok(settled.into_result(Record {
         original: study.text.clone(),
         report_date: provenance.date_utc.clone().unwrap_or_default(),
@@ -172,7 +168,10 @@ fn provenance(
     opts: &RunOptions,
     started: String,
     (threads, wall_s, computed): (usize, f64, u64),
-    (inputs, dt_run): (Vec<store::InputFile>, Option<f64>),
+    (inputs, dt_chosen): (
+        Vec<store::InputFile>,
+        Option<&crate::study::schema::DtChosen>,
+    ),
 ) -> Result<Provenance, RunError> {
     let date = store::utc_now();
     let mut invocations = if opts.resume {
@@ -202,8 +201,8 @@ fn provenance(
         invocations,
         shards: Vec::new(),
         inputs,
-        dt_auto: dt_run.map(|dt_s| store::DtAutoProvenance {
-            dt_s,
+        dt_auto: dt_chosen.map(|c| store::DtAutoProvenance {
+            dt_s: c.dt,
             pilot_wall_s: opts.dt_pilot_s,
         }),
     };
