@@ -214,7 +214,7 @@ fn rig_rows(o: &mut String, b: &Bench) {
         for r in &b.rig {
             let limit = match r.limit {
                 Some(l) => format!(
-                    "{:.2}× the first row (limit {l:.1}×: {})",
+                    "{:.2}× the first row (limit {l}×: {})",
                     r.ratio,
                     if r.ratio <= l { "met" } else { "NOT met" }
                 ),

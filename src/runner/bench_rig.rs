@@ -105,17 +105,20 @@ fn variants(group: &[Params]) -> Vec<(String, Option<f64>, Vec<Params>)> {
 }
 
 /// The samples of `group` with their drive replaced by a random force (issue 32's bench
-/// row): flat from f/2 to 2f around the sample's drive frequency, in x and y, each
-/// direction's rms the generator's larger amplitude over √2 (the same power as its
-/// rotating force), 128 lines, each sample its own realisation (its index in the group).
+/// row): flat from f/2 to 2f around the first sample's drive frequency (one band for
+/// all, as a shaker's: samples of one time grid run side by side; a band per sample's f
+/// would give each its own coarse grid and run it alone in a group of copies), in x and
+/// y, each direction's rms the generator's larger amplitude over √2 (the same power as
+/// its rotating force), 128 lines, each sample its own realisation (its index in the
+/// group).
 fn random_drive(group: &[Params]) -> Vec<Params> {
     use crate::dynamics::params::{DriveParams, Psd, RandomKey, RandomParams, RandomSpec};
+    let f = group.first().map_or(f64::NAN, |p| p.drive.f_hz());
     group
         .iter()
         .enumerate()
         .map(|(i, p)| {
             let mut q = p.clone();
-            let f = p.drive.f_hz();
             let rms = p.drive.force_bound_n() / std::f64::consts::SQRT_2;
             let band = Psd::Band {
                 lo_hz: 0.5 * f,
