@@ -156,56 +156,43 @@ pub fn supports_text(rc: &ResolvedCase, o: &crate::dynamics::Outputs, indent: &s
     s
 }
 
-/// The sample's inputs in words: f, the drive's values, μ, the support's offsets and gap.
+/// The sample's inputs in words: f (for the generator and a harmonic force), the drive's
+/// values, μ, the support's offsets and gap.
 fn inputs(p: &crate::dynamics::Params) -> String {
     use crate::analysis::words::{as_written, num};
-    let drive = match &p.drive {
+    let contact = format!(
+        "mu = {}, x = {} mm, y = {} mm, g = {} mm",
+        num(p.friction.mu_d),
+        num(MM.display(p.contact.x0)),
+        num(MM.display(p.contact.y0)),
+        num(MM.display(p.contact.gap))
+    );
+    let f = format!("f = {} Hz, ", num(p.drive.f_hz()));
+    match &p.drive {
         DriveParams::Eccentric(d) => format!(
-            "beta = {}°, mu = {}, x = {} mm, y = {} mm, g = {} mm, m1 = {} g, m2 = {} g, r = {} mm",
+            "{f}beta = {}°, {contact}, m1 = {} g, m2 = {} g, r = {} mm",
             num(crate::units::degrees(d.beta_rad)),
-            num(p.friction.mu_d),
-            num(MM.display(p.contact.x0)),
-            num(MM.display(p.contact.y0)),
-            num(MM.display(p.contact.gap)),
             as_written(G.display(d.m1)),
             as_written(G.display(d.m2)),
             as_written(MM.display(d.r))
         ),
         DriveParams::Harmonic(h) => format!(
-            "mu = {}, x = {} mm, y = {} mm, g = {} mm, a prescribed force F_x = {} N, F_y = {} N at f{}",
-            num(p.friction.mu_d),
-            num(MM.display(p.contact.x0)),
-            num(MM.display(p.contact.y0)),
-            num(MM.display(p.contact.gap)),
+            "{f}{contact}, a prescribed force F_x = {} N, F_y = {} N at f{}",
             num(h.fx.amplitude_n),
             num(h.fy.amplitude_n),
             further_harmonics(h)
         ),
         DriveParams::Measured(m) => format!(
-            "mu = {}, x = {} mm, y = {} mm, g = {} mm, the measured force `{}` × {}",
-            num(p.friction.mu_d),
-            num(MM.display(p.contact.x0)),
-            num(MM.display(p.contact.y0)),
-            num(MM.display(p.contact.gap)),
+            "{contact}, the measured force `{}` × {}",
             m.file,
             num(m.scale)
         ),
-        DriveParams::Random(r) => {
-            return format!(
-                "mu = {}, x = {} mm, y = {} mm, g = {} mm, a random force: {} (its mean zero up-crossing rate {} Hz counts the cycles)",
-                num(p.friction.mu_d),
-                num(MM.display(p.contact.x0)),
-                num(MM.display(p.contact.y0)),
-                num(MM.display(p.contact.gap)),
-                crate::analysis::words::random_drive(&r.spec),
-                num(p.drive.f_hz())
-            );
-        }
-    };
-    if p.drive.measured().is_some() {
-        return drive;
+        DriveParams::Random(r) => format!(
+            "{contact}, a random force: {} (its mean zero up-crossing rate {} Hz counts the cycles)",
+            crate::analysis::words::random_drive(&r.spec),
+            num(p.drive.f_hz())
+        ),
     }
-    format!("f = {} Hz, {drive}", num(p.drive.f_hz()))
 }
 
 /// " and N further harmonics" of a harmonic drive that has some (empty otherwise).
