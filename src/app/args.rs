@@ -397,6 +397,8 @@ pub enum InitDrive {
     Harmonic,
     /// A random force of a given spectrum (a shaker fed noise).
     Random,
+    /// A measured force history replayed (an example record is written beside the study).
+    Measured,
 }
 
 /// The support of `init`'s starting study.

@@ -23,6 +23,13 @@ const SUPPORT_LANDS: &str = include_str!("init/support_lands.yaml");
 const SUPPORTS_TWO: &str = include_str!("init/supports_two.yaml");
 const DRIVE_HARMONIC: &str = include_str!("init/drive_harmonic.yaml");
 const DRIVE_RANDOM: &str = include_str!("init/drive_random.yaml");
+const DRIVE_MEASURED: &str = include_str!("init/drive_measured.yaml");
+
+/// The example force record `init --drive measured` writes beside the study.
+pub const RECORD_FILE: &str = "drive_force.csv";
+
+/// Rows per period of the example record.
+const RECORD_ROWS: usize = 200;
 
 /// The example beam's first six modes at 0.2 m from the clamp (the guide of `--support
 /// two`), contact-normalised: `wearwork modes` of studies/two_supports.yaml, whose beam is
@@ -48,7 +55,9 @@ pub fn template_with(basis: InitBasis, support: InitSupport) -> String {
 /// `--drive harmonic`: the generator's `drive:` block replaced by a prescribed force at
 /// the same frequency (on a beam or hybrid basis placed by `at` on the tube), and the
 /// generator's angle `beta` no longer drawn; `--drive random`: by a random force (placed
-/// likewise), its x rms drawn instead of the frequency.
+/// likewise), its x rms drawn instead of the frequency; `--drive measured`: by the replay
+/// of [`RECORD_FILE`] (placed likewise; [`example_record`] writes it), its scale drawn
+/// instead of the frequency.
 pub fn with_drive(text: String, basis: InitBasis, drive: InitDrive) -> String {
     if drive == InitDrive::Eccentric {
         return text;
@@ -57,11 +66,7 @@ pub fn with_drive(text: String, basis: InitBasis, drive: InitDrive) -> String {
         (Some(a), Some(b)) => (a + 1, b),
         _ => return text,
     };
-    let f = text[start..end]
-        .lines()
-        .find_map(|l| l.trim().strip_prefix("f_hz: "))
-        .unwrap_or("15.9")
-        .to_string();
+    let f = drive_f(&text[start..end]).unwrap_or("15.9").to_string();
     let at = if basis == InitBasis::Tabulated {
         String::new()
     } else {
@@ -70,6 +75,10 @@ pub fn with_drive(text: String, basis: InitBasis, drive: InitDrive) -> String {
     };
     let block = match drive {
         InitDrive::Random => DRIVE_RANDOM.replace("{{DRIVE_AT}}\n", &at),
+        InitDrive::Measured => DRIVE_MEASURED
+            .replace("{{F_HZ}}", &f)
+            .replace("{{RECORD}}", RECORD_FILE)
+            .replace("{{DRIVE_AT}}\n", &at),
         _ => DRIVE_HARMONIC
             .replace("{{F_HZ}}", &f)
             .replace("{{DRIVE_AT}}\n", &at),
@@ -82,9 +91,52 @@ pub fn with_drive(text: String, basis: InitBasis, drive: InitDrive) -> String {
             Some(_) if drive == InitDrive::Random => {
                 "      drive.random.x.rms_n: {uniform: {min: 1.5, max: 2.5}}\n".to_string()
             }
+            // a record has its own frequency: its scale is drawn instead
+            Some(_) if drive == InitDrive::Measured => {
+                "      drive.measured.scale: {uniform: {min: 0.8, max: 1.2}}\n".to_string()
+            }
             _ => format!("{l}\n"),
         })
         .collect()
+}
+
+/// The example record of `init --drive measured` at drive frequency `f_hz`: one period of
+/// F_x = 4 cos(2π f t), F_y = 2 sin(2π f t) (N), [`RECORD_ROWS`] rows, the last one
+/// interval before the period (the replay's default period is then exactly 1/f).
+pub fn example_record(f_hz: f64) -> String {
+    let mut o = format!(
+        "# EXAMPLE force record written by `wearwork init --drive measured`: one period of an\n\
+         # elliptic force at {f_hz} Hz (F_x = 4 cos 2πft, F_y = 2 sin 2πft). Replace it with the\n\
+         # force measured on your rig: t in s, forces in N, times increasing.\n\
+         t_s,fx_n,fy_n\n"
+    );
+    let dt = 1.0 / (f_hz * RECORD_ROWS as f64);
+    for i in 0..RECORD_ROWS {
+        let t = i as f64 * dt;
+        let th = std::f64::consts::TAU * i as f64 / RECORD_ROWS as f64;
+        o.push_str(&format!(
+            "{t:.9e},{:.9e},{:.9e}\n",
+            4.0 * th.cos(),
+            2.0 * th.sin()
+        ));
+    }
+    o
+}
+
+/// The `f_hz:` of a `drive:` block's text.
+fn drive_f(block: &str) -> Option<&str> {
+    block.lines().find_map(|l| l.trim().strip_prefix("f_hz: "))
+}
+
+/// The drive frequency (Hz) of a starting study's `drive:` block (15.9 without one).
+fn drive_frequency(text: &str) -> f64 {
+    let block = text
+        .split_once("\ndrive:\n")
+        .and_then(|(_, r)| r.split_once("\ntime:\n"))
+        .map_or("", |(b, _)| b);
+    drive_f(block)
+        .and_then(|f| f.trim().parse().ok())
+        .unwrap_or(15.9)
 }
 
 /// `--support two`: the one `support:` block replaced by a guide and the wear specimen;
@@ -172,11 +224,47 @@ pub fn execute(args: &InitArgs, out: &mut impl Write) -> Result<ExitCode, AppErr
         inputs: &[],
     };
     super::outfile::check(&target)?;
-    let text = with_drive(
-        template_with(args.basis, args.support),
-        args.basis,
-        args.drive,
-    );
+    let base = template_with(args.basis, args.support);
+    // a measured drive's example record, beside the study (checked before either is written)
+    let record = (args.drive == InitDrive::Measured).then(|| {
+        (
+            path.with_file_name(RECORD_FILE),
+            example_record(drive_frequency(&base)),
+        )
+    });
+    if let Some((file, _)) = &record {
+        if !args.force && std::fs::symlink_metadata(file).is_ok() {
+            return Err(AppError::Usage(format!(
+                "{} exists; `wearwork init --drive measured` writes its example force record \
+                 there, beside the study, and does not replace it (give --out in another folder, \
+                 or --force to replace it)",
+                file.display()
+            )));
+        }
+        super::outfile::check(&super::outfile::Target {
+            flag: "--out",
+            path: file,
+            kind: super::outfile::Kind::Record,
+            force: args.force,
+            inputs: &[],
+        })?;
+    }
+    let text = with_drive(base, args.basis, args.drive);
+    if let Some((file, bytes)) = &record {
+        let t = super::outfile::Target {
+            flag: "--out",
+            path: file,
+            kind: super::outfile::Kind::Record,
+            force: args.force,
+            inputs: &[],
+        };
+        super::outfile::write(&t, bytes.as_bytes())?;
+        writeln!(
+            out,
+            "wrote {}: an EXAMPLE force record the study replays; replace it with your rig's",
+            file.display()
+        )?;
+    }
     super::outfile::write(&target, text.as_bytes())?;
     let p = path.display();
     writeln!(

@@ -122,9 +122,12 @@ pub(super) fn drive_params(
 
 /// The drive figure of a case and its caption: a random force's target PSD against the
 /// Welch estimate of the force generated for sample 0; a harmonic force's orbit
-/// (F_x, F_y) over one period; nothing for the eccentric generator.
+/// (F_x, F_y) over one period; a measured history's F_x(t) and F_y(t) as replayed;
+/// nothing for the eccentric generator.
 pub(super) fn drive_figure(d: Option<&crate::runner::drive_data::DriveData>) -> (String, String) {
-    use super::figures::{SpectrumCurve, force_orbit_figure, spectrum_figure};
+    use super::figures::{
+        SpectrumCurve, force_history_figure, force_orbit_figure, spectrum_figure,
+    };
     use crate::analysis::words::num;
     use crate::runner::drive_data::DriveData;
     match d {
@@ -136,6 +139,28 @@ pub(super) fn drive_figure(d: Option<&crate::runner::drive_data::DriveData>) -> 
                 num(*f_hz)
             ),
         ),
+        Some(DriveData::History {
+            t_s,
+            fx,
+            fy,
+            rows,
+            repeat,
+            scale,
+        }) => {
+            let span = t_s.last().copied().unwrap_or(0.0);
+            let how = if *repeat {
+                format!("over one replay period ({} s)", num(span))
+            } else {
+                format!("over the {} s it is played (once)", num(span))
+            };
+            (
+                force_history_figure(t_s, fx, fy, "Measured drive force"),
+                format!(
+                    "The measured force history ({rows} rows), interpolated as the simulation replays it and multiplied by the nominal scale {}, {how}",
+                    num(*scale)
+                ),
+            )
+        }
         Some(DriveData::Spectrum {
             f_hz,
             dirs,

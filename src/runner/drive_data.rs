@@ -1,7 +1,8 @@
 //! What a case's drive figure draws (the report only draws it): a random force's target
 //! PSD against the Welch PSD of the force generated for one sample, or a harmonic force's
-//! orbit (F_x, F_y) over one period. Computed once per case, from the case's nominal
-//! parameters (the realisation of sample 0 for a random force).
+//! orbit (F_x, F_y) over one period, or a measured history as it is replayed (one period,
+//! or the record's span when played once). Computed once per case, from the case's
+//! nominal parameters (the realisation of sample 0 for a random force).
 
 use crate::analysis::spectrum::welch;
 use crate::dynamics::drive::Drive;
@@ -36,15 +37,57 @@ pub enum DriveData {
         /// The fundamental's frequency (Hz).
         f_hz: f64,
     },
+    /// A measured force history as the kernel replays it (the record interpolated, times
+    /// the nominal scale) at `t_s`: over one period when repeated, else over the record's
+    /// span or the run, whichever is shorter.
+    History {
+        /// Times (s, from the record's start).
+        t_s: Vec<f64>,
+        /// F_x (N).
+        fx: Vec<f64>,
+        /// F_y (N).
+        fy: Vec<f64>,
+        /// The record's rows.
+        rows: usize,
+        /// Replayed periodically (else once).
+        repeat: bool,
+        /// The nominal scale on the record.
+        scale: f64,
+    },
 }
+
+/// Evenly spaced points of a measured history's figure (the figure thins them to its
+/// pixels).
+const HISTORY_POINTS: usize = 4000;
 
 /// The drive figure's data of case `rc`; None for the eccentric generator (its force is
 /// the paper's) or a drive that cannot be generated.
 pub fn drive_data(rc: &ResolvedCase) -> Option<DriveData> {
     let p = rc.nominal_params();
     match &p.drive {
-        // (a measured history's figure is not drawn yet)
-        DriveParams::Eccentric(_) | DriveParams::Measured(_) => None,
+        DriveParams::Eccentric(_) => None,
+        DriveParams::Measured(m) => {
+            let r = m.replay()?;
+            let span = if m.repeat {
+                m.period_s
+            } else {
+                m.span_s.min(p.time.t_end)
+            };
+            let n = HISTORY_POINTS;
+            if !(span > 0.0 && span.is_finite()) {
+                return None;
+            }
+            let t_s: Vec<f64> = (0..n).map(|i| span * i as f64 / (n - 1) as f64).collect();
+            let (fx, fy) = t_s.iter().map(|&t| r.force(t)).unzip();
+            Some(DriveData::History {
+                t_s,
+                fx,
+                fy,
+                rows: m.rows,
+                repeat: m.repeat,
+                scale: m.scale,
+            })
+        }
         DriveParams::Harmonic(h) => {
             let d = Drive::new(&p.drive);
             let n = 256;

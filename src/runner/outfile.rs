@@ -51,6 +51,9 @@ pub enum Kind {
     Study,
     /// `keygen --out`: a key file (never replaced, `--force` or not).
     Key,
+    /// `init --drive measured`: the example force record beside the study (any existing
+    /// regular file, with `--force`).
+    Record,
 }
 
 impl Kind {
@@ -60,6 +63,7 @@ impl Kind {
             Kind::History(_) => "a history CSV of `wearwork simulate`",
             Kind::Study => "a study file",
             Kind::Key => "a key file",
+            Kind::Record => "a force record CSV",
         }
     }
 
@@ -75,7 +79,7 @@ impl Kind {
         match self {
             Kind::Pdf => head.starts_with(b"%PDF-"),
             Kind::History(header) => head.starts_with(header.as_bytes()),
-            Kind::Study => true,
+            Kind::Study | Kind::Record => true,
             Kind::Key => false,
         }
     }

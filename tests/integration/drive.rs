@@ -1,7 +1,7 @@
 //! The drive (issue 32): a prescribed harmonic force against the eccentric generator and
 //! against the modal frequency response, `drive.at` on a beam, and the drive's bad input.
 
-use crate::support::{bad_input, fixture, ok};
+use crate::support::{Scratch, bad_input, fixture, ok};
 use std::f64::consts::PI;
 use wearwork::dynamics::params::{Component, DriveParams, HarmonicParams, Params};
 use wearwork::dynamics::{self, NoHistory, Options, VecHistory};
@@ -16,12 +16,10 @@ fn small_with_drive(drive: &str) -> String {
     format!("{head}drive:\n{drive}time:\n{tail}")
 }
 
-fn write(name: &str, text: &str) -> String {
-    let dir = std::env::temp_dir().join(format!("ww-drive-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p.to_string_lossy().into_owned()
+/// `text` written as `name` in the test's scratch folder (removed with it).
+fn write(t: &Scratch, name: &str, text: &str) -> String {
+    std::fs::write(t.join(name), text).unwrap();
+    t.at(name)
 }
 
 /// (1) A harmonic force set to the generator's force gives the generator's W̄ on the same
@@ -256,7 +254,8 @@ fn the_drive_forms_load_and_f_draws_either_frequency() {
         panic!("a harmonic drive")
     };
     assert_eq!(h.fx.amplitude_n, 2.5);
-    let f = write("harmonic_ok.yaml", &text);
+    let t = Scratch::new("drive-harmonic-ok");
+    let f = write(&t, "harmonic_ok.yaml", &text);
     ok(&["check", &f]);
 }
 
@@ -345,8 +344,9 @@ fn bad_drives_are_refused_at_their_key() {
         ),
     ];
     let mut problems = Vec::new();
+    let t = Scratch::new("drive-bad");
     for (name, text, line, message) in &cases {
-        let f = write(&format!("{name}.yaml"), text);
+        let f = write(&t, &format!("{name}.yaml"), text);
         let o = bad_input(&["check", &f]);
         let head = o.stderr.lines().next().unwrap_or_default().to_string();
         let at = format!("error: {f}{line}");
@@ -376,7 +376,8 @@ fn a_harmonic_study_reports_its_force() {
         "  harmonic:\n    f_hz: 15.9\n    fx: {amplitude_n: 4.0}\n    fy: {amplitude_n: 2.0, phase_deg: 90.0}\n",
     )
     .replace("name: small", "name: shaker_small");
-    let f = write("shaker_small.yaml", &text);
+    let t = Scratch::new("drive-shaker-small");
+    let f = write(&t, "shaker_small.yaml", &text);
     let o = ok(&["check", &f]);
     assert!(
         o.stdout.contains(

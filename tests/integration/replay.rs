@@ -3,17 +3,15 @@
 //! kernel replays it bit for bit as the scalar reference; a drawn scale; a changed file
 //! is another run; the record's bad input at its key.
 
-use crate::support::{bad_input, ok, read_json, wearwork};
+use crate::support::{Scratch, bad_input, ok, read_json, wearwork};
 use std::f64::consts::PI;
 use wearwork::dynamics::params::Params;
 use wearwork::dynamics::{self, NoHistory, Options, VecHistory};
 use wearwork::study;
 
-/// A scratch folder of this test process.
-fn dir(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("ww-replay-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
+/// A scratch folder of this test process (removed when the test ends).
+fn dir(name: &str) -> Scratch {
+    Scratch::new(&format!("replay-{name}"))
 }
 
 /// The harmonic force of the check: f = 9 Hz, 3 N at 20° along x, 1.5 N at −70° along y,
@@ -133,7 +131,7 @@ fn a_record_of_a_harmonic_force_replays_to_its_response() {
         record(200, (t_end * F_HZ).ceil() as usize + 1),
     )
     .unwrap();
-    let harm = nominal(&d, "harmonic.yaml", &beam(HARMONIC, "0.5", t_end));
+    let harm = nominal(d.path(), "harmonic.yaml", &beam(HARMONIC, "0.5", t_end));
     let reference = tail(&harm);
     assert!(reference.rows.iter().all(|r| r.f_n == 0.0), "no contact");
     let peak = reference
@@ -156,7 +154,11 @@ fn a_record_of_a_harmonic_force_replays_to_its_response() {
         ("repeated", measured("one_period.csv\n    repeat: true")),
         ("once", measured("whole_run.csv")),
     ] {
-        let p = nominal(&d, &format!("{name}.yaml"), &beam(&drive, "0.5", t_end));
+        let p = nominal(
+            d.path(),
+            &format!("{name}.yaml"),
+            &beam(&drive, "0.5", t_end),
+        );
         let m = p.drive.measured().expect("a measured drive");
         assert!(
             (m.mean_hz - F_HZ).abs() < 0.02 * F_HZ,
@@ -169,7 +171,7 @@ fn a_record_of_a_harmonic_force_replays_to_its_response() {
     }
     // the wrong period (the span, one interval short): the replay runs 0.5 % fast
     let p = nominal(
-        &d,
+        d.path(),
         "short_period.yaml",
         &beam(
             &measured("one_period.csv\n    repeat: true\n    period_s: 0.11055555555555556"),
@@ -191,7 +193,7 @@ fn a_record_of_a_harmonic_force_replays_to_its_response() {
     let p = rc.nominal_params();
     assert_eq!(p.drive.measured().unwrap().scale, 0.5);
     let half = tail(&p);
-    let full = tail(&nominal(&d, "full.yaml", &text));
+    let full = tail(&nominal(d.path(), "full.yaml", &text));
     let worst = half
         .rows
         .iter()
@@ -212,7 +214,7 @@ fn lanes_replay_bit_for_bit() {
         "0.2e-3",
         1.3,
     );
-    let base = nominal(&d, "lanes.yaml", &text);
+    let base = nominal(d.path(), "lanes.yaml", &text);
     let ps: Vec<Params> = (0..19)
         .map(|i| {
             let mut p = base.clone();
@@ -281,6 +283,14 @@ fn a_changed_record_is_another_run() {
         std::fs::read(d.join("one_period.csv")).unwrap()
     );
     ok(&["report", &out]);
+    // the report draws the record as it is replayed (one period), in the study's words
+    let html = std::fs::read_to_string(d.join("run/index.html")).unwrap();
+    assert!(html.contains("Measured drive force"), "the history figure");
+    assert!(
+        html.contains("The measured force history (150 rows), interpolated as the simulation replays it and multiplied by the nominal scale 1, over one replay period ("),
+        "the history caption"
+    );
+    assert!(!html.contains("eccentric mass"), "no generator words");
     // the record changed: a resume is another run's
     std::fs::write(d.join("one_period.csv"), record(151, 1)).unwrap();
     let o = wearwork(&["run", &f, "--samples", "4", "--out", &out, "--resume"]);
@@ -367,7 +377,7 @@ fn bad_records_are_refused_at_their_key() {
     ];
     let mut problems = Vec::new();
     for (name, drive, message) in &cases {
-        let f = d.join(format!("{name}.yaml"));
+        let f = d.join(&format!("{name}.yaml"));
         std::fs::write(&f, beam(drive, "0.925e-3", 1.2)).unwrap();
         let f = f.to_string_lossy().into_owned();
         let o = bad_input(&["check", &f]);
@@ -385,4 +395,90 @@ fn bad_records_are_refused_at_their_key() {
         }
     }
     assert!(problems.is_empty(), "\n{}", problems.join("\n"));
+}
+
+/// `init --drive measured` writes a study that replays an example record it writes beside
+/// it (one period of an elliptic force at the study's drive frequency, the scale drawn
+/// instead of the frequency) for every basis: the study checks, its replay period is the
+/// frequency's, it runs, and its report draws the record; an existing record is never
+/// replaced without `--force` (exit 2, untouched; the study not written either).
+#[test]
+fn init_writes_a_replayed_study_and_its_record() {
+    let t = Scratch::new("replay-init");
+    for basis in ["tabulated", "beam", "hybrid"] {
+        let sub = t.join(basis);
+        std::fs::create_dir_all(&sub).unwrap();
+        let file = sub.join("s.yaml").to_string_lossy().into_owned();
+        let o = ok(&[
+            "init", "--drive", "measured", "--basis", basis, "--out", &file,
+        ]);
+        assert!(o.stdout.contains("drive_force.csv"), "{}", o.stdout);
+        let text = std::fs::read_to_string(&file).unwrap();
+        assert!(
+            text.contains("  measured:\n    ") && !text.contains("m1:"),
+            "{text}"
+        );
+        assert!(text.contains("drive.measured.scale: {uniform"), "{text}");
+        assert!(!text.contains("beta: {uniform") && !text.contains("f:    {uniform"));
+        let record = std::fs::read_to_string(sub.join("drive_force.csv")).unwrap();
+        assert_eq!(record.lines().filter(|l| !l.starts_with('#')).count(), 201);
+        // the record's frequency, as its comment states it (the template's drive frequency)
+        let f: f64 = record
+            .split("elliptic force at ")
+            .nth(1)
+            .and_then(|r| r.split(" Hz").next())
+            .and_then(|v| v.parse().ok())
+            .unwrap_or_else(|| panic!("{record}"));
+        let want = if basis == "beam" { 11.29 } else { 15.9 };
+        assert_eq!(f, want, "{basis}");
+        let c = ok(&["check", &file]);
+        let every = c
+            .stdout
+            .split("replayed every ")
+            .nth(1)
+            .and_then(|r| r.split(" s").next())
+            .unwrap_or_else(|| panic!("{}", c.stdout));
+        let period: f64 = every.parse().unwrap();
+        assert!(
+            ((period * f) - 1.0).abs() < 1e-3,
+            "{basis}: period {period} s at {f} Hz"
+        );
+        assert!(c.stdout.contains("mean frequency"), "{}", c.stdout);
+        let run = sub.join("run").to_string_lossy().into_owned();
+        ok(&[
+            "run",
+            &file,
+            "--samples",
+            "2",
+            "--threads",
+            "1",
+            "--out",
+            &run,
+        ]);
+        let html = std::fs::read_to_string(sub.join("run/index.html")).unwrap();
+        assert!(html.contains("Measured drive force"), "{basis}");
+    }
+    // the record exists: refused, nothing written; replaced with --force
+    let file = t
+        .join("tabulated/again.yaml")
+        .to_string_lossy()
+        .into_owned();
+    std::fs::write(t.join("tabulated/drive_force.csv"), "mine\n").unwrap();
+    let o = bad_input(&["init", "--drive", "measured", "--out", &file]);
+    assert!(
+        o.stderr.contains("drive_force.csv exists") && o.stderr.contains("--force"),
+        "{}",
+        o.stderr
+    );
+    assert!(!std::path::Path::new(&file).exists());
+    assert_eq!(
+        std::fs::read_to_string(t.join("tabulated/drive_force.csv")).unwrap(),
+        "mine\n"
+    );
+    ok(&["init", "--drive", "measured", "--out", &file, "--force"]);
+    assert!(
+        std::fs::read_to_string(t.join("tabulated/drive_force.csv"))
+            .unwrap()
+            .contains("t_s,fx_n,fy_n")
+    );
 }
