@@ -248,19 +248,9 @@ impl RandomParams {
             &self.spec.y
         };
         let Some(p) = p else { return f64::NAN };
-        let (lo, hi) = p.range();
-        // midpoint rule on 4096 bins of equal ratio (ample for a power law per segment)
-        let n = 4096;
-        let (mut m0, mut m2) = (0.0, 0.0);
-        for i in 0..n {
-            let a = lo * (hi / lo).powf(i as f64 / n as f64);
-            let b = lo * (hi / lo).powf((i + 1) as f64 / n as f64);
-            let f = 0.5 * (a + b);
-            let s = p.density(f) * (b - a);
-            m0 += s;
-            m2 += f * f * s;
-        }
-        (m2 / m0).sqrt()
+        // both moments in closed form (a power law per table segment)
+        let (m0, m2) = (p.variance(), p.moment2());
+        if m0 > 0.0 { (m2 / m0).sqrt() } else { f64::NAN }
     }
 }
 

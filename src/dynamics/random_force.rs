@@ -115,6 +115,33 @@ impl Psd {
         }
     }
 
+    /// ∫ f² S df over the whole range (N²·Hz²), exact for both forms: for a band
+    /// S (hi³ − lo³)/3; per table segment, with S = s1 (f/f1)^b,
+    /// ∫ f² S df = s1 f1³ [(f/f1)^(b+3)]/(b+3) (s1 f1³ ln(f2/f1) at b = −3).
+    pub fn moment2(&self) -> f64 {
+        match self {
+            Psd::Band { lo_hz, hi_hz, .. } => {
+                let (lo, hi) = (*lo_hz, *hi_hz);
+                if hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater) {
+                    return 0.0;
+                }
+                self.density(0.5 * (lo + hi)) * (hi.powi(3) - lo.powi(3)) / 3.0
+            }
+            Psd::Table(t) => t
+                .windows(2)
+                .map(|w| {
+                    let ((f1, s1), (f2, s2)) = (w[0], w[1]);
+                    let e = (s2 / s1).ln() / (f2 / f1).ln() + 3.0;
+                    if e.abs() < 1e-12 {
+                        s1 * f1.powi(3) * (f2 / f1).ln()
+                    } else {
+                        s1 * f1.powi(3) / e * ((f2 / f1).powf(e) - 1.0)
+                    }
+                })
+                .sum(),
+        }
+    }
+
     /// ∫ S df over the whole range (N²): the force's variance.
     pub fn variance(&self) -> f64 {
         let (lo, hi) = self.range();
@@ -433,15 +460,16 @@ impl<V: Simd> DirLanes<V> {
     /// coarse values moved on: f0 ← f1, f1 ← F(t_j).
     #[inline(always)]
     fn coarse(&mut self, j: u64) {
+        self.f0 = self.f1;
+        self.lines_to(j);
+    }
+
+    /// Every line to coarse time index `j` (rotation, or exactly every 1024) and
+    /// f1 ← F(t_j).
+    #[inline(always)]
+    fn lines_to(&mut self, j: u64) {
         if j.is_multiple_of(1024) {
-            for l in &mut self.lines {
-                for i in 0..V::W {
-                    let th = l.omega_h.lane(i).mul_add(j as f64, l.phase.lane(i));
-                    let (s, c) = th.sin_cos();
-                    l.cos.set_lane(i, c);
-                    l.sin.set_lane(i, s);
-                }
-            }
+            exact(&mut self.lines, j);
         } else {
             for l in &mut self.lines {
                 let c = l.cos.mul_add(l.cos_step, -(l.sin * l.sin_step));
@@ -450,8 +478,22 @@ impl<V: Simd> DirLanes<V> {
                 l.sin = s;
             }
         }
-        self.f0 = self.f1;
         self.f1 = self.sum();
+    }
+}
+
+/// Every line of every lane at coarse index `j`, exactly (sin and cos of its phase): out
+/// of the hot loop (a rare call, its vector values not kept in registers around it).
+#[cold]
+#[inline(never)]
+fn exact<V: Simd>(lines: &mut [LineLanes<V>], j: u64) {
+    for l in lines {
+        for i in 0..V::W {
+            let th = l.omega_h.lane(i).mul_add(j as f64, l.phase.lane(i));
+            let (s, c) = th.sin_cos();
+            l.cos.set_lane(i, c);
+            l.sin.set_lane(i, s);
+        }
     }
 }
 
@@ -463,9 +505,11 @@ pub(crate) struct RandomLanes<V: Simd> {
     y: DirLanes<V>,
     every: usize,
     inv_every: f64,
-    /// Fine step index within the coarse step, and the coarse index of `f1`.
+    /// Fine step index within the coarse step, and the coarse index of `f0`.
     r: usize,
     j: u64,
+    /// f1 is owed ([`Self::advance`] reached a coarse time).
+    owed: bool,
 }
 
 impl<V: Simd> RandomLanes<V> {
@@ -497,23 +541,54 @@ impl<V: Simd> RandomLanes<V> {
             inv_every: 1.0 / every as f64,
             r: 0,
             j: 0,
+            owed: false,
         };
         // f1 holds F(t_0); move on so that f0 = F(t_0), f1 = F(t_1)
         g.x.coarse(1);
         g.y.coarse(1);
-        g.j = 1;
         g
     }
 
-    /// Move to the next fine grid time.
+    /// Move to the next fine grid time, in a kernel's inner loop. At a coarse time t_j
+    /// (r = 0) the force is f0 =
+    /// F(t_j), which the step before held as f1: f0 ← f1, and f1 (F(t_{j+1})) is owed to
+    /// [`Self::catch_up`], which the kernels call before the next step (the lines' sum out
+    /// of their inner loop). Until then f1 = f0, so that [`Self::force`] is f0 exactly.
     #[inline(always)]
-    pub fn advance(&mut self) {
+    pub fn step(&mut self) {
         self.r += 1;
         if self.r == self.every {
             self.r = 0;
             self.j += 1;
-            self.x.coarse(self.j);
-            self.y.coarse(self.j);
+            self.x.f0 = self.x.f1;
+            self.y.f0 = self.y.f1;
+            self.owed = true;
+        }
+    }
+
+    /// Move to the next fine grid time and catch up at once ([`Self::step`], then
+    /// [`Self::catch_up`]): the generator alone, out of a kernel.
+    #[inline(always)]
+    pub fn advance(&mut self) {
+        self.step();
+        self.catch_up();
+    }
+
+    /// Fine steps until the next coarse time (the next [`Self::step`] that owes a
+    /// [`Self::catch_up`]), at least 1.
+    #[inline(always)]
+    pub fn until_coarse(&self) -> usize {
+        self.every - self.r
+    }
+
+    /// The lines moved on to the coarse time after the current one and f1 = F(t_{j+1}),
+    /// when [`Self::step`] owes it (else nothing).
+    #[inline(always)]
+    pub fn catch_up(&mut self) {
+        if self.owed {
+            self.owed = false;
+            self.x.lines_to(self.j + 1);
+            self.y.lines_to(self.j + 1);
         }
     }
 
@@ -537,6 +612,32 @@ mod tests {
             lo_hz: 5.0,
             hi_hz: 40.0,
             rms_n: 2.0,
+        }
+    }
+
+    /// The second spectral moment in closed form against a midpoint rule on 2^16 bins of
+    /// equal ratio (the rule's error is below 1e-8 here), for a band and a table with a
+    /// rising, a falling and a b = −3 segment.
+    #[test]
+    fn second_moments_are_the_integrals() {
+        let table = Psd::Table(vec![
+            (5.0, 1e-3),
+            (20.0, 4e-2),
+            (40.0, 4e-2 / 8.0),
+            (80.0, 1e-4),
+        ]);
+        for p in [band(), table] {
+            let (lo, hi) = p.range();
+            let n = 1 << 16;
+            let mut m2 = 0.0;
+            for i in 0..n {
+                let a = lo * (hi / lo).powf(i as f64 / n as f64);
+                let b = lo * (hi / lo).powf((i + 1) as f64 / n as f64);
+                let f = 0.5 * (a + b);
+                m2 += f * f * p.density(f) * (b - a);
+            }
+            let rel = p.moment2() / m2 - 1.0;
+            assert!(rel.abs() < 1e-6, "{p:?}: {rel:e}");
         }
     }
 

@@ -529,3 +529,66 @@ fn a_random_drive_value_draws_by_path_and_short_name() {
         o.stdout
     );
 }
+
+/// The drive force every kernel applies is, step by step and bit for bit, the generator
+/// run alone ([`RandomForce::history`]): the kernels move the lines on between runs of
+/// fine steps (outside their inner loop), the generator at every step; across more than
+/// 1024 coarse steps (an exact recomputation of the phases), coherent y lines included,
+/// on a one-support and a two-face (flat bars) rig.
+#[test]
+fn the_kernels_apply_the_generators_force_step_by_step() {
+    let spec = RandomSpec {
+        x: Some(band(5.0, 40.0, 2.0)),
+        y: Some(band(5.0, 40.0, 1.0)),
+        lines: 16,
+        coherence: 0.6,
+    };
+    let (dt, t_end) = (1e-4, 3.5);
+    let modes = vec![mode(12.0, 0.5, 0.02, 1.0), mode(31.0, 0.4, 0.02, -0.7)];
+    let mut p = free_model(modes, random(spec.clone(), 3), dt, t_end);
+    let key = match &p.drive {
+        DriveParams::Random(r) => r.key.clone(),
+        _ => unreachable!(),
+    };
+    let force = RandomForce::of(&spec, dt, &key);
+    assert!(spec.coarse_every(dt) > 1, "a coarse grid");
+    let n = (t_end / dt).round() as usize;
+    assert!(
+        n / spec.coarse_every(dt) > 1100,
+        "past an exact recomputation"
+    );
+    let want = force.history(n + 1);
+    for bars in [false, true] {
+        if bars {
+            p.contact.shape = Shape::FlatBars { angle_rad: 0.3 };
+        }
+        let mut h = VecHistory::new(&p, 0.0, t_end, 10_000_000);
+        dynamics::simulate(&p, &Options::default(), &mut h).unwrap();
+        assert!(h.rows.len() + 10 > n, "{} rows", h.rows.len());
+        for r in &h.rows {
+            let k = (r.t / dt).round() as usize;
+            assert_eq!(r.fd, want[k], "bars {bars}: step {k}");
+        }
+        // the lane kernels, 4 samples side by side (their own realisations)
+        let ps: Vec<Params> = (0..4)
+            .map(|i| {
+                let mut q = p.clone();
+                q.drive = random(spec.clone(), 3 + i);
+                q
+            })
+            .collect();
+        let refs: Vec<&Params> = ps.iter().collect();
+        for widest in [
+            dynamics::Isa::Sse2,
+            dynamics::Isa::Avx2,
+            dynamics::Isa::Avx512,
+        ] {
+            let mut hs: Vec<VecHistory> = ps
+                .iter()
+                .map(|q| VecHistory::new(q, 0.0, t_end, 10_000_000))
+                .collect();
+            dynamics::simulate_batch_history(widest, &refs, &mut hs);
+            assert_eq!(hs[0].rows, h.rows, "bars {bars}: sample 0 up to {widest:?}");
+        }
+    }
+}
