@@ -547,7 +547,7 @@ fn the_kernels_apply_the_generators_force_step_by_step() {
     let modes = vec![mode(12.0, 0.5, 0.02, 1.0), mode(31.0, 0.4, 0.02, -0.7)];
     let mut p = free_model(modes, random(spec.clone(), 3), dt, t_end);
     let key = match &p.drive {
-        DriveParams::Random(r) => r.key.clone(),
+        DriveParams::Random(r) => r.key,
         _ => unreachable!(),
     };
     let force = RandomForce::of(&spec, dt, &key);
