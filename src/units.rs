@@ -142,6 +142,12 @@ pub const N_S_M: Unit = Unit {
     suffix: "n_s_per_m",
     factor: 1.0,
 };
+/// % (a share of a value: the batch-means standard error of W̄ in % of W̄).
+pub const PCT: Unit = Unit {
+    symbol: "%",
+    suffix: "pct",
+    factor: 100.0,
+};
 /// Dimensionless.
 pub const ONE: Unit = Unit {
     symbol: "1",

@@ -1,6 +1,7 @@
 //! Statistics of a case's samples: pdf of W̄, modes, dispersion, regimes and verdict,
 //! sensitivity, convergence. Pure functions: arrays in, results out.
 
+pub mod batch_se;
 pub mod compare;
 pub mod convergence;
 pub mod digits;
@@ -56,6 +57,18 @@ pub struct AnalysisSettings {
     /// Rules of the suitable / unsuitable verdict (`analysis.verdict`).
     #[serde(default)]
     pub verdict: VerdictRules,
+    /// The largest batch-means standard error of a sample's W̄ over its averaging window,
+    /// in % of W̄ (`analysis.batch_se_max_pct`, > 0; docs/MODEL.md §4.1a): a sample above
+    /// it is flagged in the report (its window may be too short for its W̄). Here, not
+    /// under `time:` (the window) nor `regimes:` (the motion): it judges the samples'
+    /// statistics, changes no sample (the saved samples stay valid when it changes), and
+    /// is read where the other statistics' settings are.
+    #[serde(default = "default_batch_se_max_pct")]
+    pub batch_se_max_pct: f64,
+}
+
+fn default_batch_se_max_pct() -> f64 {
+    5.0
 }
 
 fn default_bandwidth() -> Bandwidth {
@@ -85,6 +98,7 @@ impl Default for AnalysisSettings {
             bootstrap: default_bootstrap(),
             seed: 0,
             verdict: VerdictRules::default(),
+            batch_se_max_pct: default_batch_se_max_pct(),
         }
     }
 }

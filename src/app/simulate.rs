@@ -93,6 +93,12 @@ pub fn sim_json(rc: &ResolvedCase, sim: &Simulated) -> Result<serde_json::Value,
         map.remove("others");
         map.insert("supports".into(), supports_json(rc, o));
         map.insert("wbar_mw".into(), json!(MW.display(o.wbar_w)));
+        // the batch-means standard error of W̄ in % of W̄, as samples.csv has it (beside
+        // `wbar_batch_se_rel`, the same as a fraction)
+        map.insert(
+            "wbar_se_pct".into(),
+            json!(crate::units::PCT.display(o.wbar_batch_se_rel)),
+        );
         map.insert("case".into(), json!(rc.name));
         map.insert("inputs".into(), json_value("the inputs", &sim.params)?);
         map.insert(
@@ -225,6 +231,11 @@ pub fn text(rc: &ResolvedCase, sim: &Simulated) -> String {
         s,
         "  mean wear work rate W̄   {} mW",
         num(MW.display(o.wbar_w))
+    );
+    let _ = writeln!(
+        s,
+        "  its batch-means SE       {} % of W̄ (10 batches of the window)",
+        num(crate::units::PCT.display(o.wbar_batch_se_rel))
     );
     let _ = writeln!(s, "  motion regime            {}", o.regime.as_str());
     let _ = writeln!(s, "  contact time fraction    {}", num(o.contact_fraction));

@@ -521,7 +521,7 @@ pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1
     let mut st: Vec<ModeState<V>> = initial_state(n, opts);
     let ck = ContactLanes::<V>::new(ps);
     let mut cs = StateLanes::<V>::free();
-    let mut acc = AccLanes::<V>::default();
+    let mut acc = AccLanes::<V>::new((n_steps - i_avg) as u64);
     let mut drive = OscLanes::<V>::new(|i| Drive::new(&ps[i].drive), dt);
     // a generator's or a one-harmonic force's drive has none: not touched in the loop
     let mut extra = Overtones::<V>::new(|i| Drive::new(&ps[i].drive), dt);

@@ -4,6 +4,19 @@
 //! are sums over the time steps of the window (rectangle rule on the step grid, T = steps·dt).
 //! Impact statistics follow what vibro-impact codes report (Code_Aster POST_DYNA_MODA_T):
 //! impacts per second, % of time in contact, mean/RMS/max F_n over contact time.
+//!
+//! # Batch-means standard error of W̄ (docs/MODEL.md §4.1a)
+//! The window's N steps are split by step count into B = [`WEAR_BATCHES`] batches
+//! (n_b = ⌊N/B⌋ steps each, the last taking the remainder); the running wear sum is
+//! snapshot at each batch's last step (one compare of the step count per step), so that
+//! W̄_b = (S_b − S_{b−1}) / n_b (W; S_b the sum Σ F_n |v_t| at the end of batch b, S_0 = 0)
+//! is each batch's mean wear work rate. Then, the method of batch means (Law & Kelton,
+//! *Simulation Modeling and Analysis*, 3rd ed. 2000, §9.5.3; Flegal & Jones, Ann. Statist.
+//! 38, 2010): SE = sd(W̄_b)/√B, sd with B − 1, and the relative SE = SE / W̄ (1; reported
+//! in % of W̄). It estimates the standard error of the window's W̄ as an estimate of the
+//! sample's stationary mean; a large one says the window holds too few independent
+//! stretches of the motion (too short, or a slow drift in it). W̄ = 0 (no contact: every
+//! batch 0) gives 0; a window of fewer than B steps has no batches and gives 0.
 
 use super::params::Params;
 use super::regime::Regime;
@@ -12,6 +25,50 @@ use super::regime::Regimes;
 pub use super::regime::{Motion, classify};
 use super::simd::Simd;
 use serde::Serialize;
+
+/// Batches of the averaging window for the batch-means standard error of W̄ (module
+/// documentation).
+pub const WEAR_BATCHES: usize = 10;
+
+/// The window's step count at the last step of each batch: b·⌊N/B⌋ for b = 1 … B − 1,
+/// then N (the last batch takes the remainder); None when N < B (no batches).
+fn batch_ends(window: u64) -> Option<[u64; WEAR_BATCHES]> {
+    let b = WEAR_BATCHES as u64;
+    let size = window / b;
+    (size > 0).then(|| {
+        std::array::from_fn(|k| {
+            if k + 1 < WEAR_BATCHES {
+                (k as u64 + 1) * size
+            } else {
+                window
+            }
+        })
+    })
+}
+
+/// The relative batch-means standard error SE / W̄ (1) from the wear sums `snaps` at the
+/// ends `ends` of the batches (module documentation), W̄ = `wbar` (W); 0 without
+/// batches, and 0 for W̄ = 0 when every batch is 0.
+fn batch_se_rel(ends: Option<&[u64; WEAR_BATCHES]>, snaps: &[f64; WEAR_BATCHES], wbar: f64) -> f64 {
+    let Some(ends) = ends else {
+        return 0.0;
+    };
+    let b = WEAR_BATCHES as f64;
+    let mut means = [0.0; WEAR_BATCHES];
+    let (mut s0, mut e0) = (0.0, 0u64);
+    for (k, m) in means.iter_mut().enumerate() {
+        *m = (snaps[k] - s0) / (ends[k] - e0) as f64;
+        (s0, e0) = (snaps[k], ends[k]);
+    }
+    let mean = means.iter().sum::<f64>() / b;
+    let var = means.iter().map(|m| (m - mean) * (m - mean)).sum::<f64>() / (b - 1.0);
+    let se = (var / b).sqrt();
+    if wbar == 0.0 && means.iter().all(|m| *m == 0.0) {
+        0.0
+    } else {
+        se / wbar
+    }
+}
 
 /// Kernel outputs for one sample (SI).
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -47,6 +104,9 @@ pub struct Outputs {
     pub orbit_turns_per_cycle: f64,
     /// The motion regime ([`classify`] with the study's `regimes:` thresholds).
     pub regime: Regime,
+    /// The batch-means standard error of W̄ over the window relative to W̄ (1; the module
+    /// documentation: B = [`WEAR_BATCHES`] batches, SE = sd(W̄_b)/√B, over W̄; 0 when W̄ = 0).
+    pub wbar_batch_se_rel: f64,
     /// The same outputs at each support besides the wear specimen ([`Params::others`], in
     /// its order); empty for a one-support rig.
     #[serde(skip_serializing_if = "Vec::is_empty")]
@@ -80,12 +140,29 @@ pub struct Accumulator {
     first: Option<(f64, f64)>,
     prev: (f64, f64),
     windings: i64,
+    /// the window's step count at the end of each batch (None: fewer steps than batches),
+    /// the next of them (u64::MAX once all are taken), the wear sum at each, how many taken
+    ends: Option<[u64; WEAR_BATCHES]>,
+    next: u64,
+    snaps: [f64; WEAR_BATCHES],
+    taken: usize,
 }
 
 impl Accumulator {
-    /// Empty sums, before the first step of the window.
-    pub fn new(_p: &Params) -> Self {
+    /// Empty sums, before the first step of the window of `p`.
+    pub fn new(p: &Params) -> Self {
+        let (n, i0) = p.time.steps();
+        Accumulator::with_window((n - i0) as u64)
+    }
+
+    /// Empty sums for a window of `window` steps.
+    pub(crate) fn with_window(window: u64) -> Self {
+        let ends = batch_ends(window);
         Accumulator {
+            ends,
+            next: ends.map_or(u64::MAX, |e| e[0]),
+            snaps: [0.0; WEAR_BATCHES],
+            taken: 0,
             steps: 0,
             contact_steps: 0,
             stick_steps: 0,
@@ -156,6 +233,7 @@ impl Accumulator {
     ) {
         self.steps += 1;
         if !in_contact {
+            self.batch();
             return;
         }
         self.contact_steps += 1;
@@ -172,6 +250,20 @@ impl Accumulator {
         } else {
             self.slide_steps += 1;
             self.slide_speed += v_t.abs();
+        }
+        self.batch();
+    }
+
+    /// At a batch's last step, the wear sum's snapshot.
+    #[inline]
+    fn batch(&mut self) {
+        if self.steps == self.next {
+            self.snaps[self.taken] = self.wear;
+            self.taken += 1;
+            self.next = self
+                .ends
+                .and_then(|e| e.get(self.taken).copied())
+                .unwrap_or(u64::MAX);
         }
     }
 
@@ -205,8 +297,12 @@ impl Accumulator {
                 turns_per_cycle: orbit_turns_per_cycle,
             },
         );
+        let wbar_w = if t > 0.0 { self.wear * dt / t } else { 0.0 };
+        // (the batches are complete only when the window is: a diverged sample has no outputs)
+        let ends = self.ends.as_ref().filter(|_| self.taken == WEAR_BATCHES);
         Outputs {
-            wbar_w: if t > 0.0 { self.wear * dt / t } else { 0.0 },
+            wbar_w,
+            wbar_batch_se_rel: batch_se_rel(ends, &self.snaps, wbar_w),
             contact_fraction,
             impacts_per_second,
             impacts_per_cycle: impacts_per_second / p.drive.f_hz(),
@@ -271,12 +367,23 @@ pub(crate) struct AccLanes<V: Simd> {
     prev_x: V,
     prev_y: V,
     windings: V,
+    /// as in [`Accumulator`]: the batches' ends, the next, the wear sums at them, how many
+    ends: Option<[u64; WEAR_BATCHES]>,
+    next: u64,
+    snaps: [V; WEAR_BATCHES],
+    taken: usize,
 }
 
-impl<V: Simd> Default for AccLanes<V> {
-    fn default() -> Self {
+impl<V: Simd> AccLanes<V> {
+    /// Empty sums for a window of `window` steps.
+    pub fn new(window: u64) -> Self {
         let z = V::splat(0.0);
+        let ends = batch_ends(window);
         AccLanes {
+            ends,
+            next: ends.map_or(u64::MAX, |e| e[0]),
+            snaps: [z; WEAR_BATCHES],
+            taken: 0,
             steps: 0,
             contact_steps: z,
             stick_steps: z,
@@ -295,9 +402,7 @@ impl<V: Simd> Default for AccLanes<V> {
             windings: z,
         }
     }
-}
 
-impl<V: Simd> AccLanes<V> {
     /// One step of the window, every lane: [`Accumulator::add`] followed by
     /// [`Accumulator::orbit`]`(rx, ry)`.
     #[inline(always)]
@@ -347,6 +452,24 @@ impl<V: Simd> AccLanes<V> {
         self.stick_steps = self.stick_steps + keep(stick, one);
         self.slide_speed = self.slide_speed + keep(slide, avt);
         self.orbit(rx, ry);
+        self.batch();
+    }
+
+    /// At a batch's last step (the one compare this adds per step: taken B times in a
+    /// window of N steps, predicted), the wear sum's snapshot; after [`AccLanes::add_wear`]
+    /// of the step, as [`Accumulator::add`] takes it.
+    #[inline(always)]
+    fn batch(&mut self) {
+        if self.steps == self.next {
+            if let Some(s) = self.snaps.get_mut(self.taken) {
+                *s = self.wear;
+            }
+            self.taken += 1;
+            self.next = self
+                .ends
+                .and_then(|e| e.get(self.taken).copied())
+                .unwrap_or(u64::MAX);
+        }
     }
 
     /// [`AccLanes::add_rest`] of a step out of contact in every lane (no wear work
@@ -356,6 +479,7 @@ impl<V: Simd> AccLanes<V> {
     pub fn add_free(&mut self, rx: V, ry: V) {
         self.steps += 1;
         self.orbit(rx, ry);
+        self.batch();
     }
 
     /// The orbit's share of a step: the first position of the window, then the crossings
@@ -409,6 +533,10 @@ impl<V: Simd> AccLanes<V> {
                 (0.0, 0.0)
             },
             windings: self.windings.lane(i) as i64,
+            ends: self.ends,
+            next: self.next,
+            snaps: std::array::from_fn(|k| self.snaps[k].lane(i)),
+            taken: self.taken,
         }
     }
 }
@@ -483,8 +611,8 @@ mod tests {
     #[test]
     fn lanes_accumulate_as_the_scalar_accumulator() {
         let p = paper_like();
-        let mut acc = Accumulator::new(&p);
-        let mut lanes = AccLanes::<f64>::default();
+        let mut acc = Accumulator::with_window(20_000);
+        let mut lanes = AccLanes::<f64>::new(20_000);
         let mut x: u64 = 12345;
         let mut rnd = || {
             x ^= x << 13;
@@ -524,6 +652,8 @@ mod tests {
         assert_eq!(format!("{a:?}"), format!("{b:?}"));
         assert!(a.orbit_turns_per_cycle != 0.0 && a.contact_fraction > 0.5);
         assert_eq!(a.wbar_w.to_bits(), b.wbar_w.to_bits());
+        assert!(a.wbar_batch_se_rel > 0.0, "{}", a.wbar_batch_se_rel);
+        assert_eq!(a.wbar_batch_se_rel.to_bits(), b.wbar_batch_se_rel.to_bits());
     }
 
     /// The swept angle of a sampled circle, against 2π per turn, both senses, and a

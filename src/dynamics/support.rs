@@ -83,7 +83,11 @@ pub(super) fn support_lanes<V: Simd>(
         c2_lo: k.c * k.c * V::splat(1.0 - 2f64.powi(-48)),
         fx: V::splat(0.0),
         fy: V::splat(0.0),
-        acc: AccLanes::default(),
+        // (a group shares its time grid: the window of the first lane is every lane's)
+        acc: AccLanes::new({
+            let (n, i0) = ps[0].time.steps();
+            (n - i0) as u64
+        }),
         energy: vec![SupportEnergy::default(); V::W],
         prev_power: vec![[0.0; 2]; V::W],
     }

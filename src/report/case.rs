@@ -109,6 +109,14 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
         shoulders_text,
         measured_text: keep(position.map(measured_text).unwrap_or_default()),
         whirl_text: keep(whirl_text),
+        batch_se_text: keep(
+            cs.batch_se
+                .as_ref()
+                .filter(|_| rig)
+                .map(|b| b.sentence())
+                .unwrap_or_default(),
+        ),
+        batch_se_flagged: cs.batch_se.as_ref().is_some_and(|b| b.flagged > 0),
         wear: wear.filter(|_| !empty),
         features: None,
         verdict_rules: Vec::new(),

@@ -149,6 +149,11 @@ pub(super) struct CaseView {
     /// The rubbing samples' mean normal force beside the whirl force balance's
     /// prediction, in words (empty: no rubbing samples, or the prediction does not hold).
     pub(super) whirl_text: String,
+    /// The samples' batch-means standard error of W̄ against `analysis.batch_se_max_pct`,
+    /// in words (empty: an analytic model, or samples saved without the column).
+    pub(super) batch_se_text: String,
+    /// Whether any sample exceeds that limit (the paragraph's class).
+    pub(super) batch_se_flagged: bool,
     /// The wear forecast (None: the study gives no wear coefficient).
     pub(super) wear: Option<WearView>,
     /// The motion-feature figure and the labelling rules in force (None: an analytic

@@ -300,6 +300,7 @@ pub fn analyse_case(id: &CaseIdentity, rows: &[Row]) -> (CaseSummary, Option<Ana
         measured: None,
         wear_forecast: None,
         drift: None,
+        batch_se: batch_se(id, &ok),
     };
     if id.shard.is_some() {
         return (summary, None);
@@ -343,6 +344,20 @@ pub fn analyse_case(id: &CaseIdentity, rows: &[Row]) -> (CaseSummary, Option<Ana
         supports: support_stats(&id.columns, &ok),
     };
     (summary, Some(analysed))
+}
+
+/// The rig's successful rows `ok` against the study's limit on the relative standard
+/// error of W̄ (`analysis.batch_se_max_pct`); None for an analytic model, and for rows
+/// saved without the `wbar_se_pct` column (a folder written before it).
+fn batch_se(id: &CaseIdentity, ok: &[&Row]) -> Option<analysis::batch_se::BatchSe> {
+    if !id.model.is_wear_rate() {
+        return None;
+    }
+    let se: Option<Vec<(u64, f64)>> = ok
+        .iter()
+        .map(|r| r.wbar_se_pct.map(|v| (r.index, v)))
+        .collect();
+    analysis::batch_se::check(&se?, id.analysis.batch_se_max_pct)
 }
 
 /// The statistics of a case as its summary keeps them: the analysis without its verdict,

@@ -90,6 +90,7 @@ pub(super) fn analysis(c: &mut Check, a: &AnalysisSettings) {
     if let crate::analysis::pdf::Bandwidth::Fixed(h) = a.bandwidth {
         c.positive("analysis.bandwidth.fixed", h);
     }
+    c.positive("analysis.batch_se_max_pct", a.batch_se_max_pct);
     c.fraction(
         "analysis.verdict.min_dominant_regime",
         a.verdict.min_dominant_regime,

@@ -3,6 +3,7 @@
 mod analysis;
 mod as_run;
 mod bad_studies;
+mod batch_se;
 mod bounds;
 mod calibrate;
 mod cli;

@@ -11,6 +11,11 @@
 //! `impacts_per_cycle_<name>`, `regime_<name>`; the wear specimen first, then the others
 //! in the study's order: [`super::supports`]); a one-support rig's file has none and is
 //! the historical one.
+//!
+//! After the outputs and before `regime`, [`SE_COLUMN`] (`wbar_se_pct`): the batch-means
+//! standard error of W̄ over the window in % of W̄ (`Outputs::wbar_batch_se_rel` × 100).
+//! A file written before it has no such column: its layout is read from its header
+//! ([`Layout::of`]), its rows' [`Row::wbar_se_pct`] are None.
 
 pub use super::supports::SupportCells;
 use super::supports::{SUPPORT_NUMBERS, support_fault};
@@ -85,6 +90,14 @@ pub const OUTPUTS: [&str; 13] = {
     n
 };
 
+/// The batch-means standard error of W̄ (in % of W̄), after the outputs; its unit and
+/// meaning.
+pub const SE_COLUMN: (&str, &str, &str) = (
+    "wbar_se_pct",
+    "%",
+    "batch-means standard error of W̄ over the averaging window (10 batches of equal step count: the standard deviation of the batch means over √10), in % of W̄; 0 when W̄ = 0",
+);
+
 /// The eccentricity column of the rig: sqrt(x² + y²) of the support offset (mm).
 pub const E_COLUMN: &str = "e_mm";
 
@@ -105,6 +118,7 @@ pub fn columns(rc: &ResolvedCase) -> Vec<String> {
     } else {
         c.push(E_COLUMN.into());
         c.extend(OUTPUTS.iter().map(|s| s.to_string()));
+        c.push(SE_COLUMN.0.into());
         c.push("regime".into());
         for name in super::supports::support_names(rc) {
             c.extend(super::supports::columns_of(&name));
@@ -126,6 +140,8 @@ pub struct Layout {
     /// Supports with their own four columns after `regime` (the wear specimen among
     /// them): 0 for a one-support rig and an analytic model, else every support.
     pub supports: usize,
+    /// The rig's [`SE_COLUMN`] after its outputs (false in a file written before it).
+    pub se: bool,
 }
 
 impl Layout {
@@ -138,10 +154,17 @@ impl Layout {
         } else {
             0
         };
+        // the standard error's column, just before `regime`, in files written since it
+        let se = rig
+            && id
+                .columns
+                .windows(2)
+                .any(|w| w[0] == SE_COLUMN.0 && w[1] == "regime");
         let fixed = Layout {
             n_inputs: 0,
             rig,
             supports,
+            se,
         }
         .fields();
         id.columns
@@ -151,6 +174,7 @@ impl Layout {
                 n_inputs,
                 rig,
                 supports,
+                se,
             })
             .ok_or_else(|| {
                 format!(
@@ -169,7 +193,7 @@ impl Layout {
     /// Fields of a line.
     pub fn fields(&self) -> usize {
         if self.rig {
-            1 + self.n_inputs + 1 + OUTPUTS.len() + 1 + 4 * self.supports + 1
+            1 + self.n_inputs + 1 + OUTPUTS.len() + usize::from(self.se) + 1 + 4 * self.supports + 1
         } else {
             1 + self.n_inputs + 1 + 1
         }
@@ -197,6 +221,9 @@ pub struct Row {
     /// The rig's motion regime; None for an analytic model's sample and for a failed
     /// sample (written empty).
     pub regime: Option<Regime>,
+    /// The batch-means standard error of W̄ in % of W̄ ([`SE_COLUMN`]); None for an
+    /// analytic model's sample, a failed one and a row of a file written before it.
+    pub wbar_se_pct: Option<f64>,
     /// Each support's cells (the wear specimen first, [`super::supports`]) for a rig with
     /// several supports; empty for a one-support rig, an analytic model and a failed
     /// sample.
@@ -258,9 +285,13 @@ impl Row {
         ];
         let inputs = display_inputs(columns, si);
         let e = e_m * super::units::MM.factor;
+        let se = super::units::PCT.display(o.wbar_batch_se_rel);
         // a row is written only as it reads back (finite values, W̄ and e at least 0): a
         // sample that gives anything else failed
-        let named = OUTPUTS.iter().zip(&outputs).chain([(&E_COLUMN, &e)]);
+        let named = OUTPUTS
+            .iter()
+            .zip(&outputs)
+            .chain([(&E_COLUMN, &e), (&SE_COLUMN.0, &se)]);
         let inputs_named = columns.iter().map(|c| c.column.as_str()).zip(&inputs);
         if let Some((name, x)) = named
             .map(|(n, x)| (*n, x))
@@ -268,6 +299,7 @@ impl Row {
             .find(|(_, x)| !x.is_finite())
             .or_else(|| (outputs[0] < 0.0).then_some((OUTPUTS[0], &outputs[0])))
             .or_else(|| (e < 0.0).then_some((E_COLUMN, &e)))
+            .or_else(|| (se < 0.0).then_some((SE_COLUMN.0, &se)))
         {
             let msg = format!("the simulation gave {name} = {x}, not a value a sample can have");
             return Row::failed(index, columns, si, (true, n_supports), msg);
@@ -300,6 +332,7 @@ impl Row {
         f.extend(inputs.iter().map(|x| num(*x)));
         f.push(num(e));
         f.extend(outputs.iter().map(|x| num(*x)));
+        f.push(num(se));
         f.push(o.regime.as_str().to_string());
         for c in &supports {
             f.extend(c.numbers().iter().map(|x| num(*x)));
@@ -308,6 +341,7 @@ impl Row {
         f.push(String::new());
         let mut row = Row::success(index, inputs, Some(e), outputs, Some(o.regime), f.join(","));
         row.supports = supports;
+        row.wbar_se_pct = Some(se);
         row
     }
 
@@ -344,6 +378,7 @@ impl Row {
             response: outputs[0],
             outputs,
             regime,
+            wbar_se_pct: None,
             supports: Vec::new(),
             error: String::new(),
             line,
@@ -367,6 +402,7 @@ impl Row {
             n_inputs: inputs.len(),
             rig,
             supports,
+            se: rig,
         };
         let mut f: Vec<String> = vec![index.to_string()];
         f.extend(inputs.iter().map(|x| num(*x)));
@@ -390,6 +426,7 @@ impl Row {
             outputs: Vec::new(),
             response: f64::NAN,
             regime: None,
+            wbar_se_pct: None,
             supports: Vec::new(),
             error,
             line,
@@ -457,8 +494,10 @@ impl Row {
             n_inputs + 1
         };
         let out_range = first_out..first_out + layout.n_outputs();
-        // the rig's regime, after the outputs; each support's four cells after it
-        let regime_at = first_out + layout.n_outputs();
+        // the standard error (rig, since its column), the regime, after the outputs; each
+        // support's four cells after it
+        let se_at = (layout.rig && layout.se).then_some(out_range.end);
+        let regime_at = out_range.end + usize::from(se_at.is_some());
         let regime_field = if layout.rig { parts[regime_at] } else { "" };
         let cells = regime_at + 1..n;
         let row = if error.is_empty() {
@@ -496,6 +535,18 @@ impl Row {
             {
                 return Err(at(first_out + k, what));
             }
+            let se = se_at.map(|k| number(k, "wbar_se_pct")).transpose()?;
+            if let Some(k) = se_at
+                && se.is_some_and(|x| x < 0.0)
+            {
+                return Err(at(
+                    k,
+                    format!(
+                        "wbar_se_pct `{}` is negative (a standard error is at least 0)",
+                        parts[k]
+                    ),
+                ));
+            }
             let regime = if layout.rig {
                 let name = regime_field;
                 Some(parse_regime(name).map_err(|w| at(regime_at, w))?)
@@ -507,11 +558,13 @@ impl Row {
                 .collect::<Result<Vec<_>, _>>()?;
             let mut row = Row::success(index, inputs, e, outputs, regime, line.to_string());
             row.supports = supports;
+            row.wbar_se_pct = se;
             row
         } else {
             let e_field = if layout.rig { parts[n_inputs + 1] } else { "" };
             if out_range.clone().any(|k| !parts[k].is_empty())
                 || cells.clone().any(|k| !parts[k].is_empty())
+                || se_at.is_some_and(|k| !parts[k].is_empty())
                 || !regime_field.is_empty()
                 || !e_field.is_empty()
             {
@@ -698,6 +751,7 @@ mod tests {
             impact_speed_m_s: 0.053,
             orbit_turns_per_cycle: -1.004,
             regime: Regime::ImpactSliding,
+            wbar_batch_se_rel: 0.0125,
             others: Vec::new(),
         }
     }
@@ -728,6 +782,7 @@ mod tests {
                 n_inputs: 6,
                 rig: true,
                 supports: 0,
+                se: true,
             },
         )
         .unwrap();
@@ -749,6 +804,7 @@ mod tests {
                 n_inputs: 6,
                 rig: true,
                 supports: 0,
+                se: true,
             },
         )
         .unwrap();
@@ -762,6 +818,7 @@ mod tests {
                 n_inputs: 6,
                 rig: true,
                 supports: 0,
+                se: true,
             }
             .fields()
         );
@@ -776,6 +833,7 @@ mod tests {
             n_inputs: 2,
             rig: false,
             supports: 0,
+            se: false,
         };
         assert_eq!(Row::parse(&r.line, layout).unwrap(), r);
         let f = Row::failed(
@@ -854,6 +912,7 @@ mod tests {
         );
         let mut header = vec!["index".to_string(), "g_mm".into(), E_COLUMN.into()];
         header.extend(OUTPUTS.iter().map(|s| s.to_string()));
+        header.push(SE_COLUMN.0.into());
         header.push("regime".into());
         for n in ["support", "guide", "far"] {
             header.extend(super::super::supports::columns_of(n));
@@ -863,6 +922,7 @@ mod tests {
             n_inputs: 1,
             rig: true,
             supports: 3,
+            se: true,
         };
         assert_eq!(r.line.split(',').count(), layout.fields());
         assert_eq!(header.len(), layout.fields());
@@ -928,6 +988,7 @@ mod tests {
             n_inputs: 1,
             rig: true,
             supports: 3,
+            se: true,
         };
         assert_eq!(Row::parse(&r.line, layout).unwrap().error, r.error);
     }

@@ -94,6 +94,15 @@ pub fn csv_columns(id: &CaseIdentity) -> Vec<Entry> {
                 format!("{meaning}; empty for a failed sample"),
             ));
         }
+        // (a file written before the standard error's column has none)
+        if id.columns.iter().any(|c| c == super::csv::SE_COLUMN.0) {
+            let (name, unit, meaning) = super::csv::SE_COLUMN;
+            out.push(entry(
+                name,
+                unit,
+                format!("{meaning}; empty for a failed sample"),
+            ));
+        }
         out.push(entry(
             "regime",
             "",
@@ -220,6 +229,7 @@ mod tests {
     fn each_supports_columns_are_in_the_dictionary() {
         let mut columns = vec!["index".to_string(), "g_mm".into(), E_COLUMN.into()];
         columns.extend(super::super::csv::OUTPUTS.iter().map(|s| s.to_string()));
+        columns.push(super::super::csv::SE_COLUMN.0.into());
         columns.push("regime".into());
         for n in ["support", "guide"] {
             columns.extend(super::super::supports::columns_of(n));

@@ -47,6 +47,9 @@ pub struct CaseSummary {
     pub wear_forecast: Option<WearForecast>,
     /// The wear drift over the planned test (a drift case whose stages are complete).
     pub drift: Option<DriftSummary>,
+    /// The samples' batch-means standard error of W̄ against `analysis.batch_se_max_pct`
+    /// (the rig, samples saved with the `wbar_se_pct` column).
+    pub batch_se: Option<crate::analysis::batch_se::BatchSe>,
 }
 
 impl CaseSummary {
@@ -515,6 +518,7 @@ mod tests {
             measured: None,
             wear_forecast: None,
             drift: None,
+            batch_se: None,
         };
         let cases = vec![case("with", Some(stats)), case("without", None)];
         let text = serde_json::to_string_pretty(&cases).unwrap();

@@ -549,6 +549,20 @@ fn planning_keys(resp: &Response) -> Vec<Entry> {
         v("measured.predicted_min_mw", "mW", "smallest predicted W̄"),
         v("measured.predicted_max_mw", "mW", "largest predicted W̄"),
         v(
+            "batch_se",
+            "",
+            "the samples' batch-means standard error of W̄ over the averaging window (10 batches), against `analysis.batch_se_max_pct` (the rig)",
+        ),
+        v("batch_se.samples", "1", "successful samples with a standard error"),
+        v(
+            "batch_se.flagged",
+            "1",
+            "samples whose standard error exceeds the limit (their window may be too short)",
+        ),
+        v("batch_se.threshold_pct", "%", "the limit, in % of W̄"),
+        v("batch_se.max_pct", "%", "the largest standard error, in % of W̄"),
+        v("batch_se.max_index", "1", "the sample that has it"),
+        v(
             "wear_forecast",
             "",
             "predicted volume loss V = k · W̄ · t (a study with `wear:`)",

@@ -37,6 +37,9 @@ impl Serialize for CaseSummary {
         m.serialize_entry("wbar_mw", &self.wbar_mw)?;
         m.serialize_entry("regimes", &self.regimes)?;
         // the analysis' keys, alphabetically
+        if let Some(x) = &self.batch_se {
+            m.serialize_entry("batch_se", &Sorted(x))?;
+        }
         let (st, d) = (self.stats.as_ref(), self.decision.as_ref());
         if let Some(st) = st {
             m.serialize_entry("bimodality_coefficient", &st.bimodality_coefficient)?;
@@ -112,6 +115,7 @@ pub(super) struct CaseFile {
     measured: Option<MeasuredPosition>,
     wear_forecast: Option<WearForecast>,
     drift: Option<DriftSummary>,
+    batch_se: Option<crate::analysis::batch_se::BatchSe>,
 }
 
 impl TryFrom<CaseFile> for CaseSummary {
@@ -168,6 +172,7 @@ impl TryFrom<CaseFile> for CaseSummary {
             measured: f.measured,
             wear_forecast: f.wear_forecast,
             drift: f.drift,
+            batch_se: f.batch_se,
         })
     }
 }
