@@ -64,6 +64,7 @@ fn batch_se_matches_an_independent_computation_from_the_history() {
         assert!(contact > 0.0, "{case}: no contact");
         assert!(kernel > 0.0 && kernel.is_finite(), "{case}: {kernel}");
         let rel = (kernel - ours).abs() / ours;
+        eprintln!("{case}: relative SE {kernel:e}, recomputed {ours:e}, {rel:e} apart");
         assert!(
             rel < 1e-9,
             "{case} ({} window steps): kernel {kernel:e}, recomputed {ours:e}, {rel:e} apart",
@@ -130,7 +131,7 @@ fn no_contact_gives_zero_and_a_steady_motion_near_zero() {
     );
     eprintln!("steady whirl: relative SE {:e}", steady.wbar_batch_se_rel);
     assert!(
-        steady.wbar_batch_se_rel < 1e-6,
+        steady.wbar_batch_se_rel < 1e-9,
         "steady: relative SE {:e}",
         steady.wbar_batch_se_rel
     );

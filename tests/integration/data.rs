@@ -85,7 +85,7 @@ fn samples_csv_names_carry_their_units() {
     let t = Scratch::new("data-header");
     let dir = run_units(&t);
     let (header, rows) = samples_table(&Path::new(&dir).join("c1/samples.csv"));
-    let want = "index,f_hz,beta_deg,mu,x_mm,y_mm,g_mm,m1_kg,drive.r_mm,e_mm,wbar_mw,contact_fraction,impacts_per_second,impacts_per_cycle,fn_mean_n,fn_rms_n,fn_max_n,fn_mean_all_n,impact_duration_s,stick_fraction,sliding_speed_m_s,impact_speed_m_s,orbit_turns_per_cycle,regime,error";
+    let want = "index,f_hz,beta_deg,mu,x_mm,y_mm,g_mm,m1_kg,drive.r_mm,e_mm,wbar_mw,contact_fraction,impacts_per_second,impacts_per_cycle,fn_mean_n,fn_rms_n,fn_max_n,fn_mean_all_n,impact_duration_s,stick_fraction,sliding_speed_m_s,impact_speed_m_s,orbit_turns_per_cycle,wbar_se_pct,regime,error";
     assert_eq!(header.join(","), want);
     assert_eq!(rows.len(), 6);
     let inside = |r: &HashMap<String, String>, k: &str, lo: f64, hi: f64| {

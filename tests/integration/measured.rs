@@ -174,7 +174,29 @@ fn with_measured_masses_the_samples_are_those_of_before() {
         ),
     ] {
         let bytes = std::fs::read(Path::new(&out).join(case).join("samples.csv")).unwrap();
-        assert_eq!(wearwork::runner::store::sha256_hex(&bytes), sha, "{case}");
+        // (the file without the standard error's column of issue 32, `wbar_se_pct`, added
+        // before `regime` since the pin: every other byte as pinned)
+        let text = String::from_utf8(bytes).unwrap();
+        let k = text
+            .lines()
+            .next()
+            .unwrap()
+            .split(',')
+            .position(|c| c == "wbar_se_pct")
+            .unwrap();
+        let before: String = text
+            .lines()
+            .map(|l| {
+                let mut f: Vec<&str> = l.splitn(k + 2, ',').collect();
+                f.remove(k);
+                f.join(",") + "\n"
+            })
+            .collect();
+        assert_eq!(
+            wearwork::runner::store::sha256_hex(before.as_bytes()),
+            sha,
+            "{case}"
+        );
     }
     let check = ok(&["check", &f]);
     assert!(

@@ -882,14 +882,15 @@ mod tests {
     }
 
     /// A one-support rig's row is today's text, field for field (the historical
-    /// samples.csv, byte for byte): no per-support cells.
+    /// samples.csv, byte for byte, with the standard error `wbar_se_pct` before the
+    /// regime since issue 32): no per-support cells.
     #[test]
     fn a_one_support_row_is_the_historical_line() {
         let cols = vec![variable_column("g", false)];
         let r = Row::ok(3, &cols, &[0.925e-3], 3.3e-5, &outputs());
         assert_eq!(
             r.line,
-            "3,0.925,0.033,123.45678901234567,0.3,120.5,7.6,32.1,39.3,95.5,5.6,0.0012,0.25,0.028,0.053,-1.004,impact_sliding,"
+            "3,0.925,0.033,123.45678901234567,0.3,120.5,7.6,32.1,39.3,95.5,5.6,0.0012,0.25,0.028,0.053,-1.004,1.25,impact_sliding,"
         );
         assert!(r.supports.is_empty());
     }
@@ -991,5 +992,59 @@ mod tests {
             se: true,
         };
         assert_eq!(Row::parse(&r.line, layout).unwrap().error, r.error);
+    }
+
+    /// A samples.csv written before the standard error's column (no `wbar_se_pct` in its
+    /// header) still reads: its layout from its header, its rows' outputs as they were,
+    /// their standard error None; a row of today's layout has it.
+    #[test]
+    fn a_file_without_the_standard_error_still_reads() {
+        let cols = vec![variable_column("g", false)];
+        let o = outputs();
+        let r = Row::ok(4, &cols, &[0.925e-3], 3.3e-5, &o);
+        let se = r.wbar_se_pct.unwrap();
+        assert_eq!(se, 0.0125 * 100.0);
+        let mut header = vec!["index".to_string(), "g_mm".into(), E_COLUMN.into()];
+        header.extend(OUTPUTS.iter().map(|s| s.to_string()));
+        header.push("regime".into());
+        header.push("error".into());
+        let old_line = r
+            .line
+            .replace(&format!(",{se},impact_sliding,"), ",impact_sliding,");
+        assert_ne!(old_line, r.line);
+        let id = CaseIdentity {
+            format: super::super::FORMAT,
+            study: "s".into(),
+            study_sha256: "0".into(),
+            case: "c".into(),
+            design: crate::sampling::Design::Mc,
+            seed: 0,
+            samples: 10,
+            overrides: vec![],
+            columns: header.clone(),
+            variables: vec!["g".into()],
+            names: Vec::new(),
+            inputs: Vec::new(),
+            shard: None,
+            analysis: Default::default(),
+            model: super::super::ModelKind::Rig,
+        };
+        let layout = Layout::of(&id).unwrap();
+        assert_eq!((layout.n_inputs, layout.se), (1, false));
+        let text = format!("{}\n{old_line}\n", header.join(","));
+        let rows = parse_rows(&text, &id, Path::new("samples.csv")).unwrap();
+        assert_eq!(
+            (rows[0].outputs.clone(), rows[0].wbar_se_pct),
+            (r.outputs.clone(), None)
+        );
+        assert_eq!(rows[0].regime, Some(Regime::ImpactSliding));
+        // today's header: the column read back
+        let mut now = header;
+        now.insert(now.len() - 2, SE_COLUMN.0.into());
+        let id = CaseIdentity { columns: now, ..id };
+        assert!(Layout::of(&id).unwrap().se);
+        let text = String::from_utf8(csv_bytes(&id, std::slice::from_ref(&r))).unwrap();
+        let rows = parse_rows(&text, &id, Path::new("samples.csv")).unwrap();
+        assert_eq!(rows[0], r);
     }
 }
