@@ -369,6 +369,16 @@ impl DriveParams {
         }
     }
 
+    /// The random drive's realisation `realisation` of parameter set `set` (its key's
+    /// `sample` and `realisation`); nothing for another drive. `set_run(i, 0)` is
+    /// `set_sample(i)`.
+    pub fn set_run(&mut self, set: u64, realisation: u64) {
+        if let DriveParams::Random(r) = self {
+            r.key.sample = set;
+            r.key.realisation = realisation;
+        }
+    }
+
     /// The random drive's time grid on step `dt` ([`RandomSpec::structure`]), None for
     /// another drive: samples side by side must have the same.
     pub fn random_structure(&self, dt: f64) -> Option<(usize, usize, usize)> {

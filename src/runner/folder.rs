@@ -191,14 +191,15 @@ fn load_saved(pc: &PreparedCase, file: &CaseFile, opts: &RunOptions) -> Result<V
                 r.index, s.index, s.count
             ));
         }
-        pc.plan.point(r.index, &mut u);
+        pc.plan.point(pc.id.run_of(r.index).0, &mut u);
+        let names = &pc.id.columns[1 + store::runs::extra(&pc.id)..];
         for (((v, c), &x), (&got, name)) in pc
             .rc
             .vars
             .iter()
             .zip(&columns)
             .zip(&u)
-            .zip(r.inputs.iter().zip(&pc.id.columns[1..]))
+            .zip(r.inputs.iter().zip(names))
         {
             let want = c.display(v.dist.quantile(x));
             if got != want {

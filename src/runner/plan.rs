@@ -128,7 +128,8 @@ pub fn prepare(study: &ValidStudy, opts: &RunOptions) -> Result<Vec<PreparedCase
             case: rc.name.clone(),
             design: sampling.design,
             seed: sampling.seed,
-            samples: plan.samples(),
+            // N parameter sets × R realisations: the run's rows
+            samples: plan.samples() * rc.realisations(),
             overrides: study.overrides.args().to_vec(),
             columns,
             variables: rc.vars.iter().map(|v| v.name.clone()).collect(),
@@ -141,6 +142,7 @@ pub fn prepare(study: &ValidStudy, opts: &RunOptions) -> Result<Vec<PreparedCase
             shard: opts.shard,
             analysis: rc.study.analysis.clone(),
             model: ModelKind::of(&rc.study.model),
+            realisations: rc.realisations(),
         };
         out.push(PreparedCase {
             rc: Arc::clone(rc),
@@ -170,10 +172,16 @@ pub fn prepare(study: &ValidStudy, opts: &RunOptions) -> Result<Vec<PreparedCase
     Ok(out)
 }
 
-/// The values of the random variables of sample `index` (each in its own unit).
+/// The values of the random variables of sample (run) `index` (each in its own unit): its
+/// parameter set's, the design's point index / R.
 pub fn sample_values(pc: &PreparedCase, index: u64) -> Vec<f64> {
+    set_values(pc, pc.id.run_of(index).0)
+}
+
+/// The values of the random variables of parameter set `set` (the design's point).
+pub fn set_values(pc: &PreparedCase, set: u64) -> Vec<f64> {
     let mut u = vec![0.0; pc.rc.vars.len()];
-    pc.plan.point(index, &mut u);
+    pc.plan.point(set, &mut u);
     pc.rc
         .vars
         .iter()

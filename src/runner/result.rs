@@ -174,12 +174,14 @@ pub fn traces(
     plan: &crate::sampling::Plan,
     reps: &[Representative],
     kernel: LaneKernel,
+    realisations: u64,
 ) -> Vec<Trace> {
     let mut u = vec![0.0; rc.vars.len()];
     let params: Vec<Result<Params, String>> = reps
         .iter()
         .map(|r| {
-            plan.point(r.index, &mut u);
+            let (set, real) = (r.index / realisations, r.index % realisations);
+            plan.point(set, &mut u);
             let values: Vec<f64> = rc
                 .vars
                 .iter()
@@ -188,7 +190,7 @@ pub fn traces(
                 .collect();
             // the representative's own realisation of a random drive
             rc.params(&values).map(|mut p| {
-                p.drive.set_sample(r.index);
+                p.drive.set_run(set, real);
                 p
             })
         })
@@ -261,15 +263,22 @@ pub fn case_result(
         let dims = rc.vars.len();
         let base = match id.design {
             crate::sampling::Design::Saltelli => id.samples / (dims as u64 + 2),
-            _ => id.samples,
+            // N parameter sets (the runs are N × R)
+            _ => id.sets(),
         };
         let plan = crate::sampling::Plan::new(id.design, id.seed, dims, base);
         if let Ok(plan) = &plan {
-            whirl = whirl_check(&rc, plan, &analysed);
+            whirl = whirl_check(&rc, plan, &analysed, id.r());
         }
         match plan {
             // the representatives simulated side by side in one lane batch, in order
-            Ok(plan) => traces(&rc, &plan, &analysed.analysis.representatives, kernel),
+            Ok(plan) => traces(
+                &rc,
+                &plan,
+                &analysed.analysis.representatives,
+                kernel,
+                id.r(),
+            ),
             Err(m) => analysed
                 .analysis
                 .representatives
@@ -306,6 +315,7 @@ fn whirl_check(
     rc: &ResolvedCase,
     plan: &crate::sampling::Plan,
     analysed: &Analysed,
+    realisations: u64,
 ) -> Option<WhirlCheck> {
     use rayon::prelude::*;
     let s = &analysed.samples;
@@ -335,7 +345,8 @@ fn whirl_check(
                 if let Some(p) = known(k) {
                     return p;
                 }
-                plan.point(index, u);
+                let (set, real) = (index / realisations, index % realisations);
+                plan.point(set, u);
                 let values: Vec<f64> = rc
                     .vars
                     .iter()
@@ -343,7 +354,7 @@ fn whirl_check(
                     .map(|(v, &x)| v.dist.quantile(x))
                     .collect();
                 rc.params(&values).ok().and_then(|mut p| {
-                    p.drive.set_sample(index);
+                    p.drive.set_run(set, real);
                     predicted_whirl_n(&p, turns)
                 })
             },

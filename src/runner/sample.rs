@@ -2,7 +2,7 @@
 //! from the design, the caller's change of it ([`SampleHook`]), the analytic model
 //! evaluated or the rig simulated (the rig's samples side by side in SIMD lanes).
 
-use super::plan::{PreparedCase, sample_values};
+use super::plan::{PreparedCase, set_values};
 use super::result::predicted_whirl_n;
 use super::store;
 use super::store::csv::Row;
@@ -29,6 +29,18 @@ enum Todo {
 /// simulated side by side on the case's lane kernel ([`dynamics::simulate_batch_on`],
 /// [`PreparedCase::kernel`]), each row identical to the one [`sample_row`] gives alone.
 pub fn sample_rows(pc: &PreparedCase, indices: &[u64]) -> Vec<Row> {
+    let runs: Vec<(u64, u64)> = indices.iter().map(|&i| pc.id.run_of(i)).collect();
+    rows_of(pc, indices, &runs)
+        .into_iter()
+        // several realisations per set: the row's set and realisation after its index
+        .map(|r| store::runs::with_run(r, &pc.id))
+        .collect()
+}
+
+/// The rows of runs `indices`, run k being parameter set `runs[k].0` with the random
+/// force's realisation `runs[k].1` (a sample's own: [`sample_rows`]; a repeat's:
+/// [`super::repeats`]).
+pub(super) fn rows_of(pc: &PreparedCase, indices: &[u64], runs: &[(u64, u64)]) -> Vec<Row> {
     // each input in its column's unit (converted once, here)
     let columns = store::units::input_columns(&pc.rc);
     // the rig's failed rows leave every support's cells empty too
@@ -38,8 +50,9 @@ pub fn sample_rows(pc: &PreparedCase, indices: &[u64]) -> Vec<Row> {
     );
     let todo: Vec<Todo> = indices
         .iter()
-        .map(|&index| {
-            let values = sample_values(pc, index);
+        .zip(runs)
+        .map(|(&index, &(set, realisation))| {
+            let values = set_values(pc, set);
             let failed = |msg| Todo::Done(Row::failed(index, &columns, &values, shape, msg));
             let model = &pc.rc.study.model;
             if model.inputs().is_some() {
@@ -55,8 +68,8 @@ pub fn sample_rows(pc: &PreparedCase, indices: &[u64]) -> Vec<Row> {
             }
             match pc.rc.params(&values) {
                 Ok(mut p) => {
-                    // a random drive's realisation is the sample's
-                    p.drive.set_sample(index);
+                    // a random drive's realisation is the run's: its set's, realisation r
+                    p.drive.set_run(set, realisation);
                     match pc.hook.as_ref().map(|h| h.params(index, &mut p)) {
                         Some(Err(msg)) => failed(msg),
                         _ => Todo::Sim(index, values, Box::new(p)),

@@ -434,6 +434,27 @@ impl ResolvedCase {
             .unwrap_or_default()
     }
 
+    /// Force realisations per parameter set R (`drive.random.realisations`; 1 for any
+    /// other drive): the case runs `sampling.samples` × R simulations.
+    pub fn realisations(&self) -> u64 {
+        self.study
+            .drive
+            .random
+            .as_ref()
+            .map_or(1, |r| r.realisations().max(1))
+    }
+
+    /// With one realisation per set, the parameter sets (the first K of `n`) run once more
+    /// with realisation 1 to estimate the realisation's share of W̄'s variance
+    /// (`drive.random.repeat_sets`); 0 without a random drive or with R > 1.
+    pub fn repeat_sets(&self, n: u64) -> u64 {
+        self.study
+            .drive
+            .random
+            .as_ref()
+            .map_or(0, |r| r.repeat_sets(n))
+    }
+
     /// Parameters with every random variable at its nominal value.
     pub fn nominal_params(&self) -> Params {
         super::measured::attach(

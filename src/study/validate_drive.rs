@@ -46,7 +46,10 @@ pub(crate) fn drive(c: &mut Check, s: &Study) {
                 );
             }
         }
-        DriveForm::Random(r) => super::validate_drive_random::random(c, r, s.time.dt),
+        DriveForm::Random(r) => {
+            super::validate_drive_random::random(c, r, s.time.dt);
+            super::validate_drive_random::runs(c, r, &s.sampling);
+        }
     }
     at(c, s, matches!(form, DriveForm::Eccentric(_)));
 }

@@ -8,7 +8,8 @@
 
 use super::checks::Check;
 use super::error::number;
-use super::schema::drive_random::{Direction, MAX_LINES, Random};
+use super::schema::drive_random::{Direction, MAX_LINES, MAX_REALISATIONS, Random};
+use super::schema::sampling::Sampling;
 
 /// `drive.random`, on the time step `dt`.
 pub(crate) fn random(c: &mut Check, r: &Random, dt: f64) {
@@ -61,6 +62,55 @@ pub(crate) fn random(c: &mut Check, r: &Random, dt: f64) {
                 "a whole number from 1 to {MAX_LINES} (each line costs a rotation per coarse step)"
             ),
         );
+    }
+}
+
+/// `drive.random.realisations` (1 to [`MAX_REALISATIONS`]; above 1 not with a Saltelli
+/// design, whose rows are the estimator's blocks) and `drive.random.repeat_sets` (0, or 2
+/// to `sampling.samples`; only with one realisation per set).
+pub(crate) fn runs(c: &mut Check, r: &Random, sampling: &Sampling) {
+    let p = "drive.random";
+    if let Some(k) = r.realisations {
+        let at = format!("{p}.realisations");
+        if !(1..=MAX_REALISATIONS).contains(&k) {
+            c.err(
+                &at,
+                format!("{k} realisations per parameter set"),
+                &format!(
+                    "a whole number from 1 to {MAX_REALISATIONS} (the case runs sampling.samples × realisations simulations)"
+                ),
+            );
+        } else if k > 1 && sampling.design == crate::sampling::Design::Saltelli {
+            c.err(
+                &at,
+                format!(
+                    "{k} realisations per parameter set with the saltelli design (its rows are the sensitivity estimator's blocks)"
+                ),
+                "`sampling.design: mc`, `sobol` or `lhs` with several realisations, or `realisations: 1`",
+            );
+        }
+    }
+    if let Some(k) = r.repeat_sets {
+        let at = format!("{p}.repeat_sets");
+        let n = sampling.samples;
+        if r.realisations() > 1 {
+            c.err(
+                &at,
+                format!(
+                    "`repeat_sets` with {} realisations per set (the repeats are for one realisation per set)",
+                    r.realisations()
+                ),
+                "no `repeat_sets` when `realisations` is above 1 (every set has its repeats)",
+            );
+        } else if k != 0 && !(2..=n).contains(&k) {
+            c.err(
+                &at,
+                format!("{k} parameter sets repeated out of {n}"),
+                &format!(
+                    "0 (no estimate of the realisation's share) or a whole number from 2 to sampling.samples = {n}"
+                ),
+            );
+        }
     }
 }
 

@@ -99,6 +99,7 @@ pub const NO_REGIME: &str = "none";
 pub fn columns(rc: &ResolvedCase) -> Vec<String> {
     let inputs = super::units::input_columns(rc);
     let mut c = vec!["index".to_string()];
+    c.extend(super::runs::columns(rc.realisations()));
     c.extend(inputs.iter().map(|v| v.column.clone()));
     if rc.study.model.inputs().is_some() {
         c.push(Y_COLUMN.into());
@@ -146,7 +147,7 @@ impl Layout {
         .fields();
         id.columns
             .len()
-            .checked_sub(fixed)
+            .checked_sub(fixed + super::runs::extra(id))
             .map(|n_inputs| Layout {
                 n_inputs,
                 rig,
@@ -646,8 +647,25 @@ pub fn parse_rows_checked(
     }
     let mut seen = std::collections::HashMap::new();
     let mut rows = Vec::new();
+    let shift = super::runs::extra(id);
     for (k, line) in lines.iter().enumerate().skip(1) {
-        let r = Row::parse_line(line, layout).map_err(|e| StoreError::Corrupt {
+        // a case of several realisations per set: its run cells checked and taken off
+        let e = match super::runs::strip(line, id) {
+            Ok(bare) => Row::parse_line(&bare, layout)
+                .map(|mut r| {
+                    r.line = line.to_string();
+                    r
+                })
+                .map_err(|mut e| {
+                    e.field = e.field.map(|f| if f == 0 { 0 } else { f + shift });
+                    e
+                }),
+            Err((f, what)) => Err(LineError {
+                field: Some(f),
+                what,
+            }),
+        };
+        let r = e.map_err(|e| StoreError::Corrupt {
             path: path.display().to_string(),
             line: k + 1,
             column: e.column(line),
@@ -902,6 +920,7 @@ mod tests {
             shard: None,
             analysis: Default::default(),
             model: super::super::ModelKind::Rig,
+            realisations: 1,
         };
         assert_eq!(Layout::of(&id), Ok(layout));
         let text = String::from_utf8(csv_bytes(&id, &[f.clone(), r.clone()])).unwrap();

@@ -51,12 +51,31 @@ pub fn csv_columns(id: &CaseIdentity) -> Vec<Entry> {
         "",
         "sample index in the run (0-based); the design's point and so the inputs are a function of it and the seed",
     )];
+    let runs = super::runs::extra(id);
+    if runs > 0 {
+        out.push(entry(
+            "set",
+            "",
+            format!(
+                "the parameter set of this run (0-based, index / {R}): the {R} runs of a set have the same inputs, the design's point `set`",
+                R = id.r()
+            ),
+        ));
+        out.push(entry(
+            "realisation",
+            "",
+            format!(
+                "the random force's realisation of this run (index % {}): the force of a set's runs differs, nothing else",
+                id.r()
+            ),
+        ));
+    }
     for (j, v) in id.variables.iter().enumerate() {
         let c = match id.names.iter().find(|(n, _)| n == v) {
             Some((_, path)) => input_column(v, path, !rig),
             None => variable_column(v, !rig),
         };
-        let name = id.columns.get(1 + j).cloned().unwrap_or(c.column.clone());
+        let name = id.columns.get(1 + runs + j).cloned().unwrap_or(c.column.clone());
         let (unit, how) = if name != c.column || c.unit == AS_DECLARED {
             (
                 AS_DECLARED.to_string(),
@@ -241,6 +260,7 @@ mod tests {
             shard: None,
             analysis: Default::default(),
             model: super::super::ModelKind::Rig,
+            realisations: 1,
         };
         let entries = csv_columns(&id);
         let names: Vec<&str> = entries.iter().map(|e| e.name.as_str()).collect();

@@ -39,6 +39,7 @@ pub mod manifest;
 pub mod names;
 pub mod range;
 pub mod read;
+pub mod runs;
 pub mod signoff;
 pub mod supports;
 pub mod temporary;
@@ -364,6 +365,35 @@ pub struct CaseIdentity {
     pub analysis: crate::analysis::AnalysisSettings,
     /// What computes a sample: the rig, or an analytic test model.
     pub model: ModelKind,
+    /// A random drive's force realisations per parameter set R (`samples` = N × R, run
+    /// s being set s / R, realisation s % R); absent (1) for one.
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub realisations: u64,
+}
+
+fn one() -> u64 {
+    1
+}
+
+fn is_one(r: &u64) -> bool {
+    *r == 1
+}
+
+impl CaseIdentity {
+    /// Realisations per parameter set (at least 1).
+    pub fn r(&self) -> u64 {
+        self.realisations.max(1)
+    }
+
+    /// Parameter sets N (`samples` / R).
+    pub fn sets(&self) -> u64 {
+        self.samples / self.r()
+    }
+
+    /// Run `index`'s parameter set and realisation: (index / R, index % R).
+    pub fn run_of(&self, index: u64) -> (u64, u64) {
+        (index / self.r(), index % self.r())
+    }
 }
 
 /// A file a case reads besides the study, as the study names it, with its SHA-256.
@@ -427,6 +457,11 @@ impl CaseIdentity {
                 other.design.as_str().to_string(),
             ),
             ("seed", self.seed.to_string(), other.seed.to_string()),
+            (
+                "realisations per parameter set",
+                self.r().to_string(),
+                other.r().to_string(),
+            ),
             (
                 "sample count",
                 self.samples.to_string(),
@@ -675,6 +710,7 @@ mod tests {
             shard: None,
             analysis: Default::default(),
             model: ModelKind::Ishigami,
+            realisations: 1,
         }
     }
 

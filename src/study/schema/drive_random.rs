@@ -8,6 +8,8 @@
 //!     y: {psd: [[5, 0.02], [20, 0.02], [80, 0.002]]}  # N²/Hz, log-log interpolated
 //!     coherence: 0.0     # γ: x–y coherence γ² at every frequency (0: independent)
 //!     lines: 128         # cosines per direction (Shinozuka's spectral representation)
+//!     realisations: 1    # R force realisations per parameter set (N × R runs)
+//!     repeat_sets: 16    # R = 1: the first K sets run once more (the variance share)
 //! ```
 //! A direction left out has no force. Which keys a direction has, and their values, are
 //! checked in [`crate::study::validate_drive`].
@@ -21,6 +23,12 @@ pub const DEFAULT_LINES: u32 = 128;
 
 /// Most lines per direction a random drive may have.
 pub const MAX_LINES: u32 = 4096;
+
+/// Most force realisations per parameter set (`drive.random.realisations`).
+pub const MAX_REALISATIONS: u64 = 64;
+
+/// Parameter sets run once more when R = 1 and `repeat_sets` is not given (at most N).
+pub const DEFAULT_REPEAT_SETS: u64 = 16;
 
 /// `drive.random`.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -38,6 +46,15 @@ pub struct Random {
     /// Lines per direction (default [`DEFAULT_LINES`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub lines: Option<u32>,
+    /// Force realisations R per parameter set (default 1): a case runs
+    /// `sampling.samples` × R simulations, run s being set s / R with realisation s % R.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub realisations: Option<u64>,
+    /// With R = 1: the first K parameter sets run once more with realisation 1 (kept in
+    /// `repeats.csv`) to estimate the realisation's share of W̄'s variance (default
+    /// min([`DEFAULT_REPEAT_SETS`], N); 0: no estimate).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub repeat_sets: Option<u64>,
 }
 
 /// One direction's PSD: a flat band (`band_hz`, `rms_n`) or a table (`psd`).
@@ -91,6 +108,22 @@ impl Random {
             lines: self.lines.unwrap_or(DEFAULT_LINES) as usize,
             coherence: self.coherence.unwrap_or(0.0),
         }
+    }
+
+    /// Force realisations per parameter set R (1 when not given).
+    pub fn realisations(&self) -> u64 {
+        self.realisations.unwrap_or(1)
+    }
+
+    /// With R = 1, the parameter sets run again with realisation 1 out of `n` sets:
+    /// `repeat_sets`, or min(16, n); 0 with R > 1, with `repeat_sets: 0` or with fewer
+    /// than 2 sets.
+    pub fn repeat_sets(&self, n: u64) -> u64 {
+        if self.realisations() > 1 {
+            return 0;
+        }
+        let k = self.repeat_sets.unwrap_or(DEFAULT_REPEAT_SETS.min(n)).min(n);
+        if k < 2 { 0 } else { k }
     }
 
     /// The force's mean zero up-crossing rate (Hz),

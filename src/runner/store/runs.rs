@@ -1,0 +1,72 @@
+//! The run cells of a case with several force realisations per parameter set
+//! (`drive.random.realisations: R > 1`): samples.csv then has `set` and `realisation`
+//! after `index` (run s is parameter set s / R, realisation s % R; docs/RUN-FOLDER.md).
+//! A case with one realisation per set has neither (its file as before). The cells are
+//! added to a row's line here and checked and taken off here when a file is read, so
+//! the rest of the row's layout ([`super::csv::Layout`]) is the same for every R.
+
+use super::CaseIdentity;
+use super::csv::Row;
+
+/// The two columns after `index` when R > 1.
+pub const RUN_COLUMNS: [&str; 2] = ["set", "realisation"];
+
+/// Columns the run cells add to a case's header: 2 when R > 1, else 0.
+pub fn extra(id: &CaseIdentity) -> usize {
+    if id.r() > 1 { RUN_COLUMNS.len() } else { 0 }
+}
+
+/// The header's run columns for `r` realisations per set (none for 1).
+pub fn columns(r: u64) -> Vec<String> {
+    if r > 1 {
+        RUN_COLUMNS.iter().map(|s| s.to_string()).collect()
+    } else {
+        Vec::new()
+    }
+}
+
+/// `row` with its run cells (set, realisation) after the index when R > 1.
+pub fn with_run(mut row: Row, id: &CaseIdentity) -> Row {
+    if id.r() > 1 {
+        let (set, real) = id.run_of(row.index);
+        let rest = row
+            .line
+            .split_once(',')
+            .map_or(String::new(), |(_, rest)| rest.to_string());
+        row.line = format!("{},{set},{real},{rest}", row.index);
+    }
+    row
+}
+
+/// A saved line without its run cells (the line itself when R = 1), after checking them
+/// against its index: Err(field, what) at the field at fault.
+pub fn strip(line: &str, id: &CaseIdentity) -> Result<String, (usize, String)> {
+    if id.r() == 1 {
+        return Ok(line.to_string());
+    }
+    let mut parts = line.splitn(4, ',');
+    let (Some(index), Some(set), Some(real), Some(rest)) =
+        (parts.next(), parts.next(), parts.next(), parts.next())
+    else {
+        // too few fields: the ordinary parse says how many
+        return Ok(line.to_string());
+    };
+    if let Ok(i) = index.parse::<u64>() {
+        let (s, r) = id.run_of(i);
+        for (k, (cell, want, what)) in [(set, s, "set"), (real, r, "realisation")]
+            .into_iter()
+            .enumerate()
+        {
+            if cell.parse::<u64>().ok() != Some(want) {
+                return Err((
+                    1 + k,
+                    format!(
+                        "{what} `{cell}` is not run {i}'s ({want}: run s is set s / {R}, realisation s % {R})",
+                        R = id.r()
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(format!("{index},{rest}"))
+}
