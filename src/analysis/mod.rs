@@ -10,6 +10,7 @@ pub mod modes;
 pub mod nullable;
 pub mod pdf;
 pub mod planning;
+pub mod realisation;
 pub mod resample;
 pub mod sensitivity;
 pub mod spectrum;

@@ -68,6 +68,8 @@ pub(super) struct Settled {
     summary: Summary,
     ids: Vec<CaseIdentity>,
     results: Vec<CaseResult>,
+    /// The repeats simulated here (`repeats.csv` of a case: path, bytes).
+    repeats: Vec<(PathBuf, Vec<u8>)>,
 }
 
 /// What a result says of the invocation that made it.
@@ -123,8 +125,25 @@ pub(super) fn settle(e: Ending) -> Result<Settled, RunError> {
         .collect();
     let mut analysed: Vec<Analysed> = analysed.into_iter().flatten().collect();
     let expect = &study.study.expect;
+    let mut repeats = Vec::new();
     let (new, summary) = match summary {
         Summarised::New(head, mut cases) => {
+            if traces && whole {
+                // a random drive of one realisation per set: its repeats, and their share
+                for (id, a) in with.iter().zip(&analysed) {
+                    let rc = &study.cases[study.case_index(&id.case)?];
+                    let Some(r) = on(pool.as_deref(), || {
+                        super::repeats::repeats(&out, rc, id, kernel)
+                    })?
+                    else {
+                        continue;
+                    };
+                    if let Some(c) = cases.iter_mut().find(|c| c.name == id.case) {
+                        c.realisation_share = super::summary::repeats_share(id, a, &r.rows);
+                    }
+                    repeats.extend(r.write);
+                }
+            }
             if ModelKind::of(&study.study.model).is_wear_rate() {
                 on(pool.as_deref(), || {
                     add_planning(&study.study, &mut analysed, &mut cases)
@@ -184,6 +203,7 @@ pub(super) fn settle(e: Ending) -> Result<Settled, RunError> {
         summary,
         ids,
         results,
+        repeats,
     })
 }
 
@@ -230,6 +250,9 @@ impl Settled {
     /// A new summary written, with the data dictionary beside the data (summary.json,
     /// DIR/columns.json and each case's columns.json).
     pub(super) fn write(&self) -> Result<(), RunError> {
+        for (path, bytes) in &self.repeats {
+            store::write_atomic(path, bytes)?;
+        }
         if self.new {
             let ids: Vec<&CaseIdentity> = self.ids.iter().collect();
             store::dictionary::write(&self.out, &self.summary, &ids)?;

@@ -65,6 +65,7 @@ pub mod outdir;
 pub mod outfile;
 pub mod plan;
 pub mod recheck;
+pub mod repeats;
 pub mod result;
 pub mod signoff;
 pub mod store;

@@ -50,7 +50,7 @@ pub const RUN_FILES: [&str; 7] = [
 pub const RUN_FOLDERS: [&str; 3] = ["templates", "drift", super::store::names::INPUTS_DIR];
 
 /// The files of a case folder.
-const CASE_FILES: [&str; 3] = ["run.json", "samples.csv", "columns.json"];
+const CASE_FILES: [&str; 4] = ["run.json", "samples.csv", "columns.json", "repeats.csv"];
 
 /// The most strangers a refusal lists.
 const LISTED: usize = 5;

@@ -115,10 +115,16 @@ pub fn take_recomputed(saved: &mut CaseSummary, again: CaseSummary) {
     let measured = saved.measured.take();
     let wear_forecast = saved.wear_forecast.take();
     let drift = saved.drift.take();
+    // the repeats' share is computed after the statistics (the ANOVA's with them)
+    let realisation_share = again
+        .realisation_share
+        .clone()
+        .or(saved.realisation_share.take());
     *saved = CaseSummary {
         measured,
         wear_forecast,
         drift,
+        realisation_share,
         ..again
     };
 }

@@ -300,10 +300,12 @@ pub fn analyse_case(id: &CaseIdentity, rows: &[Row]) -> (CaseSummary, Option<Ana
         measured: None,
         wear_forecast: None,
         drift: None,
+        realisation_share: None,
     };
     if id.shard.is_some() {
         return (summary, None);
     }
+    summary.realisation_share = anova_share(id, rows);
     let (samples, saltelli) = analysis_input(id, rows);
     let a = analysis::analyse(&id.analysis, &samples, saltelli.as_ref());
     // no successful sample: no statistics, but the verdict (no verdict) and its reason
@@ -343,6 +345,48 @@ pub fn analyse_case(id: &CaseIdentity, rows: &[Row]) -> (CaseSummary, Option<Ana
         supports: support_stats(&id.columns, &ok),
     };
     (summary, Some(analysed))
+}
+
+/// A random drive's share of W̄'s variance from the force's realisation, for a case of
+/// R ≥ 2 realisations per set (its rows in run order, a failed run's W̄ NaN:
+/// [`analysis::realisation::anova_share`], bootstrapped from the case's seed).
+fn anova_share(id: &CaseIdentity, rows: &[Row]) -> Option<analysis::realisation::Share> {
+    if id.r() < 2 || !id.model.is_wear_rate() {
+        return None;
+    }
+    let mut w = vec![f64::NAN; id.samples as usize];
+    for r in rows.iter().filter(|r| r.error.is_empty()) {
+        if let Some(x) = w.get_mut(r.index as usize) {
+            *x = r.response;
+        }
+    }
+    analysis::realisation::anova_share(&w, id.r() as usize, id.seed)
+}
+
+/// The share from a case of one realisation per set and its repeats (`repeats[k]`: set
+/// k's second run): [`analysis::realisation::repeats_share`] over its analysed rows.
+pub fn repeats_share(
+    id: &CaseIdentity,
+    a: &Analysed,
+    repeats: &[Row],
+) -> Option<analysis::realisation::Share> {
+    let mut w = vec![f64::NAN; id.samples as usize];
+    for (&i, &x) in a.samples.index.iter().zip(&a.samples.response) {
+        if let Some(v) = w.get_mut(i as usize) {
+            *v = x;
+        }
+    }
+    let again: Vec<f64> = repeats
+        .iter()
+        .map(|r| {
+            if r.error.is_empty() {
+                r.response
+            } else {
+                f64::NAN
+            }
+        })
+        .collect();
+    analysis::realisation::repeats_share(&w, &again, id.seed)
 }
 
 /// The statistics of a case as its summary keeps them: the analysis without its verdict,

@@ -47,6 +47,10 @@ pub struct CaseSummary {
     pub wear_forecast: Option<WearForecast>,
     /// The wear drift over the planned test (a drift case whose stages are complete).
     pub drift: Option<DriftSummary>,
+    /// A random drive's share of W̄'s variance from the force's realisation (a whole run
+    /// of a case with R ≥ 2 realisations per set, or with repeats;
+    /// [`crate::analysis::realisation`]).
+    pub realisation_share: Option<crate::analysis::realisation::Share>,
 }
 
 impl CaseSummary {
@@ -515,6 +519,7 @@ mod tests {
             measured: None,
             wear_forecast: None,
             drift: None,
+            realisation_share: None,
         };
         let cases = vec![case("with", Some(stats)), case("without", None)];
         let text = serde_json::to_string_pretty(&cases).unwrap();

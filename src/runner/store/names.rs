@@ -24,6 +24,9 @@ pub const DRIFT: &str = "drift";
 pub const RUN_JSON: &str = "run.json";
 /// `DIR/<case>/samples.csv`: one row per sample.
 pub const SAMPLES: &str = "samples.csv";
+/// `DIR/<case>/repeats.csv`: a random-drive case of one realisation per parameter set,
+/// its first K sets run once more (realisation 1), for the realisation's variance share.
+pub const REPEATS: &str = "repeats.csv";
 /// `DIR/drift/<case>/stage-NN/drift.csv`: the state each sample runs a drift stage with.
 pub const DRIFT_CSV: &str = "drift.csv";
 /// `DIR/.wearwork.lock`: held by the one run that writes into the folder.

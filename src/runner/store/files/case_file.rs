@@ -60,6 +60,9 @@ impl Serialize for CaseSummary {
             m.serialize_entry("modes", &st.modes)?;
             m.serialize_entry("peaks", &Sorted(&st.peaks))?;
         }
+        if let Some(x) = &self.realisation_share {
+            m.serialize_entry("realisation_share", &Sorted(x))?;
+        }
         if let Some(d) = d {
             m.serialize_entry("reasons", &Sorted(&d.reasons))?;
         }
@@ -112,6 +115,7 @@ pub(super) struct CaseFile {
     measured: Option<MeasuredPosition>,
     wear_forecast: Option<WearForecast>,
     drift: Option<DriftSummary>,
+    realisation_share: Option<crate::analysis::realisation::Share>,
 }
 
 impl TryFrom<CaseFile> for CaseSummary {
@@ -168,6 +172,7 @@ impl TryFrom<CaseFile> for CaseSummary {
             measured: f.measured,
             wear_forecast: f.wear_forecast,
             drift: f.drift,
+            realisation_share: f.realisation_share,
         })
     }
 }
