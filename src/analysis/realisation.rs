@@ -1,5 +1,5 @@
 //! Where the spread of W̄ comes from under a random drive: the share of W̄'s variance due
-//! to the force's realisation against the parameters (docs/MODEL.md §6a).
+//! to the force's realisation against the parameters (docs/MODEL.md §9.14).
 //!
 //! With R ≥ 2 realisations of each of N parameter sets, W_ir (set i, realisation r), the
 //! one-way random-effects analysis of variance (e.g. Montgomery, *Design and Analysis of
@@ -92,8 +92,8 @@ pub fn anova(w: &[f64], r: usize) -> Option<Anova> {
         .map(|(c, m)| c.iter().map(|x| (x - m) * (x - m)).sum::<f64>())
         .sum();
     let msw = ssw / (n * (r - 1)) as f64;
-    let msb = r as f64 * means.iter().map(|m| (m - grand) * (m - grand)).sum::<f64>()
-        / (n - 1) as f64;
+    let msb =
+        r as f64 * means.iter().map(|m| (m - grand) * (m - grand)).sum::<f64>() / (n - 1) as f64;
     Some(Anova {
         msw,
         msb,
@@ -197,7 +197,11 @@ pub fn repeats_share(w: &[f64], repeat: &[f64], seed: u64) -> Option<Share> {
     let (real, share) = repeat_ratio(&pairs, var_all);
     let k = repeat.len().min(w.len());
     let reps = replicates(w.len(), seed, |pick| {
-        let rows: Vec<f64> = pick.iter().map(|&i| w[i]).filter(|x| x.is_finite()).collect();
+        let rows: Vec<f64> = pick
+            .iter()
+            .map(|&i| w[i])
+            .filter(|x| x.is_finite())
+            .collect();
         let pairs: Vec<(f64, f64)> = pick
             .iter()
             .filter(|&&i| i < k && w[i].is_finite() && repeat[i].is_finite())
@@ -268,7 +272,9 @@ mod tests {
         assert_eq!(s.share, Some(1.0));
         assert!(repeats_share(&[1.0, 2.0], &[1.0], 3).is_none());
         assert_eq!(
-            repeats_share(&[2.0, 2.0, 2.0], &[2.0, 2.0], 3).unwrap().share,
+            repeats_share(&[2.0, 2.0, 2.0], &[2.0, 2.0], 3)
+                .unwrap()
+                .share,
             None
         );
     }

@@ -93,6 +93,10 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
             .map(|d| d.overall().words().to_string())
             .unwrap_or_default(),
         samples: cs.done,
+        samples_words: super::realisation::samples_words(id, cs.done),
+        realisation: super::realisation::realisation_text(&rc.study, id, cs)
+            .filter(|_| rig)
+            .unwrap_or_default(),
         failed: cs.failed,
         design: id.design.as_str().to_string(),
         seed: id.seed,

@@ -25,6 +25,7 @@ mod motion;
 pub mod page;
 mod planning;
 pub mod provenance;
+mod realisation;
 mod score;
 pub mod signoff;
 mod supports;

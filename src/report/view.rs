@@ -111,6 +111,11 @@ pub(super) struct CaseView {
     /// [`Self::over_test_class`] in words.
     pub(super) over_test_word: String,
     pub(super) samples: u64,
+    /// The sample count in words (with R > 1: the parameter sets, realisations, runs).
+    pub(super) samples_words: String,
+    /// A random drive's share of W̄'s variance from the force's realisation, in words
+    /// (empty for another drive).
+    pub(super) realisation: String,
     pub(super) failed: u64,
     pub(super) design: String,
     pub(super) seed: u64,

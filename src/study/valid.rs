@@ -306,7 +306,10 @@ impl LoadedStudy {
                 .steps()
                 .0;
                 let steps = if analytic { 0 } else { steps as u64 };
-                (rc.study.sampling.samples.saturating_mul(rc.realisations()), steps)
+                (
+                    rc.study.sampling.samples.saturating_mul(rc.realisations()),
+                    steps,
+                )
             })
             .collect();
         study_totals(&totals).err().map(|m| {

@@ -28,6 +28,7 @@ mod page;
 mod physics;
 mod plausible;
 mod random_force;
+mod realisations;
 mod replay;
 mod report;
 mod review28;

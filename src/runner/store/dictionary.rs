@@ -75,7 +75,11 @@ pub fn csv_columns(id: &CaseIdentity) -> Vec<Entry> {
             Some((_, path)) => input_column(v, path, !rig),
             None => variable_column(v, !rig),
         };
-        let name = id.columns.get(1 + runs + j).cloned().unwrap_or(c.column.clone());
+        let name = id
+            .columns
+            .get(1 + runs + j)
+            .cloned()
+            .unwrap_or(c.column.clone());
         let (unit, how) = if name != c.column || c.unit == AS_DECLARED {
             (
                 AS_DECLARED.to_string(),

@@ -70,3 +70,43 @@ pub fn strip(line: &str, id: &CaseIdentity) -> Result<String, (usize, String)> {
     }
     Ok(format!("{index},{rest}"))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A row's run cells are added after its index and read back checked: a cell that
+    /// is not the index's set or realisation is refused at its field; R = 1 adds none.
+    #[test]
+    fn run_cells_are_added_and_checked() {
+        let id = |r: u64| CaseIdentity {
+            format: super::super::FORMAT,
+            study: "s".into(),
+            study_sha256: "0".into(),
+            case: "c".into(),
+            design: crate::sampling::Design::Mc,
+            seed: 0,
+            samples: 6 * r,
+            overrides: vec![],
+            columns: vec!["index".into(), "x".into(), "y".into(), "error".into()],
+            variables: vec!["x".into()],
+            names: Vec::new(),
+            inputs: Vec::new(),
+            shard: None,
+            analysis: Default::default(),
+            model: super::super::ModelKind::Ishigami,
+            realisations: r,
+        };
+        let row = Row::analytic(5, vec![0.5], 2.0);
+        assert_eq!(with_run(row.clone(), &id(1)).line, row.line);
+        let two = with_run(row.clone(), &id(2));
+        assert_eq!(two.line, format!("5,2,1,{}", &row.line[2..]));
+        assert_eq!(strip(&two.line, &id(2)).unwrap(), row.line);
+        let bad = two.line.replacen("5,2,1,", "5,1,1,", 1);
+        assert_eq!(strip(&bad, &id(2)).unwrap_err().0, 1);
+        let bad = two.line.replacen("5,2,1,", "5,2,0,", 1);
+        assert_eq!(strip(&bad, &id(2)).unwrap_err().0, 2);
+        assert_eq!(id(3).run_of(7), (2, 1));
+        assert_eq!(extra(&id(1)) + extra(&id(2)), 2);
+    }
+}

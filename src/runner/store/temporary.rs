@@ -7,7 +7,7 @@
 //! a user's `.notes.draft.tmp`, `.keep.tmp` — is the user's, never removed.
 
 /// The files wearwork writes atomically into its run, comparison and calibration folders.
-pub const WRITTEN: [&str; 14] = [
+pub const WRITTEN: [&str; 15] = [
     super::STUDY_AS_RUN,
     super::STUDY_ORIGINAL,
     "summary.json",
@@ -17,6 +17,7 @@ pub const WRITTEN: [&str; 14] = [
     "signoff.json",
     "run.json",
     "samples.csv",
+    "repeats.csv",
     "report.html",
     "drift.csv",
     "compare.json",

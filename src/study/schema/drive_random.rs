@@ -122,7 +122,10 @@ impl Random {
         if self.realisations() > 1 {
             return 0;
         }
-        let k = self.repeat_sets.unwrap_or(DEFAULT_REPEAT_SETS.min(n)).min(n);
+        let k = self
+            .repeat_sets
+            .unwrap_or(DEFAULT_REPEAT_SETS.min(n))
+            .min(n);
         if k < 2 { 0 } else { k }
     }
 
