@@ -33,7 +33,10 @@ pub fn sample_rows(pc: &PreparedCase, indices: &[u64]) -> Vec<Row> {
     rows_of(pc, indices, &runs)
         .into_iter()
         // several realisations per set: the row's set and realisation after its index
-        .map(|r| store::runs::with_run(r, &pc.id))
+        .map(|mut r| {
+            store::runs::with_run(&mut r.line, r.index, &pc.id);
+            r
+        })
         .collect()
 }
 

@@ -6,7 +6,6 @@
 //! the rest of the row's layout ([`super::csv::Layout`]) is the same for every R.
 
 use super::CaseIdentity;
-use super::csv::Row;
 
 /// The two columns after `index` when R > 1.
 pub const RUN_COLUMNS: [&str; 2] = ["set", "realisation"];
@@ -25,17 +24,16 @@ pub fn columns(r: u64) -> Vec<String> {
     }
 }
 
-/// `row` with its run cells (set, realisation) after the index when R > 1.
-pub fn with_run(mut row: Row, id: &CaseIdentity) -> Row {
+/// Run `index`'s line (`index,…`) with its run cells (set, realisation) after the index
+/// when R > 1.
+pub fn with_run(line: &mut String, index: u64, id: &CaseIdentity) {
     if id.r() > 1 {
-        let (set, real) = id.run_of(row.index);
-        let rest = row
-            .line
+        let (set, real) = id.run_of(index);
+        let rest = line
             .split_once(',')
             .map_or(String::new(), |(_, rest)| rest.to_string());
-        row.line = format!("{},{set},{real},{rest}", row.index);
+        *line = format!("{index},{set},{real},{rest}");
     }
-    row
 }
 
 /// A saved line without its run cells (the line itself when R = 1), after checking them
@@ -97,14 +95,17 @@ mod tests {
             model: super::super::ModelKind::Ishigami,
             realisations: r,
         };
-        let row = Row::analytic(5, vec![0.5], 2.0);
-        assert_eq!(with_run(row.clone(), &id(1)).line, row.line);
-        let two = with_run(row.clone(), &id(2));
-        assert_eq!(two.line, format!("5,2,1,{}", &row.line[2..]));
-        assert_eq!(strip(&two.line, &id(2)).unwrap(), row.line);
-        let bad = two.line.replacen("5,2,1,", "5,1,1,", 1);
+        let line = "5,0.5,2,".to_string();
+        let mut one = line.clone();
+        with_run(&mut one, 5, &id(1));
+        assert_eq!(one, line);
+        let mut two = line.clone();
+        with_run(&mut two, 5, &id(2));
+        assert_eq!(two, "5,2,1,0.5,2,");
+        assert_eq!(strip(&two, &id(2)).unwrap(), line);
+        let bad = two.replacen("5,2,1,", "5,1,1,", 1);
         assert_eq!(strip(&bad, &id(2)).unwrap_err().0, 1);
-        let bad = two.line.replacen("5,2,1,", "5,2,0,", 1);
+        let bad = two.replacen("5,2,1,", "5,2,0,", 1);
         assert_eq!(strip(&bad, &id(2)).unwrap_err().0, 2);
         assert_eq!(id(3).run_of(7), (2, 1));
         assert_eq!(extra(&id(1)) + extra(&id(2)), 2);
