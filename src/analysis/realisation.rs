@@ -80,7 +80,7 @@ pub struct Anova {
 /// set, `w.len() / r` sets); None for fewer than 2 sets or realisations, or a length not a
 /// multiple of `r`. Sums in the rows' order.
 pub fn anova(w: &[f64], r: usize) -> Option<Anova> {
-    if r < 2 || w.len() % r != 0 || w.len() / r < 2 {
+    if r < 2 || !w.len().is_multiple_of(r) || w.len() / r < 2 {
         return None;
     }
     let n = w.len() / r;
