@@ -50,6 +50,10 @@ pub struct CaseSummary {
     /// The samples' batch-means standard error of W̄ against `analysis.batch_se_max_pct`
     /// (the rig, samples saved with the `wbar_se_pct` column).
     pub batch_se: Option<crate::analysis::batch_se::BatchSe>,
+    /// A random drive's share of W̄'s variance from the force's realisation (a whole run
+    /// of a case with R ≥ 2 realisations per set, or with repeats;
+    /// [`crate::analysis::realisation`]).
+    pub realisation_share: Option<crate::analysis::realisation::Share>,
 }
 
 impl CaseSummary {
@@ -519,6 +523,7 @@ mod tests {
             wear_forecast: None,
             drift: None,
             batch_se: None,
+            realisation_share: None,
         };
         let cases = vec![case("with", Some(stats)), case("without", None)];
         let text = serde_json::to_string_pretty(&cases).unwrap();

@@ -63,6 +63,9 @@ impl Serialize for CaseSummary {
             m.serialize_entry("modes", &st.modes)?;
             m.serialize_entry("peaks", &Sorted(&st.peaks))?;
         }
+        if let Some(x) = &self.realisation_share {
+            m.serialize_entry("realisation_share", &Sorted(x))?;
+        }
         if let Some(d) = d {
             m.serialize_entry("reasons", &Sorted(&d.reasons))?;
         }
@@ -116,6 +119,7 @@ pub(super) struct CaseFile {
     wear_forecast: Option<WearForecast>,
     drift: Option<DriftSummary>,
     batch_se: Option<crate::analysis::batch_se::BatchSe>,
+    realisation_share: Option<crate::analysis::realisation::Share>,
 }
 
 impl TryFrom<CaseFile> for CaseSummary {
@@ -173,6 +177,7 @@ impl TryFrom<CaseFile> for CaseSummary {
             wear_forecast: f.wear_forecast,
             drift: f.drift,
             batch_se: f.batch_se,
+            realisation_share: f.realisation_share,
         })
     }
 }
