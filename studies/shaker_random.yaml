@@ -78,8 +78,8 @@ assumptions:
     value: a random force flat over 4-40 Hz, 2.5 N rms in x and in y (the x rms drawn from 2-3 N), independent, at the tube's tip
     why: ILLUSTRATIVE - of the size of the eccentric generator's force in studies/avb_flat_bars.yaml, over a band that holds the first mode; a real test gives its shaker's measured force spectrum (`psd:` table).
   - what: the force's realisation
-    value: one per sample (its seed, case and index), 128 lines per direction
-    why: the realisation is part of each sample, so the pdf of W̄ mixes the parameters' spread with the force's; separating the two needs several realisations per parameter set (not in this study).
+    value: one per parameter set (its seed, case and index), 128 lines per direction; the first 16 sets run once more with another realisation (the default `drive.random.repeat_sets`)
+    why: the realisation is part of each sample, so the pdf of W̄ mixes the parameters' spread with the force's; the report estimates the realisation's share of W̄'s variance from the 16 repeated sets (`drive.random.realisations` would run several per set instead).
   - what: simulated time
     value: 12 s, the mean over the last 8 s
     why: ILLUSTRATIVE - short enough that a run takes seconds; a random drive's W̄ over 8 s varies between realisations, a real study simulates longer or shows W̄ converged.

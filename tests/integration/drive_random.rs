@@ -3,7 +3,7 @@
 //! rms against the modal closed form √(∫ |H|² S df); the force the kernel applied against
 //! its target rms; the x–y coherence; the drive's bad input at `check`.
 
-use crate::support::{bad_input, fixture, ok};
+use crate::support::{Scratch, bad_input, fixture, ok};
 use std::f64::consts::PI;
 use wearwork::dynamics::params::{
     ContactParams, DriveParams, FrictionParams, OtherSupport, Params, Psd, RandomKey, RandomParams,
@@ -345,12 +345,10 @@ fn small_random(drive: &str) -> String {
     format!("{head}drive:\n{drive}time:\n{tail}")
 }
 
-fn write(name: &str, text: &str) -> String {
-    let dir = std::env::temp_dir().join(format!("ww-drive-random-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p.to_string_lossy().into_owned()
+/// `text` written as `name` in the test's scratch folder (removed with it).
+fn write(t: &Scratch, name: &str, text: &str) -> String {
+    std::fs::write(t.join(name), text).unwrap();
+    t.at(name)
 }
 
 /// (6) A random drive's bad input, at `check`, with file:line:col (the line of the value
@@ -471,13 +469,14 @@ fn bad_random_drives_are_refused_at_their_key() {
         ),
     ];
     let mut problems = Vec::new();
+    let t = Scratch::new("drive-random-bad");
     for (name, drive, at_line, message) in &cases {
         let text = small_random(drive);
         let line = 1 + text
             .lines()
             .position(|l| l.contains(at_line))
             .unwrap_or_else(|| panic!("{name}: no line `{at_line}`"));
-        let f = write(&format!("{name}.yaml"), &text);
+        let f = write(&t, &format!("{name}.yaml"), &text);
         let o = bad_input(&["check", &f]);
         let head = o.stderr.lines().next().unwrap_or_default().to_string();
         let at = format!("error: {f}:{line}:");
@@ -518,7 +517,8 @@ fn a_random_drive_value_draws_by_path_and_short_name() {
     assert_eq!(r.spec.lines, 128, "the default lines");
     assert_eq!(r.key.seed, rc.study.sampling.seed);
     assert_ne!(r.key.case, 0, "the case's key");
-    let f = write("random_ok.yaml", &text);
+    let t = Scratch::new("drive-random-ok");
+    let f = write(&t, "random_ok.yaml", &text);
     ok(&["check", &f]);
     // `check` previews the force per direction
     let o = ok(&["check", &f]);

@@ -222,8 +222,9 @@ fn realisations_share_is_near_one_with_fixed_parameters() {
 }
 
 /// A study without the keys writes samples.csv and run.json as before them: the SHA-256
-/// of studies/shaker_random.yaml at 4 samples, 0.6 s, computed by main at 43823fa (before
-/// `realisations`); its repeats go to repeats.csv, not samples.csv. A repeats.csv that
+/// of tests/fixtures/shaker_random_43823fa.yaml (studies/shaker_random.yaml as it was at
+/// 43823fa, byte for byte: its SHA-256 is in run.json) at 4 samples, 0.6 s, computed by
+/// main at 43823fa (before `realisations`); its repeats go to repeats.csv, not samples.csv. A repeats.csv that
 /// holds every repeat is read, not simulated again, on `--resume`; a missing one is made
 /// again with the same bytes.
 #[test]
@@ -232,7 +233,7 @@ fn realisations_leave_samples_csv_of_one_realisation_unchanged() {
     let out = t.at("o");
     let args = [
         "run",
-        "studies/shaker_random.yaml",
+        "tests/fixtures/shaker_random_43823fa.yaml",
         "--samples",
         "4",
         "--set",
