@@ -584,155 +584,142 @@ pub(super) fn lanes<V: ContactLaw, H: HistorySink, const ENERGY: bool, const PC1
     wy = gc.mul_add(fcy, gd.mul_add(fdy, sums.sy));
 
     let mut alive = V::W;
-    // a random force's lines move on to their next coarse time between runs of fine
-    // steps, outside the inner loop (whose registers are then the step's own)
-    let mut from = 0;
-    'time: while from < n_steps {
-        let stop = rnd
-            .as_ref()
-            .map_or(n_steps, |r| (from + r.until_coarse()).min(n_steps));
-        for step in from..stop {
-            let t1 = (step + 1) as f64 * dt;
-            let last = step + 1 == n_steps;
-            // contact at q_{k+1} with the predicted contact-point velocity w*; drive at t_{k+1}
-            let was_free = cs.is_free();
-            cf = V::contact(&ck, model, &mut cs, At { ux, uy, wx, wy });
-            // (a position that is not finite gives a NaN or infinite penetration; NaN fails
-            // every comparison, so `delta <= delta_max` is false for both)
-            let failed = !cf.delta.le(ck.delta_max) & !dead;
-            if failed.any() {
-                for i in (0..V::W).filter(|&i| failed.lane(i)) {
-                    error[i] = Some(SimError::Diverged {
-                        t: t1,
-                        what: divergence_cause(ps[i], cf.delta.lane(i)),
-                    });
-                    alive -= 1;
-                }
-                dead = dead | failed;
-                if alive == 0 {
-                    break 'time;
-                }
+    for step in 0..n_steps {
+        let t1 = (step + 1) as f64 * dt;
+        let last = step + 1 == n_steps;
+        // contact at q_{k+1} with the predicted contact-point velocity w*; drive at t_{k+1}
+        let was_free = cs.is_free();
+        cf = V::contact(&ck, model, &mut cs, At { ux, uy, wx, wy });
+        // (a position that is not finite gives a NaN or infinite penetration; NaN fails
+        // every comparison, so `delta <= delta_max` is false for both)
+        let failed = !cf.delta.le(ck.delta_max) & !dead;
+        if failed.any() {
+            for i in (0..V::W).filter(|&i| failed.lane(i)) {
+                error[i] = Some(SimError::Diverged {
+                    t: t1,
+                    what: divergence_cause(ps[i], cf.delta.lane(i)),
+                });
+                alive -= 1;
             }
-            (fcx, fcy) = (cf.fx, cf.fy);
-            drive.advance();
-            (fdx, fdy) = drive.force();
-            if !extra.is_empty() {
-                extra.advance();
-                (fdx, fdy) = extra.add((fdx, fdy));
+            dead = dead | failed;
+            if alive == 0 {
+                break;
             }
-            if let Some(r) = &mut replay {
-                r.advance();
-                (fdx, fdy) = r.add((fdx, fdy));
-            }
-            if let Some(r) = rnd.as_mut() {
-                // (its coarse time's lines are caught up after the inner loop)
-                r.step();
-                (fdx, fdy) = r.force();
-            }
-            if alive < V::W {
-                // a failed sample is parked at rest; its results are not used
-                let park = |x: &mut V| *x = V::select(dead, zero, *x);
-                for m in st.iter_mut() {
-                    for x in [&mut m.qx, &mut m.qy, &mut m.rx, &mut m.ry] {
-                        park(x);
-                    }
-                }
-                cs.park(dead);
-                for x in [
-                    &mut cf.fx,
-                    &mut cf.fy,
-                    &mut cf.f_n,
-                    &mut cf.f_t,
-                    &mut cf.delta,
-                    &mut cf.nx,
-                    &mut cf.ny,
-                    &mut fcx,
-                    &mut fcy,
-                    &mut ux,
-                    &mut uy,
-                    &mut sums.sx,
-                    &mut sums.sy,
-                ] {
+        }
+        (fcx, fcy) = (cf.fx, cf.fy);
+        drive.advance();
+        (fdx, fdy) = drive.force();
+        if !extra.is_empty() {
+            extra.advance();
+            (fdx, fdy) = extra.add((fdx, fdy));
+        }
+        if let Some(r) = &mut replay {
+            r.advance();
+            (fdx, fdy) = r.add((fdx, fdy));
+        }
+        if let Some(r) = rnd.as_mut() {
+            r.advance();
+            (fdx, fdy) = r.force();
+        }
+        if alive < V::W {
+            // a failed sample is parked at rest; its results are not used
+            let park = |x: &mut V| *x = V::select(dead, zero, *x);
+            for m in st.iter_mut() {
+                for x in [&mut m.qx, &mut m.qy, &mut m.rx, &mut m.ry] {
                     park(x);
                 }
             }
-            // the contact point at t_{k+1}: position u and Σ φc v⁻ (the pass below moves on)
-            let (ux1, uy1, s1) = (ux, uy, (sums.sx, sums.sy));
-            if ENERGY {
-                // drive power Σ φd v (x, y), modal damping power Σ c |v|², and the stored
-                // energy at the last step, with v = v⁻ + ½ kick at t_{k+1}
-                en.pw = (zero, zero);
-                en.pdamp = [0.0; 16];
-                let fin = last.then_some((&mut en.fin[..], &ck, cf.delta));
-                energy_sums(
-                    &modes,
-                    &st,
-                    (fdx, fdy),
-                    (fcx, fcy),
-                    &mut en.pw,
-                    &mut en.pdamp,
-                    fin,
-                );
+            cs.park(dead);
+            for x in [
+                &mut cf.fx,
+                &mut cf.fy,
+                &mut cf.f_n,
+                &mut cf.f_t,
+                &mut cf.delta,
+                &mut cf.nx,
+                &mut cf.ny,
+                &mut fcx,
+                &mut fcy,
+                &mut ux,
+                &mut uy,
+                &mut sums.sx,
+                &mut sums.sy,
+            ] {
+                park(x);
             }
-            // step k+1: kick with the forces at t_{k+1}, exact flow to t_{k+2}
-            sums = pass::<V, PC1>(&modes, &mut st, (fdx, fdy), (fcx, fcy));
-            (ux, uy) = (sums.ux, sums.uy);
-            wx = gc.mul_add(fcx, gd.mul_add(fdx, sums.sx));
-            wy = gc.mul_add(fcy, gd.mul_add(fdy, sums.sy));
-            // (the statistics are independent of the next step's contact force: the processor
-            // overlaps the two)
-            // (a function, not a closure: a closure is not always inlined into the kernels
-            // compiled for a wider instruction set, and its vector operations are then calls)
-            let forces = ((fdx, fdy), (fcx, fcy), (gc, gd));
-            if step + 1 > i_avg {
-                let (v_t, v_n) = contact_velocity(s1, forces, &cf);
-                acc.add(StepStats {
-                    in_contact: cf.delta.gt(zero),
-                    was_free,
-                    sticking: cs.is_stick(),
-                    f_n: cf.f_n,
-                    v_t,
-                    v_n,
-                    rx: ux1 - ck.x0,
-                    ry: uy1 - ck.y0,
-                });
-            }
-            if any_hist {
-                let (v_t, _) = contact_velocity(s1, forces, &cf);
-                for (i, plan) in hist_plans.iter().enumerate() {
-                    if let Some((from, every)) = *plan
-                        && step + 1 >= from
-                        && (step + 1 - from) % every == 0
-                        && !dead.lane(i)
-                    {
-                        hist.record_lane(
-                            i,
-                            HistoryRow {
-                                t: t1,
-                                ux: ux1.lane(i),
-                                uy: uy1.lane(i),
-                                f_n: cf.f_n.lane(i),
-                                f_t: cf.f_t.lane(i),
-                                v_t: v_t.lane(i),
-                                state: cs.code_lane(i),
-                                fd: (fdx.lane(i), fdy.lane(i)),
-                                others: [(0.0, 0.0); super::history::OTHER_SUPPORTS],
-                            },
-                        );
-                    }
-                }
-            }
-            if ENERGY {
-                let (v_t, v_n) = contact_velocity(s1, forces, &cf);
-                for i in (0..V::W).filter(|&i| !dead.lane(i)) {
-                    let v = (v_t.lane(i), v_n.lane(i));
-                    en.add(i, dt, last, (fdx, fdy), &cf, ck.kc.lane(i), v);
+        }
+        // the contact point at t_{k+1}: position u and Σ φc v⁻ (the pass below moves on)
+        let (ux1, uy1, s1) = (ux, uy, (sums.sx, sums.sy));
+        if ENERGY {
+            // drive power Σ φd v (x, y), modal damping power Σ c |v|², and the stored
+            // energy at the last step, with v = v⁻ + ½ kick at t_{k+1}
+            en.pw = (zero, zero);
+            en.pdamp = [0.0; 16];
+            let fin = last.then_some((&mut en.fin[..], &ck, cf.delta));
+            energy_sums(
+                &modes,
+                &st,
+                (fdx, fdy),
+                (fcx, fcy),
+                &mut en.pw,
+                &mut en.pdamp,
+                fin,
+            );
+        }
+        // step k+1: kick with the forces at t_{k+1}, exact flow to t_{k+2}
+        sums = pass::<V, PC1>(&modes, &mut st, (fdx, fdy), (fcx, fcy));
+        (ux, uy) = (sums.ux, sums.uy);
+        wx = gc.mul_add(fcx, gd.mul_add(fdx, sums.sx));
+        wy = gc.mul_add(fcy, gd.mul_add(fdy, sums.sy));
+        // (the statistics are independent of the next step's contact force: the processor
+        // overlaps the two)
+        // (a function, not a closure: a closure is not always inlined into the kernels
+        // compiled for a wider instruction set, and its vector operations are then calls)
+        let forces = ((fdx, fdy), (fcx, fcy), (gc, gd));
+        if step + 1 > i_avg {
+            let (v_t, v_n) = contact_velocity(s1, forces, &cf);
+            acc.add(StepStats {
+                in_contact: cf.delta.gt(zero),
+                was_free,
+                sticking: cs.is_stick(),
+                f_n: cf.f_n,
+                v_t,
+                v_n,
+                rx: ux1 - ck.x0,
+                ry: uy1 - ck.y0,
+            });
+        }
+        if any_hist {
+            let (v_t, _) = contact_velocity(s1, forces, &cf);
+            for (i, plan) in hist_plans.iter().enumerate() {
+                if let Some((from, every)) = *plan
+                    && step + 1 >= from
+                    && (step + 1 - from) % every == 0
+                    && !dead.lane(i)
+                {
+                    hist.record_lane(
+                        i,
+                        HistoryRow {
+                            t: t1,
+                            ux: ux1.lane(i),
+                            uy: uy1.lane(i),
+                            f_n: cf.f_n.lane(i),
+                            f_t: cf.f_t.lane(i),
+                            v_t: v_t.lane(i),
+                            state: cs.code_lane(i),
+                            fd: (fdx.lane(i), fdy.lane(i)),
+                            others: [(0.0, 0.0); super::history::OTHER_SUPPORTS],
+                        },
+                    );
                 }
             }
         }
-        from = stop;
-        if let Some(r) = rnd.as_mut() {
-            r.catch_up();
+        if ENERGY {
+            let (v_t, v_n) = contact_velocity(s1, forces, &cf);
+            for i in (0..V::W).filter(|&i| !dead.lane(i)) {
+                let v = (v_t.lane(i), v_n.lane(i));
+                en.add(i, dt, last, (fdx, fdy), &cf, ck.kc.lane(i), v);
+            }
         }
     }
     error

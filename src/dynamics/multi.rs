@@ -277,101 +277,88 @@ fn lanes_ns<V: ContactLaw, H: HistorySink, const ENERGY: bool, const NS: usize>(
     }
 
     let mut alive = V::W;
-    // a random force's lines move on to their next coarse time between runs of fine
-    // steps, outside the inner loop (whose registers are then the step's own)
-    let mut from = 0;
-    'time: while from < n_steps {
-        let stop = rnd
-            .as_ref()
-            .map_or(n_steps, |r| (from + r.until_coarse()).min(n_steps));
-        for step in from..stop {
-            let t1 = (step + 1) as f64 * dt;
-            let last = step + 1 == n_steps;
-            // every support at q_{k+1} with its predicted velocity; the drive at t_{k+1}
-            let (failed, worst) = evaluate_all(&mut sup, &sums, (&wx, &wy), dead, &mut was_free);
-            for s in 0..ns {
-                (fcx[s], fcy[s]) = (sup[s].fx, sup[s].fy);
+    for step in 0..n_steps {
+        let t1 = (step + 1) as f64 * dt;
+        let last = step + 1 == n_steps;
+        // every support at q_{k+1} with its predicted velocity; the drive at t_{k+1}
+        let (failed, worst) = evaluate_all(&mut sup, &sums, (&wx, &wy), dead, &mut was_free);
+        for s in 0..ns {
+            (fcx[s], fcy[s]) = (sup[s].fx, sup[s].fy);
+        }
+        if failed.any() {
+            for i in (0..V::W).filter(|&i| failed.lane(i)) {
+                error[i] = Some(diverged(ps[i], t1, worst.1[i], worst.0.lane(i)));
+                alive -= 1;
             }
-            if failed.any() {
-                for i in (0..V::W).filter(|&i| failed.lane(i)) {
-                    error[i] = Some(diverged(ps[i], t1, worst.1[i], worst.0.lane(i)));
-                    alive -= 1;
-                }
-                dead = dead | failed;
-                if alive == 0 {
-                    break 'time;
-                }
-            }
-            drive.advance();
-            (fdx, fdy) = drive.force();
-            if !extra.is_empty() {
-                extra.advance();
-                (fdx, fdy) = extra.add((fdx, fdy));
-            }
-            if let Some(r) = &mut replay {
-                r.advance();
-                (fdx, fdy) = r.add((fdx, fdy));
-            }
-            if let Some(r) = rnd.as_mut() {
-                // (its coarse time's lines are caught up after the inner loop)
-                r.step();
-                (fdx, fdy) = r.force();
-            }
-            if alive < V::W {
-                // a failed sample is parked at rest; its results are not used
-                park_dead(dead, &mut st, &mut sup, (&mut fcx, &mut fcy), &mut sums);
-            }
-            let before = sums;
-            if ENERGY {
-                energy_modes(
-                    &modes,
-                    &st,
-                    ns,
-                    (fdx, fdy),
-                    (&fcx, &fcy),
-                    &mut balance,
-                    &mut prev_power,
-                    dt,
-                    &dead,
-                );
-            }
-            sums = pass(&modes, &mut st, (fdx, fdy), (&fcx, &fcy));
-            for s in 0..ns {
-                wx[s] = velocity(ns, &g[s], gd[s], sums.sx[s], fdx, &fcx);
-                wy[s] = velocity(ns, &g[s], gd[s], sums.sy[s], fdy, &fcy);
-            }
-            let window = step + 1 > i_avg;
-            if window || any_hist || ENERGY {
-                for s in 0..ns {
-                    let vf = (
-                        velocity(ns, &g[s], gd[s], before.sx[s], fdx, &fcx),
-                        velocity(ns, &g[s], gd[s], before.sy[s], fdy, &fcy),
-                    );
-                    let u = (before.ux[s], before.uy[s]);
-                    if window {
-                        sup[s].stats(was_free[s], vf, u);
-                    }
-                    if s == 0 && any_hist {
-                        record(
-                            &sup[0],
-                            &hist_plans,
-                            hist,
-                            (step, t1),
-                            vf,
-                            &before,
-                            &dead,
-                            (fdx, fdy),
-                        );
-                    }
-                    if ENERGY {
-                        support_energy(&mut sup[s], dt, vf, dead, last.then_some(&mut balance));
-                    }
-                }
+            dead = dead | failed;
+            if alive == 0 {
+                break;
             }
         }
-        from = stop;
+        drive.advance();
+        (fdx, fdy) = drive.force();
+        if !extra.is_empty() {
+            extra.advance();
+            (fdx, fdy) = extra.add((fdx, fdy));
+        }
+        if let Some(r) = &mut replay {
+            r.advance();
+            (fdx, fdy) = r.add((fdx, fdy));
+        }
         if let Some(r) = rnd.as_mut() {
-            r.catch_up();
+            r.advance();
+            (fdx, fdy) = r.force();
+        }
+        if alive < V::W {
+            // a failed sample is parked at rest; its results are not used
+            park_dead(dead, &mut st, &mut sup, (&mut fcx, &mut fcy), &mut sums);
+        }
+        let before = sums;
+        if ENERGY {
+            energy_modes(
+                &modes,
+                &st,
+                ns,
+                (fdx, fdy),
+                (&fcx, &fcy),
+                &mut balance,
+                &mut prev_power,
+                dt,
+                &dead,
+            );
+        }
+        sums = pass(&modes, &mut st, (fdx, fdy), (&fcx, &fcy));
+        for s in 0..ns {
+            wx[s] = velocity(ns, &g[s], gd[s], sums.sx[s], fdx, &fcx);
+            wy[s] = velocity(ns, &g[s], gd[s], sums.sy[s], fdy, &fcy);
+        }
+        let window = step + 1 > i_avg;
+        if window || any_hist || ENERGY {
+            for s in 0..ns {
+                let vf = (
+                    velocity(ns, &g[s], gd[s], before.sx[s], fdx, &fcx),
+                    velocity(ns, &g[s], gd[s], before.sy[s], fdy, &fcy),
+                );
+                let u = (before.ux[s], before.uy[s]);
+                if window {
+                    sup[s].stats(was_free[s], vf, u);
+                }
+                if s == 0 && any_hist {
+                    record(
+                        &sup[0],
+                        &hist_plans,
+                        hist,
+                        (step, t1),
+                        vf,
+                        &before,
+                        &dead,
+                        (fdx, fdy),
+                    );
+                }
+                if ENERGY {
+                    support_energy(&mut sup[s], dt, vf, dead, last.then_some(&mut balance));
+                }
+            }
         }
     }
     error

@@ -549,13 +549,13 @@ impl<V: Simd> RandomLanes<V> {
         g
     }
 
-    /// Move to the next fine grid time, in a kernel's inner loop. At a coarse time t_j
+    /// Move to the next fine grid time, without the lines' update. At a coarse time t_j
     /// (r = 0) the force is f0 =
     /// F(t_j), which the step before held as f1: f0 ← f1, and f1 (F(t_{j+1})) is owed to
-    /// [`Self::catch_up`], which the kernels call before the next step (the lines' sum out
-    /// of their inner loop). Until then f1 = f0, so that [`Self::force`] is f0 exactly.
+    /// [`Self::catch_up`] before the next step. Until then f1 = f0, so that [`Self::force`]
+    /// is f0 exactly.
     #[inline(always)]
-    pub fn step(&mut self) {
+    fn step(&mut self) {
         self.r += 1;
         if self.r == self.every {
             self.r = 0;
@@ -567,24 +567,19 @@ impl<V: Simd> RandomLanes<V> {
     }
 
     /// Move to the next fine grid time and catch up at once ([`Self::step`], then
-    /// [`Self::catch_up`]): the generator alone, out of a kernel.
+    /// [`Self::catch_up`]), as the kernels and the generator alone do. (Taking the lines'
+    /// update out of the kernels' inner loop, between runs of fine steps, was measured
+    /// and undone: no gain on AVX2 or AVX-512, +14 % on the scalar kernel.)
     #[inline(always)]
     pub fn advance(&mut self) {
         self.step();
         self.catch_up();
     }
 
-    /// Fine steps until the next coarse time (the next [`Self::step`] that owes a
-    /// [`Self::catch_up`]), at least 1.
-    #[inline(always)]
-    pub fn until_coarse(&self) -> usize {
-        self.every - self.r
-    }
-
     /// The lines moved on to the coarse time after the current one and f1 = F(t_{j+1}),
     /// when [`Self::step`] owes it (else nothing).
     #[inline(always)]
-    pub fn catch_up(&mut self) {
+    fn catch_up(&mut self) {
         if self.owed {
             self.owed = false;
             self.x.lines_to(self.j + 1);

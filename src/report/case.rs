@@ -42,14 +42,7 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
     let (convergence_svg, convergence) = convergence_section(&a.convergence, &ylab);
     let d = &a.dispersion;
     let stats = stats_rows(a, s, unit);
-    let regimes = Regime::ALL
-        .into_iter()
-        .filter_map(|r| {
-            a.regimes
-                .get(&r)
-                .map(|f| (regime_words(r), format!("{:.1} %", 100.0 * f)))
-        })
-        .collect();
+    let regimes = regime_rows(a);
     let (reasons, summary_line) = verdict_lines(a.verdict, &a.reasons);
     let over = cs.drift.as_ref().and_then(crate::runner::DriftVerdict::of);
     // no successful sample: one sentence instead of statistics, figures and tables drawn
@@ -86,12 +79,10 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
         over_test: over.as_ref().map(|d| d.sentence()).unwrap_or_default(),
         over_test_class: over
             .as_ref()
-            .map(|d| d.overall().as_str().to_string())
-            .unwrap_or_default(),
+            .map_or(String::new(), |d| d.overall().as_str().into()),
         over_test_word: over
             .as_ref()
-            .map(|d| d.overall().words().to_string())
-            .unwrap_or_default(),
+            .map_or(String::new(), |d| d.overall().words().into()),
         samples: cs.done,
         samples_words: super::realisation::samples_words(id, cs.done),
         realisation: super::realisation::realisation_text(&rc.study, id, cs)
@@ -140,6 +131,18 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
             "Distribution of the response y".into()
         },
     }
+}
+
+/// The share of each regime among the samples, in words and % (the regimes present).
+fn regime_rows(a: &CaseAnalysis) -> Vec<(String, String)> {
+    Regime::ALL
+        .into_iter()
+        .filter_map(|r| {
+            a.regimes
+                .get(&r)
+                .map(|f| (regime_words(r), format!("{:.1} %", 100.0 * f)))
+        })
+        .collect()
 }
 
 /// The pdf of the response: its histogram and KDE, the representatives marked (and the

@@ -531,8 +531,7 @@ fn a_random_drive_value_draws_by_path_and_short_name() {
 }
 
 /// The drive force every kernel applies is, step by step and bit for bit, the generator
-/// run alone ([`RandomForce::history`]): the kernels move the lines on between runs of
-/// fine steps (outside their inner loop), the generator at every step; across more than
+/// run alone ([`RandomForce::history`]), across more than
 /// 1024 coarse steps (an exact recomputation of the phases), coherent y lines included,
 /// on a one-support and a two-face (flat bars) rig.
 #[test]
