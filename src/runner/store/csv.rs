@@ -505,15 +505,7 @@ impl Row {
             let e = if layout.rig {
                 let k = n_inputs + 1;
                 let e = number(k, "e")?;
-                if e < 0.0 {
-                    return Err(at(
-                        k,
-                        format!(
-                            "e `{}` is negative (an eccentricity is at least 0)",
-                            parts[k]
-                        ),
-                    ));
-                }
+                not_negative(e, k, &parts, "e", "an eccentricity", &at)?;
                 Some(e)
             } else {
                 None
@@ -522,14 +514,8 @@ impl Row {
                 .clone()
                 .map(|k| number(k, "output"))
                 .collect::<Result<Vec<_>, _>>()?;
-            if layout.rig && outputs[0] < 0.0 {
-                return Err(at(
-                    first_out,
-                    format!(
-                        "W̄ `{}` is negative (a wear work rate is at least 0)",
-                        parts[first_out]
-                    ),
-                ));
+            if layout.rig {
+                not_negative(outputs[0], first_out, &parts, "W̄", "a wear work rate", &at)?;
             }
             if layout.rig
                 && let Some((k, what)) = super::range::out_of_range(&OUTPUTS, &outputs)
@@ -537,16 +523,8 @@ impl Row {
                 return Err(at(first_out + k, what));
             }
             let se = se_at.map(|k| number(k, "wbar_se_pct")).transpose()?;
-            if let Some(k) = se_at
-                && se.is_some_and(|x| x < 0.0)
-            {
-                return Err(at(
-                    k,
-                    format!(
-                        "wbar_se_pct `{}` is negative (a standard error is at least 0)",
-                        parts[k]
-                    ),
-                ));
+            if let (Some(k), Some(x)) = (se_at, se) {
+                not_negative(x, k, &parts, "wbar_se_pct", "a standard error", &at)?;
             }
             let regime = if layout.rig {
                 let name = regime_field;
@@ -575,6 +553,25 @@ impl Row {
         };
         Ok(row)
     }
+}
+
+/// A fault at field `k` (`parts[k]`, named `what`) when `x` is negative: "`what` `…` is
+/// negative (`whose` is at least 0)".
+fn not_negative(
+    x: f64,
+    k: usize,
+    parts: &[&str],
+    what: &str,
+    whose: &str,
+    at: &dyn Fn(usize, String) -> LineError,
+) -> Result<(), LineError> {
+    if x < 0.0 {
+        return Err(at(
+            k,
+            format!("{what} `{}` is negative ({whose} is at least 0)", parts[k]),
+        ));
+    }
+    Ok(())
 }
 
 /// The four cells of one support starting at field `k` of a line (`parts`), read with the
