@@ -110,6 +110,7 @@ pub fn text(b: &Bench) -> String {
         "  samples per second, one thread, batched: {:.1} ({} s samples)",
         b.kernel_samples_per_s, b.t_end_s
     );
+    floor_rows(&mut o, b);
     rig_rows(&mut o, b);
     study_rows(&mut o, b);
     if !b.analysis.is_empty() {
@@ -203,8 +204,35 @@ fn study_rows(o: &mut String, b: &Bench) {
     }
 }
 
+/// The floor (`Bench::floor`): the counted operations, then per lane kernel the machine's
+/// rate, the floor and the measured time as a multiple of it.
+fn floor_rows(o: &mut String, b: &Bench) {
+    let Some(f) = &b.floor else { return };
+    let _ = writeln!(
+        *o,
+        "floor: the multiplications and fused multiply-adds per step per sample of {}, counted on the kernel's code (a group of its lanes), over this machine's rate of vector fused multiply-adds on one thread:",
+        f.what
+    );
+    for r in &f.rows {
+        let measured = r
+            .measured_ns
+            .map(|m| format!("; measured {m:.2} ns, {:.2}× the floor", m / r.floor_ns))
+            .unwrap_or_default();
+        let _ = writeln!(
+            *o,
+            "  {:<24} {:>6.1} of {:>6.1} operations, {:>5.2} per ns × {} lane(s): floor {:>6.2} ns per step per sample{measured}",
+            r.kernel,
+            r.ops.multiply_pipe(),
+            r.ops.total(),
+            r.fma_per_ns,
+            r.vector_lanes,
+            r.floor_ns
+        );
+    }
+}
+
 /// The rig rows (`Bench::rig`): each variant's ns per step and its ratio to the study's
-/// one-ring rig against the limit.
+/// one-ring rig against the limit, and its counted operations against the ring's.
 fn rig_rows(o: &mut String, b: &Bench) {
     if !b.rig.is_empty() {
         let _ = writeln!(
@@ -224,9 +252,23 @@ fn rig_rows(o: &mut String, b: &Bench) {
                 .guide_contact_fraction
                 .map(|g| format!(" (the guide {:.0} %)", 100.0 * g))
                 .unwrap_or_default();
+            let reference = b.rig.first();
+            let ops = match (
+                r.multiply_ops,
+                r.all_ops,
+                reference.and_then(|f| f.multiply_ops),
+                reference.and_then(|f| f.all_ops),
+            ) {
+                (Some(m), Some(a), Some(m0), Some(a0)) if m0 > 0.0 && a0 > 0.0 => format!(
+                    "; operations {m:.0} multiply-pipe ({:.2}×), {a:.0} in all ({:.2}×)",
+                    m / m0,
+                    a / a0
+                ),
+                _ => String::new(),
+            };
             let _ = writeln!(
                 *o,
-                "  {:<38} {:>7.2} ns  {limit}; contact {:.0} % of the window{guide}",
+                "  {:<38} {:>7.2} ns  {limit}; contact {:.0} % of the window{guide}{ops}",
                 r.what,
                 r.ns_per_step,
                 100.0 * r.contact_fraction

@@ -16,6 +16,7 @@ pub mod regime;
 pub(crate) mod simd;
 pub mod stats;
 mod support;
+pub mod tally;
 
 pub use dispatch::{
     BATCH, Isa, LaneKernel, has_fma, simulate, simulate_batch, simulate_batch_history,

@@ -542,13 +542,13 @@ impl<V: Simd> AccLanes<V> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     /// Parameters like the paper's case 1 at its nominal point (time grid, drive and
     /// regime thresholds of `studies/delaune2000.yaml`; its first mode only): what the
     /// accumulators read of a sample, built here so that the kernel's tests need no study.
-    fn paper_like() -> Params {
+    pub(crate) fn paper_like() -> Params {
         use super::super::params::{
             ContactParams, DriveParams, EccentricParams, FrictionParams, TimeParams,
         };

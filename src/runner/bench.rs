@@ -101,6 +101,9 @@ pub struct KernelTime {
     pub ms_per_sample: f64,
     /// W̄ of the (first) sample (W), to show the same work was done.
     pub wbar_w: f64,
+    /// The lane kernel of a side-by-side row ([`dynamics::LaneKernel::name`]; None for the
+    /// scalar reference's rows of samples alone).
+    pub kernel: Option<String>,
 }
 
 /// One end-to-end study run.
@@ -172,6 +175,9 @@ pub struct Bench {
     /// The cost of other supports against the study's own rig, same samples
     /// ([`crate::runner::bench_rig`]; the first case, a one-support ring study only).
     pub rig: Vec<crate::runner::bench_rig::RigTime>,
+    /// The floor of each lane kernel on the first case's nominal sample
+    /// ([`crate::runner::bench_floor`]).
+    pub floor: Option<crate::runner::bench_floor::Floor>,
 }
 
 /// The machine's own parallel ceiling: a pure arithmetic loop without memory traffic
@@ -530,6 +536,7 @@ fn case_kernel_times(
             cpu_ns_per_step: NS.display(cpu) / n as f64,
             ms_per_sample: MS.display(wall),
             wbar_w: r.map(|r| r.outputs.wbar_w).unwrap_or(f64::NAN),
+            kernel: None,
         });
     }
     let refs: Vec<&Params> = group.iter().map(|(_, p)| p).collect();
@@ -550,6 +557,7 @@ fn case_kernel_times(
                 .and_then(|r| r.as_ref().ok())
                 .map(|r| r.outputs.wbar_w)
                 .unwrap_or(f64::NAN),
+            kernel: None,
         }
     };
     if alone {
@@ -572,13 +580,14 @@ fn case_kernel_times(
             continue;
         }
         let (wall, cpu, r) = best(repeat, || dynamics::simulate_batch_on(lk, &refs));
-        let row = line(
+        let mut row = line(
             format!("{} batch of {k}, {}", pc.id.case, lk.name()),
             k,
             wall,
             cpu,
             &r,
         );
+        row.kernel = Some(lk.name().to_string());
         if lk == study_kernel {
             batch_rate.push(row.ns_per_step);
         }
@@ -672,6 +681,8 @@ pub fn bench<E: From<RunError>>(
     // ns per step per sample side by side on the runner's kernel, per case
     let mut batch_rate = Vec::new();
     let mut rig = Vec::new();
+    // the first simulated case and where its rows end
+    let mut first_rows: Option<(&PreparedCase, usize)> = None;
     for pc in &cases {
         if !crate::runner::store::ModelKind::of(&pc.rc.study.model).is_wear_rate() {
             continue;
@@ -691,7 +702,24 @@ pub fn bench<E: From<RunError>>(
                 dynamics::LaneKernel::best_for(opts.kernel.unwrap_or_else(dynamics::Isa::widest));
             rig = crate::runner::bench_rig::rig_times(&group, lk, repeat);
         }
+        first_rows.get_or_insert((pc, kernel.len()));
     }
+    let floor = first_rows.and_then(|(pc, end)| {
+        let isas: Vec<dynamics::Isa> = match opts.kernel {
+            Some(i) => vec![i],
+            None => dynamics::Isa::ALL.to_vec(),
+        };
+        let what = format!("{}'s samples of the kernel rows", pc.id.case);
+        let group = kernel_group(pc, kernel_t);
+        let mut f = crate::runner::bench_floor::floor(&what, &group, &isas, repeat)?;
+        for r in &mut f.rows {
+            r.measured_ns = kernel[..end]
+                .iter()
+                .find(|k| k.kernel.as_deref() == Some(r.kernel.as_str()))
+                .map(|k| k.ns_per_step);
+        }
+        Some(f)
+    });
     // full-length samples per second (the kernel lines of --quick are 2-s samples)
     let full = steps(&nominal) as f64;
     let kernel_samples_per_s = if batch_rate.is_empty() {
@@ -745,5 +773,6 @@ pub fn bench<E: From<RunError>>(
         peak_rss_mb: peak_rss_mb(),
         large,
         rig,
+        floor,
     })
 }

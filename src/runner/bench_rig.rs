@@ -34,6 +34,13 @@ pub struct RigTime {
     pub contact_fraction: f64,
     /// The same at the second support, where there is one.
     pub guide_contact_fraction: Option<f64>,
+    /// Multiplications and fused multiply-adds per step per sample of the variant's
+    /// samples in one group of the kernel's lanes, counted on the kernel's code
+    /// ([`crate::runner::bench_floor::kernel_ops`]; None when one failed within the steps
+    /// counted): what its floor is made of.
+    pub multiply_ops: Option<f64>,
+    /// Every floating-point and mask operation per step per sample, counted alike.
+    pub all_ops: Option<f64>,
 }
 
 /// The variants of `group` (the study's samples) and their limits.
@@ -101,7 +108,44 @@ fn variants(group: &[Params]) -> Vec<(String, Option<f64>, Vec<Params>)> {
             Some(1.25),
             random_drive(group),
         ),
+        (
+            "harmonic drive (one harmonic at f), one ring".into(),
+            Some(1.03),
+            harmonic_drive(group),
+        ),
     ]
+}
+
+/// The samples of `group` with their generator replaced by a prescribed one-harmonic
+/// force (issue 32's row: a harmonic drive costs what the generator does): at each
+/// sample's drive frequency f, along x the generator's larger amplitude α (2π f)² r
+/// (m1 + m2), along y its smaller one a quarter period later (an elliptical force
+/// turning as the generator's does, in the support's frame rather than the generator's
+/// at angle β). Samples whose drive is not the generator are left as they are.
+fn harmonic_drive(group: &[Params]) -> Vec<Params> {
+    use crate::dynamics::params::{Component, DriveParams, HarmonicParams};
+    group
+        .iter()
+        .map(|p| {
+            let mut q = p.clone();
+            if let Some(e) = p.drive.eccentric() {
+                let (a, b) = e.amplitudes();
+                q.drive = DriveParams::Harmonic(HarmonicParams {
+                    f_hz: e.f_hz,
+                    fx: Component {
+                        amplitude_n: a.abs(),
+                        phase_rad: 0.0,
+                    },
+                    fy: Component {
+                        amplitude_n: b.abs(),
+                        phase_rad: -std::f64::consts::FRAC_PI_2,
+                    },
+                    harmonics: Vec::new(),
+                });
+            }
+            q
+        })
+        .collect()
 }
 
 /// The samples of `group` with their drive replaced by a random force (issue 32's bench
@@ -176,13 +220,18 @@ pub fn rig_times(group: &[Params], kernel: LaneKernel, repeat: usize) -> Vec<Rig
     let reference = per(best[0]);
     vs.into_iter()
         .enumerate()
-        .map(|(j, (what, limit, _))| RigTime {
-            what,
-            ns_per_step: per(best[j]),
-            ratio: per(best[j]) / reference,
-            limit,
-            contact_fraction: contact[j],
-            guide_contact_fraction: guide[j],
+        .map(|(j, (what, limit, ps))| {
+            let ops = crate::runner::bench_floor::kernel_ops(kernel, &ps);
+            RigTime {
+                what,
+                ns_per_step: per(best[j]),
+                ratio: per(best[j]) / reference,
+                limit,
+                contact_fraction: contact[j],
+                guide_contact_fraction: guide[j],
+                multiply_ops: ops.map(|o| o.multiply_pipe()),
+                all_ops: ops.map(|o| o.total()),
+            }
         })
         .collect()
 }
@@ -202,13 +251,24 @@ mod tests {
         p.time.t_avg = 0.2;
         let group = vec![p.clone(), p];
         let vs = variants(&group);
-        assert_eq!(vs.len(), 7);
+        assert_eq!(vs.len(), 8);
         for (j, (what, _, ps)) in vs.iter().enumerate().skip(1) {
             for (a, b) in ps.iter().zip(&group) {
                 assert_eq!(a.basis, b.basis, "{what}");
-                // the last row changes the drive only, the others the support only
-                if j == 6 {
-                    assert!(a.drive.random().is_some(), "{what}");
+                // the last two rows change the drive only, the others the support only
+                if j >= 6 {
+                    let drive = match &a.drive {
+                        dynamics::params::DriveParams::Random(_) => j == 6,
+                        dynamics::params::DriveParams::Harmonic(h) => {
+                            let (u, v) = b.drive.eccentric().unwrap().amplitudes();
+                            j == 7
+                                && h.f_hz == b.drive.f_hz()
+                                && h.harmonics.is_empty()
+                                && (h.fx.amplitude_n, h.fy.amplitude_n) == (u.abs(), v.abs())
+                        }
+                        _ => false,
+                    };
+                    assert!(drive, "{what}: {:?}", a.drive);
                     assert_eq!((&a.contact, &a.others), (&b.contact, &b.others));
                 } else {
                     assert_eq!(a.drive, b.drive, "{what}");
@@ -228,6 +288,11 @@ mod tests {
         assert_eq!(rows[4].guide_contact_fraction, Some(0.0), "{rows:?}");
         assert!(rows[5].guide_contact_fraction > Some(0.0), "{rows:?}");
         assert!(rows[..4].iter().all(|r| r.guide_contact_fraction.is_none()));
-        assert!(rows[6].guide_contact_fraction.is_none());
+        assert!(rows[6..].iter().all(|r| r.guide_contact_fraction.is_none()));
+        // every row's operations counted; the harmonic force's are the generator's (the
+        // same rotation recurrences), one ring's sums no more than two supports'
+        assert!(rows.iter().all(|r| r.multiply_ops > Some(0.0)), "{rows:?}");
+        assert_eq!(rows[7].multiply_ops, rows[0].multiply_ops, "{rows:?}");
+        assert!(rows[5].all_ops > rows[0].all_ops, "{rows:?}");
     }
 }

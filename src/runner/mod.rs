@@ -47,6 +47,7 @@
 //! [`outfile`] (what a single-file output may replace).
 
 pub mod bench;
+pub mod bench_floor;
 pub mod bench_rig;
 pub mod calibrate;
 pub mod calibration;

@@ -694,6 +694,29 @@ fn bench_quick_reports_every_number() {
     }
     positive(&b["peak_rss_mb"], "peak_rss_mb");
     positive(&b["machine"]["cores"], "cores");
+    // the floor: the counted operations, and per instruction set this processor runs the
+    // machine's rate, the floor (the operations over rate × lanes) and the measured batch
+    // row of that kernel
+    let floor = &b["floor"];
+    let rows = floor["rows"].as_array().expect("floor rows");
+    assert_eq!(rows.len(), isas.len(), "{floor}");
+    for r in rows {
+        let mult = r["ops"]["fma"].as_f64().unwrap() + r["ops"]["mul"].as_f64().unwrap();
+        assert!(mult > 0.0, "{floor}");
+        let rate = r["fma_per_ns"].as_f64().unwrap();
+        let lanes = r["vector_lanes"].as_f64().unwrap();
+        let fl = r["floor_ns"].as_f64().unwrap();
+        assert!(
+            rate > 0.0 && (fl - mult / (rate * lanes)).abs() <= 1e-12 * fl,
+            "{r}"
+        );
+        let name = r["kernel"].as_str().unwrap();
+        let row = kernel
+            .iter()
+            .find(|k| k["kernel"] == name)
+            .unwrap_or_else(|| panic!("no batch row of {name}"));
+        assert_eq!(r["measured_ns"], row["ns_per_step"], "{r}");
+    }
     // the dip test's time (a bench row since it left the unit tests), with its p-value
     let dip = &b["analysis"][0];
     assert!(
@@ -715,6 +738,8 @@ fn bench_quick_reports_every_number() {
     for what in [
         "ns per step per sample",
         "samples per second",
+        "floor: ",
+        "× the floor",
         "dip test p-value",
         "peak RSS",
     ] {

@@ -1,0 +1,139 @@
+//! `wearwork bench`'s floor (issue 33): the least time per step a lane kernel can take on
+//! this machine with the operations the kernel does, against which its measured time is
+//! read.
+//!
+//! The kernel's operations per time step per sample are counted on its own code
+//! ([`dynamics::tally`]: the real time loop on a counting lane type, the branch-free
+//! form every vector kernel runs). Its multiplications and fused multiply-adds all run on
+//! the processor's multiply pipes; the machine's rate of vector fused multiply-adds on
+//! one thread is measured on each instruction set's widest vector ([`dynamics::ceiling`]'s
+//! loop of twelve independent chains, which nothing but those pipes limits). Their
+//! quotient, over the lanes of one vector, is the floor: no arrangement of the same
+//! operations beats it, and everything else the kernel does (additions, comparisons,
+//! selects, the square root and the division, loads and stores) comes on top.
+
+use crate::dynamics::{self, Isa, LaneKernel, Params, tally};
+use serde::Serialize;
+use std::time::Instant;
+
+/// The floor of one lane kernel.
+#[derive(Debug, Clone, Serialize)]
+pub struct FloorRow {
+    /// The lane kernel ([`LaneKernel::name`]).
+    pub kernel: String,
+    /// Its vector operations per time step per sample, counted on a group of its width.
+    pub ops: tally::Ops,
+    /// Samples in one vector (one operation steps this many).
+    pub vector_lanes: usize,
+    /// Vector fused multiply-adds per nanosecond on one thread, measured.
+    pub fma_per_ns: f64,
+    /// The floor (ns per step per sample).
+    pub floor_ns: f64,
+    /// The kernel's measured time side by side on the same case's samples (the bench's
+    /// batch row of this kernel; ns per step per sample), where it was measured.
+    pub measured_ns: Option<f64>,
+}
+
+/// The floor of every lane kernel measured.
+#[derive(Debug, Clone, Serialize)]
+pub struct Floor {
+    /// The samples counted (e.g. `case1's samples of the kernel rows`).
+    pub what: String,
+    /// One row per instruction set.
+    pub rows: Vec<FloorRow>,
+}
+
+/// Samples in one vector of `isa`'s widest lane type, as [`dynamics::ceiling`] runs it.
+fn vector_lanes(isa: Isa) -> usize {
+    match LaneKernel::best_for(isa).isa() {
+        Isa::Scalar => 1,
+        Isa::Sse2 => 2,
+        Isa::Avx2 => 4,
+        Isa::Avx512 => 8,
+    }
+}
+
+/// Vector fused multiply-adds per ns on one thread on `isa`'s widest vector: about 50 ms
+/// of the ceiling's loop (twelve per round), best of `repeat`.
+fn fma_rate(isa: Isa, repeat: usize) -> f64 {
+    let probe = 1u64 << 14;
+    let t = Instant::now();
+    std::hint::black_box(dynamics::ceiling::arithmetic(isa, probe));
+    let per_s = probe as f64 / t.elapsed().as_secs_f64().max(1e-9);
+    let rounds = ((per_s * 0.05) as u64).max(probe);
+    let mut best = f64::INFINITY;
+    for _ in 0..repeat.max(1) {
+        let t = Instant::now();
+        std::hint::black_box(dynamics::ceiling::arithmetic(isa, rounds));
+        best = best.min(t.elapsed().as_secs_f64());
+    }
+    12.0 * rounds as f64 / (best * 1e9)
+}
+
+/// The operations per step per sample of `kernel` on the samples of `group` (cycled to
+/// one group of its lanes: a kernel of two interleaved groups does per lane what one group
+/// does), counted over 2000 steps; None when a sample fails within them.
+pub fn kernel_ops(kernel: LaneKernel, group: &[Params]) -> Option<tally::Ops> {
+    let w = kernel.one_group().width();
+    let lanes: Vec<Params> = (0..w)
+        .map(|i| group.get(i % group.len().max(1)).cloned())
+        .collect::<Option<_>>()?;
+    tally::per_step(&lanes, 2000)
+}
+
+/// The floor of the samples `group` (named `what`) on the study's lane kernel of each
+/// instruction set in `isas` that this processor runs, the machine's rate best of
+/// `repeat`; None when a sample fails within the counted steps.
+pub fn floor(what: &str, group: &[Params], isas: &[Isa], repeat: usize) -> Option<Floor> {
+    let rows = isas
+        .iter()
+        .filter(|i| i.available())
+        .map(|&isa| {
+            let kernel = LaneKernel::best_for(isa);
+            let ops = kernel_ops(kernel, group)?;
+            let lanes = vector_lanes(isa);
+            let rate = fma_rate(isa, repeat);
+            Some(FloorRow {
+                kernel: kernel.name().to_string(),
+                ops,
+                vector_lanes: lanes,
+                fma_per_ns: rate,
+                floor_ns: tally::floor_ns(ops.multiply_pipe(), rate, lanes),
+                measured_ns: None,
+            })
+        })
+        .collect::<Option<Vec<_>>>()?;
+    Some(Floor {
+        what: what.to_string(),
+        rows,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::study::{self, DELAUNE2000};
+
+    /// Every instruction set this processor runs has a row, with a positive rate and a
+    /// floor that is the counted operations over rate × lanes.
+    #[test]
+    fn a_row_per_instruction_set_run_here() {
+        let s = study::load_str(DELAUNE2000, "delaune2000.yaml").unwrap();
+        let p = s.case("case1", &[]).unwrap().nominal_params();
+        let f = floor("case1 nominal", std::slice::from_ref(&p), &Isa::ALL, 1).unwrap();
+        assert_eq!(
+            f.rows.len(),
+            Isa::ALL.iter().filter(|i| i.available()).count()
+        );
+        for r in &f.rows {
+            // the paper study's step: well over a hundred multiply-pipe operations, the
+            // same on every lane width (its one-ring kernel is branch-free)
+            assert!(r.ops.multiply_pipe() > 100.0, "{r:?}");
+            assert_eq!(r.ops, f.rows[0].ops, "{r:?}");
+            assert!(r.fma_per_ns > 0.0 && r.fma_per_ns.is_finite(), "{r:?}");
+            let want = r.ops.multiply_pipe() / (r.fma_per_ns * r.vector_lanes as f64);
+            assert_eq!(r.floor_ns, want, "{r:?}");
+        }
+        assert_eq!(vector_lanes(Isa::Scalar), 1);
+    }
+}
