@@ -57,10 +57,16 @@ pub fn execute(args: &RunArgs, out: &mut impl Write) -> Result<ExitCode, AppErro
         let html = super::save_report(&report)?;
         writeln!(out, "report: {}", html.display())?;
     }
+    let several = report
+        .summary
+        .cases
+        .iter()
+        .any(|c| runs_per_set(c).is_some());
     writeln!(
         out,
-        "{} samples computed in {:.1} s on {} thread{}",
+        "{} {} computed in {:.1} s on {} thread{}",
         report.computed,
+        if several { "runs" } else { "samples" },
         report.wall_s,
         report.threads,
         if report.threads == 1 { "" } else { "s" }
@@ -122,6 +128,15 @@ pub fn all_failed(s: &Summary, out: &Path) -> Result<(), AppError> {
     }
 }
 
+/// A random-drive case's force realisations per parameter set R, when it ran R ≥ 2 of
+/// them (its samples are then N × R runs).
+fn runs_per_set(c: &crate::runner::store::CaseSummary) -> Option<u64> {
+    c.realisation_share
+        .as_ref()
+        .map(|s| s.realisations as u64)
+        .filter(|&r| r >= 2 && c.samples % r == 0)
+}
+
 /// What `run` and `merge` print: one block per case.
 pub fn summary_text(s: &Summary, out: &Path) -> String {
     let mut o = String::new();
@@ -135,11 +150,21 @@ pub fn summary_text(s: &Summary, out: &Path) -> String {
         let _ = writeln!(o, "  study as run (with overrides): {as_run}");
     }
     for c in &s.cases {
-        let _ = write!(
-            o,
-            "  {}: {} of {} samples ({} design, seed {}), {} failed",
-            c.name, c.done, c.samples, c.design, c.seed, c.failed
-        );
+        let counted = match runs_per_set(c) {
+            Some(r) => format!(
+                "{} of {} runs ({} parameter sets × {r} force realisations, {} design, seed {})",
+                c.done,
+                c.samples,
+                c.samples / r,
+                c.design,
+                c.seed
+            ),
+            None => format!(
+                "{} of {} samples ({} design, seed {})",
+                c.done, c.samples, c.design, c.seed
+            ),
+        };
+        let _ = write!(o, "  {}: {counted}, {} failed", c.name, c.failed);
         if let Some(w) = &c.wbar_mw {
             let _ = write!(
                 o,

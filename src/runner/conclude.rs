@@ -70,6 +70,8 @@ pub(super) struct Settled {
     results: Vec<CaseResult>,
     /// The repeats simulated here (`repeats.csv` of a case: path, bytes).
     repeats: Vec<(PathBuf, Vec<u8>)>,
+    /// The cases that have a repeats.csv (simulated here or read), for the dictionary.
+    repeat_cases: Vec<String>,
 }
 
 /// What a result says of the invocation that made it.
@@ -126,6 +128,7 @@ pub(super) fn settle(e: Ending) -> Result<Settled, RunError> {
     let mut analysed: Vec<Analysed> = analysed.into_iter().flatten().collect();
     let expect = &study.study.expect;
     let mut repeats = Vec::new();
+    let mut repeat_cases = Vec::new();
     let (new, summary) = match summary {
         Summarised::New(head, mut cases) => {
             if traces && whole {
@@ -141,6 +144,7 @@ pub(super) fn settle(e: Ending) -> Result<Settled, RunError> {
                     if let Some(c) = cases.iter_mut().find(|c| c.name == id.case) {
                         c.realisation_share = super::summary::repeats_share(id, a, &r.rows);
                     }
+                    repeat_cases.push(id.case.clone());
                     repeats.extend(r.write);
                 }
             }
@@ -204,6 +208,7 @@ pub(super) fn settle(e: Ending) -> Result<Settled, RunError> {
         ids,
         results,
         repeats,
+        repeat_cases,
     })
 }
 
@@ -255,7 +260,7 @@ impl Settled {
         }
         if self.new {
             let ids: Vec<&CaseIdentity> = self.ids.iter().collect();
-            store::dictionary::write(&self.out, &self.summary, &ids)?;
+            store::dictionary::write(&self.out, &self.summary, &ids, &self.repeat_cases)?;
         }
         Ok(())
     }

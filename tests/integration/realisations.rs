@@ -108,7 +108,16 @@ fn realisations_bad_input_is_refused_at_its_key() {
 fn realisations_rows_map_sets_and_share_inputs() {
     let t = Scratch::new("real-rows");
     let f = short("    realisations: 2\n").write(&t, "r2.yaml");
-    let out = run(&t, &f, "o", &["--samples", "5", "--threads", "2"]);
+    let out = t.at("o");
+    let o = ok(&["run", &f, "--out", &out, "--samples", "5", "--threads", "2"]);
+    // the console counts runs, of sets × realisations
+    assert!(
+        o.stdout
+            .contains("shaker: 10 of 10 runs (5 parameter sets × 2 force realisations,")
+            && o.stdout.contains("10 runs computed in"),
+        "{}",
+        o.stdout
+    );
     let csv = read(format!("{out}/shaker/samples.csv"));
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
@@ -178,7 +187,14 @@ fn realisations_are_byte_identical_across_threads_and_shards() {
         );
         let merged = t.at(&format!("{tag}-m"));
         ok(&["merge", &s0, &s1, "--out", &merged]);
-        let mut files = vec!["shaker/samples.csv", "summary.json"];
+        let mut files = vec!["shaker/samples.csv", "summary.json", "shaker/columns.json"];
+        // the dictionary names repeats.csv's columns where the case has one
+        let dict = read(format!("{one}/shaker/columns.json"));
+        assert_eq!(
+            dict.contains("\"repeats.csv\""),
+            tag == "k",
+            "{tag}: {dict}"
+        );
         if tag == "k" {
             files.push("shaker/repeats.csv");
             assert!(!std::path::Path::new(&format!("{s0}/shaker/repeats.csv")).exists());
@@ -258,6 +274,16 @@ fn realisations_leave_samples_csv_of_one_realisation_unchanged() {
     let text = read(&rep);
     assert!(text.starts_with("index,realisation,frms,"), "{text}");
     assert_eq!(text.lines().count(), 1 + 4, "K = min(16, N) = 4 repeats");
+    // the case's data dictionary names every column of repeats.csv, in order
+    let dict: serde_json::Value =
+        serde_json::from_str(&read(format!("{out}/shaker/columns.json"))).unwrap();
+    let names: Vec<&str> = dict["repeats.csv"]
+        .as_array()
+        .expect("repeats.csv in columns.json")
+        .iter()
+        .map(|e| e["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names.join(","), text.lines().next().unwrap());
     // kept on --resume (a changed W̄ stays: read, not simulated again)
     let w = text
         .lines()

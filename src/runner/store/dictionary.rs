@@ -190,6 +190,24 @@ struct CaseDictionary<'a> {
     case: &'a str,
     #[serde(rename = "samples.csv")]
     samples_csv: Vec<Entry>,
+    /// A random-drive case of one realisation per set: its repeated sets' file.
+    #[serde(rename = "repeats.csv", skip_serializing_if = "Option::is_none")]
+    repeats_csv: Option<Vec<Entry>>,
+}
+
+/// The columns of a case's repeats.csv (`crate::runner::repeats`): samples.csv's, with
+/// the realisation of the repeat after the index.
+pub fn repeats_columns(id: &CaseIdentity) -> Vec<Entry> {
+    let mut cols = csv_columns(id);
+    cols.insert(
+        1.min(cols.len()),
+        entry(
+            "realisation",
+            "",
+            "the random force's realisation of this repeat (always 1): the parameter set `index` of samples.csv run once more with another realisation of the force, everything else the same; the pairs give the share of W̄'s variance that comes from the force's realisation",
+        ),
+    );
+    cols
 }
 
 /// DIR/columns.json: the columns of the cases' samples.csv (cases with the same columns
@@ -217,8 +235,9 @@ pub fn run_json(summary: &Summary, ids: &[&CaseIdentity]) -> Result<Vec<u8>, Sto
     )
 }
 
-/// DIR/<case>/columns.json: the case's samples.csv columns.
-pub fn case_json(id: &CaseIdentity) -> Result<Vec<u8>, StoreError> {
+/// DIR/<case>/columns.json: the case's samples.csv columns, and its repeats.csv's when it
+/// has one (`repeats`).
+pub fn case_json(id: &CaseIdentity, repeats: bool) -> Result<Vec<u8>, StoreError> {
     json_bytes(
         "columns.json",
         &CaseDictionary {
@@ -226,18 +245,29 @@ pub fn case_json(id: &CaseIdentity) -> Result<Vec<u8>, StoreError> {
             units: CONVENTION,
             case: &id.case,
             samples_csv: csv_columns(id),
+            repeats_csv: repeats.then(|| repeats_columns(id)),
         },
     )
 }
 
 /// Write summary.json and the dictionaries beside the data: DIR/columns.json and each
-/// case's DIR/<case>/columns.json.
-pub fn write(out: &Path, summary: &Summary, ids: &[&CaseIdentity]) -> Result<(), StoreError> {
+/// case's DIR/<case>/columns.json (with its repeats.csv's columns for the cases named in
+/// `repeats`).
+pub fn write(
+    out: &Path,
+    summary: &Summary,
+    ids: &[&CaseIdentity],
+    repeats: &[String],
+) -> Result<(), StoreError> {
     let path = out.join("summary.json");
     let bytes = summary.json(&path)?;
     write_atomic(&path, &bytes)?;
     for id in ids {
-        write_atomic(&out.join(&id.case).join("columns.json"), &case_json(id)?)?;
+        let with = repeats.contains(&id.case);
+        write_atomic(
+            &out.join(&id.case).join("columns.json"),
+            &case_json(id, with)?,
+        )?;
     }
     write_atomic(&out.join("columns.json"), &run_json(summary, ids)?)
 }
