@@ -134,7 +134,7 @@ fn runs_per_set(c: &crate::runner::store::CaseSummary) -> Option<u64> {
     c.realisation_share
         .as_ref()
         .map(|s| s.realisations as u64)
-        .filter(|&r| r >= 2 && c.samples % r == 0)
+        .filter(|&r| r >= 2 && c.samples.is_multiple_of(r))
 }
 
 /// What `run` and `merge` print: one block per case.
