@@ -210,7 +210,7 @@ fn floor_rows(o: &mut String, b: &Bench) {
     let Some(f) = &b.floor else { return };
     let _ = writeln!(
         *o,
-        "floor: the multiplications and fused multiply-adds per step per sample of {}, counted on the kernel's code (a group of its lanes), over this machine's rate of vector fused multiply-adds on one thread:",
+        "floor: the multiplications and fused multiply-adds per step per sample of {}, counted on the vector kernels' code (each group of a kernel's lanes), over this machine's rate of vector fused multiply-adds on one thread (the faster of its measurements before and after the kernel rows):",
         f.what
     );
     for r in &f.rows {
@@ -220,11 +220,13 @@ fn floor_rows(o: &mut String, b: &Bench) {
             .unwrap_or_default();
         let _ = writeln!(
             *o,
-            "  {:<24} {:>6.1} of {:>6.1} operations, {:>5.2} per ns × {} lane(s): floor {:>6.2} ns per step per sample{measured}",
+            "  {:<24} {:>6.1} of {:>6.1} operations; {:.2} per ns ({:.2} before, {:.2} after), {} samples per vector: floor {:>6.2} ns per step per sample{measured}",
             r.kernel,
             r.ops.multiply_pipe(),
             r.ops.total(),
             r.fma_per_ns,
+            r.fma_per_ns_before,
+            r.fma_per_ns_after,
             r.vector_lanes,
             r.floor_ns
         );
@@ -260,7 +262,7 @@ fn rig_rows(o: &mut String, b: &Bench) {
                 reference.and_then(|f| f.all_ops),
             ) {
                 (Some(m), Some(a), Some(m0), Some(a0)) if m0 > 0.0 && a0 > 0.0 => format!(
-                    "; operations {m:.0} multiply-pipe ({:.2}×), {a:.0} in all ({:.2}×)",
+                    "; operations {m:.1} multiply-pipe ({:.2}×), {a:.1} in all ({:.2}×)",
                     m / m0,
                     a / a0
                 ),
@@ -268,7 +270,7 @@ fn rig_rows(o: &mut String, b: &Bench) {
             };
             let _ = writeln!(
                 *o,
-                "  {:<38} {:>7.2} ns  {limit}; contact {:.0} % of the window{guide}{ops}",
+                "  {:<50} {:>7.2} ns  {limit}; contact {:.0} % of the window{guide}{ops}",
                 r.what,
                 r.ns_per_step,
                 100.0 * r.contact_fraction

@@ -59,6 +59,24 @@ impl Ops {
         self.fma + self.mul
     }
 
+    /// The mean of `all`, kind by kind (zero when empty).
+    pub fn mean(all: &[Ops]) -> Ops {
+        let n = all.len().max(1) as f64;
+        let sum = |f: fn(&Ops) -> f64| all.iter().map(f).sum::<f64>() / n;
+        Ops {
+            fma: sum(|o| o.fma),
+            mul: sum(|o| o.mul),
+            add: sum(|o| o.add),
+            div: sum(|o| o.div),
+            sqrt: sum(|o| o.sqrt),
+            compare: sum(|o| o.compare),
+            select: sum(|o| o.select),
+            max: sum(|o| o.max),
+            sign: sum(|o| o.sign),
+            mask: sum(|o| o.mask),
+        }
+    }
+
     /// Every floating-point and mask operation.
     pub fn total(&self) -> f64 {
         self.fma
@@ -325,7 +343,7 @@ pub fn per_step(group: &[Params], steps: usize) -> Option<Ops> {
     };
     let (s0, c0) = at(steps.max(1))?;
     let (s1, c1) = at(3 * steps.max(1))?;
-    let d = |k: usize| (c1[k] - c0[k]) as f64 / (s1 - s0).max(1) as f64;
+    let d = |k: usize| c1[k].saturating_sub(c0[k]) as f64 / s1.saturating_sub(s0).max(1) as f64;
     Some(Ops {
         fma: d(FMA),
         mul: d(MUL),
@@ -366,6 +384,30 @@ mod tests {
         p.basis.modes[0].phi_contact = 0.45525;
         p.basis.modes.push(second);
         p
+    }
+
+    /// The instrument: each operation of the lane type is counted once, under its kind,
+    /// however many lanes (an expression with a known count of each kind).
+    #[test]
+    fn each_operation_is_counted_once_under_its_kind() {
+        fn expression<V: Simd>() -> f64 {
+            let (x, y, z) = (V::splat(2.0), V::splat(3.0), V::splat(-1.0));
+            let a = x.mul_add(y, z); // fma
+            let b = (x * y) / z; // mul, div
+            let c = (a + b) - x; // 2 add
+            let d = (-c).abs().sqrt(); // 2 sign, sqrt
+            let m = (x.gt(y) & !y.lt(z)) | x.eq(x); // 3 compare, 3 mask
+            let e = V::select(m, d, V::keep(z.is_finite(), c)); // 2 select, 1 compare
+            let f = e.pos().greater(x).max(y); // 3 max
+            f.lane(0)
+        }
+        // by kind: fma, mul, add, div, sqrt, compare, select, max, sign, mask
+        let want = [1, 1, 2, 1, 1, 4, 2, 3, 2, 3];
+        take();
+        assert_eq!(expression::<Tally<1>>(), expression::<f64>());
+        assert_eq!(take(), want);
+        assert_eq!(expression::<Tally<8>>(), expression::<f64>());
+        assert_eq!(take(), want);
     }
 
     /// A run on the counting type is the scalar reference's run bit for bit (it does the

@@ -175,7 +175,7 @@ pub struct Bench {
     /// The cost of other supports against the study's own rig, same samples
     /// ([`crate::runner::bench_rig`]; the first case, a one-support ring study only).
     pub rig: Vec<crate::runner::bench_rig::RigTime>,
-    /// The floor of each lane kernel on the first case's nominal sample
+    /// The floor of each vector lane kernel on the first case's samples of the kernel rows
     /// ([`crate::runner::bench_floor`]).
     pub floor: Option<crate::runner::bench_floor::Floor>,
 }
@@ -677,6 +677,12 @@ pub fn bench<E: From<RunError>>(
 
     // kernel: per case its nominal sample and the first design points
     let kernel_t = opts.kernel_seconds.or(opts.quick.then_some(2.0));
+    let floor_isas: Vec<dynamics::Isa> = match opts.kernel {
+        Some(i) => vec![i],
+        None => dynamics::Isa::ALL.to_vec(),
+    };
+    // the machine's rate before the kernel rows (the floor measures it again after them)
+    let rates_before = crate::runner::bench_floor::rates(&floor_isas, repeat);
     let mut kernel = Vec::new();
     // ns per step per sample side by side on the runner's kernel, per case
     let mut batch_rate = Vec::new();
@@ -705,13 +711,14 @@ pub fn bench<E: From<RunError>>(
         first_rows.get_or_insert((pc, kernel.len()));
     }
     let floor = first_rows.and_then(|(pc, end)| {
-        let isas: Vec<dynamics::Isa> = match opts.kernel {
-            Some(i) => vec![i],
-            None => dynamics::Isa::ALL.to_vec(),
-        };
-        let what = format!("{}'s samples of the kernel rows", pc.id.case);
         let group = kernel_group(pc, kernel_t);
-        let mut f = crate::runner::bench_floor::floor(&what, &group, &isas, repeat)?;
+        let what = format!(
+            "{}'s {} samples of the kernel rows",
+            pc.id.case,
+            group.len()
+        );
+        let mut f =
+            crate::runner::bench_floor::floor(&what, &group, &floor_isas, &rates_before, repeat)?;
         for r in &mut f.rows {
             r.measured_ns = kernel[..end]
                 .iter()

@@ -699,7 +699,12 @@ fn bench_quick_reports_every_number() {
     // row of that kernel
     let floor = &b["floor"];
     let rows = floor["rows"].as_array().expect("floor rows");
-    assert_eq!(rows.len(), isas.len(), "{floor}");
+    // a row per vector instruction set run here (the scalar reference has none)
+    assert_eq!(
+        rows.len(),
+        isas.iter().filter(|&&i| i != "scalar").count(),
+        "{floor}"
+    );
     for r in rows {
         let mult = r["ops"]["fma"].as_f64().unwrap() + r["ops"]["mul"].as_f64().unwrap();
         assert!(mult > 0.0, "{floor}");
