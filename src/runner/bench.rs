@@ -651,6 +651,12 @@ fn study_times<E: From<RunError>>(
     Ok(study_runs)
 }
 
+/// The ns per step of the side-by-side row of lane kernel `name` among `rows`.
+fn batch_ns(rows: &[KernelTime], name: &str) -> Option<f64> {
+    let row = rows.iter().find(|k| k.kernel.as_deref() == Some(name));
+    row.map(|k| k.ns_per_step)
+}
+
 /// Run the benchmark on `study` (the paper study for the documented numbers), each
 /// study run's report rendered and saved by `save` (and timed with the run).
 pub fn bench<E: From<RunError>>(
@@ -677,10 +683,7 @@ pub fn bench<E: From<RunError>>(
 
     // kernel: per case its nominal sample and the first design points
     let kernel_t = opts.kernel_seconds.or(opts.quick.then_some(2.0));
-    let floor_isas: Vec<dynamics::Isa> = match opts.kernel {
-        Some(i) => vec![i],
-        None => dynamics::Isa::ALL.to_vec(),
-    };
+    let floor_isas = opts.kernel.map_or(dynamics::Isa::ALL.to_vec(), |i| vec![i]);
     // the machine's rate before the kernel rows (the floor measures it again after them)
     let rates_before = crate::runner::bench_floor::rates(&floor_isas, repeat);
     let mut kernel = Vec::new();
@@ -711,21 +714,15 @@ pub fn bench<E: From<RunError>>(
         first_rows.get_or_insert((pc, kernel.len()));
     }
     let floor = first_rows.and_then(|(pc, end)| {
-        let group = kernel_group(pc, kernel_t);
+        let (rows, group) = (&kernel[..end], kernel_group(pc, kernel_t));
         let what = format!(
             "{}'s {} samples of the kernel rows",
             pc.id.case,
             group.len()
         );
-        let mut f =
-            crate::runner::bench_floor::floor(&what, &group, &floor_isas, &rates_before, repeat)?;
-        for r in &mut f.rows {
-            r.measured_ns = kernel[..end]
-                .iter()
-                .find(|k| k.kernel.as_deref() == Some(r.kernel.as_str()))
-                .map(|k| k.ns_per_step);
-        }
-        Some(f)
+        let measured = |name: &str| batch_ns(rows, name);
+        let f = crate::runner::bench_floor::floor_of;
+        f(&what, &group, measured, &floor_isas, &rates_before, repeat)
     });
     // full-length samples per second (the kernel lines of --quick are 2-s samples)
     let full = steps(&nominal) as f64;

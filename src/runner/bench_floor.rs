@@ -156,6 +156,24 @@ pub fn floor(
     })
 }
 
+/// The floor of the samples `group` (named `what`) on each of `isas`' vector kernels
+/// ([`floor`], the rates `before` the kernel rows and now), each row beside the measured
+/// batch time of its kernel as `measured` gives it (by the kernel's name).
+pub fn floor_of(
+    what: &str,
+    group: &[Params],
+    measured: impl Fn(&str) -> Option<f64>,
+    isas: &[Isa],
+    before: &[(Isa, f64)],
+    repeat: usize,
+) -> Option<Floor> {
+    let mut f = floor(what, group, isas, before, repeat)?;
+    for r in &mut f.rows {
+        r.measured_ns = measured(&r.kernel);
+    }
+    Some(f)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
