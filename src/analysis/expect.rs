@@ -534,6 +534,7 @@ mod tests {
             failed: 0,
             first_error: None,
             motion: Vec::new(),
+            runs_per_set: 0,
         };
         let a = super::super::analyse(&AnalysisSettings::default(), &s, None);
         (s, a)

@@ -127,6 +127,9 @@ pub struct Samples {
     pub failed: usize,
     /// The first failed sample's error message, if any.
     pub first_error: Option<String>,
+    /// A random drive's force realisations per parameter set R (each row a run when R ≥
+    /// 2, the verdict's reasons then count runs); 0 or 1: each row is a sample.
+    pub runs_per_set: usize,
 }
 
 /// Sensitivity of the response to one variable. A value that is not a finite number is
@@ -463,6 +466,7 @@ fn decide_case(
             regimes: s.regimes.as_deref(),
             failed: s.failed,
             first_error: s.first_error.as_deref(),
+            runs_per_set: s.runs_per_set,
             gap_range,
             bootstrap: st.bootstrap,
             seed: st.seed,
@@ -596,6 +600,7 @@ mod tests {
             failed: 0,
             first_error: None,
             motion: Vec::new(),
+            runs_per_set: 0,
         }
     }
 

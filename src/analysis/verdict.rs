@@ -436,6 +436,10 @@ pub struct DecideInput<'a> {
     pub failed: usize,
     /// The first failure's message, if any.
     pub first_error: Option<&'a str>,
+    /// A random drive's force realisations per parameter set R: with R ≥ 2 each row is a
+    /// run (one set, one realisation of the force), and the reasons count runs ([`Rows`]);
+    /// 0 or 1: each row is a sample.
+    pub runs_per_set: usize,
     /// The range of the gap g (mm, its display unit) over the samples, when it is a random
     /// variable.
     pub gap_range: Option<(f64, f64)>,
@@ -513,8 +517,9 @@ fn peaks_outcome(modes: usize, n: usize, input: &DecideInput, decisive: bool) ->
         );
         if decisive {
             format!(
-                "{head}: about {} samples ({SETTLE_FACTOR} × {n}) would settle it",
-                SETTLE_FACTOR * n
+                "{head}: about {} {} ({SETTLE_FACTOR} × {n}) would settle it",
+                SETTLE_FACTOR * n,
+                Rows::of(input).word(SETTLE_FACTOR * n)
             )
         } else {
             format!("{head}; the verdict rests on the other rules")
@@ -533,10 +538,46 @@ fn rule(rule: Rule, value: f64, threshold: f64, pass: bool, text: String) -> Rul
     }
 }
 
+/// What a case's rows are, in the reasons' words (issue 32): samples, or, for a random
+/// drive of R ≥ 2 force realisations per parameter set, runs (a set and one realisation).
+#[derive(Debug, Clone, Copy)]
+struct Rows(usize);
+
+impl Rows {
+    fn of(input: &DecideInput) -> Self {
+        Rows(input.runs_per_set)
+    }
+
+    /// "sample" or "run", plural unless `n` is 1.
+    fn word(self, n: usize) -> &'static str {
+        match (self.0 >= 2, n == 1) {
+            (false, true) => "sample",
+            (false, false) => "samples",
+            (true, true) => "run",
+            (true, false) => "runs",
+        }
+    }
+
+    /// What to run for `rows` successful rows: "at least K samples", or with R runs per
+    /// set "at least ⌈K/R⌉ parameter sets (R runs each)", `sampling.samples` counting sets.
+    fn at_least(self, rows: usize) -> String {
+        if self.0 >= 2 {
+            format!(
+                "at least {} parameter sets ({} runs each)",
+                rows.div_ceil(self.0),
+                self.0
+            )
+        } else {
+            format!("at least {rows} samples")
+        }
+    }
+}
+
 /// The one reason there is nothing to judge, if there is none: no successful sample, an
 /// analytic model, no sample touching the support, or W̄ = 0 for every sample.
 fn nothing_to_judge(input: &DecideInput) -> Option<RuleOutcome> {
     let n = input.response.len();
+    let rows = Rows::of(input);
     if n == 0 {
         let total = input.failed;
         let err = input
@@ -555,10 +596,12 @@ fn nothing_to_judge(input: &DecideInput) -> Option<RuleOutcome> {
             1.0,
             false,
             if total == 0 {
-                "no sample was run, so there is nothing to judge".into()
+                format!("no {} was run, so there is nothing to judge", rows.word(1))
             } else {
                 format!(
-                    "every one of the {total} samples failed to simulate, so there is nothing to judge; the failed samples and their errors are in samples.csv{err}"
+                    "every one of the {total} {} failed to simulate, so there is nothing to judge; the failed {} and their errors are in samples.csv{err}",
+                    rows.word(total),
+                    rows.word(2)
                 )
             },
         ));
@@ -590,7 +633,8 @@ fn nothing_to_judge(input: &DecideInput) -> Option<RuleOutcome> {
             0.0,
             false,
             format!(
-                "the tube never touches the support in any of the {n} samples: the gap{gap} is larger than any displacement of the tube (is the gap in metres?)"
+                "the tube never touches the support in any of the {n} {}: the gap{gap} is larger than any displacement of the tube (is the gap in metres?)",
+                rows.word(n)
             ),
         ));
     }
@@ -600,7 +644,10 @@ fn nothing_to_judge(input: &DecideInput) -> Option<RuleOutcome> {
             0.0,
             0.0,
             false,
-            format!("W̄ is 0 in every one of the {n} samples: there is no wear work to judge"),
+            format!(
+                "W̄ is 0 in every one of the {n} {}: there is no wear work to judge",
+                rows.word(n)
+            ),
         )
     })
 }
@@ -653,6 +700,16 @@ pub fn decide(
     }
     let n = input.response.len();
     let mut v = verdict(rules, modes, regimes, extremes_ratio);
+    if Rows::of(input).0 >= 2 {
+        // the regime shares are of runs (verdict's words are of samples)
+        for r in v
+            .reasons
+            .iter_mut()
+            .filter(|r| r.rule == Rule::DominantRegime)
+        {
+            r.text = r.text.replacen("samples are", "runs are", 1);
+        }
+    }
     if let Some(g) = input.motion {
         with_motion_rule(&mut v, g, regimes, rules);
     }
@@ -672,10 +729,10 @@ pub fn decide(
                 rules.min_samples as f64,
                 false,
                 format!(
-                    "only {n} successful sample{}, fewer than the {} the verdict needs (analysis.verdict.min_samples): run at least {} samples to settle it",
-                    if n == 1 { "" } else { "s" },
+                    "only {n} successful {}, fewer than the {} the verdict needs (analysis.verdict.min_samples): run {} to settle it",
+                    Rows::of(input).word(n),
                     rules.min_samples,
-                    rules.min_samples + input.failed
+                    Rows::of(input).at_least(rules.min_samples + input.failed)
                 ),
             ),
         );
@@ -909,6 +966,7 @@ mod tests {
                 regimes: Some(regimes),
                 failed: 0,
                 first_error: None,
+                runs_per_set: 0,
                 gap_range: None,
                 bootstrap,
                 seed: 7,
@@ -1104,6 +1162,87 @@ mod tests {
     }
 
     #[test]
+    fn a_random_drive_of_several_realisations_counts_runs() {
+        // R = 2 force realisations per parameter set: each row is a run, and every reason
+        // that counts rows says runs (and what to run in parameter sets); R = 1 says samples
+        let rules = VerdictRules::default();
+        let count = |_: &[f64]| 1;
+        let dip_p = |_: &[f64]| 1.0;
+        let y = two_groups(4, 0.0, 0.5);
+        let regimes = vec!["impact_sliding".to_string(); 4];
+        let base = DecideInput {
+            response: &y,
+            regimes: Some(&regimes),
+            failed: 3,
+            first_error: None,
+            runs_per_set: 2,
+            gap_range: None,
+            bootstrap: 0,
+            seed: 0,
+            dip_p_value: 1.0,
+            bimodality_coefficient: 0.0,
+            bandwidth_fallback: None,
+            resample_dip_p: &dip_p,
+            motion: None,
+            modes_at: None,
+            prominence: 0.05,
+        };
+        let shares = reg(&[("impact_sliding", 0.75), ("rubbing", 0.25)]);
+        let v = decide(&rules, 1, &shares, 2.0, &base, &count);
+        assert_eq!(v.verdict, Verdict::Inconclusive);
+        let t = &v.reasons[0].text;
+        assert!(
+            t.contains("only 4 successful runs, fewer than the 30")
+                && t.contains("run at least 17 parameter sets (2 runs each)"),
+            "{t}"
+        );
+        let d = reason(&v, Rule::DominantRegime);
+        assert!(d.text.contains(" of runs are impact"), "{}", d.text);
+        let one = decide(
+            &rules,
+            1,
+            &shares,
+            2.0,
+            &DecideInput {
+                runs_per_set: 1,
+                ..base
+            },
+            &count,
+        );
+        let t = &one.reasons[0].text;
+        assert!(
+            t.contains("only 4 successful samples") && t.contains("at least 33 samples"),
+            "{t}"
+        );
+        assert!(
+            reason(&one, Rule::DominantRegime)
+                .text
+                .contains(" of samples are ")
+        );
+        let none = decide(
+            &rules,
+            0,
+            &reg(&[]),
+            f64::NAN,
+            &DecideInput {
+                response: &[],
+                ..base
+            },
+            &count,
+        );
+        assert!(
+            none.reasons[0]
+                .text
+                .contains("every one of the 3 runs failed")
+                && none.reasons[0]
+                    .text
+                    .contains("the failed runs and their errors"),
+            "{}",
+            none.reasons[0].text
+        );
+    }
+
+    #[test]
     fn nothing_to_judge_is_no_verdict_in_words() {
         let rules = VerdictRules::default();
         let count = |_: &[f64]| 1;
@@ -1113,6 +1252,7 @@ mod tests {
             regimes: None,
             failed: 8,
             first_error: Some("sample 0: simulation diverged at t = 0.0006 s"),
+            runs_per_set: 0,
             gap_range: None,
             bootstrap: 10,
             seed: 0,

@@ -29,8 +29,9 @@
 //! happens); the amplitudes above divide G out. A study's frequencies are at most
 //! 1/(8 dt) (checked), so that M ≥ 1 always meets h ≤ 1/(8 f_hi). Each line's phase
 //! advances on the coarse grid by a rotation recurrence, recomputed exactly every 1024
-//! coarse steps (as [`super::drive::Oscillator`]). Memory per sample: 5 numbers per line
-//! and direction, whatever the duration.
+//! coarse steps (as [`super::drive::Oscillator`]). Memory per sample: 7 numbers per line
+//! and direction (frequency, phase, amplitude, the rotation and its step), whatever the
+//! duration.
 //!
 //! A realisation is a pure function of (`seed`, `stream`) (the caller's key: the study's
 //! seed, and the case and sample), through [`crate::rng::stream`]; every lane kernel does

@@ -465,6 +465,7 @@ pub fn analysis_input(
             .iter()
             .find(|r| !r.error.is_empty())
             .map(|r| format!("sample {}: {}", r.index, r.error)),
+        runs_per_set: id.r() as usize,
         ..Default::default()
     };
     for r in rows.iter().filter(|r| r.error.is_empty() && role(r) <= 1) {

@@ -93,6 +93,7 @@ fn samples(y: &[f64]) -> Samples {
         ),
         failed: 0,
         first_error: None,
+        runs_per_set: 0,
     }
 }
 

@@ -142,7 +142,16 @@ fn realisations_rows_map_sets_and_share_inputs() {
     assert_eq!(sum["cases"][0]["samples"], 10);
     let s = share["share"].as_f64().unwrap();
     assert!((0.0..=1.0).contains(&s), "{share}");
+    // the verdict counts runs, and says what to run in parameter sets (10 of the 30 runs
+    // the verdict needs: 15 sets of 2)
+    let why = sum["cases"][0]["reasons"][0]["text"].as_str().unwrap();
+    assert!(
+        why.contains("only 10 successful runs, fewer than the 30")
+            && why.contains("run at least 15 parameter sets (2 runs each)"),
+        "{why}"
+    );
     let html = read(format!("{out}/index.html"));
+    assert!(html.contains("only 10 successful runs"));
     assert!(html.contains("Where the spread of W̄ comes from"));
     assert!(html.contains("5 parameter sets × 2 force realisations = 10 runs"));
     assert!(html.contains("estimated from 5 parameter sets × 2 realisations"));

@@ -343,6 +343,7 @@ mod tests {
             failed: 0,
             first_error: None,
             motion: Vec::new(),
+            runs_per_set: 0,
         }
     }
 

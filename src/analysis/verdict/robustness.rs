@@ -460,6 +460,7 @@ mod tests {
                 regimes: Some(&regimes),
                 failed: 0,
                 first_error: None,
+                runs_per_set: 0,
                 gap_range: None,
                 bootstrap: 0,
                 seed: 0,
