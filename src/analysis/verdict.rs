@@ -7,7 +7,10 @@
 pub mod motion;
 mod representatives;
 mod robustness;
+mod rows;
 mod stability;
+
+use rows::Rows;
 
 pub use motion::{MotionColumns, MotionFeature, MotionGroups, motion_groups};
 pub use representatives::{Representative, Role, representatives};
@@ -538,41 +541,6 @@ fn rule(rule: Rule, value: f64, threshold: f64, pass: bool, text: String) -> Rul
     }
 }
 
-/// What a case's rows are, in the reasons' words (issue 32): samples, or, for a random
-/// drive of R ≥ 2 force realisations per parameter set, runs (a set and one realisation).
-#[derive(Debug, Clone, Copy)]
-struct Rows(usize);
-
-impl Rows {
-    fn of(input: &DecideInput) -> Self {
-        Rows(input.runs_per_set)
-    }
-
-    /// "sample" or "run", plural unless `n` is 1.
-    fn word(self, n: usize) -> &'static str {
-        match (self.0 >= 2, n == 1) {
-            (false, true) => "sample",
-            (false, false) => "samples",
-            (true, true) => "run",
-            (true, false) => "runs",
-        }
-    }
-
-    /// What to run for `rows` successful rows: "at least K samples", or with R runs per
-    /// set "at least ⌈K/R⌉ parameter sets (R runs each)", `sampling.samples` counting sets.
-    fn at_least(self, rows: usize) -> String {
-        if self.0 >= 2 {
-            format!(
-                "at least {} parameter sets ({} runs each)",
-                rows.div_ceil(self.0),
-                self.0
-            )
-        } else {
-            format!("at least {rows} samples")
-        }
-    }
-}
-
 /// The one reason there is nothing to judge, if there is none: no successful sample, an
 /// analytic model, no sample touching the support, or W̄ = 0 for every sample.
 fn nothing_to_judge(input: &DecideInput) -> Option<RuleOutcome> {
@@ -700,7 +668,7 @@ pub fn decide(
     }
     let n = input.response.len();
     let mut v = verdict(rules, modes, regimes, extremes_ratio);
-    if Rows::of(input).0 >= 2 {
+    if Rows::of(input).are_runs() {
         // the regime shares are of runs (verdict's words are of samples)
         for r in v
             .reasons

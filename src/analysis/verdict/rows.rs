@@ -1,0 +1,44 @@
+//! The words for a case's rows in the verdict's reasons: samples, or runs for a random
+//! drive of several force realisations per parameter set (issue 32).
+
+use super::DecideInput;
+
+/// What a case's rows are, in the reasons' words (issue 32): samples, or, for a random
+/// drive of R ≥ 2 force realisations per parameter set, runs (a set and one realisation).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Rows(usize);
+
+impl Rows {
+    pub(super) fn of(input: &DecideInput) -> Self {
+        Rows(input.runs_per_set)
+    }
+
+    /// Whether the rows are runs (R ≥ 2).
+    pub(super) fn are_runs(self) -> bool {
+        self.0 >= 2
+    }
+
+    /// "sample" or "run", plural unless `n` is 1.
+    pub(super) fn word(self, n: usize) -> &'static str {
+        match (self.are_runs(), n == 1) {
+            (false, true) => "sample",
+            (false, false) => "samples",
+            (true, true) => "run",
+            (true, false) => "runs",
+        }
+    }
+
+    /// What to run for `rows` successful rows: "at least K samples", or with R runs per
+    /// set "at least ⌈K/R⌉ parameter sets (R runs each)", `sampling.samples` counting sets.
+    pub(super) fn at_least(self, rows: usize) -> String {
+        if self.are_runs() {
+            format!(
+                "at least {} parameter sets ({} runs each)",
+                rows.div_ceil(self.0),
+                self.0
+            )
+        } else {
+            format!("at least {rows} samples")
+        }
+    }
+}
