@@ -350,6 +350,17 @@ pub fn verdict(
     regimes: &RegimeShares,
     extremes_ratio: f64,
 ) -> Decision {
+    verdict_of(rules, modes, regimes, extremes_ratio, Rows::SAMPLES)
+}
+
+/// [`verdict`], the regime shares counted in `rows`' words (samples, or runs).
+fn verdict_of(
+    rules: &VerdictRules,
+    modes: usize,
+    regimes: &RegimeShares,
+    extremes_ratio: f64,
+    rows: Rows,
+) -> Decision {
     let regimes = listed(regimes);
     let (dom_name, dom) = regimes
         .iter()
@@ -385,11 +396,12 @@ pub fn verdict(
         rules.min_dominant_regime,
         dom >= rules.min_dominant_regime,
         if others.is_empty() {
-            format!("all samples are {dom_name}")
+            format!("all {} are {dom_name}", rows.word(2))
         } else {
             format!(
-                "{} of samples are {dom_name}, {}",
+                "{} of {} are {dom_name}, {}",
                 limits_text::across(dom, rules.min_dominant_regime, Kind::Share),
+                rows.word(2),
                 others.join(", ")
             )
         },
@@ -667,17 +679,7 @@ pub fn decide(
         };
     }
     let n = input.response.len();
-    let mut v = verdict(rules, modes, regimes, extremes_ratio);
-    if Rows::of(input).are_runs() {
-        // the regime shares are of runs (verdict's words are of samples)
-        for r in v
-            .reasons
-            .iter_mut()
-            .filter(|r| r.rule == Rule::DominantRegime)
-        {
-            r.text = r.text.replacen("samples are", "runs are", 1);
-        }
-    }
+    let mut v = verdict_of(rules, modes, regimes, extremes_ratio, Rows::of(input));
     if let Some(g) = input.motion {
         with_motion_rule(&mut v, g, regimes, rules);
     }

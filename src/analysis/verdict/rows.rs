@@ -9,6 +9,9 @@ use super::DecideInput;
 pub(super) struct Rows(usize);
 
 impl Rows {
+    /// Each row a sample.
+    pub(super) const SAMPLES: Rows = Rows(0);
+
     pub(super) fn of(input: &DecideInput) -> Self {
         Rows(input.runs_per_set)
     }
