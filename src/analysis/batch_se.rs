@@ -58,14 +58,21 @@ impl BatchSe {
         share_limit(self.threshold_pct / 100.0)
     }
 
-    /// The check in a plain sentence (never NaN or inf in words).
+    /// The check in a plain sentence (never NaN or inf in words), each row a sample.
     pub fn sentence(&self) -> String {
+        self.sentence_of(super::verdict::Rows::SAMPLES)
+    }
+
+    /// [`Self::sentence`] with the rows in `rows`' words: samples, or the runs of a
+    /// random drive of several force realisations per parameter set.
+    pub fn sentence_of(&self, rows: super::verdict::Rows) -> String {
         let (n, k) = (self.samples, self.flagged);
-        let of = |k: u64| if k == 1 { "sample" } else { "samples" };
+        let of = |k: u64| rows.word(usize::try_from(k).unwrap_or(usize::MAX));
+        let row = rows.word(1);
         if k == 0 {
             format!(
                 "Batch-means standard error of W̄ over the averaging window (10 batches): \
-                 none of the {n} {} exceeds {} of its W̄; the largest is {} (sample {}).",
+                 none of the {n} {} exceeds {} of its W̄; the largest is {} ({row} {}).",
                 of(n),
                 self.threshold_text(),
                 self.max_text(),
@@ -74,13 +81,14 @@ impl BatchSe {
         } else {
             format!(
                 "Batch-means standard error of W̄ over the averaging window (10 batches): \
-                 {k} of the {n} {} exceed {} of their W̄ (the largest: {}, sample {}); the \
-                 averaging window may be too short for those samples' W̄ — a longer \
+                 {k} of the {n} {} exceed {} of their W̄ (the largest: {}, {row} {}); the \
+                 averaging window may be too short for those {}' W̄ — a longer \
                  `time.t_end` (a longer window after `time.t_avg`) would settle it.",
                 of(n),
                 self.threshold_text(),
                 self.max_text(),
-                self.max_index
+                self.max_index,
+                of(2)
             )
         }
     }
@@ -112,5 +120,25 @@ mod tests {
             "{}",
             c.sentence()
         );
+    }
+
+    /// With several force realisations per parameter set the rows are runs: the sentence
+    /// counts runs and names the largest's run; one realisation per set counts samples.
+    #[test]
+    fn counts_runs_with_several_realisations_per_set() {
+        use crate::analysis::verdict::Rows;
+        let c = check(&[(0, 1.0), (3, 6.0), (5, 0.2)], 5.0).unwrap();
+        let s = c.sentence_of(Rows::per_set(2));
+        assert!(s.contains("1 of the 3 runs exceed 5 %"), "{s}");
+        assert!(s.contains("the largest: 6 %, run 3"), "{s}");
+        assert!(s.contains("for those runs' W̄"), "{s}");
+        assert!(!s.contains("sample"), "{s}");
+        assert_eq!(c.sentence_of(Rows::per_set(1)), c.sentence());
+        assert_eq!(c.sentence_of(Rows::per_set(0)), c.sentence());
+        let one = check(&[(4, 1.0)], 5.0)
+            .unwrap()
+            .sentence_of(Rows::per_set(3));
+        assert!(one.contains("none of the 1 run exceeds 5 %"), "{one}");
+        assert!(one.contains("(run 4)"), "{one}");
     }
 }

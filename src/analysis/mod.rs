@@ -132,6 +132,13 @@ pub struct Samples {
     pub runs_per_set: usize,
 }
 
+impl Samples {
+    /// What a row is, in words: a sample, or a run (R ≥ 2 realisations per set).
+    pub fn rows(&self) -> verdict::Rows {
+        verdict::Rows::per_set(self.runs_per_set as u64)
+    }
+}
+
 /// Sensitivity of the response to one variable. A value that is not a finite number is
 /// written null in summary.json and read back as NaN ([`nullable`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -10,7 +10,7 @@ mod robustness;
 mod rows;
 mod stability;
 
-use rows::Rows;
+pub use rows::Rows;
 
 pub use motion::{MotionColumns, MotionFeature, MotionGroups, motion_groups};
 pub use representatives::{Representative, Role, representatives};

@@ -5,7 +5,7 @@
 use super::planning::{measured_text, wear_view};
 use super::*;
 use crate::analysis::planning::MeasuredPosition;
-use crate::analysis::verdict::{Role, Verdict, regime_words};
+use crate::analysis::verdict::{Role, Rows, Verdict, regime_words};
 use crate::dynamics::Regime;
 use crate::units::MM;
 
@@ -16,6 +16,8 @@ pub(super) const SCATTER_POINTS: usize = 5000;
 pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseView {
     let (rc, id) = (&cr.rc, &cr.id);
     let s: &analysis::Samples = &cr.analysed.samples;
+    // what a row is: a sample, or a run of a random drive's several realisations per set
+    let rows = s.rows();
     let a: &CaseAnalysis = &cr.analysed.analysis;
     let planning = &cr.analysed.planning;
     let unit = if rig { "mW" } else { "" };
@@ -25,9 +27,13 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
         "y".to_string()
     };
     let position = planning.measured.as_ref().filter(|_| rig);
-    let wear = planning.wear.as_ref().filter(|_| rig).map(wear_view);
+    let wear = planning
+        .wear
+        .as_ref()
+        .filter(|_| rig)
+        .map(|w| wear_view(w, rows));
     let pdf_svg = pdf_svg(a, s, position, &ylab);
-    let (drive_svg, drive_caption) = super::drive::drive_figure(cr.drive.as_ref());
+    let (drive_svg, drive_caption) = super::drive::drive_figure(cr.drive.as_ref(), rows);
     let columns = crate::runner::store::units::input_columns(rc);
     let scatter = scatter_figures(a, s, &columns, rig, &ylab);
     let wear_name = crate::runner::store::supports::wear_specimen_name(&cr.rc.study);
@@ -35,11 +41,11 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
         .filter(|_| rig)
         .map(|t| motion(t, &columns, &wear_name))
         .collect();
-    let (marks_caption, motions_title) = motion_words(a, &motions, rig);
+    let (marks_caption, motions_title) = motion_words(a, &motions, rig, rows);
     let shoulders_text = shoulder_text(&a.shoulders, id.analysis.prominence, rig);
     let response = if rig { "W̄" } else { "y" };
-    let sens = sensitivity_section(&a.sensitivity, response);
-    let (convergence_svg, convergence) = convergence_section(&a.convergence, &ylab);
+    let sens = sensitivity_section(&a.sensitivity, response, rows.word(2));
+    let (convergence_svg, convergence) = convergence_section(&a.convergence, &ylab, rows);
     let d = &a.dispersion;
     let stats = stats_rows(a, s, unit);
     let regimes = regime_rows(a);
@@ -48,14 +54,7 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
     // no successful sample: one sentence instead of statistics, figures and tables drawn
     // from no data
     let empty = d.n == 0;
-    let no_statistics = if empty {
-        format!(
-            "No sample of this case simulated ({} of {} failed): there are no statistics; the errors are in",
-            cs.failed, cs.done
-        )
-    } else {
-        String::new()
-    };
+    let no_statistics = no_statistics(empty, rows, cs);
     let keep = |x: String| if empty { String::new() } else { x };
     let whirl_text = cr
         .whirl
@@ -108,7 +107,7 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
             cs.batch_se
                 .as_ref()
                 .filter(|_| rig)
-                .map(|b| b.sentence())
+                .map(|b| b.sentence_of(rows))
                 .unwrap_or_default(),
         ),
         batch_se_flagged: cs.batch_se.as_ref().is_some_and(|b| b.flagged > 0),
@@ -131,6 +130,20 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
             "Distribution of the response y".into()
         },
     }
+}
+
+/// The sentence of a case without a successful row (`empty`; the link to samples.csv
+/// follows), else nothing.
+fn no_statistics(empty: bool, rows: Rows, cs: &CaseSummary) -> String {
+    if !empty {
+        return String::new();
+    }
+    format!(
+        "No {} of this case simulated ({} of {} failed): there are no statistics; the errors are in",
+        rows.word(1),
+        cs.failed,
+        cs.done
+    )
 }
 
 /// The share of each regime among the samples, in words and % (the regimes present).
@@ -167,10 +180,11 @@ fn pdf_svg(
             x: p.wbar_mw,
         });
     }
+    let rows = s.rows().word(2);
     let marks_legend = if position.is_some() {
-        "representative samples; test: the measured result"
+        format!("representative {rows}; test: the measured result")
     } else {
-        "representative samples"
+        format!("representative {rows}")
     };
     figures::pdf_figure_with(
         &figures::PdfData {
@@ -179,9 +193,10 @@ fn pdf_svg(
             grid: &a.kde.grid,
             kde: &a.kde.density,
             samples: &s.response,
+            rug: &format!("{rows} (one tick each)"),
         },
         &marks,
-        marks_legend,
+        &marks_legend,
         ylab,
     )
 }
@@ -204,7 +219,10 @@ fn scatter_figures(
     let n_all = s.response.len();
     let n_shown = n_all.min(SCATTER_POINTS);
     let shown_note = if n_shown < n_all {
-        format!(" (the first {n_shown} of the {n_all} samples)")
+        format!(
+            " (the first {n_shown} of the {n_all} {})",
+            s.rows().word(n_all)
+        )
     } else {
         String::new()
     };
@@ -258,27 +276,28 @@ fn scatter_figures(
 
 /// The pdf caption's words on the marks it draws, and the motions' title naming the
 /// motions shown.
-fn motion_words(a: &CaseAnalysis, motions: &[Motion], rig: bool) -> (String, String) {
+fn motion_words(a: &CaseAnalysis, motions: &[Motion], rig: bool, rows: Rows) -> (String, String) {
     let shown: Vec<String> = motions.iter().map(|m| m.label.clone()).collect();
+    let (row, many) = (rows.word(1), rows.word(2));
     let marks_caption = match (shown.len(), a.representatives.len()) {
         (0, 0) => String::new(),
         (0, _) => format!(
-            "; the dashed lines mark the representative samples: {}",
+            "; the dashed lines mark the representative {many}: {}",
             a.representatives
                 .iter()
                 .map(|r| format!("{} ({})", r.label, role_words(r.role, rig)))
                 .collect::<Vec<_>>()
                 .join(", ")
         ),
-        (1, _) => format!("; {} is the sample whose motion is shown below", shown[0]),
+        (1, _) => format!("; {} is the {row} whose motion is shown below", shown[0]),
         _ => format!(
-            "; {} are the samples whose motions are shown below",
+            "; {} are the {many} whose motions are shown below",
             and_list(&shown)
         ),
     };
     let motions_title = match shown.len() {
-        1 => format!("Motion of the sample {}", shown[0]),
-        _ => format!("Motions of the samples {}", and_list(&shown)),
+        1 => format!("Motion of the {row} {}", shown[0]),
+        _ => format!("Motions of the {many} {}", and_list(&shown)),
     };
     (marks_caption, motions_title)
 }
@@ -292,10 +311,12 @@ struct SensitivitySection {
     notes: Vec<String>,
 }
 
-/// The sensitivity part of a case whose response is `response` (W̄ or y).
+/// The sensitivity part of a case whose response is `response` (W̄ or y), its rows
+/// called `many` ("samples", "runs").
 fn sensitivity_section(
     sens: &[analysis::VariableSensitivity],
     response: &str,
+    many: &str,
 ) -> SensitivitySection {
     let groups: Vec<String> = sens.iter().map(|v| v.variable.clone()).collect();
     let saltelli = sens.iter().any(|v| v.st.is_some());
@@ -344,7 +365,7 @@ fn sensitivity_section(
         "No sensitivity indices: the case has no sampled variable to rank".to_string()
     } else {
         format!(
-            "Sensitivity indices of each variable: |Spearman| and |PRCC| are the rank and partial rank correlations with the sign dropped; S1 (given data) is the first-order Sobol index estimated from the samples themselves{}{}",
+            "Sensitivity indices of each variable: |Spearman| and |PRCC| are the rank and partial rank correlations with the sign dropped; S1 (given data) is the first-order Sobol index estimated from the {many} themselves{}{}",
             if saltelli {
                 "; S1 (Saltelli) and ST (Jansen) are the first-order and total-effect indices from the Saltelli design"
             } else {
@@ -361,7 +382,7 @@ fn sensitivity_section(
         rows,
         svg,
         caption,
-        terms: sensitivity_terms(response, saltelli),
+        terms: sensitivity_terms(response, saltelli, many),
         notes,
     }
 }
@@ -370,6 +391,7 @@ fn sensitivity_section(
 fn convergence_section(
     c: &[analysis::convergence::ConvergencePoint],
     ylab: &str,
+    rows: Rows,
 ) -> (String, Vec<Vec<String>>) {
     use analysis::convergence::{Banded, ConvergencePoint};
     let band = |label: &str, f: &dyn Fn(&ConvergencePoint) -> Banded| figures::Band {
@@ -379,7 +401,7 @@ fn convergence_section(
         lo: c.iter().map(|p| f(p).lo).collect(),
         hi: c.iter().map(|p| f(p).hi).collect(),
     };
-    let svg = figures::convergence_figure(
+    let svg = figures::convergence_figure_of(
         &[
             band("5 % quantile", &|p| p.q05),
             band("mean", &|p| p.mean),
@@ -387,6 +409,7 @@ fn convergence_section(
             band("95 % quantile", &|p| p.q95),
         ],
         ylab,
+        rows.word(2),
     );
     let banded = |b: Banded| format!("{} [{}, {}]", g(b.value), g(b.lo), g(b.hi));
     let rows = c
@@ -407,11 +430,13 @@ fn convergence_section(
 /// The statistics table of a case (`unit`: the response's).
 fn stats_rows(a: &CaseAnalysis, s: &analysis::Samples, unit: &str) -> Vec<(String, String)> {
     let d = &a.dispersion;
+    let rows = s.rows();
     // a statistic that needs more successful samples than the case has: a dash and why
     let needs = |k: usize, value: String| {
         if d.n < k {
             format!(
-                "– (needs at least {k} successful samples; this case has {})",
+                "– (needs at least {k} successful {}; this case has {})",
+                rows.word(k),
                 d.n
             )
         } else {
@@ -437,7 +462,7 @@ fn stats_rows(a: &CaseAnalysis, s: &analysis::Samples, unit: &str) -> Vec<(Strin
         }
     };
     vec![
-        ("samples used".into(), d.n.to_string()),
+        (format!("{} used", rows.word(2)), d.n.to_string()),
         (
             "min / median / max".into(),
             format!("{} / {} / {} {unit}", g(d.min), g(d.q50), g(d.max)),
@@ -556,7 +581,7 @@ fn negative_indices(sens: &[analysis::VariableSensitivity], response: &str) -> V
 }
 
 /// What each sensitivity measure of the table means, one line each.
-fn sensitivity_terms(response: &str, saltelli: bool) -> Vec<(String, String)> {
+fn sensitivity_terms(response: &str, saltelli: bool, rows: &str) -> Vec<(String, String)> {
     let mut t = vec![
         (
             "Spearman ρ".to_string(),
@@ -573,7 +598,7 @@ fn sensitivity_terms(response: &str, saltelli: bool) -> Vec<(String, String)> {
         (
             "S1 (first-order Sobol index)".to_string(),
             format!(
-                "the share of the variance of {response} that this variable explains on its own; from 0 to 1, estimated here from the samples themselves."
+                "the share of the variance of {response} that this variable explains on its own; from 0 to 1, estimated here from the {rows} themselves."
             ),
         ),
     ];

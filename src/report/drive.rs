@@ -124,7 +124,10 @@ pub(super) fn drive_params(
 /// Welch estimate of the force generated for sample 0; a harmonic force's orbit
 /// (F_x, F_y) over one period; a measured history's F_x(t) and F_y(t) as replayed;
 /// nothing for the eccentric generator.
-pub(super) fn drive_figure(d: Option<&crate::runner::drive_data::DriveData>) -> (String, String) {
+pub(super) fn drive_figure(
+    d: Option<&crate::runner::drive_data::DriveData>,
+    rows: crate::analysis::verdict::Rows,
+) -> (String, String) {
     use super::figures::{
         SpectrumCurve, force_history_figure, force_orbit_figure, spectrum_figure,
     };
@@ -183,7 +186,12 @@ pub(super) fn drive_figure(d: Option<&crate::runner::drive_data::DriveData>) -> 
             (
                 spectrum_figure(f_hz, &curves, "the PSD (N²/Hz)", "Drive force spectrum"),
                 format!(
-                    "The random force's target one-sided PSD against the Welch estimate (Hann segments of {segment} steps, half overlapping) of the force generated for sample 0 at the nominal values, over {} s",
+                    "The random force's target one-sided PSD against the Welch estimate (Hann segments of {segment} steps, half overlapping) of the force generated for {} at the nominal values, over {} s",
+                    if rows.are_runs() {
+                        "run 0 (parameter set 0, realisation 0)"
+                    } else {
+                        "sample 0"
+                    },
                     num(*seconds)
                 ),
             )

@@ -210,6 +210,7 @@ fn context(r: &RunResult) -> Context {
                     .map(|c| c.rc.nominal_params().contact.shape)
                     .collect::<Vec<_>>(),
             ),
+            realisation::study_rows(st),
         ),
         fixed,
         case_names: resolved.iter().map(|r| r.name.clone()).collect(),
@@ -227,7 +228,7 @@ fn context(r: &RunResult) -> Context {
         plausibility_results: r
             .cases
             .iter()
-            .flat_map(|c| supports::untouched_notes(&c.analysed.name, &c.analysed.supports))
+            .flat_map(|c| supports::untouched_notes_of(&c.analysed))
             .collect(),
         assumptions: assumptions(st),
         designs: design_comparisons(&sections.by_signature, rig),
@@ -280,8 +281,7 @@ fn case_sections(r: &RunResult, rig: bool) -> Sections<'_> {
         let mut view = case_view(cr, cs, rig);
         view.features = motion::features_view(r, cr, rig);
         if rig {
-            view.verdict_rules =
-                motion::verdict_rules(&cr.analysed.analysis.rule_settings, &r.summary.overrides);
+            view.verdict_rules = motion::verdict_rules_of(&cr.analysed, &r.summary.overrides);
         }
         out.cases.push(view);
         out.by_signature.push((
@@ -522,7 +522,7 @@ fn provenance_view(r: &RunResult) -> Prov {
         date: prov
             .and_then(|p| p.date_utc.clone())
             .unwrap_or_else(|| "–".into()),
-        history: history(prov),
+        history: history(prov, realisation::study_rows(&r.study.study)),
         overrides: if summary.overrides.is_empty() {
             "none".into()
         } else {

@@ -6,7 +6,7 @@
 
 use super::figures::{FeaturesFigure, features_figure};
 use crate::analysis::limits_text;
-use crate::analysis::verdict::{Move, RuleSetting};
+use crate::analysis::verdict::{Move, Rows, RuleSetting};
 use crate::runner::{CaseResult, RunResult};
 use crate::study::regime_rules::{RuleRow, regime_rules};
 use serde::Serialize;
@@ -28,9 +28,22 @@ pub(super) struct VerdictRuleRow {
     what: String,
 }
 
+/// [`verdict_rules`] of an analysed case, its rows in their words.
+pub(super) fn verdict_rules_of(
+    a: &crate::runner::Analysed,
+    overrides: &[String],
+) -> Vec<VerdictRuleRow> {
+    verdict_rules(&a.analysis.rule_settings, overrides, a.samples.rows())
+}
+
 /// The verdict's rule parameters of a case (`settings`, [`RuleSetting`]) for the page;
-/// `overrides`: the run's `--set` arguments (a key given there is "command line").
-pub(super) fn verdict_rules(settings: &[RuleSetting], overrides: &[String]) -> Vec<VerdictRuleRow> {
+/// `overrides`: the run's `--set` arguments (a key given there is "command line"); the
+/// rows counted in `rows`' words.
+pub(super) fn verdict_rules(
+    settings: &[RuleSetting],
+    overrides: &[String],
+    rows: Rows,
+) -> Vec<VerdictRuleRow> {
     settings
         .iter()
         .map(|s| {
@@ -50,11 +63,12 @@ pub(super) fn verdict_rules(settings: &[RuleSetting], overrides: &[String]) -> V
                 Move::NotMoved => "not moved: an integer",
             };
             let what = if s.decides {
-                rule_what(&s.key).to_string()
+                rule_what(&s.key, rows)
             } else {
                 format!(
-                    "{} (does not decide here: the samples have no motion features)",
-                    rule_what(&s.key)
+                    "{} (does not decide here: the {} have no motion features)",
+                    rule_what(&s.key, rows),
+                    rows.word(2)
                 )
             };
             VerdictRuleRow {
@@ -69,8 +83,21 @@ pub(super) fn verdict_rules(settings: &[RuleSetting], overrides: &[String]) -> V
         .collect()
 }
 
-/// What a verdict rule parameter does, in one sentence (docs/MODEL.md §9.12).
-fn rule_what(key: &str) -> &'static str {
+/// What a verdict rule parameter does, in one sentence (docs/MODEL.md §9.12), the rows
+/// counted in `rows`' words (samples, or runs of a random drive's realisations).
+fn rule_what(key: &str, rows: Rows) -> String {
+    let many = rows.word(2);
+    match key.rsplit('.').next().unwrap_or(key) {
+        "min_dominant_regime" => {
+            return format!(
+                "1 − this is the smallest group of {many} that counts as a second type of motion"
+            );
+        }
+        "min_samples" => {
+            return format!("fewest successful {many} a verdict needs (fewer: inconclusive)");
+        }
+        _ => {}
+    }
     match key.rsplit('.').next().unwrap_or(key) {
         "max_modes" => {
             "most peaks the pdf of W̄ may have (peaks confirmed by the dip test or the bimodality coefficient)"
@@ -79,10 +106,6 @@ fn rule_what(key: &str) -> &'static str {
         "motion_dip_alpha" => {
             "family-wise level of the dip tests on the motion features (Bonferroni over the features that vary)"
         }
-        "min_dominant_regime" => {
-            "1 − this is the smallest group of samples that counts as a second type of motion"
-        }
-        "min_samples" => "fewest successful samples a verdict needs (fewer: inconclusive)",
         "max_flip_share" => {
             "largest share of bootstrap resamples whose verdict may differ (more: inconclusive)"
         }
@@ -100,6 +123,7 @@ fn rule_what(key: &str) -> &'static str {
         }
         _ => "a rule parameter of the verdict",
     }
+    .to_string()
 }
 
 /// What the page shows of a rig case's motion features.
@@ -127,7 +151,7 @@ pub(super) fn features_view(r: &RunResult, cr: &CaseResult, rig: bool) -> Option
         (String::new(), String::new())
     } else {
         let f = features_figure(&a.motion, &labels, &regimes.settings());
-        let caption = caption(&f, a.motion.len(), &cr.rc.name);
+        let caption = caption(&f, a.motion.len(), &cr.rc.name, a.samples.rows());
         (f.svg, caption)
     };
     Some(FeaturesView {
@@ -138,7 +162,7 @@ pub(super) fn features_view(r: &RunResult, cr: &CaseResult, rig: bool) -> Option
 }
 
 /// The caption: what is drawn, why these two features, which thresholds are the lines.
-fn caption(f: &FeaturesFigure, n: usize, case: &str) -> String {
+fn caption(f: &FeaturesFigure, n: usize, case: &str, rows: Rows) -> String {
     let (x, y) = f.axes;
     let why = match f.separation {
         Some((ex, ey)) => format!(
@@ -157,7 +181,8 @@ fn caption(f: &FeaturesFigure, n: usize, case: &str) -> String {
         )
     };
     format!(
-        "The {n} samples of case {case} by {} (across) and {} (up), coloured by the motion regime each was labelled with: {why}; {lines}",
+        "The {n} {} of case {case} by {} (across) and {} (up), coloured by the motion regime each was labelled with: {why}; {lines}",
+        rows.word(n),
         x.words(),
         y.words()
     )

@@ -36,7 +36,8 @@ pub(super) fn measured_text(p: &MeasuredPosition) -> String {
 
 /// The wear forecast's part of a case: its sentence, table and figure (the volumes'
 /// histogram and KDE, computed by the runner, with the 5/50/95 % quantiles marked).
-pub(super) fn wear_view(w: &WearPlan) -> WearView {
+pub(super) fn wear_view(w: &WearPlan, rows: crate::analysis::verdict::Rows) -> WearView {
+    let row = rows.word(1);
     let f = &w.forecast;
     let marks = vec![
         figures::Mark {
@@ -54,7 +55,7 @@ pub(super) fn wear_view(w: &WearPlan) -> WearView {
     ];
     WearView {
         text: format!(
-            "Predicted volume loss V = k · W̄ · t of a {} h test with k = {} Pa⁻¹ (m³/J): 5 % {} mm³, median {} mm³, 95 % {} mm³ (mean {} mm³). Each sample's W̄ is multiplied by the test duration and by a wear coefficient{}.",
+            "Predicted volume loss V = k · W̄ · t of a {} h test with k = {} Pa⁻¹ (m³/J): 5 % {} mm³, median {} mm³, 95 % {} mm³ (mean {} mm³). Each {row}'s W̄ is multiplied by the test duration and by a wear coefficient{}.",
             g(f.duration_h),
             f.k,
             g(f.v05_mm3),
@@ -81,6 +82,7 @@ pub(super) fn wear_view(w: &WearPlan) -> WearView {
                 grid: &w.kde.grid,
                 kde: &w.kde.density,
                 samples: &f.volumes_mm3,
+                rug: &format!("{} (one tick each)", rows.word(2)),
             },
             &marks,
             "quantiles of V",

@@ -34,18 +34,22 @@ pub fn build() -> Build {
 pub use crate::runner::store::{utc_now, utc_string};
 
 /// The run history line of the provenance table (empty for one uninterrupted run).
-pub(super) fn history(p: Option<&crate::runner::store::Provenance>) -> String {
+pub(super) fn history(
+    p: Option<&crate::runner::store::Provenance>,
+    rows: crate::analysis::verdict::Rows,
+) -> String {
     let Some(p) = p else {
         return String::new();
     };
     let one = |i: &crate::runner::store::Invocation| {
         format!(
-            "{} ({} thread{}, {:.1} s, {} samples computed)",
+            "{} ({} thread{}, {:.1} s, {} {} computed)",
             i.date_utc,
             i.threads,
             if i.threads == 1 { "" } else { "s" },
             i.wall_time_s,
-            i.samples_computed
+            i.samples_computed,
+            rows.word(2)
         )
     };
     if !p.shards.is_empty() {
@@ -71,8 +75,9 @@ pub(super) fn history(p: Option<&crate::runner::store::Provenance>) -> String {
     if let [only] = all.as_slice() {
         return if only.resumed {
             format!(
-                "resumed: {}; the other samples were saved by an earlier invocation that was interrupted (its wall time is not known)",
-                one(only)
+                "resumed: {}; the other {} were saved by an earlier invocation that was interrupted (its wall time is not known)",
+                one(only),
+                rows.word(2)
             )
         } else {
             String::new()

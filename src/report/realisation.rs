@@ -20,16 +20,27 @@ pub(super) fn samples_words(id: &CaseIdentity, done: u64) -> String {
     }
 }
 
+/// What a row of the study's cases is, in words: a sample, or a run when its random drive
+/// has R ≥ 2 force realisations per parameter set (`drive.random.realisations`).
+pub(super) fn study_rows(st: &crate::study::schema::Study) -> crate::analysis::verdict::Rows {
+    crate::analysis::verdict::Rows::per_set(
+        st.drive.random.as_ref().map_or(1, |d| d.realisations()),
+    )
+}
+
 fn pct(x: f64) -> String {
     format!("{:.0} %", 100.0 * x)
 }
 
-/// What the share means, in one sentence.
-fn meaning(s: f64) -> &'static str {
+/// What the share means, in one sentence (`row`: "sample", or "run" with several
+/// realisations per set).
+fn meaning(s: f64, row: &str) -> String {
     if s > 0.5 {
-        "The pdf's shape reflects the force's randomness more than the settings: each sample's W̄ is one realisation's, and a longer averaging window (time.t_end − time.t_avg) or more realisations per set (drive.random.realisations) would narrow it."
+        format!(
+            "The pdf's shape reflects the force's randomness more than the settings: each {row}'s W̄ is one realisation's, and a longer averaging window (time.t_end − time.t_avg) or more realisations per set (drive.random.realisations) would narrow it."
+        )
     } else {
-        "The pdf's spread is mostly the settings': the force's randomness adds the smaller part, and the pdf's shape is that of the parameters' effect."
+        "The pdf's spread is mostly the settings': the force's randomness adds the smaller part, and the pdf's shape is that of the parameters' effect.".into()
     }
 }
 
@@ -76,6 +87,9 @@ pub(super) fn realisation_text(
         "{} of the variance of W̄{interval} comes from the random force's realisation, {} from the parameters; {how}. {}",
         pct(share),
         pct(1.0 - share),
-        meaning(share)
+        meaning(
+            share,
+            crate::analysis::verdict::Rows::per_set(id.r()).word(1)
+        )
     ))
 }

@@ -38,20 +38,26 @@ pub(super) fn support_rows(
         .collect()
 }
 
+/// [`untouched_notes`] of an analysed case, its rows in their words.
+pub(super) fn untouched_notes_of(a: &crate::runner::Analysed) -> Vec<String> {
+    untouched_notes(&a.name, &a.supports, a.samples.rows())
+}
+
 /// The result-based plausibility notes of a case: each support that no successful sample
 /// touches (contact fraction 0 at every one), named.
 pub(super) fn untouched_notes(
     case: &str,
     supports: &[crate::runner::summary::SupportStats],
+    rows: crate::analysis::verdict::Rows,
 ) -> Vec<String> {
     supports
         .iter()
         .filter(|s| s.samples > 0 && s.touched == 0)
         .map(|s| {
             let samples = if s.samples == 1 {
-                "its one successful sample".to_string()
+                format!("its one successful {}", rows.word(1))
             } else {
-                format!("any of its {} successful samples", s.samples)
+                format!("any of its {} successful {}", s.samples, rows.word(2))
             };
             format!(
                 "case `{case}`: support `{}`{} is not touched in {samples} (contact fraction 0 throughout): it carries no load in this study, as if the rig did not have it; check its gap, offsets and position along the tube.",
@@ -65,6 +71,7 @@ pub(super) fn untouched_notes(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::analysis::verdict::Rows;
     use crate::dynamics::Regime;
     use crate::runner::summary::SupportStats;
 
@@ -111,7 +118,11 @@ mod tests {
     /// touched one none.
     #[test]
     fn an_untouched_support_is_named() {
-        let notes = untouched_notes("c1", &[stats("spec", true, 40), stats("guide", false, 0)]);
+        let notes = untouched_notes(
+            "c1",
+            &[stats("spec", true, 40), stats("guide", false, 0)],
+            Rows::SAMPLES,
+        );
         assert_eq!(notes.len(), 1);
         assert!(
             notes[0].starts_with(
@@ -120,6 +131,6 @@ mod tests {
             "{}",
             notes[0]
         );
-        assert!(untouched_notes("c1", &[stats("spec", true, 1)]).is_empty());
+        assert!(untouched_notes("c1", &[stats("spec", true, 1)], Rows::SAMPLES).is_empty());
     }
 }

@@ -262,6 +262,11 @@ pub(super) struct Captions {
     pub(super) orbits: String,
     pub(super) forces: String,
     pub(super) convergence: String,
+    /// What a row of samples.csv is, in the report's words: "sample", or "run" for a
+    /// random drive of several force realisations per parameter set (issue 32).
+    pub(super) row: String,
+    /// Its plural: "samples" or "runs".
+    pub(super) rows: String,
 }
 
 /// Where the orbit figures show the tube, for the shapes of the wear specimen in the
@@ -297,7 +302,9 @@ impl Captions {
         reference: Option<&crate::study::schema::Reference>,
         rig: bool,
         outline: &str,
+        rows: crate::analysis::verdict::Rows,
     ) -> Captions {
+        let (row, many) = (rows.word(1), rows.word(2));
         let cite = |label: Option<&String>| match (reference, label) {
             (Some(r), Some(l)) => format!(" (as in {l} of {})", r.source),
             _ => String::new(),
@@ -316,18 +323,18 @@ impl Captions {
                 None => "Assumptions".into(),
             },
             pdf: format!(
-                "Histogram and kernel density estimate of {}{}, each sample as a tick on the axis",
+                "Histogram and kernel density estimate of {}{}, each {row} as a tick on the axis",
                 if rig { "W̄" } else { "the response y" },
                 fig(|f| &f.pdf)
             ),
             measured: format!("; “test” is the measured result{}", fig(|f| &f.measured)),
             scatter: if rig {
                 format!(
-                    ", one point per sample, coloured by type of motion{}",
+                    ", one point per {row}, coloured by type of motion{}",
                     fig(|f| &f.scatter)
                 )
             } else {
-                format!(", one point per sample{}", fig(|f| &f.scatter))
+                format!(", one point per {row}{}", fig(|f| &f.scatter))
             },
             orbits: format!("Tube orbit at the support, {outline}{}", fig(|f| &f.orbits)),
             forces: format!(
@@ -335,13 +342,15 @@ impl Captions {
                 fig(|f| &f.forces)
             ),
             convergence: format!(
-                "Statistics of the first n samples with 90 % bootstrap bands{}{}",
+                "Statistics of the first n {many} with 90 % bootstrap bands{}{}",
                 fig(|f| &f.convergence),
                 match reference.and_then(|r| r.sample_count.as_ref().map(|t| (r, t))) {
                     Some((r, t)) => format!(" ({}: {t})", r.source),
                     None => String::new(),
                 }
             ),
+            row: row.into(),
+            rows: many.into(),
         }
     }
 }

@@ -156,6 +156,41 @@ fn realisations_rows_map_sets_and_share_inputs() {
     assert!(html.contains("5 parameter sets × 2 force realisations = 10 runs"));
     assert!(html.contains("estimated from 5 parameter sets × 2 realisations"));
     assert!(!html.contains("NaN") && !html.contains("inf %"));
+    // the rest of the page calls its rows runs too: the captions, the statistics, the
+    // convergence part, the labelling rules and the verdict's rules
+    for words in [
+        "each run as a tick on the axis",
+        "one point per run, coloured by type of motion",
+        "representative runs",
+        "runs (one tick each)",
+        "<th class=\"l\">runs used</th>",
+        "Were there enough runs?",
+        "Statistics of the first n runs",
+        "number of runs N (log scale)",
+        "they name each run's motion from its features",
+        "fewest successful runs a verdict needs",
+        "estimated from the runs themselves",
+        "the runs' motions do not form separated groups",
+        "the force generated for run 0 (parameter set 0, realisation 0)",
+        "(every input and output of every run)",
+    ] {
+        assert!(html.contains(words), "{words}");
+    }
+    for words in [
+        "each sample as a tick",
+        "one point per sample",
+        "samples used",
+        "Were there enough samples?",
+        "number of samples N",
+        "each sample's motion",
+        "fewest successful samples",
+        "from the samples themselves",
+        "the samples' motions",
+        "generated for sample 0",
+        "of every sample)",
+    ] {
+        assert!(!html.contains(words), "{words}");
+    }
 }
 
 /// The same run on 1 and 2 threads, and as two shards merged, gives the same samples.csv,

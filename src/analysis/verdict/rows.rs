@@ -3,26 +3,33 @@
 
 use super::DecideInput;
 
-/// What a case's rows are, in the reasons' words (issue 32): samples, or, for a random
-/// drive of R ≥ 2 force realisations per parameter set, runs (a set and one realisation).
-#[derive(Debug, Clone, Copy)]
-pub(super) struct Rows(usize);
+/// What a case's rows are, in the verdict's and the report's words (issue 32): samples,
+/// or, for a random drive of R ≥ 2 force realisations per parameter set, runs (a set and
+/// one realisation).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Rows(usize);
 
 impl Rows {
     /// Each row a sample.
-    pub(super) const SAMPLES: Rows = Rows(0);
+    pub const SAMPLES: Rows = Rows(0);
 
     pub(super) fn of(input: &DecideInput) -> Self {
         Rows(input.runs_per_set)
     }
 
+    /// The rows of a case of `r` force realisations per parameter set (1 for any drive
+    /// but a random one): runs when `r` ≥ 2, else samples.
+    pub fn per_set(r: u64) -> Self {
+        Rows(usize::try_from(r).unwrap_or(usize::MAX))
+    }
+
     /// Whether the rows are runs (R ≥ 2).
-    pub(super) fn are_runs(self) -> bool {
+    pub fn are_runs(self) -> bool {
         self.0 >= 2
     }
 
     /// "sample" or "run", plural unless `n` is 1.
-    pub(super) fn word(self, n: usize) -> &'static str {
+    pub fn word(self, n: usize) -> &'static str {
         match (self.are_runs(), n == 1) {
             (false, true) => "sample",
             (false, false) => "samples",
@@ -33,7 +40,7 @@ impl Rows {
 
     /// What to run for `rows` successful rows: "at least K samples", or with R runs per
     /// set "at least ⌈K/R⌉ parameter sets (R runs each)", `sampling.samples` counting sets.
-    pub(super) fn at_least(self, rows: usize) -> String {
+    pub fn at_least(self, rows: usize) -> String {
         if self.are_runs() {
             format!(
                 "at least {} parameter sets ({} runs each)",

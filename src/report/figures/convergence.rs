@@ -10,10 +10,17 @@ use super::svg::{no_data, render};
 /// Convergence against sample count: for each statistic a line with markers
 /// and a shaded (lo, hi) band. The x axis is logarithmic (base 2): ticks at
 /// powers of two, labelled with the plain count. Counts ≤ 0 are skipped; a
-/// band is left out where lo or hi is not finite.
+/// band is left out where lo or hi is not finite. The count is the number of rows
+/// (what a row is in words, plural: `samples`, or `runs` of a random drive's several
+/// realisations per set).
 pub fn convergence_figure(bands: &[Band], y_label: &str) -> String {
+    convergence_figure_of(bands, y_label, "samples")
+}
+
+/// [`convergence_figure`] counting `rows` ("samples", "runs").
+pub fn convergence_figure_of(bands: &[Band], y_label: &str, rows: &str) -> String {
     let aria = format!(
-        "Convergence of {} with the number of samples",
+        "Convergence of {} with the number of {rows}",
         y_label.trim()
     );
     let log2 = |n: f64| (ok(n) && n > 0.0).then(|| n.log2());
@@ -26,7 +33,7 @@ pub fn convergence_figure(bands: &[Band], y_label: &str) -> String {
     let Some((xr, yr)) = extent(&prepared) else {
         return no_data(FIG_W, FIG_H, &aria);
     };
-    let xa = log2_axis(xr);
+    let xa = log2_axis(xr, rows);
     let (y0, y1) = pad_range(yr, 0.06);
     let ya = Axis::linear(y0, y1, 5, y_label);
     let entries = prepared
@@ -51,7 +58,7 @@ pub fn convergence_figure(bands: &[Band], y_label: &str) -> String {
 
 /// The log₂ axis of a sample count over the exponents `xr`: padded by 0.3, ticks at
 /// integer exponents (at most about 8), labelled with the plain count.
-fn log2_axis(xr: (f64, f64)) -> Axis {
+fn log2_axis(xr: (f64, f64), rows: &str) -> Axis {
     let (x0, x1) = (xr.0 - 0.3, xr.1 + 0.3);
     let k0 = x0.ceil() as i64;
     let k1 = x1.floor() as i64;
@@ -76,7 +83,7 @@ fn log2_axis(xr: (f64, f64)) -> Axis {
         hi: x1,
         ticks,
         labels,
-        desc: "number of samples N (log scale)".to_string(),
+        desc: format!("number of {rows} N (log scale)"),
     }
 }
 

@@ -78,7 +78,7 @@ pub(crate) mod xmlcheck;
 
 pub use bars::bars_figure;
 pub use calibration::calibration_figure;
-pub use convergence::convergence_figure;
+pub use convergence::{convergence_figure, convergence_figure_of};
 pub use drift::drift_figure;
 pub use features::{FeaturesFigure, best_pair, features_figure};
 pub use force_history::force_history_figure;

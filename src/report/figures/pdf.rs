@@ -75,6 +75,8 @@ pub struct PdfData<'a> {
     pub kde: &'a [f64],
     /// The samples (one rug tick each).
     pub samples: &'a [f64],
+    /// The legend's words for the ticks: what a tick is ("samples (one tick each)").
+    pub rug: &'a str,
 }
 
 /// Probability density of W̄ (paper Figs. 6–7): histogram bars (density),
@@ -99,6 +101,7 @@ pub fn pdf_figure(
         grid: kde_x,
         kde: kde_y,
         samples,
+        rug: "samples (one tick each)",
     };
     pdf_figure_with(&data, marks, "marked values", x_label)
 }
@@ -174,7 +177,7 @@ impl Prepared {
     }
 
     /// The legend: one entry per part drawn.
-    fn entries(&self, marks_legend: &str) -> Vec<Entry> {
+    fn entries(&self, marks_legend: &str, rug_legend: &str) -> Vec<Entry> {
         let mut entries = Vec::new();
         if !self.bars.is_empty() {
             entries.push(Entry::new(Sym::Swatch(OI_SKY, 0.6), "histogram (density)"));
@@ -186,7 +189,7 @@ impl Prepared {
             ));
         }
         if !self.rug.is_empty() {
-            entries.push(Entry::new(Sym::Rug, "samples (one tick each)"));
+            entries.push(Entry::new(Sym::Rug, rug_legend));
         }
         if !self.marks.is_empty() {
             entries.push(Entry::new(Sym::Dash, marks_legend));
@@ -208,7 +211,7 @@ pub fn pdf_figure_with(
         return no_data(FIG_W, FIG_H, &aria);
     }
     let (x, y) = p.axes(x_label);
-    let header = Header::new("", p.entries(marks_legend), FIG_W);
+    let header = Header::new("", p.entries(marks_legend, data.rug), FIG_W);
     render(FIG_W, FIG_H, &aria, |root| {
         header.draw(root, FIG_W)?;
         let (_, body) = root.split_vertically(header.height);
