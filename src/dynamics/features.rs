@@ -135,7 +135,7 @@ impl Regimes {
                 self.no_contact_below,
                 d.no_contact_below,
                 Feature::ContactFraction,
-                "contact fraction below which a sample is no contact",
+                "contact fraction below which the motion is no contact",
             ),
             s(
                 "rubbing_above",

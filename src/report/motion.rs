@@ -4,7 +4,7 @@
 //! threshold, its value and where it comes from) and the verdict's rules (each parameter
 //! the verdict rests on, its value, default, source and how the robustness check moves it).
 
-use super::figures::{FeaturesFigure, features_figure};
+use super::figures::{FeaturesFigure, features_figure_of};
 use crate::analysis::limits_text;
 use crate::analysis::verdict::{Move, Rows, RuleSetting};
 use crate::runner::{CaseResult, RunResult};
@@ -150,7 +150,12 @@ pub(super) fn features_view(r: &RunResult, cr: &CaseResult, rig: bool) -> Option
     let (svg, caption) = if a.motion.is_empty() || a.motion.len() != labels.len() {
         (String::new(), String::new())
     } else {
-        let f = features_figure(&a.motion, &labels, &regimes.settings());
+        let rows = if a.samples.rows().are_runs() {
+            "Runs"
+        } else {
+            "Samples"
+        };
+        let f = features_figure_of(&a.motion, &labels, &regimes.settings(), rows);
         let caption = caption(&f, a.motion.len(), &cr.rc.name, a.samples.rows());
         (f.svg, caption)
     };

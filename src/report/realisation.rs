@@ -64,13 +64,14 @@ pub(super) fn realisation_text(
             s.sets, s.realisations
         ),
         Method::Repeats => format!(
-            "estimated from {} parameter sets run a second time with another realisation of the force (repeats.csv, not in the pdf) against the spread of all {} runs",
+            "estimated from {} parameter sets run a second time with another realisation of the force (repeats.csv, not in the pdf) against the spread of all {} samples",
             s.repeats, s.sets
         ),
     };
     let Some(share) = s.share.filter(|x| x.is_finite()) else {
         return Some(format!(
-            "W̄ has no spread across these runs ({how}): there is nothing to apportion between the force's realisation and the parameters."
+            "W̄ has no spread across these {} ({how}): there is nothing to apportion between the force's realisation and the parameters.",
+            crate::analysis::verdict::Rows::per_set(id.r()).word(2)
         ));
     };
     let interval = match s.interval {

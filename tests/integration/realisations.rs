@@ -166,7 +166,8 @@ fn realisations_rows_map_sets_and_share_inputs() {
         "<th class=\"l\">runs used</th>",
         "Were there enough runs?",
         "Statistics of the first n runs",
-        "number of runs N (log scale)",
+        "number of runs (log scale)",
+        "Runs by ",
         "they name each run's motion from its features",
         "fewest successful runs a verdict needs",
         "estimated from the runs themselves",
@@ -187,6 +188,7 @@ fn realisations_rows_map_sets_and_share_inputs() {
         "from the samples themselves",
         "the samples' motions",
         "generated for sample 0",
+        "Samples by ",
         "of every sample)",
     ] {
         assert!(!html.contains(words), "{words}");
@@ -303,7 +305,21 @@ fn realisations_leave_samples_csv_of_one_realisation_unchanged() {
         "--out",
         &out,
     ];
-    ok(&args);
+    let o = ok(&args);
+    // one realisation per set: samples, its repeats apart (the repeats' estimate is of 2
+    // runs per repeated set, and it does not make the case's rows runs)
+    assert!(
+        o.stdout.contains("shaker: 4 of 4 samples (")
+            && o.stdout.contains("4 samples computed in")
+            && !o.stdout.contains(" runs"),
+        "{}",
+        o.stdout
+    );
+    let html = read(format!("{out}/index.html"));
+    assert!(
+        html.contains("against the spread of all 4 samples") && !html.contains("all 4 runs"),
+        "the repeats' sentence"
+    );
     let sha =
         |p: &str| wearwork::runner::store::sha256_hex(read(format!("{out}/shaker/{p}")).as_bytes());
     assert_eq!(

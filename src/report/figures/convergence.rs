@@ -83,7 +83,12 @@ fn log2_axis(xr: (f64, f64), rows: &str) -> Axis {
         hi: x1,
         ticks,
         labels,
-        desc: format!("number of {rows} N (log scale)"),
+        // (N is the sample count; runs are N sets × R realisations: no symbol)
+        desc: if rows == "samples" {
+            "number of samples N (log scale)".to_string()
+        } else {
+            format!("number of {rows} (log scale)")
+        },
     }
 }
 

@@ -131,6 +131,17 @@ pub fn features_figure(
     labels: &[String],
     settings: &[RegimeSetting],
 ) -> FeaturesFigure {
+    features_figure_of(samples, labels, settings, "Samples")
+}
+
+/// [`features_figure`], its points called `rows` in its title ("Samples", or "Runs" for
+/// a random drive of several force realisations per parameter set).
+pub fn features_figure_of(
+    samples: &[MotionFeatures],
+    labels: &[String],
+    settings: &[RegimeSetting],
+    rows: &str,
+) -> FeaturesFigure {
     let (axes, separation) = best_pair(samples, labels);
     let x: Vec<f64> = samples.iter().map(|s| axes.0.of(s)).collect();
     let y: Vec<f64> = samples.iter().map(|s| axes.1.of(s)).collect();
@@ -138,7 +149,7 @@ pub fn features_figure(
     let mut lines = lines_on(settings, axes.0, true, &mut names);
     lines.extend(lines_on(settings, axes.1, false, &mut names));
     let aria = format!(
-        "Samples by {} and {}, coloured by motion regime, with the regime thresholds",
+        "{rows} by {} and {}, coloured by motion regime, with the regime thresholds",
         axes.1.words(),
         axes.0.words()
     );

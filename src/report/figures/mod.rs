@@ -80,7 +80,7 @@ pub use bars::bars_figure;
 pub use calibration::calibration_figure;
 pub use convergence::{convergence_figure, convergence_figure_of};
 pub use drift::drift_figure;
-pub use features::{FeaturesFigure, best_pair, features_figure};
+pub use features::{FeaturesFigure, best_pair, features_figure, features_figure_of};
 pub use force_history::force_history_figure;
 pub use force_orbit::force_orbit_figure;
 pub use map::{map_figure, map_figure_marked, verdict_map_figure};
