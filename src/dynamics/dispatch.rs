@@ -390,9 +390,11 @@ fn batch_on(
     let mut rest = ps;
     while !rest.is_empty() {
         let first = rest[0];
-        // other supports or faces: one group of lanes, not two interleaved (the loop over
-        // supports holds more values than two groups' worth of registers)
-        let kernel = if super::multi::needed(first) {
+        // three or four supports: one group of lanes, not two interleaved (the loop over
+        // supports then holds more values than two groups' worth of registers); faces or
+        // a second support run two groups, as the ring does (on a Zen 3, two supports
+        // 1.57 → 1.43× the ring's time per step, lands no change: docs/PERFORMANCE.md)
+        let kernel = if first.others.len() >= 2 {
             kernel.one_group()
         } else {
             kernel

@@ -119,6 +119,10 @@ pub struct Options {
     pub energy: bool,
     /// Initial modal displacements and velocities, `[x modes | y modes]` (default: rest).
     pub initial: Option<(Vec<f64>, Vec<f64>)>,
+    /// Every land of a trefoil or quatrefoil in a slot of its own, as for any other
+    /// number of lands, instead of each sample's two nearest lands in two slots: the
+    /// independent form the runs are checked against (the same forces; slower).
+    pub faces_each: bool,
 }
 
 /// Everything a run returns.

@@ -223,11 +223,13 @@ fn lanes_ns<V: ContactLaw, H: HistorySink, const ENERGY: bool, const NS: usize>(
     let mut sup: Vec<SupportLanes<V>> = (0..ns)
         .map(|s| {
             if s == 0 {
-                support_lanes(ps, |p| (&p.contact, &p.friction))
+                support_lanes(ps, |p| (&p.contact, &p.friction), opts.faces_each)
             } else {
-                support_lanes(ps, |p| {
-                    (&p.others[s - 1].contact, &p.others[s - 1].friction)
-                })
+                support_lanes(
+                    ps,
+                    |p| (&p.others[s - 1].contact, &p.others[s - 1].friction),
+                    opts.faces_each,
+                )
             }
         })
         .collect();

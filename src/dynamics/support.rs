@@ -2,7 +2,9 @@
 //! constants, geometry (a ring, or flat faces), the stick state and this step's force on
 //! each face, and its statistics and energy (docs/MODEL.md §2.3a–b).
 
-use super::contact::{At, ContactLanes, ContactLaw, ForceLanes, StateLanes, face_lanes};
+use super::contact::{
+    At, ContactLanes, ContactLaw, ForceLanes, StateLanes, Touch, face_lanes, face_law,
+};
 use super::kernel::SupportEnergy;
 use super::params::{ContactParams, FrictionModel, FrictionParams, Params, Shape};
 use super::simd::{Mask, Simd};
@@ -23,6 +25,12 @@ pub(super) struct SupportLanes<V: Simd> {
     pub(super) bars: bool,
     /// Flat bars: the lanes whose state belongs to the second bar (normal −n₀).
     pub(super) side: V::M,
+    /// A trefoil or a quatrefoil: two slots, each lane's two faces of largest r·n (see
+    /// [`SupportLanes::evaluate_ranked`]); `face` and `slot_n`: each slot's face index
+    /// and normal, lane by lane.
+    pub(super) ranked: bool,
+    face: [V; 2],
+    slot_n: [(V, V); 2],
     /// One stick state per face (one for a ring).
     pub(super) states: Vec<StateLanes<V>>,
     /// This step's force on each face (one for a ring).
@@ -43,9 +51,13 @@ pub(super) struct SupportLanes<V: Simd> {
 }
 
 /// The per-lane constants of one support from each lane's sample.
+///
+/// `faces_each`: a trefoil's or quatrefoil's faces each in a slot of its own, as any
+/// other number of lands (the form the ranked slots are checked against).
 pub(super) fn support_lanes<V: Simd>(
     ps: &[&Params],
     pick: impl Fn(&Params) -> (&ContactParams, &FrictionParams),
+    faces_each: bool,
 ) -> SupportLanes<V> {
     // (ContactLanes reads `contact` and `friction` of a Params: one built per lane)
     let views: Vec<Params> = ps
@@ -70,13 +82,25 @@ pub(super) fn support_lanes<V: Simd>(
         })
         .collect();
     let bars = matches!(shape, Shape::FlatBars { .. });
-    let slots = if bars { 1 } else { normals.len().max(1) };
+    let ranked = !faces_each && matches!(shape, Shape::Lands { n, .. } if n <= 4);
+    let slots = if bars {
+        1
+    } else if ranked {
+        2
+    } else {
+        normals.len().max(1)
+    };
+    // (no face is −1: the first evaluation fills both slots, FREE)
+    let none = V::splat(-1.0);
     SupportLanes {
         k,
         model: views[0].friction.model,
         normals,
         bars,
         side: V::M::splat(false),
+        ranked,
+        face: [none; 2],
+        slot_n: [(none, none); 2],
         states: vec![StateLanes::free(); slots],
         slots: vec![ForceLanes::zero(); slots],
         parked: vec![true; slots],
@@ -148,6 +172,9 @@ impl<V: ContactLaw> SupportLanes<V> {
             (self.fx, self.fy) = (f.fx, f.fy);
             return (!f.delta.le(self.k.delta_max), f.delta);
         }
+        if self.ranked {
+            return self.evaluate_ranked(at);
+        }
         // a face that no lane reaches at this step (most of them, most steps) is set free
         // with no force: what its law gives out of contact, without the law's arithmetic
         let mut failed = V::M::splat(false);
@@ -180,6 +207,101 @@ impl<V: ContactLaw> SupportLanes<V> {
         }
         (self.fx, self.fy) = (fx, fy);
         (failed, worst)
+    }
+
+    /// A trefoil or a quatrefoil (N = 3, 4 lands): the forces of each lane's two faces of
+    /// largest r·n, one slot each (slot 0 the larger, the first face of equals).
+    ///
+    /// With N ≤ 4 no third face can be touched: the tube touches face k when r·n_k > c
+    /// with c > 0, and three faces of a trefoil cannot all have r·n_k > 0 (Σ_k n_k = 0),
+    /// nor can two opposite faces of a quatrefoil (n_{k+2} = −n_k). So the faces out of
+    /// the two slots are free, as their own laws would leave them; a face that changes
+    /// slot takes its stick state along, and a face that enters the slots starts FREE,
+    /// which its state was. Each slot's law is the face's ([`face_law`] with r·n computed
+    /// as [`face_lanes`] does), so every force is the one the face's own slot would give:
+    /// one or two laws per step instead of one per face some lane touches.
+    #[inline(always)]
+    fn evaluate_ranked(&mut self, at: At<V>) -> (V::M, V) {
+        let zero = V::splat(0.0);
+        let (rx, ry) = (at.ux - self.k.x0, at.uy - self.k.y0);
+        let proj = |(nx, ny): (V, V)| rx.mul_add(nx, ry * ny);
+        // the two largest of r·n_j, in face order (a NaN compares false: faces 0 and 1)
+        let (p0, p1) = (proj(self.normals[0]), proj(self.normals[1]));
+        let up = p1.gt(p0);
+        let (i0, i1) = (V::splat(0.0), V::splat(1.0));
+        let (mut pa, mut ia) = (V::select(up, p1, p0), V::select(up, i1, i0));
+        let (mut pb, mut ib) = (V::select(up, p0, p1), V::select(up, i0, i1));
+        for j in 2..self.normals.len() {
+            let p = proj(self.normals[j]);
+            let (over_a, over_b) = (p.gt(pa), p.gt(pb));
+            let fj = V::splat(j as f64);
+            pb = V::select(over_a, pa, V::select(over_b, p, pb));
+            ib = V::select(over_a, ia, V::select(over_b, fj, ib));
+            pa = V::select(over_a, p, pa);
+            ia = V::select(over_a, fj, ia);
+        }
+        if (ia.ne(self.face[0]) | ib.ne(self.face[1])).any() {
+            self.reslot([ia, ib]);
+        }
+        let mut failed = V::M::splat(false);
+        let mut worst = zero;
+        let (mut fx, mut fy) = (zero, zero);
+        for (j, p) in [pa, pb].into_iter().enumerate() {
+            // (NaN fails `<=`: a position that is not finite takes the law)
+            if !(!p.le(self.k.c)).any() {
+                self.park_all(j);
+                continue;
+            }
+            self.parked[j] = false;
+            let (nx, ny) = self.slot_n[j];
+            let touch = Touch {
+                touching: p.gt(self.k.c),
+                delta: p - self.k.c,
+                nx,
+                ny,
+                gauge: p,
+            };
+            let f = face_law(&self.k, self.model, &mut self.states[j], at, touch);
+            let bad = !f.delta.le(self.k.delta_max);
+            worst = V::select(bad & !failed, f.delta, worst);
+            failed = failed | bad;
+            fx = fx + f.fx;
+            fy = fy + f.fy;
+            self.slots[j] = f;
+        }
+        (self.fx, self.fy) = (fx, fy);
+        (failed, worst)
+    }
+
+    /// The ranked slots moved to faces `to` (per lane): each slot's normal, and its state
+    /// the one its face had in either slot, or FREE for a face that was in neither.
+    #[inline(always)]
+    fn reslot(&mut self, to: [V; 2]) {
+        let old = [self.states[0], self.states[1]];
+        let m_pick = |m: V::M, a: V::M, b: V::M| (m & a) | (!m & b);
+        for (j, f) in to.into_iter().enumerate() {
+            let (in0, in1) = (f.eq(self.face[0]), f.eq(self.face[1]));
+            let (a, b) = (&old[0], &old[1]);
+            let mut st = StateLanes {
+                free: m_pick(in0, a.free, b.free),
+                stick: m_pick(in0, a.stick, b.stick),
+                dir: V::select(in0, a.dir, b.dir),
+                established: m_pick(in0, a.established, b.established),
+                ax: V::select(in0, a.ax, b.ax),
+                ay: V::select(in0, a.ay, b.ay),
+            };
+            st.park(!(in0 | in1));
+            self.states[j] = st;
+            let mut n = self.normals[0];
+            for (k, &nk) in self.normals.iter().enumerate().skip(1) {
+                let here = f.eq(V::splat(k as f64));
+                n = (V::select(here, nk.0, n.0), V::select(here, nk.1, n.1));
+            }
+            self.slot_n[j] = n;
+            // (a slot that had no force in any lane may now hold a touched face's state)
+            self.parked[j] = false;
+        }
+        self.face = to;
     }
 
     /// Slot j parked in every lane, free with no force: what its law gives where no lane

@@ -274,6 +274,112 @@ fn trefoil_turned_by_120_degrees_with_the_drive_gives_the_same_wear() {
     );
 }
 
+/// Two JSON trees equal, numbers within `tol` relative (others exactly); `at` their path.
+fn close(a: &serde_json::Value, b: &serde_json::Value, tol: f64, at: &str) {
+    use serde_json::Value;
+    match (a, b) {
+        (Value::Number(x), Value::Number(y)) => {
+            let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+            assert!(
+                (x - y).abs() <= tol * x.abs().max(y.abs()),
+                "{at}: {x:e} vs {y:e}"
+            );
+        }
+        (Value::Object(x), Value::Object(y)) => {
+            assert_eq!(x.len(), y.len(), "{at}");
+            for (k, v) in x {
+                close(v, &y[k], tol, &format!("{at}.{k}"));
+            }
+        }
+        (Value::Array(x), Value::Array(y)) => {
+            assert_eq!(x.len(), y.len(), "{at}");
+            for (i, (u, v)) in x.iter().zip(y).enumerate() {
+                close(u, v, tol, &format!("{at}[{i}]"));
+            }
+        }
+        _ => assert_eq!(a, b, "{at}"),
+    }
+}
+
+/// A trefoil's and a quatrefoil's lands, each sample's two nearest in two slots (the
+/// kernel's form for N ≤ 4), give what every land in a slot of its own gives
+/// (`Options::faces_each`, the form of any other N): the same motion to the bit, every
+/// output within 1e-12 (the sums over two lands touched at once taken in another order),
+/// on samples that touch two lands at once; and the lane kernels the same bits as the
+/// scalar form.
+#[test]
+fn the_two_nearest_lands_are_every_land_on_its_own() {
+    for n in [3, 4] {
+        let mut p = paper_case("case1");
+        p.time.t_end = 1.5;
+        p.time.t_avg = 0.75;
+        p.contact.shape = Shape::Lands { n, angle_rad: 0.3 };
+        // (a quatrefoil's corners are further out, at √2 c: a stronger drive reaches them)
+        p.drive.eccentric_mut().unwrap().alpha *= if n == 4 { 2.0 } else { 1.0 };
+        let each = Options {
+            faces_each: true,
+            ..Default::default()
+        };
+        let run = |o: &Options| {
+            let mut h = VecHistory::new(&p, 0.0, p.time.t_end, 1_000_000);
+            let r = dynamics::simulate(&p, o, &mut h).unwrap();
+            (r, h.rows)
+        };
+        let ((two, h2), (all, ha)) = (run(&Options::default()), run(&each));
+        assert_eq!(h2.len(), ha.len());
+        let c = 0.5 * p.contact.gap;
+        let normals = p.contact.shape.normals();
+        let mut corners = 0;
+        for (a, b) in h2.iter().zip(&ha) {
+            assert_eq!(
+                (a.t, a.ux, a.uy),
+                (b.t, b.ux, b.uy),
+                "the motion at t = {}",
+                a.t
+            );
+            assert!((a.f_n - b.f_n).abs() <= 1e-12 * b.f_n.abs(), "t = {}", a.t);
+            let (rx, ry) = (a.ux - p.contact.x0, a.uy - p.contact.y0);
+            let touched = normals
+                .iter()
+                .filter(|(nx, ny)| rx * nx + ry * ny > c)
+                .count();
+            assert!(touched <= 2, "{touched} lands at t = {}", a.t);
+            corners += usize::from(touched == 2);
+        }
+        eprintln!(
+            "{n} lands: W̄ {:.12e} vs {:.12e} W, two lands touched at {corners} of {} steps",
+            two.outputs.wbar_w,
+            all.outputs.wbar_w,
+            h2.len()
+        );
+        assert!(corners > 100, "two lands at once at {corners} steps only");
+        assert!(two.outputs.wbar_w > 0.0);
+        let json = |r: &dynamics::Run| serde_json::to_value(r).unwrap();
+        close(&json(&two), &json(&all), 1e-12, "run");
+        // and every lane kernel the bits of the scalar form, on samples of both
+        let mut ps = Vec::new();
+        for i in 0..9 {
+            let mut q = p.clone();
+            q.time.t_end = 0.6;
+            q.time.t_avg = 0.3;
+            q.drive.eccentric_mut().unwrap().beta_rad = 0.7 * i as f64;
+            ps.push(q);
+        }
+        let single: Vec<_> = ps
+            .iter()
+            .map(|q| dynamics::simulate(q, &Options::default(), &mut NoHistory))
+            .collect();
+        for kernel in dynamics::LaneKernel::ALL
+            .into_iter()
+            .filter(|k| k.available())
+        {
+            let refs: Vec<&Params> = ps.iter().collect();
+            let batch = dynamics::simulate_batch_on(kernel, &refs);
+            assert_eq!(batch, single, "{n} lands on {}", kernel.name());
+        }
+    }
+}
+
 /// A support of the paper's case 1 (phi 0.4 of the wear specimen's, gap 1 m: never
 /// touched) named `guide`.
 fn untouched_guide(p: &Params) -> OtherSupport {
