@@ -129,15 +129,11 @@ pub fn all_failed(s: &Summary, out: &Path) -> Result<(), AppError> {
 }
 
 /// A random-drive case's force realisations per parameter set R, when it ran R ≥ 2 of
-/// them (its samples are then N × R runs): the analysis of variance over its sets says
-/// so. One realisation per set with repeated sets (the repeats' estimate, whose
-/// `realisations` is 2: a set's run and its repeat) is samples, the repeats apart.
+/// them (its samples are then N × R runs; the summary keeps R, so a shard or a case
+/// whose variance could not be split says runs too). One realisation per set with
+/// repeated sets (the repeats' estimate) is samples, the repeats apart.
 fn runs_per_set(c: &crate::runner::store::CaseSummary) -> Option<u64> {
-    c.realisation_share
-        .as_ref()
-        .filter(|s| s.method == crate::analysis::realisation::Method::Anova)
-        .map(|s| s.realisations as u64)
-        .filter(|&r| r >= 2 && c.samples.is_multiple_of(r))
+    Some(c.realisations).filter(|&r| r >= 2 && c.samples.is_multiple_of(r))
 }
 
 /// What `run` and `merge` print: one block per case.

@@ -291,6 +291,7 @@ pub fn analyse_case(id: &CaseIdentity, rows: &[Row]) -> (CaseSummary, Option<Ana
         design: id.design.as_str().to_string(),
         seed: id.seed,
         samples: id.samples,
+        realisations: id.r(),
         done: rows.len() as u64,
         failed: (rows.len() - ok.len()) as u64,
         wbar_mw,

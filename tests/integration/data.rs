@@ -7,7 +7,9 @@
 //! Fixture: `tests/fixtures/units.yaml` (every kind of input column and a two-axis sweep,
 //! 1 s simulated per sample).
 
-use crate::support::{SamplesCsv, Scratch, bad_input, fixture, ok, ok_silent, read, read_json};
+use crate::support::{
+    SamplesCsv, Scratch, StudyVariant, bad_input, fixture, ok, ok_silent, read, read_json, study,
+};
 use serde_json::Value;
 use std::collections::{BTreeSet, HashMap};
 use std::fs;
@@ -60,6 +62,27 @@ fn key_paths(v: &Value, at: &str, out: &mut BTreeSet<String>) {
 fn run_units(t: &Scratch) -> String {
     let dir = t.at("units");
     ok_silent(&["run", &fixture("units.yaml"), "--out", &dir]);
+    dir
+}
+
+/// studies/shaker_random.yaml, short (0.6 s, 32 lines), R = 2 force realisations per
+/// set, 4 sets: a summary.json with `realisations` and `realisation_share`.
+fn run_random(t: &Scratch) -> String {
+    let f = StudyVariant::of(study("shaker_random.yaml"))
+        .edits(&[
+            (
+                "    lines: 128     # cosines per direction (docs/MODEL.md §2.2a)\n",
+                "    lines: 32\n    realisations: 2\n",
+            ),
+            ("t_end: 12.0", "t_end: 0.6"),
+            ("t_avg: 4.0", "t_avg: 0.3"),
+        ])
+        .write(t, "random.yaml");
+    let dir = t.at("random");
+    ok(&["run", &f, "--samples", "4", "--out", &dir]);
+    let s = read_json(format!("{dir}/summary.json"));
+    assert_eq!(s["cases"][0]["realisations"], 2, "{s}");
+    assert_eq!(s["cases"][0]["realisation_share"]["method"], "anova", "{s}");
     dir
 }
 
@@ -140,15 +163,16 @@ fn samples_csv_names_carry_their_units() {
 
 /// columns.json describes every column of every real samples.csv (in the folder and in
 /// the case's own folder, in the header's order) and every key of the real summary.json,
-/// for a rig study with a sweep, an analytic study and a study with a measured test and a
-/// wear forecast: a column or key added without its description fails here.
+/// for a rig study with a sweep, an analytic study, a study with a measured test and a
+/// wear forecast and a random drive of two realisations per set: a column or key added
+/// without its description fails here.
 #[test]
 fn columns_json_describes_every_column_and_key() {
     let t = Scratch::new("data-dictionary");
     let sweep = t.at("sweep");
     // (its short simulated time warns)
     ok(&["run", &fixture("expect/sweep.yaml"), "--out", &sweep]);
-    for dir in [run_units(&t), run_analytic(&t), sweep] {
+    for dir in [run_units(&t), run_analytic(&t), sweep, run_random(&t)] {
         let d = Path::new(&dir);
         let dict = read_json(d.join("columns.json"));
         assert_eq!(dict["format"], 2, "{dir}");

@@ -231,6 +231,26 @@ fn realisations_are_byte_identical_across_threads_and_shards() {
             &format!("{tag}-s1"),
             &[&n[..], &["--shard", "1/2"]].concat(),
         );
+        if tag == "r2" {
+            // a shard has no variance share (it needs the whole run) and still counts runs
+            let o = ok(&[
+                "run",
+                &f,
+                "--out",
+                &t.at("r2-s0-again"),
+                "--samples",
+                "4",
+                "--shard",
+                "0/2",
+            ]);
+            assert!(
+                o.stdout
+                    .contains("4 of 8 runs (4 parameter sets × 2 force realisations"),
+                "{}",
+                o.stdout
+            );
+            assert!(o.stdout.contains("4 runs computed"), "{}", o.stdout);
+        }
         let merged = t.at(&format!("{tag}-m"));
         ok(&["merge", &s0, &s1, "--out", &merged]);
         let mut files = vec!["shaker/samples.csv", "summary.json", "shaker/columns.json"];

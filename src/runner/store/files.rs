@@ -27,8 +27,12 @@ pub struct CaseSummary {
     pub design: String,
     /// The sampling seed.
     pub seed: u64,
-    /// Samples of the whole run.
+    /// Samples of the whole run (runs: parameter sets × `realisations`).
     pub samples: u64,
+    /// Force realisations per parameter set R (a random drive's
+    /// `drive.random.realisations`; 1 for any other drive, and in a file written before
+    /// the key: it is written only when R ≥ 2).
+    pub realisations: u64,
     /// Samples in this folder (all of them, or a shard's share).
     pub done: u64,
     /// Samples whose simulation failed.
@@ -509,6 +513,7 @@ mod tests {
             design: "mc".into(),
             seed: 1,
             samples: 40,
+            realisations: 1,
             done: 40,
             failed: 0,
             wbar_mw: None,
@@ -525,14 +530,22 @@ mod tests {
             batch_se: None,
             realisation_share: None,
         };
-        let cases = vec![case("with", Some(stats)), case("without", None)];
+        let mut cases = vec![case("with", Some(stats)), case("without", None)];
+        // (R = 4 realisations per set: written; R = 1 is not, as before the key)
+        cases[1].realisations = 4;
         let text = serde_json::to_string_pretty(&cases).unwrap();
+        assert_eq!(text.matches("\"realisations\"").count(), 1, "{text}");
+        assert!(
+            text.contains("\"samples\": 40,\n    \"realisations\": 4,"),
+            "{text}"
+        );
         assert!(text.contains("\"extremes_ratio\": null"), "{text}");
         let back: Vec<CaseSummary> = serde_json::from_str(&text).unwrap();
         assert_eq!(serde_json::to_string_pretty(&back).unwrap(), text);
         let st = back[0].stats.as_ref().unwrap();
         assert!(st.extremes_ratio.is_nan() && st.sensitivity[0].spearman.is_nan());
         assert!(back[1].stats.is_none());
+        assert_eq!((back[0].realisations, back[1].realisations), (1, 4));
         assert_eq!(back[1].verdict(), Some(a.verdict));
         // the keys after the counts are in alphabetical order, as the file always had
         let v: serde_json::Value = serde_json::from_str(&text).unwrap();

@@ -1,4 +1,5 @@
-//! The layout of a case in summary.json: its counts (`name` … `regimes`) in that order,
+//! The layout of a case in summary.json: its counts (`name` … `regimes`, with
+//! `realisations` after `samples` only where a set has R ≥ 2 runs) in that order,
 //! then the analysis' keys in alphabetical order, each object inside them with its keys in
 //! alphabetical order too — the layout the file has had since the analysis was a generic
 //! map; [`CaseSummary`] is written in it and read back from it, byte for byte.
@@ -32,6 +33,9 @@ impl Serialize for CaseSummary {
         m.serialize_entry("design", &self.design)?;
         m.serialize_entry("seed", &self.seed)?;
         m.serialize_entry("samples", &self.samples)?;
+        if self.realisations > 1 {
+            m.serialize_entry("realisations", &self.realisations)?;
+        }
         m.serialize_entry("done", &self.done)?;
         m.serialize_entry("failed", &self.failed)?;
         m.serialize_entry("wbar_mw", &self.wbar_mw)?;
@@ -92,6 +96,8 @@ pub(super) struct CaseFile {
     design: String,
     seed: u64,
     samples: u64,
+    #[serde(default = "one")]
+    realisations: u64,
     done: u64,
     failed: u64,
     wbar_mw: Option<WbarStats>,
@@ -120,6 +126,11 @@ pub(super) struct CaseFile {
     drift: Option<DriftSummary>,
     batch_se: Option<crate::analysis::batch_se::BatchSe>,
     realisation_share: Option<crate::analysis::realisation::Share>,
+}
+
+/// R of a file written before `realisations` (or of R = 1, which is not written).
+fn one() -> u64 {
+    1
 }
 
 impl TryFrom<CaseFile> for CaseSummary {
@@ -167,6 +178,7 @@ impl TryFrom<CaseFile> for CaseSummary {
             design: f.design,
             seed: f.seed,
             samples: f.samples,
+            realisations: f.realisations,
             done: f.done,
             failed: f.failed,
             wbar_mw: f.wbar_mw,
