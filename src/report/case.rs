@@ -39,7 +39,7 @@ pub(super) fn case_view(cr: &CaseResult, cs: &CaseSummary, rig: bool) -> CaseVie
     let wear_name = crate::runner::store::supports::wear_specimen_name(&cr.rc.study);
     let motions: Vec<Motion> = (cr.traces.iter())
         .filter(|_| rig)
-        .map(|t| motion(t, &columns, &wear_name))
+        .map(|t| motion(t, &columns, &wear_name, rows))
         .collect();
     let (marks_caption, motions_title) = motion_words(a, &motions, rig, rows);
     let shoulders_text = shoulder_text(&a.shoulders, id.analysis.prominence, rig);
@@ -672,6 +672,7 @@ pub(super) fn motion(
     tr: &Trace,
     columns: &[crate::runner::store::units::InputColumn],
     wear: &str,
+    rows: analysis::verdict::Rows,
 ) -> Motion {
     let r = &tr.representative;
     // each input in its saved (display) unit
@@ -700,6 +701,7 @@ pub(super) fn motion(
         label: r.label.clone(),
         role: role_words(r.role, true),
         index: r.index,
+        which: rows.name(r.index),
         wbar: g(r.wbar),
         regime: r.regime.replace('_', "-"),
         inputs,
@@ -834,7 +836,12 @@ mod support_tests {
     /// wear specimen's panel names it.
     #[test]
     fn one_orbit_panel_per_support_each_its_shape() {
-        let one = motion(&trace(vec![]), &[], "specimen");
+        let one = motion(
+            &trace(vec![]),
+            &[],
+            "specimen",
+            analysis::verdict::Rows::SAMPLES,
+        );
         assert!(one.orbit_svg.contains("3 lands"), "{}", one.orbit_svg);
         assert!(!one.orbit_svg.contains("wear specimen"));
         assert!(one.support_orbits.is_empty());
@@ -847,7 +854,12 @@ mod support_tests {
             clearance: 5e-4,
             shape: Shape::FlatBars { angle_rad: 0.0 },
         };
-        let two = motion(&trace(vec![guide]), &[], "specimen");
+        let two = motion(
+            &trace(vec![guide]),
+            &[],
+            "specimen",
+            analysis::verdict::Rows::SAMPLES,
+        );
         assert!(
             two.orbit_svg.contains("at the wear specimen `specimen`"),
             "{}",

@@ -187,11 +187,7 @@ pub(super) fn drive_figure(
                 spectrum_figure(f_hz, &curves, "the PSD (N²/Hz)", "Drive force spectrum"),
                 format!(
                     "The random force's target one-sided PSD against the Welch estimate (Hann segments of {segment} steps, half overlapping) of the force generated for {} at the nominal values, over {} s",
-                    if rows.are_runs() {
-                        "run 0 (parameter set 0, realisation 0)"
-                    } else {
-                        "sample 0"
-                    },
+                    rows.name(0),
                     num(*seconds)
                 ),
             )

@@ -45,6 +45,8 @@ pub(super) struct Motion {
     pub(super) label: String,
     pub(super) role: String,
     pub(super) index: u64,
+    /// The row by name: "sample 9", or "run 9 (parameter set 4, realisation 1)".
+    pub(super) which: String,
     pub(super) wbar: String,
     pub(super) regime: String,
     pub(super) inputs: String,

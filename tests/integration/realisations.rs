@@ -177,6 +177,22 @@ fn realisations_rows_map_sets_and_share_inputs() {
     ] {
         assert!(html.contains(words), "{words}");
     }
+    // the representatives' headings name each run with its set and realisation (R = 2)
+    let heads: Vec<&str> = html
+        .split("<h4>")
+        .skip(1)
+        .filter_map(|h| h.split("</h4>").next())
+        .filter(|h| h.contains("W̄ = "))
+        .collect();
+    assert!(!heads.is_empty(), "no representative's heading");
+    for h in heads {
+        let run = h.split(": run ").nth(1).unwrap_or_else(|| panic!("{h}"));
+        let n: u64 = run.split(' ').next().unwrap().parse().unwrap();
+        assert!(
+            run.contains(&format!("(parameter set {}, realisation {})", n / 2, n % 2)),
+            "{h}"
+        );
+    }
     for words in [
         "each sample as a tick",
         "one point per sample",

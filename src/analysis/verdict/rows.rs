@@ -38,6 +38,22 @@ impl Rows {
         }
     }
 
+    /// Row `index` by name: "sample 9", or with R runs per set the run with its set and
+    /// realisation, "run 9 (parameter set 4, realisation 1)" (R = 2: set ⌊9/R⌋,
+    /// realisation 9 mod R).
+    pub fn name(self, index: u64) -> String {
+        if self.are_runs() {
+            let r = self.0 as u64;
+            format!(
+                "run {index} (parameter set {}, realisation {})",
+                index / r,
+                index % r
+            )
+        } else {
+            format!("sample {index}")
+        }
+    }
+
     /// What to run for `rows` successful rows: "at least K samples", or with R runs per
     /// set "at least ⌈K/R⌉ parameter sets (R runs each)", `sampling.samples` counting sets.
     pub fn at_least(self, rows: usize) -> String {
@@ -50,5 +66,25 @@ impl Rows {
         } else {
             format!("at least {rows} samples")
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A row's name: a sample's index, or a run's with its set and realisation.
+    #[test]
+    fn rows_are_named_with_their_set_and_realisation() {
+        assert_eq!(Rows::SAMPLES.name(9), "sample 9");
+        assert_eq!(Rows::per_set(1).name(9), "sample 9");
+        assert_eq!(
+            Rows::per_set(2).name(9),
+            "run 9 (parameter set 4, realisation 1)"
+        );
+        assert_eq!(
+            Rows::per_set(4).name(8),
+            "run 8 (parameter set 2, realisation 0)"
+        );
     }
 }
