@@ -82,7 +82,7 @@ pub(super) fn support_lanes<V: Simd>(
         })
         .collect();
     let bars = matches!(shape, Shape::FlatBars { .. });
-    let ranked = !faces_each && matches!(shape, Shape::Lands { n, .. } if n <= 4);
+    let ranked = !faces_each && matches!(shape, Shape::Lands { n, .. } if (3..=4).contains(&n));
     let slots = if bars {
         1
     } else if ranked {
@@ -219,7 +219,11 @@ impl<V: ContactLaw> SupportLanes<V> {
     /// slot takes its stick state along, and a face that enters the slots starts FREE,
     /// which its state was. Each slot's law is the face's ([`face_law`] with r·n computed
     /// as [`face_lanes`] does), so every force is the one the face's own slot would give:
-    /// one or two laws per step instead of one per face some lane touches.
+    /// one or two laws per step instead of one per face some lane touches. What may differ
+    /// from a slot per face: sums over two touched lands (W̄'s, the history's F_n) in the
+    /// other order; at an exact tie of normal forces (F_n = 0 on a touched land) the
+    /// history row's land is the nearer one, not the lower index; a divergence at two
+    /// lands at once reports the nearer one's penetration.
     #[inline(always)]
     fn evaluate_ranked(&mut self, at: At<V>) -> (V::M, V) {
         let zero = V::splat(0.0);
@@ -322,7 +326,8 @@ impl<V: ContactLaw> SupportLanes<V> {
         self.states[j].code_lane(i)
     }
 
-    /// The face with the largest normal force in lane i (the first of equals).
+    /// The slot with the largest normal force in lane i (the first of equals: with
+    /// ranked lands the nearer land, with a slot per face the lower face index).
     pub(super) fn loaded_lane(&self, i: usize) -> usize {
         let mut j = 0;
         for (k, s) in self.slots.iter().enumerate() {

@@ -305,8 +305,8 @@ fn close(a: &serde_json::Value, b: &serde_json::Value, tol: f64, at: &str) {
 /// kernel's form for N ≤ 4), give what every land in a slot of its own gives
 /// (`Options::faces_each`, the form of any other N): the same motion to the bit, every
 /// output within 1e-12 (the sums over two lands touched at once taken in another order),
-/// on samples that touch two lands at once; and the lane kernels the same bits as the
-/// scalar form.
+/// on samples that touch two lands at once and whose nearer touched land changes (the two
+/// states swap slots); and the lane kernels the same bits as the scalar form.
 #[test]
 fn the_two_nearest_lands_are_every_land_on_its_own() {
     for n in [3, 4] {
@@ -329,7 +329,7 @@ fn the_two_nearest_lands_are_every_land_on_its_own() {
         assert_eq!(h2.len(), ha.len());
         let c = 0.5 * p.contact.gap;
         let normals = p.contact.shape.normals();
-        let mut corners = 0;
+        let (mut corners, mut swaps, mut last) = (0, 0, None);
         for (a, b) in h2.iter().zip(&ha) {
             assert_eq!(
                 (a.t, a.ux, a.uy),
@@ -345,14 +345,24 @@ fn the_two_nearest_lands_are_every_land_on_its_own() {
                 .count();
             assert!(touched <= 2, "{touched} lands at t = {}", a.t);
             corners += usize::from(touched == 2);
+            // two lands touched at this row and the one before, the nearer one changed:
+            // their states swap slots
+            let p: Vec<f64> = normals.iter().map(|(nx, ny)| rx * nx + ry * ny).collect();
+            let top = (0..n).max_by(|&i, &j| p[i].total_cmp(&p[j])).unwrap();
+            let now = (touched == 2).then_some(top);
+            if let (Some(x), Some(y)) = (last, now) {
+                swaps += usize::from(x != y);
+            }
+            last = now;
         }
         eprintln!(
-            "{n} lands: W̄ {:.12e} vs {:.12e} W, two lands touched at {corners} of {} steps",
+            "{n} lands: W̄ {:.12e} vs {:.12e} W, two lands touched at {corners} of {} steps, the nearer of two touched changing at {swaps}",
             two.outputs.wbar_w,
             all.outputs.wbar_w,
             h2.len()
         );
         assert!(corners > 100, "two lands at once at {corners} steps only");
+        assert!(swaps > 0, "two touched lands never swap slots");
         assert!(two.outputs.wbar_w > 0.0);
         let json = |r: &dynamics::Run| serde_json::to_value(r).unwrap();
         close(&json(&two), &json(&all), 1e-12, "run");
