@@ -386,8 +386,13 @@ fn verdict_of(
         match modes {
             0 => "no pdf could be estimated".into(),
             1 => "the pdf of W̄ has one peak".into(),
-            2 => "the pdf of W̄ has two separate peaks".into(),
-            k => format!("the pdf of W̄ has {k} separate peaks"),
+            // (an estimate's peaks: whether they are real is the `peaks_unconfirmed`
+            // rule's, listed beside this one when there are more than allowed)
+            k => format!(
+                "the pdf estimate of W̄ has {} peaks (the rule allows at most {})",
+                if k == 2 { "two".into() } else { k.to_string() },
+                rules.max_modes
+            ),
         },
     );
     let r_regime = rule(

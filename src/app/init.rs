@@ -59,6 +59,7 @@ pub fn template_with(basis: InitBasis, support: InitSupport) -> String {
 /// of [`RECORD_FILE`] (placed likewise; [`example_record`] writes it), its scale drawn
 /// instead of the frequency.
 pub fn with_drive(text: String, basis: InitBasis, drive: InitDrive) -> String {
+    const GENERATOR_ASSUMPTION: &str = "  - what: gyration radius r of the eccentric masses\n    value: 30 mm\n    why: replace with the value from the exciter's drawing.\n";
     if drive == InitDrive::Eccentric {
         return text;
     }
@@ -84,6 +85,19 @@ pub fn with_drive(text: String, basis: InitBasis, drive: InitDrive) -> String {
             .replace("{{DRIVE_AT}}\n", &at),
     };
     let out = format!("{}{block}{}", &text[..start], &text[end..]);
+    // the assumption about the generator's gyration radius becomes one about this drive
+    let assumed = match drive {
+        InitDrive::Random => {
+            "  - what: the random force's spectrum\n    value: flat from 4 to 40 Hz, 2 N rms per direction, x and y independent\n    why: replace with the spectrum of the shaker's controller or one measured on your rig.\n"
+        }
+        InitDrive::Measured => {
+            "  - what: the measured force record\n    value: the EXAMPLE record init wrote (one period of an elliptic force)\n    why: replace the file with the force measured on your rig.\n"
+        }
+        _ => {
+            "  - what: the shaker's force amplitudes and phases\n    value: F_x 4 N at 0°, F_y 2 N at 90°\n    why: replace with what the shaker's controller holds on your rig.\n"
+        }
+    };
+    let out = out.replacen(GENERATOR_ASSUMPTION, assumed, 1);
     out.lines()
         .filter(|l| !l.trim_start().starts_with("beta: {uniform"))
         .map(|l| match l.trim_start().strip_prefix("f:    {uniform") {
@@ -345,6 +359,8 @@ mod tests {
             for support in [InitSupport::Ring, InitSupport::Two] {
                 let text = with_drive(template_with(basis, support), basis, InitDrive::Harmonic);
                 assert!(!text.contains("{{"), "{basis:?}: a placeholder is left");
+                // no eccentric masses left, in the assumptions either
+                assert!(!text.contains("eccentric masses"), "{text}");
                 assert!(
                     text.contains("  harmonic:\n") && !text.contains("m1:"),
                     "{text}"
@@ -367,6 +383,8 @@ mod tests {
             for support in [InitSupport::Ring, InitSupport::FlatBars, InitSupport::Two] {
                 let text = with_drive(template_with(basis, support), basis, InitDrive::Random);
                 assert!(!text.contains("{{"), "{basis:?}: a placeholder is left");
+                // no eccentric masses left, in the assumptions either
+                assert!(!text.contains("eccentric masses"), "{text}");
                 assert!(
                     text.contains("  random:\n") && !text.contains("m1:"),
                     "{text}"

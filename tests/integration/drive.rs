@@ -400,4 +400,11 @@ fn a_harmonic_study_reports_its_force() {
         !html.to_lowercase().contains("eccentric"),
         "the report names eccentric masses"
     );
+    // nor lists the generator's masses among its random variables
+    for m in ["m1", "m2"] {
+        assert!(
+            !html.contains(&format!("<tr><td class=\"l\">{m}</td>")),
+            "a {m} row in the random variables"
+        );
+    }
 }
