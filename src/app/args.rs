@@ -425,8 +425,8 @@ pub struct InitArgs {
     /// The support: one ring (default), flat bars or lands, or two supports.
     #[arg(long, value_enum, default_value_t = InitSupport::Ring)]
     pub support: InitSupport,
-    /// The drive: the eccentric-mass generator (default), a prescribed harmonic force or a
-    /// random force.
+    /// The drive: the eccentric-mass generator (default), a prescribed harmonic force, a
+    /// random force or a measured force history.
     #[arg(long, value_enum, default_value_t = InitDrive::Eccentric)]
     pub drive: InitDrive,
     /// Replace the file if it exists.
