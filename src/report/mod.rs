@@ -414,14 +414,12 @@ fn mode_row(
     }
 }
 
-/// The random-variable table: rows = variables (m1, m2 first for a rig driven by the
-/// eccentric-mass generator), columns =
-/// cases, each value in its display unit (store::units: a length in mm, a stiffness in
-/// N/m). The variables each case declares random in the file as given keep their row
+/// The random-variable table: rows = variables (m1, m2 first for the generator's rig),
+/// columns = cases, each value in its display unit (store::units: a length in mm, a
+/// stiffness in N/m). The variables each case declares random in the file as given keep their row
 /// when fixed on the command line, marked fixed (the study as run no longer draws them).
 fn random_table(r: &RunResult, resolved: &[&ResolvedCase], rig: bool) -> Vec<VarRow> {
     let st = &r.study.study;
-    // (another drive has no eccentric masses: no m1, m2 rows)
     let generator = resolved.iter().any(|rc| !rc.study.drive.prescribed());
     let mut names: Vec<String> = if rig && generator {
         vec!["m1".into(), "m2".into()]
